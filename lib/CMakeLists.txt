@@ -1,0 +1,19 @@
+add_library(hyperarm
+  src/quadrature.cpp
+  src/plant.cpp
+  src/convergence.cpp
+  src/goursat.cpp
+  src/goursat_lattice.cpp
+  src/goursat_spectral.cpp
+  src/kernels.cpp
+)
+add_library(hyperarm::hyperarm ALIAS hyperarm)
+target_compile_features(hyperarm PUBLIC cxx_std_20)
+target_include_directories(hyperarm PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hyperarm
+  PUBLIC Eigen3::Eigen
+  PRIVATE SuiteSparse::UMFPACK SuiteSparse::SPQR SuiteSparse::CHOLMOD)
+target_compile_options(hyperarm PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(hyperarm PROPERTIES POSITION_INDEPENDENT_CODE ON)

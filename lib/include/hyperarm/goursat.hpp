@@ -1,0 +1,206 @@
+// hyperarm/goursat.hpp — the canonical Goursat problem on a triangle and its four solvers.
+//
+//     K_xx - K_yy = lambda(x,y) K + f(x,y)   on  T = {0 <= y <= x <= L}
+//     K(x,x) = h(x)                           (data on the characteristic diagonal)
+//     K_y(x,0) = g(x)  (Neumann)   or   K(x,0) = g(x)  (Dirichlet)
+//
+// Every backstepping kernel of hyperarm (observer k0, k1; controller kappa) is this problem
+// under a change of variables (kernels.hpp, MATH.md §4). Four methods behind one interface:
+//
+//   exact       Bessel closed forms for constant lambda, f = 0, g = 0, affine h (MATH.md §4)
+//   marching    O(N^2) second-order scheme on the characteristic lattice
+//   high_order  spectral: Chebyshev interpolant on the collapsed square (x, t = y/x),
+//               values from the characteristic integral equation (Picard, or dense LU)
+//   sparse      the marching discretisation assembled as one sparse system, UMFPACK
+//
+//   hyperarm::GoursatProblem p;
+//   p.L = 1.0;
+//   p.lambda = hyperarm::Field2::constant(-5.0);
+//   p.h = hyperarm::Field1::affine(0.0, 2.5);                 // h(x) = -lambda x / 2
+//   auto sol = hyperarm::solve_goursat(p, {.method = hyperarm::GoursatMethod::high_order});
+//   hyperarm::KernelValue v = sol.evaluate(0.7, 0.2);         // K, K_x, K_y
+//
+// Characteristic coordinates used throughout: xi = x + y, eta = x - y, so that
+// K_xx - K_yy = 4 K_{xi eta}; T becomes {0 <= eta <= xi, xi + eta <= 2L}.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hyperarm {
+
+// A coefficient on the triangle: a constant or a function of (x, y).
+class Field2 {
+ public:
+  using Fn = std::function<double(double, double)>;
+  Field2() = default;  // zero
+  static Field2 constant(double v);
+  static Field2 function(Fn fn);
+  [[nodiscard]] bool is_constant() const { return !fn_; }
+  [[nodiscard]] double constant_value() const { return c_; }
+  [[nodiscard]] bool is_zero() const { return !fn_ && c_ == 0.0; }
+  [[nodiscard]] double operator()(double x, double y) const { return fn_ ? fn_(x, y) : c_; }
+
+ private:
+  double c_ = 0.0;
+  Fn fn_;
+};
+
+// Data on a line: an affine function alpha + beta x, or a function of x.
+class Field1 {
+ public:
+  using Fn = std::function<double(double)>;
+  Field1() = default;  // zero
+  static Field1 affine(double alpha, double beta);
+  static Field1 constant(double alpha) { return affine(alpha, 0.0); }
+  static Field1 function(Fn fn);
+  [[nodiscard]] bool is_affine() const { return !fn_; }
+  [[nodiscard]] bool is_zero() const { return !fn_ && alpha_ == 0.0 && beta_ == 0.0; }
+  [[nodiscard]] double alpha() const { return alpha_; }
+  [[nodiscard]] double beta() const { return beta_; }
+  [[nodiscard]] double operator()(double x) const { return fn_ ? fn_(x) : alpha_ + beta_ * x; }
+
+ private:
+  double alpha_ = 0.0, beta_ = 0.0;
+  Fn fn_;
+};
+
+enum class EdgeCondition { neumann, dirichlet };
+enum class GoursatMethod { exact, marching, high_order, sparse };
+
+std::string to_string(EdgeCondition e);
+std::string to_string(GoursatMethod m);
+// "exact", "marching", "high_order" (or "high-order"), "sparse"; throws std::invalid_argument.
+GoursatMethod parse_goursat_method(const std::string& name);
+
+struct GoursatProblem {
+  double L = 1.0;                            // side of the triangle, > 0
+  EdgeCondition edge = EdgeCondition::neumann;
+  Field2 lambda;                             // reaction coefficient lambda(x, y)
+  Field2 f;                                  // forcing f(x, y)
+  Field1 h;                                  // diagonal data K(x, x)
+  Field1 g;                                  // edge data: K_y(x, 0) or K(x, 0)
+
+  // Throws std::invalid_argument: L must be > 0 and finite; constants finite; for the
+  // Dirichlet edge, h(0) = g(0) (corner compatibility).
+  void validate(const std::string& prefix = "goursat") const;
+};
+
+// True when the exact method applies: constant lambda, f = 0, g = 0, affine h, and for the
+// Dirichlet edge h(0) = 0.
+bool has_closed_form(const GoursatProblem& p);
+
+struct GoursatOptions {
+  GoursatMethod method = GoursatMethod::high_order;
+  // marching / sparse: M intervals along the edge y = 0; the characteristic lattice has
+  // (M + 1)^2 nodes with spacing H = L / M in xi and eta. M >= 2. exact: tabulation lattice.
+  int grid = 128;
+  // high_order: Chebyshev degree n in x and in t = y/x ((n + 1)^2 nodes), n >= 4.
+  int degree = 16;
+  // high_order: Gauss points per direction and per panel of the integral equation; 0 = n/2 + 6.
+  int quadrature_points = 0;
+  // high_order: Picard iteration stops when the max-norm update <= picard_tolerance * max|K|;
+  // after picard_max_iterations without that, the dense system is solved by LU instead.
+  double picard_tolerance = 1e-15;
+  int picard_max_iterations = 60;
+  // marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
+  // error estimate (cost +25 %). high_order always reports its Chebyshev tail.
+  bool estimate_error = true;
+};
+
+enum class GoursatStatus {
+  not_computed,  // no solve was attempted; outputs are empty
+  success,       // outputs hold the kernel; error_estimate is meaningful
+  singular,      // the discrete system could not be solved (e.g. 1 - H^2 lambda / 16 = 0); no outputs
+  not_finite,    // the solve produced NaN/Inf (data not finite on T); no outputs
+};
+std::string to_string(GoursatStatus s);
+
+struct GoursatSummary {
+  GoursatStatus status = GoursatStatus::not_computed;
+  std::string message;                  // human-readable reason when status != success
+  GoursatMethod method = GoursatMethod::high_order;
+  int grid = 0;                         // M (lattice methods) or n (high_order)
+  long long nodes = 0;                  // number of grid values computed
+  double error_estimate = -1.0;         // max-norm estimate of |K - K_exact|; < 0 = not computed
+  double residual = -1.0;               // sparse: ||A u - b|| / ||b||; < 0 = not computed
+  int iterations = 0;                   // high_order: Picard iterations (0 = dense LU used)
+  double wall_time_s = 0.0;             // total wall time of the solve
+};
+
+struct KernelValue {
+  double K = 0.0, Kx = 0.0, Ky = 0.0;
+};
+
+struct GridPoint {
+  double x = 0.0, y = 0.0, K = 0.0;
+};
+
+namespace detail {
+class KernelRepresentation;  // implementation detail of each method
+}
+
+// The computed kernel: values and first derivatives anywhere in T, and the solver's own grid.
+class GoursatSolution {
+ public:
+  GoursatSolution() = default;
+  GoursatSolution(std::shared_ptr<const detail::KernelRepresentation> rep, GoursatSummary summary);
+
+  [[nodiscard]] bool ok() const { return summary_.status == GoursatStatus::success; }
+  [[nodiscard]] const GoursatSummary& summary() const { return summary_; }
+  [[nodiscard]] double L() const;
+  // K at (x, y) in T (points within 1e-12 L outside T are clamped onto it). Throws
+  // std::invalid_argument outside T and std::logic_error when !ok().
+  [[nodiscard]] double operator()(double x, double y) const;
+  [[nodiscard]] KernelValue evaluate(double x, double y) const;
+  // The nodes the method computed (lattice or Chebyshev nodes) with their values.
+  [[nodiscard]] std::vector<GridPoint> grid() const;
+
+ private:
+  std::shared_ptr<const detail::KernelRepresentation> rep_;
+  GoursatSummary summary_;
+};
+
+GoursatSolution solve_goursat(const GoursatProblem& problem, const GoursatOptions& options = {});
+
+// ---- Closed forms (MATH.md §4), with w = lambda (x^2 - y^2) / 4 ----
+// S_m(w) = sum_k w^k / (k! (k+m)!), entire in w: I_m(rho) (2/rho)^m for w > 0, J_m(rho) (2/rho)^m
+// for w < 0 (rho = 2 sqrt|w|), 1/m! at w = 0. No loss of digits as rho -> 0.
+double bessel_series(int m, double w);
+// P_lambda = I0/J0(rho): h = 1, Neumann g = 0.   Q_lambda = x S_1(w): h = x, Neumann g = 0.
+// D_lambda = y S_1(w): h = x, Dirichlet g = 0. K_lambda = -lambda/2 Q_lambda (h = -lambda x/2).
+KernelValue closed_form_P(double lambda, double x, double y);
+KernelValue closed_form_Q(double lambda, double x, double y);
+KernelValue closed_form_D(double lambda, double x, double y);
+// The exact solution of a problem with has_closed_form(p): alpha P + beta Q (Neumann) or
+// beta D (Dirichlet). Throws std::invalid_argument when !has_closed_form(p).
+KernelValue closed_form(const GoursatProblem& p, double x, double y);
+
+// ---- Least-squares kernel systems (the sparse method, over-determined) ----
+// Conditions that can be imposed together on the lattice discretisation; with more than a
+// well-posed set, the system is over-determined and solved in least squares by SPQR.
+struct KernelConditions {
+  bool edge_neumann = true;       // K_y(x,0) = g_neumann(x)
+  bool edge_dirichlet = false;    // K(x,0) = g_dirichlet(x)
+  bool diagonal_values = true;    // K(x,x) = h(x); when false only d/dx K(x,x) = h'(x) is imposed
+  Field1 g_neumann, g_dirichlet;  // edge data
+  Field1 h;                       // diagonal data (values, or its derivative is used when !diagonal_values)
+  Field1 h_derivative;            // d/dx h, used when !diagonal_values
+};
+struct LeastSquaresReport {
+  int grid = 0;                   // M
+  long long rows = 0, cols = 0;   // size of the assembled system
+  // Discrete L2 residual of the equations, each scaled to approximate its continuous norm
+  // (PDE over T, boundary conditions over their edges): -> 0 under refinement iff consistent.
+  double residual = 0.0;
+  double wall_time_s = 0.0;
+  bool ok = false;
+  std::string message;
+};
+// Lambda and f are taken from `problem`; its h, g and edge are ignored in favour of `conditions`.
+LeastSquaresReport solve_kernel_least_squares(const GoursatProblem& problem,
+                                              const KernelConditions& conditions, int grid);
+
+}  // namespace hyperarm

@@ -1,0 +1,259 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "goursat_detail.hpp"
+#include "hyperarm/plant.hpp"
+
+namespace hyperarm {
+
+Field2 Field2::constant(double v) {
+  Field2 f;
+  f.c_ = v;
+  return f;
+}
+Field2 Field2::function(Fn fn) {
+  if (!fn) throw std::invalid_argument("Field2::function: the function must not be empty");
+  Field2 f;
+  f.fn_ = std::move(fn);
+  return f;
+}
+Field1 Field1::affine(double alpha, double beta) {
+  Field1 f;
+  f.alpha_ = alpha;
+  f.beta_ = beta;
+  return f;
+}
+Field1 Field1::function(Fn fn) {
+  if (!fn) throw std::invalid_argument("Field1::function: the function must not be empty");
+  Field1 f;
+  f.fn_ = std::move(fn);
+  return f;
+}
+
+std::string to_string(EdgeCondition e) { return e == EdgeCondition::neumann ? "neumann" : "dirichlet"; }
+
+std::string to_string(GoursatMethod m) {
+  switch (m) {
+    case GoursatMethod::exact: return "exact";
+    case GoursatMethod::marching: return "marching";
+    case GoursatMethod::high_order: return "high_order";
+    case GoursatMethod::sparse: return "sparse";
+  }
+  return "unknown";
+}
+
+GoursatMethod parse_goursat_method(const std::string& name) {
+  if (name == "exact") return GoursatMethod::exact;
+  if (name == "marching") return GoursatMethod::marching;
+  if (name == "high_order" || name == "high-order") return GoursatMethod::high_order;
+  if (name == "sparse") return GoursatMethod::sparse;
+  throw std::invalid_argument("method must be one of exact, marching, high_order, sparse; got '" + name + "'");
+}
+
+std::string to_string(GoursatStatus s) {
+  switch (s) {
+    case GoursatStatus::not_computed: return "not_computed";
+    case GoursatStatus::success: return "success";
+    case GoursatStatus::singular: return "singular";
+    case GoursatStatus::not_finite: return "not_finite";
+  }
+  return "unknown";
+}
+
+void GoursatProblem::validate(const std::string& prefix) const {
+  require_positive(prefix + ".L", L);
+  if (lambda.is_constant()) require_finite(prefix + ".lambda", lambda.constant_value());
+  if (f.is_constant()) require_finite(prefix + ".f", f.constant_value());
+  if (h.is_affine()) {
+    require_finite(prefix + ".h.alpha", h.alpha());
+    require_finite(prefix + ".h.beta", h.beta());
+  }
+  if (g.is_affine()) {
+    require_finite(prefix + ".g.alpha", g.alpha());
+    require_finite(prefix + ".g.beta", g.beta());
+  }
+  if (edge == EdgeCondition::dirichlet) {
+    const double h0 = h(0.0), g0 = g(0.0);
+    if (!(std::abs(h0 - g0) <= 1e-12 * (1.0 + std::abs(h0)))) {
+      std::ostringstream os;
+      os.precision(17);
+      os << prefix << ": Dirichlet edge needs h(0) = g(0) (corner compatibility), got h(0) = " << h0
+         << ", g(0) = " << g0;
+      throw std::invalid_argument(os.str());
+    }
+  }
+}
+
+bool has_closed_form(const GoursatProblem& p) {
+  if (!p.lambda.is_constant() || !p.f.is_zero() || !p.g.is_zero() || !p.h.is_affine()) return false;
+  if (p.edge == EdgeCondition::dirichlet && p.h.alpha() != 0.0) return false;
+  return true;
+}
+
+// ---------------------------------------------------------------- closed forms
+namespace {
+
+constexpr int kSeriesTerms = 40;
+struct SeriesTable {
+  std::array<std::array<double, kSeriesTerms + 1>, 3> c{};  // c[m][k] = 1 / (k (k + m))
+  std::array<double, 3> first{1.0, 1.0, 0.5};               // 1/m!
+  SeriesTable() {
+    for (int m = 0; m < 3; ++m)
+      for (int k = 1; k <= kSeriesTerms; ++k) c[m][k] = 1.0 / (static_cast<double>(k) * (k + m));
+  }
+};
+const SeriesTable& table() {
+  static const SeriesTable t;
+  return t;
+}
+
+}  // namespace
+
+double bessel_series(int m, double w) {
+  if (m < 0 || m > 2) throw std::invalid_argument("bessel_series: m must be 0, 1 or 2");
+  if (std::abs(w) <= 16.0) {
+    const auto& t = table();
+    double term = t.first[m], sum = term;
+    for (int k = 1; k <= kSeriesTerms; ++k) {
+      term *= w * t.c[m][k];
+      sum += term;
+      if (std::abs(term) <= 1e-17 * std::abs(sum) && k > 2) break;
+    }
+    return sum;
+  }
+  const double rho = 2.0 * std::sqrt(std::abs(w));
+  const double scale = std::pow(2.0 / rho, m);
+  return w > 0 ? std::cyl_bessel_i(static_cast<double>(m), rho) * scale
+               : std::cyl_bessel_j(static_cast<double>(m), rho) * scale;
+}
+
+KernelValue closed_form_P(double lambda, double x, double y) {
+  const double w = 0.25 * lambda * (x * x - y * y);
+  const double s1 = bessel_series(1, w);
+  return {bessel_series(0, w), s1 * 0.5 * lambda * x, -s1 * 0.5 * lambda * y};
+}
+
+KernelValue closed_form_Q(double lambda, double x, double y) {
+  const double w = 0.25 * lambda * (x * x - y * y);
+  const double s1 = bessel_series(1, w), s2 = bessel_series(2, w);
+  return {x * s1, s1 + x * s2 * 0.5 * lambda * x, -x * s2 * 0.5 * lambda * y};
+}
+
+KernelValue closed_form_D(double lambda, double x, double y) {
+  const double w = 0.25 * lambda * (x * x - y * y);
+  const double s1 = bessel_series(1, w), s2 = bessel_series(2, w);
+  return {y * s1, y * s2 * 0.5 * lambda * x, s1 - y * s2 * 0.5 * lambda * y};
+}
+
+KernelValue closed_form(const GoursatProblem& p, double x, double y) {
+  if (!has_closed_form(p)) {
+    throw std::invalid_argument(
+        "closed_form: the exact method needs constant lambda, f = 0, g = 0 and affine h "
+        "(with h(0) = 0 for the Dirichlet edge)");
+  }
+  const double lam = p.lambda.constant_value();
+  if (p.edge == EdgeCondition::dirichlet) {
+    KernelValue d = closed_form_D(lam, x, y);
+    return {p.h.beta() * d.K, p.h.beta() * d.Kx, p.h.beta() * d.Ky};
+  }
+  KernelValue v{0, 0, 0};
+  if (p.h.alpha() != 0.0) {
+    const KernelValue a = closed_form_P(lam, x, y);
+    v.K += p.h.alpha() * a.K;
+    v.Kx += p.h.alpha() * a.Kx;
+    v.Ky += p.h.alpha() * a.Ky;
+  }
+  if (p.h.beta() != 0.0) {
+    const KernelValue b = closed_form_Q(lam, x, y);
+    v.K += p.h.beta() * b.K;
+    v.Kx += p.h.beta() * b.Kx;
+    v.Ky += p.h.beta() * b.Ky;
+  }
+  return v;
+}
+
+// ---------------------------------------------------------------- solution object
+namespace detail {
+
+void clamp_to_triangle(double L, double& x, double& y) {
+  const double tol = 1e-12 * L;
+  if (!std::isfinite(x) || !std::isfinite(y) || y < -tol || y > x + tol || x > L + tol) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "kernel evaluation: (x, y) = (" << x << ", " << y << ") is outside the triangle 0 <= y <= x <= "
+       << L;
+    throw std::invalid_argument(os.str());
+  }
+  x = std::min(x, L);
+  y = std::clamp(y, 0.0, x);
+}
+
+std::vector<GridPoint> ExactRepresentation::grid() const {
+  Lattice lat{grid_, p_.L, p_.L / grid_};
+  std::vector<GridPoint> pts;
+  pts.reserve(lat.size());
+  for (int q = 0; q <= lat.M; ++q)
+    for (int pp = q; pp <= 2 * lat.M - q; ++pp) {
+      const double x = lat.x(pp, q), y = lat.y(pp, q);
+      pts.push_back({x, y, closed_form(p_, x, y).K});
+    }
+  return pts;
+}
+
+}  // namespace detail
+
+GoursatSolution::GoursatSolution(std::shared_ptr<const detail::KernelRepresentation> rep, GoursatSummary summary)
+    : rep_(std::move(rep)), summary_(std::move(summary)) {}
+
+double GoursatSolution::L() const { return rep_ ? rep_->L() : 0.0; }
+
+double GoursatSolution::operator()(double x, double y) const {
+  if (!ok() || !rep_) throw std::logic_error("GoursatSolution: no kernel (status " + to_string(summary_.status) + ")");
+  detail::clamp_to_triangle(rep_->L(), x, y);
+  return rep_->value(x, y);
+}
+
+KernelValue GoursatSolution::evaluate(double x, double y) const {
+  if (!ok() || !rep_) throw std::logic_error("GoursatSolution: no kernel (status " + to_string(summary_.status) + ")");
+  detail::clamp_to_triangle(rep_->L(), x, y);
+  return rep_->evaluate(x, y);
+}
+
+std::vector<GridPoint> GoursatSolution::grid() const {
+  if (!rep_) return {};
+  return rep_->grid();
+}
+
+GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) {
+  p.validate();
+  switch (o.method) {
+    case GoursatMethod::exact: {
+      if (!has_closed_form(p)) {
+        throw std::invalid_argument(
+            "solve_goursat: method 'exact' needs constant lambda, f = 0, g = 0 and affine h "
+            "(h(0) = 0 for the Dirichlet edge); use marching, high_order or sparse");
+      }
+      if (o.grid < 1) throw std::invalid_argument("solve_goursat: options.grid must be >= 1, got " + std::to_string(o.grid));
+      const auto t0 = std::chrono::steady_clock::now();
+      GoursatSummary s;
+      s.status = GoursatStatus::success;
+      s.method = GoursatMethod::exact;
+      s.grid = o.grid;
+      s.nodes = 0;
+      s.error_estimate = 0.0;
+      auto rep = std::make_shared<detail::ExactRepresentation>(p, o.grid);
+      s.wall_time_s = detail::seconds_since(t0);
+      return {rep, s};
+    }
+    case GoursatMethod::marching: return detail::solve_marching(p, o);
+    case GoursatMethod::sparse: return detail::solve_sparse(p, o);
+    case GoursatMethod::high_order: return detail::solve_high_order(p, o);
+  }
+  throw std::invalid_argument("solve_goursat: unknown method");
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,420 @@
+// Marching and sparse solvers on the characteristic lattice, and the least-squares systems.
+//
+// Lattice: nodes (p, q) at xi = p H, eta = q H, H = L / M; G(p, q) = K(x, y) with
+// x = (p + q) H / 2, y = (p - q) H / 2. In these coordinates the PDE reads G_{xi eta} = F with
+// F = (lambda K + f) / 4. Each cell [p-1, p] x [q-1, q] gives, with the trapezoid rule,
+//
+//   G(p,q) - G(p-1,q) - G(p,q-1) + G(p-1,q-1) = (H^2/16) sum_corners (lambda G + f)      (C)
+//
+// The edge y = 0 is the line p = q. Dirichlet: G(q,q) = g(qH). Neumann: a ghost value
+// G(q-1, q) at (x_m, -H/2), x_m = (q - 1/2) H, from the central difference
+// K_y(x_m, 0) = (G(q, q-1) - G(q-1, q)) / H = g(x_m), and the cell centred at (x_m, 0) with the
+// midpoint rule, K(x_m, 0) = (G(q,q) + G(q-1,q-1)) / 2. Every equation is symmetric about its
+// centre: second order, with an error expansion in even powers of H.
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SPQRSupport>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "goursat_detail.hpp"
+
+namespace hyperarm::detail {
+
+LatticeRepresentation::LatticeRepresentation(Lattice lat, std::vector<double> values)
+    : lat_(lat), G_(std::move(values)) {}
+
+std::vector<GridPoint> LatticeRepresentation::grid() const {
+  std::vector<GridPoint> pts;
+  pts.reserve(G_.size());
+  for (int q = 0; q <= lat_.M; ++q)
+    for (int p = q; p <= 2 * lat_.M - q; ++p) pts.push_back({lat_.x(p, q), lat_.y(p, q), G_[lat_.index(p, q)]});
+  return pts;
+}
+
+KernelValue LatticeRepresentation::evaluate(double x, double y) const {
+  // Weighted least-squares fit of a total-degree-3 polynomial in (xi, eta) to the lattice values
+  // in a 6 x 6 window clipped to T: values to O(H^4), derivatives to O(H^3), well inside the
+  // scheme's O(H^2). A fit near a corner with too few nodes drops to a lower degree.
+  const double pf = (x + y) / lat_.H, qf = (x - y) / lat_.H;
+  const int p0 = static_cast<int>(std::floor(pf)), q0 = static_cast<int>(std::floor(qf));
+  double u[128], v[128], val[128], wt[128];
+  int n = 0;
+  // 6 x 6 window; in the acute corners of T it holds too few nodes, so widen it to 10 x 10.
+  for (int r = 2; r <= 4 && n < 14; r += 2) {
+    n = 0;
+    for (int q = q0 - r; q <= q0 + r + 1; ++q)
+      for (int p = p0 - r; p <= p0 + r + 1; ++p) {
+        if (!lat_.inside(p, q)) continue;
+        u[n] = p - pf;
+        v[n] = q - qf;
+        val[n] = G_[lat_.index(p, q)];
+        wt[n] = 1.0 / (1.0 + u[n] * u[n] + v[n] * v[n]);
+        ++n;
+      }
+  }
+  int degree = 3;
+  while (degree > 0 && n < (degree + 1) * (degree + 2) / 2 + 2) --degree;
+  const int nb = (degree + 1) * (degree + 2) / 2;
+  Eigen::MatrixXd A(n, nb);
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) {
+    const double sw = std::sqrt(wt[i]);
+    int c = 0;
+    for (int d = 0; d <= degree; ++d)
+      for (int j = 0; j <= d; ++j) A(i, c++) = sw * std::pow(u[i], d - j) * std::pow(v[i], j);
+    b(i) = sw * val[i];
+  }
+  const Eigen::VectorXd coef = A.colPivHouseholderQr().solve(b);
+  KernelValue r;
+  r.K = coef(0);
+  if (nb >= 3) {
+    const double gxi = coef(1) / lat_.H, geta = coef(2) / lat_.H;
+    r.Kx = gxi + geta;
+    r.Ky = gxi - geta;
+  }
+  // At a lattice node the value is the node's own.
+  const double rp = std::round(pf), rq = std::round(qf);
+  if (std::abs(pf - rp) < 1e-9 && std::abs(qf - rq) < 1e-9 && lat_.inside(int(rp), int(rq))) {
+    r.K = G_[lat_.index(int(rp), int(rq))];
+  }
+  return r;
+}
+
+namespace {
+
+// Node values of lambda and f (empty when constant / zero).
+struct NodeData {
+  bool lam_const = true, f_zero = true;
+  double lam_c = 0.0;
+  std::vector<double> lam, f;
+};
+
+NodeData sample(const GoursatProblem& p, const Lattice& lat) {
+  NodeData d;
+  d.lam_const = p.lambda.is_constant();
+  d.lam_c = p.lambda.constant_value();
+  d.f_zero = p.f.is_zero();
+  if (!d.lam_const) d.lam.resize(lat.size());
+  if (!d.f_zero) d.f.resize(lat.size());
+  if (d.lam_const && d.f_zero) return d;
+  for (int q = 0; q <= lat.M; ++q)
+    for (int pp = q; pp <= 2 * lat.M - q; ++pp) {
+      const long long k = lat.index(pp, q);
+      const double x = lat.x(pp, q), y = lat.y(pp, q);
+      if (!d.lam_const) d.lam[k] = p.lambda(x, y);
+      if (!d.f_zero) d.f[k] = p.f(x, y);
+    }
+  return d;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double a) { return std::isfinite(a); });
+}
+
+}  // namespace
+
+bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& G, GoursatSummary& s) {
+  const int M = lat.M;
+  const double H = lat.H, c = H * H / 16.0;
+  G.assign(lat.size(), 0.0);
+  const NodeData nd = sample(prob, lat);
+  for (int p = 0; p <= 2 * M; ++p) G[p] = prob.h(0.5 * p * H);
+  const bool neumann = prob.edge == EdgeCondition::neumann;
+  const double tiny = 1e-10;
+  for (int q = 1; q <= M; ++q) {
+    const long long row = lat.offset(q), below = lat.offset(q - 1);
+    // Edge node (q, q): index row + 0. Node (p, q-1) is at below + (p - q + 1).
+    if (!neumann) {
+      G[row] = prob.g(q * H);
+    } else {
+      const double xm = (q - 0.5) * H;
+      const double lm = prob.lambda(xm, 0.0), fm = prob.f(xm, 0.0), gm = prob.g(xm);
+      const double A = G[below + 1], B = G[below];
+      const double ghost = A - H * gm;
+      const double den = 1.0 - H * H * lm / 8.0;
+      if (std::abs(den) < tiny) {
+        s.status = GoursatStatus::singular;
+        s.message = "marching: edge step singular (1 - H^2 lambda / 8 = 0); refine the grid";
+        return false;
+      }
+      G[row] = (A + ghost - B + H * H * (lm * B / 8.0 + fm / 4.0)) / den;
+    }
+    const int pend = 2 * M - q;
+    if (nd.lam_const && nd.f_zero) {
+      const double lam = nd.lam_c, cl = c * lam, den = 1.0 - cl;
+      if (std::abs(den) < tiny) {
+        s.status = GoursatStatus::singular;
+        s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
+        return false;
+      }
+      const double inv = 1.0 / den, one_p = 1.0 + cl, one_m = 1.0 - cl;
+      double a = G[row];  // G(p-1, q)
+      for (int p = q + 1; p <= pend; ++p) {
+        const double b = G[below + (p - q + 1)], d = G[below + (p - q)];
+        a = (one_p * (a + b) - one_m * d) * inv;
+        G[row + (p - q)] = a;
+      }
+    } else {
+      for (int p = q + 1; p <= pend; ++p) {
+        const long long k = row + (p - q), ka = k - 1, kb = below + (p - q + 1), kd = below + (p - q);
+        const double la = nd.lam_const ? nd.lam_c : nd.lam[ka];
+        const double lb = nd.lam_const ? nd.lam_c : nd.lam[kb];
+        const double ld = nd.lam_const ? nd.lam_c : nd.lam[kd];
+        const double lk = nd.lam_const ? nd.lam_c : nd.lam[k];
+        const double fs = nd.f_zero ? 0.0 : nd.f[k] + nd.f[ka] + nd.f[kb] + nd.f[kd];
+        const double den = 1.0 - c * lk;
+        if (std::abs(den) < tiny) {
+          s.status = GoursatStatus::singular;
+          s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
+          return false;
+        }
+        const double a = G[ka], b = G[kb], d = G[kd];
+        G[k] = ((1.0 + c * la) * a + (1.0 + c * lb) * b - (1.0 - c * ld) * d + c * fs) / den;
+      }
+    }
+  }
+  if (!all_finite(G)) {
+    s.status = GoursatStatus::not_finite;
+    s.message = "marching: the solution is not finite (lambda, f, h or g not finite on the triangle?)";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+void check_grid(const GoursatOptions& o) {
+  if (o.grid < 2) throw std::invalid_argument("solve_goursat: options.grid must be >= 2, got " + std::to_string(o.grid));
+  if (o.grid > 1 << 15) {
+    throw std::invalid_argument("solve_goursat: options.grid must be <= 32768, got " + std::to_string(o.grid));
+  }
+}
+
+double lattice_difference(const Lattice& fine, const std::vector<double>& Gf, const Lattice& coarse,
+                          const std::vector<double>& Gc) {
+  double e = 0.0;
+  for (int q = 0; q <= coarse.M; ++q)
+    for (int p = q; p <= 2 * coarse.M - q; ++p)
+      e = std::max(e, std::abs(Gc[coarse.index(p, q)] - Gf[fine.index(2 * p, 2 * q)]));
+  return e;
+}
+
+}  // namespace
+
+GoursatSolution solve_marching(const GoursatProblem& p, const GoursatOptions& o) {
+  check_grid(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  GoursatSummary s;
+  s.method = GoursatMethod::marching;
+  s.grid = o.grid;
+  Lattice lat{o.grid, p.L, p.L / o.grid};
+  std::vector<double> G;
+  if (!march(p, lat, G, s)) {
+    s.wall_time_s = seconds_since(t0);
+    return {nullptr, s};
+  }
+  s.nodes = lat.size();
+  if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
+    Lattice half{o.grid / 2, p.L, p.L / (o.grid / 2)};
+    std::vector<double> Gh;
+    GoursatSummary sh;
+    if (march(p, half, Gh, sh)) s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
+  }
+  s.status = GoursatStatus::success;
+  auto rep = std::make_shared<LatticeRepresentation>(lat, std::move(G));
+  s.wall_time_s = seconds_since(t0);
+  return {rep, s};
+}
+
+// ---------------------------------------------------------------- sparse assembly
+namespace {
+
+using Triplet = Eigen::Triplet<double>;
+
+// Assembles the lattice equations. Unknowns: the (M+1)^2 lattice nodes, then (when the Neumann
+// edge is imposed) the M ghosts G(q-1, q). Each equation is multiplied by `scale_*` so that the
+// residual norm approximates the continuous L2 norm of the PDE and boundary residuals.
+struct Assembly {
+  std::vector<Triplet> t;
+  std::vector<double> rhs;
+  long long rows = 0, cols = 0;
+  void add(long long r, long long c, double v) { t.emplace_back(static_cast<int>(r), static_cast<int>(c), v); }
+};
+
+Assembly assemble(const GoursatProblem& prob, const Lattice& lat, const KernelConditions& cond, bool scaled) {
+  const int M = lat.M;
+  const double H = lat.H, c = H * H / 16.0;
+  const NodeData nd = sample(prob, lat);
+  auto lam_at = [&](long long k) { return nd.lam_const ? nd.lam_c : nd.lam[k]; };
+  auto f_at = [&](long long k) { return nd.f_zero ? 0.0 : nd.f[k]; };
+  Assembly a;
+  const long long nn = lat.size();
+  a.cols = nn + (cond.edge_neumann ? M : 0);
+  auto ghost = [&](int q) { return nn + (q - 1); };
+  long long r = 0;
+  const double w_cell = scaled ? 1.0 / H : 1.0;                 // (1/H^2) * sqrt(H^2)
+  const double w_edge = scaled ? std::sqrt(H) : 1.0;            // line element H on y = 0
+  const double w_ghost = scaled ? 1.0 / std::sqrt(H) : 1.0;     // (1/H) * sqrt(H)
+  const double w_diag = scaled ? std::sqrt(0.5 * H) : 1.0;      // line element H/2 in x
+  // Diagonal.
+  if (cond.diagonal_values) {
+    for (int p = 0; p <= 2 * M; ++p) {
+      a.add(r, lat.index(p, 0), w_diag);
+      a.rhs.push_back(w_diag * cond.h(0.5 * p * H));
+      ++r;
+    }
+  } else {
+    const double wd = scaled ? w_diag / (0.5 * H) : 1.0 / (0.5 * H);
+    for (int p = 1; p <= 2 * M; ++p) {
+      a.add(r, lat.index(p, 0), wd);
+      a.add(r, lat.index(p - 1, 0), -wd);
+      a.rhs.push_back((scaled ? w_diag : 1.0) * cond.h_derivative((p - 0.5) * 0.5 * H));
+      ++r;
+    }
+  }
+  // Edge.
+  if (cond.edge_dirichlet) {
+    // The corner (0,0) is also a diagonal node: with diagonal values imposed it is not repeated.
+    for (int q = cond.diagonal_values ? 1 : 0; q <= M; ++q) {
+      a.add(r, lat.index(q, q), w_edge);
+      a.rhs.push_back(w_edge * cond.g_dirichlet(q * H));
+      ++r;
+    }
+  }
+  if (cond.edge_neumann) {
+    for (int q = 1; q <= M; ++q) {
+      const double xm = (q - 0.5) * H;
+      const double lm = prob.lambda(xm, 0.0), fm = prob.f(xm, 0.0), gm = cond.g_neumann(xm);
+      // (G(q, q-1) - ghost) / H = g(x_m); w_ghost carries the 1/H of the difference.
+      a.add(r, lat.index(q, q - 1), w_ghost);
+      a.add(r, ghost(q), -w_ghost);
+      a.rhs.push_back(w_ghost * H * gm);
+      ++r;
+      // Edge cell, midpoint rule.
+      a.add(r, lat.index(q, q), w_cell * (1.0 - H * H * lm / 8.0));
+      a.add(r, lat.index(q, q - 1), -w_cell);
+      a.add(r, ghost(q), -w_cell);
+      a.add(r, lat.index(q - 1, q - 1), w_cell * (1.0 - H * H * lm / 8.0));
+      a.rhs.push_back(w_cell * H * H * fm / 4.0);
+      ++r;
+    }
+  }
+  // Interior cells.
+  for (int q = 1; q <= M; ++q)
+    for (int p = q + 1; p <= 2 * M - q; ++p) {
+      const long long k = lat.index(p, q), ka = lat.index(p - 1, q), kb = lat.index(p, q - 1),
+                      kd = lat.index(p - 1, q - 1);
+      a.add(r, k, w_cell * (1.0 - c * lam_at(k)));
+      a.add(r, ka, -w_cell * (1.0 + c * lam_at(ka)));
+      a.add(r, kb, -w_cell * (1.0 + c * lam_at(kb)));
+      a.add(r, kd, w_cell * (1.0 - c * lam_at(kd)));
+      a.rhs.push_back(w_cell * c * (f_at(k) + f_at(ka) + f_at(kb) + f_at(kd)));
+      ++r;
+    }
+  a.rows = r;
+  return a;
+}
+
+KernelConditions conditions_of(const GoursatProblem& p) {
+  KernelConditions c;
+  c.edge_neumann = p.edge == EdgeCondition::neumann;
+  c.edge_dirichlet = p.edge == EdgeCondition::dirichlet;
+  c.diagonal_values = true;
+  c.h = p.h;
+  if (c.edge_neumann) c.g_neumann = p.g;
+  else c.g_dirichlet = p.g;
+  return c;
+}
+
+}  // namespace
+
+GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
+  check_grid(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  GoursatSummary s;
+  s.method = GoursatMethod::sparse;
+  s.grid = o.grid;
+  Lattice lat{o.grid, p.L, p.L / o.grid};
+  Assembly a = assemble(p, lat, conditions_of(p), false);
+  Eigen::SparseMatrix<double> A(a.rows, a.cols);
+  A.setFromTriplets(a.t.begin(), a.t.end());
+  A.makeCompressed();
+  Eigen::Map<const Eigen::VectorXd> b(a.rhs.data(), static_cast<Eigen::Index>(a.rhs.size()));
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) {
+    s.status = GoursatStatus::singular;
+    s.message = "sparse: UMFPACK could not factor the lattice system (singular to working precision)";
+    s.wall_time_s = seconds_since(t0);
+    return {nullptr, s};
+  }
+  const Eigen::VectorXd u = lu.solve(b);
+  if (lu.info() != Eigen::Success || !u.allFinite()) {
+    s.status = GoursatStatus::not_finite;
+    s.message = "sparse: UMFPACK solve failed or produced non-finite values";
+    s.wall_time_s = seconds_since(t0);
+    return {nullptr, s};
+  }
+  const double bn = b.norm();
+  s.residual = (A * u - b).norm() / (bn > 0 ? bn : 1.0);
+  std::vector<double> G(u.data(), u.data() + lat.size());
+  s.nodes = lat.size();
+  if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
+    Lattice half{o.grid / 2, p.L, p.L / (o.grid / 2)};
+    std::vector<double> Gh;
+    GoursatSummary sh;
+    if (march(p, half, Gh, sh)) s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
+  }
+  s.status = GoursatStatus::success;
+  s.wall_time_s = seconds_since(t0);
+  return {std::make_shared<LatticeRepresentation>(lat, std::move(G)), s};
+}
+
+}  // namespace hyperarm::detail
+
+namespace hyperarm {
+
+LeastSquaresReport solve_kernel_least_squares(const GoursatProblem& problem, const KernelConditions& cond,
+                                              int grid) {
+  problem.validate();
+  if (grid < 2) throw std::invalid_argument("solve_kernel_least_squares: grid must be >= 2, got " + std::to_string(grid));
+  const auto t0 = std::chrono::steady_clock::now();
+  LeastSquaresReport rep;
+  rep.grid = grid;
+  detail::Lattice lat{grid, problem.L, problem.L / grid};
+  detail::Assembly a = detail::assemble(problem, lat, cond, true);
+  using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
+  SpMat A(a.rows, a.cols);
+  std::vector<Eigen::Triplet<double, SuiteSparse_long>> t;
+  t.reserve(a.t.size());
+  for (const auto& e : a.t) t.emplace_back(e.row(), e.col(), e.value());
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  Eigen::Map<const Eigen::VectorXd> b(a.rhs.data(), static_cast<Eigen::Index>(a.rhs.size()));
+  rep.rows = a.rows;
+  rep.cols = a.cols;
+  Eigen::SPQR<SpMat> qr;
+  qr.compute(A);
+  if (qr.info() != Eigen::Success) {
+    rep.ok = false;
+    rep.message = "SPQR could not factor the least-squares system";
+    rep.wall_time_s = detail::seconds_since(t0);
+    return rep;
+  }
+  const Eigen::VectorXd u = qr.solve(b);
+  if (qr.info() != Eigen::Success || !u.allFinite()) {
+    rep.ok = false;
+    rep.message = "SPQR solve failed or produced non-finite values";
+    rep.wall_time_s = detail::seconds_since(t0);
+    return rep;
+  }
+  rep.residual = (A * u - b).norm();
+  rep.ok = true;
+  rep.wall_time_s = detail::seconds_since(t0);
+  return rep;
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,187 @@
+#include "hyperarm/kernels.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "hyperarm/quadrature.hpp"
+
+namespace hyperarm {
+
+void ObserverTarget::validate(const std::string& prefix) const {
+  require_finite(prefix + ".cbar", cbar);
+  require_in_range(prefix + ".theta", theta, 0.0, 1.0);
+  require_finite(prefix + ".C0", C0);
+  require_finite(prefix + ".C1", C1);
+}
+
+std::string to_string(KernelKind k) {
+  switch (k) {
+    case KernelKind::observer_k0: return "k0";
+    case KernelKind::observer_k1: return "k1";
+    case KernelKind::controller_kappa: return "kappa";
+  }
+  return "unknown";
+}
+
+TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)
+    : kind_(kind), l_(l), problem_(std::move(problem)), solution_(std::move(solution)) {}
+
+void TriangleKernel::to_canonical(double s, double z, double& x, double& y) const {
+  switch (kind_) {
+    case KernelKind::observer_k1: x = z; y = s; break;
+    case KernelKind::observer_k0: x = l_ - z; y = l_ - s; break;
+    case KernelKind::controller_kappa: x = s; y = z; break;
+  }
+}
+
+bool TriangleKernel::contains(double s, double z) const {
+  const double tol = 1e-12 * l_;
+  if (s < -tol || z < -tol || s > l_ + tol || z > l_ + tol) return false;
+  return kind_ == KernelKind::observer_k1 ? s <= z + tol : z <= s + tol;
+}
+
+namespace {
+KernelDerivatives to_plant(KernelKind kind, const KernelValue& v) {
+  switch (kind) {
+    case KernelKind::observer_k1: return {v.K, v.Ky, v.Kx};
+    case KernelKind::observer_k0: return {v.K, -v.Ky, -v.Kx};
+    case KernelKind::controller_kappa: return {v.K, v.Kx, v.Ky};
+  }
+  return {};
+}
+}  // namespace
+
+KernelDerivatives TriangleKernel::at(double s, double z) const {
+  double x, y;
+  to_canonical(s, z, x, y);
+  return to_plant(kind_, solution_.evaluate(x, y));
+}
+
+KernelDerivatives TriangleKernel::exact(double s, double z) const {
+  double x, y;
+  to_canonical(s, z, x, y);
+  return to_plant(kind_, closed_form(problem_, x, y));
+}
+
+namespace {
+
+// int_a^b fn by a 48-point Gauss–Legendre rule (the profiles are smooth).
+double integrate(const ReactionProfile& fn, double a, double b) {
+  if (b == a) return 0.0;
+  static const QuadratureRule rule = gauss_legendre(48, 0.0, 1.0);
+  double s = 0.0;
+  for (std::size_t i = 0; i < rule.size(); ++i) s += rule.weights[i] * fn(a + (b - a) * rule.nodes[i]);
+  return s * (b - a);
+}
+
+}  // namespace
+
+GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const ObserverTarget& t, const ReactionProfile& c) {
+  plant.validate();
+  t.validate();
+  GoursatProblem p;
+  p.L = plant.l;
+  p.edge = EdgeCondition::neumann;
+  if (!c) {
+    const double mu = (plant.c - t.cbar) / plant.a;
+    p.lambda = Field2::constant(-mu);
+    p.h = Field1::affine(t.C1, 0.5 * t.theta * mu);
+  } else {
+    const double a = plant.a, cbar = t.cbar, theta = t.theta, C1 = t.C1;
+    auto mu = [c, a, cbar](double s) { return (c(s) - cbar) / a; };
+    p.lambda = Field2::function([mu](double x, double) { return -mu(x); });
+    p.h = Field1::function([mu, theta, C1](double x) { return C1 + 0.5 * theta * integrate(mu, 0.0, x); });
+  }
+  return p;
+}
+
+GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const ObserverTarget& t, const ReactionProfile& c) {
+  plant.validate();
+  t.validate();
+  GoursatProblem p;
+  p.L = plant.l;
+  p.edge = EdgeCondition::neumann;
+  if (!c) {
+    const double mu = (plant.c - t.cbar) / plant.a;
+    p.lambda = Field2::constant(-mu);
+    p.h = Field1::affine(t.C0, 0.5 * (1.0 - t.theta) * mu);
+  } else {
+    const double a = plant.a, cbar = t.cbar, theta = t.theta, C0 = t.C0, l = plant.l;
+    auto mu = [c, a, cbar](double s) { return (c(s) - cbar) / a; };
+    p.lambda = Field2::function([mu, l](double x, double) { return -mu(l - x); });
+    p.h = Field1::function(
+        [mu, theta, C0, l](double x) { return C0 + 0.5 * (1.0 - theta) * integrate(mu, l - x, l); });
+  }
+  return p;
+}
+
+GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double cbar_c, const ReactionProfile& c) {
+  plant.validate();
+  require_finite("controller.cbar", cbar_c);
+  GoursatProblem p;
+  p.L = plant.l;
+  p.edge = EdgeCondition::neumann;
+  if (!c) {
+    const double lam = (plant.c - cbar_c) / plant.a;
+    p.lambda = Field2::constant(lam);
+    p.h = Field1::affine(0.0, -0.5 * lam);
+  } else {
+    const double a = plant.a;
+    auto lc = [c, a, cbar_c](double s) { return (c(s) - cbar_c) / a; };
+    p.lambda = Field2::function([lc](double, double y) { return lc(y); });
+    p.h = Field1::function([lc](double x) { return -0.5 * integrate(lc, 0.0, x); });
+  }
+  return p;
+}
+
+ObserverKernels solve_observer_kernels(const PlantCoefficients& plant, const ObserverTarget& target,
+                                       const GoursatOptions& options, const ReactionProfile& c) {
+  ObserverKernels r;
+  GoursatProblem p1 = observer_k1_problem(plant, target, c);
+  GoursatProblem p0 = observer_k0_problem(plant, target, c);
+  GoursatSolution s1 = solve_goursat(p1, options);
+  GoursatSolution s0 = solve_goursat(p0, options);
+  r.k1 = TriangleKernel(KernelKind::observer_k1, plant.l, std::move(p1), std::move(s1));
+  r.k0 = TriangleKernel(KernelKind::observer_k0, plant.l, std::move(p0), std::move(s0));
+  if (r.ok()) {
+    const double l = plant.l;
+    r.k00 = r.k1(0.0, 0.0) - r.k0(0.0, 0.0);
+    r.k01 = r.k1(l, l) - r.k0(l, l);
+  }
+  return r;
+}
+
+TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cbar_c, const GoursatOptions& options,
+                                       const ReactionProfile& c) {
+  GoursatProblem p = controller_kappa_problem(plant, cbar_c, c);
+  GoursatSolution s = solve_goursat(p, options);
+  return TriangleKernel(KernelKind::controller_kappa, plant.l, std::move(p), std::move(s));
+}
+
+namespace {
+LeastSquaresReport k1_system(const PlantCoefficients& plant, const ObserverTarget& t, int grid, bool paper) {
+  GoursatProblem p = observer_k1_problem(plant, t);
+  KernelConditions cond;
+  cond.edge_neumann = true;  // (4.20) k1_s(0, z) = 0
+  cond.g_neumann = Field1{};
+  if (paper) {
+    cond.edge_dirichlet = true;  // (4.19) k1(0, z) = 0
+    cond.g_dirichlet = Field1{};
+    cond.diagonal_values = false;  // (4.17) fixes only d/ds k1(s,s)
+    cond.h_derivative = Field1::constant(p.h.beta());
+  } else {
+    cond.diagonal_values = true;  // k1(s,s) = C1 + theta mu s / 2
+    cond.h = p.h;
+  }
+  return solve_kernel_least_squares(p, cond, grid);
+}
+}  // namespace
+
+LeastSquaresReport paper_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& t, int grid) {
+  return k1_system(plant, t, grid, true);
+}
+LeastSquaresReport corrected_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& t, int grid) {
+  return k1_system(plant, t, grid, false);
+}
+
+}  // namespace hyperarm
