@@ -6,6 +6,7 @@ add_library(hyperarm
   src/goursat_lattice.cpp
   src/goursat_spectral.cpp
   src/kernels.cpp
+  src/manufactured.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 target_compile_features(hyperarm PUBLIC cxx_std_20)

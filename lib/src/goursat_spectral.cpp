@@ -222,11 +222,13 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto plan = plan_for(o.degree, m);
+  const double setup = seconds_since(t0);
   const int n = plan->n, N = n + 1, NN = N * N;
   const double L = p.L;
   GoursatSummary s;
   s.method = GoursatMethod::high_order;
   s.grid = n;
+  s.setup_time_s = setup;
   const bool neumann = p.edge == EdgeCondition::neumann;
 
   // Data at the nodes.

@@ -127,7 +127,8 @@ struct GoursatSummary {
   double error_estimate = -1.0;         // max-norm estimate of |K - K_exact|; < 0 = not computed
   double residual = -1.0;               // sparse: ||A u - b|| / ||b||; < 0 = not computed
   int iterations = 0;                   // high_order: Picard iterations (0 = dense LU used)
-  double wall_time_s = 0.0;             // total wall time of the solve
+  double wall_time_s = 0.0;             // total wall time of the solve, setup included
+  double setup_time_s = 0.0;            // high_order: building (first use) or fetching the cached plan
 };
 
 struct KernelValue {

@@ -1,0 +1,31 @@
+// hyperarm/manufactured.hpp — manufactured solutions for verifying the solvers.
+//
+// A smooth, non-symmetric exact kernel with variable lambda and the forcing that makes it a
+// solution; used by the tests, the convergence studies in verification/ and the benchmarks.
+//
+//   auto m = hyperarm::manufactured_goursat(hyperarm::EdgeCondition::neumann, 1.3);
+//   auto sol = hyperarm::solve_goursat(m.problem, opts);
+//   double err = std::abs(sol(0.4, 0.1) - m.exact(0.4, 0.1).K);
+#pragma once
+
+#include <functional>
+
+#include "hyperarm/goursat.hpp"
+
+namespace hyperarm {
+
+struct ManufacturedGoursat {
+  GoursatProblem problem;                           // lambda, f, h, g set from the exact solution
+  std::function<KernelValue(double, double)> exact; // K, K_x, K_y
+};
+
+// K*(x,y) = exp(0.3x - 0.2y) cos(0.7x + 0.4y + 0.3) + 0.5 x y^2,
+// lambda(x,y) = 1 + 0.5 sin(x + 2y) - 2x (scaled by lambda_scale), f = K*_xx - K*_yy - lambda K*.
+ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, double lambda_scale = 1.0);
+
+// Max |K - K*| (and of the first derivatives, when derivative_error != nullptr) over a
+// (n + 1)(n + 2)/2-point lattice of T.
+double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact, double L,
+                 int n = 40, double* derivative_error = nullptr);
+
+}  // namespace hyperarm

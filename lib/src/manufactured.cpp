@@ -1,0 +1,54 @@
+#include "hyperarm/manufactured.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hyperarm {
+namespace {
+constexpr double al = 0.3, be = -0.2, w1 = 0.7, w2 = 0.4, ph = 0.3;
+
+struct Exact {
+  KernelValue operator()(double x, double y) const {
+    const double E = std::exp(al * x + be * y), C = std::cos(w1 * x + w2 * y + ph), S = std::sin(w1 * x + w2 * y + ph);
+    return {E * C + 0.5 * x * y * y, E * (al * C - w1 * S) + 0.5 * y * y, E * (be * C - w2 * S) + x * y};
+  }
+  // K_xx - K_yy
+  static double wave(double x, double y) {
+    const double E = std::exp(al * x + be * y), C = std::cos(w1 * x + w2 * y + ph), S = std::sin(w1 * x + w2 * y + ph);
+    const double kxx = E * ((al * al - w1 * w1) * C - 2 * al * w1 * S);
+    const double kyy = E * ((be * be - w2 * w2) * C - 2 * be * w2 * S) + x;
+    return kxx - kyy;
+  }
+};
+}  // namespace
+
+ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L, double lambda_scale) {
+  ManufacturedGoursat m;
+  const Exact ex;
+  m.exact = ex;
+  auto lam = [lambda_scale](double x, double y) { return lambda_scale * (1.0 + 0.5 * std::sin(x + 2.0 * y) - 2.0 * x); };
+  m.problem.L = L;
+  m.problem.edge = edge;
+  m.problem.lambda = Field2::function(lam);
+  m.problem.f = Field2::function([lam, ex](double x, double y) { return Exact::wave(x, y) - lam(x, y) * ex(x, y).K; });
+  m.problem.h = Field1::function([ex](double x) { return ex(x, x).K; });
+  if (edge == EdgeCondition::neumann) m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).Ky; });
+  else m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).K; });
+  return m;
+}
+
+double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact, double L, int n,
+                 double* derivative_error) {
+  double e = 0.0, ed = 0.0;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const double x = L * i / n, y = L * j / n;
+      const KernelValue a = sol.evaluate(x, y), b = exact(x, y);
+      e = std::max(e, std::abs(a.K - b.K));
+      ed = std::max({ed, std::abs(a.Kx - b.Kx), std::abs(a.Ky - b.Ky)});
+    }
+  if (derivative_error) *derivative_error = ed;
+  return e;
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,28 @@
+// Subcommands of the hyperarm command line.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+
+namespace hyperarm::cli {
+
+// Exit codes: 0 success, 2 invalid input (config, arguments), 3 numerical failure.
+constexpr int kExitOk = 0;
+constexpr int kExitInvalidInput = 2;
+constexpr int kExitNumericalFailure = 3;
+
+struct CommandResult {
+  nlohmann::json json;   // the machine-readable result
+  std::string text;      // the human-readable summary
+  int exit_code = kExitOk;
+};
+
+// `hyperarm kernel`: k0, k1 and kappa of the scenario, the observer constants k00, k01.
+CommandResult run_kernel(const Scenario& sc);
+
+nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
+
+}  // namespace hyperarm::cli

@@ -1,0 +1,212 @@
+#include "config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "default_config.hpp"  // generated from examples/default.toml
+
+namespace hyperarm::cli {
+namespace {
+
+enum class Kind { number, integer, text };
+
+struct KeySpec {
+  std::string key;
+  Kind kind;
+  std::string help;
+};
+
+const std::vector<KeySpec>& registry() {
+  static const std::vector<KeySpec> keys = {
+      {"plant.a", Kind::number, "wave speed squared EI/I_rho, > 0"},
+      {"plant.b", Kind::number, "damping -b1/I_rho (<= 0 dissipative), finite"},
+      {"plant.c", Kind::number, "reaction -c1/I_rho (> 0 unstable), finite"},
+      {"plant.d", Kind::number, "input gain 1/EI, > 0"},
+      {"plant.l", Kind::number, "segment length, > 0"},
+      {"plant.EI", Kind::number, "bending stiffness, > 0 (physical form; excludes a, b, c, d)"},
+      {"plant.I_rho", Kind::number, "rotational inertia density, > 0 (physical form)"},
+      {"plant.b1", Kind::number, "distributed damping, >= 0 (physical form)"},
+      {"plant.c1", Kind::number, "elastic foundation term, finite (physical form)"},
+      {"observer.cbar", Kind::number, "observer target reaction cbar, finite"},
+      {"observer.theta", Kind::number, "split of the diagonal jump, in [0, 1]"},
+      {"observer.C0", Kind::number, "k0(l, l), finite"},
+      {"observer.C1", Kind::number, "k1(0, 0), finite"},
+      {"controller.cbar", Kind::number, "controller target reaction cbar_c, finite"},
+      {"kernel.method", Kind::text, "exact | marching | high_order | sparse"},
+      {"kernel.grid", Kind::integer, "lattice intervals M for marching/sparse, >= 2"},
+      {"kernel.degree", Kind::integer, "Chebyshev degree n for high_order, in [4, 60]"},
+  };
+  return keys;
+}
+
+const KeySpec* find_key(const std::string& k) {
+  for (const auto& s : registry())
+    if (s.key == k) return &s;
+  return nullptr;
+}
+
+std::string describe_source(const std::string& src) { return src.empty() ? "" : " (" + src + ")"; }
+
+ConfigValue check_type(const KeySpec& spec, const ConfigValue& v, const std::string& src) {
+  if (spec.kind == Kind::text) {
+    if (!std::holds_alternative<std::string>(v))
+      throw ConfigError(spec.key + " must be a string (" + spec.help + ")" + describe_source(src));
+    return v;
+  }
+  if (!std::holds_alternative<double>(v))
+    throw ConfigError(spec.key + " must be a number (" + spec.help + ")" + describe_source(src));
+  const double d = std::get<double>(v);
+  if (!std::isfinite(d)) throw ConfigError(spec.key + " must be finite, got " + std::to_string(d) + describe_source(src));
+  if (spec.kind == Kind::integer && d != std::floor(d))
+    throw ConfigError(spec.key + " must be an integer, got " + std::to_string(d) + describe_source(src));
+  return v;
+}
+
+void flatten(const toml::table& t, const std::string& prefix, std::map<std::string, ConfigValue>& out,
+             const std::string& src) {
+  for (const auto& [k, node] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      flatten(*sub, key, out, src);
+      continue;
+    }
+    const KeySpec* spec = find_key(key);
+    if (!spec) throw ConfigError("unknown config key '" + key + "'" + describe_source(src));
+    ConfigValue v;
+    if (auto d = node.value<double>(); d && (node.is_floating_point() || node.is_integer())) v = *d;
+    else if (auto s = node.value<std::string>(); s && node.is_string()) v = *s;
+    else throw ConfigError(key + " has an unsupported type (" + spec->help + ")" + describe_source(src));
+    out[key] = check_type(*spec, v, src);
+  }
+}
+
+ConfigValue parse_set_value(const std::string& text) {
+  if (text.empty()) return text;
+  char* end = nullptr;
+  const double d = std::strtod(text.c_str(), &end);
+  if (end && *end == '\0') return d;
+  return text;
+}
+
+}  // namespace
+
+std::string default_config_toml() { return kDefaultConfigToml; }
+
+std::vector<std::pair<std::string, std::string>> known_keys() {
+  std::vector<std::pair<std::string, std::string>> r;
+  for (const auto& s : registry()) r.emplace_back(s.key, s.help);
+  return r;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& sets) {
+  std::map<std::string, ConfigValue> values;
+  // The default scenario first, then the file, then --set.
+  flatten(toml::parse(default_config_toml()), "", values, "default scenario");
+  if (!path.empty()) {
+    std::ifstream in(path);
+    if (!in) throw ConfigError("cannot read config file '" + path + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    toml::table tbl;
+    try {
+      tbl = toml::parse(ss.str(), path);
+    } catch (const toml::parse_error& e) {
+      std::ostringstream os;
+      os << "malformed TOML in '" << path << "' at line " << e.source().begin.line << ", column "
+         << e.source().begin.column << ": " << e.description();
+      throw ConfigError(os.str());
+    }
+    std::map<std::string, ConfigValue> from_file;
+    flatten(tbl, "", from_file, path);
+    // A file that gives physical parameters replaces the default coefficients.
+    const bool physical = from_file.count("plant.EI") || from_file.count("plant.I_rho") ||
+                          from_file.count("plant.b1") || from_file.count("plant.c1");
+    if (physical) {
+      for (const char* k : {"plant.a", "plant.b", "plant.c", "plant.d"}) {
+        if (from_file.count(k))
+          throw ConfigError(std::string("plant: give either coefficients (a, b, c, d) or physical parameters "
+                                        "(EI, I_rho, b1, c1), not both; '") + path + "' sets " + k);
+        values.erase(k);
+      }
+    }
+    for (auto& [k, v] : from_file) values[k] = v;
+  }
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError("--set expects key=value, got '" + s + "'");
+    const std::string key = s.substr(0, eq);
+    const KeySpec* spec = find_key(key);
+    if (!spec) throw ConfigError("unknown config key '" + key + "' (--set " + s + ")");
+    const std::string text = s.substr(eq + 1);
+    if (text.empty()) throw ConfigError(key + " needs a value (--set " + s + ")");
+    ConfigValue v = spec->kind == Kind::text ? ConfigValue(text) : parse_set_value(text);
+    values[key] = check_type(*spec, v, "--set " + s);
+    if (key == "plant.EI" || key == "plant.I_rho" || key == "plant.b1" || key == "plant.c1") {
+      for (const char* k : {"plant.a", "plant.b", "plant.c", "plant.d"}) values.erase(k);
+    }
+  }
+
+  Scenario sc;
+  auto num = [&](const std::string& k, double fallback) {
+    auto it = values.find(k);
+    return it == values.end() ? fallback : std::get<double>(it->second);
+  };
+  const bool physical = values.count("plant.EI") || values.count("plant.I_rho") || values.count("plant.b1") ||
+                        values.count("plant.c1");
+  try {
+    if (physical) {
+      if (values.count("plant.a") || values.count("plant.b") || values.count("plant.c") || values.count("plant.d"))
+        throw ConfigError("plant: give either coefficients (a, b, c, d) or physical parameters (EI, I_rho, b1, c1), not both");
+      PhysicalParameters pp;
+      pp.EI = num("plant.EI", pp.EI);
+      pp.I_rho = num("plant.I_rho", pp.I_rho);
+      pp.b1 = num("plant.b1", pp.b1);
+      pp.c1 = num("plant.c1", pp.c1);
+      pp.l = num("plant.l", pp.l);
+      sc.plant = PlantCoefficients::from_physical(pp);
+    } else {
+      sc.plant.a = num("plant.a", sc.plant.a);
+      sc.plant.b = num("plant.b", sc.plant.b);
+      sc.plant.c = num("plant.c", sc.plant.c);
+      sc.plant.d = num("plant.d", sc.plant.d);
+      sc.plant.l = num("plant.l", sc.plant.l);
+      sc.plant.validate("plant");
+    }
+    sc.observer.cbar = num("observer.cbar", sc.observer.cbar);
+    sc.observer.theta = num("observer.theta", sc.observer.theta);
+    sc.observer.C0 = num("observer.C0", sc.observer.C0);
+    sc.observer.C1 = num("observer.C1", sc.observer.C1);
+    sc.observer.validate("observer");
+    sc.controller_cbar = num("controller.cbar", sc.controller_cbar);
+    require_finite("controller.cbar", sc.controller_cbar);
+    if (auto it = values.find("kernel.method"); it != values.end()) {
+      try {
+        sc.kernel_options.method = parse_goursat_method(std::get<std::string>(it->second));
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(std::string("kernel.") + e.what());
+      }
+    }
+    const double grid = num("kernel.grid", sc.kernel_options.grid);
+    if (grid < 2 || grid > 32768) throw ConfigError("kernel.grid must be in [2, 32768], got " + std::to_string(grid));
+    sc.kernel_options.grid = static_cast<int>(grid);
+    const double degree = num("kernel.degree", sc.kernel_options.degree);
+    if (degree < 4 || degree > 60) throw ConfigError("kernel.degree must be in [4, 60], got " + std::to_string(degree));
+    sc.kernel_options.degree = static_cast<int>(degree);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  // Record what was used, the plant always in coefficient form too.
+  sc.resolved = values;
+  sc.resolved["plant.a"] = sc.plant.a;
+  sc.resolved["plant.b"] = sc.plant.b;
+  sc.resolved["plant.c"] = sc.plant.c;
+  sc.resolved["plant.d"] = sc.plant.d;
+  sc.resolved["plant.l"] = sc.plant.l;
+  return sc;
+}
+
+}  // namespace hyperarm::cli

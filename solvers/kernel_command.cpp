@@ -1,0 +1,101 @@
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "commands.hpp"
+
+namespace hyperarm::cli {
+
+nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : resolved) {
+    if (std::holds_alternative<double>(v)) j[k] = std::get<double>(v);
+    else j[k] = std::get<std::string>(v);
+  }
+  return j;
+}
+
+namespace {
+
+// Max |k - k_exact| over a 41 x 41 sample of the kernel's triangle; NaN without a closed form.
+double max_error_vs_exact(const TriangleKernel& k) {
+  if (!has_closed_form(k.problem())) return std::numeric_limits<double>::quiet_NaN();
+  const double l = k.l();
+  double e = 0.0;
+  const int n = 40;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double s = l * i / n, z = l * j / n;
+      if (!k.contains(s, z)) continue;
+      e = std::max(e, std::abs(k(s, z) - k.exact(s, z).k));
+    }
+  return e;
+}
+
+nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
+  const auto& sum = k.solution().summary();
+  nlohmann::json j;
+  j["method"] = to_string(sum.method);
+  j["status"] = to_string(sum.status);
+  j["grid"] = sum.grid;
+  j["nodes"] = sum.nodes;
+  j["wall_time_s"] = sum.wall_time_s;
+  j["setup_time_s"] = sum.setup_time_s;
+  j["error_estimate"] = sum.error_estimate >= 0 ? nlohmann::json(sum.error_estimate) : nlohmann::json(nullptr);
+  if (!k.ok()) {
+    j["message"] = sum.message;
+    j["max_error_vs_exact"] = nullptr;
+    j["corners"] = nlohmann::json::array();
+    text += "  " + to_string(k.kind()) + ": FAILED (" + to_string(sum.status) + "): " + sum.message + "\n";
+    return j;
+  }
+  const double err = max_error_vs_exact(k);
+  j["max_error_vs_exact"] = std::isnan(err) ? nlohmann::json(nullptr) : nlohmann::json(err);
+  const double l = k.l();
+  std::vector<std::pair<double, double>> corners =
+      k.kind() == KernelKind::observer_k1 ? std::vector<std::pair<double, double>>{{0, 0}, {0, l}, {l, l}}
+                                          : std::vector<std::pair<double, double>>{{0, 0}, {l, 0}, {l, l}};
+  nlohmann::json cj = nlohmann::json::array();
+  char buf[256];
+  char errbuf[32];
+  std::snprintf(errbuf, sizeof errbuf, "%.3e", err);
+  std::snprintf(buf, sizeof buf, "  %-6s %-10s nodes %-7lld time %.3e s  max|error vs exact| %s\n",
+                to_string(k.kind()).c_str(), to_string(sum.method).c_str(), sum.nodes, sum.wall_time_s,
+                std::isnan(err) ? "n/a" : errbuf);
+  text += buf;
+  for (auto [s, z] : corners) {
+    const double v = k(s, z);
+    cj.push_back({{"s", s}, {"z", z}, {"value", v}});
+    std::snprintf(buf, sizeof buf, "         %s(%g, %g) = %.15g\n", to_string(k.kind()).c_str(), s, z, v);
+    text += buf;
+  }
+  j["corners"] = cj;
+  return j;
+}
+
+}  // namespace
+
+CommandResult run_kernel(const Scenario& sc) {
+  CommandResult r;
+  const ObserverKernels obs = solve_observer_kernels(sc.plant, sc.observer, sc.kernel_options);
+  const TriangleKernel kappa = solve_controller_kernel(sc.plant, sc.controller_cbar, sc.kernel_options);
+  r.text = "hyperarm kernel: observer kernels k0, k1 and controller kernel kappa\n";
+  r.json["scenario"] = to_json(sc.resolved);
+  r.json["k0"] = kernel_json(obs.k0, r.text);
+  r.json["k1"] = kernel_json(obs.k1, r.text);
+  r.json["kappa"] = kernel_json(kappa, r.text);
+  if (obs.ok()) {
+    r.json["k00"] = obs.k00;
+    r.json["k01"] = obs.k01;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "  k00 = %.15g\n  k01 = %.15g\n", obs.k00, obs.k01);
+    r.text += buf;
+  } else {
+    r.json["k00"] = nullptr;
+    r.json["k01"] = nullptr;
+  }
+  if (!obs.ok() || !kappa.ok()) r.exit_code = kExitNumericalFailure;
+  return r;
+}
+
+}  // namespace hyperarm::cli

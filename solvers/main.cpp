@@ -1,0 +1,72 @@
+// hyperarm — command line for the hyperarm library.
+//
+//   hyperarm kernel [CONFIG] [--set key=value ...] [--method M] [--json]
+//   hyperarm keys                       list the configuration keys
+#include <CLI/CLI.hpp>
+#include <toml++/toml.h>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "config.hpp"
+
+int main(int argc, char** argv) {
+  using namespace hyperarm::cli;
+  CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
+  app.require_subcommand(1);
+
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::string method;
+  int grid = 0, degree = 0;
+  bool json = false;
+
+  auto* kernel = app.add_subcommand("kernel", "Solve the observer kernels k0, k1 and the controller kernel kappa");
+  kernel->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
+      ->check(CLI::ExistingFile);
+  kernel->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  kernel->add_option("--method", method, "Kernel method: exact | marching | high_order | sparse");
+  kernel->add_option("--grid", grid, "Lattice intervals M (marching, sparse); same as --set kernel.grid=M");
+  kernel->add_option("--degree", degree, "Chebyshev degree n (high_order); same as --set kernel.degree=n");
+  kernel->add_flag("--json", json, "Print the result as JSON");
+
+  auto* keys = app.add_subcommand("keys", "List the configuration keys");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitInvalidInput;
+  }
+
+  if (keys->parsed()) {
+    for (const auto& [k, help] : known_keys()) std::printf("%-18s %s\n", k.c_str(), help.c_str());
+    return kExitOk;
+  }
+
+  try {
+    if (!method.empty()) sets.push_back("kernel.method=" + method);
+    if (grid != 0) sets.push_back("kernel.grid=" + std::to_string(grid));
+    if (degree != 0) sets.push_back("kernel.degree=" + std::to_string(degree));
+    const Scenario sc = load_scenario(config_path, sets);
+    CommandResult r;
+    if (kernel->parsed()) r = run_kernel(sc);
+    // The whole result is formed before anything is written: no half-written output.
+    if (json) std::cout << r.json.dump(2) << std::endl;
+    else std::cout << r.text << std::flush;
+    if (r.exit_code == kExitNumericalFailure) std::cerr << "hyperarm: numerical failure (see status/message)\n";
+    return r.exit_code;
+  } catch (const ConfigError& e) {
+    std::cerr << "hyperarm: error: " << e.what() << "\n";
+    return kExitInvalidInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "hyperarm: error: " << e.what() << "\n";
+    return kExitInvalidInput;
+  } catch (const toml::parse_error& e) {
+    std::cerr << "hyperarm: error: malformed TOML: " << e.description() << "\n";
+    return kExitInvalidInput;
+  } catch (const std::exception& e) {
+    std::cerr << "hyperarm: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,131 @@
+// The command line as a user meets it: outputs, exit codes and error messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun run(const std::string& args) {
+  static int counter = 0;
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string out = (dir / ("hyperarm_cli_out_" + tag)).string();
+  const std::string err = (dir / ("hyperarm_cli_err_" + tag)).string();
+  const std::string cmd = std::string("\"") + HYPERARM_CLI + "\" " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+}  // namespace
+
+TEST(Cli, KernelJsonContract) {
+  CliRun r = run("kernel --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"k0", "k1", "kappa"}) {
+    ASSERT_TRUE(j.contains(k)) << k;
+    for (const char* f : {"method", "nodes", "max_error_vs_exact", "corners", "wall_time_s"})
+      EXPECT_TRUE(j[k].contains(f)) << k << "." << f;
+    EXPECT_EQ(j[k]["method"], "high_order");
+    EXPECT_EQ(j[k]["corners"].size(), 3u);
+    EXPECT_LE(j[k]["max_error_vs_exact"].get<double>(), 1e-12);
+  }
+  // Default scenario: a = 1, c = 3, cbar = -2, theta = 1/2, C0 = C1 = 0 -> mu = 5.
+  EXPECT_NEAR(j["k00"].get<double>(), -1.25, 1e-13);
+  EXPECT_NEAR(j["k01"].get<double>(), 1.25, 1e-13);
+  EXPECT_EQ(j["scenario"]["plant.c"], 3.0);
+}
+
+TEST(Cli, MethodsAndOverrides) {
+  CliRun m = run("kernel --json --method marching --grid 64 --set observer.theta=0.25 --set plant.l=1.5");
+  ASSERT_EQ(m.code, 0) << m.err;
+  auto j = nlohmann::json::parse(m.out);
+  EXPECT_EQ(j["k1"]["method"], "marching");
+  EXPECT_EQ(j["k1"]["nodes"], 65 * 65);
+  EXPECT_LT(j["k1"]["max_error_vs_exact"].get<double>(), 1e-3);
+  EXPECT_EQ(j["scenario"]["observer.theta"], 0.25);
+  // k01 = C1 + theta mu l / 2 - C0 with mu = 5, l = 1.5, theta = 1/4
+  EXPECT_NEAR(j["k01"].get<double>(), 0.25 * 5.0 * 1.5 / 2.0, 1e-13);
+  CliRun s = run("kernel --json --method sparse --grid 32");
+  ASSERT_EQ(s.code, 0) << s.err;
+  CliRun e = run("kernel --json --method exact");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(nlohmann::json::parse(e.out)["k0"]["max_error_vs_exact"].get<double>(), 0.0);
+  CliRun text = run("kernel");
+  EXPECT_EQ(text.code, 0);
+  EXPECT_NE(text.out.find("k01"), std::string::npos);
+}
+
+TEST(Cli, BadInputIsAClearErrorAndNonZeroExit) {
+  struct Bad {
+    std::string args, needle;
+  };
+  const std::string malformed = write_temp("bad.toml", "[plant\na = 1\n");
+  const std::string unknown = write_temp("unknown.toml", "[plant]\nfoo = 1\n");
+  const std::string wrongtype = write_temp("wrongtype.toml", "[plant]\na = \"one\"\n");
+  const std::string mixed = write_temp("mixed.toml", "[plant]\na = 1.0\nEI = 2.0\n");
+  for (const Bad& b : std::vector<Bad>{
+           {"kernel --set plant.a=-1", "plant.a must be > 0, got -1"},
+           {"kernel --set plant.l=0", "plant.l must be > 0"},
+           {"kernel --set plant.c=nan", "plant.c must be finite"},
+           {"kernel --set plant.b=inf", "plant.b must be finite"},
+           {"kernel --set observer.theta=1.5", "observer.theta must be in [0, 1]"},
+           {"kernel --set nosuch.key=1", "unknown config key 'nosuch.key'"},
+           {"kernel --set plant.a", "--set expects key=value"},
+           {"kernel --method spectral", "method must be one of"},
+           {"kernel --method marching --grid 1", "kernel.grid must be in [2, 32768]"},
+           {"kernel --degree 2", "kernel.degree must be in [4, 60]"},
+           {"kernel " + malformed, "malformed TOML"},
+           {"kernel " + unknown, "unknown config key 'plant.foo'"},
+           {"kernel " + wrongtype, "plant.a must be a number"},
+           {"kernel " + mixed, "either coefficients"},
+           {"kernel /nonexistent/config.toml", "File does not exist"},
+           {"frobnicate", ""},
+       }) {
+    CliRun r = run(b.args);
+    EXPECT_NE(r.code, 0) << b.args;
+    EXPECT_EQ(r.code, 2) << b.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.args << "\nstderr: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << b.args << ": no partial output on stdout, got " << r.out;
+  }
+}
+
+TEST(Cli, ConfigFileAndPhysicalParameters) {
+  const std::string phys = write_temp("phys.toml", "[plant]\nEI = 2.0\nI_rho = 0.5\nb1 = 0.25\nc1 = -1.0\nl = 1.0\n");
+  CliRun r = run("kernel --json " + phys);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scenario"]["plant.a"], 4.0);
+  EXPECT_EQ(j["scenario"]["plant.b"], -0.5);
+  EXPECT_EQ(j["scenario"]["plant.c"], 2.0);
+  EXPECT_EQ(j["scenario"]["plant.d"], 0.5);
+  CliRun ex = run(std::string("kernel --json ") + HYPERARM_EXAMPLES + "/default.toml");
+  EXPECT_EQ(ex.code, 0) << ex.err;
+}

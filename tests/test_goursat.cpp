@@ -1,0 +1,242 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hyperarm/convergence.hpp"
+#include "hyperarm/goursat.hpp"
+#include "hyperarm/manufactured.hpp"
+
+using namespace hyperarm;
+constexpr double eps = std::numeric_limits<double>::epsilon();
+
+namespace {
+GoursatProblem bessel_problem(double lambda, EdgeCondition edge, double alpha, double beta, double L = 1.0) {
+  GoursatProblem p;
+  p.L = L;
+  p.edge = edge;
+  p.lambda = Field2::constant(lambda);
+  p.h = Field1::affine(alpha, beta);
+  return p;
+}
+double exact_error(const GoursatSolution& s, const GoursatProblem& p, double* derr = nullptr) {
+  return max_error(s, [&p](double x, double y) { return closed_form(p, x, y); }, p.L, 40, derr);
+}
+}  // namespace
+
+// ---- closed forms: their defining equations ----
+TEST(ClosedForm, SeriesMatchesBesselFunctions) {
+  for (double w : {0.3, 2.0, 9.0, 15.5}) {
+    const double rho = 2 * std::sqrt(w);
+    EXPECT_NEAR(bessel_series(0, w), std::cyl_bessel_i(0.0, rho), 8 * eps * std::cyl_bessel_i(0.0, rho));
+    EXPECT_NEAR(bessel_series(1, w), 2 * std::cyl_bessel_i(1.0, rho) / rho, 8 * eps * bessel_series(1, w));
+    EXPECT_NEAR(bessel_series(0, -w), std::cyl_bessel_j(0.0, rho), 64 * eps);
+    EXPECT_NEAR(bessel_series(1, -w), 2 * std::cyl_bessel_j(1.0, rho) / rho, 64 * eps);
+    EXPECT_NEAR(bessel_series(2, -w), 4 * std::cyl_bessel_j(2.0, rho) / (rho * rho), 64 * eps);
+  }
+  // Either side of the switch from the series to the library Bessel functions at |w| = 16.
+  for (double w : {16.0, 16.5, 40.0}) {
+    const double rho = 2 * std::sqrt(w);
+    EXPECT_NEAR(bessel_series(1, w), 2 * std::cyl_bessel_i(1.0, rho) / rho, 16 * eps * bessel_series(1, w));
+    EXPECT_NEAR(bessel_series(1, -w), 2 * std::cyl_bessel_j(1.0, rho) / rho, 64 * eps);
+  }
+}
+
+TEST(ClosedForm, RemovableSingularityWithoutLossOfDigits) {
+  // I1(rho)/rho -> 1/2 as rho -> 0: S_1(w) = 1 + w/2 + ..., exact to the last digit.
+  for (double w : {1e-300, 1e-20, 1e-10, -1e-10}) {
+    EXPECT_EQ(bessel_series(0, w), 1.0 + w);
+    EXPECT_NEAR(bessel_series(1, w), 1.0 + w / 2, eps);
+  }
+  // K_lambda on the diagonal (rho = 0) equals h(x) = -lambda x / 2 exactly.
+  for (double lam : {-7.0, 4.0}) {
+    const double x = 0.37;
+    EXPECT_EQ(-0.5 * lam * closed_form_Q(lam, x, x).K, -0.5 * lam * x);
+  }
+}
+
+TEST(ClosedForm, SatisfiesPdeAndBoundaryConditions) {
+  // Fourth-order central differences of the closed forms: residual of K_xx - K_yy - lambda K.
+  for (double lam : {-6.0, 0.0, 5.0}) {
+    for (int which = 0; which < 3; ++which) {
+      auto K = [&](double x, double y) {
+        return which == 0 ? closed_form_P(lam, x, y).K : which == 1 ? closed_form_Q(lam, x, y).K : closed_form_D(lam, x, y).K;
+      };
+      const double d = 1e-3;
+      for (auto [x, y] : {std::pair{0.6, 0.2}, std::pair{0.9, 0.5}, std::pair{0.35, 0.1}}) {
+        auto d2 = [&](double dx, double dy) {
+          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) + 16 * K(x - dx, y - dy) -
+                  K(x - 2 * dx, y - 2 * dy)) /
+                 (12 * d * d);
+        };
+        EXPECT_NEAR(d2(d, 0) - d2(0, d), lam * K(x, y), 1e-6) << lam << " " << which;
+      }
+      for (double x : {0.2, 0.8}) {
+        if (which == 0) EXPECT_NEAR(K(x, x), 1.0, 4 * eps);
+        else EXPECT_NEAR(K(x, x), x, 4 * eps);
+        if (which == 2) EXPECT_EQ(K(x, 0.0), 0.0);
+        else EXPECT_EQ(which == 0 ? closed_form_P(lam, x, 0.0).Ky : closed_form_Q(lam, x, 0.0).Ky, 0.0);
+      }
+    }
+  }
+}
+
+// ---- the four methods against the closed forms ----
+TEST(Goursat, HighOrderReachesClosedFormsTo1e12) {
+  for (double lam : {-10.0, -3.0, 0.0, 4.0, 12.0})
+    for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+      auto p = bessel_problem(lam, edge, edge == EdgeCondition::neumann ? 0.7 : 0.0, -0.5 * lam + 0.3, 1.2);
+      auto s = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 18});
+      ASSERT_TRUE(s.ok()) << s.summary().message;
+      double derr = 0.0;
+      EXPECT_LE(exact_error(s, p, &derr), 1e-12) << "lambda " << lam << " " << to_string(edge);
+      EXPECT_LE(derr, 1e-10) << "derivatives, lambda " << lam << " " << to_string(edge);
+      EXPECT_LE(s.summary().error_estimate, 1e-12);
+    }
+}
+
+TEST(Goursat, ExactMethodIsTheClosedForm) {
+  auto p = bessel_problem(-5.0, EdgeCondition::neumann, 0.0, 2.5);
+  auto s = solve_goursat(p, {.method = GoursatMethod::exact, .grid = 8});
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s(0.5, 0.25), closed_form(p, 0.5, 0.25).K);
+  EXPECT_EQ(s.grid().size(), 81u);
+}
+
+TEST(Goursat, MarchingIsSecondOrderOnClosedForms) {
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    auto p = bessel_problem(-8.0, edge, edge == EdgeCondition::neumann ? 0.4 : 0.0, 4.0);
+    ConvergenceStudy study, dstudy;
+    for (int M : {32, 64, 128}) {
+      auto s = solve_goursat(p, {.method = GoursatMethod::marching, .grid = M});
+      ASSERT_TRUE(s.ok());
+      double derr = 0;
+      study.add(1.0 / M, M, exact_error(s, p, &derr));
+      dstudy.add(1.0 / M, M, derr);
+    }
+    for (double o : study.observed_orders()) EXPECT_GE(o, 1.9) << to_string(edge) << "\n" << study.table();
+    for (double o : dstudy.observed_orders()) EXPECT_GE(o, 1.9) << to_string(edge) << "\n" << dstudy.table();
+  }
+}
+
+TEST(Goursat, MarchingTextbookDirichletAccuracy) {
+  // lambda = 10, L = 1, K(x,0) = 0, K(x,x) = -5x: the textbook kernel, at a 201 x 201 lattice.
+  auto p = bessel_problem(10.0, EdgeCondition::dirichlet, 0.0, -5.0);
+  auto s = solve_goursat(p, {.method = GoursatMethod::marching, .grid = 200});
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s.summary().nodes, 201 * 201);
+  const double err = exact_error(s, p);
+  EXPECT_LE(err, 1e-4);
+  // The Richardson estimate is within a factor 2 of the true error.
+  EXPECT_GT(s.summary().error_estimate, 0.5 * err);
+  EXPECT_LT(s.summary().error_estimate, 2.0 * err);
+}
+
+// ---- manufactured solutions: forcing, variable lambda, nonzero edge data ----
+TEST(Goursat, MarchingSecondOrderOnManufactured) {
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    auto m = manufactured_goursat(edge);
+    ConvergenceStudy study, dstudy;
+    for (int M : {16, 32, 64}) {
+      auto s = solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = M});
+      ASSERT_TRUE(s.ok());
+      double derr = 0;
+      study.add(1.0 / M, M, max_error(s, m.exact, m.problem.L, 40, &derr));
+      dstudy.add(1.0 / M, M, derr);
+    }
+    for (double o : study.observed_orders()) EXPECT_GE(o, 1.9) << study.table();
+    for (double o : dstudy.observed_orders()) EXPECT_GE(o, 1.9) << dstudy.table();
+  }
+}
+
+TEST(Goursat, HighOrderConvergesSpectrallyOnManufactured) {
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    auto m = manufactured_goursat(edge, 1.3, 3.0);
+    std::vector<double> errs;
+    for (int n : {6, 8, 10, 12, 14}) {
+      auto s = solve_goursat(m.problem, {.method = GoursatMethod::high_order, .degree = n});
+      ASSERT_TRUE(s.ok());
+      errs.push_back(max_error(s, m.exact, m.problem.L));
+    }
+    // Geometric decrease: at least a factor 20 per two degrees until round-off.
+    for (std::size_t i = 1; i < errs.size(); ++i)
+      if (errs[i - 1] > 1e-12) EXPECT_LT(errs[i], errs[i - 1] / 20.0) << i;
+    EXPECT_LE(errs.back(), 1e-12);
+  }
+}
+
+TEST(Goursat, SparseReproducesMarchingDiscretisation) {
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    auto m = manufactured_goursat(edge);
+    auto a = solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = 48});
+    auto b = solve_goursat(m.problem, {.method = GoursatMethod::sparse, .grid = 48});
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_LE(b.summary().residual, 1e-13);
+    auto ga = a.grid(), gb = b.grid();
+    ASSERT_EQ(ga.size(), gb.size());
+    for (std::size_t i = 0; i < ga.size(); ++i) EXPECT_NEAR(ga[i].K, gb[i].K, 1e-12);
+  }
+}
+
+TEST(Goursat, LeastSquaresDetectsInconsistentConditions) {
+  // Neumann and Dirichlet together on y = 0 with nonzero diagonal slope: no solution.
+  auto p = bessel_problem(-5.0, EdgeCondition::neumann, 0.0, 2.5);
+  KernelConditions both;
+  both.edge_neumann = true;
+  both.edge_dirichlet = true;
+  both.diagonal_values = false;
+  both.h_derivative = Field1::constant(2.5);
+  KernelConditions well;  // Neumann + diagonal values: consistent
+  well.h = p.h;
+  std::vector<double> bad, good;
+  for (int M : {16, 32, 64}) {
+    auto r = solve_kernel_least_squares(p, both, M);
+    auto g = solve_kernel_least_squares(p, well, M);
+    ASSERT_TRUE(r.ok && g.ok);
+    EXPECT_GT(r.rows, r.cols);
+    bad.push_back(r.residual);
+    good.push_back(g.residual);
+  }
+  EXPECT_GT(bad.back(), 0.1);
+  EXPECT_GT(bad.back(), 0.8 * bad.front());  // does not go to zero under refinement
+  for (double g : good) EXPECT_LE(g, 1e-12);
+}
+
+// ---- bad input ----
+TEST(Goursat, InvalidInputThrowsWithFieldName) {
+  auto p = bessel_problem(1.0, EdgeCondition::neumann, 0.0, 1.0);
+  p.L = -1.0;
+  try {
+    (void)solve_goursat(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("goursat.L must be > 0"), std::string::npos) << e.what();
+  }
+  p.L = 1.0;
+  p.lambda = Field2::constant(NAN);
+  EXPECT_THROW((void)solve_goursat(p), std::invalid_argument);
+  p.lambda = Field2::constant(1.0);
+  EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::marching, .grid = 1}), std::invalid_argument);
+  EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 2}), std::invalid_argument);
+  EXPECT_THROW(parse_goursat_method("spectral"), std::invalid_argument);
+  auto m = manufactured_goursat(EdgeCondition::neumann);
+  EXPECT_THROW((void)solve_goursat(m.problem, {.method = GoursatMethod::exact}), std::invalid_argument);
+  GoursatProblem d = bessel_problem(1.0, EdgeCondition::dirichlet, 1.0, 0.0);  // h(0) = 1 != g(0) = 0
+  EXPECT_THROW((void)solve_goursat(d), std::invalid_argument);
+  auto s = solve_goursat(bessel_problem(1.0, EdgeCondition::neumann, 0.0, 1.0));
+  EXPECT_THROW((void)s(0.5, 0.6), std::invalid_argument);   // y > x
+  EXPECT_THROW((void)s(1.5, 0.1), std::invalid_argument);   // x > L
+  EXPECT_NO_THROW((void)s(1.0 + 1e-14, 0.0));               // clamped
+}
+
+TEST(Goursat, NonFiniteDataIsAStatusNotACrash) {
+  GoursatProblem p = bessel_problem(1.0, EdgeCondition::neumann, 0.0, 1.0);
+  p.f = Field2::function([](double x, double) { return x > 0.5 ? NAN : 0.0; });
+  for (auto m : {GoursatMethod::marching, GoursatMethod::high_order}) {
+    auto s = solve_goursat(p, {.method = m, .grid = 16});
+    EXPECT_FALSE(s.ok());
+    EXPECT_EQ(s.summary().status, GoursatStatus::not_finite);
+    EXPECT_FALSE(s.summary().message.empty());
+    EXPECT_THROW((void)s(0.1, 0.0), std::logic_error);
+  }
+}
