@@ -26,3 +26,9 @@ CommandResult run_kernel(const Scenario& sc);
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
 
 }  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
+// `hyperarm kernel-system`: least-squares residual of the k1 system under refinement, for the
+// paper's printed conditions (erratum E2) or the corrected ones.
+CommandResult run_kernel_system(const Scenario& sc, const std::string& variant, const std::vector<int>& grids);
+}  // namespace hyperarm::cli

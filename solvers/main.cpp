@@ -1,6 +1,7 @@
 // hyperarm — command line for the hyperarm library.
 //
 //   hyperarm kernel [CONFIG] [--set key=value ...] [--method M] [--json]
+//   hyperarm kernel-system [CONFIG] [--set ...] [--variant paper|corrected] [--grids 16,32,...] [--json]
 //   hyperarm keys                       list the configuration keys
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -30,6 +31,17 @@ int main(int argc, char** argv) {
   kernel->add_option("--degree", degree, "Chebyshev degree n (high_order); same as --set kernel.degree=n");
   kernel->add_flag("--json", json, "Print the result as JSON");
 
+  auto* ksys = app.add_subcommand("kernel-system",
+                                  "Least-squares residual of the k1 kernel system under refinement (erratum E2)");
+  std::string variant = "paper";
+  std::vector<int> grids{16, 32, 64, 128};
+  ksys->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
+      ->check(CLI::ExistingFile);
+  ksys->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  ksys->add_option("--variant", variant, "paper (with (4.19)) or corrected");
+  ksys->add_option("--grids", grids, "Lattice sizes M to solve at")->delimiter(',');
+  ksys->add_flag("--json", json, "Print the result as JSON");
+
   auto* keys = app.add_subcommand("keys", "List the configuration keys");
 
   try {
@@ -51,6 +63,7 @@ int main(int argc, char** argv) {
     const Scenario sc = load_scenario(config_path, sets);
     CommandResult r;
     if (kernel->parsed()) r = run_kernel(sc);
+    else if (ksys->parsed()) r = run_kernel_system(sc, variant, grids);
     // The whole result is formed before anything is written: no half-written output.
     if (json) std::cout << r.json.dump(2) << std::endl;
     else std::cout << r.text << std::flush;

@@ -129,3 +129,20 @@ TEST(Cli, ConfigFileAndPhysicalParameters) {
   CliRun ex = run(std::string("kernel --json ") + HYPERARM_EXAMPLES + "/default.toml");
   EXPECT_EQ(ex.code, 0) << ex.err;
 }
+
+TEST(Cli, KernelSystemShowsErratumE2) {
+  CliRun p = run("kernel-system --json --grids 16,32,64");
+  ASSERT_EQ(p.code, 0) << p.err;
+  auto j = nlohmann::json::parse(p.out);
+  ASSERT_EQ(j["levels"].size(), 3u);
+  const double first = j["levels"][0]["residual"].get<double>(), last = j["levels"][2]["residual"].get<double>();
+  EXPECT_GT(last, 0.1);
+  EXPECT_GT(last, 0.8 * first);
+  CliRun c = run("kernel-system --json --variant corrected --grids 16,32,64");
+  ASSERT_EQ(c.code, 0) << c.err;
+  for (const auto& lv : nlohmann::json::parse(c.out)["levels"]) EXPECT_LE(lv["residual"].get<double>(), 1e-12);
+  CliRun bad = run("kernel-system --variant printed");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--variant must be paper or corrected"), std::string::npos);
+  EXPECT_EQ(run("kernel-system --grids 1").code, 2);
+}

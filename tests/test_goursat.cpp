@@ -100,6 +100,7 @@ TEST(Goursat, ExactMethodIsTheClosedForm) {
   auto s = solve_goursat(p, {.method = GoursatMethod::exact, .grid = 8});
   ASSERT_TRUE(s.ok());
   EXPECT_EQ(s(0.5, 0.25), closed_form(p, 0.5, 0.25).K);
+  EXPECT_EQ(closed_form_value(p, 0.5, 0.25), closed_form(p, 0.5, 0.25).K);
   EXPECT_EQ(s.grid().size(), 81u);
 }
 

@@ -176,6 +176,17 @@ KernelValue closed_form(const GoursatProblem& p, double x, double y) {
   return v;
 }
 
+double closed_form_value(const GoursatProblem& p, double x, double y) {
+  if (!has_closed_form(p)) return closed_form(p, x, y).K;  // throws with the reason
+  const double lam = p.lambda.constant_value();
+  const double w = 0.25 * lam * (x * x - y * y);
+  if (p.edge == EdgeCondition::dirichlet) return p.h.beta() * y * bessel_series(1, w);
+  double v = 0.0;
+  if (p.h.alpha() != 0.0) v += p.h.alpha() * bessel_series(0, w);
+  if (p.h.beta() != 0.0) v += p.h.beta() * x * bessel_series(1, w);
+  return v;
+}
+
 // ---------------------------------------------------------------- solution object
 namespace detail {
 

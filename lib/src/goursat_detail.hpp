@@ -49,6 +49,7 @@ class ExactRepresentation final : public KernelRepresentation {
   ExactRepresentation(GoursatProblem p, int grid) : p_(std::move(p)), grid_(grid) {}
   [[nodiscard]] double L() const override { return p_.L; }
   [[nodiscard]] KernelValue evaluate(double x, double y) const override { return closed_form(p_, x, y); }
+  [[nodiscard]] double value(double x, double y) const override { return closed_form_value(p_, x, y); }
   [[nodiscard]] std::vector<GridPoint> grid() const override;
 
  private:

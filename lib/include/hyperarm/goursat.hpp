@@ -178,6 +178,8 @@ KernelValue closed_form_D(double lambda, double x, double y);
 // The exact solution of a problem with has_closed_form(p): alpha P + beta Q (Neumann) or
 // beta D (Dirichlet). Throws std::invalid_argument when !has_closed_form(p).
 KernelValue closed_form(const GoursatProblem& p, double x, double y);
+// K alone (one or two series instead of up to four): the fast path of the exact method.
+double closed_form_value(const GoursatProblem& p, double x, double y);
 
 // ---- Least-squares kernel systems (the sparse method, over-determined) ----
 // Conditions that can be imposed together on the lattice discretisation; with more than a

@@ -1,0 +1,168 @@
+// Benchmarks of the Goursat kernel solvers (Google Benchmark).
+//
+//   bench_kernels --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// Counters: nodes_per_s (grid nodes per second), points_per_s (closed-form evaluations per
+// second), max_error (vs the closed form, measured once outside the timed loop).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "hyperarm/goursat.hpp"
+#include "hyperarm/kernels.hpp"
+#include "hyperarm/manufactured.hpp"
+
+using namespace hyperarm;
+
+namespace {
+GoursatProblem bessel(double lam, EdgeCondition edge, double alpha, double beta) {
+  GoursatProblem p;
+  p.L = 1.0;
+  p.edge = edge;
+  p.lambda = Field2::constant(lam);
+  p.h = Field1::affine(alpha, beta);
+  return p;
+}
+double exact_error(const GoursatSolution& s, const GoursatProblem& p) {
+  return max_error(s, [&p](double x, double y) { return closed_form(p, x, y); }, p.L);
+}
+// The observer kernel k1 of the default scenario (a = 1, c = 3, cbar = -2, theta = 1/2).
+GoursatProblem observer_k1() {
+  return observer_k1_problem({.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0, .theta = 0.5});
+}
+}  // namespace
+
+// Marching, constant lambda (observer kernel k1), against N.
+static void BM_Marching(benchmark::State& state) {
+  const int M = static_cast<int>(state.range(0));
+  const auto p = observer_k1();
+  const GoursatOptions o{.method = GoursatMethod::marching, .grid = M, .estimate_error = false};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  const auto s = solve_goursat(p, o);
+  state.counters["nodes_per_s"] = benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["max_error"] = exact_error(s, p);
+}
+BENCHMARK(BM_Marching)->RangeMultiplier(2)->Range(32, 1024)->Unit(benchmark::kMicrosecond);
+
+// Marching, variable lambda and forcing (manufactured solution), against N.
+static void BM_MarchingVariable(benchmark::State& state) {
+  const int M = static_cast<int>(state.range(0));
+  const auto m = manufactured_goursat(EdgeCondition::neumann);
+  const GoursatOptions o{.method = GoursatMethod::marching, .grid = M, .estimate_error = false};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(m.problem, o));
+  const auto s = solve_goursat(m.problem, o);
+  state.counters["nodes_per_s"] = benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["max_error"] = max_error(s, m.exact, m.problem.L);
+}
+BENCHMARK(BM_MarchingVariable)->RangeMultiplier(2)->Range(32, 512)->Unit(benchmark::kMicrosecond);
+
+// The textbook Dirichlet kernel (lambda = 10, L = 1, K(x,0) = 0, K(x,x) = -5x) on a 201 x 201 lattice.
+static void BM_TextbookDirichlet201(benchmark::State& state) {
+  const auto p = bessel(10.0, EdgeCondition::dirichlet, 0.0, -5.0);
+  const GoursatOptions o{.method = GoursatMethod::marching, .grid = 200, .estimate_error = false};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  const auto s = solve_goursat(p, o);
+  state.counters["nodes"] = double(s.summary().nodes);
+  state.counters["max_error"] = exact_error(s, p);
+  // relative to max |K| on T
+  double kmax = 0;
+  for (auto& g : s.grid()) kmax = std::max(kmax, std::abs(closed_form(p, g.x, g.y).K));
+  state.counters["rel_error"] = exact_error(s, p) / kmax;
+}
+BENCHMARK(BM_TextbookDirichlet201)->Unit(benchmark::kMicrosecond);
+
+// The same textbook kernel by the high-order method (degree n, warm plan).
+static void BM_TextbookDirichletHighOrder(benchmark::State& state) {
+  const auto p = bessel(10.0, EdgeCondition::dirichlet, 0.0, -5.0);
+  const GoursatOptions o{.method = GoursatMethod::high_order, .degree = static_cast<int>(state.range(0))};
+  (void)solve_goursat(p, o);
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  const auto s = solve_goursat(p, o);
+  state.counters["max_error"] = exact_error(s, p);
+}
+BENCHMARK(BM_TextbookDirichletHighOrder)->Arg(12)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+// Exact method: closed-form evaluations per second (K only, and K with K_x, K_y).
+static void BM_ExactEvaluate(benchmark::State& state) {
+  const auto p = observer_k1();
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::pair<double, double>> pts(4096);
+  for (auto& [x, y] : pts) {
+    x = u(rng);
+    y = x * u(rng);
+  }
+  const bool derivs = state.range(0) != 0;
+  for (auto _ : state) {
+    double acc = 0.0;
+    for (auto [x, y] : pts) {
+      if (derivs) {
+        const auto v = closed_form(p, x, y);
+        acc += v.K + v.Kx + v.Ky;
+      } else {
+        acc += closed_form_value(p, x, y);
+      }
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  state.counters["points_per_s"] = benchmark::Counter(double(pts.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ExactEvaluate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// High order (spectral) against the degree n, observer kernel k1; the plan is cached (warm).
+static void BM_HighOrder(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto p = observer_k1();
+  const GoursatOptions o{.method = GoursatMethod::high_order, .degree = n};
+  (void)solve_goursat(p, o);  // builds the cached plan
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  const auto s = solve_goursat(p, o);
+  state.counters["nodes"] = double(s.summary().nodes);
+  state.counters["max_error"] = exact_error(s, p);
+}
+BENCHMARK(BM_HighOrder)->DenseRange(8, 24, 4)->Unit(benchmark::kMicrosecond);
+
+// Both observer kernels k0, k1 and the constants k00, k01 with the high-order method at degree n.
+static void BM_ObserverKernelsHighOrder(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  const ObserverTarget t{.cbar = -2.0, .theta = 0.5, .C0 = 0.3, .C1 = -0.2};
+  const GoursatOptions o{.method = GoursatMethod::high_order, .degree = n};
+  (void)solve_observer_kernels(plant, t, o);
+  for (auto _ : state) benchmark::DoNotOptimize(solve_observer_kernels(plant, t, o));
+  const auto k = solve_observer_kernels(plant, t, o);
+  double e = 0.0;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) {
+      const double s = i / 40.0, z = j / 40.0;
+      if (s <= z) e = std::max(e, std::abs(k.k1(s, z) - k.k1.exact(s, z).k));
+      if (z <= s) e = std::max(e, std::abs(k.k0(s, z) - k.k0.exact(s, z).k));
+    }
+  state.counters["max_error"] = e;
+}
+BENCHMARK(BM_ObserverKernelsHighOrder)->Arg(10)->Arg(12)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+// Global sparse system (UMFPACK) against N.
+static void BM_Sparse(benchmark::State& state) {
+  const int M = static_cast<int>(state.range(0));
+  const auto p = observer_k1();
+  const GoursatOptions o{.method = GoursatMethod::sparse, .grid = M, .estimate_error = false};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  const auto s = solve_goursat(p, o);
+  state.counters["nodes_per_s"] = benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["max_error"] = exact_error(s, p);
+}
+BENCHMARK(BM_Sparse)->RangeMultiplier(2)->Range(32, 256)->Unit(benchmark::kMicrosecond);
+
+// Erratum E2: the printed (over-determined) kernel system in least squares by SPQR.
+static void BM_PaperSystemLeastSquares(benchmark::State& state) {
+  const int M = static_cast<int>(state.range(0));
+  const PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  const ObserverTarget t{.cbar = -2.0, .theta = 0.5};
+  for (auto _ : state) benchmark::DoNotOptimize(paper_k1_system_residual(plant, t, M));
+  state.counters["residual"] = paper_k1_system_residual(plant, t, M).residual;
+}
+BENCHMARK(BM_PaperSystemLeastSquares)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

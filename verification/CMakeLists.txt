@@ -1,0 +1,7 @@
+add_executable(kernel_convergence kernel_convergence.cpp)
+target_link_libraries(kernel_convergence PRIVATE hyperarm::hyperarm)
+if(HYPERARM_BUILD_TESTS)
+  add_test(NAME verification_kernel_convergence
+           COMMAND kernel_convergence ${PROJECT_BINARY_DIR}/verification-results)
+  set_tests_properties(verification_kernel_convergence PROPERTIES LABELS verification TIMEOUT 900)
+endif()
