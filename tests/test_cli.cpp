@@ -140,7 +140,8 @@ TEST(Cli, KernelSystemShowsErratumE2) {
   EXPECT_GT(last, 0.8 * first);
   CliRun c = run("kernel-system --json --variant corrected --grids 16,32,64");
   ASSERT_EQ(c.code, 0) << c.err;
-  for (const auto& lv : nlohmann::json::parse(c.out)["levels"]) EXPECT_LE(lv["residual"].get<double>(), 1e-12);
+  const auto cj = nlohmann::json::parse(c.out);
+  for (const auto& lv : cj["levels"]) EXPECT_LE(lv["residual"].get<double>(), 1e-12);
   CliRun bad = run("kernel-system --variant printed");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--variant must be paper or corrected"), std::string::npos);
