@@ -7,6 +7,9 @@ add_library(hyperarm
   src/goursat_spectral.cpp
   src/kernels.cpp
   src/manufactured.cpp
+  src/fredholm.cpp
+  src/observer.cpp
+  src/spectrum.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 target_compile_features(hyperarm PUBLIC cxx_std_20)

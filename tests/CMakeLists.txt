@@ -6,7 +6,9 @@ add_executable(hyperarm_tests
   test_plant.cpp
   test_convergence.cpp
   test_goursat.cpp
-  test_kernels.cpp)
+  test_kernels.cpp
+  test_fredholm.cpp
+  test_observer.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm GTest::gtest_main)
 gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -51,6 +51,12 @@ KernelDerivatives to_plant(KernelKind kind, const KernelValue& v) {
 }
 }  // namespace
 
+double TriangleKernel::operator()(double s, double z) const {
+  double x, y;
+  to_canonical(s, z, x, y);
+  return solution_(x, y);
+}
+
 KernelDerivatives TriangleKernel::at(double s, double z) const {
   double x, y;
   to_canonical(s, z, x, y);

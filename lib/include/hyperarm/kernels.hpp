@@ -55,7 +55,7 @@ class TriangleKernel {
   [[nodiscard]] bool ok() const { return solution_.ok(); }
   // Whether (s, z) lies in this kernel's triangle (to 1e-12 l).
   [[nodiscard]] bool contains(double s, double z) const;
-  [[nodiscard]] double operator()(double s, double z) const { return at(s, z).k; }
+  [[nodiscard]] double operator()(double s, double z) const;  // value only (cheaper than at())
   [[nodiscard]] KernelDerivatives at(double s, double z) const;
   // The closed form at (s, z) when has_closed_form(problem()); throws std::invalid_argument otherwise.
   [[nodiscard]] KernelDerivatives exact(double s, double z) const;

@@ -1,0 +1,117 @@
+// hyperarm/fredholm.hpp — Fredholm equations of the second kind with a kernel that jumps across
+// the diagonal:   g(s) - int_0^l K(s,z) g(z) dz = f(s),   K = k_lower (z < s), k_upper (z > s).
+//
+// Nystrom discretisation with product integration: each row's integral is split at z = s_i and
+// each piece [0, s_i], [s_i, l] gets its own rule; the unknown is interpolated from the nodes at
+// the pieces' points. The operator I - K is assembled and factored once, then reused for any
+// number of right-hand sides, the inverse transform and the resolvent kernel.
+//
+//   hyperarm::FredholmOperator op(k0, k1, l, {.rule = hyperarm::FredholmRule::gauss_legendre, .nodes = 24});
+//   if (!op.ok()) throw std::runtime_error(op.summary().message);
+//   hyperarm::FredholmSolution g = op.solve([](double s) { return std::exp(s); });
+//   double v = g(0.3), res = g.residual;
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hyperarm/quadrature.hpp"
+
+namespace hyperarm {
+
+enum class FredholmRule {
+  gauss_legendre,   // Gauss–Legendre nodes on [0,l]; Gauss rules on each piece (default; spectral)
+  clenshaw_curtis,  // Chebyshev extreme points on [0,l]; Clenshaw–Curtis rules on each piece (spectral)
+  trapezoid,        // uniform nodes; composite trapezoid on each piece (second order)
+  naive,            // Gauss–Legendre over [0,l] ignoring the diagonal (first order; kept as a test)
+};
+std::string to_string(FredholmRule r);
+FredholmRule parse_fredholm_rule(const std::string& s);  // throws std::invalid_argument
+
+enum class LinearBackend { automatic, dense_lu, umfpack };
+std::string to_string(LinearBackend b);
+
+struct FredholmOptions {
+  FredholmRule rule = FredholmRule::gauss_legendre;
+  // Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels. n >= 2.
+  // Default 16: observer gains to ~1e-14 (README, verification/).
+  int nodes = 16;
+  // Points of each piece's rule (Gauss–Legendre, Clenshaw–Curtis); 0 = nodes / 2 + 4.
+  int piece_points = 0;
+  // automatic: dense LU up to kDenseLimit unknowns, UMFPACK above (measured, see README).
+  LinearBackend backend = LinearBackend::automatic;
+  // Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
+  double max_condition = 1e10;
+  static constexpr int kDenseLimit = 4096;
+};
+
+enum class FredholmStatus {
+  not_computed,    // nothing assembled
+  success,         // I - K factored; solves are available
+  singular,        // I - K singular to working precision; no solves
+  ill_conditioned, // condition estimate above options.max_condition; no solves
+  not_finite,      // a kernel value was NaN/Inf; no solves
+};
+std::string to_string(FredholmStatus s);
+
+struct FredholmSummary {
+  FredholmStatus status = FredholmStatus::not_computed;
+  std::string message;
+  FredholmRule rule = FredholmRule::gauss_legendre;
+  LinearBackend backend = LinearBackend::dense_lu;  // the one used
+  int unknowns = 0;
+  double condition_number = -1.0;  // 1-norm estimate of cond(I - K); < 0 = not computed
+  double assemble_time_s = 0.0, factor_time_s = 0.0;
+};
+
+// The solution of one solve: node values, interpolant, and the relative residual
+// ||(I - K) g - f||_inf / ||f||_inf of the discrete system.
+struct FredholmSolution {
+  std::vector<double> nodes, values;
+  double residual = -1.0;
+  [[nodiscard]] double operator()(double s) const;
+  [[nodiscard]] double derivative(double s) const;
+  bool piecewise_linear = false;  // trapezoid rule: linear between uniform nodes
+  BarycentricInterpolant interpolant;
+};
+
+class FredholmOperator {
+ public:
+  using Kernel = std::function<double(double s, double z)>;
+  FredholmOperator() = default;
+  // lower: K(s,z) for z <= s; upper: K(s,z) for z >= s. Throws std::invalid_argument on misuse
+  // (l <= 0, nodes < 2, empty kernels); numerical failure is a status.
+  FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& options = {});
+
+  [[nodiscard]] bool ok() const { return summary_.status == FredholmStatus::success; }
+  [[nodiscard]] const FredholmSummary& summary() const { return summary_; }
+  [[nodiscard]] const std::vector<double>& nodes() const { return nodes_; }
+  [[nodiscard]] double l() const { return l_; }
+
+  // (I - K)^{-1} f; throws std::logic_error when !ok().
+  [[nodiscard]] FredholmSolution solve(const std::function<double(double)>& f) const;
+  [[nodiscard]] FredholmSolution solve_values(const std::vector<double>& f) const;
+  // (I - K) g at the nodes (the forward transform w = q - K q).
+  [[nodiscard]] std::vector<double> apply(const std::vector<double>& g) const;
+  // Resolvent kernel R with (I - K)^{-1} = I + R: R(s_i, z_j) at the nodes (row-major n x n),
+  // from R(., z) - K R(., z) = K(., z) with the same factorisation.
+  [[nodiscard]] std::vector<double> resolvent_kernel() const;
+  // The assembled matrix I - K (row-major), for inspection and tests.
+  [[nodiscard]] const std::vector<double>& matrix() const { return matrix_; }
+
+ private:
+  struct Factor;
+  Kernel lower_, upper_;
+  double l_ = 1.0;
+  FredholmOptions options_;
+  FredholmSummary summary_;
+  std::vector<double> nodes_, bary_;
+  std::vector<double> matrix_;
+  std::shared_ptr<const Factor> factor_;
+  [[nodiscard]] std::vector<double> solve_raw(const std::vector<double>& f) const;
+  [[nodiscard]] FredholmSolution make_solution(std::vector<double> values, const std::vector<double>& f) const;
+};
+
+}  // namespace hyperarm

@@ -1,0 +1,294 @@
+#include "hyperarm/fredholm.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "hyperarm/plant.hpp"
+
+namespace hyperarm {
+
+std::string to_string(FredholmRule r) {
+  switch (r) {
+    case FredholmRule::gauss_legendre: return "gauss_legendre";
+    case FredholmRule::clenshaw_curtis: return "clenshaw_curtis";
+    case FredholmRule::trapezoid: return "trapezoid";
+    case FredholmRule::naive: return "naive";
+  }
+  return "unknown";
+}
+
+FredholmRule parse_fredholm_rule(const std::string& s) {
+  if (s == "gauss_legendre") return FredholmRule::gauss_legendre;
+  if (s == "clenshaw_curtis") return FredholmRule::clenshaw_curtis;
+  if (s == "trapezoid") return FredholmRule::trapezoid;
+  if (s == "naive") return FredholmRule::naive;
+  throw std::invalid_argument("rule must be one of gauss_legendre, clenshaw_curtis, trapezoid, naive; got '" + s + "'");
+}
+
+std::string to_string(LinearBackend b) {
+  switch (b) {
+    case LinearBackend::automatic: return "automatic";
+    case LinearBackend::dense_lu: return "dense_lu";
+    case LinearBackend::umfpack: return "umfpack";
+  }
+  return "unknown";
+}
+
+std::string to_string(FredholmStatus s) {
+  switch (s) {
+    case FredholmStatus::not_computed: return "not_computed";
+    case FredholmStatus::success: return "success";
+    case FredholmStatus::singular: return "singular";
+    case FredholmStatus::ill_conditioned: return "ill_conditioned";
+    case FredholmStatus::not_finite: return "not_finite";
+  }
+  return "unknown";
+}
+
+double FredholmSolution::operator()(double s) const {
+  if (!piecewise_linear) return interpolant(s);
+  const std::size_t n = nodes.size() - 1;
+  const double h = (nodes.back() - nodes.front()) / n;
+  std::size_t k = static_cast<std::size_t>(std::clamp((s - nodes.front()) / h, 0.0, double(n) - 1e-12));
+  k = std::min(k, n - 1);
+  const double t = (s - nodes[k]) / h;
+  return (1 - t) * values[k] + t * values[k + 1];
+}
+
+double FredholmSolution::derivative(double s) const {
+  if (!piecewise_linear) return interpolant.derivative(s);
+  const std::size_t n = nodes.size() - 1;
+  const double h = (nodes.back() - nodes.front()) / n;
+  std::size_t k = static_cast<std::size_t>(std::clamp((s - nodes.front()) / h, 0.0, double(n) - 1e-12));
+  k = std::min(k, n - 1);
+  return (values[k + 1] - values[k]) / h;
+}
+
+using DenseMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct FredholmOperator::Factor {
+  LinearBackend backend = LinearBackend::dense_lu;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  std::unique_ptr<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>> umf;
+  Eigen::SparseMatrix<double> sparse;
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    if (backend == LinearBackend::dense_lu) return lu.solve(b);
+    return umf->solve(b);
+  }
+};
+
+FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& o)
+    : lower_(std::move(lower)), upper_(std::move(upper)), l_(l), options_(o) {
+  if (!lower_ || !upper_) throw std::invalid_argument("FredholmOperator: the kernels must not be empty");
+  require_positive("fredholm.l", l);
+  if (o.nodes < 2 || o.nodes > 20000)
+    throw std::invalid_argument("fredholm.nodes must be in [2, 20000], got " + std::to_string(o.nodes));
+  if (o.piece_points < 0 || o.piece_points > 1000)
+    throw std::invalid_argument("fredholm.piece_points must be in [0, 1000], got " + std::to_string(o.piece_points));
+  if (!(o.max_condition > 1.0)) throw std::invalid_argument("fredholm.max_condition must be > 1");
+  const auto t0 = std::chrono::steady_clock::now();
+  summary_.rule = o.rule;
+  const int n = o.nodes;
+  const int m = o.piece_points == 0 ? n / 2 + 4 : o.piece_points;
+
+  // Nodes and the pieces' rules.
+  QuadratureRule piece;
+  switch (o.rule) {
+    case FredholmRule::gauss_legendre:
+    case FredholmRule::naive: {
+      auto g = gauss_legendre(n, 0.0, l);
+      nodes_ = g.nodes;
+      if (o.rule == FredholmRule::naive) piece = g;
+      else piece = gauss_legendre(m, 0.0, 1.0);
+      bary_ = barycentric_weights(nodes_);
+      break;
+    }
+    case FredholmRule::clenshaw_curtis:
+      nodes_ = chebyshev_lobatto_nodes(n, 0.0, l);
+      bary_ = chebyshev_lobatto_weights(n);
+      piece = clenshaw_curtis(m, 0.0, 1.0);
+      break;
+    case FredholmRule::trapezoid: {
+      auto t = composite_trapezoid(n, 0.0, l);
+      nodes_ = t.nodes;
+      break;
+    }
+  }
+  const int N = static_cast<int>(nodes_.size());
+  summary_.unknowns = N;
+  DenseMat A = DenseMat::Identity(N, N);
+  std::vector<double> basis(N);
+  bool finite = true;
+  auto add_piece = [&](int i, double a, double b, const Kernel& k) {
+    if (!(b > a)) return;
+    const double s = nodes_[i];
+    for (std::size_t q = 0; q < piece.size(); ++q) {
+      const double z = a + (b - a) * piece.nodes[q], w = (b - a) * piece.weights[q];
+      const double kv = k(s, z);
+      if (!std::isfinite(kv)) finite = false;
+      barycentric_basis(nodes_, bary_, z, basis.data());
+      const double c = w * kv;
+      for (int j = 0; j < N; ++j) A(i, j) -= c * basis[j];
+    }
+  };
+  for (int i = 0; i < N; ++i) {
+    const double s = nodes_[i];
+    switch (o.rule) {
+      case FredholmRule::gauss_legendre:
+      case FredholmRule::clenshaw_curtis:
+        add_piece(i, 0.0, s, lower_);
+        add_piece(i, s, l, upper_);
+        break;
+      case FredholmRule::naive:
+        for (int j = 0; j < N; ++j) {
+          const double z = nodes_[j];
+          const double kv = z < s ? lower_(s, z) : upper_(s, z);
+          if (!std::isfinite(kv)) finite = false;
+          A(i, j) -= piece.weights[j] * kv;
+        }
+        break;
+      case FredholmRule::trapezoid: {
+        const double h = l / n;
+        for (int j = 0; j <= i && i > 0; ++j) {
+          const double w = (j == 0 || j == i) ? 0.5 * h : h;
+          const double kv = lower_(s, nodes_[j]);
+          if (!std::isfinite(kv)) finite = false;
+          A(i, j) -= w * kv;
+        }
+        for (int j = i; j <= n && i < n; ++j) {
+          const double w = (j == i || j == n) ? 0.5 * h : h;
+          const double kv = upper_(s, nodes_[j]);
+          if (!std::isfinite(kv)) finite = false;
+          A(i, j) -= w * kv;
+        }
+        break;
+      }
+    }
+  }
+  matrix_.assign(A.data(), A.data() + static_cast<std::size_t>(N) * N);
+  const auto t1 = std::chrono::steady_clock::now();
+  summary_.assemble_time_s = std::chrono::duration<double>(t1 - t0).count();
+  if (!finite) {
+    summary_.status = FredholmStatus::not_finite;
+    summary_.message = "Fredholm operator: a kernel value is NaN or infinite";
+    return;
+  }
+
+  auto f = std::make_shared<Factor>();
+  f->backend = o.backend == LinearBackend::automatic
+                   ? (N <= FredholmOptions::kDenseLimit ? LinearBackend::dense_lu : LinearBackend::umfpack)
+                   : o.backend;
+  summary_.backend = f->backend;
+  const Eigen::MatrixXd Ac = A;  // column-major copy for the factorisations
+  const double norm1 = Ac.cwiseAbs().colwise().sum().maxCoeff();
+  double cond = std::numeric_limits<double>::infinity();
+  if (f->backend == LinearBackend::dense_lu) {
+    f->lu.compute(Ac);
+    const double rc = f->lu.rcond();
+    cond = rc > 0 ? 1.0 / rc : std::numeric_limits<double>::infinity();
+    if (!(rc > 0) || !std::isfinite(rc) || f->lu.determinant() == 0.0) cond = std::numeric_limits<double>::infinity();
+  } else {
+    f->sparse = Ac.sparseView();
+    f->sparse.makeCompressed();
+    f->umf = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
+    f->umf->compute(f->sparse);
+    if (f->umf->info() == Eigen::Success) {
+      // 1-norm estimate: ||A||_1 times the largest ||A^{-1} v||_1 / ||v||_1 over a few probes.
+      std::mt19937 rng(12345);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      double inv = 0.0;
+      for (int k = 0; k < 4; ++k) {
+        Eigen::VectorXd v(N);
+        for (int i = 0; i < N; ++i) v(i) = (k == 0) ? 1.0 : u(rng);
+        const Eigen::VectorXd x = f->umf->solve(v);
+        inv = std::max(inv, x.lpNorm<1>() / v.lpNorm<1>());
+      }
+      cond = norm1 * inv;
+    }
+  }
+  summary_.condition_number = cond;
+  summary_.factor_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  if (!std::isfinite(cond) || cond * std::numeric_limits<double>::epsilon() >= 1.0) {
+    summary_.status = FredholmStatus::singular;
+    summary_.message = "Fredholm operator: I - K is singular to working precision";
+    return;
+  }
+  if (cond > o.max_condition) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "Fredholm operator: condition number of I - K is " << cond << ", above the limit "
+       << o.max_condition;
+    summary_.status = FredholmStatus::ill_conditioned;
+    summary_.message = os.str();
+    return;
+  }
+  factor_ = std::move(f);
+  summary_.status = FredholmStatus::success;
+}
+
+std::vector<double> FredholmOperator::solve_raw(const std::vector<double>& f) const {
+  if (!ok()) throw std::logic_error("FredholmOperator: no factorisation (status " + to_string(summary_.status) + ")");
+  if (f.size() != nodes_.size())
+    throw std::invalid_argument("FredholmOperator::solve_values: f must have one value per node");
+  Eigen::Map<const Eigen::VectorXd> b(f.data(), static_cast<Eigen::Index>(f.size()));
+  const Eigen::VectorXd x = factor_->solve(b);
+  return {x.data(), x.data() + x.size()};
+}
+
+std::vector<double> FredholmOperator::apply(const std::vector<double>& g) const {
+  const int N = static_cast<int>(nodes_.size());
+  if (static_cast<int>(g.size()) != N) throw std::invalid_argument("FredholmOperator::apply: one value per node");
+  std::vector<double> r(N, 0.0);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) r[i] += matrix_[static_cast<std::size_t>(i) * N + j] * g[j];
+  return r;
+}
+
+FredholmSolution FredholmOperator::make_solution(std::vector<double> values, const std::vector<double>& f) const {
+  FredholmSolution s;
+  s.nodes = nodes_;
+  const auto r = apply(values);
+  double rn = 0.0, fn = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    rn = std::max(rn, std::abs(r[i] - f[i]));
+    fn = std::max(fn, std::abs(f[i]));
+  }
+  s.residual = rn / (fn > 0 ? fn : 1.0);
+  s.values = std::move(values);
+  if (options_.rule == FredholmRule::trapezoid) s.piecewise_linear = true;
+  else s.interpolant = BarycentricInterpolant(nodes_, s.values, bary_);
+  return s;
+}
+
+FredholmSolution FredholmOperator::solve_values(const std::vector<double>& f) const {
+  return make_solution(solve_raw(f), f);
+}
+
+FredholmSolution FredholmOperator::solve(const std::function<double(double)>& fn) const {
+  std::vector<double> f(nodes_.size());
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = fn(nodes_[i]);
+  return solve_values(f);
+}
+
+std::vector<double> FredholmOperator::resolvent_kernel() const {
+  const int N = static_cast<int>(nodes_.size());
+  std::vector<double> R(static_cast<std::size_t>(N) * N);
+  std::vector<double> col(N);
+  for (int j = 0; j < N; ++j) {
+    const double z = nodes_[j];
+    for (int i = 0; i < N; ++i) col[i] = nodes_[i] > z ? lower_(nodes_[i], z) : upper_(nodes_[i], z);
+    const auto x = solve_raw(col);
+    for (int i = 0; i < N; ++i) R[static_cast<std::size_t>(i) * N + j] = x[i];
+  }
+  return R;
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,129 @@
+#include "hyperarm/observer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace hyperarm {
+
+std::string to_string(ObserverVariant v) { return v == ObserverVariant::corrected ? "corrected" : "paper"; }
+
+ObserverVariant parse_observer_variant(const std::string& s) {
+  if (s == "corrected") return ObserverVariant::corrected;
+  if (s == "paper") return ObserverVariant::paper;
+  throw std::invalid_argument("observer.variant must be corrected or paper, got '" + s + "'");
+}
+
+std::string to_string(DesignStatus s) {
+  switch (s) {
+    case DesignStatus::not_computed: return "not_computed";
+    case DesignStatus::success: return "success";
+    case DesignStatus::kernel_failed: return "kernel_failed";
+    case DesignStatus::transform_failed: return "transform_failed";
+  }
+  return "unknown";
+}
+
+std::vector<std::complex<double>> target_spectrum(double a, double b, double cbar, double l, int modes) {
+  std::vector<std::complex<double>> r;
+  for (int n = 0; n < modes; ++n) {
+    const double w2 = a * std::pow(n * std::numbers::pi / l, 2) - cbar;
+    const std::complex<double> root = std::sqrt(std::complex<double>(b * b / 4.0 - w2, 0.0));
+    r.push_back(b / 2.0 + root);
+    r.push_back(b / 2.0 - root);
+  }
+  return r;
+}
+
+double predicted_decay_rate(double a, double b, double cbar, double l) {
+  // Underdamped modes decay at -b/2; overdamped ones (omega_n^2 <= b^2/4) at -(b/2 + sqrt(b^2/4 - w2)),
+  // which is slowest for the smallest omega_n^2, i.e. n = 0.
+  double rate = -b / 2.0;
+  const double w2 = -cbar;  // n = 0 has the smallest omega^2
+  if (w2 <= b * b / 4.0) rate = std::min(rate, -(b / 2.0 + std::sqrt(b * b / 4.0 - w2)));
+  (void)a;
+  (void)l;
+  return rate;
+}
+
+namespace {
+ObserverKernels kernels_for(const PlantCoefficients& plant, const ObserverTarget& target,
+                            const ObserverDesignOptions& o, const ReactionProfile& c) {
+  GoursatOptions ko = o.kernel;
+  if (o.closed_form_kernels && !c) ko.method = GoursatMethod::exact;
+  return solve_observer_kernels(plant, target, ko, c);
+}
+
+std::string parameters(const ObserverTarget& t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "observer.cbar = " << t.cbar << ", observer.theta = " << t.theta << ", observer.C0 = " << t.C0
+     << ", observer.C1 = " << t.C1;
+  return os.str();
+}
+}  // namespace
+
+ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTarget& target,
+                               const ObserverDesignOptions& o, const ReactionProfile& c) {
+  plant.validate();
+  target.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  ObserverDesign d;
+  d.variant = o.variant;
+  d.plant = plant;
+  d.target = target;
+  d.reaction = c;
+  if (plant.b >= 0.0) d.warnings.push_back("plant.b >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
+  if (target.cbar >= 0.0)
+    d.warnings.push_back("observer.cbar >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
+  d.predicted_decay_rate = predicted_decay_rate(plant.a, plant.b, target.cbar, plant.l);
+
+  d.kernels = kernels_for(plant, target, o, c);
+  const auto t1 = std::chrono::steady_clock::now();
+  d.kernel_time_s = std::chrono::duration<double>(t1 - t0).count();
+  if (!d.kernels.ok()) {
+    d.status = DesignStatus::kernel_failed;
+    const auto& s1 = d.kernels.k1.solution().summary();
+    const auto& s0 = d.kernels.k0.solution().summary();
+    d.message = "kernel solve failed: " + (s1.status != GoursatStatus::success ? s1.message : s0.message);
+    d.wall_time_s = d.kernel_time_s;
+    return d;
+  }
+  d.k00 = d.kernels.k00;
+  d.k01 = d.kernels.k01;
+  const TriangleKernel& k0 = d.kernels.k0;
+  const TriangleKernel& k1 = d.kernels.k1;
+  // The operator keeps its own (shared) copies of the kernels: it outlives this scope.
+  auto op = std::make_shared<FredholmOperator>([k0](double s, double z) { return k0(s, z); },
+                                               [k1](double s, double z) { return k1(s, z); }, plant.l, o.fredholm);
+  d.condition_number = op->summary().condition_number;
+  if (!op->ok()) {
+    d.status = DesignStatus::transform_failed;
+    d.message = "the transformation I - K cannot be inverted (" + op->summary().message + ") for " + parameters(target) +
+                "; change the design parameters";
+    d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return d;
+  }
+  const double a = plant.a, l = plant.l;
+  const bool corrected = o.variant == ObserverVariant::corrected;
+  const double k00 = corrected ? d.k00 : 0.0, k01 = corrected ? d.k01 : 0.0;
+  d.k10 = op->solve([&](double s) {
+    const KernelDerivatives v = k0.at(s, 0.0);
+    return -a * v.kz - a * k00 * v.k;
+  });
+  d.k11 = op->solve([&](double s) {
+    const KernelDerivatives v = k1.at(s, l);
+    return a * v.kz + a * k01 * v.k;
+  });
+  d.residual = std::max(d.k10.residual, d.k11.residual);
+  d.transform = op;
+  d.status = DesignStatus::success;
+  const auto t2 = std::chrono::steady_clock::now();
+  d.gains_time_s = std::chrono::duration<double>(t2 - t1).count();
+  d.wall_time_s = std::chrono::duration<double>(t2 - t0).count();
+  return d;
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,131 @@
+#include "hyperarm/spectrum.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "hyperarm/quadrature.hpp"
+
+namespace hyperarm {
+
+std::string to_string(Discretisation d) {
+  return d == Discretisation::finite_difference ? "finite_difference" : "collocation";
+}
+
+Discretisation parse_discretisation(const std::string& s) {
+  if (s == "finite_difference" || s == "fd") return Discretisation::finite_difference;
+  if (s == "collocation") return Discretisation::collocation;
+  throw std::invalid_argument("discretisation must be finite_difference or collocation, got '" + s + "'");
+}
+
+std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>> v, int m) {
+  std::sort(v.begin(), v.end(), [](const std::complex<double>& x, const std::complex<double>& y) {
+    const double ax = std::abs(x.imag()), ay = std::abs(y.imag());
+    const double tol = 1e-9 * std::max({1.0, ax, ay});
+    if (std::abs(ax - ay) > tol) return ax < ay;
+    if (x.real() != y.real()) return x.real() > y.real();
+    return x.imag() > y.imag();
+  });
+  if (m >= 0 && static_cast<std::size_t>(m) < v.size()) v.resize(m);
+  return v;
+}
+
+namespace {
+
+// Spatial operator A of the error system.
+Eigen::MatrixXd finite_difference_operator(const ObserverDesign& d, int N) {
+  const PlantCoefficients& p = d.plant;
+  const double h = p.l / N, a = p.a;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N + 1, N + 1);
+  const double r = a / (h * h);
+  for (int j = 0; j <= N; ++j) {
+    A(j, j) += -2.0 * r + (d.reaction ? d.reaction(j * h) : p.c);
+    if (j > 0) A(j, j - 1) += r;
+    if (j < N) A(j, j + 1) += r;
+  }
+  // Ghost nodes: q_{-1} = q_1 + 2h k00 q_0,  q_{N+1} = q_{N-1} - 2h k01 q_N.
+  A(0, 1) += r;
+  A(0, 0) += r * 2.0 * h * d.k00;
+  A(N, N - 1) += r;
+  A(N, N) -= r * 2.0 * h * d.k01;
+  // Output injection -k10(s) q(0) - k11(s) q(l).
+  for (int j = 0; j <= N; ++j) {
+    const double s = j * h;
+    A(j, 0) -= d.k10(s);
+    A(j, N) -= d.k11(s);
+  }
+  return A;
+}
+
+Eigen::MatrixXd collocation_operator(const ObserverDesign& d, int N) {
+  const PlantCoefficients& p = d.plant;
+  const std::vector<double> x = chebyshev_lobatto_nodes(N, 0.0, p.l);
+  const std::vector<double> w = chebyshev_lobatto_weights(N);
+  const std::vector<double> Dv = differentiation_matrix(x, w);
+  Eigen::MatrixXd D(N + 1, N + 1);
+  for (int i = 0; i <= N; ++i)
+    for (int j = 0; j <= N; ++j) D(i, j) = Dv[i * (N + 1) + j];
+  const Eigen::MatrixXd D2 = D * D;
+  // Full operator on all nodes, then eliminate q_0, q_N via the Robin rows
+  // (D q)_0 + k00 q_0 = 0, (D q)_N + k01 q_N = 0.
+  Eigen::MatrixXd Afull = p.a * D2;
+  for (int i = 0; i <= N; ++i) {
+    Afull(i, i) += d.reaction ? d.reaction(x[i]) : p.c;
+    Afull(i, 0) -= d.k10(x[i]);
+    Afull(i, N) -= d.k11(x[i]);
+  }
+  const int n = N - 1;
+  Eigen::Matrix2d B;
+  B << D(0, 0) + d.k00, D(0, N), D(N, 0), D(N, N) + d.k01;
+  Eigen::MatrixXd C(2, n);
+  C.row(0) = D.block(0, 1, 1, n);
+  C.row(1) = D.block(N, 1, 1, n);
+  const Eigen::MatrixXd E = -B.partialPivLu().solve(C);  // [q_0; q_N] = E q_I
+  Eigen::MatrixXd AB(n, 2);
+  AB.col(0) = Afull.block(1, 0, n, 1);
+  AB.col(1) = Afull.block(1, N, n, 1);
+  return Afull.block(1, 1, n, n) + AB * E;
+}
+
+}  // namespace
+
+SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
+  if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
+  if (o.N < 4 || o.N > 4000) throw std::invalid_argument("spectrum.N must be in [4, 4000], got " + std::to_string(o.N));
+  const auto t0 = std::chrono::steady_clock::now();
+  SpectrumResult r;
+  r.discretisation = o.discretisation;
+  r.N = o.N;
+  const Eigen::MatrixXd A = o.discretisation == Discretisation::finite_difference ? finite_difference_operator(d, o.N)
+                                                                                   : collocation_operator(d, o.N);
+  if (!A.allFinite()) {
+    r.message = "error system matrix is not finite";
+    return r;
+  }
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  if (es.info() != Eigen::Success) {
+    r.message = "eigenvalue iteration did not converge";
+    return r;
+  }
+  const double b = d.plant.b;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const std::complex<double> mu = es.eigenvalues()(i);
+    r.spatial.push_back(mu);
+    const std::complex<double> root = std::sqrt(b * b / 4.0 + mu);
+    r.eigenvalues.push_back(b / 2.0 + root);
+    r.eigenvalues.push_back(b / 2.0 - root);
+  }
+  std::sort(r.spatial.begin(), r.spatial.end(),
+            [](const auto& x, const auto& y) { return x.real() > y.real(); });
+  r.eigenvalues = slowest_modes(r.eigenvalues, -1);
+  r.spectral_abscissa = -INFINITY;
+  for (const auto& l : r.eigenvalues) r.spectral_abscissa = std::max(r.spectral_abscissa, l.real());
+  r.ok = true;
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hyperarm/convergence.hpp"
+#include "hyperarm/observer.hpp"
+#include "hyperarm/quadrature.hpp"
+#include "hyperarm/spectrum.hpp"
+
+using namespace hyperarm;
+
+namespace {
+struct Case {
+  PlantCoefficients plant;
+  ObserverTarget target;
+};
+std::vector<Case> cases() {
+  return {
+      {{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0}},
+      {{.a = 2.5, .b = -0.3, .c = -1.0, .d = 0.7, .l = 1.7}, {.cbar = -1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3}},
+      {{.a = 0.6, .b = -1.0, .c = 6.0, .d = 2.0, .l = 0.8}, {.cbar = -3.0, .theta = 1.0, .C0 = -1.1, .C1 = 0.9}},
+  };
+}
+// Relative errors of the five slowest modes against the target.
+double five_mode_error(const ObserverDesign& d, const SpectrumResult& s) {
+  const auto target = slowest_modes(target_spectrum(d.plant.a, d.plant.b, d.target.cbar, d.plant.l, 60), 5);
+  const auto got = slowest_modes(s.eigenvalues, 5);
+  double e = 0;
+  for (int k = 0; k < 5; ++k) e = std::max(e, std::abs(got[k] - target[k]) / std::abs(target[k]));
+  return e;
+}
+}  // namespace
+
+TEST(Observer, GainsSatisfyTheirIntegralEquations) {
+  // Residual of (4.23)-(4.24), corrected, at points off the nodes, with an independent
+  // 60-point Gauss rule on each side of the diagonal and the kernels' closed forms.
+  for (const auto& [plant, t] : cases()) {
+    auto d = design_observer(plant, t);
+    ASSERT_TRUE(d.ok()) << d.message;
+    const double a = plant.a, l = plant.l;
+    const auto gl = gauss_legendre(60, 0.0, 1.0);
+    for (double r : {0.0, 0.13, 0.5, 0.77, 1.0}) {
+      const double s = r * l;
+      double i10 = 0, i11 = 0;
+      for (std::size_t q = 0; q < gl.size(); ++q) {
+        const double zl = s * gl.nodes[q], wl = s * gl.weights[q];
+        const double zu = s + (l - s) * gl.nodes[q], wu = (l - s) * gl.weights[q];
+        i10 += wl * d.kernels.k0.exact(s, zl).k * d.k10(zl) + wu * d.kernels.k1.exact(s, zu).k * d.k10(zu);
+        i11 += wl * d.kernels.k0.exact(s, zl).k * d.k11(zl) + wu * d.kernels.k1.exact(s, zu).k * d.k11(zu);
+      }
+      const auto k0s = d.kernels.k0.exact(s, 0.0), k1s = d.kernels.k1.exact(s, l);
+      EXPECT_NEAR(d.k10(s) - i10, -a * k0s.kz - a * d.k00 * k0s.k, 1e-11) << s;
+      EXPECT_NEAR(d.k11(s) - i11, a * k1s.kz + a * d.k01 * k1s.k, 1e-11) << s;
+    }
+    EXPECT_LE(d.residual, 1e-13);
+    EXPECT_TRUE(d.warnings.empty());
+    EXPECT_NEAR(d.predicted_decay_rate, -plant.b / 2, 1e-15);
+  }
+}
+
+TEST(Observer, SpectrumEqualsTargetFiniteDifferences) {
+  for (const auto& [plant, t] : cases()) {
+    auto d = design_observer(plant, t);
+    ASSERT_TRUE(d.ok());
+    ConvergenceStudy st("fd spectrum");
+    for (int N : {100, 200, 400}) {
+      auto s = error_system_spectrum(d, {.discretisation = Discretisation::finite_difference, .N = N});
+      ASSERT_TRUE(s.ok) << s.message;
+      st.add(plant.l / N, N, five_mode_error(d, s));
+      if (N == 400) {
+        EXPECT_LE(five_mode_error(d, s), 1e-4);
+        EXPECT_NEAR(s.spectral_abscissa, plant.b / 2, 1e-8);
+      }
+    }
+    for (double p : st.observed_orders()) EXPECT_GE(p, 1.9) << st.table();
+  }
+}
+
+TEST(Observer, SpectrumEqualsTargetCollocation) {
+  for (const auto& [plant, t] : cases()) {
+    auto d = design_observer(plant, t);
+    auto s = error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = 32});
+    ASSERT_TRUE(s.ok);
+    EXPECT_LE(five_mode_error(d, s), 1e-10);
+  }
+}
+
+TEST(Observer, VariableReactionProfileKeepsTheTargetSpectrum) {
+  // The target does not depend on c(s): kernels by the high-order method with variable lambda,
+  // gains, and the error system with c(s) verified end to end by its spectrum.
+  PlantCoefficients plant{.a = 1.2, .b = -0.4, .c = 0.0, .d = 1.0, .l = 1.1};
+  ObserverTarget t{.cbar = -2.0, .theta = 0.3, .C0 = 0.2, .C1 = -0.1};
+  ReactionProfile c = [](double s) { return 2.0 + std::sin(2.0 * s) - s * s; };
+  ObserverDesignOptions o;
+  o.kernel = {.method = GoursatMethod::high_order, .degree = 20};
+  o.fredholm.nodes = 24;
+  auto d = design_observer(plant, t, o, c);
+  ASSERT_TRUE(d.ok()) << d.message;
+  EXPECT_LE(d.residual, 1e-12);
+  auto s = error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = 32});
+  EXPECT_LE(five_mode_error(d, s), 1e-9);
+  auto f = error_system_spectrum(d, {.discretisation = Discretisation::finite_difference, .N = 400});
+  EXPECT_LE(five_mode_error(d, f), 1e-4);
+  // Without the observer's correction for c(s) (constant-c kernels), the spectrum is off.
+  PlantCoefficients mean = plant;
+  mean.c = 2.0;
+  auto wrong = design_observer(mean, t);
+  wrong.reaction = c;
+  EXPECT_GT(five_mode_error(wrong, error_system_spectrum(wrong, {.discretisation = Discretisation::collocation, .N = 32})), 1e-3);
+}
+
+TEST(Observer, PaperVariantIsUnstable) {
+  // Erratum E3: a = 1, b = -0.5, c = 3, l = 1, cbar = -2: an eigenvalue at +1.39.
+  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  ObserverTarget t{.cbar = -2.0, .theta = 0.5};
+  auto d = design_observer(plant, t, {.variant = ObserverVariant::paper});
+  ASSERT_TRUE(d.ok());
+  for (auto disc : {Discretisation::finite_difference, Discretisation::collocation}) {
+    auto s = error_system_spectrum(d, {.discretisation = disc, .N = disc == Discretisation::collocation ? 32 : 400});
+    EXPECT_GT(s.spectral_abscissa, 1.3);
+    EXPECT_LT(s.spectral_abscissa, 1.5);
+  }
+}
+
+TEST(Observer, TargetChecksAndDecayRate) {
+  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  auto d0 = design_observer(plant, {.cbar = 0.0});  // the paper's choice: must run, with a warning
+  ASSERT_TRUE(d0.ok());
+  ASSERT_FALSE(d0.warnings.empty());
+  EXPECT_NE(d0.warnings[0].find("observer.cbar"), std::string::npos);
+  EXPECT_LE(d0.predicted_decay_rate, 0.0);
+  PlantCoefficients undamped = plant;
+  undamped.b = 0.0;
+  EXPECT_FALSE(design_observer(undamped, {}).warnings.empty());
+  // Overdamped slow mode: the rate is min over modes of -Re lambda.
+  PlantCoefficients heavy{.a = 1.0, .b = -4.0, .c = 1.0, .d = 1.0, .l = 1.0};
+  const double rate = predicted_decay_rate(heavy.a, heavy.b, -1.0, heavy.l);
+  double brute = INFINITY;
+  for (auto l : target_spectrum(heavy.a, heavy.b, -1.0, heavy.l, 200)) brute = std::min(brute, -l.real());
+  EXPECT_NEAR(rate, brute, 1e-14);
+  EXPECT_NEAR(rate, 2.0 - std::sqrt(3.0), 1e-14);
+}
+
+TEST(Observer, IllConditionedTransformGivesNoGains) {
+  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  ObserverDesignOptions o;
+  o.fredholm.max_condition = 1.5;  // every transform here has cond > 1.5
+  auto d = design_observer(plant, {.cbar = -2.0, .theta = 0.5}, o);
+  EXPECT_FALSE(d.ok());
+  EXPECT_EQ(d.status, DesignStatus::transform_failed);
+  EXPECT_NE(d.message.find("observer.cbar = -2"), std::string::npos) << d.message;
+  EXPECT_TRUE(d.k10.values.empty());
+  EXPECT_THROW((void)error_system_spectrum(d), std::invalid_argument);
+}
