@@ -32,3 +32,10 @@ namespace hyperarm::cli {
 // paper's printed conditions (erratum E2) or the corrected ones.
 CommandResult run_kernel_system(const Scenario& sc, const std::string& variant, const std::vector<int>& grids);
 }  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
+// `hyperarm gains`: observer design, gains sampled at M uniform points.
+CommandResult run_gains(const Scenario& sc, int samples);
+// `hyperarm spectrum --system error`: eigenvalues of the semi-discrete error system vs the target.
+CommandResult run_spectrum(const Scenario& sc, const std::string& system, int modes);
+}  // namespace hyperarm::cli

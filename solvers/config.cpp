@@ -38,6 +38,11 @@ const std::vector<KeySpec>& registry() {
       {"kernel.method", Kind::text, "exact | marching | high_order | sparse"},
       {"kernel.grid", Kind::integer, "lattice intervals M for marching/sparse, >= 2"},
       {"kernel.degree", Kind::integer, "Chebyshev degree n for high_order, in [4, 60]"},
+      {"observer.variant", Kind::text, "corrected (MATH.md) | paper (printed (4.23)-(4.24))"},
+      {"gains.rule", Kind::text, "gauss_legendre | clenshaw_curtis | trapezoid | naive"},
+      {"gains.nodes", Kind::integer, "Fredholm nodes n, in [2, 2000]"},
+      {"spectrum.N", Kind::integer, "intervals (finite_difference) or degree (collocation), in [4, 4000]"},
+      {"spectrum.discretisation", Kind::text, "finite_difference | collocation"},
   };
   return keys;
 }
@@ -196,6 +201,32 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const double degree = num("kernel.degree", sc.kernel_options.degree);
     if (degree < 4 || degree > 60) throw ConfigError("kernel.degree must be in [4, 60], got " + std::to_string(degree));
     sc.kernel_options.degree = static_cast<int>(degree);
+    auto text = [&](const std::string& k, const std::string& fallback) {
+      auto it = values.find(k);
+      return it == values.end() ? fallback : std::get<std::string>(it->second);
+    };
+    auto wrap = [](const std::string& key, auto&& parse) {
+      try {
+        return parse();
+      } catch (const std::invalid_argument& e) {
+        std::string m = e.what();
+        throw ConfigError(m.rfind(key, 0) == 0 ? m : key + ": " + m);
+      }
+    };
+    sc.observer_options.variant =
+        wrap("observer.variant", [&] { return parse_observer_variant(text("observer.variant", "corrected")); });
+    sc.observer_options.kernel = sc.kernel_options;
+    sc.observer_options.fredholm.rule =
+        wrap("gains.rule", [&] { return parse_fredholm_rule(text("gains.rule", "gauss_legendre")); });
+    const double fn = num("gains.nodes", sc.observer_options.fredholm.nodes);
+    if (fn < 2 || fn > 2000) throw ConfigError("gains.nodes must be in [2, 2000], got " + std::to_string(fn));
+    sc.observer_options.fredholm.nodes = static_cast<int>(fn);
+    sc.spectrum_options.discretisation = wrap("spectrum.discretisation", [&] {
+      return parse_discretisation(text("spectrum.discretisation", "finite_difference"));
+    });
+    const double sn = num("spectrum.N", sc.spectrum_options.N);
+    if (sn < 4 || sn > 4000) throw ConfigError("spectrum.N must be in [4, 4000], got " + std::to_string(sn));
+    sc.spectrum_options.N = static_cast<int>(sn);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }

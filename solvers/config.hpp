@@ -14,7 +14,9 @@
 
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
+#include "hyperarm/observer.hpp"
 #include "hyperarm/plant.hpp"
+#include "hyperarm/spectrum.hpp"
 
 namespace hyperarm::cli {
 
@@ -29,6 +31,8 @@ struct Scenario {
   ObserverTarget observer{.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0};
   double controller_cbar = -4.0;
   GoursatOptions kernel_options{};
+  ObserverDesignOptions observer_options{};  // variant, Fredholm rule and nodes
+  SpectrumOptions spectrum_options{};
   // Every key with its final value, for the record in outputs.
   std::map<std::string, ConfigValue> resolved;
 };

@@ -2,6 +2,8 @@
 //
 //   hyperarm kernel [CONFIG] [--set key=value ...] [--method M] [--json]
 //   hyperarm kernel-system [CONFIG] [--set ...] [--variant paper|corrected] [--grids 16,32,...] [--json]
+//   hyperarm gains [CONFIG] [--set ...] [--samples M] [--json]
+//   hyperarm spectrum [CONFIG] [--set ...] [--system error] [--modes M] [--json]
 //   hyperarm keys                       list the configuration keys
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -42,6 +44,21 @@ int main(int argc, char** argv) {
   ksys->add_option("--grids", grids, "Lattice sizes M to solve at")->delimiter(',');
   ksys->add_flag("--json", json, "Print the result as JSON");
 
+  int samples = 11, modes = 10;
+  std::string system = "error";
+  auto* gains = app.add_subcommand("gains", "Design the observer: k00, k01 and the gains k10(s), k11(s)");
+  gains->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")->check(CLI::ExistingFile);
+  gains->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  gains->add_option("--samples", samples, "Uniform sample points on [0, l], endpoints included (default 11)");
+  gains->add_flag("--json", json, "Print the result as JSON");
+
+  auto* spectrum = app.add_subcommand("spectrum", "Eigenvalues of the semi-discrete observer error system vs the target");
+  spectrum->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")->check(CLI::ExistingFile);
+  spectrum->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  spectrum->add_option("--system", system, "error (the observer error system)");
+  spectrum->add_option("--modes", modes, "Number of slowest eigenvalues to print (default 10)");
+  spectrum->add_flag("--json", json, "Print the result as JSON");
+
   auto* keys = app.add_subcommand("keys", "List the configuration keys");
 
   try {
@@ -64,6 +81,8 @@ int main(int argc, char** argv) {
     CommandResult r;
     if (kernel->parsed()) r = run_kernel(sc);
     else if (ksys->parsed()) r = run_kernel_system(sc, variant, grids);
+    else if (gains->parsed()) r = run_gains(sc, samples);
+    else if (spectrum->parsed()) r = run_spectrum(sc, system, modes);
     // The whole result is formed before anything is written: no half-written output.
     if (json) std::cout << r.json.dump(2) << std::endl;
     else std::cout << r.text << std::flush;

@@ -147,3 +147,49 @@ TEST(Cli, KernelSystemShowsErratumE2) {
   EXPECT_NE(bad.err.find("--variant must be paper or corrected"), std::string::npos);
   EXPECT_EQ(run("kernel-system --grids 1").code, 2);
 }
+
+TEST(Cli, GainsJsonContract) {
+  CliRun r = run("gains --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"variant", "k00", "k01", "s", "k10", "k11", "condition_number", "residual", "nodes",
+                        "wall_time_s", "warnings"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["variant"], "corrected");
+  ASSERT_EQ(j["s"].size(), 11u);
+  EXPECT_EQ(j["s"][0], 0.0);
+  EXPECT_EQ(j["s"][10], 1.0);
+  EXPECT_LE(j["residual"].get<double>(), 1e-13);
+  EXPECT_TRUE(j["warnings"].empty());
+  // theta = 1/2, C0 = C1 = 0: the design is symmetric, k10(s) = k11(l - s).
+  for (int i = 0; i <= 10; ++i) EXPECT_NEAR(j["k10"][i].get<double>(), j["k11"][10 - i].get<double>(), 1e-12);
+  CliRun w = run("gains --json --samples 3 --set observer.cbar=0");
+  ASSERT_EQ(w.code, 0) << w.err;
+  auto jw = nlohmann::json::parse(w.out);
+  EXPECT_EQ(jw["s"].size(), 3u);
+  ASSERT_EQ(jw["warnings"].size(), 1u);
+  EXPECT_NE(jw["warnings"][0].get<std::string>().find("observer.cbar"), std::string::npos);
+  EXPECT_EQ(run("gains --samples 1").code, 2);
+  EXPECT_EQ(run("gains --set observer.variant=printed").code, 2);
+  EXPECT_EQ(run("gains --set gains.rule=simpson").code, 2);
+}
+
+TEST(Cli, SpectrumShowsTargetAndErratumE3) {
+  CliRun r = run("spectrum --json --modes 5 --set spectrum.discretisation=collocation --set spectrum.N=32");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"eigenvalues", "target", "spectral_abscissa", "N", "discretisation"}) EXPECT_TRUE(j.contains(k)) << k;
+  ASSERT_EQ(j["eigenvalues"].size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(j["eigenvalues"][k][0].get<double>(), j["target"][k][0].get<double>(), 1e-9);
+    EXPECT_NEAR(j["eigenvalues"][k][1].get<double>(), j["target"][k][1].get<double>(), 1e-9);
+  }
+  EXPECT_NEAR(j["spectral_abscissa"].get<double>(), -0.25, 1e-9);
+  CliRun p = run("spectrum --json --set observer.variant=paper");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_GT(nlohmann::json::parse(p.out)["spectral_abscissa"].get<double>(), 1.3);
+  CliRun bad = run("spectrum --system closed");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--system must be"), std::string::npos);
+  EXPECT_EQ(run("spectrum --set spectrum.N=2").code, 2);
+}

@@ -5,3 +5,11 @@ if(HYPERARM_BUILD_TESTS)
            COMMAND kernel_convergence ${PROJECT_BINARY_DIR}/verification-results)
   set_tests_properties(verification_kernel_convergence PROPERTIES LABELS verification TIMEOUT 900)
 endif()
+
+add_executable(fredholm_convergence fredholm_convergence.cpp)
+target_link_libraries(fredholm_convergence PRIVATE hyperarm::hyperarm)
+if(HYPERARM_BUILD_TESTS)
+  add_test(NAME verification_fredholm_convergence
+           COMMAND fredholm_convergence ${PROJECT_BINARY_DIR}/verification-results)
+  set_tests_properties(verification_fredholm_convergence PROPERTIES LABELS verification TIMEOUT 900)
+endif()

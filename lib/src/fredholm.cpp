@@ -183,9 +183,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   }
 
   auto f = std::make_shared<Factor>();
-  f->backend = o.backend == LinearBackend::automatic
-                   ? (N <= FredholmOptions::kDenseLimit ? LinearBackend::dense_lu : LinearBackend::umfpack)
-                   : o.backend;
+  f->backend = o.backend == LinearBackend::automatic ? LinearBackend::dense_lu : o.backend;
   summary_.backend = f->backend;
   const Eigen::MatrixXd Ac = A;  // column-major copy for the factorisations
   const double norm1 = Ac.cwiseAbs().colwise().sum().maxCoeff();

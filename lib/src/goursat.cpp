@@ -180,10 +180,11 @@ double closed_form_value(const GoursatProblem& p, double x, double y) {
   if (!has_closed_form(p)) return closed_form(p, x, y).K;  // throws with the reason
   const double lam = p.lambda.constant_value();
   const double w = 0.25 * lam * (x * x - y * y);
-  if (p.edge == EdgeCondition::dirichlet) return p.h.beta() * y * bessel_series(1, w);
+  // Same association of products as closed_form(), so both give identical bits.
+  if (p.edge == EdgeCondition::dirichlet) return p.h.beta() * (y * bessel_series(1, w));
   double v = 0.0;
   if (p.h.alpha() != 0.0) v += p.h.alpha() * bessel_series(0, w);
-  if (p.h.beta() != 0.0) v += p.h.beta() * x * bessel_series(1, w);
+  if (p.h.beta() != 0.0) v += p.h.beta() * (x * bessel_series(1, w));
   return v;
 }
 

@@ -40,11 +40,11 @@ struct FredholmOptions {
   int nodes = 16;
   // Points of each piece's rule (Gauss–Legendre, Clenshaw–Curtis); 0 = nodes / 2 + 4.
   int piece_points = 0;
-  // automatic: dense LU up to kDenseLimit unknowns, UMFPACK above (measured, see README).
+  // automatic: dense LU. The benchmark (bench_observer, BM_FredholmBackend) measured dense LU
+  // faster than UMFPACK at every size tried, 16 to 1024 unknowns (I - K is dense), see README.
   LinearBackend backend = LinearBackend::automatic;
   // Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
   double max_condition = 1e10;
-  static constexpr int kDenseLimit = 4096;
 };
 
 enum class FredholmStatus {

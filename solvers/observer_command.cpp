@@ -1,0 +1,112 @@
+#include <cmath>
+#include <cstdio>
+
+#include "commands.hpp"
+
+namespace hyperarm::cli {
+namespace {
+nlohmann::json complex_list(const std::vector<std::complex<double>>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& z : v) j.push_back({z.real(), z.imag()});
+  return j;
+}
+}  // namespace
+
+CommandResult run_gains(const Scenario& sc, int samples) {
+  if (samples < 2 || samples > 100000) throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
+  CommandResult r;
+  const ObserverDesign d = design_observer(sc.plant, sc.observer, sc.observer_options);
+  r.json["scenario"] = to_json(sc.resolved);
+  r.json["variant"] = to_string(d.variant);
+  r.json["status"] = to_string(d.status);
+  r.json["warnings"] = d.warnings;
+  r.json["predicted_decay_rate"] = d.predicted_decay_rate;
+  r.json["wall_time_s"] = d.wall_time_s;
+  r.json["nodes"] = sc.observer_options.fredholm.nodes;
+  r.json["rule"] = to_string(sc.observer_options.fredholm.rule);
+  r.json["condition_number"] = d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
+  r.text = "hyperarm gains: observer design, variant " + to_string(d.variant) + "\n";
+  for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
+  if (!d.ok()) {
+    r.json["message"] = d.message;
+    for (const char* k : {"k00", "k01", "residual"}) r.json[k] = nullptr;
+    r.json["s"] = r.json["k10"] = r.json["k11"] = nlohmann::json::array();
+    r.text += "  FAILED (" + to_string(d.status) + "): " + d.message + "\n";
+    r.exit_code = kExitNumericalFailure;
+    return r;
+  }
+  r.json["k00"] = d.k00;
+  r.json["k01"] = d.k01;
+  r.json["residual"] = d.residual;
+  std::vector<double> s(samples), g10(samples), g11(samples);
+  for (int i = 0; i < samples; ++i) {
+    s[i] = sc.plant.l * i / (samples - 1);
+    if (i == samples - 1) s[i] = sc.plant.l;
+    g10[i] = d.k10(s[i]);
+    g11[i] = d.k11(s[i]);
+  }
+  r.json["s"] = s;
+  r.json["k10"] = g10;
+  r.json["k11"] = g11;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "  k00 = %.15g   k01 = %.15g\n  cond(I - K) = %.3e   residual = %.2e   nodes = %d   time = %.1f us\n",
+                d.k00, d.k01, d.condition_number, d.residual, sc.observer_options.fredholm.nodes, 1e6 * d.wall_time_s);
+  r.text += buf;
+  r.text += "         s              k10(s)              k11(s)\n";
+  for (int i = 0; i < samples; ++i) {
+    std::snprintf(buf, sizeof buf, "  %8.4f  %18.12g  %18.12g\n", s[i], g10[i], g11[i]);
+    r.text += buf;
+  }
+  return r;
+}
+
+CommandResult run_spectrum(const Scenario& sc, const std::string& system, int modes) {
+  if (system != "error")
+    throw ConfigError("--system must be 'error' (the observer error system), got '" + system + "'");
+  if (modes < 1 || modes > 10000) throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
+  CommandResult r;
+  const ObserverDesign d = design_observer(sc.plant, sc.observer, sc.observer_options);
+  r.json["scenario"] = to_json(sc.resolved);
+  r.json["system"] = system;
+  r.json["variant"] = to_string(d.variant);
+  r.json["warnings"] = d.warnings;
+  r.text = "hyperarm spectrum --system error: variant " + to_string(d.variant) + "\n";
+  if (!d.ok()) {
+    r.json["status"] = to_string(d.status);
+    r.json["message"] = d.message;
+    r.text += "  FAILED: " + d.message + "\n";
+    r.exit_code = kExitNumericalFailure;
+    return r;
+  }
+  const SpectrumResult s = error_system_spectrum(d, sc.spectrum_options);
+  r.json["N"] = s.N;
+  r.json["discretisation"] = to_string(s.discretisation);
+  if (!s.ok) {
+    r.json["status"] = "failed";
+    r.json["message"] = s.message;
+    r.exit_code = kExitNumericalFailure;
+    return r;
+  }
+  r.json["status"] = "success";
+  const auto ev = slowest_modes(s.eigenvalues, modes);
+  const auto target = slowest_modes(target_spectrum(sc.plant.a, sc.plant.b, sc.observer.cbar, sc.plant.l, modes + 2), modes);
+  r.json["eigenvalues"] = complex_list(ev);
+  r.json["target"] = complex_list(target);
+  r.json["spectral_abscissa"] = s.spectral_abscissa;
+  r.json["predicted_decay_rate"] = d.predicted_decay_rate;
+  r.json["wall_time_s"] = s.wall_time_s + d.wall_time_s;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", to_string(s.discretisation).c_str(), s.N,
+                s.spectral_abscissa);
+  r.text += buf;
+  r.text += "      eigenvalue                        target\n";
+  for (std::size_t k = 0; k < ev.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "  %12.6f %+12.6fi     %12.6f %+12.6fi\n", ev[k].real(), ev[k].imag(),
+                  k < target.size() ? target[k].real() : NAN, k < target.size() ? target[k].imag() : NAN);
+    r.text += buf;
+  }
+  return r;
+}
+
+}  // namespace hyperarm::cli
