@@ -24,7 +24,7 @@ if(HYPERARM_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SuiteSparse REQUIRED COMPONENTS UMFPACK CHOLMOD SPQR)
+find_package(SuiteSparse REQUIRED COMPONENTS UMFPACK CHOLMOD SPQR KLU)
 
 add_subdirectory(lib)
 

@@ -4,8 +4,9 @@
 #
 #   SuiteSparse::Config  SuiteSparse::AMD  SuiteSparse::COLAMD  SuiteSparse::CAMD
 #   SuiteSparse::CCOLAMD SuiteSparse::CHOLMOD SuiteSparse::UMFPACK SuiteSparse::SPQR
+#   SuiteSparse::BTF SuiteSparse::KLU
 #
-# Components: UMFPACK, CHOLMOD, SPQR (each pulls in what it links against).
+# Components: UMFPACK, CHOLMOD, SPQR, KLU (each pulls in what it links against).
 # Result variables: SuiteSparse_FOUND, SuiteSparse_INCLUDE_DIR, SuiteSparse_<C>_FOUND.
 
 include(FindPackageHandleStandardArgs)
@@ -53,6 +54,8 @@ _hyperarm_ss_lib(UMFPACK umfpack umfpack.h
   "SuiteSparse::CHOLMOD;SuiteSparse::AMD;SuiteSparse::Config;${_ss_blas}")
 _hyperarm_ss_lib(SPQR spqr SuiteSparseQR.hpp
   "SuiteSparse::CHOLMOD;SuiteSparse::Config;${_ss_blas}")
+_hyperarm_ss_lib(BTF btf btf.h "SuiteSparse::Config")
+_hyperarm_ss_lib(KLU klu klu.h "SuiteSparse::BTF;SuiteSparse::AMD;SuiteSparse::COLAMD;SuiteSparse::Config")
 
 # Pull in the parts a requested component depends on.
 set(_ss_required ${SuiteSparse_FIND_COMPONENTS})

@@ -10,6 +10,8 @@ add_library(hyperarm
   src/fredholm.cpp
   src/observer.cpp
   src/spectrum.cpp
+  src/integrate.cpp
+  src/closed_loop.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 target_compile_features(hyperarm PUBLIC cxx_std_20)
@@ -18,6 +20,6 @@ target_include_directories(hyperarm PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hyperarm
   PUBLIC Eigen3::Eigen
-  PRIVATE SuiteSparse::UMFPACK SuiteSparse::SPQR SuiteSparse::CHOLMOD)
+  PRIVATE SuiteSparse::UMFPACK SuiteSparse::SPQR SuiteSparse::CHOLMOD SuiteSparse::KLU)
 target_compile_options(hyperarm PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(hyperarm PROPERTIES POSITION_INDEPENDENT_CODE ON)

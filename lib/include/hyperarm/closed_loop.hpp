@@ -1,0 +1,192 @@
+// hyperarm/closed_loop.hpp — plant + observer + control law of one segment as one linear operator,
+// its spectrum, and its simulation in time (MATH.md §1, §2, §6).
+//
+// Semi-discretisation: second-order finite differences on s_j = j h, h = l/N, ghost nodes for the
+// boundary conditions. State x = [q, q^, q_t, q^_t] (4(N+1) values). The sensors y = (q(0), q(l))
+// are the only link from plant to observer and controller (unless the law is full-state):
+//
+//   x' = M_open x + B_y y + B_tau tau,     y = C x + noise,     tau = K_x x + K_y y + tau_0
+//
+// With continuous sensing and no saturation the loop is linear, x' = M x + f, and the implicit
+// scheme factors I - dt/2 M once (SuiteSparse KLU). The dense parts (injection gains: two dense
+// columns; the control functional: a dense row) are kept inside the sparse matrix rather than
+// applied as a low-rank update: they add only O(N) nonzeros, the fill-reducing ordering keeps the
+// factors O(N), and one factorisation then serves every step with no extra solves (measured:
+// README), so a step costs O(N).
+// With a sampling period or saturation the inputs are held over each step (zero-order hold) and
+// only plant + observer are implicit.
+//
+//   hyperarm::SegmentSpec spec;                     // plant, observer target, controller, reference, ...
+//   hyperarm::ClosedLoop loop(spec);
+//   auto sim = hyperarm::simulate(loop, {.t_end = 10.0, .dt = 0.01});
+//   auto spec = hyperarm::closed_loop_spectrum(loop);
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <complex>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hyperarm/integrate.hpp"
+#include "hyperarm/kernels.hpp"
+#include "hyperarm/observer.hpp"
+#include "hyperarm/spectrum.hpp"
+
+namespace hyperarm {
+
+enum class ControllerType {
+  none,             // tau = 0
+  paper,            // (4.14): tau = -(1/d) k01 (y_l - q^d(l))  (static feedback of the measured tip)
+  state_feedback,   // backstepping with kernel kappa on the true state (the ideal reference)
+  output_feedback,  // the same law on the observer state (the realistic one)
+};
+std::string to_string(ControllerType t);
+ControllerType parse_controller_type(const std::string& s);  // throws std::invalid_argument
+
+struct ControllerSpec {
+  ControllerType type = ControllerType::output_feedback;
+  double cbar = -4.0;    // controller target reaction cbar_c (finite)
+  double damping = 0.0;  // boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
+  void validate(const std::string& prefix = "controller") const;
+};
+
+struct ReferenceSpec {
+  bool active = false;                     // regulate to 0 when false
+  double tip_angle = 0.0;                  // desired q^d(l)
+  std::function<double(double)> curve;     // optional desired curve q^d(s): projected through its tip
+};
+
+struct SensorSpec {
+  double noise = 0.0;          // standard deviation of additive Gaussian noise on y0, yl (>= 0)
+  double sample_period = 0.0;  // 0 = continuous; else zero-order hold of y and tau (>= 0)
+  unsigned seed = 1;           // noise seed (reproducible)
+};
+
+struct SegmentSpec {
+  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  ObserverTarget observer{};
+  ObserverDesignOptions observer_options{};
+  ControllerSpec controller{};
+  ReferenceSpec reference{};
+  SensorSpec sensors{};
+  double tau_max = std::numeric_limits<double>::infinity();  // actuator saturation |tau| <= tau_max (> 0)
+  std::function<double(double)> initial_shape;  // q(0, s); empty = 0
+  std::function<double(double)> initial_guess;  // q^(0, s); empty = 0
+  int N = 128;                                  // intervals, >= 4
+  double viscosity = 0.0;                       // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
+  // Throws std::invalid_argument naming the field: an unstable target (b >= 0, observer.cbar >= 0 or
+  // controller.cbar >= 0 with a feedback law), tau_max <= 0, negative noise, ...
+  void validate() const;
+};
+
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const SegmentSpec& spec);
+
+  [[nodiscard]] bool ok() const { return ok_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
+  [[nodiscard]] const SegmentSpec& spec() const { return spec_; }
+  [[nodiscard]] const ObserverDesign& observer() const { return observer_; }
+  [[nodiscard]] const TriangleKernel& controller_kernel() const { return kappa_; }
+  [[nodiscard]] int nodes() const { return spec_.N + 1; }
+  [[nodiscard]] int size() const { return 4 * (spec_.N + 1); }
+  [[nodiscard]] const std::vector<double>& grid() const { return s_; }
+  [[nodiscard]] const std::vector<double>& weights() const { return w_; }  // trapezoid weights
+
+  // Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
+  [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
+  [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }
+  // Plant + observer with y and tau as inputs.
+  [[nodiscard]] const SparseMatrix& open_matrix() const { return Mopen_; }
+  [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }     // size x 2
+  [[nodiscard]] const Eigen::VectorXd& input_tau() const { return Btau_; }  // size
+  // The law: tau = K_x x + K_y y + tau_0.
+  [[nodiscard]] const Eigen::RowVectorXd& law_x() const { return Kx_; }
+  [[nodiscard]] const Eigen::RowVector2d& law_y() const { return Ky_; }
+  [[nodiscard]] double law_offset() const { return tau0_; }
+
+  // Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
+  [[nodiscard]] const Eigen::VectorXd& reference() const { return qr_; }
+  [[nodiscard]] double reference_torque() const { return tau_r_; }
+  [[nodiscard]] double projection_error() const { return projection_error_; }
+  [[nodiscard]] Eigen::VectorXd initial_state() const;
+  // Trapezoid L2 norm of a nodal vector.
+  [[nodiscard]] double norm(const Eigen::Ref<const Eigen::VectorXd>& v) const;
+
+ private:
+  SegmentSpec spec_;
+  bool ok_ = false;
+  std::string message_;
+  ObserverDesign observer_;
+  TriangleKernel kappa_;
+  std::vector<double> s_, w_;
+  SparseMatrix M_, Mopen_;
+  Eigen::VectorXd f_, Btau_, qr_;
+  Eigen::MatrixXd By_;
+  Eigen::RowVectorXd Kx_;
+  Eigen::RowVector2d Ky_{0.0, 0.0};
+  double tau0_ = 0.0, tau_r_ = 0.0, projection_error_ = 0.0;
+};
+
+// Eigenvalues of the linear closed loop M (dense, Eigen), slowest first.
+SpectrumResult closed_loop_spectrum(const ClosedLoop& loop);
+// Target of the closed loop: observer target (b, observer.cbar) united with the controller target
+// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
+std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
+
+struct SimulationOptions {
+  double t_end = 10.0;                       // > 0
+  double dt = 0.01;                          // > 0
+  TimeScheme scheme = TimeScheme::crank_nicolson;
+  double output_interval = 0.05;             // time series spacing (>= dt; rounded to steps)
+  std::vector<double> shape_times;           // times at which the profile q(t, .) is stored
+  void validate() const;
+};
+
+struct TimeSample {
+  double t = 0, q0 = 0, ql = 0, qh0 = 0, qhl = 0, tau = 0, observer_error = 0, tracking_error = 0;
+};
+
+struct SimulationResult {
+  bool ok = false;
+  std::string message;
+  std::vector<TimeSample> series;
+  std::vector<std::pair<double, std::vector<double>>> shapes;  // (t, q(t, s_j))
+  double settling_time = 0;         // last time |q(l) - q^r(l)| exceeds 2 % of its largest value
+  double overshoot = 0;             // max excursion beyond the reference, relative to the initial tip error
+  double final_error = 0;           // ||q - q^r|| at t_end
+  double ise = 0;                   // int ||q - q^r||^2 dt
+  double max_abs_tau = 0;
+  double observer_decay_rate = 0;   // -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
+  double predicted_decay_rate = 0;  // of the observer target
+  long long steps = 0;
+  double wall_time_s = 0;
+};
+
+SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& options);
+
+// The plant alone on the same discretisation, under a prescribed torque tau(t) and a distributed
+// source S(t, s) (q_tt = a q_ss + b q_t + c q + S): the path the manufactured-solution studies and
+// the energy test take. Returns q and q_t at t_end at the nodes s_j = j l / N (and, when energy is
+// not null, the discrete energy 1/2 v'Wv - 1/2 q'W(a L + c)q after every step, W trapezoid weights).
+struct PlantRun {
+  std::vector<double> q, v;
+  std::vector<double> energy;
+  double dt = 0.0;
+  long long steps = 0;
+};
+PlantRun simulate_plant(const PlantCoefficients& plant, int N, double t_end, double dt,
+                        const std::function<double(double)>& q0, const std::function<double(double)>& v0,
+                        const std::function<double(double)>& torque,
+                        const std::function<double(double, double)>& source, bool record_energy = false,
+                        TimeScheme scheme = TimeScheme::crank_nicolson);
+
+// Backbone of an arm of segments in series (MATH.md §1): theta_i(s) = sum_{j<i} q_j(l) + q_i(s),
+// r(S) = int (cos theta, sin theta) dS (trapezoid). profiles[i] = q_i at nodes s_j = j l_i / N_i.
+std::vector<std::pair<double, double>> backbone(const std::vector<std::vector<double>>& profiles,
+                                                const std::vector<double>& lengths);
+
+}  // namespace hyperarm

@@ -1,0 +1,230 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/convergence.hpp"
+
+using namespace hyperarm;
+
+namespace {
+// Manufactured plant solution with q_s(t,0) = 0: q* = e^{-0.3t} cos(2t)(1 + 0.5 cos(1.3 s)) + sin(t) s^2/(2l)
+struct Manufactured {
+  PlantCoefficients p{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};
+  double q(double t, double s) const {
+    return std::exp(-0.3 * t) * std::cos(2 * t) * (1 + 0.5 * std::cos(1.3 * s)) + std::sin(t) * s * s / (2 * p.l);
+  }
+  double qt(double t, double s) const {
+    const double e = std::exp(-0.3 * t);
+    return e * (-0.3 * std::cos(2 * t) - 2 * std::sin(2 * t)) * (1 + 0.5 * std::cos(1.3 * s)) + std::cos(t) * s * s / (2 * p.l);
+  }
+  double qtt(double t, double s) const {
+    const double e = std::exp(-0.3 * t);
+    const double tt = e * ((0.09 - 4) * std::cos(2 * t) + 1.2 * std::sin(2 * t));
+    return tt * (1 + 0.5 * std::cos(1.3 * s)) - std::sin(t) * s * s / (2 * p.l);
+  }
+  double qss(double t, double s) const {
+    return std::exp(-0.3 * t) * std::cos(2 * t) * (-0.5 * 1.69 * std::cos(1.3 * s)) + std::sin(t) / p.l;
+  }
+  double qs(double t, double s) const {
+    return std::exp(-0.3 * t) * std::cos(2 * t) * (-0.65 * std::sin(1.3 * s)) + std::sin(t) * s / p.l;
+  }
+  double source(double t, double s) const { return qtt(t, s) - p.a * qss(t, s) - p.b * qt(t, s) - p.c * q(t, s); }
+  double torque(double t) const { return qs(t, p.l) / p.d; }
+};
+
+double run_error(const Manufactured& m, int N, double dt, double T) {
+  auto run = simulate_plant(
+      m.p, N, T, dt, [&](double s) { return m.q(0, s); }, [&](double s) { return m.qt(0, s); },
+      [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); });
+  double e = 0;
+  for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.q(T, j * m.p.l / N)));
+  return e;
+}
+
+SegmentSpec base() {
+  SegmentSpec sp;
+  sp.N = 64;
+  sp.initial_shape = [](double s) { return 0.2 * std::cos(1.3 * s) + 0.1; };
+  return sp;
+}
+}  // namespace
+
+TEST(ClosedLoop, PlantSecondOrderInSpace) {
+  Manufactured m;
+  ConvergenceStudy st("space");
+  for (int N : {16, 32, 64}) st.add(m.p.l / N, N, run_error(m, N, 1e-4, 1.0));
+  for (double o : st.observed_orders()) EXPECT_GE(o, 1.9) << st.table();
+}
+
+TEST(ClosedLoop, PlantSecondOrderInTime) {
+  Manufactured m;
+  ConvergenceStudy st("time");
+  const double ref_space = run_error(m, 256, 1e-4, 1.0);  // spatial error floor at N = 256
+  for (double dt : {0.04, 0.02, 0.01}) st.add(dt, 0, run_error(m, 256, dt, 1.0));
+  EXPECT_LT(ref_space, st.rows().back().error / 10) << "spatial error must not mask the temporal one";
+  for (double o : st.observed_orders()) EXPECT_GE(o, 1.9) << st.table();
+}
+
+TEST(ClosedLoop, CrankNicolsonConservesDiscreteEnergy) {
+  PlantCoefficients p{.a = 2.0, .b = 0.0, .c = -1.5, .d = 1.0, .l = 1.0};
+  auto run = simulate_plant(
+      p, 64, 2.0, 0.01, [](double s) { return std::cos(std::numbers::pi * s) + 0.3 * s * s * (1.5 - s); }, nullptr,
+      nullptr, nullptr, true);
+  const double e0 = run.energy.front();
+  double worst = 0.0;
+  for (std::size_t k = 1; k < run.energy.size(); ++k) worst = std::max(worst, std::abs(run.energy[k] - run.energy[k - 1]) / e0);
+  EXPECT_LE(worst, 1e-13);
+  EXPECT_LE(std::abs(run.energy.back() - e0) / e0, 1e-11);
+}
+
+TEST(ClosedLoop, OutputFeedbackSpectrumIsTheUnionOfTargets) {
+  struct P {
+    PlantCoefficients plant;
+    ObserverTarget obs;
+    double cbar_c;
+  };
+  for (const P& c : std::vector<P>{{{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0}, -4.0},
+                                   {{.a = 1.7, .b = -0.3, .c = 1.0, .d = 0.5, .l = 1.4}, {.cbar = -1.0, .theta = 0.3, .C0 = 0.2, .C1 = -0.1}, -2.5},
+                                   {{.a = 0.8, .b = -0.8, .c = -0.5, .d = 2.0, .l = 0.9}, {.cbar = -3.0, .theta = 0.8}, -1.5}}) {
+    for (auto type : {ControllerType::output_feedback, ControllerType::state_feedback}) {
+      SegmentSpec sp = base();
+      sp.plant = c.plant;
+      sp.observer = c.obs;
+      sp.controller = {.type = type, .cbar = c.cbar_c};
+      sp.N = 100;
+      ClosedLoop loop(sp);
+      ASSERT_TRUE(loop.ok()) << loop.message();
+      auto s = closed_loop_spectrum(loop);
+      const auto got = slowest_modes(s.eigenvalues, 8);
+      const auto want = slowest_modes(closed_loop_target(sp, 30), 8);
+      for (int k = 0; k < 8; ++k) EXPECT_LE(std::abs(got[k] - want[k]) / std::abs(want[k]), 1e-3) << k;
+      EXPECT_NEAR(s.spectral_abscissa, c.plant.b / 2, 1e-8);
+    }
+  }
+}
+
+TEST(ClosedLoop, PaperLawDoesNotStabilise) {
+  // Erratum E5: a = 1, b = -0.5, l = 1, c = 2, cbar = -4: closed-loop abscissa +0.79.
+  SegmentSpec sp = base();
+  sp.plant = {.a = 1.0, .b = -0.5, .c = 2.0, .d = 1.0, .l = 1.0};
+  sp.observer = {.cbar = -4.0};
+  sp.controller.type = ControllerType::paper;
+  sp.N = 100;
+  auto s = closed_loop_spectrum(ClosedLoop(sp));
+  EXPECT_GT(s.spectral_abscissa, 0.7);
+  EXPECT_LT(s.spectral_abscissa, 0.9);
+  sp.controller.type = ControllerType::output_feedback;
+  EXPECT_LT(closed_loop_spectrum(ClosedLoop(sp)).spectral_abscissa, 0.0);
+}
+
+TEST(ClosedLoop, ObserverErrorDecaysAtTheTargetRate) {
+  SegmentSpec sp = base();
+  auto sim = simulate(ClosedLoop(sp), {.t_end = 40.0, .dt = 0.01});
+  ASSERT_TRUE(sim.ok) << sim.message;
+  EXPECT_NEAR(sim.observer_decay_rate, sim.predicted_decay_rate, 0.05 * sim.predicted_decay_rate);
+  EXPECT_NEAR(sim.predicted_decay_rate, 0.25, 1e-15);
+  EXPECT_LT(sim.final_error, 1e-3 * sim.series.front().tracking_error);
+}
+
+TEST(ClosedLoop, TracksAReachableReference) {
+  SegmentSpec sp = base();
+  sp.initial_shape = nullptr;
+  sp.reference.active = true;
+  sp.reference.curve = [](double s) { return 0.3 * s; };  // not reachable: projected through q^d(l) = 0.3
+  ClosedLoop loop(sp);
+  ASSERT_TRUE(loop.ok()) << loop.message();
+  EXPECT_GT(loop.projection_error(), 0.01);
+  EXPECT_NEAR(loop.reference()(sp.N), 0.3, 1e-14);
+  auto sim = simulate(loop, {.t_end = 40.0, .dt = 0.01});
+  EXPECT_LT(std::abs(sim.series.back().ql - 0.3), 2e-3);
+  EXPECT_LT(sim.final_error, 2e-3);
+  EXPECT_GT(sim.settling_time, 0.0);
+  EXPECT_LT(sim.settling_time, 40.0);
+}
+
+TEST(ClosedLoop, NoiseSamplingAndSaturation) {
+  SegmentSpec sp = base();
+  sp.sensors = {.noise = 1e-3, .sample_period = 0.02, .seed = 7};
+  sp.tau_max = 1.2;  // the unsaturated law asks for 1.78 at the start
+  auto a = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
+  auto b = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
+  ASSERT_TRUE(a.ok) << a.message;
+  EXPECT_LE(a.max_abs_tau, 1.2 + 1e-15);
+  EXPECT_GE(a.max_abs_tau, 1.2 - 1e-15);  // saturation was active
+  EXPECT_EQ(a.series.back().ql, b.series.back().ql);  // same seed, same run
+  EXPECT_LT(a.final_error, 0.1 * a.series.front().tracking_error);
+  sp.sensors.seed = 8;
+  EXPECT_NE(simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01}).series.back().ql, a.series.back().ql);
+  // The physics of saturation: with |tau| <= 0.5 this unstable segment (c = 3) cannot be held.
+  sp.tau_max = 0.5;
+  EXPECT_GT(simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01}).final_error, 1.0);
+}
+
+TEST(ClosedLoop, ImplicitSchemeTakesPhysicalStepsExplicitRefuses) {
+  // Physical coefficients: a = EI / I_rho ~ 1e6 (wave speed 1 km/s on a 1 m segment).
+  SegmentSpec sp = base();
+  sp.plant = PlantCoefficients::from_physical({.EI = 50.0, .I_rho = 5e-5, .b1 = 5e-5, .c1 = -1.0e-4, .l = 1.0});
+  sp.observer.cbar = -2e6;
+  sp.controller.cbar = -4e6;
+  ClosedLoop loop(sp);
+  ASSERT_TRUE(loop.ok()) << loop.message();
+  auto sim = simulate(loop, {.t_end = 0.05, .dt = 1e-4});
+  ASSERT_TRUE(sim.ok) << sim.message;
+  EXPECT_TRUE(std::isfinite(sim.final_error));
+  EXPECT_LT(sim.final_error, sim.series.front().tracking_error);
+  try {
+    (void)simulate(loop, {.t_end = 0.05, .dt = 1e-4, .scheme = TimeScheme::rk4});
+    FAIL() << "RK4 must refuse a step above its limit";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the explicit (RK4) stability limit"), std::string::npos) << e.what();
+  }
+  // Below the limit RK4 agrees with Crank–Nicolson.
+  SegmentSpec slow = base();
+  ClosedLoop l2(slow);
+  const double lim = rk4_step_limit(l2.matrix());
+  auto r = simulate(l2, {.t_end = 1.0, .dt = 0.5 * lim, .scheme = TimeScheme::rk4});
+  auto c = simulate(l2, {.t_end = 1.0, .dt = 1e-4});  // fine-step Crank–Nicolson reference
+  EXPECT_NEAR(r.series.back().ql, c.series.back().ql, 1e-6);
+}
+
+TEST(ClosedLoop, BackboneOfAStraightAndABentArm) {
+  auto straight = backbone({std::vector<double>(11, 0.0), std::vector<double>(11, 0.0)}, {1.0, 0.5});
+  EXPECT_NEAR(straight.back().first, 1.5, 1e-15);
+  EXPECT_NEAR(straight.back().second, 0.0, 1e-15);
+  // Constant curvature: q(s) = k s -> a circular arc of radius 1/k.
+  const int N = 400;
+  const double k = 1.0;
+  std::vector<double> q(N + 1);
+  for (int j = 0; j <= N; ++j) q[j] = k * j / double(N);
+  auto arc = backbone({q}, {1.0});
+  EXPECT_NEAR(arc.back().first, std::sin(1.0), 1e-5);
+  EXPECT_NEAR(arc.back().second, 1.0 - std::cos(1.0), 1e-5);
+}
+
+TEST(ClosedLoop, BadInputNamesTheField) {
+  auto expect_msg = [](SegmentSpec sp, const std::string& needle) {
+    try {
+      ClosedLoop l(sp);
+      FAIL() << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  SegmentSpec sp = base();
+  sp.tau_max = 0.0;
+  expect_msg(sp, "actuator.tau_max must be > 0");
+  sp = base();
+  sp.sensors.noise = -1.0;
+  expect_msg(sp, "sensors.noise must be >= 0");
+  sp = base();
+  sp.observer.cbar = 0.5;
+  expect_msg(sp, "observer.cbar must be < 0");
+  sp = base();
+  sp.plant.b = 0.0;
+  expect_msg(sp, "plant.b must be < 0");
+  EXPECT_THROW(parse_controller_type("pid"), std::invalid_argument);
+  ClosedLoop ok(base());
+  EXPECT_THROW((void)simulate(ok, {.t_end = 0.0}), std::invalid_argument);
+}
