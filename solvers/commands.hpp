@@ -39,3 +39,8 @@ CommandResult run_gains(const Scenario& sc, int samples);
 // `hyperarm spectrum --system error`: eigenvalues of the semi-discrete error system vs the target.
 CommandResult run_spectrum(const Scenario& sc, const std::string& system, int modes);
 }  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
+// `hyperarm simulate --out DIR`: closed-loop run; DIR/timeseries.csv, shapes.csv, summary.json.
+CommandResult run_simulate(const Scenario& sc, const std::string& out_dir);
+}  // namespace hyperarm::cli

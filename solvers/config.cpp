@@ -11,7 +11,7 @@
 namespace hyperarm::cli {
 namespace {
 
-enum class Kind { number, integer, text };
+enum class Kind { number, integer, text, list };
 
 struct KeySpec {
   std::string key;
@@ -43,6 +43,25 @@ const std::vector<KeySpec>& registry() {
       {"gains.nodes", Kind::integer, "Fredholm nodes n, in [2, 2000]"},
       {"spectrum.N", Kind::integer, "intervals (finite_difference) or degree (collocation), in [4, 4000]"},
       {"spectrum.discretisation", Kind::text, "finite_difference | collocation"},
+      {"controller.type", Kind::text, "none | paper | state_feedback | output_feedback"},
+      {"controller.damping", Kind::number, "boundary damper c_d of the controller target, >= 0"},
+      {"reference.tip_angle", Kind::number, "desired tip angle q^d(l) (activates tracking)"},
+      {"reference.curve", Kind::list, "desired curve q^d(s) = sum_k c_k s^k, coefficients [c0, c1, ...] (projected)"},
+      {"sensors.noise", Kind::number, "std of additive sensor noise, >= 0"},
+      {"sensors.sample_period", Kind::number, "sampling period (0 = continuous), >= 0"},
+      {"sensors.seed", Kind::integer, "noise seed, >= 0"},
+      {"actuator.tau_max", Kind::number, "torque limit |tau| <= tau_max, > 0 (absent = none)"},
+      {"initial.offset", Kind::number, "initial shape q(0,s) = offset + bend (s/l)^2"},
+      {"initial.bend", Kind::number, "initial shape q(0,s) = offset + bend (s/l)^2"},
+      {"initial.guess", Kind::number, "initial observer state q^(0,s) = guess"},
+      {"simulation.t_end", Kind::number, "simulated time, > 0"},
+      {"simulation.dt", Kind::number, "time step, > 0"},
+      {"simulation.N", Kind::integer, "spatial intervals, in [4, 100000]"},
+      {"simulation.scheme", Kind::text, "crank_nicolson | rk4"},
+      {"simulation.output_interval", Kind::number, "time-series spacing, > 0"},
+      {"simulation.viscosity", Kind::number, "numerical viscosity eta, >= 0"},
+      {"simulation.shape_times", Kind::list, "times at which shapes.csv records the backbone"},
+      {"simulation.segments", Kind::integer, "number of identical segments in the arm, in [1, 100]"},
   };
   return keys;
 }
@@ -56,6 +75,13 @@ const KeySpec* find_key(const std::string& k) {
 std::string describe_source(const std::string& src) { return src.empty() ? "" : " (" + src + ")"; }
 
 ConfigValue check_type(const KeySpec& spec, const ConfigValue& v, const std::string& src) {
+  if (spec.kind == Kind::list) {
+    if (!std::holds_alternative<std::vector<double>>(v))
+      throw ConfigError(spec.key + " must be a list of numbers (" + spec.help + ")" + describe_source(src));
+    for (double d : std::get<std::vector<double>>(v))
+      if (!std::isfinite(d)) throw ConfigError(spec.key + " entries must be finite" + describe_source(src));
+    return v;
+  }
   if (spec.kind == Kind::text) {
     if (!std::holds_alternative<std::string>(v))
       throw ConfigError(spec.key + " must be a string (" + spec.help + ")" + describe_source(src));
@@ -81,7 +107,16 @@ void flatten(const toml::table& t, const std::string& prefix, std::map<std::stri
     const KeySpec* spec = find_key(key);
     if (!spec) throw ConfigError("unknown config key '" + key + "'" + describe_source(src));
     ConfigValue v;
-    if (auto d = node.value<double>(); d && (node.is_floating_point() || node.is_integer())) v = *d;
+    if (const auto* arr = node.as_array()) {
+      std::vector<double> xs;
+      for (const auto& el : *arr) {
+        auto d = el.value<double>();
+        if (!d || !(el.is_floating_point() || el.is_integer()))
+          throw ConfigError(key + " must be a list of numbers (" + spec->help + ")" + describe_source(src));
+        xs.push_back(*d);
+      }
+      v = xs;
+    } else if (auto d = node.value<double>(); d && (node.is_floating_point() || node.is_integer())) v = *d;
     else if (auto s = node.value<std::string>(); s && node.is_string()) v = *s;
     else throw ConfigError(key + " has an unsupported type (" + spec->help + ")" + describe_source(src));
     out[key] = check_type(*spec, v, src);
@@ -148,7 +183,22 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     if (!spec) throw ConfigError("unknown config key '" + key + "' (--set " + s + ")");
     const std::string text = s.substr(eq + 1);
     if (text.empty()) throw ConfigError(key + " needs a value (--set " + s + ")");
-    ConfigValue v = spec->kind == Kind::text ? ConfigValue(text) : parse_set_value(text);
+    ConfigValue v;
+    if (spec->kind == Kind::text) v = text;
+    else if (spec->kind == Kind::list) {
+      std::vector<double> xs;
+      std::string t = text;
+      if (!t.empty() && t.front() == '[') t.erase(0, 1);
+      if (!t.empty() && t.back() == ']') t.pop_back();
+      std::stringstream ss(t);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        const ConfigValue x = parse_set_value(item);
+        if (!std::holds_alternative<double>(x)) throw ConfigError(key + " must be a list of numbers (--set " + s + ")");
+        xs.push_back(std::get<double>(x));
+      }
+      v = xs;
+    } else v = parse_set_value(text);
     values[key] = check_type(*spec, v, "--set " + s);
     if (key == "plant.EI" || key == "plant.I_rho" || key == "plant.b1" || key == "plant.c1") {
       for (const char* k : {"plant.a", "plant.b", "plant.c", "plant.d"}) values.erase(k);
@@ -227,6 +277,59 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const double sn = num("spectrum.N", sc.spectrum_options.N);
     if (sn < 4 || sn > 4000) throw ConfigError("spectrum.N must be in [4, 4000], got " + std::to_string(sn));
     sc.spectrum_options.N = static_cast<int>(sn);
+
+    // Closed loop.
+    SegmentSpec& seg = sc.segment;
+    seg.plant = sc.plant;
+    seg.observer = sc.observer;
+    seg.observer_options = sc.observer_options;
+    seg.controller.type =
+        wrap("controller.type", [&] { return parse_controller_type(text("controller.type", "output_feedback")); });
+    seg.controller.cbar = sc.controller_cbar;
+    seg.controller.damping = num("controller.damping", 0.0);
+    if (values.count("reference.tip_angle") && values.count("reference.curve"))
+      throw ConfigError("reference: give reference.tip_angle or reference.curve, not both");
+    if (values.count("reference.tip_angle")) {
+      seg.reference.active = true;
+      seg.reference.tip_angle = num("reference.tip_angle", 0.0);
+    }
+    if (auto it = values.find("reference.curve"); it != values.end()) {
+      const auto c = std::get<std::vector<double>>(it->second);
+      if (c.empty()) throw ConfigError("reference.curve must list at least one coefficient");
+      seg.reference.active = true;
+      seg.reference.curve = [c](double s) {
+        double v = 0.0;
+        for (std::size_t k = c.size(); k-- > 0;) v = v * s + c[k];
+        return v;
+      };
+    }
+    seg.sensors.noise = num("sensors.noise", 0.0);
+    seg.sensors.sample_period = num("sensors.sample_period", 0.0);
+    const double seed = num("sensors.seed", 1.0);
+    if (seed < 0 || seed > 4294967295.0) throw ConfigError("sensors.seed must be in [0, 2^32 - 1]");
+    seg.sensors.seed = static_cast<unsigned>(seed);
+    if (values.count("actuator.tau_max")) seg.tau_max = num("actuator.tau_max", 0.0);
+    const double off = num("initial.offset", 0.1), bend = num("initial.bend", 0.2), guess = num("initial.guess", 0.0);
+    const double l = sc.plant.l;
+    seg.initial_shape = [off, bend, l](double s) { return off + bend * (s / l) * (s / l); };
+    seg.initial_guess = [guess](double) { return guess; };
+    const double simN = num("simulation.N", 128);
+    if (simN < 4 || simN > 100000) throw ConfigError("simulation.N must be in [4, 100000], got " + std::to_string(simN));
+    seg.N = static_cast<int>(simN);
+    seg.viscosity = num("simulation.viscosity", 0.0);
+    sc.simulation.t_end = num("simulation.t_end", 30.0);
+    sc.simulation.dt = num("simulation.dt", 0.01);
+    sc.simulation.output_interval = num("simulation.output_interval", 0.05);
+    sc.simulation.scheme = wrap("simulation.scheme", [&] { return parse_time_scheme(text("simulation.scheme", "crank_nicolson")); });
+    if (auto it = values.find("simulation.shape_times"); it != values.end())
+      sc.simulation.shape_times = std::get<std::vector<double>>(it->second);
+    else
+      sc.simulation.shape_times = {0.0, 0.5 * sc.simulation.t_end, sc.simulation.t_end};
+    const double segs = num("simulation.segments", 1);
+    if (segs < 1 || segs > 100) throw ConfigError("simulation.segments must be in [1, 100], got " + std::to_string(segs));
+    sc.segments = static_cast<int>(segs);
+    // The closed loop and the run are validated where they are used (ClosedLoop, simulate):
+    // c̄ = 0 is refused there but must still run for `gains` (with a warning).
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }

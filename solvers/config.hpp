@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "hyperarm/closed_loop.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
@@ -24,7 +25,7 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-using ConfigValue = std::variant<double, std::string>;
+using ConfigValue = std::variant<double, std::string, std::vector<double>>;
 
 struct Scenario {
   PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
@@ -33,6 +34,10 @@ struct Scenario {
   GoursatOptions kernel_options{};
   ObserverDesignOptions observer_options{};  // variant, Fredholm rule and nodes
   SpectrumOptions spectrum_options{};
+  // Closed loop (hyperarm simulate, spectrum --system closed_loop).
+  SegmentSpec segment{};
+  SimulationOptions simulation{};
+  int segments = 1;  // identical segments in series, each with its own plant, observer and law
   // Every key with its final value, for the record in outputs.
   std::map<std::string, ConfigValue> resolved;
 };

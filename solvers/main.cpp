@@ -4,6 +4,7 @@
 //   hyperarm kernel-system [CONFIG] [--set ...] [--variant paper|corrected] [--grids 16,32,...] [--json]
 //   hyperarm gains [CONFIG] [--set ...] [--samples M] [--json]
 //   hyperarm spectrum [CONFIG] [--set ...] [--system error] [--modes M] [--json]
+//   hyperarm simulate [CONFIG] [--set ...] --out DIR [--json]
 //   hyperarm keys                       list the configuration keys
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -55,9 +56,16 @@ int main(int argc, char** argv) {
   auto* spectrum = app.add_subcommand("spectrum", "Eigenvalues of the semi-discrete observer error system vs the target");
   spectrum->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")->check(CLI::ExistingFile);
   spectrum->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  spectrum->add_option("--system", system, "error (the observer error system)");
+  spectrum->add_option("--system", system, "error (observer error system) | closed_loop (plant + observer + law)");
   spectrum->add_option("--modes", modes, "Number of slowest eigenvalues to print (default 10)");
   spectrum->add_flag("--json", json, "Print the result as JSON");
+
+  std::string out_dir;
+  auto* simcmd = app.add_subcommand("simulate", "Simulate the closed loop (plant + observer + law) in time");
+  simcmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")->check(CLI::ExistingFile);
+  simcmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  simcmd->add_option("--out", out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")->required();
+  simcmd->add_flag("--json", json, "Print the summary as JSON");
 
   auto* keys = app.add_subcommand("keys", "List the configuration keys");
 
@@ -83,6 +91,7 @@ int main(int argc, char** argv) {
     else if (ksys->parsed()) r = run_kernel_system(sc, variant, grids);
     else if (gains->parsed()) r = run_gains(sc, samples);
     else if (spectrum->parsed()) r = run_spectrum(sc, system, modes);
+    else if (simcmd->parsed()) r = run_simulate(sc, out_dir);
     // The whole result is formed before anything is written: no half-written output.
     if (json) std::cout << r.json.dump(2) << std::endl;
     else std::cout << r.text << std::flush;

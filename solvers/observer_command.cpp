@@ -62,10 +62,49 @@ CommandResult run_gains(const Scenario& sc, int samples) {
 }
 
 CommandResult run_spectrum(const Scenario& sc, const std::string& system, int modes) {
-  if (system != "error")
-    throw ConfigError("--system must be 'error' (the observer error system), got '" + system + "'");
+  if (system != "error" && system != "closed_loop")
+    throw ConfigError("--system must be 'error' (observer error system) or 'closed_loop', got '" + system + "'");
   if (modes < 1 || modes > 10000) throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
   CommandResult r;
+  if (system == "closed_loop") {
+    // Plant + observer + law on the simulation grid (simulation.N), finite differences.
+    const ClosedLoop loop(sc.segment);
+    r.json["scenario"] = to_json(sc.resolved);
+    r.json["system"] = system;
+    r.json["controller"] = to_string(sc.segment.controller.type);
+    r.text = "hyperarm spectrum --system closed_loop: controller " + to_string(sc.segment.controller.type) + "\n";
+    if (!loop.ok()) {
+      r.json["status"] = "failed";
+      r.json["message"] = loop.message();
+      r.exit_code = kExitNumericalFailure;
+      return r;
+    }
+    const SpectrumResult s = closed_loop_spectrum(loop);
+    r.json["N"] = s.N;
+    r.json["discretisation"] = to_string(s.discretisation);
+    r.json["status"] = s.ok ? "success" : "failed";
+    if (!s.ok) {
+      r.json["message"] = s.message;
+      r.exit_code = kExitNumericalFailure;
+      return r;
+    }
+    const auto ev = slowest_modes(s.eigenvalues, modes);
+    const auto target = slowest_modes(closed_loop_target(sc.segment, modes + 2), modes);
+    r.json["eigenvalues"] = complex_list(ev);
+    r.json["target"] = complex_list(target);
+    r.json["spectral_abscissa"] = s.spectral_abscissa;
+    r.json["wall_time_s"] = s.wall_time_s;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  finite_difference, N = %d, spectral abscissa %.6g\n", s.N, s.spectral_abscissa);
+    r.text += buf;
+    r.text += "      eigenvalue                        target (observer and controller targets)\n";
+    for (std::size_t k = 0; k < ev.size(); ++k) {
+      std::snprintf(buf, sizeof buf, "  %12.6f %+12.6fi     %12.6f %+12.6fi\n", ev[k].real(), ev[k].imag(),
+                    k < target.size() ? target[k].real() : NAN, k < target.size() ? target[k].imag() : NAN);
+      r.text += buf;
+    }
+    return r;
+  }
   const ObserverDesign d = design_observer(sc.plant, sc.observer, sc.observer_options);
   r.json["scenario"] = to_json(sc.resolved);
   r.json["system"] = system;

@@ -193,3 +193,68 @@ TEST(Cli, SpectrumShowsTargetAndErratumE3) {
   EXPECT_NE(bad.err.find("--system must be"), std::string::npos);
   EXPECT_EQ(run("spectrum --set spectrum.N=2").code, 2);
 }
+
+TEST(Cli, SimulateWritesItsFilesAtomically) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_simout");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("simulate --json --out " + dir.string() +
+                 " --set simulation.t_end=20 --set simulation.N=64 --set reference.tip_angle=0.2 --set simulation.segments=2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"timeseries.csv", "shapes.csv", "summary.json"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temporary left behind: " << e.path();
+  auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  for (const char* k : {"settling_time", "overshoot", "final_error", "ise", "max_abs_tau", "observer_decay_rate",
+                        "predicted_decay_rate", "wall_time_s", "config"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["segments"], 2);
+  EXPECT_EQ(j["config"]["reference.tip_angle"], 0.2);
+  EXPECT_NEAR(j["predicted_decay_rate"].get<double>(), 0.25, 1e-12);
+  const std::string ts = slurp((dir / "timeseries.csv").string());
+  EXPECT_EQ(ts.substr(0, ts.find('\n')),
+            "t,q0_1,ql_1,qhat0_1,qhatl_1,tau_1,observer_error_1,tracking_error_1,q0_2,ql_2,qhat0_2,qhatl_2,tau_2,"
+            "observer_error_2,tracking_error_2");
+  const std::string sh = slurp((dir / "shapes.csv").string());
+  EXPECT_EQ(sh.substr(0, sh.find('\n')), "t,segment,S,x,y");
+  EXPECT_NE(sh.find("\n20,2,2,"), std::string::npos) << "backbone tip of segment 2 at t = 20";
+  // A bad input leaves the previous files untouched and writes nothing new.
+  const auto before = std::filesystem::last_write_time(dir / "summary.json");
+  CliRun bad = run("simulate --out " + dir.string() + " --set actuator.tau_max=0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(std::filesystem::last_write_time(dir / "summary.json"), before);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, SimulateBadInput) {
+  const std::string out = (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_bad")).string();
+  struct Bad {
+    std::string set, needle;
+  };
+  for (const Bad& b : std::vector<Bad>{
+           {"--set observer.cbar=1", "observer.cbar must be < 0"},
+           {"--set plant.b=0.1", "plant.b must be < 0"},
+           {"--set actuator.tau_max=0", "actuator.tau_max must be > 0"},
+           {"--set sensors.noise=-0.1", "sensors.noise must be >= 0"},
+           {"--set simulation.t_end=0", "simulation.t_end must be > 0"},
+           {"--set controller.type=pid", "controller.type must be one of"},
+           {"--set simulation.scheme=rk4 --set simulation.dt=0.01", "exceeds the explicit (RK4) stability limit"},
+       }) {
+    CliRun r = run("simulate --out " + out + " " + b.set);
+    EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
+    EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.set << "\nstderr: " << r.err;
+  }
+  EXPECT_NE(run("simulate").code, 0);  // --out is required
+  std::filesystem::remove_all(out);
+}
+
+TEST(Cli, ClosedLoopSpectrum) {
+  CliRun r = run("spectrum --json --system closed_loop --modes 6 --set simulation.N=64");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["spectral_abscissa"].get<double>(), -0.25, 1e-8);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(j["eigenvalues"][k][1].get<double>(), j["target"][k][1].get<double>(), 1e-3);
+  CliRun p = run("spectrum --json --system closed_loop --set simulation.N=64 --set controller.type=paper --set plant.c=2 "
+                 "--set observer.cbar=-4");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_GT(nlohmann::json::parse(p.out)["spectral_abscissa"].get<double>(), 0.7);
+}

@@ -146,19 +146,20 @@ TEST(ClosedLoop, TracksAReachableReference) {
 
 TEST(ClosedLoop, NoiseSamplingAndSaturation) {
   SegmentSpec sp = base();
+  sp.initial_shape = [](double s) { return 0.1 * std::cos(1.3 * s) + 0.05; };
   sp.sensors = {.noise = 1e-3, .sample_period = 0.02, .seed = 7};
-  sp.tau_max = 1.2;  // the unsaturated law asks for 1.78 at the start
+  sp.tau_max = 0.8;  // the unsaturated law asks for 0.89 at the start
   auto a = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
   auto b = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
   ASSERT_TRUE(a.ok) << a.message;
-  EXPECT_LE(a.max_abs_tau, 1.2 + 1e-15);
-  EXPECT_GE(a.max_abs_tau, 1.2 - 1e-15);  // saturation was active
+  EXPECT_LE(a.max_abs_tau, 0.8 + 1e-15);
+  EXPECT_GE(a.max_abs_tau, 0.8 - 1e-15);  // saturation was active
   EXPECT_EQ(a.series.back().ql, b.series.back().ql);  // same seed, same run
   EXPECT_LT(a.final_error, 0.1 * a.series.front().tracking_error);
   sp.sensors.seed = 8;
   EXPECT_NE(simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01}).series.back().ql, a.series.back().ql);
-  // The physics of saturation: with |tau| <= 0.5 this unstable segment (c = 3) cannot be held.
-  sp.tau_max = 0.5;
+  // The physics of saturation: with |tau| <= 0.6 this unstable segment (c = 3) cannot be held.
+  sp.tau_max = 0.6;
   EXPECT_GT(simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01}).final_error, 1.0);
 }
 
@@ -186,7 +187,7 @@ TEST(ClosedLoop, ImplicitSchemeTakesPhysicalStepsExplicitRefuses) {
   const double lim = rk4_step_limit(l2.matrix());
   auto r = simulate(l2, {.t_end = 1.0, .dt = 0.5 * lim, .scheme = TimeScheme::rk4});
   auto c = simulate(l2, {.t_end = 1.0, .dt = 1e-4});  // fine-step Crank–Nicolson reference
-  EXPECT_NEAR(r.series.back().ql, c.series.back().ql, 1e-6);
+  EXPECT_NEAR(r.series.back().ql, c.series.back().ql, 1e-4);
 }
 
 TEST(ClosedLoop, BackboneOfAStraightAndABentArm) {

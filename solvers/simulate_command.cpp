@@ -1,0 +1,167 @@
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "commands.hpp"
+
+namespace hyperarm::cli {
+namespace {
+
+// Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
+// leaves a half-written file under the final name.
+void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const auto final_path = dir / name;
+  const auto tmp = dir / ("." + name + ".tmp." + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw ConfigError("cannot write '" + tmp.string() + "'");
+    out << text;
+    out.flush();
+    if (!out) throw ConfigError("writing '" + tmp.string() + "' failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, final_path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw ConfigError("cannot rename '" + tmp.string() + "' to '" + final_path.string() + "': " + ec.message());
+  }
+}
+
+std::string fmt(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+}  // namespace
+
+CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
+  if (out_dir.empty()) throw ConfigError("--out DIR is required");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ClosedLoop> loops;
+  std::vector<SimulationResult> sims;
+  CommandResult r;
+  for (int i = 0; i < sc.segments; ++i) {
+    loops.emplace_back(sc.segment);
+    if (!loops.back().ok()) {
+      r.exit_code = kExitNumericalFailure;
+      r.json["status"] = "failed";
+      r.json["message"] = "segment " + std::to_string(i + 1) + ": " + loops.back().message();
+      r.text = "hyperarm simulate: FAILED: " + r.json["message"].get<std::string>() + "\n";
+      return r;
+    }
+    sims.push_back(simulate(loops.back(), sc.simulation));
+    if (!sims.back().ok) {
+      r.exit_code = kExitNumericalFailure;
+      r.json["status"] = "failed";
+      r.json["message"] = "segment " + std::to_string(i + 1) + ": " + sims.back().message;
+      r.text = "hyperarm simulate: FAILED: " + r.json["message"].get<std::string>() + "\n";
+      return r;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // timeseries.csv
+  std::ostringstream ts;
+  ts << "t";
+  for (int i = 1; i <= sc.segments; ++i)
+    ts << ",q0_" << i << ",ql_" << i << ",qhat0_" << i << ",qhatl_" << i << ",tau_" << i << ",observer_error_" << i
+       << ",tracking_error_" << i;
+  ts << "\n";
+  for (std::size_t k = 0; k < sims[0].series.size(); ++k) {
+    ts << fmt(sims[0].series[k].t);
+    for (const auto& s : sims) {
+      const TimeSample& x = s.series[k];
+      ts << ',' << fmt(x.q0) << ',' << fmt(x.ql) << ',' << fmt(x.qh0) << ',' << fmt(x.qhl) << ',' << fmt(x.tau) << ','
+         << fmt(x.observer_error) << ',' << fmt(x.tracking_error);
+    }
+    ts << "\n";
+  }
+  // shapes.csv: backbone of the whole arm at the chosen times.
+  std::ostringstream sh;
+  sh << "t,segment,S,x,y\n";
+  for (std::size_t m = 0; m < sims[0].shapes.size(); ++m) {
+    std::vector<std::vector<double>> profiles;
+    std::vector<double> lengths;
+    for (const auto& s : sims) {
+      profiles.push_back(s.shapes[m].second);
+      lengths.push_back(sc.segment.plant.l);
+    }
+    const auto pts = backbone(profiles, lengths);
+    std::size_t idx = 0;
+    sh << fmt(sims[0].shapes[m].first) << ",1,0,0,0\n";
+    for (int i = 0; i < sc.segments; ++i) {
+      const int N = static_cast<int>(profiles[i].size()) - 1;
+      for (int j = 1; j <= N; ++j) {
+        ++idx;
+        const double S = i * lengths[i] + lengths[i] * j / N;
+        sh << fmt(sims[0].shapes[m].first) << ',' << (i + 1) << ',' << fmt(S) << ',' << fmt(pts[idx].first) << ','
+           << fmt(pts[idx].second) << "\n";
+      }
+    }
+  }
+  // summary.json
+  nlohmann::json seg = nlohmann::json::array();
+  double settle = 0, over = 0, fin = 0, ise = 0, mtau = 0, odr = INFINITY, pdr = INFINITY;
+  for (std::size_t i = 0; i < sims.size(); ++i) {
+    const auto& s = sims[i];
+    seg.push_back({{"segment", i + 1},
+                   {"settling_time", s.settling_time},
+                   {"overshoot", s.overshoot},
+                   {"final_error", s.final_error},
+                   {"ise", s.ise},
+                   {"max_abs_tau", s.max_abs_tau},
+                   {"observer_decay_rate", s.observer_decay_rate},
+                   {"predicted_decay_rate", s.predicted_decay_rate},
+                   {"steps", s.steps},
+                   {"wall_time_s", s.wall_time_s}});
+    settle = std::max(settle, s.settling_time);
+    over = std::max(over, s.overshoot);
+    fin = std::max(fin, s.final_error);
+    ise += s.ise;
+    mtau = std::max(mtau, s.max_abs_tau);
+    odr = std::min(odr, s.observer_decay_rate);
+    pdr = std::min(pdr, s.predicted_decay_rate);
+  }
+  nlohmann::json j;
+  j["status"] = "success";
+  j["controller"] = to_string(sc.segment.controller.type);
+  j["segments"] = sc.segments;
+  j["settling_time"] = settle;
+  j["overshoot"] = over;
+  j["final_error"] = fin;
+  j["ise"] = ise;
+  j["max_abs_tau"] = mtau;
+  j["observer_decay_rate"] = odr;
+  j["predicted_decay_rate"] = pdr;
+  j["wall_time_s"] = wall;
+  j["per_segment"] = seg;
+  j["reference_torque"] = loops[0].reference_torque();
+  j["projection_error"] = sc.segment.reference.curve ? nlohmann::json(loops[0].projection_error()) : nlohmann::json(nullptr);
+  j["warnings"] = loops[0].observer().warnings;
+  j["config"] = to_json(sc.resolved);
+
+  const std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out: cannot create directory '" + out_dir + "'");
+  write_atomic(dir, "timeseries.csv", ts.str());
+  write_atomic(dir, "shapes.csv", sh.str());
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  r.json = j;
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "hyperarm simulate: %d segment(s), controller %s, %lld steps each\n"
+                "  settling time %.4g s, overshoot %.3g, final error %.3e, ISE %.3e, max |tau| %.4g\n"
+                "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote %s/{timeseries.csv,shapes.csv,summary.json}\n",
+                sc.segments, to_string(sc.segment.controller.type).c_str(), sims[0].steps, settle, over, fin, ise, mtau,
+                odr, pdr, wall, out_dir.c_str());
+  r.text = buf;
+  return r;
+}
+
+}  // namespace hyperarm::cli
