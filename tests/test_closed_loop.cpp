@@ -5,41 +5,19 @@
 
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/convergence.hpp"
+#include "hyperarm/manufactured.hpp"
 
 using namespace hyperarm;
 
 namespace {
-// Manufactured plant solution with q_s(t,0) = 0: q* = e^{-0.3t} cos(2t)(1 + 0.5 cos(1.3 s)) + sin(t) s^2/(2l)
-struct Manufactured {
-  PlantCoefficients p{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};
-  double q(double t, double s) const {
-    return std::exp(-0.3 * t) * std::cos(2 * t) * (1 + 0.5 * std::cos(1.3 * s)) + std::sin(t) * s * s / (2 * p.l);
-  }
-  double qt(double t, double s) const {
-    const double e = std::exp(-0.3 * t);
-    return e * (-0.3 * std::cos(2 * t) - 2 * std::sin(2 * t)) * (1 + 0.5 * std::cos(1.3 * s)) + std::cos(t) * s * s / (2 * p.l);
-  }
-  double qtt(double t, double s) const {
-    const double e = std::exp(-0.3 * t);
-    const double tt = e * ((0.09 - 4) * std::cos(2 * t) + 1.2 * std::sin(2 * t));
-    return tt * (1 + 0.5 * std::cos(1.3 * s)) - std::sin(t) * s * s / (2 * p.l);
-  }
-  double qss(double t, double s) const {
-    return std::exp(-0.3 * t) * std::cos(2 * t) * (-0.5 * 1.69 * std::cos(1.3 * s)) + std::sin(t) / p.l;
-  }
-  double qs(double t, double s) const {
-    return std::exp(-0.3 * t) * std::cos(2 * t) * (-0.65 * std::sin(1.3 * s)) + std::sin(t) * s / p.l;
-  }
-  double source(double t, double s) const { return qtt(t, s) - p.a * qss(t, s) - p.b * qt(t, s) - p.c * q(t, s); }
-  double torque(double t) const { return qs(t, p.l) / p.d; }
-};
+using Manufactured = ManufacturedPlant;
 
 double run_error(const Manufactured& m, int N, double dt, double T) {
   auto run = simulate_plant(
-      m.p, N, T, dt, [&](double s) { return m.q(0, s); }, [&](double s) { return m.qt(0, s); },
+      m.plant, N, T, dt, [&](double s) { return m.q(0, s); }, [&](double s) { return m.qt(0, s); },
       [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); });
   double e = 0;
-  for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.q(T, j * m.p.l / N)));
+  for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.q(T, j * m.plant.l / N)));
   return e;
 }
 
@@ -54,7 +32,7 @@ SegmentSpec base() {
 TEST(ClosedLoop, PlantSecondOrderInSpace) {
   Manufactured m;
   ConvergenceStudy st("space");
-  for (int N : {16, 32, 64}) st.add(m.p.l / N, N, run_error(m, N, 1e-4, 1.0));
+  for (int N : {16, 32, 64}) st.add(m.plant.l / N, N, run_error(m, N, 1e-4, 1.0));
   for (double o : st.observed_orders()) EXPECT_GE(o, 1.9) << st.table();
 }
 

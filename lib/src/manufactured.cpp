@@ -51,4 +51,23 @@ double max_error(const GoursatSolution& sol, const std::function<KernelValue(dou
   return e;
 }
 
+double ManufacturedPlant::q(double t, double s) const {
+  return std::exp(-0.3 * t) * std::cos(2 * t) * (1 + 0.5 * std::cos(1.3 * s)) + std::sin(t) * s * s / (2 * plant.l);
+}
+double ManufacturedPlant::qt(double t, double s) const {
+  const double e = std::exp(-0.3 * t);
+  return e * (-0.3 * std::cos(2 * t) - 2 * std::sin(2 * t)) * (1 + 0.5 * std::cos(1.3 * s)) +
+         std::cos(t) * s * s / (2 * plant.l);
+}
+double ManufacturedPlant::source(double t, double s) const {
+  const double e = std::exp(-0.3 * t), C = 1 + 0.5 * std::cos(1.3 * s);
+  const double qtt = e * ((0.09 - 4) * std::cos(2 * t) + 1.2 * std::sin(2 * t)) * C - std::sin(t) * s * s / (2 * plant.l);
+  const double qss = e * std::cos(2 * t) * (-0.5 * 1.69 * std::cos(1.3 * s)) + std::sin(t) / plant.l;
+  return qtt - plant.a * qss - plant.b * qt(t, s) - plant.c * q(t, s);
+}
+double ManufacturedPlant::torque(double t) const {
+  const double qs = std::exp(-0.3 * t) * std::cos(2 * t) * (-0.65 * std::sin(1.3 * plant.l)) + std::sin(t);
+  return qs / plant.d;
+}
+
 }  // namespace hyperarm

@@ -11,6 +11,7 @@
 #include <functional>
 
 #include "hyperarm/goursat.hpp"
+#include "hyperarm/plant.hpp"
 
 namespace hyperarm {
 
@@ -27,5 +28,16 @@ ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, dou
 // (n + 1)(n + 2)/2-point lattice of T.
 double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact, double L,
                  int n = 40, double* derivative_error = nullptr);
+
+// Manufactured plant solution for the time integrators, compatible with q_s(t,0) = 0:
+// q*(t,s) = e^{-0.3t} cos(2t) (1 + 0.5 cos(1.3 s)) + sin(t) s^2 / (2l), with the source
+// S = q*_tt - a q*_ss - b q*_t - c q* and the torque tau(t) = q*_s(t,l) / d.
+struct ManufacturedPlant {
+  PlantCoefficients plant{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};
+  [[nodiscard]] double q(double t, double s) const;
+  [[nodiscard]] double qt(double t, double s) const;
+  [[nodiscard]] double source(double t, double s) const;
+  [[nodiscard]] double torque(double t) const;
+};
 
 }  // namespace hyperarm

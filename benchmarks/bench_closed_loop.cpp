@@ -1,0 +1,50 @@
+// Benchmarks of the closed loop: 10 s of simulated time, plant + observer + output feedback,
+// Crank–Nicolson with one KLU factorisation, against N; and one step's cost.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "hyperarm/closed_loop.hpp"
+
+using namespace hyperarm;
+
+namespace {
+SegmentSpec spec(int N) {
+  SegmentSpec sp;
+  sp.N = N;
+  sp.initial_shape = [](double s) { return 0.2 * std::cos(1.3 * s) + 0.1; };
+  return sp;
+}
+}  // namespace
+
+// Whole run: 10 s at dt = 0.01 (1000 steps), including the factorisation; the loop is built once.
+static void BM_Simulate10s(benchmark::State& state) {
+  const ClosedLoop loop(spec(static_cast<int>(state.range(0))));
+  const SimulationOptions o{.t_end = 10.0, .dt = 0.01};
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(loop, o));
+  state.counters["steps_per_s"] = benchmark::Counter(1000, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Simulate10s)->RangeMultiplier(2)->Range(64, 1024)->Unit(benchmark::kMillisecond);
+
+// Building the loop: observer design, controller kernel, matrices.
+static void BM_BuildClosedLoop(benchmark::State& state) {
+  const SegmentSpec sp = spec(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(ClosedLoop(sp));
+}
+BENCHMARK(BM_BuildClosedLoop)->Arg(256)->Unit(benchmark::kMicrosecond);
+
+// One Crank–Nicolson step of the linear closed loop.
+static void BM_CrankNicolsonStep(benchmark::State& state) {
+  const ClosedLoop loop(spec(static_cast<int>(state.range(0))));
+  CrankNicolson cn(loop.matrix(), 0.01);
+  Eigen::VectorXd x = loop.initial_state();
+  const Eigen::VectorXd f = loop.forcing();
+  for (auto _ : state) {
+    cn.step(x, f, f);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["nnz"] = double(loop.matrix().nonZeros());
+}
+BENCHMARK(BM_CrankNicolsonStep)->RangeMultiplier(4)->Range(64, 4096)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
