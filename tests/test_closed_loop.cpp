@@ -207,3 +207,20 @@ TEST(ClosedLoop, BadInputNamesTheField) {
   ClosedLoop ok(base());
   EXPECT_THROW((void)simulate(ok, {.t_end = 0.0}), std::invalid_argument);
 }
+
+TEST(ClosedLoop, BoundaryDamperMovesTheControllerModes) {
+  // MATH.md §6: a = 1, b = -0.5, cbar_c = -4, l = 1, c_d = 1: the slow controller modes move from
+  // -0.25 (undamped target, -0.25 ± 1.984i) to about -0.66.
+  SegmentSpec sp = base();
+  sp.plant = {.a = 1.0, .b = -0.5, .c = 2.0, .d = 1.0, .l = 1.0};
+  sp.controller = {.type = ControllerType::state_feedback, .cbar = -4.0, .damping = 1.0};
+  sp.N = 100;
+  auto s = closed_loop_spectrum(ClosedLoop(sp));
+  double best = INFINITY, undamped = INFINITY;
+  for (const auto& e : s.eigenvalues) {
+    best = std::min(best, std::abs(e - std::complex<double>(-0.661, 2.35)));
+    undamped = std::min(undamped, std::abs(e - std::complex<double>(-0.25, 1.984313)));
+  }
+  EXPECT_LT(best, 0.01);
+  EXPECT_GT(undamped, 0.1);
+}
