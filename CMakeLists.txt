@@ -25,6 +25,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED COMPONENTS UMFPACK CHOLMOD SPQR KLU)
+find_package(NLopt 2.7 REQUIRED)
 
 add_subdirectory(lib)
 

@@ -12,6 +12,7 @@ add_library(hyperarm
   src/spectrum.cpp
   src/integrate.cpp
   src/closed_loop.cpp
+  src/tuning.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 target_compile_features(hyperarm PUBLIC cxx_std_20)
@@ -20,6 +21,6 @@ target_include_directories(hyperarm PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hyperarm
   PUBLIC Eigen3::Eigen
-  PRIVATE SuiteSparse::UMFPACK SuiteSparse::SPQR SuiteSparse::CHOLMOD SuiteSparse::KLU)
+  PRIVATE SuiteSparse::UMFPACK SuiteSparse::SPQR SuiteSparse::CHOLMOD SuiteSparse::KLU NLopt::nlopt)
 target_compile_options(hyperarm PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(hyperarm PROPERTIES POSITION_INDEPENDENT_CODE ON)

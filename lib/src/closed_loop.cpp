@@ -54,6 +54,10 @@ void SegmentSpec::validate() const {
   require_nonnegative("simulation.viscosity", viscosity);
   if (N < 4 || N > 100000) throw std::invalid_argument("simulation.N must be in [4, 100000], got " + std::to_string(N));
   if (reference.active) require_finite("reference.tip_angle", reference.tip_angle);
+  if (true_plant) {
+    true_plant->validate("true_plant");
+    if (true_plant->l != plant.l) throw std::invalid_argument("true_plant.l must equal plant.l");
+  }
 }
 
 namespace {
@@ -121,15 +125,16 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
       if (j < N) t.emplace_back(row0 + j, col0 + j + 1, right * scale);
     }
   };
+  const PlantCoefficients& tp = spec_.true_plant ? *spec_.true_plant : p;  // simulated plant
   for (int j = 0; j < n; ++j) {
     t.emplace_back(Q + j, V + j, 1.0);
     t.emplace_back(QH + j, VH + j, 1.0);
-    t.emplace_back(V + j, Q + j, p.c);
+    t.emplace_back(V + j, Q + j, tp.c);
     t.emplace_back(VH + j, QH + j, p.c);
-    t.emplace_back(V + j, V + j, p.b);
+    t.emplace_back(V + j, V + j, tp.b);
     t.emplace_back(VH + j, VH + j, p.b);
   }
-  laplace(V, Q, 1.0);
+  laplace(V, Q, tp.a / a);
   laplace(VH, QH, 1.0);
   if (spec_.viscosity > 0.0) {  // eta sqrt(a) h^2 Delta_h q_t, Delta_h = L_N (without a)
     const double sc = spec_.viscosity * std::sqrt(a) * h * h / a;
@@ -152,7 +157,7 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
     By_(VH + j, 1) = gN(j);
   }
   Btau_ = Eigen::VectorXd::Zero(S);
-  Btau_(V + N) = 2 * a * p.d / h;
+  Btau_(V + N) = 2 * tp.a * tp.d / h;
   Btau_(VH + N) = 2 * a * p.d / h;
   Mopen_.resize(S, S);
   Mopen_.setFromTriplets(t.begin(), t.end());
@@ -299,6 +304,17 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     double tau = loop.law_x().dot(x) + loop.law_y()(0) * y0 + loop.law_y()(1) * yl + loop.law_offset();
     return std::clamp(tau, -sp.tau_max, sp.tau_max);
   };
+  // Trapezoid norms ||q - q^r|| and ||q - q^|| without temporaries (called every step).
+  auto track_norm = [&]() {
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) acc += loop.weights()[j] * (x(j) - qr(j)) * (x(j) - qr(j));
+    return std::sqrt(acc);
+  };
+  auto obs_norm = [&]() {
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) acc += loop.weights()[j] * (x(j) - x(n + j)) * (x(j) - x(n + j));
+    return std::sqrt(acc);
+  };
   auto record = [&](double t, double tau) {
     TimeSample ts;
     ts.t = t;
@@ -307,8 +323,8 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     ts.qh0 = x(n);
     ts.qhl = x(n + N);
     ts.tau = tau;
-    ts.observer_error = loop.norm(x.segment(0, n) - x.segment(n, n));
-    ts.tracking_error = loop.norm(x.segment(0, n) - qr);
+    ts.observer_error = obs_norm();
+    ts.tracking_error = track_norm();
     res.series.push_back(ts);
     while (next_shape < shape_times.size() && shape_times[next_shape] <= t + 0.5 * dt) {
       res.shapes.emplace_back(t, std::vector<double>(x.data(), x.data() + n));
@@ -316,8 +332,9 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     }
   };
   const double tip_err0 = x(N) - qr(N);
-  double max_tip = std::abs(tip_err0), ise = 0.0;
-  double err_prev = loop.norm(x.segment(0, n) - qr);
+  double max_tip = std::abs(tip_err0), ise = 0.0, effort = 0.0, oise = 0.0;
+  double err_prev = track_norm();
+  double oerr_prev = obs_norm();
   Eigen::VectorXd f0 = loop.forcing(), f1 = loop.forcing();
   Eigen::VectorXd fh = loop.forcing();
   double tau_rec = 0.0;
@@ -334,6 +351,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   }
   record(0.0, tau_rec);
   res.max_abs_tau = std::abs(tau_rec);
+  double tau_prev = tau_rec;
   const Eigen::VectorXd noise_map = loop.input_y().col(0);  // observer injection of y0
   const Eigen::VectorXd noise_map_l = loop.input_y().col(1) + loop.input_tau() * loop.law_y()(1);
   const Eigen::VectorXd noise_map_0 = noise_map + loop.input_tau() * loop.law_y()(0);
@@ -369,9 +387,14 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     }
     if (!held) tau_rec = tau_linear(sp.sensors.noise > 0 ? n0 : 0.0, sp.sensors.noise > 0 ? nl : 0.0);
     res.max_abs_tau = std::max(res.max_abs_tau, std::abs(tau_rec));
-    const double err = loop.norm(x.segment(0, n) - qr);
+    const double err = track_norm();
     ise += 0.5 * dt * (err * err + err_prev * err_prev);
     err_prev = err;
+    const double oerr = obs_norm();
+    oise += 0.5 * dt * (oerr * oerr + oerr_prev * oerr_prev);
+    oerr_prev = oerr;
+    effort += 0.5 * dt * (tau_rec * tau_rec + tau_prev * tau_prev);
+    tau_prev = tau_rec;
     const double tip = x(N) - qr(N);
     max_tip = std::max(max_tip, std::abs(tip));
     const double tn = (k + 1) * dt;
@@ -379,6 +402,8 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   }
   res.steps = steps;
   res.ise = ise;
+  res.effort = effort;
+  res.observer_ise = oise;
   res.final_error = res.series.back().tracking_error;
   // Settling (2 % of the largest tip error) and overshoot.
   const double band = 0.02 * max_tip;

@@ -19,6 +19,7 @@ struct CrankNicolson::Impl {
   SparseMatrix Aplus;   // I + dt/2 M
   SparseMatrix Aminus;  // I - dt/2 M; kept alive with its factor
   Eigen::KLU<SparseMatrix> lu;
+  mutable Eigen::VectorXd rhs;  // work vector of step()
 };
 
 CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : dt_(dt) {
@@ -49,7 +50,8 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : dt_(dt) {
 }
 
 void CrankNicolson::step(Eigen::VectorXd& x, const Eigen::VectorXd& f0, const Eigen::VectorXd& f1) const {
-  Eigen::VectorXd rhs = impl_->Aplus * x;
+  Eigen::VectorXd& rhs = impl_->rhs;
+  rhs.noalias() = impl_->Aplus * x;
   rhs.noalias() += (0.5 * dt_) * (f0 + f1);
   x = impl_->lu.solve(rhs);
 }

@@ -27,6 +27,7 @@
 #include <complex>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,9 @@ struct SensorSpec {
 };
 
 struct SegmentSpec {
-  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};
+  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};  // the model the design uses
+  // The plant actually simulated, when it differs from the model (robustness studies); same l.
+  std::optional<PlantCoefficients> true_plant;
   ObserverTarget observer{};
   ObserverDesignOptions observer_options{};
   ControllerSpec controller{};
@@ -159,6 +162,8 @@ struct SimulationResult {
   double overshoot = 0;             // max excursion beyond the reference, relative to the initial tip error
   double final_error = 0;           // ||q - q^r|| at t_end
   double ise = 0;                   // int ||q - q^r||^2 dt
+  double effort = 0;                // int tau^2 dt
+  double observer_ise = 0;          // int ||q~||^2 dt
   double max_abs_tau = 0;
   double observer_decay_rate = 0;   // -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
   double predicted_decay_rate = 0;  // of the observer target

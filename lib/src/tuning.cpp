@@ -1,0 +1,384 @@
+#include "hyperarm/tuning.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlopt.hpp>
+#include <set>
+#include <stdexcept>
+
+namespace hyperarm {
+namespace {
+
+const std::map<std::string, nlopt::algorithm>& algorithms() {
+  static const std::map<std::string, nlopt::algorithm> m = {
+      {"LN_BOBYQA", nlopt::LN_BOBYQA},     {"LN_COBYLA", nlopt::LN_COBYLA},   {"LN_SBPLX", nlopt::LN_SBPLX},
+      {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD}, {"GN_DIRECT_L", nlopt::GN_DIRECT_L}, {"GN_CRS2_LM", nlopt::GN_CRS2_LM},
+      {"GN_ISRES", nlopt::GN_ISRES},       {"G_MLSL_LDS", nlopt::G_MLSL_LDS}};
+  return m;
+}
+
+nlopt::algorithm algorithm_of(const std::string& name, const std::string& field) {
+  auto it = algorithms().find(name);
+  if (it == algorithms().end()) {
+    std::string list;
+    for (const auto& [k, v] : algorithms()) list += (list.empty() ? "" : ", ") + k;
+    throw std::invalid_argument(field + " must be one of " + list + "; got '" + name + "'");
+  }
+  return it->second;
+}
+
+// NLopt's return codes, in one place.
+OptimizerStatus status_of(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return OptimizerStatus::success;
+    case nlopt::STOPVAL_REACHED: return OptimizerStatus::stopval_reached;
+    case nlopt::FTOL_REACHED: return OptimizerStatus::ftol_reached;
+    case nlopt::XTOL_REACHED: return OptimizerStatus::xtol_reached;
+    case nlopt::MAXEVAL_REACHED: return OptimizerStatus::maxeval_reached;
+    case nlopt::MAXTIME_REACHED: return OptimizerStatus::maxtime_reached;
+    case nlopt::INVALID_ARGS: return OptimizerStatus::invalid_args;
+    case nlopt::OUT_OF_MEMORY: return OptimizerStatus::out_of_memory;
+    case nlopt::ROUNDOFF_LIMITED: return OptimizerStatus::roundoff_limited;
+    case nlopt::FORCED_STOP: return OptimizerStatus::forced_stop;
+    default: return OptimizerStatus::failure;
+  }
+}
+
+}  // namespace
+
+std::string to_string(OptimizerStatus s) {
+  switch (s) {
+    case OptimizerStatus::success: return "success";
+    case OptimizerStatus::stopval_reached: return "stopval_reached";
+    case OptimizerStatus::ftol_reached: return "ftol_reached";
+    case OptimizerStatus::xtol_reached: return "xtol_reached";
+    case OptimizerStatus::maxeval_reached: return "maxeval_reached";
+    case OptimizerStatus::maxtime_reached: return "maxtime_reached";
+    case OptimizerStatus::failure: return "failure";
+    case OptimizerStatus::invalid_args: return "invalid_args";
+    case OptimizerStatus::out_of_memory: return "out_of_memory";
+    case OptimizerStatus::roundoff_limited: return "roundoff_limited";
+    case OptimizerStatus::forced_stop: return "forced_stop";
+    case OptimizerStatus::no_feasible_point: return "no_feasible_point";
+  }
+  return "unknown";
+}
+
+bool is_success(OptimizerStatus s) {
+  return s == OptimizerStatus::success || s == OptimizerStatus::stopval_reached || s == OptimizerStatus::ftol_reached ||
+         s == OptimizerStatus::xtol_reached || s == OptimizerStatus::maxeval_reached ||
+         s == OptimizerStatus::maxtime_reached;
+}
+
+std::vector<std::string> supported_algorithms() {
+  std::vector<std::string> v;
+  for (const auto& [k, a] : algorithms()) v.push_back(k);
+  return v;
+}
+
+bool supports_constraints(const std::string& a) { return a == "LN_COBYLA" || a == "GN_ISRES"; }
+
+void OptimizerOptions::validate() const {
+  (void)algorithm_of(algorithm, "tuning.algorithm");
+  if (algorithm == "G_MLSL_LDS") (void)algorithm_of(local_algorithm, "tuning.local_algorithm");
+  if (max_evaluations < 1) throw std::invalid_argument("tuning.max_evaluations must be >= 1");
+  if (!(ftol_rel >= 0) || !(xtol_rel >= 0) || !(max_time_s >= 0))
+    throw std::invalid_argument("tuning.ftol_rel, tuning.xtol_rel and tuning.max_time_s must be >= 0");
+  if (!(penalty > 0)) throw std::invalid_argument("tuning.penalty must be > 0");
+}
+
+OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective, int n_constraints,
+                            const OptimizerOptions& o, const Progress& progress) {
+  // A point counts as feasible when every g_i <= 1e-8 (NLopt's constrained algorithms converge
+  // onto active constraints from either side to about this accuracy).
+  constexpr double kConstraintTolerance = 1e-8;
+  o.validate();
+  if (!objective) throw std::invalid_argument("optimize: the objective must not be empty");
+  std::set<std::string> names;
+  std::vector<int> free;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const Parameter& p = params[i];
+    if (p.name.empty() || !names.insert(p.name).second)
+      throw std::invalid_argument("tuning parameters need distinct, non-empty names ('" + p.name + "')");
+    if (!std::isfinite(p.lower) || !std::isfinite(p.upper) || !std::isfinite(p.start))
+      throw std::invalid_argument("tuning parameter " + p.name + ": bounds and start must be finite");
+    if (p.free && !(p.lower < p.upper))
+      throw std::invalid_argument("tuning parameter " + p.name + ": lower must be < upper");
+    if (p.start < p.lower || p.start > p.upper)
+      throw std::invalid_argument("tuning parameter " + p.name + ": start must lie in [lower, upper]");
+    if (p.free) free.push_back(static_cast<int>(i));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  OptimizationResult res;
+  const bool native = supports_constraints(o.algorithm);
+  std::vector<double> full(params.size());
+  for (std::size_t i = 0; i < params.size(); ++i) full[i] = params[i].start;
+  double best = std::numeric_limits<double>::infinity();
+
+  // One evaluation per distinct point; NLopt may ask for the objective and the constraints of
+  // the same point separately.
+  auto evaluate = [&](const double* xf) -> const Evaluation& {
+    std::vector<double> x = full;
+    for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] = xf[k];
+    if (!res.history.empty() && res.history.back().x == x) return res.history.back();
+    const auto te = std::chrono::steady_clock::now();
+    Evaluation e = objective(x);
+    e.x = x;
+    e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
+    if (static_cast<int>(e.constraints.size()) != n_constraints) e.constraints.resize(n_constraints, 1.0);
+    if (!std::isfinite(e.objective)) e.feasible = false;
+    if (e.feasible)
+      for (double g : e.constraints)
+        if (!(g <= kConstraintTolerance)) e.feasible = false;
+    res.history.push_back(std::move(e));
+    const Evaluation& last = res.history.back();
+    if (last.feasible && last.objective < best) {
+      best = last.objective;
+      res.best_index = static_cast<int>(res.history.size()) - 1;
+    }
+    if (progress)
+      progress(static_cast<int>(res.history.size()), best,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return last;
+  };
+  auto scored = [&](const Evaluation& e) {
+    if (!std::isfinite(e.objective)) return o.penalty * 10.0;
+    if (native) return e.objective;
+    double v = 0.0;
+    for (double g : e.constraints) v += std::max(0.0, g);
+    return e.objective + o.penalty * v;
+  };
+
+  if (free.empty()) {
+    (void)evaluate(nullptr);
+    res.status = res.best_index >= 0 ? OptimizerStatus::success : OptimizerStatus::no_feasible_point;
+    res.message = "no free parameters: evaluated the start point";
+    res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  }
+  const unsigned n = static_cast<unsigned>(free.size());
+  nlopt::srand(o.seed);
+  nlopt::opt opt(algorithm_of(o.algorithm, "tuning.algorithm"), n);
+  std::vector<double> lb(n), ub(n), x(n);
+  for (unsigned k = 0; k < n; ++k) {
+    lb[k] = params[free[k]].lower;
+    ub[k] = params[free[k]].upper;
+    x[k] = params[free[k]].start;
+  }
+  opt.set_lower_bounds(lb);
+  opt.set_upper_bounds(ub);
+  opt.set_maxeval(o.max_evaluations);
+  if (o.ftol_rel > 0) opt.set_ftol_rel(o.ftol_rel);
+  if (o.xtol_rel > 0) opt.set_xtol_rel(o.xtol_rel);
+  if (o.max_time_s > 0) opt.set_maxtime(o.max_time_s);
+  if (o.algorithm == "G_MLSL_LDS") {
+    nlopt::opt local(algorithm_of(o.local_algorithm, "tuning.local_algorithm"), n);
+    if (o.xtol_rel > 0) local.set_xtol_rel(o.xtol_rel);
+    if (o.ftol_rel > 0) local.set_ftol_rel(o.ftol_rel);
+    local.set_maxeval(std::max(10, o.max_evaluations / 10));
+    opt.set_local_optimizer(local);
+  }
+  struct Ctx {
+    decltype(evaluate)* ev;
+    decltype(scored)* sc;
+  } ctx{&evaluate, &scored};
+  opt.set_min_objective(
+      [](unsigned, const double* xx, double*, void* data) -> double {
+        auto* c = static_cast<Ctx*>(data);
+        return (*c->sc)((*c->ev)(xx));
+      },
+      &ctx);
+  if (native && n_constraints > 0) {
+    std::vector<double> tol(n_constraints, 1e-10);  // NLopt's own tolerance, tighter than ours
+    opt.add_inequality_mconstraint(
+        [](unsigned m, double* result, unsigned, const double* xx, double*, void* data) {
+          auto* c = static_cast<Ctx*>(data);
+          const Evaluation& e = (*c->ev)(xx);
+          for (unsigned i = 0; i < m; ++i) result[i] = std::isfinite(e.objective) ? e.constraints[i] : 1.0;
+        },
+        &ctx, tol);
+  }
+  double fmin = 0.0;
+  try {
+    res.status = status_of(opt.optimize(x, fmin));
+    res.message = "NLopt " + o.algorithm + ": " + to_string(res.status);
+  } catch (const nlopt::roundoff_limited&) {
+    res.status = OptimizerStatus::roundoff_limited;
+    res.message = "NLopt " + o.algorithm + ": stopped by round-off (the best point found is kept)";
+  } catch (const nlopt::forced_stop&) {
+    res.status = OptimizerStatus::forced_stop;
+    res.message = "NLopt " + o.algorithm + ": forced stop";
+  } catch (const std::bad_alloc&) {
+    res.status = OptimizerStatus::out_of_memory;
+    res.message = "NLopt " + o.algorithm + ": out of memory";
+  } catch (const std::invalid_argument& e) {
+    res.status = OptimizerStatus::invalid_args;
+    res.message = std::string("NLopt ") + o.algorithm + ": invalid arguments (" + e.what() + ")";
+  } catch (const std::runtime_error& e) {
+    res.status = OptimizerStatus::failure;
+    res.message = std::string("NLopt ") + o.algorithm + ": failure (" + e.what() + ")";
+  }
+  if (res.best_index < 0 && (is_success(res.status) || res.status == OptimizerStatus::roundoff_limited)) {
+    res.status = OptimizerStatus::no_feasible_point;
+    res.message = "NLopt " + o.algorithm + ": no evaluated design was feasible";
+  }
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+// ---------------------------------------------------------------- closed-loop tuning
+std::string to_string(RobustMode m) {
+  switch (m) {
+    case RobustMode::nominal: return "nominal";
+    case RobustMode::mean: return "mean";
+    case RobustMode::worst: return "worst";
+  }
+  return "unknown";
+}
+RobustMode parse_robust_mode(const std::string& s) {
+  if (s == "nominal") return RobustMode::nominal;
+  if (s == "mean") return RobustMode::mean;
+  if (s == "worst") return RobustMode::worst;
+  throw std::invalid_argument("tuning.robust must be nominal, mean or worst, got '" + s + "'");
+}
+
+std::vector<std::string> tunable_parameters() {
+  return {"observer.cbar", "observer.theta", "observer.C0", "observer.C1", "controller.cbar", "controller.damping"};
+}
+
+SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params, const std::vector<double>& x) {
+  SegmentSpec s = base;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string& n = params[i].name;
+    const double v = x[i];
+    if (n == "observer.cbar") s.observer.cbar = v;
+    else if (n == "observer.theta") s.observer.theta = v;
+    else if (n == "observer.C0") s.observer.C0 = v;
+    else if (n == "observer.C1") s.observer.C1 = v;
+    else if (n == "controller.cbar") s.controller.cbar = v;
+    else if (n == "controller.damping") s.controller.damping = v;
+    else throw std::invalid_argument("tuning parameter '" + n + "' is not tunable (observer.cbar, observer.theta, "
+                                     "observer.C0, observer.C1, controller.cbar, controller.damping)");
+  }
+  return s;
+}
+
+void TuningSpec::validate() const {
+  if (parameters.empty()) throw std::invalid_argument("tuning: at least one parameter is needed");
+  for (const auto& p : parameters) (void)apply_parameters(base, {p}, {p.start});
+  simulation.validate();
+  for (double w : {weights.tracking, weights.effort, weights.observer, weights.noise})
+    if (!(w >= 0) || !std::isfinite(w)) throw std::invalid_argument("tuning.weights must be >= 0 and finite");
+  if (!(constraints.tau_max > 0)) throw std::invalid_argument("tuning.tau_max must be > 0");
+  if (!(constraints.max_condition > 1)) throw std::invalid_argument("tuning.max_condition must be > 1");
+  require_finite("tuning.sigma_min", constraints.sigma_min);
+  if (spectrum_N < 4 || spectrum_N > 400) throw std::invalid_argument("tuning.spectrum_N must be in [4, 400]");
+  if (robust != RobustMode::nominal && perturbations.empty())
+    throw std::invalid_argument("tuning.robust = " + to_string(robust) + " needs tuning.perturbations");
+  for (const auto& f : perturbations)
+    for (double v : f)
+      if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument("tuning.perturbations: scale factors must be > 0");
+}
+
+Objective tuning_objective(const TuningSpec& spec) {
+  spec.validate();
+  return [spec](const std::vector<double>& x) {
+    Evaluation e;
+    e.objective = std::numeric_limits<double>::quiet_NaN();
+    e.constraints.assign(3, 1.0);
+    const SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
+    std::vector<std::optional<PlantCoefficients>> plants;
+    if (spec.robust == RobustMode::nominal) plants.push_back(std::nullopt);
+    for (const auto& f : spec.perturbations) {
+      if (spec.robust == RobustMode::nominal) break;
+      PlantCoefficients p = nominal.plant;
+      p.a *= f[0];
+      p.b *= f[1];
+      p.c *= f[2];
+      plants.push_back(p);
+    }
+    double total = spec.robust == RobustMode::worst ? -INFINITY : 0.0, tau = 0.0, abscissa = -INFINITY, cond = 0.0;
+    double ise = 0, eff = 0, obs = 0, noise = 0;
+    try {
+      for (const auto& tp : plants) {
+        SegmentSpec s = nominal;
+        s.true_plant = tp;
+        const ClosedLoop loop(s);
+        if (!loop.ok()) {
+          e.reason = "design refused: " + loop.message();
+          return e;
+        }
+        const SimulationResult sim = simulate(loop, spec.simulation);
+        if (!sim.ok) {
+          e.reason = "simulation failed: " + sim.message;
+          return e;
+        }
+        // Noise amplification: gain norms of the design.
+        double n10 = 0, n11 = 0, nk = 0;
+        for (int j = 0; j < loop.nodes(); ++j) {
+          const double sj = loop.grid()[j], wj = loop.weights()[j];
+          n10 += wj * std::pow(loop.observer().k10(sj), 2);
+          n11 += wj * std::pow(loop.observer().k11(sj), 2);
+          if (loop.controller_kernel().ok()) nk += wj * std::pow(loop.controller_kernel().at(s.plant.l, sj).ks, 2);
+        }
+        double gains = std::sqrt(n10) + std::sqrt(n11) + std::sqrt(nk);
+        if (loop.controller_kernel().ok()) gains += std::abs(loop.controller_kernel()(s.plant.l, s.plant.l));
+        const double J = spec.weights.tracking * sim.ise + spec.weights.effort * sim.effort +
+                         spec.weights.observer * sim.observer_ise + spec.weights.noise * gains;
+        if (!std::isfinite(J)) {
+          e.reason = "objective not finite (the run diverged)";
+          return e;
+        }
+        if (spec.robust == RobustMode::worst) total = std::max(total, J);
+        else total += J / plants.size();
+        ise += sim.ise / plants.size();
+        eff += sim.effort / plants.size();
+        obs += sim.observer_ise / plants.size();
+        noise = gains;
+        tau = std::max(tau, sim.max_abs_tau);
+        cond = std::max(cond, loop.observer().condition_number);
+        SegmentSpec coarse = s;
+        coarse.N = spec.spectrum_N;
+        const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
+        abscissa = std::max(abscissa, sr.ok ? sr.spectral_abscissa : INFINITY);
+      }
+    } catch (const std::invalid_argument& ex) {
+      e.reason = std::string("design refused: ") + ex.what();
+      return e;
+    }
+    e.objective = total;
+    e.terms = {{"tracking_ise", ise}, {"effort", eff}, {"observer_ise", obs}, {"gain_norms", noise},
+               {"max_abs_tau", tau}, {"condition_number", cond}, {"spectral_abscissa", abscissa}};
+    e.constraints = {std::isfinite(spec.constraints.tau_max) ? tau / spec.constraints.tau_max - 1.0 : -1.0,
+                     std::log10(cond / spec.constraints.max_condition), abscissa + spec.constraints.sigma_min};
+    e.feasible = true;
+    for (double g : e.constraints)
+      if (!(g <= 1e-8)) e.feasible = false;
+    if (!e.feasible) {
+      if (e.constraints[0] > 0) e.reason = "max |tau| above tuning.tau_max";
+      else if (e.constraints[1] > 0) e.reason = "cond(I - K) above tuning.max_condition";
+      else e.reason = "spectral abscissa above -tuning.sigma_min";
+    }
+    return e;
+  };
+}
+
+TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const Progress& progress) {
+  const Objective f = tuning_objective(spec);
+  TuningResult r;
+  r.optimization = optimize(spec.parameters, f, 3, options, progress);
+  std::vector<double> x0;
+  for (const auto& p : spec.parameters) x0.push_back(p.start);
+  r.start = f(x0);
+  r.start.x = x0;
+  r.best_x = r.optimization.best_index >= 0 ? r.optimization.history[r.optimization.best_index].x : x0;
+  r.best = f(r.best_x);
+  r.best.x = r.best_x;
+  r.best_spec = apply_parameters(spec.base, spec.parameters, r.best_x);
+  return r;
+}
+
+}  // namespace hyperarm
