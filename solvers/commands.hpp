@@ -44,3 +44,8 @@ namespace hyperarm::cli {
 // `hyperarm simulate --out DIR`: closed-loop run; DIR/timeseries.csv, shapes.csv, summary.json.
 CommandResult run_simulate(const Scenario& sc, const std::string& out_dir);
 }  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
+// `hyperarm tune --out DIR`: NLopt over the tuning.bounds.* parameters; history.csv, best.toml, summary.json.
+CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet);
+}  // namespace hyperarm::cli

@@ -62,6 +62,34 @@ const std::vector<KeySpec>& registry() {
       {"simulation.viscosity", Kind::number, "numerical viscosity eta, >= 0"},
       {"simulation.shape_times", Kind::list, "times at which shapes.csv records the backbone"},
       {"simulation.segments", Kind::integer, "number of identical segments in the arm, in [1, 100]"},
+      {"tuning.algorithm", Kind::text, "LN_BOBYQA | LN_COBYLA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | G_MLSL_LDS"},
+      {"tuning.local_algorithm", Kind::text, "local optimiser of G_MLSL_LDS"},
+      {"tuning.max_evaluations", Kind::integer, "evaluation budget, >= 1"},
+      {"tuning.ftol_rel", Kind::number, "relative objective tolerance, >= 0"},
+      {"tuning.xtol_rel", Kind::number, "relative parameter tolerance, >= 0"},
+      {"tuning.max_time_s", Kind::number, "time limit in s (0 = none)"},
+      {"tuning.seed", Kind::integer, "NLopt seed (stochastic algorithms)"},
+      {"tuning.bounds.observer.cbar", Kind::list, "[lower, upper]: tune observer.cbar from its configured value"},
+      {"tuning.bounds.observer.theta", Kind::list, "[lower, upper]: tune observer.theta"},
+      {"tuning.bounds.observer.C0", Kind::list, "[lower, upper]: tune observer.C0"},
+      {"tuning.bounds.observer.C1", Kind::list, "[lower, upper]: tune observer.C1"},
+      {"tuning.bounds.controller.cbar", Kind::list, "[lower, upper]: tune controller.cbar"},
+      {"tuning.bounds.controller.damping", Kind::list, "[lower, upper]: tune controller.damping"},
+      {"tuning.w_tracking", Kind::number, "weight of int ||q - q^r||^2, >= 0"},
+      {"tuning.w_effort", Kind::number, "weight r of int tau^2, >= 0"},
+      {"tuning.w_observer", Kind::number, "weight of int ||q~||^2, >= 0"},
+      {"tuning.w_noise", Kind::number, "weight of the gain norms, >= 0"},
+      {"tuning.tau_max", Kind::number, "constraint max |tau| <= tau_max, > 0"},
+      {"tuning.max_condition", Kind::number, "constraint cond(I - K) <= limit, > 1"},
+      {"tuning.sigma_min", Kind::number, "constraint spectral abscissa <= -sigma_min"},
+      {"tuning.robust", Kind::text, "nominal | mean | worst"},
+      {"tuning.scale_a", Kind::list, "robust: scale factors of a, one per instance"},
+      {"tuning.scale_b", Kind::list, "robust: scale factors of b"},
+      {"tuning.scale_c", Kind::list, "robust: scale factors of c"},
+      {"tuning.N", Kind::integer, "grid of the tuning simulations, in [4, 4096]"},
+      {"tuning.t_end", Kind::number, "horizon of the tuning simulations, > 0"},
+      {"tuning.dt", Kind::number, "time step of the tuning simulations, > 0"},
+      {"tuning.spectrum_N", Kind::integer, "grid of the abscissa constraint, in [4, 400]"},
   };
   return keys;
 }
@@ -134,6 +162,36 @@ ConfigValue parse_set_value(const std::string& text) {
 }  // namespace
 
 std::string default_config_toml() { return kDefaultConfigToml; }
+
+std::string to_toml(const std::map<std::string, ConfigValue>& values) {
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> tables;
+  for (const auto& [k, v] : values) {
+    const auto dot = k.rfind('.');
+    const std::string table = k.substr(0, dot), key = k.substr(dot + 1);
+    std::ostringstream os;
+    os.precision(17);
+    if (std::holds_alternative<double>(v)) {
+      const double d = std::get<double>(v);
+      if (d == std::floor(d) && std::abs(d) < 1e15 && find_key(k) && find_key(k)->kind == Kind::integer) os << (long long)d;
+      else os << std::showpoint << d;
+    } else if (std::holds_alternative<std::string>(v)) {
+      os << '"' << std::get<std::string>(v) << '"';
+    } else {
+      os << '[';
+      const auto& xs = std::get<std::vector<double>>(v);
+      for (std::size_t i = 0; i < xs.size(); ++i) os << (i ? ", " : "") << std::showpoint << xs[i];
+      os << ']';
+    }
+    tables[table].emplace_back(key, os.str());
+  }
+  std::string out;
+  for (const auto& [t, kvs] : tables) {
+    out += "[" + t + "]\n";
+    for (const auto& [k, v] : kvs) out += k + " = " + v + "\n";
+    out += "\n";
+  }
+  return out;
+}
 
 std::vector<std::pair<std::string, std::string>> known_keys() {
   std::vector<std::pair<std::string, std::string>> r;
@@ -328,6 +386,62 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const double segs = num("simulation.segments", 1);
     if (segs < 1 || segs > 100) throw ConfigError("simulation.segments must be in [1, 100], got " + std::to_string(segs));
     sc.segments = static_cast<int>(segs);
+    // Tuning.
+    TuningSpec& tu = sc.tuning;
+    tu.base = seg;
+    for (const std::string& name : tunable_parameters()) {
+      auto it = values.find("tuning.bounds." + name);
+      if (it == values.end()) continue;
+      const auto& bnd = std::get<std::vector<double>>(it->second);
+      if (bnd.size() != 2 || !(bnd[0] < bnd[1]))
+        throw ConfigError("tuning.bounds." + name + " must be [lower, upper] with lower < upper");
+      const double start = name == "observer.cbar"      ? seg.observer.cbar
+                           : name == "observer.theta"   ? seg.observer.theta
+                           : name == "observer.C0"      ? seg.observer.C0
+                           : name == "observer.C1"      ? seg.observer.C1
+                           : name == "controller.cbar"  ? seg.controller.cbar
+                                                        : seg.controller.damping;
+      if (start < bnd[0] || start > bnd[1])
+        throw ConfigError("tuning.bounds." + name + ": the start value " + std::to_string(start) + " of " + name +
+                          " must lie within the bounds");
+      tu.parameters.push_back({name, bnd[0], bnd[1], start, true});
+    }
+    tu.weights = {num("tuning.w_tracking", 1.0), num("tuning.w_effort", 0.01), num("tuning.w_observer", 0.1),
+                  num("tuning.w_noise", 0.0)};
+    tu.constraints.tau_max = values.count("tuning.tau_max") ? num("tuning.tau_max", 0.0) : INFINITY;
+    tu.constraints.max_condition = num("tuning.max_condition", 1e6);
+    tu.constraints.sigma_min = num("tuning.sigma_min", 0.05);
+    tu.robust = wrap("tuning.robust", [&] { return parse_robust_mode(text("tuning.robust", "nominal")); });
+    {
+      auto list = [&](const std::string& k) {
+        auto it = values.find(k);
+        return it == values.end() ? std::vector<double>{} : std::get<std::vector<double>>(it->second);
+      };
+      const auto sa = list("tuning.scale_a"), sb = list("tuning.scale_b"), scl = list("tuning.scale_c");
+      const std::size_t m = std::max({sa.size(), sb.size(), scl.size()});
+      for (const auto* v : {&sa, &sb, &scl})
+        if (!v->empty() && v->size() != m)
+          throw ConfigError("tuning.scale_a, tuning.scale_b and tuning.scale_c must have the same length (or be absent)");
+      for (std::size_t i = 0; i < m; ++i)
+        tu.perturbations.push_back({sa.empty() ? 1.0 : sa[i], sb.empty() ? 1.0 : sb[i], scl.empty() ? 1.0 : scl[i]});
+    }
+    const double tN = num("tuning.N", 32);
+    if (tN < 4 || tN > 4096) throw ConfigError("tuning.N must be in [4, 4096], got " + std::to_string(tN));
+    tu.base.N = static_cast<int>(tN);
+    tu.simulation = sc.simulation;
+    tu.simulation.t_end = num("tuning.t_end", 10.0);
+    tu.simulation.dt = num("tuning.dt", 0.02);
+    tu.simulation.shape_times.clear();
+    tu.spectrum_N = static_cast<int>(num("tuning.spectrum_N", 12));
+    OptimizerOptions& op = sc.optimizer;
+    op.algorithm = text("tuning.algorithm", "LN_COBYLA");
+    op.local_algorithm = text("tuning.local_algorithm", "LN_BOBYQA");
+    op.max_evaluations = static_cast<int>(num("tuning.max_evaluations", 100));
+    op.ftol_rel = num("tuning.ftol_rel", 1e-6);
+    op.xtol_rel = num("tuning.xtol_rel", 1e-6);
+    op.max_time_s = num("tuning.max_time_s", 0.0);
+    op.seed = static_cast<unsigned>(num("tuning.seed", 42));
+
     // The closed loop and the run are validated where they are used (ClosedLoop, simulate):
     // c̄ = 0 is refused there but must still run for `gains` (with a warning).
   } catch (const std::invalid_argument& e) {

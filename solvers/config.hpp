@@ -18,6 +18,7 @@
 #include "hyperarm/observer.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/spectrum.hpp"
+#include "hyperarm/tuning.hpp"
 
 namespace hyperarm::cli {
 
@@ -38,6 +39,8 @@ struct Scenario {
   SegmentSpec segment{};
   SimulationOptions simulation{};
   int segments = 1;  // identical segments in series, each with its own plant, observer and law
+  TuningSpec tuning{};
+  OptimizerOptions optimizer{};
   // Every key with its final value, for the record in outputs.
   std::map<std::string, ConfigValue> resolved;
 };
@@ -47,6 +50,9 @@ std::string default_config_toml();
 
 // Reads `path` (empty = the embedded default), applies `sets` ("key=value") in order, validates.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& sets);
+
+// A TOML document holding `values` (grouped into tables by the key's prefix), for best.toml.
+std::string to_toml(const std::map<std::string, ConfigValue>& values);
 
 // Keys the configuration understands, with a one-line description each.
 std::vector<std::pair<std::string, std::string>> known_keys();

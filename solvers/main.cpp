@@ -5,6 +5,7 @@
 //   hyperarm gains [CONFIG] [--set ...] [--samples M] [--json]
 //   hyperarm spectrum [CONFIG] [--set ...] [--system error] [--modes M] [--json]
 //   hyperarm simulate [CONFIG] [--set ...] --out DIR [--json]
+//   hyperarm tune [CONFIG] [--set ...] --out DIR [--json] [--quiet]
 //   hyperarm keys                       list the configuration keys
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -67,6 +68,14 @@ int main(int argc, char** argv) {
   simcmd->add_option("--out", out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")->required();
   simcmd->add_flag("--json", json, "Print the summary as JSON");
 
+  bool quiet = false;
+  auto* tunecmd = app.add_subcommand("tune", "Tune the design parameters with NLopt against the closed-loop objective");
+  tunecmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")->check(CLI::ExistingFile);
+  tunecmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  tunecmd->add_option("--out", out_dir, "Output directory (history.csv, best.toml, summary.json)")->required();
+  tunecmd->add_flag("--json", json, "Print the summary as JSON");
+  tunecmd->add_flag("--quiet", quiet, "No progress on stderr");
+
   auto* keys = app.add_subcommand("keys", "List the configuration keys");
 
   try {
@@ -92,6 +101,7 @@ int main(int argc, char** argv) {
     else if (gains->parsed()) r = run_gains(sc, samples);
     else if (spectrum->parsed()) r = run_spectrum(sc, system, modes);
     else if (simcmd->parsed()) r = run_simulate(sc, out_dir);
+    else if (tunecmd->parsed()) r = run_tune(sc, out_dir, quiet);
     // The whole result is formed before anything is written: no half-written output.
     if (json) std::cout << r.json.dump(2) << std::endl;
     else std::cout << r.text << std::flush;

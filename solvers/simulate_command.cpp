@@ -9,7 +9,6 @@
 #include "commands.hpp"
 
 namespace hyperarm::cli {
-namespace {
 
 // Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
 // leaves a half-written file under the final name.
@@ -31,6 +30,7 @@ void write_atomic(const std::filesystem::path& dir, const std::string& name, con
   }
 }
 
+namespace {
 std::string fmt(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.10g", v);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sstream>
 
 namespace {
 struct CliRun {
@@ -257,4 +258,66 @@ TEST(Cli, ClosedLoopSpectrum) {
                  "--set observer.cbar=-4");
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_GT(nlohmann::json::parse(p.out)["spectral_abscissa"].get<double>(), 0.7);
+}
+
+TEST(Cli, TuneWritesHistoryBestAndSummary) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_tune");
+  std::filesystem::remove_all(dir);
+  const std::string args = "tune --quiet --json --out " + dir.string() +
+                           " --set tuning.bounds.observer.cbar=-8,-0.2 --set tuning.bounds.observer.theta=0,1"
+                           " --set observer.cbar=-1 --set reference.tip_angle=0.2 --set tuning.max_evaluations=30";
+  CliRun r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"algorithm", "evaluations", "status", "start", "best", "improvement", "wall_time_s"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_LE(j["best"]["objective"].get<double>(), j["start"]["objective"].get<double>());
+  EXPECT_EQ(j["start"]["params"]["observer.cbar"], -1.0);
+  const std::string hist = slurp((dir / "history.csv").string());
+  EXPECT_EQ(hist.substr(0, hist.find('\n')),
+            "evaluation,observer.cbar,observer.theta,objective,g_tau,g_condition,g_abscissa,feasible,time_s,reason");
+  // Deterministic: the same run gives the same history (up to the timing column).
+  auto strip_time = [](const std::string& csv) {
+    std::string out, line;
+    std::istringstream in(csv);
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::string cell;
+      std::istringstream ls(line);
+      while (std::getline(ls, cell, ',')) f.push_back(cell);
+      if (f.size() > 8) f[8].clear();
+      for (auto& c : f) out += c + ",";
+      out += "\n";
+    }
+    return out;
+  };
+  CliRun again = run(args);
+  ASSERT_EQ(again.code, 0);
+  EXPECT_EQ(strip_time(slurp((dir / "history.csv").string())), strip_time(hist));
+  // best.toml is a config that simulate accepts and that holds the tuned values.
+  CliRun sim = run("simulate --json " + (dir / "best.toml").string() + " --out " + (dir / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  auto sj = nlohmann::json::parse(sim.out);
+  EXPECT_NEAR(sj["config"]["observer.cbar"].get<double>(), j["best"]["params"]["observer.cbar"].get<double>(), 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, TuneBadInput) {
+  const std::string out = (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_tbad")).string();
+  struct Bad {
+    std::string set, needle;
+  };
+  for (const Bad& b : std::vector<Bad>{
+           {"", "no free parameter"},
+           {"--set tuning.bounds.observer.cbar=-1,-8", "lower < upper"},
+           {"--set tuning.bounds.observer.cbar=-8,-3", "must lie within the bounds"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.algorithm=LD_LBFGS", "tuning.algorithm must be one of"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.robust=mean", "needs tuning.perturbations"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.scale_a=1,2 --set tuning.scale_c=1", "same length"},
+       }) {
+    CliRun r = run("tune --quiet --out " + out + " " + b.set);
+    EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
+    EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.set << "\nstderr: " << r.err;
+  }
+  std::filesystem::remove_all(out);
 }

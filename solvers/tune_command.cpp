@@ -1,0 +1,122 @@
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "commands.hpp"
+
+namespace hyperarm::cli {
+
+void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
+
+namespace {
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.12g", v);
+  return b;
+}
+nlohmann::json params_json(const std::vector<Parameter>& ps, const std::vector<double>& x) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t i = 0; i < ps.size(); ++i) j[ps[i].name] = x[i];
+  return j;
+}
+nlohmann::json eval_json(const std::vector<Parameter>& ps, const Evaluation& e) {
+  nlohmann::json j;
+  j["objective"] = std::isfinite(e.objective) ? nlohmann::json(e.objective) : nlohmann::json(nullptr);
+  j["params"] = params_json(ps, e.x);
+  j["feasible"] = e.feasible;
+  j["reason"] = e.reason;
+  nlohmann::json t = nlohmann::json::object();
+  for (const auto& [k, v] : e.terms) t[k] = v;
+  j["terms"] = t;
+  return j;
+}
+}  // namespace
+
+CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet) {
+  if (out_dir.empty()) throw ConfigError("--out DIR is required");
+  if (sc.tuning.parameters.empty())
+    throw ConfigError("tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] "
+                      "(names: observer.cbar, observer.theta, observer.C0, observer.C1, controller.cbar, controller.damping)");
+  sc.optimizer.validate();
+  sc.tuning.validate();
+  const bool tty = !quiet && ::isatty(2);
+  Progress progress;
+  if (tty) {
+    progress = [&](int k, double best, double elapsed) {
+      std::fprintf(stderr, "\r  tuning: %d/%d evaluations, best %.6g, %.1f s   ", k, sc.optimizer.max_evaluations, best,
+                   elapsed);
+      std::fflush(stderr);
+    };
+  }
+  const TuningResult r = tune(sc.tuning, sc.optimizer, progress);
+  if (tty) std::fprintf(stderr, "\n");
+  const auto& ps = sc.tuning.parameters;
+  const auto& h = r.optimization.history;
+
+  std::ostringstream csv;
+  csv << "evaluation";
+  for (const auto& p : ps) csv << ',' << p.name;
+  csv << ",objective,g_tau,g_condition,g_abscissa,feasible,time_s,reason\n";
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    csv << i + 1;
+    for (double v : h[i].x) csv << ',' << num(v);
+    csv << ',' << (std::isfinite(h[i].objective) ? num(h[i].objective) : "nan");
+    for (std::size_t k = 0; k < 3; ++k) csv << ',' << (k < h[i].constraints.size() ? num(h[i].constraints[k]) : "nan");
+    std::string reason = h[i].reason;
+    for (char& c : reason)
+      if (c == ',' || c == '\n') c = ';';
+    csv << ',' << (h[i].feasible ? 1 : 0) << ',' << num(h[i].time_s) << ',' << reason << "\n";
+  }
+  // best.toml: the resolved config with the tuned values; `hyperarm simulate best.toml` reproduces it.
+  auto values = sc.resolved;
+  for (std::size_t i = 0; i < ps.size(); ++i) values[ps[i].name] = r.best_x[i];
+  const std::string best_toml =
+      "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", " + std::to_string(h.size()) + " evaluations)\n" +
+      to_toml(values);
+
+  nlohmann::json j;
+  j["algorithm"] = sc.optimizer.algorithm;
+  j["evaluations"] = h.size();
+  j["status"] = to_string(r.optimization.status);
+  j["message"] = r.optimization.message;
+  j["start"] = eval_json(ps, r.start);
+  j["best"] = eval_json(ps, r.best);
+  j["improvement"] = (std::isfinite(r.start.objective) && std::isfinite(r.best.objective) && r.start.objective != 0)
+                         ? nlohmann::json(1.0 - r.best.objective / r.start.objective)
+                         : nlohmann::json(nullptr);
+  j["robust"] = to_string(sc.tuning.robust);
+  j["wall_time_s"] = r.optimization.wall_time_s;
+  j["mean_evaluation_time_s"] = h.empty() ? 0.0 : r.optimization.wall_time_s / h.size();
+
+  const std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out: cannot create directory '" + out_dir + "'");
+  write_atomic(dir, "history.csv", csv.str());
+  write_atomic(dir, "best.toml", best_toml);
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+
+  CommandResult out;
+  out.json = j;
+  std::ostringstream t;
+  t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << h.size() << " evaluations, status "
+    << to_string(r.optimization.status) << ", " << num(r.optimization.wall_time_s) << " s\n";
+  t << "  start objective " << num(r.start.objective) << "  ->  best " << num(r.best.objective);
+  if (j["improvement"].is_number()) t << "  (" << num(100.0 * j["improvement"].get<double>()) << " % lower)";
+  t << "\n";
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    t << "  " << ps[i].name << ": " << num(r.start.x[i]) << " -> " << num(r.best_x[i]) << "\n";
+  t << "  wrote " << out_dir << "/{history.csv,best.toml,summary.json}\n";
+  out.text = t.str();
+  if (!is_success(r.optimization.status) || !r.best.feasible) {
+    out.exit_code = kExitNumericalFailure;
+    out.text += "  no feasible improvement: " + r.optimization.message + "\n";
+  }
+  return out;
+}
+
+}  // namespace hyperarm::cli
