@@ -13,6 +13,7 @@ add_library(hyperarm
   src/integrate.cpp
   src/closed_loop.cpp
   src/tuning.cpp
+  src/verification.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 target_compile_features(hyperarm PUBLIC cxx_std_20)

@@ -49,3 +49,13 @@ namespace hyperarm::cli {
 // `hyperarm tune --out DIR`: NLopt over the tuning.bounds.* parameters; history.csv, best.toml, summary.json.
 CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet);
 }  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
+// `hyperarm run [--out DIR]`: the main job (designs, closed loops beside the paper's, report, figures).
+CommandResult run_main(const Scenario& sc, const std::string& out_dir);
+}  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
+// `hyperarm verify [--quick] [--out DIR]`: the verification report; exit 3 if a study fails.
+CommandResult run_verify(bool quick, const std::string& out_dir);
+}  // namespace hyperarm::cli

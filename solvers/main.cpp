@@ -6,6 +6,8 @@
 //   hyperarm spectrum [CONFIG] [--set ...] [--system error] [--modes M] [--json]
 //   hyperarm simulate [CONFIG] [--set ...] --out DIR [--json]
 //   hyperarm tune [CONFIG] [--set ...] --out DIR [--json] [--quiet]
+//   hyperarm run [CONFIG] [--set ...] [--out DIR] [--json]      the main job
+//   hyperarm verify [--quick] [--out DIR]                       the verification report
 //   hyperarm keys                       list the configuration keys
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
@@ -76,6 +78,20 @@ int main(int argc, char** argv) {
   tunecmd->add_flag("--json", json, "Print the summary as JSON");
   tunecmd->add_flag("--quiet", quiet, "No progress on stderr");
 
+  std::string run_out = "hyperarm-out";
+  auto* runcmd = app.add_subcommand("run", "The main job: design, simulate beside the paper's design, write a report with figures");
+  runcmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")->check(CLI::ExistingFile);
+  runcmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  runcmd->add_option("--out", run_out, "Output directory (default ./hyperarm-out)");
+  runcmd->add_flag("--json", json, "Print the summary as JSON");
+
+  bool quick_verify = false;
+  std::string verify_out = "hyperarm-verify";
+  auto* verifycmd = app.add_subcommand("verify", "Run every convergence study and spectral proof; tables and plots");
+  verifycmd->add_flag("--quick", quick_verify, "The subset CI runs");
+  verifycmd->add_option("--out", verify_out, "Output directory (default ./hyperarm-verify)");
+  verifycmd->add_flag("--json", json, "Print the summary as JSON");
+
   auto* keys = app.add_subcommand("keys", "List the configuration keys");
 
   try {
@@ -91,6 +107,12 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (verifycmd->parsed()) {
+      const CommandResult v = run_verify(quick_verify, verify_out);
+      if (json) std::cout << v.json.dump(2) << std::endl;
+      else std::cout << v.text << std::flush;
+      return v.exit_code;
+    }
     if (!method.empty()) sets.push_back("kernel.method=" + method);
     if (grid != 0) sets.push_back("kernel.grid=" + std::to_string(grid));
     if (degree != 0) sets.push_back("kernel.degree=" + std::to_string(degree));
@@ -102,6 +124,7 @@ int main(int argc, char** argv) {
     else if (spectrum->parsed()) r = run_spectrum(sc, system, modes);
     else if (simcmd->parsed()) r = run_simulate(sc, out_dir);
     else if (tunecmd->parsed()) r = run_tune(sc, out_dir, quiet);
+    else if (runcmd->parsed()) r = run_main(sc, run_out);
     // The whole result is formed before anything is written: no half-written output.
     if (json) std::cout << r.json.dump(2) << std::endl;
     else std::cout << r.text << std::flush;
@@ -116,6 +139,9 @@ int main(int argc, char** argv) {
   } catch (const toml::parse_error& e) {
     std::cerr << "hyperarm: error: malformed TOML: " << e.description() << "\n";
     return kExitInvalidInput;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "hyperarm: error: " << e.what() << "\n";
+    return kExitNumericalFailure;
   } catch (const std::exception& e) {
     std::cerr << "hyperarm: internal error: " << e.what() << "\n";
     return 1;

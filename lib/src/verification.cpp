@@ -1,0 +1,192 @@
+#include "hyperarm/verification.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/fredholm.hpp"
+#include "hyperarm/goursat.hpp"
+#include "hyperarm/manufactured.hpp"
+#include "hyperarm/observer.hpp"
+#include "hyperarm/spectrum.hpp"
+
+namespace hyperarm {
+namespace {
+
+VerificationStudy algebraic(std::string id, ConvergenceStudy st, double p) {
+  VerificationStudy v;
+  v.id = std::move(id);
+  v.expected_order = p;
+  const auto o = st.observed_orders();
+  v.pass = !o.empty() && o.back() >= p - 0.1;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "observed order of the finest pair >= %.1f", p - 0.1);
+  v.criterion = buf;
+  v.study = std::move(st);
+  return v;
+}
+
+VerificationStudy spectral(std::string id, ConvergenceStudy st, double threshold) {
+  VerificationStudy v;
+  v.id = std::move(id);
+  v.threshold = threshold;
+  const auto rows = st.rows();
+  v.pass = !rows.empty() && rows.back().error <= threshold;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "error at the finest level <= %.0e", threshold);
+  v.criterion = buf;
+  v.study = std::move(st);
+  return v;
+}
+
+GoursatProblem bessel(double lam, EdgeCondition edge) {
+  GoursatProblem p;
+  p.L = 1.0;
+  p.edge = edge;
+  p.lambda = Field2::constant(lam);
+  p.h = Field1::affine(edge == EdgeCondition::neumann ? 0.5 : 0.0, -0.5 * lam);
+  return p;
+}
+
+// Fredholm manufactured problem with a diagonal jump (closed-form right-hand side).
+constexpr double fal = 0.6, fbe = -0.4, fga = 0.35, fde = 0.5, fka = 0.7, fL = 1.3;
+double f_lower(double s, double z) { return fal * std::exp(fbe * (s - z)); }
+double f_upper(double s, double z) { return fga * std::exp(fde * (s + z)); }
+double f_g(double s) { return std::exp(fka * s); }
+double f_rhs(double s) {
+  const double Kl = fal * std::exp(fbe * s) * (std::exp((fka - fbe) * s) - 1.0) / (fka - fbe);
+  const double Ku = fga * std::exp(fde * s) * (std::exp((fde + fka) * fL) - std::exp((fde + fka) * s)) / (fde + fka);
+  return f_g(s) - Kl - Ku;
+}
+
+}  // namespace
+
+std::vector<VerificationStudy> run_verification(bool quick) {
+  std::vector<VerificationStudy> out;
+  auto levels = [quick](std::vector<int> full, std::size_t keep) {
+    if (quick && full.size() > keep) full.resize(keep);
+    return full;
+  };
+  // ---- Goursat kernels
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    const std::string e = to_string(edge);
+    const auto m = manufactured_goursat(edge);
+    ConvergenceStudy mv("marching, manufactured (variable lambda, forcing, edge data), " + e + ": max error of K");
+    ConvergenceStudy md("marching, manufactured, " + e + ": max error of K_x, K_y");
+    for (int M : levels({16, 32, 64, 128, 256, 512}, 3)) {
+      auto s = solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = M, .estimate_error = false});
+      double de = 0;
+      mv.add(m.problem.L / M, M, max_error(s, m.exact, m.problem.L, 40, &de));
+      md.add(m.problem.L / M, M, de);
+    }
+    out.push_back(algebraic("marching_manufactured_" + e, mv, 2));
+    out.push_back(algebraic("marching_derivatives_" + e, md, 2));
+    ConvergenceStudy sp("sparse (UMFPACK), manufactured, " + e + ": max error of K");
+    for (int M : levels({16, 32, 64, 128, 256}, 3)) {
+      auto s = solve_goursat(m.problem, {.method = GoursatMethod::sparse, .grid = M, .estimate_error = false});
+      sp.add(m.problem.L / M, M, max_error(s, m.exact, m.problem.L));
+    }
+    out.push_back(algebraic("sparse_manufactured_" + e, sp, 2));
+    const auto m3 = manufactured_goursat(edge, 1.3, 3.0);
+    ConvergenceStudy ho("high_order, manufactured (3 lambda), " + e + ": N = degree n");
+    for (int n : levels({4, 6, 8, 10, 12, 14, 16}, 5)) {
+      auto s = solve_goursat(m3.problem, {.method = GoursatMethod::high_order, .degree = n});
+      ho.add(1.0 / n, n, std::max(max_error(s, m3.exact, m3.problem.L), 1e-300));
+    }
+    out.push_back(spectral("high_order_manufactured_" + e, ho, 1e-12));
+    for (double lam : {-10.0, 10.0}) {
+      const auto p = bessel(lam, edge);
+      auto ex = [&p](double x, double y) { return closed_form(p, x, y); };
+      char id[64];
+      ConvergenceStudy hb("high_order, Bessel closed form lambda = " + std::to_string(int(lam)) + ", " + e);
+      for (int n : levels({6, 10, 14, 18}, 4)) {
+        auto s = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = n});
+        hb.add(1.0 / n, n, std::max(max_error(s, ex, 1.0), 1e-300));
+      }
+      std::snprintf(id, sizeof id, "high_order_bessel_%s_lambda%+d", e.c_str(), int(lam));
+      out.push_back(spectral(id, hb, 1e-12));
+      if (quick) continue;
+      ConvergenceStudy mb("marching, Bessel closed form lambda = " + std::to_string(int(lam)) + ", " + e);
+      for (int M : {25, 50, 100, 200, 400}) {
+        auto s = solve_goursat(p, {.method = GoursatMethod::marching, .grid = M, .estimate_error = false});
+        mb.add(1.0 / M, M, max_error(s, ex, 1.0));
+      }
+      std::snprintf(id, sizeof id, "marching_bessel_%s_lambda%+d", e.c_str(), int(lam));
+      out.push_back(algebraic(id, mb, 2));
+    }
+  }
+  // ---- the exact method's PDE residual under 4th-order differences
+  {
+    ConvergenceStudy ex("exact (closed form, lambda = -10): PDE residual under 4th-order differences of step h");
+    for (double d : {0.04, 0.02, 0.01, 0.005}) {
+      double r = 0;
+      for (auto [x, y] : {std::pair{0.6, 0.2}, std::pair{0.9, 0.5}, std::pair{0.8, 0.05}}) {
+        auto K = [&](double a, double b) { return closed_form_Q(-10.0, a, b).K; };
+        auto d2 = [&](double dx, double dy) {
+          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) + 16 * K(x - dx, y - dy) -
+                  K(x - 2 * dx, y - 2 * dy)) / (12 * d * d);
+        };
+        r = std::max(r, std::abs(d2(d, 0) - d2(0, d) + 10.0 * K(x, y)));
+      }
+      ex.add(d, 0, r);
+    }
+    out.push_back(algebraic("exact_pde_residual", ex, 4));
+  }
+  // ---- Fredholm
+  for (auto rule : {FredholmRule::gauss_legendre, FredholmRule::clenshaw_curtis, FredholmRule::trapezoid, FredholmRule::naive}) {
+    const bool spec = rule == FredholmRule::gauss_legendre || rule == FredholmRule::clenshaw_curtis;
+    ConvergenceStudy st("Fredholm, manufactured with a diagonal jump, rule " + to_string(rule) + ": max nodal error");
+    const std::vector<int> ns = spec ? levels({4, 8, 12, 16, 24, 32, 48, 64}, 4) : levels({16, 32, 64, 128, 256, 512}, 4);
+    for (int n : ns) {
+      FredholmOperator op(f_lower, f_upper, fL, {.rule = rule, .nodes = n});
+      auto g = op.solve(f_rhs);
+      double e = 0;
+      for (std::size_t i = 0; i < g.nodes.size(); ++i) e = std::max(e, std::abs(g.values[i] - f_g(g.nodes[i])));
+      st.add(fL / n, n, std::max(e, 1e-300));
+    }
+    if (spec) out.push_back(spectral("fredholm_" + to_string(rule), st, 1e-12));
+    else out.push_back(algebraic("fredholm_" + to_string(rule), st, rule == FredholmRule::trapezoid ? 2 : 1));
+  }
+  // ---- spectral proof of an observer design
+  {
+    PlantCoefficients p{.a = 2.5, .b = -0.3, .c = -1.0, .d = 0.7, .l = 1.7};
+    ObserverTarget t{.cbar = -1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3};
+    const auto d = design_observer(p, t);
+    const auto target = slowest_modes(target_spectrum(p.a, p.b, t.cbar, p.l, 40), 5);
+    auto five = [&](const SpectrumResult& s) {
+      const auto ev = slowest_modes(s.eigenvalues, 5);
+      double e = 0;
+      for (int k = 0; k < 5; ++k) e = std::max(e, std::abs(ev[k] - target[k]) / std::abs(target[k]));
+      return e;
+    };
+    ConvergenceStudy fd("observer error spectrum vs target (5 slowest modes), finite differences");
+    for (int N : levels({50, 100, 200, 400}, 3)) fd.add(p.l / N, N, five(error_system_spectrum(d, {.N = N})));
+    out.push_back(algebraic("spectrum_finite_difference", fd, 2));
+    ConvergenceStudy co("observer error spectrum vs target (5 slowest modes), collocation: N = degree");
+    for (int N : {8, 12, 16, 24}) {
+      co.add(1.0 / N, N, std::max(five(error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = N})), 1e-300));
+    }
+    out.push_back(spectral("spectrum_collocation", co, 1e-10));
+  }
+  // ---- time integration of the plant (manufactured solution)
+  {
+    const ManufacturedPlant m;
+    auto err = [&](int N, double dt) {
+      auto run = simulate_plant(
+          m.plant, N, 1.0, dt, [&](double s) { return m.q(0, s); }, [&](double s) { return m.qt(0, s); },
+          [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); });
+      double e = 0;
+      for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.q(1.0, j * m.plant.l / N)));
+      return e;
+    };
+    ConvergenceStudy sp("plant, manufactured, Crank-Nicolson: space (dt = 1e-4)");
+    for (int N : levels({8, 16, 32, 64, 128}, 3)) sp.add(m.plant.l / N, N, err(N, quick ? 2e-4 : 1e-4));
+    out.push_back(algebraic("plant_space", sp, 2));
+    ConvergenceStudy tm("plant, manufactured, Crank-Nicolson: time (N = 512), h = dt");
+    for (double dt : {0.04, 0.02, 0.01}) tm.add(dt, 0, err(512, dt));
+    out.push_back(algebraic("plant_time", tm, 2));
+  }
+  return out;
+}
+
+}  // namespace hyperarm
