@@ -230,6 +230,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         values.erase(k);
       }
     }
+    // A file that asks for a curve replaces the default tip angle (and the other way round).
+    if (from_file.count("reference.curve") && !from_file.count("reference.tip_angle")) values.erase("reference.tip_angle");
+    if (from_file.count("reference.tip_angle") && !from_file.count("reference.curve")) values.erase("reference.curve");
     for (auto& [k, v] : from_file) values[k] = v;
   }
   for (const auto& s : sets) {
@@ -258,6 +261,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
       v = xs;
     } else v = parse_set_value(text);
     values[key] = check_type(*spec, v, "--set " + s);
+    if (key == "reference.curve") values.erase("reference.tip_angle");
+    if (key == "reference.tip_angle") values.erase("reference.curve");
     if (key == "plant.EI" || key == "plant.I_rho" || key == "plant.b1" || key == "plant.c1") {
       for (const char* k : {"plant.a", "plant.b", "plant.c", "plant.d"}) values.erase(k);
     }

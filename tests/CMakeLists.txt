@@ -20,7 +20,8 @@ if(HYPERARM_BUILD_SOLVERS)
   target_link_libraries(hyperarm_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(hyperarm_cli_tests PRIVATE
     HYPERARM_CLI="$<TARGET_FILE:hyperarm_cli>"
-    HYPERARM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+    HYPERARM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+    HYPERARM_SOURCE="${PROJECT_SOURCE_DIR}")
   add_dependencies(hyperarm_cli_tests hyperarm_cli)
   gtest_discover_tests(hyperarm_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 endif()

@@ -321,3 +321,93 @@ TEST(Cli, TuneBadInput) {
   }
   std::filesystem::remove_all(out);
 }
+
+namespace {
+std::string fixed(double v, int digits, bool sign = false) {
+  char b[64];
+  std::snprintf(b, sizeof b, sign ? "%+.*f" : "%.*f", digits, v);
+  return b;
+}
+}  // namespace
+
+TEST(Papers, QuotedNumbersAreWhatTheCommandsPrint) {
+  const std::string readme = slurp(std::string(HYPERARM_SOURCE) + "/papers/README.md");
+  ASSERT_FALSE(readme.empty());
+  auto quoted = [&](const std::string& s, const std::string& what) {
+    // The README writes negative numbers with a typographic minus sign.
+    std::string alt = s;
+    if (auto k = alt.find('-'); k != std::string::npos) alt.replace(k, 1, "\u2212");
+    EXPECT_TRUE(readme.find(s) != std::string::npos || readme.find(alt) != std::string::npos)
+        << what << ": papers/README.md should quote " << s;
+  };
+  // E2
+  auto e2 = nlohmann::json::parse(run("kernel-system --json --variant paper --grids 16,32,64,128,256").out);
+  for (const auto& lv : e2["levels"]) quoted("| " + fixed(lv["residual"].get<double>(), 4) + " |", "E2 residual");
+  // E3
+  auto e3 = nlohmann::json::parse(
+      run("spectrum --json --set observer.variant=paper --set spectrum.discretisation=collocation --set spectrum.N=32").out);
+  quoted(fixed(e3["spectral_abscissa"].get<double>(), 4, true), "E3 abscissa");
+  for (int c : {1, 2}) {
+    auto j = nlohmann::json::parse(run("spectrum --json --set observer.variant=paper --set plant.c=" + std::to_string(c) +
+                                       " --set spectrum.discretisation=collocation --set spectrum.N=32").out);
+    const double a = j["spectral_abscissa"].get<double>();
+    quoted(a > 0 ? fixed(a, 4, true) : fixed(a, 2), "E3 at c = " + std::to_string(c));
+  }
+  // E5
+  for (int c : {1, 2, 3}) {
+    auto j = nlohmann::json::parse(run("spectrum --json --system closed_loop --set controller.type=paper --set observer.cbar=-4 "
+                                       "--set simulation.N=100 --set plant.c=" + std::to_string(c)).out);
+    quoted("**" + fixed(j["spectral_abscissa"].get<double>(), 4, true) + "**", "E5 at c = " + std::to_string(c));
+  }
+  // E6
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_e6");
+  auto j6 = nlohmann::json::parse(
+      run("simulate --json --out " + dir.string() + " --set reference.curve=0,0.3 --set simulation.t_end=40").out);
+  quoted(fixed(j6["projection_error"].get<double>(), 3), "E6 projection error");
+  quoted(fixed(j6["reference_torque"].get<double>(), 3), "E6 torque");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, RunWritesTheReport) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_run");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("run --json --out " + dir.string() + " --set simulation.t_end=20");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["proof_max_relative_error"].get<double>(), 1e-8);
+  EXPECT_LT(j["laws"]["output_feedback"]["spectral_abscissa"].get<double>(), 0.0);
+  EXPECT_GT(j["laws"]["paper"]["spectral_abscissa"].get<double>(), 0.0);
+  const std::string md = slurp((dir / "report.md").string());
+  for (const char* h : {"## Scenario", "## Design", "## The laws compared", "## Verification status"})
+    EXPECT_NE(md.find(h), std::string::npos) << h;
+  for (const char* f : {"timeseries.csv", "gains.csv", "eigenvalues.csv", "kernel_k0.dat", "backbone.dat", "figures.gp"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  if (std::system("gnuplot --version >/dev/null 2>&1") == 0) {
+    for (const char* f : {"tip_angle.png", "observer_error.png", "torque.png", "kernels.png", "gains.png",
+                          "eigenvalues.png", "backbone.png", "tip_angle.svg", "arm.gif"})
+      EXPECT_GT(std::filesystem::file_size(dir / f), 1000u) << f;
+  }
+  // Without gnuplot on the PATH: a clear message, and the data still appear.
+  std::filesystem::remove_all(dir);
+  CliRun np = run("run --out " + dir.string() + " --set simulation.t_end=5");  // baseline with PATH
+  ASSERT_EQ(np.code, 0);
+  const std::string cmd = std::string("PATH=/nonexistent \"") + HYPERARM_CLI + "\" run --out " + dir.string() +
+                          "/nogp --set simulation.t_end=5 >/dev/null 2>" + dir.string() + "/err.txt";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  EXPECT_NE(slurp(dir.string() + "/err.txt").find("gnuplot was not found"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "nogp" / "timeseries.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "nogp" / "tip_angle.png"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, VerifyQuick) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_verify");
+  CliRun r = run("verify --quick --json --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_GE(j["studies"].size(), 20u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "marching_manufactured_neumann.csv"));
+  std::filesystem::remove_all(dir);
+}
