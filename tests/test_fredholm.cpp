@@ -4,21 +4,18 @@
 
 #include "hyperarm/convergence.hpp"
 #include "hyperarm/fredholm.hpp"
+#include "hyperarm/manufactured.hpp"
 
 using namespace hyperarm;
 
 namespace {
-// k_lower = al e^{be (s - z)}, k_upper = ga e^{de (s + z)} (they differ on the diagonal), and
-// g*(s) = e^{ka s}: (K g*)(s) in closed form, f = g* - K g*.
-constexpr double al = 0.6, be = -0.4, ga = 0.35, de = 0.5, ka = 0.7, L = 1.3;
-double lower(double s, double z) { return al * std::exp(be * (s - z)); }
-double upper(double s, double z) { return ga * std::exp(de * (s + z)); }
-double gstar(double s) { return std::exp(ka * s); }
-double fstar(double s) {
-  const double Kl = al * std::exp(be * s) * (std::exp((ka - be) * s) - 1.0) / (ka - be);
-  const double Ku = ga * std::exp(de * s) * (std::exp((de + ka) * L) - std::exp((de + ka) * s)) / (de + ka);
-  return gstar(s) - Kl - Ku;
-}
+// The manufactured problem of the library (closed-form right-hand side, jump on the diagonal).
+const ManufacturedFredholm mf;
+const double L = mf.l;
+double lower(double s, double z) { return mf.lower(s, z); }
+double upper(double s, double z) { return mf.upper(s, z); }
+double gstar(double s) { return mf.solution(s); }
+double fstar(double s) { return mf.rhs(s); }
 double max_err(const FredholmSolution& g) {
   double e = 0.0;
   for (int i = 0; i <= 200; ++i) {

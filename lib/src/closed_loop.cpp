@@ -241,8 +241,7 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop) {
   }
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) r.eigenvalues.push_back(es.eigenvalues()(i));
   r.eigenvalues = slowest_modes(r.eigenvalues, -1);
-  r.spectral_abscissa = -INFINITY;
-  for (const auto& l : r.eigenvalues) r.spectral_abscissa = std::max(r.spectral_abscissa, l.real());
+  r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
   r.ok = true;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -51,6 +51,18 @@ double max_error(const GoursatSolution& sol, const std::function<KernelValue(dou
   return e;
 }
 
+namespace {
+constexpr double fal = 0.6, fbe = -0.4, fga = 0.35, fde = 0.5, fka = 0.7;
+}
+double ManufacturedFredholm::lower(double s, double z) const { return fal * std::exp(fbe * (s - z)); }
+double ManufacturedFredholm::upper(double s, double z) const { return fga * std::exp(fde * (s + z)); }
+double ManufacturedFredholm::solution(double s) const { return std::exp(fka * s); }
+double ManufacturedFredholm::rhs(double s) const {
+  const double Kl = fal * std::exp(fbe * s) * (std::exp((fka - fbe) * s) - 1.0) / (fka - fbe);
+  const double Ku = fga * std::exp(fde * s) * (std::exp((fde + fka) * l) - std::exp((fde + fka) * s)) / (fde + fka);
+  return solution(s) - Kl - Ku;
+}
+
 double ManufacturedPlant::q(double t, double s) const {
   return std::exp(-0.3 * t) * std::cos(2 * t) * (1 + 0.5 * std::cos(1.3 * s)) + std::sin(t) * s * s / (2 * plant.l);
 }

@@ -21,6 +21,12 @@ Discretisation parse_discretisation(const std::string& s) {
   throw std::invalid_argument("discretisation must be finite_difference or collocation, got '" + s + "'");
 }
 
+double spectral_abscissa(const std::vector<std::complex<double>>& values) {
+  double a = -INFINITY;
+  for (const auto& l : values) a = std::max(a, l.real());
+  return a;
+}
+
 std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>> v, int m) {
   std::sort(v.begin(), v.end(), [](const std::complex<double>& x, const std::complex<double>& y) {
     const double ax = std::abs(x.imag()), ay = std::abs(y.imag());
@@ -121,8 +127,7 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
   std::sort(r.spatial.begin(), r.spatial.end(),
             [](const auto& x, const auto& y) { return x.real() > y.real(); });
   r.eigenvalues = slowest_modes(r.eigenvalues, -1);
-  r.spectral_abscissa = -INFINITY;
-  for (const auto& l : r.eigenvalues) r.spectral_abscissa = std::max(r.spectral_abscissa, l.real());
+  r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
   r.ok = true;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -48,17 +48,6 @@ GoursatProblem bessel(double lam, EdgeCondition edge) {
   return p;
 }
 
-// Fredholm manufactured problem with a diagonal jump (closed-form right-hand side).
-constexpr double fal = 0.6, fbe = -0.4, fga = 0.35, fde = 0.5, fka = 0.7, fL = 1.3;
-double f_lower(double s, double z) { return fal * std::exp(fbe * (s - z)); }
-double f_upper(double s, double z) { return fga * std::exp(fde * (s + z)); }
-double f_g(double s) { return std::exp(fka * s); }
-double f_rhs(double s) {
-  const double Kl = fal * std::exp(fbe * s) * (std::exp((fka - fbe) * s) - 1.0) / (fka - fbe);
-  const double Ku = fga * std::exp(fde * s) * (std::exp((fde + fka) * fL) - std::exp((fde + fka) * s)) / (fde + fka);
-  return f_g(s) - Kl - Ku;
-}
-
 }  // namespace
 
 std::vector<VerificationStudy> run_verification(bool quick) {
@@ -138,11 +127,13 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     ConvergenceStudy st("Fredholm, manufactured with a diagonal jump, rule " + to_string(rule) + ": max nodal error");
     const std::vector<int> ns = spec ? levels({4, 8, 12, 16, 24, 32, 48, 64}, 4) : levels({16, 32, 64, 128, 256, 512}, 4);
     for (int n : ns) {
-      FredholmOperator op(f_lower, f_upper, fL, {.rule = rule, .nodes = n});
-      auto g = op.solve(f_rhs);
+      const ManufacturedFredholm mf;
+      FredholmOperator op([&](double s, double z) { return mf.lower(s, z); },
+                          [&](double s, double z) { return mf.upper(s, z); }, mf.l, {.rule = rule, .nodes = n});
+      auto g = op.solve([&](double s) { return mf.rhs(s); });
       double e = 0;
-      for (std::size_t i = 0; i < g.nodes.size(); ++i) e = std::max(e, std::abs(g.values[i] - f_g(g.nodes[i])));
-      st.add(fL / n, n, std::max(e, 1e-300));
+      for (std::size_t i = 0; i < g.nodes.size(); ++i) e = std::max(e, std::abs(g.values[i] - mf.solution(g.nodes[i])));
+      st.add(mf.l / n, n, std::max(e, 1e-300));
     }
     if (spec) out.push_back(spectral("fredholm_" + to_string(rule), st, 1e-12));
     else out.push_back(algebraic("fredholm_" + to_string(rule), st, rule == FredholmRule::trapezoid ? 2 : 1));

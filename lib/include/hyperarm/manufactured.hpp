@@ -29,6 +29,17 @@ ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, dou
 double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact, double L,
                  int n = 40, double* derivative_error = nullptr);
 
+// Manufactured Fredholm problem with a jump across the diagonal, in closed form:
+// K = 0.6 e^{-0.4 (s - z)} below (z < s), 0.35 e^{0.5 (s + z)} above, on [0, 1.3];
+// g*(s) = e^{0.7 s} and f = g* - K g* (both integrals exact).
+struct ManufacturedFredholm {
+  double l = 1.3;
+  [[nodiscard]] double lower(double s, double z) const;
+  [[nodiscard]] double upper(double s, double z) const;
+  [[nodiscard]] double solution(double s) const;
+  [[nodiscard]] double rhs(double s) const;
+};
+
 // Manufactured plant solution for the time integrators, compatible with q_s(t,0) = 0:
 // q*(t,s) = e^{-0.3t} cos(2t) (1 + 0.5 cos(1.3 s)) + sin(t) s^2 / (2l), with the source
 // S = q*_tt - a q*_ss - b q*_t - c q* and the torque tau(t) = q*_s(t,l) / d.

@@ -45,6 +45,9 @@ struct SpectrumResult {
 // The observer error system of a successful design.
 SpectrumResult error_system_spectrum(const ObserverDesign& design, const SpectrumOptions& options = {});
 
+// max Re over `values` (-inf when empty).
+double spectral_abscissa(const std::vector<std::complex<double>>& values);
+
 // The m slowest of `values`: ordered by |Im| ascending, then Re descending (the CLI's order).
 std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>> values, int m);
 
