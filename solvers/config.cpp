@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -86,6 +87,8 @@ const std::vector<KeySpec>& registry() {
       {"tuning.scale_a", Kind::list, "robust: scale factors of a, one per instance"},
       {"tuning.scale_b", Kind::list, "robust: scale factors of b"},
       {"tuning.scale_c", Kind::list, "robust: scale factors of c"},
+      {"tuning.samples", Kind::integer, "robust: number of sampled plants (a, b, c scaled uniformly in 1 +- spread)"},
+      {"tuning.spread", Kind::number, "robust: relative spread of the sampled scale factors, in [0, 0.9]"},
       {"tuning.N", Kind::integer, "grid of the tuning simulations, in [4, 4096]"},
       {"tuning.t_end", Kind::number, "horizon of the tuning simulations, > 0"},
       {"tuning.dt", Kind::number, "time step of the tuning simulations, > 0"},
@@ -429,6 +432,15 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
           throw ConfigError("tuning.scale_a, tuning.scale_b and tuning.scale_c must have the same length (or be absent)");
       for (std::size_t i = 0; i < m; ++i)
         tu.perturbations.push_back({sa.empty() ? 1.0 : sa[i], sb.empty() ? 1.0 : sb[i], scl.empty() ? 1.0 : scl[i]});
+      if (values.count("tuning.samples")) {
+        if (m > 0) throw ConfigError("tuning: give tuning.scale_* or tuning.samples, not both");
+        const double ns = num("tuning.samples", 0), spread = num("tuning.spread", 0.1);
+        if (ns < 1 || ns > 1000) throw ConfigError("tuning.samples must be in [1, 1000]");
+        if (!(spread >= 0 && spread <= 0.9)) throw ConfigError("tuning.spread must be in [0, 0.9]");
+        std::mt19937_64 rng(static_cast<unsigned>(num("tuning.seed", 42)));
+        std::uniform_real_distribution<double> u(1.0 - spread, 1.0 + spread);
+        for (int i = 0; i < static_cast<int>(ns); ++i) tu.perturbations.push_back({u(rng), u(rng), u(rng)});
+      }
     }
     const double tN = num("tuning.N", 32);
     if (tN < 4 || tN > 4096) throw ConfigError("tuning.N must be in [4, 4096], got " + std::to_string(tN));

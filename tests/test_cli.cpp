@@ -314,6 +314,7 @@ TEST(Cli, TuneBadInput) {
            {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.algorithm=LD_LBFGS", "tuning.algorithm must be one of"},
            {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.robust=mean", "needs tuning.perturbations"},
            {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.scale_a=1,2 --set tuning.scale_c=1", "same length"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.samples=3 --set tuning.spread=2", "tuning.spread must be in"},
        }) {
     CliRun r = run("tune --quiet --out " + out + " " + b.set);
     EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
@@ -352,6 +353,21 @@ TEST(Papers, QuotedNumbersAreWhatTheCommandsPrint) {
                                        " --set spectrum.discretisation=collocation --set spectrum.N=32").out);
     const double a = j["spectral_abscissa"].get<double>();
     quoted(a > 0 ? fixed(a, 4, true) : fixed(a, 2), "E3 at c = " + std::to_string(c));
+  }
+  // E4: the slowest eigenvalue with cbar = 0 (exactly 0 for the PDE).
+  auto e4 = nlohmann::json::parse(run("spectrum --json --set observer.cbar=0 --modes 4").out);
+  {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1e", e4["eigenvalues"][0][0].get<double>());
+    quoted(b, "E4 zero mode");
+  }
+  // E1: measured observer decay rates.
+  for (int N : {32, 64, 128}) {
+    const auto d = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_e1");
+    auto j = nlohmann::json::parse(run("simulate --json --out " + d.string() + " --set simulation.N=" + std::to_string(N) +
+                                       " --set simulation.t_end=40").out);
+    quoted(fixed(j["observer_decay_rate"].get<double>(), 4) + " at N = " + std::to_string(N), "E1 decay");
+    std::filesystem::remove_all(d);
   }
   // E5
   for (int c : {1, 2, 3}) {
