@@ -272,11 +272,11 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
      << "| kappa(l,l) | " << g(kappa(p.l, p.l), 10) << " |\n"
      << "| cond(I - K), gain residual | " << g(design.condition_number, 4) << ", " << g(design.residual, 3) << " |\n"
      << "| design time (kernels + gains) | " << g(1e6 * design.wall_time_s, 4) << " us |\n\n"
-     << "Observer decay: predicted min_n -Re lambda_n = **" << g(rate, 5) << "**, measured (fit of log ||q - q^||) **"
+     << "Observer decay: predicted min_n -Re lambda_n = **" << g(rate, 5) << "**, measured (fit of log ‖q − q̂‖) **"
      << g(main.sim.observer_decay_rate, 5) << "**.\n\n"
      << "![gains](gains.png)\n\n![kernels](kernels.png)\n\n"
      << "## The laws compared\n\n"
-     << "| law | settling time | overshoot | final error ||q - q^r|| | max abs tau | closed-loop abscissa | stable |\n"
+     << "| law | settling time | overshoot | final error ‖q − q^r‖ | max abs tau | closed-loop abscissa | stable |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& L : laws) {
     if (!L.ok) {
