@@ -29,8 +29,9 @@ class CrankNicolson {
  public:
   // Factors I - dt/2 M with SuiteSparse's KLU and checks one solve's residual. Throws
   // std::invalid_argument for dt <= 0; a failed factorisation is reported by ok() / message().
-  // (UMFPACK 5.7.9 through Eigen returned solves with relative residual ~1e60 on these closed-loop
-  // matrices for N >= 128 while KLU and Eigen's SparseLU are accurate; see tests/test_closed_loop.)
+  // (UMFPACK 5.7.9 with its default row scaling returned solves with relative residual ~1e82 on
+  // the closed-loop matrices for N >= 128 — accurate with UMFPACK_SCALE_NONE — while KLU and
+  // Eigen's SparseLU are accurate; see README.)
   CrankNicolson(const SparseMatrix& M, double dt);
   [[nodiscard]] bool ok() const { return ok_; }
   [[nodiscard]] const std::string& message() const { return message_; }
