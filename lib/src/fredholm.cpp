@@ -210,6 +210,11 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
         inv = std::max(inv, x.lpNorm<1>() / v.lpNorm<1>());
       }
       cond = norm1 * inv;
+      // UMFPACK's row scaling can return inaccurate factors on some matrices (README): check a solve.
+      Eigen::VectorXd probe = Eigen::VectorXd::Ones(N);
+      const Eigen::VectorXd z = f->umf->solve(probe);
+      if (!((f->sparse * z - probe).norm() <= 1e-8 * probe.norm() * std::max(1.0, cond * 1e-8)))
+        cond = std::numeric_limits<double>::infinity();
     }
   }
   summary_.condition_number = cond;

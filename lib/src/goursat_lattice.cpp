@@ -360,6 +360,12 @@ GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
   }
   const double bn = b.norm();
   s.residual = (A * u - b).norm() / (bn > 0 ? bn : 1.0);
+  if (!(s.residual <= 1e-8)) {
+    s.status = GoursatStatus::singular;
+    s.message = "sparse: the UMFPACK solve is inaccurate (relative residual " + std::to_string(s.residual) + ")";
+    s.wall_time_s = seconds_since(t0);
+    return {nullptr, s};
+  }
   std::vector<double> G(u.data(), u.data() + lat.size());
   s.nodes = lat.size();
   if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
