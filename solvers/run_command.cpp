@@ -95,7 +95,11 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
     try {
       const ClosedLoop loop(L.spec);
       if (!loop.ok()) throw std::runtime_error(loop.message());
-      L.sim = simulate(loop, sc.simulation);
+      // The profile at 61 times (figures, animation) is recorded in the same run.
+      SimulationOptions so = sc.simulation;
+      so.shape_times.clear();
+      for (int k = 0; k <= 60; ++k) so.shape_times.push_back(so.t_end * k / 60.0);
+      L.sim = simulate(loop, so);
       SegmentSpec coarse = L.spec;
       coarse.N = std::min(L.spec.N, 64);
       L.spectrum = closed_loop_spectrum(ClosedLoop(coarse));
@@ -166,21 +170,13 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
     for (const auto& z : slowest_modes(closed_loop_target(sc.segment, 20), 40)) ev << g(z.real()) << ',' << g(z.imag()) << ",target\n";
     write_atomic(dir, "eigenvalues.csv", ev.str());
     // Backbone of the arm (output feedback) at 60 times for the figure and the animation.
+    // The segments are identical copies with their own loops: one run serves them all.
     std::ostringstream bb;
-    SimulationOptions so = sc.simulation;
-    so.shape_times.clear();
-    for (int k = 0; k <= 60; ++k) so.shape_times.push_back(so.t_end * k / 60.0);
-    std::vector<SimulationResult> segs;
-    const ClosedLoop loop(laws[0].spec);
-    for (int i = 0; i < sc.segments; ++i) segs.push_back(simulate(loop, so));
-    for (std::size_t m = 0; m < segs[0].shapes.size(); ++m) {
-      std::vector<std::vector<double>> prof;
-      std::vector<double> len;
-      for (const auto& s : segs) {
-        prof.push_back(s.shapes[m].second);
-        len.push_back(p.l);
-      }
-      bb << "# t = " << g(segs[0].shapes[m].first) << "\n";
+    const auto& shapes = main.sim.shapes;
+    for (std::size_t m = 0; m < shapes.size(); ++m) {
+      const std::vector<std::vector<double>> prof(sc.segments, shapes[m].second);
+      const std::vector<double> len(sc.segments, p.l);
+      bb << "# t = " << g(shapes[m].first) << "\n";
       for (const auto& [x, y] : backbone(prof, len)) bb << g(x, 8) << ' ' << g(y, 8) << "\n";
       bb << "\n\n";
     }

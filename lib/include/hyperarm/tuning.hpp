@@ -96,7 +96,8 @@ RobustMode parse_robust_mode(const std::string& s);
 
 struct TuningSpec {
   SegmentSpec base;                 // start design; the parameters below override it
-  SimulationOptions simulation{.t_end = 10.0, .dt = 0.02};
+  SimulationOptions simulation{
+      .t_end = 10.0, .dt = 0.02, .scheme = TimeScheme::crank_nicolson, .output_interval = 0.05, .shape_times = {}};
   std::vector<Parameter> parameters;
   TuningWeights weights;
   TuningConstraints constraints;
