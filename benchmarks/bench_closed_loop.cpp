@@ -39,8 +39,9 @@ static void BM_CrankNicolsonStep(benchmark::State& state) {
   CrankNicolson cn(loop.matrix(), 0.01);
   Eigen::VectorXd x = loop.initial_state();
   const Eigen::VectorXd f = loop.forcing();
+  const Forcing forcing = [&](double) -> const Eigen::VectorXd& { return f; };
   for (auto _ : state) {
-    cn.step(x, f, f);
+    cn.step(0.0, x, forcing);
     benchmark::DoNotOptimize(x.data());
   }
   state.counters["nnz"] = double(loop.matrix().nonZeros());

@@ -10,8 +10,16 @@ add_library(hyperarm
   src/fredholm.cpp
   src/observer.cpp
   src/spectrum.cpp
+  src/rules.cpp
+  src/grid.cpp
+  src/metrics.cpp
   src/integrate.cpp
+  src/control/laws.cpp
+  src/control/none.cpp
+  src/control/paper.cpp
+  src/control/backstepping.cpp
   src/closed_loop.cpp
+  src/simulate.cpp
   src/tuning.cpp
   src/verification.cpp
 )

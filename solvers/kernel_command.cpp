@@ -121,7 +121,7 @@ CommandResult run_kernel_system(const Scenario& sc, const std::string& variant, 
   for (int M : grids) {
     const LeastSquaresReport rep = variant == "paper" ? paper_k1_system_residual(sc.plant, sc.observer, M)
                                                       : corrected_k1_system_residual(sc.plant, sc.observer, M);
-    if (!rep.ok) {
+    if (!rep.ok()) {
       r.exit_code = kExitNumericalFailure;
       rows.push_back({{"grid", M}, {"status", "failed"}, {"message", rep.message}});
       continue;

@@ -10,6 +10,36 @@ nlohmann::json complex_list(const std::vector<std::complex<double>>& v) {
   for (const auto& z : v) j.push_back({z.real(), z.imag()});
   return j;
 }
+
+// The status, the m slowest eigenvalues beside their target, the abscissa; false on failure.
+bool spectrum_output(CommandResult& r, const SpectrumResult& s, const std::vector<std::complex<double>>& all_target,
+                     int modes, const std::string& target_label) {
+  r.json["N"] = s.N;
+  r.json["discretisation"] = to_string(s.discretisation);
+  r.json["status"] = to_string(s.status);
+  if (!s.ok()) {
+    r.json["message"] = s.message;
+    r.exit_code = kExitNumericalFailure;
+    return false;
+  }
+  const auto ev = slowest_modes(s.eigenvalues, modes);
+  const auto target = slowest_modes(all_target, modes);
+  r.json["eigenvalues"] = complex_list(ev);
+  r.json["target"] = complex_list(target);
+  r.json["spectral_abscissa"] = s.spectral_abscissa;
+  r.json["wall_time_s"] = s.wall_time_s;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", to_string(s.discretisation).c_str(), s.N,
+                s.spectral_abscissa);
+  r.text += buf;
+  r.text += "      eigenvalue                        " + target_label + "\n";
+  for (std::size_t k = 0; k < ev.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "  %12.6f %+12.6fi     %12.6f %+12.6fi\n", ev[k].real(), ev[k].imag(),
+                  k < target.size() ? target[k].real() : NAN, k < target.size() ? target[k].imag() : NAN);
+    r.text += buf;
+  }
+  return true;
+}
 }  // namespace
 
 CommandResult run_gains(const Scenario& sc, int samples) {
@@ -79,30 +109,8 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
       r.exit_code = kExitNumericalFailure;
       return r;
     }
-    const SpectrumResult s = closed_loop_spectrum(loop);
-    r.json["N"] = s.N;
-    r.json["discretisation"] = to_string(s.discretisation);
-    r.json["status"] = s.ok ? "success" : "failed";
-    if (!s.ok) {
-      r.json["message"] = s.message;
-      r.exit_code = kExitNumericalFailure;
-      return r;
-    }
-    const auto ev = slowest_modes(s.eigenvalues, modes);
-    const auto target = slowest_modes(closed_loop_target(sc.segment, modes + 2), modes);
-    r.json["eigenvalues"] = complex_list(ev);
-    r.json["target"] = complex_list(target);
-    r.json["spectral_abscissa"] = s.spectral_abscissa;
-    r.json["wall_time_s"] = s.wall_time_s;
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "  finite_difference, N = %d, spectral abscissa %.6g\n", s.N, s.spectral_abscissa);
-    r.text += buf;
-    r.text += "      eigenvalue                        target (observer and controller targets)\n";
-    for (std::size_t k = 0; k < ev.size(); ++k) {
-      std::snprintf(buf, sizeof buf, "  %12.6f %+12.6fi     %12.6f %+12.6fi\n", ev[k].real(), ev[k].imag(),
-                    k < target.size() ? target[k].real() : NAN, k < target.size() ? target[k].imag() : NAN);
-      r.text += buf;
-    }
+    spectrum_output(r, closed_loop_spectrum(loop), closed_loop_target(sc.segment, modes + 2), modes,
+                    "target (observer and controller targets)");
     return r;
   }
   const ObserverDesign d = design_observer(sc.plant, sc.observer, sc.observer_options);
@@ -119,32 +127,9 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
     return r;
   }
   const SpectrumResult s = error_system_spectrum(d, sc.spectrum_options);
-  r.json["N"] = s.N;
-  r.json["discretisation"] = to_string(s.discretisation);
-  if (!s.ok) {
-    r.json["status"] = "failed";
-    r.json["message"] = s.message;
-    r.exit_code = kExitNumericalFailure;
-    return r;
-  }
-  r.json["status"] = "success";
-  const auto ev = slowest_modes(s.eigenvalues, modes);
-  const auto target = slowest_modes(target_spectrum(sc.plant.a, sc.plant.b, sc.observer.cbar, sc.plant.l, modes + 2), modes);
-  r.json["eigenvalues"] = complex_list(ev);
-  r.json["target"] = complex_list(target);
-  r.json["spectral_abscissa"] = s.spectral_abscissa;
+  if (!spectrum_output(r, s, observer_target(d, modes), modes, "target")) return r;
   r.json["predicted_decay_rate"] = d.predicted_decay_rate;
   r.json["wall_time_s"] = s.wall_time_s + d.wall_time_s;
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", to_string(s.discretisation).c_str(), s.N,
-                s.spectral_abscissa);
-  r.text += buf;
-  r.text += "      eigenvalue                        target\n";
-  for (std::size_t k = 0; k < ev.size(); ++k) {
-    std::snprintf(buf, sizeof buf, "  %12.6f %+12.6fi     %12.6f %+12.6fi\n", ev[k].real(), ev[k].imag(),
-                  k < target.size() ? target[k].real() : NAN, k < target.size() ? target[k].imag() : NAN);
-    r.text += buf;
-  }
   return r;
 }
 

@@ -103,7 +103,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
       SegmentSpec coarse = L.spec;
       coarse.N = std::min(L.spec.N, 64);
       L.spectrum = closed_loop_spectrum(ClosedLoop(coarse));
-      L.ok = L.sim.ok;
+      L.ok = L.sim.ok();
       L.message = L.sim.message;
     } catch (const std::exception& e) {
       L.ok = false;
@@ -165,7 +165,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
     std::ostringstream ev;
     ev << "re,im,set\n";
     for (const auto& z : slowest_modes(laws[0].spectrum.eigenvalues, 40)) ev << g(z.real()) << ',' << g(z.imag()) << ",output_feedback\n";
-    if (laws[2].spectrum.ok)
+    if (laws[2].spectrum.ok())
       for (const auto& z : slowest_modes(laws[2].spectrum.eigenvalues, 40)) ev << g(z.real()) << ',' << g(z.imag()) << ",paper\n";
     for (const auto& z : slowest_modes(closed_loop_target(sc.segment, 20), 40)) ev << g(z.real()) << ',' << g(z.imag()) << ",target\n";
     write_atomic(dir, "eigenvalues.csv", ev.str());
@@ -279,10 +279,10 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
       md << "| " << L.label << " | failed: " << L.message << " | | | | | |\n";
       continue;
     }
-    const bool stable = L.spectrum.ok && L.spectrum.spectral_abscissa < 0;
+    const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
     md << "| " << L.label << " | " << g(L.sim.settling_time, 4) << " | " << g(L.sim.overshoot, 3) << " | "
        << g(L.sim.final_error, 3) << " | " << g(L.sim.max_abs_tau, 4) << " | "
-       << (L.spectrum.ok ? g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | " << (stable ? "yes" : "**no**") << " |\n";
+       << (L.spectrum.ok() ? g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | " << (stable ? "yes" : "**no**") << " |\n";
   }
   md << "\n![tip angle](tip_angle.png)\n\n![observer error](observer_error.png)\n\n![torque](torque.png)\n\n"
      << "![eigenvalues](eigenvalues.png)\n\n![backbone](backbone.png)\n\n![arm](arm.gif)\n\n"
@@ -291,8 +291,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
      << "| observer error spectrum = target (collocation N = 32, 5 slowest modes, max rel. error) | " << g(proof_err, 3)
      << " | " << (proof_ok ? "pass" : "**fail**") << " |\n"
      << "| printed observer (4.23)-(4.24): error-system abscissa | "
-     << (paper_proof.ok ? g(paper_proof.spectral_abscissa, 5) : "n/a") << " | "
-     << (paper_proof.ok && paper_proof.spectral_abscissa > 0 ? "unstable, as erratum E3 says" : "stable here") << " |\n"
+     << (paper_proof.ok() ? g(paper_proof.spectral_abscissa, 5) : "n/a") << " | "
+     << (paper_proof.ok() && paper_proof.spectral_abscissa > 0 ? "unstable, as erratum E3 says" : "stable here") << " |\n"
      << "| measured observer decay within 5 % of the prediction | " << g(main.sim.observer_decay_rate, 5) << " vs "
      << g(rate, 5) << " | " << (decay_ok ? "pass" : "**fail** (see README: unresolved grid modes under Crank-Nicolson)") << " |\n"
      << "| gain equations (4.23)-(4.24), discrete residual | " << g(design.residual, 3) << " | "
@@ -313,7 +313,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   for (const auto& L : laws)
     t << "  " << L.name << ": "
       << (L.ok ? "final error " + g(L.sim.final_error, 3) + ", max |tau| " + g(L.sim.max_abs_tau, 4) + ", abscissa " +
-                     (L.spectrum.ok ? g(L.spectrum.spectral_abscissa, 4) : "n/a")
+                     (L.spectrum.ok() ? g(L.spectrum.spectral_abscissa, 4) : "n/a")
                : "failed: " + L.message)
       << "\n";
   t << "  verification: spectral proof " << (proof_ok ? "pass" : "FAIL") << ", decay " << (decay_ok ? "pass" : "FAIL") << "\n"
@@ -330,7 +330,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   for (const auto& L : laws)
     lj[L.name] = {{"ok", L.ok},
                   {"final_error", L.ok ? nlohmann::json(L.sim.final_error) : nlohmann::json(nullptr)},
-                  {"spectral_abscissa", L.spectrum.ok ? nlohmann::json(L.spectrum.spectral_abscissa) : nlohmann::json(nullptr)}};
+                  {"spectral_abscissa", L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa) : nlohmann::json(nullptr)}};
   r.json["laws"] = lj;
   if (!proof_ok) r.exit_code = kExitNumericalFailure;
   return r;

@@ -55,7 +55,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
       return r;
     }
     sims.push_back(simulate(loops.back(), sc.simulation));
-    if (!sims.back().ok) {
+    if (!sims.back().ok()) {
       r.exit_code = kExitNumericalFailure;
       r.json["status"] = "failed";
       r.json["message"] = "segment " + std::to_string(i + 1) + ": " + sims.back().message;

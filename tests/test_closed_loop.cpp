@@ -100,7 +100,7 @@ TEST(ClosedLoop, PaperLawDoesNotStabilise) {
 TEST(ClosedLoop, ObserverErrorDecaysAtTheTargetRate) {
   SegmentSpec sp = base();
   auto sim = simulate(ClosedLoop(sp), {.t_end = 40.0, .dt = 0.01});
-  ASSERT_TRUE(sim.ok) << sim.message;
+  ASSERT_TRUE(sim.ok()) << sim.message;
   EXPECT_NEAR(sim.observer_decay_rate, sim.predicted_decay_rate, 0.05 * sim.predicted_decay_rate);
   EXPECT_NEAR(sim.predicted_decay_rate, 0.25, 1e-15);
   EXPECT_LT(sim.final_error, 1e-3 * sim.series.front().tracking_error);
@@ -129,7 +129,7 @@ TEST(ClosedLoop, NoiseSamplingAndSaturation) {
   sp.tau_max = 0.8;  // the unsaturated law asks for 0.89 at the start
   auto a = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
   auto b = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
-  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(a.ok()) << a.message;
   EXPECT_LE(a.max_abs_tau, 0.8 + 1e-15);
   EXPECT_GE(a.max_abs_tau, 0.8 - 1e-15);  // saturation was active
   EXPECT_EQ(a.series.back().ql, b.series.back().ql);  // same seed, same run
@@ -150,7 +150,7 @@ TEST(ClosedLoop, ImplicitSchemeTakesPhysicalStepsExplicitRefuses) {
   ClosedLoop loop(sp);
   ASSERT_TRUE(loop.ok()) << loop.message();
   auto sim = simulate(loop, {.t_end = 0.05, .dt = 1e-4});
-  ASSERT_TRUE(sim.ok) << sim.message;
+  ASSERT_TRUE(sim.ok()) << sim.message;
   EXPECT_TRUE(std::isfinite(sim.final_error));
   EXPECT_LT(sim.final_error, sim.series.front().tracking_error);
   try {

@@ -193,7 +193,7 @@ TEST(Goursat, LeastSquaresDetectsInconsistentConditions) {
   for (int M : {16, 32, 64}) {
     auto r = solve_kernel_least_squares(p, both, M);
     auto g = solve_kernel_least_squares(p, well, M);
-    ASSERT_TRUE(r.ok && g.ok);
+    ASSERT_TRUE(r.ok() && g.ok());
     EXPECT_GT(r.rows, r.cols);
     bad.push_back(r.residual);
     good.push_back(g.residual);

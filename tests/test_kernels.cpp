@@ -136,10 +136,10 @@ TEST(Kernels, PaperKernelSystemIsInconsistentForCNotCbar) {
   std::vector<double> res;
   for (int M : {16, 32, 64}) {
     auto r = paper_k1_system_residual(plant, t, M);
-    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.ok()) << r.message;
     res.push_back(r.residual);
     auto c = corrected_k1_system_residual(plant, t, M);
-    ASSERT_TRUE(c.ok);
+    ASSERT_TRUE(c.ok());
     EXPECT_LE(c.residual, 1e-12);
   }
   EXPECT_GT(res.back(), 0.1);

@@ -65,7 +65,7 @@ TEST(Observer, SpectrumEqualsTargetFiniteDifferences) {
     ConvergenceStudy st("fd spectrum");
     for (int N : {100, 200, 400}) {
       auto s = error_system_spectrum(d, {.discretisation = Discretisation::finite_difference, .N = N});
-      ASSERT_TRUE(s.ok) << s.message;
+      ASSERT_TRUE(s.ok()) << s.message;
       st.add(plant.l / N, N, five_mode_error(d, s));
       if (N == 400) {
         EXPECT_LE(five_mode_error(d, s), 1e-4);
@@ -80,7 +80,7 @@ TEST(Observer, SpectrumEqualsTargetCollocation) {
   for (const auto& [plant, t] : cases()) {
     auto d = design_observer(plant, t);
     auto s = error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = 32});
-    ASSERT_TRUE(s.ok);
+    ASSERT_TRUE(s.ok());
     EXPECT_LE(five_mode_error(d, s), 1e-10);
   }
 }

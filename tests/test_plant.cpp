@@ -60,12 +60,12 @@ TEST(Plant, SteadyStatesSolveTheSteadyEquation) {
 TEST(Plant, ReachableReference) {
   PlantCoefficients p{.a = 1.0, .b = -0.5, .c = 2.0, .d = 0.5, .l = 1.0};
   auto r = reachable_reference(p, 0.3);
-  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r.amplitude * steady_shape(p, p.l), 0.3, 1e-15);
   EXPECT_NEAR(r.torque * p.d, r.amplitude * steady_shape_derivative(p, p.l), 1e-15);
   // phi(l) = cos(pi/2) = 0: no steady state through a nonzero tip angle.
   PlantCoefficients q{.a = 1.0, .c = std::numbers::pi * std::numbers::pi / 4.0, .l = 1.0};
   auto bad = reachable_reference(q, 0.3);
-  EXPECT_FALSE(bad.ok);
+  EXPECT_FALSE(bad.ok());
   EXPECT_FALSE(bad.message.empty());
 }

@@ -15,44 +15,6 @@
 
 namespace hyperarm {
 
-std::string to_string(FredholmRule r) {
-  switch (r) {
-    case FredholmRule::gauss_legendre: return "gauss_legendre";
-    case FredholmRule::clenshaw_curtis: return "clenshaw_curtis";
-    case FredholmRule::trapezoid: return "trapezoid";
-    case FredholmRule::naive: return "naive";
-  }
-  return "unknown";
-}
-
-FredholmRule parse_fredholm_rule(const std::string& s) {
-  if (s == "gauss_legendre") return FredholmRule::gauss_legendre;
-  if (s == "clenshaw_curtis") return FredholmRule::clenshaw_curtis;
-  if (s == "trapezoid") return FredholmRule::trapezoid;
-  if (s == "naive") return FredholmRule::naive;
-  throw std::invalid_argument("rule must be one of gauss_legendre, clenshaw_curtis, trapezoid, naive; got '" + s + "'");
-}
-
-std::string to_string(LinearBackend b) {
-  switch (b) {
-    case LinearBackend::automatic: return "automatic";
-    case LinearBackend::dense_lu: return "dense_lu";
-    case LinearBackend::umfpack: return "umfpack";
-  }
-  return "unknown";
-}
-
-std::string to_string(FredholmStatus s) {
-  switch (s) {
-    case FredholmStatus::not_computed: return "not_computed";
-    case FredholmStatus::success: return "success";
-    case FredholmStatus::singular: return "singular";
-    case FredholmStatus::ill_conditioned: return "ill_conditioned";
-    case FredholmStatus::not_finite: return "not_finite";
-  }
-  return "unknown";
-}
-
 double FredholmSolution::operator()(double s) const {
   if (!piecewise_linear) return interpolant(s);
   const std::size_t n = nodes.size() - 1;

@@ -34,36 +34,6 @@ Field1 Field1::function(Fn fn) {
   return f;
 }
 
-std::string to_string(EdgeCondition e) { return e == EdgeCondition::neumann ? "neumann" : "dirichlet"; }
-
-std::string to_string(GoursatMethod m) {
-  switch (m) {
-    case GoursatMethod::exact: return "exact";
-    case GoursatMethod::marching: return "marching";
-    case GoursatMethod::high_order: return "high_order";
-    case GoursatMethod::sparse: return "sparse";
-  }
-  return "unknown";
-}
-
-GoursatMethod parse_goursat_method(const std::string& name) {
-  if (name == "exact") return GoursatMethod::exact;
-  if (name == "marching") return GoursatMethod::marching;
-  if (name == "high_order" || name == "high-order") return GoursatMethod::high_order;
-  if (name == "sparse") return GoursatMethod::sparse;
-  throw std::invalid_argument("method must be one of exact, marching, high_order, sparse; got '" + name + "'");
-}
-
-std::string to_string(GoursatStatus s) {
-  switch (s) {
-    case GoursatStatus::not_computed: return "not_computed";
-    case GoursatStatus::success: return "success";
-    case GoursatStatus::singular: return "singular";
-    case GoursatStatus::not_finite: return "not_finite";
-  }
-  return "unknown";
-}
-
 void GoursatProblem::validate(const std::string& prefix) const {
   require_positive(prefix + ".L", L);
   if (lambda.is_constant()) require_finite(prefix + ".lambda", lambda.constant_value());

@@ -405,20 +405,20 @@ LeastSquaresReport solve_kernel_least_squares(const GoursatProblem& problem, con
   Eigen::SPQR<SpMat> qr;
   qr.compute(A);
   if (qr.info() != Eigen::Success) {
-    rep.ok = false;
+    rep.status = Status::failed;
     rep.message = "SPQR could not factor the least-squares system";
     rep.wall_time_s = detail::seconds_since(t0);
     return rep;
   }
   const Eigen::VectorXd u = qr.solve(b);
   if (qr.info() != Eigen::Success || !u.allFinite()) {
-    rep.ok = false;
+    rep.status = Status::failed;
     rep.message = "SPQR solve failed or produced non-finite values";
     rep.wall_time_s = detail::seconds_since(t0);
     return rep;
   }
   rep.residual = (A * u - b).norm();
-  rep.ok = true;
+  rep.status = Status::success;
   rep.wall_time_s = detail::seconds_since(t0);
   return rep;
 }

@@ -5,25 +5,20 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hyperarm/rules.hpp"
+
 namespace hyperarm {
 
-std::string to_string(TimeScheme s) { return s == TimeScheme::crank_nicolson ? "crank_nicolson" : "rk4"; }
-
-TimeScheme parse_time_scheme(const std::string& s) {
-  if (s == "crank_nicolson" || s == "implicit") return TimeScheme::crank_nicolson;
-  if (s == "rk4" || s == "explicit") return TimeScheme::rk4;
-  throw std::invalid_argument("simulation.scheme must be crank_nicolson or rk4, got '" + s + "'");
-}
+TimeStepper::TimeStepper(double dt) : dt_(dt) { Range::positive().check("simulation.dt", dt); }
 
 struct CrankNicolson::Impl {
   SparseMatrix Aplus;   // I + dt/2 M
   SparseMatrix Aminus;  // I - dt/2 M; kept alive with its factor
   Eigen::KLU<SparseMatrix> lu;
-  mutable Eigen::VectorXd rhs;  // work vector of step()
+  Eigen::VectorXd rhs;  // work vector of step()
 };
 
-CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : dt_(dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("simulation.dt must be > 0 and finite");
+CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt) {
   impl_ = std::make_shared<Impl>();
   SparseMatrix I(M.rows(), M.cols());
   I.setIdentity();
@@ -31,6 +26,7 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : dt_(dt) {
   impl_->Aminus = I - (0.5 * dt) * M;
   impl_->Aminus.makeCompressed();
   impl_->lu.compute(impl_->Aminus);
+  status_ = Status::singular;
   if (impl_->lu.info() != Eigen::Success) {
     message_ = "Crank-Nicolson: KLU could not factor I - dt/2 M";
     return;
@@ -42,17 +38,18 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : dt_(dt) {
   const double res = (impl_->Aminus * z - probe).norm() / probe.norm();
   if (!(res < 1e-8)) {
     message_ = "Crank-Nicolson: the factorisation of I - dt/2 M is inaccurate (relative residual " +
-               std::to_string(res) + ")";
+               format_number(res) + ")";
     return;
   }
   lu_nnz_ = impl_->Aminus.nonZeros();
-  ok_ = true;
+  status_ = Status::success;
 }
 
-void CrankNicolson::step(Eigen::VectorXd& x, const Eigen::VectorXd& f0, const Eigen::VectorXd& f1) const {
+void CrankNicolson::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
   Eigen::VectorXd& rhs = impl_->rhs;
   rhs.noalias() = impl_->Aplus * x;
-  rhs.noalias() += (0.5 * dt_) * (f0 + f1);
+  rhs.noalias() += (0.5 * dt_) * forcing(t);
+  rhs.noalias() += (0.5 * dt_) * forcing(t + dt_);
   x = impl_->lu.solve(rhs);
 }
 
@@ -76,8 +73,7 @@ double rk4_step_limit(const SparseMatrix& M) {
   return 0.9 * 2.0 * std::sqrt(2.0) / rho;
 }
 
-Rk4::Rk4(const SparseMatrix& M, double dt) : M_(M), dt_(dt), limit_(rk4_step_limit(M)) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("simulation.dt must be > 0 and finite");
+Rk4::Rk4(const SparseMatrix& M, double dt) : TimeStepper(dt), M_(M), limit_(rk4_step_limit(M)) {
   if (dt > limit_) {
     std::ostringstream os;
     os.precision(4);
@@ -85,14 +81,31 @@ Rk4::Rk4(const SparseMatrix& M, double dt) : M_(M), dt_(dt), limit_(rk4_step_lim
        << " (0.9 * 2 sqrt(2) / spectral radius); use a smaller step or simulation.scheme = crank_nicolson";
     throw std::invalid_argument(os.str());
   }
+  status_ = Status::success;
 }
 
-void Rk4::step(Eigen::VectorXd& x, const Eigen::VectorXd& f0, const Eigen::VectorXd& fh, const Eigen::VectorXd& f1) const {
-  const Eigen::VectorXd k1 = M_ * x + f0;
-  const Eigen::VectorXd k2 = M_ * (x + 0.5 * dt_ * k1) + fh;
-  const Eigen::VectorXd k3 = M_ * (x + 0.5 * dt_ * k2) + fh;
-  const Eigen::VectorXd k4 = M_ * (x + dt_ * k3) + f1;
-  x += (dt_ / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+void Rk4::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
+  const double h = dt_;
+  k1_.noalias() = M_ * x;
+  k1_ += forcing(t);
+  y_ = x + 0.5 * h * k1_;
+  k2_.noalias() = M_ * y_;
+  k2_ += forcing(t + 0.5 * h);
+  y_ = x + 0.5 * h * k2_;
+  k3_.noalias() = M_ * y_;
+  k3_ += forcing(t + 0.5 * h);
+  y_ = x + h * k3_;
+  k4_.noalias() = M_ * y_;
+  k4_ += forcing(t + h);
+  x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+}
+
+std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix& M, double dt) {
+  switch (scheme) {
+    case TimeScheme::crank_nicolson: return std::make_unique<CrankNicolson>(M, dt);
+    case TimeScheme::rk4: return std::make_unique<Rk4>(M, dt);
+  }
+  throw std::invalid_argument("simulation.scheme: unknown scheme");
 }
 
 }  // namespace hyperarm

@@ -14,14 +14,6 @@ void ObserverTarget::validate(const std::string& prefix) const {
   require_finite(prefix + ".C1", C1);
 }
 
-std::string to_string(KernelKind k) {
-  switch (k) {
-    case KernelKind::observer_k0: return "k0";
-    case KernelKind::observer_k1: return "k1";
-    case KernelKind::controller_kappa: return "kappa";
-  }
-  return "unknown";
-}
 
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)
     : kind_(kind), l_(l), problem_(std::move(problem)), solution_(std::move(solution)) {}

@@ -8,24 +8,6 @@
 
 namespace hyperarm {
 
-std::string to_string(ObserverVariant v) { return v == ObserverVariant::corrected ? "corrected" : "paper"; }
-
-ObserverVariant parse_observer_variant(const std::string& s) {
-  if (s == "corrected") return ObserverVariant::corrected;
-  if (s == "paper") return ObserverVariant::paper;
-  throw std::invalid_argument("observer.variant must be corrected or paper, got '" + s + "'");
-}
-
-std::string to_string(DesignStatus s) {
-  switch (s) {
-    case DesignStatus::not_computed: return "not_computed";
-    case DesignStatus::success: return "success";
-    case DesignStatus::kernel_failed: return "kernel_failed";
-    case DesignStatus::transform_failed: return "transform_failed";
-  }
-  return "unknown";
-}
-
 std::vector<std::complex<double>> target_spectrum(double a, double b, double cbar, double l, int modes) {
   std::vector<std::complex<double>> r;
   for (int n = 0; n < modes; ++n) {

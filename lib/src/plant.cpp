@@ -6,41 +6,12 @@
 #include <stdexcept>
 
 namespace hyperarm {
-namespace {
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
-
-void require_finite(const std::string& field, double v) {
-  if (!std::isfinite(v)) throw std::invalid_argument(field + " must be finite, got " + fmt(v));
-}
-void require_positive(const std::string& field, double v) {
-  require_finite(field, v);
-  if (!(v > 0.0)) throw std::invalid_argument(field + " must be > 0, got " + fmt(v));
-}
-void require_nonnegative(const std::string& field, double v) {
-  require_finite(field, v);
-  if (!(v >= 0.0)) throw std::invalid_argument(field + " must be >= 0, got " + fmt(v));
-}
-void require_in_range(const std::string& field, double v, double lo, double hi) {
-  require_finite(field, v);
-  if (!(v >= lo && v <= hi)) {
-    throw std::invalid_argument(field + " must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
-  }
-}
-
 PlantCoefficients PlantCoefficients::from_physical(const PhysicalParameters& p) {
-  require_positive("plant.EI", p.EI);
-  require_positive("plant.I_rho", p.I_rho);
-  require_nonnegative("plant.b1", p.b1);
-  require_finite("plant.c1", p.c1);
-  require_positive("plant.l", p.l);
+  PhysicalParameters::EI_rule.check("plant.EI", p.EI);
+  PhysicalParameters::I_rho_rule.check("plant.I_rho", p.I_rho);
+  PhysicalParameters::b1_rule.check("plant.b1", p.b1);
+  PhysicalParameters::c1_rule.check("plant.c1", p.c1);
+  PlantCoefficients::l_rule.check("plant.l", p.l);
   PlantCoefficients c;
   c.a = p.EI / p.I_rho;
   c.b = -p.b1 / p.I_rho;
@@ -52,11 +23,11 @@ PlantCoefficients PlantCoefficients::from_physical(const PhysicalParameters& p) 
 }
 
 void PlantCoefficients::validate(const std::string& prefix) const {
-  require_positive(prefix + ".a", a);
-  require_finite(prefix + ".b", b);
-  require_finite(prefix + ".c", c);
-  require_positive(prefix + ".d", d);
-  require_positive(prefix + ".l", l);
+  a_rule.check(prefix + ".a", a);
+  b_rule.check(prefix + ".b", b);
+  c_rule.check(prefix + ".c", c);
+  d_rule.check(prefix + ".d", d);
+  l_rule.check(prefix + ".l", l);
 }
 
 double steady_shape(const PlantCoefficients& p, double s) {
@@ -83,12 +54,12 @@ ReachableReference reachable_reference(const PlantCoefficients& p, double tip_an
   ReachableReference r;
   const double phil = steady_shape(p, p.l);
   if (std::abs(phil) <= 64.0 * std::numeric_limits<double>::epsilon()) {
-    r.ok = false;
+    r.status = Status::no_solution;
     r.message = "no steady state through the tip angle: phi(l) = cos(sqrt(c/a) l) vanishes (sqrt(c/a) l = " +
-                fmt(std::sqrt(p.c / p.a) * p.l) + " is an odd multiple of pi/2)";
+                format_number(std::sqrt(p.c / p.a) * p.l) + " is an odd multiple of pi/2)";
     return r;
   }
-  r.ok = true;
+  r.status = Status::success;
   r.amplitude = tip_angle / phil;
   r.tip_angle = tip_angle;
   r.torque = r.amplitude * steady_shape_derivative(p, p.l) / p.d;

@@ -7,19 +7,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyperarm/grid.hpp"
+#include "hyperarm/integrate.hpp"
 #include "hyperarm/quadrature.hpp"
 
 namespace hyperarm {
-
-std::string to_string(Discretisation d) {
-  return d == Discretisation::finite_difference ? "finite_difference" : "collocation";
-}
-
-Discretisation parse_discretisation(const std::string& s) {
-  if (s == "finite_difference" || s == "fd") return Discretisation::finite_difference;
-  if (s == "collocation") return Discretisation::collocation;
-  throw std::invalid_argument("discretisation must be finite_difference or collocation, got '" + s + "'");
-}
 
 double spectral_abscissa(const std::vector<std::complex<double>>& values) {
   double a = -INFINITY;
@@ -39,29 +31,39 @@ std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>
   return v;
 }
 
+double max_mode_error(const std::vector<std::complex<double>>& eigenvalues,
+                      const std::vector<std::complex<double>>& target, int m) {
+  const auto got = slowest_modes(eigenvalues, m), want = slowest_modes(target, m);
+  if (static_cast<int>(got.size()) < m || static_cast<int>(want.size()) < m) return INFINITY;
+  double e = 0.0;
+  for (int k = 0; k < m; ++k) e = std::max(e, std::abs(got[k] - want[k]) / std::abs(want[k]));
+  return e;
+}
+
+std::vector<std::complex<double>> observer_target(const ObserverDesign& d, int m) {
+  return target_spectrum(d.plant.a, d.plant.b, d.target.cbar, d.plant.l, m + 4);
+}
+
 namespace {
 
 // Spatial operator A of the error system.
 Eigen::MatrixXd finite_difference_operator(const ObserverDesign& d, int N) {
   const PlantCoefficients& p = d.plant;
-  const double h = p.l / N, a = p.a;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N + 1, N + 1);
-  const double r = a / (h * h);
-  for (int j = 0; j <= N; ++j) {
-    A(j, j) += -2.0 * r + (d.reaction ? d.reaction(j * h) : p.c);
-    if (j > 0) A(j, j - 1) += r;
-    if (j < N) A(j, j + 1) += r;
-  }
-  // Ghost nodes: q_{-1} = q_1 + 2h k00 q_0,  q_{N+1} = q_{N-1} - 2h k01 q_N.
-  A(0, 1) += r;
+  const UniformGrid g = uniform_grid(p.l, N);
+  const double h = g.h, r = p.a / (h * h);
+  std::vector<Eigen::Triplet<double>> t;
+  add_neumann_laplacian(t, g, p.a);
+  SparseMatrix L(N + 1, N + 1);
+  L.setFromTriplets(t.begin(), t.end());
+  Eigen::MatrixXd A = Eigen::MatrixXd(L);
+  for (int j = 0; j <= N; ++j) A(j, j) += d.reaction ? d.reaction(g.s[j]) : p.c;
+  // Robin ghost nodes: q_{-1} = q_1 + 2h k00 q_0,  q_{N+1} = q_{N-1} - 2h k01 q_N.
   A(0, 0) += r * 2.0 * h * d.k00;
-  A(N, N - 1) += r;
   A(N, N) -= r * 2.0 * h * d.k01;
   // Output injection -k10(s) q(0) - k11(s) q(l).
   for (int j = 0; j <= N; ++j) {
-    const double s = j * h;
-    A(j, 0) -= d.k10(s);
-    A(j, N) -= d.k11(s);
+    A(j, 0) -= d.k10(g.s[j]);
+    A(j, N) -= d.k11(g.s[j]);
   }
   return A;
 }
@@ -100,7 +102,7 @@ Eigen::MatrixXd collocation_operator(const ObserverDesign& d, int N) {
 
 SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
   if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
-  if (o.N < 4 || o.N > 4000) throw std::invalid_argument("spectrum.N must be in [4, 4000], got " + std::to_string(o.N));
+  SpectrumOptions::N_rule.check("spectrum.N", o.N);
   const auto t0 = std::chrono::steady_clock::now();
   SpectrumResult r;
   r.discretisation = o.discretisation;
@@ -108,11 +110,13 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
   const Eigen::MatrixXd A = o.discretisation == Discretisation::finite_difference ? finite_difference_operator(d, o.N)
                                                                                    : collocation_operator(d, o.N);
   if (!A.allFinite()) {
+    r.status = Status::not_finite;
     r.message = "error system matrix is not finite";
     return r;
   }
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
   if (es.info() != Eigen::Success) {
+    r.status = Status::failed;
     r.message = "eigenvalue iteration did not converge";
     return r;
   }
@@ -128,7 +132,7 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
             [](const auto& x, const auto& y) { return x.real() > y.real(); });
   r.eigenvalues = slowest_modes(r.eigenvalues, -1);
   r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
-  r.ok = true;
+  r.status = Status::success;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

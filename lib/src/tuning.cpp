@@ -49,24 +49,6 @@ OptimizerStatus status_of(nlopt::result r) {
 
 }  // namespace
 
-std::string to_string(OptimizerStatus s) {
-  switch (s) {
-    case OptimizerStatus::success: return "success";
-    case OptimizerStatus::stopval_reached: return "stopval_reached";
-    case OptimizerStatus::ftol_reached: return "ftol_reached";
-    case OptimizerStatus::xtol_reached: return "xtol_reached";
-    case OptimizerStatus::maxeval_reached: return "maxeval_reached";
-    case OptimizerStatus::maxtime_reached: return "maxtime_reached";
-    case OptimizerStatus::failure: return "failure";
-    case OptimizerStatus::invalid_args: return "invalid_args";
-    case OptimizerStatus::out_of_memory: return "out_of_memory";
-    case OptimizerStatus::roundoff_limited: return "roundoff_limited";
-    case OptimizerStatus::forced_stop: return "forced_stop";
-    case OptimizerStatus::no_feasible_point: return "no_feasible_point";
-  }
-  return "unknown";
-}
-
 bool is_success(OptimizerStatus s) {
   return s == OptimizerStatus::success || s == OptimizerStatus::stopval_reached || s == OptimizerStatus::ftol_reached ||
          s == OptimizerStatus::xtol_reached || s == OptimizerStatus::maxeval_reached ||
@@ -84,10 +66,11 @@ bool supports_constraints(const std::string& a) { return a == "LN_COBYLA" || a =
 void OptimizerOptions::validate() const {
   (void)algorithm_of(algorithm, "tuning.algorithm");
   if (algorithm == "G_MLSL_LDS") (void)algorithm_of(local_algorithm, "tuning.local_algorithm");
-  if (max_evaluations < 1) throw std::invalid_argument("tuning.max_evaluations must be >= 1");
-  if (!(ftol_rel >= 0) || !(xtol_rel >= 0) || !(max_time_s >= 0))
-    throw std::invalid_argument("tuning.ftol_rel, tuning.xtol_rel and tuning.max_time_s must be >= 0");
-  if (!(penalty > 0)) throw std::invalid_argument("tuning.penalty must be > 0");
+  max_evaluations_rule.check("tuning.max_evaluations", max_evaluations);
+  tolerance_rule.check("tuning.ftol_rel", ftol_rel);
+  tolerance_rule.check("tuning.xtol_rel", xtol_rel);
+  max_time_rule.check("tuning.max_time_s", max_time_s);
+  Range::positive().check("tuning.penalty", penalty);
 }
 
 OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective, int n_constraints,
@@ -230,39 +213,42 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
 }
 
 // ---------------------------------------------------------------- closed-loop tuning
-std::string to_string(RobustMode m) {
-  switch (m) {
-    case RobustMode::nominal: return "nominal";
-    case RobustMode::mean: return "mean";
-    case RobustMode::worst: return "worst";
-  }
-  return "unknown";
-}
-RobustMode parse_robust_mode(const std::string& s) {
-  if (s == "nominal") return RobustMode::nominal;
-  if (s == "mean") return RobustMode::mean;
-  if (s == "worst") return RobustMode::worst;
-  throw std::invalid_argument("tuning.robust must be nominal, mean or worst, got '" + s + "'");
+const std::vector<TunableParameter>& tunable_parameter_table() {
+  static const std::vector<TunableParameter> table = {
+      {"observer.cbar", [](SegmentSpec& s) -> double& { return s.observer.cbar; }},
+      {"observer.theta", [](SegmentSpec& s) -> double& { return s.observer.theta; }},
+      {"observer.C0", [](SegmentSpec& s) -> double& { return s.observer.C0; }},
+      {"observer.C1", [](SegmentSpec& s) -> double& { return s.observer.C1; }},
+      {"controller.cbar", [](SegmentSpec& s) -> double& { return s.controller.cbar; }},
+      {"controller.damping", [](SegmentSpec& s) -> double& { return s.controller.damping; }},
+  };
+  return table;
 }
 
 std::vector<std::string> tunable_parameters() {
-  return {"observer.cbar", "observer.theta", "observer.C0", "observer.C1", "controller.cbar", "controller.damping"};
+  std::vector<std::string> names;
+  for (const auto& p : tunable_parameter_table()) names.emplace_back(p.name);
+  return names;
+}
+
+namespace {
+const TunableParameter& tunable(const std::string& name) {
+  for (const auto& p : tunable_parameter_table())
+    if (name == p.name) return p;
+  std::string list;
+  for (const auto& n : tunable_parameters()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("tuning parameter '" + name + "' is not tunable (" + list + ")");
+}
+}  // namespace
+
+double parameter_value(const SegmentSpec& spec, const std::string& name) {
+  SegmentSpec copy = spec;
+  return tunable(name).field(copy);
 }
 
 SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params, const std::vector<double>& x) {
   SegmentSpec s = base;
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    const std::string& n = params[i].name;
-    const double v = x[i];
-    if (n == "observer.cbar") s.observer.cbar = v;
-    else if (n == "observer.theta") s.observer.theta = v;
-    else if (n == "observer.C0") s.observer.C0 = v;
-    else if (n == "observer.C1") s.observer.C1 = v;
-    else if (n == "controller.cbar") s.controller.cbar = v;
-    else if (n == "controller.damping") s.controller.damping = v;
-    else throw std::invalid_argument("tuning parameter '" + n + "' is not tunable (observer.cbar, observer.theta, "
-                                     "observer.C0, observer.C1, controller.cbar, controller.damping)");
-  }
+  for (std::size_t i = 0; i < params.size(); ++i) tunable(params[i].name).field(s) = x[i];
   return s;
 }
 
@@ -270,17 +256,20 @@ void TuningSpec::validate() const {
   if (parameters.empty()) throw std::invalid_argument("tuning: at least one parameter is needed");
   for (const auto& p : parameters) (void)apply_parameters(base, {p}, {p.start});
   simulation.validate();
-  for (double w : {weights.tracking, weights.effort, weights.observer, weights.noise})
-    if (!(w >= 0) || !std::isfinite(w)) throw std::invalid_argument("tuning.weights must be >= 0 and finite");
+  TuningWeights::rule.check("tuning.w_tracking", weights.tracking);
+  TuningWeights::rule.check("tuning.w_effort", weights.effort);
+  TuningWeights::rule.check("tuning.w_observer", weights.observer);
+  TuningWeights::rule.check("tuning.w_noise", weights.noise);
   if (!(constraints.tau_max > 0)) throw std::invalid_argument("tuning.tau_max must be > 0");
-  if (!(constraints.max_condition > 1)) throw std::invalid_argument("tuning.max_condition must be > 1");
-  require_finite("tuning.sigma_min", constraints.sigma_min);
-  if (spectrum_N < 4 || spectrum_N > 400) throw std::invalid_argument("tuning.spectrum_N must be in [4, 400]");
+  TuningConstraints::max_condition_rule.check("tuning.max_condition", constraints.max_condition);
+  TuningConstraints::sigma_min_rule.check("tuning.sigma_min", constraints.sigma_min);
+  N_rule.check("tuning.N", N);
+  spectrum_N_rule.check("tuning.spectrum_N", spectrum_N);
   if (robust != RobustMode::nominal && perturbations.empty())
     throw std::invalid_argument("tuning.robust = " + to_string(robust) + " needs tuning.perturbations");
   for (const auto& f : perturbations)
     for (double v : f)
-      if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument("tuning.perturbations: scale factors must be > 0");
+      scale_rule.check("tuning.perturbations (scale factor)", v);
 }
 
 Objective tuning_objective(const TuningSpec& spec) {
@@ -289,7 +278,8 @@ Objective tuning_objective(const TuningSpec& spec) {
     Evaluation e;
     e.objective = std::numeric_limits<double>::quiet_NaN();
     e.constraints.assign(3, 1.0);
-    const SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
+    SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
+    nominal.N = spec.N;
     std::vector<std::optional<PlantCoefficients>> plants;
     if (spec.robust == RobustMode::nominal) plants.push_back(std::nullopt);
     for (const auto& f : spec.perturbations) {
@@ -312,7 +302,7 @@ Objective tuning_objective(const TuningSpec& spec) {
           return e;
         }
         const SimulationResult sim = simulate(loop, spec.simulation);
-        if (!sim.ok) {
+        if (!sim.ok()) {
           e.reason = "simulation failed: " + sim.message;
           return e;
         }
@@ -343,7 +333,7 @@ Objective tuning_objective(const TuningSpec& spec) {
         SegmentSpec coarse = s;
         coarse.N = spec.spectrum_N;
         const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
-        abscissa = std::max(abscissa, sr.ok ? sr.spectral_abscissa : INFINITY);
+        abscissa = std::max(abscissa, sr.ok() ? sr.spectral_abscissa : INFINITY);
       }
     } catch (const std::invalid_argument& ex) {
       e.reason = std::string("design refused: ") + ex.what();

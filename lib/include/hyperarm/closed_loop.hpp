@@ -17,9 +17,11 @@
 // only plant + observer are implicit.
 //
 //   hyperarm::SegmentSpec spec;                     // plant, observer target, controller, reference, ...
-//   hyperarm::ClosedLoop loop(spec);
+//   spec.true_plant = spec.plant;                   // the plant simulated (here: the model itself)
+//   hyperarm::ClosedLoop loop(spec);                // designs, the law's feedback, the operator
+//   if (!loop.ok()) { /* loop.message() says why */ }
 //   auto sim = hyperarm::simulate(loop, {.t_end = 10.0, .dt = 0.01});
-//   auto spec = hyperarm::closed_loop_spectrum(loop);
+//   auto eig = hyperarm::closed_loop_spectrum(loop);   // eig.spectral_abscissa = b/2 = -0.25
 #pragma once
 
 #include <Eigen/Dense>
@@ -31,28 +33,14 @@
 #include <string>
 #include <vector>
 
+#include "hyperarm/control.hpp"
+#include "hyperarm/grid.hpp"
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/spectrum.hpp"
 
 namespace hyperarm {
-
-enum class ControllerType {
-  none,             // tau = 0
-  paper,            // (4.14): tau = -(1/d) k01 (y_l - q^d(l))  (static feedback of the measured tip)
-  state_feedback,   // backstepping with kernel kappa on the true state (the ideal reference)
-  output_feedback,  // the same law on the observer state (the realistic one)
-};
-std::string to_string(ControllerType t);
-ControllerType parse_controller_type(const std::string& s);  // throws std::invalid_argument
-
-struct ControllerSpec {
-  ControllerType type = ControllerType::output_feedback;
-  double cbar = -4.0;    // controller target reaction cbar_c (finite)
-  double damping = 0.0;  // boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
-  void validate(const std::string& prefix = "controller") const;
-};
 
 struct ReferenceSpec {
   bool active = false;                     // regulate to 0 when false
@@ -64,6 +52,8 @@ struct SensorSpec {
   double noise = 0.0;          // standard deviation of additive Gaussian noise on y0, yl (>= 0)
   double sample_period = 0.0;  // 0 = continuous; else zero-order hold of y and tau (>= 0)
   unsigned seed = 1;           // noise seed (reproducible)
+  static constexpr Range noise_rule = Range::nonnegative(), sample_period_rule = Range::nonnegative(),
+                         seed_rule = Range::count(0, 4294967295.0);
 };
 
 struct SegmentSpec {
@@ -78,8 +68,10 @@ struct SegmentSpec {
   double tau_max = std::numeric_limits<double>::infinity();  // actuator saturation |tau| <= tau_max (> 0)
   std::function<double(double)> initial_shape;  // q(0, s); empty = 0
   std::function<double(double)> initial_guess;  // q^(0, s); empty = 0
-  int N = 128;                                  // intervals, >= 4
+  int N = 128;                                  // intervals, in [4, 100000]
   double viscosity = 0.0;                       // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
+  static constexpr Range N_rule = Range::count(4, 100000), viscosity_rule = Range::nonnegative(),
+                         tau_max_rule = Range::positive();
   // Throws std::invalid_argument naming the field: an unstable target (b >= 0, observer.cbar >= 0 or
   // controller.cbar >= 0 with a feedback law), tau_max <= 0, negative noise, ...
   void validate() const;
@@ -89,15 +81,19 @@ class ClosedLoop {
  public:
   explicit ClosedLoop(const SegmentSpec& spec);
 
-  [[nodiscard]] bool ok() const { return ok_; }
+  [[nodiscard]] Status status() const { return status_; }
+  [[nodiscard]] bool ok() const { return status_ == Status::success; }
   [[nodiscard]] const std::string& message() const { return message_; }
   [[nodiscard]] const SegmentSpec& spec() const { return spec_; }
+  [[nodiscard]] const ControlLaw& law() const { return control_law(spec_.controller.type); }
   [[nodiscard]] const ObserverDesign& observer() const { return observer_; }
   [[nodiscard]] const TriangleKernel& controller_kernel() const { return kappa_; }
   [[nodiscard]] int nodes() const { return spec_.N + 1; }
   [[nodiscard]] int size() const { return 4 * (spec_.N + 1); }
-  [[nodiscard]] const std::vector<double>& grid() const { return s_; }
-  [[nodiscard]] const std::vector<double>& weights() const { return w_; }  // trapezoid weights
+  [[nodiscard]] const std::vector<double>& grid() const { return grid_.s; }
+  [[nodiscard]] const std::vector<double>& weights() const { return grid_.w; }  // trapezoid weights
+  [[nodiscard]] const UniformGrid& uniform_grid() const { return grid_; }
+  [[nodiscard]] StateLayout layout() const { return {nodes()}; }
 
   // Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
   [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
@@ -107,9 +103,9 @@ class ClosedLoop {
   [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }     // size x 2
   [[nodiscard]] const Eigen::VectorXd& input_tau() const { return Btau_; }  // size
   // The law: tau = K_x x + K_y y + tau_0.
-  [[nodiscard]] const Eigen::RowVectorXd& law_x() const { return Kx_; }
-  [[nodiscard]] const Eigen::RowVector2d& law_y() const { return Ky_; }
-  [[nodiscard]] double law_offset() const { return tau0_; }
+  [[nodiscard]] const Eigen::RowVectorXd& law_x() const { return feedback_.Kx; }
+  [[nodiscard]] const Eigen::RowVector2d& law_y() const { return feedback_.Ky; }
+  [[nodiscard]] double law_offset() const { return feedback_.tau0; }
 
   // Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
   [[nodiscard]] const Eigen::VectorXd& reference() const { return qr_; }
@@ -120,18 +116,23 @@ class ClosedLoop {
   [[nodiscard]] double norm(const Eigen::Ref<const Eigen::VectorXd>& v) const;
 
  private:
+  bool design();           // observer and (when the law uses it) controller kernel
+  bool build_reference();  // q^r, tau_r, projection error
+  void assemble_open(std::vector<Eigen::Triplet<double>>& t);  // plant + observer, inputs y and tau
+  void assemble_closed(std::vector<Eigen::Triplet<double>> t);  // M = M_open + B_y C + B_tau (K_x + K_y C)
+  void fail(Status s, const std::string& message);
+
   SegmentSpec spec_;
-  bool ok_ = false;
+  Status status_ = Status::not_computed;
   std::string message_;
   ObserverDesign observer_;
   TriangleKernel kappa_;
-  std::vector<double> s_, w_;
+  UniformGrid grid_;
   SparseMatrix M_, Mopen_;
   Eigen::VectorXd f_, Btau_, qr_;
   Eigen::MatrixXd By_;
-  Eigen::RowVectorXd Kx_;
-  Eigen::RowVector2d Ky_{0.0, 0.0};
-  double tau0_ = 0.0, tau_r_ = 0.0, projection_error_ = 0.0;
+  Feedback feedback_;
+  double tau_r_ = 0.0, projection_error_ = 0.0;
 };
 
 // Eigenvalues of the linear closed loop M (dense, Eigen), slowest first.
@@ -141,11 +142,13 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop);
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
 struct SimulationOptions {
-  double t_end = 10.0;                       // > 0
-  double dt = 0.01;                          // > 0
+  double t_end = 30.0;                       // > 0
+  double dt = 0.01;                          // > 0, <= t_end
   TimeScheme scheme = TimeScheme::crank_nicolson;
-  double output_interval = 0.05;             // time series spacing (>= dt; rounded to steps)
-  std::vector<double> shape_times;           // times at which the profile q(t, .) is stored
+  double output_interval = 0.05;             // time series spacing (> 0; rounded to whole steps)
+  std::vector<double> shape_times;           // times in [0, t_end] at which the profile q(t, .) is stored
+  static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
+                         output_interval_rule = Range::positive();
   void validate() const;
 };
 
@@ -154,13 +157,16 @@ struct TimeSample {
 };
 
 struct SimulationResult {
-  bool ok = false;
+  Status status = Status::not_computed;  // diverged (non-finite state), singular (stepper), success
   std::string message;
+  [[nodiscard]] bool ok() const { return status == Status::success; }
   std::vector<TimeSample> series;
   std::vector<std::pair<double, std::vector<double>>> shapes;  // (t, q(t, s_j))
-  double settling_time = 0;         // last time |q(l) - q^r(l)| exceeds 2 % of its largest value
+  // From the recorded series (metrics.hpp):
+  double settling_time = 0;         // last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
   double overshoot = 0;             // max excursion beyond the reference, relative to the initial tip error
   double final_error = 0;           // ||q - q^r|| at t_end
+  // Integrated over every step (trapezoid in time):
   double ise = 0;                   // int ||q - q^r||^2 dt
   double effort = 0;                // int tau^2 dt
   double observer_ise = 0;          // int ||q~||^2 dt

@@ -17,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "hyperarm/names.hpp"
 #include "hyperarm/quadrature.hpp"
+#include "hyperarm/status.hpp"
 
 namespace hyperarm {
 
@@ -27,11 +29,23 @@ enum class FredholmRule {
   trapezoid,        // uniform nodes; composite trapezoid on each piece (second order)
   naive,            // Gauss–Legendre over [0,l] ignoring the diagonal (first order; kept as a test)
 };
-std::string to_string(FredholmRule r);
-FredholmRule parse_fredholm_rule(const std::string& s);  // throws std::invalid_argument
+template <>
+struct EnumNames<FredholmRule> {
+  static constexpr std::array table{std::pair{FredholmRule::gauss_legendre, "gauss_legendre"},
+                                    std::pair{FredholmRule::clenshaw_curtis, "clenshaw_curtis"},
+                                    std::pair{FredholmRule::trapezoid, "trapezoid"},
+                                    std::pair{FredholmRule::naive, "naive"}};
+};
+// Throws std::invalid_argument("rule must be one of ...").
+inline FredholmRule parse_fredholm_rule(const std::string& s) { return parse_enum<FredholmRule>(s, "rule"); }
 
 enum class LinearBackend { automatic, dense_lu, umfpack };
-std::string to_string(LinearBackend b);
+template <>
+struct EnumNames<LinearBackend> {
+  static constexpr std::array table{std::pair{LinearBackend::automatic, "automatic"},
+                                    std::pair{LinearBackend::dense_lu, "dense_lu"},
+                                    std::pair{LinearBackend::umfpack, "umfpack"}};
+};
 
 struct FredholmOptions {
   FredholmRule rule = FredholmRule::gauss_legendre;
@@ -47,14 +61,10 @@ struct FredholmOptions {
   double max_condition = 1e10;
 };
 
-enum class FredholmStatus {
-  not_computed,    // nothing assembled
-  success,         // I - K factored; solves are available
-  singular,        // I - K singular to working precision; no solves
-  ill_conditioned, // condition estimate above options.max_condition; no solves
-  not_finite,      // a kernel value was NaN/Inf; no solves
-};
-std::string to_string(FredholmStatus s);
+// Status of the factorisation (status.hpp): success (I - K factored; solves are available),
+// singular (to working precision), ill_conditioned (estimate above options.max_condition),
+// not_finite (a kernel value was NaN/Inf); no solves unless success.
+using FredholmStatus = Status;
 
 struct FredholmSummary {
   FredholmStatus status = FredholmStatus::not_computed;

@@ -29,6 +29,9 @@
 #include <string>
 #include <vector>
 
+#include "hyperarm/names.hpp"
+#include "hyperarm/status.hpp"
+
 namespace hyperarm {
 
 // A coefficient on the triangle: a constant or a function of (x, y).
@@ -70,10 +73,22 @@ class Field1 {
 enum class EdgeCondition { neumann, dirichlet };
 enum class GoursatMethod { exact, marching, high_order, sparse };
 
-std::string to_string(EdgeCondition e);
-std::string to_string(GoursatMethod m);
+template <>
+struct EnumNames<EdgeCondition> {
+  static constexpr std::array table{std::pair{EdgeCondition::neumann, "neumann"},
+                                    std::pair{EdgeCondition::dirichlet, "dirichlet"}};
+};
+template <>
+struct EnumNames<GoursatMethod> {
+  static constexpr std::array table{
+      std::pair{GoursatMethod::exact, "exact"}, std::pair{GoursatMethod::marching, "marching"},
+      std::pair{GoursatMethod::high_order, "high_order"}, std::pair{GoursatMethod::sparse, "sparse"},
+      std::pair{GoursatMethod::high_order, "high-order"}};  // alias
+};
 // "exact", "marching", "high_order" (or "high-order"), "sparse"; throws std::invalid_argument.
-GoursatMethod parse_goursat_method(const std::string& name);
+inline GoursatMethod parse_goursat_method(const std::string& name) {
+  return parse_enum<GoursatMethod>(name, "method");
+}
 
 struct GoursatProblem {
   double L = 1.0;                            // side of the triangle, > 0
@@ -110,13 +125,9 @@ struct GoursatOptions {
   bool estimate_error = true;
 };
 
-enum class GoursatStatus {
-  not_computed,  // no solve was attempted; outputs are empty
-  success,       // outputs hold the kernel; error_estimate is meaningful
-  singular,      // the discrete system could not be solved (e.g. 1 - H^2 lambda / 16 = 0); no outputs
-  not_finite,    // the solve produced NaN/Inf (data not finite on T); no outputs
-};
-std::string to_string(GoursatStatus s);
+// Status of a solve (status.hpp): success, singular (the discrete system could not be solved,
+// e.g. 1 - H^2 lambda / 16 = 0), not_finite (NaN/Inf in data or result); no outputs unless success.
+using GoursatStatus = Status;
 
 struct GoursatSummary {
   GoursatStatus status = GoursatStatus::not_computed;
@@ -199,8 +210,9 @@ struct LeastSquaresReport {
   // (PDE over T, boundary conditions over their edges): -> 0 under refinement iff consistent.
   double residual = 0.0;
   double wall_time_s = 0.0;
-  bool ok = false;
+  Status status = Status::not_computed;  // failed (SPQR factor or solve), success
   std::string message;
+  [[nodiscard]] bool ok() const { return status == Status::success; }
 };
 // Lambda and f are taken from `problem`; its h, g and edge are ignored in favour of `conditions`.
 LeastSquaresReport solve_kernel_least_squares(const GoursatProblem& problem,

@@ -1,17 +1,26 @@
 // hyperarm/integrate.hpp — time integrators for linear systems x' = M x + f(t), kept apart from
-// the operators that define M (closed_loop.hpp) so that they are interchangeable.
+// the operators that define M and f (closed_loop.hpp) so that they are interchangeable: every
+// stepper has the same step(), and callers never branch on the scheme.
 //
-//   hyperarm::CrankNicolson cn(M, dt);                  // (I - dt/2 M) factored once by KLU (SuiteSparse)
-//   cn.step(t, x, f_now, f_next);                       // x <- x(t + dt), second order, A-stable
+//   hyperarm::SparseMatrix M = ...;                                 // the operator
+//   Eigen::VectorXd x = ..., f = Eigen::VectorXd::Zero(M.rows());
+//   auto stepper = hyperarm::make_stepper(hyperarm::TimeScheme::crank_nicolson, M, 0.01);
+//   if (!stepper->ok()) { /* stepper->message() says why */ }
+//   stepper->step(0.0, x, [&](double) -> const Eigen::VectorXd& { return f; });   // x <- x(0.01)
 //
-//   double limit = hyperarm::rk4_step_limit(M);         // explicit RK4: refuses dt above it
-//   hyperarm::Rk4 rk(M, dt);                            // throws std::invalid_argument if dt > limit
+// Crank–Nicolson factors I - dt/2 M once (SuiteSparse KLU): second order, A-stable, and for
+// undamped conservative systems it conserves the quadratic energy exactly. RK4 is explicit and
+// refuses (std::invalid_argument) a step above 0.9 * 2 sqrt(2) / rho(M).
 #pragma once
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <functional>
 #include <memory>
 #include <string>
+
+#include "hyperarm/names.hpp"
+#include "hyperarm/status.hpp"
 
 namespace hyperarm {
 
@@ -22,31 +31,53 @@ enum class TimeScheme {
                    // for undamped conservative systems it conserves the quadratic energy exactly
   rk4,             // explicit Runge–Kutta 4; stable for dt <= rk4_step_limit(M)
 };
-std::string to_string(TimeScheme s);
-TimeScheme parse_time_scheme(const std::string& s);  // throws std::invalid_argument
+template <>
+struct EnumNames<TimeScheme> {
+  static constexpr std::array table{
+      std::pair{TimeScheme::crank_nicolson, "crank_nicolson"}, std::pair{TimeScheme::rk4, "rk4"},
+      std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
+};
+inline TimeScheme parse_time_scheme(const std::string& s) { return parse_enum<TimeScheme>(s, "simulation.scheme"); }
 
-class CrankNicolson {
+// The forcing f(t) of x' = M x + f(t). The reference it returns is read before the next call.
+using Forcing = std::function<const Eigen::VectorXd&(double t)>;
+
+// One step of a linear system: x(t) -> x(t + dt).
+class TimeStepper {
  public:
-  // Factors I - dt/2 M with SuiteSparse's KLU and checks one solve's residual. Throws
-  // std::invalid_argument for dt <= 0; a failed factorisation is reported by ok() / message().
-  // (UMFPACK 5.7.9 with its default row scaling returned solves with relative residual ~1e82 on
-  // the closed-loop matrices for N >= 128 — accurate with UMFPACK_SCALE_NONE — while KLU and
-  // Eigen's SparseLU are accurate; see README.)
-  CrankNicolson(const SparseMatrix& M, double dt);
-  [[nodiscard]] bool ok() const { return ok_; }
+  virtual ~TimeStepper() = default;
+  [[nodiscard]] Status status() const { return status_; }
+  [[nodiscard]] bool ok() const { return status_ == Status::success; }
   [[nodiscard]] const std::string& message() const { return message_; }
   [[nodiscard]] double dt() const { return dt_; }
+  [[nodiscard]] virtual TimeScheme scheme() const = 0;
+  // Advances x from t to t + dt. Evaluates forcing at the times the scheme needs.
+  virtual void step(double t, Eigen::VectorXd& x, const Forcing& forcing) = 0;
+
+ protected:
+  explicit TimeStepper(double dt);
+  double dt_;
+  Status status_ = Status::not_computed;
+  std::string message_;
+};
+
+class CrankNicolson final : public TimeStepper {
+ public:
+  // Factors I - dt/2 M with SuiteSparse's KLU and checks one solve's residual. Throws
+  // std::invalid_argument for dt <= 0; a failed or inaccurate factorisation is the status
+  // singular with a message. (UMFPACK 5.7.9 with its default row scaling returned solves with
+  // relative residual ~1e82 on the closed-loop matrices for N >= 128 — accurate with
+  // UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate; see README.)
+  CrankNicolson(const SparseMatrix& M, double dt);
+  [[nodiscard]] TimeScheme scheme() const override { return TimeScheme::crank_nicolson; }
   // Nonzeros of I - dt/2 M.
   [[nodiscard]] long long matrix_nonzeros() const { return lu_nnz_; }
-  // x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f0 + f1)]; f0, f1 the forcing at t and t + dt.
-  void step(Eigen::VectorXd& x, const Eigen::VectorXd& f0, const Eigen::VectorXd& f1) const;
+  // x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].
+  void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
 
  private:
   struct Impl;
   std::shared_ptr<Impl> impl_;
-  double dt_ = 0.0;
-  bool ok_ = false;
-  std::string message_;
   long long lu_nnz_ = 0;
 };
 
@@ -54,17 +85,23 @@ class CrankNicolson {
 // by power iteration (times a 0.9 safety factor). Eigenvalues near the imaginary axis set it.
 double rk4_step_limit(const SparseMatrix& M);
 
-class Rk4 {
+class Rk4 final : public TimeStepper {
  public:
   // Throws std::invalid_argument("simulation.dt = ... exceeds the explicit (RK4) stability limit ...").
   Rk4(const SparseMatrix& M, double dt);
+  [[nodiscard]] TimeScheme scheme() const override { return TimeScheme::rk4; }
   [[nodiscard]] double limit() const { return limit_; }
-  // Forcing at t, t + dt/2, t + dt.
-  void step(Eigen::VectorXd& x, const Eigen::VectorXd& f0, const Eigen::VectorXd& fh, const Eigen::VectorXd& f1) const;
+  // Classical RK4 with the forcing at t, t + dt/2 and t + dt.
+  void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
 
  private:
   SparseMatrix M_;
-  double dt_, limit_;
+  double limit_;
+  Eigen::VectorXd k1_, k2_, k3_, k4_, y_;
 };
+
+// The stepper of `scheme` for x' = M x + f with step dt (M is copied or factored; it need not
+// outlive the stepper).
+std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix& M, double dt);
 
 }  // namespace hyperarm

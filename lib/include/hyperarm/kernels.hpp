@@ -36,7 +36,12 @@ struct ObserverTarget {
 using ReactionProfile = std::function<double(double)>;
 
 enum class KernelKind { observer_k0, observer_k1, controller_kappa };
-std::string to_string(KernelKind k);
+template <>
+struct EnumNames<KernelKind> {
+  static constexpr std::array table{std::pair{KernelKind::observer_k0, "k0"},
+                                    std::pair{KernelKind::observer_k1, "k1"},
+                                    std::pair{KernelKind::controller_kappa, "kappa"}};
+};
 
 struct KernelDerivatives {
   double k = 0.0, ks = 0.0, kz = 0.0;  // k(s,z), dk/ds, dk/dz

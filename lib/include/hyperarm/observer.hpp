@@ -25,8 +25,15 @@
 namespace hyperarm {
 
 enum class ObserverVariant { corrected, paper };
-std::string to_string(ObserverVariant v);
-ObserverVariant parse_observer_variant(const std::string& s);  // throws std::invalid_argument
+template <>
+struct EnumNames<ObserverVariant> {
+  static constexpr std::array table{std::pair{ObserverVariant::corrected, "corrected"},
+                                    std::pair{ObserverVariant::paper, "paper"}};
+};
+// Throws std::invalid_argument("observer.variant must be one of corrected, paper; got ...").
+inline ObserverVariant parse_observer_variant(const std::string& s) {
+  return parse_enum<ObserverVariant>(s, "observer.variant");
+}
 
 struct ObserverDesignOptions {
   ObserverVariant variant = ObserverVariant::corrected;
@@ -36,13 +43,10 @@ struct ObserverDesignOptions {
   FredholmOptions fredholm{};
 };
 
-enum class DesignStatus {
-  not_computed,
-  success,          // gains computed; warnings may still say the target does not decay
-  kernel_failed,    // a kernel solve failed (message says why); no gains
-  transform_failed, // I - K singular, ill-conditioned or not finite; no gains, ever
-};
-std::string to_string(DesignStatus s);
+// Status of a design (status.hpp): success (gains computed; warnings may still say the target
+// does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular,
+// ill-conditioned or not finite; no gains, ever).
+using DesignStatus = Status;
 
 struct ObserverDesign {
   DesignStatus status = DesignStatus::not_computed;

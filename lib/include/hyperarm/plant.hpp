@@ -12,6 +12,9 @@
 
 #include <string>
 
+#include "hyperarm/rules.hpp"
+#include "hyperarm/status.hpp"
+
 namespace hyperarm {
 
 // Physical parameters of a segment (SI units or any consistent set).
@@ -21,6 +24,9 @@ struct PhysicalParameters {
   double b1 = 0.0;     // distributed damping, >= 0
   double c1 = 0.0;     // elastic foundation term (c1 < 0 destabilises), finite
   double l = 1.0;      // segment length, > 0
+
+  static constexpr Range EI_rule = Range::positive(), I_rho_rule = Range::positive(),
+                         b1_rule = Range::nonnegative(), c1_rule = Range::finite();
 };
 
 // Coefficients of the normalised plant q_tt = a q_ss + b q_t + c q, q_s(l) = d tau.
@@ -30,6 +36,9 @@ struct PlantCoefficients {
   double c = 0.0;  // reaction term (c > 0 makes the open loop unstable), finite
   double d = 1.0;  // input gain 1/EI, > 0
   double l = 1.0;  // segment length, > 0
+
+  static constexpr Range a_rule = Range::positive(), b_rule = Range::finite(), c_rule = Range::finite(),
+                         d_rule = Range::positive(), l_rule = Range::positive();
 
   static PlantCoefficients from_physical(const PhysicalParameters& p);
   // Throws std::invalid_argument naming "<prefix>.<field>" for the first violated rule.
@@ -44,18 +53,13 @@ double steady_shape_derivative(const PlantCoefficients& p, double s);
 // The reachable reference through a desired tip angle q^d(l) (MATH.md §6): amplitude, and the
 // steady torque tau_r = q^r_s(l) / d that holds it.
 struct ReachableReference {
-  bool ok = false;         // false when phi(l) = 0 to working precision (no member through q^d(l))
-  std::string message;     // why not, when !ok
+  Status status = Status::not_computed;  // no_solution when phi(l) = 0 to working precision
+  std::string message;                   // why not, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }
   double amplitude = 0.0;  // A in q^r = A phi
   double tip_angle = 0.0;  // q^r(l) = q^d(l)
   double torque = 0.0;     // tau_r
 };
 ReachableReference reachable_reference(const PlantCoefficients& p, double tip_angle);
-
-// Helper shared by every validator: throws std::invalid_argument("<field> must be <rule>, got v").
-void require_finite(const std::string& field, double v);
-void require_positive(const std::string& field, double v);
-void require_nonnegative(const std::string& field, double v);
-void require_in_range(const std::string& field, double v, double lo, double hi);
 
 }  // namespace hyperarm

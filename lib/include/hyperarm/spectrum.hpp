@@ -7,15 +7,20 @@
 // damping is the scalar b, every eigenvalue mu of A gives the pair lambda = b/2 ± sqrt(b^2/4 + mu).
 // The design is proven when the slowest lambdas equal the target spectrum (observer.hpp).
 //
-//   auto spec = hyperarm::error_system_spectrum(design, {.discretisation = hyperarm::Discretisation::finite_difference, .N = 400});
-//   double abscissa = spec.spectral_abscissa;
+//   auto design = hyperarm::design_observer(plant, target);
+//   auto spec = hyperarm::error_system_spectrum(design, {.discretisation = hyperarm::Discretisation::collocation, .N = 32});
+//   double abscissa = spec.spectral_abscissa;                          // b/2 for a decaying target
+//   double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design, 5), 5);
 #pragma once
 
 #include <complex>
 #include <string>
 #include <vector>
 
+#include "hyperarm/names.hpp"
 #include "hyperarm/observer.hpp"
+#include "hyperarm/rules.hpp"
+#include "hyperarm/status.hpp"
 
 namespace hyperarm {
 
@@ -23,17 +28,27 @@ enum class Discretisation {
   finite_difference,  // second-order central differences, ghost nodes for the Robin conditions
   collocation,        // Chebyshev collocation, boundary values eliminated through the Robin conditions
 };
-std::string to_string(Discretisation d);
-Discretisation parse_discretisation(const std::string& s);  // throws std::invalid_argument
+template <>
+struct EnumNames<Discretisation> {
+  static constexpr std::array table{std::pair{Discretisation::finite_difference, "finite_difference"},
+                                    std::pair{Discretisation::collocation, "collocation"},
+                                    std::pair{Discretisation::finite_difference, "fd"}};  // alias
+};
+// Throws std::invalid_argument("discretisation must be one of ...").
+inline Discretisation parse_discretisation(const std::string& s) {
+  return parse_enum<Discretisation>(s, "discretisation");
+}
 
 struct SpectrumOptions {
   Discretisation discretisation = Discretisation::finite_difference;
-  int N = 400;  // intervals (finite differences, >= 4) or polynomial degree (collocation, >= 4)
+  int N = 400;  // intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
+  static constexpr Range N_rule = Range::count(4, 4000);
 };
 
 struct SpectrumResult {
-  bool ok = false;
+  Status status = Status::not_computed;  // failed (no convergence), not_finite (matrix), success
   std::string message;
+  [[nodiscard]] bool ok() const { return status == Status::success; }
   Discretisation discretisation = Discretisation::finite_difference;
   int N = 0;
   std::vector<std::complex<double>> spatial;      // eigenvalues mu of A, largest real part first
@@ -50,5 +65,11 @@ double spectral_abscissa(const std::vector<std::complex<double>>& values);
 
 // The m slowest of `values`: ordered by |Im| ascending, then Re descending (the CLI's order).
 std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>> values, int m);
+
+// max_k |lambda_k - target_k| / |target_k| over the m slowest of each (the spectral proof's measure).
+double max_mode_error(const std::vector<std::complex<double>>& eigenvalues,
+                      const std::vector<std::complex<double>>& target, int m);
+// The target spectrum of a design's observer error system (observer.hpp), enough modes for m values.
+std::vector<std::complex<double>> observer_target(const ObserverDesign& design, int m);
 
 }  // namespace hyperarm

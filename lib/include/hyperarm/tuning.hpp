@@ -6,9 +6,9 @@
 // (observer.cbar, observer.theta, observer.C0, observer.C1, controller.cbar, controller.damping).
 //
 //   hyperarm::TuningSpec spec;            // base segment, run, parameters, weights, constraints
-//   spec.parameters = {{"observer.cbar", -6, -0.5, -1}, {"observer.theta", 0, 1, 0.5}};
-//   auto r = hyperarm::tune(spec, {.algorithm = "LN_COBYLA", .max_evaluations = 100});
-//   r.best.objective < r.start.objective;
+//   spec.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
+//   auto r = hyperarm::tune(spec, {.algorithm = "LN_COBYLA", .max_evaluations = 20});
+//   bool better = r.best.objective <= r.start.objective;
 #pragma once
 
 #include <array>
@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/names.hpp"
+#include "hyperarm/rules.hpp"
 
 namespace hyperarm {
 
@@ -41,24 +43,43 @@ struct OptimizerOptions {
   // LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS.
   std::string algorithm = "LN_COBYLA";
   std::string local_algorithm = "LN_BOBYQA";  // for G_MLSL_LDS
-  int max_evaluations = 200;                  // > 0
+  int max_evaluations = 100;                  // >= 1
   double ftol_rel = 1e-6, xtol_rel = 1e-6;    // NLopt's relative tolerances (0 = off)
   double max_time_s = 0.0;                    // 0 = no limit
   unsigned seed = 42;                         // NLopt's random seed (stochastic algorithms)
   // Algorithms without native constraints (all but LN_COBYLA, GN_ISRES) minimise
   // objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
   double penalty = 1e3;
+  static constexpr Range max_evaluations_rule = Range::count(1, 1e9), tolerance_rule = Range::nonnegative(),
+                         max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0);
   void validate() const;
 };
 std::vector<std::string> supported_algorithms();
 bool supports_constraints(const std::string& algorithm);
 
+// How an optimisation ended (NLopt's return codes, mapped in one place in tuning.cpp).
 enum class OptimizerStatus {
   success, stopval_reached, ftol_reached, xtol_reached, maxeval_reached, maxtime_reached,  // NLopt successes
   failure, invalid_args, out_of_memory, roundoff_limited, forced_stop,                     // NLopt failures
   no_feasible_point,  // NLopt stopped but no evaluation was feasible
 };
-std::string to_string(OptimizerStatus s);
+template <>
+struct EnumNames<OptimizerStatus> {
+  static constexpr std::array table{
+      std::pair{OptimizerStatus::success, "success"},
+      std::pair{OptimizerStatus::stopval_reached, "stopval_reached"},
+      std::pair{OptimizerStatus::ftol_reached, "ftol_reached"},
+      std::pair{OptimizerStatus::xtol_reached, "xtol_reached"},
+      std::pair{OptimizerStatus::maxeval_reached, "maxeval_reached"},
+      std::pair{OptimizerStatus::maxtime_reached, "maxtime_reached"},
+      std::pair{OptimizerStatus::failure, "failure"},
+      std::pair{OptimizerStatus::invalid_args, "invalid_args"},
+      std::pair{OptimizerStatus::out_of_memory, "out_of_memory"},
+      std::pair{OptimizerStatus::roundoff_limited, "roundoff_limited"},
+      std::pair{OptimizerStatus::forced_stop, "forced_stop"},
+      std::pair{OptimizerStatus::no_feasible_point, "no_feasible_point"},
+  };
+};
 bool is_success(OptimizerStatus s);
 
 struct OptimizationResult {
@@ -84,15 +105,22 @@ struct TuningWeights {
   double effort = 0.01;    // r int tau^2 dt
   double observer = 0.1;   // int ||q~||^2 dt
   double noise = 0.0;      // ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
+  static constexpr Range rule = Range::nonnegative();  // every weight
 };
 struct TuningConstraints {
-  double tau_max = std::numeric_limits<double>::infinity();  // max |tau| over the run (inf = off)
-  double max_condition = 1e6;                                // cond(I - K)
-  double sigma_min = 0.05;                                   // spectral abscissa <= -sigma_min
+  double tau_max = std::numeric_limits<double>::infinity();  // max |tau| over the run (inf = off), > 0
+  double max_condition = 1e6;                                // cond(I - K), > 1
+  double sigma_min = 0.05;                                   // spectral abscissa <= -sigma_min, finite
+  static constexpr Range tau_max_rule = Range::positive(), max_condition_rule = Range::above(1.0),
+                         sigma_min_rule = Range::finite();
 };
 enum class RobustMode { nominal, mean, worst };
-std::string to_string(RobustMode m);
-RobustMode parse_robust_mode(const std::string& s);
+template <>
+struct EnumNames<RobustMode> {
+  static constexpr std::array table{std::pair{RobustMode::nominal, "nominal"}, std::pair{RobustMode::mean, "mean"},
+                                    std::pair{RobustMode::worst, "worst"}};
+};
+inline RobustMode parse_robust_mode(const std::string& s) { return parse_enum<RobustMode>(s, "tuning.robust"); }
 
 struct TuningSpec {
   SegmentSpec base;                 // start design; the parameters below override it
@@ -103,12 +131,23 @@ struct TuningSpec {
   TuningConstraints constraints;
   RobustMode robust = RobustMode::nominal;
   std::vector<std::array<double, 3>> perturbations;  // scale factors of (a, b, c) of the true plant
+  int N = 32;                                        // grid of the tuning simulations (replaces base.N)
   int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
+  static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
+                         scale_rule = Range::positive();
   void validate() const;
 };
 
-// Names `tune` understands.
+// The design parameters `tune` can free: a name (the config key) and the field it sets.
+struct TunableParameter {
+  const char* name;
+  double& (*field)(SegmentSpec&);
+};
+const std::vector<TunableParameter>& tunable_parameter_table();
+// Their names, in table order.
 std::vector<std::string> tunable_parameters();
+// The value of a tunable parameter in a segment; throws std::invalid_argument for an unknown name.
+double parameter_value(const SegmentSpec& spec, const std::string& name);
 SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params, const std::vector<double>& x);
 // The objective + 3 constraints (tau, condition number, abscissa) of a TuningSpec.
 Objective tuning_objective(const TuningSpec& spec);

@@ -1,0 +1,41 @@
+// hyperarm/metrics.hpp — figures of merit computed from a recorded time series, apart from the
+// integrator that produced it (simulate() calls these on its own record).
+//
+//   std::vector<double> t = ..., tip_error = ..., observer_error = ...;
+//   double ts = hyperarm::settling_time(t, tip_error);                  // 2 % band
+//   double os = hyperarm::overshoot(tip_error);                         // relative to tip_error[0]
+//   double rate = hyperarm::decay_rate(t, observer_error, 0.25 * t.back());
+#pragma once
+
+#include <vector>
+
+namespace hyperarm {
+
+// The last recorded time at which |e| exceeds `fraction` of max |e| (0 when it never does).
+double settling_time(const std::vector<double>& t, const std::vector<double>& e, double fraction = 0.02);
+
+// The largest excursion of e beyond zero on the side opposite to e[0], relative to |e[0]|
+// (0 when e[0] = 0).
+double overshoot(const std::vector<double>& e);
+
+// -slope of the least-squares line through (t_k, log v_k) for t_k >= t_from and v_k above
+// floor * v[0] (the round-off floor); 0 with fewer than 3 such points.
+double decay_rate(const std::vector<double>& t, const std::vector<double>& v, double t_from,
+                  double floor = 1e-11);
+
+// Trapezoid integral of samples f_k at equally spaced times with spacing dt, accumulated one
+// sample at a time.
+class RunningIntegral {
+ public:
+  explicit RunningIntegral(double dt, double first) : dt_(dt), prev_(first) {}
+  void add(double f) {
+    sum_ += 0.5 * dt_ * (f + prev_);
+    prev_ = f;
+  }
+  [[nodiscard]] double value() const { return sum_; }
+
+ private:
+  double dt_, prev_, sum_ = 0.0;
+};
+
+}  // namespace hyperarm

@@ -1,0 +1,51 @@
+// hyperarm/rules.hpp — the rule a number must obey, written once and read by every check.
+//
+// Each option or parameter struct declares the range of each field as a constant (for example
+// PlantCoefficients::a_rule); its validate() checks with that constant, and the command line's
+// key registry prints and checks the same constant, so a range lives in one place.
+//
+//   constexpr hyperarm::Range r = hyperarm::Range::closed(2, 2000);
+//   r.check("gains.nodes", 16);   // throws std::invalid_argument("gains.nodes must be in [2, 2000], got 1") for 1
+//   r.describe();                 // "in [2, 2000]"
+#pragma once
+
+#include <limits>
+#include <string>
+
+namespace hyperarm {
+
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;  // > lo rather than >= lo (< hi rather than <= hi)
+  bool integer = false;                   // a whole number
+
+  static constexpr Range finite() { return {}; }
+  static constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static constexpr Range negative() { return {-std::numeric_limits<double>::infinity(), 0.0, false, true}; }
+  static constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  static constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+  static constexpr Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
+  static constexpr Range closed(double lo, double hi) { return {lo, hi}; }
+  // Whole numbers in [lo, hi].
+  static constexpr Range count(double lo, double hi) { return {lo, hi, false, false, true}; }
+
+  // Finite, inside the bounds and (for counts) whole.
+  [[nodiscard]] bool contains(double v) const;
+  // "finite", "> 0", ">= 0", "< 0", "in [2, 2000]", "an integer in [1, 100]", ...
+  [[nodiscard]] std::string describe() const;
+  // Throws std::invalid_argument("<field> must be <describe()>, got <v>") when !contains(v);
+  // a non-finite value reads "<field> must be finite, got nan".
+  void check(const std::string& field, double v) const;
+};
+
+// The number as the messages print it (17 significant digits, shortest form).
+std::string format_number(double v);
+
+// Shorthands used by every validator.
+void require_finite(const std::string& field, double v);
+void require_positive(const std::string& field, double v);
+void require_nonnegative(const std::string& field, double v);
+void require_in_range(const std::string& field, double v, double lo, double hi);
+
+}  // namespace hyperarm

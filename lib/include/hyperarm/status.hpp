@@ -1,0 +1,45 @@
+// hyperarm/status.hpp — the one status vocabulary of every result in hyperarm.
+//
+// Every result type (Goursat solutions, Fredholm operators, observer designs, spectra, closed
+// loops, time steppers, simulations, references) carries a `Status status` and a
+// `std::string message`, and `ok()` is `status == Status::success`. Misuse (invalid input) is not
+// a status: it throws std::invalid_argument naming the field and the rule.
+//
+//   auto sim = hyperarm::simulate(loop, options);
+//   if (!sim.ok()) std::cerr << hyperarm::to_string(sim.status) << ": " << sim.message << "\n";
+#pragma once
+
+#include "hyperarm/names.hpp"
+
+namespace hyperarm {
+
+enum class Status {
+  not_computed,      // nothing was attempted; outputs are empty
+  success,           // outputs hold the result; error estimates, residuals are meaningful
+  singular,          // a linear system was singular to working precision; no outputs
+  ill_conditioned,   // a condition estimate exceeded its limit; no outputs
+  not_finite,        // NaN or Inf appeared in data or in the result; no outputs
+  kernel_failed,     // a kernel solve inside a design failed (message says which and why)
+  transform_failed,  // the Fredholm transform I - K could not be factored; no gains, ever
+  diverged,          // a time integration produced a non-finite state (message says when)
+  no_solution,       // the problem has no solution (e.g. no reachable reference through a tip angle)
+  failed,            // any other numerical failure (message says why)
+};
+
+template <>
+struct EnumNames<Status> {
+  static constexpr std::array table{
+      std::pair{Status::not_computed, "not_computed"},
+      std::pair{Status::success, "success"},
+      std::pair{Status::singular, "singular"},
+      std::pair{Status::ill_conditioned, "ill_conditioned"},
+      std::pair{Status::not_finite, "not_finite"},
+      std::pair{Status::kernel_failed, "kernel_failed"},
+      std::pair{Status::transform_failed, "transform_failed"},
+      std::pair{Status::diverged, "diverged"},
+      std::pair{Status::no_solution, "no_solution"},
+      std::pair{Status::failed, "failed"},
+  };
+};
+
+}  // namespace hyperarm

@@ -1,0 +1,58 @@
+#include "hyperarm/rules.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace hyperarm {
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  std::string s = os.str();
+  // Prefer the short form when it reads back exactly (0.1 rather than 0.10000000000000001).
+  for (int p = 1; p < 17; ++p) {
+    std::ostringstream t;
+    t.precision(p);
+    t << v;
+    if (std::stod(t.str()) == v) return t.str();
+  }
+  return s;
+}
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return !integer || v == std::floor(v);
+}
+
+std::string Range::describe() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  std::string r;
+  if (has_lo && has_hi)
+    r = std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+        (hi_open ? ")" : "]");
+  else if (has_lo)
+    r = std::string(lo_open ? "> " : ">= ") + format_number(lo);
+  else if (has_hi)
+    r = std::string(hi_open ? "< " : "<= ") + format_number(hi);
+  else
+    r = "finite";
+  return integer ? "an integer " + r : r;
+}
+
+void Range::check(const std::string& field, double v) const {
+  if (!std::isfinite(v)) throw std::invalid_argument(field + " must be finite, got " + format_number(v));
+  if (!contains(v)) throw std::invalid_argument(field + " must be " + describe() + ", got " + format_number(v));
+}
+
+void require_finite(const std::string& field, double v) { Range::finite().check(field, v); }
+void require_positive(const std::string& field, double v) { Range::positive().check(field, v); }
+void require_nonnegative(const std::string& field, double v) { Range::nonnegative().check(field, v); }
+void require_in_range(const std::string& field, double v, double lo, double hi) {
+  Range::closed(lo, hi).check(field, v);
+}
+
+}  // namespace hyperarm

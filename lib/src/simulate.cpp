@@ -1,0 +1,295 @@
+// Time integration of the closed loop and of the plant alone: a stepper (integrate.hpp) applied to
+// the operator of closed_loop.cpp, the sensor/actuator path, the record, and the metrics from it.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/metrics.hpp"
+#include "hyperarm/rules.hpp"
+
+namespace hyperarm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The steps of a run: dt rounded so that a whole number of steps spans t_end.
+struct StepPlan {
+  long long steps = 0;
+  double dt = 0.0;
+  int every = 1;  // record every this many steps
+};
+StepPlan plan_steps(double t_end, double dt, double output_interval) {
+  StepPlan p;
+  p.steps = std::max<long long>(1, std::llround(t_end / dt));
+  p.dt = t_end / p.steps;
+  p.every = std::max(1, static_cast<int>(std::llround(output_interval / p.dt)));
+  return p;
+}
+
+// The sensors and the actuator: noise on y, zero-order hold of y and tau over a sampling period,
+// saturation. With continuous noise-free sensing and no saturation the loop is linear and its
+// forcing is the constant f of the closed loop.
+class InputPath {
+ public:
+  InputPath(const ClosedLoop& loop, double dt)
+      : loop_(loop), sp_(loop.spec()), dt_(dt), rng_(sp_.sensors.seed), f_(loop.forcing()) {
+    held_ = sp_.sensors.sample_period > 0.0 || std::isfinite(sp_.tau_max);
+    noise_map_0_ = loop.input_y().col(0) + loop.input_tau() * loop.law_y()(0);
+    noise_map_l_ = loop.input_y().col(1) + loop.input_tau() * loop.law_y()(1);
+  }
+  [[nodiscard]] bool held() const { return held_; }
+
+  // The torque at t = 0 (draws the first noise sample).
+  double start(const Eigen::VectorXd& x) {
+    n0_ = noise();
+    nl_ = noise();
+    if (!held_) return torque(x, x(0) + n0_, x(N()) + nl_);
+    sample(x, n0_, nl_);
+    next_sample_ = sp_.sensors.sample_period;
+    return tau_held_;
+  }
+
+  // The forcing over the step k from t (inputs held or noise drawn at its start).
+  const Eigen::VectorXd& forcing_for_step(long long k, double t, const Eigen::VectorXd& x) {
+    const double eps = 1e-12 * dt_;
+    if (held_) {
+      const double period = sp_.sensors.sample_period;
+      if (k > 0 && (period == 0.0 || t + eps >= next_sample_)) {
+        sample(x, noise(), noise());
+        if (period > 0.0)
+          while (next_sample_ <= t + eps) next_sample_ += period;
+      }
+      f_ = loop_.input_y().col(0) * y0_ + loop_.input_y().col(1) * yl_ + loop_.input_tau() * tau_held_;
+    } else if (sp_.sensors.noise > 0.0) {
+      n0_ = noise();
+      nl_ = noise();
+      f_ = loop_.forcing() + noise_map_0_ * n0_ + noise_map_l_ * nl_;
+    }
+    return f_;
+  }
+
+  // The torque recorded at the end of a step (the law on the new state, with the step's noise).
+  double torque_after_step(const Eigen::VectorXd& x) const {
+    if (held_) return tau_held_;
+    return torque(x, x(0) + n0_, x(N()) + nl_);
+  }
+
+ private:
+  int N() const { return loop_.nodes() - 1; }
+  double noise() { return sp_.sensors.noise > 0 ? sp_.sensors.noise * gauss_(rng_) : 0.0; }
+  double torque(const Eigen::VectorXd& x, double y0, double yl) const {
+    const double tau = loop_.law_x().dot(x) + loop_.law_y()(0) * y0 + loop_.law_y()(1) * yl + loop_.law_offset();
+    return std::clamp(tau, -sp_.tau_max, sp_.tau_max);
+  }
+  void sample(const Eigen::VectorXd& x, double n0, double nl) {
+    y0_ = x(0) + n0;
+    yl_ = x(N()) + nl;
+    tau_held_ = torque(x, y0_, yl_);
+  }
+
+  const ClosedLoop& loop_;
+  const SegmentSpec& sp_;
+  double dt_;
+  bool held_ = false;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  Eigen::VectorXd f_, noise_map_0_, noise_map_l_;
+  double n0_ = 0.0, nl_ = 0.0, y0_ = 0.0, yl_ = 0.0, tau_held_ = 0.0, next_sample_ = 0.0;
+};
+
+// The record of a run: samples of the sensors, torque and error norms, and profiles at the
+// requested times.
+class Recorder {
+ public:
+  Recorder(const ClosedLoop& loop, const SimulationOptions& o, double dt, SimulationResult& res)
+      : loop_(loop), dt_(dt), res_(res), shape_times_(o.shape_times) {
+    std::sort(shape_times_.begin(), shape_times_.end());
+  }
+  double tracking_error(const Eigen::VectorXd& x) const {
+    const Eigen::VectorXd& qr = loop_.reference();
+    const auto& w = loop_.weights();
+    double acc = 0.0;
+    for (int j = 0; j < loop_.nodes(); ++j) acc += w[j] * (x(j) - qr(j)) * (x(j) - qr(j));
+    return std::sqrt(acc);
+  }
+  double observer_error(const Eigen::VectorXd& x) const {
+    const int n = loop_.nodes();
+    const auto& w = loop_.weights();
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) acc += w[j] * (x(j) - x(n + j)) * (x(j) - x(n + j));
+    return std::sqrt(acc);
+  }
+  void record(double t, const Eigen::VectorXd& x, double tau) {
+    const int n = loop_.nodes(), N = n - 1;
+    res_.series.push_back({.t = t,
+                           .q0 = x(0),
+                           .ql = x(N),
+                           .qh0 = x(n),
+                           .qhl = x(n + N),
+                           .tau = tau,
+                           .observer_error = observer_error(x),
+                           .tracking_error = tracking_error(x)});
+    while (next_shape_ < shape_times_.size() && shape_times_[next_shape_] <= t + 0.5 * dt_) {
+      res_.shapes.emplace_back(t, std::vector<double>(x.data(), x.data() + n));
+      ++next_shape_;
+    }
+  }
+
+ private:
+  const ClosedLoop& loop_;
+  double dt_;
+  SimulationResult& res_;
+  std::vector<double> shape_times_;
+  std::size_t next_shape_ = 0;
+};
+
+// Settling time, overshoot and the observer decay fit, from the recorded series.
+void series_metrics(const ClosedLoop& loop, double t_end, SimulationResult& res) {
+  const double qr_tip = loop.reference()(loop.nodes() - 1);
+  std::vector<double> t, tip, obs;
+  for (const auto& s : res.series) {
+    t.push_back(s.t);
+    tip.push_back(s.ql - qr_tip);
+    obs.push_back(s.observer_error);
+  }
+  res.settling_time = settling_time(t, tip);
+  res.overshoot = overshoot(tip);
+  res.final_error = res.series.back().tracking_error;
+  res.observer_decay_rate = decay_rate(t, obs, 0.25 * t_end);
+  res.predicted_decay_rate = loop.observer().predicted_decay_rate;
+}
+
+}  // namespace
+
+SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
+  o.validate();
+  if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
+  const auto t0 = Clock::now();
+  SimulationResult res;
+  const StepPlan plan = plan_steps(o.t_end, o.dt, o.output_interval);
+  InputPath inputs(loop, plan.dt);
+  const auto stepper = make_stepper(o.scheme, inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
+  if (!stepper->ok()) {
+    res.status = stepper->status();
+    res.message = stepper->message();
+    return res;
+  }
+  Recorder rec(loop, o, plan.dt, res);
+  Eigen::VectorXd x = loop.initial_state();
+  double tau = inputs.start(x);
+  rec.record(0.0, x, tau);
+  res.max_abs_tau = std::abs(tau);
+  RunningIntegral ise(plan.dt, std::pow(rec.tracking_error(x), 2)), oise(plan.dt, std::pow(rec.observer_error(x), 2)),
+      effort(plan.dt, tau * tau);
+  for (long long k = 0; k < plan.steps; ++k) {
+    const double t = k * plan.dt;
+    const Eigen::VectorXd& f = inputs.forcing_for_step(k, t, x);
+    stepper->step(t, x, [&f](double) -> const Eigen::VectorXd& { return f; });
+    if (!x.allFinite()) {
+      res.status = Status::diverged;
+      res.message = "simulation diverged (non-finite state) at t = " + format_number(t + plan.dt);
+      return res;
+    }
+    tau = inputs.torque_after_step(x);
+    res.max_abs_tau = std::max(res.max_abs_tau, std::abs(tau));
+    ise.add(std::pow(rec.tracking_error(x), 2));
+    oise.add(std::pow(rec.observer_error(x), 2));
+    effort.add(tau * tau);
+    if ((k + 1) % plan.every == 0 || k + 1 == plan.steps) rec.record((k + 1) * plan.dt, x, tau);
+  }
+  res.steps = plan.steps;
+  res.ise = ise.value();
+  res.effort = effort.value();
+  res.observer_ise = oise.value();
+  series_metrics(loop, o.t_end, res);
+  res.status = Status::success;
+  res.wall_time_s = seconds_since(t0);
+  return res;
+}
+
+namespace {
+
+// The plant alone: x = [q, q_t], x' = M x + f(t).
+SparseMatrix plant_matrix(const PlantCoefficients& p, const UniformGrid& g) {
+  const int n = g.N + 1;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int j = 0; j < n; ++j) {
+    t.emplace_back(j, n + j, 1.0);
+    t.emplace_back(n + j, j, p.c);
+    t.emplace_back(n + j, n + j, p.b);
+  }
+  add_neumann_laplacian(t, g, p.a, n, 0);
+  SparseMatrix M(2 * n, 2 * n);
+  M.setFromTriplets(t.begin(), t.end());
+  M.makeCompressed();
+  return M;
+}
+
+// Discrete energy 1/2 v'Wv - 1/2 q'W c q + 1/2 a sum (q_{j+1} - q_j)^2 / h.
+double plant_energy(const PlantCoefficients& p, const UniformGrid& g, const Eigen::VectorXd& x) {
+  const int n = g.N + 1;
+  double e = 0.0;
+  for (int j = 0; j < n; ++j) e += 0.5 * g.w[j] * (x(n + j) * x(n + j) - p.c * x(j) * x(j));
+  for (int j = 0; j < g.N; ++j) e += 0.5 * p.a * std::pow(x(j + 1) - x(j), 2) / g.h;
+  return e;
+}
+
+}  // namespace
+
+PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double dt,
+                        const std::function<double(double)>& q0, const std::function<double(double)>& v0,
+                        const std::function<double(double)>& torque,
+                        const std::function<double(double, double)>& source, bool record_energy, TimeScheme scheme) {
+  p.validate();
+  if (N < 4) throw std::invalid_argument("simulation.N must be >= 4, got " + std::to_string(N));
+  SimulationOptions so;
+  so.t_end = t_end;
+  so.dt = dt;
+  so.validate();
+  const UniformGrid g = uniform_grid(p.l, N);
+  const int n = N + 1;
+  const StepPlan plan = plan_steps(t_end, dt, dt);
+  // The forcing at the last two times asked for (Crank–Nicolson asks for t and t + dt; the next
+  // step asks for t + dt again).
+  struct Cached {
+    double t = NAN;
+    Eigen::VectorXd f;
+  } cache[2];
+  int slot = 0;
+  const Forcing forcing = [&](double time) -> const Eigen::VectorXd& {
+    for (auto& c : cache)
+      if (c.t == time) return c.f;
+    Cached& c = cache[slot];
+    slot = 1 - slot;
+    c.t = time;
+    c.f = Eigen::VectorXd::Zero(2 * n);
+    if (source)
+      for (int j = 0; j < n; ++j) c.f(n + j) = source(time, g.s[j]);
+    if (torque) c.f(n + N) += 2 * p.a * p.d / g.h * torque(time);
+    return c.f;
+  };
+  Eigen::VectorXd x(2 * n);
+  for (int j = 0; j < n; ++j) {
+    x(j) = q0 ? q0(g.s[j]) : 0.0;
+    x(n + j) = v0 ? v0(g.s[j]) : 0.0;
+  }
+  PlantRun run;
+  run.dt = plan.dt;
+  run.steps = plan.steps;
+  if (record_energy) run.energy.push_back(plant_energy(p, g, x));
+  const auto stepper = make_stepper(scheme, plant_matrix(p, g), plan.dt);
+  if (!stepper->ok()) throw std::runtime_error(stepper->message());
+  for (long long k = 0; k < plan.steps; ++k) {
+    stepper->step(k * plan.dt, x, forcing);
+    if (record_energy) run.energy.push_back(plant_energy(p, g, x));
+  }
+  run.q.assign(x.data(), x.data() + n);
+  run.v.assign(x.data() + n, x.data() + 2 * n);
+  return run;
+}
+
+}  // namespace hyperarm
