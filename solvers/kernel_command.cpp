@@ -78,8 +78,8 @@ nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
 
 CommandResult run_kernel(const Scenario& sc) {
   CommandResult r;
-  const ObserverKernels obs = solve_observer_kernels(sc.plant, sc.observer, sc.kernel_options);
-  const TriangleKernel kappa = solve_controller_kernel(sc.plant, sc.controller_cbar, sc.kernel_options);
+  const ObserverKernels obs = solve_observer_kernels(sc.plant(), sc.observer(), sc.observer_options().kernel);
+  const TriangleKernel kappa = solve_controller_kernel(sc.plant(), sc.segment.controller.cbar, sc.observer_options().kernel);
   r.text = "hyperarm kernel: observer kernels k0, k1 and controller kernel kappa\n";
   r.json["scenario"] = to_json(sc.resolved);
   r.json["k0"] = kernel_json(obs.k0, r.text);
@@ -119,8 +119,8 @@ CommandResult run_kernel_system(const Scenario& sc, const std::string& variant, 
   r.text = "hyperarm kernel-system --variant " + variant + ": least-squares residual of the k1 system (SPQR)\n";
   r.text += "         M        rows        cols        residual\n";
   for (int M : grids) {
-    const LeastSquaresReport rep = variant == "paper" ? paper_k1_system_residual(sc.plant, sc.observer, M)
-                                                      : corrected_k1_system_residual(sc.plant, sc.observer, M);
+    const LeastSquaresReport rep = variant == "paper" ? paper_k1_system_residual(sc.plant(), sc.observer(), M)
+                                                      : corrected_k1_system_residual(sc.plant(), sc.observer(), M);
     if (!rep.ok()) {
       r.exit_code = kExitNumericalFailure;
       rows.push_back({{"grid", M}, {"status", "failed"}, {"message", rep.message}});

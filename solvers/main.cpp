@@ -92,7 +92,9 @@ int main(int argc, char** argv) {
   verifycmd->add_option("--out", verify_out, "Output directory (default ./hyperarm-verify)");
   verifycmd->add_flag("--json", json, "Print the summary as JSON");
 
-  auto* keys = app.add_subcommand("keys", "List the configuration keys");
+  bool keys_toml = false;
+  auto* keys = app.add_subcommand("keys", "List the configuration keys with their rules and defaults");
+  keys->add_flag("--toml", keys_toml, "Print the defaults as a TOML scenario (examples/default.toml)");
 
   try {
     app.parse(argc, argv);
@@ -102,7 +104,9 @@ int main(int argc, char** argv) {
   }
 
   if (keys->parsed()) {
-    for (const auto& [k, help] : known_keys()) std::printf("%-18s %s\n", k.c_str(), help.c_str());
+    if (keys_toml) std::fputs(defaults_toml().c_str(), stdout);
+    else
+      for (const auto& [k, help] : known_keys()) std::printf("%-30s %s\n", k.c_str(), help.c_str());
     return kExitOk;
   }
 

@@ -45,15 +45,15 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s, const std::vecto
 CommandResult run_gains(const Scenario& sc, int samples) {
   if (samples < 2 || samples > 100000) throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
   CommandResult r;
-  const ObserverDesign d = design_observer(sc.plant, sc.observer, sc.observer_options);
+  const ObserverDesign d = design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
   r.json["variant"] = to_string(d.variant);
   r.json["status"] = to_string(d.status);
   r.json["warnings"] = d.warnings;
   r.json["predicted_decay_rate"] = d.predicted_decay_rate;
   r.json["wall_time_s"] = d.wall_time_s;
-  r.json["nodes"] = sc.observer_options.fredholm.nodes;
-  r.json["rule"] = to_string(sc.observer_options.fredholm.rule);
+  r.json["nodes"] = sc.observer_options().fredholm.nodes;
+  r.json["rule"] = to_string(sc.observer_options().fredholm.rule);
   r.json["condition_number"] = d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
   r.text = "hyperarm gains: observer design, variant " + to_string(d.variant) + "\n";
   for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
@@ -70,8 +70,8 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   r.json["residual"] = d.residual;
   std::vector<double> s(samples), g10(samples), g11(samples);
   for (int i = 0; i < samples; ++i) {
-    s[i] = sc.plant.l * i / (samples - 1);
-    if (i == samples - 1) s[i] = sc.plant.l;
+    s[i] = sc.plant().l * i / (samples - 1);
+    if (i == samples - 1) s[i] = sc.plant().l;
     g10[i] = d.k10(s[i]);
     g11[i] = d.k11(s[i]);
   }
@@ -81,7 +81,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   char buf[200];
   std::snprintf(buf, sizeof buf,
                 "  k00 = %.15g   k01 = %.15g\n  cond(I - K) = %.3e   residual = %.2e   nodes = %d   time = %.1f us\n",
-                d.k00, d.k01, d.condition_number, d.residual, sc.observer_options.fredholm.nodes, 1e6 * d.wall_time_s);
+                d.k00, d.k01, d.condition_number, d.residual, sc.observer_options().fredholm.nodes, 1e6 * d.wall_time_s);
   r.text += buf;
   r.text += "         s              k10(s)              k11(s)\n";
   for (int i = 0; i < samples; ++i) {
@@ -113,7 +113,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
                     "target (observer and controller targets)");
     return r;
   }
-  const ObserverDesign d = design_observer(sc.plant, sc.observer, sc.observer_options);
+  const ObserverDesign d = design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
   r.json["system"] = system;
   r.json["variant"] = to_string(d.variant);

@@ -52,23 +52,23 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out: cannot create directory '" + dir.string() + "'");
-  const PlantCoefficients& p = sc.plant;
+  const PlantCoefficients& p = sc.plant();
   const int steps_total = 7;
   int step = 0;
 
   // 1. Designs.
   progress(tty, step, steps_total, "observer design (corrected)");
-  ObserverDesignOptions oc = sc.observer_options;
+  ObserverDesignOptions oc = sc.observer_options();
   oc.variant = ObserverVariant::corrected;
-  const ObserverDesign design = design_observer(p, sc.observer, oc);
+  const ObserverDesign design = design_observer(p, sc.observer(), oc);
   if (!design.ok()) throw std::runtime_error("observer design failed: " + design.message);
-  const TriangleKernel kappa = solve_controller_kernel(p, sc.controller_cbar);
+  const TriangleKernel kappa = solve_controller_kernel(p, sc.segment.controller.cbar);
   if (!kappa.ok()) throw std::runtime_error("controller kernel failed: " + kappa.solution().summary().message);
   const SpectrumResult proof = error_system_spectrum(design, {.discretisation = Discretisation::collocation, .N = 32});
   progress(tty, ++step, steps_total, "observer design (paper, printed (4.23)-(4.24))");
   ObserverDesignOptions op = oc;
   op.variant = ObserverVariant::paper;
-  const ObserverDesign paper_design = design_observer(p, sc.observer, op);
+  const ObserverDesign paper_design = design_observer(p, sc.observer(), op);
   const SpectrumResult paper_proof =
       paper_design.ok() ? error_system_spectrum(paper_design, {.discretisation = Discretisation::collocation, .N = 32})
                         : SpectrumResult{};
@@ -240,7 +240,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
 
   // 5. Report.
   progress(tty, ++step, steps_total, "report");
-  const auto target5 = slowest_modes(target_spectrum(p.a, p.b, sc.observer.cbar, p.l, 20), 5);
+  const auto target5 = slowest_modes(target_spectrum(p.a, p.b, sc.observer().cbar, p.l, 20), 5);
   const auto got5 = slowest_modes(proof.eigenvalues, 5);
   double proof_err = 0;
   for (int k = 0; k < 5; ++k) proof_err = std::max(proof_err, std::abs(got5[k] - target5[k]) / std::abs(target5[k]));
@@ -261,9 +261,9 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
      << g(sc.simulation.dt) << ", N = " << sc.segment.N << ", " << to_string(sc.simulation.scheme) << ".\n\n"
      << "## Design\n\n"
      << "| parameter | value |\n|---|---|\n"
-     << "| observer target cbar, theta, C0, C1 | " << g(sc.observer.cbar) << ", " << g(sc.observer.theta) << ", "
-     << g(sc.observer.C0) << ", " << g(sc.observer.C1) << " |\n"
-     << "| controller target cbar_c, damping c_d | " << g(sc.controller_cbar) << ", " << g(sc.segment.controller.damping) << " |\n"
+     << "| observer target cbar, theta, C0, C1 | " << g(sc.observer().cbar) << ", " << g(sc.observer().theta) << ", "
+     << g(sc.observer().C0) << ", " << g(sc.observer().C1) << " |\n"
+     << "| controller target cbar_c, damping c_d | " << g(sc.segment.controller.cbar) << ", " << g(sc.segment.controller.damping) << " |\n"
      << "| k00, k01 | " << g(design.k00, 10) << ", " << g(design.k01, 10) << " |\n"
      << "| kappa(l,l) | " << g(kappa(p.l, p.l), 10) << " |\n"
      << "| cond(I - K), gain residual | " << g(design.condition_number, 4) << ", " << g(design.residual, 3) << " |\n"

@@ -46,7 +46,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   std::vector<SimulationResult> sims;
   CommandResult r;
   for (int i = 0; i < sc.segments; ++i) {
-    loops.emplace_back(sc.segment);
+    loops.emplace_back(sc.arm[i]);
     if (!loops.back().ok()) {
       r.exit_code = kExitNumericalFailure;
       r.json["status"] = "failed";
@@ -89,19 +89,21 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
     std::vector<double> lengths;
     for (const auto& s : sims) {
       profiles.push_back(s.shapes[m].second);
-      lengths.push_back(sc.segment.plant.l);
+      lengths.push_back(sc.arm[profiles.size() - 1].plant.l);
     }
     const auto pts = backbone(profiles, lengths);
     std::size_t idx = 0;
     sh << fmt(sims[0].shapes[m].first) << ",1,0,0,0\n";
+    double base_S = 0.0;
     for (int i = 0; i < sc.segments; ++i) {
       const int N = static_cast<int>(profiles[i].size()) - 1;
       for (int j = 1; j <= N; ++j) {
         ++idx;
-        const double S = i * lengths[i] + lengths[i] * j / N;
+        const double S = base_S + lengths[i] * j / N;
         sh << fmt(sims[0].shapes[m].first) << ',' << (i + 1) << ',' << fmt(S) << ',' << fmt(pts[idx].first) << ','
            << fmt(pts[idx].second) << "\n";
       }
+      base_S += lengths[i];
     }
   }
   // summary.json

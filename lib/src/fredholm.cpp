@@ -51,8 +51,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
     : lower_(std::move(lower)), upper_(std::move(upper)), l_(l), options_(o) {
   if (!lower_ || !upper_) throw std::invalid_argument("FredholmOperator: the kernels must not be empty");
   require_positive("fredholm.l", l);
-  if (o.nodes < 2 || o.nodes > 20000)
-    throw std::invalid_argument("fredholm.nodes must be in [2, 20000], got " + std::to_string(o.nodes));
+  FredholmOptions::nodes_rule.check("fredholm.nodes", o.nodes);
   if (o.piece_points < 0 || o.piece_points > 1000)
     throw std::invalid_argument("fredholm.piece_points must be in [0, 1000], got " + std::to_string(o.piece_points));
   if (!(o.max_condition > 1.0)) throw std::invalid_argument("fredholm.max_condition must be > 1");

@@ -187,10 +187,7 @@ bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& 
 namespace {
 
 void check_grid(const GoursatOptions& o) {
-  if (o.grid < 2) throw std::invalid_argument("solve_goursat: options.grid must be >= 2, got " + std::to_string(o.grid));
-  if (o.grid > 1 << 15) {
-    throw std::invalid_argument("solve_goursat: options.grid must be <= 32768, got " + std::to_string(o.grid));
-  }
+  GoursatOptions::grid_rule.check("solve_goursat: options.grid", o.grid);
 }
 
 double lattice_difference(const Lattice& fine, const std::vector<double>& Gf, const Lattice& coarse,

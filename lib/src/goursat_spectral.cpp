@@ -209,9 +209,7 @@ class SpectralRepresentation final : public KernelRepresentation {
 }  // namespace
 
 GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& o) {
-  if (o.degree < 4 || o.degree > 60) {
-    throw std::invalid_argument("solve_goursat: options.degree must be in [4, 60], got " + std::to_string(o.degree));
-  }
+  GoursatOptions::degree_rule.check("solve_goursat: options.degree", o.degree);
   const int m = o.quadrature_points == 0 ? o.degree / 2 + 6 : o.quadrature_points;
   if (m < 2 || m > 200) {
     throw std::invalid_argument("solve_goursat: options.quadrature_points must be 0 or in [2, 200], got " +

@@ -8,10 +8,10 @@
 namespace hyperarm {
 
 void ObserverTarget::validate(const std::string& prefix) const {
-  require_finite(prefix + ".cbar", cbar);
-  require_in_range(prefix + ".theta", theta, 0.0, 1.0);
-  require_finite(prefix + ".C0", C0);
-  require_finite(prefix + ".C1", C1);
+  cbar_rule.check(prefix + ".cbar", cbar);
+  theta_rule.check(prefix + ".theta", theta);
+  C_rule.check(prefix + ".C0", C0);
+  C_rule.check(prefix + ".C1", C1);
 }
 
 

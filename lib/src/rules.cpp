@@ -7,6 +7,11 @@
 namespace hyperarm {
 
 std::string format_number(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
+    std::ostringstream os;
+    os << static_cast<long long>(v);
+    return os.str();
+  }
   std::ostringstream os;
   os.precision(17);
   os << v;
@@ -40,11 +45,13 @@ std::string Range::describe() const {
     r = std::string(hi_open ? "< " : "<= ") + format_number(hi);
   else
     r = "finite";
-  return integer ? "an integer " + r : r;
+  return r;
 }
 
 void Range::check(const std::string& field, double v) const {
   if (!std::isfinite(v)) throw std::invalid_argument(field + " must be finite, got " + format_number(v));
+  if (integer && v != std::floor(v))
+    throw std::invalid_argument(field + " must be a whole number " + describe() + ", got " + format_number(v));
   if (!contains(v)) throw std::invalid_argument(field + " must be " + describe() + ", got " + format_number(v));
 }
 

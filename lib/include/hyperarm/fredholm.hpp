@@ -19,6 +19,7 @@
 
 #include "hyperarm/names.hpp"
 #include "hyperarm/quadrature.hpp"
+#include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
 
 namespace hyperarm {
@@ -59,6 +60,7 @@ struct FredholmOptions {
   LinearBackend backend = LinearBackend::automatic;
   // Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
   double max_condition = 1e10;
+  static constexpr Range nodes_rule = Range::count(2, 2000);
 };
 
 // Status of the factorisation (status.hpp): success (I - K factored; solves are available),

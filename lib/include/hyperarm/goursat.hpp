@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "hyperarm/names.hpp"
+#include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
 
 namespace hyperarm {
@@ -123,6 +124,7 @@ struct GoursatOptions {
   // marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
   // error estimate (cost +25 %). high_order always reports its Chebyshev tail.
   bool estimate_error = true;
+  static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60);
 };
 
 // Status of a solve (status.hpp): success, singular (the discrete system could not be solved,

@@ -29,6 +29,7 @@ struct ObserverTarget {
   double theta = 0.5;   // split of the diagonal jump, in [0, 1]
   double C0 = 0.0;      // k0(l, l)
   double C1 = 0.0;      // k1(0, 0)
+  static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1), C_rule = Range::finite();
   void validate(const std::string& prefix = "observer") const;
 };
 

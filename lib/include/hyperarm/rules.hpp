@@ -32,7 +32,7 @@ struct Range {
 
   // Finite, inside the bounds and (for counts) whole.
   [[nodiscard]] bool contains(double v) const;
-  // "finite", "> 0", ">= 0", "< 0", "in [2, 2000]", "an integer in [1, 100]", ...
+  // "finite", "> 0", ">= 0", "< 0", "in [2, 2000]", ... (whole numbers are said by check()).
   [[nodiscard]] std::string describe() const;
   // Throws std::invalid_argument("<field> must be <describe()>, got <v>") when !contains(v);
   // a non-finite value reads "<field> must be finite, got nan".

@@ -1,0 +1,48 @@
+// The key registry of the command line: every configuration key once, with its type, scope, help,
+// the library's Range for it, its default (read from the struct it sets) and the field it sets.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+
+namespace hyperarm::cli {
+
+enum class Kind { number, integer, text, list };
+enum class Scope {
+  scenario,  // one value for the whole run
+  segment,   // may be overridden per segment ([[segment]] tables, --set segment[i].key=value)
+};
+
+struct Key {
+  std::string key;
+  Kind kind = Kind::number;
+  Scope scope = Scope::scenario;
+  std::string help;                    // what the key is
+  Range rule;                          // numbers (lists: every entry finite)
+  std::vector<std::string> choices;    // text keys: the accepted names
+  // The current value (the default on a default Scenario); nullopt = absent (no default).
+  std::function<std::optional<ConfigValue>(const Scenario&, const SegmentInput&)> get;
+  // Sets the field; the value has been checked against kind, rule and choices.
+  std::function<void(Scenario&, SegmentInput&, const ConfigValue&)> set;
+};
+
+const std::vector<Key>& registry();
+const Key* find_key(const std::string& key);
+// The closest known key to `key` (for "did you mean"), or "".
+std::string closest_key(const std::string& key);
+// "wave speed squared EI/I_rho; > 0; default 1" — the line `hyperarm keys` prints.
+std::string describe(const Key& k);
+
+// Mutually exclusive groups of keys: giving one side in a source drops the other side given by
+// an earlier source; giving both in one source is an error with `message`.
+struct Exclusive {
+  std::vector<std::string> first, second;
+  std::string message;
+};
+const std::vector<Exclusive>& exclusive_groups();
+
+}  // namespace hyperarm::cli
