@@ -23,7 +23,6 @@ struct CommandResult {
 // `hyperarm kernel`: k0, k1 and kappa of the scenario, the observer constants k00, k01.
 CommandResult run_kernel(const Scenario& sc);
 
-nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
 
 }  // namespace hyperarm::cli
 

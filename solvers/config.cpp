@@ -86,22 +86,25 @@ ConfigValue toml_value(const toml::node& node, const Key& spec, const std::strin
 
 // Flattens a table into key -> value; [[segment]] arrays go to `segments`, one map per table.
 void flatten(const toml::table& t, const std::string& prefix, Values& out, std::vector<Values>* segments,
-             const std::string& src) {
+             const std::string& src, const std::string& shown = "") {
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
-      flatten(*sub, key, out, segments, src);
+      flatten(*sub, key, out, segments, src, shown);
       continue;
     }
     if (key == "segment" && segments && node.is_array_of_tables()) {
       for (const auto& el : *node.as_array()) {
         segments->emplace_back();
-        flatten(*el.as_table(), "", segments->back(), nullptr, src);
+        const std::string seg = "segment[" + std::to_string(segments->size()) + "].";
+        flatten(*el.as_table(), "", segments->back(), nullptr, src, seg);
       }
       continue;
     }
     const Key& spec = known(key, src);
-    out[key] = check_value(spec, key, toml_value(node, spec, key, src), src);
+    if (!shown.empty() && spec.scope != Scope::segment)
+      throw ConfigError(shown + key + ": " + key + " is not set per segment" + describe_source(src));
+    out[key] = check_value(spec, shown + key, toml_value(node, spec, shown + key, src), src);
   }
 }
 

@@ -3,18 +3,9 @@
 #include <limits>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace hyperarm::cli {
-
-nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [k, v] : resolved) {
-    if (std::holds_alternative<double>(v)) j[k] = std::get<double>(v);
-    else if (std::holds_alternative<std::string>(v)) j[k] = std::get<std::string>(v);
-    else j[k] = std::get<std::vector<double>>(v);
-  }
-  return j;
-}
 
 namespace {
 

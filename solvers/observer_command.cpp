@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace hyperarm::cli {
 namespace {

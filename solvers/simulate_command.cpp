@@ -7,28 +7,9 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace hyperarm::cli {
-
-// Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
-// leaves a half-written file under the final name.
-void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
-  const auto final_path = dir / name;
-  const auto tmp = dir / ("." + name + ".tmp." + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw ConfigError("cannot write '" + tmp.string() + "'");
-    out << text;
-    out.flush();
-    if (!out) throw ConfigError("writing '" + tmp.string() + "' failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, final_path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw ConfigError("cannot rename '" + tmp.string() + "' to '" + final_path.string() + "': " + ec.message());
-  }
-}
 
 namespace {
 std::string fmt(double v) {
@@ -40,7 +21,6 @@ std::string fmt(double v) {
 }  // namespace
 
 CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
-  if (out_dir.empty()) throw ConfigError("--out DIR is required");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ClosedLoop> loops;
   std::vector<SimulationResult> sims;
@@ -147,10 +127,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   j["warnings"] = loops[0].observer().warnings;
   j["config"] = to_json(sc.resolved);
 
-  const std::filesystem::path dir(out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out: cannot create directory '" + out_dir + "'");
+  const std::filesystem::path dir = output_directory(out_dir);
   write_atomic(dir, "timeseries.csv", ts.str());
   write_atomic(dir, "shapes.csv", sh.str());
   write_atomic(dir, "summary.json", j.dump(2) + "\n");

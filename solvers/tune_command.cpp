@@ -7,10 +7,9 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 namespace hyperarm::cli {
-
-void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
 
 namespace {
 std::string num(double v) {
@@ -39,8 +38,12 @@ nlohmann::json eval_json(const std::vector<Parameter>& ps, const Evaluation& e) 
 CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet) {
   if (out_dir.empty()) throw ConfigError("--out DIR is required");
   if (sc.tuning.parameters.empty())
-    throw ConfigError("tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] "
-                      "(names: observer.cbar, observer.theta, observer.C0, observer.C1, controller.cbar, controller.damping)");
+  {
+    std::string names;
+    for (const auto& n : tunable_parameters()) names += (names.empty() ? "" : ", ") + n;
+    throw ConfigError("tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] (names: " +
+                      names + ")");
+  }
   sc.optimizer.validate();
   sc.tuning.validate();
   const bool tty = !quiet && ::isatty(2);
@@ -92,10 +95,7 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   j["wall_time_s"] = r.optimization.wall_time_s;
   j["mean_evaluation_time_s"] = h.empty() ? 0.0 : r.optimization.wall_time_s / h.size();
 
-  const std::filesystem::path dir(out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out: cannot create directory '" + out_dir + "'");
+  const std::filesystem::path dir = output_directory(out_dir);
   write_atomic(dir, "history.csv", csv.str());
   write_atomic(dir, "best.toml", best_toml);
   write_atomic(dir, "summary.json", j.dump(2) + "\n");

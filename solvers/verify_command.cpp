@@ -6,17 +6,13 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "output.hpp"
 #include "hyperarm/verification.hpp"
 
 namespace hyperarm::cli {
 
-void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
-
 CommandResult run_verify(bool quick, const std::string& out_dir) {
-  const std::filesystem::path dir(out_dir.empty() ? "hyperarm-verify" : out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw ConfigError("--out: cannot create directory '" + dir.string() + "'");
+  const std::filesystem::path dir = output_directory(out_dir.empty() ? "hyperarm-verify" : out_dir);
   const auto studies = run_verification(quick);
   CommandResult r;
   std::ostringstream md, gp;

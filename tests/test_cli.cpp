@@ -427,3 +427,53 @@ TEST(Cli, VerifyQuick) {
   EXPECT_TRUE(std::filesystem::exists(dir / "marching_manufactured_neumann.csv"));
   std::filesystem::remove_all(dir);
 }
+
+TEST(Cli, DefaultScenarioFileIsTheRegistryDefaults) {
+  CliRun r = run("keys --toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, slurp(std::string(HYPERARM_EXAMPLES) + "/default.toml"))
+      << "examples/default.toml must be the output of `hyperarm keys --toml`";
+  CliRun keys = run("keys");
+  EXPECT_NE(keys.out.find("gains.nodes"), std::string::npos);
+  EXPECT_NE(keys.out.find("in [2, 2000]"), std::string::npos);
+}
+
+TEST(Cli, AnArmOfDifferentSegments) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_arm");
+  std::filesystem::remove_all(dir);
+  const std::string cfg = write_temp("arm.toml",
+                                     "[simulation]\nt_end = 10.0\nN = 48\n\n"
+                                     "[[segment]]\nplant.l = 1.2\nplant.c = 2.0\n\n"
+                                     "[[segment]]\n\n"
+                                     "[[segment]]\nplant.l = 0.8\ncontroller.cbar = -6.0\n");
+  CliRun r = run("simulate --json " + cfg + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["segments"], 3);
+  ASSERT_EQ(j["per_segment"].size(), 3u);
+  EXPECT_EQ(j["config"]["segment[1].plant.l"], 1.2);
+  EXPECT_EQ(j["config"]["segment[3].controller.cbar"], -6.0);
+  // Segments differ: their runs differ; the backbone ends at the total length's arc.
+  EXPECT_NE(j["per_segment"][0]["final_error"], j["per_segment"][1]["final_error"]);
+  const std::string sh = slurp((dir / "shapes.csv").string());
+  EXPECT_NE(sh.find(",3,3,"), std::string::npos) << "arc length S = 1.2 + 1 + 0.8 at the tip of segment 3";
+  // A segment with a bad value names the segment and the field.
+  const std::string bad = write_temp("armbad.toml", "[[segment]]\n\n[[segment]]\nplant.a = -1.0\n");
+  CliRun b = run("simulate " + bad + " --out " + dir.string());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("segment[2].plant.a must be > 0"), std::string::npos) << b.err;
+  CliRun s = run("simulate --out " + dir.string() + " --set simulation.segments=2 --set segment[2].plant.a=-1");
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("segment[2].plant.a must be > 0"), std::string::npos) << s.err;
+  CliRun k = run("simulate --out " + dir.string() + " --set segment[1].kernel.grid=8");
+  EXPECT_EQ(k.code, 2);
+  EXPECT_NE(k.err.find("not set per segment"), std::string::npos) << k.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, TruthKeysSetThePlantSimulated) {
+  CliRun r = run("spectrum --json --system closed_loop --set simulation.N=48 --set truth.a=1.05");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // MATH.md section 9: the default design is unstable when a is 5 % above the model.
+  EXPECT_GT(nlohmann::json::parse(r.out)["spectral_abscissa"].get<double>(), 0.05);
+}

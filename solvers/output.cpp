@@ -1,0 +1,61 @@
+#include "output.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+namespace hyperarm::cli {
+
+void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const auto final_path = dir / name;
+  const auto tmp = dir / ("." + name + ".tmp." + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw ConfigError("cannot write '" + tmp.string() + "'");
+    out << text;
+    out.flush();
+    if (!out) throw ConfigError("writing '" + tmp.string() + "' failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, final_path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw ConfigError("cannot rename '" + tmp.string() + "' to '" + final_path.string() + "': " + ec.message());
+  }
+}
+
+std::filesystem::path output_directory(const std::string& dir, const std::string& option) {
+  if (dir.empty()) throw ConfigError(option + " DIR is required");
+  const std::filesystem::path p(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(p, ec);
+  if (ec || !std::filesystem::is_directory(p)) throw ConfigError(option + ": cannot create directory '" + dir + "'");
+  return p;
+}
+
+std::string fmt_g(double v, int prec) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+
+nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : resolved) {
+    if (std::holds_alternative<double>(v)) j[k] = std::get<double>(v);
+    else if (std::holds_alternative<std::string>(v)) j[k] = std::get<std::string>(v);
+    else j[k] = std::get<std::vector<double>>(v);
+  }
+  return j;
+}
+
+void progress_bar(bool tty, int done, int total, const std::string& what) {
+  if (!tty) return;
+  const int width = 30, fill = total ? width * done / total : width;
+  std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill, "", done,
+               total, what.c_str());
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace hyperarm::cli

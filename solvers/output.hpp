@@ -1,0 +1,29 @@
+// Output helpers of the command line, in one place: atomic writes, number formats, the config
+// record as JSON, output directories and the progress bar.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "config.hpp"
+
+namespace hyperarm::cli {
+
+// Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
+// leaves a half-written file under the final name.
+void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
+
+// Creates DIR (and parents) or throws ConfigError naming `option`.
+std::filesystem::path output_directory(const std::string& dir, const std::string& option = "--out");
+
+// %.*g of v (prec significant digits).
+std::string fmt_g(double v, int prec = 6);
+
+// The resolved configuration as a JSON object (key -> value).
+nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
+
+// A progress bar on stderr when `tty`: [=====     ] done/total what.
+void progress_bar(bool tty, int done, int total, const std::string& what);
+
+}  // namespace hyperarm::cli

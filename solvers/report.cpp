@@ -1,0 +1,281 @@
+#include "report.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "output.hpp"
+
+namespace hyperarm::cli {
+namespace {
+
+const std::string& g_nan() {
+  static const std::string s = "nan";
+  return s;
+}
+
+std::string timeseries_csv(const ReportInput& in) {
+  const LawRun& main = in.laws[0];
+  std::ostringstream ts;
+  ts << "t";
+  for (const auto& L : in.laws) ts << ",tip_" << L.name() << ",obs_err_" << L.name() << ",tau_" << L.name();
+  ts << ",reference\n";
+  const ClosedLoop ref_loop(in.sc.segment);
+  const double qref = ref_loop.reference()(in.sc.segment.N);
+  for (std::size_t k = 0; k < main.sim.series.size(); ++k) {
+    ts << fmt_g(main.sim.series[k].t, 8);
+    for (const auto& L : in.laws) {
+      if (!L.ok || k >= L.sim.series.size()) {
+        ts << ",nan,nan,nan";
+        continue;
+      }
+      const auto& x = L.sim.series[k];
+      const bool finite = std::abs(x.ql) < 1e6;
+      ts << ',' << (finite ? fmt_g(x.ql, 8) : g_nan()) << ',' << fmt_g(x.observer_error, 8) << ','
+         << (finite ? fmt_g(x.tau, 8) : g_nan());
+    }
+    ts << ',' << fmt_g(qref, 8) << "\n";
+  }
+  return ts.str();
+}
+
+// A kernel on a regular (s, z) grid, NaN outside its triangle (gnuplot pm3d input).
+std::string kernel_dat(const TriangleKernel& k, double l) {
+  std::ostringstream os;
+  const int n = 60;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double s = l * i / n, z = l * j / n;
+      os << fmt_g(s) << ' ' << fmt_g(z) << ' ' << (k.contains(s, z) ? fmt_g(k(s, z), 8) : "NaN") << "\n";
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+std::string gains_csv(const ReportInput& in) {
+  std::ostringstream os;
+  os << "s,k10,k11,k10_paper,k11_paper\n";
+  const double l = in.sc.plant().l;
+  const bool paper = in.paper_design.ok();
+  for (int i = 0; i <= 200; ++i) {
+    const double s = l * i / 200;
+    os << fmt_g(s) << ',' << fmt_g(in.design.k10(s), 10) << ',' << fmt_g(in.design.k11(s), 10) << ','
+       << (paper ? fmt_g(in.paper_design.k10(s), 10) : g_nan()) << ','
+       << (paper ? fmt_g(in.paper_design.k11(s), 10) : g_nan()) << "\n";
+  }
+  return os.str();
+}
+
+std::string eigenvalues_csv(const ReportInput& in) {
+  std::ostringstream os;
+  os << "re,im,set\n";
+  for (const auto& L : in.laws)
+    if (L.ok && L.spectrum.ok() && L.law->type != ControllerType::none)
+      for (const auto& z : slowest_modes(L.spectrum.eigenvalues, 40))
+        os << fmt_g(z.real()) << ',' << fmt_g(z.imag()) << ',' << L.name() << "\n";
+  for (const auto& z : slowest_modes(closed_loop_target(in.sc.segment, 20), 40))
+    os << fmt_g(z.real()) << ',' << fmt_g(z.imag()) << ",target\n";
+  return os.str();
+}
+
+// The arm's backbone (the realistic law, each segment its own run) at the recorded times.
+std::string backbone_dat(const ReportInput& in) {
+  const LawRun& main = in.laws[0];
+  std::ostringstream os;
+  std::vector<double> lengths;
+  for (const auto& s : in.sc.arm) lengths.push_back(s.plant.l);
+  for (std::size_t m = 0; m < main.sim.shapes.size(); ++m) {
+    std::vector<std::vector<double>> prof;
+    for (std::size_t i = 0; i < in.sc.arm.size(); ++i) prof.push_back(main.sim.shapes[m].second);
+    os << "# t = " << fmt_g(main.sim.shapes[m].first) << "\n";
+    for (const auto& [x, y] : backbone(prof, lengths)) os << fmt_g(x, 8) << ' ' << fmt_g(y, 8) << "\n";
+    os << "\n\n";
+  }
+  return os.str();
+}
+
+std::string col(const std::string& name) { return "\"" + name + "\""; }
+// A law's name as a figure title (gnuplot reads '_' as a subscript).
+std::string title(std::string name) {
+  for (char& c : name)
+    if (c == '_') c = ' ';
+  return name;
+}
+
+}  // namespace
+
+void write_report_data(const std::filesystem::path& dir, const ReportInput& in) {
+  const double l = in.sc.plant().l;
+  write_atomic(dir, "timeseries.csv", timeseries_csv(in));
+  write_atomic(dir, "kernel_k0.dat", kernel_dat(in.design.kernels.k0, l));
+  write_atomic(dir, "kernel_k1.dat", kernel_dat(in.design.kernels.k1, l));
+  write_atomic(dir, "gains.csv", gains_csv(in));
+  write_atomic(dir, "eigenvalues.csv", eigenvalues_csv(in));
+  write_atomic(dir, "backbone.dat", backbone_dat(in));
+}
+
+std::string figures_script(const ReportInput& in) {
+  const auto& sc = in.sc;
+  const double rate = in.design.predicted_decay_rate, e0 = in.laws[0].sim.series.front().observer_error;
+  const std::string t_end = fmt_g(sc.simulation.t_end);
+  // Plots of one column per law, by the law's name.
+  auto per_law = [&](const std::string& prefix, auto&& keep) {
+    std::string p;
+    for (const auto& L : in.laws) {
+      if (!keep(L)) continue;
+      p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" + col(prefix + L.name()) +
+           " with lines" + (p.empty() ? " lw 2" : "") + " title '" + title(L.name()) + "'";
+    }
+    return p;
+  };
+  auto controlled = [](const LawRun& L) { return L.law->type != ControllerType::none; };
+  auto backstepping = [](const LawRun& L) { return L.law->uses_kernel; };
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset datafile columnheaders\nset key outside below\nset grid\n"
+     << "do for [fmt in 'png svg'] {\n"
+     << "  if (fmt eq 'png') { set terminal pngcairo size 900,520 font ',10' } else { set terminal svg size 900,520 "
+        "font ',10' }\n"
+     << "  set output 'tip_angle.'.fmt\n  set title 'Tip angle q(t,l) and reference'\n  set xlabel 't'\n"
+     << "  set ylabel 'q(t,l)'\n  set yrange [-1:1.5]\n"
+     << "  plot " << per_law("tip_", controlled) << ", '' using " << col("t") << ":" << col("reference")
+     << " with lines dt 2 lw 2 title 'reference'\n  set yrange [*:*]\n"
+     << "  set output 'observer_error.'.fmt\n  set title 'Observer error norm and the predicted rate'\n"
+     << "  set logscale y\n  set format y '10^{%L}'\n  set ylabel '||q - q^||'\n"
+     << "  plot " << per_law("obs_err_", controlled) << ", " << fmt_g(e0, 8) << "*exp(-" << fmt_g(rate, 8)
+     << "*x) with lines dt 2 lw 2 title 'predicted exp(-" << fmt_g(rate, 4) << " t)'\n"
+     << "  unset logscale y\n  set format y '%g'\n"
+     << "  set output 'torque.'.fmt\n  set title 'Boundary torque tau(t)'\n  set ylabel 'tau'\n";
+  if (std::isfinite(sc.segment.tau_max)) {
+    const std::string lim = fmt_g(sc.segment.tau_max);
+    gp << "  set arrow 1 from graph 0, first " << lim << " to graph 1, first " << lim << " nohead dt 2\n"
+       << "  set arrow 2 from graph 0, first -" << lim << " to graph 1, first -" << lim << " nohead dt 2\n";
+  }
+  gp << "  plot " << per_law("tau_", backstepping) << "\n  unset arrow\n"
+     << "  set output 'gains.'.fmt\n  set title 'Observer gains'\n  set xlabel 's'\n  set ylabel 'gain'\n"
+     << "  plot 'gains.csv' using \"s\":\"k10\" with lines lw 2 title 'k10 (corrected)', '' using \"s\":\"k11\" "
+        "with lines lw 2 title 'k11 (corrected)', '' using \"s\":\"k10_paper\" with lines dt 2 title 'k10 (printed)', "
+        "'' using \"s\":\"k11_paper\" with lines dt 2 title 'k11 (printed)'\n"
+     << "  set output 'eigenvalues.'.fmt\n  set title 'Closed-loop eigenvalues and the target'\n  set xlabel 'Re'\n"
+     << "  set ylabel 'Im'\n  plot ";
+  for (const auto& L : in.laws)
+    if (controlled(L) && L.ok && L.spectrum.ok())
+      gp << "'< grep ," << L.name() << "$ eigenvalues.csv' using 1:2 with points pt 7 title '" << title(L.name()) << "', ";
+  gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 6 ps 2 title 'target (observer + controller)'\n"
+     << "  set datafile separator whitespace\n  set datafile nocolumnheaders\n"
+     << "  set output 'kernels.'.fmt\n  set multiplot layout 1,2 title 'Observer kernels on their triangles'\n"
+     << "  set view map\n  set xlabel 'z'\n  set ylabel 's'\n  set size ratio -1\n"
+     << "  set title 'k0(s,z), z <= s'\n  splot 'kernel_k0.dat' using 2:1:3 with pm3d notitle\n"
+     << "  set title 'k1(s,z), z >= s'\n  splot 'kernel_k1.dat' using 2:1:3 with pm3d notitle\n"
+     << "  unset multiplot\n  set size noratio\n  unset view\n"
+     << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << in.laws[0].name() << ")'\n"
+     << "  set xlabel 'x'\n  set ylabel 'y'\n  set size ratio -1\n"
+     << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = '.sprintf('%.3g', "
+     << t_end << "*k/60.0)\n  set size noratio\n  set datafile separator ','\n  set datafile columnheaders\n}\n"
+     << "set datafile separator whitespace\nset datafile nocolumnheaders\n"
+     << "set terminal gif animate delay 8 size 480,420\nset output 'arm.gif'\nset size ratio -1\n"
+     << "stats 'backbone.dat' using 1:2 nooutput\nset xrange [STATS_min_x-0.1:STATS_max_x+0.1]\n"
+     << "set yrange [STATS_min_y-0.1:STATS_max_y+0.1]\n"
+     << "do for [k=0:60] { set title sprintf('t = %.2f', " << t_end
+     << "*k/60.0); plot 'backbone.dat' index k with lines lw 3 notitle }\n";
+  return gp.str();
+}
+
+std::string draw_figures(const std::filesystem::path& dir) {
+  if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
+    return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the CSV files and "
+           "figures.gp are complete.";
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot figures.gp > gnuplot.log 2>&1";
+  if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see gnuplot.log. The CSV files are complete.";
+  return "";
+}
+
+namespace {
+
+void scenario_section(std::ostringstream& md, const ReportInput& in) {
+  const auto& sc = in.sc;
+  const PlantCoefficients& p = sc.plant();
+  const InitialShape& init = sc.input.initial;
+  md << "## Scenario\n\n"
+     << "Plant q_tt = a q_ss + b q_t + c q on (0, l), q_s(t,0) = 0, q_s(t,l) = d tau, sensors q(t,0), q(t,l).\n\n"
+     << "| a | b | c | d | l | open loop |\n|---|---|---|---|---|---|\n"
+     << "| " << fmt_g(p.a) << " | " << fmt_g(p.b) << " | " << fmt_g(p.c) << " | " << fmt_g(p.d) << " | "
+     << fmt_g(p.l) << " | " << (p.c > 0 ? "unstable (c > 0)" : "stable") << " |\n\n"
+     << "Initial shape q(0,s) = " << fmt_g(init.offset) << " + " << fmt_g(init.bend)
+     << " (s/l)^2, observer starts from q^ = " << fmt_g(init.guess) << "; reference: tip angle "
+     << (sc.segment.reference.active ? fmt_g(sc.segment.reference.tip_angle) : std::string("0 (regulation)"))
+     << " (the reachable steady state through it). Simulated " << fmt_g(sc.simulation.t_end)
+     << " s, dt = " << fmt_g(sc.simulation.dt) << ", N = " << sc.segment.N << ", "
+     << to_string(sc.simulation.scheme) << ".\n\n";
+}
+
+void design_section(std::ostringstream& md, const ReportInput& in) {
+  const auto& sc = in.sc;
+  const auto& d = in.design;
+  const double l = sc.plant().l;
+  md << "## Design\n\n| parameter | value |\n|---|---|\n"
+     << "| observer target cbar, theta, C0, C1 | " << fmt_g(sc.observer().cbar) << ", " << fmt_g(sc.observer().theta)
+     << ", " << fmt_g(sc.observer().C0) << ", " << fmt_g(sc.observer().C1) << " |\n"
+     << "| controller target cbar_c, damping c_d | " << fmt_g(sc.segment.controller.cbar) << ", "
+     << fmt_g(sc.segment.controller.damping) << " |\n"
+     << "| k00, k01 | " << fmt_g(d.k00, 10) << ", " << fmt_g(d.k01, 10) << " |\n"
+     << "| kappa(l,l) | " << fmt_g(in.kappa(l, l), 10) << " |\n"
+     << "| cond(I - K), gain residual | " << fmt_g(d.condition_number, 4) << ", " << fmt_g(d.residual, 3) << " |\n"
+     << "| design time (kernels + gains) | " << fmt_g(1e6 * d.wall_time_s, 4) << " us |\n\n"
+     << "Observer decay: predicted min_n -Re lambda_n = **" << fmt_g(d.predicted_decay_rate, 5)
+     << "**, measured (fit of log ‖q − q̂‖) **" << fmt_g(in.laws[0].sim.observer_decay_rate, 5) << "**.\n\n"
+     << "![gains](gains.png)\n\n![kernels](kernels.png)\n\n";
+}
+
+void laws_section(std::ostringstream& md, const ReportInput& in) {
+  md << "## The laws compared\n\n"
+     << "| law | settling time | overshoot | final error ‖q − q^r‖ | max abs tau | closed-loop abscissa | stable |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& L : in.laws) {
+    if (!L.ok) {
+      md << "| " << L.law->label << " | failed: " << L.message << " | | | | | |\n";
+      continue;
+    }
+    const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
+    md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | " << fmt_g(L.sim.overshoot, 3)
+       << " | " << fmt_g(L.sim.final_error, 3) << " | " << fmt_g(L.sim.max_abs_tau, 4) << " | "
+       << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | " << (stable ? "yes" : "**no**")
+       << " |\n";
+  }
+  md << "\n![tip angle](tip_angle.png)\n\n![observer error](observer_error.png)\n\n![torque](torque.png)\n\n"
+     << "![eigenvalues](eigenvalues.png)\n\n![backbone](backbone.png)\n\n![arm](arm.gif)\n\n";
+}
+
+void verification_section(std::ostringstream& md, const ReportInput& in) {
+  const auto& d = in.design;
+  const double rate = d.predicted_decay_rate, measured = in.laws[0].sim.observer_decay_rate;
+  const bool paper_unstable = in.paper_proof.ok() && in.paper_proof.spectral_abscissa > 0;
+  md << "## Verification status\n\n| check | result | status |\n|---|---|---|\n"
+     << "| observer error spectrum = target (collocation N = 32, 5 slowest modes, max rel. error) | "
+     << fmt_g(in.proof_error, 3) << " | " << (in.proof_ok ? "pass" : "**fail**") << " |\n"
+     << "| printed observer (4.23)-(4.24): error-system abscissa | "
+     << (in.paper_proof.ok() ? fmt_g(in.paper_proof.spectral_abscissa, 5) : "n/a") << " | "
+     << (paper_unstable ? "unstable, as erratum E3 says" : "stable here") << " |\n"
+     << "| measured observer decay within 5 % of the prediction | " << fmt_g(measured, 5) << " vs "
+     << fmt_g(rate, 5) << " | "
+     << (in.decay_ok ? "pass" : "**fail** (see README: unresolved grid modes under Crank-Nicolson)") << " |\n"
+     << "| gain equations (4.23)-(4.24), discrete residual | " << fmt_g(d.residual, 3) << " | "
+     << (d.residual < 1e-12 ? "pass" : "**fail**") << " |\n\n"
+     << "The full convergence studies: `hyperarm verify` (tables per solver with observed orders).\n";
+}
+
+}  // namespace
+
+std::string report_markdown(const ReportInput& in, const std::string& figures_note) {
+  std::ostringstream md;
+  md << "# hyperarm run: boundary observer and control of one arm segment\n\n";
+  scenario_section(md, in);
+  design_section(md, in);
+  laws_section(md, in);
+  verification_section(md, in);
+  if (!figures_note.empty()) md << "\n> " << figures_note << "\n";
+  for (const auto& w : in.design.warnings) md << "\n> warning: " << w << "\n";
+  return md.str();
+}
+
+}  // namespace hyperarm::cli

@@ -1,0 +1,46 @@
+// The report of `hyperarm run`: the data files, the gnuplot script (columns read by name) and
+// report.md, from the designs and the law runs. The driver (run_command.cpp) only computes.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "hyperarm/control.hpp"
+
+namespace hyperarm::cli {
+
+// One law of control_laws(), simulated on the scenario with the observer it is compared with.
+struct LawRun {
+  const ControlLaw* law = nullptr;
+  SegmentSpec spec;
+  SimulationResult sim;
+  SpectrumResult spectrum;  // closed loop on a coarse grid (N <= 64)
+  bool ok = false;
+  std::string message;
+  [[nodiscard]] std::string name() const { return to_string(law->type); }
+};
+
+struct ReportInput {
+  const Scenario& sc;
+  const ObserverDesign& design;        // corrected
+  const ObserverDesign& paper_design;  // printed (4.23)-(4.24)
+  const TriangleKernel& kappa;
+  const SpectrumResult& proof;         // error system of the corrected design (collocation)
+  const SpectrumResult& paper_proof;
+  const std::vector<LawRun>& laws;     // laws[0] is the realistic law (output feedback)
+  double proof_error = 0.0;            // max relative error of the 5 slowest modes
+  bool proof_ok = false, decay_ok = false;
+};
+
+// timeseries.csv, kernel_k0.dat, kernel_k1.dat, gains.csv, eigenvalues.csv, backbone.dat.
+void write_report_data(const std::filesystem::path& dir, const ReportInput& in);
+// figures.gp: every PNG/SVG figure and arm.gif, reading the data files' columns by name.
+std::string figures_script(const ReportInput& in);
+// Runs gnuplot on figures.gp in dir; returns "" on success, else a note for the report.
+std::string draw_figures(const std::filesystem::path& dir);
+// report.md.
+std::string report_markdown(const ReportInput& in, const std::string& figures_note);
+
+}  // namespace hyperarm::cli
