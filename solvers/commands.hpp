@@ -15,21 +15,21 @@ constexpr int kExitInvalidInput = 2;
 constexpr int kExitNumericalFailure = 3;
 
 struct CommandResult {
-  nlohmann::json json;   // the machine-readable result
-  std::string text;      // the human-readable summary
+  nlohmann::json json;  // the machine-readable result
+  std::string text;     // the human-readable summary
   int exit_code = kExitOk;
 };
 
 // `hyperarm kernel`: k0, k1 and kappa of the scenario, the observer constants k00, k01.
 CommandResult run_kernel(const Scenario& sc);
 
-
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {
 // `hyperarm kernel-system`: least-squares residual of the k1 system under refinement, for the
 // paper's printed conditions (erratum E2) or the corrected ones.
-CommandResult run_kernel_system(const Scenario& sc, const std::string& variant, const std::vector<int>& grids);
+CommandResult run_kernel_system(const Scenario& sc, const std::string& variant,
+                                const std::vector<int>& grids);
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {

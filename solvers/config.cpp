@@ -18,7 +18,8 @@ using Values = std::map<std::string, ConfigValue>;
 std::string describe_source(const std::string& src) { return src.empty() ? "" : " (" + src + ")"; }
 
 // The key's type, rule and choices; `name` is what the messages call it (with segment[i].).
-ConfigValue check_value(const Key& spec, const std::string& name, const ConfigValue& v, const std::string& src) {
+ConfigValue check_value(const Key& spec, const std::string& name, const ConfigValue& v,
+                        const std::string& src) {
   const std::string where = describe_source(src);
   if (spec.kind == Kind::list) {
     if (!std::holds_alternative<std::vector<double>>(v))
@@ -48,7 +49,8 @@ ConfigValue check_value(const Key& spec, const std::string& name, const ConfigVa
     }
     return v;
   }
-  if (!std::holds_alternative<double>(v)) throw ConfigError(name + " must be a number (" + spec.help + ")" + where);
+  if (!std::holds_alternative<double>(v))
+    throw ConfigError(name + " must be a number (" + spec.help + ")" + where);
   const double d = std::get<double>(v);
   if (!std::isfinite(d)) throw ConfigError(name + " must be finite, got " + format_number(d) + where);
   if (spec.kind == Kind::integer && d != std::floor(d))
@@ -68,7 +70,8 @@ const Key& known(const std::string& key, const std::string& src) {
                     (near.empty() ? "" : "; did you mean '" + near + "'?"));
 }
 
-ConfigValue toml_value(const toml::node& node, const Key& spec, const std::string& name, const std::string& src) {
+ConfigValue toml_value(const toml::node& node, const Key& spec, const std::string& name,
+                       const std::string& src) {
   if (const auto* arr = node.as_array()) {
     std::vector<double> xs;
     for (const auto& el : *arr) {
@@ -157,7 +160,8 @@ ConfigValue parse_set_value(const Key& spec, const std::string& text, const std:
   std::string item;
   while (std::getline(ss, item, ',')) {
     const ConfigValue x = parse_number(item);
-    if (!std::holds_alternative<double>(x)) throw ConfigError(spec.key + " must be a list of numbers (--set " + s + ")");
+    if (!std::holds_alternative<double>(x))
+      throw ConfigError(spec.key + " must be a list of numbers (--set " + s + ")");
     xs.push_back(std::get<double>(x));
   }
   return xs;
@@ -170,7 +174,8 @@ std::pair<int, std::string> split_segment(const std::string& key, const std::str
   char* end = nullptr;
   const long i = close == std::string::npos ? 0 : std::strtol(key.c_str() + 8, &end, 10);
   if (close == std::string::npos || end != key.c_str() + close || i < 1 || i > 100)
-    throw ConfigError("'" + key + "': a segment key reads segment[i].key with i in [1, 100]" + describe_source(src));
+    throw ConfigError("'" + key + "': a segment key reads segment[i].key with i in [1, 100]" +
+                      describe_source(src));
   return {static_cast<int>(i), key.substr(close + 2)};
 }
 
@@ -209,8 +214,10 @@ Given read_sources(const std::string& path, const std::vector<std::string>& sets
       continue;
     }
     if (spec.scope != Scope::segment)
-      throw ConfigError(name + ": " + key + " is not set per segment (only plant, truth, observer, controller, "
-                        "sensors, actuator and initial keys are)" + describe_source(src));
+      throw ConfigError(name + ": " + key +
+                        " is not set per segment (only plant, truth, observer, controller, "
+                        "sensors, actuator and initial keys are)" +
+                        describe_source(src));
     if (static_cast<int>(g.segments.size()) < index) g.segments.resize(index);
     merge(g.segments[index - 1], one, src);
   }
@@ -282,16 +289,18 @@ void resolve_tuning(Scenario& sc) {
       throw ConfigError("tuning.bounds." + name + " must be [lower, upper] with lower < upper");
     const double start = parameter_value(sc.segment, name);
     if (start < b[0] || start > b[1])
-      throw ConfigError("tuning.bounds." + name + ": the start value " + format_number(start) + " of " + name +
-                        " must lie within the bounds");
+      throw ConfigError("tuning.bounds." + name + ": the start value " + format_number(start) + " of " +
+                        name + " must lie within the bounds");
     tu.parameters.push_back({name, b[0], b[1], start, true});
   }
   const std::size_t m = std::max({sc.scale_a.size(), sc.scale_b.size(), sc.scale_c.size()});
   for (const auto* v : {&sc.scale_a, &sc.scale_b, &sc.scale_c})
     if (!v->empty() && v->size() != m)
-      throw ConfigError("tuning.scale_a, tuning.scale_b and tuning.scale_c must have the same length (or be absent)");
+      throw ConfigError(
+          "tuning.scale_a, tuning.scale_b and tuning.scale_c must have the same length (or be absent)");
   auto at = [](const std::vector<double>& v, std::size_t i) { return v.empty() ? 1.0 : v[i]; };
-  for (std::size_t i = 0; i < m; ++i) tu.perturbations.push_back({at(sc.scale_a, i), at(sc.scale_b, i), at(sc.scale_c, i)});
+  for (std::size_t i = 0; i < m; ++i)
+    tu.perturbations.push_back({at(sc.scale_a, i), at(sc.scale_b, i), at(sc.scale_c, i)});
   if (sc.samples) {
     if (m > 0) throw ConfigError("tuning: give tuning.scale_* or tuning.samples, not both");
     std::mt19937_64 rng(sc.optimizer.seed);
@@ -344,7 +353,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     sc.segment = resolve_segment(sc, sc.input);
     resolve_arm(sc, given);
     sc.simulation.shape_times =
-        sc.shape_times ? *sc.shape_times : std::vector<double>{0.0, 0.5 * sc.simulation.t_end, sc.simulation.t_end};
+        sc.shape_times ? *sc.shape_times
+                       : std::vector<double>{0.0, 0.5 * sc.simulation.t_end, sc.simulation.t_end};
     resolve_tuning(sc);
     // The closed loop and the run are validated where they are used (ClosedLoop, simulate):
     // cbar = 0 is refused there but must still run for `gains` (with a warning).
@@ -369,7 +379,8 @@ std::string toml_scalar(const std::string& key, const ConfigValue& v) {
     const Key* k = find_key(key);
     const bool integral = k && k->kind == Kind::integer;
     std::string s = format_number(d);
-    if (!integral && s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos) s += ".0";
+    if (!integral && s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos)
+      s += ".0";
     return s;
   }
   if (std::holds_alternative<std::string>(v)) return '"' + std::get<std::string>(v) + '"';

@@ -38,22 +38,22 @@ struct InitialShape {
 
 // One segment as the configuration describes it, before its functions are built.
 struct SegmentInput {
-  SegmentSpec spec;                      // model plant, design, sensors, grid (library defaults)
-  PhysicalParameters physical;           // used when physical_form
+  SegmentSpec spec;             // model plant, design, sensors, grid (library defaults)
+  PhysicalParameters physical;  // used when physical_form
   bool physical_form = false;
   std::optional<double> truth_a, truth_b, truth_c, truth_d;  // the simulated plant (absent = model)
   InitialShape initial;
 };
 
 struct Scenario {
-  SegmentInput input;                    // the top-level segment as configured
-  SegmentSpec segment;                   // the top-level segment, resolved (functions built)
-  std::vector<SegmentSpec> arm;          // the arm's segments in order from the base, resolved
+  SegmentInput input;            // the top-level segment as configured
+  SegmentSpec segment;           // the top-level segment, resolved (functions built)
+  std::vector<SegmentSpec> arm;  // the arm's segments in order from the base, resolved
   SpectrumOptions spectrum_options{};
   SimulationOptions simulation{};
-  int segments = 1;                      // simulation.segments (identical copies) or the [[segment]] count
-  std::optional<double> tip_angle = 0.2; // reference.tip_angle (the default scenario tracks 0.2)
-  std::vector<double> reference_curve;   // reference.curve coefficients (replaces the tip angle)
+  int segments = 1;                       // simulation.segments (identical copies) or the [[segment]] count
+  std::optional<double> tip_angle = 0.2;  // reference.tip_angle (the default scenario tracks 0.2)
+  std::vector<double> reference_curve;    // reference.curve coefficients (replaces the tip angle)
   std::optional<std::vector<double>> shape_times;  // absent: 0, t_end/2, t_end
   TuningSpec tuning{};
   OptimizerOptions optimizer{};

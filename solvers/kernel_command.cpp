@@ -33,7 +33,8 @@ nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
   j["nodes"] = sum.nodes;
   j["wall_time_s"] = sum.wall_time_s;
   j["setup_time_s"] = sum.setup_time_s;
-  j["error_estimate"] = sum.error_estimate >= 0 ? nlohmann::json(sum.error_estimate) : nlohmann::json(nullptr);
+  j["error_estimate"] =
+      sum.error_estimate >= 0 ? nlohmann::json(sum.error_estimate) : nlohmann::json(nullptr);
   if (!k.ok()) {
     j["message"] = sum.message;
     j["max_error_vs_exact"] = nullptr;
@@ -70,7 +71,8 @@ nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
 CommandResult run_kernel(const Scenario& sc) {
   CommandResult r;
   const ObserverKernels obs = solve_observer_kernels(sc.plant(), sc.observer(), sc.observer_options().kernel);
-  const TriangleKernel kappa = solve_controller_kernel(sc.plant(), sc.segment.controller.cbar, sc.observer_options().kernel);
+  const TriangleKernel kappa =
+      solve_controller_kernel(sc.plant(), sc.segment.controller.cbar, sc.observer_options().kernel);
   r.text = "hyperarm kernel: observer kernels k0, k1 and controller kernel kappa\n";
   r.json["scenario"] = to_json(sc.resolved);
   r.json["k0"] = kernel_json(obs.k0, r.text);
@@ -94,30 +96,38 @@ CommandResult run_kernel(const Scenario& sc) {
 
 namespace hyperarm::cli {
 
-CommandResult run_kernel_system(const Scenario& sc, const std::string& variant, const std::vector<int>& grids) {
+CommandResult run_kernel_system(const Scenario& sc, const std::string& variant,
+                                const std::vector<int>& grids) {
   if (variant != "paper" && variant != "corrected")
     throw ConfigError("--variant must be paper or corrected, got '" + variant + "'");
   if (grids.empty()) throw ConfigError("--grids must list at least one grid");
   for (int M : grids)
-    if (M < 2 || M > 4096) throw ConfigError("--grids entries must be in [2, 4096], got " + std::to_string(M));
+    if (M < 2 || M > 4096)
+      throw ConfigError("--grids entries must be in [2, 4096], got " + std::to_string(M));
   CommandResult r;
   r.json["variant"] = variant;
   r.json["scenario"] = to_json(sc.resolved);
-  r.json["conditions"] = variant == "paper"
-                             ? "PDE (4.15), d/ds k1(s,s) = theta mu/2 (4.17), k1(0,z) = 0 (4.19), k1_s(0,z) = 0 (4.20)"
-                             : "PDE (4.15), k1(s,s) = C1 + theta mu s/2, k1_s(0,z) = 0 (4.20)";
+  r.json["conditions"] =
+      variant == "paper"
+          ? "PDE (4.15), d/ds k1(s,s) = theta mu/2 (4.17), k1(0,z) = 0 (4.19), k1_s(0,z) = 0 (4.20)"
+          : "PDE (4.15), k1(s,s) = C1 + theta mu s/2, k1_s(0,z) = 0 (4.20)";
   nlohmann::json rows = nlohmann::json::array();
-  r.text = "hyperarm kernel-system --variant " + variant + ": least-squares residual of the k1 system (SPQR)\n";
+  r.text =
+      "hyperarm kernel-system --variant " + variant + ": least-squares residual of the k1 system (SPQR)\n";
   r.text += "         M        rows        cols        residual\n";
   for (int M : grids) {
-    const LeastSquaresReport rep = variant == "paper" ? paper_k1_system_residual(sc.plant(), sc.observer(), M)
-                                                      : corrected_k1_system_residual(sc.plant(), sc.observer(), M);
+    const LeastSquaresReport rep = variant == "paper"
+                                       ? paper_k1_system_residual(sc.plant(), sc.observer(), M)
+                                       : corrected_k1_system_residual(sc.plant(), sc.observer(), M);
     if (!rep.ok()) {
       r.exit_code = kExitNumericalFailure;
       rows.push_back({{"grid", M}, {"status", "failed"}, {"message", rep.message}});
       continue;
     }
-    rows.push_back({{"grid", M}, {"rows", rep.rows}, {"cols", rep.cols}, {"residual", rep.residual},
+    rows.push_back({{"grid", M},
+                    {"rows", rep.rows},
+                    {"cols", rep.cols},
+                    {"residual", rep.residual},
                     {"wall_time_s", rep.wall_time_s}});
     char buf[160];
     std::snprintf(buf, sizeof buf, "%10d  %10lld  %10lld  %14.6e\n", M, rep.rows, rep.cols, rep.residual);

@@ -13,8 +13,9 @@ nlohmann::json complex_list(const std::vector<std::complex<double>>& v) {
 }
 
 // The status, the m slowest eigenvalues beside their target, the abscissa; false on failure.
-bool spectrum_output(CommandResult& r, const SpectrumResult& s, const std::vector<std::complex<double>>& all_target,
-                     int modes, const std::string& target_label) {
+bool spectrum_output(CommandResult& r, const SpectrumResult& s,
+                     const std::vector<std::complex<double>>& all_target, int modes,
+                     const std::string& target_label) {
   r.json["N"] = s.N;
   r.json["discretisation"] = to_string(s.discretisation);
   r.json["status"] = to_string(s.status);
@@ -30,8 +31,8 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s, const std::vecto
   r.json["spectral_abscissa"] = s.spectral_abscissa;
   r.json["wall_time_s"] = s.wall_time_s;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", to_string(s.discretisation).c_str(), s.N,
-                s.spectral_abscissa);
+  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n",
+                to_string(s.discretisation).c_str(), s.N, s.spectral_abscissa);
   r.text += buf;
   r.text += "      eigenvalue                        " + target_label + "\n";
   for (std::size_t k = 0; k < ev.size(); ++k) {
@@ -44,7 +45,8 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s, const std::vecto
 }  // namespace
 
 CommandResult run_gains(const Scenario& sc, int samples) {
-  if (samples < 2 || samples > 100000) throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
+  if (samples < 2 || samples > 100000)
+    throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
   CommandResult r;
   const ObserverDesign d = design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
@@ -55,7 +57,8 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   r.json["wall_time_s"] = d.wall_time_s;
   r.json["nodes"] = sc.observer_options().fredholm.nodes;
   r.json["rule"] = to_string(sc.observer_options().fredholm.rule);
-  r.json["condition_number"] = d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
+  r.json["condition_number"] =
+      d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
   r.text = "hyperarm gains: observer design, variant " + to_string(d.variant) + "\n";
   for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
   if (!d.ok()) {
@@ -80,9 +83,11 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   r.json["k10"] = g10;
   r.json["k11"] = g11;
   char buf[200];
-  std::snprintf(buf, sizeof buf,
-                "  k00 = %.15g   k01 = %.15g\n  cond(I - K) = %.3e   residual = %.2e   nodes = %d   time = %.1f us\n",
-                d.k00, d.k01, d.condition_number, d.residual, sc.observer_options().fredholm.nodes, 1e6 * d.wall_time_s);
+  std::snprintf(
+      buf, sizeof buf,
+      "  k00 = %.15g   k01 = %.15g\n  cond(I - K) = %.3e   residual = %.2e   nodes = %d   time = %.1f us\n",
+      d.k00, d.k01, d.condition_number, d.residual, sc.observer_options().fredholm.nodes,
+      1e6 * d.wall_time_s);
   r.text += buf;
   r.text += "         s              k10(s)              k11(s)\n";
   for (int i = 0; i < samples; ++i) {
@@ -94,8 +99,10 @@ CommandResult run_gains(const Scenario& sc, int samples) {
 
 CommandResult run_spectrum(const Scenario& sc, const std::string& system, int modes) {
   if (system != "error" && system != "closed_loop")
-    throw ConfigError("--system must be 'error' (observer error system) or 'closed_loop', got '" + system + "'");
-  if (modes < 1 || modes > 10000) throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
+    throw ConfigError("--system must be 'error' (observer error system) or 'closed_loop', got '" + system +
+                      "'");
+  if (modes < 1 || modes > 10000)
+    throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
   CommandResult r;
   if (system == "closed_loop") {
     // Plant + observer + law on the simulation grid (simulation.N), finite differences.
@@ -103,7 +110,8 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
     r.json["scenario"] = to_json(sc.resolved);
     r.json["system"] = system;
     r.json["controller"] = to_string(sc.segment.controller.type);
-    r.text = "hyperarm spectrum --system closed_loop: controller " + to_string(sc.segment.controller.type) + "\n";
+    r.text =
+        "hyperarm spectrum --system closed_loop: controller " + to_string(sc.segment.controller.type) + "\n";
     if (!loop.ok()) {
       r.json["status"] = "failed";
       r.json["message"] = loop.message();

@@ -20,7 +20,8 @@ void write_atomic(const std::filesystem::path& dir, const std::string& name, con
   std::filesystem::rename(tmp, final_path, ec);
   if (ec) {
     std::filesystem::remove(tmp);
-    throw ConfigError("cannot rename '" + tmp.string() + "' to '" + final_path.string() + "': " + ec.message());
+    throw ConfigError("cannot rename '" + tmp.string() + "' to '" + final_path.string() +
+                      "': " + ec.message());
   }
 }
 
@@ -29,7 +30,8 @@ std::filesystem::path output_directory(const std::string& dir, const std::string
   const std::filesystem::path p(dir);
   std::error_code ec;
   std::filesystem::create_directories(p, ec);
-  if (ec || !std::filesystem::is_directory(p)) throw ConfigError(option + ": cannot create directory '" + dir + "'");
+  if (ec || !std::filesystem::is_directory(p))
+    throw ConfigError(option + ": cannot create directory '" + dir + "'");
   return p;
 }
 
@@ -42,9 +44,12 @@ std::string fmt_g(double v, int prec) {
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [k, v] : resolved) {
-    if (std::holds_alternative<double>(v)) j[k] = std::get<double>(v);
-    else if (std::holds_alternative<std::string>(v)) j[k] = std::get<std::string>(v);
-    else j[k] = std::get<std::vector<double>>(v);
+    if (std::holds_alternative<double>(v))
+      j[k] = std::get<double>(v);
+    else if (std::holds_alternative<std::string>(v))
+      j[k] = std::get<std::string>(v);
+    else
+      j[k] = std::get<std::vector<double>>(v);
   }
   return j;
 }
@@ -52,8 +57,8 @@ nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
 void progress_bar(bool tty, int done, int total, const std::string& what) {
   if (!tty) return;
   const int width = 30, fill = total ? width * done / total : width;
-  std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill, "", done,
-               total, what.c_str());
+  std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill, "",
+               done, total, what.c_str());
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }

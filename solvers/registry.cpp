@@ -22,7 +22,12 @@ auto field_of(F f) {
 template <class F>
 Key number(std::string key, Scope scope, std::string help, Range rule, F f, Kind kind = Kind::number) {
   auto read = field_of(f);
-  return {std::move(key), kind, scope, std::move(help), rule, {},
+  return {std::move(key),
+          kind,
+          scope,
+          std::move(help),
+          rule,
+          {},
           [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
             return static_cast<double>(read(s, g));
           },
@@ -39,7 +44,12 @@ Key integer(std::string key, Scope scope, std::string help, Range rule, F f) {
 template <class F>
 Key optional_number(std::string key, Scope scope, std::string help, Range rule, F f) {
   auto read = field_of(f);
-  return {std::move(key), Kind::number, scope, std::move(help), rule, {},
+  return {std::move(key),
+          Kind::number,
+          scope,
+          std::move(help),
+          rule,
+          {},
           [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
             const std::optional<double> v = read(s, g);
             if (!v) return std::nullopt;
@@ -50,7 +60,12 @@ Key optional_number(std::string key, Scope scope, std::string help, Range rule, 
 template <class E, class F>
 Key choice(std::string key, Scope scope, std::string help, F f) {
   auto read = field_of(f);
-  return {std::move(key), Kind::text, scope, std::move(help), Range::finite(), enum_names<E>(),
+  return {std::move(key),
+          Kind::text,
+          scope,
+          std::move(help),
+          Range::finite(),
+          enum_names<E>(),
           [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
             return to_string(read(s, g));
           },
@@ -61,15 +76,26 @@ Key choice(std::string key, Scope scope, std::string help, F f) {
 template <class F>
 Key text(std::string key, std::string help, std::vector<std::string> choices, F f) {
   auto read = field_of(f);
-  return {std::move(key), Kind::text, Scope::scenario, std::move(help), Range::finite(), std::move(choices),
-          [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> { return read(s, g); },
-          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<std::string>(v); }};
+  return {
+      std::move(key),
+      Kind::text,
+      Scope::scenario,
+      std::move(help),
+      Range::finite(),
+      std::move(choices),
+      [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> { return read(s, g); },
+      [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<std::string>(v); }};
 }
 // A list of numbers; absent when empty (or when the optional is empty).
 template <class F>
 Key list(std::string key, std::string help, F f) {
   auto read = field_of(f);
-  return {std::move(key), Kind::list, Scope::scenario, std::move(help), Range::finite(), {},
+  return {std::move(key),
+          Kind::list,
+          Scope::scenario,
+          std::move(help),
+          Range::finite(),
+          {},
           [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
             const auto& v = read(s, g);
             if constexpr (requires { v.has_value(); }) {
@@ -80,15 +106,24 @@ Key list(std::string key, std::string help, F f) {
               return v;
             }
           },
-          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<std::vector<double>>(v); }};
+          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
+            f(s, g) = std::get<std::vector<double>>(v);
+          }};
 }
 
-#define SEG(expr) [](Scenario&, SegmentInput& g) -> auto& { return g.expr; }
-#define SCN(expr) [](Scenario& s, SegmentInput&) -> auto& { return s.expr; }
+#define SEG(expr) \
+  [](Scenario&, SegmentInput & g) -> auto& { return g.expr; }
+#define SCN(expr) \
+  [](Scenario & s, SegmentInput&) -> auto& { return s.expr; }
 
 // The physical form sets its parameters and marks the segment as given physically.
 Key physical(std::string key, std::string help, Range rule, double PhysicalParameters::*member) {
-  return {std::move(key), Kind::number, Scope::segment, std::move(help), rule, {},
+  return {std::move(key),
+          Kind::number,
+          Scope::segment,
+          std::move(help),
+          rule,
+          {},
           [](const Scenario&, const SegmentInput&) -> std::optional<ConfigValue> { return std::nullopt; },
           [member](Scenario&, SegmentInput& g, const ConfigValue& v) {
             g.physical.*member = std::get<double>(v);
@@ -122,9 +157,10 @@ std::vector<Key> build_registry() {
              SEG(spec.observer.theta)),
       number("observer.C0", seg, "k0(l, l)", ObserverTarget::C_rule, SEG(spec.observer.C0)),
       number("observer.C1", seg, "k1(0, 0)", ObserverTarget::C_rule, SEG(spec.observer.C1)),
-      choice<ControllerType>("controller.type", seg, "the control law (control.hpp)", SEG(spec.controller.type)),
-      number("controller.cbar", seg, "controller target reaction cbar_c (< 0 decays)", ControllerSpec::cbar_rule,
-             SEG(spec.controller.cbar)),
+      choice<ControllerType>("controller.type", seg, "the control law (control.hpp)",
+                             SEG(spec.controller.type)),
+      number("controller.cbar", seg, "controller target reaction cbar_c (< 0 decays)",
+             ControllerSpec::cbar_rule, SEG(spec.controller.cbar)),
       number("controller.damping", seg, "boundary damper c_d of the controller target",
              ControllerSpec::damping_rule, SEG(spec.controller.damping)),
       choice<GoursatMethod>("kernel.method", scn, "kernel solver", SEG(spec.observer_options.kernel.method)),
@@ -132,41 +168,48 @@ std::vector<Key> build_registry() {
               SEG(spec.observer_options.kernel.grid)),
       integer("kernel.degree", scn, "Chebyshev degree n (high_order)", GoursatOptions::degree_rule,
               SEG(spec.observer_options.kernel.degree)),
-      choice<FredholmRule>("gains.rule", scn, "Fredholm quadrature rule", SEG(spec.observer_options.fredholm.rule)),
+      choice<FredholmRule>("gains.rule", scn, "Fredholm quadrature rule",
+                           SEG(spec.observer_options.fredholm.rule)),
       integer("gains.nodes", scn, "Fredholm nodes n", FredholmOptions::nodes_rule,
               SEG(spec.observer_options.fredholm.nodes)),
       choice<Discretisation>("spectrum.discretisation", scn, "error-system discretisation",
                              SCN(spectrum_options.discretisation)),
-      integer("spectrum.N", scn, "intervals (finite_difference) or degree (collocation)", SpectrumOptions::N_rule,
-              SCN(spectrum_options.N)),
-      optional_number("reference.tip_angle", scn, "desired tip angle q^d(l) (tracks the reachable steady state)",
-                      Range::finite(), SCN(tip_angle)),
-      list("reference.curve", "desired curve q^d(s) = sum_k c_k s^k, [c0, c1, ...] (projected; replaces the tip angle)",
+      integer("spectrum.N", scn, "intervals (finite_difference) or degree (collocation)",
+              SpectrumOptions::N_rule, SCN(spectrum_options.N)),
+      optional_number("reference.tip_angle", scn,
+                      "desired tip angle q^d(l) (tracks the reachable steady state)", Range::finite(),
+                      SCN(tip_angle)),
+      list("reference.curve",
+           "desired curve q^d(s) = sum_k c_k s^k, [c0, c1, ...] (projected; replaces the tip angle)",
            SCN(reference_curve)),
-      number("sensors.noise", seg, "std of additive sensor noise", SensorSpec::noise_rule, SEG(spec.sensors.noise)),
+      number("sensors.noise", seg, "std of additive sensor noise", SensorSpec::noise_rule,
+             SEG(spec.sensors.noise)),
       number("sensors.sample_period", seg, "sampling period (0 = continuous)", SensorSpec::sample_period_rule,
              SEG(spec.sensors.sample_period)),
       integer("sensors.seed", seg, "noise seed", SensorSpec::seed_rule, SEG(spec.sensors.seed)),
-      optional_number("actuator.tau_max", seg, "torque limit |tau| <= tau_max (absent = none)",
-                      SegmentSpec::tau_max_rule, [](Scenario&, SegmentInput& g) -> std::optional<double>& {
-                        static thread_local std::optional<double> v;
-                        v = std::isfinite(g.spec.tau_max) ? std::optional<double>(g.spec.tau_max) : std::nullopt;
-                        return v;
-                      }),
+      optional_number(
+          "actuator.tau_max", seg, "torque limit |tau| <= tau_max (absent = none)", SegmentSpec::tau_max_rule,
+          [](Scenario&, SegmentInput& g) -> std::optional<double>& {
+            static thread_local std::optional<double> v;
+            v = std::isfinite(g.spec.tau_max) ? std::optional<double>(g.spec.tau_max) : std::nullopt;
+            return v;
+          }),
       number("initial.offset", seg, "initial shape q(0,s) = offset + bend (s/l)^2", Range::finite(),
              SEG(initial.offset)),
-      number("initial.bend", seg, "initial shape q(0,s) = offset + bend (s/l)^2", Range::finite(), SEG(initial.bend)),
-      number("initial.guess", seg, "initial observer state q^(0,s) = guess", Range::finite(), SEG(initial.guess)),
+      number("initial.bend", seg, "initial shape q(0,s) = offset + bend (s/l)^2", Range::finite(),
+             SEG(initial.bend)),
+      number("initial.guess", seg, "initial observer state q^(0,s) = guess", Range::finite(),
+             SEG(initial.guess)),
       number("simulation.t_end", scn, "simulated time", SimulationOptions::t_end_rule, SCN(simulation.t_end)),
       number("simulation.dt", scn, "time step", SimulationOptions::dt_rule, SCN(simulation.dt)),
       integer("simulation.N", scn, "spatial intervals", SegmentSpec::N_rule, SEG(spec.N)),
       choice<TimeScheme>("simulation.scheme", scn, "time integrator", SCN(simulation.scheme)),
-      number("simulation.output_interval", scn, "time-series spacing", SimulationOptions::output_interval_rule,
-             SCN(simulation.output_interval)),
+      number("simulation.output_interval", scn, "time-series spacing",
+             SimulationOptions::output_interval_rule, SCN(simulation.output_interval)),
       number("simulation.viscosity", scn, "numerical viscosity eta", SegmentSpec::viscosity_rule,
              SEG(spec.viscosity)),
-      list("simulation.shape_times", "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)",
-           SCN(shape_times)),
+      list("simulation.shape_times",
+           "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)", SCN(shape_times)),
       integer("simulation.segments", scn, "identical segments in the arm (or give [[segment]] tables)",
               Range::count(1, 100), SCN(segments)),
       text("tuning.algorithm", "NLopt algorithm", supported_algorithms(), SCN(optimizer.algorithm)),
@@ -185,8 +228,12 @@ std::vector<Key> build_registry() {
   };
   for (const auto& p : tunable_parameter_table()) {
     const std::string name = p.name;
-    k.push_back({"tuning.bounds." + name, Kind::list, scn,
-                 "[lower, upper]: tune " + name + " from its configured value", Range::finite(), {},
+    k.push_back({"tuning.bounds." + name,
+                 Kind::list,
+                 scn,
+                 "[lower, upper]: tune " + name + " from its configured value",
+                 Range::finite(),
+                 {},
                  [name](const Scenario& s, const SegmentInput&) -> std::optional<ConfigValue> {
                    auto it = s.bounds.find(name);
                    if (it == s.bounds.end()) return std::nullopt;
@@ -199,33 +246,40 @@ std::vector<Key> build_registry() {
   const std::vector<Key> tail = {
       number("tuning.w_tracking", scn, "weight of int ||q - q^r||^2", TuningWeights::rule,
              SCN(tuning.weights.tracking)),
-      number("tuning.w_effort", scn, "weight r of int tau^2", TuningWeights::rule, SCN(tuning.weights.effort)),
-      number("tuning.w_observer", scn, "weight of int ||q~||^2", TuningWeights::rule, SCN(tuning.weights.observer)),
-      number("tuning.w_noise", scn, "weight of the gain norms", TuningWeights::rule, SCN(tuning.weights.noise)),
+      number("tuning.w_effort", scn, "weight r of int tau^2", TuningWeights::rule,
+             SCN(tuning.weights.effort)),
+      number("tuning.w_observer", scn, "weight of int ||q~||^2", TuningWeights::rule,
+             SCN(tuning.weights.observer)),
+      number("tuning.w_noise", scn, "weight of the gain norms", TuningWeights::rule,
+             SCN(tuning.weights.noise)),
       optional_number("tuning.tau_max", scn, "constraint max |tau| <= tau_max (absent = none)",
-                      TuningConstraints::tau_max_rule, [](Scenario& s, SegmentInput&) -> std::optional<double>& {
+                      TuningConstraints::tau_max_rule,
+                      [](Scenario& s, SegmentInput&) -> std::optional<double>& {
                         static thread_local std::optional<double> v;
                         v = std::isfinite(s.tuning.constraints.tau_max)
                                 ? std::optional<double>(s.tuning.constraints.tau_max)
                                 : std::nullopt;
                         return v;
                       }),
-      number("tuning.max_condition", scn, "constraint cond(I - K) <= limit", TuningConstraints::max_condition_rule,
-             SCN(tuning.constraints.max_condition)),
-      number("tuning.sigma_min", scn, "constraint spectral abscissa <= -sigma_min", TuningConstraints::sigma_min_rule,
-             SCN(tuning.constraints.sigma_min)),
-      choice<RobustMode>("tuning.robust", scn, "robust objective over the perturbed plants", SCN(tuning.robust)),
+      number("tuning.max_condition", scn, "constraint cond(I - K) <= limit",
+             TuningConstraints::max_condition_rule, SCN(tuning.constraints.max_condition)),
+      number("tuning.sigma_min", scn, "constraint spectral abscissa <= -sigma_min",
+             TuningConstraints::sigma_min_rule, SCN(tuning.constraints.sigma_min)),
+      choice<RobustMode>("tuning.robust", scn, "robust objective over the perturbed plants",
+                         SCN(tuning.robust)),
       list("tuning.scale_a", "robust: scale factors of a, one per plant", SCN(scale_a)),
       list("tuning.scale_b", "robust: scale factors of b", SCN(scale_b)),
       list("tuning.scale_c", "robust: scale factors of c", SCN(scale_c)),
-      optional_number("tuning.samples", scn, "robust: sampled plants (a, b, c scaled uniformly in 1 +- spread)",
-                      Range::count(1, 1000), [](Scenario& s, SegmentInput&) -> std::optional<double>& {
+      optional_number("tuning.samples", scn,
+                      "robust: sampled plants (a, b, c scaled uniformly in 1 +- spread)",
+                      Range::count(1, 1000),
+                      [](Scenario& s, SegmentInput&) -> std::optional<double>& {
                         static thread_local std::optional<double> v;
                         v = s.samples ? std::optional<double>(*s.samples) : std::nullopt;
                         return v;
                       }),
-      number("tuning.spread", scn, "robust: relative spread of the sampled scale factors", Range::closed(0, 0.9),
-             SCN(spread)),
+      number("tuning.spread", scn, "robust: relative spread of the sampled scale factors",
+             Range::closed(0, 0.9), SCN(spread)),
       integer("tuning.N", scn, "grid of the tuning simulations", TuningSpec::N_rule, SCN(tuning.N)),
       number("tuning.t_end", scn, "horizon of the tuning simulations", SimulationOptions::t_end_rule,
              SCN(tuning.simulation.t_end)),
@@ -238,7 +292,9 @@ std::vector<Key> build_registry() {
   // Optional keys whose getter is a computed view need their own setters.
   for (auto& key : k) {
     if (key.key == "actuator.tau_max")
-      key.set = [](Scenario&, SegmentInput& g, const ConfigValue& v) { g.spec.tau_max = std::get<double>(v); };
+      key.set = [](Scenario&, SegmentInput& g, const ConfigValue& v) {
+        g.spec.tau_max = std::get<double>(v);
+      };
     if (key.key == "tuning.tau_max")
       key.set = [](Scenario& s, SegmentInput&, const ConfigValue& v) {
         s.tuning.constraints.tau_max = std::get<double>(v);
@@ -310,8 +366,10 @@ std::string describe(const Key& k) {
   if (k.scope == Scope::segment) r += "; per segment";
   const Scenario defaults;
   if (const auto v = k.get(defaults, defaults.input)) {
-    if (std::holds_alternative<double>(*v)) r += "; default " + format_number(std::get<double>(*v));
-    else if (std::holds_alternative<std::string>(*v)) r += "; default " + std::get<std::string>(*v);
+    if (std::holds_alternative<double>(*v))
+      r += "; default " + format_number(std::get<double>(*v));
+    else if (std::holds_alternative<std::string>(*v))
+      r += "; default " + std::get<std::string>(*v);
   }
   return r;
 }
@@ -321,7 +379,9 @@ const std::vector<Exclusive>& exclusive_groups() {
       {{"plant.a", "plant.b", "plant.c", "plant.d"},
        {"plant.EI", "plant.I_rho", "plant.b1", "plant.c1"},
        "plant: give either coefficients (a, b, c, d) or physical parameters (EI, I_rho, b1, c1), not both"},
-      {{"reference.tip_angle"}, {"reference.curve"}, "reference: give reference.tip_angle or reference.curve, not both"},
+      {{"reference.tip_angle"},
+       {"reference.curve"},
+       "reference: give reference.tip_angle or reference.curve, not both"},
   };
   return groups;
 }

@@ -21,9 +21,9 @@ struct Key {
   std::string key;
   Kind kind = Kind::number;
   Scope scope = Scope::scenario;
-  std::string help;                    // what the key is
-  Range rule;                          // numbers (lists: every entry finite)
-  std::vector<std::string> choices;    // text keys: the accepted names
+  std::string help;                  // what the key is
+  Range rule;                        // numbers (lists: every entry finite)
+  std::vector<std::string> choices;  // text keys: the accepted names
   // The current value (the default on a default Scenario); nullopt = absent (no default).
   std::function<std::optional<ConfigValue>(const Scenario&, const SegmentInput&)> get;
   // Sets the field; the value has been checked against kind, rule and choices.

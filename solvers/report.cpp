@@ -124,8 +124,9 @@ std::string figures_script(const ReportInput& in) {
     std::string p;
     for (const auto& L : in.laws) {
       if (!keep(L)) continue;
-      p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" + col(prefix + L.name()) +
-           " with lines" + (p.empty() ? " lw 2" : "") + " title '" + title(L.name()) + "'";
+      p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" +
+           col(prefix + L.name()) + " with lines" + (p.empty() ? " lw 2" : "") + " title '" +
+           title(L.name()) + "'";
     }
     return p;
   };
@@ -134,7 +135,8 @@ std::string figures_script(const ReportInput& in) {
   std::ostringstream gp;
   gp << "set datafile separator ','\nset datafile columnheaders\nset key outside below\nset grid\n"
      << "do for [fmt in 'png svg'] {\n"
-     << "  if (fmt eq 'png') { set terminal pngcairo size 900,520 font ',10' } else { set terminal svg size 900,520 "
+     << "  if (fmt eq 'png') { set terminal pngcairo size 900,520 font ',10' } else { set terminal svg size "
+        "900,520 "
         "font ',10' }\n"
      << "  set output 'tip_angle.'.fmt\n  set title 'Tip angle q(t,l) and reference'\n  set xlabel 't'\n"
      << "  set ylabel 'q(t,l)'\n  set yrange [-1:1.5]\n"
@@ -153,25 +155,33 @@ std::string figures_script(const ReportInput& in) {
   }
   gp << "  plot " << per_law("tau_", backstepping) << "\n  unset arrow\n"
      << "  set output 'gains.'.fmt\n  set title 'Observer gains'\n  set xlabel 's'\n  set ylabel 'gain'\n"
-     << "  plot 'gains.csv' using \"s\":\"k10\" with lines lw 2 title 'k10 (corrected)', '' using \"s\":\"k11\" "
-        "with lines lw 2 title 'k11 (corrected)', '' using \"s\":\"k10_paper\" with lines dt 2 title 'k10 (printed)', "
+     << "  plot 'gains.csv' using \"s\":\"k10\" with lines lw 2 title 'k10 (corrected)', '' using "
+        "\"s\":\"k11\" "
+        "with lines lw 2 title 'k11 (corrected)', '' using \"s\":\"k10_paper\" with lines dt 2 title 'k10 "
+        "(printed)', "
         "'' using \"s\":\"k11_paper\" with lines dt 2 title 'k11 (printed)'\n"
-     << "  set output 'eigenvalues.'.fmt\n  set title 'Closed-loop eigenvalues and the target'\n  set xlabel 'Re'\n"
+     << "  set output 'eigenvalues.'.fmt\n  set title 'Closed-loop eigenvalues and the target'\n  set xlabel "
+        "'Re'\n"
      << "  set ylabel 'Im'\n  plot ";
   for (const auto& L : in.laws)
     if (controlled(L) && L.ok && L.spectrum.ok())
-      gp << "'< grep ," << L.name() << "$ eigenvalues.csv' using 1:2 with points pt 7 title '" << title(L.name()) << "', ";
-  gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 6 ps 2 title 'target (observer + controller)'\n"
+      gp << "'< grep ," << L.name() << "$ eigenvalues.csv' using 1:2 with points pt 7 title '"
+         << title(L.name()) << "', ";
+  gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 6 ps 2 title 'target (observer + "
+        "controller)'\n"
      << "  set datafile separator whitespace\n  set datafile nocolumnheaders\n"
-     << "  set output 'kernels.'.fmt\n  set multiplot layout 1,2 title 'Observer kernels on their triangles'\n"
+     << "  set output 'kernels.'.fmt\n  set multiplot layout 1,2 title 'Observer kernels on their "
+        "triangles'\n"
      << "  set view map\n  set xlabel 'z'\n  set ylabel 's'\n  set size ratio -1\n"
      << "  set title 'k0(s,z), z <= s'\n  splot 'kernel_k0.dat' using 2:1:3 with pm3d notitle\n"
      << "  set title 'k1(s,z), z >= s'\n  splot 'kernel_k1.dat' using 2:1:3 with pm3d notitle\n"
      << "  unset multiplot\n  set size noratio\n  unset view\n"
      << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << in.laws[0].name() << ")'\n"
      << "  set xlabel 'x'\n  set ylabel 'y'\n  set size ratio -1\n"
-     << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = '.sprintf('%.3g', "
-     << t_end << "*k/60.0)\n  set size noratio\n  set datafile separator ','\n  set datafile columnheaders\n}\n"
+     << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = "
+        "'.sprintf('%.3g', "
+     << t_end
+     << "*k/60.0)\n  set size noratio\n  set datafile separator ','\n  set datafile columnheaders\n}\n"
      << "set datafile separator whitespace\nset datafile nocolumnheaders\n"
      << "set terminal gif animate delay 8 size 480,420\nset output 'arm.gif'\nset size ratio -1\n"
      << "stats 'backbone.dat' using 1:2 nooutput\nset xrange [STATS_min_x-0.1:STATS_max_x+0.1]\n"
@@ -183,7 +193,8 @@ std::string figures_script(const ReportInput& in) {
 
 std::string draw_figures(const std::filesystem::path& dir) {
   if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
-    return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the CSV files and "
+    return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the CSV "
+           "files and "
            "figures.gp are complete.";
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot figures.gp > gnuplot.log 2>&1";
   if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see gnuplot.log. The CSV files are complete.";
@@ -197,7 +208,8 @@ void scenario_section(std::ostringstream& md, const ReportInput& in) {
   const PlantCoefficients& p = sc.plant();
   const InitialShape& init = sc.input.initial;
   md << "## Scenario\n\n"
-     << "Plant q_tt = a q_ss + b q_t + c q on (0, l), q_s(t,0) = 0, q_s(t,l) = d tau, sensors q(t,0), q(t,l).\n\n"
+     << "Plant q_tt = a q_ss + b q_t + c q on (0, l), q_s(t,0) = 0, q_s(t,l) = d tau, sensors q(t,0), "
+        "q(t,l).\n\n"
      << "| a | b | c | d | l | open loop |\n|---|---|---|---|---|---|\n"
      << "| " << fmt_g(p.a) << " | " << fmt_g(p.b) << " | " << fmt_g(p.c) << " | " << fmt_g(p.d) << " | "
      << fmt_g(p.l) << " | " << (p.c > 0 ? "unstable (c > 0)" : "stable") << " |\n\n"
@@ -214,13 +226,15 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
   const auto& d = in.design;
   const double l = sc.plant().l;
   md << "## Design\n\n| parameter | value |\n|---|---|\n"
-     << "| observer target cbar, theta, C0, C1 | " << fmt_g(sc.observer().cbar) << ", " << fmt_g(sc.observer().theta)
-     << ", " << fmt_g(sc.observer().C0) << ", " << fmt_g(sc.observer().C1) << " |\n"
+     << "| observer target cbar, theta, C0, C1 | " << fmt_g(sc.observer().cbar) << ", "
+     << fmt_g(sc.observer().theta) << ", " << fmt_g(sc.observer().C0) << ", " << fmt_g(sc.observer().C1)
+     << " |\n"
      << "| controller target cbar_c, damping c_d | " << fmt_g(sc.segment.controller.cbar) << ", "
      << fmt_g(sc.segment.controller.damping) << " |\n"
      << "| k00, k01 | " << fmt_g(d.k00, 10) << ", " << fmt_g(d.k01, 10) << " |\n"
      << "| kappa(l,l) | " << fmt_g(in.kappa(l, l), 10) << " |\n"
-     << "| cond(I - K), gain residual | " << fmt_g(d.condition_number, 4) << ", " << fmt_g(d.residual, 3) << " |\n"
+     << "| cond(I - K), gain residual | " << fmt_g(d.condition_number, 4) << ", " << fmt_g(d.residual, 3)
+     << " |\n"
      << "| design time (kernels + gains) | " << fmt_g(1e6 * d.wall_time_s, 4) << " us |\n\n"
      << "Observer decay: predicted min_n -Re lambda_n = **" << fmt_g(d.predicted_decay_rate, 5)
      << "**, measured (fit of log ‖q − q̂‖) **" << fmt_g(in.laws[0].sim.observer_decay_rate, 5) << "**.\n\n"
@@ -229,7 +243,8 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
 
 void laws_section(std::ostringstream& md, const ReportInput& in) {
   md << "## The laws compared\n\n"
-     << "| law | settling time | overshoot | final error ‖q − q^r‖ | max abs tau | closed-loop abscissa | stable |\n"
+     << "| law | settling time | overshoot | final error ‖q − q^r‖ | max abs tau | closed-loop abscissa | "
+        "stable |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& L : in.laws) {
     if (!L.ok) {
@@ -239,8 +254,8 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
     const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
     md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | " << fmt_g(L.sim.overshoot, 3)
        << " | " << fmt_g(L.sim.final_error, 3) << " | " << fmt_g(L.sim.max_abs_tau, 4) << " | "
-       << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | " << (stable ? "yes" : "**no**")
-       << " |\n";
+       << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | "
+       << (stable ? "yes" : "**no**") << " |\n";
   }
   md << "\n![tip angle](tip_angle.png)\n\n![observer error](observer_error.png)\n\n![torque](torque.png)\n\n"
      << "![eigenvalues](eigenvalues.png)\n\n![backbone](backbone.png)\n\n![arm](arm.gif)\n\n";

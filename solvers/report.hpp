@@ -27,10 +27,10 @@ struct ReportInput {
   const ObserverDesign& design;        // corrected
   const ObserverDesign& paper_design;  // printed (4.23)-(4.24)
   const TriangleKernel& kappa;
-  const SpectrumResult& proof;         // error system of the corrected design (collocation)
+  const SpectrumResult& proof;  // error system of the corrected design (collocation)
   const SpectrumResult& paper_proof;
-  const std::vector<LawRun>& laws;     // laws[0] is the realistic law (output feedback)
-  double proof_error = 0.0;            // max relative error of the 5 slowest modes
+  const std::vector<LawRun>& laws;  // laws[0] is the realistic law (output feedback)
+  double proof_error = 0.0;         // max relative error of the 5 slowest modes
   bool proof_ok = false, decay_ok = false;
 };
 

@@ -42,10 +42,11 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   const double rate = in.design.predicted_decay_rate;
   CommandResult r;
   std::ostringstream t;
-  t << "hyperarm run: " << (p.c > 0 ? "unstable" : "stable") << " segment a = " << fmt_g(p.a) << ", b = "
-    << fmt_g(p.b) << ", c = " << fmt_g(p.c) << ", l = " << fmt_g(p.l) << "\n"
-    << "  observer: k00 = " << fmt_g(in.design.k00) << ", k01 = " << fmt_g(in.design.k01) << ", decay predicted "
-    << fmt_g(rate, 4) << ", measured " << fmt_g(in.laws[0].sim.observer_decay_rate, 4) << "\n";
+  t << "hyperarm run: " << (p.c > 0 ? "unstable" : "stable") << " segment a = " << fmt_g(p.a)
+    << ", b = " << fmt_g(p.b) << ", c = " << fmt_g(p.c) << ", l = " << fmt_g(p.l) << "\n"
+    << "  observer: k00 = " << fmt_g(in.design.k00) << ", k01 = " << fmt_g(in.design.k01)
+    << ", decay predicted " << fmt_g(rate, 4) << ", measured " << fmt_g(in.laws[0].sim.observer_decay_rate, 4)
+    << "\n";
   nlohmann::json lj = nlohmann::json::object();
   for (const auto& L : in.laws) {
     const std::string abscissa = L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a";
@@ -54,10 +55,10 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
                      ", abscissa " + abscissa
                : "failed: " + L.message)
       << "\n";
-    lj[L.name()] = {
-        {"ok", L.ok},
-        {"final_error", L.ok ? nlohmann::json(L.sim.final_error) : nlohmann::json(nullptr)},
-        {"spectral_abscissa", L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa) : nlohmann::json(nullptr)}};
+    lj[L.name()] = {{"ok", L.ok},
+                    {"final_error", L.ok ? nlohmann::json(L.sim.final_error) : nlohmann::json(nullptr)},
+                    {"spectral_abscissa", L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa)
+                                                          : nlohmann::json(nullptr)}};
   }
   t << "  verification: spectral proof " << (in.proof_ok ? "pass" : "FAIL") << ", decay "
     << (in.decay_ok ? "pass" : "FAIL") << "\n"
@@ -90,19 +91,26 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   const ObserverDesign design = design_observer(sc.plant(), sc.observer(), oc);
   if (!design.ok()) throw std::runtime_error("observer design failed: " + design.message);
   const TriangleKernel kappa = solve_controller_kernel(sc.plant(), sc.segment.controller.cbar);
-  if (!kappa.ok()) throw std::runtime_error("controller kernel failed: " + kappa.solution().summary().message);
+  if (!kappa.ok())
+    throw std::runtime_error("controller kernel failed: " + kappa.solution().summary().message);
   const SpectrumOptions colloc{.discretisation = Discretisation::collocation, .N = 32};
   const SpectrumResult proof = error_system_spectrum(design, colloc);
   const ObserverDesign paper_design = design_observer(sc.plant(), sc.observer(), op);
-  const SpectrumResult paper_proof = paper_design.ok() ? error_system_spectrum(paper_design, colloc) : SpectrumResult{};
+  const SpectrumResult paper_proof =
+      paper_design.ok() ? error_system_spectrum(paper_design, colloc) : SpectrumResult{};
   std::vector<LawRun> laws;
   for (const ControlLaw& law : control_laws()) {
     progress_bar(tty, ++step, steps, "closed loop: " + to_string(law.type));
     laws.push_back(run_law(sc, law));
   }
   if (!laws[0].ok) throw std::runtime_error(laws[0].name() + " simulation failed: " + laws[0].message);
-  ReportInput in{.sc = sc, .design = design, .paper_design = paper_design, .kappa = kappa, .proof = proof,
-                 .paper_proof = paper_proof, .laws = laws};
+  ReportInput in{.sc = sc,
+                 .design = design,
+                 .paper_design = paper_design,
+                 .kappa = kappa,
+                 .proof = proof,
+                 .paper_proof = paper_proof,
+                 .laws = laws};
   in.proof_error = max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
   in.proof_ok = in.proof_error <= 1e-8;
   in.decay_ok = std::abs(laws[0].sim.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;
@@ -110,7 +118,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   write_report_data(dir, in);
   write_atomic(dir, "figures.gp", figures_script(in));
   const std::string note = draw_figures(dir);
-  if (!note.empty() && note.rfind("gnuplot was not found", 0) == 0) std::fprintf(stderr, "hyperarm run: %s\n", note.c_str());
+  if (!note.empty() && note.rfind("gnuplot was not found", 0) == 0)
+    std::fprintf(stderr, "hyperarm run: %s\n", note.c_str());
   progress_bar(tty, ++step, steps, "report");
   write_atomic(dir, "report.md", report_markdown(in, note));
   progress_bar(tty, steps, steps, "done");

@@ -49,15 +49,15 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   std::ostringstream ts;
   ts << "t";
   for (int i = 1; i <= sc.segments; ++i)
-    ts << ",q0_" << i << ",ql_" << i << ",qhat0_" << i << ",qhatl_" << i << ",tau_" << i << ",observer_error_" << i
-       << ",tracking_error_" << i;
+    ts << ",q0_" << i << ",ql_" << i << ",qhat0_" << i << ",qhatl_" << i << ",tau_" << i << ",observer_error_"
+       << i << ",tracking_error_" << i;
   ts << "\n";
   for (std::size_t k = 0; k < sims[0].series.size(); ++k) {
     ts << fmt(sims[0].series[k].t);
     for (const auto& s : sims) {
       const TimeSample& x = s.series[k];
-      ts << ',' << fmt(x.q0) << ',' << fmt(x.ql) << ',' << fmt(x.qh0) << ',' << fmt(x.qhl) << ',' << fmt(x.tau) << ','
-         << fmt(x.observer_error) << ',' << fmt(x.tracking_error);
+      ts << ',' << fmt(x.q0) << ',' << fmt(x.ql) << ',' << fmt(x.qh0) << ',' << fmt(x.qhl) << ','
+         << fmt(x.tau) << ',' << fmt(x.observer_error) << ',' << fmt(x.tracking_error);
     }
     ts << "\n";
   }
@@ -80,8 +80,8 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
       for (int j = 1; j <= N; ++j) {
         ++idx;
         const double S = base_S + lengths[i] * j / N;
-        sh << fmt(sims[0].shapes[m].first) << ',' << (i + 1) << ',' << fmt(S) << ',' << fmt(pts[idx].first) << ','
-           << fmt(pts[idx].second) << "\n";
+        sh << fmt(sims[0].shapes[m].first) << ',' << (i + 1) << ',' << fmt(S) << ',' << fmt(pts[idx].first)
+           << ',' << fmt(pts[idx].second) << "\n";
       }
       base_S += lengths[i];
     }
@@ -123,7 +123,8 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   j["wall_time_s"] = wall;
   j["per_segment"] = seg;
   j["reference_torque"] = loops[0].reference_torque();
-  j["projection_error"] = sc.segment.reference.curve ? nlohmann::json(loops[0].projection_error()) : nlohmann::json(nullptr);
+  j["projection_error"] =
+      sc.segment.reference.curve ? nlohmann::json(loops[0].projection_error()) : nlohmann::json(nullptr);
   j["warnings"] = loops[0].observer().warnings;
   j["config"] = to_json(sc.resolved);
 
@@ -136,9 +137,10 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   std::snprintf(buf, sizeof buf,
                 "hyperarm simulate: %d segment(s), controller %s, %lld steps each\n"
                 "  settling time %.4g s, overshoot %.3g, final error %.3e, ISE %.3e, max |tau| %.4g\n"
-                "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote %s/{timeseries.csv,shapes.csv,summary.json}\n",
-                sc.segments, to_string(sc.segment.controller.type).c_str(), sims[0].steps, settle, over, fin, ise, mtau,
-                odr, pdr, wall, out_dir.c_str());
+                "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote "
+                "%s/{timeseries.csv,shapes.csv,summary.json}\n",
+                sc.segments, to_string(sc.segment.controller.type).c_str(), sims[0].steps, settle, over, fin,
+                ise, mtau, odr, pdr, wall, out_dir.c_str());
   r.text = buf;
   return r;
 }

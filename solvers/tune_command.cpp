@@ -37,12 +37,12 @@ nlohmann::json eval_json(const std::vector<Parameter>& ps, const Evaluation& e) 
 
 CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet) {
   if (out_dir.empty()) throw ConfigError("--out DIR is required");
-  if (sc.tuning.parameters.empty())
-  {
+  if (sc.tuning.parameters.empty()) {
     std::string names;
     for (const auto& n : tunable_parameters()) names += (names.empty() ? "" : ", ") + n;
-    throw ConfigError("tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] (names: " +
-                      names + ")");
+    throw ConfigError(
+        "tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] (names: " +
+        names + ")");
   }
   sc.optimizer.validate();
   sc.tuning.validate();
@@ -50,8 +50,8 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   Progress progress;
   if (tty) {
     progress = [&](int k, double best, double elapsed) {
-      std::fprintf(stderr, "\r  tuning: %d/%d evaluations, best %.6g, %.1f s   ", k, sc.optimizer.max_evaluations, best,
-                   elapsed);
+      std::fprintf(stderr, "\r  tuning: %d/%d evaluations, best %.6g, %.1f s   ", k,
+                   sc.optimizer.max_evaluations, best, elapsed);
       std::fflush(stderr);
     };
   }
@@ -68,7 +68,8 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
     csv << i + 1;
     for (double v : h[i].x) csv << ',' << num(v);
     csv << ',' << (std::isfinite(h[i].objective) ? num(h[i].objective) : "nan");
-    for (std::size_t k = 0; k < 3; ++k) csv << ',' << (k < h[i].constraints.size() ? num(h[i].constraints[k]) : "nan");
+    for (std::size_t k = 0; k < 3; ++k)
+      csv << ',' << (k < h[i].constraints.size() ? num(h[i].constraints[k]) : "nan");
     std::string reason = h[i].reason;
     for (char& c : reason)
       if (c == ',' || c == '\n') c = ';';
@@ -77,9 +78,8 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   // best.toml: the resolved config with the tuned values; `hyperarm simulate best.toml` reproduces it.
   auto values = sc.resolved;
   for (std::size_t i = 0; i < ps.size(); ++i) values[ps[i].name] = r.best_x[i];
-  const std::string best_toml =
-      "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", " + std::to_string(h.size()) + " evaluations)\n" +
-      to_toml(values);
+  const std::string best_toml = "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", " +
+                                std::to_string(h.size()) + " evaluations)\n" + to_toml(values);
 
   nlohmann::json j;
   j["algorithm"] = sc.optimizer.algorithm;
@@ -88,9 +88,10 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   j["message"] = r.optimization.message;
   j["start"] = eval_json(ps, r.start);
   j["best"] = eval_json(ps, r.best);
-  j["improvement"] = (std::isfinite(r.start.objective) && std::isfinite(r.best.objective) && r.start.objective != 0)
-                         ? nlohmann::json(1.0 - r.best.objective / r.start.objective)
-                         : nlohmann::json(nullptr);
+  j["improvement"] =
+      (std::isfinite(r.start.objective) && std::isfinite(r.best.objective) && r.start.objective != 0)
+          ? nlohmann::json(1.0 - r.best.objective / r.start.objective)
+          : nlohmann::json(nullptr);
   j["robust"] = to_string(sc.tuning.robust);
   j["wall_time_s"] = r.optimization.wall_time_s;
   j["mean_evaluation_time_s"] = h.empty() ? 0.0 : r.optimization.wall_time_s / h.size();

@@ -16,8 +16,10 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
   const auto studies = run_verification(quick);
   CommandResult r;
   std::ostringstream md, gp;
-  md << "# hyperarm verify" << (quick ? " --quick" : "") << "\n\n| study | criterion | result |\n|---|---|---|\n";
-  gp << "set terminal pngcairo size 640,420 font ',9'\nset logscale xy\nset grid\nset format y '10^{%L}'\nset key bottom right\n";
+  md << "# hyperarm verify" << (quick ? " --quick" : "")
+     << "\n\n| study | criterion | result |\n|---|---|---|\n";
+  gp << "set terminal pngcairo size 640,420 font ',9'\nset logscale xy\nset grid\nset format y "
+        "'10^{%L}'\nset key bottom right\n";
   int failed = 0;
   nlohmann::json js = nlohmann::json::array();
   for (const auto& v : studies) {
@@ -35,11 +37,12 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
     write_atomic(dir, v.id + ".csv", t.str());
     md << "| " << v.study.name() << " | " << v.criterion << " | " << (v.pass ? "pass" : "**FAIL**") << " |\n";
     gp << "set output '" << v.id << ".png'\nset title '" << v.id << "'\nset xlabel 'h'\nset ylabel 'error'\n"
-       << "set datafile separator ','\nplot '" << v.id << ".csv' every ::1 using 2:3 with linespoints pt 7 title 'observed'";
+       << "set datafile separator ','\nplot '" << v.id
+       << ".csv' every ::1 using 2:3 with linespoints pt 7 title 'observed'";
     if (v.expected_order > 0) {
       const auto rows = v.study.rows();
-      gp << ", " << rows.back().error << "*(x/" << rows.back().h << ")**" << v.expected_order << " dt 2 title 'order "
-         << v.expected_order << "'";
+      gp << ", " << rows.back().error << "*(x/" << rows.back().h << ")**" << v.expected_order
+         << " dt 2 title 'order " << v.expected_order << "'";
     }
     gp << "\n";
     failed += v.pass ? 0 : 1;
@@ -53,9 +56,10 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
     plots = std::system(("cd '" + dir.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1").c_str()) == 0;
   else
     std::fprintf(stderr, "hyperarm verify: gnuplot was not found; tables written, no plots\n");
-  r.text = "hyperarm verify" + std::string(quick ? " --quick" : "") + ": " + std::to_string(studies.size() - failed) +
-           "/" + std::to_string(studies.size()) + " studies pass\n" + r.text + "  wrote " + dir.string() +
-           "/summary.md" + (plots ? " and plots" : "") + "\n";
+  r.text = "hyperarm verify" + std::string(quick ? " --quick" : "") + ": " +
+           std::to_string(studies.size() - failed) + "/" + std::to_string(studies.size()) +
+           " studies pass\n" + r.text + "  wrote " + dir.string() + "/summary.md" +
+           (plots ? " and plots" : "") + "\n";
   r.json["studies"] = js;
   r.json["failed"] = failed;
   r.json["quick"] = quick;

@@ -25,7 +25,8 @@ void SegmentSpec::validate() const {
   if (control_law(controller.type).uses_kernel && controller.cbar >= 0.0)
     throw std::invalid_argument("controller.cbar must be < 0 for a decaying controller target, got " +
                                 format_number(controller.cbar));
-  if (!(tau_max > 0.0)) throw std::invalid_argument("actuator.tau_max must be > 0, got " + format_number(tau_max));
+  if (!(tau_max > 0.0))
+    throw std::invalid_argument("actuator.tau_max must be > 0, got " + format_number(tau_max));
   SensorSpec::noise_rule.check("sensors.noise", sensors.noise);
   SensorSpec::sample_period_rule.check("sensors.sample_period", sensors.sample_period);
   viscosity_rule.check("simulation.viscosity", viscosity);
@@ -108,8 +109,8 @@ bool ClosedLoop::build_reference() {
 }
 
 void ClosedLoop::assemble_open(std::vector<Trip>& t) {
-  const PlantCoefficients& p = spec_.plant;                                        // the model
-  const PlantCoefficients& tp = spec_.true_plant ? *spec_.true_plant : p;          // the plant simulated
+  const PlantCoefficients& p = spec_.plant;                                // the model
+  const PlantCoefficients& tp = spec_.true_plant ? *spec_.true_plant : p;  // the plant simulated
   const StateLayout L = layout();
   const int n = L.n, N = n - 1, S = L.size();
   const double h = grid_.h;
@@ -216,7 +217,8 @@ void SimulationOptions::validate() const {
   if (dt > t_end) throw std::invalid_argument("simulation.dt must be <= simulation.t_end");
   output_interval_rule.check("simulation.output_interval", output_interval);
   for (double ts : shape_times)
-    if (!(ts >= 0.0 && ts <= t_end)) throw std::invalid_argument("simulation.shape_times must lie in [0, t_end]");
+    if (!(ts >= 0.0 && ts <= t_end))
+      throw std::invalid_argument("simulation.shape_times must lie in [0, t_end]");
 }
 
 std::vector<std::pair<double, double>> backbone(const std::vector<std::vector<double>>& profiles,

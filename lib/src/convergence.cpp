@@ -8,7 +8,8 @@
 namespace hyperarm {
 
 void ConvergenceStudy::add(double h, long long size, double error) {
-  if (!std::isfinite(h) || !(h > 0)) throw std::invalid_argument("ConvergenceStudy::add: h must be > 0 and finite");
+  if (!std::isfinite(h) || !(h > 0))
+    throw std::invalid_argument("ConvergenceStudy::add: h must be > 0 and finite");
   if (!std::isfinite(error) || error < 0) {
     throw std::invalid_argument("ConvergenceStudy::add: error must be >= 0 and finite");
   }

@@ -53,7 +53,8 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   require_positive("fredholm.l", l);
   FredholmOptions::nodes_rule.check("fredholm.nodes", o.nodes);
   if (o.piece_points < 0 || o.piece_points > 1000)
-    throw std::invalid_argument("fredholm.piece_points must be in [0, 1000], got " + std::to_string(o.piece_points));
+    throw std::invalid_argument("fredholm.piece_points must be in [0, 1000], got " +
+                                std::to_string(o.piece_points));
   if (!(o.max_condition > 1.0)) throw std::invalid_argument("fredholm.max_condition must be > 1");
   const auto t0 = std::chrono::steady_clock::now();
   summary_.rule = o.rule;
@@ -67,8 +68,10 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
     case FredholmRule::naive: {
       auto g = gauss_legendre(n, 0.0, l);
       nodes_ = g.nodes;
-      if (o.rule == FredholmRule::naive) piece = g;
-      else piece = gauss_legendre(m, 0.0, 1.0);
+      if (o.rule == FredholmRule::naive)
+        piece = g;
+      else
+        piece = gauss_legendre(m, 0.0, 1.0);
       bary_ = barycentric_weights(nodes_);
       break;
     }
@@ -153,7 +156,8 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
     f->lu.compute(Ac);
     const double rc = f->lu.rcond();
     cond = rc > 0 ? 1.0 / rc : std::numeric_limits<double>::infinity();
-    if (!(rc > 0) || !std::isfinite(rc) || f->lu.determinant() == 0.0) cond = std::numeric_limits<double>::infinity();
+    if (!(rc > 0) || !std::isfinite(rc) || f->lu.determinant() == 0.0)
+      cond = std::numeric_limits<double>::infinity();
   } else {
     f->sparse = Ac.sparseView();
     f->sparse.makeCompressed();
@@ -199,7 +203,8 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
 }
 
 std::vector<double> FredholmOperator::solve_raw(const std::vector<double>& f) const {
-  if (!ok()) throw std::logic_error("FredholmOperator: no factorisation (status " + to_string(summary_.status) + ")");
+  if (!ok())
+    throw std::logic_error("FredholmOperator: no factorisation (status " + to_string(summary_.status) + ")");
   if (f.size() != nodes_.size())
     throw std::invalid_argument("FredholmOperator::solve_values: f must have one value per node");
   Eigen::Map<const Eigen::VectorXd> b(f.data(), static_cast<Eigen::Index>(f.size()));
@@ -209,14 +214,16 @@ std::vector<double> FredholmOperator::solve_raw(const std::vector<double>& f) co
 
 std::vector<double> FredholmOperator::apply(const std::vector<double>& g) const {
   const int N = static_cast<int>(nodes_.size());
-  if (static_cast<int>(g.size()) != N) throw std::invalid_argument("FredholmOperator::apply: one value per node");
+  if (static_cast<int>(g.size()) != N)
+    throw std::invalid_argument("FredholmOperator::apply: one value per node");
   std::vector<double> r(N, 0.0);
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) r[i] += matrix_[static_cast<std::size_t>(i) * N + j] * g[j];
   return r;
 }
 
-FredholmSolution FredholmOperator::make_solution(std::vector<double> values, const std::vector<double>& f) const {
+FredholmSolution FredholmOperator::make_solution(std::vector<double> values,
+                                                 const std::vector<double>& f) const {
   FredholmSolution s;
   s.nodes = nodes_;
   const auto r = apply(values);
@@ -227,8 +234,10 @@ FredholmSolution FredholmOperator::make_solution(std::vector<double> values, con
   }
   s.residual = rn / (fn > 0 ? fn : 1.0);
   s.values = std::move(values);
-  if (options_.rule == FredholmRule::trapezoid) s.piecewise_linear = true;
-  else s.interpolant = BarycentricInterpolant(nodes_, s.values, bary_);
+  if (options_.rule == FredholmRule::trapezoid)
+    s.piecewise_linear = true;
+  else
+    s.interpolant = BarycentricInterpolant(nodes_, s.values, bary_);
   return s;
 }
 

@@ -166,8 +166,8 @@ void clamp_to_triangle(double L, double& x, double& y) {
   if (!std::isfinite(x) || !std::isfinite(y) || y < -tol || y > x + tol || x > L + tol) {
     std::ostringstream os;
     os.precision(17);
-    os << "kernel evaluation: (x, y) = (" << x << ", " << y << ") is outside the triangle 0 <= y <= x <= "
-       << L;
+    os << "kernel evaluation: (x, y) = (" << x << ", " << y
+       << ") is outside the triangle 0 <= y <= x <= " << L;
     throw std::invalid_argument(os.str());
   }
   x = std::min(x, L);
@@ -188,19 +188,22 @@ std::vector<GridPoint> ExactRepresentation::grid() const {
 
 }  // namespace detail
 
-GoursatSolution::GoursatSolution(std::shared_ptr<const detail::KernelRepresentation> rep, GoursatSummary summary)
+GoursatSolution::GoursatSolution(std::shared_ptr<const detail::KernelRepresentation> rep,
+                                 GoursatSummary summary)
     : rep_(std::move(rep)), summary_(std::move(summary)) {}
 
 double GoursatSolution::L() const { return rep_ ? rep_->L() : 0.0; }
 
 double GoursatSolution::operator()(double x, double y) const {
-  if (!ok() || !rep_) throw std::logic_error("GoursatSolution: no kernel (status " + to_string(summary_.status) + ")");
+  if (!ok() || !rep_)
+    throw std::logic_error("GoursatSolution: no kernel (status " + to_string(summary_.status) + ")");
   detail::clamp_to_triangle(rep_->L(), x, y);
   return rep_->value(x, y);
 }
 
 KernelValue GoursatSolution::evaluate(double x, double y) const {
-  if (!ok() || !rep_) throw std::logic_error("GoursatSolution: no kernel (status " + to_string(summary_.status) + ")");
+  if (!ok() || !rep_)
+    throw std::logic_error("GoursatSolution: no kernel (status " + to_string(summary_.status) + ")");
   detail::clamp_to_triangle(rep_->L(), x, y);
   return rep_->evaluate(x, y);
 }
@@ -219,7 +222,9 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
             "solve_goursat: method 'exact' needs constant lambda, f = 0, g = 0 and affine h "
             "(h(0) = 0 for the Dirichlet edge); use marching, high_order or sparse");
       }
-      if (o.grid < 1) throw std::invalid_argument("solve_goursat: options.grid must be >= 1, got " + std::to_string(o.grid));
+      if (o.grid < 1)
+        throw std::invalid_argument("solve_goursat: options.grid must be >= 1, got " +
+                                    std::to_string(o.grid));
       const auto t0 = std::chrono::steady_clock::now();
       GoursatSummary s;
       s.status = GoursatStatus::success;

@@ -30,7 +30,8 @@ std::vector<GridPoint> LatticeRepresentation::grid() const {
   std::vector<GridPoint> pts;
   pts.reserve(G_.size());
   for (int q = 0; q <= lat_.M; ++q)
-    for (int p = q; p <= 2 * lat_.M - q; ++p) pts.push_back({lat_.x(p, q), lat_.y(p, q), G_[lat_.index(p, q)]});
+    for (int p = q; p <= 2 * lat_.M - q; ++p)
+      pts.push_back({lat_.x(p, q), lat_.y(p, q), G_[lat_.index(p, q)]});
   return pts;
 }
 
@@ -238,7 +239,9 @@ struct Assembly {
   std::vector<Triplet> t;
   std::vector<double> rhs;
   long long rows = 0, cols = 0;
-  void add(long long r, long long c, double v) { t.emplace_back(static_cast<int>(r), static_cast<int>(c), v); }
+  void add(long long r, long long c, double v) {
+    t.emplace_back(static_cast<int>(r), static_cast<int>(c), v);
+  }
 };
 
 Assembly assemble(const GoursatProblem& prob, const Lattice& lat, const KernelConditions& cond, bool scaled) {
@@ -252,10 +255,10 @@ Assembly assemble(const GoursatProblem& prob, const Lattice& lat, const KernelCo
   a.cols = nn + (cond.edge_neumann ? M : 0);
   auto ghost = [&](int q) { return nn + (q - 1); };
   long long r = 0;
-  const double w_cell = scaled ? 1.0 / H : 1.0;                 // (1/H^2) * sqrt(H^2)
-  const double w_edge = scaled ? std::sqrt(H) : 1.0;            // line element H on y = 0
-  const double w_ghost = scaled ? 1.0 / std::sqrt(H) : 1.0;     // (1/H) * sqrt(H)
-  const double w_diag = scaled ? std::sqrt(0.5 * H) : 1.0;      // line element H/2 in x
+  const double w_cell = scaled ? 1.0 / H : 1.0;              // (1/H^2) * sqrt(H^2)
+  const double w_edge = scaled ? std::sqrt(H) : 1.0;         // line element H on y = 0
+  const double w_ghost = scaled ? 1.0 / std::sqrt(H) : 1.0;  // (1/H) * sqrt(H)
+  const double w_diag = scaled ? std::sqrt(0.5 * H) : 1.0;   // line element H/2 in x
   // Diagonal.
   if (cond.diagonal_values) {
     for (int p = 0; p <= 2 * M; ++p) {
@@ -321,8 +324,10 @@ KernelConditions conditions_of(const GoursatProblem& p) {
   c.edge_dirichlet = p.edge == EdgeCondition::dirichlet;
   c.diagonal_values = true;
   c.h = p.h;
-  if (c.edge_neumann) c.g_neumann = p.g;
-  else c.g_dirichlet = p.g;
+  if (c.edge_neumann)
+    c.g_neumann = p.g;
+  else
+    c.g_dirichlet = p.g;
   return c;
 }
 
@@ -359,7 +364,8 @@ GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
   s.residual = (A * u - b).norm() / (bn > 0 ? bn : 1.0);
   if (!(s.residual <= 1e-8)) {
     s.status = GoursatStatus::singular;
-    s.message = "sparse: the UMFPACK solve is inaccurate (relative residual " + std::to_string(s.residual) + ")";
+    s.message =
+        "sparse: the UMFPACK solve is inaccurate (relative residual " + std::to_string(s.residual) + ")";
     s.wall_time_s = seconds_since(t0);
     return {nullptr, s};
   }
@@ -383,7 +389,8 @@ namespace hyperarm {
 LeastSquaresReport solve_kernel_least_squares(const GoursatProblem& problem, const KernelConditions& cond,
                                               int grid) {
   problem.validate();
-  if (grid < 2) throw std::invalid_argument("solve_kernel_least_squares: grid must be >= 2, got " + std::to_string(grid));
+  if (grid < 2)
+    throw std::invalid_argument("solve_kernel_least_squares: grid must be >= 2, got " + std::to_string(grid));
   const auto t0 = std::chrono::steady_clock::now();
   LeastSquaresReport rep;
   rep.grid = grid;

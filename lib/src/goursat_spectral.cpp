@@ -216,7 +216,8 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
                                 std::to_string(o.quadrature_points));
   }
   if (!(o.picard_tolerance > 0.0) || o.picard_max_iterations < 0) {
-    throw std::invalid_argument("solve_goursat: options.picard_tolerance must be > 0 and picard_max_iterations >= 0");
+    throw std::invalid_argument(
+        "solve_goursat: options.picard_tolerance must be > 0 and picard_max_iterations >= 0");
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto plan = plan_for(o.degree, m);

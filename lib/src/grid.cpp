@@ -21,8 +21,8 @@ UniformGrid uniform_grid(double l, int N) {
   return g;
 }
 
-void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& t, const UniformGrid& g, double scale, int row0,
-                           int col0) {
+void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& t, const UniformGrid& g, double scale,
+                           int row0, int col0) {
   const int N = g.N;
   const double r = scale / (g.h * g.h);
   for (int j = 0; j <= N; ++j) {

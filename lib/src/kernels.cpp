@@ -14,15 +14,23 @@ void ObserverTarget::validate(const std::string& prefix) const {
   C_rule.check(prefix + ".C1", C1);
 }
 
-
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)
     : kind_(kind), l_(l), problem_(std::move(problem)), solution_(std::move(solution)) {}
 
 void TriangleKernel::to_canonical(double s, double z, double& x, double& y) const {
   switch (kind_) {
-    case KernelKind::observer_k1: x = z; y = s; break;
-    case KernelKind::observer_k0: x = l_ - z; y = l_ - s; break;
-    case KernelKind::controller_kappa: x = s; y = z; break;
+    case KernelKind::observer_k1:
+      x = z;
+      y = s;
+      break;
+    case KernelKind::observer_k0:
+      x = l_ - z;
+      y = l_ - s;
+      break;
+    case KernelKind::controller_kappa:
+      x = s;
+      y = z;
+      break;
   }
 }
 
@@ -74,7 +82,8 @@ double integrate(const ReactionProfile& fn, double a, double b) {
 
 }  // namespace
 
-GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const ObserverTarget& t, const ReactionProfile& c) {
+GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const ObserverTarget& t,
+                                   const ReactionProfile& c) {
   plant.validate();
   t.validate();
   GoursatProblem p;
@@ -93,7 +102,8 @@ GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const Observe
   return p;
 }
 
-GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const ObserverTarget& t, const ReactionProfile& c) {
+GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const ObserverTarget& t,
+                                   const ReactionProfile& c) {
   plant.validate();
   t.validate();
   GoursatProblem p;
@@ -113,7 +123,8 @@ GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const Observe
   return p;
 }
 
-GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double cbar_c, const ReactionProfile& c) {
+GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double cbar_c,
+                                        const ReactionProfile& c) {
   plant.validate();
   require_finite("controller.cbar", cbar_c);
   GoursatProblem p;
@@ -149,8 +160,8 @@ ObserverKernels solve_observer_kernels(const PlantCoefficients& plant, const Obs
   return r;
 }
 
-TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cbar_c, const GoursatOptions& options,
-                                       const ReactionProfile& c) {
+TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cbar_c,
+                                       const GoursatOptions& options, const ReactionProfile& c) {
   GoursatProblem p = controller_kappa_problem(plant, cbar_c, c);
   GoursatSolution s = solve_goursat(p, options);
   return TriangleKernel(KernelKind::controller_kappa, plant.l, std::move(p), std::move(s));
@@ -175,10 +186,12 @@ LeastSquaresReport k1_system(const PlantCoefficients& plant, const ObserverTarge
 }
 }  // namespace
 
-LeastSquaresReport paper_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& t, int grid) {
+LeastSquaresReport paper_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& t,
+                                            int grid) {
   return k1_system(plant, t, grid, true);
 }
-LeastSquaresReport corrected_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& t, int grid) {
+LeastSquaresReport corrected_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& t,
+                                                int grid) {
   return k1_system(plant, t, grid, false);
 }
 

@@ -9,12 +9,14 @@ constexpr double al = 0.3, be = -0.2, w1 = 0.7, w2 = 0.4, ph = 0.3;
 
 struct Exact {
   KernelValue operator()(double x, double y) const {
-    const double E = std::exp(al * x + be * y), C = std::cos(w1 * x + w2 * y + ph), S = std::sin(w1 * x + w2 * y + ph);
+    const double E = std::exp(al * x + be * y), C = std::cos(w1 * x + w2 * y + ph),
+                 S = std::sin(w1 * x + w2 * y + ph);
     return {E * C + 0.5 * x * y * y, E * (al * C - w1 * S) + 0.5 * y * y, E * (be * C - w2 * S) + x * y};
   }
   // K_xx - K_yy
   static double wave(double x, double y) {
-    const double E = std::exp(al * x + be * y), C = std::cos(w1 * x + w2 * y + ph), S = std::sin(w1 * x + w2 * y + ph);
+    const double E = std::exp(al * x + be * y), C = std::cos(w1 * x + w2 * y + ph),
+                 S = std::sin(w1 * x + w2 * y + ph);
     const double kxx = E * ((al * al - w1 * w1) * C - 2 * al * w1 * S);
     const double kyy = E * ((be * be - w2 * w2) * C - 2 * be * w2 * S) + x;
     return kxx - kyy;
@@ -26,19 +28,24 @@ ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L, double la
   ManufacturedGoursat m;
   const Exact ex;
   m.exact = ex;
-  auto lam = [lambda_scale](double x, double y) { return lambda_scale * (1.0 + 0.5 * std::sin(x + 2.0 * y) - 2.0 * x); };
+  auto lam = [lambda_scale](double x, double y) {
+    return lambda_scale * (1.0 + 0.5 * std::sin(x + 2.0 * y) - 2.0 * x);
+  };
   m.problem.L = L;
   m.problem.edge = edge;
   m.problem.lambda = Field2::function(lam);
-  m.problem.f = Field2::function([lam, ex](double x, double y) { return Exact::wave(x, y) - lam(x, y) * ex(x, y).K; });
+  m.problem.f =
+      Field2::function([lam, ex](double x, double y) { return Exact::wave(x, y) - lam(x, y) * ex(x, y).K; });
   m.problem.h = Field1::function([ex](double x) { return ex(x, x).K; });
-  if (edge == EdgeCondition::neumann) m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).Ky; });
-  else m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).K; });
+  if (edge == EdgeCondition::neumann)
+    m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).Ky; });
+  else
+    m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).K; });
   return m;
 }
 
-double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact, double L, int n,
-                 double* derivative_error) {
+double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact,
+                 double L, int n, double* derivative_error) {
   double e = 0.0, ed = 0.0;
   for (int i = 0; i <= n; ++i)
     for (int j = 0; j <= i; ++j) {
@@ -59,12 +66,14 @@ double ManufacturedFredholm::upper(double s, double z) const { return fga * std:
 double ManufacturedFredholm::solution(double s) const { return std::exp(fka * s); }
 double ManufacturedFredholm::rhs(double s) const {
   const double Kl = fal * std::exp(fbe * s) * (std::exp((fka - fbe) * s) - 1.0) / (fka - fbe);
-  const double Ku = fga * std::exp(fde * s) * (std::exp((fde + fka) * l) - std::exp((fde + fka) * s)) / (fde + fka);
+  const double Ku =
+      fga * std::exp(fde * s) * (std::exp((fde + fka) * l) - std::exp((fde + fka) * s)) / (fde + fka);
   return solution(s) - Kl - Ku;
 }
 
 double ManufacturedPlant::q(double t, double s) const {
-  return std::exp(-0.3 * t) * std::cos(2 * t) * (1 + 0.5 * std::cos(1.3 * s)) + std::sin(t) * s * s / (2 * plant.l);
+  return std::exp(-0.3 * t) * std::cos(2 * t) * (1 + 0.5 * std::cos(1.3 * s)) +
+         std::sin(t) * s * s / (2 * plant.l);
 }
 double ManufacturedPlant::qt(double t, double s) const {
   const double e = std::exp(-0.3 * t);
@@ -73,7 +82,8 @@ double ManufacturedPlant::qt(double t, double s) const {
 }
 double ManufacturedPlant::source(double t, double s) const {
   const double e = std::exp(-0.3 * t), C = 1 + 0.5 * std::cos(1.3 * s);
-  const double qtt = e * ((0.09 - 4) * std::cos(2 * t) + 1.2 * std::sin(2 * t)) * C - std::sin(t) * s * s / (2 * plant.l);
+  const double qtt =
+      e * ((0.09 - 4) * std::cos(2 * t) + 1.2 * std::sin(2 * t)) * C - std::sin(t) * s * s / (2 * plant.l);
   const double qss = e * std::cos(2 * t) * (-0.5 * 1.69 * std::cos(1.3 * s)) + std::sin(t) / plant.l;
   return qtt - plant.a * qss - plant.b * qt(t, s) - plant.c * q(t, s);
 }

@@ -57,9 +57,12 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.plant = plant;
   d.target = target;
   d.reaction = c;
-  if (plant.b >= 0.0) d.warnings.push_back("plant.b >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
+  if (plant.b >= 0.0)
+    d.warnings.push_back(
+        "plant.b >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
   if (target.cbar >= 0.0)
-    d.warnings.push_back("observer.cbar >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
+    d.warnings.push_back(
+        "observer.cbar >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
   d.predicted_decay_rate = predicted_decay_rate(plant.a, plant.b, target.cbar, plant.l);
 
   d.kernels = kernels_for(plant, target, o, c);
@@ -78,13 +81,14 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   const TriangleKernel& k0 = d.kernels.k0;
   const TriangleKernel& k1 = d.kernels.k1;
   // The operator keeps its own (shared) copies of the kernels: it outlives this scope.
-  auto op = std::make_shared<FredholmOperator>([k0](double s, double z) { return k0(s, z); },
-                                               [k1](double s, double z) { return k1(s, z); }, plant.l, o.fredholm);
+  auto op =
+      std::make_shared<FredholmOperator>([k0](double s, double z) { return k0(s, z); },
+                                         [k1](double s, double z) { return k1(s, z); }, plant.l, o.fredholm);
   d.condition_number = op->summary().condition_number;
   if (!op->ok()) {
     d.status = DesignStatus::transform_failed;
-    d.message = "the transformation I - K cannot be inverted (" + op->summary().message + ") for " + parameters(target) +
-                "; change the design parameters";
+    d.message = "the transformation I - K cannot be inverted (" + op->summary().message + ") for " +
+                parameters(target) + "; change the design parameters";
     d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return d;
   }

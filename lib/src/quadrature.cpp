@@ -180,8 +180,8 @@ std::vector<double> chebyshev_lobatto_weights(int n) {
   return w;
 }
 
-void barycentric_basis(const std::vector<double>& x, const std::vector<double>& w, double t,
-                       double* l, double* dl) {
+void barycentric_basis(const std::vector<double>& x, const std::vector<double>& w, double t, double* l,
+                       double* dl) {
   const std::size_t n = x.size();
   // The nearest node is treated apart so that values and derivatives stay accurate as t
   // approaches it (no cancellation; exact Kronecker values at the node itself).

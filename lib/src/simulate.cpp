@@ -14,7 +14,9 @@ namespace hyperarm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // The steps of a run: dt rounded so that a whole number of steps spans t_end.
 struct StepPlan {
@@ -82,7 +84,8 @@ class InputPath {
   int N() const { return loop_.nodes() - 1; }
   double noise() { return sp_.sensors.noise > 0 ? sp_.sensors.noise * gauss_(rng_) : 0.0; }
   double torque(const Eigen::VectorXd& x, double y0, double yl) const {
-    const double tau = loop_.law_x().dot(x) + loop_.law_y()(0) * y0 + loop_.law_y()(1) * yl + loop_.law_offset();
+    const double tau =
+        loop_.law_x().dot(x) + loop_.law_y()(0) * y0 + loop_.law_y()(1) * yl + loop_.law_offset();
     return std::clamp(tau, -sp_.tau_max, sp_.tau_max);
   }
   void sample(const Eigen::VectorXd& x, double n0, double nl) {
@@ -183,8 +186,8 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   double tau = inputs.start(x);
   rec.record(0.0, x, tau);
   res.max_abs_tau = std::abs(tau);
-  RunningIntegral ise(plan.dt, std::pow(rec.tracking_error(x), 2)), oise(plan.dt, std::pow(rec.observer_error(x), 2)),
-      effort(plan.dt, tau * tau);
+  RunningIntegral ise(plan.dt, std::pow(rec.tracking_error(x), 2)),
+      oise(plan.dt, std::pow(rec.observer_error(x), 2)), effort(plan.dt, tau * tau);
   for (long long k = 0; k < plan.steps; ++k) {
     const double t = k * plan.dt;
     const Eigen::VectorXd& f = inputs.forcing_for_step(k, t, x);
@@ -243,7 +246,8 @@ double plant_energy(const PlantCoefficients& p, const UniformGrid& g, const Eige
 PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double dt,
                         const std::function<double(double)>& q0, const std::function<double(double)>& v0,
                         const std::function<double(double)>& torque,
-                        const std::function<double(double, double)>& source, bool record_energy, TimeScheme scheme) {
+                        const std::function<double(double, double)>& source, bool record_energy,
+                        TimeScheme scheme) {
   p.validate();
   if (N < 4) throw std::invalid_argument("simulation.N must be >= 4, got " + std::to_string(N));
   SimulationOptions so;

@@ -107,8 +107,9 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
   SpectrumResult r;
   r.discretisation = o.discretisation;
   r.N = o.N;
-  const Eigen::MatrixXd A = o.discretisation == Discretisation::finite_difference ? finite_difference_operator(d, o.N)
-                                                                                   : collocation_operator(d, o.N);
+  const Eigen::MatrixXd A = o.discretisation == Discretisation::finite_difference
+                                ? finite_difference_operator(d, o.N)
+                                : collocation_operator(d, o.N);
   if (!A.allFinite()) {
     r.status = Status::not_finite;
     r.message = "error system matrix is not finite";

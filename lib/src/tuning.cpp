@@ -14,8 +14,9 @@ namespace {
 
 const std::map<std::string, nlopt::algorithm>& algorithms() {
   static const std::map<std::string, nlopt::algorithm> m = {
-      {"LN_BOBYQA", nlopt::LN_BOBYQA},     {"LN_COBYLA", nlopt::LN_COBYLA},   {"LN_SBPLX", nlopt::LN_SBPLX},
-      {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD}, {"GN_DIRECT_L", nlopt::GN_DIRECT_L}, {"GN_CRS2_LM", nlopt::GN_CRS2_LM},
+      {"LN_BOBYQA", nlopt::LN_BOBYQA},     {"LN_COBYLA", nlopt::LN_COBYLA},
+      {"LN_SBPLX", nlopt::LN_SBPLX},       {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD},
+      {"GN_DIRECT_L", nlopt::GN_DIRECT_L}, {"GN_CRS2_LM", nlopt::GN_CRS2_LM},
       {"GN_ISRES", nlopt::GN_ISRES},       {"G_MLSL_LDS", nlopt::G_MLSL_LDS}};
   return m;
 }
@@ -50,9 +51,9 @@ OptimizerStatus status_of(nlopt::result r) {
 }  // namespace
 
 bool is_success(OptimizerStatus s) {
-  return s == OptimizerStatus::success || s == OptimizerStatus::stopval_reached || s == OptimizerStatus::ftol_reached ||
-         s == OptimizerStatus::xtol_reached || s == OptimizerStatus::maxeval_reached ||
-         s == OptimizerStatus::maxtime_reached;
+  return s == OptimizerStatus::success || s == OptimizerStatus::stopval_reached ||
+         s == OptimizerStatus::ftol_reached || s == OptimizerStatus::xtol_reached ||
+         s == OptimizerStatus::maxeval_reached || s == OptimizerStatus::maxtime_reached;
 }
 
 std::vector<std::string> supported_algorithms() {
@@ -73,8 +74,8 @@ void OptimizerOptions::validate() const {
   Range::positive().check("tuning.penalty", penalty);
 }
 
-OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective, int n_constraints,
-                            const OptimizerOptions& o, const Progress& progress) {
+OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective,
+                            int n_constraints, const OptimizerOptions& o, const Progress& progress) {
   // A point counts as feasible when every g_i <= 1e-8 (NLopt's constrained algorithms converge
   // onto active constraints from either side to about this accuracy).
   constexpr double kConstraintTolerance = 1e-8;
@@ -246,7 +247,8 @@ double parameter_value(const SegmentSpec& spec, const std::string& name) {
   return tunable(name).field(copy);
 }
 
-SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params, const std::vector<double>& x) {
+SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params,
+                             const std::vector<double>& x) {
   SegmentSpec s = base;
   for (std::size_t i = 0; i < params.size(); ++i) tunable(params[i].name).field(s) = x[i];
   return s;
@@ -268,8 +270,7 @@ void TuningSpec::validate() const {
   if (robust != RobustMode::nominal && perturbations.empty())
     throw std::invalid_argument("tuning.robust = " + to_string(robust) + " needs tuning.perturbations");
   for (const auto& f : perturbations)
-    for (double v : f)
-      scale_rule.check("tuning.perturbations (scale factor)", v);
+    for (double v : f) scale_rule.check("tuning.perturbations (scale factor)", v);
 }
 
 Objective tuning_objective(const TuningSpec& spec) {
@@ -290,7 +291,8 @@ Objective tuning_objective(const TuningSpec& spec) {
       p.c *= f[2];
       plants.push_back(p);
     }
-    double total = spec.robust == RobustMode::worst ? -INFINITY : 0.0, tau = 0.0, abscissa = -INFINITY, cond = 0.0;
+    double total = spec.robust == RobustMode::worst ? -INFINITY : 0.0, tau = 0.0, abscissa = -INFINITY,
+           cond = 0.0;
     double ise = 0, eff = 0, obs = 0, noise = 0;
     try {
       for (const auto& tp : plants) {
@@ -312,7 +314,8 @@ Objective tuning_objective(const TuningSpec& spec) {
           const double sj = loop.grid()[j], wj = loop.weights()[j];
           n10 += wj * std::pow(loop.observer().k10(sj), 2);
           n11 += wj * std::pow(loop.observer().k11(sj), 2);
-          if (loop.controller_kernel().ok()) nk += wj * std::pow(loop.controller_kernel().at(s.plant.l, sj).ks, 2);
+          if (loop.controller_kernel().ok())
+            nk += wj * std::pow(loop.controller_kernel().at(s.plant.l, sj).ks, 2);
         }
         double gains = std::sqrt(n10) + std::sqrt(n11) + std::sqrt(nk);
         if (loop.controller_kernel().ok()) gains += std::abs(loop.controller_kernel()(s.plant.l, s.plant.l));
@@ -322,8 +325,10 @@ Objective tuning_objective(const TuningSpec& spec) {
           e.reason = "objective not finite (the run diverged)";
           return e;
         }
-        if (spec.robust == RobustMode::worst) total = std::max(total, J);
-        else total += J / plants.size();
+        if (spec.robust == RobustMode::worst)
+          total = std::max(total, J);
+        else
+          total += J / plants.size();
         ise += sim.ise / plants.size();
         eff += sim.effort / plants.size();
         obs += sim.observer_ise / plants.size();
@@ -340,17 +345,22 @@ Objective tuning_objective(const TuningSpec& spec) {
       return e;
     }
     e.objective = total;
-    e.terms = {{"tracking_ise", ise}, {"effort", eff}, {"observer_ise", obs}, {"gain_norms", noise},
-               {"max_abs_tau", tau}, {"condition_number", cond}, {"spectral_abscissa", abscissa}};
+    e.terms = {{"tracking_ise", ise},          {"effort", eff},      {"observer_ise", obs},
+               {"gain_norms", noise},          {"max_abs_tau", tau}, {"condition_number", cond},
+               {"spectral_abscissa", abscissa}};
     e.constraints = {std::isfinite(spec.constraints.tau_max) ? tau / spec.constraints.tau_max - 1.0 : -1.0,
-                     std::log10(cond / spec.constraints.max_condition), abscissa + spec.constraints.sigma_min};
+                     std::log10(cond / spec.constraints.max_condition),
+                     abscissa + spec.constraints.sigma_min};
     e.feasible = true;
     for (double g : e.constraints)
       if (!(g <= 1e-8)) e.feasible = false;
     if (!e.feasible) {
-      if (e.constraints[0] > 0) e.reason = "max |tau| above tuning.tau_max";
-      else if (e.constraints[1] > 0) e.reason = "cond(I - K) above tuning.max_condition";
-      else e.reason = "spectral abscissa above -tuning.sigma_min";
+      if (e.constraints[0] > 0)
+        e.reason = "max |tau| above tuning.tau_max";
+      else if (e.constraints[1] > 0)
+        e.reason = "cond(I - K) above tuning.max_condition";
+      else
+        e.reason = "spectral abscissa above -tuning.sigma_min";
     }
     return e;
   };

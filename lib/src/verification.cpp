@@ -60,10 +60,12 @@ std::vector<VerificationStudy> run_verification(bool quick) {
   for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
     const std::string e = to_string(edge);
     const auto m = manufactured_goursat(edge);
-    ConvergenceStudy mv("marching, manufactured (variable lambda, forcing, edge data), " + e + ": max error of K");
+    ConvergenceStudy mv("marching, manufactured (variable lambda, forcing, edge data), " + e +
+                        ": max error of K");
     ConvergenceStudy md("marching, manufactured, " + e + ": max error of K_x, K_y");
     for (int M : levels({16, 32, 64, 128, 256, 512}, 3)) {
-      auto s = solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = M, .estimate_error = false});
+      auto s =
+          solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = M, .estimate_error = false});
       double de = 0;
       mv.add(m.problem.L / M, M, max_error(s, m.exact, m.problem.L, 40, &de));
       md.add(m.problem.L / M, M, de);
@@ -72,7 +74,8 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     out.push_back(algebraic("marching_derivatives_" + e, md, 2));
     ConvergenceStudy sp("sparse (UMFPACK), manufactured, " + e + ": max error of K");
     for (int M : levels({16, 32, 64, 128, 256}, 3)) {
-      auto s = solve_goursat(m.problem, {.method = GoursatMethod::sparse, .grid = M, .estimate_error = false});
+      auto s =
+          solve_goursat(m.problem, {.method = GoursatMethod::sparse, .grid = M, .estimate_error = false});
       sp.add(m.problem.L / M, M, max_error(s, m.exact, m.problem.L));
     }
     out.push_back(algebraic("sparse_manufactured_" + e, sp, 2));
@@ -106,14 +109,16 @@ std::vector<VerificationStudy> run_verification(bool quick) {
   }
   // ---- the exact method's PDE residual under 4th-order differences
   {
-    ConvergenceStudy ex("exact (closed form, lambda = -10): PDE residual under 4th-order differences of step h");
+    ConvergenceStudy ex(
+        "exact (closed form, lambda = -10): PDE residual under 4th-order differences of step h");
     for (double d : {0.04, 0.02, 0.01, 0.005}) {
       double r = 0;
       for (auto [x, y] : {std::pair{0.6, 0.2}, std::pair{0.9, 0.5}, std::pair{0.8, 0.05}}) {
         auto K = [&](double a, double b) { return closed_form_Q(-10.0, a, b).K; };
         auto d2 = [&](double dx, double dy) {
-          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) + 16 * K(x - dx, y - dy) -
-                  K(x - 2 * dx, y - 2 * dy)) / (12 * d * d);
+          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) +
+                  16 * K(x - dx, y - dy) - K(x - 2 * dx, y - 2 * dy)) /
+                 (12 * d * d);
         };
         r = std::max(r, std::abs(d2(d, 0) - d2(0, d) + 10.0 * K(x, y)));
       }
@@ -122,21 +127,28 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     out.push_back(algebraic("exact_pde_residual", ex, 4));
   }
   // ---- Fredholm
-  for (auto rule : {FredholmRule::gauss_legendre, FredholmRule::clenshaw_curtis, FredholmRule::trapezoid, FredholmRule::naive}) {
+  for (auto rule : {FredholmRule::gauss_legendre, FredholmRule::clenshaw_curtis, FredholmRule::trapezoid,
+                    FredholmRule::naive}) {
     const bool spec = rule == FredholmRule::gauss_legendre || rule == FredholmRule::clenshaw_curtis;
-    ConvergenceStudy st("Fredholm, manufactured with a diagonal jump, rule " + to_string(rule) + ": max nodal error");
-    const std::vector<int> ns = spec ? levels({4, 8, 12, 16, 24, 32, 48, 64}, 4) : levels({16, 32, 64, 128, 256, 512}, 4);
+    ConvergenceStudy st("Fredholm, manufactured with a diagonal jump, rule " + to_string(rule) +
+                        ": max nodal error");
+    const std::vector<int> ns =
+        spec ? levels({4, 8, 12, 16, 24, 32, 48, 64}, 4) : levels({16, 32, 64, 128, 256, 512}, 4);
     for (int n : ns) {
       const ManufacturedFredholm mf;
       FredholmOperator op([&](double s, double z) { return mf.lower(s, z); },
-                          [&](double s, double z) { return mf.upper(s, z); }, mf.l, {.rule = rule, .nodes = n});
+                          [&](double s, double z) { return mf.upper(s, z); }, mf.l,
+                          {.rule = rule, .nodes = n});
       auto g = op.solve([&](double s) { return mf.rhs(s); });
       double e = 0;
-      for (std::size_t i = 0; i < g.nodes.size(); ++i) e = std::max(e, std::abs(g.values[i] - mf.solution(g.nodes[i])));
+      for (std::size_t i = 0; i < g.nodes.size(); ++i)
+        e = std::max(e, std::abs(g.values[i] - mf.solution(g.nodes[i])));
       st.add(mf.l / n, n, std::max(e, 1e-300));
     }
-    if (spec) out.push_back(spectral("fredholm_" + to_string(rule), st, 1e-12));
-    else out.push_back(algebraic("fredholm_" + to_string(rule), st, rule == FredholmRule::trapezoid ? 2 : 1));
+    if (spec)
+      out.push_back(spectral("fredholm_" + to_string(rule), st, 1e-12));
+    else
+      out.push_back(algebraic("fredholm_" + to_string(rule), st, rule == FredholmRule::trapezoid ? 2 : 1));
   }
   // ---- spectral proof of an observer design
   {
@@ -155,7 +167,9 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     out.push_back(algebraic("spectrum_finite_difference", fd, 2));
     ConvergenceStudy co("observer error spectrum vs target (5 slowest modes), collocation: N = degree");
     for (int N : {8, 12, 16, 24}) {
-      co.add(1.0 / N, N, std::max(five(error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = N})), 1e-300));
+      co.add(1.0 / N, N,
+             std::max(five(error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = N})),
+                      1e-300));
     }
     out.push_back(spectral("spectrum_collocation", co, 1e-10));
   }

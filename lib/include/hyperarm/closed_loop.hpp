@@ -43,9 +43,9 @@
 namespace hyperarm {
 
 struct ReferenceSpec {
-  bool active = false;                     // regulate to 0 when false
-  double tip_angle = 0.0;                  // desired q^d(l)
-  std::function<double(double)> curve;     // optional desired curve q^d(s): projected through its tip
+  bool active = false;                  // regulate to 0 when false
+  double tip_angle = 0.0;               // desired q^d(l)
+  std::function<double(double)> curve;  // optional desired curve q^d(s): projected through its tip
 };
 
 struct SensorSpec {
@@ -66,10 +66,10 @@ struct SegmentSpec {
   ReferenceSpec reference{};
   SensorSpec sensors{};
   double tau_max = std::numeric_limits<double>::infinity();  // actuator saturation |tau| <= tau_max (> 0)
-  std::function<double(double)> initial_shape;  // q(0, s); empty = 0
-  std::function<double(double)> initial_guess;  // q^(0, s); empty = 0
-  int N = 128;                                  // intervals, in [4, 100000]
-  double viscosity = 0.0;                       // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
+  std::function<double(double)> initial_shape;               // q(0, s); empty = 0
+  std::function<double(double)> initial_guess;               // q^(0, s); empty = 0
+  int N = 128;                                               // intervals, in [4, 100000]
+  double viscosity = 0.0;  // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
   static constexpr Range N_rule = Range::count(4, 100000), viscosity_rule = Range::nonnegative(),
                          tau_max_rule = Range::positive();
   // Throws std::invalid_argument naming the field: an unstable target (b >= 0, observer.cbar >= 0 or
@@ -100,7 +100,7 @@ class ClosedLoop {
   [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }
   // Plant + observer with y and tau as inputs.
   [[nodiscard]] const SparseMatrix& open_matrix() const { return Mopen_; }
-  [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }     // size x 2
+  [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }      // size x 2
   [[nodiscard]] const Eigen::VectorXd& input_tau() const { return Btau_; }  // size
   // The law: tau = K_x x + K_y y + tau_0.
   [[nodiscard]] const Eigen::RowVectorXd& law_x() const { return feedback_.Kx; }
@@ -118,7 +118,7 @@ class ClosedLoop {
  private:
   bool design();           // observer and (when the law uses it) controller kernel
   bool build_reference();  // q^r, tau_r, projection error
-  void assemble_open(std::vector<Eigen::Triplet<double>>& t);  // plant + observer, inputs y and tau
+  void assemble_open(std::vector<Eigen::Triplet<double>>& t);   // plant + observer, inputs y and tau
   void assemble_closed(std::vector<Eigen::Triplet<double>> t);  // M = M_open + B_y C + B_tau (K_x + K_y C)
   void fail(Status s, const std::string& message);
 
@@ -142,11 +142,11 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop);
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
 struct SimulationOptions {
-  double t_end = 30.0;                       // > 0
-  double dt = 0.01;                          // > 0, <= t_end
+  double t_end = 30.0;  // > 0
+  double dt = 0.01;     // > 0, <= t_end
   TimeScheme scheme = TimeScheme::crank_nicolson;
-  double output_interval = 0.05;             // time series spacing (> 0; rounded to whole steps)
-  std::vector<double> shape_times;           // times in [0, t_end] at which the profile q(t, .) is stored
+  double output_interval = 0.05;    // time series spacing (> 0; rounded to whole steps)
+  std::vector<double> shape_times;  // times in [0, t_end] at which the profile q(t, .) is stored
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
                          output_interval_rule = Range::positive();
   void validate() const;
@@ -163,13 +163,13 @@ struct SimulationResult {
   std::vector<TimeSample> series;
   std::vector<std::pair<double, std::vector<double>>> shapes;  // (t, q(t, s_j))
   // From the recorded series (metrics.hpp):
-  double settling_time = 0;         // last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
-  double overshoot = 0;             // max excursion beyond the reference, relative to the initial tip error
-  double final_error = 0;           // ||q - q^r|| at t_end
+  double settling_time = 0;  // last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
+  double overshoot = 0;      // max excursion beyond the reference, relative to the initial tip error
+  double final_error = 0;    // ||q - q^r|| at t_end
   // Integrated over every step (trapezoid in time):
-  double ise = 0;                   // int ||q - q^r||^2 dt
-  double effort = 0;                // int tau^2 dt
-  double observer_ise = 0;          // int ||q~||^2 dt
+  double ise = 0;           // int ||q - q^r||^2 dt
+  double effort = 0;        // int tau^2 dt
+  double observer_ise = 0;  // int ||q~||^2 dt
   double max_abs_tau = 0;
   double observer_decay_rate = 0;   // -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
   double predicted_decay_rate = 0;  // of the observer target

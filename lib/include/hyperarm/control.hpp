@@ -64,15 +64,15 @@ struct StateLayout {
 
 // What a law is given to build its feedback.
 struct LawContext {
-  const PlantCoefficients& model;     // the plant the design uses
+  const PlantCoefficients& model;  // the plant the design uses
   const ControllerSpec& controller;
   const ObserverDesign& observer;
-  const TriangleKernel& kappa;        // solved when the law's uses_kernel, else empty
-  const std::vector<double>& s;       // nodes s_j = j l / N
-  const std::vector<double>& w;       // trapezoid weights on them
-  const Eigen::VectorXd& reference;   // q^r at the nodes (0 when regulating)
-  double reference_torque;            // the steady torque tau_r holding q^r
-  bool tracking;                      // a reference was asked for
+  const TriangleKernel& kappa;       // solved when the law's uses_kernel, else empty
+  const std::vector<double>& s;      // nodes s_j = j l / N
+  const std::vector<double>& w;      // trapezoid weights on them
+  const Eigen::VectorXd& reference;  // q^r at the nodes (0 when regulating)
+  double reference_torque;           // the steady torque tau_r holding q^r
+  bool tracking;                     // a reference was asked for
   StateLayout layout;
 };
 
@@ -85,10 +85,10 @@ struct Feedback {
 
 struct ControlLaw {
   ControllerType type;
-  const char* label;                // for reports: what the law is
-  bool uses_kernel;                 // needs the controller kernel kappa (and controller.cbar < 0)
-  bool uses_observer_state;         // feeds back q^ (its spectrum is then the union of both targets)
-  ObserverVariant compared_with;    // the observer it is shown with when laws are compared
+  const char* label;              // for reports: what the law is
+  bool uses_kernel;               // needs the controller kernel kappa (and controller.cbar < 0)
+  bool uses_observer_state;       // feeds back q^ (its spectrum is then the union of both targets)
+  ObserverVariant compared_with;  // the observer it is shown with when laws are compared
   Feedback (*build)(const LawContext&);
 };
 

@@ -16,10 +16,10 @@ namespace hyperarm {
 class ConvergenceStudy {
  public:
   struct Row {
-    double h = 0.0;        // mesh width (or 1/n for spectral studies)
-    long long size = 0;    // grid parameter N (or polynomial degree n)
-    double error = 0.0;    // error norm at this level
-    double order = 0.0;    // log(e_{i-1}/e_i)/log(h_{i-1}/h_i); NaN on the first row
+    double h = 0.0;      // mesh width (or 1/n for spectral studies)
+    long long size = 0;  // grid parameter N (or polynomial degree n)
+    double error = 0.0;  // error norm at this level
+    double order = 0.0;  // log(e_{i-1}/e_i)/log(h_{i-1}/h_i); NaN on the first row
   };
 
   explicit ConvergenceStudy(std::string name = {}) : name_(std::move(name)) {}

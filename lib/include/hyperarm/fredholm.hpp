@@ -123,7 +123,8 @@ class FredholmOperator {
   std::vector<double> matrix_;
   std::shared_ptr<const Factor> factor_;
   [[nodiscard]] std::vector<double> solve_raw(const std::vector<double>& f) const;
-  [[nodiscard]] FredholmSolution make_solution(std::vector<double> values, const std::vector<double>& f) const;
+  [[nodiscard]] FredholmSolution make_solution(std::vector<double> values,
+                                               const std::vector<double>& f) const;
 };
 
 }  // namespace hyperarm

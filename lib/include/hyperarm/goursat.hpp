@@ -92,12 +92,12 @@ inline GoursatMethod parse_goursat_method(const std::string& name) {
 }
 
 struct GoursatProblem {
-  double L = 1.0;                            // side of the triangle, > 0
+  double L = 1.0;  // side of the triangle, > 0
   EdgeCondition edge = EdgeCondition::neumann;
-  Field2 lambda;                             // reaction coefficient lambda(x, y)
-  Field2 f;                                  // forcing f(x, y)
-  Field1 h;                                  // diagonal data K(x, x)
-  Field1 g;                                  // edge data: K_y(x, 0) or K(x, 0)
+  Field2 lambda;  // reaction coefficient lambda(x, y)
+  Field2 f;       // forcing f(x, y)
+  Field1 h;       // diagonal data K(x, x)
+  Field1 g;       // edge data: K_y(x, 0) or K(x, 0)
 
   // Throws std::invalid_argument: L must be > 0 and finite; constants finite; for the
   // Dirichlet edge, h(0) = g(0) (corner compatibility).
@@ -133,15 +133,15 @@ using GoursatStatus = Status;
 
 struct GoursatSummary {
   GoursatStatus status = GoursatStatus::not_computed;
-  std::string message;                  // human-readable reason when status != success
+  std::string message;  // human-readable reason when status != success
   GoursatMethod method = GoursatMethod::high_order;
-  int grid = 0;                         // M (lattice methods) or n (high_order)
-  long long nodes = 0;                  // number of grid values computed
-  double error_estimate = -1.0;         // max-norm estimate of |K - K_exact|; < 0 = not computed
-  double residual = -1.0;               // sparse: ||A u - b|| / ||b||; < 0 = not computed
-  int iterations = 0;                   // high_order: Picard iterations (0 = dense LU used)
-  double wall_time_s = 0.0;             // total wall time of the solve, setup included
-  double setup_time_s = 0.0;            // high_order: building (first use) or fetching the cached plan
+  int grid = 0;                  // M (lattice methods) or n (high_order)
+  long long nodes = 0;           // number of grid values computed
+  double error_estimate = -1.0;  // max-norm estimate of |K - K_exact|; < 0 = not computed
+  double residual = -1.0;        // sparse: ||A u - b|| / ||b||; < 0 = not computed
+  int iterations = 0;            // high_order: Picard iterations (0 = dense LU used)
+  double wall_time_s = 0.0;      // total wall time of the solve, setup included
+  double setup_time_s = 0.0;     // high_order: building (first use) or fetching the cached plan
 };
 
 struct KernelValue {
@@ -206,8 +206,8 @@ struct KernelConditions {
   Field1 h_derivative;            // d/dx h, used when !diagonal_values
 };
 struct LeastSquaresReport {
-  int grid = 0;                   // M
-  long long rows = 0, cols = 0;   // size of the assembled system
+  int grid = 0;                  // M
+  long long rows = 0, cols = 0;  // size of the assembled system
   // Discrete L2 residual of the equations, each scaled to approximate its continuous norm
   // (PDE over T, boundary conditions over their edges): -> 0 under refinement iff consistent.
   double residual = 0.0;

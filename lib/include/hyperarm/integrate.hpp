@@ -37,7 +37,9 @@ struct EnumNames<TimeScheme> {
       std::pair{TimeScheme::crank_nicolson, "crank_nicolson"}, std::pair{TimeScheme::rk4, "rk4"},
       std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
 };
-inline TimeScheme parse_time_scheme(const std::string& s) { return parse_enum<TimeScheme>(s, "simulation.scheme"); }
+inline TimeScheme parse_time_scheme(const std::string& s) {
+  return parse_enum<TimeScheme>(s, "simulation.scheme");
+}
 
 // The forcing f(t) of x' = M x + f(t). The reference it returns is read before the next call.
 using Forcing = std::function<const Eigen::VectorXd&(double t)>;

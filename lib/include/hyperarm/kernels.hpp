@@ -25,11 +25,12 @@ namespace hyperarm {
 
 // Free parameters of the observer target w_tt = a w_ss + b w_t + cbar w (MATH.md §3-4).
 struct ObserverTarget {
-  double cbar = -2.0;   // target reaction (< 0 for decay of the constant mode)
-  double theta = 0.5;   // split of the diagonal jump, in [0, 1]
-  double C0 = 0.0;      // k0(l, l)
-  double C1 = 0.0;      // k1(0, 0)
-  static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1), C_rule = Range::finite();
+  double cbar = -2.0;  // target reaction (< 0 for decay of the constant mode)
+  double theta = 0.5;  // split of the diagonal jump, in [0, 1]
+  double C0 = 0.0;     // k0(l, l)
+  double C1 = 0.0;     // k1(0, 0)
+  static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
+                         C_rule = Range::finite();
   void validate(const std::string& prefix = "observer") const;
 };
 
@@ -97,7 +98,8 @@ TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cb
 // target cbar: PDE, d/ds k1(s,s) = theta mu / 2 (the paper: theta = 1/2, cbar = 0), and BOTH
 // k1(0,z) = 0 and k1_s(0,z) = 0. Over-determined; solved in least squares by SPQR. The
 // residual tends to zero under refinement only when c = cbar (erratum E2).
-LeastSquaresReport paper_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& target, int grid);
+LeastSquaresReport paper_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& target,
+                                            int grid);
 // The corrected system ((4.20) only, k1(0,0) = C1) through the same least-squares path.
 LeastSquaresReport corrected_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& target,
                                                 int grid);

@@ -16,8 +16,8 @@
 namespace hyperarm {
 
 struct ManufacturedGoursat {
-  GoursatProblem problem;                           // lambda, f, h, g set from the exact solution
-  std::function<KernelValue(double, double)> exact; // K, K_x, K_y
+  GoursatProblem problem;                            // lambda, f, h, g set from the exact solution
+  std::function<KernelValue(double, double)> exact;  // K, K_x, K_y
 };
 
 // K*(x,y) = exp(0.3x - 0.2y) cos(0.7x + 0.4y + 0.3) + 0.5 x y^2,
@@ -26,8 +26,8 @@ ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, dou
 
 // Max |K - K*| (and of the first derivatives, when derivative_error != nullptr) over a
 // (n + 1)(n + 2)/2-point lattice of T.
-double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact, double L,
-                 int n = 40, double* derivative_error = nullptr);
+double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact,
+                 double L, int n = 40, double* derivative_error = nullptr);
 
 // Manufactured Fredholm problem with a jump across the diagonal, in closed form:
 // K = 0.6 e^{-0.4 (s - z)} below (z < s), 0.35 e^{0.5 (s + z)} above, on [0, 1.3];

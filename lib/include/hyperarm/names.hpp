@@ -25,7 +25,9 @@ template <class E>
 struct EnumNames;  // specialised per enum: static constexpr std::array<std::pair<E, const char*>, N> table
 
 template <class E>
-concept NamedEnum = requires { EnumNames<E>::table; };
+concept NamedEnum = requires {
+  EnumNames<E>::table;
+};
 
 // The name of a value ("unknown" for a value outside the table).
 template <NamedEnum E>

@@ -55,13 +55,13 @@ struct ObserverDesign {
   ObserverVariant variant = ObserverVariant::corrected;
   PlantCoefficients plant;
   ObserverTarget target;
-  ReactionProfile reaction;            // c(s) when the design used a profile; empty = plant.c
+  ReactionProfile reaction;  // c(s) when the design used a profile; empty = plant.c
   ObserverKernels kernels;
   double k00 = 0.0, k01 = 0.0;
-  FredholmSolution k10, k11;           // callable gains with their nodes and values
-  double condition_number = -1.0;      // of I - K (1-norm estimate)
-  double residual = -1.0;              // max relative residual of the two gain solves
-  double predicted_decay_rate = 0.0;   // min over target modes of -Re lambda_n (<= |b|/2)
+  FredholmSolution k10, k11;          // callable gains with their nodes and values
+  double condition_number = -1.0;     // of I - K (1-norm estimate)
+  double residual = -1.0;             // max relative residual of the two gain solves
+  double predicted_decay_rate = 0.0;  // min over target modes of -Re lambda_n (<= |b|/2)
   double kernel_time_s = 0.0, gains_time_s = 0.0, wall_time_s = 0.0;
   std::shared_ptr<const FredholmOperator> transform;  // I - K, factored (inverse transform, resolvent)
   [[nodiscard]] bool ok() const { return status == DesignStatus::success; }

@@ -78,8 +78,8 @@ class BarycentricInterpolant {
 
 // Lagrange basis values l_j(x) for given nodes and barycentric weights (free function form,
 // used where the interpolant's values change but its nodes do not).
-void barycentric_basis(const std::vector<double>& nodes, const std::vector<double>& weights,
-                       double x, double* l, double* dl = nullptr);
+void barycentric_basis(const std::vector<double>& nodes, const std::vector<double>& weights, double x,
+                       double* l, double* dl = nullptr);
 
 // Differentiation matrix D (row-major, n x n) with (D f)_i = p'(x_i) for the interpolant p.
 std::vector<double> differentiation_matrix(const std::vector<double>& nodes,

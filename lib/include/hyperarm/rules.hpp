@@ -5,8 +5,8 @@
 // key registry prints and checks the same constant, so a range lives in one place.
 //
 //   constexpr hyperarm::Range r = hyperarm::Range::closed(2, 2000);
-//   r.check("gains.nodes", 16);   // throws std::invalid_argument("gains.nodes must be in [2, 2000], got 1") for 1
-//   r.describe();                 // "in [2, 2000]"
+//   r.check("gains.nodes", 16);   // throws std::invalid_argument("gains.nodes must be in [2, 2000], got 1")
+//   for 1 r.describe();                 // "in [2, 2000]"
 #pragma once
 
 #include <limits>
@@ -25,7 +25,9 @@ struct Range {
   static constexpr Range negative() { return {-std::numeric_limits<double>::infinity(), 0.0, false, true}; }
   static constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity()}; }
   static constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
-  static constexpr Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
+  static constexpr Range above(double lo) {
+    return {lo, std::numeric_limits<double>::infinity(), true, false};
+  }
   static constexpr Range closed(double lo, double hi) { return {lo, hi}; }
   // Whole numbers in [lo, hi].
   static constexpr Range count(double lo, double hi) { return {lo, hi, false, false, true}; }

@@ -8,9 +8,10 @@
 // The design is proven when the slowest lambdas equal the target spectrum (observer.hpp).
 //
 //   auto design = hyperarm::design_observer(plant, target);
-//   auto spec = hyperarm::error_system_spectrum(design, {.discretisation = hyperarm::Discretisation::collocation, .N = 32});
-//   double abscissa = spec.spectral_abscissa;                          // b/2 for a decaying target
-//   double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design, 5), 5);
+//   auto spec = hyperarm::error_system_spectrum(design, {.discretisation =
+//   hyperarm::Discretisation::collocation, .N = 32}); double abscissa = spec.spectral_abscissa; // b/2 for a
+//   decaying target double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design,
+//   5), 5);
 #pragma once
 
 #include <complex>
@@ -53,7 +54,7 @@ struct SpectrumResult {
   int N = 0;
   std::vector<std::complex<double>> spatial;      // eigenvalues mu of A, largest real part first
   std::vector<std::complex<double>> eigenvalues;  // lambda pairs, slowest first (see slowest_modes)
-  double spectral_abscissa = 0.0;                  // max Re lambda
+  double spectral_abscissa = 0.0;                 // max Re lambda
   double wall_time_s = 0.0;
 };
 

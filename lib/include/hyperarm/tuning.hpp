@@ -34,7 +34,7 @@ struct Evaluation {
   double objective = 0.0;           // NaN when the design was refused
   std::vector<double> constraints;  // g_i(x) <= 0
   bool feasible = false;
-  std::string reason;               // why infeasible (refused design, violated constraint)
+  std::string reason;                                 // why infeasible (refused design, violated constraint)
   std::vector<std::pair<std::string, double>> terms;  // objective components, for the record
   double time_s = 0.0;
 };
@@ -59,8 +59,17 @@ bool supports_constraints(const std::string& algorithm);
 
 // How an optimisation ended (NLopt's return codes, mapped in one place in tuning.cpp).
 enum class OptimizerStatus {
-  success, stopval_reached, ftol_reached, xtol_reached, maxeval_reached, maxtime_reached,  // NLopt successes
-  failure, invalid_args, out_of_memory, roundoff_limited, forced_stop,                     // NLopt failures
+  success,
+  stopval_reached,
+  ftol_reached,
+  xtol_reached,
+  maxeval_reached,
+  maxtime_reached,  // NLopt successes
+  failure,
+  invalid_args,
+  out_of_memory,
+  roundoff_limited,
+  forced_stop,        // NLopt failures
   no_feasible_point,  // NLopt stopped but no evaluation was feasible
 };
 template <>
@@ -96,15 +105,16 @@ using Progress = std::function<void(int, double, double)>;
 
 // Minimises objective over the free parameters. Throws std::invalid_argument on bad parameters or
 // options (empty or inconsistent bounds, unknown algorithm); NLopt outcomes are a status.
-OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective, int n_constraints,
-                            const OptimizerOptions& options, const Progress& progress = {});
+OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective,
+                            int n_constraints, const OptimizerOptions& options,
+                            const Progress& progress = {});
 
 // ---- the closed-loop tuning problem ----
 struct TuningWeights {
-  double tracking = 1.0;   // int ||q - q^r||^2 dt
-  double effort = 0.01;    // r int tau^2 dt
-  double observer = 0.1;   // int ||q~||^2 dt
-  double noise = 0.0;      // ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
+  double tracking = 1.0;  // int ||q - q^r||^2 dt
+  double effort = 0.01;   // r int tau^2 dt
+  double observer = 0.1;  // int ||q~||^2 dt
+  double noise = 0.0;     // ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
   static constexpr Range rule = Range::nonnegative();  // every weight
 };
 struct TuningConstraints {
@@ -117,15 +127,21 @@ struct TuningConstraints {
 enum class RobustMode { nominal, mean, worst };
 template <>
 struct EnumNames<RobustMode> {
-  static constexpr std::array table{std::pair{RobustMode::nominal, "nominal"}, std::pair{RobustMode::mean, "mean"},
+  static constexpr std::array table{std::pair{RobustMode::nominal, "nominal"},
+                                    std::pair{RobustMode::mean, "mean"},
                                     std::pair{RobustMode::worst, "worst"}};
 };
-inline RobustMode parse_robust_mode(const std::string& s) { return parse_enum<RobustMode>(s, "tuning.robust"); }
+inline RobustMode parse_robust_mode(const std::string& s) {
+  return parse_enum<RobustMode>(s, "tuning.robust");
+}
 
 struct TuningSpec {
-  SegmentSpec base;                 // start design; the parameters below override it
-  SimulationOptions simulation{
-      .t_end = 10.0, .dt = 0.02, .scheme = TimeScheme::crank_nicolson, .output_interval = 0.05, .shape_times = {}};
+  SegmentSpec base;  // start design; the parameters below override it
+  SimulationOptions simulation{.t_end = 10.0,
+                               .dt = 0.02,
+                               .scheme = TimeScheme::crank_nicolson,
+                               .output_interval = 0.05,
+                               .shape_times = {}};
   std::vector<Parameter> parameters;
   TuningWeights weights;
   TuningConstraints constraints;
@@ -148,13 +164,14 @@ const std::vector<TunableParameter>& tunable_parameter_table();
 std::vector<std::string> tunable_parameters();
 // The value of a tunable parameter in a segment; throws std::invalid_argument for an unknown name.
 double parameter_value(const SegmentSpec& spec, const std::string& name);
-SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params, const std::vector<double>& x);
+SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params,
+                             const std::vector<double>& x);
 // The objective + 3 constraints (tau, condition number, abscissa) of a TuningSpec.
 Objective tuning_objective(const TuningSpec& spec);
 
 struct TuningResult {
   OptimizationResult optimization;
-  Evaluation start, best;           // re-simulated at the start point and at the best point
+  Evaluation start, best;  // re-simulated at the start point and at the best point
   SegmentSpec best_spec;
   std::vector<double> best_x;
 };

@@ -16,12 +16,12 @@
 namespace hyperarm {
 
 struct VerificationStudy {
-  std::string id;            // file-friendly name, e.g. "marching_manufactured_neumann"
-  ConvergenceStudy study;    // rows: grid (or degree), h, error, observed order
-  double expected_order = 0; // > 0: algebraic order expected
-  double threshold = 0;      // > 0: spectral, the finest error must be <= threshold
+  std::string id;             // file-friendly name, e.g. "marching_manufactured_neumann"
+  ConvergenceStudy study;     // rows: grid (or degree), h, error, observed order
+  double expected_order = 0;  // > 0: algebraic order expected
+  double threshold = 0;       // > 0: spectral, the finest error must be <= threshold
   bool pass = false;
-  std::string criterion;     // what was checked, in words
+  std::string criterion;  // what was checked, in words
 };
 
 // quick: fewer and coarser levels (the CI subset); otherwise the full sweeps.

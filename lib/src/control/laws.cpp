@@ -11,8 +11,8 @@ const std::vector<ControlLaw>& control_laws() {
        ObserverVariant::corrected, build_output_feedback},
       {ControllerType::state_feedback, "backstepping state feedback (ideal, full state)", true, false,
        ObserverVariant::corrected, build_state_feedback},
-      {ControllerType::paper, "paper: static law (4.14) + printed observer", false, false, ObserverVariant::paper,
-       build_paper_law},
+      {ControllerType::paper, "paper: static law (4.14) + printed observer", false, false,
+       ObserverVariant::paper, build_paper_law},
       {ControllerType::none, "no control", false, false, ObserverVariant::corrected, build_no_control},
   };
   return laws;
