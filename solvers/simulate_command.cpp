@@ -12,11 +12,7 @@
 namespace hyperarm::cli {
 
 namespace {
-std::string fmt(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+std::string fmt(double v) { return fmt_g(v, 10); }
 
 }  // namespace
 

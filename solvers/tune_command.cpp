@@ -12,11 +12,7 @@
 namespace hyperarm::cli {
 
 namespace {
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.12g", v);
-  return b;
-}
+std::string num(double v) { return fmt_g(v, 12); }
 nlohmann::json params_json(const std::vector<Parameter>& ps, const std::vector<double>& x) {
   nlohmann::json j = nlohmann::json::object();
   for (std::size_t i = 0; i < ps.size(); ++i) j[ps[i].name] = x[i];
