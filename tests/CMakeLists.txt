@@ -26,6 +26,21 @@ if(HYPERARM_BUILD_SOLVERS)
   gtest_discover_tests(hyperarm_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 endif()
 
+# The opening examples of the public headers, mirrored in examples/headers/ (checked to be the
+# same by test_header_examples.cpp), compiled and run with checks of what they claim.
+add_executable(hyperarm_header_examples_test test_header_examples.cpp)
+target_link_libraries(hyperarm_header_examples_test PRIVATE GTest::gtest_main)
+target_compile_definitions(hyperarm_header_examples_test PRIVATE HYPERARM_SOURCE="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hyperarm_header_examples_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+file(GLOB header_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/headers/*.cpp)
+foreach(example ${header_examples})
+  get_filename_component(name ${example} NAME_WE)
+  add_executable(hyperarm_example_${name} ${example})
+  target_link_libraries(hyperarm_example_${name} PRIVATE hyperarm::hyperarm)
+  add_test(NAME header_example_${name} COMMAND hyperarm_example_${name})
+  set_tests_properties(header_example_${name} PROPERTIES LABELS unit TIMEOUT 300)
+endforeach()
+
 # README quick start, compiled from examples/ in the build tree.
 add_executable(hyperarm_quickstart ${PROJECT_SOURCE_DIR}/examples/quickstart.cpp)
 target_link_libraries(hyperarm_quickstart PRIVATE hyperarm::hyperarm)

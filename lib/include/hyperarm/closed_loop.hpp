@@ -16,12 +16,14 @@
 // With a sampling period or saturation the inputs are held over each step (zero-order hold) and
 // only plant + observer are implicit.
 //
-//   hyperarm::SegmentSpec spec;                     // plant, observer target, controller, reference, ...
-//   spec.true_plant = spec.plant;                   // the plant simulated (here: the model itself)
-//   hyperarm::ClosedLoop loop(spec);                // designs, the law's feedback, the operator
-//   if (!loop.ok()) { /* loop.message() says why */ }
+// Example (examples/headers/closed_loop.cpp, compiled and run by the tests):
+//   hyperarm::SegmentSpec spec;       // plant, observer target, controller, reference, ...
+//   spec.true_plant = spec.plant;     // the plant simulated (here: the model itself)
+//   spec.N = 48;                      // grid intervals
+//   hyperarm::ClosedLoop loop(spec);  // designs, the law's feedback, the operator
+//   if (!loop.ok()) throw std::runtime_error(loop.message());
 //   auto sim = hyperarm::simulate(loop, {.t_end = 10.0, .dt = 0.01});
-//   auto eig = hyperarm::closed_loop_spectrum(loop);   // eig.spectral_abscissa = b/2 = -0.25
+//   auto eig = hyperarm::closed_loop_spectrum(loop);  // eig.spectral_abscissa = b/2 = -0.25
 #pragma once
 
 #include <Eigen/Dense>

@@ -10,9 +10,10 @@
 // below, a file lib/src/control/<law>.cpp with its build function, and its row in
 // lib/src/control/laws.cpp.
 //
+// Example (examples/headers/control.cpp, compiled and run by the tests):
 //   const hyperarm::ControlLaw& law = hyperarm::control_law(hyperarm::ControllerType::output_feedback);
-//   law.uses_kernel;   // true: the closed loop solves kappa for it
-//   law.label;         // "backstepping output feedback (corrected observer)"
+//   bool solves_kappa = law.uses_kernel;  // true: the closed loop solves kappa for it
+//   std::string label = law.label;        // "backstepping output feedback (corrected observer)"
 #pragma once
 
 #include <Eigen/Dense>

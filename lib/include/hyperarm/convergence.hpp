@@ -1,8 +1,9 @@
 // hyperarm/convergence.hpp — observed orders of accuracy from (h, error) pairs.
 //
+// Example (examples/headers/convergence.cpp, compiled and run by the tests):
 //   hyperarm::ConvergenceStudy study("marching, manufactured Neumann");
 //   for (int N : {16, 32, 64}) study.add(1.0 / N, N, max_error(N));
-//   double p = study.observed_orders().back();   // -> 2 for a second-order scheme
+//   double p = study.observed_orders().back();  // -> 2 for a second-order scheme
 //
 // The study only stores and computes; printing a table is the caller's business
 // (solvers/ and verification/ format the rows()).

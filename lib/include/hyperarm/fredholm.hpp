@@ -6,6 +6,10 @@
 // the pieces' points. The operator I - K is assembled and factored once, then reused for any
 // number of right-hand sides, the inverse transform and the resolvent kernel.
 //
+// Example (examples/headers/fredholm.cpp, compiled and run by the tests):
+//   auto k0 = [](double s, double z) { return 0.5 * s * z; };    // K(s, z) below the diagonal (z < s)
+//   auto k1 = [](double s, double z) { return 0.2 * (s - z); };  // above it (z > s)
+//   double l = 1.0;
 //   hyperarm::FredholmOperator op(k0, k1, l, {.rule = hyperarm::FredholmRule::gauss_legendre, .nodes = 24});
 //   if (!op.ok()) throw std::runtime_error(op.summary().message);
 //   hyperarm::FredholmSolution g = op.solve([](double s) { return std::exp(s); });

@@ -13,12 +13,13 @@
 //               values from the characteristic integral equation (Picard, or dense LU)
 //   sparse      the marching discretisation assembled as one sparse system, UMFPACK
 //
+// Example (examples/headers/goursat.cpp, compiled and run by the tests):
 //   hyperarm::GoursatProblem p;
 //   p.L = 1.0;
 //   p.lambda = hyperarm::Field2::constant(-5.0);
-//   p.h = hyperarm::Field1::affine(0.0, 2.5);                 // h(x) = -lambda x / 2
+//   p.h = hyperarm::Field1::affine(0.0, 2.5);  // h(x) = -lambda x / 2
 //   auto sol = hyperarm::solve_goursat(p, {.method = hyperarm::GoursatMethod::high_order});
-//   hyperarm::KernelValue v = sol.evaluate(0.7, 0.2);         // K, K_x, K_y
+//   hyperarm::KernelValue v = sol.evaluate(0.7, 0.2);  // K, K_x, K_y
 //
 // Characteristic coordinates used throughout: xi = x + y, eta = x - y, so that
 // K_xx - K_yy = 4 K_{xi eta}; T becomes {0 <= eta <= xi, xi + eta <= 2L}.

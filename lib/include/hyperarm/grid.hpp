@@ -1,9 +1,10 @@
 // hyperarm/grid.hpp — the uniform grid on [0, l] and its second-difference operator, shared by
 // the closed loop, the plant simulator and the spectral proof (one discretisation, written once).
 //
-//   const hyperarm::UniformGrid g = hyperarm::uniform_grid(1.0, 64);     // s_j = j h, trapezoid w_j
+// Example (examples/headers/grid.cpp, compiled and run by the tests):
+//   const hyperarm::UniformGrid g = hyperarm::uniform_grid(1.0, 64);  // s_j = j h, trapezoid w_j
 //   std::vector<Eigen::Triplet<double>> t;
-//   hyperarm::add_neumann_laplacian(t, g, /*scale*/ 2.0);                // 2 L_h at rows/cols 0..N
+//   hyperarm::add_neumann_laplacian(t, g, /*scale*/ 2.0);  // 2 L_h at rows/cols 0..N
 #pragma once
 
 #include <Eigen/Sparse>

@@ -2,11 +2,16 @@
 // the operators that define M and f (closed_loop.hpp) so that they are interchangeable: every
 // stepper has the same step(), and callers never branch on the scheme.
 //
-//   hyperarm::SparseMatrix M = ...;                                 // the operator
-//   Eigen::VectorXd x = ..., f = Eigen::VectorXd::Zero(M.rows());
+// Example (examples/headers/integrate.cpp, compiled and run by the tests):
+//   hyperarm::SparseMatrix M(2, 2);  // the operator: x' = M x + f, here an oscillator with x1' = x2 - 1
+//   M.insert(0, 1) = 1.0;
+//   M.insert(1, 0) = -1.0;
+//   Eigen::VectorXd x = Eigen::VectorXd::Zero(2), f = Eigen::VectorXd::Zero(2);
+//   f(0) = -1.0;
 //   auto stepper = hyperarm::make_stepper(hyperarm::TimeScheme::crank_nicolson, M, 0.01);
-//   if (!stepper->ok()) { /* stepper->message() says why */ }
-//   stepper->step(0.0, x, [&](double) -> const Eigen::VectorXd& { return f; });   // x <- x(0.01)
+//   if (!stepper->ok()) throw std::runtime_error(stepper->message());
+//   for (int k = 0; k < 100; ++k)
+//     stepper->step(0.01 * k, x, [&](double) -> const Eigen::VectorXd& { return f; });  // x <- x(t + 0.01)
 //
 // Crank–Nicolson factors I - dt/2 M once (SuiteSparse KLU): second order, A-stable, and for
 // undamped conservative systems it conserves the quadratic energy exactly. RK4 is explicit and

@@ -10,10 +10,12 @@
 //   kappa on {0 <= z <= s <= l}: kappa(s,z) = K(x = s, y = z), lambda = lambda_c(y),
 //        h(x) = -(1/2) int_0^x lambda_c,              Neumann g = 0
 //
+// Example (examples/headers/kernels.cpp, compiled and run by the tests):
 //   hyperarm::PlantCoefficients plant{.a = 1, .b = -0.5, .c = 3, .d = 1, .l = 1};
 //   hyperarm::ObserverTarget target{.cbar = -2, .theta = 0.5};
 //   auto ker = hyperarm::solve_observer_kernels(plant, target);
-//   double gain = ker.k01;  KernelDerivatives d = ker.k1.at(0.2, 0.9);
+//   double gain = ker.k01;                                // k1(l, l) - k0(l, l)
+//   hyperarm::KernelDerivatives d = ker.k1.at(0.2, 0.9);  // k1 and its derivatives at (s, z)
 #pragma once
 
 #include <functional>

@@ -3,7 +3,9 @@
 // A smooth, non-symmetric exact kernel with variable lambda and the forcing that makes it a
 // solution; used by the tests, the convergence studies in verification/ and the benchmarks.
 //
+// Example (examples/headers/manufactured.cpp, compiled and run by the tests):
 //   auto m = hyperarm::manufactured_goursat(hyperarm::EdgeCondition::neumann, 1.3);
+//   hyperarm::GoursatOptions opts{.method = hyperarm::GoursatMethod::marching, .grid = 64};
 //   auto sol = hyperarm::solve_goursat(m.problem, opts);
 //   double err = std::abs(sol(0.4, 0.1) - m.exact(0.4, 0.1).K);
 #pragma once

@@ -1,9 +1,15 @@
 // hyperarm/metrics.hpp — figures of merit computed from a recorded time series, apart from the
 // integrator that produced it (simulate() calls these on its own record).
 //
-//   std::vector<double> t = ..., tip_error = ..., observer_error = ...;
-//   double ts = hyperarm::settling_time(t, tip_error);                  // 2 % band
-//   double os = hyperarm::overshoot(tip_error);                         // relative to tip_error[0]
+// Example (examples/headers/metrics.cpp, compiled and run by the tests):
+//   std::vector<double> t, tip_error, observer_error;  // a recorded series
+//   for (int k = 0; k <= 1000; ++k) {
+//     t.push_back(0.01 * k);
+//     tip_error.push_back(std::exp(-t.back()) * std::cos(3 * t.back()));
+//     observer_error.push_back(std::exp(-0.5 * t.back()));
+//   }
+//   double ts = hyperarm::settling_time(t, tip_error);  // 2 % band
+//   double os = hyperarm::overshoot(tip_error);         // relative to tip_error[0]
 //   double rate = hyperarm::decay_rate(t, observer_error, 0.25 * t.back());
 #pragma once
 

@@ -9,6 +9,7 @@
 // solved with one factorisation of I - K (fredholm.hpp). Variant "paper" keeps the printed
 // (4.23)-(4.24), without the k00 and k01 terms (erratum E3).
 //
+// Example (examples/headers/observer.cpp, compiled and run by the tests):
 //   auto design = hyperarm::design_observer(plant, {.cbar = -2, .theta = 0.5});
 //   if (!design.ok()) std::cerr << design.message;
 //   double g = design.k10(0.4);

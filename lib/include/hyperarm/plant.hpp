@@ -3,9 +3,10 @@
 //   I_rho q_tt + b1 q_t - EI q_ss + c1 q = 0,  q_s(t,0) = 0,  EI q_s(t,l) = tau      (MATH.md §1)
 //   q_tt = a q_ss + b q_t + c q,  a = EI/I_rho, b = -b1/I_rho, c = -c1/I_rho, d = 1/EI
 //
-//   auto p = hyperarm::PlantCoefficients::from_physical({.EI = 2.0, .I_rho = 0.5, .b1 = 0.2,
-//                                                        .c1 = -1.0, .l = 1.0});
-//   auto ref = hyperarm::reachable_reference(p, /*tip angle*/ 0.3);   // MATH.md §6
+// Example (examples/headers/plant.cpp, compiled and run by the tests):
+//   auto p =
+//       hyperarm::PlantCoefficients::from_physical({.EI = 2.0, .I_rho = 0.5, .b1 = 0.2, .c1 = -1.0, .l = 1.0});
+//   auto ref = hyperarm::reachable_reference(p, /*tip angle*/ 0.3);  // MATH.md §6
 //
 // Invalid values throw std::invalid_argument naming the field ("plant.a must be > 0, got -1").
 #pragma once

@@ -2,10 +2,13 @@
 //
 // The rules every other module builds on (kernel solvers, Fredholm solver, simulator):
 //
-//   auto gl = hyperarm::gauss_legendre(8, 0.0, 2.0);        // nodes and weights on [0, 2]
-//   double I = gl.integrate([](double x) { return x * x; }); // 8/3 to a few ulps
+// Example (examples/headers/quadrature.cpp, compiled and run by the tests):
+//   auto gl = hyperarm::gauss_legendre(8, 0.0, 2.0);          // nodes and weights on [0, 2]
+//   double I = gl.integrate([](double x) { return x * x; });  // 8/3 to a few ulps
 //
-//   hyperarm::BarycentricInterpolant p(hyperarm::chebyshev_lobatto_nodes(16, 0, 1), values);
+//   std::vector<double> nodes = hyperarm::chebyshev_lobatto_nodes(16, 0, 1), values;
+//   for (double x : nodes) values.push_back(std::sin(x));
+//   hyperarm::BarycentricInterpolant p(nodes, values);
 //   double v = p(0.3), dv = p.derivative(0.3);
 //
 // Nodes are returned in increasing order. Invalid arguments throw std::invalid_argument naming

@@ -7,11 +7,12 @@
 // damping is the scalar b, every eigenvalue mu of A gives the pair lambda = b/2 ± sqrt(b^2/4 + mu).
 // The design is proven when the slowest lambdas equal the target spectrum (observer.hpp).
 //
+// Example (examples/headers/spectrum.cpp, compiled and run by the tests):
 //   auto design = hyperarm::design_observer(plant, target);
-//   auto spec = hyperarm::error_system_spectrum(design, {.discretisation =
-//   hyperarm::Discretisation::collocation, .N = 32}); double abscissa = spec.spectral_abscissa; // b/2 for a
-//   decaying target double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design,
-//   5), 5);
+//   hyperarm::SpectrumOptions options{.discretisation = hyperarm::Discretisation::collocation, .N = 32};
+//   auto spec = hyperarm::error_system_spectrum(design, options);
+//   double abscissa = spec.spectral_abscissa;  // b/2 for a decaying target
+//   double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design, 5), 5);
 #pragma once
 
 #include <complex>

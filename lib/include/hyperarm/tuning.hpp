@@ -5,7 +5,8 @@
 // `tune` builds the closed-loop objective over the design parameters of MATH.md §4 and §6
 // (observer.cbar, observer.theta, observer.C0, observer.C1, controller.cbar, controller.damping).
 //
-//   hyperarm::TuningSpec spec;            // base segment, run, parameters, weights, constraints
+// Example (examples/headers/tuning.cpp, compiled and run by the tests):
+//   hyperarm::TuningSpec spec;  // base segment, run, parameters, weights, constraints
 //   spec.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
 //   auto r = hyperarm::tune(spec, {.algorithm = "LN_COBYLA", .max_evaluations = 20});
 //   bool better = r.best.objective <= r.start.objective;

@@ -5,7 +5,9 @@
 // methods, an error threshold reached at the finest level. `hyperarm verify` and
 // verification/run_verification print and plot them; the unit tests assert a few levels of each.
 //
-//   for (const auto& s : hyperarm::run_verification(/*quick=*/true)) if (!s.pass) ...;
+// Example (examples/headers/verification.cpp, compiled and run by the tests):
+//   for (const auto& s : hyperarm::run_verification(/*quick=*/true))
+//     if (!s.pass) std::cerr << s.id << ": " << s.criterion << '\n', ++failed;
 #pragma once
 
 #include <string>

@@ -1,0 +1,37 @@
+#!/usr/bin/env python3
+"""Copy each example program examples/headers/<name>.cpp into the opening comment of
+lib/include/hyperarm/<name>.hpp (the block after its "// Example (examples/headers/<name>.cpp"
+line). The program is the copy that is compiled and run; tests/test_header_examples.cpp fails
+when the two differ, and this script makes them the same again."""
+import pathlib
+import sys
+
+root = pathlib.Path(__file__).resolve().parent.parent
+
+
+def program_block(path):
+    lines = path.read_text().split("\n")
+    begin = lines.index("  // example begin")
+    end = lines.index("  // example end")
+    return [line[2:] if line.startswith("  ") else line for line in lines[begin + 1:end]]
+
+
+def sync(name):
+    header = root / "lib" / "include" / "hyperarm" / f"{name}.hpp"
+    lines = header.read_text().split("\n")
+    marker = f"// Example (examples/headers/{name}.cpp"
+    start = next((i for i, l in enumerate(lines) if l.startswith(marker)), None)
+    if start is None:
+        sys.exit(f"{header}: no line starting with '{marker}'")
+    end = start + 1
+    while end < len(lines) and (lines[end] == "//" or lines[end].startswith("//   ")):
+        end += 1
+    while end > start + 1 and lines[end - 1] == "//":  # keep the blank comment line that follows
+        end -= 1
+    code = ["//   " + c if c else "//" for c in program_block(root / "examples" / "headers" / f"{name}.cpp")]
+    lines[start + 1:end] = code
+    header.write_text("\n".join(lines))
+
+
+for program in sorted((root / "examples" / "headers").glob("*.cpp")):
+    sync(program.stem)
