@@ -9,10 +9,7 @@
 namespace hyperarm::cli {
 namespace {
 
-const std::string& g_nan() {
-  static const std::string s = "nan";
-  return s;
-}
+const std::string kNaN = "nan";  // a missing value in the CSV files (gnuplot skips it)
 
 std::string timeseries_csv(const ReportInput& in) {
   const LawRun& main = in.laws[0];
@@ -31,8 +28,8 @@ std::string timeseries_csv(const ReportInput& in) {
       }
       const auto& x = L.sim.series[k];
       const bool finite = std::abs(x.ql) < 1e6;
-      ts << ',' << (finite ? fmt_g(x.ql, 8) : g_nan()) << ',' << fmt_g(x.observer_error, 8) << ','
-         << (finite ? fmt_g(x.tau, 8) : g_nan());
+      ts << ',' << (finite ? fmt_g(x.ql, 8) : kNaN) << ',' << fmt_g(x.observer_error, 8) << ','
+         << (finite ? fmt_g(x.tau, 8) : kNaN);
     }
     ts << ',' << fmt_g(qref, 8) << "\n";
   }
@@ -61,8 +58,8 @@ std::string gains_csv(const ReportInput& in) {
   for (int i = 0; i <= 200; ++i) {
     const double s = l * i / 200;
     os << fmt_g(s) << ',' << fmt_g(in.design.k10(s), 10) << ',' << fmt_g(in.design.k11(s), 10) << ','
-       << (paper ? fmt_g(in.paper_design.k10(s), 10) : g_nan()) << ','
-       << (paper ? fmt_g(in.paper_design.k11(s), 10) : g_nan()) << "\n";
+       << (paper ? fmt_g(in.paper_design.k10(s), 10) : kNaN) << ','
+       << (paper ? fmt_g(in.paper_design.k11(s), 10) : kNaN) << "\n";
   }
   return os.str();
 }
@@ -81,14 +78,14 @@ std::string eigenvalues_csv(const ReportInput& in) {
 
 // The arm's backbone (the realistic law, each segment its own run) at the recorded times.
 std::string backbone_dat(const ReportInput& in) {
-  const LawRun& main = in.laws[0];
   std::ostringstream os;
   std::vector<double> lengths;
-  for (const auto& s : in.sc.arm) lengths.push_back(s.plant.l);
-  for (std::size_t m = 0; m < main.sim.shapes.size(); ++m) {
+  for (const auto& s : in.arm) lengths.push_back(s.spec.plant.l);
+  const auto& times = in.arm.front().sim.shapes;
+  for (std::size_t m = 0; m < times.size(); ++m) {
     std::vector<std::vector<double>> prof;
-    for (std::size_t i = 0; i < in.sc.arm.size(); ++i) prof.push_back(main.sim.shapes[m].second);
-    os << "# t = " << fmt_g(main.sim.shapes[m].first) << "\n";
+    for (const auto& s : in.arm) prof.push_back(s.sim.shapes[m].second);
+    os << "# t = " << fmt_g(times[m].first) << "\n";
     for (const auto& [x, y] : backbone(prof, lengths)) os << fmt_g(x, 8) << ' ' << fmt_g(y, 8) << "\n";
     os << "\n\n";
   }
@@ -261,6 +258,25 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
      << "![eigenvalues](eigenvalues.png)\n\n![backbone](backbone.png)\n\n![arm](arm.gif)\n\n";
 }
 
+// One row per segment of the arm (the realistic law), when the arm has more than one.
+void arm_section(std::ostringstream& md, const ReportInput& in) {
+  if (in.arm.size() < 2) return;
+  md << "## The arm, segment by segment\n\n"
+     << "The realistic law (" << in.laws[0].law->label << ") on each segment, from the base; the "
+     << "backbone figure joins them.\n\n"
+     << "| segment | l | a | b | c | observer cbar | controller cbar | final error | max abs tau | "
+        "observer decay (measured / predicted) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < in.arm.size(); ++i) {
+    const SegmentSpec& s = in.arm[i].spec;
+    const SimulationResult& r = in.arm[i].sim;
+    md << "| " << i + 1 << " | " << fmt_g(s.plant.l) << " | " << fmt_g(s.plant.a) << " | " << fmt_g(s.plant.b)
+       << " | " << fmt_g(s.plant.c) << " | " << fmt_g(s.observer.cbar) << " | " << fmt_g(s.controller.cbar)
+       << " | " << fmt_g(r.final_error, 3) << " | " << fmt_g(r.max_abs_tau, 4) << " | "
+       << fmt_g(r.observer_decay_rate, 4) << " / " << fmt_g(r.predicted_decay_rate, 4) << " |\n";
+  }
+  md << "\n";
+}
+
 void verification_section(std::ostringstream& md, const ReportInput& in) {
   const auto& d = in.design;
   const double rate = d.predicted_decay_rate, measured = in.laws[0].sim.observer_decay_rate;
@@ -287,6 +303,7 @@ std::string report_markdown(const ReportInput& in, const std::string& figures_no
   scenario_section(md, in);
   design_section(md, in);
   laws_section(md, in);
+  arm_section(md, in);
   verification_section(md, in);
   if (!figures_note.empty()) md << "\n> " << figures_note << "\n";
   for (const auto& w : in.design.warnings) md << "\n> warning: " << w << "\n";

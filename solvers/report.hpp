@@ -22,6 +22,12 @@ struct LawRun {
   [[nodiscard]] std::string name() const { return to_string(law->type); }
 };
 
+// The realistic law on one segment of the arm (each segment its own run, as `simulate` does).
+struct SegmentRun {
+  SegmentSpec spec;
+  SimulationResult sim;
+};
+
 struct ReportInput {
   const Scenario& sc;
   const ObserverDesign& design;        // corrected
@@ -29,8 +35,9 @@ struct ReportInput {
   const TriangleKernel& kappa;
   const SpectrumResult& proof;  // error system of the corrected design (collocation)
   const SpectrumResult& paper_proof;
-  const std::vector<LawRun>& laws;  // laws[0] is the realistic law (output feedback)
-  double proof_error = 0.0;         // max relative error of the 5 slowest modes
+  const std::vector<LawRun>& laws;     // laws[0] is the realistic law (output feedback)
+  const std::vector<SegmentRun>& arm;  // laws[0] on each segment of the arm, from the base
+  double proof_error = 0.0;            // max relative error of the 5 slowest modes
   bool proof_ok = false, decay_ok = false;
 };
 

@@ -1,6 +1,7 @@
 // `hyperarm run`: the main job. Designs the corrected observer and the output-feedback controller
 // for the scenario, simulates every control law of control_laws() beside it (each with the observer
 // it is compared with), and hands the results to the report module (report.cpp).
+#include <algorithm>
 #include <chrono>
 #include <unistd.h>
 
@@ -11,7 +12,14 @@
 namespace hyperarm::cli {
 namespace {
 
-// One law on the scenario's segment, with the profile at 61 times for the figures.
+// The profile is stored at 61 times for the figures and the animation.
+SimulationOptions with_shape_times(SimulationOptions so) {
+  so.shape_times.clear();
+  for (int k = 0; k <= 60; ++k) so.shape_times.push_back(so.t_end * k / 60.0);
+  return so;
+}
+
+// One law on the scenario's segment.
 LawRun run_law(const Scenario& sc, const ControlLaw& law) {
   LawRun L;
   L.law = &law;
@@ -21,10 +29,7 @@ LawRun run_law(const Scenario& sc, const ControlLaw& law) {
   try {
     const ClosedLoop loop(L.spec);
     if (!loop.ok()) throw std::runtime_error(loop.message());
-    SimulationOptions so = sc.simulation;
-    so.shape_times.clear();
-    for (int k = 0; k <= 60; ++k) so.shape_times.push_back(so.t_end * k / 60.0);
-    L.sim = simulate(loop, so);
+    L.sim = simulate(loop, with_shape_times(sc.simulation));
     SegmentSpec coarse = L.spec;
     coarse.N = std::min(L.spec.N, 64);
     L.spectrum = closed_loop_spectrum(ClosedLoop(coarse));
@@ -35,6 +40,44 @@ LawRun run_law(const Scenario& sc, const ControlLaw& law) {
     L.message = e.what();
   }
   return L;
+}
+
+// The realistic law on every segment of the arm. Identical segments (simulation.segments, no
+// [[segment]] tables) share the run of the top-level segment.
+std::vector<SegmentRun> run_arm(const Scenario& sc, const LawRun& main) {
+  const bool identical = std::none_of(sc.resolved.begin(), sc.resolved.end(),
+                                      [](const auto& kv) { return kv.first.rfind("segment[", 0) == 0; });
+  std::vector<SegmentRun> arm;
+  for (std::size_t i = 0; i < sc.arm.size(); ++i) {
+    SegmentRun r{.spec = sc.arm[i], .sim = {}};
+    r.spec.controller.type = main.spec.controller.type;
+    r.spec.observer_options.variant = main.spec.observer_options.variant;
+    if (identical) {
+      r.sim = main.sim;
+    } else {
+      const ClosedLoop loop(r.spec);
+      if (!loop.ok()) throw std::runtime_error("segment " + std::to_string(i + 1) + ": " + loop.message());
+      r.sim = simulate(loop, with_shape_times(sc.simulation));
+      if (!r.sim.ok()) throw std::runtime_error("segment " + std::to_string(i + 1) + ": " + r.sim.message);
+    }
+    arm.push_back(std::move(r));
+  }
+  return arm;
+}
+
+nlohmann::json per_segment_json(const std::vector<SegmentRun>& arm) {
+  nlohmann::json seg = nlohmann::json::array();
+  for (std::size_t i = 0; i < arm.size(); ++i) {
+    const SimulationResult& s = arm[i].sim;
+    seg.push_back({{"segment", i + 1},
+                   {"l", arm[i].spec.plant.l},
+                   {"final_error", s.final_error},
+                   {"max_abs_tau", s.max_abs_tau},
+                   {"settling_time", s.settling_time},
+                   {"observer_decay_rate", s.observer_decay_rate},
+                   {"predicted_decay_rate", s.predicted_decay_rate}});
+  }
+  return seg;
 }
 
 CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, bool figures, double wall) {
@@ -72,6 +115,7 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   r.json["predicted_decay_rate"] = rate;
   r.json["wall_time_s"] = wall;
   r.json["laws"] = lj;
+  r.json["per_segment"] = per_segment_json(in.arm);
   if (!in.proof_ok) r.exit_code = kExitNumericalFailure;
   return r;
 }
@@ -104,13 +148,16 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
     laws.push_back(run_law(sc, law));
   }
   if (!laws[0].ok) throw std::runtime_error(laws[0].name() + " simulation failed: " + laws[0].message);
+  if (sc.arm.size() > 1) progress_bar(tty, step, steps, "the arm, segment by segment");
+  const std::vector<SegmentRun> arm = run_arm(sc, laws[0]);
   ReportInput in{.sc = sc,
                  .design = design,
                  .paper_design = paper_design,
                  .kappa = kappa,
                  .proof = proof,
                  .paper_proof = paper_proof,
-                 .laws = laws};
+                 .laws = laws,
+                 .arm = arm};
   in.proof_error = max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
   in.proof_ok = in.proof_error <= 1e-8;
   in.decay_ok = std::abs(laws[0].sim.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;

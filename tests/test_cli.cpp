@@ -468,6 +468,53 @@ TEST(Cli, AnArmOfDifferentSegments) {
   CliRun k = run("simulate --out " + dir.string() + " --set segment[1].kernel.grid=8");
   EXPECT_EQ(k.code, 2);
   EXPECT_NE(k.err.find("not set per segment"), std::string::npos) << k.err;
+  // `run` reports the same arm per segment, and its backbone is the arm's (each segment its own
+  // run): the polyline through backbone.dat's first block (t = 0) is 1.2 + 1 + 0.8 long.
+  const auto rdir = dir / "report";
+  CliRun rr = run("run --json " + cfg + " --out " + rdir.string());
+  ASSERT_EQ(rr.code, 0) << rr.err;
+  auto rj = nlohmann::json::parse(rr.out);
+  ASSERT_EQ(rj["per_segment"].size(), 3u);
+  EXPECT_EQ(rj["per_segment"][2]["l"], 0.8);
+  // The same runs as `simulate` (same grid, law and times).
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(rj["per_segment"][i]["final_error"].get<double>(), j["per_segment"][i]["final_error"].get<double>(),
+                1e-9 * j["per_segment"][i]["final_error"].get<double>());
+  const std::string md = slurp((rdir / "report.md").string());
+  EXPECT_NE(md.find("## The arm, segment by segment"), std::string::npos);
+  EXPECT_NE(md.find("| 3 | 0.8 |"), std::string::npos);
+  std::istringstream bb(slurp((rdir / "backbone.dat").string()));
+  double length = 0, px = 0, py = 0;
+  int points = 0;
+  for (std::string line; std::getline(bb, line);) {
+    if (line.empty() || line[0] == '#') {
+      if (points > 0 && line.empty()) break;  // end of the first block
+      continue;
+    }
+    double x = 0, y = 0;
+    std::istringstream(line) >> x >> y;
+    if (points++ > 0) length += std::hypot(x - px, y - py);
+    px = x;
+    py = y;
+  }
+  EXPECT_EQ(points, 3 * 48 + 1);
+  EXPECT_NEAR(length, 3.0, 1e-3);  // chords of a gently bent curve: O(h^2) short
+  // The tip at t_end (the last point of the last block) is where `simulate` puts it (the last row
+  // of shapes.csv): each segment's own profile, not the first one's repeated.
+  const std::string bd = slurp((rdir / "backbone.dat").string());
+  const auto tail = bd.find_last_not_of('\n');
+  const auto line_start = bd.rfind('\n', tail) + 1;
+  double bx = 0, by = 0;
+  std::istringstream(bd.substr(line_start, tail - line_start + 1)) >> bx >> by;
+  const auto sh_tail = sh.find_last_not_of('\n');
+  std::string last = sh.substr(sh.rfind('\n', sh_tail) + 1);
+  for (char& c : last)
+    if (c == ',') c = ' ';
+  double st = 0, seg = 0, S = 0, sx = 0, sy = 0;
+  std::istringstream(last) >> st >> seg >> S >> sx >> sy;
+  ASSERT_DOUBLE_EQ(st, 10.0);
+  EXPECT_NEAR(bx, sx, 1e-6);
+  EXPECT_NEAR(by, sy, 1e-6);
   std::filesystem::remove_all(dir);
 }
 
