@@ -25,11 +25,13 @@ GoursatProblem bessel(double lam, EdgeCondition edge, double alpha, double beta)
   return p;
 }
 double exact_error(const GoursatSolution& s, const GoursatProblem& p) {
-  return max_error(s, [&p](double x, double y) { return closed_form(p, x, y); }, p.L);
+  return max_error(
+      s, [&p](double x, double y) { return closed_form(p, x, y); }, p.L);
 }
 // The observer kernel k1 of the default scenario (a = 1, c = 3, cbar = -2, theta = 1/2).
 GoursatProblem observer_k1() {
-  return observer_k1_problem({.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0, .theta = 0.5});
+  return observer_k1_problem({.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0},
+                             {.cbar = -2.0, .theta = 0.5});
 }
 }  // namespace
 
@@ -40,7 +42,8 @@ static void BM_Marching(benchmark::State& state) {
   const GoursatOptions o{.method = GoursatMethod::marching, .grid = M, .estimate_error = false};
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
   const auto s = solve_goursat(p, o);
-  state.counters["nodes_per_s"] = benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["nodes_per_s"] =
+      benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["max_error"] = exact_error(s, p);
 }
 BENCHMARK(BM_Marching)->RangeMultiplier(2)->Range(32, 1024)->Unit(benchmark::kMicrosecond);
@@ -52,7 +55,8 @@ static void BM_MarchingVariable(benchmark::State& state) {
   const GoursatOptions o{.method = GoursatMethod::marching, .grid = M, .estimate_error = false};
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(m.problem, o));
   const auto s = solve_goursat(m.problem, o);
-  state.counters["nodes_per_s"] = benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["nodes_per_s"] =
+      benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["max_error"] = max_error(s, m.exact, m.problem.L);
 }
 BENCHMARK(BM_MarchingVariable)->RangeMultiplier(2)->Range(32, 512)->Unit(benchmark::kMicrosecond);
@@ -106,7 +110,8 @@ static void BM_ExactEvaluate(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(acc);
   }
-  state.counters["points_per_s"] = benchmark::Counter(double(pts.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["points_per_s"] =
+      benchmark::Counter(double(pts.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_ExactEvaluate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
@@ -150,7 +155,8 @@ static void BM_Sparse(benchmark::State& state) {
   const GoursatOptions o{.method = GoursatMethod::sparse, .grid = M, .estimate_error = false};
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
   const auto s = solve_goursat(p, o);
-  state.counters["nodes_per_s"] = benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["nodes_per_s"] =
+      benchmark::Counter(double(s.summary().nodes), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["max_error"] = exact_error(s, p);
 }
 BENCHMARK(BM_Sparse)->RangeMultiplier(2)->Range(32, 256)->Unit(benchmark::kMicrosecond);

@@ -67,16 +67,14 @@ static void BM_FredholmBackend(benchmark::State& state) {
   state.counters["factor_s"] = factor;
   state.SetLabel(backend == LinearBackend::dense_lu ? "dense_lu" : "umfpack");
 }
-BENCHMARK(BM_FredholmBackend)
-    ->ArgsProduct({{16, 64, 256, 1024}, {0, 1}})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FredholmBackend)->ArgsProduct({{16, 64, 256, 1024}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // Spectral proof of the default design.
 static void BM_ErrorSpectrum(benchmark::State& state) {
   const auto d = design_observer(kPlant, kTarget);
-  const SpectrumOptions so{.discretisation = state.range(0) == 0 ? Discretisation::finite_difference
-                                                                 : Discretisation::collocation,
-                           .N = static_cast<int>(state.range(1))};
+  const SpectrumOptions so{
+      .discretisation = state.range(0) == 0 ? Discretisation::finite_difference : Discretisation::collocation,
+      .N = static_cast<int>(state.range(1))};
   for (auto _ : state) benchmark::DoNotOptimize(error_system_spectrum(d, so));
   state.SetLabel(to_string(so.discretisation));
 }

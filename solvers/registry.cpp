@@ -19,96 +19,105 @@ auto field_of(F f) {
   };
 }
 
+// The description of a key, before its getter and setter.
+Key head(std::string key, Kind kind, Scope scope, std::string help, Range rule,
+         std::vector<std::string> choices = {}) {
+  Key k;
+  k.key = std::move(key);
+  k.kind = kind;
+  k.scope = scope;
+  k.help = std::move(help);
+  k.rule = rule;
+  k.choices = std::move(choices);
+  return k;
+}
+
 template <class F>
 Key number(std::string key, Scope scope, std::string help, Range rule, F f, Kind kind = Kind::number) {
   auto read = field_of(f);
-  return {std::move(key),
-          kind,
-          scope,
-          std::move(help),
-          rule,
-          {},
-          [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
-            return static_cast<double>(read(s, g));
-          },
-          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
-            using T = std::remove_reference_t<decltype(f(s, g))>;
-            f(s, g) = static_cast<T>(std::get<double>(v));
-          }};
+  Key k = head(std::move(key), kind, scope, std::move(help), rule);
+  k.get = [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
+    return static_cast<double>(read(s, g));
+  };
+  k.set = [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
+    using T = std::remove_reference_t<decltype(f(s, g))>;
+    f(s, g) = static_cast<T>(std::get<double>(v));
+  };
+  return k;
 }
 template <class F>
 Key integer(std::string key, Scope scope, std::string help, Range rule, F f) {
   return number(std::move(key), scope, std::move(help), rule, f, Kind::integer);
 }
-// An optional number: absent unless given (or set by the library to a finite value).
+// An optional number: a std::optional field (absent = empty), or a limit held as a double whose
+// +infinity means "none" (SegmentSpec::tau_max, TuningConstraints::tau_max).
 template <class F>
-Key optional_number(std::string key, Scope scope, std::string help, Range rule, F f) {
+Key optional_number(std::string key, Scope scope, std::string help, Range rule, F f,
+                    Kind kind = Kind::number) {
   auto read = field_of(f);
-  return {std::move(key),
-          Kind::number,
-          scope,
-          std::move(help),
-          rule,
-          {},
-          [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
-            const std::optional<double> v = read(s, g);
-            if (!v) return std::nullopt;
-            return *v;
-          },
-          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<double>(v); }};
+  Key k = head(std::move(key), kind, scope, std::move(help), rule);
+  k.get = [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
+    const auto& v = read(s, g);
+    if constexpr (requires { v.has_value(); }) {
+      if (!v) return std::nullopt;
+      return static_cast<double>(*v);
+    } else {
+      if (std::isinf(v) && v > 0) return std::nullopt;
+      return static_cast<double>(v);
+    }
+  };
+  k.set = [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
+    auto& field = f(s, g);
+    using T = std::remove_reference_t<decltype(field)>;
+    if constexpr (requires { field.has_value(); })
+      field = static_cast<typename T::value_type>(std::get<double>(v));
+    else
+      field = std::get<double>(v);
+  };
+  return k;
 }
 template <class E, class F>
 Key choice(std::string key, Scope scope, std::string help, F f) {
   auto read = field_of(f);
-  return {std::move(key),
-          Kind::text,
-          scope,
-          std::move(help),
-          Range::finite(),
-          enum_names<E>(),
-          [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
-            return to_string(read(s, g));
-          },
-          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
-            f(s, g) = parse_enum<E>(std::get<std::string>(v), "value");
-          }};
+  Key k = head(std::move(key), Kind::text, scope, std::move(help), Range::finite(), enum_names<E>());
+  k.get = [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
+    return to_string(read(s, g));
+  };
+  k.set = [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
+    f(s, g) = parse_enum<E>(std::get<std::string>(v), "value");
+  };
+  return k;
 }
 template <class F>
 Key text(std::string key, std::string help, std::vector<std::string> choices, F f) {
   auto read = field_of(f);
-  return {
-      std::move(key),
-      Kind::text,
-      Scope::scenario,
-      std::move(help),
-      Range::finite(),
-      std::move(choices),
-      [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> { return read(s, g); },
-      [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<std::string>(v); }};
+  Key k =
+      head(std::move(key), Kind::text, Scope::scenario, std::move(help), Range::finite(), std::move(choices));
+  k.get = [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
+    return read(s, g);
+  };
+  k.set = [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<std::string>(v); };
+  return k;
 }
 // A list of numbers; absent when empty (or when the optional is empty).
 template <class F>
 Key list(std::string key, std::string help, F f) {
   auto read = field_of(f);
-  return {std::move(key),
-          Kind::list,
-          Scope::scenario,
-          std::move(help),
-          Range::finite(),
-          {},
-          [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
-            const auto& v = read(s, g);
-            if constexpr (requires { v.has_value(); }) {
-              if (!v) return std::nullopt;
-              return *v;
-            } else {
-              if (v.empty()) return std::nullopt;
-              return v;
-            }
-          },
-          [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
-            f(s, g) = std::get<std::vector<double>>(v);
-          }};
+  Key k = head(std::move(key), Kind::list, Scope::scenario, std::move(help), Range::finite());
+  k.get = [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
+    const auto& v = read(s, g);
+    if constexpr (requires { v.has_value(); }) {
+      if (!v) return std::nullopt;
+      return *v;
+    } else {
+      if (v.empty()) return std::nullopt;
+      return v;
+    }
+  };
+  k.set = [f](Scenario& s, SegmentInput& g, const ConfigValue& v) {
+    f(s, g) = std::get<std::vector<double>>(v);
+  };
+  return k;
 }
 
 #define SEG(expr) \
@@ -118,17 +127,13 @@ Key list(std::string key, std::string help, F f) {
 
 // The physical form sets its parameters and marks the segment as given physically.
 Key physical(std::string key, std::string help, Range rule, double PhysicalParameters::*member) {
-  return {std::move(key),
-          Kind::number,
-          Scope::segment,
-          std::move(help),
-          rule,
-          {},
-          [](const Scenario&, const SegmentInput&) -> std::optional<ConfigValue> { return std::nullopt; },
-          [member](Scenario&, SegmentInput& g, const ConfigValue& v) {
-            g.physical.*member = std::get<double>(v);
-            g.physical_form = true;
-          }};
+  Key k = head(std::move(key), Kind::number, Scope::segment, std::move(help), rule);
+  k.get = [](const Scenario&, const SegmentInput&) -> std::optional<ConfigValue> { return std::nullopt; };
+  k.set = [member](Scenario&, SegmentInput& g, const ConfigValue& v) {
+    g.physical.*member = std::get<double>(v);
+    g.physical_form = true;
+  };
+  return k;
 }
 
 std::vector<Key> build_registry() {
@@ -187,13 +192,8 @@ std::vector<Key> build_registry() {
       number("sensors.sample_period", seg, "sampling period (0 = continuous)", SensorSpec::sample_period_rule,
              SEG(spec.sensors.sample_period)),
       integer("sensors.seed", seg, "noise seed", SensorSpec::seed_rule, SEG(spec.sensors.seed)),
-      optional_number(
-          "actuator.tau_max", seg, "torque limit |tau| <= tau_max (absent = none)", SegmentSpec::tau_max_rule,
-          [](Scenario&, SegmentInput& g) -> std::optional<double>& {
-            static thread_local std::optional<double> v;
-            v = std::isfinite(g.spec.tau_max) ? std::optional<double>(g.spec.tau_max) : std::nullopt;
-            return v;
-          }),
+      optional_number("actuator.tau_max", seg, "torque limit |tau| <= tau_max (absent = none)",
+                      SegmentSpec::tau_max_rule, SEG(spec.tau_max)),
       number("initial.offset", seg, "initial shape q(0,s) = offset + bend (s/l)^2", Range::finite(),
              SEG(initial.offset)),
       number("initial.bend", seg, "initial shape q(0,s) = offset + bend (s/l)^2", Range::finite(),
@@ -253,14 +253,7 @@ std::vector<Key> build_registry() {
       number("tuning.w_noise", scn, "weight of the gain norms", TuningWeights::rule,
              SCN(tuning.weights.noise)),
       optional_number("tuning.tau_max", scn, "constraint max |tau| <= tau_max (absent = none)",
-                      TuningConstraints::tau_max_rule,
-                      [](Scenario& s, SegmentInput&) -> std::optional<double>& {
-                        static thread_local std::optional<double> v;
-                        v = std::isfinite(s.tuning.constraints.tau_max)
-                                ? std::optional<double>(s.tuning.constraints.tau_max)
-                                : std::nullopt;
-                        return v;
-                      }),
+                      TuningConstraints::tau_max_rule, SCN(tuning.constraints.tau_max)),
       number("tuning.max_condition", scn, "constraint cond(I - K) <= limit",
              TuningConstraints::max_condition_rule, SCN(tuning.constraints.max_condition)),
       number("tuning.sigma_min", scn, "constraint spectral abscissa <= -sigma_min",
@@ -272,12 +265,7 @@ std::vector<Key> build_registry() {
       list("tuning.scale_c", "robust: scale factors of c", SCN(scale_c)),
       optional_number("tuning.samples", scn,
                       "robust: sampled plants (a, b, c scaled uniformly in 1 +- spread)",
-                      Range::count(1, 1000),
-                      [](Scenario& s, SegmentInput&) -> std::optional<double>& {
-                        static thread_local std::optional<double> v;
-                        v = s.samples ? std::optional<double>(*s.samples) : std::nullopt;
-                        return v;
-                      }),
+                      Range::count(1, 1000), SCN(samples), Kind::integer),
       number("tuning.spread", scn, "robust: relative spread of the sampled scale factors",
              Range::closed(0, 0.9), SCN(spread)),
       integer("tuning.N", scn, "grid of the tuning simulations", TuningSpec::N_rule, SCN(tuning.N)),
@@ -289,22 +277,6 @@ std::vector<Key> build_registry() {
               SCN(tuning.spectrum_N)),
   };
   k.insert(k.end(), tail.begin(), tail.end());
-  // Optional keys whose getter is a computed view need their own setters.
-  for (auto& key : k) {
-    if (key.key == "actuator.tau_max")
-      key.set = [](Scenario&, SegmentInput& g, const ConfigValue& v) {
-        g.spec.tau_max = std::get<double>(v);
-      };
-    if (key.key == "tuning.tau_max")
-      key.set = [](Scenario& s, SegmentInput&, const ConfigValue& v) {
-        s.tuning.constraints.tau_max = std::get<double>(v);
-      };
-    if (key.key == "tuning.samples")
-      key.set = [](Scenario& s, SegmentInput&, const ConfigValue& v) {
-        s.samples = static_cast<int>(std::get<double>(v));
-      };
-    if (key.key == "tuning.samples") key.kind = Kind::integer;
-  }
   return k;
 }
 

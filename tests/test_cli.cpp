@@ -119,7 +119,8 @@ TEST(Cli, BadInputIsAClearErrorAndNonZeroExit) {
 }
 
 TEST(Cli, ConfigFileAndPhysicalParameters) {
-  const std::string phys = write_temp("phys.toml", "[plant]\nEI = 2.0\nI_rho = 0.5\nb1 = 0.25\nc1 = -1.0\nl = 1.0\n");
+  const std::string phys =
+      write_temp("phys.toml", "[plant]\nEI = 2.0\nI_rho = 0.5\nb1 = 0.25\nc1 = -1.0\nl = 1.0\n");
   CliRun r = run("kernel --json " + phys);
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
@@ -136,7 +137,8 @@ TEST(Cli, KernelSystemShowsErratumE2) {
   ASSERT_EQ(p.code, 0) << p.err;
   auto j = nlohmann::json::parse(p.out);
   ASSERT_EQ(j["levels"].size(), 3u);
-  const double first = j["levels"][0]["residual"].get<double>(), last = j["levels"][2]["residual"].get<double>();
+  const double first = j["levels"][0]["residual"].get<double>(),
+               last = j["levels"][2]["residual"].get<double>();
   EXPECT_GT(last, 0.1);
   EXPECT_GT(last, 0.8 * first);
   CliRun c = run("kernel-system --json --variant corrected --grids 16,32,64");
@@ -179,7 +181,8 @@ TEST(Cli, SpectrumShowsTargetAndErratumE3) {
   CliRun r = run("spectrum --json --modes 5 --set spectrum.discretisation=collocation --set spectrum.N=32");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"eigenvalues", "target", "spectral_abscissa", "N", "discretisation"}) EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"eigenvalues", "target", "spectral_abscissa", "N", "discretisation"})
+    EXPECT_TRUE(j.contains(k)) << k;
   ASSERT_EQ(j["eigenvalues"].size(), 5u);
   for (int k = 0; k < 5; ++k) {
     EXPECT_NEAR(j["eigenvalues"][k][0].get<double>(), j["target"][k][0].get<double>(), 1e-9);
@@ -199,22 +202,26 @@ TEST(Cli, SimulateWritesItsFilesAtomically) {
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_simout");
   std::filesystem::remove_all(dir);
   CliRun r = run("simulate --json --out " + dir.string() +
-                 " --set simulation.t_end=20 --set simulation.N=64 --set reference.tip_angle=0.2 --set simulation.segments=2");
+                 " --set simulation.t_end=20 --set simulation.N=64 --set reference.tip_angle=0.2 --set "
+                 "simulation.segments=2");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"timeseries.csv", "shapes.csv", "summary.json"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  for (const char* f : {"timeseries.csv", "shapes.csv", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temporary left behind: " << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos)
+        << "temporary left behind: " << e.path();
   auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
-  for (const char* k : {"settling_time", "overshoot", "final_error", "ise", "max_abs_tau", "observer_decay_rate",
-                        "predicted_decay_rate", "wall_time_s", "config"})
+  for (const char* k : {"settling_time", "overshoot", "final_error", "ise", "max_abs_tau",
+                        "observer_decay_rate", "predicted_decay_rate", "wall_time_s", "config"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["segments"], 2);
   EXPECT_EQ(j["config"]["reference.tip_angle"], 0.2);
   EXPECT_NEAR(j["predicted_decay_rate"].get<double>(), 0.25, 1e-12);
   const std::string ts = slurp((dir / "timeseries.csv").string());
-  EXPECT_EQ(ts.substr(0, ts.find('\n')),
-            "t,q0_1,ql_1,qhat0_1,qhatl_1,tau_1,observer_error_1,tracking_error_1,q0_2,ql_2,qhat0_2,qhatl_2,tau_2,"
-            "observer_error_2,tracking_error_2");
+  EXPECT_EQ(
+      ts.substr(0, ts.find('\n')),
+      "t,q0_1,ql_1,qhat0_1,qhatl_1,tau_1,observer_error_1,tracking_error_1,q0_2,ql_2,qhat0_2,qhatl_2,tau_2,"
+      "observer_error_2,tracking_error_2");
   const std::string sh = slurp((dir / "shapes.csv").string());
   EXPECT_EQ(sh.substr(0, sh.find('\n')), "t,segment,S,x,y");
   EXPECT_NE(sh.find("\n20,2,2,"), std::string::npos) << "backbone tip of segment 2 at t = 20";
@@ -227,7 +234,8 @@ TEST(Cli, SimulateWritesItsFilesAtomically) {
 }
 
 TEST(Cli, SimulateBadInput) {
-  const std::string out = (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_bad")).string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_bad")).string();
   struct Bad {
     std::string set, needle;
   };
@@ -238,7 +246,8 @@ TEST(Cli, SimulateBadInput) {
            {"--set sensors.noise=-0.1", "sensors.noise must be >= 0"},
            {"--set simulation.t_end=0", "simulation.t_end must be > 0"},
            {"--set controller.type=pid", "controller.type must be one of"},
-           {"--set simulation.scheme=rk4 --set simulation.dt=0.01", "exceeds the explicit (RK4) stability limit"},
+           {"--set simulation.scheme=rk4 --set simulation.dt=0.01",
+            "exceeds the explicit (RK4) stability limit"},
        }) {
     CliRun r = run("simulate --out " + out + " " + b.set);
     EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
@@ -253,9 +262,12 @@ TEST(Cli, ClosedLoopSpectrum) {
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["spectral_abscissa"].get<double>(), -0.25, 1e-8);
-  for (int k = 0; k < 6; ++k) EXPECT_NEAR(j["eigenvalues"][k][1].get<double>(), j["target"][k][1].get<double>(), 1e-3);
-  CliRun p = run("spectrum --json --system closed_loop --set simulation.N=64 --set controller.type=paper --set plant.c=2 "
-                 "--set observer.cbar=-4");
+  for (int k = 0; k < 6; ++k)
+    EXPECT_NEAR(j["eigenvalues"][k][1].get<double>(), j["target"][k][1].get<double>(), 1e-3);
+  CliRun p =
+      run("spectrum --json --system closed_loop --set simulation.N=64 --set controller.type=paper --set "
+          "plant.c=2 "
+          "--set observer.cbar=-4");
   ASSERT_EQ(p.code, 0) << p.err;
   EXPECT_GT(nlohmann::json::parse(p.out)["spectral_abscissa"].get<double>(), 0.7);
 }
@@ -263,9 +275,10 @@ TEST(Cli, ClosedLoopSpectrum) {
 TEST(Cli, TuneWritesHistoryBestAndSummary) {
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_tune");
   std::filesystem::remove_all(dir);
-  const std::string args = "tune --quiet --json --out " + dir.string() +
-                           " --set tuning.bounds.observer.cbar=-8,-0.2 --set tuning.bounds.observer.theta=0,1"
-                           " --set observer.cbar=-1 --set reference.tip_angle=0.2 --set tuning.max_evaluations=30";
+  const std::string args =
+      "tune --quiet --json --out " + dir.string() +
+      " --set tuning.bounds.observer.cbar=-8,-0.2 --set tuning.bounds.observer.theta=0,1"
+      " --set observer.cbar=-1 --set reference.tip_angle=0.2 --set tuning.max_evaluations=30";
   CliRun r = run(args);
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
@@ -275,7 +288,8 @@ TEST(Cli, TuneWritesHistoryBestAndSummary) {
   EXPECT_EQ(j["start"]["params"]["observer.cbar"], -1.0);
   const std::string hist = slurp((dir / "history.csv").string());
   EXPECT_EQ(hist.substr(0, hist.find('\n')),
-            "evaluation,observer.cbar,observer.theta,objective,g_tau,g_condition,g_abscissa,feasible,time_s,reason");
+            "evaluation,observer.cbar,observer.theta,objective,g_tau,g_condition,g_abscissa,feasible,time_s,"
+            "reason");
   // Deterministic: the same run gives the same history (up to the timing column).
   auto strip_time = [](const std::string& csv) {
     std::string out, line;
@@ -298,12 +312,14 @@ TEST(Cli, TuneWritesHistoryBestAndSummary) {
   CliRun sim = run("simulate --json " + (dir / "best.toml").string() + " --out " + (dir / "sim").string());
   ASSERT_EQ(sim.code, 0) << sim.err;
   auto sj = nlohmann::json::parse(sim.out);
-  EXPECT_NEAR(sj["config"]["observer.cbar"].get<double>(), j["best"]["params"]["observer.cbar"].get<double>(), 1e-12);
+  EXPECT_NEAR(sj["config"]["observer.cbar"].get<double>(), j["best"]["params"]["observer.cbar"].get<double>(),
+              1e-12);
   std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, TuneBadInput) {
-  const std::string out = (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_tbad")).string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_tbad")).string();
   struct Bad {
     std::string set, needle;
   };
@@ -311,10 +327,13 @@ TEST(Cli, TuneBadInput) {
            {"", "no free parameter"},
            {"--set tuning.bounds.observer.cbar=-1,-8", "lower < upper"},
            {"--set tuning.bounds.observer.cbar=-8,-3", "must lie within the bounds"},
-           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.algorithm=LD_LBFGS", "tuning.algorithm must be one of"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.algorithm=LD_LBFGS",
+            "tuning.algorithm must be one of"},
            {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.robust=mean", "needs tuning.perturbations"},
-           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.scale_a=1,2 --set tuning.scale_c=1", "same length"},
-           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.samples=3 --set tuning.spread=2", "tuning.spread must be in"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.scale_a=1,2 --set tuning.scale_c=1",
+            "same length"},
+           {"--set tuning.bounds.observer.cbar=-8,-1 --set tuning.samples=3 --set tuning.spread=2",
+            "tuning.spread must be in"},
        }) {
     CliRun r = run("tune --quiet --out " + out + " " + b.set);
     EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
@@ -343,14 +362,18 @@ TEST(Papers, QuotedNumbersAreWhatTheCommandsPrint) {
   };
   // E2
   auto e2 = nlohmann::json::parse(run("kernel-system --json --variant paper --grids 16,32,64,128,256").out);
-  for (const auto& lv : e2["levels"]) quoted("| " + fixed(lv["residual"].get<double>(), 4) + " |", "E2 residual");
+  for (const auto& lv : e2["levels"])
+    quoted("| " + fixed(lv["residual"].get<double>(), 4) + " |", "E2 residual");
   // E3
-  auto e3 = nlohmann::json::parse(
-      run("spectrum --json --set observer.variant=paper --set spectrum.discretisation=collocation --set spectrum.N=32").out);
+  auto e3 = nlohmann::json::parse(run("spectrum --json --set observer.variant=paper --set "
+                                      "spectrum.discretisation=collocation --set spectrum.N=32")
+                                      .out);
   quoted(fixed(e3["spectral_abscissa"].get<double>(), 4, true), "E3 abscissa");
   for (int c : {1, 2}) {
-    auto j = nlohmann::json::parse(run("spectrum --json --set observer.variant=paper --set plant.c=" + std::to_string(c) +
-                                       " --set spectrum.discretisation=collocation --set spectrum.N=32").out);
+    auto j = nlohmann::json::parse(
+        run("spectrum --json --set observer.variant=paper --set plant.c=" + std::to_string(c) +
+            " --set spectrum.discretisation=collocation --set spectrum.N=32")
+            .out);
     const double a = j["spectral_abscissa"].get<double>();
     quoted(a > 0 ? fixed(a, 4, true) : fixed(a, 2), "E3 at c = " + std::to_string(c));
   }
@@ -364,21 +387,27 @@ TEST(Papers, QuotedNumbersAreWhatTheCommandsPrint) {
   // E1: measured observer decay rates.
   for (int N : {32, 64, 128}) {
     const auto d = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_e1");
-    auto j = nlohmann::json::parse(run("simulate --json --out " + d.string() + " --set simulation.N=" + std::to_string(N) +
-                                       " --set simulation.t_end=40").out);
+    auto j = nlohmann::json::parse(run("simulate --json --out " + d.string() + " --set simulation.N=" +
+                                       std::to_string(N) + " --set simulation.t_end=40")
+                                       .out);
     quoted(fixed(j["observer_decay_rate"].get<double>(), 4) + " at N = " + std::to_string(N), "E1 decay");
     std::filesystem::remove_all(d);
   }
   // E5
   for (int c : {1, 2, 3}) {
-    auto j = nlohmann::json::parse(run("spectrum --json --system closed_loop --set controller.type=paper --set observer.cbar=-4 "
-                                       "--set simulation.N=100 --set plant.c=" + std::to_string(c)).out);
-    quoted("**" + fixed(j["spectral_abscissa"].get<double>(), 4, true) + "**", "E5 at c = " + std::to_string(c));
+    auto j = nlohmann::json::parse(
+        run("spectrum --json --system closed_loop --set controller.type=paper --set observer.cbar=-4 "
+            "--set simulation.N=100 --set plant.c=" +
+            std::to_string(c))
+            .out);
+    quoted("**" + fixed(j["spectral_abscissa"].get<double>(), 4, true) + "**",
+           "E5 at c = " + std::to_string(c));
   }
   // E6
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_e6");
   auto j6 = nlohmann::json::parse(
-      run("simulate --json --out " + dir.string() + " --set reference.curve=0,0.3 --set simulation.t_end=40").out);
+      run("simulate --json --out " + dir.string() + " --set reference.curve=0,0.3 --set simulation.t_end=40")
+          .out);
   quoted(fixed(j6["projection_error"].get<double>(), 3), "E6 projection error");
   quoted(fixed(j6["reference_torque"].get<double>(), 3), "E6 torque");
   std::filesystem::remove_all(dir);
@@ -396,7 +425,8 @@ TEST(Cli, RunWritesTheReport) {
   const std::string md = slurp((dir / "report.md").string());
   for (const char* h : {"## Scenario", "## Design", "## The laws compared", "## Verification status"})
     EXPECT_NE(md.find(h), std::string::npos) << h;
-  for (const char* f : {"timeseries.csv", "gains.csv", "eigenvalues.csv", "kernel_k0.dat", "backbone.dat", "figures.gp"})
+  for (const char* f :
+       {"timeseries.csv", "gains.csv", "eigenvalues.csv", "kernel_k0.dat", "backbone.dat", "figures.gp"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   if (std::system("gnuplot --version >/dev/null 2>&1") == 0) {
     for (const char* f : {"tip_angle.png", "observer_error.png", "torque.png", "kernels.png", "gains.png",
@@ -407,8 +437,9 @@ TEST(Cli, RunWritesTheReport) {
   std::filesystem::remove_all(dir);
   CliRun np = run("run --out " + dir.string() + " --set simulation.t_end=5");  // baseline with PATH
   ASSERT_EQ(np.code, 0);
-  const std::string cmd = std::string("PATH=/nonexistent \"") + HYPERARM_CLI + "\" run --out " + dir.string() +
-                          "/nogp --set simulation.t_end=5 >/dev/null 2>" + dir.string() + "/err.txt";
+  const std::string cmd = std::string("PATH=/nonexistent \"") + HYPERARM_CLI + "\" run --out " +
+                          dir.string() + "/nogp --set simulation.t_end=5 >/dev/null 2>" + dir.string() +
+                          "/err.txt";
   EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
   EXPECT_NE(slurp(dir.string() + "/err.txt").find("gnuplot was not found"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "nogp" / "timeseries.csv"));
@@ -462,7 +493,8 @@ TEST(Cli, AnArmOfDifferentSegments) {
   CliRun b = run("simulate " + bad + " --out " + dir.string());
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.err.find("segment[2].plant.a must be > 0"), std::string::npos) << b.err;
-  CliRun s = run("simulate --out " + dir.string() + " --set simulation.segments=2 --set segment[2].plant.a=-1");
+  CliRun s =
+      run("simulate --out " + dir.string() + " --set simulation.segments=2 --set segment[2].plant.a=-1");
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("segment[2].plant.a must be > 0"), std::string::npos) << s.err;
   CliRun k = run("simulate --out " + dir.string() + " --set segment[1].kernel.grid=8");
@@ -478,7 +510,8 @@ TEST(Cli, AnArmOfDifferentSegments) {
   EXPECT_EQ(rj["per_segment"][2]["l"], 0.8);
   // The same runs as `simulate` (same grid, law and times).
   for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(rj["per_segment"][i]["final_error"].get<double>(), j["per_segment"][i]["final_error"].get<double>(),
+    EXPECT_NEAR(rj["per_segment"][i]["final_error"].get<double>(),
+                j["per_segment"][i]["final_error"].get<double>(),
                 1e-9 * j["per_segment"][i]["final_error"].get<double>());
   const std::string md = slurp((rdir / "report.md").string());
   EXPECT_NE(md.find("## The arm, segment by segment"), std::string::npos);

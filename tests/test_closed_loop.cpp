@@ -48,11 +48,12 @@ TEST(ClosedLoop, PlantSecondOrderInTime) {
 TEST(ClosedLoop, CrankNicolsonConservesDiscreteEnergy) {
   PlantCoefficients p{.a = 2.0, .b = 0.0, .c = -1.5, .d = 1.0, .l = 1.0};
   auto run = simulate_plant(
-      p, 64, 2.0, 0.01, [](double s) { return std::cos(std::numbers::pi * s) + 0.3 * s * s * (1.5 - s); }, nullptr,
-      nullptr, nullptr, true);
+      p, 64, 2.0, 0.01, [](double s) { return std::cos(std::numbers::pi * s) + 0.3 * s * s * (1.5 - s); },
+      nullptr, nullptr, nullptr, true);
   const double e0 = run.energy.front();
   double worst = 0.0;
-  for (std::size_t k = 1; k < run.energy.size(); ++k) worst = std::max(worst, std::abs(run.energy[k] - run.energy[k - 1]) / e0);
+  for (std::size_t k = 1; k < run.energy.size(); ++k)
+    worst = std::max(worst, std::abs(run.energy[k] - run.energy[k - 1]) / e0);
   EXPECT_LE(worst, 1e-13);
   EXPECT_LE(std::abs(run.energy.back() - e0) / e0, 1e-11);
 }
@@ -63,9 +64,12 @@ TEST(ClosedLoop, OutputFeedbackSpectrumIsTheUnionOfTargets) {
     ObserverTarget obs;
     double cbar_c;
   };
-  for (const P& c : std::vector<P>{{{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0}, -4.0},
-                                   {{.a = 1.7, .b = -0.3, .c = 1.0, .d = 0.5, .l = 1.4}, {.cbar = -1.0, .theta = 0.3, .C0 = 0.2, .C1 = -0.1}, -2.5},
-                                   {{.a = 0.8, .b = -0.8, .c = -0.5, .d = 2.0, .l = 0.9}, {.cbar = -3.0, .theta = 0.8}, -1.5}}) {
+  for (const P& c : std::vector<P>{
+           {{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0}, -4.0},
+           {{.a = 1.7, .b = -0.3, .c = 1.0, .d = 0.5, .l = 1.4},
+            {.cbar = -1.0, .theta = 0.3, .C0 = 0.2, .C1 = -0.1},
+            -2.5},
+           {{.a = 0.8, .b = -0.8, .c = -0.5, .d = 2.0, .l = 0.9}, {.cbar = -3.0, .theta = 0.8}, -1.5}}) {
     for (auto type : {ControllerType::output_feedback, ControllerType::state_feedback}) {
       SegmentSpec sp = base();
       sp.plant = c.plant;
@@ -131,7 +135,7 @@ TEST(ClosedLoop, NoiseSamplingAndSaturation) {
   auto b = simulate(ClosedLoop(sp), {.t_end = 20.0, .dt = 0.01});
   ASSERT_TRUE(a.ok()) << a.message;
   EXPECT_LE(a.max_abs_tau, 0.8 + 1e-15);
-  EXPECT_GE(a.max_abs_tau, 0.8 - 1e-15);  // saturation was active
+  EXPECT_GE(a.max_abs_tau, 0.8 - 1e-15);              // saturation was active
   EXPECT_EQ(a.series.back().ql, b.series.back().ql);  // same seed, same run
   EXPECT_LT(a.final_error, 0.1 * a.series.front().tracking_error);
   sp.sensors.seed = 8;
@@ -144,7 +148,8 @@ TEST(ClosedLoop, NoiseSamplingAndSaturation) {
 TEST(ClosedLoop, ImplicitSchemeTakesPhysicalStepsExplicitRefuses) {
   // Physical coefficients: a = EI / I_rho ~ 1e6 (wave speed 1 km/s on a 1 m segment).
   SegmentSpec sp = base();
-  sp.plant = PlantCoefficients::from_physical({.EI = 50.0, .I_rho = 5e-5, .b1 = 5e-5, .c1 = -1.0e-4, .l = 1.0});
+  sp.plant =
+      PlantCoefficients::from_physical({.EI = 50.0, .I_rho = 5e-5, .b1 = 5e-5, .c1 = -1.0e-4, .l = 1.0});
   sp.observer.cbar = -2e6;
   sp.controller.cbar = -4e6;
   ClosedLoop loop(sp);
@@ -157,7 +162,8 @@ TEST(ClosedLoop, ImplicitSchemeTakesPhysicalStepsExplicitRefuses) {
     (void)simulate(loop, {.t_end = 0.05, .dt = 1e-4, .scheme = TimeScheme::rk4});
     FAIL() << "RK4 must refuse a step above its limit";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("exceeds the explicit (RK4) stability limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceeds the explicit (RK4) stability limit"), std::string::npos)
+        << e.what();
   }
   // Below the limit RK4 agrees with Crank–Nicolson.
   SegmentSpec slow = base();

@@ -20,7 +20,8 @@ GoursatProblem bessel_problem(double lambda, EdgeCondition edge, double alpha, d
   return p;
 }
 double exact_error(const GoursatSolution& s, const GoursatProblem& p, double* derr = nullptr) {
-  return max_error(s, [&p](double x, double y) { return closed_form(p, x, y); }, p.L, 40, derr);
+  return max_error(
+      s, [&p](double x, double y) { return closed_form(p, x, y); }, p.L, 40, derr);
 }
 }  // namespace
 
@@ -60,22 +61,28 @@ TEST(ClosedForm, SatisfiesPdeAndBoundaryConditions) {
   for (double lam : {-6.0, 0.0, 5.0}) {
     for (int which = 0; which < 3; ++which) {
       auto K = [&](double x, double y) {
-        return which == 0 ? closed_form_P(lam, x, y).K : which == 1 ? closed_form_Q(lam, x, y).K : closed_form_D(lam, x, y).K;
+        return which == 0   ? closed_form_P(lam, x, y).K
+               : which == 1 ? closed_form_Q(lam, x, y).K
+                            : closed_form_D(lam, x, y).K;
       };
       const double d = 1e-3;
       for (auto [x, y] : {std::pair{0.6, 0.2}, std::pair{0.9, 0.5}, std::pair{0.35, 0.1}}) {
         auto d2 = [&](double dx, double dy) {
-          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) + 16 * K(x - dx, y - dy) -
-                  K(x - 2 * dx, y - 2 * dy)) /
+          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) +
+                  16 * K(x - dx, y - dy) - K(x - 2 * dx, y - 2 * dy)) /
                  (12 * d * d);
         };
         EXPECT_NEAR(d2(d, 0) - d2(0, d), lam * K(x, y), 1e-6) << lam << " " << which;
       }
       for (double x : {0.2, 0.8}) {
-        if (which == 0) EXPECT_NEAR(K(x, x), 1.0, 4 * eps);
-        else EXPECT_NEAR(K(x, x), x, 4 * eps);
-        if (which == 2) EXPECT_EQ(K(x, 0.0), 0.0);
-        else EXPECT_EQ(which == 0 ? closed_form_P(lam, x, 0.0).Ky : closed_form_Q(lam, x, 0.0).Ky, 0.0);
+        if (which == 0)
+          EXPECT_NEAR(K(x, x), 1.0, 4 * eps);
+        else
+          EXPECT_NEAR(K(x, x), x, 4 * eps);
+        if (which == 2)
+          EXPECT_EQ(K(x, 0.0), 0.0);
+        else
+          EXPECT_EQ(which == 0 ? closed_form_P(lam, x, 0.0).Ky : closed_form_Q(lam, x, 0.0).Ky, 0.0);
       }
     }
   }
@@ -218,16 +225,17 @@ TEST(Goursat, InvalidInputThrowsWithFieldName) {
   EXPECT_THROW((void)solve_goursat(p), std::invalid_argument);
   p.lambda = Field2::constant(1.0);
   EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::marching, .grid = 1}), std::invalid_argument);
-  EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 2}), std::invalid_argument);
+  EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 2}),
+               std::invalid_argument);
   EXPECT_THROW(parse_goursat_method("spectral"), std::invalid_argument);
   auto m = manufactured_goursat(EdgeCondition::neumann);
   EXPECT_THROW((void)solve_goursat(m.problem, {.method = GoursatMethod::exact}), std::invalid_argument);
   GoursatProblem d = bessel_problem(1.0, EdgeCondition::dirichlet, 1.0, 0.0);  // h(0) = 1 != g(0) = 0
   EXPECT_THROW((void)solve_goursat(d), std::invalid_argument);
   auto s = solve_goursat(bessel_problem(1.0, EdgeCondition::neumann, 0.0, 1.0));
-  EXPECT_THROW((void)s(0.5, 0.6), std::invalid_argument);   // y > x
-  EXPECT_THROW((void)s(1.5, 0.1), std::invalid_argument);   // x > L
-  EXPECT_NO_THROW((void)s(1.0 + 1e-14, 0.0));               // clamped
+  EXPECT_THROW((void)s(0.5, 0.6), std::invalid_argument);  // y > x
+  EXPECT_THROW((void)s(1.5, 0.1), std::invalid_argument);  // x > L
+  EXPECT_NO_THROW((void)s(1.0 + 1e-14, 0.0));              // clamped
 }
 
 TEST(Goursat, NonFiniteDataIsAStatusNotACrash) {

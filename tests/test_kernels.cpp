@@ -14,7 +14,8 @@ double Klam(double lam, double x, double y) {
   const double rho = std::sqrt(std::abs(lam) * (x * x - y * y));
   if (lam == 0.0) return 0.0;
   if (rho < 1e-8) return -lam * x * 0.5;
-  return lam > 0 ? -lam * x * std::cyl_bessel_i(1.0, rho) / rho : -lam * x * std::cyl_bessel_j(1.0, rho) / rho;
+  return lam > 0 ? -lam * x * std::cyl_bessel_i(1.0, rho) / rho
+                 : -lam * x * std::cyl_bessel_j(1.0, rho) / rho;
 }
 double Plam(double lam, double x, double y) {
   const double rho = std::sqrt(std::abs(lam) * (x * x - y * y));
@@ -28,9 +29,12 @@ struct Case {
 };
 std::vector<Case> cases() {
   return {
-      {{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0}},
-      {{.a = 2.5, .b = -0.2, .c = -1.0, .d = 0.7, .l = 1.7}, {.cbar = 1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3}},
-      {{.a = 0.6, .b = -1.0, .c = 6.0, .d = 2.0, .l = 0.8}, {.cbar = -3.0, .theta = 1.0, .C0 = -1.1, .C1 = 0.9}},
+      {{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0},
+       {.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0}},
+      {{.a = 2.5, .b = -0.2, .c = -1.0, .d = 0.7, .l = 1.7},
+       {.cbar = 1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3}},
+      {{.a = 0.6, .b = -1.0, .c = 6.0, .d = 2.0, .l = 0.8},
+       {.cbar = -3.0, .theta = 1.0, .C0 = -1.1, .C1 = 0.9}},
   };
 }
 }  // namespace
@@ -45,7 +49,8 @@ TEST(Kernels, ObserverKernelsEqualMathMdClosedForms) {
         const double s = l * i / 10, z = l * j / 10;
         if (s <= z) EXPECT_NEAR(ker.k1(s, z), t.theta * Klam(lam, z, s) + t.C1 * Plam(lam, z, s), 1e-12);
         if (z <= s)
-          EXPECT_NEAR(ker.k0(s, z), (1 - t.theta) * Klam(lam, l - z, l - s) + t.C0 * Plam(lam, l - z, l - s), 1e-12);
+          EXPECT_NEAR(ker.k0(s, z), (1 - t.theta) * Klam(lam, l - z, l - s) + t.C0 * Plam(lam, l - z, l - s),
+                      1e-12);
       }
     const double mu = (plant.c - t.cbar) / plant.a;
     EXPECT_NEAR(ker.k00, t.C1 - t.C0 - 0.5 * (1 - t.theta) * mu * l, 1e-13);
@@ -59,11 +64,11 @@ TEST(Kernels, ObserverKernelConditionsInPlantVariables) {
     const double mu = (plant.c - t.cbar) / plant.a, l = plant.l;
     for (double r : {0.0, 0.2, 0.55, 0.9, 1.0}) {
       const double s = r * l;
-      EXPECT_NEAR(ker.k1.at(0.0, s).ks, 0.0, 1e-10);     // (4.20) k1_s(0, z) = 0
-      EXPECT_NEAR(ker.k0.at(l, s).ks, 0.0, 1e-10);       // (4.20) k0_s(l, z) = 0
+      EXPECT_NEAR(ker.k1.at(0.0, s).ks, 0.0, 1e-10);  // (4.20) k1_s(0, z) = 0
+      EXPECT_NEAR(ker.k0.at(l, s).ks, 0.0, 1e-10);    // (4.20) k0_s(l, z) = 0
       auto d1 = ker.k1.at(s, s), d0 = ker.k0.at(s, s);
-      EXPECT_NEAR(d1.ks + d1.kz, 0.5 * t.theta * mu, 1e-10);          // d/ds k1(s,s)
-      EXPECT_NEAR(d0.ks + d0.kz, -0.5 * (1 - t.theta) * mu, 1e-10);   // d/ds k0(s,s)
+      EXPECT_NEAR(d1.ks + d1.kz, 0.5 * t.theta * mu, 1e-10);         // d/ds k1(s,s)
+      EXPECT_NEAR(d0.ks + d0.kz, -0.5 * (1 - t.theta) * mu, 1e-10);  // d/ds k0(s,s)
     }
   }
 }
@@ -113,8 +118,10 @@ TEST(Kernels, VariableReactionProfile) {
   const double h = 2e-3;
   for (auto [s, z] : {std::pair{0.2, 0.7}, std::pair{0.5, 0.9}}) {
     auto k = [&](double a, double b) { return ker.k1(a, b); };
-    auto d2s = (-k(s + 2 * h, z) + 16 * k(s + h, z) - 30 * k(s, z) + 16 * k(s - h, z) - k(s - 2 * h, z)) / (12 * h * h);
-    auto d2z = (-k(s, z + 2 * h) + 16 * k(s, z + h) - 30 * k(s, z) + 16 * k(s, z - h) - k(s, z - 2 * h)) / (12 * h * h);
+    auto d2s = (-k(s + 2 * h, z) + 16 * k(s + h, z) - 30 * k(s, z) + 16 * k(s - h, z) - k(s - 2 * h, z)) /
+               (12 * h * h);
+    auto d2z = (-k(s, z + 2 * h) + 16 * k(s, z + h) - 30 * k(s, z) + 16 * k(s, z - h) - k(s, z - 2 * h)) /
+               (12 * h * h);
     EXPECT_NEAR(d2s - d2z, mu(z) * k(s, z), 1e-6);
   }
   // Marching converges to the spectral kernel at second order.
@@ -123,7 +130,8 @@ TEST(Kernels, VariableReactionProfile) {
     auto km = solve_observer_kernels(plant, t, {.method = GoursatMethod::marching, .grid = M}, c);
     double e = 0;
     for (int i = 0; i <= 8; ++i)
-      for (int j = i; j <= 8; ++j) e = std::max(e, std::abs(km.k1(l * i / 8, l * j / 8) - ker.k1(l * i / 8, l * j / 8)));
+      for (int j = i; j <= 8; ++j)
+        e = std::max(e, std::abs(km.k1(l * i / 8, l * j / 8) - ker.k1(l * i / 8, l * j / 8)));
     st.add(1.0 / M, M, e);
   }
   for (double o : st.observed_orders()) EXPECT_GE(o, 1.9) << st.table();

@@ -16,9 +16,12 @@ struct Case {
 };
 std::vector<Case> cases() {
   return {
-      {{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0}, {.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0}},
-      {{.a = 2.5, .b = -0.3, .c = -1.0, .d = 0.7, .l = 1.7}, {.cbar = -1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3}},
-      {{.a = 0.6, .b = -1.0, .c = 6.0, .d = 2.0, .l = 0.8}, {.cbar = -3.0, .theta = 1.0, .C0 = -1.1, .C1 = 0.9}},
+      {{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0},
+       {.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0}},
+      {{.a = 2.5, .b = -0.3, .c = -1.0, .d = 0.7, .l = 1.7},
+       {.cbar = -1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3}},
+      {{.a = 0.6, .b = -1.0, .c = 6.0, .d = 2.0, .l = 0.8},
+       {.cbar = -3.0, .theta = 1.0, .C0 = -1.1, .C1 = 0.9}},
   };
 }
 // Relative errors of the five slowest modes against the target.
@@ -106,7 +109,9 @@ TEST(Observer, VariableReactionProfileKeepsTheTargetSpectrum) {
   mean.c = 2.0;
   auto wrong = design_observer(mean, t);
   wrong.reaction = c;
-  EXPECT_GT(five_mode_error(wrong, error_system_spectrum(wrong, {.discretisation = Discretisation::collocation, .N = 32})), 1e-3);
+  EXPECT_GT(five_mode_error(wrong, error_system_spectrum(
+                                       wrong, {.discretisation = Discretisation::collocation, .N = 32})),
+            1e-3);
 }
 
 TEST(Observer, PaperVariantIsUnstable) {
@@ -116,7 +121,8 @@ TEST(Observer, PaperVariantIsUnstable) {
   auto d = design_observer(plant, t, {.variant = ObserverVariant::paper});
   ASSERT_TRUE(d.ok());
   for (auto disc : {Discretisation::finite_difference, Discretisation::collocation}) {
-    auto s = error_system_spectrum(d, {.discretisation = disc, .N = disc == Discretisation::collocation ? 32 : 400});
+    auto s = error_system_spectrum(
+        d, {.discretisation = disc, .N = disc == Discretisation::collocation ? 32 : 400});
     EXPECT_GT(s.spectral_abscissa, 1.3);
     EXPECT_LT(s.spectral_abscissa, 1.5);
   }

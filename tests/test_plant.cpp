@@ -44,13 +44,16 @@ TEST(Plant, SteadyStatesSolveTheSteadyEquation) {
     for (double h : {1e-2, 5e-3, 2.5e-3}) {
       double r = 0.0;
       for (double s : {0.1, 0.5, 1.1}) {
-        const double d2 = (steady_shape(p, s + h) - 2 * steady_shape(p, s) + steady_shape(p, s - h)) / (h * h);
+        const double d2 =
+            (steady_shape(p, s + h) - 2 * steady_shape(p, s) + steady_shape(p, s - h)) / (h * h);
         r = std::max(r, std::abs(p.a * d2 + p.c * steady_shape(p, s)));
         const double d1 = (steady_shape(p, s + h) - steady_shape(p, s - h)) / (2 * h);
         EXPECT_NEAR(d1, steady_shape_derivative(p, s), 10 * h * h);
       }
-      if (c == 0.0) EXPECT_LE(r, 1e-9);
-      else study.add(h, 0, r);
+      if (c == 0.0)
+        EXPECT_LE(r, 1e-9);
+      else
+        study.add(h, 0, r);
     }
     if (c != 0.0)
       for (double o : study.observed_orders()) EXPECT_GE(o, 1.9);

@@ -93,7 +93,8 @@ TEST(CompositeTrapezoid, SecondOrderAndExactForLinear) {
   ConvergenceStudy study("trapezoid exp");
   for (int n : {8, 16, 32, 64}) {
     auto r = composite_trapezoid(n, 0.0, 1.0);
-    study.add(1.0 / n, n, std::abs(r.integrate([](double x) { return std::exp(x); }) - (std::exp(1.0) - 1.0)));
+    study.add(1.0 / n, n,
+              std::abs(r.integrate([](double x) { return std::exp(x); }) - (std::exp(1.0) - 1.0)));
   }
   for (double p : study.observed_orders()) EXPECT_GE(p, 1.9);
 }
@@ -103,7 +104,8 @@ TEST(Barycentric, ReproducesPolynomialsAndDerivatives) {
   auto dpoly = [](double x) { return -2.0 + 1.5 * x * x - 1.75 * std::pow(x, 6); };
   for (bool cheb : {true, false}) {
     const int n = 9;
-    std::vector<double> x = cheb ? chebyshev_lobatto_nodes(n, -1.0, 2.0) : gauss_legendre(n + 1, -1.0, 2.0).nodes;
+    std::vector<double> x =
+        cheb ? chebyshev_lobatto_nodes(n, -1.0, 2.0) : gauss_legendre(n + 1, -1.0, 2.0).nodes;
     std::vector<double> f;
     for (double xi : x) f.push_back(poly(xi));
     BarycentricInterpolant p(x, f, cheb ? chebyshev_lobatto_weights(n) : std::vector<double>{});
@@ -116,7 +118,8 @@ TEST(Barycentric, ReproducesPolynomialsAndDerivatives) {
     }
     for (std::size_t i = 0; i < x.size(); ++i) {
       EXPECT_EQ(p(x[i]), f[i]);
-      EXPECT_NEAR(p.derivative(x[i] + 1e-13), dpoly(x[i] + 1e-13), 5000 * eps);  // next to a node: no cancellation
+      EXPECT_NEAR(p.derivative(x[i] + 1e-13), dpoly(x[i] + 1e-13),
+                  5000 * eps);  // next to a node: no cancellation
     }
   }
 }

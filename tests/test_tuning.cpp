@@ -21,7 +21,9 @@ Evaluation spectral_objective(const std::vector<double>& x) {
   e.feasible = true;
   return e;
 }
-std::vector<Parameter> params() { return {{"observer.cbar", -6.0, -1.0, -1.5}, {"observer.theta", 0.0, 1.0, 0.8}}; }
+std::vector<Parameter> params() {
+  return {{"observer.cbar", -6.0, -1.0, -1.5}, {"observer.theta", 0.0, 1.0, 0.8}};
+}
 }  // namespace
 
 TEST(Tuning, LocalAlgorithmsFindTheClosedFormOptimum) {
@@ -57,7 +59,8 @@ TEST(Tuning, ConstraintsNativeAndByPenalty) {
   // COBYLA natively; SBPLX through the exact (non-smooth) penalty. (BOBYQA's quadratic models
   // stall at the penalty's kink: use COBYLA for constrained runs.)
   for (const char* alg : {"LN_COBYLA", "LN_SBPLX"}) {
-    auto r = optimize(params(), f, 1, {.algorithm = alg, .max_evaluations = 2000, .ftol_rel = 1e-14, .xtol_rel = 1e-10});
+    auto r = optimize(params(), f, 1,
+                      {.algorithm = alg, .max_evaluations = 2000, .ftol_rel = 1e-14, .xtol_rel = 1e-10});
     ASSERT_GE(r.best_index, 0) << alg;
     EXPECT_NEAR(r.history[r.best_index].x[1], 0.2, 1e-3) << alg;
     EXPECT_NEAR(r.history[r.best_index].x[0], cbar_star, 1e-3) << alg;
@@ -105,7 +108,10 @@ TEST(Tuning, DefaultScenarioImprovesAndStillPassesTheSpectralProof) {
   ts.base.reference.active = true;
   ts.base.reference.tip_angle = 0.2;
   // The paper's hand-picked start: theta = 1/2, C0 = C1 = 0, with cbar = -1.
-  ts.parameters = {{"observer.cbar", -8, -0.2, -1}, {"observer.theta", 0, 1, 0.5}, {"observer.C0", -2, 2, 0}, {"observer.C1", -2, 2, 0}};
+  ts.parameters = {{"observer.cbar", -8, -0.2, -1},
+                   {"observer.theta", 0, 1, 0.5},
+                   {"observer.C0", -2, 2, 0},
+                   {"observer.C1", -2, 2, 0}};
   auto r = tune(ts, {.algorithm = "LN_BOBYQA", .max_evaluations = 60});
   ASSERT_TRUE(r.best.feasible) << r.best.reason;
   EXPECT_LT(r.best.objective, r.start.objective);
@@ -132,7 +138,8 @@ TEST(Tuning, RobustObjectiveUsesThePerturbedPlants) {
   ts.robust = RobustMode::worst;
   const auto worst = tuning_objective(ts)({-4.0});
   ASSERT_TRUE(nominal.feasible && perturbed.feasible && mean.feasible && worst.feasible);
-  EXPECT_GT(std::abs(perturbed.objective - nominal.objective), 1e-6 * nominal.objective);  // the true plant is used
+  EXPECT_GT(std::abs(perturbed.objective - nominal.objective),
+            1e-6 * nominal.objective);  // the true plant is used
   EXPECT_NEAR(mean.objective, 0.5 * (nominal.objective + perturbed.objective), 1e-12 * mean.objective);
   EXPECT_EQ(worst.objective, std::max(nominal.objective, perturbed.objective));
 }

@@ -200,20 +200,18 @@ double lattice_difference(const Lattice& fine, const std::vector<double>& Gf, co
   return e;
 }
 
-}  // namespace
-
-GoursatSolution solve_marching(const GoursatProblem& p, const GoursatOptions& o) {
-  check_grid(o);
-  const auto t0 = std::chrono::steady_clock::now();
+// The summary of a lattice method before it runs.
+GoursatSummary start_summary(const GoursatOptions& o, GoursatMethod method) {
   GoursatSummary s;
-  s.method = GoursatMethod::marching;
+  s.method = method;
   s.grid = o.grid;
-  Lattice lat{o.grid, p.L, p.L / o.grid};
-  std::vector<double> G;
-  if (!march(p, lat, G, s)) {
-    s.wall_time_s = seconds_since(t0);
-    return {nullptr, s};
-  }
+  return s;
+}
+
+// A solved lattice G: the Richardson error estimate from the half lattice (marched; the two
+// lattice methods solve the same equations), success, the representation.
+GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const Lattice& lat,
+                       std::vector<double> G, GoursatSummary& s, std::chrono::steady_clock::time_point t0) {
   s.nodes = lat.size();
   if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
     Lattice half{o.grid / 2, p.L, p.L / (o.grid / 2)};
@@ -222,9 +220,23 @@ GoursatSolution solve_marching(const GoursatProblem& p, const GoursatOptions& o)
     if (march(p, half, Gh, sh)) s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
   }
   s.status = GoursatStatus::success;
-  auto rep = std::make_shared<LatticeRepresentation>(lat, std::move(G));
   s.wall_time_s = seconds_since(t0);
-  return {rep, s};
+  return {std::make_shared<LatticeRepresentation>(lat, std::move(G)), s};
+}
+
+}  // namespace
+
+GoursatSolution solve_marching(const GoursatProblem& p, const GoursatOptions& o) {
+  check_grid(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  GoursatSummary s = start_summary(o, GoursatMethod::marching);
+  Lattice lat{o.grid, p.L, p.L / o.grid};
+  std::vector<double> G;
+  if (!march(p, lat, G, s)) {
+    s.wall_time_s = seconds_since(t0);
+    return {nullptr, s};
+  }
+  return finish(p, o, lat, std::move(G), s, t0);
 }
 
 // ---------------------------------------------------------------- sparse assembly
@@ -336,9 +348,7 @@ KernelConditions conditions_of(const GoursatProblem& p) {
 GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
   check_grid(o);
   const auto t0 = std::chrono::steady_clock::now();
-  GoursatSummary s;
-  s.method = GoursatMethod::sparse;
-  s.grid = o.grid;
+  GoursatSummary s = start_summary(o, GoursatMethod::sparse);
   Lattice lat{o.grid, p.L, p.L / o.grid};
   Assembly a = assemble(p, lat, conditions_of(p), false);
   Eigen::SparseMatrix<double> A(a.rows, a.cols);
@@ -370,16 +380,7 @@ GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
     return {nullptr, s};
   }
   std::vector<double> G(u.data(), u.data() + lat.size());
-  s.nodes = lat.size();
-  if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
-    Lattice half{o.grid / 2, p.L, p.L / (o.grid / 2)};
-    std::vector<double> Gh;
-    GoursatSummary sh;
-    if (march(p, half, Gh, sh)) s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
-  }
-  s.status = GoursatStatus::success;
-  s.wall_time_s = seconds_since(t0);
-  return {std::make_shared<LatticeRepresentation>(lat, std::move(G)), s};
+  return finish(p, o, lat, std::move(G), s, t0);
 }
 
 }  // namespace hyperarm::detail

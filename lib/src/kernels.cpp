@@ -80,47 +80,40 @@ double integrate(const ReactionProfile& fn, double a, double b) {
   return s * (b - a);
 }
 
-}  // namespace
-
-GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const ObserverTarget& t,
-                                   const ReactionProfile& c) {
+// k1 (mirrored = false) and k0 (mirrored = true) are the same problem in x, with mu read forward
+// or backward: lambda(x) = -mu(x^), h(x) = C + (w/2) int_0^x mu(u^) du, x^ = x or l - x, and
+// (C, w) = (C1, theta) or (C0, 1 - theta); int_0^x mu(l - u) du = int_{l-x}^l mu (kernels.hpp).
+GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTarget& t,
+                                const ReactionProfile& c, bool mirrored) {
   plant.validate();
   t.validate();
   GoursatProblem p;
   p.L = plant.l;
   p.edge = EdgeCondition::neumann;
+  const double C = mirrored ? t.C0 : t.C1, w = mirrored ? 1.0 - t.theta : t.theta;
   if (!c) {
     const double mu = (plant.c - t.cbar) / plant.a;
     p.lambda = Field2::constant(-mu);
-    p.h = Field1::affine(t.C1, 0.5 * t.theta * mu);
+    p.h = Field1::affine(C, 0.5 * w * mu);
   } else {
-    const double a = plant.a, cbar = t.cbar, theta = t.theta, C1 = t.C1;
-    auto mu = [c, a, cbar](double s) { return (c(s) - cbar) / a; };
+    const double a = plant.a, cbar = t.cbar, l = plant.l;
+    auto mu = [c, a, cbar, l, mirrored](double x) { return (c(mirrored ? l - x : x) - cbar) / a; };
     p.lambda = Field2::function([mu](double x, double) { return -mu(x); });
-    p.h = Field1::function([mu, theta, C1](double x) { return C1 + 0.5 * theta * integrate(mu, 0.0, x); });
+    p.h = Field1::function([mu, C, w](double x) { return C + 0.5 * w * integrate(mu, 0.0, x); });
   }
   return p;
 }
 
+}  // namespace
+
+GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const ObserverTarget& t,
+                                   const ReactionProfile& c) {
+  return observer_problem(plant, t, c, false);
+}
+
 GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const ObserverTarget& t,
                                    const ReactionProfile& c) {
-  plant.validate();
-  t.validate();
-  GoursatProblem p;
-  p.L = plant.l;
-  p.edge = EdgeCondition::neumann;
-  if (!c) {
-    const double mu = (plant.c - t.cbar) / plant.a;
-    p.lambda = Field2::constant(-mu);
-    p.h = Field1::affine(t.C0, 0.5 * (1.0 - t.theta) * mu);
-  } else {
-    const double a = plant.a, cbar = t.cbar, theta = t.theta, C0 = t.C0, l = plant.l;
-    auto mu = [c, a, cbar](double s) { return (c(s) - cbar) / a; };
-    p.lambda = Field2::function([mu, l](double x, double) { return -mu(l - x); });
-    p.h = Field1::function(
-        [mu, theta, C0, l](double x) { return C0 + 0.5 * (1.0 - theta) * integrate(mu, l - x, l); });
-  }
-  return p;
+  return observer_problem(plant, t, c, true);
 }
 
 GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double cbar_c,
