@@ -10,7 +10,8 @@ add_executable(hyperarm_tests
   test_fredholm.cpp
   test_observer.cpp
   test_closed_loop.cpp
-  test_tuning.cpp)
+  test_tuning.cpp
+  test_robustness.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm GTest::gtest_main)
 gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

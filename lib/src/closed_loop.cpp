@@ -51,8 +51,9 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
   spec_.validate();
   grid_ = hyperarm::uniform_grid(spec_.plant.l, spec_.N);
   if (!design() || !build_reference()) return;
+  const PlantCoefficients truth = spec_.true_plant ? *spec_.true_plant : spec_.plant;
   std::vector<Trip> t;
-  assemble_open(t);
+  assemble_open(t, truth, Mopen_, By_, Btau_);
   const ControlLaw& law = control_law(spec_.controller.type);
   feedback_ = law.build({.model = spec_.plant,
                          .controller = spec_.controller,
@@ -64,8 +65,22 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
                          .reference_torque = tau_r_,
                          .tracking = spec_.reference.active,
                          .layout = layout()});
-  assemble_closed(std::move(t));
+  assemble_closed(std::move(t), By_, Btau_, M_);
+  f_ = Btau_ * feedback_.tau0;
   status_ = Status::success;
+}
+
+SparseMatrix ClosedLoop::matrix_for(const PlantCoefficients& truth) const {
+  if (!ok()) throw std::logic_error("ClosedLoop::matrix_for: the loop was not built: " + message_);
+  truth.validate("truth");
+  if (truth.l != spec_.plant.l) throw std::invalid_argument("truth.l must equal plant.l");
+  std::vector<Trip> t;
+  SparseMatrix Mopen, M;
+  Eigen::MatrixXd By;
+  Eigen::VectorXd Btau;
+  assemble_open(t, truth, Mopen, By, Btau);
+  assemble_closed(std::move(t), By, Btau, M);
+  return M;
 }
 
 bool ClosedLoop::design() {
@@ -108,9 +123,9 @@ bool ClosedLoop::build_reference() {
   return true;
 }
 
-void ClosedLoop::assemble_open(std::vector<Trip>& t) {
-  const PlantCoefficients& p = spec_.plant;                                // the model
-  const PlantCoefficients& tp = spec_.true_plant ? *spec_.true_plant : p;  // the plant simulated
+void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp, SparseMatrix& Mopen,
+                               Eigen::MatrixXd& By, Eigen::VectorXd& Btau) const {
+  const PlantCoefficients& p = spec_.plant;  // the model; tp: the plant simulated
   const StateLayout L = layout();
   const int n = L.n, N = n - 1, S = L.size();
   const double h = grid_.h;
@@ -130,44 +145,44 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t) {
     add_neumann_laplacian(t, grid_, eta, L.v_hat(), L.v_hat());
   }
   // Observer injection G (y - C q^), G = [g0, gN], with the Robin ghost terms of k00, k01.
-  By_ = Eigen::MatrixXd::Zero(S, 2);
+  By = Eigen::MatrixXd::Zero(S, 2);
   for (int j = 0; j < n; ++j) {
-    By_(L.v_hat() + j, 0) = observer_.k10(grid_.s[j]);
-    By_(L.v_hat() + j, 1) = observer_.k11(grid_.s[j]);
+    By(L.v_hat() + j, 0) = observer_.k10(grid_.s[j]);
+    By(L.v_hat() + j, 1) = observer_.k11(grid_.s[j]);
   }
-  By_(L.v_hat() + 0, 0) -= 2 * p.a * observer_.k00 / h;
-  By_(L.v_hat() + N, 1) += 2 * p.a * observer_.k01 / h;
+  By(L.v_hat() + 0, 0) -= 2 * p.a * observer_.k00 / h;
+  By(L.v_hat() + N, 1) += 2 * p.a * observer_.k01 / h;
   for (int j = 0; j < n; ++j) {
-    t.emplace_back(L.v_hat() + j, L.q_hat() + 0, -By_(L.v_hat() + j, 0));
-    t.emplace_back(L.v_hat() + j, L.q_hat() + N, -By_(L.v_hat() + j, 1));
+    t.emplace_back(L.v_hat() + j, L.q_hat() + 0, -By(L.v_hat() + j, 0));
+    t.emplace_back(L.v_hat() + j, L.q_hat() + N, -By(L.v_hat() + j, 1));
   }
-  Btau_ = Eigen::VectorXd::Zero(S);
-  Btau_(L.v() + N) = 2 * tp.a * tp.d / h;
-  Btau_(L.v_hat() + N) = 2 * p.a * p.d / h;
-  Mopen_.resize(S, S);
-  Mopen_.setFromTriplets(t.begin(), t.end());
-  Mopen_.makeCompressed();
+  Btau = Eigen::VectorXd::Zero(S);
+  Btau(L.v() + N) = 2 * tp.a * tp.d / h;
+  Btau(L.v_hat() + N) = 2 * p.a * p.d / h;
+  Mopen.resize(S, S);
+  Mopen.setFromTriplets(t.begin(), t.end());
+  Mopen.makeCompressed();
 }
 
-void ClosedLoop::assemble_closed(std::vector<Trip> t) {
+void ClosedLoop::assemble_closed(std::vector<Trip> t, const Eigen::MatrixXd& By, const Eigen::VectorXd& Btau,
+                                 SparseMatrix& M) const {
   const StateLayout L = layout();
   const int n = L.n, N = n - 1, S = L.size();
   for (int j = 0; j < n; ++j) {  // B_y C: the sensors read q(0), q(l)
-    t.emplace_back(L.v_hat() + j, L.q() + 0, By_(L.v_hat() + j, 0));
-    t.emplace_back(L.v_hat() + j, L.q() + N, By_(L.v_hat() + j, 1));
+    t.emplace_back(L.v_hat() + j, L.q() + 0, By(L.v_hat() + j, 0));
+    t.emplace_back(L.v_hat() + j, L.q() + N, By(L.v_hat() + j, 1));
   }
   Eigen::RowVectorXd K = feedback_.Kx;
   K(L.q() + 0) += feedback_.Ky(0);
   K(L.q() + N) += feedback_.Ky(1);
   for (int col = 0; col < S; ++col) {
     if (K(col) == 0.0) continue;
-    t.emplace_back(L.v() + N, col, Btau_(L.v() + N) * K(col));
-    t.emplace_back(L.v_hat() + N, col, Btau_(L.v_hat() + N) * K(col));
+    t.emplace_back(L.v() + N, col, Btau(L.v() + N) * K(col));
+    t.emplace_back(L.v_hat() + N, col, Btau(L.v_hat() + N) * K(col));
   }
-  M_.resize(S, S);
-  M_.setFromTriplets(t.begin(), t.end());
-  M_.makeCompressed();
-  f_ = Btau_ * feedback_.tau0;
+  M.resize(S, S);
+  M.setFromTriplets(t.begin(), t.end());
+  M.makeCompressed();
 }
 
 Eigen::VectorXd ClosedLoop::initial_state() const {

@@ -100,6 +100,10 @@ class ClosedLoop {
   // Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
   [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
   [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }
+  // M when another plant is simulated (same design, law and grid; same l): what the robustness
+  // analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
+  // !ok(), std::invalid_argument naming "truth.<field>" for an invalid plant.
+  [[nodiscard]] SparseMatrix matrix_for(const PlantCoefficients& truth) const;
   // Plant + observer with y and tau as inputs.
   [[nodiscard]] const SparseMatrix& open_matrix() const { return Mopen_; }
   [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }      // size x 2
@@ -120,8 +124,12 @@ class ClosedLoop {
  private:
   bool design();           // observer and (when the law uses it) controller kernel
   bool build_reference();  // q^r, tau_r, projection error
-  void assemble_open(std::vector<Eigen::Triplet<double>>& t);   // plant + observer, inputs y and tau
-  void assemble_closed(std::vector<Eigen::Triplet<double>> t);  // M = M_open + B_y C + B_tau (K_x + K_y C)
+  // Plant (coefficients `truth`) + observer (the model), inputs y and tau.
+  void assemble_open(std::vector<Eigen::Triplet<double>>& t, const PlantCoefficients& truth,
+                     SparseMatrix& Mopen, Eigen::MatrixXd& By, Eigen::VectorXd& Btau) const;
+  // M = M_open + B_y C + B_tau (K_x + K_y C).
+  void assemble_closed(std::vector<Eigen::Triplet<double>> t, const Eigen::MatrixXd& By,
+                       const Eigen::VectorXd& Btau, SparseMatrix& M) const;
   void fail(Status s, const std::string& message);
 
   SegmentSpec spec_;

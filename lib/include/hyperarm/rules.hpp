@@ -30,6 +30,7 @@ struct Range {
     return {lo, std::numeric_limits<double>::infinity(), true, false};
   }
   static constexpr Range closed(double lo, double hi) { return {lo, hi}; }
+  static constexpr Range open(double lo, double hi) { return {lo, hi, true, true}; }
   // Whole numbers in [lo, hi].
   static constexpr Range count(double lo, double hi) { return {lo, hi, false, false, true}; }
 

@@ -1,0 +1,123 @@
+// The robust radius, margins and maps (robustness.hpp) against closed forms and their definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "hyperarm/robustness.hpp"
+
+namespace hyperarm {
+namespace {
+
+// State feedback on a plant where only b is off: the law does not use b, the discrete plant in
+// closed loop is q'' = A_cl q + b' q' with A_cl independent of b', so each of its eigenvalues is
+// b'/2 +- sqrt(b'^2/4 + mu) and, with the target's modes underdamped, its abscissa is b'/2
+// exactly. The observer runs beside it (block-triangular: it does not act on the plant), its
+// error modes at b/2. So the abscissa is max(b'/2, b/2), and requiring a decay sigma < |b|/2:
+// b (1 - r) / 2 = -sigma, r* = 1 - 2 sigma / |b|.
+TEST(Robustness, StateFeedbackRadiusInBAloneIsAnalytic) {
+  SegmentSpec d;
+  d.controller.type = ControllerType::state_feedback;
+  const double sigma = 0.2, b = d.plant.b;
+  RobustnessAnalysis A(d, {.parameters = {Uncertain::b}, .N = 16, .required_decay = sigma});
+  ASSERT_TRUE(A.ok()) << A.message();
+  EXPECT_NEAR(A.abscissa({1, 0.7, 1, 1}), 0.7 * b / 2, 1e-9);
+  EXPECT_NEAR(A.abscissa({1, 1.3, 1, 1}), b / 2, 1e-9);
+  const RobustRadius r = A.radius();
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.at_least);
+  EXPECT_NEAR(r.radius, 1.0 - 2.0 * sigma / std::abs(b), 1e-4);
+  EXPECT_NEAR(r.nominal_abscissa, b / 2, 1e-9);
+  // The margins of b: it may fall by that much, and rise without limit.
+  const Margins m = A.margins();
+  ASSERT_TRUE(m.ok());
+  ASSERT_EQ(m.margins.size(), 1u);
+  EXPECT_NEAR(m.margins[0].fall, 1.0 - 2.0 * sigma / std::abs(b), 1e-4);
+  EXPECT_TRUE(m.margins[0].rise_at_least);
+}
+
+// The definition: the worst plant reported fails and lies within (1 + eps) r*; plants sampled
+// inside the box of half-width r* (and its corners) do not fail.
+TEST(Robustness, WorstPlantFailsAndTheBoxInsideIsStable) {
+  SegmentSpec d;  // output feedback, the default segment
+  RobustnessAnalysis A(d, {.N = 16});
+  const RobustRadius r = A.radius();
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_FALSE(r.at_least);
+  EXPECT_GT(r.radius, 0.01);
+  EXPECT_LT(r.radius, 0.05);  // MATH.md §9: the observer-based design is fragile
+  EXPECT_GT(r.worst.abscissa, 0.0);
+  double width = 0;
+  for (double s : r.worst.scale) width = std::max(width, std::abs(s - 1));
+  EXPECT_LE(width, 1.01 * r.radius);
+  EXPECT_GT(A.abscissa(r.worst.scale), 0.0);
+  // The reported plant is the model scaled.
+  EXPECT_DOUBLE_EQ(r.worst_plant.a, r.worst.scale[0] * d.plant.a);
+  EXPECT_DOUBLE_EQ(r.worst_plant.c, r.worst.scale[2] * d.plant.c);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 40; ++k) {
+    PlantScale s;
+    for (double& x : s) x = 1.0 + r.radius * u(gen);
+    EXPECT_LT(A.abscissa(s), 0.0) << "a sampled plant inside r* fails";
+  }
+}
+
+// Output feedback is limited by the observer: the state-feedback law (no observer) and the
+// boundary damper each raise the radius (MATH.md §9's ordering).
+TEST(Robustness, StateFeedbackAndTheDamperAreMoreRobust) {
+  SegmentSpec out, state, damper;
+  state.controller.type = ControllerType::state_feedback;
+  damper.controller.damping = 2.0;
+  const double r_out = RobustnessAnalysis(out, {.N = 16}).radius().radius;
+  const double r_damper = RobustnessAnalysis(damper, {.N = 16}).radius().radius;
+  const double r_state = RobustnessAnalysis(state, {.N = 16}).radius().radius;
+  EXPECT_LT(r_out, r_damper);
+  EXPECT_LT(r_damper, r_state);
+}
+
+TEST(Robustness, TheRadiusDoesNotMoveWhenTheGridDoubles) {
+  SegmentSpec d;
+  const double r24 = RobustnessAnalysis(d, {.N = 24}).radius().radius;
+  const double r48 = RobustnessAnalysis(d, {.N = 48}).radius().radius;
+  EXPECT_NEAR(r24, r48, 1e-3);
+}
+
+TEST(Robustness, MapIsTheAbscissaOnItsGrid) {
+  SegmentSpec d;
+  RobustnessAnalysis A(d, {.N = 12});
+  const StabilityMap m = A.map(Uncertain::a, Uncertain::c, 0.1, 3, 5);
+  ASSERT_TRUE(m.ok());
+  ASSERT_EQ(m.x_scales.size(), 3u);
+  ASSERT_EQ(m.y_scales.size(), 5u);
+  ASSERT_EQ(m.abscissa.size(), 15u);
+  EXPECT_DOUBLE_EQ(m.x_scales.front(), 0.9);
+  EXPECT_DOUBLE_EQ(m.y_scales.back(), 1.1);
+  // The middle point is the model.
+  EXPECT_NEAR(m.abscissa[1 * 5 + 2], A.abscissa({1, 1, 1, 1}), 1e-12);
+  EXPECT_NEAR(m.abscissa[2 * 5 + 0], A.abscissa({1.1, 1, 0.9, 1}), 1e-12);
+}
+
+TEST(Robustness, BadInputNamesTheField) {
+  SegmentSpec d;
+  auto message = [&](RobustnessOptions o) {
+    try {
+      RobustnessAnalysis A(d, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message({.r_max = 0.0}).find("robustness.r_max must be in (0, 1)"), std::string::npos);
+  EXPECT_NE(message({.r_max = 1.0}).find("robustness.r_max must be in (0, 1)"), std::string::npos);
+  EXPECT_NE(message({.parameters = {}}).find("robustness.parameters"), std::string::npos);
+  EXPECT_NE(message({.N = 2}).find("robustness.N"), std::string::npos);
+  RobustnessAnalysis A(d, {.N = 8});
+  EXPECT_THROW((void)A.map(Uncertain::a, Uncertain::a, 0.1, 3, 3), std::invalid_argument);
+  EXPECT_THROW((void)A.map(Uncertain::a, Uncertain::b, 0.1, 0, 3), std::invalid_argument);
+  EXPECT_THROW((void)A.map(Uncertain::a, Uncertain::b, 1.0, 3, 3), std::invalid_argument);
+  EXPECT_THROW((void)parse_enum<Uncertain>("e", "robustness.map_x"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hyperarm
