@@ -50,6 +50,11 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {
+// `hyperarm robustness --out DIR`: robust radius, margins, stability map; summary.json, map.csv, map.png.
+CommandResult run_robustness(const Scenario& sc, const std::string& out_dir);
+}  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
 // `hyperarm run [--out DIR]`: the main job (designs, closed loops beside the paper's, report, figures).
 CommandResult run_main(const Scenario& sc, const std::string& out_dir);
 }  // namespace hyperarm::cli

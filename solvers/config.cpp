@@ -309,6 +309,21 @@ void resolve_tuning(Scenario& sc) {
   }
 }
 
+void resolve_robustness(Scenario& sc) {
+  std::vector<Uncertain> ps;
+  std::string item;
+  std::istringstream in(sc.robustness_parameters);
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    ps.push_back(parse_enum<Uncertain>(item, "robustness.parameters"));
+  }
+  sc.robustness.parameters = ps;
+  sc.robustness.validate();
+  if (sc.map_x == sc.map_y)
+    throw ConfigError("robustness.map_x and robustness.map_y must differ, both are " + to_string(sc.map_x));
+}
+
 // Every key with its final value (per-segment overrides as segment[i].key).
 Values record(const Scenario& sc, const Given& given) {
   Values r;
@@ -356,6 +371,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         sc.shape_times ? *sc.shape_times
                        : std::vector<double>{0.0, 0.5 * sc.simulation.t_end, sc.simulation.t_end};
     resolve_tuning(sc);
+    resolve_robustness(sc);
     // The closed loop and the run are validated where they are used (ClosedLoop, simulate):
     // cbar = 0 is refused there but must still run for `gains` (with a warning).
   } catch (const std::invalid_argument& e) {

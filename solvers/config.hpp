@@ -20,6 +20,7 @@
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/plant.hpp"
+#include "hyperarm/robustness.hpp"
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
 
@@ -57,10 +58,16 @@ struct Scenario {
   std::optional<std::vector<double>> shape_times;  // absent: 0, t_end/2, t_end
   TuningSpec tuning{};
   OptimizerOptions optimizer{};
-  std::map<std::string, std::vector<double>> bounds;  // tuning.bounds.<parameter>
-  std::vector<double> scale_a, scale_b, scale_c;      // tuning.scale_*
-  std::optional<int> samples;                         // tuning.samples
-  double spread = 0.1;                                // tuning.spread
+  std::map<std::string, std::vector<double>> bounds;     // tuning.bounds.<parameter>
+  std::vector<double> scale_a, scale_b, scale_c;         // tuning.scale_*
+  std::optional<int> samples;                            // tuning.samples
+  double spread = 0.1;                                   // tuning.spread
+  RobustnessOptions robustness{};                        // robustness.* (parameters from the text below)
+  std::string robustness_parameters = "a,b,c,d";         // robustness.parameters
+  Uncertain map_x = Uncertain::a, map_y = Uncertain::c;  // robustness.map_x, map_y
+  double map_span = 0.3;                                 // robustness.map_span: scale factors 1 +- span
+  int map_points = 31;                                   // robustness.map_points per axis
+  int refine = 1;                                        // robustness.refine: radius again on 2N
   // Every key with its final value, for the record in outputs (per-segment overrides as
   // "segment[i].key").
   std::map<std::string, ConfigValue> resolved;

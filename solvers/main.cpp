@@ -6,6 +6,7 @@
 //   hyperarm spectrum [CONFIG] [--set ...] [--system error] [--modes M] [--json]
 //   hyperarm simulate [CONFIG] [--set ...] --out DIR [--json]
 //   hyperarm tune [CONFIG] [--set ...] --out DIR [--json] [--quiet]
+//   hyperarm robustness [CONFIG] [--set ...] --out DIR [--json]
 //   hyperarm run [CONFIG] [--set ...] [--out DIR] [--json]      the main job
 //   hyperarm verify [--quick] [--out DIR]                       the verification report
 //   hyperarm keys                       list the configuration keys
@@ -88,6 +89,14 @@ int main(int argc, char** argv) {
   tunecmd->add_flag("--json", json, "Print the summary as JSON");
   tunecmd->add_flag("--quiet", quiet, "No progress on stderr");
 
+  auto* robcmd = app.add_subcommand(
+      "robustness", "Robust radius, margins and stability map of the design against plant uncertainty");
+  robcmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
+      ->check(CLI::ExistingFile);
+  robcmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
+  robcmd->add_option("--out", out_dir, "Output directory (summary.json, map.csv, map.png)")->required();
+  robcmd->add_flag("--json", json, "Print the summary as JSON");
+
   std::string run_out = "hyperarm-out";
   auto* runcmd = app.add_subcommand(
       "run", "The main job: design, simulate beside the paper's design, write a report with figures");
@@ -150,6 +159,8 @@ int main(int argc, char** argv) {
       r = run_simulate(sc, out_dir);
     else if (tunecmd->parsed())
       r = run_tune(sc, out_dir, quiet);
+    else if (robcmd->parsed())
+      r = run_robustness(sc, out_dir);
     else if (runcmd->parsed())
       r = run_main(sc, run_out);
     // The whole result is formed before anything is written: no half-written output.

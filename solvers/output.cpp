@@ -1,6 +1,7 @@
 #include "output.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <unistd.h>
 
@@ -61,6 +62,16 @@ void progress_bar(bool tty, int done, int total, const std::string& what) {
                done, total, what.c_str());
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
+}
+
+std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script) {
+  if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
+    return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the data "
+           "files and " +
+           script + " are complete.";
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + script + " > gnuplot.log 2>&1";
+  if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see gnuplot.log. The data files are complete.";
+  return "";
 }
 
 }  // namespace hyperarm::cli

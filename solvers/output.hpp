@@ -23,6 +23,10 @@ std::string fmt_g(double v, int prec = 6);
 // The resolved configuration as a JSON object (key -> value).
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
 
+// Runs gnuplot on DIR/script (its log in DIR/gnuplot.log); returns "" on success, else a note
+// saying that no figures were drawn and why (the data files stay complete).
+std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script);
+
 // A progress bar on stderr when `tty`: [=====     ] done/total what.
 void progress_bar(bool tty, int done, int total, const std::string& what);
 

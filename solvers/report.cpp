@@ -188,15 +188,7 @@ std::string figures_script(const ReportInput& in) {
   return gp.str();
 }
 
-std::string draw_figures(const std::filesystem::path& dir) {
-  if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
-    return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the CSV "
-           "files and "
-           "figures.gp are complete.";
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot figures.gp > gnuplot.log 2>&1";
-  if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see gnuplot.log. The CSV files are complete.";
-  return "";
-}
+std::string draw_figures(const std::filesystem::path& dir) { return run_gnuplot(dir, "figures.gp"); }
 
 namespace {
 

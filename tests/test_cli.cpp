@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -556,4 +557,55 @@ TEST(Cli, TruthKeysSetThePlantSimulated) {
   ASSERT_EQ(r.code, 0) << r.err;
   // MATH.md section 9: the default design is unstable when a is 5 % above the model.
   EXPECT_GT(nlohmann::json::parse(r.out)["spectral_abscissa"].get<double>(), 0.05);
+}
+
+TEST(Cli, RobustnessRadiusMarginsAndMap) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_robust");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("robustness --json --out " + dir.string() +
+                 " --set robustness.N=12 --set robustness.map_points=5 --set robustness.refine=0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"radius", "worst_plant", "worst_abscissa", "margins", "evaluations", "wall_time_s"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  const double radius = j["radius"];
+  EXPECT_GT(radius, 0.01);
+  EXPECT_LT(radius, 0.05);
+  EXPECT_GT(j["worst_abscissa"].get<double>(), 0.0);
+  EXPECT_GT(j["compare"]["state_feedback"]["radius"].get<double>(), radius);
+  EXPECT_GT(j["compare"]["damper"]["radius"].get<double>(), radius);
+  for (const char* p : {"a", "b", "c", "d"}) EXPECT_TRUE(j["margins"].contains(p)) << p;
+  // The claimed worst plant is checked by one closed-loop spectrum with the truth.* keys.
+  const auto& w = j["worst_plant"];
+  std::ostringstream truth;
+  truth.precision(17);
+  truth << " --set truth.a=" << w["a"].get<double>() << " --set truth.b=" << w["b"].get<double>()
+        << " --set truth.c=" << w["c"].get<double>() << " --set truth.d=" << w["d"].get<double>();
+  CliRun s = run("spectrum --json --system closed_loop --set simulation.N=12" + truth.str());
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_GT(nlohmann::json::parse(s.out)["spectral_abscissa"].get<double>(), 0.0);
+  // The map: a header naming the two factors, 5 x 5 points; the summary on disk is the one printed.
+  const std::string csv = slurp((dir / "map.csv").string());
+  EXPECT_EQ(csv.rfind("a_scale,c_scale,abscissa\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);
+  EXPECT_EQ(nlohmann::json::parse(slurp((dir / "summary.json").string()))["radius"], j["radius"]);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, RobustnessBadInput) {
+  const std::string out =
+      " --out " + (std::filesystem::temp_directory_path() / "hyperarm_robust_bad").string();
+  struct Case {
+    std::string set, message;
+  };
+  for (const Case& c : {Case{"robustness.r_max=0", "robustness.r_max must be in (0, 1)"},
+                        Case{"robustness.r_max=1", "robustness.r_max must be in (0, 1)"},
+                        Case{"robustness.map_x=e", "robustness.map_x"},
+                        Case{"robustness.parameters=a,q", "robustness.parameters must be one of"},
+                        Case{"robustness.map_points=0", "robustness.map_points"},
+                        Case{"robustness.map_y=a", "robustness.map_x and robustness.map_y must differ"}}) {
+    CliRun r = run("robustness --set " + c.set + out);
+    EXPECT_EQ(r.code, 2) << c.set;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.set << ": " << r.err;
+  }
 }

@@ -1,0 +1,178 @@
+// `hyperarm robustness --out DIR`: how far the simulated plant may be from the model. The robust
+// radius and the worst plant of the design, its one-sided margins, a stability map over two
+// coefficients, and the radius of the same design with state feedback (no observer) and with a
+// boundary damper, so that the part limiting the radius shows (robustness.hpp, MATH.md §9).
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+
+namespace hyperarm::cli {
+namespace {
+
+nlohmann::json plant_json(const PlantCoefficients& p) {
+  return {{"a", p.a}, {"b", p.b}, {"c", p.c}, {"d", p.d}};
+}
+
+nlohmann::json radius_json(const RobustRadius& r) {
+  return {{"radius", r.radius},
+          {"at_least", r.at_least},
+          {"nominal_abscissa", r.nominal_abscissa},
+          {"worst_plant", plant_json(r.worst_plant)},
+          {"worst_scale", r.worst.scale},
+          {"worst_abscissa", r.worst.abscissa},
+          {"evaluations", r.evaluations},
+          {"wall_time_s", r.wall_time_s}};
+}
+
+std::string map_csv(const StabilityMap& m) {
+  std::ostringstream os;
+  os << to_string(m.x) << "_scale," << to_string(m.y) << "_scale,abscissa\n";
+  for (std::size_t i = 0; i < m.x_scales.size(); ++i)
+    for (std::size_t j = 0; j < m.y_scales.size(); ++j)
+      os << fmt_g(m.x_scales[i], 10) << ',' << fmt_g(m.y_scales[j], 10) << ','
+         << fmt_g(m.abscissa[i * m.y_scales.size() + j], 10) << "\n";
+  return os.str();
+}
+
+// The same grid for gnuplot: whitespace-separated, one block per x value (pm3d and contours).
+std::string map_dat(const StabilityMap& m) {
+  std::ostringstream os;
+  for (std::size_t i = 0; i < m.x_scales.size(); ++i) {
+    for (std::size_t j = 0; j < m.y_scales.size(); ++j)
+      os << fmt_g(m.x_scales[i], 10) << ' ' << fmt_g(m.y_scales[j], 10) << ' '
+         << fmt_g(m.abscissa[i * m.y_scales.size() + j], 10) << "\n";
+    os << "\n";
+  }
+  return os.str();
+}
+
+// A heat map of the abscissa, the stability boundary (abscissa = 0) as a contour, the model at
+// (1, 1) and the box of the radius.
+std::string map_script(const StabilityMap& m, double radius) {
+  const std::string x = to_string(m.x), y = to_string(m.y), lo = fmt_g(1 - radius, 8),
+                    hi = fmt_g(1 + radius, 8);
+  std::ostringstream gp;
+  gp << "set table 'map_boundary.dat'\nset contour base\nset cntrparam levels discrete 0\nunset surface\n"
+     << "splot 'map.dat' using 1:2:3 with lines\nunset table\nunset contour\nset surface\n"
+     << "set terminal pngcairo size 760,640 font ',10'\nset output 'map.png'\n"
+     << "set title 'Closed-loop spectral abscissa over the true " << x << " and " << y
+     << " (model at 1, 1; box: the robust radius)'\nset xlabel '" << x << " / model'\nset ylabel '" << y
+     << " / model'\nset view map\nset size ratio -1\nset key outside below\n"
+     << "set xrange [" << fmt_g(m.x_scales.front(), 8) << ":" << fmt_g(m.x_scales.back(), 8) << "]\n"
+     << "set yrange [" << fmt_g(m.y_scales.front(), 8) << ":" << fmt_g(m.y_scales.back(), 8) << "]\n"
+     << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-0.5:0.5]\n"
+     << "set cblabel 'abscissa (> 0: unstable)'\n"
+     << "set object 1 rect from " << lo << "," << lo << " to " << hi << "," << hi
+     << " front fillstyle empty border lc rgb 'black' dt 2\n"
+     << "splot 'map.dat' using 1:2:3 with pm3d notitle, "
+     << "'map_boundary.dat' using 1:2:(0) with lines lw 2 lc rgb 'black' title 'abscissa = 0', "
+     << "'-' using 1:2:3 with points pt 7 ps 1.5 lc rgb 'black' title 'model'\n1 1 0\ne\n";
+  return gp.str();
+}
+
+}  // namespace
+
+CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
+  if (out_dir.empty()) throw ConfigError("--out DIR is required");
+  const RobustnessOptions& o = sc.robustness;
+  const SegmentSpec& design = sc.segment;
+  const RobustnessAnalysis analysis(design, o);
+  CommandResult out;
+  if (!analysis.ok()) {
+    out.exit_code = kExitNumericalFailure;
+    out.json = {{"status", "failed"}, {"message", analysis.message()}};
+    out.text = "hyperarm robustness: FAILED: " + analysis.message() + "\n";
+    return out;
+  }
+  const RobustRadius r = analysis.radius();
+  const Margins m = analysis.margins();
+  const StabilityMap map = analysis.map(sc.map_x, sc.map_y, sc.map_span, sc.map_points, sc.map_points);
+  // The same design without the observer (state feedback) and with a boundary damper.
+  SegmentSpec state = design, damper = design;
+  state.controller.type = ControllerType::state_feedback;
+  damper.controller.damping = std::max(design.controller.damping, 2.0);
+  const RobustRadius r_state = RobustnessAnalysis(state, o).radius();
+  const RobustRadius r_damper = RobustnessAnalysis(damper, o).radius();
+  RobustnessOptions fine = o;
+  fine.N = 2 * o.N;
+  const RobustRadius r_fine = sc.refine ? RobustnessAnalysis(design, fine).radius() : RobustRadius{};
+  for (const RobustRadius* x : {&r, &r_state, &r_damper})
+    if (!x->ok()) {
+      out.exit_code = kExitNumericalFailure;
+      out.json = {{"status", "failed"}, {"message", x->message}};
+      out.text = "hyperarm robustness: FAILED: " + x->message + "\n";
+      return out;
+    }
+
+  nlohmann::json j = radius_json(r);
+  j["status"] = "success";
+  j["controller"] = to_string(design.controller.type);
+  j["model"] = plant_json(design.plant);
+  j["parameters"] = sc.robustness_parameters;
+  j["required_decay"] = o.required_decay;
+  j["discretisation"] = {{"method", "finite_difference"}, {"N", o.N}};
+  if (sc.refine)
+    j["refinement"] = {{"N", fine.N}, {"radius", r_fine.radius}, {"change", r_fine.radius - r.radius}};
+  nlohmann::json mj = nlohmann::json::object();
+  for (const Margin& g : m.margins)
+    mj[to_string(g.parameter)] = {{"rise", g.rise},
+                                  {"fall", g.fall},
+                                  {"rise_at_least", g.rise_at_least},
+                                  {"fall_at_least", g.fall_at_least}};
+  j["margins"] = mj;
+  j["compare"]["state_feedback"] = radius_json(r_state);
+  j["compare"]["damper"] = radius_json(r_damper);
+  j["compare"]["damper"]["damping"] = damper.controller.damping;
+  j["map"] = {{"x", to_string(map.x)},
+              {"y", to_string(map.y)},
+              {"span", sc.map_span},
+              {"points", sc.map_points},
+              {"evaluations", map.evaluations}};
+  const long long evaluations = r.evaluations + m.evaluations + map.evaluations + r_state.evaluations +
+                                r_damper.evaluations + r_fine.evaluations;
+  const double wall = r.wall_time_s + m.wall_time_s + map.wall_time_s + r_state.wall_time_s +
+                      r_damper.wall_time_s + r_fine.wall_time_s;
+  j["evaluations"] = evaluations;
+  j["wall_time_s"] = wall;
+  j["radius_evaluations"] = r.evaluations;
+  j["radius_wall_time_s"] = r.wall_time_s;
+  j["config"] = to_json(sc.resolved);
+
+  const std::filesystem::path dir = output_directory(out_dir);
+  write_atomic(dir, "map.csv", map_csv(map));
+  write_atomic(dir, "map.dat", map_dat(map));
+  write_atomic(dir, "map.gp", map_script(map, r.radius));
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  const std::string note = run_gnuplot(dir, "map.gp");
+  j["figure"] = note.empty();
+  out.json = j;
+
+  std::ostringstream t;
+  auto radius_text = [](const RobustRadius& x) { return (x.at_least ? ">= " : "") + fmt_g(x.radius, 4); };
+  t << "hyperarm robustness: " << to_string(design.controller.type) << ", " << sc.robustness_parameters
+    << " each within 1 +- r of the model (finite differences, N = " << o.N << ")\n"
+    << "  robust radius r* = " << radius_text(r) << " (nominal abscissa " << fmt_g(r.nominal_abscissa, 4)
+    << ")";
+  if (sc.refine) t << "; on N = " << fine.N << ": " << radius_text(r_fine);
+  t << "\n";
+  if (!r.at_least)
+    t << "  worst plant: a = " << fmt_g(r.worst_plant.a, 6) << ", b = " << fmt_g(r.worst_plant.b, 6)
+      << ", c = " << fmt_g(r.worst_plant.c, 6) << ", d = " << fmt_g(r.worst_plant.d, 6) << " (abscissa "
+      << fmt_g(r.worst.abscissa, 3) << ")\n";
+  t << "  margins (one at a time, up / down):";
+  for (const Margin& g : m.margins)
+    t << "  " << to_string(g.parameter) << " +" << (g.rise_at_least ? ">=" : "") << fmt_g(g.rise, 3) << " -"
+      << (g.fall_at_least ? ">=" : "") << fmt_g(g.fall, 3);
+  t << "\n  the same design with state feedback: r* = " << radius_text(r_state)
+    << "; with the damper c_d = " << fmt_g(damper.controller.damping) << ": r* = " << radius_text(r_damper)
+    << "\n"
+    << "  " << evaluations << " closed-loop spectra in " << fmt_g(wall, 3) << " s (radius: " << r.evaluations
+    << " in " << fmt_g(r.wall_time_s, 3) << " s)\n"
+    << "  wrote " << out_dir << "/{summary.json,map.csv,map.gp" << (note.empty() ? ",map.png" : "") << "}\n";
+  if (!note.empty()) t << "  " << note << "\n";
+  out.text = t.str();
+  return out;
+}
+
+}  // namespace hyperarm::cli
