@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds hyperarm and runs the main job: `hyperarm run` on the default
 # scenario (an unstable segment; corrected observer and output feedback beside the paper's design
-# and law). Writes ./hyperarm-out/report.md with figures; a one-screen summary on stdout.
+# and law; the robustness section beside examples/robust.toml). Writes ./hyperarm-out/report.md
+# with figures; a one-screen summary on stdout.
 # Extra arguments go to `hyperarm run`, e.g.  bash scripts/run.sh --out /tmp/report --set plant.c=2
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -9,4 +10,4 @@ bash "$root/scripts/install-deps.sh" >&2
 build="${HYPERARM_BUILD_DIR:-$root/build}"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$build" --target hyperarm_cli -j "$(nproc)" >&2
-exec "$build/solvers/hyperarm" run "$@"
+exec "$build/solvers/hyperarm" run --set "robustness.compare=$root/examples/robust.toml" "$@"

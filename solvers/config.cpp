@@ -320,6 +320,7 @@ void resolve_robustness(Scenario& sc) {
   }
   sc.robustness.parameters = ps;
   sc.robustness.validate();
+  sc.tuning.robustness = sc.robustness;
   if (sc.map_x == sc.map_y)
     throw ConfigError("robustness.map_x and robustness.map_y must differ, both are " + to_string(sc.map_x));
 }

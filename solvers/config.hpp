@@ -68,6 +68,7 @@ struct Scenario {
   double map_span = 0.3;                                 // robustness.map_span: scale factors 1 +- span
   int map_points = 31;                                   // robustness.map_points per axis
   int refine = 1;                                        // robustness.refine: radius again on 2N
+  std::string robustness_compare;  // robustness.compare: a config with a robust design (for run)
   // Every key with its final value, for the record in outputs (per-segment overrides as
   // "segment[i].key").
   std::map<std::string, ConfigValue> resolved;

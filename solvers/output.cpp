@@ -64,6 +64,30 @@ void progress_bar(bool tty, int done, int total, const std::string& what) {
   std::fflush(stderr);
 }
 
+// ---- stability maps (robustness.hpp), for `robustness` and the report of `run`
+
+std::string map_csv(const StabilityMap& m) {
+  std::ostringstream os;
+  os << to_string(m.x) << "_scale," << to_string(m.y) << "_scale,abscissa\n";
+  for (std::size_t i = 0; i < m.x_scales.size(); ++i)
+    for (std::size_t j = 0; j < m.y_scales.size(); ++j)
+      os << fmt_g(m.x_scales[i], 10) << ',' << fmt_g(m.y_scales[j], 10) << ','
+         << fmt_g(m.abscissa[i * m.y_scales.size() + j], 10) << "\n";
+  return os.str();
+}
+
+// The same grid for gnuplot: whitespace-separated, one block per x value (pm3d and contours).
+std::string map_dat(const StabilityMap& m) {
+  std::ostringstream os;
+  for (std::size_t i = 0; i < m.x_scales.size(); ++i) {
+    for (std::size_t j = 0; j < m.y_scales.size(); ++j)
+      os << fmt_g(m.x_scales[i], 10) << ' ' << fmt_g(m.y_scales[j], 10) << ' '
+         << fmt_g(m.abscissa[i * m.y_scales.size() + j], 10) << "\n";
+    os << "\n";
+  }
+  return os.str();
+}
+
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script) {
   if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
     return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the data "

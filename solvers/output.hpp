@@ -23,6 +23,10 @@ std::string fmt_g(double v, int prec = 6);
 // The resolved configuration as a JSON object (key -> value).
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
 
+// A stability map as CSV (header "<x>_scale,<y>_scale,abscissa") and as gnuplot blocks (one per x).
+std::string map_csv(const StabilityMap& m);
+std::string map_dat(const StabilityMap& m);
+
 // Runs gnuplot on DIR/script (its log in DIR/gnuplot.log); returns "" on success, else a note
 // saying that no figures were drawn and why (the data files stay complete).
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script);

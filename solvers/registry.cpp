@@ -260,6 +260,12 @@ std::vector<Key> build_registry() {
              TuningConstraints::sigma_min_rule, SCN(tuning.constraints.sigma_min)),
       choice<RobustMode>("tuning.robust", scn, "robust objective over the perturbed plants",
                          SCN(tuning.robust)),
+      choice<TuningObjective>("tuning.objective", scn,
+                              "cost (closed-loop cost), radius (maximise the robust radius), box_abscissa "
+                              "(worst abscissa over the box tuning.box); robust ones use robustness.*",
+                              SCN(tuning.objective)),
+      number("tuning.box", scn, "box_abscissa: half-width of the box of plants", TuningSpec::box_rule,
+             SCN(tuning.box)),
       list("tuning.scale_a", "robust: scale factors of a, one per plant", SCN(scale_a)),
       list("tuning.scale_b", "robust: scale factors of b", SCN(scale_b)),
       list("tuning.scale_c", "robust: scale factors of c", SCN(scale_c)),
@@ -297,6 +303,9 @@ std::vector<Key> build_registry() {
              Range::open(0, 1), SCN(map_span)),
       integer("robustness.map_points", scn, "stability map: points per axis", Range::count(2, 1000),
               SCN(map_points)),
+      text("robustness.compare",
+           "run: a config whose design the robustness section sets beside (e.g. examples/robust.toml)", {},
+           SCN(robustness_compare)),
       integer("robustness.refine", scn, "1: the radius again on 2N, to show it is resolved",
               Range::count(0, 1), SCN(refine)),
   };

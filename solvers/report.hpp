@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,20 @@ struct SegmentRun {
   SimulationResult sim;
 };
 
+// The robustness section (MATH.md §9): the radius of each law, the stability maps of the design
+// and of a robust design beside it (robustness.compare), and both on a perturbed plant.
+struct RobustnessSection {
+  std::vector<std::pair<const ControlLaw*, RobustRadius>> radii;  // per law of control_laws()
+  StabilityMap map;                                               // the scenario's design
+  RobustRadius robust_radius;                                     // the robust design (when given)
+  StabilityMap robust_map;
+  std::string robust_source;  // robustness.compare ("" = none)
+  SegmentSpec robust;
+  double perturbation = 1.1;  // a' = perturbation * a in the runs below
+  SimulationResult perturbed, robust_perturbed;
+  [[nodiscard]] bool has_robust() const { return !robust_source.empty(); }
+};
+
 struct ReportInput {
   const Scenario& sc;
   const ObserverDesign& design;        // corrected
@@ -37,9 +52,16 @@ struct ReportInput {
   const SpectrumResult& paper_proof;
   const std::vector<LawRun>& laws;     // laws[0] is the realistic law (output feedback)
   const std::vector<SegmentRun>& arm;  // laws[0] on each segment of the arm, from the base
-  double proof_error = 0.0;            // max relative error of the 5 slowest modes
+  const RobustnessSection& robustness;
+  double proof_error = 0.0;  // max relative error of the 5 slowest modes
   bool proof_ok = false, decay_ok = false;
 };
+
+// The robustness section's data (map_design.dat, map_robust.dat, perturbed.csv), figures
+// (gnuplot commands inside the script's terminal loop) and markdown (report_robustness.cpp).
+void write_robustness_data(const std::filesystem::path& dir, const ReportInput& in);
+std::string robustness_figures(const ReportInput& in);
+void robustness_section(std::ostringstream& md, const ReportInput& in);
 
 // timeseries.csv, kernel_k0.dat, kernel_k1.dat, gains.csv, eigenvalues.csv, backbone.dat.
 void write_report_data(const std::filesystem::path& dir, const ReportInput& in);

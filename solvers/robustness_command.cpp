@@ -25,28 +25,6 @@ nlohmann::json radius_json(const RobustRadius& r) {
           {"wall_time_s", r.wall_time_s}};
 }
 
-std::string map_csv(const StabilityMap& m) {
-  std::ostringstream os;
-  os << to_string(m.x) << "_scale," << to_string(m.y) << "_scale,abscissa\n";
-  for (std::size_t i = 0; i < m.x_scales.size(); ++i)
-    for (std::size_t j = 0; j < m.y_scales.size(); ++j)
-      os << fmt_g(m.x_scales[i], 10) << ',' << fmt_g(m.y_scales[j], 10) << ','
-         << fmt_g(m.abscissa[i * m.y_scales.size() + j], 10) << "\n";
-  return os.str();
-}
-
-// The same grid for gnuplot: whitespace-separated, one block per x value (pm3d and contours).
-std::string map_dat(const StabilityMap& m) {
-  std::ostringstream os;
-  for (std::size_t i = 0; i < m.x_scales.size(); ++i) {
-    for (std::size_t j = 0; j < m.y_scales.size(); ++j)
-      os << fmt_g(m.x_scales[i], 10) << ' ' << fmt_g(m.y_scales[j], 10) << ' '
-         << fmt_g(m.abscissa[i * m.y_scales.size() + j], 10) << "\n";
-    os << "\n";
-  }
-  return os.str();
-}
-
 // A heat map of the abscissa, the stability boundary (abscissa = 0) as a contour, the model at
 // (1, 1) and the box of the radius.
 std::string map_script(const StabilityMap& m, double radius) {
@@ -65,9 +43,9 @@ std::string map_script(const StabilityMap& m, double radius) {
      << "set cblabel 'abscissa (> 0: unstable)'\n"
      << "set object 1 rect from " << lo << "," << lo << " to " << hi << "," << hi
      << " front fillstyle empty border lc rgb 'black' dt 2\n"
+     << "set label 10 'model' at 1,1,0 point pt 7 ps 1.5 lc rgb 'black' offset 1,1 front\n"
      << "splot 'map.dat' using 1:2:3 with pm3d notitle, "
-     << "'map_boundary.dat' using 1:2:(0) with lines lw 2 lc rgb 'black' title 'abscissa = 0', "
-     << "'-' using 1:2:3 with points pt 7 ps 1.5 lc rgb 'black' title 'model'\n1 1 0\ne\n";
+     << "'map_boundary.dat' using 1:2:(0) with lines lw 2 lc rgb 'black' title 'abscissa = 0'\n";
   return gp.str();
 }
 

@@ -65,6 +65,37 @@ std::vector<SegmentRun> run_arm(const Scenario& sc, const LawRun& main) {
   return arm;
 }
 
+// The robustness section: the radius of each law, the maps of the design and of the robust design
+// of robustness.compare, and the two on the plant a' = 1.1 a.
+RobustnessSection run_robustness_section(const Scenario& sc) {
+  RobustnessSection R;
+  RobustnessOptions o = sc.robustness;
+  for (const ControlLaw& law : control_laws()) {
+    SegmentSpec s = sc.segment;
+    s.controller.type = law.type;
+    s.observer_options.variant = law.compared_with;
+    R.radii.emplace_back(&law, RobustnessAnalysis(s, o).radius());
+  }
+  const int points = std::min(sc.map_points, 21);
+  R.map = RobustnessAnalysis(sc.segment, o).map(sc.map_x, sc.map_y, sc.map_span, points, points);
+  auto perturbed_run = [&](SegmentSpec s) {
+    s.true_plant = scaled_plant(s.plant, {R.perturbation, 1, 1, 1});
+    const ClosedLoop loop(s);
+    return loop.ok() ? simulate(loop, sc.simulation) : SimulationResult{};
+  };
+  R.perturbed = perturbed_run(sc.segment);
+  if (!sc.robustness_compare.empty()) {
+    const Scenario other = load_scenario(sc.robustness_compare, {});
+    R.robust_source = std::filesystem::path(sc.robustness_compare).filename().string();
+    R.robust = other.segment;
+    const RobustnessAnalysis A(R.robust, o);
+    R.robust_radius = A.radius();
+    R.robust_map = A.map(sc.map_x, sc.map_y, sc.map_span, points, points);
+    R.robust_perturbed = perturbed_run(R.robust);
+  }
+  return R;
+}
+
 nlohmann::json per_segment_json(const std::vector<SegmentRun>& arm) {
   nlohmann::json seg = nlohmann::json::array();
   for (std::size_t i = 0; i < arm.size(); ++i) {
@@ -116,6 +147,10 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   r.json["wall_time_s"] = wall;
   r.json["laws"] = lj;
   r.json["per_segment"] = per_segment_json(in.arm);
+  nlohmann::json rob = nlohmann::json::object();
+  for (const auto& [law, x] : in.robustness.radii) rob[to_string(law->type)] = x.radius;
+  if (in.robustness.has_robust()) rob["robust_design"] = in.robustness.robust_radius.radius;
+  r.json["robust_radius"] = rob;
   if (!in.proof_ok) r.exit_code = kExitNumericalFailure;
   return r;
 }
@@ -150,6 +185,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   if (!laws[0].ok) throw std::runtime_error(laws[0].name() + " simulation failed: " + laws[0].message);
   if (sc.arm.size() > 1) progress_bar(tty, step, steps, "the arm, segment by segment");
   const std::vector<SegmentRun> arm = run_arm(sc, laws[0]);
+  progress_bar(tty, step, steps, "robustness");
+  const RobustnessSection robustness = run_robustness_section(sc);
   ReportInput in{.sc = sc,
                  .design = design,
                  .paper_design = paper_design,
@@ -157,7 +194,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
                  .proof = proof,
                  .paper_proof = paper_proof,
                  .laws = laws,
-                 .arm = arm};
+                 .arm = arm,
+                 .robustness = robustness};
   in.proof_error = max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
   in.proof_ok = in.proof_error <= 1e-8;
   in.decay_ok = std::abs(laws[0].sim.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;

@@ -86,9 +86,10 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   j["best"] = eval_json(ps, r.best);
   j["improvement"] =
       (std::isfinite(r.start.objective) && std::isfinite(r.best.objective) && r.start.objective != 0)
-          ? nlohmann::json(1.0 - r.best.objective / r.start.objective)
+          ? nlohmann::json((r.start.objective - r.best.objective) / std::abs(r.start.objective))
           : nlohmann::json(nullptr);
   j["robust"] = to_string(sc.tuning.robust);
+  j["objective"] = to_string(sc.tuning.objective);
   j["wall_time_s"] = r.optimization.wall_time_s;
   j["mean_evaluation_time_s"] = h.empty() ? 0.0 : r.optimization.wall_time_s / h.size();
 
@@ -103,8 +104,16 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << h.size() << " evaluations, status "
     << to_string(r.optimization.status) << ", " << num(r.optimization.wall_time_s) << " s\n";
   t << "  start objective " << num(r.start.objective) << "  ->  best " << num(r.best.objective);
-  if (j["improvement"].is_number()) t << "  (" << num(100.0 * j["improvement"].get<double>()) << " % lower)";
+  if (j["improvement"].is_number()) t << "  (" << num(100.0 * j["improvement"].get<double>()) << " % better)";
   t << "\n";
+  auto term = [](const Evaluation& e, const std::string& name) {
+    for (const auto& [k, v] : e.terms)
+      if (k == name) return v;
+    return std::nan("");
+  };
+  if (sc.tuning.objective == TuningObjective::radius)
+    t << "  robust radius " << num(term(r.start, "radius")) << " -> " << num(term(r.best, "radius"))
+      << " (robustness.N = " << sc.robustness.N << "; check: hyperarm robustness best.toml)\n";
   for (std::size_t i = 0; i < ps.size(); ++i)
     t << "  " << ps[i].name << ": " << num(r.start.x[i]) << " -> " << num(r.best_x[i]) << "\n";
   t << "  wrote " << out_dir << "/{history.csv,best.toml,summary.json}\n";

@@ -609,3 +609,35 @@ TEST(Cli, RobustnessBadInput) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.set << ": " << r.err;
   }
 }
+
+TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_robust_tune");
+  std::filesystem::remove_all(dir);
+  CliRun t =
+      run("tune --json --quiet --out " + dir.string() +
+          " --set tuning.objective=radius --set robustness.N=8 --set tuning.bounds.controller.damping=[0,3]"
+          " --set tuning.max_evaluations=6 --set tuning.algorithm=LN_SBPLX");
+  ASSERT_EQ(t.code, 0) << t.err;
+  auto tj = nlohmann::json::parse(t.out);
+  EXPECT_EQ(tj["objective"], "radius");
+  const double tuned = tj["best"]["terms"]["radius"];
+  EXPECT_DOUBLE_EQ(tj["best"]["objective"].get<double>(), -tuned);
+  EXPECT_GE(tuned, tj["start"]["terms"]["radius"].get<double>());
+  // best.toml carries the parameters and the grid: `robustness best.toml` reproduces the radius.
+  CliRun r = run("robustness --json " + (dir / "best.toml").string() + " --out " + (dir / "check").string() +
+                 " --set robustness.refine=0 --set robustness.map_points=2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["radius"].get<double>(), tuned, 1e-12);
+  // The shipped robust design: its radius as examples/robust.toml states it (N = 24), far above
+  // the default design's, with the nominal decay 0.25.
+  CliRun s = run("robustness --json " + std::string(HYPERARM_EXAMPLES) + "/robust.toml --out " +
+                 (dir / "shipped").string() + " --set robustness.refine=0 --set robustness.map_points=2");
+  ASSERT_EQ(s.code, 0) << s.err;
+  auto sj = nlohmann::json::parse(s.out);
+  EXPECT_NEAR(sj["radius"].get<double>(), 0.1417, 1e-4);
+  EXPECT_NEAR(sj["nominal_abscissa"].get<double>(), -0.25, 1e-6);
+  // Every command takes it.
+  for (const std::string cmd : {"kernel", "gains", "spectrum --system closed_loop", "kernel-system"})
+    EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust.toml").code, 0) << cmd;
+  std::filesystem::remove_all(dir);
+}

@@ -271,7 +271,56 @@ void TuningSpec::validate() const {
     throw std::invalid_argument("tuning.robust = " + to_string(robust) + " needs tuning.perturbations");
   for (const auto& f : perturbations)
     for (double v : f) scale_rule.check("tuning.perturbations (scale factor)", v);
+  robustness.validate();
+  box_rule.check("tuning.box", box);
 }
+
+namespace {
+
+// The robust objectives: no simulation, the closed-loop spectra of robustness.hpp.
+Evaluation robust_evaluation(const TuningSpec& spec, const SegmentSpec& design) {
+  Evaluation e;
+  e.objective = std::numeric_limits<double>::quiet_NaN();
+  e.constraints.assign(3, 1.0);
+  const RobustnessAnalysis A(design, spec.robustness);
+  if (!A.ok()) {
+    e.reason = "design refused: " + A.message();
+    return e;
+  }
+  const double nominal = A.abscissa({1, 1, 1, 1});
+  const double cond = A.loop().observer().condition_number;
+  if (spec.objective == TuningObjective::radius) {
+    const RobustRadius r = A.radius();
+    if (!r.ok()) {
+      e.reason = r.message;
+      return e;
+    }
+    e.objective = -r.radius;
+    e.terms = {
+        {"radius", r.radius}, {"worst_abscissa", r.worst.abscissa}, {"evaluations", double(r.evaluations)}};
+  } else {
+    const WorstPlant w = A.worst_plant(spec.box, true);
+    e.objective = std::isfinite(w.abscissa) ? w.abscissa : std::numeric_limits<double>::quiet_NaN();
+    e.terms = {{"box_abscissa", w.abscissa}};
+    if (!std::isfinite(e.objective)) {
+      e.reason = "eigenvalues failed";
+      return e;
+    }
+  }
+  e.terms.emplace_back("spectral_abscissa", nominal);
+  e.terms.emplace_back("condition_number", cond);
+  e.constraints = {-1.0, std::log10(cond / spec.constraints.max_condition),
+                   nominal + spec.constraints.sigma_min};
+  e.feasible = true;
+  for (double g : e.constraints)
+    if (!(g <= 1e-8)) e.feasible = false;
+  if (!e.feasible)
+    e.reason = e.constraints[1] > 0 ? "cond(I - K) above tuning.max_condition"
+                                    : "the model's spectral abscissa above -tuning.sigma_min";
+  return e;
+}
+
+}  // namespace
 
 Objective tuning_objective(const TuningSpec& spec) {
   spec.validate();
@@ -280,6 +329,14 @@ Objective tuning_objective(const TuningSpec& spec) {
     e.objective = std::numeric_limits<double>::quiet_NaN();
     e.constraints.assign(3, 1.0);
     SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
+    if (spec.objective != TuningObjective::cost) {
+      try {
+        return robust_evaluation(spec, nominal);
+      } catch (const std::invalid_argument& ex) {
+        e.reason = std::string("design refused: ") + ex.what();
+        return e;
+      }
+    }
     nominal.N = spec.N;
     std::vector<std::optional<PlantCoefficients>> plants;
     if (spec.robust == RobustMode::nominal) plants.push_back(std::nullopt);

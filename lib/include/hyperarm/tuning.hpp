@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/robustness.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/rules.hpp"
 
@@ -136,6 +137,19 @@ inline RobustMode parse_robust_mode(const std::string& s) {
   return parse_enum<RobustMode>(s, "tuning.robust");
 }
 
+// What `tune` minimises. cost: the closed-loop cost of the weights (nominal, or mean / worst over
+// the listed perturbations); radius: minus the robust radius (robustness.hpp), so that the radius
+// is maximised, subject to the constraints (sigma_min on the model's abscissa); box_abscissa: the
+// worst closed-loop abscissa found over the box of half-width `box` (every a, b, c, d of
+// robustness.parameters in [1 - box, 1 + box] x the model's).
+enum class TuningObjective { cost, radius, box_abscissa };
+template <>
+struct EnumNames<TuningObjective> {
+  static constexpr std::array table{std::pair{TuningObjective::cost, "cost"},
+                                    std::pair{TuningObjective::radius, "radius"},
+                                    std::pair{TuningObjective::box_abscissa, "box_abscissa"}};
+};
+
 struct TuningSpec {
   SegmentSpec base;  // start design; the parameters below override it
   SimulationOptions simulation{.t_end = 10.0,
@@ -150,8 +164,11 @@ struct TuningSpec {
   std::vector<std::array<double, 3>> perturbations;  // scale factors of (a, b, c) of the true plant
   int N = 32;                                        // grid of the tuning simulations (replaces base.N)
   int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
+  TuningObjective objective = TuningObjective::cost;
+  RobustnessOptions robustness{};  // radius and box_abscissa: the search and its grid
+  double box = 0.1;                // box_abscissa: half-width of the box, in (0, 1)
   static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
-                         scale_rule = Range::positive();
+                         scale_rule = Range::positive(), box_rule = Range::open(0, 1);
   void validate() const;
 };
 
