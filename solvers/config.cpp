@@ -254,6 +254,19 @@ SegmentSpec resolve_segment(const Scenario& sc, SegmentInput& in) {
     t.d = in.truth_d.value_or(t.d);
     sp.true_plant = t;
   }
+  if (in.truth_EI || in.truth_I_rho || in.truth_b1 || in.truth_c1) {
+    // The model's physical parameters (EI = 1/d, I_rho = EI/a, b1 = -b I_rho, c1 = -c I_rho) with
+    // the given ones in their place.
+    const PlantCoefficients& m = sp.plant;
+    PhysicalParameters t{.EI = 1.0 / m.d, .I_rho = 1.0 / (m.d * m.a), .b1 = 0, .c1 = 0, .l = m.l};
+    t.b1 = -m.b * t.I_rho;
+    t.c1 = -m.c * t.I_rho;
+    t.EI = in.truth_EI.value_or(t.EI);
+    t.I_rho = in.truth_I_rho.value_or(t.I_rho);
+    t.b1 = in.truth_b1.value_or(t.b1);
+    t.c1 = in.truth_c1.value_or(t.c1);
+    sp.true_plant = PlantCoefficients::from_physical(t);
+  }
   const InitialShape init = in.initial;
   const double l = sp.plant.l;
   sp.initial_shape = [init, l](double s) { return init.offset + init.bend * (s / l) * (s / l); };

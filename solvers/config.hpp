@@ -42,7 +42,8 @@ struct SegmentInput {
   SegmentSpec spec;             // model plant, design, sensors, grid (library defaults)
   PhysicalParameters physical;  // used when physical_form
   bool physical_form = false;
-  std::optional<double> truth_a, truth_b, truth_c, truth_d;  // the simulated plant (absent = model)
+  std::optional<double> truth_a, truth_b, truth_c, truth_d;         // the simulated plant (absent = model)
+  std::optional<double> truth_EI, truth_I_rho, truth_b1, truth_c1;  // the same, physical form
   InitialShape initial;
 };
 

@@ -557,6 +557,19 @@ TEST(Cli, TruthKeysSetThePlantSimulated) {
   ASSERT_EQ(r.code, 0) << r.err;
   // MATH.md section 9: the default design is unstable when a is 5 % above the model.
   EXPECT_GT(nlohmann::json::parse(r.out)["spectral_abscissa"].get<double>(), 0.05);
+  // The physical form: EI 5 % up on the default model (EI = 1, I_rho = 1) is a and 1/d 5 % up.
+  CliRun p = run("spectrum --json --system closed_loop --set simulation.N=24 --set truth.EI=1.05");
+  CliRun q =
+      run("spectrum --json --system closed_loop --set simulation.N=24 --set truth.a=1.05 --set truth.d=" +
+          std::to_string(1.0 / 1.05));
+  ASSERT_EQ(p.code, 0) << p.err;
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_NEAR(nlohmann::json::parse(p.out)["spectral_abscissa"].get<double>(),
+              nlohmann::json::parse(q.out)["spectral_abscissa"].get<double>(), 1e-6);
+  // One source giving both forms is refused (a later source's form replaces an earlier one's).
+  CliRun both = run("spectrum " + write_temp("truthboth.toml", "[truth]\na = 1.05\nEI = 1.05\n"));
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.err.find("truth: give either coefficients"), std::string::npos) << both.err;
 }
 
 TEST(Cli, RobustnessRadiusMarginsAndMap) {
