@@ -276,7 +276,10 @@ void verification_section(std::ostringstream& md, const ReportInput& in) {
   const double rate = d.predicted_decay_rate, measured = in.laws[0].sim.observer_decay_rate;
   const bool paper_unstable = in.paper_proof.ok() && in.paper_proof.spectral_abscissa > 0;
   md << "## Verification status\n\n| check | result | status |\n|---|---|---|\n"
-     << "| observer error spectrum = target (collocation N = 32, 5 slowest modes, max rel. error) | "
+     << (in.proof_is_target
+             ? "| observer error spectrum = target (collocation N = 32, 5 slowest modes, max rel. error) | "
+             : "| observer error spectrum with the tip-rate injection (finite differences N = 200; no exact "
+               "target, MATH.md §9): abscissa < 0 | ")
      << fmt_g(in.proof_error, 3) << " | " << (in.proof_ok ? "pass" : "**fail**") << " |\n"
      << "| printed observer (4.23)-(4.24): error-system abscissa | "
      << (in.paper_proof.ok() ? fmt_g(in.paper_proof.spectral_abscissa, 5) : "n/a") << " | "

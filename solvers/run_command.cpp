@@ -173,10 +173,15 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   if (!kappa.ok())
     throw std::runtime_error("controller kernel failed: " + kappa.solution().summary().message);
   const SpectrumOptions colloc{.discretisation = Discretisation::collocation, .N = 32};
-  const SpectrumResult proof = error_system_spectrum(design, colloc);
+  // With the tip-rate injection the error has no exact target (MATH.md §9): its own spectrum on
+  // finite differences is the proof.
+  const bool damped = sc.observer().damping > 0;
+  const SpectrumOptions proof_options =
+      damped ? SpectrumOptions{.discretisation = Discretisation::finite_difference, .N = 200} : colloc;
+  const SpectrumResult proof = error_system_spectrum(design, proof_options);
   const ObserverDesign paper_design = design_observer(sc.plant(), sc.observer(), op);
   const SpectrumResult paper_proof =
-      paper_design.ok() ? error_system_spectrum(paper_design, colloc) : SpectrumResult{};
+      paper_design.ok() ? error_system_spectrum(paper_design, proof_options) : SpectrumResult{};
   std::vector<LawRun> laws;
   for (const ControlLaw& law : control_laws()) {
     progress_bar(tty, ++step, steps, "closed loop: " + to_string(law.type));
@@ -196,8 +201,10 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
                  .laws = laws,
                  .arm = arm,
                  .robustness = robustness};
-  in.proof_error = max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
-  in.proof_ok = in.proof_error <= 1e-8;
+  in.proof_is_target = !damped;
+  in.proof_error =
+      damped ? proof.spectral_abscissa : max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
+  in.proof_ok = damped ? proof.ok() && proof.spectral_abscissa < 0 : in.proof_error <= 1e-8;
   in.decay_ok = std::abs(laws[0].sim.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;
   progress_bar(tty, ++step, steps, "data and figures");
   write_report_data(dir, in);

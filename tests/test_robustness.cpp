@@ -121,3 +121,38 @@ TEST(Robustness, BadInputNamesTheField) {
 
 }  // namespace
 }  // namespace hyperarm
+
+namespace hyperarm {
+namespace {
+
+// The tip-rate injection (observer.damping, MATH.md §9): on the model the loop separates, so every
+// eigenvalue of the error system (spectrum.cpp's assembly) is one of the closed loop's
+// (closed_loop.cpp's assembly) on the same grid; the slow error modes decay faster than b/2.
+TEST(ObserverDamping, ErrorSpectrumIsPartOfTheClosedLoopSpectrum) {
+  SegmentSpec s;
+  s.N = 40;
+  s.observer.damping = 1.0;
+  const ClosedLoop loop(s);
+  ASSERT_TRUE(loop.ok()) << loop.message();
+  const SpectrumResult cl = closed_loop_spectrum(loop);
+  const SpectrumResult err =
+      error_system_spectrum(loop.observer(), {.discretisation = Discretisation::finite_difference, .N = 40});
+  ASSERT_TRUE(cl.ok());
+  ASSERT_TRUE(err.ok());
+  ASSERT_EQ(err.eigenvalues.size(), 2u * 41u);
+  for (const auto& z : err.eigenvalues) {
+    double d = INFINITY;
+    for (const auto& w : cl.eigenvalues) d = std::min(d, std::abs(z - w));
+    EXPECT_LT(d, 1e-7 * std::max(1.0, std::abs(z))) << z;
+  }
+  EXPECT_LT(slowest_modes(err.eigenvalues, 2)[0].real(), -0.4);  // -0.25 without the injection
+  EXPECT_THROW(
+      (void)error_system_spectrum(loop.observer(), {.discretisation = Discretisation::collocation, .N = 16}),
+      std::invalid_argument);
+  SegmentSpec bad;
+  bad.observer.damping = -1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hyperarm

@@ -152,6 +152,11 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
   }
   By(L.v_hat() + 0, 0) -= 2 * p.a * observer_.k00 / h;
   By(L.v_hat() + N, 1) += 2 * p.a * observer_.k01 / h;
+  if (spec_.observer.damping > 0.0) {  // c_o (v(l) - v^(l)) in the Robin condition at l
+    const double g = 2 * p.a * spec_.observer.damping / h;
+    t.emplace_back(L.v_hat() + N, L.v() + N, g);
+    t.emplace_back(L.v_hat() + N, L.v_hat() + N, -g);
+  }
   for (int j = 0; j < n; ++j) {
     t.emplace_back(L.v_hat() + j, L.q_hat() + 0, -By(L.v_hat() + j, 0));
     t.emplace_back(L.v_hat() + j, L.q_hat() + N, -By(L.v_hat() + j, 1));

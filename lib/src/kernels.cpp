@@ -12,6 +12,7 @@ void ObserverTarget::validate(const std::string& prefix) const {
   theta_rule.check(prefix + ".theta", theta);
   C_rule.check(prefix + ".C0", C0);
   C_rule.check(prefix + ".C1", C1);
+  damping_rule.check(prefix + ".damping", damping);
 }
 
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)

@@ -103,6 +103,10 @@ Eigen::MatrixXd collocation_operator(const ObserverDesign& d, int N) {
 SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
   if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
   SpectrumOptions::N_rule.check("spectrum.N", o.N);
+  if (d.target.damping > 0.0 && o.discretisation != Discretisation::finite_difference)
+    throw std::invalid_argument(
+        "observer.damping > 0: the error-system spectrum is computed on finite differences "
+        "(spectrum.discretisation = finite_difference)");
   const auto t0 = std::chrono::steady_clock::now();
   SpectrumResult r;
   r.discretisation = o.discretisation;
@@ -115,13 +119,36 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
     r.message = "error system matrix is not finite";
     return r;
   }
+  const double b = d.plant.b;
+  if (d.target.damping > 0.0) {
+    // The tip-rate injection makes the damping non-scalar: q'' = A q + D q' with
+    // D = b I - (2 a c_o / h) e_N e_N' (the Robin ghost node carries -c_o q_t(l)); eigenvalues of
+    // the first-order form [[0, I], [A, D]].
+    const int n = o.N + 1;
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    F.topRightCorner(n, n).setIdentity();
+    F.bottomLeftCorner(n, n) = A;
+    F.bottomRightCorner(n, n).diagonal().setConstant(b);
+    F(2 * n - 1, 2 * n - 1) -= 2.0 * d.plant.a * d.target.damping * o.N / d.plant.l;
+    Eigen::EigenSolver<Eigen::MatrixXd> ef(F, false);
+    if (ef.info() != Eigen::Success) {
+      r.status = Status::failed;
+      r.message = "eigenvalue iteration did not converge";
+      return r;
+    }
+    for (Eigen::Index i = 0; i < ef.eigenvalues().size(); ++i) r.eigenvalues.push_back(ef.eigenvalues()(i));
+    r.eigenvalues = slowest_modes(r.eigenvalues, -1);
+    r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
+    r.status = Status::success;
+    r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
   if (es.info() != Eigen::Success) {
     r.status = Status::failed;
     r.message = "eigenvalue iteration did not converge";
     return r;
   }
-  const double b = d.plant.b;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
     const std::complex<double> mu = es.eigenvalues()(i);
     r.spatial.push_back(mu);

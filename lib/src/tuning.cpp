@@ -220,6 +220,7 @@ const std::vector<TunableParameter>& tunable_parameter_table() {
       {"observer.theta", [](SegmentSpec& s) -> double& { return s.observer.theta; }},
       {"observer.C0", [](SegmentSpec& s) -> double& { return s.observer.C0; }},
       {"observer.C1", [](SegmentSpec& s) -> double& { return s.observer.C1; }},
+      {"observer.damping", [](SegmentSpec& s) -> double& { return s.observer.damping; }},
       {"controller.cbar", [](SegmentSpec& s) -> double& { return s.controller.cbar; }},
       {"controller.damping", [](SegmentSpec& s) -> double& { return s.controller.damping; }},
   };

@@ -31,8 +31,11 @@ struct ObserverTarget {
   double theta = 0.5;  // split of the diagonal jump, in [0, 1]
   double C0 = 0.0;     // k0(l, l)
   double C1 = 0.0;     // k1(0, 0)
+  // c_o: injection of the tip rate, q^_s(t,l) += c_o (dy_l/dt - q^_t(t,l)), a boundary damper on
+  // the error (MATH.md §9); not part of the kernel problem. >= 0; 0 = the design of §2-5.
+  double damping = 0.0;
   static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
-                         C_rule = Range::finite();
+                         C_rule = Range::finite(), damping_rule = Range::nonnegative();
   void validate(const std::string& prefix = "observer") const;
 };
 
