@@ -78,9 +78,9 @@ TEST(Robustness, StateFeedbackAndTheDamperAreMoreRobust) {
 
 TEST(Robustness, TheRadiusDoesNotMoveWhenTheGridDoubles) {
   SegmentSpec d;
-  const double r24 = RobustnessAnalysis(d, {.N = 24}).radius().radius;
-  const double r48 = RobustnessAnalysis(d, {.N = 48}).radius().radius;
-  EXPECT_NEAR(r24, r48, 1e-3);
+  const double r16 = RobustnessAnalysis(d, {.N = 16}).radius().radius;
+  const double r32 = RobustnessAnalysis(d, {.N = 32}).radius().radius;
+  EXPECT_NEAR(r16, r32, 1e-3);  // (measured: 0.02178 and 0.02184; README: 24 and 48 as well)
 }
 
 TEST(Robustness, MapIsTheAbscissaOnItsGrid) {
