@@ -13,164 +13,110 @@
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 
 #include "commands.hpp"
 #include "config.hpp"
 
-int main(int argc, char** argv) {
-  using namespace hyperarm::cli;
-  CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
-  app.require_subcommand(1);
+namespace {
 
-  std::string config_path;
+using namespace hyperarm::cli;
+
+// Everything the command line can set, filled by CLI11.
+struct Options {
+  std::string config_path, method, variant = "paper", system = "error", out_dir, run_out = "hyperarm-out",
+                                   verify_out = "hyperarm-verify";
   std::vector<std::string> sets;
-  std::string method;
-  int grid = 0, degree = 0;
-  bool json = false;
-
-  auto* kernel =
-      app.add_subcommand("kernel", "Solve the observer kernels k0, k1 and the controller kernel kappa");
-  kernel->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  kernel->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  kernel->add_option("--method", method, "Kernel method: exact | marching | high_order | sparse");
-  kernel->add_option("--grid", grid, "Lattice intervals M (marching, sparse); same as --set kernel.grid=M");
-  kernel->add_option("--degree", degree, "Chebyshev degree n (high_order); same as --set kernel.degree=n");
-  kernel->add_flag("--json", json, "Print the result as JSON");
-
-  auto* ksys = app.add_subcommand(
-      "kernel-system", "Least-squares residual of the k1 kernel system under refinement (erratum E2)");
-  std::string variant = "paper";
   std::vector<int> grids{16, 32, 64, 128};
-  ksys->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  ksys->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  ksys->add_option("--variant", variant, "paper (with (4.19)) or corrected");
-  ksys->add_option("--grids", grids, "Lattice sizes M to solve at")->delimiter(',');
-  ksys->add_flag("--json", json, "Print the result as JSON");
+  int grid = 0, degree = 0, samples = 11, modes = 10;
+  bool json = false, quiet = false, quick_verify = false, keys_toml = false;
+};
 
-  int samples = 11, modes = 10;
-  std::string system = "error";
-  auto* gains = app.add_subcommand("gains", "Design the observer: k00, k01 and the gains k10(s), k11(s)");
-  gains->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  gains->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  gains->add_option("--samples", samples, "Uniform sample points on [0, l], endpoints included (default 11)");
-  gains->add_flag("--json", json, "Print the result as JSON");
+// A command that reads a scenario: its CLI11 subcommand and what it does with the scenario.
+struct ScenarioCommand {
+  CLI::App* app;
+  std::function<CommandResult(const Scenario&)> run;
+};
 
-  auto* spectrum =
-      app.add_subcommand("spectrum", "Eigenvalues of the semi-discrete observer error system vs the target");
-  spectrum->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
+// A subcommand with the options every scenario command takes: CONFIG, --set, --json.
+CLI::App* scenario_command(CLI::App& app, const std::string& name, const std::string& help, Options& o) {
+  auto* c = app.add_subcommand(name, help);
+  c->add_option("config", o.config_path, "TOML scenario file (default: the embedded scenario)")
       ->check(CLI::ExistingFile);
-  spectrum->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  spectrum->add_option("--system", system,
+  c->add_option("--set", o.sets, "Override a config key: key=value (repeatable)");
+  c->add_flag("--json", o.json, "Print the result as JSON");
+  return c;
+}
+
+std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
+  std::vector<ScenarioCommand> cs;
+  auto* kernel =
+      scenario_command(app, "kernel", "Solve the observer kernels k0, k1 and the controller kernel kappa", o);
+  kernel->add_option("--method", o.method, "Kernel method: exact | marching | high_order | sparse");
+  kernel->add_option("--grid", o.grid, "Lattice intervals M (marching, sparse); same as --set kernel.grid=M");
+  kernel->add_option("--degree", o.degree, "Chebyshev degree n (high_order); same as --set kernel.degree=n");
+  cs.push_back({kernel, [](const Scenario& sc) { return run_kernel(sc); }});
+
+  auto* ksys =
+      scenario_command(app, "kernel-system",
+                       "Least-squares residual of the k1 kernel system under refinement (erratum E2)", o);
+  ksys->add_option("--variant", o.variant, "paper (with (4.19)) or corrected");
+  ksys->add_option("--grids", o.grids, "Lattice sizes M to solve at")->delimiter(',');
+  cs.push_back({ksys, [&o](const Scenario& sc) { return run_kernel_system(sc, o.variant, o.grids); }});
+
+  auto* gains =
+      scenario_command(app, "gains", "Design the observer: k00, k01 and the gains k10(s), k11(s)", o);
+  gains->add_option("--samples", o.samples,
+                    "Uniform sample points on [0, l], endpoints included (default 11)");
+  cs.push_back({gains, [&o](const Scenario& sc) { return run_gains(sc, o.samples); }});
+
+  auto* spectrum = scenario_command(
+      app, "spectrum", "Eigenvalues of the semi-discrete observer error system vs the target", o);
+  spectrum->add_option("--system", o.system,
                        "error (observer error system) | closed_loop (plant + observer + law)");
-  spectrum->add_option("--modes", modes, "Number of slowest eigenvalues to print (default 10)");
-  spectrum->add_flag("--json", json, "Print the result as JSON");
+  spectrum->add_option("--modes", o.modes, "Number of slowest eigenvalues to print (default 10)");
+  cs.push_back({spectrum, [&o](const Scenario& sc) { return run_spectrum(sc, o.system, o.modes); }});
 
-  std::string out_dir;
-  auto* simcmd = app.add_subcommand("simulate", "Simulate the closed loop (plant + observer + law) in time");
-  simcmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  simcmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  simcmd->add_option("--out", out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")
+  auto* sim =
+      scenario_command(app, "simulate", "Simulate the closed loop (plant + observer + law) in time", o);
+  sim->add_option("--out", o.out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")
       ->required();
-  simcmd->add_flag("--json", json, "Print the summary as JSON");
+  cs.push_back({sim, [&o](const Scenario& sc) { return run_simulate(sc, o.out_dir); }});
 
-  bool quiet = false;
-  auto* tunecmd =
-      app.add_subcommand("tune", "Tune the design parameters with NLopt against the closed-loop objective");
-  tunecmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  tunecmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  tunecmd->add_option("--out", out_dir, "Output directory (history.csv, best.toml, summary.json)")
-      ->required();
-  tunecmd->add_flag("--json", json, "Print the summary as JSON");
-  tunecmd->add_flag("--quiet", quiet, "No progress on stderr");
+  auto* tune = scenario_command(app, "tune",
+                                "Tune the design parameters with NLopt against the closed-loop objective", o);
+  tune->add_option("--out", o.out_dir, "Output directory (history.csv, best.toml, summary.json)")->required();
+  tune->add_flag("--quiet", o.quiet, "No progress on stderr");
+  cs.push_back({tune, [&o](const Scenario& sc) { return run_tune(sc, o.out_dir, o.quiet); }});
 
-  auto* robcmd = app.add_subcommand(
-      "robustness", "Robust radius, margins and stability map of the design against plant uncertainty");
-  robcmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  robcmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  robcmd->add_option("--out", out_dir, "Output directory (summary.json, map.csv, map.png)")->required();
-  robcmd->add_flag("--json", json, "Print the summary as JSON");
+  auto* rob =
+      scenario_command(app, "robustness",
+                       "Robust radius, margins and stability map of the design against plant uncertainty", o);
+  rob->add_option("--out", o.out_dir, "Output directory (summary.json, map.csv, map.png)")->required();
+  cs.push_back({rob, [&o](const Scenario& sc) { return run_robustness(sc, o.out_dir); }});
 
-  std::string run_out = "hyperarm-out";
-  auto* runcmd = app.add_subcommand(
-      "run", "The main job: design, simulate beside the paper's design, write a report with figures");
-  runcmd->add_option("config", config_path, "TOML scenario file (default: the embedded scenario)")
-      ->check(CLI::ExistingFile);
-  runcmd->add_option("--set", sets, "Override a config key: key=value (repeatable)");
-  runcmd->add_option("--out", run_out, "Output directory (default ./hyperarm-out)");
-  runcmd->add_flag("--json", json, "Print the summary as JSON");
+  auto* run = scenario_command(
+      app, "run", "The main job: design, simulate beside the paper's design, write a report with figures", o);
+  run->add_option("--out", o.run_out, "Output directory (default ./hyperarm-out)");
+  cs.push_back({run, [&o](const Scenario& sc) { return run_main(sc, o.run_out); }});
+  return cs;
+}
 
-  bool quick_verify = false;
-  std::string verify_out = "hyperarm-verify";
-  auto* verifycmd =
-      app.add_subcommand("verify", "Run every convergence study and spectral proof; tables and plots");
-  verifycmd->add_flag("--quick", quick_verify, "The subset CI runs");
-  verifycmd->add_option("--out", verify_out, "Output directory (default ./hyperarm-verify)");
-  verifycmd->add_flag("--json", json, "Print the summary as JSON");
+// Prints the result (formed whole before anything is written: no half-written output); its exit code.
+int report(const CommandResult& r, bool json) {
+  if (json)
+    std::cout << r.json.dump(2) << std::endl;
+  else
+    std::cout << r.text << std::flush;
+  if (r.exit_code == kExitNumericalFailure) std::cerr << "hyperarm: numerical failure (see status/message)\n";
+  return r.exit_code;
+}
 
-  bool keys_toml = false;
-  auto* keys = app.add_subcommand("keys", "List the configuration keys with their rules and defaults");
-  keys->add_flag("--toml", keys_toml, "Print the defaults as a TOML scenario (examples/default.toml)");
-
+// Runs f, turning each kind of exception into its message and exit code.
+int guarded(const std::function<int()>& f) {
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitInvalidInput;
-  }
-
-  if (keys->parsed()) {
-    if (keys_toml)
-      std::fputs(defaults_toml().c_str(), stdout);
-    else
-      for (const auto& [k, help] : known_keys()) std::printf("%-30s %s\n", k.c_str(), help.c_str());
-    return kExitOk;
-  }
-
-  try {
-    if (verifycmd->parsed()) {
-      const CommandResult v = run_verify(quick_verify, verify_out);
-      if (json)
-        std::cout << v.json.dump(2) << std::endl;
-      else
-        std::cout << v.text << std::flush;
-      return v.exit_code;
-    }
-    if (!method.empty()) sets.push_back("kernel.method=" + method);
-    if (grid != 0) sets.push_back("kernel.grid=" + std::to_string(grid));
-    if (degree != 0) sets.push_back("kernel.degree=" + std::to_string(degree));
-    const Scenario sc = load_scenario(config_path, sets);
-    CommandResult r;
-    if (kernel->parsed())
-      r = run_kernel(sc);
-    else if (ksys->parsed())
-      r = run_kernel_system(sc, variant, grids);
-    else if (gains->parsed())
-      r = run_gains(sc, samples);
-    else if (spectrum->parsed())
-      r = run_spectrum(sc, system, modes);
-    else if (simcmd->parsed())
-      r = run_simulate(sc, out_dir);
-    else if (tunecmd->parsed())
-      r = run_tune(sc, out_dir, quiet);
-    else if (robcmd->parsed())
-      r = run_robustness(sc, out_dir);
-    else if (runcmd->parsed())
-      r = run_main(sc, run_out);
-    // The whole result is formed before anything is written: no half-written output.
-    if (json)
-      std::cout << r.json.dump(2) << std::endl;
-    else
-      std::cout << r.text << std::flush;
-    if (r.exit_code == kExitNumericalFailure)
-      std::cerr << "hyperarm: numerical failure (see status/message)\n";
-    return r.exit_code;
+    return f();
   } catch (const ConfigError& e) {
     std::cerr << "hyperarm: error: " << e.what() << "\n";
     return kExitInvalidInput;
@@ -187,4 +133,43 @@ int main(int argc, char** argv) {
     std::cerr << "hyperarm: internal error: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
+  app.require_subcommand(1);
+  Options o;
+  const std::vector<ScenarioCommand> commands = scenario_commands(app, o);
+  auto* verify =
+      app.add_subcommand("verify", "Run every convergence study and spectral proof; tables and plots");
+  verify->add_flag("--quick", o.quick_verify, "The subset CI runs");
+  verify->add_option("--out", o.verify_out, "Output directory (default ./hyperarm-verify)");
+  verify->add_flag("--json", o.json, "Print the summary as JSON");
+  auto* keys = app.add_subcommand("keys", "List the configuration keys with their rules and defaults");
+  keys->add_flag("--toml", o.keys_toml, "Print the defaults as a TOML scenario (examples/default.toml)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitInvalidInput;
+  }
+  if (keys->parsed()) {
+    if (o.keys_toml)
+      std::fputs(defaults_toml().c_str(), stdout);
+    else
+      for (const auto& [k, help] : known_keys()) std::printf("%-30s %s\n", k.c_str(), help.c_str());
+    return kExitOk;
+  }
+  return guarded([&] {
+    if (verify->parsed()) return report(run_verify(o.quick_verify, o.verify_out), o.json);
+    if (!o.method.empty()) o.sets.push_back("kernel.method=" + o.method);
+    if (o.grid != 0) o.sets.push_back("kernel.grid=" + std::to_string(o.grid));
+    if (o.degree != 0) o.sets.push_back("kernel.degree=" + std::to_string(o.degree));
+    const Scenario sc = load_scenario(o.config_path, o.sets);
+    for (const auto& c : commands)
+      if (c.app->parsed()) return report(c.run(sc), o.json);
+    return static_cast<int>(kExitInvalidInput);
+  });
 }

@@ -136,11 +136,12 @@ Key physical(std::string key, std::string help, Range rule, double PhysicalParam
   return k;
 }
 
-std::vector<Key> build_registry() {
+// The model and the plant simulated.
+std::vector<Key> plant_keys() {
   using P = PlantCoefficients;
   using PP = PhysicalParameters;
-  constexpr Scope seg = Scope::segment, scn = Scope::scenario;
-  std::vector<Key> k = {
+  constexpr Scope seg = Scope::segment;
+  return {
       number("plant.a", seg, "wave speed squared EI/I_rho", P::a_rule, SEG(spec.plant.a)),
       number("plant.b", seg, "damping -b1/I_rho (< 0 dissipative)", P::b_rule, SEG(spec.plant.b)),
       number("plant.c", seg, "reaction -c1/I_rho (> 0 unstable)", P::c_rule, SEG(spec.plant.c)),
@@ -162,6 +163,13 @@ std::vector<Key> build_registry() {
                       SEG(truth_b1)),
       optional_number("truth.c1", seg, "c1 of the plant simulated (physical form)", PP::c1_rule,
                       SEG(truth_c1)),
+  };
+}
+
+// The design: observer, controller, the kernel and gain solvers, the spectral proof.
+std::vector<Key> design_keys() {
+  constexpr Scope seg = Scope::segment, scn = Scope::scenario;
+  return {
       choice<ObserverVariant>("observer.variant", scn, "corrected (MATH.md) or paper (printed (4.23)-(4.24))",
                               SEG(spec.observer_options.variant)),
       number("observer.cbar", seg, "observer target reaction cbar (< 0 decays)", ObserverTarget::cbar_rule,
@@ -192,6 +200,13 @@ std::vector<Key> build_registry() {
                              SCN(spectrum_options.discretisation)),
       integer("spectrum.N", scn, "intervals (finite_difference) or degree (collocation)",
               SpectrumOptions::N_rule, SCN(spectrum_options.N)),
+  };
+}
+
+// The run: reference, sensors, actuator, initial state, time integration.
+std::vector<Key> run_keys() {
+  constexpr Scope seg = Scope::segment, scn = Scope::scenario;
+  return {
       optional_number("reference.tip_angle", scn,
                       "desired tip angle q^d(l) (tracks the reachable steady state)", Range::finite(),
                       SCN(tip_angle)),
@@ -223,6 +238,13 @@ std::vector<Key> build_registry() {
            "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)", SCN(shape_times)),
       integer("simulation.segments", scn, "identical segments in the arm (or give [[segment]] tables)",
               Range::count(1, 100), SCN(segments)),
+  };
+}
+
+// The tuning: NLopt, the bounds of each tunable parameter, the objective and its constraints.
+std::vector<Key> tuning_keys() {
+  constexpr Scope scn = Scope::scenario;
+  std::vector<Key> k = {
       text("tuning.algorithm", "NLopt algorithm", supported_algorithms(), SCN(optimizer.algorithm)),
       text("tuning.local_algorithm", "local optimiser of G_MLSL_LDS", supported_algorithms(),
            SCN(optimizer.local_algorithm)),
@@ -292,6 +314,15 @@ std::vector<Key> build_registry() {
              SCN(tuning.simulation.dt)),
       integer("tuning.spectrum_N", scn, "grid of the abscissa constraint", TuningSpec::spectrum_N_rule,
               SCN(tuning.spectrum_N)),
+  };
+  k.insert(k.end(), tail.begin(), tail.end());
+  return k;
+}
+
+// The robustness analysis and its map.
+std::vector<Key> robustness_keys() {
+  constexpr Scope scn = Scope::scenario;
+  return {
       text("robustness.parameters", "the coefficients that may be off, comma-separated (of a, b, c, d)", {},
            SCN(robustness_parameters)),
       integer("robustness.N", scn, "finite-difference intervals of the closed-loop spectra",
@@ -320,7 +351,12 @@ std::vector<Key> build_registry() {
       integer("robustness.refine", scn, "1: the radius again on 2N, to show it is resolved",
               Range::count(0, 1), SCN(refine)),
   };
-  k.insert(k.end(), tail.begin(), tail.end());
+}
+
+std::vector<Key> build_registry() {
+  std::vector<Key> k;
+  for (auto&& part : {plant_keys(), design_keys(), run_keys(), tuning_keys(), robustness_keys()})
+    k.insert(k.end(), part.begin(), part.end());
   return k;
 }
 

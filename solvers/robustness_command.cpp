@@ -49,107 +49,135 @@ std::string map_script(const StabilityMap& m, double radius) {
   return gp.str();
 }
 
-}  // namespace
-
-CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
-  if (out_dir.empty()) throw ConfigError("--out DIR is required");
-  const RobustnessOptions& o = sc.robustness;
-  const SegmentSpec& design = sc.segment;
-  const RobustnessAnalysis analysis(design, o);
-  CommandResult out;
-  if (!analysis.ok()) {
-    out.exit_code = kExitNumericalFailure;
-    out.json = {{"status", "failed"}, {"message", analysis.message()}};
-    out.text = "hyperarm robustness: FAILED: " + analysis.message() + "\n";
-    return out;
+// Everything the command computes: the design's radius, margins and map, the comparisons, and the
+// radius on twice the grid.
+struct Study {
+  RobustRadius radius, state, damper, fine;
+  Margins margins;
+  StabilityMap map;
+  double damping = 0;  // the damper's c_d
+  int fine_N = 0;
+  [[nodiscard]] long long evaluations() const {
+    return radius.evaluations + margins.evaluations + map.evaluations + state.evaluations +
+           damper.evaluations + fine.evaluations;
   }
-  const RobustRadius r = analysis.radius();
-  const Margins m = analysis.margins();
-  const StabilityMap map = analysis.map(sc.map_x, sc.map_y, sc.map_span, sc.map_points, sc.map_points);
+  [[nodiscard]] double wall_time_s() const {
+    return radius.wall_time_s + margins.wall_time_s + map.wall_time_s + state.wall_time_s +
+           damper.wall_time_s + fine.wall_time_s;
+  }
+};
+
+Study run_study(const Scenario& sc, const RobustnessAnalysis& analysis) {
+  const RobustnessOptions& o = sc.robustness;
+  Study st;
+  st.radius = analysis.radius();
+  st.margins = analysis.margins();
+  st.map = analysis.map(sc.map_x, sc.map_y, sc.map_span, sc.map_points, sc.map_points);
   // The same design without the observer (state feedback) and with a boundary damper.
-  SegmentSpec state = design, damper = design;
+  SegmentSpec state = sc.segment, damper = sc.segment;
   state.controller.type = ControllerType::state_feedback;
-  damper.controller.damping = std::max(design.controller.damping, 2.0);
-  const RobustRadius r_state = RobustnessAnalysis(state, o).radius();
-  const RobustRadius r_damper = RobustnessAnalysis(damper, o).radius();
+  damper.controller.damping = std::max(sc.segment.controller.damping, 2.0);
+  st.damping = damper.controller.damping;
+  st.state = RobustnessAnalysis(state, o).radius();
+  st.damper = RobustnessAnalysis(damper, o).radius();
   RobustnessOptions fine = o;
   fine.N = 2 * o.N;
-  const RobustRadius r_fine = sc.refine ? RobustnessAnalysis(design, fine).radius() : RobustRadius{};
-  for (const RobustRadius* x : {&r, &r_state, &r_damper})
-    if (!x->ok()) {
-      out.exit_code = kExitNumericalFailure;
-      out.json = {{"status", "failed"}, {"message", x->message}};
-      out.text = "hyperarm robustness: FAILED: " + x->message + "\n";
-      return out;
-    }
+  st.fine_N = fine.N;
+  if (sc.refine) st.fine = RobustnessAnalysis(sc.segment, fine).radius();
+  return st;
+}
 
-  nlohmann::json j = radius_json(r);
+nlohmann::json summary_json(const Scenario& sc, const Study& st) {
+  const RobustnessOptions& o = sc.robustness;
+  nlohmann::json j = radius_json(st.radius);
   j["status"] = "success";
-  j["controller"] = to_string(design.controller.type);
-  j["model"] = plant_json(design.plant);
+  j["controller"] = to_string(sc.segment.controller.type);
+  j["model"] = plant_json(sc.segment.plant);
   j["parameters"] = sc.robustness_parameters;
   j["required_decay"] = o.required_decay;
   j["discretisation"] = {{"method", "finite_difference"}, {"N", o.N}};
   if (sc.refine)
-    j["refinement"] = {{"N", fine.N}, {"radius", r_fine.radius}, {"change", r_fine.radius - r.radius}};
+    j["refinement"] = {
+        {"N", st.fine_N}, {"radius", st.fine.radius}, {"change", st.fine.radius - st.radius.radius}};
   nlohmann::json mj = nlohmann::json::object();
-  for (const Margin& g : m.margins)
+  for (const Margin& g : st.margins.margins)
     mj[to_string(g.parameter)] = {{"rise", g.rise},
                                   {"fall", g.fall},
                                   {"rise_at_least", g.rise_at_least},
                                   {"fall_at_least", g.fall_at_least}};
   j["margins"] = mj;
-  j["compare"]["state_feedback"] = radius_json(r_state);
-  j["compare"]["damper"] = radius_json(r_damper);
-  j["compare"]["damper"]["damping"] = damper.controller.damping;
-  j["map"] = {{"x", to_string(map.x)},
-              {"y", to_string(map.y)},
+  j["compare"]["state_feedback"] = radius_json(st.state);
+  j["compare"]["damper"] = radius_json(st.damper);
+  j["compare"]["damper"]["damping"] = st.damping;
+  j["map"] = {{"x", to_string(st.map.x)},
+              {"y", to_string(st.map.y)},
               {"span", sc.map_span},
               {"points", sc.map_points},
-              {"evaluations", map.evaluations}};
-  const long long evaluations = r.evaluations + m.evaluations + map.evaluations + r_state.evaluations +
-                                r_damper.evaluations + r_fine.evaluations;
-  const double wall = r.wall_time_s + m.wall_time_s + map.wall_time_s + r_state.wall_time_s +
-                      r_damper.wall_time_s + r_fine.wall_time_s;
-  j["evaluations"] = evaluations;
-  j["wall_time_s"] = wall;
-  j["radius_evaluations"] = r.evaluations;
-  j["radius_wall_time_s"] = r.wall_time_s;
+              {"evaluations", st.map.evaluations}};
+  j["evaluations"] = st.evaluations();
+  j["wall_time_s"] = st.wall_time_s();
+  j["radius_evaluations"] = st.radius.evaluations;
+  j["radius_wall_time_s"] = st.radius.wall_time_s;
   j["config"] = to_json(sc.resolved);
+  return j;
+}
 
-  const std::filesystem::path dir = output_directory(out_dir);
-  write_atomic(dir, "map.csv", map_csv(map));
-  write_atomic(dir, "map.dat", map_dat(map));
-  write_atomic(dir, "map.gp", map_script(map, r.radius));
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
-  const std::string note = run_gnuplot(dir, "map.gp");
-  j["figure"] = note.empty();
-  out.json = j;
-
+std::string summary_text(const Scenario& sc, const Study& st, const std::string& out_dir,
+                         const std::string& note) {
+  const RobustRadius& r = st.radius;
   std::ostringstream t;
   auto radius_text = [](const RobustRadius& x) { return (x.at_least ? ">= " : "") + fmt_g(x.radius, 4); };
-  t << "hyperarm robustness: " << to_string(design.controller.type) << ", " << sc.robustness_parameters
-    << " each within 1 +- r of the model (finite differences, N = " << o.N << ")\n"
+  t << "hyperarm robustness: " << to_string(sc.segment.controller.type) << ", " << sc.robustness_parameters
+    << " each within 1 +- r of the model (finite differences, N = " << sc.robustness.N << ")\n"
     << "  robust radius r* = " << radius_text(r) << " (nominal abscissa " << fmt_g(r.nominal_abscissa, 4)
     << ")";
-  if (sc.refine) t << "; on N = " << fine.N << ": " << radius_text(r_fine);
+  if (sc.refine) t << "; on N = " << st.fine_N << ": " << radius_text(st.fine);
   t << "\n";
   if (!r.at_least)
     t << "  worst plant: a = " << fmt_g(r.worst_plant.a, 6) << ", b = " << fmt_g(r.worst_plant.b, 6)
       << ", c = " << fmt_g(r.worst_plant.c, 6) << ", d = " << fmt_g(r.worst_plant.d, 6) << " (abscissa "
       << fmt_g(r.worst.abscissa, 3) << ")\n";
   t << "  margins (one at a time, up / down):";
-  for (const Margin& g : m.margins)
+  for (const Margin& g : st.margins.margins)
     t << "  " << to_string(g.parameter) << " +" << (g.rise_at_least ? ">=" : "") << fmt_g(g.rise, 3) << " -"
       << (g.fall_at_least ? ">=" : "") << fmt_g(g.fall, 3);
-  t << "\n  the same design with state feedback: r* = " << radius_text(r_state)
-    << "; with the damper c_d = " << fmt_g(damper.controller.damping) << ": r* = " << radius_text(r_damper)
-    << "\n"
-    << "  " << evaluations << " closed-loop spectra in " << fmt_g(wall, 3) << " s (radius: " << r.evaluations
-    << " in " << fmt_g(r.wall_time_s, 3) << " s)\n"
+  t << "\n  the same design with state feedback: r* = " << radius_text(st.state)
+    << "; with the damper c_d = " << fmt_g(st.damping) << ": r* = " << radius_text(st.damper) << "\n"
+    << "  " << st.evaluations() << " closed-loop spectra in " << fmt_g(st.wall_time_s(), 3)
+    << " s (radius: " << r.evaluations << " in " << fmt_g(r.wall_time_s, 3) << " s)\n"
     << "  wrote " << out_dir << "/{summary.json,map.csv,map.gp" << (note.empty() ? ",map.png" : "") << "}\n";
   if (!note.empty()) t << "  " << note << "\n";
-  out.text = t.str();
+  return t.str();
+}
+
+CommandResult failed(const std::string& message) {
+  CommandResult out;
+  out.exit_code = kExitNumericalFailure;
+  out.json = {{"status", "failed"}, {"message", message}};
+  out.text = "hyperarm robustness: FAILED: " + message + "\n";
+  return out;
+}
+
+}  // namespace
+
+CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
+  if (out_dir.empty()) throw ConfigError("--out DIR is required");
+  const RobustnessAnalysis analysis(sc.segment, sc.robustness);
+  if (!analysis.ok()) return failed(analysis.message());
+  const Study st = run_study(sc, analysis);
+  for (const RobustRadius* x : {&st.radius, &st.state, &st.damper})
+    if (!x->ok()) return failed(x->message);
+  nlohmann::json j = summary_json(sc, st);
+  const std::filesystem::path dir = output_directory(out_dir);
+  write_atomic(dir, "map.csv", map_csv(st.map));
+  write_atomic(dir, "map.dat", map_dat(st.map));
+  write_atomic(dir, "map.gp", map_script(st.map, st.radius.radius));
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  const std::string note = run_gnuplot(dir, "map.gp");
+  j["figure"] = note.empty();
+  CommandResult out;
+  out.json = j;
+  out.text = summary_text(sc, st, out_dir, note);
   return out;
 }
 

@@ -14,37 +14,21 @@ namespace hyperarm::cli {
 namespace {
 std::string fmt(double v) { return fmt_g(v, 10); }
 
-}  // namespace
-
-CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<ClosedLoop> loops;
-  std::vector<SimulationResult> sims;
+// The failure of segment i (from 0): exit 3, the message named by the segment.
+CommandResult failed(int i, const std::string& message) {
   CommandResult r;
-  for (int i = 0; i < sc.segments; ++i) {
-    loops.emplace_back(sc.arm[i]);
-    if (!loops.back().ok()) {
-      r.exit_code = kExitNumericalFailure;
-      r.json["status"] = "failed";
-      r.json["message"] = "segment " + std::to_string(i + 1) + ": " + loops.back().message();
-      r.text = "hyperarm simulate: FAILED: " + r.json["message"].get<std::string>() + "\n";
-      return r;
-    }
-    sims.push_back(simulate(loops.back(), sc.simulation));
-    if (!sims.back().ok()) {
-      r.exit_code = kExitNumericalFailure;
-      r.json["status"] = "failed";
-      r.json["message"] = "segment " + std::to_string(i + 1) + ": " + sims.back().message;
-      r.text = "hyperarm simulate: FAILED: " + r.json["message"].get<std::string>() + "\n";
-      return r;
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.exit_code = kExitNumericalFailure;
+  r.json["status"] = "failed";
+  r.json["message"] = "segment " + std::to_string(i + 1) + ": " + message;
+  r.text = "hyperarm simulate: FAILED: " + r.json["message"].get<std::string>() + "\n";
+  return r;
+}
 
-  // timeseries.csv
+// timeseries.csv: one row per recorded time, the columns of each segment suffixed by its number.
+std::string timeseries_csv(const std::vector<SimulationResult>& sims) {
   std::ostringstream ts;
   ts << "t";
-  for (int i = 1; i <= sc.segments; ++i)
+  for (std::size_t i = 1; i <= sims.size(); ++i)
     ts << ",q0_" << i << ",ql_" << i << ",qhat0_" << i << ",qhatl_" << i << ",tau_" << i << ",observer_error_"
        << i << ",tracking_error_" << i;
   ts << "\n";
@@ -57,7 +41,11 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
     }
     ts << "\n";
   }
-  // shapes.csv: backbone of the whole arm at the chosen times.
+  return ts.str();
+}
+
+// shapes.csv: the backbone of the whole arm at the recorded times, S summed over the segments.
+std::string shapes_csv(const Scenario& sc, const std::vector<SimulationResult>& sims) {
   std::ostringstream sh;
   sh << "t,segment,S,x,y\n";
   for (std::size_t m = 0; m < sims[0].shapes.size(); ++m) {
@@ -68,21 +56,27 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
       lengths.push_back(sc.arm[profiles.size() - 1].plant.l);
     }
     const auto pts = backbone(profiles, lengths);
+    const std::string t = fmt(sims[0].shapes[m].first);
     std::size_t idx = 0;
-    sh << fmt(sims[0].shapes[m].first) << ",1,0,0,0\n";
+    sh << t << ",1,0,0,0\n";
     double base_S = 0.0;
     for (int i = 0; i < sc.segments; ++i) {
       const int N = static_cast<int>(profiles[i].size()) - 1;
       for (int j = 1; j <= N; ++j) {
         ++idx;
         const double S = base_S + lengths[i] * j / N;
-        sh << fmt(sims[0].shapes[m].first) << ',' << (i + 1) << ',' << fmt(S) << ',' << fmt(pts[idx].first)
-           << ',' << fmt(pts[idx].second) << "\n";
+        sh << t << ',' << (i + 1) << ',' << fmt(S) << ',' << fmt(pts[idx].first) << ','
+           << fmt(pts[idx].second) << "\n";
       }
       base_S += lengths[i];
     }
   }
-  // summary.json
+  return sh.str();
+}
+
+// summary.json: the arm's metrics (the worst segment's, ISE summed) and each segment's.
+nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& loops,
+                            const std::vector<SimulationResult>& sims, double wall) {
   nlohmann::json seg = nlohmann::json::array();
   double settle = 0, over = 0, fin = 0, ise = 0, mtau = 0, odr = INFINITY, pdr = INFINITY;
   for (std::size_t i = 0; i < sims.size(); ++i) {
@@ -123,11 +117,28 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
       sc.segment.reference.curve ? nlohmann::json(loops[0].projection_error()) : nlohmann::json(nullptr);
   j["warnings"] = loops[0].observer().warnings;
   j["config"] = to_json(sc.resolved);
+  return j;
+}
 
+}  // namespace
+
+CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ClosedLoop> loops;
+  std::vector<SimulationResult> sims;
+  for (int i = 0; i < sc.segments; ++i) {
+    loops.emplace_back(sc.arm[i]);
+    if (!loops.back().ok()) return failed(i, loops.back().message());
+    sims.push_back(simulate(loops.back(), sc.simulation));
+    if (!sims.back().ok()) return failed(i, sims.back().message);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json j = summary_json(sc, loops, sims, wall);
   const std::filesystem::path dir = output_directory(out_dir);
-  write_atomic(dir, "timeseries.csv", ts.str());
-  write_atomic(dir, "shapes.csv", sh.str());
+  write_atomic(dir, "timeseries.csv", timeseries_csv(sims));
+  write_atomic(dir, "shapes.csv", shapes_csv(sc, sims));
   write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  CommandResult r;
   r.json = j;
   char buf[300];
   std::snprintf(buf, sizeof buf,
@@ -135,8 +146,11 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
                 "  settling time %.4g s, overshoot %.3g, final error %.3e, ISE %.3e, max |tau| %.4g\n"
                 "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote "
                 "%s/{timeseries.csv,shapes.csv,summary.json}\n",
-                sc.segments, to_string(sc.segment.controller.type).c_str(), sims[0].steps, settle, over, fin,
-                ise, mtau, odr, pdr, wall, out_dir.c_str());
+                sc.segments, to_string(sc.segment.controller.type).c_str(), sims[0].steps,
+                j["settling_time"].get<double>(), j["overshoot"].get<double>(),
+                j["final_error"].get<double>(), j["ise"].get<double>(), j["max_abs_tau"].get<double>(),
+                j["observer_decay_rate"].get<double>(), j["predicted_decay_rate"].get<double>(), wall,
+                out_dir.c_str());
   r.text = buf;
   return r;
 }

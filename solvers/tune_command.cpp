@@ -29,33 +29,9 @@ nlohmann::json eval_json(const std::vector<Parameter>& ps, const Evaluation& e) 
   j["terms"] = t;
   return j;
 }
-}  // namespace
 
-CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet) {
-  if (out_dir.empty()) throw ConfigError("--out DIR is required");
-  if (sc.tuning.parameters.empty()) {
-    std::string names;
-    for (const auto& n : tunable_parameters()) names += (names.empty() ? "" : ", ") + n;
-    throw ConfigError(
-        "tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] (names: " +
-        names + ")");
-  }
-  sc.optimizer.validate();
-  sc.tuning.validate();
-  const bool tty = !quiet && ::isatty(2);
-  Progress progress;
-  if (tty) {
-    progress = [&](int k, double best, double elapsed) {
-      std::fprintf(stderr, "\r  tuning: %d/%d evaluations, best %.6g, %.1f s   ", k,
-                   sc.optimizer.max_evaluations, best, elapsed);
-      std::fflush(stderr);
-    };
-  }
-  const TuningResult r = tune(sc.tuning, sc.optimizer, progress);
-  if (tty) std::fprintf(stderr, "\n");
-  const auto& ps = sc.tuning.parameters;
-  const auto& h = r.optimization.history;
-
+// history.csv: one row per evaluation, the parameters, the objective, the constraints g_i.
+std::string history_csv(const std::vector<Parameter>& ps, const std::vector<Evaluation>& h) {
   std::ostringstream csv;
   csv << "evaluation";
   for (const auto& p : ps) csv << ',' << p.name;
@@ -71,12 +47,12 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
       if (c == ',' || c == '\n') c = ';';
     csv << ',' << (h[i].feasible ? 1 : 0) << ',' << num(h[i].time_s) << ',' << reason << "\n";
   }
-  // best.toml: the resolved config with the tuned values; `hyperarm simulate best.toml` reproduces it.
-  auto values = sc.resolved;
-  for (std::size_t i = 0; i < ps.size(); ++i) values[ps[i].name] = r.best_x[i];
-  const std::string best_toml = "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", " +
-                                std::to_string(h.size()) + " evaluations)\n" + to_toml(values);
+  return csv.str();
+}
 
+nlohmann::json summary_json(const Scenario& sc, const TuningResult& r) {
+  const auto& ps = sc.tuning.parameters;
+  const auto& h = r.optimization.history;
   nlohmann::json j;
   j["algorithm"] = sc.optimizer.algorithm;
   j["evaluations"] = h.size();
@@ -92,17 +68,16 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   j["objective"] = to_string(sc.tuning.objective);
   j["wall_time_s"] = r.optimization.wall_time_s;
   j["mean_evaluation_time_s"] = h.empty() ? 0.0 : r.optimization.wall_time_s / h.size();
+  return j;
+}
 
-  const std::filesystem::path dir = output_directory(out_dir);
-  write_atomic(dir, "history.csv", csv.str());
-  write_atomic(dir, "best.toml", best_toml);
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
-
-  CommandResult out;
-  out.json = j;
+std::string summary_text(const Scenario& sc, const TuningResult& r, const nlohmann::json& j,
+                         const std::string& out_dir) {
+  const auto& ps = sc.tuning.parameters;
   std::ostringstream t;
-  t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << h.size() << " evaluations, status "
-    << to_string(r.optimization.status) << ", " << num(r.optimization.wall_time_s) << " s\n";
+  t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << r.optimization.history.size()
+    << " evaluations, status " << to_string(r.optimization.status) << ", " << num(r.optimization.wall_time_s)
+    << " s\n";
   t << "  start objective " << num(r.start.objective) << "  ->  best " << num(r.best.objective);
   if (j["improvement"].is_number()) t << "  (" << num(100.0 * j["improvement"].get<double>()) << " % better)";
   t << "\n";
@@ -117,7 +92,52 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   for (std::size_t i = 0; i < ps.size(); ++i)
     t << "  " << ps[i].name << ": " << num(r.start.x[i]) << " -> " << num(r.best_x[i]) << "\n";
   t << "  wrote " << out_dir << "/{history.csv,best.toml,summary.json}\n";
-  out.text = t.str();
+  return t.str();
+}
+
+void check_tunable(const Scenario& sc) {
+  if (sc.tuning.parameters.empty()) {
+    std::string names;
+    for (const auto& n : tunable_parameters()) names += (names.empty() ? "" : ", ") + n;
+    throw ConfigError(
+        "tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] (names: " +
+        names + ")");
+  }
+  sc.optimizer.validate();
+  sc.tuning.validate();
+}
+
+}  // namespace
+
+CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet) {
+  if (out_dir.empty()) throw ConfigError("--out DIR is required");
+  check_tunable(sc);
+  const bool tty = !quiet && ::isatty(2);
+  Progress progress;
+  if (tty) {
+    progress = [&](int k, double best, double elapsed) {
+      std::fprintf(stderr, "\r  tuning: %d/%d evaluations, best %.6g, %.1f s   ", k,
+                   sc.optimizer.max_evaluations, best, elapsed);
+      std::fflush(stderr);
+    };
+  }
+  const TuningResult r = tune(sc.tuning, sc.optimizer, progress);
+  if (tty) std::fprintf(stderr, "\n");
+  const auto& ps = sc.tuning.parameters;
+  // best.toml: the resolved config with the tuned values; `hyperarm simulate best.toml` reproduces it.
+  auto values = sc.resolved;
+  for (std::size_t i = 0; i < ps.size(); ++i) values[ps[i].name] = r.best_x[i];
+  const std::string best_toml = "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", " +
+                                std::to_string(r.optimization.history.size()) + " evaluations)\n" +
+                                to_toml(values);
+  const nlohmann::json j = summary_json(sc, r);
+  const std::filesystem::path dir = output_directory(out_dir);
+  write_atomic(dir, "history.csv", history_csv(ps, r.optimization.history));
+  write_atomic(dir, "best.toml", best_toml);
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  CommandResult out;
+  out.json = j;
+  out.text = summary_text(sc, r, j, out_dir);
   if (!is_success(r.optimization.status) || !r.best.feasible) {
     out.exit_code = kExitNumericalFailure;
     out.text += "  no feasible improvement: " + r.optimization.message + "\n";

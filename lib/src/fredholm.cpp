@@ -45,98 +45,149 @@ struct FredholmOperator::Factor {
     if (backend == LinearBackend::dense_lu) return lu.solve(b);
     return umf->solve(b);
   }
+  // Factors A and returns its 1-norm condition number (an estimate; +inf when singular).
+  double factorise(const Eigen::MatrixXd& A);
 };
 
-FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& o)
-    : lower_(std::move(lower)), upper_(std::move(upper)), l_(l), options_(o) {
-  if (!lower_ || !upper_) throw std::invalid_argument("FredholmOperator: the kernels must not be empty");
+double FredholmOperator::Factor::factorise(const Eigen::MatrixXd& A) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (backend == LinearBackend::dense_lu) {
+    lu.compute(A);
+    const double rc = lu.rcond();
+    if (!(rc > 0) || !std::isfinite(rc) || lu.determinant() == 0.0) return inf;
+    return 1.0 / rc;
+  }
+  const Eigen::Index N = A.rows();
+  sparse = A.sparseView();
+  sparse.makeCompressed();
+  umf = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
+  umf->compute(sparse);
+  if (umf->info() != Eigen::Success) return inf;
+  // 1-norm estimate: ||A||_1 times the largest ||A^{-1} v||_1 / ||v||_1 over a few probes.
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double inv = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::VectorXd v(N);
+    for (Eigen::Index i = 0; i < N; ++i) v(i) = (k == 0) ? 1.0 : u(rng);
+    inv = std::max(inv, umf->solve(v).lpNorm<1>() / v.lpNorm<1>());
+  }
+  const double cond = A.cwiseAbs().colwise().sum().maxCoeff() * inv;
+  // UMFPACK's row scaling can return inaccurate factors on some matrices (README): check a solve.
+  const Eigen::VectorXd probe = Eigen::VectorXd::Ones(N);
+  const Eigen::VectorXd z = umf->solve(probe);
+  if (!((sparse * z - probe).norm() <= 1e-8 * probe.norm() * std::max(1.0, cond * 1e-8))) return inf;
+  return cond;
+}
+
+namespace {
+
+using Kernel = FredholmOperator::Kernel;
+
+void check_options(double l, const FredholmOptions& o) {
   require_positive("fredholm.l", l);
   FredholmOptions::nodes_rule.check("fredholm.nodes", o.nodes);
   if (o.piece_points < 0 || o.piece_points > 1000)
     throw std::invalid_argument("fredholm.piece_points must be in [0, 1000], got " +
                                 std::to_string(o.piece_points));
   if (!(o.max_condition > 1.0)) throw std::invalid_argument("fredholm.max_condition must be > 1");
-  const auto t0 = std::chrono::steady_clock::now();
-  summary_.rule = o.rule;
+}
+
+// The collocation nodes on [0, l], their barycentric weights (empty for the trapezoid rule) and the
+// rule on [0, 1] that integrates each piece [0, s_i] and [s_i, l] (for the naive rule: the rule on
+// the nodes themselves, on [0, l]).
+struct Discretisation {
+  std::vector<double> nodes, bary;
+  QuadratureRule piece;
+};
+
+Discretisation discretise(double l, const FredholmOptions& o) {
   const int n = o.nodes;
   const int m = o.piece_points == 0 ? n / 2 + 4 : o.piece_points;
-
-  // Nodes and the pieces' rules.
-  QuadratureRule piece;
+  Discretisation d;
   switch (o.rule) {
     case FredholmRule::gauss_legendre:
     case FredholmRule::naive: {
       auto g = gauss_legendre(n, 0.0, l);
-      nodes_ = g.nodes;
-      if (o.rule == FredholmRule::naive)
-        piece = g;
-      else
-        piece = gauss_legendre(m, 0.0, 1.0);
-      bary_ = barycentric_weights(nodes_);
+      d.nodes = g.nodes;
+      d.piece = o.rule == FredholmRule::naive ? g : gauss_legendre(m, 0.0, 1.0);
+      d.bary = barycentric_weights(d.nodes);
       break;
     }
     case FredholmRule::clenshaw_curtis:
-      nodes_ = chebyshev_lobatto_nodes(n, 0.0, l);
-      bary_ = chebyshev_lobatto_weights(n);
-      piece = clenshaw_curtis(m, 0.0, 1.0);
+      d.nodes = chebyshev_lobatto_nodes(n, 0.0, l);
+      d.bary = chebyshev_lobatto_weights(n);
+      d.piece = clenshaw_curtis(m, 0.0, 1.0);
+      break;
+    case FredholmRule::trapezoid: d.nodes = composite_trapezoid(n, 0.0, l).nodes; break;
+  }
+  return d;
+}
+
+// Row i of I - K: the kernel is lower(s, z) for z < s and upper(s, z) for z > s. Returns false when a
+// kernel value is not finite.
+bool assemble_row(int i, const Discretisation& d, double l, FredholmRule rule, const Kernel& lower,
+                  const Kernel& upper, DenseMat& A, std::vector<double>& basis) {
+  const int N = static_cast<int>(d.nodes.size());
+  const double s = d.nodes[i];
+  bool finite = true;
+  auto subtract = [&](int j, double w, double kv) {
+    if (!std::isfinite(kv)) finite = false;
+    A(i, j) -= w * kv;
+  };
+  // A piece [a, b] by the mapped rule, the integrand interpolated through the nodes.
+  auto add_piece = [&](double a, double b, const Kernel& k) {
+    if (!(b > a)) return;
+    for (std::size_t q = 0; q < d.piece.size(); ++q) {
+      const double z = a + (b - a) * d.piece.nodes[q], w = (b - a) * d.piece.weights[q];
+      const double kv = k(s, z);
+      if (!std::isfinite(kv)) finite = false;
+      barycentric_basis(d.nodes, d.bary, z, basis.data());
+      for (int j = 0; j < N; ++j) A(i, j) -= w * kv * basis[j];
+    }
+  };
+  switch (rule) {
+    case FredholmRule::gauss_legendre:
+    case FredholmRule::clenshaw_curtis:
+      add_piece(0.0, s, lower);
+      add_piece(s, l, upper);
+      break;
+    case FredholmRule::naive:
+      for (int j = 0; j < N; ++j) {
+        const double z = d.nodes[j];
+        subtract(j, d.piece.weights[j], z < s ? lower(s, z) : upper(s, z));
+      }
       break;
     case FredholmRule::trapezoid: {
-      auto t = composite_trapezoid(n, 0.0, l);
-      nodes_ = t.nodes;
+      const int n = N - 1;
+      const double h = l / n;
+      for (int j = 0; j <= i && i > 0; ++j)
+        subtract(j, (j == 0 || j == i) ? 0.5 * h : h, lower(s, d.nodes[j]));
+      for (int j = i; j <= n && i < n; ++j)
+        subtract(j, (j == i || j == n) ? 0.5 * h : h, upper(s, d.nodes[j]));
       break;
     }
   }
-  const int N = static_cast<int>(nodes_.size());
+  return finite;
+}
+
+}  // namespace
+
+FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& o)
+    : lower_(std::move(lower)), upper_(std::move(upper)), l_(l), options_(o) {
+  if (!lower_ || !upper_) throw std::invalid_argument("FredholmOperator: the kernels must not be empty");
+  check_options(l, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  summary_.rule = o.rule;
+  Discretisation d = discretise(l, o);
+  const int N = static_cast<int>(d.nodes.size());
   summary_.unknowns = N;
   DenseMat A = DenseMat::Identity(N, N);
   std::vector<double> basis(N);
   bool finite = true;
-  auto add_piece = [&](int i, double a, double b, const Kernel& k) {
-    if (!(b > a)) return;
-    const double s = nodes_[i];
-    for (std::size_t q = 0; q < piece.size(); ++q) {
-      const double z = a + (b - a) * piece.nodes[q], w = (b - a) * piece.weights[q];
-      const double kv = k(s, z);
-      if (!std::isfinite(kv)) finite = false;
-      barycentric_basis(nodes_, bary_, z, basis.data());
-      const double c = w * kv;
-      for (int j = 0; j < N; ++j) A(i, j) -= c * basis[j];
-    }
-  };
-  for (int i = 0; i < N; ++i) {
-    const double s = nodes_[i];
-    switch (o.rule) {
-      case FredholmRule::gauss_legendre:
-      case FredholmRule::clenshaw_curtis:
-        add_piece(i, 0.0, s, lower_);
-        add_piece(i, s, l, upper_);
-        break;
-      case FredholmRule::naive:
-        for (int j = 0; j < N; ++j) {
-          const double z = nodes_[j];
-          const double kv = z < s ? lower_(s, z) : upper_(s, z);
-          if (!std::isfinite(kv)) finite = false;
-          A(i, j) -= piece.weights[j] * kv;
-        }
-        break;
-      case FredholmRule::trapezoid: {
-        const double h = l / n;
-        for (int j = 0; j <= i && i > 0; ++j) {
-          const double w = (j == 0 || j == i) ? 0.5 * h : h;
-          const double kv = lower_(s, nodes_[j]);
-          if (!std::isfinite(kv)) finite = false;
-          A(i, j) -= w * kv;
-        }
-        for (int j = i; j <= n && i < n; ++j) {
-          const double w = (j == i || j == n) ? 0.5 * h : h;
-          const double kv = upper_(s, nodes_[j]);
-          if (!std::isfinite(kv)) finite = false;
-          A(i, j) -= w * kv;
-        }
-        break;
-      }
-    }
-  }
+  for (int i = 0; i < N; ++i) finite = assemble_row(i, d, l, o.rule, lower_, upper_, A, basis) && finite;
+  nodes_ = std::move(d.nodes);
+  bary_ = std::move(d.bary);
   matrix_.assign(A.data(), A.data() + static_cast<std::size_t>(N) * N);
   const auto t1 = std::chrono::steady_clock::now();
   summary_.assemble_time_s = std::chrono::duration<double>(t1 - t0).count();
@@ -145,43 +196,10 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
     summary_.message = "Fredholm operator: a kernel value is NaN or infinite";
     return;
   }
-
   auto f = std::make_shared<Factor>();
   f->backend = o.backend == LinearBackend::automatic ? LinearBackend::dense_lu : o.backend;
   summary_.backend = f->backend;
-  const Eigen::MatrixXd Ac = A;  // column-major copy for the factorisations
-  const double norm1 = Ac.cwiseAbs().colwise().sum().maxCoeff();
-  double cond = std::numeric_limits<double>::infinity();
-  if (f->backend == LinearBackend::dense_lu) {
-    f->lu.compute(Ac);
-    const double rc = f->lu.rcond();
-    cond = rc > 0 ? 1.0 / rc : std::numeric_limits<double>::infinity();
-    if (!(rc > 0) || !std::isfinite(rc) || f->lu.determinant() == 0.0)
-      cond = std::numeric_limits<double>::infinity();
-  } else {
-    f->sparse = Ac.sparseView();
-    f->sparse.makeCompressed();
-    f->umf = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
-    f->umf->compute(f->sparse);
-    if (f->umf->info() == Eigen::Success) {
-      // 1-norm estimate: ||A||_1 times the largest ||A^{-1} v||_1 / ||v||_1 over a few probes.
-      std::mt19937 rng(12345);
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
-      double inv = 0.0;
-      for (int k = 0; k < 4; ++k) {
-        Eigen::VectorXd v(N);
-        for (int i = 0; i < N; ++i) v(i) = (k == 0) ? 1.0 : u(rng);
-        const Eigen::VectorXd x = f->umf->solve(v);
-        inv = std::max(inv, x.lpNorm<1>() / v.lpNorm<1>());
-      }
-      cond = norm1 * inv;
-      // UMFPACK's row scaling can return inaccurate factors on some matrices (README): check a solve.
-      Eigen::VectorXd probe = Eigen::VectorXd::Ones(N);
-      const Eigen::VectorXd z = f->umf->solve(probe);
-      if (!((f->sparse * z - probe).norm() <= 1e-8 * probe.norm() * std::max(1.0, cond * 1e-8)))
-        cond = std::numeric_limits<double>::infinity();
-    }
-  }
+  const double cond = f->factorise(Eigen::MatrixXd(A));  // column-major copy for the factorisations
   summary_.condition_number = cond;
   summary_.factor_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   if (!std::isfinite(cond) || cond * std::numeric_limits<double>::epsilon() >= 1.0) {

@@ -206,6 +206,71 @@ class SpectralRepresentation final : public KernelRepresentation {
   std::vector<double> U_, Ux_, V_;
 };
 
+// The problem's data at the nodes (x_a, x_a t_b) of the collapsed square: the boundary part G0 of the
+// integral equation, lambda and the forcing f.
+struct NodalData {
+  Eigen::VectorXd G0, lam, f;
+  [[nodiscard]] bool finite() const { return G0.allFinite() && lam.allFinite() && f.allFinite(); }
+};
+
+NodalData nodal_data(const GoursatProblem& p, const SpectralPlan& plan, int m) {
+  const int N = plan.n + 1, NN = N * N;
+  const double L = p.L;
+  const bool neumann = p.edge == EdgeCondition::neumann;
+  NodalData d{Eigen::VectorXd(NN), Eigen::VectorXd(NN), Eigen::VectorXd(NN)};
+  const QuadratureRule gl = gauss_legendre(m, 0.0, 1.0);
+  const double h0 = p.h(0.0);
+  for (int a = 0; a < N; ++a)
+    for (int b = 0; b < N; ++b) {
+      const int k = a * N + b;
+      const double x = L * plan.xn[a], t = plan.tn[b];
+      const double y = x * t, xi = x + y, eta = x - y;
+      d.lam(k) = p.lambda(x, y);
+      d.f(k) = p.f(x, y);
+      if (neumann) {
+        double gint = 0.0;
+        if (!p.g.is_zero() && eta > 0.0)
+          for (int i = 0; i < m; ++i) gint += eta * gl.weights[i] * p.g(eta * gl.nodes[i]);
+        d.G0(k) = p.h(0.5 * xi) + p.h(0.5 * eta) - h0 - gint;
+      } else {
+        d.G0(k) = p.g(eta) + p.h(0.5 * xi) - p.h(0.5 * eta);
+      }
+    }
+  return d;
+}
+
+// Picard iteration G <- base + scale W (lambda G); returns the iterations taken, or -1 when it did not
+// converge (or stagnate at round-off) within the limit.
+int picard(Eigen::VectorXd& G, const Eigen::VectorXd& base, const RowMat& W, double scale,
+           const Eigen::VectorXd& lam, const GoursatOptions& o) {
+  double prev = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < o.picard_max_iterations; ++it) {
+    Eigen::VectorXd Gn = base + scale * (W * lam.cwiseProduct(G));
+    const double diff = (Gn - G).lpNorm<Eigen::Infinity>();
+    const double mag = std::max(Gn.lpNorm<Eigen::Infinity>(), 1e-300);
+    G.swap(Gn);
+    if (!G.allFinite()) return -1;
+    if (diff <= o.picard_tolerance * mag || diff == 0.0) return it + 1;
+    // Stagnation at round-off: accept when the update no longer shrinks and is tiny.
+    if (it > 4 && diff >= prev && diff <= 1e3 * o.picard_tolerance * mag) return it + 1;
+    prev = diff;
+  }
+  return -1;
+}
+
+// The error estimate: the last two Chebyshev coefficients of U in each direction.
+double chebyshev_tail(const SpectralPlan& plan, const Eigen::VectorXd& G) {
+  const int n = plan.n, N = n + 1;
+  Eigen::Map<const RowMat> U(G.data(), N, N);
+  const RowMat C = plan.cheb * U * plan.cheb.transpose();
+  double tail = 0.0;
+  for (int i = 0; i < N; ++i) {
+    tail = std::max(tail, std::abs(C(n, i)) + std::abs(C(n - 1, i)));
+    tail = std::max(tail, std::abs(C(i, n)) + std::abs(C(i, n - 1)));
+  }
+  return tail;
+}
+
 }  // namespace
 
 GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& o) {
@@ -221,74 +286,29 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto plan = plan_for(o.degree, m);
-  const double setup = seconds_since(t0);
   const int n = plan->n, N = n + 1, NN = N * N;
-  const double L = p.L;
   GoursatSummary s;
   s.method = GoursatMethod::high_order;
   s.grid = n;
-  s.setup_time_s = setup;
-  const bool neumann = p.edge == EdgeCondition::neumann;
-
-  // Data at the nodes.
-  Eigen::VectorXd G0(NN), lam(NN), fv(NN);
-  const QuadratureRule gl = gauss_legendre(m, 0.0, 1.0);
-  const double h0 = p.h(0.0);
-  for (int a = 0; a < N; ++a)
-    for (int b = 0; b < N; ++b) {
-      const int k = a * N + b;
-      const double x = L * plan->xn[a], t = plan->tn[b];
-      const double y = x * t, xi = x + y, eta = x - y;
-      lam(k) = p.lambda(x, y);
-      fv(k) = p.f(x, y);
-      if (neumann) {
-        double gint = 0.0;
-        if (!p.g.is_zero() && eta > 0.0)
-          for (int i = 0; i < m; ++i) gint += eta * gl.weights[i] * p.g(eta * gl.nodes[i]);
-        G0(k) = p.h(0.5 * xi) + p.h(0.5 * eta) - h0 - gint;
-      } else {
-        G0(k) = p.g(eta) + p.h(0.5 * xi) - p.h(0.5 * eta);
-      }
-    }
-  if (!G0.allFinite() || !lam.allFinite() || !fv.allFinite()) {
+  s.setup_time_s = seconds_since(t0);
+  const NodalData d = nodal_data(p, *plan, m);
+  if (!d.finite()) {
     s.status = GoursatStatus::not_finite;
     s.message = "high_order: lambda, f, h or g is not finite at a node of the triangle";
     s.wall_time_s = seconds_since(t0);
     return {nullptr, s};
   }
-  const double scale = 0.25 * L * L;
-  const RowMat& W = neumann ? plan->W_neumann : plan->W_dirichlet;
-  auto apply_W = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return scale * (W * v); };
-  Eigen::VectorXd base = G0;
-  if (!p.f.is_zero()) base += apply_W(fv);
+  const double scale = 0.25 * p.L * p.L;
+  const RowMat& W = p.edge == EdgeCondition::neumann ? plan->W_neumann : plan->W_dirichlet;
+  Eigen::VectorXd base = d.G0;
+  if (!p.f.is_zero()) base += scale * (W * d.f);
   Eigen::VectorXd G = base;
-  bool converged = false;
-  double prev = std::numeric_limits<double>::infinity();
-  int it = 0;
-  for (; it < o.picard_max_iterations; ++it) {
-    Eigen::VectorXd Gn = base + apply_W(lam.cwiseProduct(G));
-    const double diff = (Gn - G).lpNorm<Eigen::Infinity>();
-    const double mag = std::max(Gn.lpNorm<Eigen::Infinity>(), 1e-300);
-    G.swap(Gn);
-    if (!G.allFinite()) break;
-    if (diff <= o.picard_tolerance * mag || diff == 0.0) {
-      converged = true;
-      ++it;
-      break;
-    }
-    // Stagnation at round-off: accept when the update no longer shrinks and is tiny.
-    if (it > 4 && diff >= prev && diff <= 1e3 * o.picard_tolerance * mag) {
-      converged = true;
-      ++it;
-      break;
-    }
-    prev = diff;
-  }
-  if (converged) {
-    s.iterations = it;
-  } else {
+  const int iterations = picard(G, base, W, scale, d.lam, o);
+  if (iterations >= 0) {
+    s.iterations = iterations;
+  } else {  // a direct solve of (I - scale W diag(lambda)) G = base
     RowMat A = RowMat::Identity(NN, NN);
-    A.noalias() -= scale * W * lam.asDiagonal();
+    A.noalias() -= scale * W * d.lam.asDiagonal();
     Eigen::PartialPivLU<RowMat> lu(A);
     G = lu.solve(base);
     s.iterations = 0;
@@ -301,18 +321,11 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
       return {nullptr, s};
     }
   }
-  // Error estimate from the Chebyshev tail of U.
-  Eigen::Map<const RowMat> U(G.data(), N, N);
-  const RowMat C = plan->cheb * U * plan->cheb.transpose();
-  double tail = 0.0;
-  for (int i = 0; i < N; ++i) {
-    tail = std::max(tail, std::abs(C(n, i)) + std::abs(C(n - 1, i)));
-    tail = std::max(tail, std::abs(C(i, n)) + std::abs(C(i, n - 1)));
-  }
-  s.error_estimate = tail;
+  s.error_estimate = chebyshev_tail(*plan, G);
   s.nodes = static_cast<long long>(n) * N + 1;
   s.status = GoursatStatus::success;
-  auto rep = std::make_shared<SpectralRepresentation>(plan, L, std::vector<double>(G.data(), G.data() + NN));
+  auto rep =
+      std::make_shared<SpectralRepresentation>(plan, p.L, std::vector<double>(G.data(), G.data() + NN));
   s.wall_time_s = seconds_since(t0);
   return {rep, s};
 }

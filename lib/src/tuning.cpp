@@ -74,13 +74,10 @@ void OptimizerOptions::validate() const {
   Range::positive().check("tuning.penalty", penalty);
 }
 
-OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective,
-                            int n_constraints, const OptimizerOptions& o, const Progress& progress) {
-  // A point counts as feasible when every g_i <= 1e-8 (NLopt's constrained algorithms converge
-  // onto active constraints from either side to about this accuracy).
-  constexpr double kConstraintTolerance = 1e-8;
-  o.validate();
-  if (!objective) throw std::invalid_argument("optimize: the objective must not be empty");
+namespace {
+
+// Checks the parameters and returns the indices of the free ones.
+std::vector<int> free_parameters(const std::vector<Parameter>& params) {
   std::set<std::string> names;
   std::vector<int> free;
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -95,6 +92,78 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
       throw std::invalid_argument("tuning parameter " + p.name + ": start must lie in [lower, upper]");
     if (p.free) free.push_back(static_cast<int>(i));
   }
+  return free;
+}
+
+// NLopt's optimiser over the free parameters: algorithm, bounds, stopping rules, the local one.
+nlopt::opt make_optimizer(const std::vector<Parameter>& params, const std::vector<int>& free,
+                          const OptimizerOptions& o) {
+  const unsigned n = static_cast<unsigned>(free.size());
+  nlopt::opt opt(algorithm_of(o.algorithm, "tuning.algorithm"), n);
+  std::vector<double> lb(n), ub(n);
+  for (unsigned k = 0; k < n; ++k) {
+    lb[k] = params[free[k]].lower;
+    ub[k] = params[free[k]].upper;
+  }
+  opt.set_lower_bounds(lb);
+  opt.set_upper_bounds(ub);
+  opt.set_maxeval(o.max_evaluations);
+  if (o.ftol_rel > 0) opt.set_ftol_rel(o.ftol_rel);
+  if (o.xtol_rel > 0) opt.set_xtol_rel(o.xtol_rel);
+  if (o.max_time_s > 0) opt.set_maxtime(o.max_time_s);
+  if (o.algorithm == "G_MLSL_LDS") {
+    nlopt::opt local(algorithm_of(o.local_algorithm, "tuning.local_algorithm"), n);
+    if (o.xtol_rel > 0) local.set_xtol_rel(o.xtol_rel);
+    if (o.ftol_rel > 0) local.set_ftol_rel(o.ftol_rel);
+    local.set_maxeval(std::max(10, o.max_evaluations / 10));
+    opt.set_local_optimizer(local);
+  }
+  return opt;
+}
+
+// A point counts as feasible when its objective is finite and every g_i <= 1e-8 (NLopt's constrained
+// algorithms converge onto active constraints from either side to about this accuracy).
+void mark_feasibility(Evaluation& e, int n_constraints) {
+  constexpr double kConstraintTolerance = 1e-8;
+  if (static_cast<int>(e.constraints.size()) != n_constraints) e.constraints.resize(n_constraints, 1.0);
+  if (!std::isfinite(e.objective)) e.feasible = false;
+  if (e.feasible)
+    for (double g : e.constraints)
+      if (!(g <= kConstraintTolerance)) e.feasible = false;
+}
+
+// Runs NLopt and turns its outcome (or its exception) into a status and a message.
+void run_optimizer(nlopt::opt& opt, std::vector<double>& x, const std::string& algorithm,
+                   OptimizationResult& res) {
+  double fmin = 0.0;
+  try {
+    res.status = status_of(opt.optimize(x, fmin));
+    res.message = "NLopt " + algorithm + ": " + to_string(res.status);
+  } catch (const nlopt::roundoff_limited&) {
+    res.status = OptimizerStatus::roundoff_limited;
+    res.message = "NLopt " + algorithm + ": stopped by round-off (the best point found is kept)";
+  } catch (const nlopt::forced_stop&) {
+    res.status = OptimizerStatus::forced_stop;
+    res.message = "NLopt " + algorithm + ": forced stop";
+  } catch (const std::bad_alloc&) {
+    res.status = OptimizerStatus::out_of_memory;
+    res.message = "NLopt " + algorithm + ": out of memory";
+  } catch (const std::invalid_argument& e) {
+    res.status = OptimizerStatus::invalid_args;
+    res.message = std::string("NLopt ") + algorithm + ": invalid arguments (" + e.what() + ")";
+  } catch (const std::runtime_error& e) {
+    res.status = OptimizerStatus::failure;
+    res.message = std::string("NLopt ") + algorithm + ": failure (" + e.what() + ")";
+  }
+}
+
+}  // namespace
+
+OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective,
+                            int n_constraints, const OptimizerOptions& o, const Progress& progress) {
+  o.validate();
+  if (!objective) throw std::invalid_argument("optimize: the objective must not be empty");
+  const std::vector<int> free = free_parameters(params);
   const auto t0 = std::chrono::steady_clock::now();
   OptimizationResult res;
   const bool native = supports_constraints(o.algorithm);
@@ -112,11 +181,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
     Evaluation e = objective(x);
     e.x = x;
     e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
-    if (static_cast<int>(e.constraints.size()) != n_constraints) e.constraints.resize(n_constraints, 1.0);
-    if (!std::isfinite(e.objective)) e.feasible = false;
-    if (e.feasible)
-      for (double g : e.constraints)
-        if (!(g <= kConstraintTolerance)) e.feasible = false;
+    mark_feasibility(e, n_constraints);
     res.history.push_back(std::move(e));
     const Evaluation& last = res.history.back();
     if (last.feasible && last.objective < best) {
@@ -145,26 +210,9 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
   }
   const unsigned n = static_cast<unsigned>(free.size());
   nlopt::srand(o.seed);
-  nlopt::opt opt(algorithm_of(o.algorithm, "tuning.algorithm"), n);
-  std::vector<double> lb(n), ub(n), x(n);
-  for (unsigned k = 0; k < n; ++k) {
-    lb[k] = params[free[k]].lower;
-    ub[k] = params[free[k]].upper;
-    x[k] = params[free[k]].start;
-  }
-  opt.set_lower_bounds(lb);
-  opt.set_upper_bounds(ub);
-  opt.set_maxeval(o.max_evaluations);
-  if (o.ftol_rel > 0) opt.set_ftol_rel(o.ftol_rel);
-  if (o.xtol_rel > 0) opt.set_xtol_rel(o.xtol_rel);
-  if (o.max_time_s > 0) opt.set_maxtime(o.max_time_s);
-  if (o.algorithm == "G_MLSL_LDS") {
-    nlopt::opt local(algorithm_of(o.local_algorithm, "tuning.local_algorithm"), n);
-    if (o.xtol_rel > 0) local.set_xtol_rel(o.xtol_rel);
-    if (o.ftol_rel > 0) local.set_ftol_rel(o.ftol_rel);
-    local.set_maxeval(std::max(10, o.max_evaluations / 10));
-    opt.set_local_optimizer(local);
-  }
+  nlopt::opt opt = make_optimizer(params, free, o);
+  std::vector<double> x(n);
+  for (unsigned k = 0; k < n; ++k) x[k] = params[free[k]].start;
   struct Ctx {
     decltype(evaluate)* ev;
     decltype(scored)* sc;
@@ -185,26 +233,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
         },
         &ctx, tol);
   }
-  double fmin = 0.0;
-  try {
-    res.status = status_of(opt.optimize(x, fmin));
-    res.message = "NLopt " + o.algorithm + ": " + to_string(res.status);
-  } catch (const nlopt::roundoff_limited&) {
-    res.status = OptimizerStatus::roundoff_limited;
-    res.message = "NLopt " + o.algorithm + ": stopped by round-off (the best point found is kept)";
-  } catch (const nlopt::forced_stop&) {
-    res.status = OptimizerStatus::forced_stop;
-    res.message = "NLopt " + o.algorithm + ": forced stop";
-  } catch (const std::bad_alloc&) {
-    res.status = OptimizerStatus::out_of_memory;
-    res.message = "NLopt " + o.algorithm + ": out of memory";
-  } catch (const std::invalid_argument& e) {
-    res.status = OptimizerStatus::invalid_args;
-    res.message = std::string("NLopt ") + o.algorithm + ": invalid arguments (" + e.what() + ")";
-  } catch (const std::runtime_error& e) {
-    res.status = OptimizerStatus::failure;
-    res.message = std::string("NLopt ") + o.algorithm + ": failure (" + e.what() + ")";
-  }
+  run_optimizer(opt, x, o.algorithm, res);
   if (res.best_index < 0 && (is_success(res.status) || res.status == OptimizerStatus::roundoff_limited)) {
     res.status = OptimizerStatus::no_feasible_point;
     res.message = "NLopt " + o.algorithm + ": no evaluated design was feasible";
@@ -323,104 +352,119 @@ Evaluation robust_evaluation(const TuningSpec& spec, const SegmentSpec& design) 
 
 }  // namespace
 
+namespace {
+
+// The plants the cost is averaged (or maximised) over: the model, or its perturbations.
+std::vector<std::optional<PlantCoefficients>> cost_plants(const TuningSpec& spec,
+                                                          const PlantCoefficients& model) {
+  std::vector<std::optional<PlantCoefficients>> plants;
+  if (spec.robust == RobustMode::nominal) return {std::nullopt};
+  for (const auto& f : spec.perturbations) {
+    PlantCoefficients p = model;
+    p.a *= f[0];
+    p.b *= f[1];
+    p.c *= f[2];
+    plants.push_back(p);
+  }
+  return plants;
+}
+
+// Noise amplification: the L2 norms of the observer's output-injection gains and of the controller's
+// kernel row, and |k(l, l)|.
+double gain_norms(const ClosedLoop& loop, double l) {
+  double n10 = 0, n11 = 0, nk = 0;
+  const bool kernel = loop.controller_kernel().ok();
+  for (int j = 0; j < loop.nodes(); ++j) {
+    const double sj = loop.grid()[j], wj = loop.weights()[j];
+    n10 += wj * std::pow(loop.observer().k10(sj), 2);
+    n11 += wj * std::pow(loop.observer().k11(sj), 2);
+    if (kernel) nk += wj * std::pow(loop.controller_kernel().at(l, sj).ks, 2);
+  }
+  double gains = std::sqrt(n10) + std::sqrt(n11) + std::sqrt(nk);
+  if (kernel) gains += std::abs(loop.controller_kernel()(l, l));
+  return gains;
+}
+
+// The weighted cost of one simulated run and its terms, accumulated over the plants.
+struct CostTotals {
+  double total = 0, ise = 0, effort = 0, observer = 0, gains = 0, tau = 0, cond = 0, abscissa = -INFINITY;
+};
+
+// Adds the run on one of count plants to the totals; returns the reason when the run fails (empty otherwise).
+std::string add_cost_run(const TuningSpec& spec, const SegmentSpec& s, std::size_t count, CostTotals& t) {
+  const ClosedLoop loop(s);
+  if (!loop.ok()) return "design refused: " + loop.message();
+  const SimulationResult sim = simulate(loop, spec.simulation);
+  if (!sim.ok()) return "simulation failed: " + sim.message;
+  const double gains = gain_norms(loop, s.plant.l);
+  const double J = spec.weights.tracking * sim.ise + spec.weights.effort * sim.effort +
+                   spec.weights.observer * sim.observer_ise + spec.weights.noise * gains;
+  if (!std::isfinite(J)) return "objective not finite (the run diverged)";
+  t.total = spec.robust == RobustMode::worst ? std::max(t.total, J) : t.total + J / count;
+  t.ise += sim.ise / count;
+  t.effort += sim.effort / count;
+  t.observer += sim.observer_ise / count;
+  t.gains = gains;
+  t.tau = std::max(t.tau, sim.max_abs_tau);
+  t.cond = std::max(t.cond, loop.observer().condition_number);
+  SegmentSpec coarse = s;
+  coarse.N = spec.spectrum_N;
+  const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
+  t.abscissa = std::max(t.abscissa, sr.ok() ? sr.spectral_abscissa : INFINITY);
+  return {};
+}
+
+Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
+  Evaluation e;
+  e.objective = std::numeric_limits<double>::quiet_NaN();
+  e.constraints.assign(3, 1.0);
+  nominal.N = spec.N;
+  const auto plants = cost_plants(spec, nominal.plant);
+  CostTotals t;
+  if (spec.robust == RobustMode::worst) t.total = -INFINITY;
+  for (const auto& tp : plants) {
+    SegmentSpec s = nominal;
+    s.true_plant = tp;
+    e.reason = add_cost_run(spec, s, plants.size(), t);
+    if (!e.reason.empty()) return e;
+  }
+  e.objective = t.total;
+  e.terms = {{"tracking_ise", t.ise},          {"effort", t.effort},   {"observer_ise", t.observer},
+             {"gain_norms", t.gains},          {"max_abs_tau", t.tau}, {"condition_number", t.cond},
+             {"spectral_abscissa", t.abscissa}};
+  e.constraints = {std::isfinite(spec.constraints.tau_max) ? t.tau / spec.constraints.tau_max - 1.0 : -1.0,
+                   std::log10(t.cond / spec.constraints.max_condition),
+                   t.abscissa + spec.constraints.sigma_min};
+  e.feasible = true;
+  for (double g : e.constraints)
+    if (!(g <= 1e-8)) e.feasible = false;
+  if (!e.feasible) {
+    if (e.constraints[0] > 0)
+      e.reason = "max |tau| above tuning.tau_max";
+    else if (e.constraints[1] > 0)
+      e.reason = "cond(I - K) above tuning.max_condition";
+    else
+      e.reason = "spectral abscissa above -tuning.sigma_min";
+  }
+  return e;
+}
+
+}  // namespace
+
 Objective tuning_objective(const TuningSpec& spec) {
   spec.validate();
   return [spec](const std::vector<double>& x) {
-    Evaluation e;
-    e.objective = std::numeric_limits<double>::quiet_NaN();
-    e.constraints.assign(3, 1.0);
-    SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
-    if (spec.objective != TuningObjective::cost) {
-      try {
-        return robust_evaluation(spec, nominal);
-      } catch (const std::invalid_argument& ex) {
-        e.reason = std::string("design refused: ") + ex.what();
-        return e;
-      }
-    }
-    nominal.N = spec.N;
-    std::vector<std::optional<PlantCoefficients>> plants;
-    if (spec.robust == RobustMode::nominal) plants.push_back(std::nullopt);
-    for (const auto& f : spec.perturbations) {
-      if (spec.robust == RobustMode::nominal) break;
-      PlantCoefficients p = nominal.plant;
-      p.a *= f[0];
-      p.b *= f[1];
-      p.c *= f[2];
-      plants.push_back(p);
-    }
-    double total = spec.robust == RobustMode::worst ? -INFINITY : 0.0, tau = 0.0, abscissa = -INFINITY,
-           cond = 0.0;
-    double ise = 0, eff = 0, obs = 0, noise = 0;
+    const SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
     try {
-      for (const auto& tp : plants) {
-        SegmentSpec s = nominal;
-        s.true_plant = tp;
-        const ClosedLoop loop(s);
-        if (!loop.ok()) {
-          e.reason = "design refused: " + loop.message();
-          return e;
-        }
-        const SimulationResult sim = simulate(loop, spec.simulation);
-        if (!sim.ok()) {
-          e.reason = "simulation failed: " + sim.message;
-          return e;
-        }
-        // Noise amplification: gain norms of the design.
-        double n10 = 0, n11 = 0, nk = 0;
-        for (int j = 0; j < loop.nodes(); ++j) {
-          const double sj = loop.grid()[j], wj = loop.weights()[j];
-          n10 += wj * std::pow(loop.observer().k10(sj), 2);
-          n11 += wj * std::pow(loop.observer().k11(sj), 2);
-          if (loop.controller_kernel().ok())
-            nk += wj * std::pow(loop.controller_kernel().at(s.plant.l, sj).ks, 2);
-        }
-        double gains = std::sqrt(n10) + std::sqrt(n11) + std::sqrt(nk);
-        if (loop.controller_kernel().ok()) gains += std::abs(loop.controller_kernel()(s.plant.l, s.plant.l));
-        const double J = spec.weights.tracking * sim.ise + spec.weights.effort * sim.effort +
-                         spec.weights.observer * sim.observer_ise + spec.weights.noise * gains;
-        if (!std::isfinite(J)) {
-          e.reason = "objective not finite (the run diverged)";
-          return e;
-        }
-        if (spec.robust == RobustMode::worst)
-          total = std::max(total, J);
-        else
-          total += J / plants.size();
-        ise += sim.ise / plants.size();
-        eff += sim.effort / plants.size();
-        obs += sim.observer_ise / plants.size();
-        noise = gains;
-        tau = std::max(tau, sim.max_abs_tau);
-        cond = std::max(cond, loop.observer().condition_number);
-        SegmentSpec coarse = s;
-        coarse.N = spec.spectrum_N;
-        const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
-        abscissa = std::max(abscissa, sr.ok() ? sr.spectral_abscissa : INFINITY);
-      }
+      return spec.objective == TuningObjective::cost ? cost_evaluation(spec, nominal)
+                                                     : robust_evaluation(spec, nominal);
     } catch (const std::invalid_argument& ex) {
+      Evaluation e;
+      e.objective = std::numeric_limits<double>::quiet_NaN();
+      e.constraints.assign(3, 1.0);
       e.reason = std::string("design refused: ") + ex.what();
       return e;
     }
-    e.objective = total;
-    e.terms = {{"tracking_ise", ise},          {"effort", eff},      {"observer_ise", obs},
-               {"gain_norms", noise},          {"max_abs_tau", tau}, {"condition_number", cond},
-               {"spectral_abscissa", abscissa}};
-    e.constraints = {std::isfinite(spec.constraints.tau_max) ? tau / spec.constraints.tau_max - 1.0 : -1.0,
-                     std::log10(cond / spec.constraints.max_condition),
-                     abscissa + spec.constraints.sigma_min};
-    e.feasible = true;
-    for (double g : e.constraints)
-      if (!(g <= 1e-8)) e.feasible = false;
-    if (!e.feasible) {
-      if (e.constraints[0] > 0)
-        e.reason = "max |tau| above tuning.tau_max";
-      else if (e.constraints[1] > 0)
-        e.reason = "cond(I - K) above tuning.max_condition";
-      else
-        e.reason = "spectral abscissa above -tuning.sigma_min";
-    }
-    return e;
   };
 }
 

@@ -48,22 +48,20 @@ GoursatProblem bessel(double lam, EdgeCondition edge) {
   return p;
 }
 
-}  // namespace
+std::vector<int> levels(bool quick, std::vector<int> full, std::size_t keep) {
+  if (quick && full.size() > keep) full.resize(keep);
+  return full;
+}
 
-std::vector<VerificationStudy> run_verification(bool quick) {
-  std::vector<VerificationStudy> out;
-  auto levels = [quick](std::vector<int> full, std::size_t keep) {
-    if (quick && full.size() > keep) full.resize(keep);
-    return full;
-  };
-  // ---- Goursat kernels
+// The four kernel methods on manufactured solutions and on the Bessel closed form, both edges.
+void goursat_studies(bool quick, std::vector<VerificationStudy>& out) {
   for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
     const std::string e = to_string(edge);
     const auto m = manufactured_goursat(edge);
     ConvergenceStudy mv("marching, manufactured (variable lambda, forcing, edge data), " + e +
                         ": max error of K");
     ConvergenceStudy md("marching, manufactured, " + e + ": max error of K_x, K_y");
-    for (int M : levels({16, 32, 64, 128, 256, 512}, 3)) {
+    for (int M : levels(quick, {16, 32, 64, 128, 256, 512}, 3)) {
       auto s =
           solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = M, .estimate_error = false});
       double de = 0;
@@ -73,7 +71,7 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     out.push_back(algebraic("marching_manufactured_" + e, mv, 2));
     out.push_back(algebraic("marching_derivatives_" + e, md, 2));
     ConvergenceStudy sp("sparse (UMFPACK), manufactured, " + e + ": max error of K");
-    for (int M : levels({16, 32, 64, 128, 256}, 3)) {
+    for (int M : levels(quick, {16, 32, 64, 128, 256}, 3)) {
       auto s =
           solve_goursat(m.problem, {.method = GoursatMethod::sparse, .grid = M, .estimate_error = false});
       sp.add(m.problem.L / M, M, max_error(s, m.exact, m.problem.L));
@@ -81,7 +79,7 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     out.push_back(algebraic("sparse_manufactured_" + e, sp, 2));
     const auto m3 = manufactured_goursat(edge, 1.3, 3.0);
     ConvergenceStudy ho("high_order, manufactured (3 lambda), " + e + ": N = degree n");
-    for (int n : levels({4, 6, 8, 10, 12, 14, 16}, 5)) {
+    for (int n : levels(quick, {4, 6, 8, 10, 12, 14, 16}, 5)) {
       auto s = solve_goursat(m3.problem, {.method = GoursatMethod::high_order, .degree = n});
       ho.add(1.0 / n, n, std::max(max_error(s, m3.exact, m3.problem.L), 1e-300));
     }
@@ -91,7 +89,7 @@ std::vector<VerificationStudy> run_verification(bool quick) {
       auto ex = [&p](double x, double y) { return closed_form(p, x, y); };
       char id[64];
       ConvergenceStudy hb("high_order, Bessel closed form lambda = " + std::to_string(int(lam)) + ", " + e);
-      for (int n : levels({6, 10, 14, 18}, 4)) {
+      for (int n : levels(quick, {6, 10, 14, 18}, 4)) {
         auto s = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = n});
         hb.add(1.0 / n, n, std::max(max_error(s, ex, 1.0), 1e-300));
       }
@@ -107,33 +105,37 @@ std::vector<VerificationStudy> run_verification(bool quick) {
       out.push_back(algebraic(id, mb, 2));
     }
   }
-  // ---- the exact method's PDE residual under 4th-order differences
-  {
-    ConvergenceStudy ex(
-        "exact (closed form, lambda = -10): PDE residual under 4th-order differences of step h");
-    for (double d : {0.04, 0.02, 0.01, 0.005}) {
-      double r = 0;
-      for (auto [x, y] : {std::pair{0.6, 0.2}, std::pair{0.9, 0.5}, std::pair{0.8, 0.05}}) {
-        auto K = [&](double a, double b) { return closed_form_Q(-10.0, a, b).K; };
-        auto d2 = [&](double dx, double dy) {
-          return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) +
-                  16 * K(x - dx, y - dy) - K(x - 2 * dx, y - 2 * dy)) /
-                 (12 * d * d);
-        };
-        r = std::max(r, std::abs(d2(d, 0) - d2(0, d) + 10.0 * K(x, y)));
-      }
-      ex.add(d, 0, r);
+}
+
+// The exact method's closed form checked against its PDE by fourth-order differences.
+void exact_residual_study(bool /*quick*/, std::vector<VerificationStudy>& out) {
+  ConvergenceStudy ex(
+      "exact (closed form, lambda = -10): PDE residual under 4th-order differences of step h");
+  for (double d : {0.04, 0.02, 0.01, 0.005}) {
+    double r = 0;
+    for (auto [x, y] : {std::pair{0.6, 0.2}, std::pair{0.9, 0.5}, std::pair{0.8, 0.05}}) {
+      auto K = [&](double a, double b) { return closed_form_Q(-10.0, a, b).K; };
+      auto d2 = [&](double dx, double dy) {
+        return (-K(x + 2 * dx, y + 2 * dy) + 16 * K(x + dx, y + dy) - 30 * K(x, y) + 16 * K(x - dx, y - dy) -
+                K(x - 2 * dx, y - 2 * dy)) /
+               (12 * d * d);
+      };
+      r = std::max(r, std::abs(d2(d, 0) - d2(0, d) + 10.0 * K(x, y)));
     }
-    out.push_back(algebraic("exact_pde_residual", ex, 4));
+    ex.add(d, 0, r);
   }
-  // ---- Fredholm
+  out.push_back(algebraic("exact_pde_residual", ex, 4));
+}
+
+// The Fredholm rules on a manufactured equation whose kernel jumps on the diagonal.
+void fredholm_studies(bool quick, std::vector<VerificationStudy>& out) {
   for (auto rule : {FredholmRule::gauss_legendre, FredholmRule::clenshaw_curtis, FredholmRule::trapezoid,
                     FredholmRule::naive}) {
     const bool spec = rule == FredholmRule::gauss_legendre || rule == FredholmRule::clenshaw_curtis;
     ConvergenceStudy st("Fredholm, manufactured with a diagonal jump, rule " + to_string(rule) +
                         ": max nodal error");
-    const std::vector<int> ns =
-        spec ? levels({4, 8, 12, 16, 24, 32, 48, 64}, 4) : levels({16, 32, 64, 128, 256, 512}, 4);
+    const std::vector<int> ns = spec ? levels(quick, {4, 8, 12, 16, 24, 32, 48, 64}, 4)
+                                     : levels(quick, {16, 32, 64, 128, 256, 512}, 4);
     for (int n : ns) {
       const ManufacturedFredholm mf;
       FredholmOperator op([&](double s, double z) { return mf.lower(s, z); },
@@ -150,47 +152,61 @@ std::vector<VerificationStudy> run_verification(bool quick) {
     else
       out.push_back(algebraic("fredholm_" + to_string(rule), st, rule == FredholmRule::trapezoid ? 2 : 1));
   }
-  // ---- spectral proof of an observer design
-  {
-    PlantCoefficients p{.a = 2.5, .b = -0.3, .c = -1.0, .d = 0.7, .l = 1.7};
-    ObserverTarget t{.cbar = -1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3};
-    const auto d = design_observer(p, t);
-    const auto target = slowest_modes(target_spectrum(p.a, p.b, t.cbar, p.l, 40), 5);
-    auto five = [&](const SpectrumResult& s) {
-      const auto ev = slowest_modes(s.eigenvalues, 5);
-      double e = 0;
-      for (int k = 0; k < 5; ++k) e = std::max(e, std::abs(ev[k] - target[k]) / std::abs(target[k]));
-      return e;
-    };
-    ConvergenceStudy fd("observer error spectrum vs target (5 slowest modes), finite differences");
-    for (int N : levels({50, 100, 200, 400}, 3)) fd.add(p.l / N, N, five(error_system_spectrum(d, {.N = N})));
-    out.push_back(algebraic("spectrum_finite_difference", fd, 2));
-    ConvergenceStudy co("observer error spectrum vs target (5 slowest modes), collocation: N = degree");
-    for (int N : {8, 12, 16, 24}) {
-      co.add(1.0 / N, N,
-             std::max(five(error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = N})),
-                      1e-300));
-    }
-    out.push_back(spectral("spectrum_collocation", co, 1e-10));
+}
+
+// An observer design's error spectrum against its target, both discretisations.
+void spectrum_studies(bool quick, std::vector<VerificationStudy>& out) {
+  PlantCoefficients p{.a = 2.5, .b = -0.3, .c = -1.0, .d = 0.7, .l = 1.7};
+  ObserverTarget t{.cbar = -1.5, .theta = 0.2, .C0 = 0.4, .C1 = -0.3};
+  const auto d = design_observer(p, t);
+  const auto target = slowest_modes(target_spectrum(p.a, p.b, t.cbar, p.l, 40), 5);
+  auto five = [&](const SpectrumResult& s) {
+    const auto ev = slowest_modes(s.eigenvalues, 5);
+    double e = 0;
+    for (int k = 0; k < 5; ++k) e = std::max(e, std::abs(ev[k] - target[k]) / std::abs(target[k]));
+    return e;
+  };
+  ConvergenceStudy fd("observer error spectrum vs target (5 slowest modes), finite differences");
+  for (int N : levels(quick, {50, 100, 200, 400}, 3))
+    fd.add(p.l / N, N, five(error_system_spectrum(d, {.N = N})));
+  out.push_back(algebraic("spectrum_finite_difference", fd, 2));
+  ConvergenceStudy co("observer error spectrum vs target (5 slowest modes), collocation: N = degree");
+  for (int N : {8, 12, 16, 24}) {
+    co.add(1.0 / N, N,
+           std::max(five(error_system_spectrum(d, {.discretisation = Discretisation::collocation, .N = N})),
+                    1e-300));
   }
-  // ---- time integration of the plant (manufactured solution)
-  {
-    const ManufacturedPlant m;
-    auto err = [&](int N, double dt) {
-      auto run = simulate_plant(
-          m.plant, N, 1.0, dt, [&](double s) { return m.q(0, s); }, [&](double s) { return m.qt(0, s); },
-          [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); });
-      double e = 0;
-      for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.q(1.0, j * m.plant.l / N)));
-      return e;
-    };
-    ConvergenceStudy sp("plant, manufactured, Crank-Nicolson: space (dt = 1e-4)");
-    for (int N : levels({8, 16, 32, 64, 128}, 3)) sp.add(m.plant.l / N, N, err(N, quick ? 2e-4 : 1e-4));
-    out.push_back(algebraic("plant_space", sp, 2));
-    ConvergenceStudy tm("plant, manufactured, Crank-Nicolson: time (N = 512), h = dt");
-    for (double dt : {0.04, 0.02, 0.01}) tm.add(dt, 0, err(512, dt));
-    out.push_back(algebraic("plant_time", tm, 2));
-  }
+  out.push_back(spectral("spectrum_collocation", co, 1e-10));
+}
+
+// The plant integrator on a manufactured solution, in space and in time.
+void plant_studies(bool quick, std::vector<VerificationStudy>& out) {
+  const ManufacturedPlant m;
+  auto err = [&](int N, double dt) {
+    auto run = simulate_plant(
+        m.plant, N, 1.0, dt, [&](double s) { return m.q(0, s); }, [&](double s) { return m.qt(0, s); },
+        [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); });
+    double e = 0;
+    for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.q(1.0, j * m.plant.l / N)));
+    return e;
+  };
+  ConvergenceStudy sp("plant, manufactured, Crank-Nicolson: space (dt = 1e-4)");
+  for (int N : levels(quick, {8, 16, 32, 64, 128}, 3)) sp.add(m.plant.l / N, N, err(N, quick ? 2e-4 : 1e-4));
+  out.push_back(algebraic("plant_space", sp, 2));
+  ConvergenceStudy tm("plant, manufactured, Crank-Nicolson: time (N = 512), h = dt");
+  for (double dt : {0.04, 0.02, 0.01}) tm.add(dt, 0, err(512, dt));
+  out.push_back(algebraic("plant_time", tm, 2));
+}
+
+}  // namespace
+
+std::vector<VerificationStudy> run_verification(bool quick) {
+  std::vector<VerificationStudy> out;
+  goursat_studies(quick, out);
+  exact_residual_study(quick, out);
+  fredholm_studies(quick, out);
+  spectrum_studies(quick, out);
+  plant_studies(quick, out);
   return out;
 }
 
