@@ -26,6 +26,12 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED COMPONENTS UMFPACK CHOLMOD SPQR KLU)
 find_package(NLopt 2.7 REQUIRED)
+# MPI for campaigns over a cluster: on by default when found; off, everything runs on one rank.
+find_package(MPI COMPONENTS CXX QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(HYPERARM_WITH_MPI "Build the command line with MPI (campaigns over ranks)" ON
+                       "MPI_CXX_FOUND" OFF)
+message(STATUS "hyperarm: MPI ${HYPERARM_WITH_MPI}")
 
 add_subdirectory(lib)
 

@@ -21,6 +21,7 @@ add_library(hyperarm
   src/closed_loop.cpp
   src/simulate.cpp
   src/robustness.cpp
+  src/parallel.cpp
   src/tuning.cpp
   src/verification.cpp
 )
@@ -32,5 +33,7 @@ target_include_directories(hyperarm PUBLIC
 target_link_libraries(hyperarm
   PUBLIC Eigen3::Eigen
   PRIVATE SuiteSparse::UMFPACK SuiteSparse::SPQR SuiteSparse::CHOLMOD SuiteSparse::KLU NLopt::nlopt)
+find_package(Threads REQUIRED)
+target_link_libraries(hyperarm PUBLIC Threads::Threads)
 target_compile_options(hyperarm PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(hyperarm PROPERTIES POSITION_INDEPENDENT_CODE ON)

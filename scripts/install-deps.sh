@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   gnuplot-nox
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -3,10 +3,15 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_executable(hyperarm_cli main.cpp config.cpp registry.cpp output.cpp report.cpp report_robustness.cpp kernel_command.cpp observer_command.cpp simulate_command.cpp tune_command.cpp
-  robustness_command.cpp run_command.cpp verify_command.cpp)
+  robustness_command.cpp run_command.cpp verify_command.cpp sweep_command.cpp campaign.cpp cluster.cpp)
 set_target_properties(hyperarm_cli PROPERTIES OUTPUT_NAME hyperarm)
 target_include_directories(hyperarm_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(hyperarm_cli PRIVATE hyperarm::hyperarm tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(hyperarm_cli PRIVATE -Wall -Wextra)
+# MPI (optional): `mpirun -np K hyperarm sweep ...` shares the points out over K ranks.
+if(HYPERARM_WITH_MPI)
+  target_link_libraries(hyperarm_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(hyperarm_cli PRIVATE HYPERARM_WITH_MPI)
+endif()
 install(TARGETS hyperarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

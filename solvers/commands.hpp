@@ -13,6 +13,7 @@ namespace hyperarm::cli {
 constexpr int kExitOk = 0;
 constexpr int kExitInvalidInput = 2;
 constexpr int kExitNumericalFailure = 3;
+constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM: what was finished is kept
 
 struct CommandResult {
   nlohmann::json json;  // the machine-readable result
@@ -62,4 +63,22 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir);
 namespace hyperarm::cli {
 // `hyperarm verify [--quick] [--out DIR]`: the verification report; exit 3 if a study fails.
 CommandResult run_verify(bool quick, const std::string& out_dir);
+// `hyperarm sweep`: the options of the command line.
+struct SweepOptions {
+  std::string config_path;
+  std::vector<std::string> sets;         // the --set overrides, applied before each point's values
+  std::vector<std::string> over;         // KEY=lo:hi:n (grid) or KEY=lo:hi (with samples)
+  int samples = 0;                       // > 0: sampled points instead of the grid
+  unsigned long long seed = 1;           // of the samples
+  std::string distribution = "uniform";  // or normal: mean (lo + hi)/2, std (hi - lo)/4
+  bool radius = false;                   // the robust radius at every point (robustness.*)
+  std::string metric = "abscissa";       // drawn in the heat map (two keys on a grid)
+  int threads = 0;                       // per rank; 0 = all cores
+  bool resume = false;
+  bool progress = false;
+  std::string out_dir;
+};
+// `hyperarm sweep`: one row of metrics per point in DIR/points.csv, summary.json, a heat map.
+CommandResult run_sweep(const Scenario& sc, const SweepOptions& options);
+
 }  // namespace hyperarm::cli

@@ -15,7 +15,9 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <unistd.h>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "config.hpp"
 
@@ -31,6 +33,7 @@ struct Options {
   std::vector<int> grids{16, 32, 64, 128};
   int grid = 0, degree = 0, samples = 11, modes = 10;
   bool json = false, quiet = false, quick_verify = false, keys_toml = false;
+  SweepOptions sweep;
 };
 
 // A command that reads a scenario: its CLI11 subcommand and what it does with the scenario.
@@ -96,6 +99,32 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
   rob->add_option("--out", o.out_dir, "Output directory (summary.json, map.csv, map.png)")->required();
   cs.push_back({rob, [&o](const Scenario& sc) { return run_robustness(sc, o.out_dir); }});
 
+  auto* sweep = scenario_command(
+      app, "sweep", "Metrics of the design over a grid or a sample of config keys (threads, MPI, resumable)",
+      o);
+  sweep
+      ->add_option("--over", o.sweep.over, "KEY=lo:hi:n: sweep KEY on n points (repeatable: the grid's axes)")
+      ->required();
+  sweep->add_option("--samples", o.sweep.samples, "Sample M points instead (each --over KEY=lo:hi)");
+  sweep->add_option("--seed", o.sweep.seed, "Seed of the samples (default 1)");
+  sweep->add_option("--distribution", o.sweep.distribution,
+                    "uniform in [lo, hi], or normal: mean (lo+hi)/2, std (hi-lo)/4");
+  sweep->add_flag("--radius", o.sweep.radius, "Also the robust radius at every point (robustness.*)");
+  sweep->add_option("--metric", o.sweep.metric,
+                    "Metric of the heat map (two keys on a grid; default abscissa)");
+  sweep->add_option("--threads", o.sweep.threads, "Threads per rank (default 0: all cores)");
+  sweep->add_flag("--resume", o.sweep.resume, "Continue the interrupted sweep in --out");
+  sweep->add_flag("--quiet", o.quiet, "No progress on stderr");
+  sweep->add_option("--out", o.sweep.out_dir, "Output directory (points.csv, sweep.json, summary.json)")
+      ->required();
+  cs.push_back({sweep, [&o](const Scenario& sc) {
+                  SweepOptions so = o.sweep;
+                  so.config_path = o.config_path;
+                  so.sets = o.sets;
+                  so.progress = !o.quiet && ::isatty(2);
+                  return run_sweep(sc, so);
+                }});
+
   auto* run = scenario_command(
       app, "run", "The main job: design, simulate beside the paper's design, write a report with figures", o);
   run->add_option("--out", o.run_out, "Output directory (default ./hyperarm-out)");
@@ -105,6 +134,8 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
 
 // Prints the result (formed whole before anything is written: no half-written output); its exit code.
 int report(const CommandResult& r, bool json) {
+  if (Cluster::rank() != 0) return r.exit_code;  // rank 0 speaks for every rank
+  if (r.exit_code == kExitInterrupted) std::cerr << "hyperarm: interrupted (the rows finished are kept)\n";
   if (json)
     std::cout << r.json.dump(2) << std::endl;
   else
@@ -135,9 +166,7 @@ int guarded(const std::function<int()>& f) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_command_line(int argc, char** argv) {
   CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
   app.require_subcommand(1);
   Options o;
@@ -172,4 +201,13 @@ int main(int argc, char** argv) {
       if (c.app->parsed()) return report(c.run(sc), o.json);
     return static_cast<int>(kExitInvalidInput);
   });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cluster::init(argc, argv);
+  const int code = run_command_line(argc, argv);
+  Cluster::finalize();
+  return code;
 }

@@ -2,6 +2,7 @@
 // radius and the worst plant of the design, its one-sided margins, a stability map over two
 // coefficients, and the radius of the same design with state feedback (no observer) and with a
 // boundary damper, so that the part limiting the radius shows (robustness.hpp, MATH.md §9).
+#include <cmath>
 #include <sstream>
 
 #include "commands.hpp"
@@ -57,6 +58,12 @@ struct Study {
   StabilityMap map;
   double damping = 0;  // the damper's c_d
   int fine_N = 0;
+  bool refined = false;
+  // The radius is resolved on N when it moves by at most kResolved on 2N (or was not refined).
+  static constexpr double kResolved = 1e-3;
+  [[nodiscard]] bool resolved() const {
+    return !refined || std::abs(fine.radius - radius.radius) <= kResolved;
+  }
   [[nodiscard]] long long evaluations() const {
     return radius.evaluations + margins.evaluations + map.evaluations + state.evaluations +
            damper.evaluations + fine.evaluations;
@@ -83,7 +90,8 @@ Study run_study(const Scenario& sc, const RobustnessAnalysis& analysis) {
   RobustnessOptions fine = o;
   fine.N = 2 * o.N;
   st.fine_N = fine.N;
-  if (sc.refine) st.fine = RobustnessAnalysis(sc.segment, fine).radius();
+  st.refined = sc.refine != 0;
+  if (st.refined) st.fine = RobustnessAnalysis(sc.segment, fine).radius();
   return st;
 }
 
@@ -97,8 +105,10 @@ nlohmann::json summary_json(const Scenario& sc, const Study& st) {
   j["required_decay"] = o.required_decay;
   j["discretisation"] = {{"method", "finite_difference"}, {"N", o.N}};
   if (sc.refine)
-    j["refinement"] = {
-        {"N", st.fine_N}, {"radius", st.fine.radius}, {"change", st.fine.radius - st.radius.radius}};
+    j["refinement"] = {{"N", st.fine_N},
+                       {"radius", st.fine.radius},
+                       {"change", st.fine.radius - st.radius.radius},
+                       {"resolved", st.resolved()}};
   nlohmann::json mj = nlohmann::json::object();
   for (const Margin& g : st.margins.margins)
     mj[to_string(g.parameter)] = {{"rise", g.rise},
@@ -118,6 +128,11 @@ nlohmann::json summary_json(const Scenario& sc, const Study& st) {
   j["wall_time_s"] = st.wall_time_s();
   j["radius_evaluations"] = st.radius.evaluations;
   j["radius_wall_time_s"] = st.radius.wall_time_s;
+  j["warnings"] = nlohmann::json::array();
+  if (!st.resolved())
+    j["warnings"].push_back("the radius moves by " + fmt_g(st.fine.radius - st.radius.radius, 3) +
+                            " from N = " + std::to_string(sc.robustness.N) + " to " +
+                            std::to_string(st.fine_N) + ": not resolved; raise robustness.N");
   j["config"] = to_json(sc.resolved);
   return j;
 }
@@ -133,6 +148,9 @@ std::string summary_text(const Scenario& sc, const Study& st, const std::string&
     << ")";
   if (sc.refine) t << "; on N = " << st.fine_N << ": " << radius_text(st.fine);
   t << "\n";
+  if (!st.resolved())
+    t << "  warning: the radius moves by " << fmt_g(st.fine.radius - st.radius.radius, 3)
+      << " from N = " << sc.robustness.N << " to " << st.fine_N << ": not resolved; raise robustness.N\n";
   if (!r.at_least)
     t << "  worst plant: a = " << fmt_g(r.worst_plant.a, 6) << ", b = " << fmt_g(r.worst_plant.b, 6)
       << ", c = " << fmt_g(r.worst_plant.c, 6) << ", d = " << fmt_g(r.worst_plant.d, 6) << " (abscissa "

@@ -8,44 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sstream>
 
-namespace {
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliRun run(const std::string& args) {
-  static int counter = 0;
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  const std::string out = (dir / ("hyperarm_cli_out_" + tag)).string();
-  const std::string err = (dir / ("hyperarm_cli_err_" + tag)).string();
-  const std::string cmd = std::string("\"") + HYPERARM_CLI + "\" " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return r;
-}
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
-  std::ofstream(p) << text;
-  return p.string();
-}
-}  // namespace
+#include "cli_run.hpp"
 
 TEST(Cli, KernelJsonContract) {
   CliRun r = run("kernel --json");
@@ -602,6 +566,36 @@ TEST(Cli, RobustnessRadiusMarginsAndMap) {
   EXPECT_EQ(csv.rfind("a_scale,c_scale,abscissa\n", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);
   EXPECT_EQ(nlohmann::json::parse(slurp((dir / "summary.json").string()))["radius"], j["radius"]);
+  std::filesystem::remove_all(dir);
+}
+
+// The radius on 2N beside the radius on N: a design whose radius moves by more than 1e-3 under
+// doubling is said to be unresolved (a warning, and refinement.resolved = false); the default
+// design at N = 8 is resolved.
+TEST(Cli, RobustnessSaysWhetherTheRadiusIsResolved) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_resolved");
+  const std::string common = " --set robustness.N=8 --set robustness.map_points=2 --out ";
+  CliRun d = run("robustness --json" + common + (dir / "default").string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  auto dj = nlohmann::json::parse(d.out);
+  EXPECT_TRUE(dj["refinement"]["resolved"].get<bool>());
+  EXPECT_LE(std::abs(dj["refinement"]["change"].get<double>()), 1e-3);
+  EXPECT_TRUE(dj["warnings"].empty());
+  // An observer-damped design with steep kernels (C0 = -7.8): the coarse grid flatters it.
+  const std::string damped =
+      " --set observer.cbar=-1.82 --set observer.theta=0.167 --set observer.C0=-7.8 --set observer.C1=1.88"
+      " --set observer.damping=2.48 --set controller.cbar=-9.24 --set controller.damping=0.6";
+  CliRun u = run("robustness --json" + damped + common + (dir / "damped").string());
+  ASSERT_EQ(u.code, 0) << u.err;
+  auto uj = nlohmann::json::parse(u.out);
+  EXPECT_FALSE(uj["refinement"]["resolved"].get<bool>());
+  EXPECT_GT(std::abs(uj["refinement"]["change"].get<double>()), 1e-3);
+  EXPECT_NEAR(uj["refinement"]["change"].get<double>(),
+              uj["refinement"]["radius"].get<double>() - uj["radius"].get<double>(), 1e-15);
+  ASSERT_EQ(uj["warnings"].size(), 1u);
+  EXPECT_NE(uj["warnings"][0].get<std::string>().find("raise robustness.N"), std::string::npos);
+  CliRun t = run("robustness" + damped + common + (dir / "damped_text").string());
+  EXPECT_NE(t.out.find("not resolved"), std::string::npos) << t.out;
   std::filesystem::remove_all(dir);
 }
 

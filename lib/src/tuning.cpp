@@ -451,20 +451,23 @@ Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
 
 }  // namespace
 
+Evaluation evaluate_design(const TuningSpec& spec, const SegmentSpec& design) {
+  try {
+    return spec.objective == TuningObjective::cost ? cost_evaluation(spec, design)
+                                                   : robust_evaluation(spec, design);
+  } catch (const std::invalid_argument& ex) {
+    Evaluation e;
+    e.objective = std::numeric_limits<double>::quiet_NaN();
+    e.constraints.assign(3, 1.0);
+    e.reason = std::string("design refused: ") + ex.what();
+    return e;
+  }
+}
+
 Objective tuning_objective(const TuningSpec& spec) {
   spec.validate();
   return [spec](const std::vector<double>& x) {
-    const SegmentSpec nominal = apply_parameters(spec.base, spec.parameters, x);
-    try {
-      return spec.objective == TuningObjective::cost ? cost_evaluation(spec, nominal)
-                                                     : robust_evaluation(spec, nominal);
-    } catch (const std::invalid_argument& ex) {
-      Evaluation e;
-      e.objective = std::numeric_limits<double>::quiet_NaN();
-      e.constraints.assign(3, 1.0);
-      e.reason = std::string("design refused: ") + ex.what();
-      return e;
-    }
+    return evaluate_design(spec, apply_parameters(spec.base, spec.parameters, x));
   };
 }
 

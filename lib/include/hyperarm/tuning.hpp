@@ -186,6 +186,9 @@ SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Paramete
                              const std::vector<double>& x);
 // The objective + 3 constraints (tau, condition number, abscissa) of a TuningSpec.
 Objective tuning_objective(const TuningSpec& spec);
+// The same evaluation of one design (spec.parameters are ignored; the design is `design`, its grid
+// replaced by spec.N): the objective, its terms and the constraints, as tuning_objective gives them.
+Evaluation evaluate_design(const TuningSpec& spec, const SegmentSpec& design);
 
 struct TuningResult {
   OptimizationResult optimization;

@@ -1,0 +1,154 @@
+#include "campaign.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+#include <utility>
+#include <vector>
+
+#include "cluster.hpp"
+#include "hyperarm/parallel.hpp"
+#include "output.hpp"
+
+namespace hyperarm::cli {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_signal(int) { g_interrupted = 1; }
+
+// Rank 0's file: rows appended in index order as they become contiguous.
+class OrderedWriter {
+ public:
+  OrderedWriter(const std::filesystem::path& file, std::size_t first) : next_(first) {
+    fd_ = ::open(file.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
+  }
+  ~OrderedWriter() { ::close(fd_); }
+  OrderedWriter(const OrderedWriter&) = delete;
+  OrderedWriter& operator=(const OrderedWriter&) = delete;
+  void add(std::size_t i, std::string row) {
+    pending_.emplace(i, std::move(row));
+    for (auto it = pending_.find(next_); it != pending_.end(); it = pending_.find(next_)) {
+      write_all(it->second);
+      pending_.erase(it);
+      ++next_;
+    }
+  }
+  [[nodiscard]] std::size_t next() const { return next_; }
+
+ private:
+  void write_all(const std::string& s) const {  // one row, whole: the file never ends inside a row
+    std::size_t off = 0;
+    while (off < s.size()) {
+      const ssize_t w = ::write(fd_, s.data() + off, s.size() - off);
+      if (w < 0 && errno == EINTR) continue;
+      if (w < 0) throw std::runtime_error(std::string("writing a row: ") + std::strerror(errno));
+      off += static_cast<std::size_t>(w);
+    }
+  }
+  int fd_ = -1;
+  std::size_t next_;
+  std::map<std::size_t, std::string> pending_;
+};
+
+}  // namespace
+
+void install_interrupt_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+bool interrupted() { return g_interrupted != 0; }
+
+CampaignOutcome run_campaign(std::size_t n, std::size_t first,
+                             const std::function<std::string(std::size_t)>& row,
+                             const std::filesystem::path& file, const CampaignOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rank = Cluster::rank(), size = Cluster::size();
+  std::vector<std::size_t> mine;
+  for (std::size_t i = first; i < n; ++i)
+    if (static_cast<int>((i - first) % size) == rank) mine.push_back(i);
+
+  // The pool computes; this thread alone writes (rank 0) or sends (the others), and talks MPI.
+  std::mutex mu;
+  std::vector<std::pair<std::size_t, std::string>> ready;
+  std::atomic<bool> finished{false};
+  std::exception_ptr error;
+  std::thread pool([&] {
+    try {
+      parallel_for(
+          mine.size(), o.threads,
+          [&](std::size_t k) {
+            std::string r = row(mine[k]);
+            std::lock_guard<std::mutex> lock(mu);
+            ready.emplace_back(mine[k], std::move(r));
+          },
+          [] { return interrupted(); });
+    } catch (...) {
+      error = std::current_exception();
+    }
+    finished = true;
+  });
+  std::unique_ptr<OrderedWriter> writer;
+  if (rank == 0) writer = std::make_unique<OrderedWriter>(file, first);
+  int ranks_done = 1;  // this one, counted when its pool has finished and its rows are out
+  bool mine_done = false;
+  std::size_t shown = 0;
+  for (;;) {
+    std::vector<std::pair<std::size_t, std::string>> batch;
+    const bool pool_done = finished.load();
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      batch.swap(ready);
+    }
+    for (auto& [i, r] : batch) {
+      if (rank == 0)
+        writer->add(i, std::move(r));
+      else
+        Cluster::send_row(static_cast<long long>(i), r);
+    }
+    if (pool_done && !mine_done) {
+      mine_done = true;
+      if (rank != 0) Cluster::send_row(-1, "");
+    }
+    if (rank != 0) {
+      if (mine_done) break;
+    } else {
+      long long idx = 0;
+      std::string text;
+      while (Cluster::poll_row(idx, text)) {
+        if (idx < 0)
+          ++ranks_done;
+        else
+          writer->add(static_cast<std::size_t>(idx), std::move(text));
+      }
+      if (o.progress && writer->next() != shown) {
+        shown = writer->next();
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double rate = el > 0 ? (shown - first) / el : 0.0;
+        progress_bar(true, static_cast<int>(shown - first), static_cast<int>(n - first),
+                     o.what + ", " + fmt_g(rate, 3) + "/s, " +
+                         (rate > 0 ? fmt_g((n - shown) / rate, 3) + " s left" : std::string("...")));
+      }
+      if (mine_done && ranks_done == size) break;
+    }
+    if (batch.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  pool.join();
+  if (error) std::rethrow_exception(error);
+  CampaignOutcome out;
+  out.rows = rank == 0 ? writer->next() : n;
+  out.interrupted = interrupted() && out.rows < n;
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace hyperarm::cli

@@ -1,0 +1,442 @@
+// `hyperarm sweep --over KEY=lo:hi:n ... [--samples M --seed S] --out DIR`: the metrics of the
+// design at every point of a grid (or a sample) of numeric configuration keys, on a thread pool
+// and over MPI ranks (campaign.hpp), resumable (--resume), one row per point in DIR/points.csv.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "campaign.hpp"
+#include "hyperarm/parallel.hpp"
+#include "cluster.hpp"
+#include "commands.hpp"
+#include "output.hpp"
+#include "registry.hpp"
+
+namespace hyperarm::cli {
+namespace {
+
+// One --over: a key and its range (n values on a grid; sampled when n == 0).
+struct Axis {
+  std::string key;
+  double lo = 0, hi = 0;
+  int n = 0;
+  bool integer = false;
+};
+
+constexpr long long kMaxPoints = 1000000;
+
+double parse_number(const std::string& text, const std::string& spec, const char* what) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw ConfigError("--over " + spec + ": " + what + " must be a finite number, got '" + text + "'");
+  return v;
+}
+
+// KEY=lo:hi:n on a grid; KEY=lo:hi (or with :n, ignored) when sampled.
+Axis parse_axis(const std::string& spec, bool sampled) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) throw ConfigError("--over " + spec + ": expected KEY=lo:hi:n");
+  Axis a;
+  a.key = spec.substr(0, eq);
+  const Key* k = find_key(a.key);
+  if (!k) {
+    const std::string near = closest_key(a.key);
+    throw ConfigError("--over " + spec + ": unknown key '" + a.key + "'" +
+                      (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+  }
+  if (k->kind != Kind::number && k->kind != Kind::integer)
+    throw ConfigError("--over " + spec + ": " + a.key + " is not a numeric key");
+  a.integer = k->kind == Kind::integer;
+  std::vector<std::string> parts;
+  std::stringstream ss(spec.substr(eq + 1));
+  for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
+  if (parts.size() != 3 && !(sampled && parts.size() == 2))
+    throw ConfigError("--over " + spec + (sampled ? ": expected KEY=lo:hi" : ": expected KEY=lo:hi:n"));
+  a.lo = parse_number(parts[0], spec, "lo");
+  a.hi = parse_number(parts[1], spec, "hi");
+  if (a.lo > a.hi) throw ConfigError("--over " + spec + ": lo must be <= hi");
+  if (!sampled) {
+    const double n = parse_number(parts[2], spec, "n");
+    if (n < 1 || n != std::floor(n) || n > kMaxPoints)
+      throw ConfigError("--over " + spec + ": n must be a whole number in [1, " + std::to_string(kMaxPoints) +
+                        "]");
+    a.n = static_cast<int>(n);
+  }
+  return a;
+}
+
+// The shortest text that reads back as v exactly.
+std::string exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The value of key `a` at grid index j, as the text --set takes (round-trips exactly).
+std::string grid_value(const Axis& a, int j) {
+  double v = a.n == 1 ? a.lo : a.lo + (a.hi - a.lo) * j / (a.n - 1);
+  if (j == a.n - 1) v = a.hi;
+  if (a.integer) v = std::round(v);
+  return exact(v);
+}
+
+// The points: each a list of values, one per axis, as text.
+std::vector<std::vector<std::string>> make_points(const std::vector<Axis>& axes, const SweepOptions& o) {
+  std::vector<std::vector<std::string>> pts;
+  if (o.samples > 0) {
+    std::mt19937_64 rng(o.seed);
+    for (int m = 0; m < o.samples; ++m) {
+      std::vector<std::string> p;
+      for (const Axis& a : axes) {
+        double v = 0;
+        if (o.distribution == "normal") {
+          std::normal_distribution<double> d(0.5 * (a.lo + a.hi), 0.25 * (a.hi - a.lo));
+          v = d(rng);
+        } else {
+          std::uniform_real_distribution<double> d(a.lo, a.hi);
+          v = d(rng);
+        }
+        p.push_back(exact(a.integer ? std::round(v) : v));
+      }
+      pts.push_back(std::move(p));
+    }
+    return pts;
+  }
+  long long total = 1;
+  for (const Axis& a : axes) {
+    total *= a.n;
+    if (total > kMaxPoints)
+      throw ConfigError("--over: the grid has more than " + std::to_string(kMaxPoints) + " points");
+  }
+  for (long long i = 0; i < total; ++i) {  // the first axis varies slowest
+    std::vector<std::string> p(axes.size());
+    long long rest = i;
+    for (std::size_t k = axes.size(); k-- > 0;) {
+      p[k] = grid_value(axes[k], static_cast<int>(rest % axes[k].n));
+      rest /= axes[k].n;
+    }
+    pts.push_back(std::move(p));
+  }
+  return pts;
+}
+
+std::vector<std::string> metric_names(bool radius) {
+  std::vector<std::string> m = {"abscissa",     "observer_abscissa", "objective",   "tracking_ise", "effort",
+                                "observer_ise", "gain_norms",        "final_error", "max_abs_tau"};
+  if (radius) m.push_back("radius");
+  return m;
+}
+
+std::string clean(std::string s) {
+  for (char& c : s)
+    if (c == ',' || c == '\n' || c == '\r') c = ';';
+  return s;
+}
+
+std::string num(double v) { return std::isfinite(v) ? fmt_g(v, 12) : "nan"; }
+
+// The row of one point: point, the values, status, the metrics, message.
+std::string evaluate_point(const SweepOptions& o, const std::vector<Axis>& axes,
+                           const std::vector<std::string>& values, std::size_t index) {
+  std::ostringstream row;
+  row << index;
+  for (const auto& v : values) row << ',' << v;
+  const std::size_t nm = metric_names(o.radius).size();
+  auto failed = [&](const std::string& status, const std::string& message) {
+    row << ',' << status;
+    for (std::size_t k = 0; k < nm; ++k) row << ",nan";
+    row << ',' << clean(message) << '\n';
+    return row.str();
+  };
+  std::vector<std::string> sets = o.sets;
+  for (std::size_t k = 0; k < axes.size(); ++k) sets.push_back(axes[k].key + "=" + values[k]);
+  try {
+    const Scenario sc = load_scenario(o.config_path, sets);
+    const ClosedLoop loop(sc.segment);
+    if (!loop.ok()) return failed("failed", loop.message());
+    const SpectrumResult cl = closed_loop_spectrum(loop);
+    const SpectrumResult ob = error_system_spectrum(loop.observer(), sc.spectrum_options);
+    const Evaluation e = evaluate_design(sc.tuning, sc.segment);
+    const SimulationResult sim = simulate(loop, sc.simulation);
+    if (!sim.ok()) return failed("failed", "simulation: " + sim.message);
+    auto term = [&e](const char* name) {
+      for (const auto& [k, v] : e.terms)
+        if (k == name) return v;
+      return std::nan("");
+    };
+    std::vector<double> m = {cl.ok() ? cl.spectral_abscissa : NAN,
+                             ob.ok() ? ob.spectral_abscissa : NAN,
+                             e.objective,
+                             term("tracking_ise"),
+                             term("effort"),
+                             term("observer_ise"),
+                             term("gain_norms"),
+                             sim.final_error,
+                             sim.max_abs_tau};
+    std::string message = e.reason;
+    if (o.radius) {
+      const RobustRadius r = RobustnessAnalysis(sc.segment, sc.robustness).radius();
+      m.push_back(r.ok() ? r.radius : NAN);
+      if (!r.ok()) message = "radius: " + r.message;
+    }
+    row << ",success";
+    for (double v : m) row << ',' << num(v);
+    row << ',' << clean(message) << '\n';
+    return row.str();
+  } catch (const ConfigError& ex) {
+    return failed("refused", ex.what());
+  } catch (const std::invalid_argument& ex) {
+    return failed("refused", ex.what());
+  } catch (const std::exception& ex) {
+    return failed("failed", ex.what());
+  }
+}
+
+std::string header(const std::vector<Axis>& axes, bool radius) {
+  std::string h = "point";
+  for (const Axis& a : axes) h += "," + a.key;
+  h += ",status";
+  for (const auto& m : metric_names(radius)) h += "," + m;
+  return h + ",message\n";
+}
+
+// What makes two sweeps the same sweep: the resume check compares these.
+nlohmann::json manifest(const Scenario& sc, const SweepOptions& o, std::size_t points) {
+  nlohmann::json j;
+  j["over"] = o.over;
+  j["samples"] = o.samples;
+  j["seed"] = o.seed;
+  j["distribution"] = o.distribution;
+  j["radius"] = o.radius;
+  j["points"] = points;
+  j["config"] = to_json(sc.resolved);
+  return j;
+}
+
+// The first setting in which two manifests differ, as "name: A there, B here".
+std::string difference(const nlohmann::json& there, const nlohmann::json& here) {
+  for (const auto& [k, v] : here.items()) {
+    if (k == "config") continue;
+    if (!there.contains(k) || there[k] != v)
+      return k + " is " + (there.contains(k) ? there[k].dump() : "absent") + " there, " + v.dump() + " here";
+  }
+  const auto& a = there.contains("config") ? there["config"] : nlohmann::json::object();
+  const auto& b = here["config"];
+  for (const auto& [k, v] : b.items())
+    if (!a.contains(k) || a[k] != v)
+      return k + " is " + (a.contains(k) ? a[k].dump() : "absent") + " there, " + v.dump() + " here";
+  for (const auto& [k, v] : a.items())
+    if (!b.contains(k)) return k + " is " + v.dump() + " there, absent here";
+  return {};
+}
+
+// Rank 0: prepares DIR (fresh, or checked and trimmed to its whole rows for --resume); returns the
+// number of points already done.
+std::size_t prepare(const std::filesystem::path& dir, const nlohmann::json& man, const std::string& head,
+                    std::size_t fields, bool resume) {
+  const auto csv = dir / "points.csv";
+  if (!resume) {
+    std::error_code ec;
+    std::filesystem::remove(dir / "summary.json", ec);
+    write_atomic(dir, "sweep.json", man.dump(2) + "\n");
+    write_atomic(dir, "points.csv", head);
+    return 0;
+  }
+  std::ifstream mf(dir / "sweep.json");
+  if (!mf)
+    throw ConfigError("--resume: " + (dir / "sweep.json").string() + " not found (no sweep to resume)");
+  nlohmann::json there;
+  try {
+    there = nlohmann::json::parse(mf);
+  } catch (const std::exception&) {
+    throw ConfigError("--resume: " + (dir / "sweep.json").string() + " is not a sweep manifest");
+  }
+  const std::string diff = difference(there, man);
+  if (!diff.empty()) throw ConfigError("--resume: " + dir.string() + " holds a different sweep: " + diff);
+  std::ifstream in(csv, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.rfind(head, 0) != 0)
+    throw ConfigError("--resume: " + csv.string() + " does not start with the header");
+  std::size_t pos = head.size(), rows = 0;
+  for (;;) {  // whole rows with the right number of fields and the right index
+    const auto nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;
+    const std::string line = text.substr(pos, nl - pos);
+    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != fields ||
+        line.rfind(std::to_string(rows) + ",", 0) != 0)
+      break;
+    pos = nl + 1;
+    ++rows;
+  }
+  std::filesystem::resize_file(csv, pos);  // drop a torn last row
+  return rows;
+}
+
+// Two swept keys on a grid: points.dat (one block per value of the first) and a heat map of the
+// chosen metric with the stability boundary (abscissa = 0).
+std::string heat_map(const std::filesystem::path& dir, const std::vector<Axis>& axes,
+                     const std::string& metric) {
+  std::ifstream in(dir / "points.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+  }
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  const std::size_t cx = col(axes[0].key), cy = col(axes[1].key), cm = col(metric), ca = col("abscissa");
+  std::ostringstream dat;
+  dat << "# " << axes[0].key << ' ' << axes[1].key << ' ' << metric << " abscissa\n";
+  int k = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    dat << f[cx] << ' ' << f[cy] << ' ' << f[cm] << ' ' << f[ca] << '\n';
+    if (++k % axes[1].n == 0) dat << '\n';
+  }
+  write_atomic(dir, "points.dat", dat.str());
+  std::ostringstream gp;
+  gp << "set table 'points_boundary.dat'\nset contour base\nset cntrparam levels discrete 0\nunset surface\n"
+     << "splot 'points.dat' using 1:2:4 with lines\nunset table\nunset contour\nset surface\n"
+     << "set terminal pngcairo size 760,640 font ',10'\nset output 'heatmap.png'\n"
+     << "set title '" << metric << " over " << axes[0].key << " and " << axes[1].key
+     << " (line: closed-loop abscissa = 0)'\nset xlabel '" << axes[0].key << "'\nset ylabel '" << axes[1].key
+     << "'\nset key outside below\nset cblabel '" << metric << "'\n";
+  auto range = [](const Axis& a) {  // the cells' edges
+    const double half = 0.5 * (a.hi - a.lo) / (a.n - 1);
+    std::ostringstream r;
+    r << '[' << fmt_g(a.lo - half, 10) << ':' << fmt_g(a.hi + half, 10) << ']';
+    return r.str();
+  };
+  gp << "set xrange " << range(axes[0]) << "\nset yrange " << range(axes[1]) << "\n";
+  if (metric == "abscissa")
+    gp << "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-0.5:0.5]\n";
+  gp << "plot 'points.dat' using 1:2:3 with image notitle, "
+     << "'points_boundary.dat' using 1:2 with lines lw 2 lc rgb 'black' title 'abscissa = 0'\n";
+  write_atomic(dir, "heatmap.gp", gp.str());
+  return run_gnuplot(dir, "heatmap.gp");
+}
+
+// Counts of the statuses in points.csv, and the range of the closed-loop abscissa.
+nlohmann::json tally(const std::filesystem::path& file, std::size_t status_column) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, long long> counts;
+  double lo = INFINITY, hi = -INFINITY;
+  long long unstable = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (f.size() <= status_column + 1) continue;
+    ++counts[f[status_column]];
+    if (f[status_column] != "success") continue;
+    const double a = std::strtod(f[status_column + 1].c_str(), nullptr);
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+    if (a > 0) ++unstable;
+  }
+  nlohmann::json j = {{"statuses", counts}, {"unstable", unstable}};
+  j["abscissa_range"] = std::isfinite(lo) ? nlohmann::json::array({lo, hi}) : nlohmann::json(nullptr);
+  return j;
+}
+
+}  // namespace
+
+CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
+  if (o.over.empty()) throw ConfigError("--over KEY=lo:hi:n is required (at least one)");
+  if (o.samples < 0 || o.samples > kMaxPoints)
+    throw ConfigError("--samples must be in [0, " + std::to_string(kMaxPoints) + "]");
+  if (o.distribution != "uniform" && o.distribution != "normal")
+    throw ConfigError("--distribution must be uniform or normal, got '" + o.distribution + "'");
+  if (o.threads < 0) throw ConfigError("--threads must be >= 0 (0 = all cores)");
+  std::vector<Axis> axes;
+  for (const auto& spec : o.over) {
+    axes.push_back(parse_axis(spec, o.samples > 0));
+    for (std::size_t k = 0; k + 1 < axes.size(); ++k)
+      if (axes[k].key == axes.back().key)
+        throw ConfigError("--over " + spec + ": " + axes[k].key + " is swept twice");
+  }
+  const auto points = make_points(axes, o);
+  const std::vector<std::string> metrics = metric_names(o.radius);
+  if (std::find(metrics.begin(), metrics.end(), o.metric) == metrics.end())
+    throw ConfigError("--metric '" + o.metric + "' is not a metric of the sweep");
+  const std::string head = header(axes, o.radius);
+  const std::size_t fields = 1 + axes.size() + 1 + metrics.size() + 1;
+  const nlohmann::json man = manifest(sc, o, points.size());
+
+  // Rank 0 prepares the directory; every rank learns where to start (or why not).
+  const std::filesystem::path dir = output_directory(o.out_dir);
+  std::string start;
+  if (Cluster::rank() == 0) {
+    try {
+      start = std::to_string(prepare(dir, man, head, fields, o.resume));
+    } catch (const ConfigError& e) {
+      start = std::string("!") + e.what();
+    }
+  }
+  Cluster::broadcast(start);
+  if (start.rfind('!', 0) == 0) throw ConfigError(start.substr(1));
+  const std::size_t first = std::stoull(start);
+
+  install_interrupt_handlers();
+  const CampaignOutcome c =
+      run_campaign(points.size(), first, [&](std::size_t i) { return evaluate_point(o, axes, points[i], i); },
+                   dir / "points.csv", {.threads = o.threads, .progress = o.progress});
+  CommandResult r;
+  r.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
+  if (Cluster::rank() != 0) return r;
+
+  const bool complete = c.rows == points.size();
+  nlohmann::json j = tally(dir / "points.csv", 1 + axes.size());
+  j["status"] = complete ? "complete" : "interrupted";
+  j["points"] = points.size();
+  j["done"] = c.rows;
+  j["resumed_from"] = first;
+  j["keys"] = nlohmann::json::array();
+  for (const Axis& a : axes) j["keys"].push_back(a.key);
+  j["mode"] = o.samples > 0 ? "samples" : "grid";
+  j["threads"] = o.threads == 0 ? hardware_threads() : o.threads;
+  j["ranks"] = Cluster::size();
+  j["wall_time_s"] = c.wall_time_s;
+  j["points_per_s"] = c.wall_time_s > 0 ? (c.rows - first) / c.wall_time_s : 0.0;
+  j["metrics"] = metrics;
+  j["manifest"] = man;
+  std::string note;
+  if (complete && axes.size() == 2 && o.samples == 0 && axes[0].n > 1 && axes[1].n > 1) {
+    note = heat_map(dir, axes, o.metric);
+    j["heat_map"] = note.empty() ? nlohmann::json("heatmap.png") : nlohmann::json(nullptr);
+  }
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  r.json = j;
+  std::ostringstream t;
+  t << "hyperarm sweep: " << c.rows << " of " << points.size() << " points (" << (c.rows - first)
+    << " computed now) in " << fmt_g(c.wall_time_s, 3) << " s on " << j["threads"].get<int>()
+    << " thread(s) x " << Cluster::size() << " rank(s)\n";
+  t << "  statuses " << j["statuses"].dump()
+    << ", unstable (abscissa > 0): " << j["unstable"].get<long long>() << "\n";
+  if (!complete)
+    t << "  interrupted: " << points.size() - c.rows
+      << " points left; continue with the same command and --resume\n";
+  t << "  wrote " << o.out_dir << "/{points.csv,sweep.json,summary.json"
+    << (j.contains("heat_map") && j["heat_map"].is_string() ? ",heatmap.png" : "") << "}\n";
+  if (!note.empty()) t << "  " << note << "\n";
+  r.text = t.str();
+  return r;
+}
+
+}  // namespace hyperarm::cli
