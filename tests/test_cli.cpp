@@ -644,7 +644,18 @@ TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
   EXPECT_NEAR(sj["radius"].get<double>(), 0.1417, 1e-4);
   EXPECT_NEAR(sj["nominal_abscissa"].get<double>(), -0.25, 1e-6);
   // Every command takes it.
-  for (const std::string cmd : {"kernel", "gains", "spectrum --system closed_loop", "kernel-system"})
+  for (const std::string cmd : {"kernel", "gains", "spectrum --system closed_loop", "kernel-system"}) {
     EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust.toml").code, 0) << cmd;
+    EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml").code, 0) << cmd;
+  }
+  // The design with the tip rate: its radius on N = 24 as the file states it (not resolved there:
+  // Cli.RobustnessSaysWhetherTheRadiusIsResolved shows the warning on the same design).
+  CliRun tr = run("robustness --json " + std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml --out " +
+                  (dir / "tip_rate").string() +
+                  " --set robustness.N=24 --set robustness.refine=0 --set robustness.map_points=2");
+  ASSERT_EQ(tr.code, 0) << tr.err;
+  auto trj = nlohmann::json::parse(tr.out);
+  EXPECT_NEAR(trj["radius"].get<double>(), 0.2030, 1e-4);
+  EXPECT_NEAR(trj["nominal_abscissa"].get<double>(), -0.25, 2e-3);
   std::filesystem::remove_all(dir);
 }
