@@ -314,6 +314,8 @@ std::vector<Key> tuning_keys() {
              SCN(tuning.simulation.dt)),
       integer("tuning.spectrum_N", scn, "grid of the abscissa constraint", TuningSpec::spectrum_N_rule,
               SCN(tuning.spectrum_N)),
+      integer("tuning.threads", scn, "threads for the perturbed plants of a robust cost (0 = all cores)",
+              TuningSpec::threads_rule, SCN(tuning.threads)),
   };
   k.insert(k.end(), tail.begin(), tail.end());
   return k;
@@ -350,6 +352,8 @@ std::vector<Key> robustness_keys() {
            SCN(robustness_compare)),
       integer("robustness.refine", scn, "1: the radius again on 2N, to show it is resolved",
               Range::count(0, 1), SCN(refine)),
+      integer("robustness.threads", scn, "threads for the corners of a box and the map (0 = all cores)",
+              RobustnessOptions::threads_rule, SCN(robustness.threads)),
   };
 }
 

@@ -160,7 +160,10 @@ std::string evaluate_point(const SweepOptions& o, const std::vector<Axis>& axes,
   std::vector<std::string> sets = o.sets;
   for (std::size_t k = 0; k < axes.size(); ++k) sets.push_back(axes[k].key + "=" + values[k]);
   try {
-    const Scenario sc = load_scenario(o.config_path, sets);
+    Scenario sc = load_scenario(o.config_path, sets);
+    sc.tuning.threads = 1;  // the sweep is parallel over its points
+    sc.robustness.threads = 1;
+    sc.tuning.robustness.threads = 1;
     const ClosedLoop loop(sc.segment);
     if (!loop.ok()) return failed("failed", loop.message());
     const SpectrumResult cl = closed_loop_spectrum(loop);
@@ -355,6 +358,24 @@ nlohmann::json tally(const std::filesystem::path& file, std::size_t status_colum
   return j;
 }
 
+std::string sweep_text(const nlohmann::json& j, const SweepOptions& o, const CampaignOutcome& c,
+                       std::size_t first, const std::string& note) {
+  const std::size_t points = j["points"];
+  std::ostringstream t;
+  t << "hyperarm sweep: " << c.rows << " of " << points << " points (" << (c.rows - first)
+    << " computed now) in " << fmt_g(c.wall_time_s, 3) << " s on " << j["threads"].get<int>()
+    << " thread(s) x " << j["ranks"].get<int>() << " rank(s)\n";
+  t << "  statuses " << j["statuses"].dump()
+    << ", unstable (abscissa > 0): " << j["unstable"].get<long long>() << "\n";
+  if (c.rows < points)
+    t << "  interrupted: " << points - c.rows
+      << " points left; continue with the same command and --resume\n";
+  t << "  wrote " << o.out_dir << "/{points.csv,sweep.json,summary.json"
+    << (j.contains("heat_map") && j["heat_map"].is_string() ? ",heatmap.png" : "") << "}\n";
+  if (!note.empty()) t << "  " << note << "\n";
+  return t.str();
+}
+
 }  // namespace
 
 CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
@@ -423,19 +444,7 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   }
   write_atomic(dir, "summary.json", j.dump(2) + "\n");
   r.json = j;
-  std::ostringstream t;
-  t << "hyperarm sweep: " << c.rows << " of " << points.size() << " points (" << (c.rows - first)
-    << " computed now) in " << fmt_g(c.wall_time_s, 3) << " s on " << j["threads"].get<int>()
-    << " thread(s) x " << Cluster::size() << " rank(s)\n";
-  t << "  statuses " << j["statuses"].dump()
-    << ", unstable (abscissa > 0): " << j["unstable"].get<long long>() << "\n";
-  if (!complete)
-    t << "  interrupted: " << points.size() - c.rows
-      << " points left; continue with the same command and --resume\n";
-  t << "  wrote " << o.out_dir << "/{points.csv,sweep.json,summary.json"
-    << (j.contains("heat_map") && j["heat_map"].is_string() ? ",heatmap.png" : "") << "}\n";
-  if (!note.empty()) t << "  " << note << "\n";
-  r.text = t.str();
+  r.text = sweep_text(j, o, c, first, note);
   return r;
 }
 

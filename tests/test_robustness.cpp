@@ -98,6 +98,21 @@ TEST(Robustness, MapIsTheAbscissaOnItsGrid) {
   EXPECT_NEAR(m.abscissa[2 * 5 + 0], A.abscissa({1.1, 1, 0.9, 1}), 1e-12);
 }
 
+// The corners of each box and the map's points run on a thread pool; the radius, the worst plant
+// and the map are the same bit for bit on one thread and on three.
+TEST(Robustness, ThreadsDoNotChangeTheResults) {
+  SegmentSpec d;
+  const RobustnessAnalysis one(d, {.N = 12, .threads = 1}), three(d, {.N = 12, .threads = 3});
+  const RobustRadius r1 = one.radius(), r3 = three.radius();
+  ASSERT_TRUE(r1.ok() && r3.ok());
+  EXPECT_EQ(r1.radius, r3.radius);
+  EXPECT_EQ(r1.worst.abscissa, r3.worst.abscissa);
+  EXPECT_EQ(r1.worst.scale, r3.worst.scale);
+  EXPECT_EQ(r1.evaluations, r3.evaluations);
+  EXPECT_EQ(one.map(Uncertain::a, Uncertain::b, 0.2, 4, 3).abscissa,
+            three.map(Uncertain::a, Uncertain::b, 0.2, 4, 3).abscissa);
+}
+
 TEST(Robustness, BadInputNamesTheField) {
   SegmentSpec d;
   auto message = [&](RobustnessOptions o) {

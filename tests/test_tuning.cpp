@@ -144,6 +144,27 @@ TEST(Tuning, RobustObjectiveUsesThePerturbedPlants) {
   EXPECT_EQ(worst.objective, std::max(nominal.objective, perturbed.objective));
 }
 
+// The perturbed plants of a robust cost run in parallel and are summed in their order: the same
+// evaluation, bit for bit, on one thread and on three.
+TEST(Tuning, RobustCostDoesNotDependOnTheThreads) {
+  TuningSpec ts;
+  ts.base.N = 16;
+  ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
+  ts.simulation.t_end = 2.0;
+  ts.parameters = {{"controller.cbar", -8, -0.5, -4}};
+  ts.robust = RobustMode::mean;
+  ts.perturbations = {{1.0, 1.0, 1.0}, {1.02, 1.0, 1.02}, {0.98, 1.02, 0.98}, {1.0, 0.98, 1.02}};
+  ts.constraints.sigma_min = 0.0;  // a x 1.02 decays more slowly than the model
+  ts.threads = 1;
+  const Evaluation a = tuning_objective(ts)({-4.0});
+  ts.threads = 3;
+  const Evaluation b = tuning_objective(ts)({-4.0});
+  ASSERT_TRUE(a.feasible) << a.reason;
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.terms, b.terms);
+  EXPECT_EQ(a.constraints, b.constraints);
+}
+
 TEST(Tuning, BadInput) {
   EXPECT_THROW(optimize(params(), spectral_objective, 1, {.algorithm = "LD_LBFGS"}), std::invalid_argument);
   EXPECT_THROW(optimize({{"x", 1.0, 0.0, 0.5}}, spectral_objective, 1, {}), std::invalid_argument);

@@ -1,5 +1,7 @@
 #include "hyperarm/robustness.hpp"
 
+#include "hyperarm/parallel.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -45,6 +47,7 @@ void RobustnessOptions::validate() const {
   evaluations_rule.check("robustness.local_evaluations", local_evaluations);
   evaluations_rule.check("robustness.global_evaluations", global_evaluations);
   margin_rise_rule.check("robustness.margin_rise", margin_rise);
+  threads_rule.check("robustness.threads", threads);
 }
 
 RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options)
@@ -52,6 +55,17 @@ RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const Robustne
 
 double RobustnessAnalysis::abscissa(const PlantScale& scale) const {
   ++evaluations_;
+  return uncounted_abscissa(scale);
+}
+
+std::vector<double> RobustnessAnalysis::abscissae(const std::vector<PlantScale>& scales) const {
+  std::vector<double> a(scales.size());
+  parallel_for(scales.size(), options_.threads, [&](std::size_t i) { a[i] = uncounted_abscissa(scales[i]); });
+  evaluations_ += static_cast<long long>(scales.size());
+  return a;
+}
+
+double RobustnessAnalysis::uncounted_abscissa(const PlantScale& scale) const {
   const Eigen::MatrixXd M(loop_.matrix_for(scaled_plant(loop_.spec().plant, scale)));
   const Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
   if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
@@ -78,11 +92,18 @@ WorstPlant RobustnessAnalysis::worst_plant(double r, bool full) const {
     }
     return a;
   };
-  for (int mask = 0; mask < (1 << k); ++mask) {  // the corners
-    std::vector<double> u(k);
-    for (int i = 0; i < k; ++i) u[i] = (mask >> i & 1) ? 1.0 : -1.0;
-    consider(u);
+  std::vector<std::vector<double>> corners(1u << k, std::vector<double>(k));
+  std::vector<PlantScale> corner_scales;
+  for (int mask = 0; mask < (1 << k); ++mask) {  // the corners, in parallel; the worst in mask order
+    for (int i = 0; i < k; ++i) corners[mask][i] = (mask >> i & 1) ? 1.0 : -1.0;
+    corner_scales.push_back(scale_of(corners[mask]));
   }
+  const std::vector<double> at = abscissae(corner_scales);
+  for (std::size_t c = 0; c < at.size(); ++c)
+    if (at[c] > worst.abscissa) {
+      worst = {corner_scales[c], at[c]};
+      best_u = corners[c];
+    }
   if (!full || fails(worst.abscissa)) return worst;
   auto search = [&](nlopt::algorithm alg, int evaluations, std::vector<double> start) {
     if (evaluations <= 0) return;
@@ -259,13 +280,15 @@ StabilityMap RobustnessAnalysis::map(Uncertain x, Uncertain y, double span, int 
   }
   for (int i = 0; i < nx; ++i) m.x_scales.push_back(1.0 - span + 2.0 * span * i / (nx - 1));
   for (int j = 0; j < ny; ++j) m.y_scales.push_back(1.0 - span + 2.0 * span * j / (ny - 1));
+  std::vector<PlantScale> scales;
   for (double sx : m.x_scales)
     for (double sy : m.y_scales) {
       PlantScale s{1, 1, 1, 1};
       s[static_cast<int>(x)] = sx;
       s[static_cast<int>(y)] = sy;
-      m.abscissa.push_back(abscissa(s));
+      scales.push_back(s);
     }
+  m.abscissa = abscissae(scales);
   m.status = Status::success;
   m.evaluations = evaluations_ - e0;
   m.wall_time_s = seconds_since(t0);

@@ -1,5 +1,7 @@
 #include "hyperarm/tuning.hpp"
 
+#include "hyperarm/parallel.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -303,6 +305,7 @@ void TuningSpec::validate() const {
     for (double v : f) scale_rule.check("tuning.perturbations (scale factor)", v);
   robustness.validate();
   box_rule.check("tuning.box", box);
+  threads_rule.check("tuning.threads", threads);
 }
 
 namespace {
@@ -390,28 +393,32 @@ struct CostTotals {
   double total = 0, ise = 0, effort = 0, observer = 0, gains = 0, tau = 0, cond = 0, abscissa = -INFINITY;
 };
 
-// Adds the run on one of count plants to the totals; returns the reason when the run fails (empty otherwise).
-std::string add_cost_run(const TuningSpec& spec, const SegmentSpec& s, std::size_t count, CostTotals& t) {
+// The run on one plant: its cost J and terms, or why it failed.
+struct PlantRun {
+  std::string reason;
+  double J = 0, ise = 0, effort = 0, observer = 0, gains = 0, tau = 0, cond = 0, abscissa = 0;
+};
+
+PlantRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
+  PlantRun r;
   const ClosedLoop loop(s);
-  if (!loop.ok()) return "design refused: " + loop.message();
+  if (!loop.ok()) return {.reason = "design refused: " + loop.message()};
   const SimulationResult sim = simulate(loop, spec.simulation);
-  if (!sim.ok()) return "simulation failed: " + sim.message;
-  const double gains = gain_norms(loop, s.plant.l);
-  const double J = spec.weights.tracking * sim.ise + spec.weights.effort * sim.effort +
-                   spec.weights.observer * sim.observer_ise + spec.weights.noise * gains;
-  if (!std::isfinite(J)) return "objective not finite (the run diverged)";
-  t.total = spec.robust == RobustMode::worst ? std::max(t.total, J) : t.total + J / count;
-  t.ise += sim.ise / count;
-  t.effort += sim.effort / count;
-  t.observer += sim.observer_ise / count;
-  t.gains = gains;
-  t.tau = std::max(t.tau, sim.max_abs_tau);
-  t.cond = std::max(t.cond, loop.observer().condition_number);
+  if (!sim.ok()) return {.reason = "simulation failed: " + sim.message};
+  r.gains = gain_norms(loop, s.plant.l);
+  r.J = spec.weights.tracking * sim.ise + spec.weights.effort * sim.effort +
+        spec.weights.observer * sim.observer_ise + spec.weights.noise * r.gains;
+  if (!std::isfinite(r.J)) return {.reason = "objective not finite (the run diverged)"};
+  r.ise = sim.ise;
+  r.effort = sim.effort;
+  r.observer = sim.observer_ise;
+  r.tau = sim.max_abs_tau;
+  r.cond = loop.observer().condition_number;
   SegmentSpec coarse = s;
   coarse.N = spec.spectrum_N;
   const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
-  t.abscissa = std::max(t.abscissa, sr.ok() ? sr.spectral_abscissa : INFINITY);
-  return {};
+  r.abscissa = sr.ok() ? sr.spectral_abscissa : INFINITY;
+  return r;
 }
 
 Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
@@ -420,13 +427,29 @@ Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
   e.constraints.assign(3, 1.0);
   nominal.N = spec.N;
   const auto plants = cost_plants(spec, nominal.plant);
+  // The plants in parallel, summed in their order: the result does not depend on the threads.
+  std::vector<PlantRun> runs(plants.size());
+  parallel_for(plants.size(), spec.threads, [&](std::size_t i) {
+    SegmentSpec s = nominal;
+    s.true_plant = plants[i];
+    runs[i] = cost_run(spec, s);
+  });
   CostTotals t;
   if (spec.robust == RobustMode::worst) t.total = -INFINITY;
-  for (const auto& tp : plants) {
-    SegmentSpec s = nominal;
-    s.true_plant = tp;
-    e.reason = add_cost_run(spec, s, plants.size(), t);
-    if (!e.reason.empty()) return e;
+  const std::size_t count = plants.size();
+  for (const PlantRun& r : runs) {
+    if (!r.reason.empty()) {
+      e.reason = r.reason;
+      return e;
+    }
+    t.total = spec.robust == RobustMode::worst ? std::max(t.total, r.J) : t.total + r.J / count;
+    t.ise += r.ise / count;
+    t.effort += r.effort / count;
+    t.observer += r.observer / count;
+    t.gains = r.gains;
+    t.tau = std::max(t.tau, r.tau);
+    t.cond = std::max(t.cond, r.cond);
+    t.abscissa = std::max(t.abscissa, r.abscissa);
   }
   e.objective = t.total;
   e.terms = {{"tracking_ise", t.ise},          {"effort", t.effort},   {"observer_ise", t.observer},

@@ -58,9 +58,12 @@ struct RobustnessOptions {
   int local_evaluations = 40;  // per box: NLopt LN_BOBYQA from the worst corner (0 = corners only)
   int global_evaluations = 0;  // per final box: NLopt GN_DIRECT_L before the local search (0 = off)
   double margin_rise = 4.0;    // margins: how far up a factor is searched (s_p up to 1 + margin_rise)
+  int threads = 0;             // the corners of each box and the map's points in parallel (0 = all cores);
+                               // the results do not depend on it
   static constexpr Range N_rule = Range::count(4, 400), required_decay_rule = Range::nonnegative(),
                          r_max_rule = Range::open(0, 1), tolerance_rule = Range{0.0, 0.1, true, false},
-                         evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive();
+                         evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),
+                         threads_rule = Range::count(0, 4096);
   // Throws std::invalid_argument naming "robustness.<field>".
   void validate() const;
 };
@@ -140,6 +143,9 @@ class RobustnessAnalysis {
  private:
   [[nodiscard]] bool fails(double abscissa) const { return !(abscissa <= -options_.required_decay); }
   [[nodiscard]] double first_failure(int index, double direction, double t_max) const;
+  // abscissa() without the count (safe to call from several threads); abscissae() counts them all.
+  [[nodiscard]] double uncounted_abscissa(const PlantScale& scale) const;
+  [[nodiscard]] std::vector<double> abscissae(const std::vector<PlantScale>& scales) const;
 
   RobustnessOptions options_;
   ClosedLoop loop_;

@@ -164,11 +164,14 @@ struct TuningSpec {
   std::vector<std::array<double, 3>> perturbations;  // scale factors of (a, b, c) of the true plant
   int N = 32;                                        // grid of the tuning simulations (replaces base.N)
   int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
+  int threads =
+      0;  // the perturbed plants of a robust cost in parallel (0 = all cores); results do not depend on it
   TuningObjective objective = TuningObjective::cost;
   RobustnessOptions robustness{};  // radius and box_abscissa: the search and its grid
   double box = 0.1;                // box_abscissa: half-width of the box, in (0, 1)
   static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
-                         scale_rule = Range::positive(), box_rule = Range::open(0, 1);
+                         scale_rule = Range::positive(), box_rule = Range::open(0, 1),
+                         threads_rule = Range::count(0, 4096);
   void validate() const;
 };
 
