@@ -1,11 +1,14 @@
 #include "campaign.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -16,6 +19,7 @@
 
 #include "cluster.hpp"
 #include "hyperarm/parallel.hpp"
+#include "config.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
@@ -58,6 +62,64 @@ class OrderedWriter {
   std::size_t next_;
   std::map<std::size_t, std::string> pending_;
 };
+
+// The first setting in which two manifests differ, as "name: A there, B here".
+std::string difference(const nlohmann::json& there, const nlohmann::json& here) {
+  for (const auto& [k, v] : here.items()) {
+    if (k == "config") continue;
+    if (!there.contains(k) || there[k] != v)
+      return k + " is " + (there.contains(k) ? there[k].dump() : "absent") + " there, " + v.dump() + " here";
+  }
+  const auto& a = there.contains("config") ? there["config"] : nlohmann::json::object();
+  const auto& b = here["config"];
+  for (const auto& [k, v] : b.items())
+    if (!a.contains(k) || a[k] != v)
+      return k + " is " + (a.contains(k) ? a[k].dump() : "absent") + " there, " + v.dump() + " here";
+  for (const auto& [k, v] : a.items())
+    if (!b.contains(k)) return k + " is " + v.dump() + " there, absent here";
+  return {};
+}
+
+// Rank 0: prepares DIR (fresh, or checked and trimmed to its whole rows for --resume); returns the
+// number of rows already done.
+std::size_t prepare(const std::filesystem::path& dir, const CampaignFiles& f) {
+  const auto csv = dir / f.rows;
+  const auto manifest_path = dir / f.manifest_name;
+  if (!f.resume) {
+    std::error_code ec;
+    for (const auto& name : f.stale) std::filesystem::remove(dir / name, ec);
+    write_atomic(dir, f.manifest_name, f.manifest.dump(2) + "\n");
+    write_atomic(dir, f.rows, f.header);
+    return 0;
+  }
+  std::ifstream mf(manifest_path);
+  if (!mf) throw ConfigError("--resume: " + manifest_path.string() + " not found (nothing to resume)");
+  nlohmann::json there;
+  try {
+    there = nlohmann::json::parse(mf);
+  } catch (const std::exception&) {
+    throw ConfigError("--resume: " + manifest_path.string() + " is not a manifest of hyperarm");
+  }
+  const std::string diff = difference(there, f.manifest);
+  if (!diff.empty()) throw ConfigError("--resume: " + dir.string() + " holds a different run: " + diff);
+  std::ifstream in(csv, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.rfind(f.header, 0) != 0)
+    throw ConfigError("--resume: " + csv.string() + " does not start with the header");
+  std::size_t pos = f.header.size(), rows = 0;
+  for (;;) {  // whole rows with the right number of fields and the right index
+    const auto nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;
+    const std::string line = text.substr(pos, nl - pos);
+    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != f.fields ||
+        line.rfind(std::to_string(rows) + ",", 0) != 0)
+      break;
+    pos = nl + 1;
+    ++rows;
+  }
+  std::filesystem::resize_file(csv, pos);  // drop a torn last row
+  return rows;
+}
 
 }  // namespace
 
@@ -149,6 +211,20 @@ CampaignOutcome run_campaign(std::size_t n, std::size_t first,
   out.interrupted = interrupted() && out.rows < n;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+std::size_t start_campaign(const std::filesystem::path& dir, const CampaignFiles& files) {
+  std::string start;
+  if (Cluster::rank() == 0) {
+    try {
+      start = std::to_string(prepare(dir, files));
+    } catch (const ConfigError& e) {
+      start = std::string("!") + e.what();
+    }
+  }
+  Cluster::broadcast(start);
+  if (start.rfind('!', 0) == 0) throw ConfigError(start.substr(1));
+  return std::stoull(start);
 }
 
 }  // namespace hyperarm::cli

@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace hyperarm::cli {
 
@@ -32,5 +34,21 @@ struct CampaignOutcome {
 CampaignOutcome run_campaign(std::size_t n, std::size_t first,
                              const std::function<std::string(std::size_t)>& row,
                              const std::filesystem::path& file, const CampaignOptions& options);
+
+// The files of a campaign in its directory: the manifest (what the run is; --resume must match
+// it), the rows with their header and number of fields, and the files a fresh run removes.
+struct CampaignFiles {
+  std::string manifest_name;
+  nlohmann::json manifest;
+  std::string rows, header;
+  std::size_t fields = 0;
+  bool resume = false;
+  std::vector<std::string> stale;
+};
+
+// Rank 0 prepares DIR: a fresh run writes the manifest and the header; --resume checks the manifest
+// (a ConfigError names the first setting that differs) and keeps the whole rows, dropping a torn
+// last one. Every rank returns the number of rows already done (or throws the same ConfigError).
+std::size_t start_campaign(const std::filesystem::path& dir, const CampaignFiles& files);
 
 }  // namespace hyperarm::cli

@@ -225,65 +225,6 @@ nlohmann::json manifest(const Scenario& sc, const SweepOptions& o, std::size_t p
   return j;
 }
 
-// The first setting in which two manifests differ, as "name: A there, B here".
-std::string difference(const nlohmann::json& there, const nlohmann::json& here) {
-  for (const auto& [k, v] : here.items()) {
-    if (k == "config") continue;
-    if (!there.contains(k) || there[k] != v)
-      return k + " is " + (there.contains(k) ? there[k].dump() : "absent") + " there, " + v.dump() + " here";
-  }
-  const auto& a = there.contains("config") ? there["config"] : nlohmann::json::object();
-  const auto& b = here["config"];
-  for (const auto& [k, v] : b.items())
-    if (!a.contains(k) || a[k] != v)
-      return k + " is " + (a.contains(k) ? a[k].dump() : "absent") + " there, " + v.dump() + " here";
-  for (const auto& [k, v] : a.items())
-    if (!b.contains(k)) return k + " is " + v.dump() + " there, absent here";
-  return {};
-}
-
-// Rank 0: prepares DIR (fresh, or checked and trimmed to its whole rows for --resume); returns the
-// number of points already done.
-std::size_t prepare(const std::filesystem::path& dir, const nlohmann::json& man, const std::string& head,
-                    std::size_t fields, bool resume) {
-  const auto csv = dir / "points.csv";
-  if (!resume) {
-    std::error_code ec;
-    std::filesystem::remove(dir / "summary.json", ec);
-    write_atomic(dir, "sweep.json", man.dump(2) + "\n");
-    write_atomic(dir, "points.csv", head);
-    return 0;
-  }
-  std::ifstream mf(dir / "sweep.json");
-  if (!mf)
-    throw ConfigError("--resume: " + (dir / "sweep.json").string() + " not found (no sweep to resume)");
-  nlohmann::json there;
-  try {
-    there = nlohmann::json::parse(mf);
-  } catch (const std::exception&) {
-    throw ConfigError("--resume: " + (dir / "sweep.json").string() + " is not a sweep manifest");
-  }
-  const std::string diff = difference(there, man);
-  if (!diff.empty()) throw ConfigError("--resume: " + dir.string() + " holds a different sweep: " + diff);
-  std::ifstream in(csv, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.rfind(head, 0) != 0)
-    throw ConfigError("--resume: " + csv.string() + " does not start with the header");
-  std::size_t pos = head.size(), rows = 0;
-  for (;;) {  // whole rows with the right number of fields and the right index
-    const auto nl = text.find('\n', pos);
-    if (nl == std::string::npos) break;
-    const std::string line = text.substr(pos, nl - pos);
-    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != fields ||
-        line.rfind(std::to_string(rows) + ",", 0) != 0)
-      break;
-    pos = nl + 1;
-    ++rows;
-  }
-  std::filesystem::resize_file(csv, pos);  // drop a torn last row
-  return rows;
-}
-
 // Two swept keys on a grid: points.dat (one block per value of the first) and a heat map of the
 // chosen metric with the stability boundary (abscissa = 0).
 std::string heat_map(const std::filesystem::path& dir, const std::vector<Axis>& axes,
@@ -400,19 +341,9 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   const std::size_t fields = 1 + axes.size() + 1 + metrics.size() + 1;
   const nlohmann::json man = manifest(sc, o, points.size());
 
-  // Rank 0 prepares the directory; every rank learns where to start (or why not).
   const std::filesystem::path dir = output_directory(o.out_dir);
-  std::string start;
-  if (Cluster::rank() == 0) {
-    try {
-      start = std::to_string(prepare(dir, man, head, fields, o.resume));
-    } catch (const ConfigError& e) {
-      start = std::string("!") + e.what();
-    }
-  }
-  Cluster::broadcast(start);
-  if (start.rfind('!', 0) == 0) throw ConfigError(start.substr(1));
-  const std::size_t first = std::stoull(start);
+  const std::size_t first =
+      start_campaign(dir, {"sweep.json", man, "points.csv", head, fields, o.resume, {"summary.json"}});
 
   install_interrupt_handlers();
   const CampaignOutcome c =

@@ -175,7 +175,7 @@ TEST(Sweep, BadInputNamesTheProblem) {
   }
   CliRun r = run("sweep --resume --over plant.a=1:2:3" + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("no sweep to resume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing to resume"), std::string::npos) << r.err;
   // A point that the configuration refuses is a row with its status and message; the sweep goes on.
   const fs::path d = scratch("refused");
   CliRun g = run("sweep --json --over plant.a=-1:1:3 --out " + d.string() + kFast);

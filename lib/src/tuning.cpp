@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <nlopt.hpp>
+#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -507,6 +508,53 @@ TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const
   r.best.x = r.best_x;
   r.best_spec = apply_parameters(spec.base, spec.parameters, r.best_x);
   return r;
+}
+
+std::vector<double> multistart_point(const std::vector<Parameter>& params, unsigned long long seed, int k) {
+  std::vector<double> x;
+  std::mt19937_64 rng(seed * 1000003ULL + static_cast<unsigned long long>(k));
+  for (const Parameter& p : params) {
+    std::uniform_real_distribution<double> u(p.lower, p.upper);
+    const double draw = u(rng);  // drawn for every parameter, so that each start's draws are fixed
+    x.push_back(k == 0 || !p.free ? p.start : draw);
+  }
+  return x;
+}
+
+TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, int k) {
+  if (k < 0) throw std::invalid_argument("tuning.starts: the start index must be >= 0");
+  TuningSpec s = spec;
+  const std::vector<double> x = multistart_point(spec.parameters, options.seed, k);
+  for (std::size_t i = 0; i < x.size(); ++i) s.parameters[i].start = x[i];
+  OptimizerOptions o = options;
+  o.seed = options.seed + static_cast<unsigned>(k);
+  return tune(s, o);
+}
+
+int best_start(const std::vector<double>& objectives, const std::vector<bool>& feasible) {
+  int best = -1;
+  for (std::size_t k = 0; k < objectives.size(); ++k)
+    if (feasible[k] && std::isfinite(objectives[k]) && (best < 0 || objectives[k] < objectives[best]))
+      best = static_cast<int>(k);
+  return best;
+}
+
+MultistartResult tune_multistart(const TuningSpec& spec, const OptimizerOptions& options, int starts) {
+  if (starts < 1) throw std::invalid_argument("tuning.starts must be >= 1, got " + std::to_string(starts));
+  TuningSpec inner = spec;
+  inner.threads = 1;  // the starts are the parallel part
+  MultistartResult m;
+  m.starts.resize(static_cast<std::size_t>(starts));
+  parallel_for(m.starts.size(), spec.threads,
+               [&](std::size_t k) { m.starts[k] = tune_from(inner, options, static_cast<int>(k)); });
+  std::vector<double> f;
+  std::vector<bool> ok;
+  for (const auto& r : m.starts) {
+    f.push_back(r.best.objective);
+    ok.push_back(r.best.feasible);
+  }
+  m.best = best_start(f, ok);
+  return m;
 }
 
 }  // namespace hyperarm

@@ -164,8 +164,9 @@ struct TuningSpec {
   std::vector<std::array<double, 3>> perturbations;  // scale factors of (a, b, c) of the true plant
   int N = 32;                                        // grid of the tuning simulations (replaces base.N)
   int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
-  int threads =
-      0;  // the perturbed plants of a robust cost in parallel (0 = all cores); results do not depend on it
+  // Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
+  // (0 = all cores); the results do not depend on it.
+  int threads = 0;
   TuningObjective objective = TuningObjective::cost;
   RobustnessOptions robustness{};  // radius and box_abscissa: the search and its grid
   double box = 0.1;                // box_abscissa: half-width of the box, in (0, 1)
@@ -200,5 +201,21 @@ struct TuningResult {
   std::vector<double> best_x;
 };
 TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const Progress& progress = {});
+
+// Multistart: start 0 is the parameters' configured start; start k > 0 draws each free parameter
+// uniformly in its bounds from (seed, k) alone, so that any subset of the starts can run anywhere
+// (threads, MPI ranks, a resumed run) and give the same points.
+std::vector<double> multistart_point(const std::vector<Parameter>& params, unsigned long long seed, int k);
+// tune() from start k, the optimizer's seed options.seed + k.
+TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, int k);
+struct MultistartResult {
+  std::vector<TuningResult> starts;
+  int best = -1;  // the feasible start with the lowest objective (-1: none); ties: the first
+};
+// Index of the best of several results, as MultistartResult::best.
+int best_start(const std::vector<double>& objectives, const std::vector<bool>& feasible);
+// `starts` runs of tune_from on spec.threads threads (each run's own evaluations serial); the
+// result does not depend on the thread count.
+MultistartResult tune_multistart(const TuningSpec& spec, const OptimizerOptions& options, int starts);
 
 }  // namespace hyperarm
