@@ -70,8 +70,14 @@ std::string difference(const nlohmann::json& there, const nlohmann::json& here) 
     if (!there.contains(k) || there[k] != v)
       return k + " is " + (there.contains(k) ? there[k].dump() : "absent") + " there, " + v.dump() + " here";
   }
-  const auto& a = there.contains("config") ? there["config"] : nlohmann::json::object();
-  const auto& b = here["config"];
+  // Settings that do not change results (thread counts) may differ.
+  auto results_only = [](nlohmann::json c) {
+    for (const char* k : {"tuning.threads", "robustness.threads"}) c.erase(k);
+    return c;
+  };
+  const nlohmann::json a =
+      results_only(there.contains("config") ? there["config"] : nlohmann::json::object());
+  const nlohmann::json b = results_only(here["config"]);
   for (const auto& [k, v] : b.items())
     if (!a.contains(k) || a[k] != v)
       return k + " is " + (a.contains(k) ? a[k].dump() : "absent") + " there, " + v.dump() + " here";

@@ -47,7 +47,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir);
 
 namespace hyperarm::cli {
 // `hyperarm tune --out DIR`: NLopt over the tuning.bounds.* parameters; history.csv, best.toml, summary.json.
-CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet);
+CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet, bool resume = false);
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {

@@ -62,6 +62,7 @@ struct Scenario {
   std::map<std::string, std::vector<double>> bounds;     // tuning.bounds.<parameter>
   std::vector<double> scale_a, scale_b, scale_c;         // tuning.scale_*
   std::optional<int> samples;                            // tuning.samples
+  int starts = 1;                                        // tuning.starts (multistart)
   double spread = 0.1;                                   // tuning.spread
   RobustnessOptions robustness{};                        // robustness.* (parameters from the text below)
   std::string robustness_parameters = "a,b,c,d";         // robustness.parameters

@@ -91,7 +91,9 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
                                 "Tune the design parameters with NLopt against the closed-loop objective", o);
   tune->add_option("--out", o.out_dir, "Output directory (history.csv, best.toml, summary.json)")->required();
   tune->add_flag("--quiet", o.quiet, "No progress on stderr");
-  cs.push_back({tune, [&o](const Scenario& sc) { return run_tune(sc, o.out_dir, o.quiet); }});
+  tune->add_flag("--resume", o.sweep.resume,
+                 "Continue the interrupted multistart run in --out (tuning.starts)");
+  cs.push_back({tune, [&o](const Scenario& sc) { return run_tune(sc, o.out_dir, o.quiet, o.sweep.resume); }});
 
   auto* rob =
       scenario_command(app, "robustness",

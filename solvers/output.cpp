@@ -1,5 +1,8 @@
 #include "output.hpp"
 
+#include <charconv>
+#include <cmath>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -53,6 +56,14 @@ nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
       j[k] = std::get<std::vector<double>>(v);
   }
   return j;
+}
+
+std::string fmt_exact(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 void progress_bar(bool tty, int done, int total, const std::string& what) {

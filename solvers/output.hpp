@@ -19,6 +19,8 @@ std::filesystem::path output_directory(const std::string& dir, const std::string
 
 // %.*g of v (prec significant digits).
 std::string fmt_g(double v, int prec = 6);
+// The shortest text that reads back as v exactly ("nan" and "inf" for those).
+std::string fmt_exact(double v);
 
 // The resolved configuration as a JSON object (key -> value).
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);

@@ -314,6 +314,9 @@ std::vector<Key> tuning_keys() {
              SCN(tuning.simulation.dt)),
       integer("tuning.spectrum_N", scn, "grid of the abscissa constraint", TuningSpec::spectrum_N_rule,
               SCN(tuning.spectrum_N)),
+      integer("tuning.starts", scn,
+              "multistart: runs from the configured start and from starts-1 points drawn in the bounds",
+              Range::count(1, 100000), SCN(starts)),
       integer("tuning.threads", scn, "threads for the perturbed plants of a robust cost (0 = all cores)",
               TuningSpec::threads_rule, SCN(tuning.threads)),
   };

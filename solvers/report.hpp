@@ -54,7 +54,8 @@ struct ReportInput {
   const std::vector<SegmentRun>& arm;  // laws[0] on each segment of the arm, from the base
   const RobustnessSection& robustness;
   double proof_error = 0.0;  // max relative error of the 5 slowest modes
-  bool proof_is_target = true;  // false with observer.damping: the error's own spectrum (FD) is the proof, proof_error its abscissa
+  bool proof_is_target =
+      true;  // false with observer.damping: the error's own spectrum (FD) is the proof, proof_error its abscissa
   bool proof_ok = false, decay_ok = false;
 };
 

@@ -74,19 +74,12 @@ Axis parse_axis(const std::string& spec, bool sampled) {
   return a;
 }
 
-// The shortest text that reads back as v exactly.
-std::string exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // The value of key `a` at grid index j, as the text --set takes (round-trips exactly).
 std::string grid_value(const Axis& a, int j) {
   double v = a.n == 1 ? a.lo : a.lo + (a.hi - a.lo) * j / (a.n - 1);
   if (j == a.n - 1) v = a.hi;
   if (a.integer) v = std::round(v);
-  return exact(v);
+  return fmt_exact(v);
 }
 
 // The points: each a list of values, one per axis, as text.
@@ -105,7 +98,7 @@ std::vector<std::vector<std::string>> make_points(const std::vector<Axis>& axes,
           std::uniform_real_distribution<double> d(a.lo, a.hi);
           v = d(rng);
         }
-        p.push_back(exact(a.integer ? std::round(v) : v));
+        p.push_back(fmt_exact(a.integer ? std::round(v) : v));
       }
       pts.push_back(std::move(p));
     }

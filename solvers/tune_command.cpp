@@ -3,10 +3,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <unistd.h>
 
+#include "campaign.hpp"
+#include "cluster.hpp"
 #include "commands.hpp"
+#include "hyperarm/parallel.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
@@ -107,11 +111,154 @@ void check_tunable(const Scenario& sc) {
   sc.tuning.validate();
 }
 
+// ---- multistart (tuning.starts > 1): one row per start in DIR/starts.csv, over threads and ranks,
+// resumable; each start's history in DIR/starts/history_<k>.csv.
+
+std::string starts_header(const std::vector<Parameter>& ps) {
+  std::string h = "start";
+  for (const auto& p : ps) h += ",start." + p.name;
+  for (const auto& p : ps) h += ",best." + p.name;
+  return h + ",objective,feasible,status,evaluations,reason\n";
+}
+
+std::string start_row(const Scenario& sc, const std::filesystem::path& dir, std::size_t k) {
+  TuningSpec inner = sc.tuning;
+  inner.threads = 1;  // the starts are the parallel part
+  const TuningResult r = tune_from(inner, sc.optimizer, static_cast<int>(k));
+  write_atomic(dir / "starts", "history_" + std::to_string(k) + ".csv",
+               history_csv(sc.tuning.parameters, r.optimization.history));
+  std::ostringstream row;
+  row << k;
+  for (double v : r.start.x) row << ',' << fmt_exact(v);
+  for (double v : r.best_x) row << ',' << fmt_exact(v);
+  std::string reason = r.best.reason;
+  for (char& c : reason)
+    if (c == ',' || c == '\n') c = ';';
+  row << ',' << fmt_exact(r.best.objective) << ',' << (r.best.feasible ? 1 : 0) << ','
+      << to_string(r.optimization.status) << ',' << r.optimization.history.size() << ',' << reason << '\n';
+  return row.str();
+}
+
+struct StartRow {
+  std::vector<double> start, best;
+  double objective = NAN;
+  bool feasible = false;
+  std::string status;
+  long long evaluations = 0;
+};
+
+std::vector<StartRow> read_starts(const std::filesystem::path& file, std::size_t n_params) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<StartRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f(1);
+    for (char c : line) {
+      if (c == ',')
+        f.emplace_back();
+      else
+        f.back() += c;
+    }
+    StartRow r;
+    for (std::size_t i = 0; i < n_params; ++i) {
+      r.start.push_back(std::strtod(f[1 + i].c_str(), nullptr));
+      r.best.push_back(std::strtod(f[1 + n_params + i].c_str(), nullptr));
+    }
+    const std::size_t o = 1 + 2 * n_params;
+    r.objective = std::strtod(f[o].c_str(), nullptr);
+    r.feasible = f[o + 1] == "1";
+    r.status = f[o + 2];
+    r.evaluations = std::stoll(f[o + 3]);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, bool quiet, bool resume) {
+  const auto& ps = sc.tuning.parameters;
+  const std::filesystem::path dir = output_directory(out_dir);
+  std::filesystem::create_directories(dir / "starts");
+  nlohmann::json man = {{"starts", sc.starts}, {"config", to_json(sc.resolved)}};
+  const std::string head = starts_header(ps);
+  const std::size_t first = start_campaign(
+      dir, {"tune.json", man, "starts.csv", head, 2 * ps.size() + 6, resume, {"summary.json", "best.toml"}});
+  install_interrupt_handlers();
+  const CampaignOutcome c =
+      run_campaign(static_cast<std::size_t>(sc.starts), first,
+                   [&](std::size_t k) { return start_row(sc, dir, k); }, dir / "starts.csv",
+                   {.threads = sc.tuning.threads, .progress = !quiet && ::isatty(2), .what = "starts"});
+  CommandResult out;
+  out.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
+  if (Cluster::rank() != 0) return out;
+  const std::vector<StartRow> rows = read_starts(dir / "starts.csv", ps.size());
+  std::vector<double> f;
+  std::vector<bool> ok;
+  long long evaluations = 0;
+  for (const auto& r : rows) {
+    f.push_back(r.objective);
+    ok.push_back(r.feasible);
+    evaluations += r.evaluations;
+  }
+  const int best = best_start(f, ok);
+  nlohmann::json j;
+  j["algorithm"] = sc.optimizer.algorithm;
+  j["objective"] = to_string(sc.tuning.objective);
+  j["starts"] = sc.starts;
+  j["done"] = rows.size();
+  j["resumed_from"] = first;
+  j["status"] = c.interrupted ? "interrupted" : best >= 0 ? "success" : "no_feasible_point";
+  j["best_start"] = best;
+  j["evaluations"] = evaluations;
+  j["wall_time_s"] = c.wall_time_s;
+  j["threads"] = sc.tuning.threads == 0 ? hardware_threads() : sc.tuning.threads;
+  j["ranks"] = Cluster::size();
+  const Objective objective = tuning_objective(sc.tuning);
+  Evaluation e0 = objective(rows.empty() ? multistart_point(ps, sc.optimizer.seed, 0) : rows[0].start);
+  e0.x = rows.empty() ? multistart_point(ps, sc.optimizer.seed, 0) : rows[0].start;
+  j["start"] = eval_json(ps, e0);
+  std::ostringstream t;
+  t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << rows.size() << " of " << sc.starts
+    << " starts, " << evaluations << " evaluations, " << num(c.wall_time_s) << " s on "
+    << j["threads"].get<int>() << " thread(s) x " << Cluster::size() << " rank(s)\n";
+  if (best >= 0) {
+    Evaluation eb = objective(rows[best].best);
+    eb.x = rows[best].best;
+    j["best"] = eval_json(ps, eb);
+    j["improvement"] = std::isfinite(e0.objective) && e0.objective != 0
+                           ? nlohmann::json((e0.objective - eb.objective) / std::abs(e0.objective))
+                           : nlohmann::json(nullptr);
+    auto values = sc.resolved;
+    for (std::size_t i = 0; i < ps.size(); ++i) values[ps[i].name] = rows[best].best[i];
+    write_atomic(dir, "best.toml",
+                 "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", start " + std::to_string(best) +
+                     " of " + std::to_string(sc.starts) + ")\n" + to_toml(values));
+    std::ifstream hist(dir / "starts" / ("history_" + std::to_string(best) + ".csv"));
+    write_atomic(dir, "history.csv", std::string(std::istreambuf_iterator<char>(hist), {}));
+    t << "  start objective " << num(e0.objective) << "  ->  best " << num(eb.objective) << " (start " << best
+      << ")\n";
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      t << "  " << ps[i].name << ": " << num(e0.x[i]) << " -> " << num(rows[best].best[i]) << "\n";
+  } else if (!c.interrupted) {
+    out.exit_code = kExitNumericalFailure;
+    t << "  no start reached a feasible design\n";
+  }
+  if (c.interrupted)
+    t << "  interrupted: " << sc.starts - rows.size()
+      << " starts left; continue with the same command and --resume\n";
+  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  t << "  wrote " << out_dir << "/{starts.csv,tune.json,summary.json"
+    << (best >= 0 ? ",best.toml,history.csv" : "") << "}\n";
+  out.json = j;
+  out.text = t.str();
+  return out;
+}
 }  // namespace
 
-CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet) {
+CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet, bool resume) {
   if (out_dir.empty()) throw ConfigError("--out DIR is required");
   check_tunable(sc);
+  if (sc.starts > 1 || resume) return run_multistart(sc, out_dir, quiet, resume);
   const bool tty = !quiet && ::isatty(2);
   Progress progress;
   if (tty) {

@@ -186,3 +186,54 @@ TEST(Sweep, BadInputNamesTheProblem) {
   EXPECT_NE(rows[1].find("plant.a must be > 0"), std::string::npos) << rows[1];
   fs::remove_all(d);
 }
+
+// Multistart tuning (tuning.starts) is a campaign too: one row per start, the same file for any
+// number of threads and ranks, resumable; the best start's design is best.toml.
+TEST(Multistart, SameStartsForThreadsAndRanksAndAfterResume) {
+  const std::string tune =
+      "tune --quiet --set tuning.bounds.controller.cbar=[-8,-1] --set tuning.bounds.observer.theta=[0,1]"
+      " --set tuning.max_evaluations=12 --set tuning.t_end=2 --set tuning.starts=4";
+  const fs::path a = scratch("ms1"), b = scratch("ms2"), c = scratch("ms3");
+  CliRun one = run(tune + " --json --set tuning.threads=1 --out " + a.string());
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(run(tune + " --set tuning.threads=2 --out " + b.string()).code, 0);
+  const std::string rows = slurp((a / "starts.csv").string());
+  EXPECT_EQ(lines(rows).size(), 5u);
+  EXPECT_EQ(rows, slurp((b / "starts.csv").string()));
+  // The summary's best is the lowest objective of the rows, and best.toml carries its parameters.
+  const auto j = nlohmann::json::parse(one.out);
+  const int best = j["best_start"];
+  double lowest = INFINITY;
+  int arg = -1;
+  for (int k = 0; k < 4; ++k) {
+    const auto f = fields(lines(rows)[k + 1]);
+    if (f[6] == "1" && std::stod(f[5]) < lowest) lowest = std::stod(f[5]), arg = k;
+  }
+  EXPECT_EQ(best, arg);
+  EXPECT_NEAR(j["best"]["objective"].get<double>(), lowest, 1e-12 * std::abs(lowest));
+  // Start 0 starts at the configured design.
+  EXPECT_EQ(fields(lines(rows)[1])[1], "0.5");
+  EXPECT_EQ(fields(lines(rows)[1])[2], "-4");
+  EXPECT_NE(slurp((a / "best.toml").string()).find("start " + std::to_string(best) + " of 4"),
+            std::string::npos);
+  // Resume from a torn second row.
+  fs::create_directories(c / "starts");
+  fs::copy_file(a / "tune.json", c / "tune.json");
+  const auto ls = lines(rows);
+  std::ofstream(c / "starts.csv") << ls[0] + "\n" + ls[1] + "\n" + ls[2].substr(0, 10);
+  CliRun r = run(tune + " --json --resume --out " + c.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["resumed_from"], 1);
+  EXPECT_EQ(slurp((c / "starts.csv").string()), rows);
+#ifdef HYPERARM_MPIEXEC
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const fs::path m = scratch("ms_mpi");
+  CliRun two = run(tune + " --set tuning.threads=1 --out " + m.string(),
+                   std::string(HYPERARM_MPIEXEC) + " -np 2 --oversubscribe");
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(slurp((m / "starts.csv").string()), rows);
+  fs::remove_all(m);
+#endif
+  for (const auto& d : {a, b, c}) fs::remove_all(d);
+}

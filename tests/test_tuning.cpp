@@ -176,3 +176,34 @@ TEST(Tuning, BadInput) {
   ts.robust = RobustMode::mean;
   EXPECT_THROW(tuning_objective(ts), std::invalid_argument);
 }
+
+// Multistart: start 0 is the configured start, the others are drawn in the bounds from (seed, k)
+// alone; the runs on one thread and on three are the same; the best is the lowest feasible one.
+TEST(Tuning, MultistartIsDeterministicAndPicksTheBest) {
+  TuningSpec ts;
+  ts.base.N = 16;
+  ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
+  ts.simulation.t_end = 2.0;
+  ts.parameters = {{"controller.cbar", -8, -1, -4}, {"observer.theta", 0, 1, 0.5}};
+  const OptimizerOptions o{.algorithm = "LN_SBPLX", .max_evaluations = 10};
+  EXPECT_EQ(multistart_point(ts.parameters, o.seed, 0), (std::vector<double>{-4, 0.5}));
+  const auto x3 = multistart_point(ts.parameters, o.seed, 3);
+  EXPECT_EQ(x3, multistart_point(ts.parameters, o.seed, 3));
+  EXPECT_NE(x3, multistart_point(ts.parameters, o.seed, 2));
+  EXPECT_TRUE(x3[0] >= -8 && x3[0] <= -1 && x3[1] >= 0 && x3[1] <= 1);
+  ts.threads = 1;
+  const MultistartResult one = tune_multistart(ts, o, 4);
+  ts.threads = 3;
+  const MultistartResult three = tune_multistart(ts, o, 4);
+  ASSERT_EQ(one.starts.size(), 4u);
+  ASSERT_GE(one.best, 0);
+  EXPECT_EQ(one.best, three.best);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(one.starts[k].best_x, three.starts[k].best_x);
+    EXPECT_EQ(one.starts[k].best.objective, three.starts[k].best.objective);
+    if (one.starts[k].best.feasible)
+      EXPECT_LE(one.starts[one.best].best.objective, one.starts[k].best.objective);
+  }
+  EXPECT_EQ(one.starts[0].start.x, (std::vector<double>{-4, 0.5}));
+  EXPECT_EQ(one.starts[0].best_x, tune(ts, o).best_x);  // start 0 is the single run
+}
