@@ -15,9 +15,9 @@ nlohmann::json complex_list(const std::vector<std::complex<double>>& v) {
 // The status, the m slowest eigenvalues beside their target, the abscissa; false on failure.
 bool spectrum_output(CommandResult& r, const SpectrumResult& s,
                      const std::vector<std::complex<double>>& all_target, int modes,
-                     const std::string& target_label) {
+                     const std::string& target_label, const std::string& scheme) {
   r.json["N"] = s.N;
-  r.json["discretisation"] = to_string(s.discretisation);
+  r.json["discretisation"] = scheme;
   r.json["status"] = to_string(s.status);
   if (!s.ok()) {
     r.json["message"] = s.message;
@@ -31,8 +31,8 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s,
   r.json["spectral_abscissa"] = s.spectral_abscissa;
   r.json["wall_time_s"] = s.wall_time_s;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n",
-                to_string(s.discretisation).c_str(), s.N, s.spectral_abscissa);
+  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", scheme.c_str(), s.N,
+                s.spectral_abscissa);
   r.text += buf;
   r.text += "      eigenvalue                        " + target_label + "\n";
   for (std::size_t k = 0; k < ev.size(); ++k) {
@@ -105,7 +105,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
     throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
   CommandResult r;
   if (system == "closed_loop") {
-    // Plant + observer + law on the simulation grid (simulation.N), finite differences.
+    // Plant + observer + law on the simulation grid (simulation.N, simulation.space).
     const ClosedLoop loop(sc.segment);
     r.json["scenario"] = to_json(sc.resolved);
     r.json["system"] = system;
@@ -119,7 +119,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
       return r;
     }
     spectrum_output(r, closed_loop_spectrum(loop), closed_loop_target(sc.segment, modes + 2), modes,
-                    "target (observer and controller targets)");
+                    "target (observer and controller targets)", to_string(sc.segment.space));
     return r;
   }
   const ObserverDesign d = design_observer(sc.plant(), sc.observer(), sc.observer_options());
@@ -136,7 +136,8 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
     return r;
   }
   const SpectrumResult s = error_system_spectrum(d, sc.spectrum_options);
-  if (!spectrum_output(r, s, observer_target(d, modes), modes, "target")) return r;
+  if (!spectrum_output(r, s, observer_target(d, modes), modes, "target", to_string(s.discretisation)))
+    return r;
   r.json["predicted_decay_rate"] = d.predicted_decay_rate;
   r.json["wall_time_s"] = s.wall_time_s + d.wall_time_s;
   return r;

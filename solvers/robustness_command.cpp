@@ -103,7 +103,7 @@ nlohmann::json summary_json(const Scenario& sc, const Study& st) {
   j["model"] = plant_json(sc.segment.plant);
   j["parameters"] = sc.robustness_parameters;
   j["required_decay"] = o.required_decay;
-  j["discretisation"] = {{"method", "finite_difference"}, {"N", o.N}};
+  j["discretisation"] = {{"method", to_string(o.space)}, {"N", o.N}};
   if (sc.refine)
     j["refinement"] = {{"N", st.fine_N},
                        {"radius", st.fine.radius},
@@ -143,7 +143,8 @@ std::string summary_text(const Scenario& sc, const Study& st, const std::string&
   std::ostringstream t;
   auto radius_text = [](const RobustRadius& x) { return (x.at_least ? ">= " : "") + fmt_g(x.radius, 4); };
   t << "hyperarm robustness: " << to_string(sc.segment.controller.type) << ", " << sc.robustness_parameters
-    << " each within 1 +- r of the model (finite differences, N = " << sc.robustness.N << ")\n"
+    << " each within 1 +- r of the model (" << to_string(sc.robustness.space) << ", N = " << sc.robustness.N
+    << ")\n"
     << "  robust radius r* = " << radius_text(r) << " (nominal abscissa " << fmt_g(r.nominal_abscissa, 4)
     << ")";
   if (sc.refine) t << "; on N = " << st.fine_N << ": " << radius_text(st.fine);

@@ -648,14 +648,27 @@ TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
     EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust.toml").code, 0) << cmd;
     EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml").code, 0) << cmd;
   }
-  // The design with the tip rate: its radius on N = 24 as the file states it (not resolved there:
-  // Cli.RobustnessSaysWhetherTheRadiusIsResolved shows the warning on the same design).
+  // The design with the tip rate: its radius as the file states it, on the spectral loop of degree 12,
+  // resolved (degree 24 moves it by less than 1e-3), with the nominal decay above 0.2.
   CliRun tr = run("robustness --json " + std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml --out " +
-                  (dir / "tip_rate").string() +
-                  " --set robustness.N=24 --set robustness.refine=0 --set robustness.map_points=2");
+                  (dir / "tip_rate").string() + " --set robustness.map_points=2");
   ASSERT_EQ(tr.code, 0) << tr.err;
   auto trj = nlohmann::json::parse(tr.out);
-  EXPECT_NEAR(trj["radius"].get<double>(), 0.2030, 1e-4);
-  EXPECT_NEAR(trj["nominal_abscissa"].get<double>(), -0.25, 2e-3);
+  EXPECT_NEAR(trj["radius"].get<double>(), 0.2019, 1e-4);
+  EXPECT_GE(trj["radius"].get<double>(), 0.20);
+  EXPECT_TRUE(trj["refinement"]["resolved"].get<bool>());
+  EXPECT_EQ(trj["discretisation"]["method"], "spectral");
+  EXPECT_LE(trj["nominal_abscissa"].get<double>(), -0.2);
+  // The worst plant it reports is unstable: one closed-loop spectrum with the truth.* keys.
+  const auto& w = trj["worst_plant"];
+  std::ostringstream truth;
+  truth.precision(17);
+  truth << " --set truth.a=" << w["a"].get<double>() << " --set truth.b=" << w["b"].get<double>()
+        << " --set truth.c=" << w["c"].get<double>() << " --set truth.d=" << w["d"].get<double>();
+  CliRun ws =
+      run("spectrum --json --system closed_loop " + std::string(HYPERARM_EXAMPLES) +
+          "/robust_tip_rate.toml --set simulation.space=spectral --set simulation.N=12" + truth.str());
+  ASSERT_EQ(ws.code, 0) << ws.err;
+  EXPECT_GT(nlohmann::json::parse(ws.out)["spectral_abscissa"].get<double>(), 0.0);
   std::filesystem::remove_all(dir);
 }

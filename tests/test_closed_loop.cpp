@@ -230,3 +230,86 @@ TEST(ClosedLoop, BoundaryDamperMovesTheControllerModes) {
   EXPECT_LT(best, 0.01);
   EXPECT_GT(undamped, 0.1);
 }
+
+// The Legendre–Gauss–Lobatto grid: its quadrature is exact for polynomials of degree 2N - 1, and
+// its Neumann Laplacian is spectrally accurate on a field that satisfies u_s(0) = u_s(l) = 0.
+TEST(SpectralGrid, QuadratureAndLaplacian) {
+  const double l = 1.3;
+  for (int N : {4, 7, 12}) {
+    const SpaceGrid g = space_grid(SpaceScheme::spectral, l, N);
+    ASSERT_EQ(g.nodes(), N + 1);
+    EXPECT_EQ(g.s.front(), 0.0);
+    EXPECT_EQ(g.s.back(), l);
+    for (int p = 0; p <= 2 * N - 1; ++p) {
+      double q = 0;
+      for (int j = 0; j <= N; ++j) q += g.w[j] * std::pow(g.s[j], p);
+      EXPECT_NEAR(q, std::pow(l, p + 1) / (p + 1), 1e-13 * std::pow(l, p + 1)) << N << " " << p;
+    }
+  }
+  const double k = 2 * std::numbers::pi / l;  // cos(k s): Neumann at both ends
+  double previous = INFINITY;
+  for (int N : {8, 12, 16, 20}) {
+    const SpaceGrid g = space_grid(SpaceScheme::spectral, l, N);
+    Eigen::VectorXd u(N + 1);
+    for (int j = 0; j <= N; ++j) u(j) = std::cos(k * g.s[j]);
+    const Eigen::VectorXd Lu = g.laplacian * u;
+    double e = 0;
+    for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(Lu(j) + k * k * u(j)) / (k * k));
+    EXPECT_LT(e, previous);
+    previous = e;
+  }
+  EXPECT_LT(previous, 1e-8);
+}
+
+// The spectral closed loop: the output-feedback spectrum is the union of the two targets, to
+// round-off already at degree 12 (finite differences: 1e-3 at N = 100).
+TEST(SpectralGrid, ClosedLoopSpectrumIsTheUnionOfTargets) {
+  for (int N : {12, 16}) {
+    SegmentSpec sp = base();
+    sp.space = SpaceScheme::spectral;
+    sp.N = N;
+    ClosedLoop loop(sp);
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    const auto s = closed_loop_spectrum(loop);
+    const auto got = slowest_modes(s.eigenvalues, 8);
+    const auto want = slowest_modes(closed_loop_target(sp, 30), 8);
+    for (int m = 0; m < 8; ++m)
+      EXPECT_LE(std::abs(got[m] - want[m]) / std::abs(want[m]), 1e-9) << N << " " << m;
+    EXPECT_NEAR(s.spectral_abscissa, sp.plant.b / 2, 1e-8);
+  }
+}
+
+// simulation.scheme = exact: no time stepping; Crank–Nicolson converges to it at order 2, and it
+// refuses a loop that is not linear.
+TEST(ExactScheme, CrankNicolsonConvergesToItAtOrderTwo) {
+  SegmentSpec sp = base();
+  sp.space = SpaceScheme::spectral;
+  sp.N = 12;
+  const ClosedLoop loop(sp);
+  ASSERT_TRUE(loop.ok());
+  const SimulationResult ex = simulate(loop, {.t_end = 5.0, .dt = 0.01, .scheme = TimeScheme::exact});
+  ASSERT_TRUE(ex.ok()) << ex.message;
+  std::vector<double> ise, oise, effort;
+  for (double dt : {0.01, 0.005, 0.0025, 0.00125}) {
+    const SimulationResult cn = simulate(loop, {.t_end = 5.0, .dt = dt});
+    ASSERT_TRUE(cn.ok());
+    ise.push_back(std::abs(cn.ise - ex.ise));
+    oise.push_back(std::abs(cn.observer_ise - ex.observer_ise));
+    effort.push_back(std::abs(cn.effort - ex.effort));
+  }
+  for (const auto* e : {&ise, &oise})
+    for (int k = 1; k + 1 < 4; ++k) EXPECT_NEAR(std::log2((*e)[k] / (*e)[k + 1]), 2.0, 0.1) << k;
+  // The effort sees the torque's stiff content, which Crank–Nicolson barely damps: it converges,
+  // but not at a clean order.
+  EXPECT_LT(effort[3], 0.1 * effort[0]);
+  // The recorded state is the exact one: the final error and the observer error agree with CN's to
+  // its accuracy at dt = 0.005.
+  const SimulationResult fine = simulate(loop, {.t_end = 5.0, .dt = 0.0025});
+  EXPECT_NEAR(ex.final_error, fine.final_error, 1e-4 * std::max(1.0, fine.final_error));
+  EXPECT_NEAR(ex.max_abs_tau, fine.max_abs_tau, 1e-3 * fine.max_abs_tau);
+  SegmentSpec noisy = sp;
+  noisy.sensors.noise = 1e-3;
+  const SimulationResult refused = simulate(ClosedLoop(noisy), {.t_end = 1.0, .scheme = TimeScheme::exact});
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message.find("needs a linear loop"), std::string::npos) << refused.message;
+}

@@ -31,6 +31,7 @@ void SegmentSpec::validate() const {
   SensorSpec::sample_period_rule.check("sensors.sample_period", sensors.sample_period);
   viscosity_rule.check("simulation.viscosity", viscosity);
   N_rule.check("simulation.N", N);
+  if (space == SpaceScheme::spectral) spectral_N_rule.check("simulation.N (the spectral degree)", N);
   if (reference.active) require_finite("reference.tip_angle", reference.tip_angle);
   if (true_plant) {
     true_plant->validate("truth");
@@ -49,7 +50,7 @@ void ClosedLoop::fail(Status s, const std::string& message) {
 
 ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
   spec_.validate();
-  grid_ = hyperarm::uniform_grid(spec_.plant.l, spec_.N);
+  grid_ = hyperarm::space_grid(spec_.space, spec_.plant.l, spec_.N);
   if (!design() || !build_reference()) return;
   const PlantCoefficients truth = spec_.true_plant ? *spec_.true_plant : spec_.plant;
   std::vector<Trip> t;
@@ -150,10 +151,10 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
     By(L.v_hat() + j, 0) = observer_.k10(grid_.s[j]);
     By(L.v_hat() + j, 1) = observer_.k11(grid_.s[j]);
   }
-  By(L.v_hat() + 0, 0) -= 2 * p.a * observer_.k00 / h;
-  By(L.v_hat() + N, 1) += 2 * p.a * observer_.k01 / h;
+  By(L.v_hat() + 0, 0) -= grid_.boundary(p.a * observer_.k00, 0);
+  By(L.v_hat() + N, 1) += grid_.boundary(p.a * observer_.k01, N);
   if (spec_.observer.damping > 0.0) {  // c_o (v(l) - v^(l)) in the Robin condition at l
-    const double g = 2 * p.a * spec_.observer.damping / h;
+    const double g = grid_.boundary(p.a * spec_.observer.damping, N);
     t.emplace_back(L.v_hat() + N, L.v() + N, g);
     t.emplace_back(L.v_hat() + N, L.v_hat() + N, -g);
   }
@@ -162,8 +163,8 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
     t.emplace_back(L.v_hat() + j, L.q_hat() + N, -By(L.v_hat() + j, 1));
   }
   Btau = Eigen::VectorXd::Zero(S);
-  Btau(L.v() + N) = 2 * tp.a * tp.d / h;
-  Btau(L.v_hat() + N) = 2 * p.a * p.d / h;
+  Btau(L.v() + N) = grid_.boundary(tp.a * tp.d, N);
+  Btau(L.v_hat() + N) = grid_.boundary(p.a * p.d, N);
   Mopen.resize(S, S);
   Mopen.setFromTriplets(t.begin(), t.end());
   Mopen.makeCompressed();

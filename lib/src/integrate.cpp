@@ -104,8 +104,9 @@ std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix&
   switch (scheme) {
     case TimeScheme::crank_nicolson: return std::make_unique<CrankNicolson>(M, dt);
     case TimeScheme::rk4: return std::make_unique<Rk4>(M, dt);
+    case TimeScheme::exact: break;
   }
-  throw std::invalid_argument("simulation.scheme: unknown scheme");
+  throw std::invalid_argument("simulation.scheme: " + to_string(scheme) + " is not a stepper");
 }
 
 }  // namespace hyperarm

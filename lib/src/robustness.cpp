@@ -16,8 +16,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-SegmentSpec on_grid(SegmentSpec s, int N) {
+SegmentSpec on_grid(SegmentSpec s, int N, SpaceScheme space) {
   s.N = N;
+  s.space = space;
   s.true_plant.reset();
   return s;
 }
@@ -41,6 +42,8 @@ void RobustnessOptions::validate() const {
       if (parameters[i] == parameters[j])
         throw std::invalid_argument("robustness.parameters names " + to_string(parameters[i]) + " twice");
   N_rule.check("robustness.N", N);
+  if (space == SpaceScheme::spectral)
+    SegmentSpec::spectral_N_rule.check("robustness.N (the spectral degree)", N);
   required_decay_rule.check("robustness.required_decay", required_decay);
   r_max_rule.check("robustness.r_max", r_max);
   tolerance_rule.check("robustness.tolerance", tolerance);
@@ -51,7 +54,7 @@ void RobustnessOptions::validate() const {
 }
 
 RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options)
-    : options_((options.validate(), options)), loop_(on_grid(design, options.N)) {}
+    : options_((options.validate(), options)), loop_(on_grid(design, options.N, options.space)) {}
 
 double RobustnessAnalysis::abscissa(const PlantScale& scale) const {
   ++evaluations_;

@@ -1,12 +1,15 @@
 // Time integration of the closed loop and of the plant alone: a stepper (integrate.hpp) applied to
 // the operator of closed_loop.cpp, the sensor/actuator path, the record, and the metrics from it.
 #include <algorithm>
+#include <complex>
 #include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
 #include "hyperarm/closed_loop.hpp"
+
+#include <Eigen/Eigenvalues>
 #include "hyperarm/metrics.hpp"
 #include "hyperarm/rules.hpp"
 
@@ -166,6 +169,107 @@ void series_metrics(const ClosedLoop& loop, double t_end, SimulationResult& res)
   res.predicted_decay_rate = loop.observer().predicted_decay_rate;
 }
 
+// ---- the exact path: x(t) = x* + V e^{Lambda t} c for the linear loop x' = M x + f, with
+// x* = -M^{-1} f and c = V^{-1} (x(0) - x*); every cost an exact integral of a quadratic form.
+
+using CVec = Eigen::VectorXcd;
+using CMat = Eigen::MatrixXcd;
+
+// phi(mu) = int_0^T e^{mu t} dt.
+std::complex<double> phi(std::complex<double> mu, double T) {
+  const std::complex<double> z = mu * T;
+  if (std::abs(z) < 1e-4) return T * (1.0 + z / 2.0 + z * z / 6.0 + z * z * z / 24.0);
+  return (std::exp(z) - 1.0) / mu;
+}
+
+// int_0^T e(t)' W e(t) dt for e(t) = e* + H e^{Lambda t} 1 (H: m x n, one column a mode).
+double quadratic_integral(const Eigen::VectorXd& estar, const CMat& H, const Eigen::VectorXd& W,
+                          const CVec& lam, double T) {
+  const Eigen::Index n = lam.size();
+  double total = T * estar.dot(W.asDiagonal() * estar);
+  const CVec cross = H.transpose() * (W.asDiagonal() * estar).cast<std::complex<double>>();
+  const CMat gram = H.transpose() * W.asDiagonal() * H;
+  std::complex<double> acc = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    acc += 2.0 * cross(k) * phi(lam(k), T);
+    for (Eigen::Index j = 0; j < n; ++j) acc += gram(j, k) * phi(lam(j) + lam(k), T);
+  }
+  return total + acc.real();
+}
+
+SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions& o, const StepPlan& plan) {
+  const auto t0 = Clock::now();
+  SimulationResult res;
+  const SegmentSpec& sp = loop.spec();
+  if (sp.sensors.noise > 0 || sp.sensors.sample_period > 0 || std::isfinite(sp.tau_max)) {
+    res.status = Status::failed;
+    res.message =
+        "simulation.scheme = exact needs a linear loop (continuous noise-free sensing, no saturation)";
+    return res;
+  }
+  const Eigen::MatrixXd M(loop.matrix());
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  const Eigen::VectorXd xstar = -lu.solve(loop.forcing());
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(M);
+  if (es.info() != Eigen::Success || !xstar.allFinite()) {
+    res.status = Status::singular;
+    res.message = "simulation.scheme = exact: the eigen-decomposition of the closed loop failed";
+    return res;
+  }
+  const CVec lam = es.eigenvalues();
+  const CMat V = es.eigenvectors();
+  const Eigen::PartialPivLU<CMat> vlu(V);
+  const CVec c = vlu.solve((loop.initial_state() - xstar).cast<std::complex<double>>());
+  const double residual = (V * c - (loop.initial_state() - xstar).cast<std::complex<double>>()).norm() /
+                          std::max(1e-300, (loop.initial_state() - xstar).norm());
+  if (!c.allFinite() || !(residual < 1e-8)) {
+    res.status = Status::singular;
+    res.message =
+        "simulation.scheme = exact: the eigenvectors of the closed loop are too ill-conditioned "
+        "(residual " +
+        format_number(residual) + "); use crank_nicolson";
+    return res;
+  }
+  const int n = loop.nodes(), N = n - 1;
+  const CMat P = V * c.asDiagonal();  // x(t) - x* = P e^{Lambda t} 1
+  const Eigen::VectorXd W = Eigen::Map<const Eigen::VectorXd>(loop.weights().data(), n);
+  Eigen::RowVectorXd K = loop.law_x();  // tau = K x + tau0
+  K(0) += loop.law_y()(0);
+  K(N) += loop.law_y()(1);
+  const double T = o.t_end;
+  const CMat Hq = P.topRows(n), Ho = P.topRows(n) - P.middleRows(n, n);
+  res.ise = quadratic_integral(xstar.head(n) - loop.reference(), Hq, W, lam, T);
+  res.observer_ise = quadratic_integral(xstar.head(n) - xstar.segment(n, n), Ho, W, lam, T);
+  const CMat Ht = K * P;
+  const double taustar = K.dot(xstar) + loop.law_offset();
+  res.effort =
+      quadratic_integral(Eigen::VectorXd::Constant(1, taustar), Ht, Eigen::VectorXd::Ones(1), lam, T);
+  // The torque at every step time (its largest value), the state at the recording times.
+  Recorder rec(loop, o, plan.dt, res);
+  const CVec step = (lam * plan.dt).array().exp();
+  CVec z = CVec::Ones(lam.size());
+  auto state = [&](const CVec& zz) -> Eigen::VectorXd { return xstar + (P * zz).real(); };
+  auto torque = [&](const CVec& zz) { return taustar + (Ht * zz)(0).real(); };
+  rec.record(0.0, state(z), torque(z));
+  res.max_abs_tau = std::abs(torque(z));
+  for (long long k = 1; k <= plan.steps; ++k) {
+    z = z.cwiseProduct(step);
+    if (k % 64 == 0) z = (lam * (k * plan.dt)).array().exp();  // no drift of the recurrence
+    res.max_abs_tau = std::max(res.max_abs_tau, std::abs(torque(z)));
+    if (k % plan.every == 0 || k == plan.steps) rec.record(k * plan.dt, state(z), torque(z));
+  }
+  if (!std::isfinite(res.ise + res.effort + res.observer_ise + res.max_abs_tau)) {
+    res.status = Status::diverged;
+    res.message = "simulation.scheme = exact: the costs are not finite (the loop diverges)";
+    return res;
+  }
+  res.steps = 0;
+  series_metrics(loop, o.t_end, res);
+  res.status = Status::success;
+  res.wall_time_s = seconds_since(t0);
+  return res;
+}
+
 }  // namespace
 
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
@@ -174,6 +278,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   const auto t0 = Clock::now();
   SimulationResult res;
   const StepPlan plan = plan_steps(o.t_end, o.dt, o.output_interval);
+  if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
   InputPath inputs(loop, plan.dt);
   const auto stepper = make_stepper(o.scheme, inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
   if (!stepper->ok()) {

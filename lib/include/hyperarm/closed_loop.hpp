@@ -70,10 +70,11 @@ struct SegmentSpec {
   double tau_max = std::numeric_limits<double>::infinity();  // actuator saturation |tau| <= tau_max (> 0)
   std::function<double(double)> initial_shape;               // q(0, s); empty = 0
   std::function<double(double)> initial_guess;               // q^(0, s); empty = 0
-  int N = 128;                                               // intervals, in [4, 100000]
+  int N = 128;  // intervals (finite differences, in [4, 100000]) or degree (spectral, in [4, 400])
+  SpaceScheme space = SpaceScheme::finite_difference;  // how space is discretised (grid.hpp)
   double viscosity = 0.0;  // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
-  static constexpr Range N_rule = Range::count(4, 100000), viscosity_rule = Range::nonnegative(),
-                         tau_max_rule = Range::positive();
+  static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = Range::count(4, 400),
+                         viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
   // Throws std::invalid_argument naming the field: an unstable target (b >= 0, observer.cbar >= 0 or
   // controller.cbar >= 0 with a feedback law), tau_max <= 0, negative noise, ...
   void validate() const;
@@ -93,8 +94,8 @@ class ClosedLoop {
   [[nodiscard]] int nodes() const { return spec_.N + 1; }
   [[nodiscard]] int size() const { return 4 * (spec_.N + 1); }
   [[nodiscard]] const std::vector<double>& grid() const { return grid_.s; }
-  [[nodiscard]] const std::vector<double>& weights() const { return grid_.w; }  // trapezoid weights
-  [[nodiscard]] const UniformGrid& uniform_grid() const { return grid_; }
+  [[nodiscard]] const std::vector<double>& weights() const { return grid_.w; }  // quadrature weights
+  [[nodiscard]] const SpaceGrid& space_grid() const { return grid_; }
   [[nodiscard]] StateLayout layout() const { return {nodes()}; }
 
   // Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
@@ -137,7 +138,7 @@ class ClosedLoop {
   std::string message_;
   ObserverDesign observer_;
   TriangleKernel kappa_;
-  UniformGrid grid_;
+  SpaceGrid grid_;
   SparseMatrix M_, Mopen_;
   Eigen::VectorXd f_, Btau_, qr_;
   Eigen::MatrixXd By_;

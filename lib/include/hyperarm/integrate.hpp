@@ -35,11 +35,14 @@ enum class TimeScheme {
   crank_nicolson,  // implicit trapezoid on the first-order form; unconditionally stable, second order;
                    // for undamped conservative systems it conserves the quadratic energy exactly
   rk4,             // explicit Runge–Kutta 4; stable for dt <= rk4_step_limit(M)
+  exact,           // no stepping: the linear loop x' = M x + f solved through the eigen-decomposition of
+                   // M, the costs integrated in closed form (simulate(); not a TimeStepper)
 };
 template <>
 struct EnumNames<TimeScheme> {
   static constexpr std::array table{
       std::pair{TimeScheme::crank_nicolson, "crank_nicolson"}, std::pair{TimeScheme::rk4, "rk4"},
+      std::pair{TimeScheme::exact, "exact"},
       std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
 };
 inline TimeScheme parse_time_scheme(const std::string& s) {

@@ -51,7 +51,8 @@ PlantCoefficients scaled_plant(const PlantCoefficients& model, const PlantScale&
 
 struct RobustnessOptions {
   std::vector<Uncertain> parameters{Uncertain::a, Uncertain::b, Uncertain::c, Uncertain::d};  // varied
-  int N = 24;                  // finite-difference intervals of the closed-loop spectrum (README: N vs 2N)
+  int N = 24;  // intervals (finite differences) or degree (spectral) of the closed-loop spectra
+  SpaceScheme space = SpaceScheme::finite_difference;  // the closed loop's discretisation (grid.hpp)
   double required_decay = 0;   // a plant fails when its abscissa > -required_decay (>= 0)
   double r_max = 0.9;          // largest radius searched, in (0, 1)
   double tolerance = 1e-4;     // on r (absolute)
