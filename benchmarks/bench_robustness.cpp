@@ -23,7 +23,7 @@ void BM_RobustRadius(benchmark::State& st) {
   double radius = 0;
   long long evaluations = 0;
   for (auto _ : st) {
-    RobustnessAnalysis A(d, {.N = static_cast<int>(st.range(0))});  // design included
+    RobustnessAnalysis A(d, {.N = static_cast<int>(st.range(0)), .threads = 1});  // design included
     const RobustRadius r = A.radius();
     radius = r.radius;
     evaluations = r.evaluations;
@@ -44,6 +44,28 @@ void BM_PerturbedAbscissa(benchmark::State& st) {
   const RobustnessAnalysis A(design(0), {.N = static_cast<int>(st.range(0))});
   for (auto _ : st) benchmark::DoNotOptimize(A.abscissa({1.02, 0.98, 0.98, 1.02}));
 }
+// The same radius on the spectral loop (degree range(0)) for the shipped tip-rate design
+// (examples/robust_tip_rate.toml), one thread: the cost of a resolved radius of a damped design.
+void BM_RobustRadiusSpectral(benchmark::State& st) {
+  SegmentSpec d;
+  d.observer = {.cbar = -2.035663881257087,
+                .theta = 0.22748951700817582,
+                .C0 = -9.505233510511129,
+                .C1 = 2.1158722660800002,
+                .damping = 2.9383566991189003};
+  d.controller = {
+      .type = ControllerType::output_feedback, .cbar = -9.970622617655414, .damping = 0.3942129367459084};
+  double radius = 0;
+  for (auto _ : st) {
+    RobustnessAnalysis A(d,
+                         {.N = static_cast<int>(st.range(0)), .space = SpaceScheme::spectral, .threads = 1});
+    radius = A.radius().radius;
+    benchmark::DoNotOptimize(radius);
+  }
+  st.counters["radius"] = radius;
+}
+BENCHMARK(BM_RobustRadiusSpectral)->Arg(8)->Arg(12)->Arg(24)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_PerturbedAbscissa)->Arg(12)->Arg(24)->Arg(48)->Unit(benchmark::kMillisecond);
 
 // Baseline: the same spectrum by building the closed loop (design included) for the plant.
