@@ -58,6 +58,17 @@ nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
   return j;
 }
 
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> f(1);
+  for (char c : line) {
+    if (c == ',')
+      f.emplace_back();
+    else
+      f.back() += c;
+  }
+  return f;
+}
+
 std::string fmt_exact(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "config.hpp"
 
@@ -21,6 +22,10 @@ std::filesystem::path output_directory(const std::string& dir, const std::string
 std::string fmt_g(double v, int prec = 6);
 // The shortest text that reads back as v exactly ("nan" and "inf" for those).
 std::string fmt_exact(double v);
+
+// The comma-separated fields of one CSV row (an empty last field counts; no quoting: the rows
+// hyperarm writes have none).
+std::vector<std::string> split_fields(const std::string& line);
 
 // The resolved configuration as a JSON object (key -> value).
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);

@@ -225,11 +225,7 @@ std::string heat_map(const std::filesystem::path& dir, const std::vector<Axis>& 
   std::ifstream in(dir / "points.csv");
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> cols;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-  }
+  const std::vector<std::string> cols = split_fields(line);
   const auto col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
   };
@@ -238,9 +234,7 @@ std::string heat_map(const std::filesystem::path& dir, const std::vector<Axis>& 
   dat << "# " << axes[0].key << ' ' << axes[1].key << ' ' << metric << " abscissa\n";
   int k = 0;
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    const std::vector<std::string> f = split_fields(line);
     dat << f[cx] << ' ' << f[cy] << ' ' << f[cm] << ' ' << f[ca] << '\n';
     if (++k % axes[1].n == 0) dat << '\n';
   }
@@ -276,9 +270,7 @@ nlohmann::json tally(const std::filesystem::path& file, std::size_t status_colum
   double lo = INFINITY, hi = -INFINITY;
   long long unstable = 0;
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    const std::vector<std::string> f = split_fields(line);
     if (f.size() <= status_column + 1) continue;
     ++counts[f[status_column]];
     if (f[status_column] != "success") continue;

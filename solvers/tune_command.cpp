@@ -153,13 +153,7 @@ std::vector<StartRow> read_starts(const std::filesystem::path& file, std::size_t
   std::getline(in, line);
   std::vector<StartRow> rows;
   while (std::getline(in, line)) {
-    std::vector<std::string> f(1);
-    for (char c : line) {
-      if (c == ',')
-        f.emplace_back();
-      else
-        f.back() += c;
-    }
+    const std::vector<std::string> f = split_fields(line);
     StartRow r;
     for (std::size_t i = 0; i < n_params; ++i) {
       r.start.push_back(std::strtod(f[1 + i].c_str(), nullptr));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "hyperarm/rules.hpp"
 
@@ -32,33 +33,33 @@ void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& t, const Uniform
   }
 }
 
+namespace {
+// P_{N-1}(x) and P_N(x) by the three-term recurrence.
+std::pair<double, double> legendre_pair(int N, double x) {
+  double p0 = 1.0, p1 = x;
+  for (int k = 2; k <= N; ++k) {
+    const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  return {p0, p1};
+}
+}  // namespace
+
 void legendre_lobatto(int N, std::vector<double>& x, std::vector<double>& w) {
   if (N < 1) throw std::invalid_argument("legendre_lobatto: N must be >= 1, got " + std::to_string(N));
   x.assign(N + 1, 0.0);
   w.assign(N + 1, 0.0);
-  std::vector<double> PN(N + 1);
   for (int j = 0; j <= N; ++j) {
-    double xj = -std::cos(M_PI * j / N), prev = 2.0;  // Chebyshev-Lobatto start, increasing
-    for (int it = 0; it < 100 && std::abs(xj - prev) > 1e-16; ++it) {
-      // P_{N-1}(x), P_N(x) by the three-term recurrence; Newton on (1 - x^2) P_N'(x).
-      double p0 = 1.0, p1 = xj;
-      for (int k = 2; k <= N; ++k) {
-        const double p2 = ((2 * k - 1) * xj * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
+    double xj = -std::cos(M_PI * j / N), prev = 2.0;                   // Chebyshev-Lobatto start, increasing
+    for (int it = 0; it < 100 && std::abs(xj - prev) > 1e-16; ++it) {  // Newton on (1 - x^2) P_N'(x)
+      const auto [pm, pn] = legendre_pair(N, xj);
       prev = xj;
-      xj = prev - (prev * p1 - p0) / ((N + 1) * p1);
+      xj = prev - (prev * pn - pm) / ((N + 1) * pn);
     }
-    double p0 = 1.0, p1 = xj;
-    for (int k = 2; k <= N; ++k) {
-      const double p2 = ((2 * k - 1) * xj * p1 - (k - 1) * p0) / k;
-      p0 = p1;
-      p1 = p2;
-    }
+    const double pn = legendre_pair(N, xj).second;
     x[j] = xj;
-    PN[j] = N == 1 ? xj : p1;
-    w[j] = 2.0 / (N * (N + 1) * PN[j] * PN[j]);
+    w[j] = 2.0 / (N * (N + 1) * pn * pn);
   }
   x.front() = -1.0;
   x.back() = 1.0;

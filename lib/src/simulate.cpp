@@ -1,15 +1,15 @@
 // Time integration of the closed loop and of the plant alone: a stepper (integrate.hpp) applied to
 // the operator of closed_loop.cpp, the sensor/actuator path, the record, and the metrics from it.
-#include <algorithm>
-#include <complex>
-#include <chrono>
-#include <cmath>
-#include <random>
-#include <stdexcept>
-
 #include "hyperarm/closed_loop.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <random>
+#include <stdexcept>
+
 #include "hyperarm/metrics.hpp"
 #include "hyperarm/rules.hpp"
 
@@ -182,19 +182,27 @@ std::complex<double> phi(std::complex<double> mu, double T) {
   return (std::exp(z) - 1.0) / mu;
 }
 
+// The time integrals of the modes over [0, T]: phi(lambda_k) and phi(lambda_j + lambda_k), computed
+// once and shared by every cost.
+struct ModeIntegrals {
+  CVec single;
+  CMat pair;
+  double T = 0;
+  ModeIntegrals(const CVec& lam, double t_end) : single(lam.size()), pair(lam.size(), lam.size()), T(t_end) {
+    for (Eigen::Index k = 0; k < lam.size(); ++k) {
+      single(k) = phi(lam(k), T);
+      for (Eigen::Index j = 0; j <= k; ++j) pair(j, k) = pair(k, j) = phi(lam(j) + lam(k), T);
+    }
+  }
+};
+
 // int_0^T e(t)' W e(t) dt for e(t) = e* + H e^{Lambda t} 1 (H: m x n, one column a mode).
 double quadratic_integral(const Eigen::VectorXd& estar, const CMat& H, const Eigen::VectorXd& W,
-                          const CVec& lam, double T) {
-  const Eigen::Index n = lam.size();
-  double total = T * estar.dot(W.asDiagonal() * estar);
+                          const ModeIntegrals& I) {
   const CVec cross = H.transpose() * (W.asDiagonal() * estar).cast<std::complex<double>>();
   const CMat gram = H.transpose() * W.asDiagonal() * H;
-  std::complex<double> acc = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    acc += 2.0 * cross(k) * phi(lam(k), T);
-    for (Eigen::Index j = 0; j < n; ++j) acc += gram(j, k) * phi(lam(j) + lam(k), T);
-  }
-  return total + acc.real();
+  const std::complex<double> acc = 2.0 * cross.cwiseProduct(I.single).sum() + gram.cwiseProduct(I.pair).sum();
+  return I.T * estar.dot(W.asDiagonal() * estar) + acc.real();
 }
 
 SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions& o, const StepPlan& plan) {
@@ -236,14 +244,13 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
   Eigen::RowVectorXd K = loop.law_x();  // tau = K x + tau0
   K(0) += loop.law_y()(0);
   K(N) += loop.law_y()(1);
-  const double T = o.t_end;
+  const ModeIntegrals I(lam, o.t_end);
   const CMat Hq = P.topRows(n), Ho = P.topRows(n) - P.middleRows(n, n);
-  res.ise = quadratic_integral(xstar.head(n) - loop.reference(), Hq, W, lam, T);
-  res.observer_ise = quadratic_integral(xstar.head(n) - xstar.segment(n, n), Ho, W, lam, T);
+  res.ise = quadratic_integral(xstar.head(n) - loop.reference(), Hq, W, I);
+  res.observer_ise = quadratic_integral(xstar.head(n) - xstar.segment(n, n), Ho, W, I);
   const CMat Ht = K * P;
   const double taustar = K.dot(xstar) + loop.law_offset();
-  res.effort =
-      quadratic_integral(Eigen::VectorXd::Constant(1, taustar), Ht, Eigen::VectorXd::Ones(1), lam, T);
+  res.effort = quadratic_integral(Eigen::VectorXd::Constant(1, taustar), Ht, Eigen::VectorXd::Ones(1), I);
   // The torque at every step time (its largest value), the state at the recording times.
   Recorder rec(loop, o, plan.dt, res);
   const CVec step = (lam * plan.dt).array().exp();
