@@ -100,4 +100,46 @@ void Cluster::broadcast(std::string& text) {
 #endif
 }
 
+ProcessGroup Cluster::group() {
+  ProcessGroup g{.rank = g_rank, .size = g_size};
+#ifdef HYPERARM_WITH_MPI
+  if (!g_mpi || g_size < 2) return g;
+  g.share = [](std::vector<std::string>& entries) {
+    const std::size_t n = entries.size(), P = static_cast<std::size_t>(g_size);
+    // Every rank's entries (i % P == rank), their lengths first and then their bytes.
+    std::vector<long long> my_lengths;
+    std::string my_bytes;
+    for (std::size_t i = static_cast<std::size_t>(g_rank); i < n; i += P) {
+      my_lengths.push_back(static_cast<long long>(entries[i].size()));
+      my_bytes += entries[i];
+    }
+    std::vector<int> count(P), offset(P);
+    for (std::size_t r = 0; r < P; ++r) {
+      count[r] = static_cast<int>(r < n ? (n - r + P - 1) / P : 0);
+      offset[r] = r == 0 ? 0 : offset[r - 1] + count[r - 1];
+    }
+    std::vector<long long> lengths(n);
+    MPI_Allgatherv(my_lengths.data(), count[g_rank], MPI_LONG_LONG, lengths.data(), count.data(),
+                   offset.data(), MPI_LONG_LONG, MPI_COMM_WORLD);
+    std::vector<int> bytes(P, 0), byte_offset(P, 0);
+    for (std::size_t r = 0, k = 0; r < P; ++r)
+      for (int c = 0; c < count[r]; ++c) bytes[r] += static_cast<int>(lengths[k++]);
+    for (std::size_t r = 1; r < P; ++r) byte_offset[r] = byte_offset[r - 1] + bytes[r - 1];
+    std::string all(static_cast<std::size_t>(byte_offset[P - 1] + bytes[P - 1]), '\0');
+    MPI_Allgatherv(my_bytes.data(), bytes[g_rank], MPI_CHAR, all.data(), bytes.data(), byte_offset.data(),
+                   MPI_CHAR, MPI_COMM_WORLD);
+    // Rank r's k-th entry is index r + k P; its bytes are the k-th piece of rank r's block.
+    for (std::size_t r = 0, k = 0; r < P; ++r) {
+      std::size_t at = static_cast<std::size_t>(byte_offset[r]);
+      for (int c = 0; c < count[r]; ++c, ++k) {
+        const std::size_t len = static_cast<std::size_t>(lengths[k]);
+        entries[r + static_cast<std::size_t>(c) * P] = all.substr(at, len);
+        at += len;
+      }
+    }
+  };
+#endif
+  return g;
+}
+
 }  // namespace hyperarm::cli

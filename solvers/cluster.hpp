@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "hyperarm/parallel.hpp"
+
 namespace hyperarm::cli {
 
 class Cluster {
@@ -24,6 +26,9 @@ class Cluster {
   static bool poll_row(long long& index, std::string& text);
   // Rank 0's text on every rank.
   static void broadcast(std::string& text);
+  // The ranks as a process group for the library's collective work (robustness corners and map,
+  // a robust cost's plants); one process when MPI is not running.
+  [[nodiscard]] static ProcessGroup group();
 };
 
 }  // namespace hyperarm::cli

@@ -40,6 +40,9 @@ struct Options {
 struct ScenarioCommand {
   CLI::App* app;
   std::function<CommandResult(const Scenario&)> run;
+  // Shares its work over MPI ranks (sweep; tune's starts or plants; robustness's plants); the
+  // other commands run on rank 0 alone.
+  bool over_ranks = false;
 };
 
 // A subcommand with the options every scenario command takes: CONFIG, --set, --json.
@@ -93,13 +96,13 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
   tune->add_flag("--quiet", o.quiet, "No progress on stderr");
   tune->add_flag("--resume", o.sweep.resume,
                  "Continue the interrupted multistart run in --out (tuning.starts)");
-  cs.push_back({tune, [&o](const Scenario& sc) { return run_tune(sc, o.out_dir, o.quiet, o.sweep.resume); }});
+  cs.push_back({tune, [&o](const Scenario& sc) { return run_tune(sc, o.out_dir, o.quiet, o.sweep.resume); }, true});
 
   auto* rob =
       scenario_command(app, "robustness",
                        "Robust radius, margins and stability map of the design against plant uncertainty", o);
   rob->add_option("--out", o.out_dir, "Output directory (summary.json, map.csv, map.png)")->required();
-  cs.push_back({rob, [&o](const Scenario& sc) { return run_robustness(sc, o.out_dir); }});
+  cs.push_back({rob, [&o](const Scenario& sc) { return run_robustness(sc, o.out_dir); }, true});
 
   auto* sweep = scenario_command(
       app, "sweep", "Metrics of the design over a grid or a sample of config keys (threads, MPI, resumable)",
@@ -125,7 +128,8 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
                   so.sets = o.sets;
                   so.progress = !o.quiet && ::isatty(2);
                   return run_sweep(sc, so);
-                }});
+                },
+                true});
 
   auto* run = scenario_command(
       app, "run", "The main job: design, simulate beside the paper's design, write a report with figures", o);
@@ -198,9 +202,16 @@ int run_command_line(int argc, char** argv) {
     if (!o.method.empty()) o.sets.push_back("kernel.method=" + o.method);
     if (o.grid != 0) o.sets.push_back("kernel.grid=" + std::to_string(o.grid));
     if (o.degree != 0) o.sets.push_back("kernel.degree=" + std::to_string(o.degree));
-    const Scenario sc = load_scenario(o.config_path, o.sets);
+    Scenario sc = load_scenario(o.config_path, o.sets);
     for (const auto& c : commands)
-      if (c.app->parsed()) return report(c.run(sc), o.json);
+      if (c.app->parsed()) {
+        if (!c.over_ranks && Cluster::rank() != 0) return static_cast<int>(kExitOk);
+        if (c.over_ranks) {
+          const hyperarm::ProcessGroup ranks = Cluster::group();
+          sc.robustness.processes = sc.tuning.processes = sc.tuning.robustness.processes = ranks;
+        }
+        return report(c.run(sc), o.json);
+      }
     return static_cast<int>(kExitInvalidInput);
   });
 }

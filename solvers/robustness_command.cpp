@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -187,12 +188,15 @@ CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
   for (const RobustRadius* x : {&st.radius, &st.state, &st.damper})
     if (!x->ok()) return failed(x->message);
   nlohmann::json j = summary_json(sc, st);
-  const std::filesystem::path dir = output_directory(out_dir);
-  write_atomic(dir, "map.csv", map_csv(st.map));
-  write_atomic(dir, "map.dat", map_dat(st.map));
-  write_atomic(dir, "map.gp", map_script(st.map, st.radius.radius));
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
-  const std::string note = run_gnuplot(dir, "map.gp");
+  std::string note;
+  if (Cluster::rank() == 0) {  // every rank holds the whole study (robustness.hpp); rank 0 writes it
+    const std::filesystem::path dir = output_directory(out_dir);
+    write_atomic(dir, "map.csv", map_csv(st.map));
+    write_atomic(dir, "map.dat", map_dat(st.map));
+    write_atomic(dir, "map.gp", map_script(st.map, st.radius.radius));
+    write_atomic(dir, "summary.json", j.dump(2) + "\n");
+    note = run_gnuplot(dir, "map.gp");
+  }
   j["figure"] = note.empty();
   CommandResult out;
   out.json = j;

@@ -122,8 +122,7 @@ std::string starts_header(const std::vector<Parameter>& ps) {
 }
 
 std::string start_row(const Scenario& sc, const std::filesystem::path& dir, std::size_t k) {
-  TuningSpec inner = sc.tuning;
-  inner.threads = 1;  // the starts are the parallel part
+  const TuningSpec inner = sc.tuning.on_this_process(1);  // the starts are the parallel part
   const TuningResult r = tune_from(inner, sc.optimizer, static_cast<int>(k));
   write_atomic(dir / "starts", "history_" + std::to_string(k) + ".csv",
                history_csv(sc.tuning.parameters, r.optimization.history));
@@ -207,7 +206,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   j["wall_time_s"] = c.wall_time_s;
   j["threads"] = sc.tuning.threads == 0 ? hardware_threads() : sc.tuning.threads;
   j["ranks"] = Cluster::size();
-  const Objective objective = tuning_objective(sc.tuning);
+  const Objective objective = tuning_objective(sc.tuning.on_this_process(sc.tuning.threads));  // rank 0 alone
   Evaluation e0 = objective(rows.empty() ? multistart_point(ps, sc.optimizer.seed, 0) : rows[0].start);
   e0.x = rows.empty() ? multistart_point(ps, sc.optimizer.seed, 0) : rows[0].start;
   j["start"] = eval_json(ps, e0);
@@ -272,10 +271,12 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
                                 std::to_string(r.optimization.history.size()) + " evaluations)\n" +
                                 to_toml(values);
   const nlohmann::json j = summary_json(sc, r);
-  const std::filesystem::path dir = output_directory(out_dir);
-  write_atomic(dir, "history.csv", history_csv(ps, r.optimization.history));
-  write_atomic(dir, "best.toml", best_toml);
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  if (Cluster::rank() == 0) {  // every rank ran the same optimisation; rank 0 writes it
+    const std::filesystem::path dir = output_directory(out_dir);
+    write_atomic(dir, "history.csv", history_csv(ps, r.optimization.history));
+    write_atomic(dir, "best.toml", best_toml);
+    write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  }
   CommandResult out;
   out.json = j;
   out.text = summary_text(sc, r, j, out_dir);

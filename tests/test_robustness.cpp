@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "hyperarm/robustness.hpp"
 
@@ -170,4 +173,88 @@ TEST(ObserverDamping, ErrorSpectrumIsPartOfTheClosedLoopSpectrum) {
 }
 
 }  // namespace
+}  // namespace hyperarm
+
+namespace hyperarm {
+namespace {
+// Two "processes" as two threads: share() deposits each one's entries, waits for the other, and
+// hands back the union (the contract of ProcessGroup::share, without MPI).
+class TwoProcessExchange {
+ public:
+  ProcessGroup group(int rank) {
+    return {.rank = rank, .size = 2, .share = [this, rank](std::vector<std::string>& v) { share(rank, v); }};
+  }
+
+ private:
+  void share(int rank, std::vector<std::string>& v) {
+    std::unique_lock<std::mutex> lock(m_);
+    const long long round = round_;
+    if (pool_.size() < v.size()) pool_.resize(v.size());
+    for (std::size_t i = static_cast<std::size_t>(rank); i < v.size(); i += 2) pool_[i] = v[i];
+    if (++arrived_ == 2) {
+      result_ = pool_;
+      pool_.clear();
+      arrived_ = 0;
+      ++round_;
+      cv_.notify_all();
+    } else {
+      cv_.wait(lock, [&] { return round_ != round; });
+    }
+    v = result_;
+  }
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<std::string> pool_, result_;
+  int arrived_ = 0;
+  long long round_ = 0;
+};
+}  // namespace
+
+// The radius over a group of two processes (each computing half of every batch of corners) is
+// the one-process radius bit for bit, on both; a task that throws on one process throws the
+// same message on both, so that neither waits for the other.
+TEST(Robustness, RadiusOverTwoProcessesIsTheSameOnBoth) {
+  SegmentSpec d;
+  RobustnessOptions o{.N = 8, .threads = 1};
+  const RobustRadius serial = RobustnessAnalysis(d, o).radius();
+  ASSERT_TRUE(serial.ok()) << serial.message;
+  TwoProcessExchange ex;
+  RobustRadius r[2];
+  long long evals[2] = {0, 0};
+  std::vector<std::thread> ps;
+  for (int k = 0; k < 2; ++k)
+    ps.emplace_back([&, k] {
+      RobustnessOptions ok = o;
+      ok.processes = ex.group(k);
+      const RobustnessAnalysis A(d, ok);
+      r[k] = A.radius();
+      evals[k] = A.evaluations();
+    });
+  for (auto& t : ps) t.join();
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_TRUE(r[k].ok()) << r[k].message;
+    EXPECT_EQ(r[k].radius, serial.radius);
+    EXPECT_EQ(r[k].worst.scale, serial.worst.scale);
+    EXPECT_EQ(r[k].worst.abscissa, serial.worst.abscissa);
+  }
+  EXPECT_EQ(evals[0], evals[1]);
+
+  std::string what[2];
+  std::vector<std::thread> qs;
+  for (int k = 0; k < 2; ++k)
+    qs.emplace_back([&, k] {
+      try {
+        (void)distributed_map(5, 1, ex.group(k), [](std::size_t i) -> std::string {
+          if (i == 3) throw std::runtime_error("task 3 failed");
+          return pack_double(static_cast<double>(i));
+        });
+      } catch (const std::runtime_error& e) {
+        what[k] = e.what();
+      }
+    });
+  for (auto& t : qs) t.join();
+  EXPECT_EQ(what[0], "task 3 failed");
+  EXPECT_EQ(what[1], "task 3 failed");
+}
+
 }  // namespace hyperarm

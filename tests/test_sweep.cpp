@@ -237,3 +237,53 @@ TEST(Multistart, SameStartsForThreadsAndRanksAndAfterResume) {
 #endif
   for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
+
+#ifdef HYPERARM_MPIEXEC
+// robustness and a robust tune share their plants over the ranks: the same map, radius, worst
+// plant and optimisation history on 2 ranks as on 1 (one thread each). A time limit under MPI is
+// process 0's clock, so both ranks stop at the same evaluation and the run ends.
+TEST(Ranks, RobustnessAndRobustTuneSameOnTwoRanks) {
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string mpi = std::string(HYPERARM_MPIEXEC) + " -np 2 --oversubscribe";
+  const fs::path a = scratch("rob1"), b = scratch("rob2");
+  const std::string rob = "robustness --json --set robustness.N=8 --set robustness.map_points=4"
+                          " --set robustness.refine=0 --set robustness.threads=1 --out ";
+  CliRun one = run(rob + a.string());
+  ASSERT_EQ(one.code, 0) << one.err;
+  CliRun two = run(rob + b.string(), mpi);
+  ASSERT_EQ(two.code, 0) << two.err;
+  auto j1 = nlohmann::json::parse(one.out), j2 = nlohmann::json::parse(two.out);
+  for (auto* j : {&j1, &j2})  // the clock is the one thing that differs
+    for (const char* law : {"damper", "state_feedback"}) (*j)["compare"][law].erase("wall_time_s");
+  for (const char* k : {"radius", "worst_plant", "worst_abscissa", "margins", "evaluations", "compare"})
+    EXPECT_EQ(j1[k], j2[k]) << k;
+  EXPECT_EQ(slurp((a / "map.csv").string()), slurp((b / "map.csv").string()));
+
+  const std::string tune =
+      "tune --quiet --set tuning.bounds.controller.cbar=[-8,-1] --set tuning.max_evaluations=6"
+      " --set tuning.t_end=2 --set tuning.threads=1 --set tuning.robust=mean"
+      " --set tuning.scale_a=[1.01,0.99,1] --set tuning.scale_c=[1,1,1.01] --out ";
+  const fs::path c = scratch("rt1"), d = scratch("rt2"), e = scratch("rt3");
+  ASSERT_EQ(run(tune + c.string()).code, 0);
+  CliRun t2 = run(tune + d.string(), mpi);
+  ASSERT_EQ(t2.code, 0) << t2.err;
+  auto without_times = [](const std::string& csv) {  // the column time_s is the clock
+    std::string out;
+    for (const std::string& l : lines(csv)) {
+      auto f = fields(l);
+      f.erase(f.begin() + 7);
+      for (const auto& x : f) out += x + ",";
+      out += "\n";
+    }
+    return out;
+  };
+  ASSERT_NE(lines(slurp((c / "history.csv").string()))[0].find(",feasible,time_s,"), std::string::npos);
+  EXPECT_EQ(without_times(slurp((c / "history.csv").string())), without_times(slurp((d / "history.csv").string())));
+  EXPECT_EQ(slurp((c / "best.toml").string()), slurp((d / "best.toml").string()));
+  CliRun t3 = run(tune + e.string() + " --json --set tuning.max_evaluations=100000 --set tuning.max_time_s=0.2"
+                 " --set tuning.ftol_rel=0 --set tuning.xtol_rel=0 --set tuning.algorithm=LN_SBPLX", mpi);
+  ASSERT_NE(t3.out.find("maxtime_reached"), std::string::npos) << t3.out << t3.err;
+  for (const auto& p : {a, b, c, d, e}) fs::remove_all(p);
+}
+#endif

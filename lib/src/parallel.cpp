@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <sched.h>
@@ -56,6 +57,59 @@ std::size_t parallel_for(std::size_t n, int threads, const std::function<void(st
   }
   if (error) std::rethrow_exception(error);
   return ran.load();
+}
+
+std::vector<std::string> distributed_map(std::size_t n, int threads, const ProcessGroup& group,
+                                         const std::function<std::string(std::size_t)>& task) {
+  if (group.size < 1 || group.rank < 0 || group.rank >= group.size)
+    throw std::invalid_argument("distributed_map: rank " + std::to_string(group.rank) + " of " +
+                                std::to_string(group.size) + " processes");
+  const bool shared = group.distributed();
+  const std::size_t step = shared ? static_cast<std::size_t>(group.size) : 1;
+  const std::size_t first = shared ? static_cast<std::size_t>(group.rank) : 0;
+  std::vector<std::size_t> mine;
+  for (std::size_t i = first; i < n; i += step) mine.push_back(i);
+  // Each entry: 'v' + the result, or 'e' + the message of what the task threw.
+  std::vector<std::string> out(n);
+  parallel_for(mine.size(), threads, [&](std::size_t k) {
+    try {
+      std::string r = task(mine[k]);
+      r.insert(r.begin(), 'v');
+      out[mine[k]] = std::move(r);
+    } catch (const std::exception& e) {
+      out[mine[k]] = 'e' + std::string(e.what());
+    } catch (...) {
+      out[mine[k]] = "eunknown exception";
+    }
+  });
+  if (shared) group.share(out);
+  for (std::string& s : out) {
+    if (s.empty()) throw std::runtime_error("distributed_map: a process returned no result");
+    if (s[0] == 'e') throw std::runtime_error(s.substr(1));
+    s.erase(0, 1);
+  }
+  return out;
+}
+
+std::string pack_double(double v) {
+  std::string s(sizeof v, '\0');
+  std::memcpy(s.data(), &v, sizeof v);
+  return s;
+}
+
+double unpack_double(const std::string& bytes, std::size_t offset) {
+  double v = 0;
+  if (bytes.size() < offset + sizeof v) throw std::runtime_error("unpack_double: too few bytes");
+  std::memcpy(&v, bytes.data() + offset, sizeof v);
+  return v;
+}
+
+bool agree_on_first(const ProcessGroup& group, bool flag) {
+  if (!group.distributed()) return flag;
+  std::vector<std::string> v(static_cast<std::size_t>(group.size));
+  if (group.rank == 0) v[0].assign(1, flag ? '1' : '0');
+  group.share(v);
+  return v[0].size() == 1 && v[0][0] == '1';
 }
 
 }  // namespace hyperarm

@@ -62,8 +62,11 @@ double RobustnessAnalysis::abscissa(const PlantScale& scale) const {
 }
 
 std::vector<double> RobustnessAnalysis::abscissae(const std::vector<PlantScale>& scales) const {
+  const std::vector<std::string> bytes = distributed_map(
+      scales.size(), options_.threads, options_.processes,
+      [&](std::size_t i) { return pack_double(uncounted_abscissa(scales[i])); });
   std::vector<double> a(scales.size());
-  parallel_for(scales.size(), options_.threads, [&](std::size_t i) { a[i] = uncounted_abscissa(scales[i]); });
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = unpack_double(bytes[i]);
   evaluations_ += static_cast<long long>(scales.size());
   return a;
 }

@@ -113,7 +113,8 @@ nlopt::opt make_optimizer(const std::vector<Parameter>& params, const std::vecto
   opt.set_maxeval(o.max_evaluations);
   if (o.ftol_rel > 0) opt.set_ftol_rel(o.ftol_rel);
   if (o.xtol_rel > 0) opt.set_xtol_rel(o.xtol_rel);
-  if (o.max_time_s > 0) opt.set_maxtime(o.max_time_s);
+  // Over processes the limit is checked after each evaluation on process 0's clock (optimize).
+  if (o.max_time_s > 0 && !o.processes.distributed()) opt.set_maxtime(o.max_time_s);
   if (o.algorithm == "G_MLSL_LDS") {
     nlopt::opt local(algorithm_of(o.local_algorithm, "tuning.local_algorithm"), n);
     if (o.xtol_rel > 0) local.set_xtol_rel(o.xtol_rel);
@@ -173,6 +174,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
   std::vector<double> full(params.size());
   for (std::size_t i = 0; i < params.size(); ++i) full[i] = params[i].start;
   double best = std::numeric_limits<double>::infinity();
+  bool time_up = false;  // over processes: tuning.max_time_s passed on process 0's clock
 
   // One evaluation per distinct point; NLopt may ask for the objective and the constraints of
   // the same point separately.
@@ -191,9 +193,10 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
       best = last.objective;
       res.best_index = static_cast<int>(res.history.size()) - 1;
     }
-    if (progress)
-      progress(static_cast<int>(res.history.size()), best,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (progress) progress(static_cast<int>(res.history.size()), best, elapsed);
+    if (o.max_time_s > 0 && o.processes.distributed() && agree_on_first(o.processes, elapsed > o.max_time_s))
+      time_up = true;
     return last;
   };
   auto scored = [&](const Evaluation& e) {
@@ -219,11 +222,14 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
   struct Ctx {
     decltype(evaluate)* ev;
     decltype(scored)* sc;
-  } ctx{&evaluate, &scored};
+    const bool* time_up;
+  } ctx{&evaluate, &scored, &time_up};
   opt.set_min_objective(
       [](unsigned, const double* xx, double*, void* data) -> double {
         auto* c = static_cast<Ctx*>(data);
-        return (*c->sc)((*c->ev)(xx));
+        const double v = (*c->sc)((*c->ev)(xx));
+        if (*c->time_up) throw nlopt::forced_stop();
+        return v;
       },
       &ctx);
   if (native && n_constraints > 0) {
@@ -237,6 +243,10 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
         &ctx, tol);
   }
   run_optimizer(opt, x, o.algorithm, res);
+  if (time_up) {
+    res.status = OptimizerStatus::maxtime_reached;
+    res.message = "NLopt " + o.algorithm + ": maxtime_reached (tuning.max_time_s, on process 0's clock)";
+  }
   if (res.best_index < 0 && (is_success(res.status) || res.status == OptimizerStatus::roundoff_limited)) {
     res.status = OptimizerStatus::no_feasible_point;
     res.message = "NLopt " + o.algorithm + ": no evaluated design was feasible";
@@ -284,6 +294,14 @@ SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Paramete
                              const std::vector<double>& x) {
   SegmentSpec s = base;
   for (std::size_t i = 0; i < params.size(); ++i) tunable(params[i].name).field(s) = x[i];
+  return s;
+}
+
+TuningSpec TuningSpec::on_this_process(int n_threads) const {
+  TuningSpec s = *this;
+  s.threads = n_threads;
+  s.processes = {};
+  s.robustness.processes = {};
   return s;
 }
 
@@ -398,6 +416,19 @@ struct CostTotals {
 struct PlantRun {
   std::string reason;
   double J = 0, ise = 0, effort = 0, observer = 0, gains = 0, tau = 0, cond = 0, abscissa = 0;
+  // As bytes for distributed_map: the eight values bit for bit, then the reason.
+  [[nodiscard]] std::string packed() const {
+    std::string b;
+    for (double v : {J, ise, effort, observer, gains, tau, cond, abscissa}) b += pack_double(v);
+    return b + reason;
+  }
+  static PlantRun unpacked(const std::string& b) {
+    PlantRun r;
+    double* fields[] = {&r.J, &r.ise, &r.effort, &r.observer, &r.gains, &r.tau, &r.cond, &r.abscissa};
+    for (std::size_t k = 0; k < 8; ++k) *fields[k] = unpack_double(b, 8 * k);
+    r.reason = b.substr(64);
+    return r;
+  }
 };
 
 PlantRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
@@ -429,12 +460,14 @@ Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
   nominal.N = spec.N;
   const auto plants = cost_plants(spec, nominal.plant);
   // The plants in parallel, summed in their order: the result does not depend on the threads.
-  std::vector<PlantRun> runs(plants.size());
-  parallel_for(plants.size(), spec.threads, [&](std::size_t i) {
-    SegmentSpec s = nominal;
-    s.true_plant = plants[i];
-    runs[i] = cost_run(spec, s);
-  });
+  const std::vector<std::string> bytes =
+      distributed_map(plants.size(), spec.threads, spec.processes, [&](std::size_t i) {
+        SegmentSpec s = nominal;
+        s.true_plant = plants[i];
+        return cost_run(spec, s).packed();
+      });
+  std::vector<PlantRun> runs;
+  for (const std::string& b : bytes) runs.push_back(PlantRun::unpacked(b));
   CostTotals t;
   if (spec.robust == RobustMode::worst) t.total = -INFINITY;
   const std::size_t count = plants.size();
@@ -498,7 +531,9 @@ Objective tuning_objective(const TuningSpec& spec) {
 TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const Progress& progress) {
   const Objective f = tuning_objective(spec);
   TuningResult r;
-  r.optimization = optimize(spec.parameters, f, 3, options, progress);
+  OptimizerOptions o = options;
+  o.processes = spec.processes;  // the objective is collective exactly when the spec's plants are
+  r.optimization = optimize(spec.parameters, f, 3, o, progress);
   std::vector<double> x0;
   for (const auto& p : spec.parameters) x0.push_back(p.start);
   r.start = f(x0);
@@ -541,8 +576,7 @@ int best_start(const std::vector<double>& objectives, const std::vector<bool>& f
 
 MultistartResult tune_multistart(const TuningSpec& spec, const OptimizerOptions& options, int starts) {
   if (starts < 1) throw std::invalid_argument("tuning.starts must be >= 1, got " + std::to_string(starts));
-  TuningSpec inner = spec;
-  inner.threads = 1;  // the starts are the parallel part
+  const TuningSpec inner = spec.on_this_process(1);  // the starts are the parallel part
   MultistartResult m;
   m.starts.resize(static_cast<std::size_t>(starts));
   parallel_for(m.starts.size(), spec.threads,

@@ -11,6 +11,8 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace hyperarm {
 
@@ -24,5 +26,32 @@ int hardware_threads();
 // tasks that ran.
 std::size_t parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& task,
                          const std::function<bool()>& stop = {});
+
+// A group of cooperating processes (the ranks of an MPI job, set up by the command line: the
+// library never calls MPI). Process `rank` owns the indices i with i % size == rank.
+struct ProcessGroup {
+  int rank = 0;
+  int size = 1;
+  // Called by every process at the same point with vectors of the same length: on entry the
+  // entries this process owns hold its results (the others are empty); on return every entry
+  // holds its owner's. Called from the thread that called the library.
+  std::function<void(std::vector<std::string>&)> share;
+  [[nodiscard]] bool distributed() const { return size > 1 && static_cast<bool>(share); }
+};
+
+// results[i] = task(i) for every i in [0, n), computed once in the whole group (each process its
+// own indices, on `threads` threads) and returned on every process. A task that throws on any
+// process makes every process throw std::runtime_error with the first such message (in index
+// order), so that all of them leave the collective call together.
+std::vector<std::string> distributed_map(std::size_t n, int threads, const ProcessGroup& group,
+                                         const std::function<std::string(std::size_t)>& task);
+
+// A double as its 8 bytes and back (distributed_map's results are bytes; bit for bit).
+std::string pack_double(double v);
+double unpack_double(const std::string& bytes, std::size_t offset = 0);
+
+// Every process's copy of process 0's flag (for decisions that must be the same everywhere,
+// such as a time limit measured on process 0's clock).
+bool agree_on_first(const ProcessGroup& group, bool flag);
 
 }  // namespace hyperarm

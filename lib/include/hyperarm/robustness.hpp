@@ -31,6 +31,7 @@
 
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/names.hpp"
+#include "hyperarm/parallel.hpp"
 #include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
 
@@ -61,6 +62,7 @@ struct RobustnessOptions {
   double margin_rise = 4.0;    // margins: how far up a factor is searched (s_p up to 1 + margin_rise)
   int threads = 0;             // the corners of each box and the map's points in parallel (0 = all cores);
                                // the results do not depend on it
+  ProcessGroup processes;      // and over these processes (parallel.hpp); the same results on each
   static constexpr Range N_rule = Range::count(4, 400), required_decay_rule = Range::nonnegative(),
                          r_max_rule = Range::open(0, 1), tolerance_rule = Range{0.0, 0.1, true, false},
                          evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),

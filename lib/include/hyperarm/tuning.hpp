@@ -20,6 +20,7 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/names.hpp"
+#include "hyperarm/parallel.hpp"
 #include "hyperarm/rules.hpp"
 
 namespace hyperarm {
@@ -48,6 +49,9 @@ struct OptimizerOptions {
   int max_evaluations = 100;                  // >= 1
   double ftol_rel = 1e-6, xtol_rel = 1e-6;    // NLopt's relative tolerances (0 = off)
   double max_time_s = 0.0;                    // 0 = no limit
+  // When the objective is collective over processes (tune() sets TuningSpec::processes here):
+  // the time limit is then process 0's clock, so that every process stops at the same evaluation.
+  ProcessGroup processes;
   unsigned seed = 42;                         // NLopt's random seed (stochastic algorithms)
   // Algorithms without native constraints (all but LN_COBYLA, GN_ISRES) minimise
   // objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
@@ -167,6 +171,9 @@ struct TuningSpec {
   // Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
   // (0 = all cores); the results do not depend on it.
   int threads = 0;
+  // The perturbed plants of a robust cost also over these processes (parallel.hpp); every process
+  // gets the same evaluation. Not used by tune_multistart, whose starts are the parallel part.
+  ProcessGroup processes;
   TuningObjective objective = TuningObjective::cost;
   RobustnessOptions robustness{};  // radius and box_abscissa: the search and its grid
   double box = 0.1;                // box_abscissa: half-width of the box, in (0, 1)
@@ -174,6 +181,9 @@ struct TuningSpec {
                          scale_rule = Range::positive(), box_rule = Range::open(0, 1),
                          threads_rule = Range::count(0, 4096);
   void validate() const;
+  // This spec with its work on this process alone (no process group, here or in `robustness`)
+  // and `threads` threads.
+  [[nodiscard]] TuningSpec on_this_process(int threads) const;
 };
 
 // The design parameters `tune` can free: a name (the config key) and the field it sets.
