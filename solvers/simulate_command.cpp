@@ -90,6 +90,8 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
                    {"observer_decay_rate", s.observer_decay_rate},
                    {"predicted_decay_rate", s.predicted_decay_rate},
                    {"steps", s.steps},
+                   {"scheme", to_string(s.scheme)},
+                   {"scheme_reason", s.scheme_reason},
                    {"wall_time_s", s.wall_time_s}});
     settle = std::max(settle, s.settling_time);
     over = std::max(over, s.overshoot);
@@ -103,6 +105,7 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   j["status"] = "success";
   j["controller"] = to_string(sc.segment.controller.type);
   j["segments"] = sc.segments;
+  j["scheme"] = to_string(sims[0].scheme);  // the first segment's; each segment's in per_segment
   j["settling_time"] = settle;
   j["overshoot"] = over;
   j["final_error"] = fin;
@@ -140,13 +143,18 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   write_atomic(dir, "summary.json", j.dump(2) + "\n");
   CommandResult r;
   r.json = j;
-  char buf[300];
+  const SimulationResult& s0 = sims[0];
+  const std::string how =
+      (s0.scheme == TimeScheme::exact ? std::string("exact in time") : std::to_string(s0.steps) + " steps (" +
+                                                                           to_string(s0.scheme) + ")") +
+      (s0.scheme_reason.empty() ? "" : "; " + s0.scheme_reason);
+  char buf[600];
   std::snprintf(buf, sizeof buf,
-                "hyperarm simulate: %d segment(s), controller %s, %lld steps each\n"
+                "hyperarm simulate: %d segment(s), controller %s, %s\n"
                 "  settling time %.4g s, overshoot %.3g, final error %.3e, ISE %.3e, max |tau| %.4g\n"
                 "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote "
                 "%s/{timeseries.csv,shapes.csv,summary.json}\n",
-                sc.segments, to_string(sc.segment.controller.type).c_str(), sims[0].steps,
+                sc.segments, to_string(sc.segment.controller.type).c_str(), how.c_str(),
                 j["settling_time"].get<double>(), j["overshoot"].get<double>(),
                 j["final_error"].get<double>(), j["ise"].get<double>(), j["max_abs_tau"].get<double>(),
                 j["observer_decay_rate"].get<double>(), j["predicted_decay_rate"].get<double>(), wall,

@@ -70,6 +70,15 @@ nlohmann::json summary_json(const Scenario& sc, const TuningResult& r) {
           : nlohmann::json(nullptr);
   j["robust"] = to_string(sc.tuning.robust);
   j["objective"] = to_string(sc.tuning.objective);
+  if (sc.tuning.objective == TuningObjective::cost) {  // how each evaluation's runs were integrated
+    SegmentSpec best = r.best_spec;
+    best.N = sc.tuning.N;
+    const ClosedLoop loop(best);
+    const SchemeChoice c = loop.ok() ? choose_scheme(loop, sc.tuning.simulation.scheme)
+                                     : SchemeChoice{sc.tuning.simulation.scheme, ""};
+    j["simulation_scheme"] = to_string(c.scheme);
+    j["simulation_scheme_reason"] = c.reason;
+  }
   j["wall_time_s"] = r.optimization.wall_time_s;
   j["mean_evaluation_time_s"] = h.empty() ? 0.0 : r.optimization.wall_time_s / h.size();
   return j;
@@ -95,6 +104,9 @@ std::string summary_text(const Scenario& sc, const TuningResult& r, const nlohma
       << " (robustness.N = " << sc.robustness.N << "; check: hyperarm robustness best.toml)\n";
   for (std::size_t i = 0; i < ps.size(); ++i)
     t << "  " << ps[i].name << ": " << num(r.start.x[i]) << " -> " << num(r.best_x[i]) << "\n";
+  if (j.contains("simulation_scheme"))
+    t << "  simulations: " << j["simulation_scheme"].get<std::string>() << " ("
+      << j["simulation_scheme_reason"].get<std::string>() << "), N = " << sc.tuning.N << "\n";
   t << "  wrote " << out_dir << "/{history.csv,best.toml,summary.json}\n";
   return t.str();
 }

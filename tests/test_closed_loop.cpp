@@ -154,7 +154,7 @@ TEST(ClosedLoop, ImplicitSchemeTakesPhysicalStepsExplicitRefuses) {
   sp.controller.cbar = -4e6;
   ClosedLoop loop(sp);
   ASSERT_TRUE(loop.ok()) << loop.message();
-  auto sim = simulate(loop, {.t_end = 0.05, .dt = 1e-4});
+  auto sim = simulate(loop, {.t_end = 0.05, .dt = 1e-4, .scheme = TimeScheme::crank_nicolson});
   ASSERT_TRUE(sim.ok()) << sim.message;
   EXPECT_TRUE(std::isfinite(sim.final_error));
   EXPECT_LT(sim.final_error, sim.series.front().tracking_error);
@@ -291,7 +291,7 @@ TEST(ExactScheme, CrankNicolsonConvergesToItAtOrderTwo) {
   ASSERT_TRUE(ex.ok()) << ex.message;
   std::vector<double> ise, oise, effort;
   for (double dt : {0.01, 0.005, 0.0025, 0.00125}) {
-    const SimulationResult cn = simulate(loop, {.t_end = 5.0, .dt = dt});
+    const SimulationResult cn = simulate(loop, {.t_end = 5.0, .dt = dt, .scheme = TimeScheme::crank_nicolson});
     ASSERT_TRUE(cn.ok());
     ise.push_back(std::abs(cn.ise - ex.ise));
     oise.push_back(std::abs(cn.observer_ise - ex.observer_ise));

@@ -104,7 +104,8 @@ std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix&
   switch (scheme) {
     case TimeScheme::crank_nicolson: return std::make_unique<CrankNicolson>(M, dt);
     case TimeScheme::rk4: return std::make_unique<Rk4>(M, dt);
-    case TimeScheme::exact: break;
+    case TimeScheme::exact:
+    case TimeScheme::automatic: break;
   }
   throw std::invalid_argument("simulation.scheme: " + to_string(scheme) + " is not a stepper");
 }

@@ -209,10 +209,11 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
   const auto t0 = Clock::now();
   SimulationResult res;
   const SegmentSpec& sp = loop.spec();
-  if (sp.sensors.noise > 0 || sp.sensors.sample_period > 0 || std::isfinite(sp.tau_max)) {
+  res.scheme = TimeScheme::exact;
+  if (const std::string why = nonlinearity(sp); !why.empty()) {
     res.status = Status::failed;
-    res.message =
-        "simulation.scheme = exact needs a linear loop (continuous noise-free sensing, no saturation)";
+    res.message = "simulation.scheme = exact needs a linear loop (continuous noise-free sensing, no "
+                  "saturation), but " + why;
     return res;
   }
   const Eigen::MatrixXd M(loop.matrix());
@@ -279,6 +280,24 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
 
 }  // namespace
 
+std::string nonlinearity(const SegmentSpec& sp) {
+  if (sp.sensors.noise > 0) return "the sensors are noisy (sensors.noise > 0)";
+  if (sp.sensors.sample_period > 0) return "the sensors are sampled (sensors.sample_period > 0)";
+  if (std::isfinite(sp.tau_max)) return "the torque saturates (actuator.tau_max)";
+  return "";
+}
+
+SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested) {
+  if (requested != TimeScheme::automatic) return {requested, ""};
+  if (const std::string why = nonlinearity(loop.spec()); !why.empty())
+    return {TimeScheme::crank_nicolson, "auto: " + why};
+  const int n = static_cast<int>(loop.initial_state().size());
+  if (n > exact_state_limit)
+    return {TimeScheme::crank_nicolson, "auto: " + std::to_string(n) + " state variables (exact up to " +
+                                            std::to_string(exact_state_limit) + ")"};
+  return {TimeScheme::exact, "auto: the loop is linear"};
+}
+
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   o.validate();
   if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
@@ -286,8 +305,18 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   SimulationResult res;
   const StepPlan plan = plan_steps(o.t_end, o.dt, o.output_interval);
   if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
+  auto [scheme, reason] = choose_scheme(loop, o.scheme);
+  if (scheme == TimeScheme::exact) {
+    SimulationResult e = simulate_exact(loop, o, plan);
+    e.scheme_reason = reason;
+    if (e.ok() || e.status == Status::diverged) return e;
+    scheme = TimeScheme::crank_nicolson;
+    reason = "auto: the exact scheme failed (" + e.message + ")";
+  }
+  res.scheme = scheme;
+  res.scheme_reason = reason;
   InputPath inputs(loop, plan.dt);
-  const auto stepper = make_stepper(o.scheme, inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
+  const auto stepper = make_stepper(scheme, inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
   if (!stepper->ok()) {
     res.status = stepper->status();
     res.message = stepper->message();

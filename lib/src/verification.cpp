@@ -9,6 +9,7 @@
 #include "hyperarm/manufactured.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/spectrum.hpp"
+#include "hyperarm/tuning.hpp"
 
 namespace hyperarm {
 namespace {
@@ -198,6 +199,43 @@ void plant_studies(bool quick, std::vector<VerificationStudy>& out) {
   out.push_back(algebraic("plant_time", tm, 2));
 }
 
+// The tuning objective (tracking ISE + effort + observer ISE at the default weights; the default
+// design, initial shape 0.1 + 0.2 s^2, tip reference 0.2, 10 s). In time: Crank–Nicolson against
+// the exact scheme on the same space (order 2). In space, exact in time, by self-convergence
+// |J_N - J_2N|: the data are not compatible with the boundary conditions at t = 0 (the observer
+// starts at zero, the torque does not), so both spaces converge algebraically (order 2 for finite
+// differences, about 3 for the spectral loop), not exponentially.
+void objective_studies(bool quick, std::vector<VerificationStudy>& out) {
+  auto J = [](SpaceScheme space, int N, TimeScheme scheme, double dt) {
+    TuningSpec ts;
+    ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
+    ts.base.reference.active = true;
+    ts.base.reference.tip_angle = 0.2;
+    ts.base.space = space;
+    ts.N = N;
+    ts.simulation.scheme = scheme;
+    ts.simulation.dt = dt;
+    return evaluate_design(ts, ts.base).objective;
+  };
+  const double exact = J(SpaceScheme::spectral, 12, TimeScheme::exact, 0.02);
+  ConvergenceStudy tm("tuning objective, spectral degree 12: Crank-Nicolson against exact in time, h = dt");
+  for (double dt : quick ? std::vector<double>{0.04, 0.02, 0.01} : std::vector<double>{0.04, 0.02, 0.01, 0.005})
+    tm.add(dt, 0, std::abs(J(SpaceScheme::spectral, 12, TimeScheme::crank_nicolson, dt) - exact));
+  out.push_back(algebraic("objective_time", tm, 2));
+  for (SpaceScheme space : {SpaceScheme::finite_difference, SpaceScheme::spectral}) {
+    const std::vector<int> Ns = space == SpaceScheme::spectral ? levels(quick, {8, 16, 32, 64}, 3)
+                                                               : levels(quick, {16, 32, 64, 128}, 3);
+    ConvergenceStudy st("tuning objective, exact in time, " + to_string(space) + ": |J_N - J_2N|, h = 1/N");
+    double prev = J(space, Ns[0], TimeScheme::exact, 0.02);
+    for (std::size_t k = 1; k < Ns.size(); ++k) {
+      const double next = J(space, Ns[k], TimeScheme::exact, 0.02);
+      st.add(1.0 / Ns[k - 1], Ns[k - 1], std::abs(next - prev));
+      prev = next;
+    }
+    out.push_back(algebraic("objective_space_" + to_string(space), st, 2));
+  }
+}
+
 }  // namespace
 
 std::vector<VerificationStudy> run_verification(bool quick) {
@@ -207,6 +245,7 @@ std::vector<VerificationStudy> run_verification(bool quick) {
   fredholm_studies(quick, out);
   spectrum_studies(quick, out);
   plant_studies(quick, out);
+  objective_studies(quick, out);
   return out;
 }
 

@@ -155,7 +155,7 @@ std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, in
 struct SimulationOptions {
   double t_end = 30.0;  // > 0
   double dt = 0.01;     // > 0, <= t_end
-  TimeScheme scheme = TimeScheme::crank_nicolson;
+  TimeScheme scheme = TimeScheme::automatic;
   double output_interval = 0.05;    // time series spacing (> 0; rounded to whole steps)
   std::vector<double> shape_times;  // times in [0, t_end] at which the profile q(t, .) is stored
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
@@ -171,6 +171,8 @@ struct SimulationResult {
   Status status = Status::not_computed;  // diverged (non-finite state), singular (stepper), success
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
+  TimeScheme scheme = TimeScheme::crank_nicolson;  // the scheme that ran (never automatic)
+  std::string scheme_reason;                       // why, when simulation.scheme = auto chose it
   std::vector<TimeSample> series;
   std::vector<std::pair<double, std::vector<double>>> shapes;  // (t, q(t, s_j))
   // From the recorded series (metrics.hpp):
@@ -189,6 +191,21 @@ struct SimulationResult {
 };
 
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& options);
+
+// simulation.scheme = auto takes the exact scheme up to this many state variables (the dense
+// eigen-decomposition costs O(n^3): 0.1 s at n = 400 on one core), stepping above.
+inline constexpr int exact_state_limit = 400;
+// Why the loop is not linear ("" when it is): the exact scheme needs continuous, noise-free
+// sensing and no saturation.
+std::string nonlinearity(const SegmentSpec& spec);
+// The scheme simulate() runs for `requested` on this loop, and why (requested = automatic).
+// (Should the exact scheme then fail on ill-conditioned eigenvectors, simulate() steps instead
+// and says so in SimulationResult::scheme_reason.)
+struct SchemeChoice {
+  TimeScheme scheme = TimeScheme::crank_nicolson;
+  std::string reason;
+};
+SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested);
 
 // The plant alone on the same discretisation, under a prescribed torque tau(t) and a distributed
 // source S(t, s) (q_tt = a q_ss + b q_t + c q + S): the path the manufactured-solution studies and

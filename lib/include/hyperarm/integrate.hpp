@@ -37,12 +37,15 @@ enum class TimeScheme {
   rk4,             // explicit Runge–Kutta 4; stable for dt <= rk4_step_limit(M)
   exact,           // no stepping: the linear loop x' = M x + f solved through the eigen-decomposition of
                    // M, the costs integrated in closed form (simulate(); not a TimeStepper)
+  automatic,       // simulate() chooses: exact when the loop is linear (continuous noise-free sensing,
+                   // no saturation) and small enough (exact_state_limit), Crank–Nicolson otherwise;
+                   // SimulationResult::scheme says which ran and why
 };
 template <>
 struct EnumNames<TimeScheme> {
   static constexpr std::array table{
       std::pair{TimeScheme::crank_nicolson, "crank_nicolson"}, std::pair{TimeScheme::rk4, "rk4"},
-      std::pair{TimeScheme::exact, "exact"},
+      std::pair{TimeScheme::exact, "exact"},             std::pair{TimeScheme::automatic, "auto"},
       std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
 };
 inline TimeScheme parse_time_scheme(const std::string& s) {
