@@ -3,6 +3,7 @@
 #include "config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -113,21 +114,38 @@ void flatten(const toml::table& t, const std::string& prefix, Values& out, std::
 
 // Merges one source into `merged`: a side of an exclusive group drops the other side given by
 // earlier sources; one source giving both sides is an error.
+bool has_any(const Values& v, const std::vector<std::string>& keys) {
+  for (const auto& k : keys)
+    if (v.count(k)) return true;
+  return false;
+}
+
+// One source may not give both sides of an exclusive group.
+void check_exclusive(const Values& source, const std::string& src) {
+  for (const auto& g : exclusive_groups())
+    if (has_any(source, g.first) && has_any(source, g.second)) throw ConfigError(g.message + describe_source(src));
+}
+
 void merge(Values& merged, const Values& source, const std::string& src) {
+  check_exclusive(source, src);
   for (const auto& g : exclusive_groups()) {
-    auto has = [&](const std::vector<std::string>& side) {
-      for (const auto& k : side)
-        if (source.count(k)) return true;
-      return false;
-    };
-    const bool a = has(g.first), b = has(g.second);
-    if (a && b) throw ConfigError(g.message + describe_source(src));
+    const bool a = has_any(source, g.first), b = has_any(source, g.second);
     for (const auto& k : (a ? g.second : b ? g.first : std::vector<std::string>{})) merged.erase(k);
   }
   for (const auto& [k, v] : source) merged[k] = v;
 }
 
+// A scenario is a few kilobytes of TOML; anything past this is not one (and /dev/zero never ends).
+constexpr std::uintmax_t kMaxConfigBytes = 4u << 20;
+
 toml::table parse_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw ConfigError("config file '" + path + "' does not exist");
+  if (!std::filesystem::is_regular_file(status))
+    throw ConfigError("config file '" + path + "' is not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes || ec)
+    throw ConfigError("config file '" + path + "' is larger than 4 MiB: not a scenario");
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot read config file '" + path + "'");
   std::stringstream ss;
@@ -199,6 +217,7 @@ Given read_sources(const std::string& path, const std::vector<std::string>& sets
       merge(g.segments.back(), segs[i], path + ", segment[" + std::to_string(i + 1) + "]");
     }
   }
+  Values command_line;  // every top-level --set, for the exclusive groups: one source
   for (const auto& s : sets) {
     const auto eq = s.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError("--set expects key=value, got '" + s + "'");
@@ -211,6 +230,8 @@ Given read_sources(const std::string& path, const std::vector<std::string>& sets
     Values one{{key, check_value(spec, name, parse_set_value(spec, text, s), src)}};
     if (index == 0) {
       merge(g.top, one, src);
+      command_line[key] = one[key];
+      check_exclusive(command_line, "the --set options");
       continue;
     }
     if (spec.scope != Scope::segment)
@@ -293,6 +314,7 @@ void resolve_tuning(Scenario& sc) {
   tu.base = sc.segment;
   tu.simulation.scheme = sc.simulation.scheme;
   tu.simulation.output_interval = sc.simulation.output_interval;
+  tu.simulation.max_steps = sc.simulation.max_steps;
   tu.simulation.shape_times.clear();
   for (const std::string& name : tunable_parameters()) {
     auto it = sc.bounds.find(name);

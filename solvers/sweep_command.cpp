@@ -29,14 +29,9 @@ struct Axis {
 constexpr long long kMaxPoints = 1000000;
 
 double parse_number(const std::string& text, const std::string& spec, const char* what) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);  // (std::stod throws on subnormals)
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
     throw ConfigError("--over " + spec + ": " + what + " must be a finite number, got '" + text + "'");
   return v;
 }

@@ -237,6 +237,7 @@ void SimulationOptions::validate() const {
   dt_rule.check("simulation.dt", dt);
   if (dt > t_end) throw std::invalid_argument("simulation.dt must be <= simulation.t_end");
   output_interval_rule.check("simulation.output_interval", output_interval);
+  max_steps_rule.check("simulation.max_steps", max_steps);
   for (double ts : shape_times)
     if (!(ts >= 0.0 && ts <= t_end))
       throw std::invalid_argument("simulation.shape_times must lie in [0, t_end]");

@@ -96,9 +96,20 @@ double bessel_series(int m, double w) {
     return sum;
   }
   const double rho = 2.0 * std::sqrt(std::abs(w));
+  // I_m(rho) passes the largest double near rho = 713: the kernel itself is not representable.
+  constexpr double kOverflowRho = 700.0;
+  if (w > 0 && !(rho <= kOverflowRho))
+    throw std::range_error("the closed-form kernel overflows: rho = sqrt(|lambda| (x^2 - y^2)) reaches " +
+                           format_number(rho) + " > 700, where I_m(rho) exceeds the largest double (make " +
+                           "plant.l, or |plant.c - cbar| / plant.a, smaller)");
   const double scale = std::pow(2.0 / rho, m);
-  return w > 0 ? std::cyl_bessel_i(static_cast<double>(m), rho) * scale
-               : std::cyl_bessel_j(static_cast<double>(m), rho) * scale;
+  try {
+    return w > 0 ? std::cyl_bessel_i(static_cast<double>(m), rho) * scale
+                 : std::cyl_bessel_j(static_cast<double>(m), rho) * scale;
+  } catch (const std::exception&) {  // the standard library's own wording names none of our fields
+    throw std::range_error("the closed-form kernel cannot be evaluated at rho = " + format_number(rho) +
+                           " (make plant.l, or |plant.c - cbar| / plant.a, smaller)");
+  }
 }
 
 KernelValue closed_form_P(double lambda, double x, double y) {
@@ -213,8 +224,8 @@ std::vector<GridPoint> GoursatSolution::grid() const {
   return rep_->grid();
 }
 
-GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) {
-  p.validate();
+namespace {
+GoursatSolution solve_once(const GoursatProblem& p, const GoursatOptions& o) {
   switch (o.method) {
     case GoursatMethod::exact: {
       if (!has_closed_form(p)) {
@@ -241,6 +252,46 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
     case GoursatMethod::high_order: return detail::solve_high_order(p, o);
   }
   throw std::invalid_argument("solve_goursat: unknown method");
+}
+
+// The allowed error of a solution: tolerance * max(1, max |K| on its grid).
+double allowed_error(const GoursatSolution& s, double tolerance) {
+  double m = 1.0;
+  for (const GridPoint& g : s.grid()) m = std::max(m, std::abs(g.K));
+  return tolerance * m;
+}
+}  // namespace
+
+GoursatSolution GoursatSolution::with_status(GoursatStatus status, std::string message) const {
+  GoursatSolution s = *this;
+  s.summary_.status = status;
+  s.summary_.message = std::move(message);
+  return s;
+}
+
+GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) {
+  p.validate();
+  GoursatOptions::tolerance_rule.check("kernel.tolerance", o.tolerance);
+  GoursatSolution s = solve_once(p, o);
+  if (!(o.tolerance > 0) || !s.ok() || s.summary().error_estimate < 0) return s;
+  GoursatOptions q = o;
+  while (o.method == GoursatMethod::high_order && s.summary().error_estimate > allowed_error(s, o.tolerance) &&
+         q.degree < GoursatOptions::degree_rule.hi) {
+    q.degree = std::min<int>(2 * q.degree, static_cast<int>(GoursatOptions::degree_rule.hi));
+    GoursatSolution next = solve_once(p, q);
+    if (!next.ok()) return next;
+    s = std::move(next);
+  }
+  const double allowed = allowed_error(s, o.tolerance);
+  if (!(s.summary().error_estimate <= allowed)) {
+    const bool ho = o.method == GoursatMethod::high_order;
+    return s.with_status(GoursatStatus::inaccurate,
+                         to_string(o.method) + ": error estimate " + format_number(s.summary().error_estimate) +
+                             " above kernel.tolerance x max(1, max|K|) = " + format_number(allowed) +
+                             (ho ? " at degree " + std::to_string(s.summary().grid) + " (the largest)"
+                                 : " on grid " + std::to_string(s.summary().grid) + "; raise kernel.grid"));
+  }
+  return s;
 }
 
 }  // namespace hyperarm

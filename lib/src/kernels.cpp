@@ -84,6 +84,16 @@ double integrate(const ReactionProfile& fn, double a, double b) {
 // k1 (mirrored = false) and k0 (mirrored = true) are the same problem in x, with mu read forward
 // or backward: lambda(x) = -mu(x^), h(x) = C + (w/2) int_0^x mu(u^) du, x^ = x or l - x, and
 // (C, w) = (C1, theta) or (C0, 1 - theta); int_0^x mu(l - u) du = int_{l-x}^l mu (kernels.hpp).
+// (c - cbar) / a, refused naming the user's fields when it is not finite (a tiny plant.a).
+double reaction_ratio(const PlantCoefficients& plant, double cbar, const char* cbar_name) {
+  const double mu = (plant.c - cbar) / plant.a;
+  if (!std::isfinite(mu))
+    throw std::invalid_argument("(plant.c - " + std::string(cbar_name) + ") / plant.a = " + format_number(mu) +
+                                " is not finite: plant.a = " + format_number(plant.a) + " is too small for plant.c = " +
+                                format_number(plant.c) + " and " + cbar_name + " = " + format_number(cbar));
+  return mu;
+}
+
 GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTarget& t,
                                 const ReactionProfile& c, bool mirrored) {
   plant.validate();
@@ -93,7 +103,7 @@ GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTa
   p.edge = EdgeCondition::neumann;
   const double C = mirrored ? t.C0 : t.C1, w = mirrored ? 1.0 - t.theta : t.theta;
   if (!c) {
-    const double mu = (plant.c - t.cbar) / plant.a;
+    const double mu = reaction_ratio(plant, t.cbar, "observer.cbar");
     p.lambda = Field2::constant(-mu);
     p.h = Field1::affine(C, 0.5 * w * mu);
   } else {
@@ -125,7 +135,7 @@ GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double c
   p.L = plant.l;
   p.edge = EdgeCondition::neumann;
   if (!c) {
-    const double lam = (plant.c - cbar_c) / plant.a;
+    const double lam = reaction_ratio(plant, cbar_c, "controller.cbar");
     p.lambda = Field2::constant(lam);
     p.h = Field1::affine(0.0, -0.5 * lam);
   } else {

@@ -18,7 +18,7 @@ double settling_time(const std::vector<double>& t, const std::vector<double>& e,
 }
 
 double overshoot(const std::vector<double>& e) {
-  if (e.empty() || e.front() == 0.0) return 0.0;
+  if (e.empty() || !(std::abs(e.front()) > kAtReference)) return 0.0;
   const double side = e.front() > 0 ? 1.0 : -1.0;
   double over = 0.0;
   for (double v : e) over = std::max(over, -v * side);

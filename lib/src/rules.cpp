@@ -1,6 +1,7 @@
 #include "hyperarm/rules.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,7 +22,7 @@ std::string format_number(double v) {
     std::ostringstream t;
     t.precision(p);
     t << v;
-    if (std::stod(t.str()) == v) return t.str();
+    if (std::strtod(t.str().c_str(), nullptr) == v) return t.str();  // (stod throws on subnormals)
   }
   return s;
 }

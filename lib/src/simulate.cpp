@@ -25,13 +25,30 @@ double seconds_since(Clock::time_point t0) {
 struct StepPlan {
   long long steps = 0;
   double dt = 0.0;
-  int every = 1;  // record every this many steps
+  long long every = 1;  // record every this many steps
 };
-StepPlan plan_steps(double t_end, double dt, double output_interval) {
+// Every number a simulation reports is finite (else it is a numerical failure, not a success).
+bool all_finite(const SimulationResult& r) {
+  for (double v : {r.ise, r.effort, r.observer_ise, r.max_abs_tau, r.settling_time, r.overshoot, r.final_error,
+                   r.observer_decay_rate})
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+// The whole steps of dt in t_end (at least 1) and the recording stride, computed in floating point
+// first so that no ratio overflows an integer; refused above `max_steps` before any work.
+StepPlan plan_steps(const SimulationOptions& o) {
+  const double steps = std::max(1.0, std::round(o.t_end / o.dt));
+  if (!(steps <= o.max_steps))
+    throw std::invalid_argument("simulation.dt: simulation.t_end / simulation.dt = " + format_number(o.t_end) +
+                                " / " + format_number(o.dt) + " = " + format_number(o.t_end / o.dt) +
+                                " steps, above simulation.max_steps = " + format_number(o.max_steps) +
+                                " (take a larger dt, or raise simulation.max_steps)");
   StepPlan p;
-  p.steps = std::max<long long>(1, std::llround(t_end / dt));
-  p.dt = t_end / p.steps;
-  p.every = std::max(1, static_cast<int>(std::llround(output_interval / p.dt)));
+  p.steps = static_cast<long long>(steps);
+  p.dt = o.t_end / static_cast<double>(p.steps);
+  const double every = std::clamp(std::round(o.output_interval / p.dt), 1.0, steps);
+  p.every = static_cast<long long>(every);
   return p;
 }
 
@@ -273,6 +290,11 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
   }
   res.steps = 0;
   series_metrics(loop, o.t_end, res);
+  if (!all_finite(res)) {
+    res.status = Status::diverged;
+    res.message = "simulation.scheme = exact: the metrics are not finite (the loop diverges)";
+    return res;
+  }
   res.status = Status::success;
   res.wall_time_s = seconds_since(t0);
   return res;
@@ -303,7 +325,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
   const auto t0 = Clock::now();
   SimulationResult res;
-  const StepPlan plan = plan_steps(o.t_end, o.dt, o.output_interval);
+  const StepPlan plan = plan_steps(o);
   if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
   auto [scheme, reason] = choose_scheme(loop, o.scheme);
   if (scheme == TimeScheme::exact) {
@@ -350,6 +372,12 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   res.effort = effort.value();
   res.observer_ise = oise.value();
   series_metrics(loop, o.t_end, res);
+  if (!all_finite(res)) {
+    res.status = Status::diverged;
+    res.message = "simulation diverged: its costs or metrics are not finite (the state reached " +
+                  format_number(x.cwiseAbs().maxCoeff()) + ")";
+    return res;
+  }
   res.status = Status::success;
   res.wall_time_s = seconds_since(t0);
   return res;
@@ -394,10 +422,11 @@ PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double 
   SimulationOptions so;
   so.t_end = t_end;
   so.dt = dt;
+  so.output_interval = dt;
   so.validate();
   const UniformGrid g = uniform_grid(p.l, N);
   const int n = N + 1;
-  const StepPlan plan = plan_steps(t_end, dt, dt);
+  const StepPlan plan = plan_steps(so);
   // The forcing at the last two times asked for (Crank–Nicolson asks for t and t + dt; the next
   // step asks for t + dt again).
   struct Cached {

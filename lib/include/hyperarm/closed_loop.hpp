@@ -158,8 +158,10 @@ struct SimulationOptions {
   TimeScheme scheme = TimeScheme::automatic;
   double output_interval = 0.05;    // time series spacing (> 0; rounded to whole steps)
   std::vector<double> shape_times;  // times in [0, t_end] at which the profile q(t, .) is stored
+  // Refused before any work when t_end / dt exceeds it (1e8 steps: minutes at N = 32).
+  double max_steps = 1e8;
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
-                         output_interval_rule = Range::positive();
+                         output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
   void validate() const;
 };
 

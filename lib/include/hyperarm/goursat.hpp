@@ -125,7 +125,12 @@ struct GoursatOptions {
   // marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
   // error estimate (cost +25 %). high_order always reports its Chebyshev tail.
   bool estimate_error = true;
-  static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60);
+  // > 0: the error estimate must be <= tolerance * max(1, max |K|) (relative for large kernels).
+  // high_order doubles its degree (up to 60) until it is; a solve that still exceeds it has status
+  // inaccurate, with the estimate in the message. 0 = no check.
+  double tolerance = 0.0;
+  static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60),
+                         tolerance_rule = Range::nonnegative();
 };
 
 // Status of a solve (status.hpp): success, singular (the discrete system could not be solved,
@@ -165,6 +170,8 @@ class GoursatSolution {
 
   [[nodiscard]] bool ok() const { return summary_.status == GoursatStatus::success; }
   [[nodiscard]] const GoursatSummary& summary() const { return summary_; }
+  // The same solution with another status and message (e.g. inaccurate after a tolerance check).
+  [[nodiscard]] GoursatSolution with_status(GoursatStatus status, std::string message) const;
   [[nodiscard]] double L() const;
   // K at (x, y) in T (points within 1e-12 L outside T are clamped onto it). Throws
   // std::invalid_argument outside T and std::logic_error when !ok().

@@ -21,7 +21,9 @@ namespace hyperarm {
 double settling_time(const std::vector<double>& t, const std::vector<double>& e, double fraction = 0.02);
 
 // The largest excursion of e beyond zero on the side opposite to e[0], relative to |e[0]|
-// (0 when e[0] = 0).
+// (0 when |e[0]| <= kAtReference: a tip that starts at its reference has nothing to overshoot,
+// and dividing by round-off would report 1e16).
+inline constexpr double kAtReference = 1e-9;
 double overshoot(const std::vector<double>& e);
 
 // -slope of the least-squares line through (t_k, log v_k) for t_k >= t_from and v_k above

@@ -40,7 +40,9 @@ struct ObserverDesignOptions {
   ObserverVariant variant = ObserverVariant::corrected;
   // Use the exact kernels whenever they exist (constant c); otherwise `kernel` decides.
   bool closed_form_kernels = true;
-  GoursatOptions kernel{};
+  // A design's kernels must meet their own error estimate to 1e-3 x max(1, max|K|) (solve_goursat
+  // alone checks nothing unless asked): a design on an unresolved kernel is kernel_failed.
+  GoursatOptions kernel{.tolerance = 1e-3};
   FredholmOptions fredholm{};
 };
 

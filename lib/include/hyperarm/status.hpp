@@ -23,6 +23,7 @@ enum class Status {
   transform_failed,  // the Fredholm transform I - K could not be factored; no gains, ever
   diverged,          // a time integration produced a non-finite state (message says when)
   no_solution,       // the problem has no solution (e.g. no reachable reference through a tip angle)
+  inaccurate,        // the solver's own error estimate exceeds the tolerance asked for (message: by how much)
   failed,            // any other numerical failure (message says why)
 };
 
@@ -38,6 +39,7 @@ struct EnumNames<Status> {
       std::pair{Status::transform_failed, "transform_failed"},
       std::pair{Status::diverged, "diverged"},
       std::pair{Status::no_solution, "no_solution"},
+      std::pair{Status::inaccurate, "inaccurate"},
       std::pair{Status::failed, "failed"},
   };
 };
