@@ -19,6 +19,7 @@
 
 #include "cluster.hpp"
 #include "commands.hpp"
+#include "output.hpp"
 #include "config.hpp"
 
 namespace {
@@ -220,6 +221,7 @@ int run_command_line(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   Cluster::init(argc, argv);
+  install_cleanup_handlers();
   const int code = run_command_line(argc, argv);
   Cluster::finalize();
   return code;

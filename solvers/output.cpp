@@ -3,16 +3,59 @@
 #include <charconv>
 #include <cmath>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <signal.h>
 #include <unistd.h>
 
 namespace hyperarm::cli {
 
+namespace {
+// The temporary file being written, for the signal handler (fixed storage: async-signal-safe).
+char g_temp_path[4096];
+volatile std::sig_atomic_t g_writing = 0;
+
+extern "C" void remove_temp_and_exit(int) {
+  if (g_writing) ::unlink(g_temp_path);
+  static const char msg[] = "hyperarm: interrupted (no partial file left)\n";
+  [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
+  ::_exit(130);
+}
+
+// Temporary files of writers that no longer run (killed between opening and renaming).
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    const auto at = f.rfind(".tmp.");
+    if (f.empty() || f[0] != '.' || at == std::string::npos) continue;
+    const long pid = std::strtol(f.c_str() + at + 5, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
+  }
+}
+}  // namespace
+
+void install_cleanup_handlers() {
+  std::signal(SIGINT, remove_temp_and_exit);
+  std::signal(SIGTERM, remove_temp_and_exit);
+}
+
 void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
   const auto final_path = dir / name;
   const auto tmp = dir / ("." + name + ".tmp." + std::to_string(::getpid()));
+  const std::string t = tmp.string();
+  if (t.size() < sizeof g_temp_path) {
+    g_writing = 0;
+    std::memcpy(g_temp_path, t.c_str(), t.size() + 1);
+    g_writing = 1;
+  }
+  struct Done {
+    ~Done() { g_writing = 0; }
+  } done;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ConfigError("cannot write '" + tmp.string() + "'");
@@ -36,6 +79,7 @@ std::filesystem::path output_directory(const std::string& dir, const std::string
   std::filesystem::create_directories(p, ec);
   if (ec || !std::filesystem::is_directory(p))
     throw ConfigError(option + ": cannot create directory '" + dir + "'");
+  remove_stale_temporaries(p);
   return p;
 }
 

@@ -14,6 +14,9 @@ namespace hyperarm::cli {
 // Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
 // leaves a half-written file under the final name.
 void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
+// SIGINT/SIGTERM outside a campaign: remove the temporary file being written, say so, exit 130.
+// (main installs it; campaigns replace it by their own clean stop while they run.)
+void install_cleanup_handlers();
 
 // Creates DIR (and parents) or throws ConfigError naming `option`.
 std::filesystem::path output_directory(const std::string& dir, const std::string& option = "--out");

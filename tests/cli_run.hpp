@@ -41,6 +41,12 @@ inline CliRun run(const std::string& args, const std::string& launcher = "") {
   return r;
 }
 
+inline std::size_t lines_of(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
 inline std::string write_temp(const std::string& name, const std::string& text) {
   const auto p = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
   std::ofstream(p) << text;

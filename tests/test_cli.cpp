@@ -672,3 +672,50 @@ TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
   EXPECT_GT(nlohmann::json::parse(ws.out)["spectral_abscissa"].get<double>(), 0.0);
   std::filesystem::remove_all(dir);
 }
+
+// Reliability: requests refused before any work, numbers that are not results, messages in the
+// user's fields. Each case: the command, its exit code, a phrase of its message; no output files
+// for a refused or failed run.
+TEST(Cli, NoSuccessThatIsNotOne) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_reliable");
+  const std::string S = " --set simulation.N=32 --set simulation.t_end=2 --out " + out.string();
+  struct Case {
+    std::string args;
+    int code;
+    std::string needle;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"simulate" + S + " --set simulation.t_end=1e6 --set simulation.dt=1e-12", 2,
+            "steps, above simulation.max_steps"},
+           {"simulate" + S + " --set simulation.dt=1e-320", 2, "simulation.dt: simulation.t_end / simulation.dt"},
+           {"simulate" + S + " --set simulation.dt=1e-19", 2, "above simulation.max_steps"},
+           {"simulate" + S + " --set sensors.noise=1e300", 3, "not finite"},
+           {"simulate" + S + " --set reference.curve=0,0.3 --set reference.tip_angle=0.5", 2,
+            "reference.tip_angle or reference.curve, not both"},
+           {"kernel --method exact --set plant.l=1e9", 3, "the closed-form kernel overflows"},
+           {"kernel --set plant.l=100", 3, "above kernel.tolerance"},
+           {"gains --set plant.a=1e-320", 2, "plant.a = 1e-320 is too small"},
+           {"kernel /dev/zero", 2, "is not a regular file"},
+           {"kernel /nonexistent.toml", 2, "does not exist"},
+       }) {
+    fs::remove_all(out);
+    CliRun r = run(c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    EXPECT_NE((r.out + r.err).find(c.needle), std::string::npos) << c.args << "\n" << r.out << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << c.args;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << c.args;
+  }
+  // A huge output interval records the first and the last state, not every step; the temporary
+  // file of a writer that was killed (pid 2^22 + 1 is above Linux's pid_max) is cleared away.
+  fs::create_directories(out);
+  std::ofstream(out / ".timeseries.csv.tmp.4194305") << "torn";
+  ASSERT_EQ(run("simulate" + S + " --set simulation.output_interval=1e10").code, 0);
+  EXPECT_FALSE(fs::exists(out / ".timeseries.csv.tmp.4194305"));
+  EXPECT_EQ(lines_of(slurp((out / "timeseries.csv").string())), 3u);
+  // A tip that starts at its reference has nothing to overshoot (not 1e16).
+  CliRun tip = run("simulate --json" + S + " --set reference.tip_angle=0.3");
+  ASSERT_EQ(tip.code, 0) << tip.err;
+  EXPECT_EQ(nlohmann::json::parse(tip.out)["overshoot"].get<double>(), 0.0);
+  fs::remove_all(out);
+}

@@ -274,13 +274,18 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
   GoursatOptions::tolerance_rule.check("kernel.tolerance", o.tolerance);
   GoursatSolution s = solve_once(p, o);
   if (!(o.tolerance > 0) || !s.ok() || s.summary().error_estimate < 0) return s;
+  // high_order: double the degree up to 32 (its dense fallback grows as degree^6) while the tail
+  // keeps falling at least tenfold per doubling; past that the kernel is not resolvable this way.
+  constexpr int kGrowTo = 32;
   GoursatOptions q = o;
   while (o.method == GoursatMethod::high_order && s.summary().error_estimate > allowed_error(s, o.tolerance) &&
-         q.degree < GoursatOptions::degree_rule.hi) {
-    q.degree = std::min<int>(2 * q.degree, static_cast<int>(GoursatOptions::degree_rule.hi));
+         q.degree < kGrowTo) {
+    q.degree = std::min(2 * q.degree, kGrowTo);
     GoursatSolution next = solve_once(p, q);
     if (!next.ok()) return next;
+    const bool falling = next.summary().error_estimate < 0.1 * s.summary().error_estimate;
     s = std::move(next);
+    if (!falling) break;
   }
   const double allowed = allowed_error(s, o.tolerance);
   if (!(s.summary().error_estimate <= allowed)) {
@@ -288,7 +293,8 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
     return s.with_status(GoursatStatus::inaccurate,
                          to_string(o.method) + ": error estimate " + format_number(s.summary().error_estimate) +
                              " above kernel.tolerance x max(1, max|K|) = " + format_number(allowed) +
-                             (ho ? " at degree " + std::to_string(s.summary().grid) + " (the largest)"
+                             (ho ? " at degree " + std::to_string(s.summary().grid) +
+                                       " (raised from " + std::to_string(o.degree) + "; not resolved)"
                                  : " on grid " + std::to_string(s.summary().grid) + "; raise kernel.grid"));
   }
   return s;

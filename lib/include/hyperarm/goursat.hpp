@@ -126,8 +126,9 @@ struct GoursatOptions {
   // error estimate (cost +25 %). high_order always reports its Chebyshev tail.
   bool estimate_error = true;
   // > 0: the error estimate must be <= tolerance * max(1, max |K|) (relative for large kernels).
-  // high_order doubles its degree (up to 60) until it is; a solve that still exceeds it has status
-  // inaccurate, with the estimate in the message. 0 = no check.
+  // high_order doubles its degree (up to 32, while its estimate falls tenfold a doubling) until it
+  // is; a solve that still exceeds it has status inaccurate, with the estimate in the message.
+  // 0 = no check.
   double tolerance = 0.0;
   static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60),
                          tolerance_rule = Range::nonnegative();
