@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_executable(hyperarm_cli main.cpp config.cpp registry.cpp output.cpp report.cpp report_robustness.cpp kernel_command.cpp observer_command.cpp simulate_command.cpp tune_command.cpp
-  robustness_command.cpp run_command.cpp verify_command.cpp sweep_command.cpp campaign.cpp cluster.cpp)
+  robustness_command.cpp run_command.cpp verify_command.cpp sweep_command.cpp campaign.cpp cluster.cpp limits.cpp)
 set_target_properties(hyperarm_cli PROPERTIES OUTPUT_NAME hyperarm)
 target_include_directories(hyperarm_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(hyperarm_cli PRIVATE hyperarm::hyperarm tomlplusplus::tomlplusplus

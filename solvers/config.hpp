@@ -71,6 +71,10 @@ struct Scenario {
   int map_points = 31;                                   // robustness.map_points per axis
   int refine = 1;                                        // robustness.refine: radius again on 2N
   std::string robustness_compare;  // robustness.compare: a config with a robust design (for run)
+  struct Limits {                  // limits.*: work refused before it starts (limits.hpp)
+    double memory_gb = 16;         // estimated peak memory of one solve (fits a 24 GB machine)
+    double seconds = 600;          // estimated time of one solve on one core
+  } limits;
   // Every key with its final value, for the record in outputs (per-segment overrides as
   // "segment[i].key").
   std::map<std::string, ConfigValue> resolved;

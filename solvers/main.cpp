@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "config.hpp"
+#include "limits.hpp"
 
 namespace {
 
@@ -207,6 +208,7 @@ int run_command_line(int argc, char** argv) {
     for (const auto& c : commands)
       if (c.app->parsed()) {
         if (!c.over_ranks && Cluster::rank() != 0) return static_cast<int>(kExitOk);
+        check_work(sc, {.command = c.app->get_name(), .grids = o.grids, .system = o.system});
         if (c.over_ranks) {
           const hyperarm::ProcessGroup ranks = Cluster::group();
           sc.robustness.processes = sc.tuning.processes = sc.tuning.robustness.processes = ranks;

@@ -203,6 +203,10 @@ std::vector<Key> design_keys() {
                              SCN(spectrum_options.discretisation)),
       integer("spectrum.N", scn, "intervals (finite_difference) or degree (collocation)",
               SpectrumOptions::N_rule, SCN(spectrum_options.N)),
+      number("limits.memory_gb", scn, "refuse a solve whose estimated peak memory exceeds it (GB)",
+             Range::positive(), SCN(limits.memory_gb)),
+      number("limits.seconds", scn, "refuse a solve whose estimated time on one core exceeds it",
+             Range::positive(), SCN(limits.seconds)),
   };
 }
 

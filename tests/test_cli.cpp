@@ -698,6 +698,11 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"gains --set plant.a=1e-320", 2, "plant.a = 1e-320 is too small"},
            {"kernel /dev/zero", 2, "is not a regular file"},
            {"kernel /nonexistent.toml", 2, "does not exist"},
+           {"kernel --method marching --grid 32768", 2, "GB, above limits.memory_gb = 16"},
+           {"kernel-system --grids 4096", 2, "16785409 unknowns needs about"},
+           {"spectrum --system closed_loop --set simulation.N=100000", 2, "order 400004 needs about"},
+           {"spectrum --set spectrum.N=4000 --set limits.seconds=10", 2, "s on one core, above limits.seconds = 10"},
+           {"kernel --method marching --grid 256 --set limits.memory_gb=1e-3", 2, "above limits.memory_gb = 0.001"},
        }) {
     fs::remove_all(out);
     CliRun r = run(c.args);
