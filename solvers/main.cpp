@@ -12,6 +12,7 @@
 //   hyperarm keys                       list the configuration keys
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -174,6 +175,62 @@ int guarded(const std::function<int()>& f) {
   }
 }
 
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return d[b.size()];
+}
+
+std::string closest(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t bd = 0;
+  for (const auto& n : names)
+    if (const std::size_t dist = edit_distance(word, n); best.empty() || dist < bd) best = n, bd = dist;
+  return bd <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
+}
+
+// An unknown command or an unknown --option of the command, with the closest known one (CLI11
+// alone would say "A subcommand is required", or take the option's value for the config file).
+std::string misspelt(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  std::vector<std::string> commands;
+  const CLI::App* chosen = nullptr;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands.push_back(sub->get_name());
+    if (sub->get_name() == argv[1]) chosen = sub;
+  }
+  if (!chosen) {
+    const std::string c = closest(argv[1], commands);
+    std::string list;
+    for (const auto& n : commands) list += (list.empty() ? "" : ", ") + n;
+    return "unknown command '" + std::string(argv[1]) + "'" + (c.empty() ? "" : "; did you mean '" + c + "'?") +
+           " (commands: " + list + ")";
+  }
+  std::vector<std::string> flags{"--help"};
+  for (const CLI::Option* opt : chosen->get_options())
+    for (const auto& n : opt->get_lnames()) flags.push_back("--" + n);
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.size() < 3 || a.compare(0, 2, "--") != 0) continue;
+    const std::string name = a.substr(0, a.find('='));
+    if (std::find(flags.begin(), flags.end(), name) != flags.end()) continue;
+    const std::string c = closest(name, flags);
+    return "unknown option '" + name + "' for " + chosen->get_name() +
+           (c.empty() ? "" : "; did you mean '" + c + "'?");
+  }
+  return "";
+}
+
 int run_command_line(int argc, char** argv) {
   CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
   app.require_subcommand(1);
@@ -186,6 +243,10 @@ int run_command_line(int argc, char** argv) {
   verify->add_flag("--json", o.json, "Print the summary as JSON");
   auto* keys = app.add_subcommand("keys", "List the configuration keys with their rules and defaults");
   keys->add_flag("--toml", o.keys_toml, "Print the defaults as a TOML scenario (examples/default.toml)");
+  if (const std::string why = misspelt(app, argc, argv); !why.empty()) {
+    std::cerr << "hyperarm: error: " << why << "\n";
+    return kExitInvalidInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

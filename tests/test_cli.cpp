@@ -698,6 +698,8 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"gains --set plant.a=1e-320", 2, "plant.a = 1e-320 is too small"},
            {"kernel /dev/zero", 2, "is not a regular file"},
            {"kernel /nonexistent.toml", 2, "does not exist"},
+           {"simulat --out x", 2, "unknown command 'simulat'; did you mean 'simulate'?"},
+           {"gains --sampels 5", 2, "unknown option '--sampels' for gains; did you mean '--samples'?"},
            {"kernel --method marching --grid 32768", 2, "GB, above limits.memory_gb = 16"},
            {"kernel-system --grids 4096", 2, "16785409 unknowns needs about"},
            {"spectrum --system closed_loop --set simulation.N=100000", 2, "order 400004 needs about"},
