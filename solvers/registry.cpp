@@ -96,7 +96,13 @@ Key text(std::string key, std::string help, std::vector<std::string> choices, F 
   k.get = [read](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
     return read(s, g);
   };
-  k.set = [f](Scenario& s, SegmentInput& g, const ConfigValue& v) { f(s, g) = std::get<std::string>(v); };
+  // No aliases: a name outside the choices is refused (the loader probes the setter for aliases).
+  k.set = [f, names = k.choices](Scenario& s, SegmentInput& g, const ConfigValue& v) {
+    const std::string& text = std::get<std::string>(v);
+    if (!names.empty() && std::find(names.begin(), names.end(), text) == names.end())
+      throw std::invalid_argument("not one of the choices: " + text);
+    f(s, g) = text;
+  };
   return k;
 }
 // A list of numbers; absent when empty (or when the optional is empty).
