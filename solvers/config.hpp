@@ -29,6 +29,10 @@ namespace hyperarm::cli {
 struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// SIGINT/SIGTERM reached a child (gnuplot) or the command: exit 130, nothing half-written kept.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 using ConfigValue = std::variant<double, std::string, std::vector<double>>;
 

@@ -157,6 +157,9 @@ int report(const CommandResult& r, bool json) {
 int guarded(const std::function<int()>& f) {
   try {
     return f();
+  } catch (const Interrupted& e) {
+    std::cerr << "hyperarm: " << e.what() << "\n";
+    return kExitInterrupted;
   } catch (const ConfigError& e) {
     std::cerr << "hyperarm: error: " << e.what() << "\n";
     return kExitInvalidInput;

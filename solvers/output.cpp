@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace hyperarm::cli {
@@ -34,7 +35,7 @@ void remove_stale_temporaries(const std::filesystem::path& dir) {
     const auto at = f.rfind(".tmp.");
     if (f.empty() || f[0] != '.' || at == std::string::npos) continue;
     const long pid = std::strtol(f.c_str() + at + 5, nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove_all(e.path(), ec);
   }
 }
 }  // namespace
@@ -70,6 +71,19 @@ void write_atomic(const std::filesystem::path& dir, const std::string& name, con
     throw ConfigError("cannot rename '" + tmp.string() + "' to '" + final_path.string() +
                       "': " + ec.message());
   }
+}
+
+void write_set(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& files,
+               nlohmann::json manifest, const std::string& manifest_name) {
+  std::error_code ec;
+  std::filesystem::remove(dir / manifest_name, ec);
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& [name, text] : files) {
+    write_atomic(dir, name, text);
+    names.push_back(name);
+  }
+  manifest["files"] = names;
+  write_atomic(dir, manifest_name, manifest.dump(2) + "\n");
 }
 
 std::filesystem::path output_directory(const std::string& dir, const std::string& option) {
@@ -155,12 +169,41 @@ std::string map_dat(const StabilityMap& m) {
 }
 
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script) {
+  namespace fs = std::filesystem;
   if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
     return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the data "
            "files and " +
            script + " are complete.";
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot " + script + " > gnuplot.log 2>&1";
-  if (std::system(cmd.c_str()) != 0) return "gnuplot failed; see gnuplot.log. The data files are complete.";
+  // gnuplot draws in a private directory beside the data (hard links of the data and scripts);
+  // the figures reach their final names only when gnuplot succeeded, so that an interrupted or
+  // failed run never leaves a truncated figure under its final name.
+  const fs::path work = dir / (".gnuplot.tmp." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(work, ec);
+  fs::create_directories(work, ec);
+  if (ec) throw ConfigError("cannot create '" + work.string() + "': " + ec.message());
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".dat" || ext == ".csv" || ext == ".gp" || ext == ".json"))
+      fs::create_hard_link(e.path(), work / e.path().filename(), ec);
+  }
+  const std::string cmd = "cd '" + work.string() + "' && gnuplot " + script + " > gnuplot.log 2>&1";
+  const int status = std::system(cmd.c_str());
+  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) > 128)) {  // ^C reached gnuplot
+    fs::remove_all(work, ec);
+    throw Interrupted("interrupted while drawing the figures; no figure was kept");
+  }
+  if (status != 0) {
+    fs::rename(work / "gnuplot.log", dir / "gnuplot.log", ec);
+    fs::remove_all(work, ec);
+    return "gnuplot failed; see gnuplot.log (no figure was kept). The data files are complete.";
+  }
+  for (const auto& e : fs::directory_iterator(work)) {
+    const fs::path target = dir / e.path().filename();
+    if (fs::exists(target) && fs::equivalent(target, e.path())) continue;  // an input
+    fs::rename(e.path(), target, ec);
+  }
+  fs::remove_all(work, ec);
   return "";
 }
 

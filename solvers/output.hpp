@@ -14,6 +14,11 @@ namespace hyperarm::cli {
 // Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
 // leaves a half-written file under the final name.
 void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
+// The files of one run as one set: the old manifest (summary.json) is removed first, every file
+// is written through write_atomic, and the manifest, listing the files under "files", is written
+// last. So a directory holds a manifest only beside the files it lists, never a mix of two runs.
+void write_set(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& files,
+               nlohmann::json manifest, const std::string& manifest_name = "summary.json");
 // SIGINT/SIGTERM outside a campaign: remove the temporary file being written, say so, exit 130.
 // (main installs it; campaigns replace it by their own clean stop while they run.)
 void install_cleanup_handlers();
@@ -37,8 +42,10 @@ nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
 std::string map_csv(const StabilityMap& m);
 std::string map_dat(const StabilityMap& m);
 
-// Runs gnuplot on DIR/script (its log in DIR/gnuplot.log); returns "" on success, else a note
-// saying that no figures were drawn and why (the data files stay complete).
+// Runs gnuplot on DIR/script in a private directory and moves the figures into DIR only when it
+// succeeded; returns "" on success, else a note saying that no figures were drawn and why (the
+// data files stay complete; DIR/gnuplot.log has gnuplot's words). Throws Interrupted when ^C
+// reached gnuplot.
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script);
 
 // A progress bar on stderr when `tty`: [=====     ] done/total what.

@@ -191,10 +191,11 @@ CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
   std::string note;
   if (Cluster::rank() == 0) {  // every rank holds the whole study (robustness.hpp); rank 0 writes it
     const std::filesystem::path dir = output_directory(out_dir);
-    write_atomic(dir, "map.csv", map_csv(st.map));
-    write_atomic(dir, "map.dat", map_dat(st.map));
-    write_atomic(dir, "map.gp", map_script(st.map, st.radius.radius));
-    write_atomic(dir, "summary.json", j.dump(2) + "\n");
+    write_set(dir,
+              {{"map.csv", map_csv(st.map)},
+               {"map.dat", map_dat(st.map)},
+               {"map.gp", map_script(st.map, st.radius.radius)}},
+              j);
     note = run_gnuplot(dir, "map.gp");
   }
   j["figure"] = note.empty();

@@ -216,7 +216,12 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   write_atomic(dir, "report.md", report_markdown(in, note));
   progress_bar(tty, steps, steps, "done");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return summary(in, dir, note.empty(), wall);
+  CommandResult r = summary(in, dir, note.empty(), wall);
+  if (!note.empty() && note.rfind("gnuplot was not found", 0) != 0) {  // figures asked for and not drawn
+    r.exit_code = kExitNumericalFailure;
+    r.text += "  FAILED: " + note + "\n";
+  }
+  return r;
 }
 
 }  // namespace hyperarm::cli

@@ -138,9 +138,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json j = summary_json(sc, loops, sims, wall);
   const std::filesystem::path dir = output_directory(out_dir);
-  write_atomic(dir, "timeseries.csv", timeseries_csv(sims));
-  write_atomic(dir, "shapes.csv", shapes_csv(sc, sims));
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  write_set(dir, {{"timeseries.csv", timeseries_csv(sims)}, {"shapes.csv", shapes_csv(sc, sims)}}, j);
   CommandResult r;
   r.json = j;
   const SimulationResult& s0 = sims[0];

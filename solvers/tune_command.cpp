@@ -285,9 +285,7 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   const nlohmann::json j = summary_json(sc, r);
   if (Cluster::rank() == 0) {  // every rank ran the same optimisation; rank 0 writes it
     const std::filesystem::path dir = output_directory(out_dir);
-    write_atomic(dir, "history.csv", history_csv(ps, r.optimization.history));
-    write_atomic(dir, "best.toml", best_toml);
-    write_atomic(dir, "summary.json", j.dump(2) + "\n");
+    write_set(dir, {{"history.csv", history_csv(ps, r.optimization.history)}, {"best.toml", best_toml}}, j);
   }
   CommandResult out;
   out.json = j;

@@ -719,6 +719,9 @@ TEST(Cli, NoSuccessThatIsNotOne) {
   std::ofstream(out / ".timeseries.csv.tmp.4194305") << "torn";
   ASSERT_EQ(run("simulate" + S + " --set simulation.output_interval=1e10").code, 0);
   EXPECT_FALSE(fs::exists(out / ".timeseries.csv.tmp.4194305"));
+  // summary.json is the manifest, written last: it lists the files of its own run.
+  EXPECT_EQ(nlohmann::json::parse(slurp((out / "summary.json").string()))["files"],
+            nlohmann::json::array({"timeseries.csv", "shapes.csv"}));
   EXPECT_EQ(lines_of(slurp((out / "timeseries.csv").string())), 3u);
   // A tip that starts at its reference has nothing to overshoot (not 1e16).
   CliRun tip = run("simulate --json" + S + " --set reference.tip_angle=0.3");
