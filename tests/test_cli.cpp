@@ -723,6 +723,12 @@ TEST(Cli, NoSuccessThatIsNotOne) {
   EXPECT_EQ(nlohmann::json::parse(slurp((out / "summary.json").string()))["files"],
             nlohmann::json::array({"timeseries.csv", "shapes.csv"}));
   EXPECT_EQ(lines_of(slurp((out / "timeseries.csv").string())), 3u);
+  // tuning.max_time_s holds inside an evaluation: one run of this horizon takes about 3 s here
+  // (more under the sanitizers), the search stops at 1 s.
+  CliRun slow = run("tune --json --quiet --set tuning.bounds.controller.cbar=[-8,-1] --set tuning.t_end=12000"
+                    " --set tuning.max_time_s=1 --set simulation.scheme=crank_nicolson --out " + out.string());
+  ASSERT_FALSE(slow.out.empty()) << slow.err;
+  EXPECT_LT(nlohmann::json::parse(slow.out)["wall_time_s"].get<double>(), 2.0);
   // A tip that starts at its reference has nothing to overshoot (not 1e16).
   CliRun tip = run("simulate --json" + S + " --set reference.tip_angle=0.3");
   ASSERT_EQ(tip.code, 0) << tip.err;

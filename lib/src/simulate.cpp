@@ -227,6 +227,11 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
   SimulationResult res;
   const SegmentSpec& sp = loop.spec();
   res.scheme = TimeScheme::exact;
+  if (o.stop && o.stop()) {
+    res.status = Status::failed;
+    res.message = "stopped before the run (time limit)";
+    return res;
+  }
   if (const std::string why = nonlinearity(sp); !why.empty()) {
     res.status = Status::failed;
     res.message = "simulation.scheme = exact needs a linear loop (continuous noise-free sensing, no "
@@ -353,6 +358,11 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
       oise(plan.dt, std::pow(rec.observer_error(x), 2)), effort(plan.dt, tau * tau);
   for (long long k = 0; k < plan.steps; ++k) {
     const double t = k * plan.dt;
+    if (o.stop && k % 64 == 0 && o.stop()) {
+      res.status = Status::failed;
+      res.message = "stopped at t = " + format_number(t) + " of " + format_number(o.t_end) + " (time limit)";
+      return res;
+    }
     const Eigen::VectorXd& f = inputs.forcing_for_step(k, t, x);
     stepper->step(t, x, [&f](double) -> const Eigen::VectorXd& { return f; });
     if (!x.allFinite()) {

@@ -529,17 +529,33 @@ Objective tuning_objective(const TuningSpec& spec) {
 }
 
 TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const Progress& progress) {
-  const Objective f = tuning_objective(spec);
+  // tuning.max_time_s also inside an evaluation: its runs stop at the limit (on one process; over
+  // processes each rank's clock would differ, so there the limit is checked between evaluations).
+  TuningSpec timed = spec;
+  if (options.max_time_s > 0 && !spec.processes.distributed()) {
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.max_time_s);
+    timed.simulation.stop = [limit] { return std::chrono::steady_clock::now() > limit; };
+  }
+  const Objective f = tuning_objective(timed);
   TuningResult r;
   OptimizerOptions o = options;
   o.processes = spec.processes;  // the objective is collective exactly when the spec's plants are
   r.optimization = optimize(spec.parameters, f, 3, o, progress);
+  // The start and the best as evaluated during the search (every evaluation is deterministic), or
+  // run again without the time limit when the limit stopped that evaluation.
+  const Objective again = tuning_objective(spec);
+  auto evaluation_at = [&](const std::vector<double>& x) {
+    for (const Evaluation& e : r.optimization.history)
+      if (e.x == x && e.reason.find("stopped") == std::string::npos) return e;
+    Evaluation e = again(x);
+    e.x = x;
+    return e;
+  };
   std::vector<double> x0;
   for (const auto& p : spec.parameters) x0.push_back(p.start);
-  r.start = f(x0);
-  r.start.x = x0;
+  r.start = evaluation_at(x0);
   r.best_x = r.optimization.best_index >= 0 ? r.optimization.history[r.optimization.best_index].x : x0;
-  r.best = f(r.best_x);
+  r.best = evaluation_at(r.best_x);
   r.best.x = r.best_x;
   r.best_spec = apply_parameters(spec.base, spec.parameters, r.best_x);
   return r;

@@ -160,6 +160,9 @@ struct SimulationOptions {
   std::vector<double> shape_times;  // times in [0, t_end] at which the profile q(t, .) is stored
   // Refused before any work when t_end / dt exceeds it (1e8 steps: minutes at N = 32).
   double max_steps = 1e8;
+  // Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
+  // status failed with "stopped" in the message (a time limit, e.g. tuning.max_time_s).
+  std::function<bool()> stop;
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
                          output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
   void validate() const;

@@ -158,9 +158,11 @@ struct TuningSpec {
   SegmentSpec base;  // start design; the parameters below override it
   SimulationOptions simulation{.t_end = 10.0,
                                .dt = 0.02,
-                               .scheme = TimeScheme::crank_nicolson,
+                               .scheme = TimeScheme::automatic,
                                .output_interval = 0.05,
-                               .shape_times = {}};
+                               .shape_times = {},
+                               .max_steps = 1e8,
+                               .stop = {}};
   std::vector<Parameter> parameters;
   TuningWeights weights;
   TuningConstraints constraints;
