@@ -172,6 +172,11 @@ int guarded(const std::function<int()>& f) {
   } catch (const std::runtime_error& e) {
     std::cerr << "hyperarm: error: " << e.what() << "\n";
     return kExitNumericalFailure;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hyperarm: error: out of memory: the sizes asked for (simulation.N, spectrum.N, kernel.grid, "
+                 "gains.nodes) need more memory than this machine gives; lower them, or lower "
+                 "limits.memory_gb so that such requests are refused before they start\n";
+    return kExitNumericalFailure;
   } catch (const std::exception& e) {
     std::cerr << "hyperarm: internal error: " << e.what() << "\n";
     return 1;
