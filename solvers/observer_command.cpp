@@ -63,7 +63,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
   if (!d.ok()) {
     r.json["message"] = d.message;
-    for (const char* k : {"k00", "k01", "residual"}) r.json[k] = nullptr;
+    for (const char* k : {"k00", "k01", "residual", "equation_residual"}) r.json[k] = nullptr;
     r.json["s"] = r.json["k10"] = r.json["k11"] = nlohmann::json::array();
     r.text += "  FAILED (" + to_string(d.status) + "): " + d.message + "\n";
     r.exit_code = kExitNumericalFailure;
@@ -72,6 +72,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   r.json["k00"] = d.k00;
   r.json["k01"] = d.k01;
   r.json["residual"] = d.residual;
+  r.json["equation_residual"] = d.equation_residual;
   std::vector<double> s(samples), g10(samples), g11(samples);
   for (int i = 0; i < samples; ++i) {
     s[i] = sc.plant().l * i / (samples - 1);

@@ -205,6 +205,8 @@ std::vector<Key> design_keys() {
                            SEG(spec.observer_options.fredholm.rule)),
       integer("gains.nodes", scn, "Fredholm nodes n (also bounded by limits.seconds)", FredholmOptions::nodes_rule,
               SEG(spec.observer_options.fredholm.nodes)),
+      number("gains.tolerance", scn, "error allowed of the gains in their integral equations (0 = no check)",
+             ObserverDesignOptions::gains_tolerance_rule, SEG(spec.observer_options.gains_tolerance)),
       choice<Discretisation>("spectrum.discretisation", scn, "error-system discretisation",
                              SCN(spectrum_options.discretisation)),
       integer("spectrum.N", scn, "intervals (finite_difference) or degree (collocation) (also bounded by limits.*)",

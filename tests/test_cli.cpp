@@ -696,6 +696,7 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"kernel --method exact --set plant.l=1e9", 3, "the closed-form kernel overflows"},
            {"kernel --set plant.l=100", 3, "above kernel.tolerance"},
            {"gains --set plant.a=1e-320", 2, "plant.a = 1e-320 is too small"},
+           {"gains --set gains.rule=naive --set gains.nodes=16", 3, "raise gains.nodes"},
            {"kernel /dev/zero", 2, "is not a regular file"},
            {"kernel /nonexistent.toml", 2, "does not exist"},
            {"simulat --out x", 2, "unknown command 'simulat'; did you mean 'simulate'?"},

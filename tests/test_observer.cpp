@@ -56,9 +56,34 @@ TEST(Observer, GainsSatisfyTheirIntegralEquations) {
       EXPECT_NEAR(d.k11(s) - i11, a * k1s.kz + a * d.k01 * k1s.k, 1e-11) << s;
     }
     EXPECT_LE(d.residual, 1e-13);
+    EXPECT_LE(d.equation_residual, 1e-10);  // the design's own check agrees with the one above
     EXPECT_TRUE(d.warnings.empty());
     EXPECT_NEAR(d.predicted_decay_rate, -plant.b / 2, 1e-15);
   }
+}
+
+// The gains' error in their integral equations is a status: the trapezoid rule's falls at order 2
+// with the nodes, the naive rule's at order 1, and a design above gains_tolerance is inaccurate.
+TEST(Observer, GainsAccuracyIsAStatus) {
+  const PlantCoefficients plant;
+  const ObserverTarget t;
+  auto res = [&](FredholmRule rule, int n) {
+    ObserverDesignOptions o;
+    o.fredholm.rule = rule;
+    o.fredholm.nodes = n;
+    o.gains_tolerance = 0;
+    const ObserverDesign d = design_observer(plant, t, o);
+    EXPECT_TRUE(d.ok()) << d.message;
+    return d.equation_residual;
+  };
+  EXPECT_NEAR(std::log2(res(FredholmRule::trapezoid, 16) / res(FredholmRule::trapezoid, 32)), 2.0, 0.1);
+  EXPECT_NEAR(std::log2(res(FredholmRule::naive, 32) / res(FredholmRule::naive, 64)), 1.0, 0.1);
+  ObserverDesignOptions o;
+  o.fredholm.rule = FredholmRule::naive;
+  o.fredholm.nodes = 16;
+  const ObserverDesign d = design_observer(plant, t, o);
+  EXPECT_EQ(d.status, Status::inaccurate);
+  EXPECT_NE(d.message.find("raise gains.nodes"), std::string::npos) << d.message;
 }
 
 TEST(Observer, SpectrumEqualsTargetFiniteDifferences) {

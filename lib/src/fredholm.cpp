@@ -269,6 +269,26 @@ FredholmSolution FredholmOperator::solve(const std::function<double(double)>& fn
   return solve_values(f);
 }
 
+double FredholmOperator::equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const {
+  const int m = 2 * static_cast<int>(nodes_.size()) + 8;
+  double worst = 0.0, scale = 1.0;
+  for (double v : g.values) scale = std::max(scale, std::abs(v));
+  for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
+    const double s = 0.5 * (nodes_[i] + nodes_[i + 1]);
+    double integral = 0.0;
+    if (s > 0.0) {
+      const QuadratureRule lo = gauss_legendre(m, 0.0, s);
+      for (std::size_t k = 0; k < lo.nodes.size(); ++k) integral += lo.weights[k] * lower_(s, lo.nodes[k]) * g(lo.nodes[k]);
+    }
+    if (s < l_) {
+      const QuadratureRule up = gauss_legendre(m, s, l_);
+      for (std::size_t k = 0; k < up.nodes.size(); ++k) integral += up.weights[k] * upper_(s, up.nodes[k]) * g(up.nodes[k]);
+    }
+    worst = std::max(worst, std::abs(g(s) - integral - f(s)));
+  }
+  return std::isfinite(worst) ? worst / scale : std::numeric_limits<double>::infinity();
+}
+
 std::vector<double> FredholmOperator::resolvent_kernel() const {
   const int N = static_cast<int>(nodes_.size());
   std::vector<double> R(static_cast<std::size_t>(N) * N);

@@ -95,15 +95,26 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   const double a = plant.a, l = plant.l;
   const bool corrected = o.variant == ObserverVariant::corrected;
   const double k00 = corrected ? d.k00 : 0.0, k01 = corrected ? d.k01 : 0.0;
-  d.k10 = op->solve([&](double s) {
+  const auto f10 = [&](double s) {
     const KernelDerivatives v = k0.at(s, 0.0);
     return -a * v.kz - a * k00 * v.k;
-  });
-  d.k11 = op->solve([&](double s) {
+  };
+  const auto f11 = [&](double s) {
     const KernelDerivatives v = k1.at(s, l);
     return a * v.kz + a * k01 * v.k;
-  });
+  };
+  d.k10 = op->solve(f10);
+  d.k11 = op->solve(f11);
   d.residual = std::max(d.k10.residual, d.k11.residual);
+  d.equation_residual = std::max(op->equation_residual(d.k10, f10), op->equation_residual(d.k11, f11));
+  if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
+    d.status = DesignStatus::inaccurate;
+    d.message = "the gains solve their integral equations only to " + format_number(d.equation_residual) +
+                " (gains.tolerance = " + format_number(o.gains_tolerance) + ", gains.nodes = " +
+                std::to_string(op->nodes().size()) + "); raise gains.nodes";
+    d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return d;
+  }
   d.transform = op;
   d.status = DesignStatus::success;
   const auto t2 = std::chrono::steady_clock::now();

@@ -109,6 +109,10 @@ class FredholmOperator {
   // (I - K)^{-1} f; throws std::logic_error when !ok().
   [[nodiscard]] FredholmSolution solve(const std::function<double(double)>& f) const;
   [[nodiscard]] FredholmSolution solve_values(const std::vector<double>& f) const;
+  // The error of g as a solution of the integral equation itself (not of its discrete system):
+  // max |g(s) - int_0^l K(s,z) g(z) dz - f(s)| over the midpoints between the nodes, each integral
+  // split at z = s and taken by Gauss-Legendre on 2n + 8 points a side, relative to max(1, max|g|).
+  [[nodiscard]] double equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const;
   // (I - K) g at the nodes (the forward transform w = q - K q).
   [[nodiscard]] std::vector<double> apply(const std::vector<double>& g) const;
   // Resolvent kernel R with (I - K)^{-1} = I + R: R(s_i, z_j) at the nodes (row-major n x n),

@@ -44,6 +44,10 @@ struct ObserverDesignOptions {
   // alone checks nothing unless asked): a design on an unresolved kernel is kernel_failed.
   GoursatOptions kernel{.tolerance = 1e-3};
   FredholmOptions fredholm{};
+  // The gains must solve their integral equations to this (equation_residual); above it the design
+  // is refused as inaccurate (raise gains.nodes). 0 = no check.
+  double gains_tolerance = 1e-3;
+  static constexpr Range gains_tolerance_rule = Range::nonnegative();
 };
 
 // Status of a design (status.hpp): success (gains computed; warnings may still say the target
@@ -63,7 +67,9 @@ struct ObserverDesign {
   double k00 = 0.0, k01 = 0.0;
   FredholmSolution k10, k11;          // callable gains with their nodes and values
   double condition_number = -1.0;     // of I - K (1-norm estimate)
-  double residual = -1.0;             // max relative residual of the two gain solves
+  double residual = -1.0;             // max relative residual of the two gain solves (discrete)
+  double equation_residual = -1.0;    // max error of the two gains in the integral equations
+                                      // themselves (FredholmOperator::equation_residual)
   double predicted_decay_rate = 0.0;  // min over target modes of -Re lambda_n (<= |b|/2)
   double kernel_time_s = 0.0, gains_time_s = 0.0, wall_time_s = 0.0;
   std::shared_ptr<const FredholmOperator> transform;  // I - K, factored (inverse transform, resolvent)
