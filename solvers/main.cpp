@@ -23,6 +23,7 @@
 #include "output.hpp"
 #include "config.hpp"
 #include "limits.hpp"
+#include "registry.hpp"
 
 namespace {
 
@@ -183,28 +184,9 @@ int guarded(const std::function<int()>& f) {
   }
 }
 
-// Levenshtein distance, for "did you mean".
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = d[0];
-    d[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return d[b.size()];
-}
-
+// Suggestions for a mistyped command or option: within a third of its length (at least 2 edits).
 std::string closest(const std::string& word, const std::vector<std::string>& names) {
-  std::string best;
-  std::size_t bd = 0;
-  for (const auto& n : names)
-    if (const std::size_t dist = edit_distance(word, n); best.empty() || dist < bd) best = n, bd = dist;
-  return bd <= std::max<std::size_t>(2, word.size() / 3) ? best : "";
+  return closest_name(word, names, std::max<std::size_t>(2, word.size() / 3));
 }
 
 // An unknown command or an unknown --option of the command, with the closest known one (CLI11

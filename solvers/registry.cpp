@@ -423,17 +423,22 @@ const Key* find_key(const std::string& key) {
   return nullptr;
 }
 
-std::string closest_key(const std::string& key) {
+std::string closest_name(const std::string& word, const std::vector<std::string>& names,
+                         std::size_t max_distance) {
   std::string best;
-  std::size_t bd = 4;  // suggest only close spellings
-  for (const auto& k : registry()) {
-    const std::size_t d = edit_distance(key, k.key);
-    if (d < bd) {
+  std::size_t bd = max_distance + 1;
+  for (const auto& n : names)
+    if (const std::size_t d = edit_distance(word, n); d < bd) {
       bd = d;
-      best = k.key;
+      best = n;
     }
-  }
   return best;
+}
+
+std::string closest_key(const std::string& key) {
+  std::vector<std::string> names;
+  for (const auto& k : registry()) names.push_back(k.key);
+  return closest_name(key, names, 3);  // suggest only close spellings
 }
 
 std::string describe(const Key& k) {

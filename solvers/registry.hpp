@@ -32,7 +32,10 @@ struct Key {
 
 const std::vector<Key>& registry();
 const Key* find_key(const std::string& key);
-// The closest known key to `key` (for "did you mean"), or "".
+// The closest of `names` to `word` by edit distance, if within max_distance (for "did you mean"), or "".
+std::string closest_name(const std::string& word, const std::vector<std::string>& names,
+                         std::size_t max_distance);
+// The closest known key to `key`, or "".
 std::string closest_key(const std::string& key);
 // "wave speed squared EI/I_rho; > 0; default 1" — the line `hyperarm keys` prints.
 std::string describe(const Key& k);
