@@ -55,7 +55,7 @@ struct Scenario {
   SegmentInput input;            // the top-level segment as configured
   SegmentSpec segment;           // the top-level segment, resolved (functions built)
   std::vector<SegmentSpec> arm;  // the arm's segments in order from the base, resolved
-  SpectrumOptions spectrum_options{};
+  SpectrumOptions spectrum_options{.check = {.tolerance = 1e-3}};
   SimulationOptions simulation{};
   int segments = 1;                       // simulation.segments (identical copies) or the [[segment]] count
   std::optional<double> tip_angle = 0.2;  // reference.tip_angle (the default scenario tracks 0.2)

@@ -75,6 +75,7 @@ std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& 
     else
       w.push_back(dense_eig("spectrum.N = " + std::to_string(sc.spectrum_options.N) + " (error system)",
                             2.0 * (sc.spectrum_options.N + 1), kErrorEigSeconds));
+    w.back().seconds *= 1.125;  // and once more at N/2 for the error estimate (spectrum.hpp)
   }
   if (c.command == "simulate" || c.command == "run") {
     if (sc.simulation.scheme == TimeScheme::exact)

@@ -19,8 +19,10 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s,
   r.json["N"] = s.N;
   r.json["discretisation"] = scheme;
   r.json["status"] = to_string(s.status);
+  r.json["error_estimate"] = s.error_estimate >= 0 ? nlohmann::json(s.error_estimate) : nlohmann::json(nullptr);
   if (!s.ok()) {
     r.json["message"] = s.message;
+    r.text += "  FAILED (" + to_string(s.status) + "): " + s.message + "\n";
     r.exit_code = kExitNumericalFailure;
     return false;
   }
@@ -31,8 +33,11 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s,
   r.json["spectral_abscissa"] = s.spectral_abscissa;
   r.json["wall_time_s"] = s.wall_time_s;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", scheme.c_str(), s.N,
-                s.spectral_abscissa);
+  std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g, estimated error %.2g (against N = %d)\n",
+                scheme.c_str(), s.N, s.spectral_abscissa, s.error_estimate, s.N / 2);
+  if (s.error_estimate < 0)
+    std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g\n", scheme.c_str(), s.N,
+                  s.spectral_abscissa);
   r.text += buf;
   r.text += "      eigenvalue                        " + target_label + "\n";
   for (std::size_t k = 0; k < ev.size(); ++k) {
@@ -105,6 +110,9 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
   if (modes < 1 || modes > 10000)
     throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
   CommandResult r;
+  SpectrumOptions options = sc.spectrum_options;
+  options.check.modes = modes;
+  const SpectrumCheck check = options.check;
   if (system == "closed_loop") {
     // Plant + observer + law on the simulation grid (simulation.N, simulation.space).
     const ClosedLoop loop(sc.segment);
@@ -119,7 +127,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
       r.exit_code = kExitNumericalFailure;
       return r;
     }
-    spectrum_output(r, closed_loop_spectrum(loop), closed_loop_target(sc.segment, modes + 2), modes,
+    spectrum_output(r, closed_loop_spectrum(loop, check), closed_loop_target(sc.segment, modes + 2), modes,
                     "target (observer and controller targets)", to_string(sc.segment.space));
     return r;
   }
@@ -136,7 +144,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
     r.exit_code = kExitNumericalFailure;
     return r;
   }
-  const SpectrumResult s = error_system_spectrum(d, sc.spectrum_options);
+  const SpectrumResult s = error_system_spectrum(d, options);
   if (!spectrum_output(r, s, observer_target(d, modes), modes, "target", to_string(s.discretisation)))
     return r;
   r.json["predicted_decay_rate"] = d.predicted_decay_rate;

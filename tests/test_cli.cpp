@@ -522,9 +522,9 @@ TEST(Cli, TruthKeysSetThePlantSimulated) {
   // MATH.md section 9: the default design is unstable when a is 5 % above the model.
   EXPECT_GT(nlohmann::json::parse(r.out)["spectral_abscissa"].get<double>(), 0.05);
   // The physical form: EI 5 % up on the default model (EI = 1, I_rho = 1) is a and 1/d 5 % up.
-  CliRun p = run("spectrum --json --system closed_loop --set simulation.N=24 --set truth.EI=1.05");
+  CliRun p = run("spectrum --json --system closed_loop --set simulation.N=24 --set spectrum.tolerance=0 --set truth.EI=1.05");
   CliRun q =
-      run("spectrum --json --system closed_loop --set simulation.N=24 --set truth.a=1.05 --set truth.d=" +
+      run("spectrum --json --system closed_loop --set simulation.N=24 --set spectrum.tolerance=0 --set truth.a=1.05 --set truth.d=" +
           std::to_string(1.0 / 1.05));
   ASSERT_EQ(p.code, 0) << p.err;
   ASSERT_EQ(q.code, 0) << q.err;
@@ -558,7 +558,7 @@ TEST(Cli, RobustnessRadiusMarginsAndMap) {
   truth.precision(17);
   truth << " --set truth.a=" << w["a"].get<double>() << " --set truth.b=" << w["b"].get<double>()
         << " --set truth.c=" << w["c"].get<double>() << " --set truth.d=" << w["d"].get<double>();
-  CliRun s = run("spectrum --json --system closed_loop --set simulation.N=12" + truth.str());
+  CliRun s = run("spectrum --json --system closed_loop --set simulation.N=12 --set spectrum.tolerance=0" + truth.str());
   ASSERT_EQ(s.code, 0) << s.err;
   EXPECT_GT(nlohmann::json::parse(s.out)["spectral_abscissa"].get<double>(), 0.0);
   // The map: a header naming the two factors, 5 x 5 points; the summary on disk is the one printed.
@@ -643,10 +643,11 @@ TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
   auto sj = nlohmann::json::parse(s.out);
   EXPECT_NEAR(sj["radius"].get<double>(), 0.1417, 1e-4);
   EXPECT_NEAR(sj["nominal_abscissa"].get<double>(), -0.25, 1e-6);
-  // Every command takes it.
+  // Every command takes it (the spectrum's accuracy aside: its tip-rate loop needs N > 512 for 1e-3).
   for (const std::string cmd : {"kernel", "gains", "spectrum --system closed_loop", "kernel-system"}) {
-    EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust.toml").code, 0) << cmd;
-    EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml").code, 0) << cmd;
+    const std::string extra = cmd.rfind("spectrum", 0) == 0 ? " --set spectrum.tolerance=0.01" : "";
+    EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust.toml" + extra).code, 0) << cmd;
+    EXPECT_EQ(run(cmd + " " + std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml" + extra).code, 0) << cmd;
   }
   // The design with the tip rate: its radius as the file states it, on the spectral loop of degree 12,
   // resolved (degree 24 moves it by less than 1e-3), with the nominal decay above 0.2.
@@ -667,7 +668,8 @@ TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
         << " --set truth.c=" << w["c"].get<double>() << " --set truth.d=" << w["d"].get<double>();
   CliRun ws =
       run("spectrum --json --system closed_loop " + std::string(HYPERARM_EXAMPLES) +
-          "/robust_tip_rate.toml --set simulation.space=spectral --set simulation.N=12" + truth.str());
+          "/robust_tip_rate.toml --set simulation.space=spectral --set simulation.N=12 --set spectrum.tolerance=0" +
+          truth.str());  // the robustness analysis's own grid, whatever its accuracy
   ASSERT_EQ(ws.code, 0) << ws.err;
   EXPECT_GT(nlohmann::json::parse(ws.out)["spectral_abscissa"].get<double>(), 0.0);
   std::filesystem::remove_all(dir);
@@ -697,6 +699,8 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"kernel --set plant.l=100", 3, "above kernel.tolerance"},
            {"gains --set plant.a=1e-320", 2, "plant.a = 1e-320 is too small"},
            {"gains --set gains.rule=naive --set gains.nodes=16", 3, "raise gains.nodes"},
+           {"spectrum --set spectrum.N=8", 3, "exceeds spectrum.tolerance = 0.001: raise spectrum.N"},
+           {"spectrum --system closed_loop --set simulation.N=16", 3, "raise simulation.N"},
            {"kernel /dev/zero", 2, "is not a regular file"},
            {"kernel /nonexistent.toml", 2, "does not exist"},
            {"simulat --out x", 2, "unknown command 'simulat'; did you mean 'simulate'?"},

@@ -313,3 +313,21 @@ TEST(ExactScheme, CrankNicolsonConvergesToItAtOrderTwo) {
   EXPECT_FALSE(refused.ok());
   EXPECT_NE(refused.message.find("needs a linear loop"), std::string::npos) << refused.message;
 }
+
+TEST(ClosedLoop, SpectrumErrorEstimateAndStatus) {
+  SegmentSpec sp;
+  const auto target = closed_loop_target(sp, 40);
+  for (int N : {32, 64, 128}) {
+    sp.N = N;
+    const auto s = closed_loop_spectrum(ClosedLoop(sp), {.modes = 10});
+    ASSERT_TRUE(s.ok()) << s.message;
+    const double truth = spectrum_difference(s.eigenvalues, target, 10);
+    EXPECT_GT(s.error_estimate, 0.7 * truth) << "N = " << N;
+    EXPECT_LT(s.error_estimate, 1.5 * truth) << "N = " << N;
+  }
+  sp.N = 16;
+  const auto coarse = closed_loop_spectrum(ClosedLoop(sp), {.modes = 10, .tolerance = 1e-3});
+  EXPECT_EQ(coarse.status, Status::inaccurate);
+  EXPECT_NE(coarse.message.find("raise simulation.N"), std::string::npos) << coarse.message;
+}
+

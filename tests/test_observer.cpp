@@ -104,6 +104,50 @@ TEST(Observer, SpectrumEqualsTargetFiniteDifferences) {
   }
 }
 
+// The relative error of the m slowest eigenvalues against the exact target, measured as
+// SpectrumCheck estimates it (nearest target value, relative to max(1, |lambda|)).
+double measured_spectrum_error(const SpectrumResult& s, const std::vector<std::complex<double>>& target, int m) {
+  return spectrum_difference(s.eigenvalues, target, m);
+}
+
+TEST(Observer, SpectrumErrorEstimateTracksTheTrueError) {
+  for (const auto& [plant, t] : cases()) {
+    const auto d = design_observer(plant, t);
+    ASSERT_TRUE(d.ok());
+    const auto target = observer_target(d, 40);
+    for (int N : {50, 100, 200, 400}) {
+      const auto s = error_system_spectrum(
+          d, {.discretisation = Discretisation::finite_difference, .N = N, .check = {.modes = 10}});
+      ASSERT_TRUE(s.ok()) << s.message;
+      const double truth = measured_spectrum_error(s, target, 10);
+      EXPECT_GT(s.error_estimate, 0.7 * truth) << "N = " << N;
+      EXPECT_LT(s.error_estimate, 1.5 * truth) << "N = " << N;
+    }
+    // Collocation: the estimate is the coarser spectrum's error, an upper bound.
+    for (int N : {8, 12, 16}) {
+      const auto s = error_system_spectrum(
+          d, {.discretisation = Discretisation::collocation, .N = N, .check = {.modes = 6}});
+      ASSERT_TRUE(s.ok()) << s.message;
+      EXPECT_GE(s.error_estimate, measured_spectrum_error(s, target, 6)) << "N = " << N;
+    }
+  }
+}
+
+TEST(Observer, SpectrumAccuracyIsAStatus) {
+  const auto d = design_observer(PlantCoefficients{}, ObserverTarget{});
+  ASSERT_TRUE(d.ok());
+  const auto s = error_system_spectrum(
+      d, {.discretisation = Discretisation::finite_difference, .N = 16, .check = {.modes = 10, .tolerance = 1e-3}});
+  EXPECT_EQ(s.status, Status::inaccurate);
+  EXPECT_GT(s.error_estimate, 1e-3);
+  EXPECT_NE(s.message.find("raise spectrum.N"), std::string::npos) << s.message;
+  const auto fine = error_system_spectrum(
+      d, {.discretisation = Discretisation::finite_difference, .N = 400, .check = {.modes = 10, .tolerance = 1e-3}});
+  EXPECT_TRUE(fine.ok()) << fine.message;
+  // Without modes there is no estimate.
+  EXPECT_LT(error_system_spectrum(d, {.N = 100}).error_estimate, 0.0);
+}
+
 TEST(Observer, SpectrumEqualsTargetCollocation) {
   for (const auto& [plant, t] : cases()) {
     auto d = design_observer(plant, t);

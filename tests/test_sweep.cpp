@@ -61,7 +61,7 @@ TEST(Sweep, PointsAreTheSingleRunsAtThosePoints) {
     const auto f = fields(rows[i]);
     EXPECT_EQ(f[0], std::to_string(i - 1));
     EXPECT_EQ(f[2], "success");
-    CliRun s = run("spectrum --json --system closed_loop --set simulation.N=16 --set truth.a=" + f[1]);
+    CliRun s = run("spectrum --json --system closed_loop --set simulation.N=16 --set spectrum.tolerance=0 --set truth.a=" + f[1]);
     ASSERT_EQ(s.code, 0) << s.err;
     EXPECT_NEAR(std::stod(f[3]), nlohmann::json::parse(s.out)["spectral_abscissa"].get<double>(), 1e-10);
   }

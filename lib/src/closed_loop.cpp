@@ -203,8 +203,8 @@ Eigen::VectorXd ClosedLoop::initial_state() const {
 
 double ClosedLoop::norm(const Eigen::Ref<const Eigen::VectorXd>& v) const { return grid_.norm(v); }
 
-SpectrumResult closed_loop_spectrum(const ClosedLoop& loop) {
-  if (!loop.ok()) throw std::invalid_argument("closed_loop_spectrum: " + loop.message());
+namespace {
+SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
   const auto t0 = std::chrono::steady_clock::now();
   SpectrumResult r;
   r.discretisation = Discretisation::finite_difference;
@@ -221,6 +221,23 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop) {
   r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
   r.status = Status::success;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+}  // namespace
+
+SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck& check) {
+  if (!loop.ok()) throw std::invalid_argument("closed_loop_spectrum: " + loop.message());
+  SpectrumCheck::modes_rule.check("spectrum check modes", check.modes);
+  SpectrumCheck::tolerance_rule.check("spectrum.tolerance", check.tolerance);
+  SpectrumResult r = closed_loop_spectrum_at(loop);
+  if (!r.ok() || check.modes == 0 || loop.spec().N / 2 < SegmentSpec::N_rule.lo) return r;
+  SegmentSpec coarse = loop.spec();
+  coarse.N = loop.spec().N / 2;
+  const ClosedLoop cl(coarse);
+  if (!cl.ok()) return r;
+  const SpectrumResult c = closed_loop_spectrum_at(cl);
+  apply_spectrum_check(r, c, check, loop.spec().space == SpaceScheme::finite_difference, "simulation.N");
+  r.wall_time_s += c.wall_time_s;
   return r;
 }
 

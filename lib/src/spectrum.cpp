@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "hyperarm/grid.hpp"
@@ -100,7 +102,8 @@ Eigen::MatrixXd collocation_operator(const ObserverDesign& d, int N) {
 
 }  // namespace
 
-SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
+namespace {
+SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumOptions& o) {
   if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
   SpectrumOptions::N_rule.check("spectrum.N", o.N);
   if (d.target.damping > 0.0 && o.discretisation != Discretisation::finite_difference)
@@ -163,6 +166,57 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
   r.status = Status::success;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+}  // namespace
+
+SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
+  SpectrumCheck::modes_rule.check("spectrum check modes", o.check.modes);
+  SpectrumCheck::tolerance_rule.check("spectrum.tolerance", o.check.tolerance);
+  SpectrumResult r = error_system_spectrum_at(d, o);
+  if (!r.ok() || o.check.modes == 0 || o.N / 2 < SpectrumOptions::N_rule.lo) return r;
+  SpectrumOptions coarse = o;
+  coarse.N = o.N / 2;
+  const SpectrumResult c = error_system_spectrum_at(d, coarse);
+  apply_spectrum_check(r, c, o.check, o.discretisation == Discretisation::finite_difference, "spectrum.N");
+  r.wall_time_s += c.wall_time_s;
+  return r;
+}
+
+double spectrum_difference(const std::vector<std::complex<double>>& fine,
+                           const std::vector<std::complex<double>>& coarse, int m) {
+  if (coarse.empty()) return 0.0;
+  std::vector<std::complex<double>> low = fine;
+  const auto by_modulus = [](const auto& x, const auto& y) { return std::abs(x) < std::abs(y); };
+  const std::size_t k = std::min<std::size_t>(std::max(m, 0), low.size());
+  std::partial_sort(low.begin(), low.begin() + k, low.end(), by_modulus);
+  low.resize(k);
+  double worst = 0.0;
+  for (const auto& z : low) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& w : coarse) nearest = std::min(nearest, std::abs(z - w));
+    worst = std::max(worst, nearest / std::max(1.0, std::abs(z)));
+  }
+  return worst;
+}
+
+void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, const SpectrumCheck& check,
+                          bool second_order, const std::string& raise) {
+  if (check.modes == 0 || !fine.ok() || !coarse.ok()) return;
+  const double d = spectrum_difference(fine.eigenvalues, coarse.eigenvalues, check.modes);
+  fine.error_estimate = second_order ? d / 3.0 : d;
+  if (!std::isfinite(fine.error_estimate)) {
+    fine.status = Status::not_finite;
+    fine.message = "the spectrum's error estimate is not finite";
+  } else if (check.tolerance > 0.0 && fine.error_estimate > check.tolerance) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "the %d eigenvalues of smallest modulus: estimated relative error %.3g (against N = %d) exceeds "
+                  "spectrum.tolerance = %.3g: raise %s",
+                  check.modes, fine.error_estimate, coarse.N, check.tolerance, raise.c_str());
+    fine.status = Status::inaccurate;
+    fine.message = buf;
+  }
 }
 
 }  // namespace hyperarm

@@ -146,8 +146,9 @@ class ClosedLoop {
   double tau_r_ = 0.0, projection_error_ = 0.0;
 };
 
-// Eigenvalues of the linear closed loop M (dense, Eigen), slowest first.
-SpectrumResult closed_loop_spectrum(const ClosedLoop& loop);
+// Eigenvalues of the linear closed loop M (dense, Eigen), slowest first. With check.modes > 0 the
+// same loop at N/2 gives the error estimate (spectrum.hpp; "raise simulation.N").
+SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck& check = {});
 // Target of the closed loop: observer target (b, observer.cbar) united with the controller target
 // (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);

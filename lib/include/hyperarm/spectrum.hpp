@@ -41,10 +41,23 @@ inline Discretisation parse_discretisation(const std::string& s) {
   return parse_enum<Discretisation>(s, "discretisation");
 }
 
+// A spectrum's own error estimate: the `modes` eigenvalues of smallest modulus (the resolved end of
+// the spectrum; a discretisation's far modes, such as the real ones a boundary damping puts at
+// -O(N), are excluded even when they are printed first) against the nearest ones of the
+// same system at N/2, relative to max(1, |lambda|); for second-order finite differences divided by
+// 2^2 - 1 (Richardson), for collocation taken as it is (it bounds the coarser spectrum's error, so
+// it overestimates the finer one's). Needs N/2 >= 4.
+struct SpectrumCheck {
+  int modes = 0;           // how many slowest eigenvalues are checked; 0: no estimate
+  double tolerance = 0.0;  // > 0: an estimate above it makes the result inaccurate
+  static constexpr Range modes_rule = Range::count(0, 10000), tolerance_rule = Range::nonnegative();
+};
+
 struct SpectrumOptions {
   Discretisation discretisation = Discretisation::finite_difference;
   int N = 400;  // intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
   static constexpr Range N_rule = Range::count(4, 4000);
+  SpectrumCheck check{};
 };
 
 struct SpectrumResult {
@@ -56,6 +69,7 @@ struct SpectrumResult {
   std::vector<std::complex<double>> spatial;      // eigenvalues mu of A, largest real part first
   std::vector<std::complex<double>> eigenvalues;  // lambda pairs, slowest first (see slowest_modes)
   double spectral_abscissa = 0.0;                 // max Re lambda
+  double error_estimate = -1.0;                   // SpectrumCheck's estimate; < 0: not estimated
   double wall_time_s = 0.0;
 };
 
@@ -67,6 +81,17 @@ double spectral_abscissa(const std::vector<std::complex<double>>& values);
 
 // The m slowest of `values`: ordered by |Im| ascending, then Re descending (the CLI's order).
 std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>> values, int m);
+
+// The relative distance of each of the m `fine` values of smallest modulus to the nearest `coarse` value,
+// maximised: max_k min_j |fine_k - coarse_j| / max(1, |fine_k|) (0 when either is empty).
+double spectrum_difference(const std::vector<std::complex<double>>& fine,
+                           const std::vector<std::complex<double>>& coarse, int m);
+
+// Applies `check` to `fine`, given the spectrum of the same system at N/2 (`coarse`) and whether
+// the discretisation is second order: sets error_estimate, and status inaccurate with a message
+// naming `raise` when the estimate exceeds the tolerance. A failed `coarse` leaves fine unchanged.
+void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, const SpectrumCheck& check,
+                          bool second_order, const std::string& raise);
 
 // max_k |lambda_k - target_k| / |target_k| over the m slowest of each (the spectral proof's measure).
 double max_mode_error(const std::vector<std::complex<double>>& eigenvalues,
