@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <signal.h>
 #include <sys/wait.h>
@@ -19,8 +20,15 @@ namespace {
 // The temporary file being written, for the signal handler (fixed storage: async-signal-safe).
 char g_temp_path[4096];
 volatile std::sig_atomic_t g_writing = 0;
+// While gnuplot draws, a signal only raises the flag: the drawing loop stops gnuplot, removes its
+// private directory and throws Interrupted.
+volatile std::sig_atomic_t g_drawing = 0, g_interrupted = 0;
 
 extern "C" void remove_temp_and_exit(int) {
+  if (g_drawing) {
+    g_interrupted = 1;
+    return;
+  }
   if (g_writing) ::unlink(g_temp_path);
   static const char msg[] = "hyperarm: interrupted (no partial file left)\n";
   [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
@@ -187,9 +195,38 @@ std::string run_gnuplot(const std::filesystem::path& dir, const std::string& scr
     if (e.is_regular_file() && (ext == ".dat" || ext == ".csv" || ext == ".gp" || ext == ".json"))
       fs::create_hard_link(e.path(), work / e.path().filename(), ec);
   }
-  const std::string cmd = "cd '" + work.string() + "' && gnuplot " + script + " > gnuplot.log 2>&1";
-  const int status = std::system(cmd.c_str());
-  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) > 128)) {  // ^C reached gnuplot
+  // gnuplot as a child of ours (not through std::system, which ignores SIGINT in the caller), so
+  // that SIGINT or SIGTERM to this process alone stops the drawing too.
+  g_interrupted = 0;
+  g_drawing = 1;
+  struct Drawing {
+    ~Drawing() { g_drawing = 0; }
+  } drawing;
+  const std::string log = (work / "gnuplot.log").string(), wd = work.string();
+  const pid_t child = ::fork();
+  if (child < 0) throw ConfigError("cannot start gnuplot: " + std::string(std::strerror(errno)));
+  if (child == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || ::chdir(wd.c_str()) != 0) ::_exit(127);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  for (;;) {
+    const pid_t w = ::waitpid(child, &status, WNOHANG);
+    if (w == child) break;
+    if (w < 0 && errno != EINTR) throw ConfigError("waiting for gnuplot: " + std::string(std::strerror(errno)));
+    if (g_interrupted) {
+      ::kill(child, SIGTERM);
+      ::waitpid(child, &status, 0);
+      break;
+    }
+    ::usleep(2000);
+  }
+  g_drawing = 0;  // from here a signal exits at once: each figure is renamed whole or not at all
+  if (g_interrupted || WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) > 128)) {
     fs::remove_all(work, ec);
     throw Interrupted("interrupted while drawing the figures; no figure was kept");
   }

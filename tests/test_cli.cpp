@@ -3,6 +3,10 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <thread>
+#include <vector>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -738,5 +742,100 @@ TEST(Cli, NoSuccessThatIsNotOne) {
   CliRun tip = run("simulate --json" + S + " --set reference.tip_angle=0.3");
   ASSERT_EQ(tip.code, 0) << tip.err;
   EXPECT_EQ(nlohmann::json::parse(tip.out)["overshoot"].get<double>(), 0.0);
+  fs::remove_all(out);
+}
+
+namespace {
+namespace fs = std::filesystem;
+
+// Starts the command line in the background (stdout and stderr discarded) and returns its pid.
+pid_t start(const std::string& args) {
+  const std::string cmd = std::string("exec \"") + HYPERARM_CLI + "\" " + args + " >/dev/null 2>&1";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int exit_code(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Names in `dir` that an interrupted writer must not leave: temporaries and gnuplot's private directory.
+std::vector<std::string> leftovers(const fs::path& dir) {
+  std::vector<std::string> v;
+  if (!fs::exists(dir)) return v;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.find(".tmp") != std::string::npos) v.push_back(n);
+  }
+  return v;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+}  // namespace
+
+// SIGINT at any moment of `simulate --out`: exit 130 (or 0 when it had finished), no temporary
+// left, and a summary.json only beside the complete files of its own run.
+TEST(Cli, SimulateInterruptedAtAnyMoment) {
+  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_sigint_simulate");
+  const std::string args = "simulate --set simulation.N=64 --set simulation.t_end=40 --set simulation.dt=0.002 "
+                           "--set simulation.output_interval=0.002 --out " + out.string();
+  fs::remove_all(out);
+  ASSERT_EQ(run(args).code, 0);  // an earlier run's set is in the directory
+  const std::string complete = slurp((out / "timeseries.csv").string());
+  int interrupted = 0;
+  for (int ms : {30, 150, 400, 700, 900, 1000, 1100, 1200, 1400}) {
+    const pid_t pid = start(args);
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    ::kill(pid, SIGINT);
+    const int code = exit_code(pid);
+    EXPECT_TRUE(code == 130 || code == 0) << ms << " ms: exit " << code;
+    interrupted += code == 130;
+    EXPECT_TRUE(leftovers(out).empty()) << ms << " ms: " << leftovers(out).front();
+    if (fs::exists(out / "summary.json")) {
+      const auto j = nlohmann::json::parse(slurp((out / "summary.json").string()));
+      for (const auto& f : j["files"]) EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << ms << " ms";
+      EXPECT_EQ(slurp((out / "timeseries.csv").string()), complete) << ms << " ms";
+    }
+  }
+  EXPECT_GE(interrupted, 3);
+  fs::remove_all(out);
+}
+
+// SIGINT while `run` draws its figures: exit 130, gnuplot's private directory gone, and no figure
+// under its final name that is not whole (PNG ends with its IEND chunk, SVG with </svg>, GIF with
+// its trailer byte).
+TEST(Cli, RunInterruptedDuringTheFigures) {
+  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_sigint_run");
+  fs::remove_all(out);
+  const pid_t pid = start("run --out " + out.string());
+  bool drawing = false;
+  for (int k = 0; k < 30000 && !drawing; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (fs::exists(out))
+      for (const auto& e : fs::directory_iterator(out))
+        drawing |= e.path().filename().string().rfind(".gnuplot.tmp", 0) == 0;
+  }
+  ASSERT_TRUE(drawing) << "the figures never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(exit_code(pid), 130);
+  EXPECT_TRUE(leftovers(out).empty()) << leftovers(out).front();
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string(), body = slurp(e.path().string());
+    if (ends_with(name, ".png")) {
+      ASSERT_GE(body.size(), 8u) << name;
+      EXPECT_EQ(body.substr(body.size() - 8, 4), "IEND") << name;
+    }
+    if (ends_with(name, ".svg")) EXPECT_NE(body.rfind("</svg>"), std::string::npos) << name;
+    if (ends_with(name, ".gif")) EXPECT_EQ(body.back(), '\x3b') << name;
+  }
   fs::remove_all(out);
 }
