@@ -762,7 +762,8 @@ pid_t start(const std::string& args) {
 int exit_code(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  // Killed by the signal (it came before the handlers were installed): 128 + signal, as a shell says.
+  return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
 }
 
 // Names in `dir` that an interrupted writer must not leave: temporaries and gnuplot's private directory.
