@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -248,4 +249,125 @@ TEST(Goursat, NonFiniteDataIsAStatusNotACrash) {
     EXPECT_FALSE(s.summary().message.empty());
     EXPECT_THROW((void)s(0.1, 0.0), std::logic_error);
   }
+}
+
+// ---- coefficients of one variable and sampled data ----
+
+namespace {
+// lambda of one variable with forcing and nonzero edge data, as a one-variable field and as the
+// general function of (x, y) it equals.
+GoursatProblem one_variable_problem(EdgeCondition edge, bool of_y, bool general) {
+  GoursatProblem p;
+  p.L = 1.3;
+  p.edge = edge;
+  const auto lam = [](double t) { return 1.0 + 3.0 * std::cos(2.0 * t); };
+  if (general)
+    p.lambda = of_y ? Field2::function([lam](double, double y) { return lam(y); })
+                    : Field2::function([lam](double x, double) { return lam(x); });
+  else
+    p.lambda = of_y ? Field2::of_y(lam) : Field2::of_x(lam);
+  p.f = Field2::function([](double x, double y) { return std::sin(x + 2.0 * y); });
+  p.h = Field1::function([](double x) { return 0.5 + x * x; });
+  p.g = edge == EdgeCondition::neumann ? Field1::affine(0.0, 0.2) : Field1::affine(0.5, -0.3);
+  return p;
+}
+}  // namespace
+
+TEST(Goursat, OneVariableFieldsEqualTheGeneralFunction) {
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet})
+    for (bool of_y : {false, true})
+      for (auto method : {GoursatMethod::marching, GoursatMethod::sparse, GoursatMethod::high_order}) {
+        const GoursatOptions o{.method = method, .grid = 64, .degree = 14};
+        const auto a = solve_goursat(one_variable_problem(edge, of_y, true), o);
+        const auto b = solve_goursat(one_variable_problem(edge, of_y, false), o);
+        ASSERT_TRUE(a.ok() && b.ok()) << to_string(method);
+        const auto ga = a.grid(), gb = b.grid();
+        ASSERT_EQ(ga.size(), gb.size());
+        double scale = 1.0, diff = 0.0;
+        for (std::size_t i = 0; i < ga.size(); ++i) {
+          scale = std::max(scale, std::abs(ga[i].K));
+          diff = std::max(diff, std::abs(ga[i].K - gb[i].K));
+        }
+        EXPECT_LE(diff, 1e-14 * scale) << to_string(method) << (of_y ? " of_y " : " of_x ") << to_string(edge);
+        EXPECT_NEAR(a.summary().error_estimate, b.summary().error_estimate, 1e-14);
+        // And the field itself reads its variable.
+        const auto p = one_variable_problem(edge, of_y, false);
+        EXPECT_EQ(p.lambda(0.3, 0.7), 1.0 + 3.0 * std::cos(2.0 * (of_y ? 0.7 : 0.3)));
+      }
+}
+
+TEST(Goursat, OneVariableMarchingIsSecondOrder) {
+  // The one-variable path is a different loop: its own convergence against a fine high-order
+  // solution of the same problem.
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet})
+    for (bool of_y : {false, true}) {
+      const auto p = one_variable_problem(edge, of_y, false);
+      const auto ref = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 24});
+      ASSERT_TRUE(ref.ok());
+      ConvergenceStudy st;
+      for (int M : {32, 64, 128, 256}) {
+        const auto s = solve_goursat(p, {.method = GoursatMethod::marching, .grid = M});
+        ASSERT_TRUE(s.ok());
+        st.add(1.0 / M, M, max_error(s, [&](double x, double y) { return ref.evaluate(x, y); }, p.L, 40));
+      }
+      // Pre-asymptotic on the coarsest levels (1.77, 1.87, 1.94, 1.97 for of_x, Neumann).
+      const auto orders = st.observed_orders();
+      EXPECT_GE(orders[orders.size() - 2], 1.85) << st.table();
+      EXPECT_NEAR(orders.back(), 2.0, 0.05) << st.table();
+    }
+}
+
+TEST(Goursat, UniformSamplesInterpolateToFourthOrder) {
+  // Exact for cubics, at the samples, between them and at the ends.
+  const auto cubic = [](double t) { return 1.0 - 2.0 * t + 0.5 * t * t + 3.0 * t * t * t; };
+  std::vector<double> v;
+  for (int i = 0; i <= 10; ++i) v.push_back(cubic(-1.0 + 0.3 * i));
+  const UniformSamples s(v, -1.0, 2.0);
+  for (double t : {-1.0, -0.95, 0.0, 0.4142, 1.7, 1.99, 2.0}) EXPECT_NEAR(s(t), cubic(t), 1e-13) << t;
+  // Fourth order on a smooth function.
+  ConvergenceStudy st;
+  for (int n : {10, 20, 40, 80}) {
+    std::vector<double> w;
+    for (int i = 0; i <= n; ++i) w.push_back(std::sin(3.0 * i / n));
+    const UniformSamples u(w, 0.0, 1.0);
+    double e = 0;
+    for (int k = 0; k <= 997; ++k) e = std::max(e, std::abs(u(k / 997.0) - std::sin(3.0 * k / 997.0)));
+    st.add(1.0 / n, n, e);
+  }
+  for (double o : st.observed_orders()) EXPECT_NEAR(o, 4.0, 0.25) << st.table();
+  // Bad samples and evaluation outside the interval are refused, naming the rule.
+  EXPECT_THROW(UniformSamples({1, 2, 3}, 0, 1), std::invalid_argument);
+  EXPECT_THROW(UniformSamples({1, 2, 3, NAN}, 0, 1), std::invalid_argument);
+  EXPECT_THROW(UniformSamples({1, 2, 3, 4}, 1, 1), std::invalid_argument);
+  try {
+    (void)s(2.5);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("outside [-1, 2]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Goursat, SampledCoefficientConvergesAtTheSamplesOrder) {
+  // PDEControlGym's reaction-diffusion kernel: K_xx - K_yy = beta(y) K, K(x, 0) = 0,
+  // K(x, x) = -1/2 int_0^x beta, beta(y) = 50 T_8(y). From samples of beta on a uniform grid (the
+  // way a gym hands it over) the marching kernel converges to the kernel of beta itself.
+  const auto T = [](int n, double y) { return std::cos(n * std::acos(std::clamp(y, -1.0, 1.0))); };
+  GoursatProblem p;
+  p.edge = EdgeCondition::dirichlet;
+  p.lambda = Field2::of_y([&](double y) { return 50.0 * T(8, y); });
+  p.h = Field1::function([&](double x) { return -25.0 * (T(9, x) / 9.0 - T(7, x) / 7.0); });
+  const auto ref = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 32});
+  ASSERT_TRUE(ref.ok());
+  EXPECT_LE(ref.summary().error_estimate, 1e-8);
+  ConvergenceStudy st;
+  for (int M : {50, 100, 200}) {
+    std::vector<double> beta;
+    for (int i = 0; i <= M; ++i) beta.push_back(50.0 * T(8, double(i) / M));
+    GoursatProblem q = p;
+    q.lambda = Field2::of_y(UniformSamples(beta, 0.0, 1.0));
+    const auto s = solve_goursat(q, {.method = GoursatMethod::marching, .grid = M});
+    ASSERT_TRUE(s.ok());
+    st.add(1.0 / M, M, max_error(s, [&](double x, double y) { return ref.evaluate(x, y); }, 1.0, 40));
+  }
+  for (double o : st.observed_orders()) EXPECT_NEAR(o, 2.0, 0.15) << st.table();
 }

@@ -18,8 +18,53 @@ Field2 Field2::constant(double v) {
 Field2 Field2::function(Fn fn) {
   if (!fn) throw std::invalid_argument("Field2::function: the function must not be empty");
   Field2 f;
+  f.kind_ = Kind::function;
   f.fn_ = std::move(fn);
   return f;
+}
+Field2 Field2::of_x(Fn1 fn) {
+  if (!fn) throw std::invalid_argument("Field2::of_x: the function must not be empty");
+  Field2 f;
+  f.kind_ = Kind::of_x;
+  f.fn1_ = std::move(fn);
+  return f;
+}
+Field2 Field2::of_y(Fn1 fn) {
+  if (!fn) throw std::invalid_argument("Field2::of_y: the function must not be empty");
+  Field2 f;
+  f.kind_ = Kind::of_y;
+  f.fn1_ = std::move(fn);
+  return f;
+}
+
+UniformSamples::UniformSamples(std::vector<double> values, double lo, double hi)
+    : v_(std::move(values)), lo_(lo), hi_(hi) {
+  if (v_.size() < 4)
+    throw std::invalid_argument("samples: at least 4 values are needed, got " + std::to_string(v_.size()));
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi))
+    throw std::invalid_argument("samples: the interval must be finite with lo < hi");
+  for (std::size_t i = 0; i < v_.size(); ++i)
+    if (!std::isfinite(v_[i]))
+      throw std::invalid_argument("samples: value " + std::to_string(i) + " is not finite");
+  step_ = (hi - lo) / static_cast<double>(v_.size() - 1);
+}
+
+double UniformSamples::operator()(double t) const {
+  const double slack = 1e-12 * (hi_ - lo_);
+  if (!(t >= lo_ - slack && t <= hi_ + slack)) {
+    std::ostringstream m;
+    m.precision(17);
+    m << "samples: t = " << t << " is outside [" << lo_ << ", " << hi_ << "]";
+    throw std::invalid_argument(m.str());
+  }
+  const int n = static_cast<int>(v_.size());
+  const double u = (std::clamp(t, lo_, hi_) - lo_) / step_;
+  // The four samples j0 .. j0 + 3 around u (shifted inwards at the ends).
+  const int j0 = std::clamp(static_cast<int>(std::floor(u)) - 1, 0, n - 4);
+  const double r = u - j0;  // in [0, 3]
+  const double w0 = -(r - 1) * (r - 2) * (r - 3) / 6.0, w1 = r * (r - 2) * (r - 3) / 2.0,
+               w2 = -r * (r - 1) * (r - 3) / 2.0, w3 = r * (r - 1) * (r - 2) / 6.0;
+  return w0 * v_[j0] + w1 * v_[j0 + 1] + w2 * v_[j0 + 2] + w3 * v_[j0 + 3];
 }
 Field1 Field1::affine(double alpha, double beta) {
   Field1 f;

@@ -86,27 +86,68 @@ KernelValue LatticeRepresentation::evaluate(double x, double y) const {
 
 namespace {
 
-// Node values of lambda and f (empty when constant / zero).
+// Values of lambda and f on the lattice: lambda constant, per node, or (of_x / of_y) on the 2M + 1
+// lattice lines, x = (p + q) H / 2 or y = (p - q) H / 2 (index m = p + q or p - q); f per node or zero.
 struct NodeData {
-  bool lam_const = true, f_zero = true;
+  enum class Lam { constant, node, line_x, line_y } lam_kind = Lam::constant;
+  bool f_zero = true;
   double lam_c = 0.0;
-  std::vector<double> lam, f;
+  std::vector<double> lam, f;  // lam: per node or per line
+  [[nodiscard]] double lam_at(long long k, int p, int q) const {
+    switch (lam_kind) {
+      case Lam::constant: return lam_c;
+      case Lam::node: return lam[k];
+      case Lam::line_x: return lam[p + q];
+      case Lam::line_y: return lam[p - q];
+    }
+    return lam_c;
+  }
 };
 
+// Every value is computed once: per node, or per line for a one-variable lambda.
 NodeData sample(const GoursatProblem& p, const Lattice& lat) {
   NodeData d;
-  d.lam_const = p.lambda.is_constant();
   d.lam_c = p.lambda.constant_value();
   d.f_zero = p.f.is_zero();
-  if (!d.lam_const) d.lam.resize(lat.size());
+  switch (p.lambda.kind()) {
+    case Field2::Kind::constant: d.lam_kind = NodeData::Lam::constant; break;
+    case Field2::Kind::function: d.lam_kind = NodeData::Lam::node; break;
+    case Field2::Kind::of_x: d.lam_kind = NodeData::Lam::line_x; break;
+    case Field2::Kind::of_y: d.lam_kind = NodeData::Lam::line_y; break;
+  }
+  if (d.lam_kind == NodeData::Lam::line_x || d.lam_kind == NodeData::Lam::line_y) {
+    d.lam.resize(2 * lat.M + 1);
+    for (int m = 0; m <= 2 * lat.M; ++m) d.lam[m] = p.lambda.one_variable()(0.5 * m * lat.H);
+  }
+  const bool per_node = d.lam_kind == NodeData::Lam::node;
+  if (per_node) d.lam.resize(lat.size());
   if (!d.f_zero) d.f.resize(lat.size());
-  if (d.lam_const && d.f_zero) return d;
+  if (!per_node && d.f_zero) return d;
   for (int q = 0; q <= lat.M; ++q)
     for (int pp = q; pp <= 2 * lat.M - q; ++pp) {
       const long long k = lat.index(pp, q);
       const double x = lat.x(pp, q), y = lat.y(pp, q);
-      if (!d.lam_const) d.lam[k] = p.lambda(x, y);
+      if (per_node) d.lam[k] = p.lambda(x, y);
       if (!d.f_zero) d.f[k] = p.f(x, y);
+    }
+  return d;
+}
+
+// The data of the half lattice (every other line of `fine`): no new evaluation.
+NodeData subsample(const NodeData& fine, const Lattice& fl, const Lattice& half) {
+  NodeData d = fine;
+  if (fine.lam_kind == NodeData::Lam::line_x || fine.lam_kind == NodeData::Lam::line_y) {
+    d.lam.resize(2 * half.M + 1);
+    for (int m = 0; m <= 2 * half.M; ++m) d.lam[m] = fine.lam[2 * m];
+  }
+  const bool per_node = fine.lam_kind == NodeData::Lam::node;
+  if (per_node) d.lam.assign(half.size(), 0.0);
+  if (!fine.f_zero) d.f.assign(half.size(), 0.0);
+  for (int q = 0; q <= half.M && (per_node || !fine.f_zero); ++q)
+    for (int p = q; p <= 2 * half.M - q; ++p) {
+      const long long k = half.index(p, q), kf = fl.index(2 * p, 2 * q);
+      if (per_node) d.lam[k] = fine.lam[kf];
+      if (!fine.f_zero) d.f[k] = fine.f[kf];
     }
   return d;
 }
@@ -117,11 +158,65 @@ bool all_finite(const std::vector<double>& v) {
 
 }  // namespace
 
-bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& G, GoursatSummary& s) {
+namespace {
+
+// One row q of cells, p = q + 1 .. 2M - q, with lambda read through `lam(k, p, q)`.
+template <class LamAt>
+bool march_row(const NodeData& nd, const Lattice& lat, int q, std::vector<double>& G, GoursatSummary& s,
+               LamAt lam) {
+  const double c = lat.H * lat.H / 16.0, tiny = 1e-10;
+  const long long row = lat.offset(q), below = lat.offset(q - 1);
+  const int pend = 2 * lat.M - q;
+  for (int p = q + 1; p <= pend; ++p) {
+    const long long k = row + (p - q), ka = k - 1, kb = below + (p - q + 1), kd = below + (p - q);
+    const double la = lam(ka, p - 1, q), lb = lam(kb, p, q - 1), ld = lam(kd, p - 1, q - 1), lk = lam(k, p, q);
+    const double fs = nd.f_zero ? 0.0 : nd.f[k] + nd.f[ka] + nd.f[kb] + nd.f[kd];
+    const double den = 1.0 - c * lk;
+    if (std::abs(den) < tiny) {
+      s.status = GoursatStatus::singular;
+      s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
+      return false;
+    }
+    // Times the inverse (computed off the recurrence's critical path), as the one-variable paths do.
+    const double inv = 1.0 / den;
+    G[k] = ((1.0 + c * la) * G[ka] + (1.0 + c * lb) * G[kb] - (1.0 - c * ld) * G[kd] + c * fs) * inv;
+  }
+  return true;
+}
+
+// A one-variable lambda: the cell step's coefficients 1 + c lambda, 1 - c lambda and the inverse of
+// the latter once per line, so that the recurrence along a row has no division in it.
+struct LineCoefficients {
+  std::vector<double> P, Q, inv;
+  LineCoefficients(const NodeData& nd, double c) {
+    const std::size_t n = nd.lam.size();
+    P.resize(n), Q.resize(n), inv.resize(n);
+    for (std::size_t m = 0; m < n; ++m) {
+      P[m] = 1.0 + c * nd.lam[m];
+      Q[m] = 1.0 - c * nd.lam[m];
+      inv[m] = 1.0 / Q[m];
+    }
+  }
+  // Lines m in [lo, hi] are the ones a cell's new node lies on.
+  [[nodiscard]] bool singular(int lo, int hi) const {
+    for (int m = lo; m <= hi; ++m)
+      if (std::abs(Q[m]) < 1e-10) return true;
+    return false;
+  }
+};
+
+bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& nd, std::vector<double>& G,
+                GoursatSummary& s) {
   const int M = lat.M;
   const double H = lat.H, c = H * H / 16.0;
+  const bool by_line = nd.lam_kind == NodeData::Lam::line_x || nd.lam_kind == NodeData::Lam::line_y;
+  const LineCoefficients lc = by_line ? LineCoefficients(nd, c) : LineCoefficients(NodeData{}, c);
+  if (by_line && (nd.lam_kind == NodeData::Lam::line_y ? lc.singular(1, 2 * M - 2) : lc.singular(3, 2 * M))) {
+    s.status = GoursatStatus::singular;
+    s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
+    return false;
+  }
   G.assign(lat.size(), 0.0);
-  const NodeData nd = sample(prob, lat);
   for (int p = 0; p <= 2 * M; ++p) G[p] = prob.h(0.5 * p * H);
   const bool neumann = prob.edge == EdgeCondition::neumann;
   const double tiny = 1e-10;
@@ -144,7 +239,8 @@ bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& 
       G[row] = (A + ghost - B + H * H * (lm * B / 8.0 + fm / 4.0)) / den;
     }
     const int pend = 2 * M - q;
-    if (nd.lam_const && nd.f_zero) {
+    bool ok = true;
+    if (nd.lam_kind == NodeData::Lam::constant && nd.f_zero) {
       const double lam = nd.lam_c, cl = c * lam, den = 1.0 - cl;
       if (std::abs(den) < tiny) {
         s.status = GoursatStatus::singular;
@@ -159,23 +255,36 @@ bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& 
         G[row + (p - q)] = a;
       }
     } else {
-      for (int p = q + 1; p <= pend; ++p) {
-        const long long k = row + (p - q), ka = k - 1, kb = below + (p - q + 1), kd = below + (p - q);
-        const double la = nd.lam_const ? nd.lam_c : nd.lam[ka];
-        const double lb = nd.lam_const ? nd.lam_c : nd.lam[kb];
-        const double ld = nd.lam_const ? nd.lam_c : nd.lam[kd];
-        const double lk = nd.lam_const ? nd.lam_c : nd.lam[k];
-        const double fs = nd.f_zero ? 0.0 : nd.f[k] + nd.f[ka] + nd.f[kb] + nd.f[kd];
-        const double den = 1.0 - c * lk;
-        if (std::abs(den) < tiny) {
-          s.status = GoursatStatus::singular;
-          s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
-          return false;
+      switch (nd.lam_kind) {
+        case NodeData::Lam::constant:
+          ok = march_row(nd, lat, q, G, s, [&](long long, int, int) { return nd.lam_c; });
+          break;
+        case NodeData::Lam::node:
+          ok = march_row(nd, lat, q, G, s, [&](long long k, int, int) { return nd.lam[k]; });
+          break;
+        case NodeData::Lam::line_x: {  // node (p, q) on line m = p + q; (p-1, q), (p, q-1) on m - 1
+          const double* f = nd.f_zero ? nullptr : nd.f.data();
+          for (int p = q + 1; p <= pend; ++p) {
+            const long long k = row + (p - q), kb = below + (p - q + 1), kd = below + (p - q);
+            const int m = p + q;
+            const double fs = f ? f[k] + f[k - 1] + f[kb] + f[kd] : 0.0;
+            G[k] = (lc.P[m - 1] * G[k - 1] + lc.P[m - 1] * G[kb] - lc.Q[m - 2] * G[kd] + c * fs) * lc.inv[m];
+          }
+          break;
         }
-        const double a = G[ka], b = G[kb], d = G[kd];
-        G[k] = ((1.0 + c * la) * a + (1.0 + c * lb) * b - (1.0 - c * ld) * d + c * fs) / den;
+        case NodeData::Lam::line_y: {  // node (p, q) on line m = p - q; (p-1, q) on m - 1, (p, q-1) on m + 1
+          const double* f = nd.f_zero ? nullptr : nd.f.data();
+          for (int p = q + 1; p <= pend; ++p) {
+            const long long k = row + (p - q), kb = below + (p - q + 1), kd = below + (p - q);
+            const int m = p - q;
+            const double fs = f ? f[k] + f[k - 1] + f[kb] + f[kd] : 0.0;
+            G[k] = (lc.P[m - 1] * G[k - 1] + lc.P[m + 1] * G[kb] - lc.Q[m] * G[kd] + c * fs) * lc.inv[m];
+          }
+          break;
+        }
       }
     }
+    if (!ok) return false;
   }
   if (!all_finite(G)) {
     s.status = GoursatStatus::not_finite;
@@ -183,6 +292,12 @@ bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& 
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& G, GoursatSummary& s) {
+  return march_with(prob, lat, sample(prob, lat), G, s);
 }
 
 namespace {
@@ -210,14 +325,15 @@ GoursatSummary start_summary(const GoursatOptions& o, GoursatMethod method) {
 
 // A solved lattice G: the Richardson error estimate from the half lattice (marched; the two
 // lattice methods solve the same equations), success, the representation.
-GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const Lattice& lat,
+GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const Lattice& lat, const NodeData& data,
                        std::vector<double> G, GoursatSummary& s, std::chrono::steady_clock::time_point t0) {
   s.nodes = lat.size();
   if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
     Lattice half{o.grid / 2, p.L, p.L / (o.grid / 2)};
     std::vector<double> Gh;
     GoursatSummary sh;
-    if (march(p, half, Gh, sh)) s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
+    if (march_with(p, half, subsample(data, lat, half), Gh, sh))
+      s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
   }
   s.status = GoursatStatus::success;
   s.wall_time_s = seconds_since(t0);
@@ -232,11 +348,12 @@ GoursatSolution solve_marching(const GoursatProblem& p, const GoursatOptions& o)
   GoursatSummary s = start_summary(o, GoursatMethod::marching);
   Lattice lat{o.grid, p.L, p.L / o.grid};
   std::vector<double> G;
-  if (!march(p, lat, G, s)) {
+  const NodeData data = sample(p, lat);
+  if (!march_with(p, lat, data, G, s)) {
     s.wall_time_s = seconds_since(t0);
     return {nullptr, s};
   }
-  return finish(p, o, lat, std::move(G), s, t0);
+  return finish(p, o, lat, data, std::move(G), s, t0);
 }
 
 // ---------------------------------------------------------------- sparse assembly
@@ -260,7 +377,6 @@ Assembly assemble(const GoursatProblem& prob, const Lattice& lat, const KernelCo
   const int M = lat.M;
   const double H = lat.H, c = H * H / 16.0;
   const NodeData nd = sample(prob, lat);
-  auto lam_at = [&](long long k) { return nd.lam_const ? nd.lam_c : nd.lam[k]; };
   auto f_at = [&](long long k) { return nd.f_zero ? 0.0 : nd.f[k]; };
   Assembly a;
   const long long nn = lat.size();
@@ -319,10 +435,10 @@ Assembly assemble(const GoursatProblem& prob, const Lattice& lat, const KernelCo
     for (int p = q + 1; p <= 2 * M - q; ++p) {
       const long long k = lat.index(p, q), ka = lat.index(p - 1, q), kb = lat.index(p, q - 1),
                       kd = lat.index(p - 1, q - 1);
-      a.add(r, k, w_cell * (1.0 - c * lam_at(k)));
-      a.add(r, ka, -w_cell * (1.0 + c * lam_at(ka)));
-      a.add(r, kb, -w_cell * (1.0 + c * lam_at(kb)));
-      a.add(r, kd, w_cell * (1.0 - c * lam_at(kd)));
+      a.add(r, k, w_cell * (1.0 - c * nd.lam_at(k, p, q)));
+      a.add(r, ka, -w_cell * (1.0 + c * nd.lam_at(ka, p - 1, q)));
+      a.add(r, kb, -w_cell * (1.0 + c * nd.lam_at(kb, p, q - 1)));
+      a.add(r, kd, w_cell * (1.0 - c * nd.lam_at(kd, p - 1, q - 1)));
       a.rhs.push_back(w_cell * c * (f_at(k) + f_at(ka) + f_at(kb) + f_at(kd)));
       ++r;
     }
@@ -380,7 +496,7 @@ GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
     return {nullptr, s};
   }
   std::vector<double> G(u.data(), u.data() + lat.size());
-  return finish(p, o, lat, std::move(G), s, t0);
+  return finish(p, o, lat, sample(p, lat), std::move(G), s, t0);
 }
 
 }  // namespace hyperarm::detail

@@ -109,7 +109,7 @@ GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTa
   } else {
     const double a = plant.a, cbar = t.cbar, l = plant.l;
     auto mu = [c, a, cbar, l, mirrored](double x) { return (c(mirrored ? l - x : x) - cbar) / a; };
-    p.lambda = Field2::function([mu](double x, double) { return -mu(x); });
+    p.lambda = Field2::of_x([mu](double x) { return -mu(x); });
     p.h = Field1::function([mu, C, w](double x) { return C + 0.5 * w * integrate(mu, 0.0, x); });
   }
   return p;
@@ -141,7 +141,7 @@ GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double c
   } else {
     const double a = plant.a;
     auto lc = [c, a, cbar_c](double s) { return (c(s) - cbar_c) / a; };
-    p.lambda = Field2::function([lc](double, double y) { return lc(y); });
+    p.lambda = Field2::of_y(lc);
     p.h = Field1::function([lc](double x) { return -0.5 * integrate(lc, 0.0, x); });
   }
   return p;

@@ -36,21 +36,59 @@
 
 namespace hyperarm {
 
-// A coefficient on the triangle: a constant or a function of (x, y).
+// Samples v_0 .. v_{n-1} of a function on the uniform grid t_i = lo + i (hi - lo) / (n - 1), read
+// back by local cubic Lagrange interpolation through the four nearest samples: exact for cubics,
+// fourth order in the spacing, continuous but not smooth at the samples. n >= 4, all finite,
+// lo < hi; evaluation outside [lo, hi] (beyond 1e-12 of its length) throws std::invalid_argument.
+class UniformSamples {
+ public:
+  UniformSamples(std::vector<double> values, double lo, double hi);
+  [[nodiscard]] double operator()(double t) const;
+  [[nodiscard]] const std::vector<double>& values() const { return v_; }
+  [[nodiscard]] double lo() const { return lo_; }
+  [[nodiscard]] double hi() const { return hi_; }
+
+ private:
+  std::vector<double> v_;
+  double lo_ = 0.0, hi_ = 1.0, step_ = 1.0;
+};
+
+// A coefficient on the triangle: a constant, a function of (x, y), or a function of one of them.
+// A one-variable field is evaluated once per lattice line (marching, sparse) instead of once per
+// node: of_y(beta) for PDEControlGym's lambda = beta(y), of_x for c(x) in the arm's kernels.
 class Field2 {
  public:
   using Fn = std::function<double(double, double)>;
+  using Fn1 = std::function<double(double)>;
+  enum class Kind { constant, function, of_x, of_y };
   Field2() = default;  // zero
   static Field2 constant(double v);
   static Field2 function(Fn fn);
-  [[nodiscard]] bool is_constant() const { return !fn_; }
+  static Field2 of_x(Fn1 fn);  // (x, y) -> fn(x)
+  static Field2 of_y(Fn1 fn);  // (x, y) -> fn(y)
+  static Field2 of_x(UniformSamples samples) { return of_x(Fn1(std::move(samples))); }
+  static Field2 of_y(UniformSamples samples) { return of_y(Fn1(std::move(samples))); }
+  [[nodiscard]] Kind kind() const { return kind_; }
+  [[nodiscard]] bool is_constant() const { return kind_ == Kind::constant; }
   [[nodiscard]] double constant_value() const { return c_; }
-  [[nodiscard]] bool is_zero() const { return !fn_ && c_ == 0.0; }
-  [[nodiscard]] double operator()(double x, double y) const { return fn_ ? fn_(x, y) : c_; }
+  [[nodiscard]] bool is_zero() const { return kind_ == Kind::constant && c_ == 0.0; }
+  // The one-variable function of an of_x or of_y field (empty otherwise).
+  [[nodiscard]] const Fn1& one_variable() const { return fn1_; }
+  [[nodiscard]] double operator()(double x, double y) const {
+    switch (kind_) {
+      case Kind::constant: return c_;
+      case Kind::function: return fn_(x, y);
+      case Kind::of_x: return fn1_(x);
+      case Kind::of_y: return fn1_(y);
+    }
+    return c_;
+  }
 
  private:
+  Kind kind_ = Kind::constant;
   double c_ = 0.0;
   Fn fn_;
+  Fn1 fn1_;
 };
 
 // Data on a line: an affine function alpha + beta x, or a function of x.
@@ -61,6 +99,7 @@ class Field1 {
   static Field1 affine(double alpha, double beta);
   static Field1 constant(double alpha) { return affine(alpha, 0.0); }
   static Field1 function(Fn fn);
+  static Field1 samples(UniformSamples samples) { return function(Fn(std::move(samples))); }
   [[nodiscard]] bool is_affine() const { return !fn_; }
   [[nodiscard]] bool is_zero() const { return !fn_ && alpha_ == 0.0 && beta_ == 0.0; }
   [[nodiscard]] double alpha() const { return alpha_; }
