@@ -13,6 +13,7 @@ option(HYPERARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HYPERARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HYPERARM_BUILD_VERIFICATION "Build the convergence studies" ON)
 option(HYPERARM_BUILD_SOLVERS "Build the hyperarm command line" ON)
+option(HYPERARM_BUILD_PYTHON "Build the Python package (pybind11) when Python 3, numpy and pybind11 are found" ON)
 option(HYPERARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -35,6 +36,22 @@ message(STATUS "hyperarm: MPI ${HYPERARM_WITH_MPI}")
 
 add_subdirectory(lib)
 
+# Python (optional): on when the interpreter with numpy, its development files and pybind11 are
+# found; Debian's /usr/bin/python3 is the reference interpreter (pass -DPython3_EXECUTABLE=... for
+# another). Needs the configuration loader of solvers/.
+set(HYPERARM_WITH_PYTHON OFF)
+if(HYPERARM_BUILD_PYTHON AND HYPERARM_BUILD_SOLVERS AND NOT HYPERARM_SANITIZE)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(HYPERARM_WITH_PYTHON ON)
+  endif()
+endif()
+message(STATUS "hyperarm: Python ${HYPERARM_WITH_PYTHON} ${Python3_EXECUTABLE}")
+
 if(HYPERARM_BUILD_SOLVERS)
   add_subdirectory(solvers)
 endif()
@@ -42,6 +59,10 @@ endif()
 if(HYPERARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(HYPERARM_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(HYPERARM_BUILD_VERIFICATION)

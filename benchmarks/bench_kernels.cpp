@@ -6,8 +6,10 @@
 // second), max_error (vs the closed form, measured once outside the timed loop).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
@@ -170,5 +172,54 @@ static void BM_PaperSystemLeastSquares(benchmark::State& state) {
   state.counters["residual"] = paper_k1_system_residual(plant, t, M).residual;
 }
 BENCHMARK(BM_PaperSystemLeastSquares)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+
+// PDEControlGym's reaction-diffusion kernel (K_xx - K_yy = beta(y) K, K(x, 0) = 0,
+// K(x, x) = -1/2 int_0^x beta, beta = 50 T_8(y)) on its 201 x 201 grid (M = 200). Arg 0: lambda as
+// a function of (x, y); 1: Field2::of_y; 2: of_y from 201 samples of beta. max_rel_error against
+// a degree-40 high-order solution, relative to max |K|.
+namespace {
+double chebyshev_T(int n, double y) { return std::cos(n * std::acos(std::clamp(y, -1.0, 1.0))); }
+GoursatProblem gym_problem(int kind) {
+  GoursatProblem p;
+  p.edge = EdgeCondition::dirichlet;
+  const auto beta = [](double y) { return 50.0 * chebyshev_T(8, y); };
+  if (kind == 0) p.lambda = Field2::function([beta](double, double y) { return beta(y); });
+  if (kind == 1) p.lambda = Field2::of_y(beta);
+  if (kind == 2) {
+    std::vector<double> v;
+    for (int i = 0; i <= 200; ++i) v.push_back(beta(i / 200.0));
+    p.lambda = Field2::of_y(UniformSamples(v, 0.0, 1.0));
+  }
+  p.h = Field1::function([](double x) { return -25.0 * (chebyshev_T(9, x) / 9.0 - chebyshev_T(7, x) / 7.0); });
+  return p;
+}
+double gym_error(const GoursatSolution& s) {
+  static const GoursatSolution ref =
+      solve_goursat(gym_problem(1), {.method = GoursatMethod::high_order, .degree = 40});
+  double e = 0.0, scale = 0.0;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= i; ++j) {
+      e = std::max(e, std::abs(s(i / 100.0, j / 100.0) - ref(i / 100.0, j / 100.0)));
+      scale = std::max(scale, std::abs(ref(i / 100.0, j / 100.0)));
+    }
+  return e / scale;
+}
+}  // namespace
+
+static void BM_GymMarching201(benchmark::State& state) {
+  const auto p = gym_problem(static_cast<int>(state.range(0)));
+  const GoursatOptions o{.method = GoursatMethod::marching, .grid = 200, .estimate_error = state.range(1) != 0};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  state.counters["max_rel_error"] = gym_error(solve_goursat(p, o));
+}
+BENCHMARK(BM_GymMarching201)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+static void BM_GymHighOrder(benchmark::State& state) {
+  const auto p = gym_problem(1);
+  const GoursatOptions o{.method = GoursatMethod::high_order, .degree = static_cast<int>(state.range(0))};
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  state.counters["max_rel_error"] = gym_error(solve_goursat(p, o));
+}
+BENCHMARK(BM_GymHighOrder)->DenseRange(16, 32, 4)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

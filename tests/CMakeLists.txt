@@ -33,13 +33,11 @@ if(HYPERARM_BUILD_SOLVERS)
   endif()
   add_dependencies(hyperarm_sweep_tests hyperarm_cli)
   gtest_discover_tests(hyperarm_sweep_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
-  # The loader fuzzed in-process (seeded, bounded in time): config.cpp and registry.cpp alone.
+  # The loader fuzzed in-process (seeded, bounded in time): the hyperarm_config library alone.
   find_package(tomlplusplus 3 REQUIRED)
-  add_executable(hyperarm_fuzz_config test_fuzz_config.cpp ${PROJECT_SOURCE_DIR}/solvers/config.cpp
-                 ${PROJECT_SOURCE_DIR}/solvers/registry.cpp)
-  target_include_directories(hyperarm_fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/solvers)
-  target_link_libraries(hyperarm_fuzz_config PRIVATE hyperarm::hyperarm GTest::gtest_main tomlplusplus::tomlplusplus
-                        nlohmann_json::nlohmann_json)
+  add_executable(hyperarm_fuzz_config test_fuzz_config.cpp)
+  target_link_libraries(hyperarm_fuzz_config PRIVATE hyperarm::hyperarm hyperarm_config GTest::gtest_main
+                        tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
   gtest_discover_tests(hyperarm_fuzz_config PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 

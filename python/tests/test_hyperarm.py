@@ -1,0 +1,319 @@
+"""pytest suite of the Python package: every bound function on a case whose answer is known (closed
+forms, defining equations, the command line's results on the same inputs), bad input, the GIL."""
+import json
+import math
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import hyperarm as ha
+
+CLI = os.environ.get("HYPERARM_CLI")
+EXAMPLES = os.environ.get("HYPERARM_EXAMPLES")
+
+
+def bessel_problem(lam=-5.0, edge="neumann"):
+    # h = -lam x / 2, g = 0: K = -lam/2 Q_lam (neumann) or -lam/2 D_lam (dirichlet)
+    return ha.GoursatProblem(L=1.0, edge=edge, lam=lam, h=ha.Field1.affine(0.0, -lam / 2))
+
+
+# ---------------------------------------------------------------- Goursat problems
+@pytest.mark.parametrize("edge", ["neumann", "dirichlet"])
+@pytest.mark.parametrize("lam", [-10.0, 10.0])
+def test_every_method_reaches_the_closed_form(edge, lam):
+    p = bessel_problem(lam, edge)
+    assert ha.has_closed_form(p)
+    x = np.linspace(0, 1, 11)
+    X, Y = np.meshgrid(x, x)
+    inside = Y <= X
+    exact = np.array([ha.closed_form(p, a, b)[0] for a, b in zip(X[inside], Y[inside])])
+    tolerances = {"exact": 1e-13, "high_order": 1e-11, "marching": 2e-3, "sparse": 2e-3}
+    for method, tol in tolerances.items():
+        sol = ha.solve_goursat(p, method=method, grid=128, degree=20)
+        assert sol.ok and sol.status == "success", sol.message
+        assert sol.summary.method == method
+        err = np.max(np.abs(sol(X[inside], Y[inside]) - exact))
+        assert err <= tol * max(1.0, np.max(np.abs(exact))), (method, err)
+
+
+def test_marching_is_second_order_and_its_estimate_is_richardson():
+    p = bessel_problem(-10.0)
+    errors = []
+    for M in (32, 64, 128):
+        sol = ha.solve_goursat(p, method="marching", grid=M)
+        x, y, K = sol.grid()
+        assert x.shape == y.shape == K.shape == (sol.summary.nodes,)
+        exact = np.array([ha.closed_form(p, a, b)[0] for a, b in zip(x, y)])
+        errors.append(np.max(np.abs(K - exact)))
+        assert 0.5 < sol.summary.error_estimate / errors[-1] < 2.0
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(np.abs(orders - 2.0) < 0.1), orders
+
+
+def test_evaluate_gives_the_derivatives_of_the_closed_form():
+    p = bessel_problem(-5.0)
+    sol = ha.solve_goursat(p, method="high_order")
+    K, Kx, Ky = sol.evaluate(0.7, 0.2)
+    assert np.allclose((K, Kx, Ky), ha.closed_form(p, 0.7, 0.2), atol=1e-11)
+    assert sol(0.7, 0.2) == pytest.approx(K, abs=1e-15)
+
+
+def test_bessel_series_is_the_modified_bessel_function():
+    # S_0(w) = I_0(2 sqrt w) for w > 0, J_0 for w < 0; S_m(0) = 1/m!
+    assert ha.bessel_series(0, 1.0) == pytest.approx(2.2795853023360673, rel=1e-15)  # I_0(2)
+    assert ha.bessel_series(0, -1.0) == pytest.approx(0.22389077914123567, rel=1e-14)  # J_0(2)
+    assert ha.bessel_series(2, 0.0) == pytest.approx(1 / 2, rel=1e-15)
+    with pytest.raises(ValueError, match="m must be 0, 1 or 2"):
+        ha.bessel_series(3, 0.0)
+
+
+def test_one_variable_fields_equal_the_general_function():
+    beta = lambda t: 1.0 + 3.0 * math.cos(2.0 * t)  # noqa: E731
+    for of, general in ((ha.Field2.of_y(beta), lambda x, y: beta(y)), (ha.Field2.of_x(beta), lambda x, y: beta(x))):
+        for method in ("marching", "sparse", "high_order"):
+            common = dict(L=1.3, edge="neumann", f=lambda x, y: math.sin(x + 2 * y), h=lambda x: 0.5 + x * x,
+                          g=ha.Field1.affine(0.0, 0.2))
+            a = ha.solve_goursat(ha.GoursatProblem(lam=of, **common), method=method, grid=64, degree=14)
+            b = ha.solve_goursat(ha.GoursatProblem(lam=ha.Field2.function(general), **common), method=method,
+                                 grid=64, degree=14)
+            Ka, Kb = a.grid()[2], b.grid()[2]
+            assert np.max(np.abs(Ka - Kb)) <= 1e-14 * max(1.0, np.max(np.abs(Ka))), method
+
+
+def test_samples_and_fields_are_callable_on_arrays():
+    t = np.linspace(0.0, 2.0, 21)
+    s = ha.UniformSamples(t ** 3 - t, 0.0, 2.0)  # a cubic: interpolated exactly
+    u = np.linspace(0.0, 2.0, 97)
+    assert np.max(np.abs(s(u) - (u ** 3 - u))) < 1e-13
+    f = ha.Field2.of_y(np.arange(5.0), 0.0, 4.0)  # samples of y on [0, 4]
+    assert f.kind == "of_y"
+    assert np.allclose(f(np.zeros(3), np.array([0.5, 1.5, 3.25])), [0.5, 1.5, 3.25], atol=1e-14)
+    g = ha.Field1.samples(np.array([1, 2, 3, 4]), 0.0, 3.0)  # integers are real numbers too
+    assert g(1.5) == pytest.approx(2.5, abs=1e-14)
+
+
+def test_arrays_of_the_wrong_shape_or_dtype_are_refused():
+    with pytest.raises(ValueError, match=r"1-D array, got shape \(2, 3\)"):
+        ha.UniformSamples(np.zeros((2, 3)), 0.0, 1.0)
+    with pytest.raises(ValueError, match="real numbers, got dtype complex128"):
+        ha.Field2.of_y(np.zeros(5, dtype=complex))
+    with pytest.raises(ValueError, match="real numbers, got dtype <U1"):
+        ha.Field1.samples(np.array(list("abcd")))
+    with pytest.raises(ValueError, match="at least 4 values"):
+        ha.UniformSamples([1.0, 2.0], 0.0, 1.0)
+    with pytest.raises(ValueError, match=r"outside \[0, 1\]"):
+        ha.UniformSamples(np.zeros(5), 0.0, 1.0)(1.5)
+
+
+def test_bad_input_raises_value_error_naming_the_field():
+    with pytest.raises(ValueError, match="method must be one of"):
+        ha.solve_goursat(bessel_problem(), method="bogus")
+    with pytest.raises(ValueError, match="unknown option 'gird'"):
+        ha.solve_goursat(bessel_problem(), gird=10)
+    with pytest.raises(ValueError, match="grid"):
+        ha.solve_goursat(bessel_problem(), method="marching", grid=1)
+    with pytest.raises(ValueError, match="plant.a"):
+        ha.PlantCoefficients(a=-1.0)
+    with pytest.raises(ValueError, match="edge must be one of"):
+        ha.GoursatProblem(edge="robin")
+    with pytest.raises(ValueError, match="observer.theta"):
+        ha.ObserverTarget(theta=2.0)
+    with pytest.raises(ValueError, match="lam must be a number, a Field2 or a callable"):
+        ha.GoursatProblem(lam="five")
+    with pytest.raises(ValueError, match="must return a real number"):
+        ha.solve_goursat(ha.GoursatProblem(lam=lambda x, y: "x"), method="marching", grid=8)
+
+
+def test_a_python_exception_in_a_coefficient_reaches_the_caller():
+    def broken(x, y):
+        raise ZeroDivisionError("from the coefficient")
+
+    with pytest.raises(ZeroDivisionError, match="from the coefficient"):
+        ha.solve_goursat(ha.GoursatProblem(lam=broken), method="marching", grid=8)
+
+
+def test_a_numerical_failure_is_a_status():
+    # 1 - H^2 lambda / 16 = 0 on the coarsest lattice: singular, no values.
+    sol = ha.solve_goursat(ha.GoursatProblem(lam=ha.Field2.function(lambda x, y: 64.0)), method="marching",
+                           grid=2, estimate_error=False)
+    assert not sol.ok and sol.status == "singular" and "refine the grid" in sol.message
+    with pytest.raises(ValueError, match="the solve failed"):
+        sol(0.5, 0.1)
+
+
+# ---------------------------------------------------------------- Fredholm operator
+def test_fredholm_operator_solves_a_known_equation():
+    # K g = int_0^l g: (I - K) g = 1 has g = 1 / (1 - l).
+    op = ha.FredholmOperator(lambda s, z: 1.0, lambda s, z: 1.0, 0.5, nodes=12)
+    assert op.ok, op.message
+    g = op.solve(lambda s: 1.0)
+    assert np.max(np.abs(g.values - 2.0)) < 1e-13
+    assert g(np.array([0.1, 0.3])) == pytest.approx([2.0, 2.0], abs=1e-13)
+    assert op.equation_residual(g, lambda s: 1.0) < 1e-13
+    assert np.max(np.abs(op.apply(g.values) - 1.0)) < 1e-13
+    same = op.solve(np.ones(len(op.nodes)))
+    assert np.array_equal(same.values, g.values)
+    with pytest.raises(ValueError, match="must have 12 entries, got 3"):
+        op.solve(np.ones(3))
+
+
+# ---------------------------------------------------------------- observer design and spectra
+def default_plant():
+    return ha.PlantCoefficients(a=1.0, b=-0.5, c=3.0, d=1.0, l=1.0)
+
+
+def test_design_matches_the_command_line():
+    if not CLI:
+        pytest.skip("HYPERARM_CLI not set")
+    out = subprocess.run([CLI, "gains", "--json", "--samples", "7"], check=True, capture_output=True, text=True)
+    j = json.loads(out.stdout)
+    d = ha.design_observer(default_plant(), ha.ObserverTarget())
+    assert d.ok and d.status == "success"
+    assert d.k00 == pytest.approx(j["k00"], abs=1e-14)
+    assert d.k01 == pytest.approx(j["k01"], abs=1e-14)
+    s = np.array(j["s"])
+    assert np.max(np.abs(d.k10(s) - np.array(j["k10"]))) < 1e-14
+    assert np.max(np.abs(d.k11(s) - np.array(j["k11"]))) < 1e-14
+    assert d.equation_residual == pytest.approx(j["equation_residual"], rel=1e-12)
+
+
+def test_error_spectrum_is_the_target():
+    d = ha.design_observer(default_plant(), ha.ObserverTarget(), nodes=24)
+    s = ha.error_system_spectrum(d, discretisation="collocation", N=32, modes=10, tolerance=1e-6)
+    assert s.ok, s.message
+    target = ha.observer_target(d, 10)
+    assert ha.max_mode_error(s.eigenvalues, target, 10) < 1e-9
+    assert s.spectral_abscissa == pytest.approx(-0.25, abs=1e-9)
+    assert 0 <= s.error_estimate < 1e-6
+    assert s.eigenvalues.dtype == np.complex128
+    coarse = ha.error_system_spectrum(d, N=8, modes=10, tolerance=1e-3)
+    assert coarse.status == "inaccurate" and "raise spectrum.N" in coarse.message
+
+
+def test_paper_variant_is_unstable():
+    # Erratum E3: the printed gains leave an eigenvalue near +1.39.
+    d = ha.design_observer(default_plant(), ha.ObserverTarget(), variant="paper")
+    s = ha.error_system_spectrum(d, discretisation="collocation", N=32)
+    assert 1.3 < s.spectral_abscissa < 1.5
+
+
+def test_controller_kernel_is_the_closed_form():
+    k = ha.solve_controller_kernel(default_plant(), -4.0, method="high_order", degree=20)
+    assert k.ok and k.kind == "kappa"
+    for s, z in ((0.7, 0.2), (1.0, 0.5), (0.3, 0.3), (1.0, 0.0)):
+        assert k.contains(s, z)
+        assert np.allclose(k.at(s, z), k.exact(s, z), atol=1e-11)
+
+
+# ---------------------------------------------------------------- closed loop and simulation
+def test_closed_loop_spectrum_and_simulation():
+    spec = ha.SegmentSpec(N=32, tip_angle=0.2)
+    spec.initial_shape = lambda s: 0.1 * s * s
+    loop = ha.ClosedLoop(spec)
+    assert loop.ok, loop.message
+    assert loop.size == 4 * 33 and loop.grid.shape == (33,)
+    spectrum = ha.closed_loop_spectrum(loop, modes=8)
+    assert spectrum.spectral_abscissa == pytest.approx(-0.25, abs=1e-6)
+    M = loop.matrix()
+    assert M.shape == (loop.size, loop.size)
+    assert np.max(np.linalg.eigvals(M).real) == pytest.approx(spectrum.spectral_abscissa, abs=1e-9)
+    r = ha.simulate(loop, t_end=60.0, dt=0.01, shape_times=[0.0, 30.0])
+    assert r.ok and r.scheme == "exact", r.message
+    assert r.t.shape == r.ql.shape == r.tau.shape
+    assert r.t[0] == 0.0 and r.t[-1] == pytest.approx(60.0)
+    assert r.shapes.shape == (2, 33) and np.array_equal(r.shape_times, [0.0, 30.0])
+    assert np.allclose(r.shapes[0], 0.1 * loop.grid ** 2, atol=1e-14)  # the initial shape
+    assert r.observer_decay_rate == pytest.approx(r.predicted_decay_rate, rel=0.05)
+    # The state settled on its reference (decay e^{-t/4}) to the grid's accuracy, O(h^2).
+    assert r.final_error == pytest.approx(r.tracking_error[-1], rel=1e-12)
+    assert r.final_error < 1e-3 and abs(r.ql[-1] - 0.2) < 1e-3
+    # Crank-Nicolson converges to the exact scheme at order 2 (in the integrated cost).
+    errors = []
+    for dt in (0.02, 0.01):
+        cn = ha.simulate(loop, t_end=60.0, dt=dt, scheme="crank_nicolson")
+        assert cn.scheme == "crank_nicolson"
+        errors.append(abs(cn.ise - r.ise))
+    assert 1.7 < math.log2(errors[0] / errors[1]) < 2.3, errors
+    with pytest.raises(ValueError, match="simulation.dt"):
+        ha.simulate(loop, t_end=1.0, dt=-1.0)
+
+
+# ---------------------------------------------------------------- tuning
+def test_tune_and_evaluate_design_agree():
+    base = ha.SegmentSpec()
+    base.initial_shape = lambda s: 0.1 * s * s
+    spec = ha.TuningSpec(base, [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=16, t_end=4.0)
+    r = ha.tune(spec, max_evaluations=4)
+    assert len(r.history) == 4
+    assert r.objectives.shape == (4,)
+    e = ha.evaluate_design(spec, base)
+    assert e.objective == pytest.approx(r.start.objective, rel=1e-12)
+    assert r.best.objective <= r.start.objective
+    assert "controller.cbar" in ha.tunable_parameters()
+    with pytest.raises(ValueError, match="unknown option 'max_evals'"):
+        ha.tune(spec, max_evals=3)
+
+
+# ---------------------------------------------------------------- configuration files
+def test_load_config_reads_the_command_lines_files():
+    sc = ha.load_config(set=["plant.c=2", "observer.cbar=-3"])
+    assert sc.plant.c == 2.0 and sc.observer.cbar == -3.0
+    assert sc.values["plant.c"] == 2.0
+    loop = ha.ClosedLoop(sc.segment)
+    assert loop.ok
+    r = ha.simulate(loop, **dict(sc.simulation, t_end=2.0, shape_times=[]))
+    assert r.ok
+    with pytest.raises(ValueError, match="plant.a"):
+        ha.load_config(set=["plant.a=-1"])
+    with pytest.raises(ValueError, match="unknown config key 'plant.q'.*did you mean 'plant.a'"):
+        ha.load_config(set=["plant.q=1"])
+    if EXAMPLES:
+        robust = ha.load_config(os.path.join(EXAMPLES, "robust.toml"))
+        assert robust.observer.cbar == pytest.approx(-1.7084173560949394, rel=1e-15)
+
+
+# ---------------------------------------------------------------- the GIL
+def test_long_solves_release_the_gil():
+    p = bessel_problem(-5.0)
+    done = []
+
+    def solve():
+        done.append(ha.solve_goursat(p, method="marching", grid=3000, estimate_error=False))
+
+    t = threading.Thread(target=solve)
+    ticks = 0
+    start = time.perf_counter()
+    t.start()
+    while t.is_alive():
+        ticks += 1
+        time.sleep(0.0005)
+    elapsed = time.perf_counter() - start
+    t.join()
+    assert done[0].ok
+    # The main thread ran all along: about one tick per 0.5 ms (a held GIL would allow none).
+    assert elapsed > 0.05
+    assert ticks > 0.3 * elapsed / 0.0005, (ticks, elapsed)
+
+
+def test_two_solves_in_threads_give_the_same_results():
+    p = ha.GoursatProblem(lam=ha.Field2.of_y(lambda y: 2.0 + y), h=lambda x: x)
+    results = [None, None]
+
+    def run(i):
+        results[i] = ha.solve_goursat(p, method="marching", grid=200).grid()[2]
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert np.array_equal(results[0], results[1])
+
+
+def test_reprs_name_the_fields():
+    assert repr(ha.PlantCoefficients()) == "PlantCoefficients(a=1.0, b=0.0, c=0.0, d=1.0, l=1.0)"
+    assert "status='success'" in repr(ha.design_observer(default_plant()))
