@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   gnuplot-nox
   libopenmpi-dev openmpi-bin
+  python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
 )
 
 missing=()

@@ -101,7 +101,7 @@ void Cluster::broadcast(std::string& text) {
 }
 
 ProcessGroup Cluster::group() {
-  ProcessGroup g{.rank = g_rank, .size = g_size};
+  ProcessGroup g{.rank = g_rank, .size = g_size, .share = {}};
 #ifdef HYPERARM_WITH_MPI
   if (!g_mpi || g_size < 2) return g;
   g.share = [](std::vector<std::string>& entries) {

@@ -65,5 +65,6 @@ set_tests_properties(quickstart PROPERTIES LABELS "unit;smoke")
 # The exported package, consumed from outside the build.
 add_test(NAME install_and_consume
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${PROJECT_BINARY_DIR}
-                 -DWORK=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+                 -DWORK=${PROJECT_BINARY_DIR}/install-test "-DPYTHON=$<IF:$<BOOL:${HYPERARM_WITH_PYTHON}>,${Python3_EXECUTABLE},>"
+                 "-DPYDIR=${HYPERARM_PYTHON_INSTALL_DIR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS package TIMEOUT 600)
