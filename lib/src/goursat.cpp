@@ -37,6 +37,49 @@ Field2 Field2::of_y(Fn1 fn) {
   return f;
 }
 
+Field2 Field2::function(Fn fn, Batch batch) {
+  Field2 f = function(std::move(fn));
+  f.batch_ = std::move(batch);
+  return f;
+}
+Field2 Field2::of_x(Fn1 fn, Batch1 batch) {
+  Field2 f = of_x(std::move(fn));
+  f.batch1_ = std::move(batch);
+  return f;
+}
+Field2 Field2::of_y(Fn1 fn, Batch1 batch) {
+  Field2 f = of_y(std::move(fn));
+  f.batch1_ = std::move(batch);
+  return f;
+}
+void Field2::evaluate(const double* x, const double* y, double* out, std::size_t n) const {
+  if (n == 0) return;
+  switch (kind_) {
+    case Kind::constant: std::fill(out, out + n, c_); return;
+    case Kind::function:
+      if (batch_) return batch_(x, y, out, n);
+      for (std::size_t i = 0; i < n; ++i) out[i] = fn_(x[i], y[i]);
+      return;
+    case Kind::of_x: return evaluate_one_variable(x, out, n);
+    case Kind::of_y: return evaluate_one_variable(y, out, n);
+  }
+}
+void Field2::evaluate_one_variable(const double* t, double* out, std::size_t n) const {
+  if (n == 0) return;
+  if (batch1_) return batch1_(t, out, n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = fn1_(t[i]);
+}
+Field1 Field1::function(Fn fn, Field2::Batch1 batch) {
+  Field1 f = function(std::move(fn));
+  f.batch_ = std::move(batch);
+  return f;
+}
+void Field1::evaluate(const double* x, double* out, std::size_t n) const {
+  if (n == 0) return;
+  if (batch_) return batch_(x, out, n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = (*this)(x[i]);
+}
+
 UniformSamples::UniformSamples(std::vector<double> values, double lo, double hi)
     : v_(std::move(values)), lo_(lo), hi_(hi) {
   if (v_.size() < 4)

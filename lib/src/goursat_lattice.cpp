@@ -116,20 +116,29 @@ NodeData sample(const GoursatProblem& p, const Lattice& lat) {
     case Field2::Kind::of_y: d.lam_kind = NodeData::Lam::line_y; break;
   }
   if (d.lam_kind == NodeData::Lam::line_x || d.lam_kind == NodeData::Lam::line_y) {
-    d.lam.resize(2 * lat.M + 1);
-    for (int m = 0; m <= 2 * lat.M; ++m) d.lam[m] = p.lambda.one_variable()(0.5 * m * lat.H);
+    std::vector<double> t(2 * lat.M + 1);
+    for (int m = 0; m <= 2 * lat.M; ++m) t[m] = 0.5 * m * lat.H;
+    d.lam.resize(t.size());
+    p.lambda.evaluate_one_variable(t.data(), d.lam.data(), t.size());
   }
   const bool per_node = d.lam_kind == NodeData::Lam::node;
-  if (per_node) d.lam.resize(lat.size());
-  if (!d.f_zero) d.f.resize(lat.size());
   if (!per_node && d.f_zero) return d;
+  // The nodes' coordinates in index order, then one (batch) evaluation per field.
+  std::vector<double> x(lat.size()), y(lat.size());
   for (int q = 0; q <= lat.M; ++q)
     for (int pp = q; pp <= 2 * lat.M - q; ++pp) {
       const long long k = lat.index(pp, q);
-      const double x = lat.x(pp, q), y = lat.y(pp, q);
-      if (per_node) d.lam[k] = p.lambda(x, y);
-      if (!d.f_zero) d.f[k] = p.f(x, y);
+      x[k] = lat.x(pp, q);
+      y[k] = lat.y(pp, q);
     }
+  if (per_node) {
+    d.lam.resize(lat.size());
+    p.lambda.evaluate(x.data(), y.data(), d.lam.data(), x.size());
+  }
+  if (!d.f_zero) {
+    d.f.resize(lat.size());
+    p.f.evaluate(x.data(), y.data(), d.f.data(), x.size());
+  }
   return d;
 }
 
@@ -217,17 +226,29 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
     return false;
   }
   G.assign(lat.size(), 0.0);
-  for (int p = 0; p <= 2 * M; ++p) G[p] = prob.h(0.5 * p * H);
   const bool neumann = prob.edge == EdgeCondition::neumann;
+  // The boundary data, each in one (batch) evaluation: h on the diagonal; g at the edge nodes
+  // (Dirichlet) or lambda, f, g at the edge midpoints (Neumann).
+  {
+    std::vector<double> t(2 * M + 1);
+    for (int p = 0; p <= 2 * M; ++p) t[p] = 0.5 * p * H;
+    prob.h.evaluate(t.data(), G.data(), t.size());
+  }
+  std::vector<double> te(M + 1, 0.0), zero(M + 1, 0.0), ge(M + 1), le(M + 1), fe(M + 1);
+  for (int q = 1; q <= M; ++q) te[q] = neumann ? (q - 0.5) * H : q * H;
+  prob.g.evaluate(te.data() + 1, ge.data() + 1, M);
+  if (neumann) {
+    prob.lambda.evaluate(te.data() + 1, zero.data() + 1, le.data() + 1, M);
+    prob.f.evaluate(te.data() + 1, zero.data() + 1, fe.data() + 1, M);
+  }
   const double tiny = 1e-10;
   for (int q = 1; q <= M; ++q) {
     const long long row = lat.offset(q), below = lat.offset(q - 1);
     // Edge node (q, q): index row + 0. Node (p, q-1) is at below + (p - q + 1).
     if (!neumann) {
-      G[row] = prob.g(q * H);
+      G[row] = ge[q];
     } else {
-      const double xm = (q - 0.5) * H;
-      const double lm = prob.lambda(xm, 0.0), fm = prob.f(xm, 0.0), gm = prob.g(xm);
+      const double lm = le[q], fm = fe[q], gm = ge[q];
       const double A = G[below + 1], B = G[below];
       const double ghost = A - H * gm;
       const double den = 1.0 - H * H * lm / 8.0;

@@ -220,22 +220,39 @@ NodalData nodal_data(const GoursatProblem& p, const SpectralPlan& plan, int m) {
   NodalData d{Eigen::VectorXd(NN), Eigen::VectorXd(NN), Eigen::VectorXd(NN)};
   const QuadratureRule gl = gauss_legendre(m, 0.0, 1.0);
   const double h0 = p.h(0.0);
+  // Every point first, then one (batch) evaluation per field and set of points.
+  std::vector<double> x(NN), y(NN), half_xi(NN), half_eta(NN), eta(NN);
   for (int a = 0; a < N; ++a)
     for (int b = 0; b < N; ++b) {
       const int k = a * N + b;
-      const double x = L * plan.xn[a], t = plan.tn[b];
-      const double y = x * t, xi = x + y, eta = x - y;
-      d.lam(k) = p.lambda(x, y);
-      d.f(k) = p.f(x, y);
-      if (neumann) {
-        double gint = 0.0;
-        if (!p.g.is_zero() && eta > 0.0)
-          for (int i = 0; i < m; ++i) gint += eta * gl.weights[i] * p.g(eta * gl.nodes[i]);
-        d.G0(k) = p.h(0.5 * xi) + p.h(0.5 * eta) - h0 - gint;
-      } else {
-        d.G0(k) = p.g(eta) + p.h(0.5 * xi) - p.h(0.5 * eta);
-      }
+      x[k] = L * plan.xn[a];
+      y[k] = x[k] * plan.tn[b];
+      half_xi[k] = 0.5 * (x[k] + y[k]);
+      eta[k] = x[k] - y[k];
+      half_eta[k] = 0.5 * eta[k];
     }
+  p.lambda.evaluate(x.data(), y.data(), d.lam.data(), NN);
+  p.f.evaluate(x.data(), y.data(), d.f.data(), NN);
+  std::vector<double> hx(NN), he(NN);
+  p.h.evaluate(half_xi.data(), hx.data(), NN);
+  p.h.evaluate(half_eta.data(), he.data(), NN);
+  if (neumann) {
+    std::vector<double> gint(NN, 0.0);
+    if (!p.g.is_zero()) {
+      std::vector<double> pts(static_cast<std::size_t>(NN) * m), gv(pts.size());
+      for (int k = 0; k < NN; ++k)
+        for (int i = 0; i < m; ++i) pts[static_cast<std::size_t>(k) * m + i] = eta[k] * gl.nodes[i];
+      p.g.evaluate(pts.data(), gv.data(), pts.size());
+      for (int k = 0; k < NN; ++k)
+        if (eta[k] > 0.0)
+          for (int i = 0; i < m; ++i) gint[k] += eta[k] * gl.weights[i] * gv[static_cast<std::size_t>(k) * m + i];
+    }
+    for (int k = 0; k < NN; ++k) d.G0(k) = hx[k] + he[k] - h0 - gint[k];
+  } else {
+    std::vector<double> ge(NN);
+    p.g.evaluate(eta.data(), ge.data(), NN);
+    for (int k = 0; k < NN; ++k) d.G0(k) = ge[k] + hx[k] - he[k];
+  }
   return d;
 }
 

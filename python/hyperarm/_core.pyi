@@ -81,7 +81,7 @@ class Field1:
     @staticmethod
     def constant(alpha: float) -> Field1: ...
     @staticmethod
-    def function(fn: function) -> Field1: ...
+    def function(fn: function, vectorized: bool = False) -> Field1: """f(x): a callable of one float, or (vectorized=True) of an array returning an array"""
     @property
     def is_affine(self) -> bool: ...
     @staticmethod
@@ -95,13 +95,13 @@ class Field2:
     @staticmethod
     def constant(value: float) -> Field2: ...
     @staticmethod
-    def function(fn: function) -> Field2: """f(x, y), a Python callable of two floats"""
+    def function(fn: function, vectorized: bool = False) -> Field2: """f(x, y): a callable of two floats, or (vectorized=True) of two arrays returning an array, called once per set of points"""
     @property
     def kind(self) -> str: ...
     @staticmethod
-    def of_x(fn_or_samples: object, lo: float = 0.0, hi: float = 1.0) -> Field2: """(x, y) -> fn(x): a callable of one float, or samples on the uniform grid of [lo, hi]"""
+    def of_x(fn_or_samples: object, lo: float = 0.0, hi: float = 1.0, vectorized: bool = False) -> Field2: """(x, y) -> fn(x): a callable of one float (of an array with vectorized=True), or samples on the uniform grid of [lo, hi]"""
     @staticmethod
-    def of_y(fn_or_samples: object, lo: float = 0.0, hi: float = 1.0) -> Field2: """(x, y) -> fn(y): a callable of one float, or samples on the uniform grid of [lo, hi]"""
+    def of_y(fn_or_samples: object, lo: float = 0.0, hi: float = 1.0, vectorized: bool = False) -> Field2: """(x, y) -> fn(y): a callable of one float (of an array with vectorized=True), or samples on the uniform grid of [lo, hi]"""
 
 class FredholmOperator:
     """I - K with K g(s) = int_0^s lower(s, z) g(z) dz + int_s^l upper(s, z) g(z) dz, factored once"""

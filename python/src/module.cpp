@@ -70,6 +70,42 @@ std::function<double(double, double)> callable2(py::function f, std::string what
   };
 }
 
+// A numpy-vectorised callable (arrays in, an array of the same length out) as batch evaluators:
+// one Python call per set of points; the pointwise form calls it on arrays of length 1.
+std::vector<double> batch_result(const py::object& r, std::size_t n, const std::string& what) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
+  if (!a) throw std::invalid_argument(what + " (vectorized) must return an array of real numbers");
+  if (a.ndim() == 0 || (a.size() == 1 && n != 1)) return std::vector<double>(n, *a.data());  // a constant
+  if (static_cast<std::size_t>(a.size()) != n)
+    throw std::invalid_argument(what + " (vectorized) returned " + std::to_string(a.size()) + " values for " +
+                                std::to_string(n) + " points");
+  return {a.data(), a.data() + n};
+}
+Field2::Batch batch2(std::shared_ptr<py::function> h, std::string what) {
+  return [h, what](const double* x, const double* y, double* out, std::size_t n) {
+    py::gil_scoped_acquire gil;
+    py::array_t<double> X(static_cast<py::ssize_t>(n), x), Y(static_cast<py::ssize_t>(n), y);
+    const auto v = batch_result((*h)(X, Y), n, what);
+    std::copy(v.begin(), v.end(), out);
+  };
+}
+Field2::Batch1 batch1(std::shared_ptr<py::function> h, std::string what) {
+  return [h, what](const double* t, double* out, std::size_t n) {
+    py::gil_scoped_acquire gil;
+    py::array_t<double> T(static_cast<py::ssize_t>(n), t);
+    const auto v = batch_result((*h)(T), n, what);
+    std::copy(v.begin(), v.end(), out);
+  };
+}
+Field2 vectorized2(py::function f, const std::string& what) {
+  auto b = batch2(hold(std::move(f)), what);
+  return Field2::function([b](double x, double y) { double o; b(&x, &y, &o, 1); return o; }, b);
+}
+Field2::Batch1 vectorized1_batch(py::function f, const std::string& what) { return batch1(hold(std::move(f)), what); }
+std::function<double(double)> pointwise(const Field2::Batch1& b) {
+  return [b](double t) { double o; b(&t, &o, 1); return o; };
+}
+
 // ---- numpy arrays in ----
 std::string shape_of(const py::array& a) {
   std::ostringstream s;
@@ -160,7 +196,7 @@ py::object map1(const std::function<double(double)>& f, const py::object& x) {
     py::gil_scoped_release release;
     for (py::ssize_t i = 0; i < a.size(); ++i) o[i] = f(in[i]);
   }
-  return std::move(out);
+  return out;
 }
 py::object map2(const std::function<double(double, double)>& f, const py::object& x, const py::object& y) {
   const bool scalars = (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) &&
@@ -180,7 +216,7 @@ py::object map2(const std::function<double(double, double)>& f, const py::object
     py::gil_scoped_release release;
     for (py::ssize_t i = 0; i < A.size(); ++i) o[i] = f(pa[i], pb[i]);
   }
-  return std::move(out);
+  return out;
 }
 
 // Keyword options onto an options struct: every keyword must name a field (ValueError otherwise).
@@ -310,24 +346,39 @@ PYBIND11_MODULE(_core, m) {
   py::class_<Field2>(m, "Field2", "A coefficient on the triangle: constant, f(x, y), or a function of x or y alone.")
       .def(py::init<>())
       .def_static("constant", &Field2::constant, py::arg("value"))
-      .def_static("function", [](py::function f) { return Field2::function(callable2(std::move(f), "Field2.function")); },
-                  py::arg("fn"), "f(x, y), a Python callable of two floats")
+      .def_static("function", [](py::function f, bool vectorized) {
+                    if (vectorized) return vectorized2(std::move(f), "Field2.function");
+                    return Field2::function(callable2(std::move(f), "Field2.function"));
+                  },
+                  py::arg("fn"), py::arg("vectorized") = false,
+                  "f(x, y): a callable of two floats, or (vectorized=True) of two arrays returning an array, "
+                  "called once per set of points")
       .def_static(
           "of_x",
-          [](const py::object& f, double lo, double hi) {
+          [](const py::object& f, double lo, double hi, bool vectorized) {
+            if (py::isinstance<py::function>(f) && vectorized) {
+              auto b = vectorized1_batch(f.cast<py::function>(), "Field2.of_x");
+              return Field2::of_x(pointwise(b), b);
+            }
             if (py::isinstance<py::function>(f)) return Field2::of_x(callable1(f.cast<py::function>(), "Field2.of_x"));
             return Field2::of_x(UniformSamples(real_vector(f, "Field2.of_x samples"), lo, hi));
           },
-          py::arg("fn_or_samples"), py::arg("lo") = 0.0, py::arg("hi") = 1.0,
-          "(x, y) -> fn(x): a callable of one float, or samples on the uniform grid of [lo, hi]")
+          py::arg("fn_or_samples"), py::arg("lo") = 0.0, py::arg("hi") = 1.0, py::arg("vectorized") = false,
+          "(x, y) -> fn(x): a callable of one float (of an array with vectorized=True), or samples on the "
+          "uniform grid of [lo, hi]")
       .def_static(
           "of_y",
-          [](const py::object& f, double lo, double hi) {
+          [](const py::object& f, double lo, double hi, bool vectorized) {
+            if (py::isinstance<py::function>(f) && vectorized) {
+              auto b = vectorized1_batch(f.cast<py::function>(), "Field2.of_y");
+              return Field2::of_y(pointwise(b), b);
+            }
             if (py::isinstance<py::function>(f)) return Field2::of_y(callable1(f.cast<py::function>(), "Field2.of_y"));
             return Field2::of_y(UniformSamples(real_vector(f, "Field2.of_y samples"), lo, hi));
           },
-          py::arg("fn_or_samples"), py::arg("lo") = 0.0, py::arg("hi") = 1.0,
-          "(x, y) -> fn(y): a callable of one float, or samples on the uniform grid of [lo, hi]")
+          py::arg("fn_or_samples"), py::arg("lo") = 0.0, py::arg("hi") = 1.0, py::arg("vectorized") = false,
+          "(x, y) -> fn(y): a callable of one float (of an array with vectorized=True), or samples on the "
+          "uniform grid of [lo, hi]")
       .def_property_readonly("kind",
                              [](const Field2& f) {
                                switch (f.kind()) {
@@ -349,8 +400,15 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init<>())
       .def_static("affine", &Field1::affine, py::arg("alpha"), py::arg("beta"))
       .def_static("constant", &Field1::constant, py::arg("alpha"))
-      .def_static("function", [](py::function f) { return Field1::function(callable1(std::move(f), "Field1.function")); },
-                  py::arg("fn"))
+      .def_static("function", [](py::function f, bool vectorized) {
+                    if (vectorized) {
+                      auto b = vectorized1_batch(std::move(f), "Field1.function");
+                      return Field1::function(pointwise(b), b);
+                    }
+                    return Field1::function(callable1(std::move(f), "Field1.function"));
+                  },
+                  py::arg("fn"), py::arg("vectorized") = false,
+                  "f(x): a callable of one float, or (vectorized=True) of an array returning an array")
       .def_static(
           "samples",
           [](const py::object& v, double lo, double hi) {

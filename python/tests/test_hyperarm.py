@@ -84,6 +84,34 @@ def test_one_variable_fields_equal_the_general_function():
             assert np.max(np.abs(Ka - Kb)) <= 1e-14 * max(1.0, np.max(np.abs(Ka))), method
 
 
+def test_vectorized_callables_are_called_once_per_set_of_points():
+    calls = []
+
+    def beta(y):
+        calls.append(len(y))
+        return 1.0 + 3.0 * np.cos(2.0 * y)
+
+    def beta2(x, y):
+        calls.append(len(x))
+        return x * y + np.sin(x)
+
+    def h(x):
+        return 0.5 + x * x
+
+    for method in ("marching", "high_order"):
+        for vec, point in ((ha.Field2.of_y(beta, vectorized=True), ha.Field2.of_y(lambda y: 1.0 + 3.0 * math.cos(2.0 * y))),
+                           (ha.Field2.function(beta2, vectorized=True), ha.Field2.function(lambda x, y: x * y + math.sin(x)))):
+            calls.clear()
+            a = ha.solve_goursat(ha.GoursatProblem(lam=vec, h=ha.Field1.function(h, vectorized=True)), method=method, grid=64)
+            # once per set of points: the lattice or its lines, the edge midpoints of each lattice
+            assert 1 <= len(calls) <= 3 and sum(calls) <= 65 * 65 + 96, calls
+            b = ha.solve_goursat(ha.GoursatProblem(lam=point, h=h), method=method, grid=64)
+            assert np.max(np.abs(a.grid()[2] - b.grid()[2])) <= 1e-14 * max(1, np.max(np.abs(b.grid()[2]))), method
+    with pytest.raises(ValueError, match=r"returned 3 values for \d+ points"):
+        ha.solve_goursat(ha.GoursatProblem(lam=ha.Field2.function(lambda x, y: np.zeros(3), vectorized=True)),
+                         method="marching", grid=8)
+
+
 def test_samples_and_fields_are_callable_on_arrays():
     t = np.linspace(0.0, 2.0, 21)
     s = ha.UniformSamples(t ** 3 - t, 0.0, 2.0)  # a cubic: interpolated exactly

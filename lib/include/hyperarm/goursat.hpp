@@ -25,6 +25,7 @@
 // K_xx - K_yy = 4 K_{xi eta}; T becomes {0 <= eta <= xi, xi + eta <= 2L}.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -60,6 +61,11 @@ class Field2 {
  public:
   using Fn = std::function<double(double, double)>;
   using Fn1 = std::function<double(double)>;
+  // Values at n points in one call (out[i] = f(x[i], y[i]) or f(t[i])): for functions that are
+  // cheaper by the array (numpy's, a GPU's). The solvers gather their points and call it once
+  // per set of points; the pointwise function is kept for single evaluations.
+  using Batch = std::function<void(const double* x, const double* y, double* out, std::size_t n)>;
+  using Batch1 = std::function<void(const double* t, double* out, std::size_t n)>;
   enum class Kind { constant, function, of_x, of_y };
   Field2() = default;  // zero
   static Field2 constant(double v);
@@ -68,6 +74,14 @@ class Field2 {
   static Field2 of_y(Fn1 fn);  // (x, y) -> fn(y)
   static Field2 of_x(UniformSamples samples) { return of_x(Fn1(std::move(samples))); }
   static Field2 of_y(UniformSamples samples) { return of_y(Fn1(std::move(samples))); }
+  // The same with a batch evaluator beside the pointwise one (both must give the same values).
+  static Field2 function(Fn fn, Batch batch);
+  static Field2 of_x(Fn1 fn, Batch1 batch);
+  static Field2 of_y(Fn1 fn, Batch1 batch);
+  // out[i] = (*this)(x[i], y[i]), i < n, by the batch evaluator when there is one.
+  void evaluate(const double* x, const double* y, double* out, std::size_t n) const;
+  // out[i] = one_variable()(t[i]) for an of_x / of_y field.
+  void evaluate_one_variable(const double* t, double* out, std::size_t n) const;
   [[nodiscard]] Kind kind() const { return kind_; }
   [[nodiscard]] bool is_constant() const { return kind_ == Kind::constant; }
   [[nodiscard]] double constant_value() const { return c_; }
@@ -89,6 +103,8 @@ class Field2 {
   double c_ = 0.0;
   Fn fn_;
   Fn1 fn1_;
+  Batch batch_;
+  Batch1 batch1_;
 };
 
 // Data on a line: an affine function alpha + beta x, or a function of x.
@@ -100,6 +116,10 @@ class Field1 {
   static Field1 constant(double alpha) { return affine(alpha, 0.0); }
   static Field1 function(Fn fn);
   static Field1 samples(UniformSamples samples) { return function(Fn(std::move(samples))); }
+  // With a batch evaluator beside the pointwise one (see Field2::Batch1).
+  static Field1 function(Fn fn, Field2::Batch1 batch);
+  // out[i] = (*this)(x[i]), i < n, by the batch evaluator when there is one.
+  void evaluate(const double* x, double* out, std::size_t n) const;
   [[nodiscard]] bool is_affine() const { return !fn_; }
   [[nodiscard]] bool is_zero() const { return !fn_ && alpha_ == 0.0 && beta_ == 0.0; }
   [[nodiscard]] double alpha() const { return alpha_; }
@@ -109,6 +129,7 @@ class Field1 {
  private:
   double alpha_ = 0.0, beta_ = 0.0;
   Fn fn_;
+  Field2::Batch1 batch_;
 };
 
 enum class EdgeCondition { neumann, dirichlet };
