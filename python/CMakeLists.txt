@@ -38,3 +38,16 @@ if(HYPERARM_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES LABELS python
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HYPERARM_EXAMPLES=${PROJECT_SOURCE_DIR}/examples;HYPERARM_CLI=$<TARGET_FILE:hyperarm_cli>")
 endif()
+
+# The examples of the package, run as a user runs them (a short horizon, one repetition).
+if(HYPERARM_BUILD_TESTS)
+  add_test(NAME python.example_reaction_diffusion
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/reaction_diffusion.py"
+                   --repeat 1 --check)
+  add_test(NAME python.example_arm
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/arm.py"
+                   --out "${CMAKE_BINARY_DIR}/python-example-out" --set simulation.t_end=5)
+  set_tests_properties(python.example_reaction_diffusion python.example_arm PROPERTIES LABELS python
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  set_tests_properties(python.example_arm PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*arm.png")
+endif()
