@@ -17,3 +17,48 @@ from ._core import *  # noqa: F401,F403
 from ._core import __doc__ as _core_doc  # noqa: F401
 
 __version__ = "0.1.0"
+
+
+def sweep(over, config=None, set=(), N=None, threads=None):
+    """The closed loop over a grid of configuration keys (the command line's `sweep`, from Python).
+
+    over: {key: values} (any numeric key of `hyperarm keys`, e.g. {'plant.c': np.linspace(2, 4, 9)});
+    the Cartesian product of the values is swept, the last key fastest. config, set: the scenario
+    (a TOML file and key=value overrides) every point starts from; N: the grid of the closed-loop
+    spectra (default: the scenario's simulation.N). Points run on `threads` threads (default: all
+    cores; the solves release the GIL). Returns a dict of numpy arrays, one entry per point: the
+    swept values under their keys, 'abscissa' (closed-loop spectral abscissa, NaN when the point
+    failed), 'observer_decay' (the design's predicted rate) and the list 'status' ('success', or
+    the message of the failure: a refused configuration or a failed design).
+    """
+    import itertools
+    import os
+    from concurrent.futures import ThreadPoolExecutor
+
+    import numpy as np
+
+    keys = list(over)
+    grids = [np.asarray(over[k], dtype=float).ravel() for k in keys]
+    points = list(itertools.product(*grids))
+    base = [str(s) for s in set] + ([f"simulation.N={int(N)}"] if N is not None else [])
+
+    def one(point):
+        try:
+            sc = load_config(config, base + [f"{k}={v!r}" for k, v in zip(keys, point)])
+            loop = ClosedLoop(sc.segment)
+            if not loop.ok:
+                return float("nan"), float("nan"), loop.message
+            spectrum = closed_loop_spectrum(loop)
+            if not spectrum.ok:
+                return float("nan"), loop.observer.predicted_decay_rate, spectrum.message
+            return spectrum.spectral_abscissa, loop.observer.predicted_decay_rate, "success"
+        except ValueError as e:
+            return float("nan"), float("nan"), str(e)
+
+    with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
+        rows = list(pool.map(one, points))
+    out = {k: np.array([p[i] for p in points]) for i, k in enumerate(keys)}
+    out["abscissa"] = np.array([r[0] for r in rows])
+    out["observer_decay"] = np.array([r[1] for r in rows])
+    out["status"] = [r[2] for r in rows]
+    return out

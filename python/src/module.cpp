@@ -23,6 +23,7 @@
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/plant.hpp"
+#include "hyperarm/robustness.hpp"
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
 
@@ -933,6 +934,102 @@ PYBIND11_MODULE(_core, m) {
     py::gil_scoped_release release;
     return evaluate_design(spec, design);
   }, py::arg("spec"), py::arg("design"), "The tuning objective, its terms and constraints for one design");
+
+  // ---------------------------------------------------------------- robustness
+  auto scale_from = [](const py::object& o) {
+    const auto v = real_vector(o, "scale (a, b, c, d)");
+    if (v.size() != 4) throw std::invalid_argument("scale must have 4 entries (a, b, c, d), got " + std::to_string(v.size()));
+    return PlantScale{v[0], v[1], v[2], v[3]};
+  };
+  auto scale_to = [](const PlantScale& s) { return as_array(std::vector<double>(s.begin(), s.end())); };
+  py::class_<RobustRadius> rr(m, "RobustRadius", "The largest box of relative plant errors the design survives");
+  rr.def_property_readonly("ok", &RobustRadius::ok)
+      .def_property_readonly("status", [](const RobustRadius& r) { return to_string(r.status); })
+      .def_readonly("message", &RobustRadius::message)
+      .def_readonly("radius", &RobustRadius::radius)
+      .def_readonly("at_least", &RobustRadius::at_least)
+      .def_readonly("nominal_abscissa", &RobustRadius::nominal_abscissa)
+      .def_property_readonly("worst_scale", [scale_to](const RobustRadius& r) { return scale_to(r.worst.scale); })
+      .def_property_readonly("worst_abscissa", [](const RobustRadius& r) { return r.worst.abscissa; })
+      .def_readonly("worst_plant", &RobustRadius::worst_plant)
+      .def_readonly("evaluations", &RobustRadius::evaluations)
+      .def_readonly("wall_time_s", &RobustRadius::wall_time_s);
+  add_repr(rr, "RobustRadius", {"status", "radius", "at_least", "nominal_abscissa", "worst_plant"});
+  py::class_<Margins> mg(m, "Margins", "How far each parameter alone may rise and fall");
+  mg.def_property_readonly("ok", &Margins::ok)
+      .def_property_readonly("status", [](const Margins& r) { return to_string(r.status); })
+      .def_readonly("message", &Margins::message)
+      .def_property_readonly("margins", [](const Margins& r) {
+        py::dict d;
+        for (const Margin& x : r.margins) {
+          py::dict one;
+          one["rise"] = x.rise;
+          one["fall"] = x.fall;
+          one["rise_at_least"] = x.rise_at_least;
+          one["fall_at_least"] = x.fall_at_least;
+          d[py::str(to_string(x.parameter))] = one;
+        }
+        return d;
+      }, "{parameter: {rise, fall, rise_at_least, fall_at_least}}")
+      .def_readonly("evaluations", &Margins::evaluations);
+  add_repr(mg, "Margins", {"status", "margins"});
+  py::class_<StabilityMap> smap(m, "StabilityMap", "The closed-loop abscissa over a grid of two scale factors");
+  smap.def_property_readonly("ok", &StabilityMap::ok)
+      .def_property_readonly("status", [](const StabilityMap& r) { return to_string(r.status); })
+      .def_readonly("message", &StabilityMap::message)
+      .def_property_readonly("x", [](const StabilityMap& r) { return to_string(r.x); })
+      .def_property_readonly("y", [](const StabilityMap& r) { return to_string(r.y); })
+      .def_property_readonly("x_scales", [](const StabilityMap& r) { return as_array(r.x_scales); })
+      .def_property_readonly("y_scales", [](const StabilityMap& r) { return as_array(r.y_scales); })
+      .def_property_readonly("abscissa", [](const StabilityMap& r) {
+        py::array_t<double> out({static_cast<py::ssize_t>(r.x_scales.size()), static_cast<py::ssize_t>(r.y_scales.size())});
+        std::copy(r.abscissa.begin(), r.abscissa.end(), out.mutable_data());
+        return out;
+      }, "abscissa[i, j] at (x_scales[i], y_scales[j])")
+      .def_readonly("evaluations", &StabilityMap::evaluations);
+  add_repr(smap, "StabilityMap", {"status", "x", "y"});
+  py::class_<RobustnessAnalysis, std::shared_ptr<RobustnessAnalysis>>(m, "RobustnessAnalysis",
+      "Robustness of a design to a plant that is not the model: radius, margins, maps")
+      .def(py::init([](const SegmentSpec& design, const py::kwargs& kw) {
+             using O = RobustnessOptions;
+             O o;
+             std::vector<std::pair<std::string, Setter<O>>> fields = {
+                 opt("N", &O::N), opt_enum("space", &O::space), opt("required_decay", &O::required_decay),
+                 opt("r_max", &O::r_max), opt("tolerance", &O::tolerance),
+                 opt("local_evaluations", &O::local_evaluations), opt("global_evaluations", &O::global_evaluations),
+                 opt("margin_rise", &O::margin_rise), opt("threads", &O::threads),
+                 {"parameters", [](O& o, const py::handle& v) {
+                    o.parameters.clear();
+                    for (const auto& p : v) o.parameters.push_back(parse_enum<Uncertain>(py::str(p), "parameters"));
+                  }}};
+             o = options_from(kw, fields, o, "RobustnessAnalysis");
+             o.validate();
+             py::gil_scoped_release release;
+             return std::make_shared<RobustnessAnalysis>(design, o);
+           }),
+           py::arg("design"))
+      .def_property_readonly("ok", &RobustnessAnalysis::ok)
+      .def_property_readonly("message", &RobustnessAnalysis::message)
+      .def("abscissa", [scale_from](const RobustnessAnalysis& a, const py::object& scale) {
+        const PlantScale s = scale_from(scale);
+        py::gil_scoped_release release;
+        return a.abscissa(s);
+      }, py::arg("scale"), "the closed-loop abscissa on the model scaled by (a, b, c, d)")
+      .def("radius", [](const RobustnessAnalysis& a) {
+        py::gil_scoped_release release;
+        return a.radius();
+      })
+      .def("margins", [](const RobustnessAnalysis& a) {
+        py::gil_scoped_release release;
+        return a.margins();
+      })
+      .def("map", [](const RobustnessAnalysis& a, const std::string& x, const std::string& y, double span, int nx, int ny) {
+        const Uncertain ux = parse_enum<Uncertain>(x, "x"), uy = parse_enum<Uncertain>(y, "y");
+        py::gil_scoped_release release;
+        return a.map(ux, uy, span, nx, ny);
+      }, py::arg("x") = to_string(cli::Scenario{}.map_x), py::arg("y") = to_string(cli::Scenario{}.map_y),
+         py::arg("span") = cli::Scenario{}.map_span, py::arg("nx") = cli::Scenario{}.map_points,
+         py::arg("ny") = cli::Scenario{}.map_points);
 
   // ---------------------------------------------------------------- configuration files
   py::class_<cli::Scenario> sc(m, "Scenario", "A TOML configuration, resolved (the command line's keys)");

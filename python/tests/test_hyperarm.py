@@ -345,3 +345,47 @@ def test_two_solves_in_threads_give_the_same_results():
 def test_reprs_name_the_fields():
     assert repr(ha.PlantCoefficients()) == "PlantCoefficients(a=1.0, b=0.0, c=0.0, d=1.0, l=1.0)"
     assert "status='success'" in repr(ha.design_observer(default_plant()))
+
+
+# ---------------------------------------------------------------- robustness and sweeps
+def test_robustness_matches_the_command_line(tmp_path):
+    if not CLI:
+        pytest.skip("HYPERARM_CLI not set")
+    out = subprocess.run([CLI, "robustness", "--json", "--out", str(tmp_path), "--set", "robustness.N=12",
+                          "--set", "robustness.map_points=5", "--set", "robustness.refine=0",
+                          "--set", "robustness.threads=1"], check=True, capture_output=True, text=True)
+    j = json.loads(out.stdout)
+    sc = ha.load_config(set=["robustness.N=12"])
+    a = ha.RobustnessAnalysis(sc.segment, N=12, threads=1)
+    assert a.ok, a.message
+    r = a.radius()
+    assert r.ok and r.radius == pytest.approx(j["radius"], abs=1e-12)
+    # The worst plant it reports fails: its abscissa is >= 0 (within the radius' tolerance).
+    assert a.abscissa(r.worst_scale) == pytest.approx(r.worst_abscissa, abs=1e-12)
+    assert r.worst_abscissa > -1e-3
+    assert a.abscissa([1, 1, 1, 1]) == pytest.approx(r.nominal_abscissa, abs=1e-12)
+    margins = a.margins()
+    assert margins.ok and set(margins.margins) == {"a", "b", "c", "d"}
+    for p, m in margins.margins.items():
+        assert m["rise"] == pytest.approx(j["margins"][p]["rise"], abs=1e-12)
+    grid = a.map("a", "c", 0.3, 5, 5)
+    assert grid.abscissa.shape == (5, 5)
+    assert grid.abscissa[2, 2] == pytest.approx(r.nominal_abscissa, abs=1e-12)  # the centre is the model
+    with pytest.raises(ValueError, match="scale must have 4 entries"):
+        a.abscissa([1, 1])
+    with pytest.raises(ValueError, match="unknown option 'n'"):
+        ha.RobustnessAnalysis(sc.segment, n=12)
+
+
+def test_sweep_points_are_the_single_runs():
+    s = ha.sweep({"plant.c": np.linspace(2.0, 4.0, 3), "controller.cbar": [-4.0, -6.0]}, N=16, threads=2)
+    assert s["plant.c"].shape == (6,) and list(s["controller.cbar"][:2]) == [-4.0, -6.0]
+    assert s["status"] == ["success"] * 6
+    for i in range(6):
+        sc = ha.load_config(set=[f"plant.c={s['plant.c'][i]!r}", f"controller.cbar={s['controller.cbar'][i]!r}",
+                                 "simulation.N=16"])
+        single = ha.closed_loop_spectrum(ha.ClosedLoop(sc.segment)).spectral_abscissa
+        assert s["abscissa"][i] == single  # bit for bit, whatever the thread
+    bad = ha.sweep({"plant.a": [-1.0, 1.0]}, N=16)
+    assert "plant.a" in bad["status"][0] and bad["status"][1] == "success"
+    assert math.isnan(bad["abscissa"][0])
