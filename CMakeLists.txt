@@ -48,6 +48,13 @@ if(HYPERARM_BUILD_PYTHON AND HYPERARM_BUILD_SOLVERS AND NOT HYPERARM_SANITIZE)
   find_package(pybind11 CONFIG QUIET)
   if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
     set(HYPERARM_WITH_PYTHON ON)
+    # Debian's interpreter reads /usr/local/lib/python3.X/dist-packages; others site-packages.
+    execute_process(COMMAND "${Python3_EXECUTABLE}" -c
+                    "import sys; print('dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages')"
+                    OUTPUT_VARIABLE hyperarm_py_packages OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(HYPERARM_PYTHON_INSTALL_DIR
+        "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${hyperarm_py_packages}"
+        CACHE STRING "Where the Python package goes, relative to the install prefix")
   endif()
 endif()
 message(STATUS "hyperarm: Python ${HYPERARM_WITH_PYTHON} ${Python3_EXECUTABLE}")

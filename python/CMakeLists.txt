@@ -1,7 +1,15 @@
 # The Python package `hyperarm` (pybind11). Built into ${CMAKE_BINARY_DIR}/python/hyperarm, so that
 # PYTHONPATH=build/python makes `import hyperarm` work from the build tree; `cmake --install`
 # puts it in the interpreter's package directory under the install prefix.
-pybind11_add_module(hyperarm_python MODULE src/module.cpp)
+# The headers' comments as docstrings (python/header_docs.py -> hyperarm_docs.hpp).
+file(GLOB hyperarm_public_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/lib/include/hyperarm/*.hpp")
+add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp"
+                   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/header_docs.py"
+                           "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp" ${hyperarm_public_headers}
+                   DEPENDS ${hyperarm_public_headers} "${CMAKE_CURRENT_SOURCE_DIR}/header_docs.py"
+                   COMMENT "Docstrings from the public headers")
+pybind11_add_module(hyperarm_python MODULE src/module.cpp "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp")
+target_include_directories(hyperarm_python PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 set_target_properties(hyperarm_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/hyperarm")
 target_include_directories(hyperarm_python PRIVATE "${PROJECT_SOURCE_DIR}/solvers")
@@ -16,18 +24,6 @@ foreach(f IN LISTS hyperarm_python_files)
                              "${CMAKE_CURRENT_SOURCE_DIR}/hyperarm/${f}" "${CMAKE_BINARY_DIR}/python/hyperarm/${f}")
 endforeach()
 
-# Debian's interpreter reads /usr/local/lib/python3.X/dist-packages; others site-packages.
-execute_process(COMMAND "${Python3_EXECUTABLE}" -c
-                "import sys; print('dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages')"
-                OUTPUT_VARIABLE hyperarm_py_packages OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(HYPERARM_PYTHON_INSTALL_DIR
-    "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${hyperarm_py_packages}"
-    CACHE STRING "Where the Python package goes, relative to the install prefix")
-if(CMAKE_INSTALL_LIBDIR MATCHES "^lib/")  # Debian's multiarch libdir: Python uses plain lib/
-  set(HYPERARM_PYTHON_INSTALL_DIR
-      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${hyperarm_py_packages}"
-      CACHE STRING "Where the Python package goes, relative to the install prefix" FORCE)
-endif()
 install(TARGETS hyperarm_python LIBRARY DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
 install(FILES hyperarm/__init__.py hyperarm/_core.pyi hyperarm/py.typed
         DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")

@@ -11,12 +11,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <deque>
 #include <memory>
+#include <type_traits>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "config.hpp"
+#include "hyperarm_docs.hpp"  // generated from the headers (python/header_docs.py)
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/goursat.hpp"
@@ -165,6 +168,27 @@ void add_repr(py::class_<C>& c, const std::string& name, std::vector<std::string
       s += (i ? ", " : "") + fields[i] + "=" + std::string(py::repr(self.attr(fields[i].c_str())));
     return s + ")";
   });
+}
+
+// A docstring: the binding's own summary (how to call it from Python), then the comment of the C++
+// declaration `name` in the public headers. Kept alive for the module's lifetime.
+const char* D(const std::string& name, const std::string& summary = "") {
+  static std::deque<std::string> store;
+  std::string doc = summary;
+  const std::string header = hyperarm_docs::lookup(name);
+  if (!header.empty()) doc += (doc.empty() ? "" : "\n\n") + header + "\n\n(C++: hyperarm::" + name + ")";
+  store.push_back(doc);
+  return store.back().c_str();
+}
+
+// m.def with the docstring D(name, the binding's own summary, if any).
+template <class T>
+constexpr bool is_text = std::is_convertible_v<std::decay_t<T>, const char*> && !std::is_same_v<std::decay_t<T>, std::nullptr_t>;
+template <class F, class... Extra>
+void def(py::module_& m, const char* name, F&& f, Extra&&... extra) {
+  std::string summary;
+  ([&] { if constexpr (is_text<Extra>) summary += extra; }(), ...);
+  m.def(name, std::forward<F>(f), std::forward<Extra>(extra)..., D(name, summary));
 }
 
 Field2 field2_from(const py::object& v, const std::string& what) {
@@ -328,9 +352,8 @@ PYBIND11_MODULE(_core, m) {
   });
 
   // ---------------------------------------------------------------- fields and Goursat problems
-  py::class_<UniformSamples>(m, "UniformSamples",
-                             "Samples on the uniform grid lo + i (hi - lo)/(n - 1), read back by local cubic "
-                             "Lagrange interpolation (fourth order; n >= 4).")
+  py::class_<UniformSamples>(m, "UniformSamples", D("UniformSamples", "Samples on the uniform grid lo + i (hi - lo)/(n - 1), read back by local cubic "
+                             "Lagrange interpolation (fourth order; n >= 4)."))
       .def(py::init([](const py::object& values, double lo, double hi) {
              return UniformSamples(real_vector(values, "samples"), lo, hi);
            }),
@@ -344,7 +367,7 @@ PYBIND11_MODULE(_core, m) {
                ", hi=" + py::repr(py::float_(s.hi())).cast<std::string>() + ")";
       });
 
-  py::class_<Field2>(m, "Field2", "A coefficient on the triangle: constant, f(x, y), or a function of x or y alone.")
+  py::class_<Field2>(m, "Field2", D("Field2", "A coefficient on the triangle: constant, f(x, y), or a function of x or y alone."))
       .def(py::init<>())
       .def_static("constant", &Field2::constant, py::arg("value"))
       .def_static("function", [](py::function f, bool vectorized) {
@@ -397,7 +420,7 @@ PYBIND11_MODULE(_core, m) {
                                : std::string("Field2(") + (f.kind() == Field2::Kind::function ? "function" : f.kind() == Field2::Kind::of_x ? "of_x" : "of_y") + ")";
       });
 
-  py::class_<Field1>(m, "Field1", "Data on a line: alpha + beta x, f(x), or samples.")
+  py::class_<Field1>(m, "Field1", D("Field1", "Data on a line: alpha + beta x, f(x), or samples."))
       .def(py::init<>())
       .def_static("affine", &Field1::affine, py::arg("alpha"), py::arg("beta"))
       .def_static("constant", &Field1::constant, py::arg("alpha"))
@@ -426,9 +449,8 @@ PYBIND11_MODULE(_core, m) {
                              : std::string("Field1(function)");
       });
 
-  py::class_<GoursatProblem> gp(m, "GoursatProblem",
-                                "K_xx - K_yy = lam(x,y) K + f(x,y) on 0 <= y <= x <= L, K(x,x) = h(x), "
-                                "K_y(x,0) = g(x) (neumann) or K(x,0) = g(x) (dirichlet)");
+  py::class_<GoursatProblem> gp(m, "GoursatProblem", D("GoursatProblem", "K_xx - K_yy = lam(x,y) K + f(x,y) on 0 <= y <= x <= L, K(x,x) = h(x), "
+                                "K_y(x,0) = g(x) (neumann) or K(x,0) = g(x) (dirichlet)"));
   gp.def(py::init([](double L, const std::string& edge, const py::object& lam, const py::object& f,
                      const py::object& h, const py::object& g) {
            GoursatProblem p;
@@ -450,9 +472,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("g", &GoursatProblem::g);
   enum_field(gp, "edge", &GoursatProblem::edge, "edge");
   add_repr(gp, "GoursatProblem", {"L", "edge", "lam", "f", "h", "g"});
-  m.def("has_closed_form", &has_closed_form, py::arg("problem"));
+  def(m, "has_closed_form", &has_closed_form, py::arg("problem"));
 
-  py::class_<GoursatSummary> gs(m, "GoursatSummary");
+  py::class_<GoursatSummary> gs(m, "GoursatSummary", D("GoursatSummary"));
   gs.def_property_readonly("status", [](const GoursatSummary& s) { return to_string(s.status); })
       .def_readonly("message", &GoursatSummary::message)
       .def_property_readonly("method", [](const GoursatSummary& s) { return to_string(s.method); })
@@ -465,7 +487,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("setup_time_s", &GoursatSummary::setup_time_s);
   add_repr(gs, "GoursatSummary", {"status", "method", "grid", "nodes", "error_estimate", "wall_time_s"});
 
-  py::class_<GoursatSolution>(m, "GoursatSolution", "The computed kernel: sol(x, y), sol.evaluate(x, y), sol.grid()")
+  py::class_<GoursatSolution>(m, "GoursatSolution", D("GoursatSolution", "The computed kernel: sol(x, y), sol.evaluate(x, y), sol.grid()"))
       .def_property_readonly("ok", &GoursatSolution::ok)
       .def_property_readonly("status", [](const GoursatSolution& s) { return to_string(s.summary().status); })
       .def_property_readonly("message", [](const GoursatSolution& s) { return s.summary().message; })
@@ -496,7 +518,7 @@ PYBIND11_MODULE(_core, m) {
         return "GoursatSolution(" + std::string(py::repr(py::cast(s.summary()))) + ")";
       });
 
-  m.def(
+  def(m, 
       "solve_goursat",
       [](const GoursatProblem& p, const py::kwargs& kw) {
         const GoursatOptions o = options_from(kw, goursat_option_fields(), GoursatOptions{}, "solve_goursat");
@@ -519,14 +541,14 @@ PYBIND11_MODULE(_core, m) {
     d["tolerance"] = o.tolerance;
     return d;
   }();
-  m.def("bessel_series", &bessel_series, py::arg("m"), py::arg("w"));
-  m.def("closed_form", [](const GoursatProblem& p, double x, double y) {
+  def(m, "bessel_series", &bessel_series, py::arg("m"), py::arg("w"));
+  def(m, "closed_form", [](const GoursatProblem& p, double x, double y) {
     const KernelValue v = closed_form(p, x, y);
     return py::make_tuple(v.K, v.Kx, v.Ky);
   }, py::arg("problem"), py::arg("x"), py::arg("y"), "(K, K_x, K_y) of a problem with a closed form");
 
   // ---------------------------------------------------------------- plant, targets, kernels
-  py::class_<PlantCoefficients> pc(m, "PlantCoefficients", "q_tt = a q_ss + b q_t + c q on (0, l), q_s(t, l) = d tau");
+  py::class_<PlantCoefficients> pc(m, "PlantCoefficients", D("PlantCoefficients", "q_tt = a q_ss + b q_t + c q on (0, l), q_s(t, l) = d tau"));
   pc.def(py::init([](double a, double b, double c, double d, double l) {
            PlantCoefficients p{.a = a, .b = b, .c = c, .d = d, .l = l};
            p.validate();
@@ -546,7 +568,7 @@ PYBIND11_MODULE(_core, m) {
          py::arg("b1") = PhysicalParameters{}.b1, py::arg("c1") = PhysicalParameters{}.c1, py::arg("l") = PhysicalParameters{}.l);
   add_repr(pc, "PlantCoefficients", {"a", "b", "c", "d", "l"});
 
-  py::class_<ObserverTarget> ot(m, "ObserverTarget");
+  py::class_<ObserverTarget> ot(m, "ObserverTarget", D("ObserverTarget"));
   ot.def(py::init([](double cbar, double theta, double C0, double C1, double damping) {
            ObserverTarget t{.cbar = cbar, .theta = theta, .C0 = C0, .C1 = C1, .damping = damping};
            t.validate();
@@ -562,7 +584,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("damping", &ObserverTarget::damping);
   add_repr(ot, "ObserverTarget", {"cbar", "theta", "C0", "C1", "damping"});
 
-  py::class_<TriangleKernel>(m, "TriangleKernel", "A kernel on its triangle in the plant's (s, z): k(s, z), k.at(s, z)")
+  py::class_<TriangleKernel>(m, "TriangleKernel", D("TriangleKernel", "A kernel on its triangle in the plant's (s, z): k(s, z), k.at(s, z)"))
       .def_property_readonly("ok", &TriangleKernel::ok)
       .def_property_readonly("kind", [](const TriangleKernel& k) { return to_string(k.kind()); })
       .def_property_readonly("l", &TriangleKernel::l)
@@ -581,16 +603,16 @@ PYBIND11_MODULE(_core, m) {
         return py::make_tuple(d.k, d.ks, d.kz);
       }, py::arg("s"), py::arg("z"), "(k, k_s, k_z) of the closed form (ValueError when there is none)");
 
-  m.def("observer_k0_problem", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c) {
+  def(m, "observer_k0_problem", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c) {
     return observer_k0_problem(p, t, profile_from(c, "c"));
   }, py::arg("plant"), py::arg("target"), py::arg("c") = py::none());
-  m.def("observer_k1_problem", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c) {
+  def(m, "observer_k1_problem", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c) {
     return observer_k1_problem(p, t, profile_from(c, "c"));
   }, py::arg("plant"), py::arg("target"), py::arg("c") = py::none());
-  m.def("controller_kappa_problem", [](const PlantCoefficients& p, double cbar_c, const py::object& c) {
+  def(m, "controller_kappa_problem", [](const PlantCoefficients& p, double cbar_c, const py::object& c) {
     return controller_kappa_problem(p, cbar_c, profile_from(c, "c"));
   }, py::arg("plant"), py::arg("cbar_c"), py::arg("c") = py::none());
-  m.def("solve_controller_kernel", [](const PlantCoefficients& p, double cbar_c, const py::object& c, const py::kwargs& kw) {
+  def(m, "solve_controller_kernel", [](const PlantCoefficients& p, double cbar_c, const py::object& c, const py::kwargs& kw) {
     const GoursatOptions o = options_from(kw, goursat_option_fields(), GoursatOptions{}, "solve_controller_kernel");
     auto profile = profile_from(c, "c");
     py::gil_scoped_release release;
@@ -598,7 +620,7 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("plant"), py::arg("cbar_c"), py::arg("c") = py::none());
 
   // ---------------------------------------------------------------- Fredholm operator
-  py::class_<FredholmSolution>(m, "FredholmSolution", "A gain g(s): callable, with its nodes and values")
+  py::class_<FredholmSolution>(m, "FredholmSolution", D("FredholmSolution", "A gain g(s): callable, with its nodes and values"))
       .def_property_readonly("nodes", [](const FredholmSolution& g) { return as_array(g.nodes); })
       .def_property_readonly("values", [](const FredholmSolution& g) { return as_array(g.values); })
       .def_readonly("residual", &FredholmSolution::residual)
@@ -609,8 +631,7 @@ PYBIND11_MODULE(_core, m) {
         return map1([&g](double x) { return g.derivative(x); }, s);
       }, py::arg("s"));
 
-  py::class_<FredholmOperator, std::shared_ptr<FredholmOperator>>(m, "FredholmOperator",
-      "I - K with K g(s) = int_0^s lower(s, z) g(z) dz + int_s^l upper(s, z) g(z) dz, factored once")
+  py::class_<FredholmOperator, std::shared_ptr<FredholmOperator>>(m, "FredholmOperator", D("FredholmOperator", "I - K with K g(s) = int_0^s lower(s, z) g(z) dz + int_s^l upper(s, z) g(z) dz, factored once"))
       .def(py::init([](py::function lower, py::function upper, double l, const py::kwargs& kw) {
              const FredholmOptions o = options_from(kw, fredholm_option_fields(), FredholmOptions{}, "FredholmOperator");
              auto lo = callable2(std::move(lower), "lower"), up = callable2(std::move(upper), "upper");
@@ -649,7 +670,7 @@ PYBIND11_MODULE(_core, m) {
       }, py::arg("g"), py::arg("f"));
 
   // ---------------------------------------------------------------- observer design, spectra
-  py::class_<ObserverDesign>(m, "ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)")
+  py::class_<ObserverDesign>(m, "ObserverDesign", D("ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)"))
       .def_property_readonly("ok", &ObserverDesign::ok)
       .def_property_readonly("status", [](const ObserverDesign& d) { return to_string(d.status); })
       .def_readonly("message", &ObserverDesign::message)
@@ -675,7 +696,7 @@ PYBIND11_MODULE(_core, m) {
           << "', k00=" << d.k00 << ", k01=" << d.k01 << ", predicted_decay_rate=" << d.predicted_decay_rate << ")";
         return s.str();
       });
-  m.def("design_observer", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c, const py::kwargs& kw) {
+  def(m, "design_observer", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c, const py::kwargs& kw) {
     const ObserverDesignOptions o = design_options_from(kw);
     auto profile = profile_from(c, "c");
     py::gil_scoped_release release;
@@ -683,13 +704,13 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("plant") = PlantCoefficients{}, py::arg("target") = ObserverTarget{}, py::arg("c") = py::none(),
      "design_observer(plant, target, c=None, variant='corrected', nodes=16, rule='gauss_legendre', "
      "gains_tolerance=1e-3, kernel_method='high_order', kernel_degree=16, ...)");
-  m.def("target_spectrum", [](double a, double b, double cbar, double l, int modes) {
+  def(m, "target_spectrum", [](double a, double b, double cbar, double l, int modes) {
     return as_array(target_spectrum(a, b, cbar, l, modes));
   }, py::arg("a"), py::arg("b"), py::arg("cbar"), py::arg("l"), py::arg("modes"));
-  m.def("observer_target", [](const ObserverDesign& d, int modes) { return as_array(observer_target(d, modes)); },
+  def(m, "observer_target", [](const ObserverDesign& d, int modes) { return as_array(observer_target(d, modes)); },
         py::arg("design"), py::arg("modes"));
 
-  py::class_<SpectrumResult> sr(m, "SpectrumResult");
+  py::class_<SpectrumResult> sr(m, "SpectrumResult", D("SpectrumResult"));
   sr.def_property_readonly("ok", &SpectrumResult::ok)
       .def_property_readonly("status", [](const SpectrumResult& s) { return to_string(s.status); })
       .def_readonly("message", &SpectrumResult::message)
@@ -704,7 +725,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("m"), "the m slowest eigenvalues (|Im| ascending, then Re descending)");
   add_repr(sr, "SpectrumResult", {"status", "discretisation", "N", "spectral_abscissa", "error_estimate"});
   const SpectrumOptions spectrum_defaults;
-  m.def("error_system_spectrum", [](const ObserverDesign& d, const std::string& discretisation, int N, int modes, double tolerance) {
+  def(m, "error_system_spectrum", [](const ObserverDesign& d, const std::string& discretisation, int N, int modes, double tolerance) {
     SpectrumOptions o{.discretisation = parse_enum<Discretisation>(discretisation, "discretisation"), .N = N,
                       .check = {.modes = modes, .tolerance = tolerance}};
     py::gil_scoped_release release;
@@ -713,13 +734,13 @@ PYBIND11_MODULE(_core, m) {
      py::arg("N") = spectrum_defaults.N, py::arg("modes") = spectrum_defaults.check.modes,
      py::arg("tolerance") = spectrum_defaults.check.tolerance,
      "Eigenvalues of the semi-discrete observer error system; modes > 0 estimates their error against N/2");
-  m.def("max_mode_error", [](const py::object& ev, const py::object& target, int m) {
+  def(m, "max_mode_error", [](const py::object& ev, const py::object& target, int m) {
     auto cv = [](const py::object& o) { return o.cast<std::vector<std::complex<double>>>(); };
     return max_mode_error(cv(ev), cv(target), m);
   }, py::arg("eigenvalues"), py::arg("target"), py::arg("m"));
 
   // ---------------------------------------------------------------- closed loop and simulation
-  py::class_<ControllerSpec> cs(m, "ControllerSpec");
+  py::class_<ControllerSpec> cs(m, "ControllerSpec", D("ControllerSpec"));
   cs.def(py::init([](const std::string& type, double cbar, double damping) {
            ControllerSpec c{.type = parse_enum<ControllerType>(type, "type"), .cbar = cbar, .damping = damping};
            c.validate();
@@ -732,7 +753,7 @@ PYBIND11_MODULE(_core, m) {
   enum_field(cs, "type", &ControllerSpec::type, "type");
   add_repr(cs, "ControllerSpec", {"type", "cbar", "damping"});
 
-  py::class_<SegmentSpec> ss(m, "SegmentSpec", "One segment: model, observer target and options, law, sensors, grid");
+  py::class_<SegmentSpec> ss(m, "SegmentSpec", D("SegmentSpec", "One segment: model, observer target and options, law, sensors, grid"));
   ss.def(py::init([](const py::kwargs& kw) {
            SegmentSpec s;
            for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
@@ -769,7 +790,7 @@ PYBIND11_MODULE(_core, m) {
   enum_field(ss, "space", &SegmentSpec::space, "space");
   add_repr(ss, "SegmentSpec", {"plant", "true_plant", "observer", "controller", "tip_angle", "N", "space"});
 
-  py::class_<ClosedLoop, std::shared_ptr<ClosedLoop>>(m, "ClosedLoop", "Plant + observer + law, semi-discrete: x' = M x + f")
+  py::class_<ClosedLoop, std::shared_ptr<ClosedLoop>>(m, "ClosedLoop", D("ClosedLoop", "Plant + observer + law, semi-discrete: x' = M x + f"))
       .def(py::init([](const SegmentSpec& s) {
              py::gil_scoped_release release;
              return std::make_shared<ClosedLoop>(s);
@@ -796,14 +817,14 @@ PYBIND11_MODULE(_core, m) {
       }, "M as a dense array (size x size)")
       .def_property_readonly("forcing", [](const ClosedLoop& c) { return as_array(c.forcing()); })
       .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); });
-  m.def("closed_loop_spectrum", [](const ClosedLoop& c, int modes, double tolerance) {
+  def(m, "closed_loop_spectrum", [](const ClosedLoop& c, int modes, double tolerance) {
     py::gil_scoped_release release;
     return closed_loop_spectrum(c, {.modes = modes, .tolerance = tolerance});
   }, py::arg("loop"), py::arg("modes") = SpectrumCheck{}.modes, py::arg("tolerance") = SpectrumCheck{}.tolerance);
-  m.def("closed_loop_target", [](const SegmentSpec& s, int modes) { return as_array(closed_loop_target(s, modes)); },
+  def(m, "closed_loop_target", [](const SegmentSpec& s, int modes) { return as_array(closed_loop_target(s, modes)); },
         py::arg("spec"), py::arg("modes"));
 
-  py::class_<SimulationResult> sim(m, "SimulationResult", "Time series as arrays, shapes, metrics");
+  py::class_<SimulationResult> sim(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics"));
   sim.def_property_readonly("ok", &SimulationResult::ok)
       .def_property_readonly("status", [](const SimulationResult& r) { return to_string(r.status); })
       .def_readonly("message", &SimulationResult::message)
@@ -842,7 +863,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("steps", &SimulationResult::steps)
       .def_readonly("wall_time_s", &SimulationResult::wall_time_s);
   add_repr(sim, "SimulationResult", {"status", "scheme", "final_error", "ise", "max_abs_tau", "observer_decay_rate"});
-  m.def("simulate", [](const ClosedLoop& loop, const py::kwargs& kw) {
+  def(m, "simulate", [](const ClosedLoop& loop, const py::kwargs& kw) {
     SimulationOptions o = options_from(kw, simulation_option_fields(), SimulationOptions{}, "simulate");
     o.validate();
     py::gil_scoped_release release;
@@ -850,7 +871,7 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("loop"), "simulate(loop, t_end=30, dt=0.01, scheme='auto', output_interval=0.05, shape_times=[], max_steps=1e8)");
 
   // ---------------------------------------------------------------- tuning
-  py::class_<Parameter> par(m, "Parameter");
+  py::class_<Parameter> par(m, "Parameter", D("Parameter"));
   par.def(py::init([](const std::string& name, double lower, double upper, double start, bool free) {
             return Parameter{name, lower, upper, start, free};
           }),
@@ -861,9 +882,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("start", &Parameter::start)
       .def_readwrite("free", &Parameter::free);
   add_repr(par, "Parameter", {"name", "lower", "upper", "start", "free"});
-  m.def("tunable_parameters", &tunable_parameters);
+  def(m, "tunable_parameters", &tunable_parameters);
 
-  py::class_<Evaluation> ev(m, "Evaluation");
+  py::class_<Evaluation> ev(m, "Evaluation", D("Evaluation"));
   ev.def_property_readonly("x", [](const Evaluation& e) { return as_array(e.x); })
       .def_readonly("objective", &Evaluation::objective)
       .def_property_readonly("constraints", [](const Evaluation& e) { return as_array(e.constraints); })
@@ -877,7 +898,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("time_s", &Evaluation::time_s);
   add_repr(ev, "Evaluation", {"objective", "feasible", "reason"});
 
-  py::class_<TuningSpec> ts(m, "TuningSpec", "What tune() minimises: base design, free parameters, weights, constraints");
+  py::class_<TuningSpec> ts(m, "TuningSpec", D("TuningSpec", "What tune() minimises: base design, free parameters, weights, constraints"));
   ts.def(py::init([](const SegmentSpec& base, const std::vector<Parameter>& parameters, const py::kwargs& kw) {
            TuningSpec s;
            s.base = base;
@@ -908,7 +929,7 @@ PYBIND11_MODULE(_core, m) {
   enum_field(ts, "objective", &TuningSpec::objective, "objective");
   add_repr(ts, "TuningSpec", {"parameters", "N", "t_end", "dt", "scheme", "robust", "objective"});
 
-  py::class_<TuningResult> tr(m, "TuningResult");
+  py::class_<TuningResult> tr(m, "TuningResult", D("TuningResult"));
   tr.def_property_readonly("status", [](const TuningResult& r) { return to_string(r.optimization.status); })
       .def_property_readonly("message", [](const TuningResult& r) { return r.optimization.message; })
       .def_property_readonly("ok", [](const TuningResult& r) { return is_success(r.optimization.status); })
@@ -923,14 +944,14 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("best_spec", &TuningResult::best_spec)
       .def_property_readonly("best_x", [](const TuningResult& r) { return as_array(r.best_x); });
   add_repr(tr, "TuningResult", {"status", "start", "best"});
-  m.def("tune", [](const TuningSpec& spec, const py::kwargs& kw) {
+  def(m, "tune", [](const TuningSpec& spec, const py::kwargs& kw) {
     const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune");
     spec.validate();
     o.validate();
     py::gil_scoped_release release;
     return tune(spec, o);
   }, py::arg("spec"), "tune(spec, algorithm='LN_COBYLA', max_evaluations=100, ftol_rel=1e-6, xtol_rel=1e-6, max_time_s=0, seed=42)");
-  m.def("evaluate_design", [](const TuningSpec& spec, const SegmentSpec& design) {
+  def(m, "evaluate_design", [](const TuningSpec& spec, const SegmentSpec& design) {
     py::gil_scoped_release release;
     return evaluate_design(spec, design);
   }, py::arg("spec"), py::arg("design"), "The tuning objective, its terms and constraints for one design");
@@ -942,7 +963,7 @@ PYBIND11_MODULE(_core, m) {
     return PlantScale{v[0], v[1], v[2], v[3]};
   };
   auto scale_to = [](const PlantScale& s) { return as_array(std::vector<double>(s.begin(), s.end())); };
-  py::class_<RobustRadius> rr(m, "RobustRadius", "The largest box of relative plant errors the design survives");
+  py::class_<RobustRadius> rr(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives"));
   rr.def_property_readonly("ok", &RobustRadius::ok)
       .def_property_readonly("status", [](const RobustRadius& r) { return to_string(r.status); })
       .def_readonly("message", &RobustRadius::message)
@@ -955,7 +976,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("evaluations", &RobustRadius::evaluations)
       .def_readonly("wall_time_s", &RobustRadius::wall_time_s);
   add_repr(rr, "RobustRadius", {"status", "radius", "at_least", "nominal_abscissa", "worst_plant"});
-  py::class_<Margins> mg(m, "Margins", "How far each parameter alone may rise and fall");
+  py::class_<Margins> mg(m, "Margins", D("Margins", "How far each parameter alone may rise and fall"));
   mg.def_property_readonly("ok", &Margins::ok)
       .def_property_readonly("status", [](const Margins& r) { return to_string(r.status); })
       .def_readonly("message", &Margins::message)
@@ -973,7 +994,7 @@ PYBIND11_MODULE(_core, m) {
       }, "{parameter: {rise, fall, rise_at_least, fall_at_least}}")
       .def_readonly("evaluations", &Margins::evaluations);
   add_repr(mg, "Margins", {"status", "margins"});
-  py::class_<StabilityMap> smap(m, "StabilityMap", "The closed-loop abscissa over a grid of two scale factors");
+  py::class_<StabilityMap> smap(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors"));
   smap.def_property_readonly("ok", &StabilityMap::ok)
       .def_property_readonly("status", [](const StabilityMap& r) { return to_string(r.status); })
       .def_readonly("message", &StabilityMap::message)
@@ -988,8 +1009,7 @@ PYBIND11_MODULE(_core, m) {
       }, "abscissa[i, j] at (x_scales[i], y_scales[j])")
       .def_readonly("evaluations", &StabilityMap::evaluations);
   add_repr(smap, "StabilityMap", {"status", "x", "y"});
-  py::class_<RobustnessAnalysis, std::shared_ptr<RobustnessAnalysis>>(m, "RobustnessAnalysis",
-      "Robustness of a design to a plant that is not the model: radius, margins, maps")
+  py::class_<RobustnessAnalysis, std::shared_ptr<RobustnessAnalysis>>(m, "RobustnessAnalysis", D("RobustnessAnalysis", "Robustness of a design to a plant that is not the model: radius, margins, maps"))
       .def(py::init([](const SegmentSpec& design, const py::kwargs& kw) {
              using O = RobustnessOptions;
              O o;
@@ -1032,7 +1052,7 @@ PYBIND11_MODULE(_core, m) {
          py::arg("ny") = cli::Scenario{}.map_points);
 
   // ---------------------------------------------------------------- configuration files
-  py::class_<cli::Scenario> sc(m, "Scenario", "A TOML configuration, resolved (the command line's keys)");
+  py::class_<cli::Scenario> sc(m, "Scenario", D("Scenario", "A TOML configuration, resolved (the command line's keys)"));
   sc.def_readonly("segment", &cli::Scenario::segment)
       .def_property_readonly("plant", &cli::Scenario::plant)
       .def_property_readonly("observer", &cli::Scenario::observer)
@@ -1053,8 +1073,29 @@ PYBIND11_MODULE(_core, m) {
         for (const auto& [k, v] : s.resolved) std::visit([&](const auto& x) { d[py::str(k)] = x; }, v);
         return d;
       }, "every key with its final value");
-  m.def("load_config", [](const py::object& path, const std::vector<std::string>& set) {
+  def(m, "load_config", [](const py::object& path, const std::vector<std::string>& set) {
     return cli::load_scenario(path.is_none() ? std::string() : std::string(py::str(path)), set);
   }, py::arg("path") = py::none(), py::arg("set") = std::vector<std::string>{},
      "load_config(path=None, set=['plant.c=2', ...]): the file (None: the defaults) with the overrides, validated");
+
+  // Fields and properties without a docstring of their own get their header comment (X.field).
+  const py::object property = py::module_::import("builtins").attr("property");
+  for (const auto& item : m.attr("__dict__").cast<py::dict>()) {
+    const py::object cls = py::reinterpret_borrow<py::object>(item.second);
+    if (!py::isinstance<py::type>(cls)) continue;
+    const std::string cname = py::str(item.first);
+    const py::dict attrs = cls.attr("__dict__");
+    std::vector<std::pair<py::object, py::object>> updates;
+    for (const auto& a : attrs) {
+      const py::object v = py::reinterpret_borrow<py::object>(a.second);
+      if (!py::isinstance(v, property)) continue;
+      const py::object own = v.attr("__doc__");
+      if (!own.is_none() && !std::string(py::str(own)).empty()) continue;
+      const std::string doc = hyperarm_docs::lookup(cname + "." + std::string(py::str(a.first)));
+      if (doc.empty()) continue;
+      updates.emplace_back(py::reinterpret_borrow<py::object>(a.first),
+                           property(v.attr("fget"), v.attr("fset"), v.attr("fdel"), doc));
+    }
+    for (const auto& [name, prop] : updates) py::setattr(cls, name, prop);
+  }
 }

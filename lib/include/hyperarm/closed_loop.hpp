@@ -80,6 +80,9 @@ struct SegmentSpec {
   void validate() const;
 };
 
+// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
+// x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's
+// kernel) and the matrices; a failure is status() and message().
 class ClosedLoop {
  public:
   explicit ClosedLoop(const SegmentSpec& spec);
@@ -196,6 +199,10 @@ struct SimulationResult {
   double wall_time_s = 0;
 };
 
+// The closed loop in time from loop.initial_state() over [0, options.t_end]: the time series every
+// output_interval, the shapes at shape_times, the metrics. options.scheme = automatic takes the
+// exact scheme for a linear loop of at most exact_state_limit states, Crank-Nicolson otherwise (the
+// result says which, and why). A non-finite state is status diverged.
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& options);
 
 // simulation.scheme = auto takes the exact scheme up to this many state variables (the dense

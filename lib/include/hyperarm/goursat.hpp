@@ -246,6 +246,9 @@ class GoursatSolution {
   GoursatSummary summary_;
 };
 
+// Solves `problem` by options.method (exact, marching, high_order, sparse). Throws
+// std::invalid_argument for an invalid problem or options (naming the field); a numerical failure
+// (singular step, non-finite values, an estimate above options.tolerance) is the summary's status.
 GoursatSolution solve_goursat(const GoursatProblem& problem, const GoursatOptions& options = {});
 
 // ---- Closed forms (MATH.md §4), with w = lambda (x^2 - y^2) / 4 ----

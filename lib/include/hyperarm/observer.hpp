@@ -76,6 +76,11 @@ struct ObserverDesign {
   [[nodiscard]] bool ok() const { return status == DesignStatus::success; }
 };
 
+// The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is
+// constant and options.closed_form_kernels, else options.kernel), k00, k01, and the gains k10, k11
+// from their Fredholm equations (options.fredholm), factored once. `c`: a reaction profile c(s)
+// instead of plant.c. Failures (a kernel, the transform, the gains above gains_tolerance) are the
+// status, with a message.
 ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTarget& target,
                                const ObserverDesignOptions& options = {}, const ReactionProfile& c = {});
 

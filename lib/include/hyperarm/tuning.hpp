@@ -212,6 +212,9 @@ struct TuningResult {
   SegmentSpec best_spec;
   std::vector<double> best_x;
 };
+// Minimises spec's objective over its free parameters with NLopt (options.algorithm), subject to
+// the constraints; the start and the best point re-simulated. The outcome is
+// result.optimization.status (success, maxeval_reached, maxtime_reached, ...).
 TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const Progress& progress = {});
 
 // Multistart: start 0 is the parameters' configured start; start k > 0 draws each free parameter
