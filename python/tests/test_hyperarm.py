@@ -389,3 +389,61 @@ def test_sweep_points_are_the_single_runs():
     bad = ha.sweep({"plant.a": [-1.0, 1.0]}, N=16)
     assert "plant.a" in bad["status"][0] and bad["status"][1] == "success"
     assert math.isnan(bad["abscissa"][0])
+
+
+# ---------------------------------------------------------------- the remaining bindings
+def test_physical_parameters_and_the_target_spectrum():
+    p = ha.PlantCoefficients.from_physical(EI=2.0, I_rho=4.0, b1=1.0, c1=-8.0, l=1.5)
+    assert (p.a, p.b, p.c, p.d, p.l) == (0.5, -0.25, 2.0, 0.5, 1.5)
+    # lambda_n = b/2 +- sqrt(b^2/4 - (a (n pi / l)^2 - cbar)) (MATH.md §2)
+    t = ha.target_spectrum(1.0, -0.5, -2.0, 1.0, 3)
+    for n in range(3):
+        w2 = (n * math.pi) ** 2 + 2.0
+        root = complex(0.0625 - w2) ** 0.5
+        assert t[2 * n] == pytest.approx(-0.25 + root, abs=1e-15)
+        assert t[2 * n + 1] == pytest.approx(-0.25 - root, abs=1e-15)
+    both = ha.closed_loop_target(ha.SegmentSpec(), 6)
+    assert set(np.round(both, 12)) == set(np.round(np.concatenate(
+        [ha.target_spectrum(1.0, -0.5, -2.0, 1.0, 6), ha.target_spectrum(1.0, -0.5, -4.0, 1.0, 6)]), 12))
+
+
+def test_kernel_problems_are_the_designs_kernels():
+    plant, target = default_plant(), ha.ObserverTarget(C0=0.2, C1=-0.1)
+    d = ha.design_observer(plant, target, closed_form_kernels=False, kernel_degree=20)
+    assert d.ok, d.message
+    for name, problem in (("k0", ha.observer_k0_problem(plant, target)), ("k1", ha.observer_k1_problem(plant, target))):
+        assert ha.has_closed_form(problem)
+        kernel = getattr(d, name)
+        sol = kernel.solution
+        x, y, K = sol.grid()
+        exact = np.array([ha.closed_form(problem, a, b)[0] for a, b in zip(x, y)])
+        assert np.max(np.abs(K - exact)) < 1e-11, name
+    kappa = ha.controller_kappa_problem(plant, -4.0)
+    assert ha.has_closed_form(kappa) and kappa.edge in ("neumann", "dirichlet")
+    # A reaction profile c(s) makes the problem variable: no closed form.
+    assert not ha.has_closed_form(ha.observer_k1_problem(plant, target, c=lambda s: 3.0 + s))
+
+
+def test_gains_are_callable_with_their_derivative():
+    d = ha.design_observer(default_plant(), ha.ObserverTarget(), nodes=24)
+    s = np.linspace(0.05, 0.95, 7)
+    h = 1e-5
+    fd = (d.k10(s + h) - d.k10(s - h)) / (2 * h)
+    assert np.max(np.abs(d.k10.derivative(s) - fd)) < 1e-7
+    assert d.k10.nodes.shape == d.k10.values.shape == (24,)
+    assert np.allclose(d.k10(d.k10.nodes), d.k10.values, atol=1e-13)
+
+
+def test_fields_constant_and_affine():
+    assert ha.Field2.constant(2.5)(np.zeros(3), np.ones(3)).tolist() == [2.5, 2.5, 2.5]
+    f = ha.Field1.affine(1.0, -2.0)
+    assert f.is_affine and (f.alpha, f.beta) == (1.0, -2.0) and f(0.25) == 0.5
+    assert ha.Field2.of_x(lambda x: x * x)(0.5, 0.9) == 0.25
+    assert ha.Field2.function(lambda x, y: x - y)(np.array([1.0, 2.0]), 0.5).tolist() == [0.5, 1.5]
+
+
+def test_scenario_segments_of_an_arm():
+    sc = ha.load_config(set=["simulation.segments=3", "plant.c=2"])
+    assert len(sc.arm) == 3
+    for seg in sc.arm:
+        assert seg.plant.c == 2.0 and ha.ClosedLoop(seg).ok
