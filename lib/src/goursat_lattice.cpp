@@ -169,28 +169,46 @@ bool all_finite(const std::vector<double>& v) {
 
 namespace {
 
-// One row q of cells, p = q + 1 .. 2M - q, with lambda read through `lam(k, p, q)`.
-template <class LamAt>
-bool march_row(const NodeData& nd, const Lattice& lat, int q, std::vector<double>& G, GoursatSummary& s,
-               LamAt lam) {
-  const double c = lat.H * lat.H / 16.0, tiny = 1e-10;
-  const long long row = lat.offset(q), below = lat.offset(q - 1);
-  const int pend = 2 * lat.M - q;
-  for (int p = q + 1; p <= pend; ++p) {
-    const long long k = row + (p - q), ka = k - 1, kb = below + (p - q + 1), kd = below + (p - q);
-    const double la = lam(ka, p - 1, q), lb = lam(kb, p, q - 1), ld = lam(kd, p - 1, q - 1), lk = lam(k, p, q);
-    const double fs = nd.f_zero ? 0.0 : nd.f[k] + nd.f[ka] + nd.f[kb] + nd.f[kd];
-    const double den = 1.0 - c * lk;
-    if (std::abs(den) < tiny) {
-      s.status = GoursatStatus::singular;
-      s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
-      return false;
+// The march over the lattice in blocks of kRows rows swept together (a wavefront): within a block,
+// node (p, q0 + j) follows (p, q0 + j - 1) at the same p, so that the rows' recurrences, each a
+// chain of dependent operations, overlap; in the block's middle the nodes of the last column stay
+// in registers. `edge(q)` sets the edge node (q, q); `step(p, q, a, b, d)` returns G(p, q) from
+// a = G(p-1, q), b = G(p, q-1), d = G(p-1, q-1). The values are those of a row-by-row march.
+constexpr int kRows = 4;
+template <class Edge, class Step>
+void wavefront(const Lattice& lat, std::vector<double>& G, const Edge& edge, const Step& step) {
+  const int M = lat.M;
+  const auto node = [&](int p, int q) {
+    if (p == q) return edge(q);
+    G[lat.index(p, q)] = step(p, q, G[lat.index(p - 1, q)], G[lat.index(p, q - 1)], G[lat.index(p - 1, q - 1)]);
+  };
+  int q0 = 1;
+  for (; q0 + kRows - 1 <= M; q0 += kRows) {
+    const int q_last = q0 + kRows - 1, p_end = 2 * M - q0;
+    const int p_steady = q_last + 1, p_steady_end = 2 * M - q_last;  // every row of the block interior
+    for (int p = q0; p < p_steady && p <= p_end; ++p)
+      for (int q = q0; q <= std::min(p, q_last); ++q)
+        if (p <= 2 * M - q) node(p, q);
+    if (p_steady <= p_steady_end) {
+      double a[kRows];
+      for (int j = 0; j < kRows; ++j) a[j] = G[lat.index(p_steady - 1, q0 + j)];
+      for (int p = p_steady; p <= p_steady_end; ++p) {
+        double b = G[lat.index(p, q0 - 1)], d = G[lat.index(p - 1, q0 - 1)];
+        for (int j = 0; j < kRows; ++j) {
+          const double v = step(p, q0 + j, a[j], b, d);
+          d = a[j];
+          b = v;
+          a[j] = v;
+          G[lat.index(p, q0 + j)] = v;
+        }
+      }
     }
-    // Times the inverse (computed off the recurrence's critical path), as the one-variable paths do.
-    const double inv = 1.0 / den;
-    G[k] = ((1.0 + c * la) * G[ka] + (1.0 + c * lb) * G[kb] - (1.0 - c * ld) * G[kd] + c * fs) * inv;
+    for (int p = std::max(p_steady, p_steady_end + 1); p <= p_end; ++p)
+      for (int q = q0; q <= q_last; ++q)
+        if (q <= p && p <= 2 * M - q) node(p, q);
   }
-  return true;
+  for (int q = q0; q <= M; ++q)  // the rows left over, one by one
+    for (int p = q; p <= 2 * M - q; ++p) node(p, q);
 }
 
 // A one-variable lambda: the cell step's coefficients 1 + c lambda, 1 - c lambda and the inverse of
@@ -242,70 +260,72 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
     prob.f.evaluate(te.data() + 1, zero.data() + 1, fe.data() + 1, M);
   }
   const double tiny = 1e-10;
-  for (int q = 1; q <= M; ++q) {
+  // Every division checked before the march, so that the steps below cannot fail.
+  const auto singular = [&s](const char* what) {
+    s.status = GoursatStatus::singular;
+    s.message = std::string("marching: ") + what + " singular (1 - H^2 lambda / " +
+                (what[0] == 'e' ? "8" : "16") + " = 0); refine the grid";
+    return false;
+  };
+  if (neumann)
+    for (int q = 1; q <= M; ++q)
+      if (std::abs(1.0 - H * H * le[q] / 8.0) < tiny) return singular("edge step");
+  if (nd.lam_kind == NodeData::Lam::constant && std::abs(1.0 - c * nd.lam_c) < tiny) return singular("cell step");
+  if (nd.lam_kind == NodeData::Lam::node)
+    for (int q = 1; q <= M; ++q)
+      for (int p = q + 1; p <= 2 * M - q; ++p)
+        if (std::abs(1.0 - c * nd.lam[lat.index(p, q)]) < tiny) return singular("cell step");
+  // The edge node (q, q) from (q, q-1) and (q-1, q-1).
+  const auto edge = [&](int q) {
     const long long row = lat.offset(q), below = lat.offset(q - 1);
-    // Edge node (q, q): index row + 0. Node (p, q-1) is at below + (p - q + 1).
     if (!neumann) {
       G[row] = ge[q];
-    } else {
-      const double lm = le[q], fm = fe[q], gm = ge[q];
-      const double A = G[below + 1], B = G[below];
-      const double ghost = A - H * gm;
-      const double den = 1.0 - H * H * lm / 8.0;
-      if (std::abs(den) < tiny) {
-        s.status = GoursatStatus::singular;
-        s.message = "marching: edge step singular (1 - H^2 lambda / 8 = 0); refine the grid";
-        return false;
-      }
-      G[row] = (A + ghost - B + H * H * (lm * B / 8.0 + fm / 4.0)) / den;
+      return;
     }
-    const int pend = 2 * M - q;
-    bool ok = true;
-    if (nd.lam_kind == NodeData::Lam::constant && nd.f_zero) {
-      const double lam = nd.lam_c, cl = c * lam, den = 1.0 - cl;
-      if (std::abs(den) < tiny) {
-        s.status = GoursatStatus::singular;
-        s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
-        return false;
+    const double lm = le[q], fm = fe[q], gm = ge[q];
+    const double A = G[below + 1], B = G[below];
+    const double ghost = A - H * gm;
+    G[row] = (A + ghost - B + H * H * (lm * B / 8.0 + fm / 4.0)) / (1.0 - H * H * lm / 8.0);
+  };
+  const double* f = nd.f_zero ? nullptr : nd.f.data();
+  const auto forcing = [&](int p, int q) {
+    if (!f) return 0.0;
+    return f[lat.index(p, q)] + f[lat.index(p - 1, q)] + f[lat.index(p, q - 1)] + f[lat.index(p - 1, q - 1)];
+  };
+  // One cell: G(p, q) from a = G(p-1, q), b = G(p, q-1), d = G(p-1, q-1); the same expression
+  // whichever way lambda is stored (the one-variable paths give the general one's values bit for bit).
+  switch (nd.lam_kind) {
+    case NodeData::Lam::constant: {
+      const double cl = c * nd.lam_c, inv = 1.0 / (1.0 - cl), one_p = 1.0 + cl, one_m = 1.0 - cl;
+      if (!f) {
+        wavefront(lat, G, edge, [=](int, int, double a, double b, double d) { return (one_p * (a + b) - one_m * d) * inv; });
+      } else {
+        wavefront(lat, G, edge, [&, cl, inv](int p, int q, double a, double b, double d) {
+          return ((1.0 + cl) * a + (1.0 + cl) * b - (1.0 - cl) * d + c * forcing(p, q)) * inv;
+        });
       }
-      const double inv = 1.0 / den, one_p = 1.0 + cl, one_m = 1.0 - cl;
-      double a = G[row];  // G(p-1, q)
-      for (int p = q + 1; p <= pend; ++p) {
-        const double b = G[below + (p - q + 1)], d = G[below + (p - q)];
-        a = (one_p * (a + b) - one_m * d) * inv;
-        G[row + (p - q)] = a;
-      }
-    } else {
-      switch (nd.lam_kind) {
-        case NodeData::Lam::constant:
-          ok = march_row(nd, lat, q, G, s, [&](long long, int, int) { return nd.lam_c; });
-          break;
-        case NodeData::Lam::node:
-          ok = march_row(nd, lat, q, G, s, [&](long long k, int, int) { return nd.lam[k]; });
-          break;
-        case NodeData::Lam::line_x: {  // node (p, q) on line m = p + q; (p-1, q), (p, q-1) on m - 1
-          const double* f = nd.f_zero ? nullptr : nd.f.data();
-          for (int p = q + 1; p <= pend; ++p) {
-            const long long k = row + (p - q), kb = below + (p - q + 1), kd = below + (p - q);
-            const int m = p + q;
-            const double fs = f ? f[k] + f[k - 1] + f[kb] + f[kd] : 0.0;
-            G[k] = (lc.P[m - 1] * G[k - 1] + lc.P[m - 1] * G[kb] - lc.Q[m - 2] * G[kd] + c * fs) * lc.inv[m];
-          }
-          break;
-        }
-        case NodeData::Lam::line_y: {  // node (p, q) on line m = p - q; (p-1, q) on m - 1, (p, q-1) on m + 1
-          const double* f = nd.f_zero ? nullptr : nd.f.data();
-          for (int p = q + 1; p <= pend; ++p) {
-            const long long k = row + (p - q), kb = below + (p - q + 1), kd = below + (p - q);
-            const int m = p - q;
-            const double fs = f ? f[k] + f[k - 1] + f[kb] + f[kd] : 0.0;
-            G[k] = (lc.P[m - 1] * G[k - 1] + lc.P[m + 1] * G[kb] - lc.Q[m] * G[kd] + c * fs) * lc.inv[m];
-          }
-          break;
-        }
-      }
+      break;
     }
-    if (!ok) return false;
+    case NodeData::Lam::node:
+      wavefront(lat, G, edge, [&](int p, int q, double a, double b, double d) {
+        const double la = nd.lam[lat.index(p - 1, q)], lb = nd.lam[lat.index(p, q - 1)],
+                     ld = nd.lam[lat.index(p - 1, q - 1)], lk = nd.lam[lat.index(p, q)];
+        const double inv = 1.0 / (1.0 - c * lk);
+        return ((1.0 + c * la) * a + (1.0 + c * lb) * b - (1.0 - c * ld) * d + c * forcing(p, q)) * inv;
+      });
+      break;
+    case NodeData::Lam::line_x:  // node (p, q) on line m = p + q; (p-1, q), (p, q-1) on m - 1
+      wavefront(lat, G, edge, [&](int p, int q, double a, double b, double d) {
+        const int m = p + q;
+        return (lc.P[m - 1] * a + lc.P[m - 1] * b - lc.Q[m - 2] * d + c * forcing(p, q)) * lc.inv[m];
+      });
+      break;
+    case NodeData::Lam::line_y:  // node (p, q) on line m = p - q; (p-1, q) on m - 1, (p, q-1) on m + 1
+      wavefront(lat, G, edge, [&](int p, int q, double a, double b, double d) {
+        const int m = p - q;
+        return (lc.P[m - 1] * a + lc.P[m + 1] * b - lc.Q[m] * d + c * forcing(p, q)) * lc.inv[m];
+      });
+      break;
   }
   if (!all_finite(G)) {
     s.status = GoursatStatus::not_finite;
