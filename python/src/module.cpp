@@ -245,44 +245,61 @@ py::object map2(const std::function<double(double, double)>& f, const py::object
 }
 
 // Keyword options onto an options struct: every keyword must name a field (ValueError otherwise).
+// Each option also shows its value, so that the docstrings list the C++ defaults (read from a
+// default-constructed struct, never written here).
 template <class O>
-using Setter = std::function<void(O&, const py::handle&)>;
+struct Option {
+  std::string name;
+  std::function<void(O&, const py::handle&)> set;
+  std::function<std::string(const O&)> show;
+};
 template <class O>
-O options_from(const py::kwargs& kw, const std::vector<std::pair<std::string, Setter<O>>>& fields, O o,
-               const std::string& call) {
+using Options = std::vector<Option<O>>;
+template <class O>
+O options_from(const py::kwargs& kw, const Options<O>& fields, O o, const std::string& call) {
   for (const auto& [k, v] : kw) {
     const std::string key = py::str(k);
     bool found = false;
-    for (const auto& [name, set] : fields)
-      if (name == key) {
-        set(o, v);
+    for (const auto& f : fields)
+      if (f.name == key) {
+        f.set(o, v);
         found = true;
       }
     if (!found) {
       std::string known;
-      for (const auto& f : fields) known += (known.empty() ? "" : ", ") + f.first;
+      for (const auto& f : fields) known += (known.empty() ? "" : ", ") + f.name;
       throw std::invalid_argument(call + ": unknown option '" + key + "' (options: " + known + ")");
     }
   }
   return o;
 }
+// "name=default, ..." of the options (prefix before each name), from a default-constructed O.
+template <class O>
+std::string defaults_of(const Options<O>& fields, const std::string& prefix = "", const O& o = O{}) {
+  std::string s;
+  for (const auto& f : fields) s += (s.empty() ? "" : ", ") + prefix + f.name + "=" + f.show(o);
+  return s;
+}
 template <class O, class T>
-std::pair<std::string, Setter<O>> opt(const std::string& name, T O::*field) {
-  return {name, [field, name](O& o, const py::handle& v) {
+Option<O> opt(const std::string& name, T O::*field) {
+  return {name,
+          [field, name](O& o, const py::handle& v) {
             try {
               o.*field = v.cast<T>();
             } catch (const py::cast_error&) {
               throw std::invalid_argument(name + " has the wrong type (" +
                                           std::string(py::str(py::type::of(v).attr("__name__"))) + ")");
             }
-          }};
+          },
+          [field](const O& o) { return std::string(py::repr(py::cast(o.*field))); }};
 }
 template <class O, class E>
-std::pair<std::string, Setter<O>> opt_enum(const std::string& name, E O::*field) {
-  return {name, [field, name](O& o, const py::handle& v) { o.*field = parse_enum<E>(py::str(v), name); }};
+Option<O> opt_enum(const std::string& name, E O::*field) {
+  return {name, [field, name](O& o, const py::handle& v) { o.*field = parse_enum<E>(py::str(v), name); },
+          [field](const O& o) { return "'" + to_string(o.*field) + "'"; }};
 }
 
-std::vector<std::pair<std::string, Setter<GoursatOptions>>> goursat_option_fields() {
+Options<GoursatOptions> goursat_option_fields() {
   using O = GoursatOptions;
   return {opt_enum("method", &O::method),
           opt("grid", &O::grid),
@@ -293,12 +310,12 @@ std::vector<std::pair<std::string, Setter<GoursatOptions>>> goursat_option_field
           opt("estimate_error", &O::estimate_error),
           opt("tolerance", &O::tolerance)};
 }
-std::vector<std::pair<std::string, Setter<FredholmOptions>>> fredholm_option_fields() {
+Options<FredholmOptions> fredholm_option_fields() {
   using O = FredholmOptions;
   return {opt_enum("rule", &O::rule), opt("nodes", &O::nodes), opt("piece_points", &O::piece_points),
           opt_enum("backend", &O::backend), opt("max_condition", &O::max_condition)};
 }
-std::vector<std::pair<std::string, Setter<SimulationOptions>>> simulation_option_fields() {
+Options<SimulationOptions> simulation_option_fields() {
   using O = SimulationOptions;
   return {opt("t_end", &O::t_end),
           opt("dt", &O::dt),
@@ -307,12 +324,30 @@ std::vector<std::pair<std::string, Setter<SimulationOptions>>> simulation_option
           opt("shape_times", &O::shape_times),
           opt("max_steps", &O::max_steps)};
 }
-std::vector<std::pair<std::string, Setter<OptimizerOptions>>> optimizer_option_fields() {
+Options<OptimizerOptions> optimizer_option_fields() {
   using O = OptimizerOptions;
   return {opt("algorithm", &O::algorithm), opt("local_algorithm", &O::local_algorithm),
           opt("max_evaluations", &O::max_evaluations), opt("ftol_rel", &O::ftol_rel),
           opt("xtol_rel", &O::xtol_rel), opt("max_time_s", &O::max_time_s),
           opt("seed", &O::seed), opt("penalty", &O::penalty)};
+}
+
+Options<RobustnessOptions> robustness_option_fields() {
+  using O = RobustnessOptions;
+  return {opt("N", &O::N), opt_enum("space", &O::space), opt("required_decay", &O::required_decay),
+          opt("r_max", &O::r_max), opt("tolerance", &O::tolerance),
+          opt("local_evaluations", &O::local_evaluations), opt("global_evaluations", &O::global_evaluations),
+          opt("margin_rise", &O::margin_rise), opt("threads", &O::threads),
+          {"parameters",
+           [](O& o, const py::handle& v) {
+             o.parameters.clear();
+             for (const auto& p : v) o.parameters.push_back(parse_enum<Uncertain>(py::str(p), "parameters"));
+           },
+           [](const O& o) {
+             std::string s;
+             for (Uncertain u : o.parameters) s += (s.empty() ? "'" : ", '") + to_string(u) + "'";
+             return "[" + s + "]";
+           }}};
 }
 
 // ObserverDesignOptions: variant, closed_form_kernels, gains_tolerance, the kernel options
@@ -526,21 +561,8 @@ PYBIND11_MODULE(_core, m) {
         return solve_goursat(p, o);
       },
       py::arg("problem"),
-      "solve_goursat(problem, method='high_order', grid=128, degree=16, tolerance=0, estimate_error=True, ...)\n"
-      "Options as GoursatOptions (goursat.hpp); defaults the C++ ones.");
-  m.attr("goursat_defaults") = [] {
-    const GoursatOptions o;
-    py::dict d;
-    d["method"] = to_string(o.method);
-    d["grid"] = o.grid;
-    d["degree"] = o.degree;
-    d["quadrature_points"] = o.quadrature_points;
-    d["picard_tolerance"] = o.picard_tolerance;
-    d["picard_max_iterations"] = o.picard_max_iterations;
-    d["estimate_error"] = o.estimate_error;
-    d["tolerance"] = o.tolerance;
-    return d;
-  }();
+      ("solve_goursat(problem, " + defaults_of(goursat_option_fields()) + ")\nOptions: GoursatOptions (goursat.hpp).")
+          .c_str());
   def(m, "bessel_series", &bessel_series, py::arg("m"), py::arg("w"));
   def(m, "closed_form", [](const GoursatProblem& p, double x, double y) {
     const KernelValue v = closed_form(p, x, y);
@@ -702,8 +724,14 @@ PYBIND11_MODULE(_core, m) {
     py::gil_scoped_release release;
     return design_observer(p, t, o, profile);
   }, py::arg("plant") = PlantCoefficients{}, py::arg("target") = ObserverTarget{}, py::arg("c") = py::none(),
-     "design_observer(plant, target, c=None, variant='corrected', nodes=16, rule='gauss_legendre', "
-     "gains_tolerance=1e-3, kernel_method='high_order', kernel_degree=16, ...)");
+     ("design_observer(plant, target, c=None, variant='" + to_string(ObserverDesignOptions{}.variant) +
+      "', closed_form_kernels=" + (ObserverDesignOptions{}.closed_form_kernels ? "True" : "False") +
+      ", gains_tolerance=" + std::string(py::repr(py::float_(ObserverDesignOptions{}.gains_tolerance))) + ", " +
+      defaults_of(fredholm_option_fields()) + ", " +
+      defaults_of(goursat_option_fields(), "kernel_", ObserverDesignOptions{}.kernel) +
+      ")\nOptions: ObserverDesignOptions (observer.hpp); the Fredholm ones by name, the kernel ones "
+      "prefixed kernel_.")
+         .c_str());
   def(m, "target_spectrum", [](double a, double b, double cbar, double l, int modes) {
     return as_array(target_spectrum(a, b, cbar, l, modes));
   }, py::arg("a"), py::arg("b"), py::arg("cbar"), py::arg("l"), py::arg("modes"));
@@ -868,7 +896,7 @@ PYBIND11_MODULE(_core, m) {
     o.validate();
     py::gil_scoped_release release;
     return simulate(loop, o);
-  }, py::arg("loop"), "simulate(loop, t_end=30, dt=0.01, scheme='auto', output_interval=0.05, shape_times=[], max_steps=1e8)");
+  }, py::arg("loop"), ("simulate(loop, " + defaults_of(simulation_option_fields()) + ")\nOptions: SimulationOptions (closed_loop.hpp).").c_str());
 
   // ---------------------------------------------------------------- tuning
   py::class_<Parameter> par(m, "Parameter", D("Parameter"));
@@ -950,7 +978,7 @@ PYBIND11_MODULE(_core, m) {
     o.validate();
     py::gil_scoped_release release;
     return tune(spec, o);
-  }, py::arg("spec"), "tune(spec, algorithm='LN_COBYLA', max_evaluations=100, ftol_rel=1e-6, xtol_rel=1e-6, max_time_s=0, seed=42)");
+  }, py::arg("spec"), ("tune(spec, " + defaults_of(optimizer_option_fields()) + ")\nOptions: OptimizerOptions (tuning.hpp).").c_str());
   def(m, "evaluate_design", [](const TuningSpec& spec, const SegmentSpec& design) {
     py::gil_scoped_release release;
     return evaluate_design(spec, design);
@@ -1009,19 +1037,12 @@ PYBIND11_MODULE(_core, m) {
       }, "abscissa[i, j] at (x_scales[i], y_scales[j])")
       .def_readonly("evaluations", &StabilityMap::evaluations);
   add_repr(smap, "StabilityMap", {"status", "x", "y"});
-  py::class_<RobustnessAnalysis, std::shared_ptr<RobustnessAnalysis>>(m, "RobustnessAnalysis", D("RobustnessAnalysis", "Robustness of a design to a plant that is not the model: radius, margins, maps"))
+  py::class_<RobustnessAnalysis, std::shared_ptr<RobustnessAnalysis>>(m, "RobustnessAnalysis", D("RobustnessAnalysis", "RobustnessAnalysis(design, " + defaults_of(robustness_option_fields()) +
+                                    ")\nRobustness of a design to a plant that is not the model: radius, margins, maps"))
       .def(py::init([](const SegmentSpec& design, const py::kwargs& kw) {
              using O = RobustnessOptions;
              O o;
-             std::vector<std::pair<std::string, Setter<O>>> fields = {
-                 opt("N", &O::N), opt_enum("space", &O::space), opt("required_decay", &O::required_decay),
-                 opt("r_max", &O::r_max), opt("tolerance", &O::tolerance),
-                 opt("local_evaluations", &O::local_evaluations), opt("global_evaluations", &O::global_evaluations),
-                 opt("margin_rise", &O::margin_rise), opt("threads", &O::threads),
-                 {"parameters", [](O& o, const py::handle& v) {
-                    o.parameters.clear();
-                    for (const auto& p : v) o.parameters.push_back(parse_enum<Uncertain>(py::str(p), "parameters"));
-                  }}};
+             const auto fields = robustness_option_fields();
              o = options_from(kw, fields, o, "RobustnessAnalysis");
              o.validate();
              py::gil_scoped_release release;

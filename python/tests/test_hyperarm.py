@@ -447,3 +447,13 @@ def test_scenario_segments_of_an_arm():
     assert len(sc.arm) == 3
     for seg in sc.arm:
         assert seg.plant.c == 2.0 and ha.ClosedLoop(seg).ok
+
+
+def test_docstrings_carry_the_headers_and_the_defaults():
+    doc = ha.solve_goursat.__doc__
+    assert "method='high_order'" in doc and "degree=16" in doc
+    sol = ha.solve_goursat(bessel_problem())  # the defaults the docstring names
+    assert sol.summary.method == "high_order" and sol.summary.grid == 16
+    assert "fourth order in the spacing" in ha.UniformSamples.__doc__  # goursat.hpp's comment
+    assert "(C++: hyperarm::UniformSamples)" in ha.UniformSamples.__doc__
+    assert "max-norm estimate" in ha.GoursatSummary.error_estimate.__doc__  # a member's comment
