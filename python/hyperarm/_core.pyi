@@ -215,6 +215,13 @@ class Margins:
     @property
     def status(self) -> str: ...
 
+class MultistartResult:
+    def __repr__(self: object) -> str: ...
+    @property
+    def best(self) -> int: ...
+    @property
+    def starts(self) -> List[TuningResult]: ...
+
 class ObserverDesign:
     """Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)"""
     def __repr__(self: ObserverDesign) -> str: ...
@@ -707,3 +714,4 @@ def solve_goursat(problem: GoursatProblem, **kwargs) -> GoursatSolution: """solv
 def target_spectrum(a: float, b: float, cbar: float, l: float, modes: int) -> numpy.ndarray: """Target spectrum (MATH.md §5): lambda_n± = b/2 ± sqrt(b^2/4 - omega_n^2), omega_n^2 = a (n pi/l)^2 - cbar, for n = 0 .. modes-1, both roots each (2 * modes values, '+' root first). (C++: hyperarm::target_spectrum)"""
 def tunable_parameters() -> List[str]: """Their names, in table order. (C++: hyperarm::tunable_parameters)"""
 def tune(spec: TuningSpec, **kwargs) -> TuningResult: """tune(spec, algorithm='LN_COBYLA', local_algorithm='LN_BOBYQA', max_evaluations=100, ftol_rel=1e-06, xtol_rel=1e-06, max_time_s=0.0, seed=42, penalty=1000.0) Options: OptimizerOptions (tuning.hpp). Minimises spec's objective over its free parameters with NLopt (options.algorithm), subject to the constraints; the start and the best point re-simulated. The outcome is result.optimization.status (success, maxeval_reached, maxtime_reached, ...). (C++: hyperarm::tune)"""
+def tune_multistart(spec: TuningSpec, starts: int, **kwargs) -> MultistartResult: """tune_multistart(spec, starts, algorithm='LN_COBYLA', local_algorithm='LN_BOBYQA', max_evaluations=100, ftol_rel=1e-06, xtol_rel=1e-06, max_time_s=0.0, seed=42, penalty=1000.0) Start 0 at the parameters' start, start k > 0 drawn from (seed, k); on spec.threads threads. `starts` runs of tune_from on spec.threads threads (each run's own evaluations serial); the result does not depend on the thread count. (C++: hyperarm::tune_multistart)"""

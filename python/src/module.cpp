@@ -979,6 +979,19 @@ PYBIND11_MODULE(_core, m) {
     py::gil_scoped_release release;
     return tune(spec, o);
   }, py::arg("spec"), ("tune(spec, " + defaults_of(optimizer_option_fields()) + ")\nOptions: OptimizerOptions (tuning.hpp).").c_str());
+  py::class_<MultistartResult> msr(m, "MultistartResult", D("MultistartResult"));
+  msr.def_readonly("starts", &MultistartResult::starts).def_readonly("best", &MultistartResult::best);
+  add_repr(msr, "MultistartResult", {"best"});
+  def(m, "tune_multistart", [](const TuningSpec& spec, int starts, const py::kwargs& kw) {
+    const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune_multistart");
+    spec.validate();
+    o.validate();
+    if (starts < 1) throw std::invalid_argument("starts must be >= 1, got " + std::to_string(starts));
+    py::gil_scoped_release release;
+    return tune_multistart(spec, o, starts);
+  }, py::arg("spec"), py::arg("starts"),
+     ("tune_multistart(spec, starts, " + defaults_of(optimizer_option_fields()) +
+      ")\nStart 0 at the parameters' start, start k > 0 drawn from (seed, k); on spec.threads threads.").c_str());
   def(m, "evaluate_design", [](const TuningSpec& spec, const SegmentSpec& design) {
     py::gil_scoped_release release;
     return evaluate_design(spec, design);

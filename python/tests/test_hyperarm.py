@@ -457,3 +457,19 @@ def test_docstrings_carry_the_headers_and_the_defaults():
     assert "fourth order in the spacing" in ha.UniformSamples.__doc__  # goursat.hpp's comment
     assert "(C++: hyperarm::UniformSamples)" in ha.UniformSamples.__doc__
     assert "max-norm estimate" in ha.GoursatSummary.error_estimate.__doc__  # a member's comment
+
+
+def test_multistart_is_the_best_of_its_starts_whatever_the_threads():
+    base = ha.SegmentSpec()
+    base.initial_shape = lambda s: 0.1 * s * s
+    spec = ha.TuningSpec(base, [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=12, t_end=3.0)
+    results = []
+    for threads in (1, 2):
+        spec.threads = threads
+        results.append(ha.tune_multistart(spec, 3, max_evaluations=3))
+    one, two = results
+    assert len(one.starts) == 3 and 0 <= one.best < 3
+    objectives = [r.best.objective for r in one.starts]
+    assert one.best == int(np.argmin(objectives))
+    assert [r.best.objective for r in two.starts] == objectives  # bit for bit on 1 and 2 threads
+    assert one.starts[0].start.x[0] == -4.0  # start 0 is the configured start
