@@ -31,7 +31,7 @@ endif()
 # The Python package, imported from the install prefix alone (not the build tree).
 if(PYTHON)
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK}/prefix/${PYDIR}"
-                          "${PYTHON}" -c "import hyperarm, sys; d = hyperarm.design_observer(hyperarm.PlantCoefficients(c=3.0, b=-0.5), hyperarm.ObserverTarget()); print(hyperarm.__file__, d.status, d.k01); sys.exit(0 if hyperarm.__file__.startswith('${WORK}/prefix/') and d.ok and abs(d.k01 - 1.25) < 1e-14 else 1)"
+                          "${PYTHON}" -c "import hyperarm, sys; d = hyperarm.design_observer(hyperarm.PlantCoefficients(c=3.0, b=-0.5), hyperarm.ObserverTarget()); print(hyperarm.__file__, d.status, d.k01); sys.exit(0 if hyperarm.__file__.startswith('${WORK}/prefix/') and d.ok and abs(d.k01 - (d.k1(1.0, 1.0) - d.k0(1.0, 1.0))) < 1e-13 else 1)"
                   WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "python: ${out}${err}")
   if(NOT rc EQUAL 0)

@@ -22,34 +22,21 @@ Field2 Field2::function(Fn fn) {
   f.fn_ = std::move(fn);
   return f;
 }
-Field2 Field2::of_x(Fn1 fn) {
-  if (!fn) throw std::invalid_argument("Field2::of_x: the function must not be empty");
+Field2 Field2::one_variable(Kind kind, Fn1 fn, Batch1 batch, const char* name) {
+  if (!fn) throw std::invalid_argument(std::string("Field2::") + name + ": the function must not be empty");
   Field2 f;
-  f.kind_ = Kind::of_x;
+  f.kind_ = kind;
   f.fn1_ = std::move(fn);
+  f.batch1_ = std::move(batch);
   return f;
 }
-Field2 Field2::of_y(Fn1 fn) {
-  if (!fn) throw std::invalid_argument("Field2::of_y: the function must not be empty");
-  Field2 f;
-  f.kind_ = Kind::of_y;
-  f.fn1_ = std::move(fn);
-  return f;
-}
-
+Field2 Field2::of_x(Fn1 fn) { return one_variable(Kind::of_x, std::move(fn), {}, "of_x"); }
+Field2 Field2::of_y(Fn1 fn) { return one_variable(Kind::of_y, std::move(fn), {}, "of_y"); }
+Field2 Field2::of_x(Fn1 fn, Batch1 batch) { return one_variable(Kind::of_x, std::move(fn), std::move(batch), "of_x"); }
+Field2 Field2::of_y(Fn1 fn, Batch1 batch) { return one_variable(Kind::of_y, std::move(fn), std::move(batch), "of_y"); }
 Field2 Field2::function(Fn fn, Batch batch) {
   Field2 f = function(std::move(fn));
   f.batch_ = std::move(batch);
-  return f;
-}
-Field2 Field2::of_x(Fn1 fn, Batch1 batch) {
-  Field2 f = of_x(std::move(fn));
-  f.batch1_ = std::move(batch);
-  return f;
-}
-Field2 Field2::of_y(Fn1 fn, Batch1 batch) {
-  Field2 f = of_y(std::move(fn));
-  f.batch1_ = std::move(batch);
   return f;
 }
 void Field2::evaluate(const double* x, const double* y, double* out, std::size_t n) const {

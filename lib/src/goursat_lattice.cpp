@@ -225,9 +225,9 @@ struct LineCoefficients {
     }
   }
   // Lines m in [lo, hi] are the ones a cell's new node lies on.
-  [[nodiscard]] bool singular(int lo, int hi) const {
+  [[nodiscard]] bool singular(int lo, int hi, double tiny) const {
     for (int m = lo; m <= hi; ++m)
-      if (std::abs(Q[m]) < 1e-10) return true;
+      if (std::abs(Q[m]) < tiny) return true;
     return false;
   }
 };
@@ -238,11 +238,6 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
   const double H = lat.H, c = H * H / 16.0;
   const bool by_line = nd.lam_kind == NodeData::Lam::line_x || nd.lam_kind == NodeData::Lam::line_y;
   const LineCoefficients lc = by_line ? LineCoefficients(nd, c) : LineCoefficients(NodeData{}, c);
-  if (by_line && (nd.lam_kind == NodeData::Lam::line_y ? lc.singular(1, 2 * M - 2) : lc.singular(3, 2 * M))) {
-    s.status = GoursatStatus::singular;
-    s.message = "marching: cell step singular (1 - H^2 lambda / 16 = 0); refine the grid";
-    return false;
-  }
   G.assign(lat.size(), 0.0);
   const bool neumann = prob.edge == EdgeCondition::neumann;
   // The boundary data, each in one (batch) evaluation: h on the diagonal; g at the edge nodes
@@ -271,6 +266,8 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
     for (int q = 1; q <= M; ++q)
       if (std::abs(1.0 - H * H * le[q] / 8.0) < tiny) return singular("edge step");
   if (nd.lam_kind == NodeData::Lam::constant && std::abs(1.0 - c * nd.lam_c) < tiny) return singular("cell step");
+  if (by_line && (nd.lam_kind == NodeData::Lam::line_y ? lc.singular(1, 2 * M - 2, tiny) : lc.singular(3, 2 * M, tiny)))
+    return singular("cell step");
   if (nd.lam_kind == NodeData::Lam::node)
     for (int q = 1; q <= M; ++q)
       for (int p = q + 1; p <= 2 * M - q; ++p)

@@ -134,6 +134,23 @@ std::vector<double> real_vector(const py::handle& obj, const std::string& what) 
   return {d.data(), d.data() + d.size()};
 }
 
+// Field2.of_x / of_y from a callable (pointwise, or vectorized over arrays) or from samples.
+Field2 one_variable_field(Field2::Kind kind, const py::object& f, double lo, double hi, bool vectorized) {
+  const std::string what = "Field2." + to_string(kind);
+  Field2::Fn1 fn;
+  Field2::Batch1 batch;
+  if (py::isinstance<py::function>(f) && vectorized) {
+    batch = vectorized1_batch(f.cast<py::function>(), what);
+    fn = pointwise(batch);
+  } else if (py::isinstance<py::function>(f)) {
+    fn = callable1(f.cast<py::function>(), what);
+  } else {
+    fn = UniformSamples(real_vector(f, what + " samples"), lo, hi);
+  }
+  return kind == Field2::Kind::of_x ? Field2::of_x(std::move(fn), std::move(batch))
+                                    : Field2::of_y(std::move(fn), std::move(batch));
+}
+
 template <class T>
 py::array_t<double> as_array(const std::vector<T>& v, double T::*field) {
   py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
@@ -415,12 +432,7 @@ PYBIND11_MODULE(_core, m) {
       .def_static(
           "of_x",
           [](const py::object& f, double lo, double hi, bool vectorized) {
-            if (py::isinstance<py::function>(f) && vectorized) {
-              auto b = vectorized1_batch(f.cast<py::function>(), "Field2.of_x");
-              return Field2::of_x(pointwise(b), b);
-            }
-            if (py::isinstance<py::function>(f)) return Field2::of_x(callable1(f.cast<py::function>(), "Field2.of_x"));
-            return Field2::of_x(UniformSamples(real_vector(f, "Field2.of_x samples"), lo, hi));
+            return one_variable_field(Field2::Kind::of_x, f, lo, hi, vectorized);
           },
           py::arg("fn_or_samples"), py::arg("lo") = 0.0, py::arg("hi") = 1.0, py::arg("vectorized") = false,
           "(x, y) -> fn(x): a callable of one float (of an array with vectorized=True), or samples on the "
@@ -428,31 +440,17 @@ PYBIND11_MODULE(_core, m) {
       .def_static(
           "of_y",
           [](const py::object& f, double lo, double hi, bool vectorized) {
-            if (py::isinstance<py::function>(f) && vectorized) {
-              auto b = vectorized1_batch(f.cast<py::function>(), "Field2.of_y");
-              return Field2::of_y(pointwise(b), b);
-            }
-            if (py::isinstance<py::function>(f)) return Field2::of_y(callable1(f.cast<py::function>(), "Field2.of_y"));
-            return Field2::of_y(UniformSamples(real_vector(f, "Field2.of_y samples"), lo, hi));
+            return one_variable_field(Field2::Kind::of_y, f, lo, hi, vectorized);
           },
           py::arg("fn_or_samples"), py::arg("lo") = 0.0, py::arg("hi") = 1.0, py::arg("vectorized") = false,
           "(x, y) -> fn(y): a callable of one float (of an array with vectorized=True), or samples on the "
           "uniform grid of [lo, hi]")
-      .def_property_readonly("kind",
-                             [](const Field2& f) {
-                               switch (f.kind()) {
-                                 case Field2::Kind::constant: return "constant";
-                                 case Field2::Kind::function: return "function";
-                                 case Field2::Kind::of_x: return "of_x";
-                                 case Field2::Kind::of_y: return "of_y";
-                               }
-                               return "constant";
-                             })
+      .def_property_readonly("kind", [](const Field2& f) { return to_string(f.kind()); })
       .def("__call__", [](const Field2& f, const py::object& x, const py::object& y) { return map2(f, x, y); },
            py::arg("x"), py::arg("y"))
       .def("__repr__", [](const Field2& f) {
         return f.is_constant() ? "Field2.constant(" + py::repr(py::float_(f.constant_value())).cast<std::string>() + ")"
-                               : std::string("Field2(") + (f.kind() == Field2::Kind::function ? "function" : f.kind() == Field2::Kind::of_x ? "of_x" : "of_y") + ")";
+                               : "Field2(" + to_string(f.kind()) + ")";
       });
 
   py::class_<Field1>(m, "Field1", D("Field1", "Data on a line: alpha + beta x, f(x), or samples."))

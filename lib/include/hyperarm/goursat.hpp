@@ -99,12 +99,20 @@ class Field2 {
   }
 
  private:
+  static Field2 one_variable(Kind kind, Fn1 fn, Batch1 batch, const char* name);
   Kind kind_ = Kind::constant;
   double c_ = 0.0;
   Fn fn_;
   Fn1 fn1_;
   Batch batch_;
   Batch1 batch1_;
+};
+
+template <>
+struct EnumNames<Field2::Kind> {
+  static constexpr std::array table{std::pair{Field2::Kind::constant, "constant"},
+                                    std::pair{Field2::Kind::function, "function"},
+                                    std::pair{Field2::Kind::of_x, "of_x"}, std::pair{Field2::Kind::of_y, "of_y"}};
 };
 
 // Data on a line: an affine function alpha + beta x, or a function of x.
