@@ -214,6 +214,18 @@ static void BM_GymMarching201(benchmark::State& state) {
 }
 BENCHMARK(BM_GymMarching201)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
+// The marching with Richardson extrapolation (order 2 + 2 x levels): args grid M, levels.
+static void BM_GymExtrapolated(benchmark::State& state) {
+  const auto p = gym_problem(1);
+  GoursatOptions o{.method = GoursatMethod::marching, .grid = static_cast<int>(state.range(0))};
+  o.extrapolation = static_cast<int>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  const GoursatSolution s = solve_goursat(p, o);
+  state.counters["max_rel_error"] = gym_error(s);
+  state.counters["error_estimate"] = s.summary().error_estimate;
+}
+BENCHMARK(BM_GymExtrapolated)->Args({200, 1})->Args({200, 2})->Args({400, 1})->Args({400, 2})->Unit(benchmark::kMicrosecond);
+
 static void BM_GymHighOrder(benchmark::State& state) {
   const auto p = gym_problem(1);
   const GoursatOptions o{.method = GoursatMethod::high_order, .degree = static_cast<int>(state.range(0))};

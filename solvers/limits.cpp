@@ -29,9 +29,12 @@ double lattice(int M) { return std::pow(M + 1.0, 2); }
 WorkEstimate kernel_estimate(const GoursatOptions& k) {
   const int M = k.grid, n = k.degree;
   switch (k.method) {
-    case GoursatMethod::marching:
+    case GoursatMethod::marching: {
+      // Extrapolation keeps the coarser lattices and two more of the finest (measured time ~3x).
+      const double more = k.extrapolation > 0 ? 3.0 : 1.0;
       return {"kernel.grid = " + std::to_string(M) + ": marching lattice of " + format_number(lattice(M)) + " nodes",
-              kMarchingBytes * lattice(M), kMarchingSeconds * lattice(M)};
+              more * kMarchingBytes * lattice(M), more * kMarchingSeconds * lattice(M)};
+    }
     case GoursatMethod::sparse:
       return {"kernel.grid = " + std::to_string(M) + ": sparse system of " + format_number(lattice(M) / 2) +
                   " unknowns",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "hyperarm/convergence.hpp"
@@ -212,6 +213,91 @@ TEST(Goursat, LeastSquaresDetectsInconsistentConditions) {
 }
 
 // ---- bad input ----
+// Richardson extrapolation: with k levels order 2 + 2k on the Dirichlet edge (even powers of H),
+// 2 + k on the Neumann edge (all powers from H^2), for values anywhere in T (the errors are taken
+// on a 40 x 40 grid of points, mostly between the nodes); the estimate bounds the error.
+TEST(Goursat, ExtrapolationRaisesTheOrderByTwoPerLevel) {
+  struct Case {
+    const char* name;
+    GoursatProblem problem;
+    std::function<KernelValue(double, double)> exact;
+  };
+  std::vector<Case> cases;
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    auto p = bessel_problem(-8.0, edge, edge == EdgeCondition::neumann ? 0.4 : 0.0, 4.0);
+    cases.push_back({edge == EdgeCondition::neumann ? "closed form, neumann" : "closed form, dirichlet", p,
+                     [p](double x, double y) { return closed_form(p, x, y); }});
+    auto m = manufactured_goursat(edge);
+    cases.push_back({edge == EdgeCondition::neumann ? "manufactured, neumann" : "manufactured, dirichlet",
+                     m.problem, m.exact});
+  }
+  for (const Case& c : cases)
+    for (int k : {1, 2}) {
+      ConvergenceStudy study, dstudy;
+      std::vector<double> errors, derrors;
+      for (int M : {32, 64, 128}) {
+        GoursatOptions o{.method = GoursatMethod::marching, .grid = M};
+        o.extrapolation = k;
+        auto s = solve_goursat(c.problem, o);
+        ASSERT_TRUE(s.ok()) << s.summary().message;
+        double derr = 0;
+        const double err = max_error(s, c.exact, c.problem.L, 40, &derr);
+        study.add(1.0 / M, M, err);
+        dstudy.add(1.0 / M, M, derr);
+        errors.push_back(err);
+        derrors.push_back(derr);
+        EXPECT_GE(s.summary().error_estimate, err) << c.name << ", k = " << k << ", M = " << M;
+        EXPECT_EQ(s.summary().nodes, [&] {
+          long long n = 0;
+          for (int j = 0; j <= k; ++j) n += static_cast<long long>((M >> j) + 1) * ((M >> j) + 1);
+          return n;
+        }());
+      }
+      const double order = c.problem.edge == EdgeCondition::dirichlet ? 2.0 + 2.0 * k : 2.0 + k;
+      // Orders between errors above round-off: 1e-12 for values of kernels of size 1-10, 1e-10 for
+      // derivatives (differentiating the interpolant multiplies round-off by about 1/H).
+      const auto check = [&](const ConvergenceStudy& st, const std::vector<double>& e, double floor, double least,
+                             const char* what) {
+        const auto orders = st.observed_orders();
+        for (std::size_t i = 0; i < orders.size(); ++i)
+          if (e[i + 1] > floor) EXPECT_GE(orders[i], least) << c.name << ", k = " << k << what << "\n" << st.table();
+      };
+      check(study, errors, 1e-12, order - 0.3, "");
+      // Derivatives: the table's order less one, but at least order 3 (near the vertex the windows
+      // sit at their corner; observed 3.2-4 there for k = 2).
+      check(dstudy, derrors, 1e-10, std::min(order - 1.3, 3.0), " (derivatives)");
+    }
+}
+
+// The sparse solve extrapolates the same way (its coarse levels marched: the same equations).
+TEST(Goursat, SparseExtrapolatesLikeTheMarching) {
+  auto m = manufactured_goursat(EdgeCondition::neumann);
+  GoursatOptions o{.method = GoursatMethod::marching, .grid = 32};
+  o.extrapolation = 2;
+  const auto a = solve_goursat(m.problem, o);
+  o.method = GoursatMethod::sparse;
+  const auto b = solve_goursat(m.problem, o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  double d = 0.0;
+  for (double x : {0.1, 0.37, 0.8, 1.0})
+    for (double t : {0.0, 0.3, 0.71, 1.0}) d = std::max(d, std::abs(a(x, t * x) - b(x, t * x)));
+  EXPECT_LE(d, 1e-11);
+}
+
+TEST(Goursat, ExtrapolationNeedsAGridItCanHalve) {
+  auto p = bessel_problem(1.0, EdgeCondition::neumann, 0.0, 1.0);
+  for (auto [grid, levels] : {std::pair{30, 2}, std::pair{12, 2}, std::pair{64, 5}, std::pair{64, -1}}) {
+    GoursatOptions o{.method = GoursatMethod::marching, .grid = grid};
+    o.extrapolation = levels;
+    try {
+      (void)solve_goursat(p, o);
+      ADD_FAILURE() << "grid " << grid << ", extrapolation " << levels << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("options.extrapolation"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Goursat, InvalidInputThrowsWithFieldName) {
   auto p = bessel_problem(1.0, EdgeCondition::neumann, 0.0, 1.0);
   p.L = -1.0;

@@ -121,6 +121,8 @@ def main():
         ("hyperarm marching, beta samples (of_y)", problem, dict(method="marching", grid=n - 1)),
         ("hyperarm marching, no error estimate", problem, dict(method="marching", grid=n - 1, estimate_error=False)),
         ("hyperarm marching, beta(y) numpy-vectorised", problem_fn, dict(method="marching", grid=n - 1)),
+        ("hyperarm marching, extrapolation=2 (order 6)", problem_fn,
+         dict(method="marching", grid=n - 1, extrapolation=2)),
         ("hyperarm high_order n = 28, numpy-vectorised", problem_fn, dict(method="high_order", degree=28)),
         ("hyperarm high_order n = 32, numpy-vectorised", problem_fn, dict(method="high_order", degree=32)),
     ):

@@ -32,7 +32,9 @@ struct Lattice {
 
 class LatticeRepresentation final : public KernelRepresentation {
  public:
-  LatticeRepresentation(Lattice lat, std::vector<double> values);
+  // window > 0: values between the nodes by tensor Lagrange interpolation on window x window
+  // nodes (degree window - 1; for extrapolated, high-order values); 0: the local cubic fit.
+  LatticeRepresentation(Lattice lat, std::vector<double> values, int window = 0);
   [[nodiscard]] double L() const override { return lat_.L; }
   [[nodiscard]] KernelValue evaluate(double x, double y) const override;
   [[nodiscard]] std::vector<GridPoint> grid() const override;
@@ -40,8 +42,11 @@ class LatticeRepresentation final : public KernelRepresentation {
   [[nodiscard]] const std::vector<double>& values() const { return G_; }
 
  private:
+  [[nodiscard]] KernelValue fit(double x, double y) const;
+  [[nodiscard]] bool tensor(double x, double y, KernelValue& r) const;
   Lattice lat_;
   std::vector<double> G_;
+  int window_ = 0;
 };
 
 class ExactRepresentation final : public KernelRepresentation {

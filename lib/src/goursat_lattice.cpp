@@ -10,12 +10,14 @@
 // G(q-1, q) at (x_m, -H/2), x_m = (q - 1/2) H, from the central difference
 // K_y(x_m, 0) = (G(q, q-1) - G(q-1, q)) / H = g(x_m), and the cell centred at (x_m, 0) with the
 // midpoint rule, K(x_m, 0) = (G(q,q) + G(q-1,q-1)) / 2. Every equation is symmetric about its
-// centre: second order, with an error expansion in even powers of H.
+// centre: second order. With the Dirichlet edge the error expansion is in even powers of H; the
+// Neumann edge's ghost step adds odd powers from H^3 on (observed by extrapolation, below).
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <Eigen/SPQRSupport>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -23,8 +25,8 @@
 
 namespace hyperarm::detail {
 
-LatticeRepresentation::LatticeRepresentation(Lattice lat, std::vector<double> values)
-    : lat_(lat), G_(std::move(values)) {}
+LatticeRepresentation::LatticeRepresentation(Lattice lat, std::vector<double> values, int window)
+    : lat_(lat), G_(std::move(values)), window_(std::min(window, 8)) {}
 
 std::vector<GridPoint> LatticeRepresentation::grid() const {
   std::vector<GridPoint> pts;
@@ -35,28 +37,145 @@ std::vector<GridPoint> LatticeRepresentation::grid() const {
   return pts;
 }
 
+namespace {
+// Lagrange basis of the nodes 0..w-1 at u: values l[a] and derivatives d[a].
+void lagrange_basis(int w, double u, double* l, double* d) {
+  for (int a = 0; a < w; ++a) {
+    double v = 1.0, dv = 0.0;
+    for (int b = 0; b < w; ++b) {
+      if (b == a) continue;
+      // product rule: d(v * (u - b)/(a - b)) = dv * (u - b)/(a - b) + v / (a - b)
+      dv = (dv * (u - b) + v) / (a - b);
+      v *= (u - b) / (a - b);
+    }
+    l[a] = v;
+    d[a] = dv;
+  }
+}
+
+}  // namespace
+
+// Tensor Lagrange interpolation on a w x w window of nodes around (x, y), in one of four frames
+// of lattice lines, each holding two of the three sides of T as grid lines (so that each corner
+// is a right angle in one of them):
+//   0: (x, y)/H on the nodes x = a H, y = b H (p = a + b, q = a - b): sides y = 0 and x = L;
+//   1: (xi, eta)/H on the nodes (p, q): the diagonal y = x and (across) y = 0;
+//   2: (x, x - y)/H, p = 2a - b, q = b: x = L and the diagonal;
+//   3: (y, x - y)/H, p = 2a + b, q = b: y = 0 and the diagonal.
+// The window nearest to centred on the point with every node in T, over the frames; false when
+// none fits (a lattice too small for the window): the caller fits instead.
+bool LatticeRepresentation::tensor(double x, double y, KernelValue& r) const {
+  const int w = window_, M = lat_.M;
+  const double H = lat_.H;
+  int best = -1, best_frame = 0, best_a = 0, best_b = 0;
+  double best_u = 0.0, best_v = 0.0;
+  for (int frame = 0; frame < 4 && best != 0; ++frame) {
+    double u = 0.0, v = x - y;
+    switch (frame) {
+      case 0: u = x, v = y; break;
+      case 1: u = x + y; break;
+      case 2: u = x; break;
+      case 3: u = y; break;
+    }
+    u /= H;
+    v /= H;
+    const auto inside = [&](int a0, int b0) {
+      const int e = w - 1;
+      switch (frame) {
+        case 0: return b0 >= 0 && a0 + e <= M && b0 + e <= a0;
+        case 1: return b0 >= 0 && b0 + e <= a0 && a0 + b0 + 2 * e <= 2 * M;
+        case 2: return b0 >= 0 && a0 + e <= M && b0 + e <= a0;
+        default: return a0 >= 0 && b0 >= 0 && a0 + b0 + 2 * e <= M;
+      }
+    };
+    const int ui = static_cast<int>(std::floor(u)), vi = static_cast<int>(std::floor(v));
+    const int ac = ui - (w / 2 - 1), bc = vi - (w / 2 - 1);
+    for (int a0 = static_cast<int>(std::ceil(u)) - (w - 1); a0 <= ui; ++a0)
+      for (int b0 = static_cast<int>(std::ceil(v)) - (w - 1); b0 <= vi; ++b0)
+        if (inside(a0, b0)) {
+          const int dist = std::abs(a0 - ac) + std::abs(b0 - bc);
+          if (best < 0 || dist < best) best = dist, best_frame = frame, best_a = a0, best_b = b0, best_u = u, best_v = v;
+        }
+  }
+  if (best < 0) return false;
+  const int frame = best_frame;
+  double lu[8], du[8], lv[8], dv[8];
+  lagrange_basis(w, best_u - best_a, lu, du);
+  lagrange_basis(w, best_v - best_b, lv, dv);
+  double K = 0.0, Ku = 0.0, Kv = 0.0;
+  for (int i = 0; i < w; ++i) {
+    double sv = 0.0, sdv = 0.0;
+    for (int j = 0; j < w; ++j) {
+      const int a = best_a + i, b = best_b + j;
+      int p = a, q = b;
+      switch (frame) {
+        case 0: p = a + b, q = a - b; break;
+        case 1: break;
+        case 2: p = 2 * a - b; break;
+        case 3: p = 2 * a + b; break;
+      }
+      const double g = G_[lat_.index(p, q)];
+      sv += lv[j] * g;
+      sdv += dv[j] * g;
+    }
+    K += lu[i] * sv;
+    Ku += du[i] * sv;
+    Kv += lu[i] * sdv;
+  }
+  Ku /= H;
+  Kv /= H;
+  r.K = K;
+  switch (frame) {  // (K_x, K_y) from the frame's (K_u, K_v)
+    case 0: r.Kx = Ku, r.Ky = Kv; break;
+    case 1: r.Kx = Ku + Kv, r.Ky = Ku - Kv; break;
+    case 2: r.Kx = Ku + Kv, r.Ky = -Kv; break;
+    case 3: r.Kx = Kv, r.Ky = Ku - Kv; break;
+  }
+  return true;
+}
+
 KernelValue LatticeRepresentation::evaluate(double x, double y) const {
+  KernelValue r;
+  if (window_ < 2 || !tensor(x, y, r)) r = fit(x, y);
+  // At a lattice node the value is the node's own.
+  const double pf = (x + y) / lat_.H, qf = (x - y) / lat_.H;
+  const double rp = std::round(pf), rq = std::round(qf);
+  if (std::abs(pf - rp) < 1e-9 && std::abs(qf - rq) < 1e-9 && lat_.inside(int(rp), int(rq))) {
+    r.K = G_[lat_.index(int(rp), int(rq))];
+  }
+  return r;
+}
+
+KernelValue LatticeRepresentation::fit(double x, double y) const {
   // Weighted least-squares fit of a total-degree-3 polynomial in (xi, eta) to the lattice values
   // in a 6 x 6 window clipped to T: values to O(H^4), derivatives to O(H^3), well inside the
-  // scheme's O(H^2). A fit near a corner with too few nodes drops to a lower degree.
+  // scheme's O(H^2). A fit near a corner with too few nodes drops to a lower degree. High-order
+  // values (window_ > 0; the fit is then used only where no tensor window fits, near the acute
+  // corners) get degree window_ - 1 on a window widened until it holds twice the coefficients.
+  const int D = window_ >= 2 ? window_ - 1 : 3;
+  const int need = D == 3 ? 14 : (D + 1) * (D + 2);
+  const int r_first = D == 3 ? 2 : D / 2 + 1, r_step = D == 3 ? 2 : 1, r_last = D == 3 ? 4 : D + 1;
   const double pf = (x + y) / lat_.H, qf = (x - y) / lat_.H;
   const int p0 = static_cast<int>(std::floor(pf)), q0 = static_cast<int>(std::floor(qf));
-  double u[128], v[128], val[128], wt[128];
+  constexpr int kMax = 18 * 18;
+  double u[kMax], v[kMax], val[kMax], wt[kMax];
   int n = 0;
+  double scale = 1.0;  // (u, v) in units of `scale` nodes, for the conditioning of high degrees
   // 6 x 6 window; in the acute corners of T it holds too few nodes, so widen it to 10 x 10.
-  for (int r = 2; r <= 4 && n < 14; r += 2) {
+  for (int r = r_first; r <= r_last && n < need; r += r_step) {
     n = 0;
+    scale = D == 3 ? 1.0 : static_cast<double>(r);
     for (int q = q0 - r; q <= q0 + r + 1; ++q)
       for (int p = p0 - r; p <= p0 + r + 1; ++p) {
         if (!lat_.inside(p, q)) continue;
-        u[n] = p - pf;
-        v[n] = q - qf;
+        u[n] = (p - pf) / scale;
+        v[n] = (q - qf) / scale;
         val[n] = G_[lat_.index(p, q)];
-        wt[n] = 1.0 / (1.0 + u[n] * u[n] + v[n] * v[n]);
+        wt[n] = 1.0 / (1.0 + scale * scale * (u[n] * u[n] + v[n] * v[n]));
         ++n;
       }
   }
-  int degree = 3;
+  int degree = D;
   while (degree > 0 && n < (degree + 1) * (degree + 2) / 2 + 2) --degree;
   const int nb = (degree + 1) * (degree + 2) / 2;
   Eigen::MatrixXd A(n, nb);
@@ -72,14 +191,9 @@ KernelValue LatticeRepresentation::evaluate(double x, double y) const {
   KernelValue r;
   r.K = coef(0);
   if (nb >= 3) {
-    const double gxi = coef(1) / lat_.H, geta = coef(2) / lat_.H;
+    const double gxi = coef(1) / (lat_.H * scale), geta = coef(2) / (lat_.H * scale);
     r.Kx = gxi + geta;
     r.Ky = gxi - geta;
-  }
-  // At a lattice node the value is the node's own.
-  const double rp = std::round(pf), rq = std::round(qf);
-  if (std::abs(pf - rp) < 1e-9 && std::abs(qf - rq) < 1e-9 && lat_.inside(int(rp), int(rq))) {
-    r.K = G_[lat_.index(int(rp), int(rq))];
   }
   return r;
 }
@@ -93,6 +207,9 @@ struct NodeData {
   bool f_zero = true;
   double lam_c = 0.0;
   std::vector<double> lam, f;  // lam: per node or per line
+  // h on the diagonal nodes, h(p H / 2), p = 0..2M; g on the Dirichlet edge nodes, g(q H), q = 0..M
+  // (empty: Neumann, whose edge data are at the midpoints).
+  std::vector<double> h_diag, g_edge;
   [[nodiscard]] double lam_at(long long k, int p, int q) const {
     switch (lam_kind) {
       case Lam::constant: return lam_c;
@@ -107,6 +224,17 @@ struct NodeData {
 // Every value is computed once: per node, or per line for a one-variable lambda.
 NodeData sample(const GoursatProblem& p, const Lattice& lat) {
   NodeData d;
+  {
+    std::vector<double> t(2 * lat.M + 1);
+    for (int m = 0; m <= 2 * lat.M; ++m) t[m] = 0.5 * m * lat.H;
+    d.h_diag.resize(t.size());
+    p.h.evaluate(t.data(), d.h_diag.data(), t.size());
+    if (p.edge == EdgeCondition::dirichlet) {
+      for (int q = 0; q <= lat.M; ++q) t[q] = q * lat.H;
+      d.g_edge.resize(lat.M + 1);
+      p.g.evaluate(t.data(), d.g_edge.data(), d.g_edge.size());
+    }
+  }
   d.lam_c = p.lambda.constant_value();
   d.f_zero = p.f.is_zero();
   switch (p.lambda.kind()) {
@@ -145,6 +273,12 @@ NodeData sample(const GoursatProblem& p, const Lattice& lat) {
 // The data of the half lattice (every other line of `fine`): no new evaluation.
 NodeData subsample(const NodeData& fine, const Lattice& fl, const Lattice& half) {
   NodeData d = fine;
+  d.h_diag.resize(2 * half.M + 1);
+  for (int m = 0; m <= 2 * half.M; ++m) d.h_diag[m] = fine.h_diag[2 * m];
+  if (!fine.g_edge.empty()) {
+    d.g_edge.resize(half.M + 1);
+    for (int q = 0; q <= half.M; ++q) d.g_edge[q] = fine.g_edge[2 * q];
+  }
   if (fine.lam_kind == NodeData::Lam::line_x || fine.lam_kind == NodeData::Lam::line_y) {
     d.lam.resize(2 * half.M + 1);
     for (int m = 0; m <= 2 * half.M; ++m) d.lam[m] = fine.lam[2 * m];
@@ -240,17 +374,15 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
   const LineCoefficients lc = by_line ? LineCoefficients(nd, c) : LineCoefficients(NodeData{}, c);
   G.assign(lat.size(), 0.0);
   const bool neumann = prob.edge == EdgeCondition::neumann;
-  // The boundary data, each in one (batch) evaluation: h on the diagonal; g at the edge nodes
-  // (Dirichlet) or lambda, f, g at the edge midpoints (Neumann).
-  {
-    std::vector<double> t(2 * M + 1);
-    for (int p = 0; p <= 2 * M; ++p) t[p] = 0.5 * p * H;
-    prob.h.evaluate(t.data(), G.data(), t.size());
-  }
+  // The boundary data: h on the diagonal and g at the Dirichlet edge nodes from the node data
+  // (sampled once, subsampled for the coarser lattices); lambda, f, g at the Neumann edge
+  // midpoints, each in one (batch) evaluation.
+  std::copy(nd.h_diag.begin(), nd.h_diag.end(), G.begin());
   std::vector<double> te(M + 1, 0.0), zero(M + 1, 0.0), ge(M + 1), le(M + 1), fe(M + 1);
-  for (int q = 1; q <= M; ++q) te[q] = neumann ? (q - 0.5) * H : q * H;
-  prob.g.evaluate(te.data() + 1, ge.data() + 1, M);
+  if (!neumann) std::copy(nd.g_edge.begin(), nd.g_edge.end(), ge.begin());
   if (neumann) {
+    for (int q = 1; q <= M; ++q) te[q] = (q - 0.5) * H;
+    prob.g.evaluate(te.data() + 1, ge.data() + 1, M);
     prob.lambda.evaluate(te.data() + 1, zero.data() + 1, le.data() + 1, M);
     prob.f.evaluate(te.data() + 1, zero.data() + 1, fe.data() + 1, M);
   }
@@ -342,6 +474,14 @@ namespace {
 
 void check_grid(const GoursatOptions& o) {
   GoursatOptions::grid_rule.check("solve_goursat: options.grid", o.grid);
+  GoursatOptions::extrapolation_rule.check("solve_goursat: options.extrapolation", o.extrapolation);
+  const int k = o.extrapolation;
+  if (k > 0 && (o.grid % (1 << k) != 0 || o.grid / (1 << k) < 4)) {
+    throw std::invalid_argument("solve_goursat: options.extrapolation = " + std::to_string(k) +
+                                " needs options.grid divisible by 2^" + std::to_string(k) + " = " +
+                                std::to_string(1 << k) + " with grid / 2^" + std::to_string(k) +
+                                " >= 4, got grid " + std::to_string(o.grid));
+  }
 }
 
 double lattice_difference(const Lattice& fine, const std::vector<double>& Gf, const Lattice& coarse,
@@ -351,6 +491,205 @@ double lattice_difference(const Lattice& fine, const std::vector<double>& Gf, co
     for (int p = q; p <= 2 * coarse.M - q; ++p)
       e = std::max(e, std::abs(Gc[coarse.index(p, q)] - Gf[fine.index(2 * p, 2 * q)]));
   return e;
+}
+
+// Lagrange weights at t of the n nodes a, a + 1, ..., a + n - 1.
+void lagrange_weights(int a, int n, double t, double* w) {
+  for (int i = 0; i < n; ++i) {
+    double v = 1.0;
+    for (int j = 0; j < n; ++j)
+      if (j != i) v *= (t - (a + j)) / static_cast<double>(i - j);
+    w[i] = v;
+  }
+}
+
+// The value at the half-integer position t of a line of nodes 0..J, value(j) at node j: 6-point
+// Lagrange centred on t, shifted inside the line near its ends (fewer points on a short line).
+constexpr double kMid[6] = {3.0 / 256, -25.0 / 256, 150.0 / 256, 150.0 / 256, -25.0 / 256, 3.0 / 256};
+// With `err`, the largest change from n - 1 to n points (dropping the farthest node) is kept in
+// *err: the error of the lower rule, an estimate (from above) of this one's near the sides.
+template <class Value>
+double along_line(int J, double t, const Value& value, double* err = nullptr) {
+  // Weights of n unit-spaced nodes at the half-integer offsets o + 1/2 from the first, once.
+  static const auto weights = [] {
+    std::array<std::array<std::array<double, 6>, 6>, 7> w{};
+    for (int n = 1; n <= 6; ++n)
+      for (int o = 0; o < n; ++o) lagrange_weights(0, n, o + 0.5, w[n][o].data());
+    return w;
+  }();
+  const int n = std::min(6, J + 1);
+  const int start = std::clamp(static_cast<int>(std::floor(t)) - 2, 0, J + 1 - n);
+  const int o = std::clamp(static_cast<int>(std::floor(t)) - start, 0, n - 1);
+  const auto& w = weights[n][o];
+  double vals[6], v = 0.0;
+  for (int i = 0; i < n; ++i) {
+    vals[i] = value(start + i);
+    v += w[i] * vals[i];
+  }
+  if (err && n >= 2) {
+    // n - 1 points: drop the node farthest from t (the first when t is past the middle).
+    const bool drop_first = o + 0.5 > 0.5 * (n - 1);
+    const int s0 = drop_first ? 1 : 0, oo = std::clamp(o - s0, 0, n - 2);
+    const auto& w1 = weights[n - 1][oo];
+    double v1 = 0.0;
+    for (int i = 0; i < n - 1; ++i) v1 += w1[i] * vals[s0 + i];
+    *err = std::max(*err, std::abs(v - v1));
+  }
+  return v;
+}
+
+// sum_i kMid[i] r_i[k]: the centred stencil over six lines of values.
+inline double mid6(const double* const* r, long long k) {
+  return kMid[0] * r[0][k] + kMid[1] * r[1][k] + kMid[2] * r[2][k] + kMid[3] * r[3][k] + kMid[4] * r[4][k] +
+         kMid[5] * r[5][k];
+}
+
+// Values on `coarse` (spacing 2H) carried to every node of `fine` (M = 2 Mc). A fine node (p, q)
+// that is not a coarse one is the midpoint of two coarse neighbours along a lattice line:
+//   p odd, q even: along the coarse row q/2 (eta constant);
+//   p even, q odd: along the coarse column p/2 (xi constant);
+//   both odd: along the coarse line (p + q)/2 = pc + qc (x constant), or along the edge y = 0 when
+//   p = q.
+// Each line runs between two sides of the triangle and the node lies strictly inside it, so the
+// interpolation never extrapolates. Where the six nodes centred on the node exist (all but a few
+// nodes near the sides) the weights are kMid and the sums run along the rows, for the cache.
+std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, const Lattice& fine, double* err) {
+  const int M = fine.M, Mc = coarse.M;
+  std::vector<double> F(fine.size());
+  const auto c = [&](int pc, int qc) { return C[coarse.index(pc, qc)]; };
+  for (int q = 0; q <= M; ++q) {
+    double* Frow = &F[fine.offset(q)];  // Frow[p - q] = F(p, q)
+    const int qc = q / 2;
+    if (q % 2 == 0) {
+      const double* R = &C[coarse.offset(qc)];  // R[j] = C(qc + j, qc), j = 0..J
+      const int J = 2 * Mc - 2 * qc;
+      for (int j = 0; j <= J; ++j) Frow[2 * j] = R[j];
+      const double* r[6] = {R - 2, R - 1, R, R + 1, R + 2, R + 3};
+      for (int j = 0; j < J; ++j) {  // p - q = 2 j + 1, t = j + 1/2
+        if (j == 2 && J >= 5) {
+          for (; j <= J - 3; ++j) Frow[2 * j + 1] = mid6(r, j);
+          if (j >= J) break;
+        }
+        Frow[2 * j + 1] = along_line(J, j + 0.5, [&](int i) { return R[i]; }, err);
+      }
+      continue;
+    }
+    // q odd, t = qc + 1/2 on its line. Column pc = p/2 (p even): C(pc, qc - 2 + i) = rc_i[pc];
+    // x constant, S = (p + q)/2 (p odd): C(S - j, j) with j = qc - 2 + i, = rx_i[S].
+    const double* rc[6] = {};
+    const double* rx[6] = {};
+    const bool deep = qc >= 2 && qc + 3 <= Mc;
+    if (deep)
+      for (int i = 0; i < 6; ++i) {
+        const int row = qc - 2 + i;
+        rc[i] = &C[coarse.offset(row)] - row;
+        rx[i] = &C[coarse.offset(row)] - 2 * row;
+      }
+    // p odd first: the edge p = q, then S = (p + q)/2 = q + 1 .. M (p = 2 S - q), centred on the
+    // x line for S >= 2 qc + 6; nearer the vertex, where the x line is short, along the y line
+    // through the same coarse neighbours, (D + j, j) with D = (p - q)/2, when that one is longer.
+    Frow[0] = along_line(Mc, 0.5 * q, [&](int j) { return c(j, j); }, err);
+    for (int S = q + 1; S <= M; ++S) {
+      if (deep && S >= 2 * qc + 6) {
+        for (; S <= M; ++S) Frow[2 * S - 2 * q] = mid6(rx, S);
+        break;
+      }
+      const int D = S - q, Jy = (2 * Mc - D) / 2;
+      Frow[2 * S - 2 * q] = Jy > S / 2 ? along_line(Jy, 0.5 * q, [&](int j) { return c(D + j, j); }, err)
+                                       : along_line(S / 2, 0.5 * q, [&](int j) { return c(S - j, j); }, err);
+    }
+    // p even: pc = qc + 1 .. 2 Mc - qc - 1, centred on the column for qc + 3 <= pc <= 2 Mc - qc - 3;
+    // where the column is shorter than this row, along the row from its odd nodes just computed
+    // (Frow[2 i], i = 0..M - q, the node at i = (p - q)/2 - 1/2 + 1/2).
+    const int Jr = M - q;
+    const auto column = [&](int pc) {
+      const int J = std::min(pc, 2 * Mc - pc);
+      if (J < Jr && J < 5) return along_line(Jr, 0.5 * (2 * pc - q), [&](int i) { return Frow[2 * i]; }, err);
+      return along_line(J, 0.5 * q, [&](int j) { return c(pc, j); }, err);
+    };
+    for (int pc = qc + 1; pc <= 2 * Mc - qc - 1; ++pc) {
+      if (deep && pc == qc + 3) {
+        for (; pc <= 2 * Mc - qc - 3; ++pc) Frow[2 * pc - q] = mid6(rc, pc);
+        if (pc > 2 * Mc - qc - 1) break;
+      }
+      Frow[2 * pc - q] = column(pc);
+    }
+  }
+  return F;
+}
+
+// The Romberg table of T[0..j] along row q of lattice m (j <= m): out[k] = A(0, j) at node
+// (q + k, q), and lower[k] = A(0, j - 1) when asked. Lattice i holds that node at (p, q) << (m - i).
+// Column kk of the table removes the power H^(2 + step (kk - 1)) of the error expansion.
+void table_row(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T, int j, int m, int q,
+               int step, double* out, double* lower, std::vector<double>& work) {
+  const int n = 2 * lat[m].M - 2 * q + 1;
+  work.resize(static_cast<std::size_t>(j + 1) * n);
+  for (int i = 0; i <= j; ++i) {
+    const int sh = m - i;
+    const double* row = &T[i][lat[i].offset(q << sh)];
+    double* A = &work[static_cast<std::size_t>(i) * n];
+    for (int k = 0; k < n; ++k) A[k] = row[static_cast<long long>(k) << sh];
+  }
+  if (j == 0 && lower) std::copy(work.begin(), work.begin() + n, lower);
+  for (int kk = 1; kk <= j; ++kk) {
+    if (kk == j && lower) std::copy(work.begin(), work.begin() + n, lower);
+    const double f = static_cast<double>(1 << (2 + step * (kk - 1))), inv = 1.0 / (f - 1.0);
+    for (int i = 0; i + kk <= j; ++i) {
+      double* A = &work[static_cast<std::size_t>(i) * n];
+      const double* B = A + n;
+      for (int k = 0; k < n; ++k) A[k] = (f * A[k] - B[k]) * inv;
+    }
+  }
+  std::copy(work.begin(), work.begin() + n, out);
+}
+
+// Richardson extrapolation over the lattices T[0] (M), T[1] (M/2), ..., T[L] (M/2^L), L = levels.
+// At a node of lattice m the Romberg table of T[0..j] (j <= m) gives the value of order 2 + step j.
+// Working up from the coarsest lattice: D_L is the full table; D_j is the table of T[0..j] plus the
+// correction D_{j+1} - (table of T[0..j]) carried from lattice j + 1 (a smooth function of the size
+// of the error of order 2 + step j, so that its interpolation error is of higher order still).
+// Returns D_0; *change gets the last column's change on lattice L, max |A(0, L) - A(0, L - 1)|, and
+// *err the largest interpolation-error indicator of the corrections (along_line).
+std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T,
+                                int levels, int step, double* change, double* err) {
+  const int L = levels;
+  std::vector<double> work, row, lower;
+  std::vector<double> D(lat[L].size());
+  *change = 0.0;
+  for (int q = 0; q <= lat[L].M; ++q) {
+    const int n = 2 * lat[L].M - 2 * q + 1;
+    lower.resize(n);
+    double* out = &D[lat[L].offset(q)];
+    table_row(lat, T, L, L, q, step, out, lower.data(), work);
+    for (int k = 0; k < n; ++k) *change = std::max(*change, std::abs(out[k] - lower[k]));
+  }
+  for (int j = L - 1; j >= 0; --j) {
+    const Lattice& c = lat[j + 1];
+    std::vector<double> corr(c.size());
+    for (int q = 0; q <= c.M; ++q) {
+      const int n = 2 * c.M - 2 * q + 1;
+      row.resize(n);
+      table_row(lat, T, j, j + 1, q, step, row.data(), nullptr, work);
+      const double* d = &D[c.offset(q)];
+      double* r = &corr[c.offset(q)];
+      for (int k = 0; k < n; ++k) r[k] = d[k] - row[k];
+    }
+    std::vector<double> next = refine(c, corr, lat[j], err);
+    if (j == 0) {
+      for (std::size_t k = 0; k < next.size(); ++k) next[k] += T[0][k];
+    } else {
+      for (int q = 0; q <= lat[j].M; ++q) {
+        const int n = 2 * lat[j].M - 2 * q + 1;
+        row.resize(n);
+        table_row(lat, T, j, j, q, step, row.data(), nullptr, work);
+        double* r = &next[lat[j].offset(q)];
+        for (int k = 0; k < n; ++k) r[k] += row[k];
+      }
+    }
+    D.swap(next);
+  }
+  return D;
 }
 
 // The summary of a lattice method before it runs.
@@ -366,7 +705,47 @@ GoursatSummary start_summary(const GoursatOptions& o, GoursatMethod method) {
 GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const Lattice& lat, const NodeData& data,
                        std::vector<double> G, GoursatSummary& s, std::chrono::steady_clock::time_point t0) {
   s.nodes = lat.size();
-  if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
+  if (o.extrapolation > 0) {
+    std::vector<Lattice> lats{lat};
+    std::vector<std::vector<double>> T;
+    T.push_back(std::move(G));
+    NodeData d = data;
+    for (int k = 1; k <= o.extrapolation; ++k) {
+      const int Mk = lat.M >> k;
+      lats.push_back(Lattice{Mk, p.L, p.L / Mk});
+      d = subsample(d, lats[k - 1], lats[k]);
+      std::vector<double> Gk;
+      if (!march_with(p, lats[k], d, Gk, s)) {
+        s.message += " (at extrapolation level " + std::to_string(k) + ", M = " + std::to_string(Mk) + ")";
+        s.wall_time_s = seconds_since(t0);
+        return {nullptr, s};
+      }
+      s.nodes += lats[k].size();
+      T.push_back(std::move(Gk));
+    }
+    // The Dirichlet lattice's error expansion is in even powers of H; the Neumann edge's ghost step
+    // adds the odd ones from H^3 on (observed: its table over even powers stalls at order 3).
+    const int step = p.edge == EdgeCondition::dirichlet ? 2 : 1;
+    double change = 0.0, interpolation = 0.0;
+    G = extrapolate(lats, T, o.extrapolation, step, &change, &interpolation);
+    // The estimate: the change the last level made on the coarsest lattice (the error of the value
+    // one order lower, which bounds this one's where the expansion holds), plus the corrections'
+    // interpolation error near the sides, where the lattice lines hold fewer than six nodes.
+    s.error_estimate = change + interpolation;
+    // The boundary data are exact on every lattice: keep them exactly.
+    for (int q = 0; q <= lat.M; ++q) {
+      if (q == 0)
+        for (int pp = 0; pp <= 2 * lat.M; ++pp) G[lat.index(pp, 0)] = T[0][lat.index(pp, 0)];
+      else if (p.edge == EdgeCondition::dirichlet)
+        G[lat.index(q, q)] = T[0][lat.index(q, q)];
+    }
+    if (!all_finite(G)) {
+      s.status = GoursatStatus::not_finite;
+      s.message = "marching: the extrapolated solution is not finite";
+      s.wall_time_s = seconds_since(t0);
+      return {nullptr, s};
+    }
+  } else if (o.estimate_error && o.grid % 2 == 0 && o.grid >= 4) {
     Lattice half{o.grid / 2, p.L, p.L / (o.grid / 2)};
     std::vector<double> Gh;
     GoursatSummary sh;
@@ -375,7 +754,9 @@ GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const L
   }
   s.status = GoursatStatus::success;
   s.wall_time_s = seconds_since(t0);
-  return {std::make_shared<LatticeRepresentation>(lat, std::move(G)), s};
+  // Extrapolated values are of order 2 + 2k: interpolate them to order 2k + 4 (window 2k + 4, at most 8).
+  const int window = o.extrapolation > 0 ? 2 * o.extrapolation + 4 : 0;
+  return {std::make_shared<LatticeRepresentation>(lat, std::move(G), window), s};
 }
 
 }  // namespace

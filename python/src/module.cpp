@@ -325,6 +325,7 @@ Options<GoursatOptions> goursat_option_fields() {
           opt("picard_tolerance", &O::picard_tolerance),
           opt("picard_max_iterations", &O::picard_max_iterations),
           opt("estimate_error", &O::estimate_error),
+          opt("extrapolation", &O::extrapolation),
           opt("tolerance", &O::tolerance)};
 }
 Options<FredholmOptions> fredholm_option_fields() {

@@ -54,6 +54,25 @@ def test_marching_is_second_order_and_its_estimate_is_richardson():
     assert np.all(np.abs(orders - 2.0) < 0.1), orders
 
 
+def test_extrapolated_marching_is_of_order_six_between_the_nodes():
+    # Dirichlet edge (even powers of H): two levels give order 6; errors off the nodes, against
+    # the closed form, with the estimate above the error.
+    p = ha.GoursatProblem(edge="dirichlet", lam=ha.Field2.constant(12.0), h=ha.Field1.affine(0.0, -6.0))
+    rng = np.random.default_rng(3)
+    x = rng.uniform(0.0, 1.0, 300)
+    y = x * rng.uniform(0.0, 1.0, 300)
+    exact = np.array([ha.closed_form(p, a, b)[0] for a, b in zip(x, y)])
+    errors = []
+    for M in (32, 64, 128):
+        sol = ha.solve_goursat(p, method="marching", grid=M, extrapolation=2)
+        errors.append(np.max(np.abs(sol(x, y) - exact)))
+        assert sol.summary.error_estimate >= errors[-1]
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 5.7), orders
+    with pytest.raises(ValueError, match="options.extrapolation"):
+        ha.solve_goursat(p, method="marching", grid=30, extrapolation=2)
+
+
 def test_evaluate_gives_the_derivatives_of_the_closed_form():
     p = bessel_problem(-5.0)
     sol = ha.solve_goursat(p, method="high_order")

@@ -193,13 +193,22 @@ struct GoursatOptions {
   // marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
   // error estimate (cost +25 %). high_order always reports its Chebyshev tail.
   bool estimate_error = true;
+  // marching / sparse: Richardson extrapolation over this many halvings of the lattice (M/2, M/4,
+  // ..., each marched; M divisible by 2^extrapolation, M / 2^extrapolation >= 4). The lattice
+  // scheme's error expansion is in even powers of H, so each level raises the order by two (order
+  // 2 + 2 extrapolation) for at most a third more work. Nodes of the coarsest lattice get the
+  // Romberg table's value; the others their level's best value plus the coarser levels'
+  // corrections, interpolated along the lattice lines by 6-point Lagrange (order 6). The error
+  // estimate is then the last extrapolation's change: the error of the value one order lower, a
+  // bound on this one's (estimate_error is not needed). 0 = none.
+  int extrapolation = 0;
   // > 0: the error estimate must be <= tolerance * max(1, max |K|) (relative for large kernels).
   // high_order doubles its degree (up to 32, while its estimate falls tenfold a doubling) until it
   // is; a solve that still exceeds it has status inaccurate, with the estimate in the message.
   // 0 = no check.
   double tolerance = 0.0;
   static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60),
-                         tolerance_rule = Range::nonnegative();
+                         tolerance_rule = Range::nonnegative(), extrapolation_rule = Range::count(0, 4);
 };
 
 // Status of a solve (status.hpp): success, singular (the discrete system could not be solved,
