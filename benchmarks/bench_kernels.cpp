@@ -226,6 +226,24 @@ static void BM_GymExtrapolated(benchmark::State& state) {
 }
 BENCHMARK(BM_GymExtrapolated)->Args({200, 1})->Args({200, 2})->Args({400, 1})->Args({400, 2})->Unit(benchmark::kMicrosecond);
 
+// Evaluating a lattice solution between its nodes (values and derivatives) at 1000 points of T:
+// arg = extrapolation levels (window 4, 6, 8).
+static void BM_LatticeEvaluate(benchmark::State& state) {
+  const auto p = gym_problem(1);
+  GoursatOptions o{.method = GoursatMethod::marching, .grid = 200};
+  o.extrapolation = static_cast<int>(state.range(0));
+  const GoursatSolution s = solve_goursat(p, o);
+  std::vector<double> x(1000), y(1000);
+  for (int i = 0; i < 1000; ++i) {
+    x[i] = 0.001 * (i + 0.5);
+    y[i] = x[i] * std::fmod(0.618034 * i, 1.0);
+  }
+  for (auto _ : state)
+    for (int i = 0; i < 1000; ++i) benchmark::DoNotOptimize(s.evaluate(x[i], y[i]));
+  state.SetItemsProcessed(1000 * state.iterations());
+}
+BENCHMARK(BM_LatticeEvaluate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 static void BM_GymHighOrder(benchmark::State& state) {
   const auto p = gym_problem(1);
   const GoursatOptions o{.method = GoursatMethod::high_order, .degree = static_cast<int>(state.range(0))};

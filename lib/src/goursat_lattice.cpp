@@ -506,8 +506,9 @@ void lagrange_weights(int a, int n, double t, double* w) {
 // The value at the half-integer position t of a line of nodes 0..J, value(j) at node j: 6-point
 // Lagrange centred on t, shifted inside the line near its ends (fewer points on a short line).
 constexpr double kMid[6] = {3.0 / 256, -25.0 / 256, 150.0 / 256, 150.0 / 256, -25.0 / 256, 3.0 / 256};
-// With `err`, the largest change from n - 1 to n points (dropping the farthest node) is kept in
-// *err: the error of the lower rule, an estimate (from above) of this one's near the sides.
+// With `err`, on a line of fewer than six nodes, the largest change from n - 1 to n points
+// (dropping the farthest node) is kept in *err: the error of the lower rule, an estimate (from
+// above) of this one's.
 template <class Value>
 double along_line(int J, double t, const Value& value, double* err = nullptr) {
   // Weights of n unit-spaced nodes at the half-integer offsets o + 1/2 from the first, once.
@@ -526,7 +527,7 @@ double along_line(int J, double t, const Value& value, double* err = nullptr) {
     vals[i] = value(start + i);
     v += w[i] * vals[i];
   }
-  if (err && n >= 2) {
+  if (err && n >= 2 && n < 6) {
     // n - 1 points: drop the node farthest from t (the first when t is past the middle).
     const bool drop_first = o + 0.5 > 0.5 * (n - 1);
     const int s0 = drop_first ? 1 : 0, oo = std::clamp(o - s0, 0, n - 2);
@@ -754,8 +755,9 @@ GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const L
   }
   s.status = GoursatStatus::success;
   s.wall_time_s = seconds_since(t0);
-  // Extrapolated values are of order 2 + 2k: interpolate them to order 2k + 4 (window 2k + 4, at most 8).
-  const int window = o.extrapolation > 0 ? 2 * o.extrapolation + 4 : 0;
+  // Between the nodes: cubic tensor windows for the second-order values (order 4, as the fit's),
+  // windows of 2k + 4 (at most 8) for extrapolated ones.
+  const int window = o.extrapolation > 0 ? 2 * o.extrapolation + 4 : 4;
   return {std::make_shared<LatticeRepresentation>(lat, std::move(G), window), s};
 }
 
