@@ -267,6 +267,14 @@ SegmentSpec resolve_segment(const Scenario& sc, SegmentInput& in) {
   sp.plant.validate("plant");
   sp.observer.validate("observer");
   sp.controller.validate("controller");
+  if (const GoursatOptions& k = sp.observer_options.kernel;
+      k.extrapolation > 0 && (k.method == GoursatMethod::marching || k.method == GoursatMethod::sparse) &&
+      (k.grid % (1 << k.extrapolation) != 0 || k.grid / (1 << k.extrapolation) < 4)) {
+    const int f = 1 << k.extrapolation;
+    throw ConfigError("kernel.extrapolation = " + std::to_string(k.extrapolation) + " halves kernel.grid " +
+                      std::to_string(k.extrapolation) + " times: kernel.grid must be a multiple of " +
+                      std::to_string(f) + " and >= " + std::to_string(4 * f) + ", got " + std::to_string(k.grid));
+  }
   if (in.truth_a || in.truth_b || in.truth_c || in.truth_d) {
     PlantCoefficients t = sp.plant;
     t.a = in.truth_a.value_or(t.a);
