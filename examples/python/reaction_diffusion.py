@@ -123,6 +123,8 @@ def main():
         ("hyperarm marching, beta(y) numpy-vectorised", problem_fn, dict(method="marching", grid=n - 1)),
         ("hyperarm marching, extrapolation=2 (order 6)", problem_fn,
          dict(method="marching", grid=n - 1, extrapolation=2)),
+        ("same, estimate_error=False", problem_fn,
+         dict(method="marching", grid=n - 1, extrapolation=2, estimate_error=False)),
         ("hyperarm high_order n = 28, numpy-vectorised", problem_fn, dict(method="high_order", degree=28)),
         ("hyperarm high_order n = 32, numpy-vectorised", problem_fn, dict(method="high_order", degree=32)),
     ):

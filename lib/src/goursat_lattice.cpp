@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "goursat_detail.hpp"
@@ -506,34 +507,40 @@ void lagrange_weights(int a, int n, double t, double* w) {
 // The value at the half-integer position t of a line of nodes 0..J, value(j) at node j: 6-point
 // Lagrange centred on t, shifted inside the line near its ends (fewer points on a short line).
 constexpr double kMid[6] = {3.0 / 256, -25.0 / 256, 150.0 / 256, 150.0 / 256, -25.0 / 256, 3.0 / 256};
-// With `err`, on a line of fewer than six nodes, the largest change from n - 1 to n points
-// (dropping the farthest node) is kept in *err: the error of the lower rule, an estimate (from
-// above) of this one's.
+// With `err`, an estimate of the rule's error is kept in *err (the largest seen): on a line of six
+// nodes or more, its change to the 7-point rule (whose error is of higher order: asymptotically
+// the 6-point rule's own); on a shorter line, the change from n - 1 to n points (dropping the
+// farthest node: the lower rule's error, an estimate from above). The centred stencils of the
+// lines' interiors are estimated separately, from sixth differences (extrapolate).
 template <class Value>
 double along_line(int J, double t, const Value& value, double* err = nullptr) {
   // Weights of n unit-spaced nodes at the half-integer offsets o + 1/2 from the first, once.
   static const auto weights = [] {
-    std::array<std::array<std::array<double, 6>, 6>, 7> w{};
-    for (int n = 1; n <= 6; ++n)
+    std::array<std::array<std::array<double, 7>, 7>, 8> w{};
+    for (int n = 1; n <= 7; ++n)
       for (int o = 0; o < n; ++o) lagrange_weights(0, n, o + 0.5, w[n][o].data());
     return w;
   }();
   const int n = std::min(6, J + 1);
-  const int start = std::clamp(static_cast<int>(std::floor(t)) - 2, 0, J + 1 - n);
-  const int o = std::clamp(static_cast<int>(std::floor(t)) - start, 0, n - 1);
-  const auto& w = weights[n][o];
-  double vals[6], v = 0.0;
+  const int f = static_cast<int>(std::floor(t));
+  const int start = std::clamp(f - 2, 0, J + 1 - n);
+  const int o = std::clamp(f - start, 0, n - 1);
+  double vals[7], v = 0.0;
   for (int i = 0; i < n; ++i) {
     vals[i] = value(start + i);
-    v += w[i] * vals[i];
+    v += weights[n][o][i] * vals[i];
   }
-  if (err && n >= 2 && n < 6) {
+  if (!err) return v;
+  if (n == 6 && J >= 6) {
+    const int s7 = start + 6 <= J ? start : start - 1;
+    double v7 = 0.0;
+    for (int i = 0; i < 7; ++i) v7 += weights[7][f - s7][i] * (s7 + i >= start && s7 + i < start + 6 ? vals[s7 + i - start] : value(s7 + i));
+    *err = std::max(*err, std::abs(v - v7));
+  } else if (n >= 2 && n < 6) {
     // n - 1 points: drop the node farthest from t (the first when t is past the middle).
-    const bool drop_first = o + 0.5 > 0.5 * (n - 1);
-    const int s0 = drop_first ? 1 : 0, oo = std::clamp(o - s0, 0, n - 2);
-    const auto& w1 = weights[n - 1][oo];
+    const int s0 = o + 0.5 > 0.5 * (n - 1) ? 1 : 0, oo = std::clamp(o - s0, 0, n - 2);
     double v1 = 0.0;
-    for (int i = 0; i < n - 1; ++i) v1 += w1[i] * vals[s0 + i];
+    for (int i = 0; i < n - 1; ++i) v1 += weights[n - 1][oo][i] * vals[s0 + i];
     *err = std::max(*err, std::abs(v - v1));
   }
   return v;
@@ -552,12 +559,14 @@ inline double mid6(const double* const* r, long long k) {
 //   both odd: along the coarse line (p + q)/2 = pc + qc (x constant), or along the edge y = 0 when
 //   p = q.
 // Each line runs between two sides of the triangle and the node lies strictly inside it, so the
-// interpolation never extrapolates. Where the six nodes centred on the node exist (all but a few
+// interpolation never extrapolates. Where a line is short (near a corner) the node is carried along
+// a longer one through fine nodes already computed (see below). Where the six nodes centred on the node exist (all but a few
 // nodes near the sides) the weights are kMid and the sums run along the rows, for the cache.
 std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, const Lattice& fine, double* err) {
   const int M = fine.M, Mc = coarse.M;
   std::vector<double> F(fine.size());
   const auto c = [&](int pc, int qc) { return C[coarse.index(pc, qc)]; };
+  std::vector<int> short_rows;
   for (int q = 0; q <= M; ++q) {
     double* Frow = &F[fine.offset(q)];  // Frow[p - q] = F(p, q)
     const int qc = q / 2;
@@ -570,6 +579,10 @@ std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, 
         if (j == 2 && J >= 5) {
           for (; j <= J - 3; ++j) Frow[2 * j + 1] = mid6(r, j);
           if (j >= J) break;
+        }
+        if (J < 5) {  // a short row near the corner (L, 0): along the fine column, after the odd rows
+          short_rows.push_back(q);
+          break;
         }
         Frow[2 * j + 1] = along_line(J, j + 0.5, [&](int i) { return R[i]; }, err);
       }
@@ -616,6 +629,14 @@ std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, 
       Frow[2 * pc - q] = column(pc);
     }
   }
+  // The odd nodes of the short even rows: along their fine column p, whose odd nodes (2 i + 1, both
+  // indices odd) are known; the node q sits at i = q/2 - 1/2.
+  for (int q : short_rows)
+    for (int p = q + 1; p < 2 * M - q; p += 2) {
+      const int top = std::min(p, 2 * M - p);
+      F[fine.index(p, q)] =
+          along_line((top - 1) / 2, 0.5 * q - 0.5, [&](int i) { return F[fine.index(p, 2 * i + 1)]; }, err);
+    }
   return F;
 }
 
@@ -651,7 +672,8 @@ void table_row(const std::vector<Lattice>& lat, const std::vector<std::vector<do
 // correction D_{j+1} - (table of T[0..j]) carried from lattice j + 1 (a smooth function of the size
 // of the error of order 2 + step j, so that its interpolation error is of higher order still).
 // Returns D_0; *change gets the last column's change on lattice L, max |A(0, L) - A(0, L - 1)|, and
-// *err the largest interpolation-error indicator of the corrections (along_line).
+// *err the corrections' interpolation error: the largest indicator on short lines (along_line)
+// plus the 6-point rule's error from sixth differences, summed over the levels.
 std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T,
                                 int levels, int step, double* change, double* err) {
   const int L = levels;
@@ -676,6 +698,16 @@ std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vect
       double* r = &corr[c.offset(q)];
       for (int k = 0; k < n; ++k) r[k] = d[k] - row[k];
     }
+    // The 6-point midpoint rule's own error, f^(6) h^6 (5/2 3/2 1/2)^2 / 6!, from the correction's
+    // sixth differences along the coarse rows: added to *err.
+    double d6 = 0.0;
+    for (int q = 0; q <= c.M && err; ++q) {
+      const double* r = &corr[c.offset(q)];
+      for (int i = 0; i + 6 <= 2 * c.M - 2 * q; ++i)
+        d6 = std::max(d6, std::abs(r[i] - 6 * r[i + 1] + 15 * r[i + 2] - 20 * r[i + 3] + 15 * r[i + 4] -
+                                   6 * r[i + 5] + r[i + 6]));
+    }
+    if (err) *err += d6 * (2.5 * 1.5 * 0.5) * (2.5 * 1.5 * 0.5) / 720.0;
     std::vector<double> next = refine(c, corr, lat[j], err);
     if (j == 0) {
       for (std::size_t k = 0; k < next.size(); ++k) next[k] += T[0][k];
@@ -728,11 +760,44 @@ GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const L
     // adds the odd ones from H^3 on (observed: its table over even powers stalls at order 3).
     const int step = p.edge == EdgeCondition::dirichlet ? 2 : 1;
     double change = 0.0, interpolation = 0.0;
-    G = extrapolate(lats, T, o.extrapolation, step, &change, &interpolation);
+    G = extrapolate(lats, T, o.extrapolation, step, &change, o.estimate_error ? &interpolation : nullptr);
     // The estimate: the change the last level made on the coarsest lattice (the error of the value
     // one order lower, which bounds this one's where the expansion holds), plus the corrections'
     // interpolation error near the sides, where the lattice lines hold fewer than six nodes.
     s.error_estimate = change + interpolation;
+    // Where the coarsest lattice halves once more, the Richardson estimate of the result itself:
+    // the same table one lattice coarser (T[1..k+1]) differs from it by (2^order - 1) times its
+    // error, asymptotically; plus the interpolation indicator.
+    const int k = o.extrapolation;
+    if (o.estimate_error && (lat.M >> k) % 2 == 0 && (lat.M >> k) >= 4) {
+      const int Mc = lat.M >> (k + 1);
+      std::vector<Lattice> shifted(lats.begin() + 1, lats.end());
+      shifted.push_back(Lattice{Mc, p.L, p.L / Mc});
+      std::vector<double> Gc;
+      GoursatSummary sc;
+      if (march_with(p, shifted.back(), subsample(d, lats[k], shifted.back()), Gc, sc)) {
+        std::vector<std::vector<double>> Ts(T.begin() + 1, T.end());
+        Ts.push_back(std::move(Gc));
+        std::vector<Lattice> all = lats;
+        all.push_back(shifted.back());
+        std::vector<double> work, a, b;
+        double diff = 0.0;
+        for (int q = 0; q <= Mc; ++q) {
+          const int n = 2 * Mc - 2 * q + 1;
+          a.resize(n);
+          b.resize(n);
+          table_row(all, T, k, k + 1, q, step, a.data(), nullptr, work);  // T[0..k] at lattice k + 1
+          table_row(shifted, Ts, k, k, q, step, b.data(), nullptr, work);
+          for (int i = 0; i < n; ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
+        }
+        const double order = 2.0 + step * k;
+        s.error_estimate = diff / (std::pow(2.0, order) - 1.0) + interpolation;
+      }
+    }
+    // Round-off: a march accumulates about M roundings of max |K|.
+    double gmax = 0.0;
+    for (double v : G) gmax = std::max(gmax, std::abs(v));
+    s.error_estimate = std::max(s.error_estimate, std::numeric_limits<double>::epsilon() * lat.M * gmax);
     // The boundary data are exact on every lattice: keep them exactly.
     for (int q = 0; q <= lat.M; ++q) {
       if (q == 0)

@@ -199,8 +199,9 @@ struct GoursatOptions {
   // 2 + 2 extrapolation) for at most a third more work. Nodes of the coarsest lattice get the
   // Romberg table's value; the others their level's best value plus the coarser levels'
   // corrections, interpolated along the lattice lines by 6-point Lagrange (order 6). The error
-  // estimate is then the last extrapolation's change: the error of the value one order lower, a
-  // bound on this one's (estimate_error is not needed). 0 = none.
+  // estimate is then Richardson's for the result (the same table one lattice coarser, M/2^(k+1)
+  // marched too) plus the corrections' interpolation error (about +10 % of the time); where M/2^k
+  // is odd, or with estimate_error = false, the last column's change, a pessimistic bound. 0 = none.
   int extrapolation = 0;
   // > 0: the error estimate must be <= tolerance * max(1, max |K|) (relative for large kernels).
   // high_order doubles its degree (up to 32, while its estimate falls tenfold a doubling) until it
