@@ -197,7 +197,7 @@ std::vector<Key> design_keys() {
       integer("kernel.grid", scn, "lattice intervals M (marching, sparse; also bounded by limits.memory_gb, limits.seconds)", GoursatOptions::grid_rule,
               SEG(spec.observer_options.kernel.grid)),
       integer("kernel.extrapolation", scn,
-              "Richardson extrapolation over this many halvings of the lattice: order 2 + 2 x this (marching, sparse)",
+              "Richardson extrapolation over k halvings of the lattice: order 2 + 2k (Dirichlet edge), 2 + k (Neumann) (marching, sparse)",
               GoursatOptions::extrapolation_rule, SEG(spec.observer_options.kernel.extrapolation)),
       number("kernel.tolerance", scn,
              "error estimate allowed, times max(1, max|K|) (high_order raises its degree; 0 = no check)",
