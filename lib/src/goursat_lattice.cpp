@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "goursat_detail.hpp"
+#include "hyperarm/quadrature.hpp"
 
 namespace hyperarm::detail {
 
@@ -39,21 +40,22 @@ std::vector<GridPoint> LatticeRepresentation::grid() const {
 }
 
 namespace {
-// Lagrange basis of the nodes 0..w-1 at u: values l[a] and derivatives d[a].
-void lagrange_basis(int w, double u, double* l, double* d) {
-  for (int a = 0; a < w; ++a) {
-    double v = 1.0, dv = 0.0;
-    for (int b = 0; b < w; ++b) {
-      if (b == a) continue;
-      // product rule: d(v * (u - b)/(a - b)) = dv * (u - b)/(a - b) + v / (a - b)
-      dv = (dv * (u - b) + v) / (a - b);
-      v *= (u - b) / (a - b);
+// The unit-spaced nodes 0, 1, ..., n - 1 (n = 1..8) and their barycentric weights, built once: the
+// windows and lines below interpolate on them with barycentric_basis.
+struct UnitNodes {
+  std::vector<double> x, w;
+};
+const UnitNodes& unit_nodes(int n) {
+  static const auto table = [] {
+    std::array<UnitNodes, 9> t;
+    for (int k = 1; k <= 8; ++k) {
+      for (int i = 0; i < k; ++i) t[k].x.push_back(i);
+      t[k].w = barycentric_weights(t[k].x);
     }
-    l[a] = v;
-    d[a] = dv;
-  }
+    return t;
+  }();
+  return table[n];
 }
-
 }  // namespace
 
 // Tensor Lagrange interpolation on a w x w window of nodes around (x, y), in one of four frames
@@ -101,8 +103,8 @@ bool LatticeRepresentation::tensor(double x, double y, KernelValue& r) const {
   if (best < 0) return false;
   const int frame = best_frame;
   double lu[8], du[8], lv[8], dv[8];
-  lagrange_basis(w, best_u - best_a, lu, du);
-  lagrange_basis(w, best_v - best_b, lv, dv);
+  barycentric_basis(unit_nodes(w).x, unit_nodes(w).w, best_u - best_a, lu, du);
+  barycentric_basis(unit_nodes(w).x, unit_nodes(w).w, best_v - best_b, lv, dv);
   double K = 0.0, Ku = 0.0, Kv = 0.0;
   for (int i = 0; i < w; ++i) {
     double sv = 0.0, sdv = 0.0;
@@ -494,16 +496,6 @@ double lattice_difference(const Lattice& fine, const std::vector<double>& Gf, co
   return e;
 }
 
-// Lagrange weights at t of the n nodes a, a + 1, ..., a + n - 1.
-void lagrange_weights(int a, int n, double t, double* w) {
-  for (int i = 0; i < n; ++i) {
-    double v = 1.0;
-    for (int j = 0; j < n; ++j)
-      if (j != i) v *= (t - (a + j)) / static_cast<double>(i - j);
-    w[i] = v;
-  }
-}
-
 // The value at the half-integer position t of a line of nodes 0..J, value(j) at node j: 6-point
 // Lagrange centred on t, shifted inside the line near its ends (fewer points on a short line).
 constexpr double kMid[6] = {3.0 / 256, -25.0 / 256, 150.0 / 256, 150.0 / 256, -25.0 / 256, 3.0 / 256};
@@ -518,14 +510,14 @@ double along_line(int J, double t, const Value& value, double* err = nullptr) {
   static const auto weights = [] {
     std::array<std::array<std::array<double, 7>, 7>, 8> w{};
     for (int n = 1; n <= 7; ++n)
-      for (int o = 0; o < n; ++o) lagrange_weights(0, n, o + 0.5, w[n][o].data());
+      for (int o = 0; o < n; ++o) barycentric_basis(unit_nodes(n).x, unit_nodes(n).w, o + 0.5, w[n][o].data());
     return w;
   }();
   const int n = std::min(6, J + 1);
   const int f = static_cast<int>(std::floor(t));
   const int start = std::clamp(f - 2, 0, J + 1 - n);
   const int o = std::clamp(f - start, 0, n - 1);
-  double vals[7], v = 0.0;
+  double vals[6], v = 0.0;
   for (int i = 0; i < n; ++i) {
     vals[i] = value(start + i);
     v += weights[n][o][i] * vals[i];
@@ -534,7 +526,7 @@ double along_line(int J, double t, const Value& value, double* err = nullptr) {
   if (n == 6 && J >= 6) {
     const int s7 = start + 6 <= J ? start : start - 1;
     double v7 = 0.0;
-    for (int i = 0; i < 7; ++i) v7 += weights[7][f - s7][i] * (s7 + i >= start && s7 + i < start + 6 ? vals[s7 + i - start] : value(s7 + i));
+    for (int i = 0; i < 7; ++i) v7 += weights[7][f - s7][i] * value(s7 + i);
     *err = std::max(*err, std::abs(v - v7));
   } else if (n >= 2 && n < 6) {
     // n - 1 points: drop the node farthest from t (the first when t is past the middle).
@@ -559,9 +551,10 @@ inline double mid6(const double* const* r, long long k) {
 //   both odd: along the coarse line (p + q)/2 = pc + qc (x constant), or along the edge y = 0 when
 //   p = q.
 // Each line runs between two sides of the triangle and the node lies strictly inside it, so the
-// interpolation never extrapolates. Where a line is short (near a corner) the node is carried along
-// a longer one through fine nodes already computed (see below). Where the six nodes centred on the node exist (all but a few
-// nodes near the sides) the weights are kMid and the sums run along the rows, for the cache.
+// interpolation never extrapolates. Where a line is short (near a corner) the node is carried
+// along a longer one through fine nodes already computed (see below). Where the six nodes centred
+// on the node exist (all but a few nodes near the sides) the weights are kMid and the sums run
+// along the rows, for the cache.
 std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, const Lattice& fine, double* err) {
   const int M = fine.M, Mc = coarse.M;
   std::vector<double> F(fine.size());
@@ -614,7 +607,7 @@ std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, 
     }
     // p even: pc = qc + 1 .. 2 Mc - qc - 1, centred on the column for qc + 3 <= pc <= 2 Mc - qc - 3;
     // where the column is shorter than this row, along the row from its odd nodes just computed
-    // (Frow[2 i], i = 0..M - q, the node at i = (p - q)/2 - 1/2 + 1/2).
+    // (Frow[2 i] at p = q + 2 i, i = 0..M - q; the node sits at i = (p - q)/2).
     const int Jr = M - q;
     const auto column = [&](int pc) {
       const int J = std::min(pc, 2 * Mc - pc);
@@ -640,16 +633,17 @@ std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, 
   return F;
 }
 
-// The Romberg table of T[0..j] along row q of lattice m (j <= m): out[k] = A(0, j) at node
-// (q + k, q), and lower[k] = A(0, j - 1) when asked. Lattice i holds that node at (p, q) << (m - i).
-// Column kk of the table removes the power H^(2 + step (kk - 1)) of the error expansion.
-void table_row(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T, int j, int m, int q,
-               int step, double* out, double* lower, std::vector<double>& work) {
+// The Romberg table of T[first..first+j] along row q of lattice m (first + j <= m): out[k] =
+// A(0, j) at node (q + k, q), and lower[k] = A(0, j - 1) when asked. Lattice i holds that node at
+// (p, q) << (m - i). Column kk of the table removes the power H^(2 + step (kk - 1)) of the error
+// expansion (the table's own spacing counts as H: the powers' ratios are the same).
+void table_row(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T, int first, int j,
+               int m, int q, int step, double* out, double* lower, std::vector<double>& work) {
   const int n = 2 * lat[m].M - 2 * q + 1;
   work.resize(static_cast<std::size_t>(j + 1) * n);
   for (int i = 0; i <= j; ++i) {
-    const int sh = m - i;
-    const double* row = &T[i][lat[i].offset(q << sh)];
+    const int sh = m - (first + i);
+    const double* row = &T[first + i][lat[first + i].offset(q << sh)];
     double* A = &work[static_cast<std::size_t>(i) * n];
     for (int k = 0; k < n; ++k) A[k] = row[static_cast<long long>(k) << sh];
   }
@@ -684,7 +678,7 @@ std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vect
     const int n = 2 * lat[L].M - 2 * q + 1;
     lower.resize(n);
     double* out = &D[lat[L].offset(q)];
-    table_row(lat, T, L, L, q, step, out, lower.data(), work);
+    table_row(lat, T, 0, L, L, q, step, out, lower.data(), work);
     for (int k = 0; k < n; ++k) *change = std::max(*change, std::abs(out[k] - lower[k]));
   }
   for (int j = L - 1; j >= 0; --j) {
@@ -693,7 +687,7 @@ std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vect
     for (int q = 0; q <= c.M; ++q) {
       const int n = 2 * c.M - 2 * q + 1;
       row.resize(n);
-      table_row(lat, T, j, j + 1, q, step, row.data(), nullptr, work);
+      table_row(lat, T, 0, j, j + 1, q, step, row.data(), nullptr, work);
       const double* d = &D[c.offset(q)];
       double* r = &corr[c.offset(q)];
       for (int k = 0; k < n; ++k) r[k] = d[k] - row[k];
@@ -715,7 +709,7 @@ std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vect
       for (int q = 0; q <= lat[j].M; ++q) {
         const int n = 2 * lat[j].M - 2 * q + 1;
         row.resize(n);
-        table_row(lat, T, j, j, q, step, row.data(), nullptr, work);
+        table_row(lat, T, 0, j, j, q, step, row.data(), nullptr, work);
         double* r = &next[lat[j].offset(q)];
         for (int k = 0; k < n; ++k) r[k] += row[k];
       }
@@ -761,37 +755,30 @@ GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const L
     const int step = p.edge == EdgeCondition::dirichlet ? 2 : 1;
     double change = 0.0, interpolation = 0.0;
     G = extrapolate(lats, T, o.extrapolation, step, &change, o.estimate_error ? &interpolation : nullptr);
-    // The estimate: the change the last level made on the coarsest lattice (the error of the value
-    // one order lower, which bounds this one's where the expansion holds), plus the corrections'
-    // interpolation error near the sides, where the lattice lines hold fewer than six nodes.
+    // The estimate, where the coarsest lattice halves once more: Richardson's for the result. The
+    // same table one lattice coarser (T[1..k+1]) differs from it by (2^order - 1) times its error,
+    // asymptotically. Otherwise (or without estimate_error) the last column's change, the error
+    // of the value one order lower: a bound where the expansion holds, but pessimistic. To either
+    // the corrections' interpolation error is added.
     s.error_estimate = change + interpolation;
-    // Where the coarsest lattice halves once more, the Richardson estimate of the result itself:
-    // the same table one lattice coarser (T[1..k+1]) differs from it by (2^order - 1) times its
-    // error, asymptotically; plus the interpolation indicator.
-    const int k = o.extrapolation;
-    if (o.estimate_error && (lat.M >> k) % 2 == 0 && (lat.M >> k) >= 4) {
-      const int Mc = lat.M >> (k + 1);
-      std::vector<Lattice> shifted(lats.begin() + 1, lats.end());
-      shifted.push_back(Lattice{Mc, p.L, p.L / Mc});
+    const int k = o.extrapolation, Mc = lat.M >> (k + 1);
+    if (o.estimate_error && (lat.M >> k) % 2 == 0) {
+      lats.push_back(Lattice{Mc, p.L, p.L / Mc});
       std::vector<double> Gc;
       GoursatSummary sc;
-      if (march_with(p, shifted.back(), subsample(d, lats[k], shifted.back()), Gc, sc)) {
-        std::vector<std::vector<double>> Ts(T.begin() + 1, T.end());
-        Ts.push_back(std::move(Gc));
-        std::vector<Lattice> all = lats;
-        all.push_back(shifted.back());
+      if (march_with(p, lats.back(), subsample(d, lats[k], lats.back()), Gc, sc)) {
+        T.push_back(std::move(Gc));
         std::vector<double> work, a, b;
         double diff = 0.0;
         for (int q = 0; q <= Mc; ++q) {
           const int n = 2 * Mc - 2 * q + 1;
           a.resize(n);
           b.resize(n);
-          table_row(all, T, k, k + 1, q, step, a.data(), nullptr, work);  // T[0..k] at lattice k + 1
-          table_row(shifted, Ts, k, k, q, step, b.data(), nullptr, work);
+          table_row(lats, T, 0, k, k + 1, q, step, a.data(), nullptr, work);
+          table_row(lats, T, 1, k, k + 1, q, step, b.data(), nullptr, work);
           for (int i = 0; i < n; ++i) diff = std::max(diff, std::abs(a[i] - b[i]));
         }
-        const double order = 2.0 + step * k;
-        s.error_estimate = diff / (std::pow(2.0, order) - 1.0) + interpolation;
+        s.error_estimate = diff / (std::pow(2.0, 2.0 + step * k) - 1.0) + interpolation;
       }
     }
     // Round-off: a march accumulates about M roundings of max |K|.

@@ -66,7 +66,10 @@ def test_extrapolated_marching_is_of_order_six_between_the_nodes():
     for M in (32, 64, 128):
         sol = ha.solve_goursat(p, method="marching", grid=M, extrapolation=2)
         errors.append(np.max(np.abs(sol(x, y) - exact)))
-        assert sol.summary.error_estimate >= 0.5 * errors[-1]  # asymptotically the error itself
+        # asymptotically the error itself; near round-off (1e-12) it may fall to half of it
+        ratio = sol.summary.error_estimate / errors[-1]
+        assert ratio >= (0.9 if errors[-1] > 1e-12 else 0.5), ratio
+        assert errors[-1] <= 1e-12 or ratio <= 2.0, ratio
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all(orders > 5.7), orders
     with pytest.raises(ValueError, match="options.extrapolation"):
