@@ -32,4 +32,35 @@ static void BM_Simulation(benchmark::State& state) {
 }
 BENCHMARK(BM_Simulation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The command line's default objective (examples/default.toml: tracking the tip angle 0.2 from
+// 0.1 + 0.2 s^2, observer.cbar = -2, theta = 1/2; tuning.N = 32, t_end = 10, dt = 0.02), one whole
+// evaluation (designs, costs, constraints) by: 0 Crank–Nicolson, 1 exact in time, 2 modal (what auto
+// takes), 3 modal with twice the modes. Counters: J and its error against the modal solution with
+// 128 / 256 modes (converged to ~1e-10 relative: verification/ shows it).
+static TuningSpec default_objective() {
+  TuningSpec ts;
+  ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
+  ts.base.reference.active = true;
+  ts.base.reference.tip_angle = 0.2;
+  ts.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
+  return ts;
+}
+static void BM_DefaultObjective(benchmark::State& state) {
+  TuningSpec ts = default_objective();
+  const TimeScheme schemes[] = {TimeScheme::crank_nicolson, TimeScheme::exact, TimeScheme::automatic,
+                                TimeScheme::automatic};
+  ts.simulation.scheme = schemes[state.range(0)];
+  if (state.range(0) == 3) ts.modal = {.observer_modes = 48, .controller_modes = 96};
+  TuningSpec ref = default_objective();
+  ref.modal = {.observer_modes = 128, .controller_modes = 256};
+  const std::vector<double> x{-2.0, 0.5};
+  const double J_ref = tuning_objective(ref)(x).objective;
+  const Objective f = tuning_objective(ts);
+  for (auto _ : state) benchmark::DoNotOptimize(f(x));
+  const double J = f(x).objective;
+  state.counters["J"] = J;
+  state.counters["rel_error"] = std::abs(J - J_ref) / J_ref;
+}
+BENCHMARK(BM_DefaultObjective)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();

@@ -20,6 +20,7 @@ add_library(hyperarm
   src/control/backstepping.cpp
   src/closed_loop.cpp
   src/simulate.cpp
+  src/modal.cpp
   src/robustness.cpp
   src/parallel.cpp
   src/tuning.cpp

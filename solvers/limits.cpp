@@ -81,6 +81,9 @@ std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& 
     w.back().seconds *= 1.125;  // and once more at N/2 for the error estimate (spectrum.hpp)
   }
   if (c.command == "simulate" || c.command == "run") {
+    if (sc.simulation.scheme == TimeScheme::modal)
+      throw ConfigError("simulation.scheme = modal gives the tuning costs only (no time series): use auto or "
+                        "exact for `" + c.command + "`");
     if (sc.simulation.scheme == TimeScheme::exact)
       w.push_back(dense_eig("simulation.N = " + std::to_string(seg.N) + " (simulation.scheme = exact)", states));
     const double steps = std::max(1.0, std::round(sc.simulation.t_end / sc.simulation.dt));

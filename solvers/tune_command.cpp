@@ -74,7 +74,7 @@ nlohmann::json summary_json(const Scenario& sc, const TuningResult& r) {
     SegmentSpec best = r.best_spec;
     best.N = sc.tuning.N;
     const ClosedLoop loop(best);
-    const SchemeChoice c = loop.ok() ? choose_scheme(loop, sc.tuning.simulation.scheme)
+    const SchemeChoice c = loop.ok() ? choose_cost_scheme(loop, sc.tuning.simulation.scheme)
                                      : SchemeChoice{sc.tuning.simulation.scheme, ""};
     j["simulation_scheme"] = to_string(c.scheme);
     j["simulation_scheme_reason"] = c.reason;

@@ -45,6 +45,12 @@ struct FredholmOperator::Factor {
     if (backend == LinearBackend::dense_lu) return lu.solve(b);
     return umf->solve(b);
   }
+  // (I - K)^T x = b; UMFPACK's factors are of I - K only, so that backend factors the transpose.
+  Eigen::VectorXd solve_transposed(const Eigen::VectorXd& b, const std::vector<double>& rowmajor, int n) const {
+    if (backend == LinearBackend::dense_lu) return lu.transpose().solve(b);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> A(rowmajor.data(), n, n);
+    return Eigen::PartialPivLU<Eigen::MatrixXd>(A.transpose()).solve(b);
+  }
   // Factors A and returns its 1-norm condition number (an estimate; +inf when singular).
   double factorise(const Eigen::MatrixXd& A);
 };
@@ -97,7 +103,7 @@ void check_options(double l, const FredholmOptions& o) {
 // rule on [0, 1] that integrates each piece [0, s_i] and [s_i, l] (for the naive rule: the rule on
 // the nodes themselves, on [0, l]).
 struct Discretisation {
-  std::vector<double> nodes, bary;
+  std::vector<double> nodes, bary, weights;  // weights: the nodes' own rule on [0, l]
   QuadratureRule piece;
 };
 
@@ -110,16 +116,23 @@ Discretisation discretise(double l, const FredholmOptions& o) {
     case FredholmRule::naive: {
       auto g = gauss_legendre(n, 0.0, l);
       d.nodes = g.nodes;
+      d.weights = g.weights;
       d.piece = o.rule == FredholmRule::naive ? g : gauss_legendre(m, 0.0, 1.0);
       d.bary = barycentric_weights(d.nodes);
       break;
     }
     case FredholmRule::clenshaw_curtis:
       d.nodes = chebyshev_lobatto_nodes(n, 0.0, l);
+      d.weights = clenshaw_curtis(n, 0.0, l).weights;
       d.bary = chebyshev_lobatto_weights(n);
       d.piece = clenshaw_curtis(m, 0.0, 1.0);
       break;
-    case FredholmRule::trapezoid: d.nodes = composite_trapezoid(n, 0.0, l).nodes; break;
+    case FredholmRule::trapezoid: {
+      const QuadratureRule t = composite_trapezoid(n, 0.0, l);
+      d.nodes = t.nodes;
+      d.weights = t.weights;
+      break;
+    }
   }
   return d;
 }
@@ -138,13 +151,16 @@ bool assemble_row(int i, const Discretisation& d, double l, FredholmRule rule, c
   // A piece [a, b] by the mapped rule, the integrand interpolated through the nodes.
   auto add_piece = [&](double a, double b, const Kernel& k) {
     if (!(b > a)) return;
+    std::vector<double> row(N, 0.0);  // contiguous, then into A's (column-major) row once
     for (std::size_t q = 0; q < d.piece.size(); ++q) {
       const double z = a + (b - a) * d.piece.nodes[q], w = (b - a) * d.piece.weights[q];
       const double kv = k(s, z);
       if (!std::isfinite(kv)) finite = false;
       barycentric_basis(d.nodes, d.bary, z, basis.data());
-      for (int j = 0; j < N; ++j) A(i, j) -= w * kv * basis[j];
+      const double wk = w * kv;
+      for (int j = 0; j < N; ++j) row[j] += wk * basis[j];
     }
+    for (int j = 0; j < N; ++j) A(i, j) -= row[j];
   };
   switch (rule) {
     case FredholmRule::gauss_legendre:
@@ -188,6 +204,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   for (int i = 0; i < N; ++i) finite = assemble_row(i, d, l, o.rule, lower_, upper_, A, basis) && finite;
   nodes_ = std::move(d.nodes);
   bary_ = std::move(d.bary);
+  weights_ = std::move(d.weights);
   matrix_.assign(A.data(), A.data() + static_cast<std::size_t>(N) * N);
   const auto t1 = std::chrono::steady_clock::now();
   summary_.assemble_time_s = std::chrono::duration<double>(t1 - t0).count();
@@ -259,6 +276,21 @@ FredholmSolution FredholmOperator::make_solution(std::vector<double> values,
   return s;
 }
 
+std::vector<double> FredholmOperator::solve_adjoint_values(const std::vector<double>& h) const {
+  if (!ok())
+    throw std::logic_error("FredholmOperator: no factorisation (status " + to_string(summary_.status) + ")");
+  const int N = static_cast<int>(nodes_.size());
+  if (static_cast<int>(h.size()) != N)
+    throw std::invalid_argument("FredholmOperator::solve_adjoint_values: h must have one value per node");
+  // The adjoint in the nodes' inner product <u, v> = sum w_i u_i v_i: W^{-1} (I - K)^T W.
+  Eigen::VectorXd b(N);
+  for (int i = 0; i < N; ++i) b(i) = weights_[i] * h[i];
+  const Eigen::VectorXd x = factor_->solve_transposed(b, matrix_, N);
+  std::vector<double> g(N);
+  for (int i = 0; i < N; ++i) g[i] = x(i) / weights_[i];
+  return g;
+}
+
 FredholmSolution FredholmOperator::solve_values(const std::vector<double>& f) const {
   return make_solution(solve_raw(f), f);
 }
@@ -271,17 +303,18 @@ FredholmSolution FredholmOperator::solve(const std::function<double(double)>& fn
 
 double FredholmOperator::equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const {
   const int m = 2 * static_cast<int>(nodes_.size()) + 8;
+  const QuadratureRule unit = gauss_legendre(m, 0.0, 1.0);  // mapped onto each piece
   double worst = 0.0, scale = 1.0;
   for (double v : g.values) scale = std::max(scale, std::abs(v));
   for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
     const double s = 0.5 * (nodes_[i] + nodes_[i + 1]);
     double integral = 0.0;
     if (s > 0.0) {
-      const QuadratureRule lo = gauss_legendre(m, 0.0, s);
+      const QuadratureRule lo = unit.mapped(0.0, s);
       for (std::size_t k = 0; k < lo.nodes.size(); ++k) integral += lo.weights[k] * lower_(s, lo.nodes[k]) * g(lo.nodes[k]);
     }
     if (s < l_) {
-      const QuadratureRule up = gauss_legendre(m, s, l_);
+      const QuadratureRule up = unit.mapped(s, l_);
       for (std::size_t k = 0; k < up.nodes.size(); ++k) integral += up.weights[k] * upper_(s, up.nodes[k]) * g(up.nodes[k]);
     }
     worst = std::max(worst, std::abs(g(s) - integral - f(s)));

@@ -348,7 +348,8 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
   p.validate();
   GoursatOptions::tolerance_rule.check("kernel.tolerance", o.tolerance);
   GoursatSolution s = solve_once(p, o);
-  if (!(o.tolerance > 0) || !s.ok() || s.summary().error_estimate < 0) return s;
+  // An estimate of 0 (the closed forms) meets any tolerance: no need for max|K| over the grid.
+  if (!(o.tolerance > 0) || !s.ok() || s.summary().error_estimate <= 0) return s;
   // high_order: double the degree up to 32 (its dense fallback grows as degree^6) while the tail
   // keeps falling at least tenfold per doubling; past that the kernel is not resolvable this way.
   constexpr int kGrowTo = 32;

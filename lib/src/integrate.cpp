@@ -106,7 +106,8 @@ std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix&
     case TimeScheme::crank_nicolson: return std::make_unique<CrankNicolson>(M, dt);
     case TimeScheme::rk4: return std::make_unique<Rk4>(M, dt);
     case TimeScheme::exact:
-    case TimeScheme::automatic: break;
+    case TimeScheme::automatic:
+    case TimeScheme::modal: break;
   }
   throw std::invalid_argument("simulation.scheme: " + to_string(scheme) + " is not a stepper");
 }

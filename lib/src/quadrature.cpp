@@ -64,9 +64,8 @@ void legendre_p(int n, double x, double& p, double& dp) {
   dp = n * (x * p1 - p0) / (x * x - 1.0);
 }
 
-QuadratureRule gauss_legendre(int n, double a, double b) {
-  check_count("gauss_legendre", "n", n, 1);
-  check_interval("gauss_legendre", a, b);
+namespace {
+QuadratureRule gauss_legendre_unit(int n) {
   std::vector<double> x(n), w(n);
   const int half = (n + 1) / 2;
   const double nn = n;
@@ -94,6 +93,23 @@ QuadratureRule gauss_legendre(int n, double a, double b) {
   rule.weights = std::move(w);
   rule.a = -1.0;
   rule.b = 1.0;
+  return rule;
+}
+}  // namespace
+
+QuadratureRule gauss_legendre(int n, double a, double b) {
+  check_count("gauss_legendre", "n", n, 1);
+  check_interval("gauss_legendre", a, b);
+  // The rules on [-1, 1] are kept per thread (up to 512 points: at most ~2 MB), since designs and
+  // modal evaluations ask for the same few sizes thousands of times.
+  constexpr int kCached = 512;
+  thread_local std::vector<QuadratureRule> cache(kCached + 1);
+  if (n > kCached) {
+    const QuadratureRule rule = gauss_legendre_unit(n);
+    return (a == -1.0 && b == 1.0) ? rule : rule.mapped(a, b);
+  }
+  QuadratureRule& rule = cache[n];
+  if (rule.nodes.empty()) rule = gauss_legendre_unit(n);
   return (a == -1.0 && b == 1.0) ? rule : rule.mapped(a, b);
 }
 
@@ -196,13 +212,22 @@ void barycentric_basis(const std::vector<double>& x, const std::vector<double>& 
   }
   const double delta = t - x[i];
   double sr = 0.0, s2r = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k == i) continue;
-    const double dk = t - x[k];
-    const double rk = w[k] / dk;
-    l[k] = rk;  // temporarily r_k
-    sr += rk;
-    s2r += rk / dk;
+  if (dl) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == i) continue;
+      const double dk = t - x[k];
+      const double rk = w[k] / dk;
+      l[k] = rk;  // temporarily r_k
+      sr += rk;
+      s2r += rk / dk;
+    }
+  } else {  // values only: one division a node
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == i) continue;
+      const double rk = w[k] / (t - x[k]);
+      l[k] = rk;
+      sr += rk;
+    }
   }
   const double den = w[i] + delta * sr;
   if (dl) {
@@ -216,10 +241,9 @@ void barycentric_basis(const std::vector<double>& x, const std::vector<double>& 
     const double li = w[i] / den;
     dl[i] = li * (delta * s2r - sr) / den;
   }
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k == i) continue;
-    l[k] = l[k] * delta / den;
-  }
+  const double scale = delta / den;
+  l[i] = 0.0;
+  for (std::size_t k = 0; k < n; ++k) l[k] *= scale;
   l[i] = w[i] / den;
 }
 

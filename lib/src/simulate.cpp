@@ -328,6 +328,9 @@ SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested) {
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   o.validate();
   if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
+  if (o.scheme == TimeScheme::modal)
+    throw std::invalid_argument(
+        "simulation.scheme = modal gives the tuning costs only (no time series): use auto or exact for a run");
   const auto t0 = Clock::now();
   SimulationResult res;
   const StepPlan plan = plan_steps(o);

@@ -325,6 +325,7 @@ void TuningSpec::validate() const {
   robustness.validate();
   box_rule.check("tuning.box", box);
   threads_rule.check("tuning.threads", threads);
+  modal.validate("tuning.modal_");
 }
 
 namespace {
@@ -435,6 +436,24 @@ PlantRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
   PlantRun r;
   const ClosedLoop loop(s);
   if (!loop.ok()) return {.reason = "design refused: " + loop.message()};
+  if (choose_cost_scheme(loop, spec.simulation.scheme).scheme == TimeScheme::modal) {
+    ModalOptions mo = spec.modal;
+    mo.tau_interval = spec.simulation.output_interval;
+    const ModalCosts m = modal_costs(loop, spec.simulation.t_end, mo);
+    if (m.ok()) {
+      r.gains = gain_norms(loop, s.plant.l);
+      r.ise = m.ise;
+      r.effort = m.effort;
+      r.observer = m.observer_ise;
+      r.J = spec.weights.tracking * m.ise + spec.weights.effort * m.effort + spec.weights.observer * m.observer_ise +
+            spec.weights.noise * r.gains;
+      r.tau = m.max_abs_tau;
+      r.cond = loop.observer().condition_number;
+      r.abscissa = m.spectral_abscissa;  // the union of the targets' spectra, exactly
+      return r;
+    }
+    if (spec.simulation.scheme == TimeScheme::modal) return {.reason = "simulation.scheme = modal: " + m.message};
+  }  // auto: a loop the modal solution does not describe after all (resonance, ...) is simulated
   const SimulationResult sim = simulate(loop, spec.simulation);
   if (!sim.ok()) return {.reason = "simulation failed: " + sim.message};
   r.gains = gain_norms(loop, s.plant.l);

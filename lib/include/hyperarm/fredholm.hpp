@@ -113,6 +113,13 @@ class FredholmOperator {
   // max |g(s) - int_0^l K(s,z) g(z) dz - f(s)| over the midpoints between the nodes, each integral
   // split at z = s and taken by Gauss-Legendre on 2n + 8 points a side, relative to max(1, max|g|).
   [[nodiscard]] double equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const;
+  // The adjoint equation g(z) - int_0^l K(s,z) g(s) ds = h(z) at the nodes, h given there: the
+  // transpose of the factored system in the nodes' inner product (weights()), so that
+  // sum w_i g_i f_i = sum w_i h_i ((I - K)^{-1} f)_i for every f. For a functional of the solution,
+  // <h, (I - K)^{-1} f>, one solve for all f; g is as smooth as h is.
+  [[nodiscard]] std::vector<double> solve_adjoint_values(const std::vector<double>& h) const;
+  // The nodes' own quadrature weights on [0, l] (Gauss–Legendre, Clenshaw–Curtis or trapezoid).
+  [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
   // (I - K) g at the nodes (the forward transform w = q - K q).
   [[nodiscard]] std::vector<double> apply(const std::vector<double>& g) const;
   // Resolvent kernel R with (I - K)^{-1} = I + R: R(s_i, z_j) at the nodes (row-major n x n),
@@ -127,7 +134,7 @@ class FredholmOperator {
   double l_ = 1.0;
   FredholmOptions options_;
   FredholmSummary summary_;
-  std::vector<double> nodes_, bary_;
+  std::vector<double> nodes_, bary_, weights_;
   std::vector<double> matrix_;
   std::shared_ptr<const Factor> factor_;
   [[nodiscard]] std::vector<double> solve_raw(const std::vector<double>& f) const;

@@ -39,13 +39,17 @@ enum class TimeScheme {
                    // M, the costs integrated in closed form (simulate(); not a TimeStepper)
   automatic,       // simulate() chooses: exact when the loop is linear (continuous noise-free sensing,
                    // no saturation) and small enough (exact_state_limit), Crank–Nicolson otherwise;
-                   // SimulationResult::scheme says which ran and why
+                   // SimulationResult::scheme says which ran and why. The tuning costs first take
+                   // modal when it applies (choose_cost_scheme, modal.hpp)
+  modal,           // no time step and no grid: the nominal loop's costs from its targets' modes
+                   // (modal.hpp); for the tuning costs only (simulate() refuses it)
 };
 template <>
 struct EnumNames<TimeScheme> {
   static constexpr std::array table{
       std::pair{TimeScheme::crank_nicolson, "crank_nicolson"}, std::pair{TimeScheme::rk4, "rk4"},
       std::pair{TimeScheme::exact, "exact"},             std::pair{TimeScheme::automatic, "auto"},
+      std::pair{TimeScheme::modal, "modal"},
       std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
 };
 inline TimeScheme parse_time_scheme(const std::string& s) {

@@ -24,6 +24,7 @@ enum class Status {
   diverged,          // a time integration produced a non-finite state (message says when)
   no_solution,       // the problem has no solution (e.g. no reachable reference through a tip angle)
   inaccurate,        // the solver's own error estimate exceeds the tolerance asked for (message: by how much)
+  not_applicable,    // the method does not describe this problem (message says why); another one does
   failed,            // any other numerical failure (message says why)
 };
 
@@ -40,6 +41,7 @@ struct EnumNames<Status> {
       std::pair{Status::diverged, "diverged"},
       std::pair{Status::no_solution, "no_solution"},
       std::pair{Status::inaccurate, "inaccurate"},
+      std::pair{Status::not_applicable, "not_applicable"},
       std::pair{Status::failed, "failed"},
   };
 };

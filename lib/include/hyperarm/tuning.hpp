@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/modal.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/parallel.hpp"
@@ -169,6 +170,9 @@ struct TuningSpec {
   RobustMode robust = RobustMode::nominal;
   std::vector<std::array<double, 3>> perturbations;  // scale factors of (a, b, c) of the true plant
   int N = 32;                                        // grid of the tuning simulations (replaces base.N)
+  // The modal evaluation (simulation.scheme = auto or modal, when it applies: modal.hpp); its
+  // tau_interval is simulation.output_interval.
+  ModalOptions modal{.observer_modes = 24, .controller_modes = 48};
   int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
   // Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
   // (0 = all cores); the results do not depend on it.

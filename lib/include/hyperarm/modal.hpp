@@ -1,0 +1,91 @@
+// hyperarm/modal.hpp — the nominal closed loop in closed form: its costs without a time step and
+// without a spatial grid (MATH.md §10).
+//
+// When the plant is the model, the sensing continuous and noise-free, the torque unsaturated and
+// the law backstepping without a damper, the two transformations turn the loop into its targets:
+//   observer error  w~ = (I - K) q~:        w~_tt = a w~_ss + b w~_t + cbar w~,     Neumann at 0, l
+//   controller      w  = (I - K_kappa) e:    w_tt  = a w_ss  + b w_t  + cbar_c w,   w_s(0) = 0,
+//                                            w_s(l) = -F[q~]  (output feedback; 0 for state feedback)
+// with e = q - q^r and F[g] = kappa(l,l) g(l) + int kappa_s(l,z) g(z) dz the law's functional. The
+// observer target is a sum of cosine modes alpha_m(t) phi_m(s), each alpha_m a pair of exponentials
+// e^{lambda_m± t}; mapped back, q~ = sum alpha_m psi_m with psi_m = (I - K)^{-1} phi_m (one Fredholm
+// factorisation on Gauss–Legendre nodes). Each observer mode drives the controller target through
+// its boundary; that response is in closed form: alpha_m(t) Z_m(s), Z_m = cosh(p_m s) / (p_m sinh(p_m l)),
+// and mapped back (I + L_kappa) Z_m = Z_m(0) cosh(r_m s) — the Volterra transform carries a solution
+// of the target's ODE to the plant's with the same value at s = 0. What is left of the controller
+// target has homogeneous Neumann conditions: cosine modes beta_n(t), mapped back to
+// chi_n(s) = phi_n(0) cos(k_n s), k_n^2 = (n pi / l)^2 + (c - cbar_c) / a. So
+//   e(t, s) = sum_m alpha_m(t) y_m(s) + sum_n beta_n(t) chi_n(s),     tau - tau_r = e_s(t, l) / d,
+// and every cost is a quadratic form in the modes' exponentials, integrated over [0, T] in closed
+// form; the Gram matrices of cos/cosh are closed forms too, except that of psi_m (quadrature).
+//
+// Only the truncation to N_o observer and N_c controller modes is left. The data need not be
+// compatible with the boundary conditions (a kink travels): the coefficients then fall like n^-2 and
+// the integrated costs converge like N^-3 (cross terms like N^-2); the error is estimated by the same
+// costs on half the modes.
+//
+// Example (examples/headers/modal.cpp, compiled and run by the tests):
+//   hyperarm::SegmentSpec spec;  // the default segment under output feedback
+//   spec.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
+//   hyperarm::ClosedLoop loop(spec);                        // the designs (its grid is not used)
+//   hyperarm::ModalCosts m = hyperarm::modal_costs(loop, 10.0);
+//   if (!m.ok()) throw std::runtime_error(m.message);      // e.g. not_applicable: why
+//   double ise = m.ise, bound = m.ise_error;                // int ||q - q^r||^2 dt and its error
+#pragma once
+
+#include <string>
+
+#include "hyperarm/closed_loop.hpp"
+
+namespace hyperarm {
+
+struct ModalOptions {
+  int observer_modes = 32;    // N_o cosine modes of the observer target, >= 2
+  int controller_modes = 64;  // N_c free cosine modes of the controller target, >= 2
+  // Gauss–Legendre nodes of the observer's Fredholm solve and of the controller's projections
+  // (0 = N_o + 24 and N_c + 24: they resolve the highest mode to machine precision).
+  int observer_nodes = 0, controller_nodes = 0;
+  bool estimate_error = true;     // the costs again on N_o / 2, N_c / 2 modes
+  double tau_interval = 0.05;  // spacing of the samples of tau(t) for max |tau| (> 0; the recorded rows of simulate())
+  static constexpr Range modes_rule = Range::count(2, 4096), nodes_rule = Range::count(0, 8192),
+                         tau_interval_rule = Range::positive();
+  // Throws std::invalid_argument naming prefix + the field ("modal.observer_modes must be ...").
+  void validate(const std::string& prefix = "modal.") const;
+};
+
+struct ModalCosts {
+  Status status = Status::not_computed;  // not_applicable (message says why), failed, success
+  std::string message;
+  [[nodiscard]] bool ok() const { return status == Status::success; }
+  double ise = 0;           // int_0^T ||q - q^r||^2 dt
+  double effort = 0;        // int_0^T tau^2 dt
+  double observer_ise = 0;  // int_0^T ||q~||^2 dt
+  double final_error = 0;   // ||q - q^r|| at T
+  // max |tau| over samples every tau_interval (and at 0, T): the modal sum at a point converges like
+  // 1/N only (a kink reaches the tip), so this is the one result not to machine precision.
+  double max_abs_tau = 0;
+  // |cost(N_o, N_c) - cost(N_o/2, N_c/2)| / 3 for each cost (estimate_error; else -1).
+  double ise_error = -1, effort_error = -1, observer_error = -1;
+  double spectral_abscissa = 0;  // of the loop: max Re over both targets' spectra (exact)
+  int observer_modes = 0, controller_modes = 0;
+  double wall_time_s = 0;
+};
+
+// Why the modal solution does not describe this loop ("" when it does): a simulated plant other
+// than the model, noisy, sampled or saturated sensing and actuation, a law without the backstepping
+// target (paper, none) or with a damper, the observer's paper variant or its damper, numerical
+// viscosity (a property of the semi-discrete loop).
+std::string modal_inapplicability(const SegmentSpec& spec);
+
+// The scheme of a tuning cost for `requested`: auto takes modal when it applies (saying so), else
+// what simulate() would choose (choose_scheme); modal stays modal (modal_costs then says why not).
+SchemeChoice choose_cost_scheme(const ClosedLoop& loop, TimeScheme requested);
+
+// The costs of loop over [0, t_end] from its initial state (initial_shape, initial_guess, at rest),
+// from the modal solution. status not_applicable when modal_inapplicability is not empty, or when a
+// mode is (to 1e-8) critically damped or an observer mode resonates with a controller mode (the
+// closed forms divide by the gap); failed when a result is not finite. Throws std::invalid_argument
+// for bad options or t_end <= 0, std::logic_error when !loop.ok().
+ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions& options = {});
+
+}  // namespace hyperarm

@@ -1,0 +1,426 @@
+// The nominal closed loop's costs from the modal solution of its targets (modal.hpp, MATH.md §10).
+#include "hyperarm/modal.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+
+#include "hyperarm/fredholm.hpp"
+#include "hyperarm/plant.hpp"
+#include "hyperarm/quadrature.hpp"
+
+namespace hyperarm {
+
+void ModalOptions::validate(const std::string& prefix) const {
+  modes_rule.check(prefix + "observer_modes", observer_modes);
+  modes_rule.check(prefix + "controller_modes", controller_modes);
+  nodes_rule.check(prefix + "observer_nodes", observer_nodes);
+  nodes_rule.check(prefix + "controller_nodes", controller_nodes);
+  tau_interval_rule.check(prefix + "tau_interval", tau_interval);
+}
+
+std::string modal_inapplicability(const SegmentSpec& sp) {
+  if (std::string why = nonlinearity(sp); !why.empty()) return why;
+  if (sp.true_plant) {
+    const PlantCoefficients& t = *sp.true_plant;
+    if (t.a != sp.plant.a || t.b != sp.plant.b || t.c != sp.plant.c || t.d != sp.plant.d)
+      return "the simulated plant is not the model (truth.*)";
+  }
+  const ControlLaw& law = control_law(sp.controller.type);
+  if (!law.uses_kernel) return "controller.type = " + to_string(sp.controller.type) + " has no backstepping target";
+  if (sp.controller.damping > 0) return "the controller target has a boundary damper (controller.damping > 0)";
+  if (sp.observer_options.variant != ObserverVariant::corrected)
+    return "observer.variant = paper has no target for its error";
+  if (sp.observer.damping > 0) return "the observer error has a boundary damper (observer.damping > 0)";
+  if (sp.viscosity > 0) return "numerical viscosity belongs to the semi-discrete loop (simulation.viscosity > 0)";
+  return "";
+}
+
+SchemeChoice choose_cost_scheme(const ClosedLoop& loop, TimeScheme requested) {
+  if (requested != TimeScheme::automatic) return {requested, ""};
+  if (modal_inapplicability(loop.spec()).empty())
+    return {TimeScheme::modal, "auto: the nominal loop's modal solution, no time step and no grid"};
+  SchemeChoice c = choose_scheme(loop, requested);
+  c.reason += " (not modal: " + modal_inapplicability(loop.spec()) + ")";
+  return c;
+}
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double pi = std::numbers::pi;
+
+// The even solutions of g'' = r2 g, g(0) = 1, and their derivatives, as functions of r2 (entire):
+// ch = cosh(sqrt(r2) x), sh = sqrt(r2) sinh(sqrt(r2) x) = ch', and shr = sinh(sqrt(r2) x) / sqrt(r2).
+struct Even {
+  double ch, sh, shr;
+};
+Even even(double r2, double x) {
+  if (std::abs(r2) * x * x < 1e-6) {  // series: shr = x (1 + r2 x^2 / 6 + ...)
+    const double u = r2 * x * x;
+    return {1 + u / 2 + u * u / 24, r2 * x * (1 + u / 6 + u * u / 120), x * (1 + u / 6 + u * u / 120)};
+  }
+  if (r2 > 0) {
+    const double r = std::sqrt(r2);
+    return {std::cosh(r * x), r * std::sinh(r * x), std::sinh(r * x) / r};
+  }
+  const double k = std::sqrt(-r2);
+  return {std::cos(k * x), -k * std::sin(k * x), std::sin(k * x) / k};
+}
+
+// int_0^l ch(r2, s) ch(r2', s) ds from the values at l.
+double gram(double r2, const Even& e, double r2p, const Even& ep, double l) {
+  const double gap = r2 - r2p;
+  if (std::abs(gap) > 1e-8 * (1.0 + std::abs(r2) + std::abs(r2p)) * std::max(1.0, 1.0 / (l * l)))
+    return (e.sh * ep.ch - e.ch * ep.sh) / gap;
+  return 0.5 * l + 0.5 * e.ch * e.shr;  // the same function: l/2 + sinh(2 r l) / (4 r)
+}
+
+// The two roots of mu^2 - b mu + w2 = 0 ('+' first); false when they (nearly) coincide: critical
+// damping, where the closed forms below divide by their gap.
+bool roots(double b, double w2, cd mu[2]) {
+  const double disc = b * b / 4 - w2;
+  const cd sq = std::sqrt(cd(disc, 0.0));
+  mu[0] = b / 2 + sq;
+  mu[1] = b / 2 - sq;
+  return std::abs(disc) > 1e-8 * std::max(b * b / 4, std::abs(w2));
+}
+
+// A mode's time function x(t) with x(0) = x0, x'(0) = 0, as Re sum_k a_k e^{nu_k t}: one atom
+// (a = 2 B+, nu = mu+) for a complex pair, two real atoms for real roots.
+struct Atom {
+  int mode;
+  cd a, nu, E;  // E = e^{nu T}
+};
+int atom_count(const std::array<cd, 2>& mu) { return mu[0].imag() != 0 ? 1 : 2; }
+void set_amplitudes(Atom* at, const std::array<cd, 2>& mu, double x0) {
+  const cd B0 = -mu[1] * x0 / (mu[0] - mu[1]), B1 = mu[0] * x0 / (mu[0] - mu[1]);
+  if (mu[0].imag() != 0) {
+    at[0].a = 2.0 * B0;
+  } else {
+    at[0].a = B0.real();
+    at[1].a = B1.real();
+  }
+}
+
+// int_0^T e^{z t} dt = (E - 1) / z with E = e^{z T}; by its series when |z T| is small.
+cd integral(cd z, cd E, double T) {
+  const cd u = z * T;
+  if (std::norm(u) > 0.0625) {
+    const double n = std::norm(z);
+    const cd e = E - 1.0;
+    return {(e.real() * z.real() + e.imag() * z.imag()) / n, (e.imag() * z.real() - e.real() * z.imag()) / n};
+  }
+  cd term = T, sum = 0;  // T sum u^k / (k+1)!
+  for (int k = 1; k < 16; ++k) {
+    sum += term;
+    term *= u / double(k + 1);
+  }
+  return sum;
+}
+
+// phi_n(x) for n < count by the recurrence cos((n+1) t) = 2 cos t cos(n t) - cos((n-1) t).
+void cosine_modes(double x, double l, int count, double* out) {
+  const double t = pi * x / l, c1 = std::cos(t), s0 = 1.0 / std::sqrt(l), s1 = std::sqrt(2.0 / l);
+  double prev = 1.0, cur = c1;
+  out[0] = s0;
+  if (count > 1) out[1] = s1 * c1;
+  for (int n = 2; n < count; ++n) {
+    const double next = 2 * c1 * cur - prev;
+    prev = cur;
+    cur = next;
+    out[n] = s1 * cur;
+  }
+}
+
+// What every level of truncation shares: the modes' exponents, the spatial closed forms, the
+// observer's amplitudes and its coupling, the Gram matrices, the time integrals of atom pairs.
+struct Modal {
+  double T = 0, l = 1, d = 1, tau_r = 0;
+  int no = 0, nc = 0, ng = 0;  // observer modes, controller modes, observer modes in the Gram of psi
+  std::vector<std::array<cd, 2>> mu_o, mu_c;  // the targets' roots
+  std::vector<double> alpha0;                  // alpha_m(0) = <phi_m, (I - K) q~0>
+  std::vector<double> w0;                      // <phi_n, (I - K_kappa) e0>
+  std::vector<double> Fpsi, pm2;               // F[psi_m] (0 for state feedback), p_m^2
+  // e = sum over the modes (observer m first, then controller n) of x_i(t) c_i ch(r2_i, s).
+  std::vector<double> c, r2, fl;  // fl: the mode's share of tau - tau_r = e_s(l) / d
+  std::vector<Even> at_l;
+  Eigen::MatrixXd Ge, Gpsi;  // Gram of e's spatial functions; of psi_m, m < ng
+  // Atoms of every mode (observer modes, then controller modes), the first atom of each mode, and
+  // int_0^T e^{(nu_k + nu_j) t} dt (P) and int_0^T e^{(nu_k + conj nu_j) t} dt (Q) for k <= j.
+  std::vector<Atom> atoms;
+  std::vector<int> first;
+  Eigen::MatrixXcd P, Q;
+  void build_atoms() {
+    first.clear();
+    atoms.clear();
+    for (int i = 0; i < no + nc; ++i) {
+      const auto& mu = i < no ? mu_o[i] : mu_c[i - no];
+      first.push_back(static_cast<int>(atoms.size()));
+      for (int k = 0; k < atom_count(mu); ++k) atoms.push_back({i, 0.0, mu[k], std::exp(mu[k] * T)});
+      if (i < no) set_amplitudes(&atoms[first.back()], mu, alpha0[i]);
+    }
+    first.push_back(static_cast<int>(atoms.size()));
+    const int K = static_cast<int>(atoms.size());
+    P.resize(K, K);
+    Q.resize(K, K);
+    for (int k = 0; k < K; ++k)
+      for (int j = k; j < K; ++j) {
+        const Atom &x = atoms[k], &y = atoms[j];
+        P(k, j) = integral(x.nu + y.nu, x.E * y.E, T);
+        Q(k, j) = integral(x.nu + std::conj(y.nu), x.E * std::conj(y.E), T);
+      }
+  }
+};
+
+struct Costs {
+  double ise = 0, effort = 0, observer = 0, final_error = 0, max_tau = 0;
+};
+
+// The costs with the first no observer and nc controller modes (and the first ng observer modes in
+// the Gram of psi). tau_dt > 0: max |tau| on the grid t_k = k dt as well.
+Costs costs(const Modal& M, int no, int nc, int ng, double tau_dt) {
+  const double T = M.T, l = M.l;
+  std::vector<int> sel;  // atoms of the level, with the controller's amplitudes of this level
+  std::vector<Atom> at = M.atoms;
+  for (int k = M.first[0]; k < M.first[no]; ++k) sel.push_back(k);
+  for (int n = 0; n < nc; ++n) {  // beta_n(0) = <phi_n, omega0 - omega_f(0)>
+    const double kn2 = std::pow(n * pi / l, 2), sn = (n == 0 ? 1.0 : std::sqrt(2.0)) / std::sqrt(l);
+    double b0 = M.w0[n];
+    for (int m = 0; m < no; ++m)  // omega_f(0) = sum_m -F[psi_m] alpha_m(0) Z_m; <phi_n, Z_m> closed
+      b0 += M.Fpsi[m] * M.alpha0[m] * sn * (n % 2 ? -1.0 : 1.0) / (M.pm2[m] + kn2);
+    set_amplitudes(&at[M.first[M.no + n]], M.mu_c[n], b0);
+    for (int k = M.first[M.no + n]; k < M.first[M.no + n + 1]; ++k) sel.push_back(k);
+  }
+  Costs out;
+  double lin = 0;
+  std::vector<double> vT(M.c.size(), 0.0);  // x_i(T)
+  for (int k : sel) {
+    lin += M.fl[at[k].mode] * (at[k].a * integral(at[k].nu, at[k].E, T)).real();
+    vT[at[k].mode] += (at[k].a * at[k].E).real();
+  }
+  for (std::size_t ik = 0; ik < sel.size(); ++ik) {
+    const int k = sel[ik];
+    const Atom& x = at[k];
+    const double fx = M.fl[x.mode];
+    for (std::size_t ij = ik; ij < sel.size(); ++ij) {
+      const int j = sel[ij];
+      const Atom& y = at[j];
+      const double u = (k == j ? 0.5 : 1.0) * (x.a * (y.a * M.P(k, j) + std::conj(y.a) * M.Q(k, j))).real();
+      out.ise += M.Ge(x.mode, y.mode) * u;
+      out.effort += fx * M.fl[y.mode] * u;
+      if (x.mode < ng && y.mode < ng) out.observer += M.Gpsi(x.mode, y.mode) * u;
+    }
+  }
+  out.effort += M.tau_r * M.tau_r * T + 2 * M.tau_r * lin;
+  double fe = 0;
+  for (std::size_t i = 0; i < vT.size(); ++i)
+    for (std::size_t j = 0; j < vT.size(); ++j) fe += M.Ge(i, j) * vT[i] * vT[j];
+  out.final_error = std::sqrt(std::max(0.0, fe));
+  if (tau_dt > 0) {  // tau at t_k = k dt by the recurrence e^{nu t_{k+1}} = e^{nu t_k} e^{nu dt}
+    const long long steps = std::max<long long>(1, std::llround(std::ceil(T / tau_dt - 1e-9)));
+    const double dt = T / steps;
+    std::vector<cd> e, step;
+    for (int k : sel) {
+      e.push_back(M.fl[at[k].mode] * at[k].a);
+      step.push_back(std::exp(at[k].nu * dt));
+    }
+    for (long long s = 0; s <= steps; ++s) {
+      double tau = M.tau_r;
+      for (std::size_t k = 0; k < e.size(); ++k) {
+        tau += e[k].real();
+        e[k] *= step[k];
+      }
+      out.max_tau = std::max(out.max_tau, std::abs(tau));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions& o) {
+  o.validate();
+  Range::positive().check("t_end", t_end);
+  if (!loop.ok()) throw std::logic_error("modal_costs: the loop was not built: " + loop.message());
+  const auto t0 = std::chrono::steady_clock::now();
+  ModalCosts res;
+  const SegmentSpec& sp = loop.spec();
+  auto fail = [&](Status st, std::string msg) {
+    res.status = st;
+    res.message = std::move(msg);
+    return res;
+  };
+  if (std::string why = modal_inapplicability(sp); !why.empty()) return fail(Status::not_applicable, why);
+  const PlantCoefficients& p = sp.plant;
+  const double a = p.a, b = p.b, c = p.c, l = p.l, cbar = sp.observer.cbar, cbc = sp.controller.cbar;
+  const bool coupled = control_law(sp.controller.type).uses_observer_state;
+  const int no = o.observer_modes, nc = o.controller_modes;
+  auto phi = [l](int n, double s) { return (n == 0 ? 1.0 : std::sqrt(2.0)) / std::sqrt(l) * std::cos(n * pi * s / l); };
+  std::vector<double> modes(std::max(no, nc));
+
+  Modal M;
+  M.T = t_end, M.l = l, M.d = p.d, M.no = no, M.nc = nc, M.ng = std::max(1, no / 2);
+  double amp = 0;  // q^r = amp * steady_shape
+  if (sp.reference.active) {
+    const ReachableReference ref =
+        reachable_reference(p, sp.reference.curve ? sp.reference.curve(l) : sp.reference.tip_angle);
+    amp = ref.amplitude;
+    M.tau_r = ref.torque;
+  }
+  auto q0 = [&](double s) { return sp.initial_shape ? sp.initial_shape(s) : 0.0; };
+  auto qh0 = [&](double s) { return sp.initial_guess ? sp.initial_guess(s) : 0.0; };
+  auto e0 = [&](double s) { return q0(s) - amp * steady_shape(p, s); };
+
+  // Observer. The smooth functions (I - K) q~0 and the coupling's adjoint g = (I - K)^{-*} h come
+  // from the design's own factorisation and are interpolated onto a finer Gauss–Legendre rule for
+  // the projections onto phi_m: F[psi_m] = kappa(l,l) psi_m(l) + <kappa_s(l,.), psi_m>
+  // = kappa(l,l) phi_m(l) + <h, psi_m> with h = kappa(l,l) k0(l,.) + kappa_s(l,.) (psi(l) = phi(l) +
+  // int k0(l,z) psi(z) dz), and <h, (I - K)^{-1} phi_m> = <g, phi_m>.
+  const FredholmOperator& T = *loop.observer().transform;
+  const ObserverKernels& ker = loop.observer().kernels;
+  const TriangleKernel& kappa = loop.controller_kernel();
+  const std::vector<double>& xd = T.nodes();
+  const int nd = static_cast<int>(xd.size());
+  const int qo = o.observer_nodes > 0 ? o.observer_nodes : no + 16;
+  const QuadratureRule go = gauss_legendre(qo, 0.0, l);
+  Eigen::MatrixXd interp(qo, nd);
+  {
+    const std::vector<double> bw = barycentric_weights(xd);
+    std::vector<double> row(nd);
+    for (int f = 0; f < qo; ++f) {
+      barycentric_basis(xd, bw, go.nodes[f], row.data());
+      for (int j = 0; j < nd; ++j) interp(f, j) = row[j];
+    }
+  }
+  std::vector<double> qt0(nd), h(nd);
+  const double kll = kappa(l, l);
+  for (int j = 0; j < nd; ++j) {
+    qt0[j] = q0(xd[j]) - qh0(xd[j]);
+    h[j] = kll * ker.k0(l, xd[j]) + kappa.at(l, xd[j]).ks;
+  }
+  const std::vector<double> wt0n = T.apply(qt0), gn = T.solve_adjoint_values(h);
+  const Eigen::VectorXd wt0 = interp * Eigen::Map<const Eigen::VectorXd>(wt0n.data(), nd),
+                        g = interp * Eigen::Map<const Eigen::VectorXd>(gn.data(), nd);
+  M.alpha0.assign(no, 0.0), M.Fpsi.assign(no, 0.0), M.mu_o.resize(no), M.pm2.resize(no);
+  for (int f = 0; f < qo; ++f) {
+    cosine_modes(go.nodes[f], l, no, modes.data());
+    for (int m = 0; m < no; ++m) {
+      M.alpha0[m] += go.weights[f] * modes[m] * wt0(f);
+      M.Fpsi[m] += go.weights[f] * modes[m] * g(f);
+    }
+  }
+  for (int m = 0; m < no; ++m) {
+    M.Fpsi[m] = coupled ? M.Fpsi[m] + kll * phi(m, l) : 0.0;
+    if (!roots(b, a * std::pow(m * pi / l, 2) - cbar, M.mu_o[m].data()))
+      return fail(Status::not_applicable, "observer target mode " + std::to_string(m) + " is critically damped");
+  }
+  // The Gram of psi_m = (I - K)^{-1} phi_m, m < ng: oscillatory, so on its own nodes.
+  {
+    const int qg = M.ng + 12;
+    const FredholmOperator op([&ker](double s, double z) { return ker.k0(s, z); },
+                              [&ker](double s, double z) { return ker.k1(s, z); }, l,
+                              {.rule = FredholmRule::gauss_legendre, .nodes = qg});
+    if (!op.ok()) return fail(Status::failed, "I - K on " + std::to_string(qg) + " nodes: " + op.summary().message);
+    Eigen::MatrixXd Psi(qg, M.ng);
+    std::vector<double> f(qg);
+    for (int m = 0; m < M.ng; ++m) {
+      for (int j = 0; j < qg; ++j) f[j] = phi(m, op.nodes()[j]);
+      const FredholmSolution psi = op.solve_values(f);
+      for (int j = 0; j < qg; ++j) Psi(j, m) = psi.values[j];
+    }
+    const Eigen::Map<const Eigen::VectorXd> W(op.weights().data(), qg);
+    M.Gpsi = Psi.transpose() * W.asDiagonal() * Psi;
+  }
+
+  // Controller: omega0 = (I - K_kappa) e0 on its nodes and its cosine coefficients; the free modes
+  // chi_n = phi_n(0) ch(-(n pi / l)^2 - lambda_c, s); the response to observer mode m,
+  // y_m = -F[psi_m] Z_m(0) ch(r_m^2, s), Z_m(0) = 1 / sh(p_m^2, l).
+  const double lc = (c - cbc) / a;
+  const int qc = o.controller_nodes > 0 ? o.controller_nodes : nc + 8;
+  const QuadratureRule gc = gauss_legendre(qc, 0.0, l), unit = gauss_legendre(20, 0.0, 1.0);
+  std::vector<double> om0(qc);
+  for (int j = 0; j < qc; ++j) {
+    const double s = gc.nodes[j];
+    double v = e0(s);
+    for (std::size_t k = 0; k < unit.size(); ++k) {
+      const double z = s * unit.nodes[k];
+      v -= s * unit.weights[k] * kappa(s, z) * e0(z);
+    }
+    om0[j] = gc.weights[j] * v;
+  }
+  M.w0.assign(nc, 0.0), M.mu_c.resize(nc);
+  M.c.assign(no + nc, 0.0), M.r2.resize(no + nc), M.at_l.resize(no + nc);
+  for (int j = 0; j < qc; ++j) {
+    cosine_modes(gc.nodes[j], l, nc, modes.data());
+    for (int n = 0; n < nc; ++n) M.w0[n] += modes[n] * om0[j];
+  }
+  for (int n = 0; n < nc; ++n) {
+    if (!roots(b, a * std::pow(n * pi / l, 2) - cbc, M.mu_c[n].data()))
+      return fail(Status::not_applicable, "controller target mode " + std::to_string(n) + " is critically damped");
+    M.c[no + n] = phi(n, 0.0);
+    M.r2[no + n] = -(std::pow(n * pi / l, 2) + lc);
+  }
+  for (int m = 0; m < no; ++m) {
+    M.pm2[m] = -std::pow(m * pi / l, 2) + (cbar - cbc) / a;
+    M.r2[m] = -std::pow(m * pi / l, 2) + (cbar - c) / a;
+    if (!coupled) continue;
+    // Resonance: p_m^2 = -(k pi / l)^2 makes observer mode m an eigenvalue of the controller target.
+    const double x = M.pm2[m] * l * l, k = x < 0 ? std::round(std::sqrt(-x) / pi) : 0.0;
+    if (std::abs(x + k * k * pi * pi) < 1e-6 * std::max(1.0, std::abs(x)))
+      return fail(Status::not_applicable, "observer target mode " + std::to_string(m) +
+                                              " resonates with controller target mode " +
+                                              std::to_string(static_cast<int>(k)) +
+                                              " (observer.cbar - controller.cbar = a (m^2 - k^2) (pi / l)^2)");
+    M.c[m] = -M.Fpsi[m] / even(M.pm2[m], l).sh;
+  }
+  const int nt = no + nc;
+  M.fl.resize(nt);
+  for (int i = 0; i < nt; ++i) {
+    M.at_l[i] = even(M.r2[i], l);
+    M.fl[i] = M.c[i] * M.at_l[i].sh / p.d;
+  }
+  M.build_atoms();
+  M.Ge.resize(nt, nt);
+  for (int i = 0; i < nt; ++i)
+    for (int j = i; j < nt; ++j)
+      M.Ge(i, j) = M.Ge(j, i) = M.c[i] * M.c[j] * gram(M.r2[i], M.at_l[i], M.r2[j], M.at_l[j], l);
+  res.spectral_abscissa = std::max(M.mu_o[0][0].real(), M.mu_c[0][0].real());
+
+  // Three truncations, N, N/2, N/4; the costs converge like N^-3 with a regular expansion, so
+  // Richardson's extrapolation removes N^-3, then N^-4; its last correction is the error estimate.
+  const Costs c0 = costs(M, no, nc, M.ng, o.tau_interval);
+  res.max_abs_tau = c0.max_tau;
+  res.final_error = c0.final_error;
+  res.observer_modes = no, res.controller_modes = nc;
+  auto pick = [](const Costs& x, int k) { return k == 0 ? x.ise : k == 1 ? x.effort : x.observer; };
+  double* value[3] = {&res.ise, &res.effort, &res.observer_ise};
+  double* error[3] = {&res.ise_error, &res.effort_error, &res.observer_error};
+  if (o.estimate_error && no >= 8 && nc >= 8) {
+    const Costs c1 = costs(M, no / 2, nc / 2, std::max(1, M.ng / 2), 0.0);
+    const Costs c2 = costs(M, no / 4, nc / 4, std::max(1, M.ng / 4), 0.0);
+    for (int k = 0; k < 3; ++k) {
+      const double j0 = pick(c0, k), j1 = pick(c1, k), j2 = pick(c2, k);
+      const double d0 = j0 - j1, d1 = j1 - j2, ratio = d1 / d0;
+      if (std::abs(d0) > 1e-14 * std::abs(j0) && ratio > 5 && ratio < 12) {
+        const double r0 = j0 + d0 / 7, r1 = j1 + d1 / 7, r = r0 + (r0 - r1) / 15;
+        *value[k] = r;
+        *error[k] = std::abs(r - r0) + 1e-15 * std::abs(r);
+      } else {  // not in the asymptotic range: the plain sum, its change as the bound
+        *value[k] = j0;
+        *error[k] = std::abs(d0) + 1e-15 * std::abs(j0);
+      }
+    }
+  } else {
+    for (int k = 0; k < 3; ++k) *value[k] = pick(c0, k);
+  }
+  for (double v : {res.ise, res.effort, res.observer_ise, res.final_error, res.max_abs_tau})
+    if (!std::isfinite(v)) return fail(Status::failed, "a modal cost is not finite");
+  res.status = Status::success;
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace hyperarm
