@@ -10,6 +10,7 @@ add_executable(hyperarm_tests
   test_fredholm.cpp
   test_observer.cpp
   test_closed_loop.cpp
+  test_modal.cpp
   test_tuning.cpp
   test_robustness.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm GTest::gtest_main)

@@ -5,6 +5,7 @@
 #include "hyperarm/convergence.hpp"
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/manufactured.hpp"
+#include "hyperarm/quadrature.hpp"
 
 using namespace hyperarm;
 
@@ -91,6 +92,49 @@ TEST(Fredholm, OneFactorisationManyUses) {
     auto ap = op.apply(col);
     for (int i = 0; i < n; ++i) EXPECT_NEAR(ap[i], kcol[i], 1e-13);
   }
+}
+
+// The adjoint equation g(z) - int K(s,z) g(s) ds = h(z), manufactured: h from a smooth g* by
+// Gauss–Legendre split at s = z; the solve recovers g* at the nodes to near machine precision, and
+// it is the transpose in the nodes' inner product (sum w g f = sum w h (I - K)^{-1} f for every f).
+TEST(Fredholm, AdjointSolveRecoversTheAdjointEquationsSolution) {
+  auto gs = [](double z) { return std::cos(1.3 * z) + z * z; };
+  const QuadratureRule unit = gauss_legendre(64, 0.0, 1.0);
+  auto h = [&](double z) {
+    double v = gs(z);
+    for (std::size_t k = 0; k < unit.size(); ++k) {
+      const double s1 = z * unit.nodes[k], s2 = z + (L - z) * unit.nodes[k];
+      v -= z * unit.weights[k] * upper(s1, z) * gs(s1);         // s < z: K(s, z) is above the diagonal
+      v -= (L - z) * unit.weights[k] * lower(s2, z) * gs(s2);   // s > z: below it
+    }
+    return v;
+  };
+  for (FredholmRule rule : {FredholmRule::gauss_legendre})
+    for (LinearBackend backend : {LinearBackend::dense_lu, LinearBackend::umfpack}) {
+      const FredholmOperator op(lower, upper, L, {.rule = rule, .nodes = 24, .backend = backend});
+      ASSERT_TRUE(op.ok());
+      std::vector<double> hv, f;
+      for (double z : op.nodes()) {
+        hv.push_back(h(z));
+        f.push_back(std::sin(3 * z) + 0.5);
+      }
+      const std::vector<double> g = op.solve_adjoint_values(hv);
+      double err = 0;
+      for (std::size_t i = 0; i < g.size(); ++i) err = std::max(err, std::abs(g[i] - gs(op.nodes()[i])));
+      EXPECT_LT(err, 1e-11) << to_string(rule) << " " << to_string(backend);
+      const FredholmSolution u = op.solve_values(f);
+      double lhs = 0, rhs = 0;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        lhs += op.weights()[i] * g[i] * f[i];
+        rhs += op.weights()[i] * hv[i] * u.values[i];
+      }
+      EXPECT_NEAR(lhs, rhs, 1e-13 * std::abs(rhs)) << to_string(rule);
+    }
+  const FredholmOperator op(lower, upper, L, {.nodes = 8});
+  EXPECT_THROW((void)op.solve_adjoint_values(std::vector<double>(7, 0.0)), std::invalid_argument);
+  // Clenshaw–Curtis integrates only degree n exactly: its transpose is not the adjoint (0.17 off here).
+  const FredholmOperator cc(lower, upper, L, {.rule = FredholmRule::clenshaw_curtis, .nodes = 8});
+  EXPECT_THROW((void)cc.solve_adjoint_values(std::vector<double>(9, 0.0)), std::invalid_argument);
 }
 
 TEST(Fredholm, DenseAndUmfpackAgree) {

@@ -279,6 +279,11 @@ FredholmSolution FredholmOperator::make_solution(std::vector<double> values,
 std::vector<double> FredholmOperator::solve_adjoint_values(const std::vector<double>& h) const {
   if (!ok())
     throw std::logic_error("FredholmOperator: no factorisation (status " + to_string(summary_.status) + ")");
+  if (options_.rule != FredholmRule::gauss_legendre)
+    throw std::invalid_argument(
+        "FredholmOperator::solve_adjoint_values needs rule gauss_legendre (only its nodes' rule integrates "
+        "the products of two interpolants exactly, which makes the transpose the adjoint), got " +
+        to_string(options_.rule));
   const int N = static_cast<int>(nodes_.size());
   if (static_cast<int>(h.size()) != N)
     throw std::invalid_argument("FredholmOperator::solve_adjoint_values: h must have one value per node");

@@ -16,6 +16,7 @@ namespace hyperarm {
 void ModalOptions::validate(const std::string& prefix) const {
   modes_rule.check(prefix + "observer_modes", observer_modes);
   modes_rule.check(prefix + "controller_modes", controller_modes);
+  gram_rule.check(prefix + "gram_modes", gram_modes);
   nodes_rule.check(prefix + "observer_nodes", observer_nodes);
   nodes_rule.check(prefix + "controller_nodes", controller_nodes);
   tau_interval_rule.check(prefix + "tau_interval", tau_interval);
@@ -139,7 +140,7 @@ void cosine_modes(double x, double l, int count, double* out) {
 // observer's amplitudes and its coupling, the Gram matrices, the time integrals of atom pairs.
 struct Modal {
   double T = 0, l = 1, d = 1, tau_r = 0;
-  int no = 0, nc = 0, ng = 0;  // observer modes, controller modes, observer modes in the Gram of psi
+  int no = 0, nc = 0, ng = 0;  // observer modes, controller modes, observer modes in E
   std::vector<std::array<cd, 2>> mu_o, mu_c;  // the targets' roots
   std::vector<double> alpha0;                  // alpha_m(0) = <phi_m, (I - K) q~0>
   std::vector<double> w0;                      // <phi_n, (I - K_kappa) e0>
@@ -147,7 +148,9 @@ struct Modal {
   // e = sum over the modes (observer m first, then controller n) of x_i(t) c_i ch(r2_i, s).
   std::vector<double> c, r2, fl;  // fl: the mode's share of tau - tau_r = e_s(l) / d
   std::vector<Even> at_l;
-  Eigen::MatrixXd Ge, Gpsi;  // Gram of e's spatial functions; of psi_m, m < ng
+  // Gram of e's spatial functions; Gram of psi_m less the identity (E = R + R* + R*R in the cosine
+  // basis: a continuous kernel, so its entries fall fast and ng modes of it suffice), m < ng.
+  Eigen::MatrixXd Ge, Epsi;
   // Atoms of every mode (observer modes, then controller modes), the first atom of each mode, and
   // int_0^T e^{(nu_k + nu_j) t} dt (P) and int_0^T e^{(nu_k + conj nu_j) t} dt (Q) for k <= j.
   std::vector<Atom> atoms;
@@ -211,7 +214,8 @@ Costs costs(const Modal& M, int no, int nc, int ng, double tau_dt) {
       const double u = (k == j ? 0.5 : 1.0) * (x.a * (y.a * M.P(k, j) + std::conj(y.a) * M.Q(k, j))).real();
       out.ise += M.Ge(x.mode, y.mode) * u;
       out.effort += fx * M.fl[y.mode] * u;
-      if (x.mode < ng && y.mode < ng) out.observer += M.Gpsi(x.mode, y.mode) * u;
+      if (x.mode == y.mode && x.mode < no) out.observer += u;  // Gram of psi = I + E
+      if (x.mode < ng && y.mode < ng) out.observer += M.Epsi(x.mode, y.mode) * u;
     }
   }
   out.effort += M.tau_r * M.tau_r * T + 2 * M.tau_r * lin;
@@ -262,7 +266,7 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   std::vector<double> modes(std::max(no, nc));
 
   Modal M;
-  M.T = t_end, M.l = l, M.d = p.d, M.no = no, M.nc = nc, M.ng = std::max(1, no / 2);
+  M.T = t_end, M.l = l, M.d = p.d, M.no = no, M.nc = nc, M.ng = std::min(no, o.gram_modes);
   double amp = 0;  // q^r = amp * steady_shape
   if (sp.reference.active) {
     const ReachableReference ref =
@@ -332,7 +336,7 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
       for (int j = 0; j < qg; ++j) Psi(j, m) = psi.values[j];
     }
     const Eigen::Map<const Eigen::VectorXd> W(op.weights().data(), qg);
-    M.Gpsi = Psi.transpose() * W.asDiagonal() * Psi;
+    M.Epsi = Psi.transpose() * W.asDiagonal() * Psi - Eigen::MatrixXd::Identity(M.ng, M.ng);
   }
 
   // Controller: omega0 = (I - K_kappa) e0 on its nodes and its cosine coefficients; the free modes
@@ -392,15 +396,22 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   // Three truncations, N, N/2, N/4; the costs converge like N^-3 with a regular expansion, so
   // Richardson's extrapolation removes N^-3, then N^-4; its last correction is the error estimate.
   const Costs c0 = costs(M, no, nc, M.ng, o.tau_interval);
-  res.max_abs_tau = c0.max_tau;
+  // tau(0) from the initial state itself: the modal sum converges slowest there (the data are
+  // incompatible with the boundary condition at the tip), and the largest |tau| is often at t = 0.
+  {
+    auto x0 = [&](double s) { return (coupled ? qh0(s) : q0(s)) - amp * steady_shape(p, s); };
+    double F = kll * x0(l);
+    for (int j = 0; j < qc; ++j) F += gc.weights[j] * kappa.at(l, gc.nodes[j]).ks * x0(gc.nodes[j]);
+    res.max_abs_tau = std::max(c0.max_tau, std::abs(M.tau_r + F / p.d));
+  }
   res.final_error = c0.final_error;
   res.observer_modes = no, res.controller_modes = nc;
   auto pick = [](const Costs& x, int k) { return k == 0 ? x.ise : k == 1 ? x.effort : x.observer; };
   double* value[3] = {&res.ise, &res.effort, &res.observer_ise};
   double* error[3] = {&res.ise_error, &res.effort_error, &res.observer_error};
   if (o.estimate_error && no >= 8 && nc >= 8) {
-    const Costs c1 = costs(M, no / 2, nc / 2, std::max(1, M.ng / 2), 0.0);
-    const Costs c2 = costs(M, no / 4, nc / 4, std::max(1, M.ng / 4), 0.0);
+    const Costs c1 = costs(M, no / 2, nc / 2, std::min(M.ng, no / 2), 0.0);
+    const Costs c2 = costs(M, no / 4, nc / 4, std::min(M.ng, no / 4), 0.0);
     for (int k = 0; k < 3; ++k) {
       const double j0 = pick(c0, k), j1 = pick(c1, k), j2 = pick(c2, k);
       const double d0 = j0 - j1, d1 = j1 - j2, ratio = d1 / d0;

@@ -116,7 +116,8 @@ class FredholmOperator {
   // The adjoint equation g(z) - int_0^l K(s,z) g(s) ds = h(z) at the nodes, h given there: the
   // transpose of the factored system in the nodes' inner product (weights()), so that
   // sum w_i g_i f_i = sum w_i h_i ((I - K)^{-1} f)_i for every f. For a functional of the solution,
-  // <h, (I - K)^{-1} f>, one solve for all f; g is as smooth as h is.
+  // <h, (I - K)^{-1} f>, one solve for all f; g is as smooth as h is. Rule gauss_legendre only
+  // (others throw std::invalid_argument).
   [[nodiscard]] std::vector<double> solve_adjoint_values(const std::vector<double>& h) const;
   // The nodes' own quadrature weights on [0, l] (Gauss–Legendre, Clenshaw–Curtis or trapezoid).
   [[nodiscard]] const std::vector<double>& weights() const { return weights_; }

@@ -42,12 +42,17 @@ namespace hyperarm {
 struct ModalOptions {
   int observer_modes = 32;    // N_o cosine modes of the observer target, >= 2
   int controller_modes = 64;  // N_c free cosine modes of the controller target, >= 2
-  // Gauss–Legendre nodes of the observer's Fredholm solve and of the controller's projections
-  // (0 = N_o + 24 and N_c + 24: they resolve the highest mode to machine precision).
+  // The Gram matrix of the mapped-back observer modes psi_m is I + E with E the matrix of a
+  // continuous kernel: its first gram_modes x gram_modes entries (from a Fredholm solve on
+  // gram_modes + 12 nodes) carry it to ~1e-10, the identity the rest.
+  int gram_modes = 12;
+  // Gauss–Legendre nodes of the observer's projections and of the controller's
+  // (0 = N_o + 16 and N_c + 8: they resolve the highest mode to machine precision).
   int observer_nodes = 0, controller_nodes = 0;
   bool estimate_error = true;     // the costs again on N_o / 2, N_c / 2 modes
   double tau_interval = 0.05;  // spacing of the samples of tau(t) for max |tau| (> 0; the recorded rows of simulate())
-  static constexpr Range modes_rule = Range::count(2, 4096), nodes_rule = Range::count(0, 8192),
+  static constexpr Range modes_rule = Range::count(2, 4096), gram_rule = Range::count(1, 256),
+                         nodes_rule = Range::count(0, 8192),
                          tau_interval_rule = Range::positive();
   // Throws std::invalid_argument naming prefix + the field ("modal.observer_modes must be ...").
   void validate(const std::string& prefix = "modal.") const;
