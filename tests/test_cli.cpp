@@ -75,6 +75,10 @@ TEST(Cli, BadInputIsAClearErrorAndNonZeroExit) {
            {"kernel --method marching --grid 30 --set kernel.extrapolation=2",
             "kernel.grid must be a multiple of 4 and >= 16, got 30"},
            {"kernel --set kernel.extrapolation=5", "kernel.extrapolation must be in [0, 4]"},
+           {"run --set simulation.scheme=modal --out " + write_temp("modal_run_out", "") + "_dir",
+            "simulation.scheme = modal gives the tuning costs only"},
+           {"tune --set tuning.modal_observer_modes=1 --set tuning.bounds.observer.theta=0,1 --out x",
+            "tuning.modal_observer_modes must be in [2, 4096]"},
            {"kernel " + malformed, "malformed TOML"},
            {"kernel " + unknown, "unknown config key 'plant.foo'"},
            {"kernel " + wrongtype, "plant.a must be a number"},
@@ -258,6 +262,9 @@ TEST(Cli, TuneWritesHistoryBestAndSummary) {
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_LE(j["best"]["objective"].get<double>(), j["start"]["objective"].get<double>());
   EXPECT_EQ(j["start"]["params"]["observer.cbar"], -1.0);
+  // The nominal loop's costs come from its modal solution, and the summary says so.
+  EXPECT_EQ(j["simulation_scheme"], "modal");
+  EXPECT_NE(j["simulation_scheme_reason"].get<std::string>().find("modal solution"), std::string::npos);
   const std::string hist = slurp((dir / "history.csv").string());
   EXPECT_EQ(hist.substr(0, hist.find('\n')),
             "evaluation,observer.cbar,observer.theta,objective,g_tau,g_condition,g_abscissa,feasible,time_s,"

@@ -7,6 +7,7 @@
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/manufactured.hpp"
+#include "hyperarm/modal.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
@@ -234,6 +235,42 @@ void objective_studies(bool quick, std::vector<VerificationStudy>& out) {
     }
     out.push_back(algebraic("objective_space_" + to_string(space), st, 2));
   }
+  // The modal costs (modal.hpp): the truncated sums by self-convergence (order 3: the incompatible
+  // data's coefficients fall like n^-2), the extrapolated value (Richardson over N, N/2, N/4)
+  // against the most resolved one, and the spectral loop, exact in time, converging to it.
+  auto Jm = [](int no, bool extrapolate) {
+    SegmentSpec s;
+    s.initial_shape = [](double x) { return 0.1 + 0.2 * x * x; };
+    s.reference.active = true;
+    s.reference.tip_angle = 0.2;
+    const ModalCosts m = modal_costs(ClosedLoop(s), 10.0,
+                                     {.observer_modes = no, .controller_modes = 2 * no, .estimate_error = extrapolate});
+    const TuningWeights w;
+    return w.tracking * m.ise + w.effort * m.effort + w.observer * m.observer_ise;
+  };
+  const std::vector<int> modes = levels(quick, {8, 16, 32, 64, 128}, 4);
+  ConvergenceStudy ms("tuning objective, modal (no extrapolation): |J_N - J_2N|, N_o = N, N_c = 2N, h = 1/N");
+  double prev = Jm(modes[0], false);
+  for (std::size_t k = 1; k < modes.size(); ++k) {
+    const double next = Jm(modes[k], false);
+    ms.add(1.0 / modes[k - 1], modes[k - 1], std::abs(next - prev));
+    prev = next;
+  }
+  out.push_back(algebraic("objective_modal", ms, 3));
+  const double best = Jm(128, true);
+  ConvergenceStudy me("tuning objective, modal, extrapolated: |J_N - J(N_o = 128, extrapolated)|, h = 1/N");
+  for (int no : levels(quick, {8, 16, 24, 32}, 4)) me.add(1.0 / no, no, std::abs(Jm(no, true) - best));
+  out.push_back(spectral("objective_modal_extrapolated", me, 1e-6 * best));
+  ConvergenceStudy mv("tuning objective, spectral loop exact in time against the modal value: |J_N - J_modal|");
+  for (int N : levels(quick, {8, 16, 32, 64}, 3)) mv.add(1.0 / N, N, std::abs(J(SpaceScheme::spectral, N, TimeScheme::exact, 0.02) - best));
+  out.push_back(algebraic("objective_spectral_to_modal", mv, 2.5));
+  // Finite differences, exact in time: second order for the tracking and observer costs; the
+  // torque's (a trace of a travelling kink) converges more slowly (1.9, 1.9, 1.7 measured from
+  // N = 32 to 256), so the sum is checked at 1.8.
+  ConvergenceStudy mf("tuning objective, finite differences exact in time against the modal value: |J_N - J_modal|");
+  for (int N : levels(quick, {16, 32, 64, 128}, 3))
+    mf.add(1.0 / N, N, std::abs(J(SpaceScheme::finite_difference, N, TimeScheme::exact, 0.02) - best));
+  out.push_back(algebraic("objective_finite_difference_to_modal", mf, 1.8));
 }
 
 }  // namespace

@@ -19,10 +19,21 @@
 // and every cost is a quadratic form in the modes' exponentials, integrated over [0, T] in closed
 // form; the Gram matrices of cos/cosh are closed forms too, except that of psi_m (quadrature).
 //
+// The smooth parts of the observer side ((I - K) q~0, and the coupling F[psi_m] = kappa(l,l) phi_m(l)
+// + <g, phi_m> with g the solution of one adjoint Fredholm equation) come from the design's own
+// factorisation; the Gram matrix of the psi_m is I + E with E the matrix of a continuous kernel,
+// taken on its first gram_modes modes (a Fredholm solve on gram_modes + 12 nodes).
+//
 // Only the truncation to N_o observer and N_c controller modes is left. The data need not be
 // compatible with the boundary conditions (a kink travels): the coefficients then fall like n^-2 and
-// the integrated costs converge like N^-3 (cross terms like N^-2); the error is estimated by the same
-// costs on half the modes.
+// the truncated costs converge like N^-3, with a regular expansion (verification/: observed 3.03-3.12).
+// So the costs are taken at (N_o, N_c), (N_o/2, N_c/2), (N_o/4, N_c/4) and extrapolated (Richardson:
+// N^-3, then N^-4); the last correction is the error estimate. On the command line's default
+// objective: 1.2e-9 relative error at N_o = 24, N_c = 48 (estimate 3.2e-7), in 0.7 ms with the designs.
+//
+// A closed form divides by the gap between two exponents: a mode at critical damping, or an observer
+// eigenvalue equal to a controller eigenvalue (cbar - cbar_c = a (m^2 - k^2) (pi/l)^2). Such loops
+// (to 1e-8 and 1e-6) are refused as not_applicable; so is what the targets do not describe.
 //
 // Example (examples/headers/modal.cpp, compiled and run by the tests):
 //   hyperarm::SegmentSpec spec;  // the default segment under output feedback
@@ -49,7 +60,9 @@ struct ModalOptions {
   // Gauss–Legendre nodes of the observer's projections and of the controller's
   // (0 = N_o + 16 and N_c + 8: they resolve the highest mode to machine precision).
   int observer_nodes = 0, controller_nodes = 0;
-  bool estimate_error = true;     // the costs again on N_o / 2, N_c / 2 modes
+  // The costs also on N/2 and N/4 modes: extrapolated, with the last correction as the estimate.
+  // false: the plain truncated sums at (N_o, N_c), no estimate (errors -1).
+  bool estimate_error = true;
   double tau_interval = 0.05;  // spacing of the samples of tau(t) for max |tau| (> 0; the recorded rows of simulate())
   static constexpr Range modes_rule = Range::count(2, 4096), gram_rule = Range::count(1, 256),
                          nodes_rule = Range::count(0, 8192),
@@ -66,10 +79,13 @@ struct ModalCosts {
   double effort = 0;        // int_0^T tau^2 dt
   double observer_ise = 0;  // int_0^T ||q~||^2 dt
   double final_error = 0;   // ||q - q^r|| at T
-  // max |tau| over samples every tau_interval (and at 0, T): the modal sum at a point converges like
-  // 1/N only (a kink reaches the tip), so this is the one result not to machine precision.
+  // max |tau|: tau(0) from the initial state, then the modal sum sampled every tau_interval. A sum
+  // at one time converges like 1/N only (a kink reaches the tip), so where the largest |tau| is not
+  // at t = 0 this is the one result not to the costs' accuracy.
   double max_abs_tau = 0;
-  // |cost(N_o, N_c) - cost(N_o/2, N_c/2)| / 3 for each cost (estimate_error; else -1).
+  // The size of each cost's last extrapolation correction (estimate_error; else -1). Where the
+  // three truncations are not yet in the asymptotic range (their differences' ratio outside
+  // [5, 12]), the cost is the plain sum at (N_o, N_c) and this its change from (N_o/2, N_c/2).
   double ise_error = -1, effort_error = -1, observer_error = -1;
   double spectral_abscissa = 0;  // of the loop: max Re over both targets' spectra (exact)
   int observer_modes = 0, controller_modes = 0;
