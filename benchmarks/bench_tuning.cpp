@@ -33,10 +33,10 @@ static void BM_Simulation(benchmark::State& state) {
 BENCHMARK(BM_Simulation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The command line's default objective (examples/default.toml: tracking the tip angle 0.2 from
-// 0.1 + 0.2 s^2, observer.cbar = -2, theta = 1/2; tuning.N = 32, t_end = 10, dt = 0.02), one whole
-// evaluation (designs, costs, constraints) by: 0 Crank–Nicolson, 1 exact in time, 2 modal (what auto
-// takes), 3 modal with twice the modes. Counters: J and its error against the modal solution with
-// 128 / 256 modes (converged to ~1e-10 relative: verification/ shows it).
+// 0.1 + 0.2 s^2, observer.cbar = -2, theta = 1/2; t_end = 10), one whole evaluation (designs,
+// costs, constraints) by each way of getting it (see kDefaultObjective). Counters: J and its
+// relative error against the modal costs with 128 / 256 modes (converged to ~1e-11:
+// verification/'s objective_modal_extrapolated).
 static TuningSpec default_objective() {
   TuningSpec ts;
   ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
@@ -45,12 +45,33 @@ static TuningSpec default_objective() {
   ts.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
   return ts;
 }
+struct ObjectiveWay {
+  TimeScheme scheme;
+  SpaceScheme space;
+  int N;
+  double dt;
+  int modes;  // N_o of the modal costs (N_c = 2 N_o); 0 = simulated
+  bool extrapolate;
+};
+static const ObjectiveWay kDefaultObjective[] = {
+    {TimeScheme::crank_nicolson, SpaceScheme::finite_difference, 32, 0.02, 0, true},   // 0: tuning defaults, stepped
+    {TimeScheme::crank_nicolson, SpaceScheme::finite_difference, 64, 0.01, 0, true},   // 1
+    {TimeScheme::crank_nicolson, SpaceScheme::finite_difference, 128, 0.005, 0, true}, // 2
+    {TimeScheme::exact, SpaceScheme::finite_difference, 32, 0.02, 0, true},            // 3: exact in time
+    {TimeScheme::exact, SpaceScheme::spectral, 16, 0.02, 0, true},                     // 4
+    {TimeScheme::exact, SpaceScheme::spectral, 32, 0.02, 0, true},                     // 5
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 24, false},      // 6: modal, plain sums
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 24, true},       // 7: what auto takes
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 48, true},       // 8
+};
 static void BM_DefaultObjective(benchmark::State& state) {
+  const ObjectiveWay& w = kDefaultObjective[state.range(0)];
   TuningSpec ts = default_objective();
-  const TimeScheme schemes[] = {TimeScheme::crank_nicolson, TimeScheme::exact, TimeScheme::automatic,
-                                TimeScheme::automatic};
-  ts.simulation.scheme = schemes[state.range(0)];
-  if (state.range(0) == 3) ts.modal = {.observer_modes = 48, .controller_modes = 96};
+  ts.simulation.scheme = w.scheme;
+  ts.simulation.dt = w.dt;
+  ts.base.space = w.space;
+  ts.N = w.N;
+  if (w.modes > 0) ts.modal = {.observer_modes = w.modes, .controller_modes = 2 * w.modes, .estimate_error = w.extrapolate};
   TuningSpec ref = default_objective();
   ref.modal = {.observer_modes = 128, .controller_modes = 256};
   const std::vector<double> x{-2.0, 0.5};
@@ -61,6 +82,6 @@ static void BM_DefaultObjective(benchmark::State& state) {
   state.counters["J"] = J;
   state.counters["rel_error"] = std::abs(J - J_ref) / J_ref;
 }
-BENCHMARK(BM_DefaultObjective)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DefaultObjective)->DenseRange(0, 8)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -307,24 +307,57 @@ FredholmSolution FredholmOperator::solve(const std::function<double(double)>& fn
 }
 
 double FredholmOperator::equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const {
-  const int m = 2 * static_cast<int>(nodes_.size()) + 8;
+  return equation_residuals({&g}, {f})[0];
+}
+
+std::vector<double> FredholmOperator::equation_residuals(const std::vector<const FredholmSolution*>& gs,
+                                                         const std::vector<std::function<double(double)>>& fs) const {
+  if (gs.size() != fs.size())
+    throw std::invalid_argument("FredholmOperator::equation_residuals: one right-hand side per solution");
+  const std::size_t G = gs.size();
+  // Spectral rules: n + 8 points, exact for the interpolant (degree n - 1) times a polynomial of
+  // degree n + 16 and independent of the discretisation's own piece rule (n / 2 + 4 points). The
+  // piecewise-linear and naive solutions have kinks: 2n + 8, so that the check's own error stays
+  // well below theirs.
+  const bool spectral_rule =
+      options_.rule == FredholmRule::gauss_legendre || options_.rule == FredholmRule::clenshaw_curtis;
+  const int n = static_cast<int>(nodes_.size());
+  const int m = spectral_rule ? n + 8 : 2 * n + 8;
   const QuadratureRule unit = gauss_legendre(m, 0.0, 1.0);  // mapped onto each piece
-  double worst = 0.0, scale = 1.0;
-  for (double v : g.values) scale = std::max(scale, std::abs(v));
+  std::vector<double> worst(G, 0.0), scale(G, 1.0), integral(G), basis;
+  for (std::size_t k = 0; k < G; ++k)
+    for (double v : gs[k]->values) scale[k] = std::max(scale[k], std::abs(v));
+  // The kernel and the interpolation at each check point are shared by all the solutions.
+  auto add = [&](double s, double z, double w, const Kernel& kernel) {
+    const double kw = w * kernel(s, z);
+    for (std::size_t k = 0; k < G; ++k) {
+      const FredholmSolution& g = *gs[k];
+      if (g.piecewise_linear || g.values.size() != nodes_.size()) {
+        integral[k] += kw * g(z);
+        continue;
+      }
+      if (basis.empty()) {
+        basis.resize(nodes_.size());
+        barycentric_basis(nodes_, bary_, z, basis.data());
+      }
+      double v = 0.0;
+      for (std::size_t j = 0; j < nodes_.size(); ++j) v += basis[j] * g.values[j];
+      integral[k] += kw * v;
+    }
+    basis.clear();
+  };
   for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
     const double s = 0.5 * (nodes_[i] + nodes_[i + 1]);
-    double integral = 0.0;
-    if (s > 0.0) {
-      const QuadratureRule lo = unit.mapped(0.0, s);
-      for (std::size_t k = 0; k < lo.nodes.size(); ++k) integral += lo.weights[k] * lower_(s, lo.nodes[k]) * g(lo.nodes[k]);
+    std::fill(integral.begin(), integral.end(), 0.0);
+    for (std::size_t q = 0; q < unit.size(); ++q) {
+      if (s > 0.0) add(s, s * unit.nodes[q], s * unit.weights[q], lower_);
+      if (s < l_) add(s, s + (l_ - s) * unit.nodes[q], (l_ - s) * unit.weights[q], upper_);
     }
-    if (s < l_) {
-      const QuadratureRule up = unit.mapped(s, l_);
-      for (std::size_t k = 0; k < up.nodes.size(); ++k) integral += up.weights[k] * upper_(s, up.nodes[k]) * g(up.nodes[k]);
-    }
-    worst = std::max(worst, std::abs(g(s) - integral - f(s)));
+    for (std::size_t k = 0; k < G; ++k) worst[k] = std::max(worst[k], std::abs((*gs[k])(s) - integral[k] - fs[k](s)));
   }
-  return std::isfinite(worst) ? worst / scale : std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < G; ++k)
+    worst[k] = std::isfinite(worst[k]) ? worst[k] / scale[k] : std::numeric_limits<double>::infinity();
+  return worst;
 }
 
 std::vector<double> FredholmOperator::resolvent_kernel() const {

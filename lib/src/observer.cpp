@@ -106,7 +106,8 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.k10 = op->solve(f10);
   d.k11 = op->solve(f11);
   d.residual = std::max(d.k10.residual, d.k11.residual);
-  d.equation_residual = std::max(op->equation_residual(d.k10, f10), op->equation_residual(d.k11, f11));
+  const std::vector<double> eq = op->equation_residuals({&d.k10, &d.k11}, {f10, f11});
+  d.equation_residual = std::max(eq[0], eq[1]);
   if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
     d.status = DesignStatus::inaccurate;
     d.message = "the gains solve their integral equations only to " + format_number(d.equation_residual) +

@@ -111,8 +111,13 @@ class FredholmOperator {
   [[nodiscard]] FredholmSolution solve_values(const std::vector<double>& f) const;
   // The error of g as a solution of the integral equation itself (not of its discrete system):
   // max |g(s) - int_0^l K(s,z) g(z) dz - f(s)| over the midpoints between the nodes, each integral
-  // split at z = s and taken by Gauss-Legendre on 2n + 8 points a side, relative to max(1, max|g|).
+  // split at z = s and taken by Gauss-Legendre on n + 8 points a side (2n + 8 for the trapezoid and
+  // naive rules), relative to max(1, max|g|).
   [[nodiscard]] double equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const;
+  // The same for several solutions (of this operator) with their right-hand sides at once: the
+  // kernel values and the interpolation at the check points are shared.
+  [[nodiscard]] std::vector<double> equation_residuals(const std::vector<const FredholmSolution*>& gs,
+                                                       const std::vector<std::function<double(double)>>& fs) const;
   // The adjoint equation g(z) - int_0^l K(s,z) g(s) ds = h(z) at the nodes, h given there: the
   // transpose of the factored system in the nodes' inner product (weights()), so that
   // sum w_i g_i f_i = sum w_i h_i ((I - K)^{-1} f)_i for every f. For a functional of the solution,
