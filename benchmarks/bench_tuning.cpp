@@ -1,6 +1,6 @@
 // One evaluation of the closed-loop tuning objective at the default tuning sizes (N = 32,
 // 10 s at dt = 0.02, abscissa on N = 12): observer design, controller kernel, simulation, spectrum;
-// the simulation stepped by Crank–Nicolson (arg 0) or exact in time (arg 1, what auto chooses).
+// the costs stepped by Crank–Nicolson (arg 0), exact in time (arg 1) or modal (arg 2, what auto takes).
 #include <benchmark/benchmark.h>
 
 #include "hyperarm/tuning.hpp"
@@ -14,12 +14,13 @@ static void BM_TuningObjective(benchmark::State& state) {
   ts.base.reference.active = true;
   ts.base.reference.tip_angle = 0.2;
   ts.parameters = {{"observer.cbar", -8, -0.2, -1}, {"observer.theta", 0, 1, 0.5}};
-  ts.simulation.scheme = state.range(0) == 0 ? TimeScheme::crank_nicolson : TimeScheme::exact;
+  const TimeScheme schemes[] = {TimeScheme::crank_nicolson, TimeScheme::exact, TimeScheme::automatic};
+  ts.simulation.scheme = schemes[state.range(0)];
   const Objective f = tuning_objective(ts);
   const std::vector<double> x{-1.0, 0.5};
   for (auto _ : state) benchmark::DoNotOptimize(f(x));
 }
-BENCHMARK(BM_TuningObjective)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TuningObjective)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The simulation alone, default design on N = 32 over 10 s: stepped (dt = 0.02) or exact.
 static void BM_Simulation(benchmark::State& state) {
