@@ -24,6 +24,7 @@
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
+#include "hyperarm/modal.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/robustness.hpp"
@@ -341,6 +342,13 @@ Options<SimulationOptions> simulation_option_fields() {
           opt("output_interval", &O::output_interval),
           opt("shape_times", &O::shape_times),
           opt("max_steps", &O::max_steps)};
+}
+Options<ModalOptions> modal_option_fields() {
+  using O = ModalOptions;
+  return {opt("observer_modes", &O::observer_modes), opt("controller_modes", &O::controller_modes),
+          opt("gram_modes", &O::gram_modes),         opt("observer_nodes", &O::observer_nodes),
+          opt("controller_nodes", &O::controller_nodes), opt("estimate_error", &O::estimate_error),
+          opt("tau_interval", &O::tau_interval)};
 }
 Options<OptimizerOptions> optimizer_option_fields() {
   using O = OptimizerOptions;
@@ -897,6 +905,32 @@ PYBIND11_MODULE(_core, m) {
     return simulate(loop, o);
   }, py::arg("loop"), ("simulate(loop, " + defaults_of(simulation_option_fields()) + ")\nOptions: SimulationOptions (closed_loop.hpp).").c_str());
 
+  // ---------------------------------------------------------------- modal costs
+  py::class_<ModalCosts> mc(m, "ModalCosts", D("ModalCosts"));
+  mc.def_property_readonly("status", [](const ModalCosts& r) { return to_string(r.status); })
+      .def_readonly("message", &ModalCosts::message)
+      .def_property_readonly("ok", &ModalCosts::ok)
+      .def_readonly("ise", &ModalCosts::ise)
+      .def_readonly("effort", &ModalCosts::effort)
+      .def_readonly("observer_ise", &ModalCosts::observer_ise)
+      .def_readonly("final_error", &ModalCosts::final_error)
+      .def_readonly("max_abs_tau", &ModalCosts::max_abs_tau)
+      .def_readonly("ise_error", &ModalCosts::ise_error)
+      .def_readonly("effort_error", &ModalCosts::effort_error)
+      .def_readonly("observer_error", &ModalCosts::observer_error)
+      .def_readonly("spectral_abscissa", &ModalCosts::spectral_abscissa)
+      .def_readonly("observer_modes", &ModalCosts::observer_modes)
+      .def_readonly("controller_modes", &ModalCosts::controller_modes)
+      .def_readonly("wall_time_s", &ModalCosts::wall_time_s);
+  add_repr(mc, "ModalCosts", {"status", "ise", "effort", "observer_ise", "ise_error", "effort_error", "observer_error"});
+  def(m, "modal_costs", [](const ClosedLoop& loop, double t_end, const py::kwargs& kw) {
+    const ModalOptions o = options_from(kw, modal_option_fields(), ModalOptions{}, "modal_costs");
+    py::gil_scoped_release release;
+    return modal_costs(loop, t_end, o);
+  }, py::arg("loop"), py::arg("t_end"),
+     ("modal_costs(loop, t_end, " + defaults_of(modal_option_fields()) + ")\nOptions: ModalOptions (modal.hpp).").c_str());
+  def(m, "modal_inapplicability", &modal_inapplicability, py::arg("spec"));
+
   // ---------------------------------------------------------------- tuning
   py::class_<Parameter> par(m, "Parameter", D("Parameter"));
   par.def(py::init([](const std::string& name, double lower, double upper, double start, bool free) {
@@ -942,6 +976,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("perturbations", &TuningSpec::perturbations)
       .def_property("t_end", [](const TuningSpec& s) { return s.simulation.t_end; }, [](TuningSpec& s, double v) { s.simulation.t_end = v; })
       .def_property("dt", [](const TuningSpec& s) { return s.simulation.dt; }, [](TuningSpec& s, double v) { s.simulation.dt = v; })
+      .def_property("modal_observer_modes", [](const TuningSpec& s) { return s.modal.observer_modes; }, [](TuningSpec& s, int v) { s.modal.observer_modes = v; })
+      .def_property("modal_controller_modes", [](const TuningSpec& s) { return s.modal.controller_modes; }, [](TuningSpec& s, int v) { s.modal.controller_modes = v; })
       .def_property("scheme", [](const TuningSpec& s) { return to_string(s.simulation.scheme); },
                     [](TuningSpec& s, const std::string& v) { s.simulation.scheme = parse_enum<TimeScheme>(v, "scheme"); })
       .def_property("w_tracking", [](const TuningSpec& s) { return s.weights.tracking; }, [](TuningSpec& s, double v) { s.weights.tracking = v; })

@@ -308,6 +308,37 @@ def test_tune_and_evaluate_design_agree():
         ha.tune(spec, max_evals=3)
 
 
+# ---------------------------------------------------------------- modal costs
+def test_modal_costs_are_the_limit_of_the_simulated_ones():
+    spec = ha.SegmentSpec(N=16, tip_angle=0.2)
+    spec.initial_shape = lambda s: 0.1 + 0.2 * s * s
+    loop = ha.ClosedLoop(spec)
+    m = ha.modal_costs(loop, 6.0)
+    assert m.ok, m.message
+    assert m.ise_error < 1e-6 * m.ise and m.effort_error < 1e-6 * m.effort
+    assert m.spectral_abscissa == pytest.approx(-0.25, abs=1e-14)
+    # The spectral loop, exact in time, converges to the modal costs (order about 3 from 16 to 32).
+    errors = []
+    for degree in (16, 32):
+        fine = ha.SegmentSpec(N=degree, tip_angle=0.2, space="spectral")
+        fine.initial_shape = spec.initial_shape
+        r = ha.simulate(ha.ClosedLoop(fine), t_end=6.0, dt=0.02, scheme="exact")
+        errors.append(abs(r.ise - m.ise))
+    assert math.log2(errors[0] / errors[1]) > 2.5, errors
+    assert r.max_abs_tau == pytest.approx(m.max_abs_tau, rel=1e-4)
+    # The tuning costs take it (auto), and it refuses what it does not describe, saying why.
+    ts = ha.TuningSpec(spec, [ha.Parameter("observer.theta", 0.0, 1.0, 0.5)], t_end=6.0)
+    assert (ts.modal_observer_modes, ts.modal_controller_modes) == (24, 48)  # modal_costs' defaults
+    e = ha.evaluate_design(ts, spec)
+    assert e.objective == pytest.approx(m.ise + 0.01 * m.effort + 0.1 * m.observer_ise, rel=1e-12)
+    noisy = ha.SegmentSpec(N=16, tip_angle=0.2, noise=0.01)
+    assert "noisy" in ha.modal_inapplicability(noisy)
+    refused = ha.modal_costs(ha.ClosedLoop(noisy), 6.0)
+    assert refused.status == "not_applicable" and "noisy" in refused.message
+    with pytest.raises(ValueError, match="modal.observer_modes"):
+        ha.modal_costs(loop, 6.0, observer_modes=1)
+
+
 # ---------------------------------------------------------------- configuration files
 def test_load_config_reads_the_command_lines_files():
     sc = ha.load_config(set=["plant.c=2", "observer.cbar=-3"])

@@ -51,8 +51,8 @@
 namespace hyperarm {
 
 struct ModalOptions {
-  int observer_modes = 32;    // N_o cosine modes of the observer target, >= 2
-  int controller_modes = 64;  // N_c free cosine modes of the controller target, >= 2
+  int observer_modes = 24;    // N_o cosine modes of the observer target, >= 2
+  int controller_modes = 48;  // N_c free cosine modes of the controller target, >= 2
   // The Gram matrix of the mapped-back observer modes psi_m is I + E with E the matrix of a
   // continuous kernel: its first gram_modes x gram_modes entries (from a Fredholm solve on
   // gram_modes + 12 nodes) carry it to ~1e-10, the identity the rest.

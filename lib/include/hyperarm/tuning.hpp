@@ -172,7 +172,7 @@ struct TuningSpec {
   int N = 32;                                        // grid of the tuning simulations (replaces base.N)
   // The modal evaluation (simulation.scheme = auto or modal, when it applies: modal.hpp); its
   // tau_interval is simulation.output_interval.
-  ModalOptions modal{.observer_modes = 24, .controller_modes = 48};
+  ModalOptions modal{};
   int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
   // Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
   // (0 = all cores); the results do not depend on it.
