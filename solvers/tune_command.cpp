@@ -73,6 +73,12 @@ nlohmann::json summary_json(const Scenario& sc, const TuningResult& r) {
   if (sc.tuning.objective == TuningObjective::cost) {  // how each evaluation's runs were integrated
     SegmentSpec best = r.best_spec;
     best.N = sc.tuning.N;
+    if (sc.tuning.robust != RobustMode::nominal && !sc.tuning.perturbations.empty()) {
+      PlantCoefficients p = best.plant;  // a robust cost's runs are on the perturbed plants
+      const auto& f = sc.tuning.perturbations.front();
+      p.a *= f[0], p.b *= f[1], p.c *= f[2];
+      best.true_plant = p;
+    }
     const ClosedLoop loop(best);
     const SchemeChoice c = loop.ok() ? choose_cost_scheme(loop, sc.tuning.simulation.scheme)
                                      : SchemeChoice{sc.tuning.simulation.scheme, ""};
@@ -104,9 +110,15 @@ std::string summary_text(const Scenario& sc, const TuningResult& r, const nlohma
       << " (robustness.N = " << sc.robustness.N << "; check: hyperarm robustness best.toml)\n";
   for (std::size_t i = 0; i < ps.size(); ++i)
     t << "  " << ps[i].name << ": " << num(r.start.x[i]) << " -> " << num(r.best_x[i]) << "\n";
-  if (j.contains("simulation_scheme"))
-    t << "  simulations: " << j["simulation_scheme"].get<std::string>() << " ("
-      << j["simulation_scheme_reason"].get<std::string>() << "), N = " << sc.tuning.N << "\n";
+  if (j.contains("simulation_scheme")) {
+    const bool modal = j["simulation_scheme"] == to_string(TimeScheme::modal);
+    t << "  costs: " << j["simulation_scheme"].get<std::string>() << " ("
+      << j["simulation_scheme_reason"].get<std::string>() << "), "
+      << (modal ? "N_o = " + std::to_string(sc.tuning.modal.observer_modes) +
+                      ", N_c = " + std::to_string(sc.tuning.modal.controller_modes)
+                : "N = " + std::to_string(sc.tuning.N))
+      << "\n";
+  }
   t << "  wrote " << out_dir << "/{history.csv,best.toml,summary.json}\n";
   return t.str();
 }

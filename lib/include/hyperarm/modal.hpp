@@ -83,7 +83,8 @@ struct ModalCosts {
   // at one time converges like 1/N only (a kink reaches the tip), so where the largest |tau| is not
   // at t = 0 this is the one result not to the costs' accuracy.
   double max_abs_tau = 0;
-  // The size of each cost's last extrapolation correction (estimate_error; else -1). Where the
+  // The size of each cost's last extrapolation correction (estimate_error and N_o, N_c >= 8; else
+  // -1: the costs are then the plain sums). Where the
   // three truncations are not yet in the asymptotic range (their differences' ratio outside
   // [5, 12]), the cost is the plain sum at (N_o, N_c) and this its change from (N_o/2, N_c/2).
   double ise_error = -1, effort_error = -1, observer_error = -1;
