@@ -29,7 +29,7 @@
 // the truncated costs converge like N^-3, with a regular expansion (verification/: observed 3.03-3.12).
 // So the costs are taken at (N_o, N_c), (N_o/2, N_c/2), (N_o/4, N_c/4) and extrapolated (Richardson:
 // N^-3, then N^-4); the last correction is the error estimate. On the command line's default
-// objective: 1.2e-9 relative error at N_o = 24, N_c = 48 (estimate 3.2e-7), in 0.7 ms with the designs.
+// objective: 1.2e-9 relative error at N_o = 24, N_c = 48 (estimate 3.2e-7), in 0.5 ms with the designs.
 //
 // A closed form divides by the gap between two exponents: a mode at critical damping, or an observer
 // eigenvalue equal to a controller eigenvalue (cbar - cbar_c = a (m^2 - k^2) (pi/l)^2). Such loops
