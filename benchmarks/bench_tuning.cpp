@@ -61,9 +61,10 @@ static const ObjectiveWay kDefaultObjective[] = {
     {TimeScheme::exact, SpaceScheme::finite_difference, 32, 0.02, 0, true},            // 3: exact in time
     {TimeScheme::exact, SpaceScheme::spectral, 16, 0.02, 0, true},                     // 4
     {TimeScheme::exact, SpaceScheme::spectral, 32, 0.02, 0, true},                     // 5
-    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 24, false},      // 6: modal, plain sums
-    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 24, true},       // 7: what auto takes
-    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 48, true},       // 8
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 32, false},      // 6: modal, plain sums
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 24, true},       // 7
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 32, true},       // 8: what auto takes
+    {TimeScheme::automatic, SpaceScheme::finite_difference, 32, 0.02, 48, true},       // 9
 };
 static void BM_DefaultObjective(benchmark::State& state) {
   const ObjectiveWay& w = kDefaultObjective[state.range(0)];
@@ -83,6 +84,6 @@ static void BM_DefaultObjective(benchmark::State& state) {
   state.counters["J"] = J;
   state.counters["rel_error"] = std::abs(J - J_ref) / J_ref;
 }
-BENCHMARK(BM_DefaultObjective)->DenseRange(0, 8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DefaultObjective)->DenseRange(0, 9)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

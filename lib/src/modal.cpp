@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -73,9 +74,9 @@ Even even(double r2, double x) {
 
 // int_0^l ch(r2, s) ch(r2', s) ds from the values at l.
 double gram(double r2, const Even& e, double r2p, const Even& ep, double l) {
+  // Distinct functions differ in r2 by at least the resonance gap (1e-6 / l^2, refused below).
   const double gap = r2 - r2p;
-  if (std::abs(gap) > 1e-8 * (1.0 + std::abs(r2) + std::abs(r2p)) * std::max(1.0, 1.0 / (l * l)))
-    return (e.sh * ep.ch - e.ch * ep.sh) / gap;
+  if (gap != 0.0) return (e.sh * ep.ch - e.ch * ep.sh) / gap;
   return 0.5 * l + 0.5 * e.ch * e.shr;  // the same function: l/2 + sinh(2 r l) / (4 r)
 }
 
@@ -283,8 +284,16 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   // the projections onto phi_m: F[psi_m] = kappa(l,l) psi_m(l) + <kappa_s(l,.), psi_m>
   // = kappa(l,l) phi_m(l) + <h, psi_m> with h = kappa(l,l) k0(l,.) + kappa_s(l,.) (psi(l) = phi(l) +
   // int k0(l,z) psi(z) dz), and <h, (I - K)^{-1} phi_m> = <g, phi_m>.
-  const FredholmOperator& T = *loop.observer().transform;
   const ObserverKernels& ker = loop.observer().kernels;
+  std::shared_ptr<const FredholmOperator> Tp = loop.observer().transform;
+  if (Tp->summary().rule != FredholmRule::gauss_legendre || Tp->nodes().size() < 16) {
+    // The adjoint needs Gauss–Legendre (fredholm.hpp), and the smooth parts 16 nodes.
+    Tp = std::make_shared<const FredholmOperator>([&ker](double s, double z) { return ker.k0(s, z); },
+                                                  [&ker](double s, double z) { return ker.k1(s, z); }, l,
+                                                  FredholmOptions{.rule = FredholmRule::gauss_legendre, .nodes = 16});
+    if (!Tp->ok()) return fail(Status::failed, "I - K on 16 nodes: " + Tp->summary().message);
+  }
+  const FredholmOperator& T = *Tp;
   const TriangleKernel& kappa = loop.controller_kernel();
   const std::vector<double>& xd = T.nodes();
   const int nd = static_cast<int>(xd.size());
@@ -372,8 +381,10 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
     M.r2[m] = -std::pow(m * pi / l, 2) + (cbar - c) / a;
     if (!coupled) continue;
     // Resonance: p_m^2 = -(k pi / l)^2 makes observer mode m an eigenvalue of the controller target.
+    // The closed forms divide by the gap |x + (k pi)^2| (in units of 1 / l^2) and lose about
+    // eps / gap of their precision: refused below 1e-6.
     const double x = M.pm2[m] * l * l, k = x < 0 ? std::round(std::sqrt(-x) / pi) : 0.0;
-    if (std::abs(x + k * k * pi * pi) < 1e-6 * std::max(1.0, std::abs(x)))
+    if (std::abs(x + k * k * pi * pi) < 1e-6)
       return fail(Status::not_applicable, "observer target mode " + std::to_string(m) +
                                               " resonates with controller target mode " +
                                               std::to_string(static_cast<int>(k)) +
@@ -394,7 +405,8 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   res.spectral_abscissa = std::max(M.mu_o[0][0].real(), M.mu_c[0][0].real());
 
   // Three truncations, N, N/2, N/4; the costs converge like N^-3 with a regular expansion, so
-  // Richardson's extrapolation removes N^-3, then N^-4; its last correction is the error estimate.
+  // Richardson's extrapolation removes N^-3, then N^-4; the once-extrapolated value's change from
+  // N/2 to N is the (conservative) error estimate.
   const Costs c0 = costs(M, no, nc, M.ng, o.tau_interval);
   // tau(0) from the initial state itself: the modal sum converges slowest there (the data are
   // incompatible with the boundary condition at the tip), and the largest |tau| is often at t = 0.
@@ -416,9 +428,14 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
       const double j0 = pick(c0, k), j1 = pick(c1, k), j2 = pick(c2, k);
       const double d0 = j0 - j1, d1 = j1 - j2, ratio = d1 / d0;
       if (std::abs(d0) > 1e-14 * std::abs(j0) && ratio > 5 && ratio < 12) {
+        // The value: twice extrapolated (N^-3, then N^-4). The estimate: the change of the once
+        // extrapolated value from N/2 to N, a bound on that one's error and so (with the second
+        // correction one order smaller) a conservative one on the value's. The second
+        // correction's own size, (r0 - r1) / 15, is no bound: at a few per cent of random
+        // designs the N/4 truncation is not yet asymptotic enough for it.
         const double r0 = j0 + d0 / 7, r1 = j1 + d1 / 7, r = r0 + (r0 - r1) / 15;
         *value[k] = r;
-        *error[k] = std::abs(r - r0) + 1e-15 * std::abs(r);
+        *error[k] = std::abs(r0 - r1) + 1e-15 * std::abs(r);
       } else {  // not in the asymptotic range: the plain sum, its change as the bound
         *value[k] = j0;
         *error[k] = std::abs(d0) + 1e-15 * std::abs(j0);

@@ -315,7 +315,7 @@ def test_modal_costs_are_the_limit_of_the_simulated_ones():
     loop = ha.ClosedLoop(spec)
     m = ha.modal_costs(loop, 6.0)
     assert m.ok, m.message
-    assert m.ise_error < 1e-6 * m.ise and m.effort_error < 1e-6 * m.effort
+    assert m.ise_error < 1e-5 * m.ise and m.effort_error < 1e-5 * m.effort
     assert m.spectral_abscissa == pytest.approx(-0.25, abs=1e-14)
     # The spectral loop, exact in time, converges to the modal costs (order about 3 from 16 to 32).
     errors = []
@@ -328,7 +328,7 @@ def test_modal_costs_are_the_limit_of_the_simulated_ones():
     assert r.max_abs_tau == pytest.approx(m.max_abs_tau, rel=1e-4)
     # The tuning costs take it (auto), and it refuses what it does not describe, saying why.
     ts = ha.TuningSpec(spec, [ha.Parameter("observer.theta", 0.0, 1.0, 0.5)], t_end=6.0)
-    assert (ts.modal_observer_modes, ts.modal_controller_modes) == (24, 48)  # modal_costs' defaults
+    assert (ts.modal_observer_modes, ts.modal_controller_modes) == (32, 64)  # modal_costs' defaults
     e = ha.evaluate_design(ts, spec)
     assert e.objective == pytest.approx(m.ise + 0.01 * m.effort + 0.1 * m.observer_ise, rel=1e-12)
     noisy = ha.SegmentSpec(N=16, tip_angle=0.2, noise=0.01)

@@ -28,12 +28,15 @@
 // compatible with the boundary conditions (a kink travels): the coefficients then fall like n^-2 and
 // the truncated costs converge like N^-3, with a regular expansion (verification/: observed 3.03-3.12).
 // So the costs are taken at (N_o, N_c), (N_o/2, N_c/2), (N_o/4, N_c/4) and extrapolated (Richardson:
-// N^-3, then N^-4); the last correction is the error estimate. On the command line's default
-// objective: 1.2e-9 relative error at N_o = 24, N_c = 48 (estimate 3.2e-7), in 0.5 ms with the designs.
+// N^-3, then N^-4). The error estimate is the change of the once-extrapolated value from N/2 to N:
+// conservative (over random designs never below the error, typically 10-1000 times above it). On
+// the command line's default objective at N_o = 32, N_c = 64: 7e-10 relative error (estimate
+// 1.5e-6), in about 0.65 ms with the designs; over 300 random designs at most 1.7e-7.
 //
 // A closed form divides by the gap between two exponents: a mode at critical damping, or an observer
 // eigenvalue equal to a controller eigenvalue (cbar - cbar_c = a (m^2 - k^2) (pi/l)^2). Such loops
-// (to 1e-8 and 1e-6) are refused as not_applicable; so is what the targets do not describe.
+// (to 1e-8 relative, and 1e-6 / l^2 in p_m^2) are refused as not_applicable; so is what the
+// targets do not describe.
 //
 // Example (examples/headers/modal.cpp, compiled and run by the tests):
 //   hyperarm::SegmentSpec spec;  // the default segment under output feedback
@@ -51,8 +54,8 @@
 namespace hyperarm {
 
 struct ModalOptions {
-  int observer_modes = 24;    // N_o cosine modes of the observer target, >= 2
-  int controller_modes = 48;  // N_c free cosine modes of the controller target, >= 2
+  int observer_modes = 32;    // N_o cosine modes of the observer target, >= 2
+  int controller_modes = 64;  // N_c free cosine modes of the controller target, >= 2
   // The Gram matrix of the mapped-back observer modes psi_m is I + E with E the matrix of a
   // continuous kernel: its first gram_modes x gram_modes entries (from a Fredholm solve on
   // gram_modes + 12 nodes) carry it to ~1e-10, the identity the rest.
@@ -60,8 +63,8 @@ struct ModalOptions {
   // Gauss–Legendre nodes of the observer's projections and of the controller's
   // (0 = N_o + 16 and N_c + 8: they resolve the highest mode to machine precision).
   int observer_nodes = 0, controller_nodes = 0;
-  // The costs also on N/2 and N/4 modes: extrapolated, with the last correction as the estimate.
-  // false: the plain truncated sums at (N_o, N_c), no estimate (errors -1).
+  // The costs also on N/2 and N/4 modes: extrapolated, with the change of the once-extrapolated
+  // value as the estimate. false: the plain truncated sums at (N_o, N_c), no estimate (errors -1).
   bool estimate_error = true;
   double tau_interval = 0.05;  // spacing of the samples of tau(t) for max |tau| (> 0; the recorded rows of simulate())
   static constexpr Range modes_rule = Range::count(2, 4096), gram_rule = Range::count(1, 256),
@@ -83,8 +86,8 @@ struct ModalCosts {
   // at one time converges like 1/N only (a kink reaches the tip), so where the largest |tau| is not
   // at t = 0 this is the one result not to the costs' accuracy.
   double max_abs_tau = 0;
-  // The size of each cost's last extrapolation correction (estimate_error and N_o, N_c >= 8; else
-  // -1: the costs are then the plain sums). Where the
+  // Each cost's error estimate: |R1(N) - R1(N/2)|, R1 the once-extrapolated value (estimate_error
+  // and N_o, N_c >= 8; else -1: the costs are then the plain sums). Where the
   // three truncations are not yet in the asymptotic range (their differences' ratio outside
   // [5, 12]), the cost is the plain sum at (N_o, N_c) and this its change from (N_o/2, N_c/2).
   double ise_error = -1, effort_error = -1, observer_error = -1;
