@@ -328,23 +328,24 @@ std::vector<double> FredholmOperator::equation_residuals(const std::vector<const
   for (std::size_t k = 0; k < G; ++k)
     for (double v : gs[k]->values) scale[k] = std::max(scale[k], std::abs(v));
   // The kernel and the interpolation at each check point are shared by all the solutions.
+  // A solution of this operator's own interpolation (not piecewise linear) is evaluated from the
+  // shared basis; any other through its own interpolant.
+  auto own = [&](const FredholmSolution& g) { return !g.piecewise_linear && g.values.size() == nodes_.size(); };
+  const bool shared = std::any_of(gs.begin(), gs.end(), [&](const FredholmSolution* g) { return own(*g); });
+  if (shared) basis.resize(nodes_.size());
   auto add = [&](double s, double z, double w, const Kernel& kernel) {
     const double kw = w * kernel(s, z);
+    if (shared) barycentric_basis(nodes_, bary_, z, basis.data());
     for (std::size_t k = 0; k < G; ++k) {
       const FredholmSolution& g = *gs[k];
-      if (g.piecewise_linear || g.values.size() != nodes_.size()) {
-        integral[k] += kw * g(z);
-        continue;
-      }
-      if (basis.empty()) {
-        basis.resize(nodes_.size());
-        barycentric_basis(nodes_, bary_, z, basis.data());
-      }
       double v = 0.0;
-      for (std::size_t j = 0; j < nodes_.size(); ++j) v += basis[j] * g.values[j];
+      if (own(g)) {
+        for (std::size_t j = 0; j < nodes_.size(); ++j) v += basis[j] * g.values[j];
+      } else {
+        v = g(z);
+      }
       integral[k] += kw * v;
     }
-    basis.clear();
   };
   for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
     const double s = 0.5 * (nodes_[i] + nodes_[i + 1]);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
-#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -279,21 +278,17 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   auto qh0 = [&](double s) { return sp.initial_guess ? sp.initial_guess(s) : 0.0; };
   auto e0 = [&](double s) { return q0(s) - amp * steady_shape(p, s); };
 
-  // Observer. The smooth functions (I - K) q~0 and the coupling's adjoint g = (I - K)^{-*} h come
-  // from the design's own factorisation and are interpolated onto a finer Gauss–Legendre rule for
-  // the projections onto phi_m: F[psi_m] = kappa(l,l) psi_m(l) + <kappa_s(l,.), psi_m>
-  // = kappa(l,l) phi_m(l) + <h, psi_m> with h = kappa(l,l) k0(l,.) + kappa_s(l,.) (psi(l) = phi(l) +
-  // int k0(l,z) psi(z) dz), and <h, (I - K)^{-1} phi_m> = <g, phi_m>.
+  // Observer: one factorisation of I - K on Gauss–Legendre nodes serves all three uses. The smooth
+  // functions (I - K) q~0 and the coupling's adjoint g = (I - K)^{-*} h are interpolated from its
+  // nodes onto a finer rule for the projections onto phi_m: F[psi_m] = kappa(l,l) psi_m(l) +
+  // <kappa_s(l,.), psi_m> = kappa(l,l) phi_m(l) + <h, psi_m> with h = kappa(l,l) k0(l,.) + kappa_s(l,.)
+  // (psi(l) = phi(l) + int k0(l,z) psi(z) dz), and <h, (I - K)^{-1} phi_m> = <g, phi_m>. The
+  // oscillatory psi_m, m < ng, for the Gram, are solved on the nodes themselves.
   const ObserverKernels& ker = loop.observer().kernels;
-  std::shared_ptr<const FredholmOperator> Tp = loop.observer().transform;
-  if (Tp->summary().rule != FredholmRule::gauss_legendre || Tp->nodes().size() < 16) {
-    // The adjoint needs Gauss–Legendre (fredholm.hpp), and the smooth parts 16 nodes.
-    Tp = std::make_shared<const FredholmOperator>([&ker](double s, double z) { return ker.k0(s, z); },
-                                                  [&ker](double s, double z) { return ker.k1(s, z); }, l,
-                                                  FredholmOptions{.rule = FredholmRule::gauss_legendre, .nodes = 16});
-    if (!Tp->ok()) return fail(Status::failed, "I - K on 16 nodes: " + Tp->summary().message);
-  }
-  const FredholmOperator& T = *Tp;
+  const FredholmOperator T([&ker](double s, double z) { return ker.k0(s, z); },
+                           [&ker](double s, double z) { return ker.k1(s, z); }, l,
+                           {.rule = FredholmRule::gauss_legendre, .nodes = std::max(16, M.ng + 12)});
+  if (!T.ok()) return fail(Status::failed, "I - K on " + std::to_string(T.nodes().size()) + " nodes: " + T.summary().message);
   const TriangleKernel& kappa = loop.controller_kernel();
   const std::vector<double>& xd = T.nodes();
   const int nd = static_cast<int>(xd.size());
@@ -330,21 +325,16 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
     if (!roots(b, a * std::pow(m * pi / l, 2) - cbar, M.mu_o[m].data()))
       return fail(Status::not_applicable, "observer target mode " + std::to_string(m) + " is critically damped");
   }
-  // The Gram of psi_m = (I - K)^{-1} phi_m, m < ng: oscillatory, so on its own nodes.
+  // The Gram of psi_m = (I - K)^{-1} phi_m, m < ng, less the identity.
   {
-    const int qg = M.ng + 12;
-    const FredholmOperator op([&ker](double s, double z) { return ker.k0(s, z); },
-                              [&ker](double s, double z) { return ker.k1(s, z); }, l,
-                              {.rule = FredholmRule::gauss_legendre, .nodes = qg});
-    if (!op.ok()) return fail(Status::failed, "I - K on " + std::to_string(qg) + " nodes: " + op.summary().message);
-    Eigen::MatrixXd Psi(qg, M.ng);
-    std::vector<double> f(qg);
+    Eigen::MatrixXd Psi(nd, M.ng);
+    std::vector<double> f(nd);
     for (int m = 0; m < M.ng; ++m) {
-      for (int j = 0; j < qg; ++j) f[j] = phi(m, op.nodes()[j]);
-      const FredholmSolution psi = op.solve_values(f);
-      for (int j = 0; j < qg; ++j) Psi(j, m) = psi.values[j];
+      for (int j = 0; j < nd; ++j) f[j] = phi(m, xd[j]);
+      const FredholmSolution psi = T.solve_values(f);
+      for (int j = 0; j < nd; ++j) Psi(j, m) = psi.values[j];
     }
-    const Eigen::Map<const Eigen::VectorXd> W(op.weights().data(), qg);
+    const Eigen::Map<const Eigen::VectorXd> W(T.weights().data(), nd);
     M.Epsi = Psi.transpose() * W.asDiagonal() * Psi - Eigen::MatrixXd::Identity(M.ng, M.ng);
   }
 

@@ -436,39 +436,33 @@ PlantRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
   PlantRun r;
   const ClosedLoop loop(s);
   if (!loop.ok()) return {.reason = "design refused: " + loop.message()};
+  bool costed = false;
   if (choose_cost_scheme(loop, spec.simulation.scheme).scheme == TimeScheme::modal) {
     ModalOptions mo = spec.modal;
     mo.tau_interval = spec.simulation.output_interval;
     const ModalCosts m = modal_costs(loop, spec.simulation.t_end, mo);
     if (m.ok()) {
-      r.gains = gain_norms(loop, s.plant.l);
-      r.ise = m.ise;
-      r.effort = m.effort;
-      r.observer = m.observer_ise;
-      r.J = spec.weights.tracking * m.ise + spec.weights.effort * m.effort + spec.weights.observer * m.observer_ise +
-            spec.weights.noise * r.gains;
-      r.tau = m.max_abs_tau;
-      r.cond = loop.observer().condition_number;
+      r.ise = m.ise, r.effort = m.effort, r.observer = m.observer_ise, r.tau = m.max_abs_tau;
       r.abscissa = m.spectral_abscissa;  // the union of the targets' spectra, exactly
-      return r;
-    }
-    if (spec.simulation.scheme == TimeScheme::modal) return {.reason = "simulation.scheme = modal: " + m.message};
-  }  // auto: a loop the modal solution does not describe after all (resonance, ...) is simulated
-  const SimulationResult sim = simulate(loop, spec.simulation);
-  if (!sim.ok()) return {.reason = "simulation failed: " + sim.message};
+      costed = true;
+    } else if (spec.simulation.scheme == TimeScheme::modal) {
+      return {.reason = "simulation.scheme = modal: " + m.message};
+    }  // auto: a loop the modal solution does not describe after all (resonance, ...) is simulated
+  }
+  if (!costed) {
+    const SimulationResult sim = simulate(loop, spec.simulation);
+    if (!sim.ok()) return {.reason = "simulation failed: " + sim.message};
+    r.ise = sim.ise, r.effort = sim.effort, r.observer = sim.observer_ise, r.tau = sim.max_abs_tau;
+    SegmentSpec coarse = s;
+    coarse.N = spec.spectrum_N;
+    const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
+    r.abscissa = sr.ok() ? sr.spectral_abscissa : INFINITY;
+  }
   r.gains = gain_norms(loop, s.plant.l);
-  r.J = spec.weights.tracking * sim.ise + spec.weights.effort * sim.effort +
-        spec.weights.observer * sim.observer_ise + spec.weights.noise * r.gains;
+  r.J = spec.weights.tracking * r.ise + spec.weights.effort * r.effort + spec.weights.observer * r.observer +
+        spec.weights.noise * r.gains;
   if (!std::isfinite(r.J)) return {.reason = "objective not finite (the run diverged)"};
-  r.ise = sim.ise;
-  r.effort = sim.effort;
-  r.observer = sim.observer_ise;
-  r.tau = sim.max_abs_tau;
   r.cond = loop.observer().condition_number;
-  SegmentSpec coarse = s;
-  coarse.N = spec.spectrum_N;
-  const SpectrumResult sr = closed_loop_spectrum(ClosedLoop(coarse));
-  r.abscissa = sr.ok() ? sr.spectral_abscissa : INFINITY;
   return r;
 }
 

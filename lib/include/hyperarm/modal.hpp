@@ -19,10 +19,10 @@
 // and every cost is a quadratic form in the modes' exponentials, integrated over [0, T] in closed
 // form; the Gram matrices of cos/cosh are closed forms too, except that of psi_m (quadrature).
 //
-// The smooth parts of the observer side ((I - K) q~0, and the coupling F[psi_m] = kappa(l,l) phi_m(l)
-// + <g, phi_m> with g the solution of one adjoint Fredholm equation) come from the design's own
-// factorisation; the Gram matrix of the psi_m is I + E with E the matrix of a continuous kernel,
-// taken on its first gram_modes modes (a Fredholm solve on gram_modes + 12 nodes).
+// The observer side needs one factorisation of I - K (Gauss–Legendre, max(16, gram_modes + 12)
+// nodes): the smooth parts ((I - K) q~0, and the coupling F[psi_m] = kappa(l,l) phi_m(l) + <g, phi_m>
+// with g the solution of one adjoint Fredholm equation) interpolated from its nodes, and the Gram
+// matrix of the psi_m, I + E with E the matrix of a continuous kernel, on its first gram_modes modes.
 //
 // Only the truncation to N_o observer and N_c controller modes is left. The data need not be
 // compatible with the boundary conditions (a kink travels): the coefficients then fall like n^-2 and
@@ -31,7 +31,7 @@
 // N^-3, then N^-4). The error estimate is the change of the once-extrapolated value from N/2 to N:
 // conservative (over random designs never below the error, typically 10-1000 times above it). On
 // the command line's default objective at N_o = 32, N_c = 64: 7e-10 relative error (estimate
-// 1.5e-6), in about 0.65 ms with the designs; over 300 random designs at most 1.7e-7.
+// 1.5e-6), in about 0.6 ms with the designs; over 300 random designs at most 1.7e-7.
 //
 // A closed form divides by the gap between two exponents: a mode at critical damping, or an observer
 // eigenvalue equal to a controller eigenvalue (cbar - cbar_c = a (m^2 - k^2) (pi/l)^2). Such loops
@@ -58,7 +58,7 @@ struct ModalOptions {
   int controller_modes = 64;  // N_c free cosine modes of the controller target, >= 2
   // The Gram matrix of the mapped-back observer modes psi_m is I + E with E the matrix of a
   // continuous kernel: its first gram_modes x gram_modes entries (from a Fredholm solve on
-  // gram_modes + 12 nodes) carry it to ~1e-10, the identity the rest.
+  // max(16, gram_modes + 12) nodes) carry it to ~1e-10, the identity the rest.
   int gram_modes = 12;
   // Gauss–Legendre nodes of the observer's projections and of the controller's
   // (0 = N_o + 16 and N_c + 8: they resolve the highest mode to machine precision).
