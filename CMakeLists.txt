@@ -35,12 +35,14 @@ cmake_dependent_option(HYPERARM_WITH_MPI "Build the command line with MPI (campa
 message(STATUS "hyperarm: MPI ${HYPERARM_WITH_MPI}")
 
 add_subdirectory(lib)
+add_subdirectory(config)
+add_subdirectory(verification)
 
 # Python (optional): on when the interpreter with numpy, its development files and pybind11 are
 # found; Debian's /usr/bin/python3 is the reference interpreter (pass -DPython3_EXECUTABLE=... for
-# another). Needs the configuration loader of solvers/.
+# another). Uses the configuration library (config/).
 set(HYPERARM_WITH_PYTHON OFF)
-if(HYPERARM_BUILD_PYTHON AND HYPERARM_BUILD_SOLVERS AND NOT HYPERARM_SANITIZE)
+if(HYPERARM_BUILD_PYTHON AND NOT HYPERARM_SANITIZE)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python3_EXECUTABLE /usr/bin/python3)
   endif()
@@ -72,22 +74,19 @@ if(HYPERARM_WITH_PYTHON)
   add_subdirectory(python)
 endif()
 
-if(HYPERARM_BUILD_VERIFICATION)
-  add_subdirectory(verification)
-endif()
-
 if(HYPERARM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
 # ---- package export: find_package(hyperarm) + hyperarm::hyperarm ----
 include(CMakePackageConfigHelpers)
-install(TARGETS hyperarm EXPORT hyperarmTargets
+install(TARGETS hyperarm hyperarm_config hyperarm_verification EXPORT hyperarmTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY lib/include/hyperarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY lib/include/hyperarm config/include/hyperarm verification/include/hyperarm
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT hyperarmTargets NAMESPACE hyperarm::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hyperarm)
 configure_package_config_file(cmake/hyperarmConfig.cmake.in

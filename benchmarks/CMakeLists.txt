@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_kernels bench_kernels.cpp)
-target_link_libraries(bench_kernels PRIVATE hyperarm::hyperarm benchmark::benchmark)
+target_link_libraries(bench_kernels PRIVATE hyperarm::hyperarm hyperarm::verification benchmark::benchmark)
 add_executable(bench_observer bench_observer.cpp)
 target_link_libraries(bench_observer PRIVATE hyperarm::hyperarm benchmark::benchmark)
 add_executable(bench_closed_loop bench_closed_loop.cpp)

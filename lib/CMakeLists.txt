@@ -1,33 +1,38 @@
+# The library, in the layers its includes form (each uses only the ones above it):
+#   core        names, status, rules, quadrature, grids, time steppers, convergence, metrics, threads
+#   kernel      the plant and the Goursat kernel solvers
+#   observer    the Fredholm transform, the observer design, error-system spectra
+#   closed_loop the control laws, the closed loop, its simulation and modal costs
+#   analysis    robustness and tuning
 add_library(hyperarm
-  src/quadrature.cpp
-  src/plant.cpp
-  src/convergence.cpp
-  src/goursat.cpp
-  src/goursat_lattice.cpp
-  src/goursat_spectral.cpp
-  src/kernels.cpp
-  src/manufactured.cpp
-  src/fredholm.cpp
-  src/observer.cpp
-  src/spectrum.cpp
-  src/rules.cpp
-  src/grid.cpp
-  src/metrics.cpp
-  src/integrate.cpp
-  src/control/laws.cpp
-  src/control/none.cpp
-  src/control/paper.cpp
-  src/control/backstepping.cpp
-  src/closed_loop.cpp
-  src/simulate.cpp
-  src/modal.cpp
-  src/robustness.cpp
-  src/parallel.cpp
-  src/tuning.cpp
-  src/verification.cpp
+  src/core/rules.cpp
+  src/core/quadrature.cpp
+  src/core/grid.cpp
+  src/core/integrate.cpp
+  src/core/convergence.cpp
+  src/core/metrics.cpp
+  src/core/parallel.cpp
+  src/kernel/plant.cpp
+  src/kernel/goursat.cpp
+  src/kernel/goursat_lattice.cpp
+  src/kernel/goursat_spectral.cpp
+  src/kernel/kernels.cpp
+  src/observer/fredholm.cpp
+  src/observer/observer.cpp
+  src/observer/spectrum.cpp
+  src/closed_loop/control/laws.cpp
+  src/closed_loop/control/none.cpp
+  src/closed_loop/control/paper.cpp
+  src/closed_loop/control/backstepping.cpp
+  src/closed_loop/closed_loop.cpp
+  src/closed_loop/simulate.cpp
+  src/closed_loop/modal.cpp
+  src/analysis/robustness.cpp
+  src/analysis/tuning.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 target_compile_features(hyperarm PUBLIC cxx_std_20)
+target_include_directories(hyperarm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(hyperarm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

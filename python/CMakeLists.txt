@@ -12,8 +12,7 @@ pybind11_add_module(hyperarm_python MODULE src/module.cpp "${CMAKE_CURRENT_BINAR
 target_include_directories(hyperarm_python PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 set_target_properties(hyperarm_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/hyperarm")
-target_include_directories(hyperarm_python PRIVATE "${PROJECT_SOURCE_DIR}/solvers")
-target_link_libraries(hyperarm_python PRIVATE hyperarm::hyperarm hyperarm_config)
+target_link_libraries(hyperarm_python PRIVATE hyperarm::hyperarm hyperarm::config)
 target_compile_options(hyperarm_python PRIVATE -Wall -Wextra)
 
 # The pure-Python part and the type stubs, copied beside the extension.
@@ -29,10 +28,14 @@ install(FILES hyperarm/__init__.py hyperarm/_core.pyi hyperarm/py.typed
         DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
 
 if(HYPERARM_BUILD_TESTS)
+  set(hyperarm_cli_env "")
+  if(TARGET hyperarm_cli)
+    set(hyperarm_cli_env "${hyperarm_cli_env}")
+  endif()
   add_test(NAME python.pytest
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
   set_tests_properties(python.pytest PROPERTIES LABELS python
-                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HYPERARM_EXAMPLES=${PROJECT_SOURCE_DIR}/examples;HYPERARM_CLI=$<TARGET_FILE:hyperarm_cli>")
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HYPERARM_EXAMPLES=${PROJECT_SOURCE_DIR}/examples${hyperarm_cli_env}")
 endif()
 
 # The examples of the package, run as a user runs them (a short horizon, one repetition).

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Copy each example program examples/headers/<name>.cpp into the opening comment of
-lib/include/hyperarm/<name>.hpp (the block after its "// Example (examples/headers/<name>.cpp"
+the public header <name>.hpp (lib/, verification/ or config/include/hyperarm; the block after its "// Example (examples/headers/<name>.cpp"
 line). The program is the copy that is compiled and run; tests/test_header_examples.cpp fails
 when the two differ, and this script makes them the same again."""
 import pathlib
@@ -17,7 +17,8 @@ def program_block(path):
 
 
 def sync(name):
-    header = root / "lib" / "include" / "hyperarm" / f"{name}.hpp"
+    header = next(d / "include" / "hyperarm" / f"{name}.hpp" for d in (root / "lib", root / "verification", root / "config")
+                  if (d / "include" / "hyperarm" / f"{name}.hpp").exists())
     lines = header.read_text().split("\n")
     marker = f"// Example (examples/headers/{name}.cpp"
     start = next((i for i, l in enumerate(lines) if l.startswith(marker)), None)

@@ -2,19 +2,11 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# The configuration loader (TOML, --set, the key registry): the command line's and the Python
-# package's.
-add_library(hyperarm_config STATIC config.cpp registry.cpp)
-set_target_properties(hyperarm_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(hyperarm_config PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(hyperarm_config PUBLIC hyperarm::hyperarm PRIVATE tomlplusplus::tomlplusplus)
-target_compile_options(hyperarm_config PRIVATE -Wall -Wextra)
-
 add_executable(hyperarm_cli main.cpp output.cpp report.cpp report_robustness.cpp kernel_command.cpp observer_command.cpp simulate_command.cpp tune_command.cpp
   robustness_command.cpp run_command.cpp verify_command.cpp sweep_command.cpp campaign.cpp cluster.cpp limits.cpp)
 set_target_properties(hyperarm_cli PROPERTIES OUTPUT_NAME hyperarm)
 target_include_directories(hyperarm_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(hyperarm_cli PRIVATE hyperarm::hyperarm hyperarm_config tomlplusplus::tomlplusplus
+target_link_libraries(hyperarm_cli PRIVATE hyperarm::hyperarm hyperarm::config hyperarm::verification tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(hyperarm_cli PRIVATE -Wall -Wextra)
 # MPI (optional): `mpirun -np K hyperarm sweep ...` shares the points out over K ranks.

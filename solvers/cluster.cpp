@@ -22,14 +22,6 @@ bool launched_by_mpi() {
 }
 }  // namespace
 
-bool Cluster::built_with_mpi() {
-#ifdef HYPERARM_WITH_MPI
-  return true;
-#else
-  return false;
-#endif
-}
-
 void Cluster::init(int& argc, char**& argv) {
 #ifdef HYPERARM_WITH_MPI
   if (!launched_by_mpi()) return;

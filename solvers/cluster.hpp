@@ -18,7 +18,6 @@ class Cluster {
   static void finalize();
   [[nodiscard]] static int rank();
   [[nodiscard]] static int size();
-  [[nodiscard]] static bool built_with_mpi();
 
   // A row of a campaign from this rank to rank 0 (index < 0: this rank has finished).
   static void send_row(long long index, const std::string& text);

@@ -23,7 +23,6 @@
 #include "output.hpp"
 #include "config.hpp"
 #include "limits.hpp"
-#include "registry.hpp"
 
 namespace {
 
@@ -163,6 +162,9 @@ int guarded(const std::function<int()>& f) {
     return kExitInterrupted;
   } catch (const ConfigError& e) {
     std::cerr << "hyperarm: error: " << e.what() << "\n";
+    return kExitInvalidInput;
+  } catch (const hyperarm::FieldError& e) {  // a library's rule, its field named by the key
+    std::cerr << "hyperarm: error: " << keyed_message(e) << "\n";
     return kExitInvalidInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "hyperarm: error: " << e.what() << "\n";

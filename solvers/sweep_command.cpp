@@ -13,7 +13,6 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "output.hpp"
-#include "registry.hpp"
 
 namespace hyperarm::cli {
 namespace {

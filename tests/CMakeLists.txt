@@ -13,7 +13,7 @@ add_executable(hyperarm_tests
   test_modal.cpp
   test_tuning.cpp
   test_robustness.cpp)
-target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm GTest::gtest_main)
+target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm hyperarm::verification GTest::gtest_main)
 gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(HYPERARM_BUILD_SOLVERS)
@@ -37,9 +37,14 @@ if(HYPERARM_BUILD_SOLVERS)
   # The loader fuzzed in-process (seeded, bounded in time): the hyperarm_config library alone.
   find_package(tomlplusplus 3 REQUIRED)
   add_executable(hyperarm_fuzz_config test_fuzz_config.cpp)
-  target_link_libraries(hyperarm_fuzz_config PRIVATE hyperarm::hyperarm hyperarm_config GTest::gtest_main
+  target_link_libraries(hyperarm_fuzz_config PRIVATE hyperarm::hyperarm hyperarm::config GTest::gtest_main
                         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
   gtest_discover_tests(hyperarm_fuzz_config PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  # The field tables against the structs, the registry and the messages.
+  add_executable(hyperarm_fields_tests test_fields.cpp)
+  target_link_libraries(hyperarm_fields_tests PRIVATE hyperarm::config GTest::gtest_main)
+  target_compile_definitions(hyperarm_fields_tests PRIVATE HYPERARM_SOURCE="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(hyperarm_fields_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 
 # The opening examples of the public headers, mirrored in examples/headers/ (checked to be the
@@ -52,7 +57,7 @@ file(GLOB header_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/heade
 foreach(example ${header_examples})
   get_filename_component(name ${example} NAME_WE)
   add_executable(hyperarm_example_${name} ${example})
-  target_link_libraries(hyperarm_example_${name} PRIVATE hyperarm::hyperarm)
+  target_link_libraries(hyperarm_example_${name} PRIVATE hyperarm::hyperarm hyperarm::verification)
   add_test(NAME header_example_${name} COMMAND hyperarm_example_${name})
   set_tests_properties(header_example_${name} PROPERTIES LABELS unit TIMEOUT 300)
 endforeach()
@@ -62,6 +67,14 @@ add_executable(hyperarm_quickstart ${PROJECT_SOURCE_DIR}/examples/quickstart.cpp
 target_link_libraries(hyperarm_quickstart PRIVATE hyperarm::hyperarm)
 add_test(NAME quickstart COMMAND hyperarm_quickstart)
 set_tests_properties(quickstart PROPERTIES LABELS "unit;smoke")
+
+# A scenario through the configuration library.
+if(TARGET hyperarm_config)
+  add_executable(hyperarm_example_scenario ${PROJECT_SOURCE_DIR}/examples/scenario.cpp)
+  target_link_libraries(hyperarm_example_scenario PRIVATE hyperarm::config)
+  add_test(NAME example_scenario COMMAND hyperarm_example_scenario ${PROJECT_SOURCE_DIR}/examples/default.toml)
+  set_tests_properties(example_scenario PROPERTIES LABELS "unit;smoke")
+endif()
 
 # The exported package, consumed from outside the build.
 add_test(NAME install_and_consume

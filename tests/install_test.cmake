@@ -28,6 +28,12 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the installed-package example failed (${rc})")
 endif()
 
+execute_process(COMMAND "${WORK}/build/scenario" "${SRC}/examples/default.toml" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message(STATUS "${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the installed configuration library's example failed (${rc})")
+endif()
+
 # The Python package, imported from the install prefix alone (not the build tree).
 if(PYTHON)
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${WORK}/prefix/${PYDIR}"

@@ -199,7 +199,7 @@ TEST(ClosedLoop, BadInputNamesTheField) {
   };
   SegmentSpec sp = base();
   sp.tau_max = 0.0;
-  expect_msg(sp, "actuator.tau_max must be > 0");
+  expect_msg(sp, "tau_max must be > 0");  // the library names its field; the command line its key
   sp = base();
   sp.sensors.noise = -1.0;
   expect_msg(sp, "sensors.noise must be >= 0");
@@ -209,7 +209,7 @@ TEST(ClosedLoop, BadInputNamesTheField) {
   sp = base();
   sp.plant.b = 0.0;
   expect_msg(sp, "plant.b must be < 0");
-  EXPECT_THROW(parse_controller_type("pid"), std::invalid_argument);
+  EXPECT_THROW(parse_enum<ControllerType>("pid", "type"), std::invalid_argument);
   ClosedLoop ok(base());
   EXPECT_THROW((void)simulate(ok, {.t_end = 0.0}), std::invalid_argument);
 }

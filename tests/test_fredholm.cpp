@@ -166,7 +166,7 @@ TEST(Fredholm, InvalidArguments) {
   EXPECT_THROW(FredholmOperator(lower, upper, -1.0), std::invalid_argument);
   EXPECT_THROW(FredholmOperator(lower, upper, L, {.nodes = 1}), std::invalid_argument);
   EXPECT_THROW(FredholmOperator(nullptr, upper, L), std::invalid_argument);
-  EXPECT_THROW(parse_fredholm_rule("simpson"), std::invalid_argument);
+  EXPECT_THROW(parse_enum<FredholmRule>("simpson", "rule"), std::invalid_argument);
   auto bad = [](double s, double) { return s > 0.5 ? NAN : 0.0; };
   FredholmOperator op(bad, bad, L);
   EXPECT_EQ(op.summary().status, FredholmStatus::not_finite);

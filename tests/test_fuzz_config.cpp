@@ -13,10 +13,10 @@
 #include <unistd.h>
 #include <vector>
 
-#include "config.hpp"
-#include "registry.hpp"
+#include "hyperarm/config/scenario.hpp"
+#include "hyperarm/config/registry.hpp"
 
-namespace hyperarm::cli {
+namespace hyperarm::config {
 namespace {
 
 class Inputs {
@@ -164,4 +164,4 @@ TEST(FuzzConfig, TomlFilesAreRefusedOrKeepTheirRules) {
 }
 
 }  // namespace
-}  // namespace hyperarm::cli
+}  // namespace hyperarm::config

@@ -319,7 +319,7 @@ TEST(Goursat, InvalidInputThrowsWithFieldName) {
   EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::marching, .grid = 1}), std::invalid_argument);
   EXPECT_THROW((void)solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 2}),
                std::invalid_argument);
-  EXPECT_THROW(parse_goursat_method("spectral"), std::invalid_argument);
+  EXPECT_THROW(parse_enum<GoursatMethod>("spectral", "method"), std::invalid_argument);
   auto m = manufactured_goursat(EdgeCondition::neumann);
   EXPECT_THROW((void)solve_goursat(m.problem, {.method = GoursatMethod::exact}), std::invalid_argument);
   GoursatProblem d = bessel_problem(1.0, EdgeCondition::dirichlet, 1.0, 0.0);  // h(0) = 1 != g(0) = 0

@@ -56,6 +56,20 @@ std::vector<std::string> program_example(const fs::path& program) {
   return {};  // no complete block
 }
 
+// The public include directories: the library's, the verification studies', the configuration's.
+std::vector<fs::path> include_dirs() {
+  const fs::path root = HYPERARM_SOURCE;
+  return {root / "lib" / "include" / "hyperarm", root / "verification" / "include" / "hyperarm",
+          root / "config" / "include" / "hyperarm"};
+}
+
+// The public header <name>.hpp, wherever it lives ("" when none).
+fs::path find_header(const std::string& name) {
+  for (const auto& dir : include_dirs())
+    if (fs::exists(dir / (name + ".hpp"))) return dir / (name + ".hpp");
+  return {};
+}
+
 TEST(HeaderExamples, EachProgramMirrorsItsHeader) {
   const fs::path root = HYPERARM_SOURCE;
   int programs = 0;
@@ -63,8 +77,8 @@ TEST(HeaderExamples, EachProgramMirrorsItsHeader) {
     if (entry.path().extension() != ".cpp") continue;
     ++programs;
     const std::string name = entry.path().stem().string();
-    const fs::path header = root / "lib" / "include" / "hyperarm" / (name + ".hpp");
-    ASSERT_TRUE(fs::exists(header)) << entry.path() << " mirrors no header";
+    const fs::path header = find_header(name);
+    ASSERT_FALSE(header.empty()) << entry.path() << " mirrors no header";
     const auto in_program = program_example(entry.path());
     const auto in_header = header_example(header, name);
     ASSERT_FALSE(in_program.empty()) << entry.path() << ": no '// example begin' ... '// example end' block";
@@ -80,17 +94,19 @@ TEST(HeaderExamples, EachProgramMirrorsItsHeader) {
 // Every header that shows an example names its program, so no example escapes compilation.
 TEST(HeaderExamples, EveryHeaderExampleIsCompiled) {
   const fs::path root = HYPERARM_SOURCE;
-  for (const auto& entry : fs::directory_iterator(root / "lib" / "include" / "hyperarm")) {
-    const std::string name = entry.path().stem().string();
-    const auto lines = read_lines(entry.path());
-    for (const auto& line : lines) {
-      if (line.rfind("#pragma", 0) == 0) break;  // the opening comment only
-      if (line.rfind("// Example (", 0) == 0) {
-        EXPECT_NE(line.find("examples/headers/" + name + ".cpp"), std::string::npos) << entry.path();
-        EXPECT_TRUE(fs::exists(root / "examples" / "headers" / (name + ".cpp"))) << entry.path();
+  for (const auto& dir : include_dirs())
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().extension() != ".hpp") continue;
+      const std::string name = entry.path().stem().string();
+      const auto lines = read_lines(entry.path());
+      for (const auto& line : lines) {
+        if (line.rfind("#pragma", 0) == 0) break;  // the opening comment only
+        if (line.rfind("// Example (", 0) == 0) {
+          EXPECT_NE(line.find("examples/headers/" + name + ".cpp"), std::string::npos) << entry.path();
+          EXPECT_TRUE(fs::exists(root / "examples" / "headers" / (name + ".cpp"))) << entry.path();
+        }
       }
     }
-  }
 }
 
 }  // namespace

@@ -6,11 +6,13 @@
 // ones are; status and message as in C++; std::invalid_argument (bad input, naming the field)
 // is ValueError. Long solves release the GIL; a Python callable re-acquires it for each call.
 #include <pybind11/complex.h>
+#include <pybind11/eval.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <deque>
 #include <memory>
 #include <type_traits>
@@ -18,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "hyperarm/config/scenario.hpp"
 #include "hyperarm_docs.hpp"  // generated from the headers (python/header_docs.py)
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/fredholm.hpp"
@@ -298,82 +300,70 @@ std::string defaults_of(const Options<O>& fields, const std::string& prefix = ""
   for (const auto& f : fields) s += (s.empty() ? "" : ", ") + prefix + f.name + "=" + f.show(o);
   return s;
 }
-template <class O, class T>
-Option<O> opt(const std::string& name, T O::*field) {
-  return {name,
-          [field, name](O& o, const py::handle& v) {
-            try {
-              o.*field = v.cast<T>();
-            } catch (const py::cast_error&) {
-              throw std::invalid_argument(name + " has the wrong type (" +
-                                          std::string(py::str(py::type::of(v).attr("__name__"))) + ")");
-            }
-          },
-          [field](const O& o) { return std::string(py::repr(py::cast(o.*field))); }};
+// A Python value as the row's type (a TypeError-like ValueError naming the keyword otherwise).
+template <class O>
+FieldValue field_value(const Field<O>& f, const py::handle& v) {
+  try {
+    switch (f.type) {
+      case FieldType::integer:
+        if (!py::isinstance<py::int_>(v)) throw py::cast_error();
+        return static_cast<double>(v.cast<long long>());
+      case FieldType::number: return v.cast<double>();
+      case FieldType::flag: return v.cast<bool>();
+      case FieldType::choice:
+      case FieldType::text: return std::string(py::str(v));
+      case FieldType::list: return v.cast<std::vector<double>>();
+    }
+  } catch (const py::cast_error&) {
+  }
+  throw std::invalid_argument(f.name + " has the wrong type (" +
+                              std::string(py::str(py::type::of(v).attr("__name__"))) + ")");
 }
-template <class O, class E>
-Option<O> opt_enum(const std::string& name, E O::*field) {
-  return {name, [field, name](O& o, const py::handle& v) { o.*field = parse_enum<E>(py::str(v), name); },
-          [field](const O& o) { return "'" + to_string(o.*field) + "'"; }};
+// The value as Python writes it (16, 0.001, True, 'marching', [..], None).
+template <class O>
+std::string show_field(const Field<O>& f, const O& o) {
+  const auto v = f.get(o);
+  if (!v) return "None";
+  if (const auto* d = std::get_if<double>(&*v))
+    return f.type == FieldType::integer ? std::to_string(static_cast<long long>(*d))
+                                        : std::string(py::repr(py::float_(*d)));
+  if (const auto* b = std::get_if<bool>(&*v)) return *b ? "True" : "False";
+  if (const auto* t = std::get_if<std::string>(&*v)) return "'" + *t + "'";
+  return std::string(py::repr(py::cast(std::get<std::vector<double>>(*v))));
 }
-
-Options<GoursatOptions> goursat_option_fields() {
-  using O = GoursatOptions;
-  return {opt_enum("method", &O::method),
-          opt("grid", &O::grid),
-          opt("degree", &O::degree),
-          opt("quadrature_points", &O::quadrature_points),
-          opt("picard_tolerance", &O::picard_tolerance),
-          opt("picard_max_iterations", &O::picard_max_iterations),
-          opt("estimate_error", &O::estimate_error),
-          opt("extrapolation", &O::extrapolation),
-          opt("tolerance", &O::tolerance)};
-}
-Options<FredholmOptions> fredholm_option_fields() {
-  using O = FredholmOptions;
-  return {opt_enum("rule", &O::rule), opt("nodes", &O::nodes), opt("piece_points", &O::piece_points),
-          opt_enum("backend", &O::backend), opt("max_condition", &O::max_condition)};
-}
-Options<SimulationOptions> simulation_option_fields() {
-  using O = SimulationOptions;
-  return {opt("t_end", &O::t_end),
-          opt("dt", &O::dt),
-          opt_enum("scheme", &O::scheme),
-          opt("output_interval", &O::output_interval),
-          opt("shape_times", &O::shape_times),
-          opt("max_steps", &O::max_steps)};
-}
-Options<ModalOptions> modal_option_fields() {
-  using O = ModalOptions;
-  return {opt("observer_modes", &O::observer_modes), opt("controller_modes", &O::controller_modes),
-          opt("gram_modes", &O::gram_modes),         opt("observer_nodes", &O::observer_nodes),
-          opt("controller_nodes", &O::controller_nodes), opt("estimate_error", &O::estimate_error),
-          opt("tau_interval", &O::tau_interval)};
-}
-Options<OptimizerOptions> optimizer_option_fields() {
-  using O = OptimizerOptions;
-  return {opt("algorithm", &O::algorithm), opt("local_algorithm", &O::local_algorithm),
-          opt("max_evaluations", &O::max_evaluations), opt("ftol_rel", &O::ftol_rel),
-          opt("xtol_rel", &O::xtol_rel), opt("max_time_s", &O::max_time_s),
-          opt("seed", &O::seed), opt("penalty", &O::penalty)};
+// The keyword options of a struct: every row of its field table (fields.hpp), but `skip`.
+template <class O>
+Options<O> table_options(const std::vector<std::string>& skip = {}) {
+  Options<O> out;
+  for (const auto& f : O::fields()) {
+    if (std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
+    out.push_back({f.name, [&f](O& o, const py::handle& v) { f.set(o, field_value(f, v)); },
+                   [&f](const O& o) { return show_field(f, o); }});
+  }
+  return out;
 }
 
+Options<GoursatOptions> goursat_option_fields() { return table_options<GoursatOptions>(); }
+Options<FredholmOptions> fredholm_option_fields() { return table_options<FredholmOptions>(); }
+Options<SimulationOptions> simulation_option_fields() { return table_options<SimulationOptions>(); }
+Options<ModalOptions> modal_option_fields() { return table_options<ModalOptions>(); }
+Options<OptimizerOptions> optimizer_option_fields() { return table_options<OptimizerOptions>(); }
+
+// parameters: a list of names in Python (the table's row is the configuration's text "a,b,c,d").
 Options<RobustnessOptions> robustness_option_fields() {
   using O = RobustnessOptions;
-  return {opt("N", &O::N), opt_enum("space", &O::space), opt("required_decay", &O::required_decay),
-          opt("r_max", &O::r_max), opt("tolerance", &O::tolerance),
-          opt("local_evaluations", &O::local_evaluations), opt("global_evaluations", &O::global_evaluations),
-          opt("margin_rise", &O::margin_rise), opt("threads", &O::threads),
-          {"parameters",
-           [](O& o, const py::handle& v) {
-             o.parameters.clear();
-             for (const auto& p : v) o.parameters.push_back(parse_enum<Uncertain>(py::str(p), "parameters"));
-           },
-           [](const O& o) {
-             std::string s;
-             for (Uncertain u : o.parameters) s += (s.empty() ? "'" : ", '") + to_string(u) + "'";
-             return "[" + s + "]";
-           }}};
+  auto fields = table_options<O>({"parameters"});
+  fields.push_back({"parameters",
+                    [](O& o, const py::handle& v) {
+                      o.parameters.clear();
+                      for (const auto& p : v) o.parameters.push_back(parse_enum<Uncertain>(py::str(p), "parameters"));
+                    },
+                    [](const O& o) {
+                      std::string s;
+                      for (Uncertain u : o.parameters) s += (s.empty() ? "'" : ", '") + to_string(u) + "'";
+                      return "[" + s + "]";
+                    }});
+  return fields;
 }
 
 // ObserverDesignOptions: variant, closed_form_kernels, gains_tolerance, the kernel options
@@ -400,6 +390,47 @@ ObserverDesignOptions design_options_from(const py::kwargs& kw, ObserverDesignOp
   return o;
 }
 
+// The rows of a field table as dicts (name, member, type, rule, unit, help, library_only,
+// default): what the keywords of the calls that take the struct accept.
+template <class S>
+py::list table_rows() {
+  py::list out;
+  const S defaults{};
+  for (const auto& f : S::fields()) {
+    py::dict d;
+    d["name"] = f.name;
+    d["member"] = f.member;
+    d["type"] = to_string(f.type);
+    d["rule"] = f.rule.describe();
+    d["choices"] = f.choices;
+    d["unit"] = f.unit;
+    d["help"] = f.help;
+    d["library_only"] = f.library_only;
+    d["default"] = py::eval(show_field(f, defaults));
+    out.append(d);
+  }
+  return out;
+}
+py::dict field_tables() {
+  py::dict t;
+  t["GoursatOptions"] = table_rows<GoursatOptions>();
+  t["FredholmOptions"] = table_rows<FredholmOptions>();
+  t["ObserverDesignOptions"] = table_rows<ObserverDesignOptions>();
+  t["SimulationOptions"] = table_rows<SimulationOptions>();
+  t["ModalOptions"] = table_rows<ModalOptions>();
+  t["OptimizerOptions"] = table_rows<OptimizerOptions>();
+  t["RobustnessOptions"] = table_rows<RobustnessOptions>();
+  t["PlantCoefficients"] = table_rows<PlantCoefficients>();
+  t["PhysicalParameters"] = table_rows<PhysicalParameters>();
+  t["ObserverTarget"] = table_rows<ObserverTarget>();
+  t["ControllerSpec"] = table_rows<ControllerSpec>();
+  t["SensorSpec"] = table_rows<SensorSpec>();
+  t["SegmentSpec"] = table_rows<SegmentSpec>();
+  t["SpectrumOptions"] = table_rows<SpectrumOptions>();
+  t["TuningSpec"] = table_rows<TuningSpec>();
+  return t;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -407,7 +438,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const cli::ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
@@ -725,6 +756,9 @@ PYBIND11_MODULE(_core, m) {
           << "', k00=" << d.k00 << ", k01=" << d.k01 << ", predicted_decay_rate=" << d.predicted_decay_rate << ")";
         return s.str();
       });
+  m.def("field_tables", &field_tables,
+        "The field table of each options and spec struct: {struct: [{name, member, type, rule, choices, unit, "
+        "help, library_only, default}, ...]} (hyperarm/fields.hpp).");
   def(m, "design_observer", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c, const py::kwargs& kw) {
     const ObserverDesignOptions o = design_options_from(kw);
     auto profile = profile_from(c, "c");
@@ -821,7 +855,7 @@ PYBIND11_MODULE(_core, m) {
                     [](SegmentSpec& s, const std::string& v) { s.observer_options.variant = parse_enum<ObserverVariant>(v, "variant"); })
       .def_property("gains_nodes", [](const SegmentSpec& s) { return s.observer_options.fredholm.nodes; },
                     [](SegmentSpec& s, int n) { s.observer_options.fredholm.nodes = n; })
-      .def("validate", &SegmentSpec::validate);
+      .def("validate", &SegmentSpec::validate, py::arg("prefix") = "");
   enum_field(ss, "space", &SegmentSpec::space, "space");
   add_repr(ss, "SegmentSpec", {"plant", "true_plant", "observer", "controller", "tip_angle", "N", "space"});
 
@@ -987,7 +1021,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property("tau_max", [](const TuningSpec& s) { return s.constraints.tau_max; }, [](TuningSpec& s, double v) { s.constraints.tau_max = v; })
       .def_property("max_condition", [](const TuningSpec& s) { return s.constraints.max_condition; }, [](TuningSpec& s, double v) { s.constraints.max_condition = v; })
       .def_property("sigma_min", [](const TuningSpec& s) { return s.constraints.sigma_min; }, [](TuningSpec& s, double v) { s.constraints.sigma_min = v; })
-      .def("validate", &TuningSpec::validate);
+      .def("validate", &TuningSpec::validate, py::arg("prefix") = "tuning");
   enum_field(ts, "robust", &TuningSpec::robust, "robust");
   enum_field(ts, "objective", &TuningSpec::objective, "objective");
   add_repr(ts, "TuningSpec", {"parameters", "N", "t_end", "dt", "scheme", "robust", "objective"});
@@ -1116,18 +1150,18 @@ PYBIND11_MODULE(_core, m) {
         const Uncertain ux = parse_enum<Uncertain>(x, "x"), uy = parse_enum<Uncertain>(y, "y");
         py::gil_scoped_release release;
         return a.map(ux, uy, span, nx, ny);
-      }, py::arg("x") = to_string(cli::Scenario{}.map_x), py::arg("y") = to_string(cli::Scenario{}.map_y),
-         py::arg("span") = cli::Scenario{}.map_span, py::arg("nx") = cli::Scenario{}.map_points,
-         py::arg("ny") = cli::Scenario{}.map_points);
+      }, py::arg("x") = to_string(config::Scenario{}.map_x), py::arg("y") = to_string(config::Scenario{}.map_y),
+         py::arg("span") = config::Scenario{}.map_span, py::arg("nx") = config::Scenario{}.map_points,
+         py::arg("ny") = config::Scenario{}.map_points);
 
   // ---------------------------------------------------------------- configuration files
-  py::class_<cli::Scenario> sc(m, "Scenario", D("Scenario", "A TOML configuration, resolved (the command line's keys)"));
-  sc.def_readonly("segment", &cli::Scenario::segment)
-      .def_property_readonly("plant", &cli::Scenario::plant)
-      .def_property_readonly("observer", &cli::Scenario::observer)
-      .def_readonly("arm", &cli::Scenario::arm)
-      .def_readonly("tuning", &cli::Scenario::tuning)
-      .def_property_readonly("simulation", [](const cli::Scenario& s) {
+  py::class_<config::Scenario> sc(m, "Scenario", D("Scenario", "A TOML configuration, resolved (the command line's keys)"));
+  sc.def_readonly("segment", &config::Scenario::segment)
+      .def_property_readonly("plant", &config::Scenario::plant)
+      .def_property_readonly("observer", &config::Scenario::observer)
+      .def_readonly("arm", &config::Scenario::arm)
+      .def_readonly("tuning", &config::Scenario::tuning)
+      .def_property_readonly("simulation", [](const config::Scenario& s) {
         py::dict d;
         d["t_end"] = s.simulation.t_end;
         d["dt"] = s.simulation.dt;
@@ -1137,13 +1171,13 @@ PYBIND11_MODULE(_core, m) {
         d["max_steps"] = s.simulation.max_steps;
         return d;
       }, "the simulation options as keyword arguments of simulate()")
-      .def_property_readonly("values", [](const cli::Scenario& s) {
+      .def_property_readonly("values", [](const config::Scenario& s) {
         py::dict d;
         for (const auto& [k, v] : s.resolved) std::visit([&](const auto& x) { d[py::str(k)] = x; }, v);
         return d;
       }, "every key with its final value");
   def(m, "load_config", [](const py::object& path, const std::vector<std::string>& set) {
-    return cli::load_scenario(path.is_none() ? std::string() : std::string(py::str(path)), set);
+    return config::load_scenario(path.is_none() ? std::string() : std::string(py::str(path)), set);
   }, py::arg("path") = py::none(), py::arg("set") = std::vector<std::string>{},
      "load_config(path=None, set=['plant.c=2', ...]): the file (None: the defaults) with the overrides, validated");
 

@@ -526,3 +526,29 @@ def test_multistart_is_the_best_of_its_starts_whatever_the_threads():
     assert one.best == int(np.argmin(objectives))
     assert [r.best.objective for r in two.starts] == objectives  # bit for bit on 1 and 2 threads
     assert one.starts[0].start.x[0] == -4.0  # start 0 is the configured start
+
+
+def test_every_row_of_the_option_tables_is_a_keyword_of_its_calls():
+    # The keywords come from the field tables (hyperarm/fields.hpp): each row, given its default,
+    # is accepted, and an unknown keyword is refused naming the known ones.
+    tables = ha.field_tables()
+    problem = bessel_problem()
+    for row in tables["GoursatOptions"]:
+        assert ha.solve_goursat(problem, **{row["name"]: row["default"]}).ok, row["name"]
+    plant, target = ha.PlantCoefficients(c=3.0, b=-0.5), ha.ObserverTarget()
+    for row in tables["FredholmOptions"] + tables["ObserverDesignOptions"]:
+        assert ha.design_observer(plant, target, **{row["name"]: row["default"]}).ok, row["name"]
+    for row in tables["GoursatOptions"]:
+        assert ha.design_observer(plant, target, **{"kernel_" + row["name"]: row["default"]}).ok, row["name"]
+    loop = ha.ClosedLoop(ha.SegmentSpec(N=16, tip_angle=0.2))
+    for row in tables["SimulationOptions"]:
+        value = row["default"] if row["name"] != "t_end" else 1.0
+        assert ha.simulate(loop, **{"t_end": 1.0, row["name"]: value}).ok, row["name"]
+    for row in tables["ModalOptions"]:
+        assert ha.modal_costs(loop, 6.0, **{row["name"]: row["default"]}).ok, row["name"]
+    with pytest.raises(ValueError, match="unknown option 'gird'.*grid"):
+        ha.solve_goursat(problem, gird=64)
+    # The rows say what the command line's keys say: rule, unit, help.
+    grid = next(r for r in tables["GoursatOptions"] if r["name"] == "grid")
+    assert grid["rule"] == "in [2, 32768]" and grid["type"] == "integer" and not grid["library_only"]
+    assert next(r for r in tables["SimulationOptions"] if r["name"] == "dt")["unit"] == "s"

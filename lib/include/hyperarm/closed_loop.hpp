@@ -56,6 +56,8 @@ struct SensorSpec {
   unsigned seed = 1;           // noise seed (reproducible)
   static constexpr Range noise_rule = Range::nonnegative(), sample_period_rule = Range::nonnegative(),
                          seed_rule = Range::count(0, 4294967295.0);
+  static const FieldTable<SensorSpec>& fields();
+  void validate(const std::string& prefix = "sensors") const;
 };
 
 struct SegmentSpec {
@@ -75,9 +77,13 @@ struct SegmentSpec {
   double viscosity = 0.0;  // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
   static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = Range::count(4, 400),
                          viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
-  // Throws std::invalid_argument naming the field: an unstable target (b >= 0, observer.cbar >= 0 or
-  // controller.cbar >= 0 with a feedback law), tau_max <= 0, negative noise, ...
-  void validate() const;
+  // Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
+  static const FieldTable<SegmentSpec>& fields();
+  // Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
+  // SegmentSpec under `prefix` ("plant.a", "observer_options.kernel.grid", "N", "tau_max"): an
+  // unstable target (b >= 0, observer.cbar >= 0 or controller.cbar >= 0 with a feedback law),
+  // tau_max <= 0, negative noise, ...
+  void validate(const std::string& prefix = "") const;
 };
 
 // Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
@@ -169,7 +175,8 @@ struct SimulationOptions {
   std::function<bool()> stop;
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
                          output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
-  void validate() const;
+  static const FieldTable<SimulationOptions>& fields();
+  void validate(const std::string& prefix = "simulation") const;
 };
 
 struct TimeSample {

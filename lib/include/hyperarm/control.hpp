@@ -7,8 +7,8 @@
 // from what it is given (the model, the observer design, the controller kernel kappa, the grid
 // and the reference). ClosedLoop (closed_loop.hpp) asks the law's row in control_laws() for its
 // feedback and never branches on the law. Adding a law: a value in ControllerType and its name
-// below, a file lib/src/control/<law>.cpp with its build function, and its row in
-// lib/src/control/laws.cpp.
+// below, a file lib/src/closed_loop/control/<law>.cpp with its build function, and its row in
+// lib/src/closed_loop/control/laws.cpp.
 //
 // Example (examples/headers/control.cpp, compiled and run by the tests):
 //   const hyperarm::ControlLaw& law = hyperarm::control_law(hyperarm::ControllerType::output_feedback);
@@ -40,16 +40,13 @@ struct EnumNames<ControllerType> {
                                     std::pair{ControllerType::state_feedback, "state_feedback"},
                                     std::pair{ControllerType::output_feedback, "output_feedback"}};
 };
-// Throws std::invalid_argument("controller.type must be one of none, paper, ...; got 'x'").
-inline ControllerType parse_controller_type(const std::string& s) {
-  return parse_enum<ControllerType>(s, "controller.type");
-}
 
 struct ControllerSpec {
   ControllerType type = ControllerType::output_feedback;
   double cbar = -4.0;    // controller target reaction cbar_c (finite; < 0 for the backstepping laws)
   double damping = 0.0;  // boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
   static constexpr Range cbar_rule = Range::finite(), damping_rule = Range::nonnegative();
+  static const FieldTable<ControllerSpec>& fields();
   void validate(const std::string& prefix = "controller") const;
 };
 
@@ -97,7 +94,7 @@ struct ControlLaw {
 const std::vector<ControlLaw>& control_laws();
 const ControlLaw& control_law(ControllerType type);
 
-// The builders, one per file in lib/src/control/.
+// The builders, one per file in lib/src/closed_loop/control/.
 Feedback build_no_control(const LawContext& c);
 Feedback build_paper_law(const LawContext& c);
 Feedback build_state_feedback(const LawContext& c);

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/quadrature.hpp"
 #include "hyperarm/rules.hpp"
@@ -41,8 +42,6 @@ struct EnumNames<FredholmRule> {
                                     std::pair{FredholmRule::trapezoid, "trapezoid"},
                                     std::pair{FredholmRule::naive, "naive"}};
 };
-// Throws std::invalid_argument("rule must be one of ...").
-inline FredholmRule parse_fredholm_rule(const std::string& s) { return parse_enum<FredholmRule>(s, "rule"); }
 
 enum class LinearBackend { automatic, dense_lu, umfpack };
 template <>
@@ -64,7 +63,11 @@ struct FredholmOptions {
   LinearBackend backend = LinearBackend::automatic;
   // Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
   double max_condition = 1e10;
-  static constexpr Range nodes_rule = Range::count(2, 2000);
+  static constexpr Range nodes_rule = Range::count(2, 2000), piece_points_rule = Range::count(0, 1000),
+                         max_condition_rule = Range::above(1.0);
+  static const FieldTable<FredholmOptions>& fields();
+  // Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  void validate(const std::string& prefix = "options") const;
 };
 
 // Status of the factorisation (status.hpp): success (I - K factored; solves are available),

@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
@@ -155,10 +156,6 @@ struct EnumNames<GoursatMethod> {
       std::pair{GoursatMethod::high_order, "high_order"}, std::pair{GoursatMethod::sparse, "sparse"},
       std::pair{GoursatMethod::high_order, "high-order"}};  // alias
 };
-// "exact", "marching", "high_order" (or "high-order"), "sparse"; throws std::invalid_argument.
-inline GoursatMethod parse_goursat_method(const std::string& name) {
-  return parse_enum<GoursatMethod>(name, "method");
-}
 
 struct GoursatProblem {
   double L = 1.0;  // side of the triangle, > 0
@@ -209,7 +206,12 @@ struct GoursatOptions {
   // 0 = no check.
   double tolerance = 0.0;
   static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60),
-                         tolerance_rule = Range::nonnegative(), extrapolation_rule = Range::count(0, 4);
+                         tolerance_rule = Range::nonnegative(), extrapolation_rule = Range::count(0, 4),
+                         quadrature_points_rule = Range::count(0, 200), picard_tolerance_rule = Range::positive(),
+                         picard_iterations_rule = Range::count(0, 100000);
+  static const FieldTable<GoursatOptions>& fields();
+  // Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  void validate(const std::string& prefix = "options") const;
 };
 
 // Status of a solve (status.hpp): success, singular (the discrete system could not be solved,

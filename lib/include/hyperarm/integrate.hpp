@@ -52,9 +52,6 @@ struct EnumNames<TimeScheme> {
       std::pair{TimeScheme::modal, "modal"},
       std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
 };
-inline TimeScheme parse_time_scheme(const std::string& s) {
-  return parse_enum<TimeScheme>(s, "simulation.scheme");
-}
 
 // The forcing f(t) of x' = M x + f(t). The reference it returns is read before the next call.
 using Forcing = std::function<const Eigen::VectorXd&(double t)>;
@@ -87,15 +84,12 @@ class CrankNicolson final : public TimeStepper {
   // UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate; see README.)
   CrankNicolson(const SparseMatrix& M, double dt);
   [[nodiscard]] TimeScheme scheme() const override { return TimeScheme::crank_nicolson; }
-  // Nonzeros of I - dt/2 M.
-  [[nodiscard]] long long matrix_nonzeros() const { return lu_nnz_; }
   // x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
 
  private:
   struct Impl;
   std::shared_ptr<Impl> impl_;
-  long long lu_nnz_ = 0;
 };
 
 // Largest stable RK4 step for x' = M x: 2 sqrt(2) / rho, rho the spectral radius of M estimated

@@ -36,6 +36,7 @@ struct ObserverTarget {
   double damping = 0.0;
   static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
                          C_rule = Range::finite(), damping_rule = Range::nonnegative();
+  static const FieldTable<ObserverTarget>& fields();
   void validate(const std::string& prefix = "observer") const;
 };
 

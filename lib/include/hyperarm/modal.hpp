@@ -70,8 +70,9 @@ struct ModalOptions {
   static constexpr Range modes_rule = Range::count(2, 4096), gram_rule = Range::count(1, 256),
                          nodes_rule = Range::count(0, 8192),
                          tau_interval_rule = Range::positive();
-  // Throws std::invalid_argument naming prefix + the field ("modal.observer_modes must be ...").
-  void validate(const std::string& prefix = "modal.") const;
+  static const FieldTable<ModalOptions>& fields();
+  // Throws FieldError naming "<prefix>.<field>" ("modal.observer_modes must be ...").
+  void validate(const std::string& prefix = "modal") const;
 };
 
 struct ModalCosts {

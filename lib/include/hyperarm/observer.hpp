@@ -31,10 +31,6 @@ struct EnumNames<ObserverVariant> {
   static constexpr std::array table{std::pair{ObserverVariant::corrected, "corrected"},
                                     std::pair{ObserverVariant::paper, "paper"}};
 };
-// Throws std::invalid_argument("observer.variant must be one of corrected, paper; got ...").
-inline ObserverVariant parse_observer_variant(const std::string& s) {
-  return parse_enum<ObserverVariant>(s, "observer.variant");
-}
 
 struct ObserverDesignOptions {
   ObserverVariant variant = ObserverVariant::corrected;
@@ -48,6 +44,10 @@ struct ObserverDesignOptions {
   // is refused as inaccurate (raise gains.nodes). 0 = no check.
   double gains_tolerance = 1e-3;
   static constexpr Range gains_tolerance_rule = Range::nonnegative();
+  // Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
+  static const FieldTable<ObserverDesignOptions>& fields();
+  // Throws FieldError naming "<prefix>.<field>" ("<prefix>.kernel.grid", ...).
+  void validate(const std::string& prefix = "options") const;
 };
 
 // Status of a design (status.hpp): success (gains computed; warnings may still say the target

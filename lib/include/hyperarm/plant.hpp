@@ -13,6 +13,7 @@
 
 #include <string>
 
+#include "hyperarm/fields.hpp"
 #include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
 
@@ -28,6 +29,8 @@ struct PhysicalParameters {
 
   static constexpr Range EI_rule = Range::positive(), I_rho_rule = Range::positive(),
                          b1_rule = Range::nonnegative(), c1_rule = Range::finite();
+  static const FieldTable<PhysicalParameters>& fields();
+  void validate(const std::string& prefix = "plant") const;
 };
 
 // Coefficients of the normalised plant q_tt = a q_ss + b q_t + c q, q_s(l) = d tau.
@@ -41,6 +44,7 @@ struct PlantCoefficients {
   static constexpr Range a_rule = Range::positive(), b_rule = Range::finite(), c_rule = Range::finite(),
                          d_rule = Range::positive(), l_rule = Range::positive();
 
+  static const FieldTable<PlantCoefficients>& fields();
   static PlantCoefficients from_physical(const PhysicalParameters& p);
   // Throws std::invalid_argument naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "plant") const;

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/parallel.hpp"
 #include "hyperarm/rules.hpp"
@@ -67,8 +68,9 @@ struct RobustnessOptions {
                          r_max_rule = Range::open(0, 1), tolerance_rule = Range{0.0, 0.1, true, false},
                          evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),
                          threads_rule = Range::count(0, 4096);
-  // Throws std::invalid_argument naming "robustness.<field>".
-  void validate() const;
+  static const FieldTable<RobustnessOptions>& fields();
+  // Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
+  void validate(const std::string& prefix = "robustness") const;
 };
 
 // The worst plant found in one box.

@@ -11,9 +11,24 @@
 #pragma once
 
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace hyperarm {
+
+// A rule's violation: the field as named to the check, and the rest of the message
+// ("must be > 0, got -1"); what() is both. A caller that knows the field by another name (the
+// configuration key the user wrote) rebuilds the message with its own.
+struct FieldError : std::invalid_argument {
+  FieldError(const std::string& field, const std::string& rest)
+      : std::invalid_argument(field + " " + rest), field(field), rest(rest) {}
+  std::string field, rest;
+};
+
+// "prefix.name", or "name" alone for an empty prefix.
+inline std::string field_name(const std::string& prefix, const std::string& name) {
+  return prefix.empty() ? name : prefix + "." + name;
+}
 
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -38,8 +53,8 @@ struct Range {
   [[nodiscard]] bool contains(double v) const;
   // "finite", "> 0", ">= 0", "< 0", "in [2, 2000]", ... (whole numbers are said by check()).
   [[nodiscard]] std::string describe() const;
-  // Throws std::invalid_argument("<field> must be <describe()>, got <v>") when !contains(v);
-  // a non-finite value reads "<field> must be finite, got nan".
+  // Throws FieldError("<field>", "must be <describe()>, got <v>") when !contains(v); a
+  // non-finite value reads "<field> must be finite, got nan".
   void check(const std::string& field, double v) const;
 };
 

@@ -36,10 +36,6 @@ struct EnumNames<Discretisation> {
                                     std::pair{Discretisation::collocation, "collocation"},
                                     std::pair{Discretisation::finite_difference, "fd"}};  // alias
 };
-// Throws std::invalid_argument("discretisation must be one of ...").
-inline Discretisation parse_discretisation(const std::string& s) {
-  return parse_enum<Discretisation>(s, "discretisation");
-}
 
 // A spectrum's own error estimate: the `modes` eigenvalues of smallest modulus (the resolved end of
 // the spectrum; a discretisation's far modes, such as the real ones a boundary damping puts at
@@ -51,6 +47,8 @@ struct SpectrumCheck {
   int modes = 0;           // how many slowest eigenvalues are checked; 0: no estimate
   double tolerance = 0.0;  // > 0: an estimate above it makes the result inaccurate
   static constexpr Range modes_rule = Range::count(0, 10000), tolerance_rule = Range::nonnegative();
+  static const FieldTable<SpectrumCheck>& fields();
+  void validate(const std::string& prefix = "check") const;
 };
 
 struct SpectrumOptions {
@@ -58,6 +56,8 @@ struct SpectrumOptions {
   int N = 400;  // intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
   static constexpr Range N_rule = Range::count(4, 4000);
   SpectrumCheck check{};
+  static const FieldTable<SpectrumOptions>& fields();
+  void validate(const std::string& prefix = "options") const;
 };
 
 struct SpectrumResult {

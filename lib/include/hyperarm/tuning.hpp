@@ -20,6 +20,7 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/robustness.hpp"
+#include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/parallel.hpp"
 #include "hyperarm/rules.hpp"
@@ -58,8 +59,11 @@ struct OptimizerOptions {
   // objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
   double penalty = 1e3;
   static constexpr Range max_evaluations_rule = Range::count(1, 1e9), tolerance_rule = Range::nonnegative(),
-                         max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0);
-  void validate() const;
+                         max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0),
+                         penalty_rule = Range::positive();
+  static const FieldTable<OptimizerOptions>& fields();
+  // Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
+  void validate(const std::string& prefix = "options") const;
 };
 std::vector<std::string> supported_algorithms();
 bool supports_constraints(const std::string& algorithm);
@@ -123,6 +127,7 @@ struct TuningWeights {
   double observer = 0.1;  // int ||q~||^2 dt
   double noise = 0.0;     // ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
   static constexpr Range rule = Range::nonnegative();  // every weight
+  static const FieldTable<TuningWeights>& fields();
 };
 struct TuningConstraints {
   double tau_max = std::numeric_limits<double>::infinity();  // max |tau| over the run (inf = off), > 0
@@ -130,6 +135,7 @@ struct TuningConstraints {
   double sigma_min = 0.05;                                   // spectral abscissa <= -sigma_min, finite
   static constexpr Range tau_max_rule = Range::positive(), max_condition_rule = Range::above(1.0),
                          sigma_min_rule = Range::finite();
+  static const FieldTable<TuningConstraints>& fields();
 };
 enum class RobustMode { nominal, mean, worst };
 template <>
@@ -138,9 +144,6 @@ struct EnumNames<RobustMode> {
                                     std::pair{RobustMode::mean, "mean"},
                                     std::pair{RobustMode::worst, "worst"}};
 };
-inline RobustMode parse_robust_mode(const std::string& s) {
-  return parse_enum<RobustMode>(s, "tuning.robust");
-}
 
 // What `tune` minimises. cost: the closed-loop cost of the weights (nominal, or mean / worst over
 // the listed perturbations); radius: minus the robust radius (robustness.hpp), so that the radius
@@ -186,7 +189,12 @@ struct TuningSpec {
   static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
                          scale_rule = Range::positive(), box_rule = Range::open(0, 1),
                          threads_rule = Range::count(0, 4096);
-  void validate() const;
+  // Its own fields; the members with tables (simulation, weights, constraints, modal, robustness)
+  // have their own.
+  static const FieldTable<TuningSpec>& fields();
+  // Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path
+  // under `prefix` ("tuning.N", "tuning.simulation.t_end", "tuning.weights.effort").
+  void validate(const std::string& prefix = "tuning") const;
   // This spec with its work on this process alone (no process group, here or in `robustness`)
   // and `threads` threads.
   [[nodiscard]] TuningSpec on_this_process(int threads) const;

@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 #include <stdexcept>
+#include "core/timer.hpp"
 
 namespace hyperarm {
 namespace {
@@ -29,7 +30,7 @@ nlopt::algorithm algorithm_of(const std::string& name, const std::string& field)
   if (it == algorithms().end()) {
     std::string list;
     for (const auto& [k, v] : algorithms()) list += (list.empty() ? "" : ", ") + k;
-    throw std::invalid_argument(field + " must be one of " + list + "; got '" + name + "'");
+    throw FieldError(field, "must be one of " + list + "; got '" + name + "'");
   }
   return it->second;
 }
@@ -67,14 +68,52 @@ std::vector<std::string> supported_algorithms() {
 
 bool supports_constraints(const std::string& a) { return a == "LN_COBYLA" || a == "GN_ISRES"; }
 
-void OptimizerOptions::validate() const {
-  (void)algorithm_of(algorithm, "tuning.algorithm");
-  if (algorithm == "G_MLSL_LDS") (void)algorithm_of(local_algorithm, "tuning.local_algorithm");
-  max_evaluations_rule.check("tuning.max_evaluations", max_evaluations);
-  tolerance_rule.check("tuning.ftol_rel", ftol_rel);
-  tolerance_rule.check("tuning.xtol_rel", xtol_rel);
-  max_time_rule.check("tuning.max_time_s", max_time_s);
-  Range::positive().check("tuning.penalty", penalty);
+const FieldTable<OptimizerOptions>& OptimizerOptions::fields() {
+  using S = OptimizerOptions;
+  static const FieldTable<S> table = [] {
+    FieldTable<S> t = {
+        field("algorithm", &S::algorithm, Range::finite(), "", "NLopt algorithm"),
+        field("local_algorithm", &S::local_algorithm, Range::finite(), "", "local optimiser of G_MLSL_LDS"),
+        field("max_evaluations", &S::max_evaluations, max_evaluations_rule, "", "evaluation budget"),
+        field("ftol_rel", &S::ftol_rel, tolerance_rule, "", "relative objective tolerance"),
+        field("xtol_rel", &S::xtol_rel, tolerance_rule, "", "relative parameter tolerance"),
+        field("max_time_s", &S::max_time_s, max_time_rule, "s", "time limit in s (0 = none)"),
+        field("seed", &S::seed, seed_rule, "", "NLopt seed and the seed of the sampled plants"),
+        field("penalty", &S::penalty, penalty_rule, "",
+              "weight of the constraint violations for algorithms without constraints")
+            .library(),
+    };
+    t[0].choices = t[1].choices = supported_algorithms();
+    return t;
+  }();
+  return table;
+}
+
+void OptimizerOptions::validate(const std::string& prefix) const {
+  (void)algorithm_of(algorithm, field_name(prefix, "algorithm"));
+  if (algorithm == "G_MLSL_LDS") (void)algorithm_of(local_algorithm, field_name(prefix, "local_algorithm"));
+  check_fields(*this, fields(), prefix);
+}
+
+const FieldTable<TuningWeights>& TuningWeights::fields() {
+  using S = TuningWeights;
+  static const FieldTable<S> table = {
+      field("tracking", &S::tracking, rule, "1/(rad^2 m s)", "weight of int ||q - q^r||^2"),
+      field("effort", &S::effort, rule, "1/(N^2 m^2 s)", "weight r of int tau^2"),
+      field("observer", &S::observer, rule, "1/(rad^2 m s)", "weight of int ||q~||^2"),
+      field("noise", &S::noise, rule, "", "weight of the gain norms"),
+  };
+  return table;
+}
+
+const FieldTable<TuningConstraints>& TuningConstraints::fields() {
+  using S = TuningConstraints;
+  static const FieldTable<S> table = {
+      limit_field("tau_max", &S::tau_max, tau_max_rule, "N m", "constraint max |tau| <= tau_max (absent = none)"),
+      field("max_condition", &S::max_condition, max_condition_rule, "", "constraint cond(I - K) <= limit"),
+      field("sigma_min", &S::sigma_min, sigma_min_rule, "1/s", "constraint spectral abscissa <= -sigma_min"),
+  };
+  return table;
 }
 
 namespace {
@@ -102,7 +141,7 @@ std::vector<int> free_parameters(const std::vector<Parameter>& params) {
 nlopt::opt make_optimizer(const std::vector<Parameter>& params, const std::vector<int>& free,
                           const OptimizerOptions& o) {
   const unsigned n = static_cast<unsigned>(free.size());
-  nlopt::opt opt(algorithm_of(o.algorithm, "tuning.algorithm"), n);
+  nlopt::opt opt(algorithm_of(o.algorithm, "algorithm"), n);
   std::vector<double> lb(n), ub(n);
   for (unsigned k = 0; k < n; ++k) {
     lb[k] = params[free[k]].lower;
@@ -116,7 +155,7 @@ nlopt::opt make_optimizer(const std::vector<Parameter>& params, const std::vecto
   // Over processes the limit is checked after each evaluation on process 0's clock (optimize).
   if (o.max_time_s > 0 && !o.processes.distributed()) opt.set_maxtime(o.max_time_s);
   if (o.algorithm == "G_MLSL_LDS") {
-    nlopt::opt local(algorithm_of(o.local_algorithm, "tuning.local_algorithm"), n);
+    nlopt::opt local(algorithm_of(o.local_algorithm, "local_algorithm"), n);
     if (o.xtol_rel > 0) local.set_xtol_rel(o.xtol_rel);
     if (o.ftol_rel > 0) local.set_ftol_rel(o.ftol_rel);
     local.set_maxeval(std::max(10, o.max_evaluations / 10));
@@ -168,7 +207,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
   o.validate();
   if (!objective) throw std::invalid_argument("optimize: the objective must not be empty");
   const std::vector<int> free = free_parameters(params);
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   OptimizationResult res;
   const bool native = supports_constraints(o.algorithm);
   std::vector<double> full(params.size());
@@ -182,10 +221,10 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
     std::vector<double> x = full;
     for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] = xf[k];
     if (!res.history.empty() && res.history.back().x == x) return res.history.back();
-    const auto te = std::chrono::steady_clock::now();
+    const auto te = detail::Clock::now();
     Evaluation e = objective(x);
     e.x = x;
-    e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - te).count();
+    e.time_s = detail::seconds_since(te);
     mark_feasibility(e, n_constraints);
     res.history.push_back(std::move(e));
     const Evaluation& last = res.history.back();
@@ -193,7 +232,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
       best = last.objective;
       res.best_index = static_cast<int>(res.history.size()) - 1;
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double elapsed = detail::seconds_since(t0);
     if (progress) progress(static_cast<int>(res.history.size()), best, elapsed);
     if (o.max_time_s > 0 && o.processes.distributed() && agree_on_first(o.processes, elapsed > o.max_time_s))
       time_up = true;
@@ -211,7 +250,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
     (void)evaluate(nullptr);
     res.status = res.best_index >= 0 ? OptimizerStatus::success : OptimizerStatus::no_feasible_point;
     res.message = "no free parameters: evaluated the start point";
-    res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.wall_time_s = detail::seconds_since(t0);
     return res;
   }
   const unsigned n = static_cast<unsigned>(free.size());
@@ -251,7 +290,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
     res.status = OptimizerStatus::no_feasible_point;
     res.message = "NLopt " + o.algorithm + ": no evaluated design was feasible";
   }
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.wall_time_s = detail::seconds_since(t0);
   return res;
 }
 
@@ -305,27 +344,36 @@ TuningSpec TuningSpec::on_this_process(int n_threads) const {
   return s;
 }
 
-void TuningSpec::validate() const {
-  if (parameters.empty()) throw std::invalid_argument("tuning: at least one parameter is needed");
+const FieldTable<TuningSpec>& TuningSpec::fields() {
+  using S = TuningSpec;
+  static const FieldTable<S> table = {
+      field("robust", &S::robust, Range::finite(), "", "robust objective over the perturbed plants"),
+      field("objective", &S::objective, Range::finite(), "",
+            "cost (closed-loop cost), radius (maximise the robust radius), box_abscissa (worst abscissa over "
+            "the box)"),
+      field("box", &S::box, box_rule, "", "box_abscissa: half-width of the box of plants"),
+      field("N", &S::N, N_rule, "", "grid of the tuning simulations"),
+      field("spectrum_N", &S::spectrum_N, spectrum_N_rule, "", "grid of the abscissa constraint"),
+      field("threads", &S::threads, threads_rule, "", "threads for the perturbed plants of a robust cost (0 = all cores)"),
+  };
+  return table;
+}
+
+void TuningSpec::validate(const std::string& prefix) const {
+  const auto name = [&prefix](const std::string& f) { return field_name(prefix, f); };
+  if (parameters.empty()) throw FieldError(name("parameters"), "must hold at least one parameter");
   for (const auto& p : parameters) (void)apply_parameters(base, {p}, {p.start});
-  simulation.validate();
-  TuningWeights::rule.check("tuning.w_tracking", weights.tracking);
-  TuningWeights::rule.check("tuning.w_effort", weights.effort);
-  TuningWeights::rule.check("tuning.w_observer", weights.observer);
-  TuningWeights::rule.check("tuning.w_noise", weights.noise);
-  if (!(constraints.tau_max > 0)) throw std::invalid_argument("tuning.tau_max must be > 0");
-  TuningConstraints::max_condition_rule.check("tuning.max_condition", constraints.max_condition);
-  TuningConstraints::sigma_min_rule.check("tuning.sigma_min", constraints.sigma_min);
-  N_rule.check("tuning.N", N);
-  spectrum_N_rule.check("tuning.spectrum_N", spectrum_N);
+  simulation.validate(name("simulation"));
+  check_fields(weights, TuningWeights::fields(), name("weights"));
+  check_fields(constraints, TuningConstraints::fields(), name("constraints"));
+  if (!(constraints.tau_max > 0)) throw FieldError(name("constraints.tau_max"), "must be > 0");
+  check_fields(*this, fields(), prefix);
   if (robust != RobustMode::nominal && perturbations.empty())
-    throw std::invalid_argument("tuning.robust = " + to_string(robust) + " needs tuning.perturbations");
+    throw FieldError(name("robust"), "= " + to_string(robust) + " needs " + name("perturbations"));
   for (const auto& f : perturbations)
-    for (double v : f) scale_rule.check("tuning.perturbations (scale factor)", v);
-  robustness.validate();
-  box_rule.check("tuning.box", box);
-  threads_rule.check("tuning.threads", threads);
-  modal.validate("tuning.modal_");
+    for (double v : f) scale_rule.check(name("perturbations") + " (scale factor)", v);
+  robustness.validate(name("robustness"));
+  modal.validate(name("modal"));
 }
 
 namespace {
@@ -546,8 +594,8 @@ TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const
   // processes each rank's clock would differ, so there the limit is checked between evaluations).
   TuningSpec timed = spec;
   if (options.max_time_s > 0 && !spec.processes.distributed()) {
-    const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.max_time_s);
-    timed.simulation.stop = [limit] { return std::chrono::steady_clock::now() > limit; };
+    const auto limit = detail::Clock::now() + std::chrono::duration<double>(options.max_time_s);
+    timed.simulation.stop = [limit] { return detail::Clock::now() > limit; };
   }
   const Objective f = tuning_objective(timed);
   TuningResult r;

@@ -1,6 +1,6 @@
 // The loader: TOML and --set values checked against the registry, then applied to a Scenario
 // that starts from the library's defaults, then resolved (plant forms, functions, the arm, tuning).
-#include "config.hpp"
+#include "hyperarm/config/scenario.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -9,9 +9,9 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "registry.hpp"
+#include "hyperarm/config/registry.hpp"
 
-namespace hyperarm::cli {
+namespace hyperarm::config {
 namespace {
 
 using Values = std::map<std::string, ConfigValue>;
@@ -500,4 +500,4 @@ std::string defaults_toml() {
   return out;
 }
 
-}  // namespace hyperarm::cli
+}  // namespace hyperarm::config

@@ -10,17 +10,33 @@
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/quadrature.hpp"
+#include "core/timer.hpp"
 
 namespace hyperarm {
 
-void ModalOptions::validate(const std::string& prefix) const {
-  modes_rule.check(prefix + "observer_modes", observer_modes);
-  modes_rule.check(prefix + "controller_modes", controller_modes);
-  gram_rule.check(prefix + "gram_modes", gram_modes);
-  nodes_rule.check(prefix + "observer_nodes", observer_nodes);
-  nodes_rule.check(prefix + "controller_nodes", controller_nodes);
-  tau_interval_rule.check(prefix + "tau_interval", tau_interval);
+const FieldTable<ModalOptions>& ModalOptions::fields() {
+  using S = ModalOptions;
+  static const FieldTable<S> table = {
+      field("observer_modes", &S::observer_modes, modes_rule, "",
+            "modal costs: observer target modes N_o (with N_o/2, N_o/4 for the extrapolation)"),
+      field("controller_modes", &S::controller_modes, modes_rule, "", "modal costs: free controller target modes N_c"),
+      field("gram_modes", &S::gram_modes, gram_rule, "", "modes of the Gram matrix's continuous part E").library(),
+      field("observer_nodes", &S::observer_nodes, nodes_rule, "",
+            "Gauss-Legendre nodes of the observer's projections (0 = N_o + 16)")
+          .library(),
+      field("controller_nodes", &S::controller_nodes, nodes_rule, "",
+            "Gauss-Legendre nodes of the controller's projections (0 = N_c + 8)")
+          .library(),
+      field("estimate_error", &S::estimate_error, Range::finite(), "",
+            "extrapolate over N/2, N/4 and estimate the error")
+          .library(),
+      field("tau_interval", &S::tau_interval, tau_interval_rule, "s", "spacing of the samples of tau for max |tau|")
+          .library(),
+  };
+  return table;
 }
+
+void ModalOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 std::string modal_inapplicability(const SegmentSpec& sp) {
   if (std::string why = nonlinearity(sp); !why.empty()) return why;
@@ -249,7 +265,7 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   o.validate();
   Range::positive().check("t_end", t_end);
   if (!loop.ok()) throw std::logic_error("modal_costs: the loop was not built: " + loop.message());
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   ModalCosts res;
   const SegmentSpec& sp = loop.spec();
   auto fail = [&](Status st, std::string msg) {
@@ -437,7 +453,7 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   for (double v : {res.ise, res.effort, res.observer_ise, res.final_error, res.max_abs_tau})
     if (!std::isfinite(v)) return fail(Status::failed, "a modal cost is not finite");
   res.status = Status::success;
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.wall_time_s = detail::seconds_since(t0);
   return res;
 }
 

@@ -12,14 +12,11 @@
 
 #include "hyperarm/metrics.hpp"
 #include "hyperarm/rules.hpp"
+#include "core/timer.hpp"
 
 namespace hyperarm {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // The steps of a run: dt rounded so that a whole number of steps spans t_end.
 struct StepPlan {
@@ -223,7 +220,7 @@ double quadratic_integral(const Eigen::VectorXd& estar, const CMat& H, const Eig
 }
 
 SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions& o, const StepPlan& plan) {
-  const auto t0 = Clock::now();
+  const auto t0 = detail::Clock::now();
   SimulationResult res;
   const SegmentSpec& sp = loop.spec();
   res.scheme = TimeScheme::exact;
@@ -301,7 +298,7 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
     return res;
   }
   res.status = Status::success;
-  res.wall_time_s = seconds_since(t0);
+  res.wall_time_s = detail::seconds_since(t0);
   return res;
 }
 
@@ -331,7 +328,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   if (o.scheme == TimeScheme::modal)
     throw std::invalid_argument(
         "simulation.scheme = modal gives the tuning costs only (no time series): use auto or exact for a run");
-  const auto t0 = Clock::now();
+  const auto t0 = detail::Clock::now();
   SimulationResult res;
   const StepPlan plan = plan_steps(o);
   if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
@@ -392,7 +389,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     return res;
   }
   res.status = Status::success;
-  res.wall_time_s = seconds_since(t0);
+  res.wall_time_s = detail::seconds_since(t0);
   return res;
 }
 

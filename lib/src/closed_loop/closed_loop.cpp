@@ -8,34 +8,68 @@
 
 #include "hyperarm/plant.hpp"
 #include "hyperarm/rules.hpp"
+#include "core/timer.hpp"
 
 namespace hyperarm {
 
-void SegmentSpec::validate() const {
-  plant.validate("plant");
-  observer.validate("observer");
-  controller.validate("controller");
+const FieldTable<SensorSpec>& SensorSpec::fields() {
+  using S = SensorSpec;
+  static const FieldTable<S> table = {
+      field("noise", &S::noise, noise_rule, "rad/m", "std of additive sensor noise"),
+      field("sample_period", &S::sample_period, sample_period_rule, "s", "sampling period (0 = continuous)"),
+      field("seed", &S::seed, seed_rule, "", "noise seed"),
+  };
+  return table;
+}
+
+void SensorSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+
+const FieldTable<SegmentSpec>& SegmentSpec::fields() {
+  using S = SegmentSpec;
+  static const FieldTable<S> table = {
+      field("N", &S::N, N_rule, "", "spatial intervals (finite_difference) or degree (spectral)"),
+      field("space", &S::space, Range::finite(), "",
+            "space: finite_difference (second order) or spectral (Legendre-Gauss-Lobatto)"),
+      field("viscosity", &S::viscosity, viscosity_rule, "", "numerical viscosity eta"),
+      limit_field("tau_max", &S::tau_max, tau_max_rule, "N m", "torque limit |tau| <= tau_max (absent = none)"),
+  };
+  return table;
+}
+
+namespace {
+// A rule that only holds for some choices: the same FieldError, with the case said.
+void check_case(const Range& rule, const std::string& field, const std::string& which, double v) {
+  try {
+    rule.check(field, v);
+  } catch (const FieldError& e) {
+    throw FieldError(e.field, which + " " + e.rest);
+  }
+}
+}  // namespace
+
+void SegmentSpec::validate(const std::string& prefix) const {
+  const auto name = [&prefix](const std::string& f) { return field_name(prefix, f); };
+  plant.validate(name("plant"));
+  observer.validate(name("observer"));
+  controller.validate(name("controller"));
+  observer_options.validate(name("observer_options"));
   if (plant.b >= 0.0)
-    throw std::invalid_argument(
-        "plant.b must be < 0 for a decaying observer target (w_tt = a w_ss + b w_t + cbar w), got " +
-        format_number(plant.b));
+    throw FieldError(name("plant.b"), "must be < 0 for a decaying observer target (w_tt = a w_ss + b w_t + cbar w), got " +
+                                          format_number(plant.b));
   if (observer.cbar >= 0.0)
-    throw std::invalid_argument("observer.cbar must be < 0 for a decaying observer target, got " +
-                                format_number(observer.cbar));
+    throw FieldError(name("observer.cbar"),
+                     "must be < 0 for a decaying observer target, got " + format_number(observer.cbar));
   if (control_law(controller.type).uses_kernel && controller.cbar >= 0.0)
-    throw std::invalid_argument("controller.cbar must be < 0 for a decaying controller target, got " +
-                                format_number(controller.cbar));
-  if (!(tau_max > 0.0))
-    throw std::invalid_argument("actuator.tau_max must be > 0, got " + format_number(tau_max));
-  SensorSpec::noise_rule.check("sensors.noise", sensors.noise);
-  SensorSpec::sample_period_rule.check("sensors.sample_period", sensors.sample_period);
-  viscosity_rule.check("simulation.viscosity", viscosity);
-  N_rule.check("simulation.N", N);
-  if (space == SpaceScheme::spectral) spectral_N_rule.check("simulation.N (the spectral degree)", N);
-  if (reference.active) require_finite("reference.tip_angle", reference.tip_angle);
+    throw FieldError(name("controller.cbar"),
+                     "must be < 0 for a decaying controller target, got " + format_number(controller.cbar));
+  if (!(tau_max > 0.0)) throw FieldError(name("tau_max"), "must be > 0, got " + format_number(tau_max));
+  sensors.validate(name("sensors"));
+  check_fields(*this, fields(), prefix);
+  if (space == SpaceScheme::spectral) check_case(spectral_N_rule, name("N"), "(the spectral degree)", N);
+  if (reference.active) require_finite(name("reference.tip_angle"), reference.tip_angle);
   if (true_plant) {
-    true_plant->validate("truth");
-    if (true_plant->l != plant.l) throw std::invalid_argument("truth.l must equal plant.l");
+    true_plant->validate(name("true_plant"));
+    if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal plant.l");
   }
 }
 
@@ -205,7 +239,7 @@ double ClosedLoop::norm(const Eigen::Ref<const Eigen::VectorXd>& v) const { retu
 
 namespace {
 SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   SpectrumResult r;
   r.discretisation = Discretisation::finite_difference;
   r.N = loop.spec().N;
@@ -220,7 +254,7 @@ SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
   r.eigenvalues = slowest_modes(r.eigenvalues, -1);
   r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
   r.status = Status::success;
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_time_s = detail::seconds_since(t0);
   return r;
 }
 }  // namespace
@@ -228,7 +262,7 @@ SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
 SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck& check) {
   if (!loop.ok()) throw std::invalid_argument("closed_loop_spectrum: " + loop.message());
   SpectrumCheck::modes_rule.check("spectrum check modes", check.modes);
-  SpectrumCheck::tolerance_rule.check("spectrum.tolerance", check.tolerance);
+  check.validate("check");
   SpectrumResult r = closed_loop_spectrum_at(loop);
   if (!r.ok() || check.modes == 0 || loop.spec().N / 2 < SegmentSpec::N_rule.lo) return r;
   SegmentSpec coarse = loop.spec();
@@ -249,15 +283,28 @@ std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, in
   return slowest_modes(v, -1);
 }
 
-void SimulationOptions::validate() const {
-  t_end_rule.check("simulation.t_end", t_end);
-  dt_rule.check("simulation.dt", dt);
-  if (dt > t_end) throw std::invalid_argument("simulation.dt must be <= simulation.t_end");
-  output_interval_rule.check("simulation.output_interval", output_interval);
-  max_steps_rule.check("simulation.max_steps", max_steps);
+const FieldTable<SimulationOptions>& SimulationOptions::fields() {
+  using S = SimulationOptions;
+  static const FieldTable<S> table = {
+      field("t_end", &S::t_end, t_end_rule, "s", "simulated time"),
+      field("dt", &S::dt, dt_rule, "s", "time step"),
+      field("scheme", &S::scheme, Range::finite(), "",
+            "time integrator (auto: exact when the loop is linear and small; for tuning costs first modal, the "
+            "nominal loop's modal solution without step or grid)"),
+      field("output_interval", &S::output_interval, output_interval_rule, "s", "time-series spacing"),
+      field("shape_times", &S::shape_times, Range::finite(), "s",
+            "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)"),
+      field("max_steps", &S::max_steps, max_steps_rule, "", "limit on t_end / dt, checked before a run"),
+  };
+  return table;
+}
+
+void SimulationOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (dt > t_end)
+    throw FieldError(field_name(prefix, "dt"), "must be <= " + field_name(prefix, "t_end"));
   for (double ts : shape_times)
-    if (!(ts >= 0.0 && ts <= t_end))
-      throw std::invalid_argument("simulation.shape_times must lie in [0, t_end]");
+    if (!(ts >= 0.0 && ts <= t_end)) throw FieldError(field_name(prefix, "shape_times"), "must lie in [0, t_end]");
 }
 
 std::vector<std::pair<double, double>> backbone(const std::vector<std::vector<double>>& profiles,

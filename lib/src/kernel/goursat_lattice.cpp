@@ -476,8 +476,6 @@ bool march(const GoursatProblem& prob, const Lattice& lat, std::vector<double>& 
 namespace {
 
 void check_grid(const GoursatOptions& o) {
-  GoursatOptions::grid_rule.check("solve_goursat: options.grid", o.grid);
-  GoursatOptions::extrapolation_rule.check("solve_goursat: options.extrapolation", o.extrapolation);
   const int k = o.extrapolation;
   if (k > 0 && (o.grid % (1 << k) != 0 || o.grid / (1 << k) < 4)) {
     throw std::invalid_argument("solve_goursat: options.extrapolation = " + std::to_string(k) +

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "hyperarm/plant.hpp"
+#include "core/timer.hpp"
 
 namespace hyperarm {
 
@@ -86,17 +87,31 @@ double FredholmOperator::Factor::factorise(const Eigen::MatrixXd& A) {
   return cond;
 }
 
+const FieldTable<FredholmOptions>& FredholmOptions::fields() {
+  using S = FredholmOptions;
+  static const FieldTable<S> table = {
+      field("rule", &S::rule, Range::finite(), "", "Fredholm quadrature rule"),
+      field("nodes", &S::nodes, nodes_rule, "", "Fredholm nodes n"),
+      field("piece_points", &S::piece_points, piece_points_rule, "",
+            "points of each piece's rule (0 = nodes / 2 + 4)")
+          .library(),
+      field("backend", &S::backend, Range::finite(), "", "linear solver of I - K").library(),
+      field("max_condition", &S::max_condition, max_condition_rule, "",
+            "refuse (ill_conditioned) above this condition estimate of I - K")
+          .library(),
+  };
+  return table;
+}
+
+void FredholmOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+
 namespace {
 
 using Kernel = FredholmOperator::Kernel;
 
 void check_options(double l, const FredholmOptions& o) {
-  require_positive("fredholm.l", l);
-  FredholmOptions::nodes_rule.check("fredholm.nodes", o.nodes);
-  if (o.piece_points < 0 || o.piece_points > 1000)
-    throw std::invalid_argument("fredholm.piece_points must be in [0, 1000], got " +
-                                std::to_string(o.piece_points));
-  if (!(o.max_condition > 1.0)) throw std::invalid_argument("fredholm.max_condition must be > 1");
+  require_positive("l", l);
+  o.validate();
 }
 
 // The collocation nodes on [0, l], their barycentric weights (empty for the trapezoid rule) and the
@@ -193,7 +208,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
     : lower_(std::move(lower)), upper_(std::move(upper)), l_(l), options_(o) {
   if (!lower_ || !upper_) throw std::invalid_argument("FredholmOperator: the kernels must not be empty");
   check_options(l, o);
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   summary_.rule = o.rule;
   Discretisation d = discretise(l, o);
   const int N = static_cast<int>(d.nodes.size());
@@ -206,7 +221,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   bary_ = std::move(d.bary);
   weights_ = std::move(d.weights);
   matrix_.assign(A.data(), A.data() + static_cast<std::size_t>(N) * N);
-  const auto t1 = std::chrono::steady_clock::now();
+  const auto t1 = detail::Clock::now();
   summary_.assemble_time_s = std::chrono::duration<double>(t1 - t0).count();
   if (!finite) {
     summary_.status = FredholmStatus::not_finite;
@@ -218,7 +233,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   summary_.backend = f->backend;
   const double cond = f->factorise(Eigen::MatrixXd(A));  // column-major copy for the factorisations
   summary_.condition_number = cond;
-  summary_.factor_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  summary_.factor_time_s = detail::seconds_since(t1);
   if (!std::isfinite(cond) || cond * std::numeric_limits<double>::epsilon() >= 1.0) {
     summary_.status = FredholmStatus::singular;
     summary_.message = "Fredholm operator: I - K is singular to working precision";

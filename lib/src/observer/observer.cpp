@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include "core/timer.hpp"
 
 namespace hyperarm {
 
@@ -47,11 +48,31 @@ std::string parameters(const ObserverTarget& t) {
 }
 }  // namespace
 
+const FieldTable<ObserverDesignOptions>& ObserverDesignOptions::fields() {
+  using S = ObserverDesignOptions;
+  static const FieldTable<S> table = {
+      field("variant", &S::variant, Range::finite(), "", "corrected (MATH.md) or paper (printed (4.23)-(4.24))"),
+      field("closed_form_kernels", &S::closed_form_kernels, Range::finite(), "",
+            "use the exact kernels whenever they exist (constant c)")
+          .library(),
+      field("gains_tolerance", &S::gains_tolerance, gains_tolerance_rule, "",
+            "error allowed of the gains in their integral equations (0 = no check)"),
+  };
+  return table;
+}
+
+void ObserverDesignOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  kernel.validate(field_name(prefix, "kernel"));
+  fredholm.validate(field_name(prefix, "fredholm"));
+}
+
 ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTarget& target,
                                const ObserverDesignOptions& o, const ReactionProfile& c) {
-  plant.validate();
-  target.validate();
-  const auto t0 = std::chrono::steady_clock::now();
+  plant.validate("plant");
+  target.validate("target");
+  o.validate("options");
+  const auto t0 = detail::Clock::now();
   ObserverDesign d;
   d.variant = o.variant;
   d.plant = plant;
@@ -66,7 +87,7 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.predicted_decay_rate = predicted_decay_rate(plant.a, plant.b, target.cbar, plant.l);
 
   d.kernels = kernels_for(plant, target, o, c);
-  const auto t1 = std::chrono::steady_clock::now();
+  const auto t1 = detail::Clock::now();
   d.kernel_time_s = std::chrono::duration<double>(t1 - t0).count();
   if (!d.kernels.ok()) {
     d.status = DesignStatus::kernel_failed;
@@ -89,7 +110,7 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
     d.status = DesignStatus::transform_failed;
     d.message = "the transformation I - K cannot be inverted (" + op->summary().message + ") for " +
                 parameters(target) + "; change the design parameters";
-    d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    d.wall_time_s = detail::seconds_since(t0);
     return d;
   }
   const double a = plant.a, l = plant.l;
@@ -113,12 +134,12 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
     d.message = "the gains solve their integral equations only to " + format_number(d.equation_residual) +
                 " (gains.tolerance = " + format_number(o.gains_tolerance) + ", gains.nodes = " +
                 std::to_string(op->nodes().size()) + "); raise gains.nodes";
-    d.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    d.wall_time_s = detail::seconds_since(t0);
     return d;
   }
   d.transform = op;
   d.status = DesignStatus::success;
-  const auto t2 = std::chrono::steady_clock::now();
+  const auto t2 = detail::Clock::now();
   d.gains_time_s = std::chrono::duration<double>(t2 - t1).count();
   d.wall_time_s = std::chrono::duration<double>(t2 - t0).count();
   return d;

@@ -1,5 +1,7 @@
 #include "hyperarm/robustness.hpp"
 
+#include <sstream>
+
 #include "hyperarm/parallel.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -8,13 +10,11 @@
 #include <limits>
 #include <nlopt.hpp>
 #include <stdexcept>
+#include "core/timer.hpp"
 
 namespace hyperarm {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 SegmentSpec on_grid(SegmentSpec s, int N, SpaceScheme space) {
   s.N = N;
@@ -34,23 +34,65 @@ PlantCoefficients scaled_plant(const PlantCoefficients& model, const PlantScale&
   return p;
 }
 
-void RobustnessOptions::validate() const {
-  if (parameters.empty())
-    throw std::invalid_argument("robustness.parameters must name at least one of a, b, c, d");
+namespace {
+// RobustnessOptions::parameters as the text "a,b,c,d".
+Field<RobustnessOptions> parameters_field() {
+  using S = RobustnessOptions;
+  Field<S> f;
+  f.name = f.member = "parameters";
+  f.type = FieldType::text;
+  f.help = "the coefficients that may be off, comma-separated (of a, b, c, d)";
+  f.get = [](const S& s) -> std::optional<FieldValue> {
+    std::string t;
+    for (Uncertain u : s.parameters) t += (t.empty() ? "" : ",") + to_string(u);
+    return t;
+  };
+  f.set = [](S& s, const FieldValue& v) {
+    s.parameters.clear();
+    std::string item;
+    for (std::istringstream in(std::get<std::string>(v)); std::getline(in, item, ',');) {
+      item.erase(0, item.find_first_not_of(' '));
+      item.erase(item.find_last_not_of(' ') + 1);
+      if (!item.empty()) s.parameters.push_back(parse_enum<Uncertain>(item, "parameters"));
+    }
+  };
+  return f;
+}
+}  // namespace
+
+const FieldTable<RobustnessOptions>& RobustnessOptions::fields() {
+  using S = RobustnessOptions;
+  static const FieldTable<S> table = {
+      parameters_field(),
+      field("N", &S::N, N_rule, "", "finite-difference intervals of the closed-loop spectra"),
+      field("space", &S::space, Range::finite(), "", "closed-loop spectra: finite_difference or spectral"),
+      field("required_decay", &S::required_decay, required_decay_rule, "1/s",
+            "a plant fails when its abscissa > -required_decay"),
+      field("r_max", &S::r_max, r_max_rule, "", "largest radius searched"),
+      field("tolerance", &S::tolerance, tolerance_rule, "", "accuracy of the radius"),
+      field("local_evaluations", &S::local_evaluations, evaluations_rule, "", "local search (LN_BOBYQA) per box"),
+      field("global_evaluations", &S::global_evaluations, evaluations_rule, "",
+            "global search (GN_DIRECT_L) per final box"),
+      field("margin_rise", &S::margin_rise, margin_rise_rule, "", "margins: a factor is searched up to 1 + margin_rise"),
+      field("threads", &S::threads, threads_rule, "", "threads for the corners of a box and the map (0 = all cores)"),
+  };
+  return table;
+}
+
+void RobustnessOptions::validate(const std::string& prefix) const {
+  const std::string p = field_name(prefix, "parameters");
+  if (parameters.empty()) throw FieldError(p, "must name at least one of a, b, c, d");
   for (std::size_t i = 0; i < parameters.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (parameters[i] == parameters[j])
-        throw std::invalid_argument("robustness.parameters names " + to_string(parameters[i]) + " twice");
-  N_rule.check("robustness.N", N);
-  if (space == SpaceScheme::spectral)
-    SegmentSpec::spectral_N_rule.check("robustness.N (the spectral degree)", N);
-  required_decay_rule.check("robustness.required_decay", required_decay);
-  r_max_rule.check("robustness.r_max", r_max);
-  tolerance_rule.check("robustness.tolerance", tolerance);
-  evaluations_rule.check("robustness.local_evaluations", local_evaluations);
-  evaluations_rule.check("robustness.global_evaluations", global_evaluations);
-  margin_rise_rule.check("robustness.margin_rise", margin_rise);
-  threads_rule.check("robustness.threads", threads);
+      if (parameters[i] == parameters[j]) throw FieldError(p, "names " + to_string(parameters[i]) + " twice");
+  check_fields(*this, fields(), prefix);
+  if (space == SpaceScheme::spectral) {
+    try {
+      SegmentSpec::spectral_N_rule.check(field_name(prefix, "N"), N);
+    } catch (const FieldError& e) {
+      throw FieldError(e.field, "(the spectral degree) " + e.rest);
+    }
+  }
 }
 
 RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options)
@@ -142,7 +184,7 @@ WorstPlant RobustnessAnalysis::worst_plant(double r, bool full) const {
 }
 
 RobustRadius RobustnessAnalysis::radius() const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   const long long e0 = evaluations_;
   RobustRadius R;
   if (!ok()) {
@@ -155,7 +197,7 @@ RobustRadius RobustnessAnalysis::radius() const {
     R.message = std::move(msg);
     R.worst_plant = scaled_plant(loop_.spec().plant, R.worst.scale);
     R.evaluations = evaluations_ - e0;
-    R.wall_time_s = seconds_since(t0);
+    R.wall_time_s = detail::seconds_since(t0);
     return R;
   };
   R.nominal_abscissa = abscissa({1, 1, 1, 1});
@@ -241,7 +283,7 @@ double RobustnessAnalysis::first_failure(int index, double direction, double t_m
 }
 
 Margins RobustnessAnalysis::margins() const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   const long long e0 = evaluations_;
   Margins M;
   if (!ok()) {
@@ -264,7 +306,7 @@ Margins RobustnessAnalysis::margins() const {
   }
   M.status = Status::success;
   M.evaluations = evaluations_ - e0;
-  M.wall_time_s = seconds_since(t0);
+  M.wall_time_s = detail::seconds_since(t0);
   return M;
 }
 
@@ -274,7 +316,7 @@ StabilityMap RobustnessAnalysis::map(Uncertain x, Uncertain y, double span, int 
   Range::open(0, 1).check("robustness.map_span", span);
   Range::count(2, 1000).check("robustness.map_points", nx);
   Range::count(2, 1000).check("robustness.map_points", ny);
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   const long long e0 = evaluations_;
   StabilityMap m;
   m.x = x;
@@ -297,7 +339,7 @@ StabilityMap RobustnessAnalysis::map(Uncertain x, Uncertain y, double span, int 
   m.abscissa = abscissae(scales);
   m.status = Status::success;
   m.evaluations = evaluations_ - e0;
-  m.wall_time_s = seconds_since(t0);
+  m.wall_time_s = detail::seconds_since(t0);
   return m;
 }
 

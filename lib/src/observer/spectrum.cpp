@@ -12,6 +12,7 @@
 #include "hyperarm/grid.hpp"
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/quadrature.hpp"
+#include "core/timer.hpp"
 
 namespace hyperarm {
 
@@ -102,15 +103,41 @@ Eigen::MatrixXd collocation_operator(const ObserverDesign& d, int N) {
 
 }  // namespace
 
+const FieldTable<SpectrumCheck>& SpectrumCheck::fields() {
+  using S = SpectrumCheck;
+  static const FieldTable<S> table = {
+      field("modes", &S::modes, modes_rule, "", "slowest eigenvalues checked against N/2 (0 = no estimate)")
+          .library(),
+      field("tolerance", &S::tolerance, tolerance_rule, "",
+            "relative error allowed of the printed eigenvalues, estimated against N/2 (0 = no check)"),
+  };
+  return table;
+}
+
+void SpectrumCheck::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+
+const FieldTable<SpectrumOptions>& SpectrumOptions::fields() {
+  using S = SpectrumOptions;
+  static const FieldTable<S> table = {
+      field("discretisation", &S::discretisation, Range::finite(), "", "error-system discretisation"),
+      field("N", &S::N, N_rule, "", "intervals (finite_difference) or degree (collocation)"),
+  };
+  return table;
+}
+
+void SpectrumOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  check.validate(field_name(prefix, "check"));
+}
+
 namespace {
 SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumOptions& o) {
   if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
-  SpectrumOptions::N_rule.check("spectrum.N", o.N);
   if (d.target.damping > 0.0 && o.discretisation != Discretisation::finite_difference)
     throw std::invalid_argument(
         "observer.damping > 0: the error-system spectrum is computed on finite differences "
         "(spectrum.discretisation = finite_difference)");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = detail::Clock::now();
   SpectrumResult r;
   r.discretisation = o.discretisation;
   r.N = o.N;
@@ -143,7 +170,7 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
     r.eigenvalues = slowest_modes(r.eigenvalues, -1);
     r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
     r.status = Status::success;
-    r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.wall_time_s = detail::seconds_since(t0);
     return r;
   }
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
@@ -164,15 +191,14 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
   r.eigenvalues = slowest_modes(r.eigenvalues, -1);
   r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
   r.status = Status::success;
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_time_s = detail::seconds_since(t0);
   return r;
 }
 
 }  // namespace
 
 SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
-  SpectrumCheck::modes_rule.check("spectrum check modes", o.check.modes);
-  SpectrumCheck::tolerance_rule.check("spectrum.tolerance", o.check.tolerance);
+  o.validate("options");
   SpectrumResult r = error_system_spectrum_at(d, o);
   if (!r.ok() || o.check.modes == 0 || o.N / 2 < SpectrumOptions::N_rule.lo) return r;
   SpectrumOptions coarse = o;

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "hyperarm/config/scenario.hpp"
 
-namespace hyperarm::cli {
+namespace hyperarm::config {
 
 enum class Kind { number, integer, text, list };
 enum class Scope {
@@ -22,12 +22,16 @@ struct Key {
   Kind kind = Kind::number;
   Scope scope = Scope::scenario;
   std::string help;                  // what the key is
+  std::string unit;                  // its unit ("" for counts, names, flags and ratios)
   Range rule;                        // numbers (lists: every entry finite)
   std::vector<std::string> choices;  // text keys: the accepted names
   // The current value (the default on a default Scenario); nullopt = absent (no default).
   std::function<std::optional<ConfigValue>(const Scenario&, const SegmentInput&)> get;
   // Sets the field; the value has been checked against kind, rule and choices.
   std::function<void(Scenario&, SegmentInput&, const ConfigValue&)> set;
+  // The names the library gives this field in its messages (FieldError::field) when the command
+  // line calls it: "N" for simulation.N (SegmentSpec::N), "options.fredholm.nodes" for gains.nodes.
+  std::vector<std::string> paths;
 };
 
 const std::vector<Key>& registry();
@@ -37,6 +41,11 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
                          std::size_t max_distance);
 // The closest known key to `key`, or "".
 std::string closest_key(const std::string& key);
+// The key whose library name (Key::paths) is `field`, or "" when none is.
+std::string key_for_field(const std::string& field);
+// The message of a library's FieldError with the field named by its key (unchanged when the
+// field has none), e.g. "options.fredholm.nodes must be ..." -> "gains.nodes must be ...".
+std::string keyed_message(const FieldError& e);
 // "wave speed squared EI/I_rho; > 0; default 1" — the line `hyperarm keys` prints.
 std::string describe(const Key& k);
 
@@ -48,4 +57,4 @@ struct Exclusive {
 };
 const std::vector<Exclusive>& exclusive_groups();
 
-}  // namespace hyperarm::cli
+}  // namespace hyperarm::config

@@ -50,12 +50,10 @@ std::string Range::describe() const {
 }
 
 void Range::check(const std::string& field, double v) const {
-  if (!std::isfinite(v)) throw std::invalid_argument(field + " must be finite, got " + format_number(v));
+  if (!std::isfinite(v)) throw FieldError(field, "must be finite, got " + format_number(v));
   if (integer && v != std::floor(v))
-    throw std::invalid_argument(field + " must be a whole number " + describe() + ", got " +
-                                format_number(v));
-  if (!contains(v))
-    throw std::invalid_argument(field + " must be " + describe() + ", got " + format_number(v));
+    throw FieldError(field, "must be a whole number " + describe() + ", got " + format_number(v));
+  if (!contains(v)) throw FieldError(field, "must be " + describe() + ", got " + format_number(v));
 }
 
 void require_finite(const std::string& field, double v) { Range::finite().check(field, v); }

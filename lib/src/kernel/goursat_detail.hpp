@@ -4,6 +4,8 @@
 #include <chrono>
 #include <vector>
 
+#include "core/timer.hpp"
+
 #include "hyperarm/goursat.hpp"
 
 namespace hyperarm::detail {
@@ -68,9 +70,6 @@ GoursatSolution solve_marching(const GoursatProblem& p, const GoursatOptions& o)
 GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o);
 GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& o);
 
-inline double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Maps (x, y) onto T, clamping points within 1e-12 L outside; throws std::invalid_argument beyond.
 void clamp_to_triangle(double L, double& x, double& y);

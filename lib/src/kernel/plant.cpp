@@ -6,12 +6,35 @@
 #include <stdexcept>
 
 namespace hyperarm {
+
+const FieldTable<PhysicalParameters>& PhysicalParameters::fields() {
+  using S = PhysicalParameters;
+  static const FieldTable<S> table = {
+      field("EI", &S::EI, EI_rule, "N m^2", "bending stiffness"),
+      field("I_rho", &S::I_rho, I_rho_rule, "kg m", "rotational inertia density"),
+      field("b1", &S::b1, b1_rule, "N m s", "distributed damping"),
+      field("c1", &S::c1, c1_rule, "N m", "elastic foundation term"),
+      field("l", &S::l, PlantCoefficients::l_rule, "m", "segment length"),
+  };
+  return table;
+}
+
+void PhysicalParameters::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+
+const FieldTable<PlantCoefficients>& PlantCoefficients::fields() {
+  using S = PlantCoefficients;
+  static const FieldTable<S> table = {
+      field("a", &S::a, a_rule, "m^2/s^2", "wave speed squared EI/I_rho"),
+      field("b", &S::b, b_rule, "1/s", "damping -b1/I_rho (< 0 dissipative)"),
+      field("c", &S::c, c_rule, "1/s^2", "reaction -c1/I_rho (> 0 unstable)"),
+      field("d", &S::d, d_rule, "1/(N m^2)", "input gain 1/EI"),
+      field("l", &S::l, l_rule, "m", "segment length"),
+  };
+  return table;
+}
+
 PlantCoefficients PlantCoefficients::from_physical(const PhysicalParameters& p) {
-  PhysicalParameters::EI_rule.check("plant.EI", p.EI);
-  PhysicalParameters::I_rho_rule.check("plant.I_rho", p.I_rho);
-  PhysicalParameters::b1_rule.check("plant.b1", p.b1);
-  PhysicalParameters::c1_rule.check("plant.c1", p.c1);
-  PlantCoefficients::l_rule.check("plant.l", p.l);
+  p.validate("plant");
   PlantCoefficients c;
   c.a = p.EI / p.I_rho;
   c.b = -p.b1 / p.I_rho;
@@ -22,13 +45,7 @@ PlantCoefficients PlantCoefficients::from_physical(const PhysicalParameters& p) 
   return c;
 }
 
-void PlantCoefficients::validate(const std::string& prefix) const {
-  a_rule.check(prefix + ".a", a);
-  b_rule.check(prefix + ".b", b);
-  c_rule.check(prefix + ".c", c);
-  d_rule.check(prefix + ".d", d);
-  l_rule.check(prefix + ".l", l);
-}
+void PlantCoefficients::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 double steady_shape(const PlantCoefficients& p, double s) {
   if (p.c > 0) return std::cos(std::sqrt(p.c / p.a) * s);

@@ -24,9 +24,16 @@ const ControlLaw& control_law(ControllerType type) {
   throw std::invalid_argument("controller.type: no law is registered for '" + to_string(type) + "'");
 }
 
-void ControllerSpec::validate(const std::string& prefix) const {
-  cbar_rule.check(prefix + ".cbar", cbar);
-  damping_rule.check(prefix + ".damping", damping);
+const FieldTable<ControllerSpec>& ControllerSpec::fields() {
+  using S = ControllerSpec;
+  static const FieldTable<S> table = {
+      field("type", &S::type, Range::finite(), "", "the control law (control.hpp)"),
+      field("cbar", &S::cbar, cbar_rule, "1/s^2", "controller target reaction cbar_c (< 0 decays)"),
+      field("damping", &S::damping, damping_rule, "s/m", "boundary damper c_d of the controller target"),
+  };
+  return table;
 }
+
+void ControllerSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 }  // namespace hyperarm

@@ -42,7 +42,6 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
                "or simulation.dt";
     return;
   }
-  lu_nnz_ = impl_->Aminus.nonZeros();
   status_ = Status::success;
 }
 

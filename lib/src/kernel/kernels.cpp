@@ -7,13 +7,20 @@
 
 namespace hyperarm {
 
-void ObserverTarget::validate(const std::string& prefix) const {
-  cbar_rule.check(prefix + ".cbar", cbar);
-  theta_rule.check(prefix + ".theta", theta);
-  C_rule.check(prefix + ".C0", C0);
-  C_rule.check(prefix + ".C1", C1);
-  damping_rule.check(prefix + ".damping", damping);
+const FieldTable<ObserverTarget>& ObserverTarget::fields() {
+  using S = ObserverTarget;
+  static const FieldTable<S> table = {
+      field("cbar", &S::cbar, cbar_rule, "1/s^2", "observer target reaction cbar (< 0 decays)"),
+      field("theta", &S::theta, theta_rule, "", "split of the diagonal jump"),
+      field("C0", &S::C0, C_rule, "1/m", "k0(l, l)"),
+      field("C1", &S::C1, C_rule, "1/m", "k1(0, 0)"),
+      field("damping", &S::damping, damping_rule, "s/m",
+            "c_o: tip-rate injection, a boundary damper on the observer error (needs dy_l/dt)"),
+  };
+  return table;
 }
+
+void ObserverTarget::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)
     : kind_(kind), l_(l), problem_(std::move(problem)), solution_(std::move(solution)) {}

@@ -291,16 +291,8 @@ double chebyshev_tail(const SpectralPlan& plan, const Eigen::VectorXd& G) {
 }  // namespace
 
 GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& o) {
-  GoursatOptions::degree_rule.check("solve_goursat: options.degree", o.degree);
+  o.validate();
   const int m = o.quadrature_points == 0 ? o.degree / 2 + 6 : o.quadrature_points;
-  if (m < 2 || m > 200) {
-    throw std::invalid_argument("solve_goursat: options.quadrature_points must be 0 or in [2, 200], got " +
-                                std::to_string(o.quadrature_points));
-  }
-  if (!(o.picard_tolerance > 0.0) || o.picard_max_iterations < 0) {
-    throw std::invalid_argument(
-        "solve_goursat: options.picard_tolerance must be > 0 and picard_max_iterations >= 0");
-  }
   const auto t0 = std::chrono::steady_clock::now();
   auto plan = plan_for(o.degree, m);
   const int n = plan->n, N = n + 1, NN = N * N;

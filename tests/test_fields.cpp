@@ -1,0 +1,189 @@
+// The field tables (hyperarm/fields.hpp) against what they describe: every data member of a struct
+// is a row of its table (read from the struct's declaration in its header) or one of the members
+// named here that are not options (nested structs with tables of their own, callbacks, runtime
+// handles); every row the configuration offers is a key of the registry with the row's rule; and
+// check_fields names the field under the prefix it is given.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/config/registry.hpp"
+#include "hyperarm/modal.hpp"
+#include "hyperarm/robustness.hpp"
+#include "hyperarm/tuning.hpp"
+
+namespace hyperarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The data members declared in `struct name { ... };` of the header (depth one, no functions, no
+// statics), multi-declarator lines included.
+std::set<std::string> declared_members(const std::string& header, const std::string& name) {
+  std::ifstream in(fs::path(HYPERARM_SOURCE) / "lib" / "include" / "hyperarm" / header);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("struct " + name + " {", 0) != 0) {
+  }
+  EXPECT_FALSE(in.eof()) << "struct " << name << " not found in " << header;
+  std::set<std::string> members;
+  int depth = 1;
+  std::string code;  // one statement at depth one, over as many lines as it takes
+  while (depth > 0 && std::getline(in, line)) {
+    const std::string part = line.substr(0, line.find("//"));
+    const int before = depth;
+    for (char c : part) depth += c == '{' ? 1 : c == '}' ? -1 : 0;
+    if (before != 1 && code.empty()) continue;
+    code += part;
+    if (depth != 1 || part.find(';') == std::string::npos) continue;
+    if (code.find('(') != std::string::npos && code.find('{') != std::string::npos &&
+        code.find('(') < code.find('{') && code.find('=') == std::string::npos) {  // an inline function body
+      code.clear();
+      continue;
+    }
+    if (std::regex_search(code, std::regex(R"(^\s*(static|using|template|friend|struct|enum|\[\[))"))) {
+      code.clear();
+      continue;
+    }
+    for (std::regex angle(R"(<[^<>]*>)"); std::regex_search(code, angle);) code = std::regex_replace(code, angle, "");
+    for (std::regex braces(R"(\{[^{}]*\})"); std::regex_search(code, braces);) code = std::regex_replace(code, braces, "");
+    if (code.substr(0, code.find('=')).find('(') != std::string::npos) {  // a function
+      code.clear();
+      continue;
+    }
+    std::string declarators = code.substr(0, code.find(';'));
+    code.clear();
+    std::smatch m;
+    for (std::regex id(R"((\w+)\s*(=[^,]*)?(,|$))"); std::regex_search(declarators, m, id);) {
+      members.insert(m[1]);
+      declarators = m.suffix();
+    }
+  }
+  return members;
+}
+
+template <class S>
+void expect_table_covers(const std::string& header, const std::string& name, const std::set<std::string>& not_options) {
+  std::set<std::string> rows;
+  for (const auto& f : S::fields()) rows.insert(f.member);
+  for (const auto& m : declared_members(header, name))
+    EXPECT_TRUE(rows.count(m) || not_options.count(m)) << name << "::" << m << " is in no row of its field table";
+  for (const auto& r : rows) EXPECT_TRUE(declared_members(header, name).count(r)) << name << ": row " << r << " is no member";
+}
+
+TEST(Fields, EveryMemberOfAnOptionsStructIsInItsTable) {
+  expect_table_covers<PhysicalParameters>("plant.hpp", "PhysicalParameters", {});
+  expect_table_covers<PlantCoefficients>("plant.hpp", "PlantCoefficients", {});
+  expect_table_covers<ObserverTarget>("kernels.hpp", "ObserverTarget", {});
+  expect_table_covers<ControllerSpec>("control.hpp", "ControllerSpec", {});
+  expect_table_covers<GoursatOptions>("goursat.hpp", "GoursatOptions", {});
+  expect_table_covers<FredholmOptions>("fredholm.hpp", "FredholmOptions", {});
+  expect_table_covers<ObserverDesignOptions>("observer.hpp", "ObserverDesignOptions", {"kernel", "fredholm"});
+  expect_table_covers<SensorSpec>("closed_loop.hpp", "SensorSpec", {});
+  expect_table_covers<SegmentSpec>("closed_loop.hpp", "SegmentSpec",
+                                   {"plant", "true_plant", "observer", "observer_options", "controller", "reference",
+                                    "sensors", "initial_shape", "initial_guess"});
+  expect_table_covers<SimulationOptions>("closed_loop.hpp", "SimulationOptions", {"stop"});
+  expect_table_covers<SpectrumCheck>("spectrum.hpp", "SpectrumCheck", {});
+  expect_table_covers<SpectrumOptions>("spectrum.hpp", "SpectrumOptions", {"check"});
+  expect_table_covers<ModalOptions>("modal.hpp", "ModalOptions", {});
+  expect_table_covers<OptimizerOptions>("tuning.hpp", "OptimizerOptions", {"processes"});
+  expect_table_covers<TuningWeights>("tuning.hpp", "TuningWeights", {});
+  expect_table_covers<TuningConstraints>("tuning.hpp", "TuningConstraints", {});
+  expect_table_covers<TuningSpec>("tuning.hpp", "TuningSpec",
+                                  {"base", "simulation", "parameters", "weights", "constraints", "perturbations",
+                                   "modal", "processes", "robustness"});
+  expect_table_covers<RobustnessOptions>("robustness.hpp", "RobustnessOptions", {"processes"});
+}
+
+// The key whose library name is `path`, or nullptr.
+const config::Key* key_of(const std::string& path) {
+  for (const auto& k : config::registry())
+    for (const auto& p : k.paths)
+      if (p == path) return &k;
+  return nullptr;
+}
+
+// Every row the configuration offers is a key, with the row's rule and choices.
+template <class S>
+void expect_keys(const std::string& prefix) {
+  for (const auto& f : S::fields()) {
+    if (f.library_only) continue;
+    const config::Key* k = key_of(field_name(prefix, f.name));
+    ASSERT_NE(k, nullptr) << field_name(prefix, f.name) << " is a row that no key reads";
+    if (f.type == FieldType::number || f.type == FieldType::integer) {
+      EXPECT_EQ(k->rule.describe(), f.rule.describe()) << k->key;
+      EXPECT_EQ(k->rule.integer, f.rule.integer) << k->key;
+    }
+    if (f.type == FieldType::choice) EXPECT_EQ(k->choices, f.choices) << k->key;
+  }
+}
+
+TEST(Fields, EveryOfferedRowIsAKeyWithItsRule) {
+  expect_keys<PhysicalParameters>("plant");
+  expect_keys<PlantCoefficients>("plant");
+  expect_keys<ObserverTarget>("observer");
+  expect_keys<ControllerSpec>("controller");
+  expect_keys<GoursatOptions>("options.kernel");
+  expect_keys<FredholmOptions>("options.fredholm");
+  expect_keys<ObserverDesignOptions>("options");
+  expect_keys<SensorSpec>("sensors");
+  expect_keys<SegmentSpec>("");
+  expect_keys<SimulationOptions>("simulation");
+  expect_keys<SpectrumOptions>("options");
+  expect_keys<SpectrumCheck>("options.check");
+  expect_keys<ModalOptions>("tuning.modal");
+  expect_keys<OptimizerOptions>("options");
+  expect_keys<TuningWeights>("tuning.weights");
+  expect_keys<TuningConstraints>("tuning.constraints");
+  expect_keys<TuningSpec>("tuning");
+  expect_keys<RobustnessOptions>("robustness");
+}
+
+TEST(Fields, ValidationNamesTheFieldUnderItsPrefixAndTheCommandLineNamesTheKey) {
+  GoursatOptions g;
+  g.grid = 1;
+  try {
+    g.validate("kernel");
+    FAIL() << "grid = 1 accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "kernel.grid");
+    EXPECT_EQ(std::string(e.what()), "kernel.grid must be in [2, 32768], got 1");
+  }
+  SegmentSpec s;
+  s.observer_options.fredholm.nodes = 1;
+  try {
+    s.validate();
+    FAIL() << "nodes = 1 accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "observer_options.fredholm.nodes");
+  }
+  // The library's name for a field, as the command line prints it.
+  EXPECT_EQ(config::keyed_message(FieldError("options.fredholm.nodes", "must be >= 2")), "gains.nodes must be >= 2");
+  EXPECT_EQ(config::keyed_message(FieldError("N", "(the spectral degree) must be in [4, 400], got 500")),
+            "simulation.N (the spectral degree) must be in [4, 400], got 500");
+  EXPECT_EQ(config::keyed_message(FieldError("tuning.weights.effort", "must be >= 0")), "tuning.w_effort must be >= 0");
+}
+
+TEST(Fields, RowsReadAndWriteTheirMembers) {
+  const auto& grid = find_field(GoursatOptions::fields(), "grid");
+  GoursatOptions o;
+  grid.set(o, 64.0);
+  EXPECT_EQ(o.grid, 64);
+  EXPECT_EQ(std::get<double>(*grid.get(o)), 64.0);
+  const auto& method = find_field(GoursatOptions::fields(), "method");
+  method.set(o, std::string("high-order"));  // the enum's alias
+  EXPECT_EQ(o.method, GoursatMethod::high_order);
+  const auto& tau = find_field(SegmentSpec::fields(), "tau_max");
+  SegmentSpec s;
+  EXPECT_FALSE(tau.get(s).has_value());  // +inf: none
+  EXPECT_THROW((void)find_field(GoursatOptions::fields(), "gird"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hyperarm
