@@ -7,9 +7,10 @@
 //   hyperarm simulate [CONFIG] [--set ...] --out DIR [--json]
 //   hyperarm tune [CONFIG] [--set ...] --out DIR [--json] [--quiet]
 //   hyperarm robustness [CONFIG] [--set ...] --out DIR [--json]
+//   hyperarm sweep [CONFIG] [--set ...] --over KEY=lo:hi:n ... --out DIR [--samples M] [--threads T] [--resume]
 //   hyperarm run [CONFIG] [--set ...] [--out DIR] [--json]      the main job
 //   hyperarm verify [--quick] [--out DIR]                       the verification report
-//   hyperarm keys                       list the configuration keys
+//   hyperarm keys [--toml]              list the configuration keys (or their defaults as TOML)
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 #include <algorithm>
