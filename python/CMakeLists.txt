@@ -8,7 +8,11 @@ add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp"
                            "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp" ${hyperarm_public_headers}
                    DEPENDS ${hyperarm_public_headers} "${CMAKE_CURRENT_SOURCE_DIR}/header_docs.py"
                    COMMENT "Docstrings from the public headers")
-pybind11_add_module(hyperarm_python MODULE src/module.cpp "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp")
+# One binding file per area of the library (src/bind_<area>.cpp, init_<area>), src/common.hpp the
+# helpers they share, src/module.cpp the module.
+file(GLOB hyperarm_binding_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/bind_*.cpp")
+pybind11_add_module(hyperarm_python MODULE src/module.cpp ${hyperarm_binding_sources}
+                    "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp")
 target_include_directories(hyperarm_python PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 set_target_properties(hyperarm_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/hyperarm")

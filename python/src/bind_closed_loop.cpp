@@ -1,0 +1,155 @@
+// The Python bindings: closed loop and simulation.
+#include "common.hpp"
+
+namespace hyperarm::python {
+
+namespace {
+
+// The law and the segment specification.
+void bind_specs(py::module_& m) {
+  py::class_<ControllerSpec> cs(m, "ControllerSpec", D("ControllerSpec"));
+  cs.def(py::init([](const std::string& type, double cbar, double damping) {
+           ControllerSpec c{.type = parse_enum<ControllerType>(type, "type"), .cbar = cbar, .damping = damping};
+           c.validate();
+           return c;
+         }),
+         py::arg("type") = to_string(ControllerSpec{}.type), py::arg("cbar") = ControllerSpec{}.cbar,
+         py::arg("damping") = ControllerSpec{}.damping)
+      .def_readwrite("cbar", &ControllerSpec::cbar)
+      .def_readwrite("damping", &ControllerSpec::damping);
+  enum_field(cs, "type", &ControllerSpec::type, "type");
+  add_repr(cs, "ControllerSpec", {"type", "cbar", "damping"});
+
+  py::class_<SegmentSpec> ss(m, "SegmentSpec", D("SegmentSpec", "One segment: model, observer target and options, law, sensors, grid"));
+  ss.def(py::init([](const py::kwargs& kw) {
+           SegmentSpec s;
+           for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
+           return s;
+         }))
+      .def_readwrite("plant", &SegmentSpec::plant)
+      .def_readwrite("true_plant", &SegmentSpec::true_plant)
+      .def_readwrite("observer", &SegmentSpec::observer)
+      .def_readwrite("controller", &SegmentSpec::controller)
+      .def_readwrite("tau_max", &SegmentSpec::tau_max)
+      .def_readwrite("N", &SegmentSpec::N)
+      .def_readwrite("viscosity", &SegmentSpec::viscosity)
+      .def_property("tip_angle", [](const SegmentSpec& s) -> py::object {
+        return s.reference.active ? py::object(py::float_(s.reference.tip_angle)) : py::object(py::none());
+      }, [](SegmentSpec& s, const py::object& v) {
+        s.reference.active = !v.is_none();
+        s.reference.tip_angle = v.is_none() ? 0.0 : v.cast<double>();
+      }, "reference tip angle q^d(l) (None: regulate to 0)")
+      .def_property("noise", [](const SegmentSpec& s) { return s.sensors.noise; },
+                    [](SegmentSpec& s, double v) { s.sensors.noise = v; })
+      .def_property("sample_period", [](const SegmentSpec& s) { return s.sensors.sample_period; },
+                    [](SegmentSpec& s, double v) { s.sensors.sample_period = v; })
+      .def_property("seed", [](const SegmentSpec& s) { return s.sensors.seed; },
+                    [](SegmentSpec& s, unsigned v) { s.sensors.seed = v; })
+      .def_property("initial_shape", [](const SegmentSpec& s) { return s.initial_shape; },
+                    [](SegmentSpec& s, const py::object& f) { s.initial_shape = profile_from(f, "initial_shape"); })
+      .def_property("initial_guess", [](const SegmentSpec& s) { return s.initial_guess; },
+                    [](SegmentSpec& s, const py::object& f) { s.initial_guess = profile_from(f, "initial_guess"); })
+      .def_property("variant", [](const SegmentSpec& s) { return to_string(s.observer_options.variant); },
+                    [](SegmentSpec& s, const std::string& v) { s.observer_options.variant = parse_enum<ObserverVariant>(v, "variant"); })
+      .def_property("gains_nodes", [](const SegmentSpec& s) { return s.observer_options.fredholm.nodes; },
+                    [](SegmentSpec& s, int n) { s.observer_options.fredholm.nodes = n; })
+      .def("validate", &SegmentSpec::validate, py::arg("prefix") = "");
+  enum_field(ss, "space", &SegmentSpec::space, "space");
+  add_repr(ss, "SegmentSpec", {"plant", "true_plant", "observer", "controller", "tip_angle", "N", "space"});
+}
+
+// The closed loop and its spectrum.
+void bind_loop(py::module_& m) {
+  py::class_<ClosedLoop, std::shared_ptr<ClosedLoop>>(m, "ClosedLoop", D("ClosedLoop", "Plant + observer + law, semi-discrete: x' = M x + f"))
+      .def(py::init([](const SegmentSpec& s) {
+             py::gil_scoped_release release;
+             return std::make_shared<ClosedLoop>(s);
+           }),
+           py::arg("spec") = SegmentSpec{})
+      .def_property_readonly("ok", &ClosedLoop::ok)
+      .def_property_readonly("status", [](const ClosedLoop& c) { return to_string(c.status()); })
+      .def_property_readonly("message", &ClosedLoop::message)
+      .def_property_readonly("spec", &ClosedLoop::spec)
+      .def_property_readonly("observer", &ClosedLoop::observer)
+      .def_property_readonly("controller_kernel", &ClosedLoop::controller_kernel)
+      .def_property_readonly("size", &ClosedLoop::size)
+      .def_property_readonly("grid", [](const ClosedLoop& c) { return as_array(c.grid()); })
+      .def_property_readonly("weights", [](const ClosedLoop& c) { return as_array(c.weights()); })
+      .def_property_readonly("reference", [](const ClosedLoop& c) { return as_array(c.reference()); })
+      .def_property_readonly("reference_torque", &ClosedLoop::reference_torque)
+      .def("matrix", [](const ClosedLoop& c) {
+        const Eigen::MatrixXd M(c.matrix());
+        py::array_t<double> out({M.rows(), M.cols()});
+        auto o = out.mutable_unchecked<2>();
+        for (Eigen::Index i = 0; i < M.rows(); ++i)
+          for (Eigen::Index j = 0; j < M.cols(); ++j) o(i, j) = M(i, j);
+        return out;
+      }, "M as a dense array (size x size)")
+      .def_property_readonly("forcing", [](const ClosedLoop& c) { return as_array(c.forcing()); })
+      .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); });
+  def(m, "closed_loop_spectrum", [](const ClosedLoop& c, int modes, double tolerance) {
+    py::gil_scoped_release release;
+    return closed_loop_spectrum(c, {.modes = modes, .tolerance = tolerance});
+  }, py::arg("loop"), py::arg("modes") = SpectrumCheck{}.modes, py::arg("tolerance") = SpectrumCheck{}.tolerance);
+  def(m, "closed_loop_target", [](const SegmentSpec& s, int modes) { return as_array(closed_loop_target(s, modes)); },
+        py::arg("spec"), py::arg("modes"));
+}
+
+// The simulation and its result.
+void bind_simulation(py::module_& m) {
+  py::class_<SimulationResult> sim(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics"));
+  sim.def_property_readonly("ok", &SimulationResult::ok)
+      .def_property_readonly("status", [](const SimulationResult& r) { return to_string(r.status); })
+      .def_readonly("message", &SimulationResult::message)
+      .def_property_readonly("scheme", [](const SimulationResult& r) { return to_string(r.scheme); })
+      .def_readonly("scheme_reason", &SimulationResult::scheme_reason)
+      .def_property_readonly("t", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::t); })
+      .def_property_readonly("q0", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::q0); })
+      .def_property_readonly("ql", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::ql); })
+      .def_property_readonly("qh0", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::qh0); })
+      .def_property_readonly("qhl", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::qhl); })
+      .def_property_readonly("tau", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::tau); })
+      .def_property_readonly("observer_error", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::observer_error); })
+      .def_property_readonly("tracking_error", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::tracking_error); })
+      .def_property_readonly("shape_times", [](const SimulationResult& r) {
+        std::vector<double> t;
+        for (const auto& s : r.shapes) t.push_back(s.first);
+        return as_array(t);
+      })
+      .def_property_readonly("shapes", [](const SimulationResult& r) {
+        const py::ssize_t n = r.shapes.empty() ? 0 : static_cast<py::ssize_t>(r.shapes[0].second.size());
+        py::array_t<double> out({static_cast<py::ssize_t>(r.shapes.size()), n});
+        auto o = out.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < r.shapes.size(); ++i)
+          for (py::ssize_t j = 0; j < n; ++j) o(i, j) = r.shapes[i].second[j];
+        return out;
+      }, "q(t_k, s_j): one row per shape time, one column per grid node")
+      .def_readonly("settling_time", &SimulationResult::settling_time)
+      .def_readonly("overshoot", &SimulationResult::overshoot)
+      .def_readonly("final_error", &SimulationResult::final_error)
+      .def_readonly("ise", &SimulationResult::ise)
+      .def_readonly("effort", &SimulationResult::effort)
+      .def_readonly("observer_ise", &SimulationResult::observer_ise)
+      .def_readonly("max_abs_tau", &SimulationResult::max_abs_tau)
+      .def_readonly("observer_decay_rate", &SimulationResult::observer_decay_rate)
+      .def_readonly("predicted_decay_rate", &SimulationResult::predicted_decay_rate)
+      .def_readonly("steps", &SimulationResult::steps)
+      .def_readonly("wall_time_s", &SimulationResult::wall_time_s);
+  add_repr(sim, "SimulationResult", {"status", "scheme", "final_error", "ise", "max_abs_tau", "observer_decay_rate"});
+  def(m, "simulate", [](const ClosedLoop& loop, const py::kwargs& kw) {
+    SimulationOptions o = options_from(kw, simulation_option_fields(), SimulationOptions{}, "simulate");
+    o.validate();
+    py::gil_scoped_release release;
+    return simulate(loop, o);
+  }, py::arg("loop"), ("simulate(loop, " + defaults_of(simulation_option_fields()) + ")\nOptions: SimulationOptions (closed_loop.hpp).").c_str());
+}
+
+}  // namespace
+
+void init_closed_loop(py::module_& m) {
+  bind_specs(m);
+  bind_loop(m);
+  bind_simulation(m);
+}
+
+}  // namespace hyperarm::python

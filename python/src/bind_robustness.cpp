@@ -1,0 +1,111 @@
+// The Python bindings: robustness.
+#include "common.hpp"
+
+namespace hyperarm::python {
+
+namespace {
+
+// Scale factors (a, b, c, d) from and to numpy arrays.
+PlantScale scale_from(const py::object& o) {
+  const auto v = real_vector(o, "scale (a, b, c, d)");
+  if (v.size() != 4) throw std::invalid_argument("scale must have 4 entries (a, b, c, d), got " + std::to_string(v.size()));
+  return PlantScale{v[0], v[1], v[2], v[3]};
+}
+py::array_t<double> scale_to(const PlantScale& s) { return as_array(std::vector<double>(s.begin(), s.end())); }
+
+// The results: radius, margins, map.
+void bind_results(py::module_& m) {
+  py::class_<RobustRadius> rr(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives"));
+  rr.def_property_readonly("ok", &RobustRadius::ok)
+      .def_property_readonly("status", [](const RobustRadius& r) { return to_string(r.status); })
+      .def_readonly("message", &RobustRadius::message)
+      .def_readonly("radius", &RobustRadius::radius)
+      .def_readonly("at_least", &RobustRadius::at_least)
+      .def_readonly("nominal_abscissa", &RobustRadius::nominal_abscissa)
+      .def_property_readonly("worst_scale", [](const RobustRadius& r) { return scale_to(r.worst.scale); })
+      .def_property_readonly("worst_abscissa", [](const RobustRadius& r) { return r.worst.abscissa; })
+      .def_readonly("worst_plant", &RobustRadius::worst_plant)
+      .def_readonly("evaluations", &RobustRadius::evaluations)
+      .def_readonly("wall_time_s", &RobustRadius::wall_time_s);
+  add_repr(rr, "RobustRadius", {"status", "radius", "at_least", "nominal_abscissa", "worst_plant"});
+  py::class_<Margins> mg(m, "Margins", D("Margins", "How far each parameter alone may rise and fall"));
+  mg.def_property_readonly("ok", &Margins::ok)
+      .def_property_readonly("status", [](const Margins& r) { return to_string(r.status); })
+      .def_readonly("message", &Margins::message)
+      .def_property_readonly("margins", [](const Margins& r) {
+        py::dict d;
+        for (const Margin& x : r.margins) {
+          py::dict one;
+          one["rise"] = x.rise;
+          one["fall"] = x.fall;
+          one["rise_at_least"] = x.rise_at_least;
+          one["fall_at_least"] = x.fall_at_least;
+          d[py::str(to_string(x.parameter))] = one;
+        }
+        return d;
+      }, "{parameter: {rise, fall, rise_at_least, fall_at_least}}")
+      .def_readonly("evaluations", &Margins::evaluations);
+  add_repr(mg, "Margins", {"status", "margins"});
+  py::class_<StabilityMap> smap(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors"));
+  smap.def_property_readonly("ok", &StabilityMap::ok)
+      .def_property_readonly("status", [](const StabilityMap& r) { return to_string(r.status); })
+      .def_readonly("message", &StabilityMap::message)
+      .def_property_readonly("x", [](const StabilityMap& r) { return to_string(r.x); })
+      .def_property_readonly("y", [](const StabilityMap& r) { return to_string(r.y); })
+      .def_property_readonly("x_scales", [](const StabilityMap& r) { return as_array(r.x_scales); })
+      .def_property_readonly("y_scales", [](const StabilityMap& r) { return as_array(r.y_scales); })
+      .def_property_readonly("abscissa", [](const StabilityMap& r) {
+        py::array_t<double> out({static_cast<py::ssize_t>(r.x_scales.size()), static_cast<py::ssize_t>(r.y_scales.size())});
+        std::copy(r.abscissa.begin(), r.abscissa.end(), out.mutable_data());
+        return out;
+      }, "abscissa[i, j] at (x_scales[i], y_scales[j])")
+      .def_readonly("evaluations", &StabilityMap::evaluations);
+  add_repr(smap, "StabilityMap", {"status", "x", "y"});
+}
+
+// The analysis of one design.
+void bind_analysis(py::module_& m) {
+  py::class_<RobustnessAnalysis, std::shared_ptr<RobustnessAnalysis>>(m, "RobustnessAnalysis", D("RobustnessAnalysis", "RobustnessAnalysis(design, " + defaults_of(robustness_option_fields()) +
+                                    ")\nRobustness of a design to a plant that is not the model: radius, margins, maps"))
+      .def(py::init([](const SegmentSpec& design, const py::kwargs& kw) {
+             using O = RobustnessOptions;
+             O o;
+             const auto fields = robustness_option_fields();
+             o = options_from(kw, fields, o, "RobustnessAnalysis");
+             o.validate();
+             py::gil_scoped_release release;
+             return std::make_shared<RobustnessAnalysis>(design, o);
+           }),
+           py::arg("design"))
+      .def_property_readonly("ok", &RobustnessAnalysis::ok)
+      .def_property_readonly("message", &RobustnessAnalysis::message)
+      .def("abscissa", [](const RobustnessAnalysis& a, const py::object& scale) {
+        const PlantScale s = scale_from(scale);
+        py::gil_scoped_release release;
+        return a.abscissa(s);
+      }, py::arg("scale"), "the closed-loop abscissa on the model scaled by (a, b, c, d)")
+      .def("radius", [](const RobustnessAnalysis& a) {
+        py::gil_scoped_release release;
+        return a.radius();
+      })
+      .def("margins", [](const RobustnessAnalysis& a) {
+        py::gil_scoped_release release;
+        return a.margins();
+      })
+      .def("map", [](const RobustnessAnalysis& a, const std::string& x, const std::string& y, double span, int nx, int ny) {
+        const Uncertain ux = parse_enum<Uncertain>(x, "x"), uy = parse_enum<Uncertain>(y, "y");
+        py::gil_scoped_release release;
+        return a.map(ux, uy, span, nx, ny);
+      }, py::arg("x") = to_string(config::Scenario{}.map_x), py::arg("y") = to_string(config::Scenario{}.map_y),
+         py::arg("span") = config::Scenario{}.map_span, py::arg("nx") = config::Scenario{}.map_points,
+         py::arg("ny") = config::Scenario{}.map_points);
+}
+
+}  // namespace
+
+void init_robustness(py::module_& m) {
+  bind_results(m);
+  bind_analysis(m);
+}
+
+}  // namespace hyperarm::python

@@ -1,0 +1,121 @@
+// The Python bindings: tuning.
+#include "common.hpp"
+
+namespace hyperarm::python {
+
+namespace {
+
+// The tunable parameters, an evaluation, the tuning problem.
+void bind_problem(py::module_& m) {
+  py::class_<Parameter> par(m, "Parameter", D("Parameter"));
+  par.def(py::init([](const std::string& name, double lower, double upper, double start, bool free) {
+            return Parameter{name, lower, upper, start, free};
+          }),
+          py::arg("name"), py::arg("lower"), py::arg("upper"), py::arg("start"), py::arg("free") = true)
+      .def_readwrite("name", &Parameter::name)
+      .def_readwrite("lower", &Parameter::lower)
+      .def_readwrite("upper", &Parameter::upper)
+      .def_readwrite("start", &Parameter::start)
+      .def_readwrite("free", &Parameter::free);
+  add_repr(par, "Parameter", {"name", "lower", "upper", "start", "free"});
+  def(m, "tunable_parameters", &tunable_parameters);
+
+  py::class_<Evaluation> ev(m, "Evaluation", D("Evaluation"));
+  ev.def_property_readonly("x", [](const Evaluation& e) { return as_array(e.x); })
+      .def_readonly("objective", &Evaluation::objective)
+      .def_property_readonly("constraints", [](const Evaluation& e) { return as_array(e.constraints); })
+      .def_readonly("feasible", &Evaluation::feasible)
+      .def_readonly("reason", &Evaluation::reason)
+      .def_property_readonly("terms", [](const Evaluation& e) {
+        py::dict d;
+        for (const auto& [k, v] : e.terms) d[py::str(k)] = v;
+        return d;
+      })
+      .def_readonly("time_s", &Evaluation::time_s);
+  add_repr(ev, "Evaluation", {"objective", "feasible", "reason"});
+
+  py::class_<TuningSpec> ts(m, "TuningSpec", D("TuningSpec", "What tune() minimises: base design, free parameters, weights, constraints"));
+  ts.def(py::init([](const SegmentSpec& base, const std::vector<Parameter>& parameters, const py::kwargs& kw) {
+           TuningSpec s;
+           s.base = base;
+           s.parameters = parameters;
+           for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
+           return s;
+         }),
+         py::arg("base") = SegmentSpec{}, py::arg("parameters") = std::vector<Parameter>{})
+      .def_readwrite("base", &TuningSpec::base)
+      .def_readwrite("parameters", &TuningSpec::parameters)
+      .def_readwrite("N", &TuningSpec::N)
+      .def_readwrite("spectrum_N", &TuningSpec::spectrum_N)
+      .def_readwrite("threads", &TuningSpec::threads)
+      .def_readwrite("perturbations", &TuningSpec::perturbations)
+      .def_property("t_end", [](const TuningSpec& s) { return s.simulation.t_end; }, [](TuningSpec& s, double v) { s.simulation.t_end = v; })
+      .def_property("dt", [](const TuningSpec& s) { return s.simulation.dt; }, [](TuningSpec& s, double v) { s.simulation.dt = v; })
+      .def_property("modal_observer_modes", [](const TuningSpec& s) { return s.modal.observer_modes; }, [](TuningSpec& s, int v) { s.modal.observer_modes = v; })
+      .def_property("modal_controller_modes", [](const TuningSpec& s) { return s.modal.controller_modes; }, [](TuningSpec& s, int v) { s.modal.controller_modes = v; })
+      .def_property("scheme", [](const TuningSpec& s) { return to_string(s.simulation.scheme); },
+                    [](TuningSpec& s, const std::string& v) { s.simulation.scheme = parse_enum<TimeScheme>(v, "scheme"); })
+      .def_property("w_tracking", [](const TuningSpec& s) { return s.weights.tracking; }, [](TuningSpec& s, double v) { s.weights.tracking = v; })
+      .def_property("w_effort", [](const TuningSpec& s) { return s.weights.effort; }, [](TuningSpec& s, double v) { s.weights.effort = v; })
+      .def_property("w_observer", [](const TuningSpec& s) { return s.weights.observer; }, [](TuningSpec& s, double v) { s.weights.observer = v; })
+      .def_property("w_noise", [](const TuningSpec& s) { return s.weights.noise; }, [](TuningSpec& s, double v) { s.weights.noise = v; })
+      .def_property("tau_max", [](const TuningSpec& s) { return s.constraints.tau_max; }, [](TuningSpec& s, double v) { s.constraints.tau_max = v; })
+      .def_property("max_condition", [](const TuningSpec& s) { return s.constraints.max_condition; }, [](TuningSpec& s, double v) { s.constraints.max_condition = v; })
+      .def_property("sigma_min", [](const TuningSpec& s) { return s.constraints.sigma_min; }, [](TuningSpec& s, double v) { s.constraints.sigma_min = v; })
+      .def("validate", &TuningSpec::validate, py::arg("prefix") = "tuning");
+  enum_field(ts, "robust", &TuningSpec::robust, "robust");
+  enum_field(ts, "objective", &TuningSpec::objective, "objective");
+  add_repr(ts, "TuningSpec", {"parameters", "N", "t_end", "dt", "scheme", "robust", "objective"});
+}
+
+// tune, multistart and one evaluation.
+void bind_results(py::module_& m) {
+  py::class_<TuningResult> tr(m, "TuningResult", D("TuningResult"));
+  tr.def_property_readonly("status", [](const TuningResult& r) { return to_string(r.optimization.status); })
+      .def_property_readonly("message", [](const TuningResult& r) { return r.optimization.message; })
+      .def_property_readonly("ok", [](const TuningResult& r) { return is_success(r.optimization.status); })
+      .def_property_readonly("history", [](const TuningResult& r) { return r.optimization.history; })
+      .def_property_readonly("objectives", [](const TuningResult& r) {
+        std::vector<double> v;
+        for (const auto& e : r.optimization.history) v.push_back(e.objective);
+        return as_array(v);
+      })
+      .def_readonly("start", &TuningResult::start)
+      .def_readonly("best", &TuningResult::best)
+      .def_readonly("best_spec", &TuningResult::best_spec)
+      .def_property_readonly("best_x", [](const TuningResult& r) { return as_array(r.best_x); });
+  add_repr(tr, "TuningResult", {"status", "start", "best"});
+  def(m, "tune", [](const TuningSpec& spec, const py::kwargs& kw) {
+    const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune");
+    spec.validate();
+    o.validate();
+    py::gil_scoped_release release;
+    return tune(spec, o);
+  }, py::arg("spec"), ("tune(spec, " + defaults_of(optimizer_option_fields()) + ")\nOptions: OptimizerOptions (tuning.hpp).").c_str());
+  py::class_<MultistartResult> msr(m, "MultistartResult", D("MultistartResult"));
+  msr.def_readonly("starts", &MultistartResult::starts).def_readonly("best", &MultistartResult::best);
+  add_repr(msr, "MultistartResult", {"best"});
+  def(m, "tune_multistart", [](const TuningSpec& spec, int starts, const py::kwargs& kw) {
+    const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune_multistart");
+    spec.validate();
+    o.validate();
+    if (starts < 1) throw std::invalid_argument("starts must be >= 1, got " + std::to_string(starts));
+    py::gil_scoped_release release;
+    return tune_multistart(spec, o, starts);
+  }, py::arg("spec"), py::arg("starts"),
+     ("tune_multistart(spec, starts, " + defaults_of(optimizer_option_fields()) +
+      ")\nStart 0 at the parameters' start, start k > 0 drawn from (seed, k); on spec.threads threads.").c_str());
+  def(m, "evaluate_design", [](const TuningSpec& spec, const SegmentSpec& design) {
+    py::gil_scoped_release release;
+    return evaluate_design(spec, design);
+  }, py::arg("spec"), py::arg("design"), "The tuning objective, its terms and constraints for one design");
+}
+
+}  // namespace
+
+void init_tuning(py::module_& m) {
+  bind_problem(m);
+  bind_results(m);
+}
+
+}  // namespace hyperarm::python
