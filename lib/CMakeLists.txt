@@ -14,7 +14,10 @@ add_library(hyperarm
   src/core/parallel.cpp
   src/kernel/plant.cpp
   src/kernel/goursat.cpp
-  src/kernel/goursat_lattice.cpp
+  src/kernel/lattice_interpolation.cpp
+  src/kernel/lattice_march.cpp
+  src/kernel/lattice_extrapolation.cpp
+  src/kernel/lattice_sparse.cpp
   src/kernel/goursat_spectral.cpp
   src/kernel/kernels.cpp
   src/observer/fredholm.cpp
