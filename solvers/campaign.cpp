@@ -127,6 +127,14 @@ std::size_t prepare(const std::filesystem::path& dir, const CampaignFiles& f) {
   return rows;
 }
 
+// The progress line of rank 0: `done` of `total` rows, the rate and the time left.
+void show_progress(const std::string& what, std::size_t done, std::size_t total, double elapsed) {
+  const double rate = elapsed > 0 ? done / elapsed : 0.0;
+  progress_bar(true, static_cast<int>(done), static_cast<int>(total),
+               what + ", " + fmt_g(rate, 3) + "/s, " +
+                   (rate > 0 ? fmt_g((total - done) / rate, 3) + " s left" : std::string("...")));
+}
+
 }  // namespace
 
 void install_interrupt_handlers() {
@@ -200,11 +208,8 @@ CampaignOutcome run_campaign(std::size_t n, std::size_t first,
       }
       if (o.progress && writer->next() != shown) {
         shown = writer->next();
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double rate = el > 0 ? (shown - first) / el : 0.0;
-        progress_bar(true, static_cast<int>(shown - first), static_cast<int>(n - first),
-                     o.what + ", " + fmt_g(rate, 3) + "/s, " +
-                         (rate > 0 ? fmt_g((n - shown) / rate, 3) + " s left" : std::string("...")));
+        show_progress(o.what, shown - first, n - first,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
       if (mine_done && ranks_done == size) break;
     }

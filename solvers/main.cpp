@@ -59,8 +59,8 @@ CLI::App* scenario_command(CLI::App& app, const std::string& name, const std::st
   return c;
 }
 
-std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
-  std::vector<ScenarioCommand> cs;
+// The commands of the design: kernels, the kernel system, gains, spectra.
+void design_commands(CLI::App& app, Options& o, std::vector<ScenarioCommand>& cs) {
   auto* kernel =
       scenario_command(app, "kernel", "Solve the observer kernels k0, k1 and the controller kernel kappa", o);
   kernel->add_option("--method", o.method, "Kernel method: exact | marching | high_order | sparse");
@@ -87,7 +87,10 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
                        "error (observer error system) | closed_loop (plant + observer + law)");
   spectrum->add_option("--modes", o.modes, "Number of slowest eigenvalues to print (default 10)");
   cs.push_back({spectrum, [&o](const Scenario& sc) { return run_spectrum(sc, o.system, o.modes); }});
+}
 
+// The commands that run the loop: simulate, tune, robustness, sweep, run.
+void loop_commands(CLI::App& app, Options& o, std::vector<ScenarioCommand>& cs) {
   auto* sim =
       scenario_command(app, "simulate", "Simulate the closed loop (plant + observer + law) in time", o);
   sim->add_option("--out", o.out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")
@@ -139,6 +142,12 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
       app, "run", "The main job: design, simulate beside the paper's design, write a report with figures", o);
   run->add_option("--out", o.run_out, "Output directory (default ./hyperarm-out)");
   cs.push_back({run, [&o](const Scenario& sc) { return run_main(sc, o.run_out); }});
+}
+
+std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
+  std::vector<ScenarioCommand> cs;
+  design_commands(app, o, cs);
+  loop_commands(app, o, cs);
   return cs;
 }
 

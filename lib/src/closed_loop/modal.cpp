@@ -259,6 +259,202 @@ Costs costs(const Modal& M, int no, int nc, int ng, double tau_dt) {
   return out;
 }
 
+// What both sides of the loop read: the coefficients, the law's coupling, the reference
+// amplitude (q^r = amp * steady_shape), the initial states.
+struct Setup {
+  const SegmentSpec& sp;
+  double a, b, c, l, cbar, cbc;
+  bool coupled;
+  int no, nc;
+  double amp = 0.0;
+  [[nodiscard]] double phi(int n, double s) const {
+    return (n == 0 ? 1.0 : std::sqrt(2.0)) / std::sqrt(l) * std::cos(n * pi * s / l);
+  }
+  [[nodiscard]] double q0(double s) const { return sp.initial_shape ? sp.initial_shape(s) : 0.0; }
+  [[nodiscard]] double qh0(double s) const { return sp.initial_guess ? sp.initial_guess(s) : 0.0; }
+  [[nodiscard]] double e0(double s) const { return q0(s) - amp * steady_shape(sp.plant, s); }
+};
+
+// A side's refusal: its status and why ("" and success when there is none).
+struct Refusal {
+  Status status = Status::success;
+  std::string message;
+};
+
+// Observer: one factorisation of I - K on Gauss–Legendre nodes serves all three uses. The smooth
+// functions (I - K) q~0 and the coupling's adjoint g = (I - K)^{-*} h are interpolated from its
+// nodes onto a finer rule for the projections onto phi_m: F[psi_m] = kappa(l,l) psi_m(l) +
+// <kappa_s(l,.), psi_m> = kappa(l,l) phi_m(l) + <h, psi_m> with h = kappa(l,l) k0(l,.) + kappa_s(l,.)
+// (psi(l) = phi(l) + int k0(l,z) psi(z) dz), and <h, (I - K)^{-1} phi_m> = <g, phi_m>. The
+// oscillatory psi_m, m < ng, for the Gram, are solved on the nodes themselves.
+Refusal observer_side(const ClosedLoop& loop, const Setup& u, const ModalOptions& o, Modal& M) {
+  const double l = u.l;
+  const int no = u.no;
+  const ObserverKernels& ker = loop.observer().kernels;
+  const FredholmOperator T([&ker](double s, double z) { return ker.k0(s, z); },
+                           [&ker](double s, double z) { return ker.k1(s, z); }, l,
+                           {.rule = FredholmRule::gauss_legendre, .nodes = std::max(16, M.ng + 12)});
+  if (!T.ok()) return {Status::failed, "I - K on " + std::to_string(T.nodes().size()) + " nodes: " + T.summary().message};
+  const TriangleKernel& kappa = loop.controller_kernel();
+  const std::vector<double>& xd = T.nodes();
+  const int nd = static_cast<int>(xd.size());
+  const int qo = o.observer_nodes > 0 ? o.observer_nodes : no + 16;
+  const QuadratureRule go = gauss_legendre(qo, 0.0, l);
+  Eigen::MatrixXd interp(qo, nd);
+  {
+    const std::vector<double> bw = barycentric_weights(xd);
+    std::vector<double> row(nd);
+    for (int f = 0; f < qo; ++f) {
+      barycentric_basis(xd, bw, go.nodes[f], row.data());
+      for (int j = 0; j < nd; ++j) interp(f, j) = row[j];
+    }
+  }
+  std::vector<double> qt0(nd), h(nd), modes(no);
+  const double kll = kappa(l, l);
+  for (int j = 0; j < nd; ++j) {
+    qt0[j] = u.q0(xd[j]) - u.qh0(xd[j]);
+    h[j] = kll * ker.k0(l, xd[j]) + kappa.at(l, xd[j]).ks;
+  }
+  const std::vector<double> wt0n = T.apply(qt0), gn = T.solve_adjoint_values(h);
+  const Eigen::VectorXd wt0 = interp * Eigen::Map<const Eigen::VectorXd>(wt0n.data(), nd),
+                        g = interp * Eigen::Map<const Eigen::VectorXd>(gn.data(), nd);
+  M.alpha0.assign(no, 0.0), M.Fpsi.assign(no, 0.0), M.mu_o.resize(no), M.pm2.resize(no);
+  for (int f = 0; f < qo; ++f) {
+    cosine_modes(go.nodes[f], l, no, modes.data());
+    for (int m = 0; m < no; ++m) {
+      M.alpha0[m] += go.weights[f] * modes[m] * wt0(f);
+      M.Fpsi[m] += go.weights[f] * modes[m] * g(f);
+    }
+  }
+  for (int m = 0; m < no; ++m) {
+    M.Fpsi[m] = u.coupled ? M.Fpsi[m] + kll * u.phi(m, l) : 0.0;
+    if (!roots(u.b, u.a * std::pow(m * pi / l, 2) - u.cbar, M.mu_o[m].data()))
+      return {Status::not_applicable, "observer target mode " + std::to_string(m) + " is critically damped"};
+  }
+  // The Gram of psi_m = (I - K)^{-1} phi_m, m < ng, less the identity.
+  Eigen::MatrixXd Psi(nd, M.ng);
+  std::vector<double> f(nd);
+  for (int m = 0; m < M.ng; ++m) {
+    for (int j = 0; j < nd; ++j) f[j] = u.phi(m, xd[j]);
+    const FredholmSolution psi = T.solve_values(f);
+    for (int j = 0; j < nd; ++j) Psi(j, m) = psi.values[j];
+  }
+  const Eigen::Map<const Eigen::VectorXd> W(T.weights().data(), nd);
+  M.Epsi = Psi.transpose() * W.asDiagonal() * Psi - Eigen::MatrixXd::Identity(M.ng, M.ng);
+  return {};
+}
+
+// The controller's quadrature rule on [0, l] (o.controller_nodes, or N_c + 8 nodes).
+QuadratureRule controller_rule(const Setup& u, const ModalOptions& o) {
+  return gauss_legendre(o.controller_nodes > 0 ? o.controller_nodes : u.nc + 8, 0.0, u.l);
+}
+
+// Controller: omega0 = (I - K_kappa) e0 on its nodes and its cosine coefficients; the free modes
+// chi_n = phi_n(0) ch(-(n pi / l)^2 - lambda_c, s); the response to observer mode m,
+// y_m = -F[psi_m] Z_m(0) ch(r_m^2, s), Z_m(0) = 1 / sh(p_m^2, l). Then the modes' values at l and
+// their Gram.
+Refusal controller_side(const ClosedLoop& loop, const Setup& u, const ModalOptions& o, Modal& M) {
+  const double a = u.a, l = u.l, lc = (u.c - u.cbc) / a;
+  const int no = u.no, nc = u.nc;
+  const TriangleKernel& kappa = loop.controller_kernel();
+  const QuadratureRule gc = controller_rule(u, o), unit = gauss_legendre(20, 0.0, 1.0);
+  const int qc = static_cast<int>(gc.size());
+  std::vector<double> om0(qc), modes(nc);
+  for (int j = 0; j < qc; ++j) {
+    const double s = gc.nodes[j];
+    double v = u.e0(s);
+    for (std::size_t k = 0; k < unit.size(); ++k) {
+      const double z = s * unit.nodes[k];
+      v -= s * unit.weights[k] * kappa(s, z) * u.e0(z);
+    }
+    om0[j] = gc.weights[j] * v;
+  }
+  M.w0.assign(nc, 0.0), M.mu_c.resize(nc);
+  M.c.assign(no + nc, 0.0), M.r2.resize(no + nc), M.at_l.resize(no + nc);
+  for (int j = 0; j < qc; ++j) {
+    cosine_modes(gc.nodes[j], l, nc, modes.data());
+    for (int n = 0; n < nc; ++n) M.w0[n] += modes[n] * om0[j];
+  }
+  for (int n = 0; n < nc; ++n) {
+    if (!roots(u.b, a * std::pow(n * pi / l, 2) - u.cbc, M.mu_c[n].data()))
+      return {Status::not_applicable, "controller target mode " + std::to_string(n) + " is critically damped"};
+    M.c[no + n] = u.phi(n, 0.0);
+    M.r2[no + n] = -(std::pow(n * pi / l, 2) + lc);
+  }
+  for (int m = 0; m < no; ++m) {
+    M.pm2[m] = -std::pow(m * pi / l, 2) + (u.cbar - u.cbc) / a;
+    M.r2[m] = -std::pow(m * pi / l, 2) + (u.cbar - u.c) / a;
+    if (!u.coupled) continue;
+    // Resonance: p_m^2 = -(k pi / l)^2 makes observer mode m an eigenvalue of the controller target.
+    // The closed forms divide by the gap |x + (k pi)^2| (in units of 1 / l^2) and lose about
+    // eps / gap of their precision: refused below 1e-6.
+    const double x = M.pm2[m] * l * l, k = x < 0 ? std::round(std::sqrt(-x) / pi) : 0.0;
+    if (std::abs(x + k * k * pi * pi) < 1e-6)
+      return {Status::not_applicable, "observer target mode " + std::to_string(m) +
+                                          " resonates with controller target mode " +
+                                          std::to_string(static_cast<int>(k)) +
+                                          " (observer.cbar - controller.cbar = a (m^2 - k^2) (pi / l)^2)"};
+    M.c[m] = -M.Fpsi[m] / even(M.pm2[m], l).sh;
+  }
+  const int nt = no + nc;
+  M.fl.resize(nt);
+  for (int i = 0; i < nt; ++i) {
+    M.at_l[i] = even(M.r2[i], l);
+    M.fl[i] = M.c[i] * M.at_l[i].sh / u.sp.plant.d;
+  }
+  M.build_atoms();
+  M.Ge.resize(nt, nt);
+  for (int i = 0; i < nt; ++i)
+    for (int j = i; j < nt; ++j)
+      M.Ge(i, j) = M.Ge(j, i) = M.c[i] * M.c[j] * gram(M.r2[i], M.at_l[i], M.r2[j], M.at_l[j], l);
+  return {};
+}
+
+// tau(0) from the initial state itself: the modal sum converges slowest there (the data are
+// incompatible with the boundary condition at the tip), and the largest |tau| is often at t = 0.
+double initial_torque(const ClosedLoop& loop, const Setup& u, const ModalOptions& o, const Modal& M) {
+  const TriangleKernel& kappa = loop.controller_kernel();
+  const QuadratureRule gc = controller_rule(u, o);
+  auto x0 = [&](double s) { return (u.coupled ? u.qh0(s) : u.q0(s)) - u.amp * steady_shape(u.sp.plant, s); };
+  double F = kappa(u.l, u.l) * x0(u.l);
+  for (std::size_t j = 0; j < gc.size(); ++j) F += gc.weights[j] * kappa.at(u.l, gc.nodes[j]).ks * x0(gc.nodes[j]);
+  return M.tau_r + F / u.sp.plant.d;
+}
+
+// Three truncations, N, N/2, N/4; the costs converge like N^-3 with a regular expansion, so
+// Richardson's extrapolation removes N^-3, then N^-4; the once-extrapolated value's change from
+// N/2 to N is the (conservative) error estimate. Without o.estimate_error (or below 8 modes) the
+// plain sums at N.
+void extrapolated_costs(const Modal& M, const ModalOptions& o, const Costs& c0, ModalCosts& res) {
+  const int no = M.no, nc = M.nc;
+  auto pick = [](const Costs& x, int k) { return k == 0 ? x.ise : k == 1 ? x.effort : x.observer; };
+  double* value[3] = {&res.ise, &res.effort, &res.observer_ise};
+  double* error[3] = {&res.ise_error, &res.effort_error, &res.observer_error};
+  if (!(o.estimate_error && no >= 8 && nc >= 8)) {
+    for (int k = 0; k < 3; ++k) *value[k] = pick(c0, k);
+    return;
+  }
+  const Costs c1 = costs(M, no / 2, nc / 2, std::min(M.ng, no / 2), 0.0);
+  const Costs c2 = costs(M, no / 4, nc / 4, std::min(M.ng, no / 4), 0.0);
+  for (int k = 0; k < 3; ++k) {
+    const double j0 = pick(c0, k), j1 = pick(c1, k), j2 = pick(c2, k);
+    const double d0 = j0 - j1, d1 = j1 - j2, ratio = d1 / d0;
+    if (std::abs(d0) > 1e-14 * std::abs(j0) && ratio > 5 && ratio < 12) {
+      // The value: twice extrapolated (N^-3, then N^-4). The estimate: the change of the once
+      // extrapolated value from N/2 to N, a bound on that one's error and so (with the second
+      // correction one order smaller) a conservative one on the value's. The second
+      // correction's own size, (r0 - r1) / 15, is no bound: at a few per cent of random
+      // designs the N/4 truncation is not yet asymptotic enough for it.
+      const double r0 = j0 + d0 / 7, r1 = j1 + d1 / 7, r = r0 + (r0 - r1) / 15;
+      *value[k] = r;
+      *error[k] = std::abs(r0 - r1) + 1e-15 * std::abs(r);
+    } else {  // not in the asymptotic range: the plain sum, its change as the bound
+      *value[k] = j0;
+      *error[k] = std::abs(d0) + 1e-15 * std::abs(j0);
+    }
+  }
+}
+
 }  // namespace
 
 ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions& o) {
@@ -275,181 +471,24 @@ ModalCosts modal_costs(const ClosedLoop& loop, double t_end, const ModalOptions&
   };
   if (std::string why = modal_inapplicability(sp); !why.empty()) return fail(Status::not_applicable, why);
   const PlantCoefficients& p = sp.plant;
-  const double a = p.a, b = p.b, c = p.c, l = p.l, cbar = sp.observer.cbar, cbc = sp.controller.cbar;
-  const bool coupled = control_law(sp.controller.type).uses_observer_state;
-  const int no = o.observer_modes, nc = o.controller_modes;
-  auto phi = [l](int n, double s) { return (n == 0 ? 1.0 : std::sqrt(2.0)) / std::sqrt(l) * std::cos(n * pi * s / l); };
-  std::vector<double> modes(std::max(no, nc));
-
+  Setup u{sp, p.a, p.b, p.c, p.l, sp.observer.cbar, sp.controller.cbar,
+          control_law(sp.controller.type).uses_observer_state, o.observer_modes, o.controller_modes};
   Modal M;
-  M.T = t_end, M.l = l, M.d = p.d, M.no = no, M.nc = nc, M.ng = std::min(no, o.gram_modes);
-  double amp = 0;  // q^r = amp * steady_shape
+  M.T = t_end, M.l = p.l, M.d = p.d, M.no = u.no, M.nc = u.nc, M.ng = std::min(u.no, o.gram_modes);
   if (sp.reference.active) {
     const ReachableReference ref =
-        reachable_reference(p, sp.reference.curve ? sp.reference.curve(l) : sp.reference.tip_angle);
-    amp = ref.amplitude;
+        reachable_reference(p, sp.reference.curve ? sp.reference.curve(p.l) : sp.reference.tip_angle);
+    u.amp = ref.amplitude;
     M.tau_r = ref.torque;
   }
-  auto q0 = [&](double s) { return sp.initial_shape ? sp.initial_shape(s) : 0.0; };
-  auto qh0 = [&](double s) { return sp.initial_guess ? sp.initial_guess(s) : 0.0; };
-  auto e0 = [&](double s) { return q0(s) - amp * steady_shape(p, s); };
-
-  // Observer: one factorisation of I - K on Gauss–Legendre nodes serves all three uses. The smooth
-  // functions (I - K) q~0 and the coupling's adjoint g = (I - K)^{-*} h are interpolated from its
-  // nodes onto a finer rule for the projections onto phi_m: F[psi_m] = kappa(l,l) psi_m(l) +
-  // <kappa_s(l,.), psi_m> = kappa(l,l) phi_m(l) + <h, psi_m> with h = kappa(l,l) k0(l,.) + kappa_s(l,.)
-  // (psi(l) = phi(l) + int k0(l,z) psi(z) dz), and <h, (I - K)^{-1} phi_m> = <g, phi_m>. The
-  // oscillatory psi_m, m < ng, for the Gram, are solved on the nodes themselves.
-  const ObserverKernels& ker = loop.observer().kernels;
-  const FredholmOperator T([&ker](double s, double z) { return ker.k0(s, z); },
-                           [&ker](double s, double z) { return ker.k1(s, z); }, l,
-                           {.rule = FredholmRule::gauss_legendre, .nodes = std::max(16, M.ng + 12)});
-  if (!T.ok()) return fail(Status::failed, "I - K on " + std::to_string(T.nodes().size()) + " nodes: " + T.summary().message);
-  const TriangleKernel& kappa = loop.controller_kernel();
-  const std::vector<double>& xd = T.nodes();
-  const int nd = static_cast<int>(xd.size());
-  const int qo = o.observer_nodes > 0 ? o.observer_nodes : no + 16;
-  const QuadratureRule go = gauss_legendre(qo, 0.0, l);
-  Eigen::MatrixXd interp(qo, nd);
-  {
-    const std::vector<double> bw = barycentric_weights(xd);
-    std::vector<double> row(nd);
-    for (int f = 0; f < qo; ++f) {
-      barycentric_basis(xd, bw, go.nodes[f], row.data());
-      for (int j = 0; j < nd; ++j) interp(f, j) = row[j];
-    }
-  }
-  std::vector<double> qt0(nd), h(nd);
-  const double kll = kappa(l, l);
-  for (int j = 0; j < nd; ++j) {
-    qt0[j] = q0(xd[j]) - qh0(xd[j]);
-    h[j] = kll * ker.k0(l, xd[j]) + kappa.at(l, xd[j]).ks;
-  }
-  const std::vector<double> wt0n = T.apply(qt0), gn = T.solve_adjoint_values(h);
-  const Eigen::VectorXd wt0 = interp * Eigen::Map<const Eigen::VectorXd>(wt0n.data(), nd),
-                        g = interp * Eigen::Map<const Eigen::VectorXd>(gn.data(), nd);
-  M.alpha0.assign(no, 0.0), M.Fpsi.assign(no, 0.0), M.mu_o.resize(no), M.pm2.resize(no);
-  for (int f = 0; f < qo; ++f) {
-    cosine_modes(go.nodes[f], l, no, modes.data());
-    for (int m = 0; m < no; ++m) {
-      M.alpha0[m] += go.weights[f] * modes[m] * wt0(f);
-      M.Fpsi[m] += go.weights[f] * modes[m] * g(f);
-    }
-  }
-  for (int m = 0; m < no; ++m) {
-    M.Fpsi[m] = coupled ? M.Fpsi[m] + kll * phi(m, l) : 0.0;
-    if (!roots(b, a * std::pow(m * pi / l, 2) - cbar, M.mu_o[m].data()))
-      return fail(Status::not_applicable, "observer target mode " + std::to_string(m) + " is critically damped");
-  }
-  // The Gram of psi_m = (I - K)^{-1} phi_m, m < ng, less the identity.
-  {
-    Eigen::MatrixXd Psi(nd, M.ng);
-    std::vector<double> f(nd);
-    for (int m = 0; m < M.ng; ++m) {
-      for (int j = 0; j < nd; ++j) f[j] = phi(m, xd[j]);
-      const FredholmSolution psi = T.solve_values(f);
-      for (int j = 0; j < nd; ++j) Psi(j, m) = psi.values[j];
-    }
-    const Eigen::Map<const Eigen::VectorXd> W(T.weights().data(), nd);
-    M.Epsi = Psi.transpose() * W.asDiagonal() * Psi - Eigen::MatrixXd::Identity(M.ng, M.ng);
-  }
-
-  // Controller: omega0 = (I - K_kappa) e0 on its nodes and its cosine coefficients; the free modes
-  // chi_n = phi_n(0) ch(-(n pi / l)^2 - lambda_c, s); the response to observer mode m,
-  // y_m = -F[psi_m] Z_m(0) ch(r_m^2, s), Z_m(0) = 1 / sh(p_m^2, l).
-  const double lc = (c - cbc) / a;
-  const int qc = o.controller_nodes > 0 ? o.controller_nodes : nc + 8;
-  const QuadratureRule gc = gauss_legendre(qc, 0.0, l), unit = gauss_legendre(20, 0.0, 1.0);
-  std::vector<double> om0(qc);
-  for (int j = 0; j < qc; ++j) {
-    const double s = gc.nodes[j];
-    double v = e0(s);
-    for (std::size_t k = 0; k < unit.size(); ++k) {
-      const double z = s * unit.nodes[k];
-      v -= s * unit.weights[k] * kappa(s, z) * e0(z);
-    }
-    om0[j] = gc.weights[j] * v;
-  }
-  M.w0.assign(nc, 0.0), M.mu_c.resize(nc);
-  M.c.assign(no + nc, 0.0), M.r2.resize(no + nc), M.at_l.resize(no + nc);
-  for (int j = 0; j < qc; ++j) {
-    cosine_modes(gc.nodes[j], l, nc, modes.data());
-    for (int n = 0; n < nc; ++n) M.w0[n] += modes[n] * om0[j];
-  }
-  for (int n = 0; n < nc; ++n) {
-    if (!roots(b, a * std::pow(n * pi / l, 2) - cbc, M.mu_c[n].data()))
-      return fail(Status::not_applicable, "controller target mode " + std::to_string(n) + " is critically damped");
-    M.c[no + n] = phi(n, 0.0);
-    M.r2[no + n] = -(std::pow(n * pi / l, 2) + lc);
-  }
-  for (int m = 0; m < no; ++m) {
-    M.pm2[m] = -std::pow(m * pi / l, 2) + (cbar - cbc) / a;
-    M.r2[m] = -std::pow(m * pi / l, 2) + (cbar - c) / a;
-    if (!coupled) continue;
-    // Resonance: p_m^2 = -(k pi / l)^2 makes observer mode m an eigenvalue of the controller target.
-    // The closed forms divide by the gap |x + (k pi)^2| (in units of 1 / l^2) and lose about
-    // eps / gap of their precision: refused below 1e-6.
-    const double x = M.pm2[m] * l * l, k = x < 0 ? std::round(std::sqrt(-x) / pi) : 0.0;
-    if (std::abs(x + k * k * pi * pi) < 1e-6)
-      return fail(Status::not_applicable, "observer target mode " + std::to_string(m) +
-                                              " resonates with controller target mode " +
-                                              std::to_string(static_cast<int>(k)) +
-                                              " (observer.cbar - controller.cbar = a (m^2 - k^2) (pi / l)^2)");
-    M.c[m] = -M.Fpsi[m] / even(M.pm2[m], l).sh;
-  }
-  const int nt = no + nc;
-  M.fl.resize(nt);
-  for (int i = 0; i < nt; ++i) {
-    M.at_l[i] = even(M.r2[i], l);
-    M.fl[i] = M.c[i] * M.at_l[i].sh / p.d;
-  }
-  M.build_atoms();
-  M.Ge.resize(nt, nt);
-  for (int i = 0; i < nt; ++i)
-    for (int j = i; j < nt; ++j)
-      M.Ge(i, j) = M.Ge(j, i) = M.c[i] * M.c[j] * gram(M.r2[i], M.at_l[i], M.r2[j], M.at_l[j], l);
+  for (const auto& side : {observer_side, controller_side})
+    if (const Refusal r = side(loop, u, o, M); r.status != Status::success) return fail(r.status, r.message);
   res.spectral_abscissa = std::max(M.mu_o[0][0].real(), M.mu_c[0][0].real());
-
-  // Three truncations, N, N/2, N/4; the costs converge like N^-3 with a regular expansion, so
-  // Richardson's extrapolation removes N^-3, then N^-4; the once-extrapolated value's change from
-  // N/2 to N is the (conservative) error estimate.
-  const Costs c0 = costs(M, no, nc, M.ng, o.tau_interval);
-  // tau(0) from the initial state itself: the modal sum converges slowest there (the data are
-  // incompatible with the boundary condition at the tip), and the largest |tau| is often at t = 0.
-  {
-    auto x0 = [&](double s) { return (coupled ? qh0(s) : q0(s)) - amp * steady_shape(p, s); };
-    double F = kll * x0(l);
-    for (int j = 0; j < qc; ++j) F += gc.weights[j] * kappa.at(l, gc.nodes[j]).ks * x0(gc.nodes[j]);
-    res.max_abs_tau = std::max(c0.max_tau, std::abs(M.tau_r + F / p.d));
-  }
+  const Costs c0 = costs(M, u.no, u.nc, M.ng, o.tau_interval);
+  res.max_abs_tau = std::max(c0.max_tau, std::abs(initial_torque(loop, u, o, M)));
   res.final_error = c0.final_error;
-  res.observer_modes = no, res.controller_modes = nc;
-  auto pick = [](const Costs& x, int k) { return k == 0 ? x.ise : k == 1 ? x.effort : x.observer; };
-  double* value[3] = {&res.ise, &res.effort, &res.observer_ise};
-  double* error[3] = {&res.ise_error, &res.effort_error, &res.observer_error};
-  if (o.estimate_error && no >= 8 && nc >= 8) {
-    const Costs c1 = costs(M, no / 2, nc / 2, std::min(M.ng, no / 2), 0.0);
-    const Costs c2 = costs(M, no / 4, nc / 4, std::min(M.ng, no / 4), 0.0);
-    for (int k = 0; k < 3; ++k) {
-      const double j0 = pick(c0, k), j1 = pick(c1, k), j2 = pick(c2, k);
-      const double d0 = j0 - j1, d1 = j1 - j2, ratio = d1 / d0;
-      if (std::abs(d0) > 1e-14 * std::abs(j0) && ratio > 5 && ratio < 12) {
-        // The value: twice extrapolated (N^-3, then N^-4). The estimate: the change of the once
-        // extrapolated value from N/2 to N, a bound on that one's error and so (with the second
-        // correction one order smaller) a conservative one on the value's. The second
-        // correction's own size, (r0 - r1) / 15, is no bound: at a few per cent of random
-        // designs the N/4 truncation is not yet asymptotic enough for it.
-        const double r0 = j0 + d0 / 7, r1 = j1 + d1 / 7, r = r0 + (r0 - r1) / 15;
-        *value[k] = r;
-        *error[k] = std::abs(r0 - r1) + 1e-15 * std::abs(r);
-      } else {  // not in the asymptotic range: the plain sum, its change as the bound
-        *value[k] = j0;
-        *error[k] = std::abs(d0) + 1e-15 * std::abs(j0);
-      }
-    }
-  } else {
-    for (int k = 0; k < 3; ++k) *value[k] = pick(c0, k);
-  }
+  res.observer_modes = u.no, res.controller_modes = u.nc;
+  extrapolated_costs(M, o, c0, res);
   for (double v : {res.ise, res.effort, res.observer_ise, res.final_error, res.max_abs_tau})
     if (!std::isfinite(v)) return fail(Status::failed, "a modal cost is not finite");
   res.status = Status::success;

@@ -219,6 +219,37 @@ double quadratic_integral(const Eigen::VectorXd& estar, const CMat& H, const Eig
   return I.T * estar.dot(W.asDiagonal() * estar) + acc.real();
 }
 
+// The linear loop's equilibrium x* and its eigen-decomposition, x(t) - x* = P e^{Lambda t} 1 (P =
+// V diag(c), c the initial state's coordinates); false with res's status and message when the
+// decomposition fails or its eigenvectors are too ill-conditioned to carry the initial state.
+bool decompose(const ClosedLoop& loop, Eigen::VectorXd& xstar, CVec& lam, CMat& P, SimulationResult& res) {
+  const Eigen::MatrixXd M(loop.matrix());
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  xstar = -lu.solve(loop.forcing());
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(M);
+  if (es.info() != Eigen::Success || !xstar.allFinite()) {
+    res.status = Status::singular;
+    res.message = "simulation.scheme = exact: the eigen-decomposition of the closed loop failed";
+    return false;
+  }
+  lam = es.eigenvalues();
+  const CMat V = es.eigenvectors();
+  const Eigen::PartialPivLU<CMat> vlu(V);
+  const CVec c = vlu.solve((loop.initial_state() - xstar).cast<std::complex<double>>());
+  const double residual = (V * c - (loop.initial_state() - xstar).cast<std::complex<double>>()).norm() /
+                          std::max(1e-300, (loop.initial_state() - xstar).norm());
+  if (!c.allFinite() || !(residual < 1e-8)) {
+    res.status = Status::singular;
+    res.message =
+        "simulation.scheme = exact: the eigenvectors of the closed loop are too ill-conditioned "
+        "(residual " +
+        format_number(residual) + "); use crank_nicolson";
+    return false;
+  }
+  P = V * c.asDiagonal();
+  return true;
+}
+
 SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions& o, const StepPlan& plan) {
   const auto t0 = detail::Clock::now();
   SimulationResult res;
@@ -235,31 +266,11 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
                   "saturation), but " + why;
     return res;
   }
-  const Eigen::MatrixXd M(loop.matrix());
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
-  const Eigen::VectorXd xstar = -lu.solve(loop.forcing());
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(M);
-  if (es.info() != Eigen::Success || !xstar.allFinite()) {
-    res.status = Status::singular;
-    res.message = "simulation.scheme = exact: the eigen-decomposition of the closed loop failed";
-    return res;
-  }
-  const CVec lam = es.eigenvalues();
-  const CMat V = es.eigenvectors();
-  const Eigen::PartialPivLU<CMat> vlu(V);
-  const CVec c = vlu.solve((loop.initial_state() - xstar).cast<std::complex<double>>());
-  const double residual = (V * c - (loop.initial_state() - xstar).cast<std::complex<double>>()).norm() /
-                          std::max(1e-300, (loop.initial_state() - xstar).norm());
-  if (!c.allFinite() || !(residual < 1e-8)) {
-    res.status = Status::singular;
-    res.message =
-        "simulation.scheme = exact: the eigenvectors of the closed loop are too ill-conditioned "
-        "(residual " +
-        format_number(residual) + "); use crank_nicolson";
-    return res;
-  }
+  Eigen::VectorXd xstar;
+  CVec lam;
+  CMat P;  // x(t) - x* = P e^{Lambda t} 1
+  if (!decompose(loop, xstar, lam, P, res)) return res;
   const int n = loop.nodes(), N = n - 1;
-  const CMat P = V * c.asDiagonal();  // x(t) - x* = P e^{Lambda t} 1
   const Eigen::VectorXd W = Eigen::Map<const Eigen::VectorXd>(loop.weights().data(), n);
   Eigen::RowVectorXd K = loop.law_x();  // tau = K x + tau0
   K(0) += loop.law_y()(0);
