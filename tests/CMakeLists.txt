@@ -76,6 +76,13 @@ if(TARGET hyperarm_config)
   set_tests_properties(example_scenario PROPERTIES LABELS "unit;smoke")
 endif()
 
+# The size limits of the sources (CONTRIBUTING.md).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME source_sizes COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/check_sizes.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(source_sizes PROPERTIES LABELS unit)
+endif()
+
 # The exported package, consumed from outside the build.
 add_test(NAME install_and_consume
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${PROJECT_BINARY_DIR}

@@ -152,14 +152,14 @@ TEST(Fredholm, SingularOperatorIsRefused) {
   auto one = [](double, double) { return 1.0 / L; };
   FredholmOperator op(one, one, L, {.nodes = 12});
   EXPECT_FALSE(op.ok());
-  EXPECT_TRUE(op.summary().status == FredholmStatus::singular ||
-              op.summary().status == FredholmStatus::ill_conditioned);
+  EXPECT_TRUE(op.summary().status == Status::singular ||
+              op.summary().status == Status::ill_conditioned);
   EXPECT_FALSE(op.summary().message.empty());
   EXPECT_THROW((void)op.solve(fstar), std::logic_error);
   // A nearly singular one is refused by the condition limit.
   auto near = [](double, double) { return (1.0 - 1e-12) / L; };
   FredholmOperator op2(near, near, L, {.nodes = 12});
-  EXPECT_EQ(op2.summary().status, FredholmStatus::ill_conditioned) << op2.summary().message;
+  EXPECT_EQ(op2.summary().status, Status::ill_conditioned) << op2.summary().message;
 }
 
 TEST(Fredholm, InvalidArguments) {
@@ -169,5 +169,5 @@ TEST(Fredholm, InvalidArguments) {
   EXPECT_THROW(parse_enum<FredholmRule>("simpson", "rule"), std::invalid_argument);
   auto bad = [](double s, double) { return s > 0.5 ? NAN : 0.0; };
   FredholmOperator op(bad, bad, L);
-  EXPECT_EQ(op.summary().status, FredholmStatus::not_finite);
+  EXPECT_EQ(op.summary().status, Status::not_finite);
 }

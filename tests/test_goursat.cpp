@@ -336,7 +336,7 @@ TEST(Goursat, NonFiniteDataIsAStatusNotACrash) {
   for (auto m : {GoursatMethod::marching, GoursatMethod::high_order}) {
     auto s = solve_goursat(p, {.method = m, .grid = 16});
     EXPECT_FALSE(s.ok());
-    EXPECT_EQ(s.summary().status, GoursatStatus::not_finite);
+    EXPECT_EQ(s.summary().status, Status::not_finite);
     EXPECT_FALSE(s.summary().message.empty());
     EXPECT_THROW((void)s(0.1, 0.0), std::logic_error);
   }

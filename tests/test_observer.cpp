@@ -222,7 +222,7 @@ TEST(Observer, IllConditionedTransformGivesNoGains) {
   o.fredholm.max_condition = 1.5;  // every transform here has cond > 1.5
   auto d = design_observer(plant, {.cbar = -2.0, .theta = 0.5}, o);
   EXPECT_FALSE(d.ok());
-  EXPECT_EQ(d.status, DesignStatus::transform_failed);
+  EXPECT_EQ(d.status, Status::transform_failed);
   EXPECT_NE(d.message.find("observer.cbar = -2"), std::string::npos) << d.message;
   EXPECT_TRUE(d.k10.values.empty());
   EXPECT_THROW((void)error_system_spectrum(d), std::invalid_argument);

@@ -396,7 +396,7 @@ def test_two_solves_in_threads_give_the_same_results():
 
 
 def test_reprs_name_the_fields():
-    assert repr(ha.PlantCoefficients()) == "PlantCoefficients(a=1.0, b=0.0, c=0.0, d=1.0, l=1.0)"
+    assert repr(ha.PlantCoefficients()) == "PlantCoefficients(a=1.0, b=-0.5, c=3.0, d=1.0, l=1.0)"
     assert "status='success'" in repr(ha.design_observer(default_plant()))
 
 

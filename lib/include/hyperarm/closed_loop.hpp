@@ -61,7 +61,7 @@ struct SensorSpec {
 };
 
 struct SegmentSpec {
-  PlantCoefficients plant{.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};  // the model the design uses
+  PlantCoefficients plant{};  // the model the design uses
   // The plant actually simulated, when it differs from the model (robustness studies); same l.
   std::optional<PlantCoefficients> true_plant;
   ObserverTarget observer{};

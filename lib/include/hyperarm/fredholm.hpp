@@ -73,10 +73,8 @@ struct FredholmOptions {
 // Status of the factorisation (status.hpp): success (I - K factored; solves are available),
 // singular (to working precision), ill_conditioned (estimate above options.max_condition),
 // not_finite (a kernel value was NaN/Inf); no solves unless success.
-using FredholmStatus = Status;
-
 struct FredholmSummary {
-  FredholmStatus status = FredholmStatus::not_computed;
+  Status status = Status::not_computed;
   std::string message;
   FredholmRule rule = FredholmRule::gauss_legendre;
   LinearBackend backend = LinearBackend::dense_lu;  // the one used
@@ -104,7 +102,10 @@ class FredholmOperator {
   // (l <= 0, nodes < 2, empty kernels); numerical failure is a status.
   FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& options = {});
 
-  [[nodiscard]] bool ok() const { return summary_.status == FredholmStatus::success; }
+  // The outcome, as on every class of results (ClosedLoop, GoursatSolution): status(), message(), ok().
+  [[nodiscard]] Status status() const { return summary_.status; }
+  [[nodiscard]] const std::string& message() const { return summary_.message; }
+  [[nodiscard]] bool ok() const { return summary_.status == Status::success; }
   [[nodiscard]] const FredholmSummary& summary() const { return summary_; }
   [[nodiscard]] const std::vector<double>& nodes() const { return nodes_; }
   [[nodiscard]] double l() const { return l_; }

@@ -214,12 +214,11 @@ struct GoursatOptions {
   void validate(const std::string& prefix = "options") const;
 };
 
-// Status of a solve (status.hpp): success, singular (the discrete system could not be solved,
-// e.g. 1 - H^2 lambda / 16 = 0), not_finite (NaN/Inf in data or result); no outputs unless success.
-using GoursatStatus = Status;
 
 struct GoursatSummary {
-  GoursatStatus status = GoursatStatus::not_computed;
+  // success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0),
+  // not_finite (NaN/Inf in data or result), inaccurate (above the tolerance); no outputs unless success.
+  Status status = Status::not_computed;
   std::string message;  // human-readable reason when status != success
   GoursatMethod method = GoursatMethod::high_order;
   int grid = 0;                  // M (lattice methods) or n (high_order)
@@ -249,10 +248,13 @@ class GoursatSolution {
   GoursatSolution() = default;
   GoursatSolution(std::shared_ptr<const detail::KernelRepresentation> rep, GoursatSummary summary);
 
-  [[nodiscard]] bool ok() const { return summary_.status == GoursatStatus::success; }
+  // The outcome, as on every class of results (ClosedLoop, FredholmOperator): status(), message(), ok().
+  [[nodiscard]] Status status() const { return summary_.status; }
+  [[nodiscard]] const std::string& message() const { return summary_.message; }
+  [[nodiscard]] bool ok() const { return summary_.status == Status::success; }
   [[nodiscard]] const GoursatSummary& summary() const { return summary_; }
   // The same solution with another status and message (e.g. inaccurate after a tolerance check).
-  [[nodiscard]] GoursatSolution with_status(GoursatStatus status, std::string message) const;
+  [[nodiscard]] GoursatSolution with_status(Status status, std::string message) const;
   [[nodiscard]] double L() const;
   // K at (x, y) in T (points within 1e-12 L outside T are clamped onto it). Throws
   // std::invalid_argument outside T and std::logic_error when !ok().

@@ -53,10 +53,8 @@ struct ObserverDesignOptions {
 // Status of a design (status.hpp): success (gains computed; warnings may still say the target
 // does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular,
 // ill-conditioned or not finite; no gains, ever).
-using DesignStatus = Status;
-
 struct ObserverDesign {
-  DesignStatus status = DesignStatus::not_computed;
+  Status status = Status::not_computed;
   std::string message;
   std::vector<std::string> warnings;  // e.g. target does not decay (b >= 0 or cbar >= 0)
   ObserverVariant variant = ObserverVariant::corrected;
@@ -73,7 +71,7 @@ struct ObserverDesign {
   double predicted_decay_rate = 0.0;  // min over target modes of -Re lambda_n (<= |b|/2)
   double kernel_time_s = 0.0, gains_time_s = 0.0, wall_time_s = 0.0;
   std::shared_ptr<const FredholmOperator> transform;  // I - K, factored (inverse transform, resolvent)
-  [[nodiscard]] bool ok() const { return status == DesignStatus::success; }
+  [[nodiscard]] bool ok() const { return status == Status::success; }
 };
 
 // The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is

@@ -34,10 +34,12 @@ struct PhysicalParameters {
 };
 
 // Coefficients of the normalised plant q_tt = a q_ss + b q_t + c q, q_s(l) = d tau.
+// The defaults are the default segment's (an unstable, damped segment: MATH.md's running example),
+// the same for the library, the command line and Python.
 struct PlantCoefficients {
-  double a = 1.0;  // wave speed squared, > 0
-  double b = 0.0;  // damping (b <= 0 is dissipative), finite
-  double c = 0.0;  // reaction term (c > 0 makes the open loop unstable), finite
+  double a = 1.0;   // wave speed squared, > 0
+  double b = -0.5;  // damping (b <= 0 is dissipative), finite
+  double c = 3.0;   // reaction term (c > 0 makes the open loop unstable), finite
   double d = 1.0;  // input gain 1/EI, > 0
   double l = 1.0;  // segment length, > 0
 

@@ -103,8 +103,9 @@ struct EnumNames<OptimizerStatus> {
 bool is_success(OptimizerStatus s);
 
 struct OptimizationResult {
-  OptimizerStatus status = OptimizerStatus::failure;
+  OptimizerStatus status = OptimizerStatus::failure;  // NLopt's outcome (is_success: one of its successes)
   std::string message;
+  [[nodiscard]] bool ok() const { return is_success(status); }
   std::vector<Evaluation> history;  // every evaluation, in order
   int best_index = -1;              // best feasible evaluation in history
   double wall_time_s = 0.0;
@@ -219,7 +220,8 @@ Objective tuning_objective(const TuningSpec& spec);
 Evaluation evaluate_design(const TuningSpec& spec, const SegmentSpec& design);
 
 struct TuningResult {
-  OptimizationResult optimization;
+  OptimizationResult optimization;  // its status and message are the outcome
+  [[nodiscard]] bool ok() const { return optimization.ok(); }
   Evaluation start, best;  // re-simulated at the start point and at the best point
   SegmentSpec best_spec;
   std::vector<double> best_x;
@@ -238,6 +240,7 @@ TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, 
 struct MultistartResult {
   std::vector<TuningResult> starts;
   int best = -1;  // the feasible start with the lowest objective (-1: none); ties: the first
+  [[nodiscard]] bool ok() const { return best >= 0; }
 };
 // Index of the best of several results, as MultistartResult::best.
 int best_start(const std::vector<double>& objectives, const std::vector<bool>& feasible);

@@ -204,7 +204,7 @@ struct CostTotals {
 };
 
 // The run on one plant: its cost J and terms, or why it failed.
-struct PlantRun {
+struct CostRun {
   std::string reason;
   double J = 0, ise = 0, effort = 0, observer = 0, gains = 0, tau = 0, cond = 0, abscissa = 0;
   // As bytes for distributed_map: the eight values bit for bit, then the reason.
@@ -213,8 +213,8 @@ struct PlantRun {
     for (double v : {J, ise, effort, observer, gains, tau, cond, abscissa}) b += pack_double(v);
     return b + reason;
   }
-  static PlantRun unpacked(const std::string& b) {
-    PlantRun r;
+  static CostRun unpacked(const std::string& b) {
+    CostRun r;
     double* fields[] = {&r.J, &r.ise, &r.effort, &r.observer, &r.gains, &r.tau, &r.cond, &r.abscissa};
     for (std::size_t k = 0; k < 8; ++k) *fields[k] = unpack_double(b, 8 * k);
     r.reason = b.substr(64);
@@ -222,8 +222,8 @@ struct PlantRun {
   }
 };
 
-PlantRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
-  PlantRun r;
+CostRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
+  CostRun r;
   const ClosedLoop loop(s);
   if (!loop.ok()) return {.reason = "design refused: " + loop.message()};
   bool costed = false;
@@ -269,12 +269,12 @@ Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
         s.true_plant = plants[i];
         return cost_run(spec, s).packed();
       });
-  std::vector<PlantRun> runs;
-  for (const std::string& b : bytes) runs.push_back(PlantRun::unpacked(b));
+  std::vector<CostRun> runs;
+  for (const std::string& b : bytes) runs.push_back(CostRun::unpacked(b));
   CostTotals t;
   if (spec.robust == RobustMode::worst) t.total = -INFINITY;
   const std::size_t count = plants.size();
-  for (const PlantRun& r : runs) {
+  for (const CostRun& r : runs) {
     if (!r.reason.empty()) {
       e.reason = r.reason;
       return e;

@@ -313,7 +313,7 @@ GoursatSolution solve_once(const GoursatProblem& p, const GoursatOptions& o) {
                                     std::to_string(o.grid));
       const auto t0 = detail::Clock::now();
       GoursatSummary s;
-      s.status = GoursatStatus::success;
+      s.status = Status::success;
       s.method = GoursatMethod::exact;
       s.grid = o.grid;
       s.nodes = 0;
@@ -337,7 +337,7 @@ double allowed_error(const GoursatSolution& s, double tolerance) {
 }
 }  // namespace
 
-GoursatSolution GoursatSolution::with_status(GoursatStatus status, std::string message) const {
+GoursatSolution GoursatSolution::with_status(Status status, std::string message) const {
   GoursatSolution s = *this;
   s.summary_.status = status;
   s.summary_.message = std::move(message);
@@ -399,7 +399,7 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
   const double allowed = allowed_error(s, o.tolerance);
   if (!(s.summary().error_estimate <= allowed)) {
     const bool ho = o.method == GoursatMethod::high_order;
-    return s.with_status(GoursatStatus::inaccurate,
+    return s.with_status(Status::inaccurate,
                          to_string(o.method) + ": error estimate " + format_number(s.summary().error_estimate) +
                              " above kernel.tolerance x max(1, max|K|) = " + format_number(allowed) +
                              (ho ? " at degree " + std::to_string(s.summary().grid) +

@@ -302,7 +302,7 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
   s.setup_time_s = seconds_since(t0);
   const NodalData d = nodal_data(p, *plan, m);
   if (!d.finite()) {
-    s.status = GoursatStatus::not_finite;
+    s.status = Status::not_finite;
     s.message = "high_order: lambda, f, h or g is not finite at a node of the triangle";
     s.wall_time_s = seconds_since(t0);
     return {nullptr, s};
@@ -323,7 +323,7 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
     s.iterations = 0;
     const double rc = lu.rcond();
     if (!(rc > 1e-14) || !G.allFinite()) {
-      s.status = GoursatStatus::singular;
+      s.status = Status::singular;
       s.message = "high_order: the discrete integral equation is singular to working precision (rcond " +
                   std::to_string(rc) + ")";
       s.wall_time_s = seconds_since(t0);
@@ -332,7 +332,7 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
   }
   s.error_estimate = chebyshev_tail(*plan, G);
   s.nodes = static_cast<long long>(n) * N + 1;
-  s.status = GoursatStatus::success;
+  s.status = Status::success;
   auto rep =
       std::make_shared<SpectralRepresentation>(plan, p.L, std::vector<double>(G.data(), G.data() + NN));
   s.wall_time_s = seconds_since(t0);

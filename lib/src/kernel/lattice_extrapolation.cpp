@@ -331,7 +331,7 @@ bool extrapolate_solution(const GoursatProblem& p, const GoursatOptions& o, cons
       G[lat.index(q, q)] = T[0][lat.index(q, q)];
   }
   if (!all_finite(G)) {
-    s.status = GoursatStatus::not_finite;
+    s.status = Status::not_finite;
     s.message = "marching: the extrapolated solution is not finite";
     s.wall_time_s = seconds_since(t0);
     return false;
@@ -354,7 +354,7 @@ GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const L
     if (march_with(p, half, subsample(data, lat, half), Gh, sh))
       s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
   }
-  s.status = GoursatStatus::success;
+  s.status = Status::success;
   s.wall_time_s = seconds_since(t0);
   // Between the nodes: cubic tensor windows for the second-order values (order 4, as the fit's),
   // windows of 2k + 4 (at most 8) for extrapolated ones.

@@ -178,7 +178,7 @@ bool divisions_hold(const Lattice& lat, const NodeData& nd, const LineCoefficien
   const int M = lat.M;
   const double H = lat.H, c = H * H / 16.0, tiny = 1e-10;
   const auto singular = [&s](const char* what) {
-    s.status = GoursatStatus::singular;
+    s.status = Status::singular;
     s.message = std::string("marching: ") + what + " singular (1 - H^2 lambda / " +
                 (what[0] == 'e' ? "8" : "16") + " = 0); refine the grid";
     return false;
@@ -281,7 +281,7 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
       break;
   }
   if (!all_finite(G)) {
-    s.status = GoursatStatus::not_finite;
+    s.status = Status::not_finite;
     s.message = "marching: the solution is not finite (lambda, f, h or g not finite on the triangle?)";
     return false;
   }

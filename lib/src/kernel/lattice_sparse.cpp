@@ -130,14 +130,14 @@ GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(A);
   if (lu.info() != Eigen::Success) {
-    s.status = GoursatStatus::singular;
+    s.status = Status::singular;
     s.message = "sparse: UMFPACK could not factor the lattice system (singular to working precision)";
     s.wall_time_s = seconds_since(t0);
     return {nullptr, s};
   }
   const Eigen::VectorXd u = lu.solve(b);
   if (lu.info() != Eigen::Success || !u.allFinite()) {
-    s.status = GoursatStatus::not_finite;
+    s.status = Status::not_finite;
     s.message = "sparse: UMFPACK solve failed or produced non-finite values";
     s.wall_time_s = seconds_since(t0);
     return {nullptr, s};
@@ -145,7 +145,7 @@ GoursatSolution solve_sparse(const GoursatProblem& p, const GoursatOptions& o) {
   const double bn = b.norm();
   s.residual = (A * u - b).norm() / (bn > 0 ? bn : 1.0);
   if (!(s.residual <= 1e-8)) {
-    s.status = GoursatStatus::singular;
+    s.status = Status::singular;
     s.message =
         "sparse: the UMFPACK solve is inaccurate (relative residual " + std::to_string(s.residual) + ")";
     s.wall_time_s = seconds_since(t0);

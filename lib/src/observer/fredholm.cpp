@@ -224,7 +224,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   const auto t1 = detail::Clock::now();
   summary_.assemble_time_s = std::chrono::duration<double>(t1 - t0).count();
   if (!finite) {
-    summary_.status = FredholmStatus::not_finite;
+    summary_.status = Status::not_finite;
     summary_.message = "Fredholm operator: a kernel value is NaN or infinite";
     return;
   }
@@ -235,7 +235,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   summary_.condition_number = cond;
   summary_.factor_time_s = detail::seconds_since(t1);
   if (!std::isfinite(cond) || cond * std::numeric_limits<double>::epsilon() >= 1.0) {
-    summary_.status = FredholmStatus::singular;
+    summary_.status = Status::singular;
     summary_.message = "Fredholm operator: I - K is singular to working precision";
     return;
   }
@@ -244,12 +244,12 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
     os.precision(3);
     os << "Fredholm operator: condition number of I - K is " << cond << ", above the limit "
        << o.max_condition;
-    summary_.status = FredholmStatus::ill_conditioned;
+    summary_.status = Status::ill_conditioned;
     summary_.message = os.str();
     return;
   }
   factor_ = std::move(f);
-  summary_.status = FredholmStatus::success;
+  summary_.status = Status::success;
 }
 
 std::vector<double> FredholmOperator::solve_raw(const std::vector<double>& f) const {

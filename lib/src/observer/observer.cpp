@@ -90,10 +90,10 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   const auto t1 = detail::Clock::now();
   d.kernel_time_s = std::chrono::duration<double>(t1 - t0).count();
   if (!d.kernels.ok()) {
-    d.status = DesignStatus::kernel_failed;
+    d.status = Status::kernel_failed;
     const auto& s1 = d.kernels.k1.solution().summary();
     const auto& s0 = d.kernels.k0.solution().summary();
-    d.message = "kernel solve failed: " + (s1.status != GoursatStatus::success ? s1.message : s0.message);
+    d.message = "kernel solve failed: " + (s1.status != Status::success ? s1.message : s0.message);
     d.wall_time_s = d.kernel_time_s;
     return d;
   }
@@ -107,7 +107,7 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
                                          [k1](double s, double z) { return k1(s, z); }, plant.l, o.fredholm);
   d.condition_number = op->summary().condition_number;
   if (!op->ok()) {
-    d.status = DesignStatus::transform_failed;
+    d.status = Status::transform_failed;
     d.message = "the transformation I - K cannot be inverted (" + op->summary().message + ") for " +
                 parameters(target) + "; change the design parameters";
     d.wall_time_s = detail::seconds_since(t0);
@@ -130,7 +130,7 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   const std::vector<double> eq = op->equation_residuals({&d.k10, &d.k11}, {f10, f11});
   d.equation_residual = std::max(eq[0], eq[1]);
   if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
-    d.status = DesignStatus::inaccurate;
+    d.status = Status::inaccurate;
     d.message = "the gains solve their integral equations only to " + format_number(d.equation_residual) +
                 " (gains.tolerance = " + format_number(o.gains_tolerance) + ", gains.nodes = " +
                 std::to_string(op->nodes().size()) + "); raise gains.nodes";
@@ -138,7 +138,7 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
     return d;
   }
   d.transform = op;
-  d.status = DesignStatus::success;
+  d.status = Status::success;
   const auto t2 = detail::Clock::now();
   d.gains_time_s = std::chrono::duration<double>(t2 - t1).count();
   d.wall_time_s = std::chrono::duration<double>(t2 - t0).count();
