@@ -9,10 +9,8 @@ using namespace hyperarm;
 
 static void BM_TuningObjective(benchmark::State& state) {
   TuningSpec ts;
+  ts.base = default_scenario();
   ts.base.N = 32;
-  ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
-  ts.base.reference.active = true;
-  ts.base.reference.tip_angle = 0.2;
   ts.parameters = {{"observer.cbar", -8, -0.2, -1}, {"observer.theta", 0, 1, 0.5}};
   const TimeScheme schemes[] = {TimeScheme::crank_nicolson, TimeScheme::exact, TimeScheme::automatic};
   ts.simulation.scheme = schemes[state.range(0)];
@@ -40,9 +38,7 @@ BENCHMARK(BM_Simulation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // verification/'s objective_modal_extrapolated).
 static TuningSpec default_objective() {
   TuningSpec ts;
-  ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
-  ts.base.reference.active = true;
-  ts.base.reference.tip_angle = 0.2;
+  ts.base = default_scenario();
   ts.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
   return ts;
 }

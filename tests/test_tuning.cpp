@@ -103,10 +103,8 @@ TEST(Tuning, DeterministicHistory) {
 
 TEST(Tuning, DefaultScenarioImprovesAndStillPassesTheSpectralProof) {
   TuningSpec ts;
+  ts.base = default_scenario();
   ts.base.N = 32;
-  ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
-  ts.base.reference.active = true;
-  ts.base.reference.tip_angle = 0.2;
   // The paper's hand-picked start: theta = 1/2, C0 = C1 = 0, with cbar = -1.
   ts.parameters = {{"observer.cbar", -8, -0.2, -1},
                    {"observer.theta", 0, 1, 0.5},

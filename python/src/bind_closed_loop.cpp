@@ -56,6 +56,7 @@ void bind_specs(py::module_& m) {
       .def("validate", &SegmentSpec::validate, py::arg("prefix") = "");
   enum_field(ss, "space", &SegmentSpec::space, "space");
   add_repr(ss, "SegmentSpec", {"plant", "true_plant", "observer", "controller", "tip_angle", "N", "space"});
+  def(m, "default_scenario", &default_scenario);
 }
 
 // The closed loop and its spectrum.

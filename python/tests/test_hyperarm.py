@@ -552,3 +552,14 @@ def test_every_row_of_the_option_tables_is_a_keyword_of_its_calls():
     grid = next(r for r in tables["GoursatOptions"] if r["name"] == "grid")
     assert grid["rule"] == "in [2, 32768]" and grid["type"] == "integer" and not grid["library_only"]
     assert next(r for r in tables["SimulationOptions"] if r["name"] == "dt")["unit"] == "s"
+
+
+def test_the_default_scenario_is_the_command_lines():
+    # The library's default scenario and the configuration's defaults are one: the same segment,
+    # reference and initial shape, so the same closed-loop cost.
+    d = ha.default_scenario()
+    sc = ha.load_config(None, [])
+    assert d.tip_angle == sc.segment.tip_angle == 0.2
+    a = ha.simulate(ha.ClosedLoop(d), t_end=2.0, dt=0.02)
+    b = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=0.02)
+    assert a.ok and b.ok and a.ise == b.ise and a.effort == b.effort

@@ -209,9 +209,7 @@ void plant_studies(bool quick, std::vector<VerificationStudy>& out) {
 void objective_studies(bool quick, std::vector<VerificationStudy>& out) {
   auto J = [](SpaceScheme space, int N, TimeScheme scheme, double dt) {
     TuningSpec ts;
-    ts.base.initial_shape = [](double s) { return 0.1 + 0.2 * s * s; };
-    ts.base.reference.active = true;
-    ts.base.reference.tip_angle = 0.2;
+    ts.base = default_scenario();
     ts.base.space = space;
     ts.N = N;
     ts.simulation.scheme = scheme;
@@ -239,10 +237,7 @@ void objective_studies(bool quick, std::vector<VerificationStudy>& out) {
   // data's coefficients fall like n^-2), the extrapolated value (Richardson over N, N/2, N/4)
   // against the most resolved one, and the spectral loop, exact in time, converging to it.
   auto Jm = [](int no, bool extrapolate) {
-    SegmentSpec s;
-    s.initial_shape = [](double x) { return 0.1 + 0.2 * x * x; };
-    s.reference.active = true;
-    s.reference.tip_angle = 0.2;
+    SegmentSpec s = default_scenario();
     const ModalCosts m = modal_costs(ClosedLoop(s), 10.0,
                                      {.observer_modes = no, .controller_modes = 2 * no, .estimate_error = extrapolate});
     const TuningWeights w;

@@ -86,6 +86,18 @@ struct SegmentSpec {
   void validate(const std::string& prefix = "") const;
 };
 
+// The default scenario: the command line's (examples/default.toml), the tuning objective's default
+// and MATH.md's running example. The default segment tracks the tip angle 0.2 from the shape
+// q(0, s) = 0.1 + 0.2 (s/l)^2, its observer starting from 0. The numbers, which the configuration's
+// defaults also read:
+struct DefaultScenario {
+  static constexpr double tip_angle = 0.2;  // reference.tip_angle
+  static constexpr double offset = 0.1;     // initial.offset: q(0, s) = offset + bend (s/l)^2
+  static constexpr double bend = 0.2;       // initial.bend
+  static constexpr double guess = 0.0;      // initial.guess: q^(0, s) = guess
+};
+SegmentSpec default_scenario();
+
 // Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
 // x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's
 // kernel) and the matrices; a failure is status() and message().

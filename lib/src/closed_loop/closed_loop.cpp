@@ -36,6 +36,16 @@ const FieldTable<SegmentSpec>& SegmentSpec::fields() {
   return table;
 }
 
+SegmentSpec default_scenario() {
+  SegmentSpec s;
+  const double l = s.plant.l;
+  s.initial_shape = [l](double x) { return DefaultScenario::offset + DefaultScenario::bend * (x / l) * (x / l); };
+  s.initial_guess = [](double) { return DefaultScenario::guess; };
+  s.reference.active = true;
+  s.reference.tip_angle = DefaultScenario::tip_angle;
+  return s;
+}
+
 namespace {
 // A rule that only holds for some choices: the same FieldError, with the case said.
 void check_case(const Range& rule, const std::string& field, const std::string& which, double v) {

@@ -39,7 +39,7 @@ using ConfigValue = std::variant<double, std::string, std::vector<double>>;
 
 // The initial shapes the command line offers: q(0,s) = offset + bend (s/l)^2, q^(0,s) = guess.
 struct InitialShape {
-  double offset = 0.1, bend = 0.2, guess = 0.0;
+  double offset = DefaultScenario::offset, bend = DefaultScenario::bend, guess = DefaultScenario::guess;
 };
 
 // One segment as the configuration describes it, before its functions are built.
@@ -59,7 +59,7 @@ struct Scenario {
   SpectrumOptions spectrum_options{.check = {.tolerance = 1e-3}};
   SimulationOptions simulation{};
   int segments = 1;                       // simulation.segments (identical copies) or the [[segment]] count
-  std::optional<double> tip_angle = 0.2;  // reference.tip_angle (the default scenario tracks 0.2)
+  std::optional<double> tip_angle = DefaultScenario::tip_angle;  // reference.tip_angle
   std::vector<double> reference_curve;    // reference.curve coefficients (replaces the tip angle)
   std::optional<std::vector<double>> shape_times;  // absent: 0, t_end/2, t_end
   TuningSpec tuning{};
