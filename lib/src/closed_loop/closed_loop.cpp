@@ -9,6 +9,7 @@
 #include "hyperarm/plant.hpp"
 #include "hyperarm/rules.hpp"
 #include "core/timer.hpp"
+#include "observer/spectrum_detail.hpp"
 
 namespace hyperarm {
 
@@ -253,18 +254,10 @@ SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
   SpectrumResult r;
   r.discretisation = Discretisation::finite_difference;
   r.N = loop.spec().N;
-  const Eigen::MatrixXd M = Eigen::MatrixXd(loop.matrix());
-  Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
-  if (es.info() != Eigen::Success) {
-    r.status = Status::failed;
-    r.message = "eigenvalue iteration did not converge";
-    return r;
-  }
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) r.eigenvalues.push_back(es.eigenvalues()(i));
-  r.eigenvalues = slowest_modes(r.eigenvalues, -1);
-  r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
-  r.status = Status::success;
-  r.wall_time_s = detail::seconds_since(t0);
+  Eigen::VectorXcd values;
+  if (!detail::dense_eigenvalues(Eigen::MatrixXd(loop.matrix()), r, values)) return r;
+  r.eigenvalues.assign(values.data(), values.data() + values.size());
+  detail::finish_spectrum(r, t0);
   return r;
 }
 }  // namespace

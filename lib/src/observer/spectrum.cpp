@@ -13,6 +13,7 @@
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/quadrature.hpp"
 #include "core/timer.hpp"
+#include "spectrum_detail.hpp"
 
 namespace hyperarm {
 
@@ -103,6 +104,28 @@ Eigen::MatrixXd collocation_operator(const ObserverDesign& d, int N) {
 
 }  // namespace
 
+namespace detail {
+
+bool dense_eigenvalues(const Eigen::MatrixXd& F, SpectrumResult& r, Eigen::VectorXcd& values) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(F, false);
+  if (es.info() != Eigen::Success) {
+    r.status = Status::failed;
+    r.message = "eigenvalue iteration did not converge";
+    return false;
+  }
+  values = es.eigenvalues();
+  return true;
+}
+
+void finish_spectrum(SpectrumResult& r, Clock::time_point t0) {
+  r.eigenvalues = slowest_modes(r.eigenvalues, -1);
+  r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
+  r.status = Status::success;
+  r.wall_time_s = seconds_since(t0);
+}
+
+}  // namespace detail
+
 const FieldTable<SpectrumCheck>& SpectrumCheck::fields() {
   using S = SpectrumCheck;
   static const FieldTable<S> table = {
@@ -160,27 +183,16 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
     F.bottomLeftCorner(n, n) = A;
     F.bottomRightCorner(n, n).diagonal().setConstant(b);
     F(2 * n - 1, 2 * n - 1) -= 2.0 * d.plant.a * d.target.damping * o.N / d.plant.l;
-    Eigen::EigenSolver<Eigen::MatrixXd> ef(F, false);
-    if (ef.info() != Eigen::Success) {
-      r.status = Status::failed;
-      r.message = "eigenvalue iteration did not converge";
-      return r;
-    }
-    for (Eigen::Index i = 0; i < ef.eigenvalues().size(); ++i) r.eigenvalues.push_back(ef.eigenvalues()(i));
-    r.eigenvalues = slowest_modes(r.eigenvalues, -1);
-    r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
-    r.status = Status::success;
-    r.wall_time_s = detail::seconds_since(t0);
+    Eigen::VectorXcd values;
+    if (!detail::dense_eigenvalues(F, r, values)) return r;
+    r.eigenvalues.assign(values.data(), values.data() + values.size());
+    detail::finish_spectrum(r, t0);
     return r;
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
-  if (es.info() != Eigen::Success) {
-    r.status = Status::failed;
-    r.message = "eigenvalue iteration did not converge";
-    return r;
-  }
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
-    const std::complex<double> mu = es.eigenvalues()(i);
+  Eigen::VectorXcd spatial;
+  if (!detail::dense_eigenvalues(A, r, spatial)) return r;
+  for (Eigen::Index i = 0; i < spatial.size(); ++i) {
+    const std::complex<double> mu = spatial(i);
     r.spatial.push_back(mu);
     const std::complex<double> root = std::sqrt(b * b / 4.0 + mu);
     r.eigenvalues.push_back(b / 2.0 + root);
@@ -188,10 +200,7 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
   }
   std::sort(r.spatial.begin(), r.spatial.end(),
             [](const auto& x, const auto& y) { return x.real() > y.real(); });
-  r.eigenvalues = slowest_modes(r.eigenvalues, -1);
-  r.spectral_abscissa = spectral_abscissa(r.eigenvalues);
-  r.status = Status::success;
-  r.wall_time_s = detail::seconds_since(t0);
+  detail::finish_spectrum(r, t0);
   return r;
 }
 
