@@ -10,7 +10,7 @@ int main() {
   M.insert(1, 0) = -1.0;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(2), f = Eigen::VectorXd::Zero(2);
   f(0) = -1.0;
-  auto stepper = hyperarm::make_stepper(hyperarm::TimeScheme::crank_nicolson, M, 0.01);
+  auto stepper = hyperarm::make_stepper(hyperarm::Stepper::crank_nicolson, M, 0.01);
   if (!stepper->ok()) throw std::runtime_error(stepper->message());
   for (int k = 0; k < 100; ++k)
     stepper->step(0.01 * k, x, [&](double) -> const Eigen::VectorXd& { return f; });  // x <- x(t + 0.01)

@@ -253,7 +253,7 @@ PlantRun simulate_plant(const PlantCoefficients& plant, int N, double t_end, dou
                         const std::function<double(double)>& q0, const std::function<double(double)>& v0,
                         const std::function<double(double)>& torque,
                         const std::function<double(double, double)>& source, bool record_energy = false,
-                        TimeScheme scheme = TimeScheme::crank_nicolson);
+                        Stepper kind = Stepper::crank_nicolson);
 
 // Backbone of an arm of segments in series (MATH.md §1): theta_i(s) = sum_{j<i} q_j(l) + q_i(s),
 // r(S) = int (cos theta, sin theta) dS (trapezoid). profiles[i] = q_i at nodes s_j = j l_i / N_i.

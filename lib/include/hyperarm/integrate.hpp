@@ -8,7 +8,7 @@
 //   M.insert(1, 0) = -1.0;
 //   Eigen::VectorXd x = Eigen::VectorXd::Zero(2), f = Eigen::VectorXd::Zero(2);
 //   f(0) = -1.0;
-//   auto stepper = hyperarm::make_stepper(hyperarm::TimeScheme::crank_nicolson, M, 0.01);
+//   auto stepper = hyperarm::make_stepper(hyperarm::Stepper::crank_nicolson, M, 0.01);
 //   if (!stepper->ok()) throw std::runtime_error(stepper->message());
 //   for (int k = 0; k < 100; ++k)
 //     stepper->step(0.01 * k, x, [&](double) -> const Eigen::VectorXd& { return f; });  // x <- x(t + 0.01)
@@ -31,10 +31,23 @@ namespace hyperarm {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-enum class TimeScheme {
+// The time steppers: the integrators that advance a semi-discrete linear system by dt.
+enum class Stepper {
   crank_nicolson,  // implicit trapezoid on the first-order form; unconditionally stable, second order;
                    // for undamped conservative systems it conserves the quadratic energy exactly
   rk4,             // explicit Runge–Kutta 4; stable for dt <= rk4_step_limit(M)
+};
+template <>
+struct EnumNames<Stepper> {
+  static constexpr std::array table{std::pair{Stepper::crank_nicolson, "crank_nicolson"},
+                                    std::pair{Stepper::rk4, "rk4"}};
+};
+
+// How a run (simulate()) or a tuning cost is computed: by one of the steppers, or without
+// stepping (exact, modal), or chosen (automatic). simulation.scheme takes these names.
+enum class TimeScheme {
+  crank_nicolson,  // stepped by Stepper::crank_nicolson
+  rk4,             // stepped by Stepper::rk4
   exact,           // no stepping: the linear loop x' = M x + f solved through the eigen-decomposition of
                    // M, the costs integrated in closed form (simulate(); not a TimeStepper)
   automatic,       // simulate() chooses: exact when the loop is linear (continuous noise-free sensing,
@@ -52,6 +65,9 @@ struct EnumNames<TimeScheme> {
       std::pair{TimeScheme::modal, "modal"},
       std::pair{TimeScheme::crank_nicolson, "implicit"}, std::pair{TimeScheme::rk4, "explicit"}};  // aliases
 };
+// The stepper a stepped scheme runs (crank_nicolson, rk4); throws std::invalid_argument for exact,
+// modal and automatic, which do not step.
+Stepper stepper_of(TimeScheme scheme);
 
 // The forcing f(t) of x' = M x + f(t). The reference it returns is read before the next call.
 using Forcing = std::function<const Eigen::VectorXd&(double t)>;
@@ -64,7 +80,7 @@ class TimeStepper {
   [[nodiscard]] bool ok() const { return status_ == Status::success; }
   [[nodiscard]] const std::string& message() const { return message_; }
   [[nodiscard]] double dt() const { return dt_; }
-  [[nodiscard]] virtual TimeScheme scheme() const = 0;
+  [[nodiscard]] virtual Stepper kind() const = 0;
   // Advances x from t to t + dt. Evaluates forcing at the times the scheme needs.
   virtual void step(double t, Eigen::VectorXd& x, const Forcing& forcing) = 0;
 
@@ -83,7 +99,7 @@ class CrankNicolson final : public TimeStepper {
   // relative residual ~1e82 on the closed-loop matrices for N >= 128 — accurate with
   // UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate; see README.)
   CrankNicolson(const SparseMatrix& M, double dt);
-  [[nodiscard]] TimeScheme scheme() const override { return TimeScheme::crank_nicolson; }
+  [[nodiscard]] Stepper kind() const override { return Stepper::crank_nicolson; }
   // x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
 
@@ -100,7 +116,7 @@ class Rk4 final : public TimeStepper {
  public:
   // Throws std::invalid_argument("simulation.dt = ... exceeds the explicit (RK4) stability limit ...").
   Rk4(const SparseMatrix& M, double dt);
-  [[nodiscard]] TimeScheme scheme() const override { return TimeScheme::rk4; }
+  [[nodiscard]] Stepper kind() const override { return Stepper::rk4; }
   [[nodiscard]] double limit() const { return limit_; }
   // Classical RK4 with the forcing at t, t + dt/2 and t + dt.
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
@@ -111,8 +127,8 @@ class Rk4 final : public TimeStepper {
   Eigen::VectorXd k1_, k2_, k3_, k4_, y_;
 };
 
-// The stepper of `scheme` for x' = M x + f with step dt (M is copied or factored; it need not
-// outlive the stepper).
-std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix& M, double dt);
+// The stepper `kind` for x' = M x + f with step dt (M is copied or factored; it need not outlive
+// the stepper).
+std::unique_ptr<TimeStepper> make_stepper(Stepper kind, const SparseMatrix& M, double dt);
 
 }  // namespace hyperarm

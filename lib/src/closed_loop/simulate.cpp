@@ -354,7 +354,8 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   res.scheme = scheme;
   res.scheme_reason = reason;
   InputPath inputs(loop, plan.dt);
-  const auto stepper = make_stepper(scheme, inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
+  const auto stepper =
+      make_stepper(stepper_of(scheme), inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
   if (!stepper->ok()) {
     res.status = stepper->status();
     res.message = stepper->message();
@@ -437,7 +438,7 @@ PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double 
                         const std::function<double(double)>& q0, const std::function<double(double)>& v0,
                         const std::function<double(double)>& torque,
                         const std::function<double(double, double)>& source, bool record_energy,
-                        TimeScheme scheme) {
+                        Stepper kind) {
   p.validate();
   if (N < 4) throw std::invalid_argument("simulation.N must be >= 4, got " + std::to_string(N));
   SimulationOptions so;
@@ -476,7 +477,7 @@ PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double 
   run.dt = plan.dt;
   run.steps = plan.steps;
   if (record_energy) run.energy.push_back(plant_energy(p, g, x));
-  const auto stepper = make_stepper(scheme, plant_matrix(p, g), plan.dt);
+  const auto stepper = make_stepper(kind, plant_matrix(p, g), plan.dt);
   if (!stepper->ok()) throw std::runtime_error(stepper->message());
   for (long long k = 0; k < plan.steps; ++k) {
     stepper->step(k * plan.dt, x, forcing);

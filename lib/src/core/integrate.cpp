@@ -100,15 +100,20 @@ void Rk4::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
   x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
 }
 
-std::unique_ptr<TimeStepper> make_stepper(TimeScheme scheme, const SparseMatrix& M, double dt) {
+Stepper stepper_of(TimeScheme scheme) {
   switch (scheme) {
-    case TimeScheme::crank_nicolson: return std::make_unique<CrankNicolson>(M, dt);
-    case TimeScheme::rk4: return std::make_unique<Rk4>(M, dt);
+    case TimeScheme::crank_nicolson: return Stepper::crank_nicolson;
+    case TimeScheme::rk4: return Stepper::rk4;
     case TimeScheme::exact:
     case TimeScheme::automatic:
     case TimeScheme::modal: break;
   }
-  throw std::invalid_argument("simulation.scheme: " + to_string(scheme) + " is not a stepper");
+  throw std::invalid_argument("scheme: " + to_string(scheme) + " is not a stepper");
+}
+
+std::unique_ptr<TimeStepper> make_stepper(Stepper kind, const SparseMatrix& M, double dt) {
+  if (kind == Stepper::rk4) return std::make_unique<Rk4>(M, dt);
+  return std::make_unique<CrankNicolson>(M, dt);
 }
 
 }  // namespace hyperarm
