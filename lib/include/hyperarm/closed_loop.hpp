@@ -11,8 +11,8 @@
 // scheme factors I - dt/2 M once (SuiteSparse KLU). The dense parts (injection gains: two dense
 // columns; the control functional: a dense row) are kept inside the sparse matrix rather than
 // applied as a low-rank update: they add only O(N) nonzeros, the fill-reducing ordering keeps the
-// factors O(N), and one factorisation then serves every step with no extra solves (measured:
-// README), so a step costs O(N).
+// factors O(N), and one factorisation then serves every step with no extra solves
+// (bench_closed_loop), so a step costs O(N).
 // With a sampling period or saturation the inputs are held over each step (zero-order hold) and
 // only plant + observer are implicit.
 //
@@ -180,7 +180,7 @@ struct SimulationOptions {
   TimeScheme scheme = TimeScheme::automatic;
   double output_interval = 0.05;    // time series spacing (> 0; rounded to whole steps)
   std::vector<double> shape_times;  // times in [0, t_end] at which the profile q(t, .) is stored
-  // Refused before any work when t_end / dt exceeds it (1e8 steps: minutes at N = 32).
+  // Refused before any work when t_end / dt exceeds it.
   double max_steps = 1e8;
   // Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
   // status failed with "stopped" in the message (a time limit, e.g. tuning.max_time_s).
@@ -225,7 +225,7 @@ struct SimulationResult {
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& options);
 
 // simulation.scheme = auto takes the exact scheme up to this many state variables (the dense
-// eigen-decomposition costs O(n^3): 0.1 s at n = 400 on one core), stepping above.
+// eigen-decomposition costs O(n^3); bench_tuning's BM_Simulation times it), stepping above.
 inline constexpr int exact_state_limit = 400;
 // Why the loop is not linear ("" when it is): the exact scheme needs continuous, noise-free
 // sensing and no saturation.

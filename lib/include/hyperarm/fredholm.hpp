@@ -54,12 +54,12 @@ struct EnumNames<LinearBackend> {
 struct FredholmOptions {
   FredholmRule rule = FredholmRule::gauss_legendre;
   // Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels. n >= 2.
-  // Default 16: observer gains to ~1e-14 (README, verification/).
+  // Default 16: the observer gains' error in their equations far below the design's
+  // gains_tolerance (tests/test_observer.cpp, verification/).
   int nodes = 16;
   // Points of each piece's rule (Gauss–Legendre, Clenshaw–Curtis); 0 = nodes / 2 + 4.
   int piece_points = 0;
-  // automatic: dense LU. The benchmark (bench_observer, BM_FredholmBackend) measured dense LU
-  // faster than UMFPACK at every size tried, 16 to 1024 unknowns (I - K is dense), see README.
+  // automatic: dense LU (I - K is dense; bench_observer's BM_FredholmBackend compares the two).
   LinearBackend backend = LinearBackend::automatic;
   // Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
   double max_condition = 1e10;

@@ -97,7 +97,7 @@ class CrankNicolson final : public TimeStepper {
   // std::invalid_argument for dt <= 0; a failed or inaccurate factorisation is the status
   // singular with a message. (UMFPACK 5.7.9 with its default row scaling returned solves with
   // relative residual ~1e82 on the closed-loop matrices for N >= 128 — accurate with
-  // UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate; see README.)
+  // UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate.)
   CrankNicolson(const SparseMatrix& M, double dt);
   [[nodiscard]] Stepper kind() const override { return Stepper::crank_nicolson; }
   // x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].

@@ -30,8 +30,9 @@
 // So the costs are taken at (N_o, N_c), (N_o/2, N_c/2), (N_o/4, N_c/4) and extrapolated (Richardson:
 // N^-3, then N^-4). The error estimate is the change of the once-extrapolated value from N/2 to N:
 // conservative (over random designs never below the error, typically 10-1000 times above it). On
-// the command line's default objective at N_o = 32, N_c = 64: 7e-10 relative error (estimate
-// 1.5e-6), in about 0.6 ms with the designs; over 300 random designs at most 1.7e-7.
+// the command line's default objective at N_o = 32, N_c = 64 the error is within 1e-6 and inside the
+// estimate (tests/test_modal.cpp checks it; verification/ measures it; bench_tuning's
+// BM_DefaultObjective times an evaluation).
 //
 // A closed form divides by the gap between two exponents: a mode at critical damping, or an observer
 // eigenvalue equal to a controller eigenvalue (cbar - cbar_c = a (m^2 - k^2) (pi/l)^2). Such loops
