@@ -263,8 +263,9 @@ struct Option {
 };
 template <class O>
 using Options = std::vector<Option<O>>;
+// The keywords onto o, unchecked (options_from checks).
 template <class O>
-O options_from(const py::kwargs& kw, const Options<O>& fields, O o, const std::string& call) {
+O apply_options(const py::kwargs& kw, const Options<O>& fields, O o, const std::string& call) {
   for (const auto& [k, v] : kw) {
     const std::string key = py::str(k);
     bool found = false;
@@ -279,6 +280,13 @@ O options_from(const py::kwargs& kw, const Options<O>& fields, O o, const std::s
       throw std::invalid_argument(call + ": unknown option '" + key + "' (options: " + known + ")");
     }
   }
+  return o;
+}
+// The keywords onto o, then o's rules: a FieldError names the keyword as the caller wrote it.
+template <class O>
+O options_from(const py::kwargs& kw, const Options<O>& fields, O o, const std::string& call) {
+  o = apply_options(kw, fields, std::move(o), call);
+  if constexpr (requires(const O& x) { x.validate(std::string()); }) o.validate("");
   return o;
 }
 // "name=default, ..." of the options (prefix before each name), from a default-constructed O.
@@ -357,23 +365,26 @@ inline Options<RobustnessOptions> robustness_option_fields() {
 // ObserverDesignOptions: variant, closed_form_kernels, gains_tolerance, the kernel options
 // prefixed kernel_ (kernel_method, kernel_grid, ...) and the Fredholm ones (rule, nodes, ...).
 inline ObserverDesignOptions design_options_from(const py::kwargs& kw, ObserverDesignOptions o = {}) {
+  py::kwargs own, kernel, fredholm;
   for (const auto& [k, v] : kw) {
     const std::string key = py::str(k);
-    if (key == "variant") {
-      o.variant = parse_enum<ObserverVariant>(py::str(v), "variant");
-    } else if (key == "closed_form_kernels") {
-      o.closed_form_kernels = v.cast<bool>();
-    } else if (key == "gains_tolerance") {
-      o.gains_tolerance = v.cast<double>();
-    } else if (key.rfind("kernel_", 0) == 0) {
-      py::kwargs one;
-      one[py::str(key.substr(7))] = v;
-      o.kernel = options_from(one, goursat_option_fields(), o.kernel, "design_observer");
-    } else {
-      py::kwargs one;
-      one[py::str(key)] = v;
-      o.fredholm = options_from(one, fredholm_option_fields(), o.fredholm, "design_observer");
-    }
+    bool is_own = false;
+    for (const auto& f : ObserverDesignOptions::fields()) is_own = is_own || f.name == key;
+    if (key.rfind("kernel_", 0) == 0)
+      kernel[py::str(key.substr(7))] = v;
+    else
+      (is_own ? own : fredholm)[py::str(key)] = v;
+  }
+  o = apply_options(own, table_options<ObserverDesignOptions>(), std::move(o), "design_observer");
+  o.kernel = apply_options(kernel, goursat_option_fields(), o.kernel, "design_observer");
+  o.fredholm = apply_options(fredholm, fredholm_option_fields(), o.fredholm, "design_observer");
+  try {
+    o.validate("");
+  } catch (const FieldError& e) {  // "kernel.grid" is the keyword kernel_grid, "fredholm.nodes" nodes
+    std::string name = e.field;
+    if (name.rfind("kernel.", 0) == 0) name = "kernel_" + name.substr(7);
+    if (name.rfind("fredholm.", 0) == 0) name = name.substr(9);
+    throw FieldError(name, e.rest);
   }
   return o;
 }

@@ -288,7 +288,7 @@ def test_closed_loop_spectrum_and_simulation():
         assert cn.scheme == "crank_nicolson"
         errors.append(abs(cn.ise - r.ise))
     assert 1.7 < math.log2(errors[0] / errors[1]) < 2.3, errors
-    with pytest.raises(ValueError, match="simulation.dt"):
+    with pytest.raises(ValueError, match=r"^dt must be > 0, got -1$"):  # the keyword as typed
         ha.simulate(loop, t_end=1.0, dt=-1.0)
 
 
@@ -335,7 +335,7 @@ def test_modal_costs_are_the_limit_of_the_simulated_ones():
     assert "noisy" in ha.modal_inapplicability(noisy)
     refused = ha.modal_costs(ha.ClosedLoop(noisy), 6.0)
     assert refused.status == "not_applicable" and "noisy" in refused.message
-    with pytest.raises(ValueError, match="modal.observer_modes"):
+    with pytest.raises(ValueError, match=r"^observer_modes must be in \[2, 4096\], got 1$"):
         ha.modal_costs(loop, 6.0, observer_modes=1)
 
 
@@ -548,6 +548,15 @@ def test_every_row_of_the_option_tables_is_a_keyword_of_its_calls():
         assert ha.modal_costs(loop, 6.0, **{row["name"]: row["default"]}).ok, row["name"]
     with pytest.raises(ValueError, match="unknown option 'gird'.*grid"):
         ha.solve_goursat(problem, gird=64)
+    # A rule's violation names the keyword as the caller wrote it.
+    with pytest.raises(ValueError, match=r"^grid must be in \[2, 32768\], got 1$"):
+        ha.solve_goursat(problem, method="marching", grid=1)
+    with pytest.raises(ValueError, match=r"^kernel_grid must be in \[2, 32768\], got 1$"):
+        ha.design_observer(plant, target, kernel_grid=1)
+    with pytest.raises(ValueError, match=r"^nodes must be in \[2, 2000\], got 1$"):
+        ha.design_observer(plant, target, nodes=1)
+    with pytest.raises(ValueError, match=r"^gains_tolerance must be >= 0, got -1$"):
+        ha.design_observer(plant, target, gains_tolerance=-1.0)
     # The rows say what the command line's keys say: rule, unit, help.
     grid = next(r for r in tables["GoursatOptions"] if r["name"] == "grid")
     assert grid["rule"] == "in [2, 32768]" and grid["type"] == "integer" and not grid["library_only"]
