@@ -75,7 +75,7 @@ struct SegmentSpec {
   int N = 128;  // intervals (finite differences, in [4, 100000]) or degree (spectral, in [4, 400])
   SpaceScheme space = SpaceScheme::finite_difference;  // how space is discretised (grid.hpp)
   double viscosity = 0.0;  // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
-  static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = Range::count(4, 400),
+  static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = SpaceGrid::degree_rule,
                          viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
   // Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
   static const FieldTable<SegmentSpec>& fields();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hyperarm/names.hpp"
+#include "hyperarm/rules.hpp"
 
 namespace hyperarm {
 
@@ -61,6 +62,8 @@ void legendre_lobatto(int N, std::vector<double>& x, std::vector<double>& w);
 // where finite differences give the ghost-node second difference (w_N = h / 2: the ghost-node
 // terms 2 gl / h) and the spectral grid gives the Galerkin form L = -W^{-1} D^T W D.
 struct SpaceGrid {
+  // N: intervals (finite differences) or the polynomial degree (spectral), the one rule of each.
+  static constexpr Range intervals_rule = Range::count(1, 1e9), degree_rule = Range::count(4, 400);
   SpaceScheme scheme = SpaceScheme::finite_difference;
   int N = 0;
   double l = 0.0, h = 0.0;  // h = l / N (the spacing for finite differences)
@@ -79,7 +82,7 @@ struct SpaceGrid {
   }
 };
 
-// Throws std::invalid_argument unless l > 0 and N >= 1 (spectral: N <= 1000).
+// Throws FieldError ("l", "N") unless l > 0 and N obeys intervals_rule (degree_rule, spectral).
 SpaceGrid space_grid(SpaceScheme scheme, double l, int N);
 // Adds scale * L of `grid` at (row0 + j, col0 + k).
 void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& triplets, const SpaceGrid& grid, double scale,

@@ -9,8 +9,8 @@
 namespace hyperarm {
 
 UniformGrid uniform_grid(double l, int N) {
-  Range::positive().check("grid.l", l);
-  if (N < 1) throw std::invalid_argument("grid.N must be >= 1, got " + std::to_string(N));
+  Range::positive().check("l", l);
+  SpaceGrid::intervals_rule.check("N", N);
   UniformGrid g;
   g.N = N;
   g.h = l / N;
@@ -83,10 +83,8 @@ SpaceGrid space_grid(SpaceScheme scheme, double l, int N) {
     g.w = u.w;
     return g;
   }
-  Range::positive().check("grid.l", l);
-  if (N < 1 || N > 1000)
-    throw std::invalid_argument("simulation.N (the spectral degree) must be in [1, 1000], got " +
-                                std::to_string(N));
+  Range::positive().check("l", l);
+  SpaceGrid::degree_rule.check("N", N);
   g.N = N;
   g.l = l;
   g.h = l / N;
