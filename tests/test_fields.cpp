@@ -163,6 +163,17 @@ TEST(Fields, ValidationNamesTheFieldUnderItsPrefixAndTheCommandLineNamesTheKey) 
   } catch (const FieldError& e) {
     EXPECT_EQ(e.field, "observer_options.fredholm.nodes");
   }
+  // A rule of one case says the case between the field and the rest.
+  SegmentSpec spectral;
+  spectral.space = SpaceScheme::spectral;
+  spectral.N = 500;
+  try {
+    spectral.validate();
+    FAIL() << "a spectral degree of 500 accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "N");
+    EXPECT_EQ(std::string(e.what()), "N (the spectral degree) must be in [4, 400], got 500");
+  }
   // The library's name for a field, as the command line prints it.
   EXPECT_EQ(config::keyed_message(FieldError("options.fredholm.nodes", "must be >= 2")), "gains.nodes must be >= 2");
   EXPECT_EQ(config::keyed_message(FieldError("N", "(the spectral degree) must be in [4, 400], got 500")),

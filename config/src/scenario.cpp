@@ -353,15 +353,12 @@ void resolve_tuning(Scenario& sc) {
 }
 
 void resolve_robustness(Scenario& sc) {
-  std::vector<Uncertain> ps;
-  std::string item;
-  std::istringstream in(sc.robustness_parameters);
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(' '));
-    item.erase(item.find_last_not_of(' ') + 1);
-    ps.push_back(parse_enum<Uncertain>(item, "robustness.parameters"));
+  // The text through the row of RobustnessOptions' table, which parses it.
+  try {
+    find_field(RobustnessOptions::fields(), "parameters").set(sc.robustness, sc.robustness_parameters);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("robustness." + std::string(e.what()));
   }
-  sc.robustness.parameters = ps;
   sc.robustness.validate();
   sc.tuning.robustness = sc.robustness;
   if (sc.map_x == sc.map_y)

@@ -60,8 +60,7 @@ struct Field {
   std::function<std::optional<FieldValue>(const S&)> get;
   std::function<void(S&, const FieldValue&)> set;
 
-  // Fluent modifiers for the table rows.
-  Field&& named(std::string n) && { name = std::move(n); return std::move(*this); }
+  // A row the configuration does not offer (fluent, for the table rows).
   Field&& library() && { library_only = true; return std::move(*this); }
 };
 template <class S>
@@ -76,7 +75,7 @@ template <class T>
 constexpr bool is_count = std::is_integral_v<T> && !std::is_same_v<T, bool>;
 }  // namespace detail
 
-// A row for the member `m` of S, spelled `member` (the table's name unless .named()). The type
+// A row for the member `m` of S, spelled `member` (the name users write, too). The type
 // follows the member: double (number), int/unsigned (integer), bool (flag), a named enum (choice),
 // std::string (text), std::vector<double> (list), std::optional of a number (optional).
 template <class S, class T>

@@ -56,6 +56,9 @@ struct Range {
   // Throws FieldError("<field>", "must be <describe()>, got <v>") when !contains(v); a
   // non-finite value reads "<field> must be finite, got nan".
   void check(const std::string& field, double v) const;
+  // The same, for a rule that holds in one case only: `which` says it, between the field and the
+  // rest ("N (the spectral degree) must be in [4, 400], got 500").
+  void check(const std::string& field, double v, const std::string& which) const;
 };
 
 // The number as the messages print it (17 significant digits, shortest form).

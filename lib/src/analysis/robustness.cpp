@@ -53,7 +53,7 @@ Field<RobustnessOptions> parameters_field() {
     for (std::istringstream in(std::get<std::string>(v)); std::getline(in, item, ',');) {
       item.erase(0, item.find_first_not_of(' '));
       item.erase(item.find_last_not_of(' ') + 1);
-      if (!item.empty()) s.parameters.push_back(parse_enum<Uncertain>(item, "parameters"));
+      s.parameters.push_back(parse_enum<Uncertain>(item, "parameters"));  // an empty item is refused
     }
   };
   return f;
@@ -86,13 +86,8 @@ void RobustnessOptions::validate(const std::string& prefix) const {
     for (std::size_t j = 0; j < i; ++j)
       if (parameters[i] == parameters[j]) throw FieldError(p, "names " + to_string(parameters[i]) + " twice");
   check_fields(*this, fields(), prefix);
-  if (space == SpaceScheme::spectral) {
-    try {
-      SegmentSpec::spectral_N_rule.check(field_name(prefix, "N"), N);
-    } catch (const FieldError& e) {
-      throw FieldError(e.field, "(the spectral degree) " + e.rest);
-    }
-  }
+  if (space == SpaceScheme::spectral)
+    SegmentSpec::spectral_N_rule.check(field_name(prefix, "N"), N, "(the spectral degree)");
 }
 
 RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options)

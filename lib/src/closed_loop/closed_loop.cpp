@@ -47,17 +47,6 @@ SegmentSpec default_scenario() {
   return s;
 }
 
-namespace {
-// A rule that only holds for some choices: the same FieldError, with the case said.
-void check_case(const Range& rule, const std::string& field, const std::string& which, double v) {
-  try {
-    rule.check(field, v);
-  } catch (const FieldError& e) {
-    throw FieldError(e.field, which + " " + e.rest);
-  }
-}
-}  // namespace
-
 void SegmentSpec::validate(const std::string& prefix) const {
   const auto name = [&prefix](const std::string& f) { return field_name(prefix, f); };
   plant.validate(name("plant"));
@@ -76,7 +65,7 @@ void SegmentSpec::validate(const std::string& prefix) const {
   if (!(tau_max > 0.0)) throw FieldError(name("tau_max"), "must be > 0, got " + format_number(tau_max));
   sensors.validate(name("sensors"));
   check_fields(*this, fields(), prefix);
-  if (space == SpaceScheme::spectral) check_case(spectral_N_rule, name("N"), "(the spectral degree)", N);
+  if (space == SpaceScheme::spectral) spectral_N_rule.check(name("N"), N, "(the spectral degree)");
   if (reference.active) require_finite(name("reference.tip_angle"), reference.tip_angle);
   if (true_plant) {
     true_plant->validate(name("true_plant"));

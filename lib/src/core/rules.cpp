@@ -49,6 +49,14 @@ std::string Range::describe() const {
   return r;
 }
 
+void Range::check(const std::string& field, double v, const std::string& which) const {
+  try {
+    check(field, v);
+  } catch (const FieldError& e) {
+    throw FieldError(e.field, which + " " + e.rest);
+  }
+}
+
 void Range::check(const std::string& field, double v) const {
   if (!std::isfinite(v)) throw FieldError(field, "must be finite, got " + format_number(v));
   if (integer && v != std::floor(v))
