@@ -156,9 +156,9 @@ int report(const CommandResult& r, bool json) {
   if (Cluster::rank() != 0) return r.exit_code;  // rank 0 speaks for every rank
   if (r.exit_code == kExitInterrupted) std::cerr << "hyperarm: interrupted (the rows finished are kept)\n";
   if (json)
-    std::cout << r.json.dump(2) << std::endl;
+    std::cout << keyed_text(r.json.dump(2)) << std::endl;
   else
-    std::cout << r.text << std::flush;
+    std::cout << keyed_text(r.text) << std::flush;
   if (r.exit_code == kExitNumericalFailure) std::cerr << "hyperarm: numerical failure (see status/message)\n";
   return r.exit_code;
 }
@@ -177,13 +177,13 @@ int guarded(const std::function<int()>& f) {
     std::cerr << "hyperarm: error: " << keyed_message(e) << "\n";
     return kExitInvalidInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "hyperarm: error: " << e.what() << "\n";
+    std::cerr << "hyperarm: error: " << keyed_text(e.what()) << "\n";
     return kExitInvalidInput;
   } catch (const toml::parse_error& e) {
     std::cerr << "hyperarm: error: malformed TOML: " << e.description() << "\n";
     return kExitInvalidInput;
   } catch (const std::runtime_error& e) {
-    std::cerr << "hyperarm: error: " << e.what() << "\n";
+    std::cerr << "hyperarm: error: " << keyed_text(e.what()) << "\n";
     return kExitNumericalFailure;
   } catch (const std::bad_alloc&) {
     std::cerr << "hyperarm: error: out of memory: the sizes asked for (simulation.N, spectrum.N, kernel.grid, "
@@ -191,7 +191,7 @@ int guarded(const std::function<int()>& f) {
                  "limits.memory_gb so that such requests are refused before they start\n";
     return kExitNumericalFailure;
   } catch (const std::exception& e) {
-    std::cerr << "hyperarm: internal error: " << e.what() << "\n";
+    std::cerr << "hyperarm: internal error: " << keyed_text(e.what()) << "\n";
     return 1;
   }
 }

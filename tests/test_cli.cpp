@@ -704,7 +704,7 @@ TEST(Cli, NoSuccessThatIsNotOne) {
   for (const Case& c : std::vector<Case>{
            {"simulate" + S + " --set simulation.t_end=1e6 --set simulation.dt=1e-12", 2,
             "steps, above simulation.max_steps"},
-           {"simulate" + S + " --set simulation.dt=1e-320", 2, "simulation.dt: simulation.t_end / simulation.dt"},
+           {"simulate" + S + " --set simulation.dt=1e-320", 2, "simulation.dt gives t_end / dt = 2 / 1e-320 = inf steps, above simulation.max_steps"},
            {"simulate" + S + " --set simulation.dt=1e-19", 2, "above simulation.max_steps"},
            {"simulate" + S + " --set sensors.noise=1e300", 3, "not finite"},
            {"simulate" + S + " --set reference.curve=0,0.3 --set reference.tip_angle=0.5", 2,

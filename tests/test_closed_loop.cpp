@@ -328,6 +328,6 @@ TEST(ClosedLoop, SpectrumErrorEstimateAndStatus) {
   sp.N = 16;
   const auto coarse = closed_loop_spectrum(ClosedLoop(sp), {.modes = 10, .tolerance = 1e-3});
   EXPECT_EQ(coarse.status, Status::inaccurate);
-  EXPECT_NE(coarse.message.find("raise simulation.N"), std::string::npos) << coarse.message;
+  EXPECT_NE(coarse.message.find("raise SegmentSpec::N"), std::string::npos) << coarse.message;
 }
 

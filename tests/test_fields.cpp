@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <string>
@@ -181,6 +182,28 @@ TEST(Fields, ValidationNamesTheFieldUnderItsPrefixAndTheCommandLineNamesTheKey) 
   EXPECT_EQ(config::keyed_message(FieldError("tuning.weights.effort", "must be >= 0")), "tuning.w_effort must be >= 0");
 }
 
+// The library's other messages name a field by member_name ("S::member"); the command line reads
+// each as its key, and a name that no key has stays as it is.
+TEST(Fields, MemberNamesBecomeKeys) {
+  EXPECT_EQ(member_name<FredholmOptions>("nodes"), "FredholmOptions::nodes");
+  EXPECT_EQ(member_name<ObserverDesignOptions>("gains_tolerance"), "ObserverDesignOptions::gains_tolerance");
+  EXPECT_THROW((void)member_name<GoursatOptions>("nodes"), std::logic_error);
+  EXPECT_EQ(config::keyed_text("raise FredholmOptions::nodes; GoursatOptions::grid=8, (SegmentSpec::N)"),
+            "raise gains.nodes; kernel.grid=8, (simulation.N)");
+  EXPECT_EQ(config::keyed_text("ObserverDesignOptions::gains_tolerance SimulationOptions::dt PhysicalParameters::EI"),
+            "gains.tolerance simulation.dt plant.EI");
+  EXPECT_EQ(config::keyed_text("std::vector Foo::bar :: a::"), "std::vector Foo::bar :: a::");
+  EXPECT_EQ(config::keyed_message(FieldError("SimulationOptions::dt", "gives 1e9 steps, above SimulationOptions::max_steps")),
+            "simulation.dt gives 1e9 steps, above simulation.max_steps");
+  // Every member a key reads is named by its key; one read by two keys, by the first
+  // (SimulationOptions::dt: simulation.dt, not tuning.dt).
+  std::map<std::string, std::string> first;
+  for (const auto& k : config::registry())
+    if (!k.member.empty()) first.emplace(k.member, k.key);
+  for (const auto& [member, key] : first) EXPECT_EQ(config::keyed_text(member), key) << member;
+  EXPECT_EQ(first.at("SimulationOptions::dt"), "simulation.dt");
+}
+
 TEST(Fields, RowsReadAndWriteTheirMembers) {
   const auto& grid = find_field(GoursatOptions::fields(), "grid");
   GoursatOptions o;
@@ -194,6 +217,22 @@ TEST(Fields, RowsReadAndWriteTheirMembers) {
   SegmentSpec s;
   EXPECT_FALSE(tau.get(s).has_value());  // +inf: none
   EXPECT_THROW((void)find_field(GoursatOptions::fields(), "gird"), std::invalid_argument);
+}
+
+// The parameters `tune` may free are the rows marked tunable, named by the segment's member, and
+// each reads and sets the field of that name.
+TEST(Fields, TunableParametersAreTheMarkedRows) {
+  const std::vector<std::string> expected = {"observer.cbar", "observer.theta",  "observer.C0",       "observer.C1",
+                                             "observer.damping", "controller.cbar", "controller.damping"};
+  EXPECT_EQ(tunable_parameters(), expected);
+  for (const auto& name : expected)
+    EXPECT_EQ(parameter_value(apply_parameters(SegmentSpec{}, {{name, -10, 10, 0}}, {0.125}), name), 0.125) << name;
+  const SegmentSpec s = apply_parameters(SegmentSpec{}, {{"observer.theta", 0, 1, 0.5}, {"controller.damping", 0, 2, 0}}, {0.25, 1.5});
+  EXPECT_EQ(s.observer.theta, 0.25);
+  EXPECT_EQ(s.controller.damping, 1.5);
+  EXPECT_EQ(parameter_value(s, "controller.damping"), 1.5);
+  EXPECT_EQ(parameter_value(SegmentSpec{}, "observer.cbar"), SegmentSpec{}.observer.cbar);
+  EXPECT_THROW((void)parameter_value(s, "plant.a"), std::invalid_argument);
 }
 
 }  // namespace

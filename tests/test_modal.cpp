@@ -187,14 +187,14 @@ TEST(Modal, RefusesLoopsItDoesNotDescribe) {
   const double pi = std::numbers::pi;
   for (const Case& k : std::vector<Case>{
            {[](SegmentSpec& s) { s.true_plant = PlantCoefficients{.a = 1.05, .b = -0.5, .c = 3, .d = 1, .l = 1}; },
-            "truth"},
+            "simulated plant (true_plant)"},
            {[](SegmentSpec& s) { s.sensors.noise = 0.01; }, "noisy"},
            {[](SegmentSpec& s) { s.sensors.sample_period = 0.01; }, "sampled"},
            {[](SegmentSpec& s) { s.tau_max = 5; }, "saturates"},
-           {[](SegmentSpec& s) { s.controller.type = ControllerType::paper; }, "controller.type = paper"},
-           {[](SegmentSpec& s) { s.controller.damping = 1; }, "controller.damping"},
-           {[](SegmentSpec& s) { s.observer.damping = 1; }, "observer.damping"},
-           {[](SegmentSpec& s) { s.viscosity = 0.5; }, "viscosity"},
+           {[](SegmentSpec& s) { s.controller.type = ControllerType::paper; }, "ControllerSpec::type = paper"},
+           {[](SegmentSpec& s) { s.controller.damping = 1; }, "ControllerSpec::damping > 0"},
+           {[](SegmentSpec& s) { s.observer.damping = 1; }, "ObserverTarget::damping > 0"},
+           {[](SegmentSpec& s) { s.viscosity = 0.5; }, "SegmentSpec::viscosity > 0"},
            // b^2 / 4 = a (0 pi / l)^2 - cbar: the observer's constant mode is critically damped
            {[](SegmentSpec& s) { s.observer.cbar = -0.0625; }, "observer target mode 0 is critically damped"},
            {[](SegmentSpec& s) { s.controller.cbar = -0.0625; }, "controller target mode 0 is critically damped"},
@@ -231,7 +231,7 @@ TEST(Modal, RefusesLoopsItDoesNotDescribe) {
   ts.simulation.scheme = TimeScheme::modal;
   const Evaluation e = tuning_objective(ts)({0.5});
   EXPECT_FALSE(e.feasible);
-  EXPECT_NE(e.reason.find("simulation.scheme = modal: observer target mode 0 is critically damped"),
+  EXPECT_NE(e.reason.find("SimulationOptions::scheme = modal: observer target mode 0 is critically damped"),
             std::string::npos)
       << e.reason;
   ts.simulation.scheme = TimeScheme::automatic;  // auto: simulated instead

@@ -83,7 +83,7 @@ TEST(Observer, GainsAccuracyIsAStatus) {
   o.fredholm.nodes = 16;
   const ObserverDesign d = design_observer(plant, t, o);
   EXPECT_EQ(d.status, Status::inaccurate);
-  EXPECT_NE(d.message.find("raise gains.nodes"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("raise FredholmOptions::nodes"), std::string::npos) << d.message;
 }
 
 TEST(Observer, SpectrumEqualsTargetFiniteDifferences) {
@@ -140,7 +140,7 @@ TEST(Observer, SpectrumAccuracyIsAStatus) {
       d, {.discretisation = Discretisation::finite_difference, .N = 16, .check = {.modes = 10, .tolerance = 1e-3}});
   EXPECT_EQ(s.status, Status::inaccurate);
   EXPECT_GT(s.error_estimate, 1e-3);
-  EXPECT_NE(s.message.find("raise spectrum.N"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("raise SpectrumOptions::N"), std::string::npos) << s.message;
   const auto fine = error_system_spectrum(
       d, {.discretisation = Discretisation::finite_difference, .N = 400, .check = {.modes = 10, .tolerance = 1e-3}});
   EXPECT_TRUE(fine.ok()) << fine.message;
@@ -202,7 +202,7 @@ TEST(Observer, TargetChecksAndDecayRate) {
   auto d0 = design_observer(plant, {.cbar = 0.0});  // the paper's choice: must run, with a warning
   ASSERT_TRUE(d0.ok());
   ASSERT_FALSE(d0.warnings.empty());
-  EXPECT_NE(d0.warnings[0].find("observer.cbar"), std::string::npos);
+  EXPECT_NE(d0.warnings[0].find("ObserverTarget::cbar >= 0"), std::string::npos);
   EXPECT_LE(d0.predicted_decay_rate, 0.0);
   PlantCoefficients undamped = plant;
   undamped.b = 0.0;
@@ -223,7 +223,7 @@ TEST(Observer, IllConditionedTransformGivesNoGains) {
   auto d = design_observer(plant, {.cbar = -2.0, .theta = 0.5}, o);
   EXPECT_FALSE(d.ok());
   EXPECT_EQ(d.status, Status::transform_failed);
-  EXPECT_NE(d.message.find("observer.cbar = -2"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("the observer target cbar = -2"), std::string::npos) << d.message;
   EXPECT_TRUE(d.k10.values.empty());
   EXPECT_THROW((void)error_system_spectrum(d), std::invalid_argument);
 }

@@ -2,6 +2,8 @@
 #include "hyperarm/config/registry.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <map>
 #include <cmath>
 
 namespace hyperarm::config {
@@ -149,6 +151,7 @@ Key row(const FieldTable<S>& table, Scope scope, At at, const Row& r) {
                                                                                 : Kind::number;
   Key k = head(r.key, kind, scope, (r.help.empty() ? f.help : r.help) + r.note, f.rule, f.choices);
   k.paths = {field_name(r.path, f.name)};
+  k.member = std::string(S::type_name) + "::" + f.member;
   k.unit = f.unit;
   const auto read = field_of(at);
   k.get = [read, &f](const Scenario& s, const SegmentInput& g) -> std::optional<ConfigValue> {
@@ -169,11 +172,18 @@ Key row(const FieldTable<S>& table, Scope scope, At at, const Row& r) {
   return k;
 }
 
+Key& find_key_in(std::vector<Key>& keys, const std::string& name) {
+  for (auto& k : keys)
+    if (k.key == name) return k;
+  throw std::logic_error("no key " + name);
+}
+
 // The physical form sets its parameters and marks the segment as given physically.
 Key physical(const std::string& name, std::string help) {
   const auto& f = find_field(PhysicalParameters::fields(), name);
   Key k = head("plant." + name, Kind::number, Scope::segment, std::move(help), f.rule);
   k.paths = {"plant." + name};  // PhysicalParameters::validate("plant")
+  k.member = std::string(PhysicalParameters::type_name) + "::" + f.member;
   k.unit = f.unit;
   k.get = [](const Scenario&, const SegmentInput&) -> std::optional<ConfigValue> { return std::nullopt; };
   k.set = [&f](Scenario&, SegmentInput& g, const ConfigValue& v) {
@@ -230,6 +240,7 @@ std::vector<Key> design_keys() {
     k.push_back(row(T, seg, SEG(spec.observer), {n, std::string("observer.") + n, "observer"}));
   for (const char* n : {"type", "cbar", "damping"})
     k.push_back(row(C, seg, SEG(spec.controller), {n, std::string("controller.") + n, "controller"}));
+  find_key_in(k, "controller.cbar").paths.push_back("cbar_c");  // controller_kappa_problem(plant, cbar_c)
   for (const char* n : {"method", "grid", "extrapolation", "tolerance", "degree"})
     k.push_back(row(G, scn, SEG(spec.observer_options.kernel),
                     {n, std::string("kernel.") + n, "options.kernel", std::string(n) == "grid" ? limits : ""}));
@@ -275,6 +286,7 @@ std::vector<Key> run_keys() {
   k.insert(k.end(), initial.begin(), initial.end());
   k.push_back(row(Sim, scn, SCN(simulation), {"t_end", "simulation.t_end", "simulation"}));
   k.push_back(row(Sim, scn, SCN(simulation), {"dt", "simulation.dt", "simulation"}));
+  k.back().paths.push_back("dt");  // a TimeStepper's own step
   k.push_back(row(Seg, scn, SEG(spec), {"N", "simulation.N", "", " (also bounded by limits.*)"}));
   k.push_back(row(Seg, scn, SEG(spec), {"space", "simulation.space", ""}));
   k.push_back(row(Sim, scn, SCN(simulation), {"scheme", "simulation.scheme", "simulation"}));
@@ -339,6 +351,7 @@ std::vector<Key> tuning_keys() {
   k.push_back(integer("tuning.starts", scn,
                       "multistart: runs from the configured start and from starts-1 points drawn in the bounds",
                       Range::count(1, 100000), SCN(starts)));
+  k.back().paths = {"starts"};  // tune_multistart(spec, options, starts)
   k.push_back(row(T, scn, SCN(tuning), {"threads", "tuning.threads", "tuning"}));
   return k;
 }
@@ -366,6 +379,13 @@ std::vector<Key> robustness_keys() {
               SCN(refine)),
   };
   k.insert(k.end(), map.begin(), map.end());
+  // RobustnessAnalysis::map(x, y, span, nx, ny) names its arguments.
+  for (auto& key : k)
+    if (key.key.rfind("robustness.map_", 0) == 0) {
+      const std::string arg = key.key.substr(15);
+      key.paths = {arg == "points" ? "nx" : arg};
+      if (arg == "points") key.paths.push_back("ny");
+    }
   k.push_back(row(R, scn, SCN(robustness), {"threads", "robustness.threads", "robustness"}));
   // A robust tuning's search reads the same keys (TuningSpec::robustness).
   for (auto& key : k)
@@ -430,19 +450,45 @@ std::string closest_key(const std::string& key) {
 }
 
 std::string key_for_field(const std::string& field) {
-  for (const auto& k : registry())
+  for (const auto& k : registry()) {
+    if (k.member == field) return k.key;
     for (const auto& p : k.paths)
       if (p == field) return k.key;
+  }
   return "";
+}
+
+std::string keyed_text(const std::string& text) {
+  static const std::map<std::string, std::string> keys = [] {
+    std::map<std::string, std::string> m;
+    for (const auto& k : registry())
+      if (!k.member.empty()) m.emplace(k.member, k.key);  // emplace keeps the first
+    return m;
+  }();
+  const auto word = [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; };
+  std::string out;
+  std::size_t done = 0;
+  for (std::size_t at = text.find("::"); at != std::string::npos; at = text.find("::", at + 2)) {
+    std::size_t b = at, e = at + 2;
+    while (b > done && word(text[b - 1])) --b;
+    while (e < text.size() && word(text[e])) ++e;
+    const auto hit = keys.find(text.substr(b, e - b));
+    if (hit == keys.end()) continue;
+    out.append(text, done, b - done).append(hit->second);
+    done = e;
+    at = e - 2;
+  }
+  return out.append(text, done, std::string::npos);
 }
 
 std::string keyed_message(const FieldError& e) {
   const std::string key = key_for_field(e.field);
-  return (key.empty() ? e.field : key) + " " + e.rest;
+  return (key.empty() ? e.field : key) + " " + keyed_text(e.rest);
 }
 
 std::string describe(const Key& k) {
   std::string r = k.help;
+  if (!k.unit.empty()) r += " [" + k.unit + "]";
   if (k.kind == Kind::number || k.kind == Kind::integer) {
     if (k.kind == Kind::integer) r += "; an integer";
     r += "; " + k.rule.describe();

@@ -10,7 +10,7 @@ void bind_specs(py::module_& m) {
   py::class_<ControllerSpec> cs(m, "ControllerSpec", D("ControllerSpec"));
   cs.def(py::init([](const std::string& type, double cbar, double damping) {
            ControllerSpec c{.type = parse_enum<ControllerType>(type, "type"), .cbar = cbar, .damping = damping};
-           c.validate();
+           c.validate("");  // named as the keyword ("cbar must be < 0")
            return c;
          }),
          py::arg("type") = to_string(ControllerSpec{}.type), py::arg("cbar") = ControllerSpec{}.cbar,

@@ -7,7 +7,7 @@ void init_kernels(py::module_& m) {
   py::class_<PlantCoefficients> pc(m, "PlantCoefficients", D("PlantCoefficients", "q_tt = a q_ss + b q_t + c q on (0, l), q_s(t, l) = d tau"));
   pc.def(py::init([](double a, double b, double c, double d, double l) {
            PlantCoefficients p{.a = a, .b = b, .c = c, .d = d, .l = l};
-           p.validate();
+           p.validate("");  // named as the keyword ("a must be > 0")
            return p;
          }),
          py::arg("a") = PlantCoefficients{}.a, py::arg("b") = PlantCoefficients{}.b, py::arg("c") = PlantCoefficients{}.c,
@@ -27,7 +27,7 @@ void init_kernels(py::module_& m) {
   py::class_<ObserverTarget> ot(m, "ObserverTarget", D("ObserverTarget"));
   ot.def(py::init([](double cbar, double theta, double C0, double C1, double damping) {
            ObserverTarget t{.cbar = cbar, .theta = theta, .C0 = C0, .C1 = C1, .damping = damping};
-           t.validate();
+           t.validate("");
            return t;
          }),
          py::arg("cbar") = ObserverTarget{}.cbar, py::arg("theta") = ObserverTarget{}.theta,

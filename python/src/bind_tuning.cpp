@@ -99,7 +99,6 @@ void bind_results(py::module_& m) {
     const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune_multistart");
     spec.validate();
     o.validate();
-    if (starts < 1) throw std::invalid_argument("starts must be >= 1, got " + std::to_string(starts));
     py::gil_scoped_release release;
     return tune_multistart(spec, o, starts);
   }, py::arg("spec"), py::arg("starts"),

@@ -389,7 +389,7 @@ inline ObserverDesignOptions design_options_from(const py::kwargs& kw, ObserverD
   return o;
 }
 
-// The rows of a field table as dicts (name, member, type, rule, unit, help, library_only,
+// The rows of a field table as dicts (name, member, type, rule, unit, help, library_only, tunable,
 // default): what the keywords of the calls that take the struct accept.
 template <class S>
 py::list table_rows() {
@@ -405,6 +405,7 @@ py::list table_rows() {
     d["unit"] = f.unit;
     d["help"] = f.help;
     d["library_only"] = f.library_only;
+    d["tunable"] = f.tunable;
     d["default"] = py::eval(show_field(f, defaults));
     out.append(d);
   }

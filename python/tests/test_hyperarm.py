@@ -166,11 +166,11 @@ def test_bad_input_raises_value_error_naming_the_field():
         ha.solve_goursat(bessel_problem(), gird=10)
     with pytest.raises(ValueError, match="grid"):
         ha.solve_goursat(bessel_problem(), method="marching", grid=1)
-    with pytest.raises(ValueError, match="plant.a"):
+    with pytest.raises(ValueError, match=r"^a must be > 0, got -1$"):
         ha.PlantCoefficients(a=-1.0)
     with pytest.raises(ValueError, match="edge must be one of"):
         ha.GoursatProblem(edge="robin")
-    with pytest.raises(ValueError, match="observer.theta"):
+    with pytest.raises(ValueError, match=r"^theta must be in \[0, 1\], got 2$"):
         ha.ObserverTarget(theta=2.0)
     with pytest.raises(ValueError, match="lam must be a number, a Field2 or a callable"):
         ha.GoursatProblem(lam="five")
@@ -241,7 +241,7 @@ def test_error_spectrum_is_the_target():
     assert 0 <= s.error_estimate < 1e-6
     assert s.eigenvalues.dtype == np.complex128
     coarse = ha.error_system_spectrum(d, N=8, modes=10, tolerance=1e-3)
-    assert coarse.status == "inaccurate" and "raise spectrum.N" in coarse.message
+    assert coarse.status == "inaccurate" and "raise SpectrumOptions::N" in coarse.message
 
 
 def test_paper_variant_is_unstable():
@@ -557,6 +557,8 @@ def test_every_row_of_the_option_tables_is_a_keyword_of_its_calls():
         ha.design_observer(plant, target, nodes=1)
     with pytest.raises(ValueError, match=r"^gains_tolerance must be >= 0, got -1$"):
         ha.design_observer(plant, target, gains_tolerance=-1.0)
+    with pytest.raises(ValueError, match=r"^starts must be >= 1, got 0$"):
+        ha.tune_multistart(ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)]), 0)
     # The rows say what the command line's keys say: rule, unit, help.
     grid = next(r for r in tables["GoursatOptions"] if r["name"] == "grid")
     assert grid["rule"] == "in [2, 32768]" and grid["type"] == "integer" and not grid["library_only"]

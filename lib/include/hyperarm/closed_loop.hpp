@@ -57,6 +57,7 @@ struct SensorSpec {
   static constexpr Range noise_rule = Range::nonnegative(), sample_period_rule = Range::nonnegative(),
                          seed_rule = Range::count(0, 4294967295.0);
   static const FieldTable<SensorSpec>& fields();
+  static constexpr const char* type_name = "SensorSpec";
   void validate(const std::string& prefix = "sensors") const;
 };
 
@@ -79,6 +80,7 @@ struct SegmentSpec {
                          viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
   // Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
   static const FieldTable<SegmentSpec>& fields();
+  static constexpr const char* type_name = "SegmentSpec";
   // Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
   // SegmentSpec under `prefix` ("plant.a", "observer_options.kernel.grid", "N", "tau_max"): an
   // unstable target (b >= 0, observer.cbar >= 0 or controller.cbar >= 0 with a feedback law),
@@ -183,11 +185,12 @@ struct SimulationOptions {
   // Refused before any work when t_end / dt exceeds it.
   double max_steps = 1e8;
   // Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
-  // status failed with "stopped" in the message (a time limit, e.g. tuning.max_time_s).
+  // status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
                          output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
   static const FieldTable<SimulationOptions>& fields();
+  static constexpr const char* type_name = "SimulationOptions";
   void validate(const std::string& prefix = "simulation") const;
 };
 

@@ -47,6 +47,7 @@ struct ControllerSpec {
   double damping = 0.0;  // boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
   static constexpr Range cbar_rule = Range::finite(), damping_rule = Range::nonnegative();
   static const FieldTable<ControllerSpec>& fields();
+  static constexpr const char* type_name = "ControllerSpec";
   void validate(const std::string& prefix = "controller") const;
 };
 

@@ -1,6 +1,7 @@
 // hyperarm/fields.hpp — one table per options or spec struct: each field described once.
 //
-// A struct S with a table declares `static const FieldTable<S>& fields();`. Each row names the
+// A struct S with a table declares `static const FieldTable<S>& fields();` and its own name,
+// `static constexpr const char* type_name = "S";`. Each row names the
 // field as users write it (the Python keyword, the last part of a configuration key), the C++
 // member, its type, its Range (rules.hpp) or choices (names.hpp), its unit and one line of help.
 // validate() walks the table (check_fields) and adds only the rules that tie fields together; the
@@ -56,12 +57,15 @@ struct Field {
   std::string help;                  // one line
   bool optional = false;             // may be absent (std::optional, or a limit whose +inf is "none")
   bool library_only = false;         // an option of the library that the configuration does not offer
+  bool tunable = false;              // a design parameter `tune` may free (tuning.hpp)
   // The value (nullopt when absent) and the assignment of a value of the row's type.
   std::function<std::optional<FieldValue>(const S&)> get;
   std::function<void(S&, const FieldValue&)> set;
 
   // A row the configuration does not offer (fluent, for the table rows).
   Field&& library() && { library_only = true; return std::move(*this); }
+  // A number that `tune` may free, as "<the segment's member>.<name>" ("observer.cbar").
+  Field&& tunable_parameter() && { tunable = true; return std::move(*this); }
 };
 template <class S>
 using FieldTable = std::vector<Field<S>>;
@@ -139,6 +143,17 @@ const Field<S>& find_field(const FieldTable<S>& table, const std::string& name) 
   for (const auto& f : table)
     if (f.name == name) return f;
   throw std::invalid_argument("no field '" + name + "'");
+}
+
+// How messages other than a rule's violation (a result's status, an exception) refer to a field:
+// "GoursatOptions::grid" for member_name<GoursatOptions>("grid"). A front end translates these
+// names into its own (the command line into keys, config::keyed_text). Throws std::logic_error
+// when S's table has no row for the member.
+template <class S>
+std::string member_name(const std::string& member) {
+  for (const auto& f : S::fields())
+    if (f.member == member) return std::string(S::type_name) + "::" + member;
+  throw std::logic_error(std::string(S::type_name) + " has no field '" + member + "'");
 }
 
 // Checks every number and integer of `s` against its row's rule (absent optionals skipped, list

@@ -66,6 +66,7 @@ struct FredholmOptions {
   static constexpr Range nodes_rule = Range::count(2, 2000), piece_points_rule = Range::count(0, 1000),
                          max_condition_rule = Range::above(1.0);
   static const FieldTable<FredholmOptions>& fields();
+  static constexpr const char* type_name = "FredholmOptions";
   // Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };

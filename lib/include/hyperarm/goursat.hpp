@@ -210,6 +210,7 @@ struct GoursatOptions {
                          quadrature_points_rule = Range::count(0, 200), picard_tolerance_rule = Range::positive(),
                          picard_iterations_rule = Range::count(0, 100000);
   static const FieldTable<GoursatOptions>& fields();
+  static constexpr const char* type_name = "GoursatOptions";
   // Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };

@@ -114,7 +114,7 @@ double rk4_step_limit(const SparseMatrix& M);
 
 class Rk4 final : public TimeStepper {
  public:
-  // Throws std::invalid_argument("simulation.dt = ... exceeds the explicit (RK4) stability limit ...").
+  // Throws std::invalid_argument("dt = ... exceeds the explicit (RK4) stability limit ...").
   Rk4(const SparseMatrix& M, double dt);
   [[nodiscard]] Stepper kind() const override { return Stepper::rk4; }
   [[nodiscard]] double limit() const { return limit_; }

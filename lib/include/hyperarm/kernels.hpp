@@ -37,6 +37,7 @@ struct ObserverTarget {
   static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
                          C_rule = Range::finite(), damping_rule = Range::nonnegative();
   static const FieldTable<ObserverTarget>& fields();
+  static constexpr const char* type_name = "ObserverTarget";
   void validate(const std::string& prefix = "observer") const;
 };
 

@@ -72,6 +72,7 @@ struct ModalOptions {
                          nodes_rule = Range::count(0, 8192),
                          tau_interval_rule = Range::positive();
   static const FieldTable<ModalOptions>& fields();
+  static constexpr const char* type_name = "ModalOptions";
   // Throws FieldError naming "<prefix>.<field>" ("modal.observer_modes must be ...").
   void validate(const std::string& prefix = "modal") const;
 };

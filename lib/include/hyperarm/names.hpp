@@ -8,7 +8,7 @@
 //                                       std::pair{TimeScheme::rk4, "rk4"}};
 //   };
 //   hyperarm::to_string(hyperarm::TimeScheme::rk4);                          // "rk4"
-//   hyperarm::parse_enum<hyperarm::TimeScheme>("rk4", "simulation.scheme");  // TimeScheme::rk4
+//   hyperarm::parse_enum<hyperarm::TimeScheme>("rk4", "scheme");  // TimeScheme::rk4
 //   hyperarm::enum_choices<hyperarm::TimeScheme>();                          // "crank_nicolson | rk4"
 #pragma once
 

@@ -46,6 +46,7 @@ struct ObserverDesignOptions {
   static constexpr Range gains_tolerance_rule = Range::nonnegative();
   // Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
   static const FieldTable<ObserverDesignOptions>& fields();
+  static constexpr const char* type_name = "ObserverDesignOptions";
   // Throws FieldError naming "<prefix>.<field>" ("<prefix>.kernel.grid", ...).
   void validate(const std::string& prefix = "options") const;
 };

@@ -30,6 +30,7 @@ struct PhysicalParameters {
   static constexpr Range EI_rule = Range::positive(), I_rho_rule = Range::positive(),
                          b1_rule = Range::nonnegative(), c1_rule = Range::finite();
   static const FieldTable<PhysicalParameters>& fields();
+  static constexpr const char* type_name = "PhysicalParameters";
   void validate(const std::string& prefix = "plant") const;
 };
 
@@ -47,6 +48,7 @@ struct PlantCoefficients {
                          d_rule = Range::positive(), l_rule = Range::positive();
 
   static const FieldTable<PlantCoefficients>& fields();
+  static constexpr const char* type_name = "PlantCoefficients";
   static PlantCoefficients from_physical(const PhysicalParameters& p);
   // Throws std::invalid_argument naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "plant") const;

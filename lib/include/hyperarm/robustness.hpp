@@ -69,6 +69,7 @@ struct RobustnessOptions {
                          evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),
                          threads_rule = Range::count(0, 4096);
   static const FieldTable<RobustnessOptions>& fields();
+  static constexpr const char* type_name = "RobustnessOptions";
   // Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "robustness") const;
 };

@@ -5,9 +5,9 @@
 // key registry prints and checks the same constant, so a range lives in one place.
 //
 //   constexpr hyperarm::Range r = hyperarm::Range::closed(2, 2000);
-//   r.check("gains.nodes", 16);   // passes; r.check("gains.nodes", 1) throws std::invalid_argument(
-//                                 //   "gains.nodes must be in [2, 2000], got 1")
-//   r.describe();                 // "in [2, 2000]"
+//   r.check("nodes", 16);   // passes; r.check("nodes", 1) throws std::invalid_argument(
+//                           //   "nodes must be in [2, 2000], got 1")
+//   r.describe();           // "in [2, 2000]"
 #pragma once
 
 #include <limits>

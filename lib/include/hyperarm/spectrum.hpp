@@ -48,6 +48,7 @@ struct SpectrumCheck {
   double tolerance = 0.0;  // > 0: an estimate above it makes the result inaccurate
   static constexpr Range modes_rule = Range::count(0, 10000), tolerance_rule = Range::nonnegative();
   static const FieldTable<SpectrumCheck>& fields();
+  static constexpr const char* type_name = "SpectrumCheck";
   void validate(const std::string& prefix = "check") const;
 };
 
@@ -57,6 +58,7 @@ struct SpectrumOptions {
   static constexpr Range N_rule = Range::count(4, 4000);
   SpectrumCheck check{};
   static const FieldTable<SpectrumOptions>& fields();
+  static constexpr const char* type_name = "SpectrumOptions";
   void validate(const std::string& prefix = "options") const;
 };
 

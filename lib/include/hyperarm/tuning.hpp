@@ -62,6 +62,7 @@ struct OptimizerOptions {
                          max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0),
                          penalty_rule = Range::positive();
   static const FieldTable<OptimizerOptions>& fields();
+  static constexpr const char* type_name = "OptimizerOptions";
   // Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "options") const;
 };
@@ -129,6 +130,7 @@ struct TuningWeights {
   double noise = 0.0;     // ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
   static constexpr Range rule = Range::nonnegative();  // every weight
   static const FieldTable<TuningWeights>& fields();
+  static constexpr const char* type_name = "TuningWeights";
 };
 struct TuningConstraints {
   double tau_max = std::numeric_limits<double>::infinity();  // max |tau| over the run (inf = off), > 0
@@ -137,6 +139,7 @@ struct TuningConstraints {
   static constexpr Range tau_max_rule = Range::positive(), max_condition_rule = Range::above(1.0),
                          sigma_min_rule = Range::finite();
   static const FieldTable<TuningConstraints>& fields();
+  static constexpr const char* type_name = "TuningConstraints";
 };
 enum class RobustMode { nominal, mean, worst };
 template <>
@@ -193,6 +196,7 @@ struct TuningSpec {
   // Its own fields; the members with tables (simulation, weights, constraints, modal, robustness)
   // have their own.
   static const FieldTable<TuningSpec>& fields();
+  static constexpr const char* type_name = "TuningSpec";
   // Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path
   // under `prefix` ("tuning.N", "tuning.simulation.t_end", "tuning.weights.effort").
   void validate(const std::string& prefix = "tuning") const;
@@ -201,10 +205,12 @@ struct TuningSpec {
   [[nodiscard]] TuningSpec on_this_process(int threads) const;
 };
 
-// The design parameters `tune` can free: a name (the config key) and the field it sets.
+// The design parameters `tune` can free: the rows of ObserverTarget's and ControllerSpec's tables
+// marked tunable (fields.hpp), named by the segment's member ("observer.cbar", "controller.damping").
 struct TunableParameter {
-  const char* name;
-  double& (*field)(SegmentSpec&);
+  std::string name;
+  std::function<double(const SegmentSpec&)> get;
+  std::function<void(SegmentSpec&, double)> set;
 };
 const std::vector<TunableParameter>& tunable_parameter_table();
 // Their names, in table order.

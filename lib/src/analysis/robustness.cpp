@@ -307,10 +307,10 @@ Margins RobustnessAnalysis::margins() const {
 
 StabilityMap RobustnessAnalysis::map(Uncertain x, Uncertain y, double span, int nx, int ny) const {
   if (x == y)
-    throw std::invalid_argument("robustness.map: the two parameters must differ, both are " + to_string(x));
-  Range::open(0, 1).check("robustness.map_span", span);
-  Range::count(2, 1000).check("robustness.map_points", nx);
-  Range::count(2, 1000).check("robustness.map_points", ny);
+    throw FieldError("y", "must differ from x, both are " + to_string(x));
+  Range::open(0, 1).check("span", span);
+  Range::count(2, 1000).check("nx", nx);
+  Range::count(2, 1000).check("ny", ny);
   const auto t0 = detail::Clock::now();
   const long long e0 = evaluations_;
   StabilityMap m;

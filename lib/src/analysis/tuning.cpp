@@ -37,16 +37,24 @@ const FieldTable<TuningConstraints>& TuningConstraints::fields() {
 }
 
 // ---------------------------------------------------------------- closed-loop tuning
+namespace {
+template <class S>
+void add_tunable(std::vector<TunableParameter>& t, const std::string& member, S SegmentSpec::*part) {
+  for (const Field<S>& f : S::fields())
+    if (f.tunable)
+      t.push_back({member + "." + f.name,
+                   [&f, part](const SegmentSpec& s) { return std::get<double>(*f.get(s.*part)); },
+                   [&f, part](SegmentSpec& s, double v) { f.set(s.*part, v); }});
+}
+}  // namespace
+
 const std::vector<TunableParameter>& tunable_parameter_table() {
-  static const std::vector<TunableParameter> table = {
-      {"observer.cbar", [](SegmentSpec& s) -> double& { return s.observer.cbar; }},
-      {"observer.theta", [](SegmentSpec& s) -> double& { return s.observer.theta; }},
-      {"observer.C0", [](SegmentSpec& s) -> double& { return s.observer.C0; }},
-      {"observer.C1", [](SegmentSpec& s) -> double& { return s.observer.C1; }},
-      {"observer.damping", [](SegmentSpec& s) -> double& { return s.observer.damping; }},
-      {"controller.cbar", [](SegmentSpec& s) -> double& { return s.controller.cbar; }},
-      {"controller.damping", [](SegmentSpec& s) -> double& { return s.controller.damping; }},
-  };
+  static const std::vector<TunableParameter> table = [] {
+    std::vector<TunableParameter> t;
+    add_tunable(t, "observer", &SegmentSpec::observer);
+    add_tunable(t, "controller", &SegmentSpec::controller);
+    return t;
+  }();
   return table;
 }
 
@@ -67,14 +75,13 @@ const TunableParameter& tunable(const std::string& name) {
 }  // namespace
 
 double parameter_value(const SegmentSpec& spec, const std::string& name) {
-  SegmentSpec copy = spec;
-  return tunable(name).field(copy);
+  return tunable(name).get(spec);
 }
 
 SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params,
                              const std::vector<double>& x) {
   SegmentSpec s = base;
-  for (std::size_t i = 0; i < params.size(); ++i) tunable(params[i].name).field(s) = x[i];
+  for (std::size_t i = 0; i < params.size(); ++i) tunable(params[i].name).set(s, x[i]);
   return s;
 }
 
@@ -158,8 +165,8 @@ Evaluation robust_evaluation(const TuningSpec& spec, const SegmentSpec& design) 
   for (double g : e.constraints)
     if (!(g <= 1e-8)) e.feasible = false;
   if (!e.feasible)
-    e.reason = e.constraints[1] > 0 ? "cond(I - K) above tuning.max_condition"
-                                    : "the model's spectral abscissa above -tuning.sigma_min";
+    e.reason = e.constraints[1] > 0 ? "cond(I - K) above " + member_name<TuningConstraints>("max_condition")
+                                    : "the model's spectral abscissa above -" + member_name<TuningConstraints>("sigma_min");
   return e;
 }
 
@@ -236,7 +243,7 @@ CostRun cost_run(const TuningSpec& spec, const SegmentSpec& s) {
       r.abscissa = m.spectral_abscissa;  // the union of the targets' spectra, exactly
       costed = true;
     } else if (spec.simulation.scheme == TimeScheme::modal) {
-      return {.reason = "simulation.scheme = modal: " + m.message};
+      return {.reason = member_name<SimulationOptions>("scheme") + " = modal: " + m.message};
     }  // auto: a loop the modal solution does not describe after all (resonance, ...) is simulated
   }
   if (!costed) {
@@ -300,11 +307,11 @@ Evaluation cost_evaluation(const TuningSpec& spec, SegmentSpec nominal) {
     if (!(g <= 1e-8)) e.feasible = false;
   if (!e.feasible) {
     if (e.constraints[0] > 0)
-      e.reason = "max |tau| above tuning.tau_max";
+      e.reason = "max |tau| above " + member_name<TuningConstraints>("tau_max");
     else if (e.constraints[1] > 0)
-      e.reason = "cond(I - K) above tuning.max_condition";
+      e.reason = "cond(I - K) above " + member_name<TuningConstraints>("max_condition");
     else
-      e.reason = "spectral abscissa above -tuning.sigma_min";
+      e.reason = "spectral abscissa above -" + member_name<TuningConstraints>("sigma_min");
   }
   return e;
 }
@@ -376,7 +383,7 @@ std::vector<double> multistart_point(const std::vector<Parameter>& params, unsig
 }
 
 TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, int k) {
-  if (k < 0) throw std::invalid_argument("tuning.starts: the start index must be >= 0");
+  if (k < 0) throw FieldError("k", "(the start's index) must be >= 0, got " + std::to_string(k));
   TuningSpec s = spec;
   const std::vector<double> x = multistart_point(spec.parameters, options.seed, k);
   for (std::size_t i = 0; i < x.size(); ++i) s.parameters[i].start = x[i];
@@ -394,7 +401,7 @@ int best_start(const std::vector<double>& objectives, const std::vector<bool>& f
 }
 
 MultistartResult tune_multistart(const TuningSpec& spec, const OptimizerOptions& options, int starts) {
-  if (starts < 1) throw std::invalid_argument("tuning.starts must be >= 1, got " + std::to_string(starts));
+  if (starts < 1) throw FieldError("starts", "must be >= 1, got " + std::to_string(starts));
   const TuningSpec inner = spec.on_this_process(1);  // the starts are the parallel part
   MultistartResult m;
   m.starts.resize(static_cast<std::size_t>(starts));

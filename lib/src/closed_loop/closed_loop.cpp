@@ -69,7 +69,7 @@ void SegmentSpec::validate(const std::string& prefix) const {
   if (reference.active) require_finite(name("reference.tip_angle"), reference.tip_angle);
   if (true_plant) {
     true_plant->validate(name("true_plant"));
-    if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal plant.l");
+    if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal the model's l");
   }
 }
 
@@ -108,7 +108,7 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
 SparseMatrix ClosedLoop::matrix_for(const PlantCoefficients& truth) const {
   if (!ok()) throw std::logic_error("ClosedLoop::matrix_for: the loop was not built: " + message_);
   truth.validate("truth");
-  if (truth.l != spec_.plant.l) throw std::invalid_argument("truth.l must equal plant.l");
+  if (truth.l != spec_.plant.l) throw FieldError("truth.l", "must equal the model's l");
   std::vector<Trip> t;
   SparseMatrix Mopen, M;
   Eigen::MatrixXd By;
@@ -262,7 +262,8 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
   const ClosedLoop cl(coarse);
   if (!cl.ok()) return r;
   const SpectrumResult c = closed_loop_spectrum_at(cl);
-  apply_spectrum_check(r, c, check, loop.spec().space == SpaceScheme::finite_difference, "simulation.N");
+  apply_spectrum_check(r, c, check, loop.spec().space == SpaceScheme::finite_difference,
+                       member_name<SegmentSpec>("N"));
   r.wall_time_s += c.wall_time_s;
   return r;
 }

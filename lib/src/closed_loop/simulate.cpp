@@ -17,6 +17,8 @@
 namespace hyperarm {
 namespace {
 
+std::string exact_scheme() { return member_name<SimulationOptions>("scheme") + " = exact"; }
+
 
 // The steps of a run: dt rounded so that a whole number of steps spans t_end.
 struct StepPlan {
@@ -37,10 +39,10 @@ bool all_finite(const SimulationResult& r) {
 StepPlan plan_steps(const SimulationOptions& o) {
   const double steps = std::max(1.0, std::round(o.t_end / o.dt));
   if (!(steps <= o.max_steps))
-    throw std::invalid_argument("simulation.dt: simulation.t_end / simulation.dt = " + format_number(o.t_end) +
-                                " / " + format_number(o.dt) + " = " + format_number(o.t_end / o.dt) +
-                                " steps, above simulation.max_steps = " + format_number(o.max_steps) +
-                                " (take a larger dt, or raise simulation.max_steps)");
+    throw FieldError(member_name<SimulationOptions>("dt"),
+                     "gives t_end / dt = " + format_number(o.t_end) + " / " + format_number(o.dt) + " = " +
+                         format_number(o.t_end / o.dt) + " steps, above " + member_name<SimulationOptions>("max_steps") +
+                         " = " + format_number(o.max_steps) + " (take a larger dt, or raise max_steps)");
   StepPlan p;
   p.steps = static_cast<long long>(steps);
   p.dt = o.t_end / static_cast<double>(p.steps);
@@ -229,7 +231,7 @@ bool decompose(const ClosedLoop& loop, Eigen::VectorXd& xstar, CVec& lam, CMat& 
   const Eigen::EigenSolver<Eigen::MatrixXd> es(M);
   if (es.info() != Eigen::Success || !xstar.allFinite()) {
     res.status = Status::singular;
-    res.message = "simulation.scheme = exact: the eigen-decomposition of the closed loop failed";
+    res.message = exact_scheme() + ": the eigen-decomposition of the closed loop failed";
     return false;
   }
   lam = es.eigenvalues();
@@ -241,7 +243,7 @@ bool decompose(const ClosedLoop& loop, Eigen::VectorXd& xstar, CVec& lam, CMat& 
   if (!c.allFinite() || !(residual < 1e-8)) {
     res.status = Status::singular;
     res.message =
-        "simulation.scheme = exact: the eigenvectors of the closed loop are too ill-conditioned "
+        exact_scheme() + ": the eigenvectors of the closed loop are too ill-conditioned "
         "(residual " +
         format_number(residual) + "); use crank_nicolson";
     return false;
@@ -262,7 +264,7 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
   }
   if (const std::string why = nonlinearity(sp); !why.empty()) {
     res.status = Status::failed;
-    res.message = "simulation.scheme = exact needs a linear loop (continuous noise-free sensing, no "
+    res.message = exact_scheme() + " needs a linear loop (continuous noise-free sensing, no "
                   "saturation), but " + why;
     return res;
   }
@@ -298,14 +300,14 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
   }
   if (!std::isfinite(res.ise + res.effort + res.observer_ise + res.max_abs_tau)) {
     res.status = Status::diverged;
-    res.message = "simulation.scheme = exact: the costs are not finite (the loop diverges)";
+    res.message = exact_scheme() + ": the costs are not finite (the loop diverges)";
     return res;
   }
   res.steps = 0;
   series_metrics(loop, o.t_end, res);
   if (!all_finite(res)) {
     res.status = Status::diverged;
-    res.message = "simulation.scheme = exact: the metrics are not finite (the loop diverges)";
+    res.message = exact_scheme() + ": the metrics are not finite (the loop diverges)";
     return res;
   }
   res.status = Status::success;
@@ -316,9 +318,10 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
 }  // namespace
 
 std::string nonlinearity(const SegmentSpec& sp) {
-  if (sp.sensors.noise > 0) return "the sensors are noisy (sensors.noise > 0)";
-  if (sp.sensors.sample_period > 0) return "the sensors are sampled (sensors.sample_period > 0)";
-  if (std::isfinite(sp.tau_max)) return "the torque saturates (actuator.tau_max)";
+  if (sp.sensors.noise > 0) return "the sensors are noisy (" + member_name<SensorSpec>("noise") + " > 0)";
+  if (sp.sensors.sample_period > 0)
+    return "the sensors are sampled (" + member_name<SensorSpec>("sample_period") + " > 0)";
+  if (std::isfinite(sp.tau_max)) return "the torque saturates (" + member_name<SegmentSpec>("tau_max") + ")";
   return "";
 }
 
@@ -338,7 +341,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
   if (o.scheme == TimeScheme::modal)
     throw std::invalid_argument(
-        "simulation.scheme = modal gives the tuning costs only (no time series): use auto or exact for a run");
+        member_name<SimulationOptions>("scheme") + " = modal gives the tuning costs only (no time series): use auto or exact for a run");
   const auto t0 = detail::Clock::now();
   SimulationResult res;
   const StepPlan plan = plan_steps(o);

@@ -9,7 +9,7 @@
 
 namespace hyperarm {
 
-TimeStepper::TimeStepper(double dt) : dt_(dt) { Range::positive().check("simulation.dt", dt); }
+TimeStepper::TimeStepper(double dt) : dt_(dt) { Range::positive().check("dt", dt); }
 
 struct CrankNicolson::Impl {
   SparseMatrix Aplus;   // I + dt/2 M
@@ -38,8 +38,7 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
   const double res = (impl_->Aminus * z - probe).norm() / probe.norm();
   if (!(res < 1e-8)) {
     message_ = "Crank-Nicolson: the factorisation of I - dt/2 M is inaccurate (relative residual " +
-               format_number(res) + "): the system is too stiff for double precision; lower simulation.N "
-               "or simulation.dt";
+               format_number(res) + "): the system is too stiff for double precision; use fewer state variables or a smaller dt";
     return;
   }
   status_ = Status::success;
@@ -77,8 +76,8 @@ Rk4::Rk4(const SparseMatrix& M, double dt) : TimeStepper(dt), M_(M), limit_(rk4_
   if (dt > limit_) {
     std::ostringstream os;
     os.precision(4);
-    os << "simulation.dt = " << dt << " exceeds the explicit (RK4) stability limit " << limit_
-       << " (0.9 * 2 sqrt(2) / spectral radius); use a smaller step or simulation.scheme = crank_nicolson";
+    os << "dt = " << dt << " exceeds the explicit (RK4) stability limit " << limit_
+       << " (0.9 * 2 sqrt(2) / spectral radius); use a smaller step or the Crank-Nicolson stepper";
     throw std::invalid_argument(os.str());
   }
   status_ = Status::success;

@@ -142,6 +142,12 @@ bool has_closed_form(const GoursatProblem& p) {
 // ---------------------------------------------------------------- closed forms
 namespace {
 
+// The advice when a closed-form kernel is out of double range (the fields that set rho).
+std::string too_large() {
+  const std::string a = member_name<PlantCoefficients>("a"), c = member_name<PlantCoefficients>("c");
+  return member_name<PlantCoefficients>("l") + ", or |" + c + " - cbar| / " + a + ", smaller)";
+}
+
 constexpr int kSeriesTerms = 40;
 struct SeriesTable {
   std::array<std::array<double, kSeriesTerms + 1>, 3> c{};  // c[m][k] = 1 / (k (k + m))
@@ -175,15 +181,14 @@ double bessel_series(int m, double w) {
   constexpr double kOverflowRho = 700.0;
   if (w > 0 && !(rho <= kOverflowRho))
     throw std::range_error("the closed-form kernel overflows: rho = sqrt(|lambda| (x^2 - y^2)) reaches " +
-                           format_number(rho) + " > 700, where I_m(rho) exceeds the largest double (make " +
-                           "plant.l, or |plant.c - cbar| / plant.a, smaller)");
+                           format_number(rho) + " > 700, where I_m(rho) exceeds the largest double (make " + too_large());
   const double scale = std::pow(2.0 / rho, m);
   try {
     return w > 0 ? std::cyl_bessel_i(static_cast<double>(m), rho) * scale
                  : std::cyl_bessel_j(static_cast<double>(m), rho) * scale;
   } catch (const std::exception&) {  // the standard library's own wording names none of our fields
     throw std::range_error("the closed-form kernel cannot be evaluated at rho = " + format_number(rho) +
-                           " (make plant.l, or |plant.c - cbar| / plant.a, smaller)");
+                           " (make " + too_large());
   }
 }
 
@@ -401,10 +406,10 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
     const bool ho = o.method == GoursatMethod::high_order;
     return s.with_status(Status::inaccurate,
                          to_string(o.method) + ": error estimate " + format_number(s.summary().error_estimate) +
-                             " above kernel.tolerance x max(1, max|K|) = " + format_number(allowed) +
+                             " above " + member_name<GoursatOptions>("tolerance") + " x max(1, max|K|) = " + format_number(allowed) +
                              (ho ? " at degree " + std::to_string(s.summary().grid) +
                                        " (raised from " + std::to_string(o.degree) + "; not resolved)"
-                                 : " on grid " + std::to_string(s.summary().grid) + "; raise kernel.grid"));
+                                 : " on grid " + std::to_string(s.summary().grid) + "; raise " + member_name<GoursatOptions>("grid")));
   }
   return s;
 }

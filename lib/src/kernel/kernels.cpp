@@ -10,12 +10,13 @@ namespace hyperarm {
 const FieldTable<ObserverTarget>& ObserverTarget::fields() {
   using S = ObserverTarget;
   static const FieldTable<S> table = {
-      field("cbar", &S::cbar, cbar_rule, "1/s^2", "observer target reaction cbar (< 0 decays)"),
-      field("theta", &S::theta, theta_rule, "", "split of the diagonal jump"),
-      field("C0", &S::C0, C_rule, "1/m", "k0(l, l)"),
-      field("C1", &S::C1, C_rule, "1/m", "k1(0, 0)"),
+      field("cbar", &S::cbar, cbar_rule, "1/s^2", "observer target reaction cbar (< 0 decays)").tunable_parameter(),
+      field("theta", &S::theta, theta_rule, "", "split of the diagonal jump").tunable_parameter(),
+      field("C0", &S::C0, C_rule, "1/m", "k0(l, l)").tunable_parameter(),
+      field("C1", &S::C1, C_rule, "1/m", "k1(0, 0)").tunable_parameter(),
       field("damping", &S::damping, damping_rule, "s/m",
-            "c_o: tip-rate injection, a boundary damper on the observer error (needs dy_l/dt)"),
+            "c_o: tip-rate injection, a boundary damper on the observer error (needs dy_l/dt)")
+          .tunable_parameter(),
   };
   return table;
 }
@@ -91,13 +92,15 @@ double integrate(const ReactionProfile& fn, double a, double b) {
 // k1 (mirrored = false) and k0 (mirrored = true) are the same problem in x, with mu read forward
 // or backward: lambda(x) = -mu(x^), h(x) = C + (w/2) int_0^x mu(u^) du, x^ = x or l - x, and
 // (C, w) = (C1, theta) or (C0, 1 - theta); int_0^x mu(l - u) du = int_{l-x}^l mu (kernels.hpp).
-// (c - cbar) / a, refused naming the user's fields when it is not finite (a tiny plant.a).
-double reaction_ratio(const PlantCoefficients& plant, double cbar, const char* cbar_name) {
+// (c - cbar) / a, refused naming the fields when it is not finite (a tiny a).
+double reaction_ratio(const PlantCoefficients& plant, double cbar, const std::string& cbar_name) {
   const double mu = (plant.c - cbar) / plant.a;
-  if (!std::isfinite(mu))
-    throw std::invalid_argument("(plant.c - " + std::string(cbar_name) + ") / plant.a = " + format_number(mu) +
-                                " is not finite: plant.a = " + format_number(plant.a) + " is too small for plant.c = " +
-                                format_number(plant.c) + " and " + cbar_name + " = " + format_number(cbar));
+  if (!std::isfinite(mu)) {
+    const std::string a = member_name<PlantCoefficients>("a"), c = member_name<PlantCoefficients>("c");
+    throw std::invalid_argument("(" + c + " - " + cbar_name + ") / " + a + " = " + format_number(mu) +
+                                " is not finite: " + a + " = " + format_number(plant.a) + " is too small for " + c +
+                                " = " + format_number(plant.c) + " and " + cbar_name + " = " + format_number(cbar));
+  }
   return mu;
 }
 
@@ -110,7 +113,7 @@ GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTa
   p.edge = EdgeCondition::neumann;
   const double C = mirrored ? t.C0 : t.C1, w = mirrored ? 1.0 - t.theta : t.theta;
   if (!c) {
-    const double mu = reaction_ratio(plant, t.cbar, "observer.cbar");
+    const double mu = reaction_ratio(plant, t.cbar, member_name<ObserverTarget>("cbar"));
     p.lambda = Field2::constant(-mu);
     p.h = Field1::affine(C, 0.5 * w * mu);
   } else {
@@ -137,12 +140,12 @@ GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const Observe
 GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double cbar_c,
                                         const ReactionProfile& c) {
   plant.validate();
-  require_finite("controller.cbar", cbar_c);
+  require_finite("cbar_c", cbar_c);
   GoursatProblem p;
   p.L = plant.l;
   p.edge = EdgeCondition::neumann;
   if (!c) {
-    const double lam = reaction_ratio(plant, cbar_c, "controller.cbar");
+    const double lam = reaction_ratio(plant, cbar_c, "the controller target's cbar");
     p.lambda = Field2::constant(lam);
     p.h = Field1::affine(0.0, -0.5 * lam);
   } else {

@@ -42,8 +42,7 @@ ObserverKernels kernels_for(const PlantCoefficients& plant, const ObserverTarget
 std::string parameters(const ObserverTarget& t) {
   std::ostringstream os;
   os.precision(6);
-  os << "observer.cbar = " << t.cbar << ", observer.theta = " << t.theta << ", observer.C0 = " << t.C0
-     << ", observer.C1 = " << t.C1;
+  os << "the observer target cbar = " << t.cbar << ", theta = " << t.theta << ", C0 = " << t.C0 << ", C1 = " << t.C1;
   return os.str();
 }
 }  // namespace
@@ -80,10 +79,10 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.reaction = c;
   if (plant.b >= 0.0)
     d.warnings.push_back(
-        "plant.b >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
+        member_name<PlantCoefficients>("b") + " >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
   if (target.cbar >= 0.0)
     d.warnings.push_back(
-        "observer.cbar >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
+        member_name<ObserverTarget>("cbar") + " >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
   d.predicted_decay_rate = predicted_decay_rate(plant.a, plant.b, target.cbar, plant.l);
 
   d.kernels = kernels_for(plant, target, o, c);
@@ -131,9 +130,10 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.equation_residual = std::max(eq[0], eq[1]);
   if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
     d.status = Status::inaccurate;
+    const std::string nodes = member_name<FredholmOptions>("nodes");
     d.message = "the gains solve their integral equations only to " + format_number(d.equation_residual) +
-                " (gains.tolerance = " + format_number(o.gains_tolerance) + ", gains.nodes = " +
-                std::to_string(op->nodes().size()) + "); raise gains.nodes";
+                " (" + member_name<ObserverDesignOptions>("gains_tolerance") + " = " + format_number(o.gains_tolerance) +
+                ", " + nodes + " = " + std::to_string(op->nodes().size()) + "); raise " + nodes;
     d.wall_time_s = detail::seconds_since(t0);
     return d;
   }

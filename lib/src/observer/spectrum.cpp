@@ -158,8 +158,8 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
   if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
   if (d.target.damping > 0.0 && o.discretisation != Discretisation::finite_difference)
     throw std::invalid_argument(
-        "observer.damping > 0: the error-system spectrum is computed on finite differences "
-        "(spectrum.discretisation = finite_difference)");
+        member_name<ObserverTarget>("damping") + " > 0: the error-system spectrum is computed on finite differences (" +
+        member_name<SpectrumOptions>("discretisation") + " = finite_difference)");
   const auto t0 = detail::Clock::now();
   SpectrumResult r;
   r.discretisation = o.discretisation;
@@ -213,7 +213,8 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
   SpectrumOptions coarse = o;
   coarse.N = o.N / 2;
   const SpectrumResult c = error_system_spectrum_at(d, coarse);
-  apply_spectrum_check(r, c, o.check, o.discretisation == Discretisation::finite_difference, "spectrum.N");
+  apply_spectrum_check(r, c, o.check, o.discretisation == Discretisation::finite_difference,
+                       member_name<SpectrumOptions>("N"));
   r.wall_time_s += c.wall_time_s;
   return r;
 }
@@ -247,8 +248,9 @@ void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, co
     char buf[240];
     std::snprintf(buf, sizeof buf,
                   "the %d eigenvalues of smallest modulus: estimated relative error %.3g (against N = %d) exceeds "
-                  "spectrum.tolerance = %.3g: raise %s",
-                  check.modes, fine.error_estimate, coarse.N, check.tolerance, raise.c_str());
+                  "%s = %.3g: raise %s",
+                  check.modes, fine.error_estimate, coarse.N, member_name<SpectrumCheck>("tolerance").c_str(),
+                  check.tolerance, raise.c_str());
     fine.status = Status::inaccurate;
     fine.message = buf;
   }

@@ -32,6 +32,9 @@ struct Key {
   // The names the library gives this field in its messages (FieldError::field) when the command
   // line calls it: "N" for simulation.N (SegmentSpec::N), "options.fredholm.nodes" for gains.nodes.
   std::vector<std::string> paths;
+  // The name of the field in the library's other messages (statuses, exceptions; fields.hpp's
+  // member_name): "FredholmOptions::nodes" for gains.nodes; "" for keys of the command line's own.
+  std::string member;
 };
 
 const std::vector<Key>& registry();
@@ -41,12 +44,16 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
                          std::size_t max_distance);
 // The closest known key to `key`, or "".
 std::string closest_key(const std::string& key);
-// The key whose library name (Key::paths) is `field`, or "" when none is.
+// The key whose library name (Key::paths or Key::member) is `field`, or "" when none is.
 std::string key_for_field(const std::string& field);
+// `text` with every library member name in it ("raise FredholmOptions::nodes") replaced by its
+// key ("raise gains.nodes"); a member of two keys (SimulationOptions::dt: simulation.dt and
+// tuning.dt) is named by the first, the scenario's own.
+std::string keyed_text(const std::string& text);
 // The message of a library's FieldError with the field named by its key (unchanged when the
 // field has none), e.g. "options.fredholm.nodes must be ..." -> "gains.nodes must be ...".
 std::string keyed_message(const FieldError& e);
-// "wave speed squared EI/I_rho; > 0; default 1" — the line `hyperarm keys` prints.
+// "wave speed squared EI/I_rho [m^2/s^2]; > 0; per segment; default 1" — the line `hyperarm keys` prints.
 std::string describe(const Key& k);
 
 // Mutually exclusive groups of keys: giving one side in a source drops the other side given by
