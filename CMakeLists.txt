@@ -9,8 +9,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(HYPERARM_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(HYPERARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# As a subproject (add_subdirectory, FetchContent) the tests and benchmarks are off unless asked for.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" HYPERARM_TOP_LEVEL)
+option(HYPERARM_BUILD_TESTS "Build the GoogleTest suite" ${HYPERARM_TOP_LEVEL})
+option(HYPERARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HYPERARM_TOP_LEVEL})
 option(HYPERARM_BUILD_VERIFICATION "Build the convergence studies" ON)
 option(HYPERARM_BUILD_SOLVERS "Build the hyperarm command line" ON)
 option(HYPERARM_BUILD_PYTHON "Build the Python package (pybind11) when Python 3, numpy and pybind11 are found" ON)

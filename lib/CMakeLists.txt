@@ -12,6 +12,7 @@ add_library(hyperarm
   src/core/convergence.cpp
   src/core/metrics.cpp
   src/core/parallel.cpp
+  src/core/version.cpp
   src/kernel/plant.cpp
   src/kernel/goursat.cpp
   src/kernel/lattice_interpolation.cpp
@@ -35,6 +36,9 @@ add_library(hyperarm
   src/analysis/tuning.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
+# The one version (project(VERSION)), compiled into version.cpp alone.
+set_source_files_properties(src/core/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "HYPERARM_VERSION=\"${PROJECT_VERSION}\"")
 target_compile_features(hyperarm PUBLIC cxx_std_20)
 target_include_directories(hyperarm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(hyperarm PUBLIC

@@ -11,6 +11,8 @@ packages=(
   gnuplot-nox
   libopenmpi-dev openmpi-bin
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
+  python3-pip python3-venv python3-setuptools python3-build python3-pandas
+  doxygen python3-sphinx python3-breathe python3-myst-parser
 )
 
 missing=()

@@ -24,6 +24,7 @@
 #include "output.hpp"
 #include "config.hpp"
 #include "limits.hpp"
+#include "hyperarm/version.hpp"
 
 namespace {
 
@@ -156,7 +157,7 @@ int report(const CommandResult& r, bool json) {
   if (Cluster::rank() != 0) return r.exit_code;  // rank 0 speaks for every rank
   if (r.exit_code == kExitInterrupted) std::cerr << "hyperarm: interrupted (the rows finished are kept)\n";
   if (json)
-    std::cout << keyed_text(r.json.dump(2)) << std::endl;
+    std::cout << keyed_text(summary_json_text(r.json)) << std::flush;
   else
     std::cout << keyed_text(r.text) << std::flush;
   if (r.exit_code == kExitNumericalFailure) std::cerr << "hyperarm: numerical failure (see status/message)\n";
@@ -236,6 +237,7 @@ std::string misspelt(const CLI::App& app, int argc, char** argv) {
 int run_command_line(int argc, char** argv) {
   CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("hyperarm ") + hyperarm::version(), "Print the version and exit");
   Options o;
   const std::vector<ScenarioCommand> commands = scenario_commands(app, o);
   auto* verify =

@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include "hyperarm/version.hpp"
+
 #include <charconv>
 #include <cmath>
 
@@ -81,6 +83,11 @@ void write_atomic(const std::filesystem::path& dir, const std::string& name, con
   }
 }
 
+std::string summary_json_text(nlohmann::json j) {
+  if (j.is_object()) j["version"] = hyperarm::version();
+  return j.dump(2) + "\n";
+}
+
 void write_set(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& files,
                nlohmann::json manifest, const std::string& manifest_name) {
   std::error_code ec;
@@ -91,7 +98,7 @@ void write_set(const std::filesystem::path& dir, const std::vector<std::pair<std
     names.push_back(name);
   }
   manifest["files"] = names;
-  write_atomic(dir, manifest_name, manifest.dump(2) + "\n");
+  write_atomic(dir, manifest_name, summary_json_text(std::move(manifest)));
 }
 
 std::filesystem::path output_directory(const std::string& dir, const std::string& option) {

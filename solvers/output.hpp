@@ -14,6 +14,9 @@ namespace hyperarm::cli {
 // Writes `text` to DIR/name through a temporary file and a rename: an interrupted run never
 // leaves a half-written file under the final name.
 void write_atomic(const std::filesystem::path& dir, const std::string& name, const std::string& text);
+// A summary's text: `j` (an object) with the library's "version" (hyperarm::version()), indented,
+// with one final newline.
+std::string summary_json_text(nlohmann::json j);
 // The files of one run as one set: the old manifest (summary.json) is removed first, every file
 // is written through write_atomic, and the manifest, listing the files under "files", is written
 // last. So a directory holds a manifest only beside the files it lists, never a mix of two runs.

@@ -352,7 +352,7 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
     note = heat_map(dir, axes, o.metric);
     j["heat_map"] = note.empty() ? nlohmann::json("heatmap.png") : nlohmann::json(nullptr);
   }
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  write_atomic(dir, "summary.json", summary_json_text(j));
   r.json = j;
   r.text = sweep_text(j, o, c, first, note);
   return r;

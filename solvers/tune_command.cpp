@@ -263,7 +263,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   if (c.interrupted)
     t << "  interrupted: " << sc.starts - rows.size()
       << " starts left; continue with the same command and --resume\n";
-  write_atomic(dir, "summary.json", j.dump(2) + "\n");
+  write_atomic(dir, "summary.json", summary_json_text(j));
   t << "  wrote " << out_dir << "/{starts.csv,tune.json,summary.json"
     << (best >= 0 ? ",best.toml,history.csv" : "") << "}\n";
   out.json = j;

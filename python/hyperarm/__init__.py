@@ -13,10 +13,21 @@ failure is a status ('singular', 'inaccurate', ...) with a message, as in C++.
     >>> round(float(sol(0.7, 0.2)), 6) == round(ha.closed_form(p, 0.7, 0.2)[0], 6)
     True
 """
-from ._core import *  # noqa: F401,F403
-from ._core import __doc__ as _core_doc  # noqa: F401
+try:
+    from ._core import *  # noqa: F401,F403
+    from ._core import __doc__ as _core_doc  # noqa: F401
+    from ._core import __version__  # CMake's project() version, compiled into the extension
+except ImportError as _error:  # an unbuilt, partly built or foreign-interpreter package
+    import os as _os
 
-__version__ = "0.1.0"
+    raise ImportError(
+        "hyperarm: the compiled part (hyperarm/_core*.so) is missing or does not load ("
+        + str(_error)
+        + "). Install the package with `pip install --no-build-isolation .` from the source "
+        "tree (in a `python3 -m venv --system-site-packages` environment), or build it in place "
+        "with `cmake --build build --target hyperarm_python` and use PYTHONPATH=build/python. "
+        "This package was imported from " + _os.path.dirname(__file__) + "."
+    ) from _error
 
 
 def sweep(over, config=None, set=(), N=None, threads=None):

@@ -6,6 +6,7 @@
 // ones are; status and message as in C++; std::invalid_argument (bad input, naming the field)
 // is ValueError. Long solves release the GIL; a Python callable re-acquires it for each call.
 #include "common.hpp"
+#include "hyperarm/version.hpp"
 #include "hyperarm_docs.hpp"  // generated from the headers (python/header_docs.py)
 
 namespace hyperarm::python {
@@ -52,6 +53,7 @@ void document_properties(py::module_& m) {
 PYBIND11_MODULE(_core, m) {
   using namespace hyperarm::python;
   m.doc() = "hyperarm: boundary observers and boundary control of continuum arm segments by backstepping";
+  m.attr("__version__") = hyperarm::version();  // CMake's project() version
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

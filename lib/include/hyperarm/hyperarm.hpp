@@ -30,3 +30,4 @@
 #include "hyperarm/modal.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
+#include "hyperarm/version.hpp"
