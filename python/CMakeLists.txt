@@ -34,7 +34,7 @@ install(FILES hyperarm/__init__.py hyperarm/_core.pyi hyperarm/py.typed
 if(HYPERARM_BUILD_TESTS)
   set(hyperarm_cli_env "")
   if(TARGET hyperarm_cli)
-    set(hyperarm_cli_env "${hyperarm_cli_env}")
+    set(hyperarm_cli_env ";HYPERARM_CLI=$<TARGET_FILE:hyperarm_cli>")  # the outputs' test drives it
   endif()
   add_test(NAME python.pytest
            COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")

@@ -134,7 +134,7 @@ void loop_commands(CLI::App& app, Options& o, std::vector<ScenarioCommand>& cs) 
                   SweepOptions so = o.sweep;
                   so.config_path = o.config_path;
                   so.sets = o.sets;
-                  so.progress = !o.quiet && ::isatty(2);
+                  so.progress = !o.quiet;
                   return run_sweep(sc, so);
                 },
                 true});

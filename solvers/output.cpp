@@ -2,7 +2,9 @@
 
 #include "hyperarm/version.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 
 #include <cerrno>
@@ -118,10 +120,22 @@ std::string fmt_g(double v, int prec) {
   return b;
 }
 
+namespace {
+// Whether `name` (a key, or "segment[i].key") is an integer key: its value is a JSON integer.
+bool integer_key(const std::string& name) {
+  const Key* key = find_key(name);
+  if (!key && name.rfind("segment[", 0) == 0 && name.find("].") != std::string::npos)
+    key = find_key(name.substr(name.find("].") + 2));
+  return key && key->kind == Kind::integer;
+}
+}  // namespace
+
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [k, v] : resolved) {
-    if (std::holds_alternative<double>(v))
+    if (const double* d = std::get_if<double>(&v); d && integer_key(k) && std::abs(*d) < 9.0e15)
+      j[k] = static_cast<long long>(*d);
+    else if (std::holds_alternative<double>(v))
       j[k] = std::get<double>(v);
     else if (std::holds_alternative<std::string>(v))
       j[k] = std::get<std::string>(v);
@@ -150,12 +164,29 @@ std::string fmt_exact(double v) {
   return std::string(buf, r.ptr);
 }
 
-void progress_bar(bool tty, int done, int total, const std::string& what) {
-  if (!tty) return;
-  const int width = 30, fill = total ? width * done / total : width;
-  std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill, "",
-               done, total, what.c_str());
-  if (done == total) std::fprintf(stderr, "\n");
+void progress_bar(bool show, int done, int total, const std::string& what) {
+  if (!show) return;
+  static const bool tty = ::isatty(2);
+  if (tty) {
+    const int width = 30, fill = total ? width * std::clamp(done, 0, total) / total : width;
+    std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill, "",
+                 done, total, what.c_str());
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+    return;
+  }
+  // A log, not a terminal: a line every 10 s or tenth of the work, and at the end.
+  using Clock = std::chrono::steady_clock;
+  static Clock::time_point last{};
+  static int last_tenth = -1, last_done = -1;
+  const auto now = Clock::now();
+  const int tenth = total > 0 ? 10 * std::clamp(done, 0, total) / total : 10;
+  if (done < last_done) last_tenth = -1;  // a new sequence
+  last_done = done;
+  if (done != total && tenth == last_tenth && now - last < std::chrono::seconds(10)) return;
+  last = now;
+  last_tenth = tenth;
+  std::fprintf(stderr, "  %d/%d %s\n", done, total, what.c_str());
   std::fflush(stderr);
 }
 

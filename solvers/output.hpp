@@ -51,7 +51,8 @@ std::string map_dat(const StabilityMap& m);
 // reached gnuplot.
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script);
 
-// A progress bar on stderr when `tty`: [=====     ] done/total what.
-void progress_bar(bool tty, int done, int total, const std::string& what);
+// Progress on stderr when `show`: on a terminal a bar redrawn in place ([=====     ] done/total
+// what); elsewhere (a batch job's log) a line "done/total what" every 10 s or tenth, and at the end.
+void progress_bar(bool show, int done, int total, const std::string& what);
 
 }  // namespace hyperarm::cli

@@ -159,11 +159,10 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
 
 CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   const auto t0 = std::chrono::steady_clock::now();
-  const bool tty = ::isatty(2);
   const std::filesystem::path dir = output_directory(out_dir.empty() ? "hyperarm-out" : out_dir);
   const int steps = static_cast<int>(control_laws().size()) + 3;
   int step = 0;
-  progress_bar(tty, step, steps, "observer designs (corrected, printed)");
+  progress_bar(true, step, steps, "observer designs (corrected, printed)");
   ObserverDesignOptions oc = sc.observer_options(), op = oc;
   oc.variant = ObserverVariant::corrected;
   op.variant = ObserverVariant::paper;
@@ -184,13 +183,13 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
       paper_design.ok() ? error_system_spectrum(paper_design, proof_options) : SpectrumResult{};
   std::vector<LawRun> laws;
   for (const ControlLaw& law : control_laws()) {
-    progress_bar(tty, ++step, steps, "closed loop: " + to_string(law.type));
+    progress_bar(true, ++step, steps, "closed loop: " + to_string(law.type));
     laws.push_back(run_law(sc, law));
   }
   if (!laws[0].ok) throw std::runtime_error(laws[0].name() + " simulation failed: " + laws[0].message);
-  if (sc.arm.size() > 1) progress_bar(tty, step, steps, "the arm, segment by segment");
+  if (sc.arm.size() > 1) progress_bar(true, step, steps, "the arm, segment by segment");
   const std::vector<SegmentRun> arm = run_arm(sc, laws[0]);
-  progress_bar(tty, step, steps, "robustness");
+  progress_bar(true, step, steps, "robustness");
   const RobustnessSection robustness = run_robustness_section(sc);
   ReportInput in{.sc = sc,
                  .design = design,
@@ -206,15 +205,15 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
       damped ? proof.spectral_abscissa : max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
   in.proof_ok = damped ? proof.ok() && proof.spectral_abscissa < 0 : in.proof_error <= 1e-8;
   in.decay_ok = std::abs(laws[0].sim.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;
-  progress_bar(tty, ++step, steps, "data and figures");
+  progress_bar(true, ++step, steps, "data and figures");
   write_report_data(dir, in);
   write_atomic(dir, "figures.gp", figures_script(in));
   const std::string note = draw_figures(dir);
   if (!note.empty() && note.rfind("gnuplot was not found", 0) == 0)
     std::fprintf(stderr, "hyperarm run: %s\n", note.c_str());
-  progress_bar(tty, ++step, steps, "report");
+  progress_bar(true, ++step, steps, "report");
   write_atomic(dir, "report.md", report_markdown(in, note));
-  progress_bar(tty, steps, steps, "done");
+  progress_bar(true, steps, steps, "done");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CommandResult r = summary(in, dir, note.empty(), wall);
   if (!note.empty() && note.rfind("gnuplot was not found", 0) != 0) {  // figures asked for and not drawn

@@ -129,7 +129,7 @@ void check_tunable(const Scenario& sc) {
     for (const auto& n : tunable_parameters()) names += (names.empty() ? "" : ", ") + n;
     throw ConfigError(
         "tuning: no free parameter; give at least one tuning.bounds.<name> = [lower, upper] (names: " +
-        names + ")");
+        names + "); examples/tune.toml is a complete example: hyperarm tune examples/tune.toml --out DIR");
   }
   sc.optimizer.validate();
   sc.tuning.validate();
@@ -204,7 +204,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   const CampaignOutcome c =
       run_campaign(static_cast<std::size_t>(sc.starts), first,
                    [&](std::size_t k) { return start_row(sc, dir, k); }, dir / "starts.csv",
-                   {.threads = sc.tuning.threads, .progress = !quiet && ::isatty(2), .what = "starts"});
+                   {.threads = sc.tuning.threads, .progress = !quiet, .what = "starts"});
   CommandResult out;
   out.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
   if (Cluster::rank() != 0) return out;
@@ -276,17 +276,14 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   if (out_dir.empty()) throw ConfigError("--out DIR is required");
   check_tunable(sc);
   if (sc.starts > 1 || resume) return run_multistart(sc, out_dir, quiet, resume);
-  const bool tty = !quiet && ::isatty(2);
   Progress progress;
-  if (tty) {
+  if (!quiet)
     progress = [&](int k, double best, double elapsed) {
-      std::fprintf(stderr, "\r  tuning: %d/%d evaluations, best %.6g, %.1f s   ", k,
-                   sc.optimizer.max_evaluations, best, elapsed);
-      std::fflush(stderr);
+      progress_bar(true, k, sc.optimizer.max_evaluations,
+                   "evaluations, best " + fmt_g(best, 6) + ", " + fmt_g(elapsed, 3) + " s");
     };
-  }
   const TuningResult r = tune(sc.tuning, sc.optimizer, progress);
-  if (tty) std::fprintf(stderr, "\n");
+  if (!quiet && ::isatty(2)) std::fprintf(stderr, "\n");
   const auto& ps = sc.tuning.parameters;
   // best.toml: the resolved config with the tuned values; `hyperarm simulate best.toml` reproduces it.
   auto values = sc.resolved;

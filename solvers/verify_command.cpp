@@ -23,8 +23,7 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
   int failed = 0;
   nlohmann::json js = nlohmann::json::array();
   for (const auto& v : studies) {
-    std::ostringstream t;
-    t << "# " << v.study.name() << "\n# criterion: " << v.criterion << "\n";
+    std::ostringstream t;  // the header line first; what the study is goes to <id>.json
     t << "grid,h,error,observed_order,expected_order,pass\n";
     for (const auto& row : v.study.rows()) {
       char b[200];
@@ -34,9 +33,14 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
                     v.pass ? "pass" : "FAIL");
       t << b;
     }
+    const nlohmann::json about = {{"id", v.id}, {"name", v.study.name()}, {"criterion", v.criterion},
+                                   {"expected_order", v.expected_order > 0 ? nlohmann::json(v.expected_order)
+                                                                           : nlohmann::json("spectral")},
+                                   {"pass", v.pass}, {"table", v.id + ".csv"}};
     write_atomic(dir, v.id + ".csv", t.str());
+    write_atomic(dir, v.id + ".json", summary_json_text(about));
     md << "| " << v.study.name() << " | " << v.criterion << " | " << (v.pass ? "pass" : "**FAIL**") << " |\n";
-    gp << "set output '" << v.id << ".png'\nset title '" << v.id << "'\nset xlabel 'h'\nset ylabel 'error'\n"
+    gp << "set output '" << v.id << ".png'\nset title '" << v.id << "' noenhanced\nset xlabel 'h'\nset ylabel 'error'\n"
        << "set datafile separator ','\nplot '" << v.id
        << ".csv' every ::1 using 2:3 with linespoints pt 7 title 'observed'";
     if (v.expected_order > 0) {

@@ -19,9 +19,10 @@ gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 if(HYPERARM_BUILD_SOLVERS)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(hyperarm_cli_tests test_cli.cpp)
-  target_link_libraries(hyperarm_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(hyperarm_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hyperarm::hyperarm)
   target_compile_definitions(hyperarm_cli_tests PRIVATE
     HYPERARM_CLI="$<TARGET_FILE:hyperarm_cli>"
+    HYPERARM_PROJECT_VERSION="${PROJECT_VERSION}"
     HYPERARM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
     HYPERARM_SOURCE="${PROJECT_SOURCE_DIR}")
   add_dependencies(hyperarm_cli_tests hyperarm_cli)

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "hyperarm/version.hpp"
 
 TEST(Cli, KernelJsonContract) {
   CliRun r = run("kernel --json");
@@ -31,6 +32,19 @@ TEST(Cli, KernelJsonContract) {
   EXPECT_NEAR(j["k00"].get<double>(), -1.25, 1e-13);
   EXPECT_NEAR(j["k01"].get<double>(), 1.25, 1e-13);
   EXPECT_EQ(j["scenario"]["plant.c"], 3.0);
+  // Integer keys are JSON integers, numbers stay numbers; the output says its version.
+  EXPECT_TRUE(j["scenario"]["kernel.grid"].is_number_integer()) << j["scenario"]["kernel.grid"];
+  EXPECT_TRUE(j["scenario"]["simulation.N"].is_number_integer());
+  EXPECT_TRUE(j["scenario"]["plant.c"].is_number_float());
+  EXPECT_EQ(j["version"], hyperarm::version());
+}
+
+// One version: CMake's project() version, as the library, the command line and every summary say.
+TEST(Cli, VersionIsTheProjectVersion) {
+  CliRun r = run("--version");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("hyperarm ") + HYPERARM_PROJECT_VERSION + "\n");
+  EXPECT_STREQ(hyperarm::version(), HYPERARM_PROJECT_VERSION);
 }
 
 TEST(Cli, MethodsAndOverrides) {
@@ -187,6 +201,7 @@ TEST(Cli, SimulateWritesItsFilesAtomically) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos)
         << "temporary left behind: " << e.path();
   auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  EXPECT_EQ(j["version"], hyperarm::version());
   for (const char* k : {"settling_time", "overshoot", "final_error", "ise", "max_abs_tau",
                         "observer_decay_rate", "predicted_decay_rate", "wall_time_s", "config"})
     EXPECT_TRUE(j.contains(k)) << k;
@@ -435,6 +450,14 @@ TEST(Cli, VerifyQuick) {
   EXPECT_GE(j["studies"].size(), 20u);
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "marching_manufactured_neumann.csv"));
+  // A table opens with its header line; what the study is stands beside it in <id>.json.
+  std::ifstream csv(dir / "marching_manufactured_neumann.csv");
+  std::string head;
+  std::getline(csv, head);
+  EXPECT_EQ(head, "grid,h,error,observed_order,expected_order,pass");
+  const auto about = nlohmann::json::parse(slurp((dir / "marching_manufactured_neumann.json").string()));
+  EXPECT_EQ(about["table"], "marching_manufactured_neumann.csv");
+  EXPECT_FALSE(about["criterion"].get<std::string>().empty());
   std::filesystem::remove_all(dir);
 }
 
