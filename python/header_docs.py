@@ -4,7 +4,7 @@ names carry the C++ documentation (written once, in the headers):
     python3 python/header_docs.py OUT.hpp lib/include/hyperarm/*.hpp
 
 For every `struct X`, `class X`, `enum class X` and function declaration `... name(` at namespace
-scope, the block of // comment lines right above it (and the comment at the end of its line) is
+scope, the block of /// (or //) comment lines right above it (and the comment at the end of its line) is
 its documentation. Several declarations of one name (overloads) are joined. Inside a struct or a
 class, a member's comment is kept as "X.member". The result is `hyperarm_docs::lookup(name)`, ""
 when a name has no comment."""
@@ -26,12 +26,12 @@ def parse(path, docs):
         line = raw.rstrip("\n")
         stripped = line.strip()
         if stripped.startswith("//"):
-            text = stripped[2:].strip()
-            if not text.startswith("hyperarm/") and not text.startswith("Example"):
+            text = stripped.lstrip("/").lstrip("<").strip()  # // or Doxygen's /// and ///<
+            if not text.startswith(("hyperarm/", "Example", "@file", "@code", "@endcode")):
                 comment.append(text)
             continue
         trailing = ""
-        m_tr = re.search(r";\s*//\s*(.*)$", line)
+        m_tr = re.search(r";\s*///?<?\s*(.*)$", line)
         if m_tr:
             trailing = m_tr.group(1).strip()
         owner = scope[-1][0] if scope else None

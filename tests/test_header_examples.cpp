@@ -1,8 +1,8 @@
 // The opening example of each public header is mirrored in examples/headers/<name>.cpp, which the
 // build compiles and CTest runs (with checks of what the example claims). This test keeps the two
-// copies the same: the lines after the header's "// Example (examples/headers/<name>.cpp ..." line,
-// with "//   " removed, equal the lines between the program's "// example begin" and
-// "// example end" markers, with its two-space indent removed.
+// copies the same: the lines of the @code block after the header's "/// Example
+// (examples/headers/<name>.cpp ..." line, with "///   " removed, equal the lines between the
+// program's "// example begin" and "// example end" markers, with its two-space indent removed.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,17 +24,18 @@ std::vector<std::string> read_lines(const fs::path& p) {
 // Empty result when the header has no marked example.
 std::vector<std::string> header_example(const fs::path& header, const std::string& name) {
   const auto lines = read_lines(header);
-  const std::string marker = "// Example (examples/headers/" + name + ".cpp";
+  const std::string marker = "/// Example (examples/headers/" + name + ".cpp";
   std::vector<std::string> code;
   std::size_t i = 0;
   while (i < lines.size() && lines[i].rfind(marker, 0) != 0) ++i;
-  for (++i; i < lines.size(); ++i) {
-    if (lines[i] == "//")
+  if (++i < lines.size() && lines[i] == "/// @code") ++i;
+  for (; i < lines.size(); ++i) {
+    if (lines[i] == "///")
       code.emplace_back();
-    else if (lines[i].rfind("//   ", 0) == 0)
-      code.push_back(lines[i].substr(5));
+    else if (lines[i].rfind("///   ", 0) == 0)
+      code.push_back(lines[i].substr(6));
     else
-      break;
+      break;  // "/// @endcode"
   }
   while (!code.empty() && code.back().empty()) code.pop_back();
   return code;
@@ -101,7 +102,7 @@ TEST(HeaderExamples, EveryHeaderExampleIsCompiled) {
       const auto lines = read_lines(entry.path());
       for (const auto& line : lines) {
         if (line.rfind("#pragma", 0) == 0) break;  // the opening comment only
-        if (line.rfind("// Example (", 0) == 0) {
+        if (line.rfind("/// Example (", 0) == 0) {
           EXPECT_NE(line.find("examples/headers/" + name + ".cpp"), std::string::npos) << entry.path();
           EXPECT_TRUE(fs::exists(root / "examples" / "headers" / (name + ".cpp"))) << entry.path();
         }

@@ -1,29 +1,32 @@
-// hyperarm/closed_loop.hpp — plant + observer + control law of one segment as one linear operator,
-// its spectrum, and its simulation in time (MATH.md §1, §2, §6).
-//
-// Semi-discretisation: second-order finite differences on s_j = j h, h = l/N, ghost nodes for the
-// boundary conditions. State x = [q, q^, q_t, q^_t] (4(N+1) values). The sensors y = (q(0), q(l))
-// are the only link from plant to observer and controller (unless the law is full-state):
-//
-//   x' = M_open x + B_y y + B_tau tau,     y = C x + noise,     tau = K_x x + K_y y + tau_0
-//
-// With continuous sensing and no saturation the loop is linear, x' = M x + f, and the implicit
-// scheme factors I - dt/2 M once (SuiteSparse KLU). The dense parts (injection gains: two dense
-// columns; the control functional: a dense row) are kept inside the sparse matrix rather than
-// applied as a low-rank update: they add only O(N) nonzeros, the fill-reducing ordering keeps the
-// factors O(N), and one factorisation then serves every step with no extra solves
-// (bench_closed_loop), so a step costs O(N).
-// With a sampling period or saturation the inputs are held over each step (zero-order hold) and
-// only plant + observer are implicit.
-//
-// Example (examples/headers/closed_loop.cpp, compiled and run by the tests):
-//   hyperarm::SegmentSpec spec;       // plant, observer target, controller, reference, ...
-//   spec.true_plant = spec.plant;     // the plant simulated (here: the model itself)
-//   spec.N = 48;                      // grid intervals
-//   hyperarm::ClosedLoop loop(spec);  // designs, the law's feedback, the operator
-//   if (!loop.ok()) throw std::runtime_error(loop.message());
-//   auto sim = hyperarm::simulate(loop, {.t_end = 10.0, .dt = 0.01});
-//   auto eig = hyperarm::closed_loop_spectrum(loop);  // eig.spectral_abscissa = b/2 = -0.25
+/// @file
+/// hyperarm/closed_loop.hpp — plant + observer + control law of one segment as one linear operator,
+/// its spectrum, and its simulation in time (MATH.md §1, §2, §6).
+///
+/// Semi-discretisation: second-order finite differences on s_j = j h, h = l/N, ghost nodes for the
+/// boundary conditions. State x = [q, q^, q_t, q^_t] (4(N+1) values). The sensors y = (q(0), q(l))
+/// are the only link from plant to observer and controller (unless the law is full-state):
+///
+///   x' = M_open x + B_y y + B_tau tau,     y = C x + noise,     tau = K_x x + K_y y + tau_0
+///
+/// With continuous sensing and no saturation the loop is linear, x' = M x + f, and the implicit
+/// scheme factors I - dt/2 M once (SuiteSparse KLU). The dense parts (injection gains: two dense
+/// columns; the control functional: a dense row) are kept inside the sparse matrix rather than
+/// applied as a low-rank update: they add only O(N) nonzeros, the fill-reducing ordering keeps the
+/// factors O(N), and one factorisation then serves every step with no extra solves
+/// (bench_closed_loop), so a step costs O(N).
+/// With a sampling period or saturation the inputs are held over each step (zero-order hold) and
+/// only plant + observer are implicit.
+///
+/// Example (examples/headers/closed_loop.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::SegmentSpec spec;       // plant, observer target, controller, reference, ...
+///   spec.true_plant = spec.plant;     // the plant simulated (here: the model itself)
+///   spec.N = 48;                      // grid intervals
+///   hyperarm::ClosedLoop loop(spec);  // designs, the law's feedback, the operator
+///   if (!loop.ok()) throw std::runtime_error(loop.message());
+///   auto sim = hyperarm::simulate(loop, {.t_end = 10.0, .dt = 0.01});
+///   auto eig = hyperarm::closed_loop_spectrum(loop);  // eig.spectral_abscissa = b/2 = -0.25
+/// @endcode
 #pragma once
 
 #include <Eigen/Dense>
@@ -45,15 +48,15 @@
 namespace hyperarm {
 
 struct ReferenceSpec {
-  bool active = false;                  // regulate to 0 when false
-  double tip_angle = 0.0;               // desired q^d(l)
-  std::function<double(double)> curve;  // optional desired curve q^d(s): projected through its tip
+  bool active = false;                  ///< regulate to 0 when false
+  double tip_angle = 0.0;               ///< desired q^d(l)
+  std::function<double(double)> curve;  ///< optional desired curve q^d(s): projected through its tip
 };
 
 struct SensorSpec {
-  double noise = 0.0;          // standard deviation of additive Gaussian noise on y0, yl (>= 0)
-  double sample_period = 0.0;  // 0 = continuous; else zero-order hold of y and tau (>= 0)
-  unsigned seed = 1;           // noise seed (reproducible)
+  double noise = 0.0;          ///< standard deviation of additive Gaussian noise on y0, yl (>= 0)
+  double sample_period = 0.0;  ///< 0 = continuous; else zero-order hold of y and tau (>= 0)
+  unsigned seed = 1;           ///< noise seed (reproducible)
   static constexpr Range noise_rule = Range::nonnegative(), sample_period_rule = Range::nonnegative(),
                          seed_rule = Range::count(0, 4294967295.0);
   static const FieldTable<SensorSpec>& fields();
@@ -62,47 +65,47 @@ struct SensorSpec {
 };
 
 struct SegmentSpec {
-  PlantCoefficients plant{};  // the model the design uses
-  // The plant actually simulated, when it differs from the model (robustness studies); same l.
+  PlantCoefficients plant{};  ///< the model the design uses
+  /// The plant actually simulated, when it differs from the model (robustness studies); same l.
   std::optional<PlantCoefficients> true_plant;
   ObserverTarget observer{};
   ObserverDesignOptions observer_options{};
   ControllerSpec controller{};
   ReferenceSpec reference{};
   SensorSpec sensors{};
-  double tau_max = std::numeric_limits<double>::infinity();  // actuator saturation |tau| <= tau_max (> 0)
-  std::function<double(double)> initial_shape;               // q(0, s); empty = 0
-  std::function<double(double)> initial_guess;               // q^(0, s); empty = 0
-  int N = 128;  // intervals (finite differences, in [4, 100000]) or degree (spectral, in [4, 400])
-  SpaceScheme space = SpaceScheme::finite_difference;  // how space is discretised (grid.hpp)
-  double viscosity = 0.0;  // eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
+  double tau_max = std::numeric_limits<double>::infinity();  ///< actuator saturation |tau| <= tau_max (> 0)
+  std::function<double(double)> initial_shape;               ///< q(0, s); empty = 0
+  std::function<double(double)> initial_guess;               ///< q^(0, s); empty = 0
+  int N = 128;  ///< intervals (finite differences, in [4, 100000]) or degree (spectral, in [4, 400])
+  SpaceScheme space = SpaceScheme::finite_difference;  ///< how space is discretised (grid.hpp)
+  double viscosity = 0.0;  ///< eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
   static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = SpaceGrid::degree_rule,
                          viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
-  // Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
+  /// Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
   static const FieldTable<SegmentSpec>& fields();
   static constexpr const char* type_name = "SegmentSpec";
-  // Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
-  // SegmentSpec under `prefix` ("plant.a", "observer_options.kernel.grid", "N", "tau_max"): an
-  // unstable target (b >= 0, observer.cbar >= 0 or controller.cbar >= 0 with a feedback law),
-  // tau_max <= 0, negative noise, ...
+  /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
+  /// SegmentSpec under `prefix` ("plant.a", "observer_options.kernel.grid", "N", "tau_max"): an
+  /// unstable target (b >= 0, observer.cbar >= 0 or controller.cbar >= 0 with a feedback law),
+  /// tau_max <= 0, negative noise, ...
   void validate(const std::string& prefix = "") const;
 };
 
-// The default scenario: the command line's (examples/default.toml), the tuning objective's default
-// and MATH.md's running example. The default segment tracks the tip angle 0.2 from the shape
-// q(0, s) = 0.1 + 0.2 (s/l)^2, its observer starting from 0. The numbers, which the configuration's
-// defaults also read:
+/// The default scenario: the command line's (examples/default.toml), the tuning objective's default
+/// and MATH.md's running example. The default segment tracks the tip angle 0.2 from the shape
+/// q(0, s) = 0.1 + 0.2 (s/l)^2, its observer starting from 0. The numbers, which the configuration's
+/// defaults also read:
 struct DefaultScenario {
-  static constexpr double tip_angle = 0.2;  // reference.tip_angle
-  static constexpr double offset = 0.1;     // initial.offset: q(0, s) = offset + bend (s/l)^2
-  static constexpr double bend = 0.2;       // initial.bend
-  static constexpr double guess = 0.0;      // initial.guess: q^(0, s) = guess
+  static constexpr double tip_angle = 0.2;  ///< reference.tip_angle
+  static constexpr double offset = 0.1;     ///< initial.offset: q(0, s) = offset + bend (s/l)^2
+  static constexpr double bend = 0.2;       ///< initial.bend
+  static constexpr double guess = 0.0;      ///< initial.guess: q^(0, s) = guess
 };
 SegmentSpec default_scenario();
 
-// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
-// x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's
-// kernel) and the matrices; a failure is status() and message().
+/// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
+/// x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's
+/// kernel) and the matrices; a failure is status() and message().
 class ClosedLoop {
  public:
   explicit ClosedLoop(const SegmentSpec& spec);
@@ -121,37 +124,37 @@ class ClosedLoop {
   [[nodiscard]] const SpaceGrid& space_grid() const { return grid_; }
   [[nodiscard]] StateLayout layout() const { return {nodes()}; }
 
-  // Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
+  /// Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
   [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
   [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }
-  // M when another plant is simulated (same design, law and grid; same l): what the robustness
-  // analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
-  // !ok(), std::invalid_argument naming "truth.<field>" for an invalid plant.
+  /// M when another plant is simulated (same design, law and grid; same l): what the robustness
+  /// analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
+  /// !ok(), std::invalid_argument naming "truth.<field>" for an invalid plant.
   [[nodiscard]] SparseMatrix matrix_for(const PlantCoefficients& truth) const;
-  // Plant + observer with y and tau as inputs.
+  /// Plant + observer with y and tau as inputs.
   [[nodiscard]] const SparseMatrix& open_matrix() const { return Mopen_; }
   [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }      // size x 2
   [[nodiscard]] const Eigen::VectorXd& input_tau() const { return Btau_; }  // size
-  // The law: tau = K_x x + K_y y + tau_0.
+  /// The law: tau = K_x x + K_y y + tau_0.
   [[nodiscard]] const Eigen::RowVectorXd& law_x() const { return feedback_.Kx; }
   [[nodiscard]] const Eigen::RowVector2d& law_y() const { return feedback_.Ky; }
   [[nodiscard]] double law_offset() const { return feedback_.tau0; }
 
-  // Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
+  /// Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
   [[nodiscard]] const Eigen::VectorXd& reference() const { return qr_; }
   [[nodiscard]] double reference_torque() const { return tau_r_; }
   [[nodiscard]] double projection_error() const { return projection_error_; }
   [[nodiscard]] Eigen::VectorXd initial_state() const;
-  // Trapezoid L2 norm of a nodal vector.
+  /// Trapezoid L2 norm of a nodal vector.
   [[nodiscard]] double norm(const Eigen::Ref<const Eigen::VectorXd>& v) const;
 
  private:
-  bool design();           // observer and (when the law uses it) controller kernel
-  bool build_reference();  // q^r, tau_r, projection error
-  // Plant (coefficients `truth`) + observer (the model), inputs y and tau.
+  bool design();           ///< observer and (when the law uses it) controller kernel
+  bool build_reference();  ///< q^r, tau_r, projection error
+  /// Plant (coefficients `truth`) + observer (the model), inputs y and tau.
   void assemble_open(std::vector<Eigen::Triplet<double>>& t, const PlantCoefficients& truth,
                      SparseMatrix& Mopen, Eigen::MatrixXd& By, Eigen::VectorXd& Btau) const;
-  // M = M_open + B_y C + B_tau (K_x + K_y C).
+  /// M = M_open + B_y C + B_tau (K_x + K_y C).
   void assemble_closed(std::vector<Eigen::Triplet<double>> t, const Eigen::MatrixXd& By,
                        const Eigen::VectorXd& Btau, SparseMatrix& M) const;
   void fail(Status s, const std::string& message);
@@ -169,23 +172,23 @@ class ClosedLoop {
   double tau_r_ = 0.0, projection_error_ = 0.0;
 };
 
-// Eigenvalues of the linear closed loop M (dense, Eigen), slowest first. With check.modes > 0 the
-// same loop at N/2 gives the error estimate (spectrum.hpp; "raise simulation.N").
+/// Eigenvalues of the linear closed loop M (dense, Eigen), slowest first. With check.modes > 0 the
+/// same loop at N/2 gives the error estimate (spectrum.hpp; "raise simulation.N").
 SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck& check = {});
-// Target of the closed loop: observer target (b, observer.cbar) united with the controller target
-// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
+/// Target of the closed loop: observer target (b, observer.cbar) united with the controller target
+/// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
 struct SimulationOptions {
-  double t_end = 30.0;  // > 0
-  double dt = 0.01;     // > 0, <= t_end
+  double t_end = 30.0;  ///< > 0
+  double dt = 0.01;     ///< > 0, <= t_end
   TimeScheme scheme = TimeScheme::automatic;
-  double output_interval = 0.05;    // time series spacing (> 0; rounded to whole steps)
-  std::vector<double> shape_times;  // times in [0, t_end] at which the profile q(t, .) is stored
-  // Refused before any work when t_end / dt exceeds it.
+  double output_interval = 0.05;    ///< time series spacing (> 0; rounded to whole steps)
+  std::vector<double> shape_times;  ///< times in [0, t_end] at which the profile q(t, .) is stored
+  /// Refused before any work when t_end / dt exceeds it.
   double max_steps = 1e8;
-  // Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
-  // status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
+  /// Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
+  /// status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
                          output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
@@ -199,53 +202,53 @@ struct TimeSample {
 };
 
 struct SimulationResult {
-  Status status = Status::not_computed;  // diverged (non-finite state), singular (stepper), success
+  Status status = Status::not_computed;  ///< diverged (non-finite state), singular (stepper), success
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
-  TimeScheme scheme = TimeScheme::crank_nicolson;  // the scheme that ran (never automatic)
-  std::string scheme_reason;                       // why, when simulation.scheme = auto chose it
+  TimeScheme scheme = TimeScheme::crank_nicolson;  ///< the scheme that ran (never automatic)
+  std::string scheme_reason;                       ///< why, when simulation.scheme = auto chose it
   std::vector<TimeSample> series;
-  std::vector<std::pair<double, std::vector<double>>> shapes;  // (t, q(t, s_j))
-  // From the recorded series (metrics.hpp):
-  double settling_time = 0;  // last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
-  double overshoot = 0;      // max excursion beyond the reference, relative to the initial tip error
-  double final_error = 0;    // ||q - q^r|| at t_end
-  // Integrated over every step (trapezoid in time):
-  double ise = 0;           // int ||q - q^r||^2 dt
-  double effort = 0;        // int tau^2 dt
-  double observer_ise = 0;  // int ||q~||^2 dt
+  std::vector<std::pair<double, std::vector<double>>> shapes;  ///< (t, q(t, s_j))
+  /// From the recorded series (metrics.hpp):
+  double settling_time = 0;  ///< last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
+  double overshoot = 0;      ///< max excursion beyond the reference, relative to the initial tip error
+  double final_error = 0;    ///< ||q - q^r|| at t_end
+  /// Integrated over every step (trapezoid in time):
+  double ise = 0;           ///< int ||q - q^r||^2 dt
+  double effort = 0;        ///< int tau^2 dt
+  double observer_ise = 0;  ///< int ||q~||^2 dt
   double max_abs_tau = 0;
-  double observer_decay_rate = 0;   // -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
-  double predicted_decay_rate = 0;  // of the observer target
+  double observer_decay_rate = 0;   ///< -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
+  double predicted_decay_rate = 0;  ///< of the observer target
   long long steps = 0;
   double wall_time_s = 0;
 };
 
-// The closed loop in time from loop.initial_state() over [0, options.t_end]: the time series every
-// output_interval, the shapes at shape_times, the metrics. options.scheme = automatic takes the
-// exact scheme for a linear loop of at most exact_state_limit states, Crank-Nicolson otherwise (the
-// result says which, and why). A non-finite state is status diverged.
+/// The closed loop in time from loop.initial_state() over [0, options.t_end]: the time series every
+/// output_interval, the shapes at shape_times, the metrics. options.scheme = automatic takes the
+/// exact scheme for a linear loop of at most exact_state_limit states, Crank-Nicolson otherwise (the
+/// result says which, and why). A non-finite state is status diverged.
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& options);
 
-// simulation.scheme = auto takes the exact scheme up to this many state variables (the dense
-// eigen-decomposition costs O(n^3); bench_tuning's BM_Simulation times it), stepping above.
+/// simulation.scheme = auto takes the exact scheme up to this many state variables (the dense
+/// eigen-decomposition costs O(n^3); bench_tuning's BM_Simulation times it), stepping above.
 inline constexpr int exact_state_limit = 400;
-// Why the loop is not linear ("" when it is): the exact scheme needs continuous, noise-free
-// sensing and no saturation.
+/// Why the loop is not linear ("" when it is): the exact scheme needs continuous, noise-free
+/// sensing and no saturation.
 std::string nonlinearity(const SegmentSpec& spec);
-// The scheme simulate() runs for `requested` on this loop, and why (requested = automatic).
-// (Should the exact scheme then fail on ill-conditioned eigenvectors, simulate() steps instead
-// and says so in SimulationResult::scheme_reason.)
+/// The scheme simulate() runs for `requested` on this loop, and why (requested = automatic).
+/// (Should the exact scheme then fail on ill-conditioned eigenvectors, simulate() steps instead
+/// and says so in SimulationResult::scheme_reason.)
 struct SchemeChoice {
   TimeScheme scheme = TimeScheme::crank_nicolson;
   std::string reason;
 };
 SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested);
 
-// The plant alone on the same discretisation, under a prescribed torque tau(t) and a distributed
-// source S(t, s) (q_tt = a q_ss + b q_t + c q + S): the path the manufactured-solution studies and
-// the energy test take. Returns q and q_t at t_end at the nodes s_j = j l / N (and, when energy is
-// not null, the discrete energy 1/2 v'Wv - 1/2 q'W(a L + c)q after every step, W trapezoid weights).
+/// The plant alone on the same discretisation, under a prescribed torque tau(t) and a distributed
+/// source S(t, s) (q_tt = a q_ss + b q_t + c q + S): the path the manufactured-solution studies and
+/// the energy test take. Returns q and q_t at t_end at the nodes s_j = j l / N (and, when energy is
+/// not null, the discrete energy 1/2 v'Wv - 1/2 q'W(a L + c)q after every step, W trapezoid weights).
 struct PlantRun {
   std::vector<double> q, v;
   std::vector<double> energy;
@@ -258,8 +261,8 @@ PlantRun simulate_plant(const PlantCoefficients& plant, int N, double t_end, dou
                         const std::function<double(double, double)>& source, bool record_energy = false,
                         Stepper kind = Stepper::crank_nicolson);
 
-// Backbone of an arm of segments in series (MATH.md §1): theta_i(s) = sum_{j<i} q_j(l) + q_i(s),
-// r(S) = int (cos theta, sin theta) dS (trapezoid). profiles[i] = q_i at nodes s_j = j l_i / N_i.
+/// Backbone of an arm of segments in series (MATH.md §1): theta_i(s) = sum_{j<i} q_j(l) + q_i(s),
+/// r(S) = int (cos theta, sin theta) dS (trapezoid). profiles[i] = q_i at nodes s_j = j l_i / N_i.
 std::vector<std::pair<double, double>> backbone(const std::vector<std::vector<double>>& profiles,
                                                 const std::vector<double>& lengths);
 

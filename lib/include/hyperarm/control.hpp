@@ -1,19 +1,22 @@
-// hyperarm/control.hpp — the boundary control laws (MATH.md §6), each a module of its own.
-//
-// A law builds its feedback on the closed loop's grid: the torque is
-//
-//   tau = K_x x + K_y y + tau_0,     x = [q, q^, q_t, q^_t] at the nodes s_j,  y = (q(0), q(l)),
-//
-// from what it is given (the model, the observer design, the controller kernel kappa, the grid
-// and the reference). ClosedLoop (closed_loop.hpp) asks the law's row in control_laws() for its
-// feedback and never branches on the law. Adding a law: a value in ControllerType and its name
-// below, a file lib/src/closed_loop/control/<law>.cpp with its build function, and its row in
-// lib/src/closed_loop/control/laws.cpp.
-//
-// Example (examples/headers/control.cpp, compiled and run by the tests):
-//   const hyperarm::ControlLaw& law = hyperarm::control_law(hyperarm::ControllerType::output_feedback);
-//   bool solves_kappa = law.uses_kernel;  // true: the closed loop solves kappa for it
-//   std::string label = law.label;        // "backstepping output feedback (corrected observer)"
+/// @file
+/// hyperarm/control.hpp — the boundary control laws (MATH.md §6), each a module of its own.
+///
+/// A law builds its feedback on the closed loop's grid: the torque is
+///
+///   tau = K_x x + K_y y + tau_0,     x = [q, q^, q_t, q^_t] at the nodes s_j,  y = (q(0), q(l)),
+///
+/// from what it is given (the model, the observer design, the controller kernel kappa, the grid
+/// and the reference). ClosedLoop (closed_loop.hpp) asks the law's row in control_laws() for its
+/// feedback and never branches on the law. Adding a law: a value in ControllerType and its name
+/// below, a file lib/src/closed_loop/control/<law>.cpp with its build function, and its row in
+/// lib/src/closed_loop/control/laws.cpp.
+///
+/// Example (examples/headers/control.cpp, compiled and run by the tests):
+/// @code
+///   const hyperarm::ControlLaw& law = hyperarm::control_law(hyperarm::ControllerType::output_feedback);
+///   bool solves_kappa = law.uses_kernel;  // true: the closed loop solves kappa for it
+///   std::string label = law.label;        // "backstepping output feedback (corrected observer)"
+/// @endcode
 #pragma once
 
 #include <Eigen/Dense>
@@ -28,10 +31,10 @@
 namespace hyperarm {
 
 enum class ControllerType {
-  none,             // tau = 0
-  paper,            // (4.14): tau = -(1/d) k01 (y_l - q^d(l))  (static feedback of the measured tip)
-  state_feedback,   // backstepping with kernel kappa on the true state (the ideal reference)
-  output_feedback,  // the same law on the observer state (the realistic one)
+  none,             ///< tau = 0
+  paper,            ///< (4.14): tau = -(1/d) k01 (y_l - q^d(l))  (static feedback of the measured tip)
+  state_feedback,   ///< backstepping with kernel kappa on the true state (the ideal reference)
+  output_feedback,  ///< the same law on the observer state (the realistic one)
 };
 template <>
 struct EnumNames<ControllerType> {
@@ -43,15 +46,15 @@ struct EnumNames<ControllerType> {
 
 struct ControllerSpec {
   ControllerType type = ControllerType::output_feedback;
-  double cbar = -4.0;    // controller target reaction cbar_c (finite; < 0 for the backstepping laws)
-  double damping = 0.0;  // boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
+  double cbar = -4.0;    ///< controller target reaction cbar_c (finite; < 0 for the backstepping laws)
+  double damping = 0.0;  ///< boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
   static constexpr Range cbar_rule = Range::finite(), damping_rule = Range::nonnegative();
   static const FieldTable<ControllerSpec>& fields();
   static constexpr const char* type_name = "ControllerSpec";
   void validate(const std::string& prefix = "controller") const;
 };
 
-// Offsets of the four blocks of the closed-loop state, each of n = N + 1 nodal values.
+/// Offsets of the four blocks of the closed-loop state, each of n = N + 1 nodal values.
 struct StateLayout {
   int n = 0;
   [[nodiscard]] int q() const { return 0; }
@@ -61,21 +64,21 @@ struct StateLayout {
   [[nodiscard]] int size() const { return 4 * n; }
 };
 
-// What a law is given to build its feedback.
+/// What a law is given to build its feedback.
 struct LawContext {
-  const PlantCoefficients& model;  // the plant the design uses
+  const PlantCoefficients& model;  ///< the plant the design uses
   const ControllerSpec& controller;
   const ObserverDesign& observer;
-  const TriangleKernel& kappa;       // solved when the law's uses_kernel, else empty
-  const std::vector<double>& s;      // nodes s_j = j l / N
-  const std::vector<double>& w;      // trapezoid weights on them
-  const Eigen::VectorXd& reference;  // q^r at the nodes (0 when regulating)
-  double reference_torque;           // the steady torque tau_r holding q^r
-  bool tracking;                     // a reference was asked for
+  const TriangleKernel& kappa;       ///< solved when the law's uses_kernel, else empty
+  const std::vector<double>& s;      ///< nodes s_j = j l / N
+  const std::vector<double>& w;      ///< trapezoid weights on them
+  const Eigen::VectorXd& reference;  ///< q^r at the nodes (0 when regulating)
+  double reference_torque;           ///< the steady torque tau_r holding q^r
+  bool tracking;                     ///< a reference was asked for
   StateLayout layout;
 };
 
-// tau = K_x x + K_y y + tau_0.
+/// tau = K_x x + K_y y + tau_0.
 struct Feedback {
   Eigen::RowVectorXd Kx;
   Eigen::RowVector2d Ky{0.0, 0.0};
@@ -84,18 +87,18 @@ struct Feedback {
 
 struct ControlLaw {
   ControllerType type;
-  const char* label;              // for reports: what the law is
-  bool uses_kernel;               // needs the controller kernel kappa (and controller.cbar < 0)
-  bool uses_observer_state;       // feeds back q^ (its spectrum is then the union of both targets)
-  ObserverVariant compared_with;  // the observer it is shown with when laws are compared
+  const char* label;              ///< for reports: what the law is
+  bool uses_kernel;               ///< needs the controller kernel kappa (and controller.cbar < 0)
+  bool uses_observer_state;       ///< feeds back q^ (its spectrum is then the union of both targets)
+  ObserverVariant compared_with;  ///< the observer it is shown with when laws are compared
   Feedback (*build)(const LawContext&);
 };
 
-// Every law, in the order reports list them (the realistic law first).
+/// Every law, in the order reports list them (the realistic law first).
 const std::vector<ControlLaw>& control_laws();
 const ControlLaw& control_law(ControllerType type);
 
-// The builders, one per file in lib/src/closed_loop/control/.
+/// The builders, one per file in lib/src/closed_loop/control/.
 Feedback build_no_control(const LawContext& c);
 Feedback build_paper_law(const LawContext& c);
 Feedback build_state_feedback(const LawContext& c);

@@ -1,20 +1,21 @@
-// hyperarm/fields.hpp — one table per options or spec struct: each field described once.
-//
-// A struct S with a table declares `static const FieldTable<S>& fields();` and its own name,
-// `static constexpr const char* type_name = "S";`. Each row names the
-// field as users write it (the Python keyword, the last part of a configuration key), the C++
-// member, its type, its Range (rules.hpp) or choices (names.hpp), its unit and one line of help.
-// validate() walks the table (check_fields) and adds only the rules that tie fields together; the
-// configuration registry, the Python keywords and properties, the stubs and the key reference all
-// read the same rows, so a field is added in one place.
-//
-//   using S = hyperarm::GoursatOptions;
-//   const auto& row = hyperarm::find_field(S::fields(), "grid");
-//   row.rule.describe();                                  // "in [2, 32768]"
-//   S o;
-//   row.set(o, 64.0);                                     // o.grid = 64
-//   hyperarm::check_fields(o, S::fields(), "kernel");     // throws FieldError("kernel.grid", ...)
-//                                                         //   for a value outside its rule
+/// @file
+/// hyperarm/fields.hpp — one table per options or spec struct: each field described once.
+///
+/// A struct S with a table declares `static const FieldTable<S>& fields();` and its own name,
+/// `static constexpr const char* type_name = "S";`. Each row names the
+/// field as users write it (the Python keyword, the last part of a configuration key), the C++
+/// member, its type, its Range (rules.hpp) or choices (names.hpp), its unit and one line of help.
+/// validate() walks the table (check_fields) and adds only the rules that tie fields together; the
+/// configuration registry, the Python keywords and properties, the stubs and the key reference all
+/// read the same rows, so a field is added in one place.
+///
+///   using S = hyperarm::GoursatOptions;
+///   const auto& row = hyperarm::find_field(S::fields(), "grid");
+///   row.rule.describe();                                  // "in [2, 32768]"
+///   S o;
+///   row.set(o, 64.0);                                     // o.grid = 64
+///   hyperarm::check_fields(o, S::fields(), "kernel");     // throws FieldError("kernel.grid", ...)
+///                                                         //   for a value outside its rule
 #pragma once
 
 #include <cmath>
@@ -43,28 +44,28 @@ struct EnumNames<FieldType> {
                                     std::pair{FieldType::list, "list"}};
 };
 
-// A field's value: numbers (integers too) as double, flags as bool, choices and text as string.
+/// A field's value: numbers (integers too) as double, flags as bool, choices and text as string.
 using FieldValue = std::variant<double, bool, std::string, std::vector<double>>;
 
 template <class S>
 struct Field {
-  std::string name;    // as users write it (the Python keyword, the key's last part)
-  std::string member;  // the C++ member it is ("lambda" for the keyword "lam")
+  std::string name;    ///< as users write it (the Python keyword, the key's last part)
+  std::string member;  ///< the C++ member it is ("lambda" for the keyword "lam")
   FieldType type = FieldType::number;
-  Range rule;                        // number, integer (lists: every entry finite)
-  std::vector<std::string> choices;  // choice: the enum's names
-  std::string unit;                  // "" for a count, a flag, a name or a ratio
-  std::string help;                  // one line
-  bool optional = false;             // may be absent (std::optional, or a limit whose +inf is "none")
-  bool library_only = false;         // an option of the library that the configuration does not offer
-  bool tunable = false;              // a design parameter `tune` may free (tuning.hpp)
-  // The value (nullopt when absent) and the assignment of a value of the row's type.
+  Range rule;                        ///< number, integer (lists: every entry finite)
+  std::vector<std::string> choices;  ///< choice: the enum's names
+  std::string unit;                  ///< "" for a count, a flag, a name or a ratio
+  std::string help;                  ///< one line
+  bool optional = false;             ///< may be absent (std::optional, or a limit whose +inf is "none")
+  bool library_only = false;         ///< an option of the library that the configuration does not offer
+  bool tunable = false;              ///< a design parameter `tune` may free (tuning.hpp)
+  /// The value (nullopt when absent) and the assignment of a value of the row's type.
   std::function<std::optional<FieldValue>(const S&)> get;
   std::function<void(S&, const FieldValue&)> set;
 
-  // A row the configuration does not offer (fluent, for the table rows).
+  /// A row the configuration does not offer (fluent, for the table rows).
   Field&& library() && { library_only = true; return std::move(*this); }
-  // A number that `tune` may free, as "<the segment's member>.<name>" ("observer.cbar").
+  /// A number that `tune` may free, as "<the segment's member>.<name>" ("observer.cbar").
   Field&& tunable_parameter() && { tunable = true; return std::move(*this); }
 };
 template <class S>
@@ -79,9 +80,9 @@ template <class T>
 constexpr bool is_count = std::is_integral_v<T> && !std::is_same_v<T, bool>;
 }  // namespace detail
 
-// A row for the member `m` of S, spelled `member` (the name users write, too). The type
-// follows the member: double (number), int/unsigned (integer), bool (flag), a named enum (choice),
-// std::string (text), std::vector<double> (list), std::optional of a number (optional).
+/// A row for the member `m` of S, spelled `member` (the name users write, too). The type
+/// follows the member: double (number), int/unsigned (integer), bool (flag), a named enum (choice),
+/// std::string (text), std::vector<double> (list), std::optional of a number (optional).
 template <class S, class T>
 Field<S> field(std::string member, T S::*m, Range rule, std::string unit, std::string help) {
   Field<S> f;
@@ -125,7 +126,7 @@ Field<S> field(std::string member, T S::*m, Range rule, std::string unit, std::s
   return f;
 }
 
-// A limit held as a double whose +infinity means "none": optional, absent when +inf.
+/// A limit held as a double whose +infinity means "none": optional, absent when +inf.
 template <class S>
 Field<S> limit_field(std::string member, double S::*m, Range rule, std::string unit, std::string help) {
   Field<S> f = field(std::move(member), m, rule, std::move(unit), std::move(help));
@@ -137,7 +138,7 @@ Field<S> limit_field(std::string member, double S::*m, Range rule, std::string u
   return f;
 }
 
-// The row called `name`; throws std::invalid_argument when the table has none.
+/// The row called `name`; throws std::invalid_argument when the table has none.
 template <class S>
 const Field<S>& find_field(const FieldTable<S>& table, const std::string& name) {
   for (const auto& f : table)
@@ -145,10 +146,10 @@ const Field<S>& find_field(const FieldTable<S>& table, const std::string& name) 
   throw std::invalid_argument("no field '" + name + "'");
 }
 
-// How messages other than a rule's violation (a result's status, an exception) refer to a field:
-// "GoursatOptions::grid" for member_name<GoursatOptions>("grid"). A front end translates these
-// names into its own (the command line into keys, config::keyed_text). Throws std::logic_error
-// when S's table has no row for the member.
+/// How messages other than a rule's violation (a result's status, an exception) refer to a field:
+/// "GoursatOptions::grid" for member_name<GoursatOptions>("grid"). A front end translates these
+/// names into its own (the command line into keys, config::keyed_text). Throws std::logic_error
+/// when S's table has no row for the member.
 template <class S>
 std::string member_name(const std::string& member) {
   for (const auto& f : S::fields())
@@ -156,8 +157,8 @@ std::string member_name(const std::string& member) {
   throw std::logic_error(std::string(S::type_name) + " has no field '" + member + "'");
 }
 
-// Checks every number and integer of `s` against its row's rule (absent optionals skipped, list
-// entries finite); throws FieldError naming "prefix.name" for the first violation.
+/// Checks every number and integer of `s` against its row's rule (absent optionals skipped, list
+/// entries finite); throws FieldError naming "prefix.name" for the first violation.
 template <class S>
 void check_fields(const S& s, const FieldTable<S>& table, const std::string& prefix) {
   for (const auto& f : table) {

@@ -1,19 +1,22 @@
-// hyperarm/fredholm.hpp — Fredholm equations of the second kind with a kernel that jumps across
-// the diagonal:   g(s) - int_0^l K(s,z) g(z) dz = f(s),   K = k_lower (z < s), k_upper (z > s).
-//
-// Nystrom discretisation with product integration: each row's integral is split at z = s_i and
-// each piece [0, s_i], [s_i, l] gets its own rule; the unknown is interpolated from the nodes at
-// the pieces' points. The operator I - K is assembled and factored once, then reused for any
-// number of right-hand sides, the inverse transform and the resolvent kernel.
-//
-// Example (examples/headers/fredholm.cpp, compiled and run by the tests):
-//   auto k0 = [](double s, double z) { return 0.5 * s * z; };    // K(s, z) below the diagonal (z < s)
-//   auto k1 = [](double s, double z) { return 0.2 * (s - z); };  // above it (z > s)
-//   double l = 1.0;
-//   hyperarm::FredholmOperator op(k0, k1, l, {.rule = hyperarm::FredholmRule::gauss_legendre, .nodes = 24});
-//   if (!op.ok()) throw std::runtime_error(op.summary().message);
-//   hyperarm::FredholmSolution g = op.solve([](double s) { return std::exp(s); });
-//   double v = g(0.3), res = g.residual;
+/// @file
+/// hyperarm/fredholm.hpp — Fredholm equations of the second kind with a kernel that jumps across
+/// the diagonal:   g(s) - int_0^l K(s,z) g(z) dz = f(s),   K = k_lower (z < s), k_upper (z > s).
+///
+/// Nystrom discretisation with product integration: each row's integral is split at z = s_i and
+/// each piece [0, s_i], [s_i, l] gets its own rule; the unknown is interpolated from the nodes at
+/// the pieces' points. The operator I - K is assembled and factored once, then reused for any
+/// number of right-hand sides, the inverse transform and the resolvent kernel.
+///
+/// Example (examples/headers/fredholm.cpp, compiled and run by the tests):
+/// @code
+///   auto k0 = [](double s, double z) { return 0.5 * s * z; };    // K(s, z) below the diagonal (z < s)
+///   auto k1 = [](double s, double z) { return 0.2 * (s - z); };  // above it (z > s)
+///   double l = 1.0;
+///   hyperarm::FredholmOperator op(k0, k1, l, {.rule = hyperarm::FredholmRule::gauss_legendre, .nodes = 24});
+///   if (!op.ok()) throw std::runtime_error(op.summary().message);
+///   hyperarm::FredholmSolution g = op.solve([](double s) { return std::exp(s); });
+///   double v = g(0.3), res = g.residual;
+/// @endcode
 #pragma once
 
 #include <functional>
@@ -30,10 +33,10 @@
 namespace hyperarm {
 
 enum class FredholmRule {
-  gauss_legendre,   // Gauss–Legendre nodes on [0,l]; Gauss rules on each piece (default; spectral)
-  clenshaw_curtis,  // Chebyshev extreme points on [0,l]; Clenshaw–Curtis rules on each piece (spectral)
-  trapezoid,        // uniform nodes; composite trapezoid on each piece (second order)
-  naive,            // Gauss–Legendre over [0,l] ignoring the diagonal (first order; kept as a test)
+  gauss_legendre,   ///< Gauss–Legendre nodes on [0,l]; Gauss rules on each piece (default; spectral)
+  clenshaw_curtis,  ///< Chebyshev extreme points on [0,l]; Clenshaw–Curtis rules on each piece (spectral)
+  trapezoid,        ///< uniform nodes; composite trapezoid on each piece (second order)
+  naive,            ///< Gauss–Legendre over [0,l] ignoring the diagonal (first order; kept as a test)
 };
 template <>
 struct EnumNames<FredholmRule> {
@@ -53,45 +56,45 @@ struct EnumNames<LinearBackend> {
 
 struct FredholmOptions {
   FredholmRule rule = FredholmRule::gauss_legendre;
-  // Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels. n >= 2.
-  // Default 16: the observer gains' error in their equations far below the design's
-  // gains_tolerance (tests/test_observer.cpp, verification/).
+  /// Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels. n >= 2.
+  /// Default 16: the observer gains' error in their equations far below the design's
+  /// gains_tolerance (tests/test_observer.cpp, verification/).
   int nodes = 16;
-  // Points of each piece's rule (Gauss–Legendre, Clenshaw–Curtis); 0 = nodes / 2 + 4.
+  /// Points of each piece's rule (Gauss–Legendre, Clenshaw–Curtis); 0 = nodes / 2 + 4.
   int piece_points = 0;
-  // automatic: dense LU (I - K is dense; bench_observer's BM_FredholmBackend compares the two).
+  /// automatic: dense LU (I - K is dense; bench_observer's BM_FredholmBackend compares the two).
   LinearBackend backend = LinearBackend::automatic;
-  // Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
+  /// Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
   double max_condition = 1e10;
   static constexpr Range nodes_rule = Range::count(2, 2000), piece_points_rule = Range::count(0, 1000),
                          max_condition_rule = Range::above(1.0);
   static const FieldTable<FredholmOptions>& fields();
   static constexpr const char* type_name = "FredholmOptions";
-  // Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };
 
-// Status of the factorisation (status.hpp): success (I - K factored; solves are available),
-// singular (to working precision), ill_conditioned (estimate above options.max_condition),
-// not_finite (a kernel value was NaN/Inf); no solves unless success.
+/// Status of the factorisation (status.hpp): success (I - K factored; solves are available),
+/// singular (to working precision), ill_conditioned (estimate above options.max_condition),
+/// not_finite (a kernel value was NaN/Inf); no solves unless success.
 struct FredholmSummary {
   Status status = Status::not_computed;
   std::string message;
   FredholmRule rule = FredholmRule::gauss_legendre;
-  LinearBackend backend = LinearBackend::dense_lu;  // the one used
+  LinearBackend backend = LinearBackend::dense_lu;  ///< the one used
   int unknowns = 0;
-  double condition_number = -1.0;  // 1-norm estimate of cond(I - K); < 0 = not computed
+  double condition_number = -1.0;  ///< 1-norm estimate of cond(I - K); < 0 = not computed
   double assemble_time_s = 0.0, factor_time_s = 0.0;
 };
 
-// The solution of one solve: node values, interpolant, and the relative residual
-// ||(I - K) g - f||_inf / ||f||_inf of the discrete system.
+/// The solution of one solve: node values, interpolant, and the relative residual
+/// ||(I - K) g - f||_inf / ||f||_inf of the discrete system.
 struct FredholmSolution {
   std::vector<double> nodes, values;
   double residual = -1.0;
   [[nodiscard]] double operator()(double s) const;
   [[nodiscard]] double derivative(double s) const;
-  bool piecewise_linear = false;  // trapezoid rule: linear between uniform nodes
+  bool piecewise_linear = false;  ///< trapezoid rule: linear between uniform nodes
   BarycentricInterpolant interpolant;
 };
 
@@ -99,11 +102,11 @@ class FredholmOperator {
  public:
   using Kernel = std::function<double(double s, double z)>;
   FredholmOperator() = default;
-  // lower: K(s,z) for z <= s; upper: K(s,z) for z >= s. Throws std::invalid_argument on misuse
-  // (l <= 0, nodes < 2, empty kernels); numerical failure is a status.
+  /// lower: K(s,z) for z <= s; upper: K(s,z) for z >= s. Throws std::invalid_argument on misuse
+  /// (l <= 0, nodes < 2, empty kernels); numerical failure is a status.
   FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& options = {});
 
-  // The outcome, as on every class of results (ClosedLoop, GoursatSolution): status(), message(), ok().
+  /// The outcome, as on every class of results (ClosedLoop, GoursatSolution): status(), message(), ok().
   [[nodiscard]] Status status() const { return summary_.status; }
   [[nodiscard]] const std::string& message() const { return summary_.message; }
   [[nodiscard]] bool ok() const { return summary_.status == Status::success; }
@@ -111,32 +114,32 @@ class FredholmOperator {
   [[nodiscard]] const std::vector<double>& nodes() const { return nodes_; }
   [[nodiscard]] double l() const { return l_; }
 
-  // (I - K)^{-1} f; throws std::logic_error when !ok().
+  /// (I - K)^{-1} f; throws std::logic_error when !ok().
   [[nodiscard]] FredholmSolution solve(const std::function<double(double)>& f) const;
   [[nodiscard]] FredholmSolution solve_values(const std::vector<double>& f) const;
-  // The error of g as a solution of the integral equation itself (not of its discrete system):
-  // max |g(s) - int_0^l K(s,z) g(z) dz - f(s)| over the midpoints between the nodes, each integral
-  // split at z = s and taken by Gauss-Legendre on n + 8 points a side (2n + 8 for the trapezoid and
-  // naive rules), relative to max(1, max|g|).
+  /// The error of g as a solution of the integral equation itself (not of its discrete system):
+  /// max |g(s) - int_0^l K(s,z) g(z) dz - f(s)| over the midpoints between the nodes, each integral
+  /// split at z = s and taken by Gauss-Legendre on n + 8 points a side (2n + 8 for the trapezoid and
+  /// naive rules), relative to max(1, max|g|).
   [[nodiscard]] double equation_residual(const FredholmSolution& g, const std::function<double(double)>& f) const;
-  // The same for several solutions (of this operator) with their right-hand sides at once: the
-  // kernel values and the interpolation at the check points are shared.
+  /// The same for several solutions (of this operator) with their right-hand sides at once: the
+  /// kernel values and the interpolation at the check points are shared.
   [[nodiscard]] std::vector<double> equation_residuals(const std::vector<const FredholmSolution*>& gs,
                                                        const std::vector<std::function<double(double)>>& fs) const;
-  // The adjoint equation g(z) - int_0^l K(s,z) g(s) ds = h(z) at the nodes, h given there: the
-  // transpose of the factored system in the nodes' inner product (weights()), so that
-  // sum w_i g_i f_i = sum w_i h_i ((I - K)^{-1} f)_i for every f. For a functional of the solution,
-  // <h, (I - K)^{-1} f>, one solve for all f; g is as smooth as h is. Rule gauss_legendre only
-  // (others throw std::invalid_argument).
+  /// The adjoint equation g(z) - int_0^l K(s,z) g(s) ds = h(z) at the nodes, h given there: the
+  /// transpose of the factored system in the nodes' inner product (weights()), so that
+  /// sum w_i g_i f_i = sum w_i h_i ((I - K)^{-1} f)_i for every f. For a functional of the solution,
+  /// <h, (I - K)^{-1} f>, one solve for all f; g is as smooth as h is. Rule gauss_legendre only
+  /// (others throw std::invalid_argument).
   [[nodiscard]] std::vector<double> solve_adjoint_values(const std::vector<double>& h) const;
-  // The nodes' own quadrature weights on [0, l] (Gauss–Legendre, Clenshaw–Curtis or trapezoid).
+  /// The nodes' own quadrature weights on [0, l] (Gauss–Legendre, Clenshaw–Curtis or trapezoid).
   [[nodiscard]] const std::vector<double>& weights() const { return weights_; }
-  // (I - K) g at the nodes (the forward transform w = q - K q).
+  /// (I - K) g at the nodes (the forward transform w = q - K q).
   [[nodiscard]] std::vector<double> apply(const std::vector<double>& g) const;
-  // Resolvent kernel R with (I - K)^{-1} = I + R: R(s_i, z_j) at the nodes (row-major n x n),
-  // from R(., z) - K R(., z) = K(., z) with the same factorisation.
+  /// Resolvent kernel R with (I - K)^{-1} = I + R: R(s_i, z_j) at the nodes (row-major n x n),
+  /// from R(., z) - K R(., z) = K(., z) with the same factorisation.
   [[nodiscard]] std::vector<double> resolvent_kernel() const;
-  // The assembled matrix I - K (row-major), for inspection and tests.
+  /// The assembled matrix I - K (row-major), for inspection and tests.
   [[nodiscard]] const std::vector<double>& matrix() const { return matrix_; }
 
  private:

@@ -1,28 +1,31 @@
-// hyperarm/goursat.hpp — the canonical Goursat problem on a triangle and its four solvers.
-//
-//     K_xx - K_yy = lambda(x,y) K + f(x,y)   on  T = {0 <= y <= x <= L}
-//     K(x,x) = h(x)                           (data on the characteristic diagonal)
-//     K_y(x,0) = g(x)  (Neumann)   or   K(x,0) = g(x)  (Dirichlet)
-//
-// Every backstepping kernel of hyperarm (observer k0, k1; controller kappa) is this problem
-// under a change of variables (kernels.hpp, MATH.md §4). Four methods behind one interface:
-//
-//   exact       Bessel closed forms for constant lambda, f = 0, g = 0, affine h (MATH.md §4)
-//   marching    O(N^2) second-order scheme on the characteristic lattice
-//   high_order  spectral: Chebyshev interpolant on the collapsed square (x, t = y/x),
-//               values from the characteristic integral equation (Picard, or dense LU)
-//   sparse      the marching discretisation assembled as one sparse system, UMFPACK
-//
-// Example (examples/headers/goursat.cpp, compiled and run by the tests):
-//   hyperarm::GoursatProblem p;
-//   p.L = 1.0;
-//   p.lambda = hyperarm::Field2::constant(-5.0);
-//   p.h = hyperarm::Field1::affine(0.0, 2.5);  // h(x) = -lambda x / 2
-//   auto sol = hyperarm::solve_goursat(p, {.method = hyperarm::GoursatMethod::high_order});
-//   hyperarm::KernelValue v = sol.evaluate(0.7, 0.2);  // K, K_x, K_y
-//
-// Characteristic coordinates used throughout: xi = x + y, eta = x - y, so that
-// K_xx - K_yy = 4 K_{xi eta}; T becomes {0 <= eta <= xi, xi + eta <= 2L}.
+/// @file
+/// hyperarm/goursat.hpp — the canonical Goursat problem on a triangle and its four solvers.
+///
+///     K_xx - K_yy = lambda(x,y) K + f(x,y)   on  T = {0 <= y <= x <= L}
+///     K(x,x) = h(x)                           (data on the characteristic diagonal)
+///     K_y(x,0) = g(x)  (Neumann)   or   K(x,0) = g(x)  (Dirichlet)
+///
+/// Every backstepping kernel of hyperarm (observer k0, k1; controller kappa) is this problem
+/// under a change of variables (kernels.hpp, MATH.md §4). Four methods behind one interface:
+///
+///   exact       Bessel closed forms for constant lambda, f = 0, g = 0, affine h (MATH.md §4)
+///   marching    O(N^2) second-order scheme on the characteristic lattice
+///   high_order  spectral: Chebyshev interpolant on the collapsed square (x, t = y/x),
+///               values from the characteristic integral equation (Picard, or dense LU)
+///   sparse      the marching discretisation assembled as one sparse system, UMFPACK
+///
+/// Example (examples/headers/goursat.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::GoursatProblem p;
+///   p.L = 1.0;
+///   p.lambda = hyperarm::Field2::constant(-5.0);
+///   p.h = hyperarm::Field1::affine(0.0, 2.5);  // h(x) = -lambda x / 2
+///   auto sol = hyperarm::solve_goursat(p, {.method = hyperarm::GoursatMethod::high_order});
+///   hyperarm::KernelValue v = sol.evaluate(0.7, 0.2);  // K, K_x, K_y
+/// @endcode
+///
+/// Characteristic coordinates used throughout: xi = x + y, eta = x - y, so that
+/// K_xx - K_yy = 4 K_{xi eta}; T becomes {0 <= eta <= xi, xi + eta <= 2L}.
 #pragma once
 
 #include <cstddef>
@@ -38,10 +41,10 @@
 
 namespace hyperarm {
 
-// Samples v_0 .. v_{n-1} of a function on the uniform grid t_i = lo + i (hi - lo) / (n - 1), read
-// back by local cubic Lagrange interpolation through the four nearest samples: exact for cubics,
-// fourth order in the spacing, continuous but not smooth at the samples. n >= 4, all finite,
-// lo < hi; evaluation outside [lo, hi] (beyond 1e-12 of its length) throws std::invalid_argument.
+/// Samples v_0 .. v_{n-1} of a function on the uniform grid t_i = lo + i (hi - lo) / (n - 1), read
+/// back by local cubic Lagrange interpolation through the four nearest samples: exact for cubics,
+/// fourth order in the spacing, continuous but not smooth at the samples. n >= 4, all finite,
+/// lo < hi; evaluation outside [lo, hi] (beyond 1e-12 of its length) throws std::invalid_argument.
 class UniformSamples {
  public:
   UniformSamples(std::vector<double> values, double lo, double hi);
@@ -55,39 +58,39 @@ class UniformSamples {
   double lo_ = 0.0, hi_ = 1.0, step_ = 1.0;
 };
 
-// A coefficient on the triangle: a constant, a function of (x, y), or a function of one of them.
-// A one-variable field is evaluated once per lattice line (marching, sparse) instead of once per
-// node: of_y(beta) for PDEControlGym's lambda = beta(y), of_x for c(x) in the arm's kernels.
+/// A coefficient on the triangle: a constant, a function of (x, y), or a function of one of them.
+/// A one-variable field is evaluated once per lattice line (marching, sparse) instead of once per
+/// node: of_y(beta) for PDEControlGym's lambda = beta(y), of_x for c(x) in the arm's kernels.
 class Field2 {
  public:
   using Fn = std::function<double(double, double)>;
   using Fn1 = std::function<double(double)>;
-  // Values at n points in one call (out[i] = f(x[i], y[i]) or f(t[i])): for functions that are
-  // cheaper by the array (numpy's, a GPU's). The solvers gather their points and call it once
-  // per set of points; the pointwise function is kept for single evaluations.
+  /// Values at n points in one call (out[i] = f(x[i], y[i]) or f(t[i])): for functions that are
+  /// cheaper by the array (numpy's, a GPU's). The solvers gather their points and call it once
+  /// per set of points; the pointwise function is kept for single evaluations.
   using Batch = std::function<void(const double* x, const double* y, double* out, std::size_t n)>;
   using Batch1 = std::function<void(const double* t, double* out, std::size_t n)>;
   enum class Kind { constant, function, of_x, of_y };
-  Field2() = default;  // zero
+  Field2() = default;  ///< zero
   static Field2 constant(double v);
   static Field2 function(Fn fn);
-  static Field2 of_x(Fn1 fn);  // (x, y) -> fn(x)
-  static Field2 of_y(Fn1 fn);  // (x, y) -> fn(y)
+  static Field2 of_x(Fn1 fn);  ///< (x, y) -> fn(x)
+  static Field2 of_y(Fn1 fn);  ///< (x, y) -> fn(y)
   static Field2 of_x(UniformSamples samples) { return of_x(Fn1(std::move(samples))); }
   static Field2 of_y(UniformSamples samples) { return of_y(Fn1(std::move(samples))); }
-  // The same with a batch evaluator beside the pointwise one (both must give the same values).
+  /// The same with a batch evaluator beside the pointwise one (both must give the same values).
   static Field2 function(Fn fn, Batch batch);
   static Field2 of_x(Fn1 fn, Batch1 batch);
   static Field2 of_y(Fn1 fn, Batch1 batch);
-  // out[i] = (*this)(x[i], y[i]), i < n, by the batch evaluator when there is one.
+  /// out[i] = (*this)(x[i], y[i]), i < n, by the batch evaluator when there is one.
   void evaluate(const double* x, const double* y, double* out, std::size_t n) const;
-  // out[i] = one_variable()(t[i]) for an of_x / of_y field.
+  /// out[i] = one_variable()(t[i]) for an of_x / of_y field.
   void evaluate_one_variable(const double* t, double* out, std::size_t n) const;
   [[nodiscard]] Kind kind() const { return kind_; }
   [[nodiscard]] bool is_constant() const { return kind_ == Kind::constant; }
   [[nodiscard]] double constant_value() const { return c_; }
   [[nodiscard]] bool is_zero() const { return kind_ == Kind::constant && c_ == 0.0; }
-  // The one-variable function of an of_x or of_y field (empty otherwise).
+  /// The one-variable function of an of_x or of_y field (empty otherwise).
   [[nodiscard]] const Fn1& one_variable() const { return fn1_; }
   [[nodiscard]] double operator()(double x, double y) const {
     switch (kind_) {
@@ -116,18 +119,18 @@ struct EnumNames<Field2::Kind> {
                                     std::pair{Field2::Kind::of_x, "of_x"}, std::pair{Field2::Kind::of_y, "of_y"}};
 };
 
-// Data on a line: an affine function alpha + beta x, or a function of x.
+/// Data on a line: an affine function alpha + beta x, or a function of x.
 class Field1 {
  public:
   using Fn = std::function<double(double)>;
-  Field1() = default;  // zero
+  Field1() = default;  ///< zero
   static Field1 affine(double alpha, double beta);
   static Field1 constant(double alpha) { return affine(alpha, 0.0); }
   static Field1 function(Fn fn);
   static Field1 samples(UniformSamples samples) { return function(Fn(std::move(samples))); }
-  // With a batch evaluator beside the pointwise one (see Field2::Batch1).
+  /// With a batch evaluator beside the pointwise one (see Field2::Batch1).
   static Field1 function(Fn fn, Field2::Batch1 batch);
-  // out[i] = (*this)(x[i]), i < n, by the batch evaluator when there is one.
+  /// out[i] = (*this)(x[i]), i < n, by the batch evaluator when there is one.
   void evaluate(const double* x, double* out, std::size_t n) const;
   [[nodiscard]] bool is_affine() const { return !fn_; }
   [[nodiscard]] bool is_zero() const { return !fn_ && alpha_ == 0.0 && beta_ == 0.0; }
@@ -154,56 +157,56 @@ struct EnumNames<GoursatMethod> {
   static constexpr std::array table{
       std::pair{GoursatMethod::exact, "exact"}, std::pair{GoursatMethod::marching, "marching"},
       std::pair{GoursatMethod::high_order, "high_order"}, std::pair{GoursatMethod::sparse, "sparse"},
-      std::pair{GoursatMethod::high_order, "high-order"}};  // alias
+      std::pair{GoursatMethod::high_order, "high-order"}};  ///< alias
 };
 
 struct GoursatProblem {
-  double L = 1.0;  // side of the triangle, > 0
+  double L = 1.0;  ///< side of the triangle, > 0
   EdgeCondition edge = EdgeCondition::neumann;
-  Field2 lambda;  // reaction coefficient lambda(x, y)
-  Field2 f;       // forcing f(x, y)
-  Field1 h;       // diagonal data K(x, x)
-  Field1 g;       // edge data: K_y(x, 0) or K(x, 0)
+  Field2 lambda;  ///< reaction coefficient lambda(x, y)
+  Field2 f;       ///< forcing f(x, y)
+  Field1 h;       ///< diagonal data K(x, x)
+  Field1 g;       ///< edge data: K_y(x, 0) or K(x, 0)
 
-  // Throws std::invalid_argument: L must be > 0 and finite; constants finite; for the
-  // Dirichlet edge, h(0) = g(0) (corner compatibility).
+  /// Throws std::invalid_argument: L must be > 0 and finite; constants finite; for the
+  /// Dirichlet edge, h(0) = g(0) (corner compatibility).
   void validate(const std::string& prefix = "goursat") const;
 };
 
-// True when the exact method applies: constant lambda, f = 0, g = 0, affine h, and for the
-// Dirichlet edge h(0) = 0.
+/// True when the exact method applies: constant lambda, f = 0, g = 0, affine h, and for the
+/// Dirichlet edge h(0) = 0.
 bool has_closed_form(const GoursatProblem& p);
 
 struct GoursatOptions {
   GoursatMethod method = GoursatMethod::high_order;
-  // marching / sparse: M intervals along the edge y = 0; the characteristic lattice has
-  // (M + 1)^2 nodes with spacing H = L / M in xi and eta. M >= 2. exact: tabulation lattice.
+  /// marching / sparse: M intervals along the edge y = 0; the characteristic lattice has
+  /// (M + 1)^2 nodes with spacing H = L / M in xi and eta. M >= 2. exact: tabulation lattice.
   int grid = 128;
-  // high_order: Chebyshev degree n in x and in t = y/x ((n + 1)^2 nodes), n >= 4.
+  /// high_order: Chebyshev degree n in x and in t = y/x ((n + 1)^2 nodes), n >= 4.
   int degree = 16;
-  // high_order: Gauss points per direction and per panel of the integral equation; 0 = n/2 + 6.
+  /// high_order: Gauss points per direction and per panel of the integral equation; 0 = n/2 + 6.
   int quadrature_points = 0;
-  // high_order: Picard iteration stops when the max-norm update <= picard_tolerance * max|K|;
-  // after picard_max_iterations without that, the dense system is solved by LU instead.
+  /// high_order: Picard iteration stops when the max-norm update <= picard_tolerance * max|K|;
+  /// after picard_max_iterations without that, the dense system is solved by LU instead.
   double picard_tolerance = 1e-15;
   int picard_max_iterations = 60;
-  // marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
-  // error estimate (cost +25 %). high_order always reports its Chebyshev tail.
+  /// marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
+  /// error estimate (cost +25 %). high_order always reports its Chebyshev tail.
   bool estimate_error = true;
-  // marching / sparse: Richardson extrapolation over this many halvings of the lattice (M/2, M/4,
-  // ..., each marched; M divisible by 2^extrapolation, M / 2^extrapolation >= 4). The lattice
-  // scheme's error expansion is in even powers of H, so each level raises the order by two (order
-  // 2 + 2 extrapolation) for at most a third more work. Nodes of the coarsest lattice get the
-  // Romberg table's value; the others their level's best value plus the coarser levels'
-  // corrections, interpolated along the lattice lines by 6-point Lagrange (order 6). The error
-  // estimate is then Richardson's for the result (the same table one lattice coarser, M/2^(k+1)
-  // marched too) plus the corrections' interpolation error (about +10 % of the time); where M/2^k
-  // is odd, or with estimate_error = false, the last column's change, a pessimistic bound. 0 = none.
+  /// marching / sparse: Richardson extrapolation over this many halvings of the lattice (M/2, M/4,
+  /// ..., each marched; M divisible by 2^extrapolation, M / 2^extrapolation >= 4). The lattice
+  /// scheme's error expansion is in even powers of H, so each level raises the order by two (order
+  /// 2 + 2 extrapolation) for at most a third more work. Nodes of the coarsest lattice get the
+  /// Romberg table's value; the others their level's best value plus the coarser levels'
+  /// corrections, interpolated along the lattice lines by 6-point Lagrange (order 6). The error
+  /// estimate is then Richardson's for the result (the same table one lattice coarser, M/2^(k+1)
+  /// marched too) plus the corrections' interpolation error (about +10 % of the time); where M/2^k
+  /// is odd, or with estimate_error = false, the last column's change, a pessimistic bound. 0 = none.
   int extrapolation = 0;
-  // > 0: the error estimate must be <= tolerance * max(1, max |K|) (relative for large kernels).
-  // high_order doubles its degree (up to 32, while its estimate falls tenfold a doubling) until it
-  // is; a solve that still exceeds it has status inaccurate, with the estimate in the message.
-  // 0 = no check.
+  /// > 0: the error estimate must be <= tolerance * max(1, max |K|) (relative for large kernels).
+  /// high_order doubles its degree (up to 32, while its estimate falls tenfold a doubling) until it
+  /// is; a solve that still exceeds it has status inaccurate, with the estimate in the message.
+  /// 0 = no check.
   double tolerance = 0.0;
   static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60),
                          tolerance_rule = Range::nonnegative(), extrapolation_rule = Range::count(0, 4),
@@ -211,24 +214,24 @@ struct GoursatOptions {
                          picard_iterations_rule = Range::count(0, 100000);
   static const FieldTable<GoursatOptions>& fields();
   static constexpr const char* type_name = "GoursatOptions";
-  // Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };
 
 
 struct GoursatSummary {
-  // success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0),
-  // not_finite (NaN/Inf in data or result), inaccurate (above the tolerance); no outputs unless success.
+  /// success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0),
+  /// not_finite (NaN/Inf in data or result), inaccurate (above the tolerance); no outputs unless success.
   Status status = Status::not_computed;
-  std::string message;  // human-readable reason when status != success
+  std::string message;  ///< human-readable reason when status != success
   GoursatMethod method = GoursatMethod::high_order;
-  int grid = 0;                  // M (lattice methods) or n (high_order)
-  long long nodes = 0;           // number of grid values computed
-  double error_estimate = -1.0;  // max-norm estimate of |K - K_exact|; < 0 = not computed
-  double residual = -1.0;        // sparse: ||A u - b|| / ||b||; < 0 = not computed
-  int iterations = 0;            // high_order: Picard iterations (0 = dense LU used)
-  double wall_time_s = 0.0;      // total wall time of the solve, setup included
-  double setup_time_s = 0.0;     // high_order: building (first use) or fetching the cached plan
+  int grid = 0;                  ///< M (lattice methods) or n (high_order)
+  long long nodes = 0;           ///< number of grid values computed
+  double error_estimate = -1.0;  ///< max-norm estimate of |K - K_exact|; < 0 = not computed
+  double residual = -1.0;        ///< sparse: ||A u - b|| / ||b||; < 0 = not computed
+  int iterations = 0;            ///< high_order: Picard iterations (0 = dense LU used)
+  double wall_time_s = 0.0;      ///< total wall time of the solve, setup included
+  double setup_time_s = 0.0;     ///< high_order: building (first use) or fetching the cached plan
 };
 
 struct KernelValue {
@@ -240,28 +243,28 @@ struct GridPoint {
 };
 
 namespace detail {
-class KernelRepresentation;  // implementation detail of each method
+class KernelRepresentation;  ///< implementation detail of each method
 }
 
-// The computed kernel: values and first derivatives anywhere in T, and the solver's own grid.
+/// The computed kernel: values and first derivatives anywhere in T, and the solver's own grid.
 class GoursatSolution {
  public:
   GoursatSolution() = default;
   GoursatSolution(std::shared_ptr<const detail::KernelRepresentation> rep, GoursatSummary summary);
 
-  // The outcome, as on every class of results (ClosedLoop, FredholmOperator): status(), message(), ok().
+  /// The outcome, as on every class of results (ClosedLoop, FredholmOperator): status(), message(), ok().
   [[nodiscard]] Status status() const { return summary_.status; }
   [[nodiscard]] const std::string& message() const { return summary_.message; }
   [[nodiscard]] bool ok() const { return summary_.status == Status::success; }
   [[nodiscard]] const GoursatSummary& summary() const { return summary_; }
-  // The same solution with another status and message (e.g. inaccurate after a tolerance check).
+  /// The same solution with another status and message (e.g. inaccurate after a tolerance check).
   [[nodiscard]] GoursatSolution with_status(Status status, std::string message) const;
   [[nodiscard]] double L() const;
-  // K at (x, y) in T (points within 1e-12 L outside T are clamped onto it). Throws
-  // std::invalid_argument outside T and std::logic_error when !ok().
+  /// K at (x, y) in T (points within 1e-12 L outside T are clamped onto it). Throws
+  /// std::invalid_argument outside T and std::logic_error when !ok().
   [[nodiscard]] double operator()(double x, double y) const;
   [[nodiscard]] KernelValue evaluate(double x, double y) const;
-  // The nodes the method computed (lattice or Chebyshev nodes) with their values.
+  /// The nodes the method computed (lattice or Chebyshev nodes) with their values.
   [[nodiscard]] std::vector<GridPoint> grid() const;
 
  private:
@@ -269,49 +272,49 @@ class GoursatSolution {
   GoursatSummary summary_;
 };
 
-// Solves `problem` by options.method (exact, marching, high_order, sparse). Throws
-// std::invalid_argument for an invalid problem or options (naming the field); a numerical failure
-// (singular step, non-finite values, an estimate above options.tolerance) is the summary's status.
+/// Solves `problem` by options.method (exact, marching, high_order, sparse). Throws
+/// std::invalid_argument for an invalid problem or options (naming the field); a numerical failure
+/// (singular step, non-finite values, an estimate above options.tolerance) is the summary's status.
 GoursatSolution solve_goursat(const GoursatProblem& problem, const GoursatOptions& options = {});
 
-// ---- Closed forms (MATH.md §4), with w = lambda (x^2 - y^2) / 4 ----
-// S_m(w) = sum_k w^k / (k! (k+m)!), entire in w: I_m(rho) (2/rho)^m for w > 0, J_m(rho) (2/rho)^m
-// for w < 0 (rho = 2 sqrt|w|), 1/m! at w = 0. No loss of digits as rho -> 0.
+/// ---- Closed forms (MATH.md §4), with w = lambda (x^2 - y^2) / 4 ----
+/// S_m(w) = sum_k w^k / (k! (k+m)!), entire in w: I_m(rho) (2/rho)^m for w > 0, J_m(rho) (2/rho)^m
+/// for w < 0 (rho = 2 sqrt|w|), 1/m! at w = 0. No loss of digits as rho -> 0.
 double bessel_series(int m, double w);
-// P_lambda = I0/J0(rho): h = 1, Neumann g = 0.   Q_lambda = x S_1(w): h = x, Neumann g = 0.
-// D_lambda = y S_1(w): h = x, Dirichlet g = 0. K_lambda = -lambda/2 Q_lambda (h = -lambda x/2).
+/// P_lambda = I0/J0(rho): h = 1, Neumann g = 0.   Q_lambda = x S_1(w): h = x, Neumann g = 0.
+/// D_lambda = y S_1(w): h = x, Dirichlet g = 0. K_lambda = -lambda/2 Q_lambda (h = -lambda x/2).
 KernelValue closed_form_P(double lambda, double x, double y);
 KernelValue closed_form_Q(double lambda, double x, double y);
 KernelValue closed_form_D(double lambda, double x, double y);
-// The exact solution of a problem with has_closed_form(p): alpha P + beta Q (Neumann) or
-// beta D (Dirichlet). Throws std::invalid_argument when !has_closed_form(p).
+/// The exact solution of a problem with has_closed_form(p): alpha P + beta Q (Neumann) or
+/// beta D (Dirichlet). Throws std::invalid_argument when !has_closed_form(p).
 KernelValue closed_form(const GoursatProblem& p, double x, double y);
-// K alone (one or two series instead of up to four): the fast path of the exact method.
+/// K alone (one or two series instead of up to four): the fast path of the exact method.
 double closed_form_value(const GoursatProblem& p, double x, double y);
 
-// ---- Least-squares kernel systems (the sparse method, over-determined) ----
-// Conditions that can be imposed together on the lattice discretisation; with more than a
-// well-posed set, the system is over-determined and solved in least squares by SPQR.
+/// ---- Least-squares kernel systems (the sparse method, over-determined) ----
+/// Conditions that can be imposed together on the lattice discretisation; with more than a
+/// well-posed set, the system is over-determined and solved in least squares by SPQR.
 struct KernelConditions {
-  bool edge_neumann = true;       // K_y(x,0) = g_neumann(x)
-  bool edge_dirichlet = false;    // K(x,0) = g_dirichlet(x)
-  bool diagonal_values = true;    // K(x,x) = h(x); when false only d/dx K(x,x) = h'(x) is imposed
-  Field1 g_neumann, g_dirichlet;  // edge data
-  Field1 h;                       // diagonal data (values, or its derivative is used when !diagonal_values)
-  Field1 h_derivative;            // d/dx h, used when !diagonal_values
+  bool edge_neumann = true;       ///< K_y(x,0) = g_neumann(x)
+  bool edge_dirichlet = false;    ///< K(x,0) = g_dirichlet(x)
+  bool diagonal_values = true;    ///< K(x,x) = h(x); when false only d/dx K(x,x) = h'(x) is imposed
+  Field1 g_neumann, g_dirichlet;  ///< edge data
+  Field1 h;                       ///< diagonal data (values, or its derivative is used when !diagonal_values)
+  Field1 h_derivative;            ///< d/dx h, used when !diagonal_values
 };
 struct LeastSquaresReport {
-  int grid = 0;                  // M
-  long long rows = 0, cols = 0;  // size of the assembled system
-  // Discrete L2 residual of the equations, each scaled to approximate its continuous norm
-  // (PDE over T, boundary conditions over their edges): -> 0 under refinement iff consistent.
+  int grid = 0;                  ///< M
+  long long rows = 0, cols = 0;  ///< size of the assembled system
+  /// Discrete L2 residual of the equations, each scaled to approximate its continuous norm
+  /// (PDE over T, boundary conditions over their edges): -> 0 under refinement iff consistent.
   double residual = 0.0;
   double wall_time_s = 0.0;
-  Status status = Status::not_computed;  // failed (SPQR factor or solve), success
+  Status status = Status::not_computed;  ///< failed (SPQR factor or solve), success
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
 };
-// Lambda and f are taken from `problem`; its h, g and edge are ignored in favour of `conditions`.
+/// Lambda and f are taken from `problem`; its h, g and edge are ignored in favour of `conditions`.
 LeastSquaresReport solve_kernel_least_squares(const GoursatProblem& problem,
                                               const KernelConditions& conditions, int grid);
 

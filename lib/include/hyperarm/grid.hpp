@@ -1,12 +1,15 @@
-// hyperarm/grid.hpp — the grids on [0, l] and their Neumann Laplacians, shared by the closed loop,
-// the plant simulator and the spectral proof (one discretisation, written once): the uniform grid
-// with second differences and ghost nodes, and the Legendre–Gauss–Lobatto grid of a spectral
-// (Galerkin) discretisation of degree N.
-//
-// Example (examples/headers/grid.cpp, compiled and run by the tests):
-//   const hyperarm::UniformGrid g = hyperarm::uniform_grid(1.0, 64);  // s_j = j h, trapezoid w_j
-//   std::vector<Eigen::Triplet<double>> t;
-//   hyperarm::add_neumann_laplacian(t, g, /*scale*/ 2.0);  // 2 L_h at rows/cols 0..N
+/// @file
+/// hyperarm/grid.hpp — the grids on [0, l] and their Neumann Laplacians, shared by the closed loop,
+/// the plant simulator and the spectral proof (one discretisation, written once): the uniform grid
+/// with second differences and ghost nodes, and the Legendre–Gauss–Lobatto grid of a spectral
+/// (Galerkin) discretisation of degree N.
+///
+/// Example (examples/headers/grid.cpp, compiled and run by the tests):
+/// @code
+///   const hyperarm::UniformGrid g = hyperarm::uniform_grid(1.0, 64);  // s_j = j h, trapezoid w_j
+///   std::vector<Eigen::Triplet<double>> t;
+///   hyperarm::add_neumann_laplacian(t, g, /*scale*/ 2.0);  // 2 L_h at rows/cols 0..N
+/// @endcode
 #pragma once
 
 #include <Eigen/Dense>
@@ -20,11 +23,11 @@
 namespace hyperarm {
 
 struct UniformGrid {
-  int N = 0;              // intervals
-  double h = 0.0;         // l / N
-  std::vector<double> s;  // nodes s_j = j h, j = 0..N (s_N = l exactly)
-  std::vector<double> w;  // trapezoid weights (h/2 at the ends, h inside)
-  // Trapezoid L2 norm of nodal values v_j (v has at least N + 1 entries from `offset`).
+  int N = 0;              ///< intervals
+  double h = 0.0;         ///< l / N
+  std::vector<double> s;  ///< nodes s_j = j h, j = 0..N (s_N = l exactly)
+  std::vector<double> w;  ///< trapezoid weights (h/2 at the ends, h inside)
+  /// Trapezoid L2 norm of nodal values v_j (v has at least N + 1 entries from `offset`).
   template <class V>
   [[nodiscard]] double norm(const V& v, int offset = 0) const {
     double acc = 0.0;
@@ -33,19 +36,19 @@ struct UniformGrid {
   }
 };
 
-// Throws std::invalid_argument unless l > 0 and N >= 1.
+/// Throws std::invalid_argument unless l > 0 and N >= 1.
 UniformGrid uniform_grid(double l, int N);
 
-// Adds scale * L_h at (row0 + j, col0 + k): L_h q_j = (q_{j-1} - 2 q_j + q_{j+1}) / h^2 on the
-// nodes 0..N with the Neumann ghost nodes q_{-1} = q_1 and q_{N+1} = q_{N-1}. Robin conditions
-// add their ghost-node terms to the first and last rows on top of it.
+/// Adds scale * L_h at (row0 + j, col0 + k): L_h q_j = (q_{j-1} - 2 q_j + q_{j+1}) / h^2 on the
+/// nodes 0..N with the Neumann ghost nodes q_{-1} = q_1 and q_{N+1} = q_{N-1}. Robin conditions
+/// add their ghost-node terms to the first and last rows on top of it.
 void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& triplets, const UniformGrid& grid,
                            double scale, int row0 = 0, int col0 = 0);
 
-// How the closed loop discretises space (SegmentSpec::space).
+/// How the closed loop discretises space (SegmentSpec::space).
 enum class SpaceScheme {
-  finite_difference,  // N intervals, second differences, ghost nodes: second order
-  spectral,  // degree N on the Legendre–Gauss–Lobatto nodes, Galerkin with that quadrature: spectral
+  finite_difference,  ///< N intervals, second differences, ghost nodes: second order
+  spectral,  ///< degree N on the Legendre–Gauss–Lobatto nodes, Galerkin with that quadrature: spectral
 };
 template <>
 struct EnumNames<SpaceScheme> {
@@ -53,24 +56,24 @@ struct EnumNames<SpaceScheme> {
                                     std::pair{SpaceScheme::spectral, "spectral"}};
 };
 
-// Legendre–Gauss–Lobatto nodes x_0 = -1 < ... < x_N = 1 (N >= 1) and their weights.
+/// Legendre–Gauss–Lobatto nodes x_0 = -1 < ... < x_N = 1 (N >= 1) and their weights.
 void legendre_lobatto(int N, std::vector<double>& x, std::vector<double>& w);
 
-// The closed loop's grid: nodes s_0 = 0 < ... < s_N = l, quadrature weights w_j (trapezoid, or the
-// Lobatto weights) and the Neumann Laplacian L: for a field u with u_s(0) = g0, u_s(l) = gl,
-//   u_ss at the nodes ~ L u + (gl / w_N) e_N - (g0 / w_0) e_0,
-// where finite differences give the ghost-node second difference (w_N = h / 2: the ghost-node
-// terms 2 gl / h) and the spectral grid gives the Galerkin form L = -W^{-1} D^T W D.
+/// The closed loop's grid: nodes s_0 = 0 < ... < s_N = l, quadrature weights w_j (trapezoid, or the
+/// Lobatto weights) and the Neumann Laplacian L: for a field u with u_s(0) = g0, u_s(l) = gl,
+///   u_ss at the nodes ~ L u + (gl / w_N) e_N - (g0 / w_0) e_0,
+/// where finite differences give the ghost-node second difference (w_N = h / 2: the ghost-node
+/// terms 2 gl / h) and the spectral grid gives the Galerkin form L = -W^{-1} D^T W D.
 struct SpaceGrid {
-  // N: intervals (finite differences) or the polynomial degree (spectral), the one rule of each.
+  /// N: intervals (finite differences) or the polynomial degree (spectral), the one rule of each.
   static constexpr Range intervals_rule = Range::count(1, 1e9), degree_rule = Range::count(4, 400);
   SpaceScheme scheme = SpaceScheme::finite_difference;
   int N = 0;
-  double l = 0.0, h = 0.0;  // h = l / N (the spacing for finite differences)
+  double l = 0.0, h = 0.0;  ///< h = l / N (the spacing for finite differences)
   std::vector<double> s, w;
-  Eigen::MatrixXd laplacian;  // spectral only (dense); finite differences build it from h
+  Eigen::MatrixXd laplacian;  ///< spectral only (dense); finite differences build it from h
   [[nodiscard]] int nodes() const { return N + 1; }
-  // v / w_j at a boundary node j (0 or N): with finite differences 2 v / h exactly.
+  /// v / w_j at a boundary node j (0 or N): with finite differences 2 v / h exactly.
   [[nodiscard]] double boundary(double v, int j) const {
     return scheme == SpaceScheme::finite_difference ? 2.0 * v / h : v / w[j];
   }
@@ -82,9 +85,9 @@ struct SpaceGrid {
   }
 };
 
-// Throws FieldError ("l", "N") unless l > 0 and N obeys intervals_rule (degree_rule, spectral).
+/// Throws FieldError ("l", "N") unless l > 0 and N obeys intervals_rule (degree_rule, spectral).
 SpaceGrid space_grid(SpaceScheme scheme, double l, int N);
-// Adds scale * L of `grid` at (row0 + j, col0 + k).
+/// Adds scale * L of `grid` at (row0 + j, col0 + k).
 void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& triplets, const SpaceGrid& grid, double scale,
                            int row0 = 0, int col0 = 0);
 

@@ -1,12 +1,13 @@
-// hyperarm/hyperarm.hpp — every public header of the library, for a single include.
-//
-//   #include <hyperarm/hyperarm.hpp>
-//
-// The layers, each using only those above it: core (names, status, rules, quadrature, grid,
-// integrate, convergence, metrics, parallel), kernel (plant, goursat, kernels), observer (fredholm,
-// observer, spectrum), closed loop (control, closed_loop, modal), analysis (robustness, tuning).
-// The verification studies (hyperarm/verification.hpp, hyperarm::verification) and the
-// configuration loader (hyperarm/config/, hyperarm::config) are libraries of their own.
+/// @file
+/// hyperarm/hyperarm.hpp — every public header of the library, for a single include.
+///
+///   #include <hyperarm/hyperarm.hpp>
+///
+/// The layers, each using only those above it: core (names, status, rules, quadrature, grid,
+/// integrate, convergence, metrics, parallel), kernel (plant, goursat, kernels), observer (fredholm,
+/// observer, spectrum), closed loop (control, closed_loop, modal), analysis (robustness, tuning).
+/// The verification studies (hyperarm/verification.hpp, hyperarm::verification) and the
+/// configuration loader (hyperarm/config/, hyperarm::config) are libraries of their own.
 #pragma once
 
 #include "hyperarm/names.hpp"

@@ -1,21 +1,24 @@
-// hyperarm/kernels.hpp — the backstepping kernels as maps onto the canonical Goursat problem.
-//
-// Observer (MATH.md §3-4), mu(s) = (c(s) - cbar) / a:
-//   k1 on T1 = {0 <= s <= z <= l}: k1(s,z) = K(x = z, y = s), lambda = -mu(x),
-//        h(x) = C1 + (theta/2) int_0^x mu,            Neumann g = 0
-//   k0 on T0 = {0 <= z <= s <= l}: k0(s,z) = K(x = l - z, y = l - s), lambda = -mu(l - x),
-//        h(x) = C0 + ((1-theta)/2) int_{l-x}^l mu,    Neumann g = 0
-//   k00 = k1(0,0) - k0(0,0),  k01 = k1(l,l) - k0(l,l)
-// Controller (MATH.md §6), lambda_c(z) = (c(z) - cbar_c) / a:
-//   kappa on {0 <= z <= s <= l}: kappa(s,z) = K(x = s, y = z), lambda = lambda_c(y),
-//        h(x) = -(1/2) int_0^x lambda_c,              Neumann g = 0
-//
-// Example (examples/headers/kernels.cpp, compiled and run by the tests):
-//   hyperarm::PlantCoefficients plant{.a = 1, .b = -0.5, .c = 3, .d = 1, .l = 1};
-//   hyperarm::ObserverTarget target{.cbar = -2, .theta = 0.5};
-//   auto ker = hyperarm::solve_observer_kernels(plant, target);
-//   double gain = ker.k01;                                // k1(l, l) - k0(l, l)
-//   hyperarm::KernelDerivatives d = ker.k1.at(0.2, 0.9);  // k1 and its derivatives at (s, z)
+/// @file
+/// hyperarm/kernels.hpp — the backstepping kernels as maps onto the canonical Goursat problem.
+///
+/// Observer (MATH.md §3-4), mu(s) = (c(s) - cbar) / a:
+///   k1 on T1 = {0 <= s <= z <= l}: k1(s,z) = K(x = z, y = s), lambda = -mu(x),
+///        h(x) = C1 + (theta/2) int_0^x mu,            Neumann g = 0
+///   k0 on T0 = {0 <= z <= s <= l}: k0(s,z) = K(x = l - z, y = l - s), lambda = -mu(l - x),
+///        h(x) = C0 + ((1-theta)/2) int_{l-x}^l mu,    Neumann g = 0
+///   k00 = k1(0,0) - k0(0,0),  k01 = k1(l,l) - k0(l,l)
+/// Controller (MATH.md §6), lambda_c(z) = (c(z) - cbar_c) / a:
+///   kappa on {0 <= z <= s <= l}: kappa(s,z) = K(x = s, y = z), lambda = lambda_c(y),
+///        h(x) = -(1/2) int_0^x lambda_c,              Neumann g = 0
+///
+/// Example (examples/headers/kernels.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::PlantCoefficients plant{.a = 1, .b = -0.5, .c = 3, .d = 1, .l = 1};
+///   hyperarm::ObserverTarget target{.cbar = -2, .theta = 0.5};
+///   auto ker = hyperarm::solve_observer_kernels(plant, target);
+///   double gain = ker.k01;                                // k1(l, l) - k0(l, l)
+///   hyperarm::KernelDerivatives d = ker.k1.at(0.2, 0.9);  // k1 and its derivatives at (s, z)
+/// @endcode
 #pragma once
 
 #include <functional>
@@ -25,14 +28,14 @@
 
 namespace hyperarm {
 
-// Free parameters of the observer target w_tt = a w_ss + b w_t + cbar w (MATH.md §3-4).
+/// Free parameters of the observer target w_tt = a w_ss + b w_t + cbar w (MATH.md §3-4).
 struct ObserverTarget {
-  double cbar = -2.0;  // target reaction (< 0 for decay of the constant mode)
-  double theta = 0.5;  // split of the diagonal jump, in [0, 1]
-  double C0 = 0.0;     // k0(l, l)
-  double C1 = 0.0;     // k1(0, 0)
-  // c_o: injection of the tip rate, q^_s(t,l) += c_o (dy_l/dt - q^_t(t,l)), a boundary damper on
-  // the error (MATH.md §9); not part of the kernel problem. >= 0; 0 = the design of §2-5.
+  double cbar = -2.0;  ///< target reaction (< 0 for decay of the constant mode)
+  double theta = 0.5;  ///< split of the diagonal jump, in [0, 1]
+  double C0 = 0.0;     ///< k0(l, l)
+  double C1 = 0.0;     ///< k1(0, 0)
+  /// c_o: injection of the tip rate, q^_s(t,l) += c_o (dy_l/dt - q^_t(t,l)), a boundary damper on
+  /// the error (MATH.md §9); not part of the kernel problem. >= 0; 0 = the design of §2-5.
   double damping = 0.0;
   static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
                          C_rule = Range::finite(), damping_rule = Range::nonnegative();
@@ -41,7 +44,7 @@ struct ObserverTarget {
   void validate(const std::string& prefix = "observer") const;
 };
 
-// A spatially varying reaction coefficient c(s) on [0, l]; empty = the plant's constant c.
+/// A spatially varying reaction coefficient c(s) on [0, l]; empty = the plant's constant c.
 using ReactionProfile = std::function<double(double)>;
 
 enum class KernelKind { observer_k0, observer_k1, controller_kappa };
@@ -53,10 +56,10 @@ struct EnumNames<KernelKind> {
 };
 
 struct KernelDerivatives {
-  double k = 0.0, ks = 0.0, kz = 0.0;  // k(s,z), dk/ds, dk/dz
+  double k = 0.0, ks = 0.0, kz = 0.0;  ///< k(s,z), dk/ds, dk/dz
 };
 
-// One kernel on its triangle in the plant's (s, z) variables, backed by a Goursat solution.
+/// One kernel on its triangle in the plant's (s, z) variables, backed by a Goursat solution.
 class TriangleKernel {
  public:
   TriangleKernel() = default;
@@ -67,13 +70,13 @@ class TriangleKernel {
   [[nodiscard]] const GoursatProblem& problem() const { return problem_; }
   [[nodiscard]] const GoursatSolution& solution() const { return solution_; }
   [[nodiscard]] bool ok() const { return solution_.ok(); }
-  // Whether (s, z) lies in this kernel's triangle (to 1e-12 l).
+  /// Whether (s, z) lies in this kernel's triangle (to 1e-12 l).
   [[nodiscard]] bool contains(double s, double z) const;
-  [[nodiscard]] double operator()(double s, double z) const;  // value only (cheaper than at())
+  [[nodiscard]] double operator()(double s, double z) const;  ///< value only (cheaper than at())
   [[nodiscard]] KernelDerivatives at(double s, double z) const;
-  // The closed form at (s, z) when has_closed_form(problem()); throws std::invalid_argument otherwise.
+  /// The closed form at (s, z) when has_closed_form(problem()); throws std::invalid_argument otherwise.
   [[nodiscard]] KernelDerivatives exact(double s, double z) const;
-  // Canonical coordinates of (s, z).
+  /// Canonical coordinates of (s, z).
   void to_canonical(double s, double z, double& x, double& y) const;
 
  private:
@@ -92,7 +95,7 @@ GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double c
 
 struct ObserverKernels {
   TriangleKernel k0, k1;
-  double k00 = 0.0, k01 = 0.0;  // boundary gains (4.21)-(4.22)
+  double k00 = 0.0, k01 = 0.0;  ///< boundary gains (4.21)-(4.22)
   [[nodiscard]] bool ok() const { return k0.ok() && k1.ok(); }
 };
 
@@ -101,13 +104,13 @@ ObserverKernels solve_observer_kernels(const PlantCoefficients& plant, const Obs
 TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cbar_c,
                                        const GoursatOptions& options = {}, const ReactionProfile& c = {});
 
-// The paper's printed kernel system for k1 ((4.15), (4.17), (4.19), (4.20)), generalised to a
-// target cbar: PDE, d/ds k1(s,s) = theta mu / 2 (the paper: theta = 1/2, cbar = 0), and BOTH
-// k1(0,z) = 0 and k1_s(0,z) = 0. Over-determined; solved in least squares by SPQR. The
-// residual tends to zero under refinement only when c = cbar (erratum E2).
+/// The paper's printed kernel system for k1 ((4.15), (4.17), (4.19), (4.20)), generalised to a
+/// target cbar: PDE, d/ds k1(s,s) = theta mu / 2 (the paper: theta = 1/2, cbar = 0), and BOTH
+/// k1(0,z) = 0 and k1_s(0,z) = 0. Over-determined; solved in least squares by SPQR. The
+/// residual tends to zero under refinement only when c = cbar (erratum E2).
 LeastSquaresReport paper_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& target,
                                             int grid);
-// The corrected system ((4.20) only, k1(0,0) = C1) through the same least-squares path.
+/// The corrected system ((4.20) only, k1(0,0) = C1) through the same least-squares path.
 LeastSquaresReport corrected_k1_system_residual(const PlantCoefficients& plant, const ObserverTarget& target,
                                                 int grid);
 

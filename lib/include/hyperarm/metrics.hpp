@@ -1,38 +1,41 @@
-// hyperarm/metrics.hpp — figures of merit computed from a recorded time series, apart from the
-// integrator that produced it (simulate() calls these on its own record).
-//
-// Example (examples/headers/metrics.cpp, compiled and run by the tests):
-//   std::vector<double> t, tip_error, observer_error;  // a recorded series
-//   for (int k = 0; k <= 1000; ++k) {
-//     t.push_back(0.01 * k);
-//     tip_error.push_back(std::exp(-t.back()) * std::cos(3 * t.back()));
-//     observer_error.push_back(std::exp(-0.5 * t.back()));
-//   }
-//   double ts = hyperarm::settling_time(t, tip_error);  // 2 % band
-//   double os = hyperarm::overshoot(tip_error);         // relative to tip_error[0]
-//   double rate = hyperarm::decay_rate(t, observer_error, 0.25 * t.back());
+/// @file
+/// hyperarm/metrics.hpp — figures of merit computed from a recorded time series, apart from the
+/// integrator that produced it (simulate() calls these on its own record).
+///
+/// Example (examples/headers/metrics.cpp, compiled and run by the tests):
+/// @code
+///   std::vector<double> t, tip_error, observer_error;  // a recorded series
+///   for (int k = 0; k <= 1000; ++k) {
+///     t.push_back(0.01 * k);
+///     tip_error.push_back(std::exp(-t.back()) * std::cos(3 * t.back()));
+///     observer_error.push_back(std::exp(-0.5 * t.back()));
+///   }
+///   double ts = hyperarm::settling_time(t, tip_error);  // 2 % band
+///   double os = hyperarm::overshoot(tip_error);         // relative to tip_error[0]
+///   double rate = hyperarm::decay_rate(t, observer_error, 0.25 * t.back());
+/// @endcode
 #pragma once
 
 #include <vector>
 
 namespace hyperarm {
 
-// The last recorded time at which |e| exceeds `fraction` of max |e| (0 when it never does).
+/// The last recorded time at which |e| exceeds `fraction` of max |e| (0 when it never does).
 double settling_time(const std::vector<double>& t, const std::vector<double>& e, double fraction = 0.02);
 
-// The largest excursion of e beyond zero on the side opposite to e[0], relative to |e[0]|
-// (0 when |e[0]| <= kAtReference: a tip that starts at its reference has nothing to overshoot,
-// and dividing by round-off would report 1e16).
+/// The largest excursion of e beyond zero on the side opposite to e[0], relative to |e[0]|
+/// (0 when |e[0]| <= kAtReference: a tip that starts at its reference has nothing to overshoot,
+/// and dividing by round-off would report 1e16).
 inline constexpr double kAtReference = 1e-9;
 double overshoot(const std::vector<double>& e);
 
-// -slope of the least-squares line through (t_k, log v_k) for t_k >= t_from and v_k above
-// floor * v[0] (the round-off floor); 0 with fewer than 3 such points.
+/// -slope of the least-squares line through (t_k, log v_k) for t_k >= t_from and v_k above
+/// floor * v[0] (the round-off floor); 0 with fewer than 3 such points.
 double decay_rate(const std::vector<double>& t, const std::vector<double>& v, double t_from,
                   double floor = 1e-11);
 
-// Trapezoid integral of samples f_k at equally spaced times with spacing dt, accumulated one
-// sample at a time.
+/// Trapezoid integral of samples f_k at equally spaced times with spacing dt, accumulated one
+/// sample at a time.
 class RunningIntegral {
  public:
   explicit RunningIntegral(double dt, double first) : dt_(dt), prev_(first) {}

@@ -1,15 +1,16 @@
-// hyperarm/names.hpp — one table of names per enum, read by to_string, parsing and help texts.
-//
-// Each public enum specialises EnumNames<E> next to its definition with the spelling of every
-// value (the first entry of a value is its name; later entries are accepted aliases):
-//
-//   template <> struct hyperarm::EnumNames<hyperarm::TimeScheme> {
-//     static constexpr std::array table{std::pair{TimeScheme::crank_nicolson, "crank_nicolson"},
-//                                       std::pair{TimeScheme::rk4, "rk4"}};
-//   };
-//   hyperarm::to_string(hyperarm::TimeScheme::rk4);                          // "rk4"
-//   hyperarm::parse_enum<hyperarm::TimeScheme>("rk4", "scheme");  // TimeScheme::rk4
-//   hyperarm::enum_choices<hyperarm::TimeScheme>();                          // "crank_nicolson | rk4"
+/// @file
+/// hyperarm/names.hpp — one table of names per enum, read by to_string, parsing and help texts.
+///
+/// Each public enum specialises EnumNames<E> next to its definition with the spelling of every
+/// value (the first entry of a value is its name; later entries are accepted aliases):
+///
+///   template <> struct hyperarm::EnumNames<hyperarm::TimeScheme> {
+///     static constexpr std::array table{std::pair{TimeScheme::crank_nicolson, "crank_nicolson"},
+///                                       std::pair{TimeScheme::rk4, "rk4"}};
+///   };
+///   hyperarm::to_string(hyperarm::TimeScheme::rk4);                          // "rk4"
+///   hyperarm::parse_enum<hyperarm::TimeScheme>("rk4", "scheme");  // TimeScheme::rk4
+///   hyperarm::enum_choices<hyperarm::TimeScheme>();                          // "crank_nicolson | rk4"
 #pragma once
 
 #include <array>
@@ -22,14 +23,14 @@
 namespace hyperarm {
 
 template <class E>
-struct EnumNames;  // specialised per enum: static constexpr std::array<std::pair<E, const char*>, N> table
+struct EnumNames;  ///< specialised per enum: static constexpr std::array<std::pair<E, const char*>, N> table
 
 template <class E>
 concept NamedEnum = requires {
   EnumNames<E>::table;
 };
 
-// The name of a value ("unknown" for a value outside the table).
+/// The name of a value ("unknown" for a value outside the table).
 template <NamedEnum E>
 std::string to_string(E e) {
   for (const auto& [v, n] : EnumNames<E>::table)
@@ -37,7 +38,7 @@ std::string to_string(E e) {
   return "unknown";
 }
 
-// The names of every value, in table order, without aliases.
+/// The names of every value, in table order, without aliases.
 template <NamedEnum E>
 std::vector<std::string> enum_names() {
   std::vector<std::string> out;
@@ -46,7 +47,7 @@ std::vector<std::string> enum_names() {
   return out;
 }
 
-// "a | b | c" (or with another separator), for help texts and messages.
+/// "a | b | c" (or with another separator), for help texts and messages.
 template <NamedEnum E>
 std::string enum_choices(std::string_view separator = " | ") {
   std::string out;
@@ -54,7 +55,7 @@ std::string enum_choices(std::string_view separator = " | ") {
   return out;
 }
 
-// The value named `name`; throws std::invalid_argument("<field> must be one of a, b; got 'x'").
+/// The value named `name`; throws std::invalid_argument("<field> must be one of a, b; got 'x'").
 template <NamedEnum E>
 E parse_enum(const std::string& name, const std::string& field) {
   for (const auto& [v, n] : EnumNames<E>::table)

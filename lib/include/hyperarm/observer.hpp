@@ -1,18 +1,21 @@
-// hyperarm/observer.hpp — boundary observer design (MATH.md §2–5).
-//
-//   q^_tt = a q^_ss + b q^_t + c q^ + k10(s)(y0 - q^(t,0)) + k11(s)(yl - q^(t,l))
-//   q^_s(t,0) = k00 (y0 - q^(t,0)),   q^_s(t,l) = k01 (yl - q^(t,l)) + d tau
-//
-// The gains come from the kernels k0, k1 (kernels.hpp) and the Fredholm equations
-//   k10 - K k10 = -a k0_z(s,0) - a k00 k0(s,0)        (4.23), corrected
-//   k11 - K k11 =  a k1_z(s,l) + a k01 k1(s,l)        (4.24), corrected
-// solved with one factorisation of I - K (fredholm.hpp). Variant "paper" keeps the printed
-// (4.23)-(4.24), without the k00 and k01 terms (erratum E3).
-//
-// Example (examples/headers/observer.cpp, compiled and run by the tests):
-//   auto design = hyperarm::design_observer(plant, {.cbar = -2, .theta = 0.5});
-//   if (!design.ok()) std::cerr << design.message;
-//   double g = design.k10(0.4);
+/// @file
+/// hyperarm/observer.hpp — boundary observer design (MATH.md §2–5).
+///
+///   q^_tt = a q^_ss + b q^_t + c q^ + k10(s)(y0 - q^(t,0)) + k11(s)(yl - q^(t,l))
+///   q^_s(t,0) = k00 (y0 - q^(t,0)),   q^_s(t,l) = k01 (yl - q^(t,l)) + d tau
+///
+/// The gains come from the kernels k0, k1 (kernels.hpp) and the Fredholm equations
+///   k10 - K k10 = -a k0_z(s,0) - a k00 k0(s,0)        (4.23), corrected
+///   k11 - K k11 =  a k1_z(s,l) + a k01 k1(s,l)        (4.24), corrected
+/// solved with one factorisation of I - K (fredholm.hpp). Variant "paper" keeps the printed
+/// (4.23)-(4.24), without the k00 and k01 terms (erratum E3).
+///
+/// Example (examples/headers/observer.cpp, compiled and run by the tests):
+/// @code
+///   auto design = hyperarm::design_observer(plant, {.cbar = -2, .theta = 0.5});
+///   if (!design.ok()) std::cerr << design.message;
+///   double g = design.k10(0.4);
+/// @endcode
 #pragma once
 
 #include <complex>
@@ -34,59 +37,59 @@ struct EnumNames<ObserverVariant> {
 
 struct ObserverDesignOptions {
   ObserverVariant variant = ObserverVariant::corrected;
-  // Use the exact kernels whenever they exist (constant c); otherwise `kernel` decides.
+  /// Use the exact kernels whenever they exist (constant c); otherwise `kernel` decides.
   bool closed_form_kernels = true;
-  // A design's kernels must meet their own error estimate to 1e-3 x max(1, max|K|) (solve_goursat
-  // alone checks nothing unless asked): a design on an unresolved kernel is kernel_failed.
+  /// A design's kernels must meet their own error estimate to 1e-3 x max(1, max|K|) (solve_goursat
+  /// alone checks nothing unless asked): a design on an unresolved kernel is kernel_failed.
   GoursatOptions kernel{.tolerance = 1e-3};
   FredholmOptions fredholm{};
-  // The gains must solve their integral equations to this (equation_residual); above it the design
-  // is refused as inaccurate (raise gains.nodes). 0 = no check.
+  /// The gains must solve their integral equations to this (equation_residual); above it the design
+  /// is refused as inaccurate (raise gains.nodes). 0 = no check.
   double gains_tolerance = 1e-3;
   static constexpr Range gains_tolerance_rule = Range::nonnegative();
-  // Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
+  /// Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
   static const FieldTable<ObserverDesignOptions>& fields();
   static constexpr const char* type_name = "ObserverDesignOptions";
-  // Throws FieldError naming "<prefix>.<field>" ("<prefix>.kernel.grid", ...).
+  /// Throws FieldError naming "<prefix>.<field>" ("<prefix>.kernel.grid", ...).
   void validate(const std::string& prefix = "options") const;
 };
 
-// Status of a design (status.hpp): success (gains computed; warnings may still say the target
-// does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular,
-// ill-conditioned or not finite; no gains, ever).
+/// Status of a design (status.hpp): success (gains computed; warnings may still say the target
+/// does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular,
+/// ill-conditioned or not finite; no gains, ever).
 struct ObserverDesign {
   Status status = Status::not_computed;
   std::string message;
-  std::vector<std::string> warnings;  // e.g. target does not decay (b >= 0 or cbar >= 0)
+  std::vector<std::string> warnings;  ///< e.g. target does not decay (b >= 0 or cbar >= 0)
   ObserverVariant variant = ObserverVariant::corrected;
   PlantCoefficients plant;
   ObserverTarget target;
-  ReactionProfile reaction;  // c(s) when the design used a profile; empty = plant.c
+  ReactionProfile reaction;  ///< c(s) when the design used a profile; empty = plant.c
   ObserverKernels kernels;
   double k00 = 0.0, k01 = 0.0;
-  FredholmSolution k10, k11;          // callable gains with their nodes and values
-  double condition_number = -1.0;     // of I - K (1-norm estimate)
-  double residual = -1.0;             // max relative residual of the two gain solves (discrete)
-  double equation_residual = -1.0;    // max error of the two gains in the integral equations
-                                      // themselves (FredholmOperator::equation_residual)
-  double predicted_decay_rate = 0.0;  // min over target modes of -Re lambda_n (<= |b|/2)
+  FredholmSolution k10, k11;          ///< callable gains with their nodes and values
+  double condition_number = -1.0;     ///< of I - K (1-norm estimate)
+  double residual = -1.0;             ///< max relative residual of the two gain solves (discrete)
+  double equation_residual = -1.0;    ///< max error of the two gains in the integral equations
+                                      /// themselves (FredholmOperator::equation_residual)
+  double predicted_decay_rate = 0.0;  ///< min over target modes of -Re lambda_n (<= |b|/2)
   double kernel_time_s = 0.0, gains_time_s = 0.0, wall_time_s = 0.0;
-  std::shared_ptr<const FredholmOperator> transform;  // I - K, factored (inverse transform, resolvent)
+  std::shared_ptr<const FredholmOperator> transform;  ///< I - K, factored (inverse transform, resolvent)
   [[nodiscard]] bool ok() const { return status == Status::success; }
 };
 
-// The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is
-// constant and options.closed_form_kernels, else options.kernel), k00, k01, and the gains k10, k11
-// from their Fredholm equations (options.fredholm), factored once. `c`: a reaction profile c(s)
-// instead of plant.c. Failures (a kernel, the transform, the gains above gains_tolerance) are the
-// status, with a message.
+/// The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is
+/// constant and options.closed_form_kernels, else options.kernel), k00, k01, and the gains k10, k11
+/// from their Fredholm equations (options.fredholm), factored once. `c`: a reaction profile c(s)
+/// instead of plant.c. Failures (a kernel, the transform, the gains above gains_tolerance) are the
+/// status, with a message.
 ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTarget& target,
                                const ObserverDesignOptions& options = {}, const ReactionProfile& c = {});
 
-// Target spectrum (MATH.md §5): lambda_n± = b/2 ± sqrt(b^2/4 - omega_n^2), omega_n^2 = a (n pi/l)^2 - cbar,
-// for n = 0 .. modes-1, both roots each (2 * modes values, '+' root first).
+/// Target spectrum (MATH.md §5): lambda_n± = b/2 ± sqrt(b^2/4 - omega_n^2), omega_n^2 = a (n pi/l)^2 - cbar,
+/// for n = 0 .. modes-1, both roots each (2 * modes values, '+' root first).
 std::vector<std::complex<double>> target_spectrum(double a, double b, double cbar, double l, int modes);
-// min over all modes of -Re lambda_n (the slowest decay rate of the target; <= |b|/2; <= 0 means no decay).
+/// min over all modes of -Re lambda_n (the slowest decay rate of the target; <= |b|/2; <= 0 means no decay).
 double predicted_decay_rate(double a, double b, double cbar, double l);
 
 }  // namespace hyperarm

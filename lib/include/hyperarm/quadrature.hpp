@@ -1,18 +1,21 @@
-// hyperarm/quadrature.hpp — quadrature rules and barycentric Lagrange interpolation.
-//
-// The rules every other module builds on (kernel solvers, Fredholm solver, simulator):
-//
-// Example (examples/headers/quadrature.cpp, compiled and run by the tests):
-//   auto gl = hyperarm::gauss_legendre(8, 0.0, 2.0);          // nodes and weights on [0, 2]
-//   double I = gl.integrate([](double x) { return x * x; });  // 8/3 to a few ulps
-//
-//   std::vector<double> nodes = hyperarm::chebyshev_lobatto_nodes(16, 0, 1), values;
-//   for (double x : nodes) values.push_back(std::sin(x));
-//   hyperarm::BarycentricInterpolant p(nodes, values);
-//   double v = p(0.3), dv = p.derivative(0.3);
-//
-// Nodes are returned in increasing order. Invalid arguments throw std::invalid_argument naming
-// the function, the field and the rule.
+/// @file
+/// hyperarm/quadrature.hpp — quadrature rules and barycentric Lagrange interpolation.
+///
+/// The rules every other module builds on (kernel solvers, Fredholm solver, simulator):
+///
+/// Example (examples/headers/quadrature.cpp, compiled and run by the tests):
+/// @code
+///   auto gl = hyperarm::gauss_legendre(8, 0.0, 2.0);          // nodes and weights on [0, 2]
+///   double I = gl.integrate([](double x) { return x * x; });  // 8/3 to a few ulps
+///
+///   std::vector<double> nodes = hyperarm::chebyshev_lobatto_nodes(16, 0, 1), values;
+///   for (double x : nodes) values.push_back(std::sin(x));
+///   hyperarm::BarycentricInterpolant p(nodes, values);
+///   double v = p(0.3), dv = p.derivative(0.3);
+/// @endcode
+///
+/// Nodes are returned in increasing order. Invalid arguments throw std::invalid_argument naming
+/// the function, the field and the rule.
 #pragma once
 
 #include <functional>
@@ -20,48 +23,48 @@
 
 namespace hyperarm {
 
-// A quadrature rule: sum_i weights[i] f(nodes[i]) approximates the integral over [a, b].
+/// A quadrature rule: sum_i weights[i] f(nodes[i]) approximates the integral over [a, b].
 struct QuadratureRule {
-  std::vector<double> nodes;    // increasing
-  std::vector<double> weights;  // same length as nodes
-  double a = 0.0;               // interval of integration
+  std::vector<double> nodes;    ///< increasing
+  std::vector<double> weights;  ///< same length as nodes
+  double a = 0.0;               ///< interval of integration
   double b = 0.0;
 
   [[nodiscard]] std::size_t size() const { return nodes.size(); }
   [[nodiscard]] double integrate(const std::function<double(double)>& f) const;
-  // The same rule mapped affinely onto [a, b].
+  /// The same rule mapped affinely onto [a, b].
   [[nodiscard]] QuadratureRule mapped(double a, double b) const;
 };
 
-// Gauss–Legendre rule with n >= 1 points on [a, b]: exact for polynomials of degree <= 2n - 1.
-// Nodes by Newton iteration on the three-term recurrence from asymptotic initial guesses,
-// symmetric by construction; accurate to a few ulps for any n.
+/// Gauss–Legendre rule with n >= 1 points on [a, b]: exact for polynomials of degree <= 2n - 1.
+/// Nodes by Newton iteration on the three-term recurrence from asymptotic initial guesses,
+/// symmetric by construction; accurate to a few ulps for any n.
 QuadratureRule gauss_legendre(int n, double a = -1.0, double b = 1.0);
 
-// Clenshaw–Curtis rule with n + 1 points (the Chebyshev extreme points, n >= 1) on [a, b]:
-// exact for polynomials of degree <= n. Endpoints included.
+/// Clenshaw–Curtis rule with n + 1 points (the Chebyshev extreme points, n >= 1) on [a, b]:
+/// exact for polynomials of degree <= n. Endpoints included.
 QuadratureRule clenshaw_curtis(int n, double a = -1.0, double b = 1.0);
 
-// Composite trapezoid rule with n >= 1 equal panels (n + 1 points) on [a, b]. Second order.
+/// Composite trapezoid rule with n >= 1 equal panels (n + 1 points) on [a, b]. Second order.
 QuadratureRule composite_trapezoid(int n, double a = -1.0, double b = 1.0);
 
-// Legendre polynomial P_n(x) and its derivative by the three-term recurrence.
+/// Legendre polynomial P_n(x) and its derivative by the three-term recurrence.
 void legendre_p(int n, double x, double& p, double& dp);
 
-// Chebyshev extreme (Gauss–Lobatto) points x_k = (a+b)/2 - (b-a)/2 cos(k pi / n), k = 0..n,
-// increasing, endpoints exact. n >= 1.
+/// Chebyshev extreme (Gauss–Lobatto) points x_k = (a+b)/2 - (b-a)/2 cos(k pi / n), k = 0..n,
+/// increasing, endpoints exact. n >= 1.
 std::vector<double> chebyshev_lobatto_nodes(int n, double a = -1.0, double b = 1.0);
 
-// Barycentric weights for arbitrary distinct nodes (O(n^2)), scaled to max |w| = 1.
+/// Barycentric weights for arbitrary distinct nodes (O(n^2)), scaled to max |w| = 1.
 std::vector<double> barycentric_weights(const std::vector<double>& nodes);
-// Barycentric weights of the Chebyshev extreme points (closed form: (-1)^k, halved at the ends).
+/// Barycentric weights of the Chebyshev extreme points (closed form: (-1)^k, halved at the ends).
 std::vector<double> chebyshev_lobatto_weights(int n);
 
-// Barycentric Lagrange interpolation (second, "true" form): stable for Chebyshev-like nodes.
+/// Barycentric Lagrange interpolation (second, "true" form): stable for Chebyshev-like nodes.
 class BarycentricInterpolant {
  public:
   BarycentricInterpolant() = default;
-  // nodes distinct; values.size() == nodes.size(); weights empty = compute them.
+  /// nodes distinct; values.size() == nodes.size(); weights empty = compute them.
   BarycentricInterpolant(std::vector<double> nodes, std::vector<double> values,
                          std::vector<double> weights = {});
 
@@ -71,20 +74,20 @@ class BarycentricInterpolant {
   [[nodiscard]] const std::vector<double>& values() const { return f_; }
   [[nodiscard]] const std::vector<double>& weights() const { return w_; }
 
-  // Lagrange basis values l_j(x) (and, when dl != nullptr, l_j'(x)), written to l[0..n].
-  // Exact at nodes (l_j(x_i) = delta_ij).
+  /// Lagrange basis values l_j(x) (and, when dl != nullptr, l_j'(x)), written to l[0..n].
+  /// Exact at nodes (l_j(x_i) = delta_ij).
   void basis(double x, double* l, double* dl = nullptr) const;
 
  private:
   std::vector<double> x_, f_, w_;
 };
 
-// Lagrange basis values l_j(x) for given nodes and barycentric weights (free function form,
-// used where the interpolant's values change but its nodes do not).
+/// Lagrange basis values l_j(x) for given nodes and barycentric weights (free function form,
+/// used where the interpolant's values change but its nodes do not).
 void barycentric_basis(const std::vector<double>& nodes, const std::vector<double>& weights, double x,
                        double* l, double* dl = nullptr);
 
-// Differentiation matrix D (row-major, n x n) with (D f)_i = p'(x_i) for the interpolant p.
+/// Differentiation matrix D (row-major, n x n) with (D f)_i = p'(x_i) for the interpolant p.
 std::vector<double> differentiation_matrix(const std::vector<double>& nodes,
                                            const std::vector<double>& weights);
 

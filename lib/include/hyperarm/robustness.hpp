@@ -1,27 +1,30 @@
-// hyperarm/robustness.hpp — how far the simulated plant may be from the model (MATH.md §9).
-//
-// A design (SegmentSpec: the model, the observer target, the law) is built once; a plant
-// (a', b', c', d') = (s_a a, s_b b, s_c c, s_d d) is judged by the spectral abscissa of the closed
-// loop M(plant) (ClosedLoop::matrix_for: the plant's coefficients, the observer and the law of the
-// model), on the finite-difference grid of `N` intervals. A plant *fails* when its abscissa is above
-// -required_decay (0: when it is unstable).
-//
-// The robust radius r* is the largest r such that no plant of the box
-// s_p in [1 - r, 1 + r] (for each varied parameter p) was found to fail. Each box is searched
-// for its worst plant (its corners, then a local NLopt search from the worst corner, and, when
-// asked, a global one); r is bracketed on the corners' abscissa and narrowed by regula falsi
-// (Illinois), and the box at the final r is searched in full; a failing plant found there shrinks
-// the bracket and the search goes on. A radius is therefore an upper bound in general (a search,
-// not a proof), exact when the worst plant of each box is where the search looks; the worst plant
-// it reports fails, and is a `spectrum --system closed_loop` with the truth.* keys away from being
-// checked.
-//
-// Example (examples/headers/robustness.cpp, compiled and run by the tests):
-//   hyperarm::SegmentSpec design;  // the default segment, output feedback
-//   hyperarm::RobustnessAnalysis analysis(design, {.N = 16});
-//   hyperarm::RobustRadius r = analysis.radius();
-//   // r.radius ~ 0.025: a, b, c, d may each be 2.5 % off; r.worst_scale is a failing plant
-//   hyperarm::Margins m = analysis.margins();  // one parameter at a time: how far up, how far down
+/// @file
+/// hyperarm/robustness.hpp — how far the simulated plant may be from the model (MATH.md §9).
+///
+/// A design (SegmentSpec: the model, the observer target, the law) is built once; a plant
+/// (a', b', c', d') = (s_a a, s_b b, s_c c, s_d d) is judged by the spectral abscissa of the closed
+/// loop M(plant) (ClosedLoop::matrix_for: the plant's coefficients, the observer and the law of the
+/// model), on the finite-difference grid of `N` intervals. A plant *fails* when its abscissa is above
+/// -required_decay (0: when it is unstable).
+///
+/// The robust radius r* is the largest r such that no plant of the box
+/// s_p in [1 - r, 1 + r] (for each varied parameter p) was found to fail. Each box is searched
+/// for its worst plant (its corners, then a local NLopt search from the worst corner, and, when
+/// asked, a global one); r is bracketed on the corners' abscissa and narrowed by regula falsi
+/// (Illinois), and the box at the final r is searched in full; a failing plant found there shrinks
+/// the bracket and the search goes on. A radius is therefore an upper bound in general (a search,
+/// not a proof), exact when the worst plant of each box is where the search looks; the worst plant
+/// it reports fails, and is a `spectrum --system closed_loop` with the truth.* keys away from being
+/// checked.
+///
+/// Example (examples/headers/robustness.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::SegmentSpec design;  // the default segment, output feedback
+///   hyperarm::RobustnessAnalysis analysis(design, {.N = 16});
+///   hyperarm::RobustRadius r = analysis.radius();
+///   // r.radius ~ 0.025: a, b, c, d may each be 2.5 % off; r.worst_scale is a failing plant
+///   hyperarm::Margins m = analysis.margins();  // one parameter at a time: how far up, how far down
+/// @endcode
 #pragma once
 
 #include <array>
@@ -38,7 +41,7 @@
 
 namespace hyperarm {
 
-// The model coefficients that may be off.
+/// The model coefficients that may be off.
 enum class Uncertain { a, b, c, d };
 template <>
 struct EnumNames<Uncertain> {
@@ -46,86 +49,86 @@ struct EnumNames<Uncertain> {
                                     std::pair{Uncertain::c, "c"}, std::pair{Uncertain::d, "d"}};
 };
 
-// Scale factors (s_a, s_b, s_c, s_d) of the model's coefficients: the plant simulated.
+/// Scale factors (s_a, s_b, s_c, s_d) of the model's coefficients: the plant simulated.
 using PlantScale = std::array<double, 4>;
-// The model scaled: (s_a a, s_b b, s_c c, s_d d), same l.
+/// The model scaled: (s_a a, s_b b, s_c c, s_d d), same l.
 PlantCoefficients scaled_plant(const PlantCoefficients& model, const PlantScale& scale);
 
 struct RobustnessOptions {
-  std::vector<Uncertain> parameters{Uncertain::a, Uncertain::b, Uncertain::c, Uncertain::d};  // varied
-  int N = 24;  // intervals (finite differences) or degree (spectral) of the closed-loop spectra
-  SpaceScheme space = SpaceScheme::finite_difference;  // the closed loop's discretisation (grid.hpp)
-  double required_decay = 0;   // a plant fails when its abscissa > -required_decay (>= 0)
-  double r_max = 0.9;          // largest radius searched, in (0, 1)
-  double tolerance = 1e-4;     // on r (absolute)
-  int local_evaluations = 40;  // per box: NLopt LN_BOBYQA from the worst corner (0 = corners only)
-  int global_evaluations = 0;  // per final box: NLopt GN_DIRECT_L before the local search (0 = off)
-  double margin_rise = 4.0;    // margins: how far up a factor is searched (s_p up to 1 + margin_rise)
-  int threads = 0;             // the corners of each box and the map's points in parallel (0 = all cores);
-                               // the results do not depend on it
-  ProcessGroup processes;      // and over these processes (parallel.hpp); the same results on each
+  std::vector<Uncertain> parameters{Uncertain::a, Uncertain::b, Uncertain::c, Uncertain::d};  ///< varied
+  int N = 24;  ///< intervals (finite differences) or degree (spectral) of the closed-loop spectra
+  SpaceScheme space = SpaceScheme::finite_difference;  ///< the closed loop's discretisation (grid.hpp)
+  double required_decay = 0;   ///< a plant fails when its abscissa > -required_decay (>= 0)
+  double r_max = 0.9;          ///< largest radius searched, in (0, 1)
+  double tolerance = 1e-4;     ///< on r (absolute)
+  int local_evaluations = 40;  ///< per box: NLopt LN_BOBYQA from the worst corner (0 = corners only)
+  int global_evaluations = 0;  ///< per final box: NLopt GN_DIRECT_L before the local search (0 = off)
+  double margin_rise = 4.0;    ///< margins: how far up a factor is searched (s_p up to 1 + margin_rise)
+  int threads = 0;             ///< the corners of each box and the map's points in parallel (0 = all cores);
+                               /// the results do not depend on it
+  ProcessGroup processes;      ///< and over these processes (parallel.hpp); the same results on each
   static constexpr Range N_rule = Range::count(4, 400), required_decay_rule = Range::nonnegative(),
                          r_max_rule = Range::open(0, 1), tolerance_rule = Range{0.0, 0.1, true, false},
                          evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),
                          threads_rule = Range::count(0, 4096);
   static const FieldTable<RobustnessOptions>& fields();
   static constexpr const char* type_name = "RobustnessOptions";
-  // Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
+  /// Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "robustness") const;
 };
 
-// The worst plant found in one box.
+/// The worst plant found in one box.
 struct WorstPlant {
   PlantScale scale{1, 1, 1, 1};
-  double abscissa = 0;  // of the closed loop on that plant
+  double abscissa = 0;  ///< of the closed loop on that plant
 };
 
 struct RobustRadius {
-  Status status = Status::not_computed;  // success, or failed (design refused, eigen-solver failure)
+  Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
-  double radius = 0;              // r*: no failing plant was found in the box of half-width r*
-  bool at_least = false;          // no failing plant up to r_max: r* >= r_max
-  double nominal_abscissa = 0;    // the model itself (radius 0 when it fails)
-  WorstPlant worst;               // a failing plant at half-width <= r* + tolerance (when !at_least)
-  PlantCoefficients worst_plant;  // worst.scale applied to the model
-  long long evaluations = 0;      // closed-loop spectra computed
+  double radius = 0;              ///< r*: no failing plant was found in the box of half-width r*
+  bool at_least = false;          ///< no failing plant up to r_max: r* >= r_max
+  double nominal_abscissa = 0;    ///< the model itself (radius 0 when it fails)
+  WorstPlant worst;               ///< a failing plant at half-width <= r* + tolerance (when !at_least)
+  PlantCoefficients worst_plant;  ///< worst.scale applied to the model
+  long long evaluations = 0;      ///< closed-loop spectra computed
   double wall_time_s = 0;
 };
 
-// One parameter alone (the others at the model's value): the largest rise and fall of its scale
-// factor with no failing plant on the way (searched on a grid of 40 steps, then bisected).
+/// One parameter alone (the others at the model's value): the largest rise and fall of its scale
+/// factor with no failing plant on the way (searched on a grid of 40 steps, then bisected).
 struct Margin {
   Uncertain parameter = Uncertain::a;
-  double rise = 0, fall = 0;                          // s_p may go up to 1 + rise and down to 1 - fall
-  bool rise_at_least = false, fall_at_least = false;  // no failure up to margin_rise / down to 0.99
+  double rise = 0, fall = 0;                          ///< s_p may go up to 1 + rise and down to 1 - fall
+  bool rise_at_least = false, fall_at_least = false;  ///< no failure up to margin_rise / down to 0.99
 };
 struct Margins {
   Status status = Status::not_computed;
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
-  std::vector<Margin> margins;  // in the order of options.parameters
+  std::vector<Margin> margins;  ///< in the order of options.parameters
   long long evaluations = 0;
   double wall_time_s = 0;
 };
 
-// The closed-loop abscissa on a grid of scale factors of two parameters.
+/// The closed-loop abscissa on a grid of scale factors of two parameters.
 struct StabilityMap {
   Status status = Status::not_computed;
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
   Uncertain x = Uncertain::a, y = Uncertain::c;
-  std::vector<double> x_scales, y_scales;  // grid of scale factors
-  std::vector<double> abscissa;            // abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])
+  std::vector<double> x_scales, y_scales;  ///< grid of scale factors
+  std::vector<double> abscissa;            ///< abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])
   long long evaluations = 0;
   double wall_time_s = 0;
 };
 
 class RobustnessAnalysis {
  public:
-  // Builds the design once on the grid of options.N (the design's own N is replaced). Throws
-  // std::invalid_argument for invalid options or an invalid design; a design that cannot be
-  // built is !ok() with the loop's message.
+  /// Builds the design once on the grid of options.N (the design's own N is replaced). Throws
+  /// std::invalid_argument for invalid options or an invalid design; a design that cannot be
+  /// built is !ok() with the loop's message.
   explicit RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options = {});
 
   [[nodiscard]] bool ok() const { return loop_.ok(); }
@@ -133,15 +136,15 @@ class RobustnessAnalysis {
   [[nodiscard]] const RobustnessOptions& options() const { return options_; }
   [[nodiscard]] const ClosedLoop& loop() const { return loop_; }
 
-  // The closed-loop spectral abscissa on the plant `scale` (+inf when the eigen-solver fails).
+  /// The closed-loop spectral abscissa on the plant `scale` (+inf when the eigen-solver fails).
   [[nodiscard]] double abscissa(const PlantScale& scale) const;
-  // The worst plant found in the box of half-width r over the varied parameters; `full` adds the
-  // local (and global) NLopt search to the corners.
+  /// The worst plant found in the box of half-width r over the varied parameters; `full` adds the
+  /// local (and global) NLopt search to the corners.
   [[nodiscard]] WorstPlant worst_plant(double r, bool full = true) const;
 
   [[nodiscard]] RobustRadius radius() const;
   [[nodiscard]] Margins margins() const;
-  // nx x ny scale factors in [1 - span, 1 + span] for each of x and y (span in (0, 1), n >= 2).
+  /// nx x ny scale factors in [1 - span, 1 + span] for each of x and y (span in (0, 1), n >= 2).
   [[nodiscard]] StabilityMap map(Uncertain x, Uncertain y, double span, int nx, int ny) const;
 
   [[nodiscard]] long long evaluations() const { return evaluations_; }
@@ -149,7 +152,7 @@ class RobustnessAnalysis {
  private:
   [[nodiscard]] bool fails(double abscissa) const { return !(abscissa <= -options_.required_decay); }
   [[nodiscard]] double first_failure(int index, double direction, double t_max) const;
-  // abscissa() without the count (safe to call from several threads); abscissae() counts them all.
+  /// abscissa() without the count (safe to call from several threads); abscissae() counts them all.
   [[nodiscard]] double uncounted_abscissa(const PlantScale& scale) const;
   [[nodiscard]] std::vector<double> abscissae(const std::vector<PlantScale>& scales) const;
 

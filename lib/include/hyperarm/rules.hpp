@@ -1,13 +1,14 @@
-// hyperarm/rules.hpp — the rule a number must obey, written once and read by every check.
-//
-// Each option or parameter struct declares the range of each field as a constant (for example
-// PlantCoefficients::a_rule); its validate() checks with that constant, and the command line's
-// key registry prints and checks the same constant, so a range lives in one place.
-//
-//   constexpr hyperarm::Range r = hyperarm::Range::closed(2, 2000);
-//   r.check("nodes", 16);   // passes; r.check("nodes", 1) throws std::invalid_argument(
-//                           //   "nodes must be in [2, 2000], got 1")
-//   r.describe();           // "in [2, 2000]"
+/// @file
+/// hyperarm/rules.hpp — the rule a number must obey, written once and read by every check.
+///
+/// Each option or parameter struct declares the range of each field as a constant (for example
+/// PlantCoefficients::a_rule); its validate() checks with that constant, and the command line's
+/// key registry prints and checks the same constant, so a range lives in one place.
+///
+///   constexpr hyperarm::Range r = hyperarm::Range::closed(2, 2000);
+///   r.check("nodes", 16);   // passes; r.check("nodes", 1) throws std::invalid_argument(
+///                           //   "nodes must be in [2, 2000], got 1")
+///   r.describe();           // "in [2, 2000]"
 #pragma once
 
 #include <limits>
@@ -16,16 +17,16 @@
 
 namespace hyperarm {
 
-// A rule's violation: the field as named to the check, and the rest of the message
-// ("must be > 0, got -1"); what() is both. A caller that knows the field by another name (the
-// configuration key the user wrote) rebuilds the message with its own.
+/// A rule's violation: the field as named to the check, and the rest of the message
+/// ("must be > 0, got -1"); what() is both. A caller that knows the field by another name (the
+/// configuration key the user wrote) rebuilds the message with its own.
 struct FieldError : std::invalid_argument {
   FieldError(const std::string& field, const std::string& rest)
       : std::invalid_argument(field + " " + rest), field(field), rest(rest) {}
   std::string field, rest;
 };
 
-// "prefix.name", or "name" alone for an empty prefix.
+/// "prefix.name", or "name" alone for an empty prefix.
 inline std::string field_name(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
 }
@@ -33,8 +34,8 @@ inline std::string field_name(const std::string& prefix, const std::string& name
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false, hi_open = false;  // > lo rather than >= lo (< hi rather than <= hi)
-  bool integer = false;                   // a whole number
+  bool lo_open = false, hi_open = false;  ///< > lo rather than >= lo (< hi rather than <= hi)
+  bool integer = false;                   ///< a whole number
 
   static constexpr Range finite() { return {}; }
   static constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
@@ -46,25 +47,25 @@ struct Range {
   }
   static constexpr Range closed(double lo, double hi) { return {lo, hi}; }
   static constexpr Range open(double lo, double hi) { return {lo, hi, true, true}; }
-  // Whole numbers in [lo, hi].
+  /// Whole numbers in [lo, hi].
   static constexpr Range count(double lo, double hi) { return {lo, hi, false, false, true}; }
 
-  // Finite, inside the bounds and (for counts) whole.
+  /// Finite, inside the bounds and (for counts) whole.
   [[nodiscard]] bool contains(double v) const;
-  // "finite", "> 0", ">= 0", "< 0", "in [2, 2000]", ... (whole numbers are said by check()).
+  /// "finite", "> 0", ">= 0", "< 0", "in [2, 2000]", ... (whole numbers are said by check()).
   [[nodiscard]] std::string describe() const;
-  // Throws FieldError("<field>", "must be <describe()>, got <v>") when !contains(v); a
-  // non-finite value reads "<field> must be finite, got nan".
+  /// Throws FieldError("<field>", "must be <describe()>, got <v>") when !contains(v); a
+  /// non-finite value reads "<field> must be finite, got nan".
   void check(const std::string& field, double v) const;
-  // The same, for a rule that holds in one case only: `which` says it, between the field and the
-  // rest ("N (the spectral degree) must be in [4, 400], got 500").
+  /// The same, for a rule that holds in one case only: `which` says it, between the field and the
+  /// rest ("N (the spectral degree) must be in [4, 400], got 500").
   void check(const std::string& field, double v, const std::string& which) const;
 };
 
-// The number as the messages print it (17 significant digits, shortest form).
+/// The number as the messages print it (17 significant digits, shortest form).
 std::string format_number(double v);
 
-// Shorthands used by every validator.
+/// Shorthands used by every validator.
 void require_finite(const std::string& field, double v);
 void require_positive(const std::string& field, double v);
 void require_nonnegative(const std::string& field, double v);

@@ -1,18 +1,21 @@
-// hyperarm/spectrum.hpp — the spectral proof of an observer design.
-//
-// The observer error q~ = q - q^ obeys (MATH.md §2)
-//   q~_tt = a q~_ss + b q~_t + c q~ - k10(s) q~(t,0) - k11(s) q~(t,l),
-//   q~_s(t,0) = -k00 q~(t,0),   q~_s(t,l) = -k01 q~(t,l).
-// Semi-discretised in s it reads q'' = A q + b q' with A the discrete spatial operator; since the
-// damping is the scalar b, every eigenvalue mu of A gives the pair lambda = b/2 ± sqrt(b^2/4 + mu).
-// The design is proven when the slowest lambdas equal the target spectrum (observer.hpp).
-//
-// Example (examples/headers/spectrum.cpp, compiled and run by the tests):
-//   auto design = hyperarm::design_observer(plant, target);
-//   hyperarm::SpectrumOptions options{.discretisation = hyperarm::Discretisation::collocation, .N = 32};
-//   auto spec = hyperarm::error_system_spectrum(design, options);
-//   double abscissa = spec.spectral_abscissa;  // b/2 for a decaying target
-//   double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design, 5), 5);
+/// @file
+/// hyperarm/spectrum.hpp — the spectral proof of an observer design.
+///
+/// The observer error q~ = q - q^ obeys (MATH.md §2)
+///   q~_tt = a q~_ss + b q~_t + c q~ - k10(s) q~(t,0) - k11(s) q~(t,l),
+///   q~_s(t,0) = -k00 q~(t,0),   q~_s(t,l) = -k01 q~(t,l).
+/// Semi-discretised in s it reads q'' = A q + b q' with A the discrete spatial operator; since the
+/// damping is the scalar b, every eigenvalue mu of A gives the pair lambda = b/2 ± sqrt(b^2/4 + mu).
+/// The design is proven when the slowest lambdas equal the target spectrum (observer.hpp).
+///
+/// Example (examples/headers/spectrum.cpp, compiled and run by the tests):
+/// @code
+///   auto design = hyperarm::design_observer(plant, target);
+///   hyperarm::SpectrumOptions options{.discretisation = hyperarm::Discretisation::collocation, .N = 32};
+///   auto spec = hyperarm::error_system_spectrum(design, options);
+///   double abscissa = spec.spectral_abscissa;  // b/2 for a decaying target
+///   double err = hyperarm::max_mode_error(spec.eigenvalues, hyperarm::observer_target(design, 5), 5);
+/// @endcode
 #pragma once
 
 #include <complex>
@@ -27,25 +30,25 @@
 namespace hyperarm {
 
 enum class Discretisation {
-  finite_difference,  // second-order central differences, ghost nodes for the Robin conditions
-  collocation,        // Chebyshev collocation, boundary values eliminated through the Robin conditions
+  finite_difference,  ///< second-order central differences, ghost nodes for the Robin conditions
+  collocation,        ///< Chebyshev collocation, boundary values eliminated through the Robin conditions
 };
 template <>
 struct EnumNames<Discretisation> {
   static constexpr std::array table{std::pair{Discretisation::finite_difference, "finite_difference"},
                                     std::pair{Discretisation::collocation, "collocation"},
-                                    std::pair{Discretisation::finite_difference, "fd"}};  // alias
+                                    std::pair{Discretisation::finite_difference, "fd"}};  ///< alias
 };
 
-// A spectrum's own error estimate: the `modes` eigenvalues of smallest modulus (the resolved end of
-// the spectrum; a discretisation's far modes, such as the real ones a boundary damping puts at
-// -O(N), are excluded even when they are printed first) against the nearest ones of the
-// same system at N/2, relative to max(1, |lambda|); for second-order finite differences divided by
-// 2^2 - 1 (Richardson), for collocation taken as it is (it bounds the coarser spectrum's error, so
-// it overestimates the finer one's). Needs N/2 >= 4.
+/// A spectrum's own error estimate: the `modes` eigenvalues of smallest modulus (the resolved end of
+/// the spectrum; a discretisation's far modes, such as the real ones a boundary damping puts at
+/// -O(N), are excluded even when they are printed first) against the nearest ones of the
+/// same system at N/2, relative to max(1, |lambda|); for second-order finite differences divided by
+/// 2^2 - 1 (Richardson), for collocation taken as it is (it bounds the coarser spectrum's error, so
+/// it overestimates the finer one's). Needs N/2 >= 4.
 struct SpectrumCheck {
-  int modes = 0;           // how many slowest eigenvalues are checked; 0: no estimate
-  double tolerance = 0.0;  // > 0: an estimate above it makes the result inaccurate
+  int modes = 0;           ///< how many slowest eigenvalues are checked; 0: no estimate
+  double tolerance = 0.0;  ///< > 0: an estimate above it makes the result inaccurate
   static constexpr Range modes_rule = Range::count(0, 10000), tolerance_rule = Range::nonnegative();
   static const FieldTable<SpectrumCheck>& fields();
   static constexpr const char* type_name = "SpectrumCheck";
@@ -54,7 +57,7 @@ struct SpectrumCheck {
 
 struct SpectrumOptions {
   Discretisation discretisation = Discretisation::finite_difference;
-  int N = 400;  // intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
+  int N = 400;  ///< intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
   static constexpr Range N_rule = Range::count(4, 4000);
   SpectrumCheck check{};
   static const FieldTable<SpectrumOptions>& fields();
@@ -63,42 +66,42 @@ struct SpectrumOptions {
 };
 
 struct SpectrumResult {
-  Status status = Status::not_computed;  // failed (no convergence), not_finite (matrix), success
+  Status status = Status::not_computed;  ///< failed (no convergence), not_finite (matrix), success
   std::string message;
   [[nodiscard]] bool ok() const { return status == Status::success; }
   Discretisation discretisation = Discretisation::finite_difference;
   int N = 0;
-  std::vector<std::complex<double>> spatial;      // eigenvalues mu of A, largest real part first
-  std::vector<std::complex<double>> eigenvalues;  // lambda pairs, slowest first (see slowest_modes)
-  double spectral_abscissa = 0.0;                 // max Re lambda
-  double error_estimate = -1.0;                   // SpectrumCheck's estimate; < 0: not estimated
+  std::vector<std::complex<double>> spatial;      ///< eigenvalues mu of A, largest real part first
+  std::vector<std::complex<double>> eigenvalues;  ///< lambda pairs, slowest first (see slowest_modes)
+  double spectral_abscissa = 0.0;                 ///< max Re lambda
+  double error_estimate = -1.0;                   ///< SpectrumCheck's estimate; < 0: not estimated
   double wall_time_s = 0.0;
 };
 
-// The observer error system of a successful design.
+/// The observer error system of a successful design.
 SpectrumResult error_system_spectrum(const ObserverDesign& design, const SpectrumOptions& options = {});
 
-// max Re over `values` (-inf when empty).
+/// max Re over `values` (-inf when empty).
 double spectral_abscissa(const std::vector<std::complex<double>>& values);
 
-// The m slowest of `values`: ordered by |Im| ascending, then Re descending (the CLI's order).
+/// The m slowest of `values`: ordered by |Im| ascending, then Re descending (the CLI's order).
 std::vector<std::complex<double>> slowest_modes(std::vector<std::complex<double>> values, int m);
 
-// The relative distance of each of the m `fine` values of smallest modulus to the nearest `coarse` value,
-// maximised: max_k min_j |fine_k - coarse_j| / max(1, |fine_k|) (0 when either is empty).
+/// The relative distance of each of the m `fine` values of smallest modulus to the nearest `coarse` value,
+/// maximised: max_k min_j |fine_k - coarse_j| / max(1, |fine_k|) (0 when either is empty).
 double spectrum_difference(const std::vector<std::complex<double>>& fine,
                            const std::vector<std::complex<double>>& coarse, int m);
 
-// Applies `check` to `fine`, given the spectrum of the same system at N/2 (`coarse`) and whether
-// the discretisation is second order: sets error_estimate, and status inaccurate with a message
-// naming `raise` when the estimate exceeds the tolerance. A failed `coarse` leaves fine unchanged.
+/// Applies `check` to `fine`, given the spectrum of the same system at N/2 (`coarse`) and whether
+/// the discretisation is second order: sets error_estimate, and status inaccurate with a message
+/// naming `raise` when the estimate exceeds the tolerance. A failed `coarse` leaves fine unchanged.
 void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, const SpectrumCheck& check,
                           bool second_order, const std::string& raise);
 
-// max_k |lambda_k - target_k| / |target_k| over the m slowest of each (the spectral proof's measure).
+/// max_k |lambda_k - target_k| / |target_k| over the m slowest of each (the spectral proof's measure).
 double max_mode_error(const std::vector<std::complex<double>>& eigenvalues,
                       const std::vector<std::complex<double>>& target, int m);
-// The target spectrum of a design's observer error system (observer.hpp), enough modes for m values.
+/// The target spectrum of a design's observer error system (observer.hpp), enough modes for m values.
 std::vector<std::complex<double>> observer_target(const ObserverDesign& design, int m);
 
 }  // namespace hyperarm

@@ -1,12 +1,13 @@
-// hyperarm/status.hpp — the one status vocabulary of every result in hyperarm.
-//
-// Every result type (Goursat solutions, Fredholm operators, observer designs, spectra, closed
-// loops, time steppers, simulations, references) carries a `Status status` and a
-// `std::string message`, and `ok()` is `status == Status::success`. Misuse (invalid input) is not
-// a status: it throws std::invalid_argument naming the field and the rule.
-//
-//   auto sim = hyperarm::simulate(loop, options);
-//   if (!sim.ok()) std::cerr << hyperarm::to_string(sim.status) << ": " << sim.message << "\n";
+/// @file
+/// hyperarm/status.hpp — the one status vocabulary of every result in hyperarm.
+///
+/// Every result type (Goursat solutions, Fredholm operators, observer designs, spectra, closed
+/// loops, time steppers, simulations, references) carries a `Status status` and a
+/// `std::string message`, and `ok()` is `status == Status::success`. Misuse (invalid input) is not
+/// a status: it throws std::invalid_argument naming the field and the rule.
+///
+///   auto sim = hyperarm::simulate(loop, options);
+///   if (!sim.ok()) std::cerr << hyperarm::to_string(sim.status) << ": " << sim.message << "\n";
 #pragma once
 
 #include "hyperarm/names.hpp"
@@ -14,18 +15,18 @@
 namespace hyperarm {
 
 enum class Status {
-  not_computed,      // nothing was attempted; outputs are empty
-  success,           // outputs hold the result; error estimates, residuals are meaningful
-  singular,          // a linear system was singular to working precision; no outputs
-  ill_conditioned,   // a condition estimate exceeded its limit; no outputs
-  not_finite,        // NaN or Inf appeared in data or in the result; no outputs
-  kernel_failed,     // a kernel solve inside a design failed (message says which and why)
-  transform_failed,  // the Fredholm transform I - K could not be factored; no gains, ever
-  diverged,          // a time integration produced a non-finite state (message says when)
-  no_solution,       // the problem has no solution (e.g. no reachable reference through a tip angle)
-  inaccurate,        // the solver's own error estimate exceeds the tolerance asked for (message: by how much)
-  not_applicable,    // the method does not describe this problem (message says why); another one does
-  failed,            // any other numerical failure (message says why)
+  not_computed,      ///< nothing was attempted; outputs are empty
+  success,           ///< outputs hold the result; error estimates, residuals are meaningful
+  singular,          ///< a linear system was singular to working precision; no outputs
+  ill_conditioned,   ///< a condition estimate exceeded its limit; no outputs
+  not_finite,        ///< NaN or Inf appeared in data or in the result; no outputs
+  kernel_failed,     ///< a kernel solve inside a design failed (message says which and why)
+  transform_failed,  ///< the Fredholm transform I - K could not be factored; no gains, ever
+  diverged,          ///< a time integration produced a non-finite state (message says when)
+  no_solution,       ///< the problem has no solution (e.g. no reachable reference through a tip angle)
+  inaccurate,        ///< the solver's own error estimate exceeds the tolerance asked for (message: by how much)
+  not_applicable,    ///< the method does not describe this problem (message says why); another one does
+  failed,            ///< any other numerical failure (message says why)
 };
 
 template <>

@@ -1,15 +1,18 @@
-// hyperarm/tuning.hpp — design-parameter tuning with NLopt.
-//
-// Two layers: `optimize` is a thin, deterministic wrapper of NLopt (names, bounds, a free subset,
-// inequality constraints, a record of every evaluation, NLopt's return codes mapped to one status);
-// `tune` builds the closed-loop objective over the design parameters of MATH.md §4 and §6
-// (observer.cbar, observer.theta, observer.C0, observer.C1, controller.cbar, controller.damping).
-//
-// Example (examples/headers/tuning.cpp, compiled and run by the tests):
-//   hyperarm::TuningSpec spec;  // base segment, run, parameters, weights, constraints
-//   spec.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
-//   auto r = hyperarm::tune(spec, {.algorithm = "LN_COBYLA", .max_evaluations = 20});
-//   bool better = r.best.objective <= r.start.objective;
+/// @file
+/// hyperarm/tuning.hpp — design-parameter tuning with NLopt.
+///
+/// Two layers: `optimize` is a thin, deterministic wrapper of NLopt (names, bounds, a free subset,
+/// inequality constraints, a record of every evaluation, NLopt's return codes mapped to one status);
+/// `tune` builds the closed-loop objective over the design parameters of MATH.md §4 and §6
+/// (observer.cbar, observer.theta, observer.C0, observer.C1, controller.cbar, controller.damping).
+///
+/// Example (examples/headers/tuning.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::TuningSpec spec;  // base segment, run, parameters, weights, constraints
+///   spec.parameters = {{"observer.cbar", -6, -0.5, -2}, {"observer.theta", 0, 1, 0.5}};
+///   auto r = hyperarm::tune(spec, {.algorithm = "LN_COBYLA", .max_evaluations = 20});
+///   bool better = r.best.objective <= r.start.objective;
+/// @endcode
 #pragma once
 
 #include <array>
@@ -29,60 +32,60 @@ namespace hyperarm {
 
 struct Parameter {
   std::string name;
-  double lower = 0.0, upper = 0.0, start = 0.0;  // lower <= start <= upper, finite
-  bool free = true;                              // fixed parameters keep `start`
+  double lower = 0.0, upper = 0.0, start = 0.0;  ///< lower <= start <= upper, finite
+  bool free = true;                              ///< fixed parameters keep `start`
 };
 
-// One evaluation: objective, constraint values (feasible when all <= 0), and why not.
+/// One evaluation: objective, constraint values (feasible when all <= 0), and why not.
 struct Evaluation {
-  std::vector<double> x;            // all parameters, free and fixed
-  double objective = 0.0;           // NaN when the design was refused
-  std::vector<double> constraints;  // g_i(x) <= 0
+  std::vector<double> x;            ///< all parameters, free and fixed
+  double objective = 0.0;           ///< NaN when the design was refused
+  std::vector<double> constraints;  ///< g_i(x) <= 0
   bool feasible = false;
-  std::string reason;                                 // why infeasible (refused design, violated constraint)
-  std::vector<std::pair<std::string, double>> terms;  // objective components, for the record
+  std::string reason;                                 ///< why infeasible (refused design, violated constraint)
+  std::vector<std::pair<std::string, double>> terms;  ///< objective components, for the record
   double time_s = 0.0;
 };
 
 struct OptimizerOptions {
-  // LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS.
+  /// LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS.
   std::string algorithm = "LN_COBYLA";
   std::string local_algorithm = "LN_BOBYQA";  // for G_MLSL_LDS
-  int max_evaluations = 100;                  // >= 1
-  double ftol_rel = 1e-6, xtol_rel = 1e-6;    // NLopt's relative tolerances (0 = off)
-  double max_time_s = 0.0;                    // 0 = no limit
-  // When the objective is collective over processes (tune() sets TuningSpec::processes here):
-  // the time limit is then process 0's clock, so that every process stops at the same evaluation.
+  int max_evaluations = 100;                  ///< >= 1
+  double ftol_rel = 1e-6, xtol_rel = 1e-6;    ///< NLopt's relative tolerances (0 = off)
+  double max_time_s = 0.0;                    ///< 0 = no limit
+  /// When the objective is collective over processes (tune() sets TuningSpec::processes here):
+  /// the time limit is then process 0's clock, so that every process stops at the same evaluation.
   ProcessGroup processes;
-  unsigned seed = 42;                         // NLopt's random seed (stochastic algorithms)
-  // Algorithms without native constraints (all but LN_COBYLA, GN_ISRES) minimise
-  // objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
+  unsigned seed = 42;                         ///< NLopt's random seed (stochastic algorithms)
+  /// Algorithms without native constraints (all but LN_COBYLA, GN_ISRES) minimise
+  /// objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
   double penalty = 1e3;
   static constexpr Range max_evaluations_rule = Range::count(1, 1e9), tolerance_rule = Range::nonnegative(),
                          max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0),
                          penalty_rule = Range::positive();
   static const FieldTable<OptimizerOptions>& fields();
   static constexpr const char* type_name = "OptimizerOptions";
-  // Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
+  /// Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "options") const;
 };
 std::vector<std::string> supported_algorithms();
 bool supports_constraints(const std::string& algorithm);
 
-// How an optimisation ended (NLopt's return codes, mapped in one place in tuning.cpp).
+/// How an optimisation ended (NLopt's return codes, mapped in one place in tuning.cpp).
 enum class OptimizerStatus {
   success,
   stopval_reached,
   ftol_reached,
   xtol_reached,
   maxeval_reached,
-  maxtime_reached,  // NLopt successes
+  maxtime_reached,  ///< NLopt successes
   failure,
   invalid_args,
   out_of_memory,
   roundoff_limited,
-  forced_stop,        // NLopt failures
-  no_feasible_point,  // NLopt stopped but no evaluation was feasible
+  forced_stop,        ///< NLopt failures
+  no_feasible_point,  ///< NLopt stopped but no evaluation was feasible
 };
 template <>
 struct EnumNames<OptimizerStatus> {
@@ -104,38 +107,38 @@ struct EnumNames<OptimizerStatus> {
 bool is_success(OptimizerStatus s);
 
 struct OptimizationResult {
-  OptimizerStatus status = OptimizerStatus::failure;  // NLopt's outcome (is_success: one of its successes)
+  OptimizerStatus status = OptimizerStatus::failure;  ///< NLopt's outcome (is_success: one of its successes)
   std::string message;
   [[nodiscard]] bool ok() const { return is_success(status); }
-  std::vector<Evaluation> history;  // every evaluation, in order
-  int best_index = -1;              // best feasible evaluation in history
+  std::vector<Evaluation> history;  ///< every evaluation, in order
+  int best_index = -1;              ///< best feasible evaluation in history
   double wall_time_s = 0.0;
 };
 
 using Objective = std::function<Evaluation(const std::vector<double>& x)>;
-// Called after each evaluation: (evaluations done, best feasible objective so far, elapsed s).
+/// Called after each evaluation: (evaluations done, best feasible objective so far, elapsed s).
 using Progress = std::function<void(int, double, double)>;
 
-// Minimises objective over the free parameters. Throws std::invalid_argument on bad parameters or
-// options (empty or inconsistent bounds, unknown algorithm); NLopt outcomes are a status.
+/// Minimises objective over the free parameters. Throws std::invalid_argument on bad parameters or
+/// options (empty or inconsistent bounds, unknown algorithm); NLopt outcomes are a status.
 OptimizationResult optimize(const std::vector<Parameter>& params, const Objective& objective,
                             int n_constraints, const OptimizerOptions& options,
                             const Progress& progress = {});
 
-// ---- the closed-loop tuning problem ----
+/// ---- the closed-loop tuning problem ----
 struct TuningWeights {
-  double tracking = 1.0;  // int ||q - q^r||^2 dt
-  double effort = 0.01;   // r int tau^2 dt
-  double observer = 0.1;  // int ||q~||^2 dt
-  double noise = 0.0;     // ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
-  static constexpr Range rule = Range::nonnegative();  // every weight
+  double tracking = 1.0;  ///< int ||q - q^r||^2 dt
+  double effort = 0.01;   ///< r int tau^2 dt
+  double observer = 0.1;  ///< int ||q~||^2 dt
+  double noise = 0.0;     ///< ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
+  static constexpr Range rule = Range::nonnegative();  ///< every weight
   static const FieldTable<TuningWeights>& fields();
   static constexpr const char* type_name = "TuningWeights";
 };
 struct TuningConstraints {
-  double tau_max = std::numeric_limits<double>::infinity();  // max |tau| over the run (inf = off), > 0
-  double max_condition = 1e6;                                // cond(I - K), > 1
-  double sigma_min = 0.05;                                   // spectral abscissa <= -sigma_min, finite
+  double tau_max = std::numeric_limits<double>::infinity();  ///< max |tau| over the run (inf = off), > 0
+  double max_condition = 1e6;                                ///< cond(I - K), > 1
+  double sigma_min = 0.05;                                   ///< spectral abscissa <= -sigma_min, finite
   static constexpr Range tau_max_rule = Range::positive(), max_condition_rule = Range::above(1.0),
                          sigma_min_rule = Range::finite();
   static const FieldTable<TuningConstraints>& fields();
@@ -149,11 +152,11 @@ struct EnumNames<RobustMode> {
                                     std::pair{RobustMode::worst, "worst"}};
 };
 
-// What `tune` minimises. cost: the closed-loop cost of the weights (nominal, or mean / worst over
-// the listed perturbations); radius: minus the robust radius (robustness.hpp), so that the radius
-// is maximised, subject to the constraints (sigma_min on the model's abscissa); box_abscissa: the
-// worst closed-loop abscissa found over the box of half-width `box` (every a, b, c, d of
-// robustness.parameters in [1 - box, 1 + box] x the model's).
+/// What `tune` minimises. cost: the closed-loop cost of the weights (nominal, or mean / worst over
+/// the listed perturbations); radius: minus the robust radius (robustness.hpp), so that the radius
+/// is maximised, subject to the constraints (sigma_min on the model's abscissa); box_abscissa: the
+/// worst closed-loop abscissa found over the box of half-width `box` (every a, b, c, d of
+/// robustness.parameters in [1 - box, 1 + box] x the model's).
 enum class TuningObjective { cost, radius, box_abscissa };
 template <>
 struct EnumNames<TuningObjective> {
@@ -163,7 +166,7 @@ struct EnumNames<TuningObjective> {
 };
 
 struct TuningSpec {
-  SegmentSpec base;  // start design; the parameters below override it
+  SegmentSpec base;  ///< start design; the parameters below override it
   SimulationOptions simulation{.t_end = 10.0,
                                .dt = 0.02,
                                .scheme = TimeScheme::automatic,
@@ -175,83 +178,83 @@ struct TuningSpec {
   TuningWeights weights;
   TuningConstraints constraints;
   RobustMode robust = RobustMode::nominal;
-  std::vector<std::array<double, 3>> perturbations;  // scale factors of (a, b, c) of the true plant
-  int N = 32;                                        // grid of the tuning simulations (replaces base.N)
-  // The modal evaluation (simulation.scheme = auto or modal, when it applies: modal.hpp); its
-  // tau_interval is simulation.output_interval.
+  std::vector<std::array<double, 3>> perturbations;  ///< scale factors of (a, b, c) of the true plant
+  int N = 32;                                        ///< grid of the tuning simulations (replaces base.N)
+  /// The modal evaluation (simulation.scheme = auto or modal, when it applies: modal.hpp); its
+  /// tau_interval is simulation.output_interval.
   ModalOptions modal{};
-  int spectrum_N = 12;                               // grid of the spectral-abscissa constraint (FD)
-  // Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
-  // (0 = all cores); the results do not depend on it.
+  int spectrum_N = 12;                               ///< grid of the spectral-abscissa constraint (FD)
+  /// Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
+  /// (0 = all cores); the results do not depend on it.
   int threads = 0;
-  // The perturbed plants of a robust cost also over these processes (parallel.hpp); every process
-  // gets the same evaluation. Not used by tune_multistart, whose starts are the parallel part.
+  /// The perturbed plants of a robust cost also over these processes (parallel.hpp); every process
+  /// gets the same evaluation. Not used by tune_multistart, whose starts are the parallel part.
   ProcessGroup processes;
   TuningObjective objective = TuningObjective::cost;
-  RobustnessOptions robustness{};  // radius and box_abscissa: the search and its grid
-  double box = 0.1;                // box_abscissa: half-width of the box, in (0, 1)
+  RobustnessOptions robustness{};  ///< radius and box_abscissa: the search and its grid
+  double box = 0.1;                ///< box_abscissa: half-width of the box, in (0, 1)
   static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
                          scale_rule = Range::positive(), box_rule = Range::open(0, 1),
                          threads_rule = Range::count(0, 4096);
-  // Its own fields; the members with tables (simulation, weights, constraints, modal, robustness)
-  // have their own.
+  /// Its own fields; the members with tables (simulation, weights, constraints, modal, robustness)
+  /// have their own.
   static const FieldTable<TuningSpec>& fields();
   static constexpr const char* type_name = "TuningSpec";
-  // Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path
-  // under `prefix` ("tuning.N", "tuning.simulation.t_end", "tuning.weights.effort").
+  /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path
+  /// under `prefix` ("tuning.N", "tuning.simulation.t_end", "tuning.weights.effort").
   void validate(const std::string& prefix = "tuning") const;
-  // This spec with its work on this process alone (no process group, here or in `robustness`)
-  // and `threads` threads.
+  /// This spec with its work on this process alone (no process group, here or in `robustness`)
+  /// and `threads` threads.
   [[nodiscard]] TuningSpec on_this_process(int threads) const;
 };
 
-// The design parameters `tune` can free: the rows of ObserverTarget's and ControllerSpec's tables
-// marked tunable (fields.hpp), named by the segment's member ("observer.cbar", "controller.damping").
+/// The design parameters `tune` can free: the rows of ObserverTarget's and ControllerSpec's tables
+/// marked tunable (fields.hpp), named by the segment's member ("observer.cbar", "controller.damping").
 struct TunableParameter {
   std::string name;
   std::function<double(const SegmentSpec&)> get;
   std::function<void(SegmentSpec&, double)> set;
 };
 const std::vector<TunableParameter>& tunable_parameter_table();
-// Their names, in table order.
+/// Their names, in table order.
 std::vector<std::string> tunable_parameters();
-// The value of a tunable parameter in a segment; throws std::invalid_argument for an unknown name.
+/// The value of a tunable parameter in a segment; throws std::invalid_argument for an unknown name.
 double parameter_value(const SegmentSpec& spec, const std::string& name);
 SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params,
                              const std::vector<double>& x);
-// The objective + 3 constraints (tau, condition number, abscissa) of a TuningSpec.
+/// The objective + 3 constraints (tau, condition number, abscissa) of a TuningSpec.
 Objective tuning_objective(const TuningSpec& spec);
-// The same evaluation of one design (spec.parameters are ignored; the design is `design`, its grid
-// replaced by spec.N): the objective, its terms and the constraints, as tuning_objective gives them.
+/// The same evaluation of one design (spec.parameters are ignored; the design is `design`, its grid
+/// replaced by spec.N): the objective, its terms and the constraints, as tuning_objective gives them.
 Evaluation evaluate_design(const TuningSpec& spec, const SegmentSpec& design);
 
 struct TuningResult {
-  OptimizationResult optimization;  // its status and message are the outcome
+  OptimizationResult optimization;  ///< its status and message are the outcome
   [[nodiscard]] bool ok() const { return optimization.ok(); }
-  Evaluation start, best;  // re-simulated at the start point and at the best point
+  Evaluation start, best;  ///< re-simulated at the start point and at the best point
   SegmentSpec best_spec;
   std::vector<double> best_x;
 };
-// Minimises spec's objective over its free parameters with NLopt (options.algorithm), subject to
-// the constraints; the start and the best point re-simulated. The outcome is
-// result.optimization.status (success, maxeval_reached, maxtime_reached, ...).
+/// Minimises spec's objective over its free parameters with NLopt (options.algorithm), subject to
+/// the constraints; the start and the best point re-simulated. The outcome is
+/// result.optimization.status (success, maxeval_reached, maxtime_reached, ...).
 TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const Progress& progress = {});
 
-// Multistart: start 0 is the parameters' configured start; start k > 0 draws each free parameter
-// uniformly in its bounds from (seed, k) alone, so that any subset of the starts can run anywhere
-// (threads, MPI ranks, a resumed run) and give the same points.
+/// Multistart: start 0 is the parameters' configured start; start k > 0 draws each free parameter
+/// uniformly in its bounds from (seed, k) alone, so that any subset of the starts can run anywhere
+/// (threads, MPI ranks, a resumed run) and give the same points.
 std::vector<double> multistart_point(const std::vector<Parameter>& params, unsigned long long seed, int k);
-// tune() from start k, the optimizer's seed options.seed + k.
+/// tune() from start k, the optimizer's seed options.seed + k.
 TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, int k);
 struct MultistartResult {
   std::vector<TuningResult> starts;
-  int best = -1;  // the feasible start with the lowest objective (-1: none); ties: the first
+  int best = -1;  ///< the feasible start with the lowest objective (-1: none); ties: the first
   [[nodiscard]] bool ok() const { return best >= 0; }
 };
-// Index of the best of several results, as MultistartResult::best.
+/// Index of the best of several results, as MultistartResult::best.
 int best_start(const std::vector<double>& objectives, const std::vector<bool>& feasible);
-// `starts` runs of tune_from on spec.threads threads (each run's own evaluations serial); the
-// result does not depend on the thread count.
+/// `starts` runs of tune_from on spec.threads threads (each run's own evaluations serial); the
+/// result does not depend on the thread count.
 MultistartResult tune_multistart(const TuningSpec& spec, const OptimizerOptions& options, int starts);
 
 }  // namespace hyperarm

@@ -1,13 +1,16 @@
-// hyperarm/manufactured.hpp — manufactured solutions for verifying the solvers.
-//
-// A smooth, non-symmetric exact kernel with variable lambda and the forcing that makes it a
-// solution; used by the tests, the convergence studies in verification/ and the benchmarks.
-//
-// Example (examples/headers/manufactured.cpp, compiled and run by the tests):
-//   auto m = hyperarm::manufactured_goursat(hyperarm::EdgeCondition::neumann, 1.3);
-//   hyperarm::GoursatOptions opts{.method = hyperarm::GoursatMethod::marching, .grid = 64};
-//   auto sol = hyperarm::solve_goursat(m.problem, opts);
-//   double err = std::abs(sol(0.4, 0.1) - m.exact(0.4, 0.1).K);
+/// @file
+/// hyperarm/manufactured.hpp — manufactured solutions for verifying the solvers.
+///
+/// A smooth, non-symmetric exact kernel with variable lambda and the forcing that makes it a
+/// solution; used by the tests, the convergence studies in verification/ and the benchmarks.
+///
+/// Example (examples/headers/manufactured.cpp, compiled and run by the tests):
+/// @code
+///   auto m = hyperarm::manufactured_goursat(hyperarm::EdgeCondition::neumann, 1.3);
+///   hyperarm::GoursatOptions opts{.method = hyperarm::GoursatMethod::marching, .grid = 64};
+///   auto sol = hyperarm::solve_goursat(m.problem, opts);
+///   double err = std::abs(sol(0.4, 0.1) - m.exact(0.4, 0.1).K);
+/// @endcode
 #pragma once
 
 #include <functional>
@@ -18,22 +21,22 @@
 namespace hyperarm {
 
 struct ManufacturedGoursat {
-  GoursatProblem problem;                            // lambda, f, h, g set from the exact solution
-  std::function<KernelValue(double, double)> exact;  // K, K_x, K_y
+  GoursatProblem problem;                            ///< lambda, f, h, g set from the exact solution
+  std::function<KernelValue(double, double)> exact;  ///< K, K_x, K_y
 };
 
-// K*(x,y) = exp(0.3x - 0.2y) cos(0.7x + 0.4y + 0.3) + 0.5 x y^2,
-// lambda(x,y) = 1 + 0.5 sin(x + 2y) - 2x (scaled by lambda_scale), f = K*_xx - K*_yy - lambda K*.
+/// K*(x,y) = exp(0.3x - 0.2y) cos(0.7x + 0.4y + 0.3) + 0.5 x y^2,
+/// lambda(x,y) = 1 + 0.5 sin(x + 2y) - 2x (scaled by lambda_scale), f = K*_xx - K*_yy - lambda K*.
 ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, double lambda_scale = 1.0);
 
-// Max |K - K*| (and of the first derivatives, when derivative_error != nullptr) over a
-// (n + 1)(n + 2)/2-point lattice of T.
+/// Max |K - K*| (and of the first derivatives, when derivative_error != nullptr) over a
+/// (n + 1)(n + 2)/2-point lattice of T.
 double max_error(const GoursatSolution& sol, const std::function<KernelValue(double, double)>& exact,
                  double L, int n = 40, double* derivative_error = nullptr);
 
-// Manufactured Fredholm problem with a jump across the diagonal, in closed form:
-// K = 0.6 e^{-0.4 (s - z)} below (z < s), 0.35 e^{0.5 (s + z)} above, on [0, 1.3];
-// g*(s) = e^{0.7 s} and f = g* - K g* (both integrals exact).
+/// Manufactured Fredholm problem with a jump across the diagonal, in closed form:
+/// K = 0.6 e^{-0.4 (s - z)} below (z < s), 0.35 e^{0.5 (s + z)} above, on [0, 1.3];
+/// g*(s) = e^{0.7 s} and f = g* - K g* (both integrals exact).
 struct ManufacturedFredholm {
   double l = 1.3;
   [[nodiscard]] double lower(double s, double z) const;
@@ -42,9 +45,9 @@ struct ManufacturedFredholm {
   [[nodiscard]] double rhs(double s) const;
 };
 
-// Manufactured plant solution for the time integrators, compatible with q_s(t,0) = 0:
-// q*(t,s) = e^{-0.3t} cos(2t) (1 + 0.5 cos(1.3 s)) + sin(t) s^2 / (2l), with the source
-// S = q*_tt - a q*_ss - b q*_t - c q* and the torque tau(t) = q*_s(t,l) / d.
+/// Manufactured plant solution for the time integrators, compatible with q_s(t,0) = 0:
+/// q*(t,s) = e^{-0.3t} cos(2t) (1 + 0.5 cos(1.3 s)) + sin(t) s^2 / (2l), with the source
+/// S = q*_tt - a q*_ss - b q*_t - c q* and the torque tau(t) = q*_s(t,l) / d.
 struct ManufacturedPlant {
   PlantCoefficients plant{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};
   [[nodiscard]] double q(double t, double s) const;

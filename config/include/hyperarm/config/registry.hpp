@@ -13,51 +13,51 @@ namespace hyperarm::config {
 
 enum class Kind { number, integer, text, list };
 enum class Scope {
-  scenario,  // one value for the whole run
-  segment,   // may be overridden per segment ([[segment]] tables, --set segment[i].key=value)
+  scenario,  ///< one value for the whole run
+  segment,   ///< may be overridden per segment ([[segment]] tables, --set segment[i].key=value)
 };
 
 struct Key {
   std::string key;
   Kind kind = Kind::number;
   Scope scope = Scope::scenario;
-  std::string help;                  // what the key is
-  std::string unit;                  // its unit ("" for counts, names, flags and ratios)
-  Range rule;                        // numbers (lists: every entry finite)
-  std::vector<std::string> choices;  // text keys: the accepted names
-  // The current value (the default on a default Scenario); nullopt = absent (no default).
+  std::string help;                  ///< what the key is
+  std::string unit;                  ///< its unit ("" for counts, names, flags and ratios)
+  Range rule;                        ///< numbers (lists: every entry finite)
+  std::vector<std::string> choices;  ///< text keys: the accepted names
+  /// The current value (the default on a default Scenario); nullopt = absent (no default).
   std::function<std::optional<ConfigValue>(const Scenario&, const SegmentInput&)> get;
-  // Sets the field; the value has been checked against kind, rule and choices.
+  /// Sets the field; the value has been checked against kind, rule and choices.
   std::function<void(Scenario&, SegmentInput&, const ConfigValue&)> set;
-  // The names the library gives this field in its messages (FieldError::field) when the command
-  // line calls it: "N" for simulation.N (SegmentSpec::N), "options.fredholm.nodes" for gains.nodes.
+  /// The names the library gives this field in its messages (FieldError::field) when the command
+  /// line calls it: "N" for simulation.N (SegmentSpec::N), "options.fredholm.nodes" for gains.nodes.
   std::vector<std::string> paths;
-  // The name of the field in the library's other messages (statuses, exceptions; fields.hpp's
-  // member_name): "FredholmOptions::nodes" for gains.nodes; "" for keys of the command line's own.
+  /// The name of the field in the library's other messages (statuses, exceptions; fields.hpp's
+  /// member_name): "FredholmOptions::nodes" for gains.nodes; "" for keys of the command line's own.
   std::string member;
 };
 
 const std::vector<Key>& registry();
 const Key* find_key(const std::string& key);
-// The closest of `names` to `word` by edit distance, if within max_distance (for "did you mean"), or "".
+/// The closest of `names` to `word` by edit distance, if within max_distance (for "did you mean"), or "".
 std::string closest_name(const std::string& word, const std::vector<std::string>& names,
                          std::size_t max_distance);
-// The closest known key to `key`, or "".
+/// The closest known key to `key`, or "".
 std::string closest_key(const std::string& key);
-// The key whose library name (Key::paths or Key::member) is `field`, or "" when none is.
+/// The key whose library name (Key::paths or Key::member) is `field`, or "" when none is.
 std::string key_for_field(const std::string& field);
-// `text` with every library member name in it ("raise FredholmOptions::nodes") replaced by its
-// key ("raise gains.nodes"); a member of two keys (SimulationOptions::dt: simulation.dt and
-// tuning.dt) is named by the first, the scenario's own.
+/// `text` with every library member name in it ("raise FredholmOptions::nodes") replaced by its
+/// key ("raise gains.nodes"); a member of two keys (SimulationOptions::dt: simulation.dt and
+/// tuning.dt) is named by the first, the scenario's own.
 std::string keyed_text(const std::string& text);
-// The message of a library's FieldError with the field named by its key (unchanged when the
-// field has none), e.g. "options.fredholm.nodes must be ..." -> "gains.nodes must be ...".
+/// The message of a library's FieldError with the field named by its key (unchanged when the
+/// field has none), e.g. "options.fredholm.nodes must be ..." -> "gains.nodes must be ...".
 std::string keyed_message(const FieldError& e);
-// "wave speed squared EI/I_rho [m^2/s^2]; > 0; per segment; default 1" — the line `hyperarm keys` prints.
+/// "wave speed squared EI/I_rho [m^2/s^2]; > 0; per segment; default 1" — the line `hyperarm keys` prints.
 std::string describe(const Key& k);
 
-// Mutually exclusive groups of keys: giving one side in a source drops the other side given by
-// an earlier source; giving both in one source is an error with `message`.
+/// Mutually exclusive groups of keys: giving one side in a source drops the other side given by
+/// an earlier source; giving both in one source is an error with `message`.
 struct Exclusive {
   std::vector<std::string> first, second;
   std::string message;
