@@ -6,6 +6,7 @@
 #include <hyperarm/closed_loop.hpp>
 
 int main() {
+  // readme begin
   hyperarm::SegmentSpec spec;                                        // one segment of the arm
   spec.plant = {.a = 1.0, .b = -0.5, .c = 3.0, .d = 1.0, .l = 1.0};  // c > 0: unstable open loop
   spec.observer = {.cbar = -2.0, .theta = 0.5, .C0 = 0.0, .C1 = 0.0};
@@ -18,6 +19,7 @@ int main() {
   auto proof = hyperarm::error_system_spectrum(
       loop.observer(), {.discretisation = hyperarm::Discretisation::collocation, .N = 32});
   auto sim = hyperarm::simulate(loop, {.t_end = 30.0, .dt = 0.01});
+  // readme end
 
   std::printf("k00 = %.6g, k01 = %.6g, observer error abscissa %.6g (target %.6g)\n", loop.observer().k00,
               loop.observer().k01, proof.spectral_abscissa, spec.plant.b / 2);

@@ -50,7 +50,10 @@ if(HYPERARM_BUILD_TESTS)
   add_test(NAME python.example_arm
            COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/arm.py"
                    --out "${CMAKE_BINARY_DIR}/python-example-out" --set simulation.t_end=5)
-  set_tests_properties(python.example_reaction_diffusion python.example_arm PROPERTIES LABELS python
+  add_test(NAME python.example_quickstart
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/quickstart.py")
+  set_tests_properties(python.example_reaction_diffusion python.example_arm python.example_quickstart
+                       PROPERTIES LABELS python
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   set_tests_properties(python.example_arm PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*arm.png")
 endif()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds hyperarm and runs the main job: `hyperarm run` on the default
+# Installs what is missing, builds hyperarm (the command line and the Python module) and runs the
+# main job: `hyperarm run` on the default
 # scenario (an unstable segment; corrected observer and output feedback beside the paper's design
 # and law; the robustness section beside examples/robust.toml). Writes ./hyperarm-out/report.md
 # with figures; a one-screen summary on stdout.
@@ -10,4 +11,6 @@ bash "$root/scripts/install-deps.sh" >&2
 build="${HYPERARM_BUILD_DIR:-$root/build}"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$build" --target hyperarm_cli -j "$(nproc)" >&2
+# The Python module too (PYTHONPATH=build/python), when CMake found Python with numpy and pybind11.
+if [ -f "$build/python/Makefile" ]; then cmake --build "$build" --target hyperarm_python -j "$(nproc)" >&2; fi
 exec "$build/solvers/hyperarm" run --set "robustness.compare=$root/examples/robust.toml" "$@"

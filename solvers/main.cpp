@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -152,6 +153,35 @@ std::vector<ScenarioCommand> scenario_commands(CLI::App& app, Options& o) {
   return cs;
 }
 
+// Every key as the reference documentation reads it: key, kind, scope, rule, choices, unit,
+// default (absent when none) and help.
+nlohmann::json keys_as_json() {
+  static constexpr const char* kinds[] = {"number", "integer", "text", "list"};
+  const Scenario defaults;
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& k : registry()) {
+    nlohmann::json j = {{"key", k.key},
+                        {"kind", kinds[static_cast<int>(k.kind)]},
+                        {"scope", k.scope == Scope::segment ? "segment" : "scenario"},
+                        {"unit", k.unit},
+                        {"help", k.help},
+                        {"description", describe(k)}};
+    if (k.kind == Kind::number || k.kind == Kind::integer) j["rule"] = k.rule.describe();
+    if (!k.choices.empty()) j["choices"] = k.choices;
+    if (const auto v = k.get(defaults, defaults.input)) {
+      if (const double* d = std::get_if<double>(&*v))
+        j["default"] = k.kind == Kind::integer && std::abs(*d) < 9e15 ? nlohmann::json(static_cast<long long>(*d))
+                                                                     : nlohmann::json(*d);
+      else if (const auto* t = std::get_if<std::string>(&*v))
+        j["default"] = *t;
+      else
+        j["default"] = std::get<std::vector<double>>(*v);
+    }
+    all.push_back(j);
+  }
+  return all;
+}
+
 // Prints the result (formed whole before anything is written: no half-written output); its exit code.
 int report(const CommandResult& r, bool json) {
   if (Cluster::rank() != 0) return r.exit_code;  // rank 0 speaks for every rank
@@ -247,6 +277,8 @@ int run_command_line(int argc, char** argv) {
   verify->add_flag("--json", o.json, "Print the summary as JSON");
   auto* keys = app.add_subcommand("keys", "List the configuration keys with their rules and defaults");
   keys->add_flag("--toml", o.keys_toml, "Print the defaults as a TOML scenario (examples/default.toml)");
+  bool keys_json = false;
+  keys->add_flag("--json", keys_json, "Print every key with its kind, rule, choices, unit, default and help as JSON");
   if (const std::string why = misspelt(app, argc, argv); !why.empty()) {
     std::cerr << "hyperarm: error: " << why << "\n";
     return kExitInvalidInput;
@@ -260,6 +292,8 @@ int run_command_line(int argc, char** argv) {
   if (keys->parsed()) {
     if (o.keys_toml)
       std::fputs(defaults_toml().c_str(), stdout);
+    else if (keys_json)
+      std::cout << keys_as_json().dump(2) << std::endl;
     else
       for (const auto& [k, help] : known_keys()) std::printf("%-30s %s\n", k.c_str(), help.c_str());
     return kExitOk;

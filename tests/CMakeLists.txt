@@ -82,6 +82,11 @@ find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME source_sizes COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/check_sizes.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(source_sizes PROPERTIES LABELS unit)
+  if(TARGET hyperarm_cli)  # the generated reference lists every key and command
+    add_test(NAME docs_reference
+             COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py $<TARGET_FILE:hyperarm_cli>)
+    set_tests_properties(docs_reference PROPERTIES LABELS cli)
+  endif()
 endif()
 
 # The exported package, consumed from outside the build.

@@ -110,4 +110,42 @@ TEST(HeaderExamples, EveryHeaderExampleIsCompiled) {
     }
 }
 
+// The lines between a program's "readme begin" and "readme end" comments, `indent` columns off.
+std::vector<std::string> marked_block(const fs::path& program, std::size_t indent) {
+  std::vector<std::string> code;
+  bool in = false;
+  for (const auto& line : read_lines(program)) {
+    if (line.find("readme begin") != std::string::npos) {
+      in = true;
+    } else if (line.find("readme end") != std::string::npos) {
+      break;
+    } else if (in) {
+      code.push_back(line.size() >= indent ? line.substr(indent) : std::string());
+    }
+  }
+  return code;
+}
+
+// The README's code block right after the line naming `program` in backquotes.
+std::vector<std::string> readme_block(const std::string& program) {
+  const auto lines = read_lines(fs::path(HYPERARM_SOURCE) / "README.md");
+  std::size_t i = 0;
+  while (i < lines.size() && lines[i].find("`" + program + "`") == std::string::npos) ++i;
+  while (i < lines.size() && lines[i].rfind("```", 0) != 0) ++i;
+  std::vector<std::string> code;
+  for (++i; i < lines.size() && lines[i].rfind("```", 0) != 0; ++i) code.push_back(lines[i]);
+  return code;
+}
+
+// The README's first programs are the tested example files, line for line.
+TEST(ReadmeExamples, AreTheTestedPrograms) {
+  const fs::path root = HYPERARM_SOURCE;
+  const auto cpp = marked_block(root / "examples" / "quickstart.cpp", 2);
+  ASSERT_GE(cpp.size(), 5u);
+  EXPECT_EQ(readme_block("examples/quickstart.cpp"), cpp);
+  const auto py = marked_block(root / "examples" / "python" / "quickstart.py", 0);
+  ASSERT_GE(py.size(), 5u);
+  EXPECT_EQ(readme_block("examples/python/quickstart.py"), py);
+}
+
 }  // namespace

@@ -277,7 +277,8 @@ O apply_options(const py::kwargs& kw, const Options<O>& fields, O o, const std::
     if (!found) {
       std::string known;
       for (const auto& f : fields) known += (known.empty() ? "" : ", ") + f.name;
-      throw std::invalid_argument(call + ": unknown option '" + key + "' (options: " + known + ")");
+      // As Python does for an unexpected keyword argument.
+      throw py::type_error(call + "() got an unknown option '" + key + "' (options: " + known + ")");
     }
   }
   return o;

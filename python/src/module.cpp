@@ -47,6 +47,19 @@ void document_properties(py::module_& m) {
   }
 }
 
+// Every result with `ok` also has `success`, as SciPy's and python-control's results do.
+void add_success(py::module_& m) {
+  const py::object property = py::module_::import("builtins").attr("property");
+  for (const auto& item : m.attr("__dict__").cast<py::dict>()) {
+    const py::object cls = py::reinterpret_borrow<py::object>(item.second);
+    if (!py::isinstance<py::type>(cls) || !py::hasattr(cls, "ok")) continue;
+    const py::object ok = cls.attr("__dict__").attr("get")("ok");
+    if (ok.is_none() || !py::isinstance(ok, property)) continue;
+    py::setattr(cls, "success", property(ok.attr("fget"), py::none(), py::none(),
+                                         "True when the status is success (the same as `ok`)."));
+  }
+}
+
 }  // namespace
 }  // namespace hyperarm::python
 
@@ -72,4 +85,5 @@ PYBIND11_MODULE(_core, m) {
   init_robustness(m);
   init_config(m);
   document_properties(m);
+  add_success(m);
 }

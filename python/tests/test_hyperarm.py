@@ -162,7 +162,7 @@ def test_arrays_of_the_wrong_shape_or_dtype_are_refused():
 def test_bad_input_raises_value_error_naming_the_field():
     with pytest.raises(ValueError, match="method must be one of"):
         ha.solve_goursat(bessel_problem(), method="bogus")
-    with pytest.raises(ValueError, match="unknown option 'gird'"):
+    with pytest.raises(TypeError, match="unknown option 'gird'"):
         ha.solve_goursat(bessel_problem(), gird=10)
     with pytest.raises(ValueError, match="grid"):
         ha.solve_goursat(bessel_problem(), method="marching", grid=1)
@@ -304,7 +304,7 @@ def test_tune_and_evaluate_design_agree():
     assert e.objective == pytest.approx(r.start.objective, rel=1e-12)
     assert r.best.objective <= r.start.objective
     assert "controller.cbar" in ha.tunable_parameters()
-    with pytest.raises(ValueError, match="unknown option 'max_evals'"):
+    with pytest.raises(TypeError, match="unknown option 'max_evals'"):
         ha.tune(spec, max_evals=3)
 
 
@@ -426,7 +426,7 @@ def test_robustness_matches_the_command_line(tmp_path):
     assert grid.abscissa[2, 2] == pytest.approx(r.nominal_abscissa, abs=1e-12)  # the centre is the model
     with pytest.raises(ValueError, match="scale must have 4 entries"):
         a.abscissa([1, 1])
-    with pytest.raises(ValueError, match="unknown option 'n'"):
+    with pytest.raises(TypeError, match="unknown option 'n'"):
         ha.RobustnessAnalysis(sc.segment, n=12)
 
 
@@ -546,7 +546,7 @@ def test_every_row_of_the_option_tables_is_a_keyword_of_its_calls():
         assert ha.simulate(loop, **{"t_end": 1.0, row["name"]: value}).ok, row["name"]
     for row in tables["ModalOptions"]:
         assert ha.modal_costs(loop, 6.0, **{row["name"]: row["default"]}).ok, row["name"]
-    with pytest.raises(ValueError, match="unknown option 'gird'.*grid"):
+    with pytest.raises(TypeError, match="unknown option 'gird'.*grid"):
         ha.solve_goursat(problem, gird=64)
     # A rule's violation names the keyword as the caller wrote it.
     with pytest.raises(ValueError, match=r"^grid must be in \[2, 32768\], got 1$"):
@@ -574,3 +574,14 @@ def test_the_default_scenario_is_the_command_lines():
     a = ha.simulate(ha.ClosedLoop(d), t_end=2.0, dt=0.02)
     b = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=0.02)
     assert a.ok and b.ok and a.ise == b.ise and a.effort == b.effort
+
+
+def test_results_have_success_status_and_message():
+    # As SciPy's and python-control's results: `success`, `status`, `message`.
+    d = ha.design_observer(ha.PlantCoefficients(), ha.ObserverTarget())
+    assert d.success is True and d.ok is True and d.status == "success" and isinstance(d.message, str)
+    bad = ha.design_observer(ha.PlantCoefficients(), ha.ObserverTarget(), nodes=2, gains_tolerance=1e-14)
+    assert bad.success is False and bad.status != "success" and bad.message
+    for cls in (ha.SimulationResult, ha.ObserverDesign, ha.SpectrumResult, ha.ClosedLoop, ha.GoursatSolution,
+                ha.ModalCosts, ha.TuningResult, ha.RobustnessAnalysis):
+        assert isinstance(cls.__dict__["success"], property), cls

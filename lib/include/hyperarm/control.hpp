@@ -8,7 +8,7 @@
 /// from what it is given (the model, the observer design, the controller kernel kappa, the grid
 /// and the reference). ClosedLoop (closed_loop.hpp) asks the law's row in control_laws() for its
 /// feedback and never branches on the law. Adding a law: a value in ControllerType and its name
-/// below, a file lib/src/closed_loop/control/<law>.cpp with its build function, and its row in
+/// below, a file `lib/src/closed_loop/control/<law>.cpp` with its build function, and its row in
 /// lib/src/closed_loop/control/laws.cpp.
 ///
 /// Example (examples/headers/control.cpp, compiled and run by the tests):

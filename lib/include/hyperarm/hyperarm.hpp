@@ -1,7 +1,7 @@
 /// @file
 /// hyperarm/hyperarm.hpp — every public header of the library, for a single include.
 ///
-///   #include <hyperarm/hyperarm.hpp>
+///     #include <hyperarm/hyperarm.hpp>
 ///
 /// The layers, each using only those above it: core (names, status, rules, quadrature, grid,
 /// integrate, convergence, metrics, parallel), kernel (plant, goursat, kernels), observer (fredholm,

@@ -65,7 +65,7 @@ struct Scenario {
   std::optional<std::vector<double>> shape_times;  ///< absent: 0, t_end/2, t_end
   TuningSpec tuning{};
   OptimizerOptions optimizer{};
-  std::map<std::string, std::vector<double>> bounds;     ///< tuning.bounds.<parameter>
+  std::map<std::string, std::vector<double>> bounds;     ///< `tuning.bounds.<parameter>`
   std::vector<double> scale_a, scale_b, scale_c;         ///< tuning.scale_*
   std::optional<int> samples;                            ///< tuning.samples
   int starts = 1;                                        ///< tuning.starts (multistart)
