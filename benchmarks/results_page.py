@@ -1,4 +1,5 @@
-"""Renders docs/benchmarks.md from Google Benchmark's JSON output (scripts/benchmarks.sh):
+"""Renders docs/benchmarks.md from Google Benchmark's JSON output (scripts/benchmarks.sh), and the
+Python comparison's output when DIR/reaction_diffusion.txt exists:
 
     python3 benchmarks/results_page.py DIR bench_kernels bench_observer ...
 
@@ -7,6 +8,7 @@ variation, and its counters (rates, errors) at the median; the machine and the d
 JSON's context. Nothing in the page is written by hand."""
 import json
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -27,6 +29,21 @@ def fmt_counter(value):
 SKIP = {"name", "family_index", "per_family_instance_index", "run_name", "run_type", "repetitions",
         "repetition_index", "threads", "iterations", "real_time", "cpu_time", "time_unit",
         "aggregate_name", "aggregate_unit", "error_occurred", "error_message", "label"}
+
+
+def descriptions(source):
+    """The comment right above each `void BM_x(` of a benchmark program: what BM_x measures."""
+    found, comment = {}, []
+    for line in Path(source).read_text().splitlines():
+        text = line.strip()
+        if text.startswith("//"):
+            comment.append(text.lstrip("/").strip())
+            continue
+        m = re.match(r"(?:static\s+)?void\s+(BM_\w+)\s*\(", text)
+        if m and comment:
+            found[m.group(1)] = " ".join(comment)
+        comment = []
+    return found
 
 
 def program_table(path):
@@ -63,8 +80,19 @@ def main(out_dir, programs):
                      f"{context.get('mhz_per_cpu', '?')} MHz, one pinned core used; hyperarm built "
                      f"{os.environ.get('HYPERARM_BUILD_TYPE', 'Release')} with {os.environ.get('HYPERARM_CXX', 'the system compiler')}; "
                      f"{os.environ.get('HYPERARM_REPS', '?')} repetitions of each benchmark.", ""]
-        page += [f"## {p}", "", f"`benchmarks/{p}.cpp`, run at {context.get('date', '?')}.", ""]
-        page += table + [""]
+        page += [f"## {p}", "", f"`benchmarks/{p}.cpp`, run at {context.get('date', '?')}. What each family",
+                 "measures (its comment in the source; the arguments after `/`):", ""]
+        source = Path(__file__).resolve().parent / f"{p}.cpp"
+        names = {row.split("`")[1].split("/")[0] for row in table[2:]}
+        for name, text in descriptions(source).items():
+            if name in names:
+                page.append(f"- `{name}`: {text}")
+        page += [""] + table + [""]
+    python = Path(out_dir) / "reaction_diffusion.txt"
+    if python.exists():
+        page += ["## Python: PDEControlGym's reaction-diffusion kernel", "",
+                 "`examples/python/reaction_diffusion.py` on the same pinned core (docs/python.md says what",
+                 "each row is); its output as printed:", "", "```text", python.read_text().rstrip(), "```", ""]
     sys.stdout.write("\n".join(page))
 
 

@@ -5,6 +5,7 @@ The stubs are generated, never edited: python/tests/test_stubs.py checks that th
 python/hyperarm/_core.pyi is what this script writes."""
 import inspect
 import os
+import ast
 import re
 import sys
 
@@ -78,8 +79,32 @@ def signatures(name, doc):
     return sigs, " ".join(text)
 
 
+def keywords(name, doc):
+    """The keyword options a **kwargs call takes, from its docstring's first line
+    "name(positional, key=default, ...)" (written from the field tables): "key: type = default"."""
+    for line in (doc or "").splitlines():
+        m = re.match(re.escape(name) + r"\((.*)\)$", line.strip())
+        if not m:
+            continue
+        out = []
+        for p in split_top(m.group(1)):
+            if "=" not in p:
+                continue
+            key, default = (x.strip() for x in p.split("=", 1))
+            try:
+                value = ast.literal_eval(default)
+                kind = "Any" if value is None else type(value).__name__
+            except (ValueError, SyntaxError):
+                kind, default = "Any", "..."
+            if key.isidentifier():
+                out.append(f"{key}: {kind} = {default}")
+        return out
+    return []
+
+
 def function(name, obj, indent="", method=False):
     sigs, text = signatures(name, obj.__doc__)
+    spelled = keywords(name, obj.__doc__)
     if not sigs and name == "__init__":  # a result type: no constructor
         return []
     out = []
@@ -87,6 +112,10 @@ def function(name, obj, indent="", method=False):
         sig = clean(sig)
         if "**kwargs" not in sig and "kwargs" in sig:
             sig = sig.replace("kwargs", "**kwargs")
+        named = set(re.findall(r"(\w+)\s*:", sig.split("**kwargs")[0]))
+        extra = [k for k in spelled if k.split(":")[0] not in named]
+        if extra and "**kwargs" in sig:  # every keyword with its default, for editors
+            sig = sig.replace("**kwargs", "*, " + ", ".join(extra))
         if len(sigs) > 1:
             out.append(f"{indent}@overload")
         if method and not sig.startswith("(self"):

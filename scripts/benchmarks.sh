@@ -12,6 +12,10 @@ programs=("$@")
 [ ${#programs[@]} -eq 0 ] && programs=(bench_kernels bench_observer bench_closed_loop bench_tuning bench_robustness)
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DHYPERARM_BUILD_BENCHMARKS=ON >/dev/null
 cmake --build "$build" --target "${programs[@]}" -j "$(nproc)" >/dev/null
+# The Python comparison (examples/python/reaction_diffusion.py) when the module is built.
+py=/usr/bin/python3
+[ -x "$py" ] || py=python3
+if [ -f "$build/python/Makefile" ]; then cmake --build "$build" --target hyperarm_python -j "$(nproc)" >/dev/null; fi
 out="$build/benchmark-results"
 mkdir -p "$out"
 pin=()
@@ -21,6 +25,12 @@ for p in "${programs[@]}"; do
   "${pin[@]}" "$build/benchmarks/$p" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/$p.json" --benchmark_out_format=json >/dev/null
 done
+rm -f "$out/reaction_diffusion.txt"
+if [ -d "$build/python/hyperarm" ] && PYTHONPATH="$build/python" "$py" -c "import hyperarm" 2>/dev/null; then
+  echo "benchmarks: examples/python/reaction_diffusion.py ($reps repetitions)" >&2
+  PYTHONPATH="$build/python" "${pin[@]}" "$py" "$root/examples/python/reaction_diffusion.py" --repeat "$reps" \
+    > "$out/reaction_diffusion.txt"
+fi
 HYPERARM_CPU="$(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)" HYPERARM_REPS="$reps" \
 HYPERARM_CXX="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt") $("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")" -dumpfullversion)" \
   python3 "$root/benchmarks/results_page.py" "$out" "${programs[@]}" > "$root/docs/benchmarks.md"

@@ -30,6 +30,25 @@ except ImportError as _error:  # an unbuilt, partly built or foreign-interpreter
     ) from _error
 
 
+
+def _simulation_to_pandas(self):
+    """The recorded time series as a pandas DataFrame indexed by t (columns q0, ql, qh0, qhl, tau,
+    observer_error: those recorded at every t). Needs pandas."""
+    import numpy as np
+    import pandas as pd
+
+    t = np.asarray(self.t)
+    columns = {}
+    for name in ("q0", "ql", "qh0", "qhl", "tau", "observer_error"):
+        values = np.asarray(getattr(self, name))
+        if values.ndim == 1 and len(values) == len(t):
+            columns[name] = values
+    return pd.DataFrame(columns, index=pd.Index(t, name="t"))
+
+
+SimulationResult.to_pandas = _simulation_to_pandas  # noqa: F405
+
+
 def sweep(over, config=None, set=(), N=None, threads=None):
     """The closed loop over a grid of configuration keys (the command line's `sweep`, from Python).
 

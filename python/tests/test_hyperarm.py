@@ -585,3 +585,15 @@ def test_results_have_success_status_and_message():
     for cls in (ha.SimulationResult, ha.ObserverDesign, ha.SpectrumResult, ha.ClosedLoop, ha.GoursatSolution,
                 ha.ModalCosts, ha.TuningResult, ha.RobustnessAnalysis):
         assert isinstance(cls.__dict__["success"], property), cls
+
+
+def test_simulation_to_pandas():
+    pd = pytest.importorskip("pandas")
+    sc = ha.load_config(None, ["simulation.N=16", "reference.tip_angle=0.2"])
+    r = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0)
+    assert r.success
+    frame = r.to_pandas()
+    assert isinstance(frame, pd.DataFrame) and frame.index.name == "t"
+    assert list(frame.index) == list(r.t)
+    assert {"ql", "tau", "q0"} <= set(frame.columns)
+    assert (frame["ql"].to_numpy() == r.ql).all() and (frame["tau"].to_numpy() == r.tau).all()
