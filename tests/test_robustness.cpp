@@ -116,6 +116,23 @@ TEST(Robustness, ThreadsDoNotChangeTheResults) {
             three.map(Uncertain::a, Uncertain::b, 0.2, 4, 3).abscissa);
 }
 
+// A tolerance below one floating-point step of the margin ends the bisection there (it once
+// looped for ever): the margin is the one a reachable tolerance gives, to that tolerance.
+TEST(Robustness, ToleranceBelowTheFloatingPointStepEnds) {
+  SegmentSpec d;
+  RobustnessOptions fine{.parameters = {Uncertain::a}, .N = 12, .tolerance = 1e-17, .threads = 1};
+  RobustnessOptions coarse = fine;
+  coarse.tolerance = 1e-10;
+  const Margins m = RobustnessAnalysis(d, fine).margins();
+  const Margins c = RobustnessAnalysis(d, coarse).margins();
+  ASSERT_TRUE(m.ok()) << m.message;
+  ASSERT_TRUE(c.ok()) << c.message;
+  ASSERT_EQ(m.margins.size(), 1u);
+  EXPECT_NEAR(m.margins[0].fall, c.margins[0].fall, 1e-9);
+  EXPECT_NEAR(m.margins[0].rise, c.margins[0].rise, 1e-9);
+  EXPECT_LT(m.evaluations, c.evaluations + 2 * 200);  // at most 200 more halvings per search
+}
+
 TEST(Robustness, BadInputNamesTheField) {
   SegmentSpec d;
   auto message = [&](RobustnessOptions o) {

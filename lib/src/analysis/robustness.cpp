@@ -44,7 +44,10 @@ Field<RobustnessOptions> parameters_field() {
   f.help = "the coefficients that may be off, comma-separated (of a, b, c, d)";
   f.get = [](const S& s) -> std::optional<FieldValue> {
     std::string t;
-    for (Uncertain u : s.parameters) t += (t.empty() ? "" : ",") + to_string(u);
+    for (Uncertain u : s.parameters) {
+      if (!t.empty()) t += ',';
+      t += to_string(u);
+    }
     return t;
   };
   f.set = [](S& s, const FieldValue& v) {
@@ -266,8 +269,11 @@ double RobustnessAnalysis::first_failure(int index, double direction, double t_m
     const double t = t_max * i / steps;
     if (fails_at(t)) {
       double lo = prev, hi = t;
-      while (hi - lo > options_.tolerance) {
+      // Ends at the tolerance, or where no double lies between lo and hi (a tolerance below one
+      // step of the floating-point grid), and within 200 halvings whatever the tolerance.
+      for (int it = 0; it < 200 && hi - lo > options_.tolerance; ++it) {
         const double mid = 0.5 * (lo + hi);
+        if (!(mid > lo && mid < hi)) break;
         (fails_at(mid) ? hi : lo) = mid;
       }
       return lo;
