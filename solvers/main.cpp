@@ -37,7 +37,8 @@ struct Options {
                                    verify_out = "hyperarm-verify";
   std::vector<std::string> sets;
   std::vector<int> grids{16, 32, 64, 128};
-  int grid = 0, degree = 0, samples = 11, modes = 10;
+  std::string grid, degree;  // --grid, --degree: set as their keys, through the keys' rules
+  int samples = 11, modes = 10;
   bool json = false, quiet = false, quick_verify = false, keys_toml = false;
   SweepOptions sweep;
 };
@@ -301,8 +302,8 @@ int run_command_line(int argc, char** argv) {
   return guarded([&] {
     if (verify->parsed()) return report(run_verify(o.quick_verify, o.verify_out), o.json);
     if (!o.method.empty()) o.sets.push_back("kernel.method=" + o.method);
-    if (o.grid != 0) o.sets.push_back("kernel.grid=" + std::to_string(o.grid));
-    if (o.degree != 0) o.sets.push_back("kernel.degree=" + std::to_string(o.degree));
+    if (!o.grid.empty()) o.sets.push_back("kernel.grid=" + o.grid);
+    if (!o.degree.empty()) o.sets.push_back("kernel.degree=" + o.degree);
     Scenario sc = load_scenario(o.config_path, o.sets);
     for (const auto& c : commands)
       if (c.app->parsed()) {

@@ -314,6 +314,16 @@ TEST(ExactScheme, CrankNicolsonConvergesToItAtOrderTwo) {
   EXPECT_NE(refused.message.find("needs a linear loop"), std::string::npos) << refused.message;
 }
 
+// A closed loop too small for the check's coarser grid is unverified under a tolerance.
+TEST(ClosedLoop, SpectrumCheckWithoutACoarserGridIsUnverified) {
+  SegmentSpec sp;
+  sp.N = 4;  // N / 2 = 2 is below the smallest grid
+  const auto s = closed_loop_spectrum(ClosedLoop(sp), {.modes = 2, .tolerance = 1e-3});
+  EXPECT_EQ(s.status, Status::unverified) << s.message;
+  EXPECT_NE(s.message.find("raise SegmentSpec::N"), std::string::npos) << s.message;
+  EXPECT_TRUE(closed_loop_spectrum(ClosedLoop(sp), {.modes = 2, .tolerance = 0}).ok());
+}
+
 TEST(ClosedLoop, SpectrumErrorEstimateAndStatus) {
   SegmentSpec sp;
   const auto target = closed_loop_target(sp, 40);

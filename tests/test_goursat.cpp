@@ -462,3 +462,39 @@ TEST(Goursat, SampledCoefficientConvergesAtTheSamplesOrder) {
   }
   for (double o : st.observed_orders()) EXPECT_NEAR(o, 2.0, 0.15) << st.table();
 }
+
+namespace {
+double node_error(const GoursatSolution& s, const GoursatProblem& p, int M) {
+  double e = 0.0;
+  for (int i = 0; i <= M; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const double x = p.L * i / M, y = p.L * j / M;
+      e = std::max(e, std::abs(s(x, y) - closed_form_value(p, x, y)));
+    }
+  return e;
+}
+}  // namespace
+
+// A lattice with no half (odd or tiny) is estimated on the doubled lattice: the estimate is there
+// and tracks the error at the nodes, so a tolerance is held against it (never success without it).
+TEST(Goursat, OddAndTinyLatticesHaveAnErrorEstimate) {
+  for (auto edge : {EdgeCondition::neumann, EdgeCondition::dirichlet}) {
+    const auto p = bessel_problem(5.0, edge, edge == EdgeCondition::neumann ? 0.5 : 0.0, -2.5, 1.0);
+    for (int M : {2, 3, 5, 7, 9, 15, 31, 63}) {
+      for (auto method : {GoursatMethod::marching, GoursatMethod::sparse}) {
+        const auto s = solve_goursat(p, {.method = method, .grid = M});
+        ASSERT_TRUE(s.ok()) << s.summary().message;
+        const double e = node_error(s, p, M), est = s.summary().error_estimate;
+        EXPECT_GE(est, 0.0) << M;
+        EXPECT_GE(est, 0.5 * e) << to_string(method) << " M = " << M << " " << to_string(edge);
+        EXPECT_LE(est, 2.0 * e) << to_string(method) << " M = " << M << " " << to_string(edge);
+      }
+    }
+    const auto coarse = solve_goursat(p, {.method = GoursatMethod::marching, .grid = 3, .tolerance = 1e-4});
+    EXPECT_EQ(coarse.summary().status, Status::inaccurate) << coarse.summary().message;
+    const auto blind = solve_goursat(p, {.method = GoursatMethod::marching, .grid = 64, .estimate_error = false,
+                                         .tolerance = 1e-3});
+    EXPECT_EQ(blind.summary().status, Status::unverified) << blind.summary().message;
+    EXPECT_NE(blind.summary().message.find("estimate_error"), std::string::npos) << blind.summary().message;
+  }
+}

@@ -94,9 +94,13 @@ double spectrum_difference(const std::vector<std::complex<double>>& fine,
 
 /// Applies `check` to `fine`, given the spectrum of the same system at N/2 (`coarse`) and whether
 /// the discretisation is second order: sets error_estimate, and status inaccurate with a message
-/// naming `raise` when the estimate exceeds the tolerance. A failed `coarse` leaves fine unchanged.
+/// naming `raise` when the estimate exceeds the tolerance. A failed `coarse` makes a successful
+/// `fine` unverified when the check has a tolerance (mark_unverified).
 void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, const SpectrumCheck& check,
                           bool second_order, const std::string& raise);
+/// When `check` asks for a tolerance and the spectrum at N = `coarse_N` cannot be computed: a
+/// successful `fine` becomes Status::unverified, its message naming `raise`.
+void mark_unverified(SpectrumResult& fine, const SpectrumCheck& check, const std::string& raise, int coarse_N);
 
 /// max_k |lambda_k - target_k| / |target_k| over the m slowest of each (the spectral proof's measure).
 double max_mode_error(const std::vector<std::complex<double>>& eigenvalues,

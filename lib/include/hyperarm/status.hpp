@@ -27,6 +27,7 @@ enum class Status {
   inaccurate,        ///< the solver's own error estimate exceeds the tolerance asked for (message: by how much)
   not_applicable,    ///< the method does not describe this problem (message says why); another one does
   failed,            ///< any other numerical failure (message says why)
+  unverified,        ///< a tolerance was asked for but the result's error could not be estimated (message: why, what to change); outputs kept, not vouched for
 };
 
 template <>
@@ -44,6 +45,7 @@ struct EnumNames<Status> {
       std::pair{Status::inaccurate, "inaccurate"},
       std::pair{Status::not_applicable, "not_applicable"},
       std::pair{Status::failed, "failed"},
+      std::pair{Status::unverified, "unverified"},
   };
 };
 

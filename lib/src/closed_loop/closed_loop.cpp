@@ -256,11 +256,20 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
   SpectrumCheck::modes_rule.check("spectrum check modes", check.modes);
   check.validate("check");
   SpectrumResult r = closed_loop_spectrum_at(loop);
-  if (!r.ok() || check.modes == 0 || loop.spec().N / 2 < SegmentSpec::N_rule.lo) return r;
+  if (!r.ok() || check.modes == 0) return r;
   SegmentSpec coarse = loop.spec();
   coarse.N = loop.spec().N / 2;
+  const bool coarse_exists = coarse.N >= SegmentSpec::N_rule.lo &&
+                             (coarse.space != SpaceScheme::spectral || coarse.N >= SegmentSpec::spectral_N_rule.lo);
+  if (!coarse_exists) {
+    mark_unverified(r, check, member_name<SegmentSpec>("N"), coarse.N);
+    return r;
+  }
   const ClosedLoop cl(coarse);
-  if (!cl.ok()) return r;
+  if (!cl.ok()) {
+    mark_unverified(r, check, member_name<SegmentSpec>("N"), coarse.N);
+    return r;
+  }
   const SpectrumResult c = closed_loop_spectrum_at(cl);
   apply_spectrum_check(r, c, check, loop.spec().space == SpaceScheme::finite_difference,
                        member_name<SegmentSpec>("N"));

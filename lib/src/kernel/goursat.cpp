@@ -386,8 +386,17 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
   p.validate();
   o.validate();
   GoursatSolution s = solve_once(p, o);
+  if (!(o.tolerance > 0) || !s.ok()) return s;
+  // A tolerance asked for and no estimate to hold it against: not a success.
+  if (s.summary().error_estimate < 0)
+    return s.with_status(Status::unverified,
+                         to_string(o.method) + ": no error estimate on grid " + std::to_string(s.summary().grid) +
+                             " to hold against " + member_name<GoursatOptions>("tolerance") + " (" +
+                             (o.estimate_error ? std::string("an odd grid this large has none; take an even one")
+                                               : member_name<GoursatOptions>("estimate_error") + " is off") +
+                             ")");
   // An estimate of 0 (the closed forms) meets any tolerance: no need for max|K| over the grid.
-  if (!(o.tolerance > 0) || !s.ok() || s.summary().error_estimate <= 0) return s;
+  if (s.summary().error_estimate == 0) return s;
   // high_order: double the degree up to 32 (its dense fallback grows as degree^6) while the tail
   // keeps falling at least tenfold per doubling; past that the kernel is not resolvable this way.
   constexpr int kGrowTo = 32;

@@ -340,8 +340,13 @@ bool extrapolate_solution(const GoursatProblem& p, const GoursatOptions& o, cons
 }
 }  // namespace
 
-// A solved lattice G: the Richardson error estimate from the half lattice (marched; the two
-// lattice methods solve the same equations), success, the representation.
+// The largest odd (or tiny) lattice whose error is estimated on the doubled lattice (4 times its
+// nodes: up to 16 M doubles); above it an odd lattice has no estimate (unverified under a tolerance).
+constexpr int kRefinedEstimateGrid = 2047;
+
+// A solved lattice G: the Richardson error estimate from the half lattice, or from the doubled one
+// when there is no half (marched; the two lattice methods solve the same equations), success, the
+// representation.
 GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const Lattice& lat, const NodeData& data,
                        std::vector<double> G, GoursatSummary& s, Clock::time_point t0) {
   s.nodes = lat.size();
@@ -353,6 +358,14 @@ GoursatSolution finish(const GoursatProblem& p, const GoursatOptions& o, const L
     GoursatSummary sh;
     if (march_with(p, half, subsample(data, lat, half), Gh, sh))
       s.error_estimate = lattice_difference(lat, G, half, Gh) / 3.0;
+  } else if (o.estimate_error && o.grid <= kRefinedEstimateGrid) {
+    // An odd or tiny lattice has no half: Richardson against the doubled lattice, whose nodes hold
+    // every node of this one (second order: the error here is 4/3 of the difference).
+    Lattice twice{2 * o.grid, p.L, p.L / (2 * o.grid)};
+    std::vector<double> G2;
+    GoursatSummary s2;
+    if (march_with(p, twice, sample(p, twice), G2, s2))
+      s.error_estimate = lattice_difference(twice, G2, lat, G) * 4.0 / 3.0;
   }
   s.status = Status::success;
   s.wall_time_s = seconds_since(t0);

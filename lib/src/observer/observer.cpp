@@ -1,5 +1,7 @@
 #include "hyperarm/observer.hpp"
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -37,6 +39,22 @@ ObserverKernels kernels_for(const PlantCoefficients& plant, const ObserverTarget
   GoursatOptions ko = o.kernel;
   if (o.closed_form_kernels && !c) ko.method = GoursatMethod::exact;
   return solve_observer_kernels(plant, target, ko, c);
+}
+
+// The design `d` ended with `status` and `message`, its time since t0.
+ObserverDesign failed(ObserverDesign& d, Status status, std::string message, detail::Clock::time_point t0) {
+  d.status = status;
+  d.message = std::move(message);
+  d.wall_time_s = detail::seconds_since(t0);
+  return std::move(d);
+}
+
+// Every gain value (k00, k01 and the nodes' k10, k11) a finite number.
+bool all_finite(const ObserverDesign& d) {
+  const auto finite = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  return std::isfinite(d.k00) && std::isfinite(d.k01) && finite(d.k10.values) && finite(d.k11.values);
 }
 
 std::string parameters(const ObserverTarget& t) {
@@ -105,13 +123,11 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
       std::make_shared<FredholmOperator>([k0](double s, double z) { return k0(s, z); },
                                          [k1](double s, double z) { return k1(s, z); }, plant.l, o.fredholm);
   d.condition_number = op->summary().condition_number;
-  if (!op->ok()) {
-    d.status = Status::transform_failed;
-    d.message = "the transformation I - K cannot be inverted (" + op->summary().message + ") for " +
-                parameters(target) + "; change the design parameters";
-    d.wall_time_s = detail::seconds_since(t0);
-    return d;
-  }
+  if (!op->ok())
+    return failed(d, Status::transform_failed,
+                  "the transformation I - K cannot be inverted (" + op->summary().message + ") for " +
+                      parameters(target) + "; change the design parameters",
+                  t0);
   const double a = plant.a, l = plant.l;
   const bool corrected = o.variant == ObserverVariant::corrected;
   const double k00 = corrected ? d.k00 : 0.0, k01 = corrected ? d.k01 : 0.0;
@@ -126,16 +142,20 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.k10 = op->solve(f10);
   d.k11 = op->solve(f11);
   d.residual = std::max(d.k10.residual, d.k11.residual);
+  if (!all_finite(d))  // no success with a gain that is not a number
+    return failed(d, Status::not_finite,
+                  "the observer gains are not finite (k00 = " + format_number(d.k00) + ", k01 = " +
+                      format_number(d.k01) + "): the plant's coefficients are out of double range for this design",
+                  t0);
   const std::vector<double> eq = op->equation_residuals({&d.k10, &d.k11}, {f10, f11});
   d.equation_residual = std::max(eq[0], eq[1]);
   if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
-    d.status = Status::inaccurate;
     const std::string nodes = member_name<FredholmOptions>("nodes");
-    d.message = "the gains solve their integral equations only to " + format_number(d.equation_residual) +
-                " (" + member_name<ObserverDesignOptions>("gains_tolerance") + " = " + format_number(o.gains_tolerance) +
-                ", " + nodes + " = " + std::to_string(op->nodes().size()) + "); raise " + nodes;
-    d.wall_time_s = detail::seconds_since(t0);
-    return d;
+    return failed(d, Status::inaccurate,
+                  "the gains solve their integral equations only to " + format_number(d.equation_residual) + " (" +
+                      member_name<ObserverDesignOptions>("gains_tolerance") + " = " + format_number(o.gains_tolerance) +
+                      ", " + nodes + " = " + std::to_string(op->nodes().size()) + "); raise " + nodes,
+                  t0);
   }
   d.transform = op;
   d.status = Status::success;

@@ -209,7 +209,11 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
 SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOptions& o) {
   o.validate("options");
   SpectrumResult r = error_system_spectrum_at(d, o);
-  if (!r.ok() || o.check.modes == 0 || o.N / 2 < SpectrumOptions::N_rule.lo) return r;
+  if (!r.ok() || o.check.modes == 0) return r;
+  if (o.N / 2 < SpectrumOptions::N_rule.lo) {
+    mark_unverified(r, o.check, member_name<SpectrumOptions>("N"), o.N / 2);
+    return r;
+  }
   SpectrumOptions coarse = o;
   coarse.N = o.N / 2;
   const SpectrumResult c = error_system_spectrum_at(d, coarse);
@@ -236,9 +240,18 @@ double spectrum_difference(const std::vector<std::complex<double>>& fine,
   return worst;
 }
 
+void mark_unverified(SpectrumResult& fine, const SpectrumCheck& check, const std::string& raise, int coarse_N) {
+  if (!fine.ok() || check.modes == 0 || !(check.tolerance > 0.0)) return;
+  fine.status = Status::unverified;
+  fine.message = "the spectrum's error cannot be estimated: its check compares with N = " + std::to_string(coarse_N) +
+                 ", which cannot be computed; raise " + raise + " (or set " + member_name<SpectrumCheck>("tolerance") +
+                 " = 0 for no check)";
+}
+
 void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, const SpectrumCheck& check,
                           bool second_order, const std::string& raise) {
-  if (check.modes == 0 || !fine.ok() || !coarse.ok()) return;
+  if (check.modes == 0 || !fine.ok()) return;
+  if (!coarse.ok()) return mark_unverified(fine, check, raise, coarse.N);
   const double d = spectrum_difference(fine.eigenvalues, coarse.eigenvalues, check.modes);
   fine.error_estimate = second_order ? d / 3.0 : d;
   if (!std::isfinite(fine.error_estimate)) {
