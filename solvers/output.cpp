@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include "cluster.hpp"
+
 #include "hyperarm/version.hpp"
 
 #include <algorithm>
@@ -27,6 +29,14 @@ volatile std::sig_atomic_t g_writing = 0;
 // While gnuplot draws, a signal only raises the flag: the drawing loop stops gnuplot, removes its
 // private directory and throws Interrupted.
 volatile std::sig_atomic_t g_drawing = 0, g_interrupted = 0;
+// The output directory's lock file this process holds (fixed storage, for the signal handler).
+char g_lock_path[4096];
+volatile std::sig_atomic_t g_locked = 0;
+
+extern "C" void release_lock() {
+  if (g_locked) ::unlink(g_lock_path);
+  g_locked = 0;
+}
 
 extern "C" void remove_temp_and_exit(int) {
   if (g_drawing) {
@@ -34,6 +44,7 @@ extern "C" void remove_temp_and_exit(int) {
     return;
   }
   if (g_writing) ::unlink(g_temp_path);
+  release_lock();
   static const char msg[] = "hyperarm: interrupted (no partial file left)\n";
   [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
   ::_exit(130);
@@ -49,6 +60,37 @@ void remove_stale_temporaries(const std::filesystem::path& dir) {
     const long pid = std::strtol(f.c_str() + at + 5, nullptr, 10);
     if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove_all(e.path(), ec);
   }
+}
+// Takes DIR/.hyperarm.lock for this process: created exclusively with the pid; a lock whose
+// process is gone (a killed run) is taken over; one held by a live process is a refusal.
+void lock_directory(const std::filesystem::path& dir, const std::string& option) {
+  const std::string path = (dir / ".hyperarm.lock").string();
+  if (g_locked && path == g_lock_path) return;  // this process holds it already
+  if (path.size() >= sizeof g_lock_path) return;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd >= 0) {
+      const std::string pid = std::to_string(::getpid()) + "\n";
+      [[maybe_unused]] const auto n = ::write(fd, pid.data(), pid.size());
+      ::close(fd);
+      release_lock();  // one output directory at a time
+      std::memcpy(g_lock_path, path.c_str(), path.size() + 1);
+      g_locked = 1;
+      static const bool registered = std::atexit(release_lock) == 0;
+      (void)registered;
+      return;
+    }
+    std::ifstream in(path);
+    long pid = 0;
+    in >> pid;
+    const bool alive = pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+    if (alive && pid != ::getpid())
+      throw ConfigError(option + " " + dir.string() + " is in use by process " + std::to_string(pid) +
+                        " (another hyperarm writing there); wait for it to end or choose another directory");
+    std::error_code ec;
+    std::filesystem::remove(path, ec);  // stale: its process is gone
+  }
+  throw ConfigError(option + " " + dir.string() + ": cannot take the lock " + path);
 }
 }  // namespace
 
@@ -110,6 +152,7 @@ std::filesystem::path output_directory(const std::string& dir, const std::string
   std::filesystem::create_directories(p, ec);
   if (ec || !std::filesystem::is_directory(p))
     throw ConfigError(option + ": cannot create directory '" + dir + "'");
+  if (Cluster::rank() == 0) lock_directory(p, option);  // rank 0 writes; the other ranks do not lock
   remove_stale_temporaries(p);
   return p;
 }

@@ -70,7 +70,10 @@ Axis parse_axis(const std::string& spec, bool sampled) {
 
 // The value of key `a` at grid index j, as the text --set takes (round-trips exactly).
 std::string grid_value(const Axis& a, int j) {
-  double v = a.n == 1 ? a.lo : a.lo + (a.hi - a.lo) * j / (a.n - 1);
+  const double t = a.n == 1 ? 0.0 : static_cast<double>(j) / (a.n - 1);
+  // lo + (hi - lo) t, or the same without forming hi - lo when that overflows (lo, hi near ±max).
+  double v = std::isfinite(a.hi - a.lo) ? a.lo + (a.hi - a.lo) * j / std::max(1, a.n - 1)
+                                        : a.lo * (1.0 - t) + a.hi * t;
   if (j == a.n - 1) v = a.hi;
   if (a.integer) v = std::round(v);
   return fmt_exact(v);
@@ -85,9 +88,14 @@ std::vector<std::vector<std::string>> make_points(const std::vector<Axis>& axes,
       std::vector<std::string> p;
       for (const Axis& a : axes) {
         double v = 0;
+        const bool wide = !std::isfinite(a.hi - a.lo);  // a range whose width overflows
         if (o.distribution == "normal") {
-          std::normal_distribution<double> d(0.5 * (a.lo + a.hi), 0.25 * (a.hi - a.lo));
+          std::normal_distribution<double> d(wide ? 0.5 * a.lo + 0.5 * a.hi : 0.5 * (a.lo + a.hi),
+                                             wide ? 0.25 * a.hi - 0.25 * a.lo : 0.25 * (a.hi - a.lo));
           v = d(rng);
+        } else if (wide) {
+          const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+          v = a.lo * (1.0 - u) + a.hi * u;
         } else {
           std::uniform_real_distribution<double> d(a.lo, a.hi);
           v = d(rng);

@@ -227,6 +227,30 @@ TEST(Cli, SimulateWritesItsFilesAtomically) {
   std::filesystem::remove_all(dir);
 }
 
+// An output directory in use by a live process is refused, naming it; a lock left by a process
+// that is gone (a killed run) is taken over; the lock is gone when the run ends.
+TEST(Cli, AnOutputDirectoryInUseIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_locked");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto lock = dir / ".hyperarm.lock";
+  std::ofstream(lock) << ::getpid() << "\n";  // this test process: alive, and not the command's
+  const std::string args = "simulate --out " + dir.string() + " --set simulation.t_end=1 --set simulation.N=16";
+  CliRun busy = run(args);
+  EXPECT_EQ(busy.code, 2) << busy.err;
+  EXPECT_NE(busy.err.find("is in use by process " + std::to_string(::getpid())), std::string::npos) << busy.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ::waitpid(gone, nullptr, 0);  // a pid whose process has ended
+  std::ofstream(lock) << gone << "\n";
+  CliRun taken = run(args);
+  EXPECT_EQ(taken.code, 0) << taken.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(lock));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, SimulateBadInput) {
   const std::string out =
       (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_bad")).string();

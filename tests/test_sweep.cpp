@@ -287,3 +287,15 @@ TEST(Ranks, RobustnessAndRobustTuneSameOnTwoRanks) {
   for (const auto& p : {a, b, c, d, e}) fs::remove_all(p);
 }
 #endif
+
+// Grid points over a range whose width overflows a double are the evenly spaced finite values,
+// not inf or nan (lo + (hi - lo) t formed without hi - lo).
+TEST(Sweep, AGridOverTheWholeDoubleRangeHasFinitePoints) {
+  const fs::path d = scratch("wide");
+  CliRun r = run("sweep --over plant.c=-1.7e308:1.7e308:3 --out " + d.string() + kFast);
+  const auto rows = lines(slurp((d / "points.csv").string()));
+  ASSERT_EQ(rows.size(), 4u) << r.err;
+  EXPECT_EQ(fields(rows[1])[1], "-1.7e+308");
+  EXPECT_EQ(std::stod(fields(rows[2])[1]), 0.0);
+  EXPECT_EQ(fields(rows[3])[1], "1.7e+308");
+}
