@@ -71,11 +71,17 @@ TEST(Observer, GainsAccuracyIsAStatus) {
     ObserverDesignOptions o;
     o.fredholm.rule = rule;
     o.fredholm.nodes = n;
-    o.gains_tolerance = 0;
+    o.gains_tolerance = 1e300;  // computed, never above
     const ObserverDesign d = design_observer(plant, t, o);
     EXPECT_TRUE(d.ok()) << d.message;
     return d.equation_residual;
   };
+  // gains_tolerance = 0 is no check: the residual is not computed (it costs about half a design).
+  ObserverDesignOptions unchecked;
+  unchecked.gains_tolerance = 0;
+  const ObserverDesign bare = design_observer(plant, t, unchecked);
+  EXPECT_TRUE(bare.ok()) << bare.message;
+  EXPECT_LT(bare.equation_residual, 0.0);
   EXPECT_NEAR(std::log2(res(FredholmRule::trapezoid, 16) / res(FredholmRule::trapezoid, 32)), 2.0, 0.1);
   EXPECT_NEAR(std::log2(res(FredholmRule::naive, 32) / res(FredholmRule::naive, 64)), 1.0, 0.1);
   ObserverDesignOptions o;

@@ -44,7 +44,7 @@ struct ObserverDesignOptions {
   GoursatOptions kernel{.tolerance = 1e-3};
   FredholmOptions fredholm{};
   /// The gains must solve their integral equations to this (equation_residual); above it the design
-  /// is refused as inaccurate (raise gains.nodes). 0 = no check.
+  /// is refused as inaccurate (raise fredholm.nodes). 0 = no check: the residual is not computed.
   double gains_tolerance = 1e-3;
   static constexpr Range gains_tolerance_rule = Range::nonnegative();
   /// Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
@@ -71,7 +71,8 @@ struct ObserverDesign {
   double condition_number = -1.0;     ///< of I - K (1-norm estimate)
   double residual = -1.0;             ///< max relative residual of the two gain solves (discrete)
   double equation_residual = -1.0;    ///< max error of the two gains in the integral equations
-                                      /// themselves (FredholmOperator::equation_residual)
+                                      /// themselves (FredholmOperator::equation_residual); -1 when
+                                      /// not computed (options.gains_tolerance = 0)
   double predicted_decay_rate = 0.0;  ///< min over target modes of -Re lambda_n (<= |b|/2)
   double kernel_time_s = 0.0, gains_time_s = 0.0, wall_time_s = 0.0;
   std::shared_ptr<const FredholmOperator> transform;  ///< I - K, factored (inverse transform, resolvent)

@@ -41,6 +41,18 @@ ObserverKernels kernels_for(const PlantCoefficients& plant, const ObserverTarget
   return solve_observer_kernels(plant, target, ko, c);
 }
 
+// What makes a target that does not decay: the design runs, with these warnings.
+std::vector<std::string> design_warnings(const PlantCoefficients& plant, const ObserverTarget& target) {
+  std::vector<std::string> w;
+  if (plant.b >= 0.0)
+    w.push_back(member_name<PlantCoefficients>("b") +
+                " >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
+  if (target.cbar >= 0.0)
+    w.push_back(member_name<ObserverTarget>("cbar") +
+                " >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
+  return w;
+}
+
 // The design `d` ended with `status` and `message`, its time since t0.
 ObserverDesign failed(ObserverDesign& d, Status status, std::string message, detail::Clock::time_point t0) {
   d.status = status;
@@ -95,12 +107,7 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.plant = plant;
   d.target = target;
   d.reaction = c;
-  if (plant.b >= 0.0)
-    d.warnings.push_back(
-        member_name<PlantCoefficients>("b") + " >= 0: the target w_tt = a w_ss + b w_t + cbar w has no damping and does not decay");
-  if (target.cbar >= 0.0)
-    d.warnings.push_back(
-        member_name<ObserverTarget>("cbar") + " >= 0: the target's constant mode does not decay (eigenvalue >= 0); choose cbar < 0");
+  d.warnings = design_warnings(plant, target);
   d.predicted_decay_rate = predicted_decay_rate(plant.a, plant.b, target.cbar, plant.l);
 
   d.kernels = kernels_for(plant, target, o, c);
@@ -147,8 +154,10 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
                   "the observer gains are not finite (k00 = " + format_number(d.k00) + ", k01 = " +
                       format_number(d.k01) + "): the plant's coefficients are out of double range for this design",
                   t0);
-  const std::vector<double> eq = op->equation_residuals({&d.k10, &d.k11}, {f10, f11});
-  d.equation_residual = std::max(eq[0], eq[1]);
+  if (o.gains_tolerance > 0) {  // 0 = no check: the residual (about half a design's time) is not computed
+    const std::vector<double> eq = op->equation_residuals({&d.k10, &d.k11}, {f10, f11});
+    d.equation_residual = std::max(eq[0], eq[1]);
+  }
   if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
     const std::string nodes = member_name<FredholmOptions>("nodes");
     return failed(d, Status::inaccurate,
