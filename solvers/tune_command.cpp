@@ -263,6 +263,8 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   if (c.interrupted)
     t << "  interrupted: " << sc.starts - rows.size()
       << " starts left; continue with the same command and --resume\n";
+  j["files"] = best >= 0 ? nlohmann::json{"starts.csv", "tune.json", "best.toml", "history.csv"}
+                         : nlohmann::json{"starts.csv", "tune.json"};  // as every summary lists its run's files
   write_atomic(dir, "summary.json", summary_json_text(j));
   t << "  wrote " << out_dir << "/{starts.csv,tune.json,summary.json"
     << (best >= 0 ? ",best.toml,history.csv" : "") << "}\n";

@@ -211,6 +211,11 @@ TEST(Multistart, SameStartsForThreadsAndRanksAndAfterResume) {
   }
   EXPECT_EQ(best, arg);
   EXPECT_NEAR(j["best"]["objective"].get<double>(), lowest, 1e-12 * std::abs(lowest));
+  // Its summary lists the run's files, as every summary does; each of them is there.
+  const auto summary = nlohmann::json::parse(slurp((a / "summary.json").string()));
+  ASSERT_TRUE(summary.contains("files"));
+  for (const auto& f : summary["files"]) EXPECT_TRUE(fs::exists(a / f.get<std::string>())) << f;
+  EXPECT_NE(std::find(summary["files"].begin(), summary["files"].end(), "best.toml"), summary["files"].end());
   // Start 0 starts at the configured design.
   EXPECT_EQ(fields(lines(rows)[1])[1], "0.5");
   EXPECT_EQ(fields(lines(rows)[1])[2], "-4");
