@@ -757,6 +757,9 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"simulate" + S + " --set simulation.dt=1e-320", 2, "simulation.dt gives t_end / dt = 2 / 1e-320 = inf steps, above simulation.max_steps"},
            {"simulate" + S + " --set simulation.dt=1e-19", 2, "above simulation.max_steps"},
            {"simulate" + S + " --set sensors.noise=1e300", 3, "not finite"},
+           // Known invalid before the run: a refusal (2), not a numerical failure (3).
+           {"simulate" + S + " --set simulation.scheme=exact --set sensors.noise=1e-3", 2,
+            "simulation.scheme = exact needs a linear loop"},
            {"gains --set plant.c=1e308", 3, "(not_finite): the observer gains are not finite"},
            {"kernel --method marching --grid 3", 3, "(inaccurate)"},
            {"kernel --method sparse --grid 2", 3, "(inaccurate)"},

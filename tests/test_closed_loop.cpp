@@ -309,9 +309,14 @@ TEST(ExactScheme, CrankNicolsonConvergesToItAtOrderTwo) {
   EXPECT_NEAR(ex.max_abs_tau, fine.max_abs_tau, 1e-3 * fine.max_abs_tau);
   SegmentSpec noisy = sp;
   noisy.sensors.noise = 1e-3;
-  const SimulationResult refused = simulate(ClosedLoop(noisy), {.t_end = 1.0, .scheme = TimeScheme::exact});
-  EXPECT_FALSE(refused.ok());
-  EXPECT_NE(refused.message.find("needs a linear loop"), std::string::npos) << refused.message;
+  // Known before the run: a refusal naming the field, not a numerical failure.
+  try {
+    (void)simulate(ClosedLoop(noisy), {.t_end = 1.0, .scheme = TimeScheme::exact});
+    FAIL() << "the exact scheme accepted a noisy loop";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "SimulationOptions::scheme");
+    EXPECT_NE(std::string(e.what()).find("needs a linear loop"), std::string::npos) << e.what();
+  }
 }
 
 // A closed loop too small for the check's coarser grid is unverified under a tolerance.

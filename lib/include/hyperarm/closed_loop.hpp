@@ -230,12 +230,15 @@ struct SimulationResult {
 /// result says which, and why). A non-finite state is status diverged.
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& options);
 
-/// simulation.scheme = auto takes the exact scheme up to this many state variables (the dense
+/// SimulationOptions::scheme = automatic takes the exact scheme up to this many state variables (the dense
 /// eigen-decomposition costs O(n^3); bench_tuning's BM_Simulation times it), stepping above.
 inline constexpr int exact_state_limit = 400;
 /// Why the loop is not linear ("" when it is): the exact scheme needs continuous, noise-free
 /// sensing and no saturation.
 std::string nonlinearity(const SegmentSpec& spec);
+/// Refuses before any work what `o` cannot do for `spec`: the exact scheme for a loop that is not
+/// linear (nonlinearity). Throws FieldError naming SimulationOptions::scheme.
+void check_scheme(const SegmentSpec& spec, const SimulationOptions& o);
 /// The scheme simulate() runs for `requested` on this loop, and why (requested = automatic).
 /// (Should the exact scheme then fail on ill-conditioned eigenvectors, simulate() steps instead
 /// and says so in SimulationResult::scheme_reason.)

@@ -113,6 +113,7 @@ void TuningSpec::validate(const std::string& prefix) const {
   if (parameters.empty()) throw FieldError(name("parameters"), "must hold at least one parameter");
   for (const auto& p : parameters) (void)apply_parameters(base, {p}, {p.start});
   simulation.validate(name("simulation"));
+  check_scheme(base, simulation);
   check_fields(weights, TuningWeights::fields(), name("weights"));
   check_fields(constraints, TuningConstraints::fields(), name("constraints"));
   if (!(constraints.tau_max > 0)) throw FieldError(name("constraints.tau_max"), "must be > 0");

@@ -262,12 +262,7 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
     res.message = "stopped before the run (time limit)";
     return res;
   }
-  if (const std::string why = nonlinearity(sp); !why.empty()) {
-    res.status = Status::failed;
-    res.message = exact_scheme() + " needs a linear loop (continuous noise-free sensing, no "
-                  "saturation), but " + why;
-    return res;
-  }
+  check_scheme(sp, o);
   Eigen::VectorXd xstar;
   CVec lam;
   CMat P;  // x(t) - x* = P e^{Lambda t} 1
@@ -323,6 +318,13 @@ std::string nonlinearity(const SegmentSpec& sp) {
     return "the sensors are sampled (" + member_name<SensorSpec>("sample_period") + " > 0)";
   if (std::isfinite(sp.tau_max)) return "the torque saturates (" + member_name<SegmentSpec>("tau_max") + ")";
   return "";
+}
+
+void check_scheme(const SegmentSpec& spec, const SimulationOptions& o) {
+  if (o.scheme != TimeScheme::exact) return;
+  if (const std::string why = nonlinearity(spec); !why.empty())
+    throw FieldError(member_name<SimulationOptions>("scheme"),
+                     "= exact needs a linear loop (continuous noise-free sensing, no saturation), but " + why);
 }
 
 SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested) {
