@@ -171,8 +171,9 @@ nlohmann::json keys_as_json() {
     if (!k.choices.empty()) j["choices"] = k.choices;
     if (const auto v = k.get(defaults, defaults.input)) {
       if (const double* d = std::get_if<double>(&*v))
-        j["default"] = k.kind == Kind::integer && std::abs(*d) < 9e15 ? nlohmann::json(static_cast<long long>(*d))
-                                                                     : nlohmann::json(*d);
+        j["default"] = k.kind == Kind::integer && std::abs(*d) < 9e15
+                           ? nlohmann::json(static_cast<long long>(*d))
+                           : nlohmann::json(*d);
       else if (const auto* t = std::get_if<std::string>(&*v))
         j["default"] = *t;
       else
@@ -268,7 +269,8 @@ std::string misspelt(const CLI::App& app, int argc, char** argv) {
 int run_command_line(int argc, char** argv) {
   CLI::App app{"hyperarm: boundary observers and boundary control of continuum arm segments"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("hyperarm ") + hyperarm::version(), "Print the version and exit");
+  app.set_version_flag("--version", std::string("hyperarm ") + hyperarm::version(),
+                       "Print the version and exit");
   Options o;
   const std::vector<ScenarioCommand> commands = scenario_commands(app, o);
   auto* verify =
@@ -279,7 +281,8 @@ int run_command_line(int argc, char** argv) {
   auto* keys = app.add_subcommand("keys", "List the configuration keys with their rules and defaults");
   keys->add_flag("--toml", o.keys_toml, "Print the defaults as a TOML scenario (examples/default.toml)");
   bool keys_json = false;
-  keys->add_flag("--json", keys_json, "Print every key with its kind, rule, choices, unit, default and help as JSON");
+  keys->add_flag("--json", keys_json,
+                 "Print every key with its kind, rule, choices, unit, default and help as JSON");
   if (const std::string why = misspelt(app, argc, argv); !why.empty()) {
     std::cerr << "hyperarm: error: " << why << "\n";
     return kExitInvalidInput;

@@ -212,8 +212,8 @@ void progress_bar(bool show, int done, int total, const std::string& what) {
   static const bool tty = ::isatty(2);
   if (tty) {
     const int width = 30, fill = total ? width * std::clamp(done, 0, total) / total : width;
-    std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill, "",
-                 done, total, what.c_str());
+    std::fprintf(stderr, "\r  [%.*s%*s] %d/%d %-40s", fill, "==============================", width - fill,
+                 "", done, total, what.c_str());
     if (done == total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
     return;

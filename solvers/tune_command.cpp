@@ -201,10 +201,9 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   const std::size_t first = start_campaign(
       dir, {"tune.json", man, "starts.csv", head, 2 * ps.size() + 6, resume, {"summary.json", "best.toml"}});
   install_interrupt_handlers();
-  const CampaignOutcome c =
-      run_campaign(static_cast<std::size_t>(sc.starts), first,
-                   [&](std::size_t k) { return start_row(sc, dir, k); }, dir / "starts.csv",
-                   {.threads = sc.tuning.threads, .progress = !quiet, .what = "starts"});
+  const CampaignOutcome c = run_campaign(
+      static_cast<std::size_t>(sc.starts), first, [&](std::size_t k) { return start_row(sc, dir, k); },
+      dir / "starts.csv", {.threads = sc.tuning.threads, .progress = !quiet, .what = "starts"});
   CommandResult out;
   out.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
   if (Cluster::rank() != 0) return out;
@@ -263,8 +262,9 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   if (c.interrupted)
     t << "  interrupted: " << sc.starts - rows.size()
       << " starts left; continue with the same command and --resume\n";
-  j["files"] = best >= 0 ? nlohmann::json{"starts.csv", "tune.json", "best.toml", "history.csv"}
-                         : nlohmann::json{"starts.csv", "tune.json"};  // as every summary lists its run's files
+  j["files"] = best >= 0
+                   ? nlohmann::json{"starts.csv", "tune.json", "best.toml", "history.csv"}
+                   : nlohmann::json{"starts.csv", "tune.json"};  // as every summary lists its run's files
   write_atomic(dir, "summary.json", summary_json_text(j));
   t << "  wrote " << out_dir << "/{starts.csv,tune.json,summary.json"
     << (best >= 0 ? ",best.toml,history.csv" : "") << "}\n";

@@ -33,14 +33,18 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
                     v.pass ? "pass" : "FAIL");
       t << b;
     }
-    const nlohmann::json about = {{"id", v.id}, {"name", v.study.name()}, {"criterion", v.criterion},
-                                   {"expected_order", v.expected_order > 0 ? nlohmann::json(v.expected_order)
-                                                                           : nlohmann::json("spectral")},
-                                   {"pass", v.pass}, {"table", v.id + ".csv"}};
+    const nlohmann::json about = {{"id", v.id},
+                                  {"name", v.study.name()},
+                                  {"criterion", v.criterion},
+                                  {"expected_order", v.expected_order > 0 ? nlohmann::json(v.expected_order)
+                                                                          : nlohmann::json("spectral")},
+                                  {"pass", v.pass},
+                                  {"table", v.id + ".csv"}};
     write_atomic(dir, v.id + ".csv", t.str());
     write_atomic(dir, v.id + ".json", summary_json_text(about));
     md << "| " << v.study.name() << " | " << v.criterion << " | " << (v.pass ? "pass" : "**FAIL**") << " |\n";
-    gp << "set output '" << v.id << ".png'\nset title '" << v.id << "' noenhanced\nset xlabel 'h'\nset ylabel 'error'\n"
+    gp << "set output '" << v.id << ".png'\nset title '" << v.id
+       << "' noenhanced\nset xlabel 'h'\nset ylabel 'error'\n"
        << "set datafile separator ','\nplot '" << v.id
        << ".csv' every ::1 using 2:3 with linespoints pt 7 title 'observed'";
     if (v.expected_order > 0) {

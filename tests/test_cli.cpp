@@ -235,10 +235,12 @@ TEST(Cli, AnOutputDirectoryInUseIsRefused) {
   std::filesystem::create_directories(dir);
   const auto lock = dir / ".hyperarm.lock";
   std::ofstream(lock) << ::getpid() << "\n";  // this test process: alive, and not the command's
-  const std::string args = "simulate --out " + dir.string() + " --set simulation.t_end=1 --set simulation.N=16";
+  const std::string args =
+      "simulate --out " + dir.string() + " --set simulation.t_end=1 --set simulation.N=16";
   CliRun busy = run(args);
   EXPECT_EQ(busy.code, 2) << busy.err;
-  EXPECT_NE(busy.err.find("is in use by process " + std::to_string(::getpid())), std::string::npos) << busy.err;
+  EXPECT_NE(busy.err.find("is in use by process " + std::to_string(::getpid())), std::string::npos)
+      << busy.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
   const pid_t gone = ::fork();
   if (gone == 0) ::_exit(0);
@@ -754,7 +756,8 @@ TEST(Cli, NoSuccessThatIsNotOne) {
   for (const Case& c : std::vector<Case>{
            {"simulate" + S + " --set simulation.t_end=1e6 --set simulation.dt=1e-12", 2,
             "steps, above simulation.max_steps"},
-           {"simulate" + S + " --set simulation.dt=1e-320", 2, "simulation.dt gives t_end / dt = 2 / 1e-320 = inf steps, above simulation.max_steps"},
+           {"simulate" + S + " --set simulation.dt=1e-320", 2,
+            "simulation.dt gives t_end / dt = 2 / 1e-320 = inf steps, above simulation.max_steps"},
            {"simulate" + S + " --set simulation.dt=1e-19", 2, "above simulation.max_steps"},
            {"simulate" + S + " --set sensors.noise=1e300", 3, "not finite"},
            // Known invalid before the run: a refusal (2), not a numerical failure (3).
@@ -780,8 +783,10 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"kernel --method marching --grid 32768", 2, "GB, above limits.memory_gb = 16"},
            {"kernel-system --grids 4096", 2, "16785409 unknowns needs about"},
            {"spectrum --system closed_loop --set simulation.N=100000", 2, "order 400004 needs about"},
-           {"spectrum --set spectrum.N=4000 --set limits.seconds=10", 2, "s on one core, above limits.seconds = 10"},
-           {"kernel --method marching --grid 256 --set limits.memory_gb=1e-3", 2, "above limits.memory_gb = 0.001"},
+           {"spectrum --set spectrum.N=4000 --set limits.seconds=10", 2,
+            "s on one core, above limits.seconds = 10"},
+           {"kernel --method marching --grid 256 --set limits.memory_gb=1e-3", 2,
+            "above limits.memory_gb = 0.001"},
        }) {
     fs::remove_all(out);
     CliRun r = run(c.args);

@@ -190,10 +190,12 @@ TEST(Fields, MemberNamesBecomeKeys) {
   EXPECT_THROW((void)member_name<GoursatOptions>("nodes"), std::logic_error);
   EXPECT_EQ(config::keyed_text("raise FredholmOptions::nodes; GoursatOptions::grid=8, (SegmentSpec::N)"),
             "raise gains.nodes; kernel.grid=8, (simulation.N)");
-  EXPECT_EQ(config::keyed_text("ObserverDesignOptions::gains_tolerance SimulationOptions::dt PhysicalParameters::EI"),
+  EXPECT_EQ(config::keyed_text(
+                "ObserverDesignOptions::gains_tolerance SimulationOptions::dt PhysicalParameters::EI"),
             "gains.tolerance simulation.dt plant.EI");
   EXPECT_EQ(config::keyed_text("std::vector Foo::bar :: a::"), "std::vector Foo::bar :: a::");
-  EXPECT_EQ(config::keyed_message(FieldError("SimulationOptions::dt", "gives 1e9 steps, above SimulationOptions::max_steps")),
+  EXPECT_EQ(config::keyed_message(
+                FieldError("SimulationOptions::dt", "gives 1e9 steps, above SimulationOptions::max_steps")),
             "simulation.dt gives 1e9 steps, above simulation.max_steps");
   // Every member a key reads is named by its key; one read by two keys, by the first
   // (SimulationOptions::dt: simulation.dt, not tuning.dt).
@@ -222,12 +224,15 @@ TEST(Fields, RowsReadAndWriteTheirMembers) {
 // The parameters `tune` may free are the rows marked tunable, named by the segment's member, and
 // each reads and sets the field of that name.
 TEST(Fields, TunableParametersAreTheMarkedRows) {
-  const std::vector<std::string> expected = {"observer.cbar", "observer.theta",  "observer.C0",       "observer.C1",
-                                             "observer.damping", "controller.cbar", "controller.damping"};
+  const std::vector<std::string> expected = {"observer.cbar",     "observer.theta",   "observer.C0",
+                                             "observer.C1",       "observer.damping", "controller.cbar",
+                                             "controller.damping"};
   EXPECT_EQ(tunable_parameters(), expected);
   for (const auto& name : expected)
-    EXPECT_EQ(parameter_value(apply_parameters(SegmentSpec{}, {{name, -10, 10, 0}}, {0.125}), name), 0.125) << name;
-  const SegmentSpec s = apply_parameters(SegmentSpec{}, {{"observer.theta", 0, 1, 0.5}, {"controller.damping", 0, 2, 0}}, {0.25, 1.5});
+    EXPECT_EQ(parameter_value(apply_parameters(SegmentSpec{}, {{name, -10, 10, 0}}, {0.125}), name), 0.125)
+        << name;
+  const SegmentSpec s = apply_parameters(
+      SegmentSpec{}, {{"observer.theta", 0, 1, 0.5}, {"controller.damping", 0, 2, 0}}, {0.25, 1.5});
   EXPECT_EQ(s.observer.theta, 0.25);
   EXPECT_EQ(s.controller.damping, 1.5);
   EXPECT_EQ(parameter_value(s, "controller.damping"), 1.5);

@@ -492,8 +492,8 @@ TEST(Goursat, OddAndTinyLatticesHaveAnErrorEstimate) {
     }
     const auto coarse = solve_goursat(p, {.method = GoursatMethod::marching, .grid = 3, .tolerance = 1e-4});
     EXPECT_EQ(coarse.summary().status, Status::inaccurate) << coarse.summary().message;
-    const auto blind = solve_goursat(p, {.method = GoursatMethod::marching, .grid = 64, .estimate_error = false,
-                                         .tolerance = 1e-3});
+    const auto blind = solve_goursat(
+        p, {.method = GoursatMethod::marching, .grid = 64, .estimate_error = false, .tolerance = 1e-3});
     EXPECT_EQ(blind.summary().status, Status::unverified) << blind.summary().message;
     EXPECT_NE(blind.summary().message.find("estimate_error"), std::string::npos) << blind.summary().message;
   }

@@ -186,20 +186,25 @@ TEST(Modal, RefusesLoopsItDoesNotDescribe) {
   };
   const double pi = std::numbers::pi;
   for (const Case& k : std::vector<Case>{
-           {[](SegmentSpec& s) { s.true_plant = PlantCoefficients{.a = 1.05, .b = -0.5, .c = 3, .d = 1, .l = 1}; },
+           {[](SegmentSpec& s) {
+              s.true_plant = PlantCoefficients{.a = 1.05, .b = -0.5, .c = 3, .d = 1, .l = 1};
+            },
             "simulated plant (true_plant)"},
            {[](SegmentSpec& s) { s.sensors.noise = 0.01; }, "noisy"},
            {[](SegmentSpec& s) { s.sensors.sample_period = 0.01; }, "sampled"},
            {[](SegmentSpec& s) { s.tau_max = 5; }, "saturates"},
-           {[](SegmentSpec& s) { s.controller.type = ControllerType::paper; }, "ControllerSpec::type = paper"},
+           {[](SegmentSpec& s) { s.controller.type = ControllerType::paper; },
+            "ControllerSpec::type = paper"},
            {[](SegmentSpec& s) { s.controller.damping = 1; }, "ControllerSpec::damping > 0"},
            {[](SegmentSpec& s) { s.observer.damping = 1; }, "ObserverTarget::damping > 0"},
            {[](SegmentSpec& s) { s.viscosity = 0.5; }, "SegmentSpec::viscosity > 0"},
            // b^2 / 4 = a (0 pi / l)^2 - cbar: the observer's constant mode is critically damped
            {[](SegmentSpec& s) { s.observer.cbar = -0.0625; }, "observer target mode 0 is critically damped"},
-           {[](SegmentSpec& s) { s.controller.cbar = -0.0625; }, "controller target mode 0 is critically damped"},
+           {[](SegmentSpec& s) { s.controller.cbar = -0.0625; },
+            "controller target mode 0 is critically damped"},
            // cbar - cbar_c = a (2^2 - 1^2) (pi / l)^2: observer mode 2 is controller mode 1's eigenvalue
-           {[pi](SegmentSpec& s) { s.controller.cbar = -2 - 3 * pi * pi; }, "resonates with controller target mode 1"},
+           {[pi](SegmentSpec& s) { s.controller.cbar = -2 - 3 * pi * pi; },
+            "resonates with controller target mode 1"},
        }) {
     SegmentSpec sp = loop_case(0);
     k.change(sp);

@@ -154,12 +154,14 @@ TEST(Observer, SpectrumAccuracyIsAStatus) {
   EXPECT_LT(error_system_spectrum(d, {.N = 100}).error_estimate, 0.0);
   // A tolerance that no coarser grid can check is not a success (N / 2 below the smallest N).
   for (int N : {4, 5, 6, 7}) {
-    const auto small = error_system_spectrum(
-        d, {.discretisation = Discretisation::finite_difference, .N = N, .check = {.modes = 2, .tolerance = 1e-3}});
+    const auto small = error_system_spectrum(d, {.discretisation = Discretisation::finite_difference,
+                                                 .N = N,
+                                                 .check = {.modes = 2, .tolerance = 1e-3}});
     EXPECT_EQ(small.status, Status::unverified) << N << ": " << small.message;
     EXPECT_NE(small.message.find("raise SpectrumOptions::N"), std::string::npos) << small.message;
     const auto unchecked = error_system_spectrum(
-        d, {.discretisation = Discretisation::finite_difference, .N = N, .check = {.modes = 2, .tolerance = 0}});
+        d,
+        {.discretisation = Discretisation::finite_difference, .N = N, .check = {.modes = 2, .tolerance = 0}});
     EXPECT_TRUE(unchecked.ok()) << unchecked.message;  // no tolerance asked: nothing to verify
   }
 }

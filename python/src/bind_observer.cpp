@@ -30,9 +30,10 @@ void init_observer(py::module_& m) {
           << "', k00=" << d.k00 << ", k01=" << d.k01 << ", predicted_decay_rate=" << d.predicted_decay_rate << ")";
         return s.str();
       });
-  m.def("field_tables", &field_tables,
-        "The field table of each options and spec struct: {struct: [{name, member, type, rule, choices, unit, "
-        "help, library_only, tunable, default}, ...]} (hyperarm/fields.hpp).");
+  m.def(
+      "field_tables", &field_tables,
+      "The field table of each options and spec struct: {struct: [{name, member, type, rule, choices, unit, "
+      "help, library_only, tunable, default}, ...]} (hyperarm/fields.hpp).");
   def(m, "design_observer", [](const PlantCoefficients& p, const ObserverTarget& t, const py::object& c, const py::kwargs& kw) {
     const ObserverDesignOptions o = design_options_from(kw);
     auto profile = profile_from(c, "c");

@@ -55,8 +55,9 @@ void add_success(py::module_& m) {
     if (!py::isinstance<py::type>(cls) || !py::hasattr(cls, "ok")) continue;
     const py::object ok = cls.attr("__dict__").attr("get")("ok");
     if (ok.is_none() || !py::isinstance(ok, property)) continue;
-    py::setattr(cls, "success", property(ok.attr("fget"), py::none(), py::none(),
-                                         "True when the status is success (the same as `ok`)."));
+    py::setattr(cls, "success",
+                property(ok.attr("fget"), py::none(), py::none(),
+                         "True when the status is success (the same as `ok`)."));
   }
 }
 

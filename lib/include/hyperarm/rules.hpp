@@ -14,6 +14,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hyperarm {
 
@@ -64,6 +65,9 @@ struct Range {
 
 /// The number as the messages print it (17 significant digits, shortest form).
 std::string format_number(double v);
+
+/// Whether every entry of `v` is a finite number (no NaN, no Inf).
+bool all_finite(const std::vector<double>& v);
 
 /// Shorthands used by every validator.
 void require_finite(const std::string& field, double v);

@@ -217,7 +217,8 @@ void connect(nlopt::opt& opt, Ctx& ctx, int n_constraints) {
 void settle_status(OptimizationResult& res, bool time_up, const std::string& algorithm) {
   if (time_up) {
     res.status = OptimizerStatus::maxtime_reached;
-    res.message = "NLopt " + algorithm + ": maxtime_reached (" + member_name<OptimizerOptions>("max_time_s") + ", on process 0's clock)";
+    res.message = "NLopt " + algorithm + ": maxtime_reached (" + member_name<OptimizerOptions>("max_time_s") +
+                  ", on process 0's clock)";
   }
   if (res.best_index < 0 && (is_success(res.status) || res.status == OptimizerStatus::roundoff_limited)) {
     res.status = OptimizerStatus::no_feasible_point;

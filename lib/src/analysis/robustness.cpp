@@ -312,8 +312,7 @@ Margins RobustnessAnalysis::margins() const {
 }
 
 StabilityMap RobustnessAnalysis::map(Uncertain x, Uncertain y, double span, int nx, int ny) const {
-  if (x == y)
-    throw FieldError("y", "must differ from x, both are " + to_string(x));
+  if (x == y) throw FieldError("y", "must differ from x, both are " + to_string(x));
   Range::open(0, 1).check("span", span);
   Range::count(2, 1000).check("nx", nx);
   Range::count(2, 1000).check("ny", ny);

@@ -74,9 +74,7 @@ const TunableParameter& tunable(const std::string& name) {
 }
 }  // namespace
 
-double parameter_value(const SegmentSpec& spec, const std::string& name) {
-  return tunable(name).get(spec);
-}
+double parameter_value(const SegmentSpec& spec, const std::string& name) { return tunable(name).get(spec); }
 
 SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params,
                              const std::vector<double>& x) {
@@ -166,8 +164,9 @@ Evaluation robust_evaluation(const TuningSpec& spec, const SegmentSpec& design) 
   for (double g : e.constraints)
     if (!(g <= 1e-8)) e.feasible = false;
   if (!e.feasible)
-    e.reason = e.constraints[1] > 0 ? "cond(I - K) above " + member_name<TuningConstraints>("max_condition")
-                                    : "the model's spectral abscissa above -" + member_name<TuningConstraints>("sigma_min");
+    e.reason = e.constraints[1] > 0
+                   ? "cond(I - K) above " + member_name<TuningConstraints>("max_condition")
+                   : "the model's spectral abscissa above -" + member_name<TuningConstraints>("sigma_min");
   return e;
 }
 

@@ -259,8 +259,9 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
   if (!r.ok() || check.modes == 0) return r;
   SegmentSpec coarse = loop.spec();
   coarse.N = loop.spec().N / 2;
-  const bool coarse_exists = coarse.N >= SegmentSpec::N_rule.lo &&
-                             (coarse.space != SpaceScheme::spectral || coarse.N >= SegmentSpec::spectral_N_rule.lo);
+  const bool coarse_exists =
+      coarse.N >= SegmentSpec::N_rule.lo &&
+      (coarse.space != SpaceScheme::spectral || coarse.N >= SegmentSpec::spectral_N_rule.lo);
   if (!coarse_exists) {
     mark_unverified(r, check, member_name<SegmentSpec>("N"), coarse.N);
     return r;

@@ -46,12 +46,18 @@ std::string modal_inapplicability(const SegmentSpec& sp) {
       return "the simulated plant (true_plant) is not the model";
   }
   const ControlLaw& law = control_law(sp.controller.type);
-  if (!law.uses_kernel) return member_name<ControllerSpec>("type") + " = " + to_string(sp.controller.type) + " has no backstepping target";
-  if (sp.controller.damping > 0) return "the controller target has a boundary damper (" + member_name<ControllerSpec>("damping") + " > 0)";
+  if (!law.uses_kernel)
+    return member_name<ControllerSpec>("type") + " = " + to_string(sp.controller.type) +
+           " has no backstepping target";
+  if (sp.controller.damping > 0)
+    return "the controller target has a boundary damper (" + member_name<ControllerSpec>("damping") + " > 0)";
   if (sp.observer_options.variant != ObserverVariant::corrected)
     return member_name<ObserverDesignOptions>("variant") + " = paper has no target for its error";
-  if (sp.observer.damping > 0) return "the observer error has a boundary damper (" + member_name<ObserverTarget>("damping") + " > 0)";
-  if (sp.viscosity > 0) return "numerical viscosity belongs to the semi-discrete loop (" + member_name<SegmentSpec>("viscosity") + " > 0)";
+  if (sp.observer.damping > 0)
+    return "the observer error has a boundary damper (" + member_name<ObserverTarget>("damping") + " > 0)";
+  if (sp.viscosity > 0)
+    return "numerical viscosity belongs to the semi-discrete loop (" + member_name<SegmentSpec>("viscosity") +
+           " > 0)";
   return "";
 }
 
@@ -390,11 +396,10 @@ Refusal controller_side(const ClosedLoop& loop, const Setup& u, const ModalOptio
     // eps / gap of their precision: refused below 1e-6.
     const double x = M.pm2[m] * l * l, k = x < 0 ? std::round(std::sqrt(-x) / pi) : 0.0;
     if (std::abs(x + k * k * pi * pi) < 1e-6)
-      return {Status::not_applicable, "observer target mode " + std::to_string(m) +
-                                          " resonates with controller target mode " +
-                                          std::to_string(static_cast<int>(k)) +
-                                          " (" + member_name<ObserverTarget>("cbar") + " - " + member_name<ControllerSpec>("cbar") +
-                                          " = a (m^2 - k^2) (pi / l)^2)"};
+      return {Status::not_applicable,
+              "observer target mode " + std::to_string(m) + " resonates with controller target mode " +
+                  std::to_string(static_cast<int>(k)) + " (" + member_name<ObserverTarget>("cbar") + " - " +
+                  member_name<ControllerSpec>("cbar") + " = a (m^2 - k^2) (pi / l)^2)"};
     M.c[m] = -M.Fpsi[m] / even(M.pm2[m], l).sh;
   }
   const int nt = no + nc;

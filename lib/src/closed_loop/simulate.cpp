@@ -19,7 +19,6 @@ namespace {
 
 std::string exact_scheme() { return member_name<SimulationOptions>("scheme") + " = exact"; }
 
-
 // The steps of a run: dt rounded so that a whole number of steps spans t_end.
 struct StepPlan {
   long long steps = 0;
@@ -41,8 +40,9 @@ StepPlan plan_steps(const SimulationOptions& o) {
   if (!(steps <= o.max_steps))
     throw FieldError(member_name<SimulationOptions>("dt"),
                      "gives t_end / dt = " + format_number(o.t_end) + " / " + format_number(o.dt) + " = " +
-                         format_number(o.t_end / o.dt) + " steps, above " + member_name<SimulationOptions>("max_steps") +
-                         " = " + format_number(o.max_steps) + " (take a larger dt, or raise max_steps)");
+                         format_number(o.t_end / o.dt) + " steps, above " +
+                         member_name<SimulationOptions>("max_steps") + " = " + format_number(o.max_steps) +
+                         " (take a larger dt, or raise max_steps)");
   StepPlan p;
   p.steps = static_cast<long long>(steps);
   p.dt = o.t_end / static_cast<double>(p.steps);
@@ -242,10 +242,10 @@ bool decompose(const ClosedLoop& loop, Eigen::VectorXd& xstar, CVec& lam, CMat& 
                           std::max(1e-300, (loop.initial_state() - xstar).norm());
   if (!c.allFinite() || !(residual < 1e-8)) {
     res.status = Status::singular;
-    res.message =
-        exact_scheme() + ": the eigenvectors of the closed loop are too ill-conditioned "
-        "(residual " +
-        format_number(residual) + "); use crank_nicolson";
+    res.message = exact_scheme() +
+                  ": the eigenvectors of the closed loop are too ill-conditioned "
+                  "(residual " +
+                  format_number(residual) + "); use crank_nicolson";
     return false;
   }
   P = V * c.asDiagonal();
@@ -323,8 +323,9 @@ std::string nonlinearity(const SegmentSpec& sp) {
 void check_scheme(const SegmentSpec& spec, const SimulationOptions& o) {
   if (o.scheme != TimeScheme::exact) return;
   if (const std::string why = nonlinearity(spec); !why.empty())
-    throw FieldError(member_name<SimulationOptions>("scheme"),
-                     "= exact needs a linear loop (continuous noise-free sensing, no saturation), but " + why);
+    throw FieldError(
+        member_name<SimulationOptions>("scheme"),
+        "= exact needs a linear loop (continuous noise-free sensing, no saturation), but " + why);
 }
 
 SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested) {
@@ -343,7 +344,8 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
   if (o.scheme == TimeScheme::modal)
     throw std::invalid_argument(
-        member_name<SimulationOptions>("scheme") + " = modal gives the tuning costs only (no time series): use auto or exact for a run");
+        member_name<SimulationOptions>("scheme") +
+        " = modal gives the tuning costs only (no time series): use auto or exact for a run");
   const auto t0 = detail::Clock::now();
   SimulationResult res;
   const StepPlan plan = plan_steps(o);

@@ -38,7 +38,8 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
   const double res = (impl_->Aminus * z - probe).norm() / probe.norm();
   if (!(res < 1e-8)) {
     message_ = "Crank-Nicolson: the factorisation of I - dt/2 M is inaccurate (relative residual " +
-               format_number(res) + "): the system is too stiff for double precision; use fewer state variables or a smaller dt";
+               format_number(res) +
+               "): the system is too stiff for double precision; use fewer state variables or a smaller dt";
     return;
   }
   status_ = Status::success;

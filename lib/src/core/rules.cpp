@@ -1,5 +1,6 @@
 #include "hyperarm/rules.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -62,6 +63,10 @@ void Range::check(const std::string& field, double v) const {
   if (integer && v != std::floor(v))
     throw FieldError(field, "must be a whole number " + describe() + ", got " + format_number(v));
   if (!contains(v)) throw FieldError(field, "must be " + describe() + ", got " + format_number(v));
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double a) { return std::isfinite(a); });
 }
 
 void require_finite(const std::string& field, double v) { Range::finite().check(field, v); }

@@ -181,7 +181,8 @@ double bessel_series(int m, double w) {
   constexpr double kOverflowRho = 700.0;
   if (w > 0 && !(rho <= kOverflowRho))
     throw std::range_error("the closed-form kernel overflows: rho = sqrt(|lambda| (x^2 - y^2)) reaches " +
-                           format_number(rho) + " > 700, where I_m(rho) exceeds the largest double (make " + too_large());
+                           format_number(rho) + " > 700, where I_m(rho) exceeds the largest double (make " +
+                           too_large());
   const double scale = std::pow(2.0 / rho, m);
   try {
     return w > 0 ? std::cyl_bessel_i(static_cast<double>(m), rho) * scale
@@ -389,12 +390,15 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
   if (!(o.tolerance > 0) || !s.ok()) return s;
   // A tolerance asked for and no estimate to hold it against: not a success.
   if (s.summary().error_estimate < 0)
-    return s.with_status(Status::unverified,
-                         to_string(o.method) + ": no error estimate on grid " + std::to_string(s.summary().grid) +
-                             " to hold against " + member_name<GoursatOptions>("tolerance") + " (" +
-                             (o.estimate_error ? std::string("an odd grid this large has none; take an even one")
-                                               : member_name<GoursatOptions>("estimate_error") + " is off") +
-                             ")");
+    return s.with_status(
+        Status::unverified,
+        to_string(o.method) + ": no error estimate on grid " + std::to_string(s.summary().grid) +
+            " to hold against " + member_name<GoursatOptions>("tolerance") + " (" +
+            (o.estimate_error
+                 ? std::string(
+                       "the estimate could not be made on this grid; odd lattices above 2047 have none")
+                 : member_name<GoursatOptions>("estimate_error") + " is off") +
+            ")");
   // An estimate of 0 (the closed forms) meets any tolerance: no need for max|K| over the grid.
   if (s.summary().error_estimate == 0) return s;
   // high_order: double the degree up to 32 (its dense fallback grows as degree^6) while the tail
@@ -413,12 +417,14 @@ GoursatSolution solve_goursat(const GoursatProblem& p, const GoursatOptions& o) 
   const double allowed = allowed_error(s, o.tolerance);
   if (!(s.summary().error_estimate <= allowed)) {
     const bool ho = o.method == GoursatMethod::high_order;
-    return s.with_status(Status::inaccurate,
-                         to_string(o.method) + ": error estimate " + format_number(s.summary().error_estimate) +
-                             " above " + member_name<GoursatOptions>("tolerance") + " x max(1, max|K|) = " + format_number(allowed) +
-                             (ho ? " at degree " + std::to_string(s.summary().grid) +
-                                       " (raised from " + std::to_string(o.degree) + "; not resolved)"
-                                 : " on grid " + std::to_string(s.summary().grid) + "; raise " + member_name<GoursatOptions>("grid")));
+    return s.with_status(
+        Status::inaccurate,
+        to_string(o.method) + ": error estimate " + format_number(s.summary().error_estimate) + " above " +
+            member_name<GoursatOptions>("tolerance") + " x max(1, max|K|) = " + format_number(allowed) +
+            (ho ? " at degree " + std::to_string(s.summary().grid) + " (raised from " +
+                      std::to_string(o.degree) + "; not resolved)"
+                : " on grid " + std::to_string(s.summary().grid) + "; raise " +
+                      member_name<GoursatOptions>("grid")));
   }
   return s;
 }

@@ -10,7 +10,8 @@ namespace hyperarm {
 const FieldTable<ObserverTarget>& ObserverTarget::fields() {
   using S = ObserverTarget;
   static const FieldTable<S> table = {
-      field("cbar", &S::cbar, cbar_rule, "1/s^2", "observer target reaction cbar (< 0 decays)").tunable_parameter(),
+      field("cbar", &S::cbar, cbar_rule, "1/s^2", "observer target reaction cbar (< 0 decays)")
+          .tunable_parameter(),
       field("theta", &S::theta, theta_rule, "", "split of the diagonal jump").tunable_parameter(),
       field("C0", &S::C0, C_rule, "1/m", "k0(l, l)").tunable_parameter(),
       field("C1", &S::C1, C_rule, "1/m", "k1(0, 0)").tunable_parameter(),
@@ -98,8 +99,9 @@ double reaction_ratio(const PlantCoefficients& plant, double cbar, const std::st
   if (!std::isfinite(mu)) {
     const std::string a = member_name<PlantCoefficients>("a"), c = member_name<PlantCoefficients>("c");
     throw std::invalid_argument("(" + c + " - " + cbar_name + ") / " + a + " = " + format_number(mu) +
-                                " is not finite: " + a + " = " + format_number(plant.a) + " is too small for " + c +
-                                " = " + format_number(plant.c) + " and " + cbar_name + " = " + format_number(cbar));
+                                " is not finite: " + a + " = " + format_number(plant.a) +
+                                " is too small for " + c + " = " + format_number(plant.c) + " and " +
+                                cbar_name + " = " + format_number(cbar));
   }
   return mu;
 }

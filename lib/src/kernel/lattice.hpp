@@ -40,7 +40,6 @@ const UnitNodes& unit_nodes(int n);
 NodeData sample(const GoursatProblem& p, const Lattice& lat);
 // The data of the half lattice (every other line of `fine`): no new evaluation.
 NodeData subsample(const NodeData& fine, const Lattice& fl, const Lattice& half);
-bool all_finite(const std::vector<double>& v);
 // The march with the data sampled; false (and the summary says why) on a singular step or a
 // non-finite value.
 bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& nd, std::vector<double>& G,

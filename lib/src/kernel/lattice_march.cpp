@@ -101,10 +101,6 @@ NodeData subsample(const NodeData& fine, const Lattice& fl, const Lattice& half)
   return d;
 }
 
-bool all_finite(const std::vector<double>& v) {
-  return std::all_of(v.begin(), v.end(), [](double a) { return std::isfinite(a); });
-}
-
 namespace {
 
 // The march over the lattice in blocks of kRows rows swept together (a wavefront): within a block,

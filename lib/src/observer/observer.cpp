@@ -1,7 +1,5 @@
 #include "hyperarm/observer.hpp"
 
-#include <algorithm>
-
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -62,17 +60,15 @@ ObserverDesign failed(ObserverDesign& d, Status status, std::string message, det
 }
 
 // Every gain value (k00, k01 and the nodes' k10, k11) a finite number.
-bool all_finite(const ObserverDesign& d) {
-  const auto finite = [](const std::vector<double>& v) {
-    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-  };
-  return std::isfinite(d.k00) && std::isfinite(d.k01) && finite(d.k10.values) && finite(d.k11.values);
+bool gains_finite(const ObserverDesign& d) {
+  return std::isfinite(d.k00) && std::isfinite(d.k01) && all_finite(d.k10.values) && all_finite(d.k11.values);
 }
 
 std::string parameters(const ObserverTarget& t) {
   std::ostringstream os;
   os.precision(6);
-  os << "the observer target cbar = " << t.cbar << ", theta = " << t.theta << ", C0 = " << t.C0 << ", C1 = " << t.C1;
+  os << "the observer target cbar = " << t.cbar << ", theta = " << t.theta << ", C0 = " << t.C0
+     << ", C1 = " << t.C1;
   return os.str();
 }
 }  // namespace
@@ -149,10 +145,11 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   d.k10 = op->solve(f10);
   d.k11 = op->solve(f11);
   d.residual = std::max(d.k10.residual, d.k11.residual);
-  if (!all_finite(d))  // no success with a gain that is not a number
+  if (!gains_finite(d))  // no success with a gain that is not a number
     return failed(d, Status::not_finite,
-                  "the observer gains are not finite (k00 = " + format_number(d.k00) + ", k01 = " +
-                      format_number(d.k01) + "): the plant's coefficients are out of double range for this design",
+                  "the observer gains are not finite (k00 = " + format_number(d.k00) +
+                      ", k01 = " + format_number(d.k01) +
+                      "): the plant's coefficients are out of double range for this design",
                   t0);
   if (o.gains_tolerance > 0) {  // 0 = no check: the residual (about half a design's time) is not computed
     const std::vector<double> eq = op->equation_residuals({&d.k10, &d.k11}, {f10, f11});
@@ -161,9 +158,10 @@ ObserverDesign design_observer(const PlantCoefficients& plant, const ObserverTar
   if (o.gains_tolerance > 0 && !(d.equation_residual <= o.gains_tolerance)) {
     const std::string nodes = member_name<FredholmOptions>("nodes");
     return failed(d, Status::inaccurate,
-                  "the gains solve their integral equations only to " + format_number(d.equation_residual) + " (" +
-                      member_name<ObserverDesignOptions>("gains_tolerance") + " = " + format_number(o.gains_tolerance) +
-                      ", " + nodes + " = " + std::to_string(op->nodes().size()) + "); raise " + nodes,
+                  "the gains solve their integral equations only to " + format_number(d.equation_residual) +
+                      " (" + member_name<ObserverDesignOptions>("gains_tolerance") + " = " +
+                      format_number(o.gains_tolerance) + ", " + nodes + " = " +
+                      std::to_string(op->nodes().size()) + "); raise " + nodes,
                   t0);
   }
   d.transform = op;

@@ -157,9 +157,9 @@ namespace {
 SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumOptions& o) {
   if (!d.ok()) throw std::invalid_argument("error_system_spectrum: the design failed: " + d.message);
   if (d.target.damping > 0.0 && o.discretisation != Discretisation::finite_difference)
-    throw std::invalid_argument(
-        member_name<ObserverTarget>("damping") + " > 0: the error-system spectrum is computed on finite differences (" +
-        member_name<SpectrumOptions>("discretisation") + " = finite_difference)");
+    throw std::invalid_argument(member_name<ObserverTarget>("damping") +
+                                " > 0: the error-system spectrum is computed on finite differences (" +
+                                member_name<SpectrumOptions>("discretisation") + " = finite_difference)");
   const auto t0 = detail::Clock::now();
   SpectrumResult r;
   r.discretisation = o.discretisation;
@@ -240,12 +240,14 @@ double spectrum_difference(const std::vector<std::complex<double>>& fine,
   return worst;
 }
 
-void mark_unverified(SpectrumResult& fine, const SpectrumCheck& check, const std::string& raise, int coarse_N) {
+void mark_unverified(SpectrumResult& fine, const SpectrumCheck& check, const std::string& raise,
+                     int coarse_N) {
   if (!fine.ok() || check.modes == 0 || !(check.tolerance > 0.0)) return;
   fine.status = Status::unverified;
-  fine.message = "the spectrum's error cannot be estimated: its check compares with N = " + std::to_string(coarse_N) +
-                 ", which cannot be computed; raise " + raise + " (or set " + member_name<SpectrumCheck>("tolerance") +
-                 " = 0 for no check)";
+  fine.message =
+      "the spectrum's error cannot be estimated: its check compares with N = " + std::to_string(coarse_N) +
+      ", which cannot be computed; raise " + raise + " (or set " + member_name<SpectrumCheck>("tolerance") +
+      " = 0 for no check)";
 }
 
 void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, const SpectrumCheck& check,
@@ -259,11 +261,12 @@ void apply_spectrum_check(SpectrumResult& fine, const SpectrumResult& coarse, co
     fine.message = "the spectrum's error estimate is not finite";
   } else if (check.tolerance > 0.0 && fine.error_estimate > check.tolerance) {
     char buf[240];
-    std::snprintf(buf, sizeof buf,
-                  "the %d eigenvalues of smallest modulus: estimated relative error %.3g (against N = %d) exceeds "
-                  "%s = %.3g: raise %s",
-                  check.modes, fine.error_estimate, coarse.N, member_name<SpectrumCheck>("tolerance").c_str(),
-                  check.tolerance, raise.c_str());
+    std::snprintf(
+        buf, sizeof buf,
+        "the %d eigenvalues of smallest modulus: estimated relative error %.3g (against N = %d) exceeds "
+        "%s = %.3g: raise %s",
+        check.modes, fine.error_estimate, coarse.N, member_name<SpectrumCheck>("tolerance").c_str(),
+        check.tolerance, raise.c_str());
     fine.status = Status::inaccurate;
     fine.message = buf;
   }

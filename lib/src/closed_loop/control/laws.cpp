@@ -21,15 +21,16 @@ const std::vector<ControlLaw>& control_laws() {
 const ControlLaw& control_law(ControllerType type) {
   for (const auto& law : control_laws())
     if (law.type == type) return law;
-  throw std::invalid_argument(member_name<ControllerSpec>("type") + ": no law is registered for '" + to_string(type) +
-                              "'");
+  throw std::invalid_argument(member_name<ControllerSpec>("type") + ": no law is registered for '" +
+                              to_string(type) + "'");
 }
 
 const FieldTable<ControllerSpec>& ControllerSpec::fields() {
   using S = ControllerSpec;
   static const FieldTable<S> table = {
       field("type", &S::type, Range::finite(), "", "the control law (control.hpp)"),
-      field("cbar", &S::cbar, cbar_rule, "1/s^2", "controller target reaction cbar_c (< 0 decays)").tunable_parameter(),
+      field("cbar", &S::cbar, cbar_rule, "1/s^2", "controller target reaction cbar_c (< 0 decays)")
+          .tunable_parameter(),
       field("damping", &S::damping, damping_rule, "s/m", "boundary damper c_d of the controller target")
           .tunable_parameter(),
   };
