@@ -30,14 +30,34 @@ OUTPUT_DIRECTORY  = $site/doxygen
 GENERATE_HTML     = NO
 GENERATE_LATEX    = NO
 GENERATE_XML      = YES
-EXTRACT_ALL       = YES
+EXTRACT_ALL       = NO
 MAX_INITIALIZER_LINES = 0
 EXCLUDE_SYMBOLS   = detail hyperarm::detail
-WARN_IF_UNDOCUMENTED = NO
+WARN_IF_UNDOCUMENTED = YES
+DISTRIBUTE_GROUP_DOC = YES
 WARN_AS_ERROR     = FAIL_ON_WARNINGS
 QUIET             = YES
 DOXY
 doxygen "$site/Doxyfile"
+
+# The tutorials' figures, drawn by the commands themselves on this build (they cannot go stale).
+cli="$build/solvers/hyperarm"
+runs="$site/runs"
+fig="$src/figures"
+rm -rf "$runs"
+mkdir -p "$runs" "$fig"
+"$cli" run --set "robustness.compare=$root/examples/robust_tip_rate.toml" --out "$runs/run" >&2
+for f in tip_angle observer_error torque gains eigenvalues kernels backbone robustness_maps perturbed; do
+  cp "$runs/run/$f.png" "$fig/"
+done
+"$cli" verify --quick --out "$runs/verify" >&2
+cp "$runs/verify/overview.png" "$fig/verification.png"
+"$cli" sweep --quiet --over truth.a=0.8:1.2:9 --over truth.c=2.4:3.6:9 --out "$runs/sweep" >&2
+cp "$runs/sweep/heatmap.png" "$fig/"
+"$cli" tune "$root/examples/tune.toml" --quiet --out "$runs/tune" >&2
+cp "$runs/tune/history.png" "$fig/tuning.png"
+"$cli" robustness "$root/examples/robust_tip_rate.toml" --out "$runs/robustness" >&2
+cp "$runs/robustness/map.png" "$fig/robust_map.png"
 
 # The references generated from the command line and the package.
 PYTHONPATH="$build/python" "$py" "$root/docs/gen_reference.py" "$build/solvers/hyperarm" "$src/reference"

@@ -47,43 +47,55 @@
 
 namespace hyperarm {
 
+/// What the segment regulates to: 0, a tip angle, or the reachable shape nearest a desired curve.
 struct ReferenceSpec {
   bool active = false;                  ///< regulate to 0 when false
   double tip_angle = 0.0;               ///< desired q^d(l)
   std::function<double(double)> curve;  ///< optional desired curve q^d(s): projected through its tip
 };
 
+/// The two curvature sensors y0 = q(t, 0), yl = q(t, l): their noise and sampling.
 struct SensorSpec {
   double noise = 0.0;          ///< standard deviation of additive Gaussian noise on y0, yl (>= 0)
   double sample_period = 0.0;  ///< 0 = continuous; else zero-order hold of y and tau (>= 0)
   unsigned seed = 1;           ///< noise seed (reproducible)
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of name, unit, rule and help, the
+  /// type's name; validate() throws FieldError naming "<prefix>.<field>" for the first violated rule.
   static constexpr Range noise_rule = Range::nonnegative(), sample_period_rule = Range::nonnegative(),
                          seed_rule = Range::count(0, 4294967295.0);
   static const FieldTable<SensorSpec>& fields();
   static constexpr const char* type_name = "SensorSpec";
   void validate(const std::string& prefix = "sensors") const;
+  ///@}
 };
 
+/// Everything that defines one segment's closed loop: the model, the design (observer target and
+/// options, the law), the reference, the sensors, the actuator, the initial state, the discretisation.
 struct SegmentSpec {
   PlantCoefficients plant{};  ///< the model the design uses
   /// The plant actually simulated, when it differs from the model (robustness studies); same l.
   std::optional<PlantCoefficients> true_plant;
-  ObserverTarget observer{};
-  ObserverDesignOptions observer_options{};
-  ControllerSpec controller{};
-  ReferenceSpec reference{};
-  SensorSpec sensors{};
+  ObserverTarget observer{};                 ///< the observer's target system (kernels.hpp)
+  ObserverDesignOptions observer_options{};  ///< how the observer is designed (observer.hpp)
+  ControllerSpec controller{};               ///< the control law and its target (control.hpp)
+  ReferenceSpec reference{};                 ///< what the loop regulates to
+  SensorSpec sensors{};                      ///< the sensors' noise and sampling
   double tau_max = std::numeric_limits<double>::infinity();  ///< actuator saturation |tau| <= tau_max (> 0)
   std::function<double(double)> initial_shape;               ///< q(0, s); empty = 0
   std::function<double(double)> initial_guess;               ///< q^(0, s); empty = 0
   int N = 128;  ///< intervals (finite differences, in [4, 100000]) or degree (spectral, in [4, 400])
   SpaceScheme space = SpaceScheme::finite_difference;  ///< how space is discretised (grid.hpp)
   double viscosity = 0.0;  ///< eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
+  ///@{
+  /// The rules of SegmentSpec's own fields (N for finite differences, N for the spectral loop,
+  /// viscosity, tau_max), its table and its name (fields.hpp).
   static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = SpaceGrid::degree_rule,
                          viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
   /// Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
   static const FieldTable<SegmentSpec>& fields();
   static constexpr const char* type_name = "SegmentSpec";
+  ///@}
   /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
   /// SegmentSpec under `prefix` ("plant.a", "observer_options.kernel.grid", "N", "tau_max"): an
   /// unstable target (b >= 0, observer.cbar >= 0 or controller.cbar >= 0 with a feedback law),
@@ -101,6 +113,8 @@ struct DefaultScenario {
   static constexpr double bend = 0.2;       ///< initial.bend
   static constexpr double guess = 0.0;      ///< initial.guess: q^(0, s) = guess
 };
+/// The default segment's specification: DefaultScenario's reference and initial shape on the default
+/// plant, observer and law.
 SegmentSpec default_scenario();
 
 /// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
@@ -108,42 +122,56 @@ SegmentSpec default_scenario();
 /// kernel) and the matrices; a failure is status() and message().
 class ClosedLoop {
  public:
+  /// Designs and assembles; a design failure or an invalid spec is status() and message(), not a throw.
   explicit ClosedLoop(const SegmentSpec& spec);
 
+  ///@{
+  /// The outcome of the construction: success, or the failure's status and its message.
   [[nodiscard]] Status status() const { return status_; }
   [[nodiscard]] bool ok() const { return status_ == Status::success; }
   [[nodiscard]] const std::string& message() const { return message_; }
-  [[nodiscard]] const SegmentSpec& spec() const { return spec_; }
+  ///@}
+  [[nodiscard]] const SegmentSpec& spec() const { return spec_; }  ///< the specification it was built from
+  /// The law's description (its name and what it feeds back).
   [[nodiscard]] const ControlLaw& law() const { return control_law(spec_.controller.type); }
-  [[nodiscard]] const ObserverDesign& observer() const { return observer_; }
+  [[nodiscard]] const ObserverDesign& observer() const { return observer_; }  ///< the observer's design
+  /// The controller's kernel kappa (empty when the law uses none).
   [[nodiscard]] const TriangleKernel& controller_kernel() const { return kappa_; }
-  [[nodiscard]] int nodes() const { return spec_.N + 1; }
-  [[nodiscard]] int size() const { return 4 * (spec_.N + 1); }
-  [[nodiscard]] const std::vector<double>& grid() const { return grid_.s; }
-  [[nodiscard]] const std::vector<double>& weights() const { return grid_.w; }  // quadrature weights
-  [[nodiscard]] const SpaceGrid& space_grid() const { return grid_; }
-  [[nodiscard]] StateLayout layout() const { return {nodes()}; }
+  [[nodiscard]] int nodes() const { return spec_.N + 1; }      ///< nodes of the space grid, N + 1
+  [[nodiscard]] int size() const { return 4 * (spec_.N + 1); }  ///< state variables, 4 (N + 1)
+  [[nodiscard]] const std::vector<double>& grid() const { return grid_.s; }  ///< the nodes s_j
+  [[nodiscard]] const std::vector<double>& weights() const { return grid_.w; }  ///< the quadrature weights
+  [[nodiscard]] const SpaceGrid& space_grid() const { return grid_; }  ///< nodes, weights, scheme
+  [[nodiscard]] StateLayout layout() const { return {nodes()}; }  ///< where q, q^, q_t, q^_t sit in x
 
   /// Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
   [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
-  [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }
+  [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }  ///< f in x' = M x + f
   /// M when another plant is simulated (same design, law and grid; same l): what the robustness
   /// analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
   /// !ok(), std::invalid_argument naming "truth.<field>" for an invalid plant.
   [[nodiscard]] SparseMatrix matrix_for(const PlantCoefficients& truth) const;
   /// Plant + observer with y and tau as inputs.
   [[nodiscard]] const SparseMatrix& open_matrix() const { return Mopen_; }
-  [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }      // size x 2
-  [[nodiscard]] const Eigen::VectorXd& input_tau() const { return Btau_; }  // size
+  [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }      ///< B_y, size() x 2
+  [[nodiscard]] const Eigen::VectorXd& input_tau() const { return Btau_; }  ///< B_tau, size()
   /// The law: tau = K_x x + K_y y + tau_0.
+  ///@{
+  /// The law: tau = K_x x + K_y y + tau_0 (law_x() = K_x, law_y() = K_y, law_offset() = tau_0).
   [[nodiscard]] const Eigen::RowVectorXd& law_x() const { return feedback_.Kx; }
   [[nodiscard]] const Eigen::RowVector2d& law_y() const { return feedback_.Ky; }
   [[nodiscard]] double law_offset() const { return feedback_.tau0; }
+  ///@}
 
   /// Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
+  ///@{
+  /// The reference: q^r at the nodes (reference()), the steady torque tau_r (reference_torque()),
+  /// and ||q^d - q^r|| when a curve was asked for (projection_error(); 0 otherwise).
   [[nodiscard]] const Eigen::VectorXd& reference() const { return qr_; }
   [[nodiscard]] double reference_torque() const { return tau_r_; }
   [[nodiscard]] double projection_error() const { return projection_error_; }
+  ///@}
+  /// x(0): the plant's initial shape at rest and the observer's initial guess.
   [[nodiscard]] Eigen::VectorXd initial_state() const;
   /// Trapezoid L2 norm of a nodal vector.
   [[nodiscard]] double norm(const Eigen::Ref<const Eigen::VectorXd>& v) const;
@@ -179,10 +207,11 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
 /// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
+/// How a closed loop is simulated in time: horizon, step, scheme, outputs, limits.
 struct SimulationOptions {
   double t_end = 30.0;  ///< > 0
   double dt = 0.01;     ///< > 0, <= t_end
-  TimeScheme scheme = TimeScheme::automatic;
+  TimeScheme scheme = TimeScheme::automatic;  ///< the time scheme (integrate.hpp)
   double output_interval = 0.05;    ///< time series spacing (> 0; rounded to whole steps)
   std::vector<double> shape_times;  ///< times in [0, t_end] at which the profile q(t, .) is stored
   /// Refused before any work when t_end / dt exceeds it.
@@ -190,24 +219,37 @@ struct SimulationOptions {
   /// Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
   /// status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table, the type's name; validate() throws
+  /// FieldError naming "<prefix>.<field>" for the first violated rule.
   static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
                          output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
   static const FieldTable<SimulationOptions>& fields();
   static constexpr const char* type_name = "SimulationOptions";
   void validate(const std::string& prefix = "simulation") const;
+  ///@}
 };
 
+/// One row of a simulation's time series.
 struct TimeSample {
-  double t = 0, q0 = 0, ql = 0, qh0 = 0, qhl = 0, tau = 0, observer_error = 0, tracking_error = 0;
+  double t = 0;               ///< time
+  double q0 = 0;              ///< q(t, 0), the base sensor's noise-free value
+  double ql = 0;              ///< q(t, l), the tip angle
+  double qh0 = 0;             ///< q^(t, 0), the observer's estimate at the base
+  double qhl = 0;             ///< q^(t, l)
+  double tau = 0;             ///< the applied torque (after saturation)
+  double observer_error = 0;  ///< ||q - q^|| (quadrature L2 norm)
+  double tracking_error = 0;  ///< ||q - q^r||
 };
 
+/// What simulate() returns: the status, the series, the shapes and the metrics.
 struct SimulationResult {
   Status status = Status::not_computed;  ///< diverged (non-finite state), singular (stepper), success
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }
+  std::string message;                   ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
   TimeScheme scheme = TimeScheme::crank_nicolson;  ///< the scheme that ran (never automatic)
   std::string scheme_reason;                       ///< why, when simulation.scheme = auto chose it
-  std::vector<TimeSample> series;
+  std::vector<TimeSample> series;  ///< every output_interval, from t = 0
   std::vector<std::pair<double, std::vector<double>>> shapes;  ///< (t, q(t, s_j))
   /// From the recorded series (metrics.hpp):
   double settling_time = 0;  ///< last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
@@ -217,11 +259,11 @@ struct SimulationResult {
   double ise = 0;           ///< int ||q - q^r||^2 dt
   double effort = 0;        ///< int tau^2 dt
   double observer_ise = 0;  ///< int ||q~||^2 dt
-  double max_abs_tau = 0;
+  double max_abs_tau = 0;  ///< max |tau| over every step
   double observer_decay_rate = 0;   ///< -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
   double predicted_decay_rate = 0;  ///< of the observer target
-  long long steps = 0;
-  double wall_time_s = 0;
+  long long steps = 0;      ///< time steps taken
+  double wall_time_s = 0;   ///< wall-clock time of the run [s]
 };
 
 /// The closed loop in time from loop.initial_state() over [0, options.t_end]: the time series every
@@ -243,9 +285,10 @@ void check_scheme(const SegmentSpec& spec, const SimulationOptions& o);
 /// (Should the exact scheme then fail on ill-conditioned eigenvectors, simulate() steps instead
 /// and says so in SimulationResult::scheme_reason.)
 struct SchemeChoice {
-  TimeScheme scheme = TimeScheme::crank_nicolson;
-  std::string reason;
+  TimeScheme scheme = TimeScheme::crank_nicolson;  ///< never automatic
+  std::string reason;                              ///< why (empty when the scheme was requested)
 };
+/// The choice described above, for this loop.
 SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested);
 
 /// The plant alone on the same discretisation, under a prescribed torque tau(t) and a distributed
@@ -253,11 +296,13 @@ SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested);
 /// the energy test take. Returns q and q_t at t_end at the nodes s_j = j l / N (and, when energy is
 /// not null, the discrete energy 1/2 v'Wv - 1/2 q'W(a L + c)q after every step, W trapezoid weights).
 struct PlantRun {
-  std::vector<double> q, v;
-  std::vector<double> energy;
-  double dt = 0.0;
-  long long steps = 0;
+  std::vector<double> q;       ///< q(t_end, s_j)
+  std::vector<double> v;       ///< q_t(t_end, s_j)
+  std::vector<double> energy;  ///< the discrete energy after every step (when asked for)
+  double dt = 0.0;             ///< the step taken (t_end / steps)
+  long long steps = 0;         ///< steps taken
 };
+/// Runs the plant alone as described above with the stepper `kind` (integrate.hpp).
 PlantRun simulate_plant(const PlantCoefficients& plant, int N, double t_end, double dt,
                         const std::function<double(double)>& q0, const std::function<double(double)>& v0,
                         const std::function<double(double)>& torque,

@@ -30,78 +30,91 @@
 
 namespace hyperarm {
 
+/// The built-in control laws.
 enum class ControllerType {
   none,             ///< tau = 0
   paper,            ///< (4.14): tau = -(1/d) k01 (y_l - q^d(l))  (static feedback of the measured tip)
   state_feedback,   ///< backstepping with kernel kappa on the true state (the ideal reference)
   output_feedback,  ///< the same law on the observer state (the realistic one)
 };
+/// The names of ControllerType's values.
 template <>
 struct EnumNames<ControllerType> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{ControllerType::none, "none"},
                                     std::pair{ControllerType::paper, "paper"},
                                     std::pair{ControllerType::state_feedback, "state_feedback"},
                                     std::pair{ControllerType::output_feedback, "output_feedback"}};
 };
 
+/// The control law of a segment and its target (MATH.md §6).
 struct ControllerSpec {
-  ControllerType type = ControllerType::output_feedback;
+  ControllerType type = ControllerType::output_feedback;  ///< which law
   double cbar = -4.0;    ///< controller target reaction cbar_c (finite; < 0 for the backstepping laws)
   double damping = 0.0;  ///< boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range cbar_rule = Range::finite(), damping_rule = Range::nonnegative();
   static const FieldTable<ControllerSpec>& fields();
   static constexpr const char* type_name = "ControllerSpec";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "controller") const;
 };
 
 /// Offsets of the four blocks of the closed-loop state, each of n = N + 1 nodal values.
 struct StateLayout {
-  int n = 0;
-  [[nodiscard]] int q() const { return 0; }
-  [[nodiscard]] int q_hat() const { return n; }
-  [[nodiscard]] int v() const { return 2 * n; }
-  [[nodiscard]] int v_hat() const { return 3 * n; }
-  [[nodiscard]] int size() const { return 4 * n; }
+  int n = 0;                                        ///< nodes per block
+  [[nodiscard]] int q() const { return 0; }          ///< offset of q
+  [[nodiscard]] int q_hat() const { return n; }      ///< offset of q^
+  [[nodiscard]] int v() const { return 2 * n; }      ///< offset of q_t
+  [[nodiscard]] int v_hat() const { return 3 * n; }  ///< offset of q^_t
+  [[nodiscard]] int size() const { return 4 * n; }   ///< the state's length
 };
 
 /// What a law is given to build its feedback.
 struct LawContext {
   const PlantCoefficients& model;  ///< the plant the design uses
-  const ControllerSpec& controller;
-  const ObserverDesign& observer;
+  const ControllerSpec& controller;  ///< the law and its target
+  const ObserverDesign& observer;    ///< the observer's design
   const TriangleKernel& kappa;       ///< solved when the law's uses_kernel, else empty
   const std::vector<double>& s;      ///< nodes s_j = j l / N
   const std::vector<double>& w;      ///< trapezoid weights on them
   const Eigen::VectorXd& reference;  ///< q^r at the nodes (0 when regulating)
   double reference_torque;           ///< the steady torque tau_r holding q^r
   bool tracking;                     ///< a reference was asked for
-  StateLayout layout;
+  StateLayout layout;                ///< where the blocks sit in x
 };
 
 /// tau = K_x x + K_y y + tau_0.
 struct Feedback {
-  Eigen::RowVectorXd Kx;
-  Eigen::RowVector2d Ky{0.0, 0.0};
-  double tau0 = 0.0;
+  Eigen::RowVectorXd Kx;            ///< K_x, on the state x (StateLayout)
+  Eigen::RowVector2d Ky{0.0, 0.0};  ///< K_y, on the sensors (y0, yl)
+  double tau0 = 0.0;                ///< tau_0, the constant part
 };
 
+/// A built-in law: its type, its description and the builder of its feedback.
 struct ControlLaw {
-  ControllerType type;
+  ControllerType type;            ///< which law
   const char* label;              ///< for reports: what the law is
   bool uses_kernel;               ///< needs the controller kernel kappa (and controller.cbar < 0)
   bool uses_observer_state;       ///< feeds back q^ (its spectrum is then the union of both targets)
   ObserverVariant compared_with;  ///< the observer it is shown with when laws are compared
-  Feedback (*build)(const LawContext&);
+  Feedback (*build)(const LawContext&);  ///< builds K_x, K_y, tau_0 for a design
 };
 
 /// Every law, in the order reports list them (the realistic law first).
 const std::vector<ControlLaw>& control_laws();
+/// The law of that type.
 const ControlLaw& control_law(ControllerType type);
 
+///@{
 /// The builders, one per file in lib/src/closed_loop/control/.
 Feedback build_no_control(const LawContext& c);
 Feedback build_paper_law(const LawContext& c);
 Feedback build_state_feedback(const LawContext& c);
 Feedback build_output_feedback(const LawContext& c);
+///@}
 
 }  // namespace hyperarm

@@ -17,8 +17,10 @@
 
 namespace hyperarm {
 
+/// Errors on a sequence of grids and the orders they show.
 class ConvergenceStudy {
  public:
+  /// One level of the study.
   struct Row {
     double h = 0.0;      ///< mesh width (or 1/n for spectral studies)
     long long size = 0;  ///< grid parameter N (or polynomial degree n)
@@ -26,12 +28,13 @@ class ConvergenceStudy {
     double order = 0.0;  ///< log(e_{i-1}/e_i)/log(h_{i-1}/h_i); NaN on the first row
   };
 
+  /// An empty study named `name`.
   explicit ConvergenceStudy(std::string name = {}) : name_(std::move(name)) {}
   /// h > 0 and error >= 0, both finite; throws std::invalid_argument otherwise.
   void add(double h, long long size, double error);
 
-  [[nodiscard]] const std::string& name() const { return name_; }
-  [[nodiscard]] std::vector<Row> rows() const;
+  [[nodiscard]] const std::string& name() const { return name_; }  ///< the study's name
+  [[nodiscard]] std::vector<Row> rows() const;  ///< the levels in the order added, with their orders
   /// Orders between consecutive levels (size = levels - 1).
   [[nodiscard]] std::vector<double> observed_orders() const;
   /// Least-squares slope of log(error) against log(h) over all levels.

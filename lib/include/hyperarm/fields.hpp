@@ -33,9 +33,13 @@
 
 namespace hyperarm {
 
+/// A field's kind of value: a number, a whole number, a flag, one of named choices, a text, a list
+/// of numbers.
 enum class FieldType { number, integer, flag, choice, text, list };
+/// The names of FieldType's values.
 template <>
 struct EnumNames<FieldType> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{FieldType::number, "number"},
                                     std::pair{FieldType::integer, "integer"},
                                     std::pair{FieldType::flag, "flag"},
@@ -47,11 +51,12 @@ struct EnumNames<FieldType> {
 /// A field's value: numbers (integers too) as double, flags as bool, choices and text as string.
 using FieldValue = std::variant<double, bool, std::string, std::vector<double>>;
 
+/// One row of S's field table: a member's name, type, rule, unit, help, and access to it.
 template <class S>
 struct Field {
   std::string name;    ///< as users write it (the Python keyword, the key's last part)
   std::string member;  ///< the C++ member it is ("lambda" for the keyword "lam")
-  FieldType type = FieldType::number;
+  FieldType type = FieldType::number;  ///< the kind of value
   Range rule;                        ///< number, integer (lists: every entry finite)
   std::vector<std::string> choices;  ///< choice: the enum's names
   std::string unit;                  ///< "" for a count, a flag, a name or a ratio
@@ -61,13 +66,14 @@ struct Field {
   bool tunable = false;              ///< a design parameter `tune` may free (tuning.hpp)
   /// The value (nullopt when absent) and the assignment of a value of the row's type.
   std::function<std::optional<FieldValue>(const S&)> get;
-  std::function<void(S&, const FieldValue&)> set;
+  std::function<void(S&, const FieldValue&)> set;  ///< assigns a value of the row's type
 
   /// A row the configuration does not offer (fluent, for the table rows).
   Field&& library() && { library_only = true; return std::move(*this); }
   /// A number that `tune` may free, as "<the segment's member>.<name>" ("observer.cbar").
   Field&& tunable_parameter() && { tunable = true; return std::move(*this); }
 };
+/// S's field table: one row per field, in the order the outputs list them.
 template <class S>
 using FieldTable = std::vector<Field<S>>;
 

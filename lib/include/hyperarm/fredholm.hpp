@@ -32,30 +32,37 @@
 
 namespace hyperarm {
 
+/// The quadrature of the Nyström discretisation (each integral split at z = s into two pieces).
 enum class FredholmRule {
   gauss_legendre,   ///< Gauss–Legendre nodes on [0,l]; Gauss rules on each piece (default; spectral)
   clenshaw_curtis,  ///< Chebyshev extreme points on [0,l]; Clenshaw–Curtis rules on each piece (spectral)
   trapezoid,        ///< uniform nodes; composite trapezoid on each piece (second order)
   naive,            ///< Gauss–Legendre over [0,l] ignoring the diagonal (first order; kept as a test)
 };
+/// The names of FredholmRule's values.
 template <>
 struct EnumNames<FredholmRule> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{FredholmRule::gauss_legendre, "gauss_legendre"},
                                     std::pair{FredholmRule::clenshaw_curtis, "clenshaw_curtis"},
                                     std::pair{FredholmRule::trapezoid, "trapezoid"},
                                     std::pair{FredholmRule::naive, "naive"}};
 };
 
+/// How I - K is factored: dense LU (Eigen), sparse LU (UMFPACK), or chosen (automatic: dense).
 enum class LinearBackend { automatic, dense_lu, umfpack };
+/// The names of LinearBackend's values.
 template <>
 struct EnumNames<LinearBackend> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{LinearBackend::automatic, "automatic"},
                                     std::pair{LinearBackend::dense_lu, "dense_lu"},
                                     std::pair{LinearBackend::umfpack, "umfpack"}};
 };
 
+/// The discretisation of a Fredholm operator: rule, nodes, backend, conditioning limit.
 struct FredholmOptions {
-  FredholmRule rule = FredholmRule::gauss_legendre;
+  FredholmRule rule = FredholmRule::gauss_legendre;  ///< the quadrature
   /// Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels. n >= 2.
   /// Default 16: the observer gains' error in their equations far below the design's
   /// gains_tolerance (tests/test_observer.cpp, verification/).
@@ -66,10 +73,14 @@ struct FredholmOptions {
   LinearBackend backend = LinearBackend::automatic;
   /// Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
   double max_condition = 1e10;
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range nodes_rule = Range::count(2, 2000), piece_points_rule = Range::count(0, 1000),
                          max_condition_rule = Range::above(1.0);
   static const FieldTable<FredholmOptions>& fields();
   static constexpr const char* type_name = "FredholmOptions";
+  ///@}
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };
@@ -78,44 +89,53 @@ struct FredholmOptions {
 /// singular (to working precision), ill_conditioned (estimate above options.max_condition),
 /// not_finite (a kernel value was NaN/Inf); no solves unless success.
 struct FredholmSummary {
-  Status status = Status::not_computed;
-  std::string message;
-  FredholmRule rule = FredholmRule::gauss_legendre;
+  Status status = Status::not_computed;  ///< as described above
+  std::string message;                   ///< why, when status is not success
+  FredholmRule rule = FredholmRule::gauss_legendre;  ///< the rule used
   LinearBackend backend = LinearBackend::dense_lu;  ///< the one used
-  int unknowns = 0;
+  int unknowns = 0;                                 ///< size of the discrete system
   double condition_number = -1.0;  ///< 1-norm estimate of cond(I - K); < 0 = not computed
-  double assemble_time_s = 0.0, factor_time_s = 0.0;
+  double assemble_time_s = 0.0;    ///< assembling I - K [s]
+  double factor_time_s = 0.0;      ///< factoring it [s]
 };
 
 /// The solution of one solve: node values, interpolant, and the relative residual
 /// ||(I - K) g - f||_inf / ||f||_inf of the discrete system.
 struct FredholmSolution {
-  std::vector<double> nodes, values;
-  double residual = -1.0;
-  [[nodiscard]] double operator()(double s) const;
-  [[nodiscard]] double derivative(double s) const;
+  std::vector<double> nodes;   ///< the operator's nodes
+  std::vector<double> values;  ///< g at the nodes
+  double residual = -1.0;      ///< the discrete system's relative residual (< 0 = not computed)
+  [[nodiscard]] double operator()(double s) const;   ///< g(s) by the interpolant, s in [0, l]
+  [[nodiscard]] double derivative(double s) const;   ///< g'(s) by the interpolant
   bool piecewise_linear = false;  ///< trapezoid rule: linear between uniform nodes
-  BarycentricInterpolant interpolant;
+  BarycentricInterpolant interpolant;  ///< through the nodes (the spectral rules)
 };
 
+/// The operator I - K of a Fredholm equation of the second kind on [0, l],
+///   g(s) - int_0^l K(s, z) g(z) dz = f(s),
+/// with a kernel that may jump on the diagonal z = s (given by its two sides), discretised by a
+/// Nyström rule (FredholmRule) and factored once; every solve reuses the factorisation.
 class FredholmOperator {
  public:
-  using Kernel = std::function<double(double s, double z)>;
-  FredholmOperator() = default;
+  using Kernel = std::function<double(double s, double z)>;  ///< K(s, z) on one side of the diagonal
+  FredholmOperator() = default;  ///< not computed
   /// lower: K(s,z) for z <= s; upper: K(s,z) for z >= s. Throws std::invalid_argument on misuse
   /// (l <= 0, nodes < 2, empty kernels); numerical failure is a status.
   FredholmOperator(Kernel lower, Kernel upper, double l, const FredholmOptions& options = {});
 
+  ///@{
   /// The outcome, as on every class of results (ClosedLoop, GoursatSolution): status(), message(), ok().
   [[nodiscard]] Status status() const { return summary_.status; }
   [[nodiscard]] const std::string& message() const { return summary_.message; }
   [[nodiscard]] bool ok() const { return summary_.status == Status::success; }
-  [[nodiscard]] const FredholmSummary& summary() const { return summary_; }
-  [[nodiscard]] const std::vector<double>& nodes() const { return nodes_; }
-  [[nodiscard]] double l() const { return l_; }
+  ///@}
+  [[nodiscard]] const FredholmSummary& summary() const { return summary_; }  ///< the factorisation's summary
+  [[nodiscard]] const std::vector<double>& nodes() const { return nodes_; }  ///< the Nyström nodes on [0, l]
+  [[nodiscard]] double l() const { return l_; }  ///< the interval's length
 
   /// (I - K)^{-1} f; throws std::logic_error when !ok().
   [[nodiscard]] FredholmSolution solve(const std::function<double(double)>& f) const;
+  /// The same with f given by its values at nodes().
   [[nodiscard]] FredholmSolution solve_values(const std::vector<double>& f) const;
   /// The error of g as a solution of the integral equation itself (not of its discrete system):
   /// max |g(s) - int_0^l K(s,z) g(z) dz - f(s)| over the midpoints between the nodes, each integral

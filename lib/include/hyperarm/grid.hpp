@@ -22,6 +22,7 @@
 
 namespace hyperarm {
 
+/// A uniform grid of N intervals on [0, l] with trapezoid weights.
 struct UniformGrid {
   int N = 0;              ///< intervals
   double h = 0.0;         ///< l / N
@@ -50,8 +51,10 @@ enum class SpaceScheme {
   finite_difference,  ///< N intervals, second differences, ghost nodes: second order
   spectral,  ///< degree N on the Legendre–Gauss–Lobatto nodes, Galerkin with that quadrature: spectral
 };
+/// The names of SpaceScheme's values.
 template <>
 struct EnumNames<SpaceScheme> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{SpaceScheme::finite_difference, "finite_difference"},
                                     std::pair{SpaceScheme::spectral, "spectral"}};
 };
@@ -65,18 +68,23 @@ void legendre_lobatto(int N, std::vector<double>& x, std::vector<double>& w);
 /// where finite differences give the ghost-node second difference (w_N = h / 2: the ghost-node
 /// terms 2 gl / h) and the spectral grid gives the Galerkin form L = -W^{-1} D^T W D.
 struct SpaceGrid {
+  ///@{
   /// N: intervals (finite differences) or the polynomial degree (spectral), the one rule of each.
   static constexpr Range intervals_rule = Range::count(1, 1e9), degree_rule = Range::count(4, 400);
-  SpaceScheme scheme = SpaceScheme::finite_difference;
-  int N = 0;
-  double l = 0.0, h = 0.0;  ///< h = l / N (the spacing for finite differences)
-  std::vector<double> s, w;
+  ///@}
+  SpaceScheme scheme = SpaceScheme::finite_difference;  ///< the discretisation
+  int N = 0;                ///< intervals or degree
+  double l = 0.0;           ///< the segment's length
+  double h = 0.0;           ///< l / N (the spacing for finite differences)
+  std::vector<double> s;    ///< the nodes s_j
+  std::vector<double> w;    ///< the quadrature weights w_j
   Eigen::MatrixXd laplacian;  ///< spectral only (dense); finite differences build it from h
-  [[nodiscard]] int nodes() const { return N + 1; }
+  [[nodiscard]] int nodes() const { return N + 1; }  ///< N + 1
   /// v / w_j at a boundary node j (0 or N): with finite differences 2 v / h exactly.
   [[nodiscard]] double boundary(double v, int j) const {
     return scheme == SpaceScheme::finite_difference ? 2.0 * v / h : v / w[j];
   }
+  /// The quadrature L2 norm of nodal values v_j (v has at least N + 1 entries from `offset`).
   template <class V>
   [[nodiscard]] double norm(const V& v, int offset = 0) const {
     double acc = 0.0;

@@ -32,6 +32,7 @@
 
 namespace hyperarm {
 
+/// The sparse matrix type of the semi-discrete systems (column-major, double).
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
 /// The time steppers: the integrators that advance a semi-discrete linear system by dt.
@@ -40,8 +41,10 @@ enum class Stepper {
                    /// for undamped conservative systems it conserves the quadratic energy exactly
   rk4,             ///< explicit Runge–Kutta 4; stable for dt <= rk4_step_limit(M)
 };
+/// The names of Stepper's values.
 template <>
 struct EnumNames<Stepper> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{Stepper::crank_nicolson, "crank_nicolson"},
                                     std::pair{Stepper::rk4, "rk4"}};
 };
@@ -60,8 +63,10 @@ enum class TimeScheme {
   modal,           ///< no time step and no grid: the nominal loop's costs from its targets' modes
                    // (modal.hpp); for the tuning costs only (simulate() refuses it)
 };
+/// The names of TimeScheme's values ("implicit" and "explicit" are accepted for crank_nicolson and rk4).
 template <>
 struct EnumNames<TimeScheme> {
+  /// (value, name) pairs.
   static constexpr std::array table{
       std::pair{TimeScheme::crank_nicolson, "crank_nicolson"}, std::pair{TimeScheme::rk4, "rk4"},
       std::pair{TimeScheme::exact, "exact"},             std::pair{TimeScheme::automatic, "auto"},
@@ -79,21 +84,25 @@ using Forcing = std::function<const Eigen::VectorXd&(double t)>;
 class TimeStepper {
  public:
   virtual ~TimeStepper() = default;
+  ///@{
+  /// The outcome of the construction (a factorisation that failed is singular, with a message).
   [[nodiscard]] Status status() const { return status_; }
   [[nodiscard]] bool ok() const { return status_ == Status::success; }
   [[nodiscard]] const std::string& message() const { return message_; }
-  [[nodiscard]] double dt() const { return dt_; }
-  [[nodiscard]] virtual Stepper kind() const = 0;
+  ///@}
+  [[nodiscard]] double dt() const { return dt_; }           ///< the step
+  [[nodiscard]] virtual Stepper kind() const = 0;           ///< which integrator
   /// Advances x from t to t + dt. Evaluates forcing at the times the scheme needs.
   virtual void step(double t, Eigen::VectorXd& x, const Forcing& forcing) = 0;
 
  protected:
-  explicit TimeStepper(double dt);
-  double dt_;
-  Status status_ = Status::not_computed;
-  std::string message_;
+  explicit TimeStepper(double dt);  ///< throws std::invalid_argument unless dt > 0 and finite
+  double dt_;                                 ///< the step
+  Status status_ = Status::not_computed;     ///< set by the derived constructor
+  std::string message_;                       ///< why, when status_ is not success
 };
 
+/// The implicit trapezoid (Crank–Nicolson) stepper.
 class CrankNicolson final : public TimeStepper {
  public:
   /// Factors I - dt/2 M with SuiteSparse's KLU and checks one solve's residual. Throws
@@ -102,7 +111,7 @@ class CrankNicolson final : public TimeStepper {
   /// relative residual ~1e82 on the closed-loop matrices for N >= 128 — accurate with
   /// UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate.)
   CrankNicolson(const SparseMatrix& M, double dt);
-  [[nodiscard]] Stepper kind() const override { return Stepper::crank_nicolson; }
+  [[nodiscard]] Stepper kind() const override { return Stepper::crank_nicolson; }  ///< crank_nicolson
   /// x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
 
@@ -115,12 +124,13 @@ class CrankNicolson final : public TimeStepper {
 /// by power iteration (times a 0.9 safety factor). Eigenvalues near the imaginary axis set it.
 double rk4_step_limit(const SparseMatrix& M);
 
+/// The classical explicit Runge–Kutta 4 stepper.
 class Rk4 final : public TimeStepper {
  public:
   /// Throws std::invalid_argument("dt = ... exceeds the explicit (RK4) stability limit ...").
   Rk4(const SparseMatrix& M, double dt);
-  [[nodiscard]] Stepper kind() const override { return Stepper::rk4; }
-  [[nodiscard]] double limit() const { return limit_; }
+  [[nodiscard]] Stepper kind() const override { return Stepper::rk4; }  ///< rk4
+  [[nodiscard]] double limit() const { return limit_; }  ///< rk4_step_limit(M), which dt does not exceed
   /// Classical RK4 with the forcing at t, t + dt/2 and t + dt.
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
 

@@ -37,42 +37,56 @@ struct ObserverTarget {
   /// c_o: injection of the tip rate, q^_s(t,l) += c_o (dy_l/dt - q^_t(t,l)), a boundary damper on
   /// the error (MATH.md §9); not part of the kernel problem. >= 0; 0 = the design of §2-5.
   double damping = 0.0;
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
                          C_rule = Range::finite(), damping_rule = Range::nonnegative();
   static const FieldTable<ObserverTarget>& fields();
   static constexpr const char* type_name = "ObserverTarget";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "observer") const;
 };
 
 /// A spatially varying reaction coefficient c(s) on [0, l]; empty = the plant's constant c.
 using ReactionProfile = std::function<double(double)>;
 
+/// Which backstepping kernel: the observer's k0 or k1, or the controller's kappa.
 enum class KernelKind { observer_k0, observer_k1, controller_kappa };
+/// The names of KernelKind's values ("k0", "k1", "kappa").
 template <>
 struct EnumNames<KernelKind> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{KernelKind::observer_k0, "k0"},
                                     std::pair{KernelKind::observer_k1, "k1"},
                                     std::pair{KernelKind::controller_kappa, "kappa"}};
 };
 
+/// A kernel's value and first derivatives in the plant's variables.
 struct KernelDerivatives {
-  double k = 0.0, ks = 0.0, kz = 0.0;  ///< k(s,z), dk/ds, dk/dz
+  double k = 0.0;   ///< k(s, z)
+  double ks = 0.0;  ///< dk/ds
+  double kz = 0.0;  ///< dk/dz
 };
 
 /// One kernel on its triangle in the plant's (s, z) variables, backed by a Goursat solution.
 class TriangleKernel {
  public:
-  TriangleKernel() = default;
+  TriangleKernel() = default;  ///< not computed
+  /// The kernel `kind` on [0, l] from the canonical problem and its solution.
   TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution);
 
-  [[nodiscard]] KernelKind kind() const { return kind_; }
-  [[nodiscard]] double l() const { return l_; }
-  [[nodiscard]] const GoursatProblem& problem() const { return problem_; }
+  [[nodiscard]] KernelKind kind() const { return kind_; }  ///< which kernel
+  [[nodiscard]] double l() const { return l_; }            ///< the segment's length
+  [[nodiscard]] const GoursatProblem& problem() const { return problem_; }  ///< the canonical problem
+  /// The canonical problem's solution (its summary: method, grid, error estimate).
   [[nodiscard]] const GoursatSolution& solution() const { return solution_; }
-  [[nodiscard]] bool ok() const { return solution_.ok(); }
+  [[nodiscard]] bool ok() const { return solution_.ok(); }  ///< solution().ok()
   /// Whether (s, z) lies in this kernel's triangle (to 1e-12 l).
   [[nodiscard]] bool contains(double s, double z) const;
   [[nodiscard]] double operator()(double s, double z) const;  ///< value only (cheaper than at())
+  /// k and its derivatives at (s, z) in the triangle.
   [[nodiscard]] KernelDerivatives at(double s, double z) const;
   /// The closed form at (s, z) when has_closed_form(problem()); throws std::invalid_argument otherwise.
   [[nodiscard]] KernelDerivatives exact(double s, double z) const;
@@ -86,21 +100,30 @@ class TriangleKernel {
   GoursatSolution solution_;
 };
 
+///@{
+/// The canonical Goursat problem of each kernel, as this file's description maps it (c: the
+/// plant's reaction profile; empty = the constant plant.c).
 GoursatProblem observer_k1_problem(const PlantCoefficients& plant, const ObserverTarget& target,
                                    const ReactionProfile& c = {});
 GoursatProblem observer_k0_problem(const PlantCoefficients& plant, const ObserverTarget& target,
                                    const ReactionProfile& c = {});
 GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double cbar_c,
                                         const ReactionProfile& c = {});
+///@}
 
+/// The observer's two kernels and its boundary gains.
 struct ObserverKernels {
-  TriangleKernel k0, k1;
-  double k00 = 0.0, k01 = 0.0;  ///< boundary gains (4.21)-(4.22)
-  [[nodiscard]] bool ok() const { return k0.ok() && k1.ok(); }
+  TriangleKernel k0;  ///< on T0 = {0 <= z <= s <= l}
+  TriangleKernel k1;  ///< on T1 = {0 <= s <= z <= l}
+  double k00 = 0.0;   ///< k1(0, 0) - k0(0, 0), a boundary gain (4.21)
+  double k01 = 0.0;   ///< k1(l, l) - k0(l, l), a boundary gain (4.22)
+  [[nodiscard]] bool ok() const { return k0.ok() && k1.ok(); }  ///< both kernels solved
 };
 
+/// k0 and k1 solved by solve_goursat() with `options`; a failure is the kernel's status.
 ObserverKernels solve_observer_kernels(const PlantCoefficients& plant, const ObserverTarget& target,
                                        const GoursatOptions& options = {}, const ReactionProfile& c = {});
+/// kappa for the controller target cbar_c, solved by solve_goursat() with `options`.
 TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cbar_c,
                                        const GoursatOptions& options = {}, const ReactionProfile& c = {});
 

@@ -27,6 +27,7 @@ double settling_time(const std::vector<double>& t, const std::vector<double>& e,
 /// (0 when |e[0]| <= kAtReference: a tip that starts at its reference has nothing to overshoot,
 /// and dividing by round-off would report 1e16).
 inline constexpr double kAtReference = 1e-9;
+/// The overshoot of the error samples e, as described above.
 double overshoot(const std::vector<double>& e);
 
 /// -slope of the least-squares line through (t_k, log v_k) for t_k >= t_from and v_k above
@@ -38,12 +39,14 @@ double decay_rate(const std::vector<double>& t, const std::vector<double>& v, do
 /// sample at a time.
 class RunningIntegral {
  public:
+  /// Starts from the first sample, f_0 = first (the integral 0).
   explicit RunningIntegral(double dt, double first) : dt_(dt), prev_(first) {}
+  /// Adds the next sample's panel.
   void add(double f) {
     sum_ += 0.5 * dt_ * (f + prev_);
     prev_ = f;
   }
-  [[nodiscard]] double value() const { return sum_; }
+  [[nodiscard]] double value() const { return sum_; }  ///< the integral so far
 
  private:
   double dt_, prev_, sum_ = 0.0;

@@ -57,6 +57,7 @@
 
 namespace hyperarm {
 
+/// The modal tuning costs' truncations, projections and error estimate (MATH.md §10).
 struct ModalOptions {
   int observer_modes = 32;    ///< N_o cosine modes of the observer target, >= 2
   int controller_modes = 64;  ///< N_c free cosine modes of the controller target, >= 2
@@ -66,24 +67,30 @@ struct ModalOptions {
   int gram_modes = 12;
   /// Gauss–Legendre nodes of the observer's projections and of the controller's
   /// (0 = N_o + 16 and N_c + 8: they resolve the highest mode to machine precision).
-  int observer_nodes = 0, controller_nodes = 0;
+  int observer_nodes = 0;
+  int controller_nodes = 0;  ///< Gauss–Legendre nodes of the controller's projections (0 = N_c + 8)
   /// The costs also on N/2 and N/4 modes: extrapolated, with the change of the once-extrapolated
   /// value as the estimate. false: the plain truncated sums at (N_o, N_c), no estimate (errors -1).
   bool estimate_error = true;
   double tau_interval = 0.05;  ///< spacing of the samples of tau(t) for max |tau| (> 0; the recorded rows of simulate())
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range modes_rule = Range::count(2, 4096), gram_rule = Range::count(1, 256),
                          nodes_rule = Range::count(0, 8192),
                          tau_interval_rule = Range::positive();
   static const FieldTable<ModalOptions>& fields();
   static constexpr const char* type_name = "ModalOptions";
+  ///@}
   /// Throws FieldError naming "<prefix>.<field>" ("modal.observer_modes must be ...").
   void validate(const std::string& prefix = "modal") const;
 };
 
+/// The tuning costs of a nominal loop from its targets' modes, with their error estimates.
 struct ModalCosts {
   Status status = Status::not_computed;  ///< not_applicable (message says why), failed, success
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }
+  std::string message;                   ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
   double ise = 0;           ///< int_0^T ||q - q^r||^2 dt
   double effort = 0;        ///< int_0^T tau^2 dt
   double observer_ise = 0;  ///< int_0^T ||q~||^2 dt
@@ -96,10 +103,13 @@ struct ModalCosts {
   /// and N_o, N_c >= 8; else -1: the costs are then the plain sums). Where the
   /// three truncations are not yet in the asymptotic range (their differences' ratio outside
   /// [5, 12]), the cost is the plain sum at (N_o, N_c) and this its change from (N_o/2, N_c/2).
-  double ise_error = -1, effort_error = -1, observer_error = -1;
+  double ise_error = -1;
+  double effort_error = -1;    ///< effort's error estimate (as ise_error)
+  double observer_error = -1;  ///< observer_ise's error estimate (as ise_error)
   double spectral_abscissa = 0;  ///< of the loop: max Re over both targets' spectra (exact)
-  int observer_modes = 0, controller_modes = 0;
-  double wall_time_s = 0;
+  int observer_modes = 0;        ///< N_o used
+  int controller_modes = 0;      ///< N_c used
+  double wall_time_s = 0;        ///< the evaluation's wall-clock time [s]
 };
 
 /// Why the modal solution does not describe this loop ("" when it does): a simulated plant other

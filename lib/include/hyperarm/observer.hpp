@@ -28,28 +28,36 @@
 
 namespace hyperarm {
 
+/// Which observer: the corrected design (MATH.md §2-5) or the paper's as printed (errata).
 enum class ObserverVariant { corrected, paper };
+/// The names of ObserverVariant's values.
 template <>
 struct EnumNames<ObserverVariant> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{ObserverVariant::corrected, "corrected"},
                                     std::pair{ObserverVariant::paper, "paper"}};
 };
 
+/// How an observer is designed: the variant, the kernels' and the gains' solvers and checks.
 struct ObserverDesignOptions {
-  ObserverVariant variant = ObserverVariant::corrected;
+  ObserverVariant variant = ObserverVariant::corrected;  ///< which observer
   /// Use the exact kernels whenever they exist (constant c); otherwise `kernel` decides.
   bool closed_form_kernels = true;
   /// A design's kernels must meet their own error estimate to 1e-3 x max(1, max|K|) (solve_goursat
   /// alone checks nothing unless asked): a design on an unresolved kernel is kernel_failed.
   GoursatOptions kernel{.tolerance = 1e-3};
-  FredholmOptions fredholm{};
+  FredholmOptions fredholm{};  ///< the gains' Fredholm equations
   /// The gains must solve their integral equations to this (equation_residual); above it the design
   /// is refused as inaccurate (raise fredholm.nodes). 0 = no check: the residual is not computed.
   double gains_tolerance = 1e-3;
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range gains_tolerance_rule = Range::nonnegative();
   /// Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
   static const FieldTable<ObserverDesignOptions>& fields();
   static constexpr const char* type_name = "ObserverDesignOptions";
+  ///@}
   /// Throws FieldError naming "<prefix>.<field>" ("<prefix>.kernel.grid", ...).
   void validate(const std::string& prefix = "options") const;
 };
@@ -58,25 +66,29 @@ struct ObserverDesignOptions {
 /// does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular,
 /// ill-conditioned or not finite; no gains, ever).
 struct ObserverDesign {
-  Status status = Status::not_computed;
-  std::string message;
+  Status status = Status::not_computed;  ///< as described above
+  std::string message;                   ///< why, when !ok()
   std::vector<std::string> warnings;  ///< e.g. target does not decay (b >= 0 or cbar >= 0)
-  ObserverVariant variant = ObserverVariant::corrected;
-  PlantCoefficients plant;
-  ObserverTarget target;
+  ObserverVariant variant = ObserverVariant::corrected;  ///< the variant designed
+  PlantCoefficients plant;   ///< the model designed for
+  ObserverTarget target;     ///< the target designed for
   ReactionProfile reaction;  ///< c(s) when the design used a profile; empty = plant.c
-  ObserverKernels kernels;
-  double k00 = 0.0, k01 = 0.0;
-  FredholmSolution k10, k11;          ///< callable gains with their nodes and values
+  ObserverKernels kernels;   ///< k0, k1 and their boundary gains
+  double k00 = 0.0;          ///< the boundary gain at s = 0 (kernels.k00)
+  double k01 = 0.0;          ///< the boundary gain at s = l (kernels.k01)
+  FredholmSolution k10;               ///< the gain k10(s) (callable, with its nodes and values)
+  FredholmSolution k11;               ///< the gain k11(s)
   double condition_number = -1.0;     ///< of I - K (1-norm estimate)
   double residual = -1.0;             ///< max relative residual of the two gain solves (discrete)
   double equation_residual = -1.0;    ///< max error of the two gains in the integral equations
                                       /// themselves (FredholmOperator::equation_residual); -1 when
                                       /// not computed (options.gains_tolerance = 0)
   double predicted_decay_rate = 0.0;  ///< min over target modes of -Re lambda_n (<= |b|/2)
-  double kernel_time_s = 0.0, gains_time_s = 0.0, wall_time_s = 0.0;
+  double kernel_time_s = 0.0;         ///< the kernels' solve [s]
+  double gains_time_s = 0.0;          ///< the gains' factorisation, solves and check [s]
+  double wall_time_s = 0.0;           ///< the whole design [s]
   std::shared_ptr<const FredholmOperator> transform;  ///< I - K, factored (inverse transform, resolvent)
-  [[nodiscard]] bool ok() const { return status == Status::success; }
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
 };
 
 /// The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is

@@ -33,12 +33,13 @@ std::size_t parallel_for(std::size_t n, int threads, const std::function<void(st
 /// A group of cooperating processes (the ranks of an MPI job, set up by the command line: the
 /// library never calls MPI). Process `rank` owns the indices i with i % size == rank.
 struct ProcessGroup {
-  int rank = 0;
-  int size = 1;
+  int rank = 0;  ///< this process, in [0, size)
+  int size = 1;  ///< the number of processes
   /// Called by every process at the same point with vectors of the same length: on entry the
   /// entries this process owns hold its results (the others are empty); on return every entry
   /// holds its owner's. Called from the thread that called the library.
   std::function<void(std::vector<std::string>&)> share;
+  /// More than one process and a `share` to combine their results.
   [[nodiscard]] bool distributed() const { return size > 1 && static_cast<bool>(share); }
 };
 
@@ -49,9 +50,11 @@ struct ProcessGroup {
 std::vector<std::string> distributed_map(std::size_t n, int threads, const ProcessGroup& group,
                                          const std::function<std::string(std::size_t)>& task);
 
+///@{
 /// A double as its 8 bytes and back (distributed_map's results are bytes; bit for bit).
 std::string pack_double(double v);
 double unpack_double(const std::string& bytes, std::size_t offset = 0);
+///@}
 
 /// Every process's copy of process 0's flag (for decisions that must be the same everywhere,
 /// such as a time limit measured on process 0's clock).

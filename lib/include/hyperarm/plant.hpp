@@ -30,10 +30,15 @@ struct PhysicalParameters {
   double c1 = 0.0;     ///< elastic foundation term (c1 < 0 destabilises), finite
   double l = 1.0;      ///< segment length, > 0
 
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range EI_rule = Range::positive(), I_rho_rule = Range::positive(),
                          b1_rule = Range::nonnegative(), c1_rule = Range::finite();
   static const FieldTable<PhysicalParameters>& fields();
   static constexpr const char* type_name = "PhysicalParameters";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "plant") const;
 };
 
@@ -47,11 +52,15 @@ struct PlantCoefficients {
   double d = 1.0;  ///< input gain 1/EI, > 0
   double l = 1.0;  ///< segment length, > 0
 
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range a_rule = Range::positive(), b_rule = Range::finite(), c_rule = Range::finite(),
                          d_rule = Range::positive(), l_rule = Range::positive();
-
   static const FieldTable<PlantCoefficients>& fields();
   static constexpr const char* type_name = "PlantCoefficients";
+  ///@}
+  /// a = EI/I_rho, b = -b1/I_rho, c = -c1/I_rho, d = 1/EI, same l (validates p first).
   static PlantCoefficients from_physical(const PhysicalParameters& p);
   /// Throws std::invalid_argument naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "plant") const;
@@ -59,19 +68,23 @@ struct PlantCoefficients {
 
 /// Steady states of the plant: q^r(s) = A phi(s) with a phi'' + c phi = 0, phi'(0) = 0, phi(0) = 1,
 /// i.e. phi = cos(sqrt(c/a) s) (c > 0), cosh(sqrt(-c/a) s) (c < 0), 1 (c = 0).
+///@{
+/// phi(s) and phi'(s) as above.
 double steady_shape(const PlantCoefficients& p, double s);
 double steady_shape_derivative(const PlantCoefficients& p, double s);
+///@}
 
 /// The reachable reference through a desired tip angle q^d(l) (MATH.md §6): amplitude, and the
 /// steady torque tau_r = q^r_s(l) / d that holds it.
 struct ReachableReference {
   Status status = Status::not_computed;  ///< no_solution when phi(l) = 0 to working precision
   std::string message;                   ///< why not, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
   double amplitude = 0.0;  ///< A in q^r = A phi
   double tip_angle = 0.0;  ///< q^r(l) = q^d(l)
   double torque = 0.0;     ///< tau_r
 };
+/// The reachable reference through `tip_angle`, or no_solution.
 ReachableReference reachable_reference(const PlantCoefficients& p, double tip_angle);
 
 }  // namespace hyperarm

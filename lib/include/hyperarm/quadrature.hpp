@@ -27,10 +27,11 @@ namespace hyperarm {
 struct QuadratureRule {
   std::vector<double> nodes;    ///< increasing
   std::vector<double> weights;  ///< same length as nodes
-  double a = 0.0;               ///< interval of integration
-  double b = 0.0;
+  double a = 0.0;               ///< lower end of the interval of integration
+  double b = 0.0;               ///< upper end
 
-  [[nodiscard]] std::size_t size() const { return nodes.size(); }
+  [[nodiscard]] std::size_t size() const { return nodes.size(); }  ///< the number of points
+  /// sum_i weights[i] f(nodes[i]).
   [[nodiscard]] double integrate(const std::function<double(double)>& f) const;
   /// The same rule mapped affinely onto [a, b].
   [[nodiscard]] QuadratureRule mapped(double a, double b) const;
@@ -63,16 +64,16 @@ std::vector<double> chebyshev_lobatto_weights(int n);
 /// Barycentric Lagrange interpolation (second, "true" form): stable for Chebyshev-like nodes.
 class BarycentricInterpolant {
  public:
-  BarycentricInterpolant() = default;
+  BarycentricInterpolant() = default;  ///< empty
   /// nodes distinct; values.size() == nodes.size(); weights empty = compute them.
   BarycentricInterpolant(std::vector<double> nodes, std::vector<double> values,
                          std::vector<double> weights = {});
 
-  [[nodiscard]] double operator()(double x) const;
-  [[nodiscard]] double derivative(double x) const;
-  [[nodiscard]] const std::vector<double>& nodes() const { return x_; }
-  [[nodiscard]] const std::vector<double>& values() const { return f_; }
-  [[nodiscard]] const std::vector<double>& weights() const { return w_; }
+  [[nodiscard]] double operator()(double x) const;  ///< the interpolant at x (exact at the nodes)
+  [[nodiscard]] double derivative(double x) const;  ///< its derivative at x
+  [[nodiscard]] const std::vector<double>& nodes() const { return x_; }    ///< the nodes
+  [[nodiscard]] const std::vector<double>& values() const { return f_; }   ///< the values at the nodes
+  [[nodiscard]] const std::vector<double>& weights() const { return w_; }  ///< the barycentric weights
 
   /// Lagrange basis values l_j(x) (and, when dl != nullptr, l_j'(x)), written to l[0..n].
   /// Exact at nodes (l_j(x_i) = delta_ij).

@@ -43,8 +43,10 @@ namespace hyperarm {
 
 /// The model coefficients that may be off.
 enum class Uncertain { a, b, c, d };
+/// The names of Uncertain's values.
 template <>
 struct EnumNames<Uncertain> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{Uncertain::a, "a"}, std::pair{Uncertain::b, "b"},
                                     std::pair{Uncertain::c, "c"}, std::pair{Uncertain::d, "d"}};
 };
@@ -54,6 +56,8 @@ using PlantScale = std::array<double, 4>;
 /// The model scaled: (s_a a, s_b b, s_c c, s_d d), same l.
 PlantCoefficients scaled_plant(const PlantCoefficients& model, const PlantScale& scale);
 
+/// The robustness searches' settings: what is varied, the spectra's grid, the failure criterion,
+/// the search's extent and effort.
 struct RobustnessOptions {
   std::vector<Uncertain> parameters{Uncertain::a, Uncertain::b, Uncertain::c, Uncertain::d};  ///< varied
   int N = 24;  ///< intervals (finite differences) or degree (spectral) of the closed-loop spectra
@@ -67,63 +71,75 @@ struct RobustnessOptions {
   int threads = 0;             ///< the corners of each box and the map's points in parallel (0 = all cores);
                                /// the results do not depend on it
   ProcessGroup processes;      ///< and over these processes (parallel.hpp); the same results on each
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range N_rule = Range::count(4, 400), required_decay_rule = Range::nonnegative(),
                          r_max_rule = Range::open(0, 1), tolerance_rule = Range{0.0, 0.1, true, false},
                          evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),
                          threads_rule = Range::count(0, 4096);
   static const FieldTable<RobustnessOptions>& fields();
   static constexpr const char* type_name = "RobustnessOptions";
+  ///@}
   /// Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "robustness") const;
 };
 
 /// The worst plant found in one box.
 struct WorstPlant {
-  PlantScale scale{1, 1, 1, 1};
+  PlantScale scale{1, 1, 1, 1};  ///< its scale factors of the model's a, b, c, d
   double abscissa = 0;  ///< of the closed loop on that plant
 };
 
+/// The robust radius: the largest box of relative model errors with no failing plant found.
 struct RobustRadius {
   Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }
+  std::string message;                   ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
   double radius = 0;              ///< r*: no failing plant was found in the box of half-width r*
   bool at_least = false;          ///< no failing plant up to r_max: r* >= r_max
   double nominal_abscissa = 0;    ///< the model itself (radius 0 when it fails)
   WorstPlant worst;               ///< a failing plant at half-width <= r* + tolerance (when !at_least)
   PlantCoefficients worst_plant;  ///< worst.scale applied to the model
   long long evaluations = 0;      ///< closed-loop spectra computed
-  double wall_time_s = 0;
+  double wall_time_s = 0;         ///< the search's wall-clock time [s]
 };
 
 /// One parameter alone (the others at the model's value): the largest rise and fall of its scale
 /// factor with no failing plant on the way (searched on a grid of 40 steps, then bisected).
 struct Margin {
-  Uncertain parameter = Uncertain::a;
-  double rise = 0, fall = 0;                          ///< s_p may go up to 1 + rise and down to 1 - fall
-  bool rise_at_least = false, fall_at_least = false;  ///< no failure up to margin_rise / down to 0.99
+  Uncertain parameter = Uncertain::a;  ///< the parameter varied
+  double rise = 0;              ///< s_p may go up to 1 + rise
+  double fall = 0;              ///< s_p may go down to 1 - fall
+  bool rise_at_least = false;   ///< no failure up to 1 + margin_rise: rise is a lower bound
+  bool fall_at_least = false;   ///< no failure down to 0.01: fall is a lower bound
 };
+/// Every varied parameter's margin.
 struct Margins {
-  Status status = Status::not_computed;
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }
+  Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
+  std::string message;                   ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
   std::vector<Margin> margins;  ///< in the order of options.parameters
-  long long evaluations = 0;
-  double wall_time_s = 0;
+  long long evaluations = 0;    ///< closed-loop spectra computed
+  double wall_time_s = 0;       ///< the search's wall-clock time [s]
 };
 
 /// The closed-loop abscissa on a grid of scale factors of two parameters.
 struct StabilityMap {
-  Status status = Status::not_computed;
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }
-  Uncertain x = Uncertain::a, y = Uncertain::c;
-  std::vector<double> x_scales, y_scales;  ///< grid of scale factors
-  std::vector<double> abscissa;            ///< abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])
-  long long evaluations = 0;
-  double wall_time_s = 0;
+  Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
+  std::string message;                   ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  Uncertain x = Uncertain::a;          ///< the parameter along the first axis
+  Uncertain y = Uncertain::c;          ///< the parameter along the second axis
+  std::vector<double> x_scales;        ///< x's scale factors
+  std::vector<double> y_scales;        ///< y's scale factors
+  std::vector<double> abscissa;        ///< abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])
+  long long evaluations = 0;           ///< closed-loop spectra computed
+  double wall_time_s = 0;              ///< the map's wall-clock time [s]
 };
 
+/// The robustness of one design to errors in the model's coefficients: the closed-loop spectral
+/// abscissa on scaled plants, the robust radius, the margins and the stability map.
 class RobustnessAnalysis {
  public:
   /// Builds the design once on the grid of options.N (the design's own N is replaced). Throws
@@ -131,10 +147,13 @@ class RobustnessAnalysis {
   /// built is !ok() with the loop's message.
   explicit RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options = {});
 
+  ///@{
+  /// Whether the design was built, and why not.
   [[nodiscard]] bool ok() const { return loop_.ok(); }
   [[nodiscard]] const std::string& message() const { return loop_.message(); }
-  [[nodiscard]] const RobustnessOptions& options() const { return options_; }
-  [[nodiscard]] const ClosedLoop& loop() const { return loop_; }
+  ///@}
+  [[nodiscard]] const RobustnessOptions& options() const { return options_; }  ///< the options
+  [[nodiscard]] const ClosedLoop& loop() const { return loop_; }  ///< the design's closed loop on the model
 
   /// The closed-loop spectral abscissa on the plant `scale` (+inf when the eigen-solver fails).
   [[nodiscard]] double abscissa(const PlantScale& scale) const;
@@ -142,11 +161,14 @@ class RobustnessAnalysis {
   /// local (and global) NLopt search to the corners.
   [[nodiscard]] WorstPlant worst_plant(double r, bool full = true) const;
 
+  /// The robust radius over options.parameters, searched as this file's description says.
   [[nodiscard]] RobustRadius radius() const;
+  /// Each varied parameter's margin (Margin).
   [[nodiscard]] Margins margins() const;
   /// nx x ny scale factors in [1 - span, 1 + span] for each of x and y (span in (0, 1), n >= 2).
   [[nodiscard]] StabilityMap map(Uncertain x, Uncertain y, double span, int nx, int ny) const;
 
+  /// Closed-loop spectra computed so far by this analysis.
   [[nodiscard]] long long evaluations() const { return evaluations_; }
 
  private:

@@ -22,9 +22,11 @@ namespace hyperarm {
 /// ("must be > 0, got -1"); what() is both. A caller that knows the field by another name (the
 /// configuration key the user wrote) rebuilds the message with its own.
 struct FieldError : std::invalid_argument {
+  /// what() is "<field> <rest>".
   FieldError(const std::string& field, const std::string& rest)
       : std::invalid_argument(field + " " + rest), field(field), rest(rest) {}
-  std::string field, rest;
+  std::string field;  ///< the field as named to the check ("kernel.grid", "GoursatOptions::grid")
+  std::string rest;   ///< the message after the field's name
 };
 
 /// "prefix.name", or "name" alone for an empty prefix.
@@ -32,22 +34,29 @@ inline std::string field_name(const std::string& prefix, const std::string& name
   return prefix.empty() ? name : prefix + "." + name;
 }
 
+/// A field's rule: a finite number between two bounds, each open or closed, and perhaps whole.
 struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false, hi_open = false;  ///< > lo rather than >= lo (< hi rather than <= hi)
+  double lo = -std::numeric_limits<double>::infinity();  ///< lower bound (-inf: none)
+  double hi = std::numeric_limits<double>::infinity();   ///< upper bound (+inf: none)
+  bool lo_open = false;                   ///< > lo rather than >= lo
+  bool hi_open = false;                   ///< < hi rather than <= hi
   bool integer = false;                   ///< a whole number
 
-  static constexpr Range finite() { return {}; }
+  static constexpr Range finite() { return {}; }  ///< any finite number
+  /// > 0
   static constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  /// < 0
   static constexpr Range negative() { return {-std::numeric_limits<double>::infinity(), 0.0, false, true}; }
+  /// >= 0
   static constexpr Range nonnegative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  /// >= lo
   static constexpr Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+  /// > lo
   static constexpr Range above(double lo) {
     return {lo, std::numeric_limits<double>::infinity(), true, false};
   }
-  static constexpr Range closed(double lo, double hi) { return {lo, hi}; }
-  static constexpr Range open(double lo, double hi) { return {lo, hi, true, true}; }
+  static constexpr Range closed(double lo, double hi) { return {lo, hi}; }  ///< in [lo, hi]
+  static constexpr Range open(double lo, double hi) { return {lo, hi, true, true}; }  ///< in (lo, hi)
   /// Whole numbers in [lo, hi].
   static constexpr Range count(double lo, double hi) { return {lo, hi, false, false, true}; }
 
@@ -69,10 +78,13 @@ std::string format_number(double v);
 /// Whether every entry of `v` is a finite number (no NaN, no Inf).
 bool all_finite(const std::vector<double>& v);
 
-/// Shorthands used by every validator.
+///@{
+/// Shorthands used by every validator: Range::finite(), positive(), nonnegative() and closed(lo, hi)
+/// checked on v (FieldError naming `field`).
 void require_finite(const std::string& field, double v);
 void require_positive(const std::string& field, double v);
 void require_nonnegative(const std::string& field, double v);
 void require_in_range(const std::string& field, double v, double lo, double hi);
+///@}
 
 }  // namespace hyperarm

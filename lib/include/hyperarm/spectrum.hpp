@@ -29,12 +29,15 @@
 
 namespace hyperarm {
 
+/// How a spectrum's operator is discretised in s.
 enum class Discretisation {
   finite_difference,  ///< second-order central differences, ghost nodes for the Robin conditions
   collocation,        ///< Chebyshev collocation, boundary values eliminated through the Robin conditions
 };
+/// The names of Discretisation's values ("fd" is accepted for finite_difference).
 template <>
 struct EnumNames<Discretisation> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{Discretisation::finite_difference, "finite_difference"},
                                     std::pair{Discretisation::collocation, "collocation"},
                                     std::pair{Discretisation::finite_difference, "fd"}};  ///< alias
@@ -49,33 +52,47 @@ struct EnumNames<Discretisation> {
 struct SpectrumCheck {
   int modes = 0;           ///< how many slowest eigenvalues are checked; 0: no estimate
   double tolerance = 0.0;  ///< > 0: an estimate above it makes the result inaccurate
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range modes_rule = Range::count(0, 10000), tolerance_rule = Range::nonnegative();
   static const FieldTable<SpectrumCheck>& fields();
   static constexpr const char* type_name = "SpectrumCheck";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "check") const;
 };
 
+/// How the observer error system's spectrum is computed: discretisation, size, accuracy check.
 struct SpectrumOptions {
-  Discretisation discretisation = Discretisation::finite_difference;
+  Discretisation discretisation = Discretisation::finite_difference;  ///< the discretisation
   int N = 400;  ///< intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
+  SpectrumCheck check{};  ///< the error estimate and its tolerance
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range N_rule = Range::count(4, 4000);
-  SpectrumCheck check{};
   static const FieldTable<SpectrumOptions>& fields();
   static constexpr const char* type_name = "SpectrumOptions";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };
 
+/// A computed spectrum: the eigenvalues, the abscissa, the error estimate.
 struct SpectrumResult {
-  Status status = Status::not_computed;  ///< failed (no convergence), not_finite (matrix), success
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }
-  Discretisation discretisation = Discretisation::finite_difference;
-  int N = 0;
+  /// success, failed (no convergence), not_finite (matrix), inaccurate (estimate above the tolerance),
+  /// unverified (no estimate could be made for a tolerance)
+  Status status = Status::not_computed;
+  std::string message;  ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  Discretisation discretisation = Discretisation::finite_difference;  ///< the discretisation used
+  int N = 0;                                                          ///< its size
   std::vector<std::complex<double>> spatial;      ///< eigenvalues mu of A, largest real part first
   std::vector<std::complex<double>> eigenvalues;  ///< lambda pairs, slowest first (see slowest_modes)
   double spectral_abscissa = 0.0;                 ///< max Re lambda
   double error_estimate = -1.0;                   ///< SpectrumCheck's estimate; < 0: not estimated
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;                       ///< the computation's wall-clock time [s]
 };
 
 /// The observer error system of a successful design.

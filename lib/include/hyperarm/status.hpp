@@ -14,6 +14,7 @@
 
 namespace hyperarm {
 
+/// The outcome of every computation that can fail numerically (results carry it with a message).
 enum class Status {
   not_computed,      ///< nothing was attempted; outputs are empty
   success,           ///< outputs hold the result; error estimates, residuals are meaningful
@@ -30,8 +31,10 @@ enum class Status {
   unverified,        ///< a tolerance was asked for but the result's error could not be estimated (message: why, what to change); outputs kept, not vouched for
 };
 
+/// The names of Status's values.
 template <>
 struct EnumNames<Status> {
+  /// (value, name) pairs.
   static constexpr std::array table{
       std::pair{Status::not_computed, "not_computed"},
       std::pair{Status::success, "success"},

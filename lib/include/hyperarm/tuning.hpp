@@ -30,9 +30,12 @@
 
 namespace hyperarm {
 
+/// One design parameter of an optimisation: its name, its bounds, its start, free or fixed.
 struct Parameter {
-  std::string name;
-  double lower = 0.0, upper = 0.0, start = 0.0;  ///< lower <= start <= upper, finite
+  std::string name;   ///< a tunable parameter's name (tunable_parameters()) or any name for optimize()
+  double lower = 0.0;  ///< lower bound, finite
+  double upper = 0.0;  ///< upper bound, finite, >= lower
+  double start = 0.0;  ///< lower <= start <= upper
   bool free = true;                              ///< fixed parameters keep `start`
 };
 
@@ -41,18 +44,20 @@ struct Evaluation {
   std::vector<double> x;            ///< all parameters, free and fixed
   double objective = 0.0;           ///< NaN when the design was refused
   std::vector<double> constraints;  ///< g_i(x) <= 0
-  bool feasible = false;
+  bool feasible = false;            ///< every constraint <= 0 and the design accepted
   std::string reason;                                 ///< why infeasible (refused design, violated constraint)
   std::vector<std::pair<std::string, double>> terms;  ///< objective components, for the record
-  double time_s = 0.0;
+  double time_s = 0.0;  ///< wall-clock time of the evaluation [s]
 };
 
+/// NLopt's settings: the algorithm, the stopping rules, the seed, the penalty.
 struct OptimizerOptions {
   /// LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS.
   std::string algorithm = "LN_COBYLA";
-  std::string local_algorithm = "LN_BOBYQA";  // for G_MLSL_LDS
+  std::string local_algorithm = "LN_BOBYQA";  ///< G_MLSL_LDS's local optimiser
   int max_evaluations = 100;                  ///< >= 1
-  double ftol_rel = 1e-6, xtol_rel = 1e-6;    ///< NLopt's relative tolerances (0 = off)
+  double ftol_rel = 1e-6;                     ///< NLopt's relative tolerance on the objective (0 = off)
+  double xtol_rel = 1e-6;                     ///< NLopt's relative tolerance on x (0 = off)
   double max_time_s = 0.0;                    ///< 0 = no limit
   /// When the objective is collective over processes (tune() sets TuningSpec::processes here):
   /// the time limit is then process 0's clock, so that every process stops at the same evaluation.
@@ -61,15 +66,21 @@ struct OptimizerOptions {
   /// Algorithms without native constraints (all but LN_COBYLA, GN_ISRES) minimise
   /// objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
   double penalty = 1e3;
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range max_evaluations_rule = Range::count(1, 1e9), tolerance_rule = Range::nonnegative(),
                          max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0),
                          penalty_rule = Range::positive();
   static const FieldTable<OptimizerOptions>& fields();
   static constexpr const char* type_name = "OptimizerOptions";
+  ///@}
   /// Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "options") const;
 };
+/// The algorithms OptimizerOptions::algorithm accepts.
 std::vector<std::string> supported_algorithms();
+/// True for the algorithms with native inequality constraints (LN_COBYLA, GN_ISRES).
 bool supports_constraints(const std::string& algorithm);
 
 /// How an optimisation ended (NLopt's return codes, mapped in one place in tuning.cpp).
@@ -87,8 +98,10 @@ enum class OptimizerStatus {
   forced_stop,        ///< NLopt failures
   no_feasible_point,  ///< NLopt stopped but no evaluation was feasible
 };
+/// The names of OptimizerStatus's values.
 template <>
 struct EnumNames<OptimizerStatus> {
+  /// (value, name) pairs.
   static constexpr std::array table{
       std::pair{OptimizerStatus::success, "success"},
       std::pair{OptimizerStatus::stopval_reached, "stopval_reached"},
@@ -104,17 +117,20 @@ struct EnumNames<OptimizerStatus> {
       std::pair{OptimizerStatus::no_feasible_point, "no_feasible_point"},
   };
 };
+/// True for NLopt's successes (success … maxtime_reached).
 bool is_success(OptimizerStatus s);
 
+/// What optimize() returns: the outcome, every evaluation, the best one.
 struct OptimizationResult {
   OptimizerStatus status = OptimizerStatus::failure;  ///< NLopt's outcome (is_success: one of its successes)
-  std::string message;
-  [[nodiscard]] bool ok() const { return is_success(status); }
+  std::string message;                                ///< the outcome in words
+  [[nodiscard]] bool ok() const { return is_success(status); }  ///< is_success(status)
   std::vector<Evaluation> history;  ///< every evaluation, in order
   int best_index = -1;              ///< best feasible evaluation in history
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;         ///< the optimisation's wall-clock time [s]
 };
 
+/// An objective: the evaluation (objective, constraints g_i(x) <= 0, terms) at the parameters x.
 using Objective = std::function<Evaluation(const std::vector<double>& x)>;
 /// Called after each evaluation: (evaluations done, best feasible objective so far, elapsed s).
 using Progress = std::function<void(int, double, double)>;
@@ -126,27 +142,40 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
                             const Progress& progress = {});
 
 /// ---- the closed-loop tuning problem ----
+/// The weights of the closed-loop cost's terms.
 struct TuningWeights {
   double tracking = 1.0;  ///< int ||q - q^r||^2 dt
   double effort = 0.01;   ///< r int tau^2 dt
   double observer = 0.1;  ///< int ||q~||^2 dt
   double noise = 0.0;     ///< ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
   static constexpr Range rule = Range::nonnegative();  ///< every weight
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static const FieldTable<TuningWeights>& fields();
   static constexpr const char* type_name = "TuningWeights";
+  ///@}
 };
+/// The constraints of a tuning: g_i(x) <= 0 for the torque, the conditioning and the abscissa.
 struct TuningConstraints {
   double tau_max = std::numeric_limits<double>::infinity();  ///< max |tau| over the run (inf = off), > 0
   double max_condition = 1e6;                                ///< cond(I - K), > 1
   double sigma_min = 0.05;                                   ///< spectral abscissa <= -sigma_min, finite
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range tau_max_rule = Range::positive(), max_condition_rule = Range::above(1.0),
                          sigma_min_rule = Range::finite();
   static const FieldTable<TuningConstraints>& fields();
   static constexpr const char* type_name = "TuningConstraints";
+  ///@}
 };
+/// The cost over the perturbed plants: the model's alone (nominal), their mean, or the worst.
 enum class RobustMode { nominal, mean, worst };
+/// The names of RobustMode's values.
 template <>
 struct EnumNames<RobustMode> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{RobustMode::nominal, "nominal"},
                                     std::pair{RobustMode::mean, "mean"},
                                     std::pair{RobustMode::worst, "worst"}};
@@ -158,15 +187,19 @@ struct EnumNames<RobustMode> {
 /// worst closed-loop abscissa found over the box of half-width `box` (every a, b, c, d of
 /// robustness.parameters in [1 - box, 1 + box] x the model's).
 enum class TuningObjective { cost, radius, box_abscissa };
+/// The names of TuningObjective's values.
 template <>
 struct EnumNames<TuningObjective> {
+  /// (value, name) pairs.
   static constexpr std::array table{std::pair{TuningObjective::cost, "cost"},
                                     std::pair{TuningObjective::radius, "radius"},
                                     std::pair{TuningObjective::box_abscissa, "box_abscissa"}};
 };
 
+/// A tuning problem: the base design, its run, the parameters, the cost and its constraints.
 struct TuningSpec {
   SegmentSpec base;  ///< start design; the parameters below override it
+  /// The run each evaluation simulates.
   SimulationOptions simulation{.t_end = 10.0,
                                .dt = 0.02,
                                .scheme = TimeScheme::automatic,
@@ -174,10 +207,10 @@ struct TuningSpec {
                                .shape_times = {},
                                .max_steps = 1e8,
                                .stop = {}};
-  std::vector<Parameter> parameters;
-  TuningWeights weights;
-  TuningConstraints constraints;
-  RobustMode robust = RobustMode::nominal;
+  std::vector<Parameter> parameters;  ///< the design parameters (tunable_parameters()) and their bounds
+  TuningWeights weights;              ///< the cost's weights
+  TuningConstraints constraints;      ///< the constraints
+  RobustMode robust = RobustMode::nominal;  ///< the cost over the perturbations
   std::vector<std::array<double, 3>> perturbations;  ///< scale factors of (a, b, c) of the true plant
   int N = 32;                                        ///< grid of the tuning simulations (replaces base.N)
   /// The modal evaluation (simulation.scheme = auto or modal, when it applies: modal.hpp); its
@@ -190,9 +223,12 @@ struct TuningSpec {
   /// The perturbed plants of a robust cost also over these processes (parallel.hpp); every process
   /// gets the same evaluation. Not used by tune_multistart, whose starts are the parallel part.
   ProcessGroup processes;
-  TuningObjective objective = TuningObjective::cost;
+  TuningObjective objective = TuningObjective::cost;  ///< what is minimised
   RobustnessOptions robustness{};  ///< radius and box_abscissa: the search and its grid
   double box = 0.1;                ///< box_abscissa: half-width of the box, in (0, 1)
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
   static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
                          scale_rule = Range::positive(), box_rule = Range::open(0, 1),
                          threads_rule = Range::count(0, 4096);
@@ -200,6 +236,7 @@ struct TuningSpec {
   /// have their own.
   static const FieldTable<TuningSpec>& fields();
   static constexpr const char* type_name = "TuningSpec";
+  ///@}
   /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path
   /// under `prefix` ("tuning.N", "tuning.simulation.t_end", "tuning.weights.effort").
   void validate(const std::string& prefix = "tuning") const;
@@ -211,15 +248,18 @@ struct TuningSpec {
 /// The design parameters `tune` can free: the rows of ObserverTarget's and ControllerSpec's tables
 /// marked tunable (fields.hpp), named by the segment's member ("observer.cbar", "controller.damping").
 struct TunableParameter {
-  std::string name;
-  std::function<double(const SegmentSpec&)> get;
-  std::function<void(SegmentSpec&, double)> set;
+  std::string name;                               ///< "observer.cbar", ...
+  std::function<double(const SegmentSpec&)> get;  ///< its value in a segment
+  std::function<void(SegmentSpec&, double)> set;  ///< sets it in a segment
 };
+/// Every tunable parameter, in table order.
 const std::vector<TunableParameter>& tunable_parameter_table();
 /// Their names, in table order.
 std::vector<std::string> tunable_parameters();
 /// The value of a tunable parameter in a segment; throws std::invalid_argument for an unknown name.
 double parameter_value(const SegmentSpec& spec, const std::string& name);
+/// `base` with each params[i] set to x[i] (x holds one value per parameter, free or fixed). Throws
+/// std::invalid_argument for an unknown name.
 SegmentSpec apply_parameters(const SegmentSpec& base, const std::vector<Parameter>& params,
                              const std::vector<double>& x);
 /// The objective + 3 constraints (tau, condition number, abscissa) of a TuningSpec.
@@ -228,12 +268,14 @@ Objective tuning_objective(const TuningSpec& spec);
 /// replaced by spec.N): the objective, its terms and the constraints, as tuning_objective gives them.
 Evaluation evaluate_design(const TuningSpec& spec, const SegmentSpec& design);
 
+/// What tune() returns: the optimisation, the start and best evaluations, the best design.
 struct TuningResult {
   OptimizationResult optimization;  ///< its status and message are the outcome
-  [[nodiscard]] bool ok() const { return optimization.ok(); }
-  Evaluation start, best;  ///< re-simulated at the start point and at the best point
-  SegmentSpec best_spec;
-  std::vector<double> best_x;
+  [[nodiscard]] bool ok() const { return optimization.ok(); }  ///< optimization.ok()
+  Evaluation start;             ///< re-simulated at the start point
+  Evaluation best;              ///< re-simulated at the best point
+  SegmentSpec best_spec;        ///< the base design with the best parameters
+  std::vector<double> best_x;   ///< the best parameters, in spec.parameters' order
 };
 /// Minimises spec's objective over its free parameters with NLopt (options.algorithm), subject to
 /// the constraints; the start and the best point re-simulated. The outcome is
@@ -246,10 +288,11 @@ TuningResult tune(const TuningSpec& spec, const OptimizerOptions& options, const
 std::vector<double> multistart_point(const std::vector<Parameter>& params, unsigned long long seed, int k);
 /// tune() from start k, the optimizer's seed options.seed + k.
 TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, int k);
+/// What tune_multistart() returns: every start's result and the best start.
 struct MultistartResult {
-  std::vector<TuningResult> starts;
+  std::vector<TuningResult> starts;  ///< start k's result at index k
   int best = -1;  ///< the feasible start with the lowest objective (-1: none); ties: the first
-  [[nodiscard]] bool ok() const { return best >= 0; }
+  [[nodiscard]] bool ok() const { return best >= 0; }  ///< a feasible start exists
 };
 /// Index of the best of several results, as MultistartResult::best.
 int best_start(const std::vector<double>& objectives, const std::vector<bool>& feasible);

@@ -20,6 +20,7 @@
 
 namespace hyperarm {
 
+/// A Goursat problem whose exact solution is known, and that solution.
 struct ManufacturedGoursat {
   GoursatProblem problem;                            ///< lambda, f, h, g set from the exact solution
   std::function<KernelValue(double, double)> exact;  ///< K, K_x, K_y
@@ -38,22 +39,22 @@ double max_error(const GoursatSolution& sol, const std::function<KernelValue(dou
 /// K = 0.6 e^{-0.4 (s - z)} below (z < s), 0.35 e^{0.5 (s + z)} above, on [0, 1.3];
 /// g*(s) = e^{0.7 s} and f = g* - K g* (both integrals exact).
 struct ManufacturedFredholm {
-  double l = 1.3;
-  [[nodiscard]] double lower(double s, double z) const;
-  [[nodiscard]] double upper(double s, double z) const;
-  [[nodiscard]] double solution(double s) const;
-  [[nodiscard]] double rhs(double s) const;
+  double l = 1.3;                                      ///< the interval's length
+  [[nodiscard]] double lower(double s, double z) const;  ///< K(s, z) for z < s
+  [[nodiscard]] double upper(double s, double z) const;  ///< K(s, z) for z > s
+  [[nodiscard]] double solution(double s) const;         ///< g*(s)
+  [[nodiscard]] double rhs(double s) const;              ///< f(s)
 };
 
 /// Manufactured plant solution for the time integrators, compatible with q_s(t,0) = 0:
 /// q*(t,s) = e^{-0.3t} cos(2t) (1 + 0.5 cos(1.3 s)) + sin(t) s^2 / (2l), with the source
 /// S = q*_tt - a q*_ss - b q*_t - c q* and the torque tau(t) = q*_s(t,l) / d.
 struct ManufacturedPlant {
-  PlantCoefficients plant{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};
-  [[nodiscard]] double q(double t, double s) const;
-  [[nodiscard]] double qt(double t, double s) const;
-  [[nodiscard]] double source(double t, double s) const;
-  [[nodiscard]] double torque(double t) const;
+  PlantCoefficients plant{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};  ///< the plant
+  [[nodiscard]] double q(double t, double s) const;       ///< q*(t, s)
+  [[nodiscard]] double qt(double t, double s) const;      ///< q*_t(t, s)
+  [[nodiscard]] double source(double t, double s) const;  ///< S(t, s)
+  [[nodiscard]] double torque(double t) const;            ///< tau(t)
 };
 
 }  // namespace hyperarm

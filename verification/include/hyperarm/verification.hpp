@@ -20,12 +20,13 @@
 
 namespace hyperarm {
 
+/// One study of `hyperarm verify`: a convergence study and what it must show.
 struct VerificationStudy {
   std::string id;             ///< file-friendly name, e.g. "marching_manufactured_neumann"
   ConvergenceStudy study;     ///< rows: grid (or degree), h, error, observed order
   double expected_order = 0;  ///< > 0: algebraic order expected
   double threshold = 0;       ///< > 0: spectral, the finest error must be <= threshold
-  bool pass = false;
+  bool pass = false;          ///< the study met its criterion
   std::string criterion;  ///< what was checked, in words
 };
 

@@ -17,10 +17,11 @@ enum class Scope {
   segment,   ///< may be overridden per segment ([[segment]] tables, --set segment[i].key=value)
 };
 
+/// One configuration key: its name, type, scope, help, unit, rule, and access to what it sets.
 struct Key {
-  std::string key;
-  Kind kind = Kind::number;
-  Scope scope = Scope::scenario;
+  std::string key;                   ///< "plant.a", "simulation.N", ...
+  Kind kind = Kind::number;          ///< the kind of value
+  Scope scope = Scope::scenario;     ///< scenario or per segment
   std::string help;                  ///< what the key is
   std::string unit;                  ///< its unit ("" for counts, names, flags and ratios)
   Range rule;                        ///< numbers (lists: every entry finite)
@@ -59,8 +60,9 @@ std::string describe(const Key& k);
 /// Mutually exclusive groups of keys: giving one side in a source drops the other side given by
 /// an earlier source; giving both in one source is an error with `message`.
 struct Exclusive {
-  std::vector<std::string> first, second;
-  std::string message;
+  std::vector<std::string> first;   ///< one side's keys
+  std::vector<std::string> second;  ///< the other side's
+  std::string message;              ///< the error when one source gives both
 };
 const std::vector<Exclusive>& exclusive_groups();
 

@@ -32,63 +32,81 @@
 
 namespace hyperarm::config {
 
+/// A configuration that cannot be read or is invalid; the message names the key.
 struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A key's value: a number (integers and flags too), a text (choices too) or a list of numbers.
 using ConfigValue = std::variant<double, std::string, std::vector<double>>;
 
 /// The initial shapes the command line offers: q(0,s) = offset + bend (s/l)^2, q^(0,s) = guess.
 struct InitialShape {
-  double offset = DefaultScenario::offset, bend = DefaultScenario::bend, guess = DefaultScenario::guess;
+  double offset = DefaultScenario::offset;  ///< initial.offset
+  double bend = DefaultScenario::bend;      ///< initial.bend
+  double guess = DefaultScenario::guess;    ///< initial.guess
 };
 
 /// One segment as the configuration describes it, before its functions are built.
 struct SegmentInput {
   SegmentSpec spec;             ///< model plant, design, sensors, grid (library defaults)
   PhysicalParameters physical;  ///< used when physical_form
-  bool physical_form = false;
-  std::optional<double> truth_a, truth_b, truth_c, truth_d;         ///< the simulated plant (absent = model)
-  std::optional<double> truth_EI, truth_I_rho, truth_b1, truth_c1;  ///< the same, physical form
-  InitialShape initial;
+  bool physical_form = false;   ///< the plant was given as plant.EI, I_rho, b1, c1 (PhysicalParameters)
+  ///@{
+  /// The simulated plant's truth.* coefficients (absent = the model's).
+  std::optional<double> truth_a, truth_b, truth_c, truth_d;
+  ///@}
+  ///@{
+  /// The same in the physical form (truth.EI, truth.I_rho, truth.b1, truth.c1).
+  std::optional<double> truth_EI, truth_I_rho, truth_b1, truth_c1;
+  ///@}
+  InitialShape initial;         ///< the initial shapes
 };
 
+/// A loaded configuration: every key's value, resolved into the library's structs.
 struct Scenario {
   SegmentInput input;            ///< the top-level segment as configured
   SegmentSpec segment;           ///< the top-level segment, resolved (functions built)
   std::vector<SegmentSpec> arm;  ///< the arm's segments in order from the base, resolved
-  SpectrumOptions spectrum_options{.check = {.tolerance = 1e-3}};
-  SimulationOptions simulation{};
+  SpectrumOptions spectrum_options{.check = {.tolerance = 1e-3}};  ///< spectrum.*
+  SimulationOptions simulation{};                                   ///< simulation.*
   int segments = 1;                       ///< simulation.segments (identical copies) or the [[segment]] count
   std::optional<double> tip_angle = DefaultScenario::tip_angle;  ///< reference.tip_angle
   std::vector<double> reference_curve;    ///< reference.curve coefficients (replaces the tip angle)
   std::optional<std::vector<double>> shape_times;  ///< absent: 0, t_end/2, t_end
-  TuningSpec tuning{};
-  OptimizerOptions optimizer{};
+  TuningSpec tuning{};                    ///< tuning.* (its base is `segment`)
+  OptimizerOptions optimizer{};           ///< tuning.algorithm, max_evaluations, ...
   std::map<std::string, std::vector<double>> bounds;     ///< `tuning.bounds.<parameter>`
-  std::vector<double> scale_a, scale_b, scale_c;         ///< tuning.scale_*
+  ///@{
+  /// tuning.scale_a, scale_b, scale_c: the perturbations' scale factors.
+  std::vector<double> scale_a, scale_b, scale_c;
+  ///@}
   std::optional<int> samples;                            ///< tuning.samples
   int starts = 1;                                        ///< tuning.starts (multistart)
   double spread = 0.1;                                   ///< tuning.spread
   RobustnessOptions robustness{};                        ///< robustness.* (parameters from the text below)
-  std::string robustness_parameters = "a,b,c,d";         // robustness.parameters
-  Uncertain map_x = Uncertain::a, map_y = Uncertain::c;  ///< robustness.map_x, map_y
+  std::string robustness_parameters = "a,b,c,d";         ///< robustness.parameters, as written
+  Uncertain map_x = Uncertain::a;                        ///< robustness.map_x
+  Uncertain map_y = Uncertain::c;                        ///< robustness.map_y
   double map_span = 0.3;                                 ///< robustness.map_span: scale factors 1 +- span
   int map_points = 31;                                   ///< robustness.map_points per axis
   int refine = 1;                                        ///< robustness.refine: radius again on 2N
   std::string robustness_compare;  ///< robustness.compare: a config with a robust design (for run)
-  struct Limits {                  ///< limits.*: work refused before it starts (limits.hpp)
+  /// limits.*: work refused before it starts (limits.hpp).
+  struct Limits {
     double memory_gb = 16;         ///< estimated peak memory of one solve (fits a 24 GB machine)
     double seconds = 600;          ///< estimated time of one solve on one core
-  } limits;
+  } limits;                        ///< limits.*
   /// Every key with its final value, for the record in outputs (per-segment overrides as
   /// "segment[i].key").
   std::map<std::string, ConfigValue> resolved;
 
+  ///@{
   /// Shorthands for the top-level segment.
   [[nodiscard]] const PlantCoefficients& plant() const { return segment.plant; }
   [[nodiscard]] const ObserverTarget& observer() const { return segment.observer; }
   [[nodiscard]] const ObserverDesignOptions& observer_options() const { return segment.observer_options; }
+  ///@}
 };
 
 /// Reads `path` (empty = the defaults only), applies `sets` ("key=value", or
