@@ -2,7 +2,7 @@
 # Installs what is missing, builds hyperarm (the command line and the Python module) and runs the
 # main job: `hyperarm run` on the default
 # scenario (an unstable segment; corrected observer and output feedback beside the paper's design
-# and law; the robustness section beside examples/robust.toml). Writes ./hyperarm-out/report.md
+# and law; the robustness section beside examples/robust_tip_rate.toml, the most robust shipped design). Writes ./hyperarm-out/report.md
 # with figures; a one-screen summary on stdout.
 # Extra arguments go to `hyperarm run`, e.g.  bash scripts/run.sh --out /tmp/report --set plant.c=2
 set -euo pipefail
@@ -13,4 +13,4 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$build" --target hyperarm_cli -j "$(nproc)" >&2
 # The Python module too (PYTHONPATH=build/python), when CMake found Python with numpy and pybind11.
 if [ -f "$build/python/Makefile" ]; then cmake --build "$build" --target hyperarm_python -j "$(nproc)" >&2; fi
-exec "$build/solvers/hyperarm" run --set "robustness.compare=$root/examples/robust.toml" "$@"
+exec "$build/solvers/hyperarm" run --set "robustness.compare=$root/examples/robust_tip_rate.toml" "$@"

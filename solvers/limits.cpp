@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/modal.hpp"
 #include "hyperarm/rules.hpp"
 #include "output.hpp"
 
@@ -23,8 +25,20 @@ constexpr double kFredholmSeconds = 5.6e-9;  // per n^3
 constexpr double kDenseEigSeconds = 2.4e-9;  // per n^3 (closed loop: nonsymmetric, eigenvectors)
 constexpr double kErrorEigSeconds = 2.5e-10; // per n^3 (error system, eigenvalues only)
 constexpr double kDenseBytes = 64;           // per n^2 (matrix, Schur form, eigenvectors, complex)
+constexpr double kStepSeconds = 2e-8;        // per state and Crank-Nicolson step (bench_closed_loop, N = 512)
+// Closed-loop spectra of one robust radius (185 measured for the default design at N = 24,
+// docs/ROBUSTNESS.md), of the margins of four parameters, and of one box's worst plant.
+constexpr double kRadiusSpectra = 200, kMarginSpectra = 500, kBoxSpectra = 60;
 
 double lattice(int M) { return std::pow(M + 1.0, 2); }
+
+// An estimated time as the messages say it: whole seconds from 10 s, two significant digits below.
+std::string about(double seconds) {
+  if (seconds >= 10) return format_number(std::round(seconds));
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2g", seconds);
+  return b;
+}
 
 WorkEstimate kernel_estimate(const GoursatOptions& k) {
   const int M = k.grid, n = k.degree;
@@ -55,7 +69,81 @@ WorkEstimate dense_eig(const std::string& what, double n, double per_flop = kDen
           per_flop * n * n * n};
 }
 
+// One closed-loop spectrum of the robustness analyses (finite differences or the spectral loop:
+// 4 (N + 1) states either way).
+double spectrum_seconds(int N) { return kDenseEigSeconds * std::pow(4.0 * (N + 1), 3); }
+double spectrum_bytes(int N) { return kDenseBytes * std::pow(4.0 * (N + 1), 2); }
+
+// A simulation of `spec` under `o`: the exact scheme's decomposition, or the steps.
+WorkEstimate simulation_estimate(const SegmentSpec& spec, const SimulationOptions& o, const std::string& what) {
+  const double states = 4.0 * (spec.N + 1);
+  const double steps = std::max(1.0, std::round(o.t_end / o.dt));
+  const bool exact = o.scheme == TimeScheme::exact ||
+                     (o.scheme == TimeScheme::automatic && states <= exact_state_limit && nonlinearity(spec).empty());
+  if (exact) return dense_eig(what, states);
+  return {what + ": " + format_number(steps) + " steps of " + format_number(states) + " states", 200 * states,
+          kStepSeconds * steps * states};
+}
+
+// One evaluation of the tuning objective (tuning.*): its simulations and spectra, or the radius.
+WorkEstimate evaluation_estimate(const Scenario& sc) {
+  const TuningSpec& t = sc.tuning;
+  WorkEstimate w{"one tuning evaluation", 0, 0};
+  if (t.objective == TuningObjective::radius) {
+    w.seconds = kRadiusSpectra * spectrum_seconds(t.robustness.N);
+    w.bytes = spectrum_bytes(t.robustness.N);
+    return w;
+  }
+  if (t.objective == TuningObjective::box_abscissa) {
+    w.seconds = kBoxSpectra * spectrum_seconds(t.robustness.N);
+    w.bytes = spectrum_bytes(t.robustness.N);
+    return w;
+  }
+  SegmentSpec design = t.base;
+  design.N = t.N;
+  const bool modal = (t.simulation.scheme == TimeScheme::automatic || t.simulation.scheme == TimeScheme::modal) &&
+                     t.robust == RobustMode::nominal && modal_inapplicability(design).empty();
+  double plants = 1;
+  if (t.robust != RobustMode::nominal) plants += std::max<double>(t.perturbations.size(), sc.samples.value_or(0));
+  if (modal) {
+    w.seconds = 2e-3;  // BM_DefaultObjective's modal evaluation (about 1 ms), with room
+    w.bytes = 1e6;
+  } else {
+    const WorkEstimate s = simulation_estimate(design, t.simulation, "");
+    w.seconds = plants * s.seconds + dense_eig("", 4.0 * (t.spectrum_N + 1)).seconds;
+    w.bytes = s.bytes;
+  }
+  return w;
+}
+
 }  // namespace
+
+WorkEstimate sweep_point_estimate(const Scenario& sc, bool radius) {
+  const SegmentSpec& seg = sc.segment;
+  const double states = 4.0 * (seg.N + 1);
+  WorkEstimate w = dense_eig("", states);  // the closed-loop abscissa
+  w.seconds += kErrorEigSeconds * std::pow(2.0 * (sc.spectrum_options.N + 1), 3);
+  w.seconds += evaluation_estimate(sc).seconds;
+  w.seconds += simulation_estimate(seg, sc.simulation, "").seconds;
+  if (radius) {
+    w.seconds += kRadiusSpectra * spectrum_seconds(sc.robustness.N);
+    w.bytes = std::max(w.bytes, spectrum_bytes(sc.robustness.N));
+  }
+  return w;
+}
+
+void check_campaign(const Scenario& sc, const std::string& what, double points, const WorkEstimate& per_point,
+                    int workers) {
+  const double total = points * per_point.seconds / std::max(1, workers);
+  if (per_point.bytes > sc.limits.memory_gb * 1e9)
+    throw ConfigError(what + ": one point needs about " + format_number(std::round(per_point.bytes / 1e8) / 10) +
+                      " GB, above limits.memory_gb = " + format_number(sc.limits.memory_gb));
+  if (total > sc.limits.seconds)
+    throw ConfigError(what + ": " + format_number(points) + " points of about " + about(per_point.seconds) +
+                      " s each on " + std::to_string(std::max(1, workers)) + " worker(s) take about " + about(total) +
+                      " s, above limits.seconds = " + format_number(sc.limits.seconds) +
+                      " (fewer points, more workers, or raise the limit)");
+}
 
 std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& c) {
   std::vector<WorkEstimate> w;
@@ -92,6 +180,33 @@ std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& 
                      " recorded rows per segment",
                  rows * sc.segments * (8 * 8 + 8.0 * (seg.N + 1)), 0});
   }
+  const int workers = std::max(1, c.workers);
+  if (c.command == "tune") {
+    const WorkEstimate e = evaluation_estimate(sc);
+    const double runs = std::max(1, sc.starts), evaluations = sc.optimizer.max_evaluations + 2.0;
+    // One run is serial (its robust plants aside); the starts of a multistart share the workers.
+    const double share = runs > 1 ? std::min<double>(workers, runs) : 1.0;
+    w.push_back({"tuning.max_evaluations = " + std::to_string(sc.optimizer.max_evaluations) +
+                     (runs > 1 ? " x tuning.starts = " + std::to_string(sc.starts) : "") + ": " +
+                     format_number(runs * evaluations) + " evaluations of about " + about(e.seconds) +
+                     " s on " + format_number(share) + " worker(s)",
+                 e.bytes,
+                 // a time limit bounds each run (tuning.max_time_s, checked between evaluations)
+                 std::min(runs * evaluations * e.seconds,
+                          sc.optimizer.max_time_s > 0 ? runs * (sc.optimizer.max_time_s + e.seconds) : INFINITY) /
+                     share,
+                 true});
+  }
+  if (c.command == "robustness") {
+    const RobustnessOptions& o = sc.robustness;
+    const double P = sc.map_points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;
+    const double seconds = at_N * spectrum_seconds(o.N) + (sc.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
+    w.push_back({"robustness.N = " + std::to_string(o.N) + ", robustness.map_points = " + std::to_string(sc.map_points) +
+                     ": about " + format_number(std::round(at_N + (sc.refine ? kRadiusSpectra : 0))) +
+                     " closed-loop spectra of order " + format_number(4.0 * (o.N + 1)) +
+                     (sc.refine ? " (and on 2N)" : "") + " on " + std::to_string(workers) + " worker(s)",
+                 spectrum_bytes(sc.refine ? 2 * o.N : o.N), seconds / workers, true});
+  }
   return w;
 }
 
@@ -104,8 +219,8 @@ void check_work(const Scenario& sc, const CommandSizes& c) {
                         " GB, above limits.memory_gb = " + format_number(sc.limits.memory_gb) +
                         " (raise it if the machine has the memory)");
     if (e.seconds > sc.limits.seconds)
-      throw ConfigError(e.what + " takes about " + format_number(std::round(e.seconds)) +
-                        " s on one core, above limits.seconds = " + format_number(sc.limits.seconds) +
+      throw ConfigError(e.what + " takes about " + about(e.seconds) +
+                        (e.campaign ? " s" : " s on one core") + ", above limits.seconds = " + format_number(sc.limits.seconds) +
                         " (raise it to run it anyway)");
   }
 }

@@ -311,7 +311,10 @@ int run_command_line(int argc, char** argv) {
     for (const auto& c : commands)
       if (c.app->parsed()) {
         if (!c.over_ranks && Cluster::rank() != 0) return static_cast<int>(kExitOk);
-        check_work(sc, {.command = c.app->get_name(), .grids = o.grids, .system = o.system});
+        const std::string name = c.app->get_name();
+        const int threads = name == "tune" ? sc.tuning.threads : name == "robustness" ? sc.robustness.threads : 1;
+        const int workers = (threads == 0 ? hyperarm::hardware_threads() : threads) * (c.over_ranks ? Cluster::size() : 1);
+        check_work(sc, {.command = name, .grids = o.grids, .system = o.system, .workers = workers});
         if (c.over_ranks) {
           const hyperarm::ProcessGroup ranks = Cluster::group();
           sc.robustness.processes = sc.tuning.processes = sc.tuning.robustness.processes = ranks;

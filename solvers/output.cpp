@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <string_view>
 #include <chrono>
 #include <cmath>
 
@@ -257,9 +258,51 @@ std::string map_dat(const StabilityMap& m) {
   return os.str();
 }
 
+bool gnuplot_available() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string d = dirs.substr(start, end - start);
+    const std::string candidate = (d.empty() ? std::string(".") : d) + "/gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+std::vector<std::string> gnuplot_outputs(const std::string& text) {
+  std::vector<std::string> out;
+  const std::string marker = "set output '";
+  for (std::size_t at = text.find(marker); at != std::string::npos; at = text.find(marker, at + 1)) {
+    const std::size_t start = at + marker.size(), end = text.find('\'', start);
+    if (end == std::string::npos) break;
+    const std::string name = text.substr(start, end - start);
+    if (name.empty() || name.find('/') != std::string::npos) continue;  // only files of DIR itself
+    const std::string_view rest = std::string_view(text).substr(end);
+    if (rest.starts_with("'.'.fmt") || rest.starts_with("'.fmt")) {
+      const std::string base = name.back() == '.' ? name.substr(0, name.size() - 1) : name;
+      out.push_back(base + ".png");
+      out.push_back(base + ".svg");
+    } else {
+      out.push_back(name);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script) {
   namespace fs = std::filesystem;
-  if (std::system("gnuplot --version >/dev/null 2>&1") != 0)
+  {
+    std::ifstream in(dir / script);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::error_code gone;
+    for (const std::string& f : gnuplot_outputs(text)) fs::remove(dir / f, gone);
+  }
+  if (!gnuplot_available())
     return "gnuplot was not found: no figures were drawn (install it: scripts/install-deps.sh); the data "
            "files and " +
            script + " are complete.";

@@ -47,9 +47,15 @@ std::string map_dat(const StabilityMap& m);
 
 // Runs gnuplot on DIR/script in a private directory and moves the figures into DIR only when it
 // succeeded; returns "" on success, else a note saying that no figures were drawn and why (the
-// data files stay complete; DIR/gnuplot.log has gnuplot's words). Throws Interrupted when ^C
-// reached gnuplot.
+// data files stay complete; DIR/gnuplot.log has gnuplot's words). The figures the script names
+// (its `set output` lines) are removed from DIR first, so that a previous run's figures never
+// stand beside this run's data when drawing fails. Throws Interrupted when ^C reached gnuplot.
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script);
+// Whether a gnuplot executable is on PATH (looked up, not run: a hanging gnuplot cannot stall us).
+bool gnuplot_available();
+// The files the gnuplot script `text` writes: its `set output 'NAME'` lines (NAME.'.fmt' as the
+// png and svg it stands for in a `do for [fmt in 'png svg']` loop).
+std::vector<std::string> gnuplot_outputs(const std::string& text);
 
 // Progress on stderr when `show`: on a terminal a bar redrawn in place ([=====     ] done/total
 // what); elsewhere (a batch job's log) a line "done/total what" every 10 s or tenth, and at the end.

@@ -11,6 +11,14 @@ namespace {
 
 const std::string kNaN = "nan";  // a missing value in the CSV files (gnuplot skips it)
 
+// "label [unit]" with the unit of `key` as the registry states it ("label" when it has none).
+std::string with_unit(const std::string& label, const std::string& key) {
+  const config::Key* k = config::find_key(key);
+  return k == nullptr || k->unit.empty() ? label : label + " [" + k->unit + "]";
+}
+// The units of the metrics (SimulationResult): times in s, the L2 norm over s of an angle, a torque.
+const std::string kTimeUnit = " [s]", kNormUnit = " [rad m^1/2]", kTorqueUnit = " [N m]", kRateUnit = " [1/s]";
+
 std::string timeseries_csv(const ReportInput& in) {
   const LawRun& main = in.laws[0];
   std::ostringstream ts;
@@ -113,6 +121,27 @@ void write_report_data(const std::filesystem::path& dir, const ReportInput& in) 
   write_robustness_data(dir, in);
 }
 
+namespace {
+// The plot of the closed-loop eigenvalues: hollow markers of decreasing size, so that a law whose
+// eigenvalues coincide with another's (the backstepping laws share the target's) stays visible
+// around it; the target on top, small and filled.
+std::string eigenvalue_plot(const ReportInput& in) {
+  const int marker[] = {4, 8, 12, 1};
+  const double size[] = {2.2, 1.7, 1.2, 0.9};
+  std::ostringstream gp;
+  int drawn = 0;
+  for (const auto& L : in.laws)
+    if (L.law->type != ControllerType::none && L.ok && L.spectrum.ok()) {
+      gp << "'< grep ," << L.name() << "$ eigenvalues.csv' using 1:2 with points pt " << marker[drawn % 4]
+         << " ps " << size[drawn % 4] << " lw 1.5 title '" << title(L.name()) << "', ";
+      ++drawn;
+    }
+  gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 7 ps 0.6 lc rgb 'black' title 'target "
+        "(observer + controller)'\n";
+  return gp.str();
+}
+}  // namespace
+
 std::string figures_script(const ReportInput& in) {
   const auto& sc = in.sc;
   const double rate = in.design.predicted_decay_rate, e0 = in.laws[0].sim.series.front().observer_error;
@@ -160,13 +189,7 @@ std::string figures_script(const ReportInput& in) {
         "'' using \"s\":\"k11_paper\" with lines dt 2 title 'k11 (printed)'\n"
      << "  set output 'eigenvalues.'.fmt\n  set title 'Closed-loop eigenvalues and the target'\n  set xlabel "
         "'Re'\n"
-     << "  set ylabel 'Im'\n  plot ";
-  for (const auto& L : in.laws)
-    if (controlled(L) && L.ok && L.spectrum.ok())
-      gp << "'< grep ," << L.name() << "$ eigenvalues.csv' using 1:2 with points pt 7 title '"
-         << title(L.name()) << "', ";
-  gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 6 ps 2 title 'target (observer + "
-        "controller)'\n"
+     << "  set ylabel 'Im'\n  plot " << eigenvalue_plot(in)
      << "  set datafile separator whitespace\n  set datafile nocolumnheaders\n"
      << "  set output 'kernels.'.fmt\n  set multiplot layout 1,2 title 'Observer kernels on their "
         "triangles'\n"
@@ -201,7 +224,9 @@ void scenario_section(std::ostringstream& md, const ReportInput& in) {
   md << "## Scenario\n\n"
      << "Plant q_tt = a q_ss + b q_t + c q on (0, l), q_s(t,0) = 0, q_s(t,l) = d tau, sensors q(t,0), "
         "q(t,l).\n\n"
-     << "| a | b | c | d | l | open loop |\n|---|---|---|---|---|---|\n"
+     << "| " << with_unit("a", "plant.a") << " | " << with_unit("b", "plant.b") << " | "
+     << with_unit("c", "plant.c") << " | " << with_unit("d", "plant.d") << " | " << with_unit("l", "plant.l")
+     << " | open loop |\n|---|---|---|---|---|---|\n"
      << "| " << fmt_g(p.a) << " | " << fmt_g(p.b) << " | " << fmt_g(p.c) << " | " << fmt_g(p.d) << " | "
      << fmt_g(p.l) << " | " << (p.c > 0 ? "unstable (c > 0)" : "stable") << " |\n\n"
      << "Initial shape q(0,s) = " << fmt_g(init.offset) << " + " << fmt_g(init.bend)
@@ -217,10 +242,11 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
   const auto& d = in.design;
   const double l = sc.plant().l;
   md << "## Design\n\n| parameter | value |\n|---|---|\n"
-     << "| observer target cbar, theta, C0, C1 | " << fmt_g(sc.observer().cbar) << ", "
+     << "| observer target cbar" << with_unit("", "observer.cbar") << ", theta, C0, C1 | " << fmt_g(sc.observer().cbar) << ", "
      << fmt_g(sc.observer().theta) << ", " << fmt_g(sc.observer().C0) << ", " << fmt_g(sc.observer().C1)
      << " |\n"
-     << "| controller target cbar_c, damping c_d | " << fmt_g(sc.segment.controller.cbar) << ", "
+     << "| controller target cbar_c" << with_unit("", "controller.cbar") << ", damping c_d"
+     << with_unit("", "controller.damping") << " | " << fmt_g(sc.segment.controller.cbar) << ", "
      << fmt_g(sc.segment.controller.damping) << " |\n"
      << "| k00, k01 | " << fmt_g(d.k00, 10) << ", " << fmt_g(d.k01, 10) << " |\n"
      << "| kappa(l,l) | " << fmt_g(in.kappa(l, l), 10) << " |\n"
@@ -234,8 +260,8 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
 
 void laws_section(std::ostringstream& md, const ReportInput& in) {
   md << "## The laws compared\n\n"
-     << "| law | settling time | overshoot | final error ‖q − q^r‖ | max abs tau | closed-loop abscissa | "
-        "stable |\n"
+     << "| law | settling time" << kTimeUnit << " | overshoot [% of the initial tip error] | final error ‖q − q^r‖"
+     << kNormUnit << " | max abs tau" << kTorqueUnit << " | closed-loop abscissa" << kRateUnit << " | stable |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& L : in.laws) {
     if (!L.ok) {
@@ -243,7 +269,7 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
       continue;
     }
     const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
-    md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | " << fmt_g(L.sim.overshoot, 3)
+    md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | " << fmt_g(100 * L.sim.overshoot, 3)
        << " | " << fmt_g(L.sim.final_error, 3) << " | " << fmt_g(L.sim.max_abs_tau, 4) << " | "
        << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | "
        << (stable ? "yes" : "**no**") << " |\n";
@@ -258,8 +284,11 @@ void arm_section(std::ostringstream& md, const ReportInput& in) {
   md << "## The arm, segment by segment\n\n"
      << "The realistic law (" << in.laws[0].law->label << ") on each segment, from the base; the "
      << "backbone figure joins them.\n\n"
-     << "| segment | l | a | b | c | observer cbar | controller cbar | final error | max abs tau | "
-        "observer decay (measured / predicted) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+     << "| segment | " << with_unit("l", "plant.l") << " | " << with_unit("a", "plant.a") << " | "
+     << with_unit("b", "plant.b") << " | " << with_unit("c", "plant.c") << " | "
+     << with_unit("observer cbar", "observer.cbar") << " | " << with_unit("controller cbar", "controller.cbar")
+     << " | final error" << kNormUnit << " | max abs tau" << kTorqueUnit << " | observer decay (measured / predicted)"
+     << kRateUnit << " |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < in.arm.size(); ++i) {
     const SegmentSpec& s = in.arm[i].spec;
     const SimulationResult& r = in.arm[i].sim;

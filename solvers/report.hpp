@@ -38,6 +38,7 @@ struct RobustnessSection {
   StabilityMap robust_map;
   std::string robust_source;  // robustness.compare ("" = none)
   SegmentSpec robust;
+  RobustnessOptions robust_options;  // the robust design's own robustness.* (its file's space and N)
   double perturbation = 1.1;  // a' = perturbation * a in the runs below
   SimulationResult perturbed, robust_perturbed;
   [[nodiscard]] bool has_robust() const { return !robust_source.empty(); }

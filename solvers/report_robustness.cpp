@@ -32,7 +32,11 @@ std::string perturbed_csv(const RobustnessSection& R) {
 std::string map_plot(const std::string& data, const std::string& title, const StabilityMap& m) {
   std::ostringstream gp;
   gp << "  set title '" << title << "'\n  set xlabel '" << to_string(m.x) << " / model'\n  set ylabel '"
-     << to_string(m.y) << " / model'\n  splot '" << data << "' using 1:2:3 with pm3d notitle\n";
+     << to_string(m.y) << " / model'\n";
+  if (!m.x_scales.empty() && !m.y_scales.empty())  // the axes end where the map does
+    gp << "  set xrange [" << fmt_g(m.x_scales.front(), 8) << ":" << fmt_g(m.x_scales.back(), 8) << "]\n"
+       << "  set yrange [" << fmt_g(m.y_scales.front(), 8) << ":" << fmt_g(m.y_scales.back(), 8) << "]\n";
+  gp << "  splot '" << data << "' using 1:2:3 with pm3d notitle\n";
   return gp.str();
 }
 
@@ -60,7 +64,7 @@ std::string robustness_figures(const ReportInput& in) {
                    R.robust_map)
        << "  unset multiplot\n";
   }
-  gp << "  unset view\n  unset label 10\n  set datafile separator ','\n  set datafile columnheaders\n"
+  gp << "  unset view\n  unset label 10\n  set xrange [*:*]\n  set datafile separator ','\n  set datafile columnheaders\n"
      << "  set output 'perturbed.'.fmt\n  set title 'Tip angle on the plant a'' = " << fmt_g(R.perturbation)
      << " a (the designs use a)'\n  set xlabel 't'\n  set ylabel 'q(t,l)'\n  set yrange [-1:1.5]\n"
      << "  plot 'perturbed.csv' using \"t\":\"tip_design\" with lines lw 2 title 'scenario design'";
@@ -75,11 +79,15 @@ void robustness_section(std::ostringstream& md, const ReportInput& in) {
   md << "## Robustness: a plant that is not the model\n\n"
      << "The robust radius r*: the largest r such that no plant with each of " << in.sc.robustness_parameters
      << " within [1 - r, 1 + r] x its model value was found unstable (corners, a local search, bisection; "
-     << "closed-loop spectra on finite differences, N = " << o.N << "; `hyperarm robustness` for the margins "
-     << "and the check on 2N). A found radius is an upper bound: a search, not a proof.\n\n"
-     << "| law | robust radius r* | worst plant found (a, b, c, d) |\n|---|---|---|\n";
-  auto row = [&](const std::string& name, const RobustRadius& r) {
-    md << "| " << name << " | " << radius_text(r) << " | ";
+     << "`hyperarm robustness` for the margins and the check on 2N). A found radius is an upper bound: a "
+     << "search, not a proof.\n\n"
+     << "| law | closed loop | robust radius r* | worst plant found (a, b, c, d) |\n|---|---|---|---|\n";
+  auto grid = [](const RobustnessOptions& opt) {
+    return opt.space == SpaceScheme::spectral ? "spectral, degree " + std::to_string(opt.N)
+                                              : "finite differences, N = " + std::to_string(opt.N);
+  };
+  auto row = [&](const std::string& name, const RobustRadius& r, const RobustnessOptions& opt) {
+    md << "| " << name << " | " << grid(opt) << " | " << radius_text(r) << " | ";
     if (r.ok() && r.radius == 0)
       md << "the model itself (closed-loop abscissa " << fmt_g(r.nominal_abscissa, 3) << ")";
     else if (r.ok() && !r.at_least)
@@ -87,8 +95,8 @@ void robustness_section(std::ostringstream& md, const ReportInput& in) {
          << fmt_g(r.worst_plant.c, 4) << ", " << fmt_g(r.worst_plant.d, 4);
     md << " |\n";
   };
-  for (const auto& [law, r] : R.radii) row(law->label, r);
-  if (R.has_robust()) row("robust design (" + R.robust_source + ")", R.robust_radius);
+  for (const auto& [law, r] : R.radii) row(law->label, r, o);
+  if (R.has_robust()) row("robust design (" + R.robust_source + ")", R.robust_radius, R.robust_options);
   md << "\n![stability maps](robustness_maps.png)\n\n";
   md << "On the plant a' = " << fmt_g(R.perturbation) << " a (the designs keep a): the scenario design "
      << (R.perturbed.ok() && R.perturbed.final_error < 1e3

@@ -55,16 +55,24 @@ std::string map_script(const StabilityMap& m, double radius) {
 // radius on twice the grid.
 struct Study {
   RobustRadius radius, state, damper, fine;
+  // The radius reported: on N alone, or with the refinement the converged value's estimate
+  // (reported_radius below); `method` says which.
+  RobustRadius reported;
+  std::string method = "N";
   Margins margins;
   StabilityMap map;
   double damping = 0;  // the damper's c_d
   int fine_N = 0;
   bool refined = false;
-  // The radius is resolved on N when it moves by at most kResolved on 2N (or was not refined).
-  static constexpr double kResolved = 1e-3;
-  [[nodiscard]] bool resolved() const {
-    return !refined || std::abs(fine.radius - radius.radius) <= kResolved;
+  // The reported radius's error, estimated from the two grids: |r_2N - r_N| / 3 for finite
+  // differences (the Richardson estimate of r_2N's error, second order), |r_2N - r_N| for the
+  // spectral loop. It is resolved when that is within the search's tolerance (or was not refined).
+  double tolerance = 0;
+  bool second_order = true;
+  [[nodiscard]] double error_estimate() const {
+    return std::abs(fine.radius - radius.radius) / (second_order ? 3.0 : 1.0);
   }
+  [[nodiscard]] bool resolved() const { return !refined || error_estimate() <= tolerance; }
   [[nodiscard]] long long evaluations() const {
     return radius.evaluations + margins.evaluations + map.evaluations + state.evaluations +
            damper.evaluations + fine.evaluations;
@@ -92,13 +100,40 @@ Study run_study(const Scenario& sc, const RobustnessAnalysis& analysis) {
   fine.N = 2 * o.N;
   st.fine_N = fine.N;
   st.refined = sc.refine != 0;
-  if (st.refined) st.fine = RobustnessAnalysis(sc.segment, fine).radius();
+  st.tolerance = o.tolerance;
+  st.second_order = o.space == SpaceScheme::finite_difference;
+  st.reported = st.radius;
+  if (st.refined) {
+    st.fine = RobustnessAnalysis(sc.segment, fine).radius();
+    // An over-estimated radius is the unsafe direction: report the smallest of the two grids'
+    // radii and, for finite differences (second order in N), their Richardson extrapolation
+    // r_2N + (r_2N - r_N) / 3. The worst plant is the one found on 2N.
+    double r = std::min(st.radius.radius, st.fine.radius);
+    st.method = "the smaller of N and 2N";
+    if (o.space == SpaceScheme::finite_difference && !st.fine.at_least) {
+      const double extrapolated = st.fine.radius + (st.fine.radius - st.radius.radius) / 3.0;
+      if (extrapolated < r) {
+        r = std::max(extrapolated, 0.0);
+        st.method = "Richardson extrapolation of N and 2N";
+      }
+    }
+    st.reported = st.fine;
+    st.reported.radius = r;
+    st.reported.at_least = st.radius.at_least && st.fine.at_least;
+  }
   return st;
+}
+
+std::string unresolved_warning(const Scenario& sc, const Study& st) {
+  return "the radius moves by " + fmt_g(st.fine.radius - st.radius.radius, 3) + " from N = " +
+         std::to_string(sc.robustness.N) + " to " + std::to_string(st.fine_N) + " (estimated error " +
+         fmt_g(st.error_estimate(), 3) + ", above robustness.tolerance = " + fmt_g(sc.robustness.tolerance) +
+         "): not resolved; raise robustness.N";
 }
 
 nlohmann::json summary_json(const Scenario& sc, const Study& st) {
   const RobustnessOptions& o = sc.robustness;
-  nlohmann::json j = radius_json(st.radius);
+  nlohmann::json j = radius_json(st.reported);
   j["status"] = "success";
   j["controller"] = to_string(sc.segment.controller.type);
   j["model"] = plant_json(sc.segment.plant);
@@ -108,8 +143,11 @@ nlohmann::json summary_json(const Scenario& sc, const Study& st) {
   if (sc.refine)
     j["refinement"] = {{"N", st.fine_N},
                        {"radius", st.fine.radius},
+                       {"radius_N", st.radius.radius},
                        {"change", st.fine.radius - st.radius.radius},
-                       {"resolved", st.resolved()}};
+                       {"error_estimate", st.error_estimate()},
+                       {"resolved", st.resolved()},
+                       {"reported", st.method}};
   nlohmann::json mj = nlohmann::json::object();
   for (const Margin& g : st.margins.margins)
     mj[to_string(g.parameter)] = {{"rise", g.rise},
@@ -130,17 +168,14 @@ nlohmann::json summary_json(const Scenario& sc, const Study& st) {
   j["radius_evaluations"] = st.radius.evaluations;
   j["radius_wall_time_s"] = st.radius.wall_time_s;
   j["warnings"] = nlohmann::json::array();
-  if (!st.resolved())
-    j["warnings"].push_back("the radius moves by " + fmt_g(st.fine.radius - st.radius.radius, 3) +
-                            " from N = " + std::to_string(sc.robustness.N) + " to " +
-                            std::to_string(st.fine_N) + ": not resolved; raise robustness.N");
+  if (!st.resolved()) j["warnings"].push_back(unresolved_warning(sc, st));
   j["config"] = to_json(sc.resolved);
   return j;
 }
 
 std::string summary_text(const Scenario& sc, const Study& st, const std::string& out_dir,
                          const std::string& note) {
-  const RobustRadius& r = st.radius;
+  const RobustRadius& r = st.reported;
   std::ostringstream t;
   auto radius_text = [](const RobustRadius& x) { return (x.at_least ? ">= " : "") + fmt_g(x.radius, 4); };
   t << "hyperarm robustness: " << to_string(sc.segment.controller.type) << ", " << sc.robustness_parameters
@@ -148,11 +183,11 @@ std::string summary_text(const Scenario& sc, const Study& st, const std::string&
     << ")\n"
     << "  robust radius r* = " << radius_text(r) << " (nominal abscissa " << fmt_g(r.nominal_abscissa, 4)
     << ")";
-  if (sc.refine) t << "; on N = " << st.fine_N << ": " << radius_text(st.fine);
+  if (sc.refine)
+    t << "; " << st.method << " (N = " << sc.robustness.N << ": " << radius_text(st.radius) << ", N = " << st.fine_N
+      << ": " << radius_text(st.fine) << ")";
   t << "\n";
-  if (!st.resolved())
-    t << "  warning: the radius moves by " << fmt_g(st.fine.radius - st.radius.radius, 3)
-      << " from N = " << sc.robustness.N << " to " << st.fine_N << ": not resolved; raise robustness.N\n";
+  if (!st.resolved()) t << "  warning: " << unresolved_warning(sc, st) << "\n";
   if (!r.at_least)
     t << "  worst plant: a = " << fmt_g(r.worst_plant.a, 6) << ", b = " << fmt_g(r.worst_plant.b, 6)
       << ", c = " << fmt_g(r.worst_plant.c, 6) << ", d = " << fmt_g(r.worst_plant.d, 6) << " (abscissa "
@@ -194,7 +229,7 @@ CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
     write_set(dir,
               {{"map.csv", map_csv(st.map)},
                {"map.dat", map_dat(st.map)},
-               {"map.gp", map_script(st.map, st.radius.radius)}},
+               {"map.gp", map_script(st.map, st.reported.radius)}},
               j);
     note = run_gnuplot(dir, "map.gp");
   }

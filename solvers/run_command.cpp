@@ -88,7 +88,13 @@ RobustnessSection run_robustness_section(const Scenario& sc) {
     const Scenario other = load_scenario(sc.robustness_compare, {});
     R.robust_source = std::filesystem::path(sc.robustness_compare).filename().string();
     R.robust = other.segment;
-    const RobustnessAnalysis A(R.robust, o);
+    // The robust design is judged as its file states its radius (robustness.space, robustness.N):
+    // a design with the tip-rate damper is resolved by the spectral loop long before finite
+    // differences reach it (docs/ROBUSTNESS.md).
+    R.robust_options = other.robustness;
+    R.robust_options.threads = o.threads;
+    R.robust_options.processes = o.processes;
+    const RobustnessAnalysis A(R.robust, R.robust_options);
     R.robust_radius = A.radius();
     R.robust_map = A.map(sc.map_x, sc.map_y, sc.map_span, points, points);
     R.robust_perturbed = perturbed_run(R.robust);

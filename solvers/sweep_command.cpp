@@ -13,6 +13,7 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "output.hpp"
+#include "limits.hpp"
 
 namespace hyperarm::cli {
 namespace {
@@ -324,6 +325,18 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   const std::vector<std::string> metrics = metric_names(o.radius);
   if (std::find(metrics.begin(), metrics.end(), o.metric) == metrics.end())
     throw ConfigError("--metric '" + o.metric + "' is not a metric of the sweep");
+  {  // the whole campaign against the limits, each point's sizes at the top of every range
+    std::vector<std::string> sets = o.sets;
+    for (const Axis& a : axes) sets.push_back(a.key + "=" + fmt_exact(a.hi));
+    Scenario top = sc;
+    try {
+      top = load_scenario(o.config_path, sets);
+    } catch (const std::exception&) {  // the top corner is refused: each point says so in its row
+    }
+    const int threads = o.threads == 0 ? hardware_threads() : o.threads;
+    check_campaign(top, "sweep", static_cast<double>(points.size()), sweep_point_estimate(top, o.radius),
+                   threads * Cluster::size());
+  }
   const std::string head = header(axes, o.radius);
   const std::size_t fields = 1 + axes.size() + 1 + metrics.size() + 1;
   const nlohmann::json man = manifest(sc, o, points.size());

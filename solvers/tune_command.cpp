@@ -54,6 +54,20 @@ std::string history_csv(const std::vector<Parameter>& ps, const std::vector<Eval
   return csv.str();
 }
 
+// history.gp: the objective of every evaluation (feasible, infeasible) and the best feasible so far.
+std::string history_script() {
+  return "set terminal pngcairo size 800,480 font ',10'\nset output 'history.png'\n"
+         "set datafile separator ','\nset datafile columnheaders\nset grid\n"
+         "set title 'Tuning: the objective of each evaluation' noenhanced\n"
+         "set xlabel 'evaluation'\nset ylabel 'objective'\nset key top right\nbest = 1e300\n"
+         "plot 'history.csv' using \"evaluation\":((column(\"feasible\") == 1 && column(\"objective\") < best) ? "
+         "(best = column(\"objective\")) : (best < 1e300 ? best : NaN)) with steps lw 2 title 'best feasible so far', "
+         "'' using \"evaluation\":(column(\"feasible\") == 1 ? column(\"objective\") : NaN) with points pt 7 "
+         "ps 0.7 title 'feasible', "
+         "'' using \"evaluation\":(column(\"feasible\") == 1 ? NaN : column(\"objective\")) with points pt 6 "
+         "lc rgb 'red' title 'infeasible'\n";
+}
+
 nlohmann::json summary_json(const Scenario& sc, const TuningResult& r) {
   const auto& ps = sc.tuning.parameters;
   const auto& h = r.optimization.history;
@@ -293,14 +307,26 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
   const std::string best_toml = "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", " +
                                 std::to_string(r.optimization.history.size()) + " evaluations)\n" +
                                 to_toml(values);
-  const nlohmann::json j = summary_json(sc, r);
+  nlohmann::json j = summary_json(sc, r);
+  std::string note;
   if (Cluster::rank() == 0) {  // every rank ran the same optimisation; rank 0 writes it
     const std::filesystem::path dir = output_directory(out_dir);
-    write_set(dir, {{"history.csv", history_csv(ps, r.optimization.history)}, {"best.toml", best_toml}}, j);
+    write_set(dir,
+              {{"history.csv", history_csv(ps, r.optimization.history)},
+               {"best.toml", best_toml},
+               {"history.gp", history_script()}},
+              j);
+    note = run_gnuplot(dir, "history.gp");
+    // The summary again, saying whether the figure is one of the run's files.
+    j["figure"] = note.empty();
+    j["files"] = nlohmann::json{"history.csv", "best.toml", "history.gp"};
+    if (note.empty()) j["files"].push_back("history.png");
+    write_atomic(dir, "summary.json", summary_json_text(j));
   }
   CommandResult out;
   out.json = j;
   out.text = summary_text(sc, r, j, out_dir);
+  if (!note.empty()) out.text += "  " + note + "\n";
   if (!is_success(r.optimization.status) || !r.best.feasible) {
     out.exit_code = kExitNumericalFailure;
     out.text += "  no feasible improvement: " + r.optimization.message + "\n";

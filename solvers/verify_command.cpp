@@ -1,9 +1,11 @@
 // `hyperarm verify [--quick] [--out DIR]`: every manufactured-solution study and spectral proof,
 // a table per study (grid, error, observed order, expected order, pass/fail), convergence plots.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "commands.hpp"
 #include "output.hpp"
@@ -20,6 +22,7 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
      << "\n\n| study | criterion | result |\n|---|---|---|\n";
   gp << "set terminal pngcairo size 640,420 font ',9'\nset logscale xy\nset grid\nset format y "
         "'10^{%L}'\nset key bottom right\n";
+  std::vector<std::string> plot_lines;  // each study's plot command, for its figure and the overview
   int failed = 0;
   nlohmann::json js = nlohmann::json::array();
   for (const auto& v : studies) {
@@ -43,27 +46,36 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
     write_atomic(dir, v.id + ".csv", t.str());
     write_atomic(dir, v.id + ".json", summary_json_text(about));
     md << "| " << v.study.name() << " | " << v.criterion << " | " << (v.pass ? "pass" : "**FAIL**") << " |\n";
-    gp << "set output '" << v.id << ".png'\nset title '" << v.id
-       << "' noenhanced\nset xlabel 'h'\nset ylabel 'error'\n"
-       << "set datafile separator ','\nplot '" << v.id
-       << ".csv' every ::1 using 2:3 with linespoints pt 7 title 'observed'";
+    std::ostringstream plot;
+    plot << "plot '" << v.id << ".csv' every ::1 using 2:3 with linespoints pt 7 title 'observed'";
     if (v.expected_order > 0) {
       const auto rows = v.study.rows();
-      gp << ", " << rows.back().error << "*(x/" << rows.back().h << ")**" << v.expected_order
-         << " dt 2 title 'order " << v.expected_order << "'";
+      plot << ", " << rows.back().error << "*(x/" << rows.back().h << ")**" << v.expected_order
+           << " dt 2 title 'order " << v.expected_order << "'";
     }
-    gp << "\n";
+    plot_lines.push_back(plot.str());
+    gp << "set output '" << v.id << ".png'\nset title '" << v.id
+       << "' noenhanced\nset xlabel 'h'\nset ylabel 'error'\n"
+       << "set datafile separator ','\n" << plot.str() << "\n";
     failed += v.pass ? 0 : 1;
     js.push_back({{"id", v.id}, {"name", v.study.name()}, {"pass", v.pass}, {"criterion", v.criterion}});
     r.text += std::string(v.pass ? "  pass  " : "  FAIL  ") + v.id + "\n";
   }
-  write_atomic(dir, "summary.md", md.str());
+  // The overview: every study in one figure, four panels a row.
+  const int columns = 4, rows = (static_cast<int>(plot_lines.size()) + columns - 1) / columns;
+  gp << "set terminal pngcairo size 1280," << 240 * std::max(rows, 1) << " font ',7'\nset output 'overview.png'\n"
+     << "set multiplot layout " << std::max(rows, 1) << "," << columns
+     << " title 'hyperarm verify: each study''s error against h (dashed: the expected order)'\n"
+     << "set key off\nset xlabel 'h'\nset ylabel 'error'\n";
+  for (std::size_t i = 0; i < plot_lines.size(); ++i)
+    gp << "set title '" << studies[i].id << "' noenhanced\n" << plot_lines[i] << "\n";
+  gp << "unset multiplot\n";
   write_atomic(dir, "plots.gp", gp.str());
-  bool plots = false;
-  if (std::system("gnuplot --version >/dev/null 2>&1") == 0)
-    plots = std::system(("cd '" + dir.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1").c_str()) == 0;
-  else
-    std::fprintf(stderr, "hyperarm verify: gnuplot was not found; tables written, no plots\n");
+  const std::string note = run_gnuplot(dir, "plots.gp");
+  const bool plots = note.empty();
+  if (!plots) std::fprintf(stderr, "hyperarm verify: %s\n", note.c_str());
+  if (plots) md << "\n![every study's convergence](overview.png)\n";
+  write_atomic(dir, "summary.md", md.str());
   r.text = "hyperarm verify" + std::string(quick ? " --quick" : "") + ": " +
            std::to_string(studies.size() - failed) + "/" + std::to_string(studies.size()) +
            " studies pass\n" + r.text + "  wrote " + dir.string() + "/summary.md" +

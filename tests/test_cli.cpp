@@ -331,6 +331,19 @@ TEST(Cli, TuneWritesHistoryBestAndSummary) {
   CliRun again = run(args);
   ASSERT_EQ(again.code, 0);
   EXPECT_EQ(strip_time(slurp((dir / "history.csv").string())), strip_time(hist));
+  // The history's figure is one of the run's files (gnuplot is installed by scripts/install-deps.sh).
+  const auto files = nlohmann::json::parse(slurp((dir / "summary.json").string()))["files"];
+  EXPECT_TRUE(std::filesystem::exists(dir / "history.png"));
+  EXPECT_NE(std::find(files.begin(), files.end(), "history.png"), files.end()) << files.dump();
+  // Without gnuplot the data files are complete, the figure is gone (not the previous run's) and
+  // the summary does not list it.
+  CliRun bare = run(args, "env PATH=/nonexistent");
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "history.png"));
+  EXPECT_FALSE(nlohmann::json::parse(bare.out)["figure"].get<bool>());
+  EXPECT_TRUE(j["figure"].get<bool>());
+  const auto bare_files = nlohmann::json::parse(slurp((dir / "summary.json").string()))["files"];
+  EXPECT_EQ(std::find(bare_files.begin(), bare_files.end(), "history.png"), bare_files.end());
   // best.toml is a config that simulate accepts and that holds the tuned values.
   CliRun sim = run("simulate --json " + (dir / "best.toml").string() + " --out " + (dir / "sim").string());
   ASSERT_EQ(sim.code, 0) << sim.err;
@@ -487,6 +500,9 @@ TEST(Cli, VerifyQuick) {
   const auto about = nlohmann::json::parse(slurp((dir / "marching_manufactured_neumann.json").string()));
   EXPECT_EQ(about["table"], "marching_manufactured_neumann.csv");
   EXPECT_FALSE(about["criterion"].get<std::string>().empty());
+  // One figure of every study, linked from the summary.
+  EXPECT_TRUE(std::filesystem::exists(dir / "overview.png"));
+  EXPECT_NE(slurp((dir / "summary.md").string()).find("(overview.png)"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
@@ -528,6 +544,19 @@ TEST(Cli, AnArmOfDifferentSegments) {
       run("simulate --out " + dir.string() + " --set simulation.segments=2 --set segment[2].plant.a=-1");
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("segment[2].plant.a must be > 0"), std::string::npos) << s.err;
+  // An arm has at most 100 segments however they are given: 101 tables are refused like
+  // simulation.segments = 101, and 100 are accepted.
+  for (int n : {100, 101, 1000}) {
+    std::string many;
+    for (int i = 0; i < n; ++i) many += "[[segment]]\n";
+    const std::string file = write_temp("many.toml", "[simulation]\nN = 4\n" + many);
+    CliRun k = run("kernel " + file);
+    EXPECT_EQ(k.code, n <= 100 ? 0 : 2) << n << ": " << k.err;
+    if (n > 100)
+      EXPECT_NE(k.err.find("simulation.segments must be in [1, 100], got " + std::to_string(n)), std::string::npos)
+          << k.err;
+  }
+  EXPECT_EQ(run("kernel --set simulation.segments=101").code, 2);
   CliRun k = run("simulate --out " + dir.string() + " --set segment[1].kernel.grid=8");
   EXPECT_EQ(k.code, 2);
   EXPECT_NE(k.err.find("not set per segment"), std::string::npos) << k.err;
@@ -635,9 +664,11 @@ TEST(Cli, RobustnessRadiusMarginsAndMap) {
   std::filesystem::remove_all(dir);
 }
 
-// The radius on 2N beside the radius on N: a design whose radius moves by more than 1e-3 under
-// doubling is said to be unresolved (a warning, and refinement.resolved = false); the default
-// design at N = 8 is resolved.
+// The radius on 2N beside the radius on N: a design whose radius's estimated error (a third of its
+// change under doubling, finite differences being second order) exceeds robustness.tolerance is
+// said to be unresolved (a warning, and refinement.resolved = false); the default design at N = 8
+// is resolved. The radius reported is
+// never above either grid's: the smaller, or below it their Richardson extrapolation.
 TEST(Cli, RobustnessSaysWhetherTheRadiusIsResolved) {
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_resolved");
   const std::string common = " --set robustness.N=8 --set robustness.map_points=2 --out ";
@@ -645,8 +676,16 @@ TEST(Cli, RobustnessSaysWhetherTheRadiusIsResolved) {
   ASSERT_EQ(d.code, 0) << d.err;
   auto dj = nlohmann::json::parse(d.out);
   EXPECT_TRUE(dj["refinement"]["resolved"].get<bool>());
-  EXPECT_LE(std::abs(dj["refinement"]["change"].get<double>()), 1e-3);
+  EXPECT_LE(dj["refinement"]["error_estimate"].get<double>(), 1e-4);  // robustness.tolerance
+  EXPECT_NEAR(dj["refinement"]["error_estimate"].get<double>(),
+              std::abs(dj["refinement"]["change"].get<double>()) / 3, 1e-15);  // finite differences
   EXPECT_TRUE(dj["warnings"].empty());
+  {
+    const auto& f = dj["refinement"];
+    const double coarse = f["radius_N"], fine = f["radius"], reported = dj["radius"];
+    EXPECT_LE(reported, std::min(coarse, fine));
+    EXPECT_NEAR(reported, std::min({coarse, fine, fine + (fine - coarse) / 3}), 1e-15);
+  }
   // An observer-damped design with steep kernels (C0 = -7.8): the coarse grid flatters it.
   const std::string damped =
       " --set observer.cbar=-1.82 --set observer.theta=0.167 --set observer.C0=-7.8 --set observer.C1=1.88"
@@ -657,7 +696,9 @@ TEST(Cli, RobustnessSaysWhetherTheRadiusIsResolved) {
   EXPECT_FALSE(uj["refinement"]["resolved"].get<bool>());
   EXPECT_GT(std::abs(uj["refinement"]["change"].get<double>()), 1e-3);
   EXPECT_NEAR(uj["refinement"]["change"].get<double>(),
-              uj["refinement"]["radius"].get<double>() - uj["radius"].get<double>(), 1e-15);
+              uj["refinement"]["radius"].get<double>() - uj["refinement"]["radius_N"].get<double>(), 1e-15);
+  EXPECT_LE(uj["radius"].get<double>(),
+            std::min(uj["refinement"]["radius"].get<double>(), uj["refinement"]["radius_N"].get<double>()));
   ASSERT_EQ(uj["warnings"].size(), 1u);
   EXPECT_NE(uj["warnings"][0].get<std::string>().find("raise robustness.N"), std::string::npos);
   CliRun t = run("robustness" + damped + common + (dir / "damped_text").string());
@@ -709,6 +750,16 @@ TEST(Cli, RobustTuningAndTheShippedRobustDesign) {
   auto sj = nlohmann::json::parse(s.out);
   EXPECT_NEAR(sj["radius"].get<double>(), 0.1417, 1e-4);
   EXPECT_NEAR(sj["nominal_abscissa"].get<double>(), -0.25, 1e-6);
+  // With the refinement (the default) the command reports the converged radius: 0.14050 by an
+  // independent check (finite differences to N = 384 with Richardson, a Legendre Galerkin loop
+  // and the lambda = 0 crossing, all agreeing), and says that N = 24 does not resolve it.
+  CliRun sr = run("robustness --json " + std::string(HYPERARM_EXAMPLES) + "/robust.toml --out " +
+                  (dir / "shipped_refined").string() + " --set robustness.map_points=2");
+  ASSERT_EQ(sr.code, 0) << sr.err;
+  auto srj = nlohmann::json::parse(sr.out);
+  EXPECT_NEAR(srj["radius"].get<double>(), 0.14050, 2e-4);
+  EXPECT_FALSE(srj["refinement"]["resolved"].get<bool>());
+  EXPECT_EQ(srj["warnings"].size(), 1u);
   // Every command takes it (the spectrum's accuracy aside: its tip-rate loop needs N > 512 for 1e-3).
   for (const std::string cmd : {"kernel", "gains", "spectrum --system closed_loop", "kernel-system"}) {
     const std::string extra = cmd.rfind("spectrum", 0) == 0 ? " --set spectrum.tolerance=0.01" : "";
@@ -787,6 +838,17 @@ TEST(Cli, NoSuccessThatIsNotOne) {
             "s on one core, above limits.seconds = 10"},
            {"kernel --method marching --grid 256 --set limits.memory_gb=1e-3", 2,
             "above limits.memory_gb = 0.001"},
+           // Campaigns are estimated whole (points x cost / workers) before they start.
+           {"sweep --over plant.c=3:3:1 --set limits.seconds=1e-300 --out " + out.string(), 2,
+            "above limits.seconds = 1e-300"},
+           {"sweep --threads 1 --over simulation.N=100:1600:2 --out " + out.string(), 2,
+            "sweep: 2 points of about"},
+           {"tune " + std::string(HYPERARM_EXAMPLES) + "/tune.toml --set limits.seconds=1e-300 --out " +
+                out.string(), 2, "evaluations of about"},
+           {"robustness --set limits.seconds=1e-300 --out " + out.string(), 2, "above limits.seconds = 1e-300"},
+           {"robustness --set robustness.map_points=1000 --out " + out.string(), 2, "closed-loop spectra"},
+           {"robustness --set robustness.space=spectral --set robustness.N=400 --out " + out.string(), 2,
+            "above limits.seconds = 600"},
        }) {
     fs::remove_all(out);
     CliRun r = run(c.args);

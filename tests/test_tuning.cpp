@@ -173,6 +173,21 @@ TEST(Tuning, BadInput) {
   ts.parameters = {{"observer.cbar", -3, -1, -2}};
   ts.robust = RobustMode::mean;
   EXPECT_THROW(tuning_objective(ts), std::invalid_argument);
+  // MLSL's local optimiser must be a local algorithm: every global one (itself too) is refused
+  // before the run, naming the field; every local one is accepted.
+  for (const std::string& a : supported_algorithms()) {
+    const OptimizerOptions o{.algorithm = "G_MLSL_LDS", .local_algorithm = a};
+    if (a.rfind("LN_", 0) == 0) {
+      EXPECT_NO_THROW(o.validate()) << a;
+    } else {
+      try {
+        o.validate();
+        ADD_FAILURE() << a << " accepted as the local optimiser";
+      } catch (const FieldError& e) {
+        EXPECT_EQ(e.field, "options.local_algorithm") << a;
+      }
+    }
+  }
 }
 
 // Multistart: start 0 is the configured start, the others are drawn in the bounds from (seed, k)

@@ -381,6 +381,10 @@ void resolve_arm(Scenario& sc, const Given& given) {
     throw ConfigError("simulation.segments = " + std::to_string(sc.segments) + " but the config describes " +
                       std::to_string(files) + " segments ([[segment]] tables); give one or the other");
   const int count = std::max(sc.segments, files);
+  if (const Key* k = find_key("simulation.segments"); k && !k->rule.contains(count))
+    throw ConfigError("the config describes " + std::to_string(count) +
+                      " segments ([[segment]] tables); simulation.segments must be " + k->rule.describe() +
+                      ", got " + std::to_string(count));
   if (tables > count)
     throw ConfigError("segment[" + std::to_string(tables) + "]: the arm has " + std::to_string(count) +
                       " segment(s) (simulation.segments or [[segment]] tables)");

@@ -49,6 +49,63 @@ def _simulation_to_pandas(self):
 SimulationResult.to_pandas = _simulation_to_pandas  # noqa: F405
 
 
+def _spectrum_to_pandas(self):
+    """The eigenvalues as a pandas DataFrame, one row each in the result's order (slowest first),
+    with columns real and imag. Needs pandas."""
+    import numpy as np
+    import pandas as pd
+
+    values = np.asarray(self.eigenvalues)
+    return pd.DataFrame({"real": values.real, "imag": values.imag})
+
+
+def _map_to_pandas(self):
+    """The map in long form: one row per grid point, columns named by the two parameters (their
+    scale factors, as x_scales and y_scales) and abscissa. Needs pandas."""
+    import numpy as np
+    import pandas as pd
+
+    x, y = np.meshgrid(np.asarray(self.x_scales), np.asarray(self.y_scales), indexing="ij")
+    return pd.DataFrame({self.x: x.ravel(), self.y: y.ravel(), "abscissa": np.asarray(self.abscissa).ravel()})
+
+
+def _margins_to_pandas(self):
+    """The margins as a pandas DataFrame indexed by parameter, columns rise, fall, rise_at_least,
+    fall_at_least. Needs pandas."""
+    import pandas as pd
+
+    frame = pd.DataFrame.from_dict(self.margins, orient="index")
+    frame.index.name = "parameter"
+    return frame
+
+
+def _tuning_to_pandas(self, names=None):
+    """The optimisation's history as a pandas DataFrame, one row per evaluation in order: the
+    parameters (columns `names`, default x0, x1, ...; pass spec.parameters' names), objective,
+    feasible, reason, time_s and the objective's terms. Needs pandas."""
+    import pandas as pd
+
+    rows = []
+    for e in self.history:
+        x = list(e.x)
+        labels = list(names) if names is not None else ["x%d" % i for i in range(len(x))]
+        if len(labels) != len(x):
+            raise ValueError("names has %d entries for %d parameters" % (len(labels), len(x)))
+        row = dict(zip(labels, x))
+        row.update(objective=e.objective, feasible=e.feasible, reason=e.reason, time_s=e.time_s)
+        row.update(e.terms)
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    frame.index.name = "evaluation"
+    return frame
+
+
+SpectrumResult.to_pandas = _spectrum_to_pandas  # noqa: F405
+StabilityMap.to_pandas = _map_to_pandas  # noqa: F405
+Margins.to_pandas = _margins_to_pandas  # noqa: F405
+TuningResult.to_pandas = _tuning_to_pandas  # noqa: F405
+
+
 def sweep(over, config=None, set=(), N=None, threads=None):
     """The closed loop over a grid of configuration keys (the command line's `sweep`, from Python).
 

@@ -19,6 +19,7 @@ void bind_specs(py::module_& m) {
       .def_readwrite("damping", &ControllerSpec::damping);
   enum_field(cs, "type", &ControllerSpec::type, "type");
   add_repr(cs, "ControllerSpec", {"type", "cbar", "damping"});
+  pickle_table(cs);
 
   py::class_<SegmentSpec> ss(m, "SegmentSpec", D("SegmentSpec", "One segment: model, observer target and options, law, sensors, grid"));
   ss.def(py::init([](const py::kwargs& kw) {
@@ -137,6 +138,13 @@ void bind_simulation(py::module_& m) {
       .def_readonly("steps", &SimulationResult::steps)
       .def_readonly("wall_time_s", &SimulationResult::wall_time_s);
   add_repr(sim, "SimulationResult", {"status", "scheme", "final_error", "ise", "max_abs_tau", "observer_decay_rate"});
+  pickle_members(sim, "SimulationResult", &SimulationResult::status, &SimulationResult::message,
+                 &SimulationResult::scheme, &SimulationResult::scheme_reason, &SimulationResult::series,
+                 &SimulationResult::shapes, &SimulationResult::settling_time, &SimulationResult::overshoot,
+                 &SimulationResult::final_error, &SimulationResult::ise, &SimulationResult::effort,
+                 &SimulationResult::observer_ise, &SimulationResult::max_abs_tau,
+                 &SimulationResult::observer_decay_rate, &SimulationResult::predicted_decay_rate,
+                 &SimulationResult::steps, &SimulationResult::wall_time_s);
   def(m, "simulate", [](const ClosedLoop& loop, const py::kwargs& kw) {
     SimulationOptions o = options_from(kw, simulation_option_fields(), SimulationOptions{}, "simulate");
     o.validate();

@@ -125,6 +125,10 @@ void bind_problem(py::module_& m) {
       .def_readonly("wall_time_s", &GoursatSummary::wall_time_s)
       .def_readonly("setup_time_s", &GoursatSummary::setup_time_s);
   add_repr(gs, "GoursatSummary", {"status", "method", "grid", "nodes", "error_estimate", "wall_time_s"});
+  pickle_members(gs, "GoursatSummary", &GoursatSummary::status, &GoursatSummary::message,
+                 &GoursatSummary::method, &GoursatSummary::grid, &GoursatSummary::nodes,
+                 &GoursatSummary::error_estimate, &GoursatSummary::residual, &GoursatSummary::iterations,
+                 &GoursatSummary::wall_time_s, &GoursatSummary::setup_time_s);
 }
 
 // The solution, the solver and the closed forms.

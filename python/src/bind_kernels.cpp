@@ -23,6 +23,7 @@ void init_kernels(py::module_& m) {
       }, py::arg("EI") = PhysicalParameters{}.EI, py::arg("I_rho") = PhysicalParameters{}.I_rho,
          py::arg("b1") = PhysicalParameters{}.b1, py::arg("c1") = PhysicalParameters{}.c1, py::arg("l") = PhysicalParameters{}.l);
   add_repr(pc, "PlantCoefficients", {"a", "b", "c", "d", "l"});
+  pickle_table(pc);
 
   py::class_<ObserverTarget> ot(m, "ObserverTarget", D("ObserverTarget"));
   ot.def(py::init([](double cbar, double theta, double C0, double C1, double damping) {
@@ -39,6 +40,7 @@ void init_kernels(py::module_& m) {
       .def_readwrite("C1", &ObserverTarget::C1)
       .def_readwrite("damping", &ObserverTarget::damping);
   add_repr(ot, "ObserverTarget", {"cbar", "theta", "C0", "C1", "damping"});
+  pickle_table(ot);
 
   py::class_<TriangleKernel>(m, "TriangleKernel", D("TriangleKernel", "A kernel on its triangle in the plant's (s, z): k(s, z), k.at(s, z)"))
       .def_property_readonly("ok", &TriangleKernel::ok)

@@ -21,6 +21,11 @@ void init_modal(py::module_& m) {
       .def_readonly("controller_modes", &ModalCosts::controller_modes)
       .def_readonly("wall_time_s", &ModalCosts::wall_time_s);
   add_repr(mc, "ModalCosts", {"status", "ise", "effort", "observer_ise", "ise_error", "effort_error", "observer_error"});
+  pickle_members(mc, "ModalCosts", &ModalCosts::status, &ModalCosts::message, &ModalCosts::ise,
+                 &ModalCosts::effort, &ModalCosts::observer_ise, &ModalCosts::final_error,
+                 &ModalCosts::max_abs_tau, &ModalCosts::ise_error, &ModalCosts::effort_error,
+                 &ModalCosts::observer_error, &ModalCosts::spectral_abscissa, &ModalCosts::observer_modes,
+                 &ModalCosts::controller_modes, &ModalCosts::wall_time_s);
   def(m, "modal_costs", [](const ClosedLoop& loop, double t_end, const py::kwargs& kw) {
     const ModalOptions o = options_from(kw, modal_option_fields(), ModalOptions{}, "modal_costs");
     py::gil_scoped_release release;

@@ -3,6 +3,32 @@
 
 namespace hyperarm::python {
 
+namespace {
+// SpectrumResult: eigenvalues, abscissa, estimate.
+void bind_spectrum_result(py::module_& m) {
+  py::class_<SpectrumResult> sr(m, "SpectrumResult", D("SpectrumResult"));
+  sr.def_property_readonly("ok", &SpectrumResult::ok)
+      .def_property_readonly("status", [](const SpectrumResult& s) { return to_string(s.status); })
+      .def_readonly("message", &SpectrumResult::message)
+      .def_property_readonly("discretisation",
+                             [](const SpectrumResult& s) { return to_string(s.discretisation); })
+      .def_readonly("N", &SpectrumResult::N)
+      .def_property_readonly("spatial", [](const SpectrumResult& s) { return as_array(s.spatial); })
+      .def_property_readonly("eigenvalues", [](const SpectrumResult& s) { return as_array(s.eigenvalues); })
+      .def_readonly("spectral_abscissa", &SpectrumResult::spectral_abscissa)
+      .def_readonly("error_estimate", &SpectrumResult::error_estimate)
+      .def_readonly("wall_time_s", &SpectrumResult::wall_time_s)
+      .def(
+          "slowest", [](const SpectrumResult& s, int m) { return as_array(slowest_modes(s.eigenvalues, m)); },
+          py::arg("m"), "the m slowest eigenvalues (|Im| ascending, then Re descending)");
+  add_repr(sr, "SpectrumResult", {"status", "discretisation", "N", "spectral_abscissa", "error_estimate"});
+  pickle_members(sr, "SpectrumResult", &SpectrumResult::status, &SpectrumResult::message,
+                 &SpectrumResult::discretisation, &SpectrumResult::N, &SpectrumResult::spatial,
+                 &SpectrumResult::eigenvalues, &SpectrumResult::spectral_abscissa,
+                 &SpectrumResult::error_estimate, &SpectrumResult::wall_time_s);
+}
+}  // namespace
+
 void init_observer(py::module_& m) {
   py::class_<ObserverDesign>(m, "ObserverDesign", D("ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)"))
       .def_property_readonly("ok", &ObserverDesign::ok)
@@ -54,20 +80,7 @@ void init_observer(py::module_& m) {
   def(m, "observer_target", [](const ObserverDesign& d, int modes) { return as_array(observer_target(d, modes)); },
         py::arg("design"), py::arg("modes"));
 
-  py::class_<SpectrumResult> sr(m, "SpectrumResult", D("SpectrumResult"));
-  sr.def_property_readonly("ok", &SpectrumResult::ok)
-      .def_property_readonly("status", [](const SpectrumResult& s) { return to_string(s.status); })
-      .def_readonly("message", &SpectrumResult::message)
-      .def_property_readonly("discretisation", [](const SpectrumResult& s) { return to_string(s.discretisation); })
-      .def_readonly("N", &SpectrumResult::N)
-      .def_property_readonly("spatial", [](const SpectrumResult& s) { return as_array(s.spatial); })
-      .def_property_readonly("eigenvalues", [](const SpectrumResult& s) { return as_array(s.eigenvalues); })
-      .def_readonly("spectral_abscissa", &SpectrumResult::spectral_abscissa)
-      .def_readonly("error_estimate", &SpectrumResult::error_estimate)
-      .def_readonly("wall_time_s", &SpectrumResult::wall_time_s)
-      .def("slowest", [](const SpectrumResult& s, int m) { return as_array(slowest_modes(s.eigenvalues, m)); },
-           py::arg("m"), "the m slowest eigenvalues (|Im| ascending, then Re descending)");
-  add_repr(sr, "SpectrumResult", {"status", "discretisation", "N", "spectral_abscissa", "error_estimate"});
+  bind_spectrum_result(m);
   const SpectrumOptions spectrum_defaults;
   def(m, "error_system_spectrum", [](const ObserverDesign& d, const std::string& discretisation, int N, int modes, double tolerance) {
     SpectrumOptions o{.discretisation = parse_enum<Discretisation>(discretisation, "discretisation"), .N = N,

@@ -28,6 +28,9 @@ void bind_results(py::module_& m) {
       .def_readonly("evaluations", &RobustRadius::evaluations)
       .def_readonly("wall_time_s", &RobustRadius::wall_time_s);
   add_repr(rr, "RobustRadius", {"status", "radius", "at_least", "nominal_abscissa", "worst_plant"});
+  pickle_members(rr, "RobustRadius", &RobustRadius::status, &RobustRadius::message, &RobustRadius::radius,
+                 &RobustRadius::at_least, &RobustRadius::nominal_abscissa, &RobustRadius::worst,
+                 &RobustRadius::worst_plant, &RobustRadius::evaluations, &RobustRadius::wall_time_s);
   py::class_<Margins> mg(m, "Margins", D("Margins", "How far each parameter alone may rise and fall"));
   mg.def_property_readonly("ok", &Margins::ok)
       .def_property_readonly("status", [](const Margins& r) { return to_string(r.status); })
@@ -46,6 +49,8 @@ void bind_results(py::module_& m) {
       }, "{parameter: {rise, fall, rise_at_least, fall_at_least}}")
       .def_readonly("evaluations", &Margins::evaluations);
   add_repr(mg, "Margins", {"status", "margins"});
+  pickle_members(mg, "Margins", &Margins::status, &Margins::message, &Margins::margins, &Margins::evaluations,
+                 &Margins::wall_time_s);
   py::class_<StabilityMap> smap(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors"));
   smap.def_property_readonly("ok", &StabilityMap::ok)
       .def_property_readonly("status", [](const StabilityMap& r) { return to_string(r.status); })
@@ -61,6 +66,9 @@ void bind_results(py::module_& m) {
       }, "abscissa[i, j] at (x_scales[i], y_scales[j])")
       .def_readonly("evaluations", &StabilityMap::evaluations);
   add_repr(smap, "StabilityMap", {"status", "x", "y"});
+  pickle_members(smap, "StabilityMap", &StabilityMap::status, &StabilityMap::message, &StabilityMap::x,
+                 &StabilityMap::y, &StabilityMap::x_scales, &StabilityMap::y_scales, &StabilityMap::abscissa,
+                 &StabilityMap::evaluations, &StabilityMap::wall_time_s);
 }
 
 // The analysis of one design.

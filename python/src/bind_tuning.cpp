@@ -18,6 +18,8 @@ void bind_problem(py::module_& m) {
       .def_readwrite("start", &Parameter::start)
       .def_readwrite("free", &Parameter::free);
   add_repr(par, "Parameter", {"name", "lower", "upper", "start", "free"});
+  pickle_members(par, "Parameter", &Parameter::name, &Parameter::lower, &Parameter::upper, &Parameter::start,
+                 &Parameter::free);
   def(m, "tunable_parameters", &tunable_parameters);
 
   py::class_<Evaluation> ev(m, "Evaluation", D("Evaluation"));
@@ -33,6 +35,8 @@ void bind_problem(py::module_& m) {
       })
       .def_readonly("time_s", &Evaluation::time_s);
   add_repr(ev, "Evaluation", {"objective", "feasible", "reason"});
+  pickle_members(ev, "Evaluation", &Evaluation::x, &Evaluation::objective, &Evaluation::constraints,
+                 &Evaluation::feasible, &Evaluation::reason, &Evaluation::terms, &Evaluation::time_s);
 
   py::class_<TuningSpec> ts(m, "TuningSpec", D("TuningSpec", "What tune() minimises: base design, free parameters, weights, constraints"));
   ts.def(py::init([](const SegmentSpec& base, const std::vector<Parameter>& parameters, const py::kwargs& kw) {

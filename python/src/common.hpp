@@ -27,6 +27,7 @@
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
+#include "hyperarm/version.hpp"
 
 namespace hyperarm::python {
 
@@ -183,6 +184,79 @@ void add_repr(py::class_<C>& c, const std::string& name, std::vector<std::string
       s += (i ? ", " : "") + fields[i] + "=" + std::string(py::repr(self.attr(fields[i].c_str())));
     return s + ")";
   });
+}
+
+// ---- pickling (copy, deepcopy, multiprocessing) of plain results and specs ----
+// A member's state: enums as their integer, the time series and the margins as tuples, anything
+// else as pybind11 casts it (numbers, text, vectors, pairs, arrays, bound picklable classes).
+template <class T>
+py::object member_state(const T& v) {
+  if constexpr (std::is_enum_v<T>) {
+    return py::int_(static_cast<int>(v));
+  } else if constexpr (std::is_same_v<T, std::vector<TimeSample>>) {
+    py::list out;
+    for (const auto& x : v)
+      out.append(py::make_tuple(x.t, x.q0, x.ql, x.qh0, x.qhl, x.tau, x.observer_error, x.tracking_error));
+    return out;
+  } else if constexpr (std::is_same_v<T, std::vector<Margin>>) {
+    py::list out;
+    for (const auto& x : v)
+      out.append(
+          py::make_tuple(static_cast<int>(x.parameter), x.rise, x.fall, x.rise_at_least, x.fall_at_least));
+    return out;
+  } else if constexpr (std::is_same_v<T, WorstPlant>) {
+    return py::make_tuple(py::cast(v.scale), v.abscissa);
+  } else {
+    return py::cast(v);
+  }
+}
+template <class T>
+void restore_member(const py::handle& h, T& v) {
+  if constexpr (std::is_enum_v<T>) {
+    v = static_cast<T>(h.cast<int>());
+  } else if constexpr (std::is_same_v<T, std::vector<TimeSample>>) {
+    v.clear();
+    for (const auto& r : h) {
+      const auto t = r.cast<py::tuple>();
+      v.push_back({t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>(), t[3].cast<double>(),
+                   t[4].cast<double>(), t[5].cast<double>(), t[6].cast<double>(), t[7].cast<double>()});
+    }
+  } else if constexpr (std::is_same_v<T, std::vector<Margin>>) {
+    v.clear();
+    for (const auto& r : h) {
+      const auto t = r.cast<py::tuple>();
+      v.push_back({static_cast<Uncertain>(t[0].cast<int>()), t[1].cast<double>(), t[2].cast<double>(),
+                   t[3].cast<bool>(), t[4].cast<bool>()});
+    }
+  } else if constexpr (std::is_same_v<T, WorstPlant>) {
+    const auto t = h.cast<py::tuple>();
+    v.scale = t[0].cast<PlantScale>();
+    v.abscissa = t[1].cast<double>();
+  } else {
+    v = h.cast<T>();
+  }
+}
+// Pickling of C by the listed members (every member that the result holds): the state is a tuple
+// of them, in this order, with the class's name and the package's version in front, so that a
+// state of another layout is refused with a message instead of misread.
+template <class C, class... M>
+void pickle_members(py::class_<C>& c, const char* name, M C::*... members) {
+  c.def(py::pickle(
+      [=](const C& self) {
+        return py::make_tuple(std::string(name), version(), py::make_tuple(member_state(self.*members)...));
+      },
+      [=](const py::tuple& t) {
+        if (t.size() != 3 || t[0].cast<std::string>() != name || t[1].cast<std::string>() != version())
+          throw std::runtime_error(std::string("cannot unpickle ") + name +
+                                   ": the state was written by another " + "hyperarm version or is not a " +
+                                   name);
+        const auto state = t[2].cast<py::tuple>();
+        if (state.size() != sizeof...(M)) throw std::runtime_error(std::string("cannot unpickle ") + name);
+        C out{};
+        std::size_t i = 0;
+        (restore_member(state[i++], out.*members), ...);
+        return out;
+      }));
 }
 
 // A docstring: the binding's own summary (how to call it from Python), then the comment of the C++
@@ -388,6 +462,39 @@ inline ObserverDesignOptions design_options_from(const py::kwargs& kw, ObserverD
     throw FieldError(name, e.rest);
   }
   return o;
+}
+
+// Pickling of a struct with a field table by its rows: the state is {name: value} (integers as
+// int, absent optional values as None), restored through the rows' own set.
+template <class S>
+void pickle_table(py::class_<S>& c) {
+  c.def(py::pickle(
+      [](const S& self) {
+        py::dict d;
+        for (const auto& f : S::fields()) {
+          const auto v = f.get(self);
+          if (!v)
+            d[py::str(f.name)] = py::none();
+          else if (f.type == FieldType::integer)
+            d[py::str(f.name)] = py::int_(static_cast<long long>(std::get<double>(*v)));
+          else
+            d[py::str(f.name)] = py::cast(*v);
+        }
+        return py::make_tuple(std::string(S::type_name), version(), d);
+      },
+      [](const py::tuple& t) {
+        if (t.size() != 3 || t[0].cast<std::string>() != S::type_name ||
+            t[1].cast<std::string>() != version())
+          throw std::runtime_error(std::string("cannot unpickle ") + S::type_name +
+                                   ": the state was written by another hyperarm version or is not a " +
+                                   S::type_name);
+        const auto d = t[2].cast<py::dict>();
+        S out{};
+        for (const auto& f : S::fields())
+          if (d.contains(f.name) && !d[py::str(f.name)].is_none())
+            f.set(out, field_value(f, d[py::str(f.name)]));
+        return out;
+      }));
 }
 
 // The rows of a field table as dicts (name, member, type, rule, unit, help, library_only, tunable,

@@ -597,3 +597,75 @@ def test_simulation_to_pandas():
     assert list(frame.index) == list(r.t)
     assert {"ql", "tau", "q0"} <= set(frame.columns)
     assert (frame["ql"].to_numpy() == r.ql).all() and (frame["tau"].to_numpy() == r.tau).all()
+
+
+# ---------------------------------------------------------------- pickling and pandas
+def _same(a, b):
+    """Every public attribute of a and b equal (arrays elementwise, nested results recursively)."""
+    assert type(a) is type(b)
+    names = [n for n in dir(a) if not n.startswith("_") and not callable(getattr(a, n))]
+    assert names, type(a)
+    for n in names:
+        x, y = getattr(a, n), getattr(b, n)
+        if isinstance(x, np.ndarray):
+            assert x.shape == y.shape and np.array_equal(x, y, equal_nan=True), n
+        elif isinstance(x, float) and math.isnan(x):
+            assert math.isnan(y), n
+        elif hasattr(x, "__getstate__") and type(x).__module__.startswith("hyperarm"):
+            _same(x, y)
+        else:
+            assert x == y, n
+
+
+def test_results_and_specs_survive_pickling():
+    import copy
+    import pickle
+
+    sc = ha.load_config(None, ["simulation.N=16"])
+    loop = ha.ClosedLoop(sc.segment)
+    sim = ha.simulate(loop, t_end=1.0, shape_times=[0.0, 0.5])
+    a = ha.RobustnessAnalysis(sc.segment, N=8, threads=1)
+    spec = ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=8, t_end=1.0)
+    objects = [sim, ha.closed_loop_spectrum(loop), ha.modal_costs(loop, 2.0), a.radius(), a.margins(),
+               a.map("a", "c", 0.2, 3, 4), ha.evaluate_design(spec, ha.SegmentSpec()),
+               ha.Parameter("observer.cbar", -6.0, -0.5, -2.0), ha.PlantCoefficients(a=2.0, c=-1.0, l=0.7),
+               ha.ObserverTarget(cbar=-3.0, theta=0.25, C1=0.5, damping=1.5), sc.segment.controller,
+               ha.solve_goursat(ha.GoursatProblem(lam=-2.0, h=1.0), method="marching", grid=16).summary]
+    for obj in objects:
+        back = pickle.loads(pickle.dumps(obj))
+        _same(obj, back)
+        _same(obj, copy.deepcopy(obj))
+    assert len(sim.t) > 10 and sim.shapes.shape[0] == 2  # non-trivial states were compared
+    # A state of another class or version is refused, not misread.
+    state = sim.__getstate__()
+    with pytest.raises(RuntimeError, match="cannot unpickle"):
+        ha.SimulationResult.__new__(ha.SimulationResult).__setstate__((state[0], "0.0.0", state[2]))
+    # What holds callables or a factorisation says so, as Python does.
+    with pytest.raises(TypeError):
+        pickle.dumps(loop)
+
+
+def test_tables_to_pandas():
+    pd = pytest.importorskip("pandas")
+    sc = ha.load_config(None, ["simulation.N=16"])
+    loop = ha.ClosedLoop(sc.segment)
+    eig = ha.closed_loop_spectrum(loop)
+    f = eig.to_pandas()
+    assert list(f.columns) == ["real", "imag"] and len(f) == len(eig.eigenvalues)
+    assert np.array_equal(f["real"].to_numpy() + 1j * f["imag"].to_numpy(), eig.eigenvalues)
+    a = ha.RobustnessAnalysis(sc.segment, N=8, threads=1)
+    grid = a.map("a", "c", 0.2, 3, 4)
+    g = grid.to_pandas()
+    assert list(g.columns) == ["a", "c", "abscissa"] and len(g) == 12
+    row = g.iloc[5]  # i = 1, j = 1 in the (3, 4) grid
+    assert row["a"] == grid.x_scales[1] and row["c"] == grid.y_scales[1] and row["abscissa"] == grid.abscissa[1, 1]
+    m = a.margins().to_pandas()
+    assert m.index.name == "parameter" and set(m.index) == {"a", "b", "c", "d"}
+    assert {"rise", "fall", "rise_at_least", "fall_at_least"} <= set(m.columns)
+    spec = ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=8, t_end=1.0)
+    r = ha.tune(spec, max_evaluations=3)
+    h = r.to_pandas(names=["controller.cbar"])
+    assert len(h) == 3 and list(h["objective"]) == list(r.objectives)
+    assert list(h["controller.cbar"]) == [e.x[0] for e in r.history]
+    with pytest.raises(ValueError, match="names has 2 entries"):
+        r.to_pandas(names=["a", "b"])

@@ -93,7 +93,18 @@ const FieldTable<OptimizerOptions>& OptimizerOptions::fields() {
 
 void OptimizerOptions::validate(const std::string& prefix) const {
   (void)algorithm_of(algorithm, field_name(prefix, "algorithm"));
-  if (algorithm == "G_MLSL_LDS") (void)algorithm_of(local_algorithm, field_name(prefix, "local_algorithm"));
+  if (algorithm == "G_MLSL_LDS") {
+    (void)algorithm_of(local_algorithm, field_name(prefix, "local_algorithm"));
+    // MLSL runs its local optimiser from each sample point: a global algorithm there (itself
+    // included) is no local search and NLopt fails or recurses on it. Known before the run.
+    if (local_algorithm.rfind("LN_", 0) != 0) {
+      std::string locals;
+      for (const auto& a : supported_algorithms())
+        if (a.rfind("LN_", 0) == 0) locals += (locals.empty() ? "" : ", ") + a;
+      throw FieldError(field_name(prefix, "local_algorithm"),
+                       "must be a local algorithm for G_MLSL_LDS (" + locals + "), got '" + local_algorithm + "'");
+    }
+  }
   check_fields(*this, fields(), prefix);
 }
 
