@@ -75,11 +75,13 @@ double spectrum_seconds(int N) { return kDenseEigSeconds * std::pow(4.0 * (N + 1
 double spectrum_bytes(int N) { return kDenseBytes * std::pow(4.0 * (N + 1), 2); }
 
 // A simulation of `spec` under `o`: the exact scheme's decomposition, or the steps.
-WorkEstimate simulation_estimate(const SegmentSpec& spec, const SimulationOptions& o, const std::string& what) {
+WorkEstimate simulation_estimate(const SegmentSpec& spec, const SimulationOptions& o,
+                                 const std::string& what) {
   const double states = 4.0 * (spec.N + 1);
   const double steps = std::max(1.0, std::round(o.t_end / o.dt));
-  const bool exact = o.scheme == TimeScheme::exact ||
-                     (o.scheme == TimeScheme::automatic && states <= exact_state_limit && nonlinearity(spec).empty());
+  const bool exact =
+      o.scheme == TimeScheme::exact ||
+      (o.scheme == TimeScheme::automatic && states <= exact_state_limit && nonlinearity(spec).empty());
   if (exact) return dense_eig(what, states);
   return {what + ": " + format_number(steps) + " steps of " + format_number(states) + " states", 200 * states,
           kStepSeconds * steps * states};
@@ -101,10 +103,12 @@ WorkEstimate evaluation_estimate(const Scenario& sc) {
   }
   SegmentSpec design = t.base;
   design.N = t.N;
-  const bool modal = (t.simulation.scheme == TimeScheme::automatic || t.simulation.scheme == TimeScheme::modal) &&
-                     t.robust == RobustMode::nominal && modal_inapplicability(design).empty();
+  const bool modal =
+      (t.simulation.scheme == TimeScheme::automatic || t.simulation.scheme == TimeScheme::modal) &&
+      t.robust == RobustMode::nominal && modal_inapplicability(design).empty();
   double plants = 1;
-  if (t.robust != RobustMode::nominal) plants += std::max<double>(t.perturbations.size(), sc.samples.value_or(0));
+  if (t.robust != RobustMode::nominal)
+    plants += std::max<double>(t.perturbations.size(), sc.samples.value_or(0));
   if (modal) {
     w.seconds = 2e-3;  // BM_DefaultObjective's modal evaluation (about 1 ms), with room
     w.bytes = 1e6;
@@ -136,12 +140,13 @@ void check_campaign(const Scenario& sc, const std::string& what, double points, 
                     int workers) {
   const double total = points * per_point.seconds / std::max(1, workers);
   if (per_point.bytes > sc.limits.memory_gb * 1e9)
-    throw ConfigError(what + ": one point needs about " + format_number(std::round(per_point.bytes / 1e8) / 10) +
+    throw ConfigError(what + ": one point needs about " +
+                      format_number(std::round(per_point.bytes / 1e8) / 10) +
                       " GB, above limits.memory_gb = " + format_number(sc.limits.memory_gb));
   if (total > sc.limits.seconds)
     throw ConfigError(what + ": " + format_number(points) + " points of about " + about(per_point.seconds) +
-                      " s each on " + std::to_string(std::max(1, workers)) + " worker(s) take about " + about(total) +
-                      " s, above limits.seconds = " + format_number(sc.limits.seconds) +
+                      " s each on " + std::to_string(std::max(1, workers)) + " worker(s) take about " +
+                      about(total) + " s, above limits.seconds = " + format_number(sc.limits.seconds) +
                       " (fewer points, more workers, or raise the limit)");
 }
 
@@ -186,23 +191,26 @@ std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& 
     const double runs = std::max(1, sc.starts), evaluations = sc.optimizer.max_evaluations + 2.0;
     // One run is serial (its robust plants aside); the starts of a multistart share the workers.
     const double share = runs > 1 ? std::min<double>(workers, runs) : 1.0;
-    w.push_back({"tuning.max_evaluations = " + std::to_string(sc.optimizer.max_evaluations) +
-                     (runs > 1 ? " x tuning.starts = " + std::to_string(sc.starts) : "") + ": " +
-                     format_number(runs * evaluations) + " evaluations of about " + about(e.seconds) +
-                     " s on " + format_number(share) + " worker(s)",
-                 e.bytes,
-                 // a time limit bounds each run (tuning.max_time_s, checked between evaluations)
-                 std::min(runs * evaluations * e.seconds,
-                          sc.optimizer.max_time_s > 0 ? runs * (sc.optimizer.max_time_s + e.seconds) : INFINITY) /
-                     share,
-                 true});
+    w.push_back(
+        {"tuning.max_evaluations = " + std::to_string(sc.optimizer.max_evaluations) +
+             (runs > 1 ? " x tuning.starts = " + std::to_string(sc.starts) : "") + ": " +
+             format_number(runs * evaluations) + " evaluations of about " + about(e.seconds) + " s on " +
+             format_number(share) + " worker(s)",
+         e.bytes,
+         // a time limit bounds each run (tuning.max_time_s, checked between evaluations)
+         std::min(runs * evaluations * e.seconds,
+                  sc.optimizer.max_time_s > 0 ? runs * (sc.optimizer.max_time_s + e.seconds) : INFINITY) /
+             share,
+         true});
   }
   if (c.command == "robustness") {
     const RobustnessOptions& o = sc.robustness;
     const double P = sc.map_points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;
-    const double seconds = at_N * spectrum_seconds(o.N) + (sc.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
-    w.push_back({"robustness.N = " + std::to_string(o.N) + ", robustness.map_points = " + std::to_string(sc.map_points) +
-                     ": about " + format_number(std::round(at_N + (sc.refine ? kRadiusSpectra : 0))) +
+    const double seconds =
+        at_N * spectrum_seconds(o.N) + (sc.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
+    w.push_back({"robustness.N = " + std::to_string(o.N) +
+                     ", robustness.map_points = " + std::to_string(sc.map_points) + ": about " +
+                     format_number(std::round(at_N + (sc.refine ? kRadiusSpectra : 0))) +
                      " closed-loop spectra of order " + format_number(4.0 * (o.N + 1)) +
                      (sc.refine ? " (and on 2N)" : "") + " on " + std::to_string(workers) + " worker(s)",
                  spectrum_bytes(sc.refine ? 2 * o.N : o.N), seconds / workers, true});
@@ -219,8 +227,8 @@ void check_work(const Scenario& sc, const CommandSizes& c) {
                         " GB, above limits.memory_gb = " + format_number(sc.limits.memory_gb) +
                         " (raise it if the machine has the memory)");
     if (e.seconds > sc.limits.seconds)
-      throw ConfigError(e.what + " takes about " + about(e.seconds) +
-                        (e.campaign ? " s" : " s on one core") + ", above limits.seconds = " + format_number(sc.limits.seconds) +
+      throw ConfigError(e.what + " takes about " + about(e.seconds) + (e.campaign ? " s" : " s on one core") +
+                        ", above limits.seconds = " + format_number(sc.limits.seconds) +
                         " (raise it to run it anyway)");
   }
 }

@@ -14,7 +14,7 @@ struct WorkEstimate {
   std::string what;      // "kernel.grid = 32768: marching lattice of 1.07e+09 nodes"
   double bytes = 0;      // peak memory
   double seconds = 0;    // on one core of the reference machine (AMD EPYC, 2.1 GHz)
-  bool campaign = false; // seconds is a campaign's total over its workers, not one solve's
+  bool campaign = false;  // seconds is a campaign's total over its workers, not one solve's
 };
 
 // The command's own settings beside the scenario (kernel-system's grids, spectrum's system, the

@@ -312,8 +312,11 @@ int run_command_line(int argc, char** argv) {
       if (c.app->parsed()) {
         if (!c.over_ranks && Cluster::rank() != 0) return static_cast<int>(kExitOk);
         const std::string name = c.app->get_name();
-        const int threads = name == "tune" ? sc.tuning.threads : name == "robustness" ? sc.robustness.threads : 1;
-        const int workers = (threads == 0 ? hyperarm::hardware_threads() : threads) * (c.over_ranks ? Cluster::size() : 1);
+        const int threads = name == "tune"         ? sc.tuning.threads
+                            : name == "robustness" ? sc.robustness.threads
+                                                   : 1;
+        const int workers =
+            (threads == 0 ? hyperarm::hardware_threads() : threads) * (c.over_ranks ? Cluster::size() : 1);
         check_work(sc, {.command = name, .grids = o.grids, .system = o.system, .workers = workers});
         if (c.over_ranks) {
           const hyperarm::ProcessGroup ranks = Cluster::group();

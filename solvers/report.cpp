@@ -17,7 +17,8 @@ std::string with_unit(const std::string& label, const std::string& key) {
   return k == nullptr || k->unit.empty() ? label : label + " [" + k->unit + "]";
 }
 // The units of the metrics (SimulationResult): times in s, the L2 norm over s of an angle, a torque.
-const std::string kTimeUnit = " [s]", kNormUnit = " [rad m^1/2]", kTorqueUnit = " [N m]", kRateUnit = " [1/s]";
+const std::string kTimeUnit = " [s]", kNormUnit = " [rad m^1/2]", kTorqueUnit = " [N m]",
+                  kRateUnit = " [1/s]";
 
 std::string timeseries_csv(const ReportInput& in) {
   const LawRun& main = in.laws[0];
@@ -242,9 +243,9 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
   const auto& d = in.design;
   const double l = sc.plant().l;
   md << "## Design\n\n| parameter | value |\n|---|---|\n"
-     << "| observer target cbar" << with_unit("", "observer.cbar") << ", theta, C0, C1 | " << fmt_g(sc.observer().cbar) << ", "
-     << fmt_g(sc.observer().theta) << ", " << fmt_g(sc.observer().C0) << ", " << fmt_g(sc.observer().C1)
-     << " |\n"
+     << "| observer target cbar" << with_unit("", "observer.cbar") << ", theta, C0, C1 | "
+     << fmt_g(sc.observer().cbar) << ", " << fmt_g(sc.observer().theta) << ", " << fmt_g(sc.observer().C0)
+     << ", " << fmt_g(sc.observer().C1) << " |\n"
      << "| controller target cbar_c" << with_unit("", "controller.cbar") << ", damping c_d"
      << with_unit("", "controller.damping") << " | " << fmt_g(sc.segment.controller.cbar) << ", "
      << fmt_g(sc.segment.controller.damping) << " |\n"
@@ -260,8 +261,9 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
 
 void laws_section(std::ostringstream& md, const ReportInput& in) {
   md << "## The laws compared\n\n"
-     << "| law | settling time" << kTimeUnit << " | overshoot [% of the initial tip error] | final error ‖q − q^r‖"
-     << kNormUnit << " | max abs tau" << kTorqueUnit << " | closed-loop abscissa" << kRateUnit << " | stable |\n"
+     << "| law | settling time" << kTimeUnit
+     << " | overshoot [% of the initial tip error] | final error ‖q − q^r‖" << kNormUnit << " | max abs tau"
+     << kTorqueUnit << " | closed-loop abscissa" << kRateUnit << " | stable |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& L : in.laws) {
     if (!L.ok) {
@@ -269,8 +271,9 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
       continue;
     }
     const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
-    md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | " << fmt_g(100 * L.sim.overshoot, 3)
-       << " | " << fmt_g(L.sim.final_error, 3) << " | " << fmt_g(L.sim.max_abs_tau, 4) << " | "
+    md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | "
+       << fmt_g(100 * L.sim.overshoot, 3) << " | " << fmt_g(L.sim.final_error, 3) << " | "
+       << fmt_g(L.sim.max_abs_tau, 4) << " | "
        << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | "
        << (stable ? "yes" : "**no**") << " |\n";
   }
@@ -286,9 +289,10 @@ void arm_section(std::ostringstream& md, const ReportInput& in) {
      << "backbone figure joins them.\n\n"
      << "| segment | " << with_unit("l", "plant.l") << " | " << with_unit("a", "plant.a") << " | "
      << with_unit("b", "plant.b") << " | " << with_unit("c", "plant.c") << " | "
-     << with_unit("observer cbar", "observer.cbar") << " | " << with_unit("controller cbar", "controller.cbar")
-     << " | final error" << kNormUnit << " | max abs tau" << kTorqueUnit << " | observer decay (measured / predicted)"
-     << kRateUnit << " |\n|---|---|---|---|---|---|---|---|---|---|\n";
+     << with_unit("observer cbar", "observer.cbar") << " | "
+     << with_unit("controller cbar", "controller.cbar") << " | final error" << kNormUnit << " | max abs tau"
+     << kTorqueUnit << " | observer decay (measured / predicted)" << kRateUnit
+     << " |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < in.arm.size(); ++i) {
     const SegmentSpec& s = in.arm[i].spec;
     const SimulationResult& r = in.arm[i].sim;

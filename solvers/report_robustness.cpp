@@ -64,7 +64,8 @@ std::string robustness_figures(const ReportInput& in) {
                    R.robust_map)
        << "  unset multiplot\n";
   }
-  gp << "  unset view\n  unset label 10\n  set xrange [*:*]\n  set datafile separator ','\n  set datafile columnheaders\n"
+  gp << "  unset view\n  unset label 10\n  set xrange [*:*]\n  set datafile separator ','\n  set datafile "
+        "columnheaders\n"
      << "  set output 'perturbed.'.fmt\n  set title 'Tip angle on the plant a'' = " << fmt_g(R.perturbation)
      << " a (the designs use a)'\n  set xlabel 't'\n  set ylabel 'q(t,l)'\n  set yrange [-1:1.5]\n"
      << "  plot 'perturbed.csv' using \"t\":\"tip_design\" with lines lw 2 title 'scenario design'";

@@ -125,9 +125,10 @@ Study run_study(const Scenario& sc, const RobustnessAnalysis& analysis) {
 }
 
 std::string unresolved_warning(const Scenario& sc, const Study& st) {
-  return "the radius moves by " + fmt_g(st.fine.radius - st.radius.radius, 3) + " from N = " +
-         std::to_string(sc.robustness.N) + " to " + std::to_string(st.fine_N) + " (estimated error " +
-         fmt_g(st.error_estimate(), 3) + ", above robustness.tolerance = " + fmt_g(sc.robustness.tolerance) +
+  return "the radius moves by " + fmt_g(st.fine.radius - st.radius.radius, 3) +
+         " from N = " + std::to_string(sc.robustness.N) + " to " + std::to_string(st.fine_N) +
+         " (estimated error " + fmt_g(st.error_estimate(), 3) +
+         ", above robustness.tolerance = " + fmt_g(sc.robustness.tolerance) +
          "): not resolved; raise robustness.N";
 }
 
@@ -184,8 +185,8 @@ std::string summary_text(const Scenario& sc, const Study& st, const std::string&
     << "  robust radius r* = " << radius_text(r) << " (nominal abscissa " << fmt_g(r.nominal_abscissa, 4)
     << ")";
   if (sc.refine)
-    t << "; " << st.method << " (N = " << sc.robustness.N << ": " << radius_text(st.radius) << ", N = " << st.fine_N
-      << ": " << radius_text(st.fine) << ")";
+    t << "; " << st.method << " (N = " << sc.robustness.N << ": " << radius_text(st.radius)
+      << ", N = " << st.fine_N << ": " << radius_text(st.fine) << ")";
   t << "\n";
   if (!st.resolved()) t << "  warning: " << unresolved_warning(sc, st) << "\n";
   if (!r.at_least)

@@ -56,14 +56,16 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
     plot_lines.push_back(plot.str());
     gp << "set output '" << v.id << ".png'\nset title '" << v.id
        << "' noenhanced\nset xlabel 'h'\nset ylabel 'error'\n"
-       << "set datafile separator ','\n" << plot.str() << "\n";
+       << "set datafile separator ','\n"
+       << plot.str() << "\n";
     failed += v.pass ? 0 : 1;
     js.push_back({{"id", v.id}, {"name", v.study.name()}, {"pass", v.pass}, {"criterion", v.criterion}});
     r.text += std::string(v.pass ? "  pass  " : "  FAIL  ") + v.id + "\n";
   }
   // The overview: every study in one figure, four panels a row.
   const int columns = 4, rows = (static_cast<int>(plot_lines.size()) + columns - 1) / columns;
-  gp << "set terminal pngcairo size 1280," << 240 * std::max(rows, 1) << " font ',7'\nset output 'overview.png'\n"
+  gp << "set terminal pngcairo size 1280," << 240 * std::max(rows, 1)
+     << " font ',7'\nset output 'overview.png'\n"
      << "set multiplot layout " << std::max(rows, 1) << "," << columns
      << " title 'hyperarm verify: each study''s error against h (dashed: the expected order)'\n"
      << "set key off\nset xlabel 'h'\nset ylabel 'error'\n";

@@ -553,7 +553,8 @@ TEST(Cli, AnArmOfDifferentSegments) {
     CliRun k = run("kernel " + file);
     EXPECT_EQ(k.code, n <= 100 ? 0 : 2) << n << ": " << k.err;
     if (n > 100)
-      EXPECT_NE(k.err.find("simulation.segments must be in [1, 100], got " + std::to_string(n)), std::string::npos)
+      EXPECT_NE(k.err.find("simulation.segments must be in [1, 100], got " + std::to_string(n)),
+                std::string::npos)
           << k.err;
   }
   EXPECT_EQ(run("kernel --set simulation.segments=101").code, 2);
@@ -844,8 +845,10 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"sweep --threads 1 --over simulation.N=100:1600:2 --out " + out.string(), 2,
             "sweep: 2 points of about"},
            {"tune " + std::string(HYPERARM_EXAMPLES) + "/tune.toml --set limits.seconds=1e-300 --out " +
-                out.string(), 2, "evaluations of about"},
-           {"robustness --set limits.seconds=1e-300 --out " + out.string(), 2, "above limits.seconds = 1e-300"},
+                out.string(),
+            2, "evaluations of about"},
+           {"robustness --set limits.seconds=1e-300 --out " + out.string(), 2,
+            "above limits.seconds = 1e-300"},
            {"robustness --set robustness.map_points=1000 --out " + out.string(), 2, "closed-loop spectra"},
            {"robustness --set robustness.space=spectral --set robustness.N=400 --out " + out.string(), 2,
             "above limits.seconds = 600"},

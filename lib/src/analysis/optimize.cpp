@@ -101,8 +101,9 @@ void OptimizerOptions::validate(const std::string& prefix) const {
       std::string locals;
       for (const auto& a : supported_algorithms())
         if (a.rfind("LN_", 0) == 0) locals += (locals.empty() ? "" : ", ") + a;
-      throw FieldError(field_name(prefix, "local_algorithm"),
-                       "must be a local algorithm for G_MLSL_LDS (" + locals + "), got '" + local_algorithm + "'");
+      throw FieldError(
+          field_name(prefix, "local_algorithm"),
+          "must be a local algorithm for G_MLSL_LDS (" + locals + "), got '" + local_algorithm + "'");
     }
   }
   check_fields(*this, fields(), prefix);
