@@ -40,6 +40,7 @@ if(HYPERARM_BUILD_SOLVERS)
   add_executable(hyperarm_fuzz_config test_fuzz_config.cpp)
   target_link_libraries(hyperarm_fuzz_config PRIVATE hyperarm::hyperarm hyperarm::config GTest::gtest_main
                         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  target_compile_definitions(hyperarm_fuzz_config PRIVATE HYPERARM_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   gtest_discover_tests(hyperarm_fuzz_config PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   # The field tables against the structs, the registry and the messages.
   add_executable(hyperarm_fields_tests test_fields.cpp)

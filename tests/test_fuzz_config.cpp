@@ -116,11 +116,34 @@ void expect_within_rules(const Scenario& sc, const std::string& input) {
   }
 }
 
+// A written config reloads to the same resolved scenario (every key's final value).
+void expect_round_trip(const Scenario& sc, const std::string& input) {
+  const auto path =
+      std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_round_trip.toml");
+  const std::string text = to_toml(sc.resolved);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+  try {
+    const Scenario back = load_scenario(path.string(), {});
+    for (const auto& [k, v] : sc.resolved) {
+      const auto it = back.resolved.find(k);
+      if (it == back.resolved.end())
+        ADD_FAILURE() << k << " lost in\n" << text << "from\n" << input;
+      else
+        EXPECT_TRUE(it->second == v) << k << " changed in\n" << text << "from\n" << input;
+    }
+    EXPECT_EQ(back.resolved.size(), sc.resolved.size()) << text;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "the written config is refused: " << e.what() << "\n" << text << "from\n" << input;
+  }
+  std::filesystem::remove(path);
+}
+
 // Runs one input; false when something other than a refusal escaped.
 void try_load(const std::string& path, const std::vector<std::string>& sets, const std::string& input) {
   try {
     const Scenario sc = load_scenario(path, sets);
     expect_within_rules(sc, input);
+    expect_round_trip(sc, input);
   } catch (const ConfigError& e) {
     EXPECT_GT(std::string(e.what()).size(), 5u) << input;
   } catch (const std::invalid_argument& e) {
@@ -161,6 +184,26 @@ TEST(FuzzConfig, TomlFilesAreRefusedOrKeepTheirRules) {
   }
   std::filesystem::remove(path);
   EXPECT_GT(n, 200);
+}
+
+// Every shipped example, and the cases that did not reload: a text with quotes and backslashes,
+// an arm of simulation.segments = 3 with overrides of segment 2 only, a physical-form plant.
+TEST(FuzzConfig, WrittenConfigsReload) {
+  for (const auto& e : std::filesystem::directory_iterator(HYPERARM_EXAMPLES))
+    if (e.path().extension() == ".toml") {
+      SCOPED_TRACE(e.path().string());
+      expect_round_trip(load_scenario(e.path().string(), {}), e.path().string());
+    }
+  for (const std::vector<std::string>& sets : std::vector<std::vector<std::string>>{
+           {"robustness.compare=a \"quoted\" \\ back\\slash\tpath"},
+           {"simulation.segments=3", "segment[2].plant.l=0.8", "segment[2].controller.cbar=-6"},
+           {"plant.EI=2", "plant.I_rho=0.5", "truth.EI=2.2"},
+           {"reference.curve=0.1,0.2"},
+           {"tuning.bounds.observer.cbar=-8,-1", "tuning.starts=3"}}) {
+    std::string shown;
+    for (const auto& s : sets) shown += "--set '" + s + "'\n";
+    expect_round_trip(load_scenario("", sets), shown);
+  }
 }
 
 }  // namespace

@@ -433,35 +433,45 @@ std::vector<std::pair<std::string, std::string>> known_keys() {
 }
 
 namespace {
+// A value as TOML writes it: a number in its shortest exact form (a float with ".0" unless it is
+// an integer key's), a text as a TOML string escaped by toml++'s own formatter, a list of numbers.
 std::string toml_scalar(const std::string& key, const ConfigValue& v) {
-  std::ostringstream os;
-  if (std::holds_alternative<double>(v)) {
-    const double d = std::get<double>(v);
+  if (const auto* d = std::get_if<double>(&v)) {
     const Key* k = find_key(key);
     const bool integral = k && k->kind == Kind::integer;
-    std::string s = format_number(d);
-    if (!integral && s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos)
+    std::string s = format_number(*d);
+    if (!integral && s.find_first_of(".eE") == std::string::npos && s.find("inf") == std::string::npos &&
+        s.find("nan") == std::string::npos)
       s += ".0";
     return s;
   }
-  if (std::holds_alternative<std::string>(v)) return '"' + std::get<std::string>(v) + '"';
+  if (const auto* text = std::get_if<std::string>(&v)) {
+    std::ostringstream os;
+    os << toml::toml_formatter(toml::table{{"v", *text}}, toml::toml_formatter::default_flags &
+                                                              ~toml::format_flags::allow_literal_strings);
+    const std::string line = os.str();
+    const std::size_t at = line.find(" = ") + 3, end = line.find_last_not_of('\n');
+    return line.substr(at, end + 1 - at);
+  }
+  std::string out = "[";
   const auto& xs = std::get<std::vector<double>>(v);
-  os << '[';
-  for (std::size_t i = 0; i < xs.size(); ++i) os << (i ? ", " : "") << toml_scalar("", xs[i]);
-  os << ']';
-  return os.str();
+  for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + toml_scalar("", xs[i]);
+  return out + "]";
 }
 }  // namespace
 
 std::string to_toml(const std::map<std::string, ConfigValue>& values) {
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> tables;
   std::map<int, std::vector<std::pair<std::string, std::string>>> segments;
+  int count = 0;  // simulation.segments: an arm with [[segment]] tables has that many of them
   for (const auto& [k, v] : values) {
     const auto [index, key] = split_segment(k, "");
     if (index > 0) {
       segments[index].emplace_back(key, toml_scalar(key, v));
       continue;
     }
+    if (k == "simulation.segments" && std::holds_alternative<double>(v))
+      count = static_cast<int>(std::get<double>(v));
     const auto dot = k.rfind('.');
     tables[k.substr(0, dot)].emplace_back(k.substr(dot + 1), toml_scalar(k, v));
   }
@@ -471,11 +481,14 @@ std::string to_toml(const std::map<std::string, ConfigValue>& values) {
     for (const auto& [k, v] : kvs) out += k + " = " + v + "\n";
     out += "\n";
   }
-  int next = 1;
-  for (const auto& [i, kvs] : segments) {
-    for (; next <= i; ++next) out += "[[segment]]\n";
-    for (const auto& [k, v] : kvs) out += k + " = " + v + "\n";
-    out += "\n";
+  if (!segments.empty()) {
+    const int n = std::max(count, segments.rbegin()->first);
+    for (int i = 1; i <= n; ++i) {
+      out += "[[segment]]\n";
+      if (segments.count(i))
+        for (const auto& [k, v] : segments[i]) out += k + " = " + v + "\n";
+      out += "\n";
+    }
   }
   return out;
 }
