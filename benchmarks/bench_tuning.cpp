@@ -2,6 +2,15 @@
 // 10 s at dt = 0.02, abscissa on N = 12): observer design, controller kernel, simulation, spectrum;
 // the costs stepped by Crank–Nicolson (arg 0), exact in time (arg 1) or modal (arg 2, what auto takes).
 #include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "hyperarm/tuning.hpp"
 
@@ -73,13 +82,65 @@ static void BM_DefaultObjective(benchmark::State& state) {
   TuningSpec ref = default_objective();
   ref.modal = {.observer_modes = 128, .controller_modes = 256};
   const std::vector<double> x{-2.0, 0.5};
-  const double J_ref = tuning_objective(ref)(x).objective;
   const Objective f = tuning_objective(ts);
   for (auto _ : state) benchmark::DoNotOptimize(f(x));
+  // The reference after the loop: its larger blocks, freed, would raise glibc's mmap threshold and
+  // spare the loop the page faults that a process with the default threshold pays (BM_TuneCommand).
+  const double J_ref = tuning_objective(ref)(x).objective;
   const double J = f(x).objective;
   state.counters["J"] = J;
   state.counters["rel_error"] = std::abs(J - J_ref) / J_ref;
 }
 BENCHMARK(BM_DefaultObjective)->DenseRange(0, 9)->Unit(benchmark::kMillisecond);
+
+#ifdef HYPERARM_CLI
+// The command's own evaluation path: `hyperarm tune` of the default scenario on observer.cbar
+// (LN_COBYLA, 200 evaluations, the tolerances off), as a user runs it. The iteration is the whole
+// command; the counter evaluation_ms is the median of its history's time_s column (what each
+// evaluation took inside the command), against BM_DefaultObjective/8's in-process loop.
+static void BM_TuneCommand(benchmark::State& state) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("bench_tune_command_" + std::to_string(::getpid()));
+  const std::string cmd =
+      std::string("\"") + HYPERARM_CLI +
+      "\" tune --quiet --set tuning.bounds.observer.cbar=-8,-0.5 --set tuning.algorithm=LN_COBYLA"
+      " --set tuning.max_evaluations=200 --set tuning.ftol_rel=0 --set tuning.xtol_rel=0 --out " +
+      dir.string() + " >/dev/null 2>&1";
+  std::vector<double> medians;
+  std::size_t evaluations = 0;
+  for (auto _ : state) {
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError("hyperarm tune failed");
+      break;
+    }
+    state.PauseTiming();
+    std::ifstream in(dir / "history.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> head;
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+    const auto column = std::find(head.begin(), head.end(), "time_s") - head.begin();
+    std::vector<double> t;
+    while (std::getline(in, line)) {
+      std::stringstream ls(line);
+      std::string c;
+      for (long k = 0; k <= column && std::getline(ls, c, ','); ++k) {
+      }
+      t.push_back(std::stod(c));
+    }
+    evaluations = t.size();
+    std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+    if (!t.empty()) medians.push_back(t[t.size() / 2]);
+    state.ResumeTiming();
+  }
+  std::filesystem::remove_all(dir);
+  if (medians.empty()) return;
+  std::sort(medians.begin(), medians.end());
+  state.counters["evaluation_ms"] = 1e3 * medians[medians.size() / 2];
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+BENCHMARK(BM_TuneCommand)->Iterations(3)->Unit(benchmark::kMillisecond);
+#endif
 
 BENCHMARK_MAIN();

@@ -8,9 +8,12 @@
 #include <cstring>
 #include <fcntl.h>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <unistd.h>
@@ -24,9 +27,6 @@
 
 namespace hyperarm::cli {
 namespace {
-
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_signal(int) { g_interrupted = 1; }
 
 // Rank 0's file: rows appended in index order as they become contiguous.
 class OrderedWriter {
@@ -137,12 +137,74 @@ void show_progress(const std::string& what, std::size_t done, std::size_t total,
 
 }  // namespace
 
-void install_interrupt_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+void install_interrupt_handlers() { defer_interrupts(); }
+
+bool interrupted() { return interrupt_requested(); }
+
+namespace {
+// What the pool touches lives on the heap, owned with it: a pool abandoned after a signal (its
+// points did not finish within the grace period) may outlive run_campaign.
+struct PoolState {
+  std::mutex mu;
+  std::vector<std::pair<std::size_t, std::string>> ready;
+  std::atomic<bool> finished{false};
+  std::exception_ptr error;
+  std::vector<std::size_t> mine;
+  std::function<std::string(std::size_t)> row;
+  int threads = 0;
+};
+struct Pool {
+  std::shared_ptr<PoolState> state;
+  std::thread thread;
+};
+
+// The rows `mine` computed on `threads` threads, each pushed to state->ready as it finishes.
+Pool start_pool(std::vector<std::size_t> mine, const std::function<std::string(std::size_t)>& row,
+                int threads) {
+  auto shared = std::make_shared<PoolState>();
+  shared->mine = std::move(mine);
+  shared->row = row;
+  shared->threads = threads;
+  std::thread pool([shared] {
+    try {
+      parallel_for(
+          shared->mine.size(), shared->threads,
+          [&shared](std::size_t k) {
+            std::string r = shared->row(shared->mine[k]);
+            std::lock_guard<std::mutex> lock(shared->mu);
+            shared->ready.emplace_back(shared->mine[k], std::move(r));
+          },
+          [] { return interrupted(); });
+    } catch (...) {
+      shared->error = std::current_exception();
+    }
+    shared->finished = true;
+  });
+  return {shared, std::move(pool)};
 }
 
-bool interrupted() { return g_interrupted != 0; }
+// After a signal the points being computed get this long to finish; then they are abandoned (the
+// process ends once the outputs are written, main.cpp) and computed again on --resume.
+bool past_grace(std::optional<std::chrono::steady_clock::time_point>& signalled) {
+  constexpr double kGraceSeconds = 0.5;
+  const auto now = std::chrono::steady_clock::now();
+  if (!signalled) signalled = now;
+  return std::chrono::duration<double>(now - *signalled).count() > kGraceSeconds;
+}
+
+// Joins the pool, or leaves it running when it was abandoned (main ends the process); rethrows
+// the first exception a row threw.
+void finish_pool(Pool& pool, bool abandoned) {
+  if (abandoned) {
+    pool.thread.detach();
+    abandon_work();
+  } else {
+    pool.thread.join();
+  }
+  if (pool.state->error) std::rethrow_exception(pool.state->error);
+}
+
+}  // namespace
 
 CampaignOutcome run_campaign(std::size_t n, std::size_t first,
                              const std::function<std::string(std::size_t)>& row,
@@ -154,25 +216,12 @@ CampaignOutcome run_campaign(std::size_t n, std::size_t first,
     if (static_cast<int>((i - first) % size) == rank) mine.push_back(i);
 
   // The pool computes; this thread alone writes (rank 0) or sends (the others), and talks MPI.
-  std::mutex mu;
-  std::vector<std::pair<std::size_t, std::string>> ready;
-  std::atomic<bool> finished{false};
-  std::exception_ptr error;
-  std::thread pool([&] {
-    try {
-      parallel_for(
-          mine.size(), o.threads,
-          [&](std::size_t k) {
-            std::string r = row(mine[k]);
-            std::lock_guard<std::mutex> lock(mu);
-            ready.emplace_back(mine[k], std::move(r));
-          },
-          [] { return interrupted(); });
-    } catch (...) {
-      error = std::current_exception();
-    }
-    finished = true;
-  });
+  Pool pool = start_pool(std::move(mine), row, o.threads);
+  std::mutex& mu = pool.state->mu;
+  auto& ready = pool.state->ready;
+  std::atomic<bool>& finished = pool.state->finished;
+  std::optional<std::chrono::steady_clock::time_point> signalled;
+  bool abandoned = false;
   std::unique_ptr<OrderedWriter> writer;
   if (rank == 0) writer = std::make_unique<OrderedWriter>(file, first);
   int ranks_done = 1;  // this one, counted when its pool has finished and its rows are out
@@ -213,10 +262,19 @@ CampaignOutcome run_campaign(std::size_t n, std::size_t first,
       }
       if (mine_done && ranks_done == size) break;
     }
+    if (interrupted() && !finished.load() && past_grace(signalled)) {
+      abandoned = true;
+      break;
+    }
     if (batch.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  pool.join();
-  if (error) std::rethrow_exception(error);
+  if (abandoned) {
+    std::lock_guard<std::mutex> lock(mu);  // the rows that finished in the meantime
+    if (rank == 0)
+      for (auto& [i, r] : ready) writer->add(i, std::move(r));
+    ready.clear();
+  }
+  finish_pool(pool, abandoned);
   CampaignOutcome out;
   out.rows = rank == 0 ? writer->next() : n;
   out.interrupted = interrupted() && out.rows < n;

@@ -177,8 +177,12 @@ std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& 
     if (sc.simulation.scheme == TimeScheme::modal)
       throw ConfigError("simulation.scheme = modal gives the tuning costs only (no time series): use auto or "
                         "exact for `" + c.command + "`");
-    if (sc.simulation.scheme == TimeScheme::exact)
-      w.push_back(dense_eig("simulation.N = " + std::to_string(seg.N) + " (simulation.scheme = exact)", states));
+    // The time stepping (or the exact scheme's decomposition) of every segment; `run` simulates its
+    // four laws.
+    WorkEstimate s = simulation_estimate(
+        seg, sc.simulation, "simulation.N = " + std::to_string(seg.N) + ", simulation.t_end / simulation.dt");
+    s.seconds *= sc.segments * (c.command == "run" ? 4 : 1);
+    w.push_back(s);
     const double steps = std::max(1.0, std::round(sc.simulation.t_end / sc.simulation.dt));
     const double rows = std::min(steps, std::ceil(sc.simulation.t_end / sc.simulation.output_interval)) + 1;
     w.push_back({"simulation.t_end / simulation.output_interval: " + format_number(rows) +

@@ -16,9 +16,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cluster.hpp"
 #include "commands.hpp"
@@ -290,8 +294,9 @@ int run_command_line(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitInvalidInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "hyperarm: error: " << e.what() << "\nRun with --help for more information.\n";
+    return kExitInvalidInput;
   }
   if (keys->parsed()) {
     if (o.keys_toml)
@@ -331,9 +336,25 @@ int run_command_line(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // glibc serves blocks above its mmap threshold (128 KiB until a larger one is freed) by mmap and
+  // returns them at free: the design's tabulated kernels (129^2 values) and the dense matrices of
+  // an evaluation are such blocks, so every tuning evaluation paid page faults for them (1.3 ms
+  // against 0.44 ms with them kept; bench_tuning's BM_TuneCommand times this program). Keep blocks
+  // up to 64 MiB in the heap and trim it only above 256 MiB.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   Cluster::init(argc, argv);
   install_cleanup_handlers();
   const int code = run_command_line(argc, argv);
+  if (work_abandoned()) {  // threads still in a point that ignored the signal: do not join them
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::cout.flush();
+    release_output_lock();
+    std::_Exit(code);
+  }
   Cluster::finalize();
   return code;
 }

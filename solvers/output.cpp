@@ -5,6 +5,7 @@
 #include "hyperarm/version.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <string_view>
 #include <chrono>
@@ -30,6 +31,11 @@ volatile std::sig_atomic_t g_writing = 0;
 // While gnuplot draws, a signal only raises the flag: the drawing loop stops gnuplot, removes its
 // private directory and throws Interrupted.
 volatile std::sig_atomic_t g_drawing = 0, g_interrupted = 0;
+// A campaign in progress: a signal only raises the flag (its rows so far stay, its summary says
+// interrupted), as while drawing.
+volatile std::sig_atomic_t g_deferred = 0;
+// Work that did not stop in time was abandoned: the process ends by _Exit after its outputs.
+std::atomic<bool> g_abandoned{false};
 // The output directory's lock file this process holds (fixed storage, for the signal handler).
 char g_lock_path[4096];
 volatile std::sig_atomic_t g_locked = 0;
@@ -40,7 +46,7 @@ extern "C" void release_lock() {
 }
 
 extern "C" void remove_temp_and_exit(int) {
-  if (g_drawing) {
+  if (g_drawing || g_deferred) {
     g_interrupted = 1;
     return;
   }
@@ -94,6 +100,12 @@ void lock_directory(const std::filesystem::path& dir, const std::string& option)
   throw ConfigError(option + " " + dir.string() + ": cannot take the lock " + path);
 }
 }  // namespace
+
+void defer_interrupts() { g_deferred = 1; }
+bool interrupt_requested() { return g_interrupted != 0; }
+void abandon_work() { g_abandoned = true; }
+bool work_abandoned() { return g_abandoned.load(); }
+void release_output_lock() { release_lock(); }
 
 void install_cleanup_handlers() {
   std::signal(SIGINT, remove_temp_and_exit);
@@ -321,7 +333,7 @@ std::string run_gnuplot(const std::filesystem::path& dir, const std::string& scr
   }
   // gnuplot as a child of ours (not through std::system, which ignores SIGINT in the caller), so
   // that SIGINT or SIGTERM to this process alone stops the drawing too.
-  g_interrupted = 0;
+  if (g_interrupted) throw Interrupted("interrupted before drawing the figures; no figure was kept");
   g_drawing = 1;
   struct Drawing {
     ~Drawing() { g_drawing = 0; }

@@ -51,6 +51,18 @@ std::string map_dat(const StabilityMap& m);
 // (its `set output` lines) are removed from DIR first, so that a previous run's figures never
 // stand beside this run's data when drawing fails. Throws Interrupted when ^C reached gnuplot.
 std::string run_gnuplot(const std::filesystem::path& dir, const std::string& script);
+// Signals during a campaign: after defer_interrupts() SIGINT and SIGTERM only raise the flag that
+// interrupt_requested() reads (the campaign stops, keeps its rows and says so); otherwise they
+// end the process at once (a temporary file removed, exit 130).
+void defer_interrupts();
+bool interrupt_requested();
+// Work that did not stop within its grace period after a signal is abandoned (its threads left
+// running): the command writes its outputs, and main ends the process by _Exit, after
+// release_output_lock(), without joining them.
+void abandon_work();
+bool work_abandoned();
+void release_output_lock();
+
 // Whether a gnuplot executable is on PATH (looked up, not run: a hanging gnuplot cannot stall us).
 bool gnuplot_available();
 // The files the gnuplot script `text` writes: its `set output 'NAME'` lines (NAME.'.fmt' as the

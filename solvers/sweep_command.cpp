@@ -347,7 +347,9 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
 
   install_interrupt_handlers();
   const CampaignOutcome c =
-      run_campaign(points.size(), first, [&](std::size_t i) { return evaluate_point(o, axes, points[i], i); },
+      run_campaign(points.size(), first,
+                   // copies: a pool abandoned after a signal may outlive this frame
+                   [o, axes, points](std::size_t i) { return evaluate_point(o, axes, points[i], i); },
                    dir / "points.csv", {.threads = o.threads, .progress = o.progress});
   CommandResult r;
   r.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
@@ -370,7 +372,12 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   j["manifest"] = man;
   std::string note;
   if (complete && axes.size() == 2 && o.samples == 0 && axes[0].n > 1 && axes[1].n > 1) {
-    note = heat_map(dir, axes, o.metric);
+    try {
+      note = heat_map(dir, axes, o.metric);
+    } catch (const Interrupted& e) {  // the points are complete; the figure is not drawn
+      note = e.what();
+      r.exit_code = kExitInterrupted;
+    }
     j["heat_map"] = note.empty() ? nlohmann::json("heatmap.png") : nlohmann::json(nullptr);
   }
   write_atomic(dir, "summary.json", summary_json_text(j));

@@ -217,9 +217,10 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   const std::size_t first = start_campaign(
       dir, {"tune.json", man, "starts.csv", head, 2 * ps.size() + 6, resume, {"summary.json", "best.toml"}});
   install_interrupt_handlers();
-  const CampaignOutcome c = run_campaign(
-      static_cast<std::size_t>(sc.starts), first, [&](std::size_t k) { return start_row(sc, dir, k); },
-      dir / "starts.csv", {.threads = sc.tuning.threads, .progress = !quiet, .what = "starts"});
+  const CampaignOutcome c =
+      run_campaign(static_cast<std::size_t>(sc.starts), first,
+                   [sc, dir](std::size_t k) { return start_row(sc, dir, k); },  // copies: see run_campaign
+                   dir / "starts.csv", {.threads = sc.tuning.threads, .progress = !quiet, .what = "starts"});
   CommandResult out;
   out.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
   if (Cluster::rank() != 0) return out;

@@ -87,6 +87,10 @@ if(Python3_Interpreter_FOUND)
     add_test(NAME docs_reference
              COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py $<TARGET_FILE:hyperarm_cli>)
     set_tests_properties(docs_reference PROPERTIES LABELS cli)
+    # The hostile probe of every command (bounded: about 15 s here, a few minutes under sanitizers).
+    add_test(NAME probe COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/probe.py
+                                $<TARGET_FILE:hyperarm_cli> ${PROJECT_SOURCE_DIR}/examples)
+    set_tests_properties(probe PROPERTIES LABELS cli TIMEOUT 900)
   endif()
 endif()
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <random>
 #include <thread>
 #include <vector>
 #include <cstdlib>
@@ -945,6 +946,55 @@ TEST(Cli, SimulateInterruptedAtAnyMoment) {
     }
   }
   EXPECT_GE(interrupted, 3);
+  fs::remove_all(out);
+}
+
+// Every long-running command stops within 2 s of SIGINT or SIGTERM, whatever it is inside (a
+// lattice, a dense eigenproblem, time steps, an NLopt run, a sweep point, a robust radius, the
+// report), at a random moment: exit 130, no temporary or lock left, and a campaign's summary says
+// interrupted (its finished rows kept). Under the sanitizers too (CI runs the cli tests there).
+TEST(Cli, EveryLongCommandStopsSoonAfterASignal) {
+  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_signals");
+  const std::string big = " --set limits.seconds=1e9 --set limits.memory_gb=64";
+  const std::string robust_cost =
+      " --set tuning.robust=mean --set tuning.scale_a=0.9,1.1 --set tuning.N=2000";
+  const std::string tune = "tune " + std::string(HYPERARM_EXAMPLES) + "/tune.toml --quiet" + robust_cost;
+  struct Case {
+    std::string args;
+    bool campaign;
+  };
+  const std::vector<Case> cases = {
+      {"kernel --method marching --grid 8192" + big, false},
+      {"spectrum --set spectrum.N=3000" + big, false},
+      {"simulate --set simulation.N=4000 --set simulation.t_end=2000 --out " + out.string() + big, false},
+      {tune + " --out " + out.string() + big, false},
+      {tune + " --set tuning.starts=4 --set tuning.threads=2 --out " + out.string() + big, true},
+      {"robustness --set robustness.N=120 --out " + out.string() + big, false},
+      {"sweep --set simulation.N=1600 --threads 1 --over plant.c=3:3:1 --out " + out.string() + big, true},
+      {"run --set simulation.N=2000 --set simulation.t_end=200 --out " + out.string() + big, false},
+  };
+  std::mt19937 rng(20261218);
+  int k = 0;
+  for (const Case& c : cases) {
+    fs::remove_all(out);
+    const int ms = std::uniform_int_distribution<int>(300, 1500)(rng);
+    const int sig = k++ % 2 ? SIGTERM : SIGINT;
+    const pid_t pid = start(c.args);
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    const auto t0 = std::chrono::steady_clock::now();
+    ::kill(pid, sig);
+    const int code = exit_code(pid);
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(code, 130) << c.args << " (signal " << sig << " after " << ms << " ms)";
+    EXPECT_LE(waited, 2.0) << c.args;
+    EXPECT_TRUE(leftovers(out).empty()) << c.args << ": " << leftovers(out).front();
+    EXPECT_FALSE(fs::exists(out / ".hyperarm.lock")) << c.args;
+    if (c.campaign) {
+      ASSERT_TRUE(fs::exists(out / "summary.json")) << c.args;
+      EXPECT_EQ(nlohmann::json::parse(slurp((out / "summary.json").string()))["status"], "interrupted")
+          << c.args;
+    }
+  }
   fs::remove_all(out);
 }
 

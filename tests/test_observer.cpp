@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <numbers>
 
 #include "hyperarm/convergence.hpp"
 #include "hyperarm/observer.hpp"
@@ -252,3 +254,32 @@ TEST(Observer, IllConditionedTransformGivesNoGains) {
   EXPECT_TRUE(d.k10.values.empty());
   EXPECT_THROW((void)error_system_spectrum(d), std::invalid_argument);
 }
+
+namespace hyperarm {
+namespace {
+// The target spectrum and the decay rate at the ends of the ranges: finite, and still the roots of
+// lambda^2 - b lambda + omega_n^2 = 0 (their sum b, their product omega_n^2, to rounding).
+TEST(Observer, TargetSpectrumHasNoOverflow) {
+  for (double b : {-1e300, -1e200, -1e160, -0.5, 1e300}) {
+    for (double cbar : {-2.0, -1e300, 1e300}) {
+      const auto t = target_spectrum(1.0, b, cbar, 1.0, 3);
+      for (std::size_t k = 0; k + 1 < t.size(); k += 2) {
+        const double w2 = std::pow(static_cast<double>(k / 2) * std::numbers::pi, 2) - cbar;
+        ASSERT_TRUE(std::isfinite(t[k].real()) && std::isfinite(t[k].imag()) &&
+                    std::isfinite(t[k + 1].real()) && std::isfinite(t[k + 1].imag()))
+            << b << " " << cbar;
+        const double scale = std::max(std::abs(b), std::sqrt(std::abs(w2)));
+        EXPECT_LE(std::abs(t[k] + t[k + 1] - b), 1e-14 * scale) << b << " " << cbar;
+        EXPECT_LE(std::abs(t[k] * t[k + 1] - w2),
+                  1e-13 * std::max(std::abs(w2), 1e-300 + std::abs(t[k] * t[k + 1])))
+            << b << " " << cbar;
+      }
+      EXPECT_TRUE(std::isfinite(predicted_decay_rate(1.0, b, cbar, 1.0))) << b << " " << cbar;
+    }
+  }
+  // In the ordinary range the result is the plain formula's, bit for bit.
+  const auto t = target_spectrum(1.0, -0.5, -2.0, 1.0, 2);
+  EXPECT_EQ(t[0], -0.25 + std::sqrt(std::complex<double>(0.0625 - 2.0, 0.0)));
+}
+}  // namespace
+}  // namespace hyperarm

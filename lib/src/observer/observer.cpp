@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include "core/quadratic.hpp"
 #include "core/timer.hpp"
 
 namespace hyperarm {
@@ -13,9 +14,9 @@ std::vector<std::complex<double>> target_spectrum(double a, double b, double cba
   std::vector<std::complex<double>> r;
   for (int n = 0; n < modes; ++n) {
     const double w2 = a * std::pow(n * std::numbers::pi / l, 2) - cbar;
-    const std::complex<double> root = std::sqrt(std::complex<double>(b * b / 4.0 - w2, 0.0));
-    r.push_back(b / 2.0 + root);
-    r.push_back(b / 2.0 - root);
+    const auto [plus, minus] = detail::quadratic_roots(b, -w2);
+    r.push_back(plus);
+    r.push_back(minus);
   }
   return r;
 }
@@ -25,7 +26,8 @@ double predicted_decay_rate(double a, double b, double cbar, double l) {
   // which is slowest for the smallest omega_n^2, i.e. n = 0.
   double rate = -b / 2.0;
   const double w2 = -cbar;  // n = 0 has the smallest omega^2
-  if (w2 <= b * b / 4.0) rate = std::min(rate, -(b / 2.0 + std::sqrt(b * b / 4.0 - w2)));
+  const auto [plus, minus] = detail::quadratic_roots(b, -w2);
+  rate = std::min({rate, -plus.real(), -minus.real()});
   (void)a;
   (void)l;
   return rate;

@@ -14,6 +14,7 @@
 #include "hyperarm/quadrature.hpp"
 #include "core/timer.hpp"
 #include "spectrum_detail.hpp"
+#include "core/quadratic.hpp"
 
 namespace hyperarm {
 
@@ -194,9 +195,9 @@ SpectrumResult error_system_spectrum_at(const ObserverDesign& d, const SpectrumO
   for (Eigen::Index i = 0; i < spatial.size(); ++i) {
     const std::complex<double> mu = spatial(i);
     r.spatial.push_back(mu);
-    const std::complex<double> root = std::sqrt(b * b / 4.0 + mu);
-    r.eigenvalues.push_back(b / 2.0 + root);
-    r.eigenvalues.push_back(b / 2.0 - root);
+    const auto [plus, minus] = detail::quadratic_roots(b, mu);
+    r.eigenvalues.push_back(plus);
+    r.eigenvalues.push_back(minus);
   }
   std::sort(r.spatial.begin(), r.spatial.end(),
             [](const auto& x, const auto& y) { return x.real() > y.real(); });
