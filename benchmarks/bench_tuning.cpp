@@ -95,7 +95,7 @@ BENCHMARK(BM_DefaultObjective)->DenseRange(0, 9)->Unit(benchmark::kMillisecond);
 
 #ifdef HYPERARM_CLI
 // The command's own evaluation path: `hyperarm tune` of the default scenario on observer.cbar
-// (LN_COBYLA, 200 evaluations, the tolerances off), as a user runs it. The iteration is the whole
+// (LN_COBYLA, a budget of 200 evaluations, the tolerances off), as a user runs it. The iteration is the whole
 // command; the counter evaluation_ms is the median of its history's time_s column (what each
 // evaluation took inside the command), against BM_DefaultObjective/8's in-process loop.
 static void BM_TuneCommand(benchmark::State& state) {
