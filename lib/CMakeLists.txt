@@ -31,6 +31,7 @@ add_library(hyperarm
   src/closed_loop/closed_loop.cpp
   src/closed_loop/simulate.cpp
   src/closed_loop/modal.cpp
+  src/closed_loop/arm.cpp
   src/analysis/robustness.cpp
   src/analysis/optimize.cpp
   src/analysis/tuning.cpp

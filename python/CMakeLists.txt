@@ -20,7 +20,7 @@ target_link_libraries(hyperarm_python PRIVATE hyperarm::hyperarm hyperarm::confi
 target_compile_options(hyperarm_python PRIVATE -Wall -Wextra)
 
 # The pure-Python part and the type stubs, copied beside the extension.
-set(hyperarm_python_files __init__.py _core.pyi py.typed)
+set(hyperarm_python_files __init__.py env.py _core.pyi py.typed)
 foreach(f IN LISTS hyperarm_python_files)
   add_custom_command(TARGET hyperarm_python POST_BUILD
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different
@@ -28,7 +28,7 @@ foreach(f IN LISTS hyperarm_python_files)
 endforeach()
 
 install(TARGETS hyperarm_python LIBRARY DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
-install(FILES hyperarm/__init__.py hyperarm/_core.pyi hyperarm/py.typed
+install(FILES hyperarm/__init__.py hyperarm/env.py hyperarm/_core.pyi hyperarm/py.typed
         DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
 
 if(HYPERARM_BUILD_TESTS)

@@ -58,6 +58,8 @@ cp "$runs/sweep/heatmap.png" "$fig/"
 cp "$runs/tune/history.png" "$fig/tuning.png"
 "$cli" robustness "$root/examples/robust_tip_rate.toml" --out "$runs/robustness" >&2
 cp "$runs/robustness/map.png" "$fig/robust_map.png"
+PYTHONPATH="$build/python" "$py" "$root/examples/python/arm.py" --out "$runs/python" >&2
+cp "$runs/python/arm.png" "$fig/python_arm.png"
 
 # The references generated from the command line and the package.
 PYTHONPATH="$build/python" "$py" "$root/docs/gen_reference.py" "$build/solvers/hyperarm" "$src/reference"

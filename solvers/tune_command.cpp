@@ -208,6 +208,19 @@ std::vector<StartRow> read_starts(const std::filesystem::path& file, std::size_t
   return rows;
 }
 
+// The best start of the rows (best_start), and the evaluations of them all.
+int best_of(const std::vector<StartRow>& rows, long long& evaluations) {
+  std::vector<double> f;
+  std::vector<bool> ok;
+  evaluations = 0;
+  for (const auto& r : rows) {
+    f.push_back(r.objective);
+    ok.push_back(r.feasible);
+    evaluations += r.evaluations;
+  }
+  return best_start(f, ok);
+}
+
 CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, bool quiet, bool resume) {
   const auto& ps = sc.tuning.parameters;
   const std::filesystem::path dir = output_directory(out_dir);
@@ -225,15 +238,8 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   out.exit_code = c.interrupted ? kExitInterrupted : kExitOk;
   if (Cluster::rank() != 0) return out;
   const std::vector<StartRow> rows = read_starts(dir / "starts.csv", ps.size());
-  std::vector<double> f;
-  std::vector<bool> ok;
   long long evaluations = 0;
-  for (const auto& r : rows) {
-    f.push_back(r.objective);
-    ok.push_back(r.feasible);
-    evaluations += r.evaluations;
-  }
-  const int best = best_start(f, ok);
+  const int best = best_of(rows, evaluations);
   nlohmann::json j;
   j["algorithm"] = sc.optimizer.algorithm;
   j["objective"] = to_string(sc.tuning.objective);

@@ -12,7 +12,8 @@ add_executable(hyperarm_tests
   test_closed_loop.cpp
   test_modal.cpp
   test_tuning.cpp
-  test_robustness.cpp)
+  test_robustness.cpp
+  test_arm.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm hyperarm::verification GTest::gtest_main)
 gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

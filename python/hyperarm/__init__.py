@@ -17,6 +17,7 @@ try:
     from ._core import *  # noqa: F401,F403
     from ._core import __doc__ as _core_doc  # noqa: F401
     from ._core import __version__  # CMake's project() version, compiled into the extension
+    from .env import ArmEnv, Box, VectorArmEnv  # noqa: F401
 except ImportError as _error:  # an unbuilt, partly built or foreign-interpreter package
     import os as _os
 

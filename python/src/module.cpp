@@ -85,6 +85,7 @@ PYBIND11_MODULE(_core, m) {
   init_tuning(m);
   init_robustness(m);
   init_config(m);
+  init_arm(m);
   document_properties(m);
   add_success(m);
 }

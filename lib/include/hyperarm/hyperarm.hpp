@@ -29,6 +29,7 @@
 #include "hyperarm/control.hpp"
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/modal.hpp"
+#include "hyperarm/arm.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/version.hpp"

@@ -1,0 +1,202 @@
+// The closed loop stepped from outside (arm.hpp): each segment's plant + observer with the sensors
+// and the torque held over a sample period, Crank–Nicolson on dt inside it.
+#include "hyperarm/arm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hyperarm {
+
+const FieldTable<ArmOptions>& ArmOptions::fields() {
+  using S = ArmOptions;
+  static const FieldTable<S> table = {
+      field("sample_period", &S::sample_period, sample_period_rule, "s",
+            "sample period T: each torque is held for T")
+          .library(),
+      field("dt", &S::dt, dt_rule, "s", "integration step inside a period (0 = T)").library(),
+  };
+  return table;
+}
+
+void ArmOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (dt > 0.0) {
+    const double r = sample_period / dt;
+    if (!(r >= 1.0 - 1e-9) || std::abs(r - std::round(r)) > 1e-9 * r)
+      throw FieldError(
+          field_name(prefix, "sample_period"),
+          "must be a whole number of steps dt = " + format_number(dt) + ", got T / dt = " + format_number(r));
+  }
+}
+
+struct ArmSimulation::Segment {
+  explicit Segment(const SegmentSpec& spec) : loop(spec) {}
+  ClosedLoop loop;
+  std::unique_ptr<TimeStepper> stepper;
+  Eigen::VectorXd x, f;
+  std::mt19937_64 rng;
+  std::normal_distribution<double> gauss{0.0, 1.0};
+  [[nodiscard]] double noise() {
+    const double s = loop.spec().sensors.noise;
+    return s > 0.0 ? s * gauss(rng) : 0.0;
+  }
+};
+
+ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions& options)
+    : options_(options) {
+  options_.validate("options");
+  if (segments.empty()) throw std::invalid_argument("ArmSimulation: an arm needs at least one segment");
+  const double dt = options_.dt > 0.0 ? options_.dt : options_.sample_period;
+  substeps_ = static_cast<int>(std::llround(options_.sample_period / dt));
+  status_ = Status::success;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string prefix = segments.size() > 1 ? "segment[" + std::to_string(i + 1) + "]" : "";
+    segments[i].validate(prefix);
+    auto part = std::make_shared<Segment>(segments[i]);
+    if (part->loop.ok()) {
+      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop.open_matrix(), dt);
+      if (!part->stepper->ok() && status_ == Status::success) {
+        status_ = part->stepper->status();
+        message_ = (prefix.empty() ? "" : prefix + ": ") + part->stepper->message();
+      }
+    } else if (status_ == Status::success) {
+      status_ = part->loop.status();
+      message_ = (prefix.empty() ? "" : prefix + ": ") + part->loop.message();
+    }
+    parts_.push_back(std::move(part));
+  }
+  readings_.resize(parts_.size());
+  applied_.assign(parts_.size(), 0.0);
+  built_ = ok();
+}
+
+double ArmSimulation::time() const {
+  const double dt = options_.dt > 0.0 ? options_.dt : options_.sample_period;
+  return static_cast<double>(periods_) * substeps_ * dt;
+}
+
+const ClosedLoop& ArmSimulation::loop(int i) const { return parts_.at(static_cast<std::size_t>(i))->loop; }
+
+void ArmSimulation::reset(unsigned long long seed) { reset(seed, {}); }
+
+void ArmSimulation::reset(unsigned long long seed, const std::vector<std::vector<double>>& q0) {
+  if (!built_) throw std::logic_error("ArmSimulation::reset: the arm was not built: " + message_);
+  if (!q0.empty() && q0.size() != parts_.size())
+    throw std::invalid_argument("ArmSimulation::reset: q0 has " + std::to_string(q0.size()) +
+                                " profiles for " + std::to_string(parts_.size()) + " segments");
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    Segment& s = *parts_[i];
+    s.x = s.loop.initial_state();
+    if (!q0.empty()) {
+      const int n = s.loop.nodes();
+      if (static_cast<int>(q0[i].size()) != n)
+        throw std::invalid_argument("ArmSimulation::reset: q0[" + std::to_string(i) + "] has " +
+                                    std::to_string(q0[i].size()) + " values for " + std::to_string(n) +
+                                    " nodes");
+      for (int j = 0; j < n; ++j) {
+        if (!std::isfinite(q0[i][j]))
+          throw std::invalid_argument("ArmSimulation::reset: q0[" + std::to_string(i) + "] is not finite");
+        s.x(s.loop.layout().q() + j) = q0[i][j];
+        s.x(s.loop.layout().v() + j) = 0.0;
+      }
+    }
+    std::seed_seq seq{static_cast<unsigned>(seed & 0xffffffffu), static_cast<unsigned>(seed >> 32),
+                      static_cast<unsigned>(i)};
+    s.rng.seed(seq);
+    s.gauss.reset();
+  }
+  periods_ = 0;
+  started_ = true;
+  status_ = Status::success;
+  message_.clear();
+  std::fill(applied_.begin(), applied_.end(), 0.0);
+  read_sensors();
+}
+
+void ArmSimulation::read_sensors() {
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    Segment& s = *parts_[i];
+    const StateLayout L = s.loop.layout();
+    const int N = s.loop.nodes() - 1;
+    const double n0 = s.noise();
+    const double nl = s.noise();
+    readings_[i] = {s.x(L.q()) + n0, s.x(L.q() + N) + nl, s.x(L.v() + N)};
+  }
+}
+
+void ArmSimulation::require_ready() const {
+  if (!started_) throw std::logic_error("ArmSimulation: call reset() first");
+  if (status_ == Status::diverged) throw std::logic_error("ArmSimulation: " + message_ + "; call reset()");
+  if (!ok()) throw std::logic_error("ArmSimulation: the arm was not built: " + message_);
+}
+
+std::vector<double> ArmSimulation::builtin_torques() const {
+  require_ready();
+  std::vector<double> tau(parts_.size());
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    const ClosedLoop& loop = parts_[i]->loop;
+    const double t = loop.law_x().dot(parts_[i]->x) + loop.law_y()(0) * readings_[i].y0 +
+                     loop.law_y()(1) * readings_[i].yl + loop.law_offset();
+    tau[i] = std::clamp(t, -loop.spec().tau_max, loop.spec().tau_max);
+  }
+  return tau;
+}
+
+void ArmSimulation::step(const std::vector<double>& tau) {
+  require_ready();
+  if (tau.size() != parts_.size())
+    throw std::invalid_argument("ArmSimulation::step: tau has " + std::to_string(tau.size()) +
+                                " values for " + std::to_string(parts_.size()) + " segments");
+  for (std::size_t i = 0; i < tau.size(); ++i)
+    if (!std::isfinite(tau[i]))
+      throw std::invalid_argument("ArmSimulation::step: tau[" + std::to_string(i) +
+                                  "] = " + format_number(tau[i]) + " is not finite");
+  const double t0 = time();
+  const double dt = options_.dt > 0.0 ? options_.dt : options_.sample_period;
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    Segment& s = *parts_[i];
+    const ClosedLoop& loop = s.loop;
+    applied_[i] = std::clamp(tau[i], -loop.spec().tau_max, loop.spec().tau_max);
+    s.f = loop.input_y().col(0) * readings_[i].y0 + loop.input_y().col(1) * readings_[i].yl +
+          loop.input_tau() * applied_[i];
+    for (int k = 0; k < substeps_; ++k)
+      s.stepper->step(t0 + k * dt, s.x, [&s](double) -> const Eigen::VectorXd& { return s.f; });
+    if (!s.x.allFinite()) {
+      status_ = Status::diverged;
+      message_ = "segment " + std::to_string(i + 1) +
+                 " diverged (non-finite state) at t = " + format_number(t0 + options_.sample_period);
+    }
+  }
+  ++periods_;
+  if (status_ == Status::success) read_sensors();
+}
+
+namespace {
+std::vector<double> block(const Eigen::VectorXd& x, int offset, int n) {
+  return {x.data() + offset, x.data() + offset + n};
+}
+}  // namespace
+
+const Eigen::VectorXd& ArmSimulation::full_state(int i) const {
+  require_ready();
+  return parts_.at(static_cast<std::size_t>(i))->x;
+}
+std::vector<double> ArmSimulation::state(int i) const {
+  const auto& s = *parts_.at(static_cast<std::size_t>(i));
+  return block(full_state(i), s.loop.layout().q(), s.loop.nodes());
+}
+std::vector<double> ArmSimulation::velocity(int i) const {
+  const auto& s = *parts_.at(static_cast<std::size_t>(i));
+  return block(full_state(i), s.loop.layout().v(), s.loop.nodes());
+}
+std::vector<double> ArmSimulation::estimate(int i) const {
+  const auto& s = *parts_.at(static_cast<std::size_t>(i));
+  return block(full_state(i), s.loop.layout().q_hat(), s.loop.nodes());
+}
+std::vector<double> ArmSimulation::reference(int i) const {
+  const auto& r = parts_.at(static_cast<std::size_t>(i))->loop.reference();
+  return {r.data(), r.data() + r.size()};
+}
+
+}  // namespace hyperarm

@@ -1,0 +1,133 @@
+"""The stepped arm and its environments (hyperarm.ArmSimulation, ArmEnv, VectorArmEnv): the
+gymnasium contract as its env checker states it, the built-in law through step() against
+simulate(), determinism under a seed, domain randomisation, the vector env against single envs,
+and bad input."""
+import numpy as np
+import pytest
+
+import hyperarm as ha
+
+
+def scenario(*sets):
+    return ha.load_config(None, ["simulation.N=32", *sets])
+
+
+def test_builtin_law_through_the_env_is_simulate():
+    T = 0.02
+    sc = scenario("sensors.sample_period=%g" % T)
+    sim = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=T, scheme="crank_nicolson", output_interval=T)
+    assert sim.success, sim.message
+    env = ha.ArmEnv(sc, observe="state", episode_steps=100, sample_period=T, torque_limit=1e9)
+    env.reset(seed=3)
+    policy = env.backstepping_policy()
+    tips = []
+    for _ in range(100):
+        env.step(policy())
+        tips.append(env.arm.state(0)[-1])
+    assert np.max(np.abs(np.array(tips) - sim.ql[1:101])) <= 1e-12 * max(1.0, np.max(np.abs(sim.ql)))
+
+
+def test_gymnasium_contract():
+    for observe, size in (("sensors", 3), ("estimate", 3 + 33), ("state", 66)):
+        env = ha.ArmEnv(scenario(), observe=observe, episode_steps=20)
+        assert env.observation_space.shape == (size,) and env.action_space.shape == (1,)
+        assert env.action_space.dtype == np.float64 and env.observation_space.dtype == np.float64
+        obs, info = env.reset(seed=1)
+        assert isinstance(info, dict) and obs.dtype == np.float64 and env.observation_space.contains(obs)
+        rewards = []
+        for k in range(20):
+            a = env.action_space.sample()
+            assert env.action_space.contains(a)
+            obs, reward, terminated, truncated, info = env.step(a)
+            assert isinstance(reward, float) and isinstance(terminated, bool) and isinstance(truncated, bool)
+            assert env.observation_space.contains(obs) and reward <= 0.0
+            rewards.append(reward)
+            if terminated or truncated:
+                break
+        assert truncated and k == 19  # the episode length
+        with pytest.raises(RuntimeError, match="reset"):
+            env.step(np.zeros(1))
+        img = env.render()
+        assert img.shape == (240, 240, 3) and img.dtype == np.uint8 and (img < 255).any()
+        env.close()
+
+
+def test_same_seed_same_episode_and_randomised_plants():
+    def episode(seed, **kw):
+        env = ha.ArmEnv(scenario("sensors.noise=0.001"), observe="sensors", episode_steps=30, **kw)
+        obs, info = env.reset(seed=seed)
+        out = [obs]
+        policy = env.backstepping_policy()
+        for _ in range(30):
+            obs, *_ = env.step(policy(obs))
+            out.append(obs)
+        return np.array(out), info["truth"]
+    a, _ = episode(5)
+    b, _ = episode(5)
+    c, _ = episode(6)
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    r1, t1 = episode(5, randomize={"a": 0.2, "c": 0.1})
+    r2, t2 = episode(5, randomize={"a": 0.2, "c": 0.1})
+    r3, t3 = episode(7, randomize={"a": 0.2, "c": 0.1})
+    assert np.array_equal(r1, r2) and t1[0].a == t2[0].a
+    assert t1[0].a != t3[0].a and abs(t1[0].a - 1.0) <= 0.2 and abs(t1[0].c / 3.0 - 1.0) <= 0.1
+    assert t1[0].b == -0.5  # not randomised
+
+
+def test_vector_env_is_single_envs():
+    vec = ha.VectorArmEnv(scenario(), num_envs=3, observe="estimate", episode_steps=10)
+    singles = [ha.ArmEnv(scenario(), observe="estimate", episode_steps=10) for _ in range(3)]
+    obs, _ = vec.reset(seed=10)
+    assert obs.shape == (3, 36)
+    for k, e in enumerate(singles):
+        o, _ = e.reset(seed=10 + k)
+        assert np.array_equal(o, obs[k])
+    rng = np.random.default_rng(0)
+    for _ in range(12):  # past the episode's end: the vector env resets the finished ones
+        actions = rng.uniform(-1, 1, size=(3, 1))
+        obs, rew, term, trunc, info = vec.step(actions)
+        for k, e in enumerate(singles):
+            o, r, te, tr, _ = e.step(actions[k])
+            assert r == rew[k] and te == term[k] and tr == trunc[k]
+            if te or tr:
+                assert np.array_equal(info["final_observation"][k], o)
+                o, _ = e.reset()
+            assert np.array_equal(o, obs[k])
+
+
+def test_a_law_of_ones_own_and_the_arm_directly():
+    arm = ha.ArmSimulation(scenario().segment, sample_period=0.01)
+    arm.reset(seed=1)
+    for _ in range(300):
+        y0, yl, rate = arm.sensors[0]
+        arm.step(np.clip(arm.builtin_torques(), -4.0, 4.0))  # a saturated backstepping law
+    assert arm.success and abs(arm.applied_torques[0]) <= 4.0
+    assert arm.t == pytest.approx(3.0, abs=1e-12)
+    two = ha.ArmSimulation(ha.load_config(None, ["simulation.N=16", "simulation.segments=2"]), sample_period=0.01)
+    assert two.segments == 2
+    two.reset()
+    two.step([0.1, -0.1])
+    assert list(two.applied_torques) == [0.1, -0.1]
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="observe must be one of"):
+        ha.ArmEnv(scenario(), observe="pixels")
+    with pytest.raises(ValueError, match="episode_steps"):
+        ha.ArmEnv(scenario(), episode_steps=0)
+    with pytest.raises(ValueError, match="randomize"):
+        ha.ArmEnv(scenario(), randomize={"q": 0.1})
+    with pytest.raises(ValueError, match="sample_period must be > 0"):
+        ha.ArmSimulation(scenario().segment, sample_period=0.0)
+    env = ha.ArmEnv(scenario())
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(2))
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan]))
+    arm = ha.ArmSimulation(scenario().segment)
+    with pytest.raises(RuntimeError, match="reset"):
+        arm.step([0.0])
+    arm.reset()
+    with pytest.raises(ValueError, match="tau has 2 values for 1 segments"):
+        arm.step([0.0, 1.0])

@@ -1,0 +1,137 @@
+// The closed loop stepped from outside (hyperarm/arm.hpp): through step(), each built-in law's
+// torque reproduces simulate() with the same sample period and step; a law of one's own acts; the
+// noise is the seed's; bad input is refused naming what is wrong.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hyperarm/arm.hpp"
+
+using namespace hyperarm;
+
+namespace {
+
+SegmentSpec sampled_segment(ControllerType law, double period) {
+  SegmentSpec s = default_scenario();
+  s.N = 48;
+  s.controller.type = law;
+  s.observer_options.variant = control_law(law).compared_with;
+  s.sensors.sample_period = period;
+  return s;
+}
+
+// Every built-in law applied from outside: the same tip angle and torque as simulate() at every
+// sample (relative to the largest value, 1e-12), over 100 periods of 5 steps.
+TEST(Arm, BuiltinLawsThroughStepReproduceSimulate) {
+  const double T = 0.05, dt = 0.01;
+  for (const ControlLaw& law : control_laws()) {
+    const SegmentSpec spec = sampled_segment(law.type, T);
+    const ClosedLoop loop(spec);
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    const SimulationResult sim =
+        simulate(loop, {.t_end = 5.0, .dt = dt, .scheme = TimeScheme::crank_nicolson, .output_interval = T});
+    ASSERT_TRUE(sim.ok() || sim.status == Status::diverged) << sim.message;
+    ArmSimulation arm({spec}, {.sample_period = T, .dt = dt});
+    ASSERT_TRUE(arm.ok()) << arm.message();
+    arm.reset();
+    double scale = 0, worst = 0;
+    for (std::size_t k = 0; k + 1 < sim.series.size() && arm.ok(); ++k) {
+      const double tau = arm.builtin_torques()[0];
+      arm.step({tau});
+      // simulate() records at the end of a period the torque held over it
+      EXPECT_NEAR(arm.applied_torques()[0], sim.series[k + 1].tau, 1e-12 * std::max(1.0, std::abs(tau)))
+          << law.label << " k = " << k;
+      ASSERT_NEAR(arm.time(), sim.series[k + 1].t, 1e-12);
+      scale = std::max(scale, std::abs(sim.series[k + 1].ql));
+      worst = std::max(worst, std::abs(arm.state(0).back() - sim.series[k + 1].ql));
+      EXPECT_NEAR(arm.estimate(0).back(), sim.series[k + 1].qhl, 1e-12 * std::max(1.0, scale)) << law.label;
+    }
+    EXPECT_LE(worst, 1e-12 * std::max(1.0, scale)) << law.label;
+  }
+}
+
+// A law of one's own: a saturated backstepping law (the steady torque is 2.1) keeps |tau| within
+// its limit and still regulates.
+TEST(Arm, ALawOfOnesOwn) {
+  ArmSimulation arm({sampled_segment(ControllerType::output_feedback, 0.01)}, {.sample_period = 0.01});
+  arm.reset();
+  double largest = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double tau = std::clamp(arm.builtin_torques()[0], -4.0, 4.0);
+    arm.step({tau});
+    largest = std::max(largest, std::abs(arm.applied_torques()[0]));
+  }
+  EXPECT_LE(largest, 4.0);
+  EXPECT_EQ(largest, 4.0);  // the limit was reached: the law is not the built-in one
+  EXPECT_NEAR(arm.state(0).back(), arm.reference(0).back(), 0.02);  // near the reference after 20 s
+  // The readings are the state at the sample (no noise): y0 = q(t, 0), yl = q(t, l).
+  EXPECT_EQ(arm.sensors()[0].y0, arm.state(0).front());
+  EXPECT_EQ(arm.sensors()[0].yl, arm.state(0).back());
+  EXPECT_EQ(arm.sensors()[0].yl_rate, arm.velocity(0).back());
+}
+
+// The noise is the seed's: the same seed, the same readings; another seed, others; an arm of two
+// segments steps each as its own.
+TEST(Arm, SeedsAndSegments) {
+  SegmentSpec noisy = sampled_segment(ControllerType::output_feedback, 0.02);
+  noisy.sensors.noise = 1e-3;
+  auto run = [&](unsigned long long seed) {
+    ArmSimulation arm({noisy, noisy}, {.sample_period = 0.02});
+    arm.reset(seed);
+    std::vector<double> y;
+    for (int k = 0; k < 50; ++k) {
+      arm.step(arm.builtin_torques());
+      y.push_back(arm.sensors()[0].yl);
+      y.push_back(arm.sensors()[1].yl);
+    }
+    return y;
+  };
+  EXPECT_EQ(run(7), run(7));
+  EXPECT_NE(run(7), run(8));
+  // Two segments (different lengths) step like two arms of one segment each.
+  SegmentSpec shorter = sampled_segment(ControllerType::state_feedback, 0.02);
+  shorter.plant.l = 0.8;
+  shorter.observer_options.variant = ObserverVariant::corrected;
+  ArmSimulation both({sampled_segment(ControllerType::output_feedback, 0.02), shorter},
+                     {.sample_period = 0.02});
+  ArmSimulation one({shorter}, {.sample_period = 0.02});
+  both.reset();
+  one.reset();
+  for (int k = 0; k < 100; ++k) {
+    const auto tau = both.builtin_torques();
+    both.step(tau);
+    one.step({one.builtin_torques()[0]});
+  }
+  EXPECT_EQ(both.state(1), one.state(0));
+}
+
+TEST(Arm, BadInput) {
+  const SegmentSpec spec = sampled_segment(ControllerType::output_feedback, 0.01);
+  ArmSimulation arm({spec}, {.sample_period = 0.01});
+  EXPECT_THROW(arm.step({0.0}), std::logic_error);  // before reset()
+  arm.reset();
+  EXPECT_THROW(arm.step({}), std::invalid_argument);
+  EXPECT_THROW(arm.step({0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(arm.step({std::nan("")}), std::invalid_argument);
+  EXPECT_THROW(arm.step({INFINITY}), std::invalid_argument);
+  EXPECT_THROW(arm.reset(1, {{1.0, 2.0}}), std::invalid_argument);  // not one value per node
+  try {
+    ArmSimulation bad({spec}, {.sample_period = 0.01, .dt = 0.003});
+    ADD_FAILURE() << "a period of 3.33 steps accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "options.sample_period");
+  }
+  EXPECT_THROW(ArmSimulation({spec}, {.sample_period = 0.0}), FieldError);
+  EXPECT_THROW(ArmSimulation({}, {}), std::invalid_argument);
+  // A state that becomes non-finite is status diverged, and the arm refuses to go on.
+  ArmSimulation wild({spec}, {.sample_period = 0.01});
+  wild.reset();
+  for (int k = 0; k < 400 && wild.ok(); ++k) wild.step({1e306});
+  EXPECT_EQ(wild.status(), Status::diverged);
+  EXPECT_THROW(wild.step({0.0}), std::logic_error);
+  wild.reset();  // and starts again
+  EXPECT_TRUE(wild.ok());
+}
+
+}  // namespace
