@@ -30,6 +30,8 @@ EXAMPLES = os.path.abspath(sys.argv[2] if len(sys.argv) > 2 else os.path.join(os
 WORK = tempfile.mkdtemp(prefix="hyperarm_probe_")
 OUT = os.path.join(WORK, "out")
 DESIGN = {"kernel", "gains", "spectrum", "kernel-system", "simulate"}
+# The time bounds scale for slow builds (CI's sanitizer run sets HYPERARM_TIME_FACTOR=10).
+TIME_FACTOR = float(os.environ.get("HYPERARM_TIME_FACTOR", "1"))
 NULL_ALLOWED = {"projection_error"}  # simulate: null when no reference curve was asked for
 
 count = 0
@@ -60,11 +62,11 @@ def probe(group, args, codes=(0, 2, 3), needle=None, timeout=60, json_out=False)
     argv = [CLI] + args + (["--json"] if json_out else [])
     shown = " ".join(args)
     t0 = time.monotonic()
-    try:
-        p = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, cwd=WORK)
+    bound = timeout * TIME_FACTOR
+    try:  # (subprocess.run kills the command when the bound is passed)
+        p = subprocess.run(argv, capture_output=True, text=True, timeout=bound, cwd=WORK)
     except subprocess.TimeoutExpired:
-        breaches.append("%s: %s did not end within %d s" % (group, shown, timeout))
-        subprocess.run(["pkill", "-KILL", "-f", CLI], capture_output=True)
+        breaches.append("%s: %s did not end within %g s" % (group, shown, bound))
         return None, "", ""
     code, out, err = p.returncode, p.stdout, p.stderr
 

@@ -135,3 +135,57 @@ TEST(Arm, BadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+// A law of one's own inside simulate(): the same law through ArmSimulation (its readings and
+// estimate) gives the same run to 1e-12; it is held over each period; its exception leaves
+// simulate(); the exact scheme is refused and auto steps.
+TEST(Arm, ALawOfOnesOwnInsideSimulate) {
+  const double T = 0.02, dt = 0.01;
+  const SegmentSpec spec = sampled_segment(ControllerType::output_feedback, T);
+  auto law = [](const LawReading& r) {
+    return 2.0 + 3.0 * (0.2 - r.yl) - 0.5 * r.yl_rate + 0.1 * r.estimate[r.nodes / 2] + 0.01 * r.t;
+  };
+  const ClosedLoop loop(spec);
+  const SimulationResult sim = simulate(
+      loop, {.t_end = 4.0, .dt = dt, .scheme = TimeScheme::automatic, .output_interval = T, .law = law});
+  ASSERT_TRUE(sim.ok()) << sim.message;
+  EXPECT_EQ(sim.scheme, TimeScheme::crank_nicolson);
+  // On a loop that is otherwise linear, auto steps because of the law, and says so.
+  SegmentSpec continuous = spec;
+  continuous.sensors.sample_period = 0.0;
+  const SimulationResult c = simulate(ClosedLoop(continuous), {.t_end = 0.1, .dt = dt, .law = law});
+  EXPECT_EQ(c.scheme, TimeScheme::crank_nicolson);
+  EXPECT_NE(c.scheme_reason.find("law of one's own"), std::string::npos) << c.scheme_reason;
+  ArmSimulation arm({spec}, {.sample_period = T, .dt = dt});
+  arm.reset();
+  double worst = 0;
+  for (std::size_t k = 0; k + 1 < sim.series.size(); ++k) {
+    const auto q_hat = arm.estimate(0);
+    const SegmentReading& y = arm.sensors()[0];
+    arm.step({law({arm.time(), y.y0, y.yl, y.yl_rate, q_hat.data(), static_cast<int>(q_hat.size())})});
+    worst = std::max(worst, std::abs(arm.state(0).back() - sim.series[k + 1].ql));
+    EXPECT_NEAR(arm.applied_torques()[0], sim.series[k + 1].tau, 1e-12) << k;
+  }
+  EXPECT_LE(worst, 1e-12);
+  // Saturation applies to it; its exception and a non-finite torque leave simulate().
+  SegmentSpec limited = spec;
+  limited.tau_max = 1.0;
+  const SimulationResult sat =
+      simulate(ClosedLoop(limited), {.t_end = 1.0, .dt = dt, .law = [](const LawReading&) { return 5.0; }});
+  EXPECT_EQ(sat.max_abs_tau, 1.0);
+  EXPECT_THROW(simulate(loop, {.t_end = 1.0,
+                               .dt = dt,
+                               .law = [](const LawReading& r) -> double {
+                                 if (r.t > 0.5) throw std::runtime_error("the law's own failure");
+                                 return 0.0;
+                               }}),
+               std::runtime_error);
+  EXPECT_THROW(
+      simulate(loop, {.t_end = 1.0, .dt = dt, .law = [](const LawReading&) { return std::nan(""); }}),
+      std::invalid_argument);
+  EXPECT_THROW(simulate(loop, {.t_end = 1.0, .dt = dt, .scheme = TimeScheme::exact, .law = law}), FieldError);
+}
+
+}  // namespace

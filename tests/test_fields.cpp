@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "hyperarm/arm.hpp"
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/config/registry.hpp"
 #include "hyperarm/modal.hpp"
@@ -89,7 +90,9 @@ TEST(Fields, EveryMemberOfAnOptionsStructIsInItsTable) {
   expect_table_covers<SegmentSpec>("closed_loop.hpp", "SegmentSpec",
                                    {"plant", "true_plant", "observer", "observer_options", "controller", "reference",
                                     "sensors", "initial_shape", "initial_guess"});
-  expect_table_covers<SimulationOptions>("closed_loop.hpp", "SimulationOptions", {"stop"});
+  // (the callables, stop and a law of one's own, are hooks, not values a table could hold)
+  expect_table_covers<SimulationOptions>("closed_loop.hpp", "SimulationOptions", {"stop", "law"});
+  expect_table_covers<ArmOptions>("arm.hpp", "ArmOptions", {});
   expect_table_covers<SpectrumCheck>("spectrum.hpp", "SpectrumCheck", {});
   expect_table_covers<SpectrumOptions>("spectrum.hpp", "SpectrumOptions", {"check"});
   expect_table_covers<ModalOptions>("modal.hpp", "ModalOptions", {});

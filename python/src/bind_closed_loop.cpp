@@ -97,6 +97,30 @@ void bind_loop(py::module_& m) {
         py::arg("spec"), py::arg("modes"));
 }
 
+// A Python law(t, y, estimate) -> torque as a UserLaw: y = [y0, yl, tip rate], estimate the
+// observer's q^ at the nodes (numpy arrays); its exception reaches the caller of simulate.
+UserLaw python_law(const py::object& law) {
+  if (!PyCallable_Check(law.ptr()))
+    throw py::type_error("law must be a callable law(t, y, estimate) -> torque");
+  auto h = hold(law.cast<py::function>());
+  return [h](const LawReading& r) {
+    py::gil_scoped_acquire gil;
+    py::array_t<double> y(3);
+    auto yy = y.mutable_unchecked<1>();
+    yy(0) = r.y0;
+    yy(1) = r.yl;
+    yy(2) = r.yl_rate;
+    py::array_t<double> estimate(static_cast<py::ssize_t>(r.nodes), r.estimate);
+    const py::object v = (*h)(r.t, y, estimate);
+    try {
+      return v.cast<double>();
+    } catch (const py::cast_error&) {
+      throw std::invalid_argument("law must return a real number, got " +
+                                  std::string(py::str(py::type::of(v).attr("__name__"))));
+    }
+  };
+}
+
 // The simulation and its result.
 void bind_simulation(py::module_& m) {
   py::class_<SimulationResult> sim(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics"));
@@ -145,12 +169,28 @@ void bind_simulation(py::module_& m) {
                  &SimulationResult::observer_ise, &SimulationResult::max_abs_tau,
                  &SimulationResult::observer_decay_rate, &SimulationResult::predicted_decay_rate,
                  &SimulationResult::steps, &SimulationResult::wall_time_s);
-  def(m, "simulate", [](const ClosedLoop& loop, const py::kwargs& kw) {
-    SimulationOptions o = options_from(kw, simulation_option_fields(), SimulationOptions{}, "simulate");
-    o.validate();
-    py::gil_scoped_release release;
-    return simulate(loop, o);
-  }, py::arg("loop"), ("simulate(loop, " + defaults_of(simulation_option_fields()) + ")\nOptions: SimulationOptions (closed_loop.hpp).").c_str());
+  def(
+      m, "simulate",
+      [](const ClosedLoop& loop, const py::kwargs& kw) {
+        py::kwargs rest;
+        py::object law = py::none();
+        for (const auto& [k, v] : kw)
+          if (std::string(py::str(k)) == "law")
+            law = py::reinterpret_borrow<py::object>(v);
+          else
+            rest[k] = v;
+        SimulationOptions o = options_from(rest, simulation_option_fields(), SimulationOptions{}, "simulate");
+        if (!law.is_none()) o.law = python_law(law);
+        o.validate();
+        py::gil_scoped_release release;
+        return simulate(loop, o);
+      },
+      py::arg("loop"),
+      ("simulate(loop, law=None, " + defaults_of(simulation_option_fields()) +
+       ")\nlaw: a law of one's own, law(t, y, estimate) -> torque with y = [y0, yl, tip rate] and "
+       "estimate the observer's q^ at the nodes, evaluated once per sample period.\n"
+       "Options: SimulationOptions (closed_loop.hpp).")
+          .c_str());
 }
 
 }  // namespace

@@ -131,3 +131,36 @@ def test_bad_input():
     arm.reset()
     with pytest.raises(ValueError, match="tau has 2 values for 1 segments"):
         arm.step([0.0, 1.0])
+
+
+def test_a_python_law_inside_simulate():
+    sc = scenario("sensors.sample_period=0.02")
+    loop = ha.ClosedLoop(sc.segment)
+    seen = []
+
+    def law(t, y, estimate):
+        seen.append((t, y.shape, estimate.shape))
+        return 2.0 + 3.0 * (0.2 - y[1])
+
+    r = ha.simulate(loop, t_end=1.0, dt=0.01, law=law)
+    assert r.success and r.scheme == "crank_nicolson"
+    assert len(seen) == 50 and seen[1][0] == pytest.approx(0.02) and seen[0][1] == (3,) and seen[0][2] == (33,)
+    # The same law through ArmSimulation: the same run.
+    arm = ha.ArmSimulation(sc.segment, sample_period=0.02, dt=0.01)
+    arm.reset()
+    for _ in range(50):
+        arm.step([law(arm.t, arm.sensors[0], arm.estimate(0))])
+    assert abs(arm.state(0)[-1] - r.ql[-1]) < 1e-12
+
+    def broken(t, y, estimate):
+        if t > 0.5:
+            raise ZeroDivisionError("the law's own error")
+        return 0.0
+
+    with pytest.raises(ZeroDivisionError, match="the law's own error") as info:
+        ha.simulate(loop, t_end=1.0, dt=0.01, law=broken)
+    assert info.traceback[-1].name == "broken"  # the traceback reaches into the law
+    with pytest.raises(TypeError, match="callable"):
+        ha.simulate(loop, t_end=1.0, law=3.0)
+    with pytest.raises(ValueError, match="real number"):
+        ha.simulate(loop, t_end=1.0, law=lambda t, y, e: "x")

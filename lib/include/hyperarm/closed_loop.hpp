@@ -207,6 +207,18 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
 /// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
+/// What a law of one's own receives at a sample: what a controller on the real arm has.
+struct LawReading {
+  double t = 0.0;                   ///< the sample's time [s]
+  double y0 = 0.0;                  ///< the base sensor q(t, 0) + noise
+  double yl = 0.0;                  ///< the tip sensor q(t, l) + noise
+  double yl_rate = 0.0;             ///< the tip sensor's rate q_t(t, l)
+  const double* estimate = nullptr; ///< the observer's q^(t, s_j) at the grid's nodes
+  int nodes = 0;                    ///< how many (N + 1)
+};
+/// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
+using UserLaw = std::function<double(const LawReading&)>;
+
 /// How a closed loop is simulated in time: horizon, step, scheme, outputs, limits.
 struct SimulationOptions {
   double t_end = 30.0;  ///< > 0
@@ -219,6 +231,11 @@ struct SimulationOptions {
   /// Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
   /// status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
+  /// A law of one's own instead of the loop's built-in law: evaluated once per sample period
+  /// (SensorSpec::sample_period, or every step when that is 0) on the readings of that sample, its
+  /// torque held over the period (the loop is then stepped, never exact). An exception it throws
+  /// leaves simulate() as it is. Empty: the built-in law.
+  UserLaw law;
   ///@{
   /// The field table (fields.hpp): each field's rule, the table, the type's name; validate() throws
   /// FieldError naming "<prefix>.<field>" for the first violated rule.

@@ -206,7 +206,8 @@ struct TuningSpec {
                                .output_interval = 0.05,
                                .shape_times = {},
                                .max_steps = 1e8,
-                               .stop = {}};
+                               .stop = {},
+                               .law = {}};
   std::vector<Parameter> parameters;  ///< the design parameters (tunable_parameters()) and their bounds
   TuningWeights weights;              ///< the cost's weights
   TuningConstraints constraints;      ///< the constraints

@@ -56,9 +56,14 @@ StepPlan plan_steps(const SimulationOptions& o) {
 // forcing is the constant f of the closed loop.
 class InputPath {
  public:
-  InputPath(const ClosedLoop& loop, double dt)
-      : loop_(loop), sp_(loop.spec()), dt_(dt), rng_(sp_.sensors.seed), f_(loop.forcing()) {
-    held_ = sp_.sensors.sample_period > 0.0 || std::isfinite(sp_.tau_max);
+  InputPath(const ClosedLoop& loop, double dt, UserLaw law = {})
+      : loop_(loop),
+        sp_(loop.spec()),
+        dt_(dt),
+        rng_(sp_.sensors.seed),
+        f_(loop.forcing()),
+        law_(std::move(law)) {
+    held_ = sp_.sensors.sample_period > 0.0 || std::isfinite(sp_.tau_max) || static_cast<bool>(law_);
     noise_map_0_ = loop.input_y().col(0) + loop.input_tau() * loop.law_y()(0);
     noise_map_l_ = loop.input_y().col(1) + loop.input_tau() * loop.law_y()(1);
   }
@@ -69,6 +74,7 @@ class InputPath {
     n0_ = noise();
     nl_ = noise();
     if (!held_) return torque(x, x(0) + n0_, x(N()) + nl_);
+    t_ = 0.0;
     sample(x, n0_, nl_);
     next_sample_ = sp_.sensors.sample_period;
     return tau_held_;
@@ -80,6 +86,7 @@ class InputPath {
     if (held_) {
       const double period = sp_.sensors.sample_period;
       if (k > 0 && (period == 0.0 || t + eps >= next_sample_)) {
+        t_ = t;
         sample(x, noise(), noise());
         if (period > 0.0)
           while (next_sample_ <= t + eps) next_sample_ += period;
@@ -110,7 +117,17 @@ class InputPath {
   void sample(const Eigen::VectorXd& x, double n0, double nl) {
     y0_ = x(0) + n0;
     yl_ = x(N()) + nl;
-    tau_held_ = torque(x, y0_, yl_);
+    if (law_) {
+      const StateLayout L = loop_.layout();
+      const LawReading r{t_, y0_, yl_, x(L.v() + N()), x.data() + L.q_hat(), loop_.nodes()};
+      const double tau = law_(r);
+      if (!std::isfinite(tau))
+        throw std::invalid_argument("the law of one's own returned " + format_number(tau) +
+                                    " at t = " + format_number(t_) + " (a torque must be finite)");
+      tau_held_ = std::clamp(tau, -sp_.tau_max, sp_.tau_max);
+    } else {
+      tau_held_ = torque(x, y0_, yl_);
+    }
   }
 
   const ClosedLoop& loop_;
@@ -120,7 +137,8 @@ class InputPath {
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
   Eigen::VectorXd f_, noise_map_0_, noise_map_l_;
-  double n0_ = 0.0, nl_ = 0.0, y0_ = 0.0, yl_ = 0.0, tau_held_ = 0.0, next_sample_ = 0.0;
+  UserLaw law_;
+  double n0_ = 0.0, nl_ = 0.0, y0_ = 0.0, yl_ = 0.0, tau_held_ = 0.0, next_sample_ = 0.0, t_ = 0.0;
 };
 
 // The record of a run: samples of the sensors, torque and error norms, and profiles at the
@@ -349,8 +367,15 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   const auto t0 = detail::Clock::now();
   SimulationResult res;
   const StepPlan plan = plan_steps(o);
+  if (o.law && o.scheme == TimeScheme::exact)
+    throw FieldError(member_name<SimulationOptions>("scheme"),
+                     "= exact needs a linear loop; a law of one's own (SimulationOptions::law) is stepped");
   if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
   auto [scheme, reason] = choose_scheme(loop, o.scheme);
+  if (o.law && scheme == TimeScheme::exact) {
+    scheme = TimeScheme::crank_nicolson;
+    reason = "auto: a law of one's own is held over each sample period (not a linear loop): Crank-Nicolson";
+  }
   if (scheme == TimeScheme::exact) {
     SimulationResult e = simulate_exact(loop, o, plan);
     e.scheme_reason = reason;
@@ -360,7 +385,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   }
   res.scheme = scheme;
   res.scheme_reason = reason;
-  InputPath inputs(loop, plan.dt);
+  InputPath inputs(loop, plan.dt, o.law);
   const auto stepper =
       make_stepper(stepper_of(scheme), inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
   if (!stepper->ok()) {
