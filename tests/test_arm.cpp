@@ -145,7 +145,7 @@ TEST(Arm, ALawOfOnesOwnInsideSimulate) {
   const double T = 0.02, dt = 0.01;
   const SegmentSpec spec = sampled_segment(ControllerType::output_feedback, T);
   auto law = [](const LawReading& r) {
-    return 2.0 + 3.0 * (0.2 - r.yl) - 0.5 * r.yl_rate + 0.1 * r.estimate[r.nodes / 2] + 0.01 * r.t;
+    return 2.0 + 3.0 * (0.2 - r.y.yl) - 0.5 * r.y.yl_rate + 0.1 * r.estimate[r.nodes / 2] + 0.01 * r.t;
   };
   const ClosedLoop loop(spec);
   const SimulationResult sim = simulate(
@@ -164,7 +164,7 @@ TEST(Arm, ALawOfOnesOwnInsideSimulate) {
   for (std::size_t k = 0; k + 1 < sim.series.size(); ++k) {
     const auto q_hat = arm.estimate(0);
     const SegmentReading& y = arm.sensors()[0];
-    arm.step({law({arm.time(), y.y0, y.yl, y.yl_rate, q_hat.data(), static_cast<int>(q_hat.size())})});
+    arm.step({law({arm.time(), y, q_hat.data(), static_cast<int>(q_hat.size())})});
     worst = std::max(worst, std::abs(arm.state(0).back() - sim.series[k + 1].ql));
     EXPECT_NEAR(arm.applied_torques()[0], sim.series[k + 1].tau, 1e-12) << k;
   }

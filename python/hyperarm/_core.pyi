@@ -35,6 +35,7 @@ class ArmSimulation:
     @property
     def t(self) -> float: ...
     def velocity(self: ArmSimulation, i: int = 0) -> numpy.ndarray: ...
+    def weights(self: ArmSimulation, i: int = 0) -> numpy.ndarray: """the quadrature weights of segment i's grid (its norms, the reward's)"""
 
 class ClosedLoop:
     """Plant + observer + law, semi-discrete: x' = M x + f Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's kernel) and the matrices; a failure is status() and message(). (C++: hyperarm::ClosedLoop)"""

@@ -142,14 +142,7 @@ class ArmEnv(_EnvBase):
             raise ValueError("the arm cannot be built: " + self._arm.message)
         self._arm.reset(0)  # (reset() draws the episode's noise seed)
         self._nodes = len(self._arm.state(0))
-        self._weights_q = [np.asarray(self._arm_weights(i)) for i in range(self._arm.segments)]
-
-    def _arm_weights(self, i):
-        w = np.full(len(self._arm.state(i)), 1.0)
-        h = self._segments[i].plant.l / (len(w) - 1)
-        w *= h
-        w[0] = w[-1] = h / 2
-        return w
+        self._weights_q = [self._arm.weights(i) for i in range(self._arm.segments)]
 
     @property
     def arm(self):

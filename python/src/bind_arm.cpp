@@ -22,13 +22,20 @@ std::vector<SegmentSpec> segments_from(const py::object& s) {
   return out;
 }
 // One torque per segment from a number or a 1-D array.
-std::vector<double> torques_from(const py::handle& tau, int segments) {
+std::vector<double> torques_from(const py::handle& tau) {
   if (py::isinstance<py::float_>(tau) || py::isinstance<py::int_>(tau)) return {tau.cast<double>()};
-  std::vector<double> v = real_vector(tau, "tau");
-  (void)segments;
-  return v;
+  return real_vector(tau, "tau");
 }
 py::array_t<double> vec(const std::vector<double>& v) { return as_array(v); }
+// The arm's backbone from its segments' profiles (closed_loop.hpp), for render().
+void bind_backbone(py::module_& m) {
+  def(
+      m, "backbone",
+      [](const std::vector<std::vector<double>>& profiles, const std::vector<double>& lengths) {
+        return backbone(profiles, lengths);
+      },
+      py::arg("profiles"), py::arg("lengths"));
+}
 }  // namespace
 
 void init_arm(py::module_& m) {
@@ -67,8 +74,8 @@ void init_arm(py::module_& m) {
           py::arg("seed") = 1, py::arg("q0") = py::none(),
           "back to t = 0 (q0: one nodal profile per segment, at rest; None = the scenario's shape)")
       .def(
-          "step", [](ArmSimulation& s, const py::object& tau) { s.step(torques_from(tau, s.segments())); },
-          py::arg("tau"), "one sample period with tau[i] held on segment i")
+          "step", [](ArmSimulation& s, const py::object& tau) { s.step(torques_from(tau)); }, py::arg("tau"),
+          "one sample period with tau[i] held on segment i")
       .def_property_readonly(
           "sensors",
           [](const ArmSimulation& s) {
@@ -96,18 +103,16 @@ void init_arm(py::module_& m) {
           "estimate", [](const ArmSimulation& s, int i) { return vec(s.estimate(i)); }, py::arg("i") = 0,
           "the observer's q^(t, s_j) of segment i")
       .def(
-          "reference", [](const ArmSimulation& s, int i) { return vec(s.reference(i)); }, py::arg("i") = 0);
+          "reference", [](const ArmSimulation& s, int i) { return vec(s.reference(i)); }, py::arg("i") = 0)
+      .def(
+          "weights", [](const ArmSimulation& s, int i) { return vec(s.loop(i).weights()); }, py::arg("i") = 0,
+          "the quadrature weights of segment i's grid (its norms, the reward's)");
   a.def("__repr__", [](const ArmSimulation& s) {
     return "ArmSimulation(status='" + to_string(s.status()) + "', segments=" + std::to_string(s.segments()) +
            ", t=" + format_number(s.time()) + ", sample_period=" + format_number(s.options().sample_period) +
            ")";
   });
-  def(
-      m, "backbone",
-      [](const std::vector<std::vector<double>>& profiles, const std::vector<double>& lengths) {
-        return backbone(profiles, lengths);
-      },
-      py::arg("profiles"), py::arg("lengths"));
+  bind_backbone(m);
 }
 
 }  // namespace hyperarm::python

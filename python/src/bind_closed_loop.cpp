@@ -107,9 +107,9 @@ UserLaw python_law(const py::object& law) {
     py::gil_scoped_acquire gil;
     py::array_t<double> y(3);
     auto yy = y.mutable_unchecked<1>();
-    yy(0) = r.y0;
-    yy(1) = r.yl;
-    yy(2) = r.yl_rate;
+    yy(0) = r.y.y0;
+    yy(1) = r.y.yl;
+    yy(2) = r.y.yl_rate;
     py::array_t<double> estimate(static_cast<py::ssize_t>(r.nodes), r.estimate);
     const py::object v = (*h)(r.t, y, estimate);
     try {

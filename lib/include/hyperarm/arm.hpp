@@ -55,13 +55,6 @@ struct ArmOptions {
   void validate(const std::string& prefix = "arm") const;
 };
 
-/// What a controller on the real arm reads from one segment at a sample.
-struct SegmentReading {
-  double y0 = 0.0;       ///< the base sensor, q(t, 0) + noise
-  double yl = 0.0;       ///< the tip sensor, q(t, l) + noise
-  double yl_rate = 0.0;  ///< the tip sensor's rate q_t(t, l) (what observer.damping injects)
-};
-
 /// An arm of segments in series (ClosedLoop each), stepped one sample period at a time.
 class ArmSimulation {
  public:
@@ -116,6 +109,8 @@ class ArmSimulation {
   struct Segment;
   void read_sensors();
   void require_ready() const;
+
+  [[nodiscard]] double step_size() const { return options_.dt > 0.0 ? options_.dt : options_.sample_period; }
 
   ArmOptions options_;
   std::vector<std::shared_ptr<Segment>> parts_;

@@ -162,6 +162,8 @@ class ClosedLoop {
   [[nodiscard]] const Eigen::RowVector2d& law_y() const { return feedback_.Ky; }
   [[nodiscard]] double law_offset() const { return feedback_.tau0; }
   ///@}
+  /// The law's torque on the state x and the readings y0, yl, saturated at SegmentSpec::tau_max.
+  [[nodiscard]] double law_torque(const Eigen::Ref<const Eigen::VectorXd>& x, double y0, double yl) const;
 
   /// Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
   ///@{
@@ -207,14 +209,19 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
 /// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
+/// What a controller on the real arm reads from one segment at a sample.
+struct SegmentReading {
+  double y0 = 0.0;       ///< the base sensor, q(t, 0) + noise
+  double yl = 0.0;       ///< the tip sensor, q(t, l) + noise
+  double yl_rate = 0.0;  ///< the tip sensor's rate q_t(t, l) (what observer.damping injects)
+};
+
 /// What a law of one's own receives at a sample: what a controller on the real arm has.
 struct LawReading {
-  double t = 0.0;                   ///< the sample's time [s]
-  double y0 = 0.0;                  ///< the base sensor q(t, 0) + noise
-  double yl = 0.0;                  ///< the tip sensor q(t, l) + noise
-  double yl_rate = 0.0;             ///< the tip sensor's rate q_t(t, l)
-  const double* estimate = nullptr; ///< the observer's q^(t, s_j) at the grid's nodes
-  int nodes = 0;                    ///< how many (N + 1)
+  double t = 0.0;                    ///< the sample's time [s]
+  SegmentReading y;                  ///< the sensors
+  const double* estimate = nullptr;  ///< the observer's q^(t, s_j) at the grid's nodes
+  int nodes = 0;                     ///< how many (N + 1)
 };
 /// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
 using UserLaw = std::function<double(const LawReading&)>;

@@ -47,7 +47,7 @@ ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions
     : options_(options) {
   options_.validate("options");
   if (segments.empty()) throw std::invalid_argument("ArmSimulation: an arm needs at least one segment");
-  const double dt = options_.dt > 0.0 ? options_.dt : options_.sample_period;
+  const double dt = step_size();
   substeps_ = static_cast<int>(std::llround(options_.sample_period / dt));
   status_ = Status::success;
   for (std::size_t i = 0; i < segments.size(); ++i) {
@@ -71,10 +71,7 @@ ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions
   built_ = ok();
 }
 
-double ArmSimulation::time() const {
-  const double dt = options_.dt > 0.0 ? options_.dt : options_.sample_period;
-  return static_cast<double>(periods_) * substeps_ * dt;
-}
+double ArmSimulation::time() const { return static_cast<double>(periods_) * substeps_ * step_size(); }
 
 const ClosedLoop& ArmSimulation::loop(int i) const { return parts_.at(static_cast<std::size_t>(i))->loop; }
 
@@ -134,12 +131,8 @@ void ArmSimulation::require_ready() const {
 std::vector<double> ArmSimulation::builtin_torques() const {
   require_ready();
   std::vector<double> tau(parts_.size());
-  for (std::size_t i = 0; i < parts_.size(); ++i) {
-    const ClosedLoop& loop = parts_[i]->loop;
-    const double t = loop.law_x().dot(parts_[i]->x) + loop.law_y()(0) * readings_[i].y0 +
-                     loop.law_y()(1) * readings_[i].yl + loop.law_offset();
-    tau[i] = std::clamp(t, -loop.spec().tau_max, loop.spec().tau_max);
-  }
+  for (std::size_t i = 0; i < parts_.size(); ++i)
+    tau[i] = parts_[i]->loop.law_torque(parts_[i]->x, readings_[i].y0, readings_[i].yl);
   return tau;
 }
 
@@ -153,7 +146,7 @@ void ArmSimulation::step(const std::vector<double>& tau) {
       throw std::invalid_argument("ArmSimulation::step: tau[" + std::to_string(i) +
                                   "] = " + format_number(tau[i]) + " is not finite");
   const double t0 = time();
-  const double dt = options_.dt > 0.0 ? options_.dt : options_.sample_period;
+  const double dt = step_size();
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     Segment& s = *parts_[i];
     const ClosedLoop& loop = s.loop;

@@ -237,6 +237,11 @@ Eigen::VectorXd ClosedLoop::initial_state() const {
 
 double ClosedLoop::norm(const Eigen::Ref<const Eigen::VectorXd>& v) const { return grid_.norm(v); }
 
+double ClosedLoop::law_torque(const Eigen::Ref<const Eigen::VectorXd>& x, double y0, double yl) const {
+  const double tau = feedback_.Kx.dot(x) + feedback_.Ky(0) * y0 + feedback_.Ky(1) * yl + feedback_.tau0;
+  return std::clamp(tau, -spec_.tau_max, spec_.tau_max);
+}
+
 namespace {
 SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
   const auto t0 = detail::Clock::now();

@@ -109,17 +109,13 @@ class InputPath {
  private:
   int N() const { return loop_.nodes() - 1; }
   double noise() { return sp_.sensors.noise > 0 ? sp_.sensors.noise * gauss_(rng_) : 0.0; }
-  double torque(const Eigen::VectorXd& x, double y0, double yl) const {
-    const double tau =
-        loop_.law_x().dot(x) + loop_.law_y()(0) * y0 + loop_.law_y()(1) * yl + loop_.law_offset();
-    return std::clamp(tau, -sp_.tau_max, sp_.tau_max);
-  }
+  double torque(const Eigen::VectorXd& x, double y0, double yl) const { return loop_.law_torque(x, y0, yl); }
   void sample(const Eigen::VectorXd& x, double n0, double nl) {
     y0_ = x(0) + n0;
     yl_ = x(N()) + nl;
     if (law_) {
       const StateLayout L = loop_.layout();
-      const LawReading r{t_, y0_, yl_, x(L.v() + N()), x.data() + L.q_hat(), loop_.nodes()};
+      const LawReading r{t_, {y0_, yl_, x(L.v() + N())}, x.data() + L.q_hat(), loop_.nodes()};
       const double tau = law_(r);
       if (!std::isfinite(tau))
         throw std::invalid_argument("the law of one's own returned " + format_number(tau) +
