@@ -32,6 +32,7 @@ add_library(hyperarm
   src/closed_loop/simulate.cpp
   src/closed_loop/modal.cpp
   src/closed_loop/arm.cpp
+  src/closed_loop/environment.cpp
   src/analysis/robustness.cpp
   src/analysis/optimize.cpp
   src/analysis/tuning.cpp

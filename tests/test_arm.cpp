@@ -111,7 +111,7 @@ TEST(Arm, BadInput) {
   ArmSimulation arm({spec}, {.sample_period = 0.01});
   EXPECT_THROW(arm.step({0.0}), std::logic_error);  // before reset()
   arm.reset();
-  EXPECT_THROW(arm.step({}), std::invalid_argument);
+  EXPECT_THROW(arm.step(std::vector<double>{}), std::invalid_argument);
   EXPECT_THROW(arm.step({0.0, 0.0}), std::invalid_argument);
   EXPECT_THROW(arm.step({std::nan("")}), std::invalid_argument);
   EXPECT_THROW(arm.step({INFINITY}), std::invalid_argument);
@@ -162,9 +162,7 @@ TEST(Arm, ALawOfOnesOwnInsideSimulate) {
   arm.reset();
   double worst = 0;
   for (std::size_t k = 0; k + 1 < sim.series.size(); ++k) {
-    const auto q_hat = arm.estimate(0);
-    const SegmentReading& y = arm.sensors()[0];
-    arm.step({law({arm.time(), y, q_hat.data(), static_cast<int>(q_hat.size())})});
+    arm.step({law(arm.reading(0))});
     worst = std::max(worst, std::abs(arm.state(0).back() - sim.series[k + 1].ql));
     EXPECT_NEAR(arm.applied_torques()[0], sim.series[k + 1].tau, 1e-12) << k;
   }
@@ -186,6 +184,81 @@ TEST(Arm, ALawOfOnesOwnInsideSimulate) {
       simulate(loop, {.t_end = 1.0, .dt = dt, .law = [](const LawReading&) { return std::nan(""); }}),
       std::invalid_argument);
   EXPECT_THROW(simulate(loop, {.t_end = 1.0, .dt = dt, .scheme = TimeScheme::exact, .law = law}), FieldError);
+}
+
+// Each built-in law as a law of one's own (ClosedLoop::builtin_law) inside simulate() gives the
+// built-in run (same sample period and step) to 1e-12; wrapped in a saturation it is the built-in
+// law on an actuator with that limit; a reading without the arrays a law needs is refused.
+TEST(Arm, BuiltinLawsAsLawsOfOnesOwn) {
+  const double T = 0.02, dt = 0.01;
+  for (const ControlLaw& law : control_laws()) {
+    SegmentSpec spec = sampled_segment(law.type, T);
+    spec.controller.damping = 0.5;  // the laws read the rates too
+    const ClosedLoop loop(spec);
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    const SimulationOptions o{
+        .t_end = 3.0, .dt = dt, .scheme = TimeScheme::crank_nicolson, .output_interval = T};
+    const SimulationResult built_in = simulate(loop, o);
+    SimulationOptions with_law = o;
+    with_law.law = loop.builtin_law();
+    const SimulationResult own = simulate(loop, with_law);
+    ASSERT_EQ(built_in.series.size(), own.series.size());
+    double scale = 1.0, worst = 0.0;
+    for (std::size_t k = 0; k < own.series.size(); ++k) {
+      scale = std::max(scale, std::abs(built_in.series[k].tau));
+      worst = std::max({worst, std::abs(own.series[k].ql - built_in.series[k].ql),
+                        std::abs(own.series[k].tau - built_in.series[k].tau)});
+    }
+    EXPECT_LE(worst, 1e-12 * scale) << law.label;
+  }
+  SegmentSpec spec = sampled_segment(ControllerType::output_feedback, T);
+  SegmentSpec limited = spec;
+  limited.tau_max = 1.5;
+  const SimulationOptions o{
+      .t_end = 3.0, .dt = dt, .scheme = TimeScheme::crank_nicolson, .output_interval = T};
+  const SimulationResult saturated = simulate(ClosedLoop(limited), o);
+  const ClosedLoop loop(spec);
+  SimulationOptions wrapped = o;
+  wrapped.law = [base = loop.builtin_law()](const LawReading& r) { return std::clamp(base(r), -1.5, 1.5); };
+  const SimulationResult own = simulate(loop, wrapped);
+  EXPECT_EQ(saturated.max_abs_tau, 1.5);  // the limit is reached
+  EXPECT_LE(std::abs(own.series.back().ql - saturated.series.back().ql), 1e-12);
+  const LawReading sensors_only{.t = 0.0, .y = {0.1, 0.2, 0.0}, .estimate = nullptr, .nodes = loop.nodes()};
+  EXPECT_THROW(loop.builtin_law()(sensors_only), std::invalid_argument);
+}
+
+// A copy of an arm is independent and steps like the original; another true plant through
+// set_truth is the arm built with that plant (same run to rounding).
+TEST(Arm, CopiesAndAnotherTruth) {
+  const SegmentSpec spec = sampled_segment(ControllerType::output_feedback, 0.01);
+  ArmSimulation a({spec}, {.sample_period = 0.01});
+  a.reset(3);
+  for (int k = 0; k < 10; ++k) a.step(a.builtin_torques());
+  ArmSimulation b(a);
+  for (int k = 0; k < 50; ++k) a.step(a.builtin_torques());
+  for (int k = 0; k < 50; ++k) b.step(b.builtin_torques());
+  EXPECT_EQ(a.state(0), b.state(0));
+  PlantCoefficients truth = spec.plant;
+  truth.a *= 1.1;
+  truth.c *= 0.9;
+  SegmentSpec perturbed = spec;
+  perturbed.true_plant = truth;
+  ArmSimulation built({perturbed}, {.sample_period = 0.01});
+  a.set_truth(0, truth);
+  EXPECT_THROW(a.step(a.builtin_torques()), std::logic_error);  // reset first
+  a.reset(4);
+  built.reset(4);
+  for (int k = 0; k < 100; ++k) {
+    a.step(a.builtin_torques());
+    built.step(built.builtin_torques());
+  }
+  double worst = 0.0;
+  for (std::size_t j = 0; j < a.state(0).size(); ++j)
+    worst = std::max(worst, std::abs(a.state(0)[j] - built.state(0)[j]));
+  EXPECT_LE(worst, 1e-13);
+  PlantCoefficients other = truth;
+  other.l = 2.0;
+  EXPECT_THROW(a.set_truth(0, other), FieldError);
 }
 
 }  // namespace

@@ -59,181 +59,175 @@ class Box:
         return "Box(%s, %s, %s, %s)" % (self.low.min(), self.high.max(), self.shape, self.dtype)
 
 
-def _draw_plant(model, ranges, rng):
-    """The true plant of an episode: each coefficient of `ranges` scaled by 1 + U(-r, r)."""
-    p = _core.PlantCoefficients(a=model.a, b=model.b, c=model.c, d=model.d, l=model.l)
-    for name, r in ranges.items():
-        setattr(p, name, getattr(model, name) * (1.0 + rng.uniform(-r, r)))
-    return p
+_RANDOMIZED = ("a", "b", "c", "d")
+
+
+def _segments(scenario):
+    return list(scenario.arm) or [scenario.segment]
+
+
+def _options(scenario, observe, episode_steps, sample_period, dt, torque_limit, sensor_noise, randomize, weights,
+             max_angle, reward):
+    """The core's options (EnvOptions) from the environment's arguments and the scenario's keys."""
+    first = _segments(scenario)[0]
+    period = sample_period if sample_period is not None else first.sample_period
+    if sample_period is None and not period > 0:
+        period = 0.01
+    limit = torque_limit if torque_limit is not None else first.tau_max
+    if torque_limit is None and not math.isfinite(limit):
+        limit = 20.0
+    tuning = scenario.tuning
+    if weights is None:
+        weights = (tuning.w_tracking, tuning.w_effort)
+    if len(tuple(weights)) != 2:
+        raise ValueError("weights must be (w_tracking, w_effort), got %r" % (weights,))
+    o = dict(observe=observe, episode_steps=episode_steps, sample_period=period, dt=0.0 if dt is None else dt,
+             torque_limit=limit, sensor_noise=-1.0 if sensor_noise is None else sensor_noise,
+             reward=reward, w_tracking=tuple(weights)[0], w_effort=tuple(weights)[1], max_angle=0.0 if max_angle is None else max_angle)
+    for name, r in dict(randomize or {}).items():
+        if name not in _RANDOMIZED:
+            raise ValueError("randomize takes the coefficients a, b, c, d, got %r" % (name,))
+        o["randomize_" + name] = r
+    return o
+
+
+def _policy_matrix(arm, layout, observe, size):
+    """(W, bias) with action = obs @ W + bias for the built-in law of every segment on an observation
+    of the estimate (output feedback) or of the state (state feedback); None for the sensors."""
+    if observe == "sensors":
+        return None
+    W = np.zeros((size, arm.segments))
+    bias = np.zeros(arm.segments)
+    for i in range(arm.segments):
+        kx, ky, tau0 = arm.feedback(i)
+        offset, sensors, n = layout(i)
+        kq, kv = kx[:n] + kx[n:2 * n], kx[2 * n:3 * n] + kx[3 * n:]
+        start = offset + sensors
+        W[start:start + n, i] = kq
+        W[start + n:start + 2 * n, i] = kv
+        if observe == "estimate":  # the law's sensor terms on the observed sensors
+            W[offset, i] += ky[0]
+            W[offset + 1, i] += ky[1]
+        else:  # noise-free readings of the state
+            W[start, i] += ky[0]
+            W[start + n - 1, i] += ky[1]
+        bias[i] = tau0
+    return W, bias
 
 
 class ArmEnv(_EnvBase):
-    """One arm (every segment of the scenario) as an environment.
+    """One arm (every segment of the scenario) as an environment, over the library's ArmEnv.
 
     scenario: what hyperarm.load_config returns (grid, noise, design, reference, truth from its
         keys); None = the default scenario.
-    observe: 'sensors' (y0, yl and the tip rate of each segment), 'estimate' (the sensors and the
-        observer's estimate q^ at the nodes) or 'state' (the true q and q_t at the nodes).
+    observe: 'sensors' (y0, yl of each segment, and its tip rate where its observer injects it,
+        observer.damping > 0), 'estimate' (the sensors, then the observer's q^ and q^_t at the
+        nodes) or 'state' (the true q and q_t at the nodes).
     episode_steps: periods per episode (then truncated); sample_period: T [s] (None = the
         scenario's sensors.sample_period, or 0.01 when that is 0); dt: the integration step inside
         a period (None = T).
-    torque_limit: |tau| <= limit (the action space; larger actions are saturated by the actuator);
-        None = the scenario's actuator.tau_max, or 20 when that is unlimited.
+    torque_limit: |tau| <= limit (the action space; larger actions are clipped, the actuator
+        saturates there); None = the scenario's actuator.tau_max, or 20 when that is unlimited.
     sensor_noise: standard deviation of the sensors' noise (None = the scenario's sensors.noise).
     randomize: domain randomisation, {'a': 0.2, 'c': 0.1, ...}: each episode's true plant has each
         named coefficient of the model scaled by 1 + U(-r, r), drawn from the reset's seed.
     weights: (w_t, w_e) of the reward -(w_t ||q - q^r||^2 + w_e sum tau^2) T (None = the
         scenario's tuning.weights tracking and effort).
+    reward: 'tuning' (the tracking term ||q - q^r||^2 over each segment, the tuning objective's) or
+        'tip' (the tip's error (q(l) - q^r(l))^2 in its place).
+    max_angle: terminated when max |q| exceeds it (None = never); a diverged state terminates too.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, scenario=None, observe="sensors", episode_steps=500, sample_period=None, dt=None,
-                 torque_limit=None, sensor_noise=None, randomize=None, weights=None, render_mode="rgb_array",
-                 render_size=(240, 240)):
+                 torque_limit=None, sensor_noise=None, randomize=None, weights=None, max_angle=None,
+                 reward="tuning", render_mode="rgb_array", render_size=(240, 240)):
         if observe not in OBSERVATIONS:
             raise ValueError("observe must be one of %s, got %r" % (", ".join(OBSERVATIONS), observe))
-        if not (isinstance(episode_steps, int) and episode_steps >= 1):
-            raise ValueError("episode_steps must be a whole number >= 1, got %r" % (episode_steps,))
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError("render_mode must be 'rgb_array' or None, got %r" % (render_mode,))
         self.scenario = scenario if scenario is not None else _core.load_config(None, [])
         self.observe = observe
-        self.episode_steps = episode_steps
         self.render_mode = render_mode
         self.render_size = tuple(render_size)
-        segments = list(self.scenario.arm) or [self.scenario.segment]
-        first = segments[0]
-        period = sample_period if sample_period is not None else first.sample_period
-        self.sample_period = float(period) if period and period > 0 else 0.01
-        self.dt = 0.0 if dt is None else float(dt)
-        limit = torque_limit if torque_limit is not None else first.tau_max
-        self.torque_limit = float(limit) if math.isfinite(limit) else 20.0
-        if not self.torque_limit > 0:
-            raise ValueError("torque_limit must be > 0, got %r" % (torque_limit,))
-        if sensor_noise is not None and not sensor_noise >= 0:
-            raise ValueError("sensor_noise must be >= 0, got %r" % (sensor_noise,))
+        self.options = _options(self.scenario, observe, episode_steps, sample_period, dt, torque_limit, sensor_noise,
+                                randomize, weights, max_angle, reward)
+        self.episode_steps = episode_steps
+        self.sample_period = float(self.options["sample_period"])
+        self.torque_limit = float(self.options["torque_limit"])
         self.randomize = dict(randomize or {})
-        for name, r in self.randomize.items():
-            if name not in ("a", "b", "c", "d") or not 0 <= r < 1:
-                raise ValueError("randomize takes a, b, c, d with half-widths in [0, 1), got %s=%r" % (name, r))
-        tuning = self.scenario.tuning
-        self.weights = tuple(weights) if weights is not None else (tuning.w_tracking, tuning.w_effort)
-        for s in segments:
-            s.tau_max = self.torque_limit
-            if sensor_noise is not None:
-                s.noise = float(sensor_noise)
-        self._segments = segments
-        self._models = [s.plant for s in segments]
-        self._truths = [s.true_plant for s in segments]
-        self._arm = None
-        self._build([None] * len(segments))
-        n = len(segments)
+        self._env = _core.ArmEnvCore(_segments(self.scenario), **self.options)
+        n = self._env.action_size
         self.action_space = Box(-self.torque_limit, self.torque_limit, (n,))
-        size = {"sensors": 3, "estimate": 3 + self._nodes, "state": 2 * self._nodes}[observe] * n
-        self.observation_space = Box(-np.inf, np.inf, (size,))
-        self._done = True
-        self._rng = np.random.default_rng()
-
-    # ---- the arm
-    def _build(self, truths):
-        for s, model, base, truth in zip(self._segments, self._models, self._truths, truths):
-            s.true_plant = truth if truth is not None else base
-        self._arm = _core.ArmSimulation(self._segments, sample_period=self.sample_period, dt=self.dt)
-        if not self._arm.ok:
-            raise ValueError("the arm cannot be built: " + self._arm.message)
-        self._arm.reset(0)  # (reset() draws the episode's noise seed)
-        self._nodes = len(self._arm.state(0))
-        self._weights_q = [self._arm.weights(i) for i in range(self._arm.segments)]
+        self.observation_space = Box(-np.inf, np.inf, (self._env.observation_size,))
+        self._lengths = [s.plant.l for s in _segments(self.scenario)]
+        self._steps = 0
+        self._rng_seeded = False
 
     @property
     def arm(self):
         """The ArmSimulation of the current episode (readings, states, the built-in law)."""
-        return self._arm
+        return self._env.arm
 
-    def _observation(self):
-        a = self._arm
-        parts = []
-        for i in range(a.segments):
-            if self.observe == "state":
-                parts += [a.state(i), a.velocity(i)]
-            else:
-                parts.append(a.sensors[i])
-                if self.observe == "estimate":
-                    parts.append(a.estimate(i))
-        return np.concatenate(parts).astype(np.float64)
+    @property
+    def core(self):
+        """The library's ArmEnv under this one (observation_layout, truth, ...)."""
+        return self._env
 
-    def _cost(self, tau):
-        w_t, w_e = self.weights
-        e = 0.0
-        for i in range(self._arm.segments):
-            d = self._arm.state(i) - self._arm.reference(i)
-            e += float(np.dot(self._weights_q[i], d * d))
-        return (w_t * e + w_e * float(np.dot(tau, tau))) * self.sample_period
-
-    # ---- the gymnasium API
     def reset(self, seed=None, options=None):
         """A new episode: the arm at its initial state (the scenario's shape, at rest; options
-        {'q0': [profile per segment]} for another), a true plant drawn when randomising. Returns
-        (observation, info)."""
-        if seed is not None:
-            self._rng = np.random.default_rng(seed)
-            self.action_space.seed(seed)
-        if self.randomize:
-            self._build([_draw_plant(m, self.randomize, self._rng) for m in self._models])
-        noise_seed = int(self._rng.integers(0, 2**63))
+        {'q0': [profile per segment]} for another) and, when randomising, a true plant drawn for it.
+        With a seed the environment's generator restarts from it; without, the next episode.
+        Returns (observation, info)."""
+        if seed is None and not self._rng_seeded:
+            seed = int(np.random.SeedSequence().entropy % (2**63))
         q0 = (options or {}).get("q0")
-        self._arm.reset(noise_seed, q0)
-        self._done = False
-        return self._observation(), self._info()
+        obs = self._env.reset(seed, q0)
+        if seed is not None:
+            self.action_space.seed(seed)
+            self._rng_seeded = True
+        self._steps = 0
+        return obs, self._info()
 
     def _info(self):
-        return {"t": self._arm.t, "truth": [s.true_plant for s in self._segments] if self.randomize else None,
-                "status": self._arm.status}
+        info = {"t": self._steps * self.sample_period}
+        if self.randomize:
+            info["truth"] = [self._env.truth(i) for i in range(self._env.action_size)]
+        return info
 
     def step(self, action):
-        """One sample period with the torques `action` (float array of shape (segments,)) held.
-        Returns (observation, reward, terminated, truncated, info): terminated when the state
-        diverged, truncated after episode_steps periods."""
-        if self._done:
-            raise RuntimeError("step() after the episode ended: call reset()")
-        tau = np.asarray(action, dtype=np.float64).reshape(-1) if np.ndim(action) <= 1 else None
-        if tau is None or tau.shape != self.action_space.shape:
-            raise ValueError("action must have shape %s, got %s" % (self.action_space.shape, np.shape(action)))
-        if not np.all(np.isfinite(tau)):
-            raise ValueError("action must be finite, got %s" % (tau,))
-        tau = np.clip(tau, -self.torque_limit, self.torque_limit)
-        self._arm.step(tau)
-        terminated = not self._arm.ok
-        truncated = not terminated and self._arm.periods >= self.episode_steps
-        self._done = terminated or truncated
-        if terminated:
-            obs = np.zeros(self.observation_space.shape)
-            reward = -1e6
-        else:
-            obs = self._observation()
-            reward = -self._cost(tau)
-        return obs, float(reward), bool(terminated), bool(truncated), self._info()
+        """One sample period with the torques `action` (float array of shape (segments,), clipped
+        to the torque limit) held. Returns (observation, reward, terminated, truncated, info):
+        terminated when the state diverged (or passed max_angle), truncated after episode_steps."""
+        obs, reward, terminated, truncated = self._env.step(action)
+        self._steps += 1
+        return obs, reward, terminated, truncated, {"t": self._steps * self.sample_period}
 
     def backstepping_policy(self):
-        """The baseline: the scenario's built-in law (output feedback on the observer's estimate,
-        or state feedback on the state), computed at each sample from the readings and the estimate
-        of this environment's arm. Returns policy(obs) -> action."""
-        def policy(obs=None):
-            return np.clip(self._arm.builtin_torques(), -self.torque_limit, self.torque_limit)
-        return policy
+        """The baseline: the scenario's built-in law as policy(obs) -> action. On an observation of
+        the estimate it is the output feedback law on the observed q^, q^_t and sensors; on the
+        state, the state feedback law on the observed q, q_t; on the sensors alone it is the law on
+        this environment's own observer (read from its arm), the observation unused."""
+        m = _policy_matrix(self.arm, self._env.observation_layout, self.observe, self._env.observation_size)
+        lim = self.torque_limit
+        if m is None:
+            return lambda obs=None: np.clip(self._env.arm.builtin_torques(), -lim, lim)
+        W, bias = m
+        return lambda obs: np.clip(np.asarray(obs) @ W + bias, -lim, lim)
 
     def render(self):
         """The arm's backbone (every segment joined, from its base at the left) as an RGB array of
         render_size, uint8."""
         h, w = self.render_size
         img = np.full((h, w, 3), 255, dtype=np.uint8)
-        profiles = [self._arm.state(i) for i in range(self._arm.segments)]
-        lengths = [s.plant.l for s in self._segments]
-        points = np.asarray(_core.backbone(profiles, lengths))
-        total = sum(lengths)
+        arm = self._env.arm
+        profiles = [arm.state(i) for i in range(arm.segments)]
+        points = np.asarray(_core.backbone(profiles, self._lengths))
+        total = sum(self._lengths)
         scale = 0.45 * min(h, w) / total
-        cx, cy = w * 0.5, h * 0.5
-        xs = cx + scale * (points[:, 0] - total / 2)
-        ys = cy - scale * points[:, 1]
+        xs = w * 0.5 + scale * (points[:, 0] - total / 2)
+        ys = h * 0.5 - scale * points[:, 1]
         for (x0, y0), (x1, y1) in zip(zip(xs[:-1], ys[:-1]), zip(xs[1:], ys[1:])):
             n = int(max(abs(x1 - x0), abs(y1 - y0))) + 2
             for u in np.linspace(0.0, 1.0, n):
@@ -242,52 +236,76 @@ class ArmEnv(_EnvBase):
         return img
 
     def close(self):
-        self._arm = None
+        pass
 
 
 class VectorArmEnv:
-    """num_envs independent ArmEnv in one call: actions of shape (num_envs, segments) in, arrays with
-    a leading num_envs axis out; reset(seed) seeds env k with seed + k. Finished episodes are reset
-    automatically (their final observation in info['final_observation'])."""
+    """num_envs independent arms stepped together on threads (the library's VectorArmEnv): actions
+    of shape (num_envs, segments) in, arrays with a leading num_envs axis out. reset(seed) starts
+    environment k from seed + k, so that environment k is ArmEnv(...).reset(seed=seed + k) on any
+    thread count. A finished episode is reset in the same step (the next episode of that
+    environment); its last observation is info['final_observation'][k] (None for the others)."""
 
-    def __init__(self, scenario=None, num_envs=8, **kwargs):
+    def __init__(self, scenario=None, num_envs=8, threads=0, observe="sensors", episode_steps=500,
+                 sample_period=None, dt=None, torque_limit=None, sensor_noise=None, randomize=None, weights=None,
+                 max_angle=None, reward="tuning"):
+        if observe not in OBSERVATIONS:
+            raise ValueError("observe must be one of %s, got %r" % (", ".join(OBSERVATIONS), observe))
+        self.scenario = scenario if scenario is not None else _core.load_config(None, [])
+        self.observe = observe
+        self.options = _options(self.scenario, observe, episode_steps, sample_period, dt, torque_limit, sensor_noise,
+                                randomize, weights, max_angle, reward)
         if not (isinstance(num_envs, int) and num_envs >= 1):
             raise ValueError("num_envs must be a whole number >= 1, got %r" % (num_envs,))
         self.num_envs = num_envs
-        self.envs = [ArmEnv(scenario, **kwargs) for _ in range(num_envs)]
-        self.single_observation_space = self.envs[0].observation_space
-        self.single_action_space = self.envs[0].action_space
-        self.observation_space = Box(-np.inf, np.inf, (num_envs,) + self.single_observation_space.shape)
-        self.action_space = Box(self.single_action_space.low[0], self.single_action_space.high[0],
-                                (num_envs,) + self.single_action_space.shape)
+        self.torque_limit = float(self.options["torque_limit"])
+        self._env = _core.VectorArmEnvCore(_segments(self.scenario), num_envs, threads, **self.options)
+        first = self._env.env(0)
+        self.single_observation_space = Box(-np.inf, np.inf, (first.observation_size,))
+        self.single_action_space = Box(-self.torque_limit, self.torque_limit, (first.action_size,))
+        self.observation_space = Box(-np.inf, np.inf, (num_envs, first.observation_size))
+        self.action_space = Box(-self.torque_limit, self.torque_limit, (num_envs, first.action_size))
+
+    @property
+    def threads(self):
+        return self._env.threads
+
+    def env(self, k):
+        """The library's ArmEnv of environment k (its arm, truth, layout)."""
+        return self._env.env(k)
 
     def reset(self, seed=None, options=None):
-        out = [e.reset(seed=None if seed is None else seed + k, options=options) for k, e in enumerate(self.envs)]
-        return np.stack([o for o, _ in out]), {"t": np.array([i["t"] for _, i in out])}
+        """Every environment's new episode (k from seed + k). Returns (observations, info)."""
+        if options:
+            raise ValueError("VectorArmEnv.reset takes no options (initial profiles: ArmEnv)")
+        return self._env.reset(seed), {}
 
     def step(self, actions):
-        actions = np.asarray(actions, dtype=np.float64)
-        if actions.shape != self.action_space.shape:
-            raise ValueError("actions must have shape %s, got %s" % (self.action_space.shape, actions.shape))
-        obs, rew, term, trunc, finals = [], [], [], [], []
-        for e, a in zip(self.envs, actions):
-            o, r, te, tr, _ = e.step(a)
-            finals.append(o if (te or tr) else None)
-            if te or tr:
-                o, _ = e.reset()
-            obs.append(o)
-            rew.append(r)
-            term.append(te)
-            trunc.append(tr)
-        return (np.stack(obs), np.array(rew), np.array(term), np.array(trunc), {"final_observation": finals})
+        """Every arm one period. Returns (observations, rewards, terminated, truncated, info)."""
+        obs, rewards, terminated, truncated = self._env.step(actions)
+        info = {}
+        ended = np.flatnonzero(terminated | truncated)
+        if ended.size:
+            finals = [None] * self.num_envs
+            for k in ended:
+                finals[k] = self._env.final_observation(int(k))
+            info["final_observation"] = finals
+        return obs, rewards, terminated, truncated, info
 
     def backstepping_policy(self):
-        policies = [e.backstepping_policy() for e in self.envs]
-        return lambda obs=None: np.stack([p() for p in policies])
+        """The baseline on every environment at once: policy(obs of shape (num_envs, size)) ->
+        actions (num_envs, segments), as ArmEnv.backstepping_policy."""
+        first = self._env.env(0)
+        m = _policy_matrix(first.arm, first.observation_layout, self.observe, first.observation_size)
+        lim = self.torque_limit
+        if m is None:
+            envs = [self._env.env(k) for k in range(self.num_envs)]
+            return lambda obs=None: np.clip(np.stack([e.arm.builtin_torques() for e in envs]), -lim, lim)
+        W, bias = m
+        return lambda obs: np.clip(np.asarray(obs) @ W + bias, -lim, lim)
 
     def close(self):
-        for e in self.envs:
-            e.close()
+        pass
 
 
 if _gym is not None:  # pragma: no cover - depends on the environment

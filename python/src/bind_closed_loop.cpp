@@ -62,7 +62,8 @@ void bind_specs(py::module_& m) {
 
 // The closed loop and its spectrum.
 void bind_loop(py::module_& m) {
-  py::class_<ClosedLoop, std::shared_ptr<ClosedLoop>>(m, "ClosedLoop", D("ClosedLoop", "Plant + observer + law, semi-discrete: x' = M x + f"))
+  py::class_<ClosedLoop, std::shared_ptr<ClosedLoop>>(
+      m, "ClosedLoop", D("ClosedLoop", "Plant + observer + law, semi-discrete: x' = M x + f"))
       .def(py::init([](const SegmentSpec& s) {
              py::gil_scoped_release release;
              return std::make_shared<ClosedLoop>(s);
@@ -79,46 +80,38 @@ void bind_loop(py::module_& m) {
       .def_property_readonly("weights", [](const ClosedLoop& c) { return as_array(c.weights()); })
       .def_property_readonly("reference", [](const ClosedLoop& c) { return as_array(c.reference()); })
       .def_property_readonly("reference_torque", &ClosedLoop::reference_torque)
-      .def("matrix", [](const ClosedLoop& c) {
-        const Eigen::MatrixXd M(c.matrix());
-        py::array_t<double> out({M.rows(), M.cols()});
-        auto o = out.mutable_unchecked<2>();
-        for (Eigen::Index i = 0; i < M.rows(); ++i)
-          for (Eigen::Index j = 0; j < M.cols(); ++j) o(i, j) = M(i, j);
-        return out;
-      }, "M as a dense array (size x size)")
+      .def(
+          "matrix",
+          [](const ClosedLoop& c) {
+            const Eigen::MatrixXd M(c.matrix());
+            py::array_t<double> out({M.rows(), M.cols()});
+            auto o = out.mutable_unchecked<2>();
+            for (Eigen::Index i = 0; i < M.rows(); ++i)
+              for (Eigen::Index j = 0; j < M.cols(); ++j) o(i, j) = M(i, j);
+            return out;
+          },
+          "M as a dense array (size x size)")
       .def_property_readonly("forcing", [](const ClosedLoop& c) { return as_array(c.forcing()); })
-      .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); });
+      .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); })
+      .def(
+          "builtin_law",
+          [](const ClosedLoop& c) {
+            return PyLaw{c.builtin_law(), to_string(c.spec().controller.type)};
+          },
+          "the built-in law as a law of one's own: law(reading) -> torque (not saturated), to wrap")
+      .def_property_readonly(
+          "law_x", [](const ClosedLoop& c) { return as_array(Eigen::VectorXd(c.law_x().transpose())); },
+          "K_x of the law tau = K_x x + K_y y + tau_0, on x = (q, q^, q_t, q^_t)")
+      .def_property_readonly(
+          "law_y", [](const ClosedLoop& c) { return as_array(Eigen::VectorXd(c.law_y().transpose())); },
+          "K_y, on (y0, yl)")
+      .def_property_readonly("law_offset", &ClosedLoop::law_offset, "tau_0");
   def(m, "closed_loop_spectrum", [](const ClosedLoop& c, int modes, double tolerance) {
     py::gil_scoped_release release;
     return closed_loop_spectrum(c, {.modes = modes, .tolerance = tolerance});
   }, py::arg("loop"), py::arg("modes") = SpectrumCheck{}.modes, py::arg("tolerance") = SpectrumCheck{}.tolerance);
   def(m, "closed_loop_target", [](const SegmentSpec& s, int modes) { return as_array(closed_loop_target(s, modes)); },
         py::arg("spec"), py::arg("modes"));
-}
-
-// A Python law(t, y, estimate) -> torque as a UserLaw: y = [y0, yl, tip rate], estimate the
-// observer's q^ at the nodes (numpy arrays); its exception reaches the caller of simulate.
-UserLaw python_law(const py::object& law) {
-  if (!PyCallable_Check(law.ptr()))
-    throw py::type_error("law must be a callable law(t, y, estimate) -> torque");
-  auto h = hold(law.cast<py::function>());
-  return [h](const LawReading& r) {
-    py::gil_scoped_acquire gil;
-    py::array_t<double> y(3);
-    auto yy = y.mutable_unchecked<1>();
-    yy(0) = r.y.y0;
-    yy(1) = r.y.yl;
-    yy(2) = r.y.yl_rate;
-    py::array_t<double> estimate(static_cast<py::ssize_t>(r.nodes), r.estimate);
-    const py::object v = (*h)(r.t, y, estimate);
-    try {
-      return v.cast<double>();
-    } catch (const py::cast_error&) {
-      throw std::invalid_argument("law must return a real number, got " +
-                                  std::string(py::str(py::type::of(v).attr("__name__"))));
-    }
-  };
 }
 
 // The simulation and its result.
@@ -180,15 +173,16 @@ void bind_simulation(py::module_& m) {
           else
             rest[k] = v;
         SimulationOptions o = options_from(rest, simulation_option_fields(), SimulationOptions{}, "simulate");
-        if (!law.is_none()) o.law = python_law(law);
+        if (!law.is_none()) o.law = user_law_from(law);
         o.validate();
         py::gil_scoped_release release;
         return simulate(loop, o);
       },
       py::arg("loop"),
       ("simulate(loop, law=None, " + defaults_of(simulation_option_fields()) +
-       ")\nlaw: a law of one's own, law(t, y, estimate) -> torque with y = [y0, yl, tip rate] and "
-       "estimate the observer's q^ at the nodes, evaluated once per sample period.\n"
+       ")\nlaw: a law of one's own, law(reading) -> torque (reading: a LawReading with t, y = [y0, yl, "
+       "tip rate], estimate, estimate_rate, state, rate), or loop.builtin_law(); evaluated once per sample "
+       "period.\n"
        "Options: SimulationOptions (closed_loop.hpp).")
           .c_str());
 }

@@ -539,12 +539,30 @@ inline py::dict field_tables() {
   return t;
 }
 
+// Laws of one's own (bind_arm.cpp). Python's LawReading: a copy of a LawReading's arrays, what a
+// Python law receives; Python's Law: a UserLaw callable from Python (the built-in laws).
+struct OwnedReading {
+  double t = 0.0;
+  SegmentReading y;
+  std::vector<double> estimate, estimate_rate, state, rate;
+  static OwnedReading of(const LawReading& r);
+  [[nodiscard]] LawReading view() const;
+};
+struct PyLaw {
+  UserLaw law;
+  std::string name;
+};
+// A law argument (a hyperarm Law, or a Python callable law(reading) -> torque) as a UserLaw; the
+// Python law's exception reaches the caller.
+UserLaw user_law_from(const py::object& law);
+
 // The binding of each area, called in this order by the module (types before the calls that name
 // them).
 void init_goursat(py::module_& m);
 void init_kernels(py::module_& m);
 void init_fredholm(py::module_& m);
 void init_observer(py::module_& m);
+void init_laws(py::module_& m);  // LawReading and Law, before the loop that returns them
 void init_closed_loop(py::module_& m);
 void init_modal(py::module_& m);
 void init_tuning(py::module_& m);

@@ -13,22 +13,56 @@ def scenario(*sets):
 
 
 def test_builtin_law_through_the_env_is_simulate():
+    """The baseline policy on the observation (output feedback on the estimate, state feedback on
+    the state, the env's own observer on the sensors) reproduces simulate() of that law."""
+    T = 0.02
+    for law, observe in (("output_feedback", "estimate"), ("output_feedback", "sensors"),
+                         ("state_feedback", "state")):
+        sc = scenario("sensors.sample_period=%g" % T, "controller.type=" + law, "controller.damping=0.3")
+        sim = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=T, scheme="crank_nicolson", output_interval=T)
+        assert sim.success, sim.message
+        env = ha.ArmEnv(sc, observe=observe, episode_steps=100, sample_period=T, torque_limit=1e9)
+        obs, _ = env.reset(seed=3)
+        policy = env.backstepping_policy()
+        tips, torques = [], []
+        for _ in range(100):
+            action = policy(obs)
+            obs, *_ = env.step(action)
+            tips.append(env.arm.state(0)[-1])
+            torques.append(action[0])
+        scale = max(1.0, np.max(np.abs(sim.ql)))
+        assert np.max(np.abs(np.array(tips) - sim.ql[1:101])) <= 1e-12 * scale, (law, observe)
+        assert np.max(np.abs(np.array(torques) - sim.tau[1:101])) <= 1e-12 * max(1.0, np.max(np.abs(sim.tau)))
+
+
+def test_builtin_laws_as_callables_to_wrap():
+    """loop.builtin_law() is the built-in law as a law of one's own: inside simulate it gives the
+    built-in run, wrapped in a saturation the run on a saturating actuator; on the arm's reading
+    it is the arm's built-in torque."""
     T = 0.02
     sc = scenario("sensors.sample_period=%g" % T)
-    sim = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=T, scheme="crank_nicolson", output_interval=T)
-    assert sim.success, sim.message
-    env = ha.ArmEnv(sc, observe="state", episode_steps=100, sample_period=T, torque_limit=1e9)
-    env.reset(seed=3)
-    policy = env.backstepping_policy()
-    tips = []
-    for _ in range(100):
-        env.step(policy())
-        tips.append(env.arm.state(0)[-1])
-    assert np.max(np.abs(np.array(tips) - sim.ql[1:101])) <= 1e-12 * max(1.0, np.max(np.abs(sim.ql)))
+    loop = ha.ClosedLoop(sc.segment)
+    base = loop.builtin_law()
+    plain = ha.simulate(loop, t_end=2.0, dt=0.01, scheme="crank_nicolson", output_interval=T)
+    own = ha.simulate(loop, t_end=2.0, dt=0.01, scheme="crank_nicolson", output_interval=T, law=base)
+    assert np.max(np.abs(own.ql - plain.ql)) <= 1e-12
+    limited = scenario("sensors.sample_period=%g" % T, "actuator.tau_max=1.5")
+    saturated = ha.simulate(ha.ClosedLoop(limited.segment), t_end=2.0, dt=0.01, output_interval=T)
+    wrapped = ha.simulate(loop, t_end=2.0, dt=0.01, output_interval=T, law=lambda r: float(np.clip(base(r), -1.5, 1.5)))
+    assert saturated.max_abs_tau == 1.5 and np.max(np.abs(wrapped.ql - saturated.ql)) <= 1e-12
+    arm = ha.ArmSimulation(sc.segment, sample_period=T)
+    arm.reset(1)
+    for _ in range(5):
+        arm.step(arm.builtin_torques())
+    r = arm.reading(0)
+    assert r.estimate.shape == (33,) and r.state.shape == (33,) and r.t == pytest.approx(5 * T)
+    assert base(r) == pytest.approx(arm.builtin_torques()[0], abs=1e-12)
+    with pytest.raises(ValueError, match="estimate"):
+        base(ha.LawReading(0.0, [0.1, 0.2]))  # the output feedback law needs the estimate
 
 
 def test_gymnasium_contract():
-    for observe, size in (("sensors", 3), ("estimate", 3 + 33), ("state", 66)):
+    for observe, size in (("sensors", 2), ("estimate", 2 + 66), ("state", 66)):
         env = ha.ArmEnv(scenario(), observe=observe, episode_steps=20)
         assert env.observation_space.shape == (size,) and env.action_space.shape == (1,)
         assert env.action_space.dtype == np.float64 and env.observation_space.dtype == np.float64
@@ -50,6 +84,17 @@ def test_gymnasium_contract():
         img = env.render()
         assert img.shape == (240, 240, 3) and img.dtype == np.uint8 and (img < 255).any()
         env.close()
+        # Determinism under a seed, as the env checker asks: the same seed, the same sampled
+        # actions and observations.
+        runs = []
+        for _ in range(2):
+            e = ha.ArmEnv(scenario("sensors.noise=0.01"), observe=observe, episode_steps=5)
+            o, _ = e.reset(seed=11)
+            seq = [o]
+            for _ in range(5):
+                seq.append(e.step(e.action_space.sample())[0])
+            runs.append(np.array(seq))
+        assert np.array_equal(runs[0], runs[1])
 
 
 def test_same_seed_same_episode_and_randomised_plants():
@@ -61,7 +106,7 @@ def test_same_seed_same_episode_and_randomised_plants():
         for _ in range(30):
             obs, *_ = env.step(policy(obs))
             out.append(obs)
-        return np.array(out), info["truth"]
+        return np.array(out), info.get("truth")
     a, _ = episode(5)
     b, _ = episode(5)
     c, _ = episode(6)
@@ -78,7 +123,7 @@ def test_vector_env_is_single_envs():
     vec = ha.VectorArmEnv(scenario(), num_envs=3, observe="estimate", episode_steps=10)
     singles = [ha.ArmEnv(scenario(), observe="estimate", episode_steps=10) for _ in range(3)]
     obs, _ = vec.reset(seed=10)
-    assert obs.shape == (3, 36)
+    assert obs.shape == (3, 68)
     for k, e in enumerate(singles):
         o, _ = e.reset(seed=10 + k)
         assert np.array_equal(o, obs[k])
@@ -113,18 +158,36 @@ def test_a_law_of_ones_own_and_the_arm_directly():
 def test_bad_input():
     with pytest.raises(ValueError, match="observe must be one of"):
         ha.ArmEnv(scenario(), observe="pixels")
+    with pytest.raises(ValueError, match="reward must be one of"):
+        ha.ArmEnv(scenario(), reward="speed")
     with pytest.raises(ValueError, match="episode_steps"):
         ha.ArmEnv(scenario(), episode_steps=0)
     with pytest.raises(ValueError, match="randomize"):
         ha.ArmEnv(scenario(), randomize={"q": 0.1})
+    with pytest.raises(ValueError, match="randomize_a must be"):
+        ha.ArmEnv(scenario(), randomize={"a": 1.5})
+    with pytest.raises(ValueError, match="torque_limit must be > 0"):
+        ha.ArmEnv(scenario(), torque_limit=-1.0)
     with pytest.raises(ValueError, match="sample_period must be > 0"):
         ha.ArmSimulation(scenario().segment, sample_period=0.0)
     env = ha.ArmEnv(scenario())
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(1))
     env.reset(seed=0)
-    with pytest.raises(ValueError, match="shape"):
+    with pytest.raises(ValueError, match=r"action must have shape \(1,\), got \(2,\)"):
         env.step(np.zeros(2))
-    with pytest.raises(ValueError, match="finite"):
+    with pytest.raises(ValueError, match=r"action\[0\] = nan is not finite"):
         env.step(np.array([np.nan]))
+    with pytest.raises(ValueError, match="seed must be >= 0"):
+        env.reset(seed=-1)
+    vec = ha.VectorArmEnv(scenario(), num_envs=2)
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match=r"actions must have shape \(2, 1\)"):
+        vec.step(np.zeros(2))
+    with pytest.raises(ValueError, match=r"actions\[1, 0\] = inf is not finite"):
+        vec.step(np.array([[0.0], [np.inf]]))
+    with pytest.raises(ValueError, match="num_envs"):
+        ha.VectorArmEnv(scenario(), num_envs=0)
     arm = ha.ArmSimulation(scenario().segment)
     with pytest.raises(RuntimeError, match="reset"):
         arm.step([0.0])
@@ -133,27 +196,47 @@ def test_bad_input():
         arm.step([0.0, 1.0])
 
 
+def test_vector_env_threads_and_the_tip_reward():
+    """The same episodes on one thread and two; the tip reward is -(w_t e(l)^2 + w_e tau^2) T."""
+    kw = dict(num_envs=6, observe="sensors", episode_steps=15, randomize={"a": 0.2})
+    one, two = ha.VectorArmEnv(scenario(), threads=1, **kw), ha.VectorArmEnv(scenario(), threads=2, **kw)
+    a, _ = one.reset(seed=4)
+    b, _ = two.reset(seed=4)
+    assert np.array_equal(a, b)
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        u = rng.uniform(-3, 3, size=(6, 1))
+        ra, rb = one.step(u), two.step(u)
+        for x, y in zip(ra[:4], rb[:4]):
+            assert np.array_equal(x, y)
+    env = ha.ArmEnv(scenario(), reward="tip", weights=(2.0, 0.5), episode_steps=5)
+    env.reset(seed=1)
+    _, reward, *_ = env.step(np.array([0.7]))
+    e = env.arm.state(0)[-1] - env.arm.reference(0)[-1]
+    assert reward == pytest.approx(-(2.0 * e * e + 0.5 * 0.49) * env.sample_period, rel=1e-13)
+
+
 def test_a_python_law_inside_simulate():
     sc = scenario("sensors.sample_period=0.02")
     loop = ha.ClosedLoop(sc.segment)
     seen = []
 
-    def law(t, y, estimate):
-        seen.append((t, y.shape, estimate.shape))
-        return 2.0 + 3.0 * (0.2 - y[1])
+    def law(r):
+        seen.append((r.t, r.y.shape, r.estimate.shape, r.estimate_rate.shape))
+        return 2.0 + 3.0 * (0.2 - r.yl)
 
-    r = ha.simulate(loop, t_end=1.0, dt=0.01, law=law)
-    assert r.success and r.scheme == "crank_nicolson"
-    assert len(seen) == 50 and seen[1][0] == pytest.approx(0.02) and seen[0][1] == (3,) and seen[0][2] == (33,)
+    res = ha.simulate(loop, t_end=1.0, dt=0.01, law=law)
+    assert res.success and res.scheme == "crank_nicolson"
+    assert len(seen) == 50 and seen[1][0] == pytest.approx(0.02) and seen[0][1:] == ((3,), (33,), (33,))
     # The same law through ArmSimulation: the same run.
     arm = ha.ArmSimulation(sc.segment, sample_period=0.02, dt=0.01)
     arm.reset()
     for _ in range(50):
-        arm.step([law(arm.t, arm.sensors[0], arm.estimate(0))])
-    assert abs(arm.state(0)[-1] - r.ql[-1]) < 1e-12
+        arm.step([law(arm.reading(0))])
+    assert abs(arm.state(0)[-1] - res.ql[-1]) < 1e-12
 
-    def broken(t, y, estimate):
-        if t > 0.5:
+    def broken(r):
+        if r.t > 0.5:
             raise ZeroDivisionError("the law's own error")
         return 0.0
 
@@ -163,4 +246,4 @@ def test_a_python_law_inside_simulate():
     with pytest.raises(TypeError, match="callable"):
         ha.simulate(loop, t_end=1.0, law=3.0)
     with pytest.raises(ValueError, match="real number"):
-        ha.simulate(loop, t_end=1.0, law=lambda t, y, e: "x")
+        ha.simulate(loop, t_end=1.0, law=lambda r: "x")

@@ -29,6 +29,7 @@
 #include <Eigen/Dense>
 #include <memory>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,13 @@ class ArmSimulation {
   /// that cannot be built is status() and message() naming it. Throws std::invalid_argument for
   /// invalid options or segments (FieldError naming the field), or no segment.
   ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions& options = {});
+  /// An independent copy (its own state, noise and stepper; the designs are copied, not redone).
+  ArmSimulation(const ArmSimulation& other);
+  ArmSimulation& operator=(const ArmSimulation& other) = delete;  ///< (copy-construct instead)
+  /// Segment i simulated on another plant from the next reset() on (same design; its matrices
+  /// assembled and factored again, ClosedLoop::with_truth). Throws as ClosedLoop::matrix_for, and
+  /// std::runtime_error when the new stepper cannot be factored.
+  void set_truth(int i, const PlantCoefficients& truth);
 
   ///@{
   /// The outcome of the construction (the first segment that failed, or success).
@@ -85,13 +93,19 @@ class ArmSimulation {
   /// are read for the next period. Throws std::invalid_argument for a size other than segments()
   /// or a non-finite torque, std::logic_error before reset(). A state that becomes non-finite
   /// is status diverged (the arm then refuses to step until reset()).
-  void step(const std::vector<double>& tau);
+  void step(std::span<const double> tau);
+  /// The same, for a vector of torques (`arm.step({tau})`).
+  void step(const std::vector<double>& tau) { step(std::span<const double>(tau)); }
 
   /// The readings of every segment at the start of the current period.
   [[nodiscard]] const std::vector<SegmentReading>& sensors() const { return readings_; }
   /// The built-in law's torque of every segment at this sample (its feedback on the state as the
   /// law sees it and on the readings), saturated: what simulate() holds over the period.
   [[nodiscard]] std::vector<double> builtin_torques() const;
+  /// What a law of one's own receives from segment i at this sample (the time, its readings, the
+  /// observer's state and the true state; the arrays point into the arm's state until the next
+  /// step or reset).
+  [[nodiscard]] LawReading reading(int i) const;
   ///@{
   /// Segment i at the nodes of its grid: the true angle q(t, s_j), its rate q_t, the observer's
   /// estimate q^(t, s_j), and the reference q^r(s_j).

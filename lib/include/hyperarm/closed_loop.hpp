@@ -117,6 +117,30 @@ struct DefaultScenario {
 /// plant, observer and law.
 SegmentSpec default_scenario();
 
+/// What a controller on the real arm reads from one segment at a sample.
+struct SegmentReading {
+  double y0 = 0.0;       ///< the base sensor, q(t, 0) + noise
+  double yl = 0.0;       ///< the tip sensor, q(t, l) + noise
+  double yl_rate = 0.0;  ///< the tip sensor's rate q_t(t, l) (what observer.damping injects)
+};
+
+/// What a law of one's own receives at a sample: what a controller on the real arm has (the time,
+/// the sensors, the observer's state), and the true state for full-state laws (state feedback,
+/// diagnosis; a real arm has no such reading). Each array holds one value per node of the grid.
+struct LawReading {
+  double t = 0.0;                         ///< the sample's time [s]
+  SegmentReading y;                       ///< the sensors
+  const double* estimate = nullptr;       ///< the observer's q^(t, s_j)
+  int nodes = 0;                          ///< how many values each array holds (N + 1)
+  const double* estimate_rate = nullptr;  ///< the observer's q^_t(t, s_j)
+  const double* state = nullptr;          ///< the true q(t, s_j)
+  const double* rate = nullptr;           ///< the true q_t(t, s_j)
+  /// The reading of the state x = (q, q^, q_t, q^_t) (StateLayout) at time t with the sensors y.
+  static LawReading of(double t, const SegmentReading& y, const Eigen::VectorXd& x, int nodes);
+};
+/// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
+using UserLaw = std::function<double(const LawReading&)>;
+
 /// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
 /// x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's
 /// kernel) and the matrices; a failure is status() and message().
@@ -151,6 +175,10 @@ class ClosedLoop {
   /// analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
   /// !ok(), std::invalid_argument naming "truth.<field>" for an invalid plant.
   [[nodiscard]] SparseMatrix matrix_for(const PlantCoefficients& truth) const;
+  /// This loop with another plant simulated (same design, law, grid and l; the matrices assembled
+  /// again, nothing designed again): a true plant per episode for domain randomisation. Throws as
+  /// matrix_for.
+  [[nodiscard]] ClosedLoop with_truth(const PlantCoefficients& truth) const;
   /// Plant + observer with y and tau as inputs.
   [[nodiscard]] const SparseMatrix& open_matrix() const { return Mopen_; }
   [[nodiscard]] const Eigen::MatrixXd& input_y() const { return By_; }      ///< B_y, size() x 2
@@ -164,6 +192,11 @@ class ClosedLoop {
   ///@}
   /// The law's torque on the state x and the readings y0, yl, saturated at SegmentSpec::tau_max.
   [[nodiscard]] double law_torque(const Eigen::Ref<const Eigen::VectorXd>& x, double y0, double yl) const;
+  /// The built-in law as a law of one's own, law(reading) = K_x x + K_y y + tau_0 on the reading's
+  /// arrays (not saturated), to be wrapped by one's own rules (a saturation, a dead zone, a gain
+  /// schedule); it holds a copy of the feedback, so it outlives the loop. The state feedback law
+  /// reads the reading's true state, the output feedback law its estimate.
+  [[nodiscard]] UserLaw builtin_law() const;
 
   /// Reference: q^r at the nodes, the steady torque, and ||q^d - q^r|| when a curve was asked for.
   ///@{
@@ -209,22 +242,6 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
 /// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
-/// What a controller on the real arm reads from one segment at a sample.
-struct SegmentReading {
-  double y0 = 0.0;       ///< the base sensor, q(t, 0) + noise
-  double yl = 0.0;       ///< the tip sensor, q(t, l) + noise
-  double yl_rate = 0.0;  ///< the tip sensor's rate q_t(t, l) (what observer.damping injects)
-};
-
-/// What a law of one's own receives at a sample: what a controller on the real arm has.
-struct LawReading {
-  double t = 0.0;                    ///< the sample's time [s]
-  SegmentReading y;                  ///< the sensors
-  const double* estimate = nullptr;  ///< the observer's q^(t, s_j) at the grid's nodes
-  int nodes = 0;                     ///< how many (N + 1)
-};
-/// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
-using UserLaw = std::function<double(const LawReading&)>;
 
 /// How a closed loop is simulated in time: horizon, step, scheme, outputs, limits.
 struct SimulationOptions {

@@ -30,6 +30,7 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/arm.hpp"
+#include "hyperarm/environment.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/version.hpp"

@@ -32,6 +32,7 @@ void ArmOptions::validate(const std::string& prefix) const {
 
 struct ArmSimulation::Segment {
   explicit Segment(const SegmentSpec& spec) : loop(spec) {}
+  explicit Segment(ClosedLoop l) : loop(std::move(l)) {}
   ClosedLoop loop;
   std::unique_ptr<TimeStepper> stepper;
   Eigen::VectorXd x, f;
@@ -69,6 +70,40 @@ ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions
   readings_.resize(parts_.size());
   applied_.assign(parts_.size(), 0.0);
   built_ = ok();
+}
+
+ArmSimulation::ArmSimulation(const ArmSimulation& other)
+    : options_(other.options_),
+      readings_(other.readings_),
+      applied_(other.applied_),
+      status_(other.status_),
+      message_(other.message_),
+      periods_(other.periods_),
+      substeps_(other.substeps_),
+      started_(other.started_),
+      built_(other.built_) {
+  for (const auto& p : other.parts_) {
+    auto part = std::make_shared<Segment>(p->loop);
+    if (p->stepper)
+      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop.open_matrix(), step_size());
+    part->x = p->x;
+    part->rng = p->rng;
+    part->gauss = p->gauss;
+    parts_.push_back(std::move(part));
+  }
+}
+
+void ArmSimulation::set_truth(int i, const PlantCoefficients& truth) {
+  if (!built_) throw std::logic_error("ArmSimulation::set_truth: the arm was not built: " + message_);
+  Segment& s = *parts_.at(static_cast<std::size_t>(i));
+  ClosedLoop loop = s.loop.with_truth(truth);
+  auto stepper = make_stepper(Stepper::crank_nicolson, loop.open_matrix(), step_size());
+  if (!stepper->ok())
+    throw std::runtime_error("ArmSimulation::set_truth: segment " + std::to_string(i + 1) + ": " +
+                             stepper->message());
+  s.loop = std::move(loop);
+  s.stepper = std::move(stepper);
+  started_ = false;
 }
 
 double ArmSimulation::time() const { return static_cast<double>(periods_) * substeps_ * step_size(); }
@@ -136,7 +171,13 @@ std::vector<double> ArmSimulation::builtin_torques() const {
   return tau;
 }
 
-void ArmSimulation::step(const std::vector<double>& tau) {
+LawReading ArmSimulation::reading(int i) const {
+  require_ready();
+  const Segment& s = *parts_.at(static_cast<std::size_t>(i));
+  return LawReading::of(time(), readings_[static_cast<std::size_t>(i)], s.x, s.loop.nodes());
+}
+
+void ArmSimulation::step(std::span<const double> tau) {
   require_ready();
   if (tau.size() != parts_.size())
     throw std::invalid_argument("ArmSimulation::step: tau has " + std::to_string(tau.size()) +

@@ -118,6 +118,19 @@ SparseMatrix ClosedLoop::matrix_for(const PlantCoefficients& truth) const {
   return M;
 }
 
+ClosedLoop ClosedLoop::with_truth(const PlantCoefficients& truth) const {
+  if (!ok()) throw std::logic_error("ClosedLoop::with_truth: the loop was not built: " + message_);
+  truth.validate("truth");
+  if (truth.l != spec_.plant.l) throw FieldError("truth.l", "must equal the model's l");
+  ClosedLoop out = *this;
+  out.spec_.true_plant = truth;
+  std::vector<Trip> t;
+  out.assemble_open(t, truth, out.Mopen_, out.By_, out.Btau_);
+  out.assemble_closed(std::move(t), out.By_, out.Btau_, out.M_);
+  out.f_ = out.Btau_ * feedback_.tau0;
+  return out;
+}
+
 bool ClosedLoop::design() {
   const PlantCoefficients& p = spec_.plant;
   observer_ = design_observer(p, spec_.observer, spec_.observer_options);
@@ -240,6 +253,36 @@ double ClosedLoop::norm(const Eigen::Ref<const Eigen::VectorXd>& v) const { retu
 double ClosedLoop::law_torque(const Eigen::Ref<const Eigen::VectorXd>& x, double y0, double yl) const {
   const double tau = feedback_.Kx.dot(x) + feedback_.Ky(0) * y0 + feedback_.Ky(1) * yl + feedback_.tau0;
   return std::clamp(tau, -spec_.tau_max, spec_.tau_max);
+}
+
+LawReading LawReading::of(double t, const SegmentReading& y, const Eigen::VectorXd& x, int nodes) {
+  const StateLayout L{nodes};
+  return {t, y, x.data() + L.q_hat(), nodes, x.data() + L.v_hat(), x.data() + L.q(), x.data() + L.v()};
+}
+
+UserLaw ClosedLoop::builtin_law() const {
+  if (!ok()) throw std::logic_error("ClosedLoop::builtin_law: " + message_);
+  return [f = feedback_, n = nodes()](const LawReading& r) {
+    const StateLayout L{n};
+    double tau = f.Ky(0) * r.y.y0 + f.Ky(1) * r.y.yl + f.tau0;
+    const std::pair<int, const double*> blocks[] = {
+        {L.q(), r.state}, {L.q_hat(), r.estimate}, {L.v(), r.rate}, {L.v_hat(), r.estimate_rate}};
+    for (const auto& [offset, values] : blocks) {
+      const auto k = f.Kx.segment(offset, n);
+      if (k.isZero(0.0)) continue;
+      if (values == nullptr)
+        throw std::invalid_argument("the built-in law needs the reading's " +
+                                    std::string(offset == L.q()       ? "state"
+                                                : offset == L.v()     ? "rate"
+                                                : offset == L.q_hat() ? "estimate"
+                                                                      : "estimate_rate"));
+      if (r.nodes != n)
+        throw std::invalid_argument("the built-in law: the reading has " + std::to_string(r.nodes) +
+                                    " nodes, the loop " + std::to_string(n));
+      tau += k.dot(Eigen::Map<const Eigen::VectorXd>(values, n));
+    }
+    return tau;
+  };
 }
 
 namespace {

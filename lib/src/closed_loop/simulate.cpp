@@ -115,8 +115,7 @@ class InputPath {
     yl_ = x(N()) + nl;
     if (law_) {
       const StateLayout L = loop_.layout();
-      const LawReading r{t_, {y0_, yl_, x(L.v() + N())}, x.data() + L.q_hat(), loop_.nodes()};
-      const double tau = law_(r);
+      const double tau = law_(LawReading::of(t_, {y0_, yl_, x(L.v() + N())}, x, loop_.nodes()));
       if (!std::isfinite(tau))
         throw std::invalid_argument("the law of one's own returned " + format_number(tau) +
                                     " at t = " + format_number(t_) + " (a torque must be finite)");

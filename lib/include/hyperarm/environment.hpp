@@ -1,0 +1,193 @@
+/// @file
+/// hyperarm/environment.hpp — the arm as an environment for learned policies and laws of one's
+/// own: ArmEnv (one arm: reset, step, observation, reward, episode) and VectorArmEnv (independent
+/// arms stepped together on threads). The Python environments hyperarm.ArmEnv and VectorArmEnv
+/// (gymnasium API) are these.
+///
+/// An episode starts at the arm's initial state (ArmSimulation::reset) with, under domain
+/// randomisation, a true plant drawn for the episode: each coefficient a, b, c, d of every
+/// segment's model scaled by 1 + U(-r, r). An action is one torque per segment, clipped to
+/// EnvOptions::torque_limit and held for one sample period. The reward of a period is the tuning
+/// objective's terms, -(w_t sum_i ||q_i - q^r_i||^2 + w_e sum_i tau_i^2) T, with the norm of each
+/// segment's grid (its quadrature) at the end of the period (or, with Reward::tip, the tip's
+/// error (q_i(l) - q^r_i(l))^2 in place of the norm). An episode is truncated after
+/// episode_steps periods and terminated when the state diverges or max |q| exceeds max_angle (when
+/// one is set).
+/// Everything an episode draws comes from the seed of reset(): the same seed gives the same
+/// episode, and VectorArmEnv's environment k is ArmEnv reset with seed + k, on any thread count.
+///
+/// Example (examples/headers/environment.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::EnvOptions o;
+///   o.observe = hyperarm::Observe::estimate;
+///   o.episode_steps = 1500;
+///   hyperarm::ArmEnv env({hyperarm::default_scenario()}, o);
+///   std::vector<double> obs(env.observation_size());
+///   env.reset(7, obs.data());
+///   const hyperarm::UserLaw law = env.arm().loop(0).builtin_law();  // the backstepping law
+///   double total = 0.0;
+///   for (bool done = false; !done;) {
+///     const double tau = std::clamp(law(env.arm().reading(0)), -5.0, 5.0);  // saturated, one's own
+///     const hyperarm::EnvStep r = env.step(&tau, obs.data());
+///     total += r.reward;
+///     done = r.terminated || r.truncated;
+///   }
+/// @endcode
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hyperarm/arm.hpp"
+#include "hyperarm/fields.hpp"
+#include "hyperarm/names.hpp"
+
+namespace hyperarm {
+
+/// What an environment observes of each segment (segments one after the other):
+/// sensors = (y0, yl) and the tip rate dy_l/dt when the segment's observer injects it
+/// (observer.damping > 0); estimate = the sensors, then the observer's q^ and q^_t at the nodes;
+/// state = the true q and q_t at the nodes (for full-state policies; a real arm has no such reading).
+enum class Observe { sensors, estimate, state };
+/// The names of Observe's values.
+template <>
+struct EnumNames<Observe> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{Observe::sensors, "sensors"},
+                                    std::pair{Observe::estimate, "estimate"},
+                                    std::pair{Observe::state, "state"}};
+};
+
+/// The reward's tracking term: the tuning objective's ||q - q^r||^2 over the segment (tuning), or
+/// the tip's error (q(l) - q^r(l))^2 alone (tip; what the tip sensor sees).
+enum class Reward { tuning, tip };
+/// The names of Reward's values.
+template <>
+struct EnumNames<Reward> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{Reward::tuning, "tuning"}, std::pair{Reward::tip, "tip"}};
+};
+
+/// An environment's choices: observation, episode, sampling, actuator, noise, reward and the
+/// domain randomisation.
+struct EnvOptions {
+  Observe observe = Observe::sensors;  ///< what is observed
+  int episode_steps = 500;             ///< periods per episode, then truncated (>= 1)
+  double sample_period = 0.01;         ///< T [s]: each action is held for T (> 0)
+  double dt = 0.0;                     ///< integration step inside a period [s] (0 = T)
+  double torque_limit = 20.0;          ///< |tau| <= torque_limit [N m] (> 0): the action space, and the actuator's saturation
+  double sensor_noise = -1.0;          ///< the sensors' noise [rad] (< 0: each segment's sensors.noise)
+  Reward reward = Reward::tuning;      ///< the tracking term of the reward
+  double w_tracking = 1.0;             ///< w_t of the reward (tuning.weights.tracking's default)
+  double w_effort = 0.01;              ///< w_e of the reward (tuning.weights.effort's default)
+  double max_angle = 0.0;              ///< terminated when max |q| exceeds it [rad] (>= 0; 0 = never)
+  double divergence_reward = -1e6;     ///< the reward of the period in which the state diverges (finite)
+  double randomize_a = 0.0;            ///< half-width r of the true a = a (1 + U(-r, r)) per episode, in [0, 1)
+  double randomize_b = 0.0;            ///< the same for b
+  double randomize_c = 0.0;            ///< the same for c
+  double randomize_d = 0.0;            ///< the same for d
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
+  static constexpr Range episode_steps_rule = Range::count(1, 1e12), sample_period_rule = Range::positive(),
+                         dt_rule = Range::nonnegative(), torque_limit_rule = Range::positive(),
+                         sensor_noise_rule = Range::finite(), weight_rule = Range::nonnegative(),
+                         max_angle_rule = Range::nonnegative(), divergence_reward_rule = Range::finite(),
+                         randomize_rule = {0.0, 1.0, false, true};
+  static const FieldTable<EnvOptions>& fields();
+  static constexpr const char* type_name = "EnvOptions";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for a violated rule.
+  void validate(const std::string& prefix = "env") const;
+  /// Whether any coefficient is randomised.
+  [[nodiscard]] bool randomized() const { return randomize_a + randomize_b + randomize_c + randomize_d > 0.0; }
+};
+
+/// The outcome of one ArmEnv::step.
+struct EnvStep {
+  double reward = 0.0;      ///< the period's reward
+  bool terminated = false;  ///< diverged or beyond max_angle: the episode ended
+  bool truncated = false;   ///< episode_steps periods taken
+};
+
+/// One arm as an environment (see the file's comment).
+class ArmEnv {
+ public:
+  /// Designs every segment (ArmSimulation) with the options' sampling, saturation and noise.
+  /// Throws std::invalid_argument (FieldError naming "<field>" of the options) for bad options or
+  /// segments, std::runtime_error naming the segment when the design fails.
+  ArmEnv(std::vector<SegmentSpec> segments, const EnvOptions& options = {});
+  /// An independent copy (its own arm, generator and episode; the designs are copied, not redone).
+  ArmEnv(const ArmEnv& other);
+  ArmEnv& operator=(const ArmEnv& other) = delete;  ///< (copy-construct instead)
+
+  [[nodiscard]] const EnvOptions& options() const { return options_; }  ///< the choices
+  [[nodiscard]] int action_size() const { return static_cast<int>(segments_.size()); }  ///< one torque per segment
+  [[nodiscard]] int observation_size() const;  ///< the length of an observation
+  /// The start of each segment's block in the observation, and the size of each block
+  /// (observation_layout(i) = {offset, sensors, nodes}: sensors values, then, for estimate and state,
+  /// two blocks of `nodes` values).
+  [[nodiscard]] std::array<int, 3> observation_layout(int segment) const;
+  [[nodiscard]] const ArmSimulation& arm() const { return *arm_; }  ///< the arm of the current episode
+  /// The true plant of segment i in the current episode (the model's, unless randomised).
+  [[nodiscard]] const PlantCoefficients& truth(int i) const;
+  [[nodiscard]] bool done() const { return done_; }  ///< the episode ended (step refuses until reset)
+
+  /// A new episode; writes its first observation to obs[observation_size()]. With a seed the
+  /// environment's generator restarts from it, without one it goes on (the next episode). q0:
+  /// nodal profiles per segment (ArmSimulation::reset), empty = the scenario's initial shape.
+  void reset(std::optional<std::uint64_t> seed, double* obs, const std::vector<std::vector<double>>& q0 = {});
+  /// One period with action[action_size()] (clipped to the torque limit) held; writes the next
+  /// observation to obs (zeros when terminated by divergence). Throws std::invalid_argument for a
+  /// non-finite action (naming action[i]), std::logic_error after the episode ended.
+  EnvStep step(const double* action, double* obs);
+  /// Writes the current observation to obs.
+  void observe(double* obs) const;
+
+ private:
+  [[nodiscard]] double cost(const double* tau) const;
+
+  EnvOptions options_;
+  std::vector<SegmentSpec> segments_;
+  std::vector<PlantCoefficients> truths_;
+  std::unique_ptr<ArmSimulation> arm_;
+  std::mt19937_64 rng_;
+  std::vector<int> sensors_;    // values of each segment's sensor block (2 or 3)
+  std::vector<double> scratch_;  // the clipped torques of step()
+  bool done_ = true;
+};
+
+/// num_envs independent ArmEnv stepped together on threads (arrays with a leading num_envs axis);
+/// a finished episode is reset at once (the next episode of that environment) and its last
+/// observation kept in final_observation().
+class VectorArmEnv {
+ public:
+  /// num_envs copies of ArmEnv(segments, options), stepped on `threads` threads (0 = all cores).
+  VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_envs, const EnvOptions& options = {},
+               int threads = 0);
+  [[nodiscard]] int num_envs() const { return static_cast<int>(envs_.size()); }  ///< B
+  [[nodiscard]] int threads() const { return threads_; }                        ///< the threads of step()
+  [[nodiscard]] const ArmEnv& env(int k) const { return *envs_.at(static_cast<std::size_t>(k)); }  ///< environment k
+  /// Environment k reset with seed + k (or each going on without a seed); obs[B][observation_size].
+  void reset(std::optional<std::uint64_t> seed, double* obs);
+  /// Every environment one period: actions[B][action_size] in; obs, rewards[B], terminated[B],
+  /// truncated[B] out. Environments whose episode ended are reset (obs then holds the new episode's
+  /// first observation; final_observation(k) the last one).
+  void step(const double* actions, double* obs, double* rewards, bool* terminated, bool* truncated);
+  /// The last observation of environment k's episode that ended in the last step().
+  [[nodiscard]] const std::vector<double>& final_observation(int k) const {
+    return finals_.at(static_cast<std::size_t>(k));
+  }
+
+ private:
+  std::vector<std::unique_ptr<ArmEnv>> envs_;
+  std::vector<std::vector<double>> finals_;
+  int threads_ = 1;
+};
+
+}  // namespace hyperarm

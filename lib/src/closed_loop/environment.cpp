@@ -1,0 +1,240 @@
+// The arm as an environment (environment.hpp): episodes, observations and rewards over an
+// ArmSimulation, one arm or many on threads.
+#include "hyperarm/environment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "hyperarm/parallel.hpp"
+
+namespace hyperarm {
+
+const FieldTable<EnvOptions>& EnvOptions::fields() {
+  using S = EnvOptions;
+  static const FieldTable<S> table = {
+      field("observe", &S::observe, Range::finite(), "", "what is observed: sensors, estimate or state")
+          .library(),
+      field("episode_steps", &S::episode_steps, episode_steps_rule, "",
+            "periods per episode (then truncated)")
+          .library(),
+      field("sample_period", &S::sample_period, sample_period_rule, "s", "T: each action is held for T")
+          .library(),
+      field("dt", &S::dt, dt_rule, "s", "integration step inside a period (0 = T)").library(),
+      field("torque_limit", &S::torque_limit, torque_limit_rule, "N m", "|tau| <= torque_limit").library(),
+      field("sensor_noise", &S::sensor_noise, sensor_noise_rule, "rad",
+            "the sensors' noise (< 0: each segment's sensors.noise)")
+          .library(),
+      field("reward", &S::reward, Range::finite(), "", "the reward's tracking term: tuning or tip").library(),
+      field("w_tracking", &S::w_tracking, weight_rule, "", "reward weight of ||q - q^r||^2").library(),
+      field("w_effort", &S::w_effort, weight_rule, "", "reward weight of tau^2").library(),
+      field("max_angle", &S::max_angle, max_angle_rule, "rad",
+            "terminated when max |q| exceeds it (0 = never)")
+          .library(),
+      field("divergence_reward", &S::divergence_reward, divergence_reward_rule, "",
+            "the reward of the period in which the state diverges")
+          .library(),
+      field("randomize_a", &S::randomize_a, randomize_rule, "", "true a = a (1 + U(-r, r)) per episode")
+          .library(),
+      field("randomize_b", &S::randomize_b, randomize_rule, "", "true b = b (1 + U(-r, r)) per episode")
+          .library(),
+      field("randomize_c", &S::randomize_c, randomize_rule, "", "true c = c (1 + U(-r, r)) per episode")
+          .library(),
+      field("randomize_d", &S::randomize_d, randomize_rule, "", "true d = d (1 + U(-r, r)) per episode")
+          .library(),
+  };
+  return table;
+}
+
+void EnvOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  ArmOptions{.sample_period = sample_period, .dt = dt}.validate(prefix);
+}
+
+// ---- ArmEnv
+
+ArmEnv::ArmEnv(std::vector<SegmentSpec> segments, const EnvOptions& options)
+    : options_(options), segments_(std::move(segments)) {
+  options_.validate("");
+  if (segments_.empty()) throw std::invalid_argument("ArmEnv: an arm needs at least one segment");
+  for (SegmentSpec& s : segments_) {
+    s.tau_max = options_.torque_limit;
+    if (options_.sensor_noise >= 0.0) s.sensors.noise = options_.sensor_noise;
+    s.sensors.sample_period = options_.sample_period;
+    truths_.push_back(s.true_plant.value_or(s.plant));
+    sensors_.push_back(s.observer.damping > 0.0 ? 3 : 2);
+  }
+  arm_ = std::make_unique<ArmSimulation>(
+      segments_, ArmOptions{.sample_period = options_.sample_period, .dt = options_.dt});
+  if (!arm_->ok()) throw std::runtime_error("ArmEnv: the arm cannot be built: " + arm_->message());
+}
+
+ArmEnv::ArmEnv(const ArmEnv& o)
+    : options_(o.options_),
+      segments_(o.segments_),
+      truths_(o.truths_),
+      arm_(std::make_unique<ArmSimulation>(*o.arm_)),
+      rng_(o.rng_),
+      sensors_(o.sensors_),
+      done_(o.done_) {}
+
+int ArmEnv::observation_size() const {
+  const auto last = observation_layout(action_size() - 1);
+  return last[0] + last[1] + (options_.observe == Observe::sensors ? 0 : 2 * last[2]);
+}
+
+std::array<int, 3> ArmEnv::observation_layout(int segment) const {
+  if (segment < 0 || segment >= action_size())
+    throw std::out_of_range("ArmEnv::observation_layout: no segment " + std::to_string(segment));
+  int offset = 0;
+  std::array<int, 3> out{};
+  for (int i = 0; i <= segment; ++i) {
+    const int nodes = segments_[i].N + 1;
+    const int sensors = options_.observe == Observe::state ? 0 : sensors_[i];
+    out = {offset, sensors, nodes};
+    offset += sensors + (options_.observe == Observe::sensors ? 0 : 2 * nodes);
+  }
+  return out;
+}
+
+const PlantCoefficients& ArmEnv::truth(int i) const { return truths_.at(static_cast<std::size_t>(i)); }
+
+void ArmEnv::reset(std::optional<std::uint64_t> seed, double* obs,
+                   const std::vector<std::vector<double>>& q0) {
+  if (seed) {
+    std::seed_seq seq{static_cast<unsigned>(*seed & 0xffffffffu), static_cast<unsigned>(*seed >> 32),
+                      0x5eedu};
+    rng_.seed(seq);
+  }
+  if (options_.randomized()) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < segments_.size(); ++i) {
+      PlantCoefficients p = segments_[i].plant;
+      p.a *= 1.0 + options_.randomize_a * u(rng_);
+      p.b *= 1.0 + options_.randomize_b * u(rng_);
+      p.c *= 1.0 + options_.randomize_c * u(rng_);
+      p.d *= 1.0 + options_.randomize_d * u(rng_);
+      truths_[i] = p;
+      arm_->set_truth(static_cast<int>(i), p);
+    }
+  }
+  arm_->reset(rng_(), q0);
+  done_ = false;
+  observe(obs);
+}
+
+void ArmEnv::observe(double* obs) const {
+  for (int i = 0; i < action_size(); ++i) {
+    const auto [offset, sensors, nodes] = observation_layout(i);
+    const Eigen::VectorXd& x = arm_->full_state(i);
+    const StateLayout L{nodes};
+    double* o = obs + offset;
+    if (sensors > 0) {
+      const SegmentReading& y = arm_->sensors()[i];
+      o[0] = y.y0;
+      o[1] = y.yl;
+      if (sensors == 3) o[2] = y.yl_rate;
+      o += sensors;
+    }
+    if (options_.observe == Observe::sensors) continue;
+    const bool truth = options_.observe == Observe::state;
+    std::copy_n(x.data() + (truth ? L.q() : L.q_hat()), nodes, o);
+    std::copy_n(x.data() + (truth ? L.v() : L.v_hat()), nodes, o + nodes);
+  }
+}
+
+double ArmEnv::cost(const double* tau) const {
+  double tracking = 0.0, effort = 0.0;
+  for (int i = 0; i < action_size(); ++i) {
+    const ClosedLoop& loop = arm_->loop(i);
+    const Eigen::VectorXd& x = arm_->full_state(i);
+    const std::vector<double>& w = loop.weights();
+    const Eigen::VectorXd& qr = loop.reference();
+    if (options_.reward == Reward::tip) {
+      const int N = loop.nodes() - 1;
+      tracking += (x(N) - qr(N)) * (x(N) - qr(N));
+    } else {
+      for (int j = 0; j < loop.nodes(); ++j) {
+        const double e = x(j) - qr(j);
+        tracking += w[j] * e * e;
+      }
+    }
+    effort += tau[i] * tau[i];
+  }
+  return (options_.w_tracking * tracking + options_.w_effort * effort) * options_.sample_period;
+}
+
+EnvStep ArmEnv::step(const double* action, double* obs) {
+  if (done_) throw std::logic_error("ArmEnv::step: the episode ended; call reset()");
+  const int n = action_size();
+  std::vector<double>& tau = scratch_;
+  tau.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(action[i]))
+      throw std::invalid_argument("action[" + std::to_string(i) + "] = " + format_number(action[i]) +
+                                  " is not finite");
+    tau[i] = std::clamp(action[i], -options_.torque_limit, options_.torque_limit);
+  }
+  arm_->step(tau);
+  EnvStep r;
+  if (!arm_->ok()) {  // diverged
+    r.terminated = true;
+    r.reward = options_.divergence_reward;
+    std::fill_n(obs, observation_size(), 0.0);
+    done_ = true;
+    return r;
+  }
+  r.reward = -cost(tau.data());
+  if (options_.max_angle > 0.0)
+    for (int i = 0; i < n && !r.terminated; ++i)
+      r.terminated =
+          arm_->full_state(i).head(arm_->loop(i).nodes()).cwiseAbs().maxCoeff() > options_.max_angle;
+  r.truncated = !r.terminated && arm_->periods() >= options_.episode_steps;
+  done_ = r.terminated || r.truncated;
+  observe(obs);
+  return r;
+}
+
+// ---- VectorArmEnv
+
+VectorArmEnv::VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_envs, const EnvOptions& options,
+                           int threads) {
+  if (num_envs < 1) throw FieldError("num_envs", "must be >= 1, got " + std::to_string(num_envs));
+  if (threads < 0) throw FieldError("threads", "must be >= 0, got " + std::to_string(threads));
+  threads_ = std::min(threads == 0 ? hardware_threads() : threads, num_envs);
+  envs_.push_back(std::make_unique<ArmEnv>(segments, options));
+  for (int k = 1; k < num_envs; ++k) envs_.push_back(std::make_unique<ArmEnv>(*envs_.front()));
+  finals_.resize(static_cast<std::size_t>(num_envs));
+}
+
+void VectorArmEnv::reset(std::optional<std::uint64_t> seed, double* obs) {
+  const std::size_t m = static_cast<std::size_t>(envs_.front()->observation_size());
+  parallel_for(envs_.size(), threads_, [&](std::size_t k) {
+    envs_[k]->reset(seed ? std::optional<std::uint64_t>(*seed + k) : std::nullopt, obs + k * m);
+  });
+}
+
+void VectorArmEnv::step(const double* actions, double* obs, double* rewards, bool* terminated,
+                        bool* truncated) {
+  const std::size_t m = static_cast<std::size_t>(envs_.front()->observation_size());
+  const std::size_t a = static_cast<std::size_t>(envs_.front()->action_size());
+  for (std::size_t k = 0; k < envs_.size() * a; ++k)
+    if (!std::isfinite(actions[k]))
+      throw std::invalid_argument("actions[" + std::to_string(k / a) + ", " + std::to_string(k % a) +
+                                  "] = " + format_number(actions[k]) + " is not finite");
+  parallel_for(envs_.size(), threads_, [&](std::size_t k) {
+    ArmEnv& e = *envs_[k];
+    const EnvStep r = e.step(actions + k * a, obs + k * m);
+    rewards[k] = r.reward;
+    terminated[k] = r.terminated;
+    truncated[k] = r.truncated;
+    if (r.terminated || r.truncated) {
+      finals_[k].assign(obs + k * m, obs + (k + 1) * m);
+      e.reset(std::nullopt, obs + k * m);
+    } else {
+      finals_[k].clear();
+    }
+  });
+}
+
+}  // namespace hyperarm
