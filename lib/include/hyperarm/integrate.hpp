@@ -94,6 +94,9 @@ class TimeStepper {
   [[nodiscard]] virtual Stepper kind() const = 0;           ///< which integrator
   /// Advances x from t to t + dt. Evaluates forcing at the times the scheme needs.
   virtual void step(double t, Eigen::VectorXd& x, const Forcing& forcing) = 0;
+  /// A stepper of its own (its work space) sharing this one's matrices and factorisation, which
+  /// are only read: copies step on different threads at once.
+  [[nodiscard]] virtual std::unique_ptr<TimeStepper> clone() const = 0;
 
  protected:
   explicit TimeStepper(double dt);  ///< throws std::invalid_argument unless dt > 0 and finite
@@ -114,10 +117,12 @@ class CrankNicolson final : public TimeStepper {
   [[nodiscard]] Stepper kind() const override { return Stepper::crank_nicolson; }  ///< crank_nicolson
   /// x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
+  [[nodiscard]] std::unique_ptr<TimeStepper> clone() const override;  ///< shares the factorisation
 
  private:
   struct Impl;
-  std::shared_ptr<Impl> impl_;
+  std::shared_ptr<const Impl> impl_;  // the matrices and the factors, shared by the clones
+  Eigen::VectorXd rhs_, work_;        // this stepper's own work space
 };
 
 /// Largest stable RK4 step for x' = M x: 2 sqrt(2) / rho, rho the spectral radius of M estimated
@@ -133,6 +138,7 @@ class Rk4 final : public TimeStepper {
   [[nodiscard]] double limit() const { return limit_; }  ///< rk4_step_limit(M), which dt does not exceed
   /// Classical RK4 with the forcing at t, t + dt/2 and t + dt.
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
+  [[nodiscard]] std::unique_ptr<TimeStepper> clone() const override;  ///< a copy (M is copied)
 
  private:
   SparseMatrix M_;

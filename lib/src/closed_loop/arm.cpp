@@ -30,16 +30,18 @@ void ArmOptions::validate(const std::string& prefix) const {
   }
 }
 
+// A segment: its design and factored stepper, shared by the copies of an arm (VectorArmEnv's arms
+// read one copy of the matrices), and its own state, forcing, noise and stepper work space.
 struct ArmSimulation::Segment {
-  explicit Segment(const SegmentSpec& spec) : loop(spec) {}
-  explicit Segment(ClosedLoop l) : loop(std::move(l)) {}
-  ClosedLoop loop;
+  explicit Segment(const SegmentSpec& spec) : loop(std::make_shared<const ClosedLoop>(spec)) {}
+  explicit Segment(std::shared_ptr<const ClosedLoop> l) : loop(std::move(l)) {}
+  std::shared_ptr<const ClosedLoop> loop;
   std::unique_ptr<TimeStepper> stepper;
   Eigen::VectorXd x, f;
   std::mt19937_64 rng;
   std::normal_distribution<double> gauss{0.0, 1.0};
   [[nodiscard]] double noise() {
-    const double s = loop.spec().sensors.noise;
+    const double s = loop->spec().sensors.noise;
     return s > 0.0 ? s * gauss(rng) : 0.0;
   }
 };
@@ -55,15 +57,15 @@ ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions
     const std::string prefix = segments.size() > 1 ? "segment[" + std::to_string(i + 1) + "]" : "";
     segments[i].validate(prefix);
     auto part = std::make_shared<Segment>(segments[i]);
-    if (part->loop.ok()) {
-      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop.open_matrix(), dt);
+    if (part->loop->ok()) {
+      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop->open_matrix(), dt);
       if (!part->stepper->ok() && status_ == Status::success) {
         status_ = part->stepper->status();
         message_ = (prefix.empty() ? "" : prefix + ": ") + part->stepper->message();
       }
     } else if (status_ == Status::success) {
-      status_ = part->loop.status();
-      message_ = (prefix.empty() ? "" : prefix + ": ") + part->loop.message();
+      status_ = part->loop->status();
+      message_ = (prefix.empty() ? "" : prefix + ": ") + part->loop->message();
     }
     parts_.push_back(std::move(part));
   }
@@ -85,7 +87,7 @@ ArmSimulation::ArmSimulation(const ArmSimulation& other)
   for (const auto& p : other.parts_) {
     auto part = std::make_shared<Segment>(p->loop);
     if (p->stepper)
-      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop.open_matrix(), step_size());
+      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop->open_matrix(), step_size());
     part->x = p->x;
     part->rng = p->rng;
     part->gauss = p->gauss;
@@ -96,8 +98,8 @@ ArmSimulation::ArmSimulation(const ArmSimulation& other)
 void ArmSimulation::set_truth(int i, const PlantCoefficients& truth) {
   if (!built_) throw std::logic_error("ArmSimulation::set_truth: the arm was not built: " + message_);
   Segment& s = *parts_.at(static_cast<std::size_t>(i));
-  ClosedLoop loop = s.loop.with_truth(truth);
-  auto stepper = make_stepper(Stepper::crank_nicolson, loop.open_matrix(), step_size());
+  auto loop = std::make_shared<const ClosedLoop>(s.loop->with_truth(truth));
+  auto stepper = make_stepper(Stepper::crank_nicolson, loop->open_matrix(), step_size());
   if (!stepper->ok())
     throw std::runtime_error("ArmSimulation::set_truth: segment " + std::to_string(i + 1) + ": " +
                              stepper->message());
@@ -108,7 +110,7 @@ void ArmSimulation::set_truth(int i, const PlantCoefficients& truth) {
 
 double ArmSimulation::time() const { return static_cast<double>(periods_) * substeps_ * step_size(); }
 
-const ClosedLoop& ArmSimulation::loop(int i) const { return parts_.at(static_cast<std::size_t>(i))->loop; }
+const ClosedLoop& ArmSimulation::loop(int i) const { return *parts_.at(static_cast<std::size_t>(i))->loop; }
 
 void ArmSimulation::reset(unsigned long long seed) { reset(seed, {}); }
 
@@ -119,9 +121,9 @@ void ArmSimulation::reset(unsigned long long seed, const std::vector<std::vector
                                 " profiles for " + std::to_string(parts_.size()) + " segments");
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     Segment& s = *parts_[i];
-    s.x = s.loop.initial_state();
+    s.x = s.loop->initial_state();
     if (!q0.empty()) {
-      const int n = s.loop.nodes();
+      const int n = s.loop->nodes();
       if (static_cast<int>(q0[i].size()) != n)
         throw std::invalid_argument("ArmSimulation::reset: q0[" + std::to_string(i) + "] has " +
                                     std::to_string(q0[i].size()) + " values for " + std::to_string(n) +
@@ -129,8 +131,8 @@ void ArmSimulation::reset(unsigned long long seed, const std::vector<std::vector
       for (int j = 0; j < n; ++j) {
         if (!std::isfinite(q0[i][j]))
           throw std::invalid_argument("ArmSimulation::reset: q0[" + std::to_string(i) + "] is not finite");
-        s.x(s.loop.layout().q() + j) = q0[i][j];
-        s.x(s.loop.layout().v() + j) = 0.0;
+        s.x(s.loop->layout().q() + j) = q0[i][j];
+        s.x(s.loop->layout().v() + j) = 0.0;
       }
     }
     std::seed_seq seq{static_cast<unsigned>(seed & 0xffffffffu), static_cast<unsigned>(seed >> 32),
@@ -149,8 +151,8 @@ void ArmSimulation::reset(unsigned long long seed, const std::vector<std::vector
 void ArmSimulation::read_sensors() {
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     Segment& s = *parts_[i];
-    const StateLayout L = s.loop.layout();
-    const int N = s.loop.nodes() - 1;
+    const StateLayout L = s.loop->layout();
+    const int N = s.loop->nodes() - 1;
     const double n0 = s.noise();
     const double nl = s.noise();
     readings_[i] = {s.x(L.q()) + n0, s.x(L.q() + N) + nl, s.x(L.v() + N)};
@@ -167,14 +169,14 @@ std::vector<double> ArmSimulation::builtin_torques() const {
   require_ready();
   std::vector<double> tau(parts_.size());
   for (std::size_t i = 0; i < parts_.size(); ++i)
-    tau[i] = parts_[i]->loop.law_torque(parts_[i]->x, readings_[i].y0, readings_[i].yl);
+    tau[i] = parts_[i]->loop->law_torque(parts_[i]->x, readings_[i].y0, readings_[i].yl);
   return tau;
 }
 
 LawReading ArmSimulation::reading(int i) const {
   require_ready();
   const Segment& s = *parts_.at(static_cast<std::size_t>(i));
-  return LawReading::of(time(), readings_[static_cast<std::size_t>(i)], s.x, s.loop.nodes());
+  return LawReading::of(time(), readings_[static_cast<std::size_t>(i)], s.x, s.loop->nodes());
 }
 
 void ArmSimulation::step(std::span<const double> tau) {
@@ -190,7 +192,7 @@ void ArmSimulation::step(std::span<const double> tau) {
   const double dt = step_size();
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     Segment& s = *parts_[i];
-    const ClosedLoop& loop = s.loop;
+    const ClosedLoop& loop = *s.loop;
     applied_[i] = std::clamp(tau[i], -loop.spec().tau_max, loop.spec().tau_max);
     s.f = loop.input_y().col(0) * readings_[i].y0 + loop.input_y().col(1) * readings_[i].yl +
           loop.input_tau() * applied_[i];
@@ -218,18 +220,18 @@ const Eigen::VectorXd& ArmSimulation::full_state(int i) const {
 }
 std::vector<double> ArmSimulation::state(int i) const {
   const auto& s = *parts_.at(static_cast<std::size_t>(i));
-  return block(full_state(i), s.loop.layout().q(), s.loop.nodes());
+  return block(full_state(i), s.loop->layout().q(), s.loop->nodes());
 }
 std::vector<double> ArmSimulation::velocity(int i) const {
   const auto& s = *parts_.at(static_cast<std::size_t>(i));
-  return block(full_state(i), s.loop.layout().v(), s.loop.nodes());
+  return block(full_state(i), s.loop->layout().v(), s.loop->nodes());
 }
 std::vector<double> ArmSimulation::estimate(int i) const {
   const auto& s = *parts_.at(static_cast<std::size_t>(i));
-  return block(full_state(i), s.loop.layout().q_hat(), s.loop.nodes());
+  return block(full_state(i), s.loop->layout().q_hat(), s.loop->nodes());
 }
 std::vector<double> ArmSimulation::reference(int i) const {
-  const auto& r = parts_.at(static_cast<std::size_t>(i))->loop.reference();
+  const auto& r = parts_.at(static_cast<std::size_t>(i))->loop->reference();
   return {r.data(), r.data() + r.size()};
 }
 

@@ -1,7 +1,10 @@
 #include "hyperarm/integrate.hpp"
 
-#include <Eigen/KLUSupport>
+#include <klu.h>
+
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,31 +14,102 @@ namespace hyperarm {
 
 TimeStepper::TimeStepper(double dt) : dt_(dt) { Range::positive().check("dt", dt); }
 
+// The factors of I - dt/2 M, as KLU computes them (BTF, AMD, partial pivoting, row scaling),
+// stored in plain compressed columns: R \ A(P, Q) = L U + F (R the scale factors of the rows P),
+// L unit lower and U upper triangular on the diagonal blocks, F the entries above them. KLU's own
+// solve writes into its factorisation's workspace; this one reads the factors only, so that the
+// copies of a stepper (the arms of a VectorArmEnv) share one factorisation across threads.
+struct SparseLU {
+  int n = 0;
+  std::vector<int> Lp, Li, Up, Ui, Fp, Fi, P, Q, R;
+  std::vector<double> Lx, Ux, Fx, Rs, diag;
+
+  // Factors A; false when KLU fails (singular, out of memory).
+  bool factor(SparseMatrix& A) {
+    n = static_cast<int>(A.rows());
+    klu_common common;
+    klu_defaults(&common);
+    klu_symbolic* sym = klu_analyze(n, A.outerIndexPtr(), A.innerIndexPtr(), &common);
+    if (sym == nullptr) return false;
+    klu_numeric* num = klu_factor(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), sym, &common);
+    bool ok = num != nullptr;
+    if (ok) {
+      Lp.resize(n + 1), Up.resize(n + 1), Fp.resize(n + 1), P.resize(n), Q.resize(n), Rs.resize(n);
+      R.resize(sym->nblocks + 1);
+      Li.resize(num->lnz), Lx.resize(num->lnz), Ui.resize(num->unz), Ux.resize(num->unz);
+      Fi.resize(std::max(num->nzoff, 1)), Fx.resize(std::max(num->nzoff, 1));
+      ok = klu_extract(num, sym, Lp.data(), Li.data(), Lx.data(), Up.data(), Ui.data(), Ux.data(), Fp.data(),
+                       Fi.data(), Fx.data(), P.data(), Q.data(), Rs.data(), R.data(), &common) == 1;
+      klu_free_numeric(&num, &common);
+    }
+    klu_free_symbolic(&sym, &common);
+    if (!ok) return false;
+    // The diagonals apart (L's is 1, U's divides), their entries zeroed so that the solve's loops
+    // subtract nothing for them.
+    diag.assign(n, 0.0);
+    for (int j = 0; j < n; ++j) {
+      for (int p = Up[j]; p < Up[j + 1]; ++p)
+        if (Ui[p] == j) std::swap(diag[j], Ux[p]);
+      for (int p = Lp[j]; p < Lp[j + 1]; ++p)
+        if (Li[p] == j) Lx[p] = 0.0;
+    }
+    return std::all_of(diag.begin(), diag.end(), [](double d) { return d != 0.0 && std::isfinite(d); });
+  }
+
+  // x = A^{-1} b with the work vector w[n] (none of them aliasing; the factors are only read, so
+  // that threads may share them). Local restrict pointers: the stores into w cannot change the
+  // factors, so the loops need not reload them.
+  void solve(const double* b, double* x, double* __restrict w) const {
+    const int *__restrict lp = Lp.data(), *__restrict li = Li.data(), *__restrict up = Up.data(),
+                          *__restrict ui = Ui.data(), *__restrict p_ = P.data(), *__restrict q = Q.data();
+    const double *__restrict lx = Lx.data(), *__restrict ux = Ux.data(), *__restrict d = diag.data(),
+                             *__restrict rs = Rs.data();
+    for (int k = 0; k < n; ++k) w[k] = b[p_[k]] / rs[k];  // (klu_extract gives Rs in the order of P)
+    for (int blk = static_cast<int>(R.size()) - 2; blk >= 0; --blk) {
+      const int k1 = R[blk], k2 = R[blk + 1];
+      for (int j = k1; j < k2; ++j) {  // L (unit diagonal, stored first in its column)
+        const double cj = w[j];
+        for (int p = lp[j]; p < lp[j + 1]; ++p) w[li[p]] -= lx[p] * cj;
+        w[j] = cj;
+      }
+      for (int j = k2 - 1; j >= k1; --j) {  // U (the diagonal kept apart)
+        const double cj = w[j] / d[j];
+        for (int p = up[j]; p < up[j + 1]; ++p) w[ui[p]] -= ux[p] * cj;
+        w[j] = cj;
+      }
+      for (int j = k1; j < k2; ++j)  // F: the earlier blocks' right-hand side
+        for (int p = Fp[j]; p < Fp[j + 1]; ++p) w[Fi[p]] -= Fx[p] * w[j];
+    }
+    for (int k = 0; k < n; ++k) x[q[k]] = w[k];
+  }
+};
+
 struct CrankNicolson::Impl {
   SparseMatrix Aplus;   // I + dt/2 M
-  SparseMatrix Aminus;  // I - dt/2 M; kept alive with its factor
-  Eigen::KLU<SparseMatrix> lu;
-  Eigen::VectorXd rhs;  // work vector of step()
+  SparseMatrix Aminus;  // I - dt/2 M
+  SparseLU lu;
 };
 
 CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt) {
-  impl_ = std::make_shared<Impl>();
+  auto impl = std::make_shared<Impl>();
   SparseMatrix I(M.rows(), M.cols());
   I.setIdentity();
-  impl_->Aplus = I + (0.5 * dt) * M;
-  impl_->Aminus = I - (0.5 * dt) * M;
-  impl_->Aminus.makeCompressed();
-  impl_->lu.compute(impl_->Aminus);
+  impl->Aplus = I + (0.5 * dt) * M;
+  impl->Aminus = I - (0.5 * dt) * M;
+  impl->Aminus.makeCompressed();
+  impl_ = impl;
+  rhs_.resize(M.rows());
+  work_.resize(M.rows());
   status_ = Status::singular;
-  if (impl_->lu.info() != Eigen::Success) {
+  if (!impl->lu.factor(impl->Aminus)) {
     message_ = "Crank-Nicolson: KLU could not factor I - dt/2 M";
     return;
   }
   // Check the factorisation once on a probe vector (relative residual of one solve).
-  Eigen::VectorXd probe(M.rows());
+  Eigen::VectorXd probe(M.rows()), z(M.rows());
   for (Eigen::Index i = 0; i < probe.size(); ++i) probe(i) = 1.0 + 0.5 * std::sin(0.37 * double(i));
-  const Eigen::VectorXd z = impl_->lu.solve(probe);
-  const double res = (impl_->Aminus * z - probe).norm() / probe.norm();
+  impl->lu.solve(probe.data(), z.data(), work_.data());
+  const double res = (impl->Aminus * z - probe).norm() / probe.norm();
   if (!(res < 1e-8)) {
     message_ = "Crank-Nicolson: the factorisation of I - dt/2 M is inaccurate (relative residual " +
                format_number(res) +
@@ -45,12 +119,13 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
   status_ = Status::success;
 }
 
+std::unique_ptr<TimeStepper> CrankNicolson::clone() const { return std::make_unique<CrankNicolson>(*this); }
+
 void CrankNicolson::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
-  Eigen::VectorXd& rhs = impl_->rhs;
-  rhs.noalias() = impl_->Aplus * x;
-  rhs.noalias() += (0.5 * dt_) * forcing(t);
-  rhs.noalias() += (0.5 * dt_) * forcing(t + dt_);
-  x = impl_->lu.solve(rhs);
+  rhs_.noalias() = impl_->Aplus * x;
+  rhs_.noalias() += (0.5 * dt_) * forcing(t);
+  rhs_.noalias() += (0.5 * dt_) * forcing(t + dt_);
+  impl_->lu.solve(rhs_.data(), x.data(), work_.data());
 }
 
 double rk4_step_limit(const SparseMatrix& M) {
@@ -83,6 +158,8 @@ Rk4::Rk4(const SparseMatrix& M, double dt) : TimeStepper(dt), M_(M), limit_(rk4_
   }
   status_ = Status::success;
 }
+
+std::unique_ptr<TimeStepper> Rk4::clone() const { return std::make_unique<Rk4>(*this); }
 
 void Rk4::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
   const double h = dt_;
