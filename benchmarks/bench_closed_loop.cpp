@@ -1,10 +1,12 @@
 // Benchmarks of the closed loop: 10 s of simulated time, plant + observer + output feedback,
-// Crank–Nicolson with one KLU factorisation, against N; and one step's cost.
+// Crank–Nicolson with one KLU factorisation, against N; one step's cost; the stepped arm and the
+// vector environment.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/environment.hpp"
 
 using namespace hyperarm;
 
@@ -47,5 +49,36 @@ static void BM_CrankNicolsonStep(benchmark::State& state) {
   state.counters["nnz"] = double(loop.matrix().nonZeros());
 }
 BENCHMARK(BM_CrankNicolsonStep)->RangeMultiplier(4)->Range(64, 4096)->Unit(benchmark::kMicrosecond);
+
+// One sample period of a stepped arm (environment.hpp) under the built-in law, T = dt = 0.01, in
+// episodes of 500 periods (the reset counted): what ArmEnv does under Python's step.
+static void BM_ArmSimulationStep(benchmark::State& state) {
+  ArmSimulation arm({spec(static_cast<int>(state.range(0)))}, {.sample_period = 0.01});
+  arm.reset(1);
+  long long k = 0;
+  for (auto _ : state) {
+    if (++k % 500 == 0) arm.reset(1);
+    arm.step(arm.builtin_torques());
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_ArmSimulationStep)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+// One step of 256 environments at N = 32 on one thread (zero torque, sensors observed, episodes
+// of 500 periods reset in place): arm-steps per second.
+static void BM_VectorArmEnvStep(benchmark::State& state) {
+  const int B = 256;
+  EnvOptions o;
+  o.episode_steps = 500;
+  VectorArmEnv env({spec(32)}, B, o, 1);
+  const int m = env.env(0).observation_size();
+  std::vector<double> actions(B, 0.0), obs(static_cast<std::size_t>(B * m)), rewards(B);
+  std::unique_ptr<bool[]> terminated(new bool[B]), truncated(new bool[B]);
+  env.reset(1, obs.data());
+  for (auto _ : state)
+    env.step(actions.data(), obs.data(), rewards.data(), terminated.get(), truncated.get());
+  state.counters["arm_steps_per_s"] = benchmark::Counter(B, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_VectorArmEnvStep)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

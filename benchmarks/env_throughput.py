@@ -9,11 +9,11 @@ Rows (medians of --repeat runs, wall time, this process):
   the resets counted: steps per second on one core;
 - the numpy peer at N = 64 on the same episodes, and the ratio;
 - VectorArmEnv of 256 arms at N = 32 on one and on two threads: arm-steps per second;
-- the accuracy of one step: the tip angle over a 5-s episode under the state-feedback law (held
-  over each period), against the same arm on a grid 8 times finer integrated with 64 steps per
+- the accuracy of the step: the tip angle over 2 s under the same held torques (a sine about the
+  steady torque), against the same arm on a grid 8 times finer integrated with 64 steps per
   period (the exact scheme's stand-in: its own error is far below the ones reported), for
-  hyperarm's step (Crank-Nicolson, one step per period) and for the numpy peer (central
-  differences, the largest stable step dividing T).
+  hyperarm's step (Crank-Nicolson, one step per period; the error split into its time and space
+  parts) and for the numpy peer (central differences, the largest stable step dividing T).
 """
 import argparse
 import math
@@ -109,32 +109,33 @@ def vector_rate(vec, steps=EPISODE):
     return run
 
 
-def tip_under_state_feedback(N, dt=None):
-    """The tip angle at the sample times of one 5-s episode of hyperarm's arm under the state
-    feedback law (held over each period), with dt steps inside a period (None = T)."""
-    sc = ha.load_config(None, ["simulation.N=%d" % N, "controller.type=state_feedback"])
+def torques(steps):
+    """The held torque of the accuracy runs: the steady torque plus a slow sine."""
+    tau_r = ha.ClosedLoop(ha.load_config(None, ["simulation.N=32"]).segment).reference_torque
+    return tau_r + 0.5 * np.sin(3.0 * T * np.arange(steps))
+
+
+def arm_tip(N, tau, dt=None):
+    """The tip angle at the sample times of hyperarm's arm (plant + observer) under the torques
+    tau held over each period, dt steps inside a period (None = T, the environments' step)."""
+    sc = ha.load_config(None, ["simulation.N=%d" % N])
     arm = ha.ArmSimulation(sc.segment, sample_period=T, dt=dt or 0.0)
     arm.reset(0)
     tips = []
-    for _ in range(EPISODE):
-        arm.step(arm.builtin_torques())
+    for u in tau:
+        arm.step([u])
         tips.append(arm.state(0)[-1])
     return np.array(tips), sc, arm
 
 
-def peer_tip_under_state_feedback(N):
-    _, sc, arm = tip_under_state_feedback(N)
-    kx, ky, tau0 = arm.feedback(0)
-    n = N + 1
-    k_q = kx[:n]  # the state feedback law on q (no boundary damper: nothing on q_t)
-    assert not np.any(kx[2 * n:]), "the comparison assumes controller.damping = 0"
+def peer_tip(N, tau):
+    _, sc, arm = arm_tip(N, tau[:1])
     arm.reset(0)
     peer = NumpyArmEnv(sc.segment.plant, N, arm.state(0))
     peer.reset()
     tips = []
-    for _ in range(EPISODE):
-        tau = float(k_q @ peer.q + ky[0] * peer.q[0] + ky[1] * peer.q[-1] + tau0)
-        peer.step(np.array([tau]))
+    for u in tau:
+        peer.step(np.array([u]))
         tips.append(peer.q[-1])
     return np.array(tips), peer
 
@@ -159,15 +160,16 @@ def main():
     for threads in (1, 2):
         vec = ha.VectorArmEnv(sc32, num_envs=256, threads=threads, episode_steps=EPISODE, sample_period=T)
         print("  threads = %d                 %10.0f arm-steps/s" % (vec.threads, median_rate(vector_rate(vec), args.repeat)))
-    ref, _, _ = tip_under_state_feedback(512, dt=T / 64)
-    scale = np.max(np.abs(ref - ref[-1]))
-    print("accuracy of the tip angle over a 5-s episode under the state-feedback law, against N = 512 "
-          "with 64 steps per period (tip excursion %.3g rad):" % scale)
+    tau = torques(200)
+    ref, _, _ = arm_tip(512, tau, dt=T / 64)
+    scale = np.max(np.abs(ref))
+    print("accuracy: the tip angle over 2 s under a held torque (tau_r + 0.5 sin 3t), against N = 512 with 64 "
+          "steps per period (largest tip angle %.3g rad); the largest error:" % scale)
     for N in (32, 64):
-        ours, _, _ = tip_under_state_feedback(N)
-        fine_t, _, _ = tip_under_state_feedback(N, dt=T / 64)
-        theirs, p = peer_tip_under_state_feedback(N)
-        print("  N = %3d  hyperarm step %.2e (time %.2e, space %.2e)   numpy peer %.2e (dt = %.3g)"
+        ours, _, _ = arm_tip(N, tau)
+        fine_t, _, _ = arm_tip(N, tau, dt=T / 64)
+        theirs, p = peer_tip(N, tau)
+        print("  N = %3d  hyperarm step %.2e (in time %.2e, in space %.2e)   numpy peer %.2e (dt = %.3g s)"
               % (N, np.max(np.abs(ours - ref)), np.max(np.abs(ours - fine_t)), np.max(np.abs(fine_t - ref)),
                  np.max(np.abs(theirs - ref)), p.dt))
 

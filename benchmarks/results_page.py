@@ -1,5 +1,5 @@
 """Renders docs/benchmarks.md from Google Benchmark's JSON output (scripts/benchmarks.sh), and the
-Python comparison's output when DIR/reaction_diffusion.txt exists:
+Python comparisons' output when DIR/reaction_diffusion.txt and DIR/env_throughput.txt exist:
 
     python3 benchmarks/results_page.py DIR bench_kernels bench_observer ...
 
@@ -93,6 +93,11 @@ def main(out_dir, programs):
         page += ["## Python: PDEControlGym's reaction-diffusion kernel", "",
                  "`examples/python/reaction_diffusion.py` on the same pinned core (docs/python.md says what",
                  "each row is); its output as printed:", "", "```text", python.read_text().rstrip(), "```", ""]
+    env = Path(out_dir) / "env_throughput.txt"
+    if env.exists():
+        page += ["## Python: the environments against a numpy explicit finite-difference environment", "",
+                 "`benchmarks/env_throughput.py` (both cores, not pinned; its docstring says what each row",
+                 "is); its output as printed:", "", "```text", env.read_text().rstrip(), "```", ""]
     sys.stdout.write("\n".join(page))
 
 

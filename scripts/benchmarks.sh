@@ -31,6 +31,13 @@ if [ -d "$build/python/hyperarm" ] && PYTHONPATH="$build/python" "$py" -c "impor
   PYTHONPATH="$build/python" "${pin[@]}" "$py" "$root/examples/python/reaction_diffusion.py" --repeat "$reps" \
     > "$out/reaction_diffusion.txt"
 fi
+# The environments' throughput and accuracy against a numpy peer (benchmarks/env_throughput.py), on
+# both cores: its VectorArmEnv row runs two threads.
+rm -f "$out/env_throughput.txt"
+if [ -d "$build/python/hyperarm" ] && PYTHONPATH="$build/python" "$py" -c "import hyperarm" 2>/dev/null; then
+  echo "benchmarks: benchmarks/env_throughput.py ($reps repetitions)" >&2
+  PYTHONPATH="$build/python" "$py" "$root/benchmarks/env_throughput.py" --repeat "$reps" > "$out/env_throughput.txt"
+fi
 HYPERARM_CPU="$(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)" HYPERARM_REPS="$reps" \
 HYPERARM_CXX="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt") $("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")" -dumpfullversion)" \
   python3 "$root/benchmarks/results_page.py" "$out" "${programs[@]}" > "$root/docs/benchmarks.md"

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/integrate.hpp"
 #include "hyperarm/convergence.hpp"
 #include "hyperarm/manufactured.hpp"
 
@@ -56,6 +57,44 @@ TEST(ClosedLoop, CrankNicolsonConservesDiscreteEnergy) {
     worst = std::max(worst, std::abs(run.energy[k] - run.energy[k - 1]) / e0);
   EXPECT_LE(worst, 1e-13);
   EXPECT_LE(std::abs(run.energy.back() - e0) / e0, 1e-11);
+}
+
+// One Crank-Nicolson step solves (I - dt/2 M) x1 = (I + dt/2 M) x0 + dt f: residual at rounding, on
+// a block upper triangular M (its factorisation has two diagonal blocks and entries above them)
+// and on a closed loop's plant + observer; a clone steps alike and does not share the work space.
+TEST(ClosedLoop, CrankNicolsonStepSolvesItsSystem) {
+  const int n = 40;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, -2.0 - 0.1 * i);
+    if (i + 1 < n && i + 1 != n / 2) t.emplace_back(i, i + 1, 1.0 + 0.01 * i);
+    if (i > 0 && i != n / 2) t.emplace_back(i, i - 1, 0.7);
+    if (i < n / 2) t.emplace_back(i, n / 2 + (i % (n / 2)), 0.3);  // coupling to the second block only
+  }
+  SparseMatrix block(n, n);
+  block.setFromTriplets(t.begin(), t.end());
+  const SegmentSpec spec = default_scenario();
+  const ClosedLoop loop(spec);
+  for (const SparseMatrix& M : {block, loop.open_matrix()}) {
+    const double dt = 0.05;
+    CrankNicolson cn(M, dt);
+    ASSERT_TRUE(cn.ok()) << cn.message();
+    Eigen::VectorXd x0(M.rows()), f(M.rows());
+    for (Eigen::Index i = 0; i < x0.size(); ++i) {
+      x0(i) = std::sin(0.3 * double(i)) + 0.1;
+      f(i) = std::cos(0.7 * double(i));
+    }
+    Eigen::VectorXd x1 = x0, x2 = x0;
+    const Forcing forcing = [&f](double) -> const Eigen::VectorXd& { return f; };
+    cn.step(0.0, x1, forcing);
+    SparseMatrix I(M.rows(), M.cols());
+    I.setIdentity();
+    const Eigen::VectorXd rhs = (I + 0.5 * dt * M) * x0 + dt * f;
+    EXPECT_LE(((I - 0.5 * dt * M) * x1 - rhs).norm(), 1e-14 * rhs.norm());
+    auto copy = cn.clone();
+    copy->step(0.0, x2, forcing);
+    EXPECT_EQ(x1, x2);
+  }
 }
 
 TEST(ClosedLoop, OutputFeedbackSpectrumIsTheUnionOfTargets) {
