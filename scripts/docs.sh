@@ -60,6 +60,8 @@ cp "$runs/tune/history.png" "$fig/tuning.png"
 cp "$runs/robustness/map.png" "$fig/robust_map.png"
 PYTHONPATH="$build/python" "$py" "$root/examples/python/arm.py" --out "$runs/python" >&2
 cp "$runs/python/arm.png" "$fig/python_arm.png"
+PYTHONPATH="$build/python" "$py" "$root/examples/python/env_policies.py" --out "$runs/python" >&2
+cp "$runs/python/env_policies.png" "$fig/"
 
 # The references generated from the command line and the package.
 PYTHONPATH="$build/python" "$py" "$root/docs/gen_reference.py" "$build/solvers/hyperarm" "$src/reference"

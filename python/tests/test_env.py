@@ -247,3 +247,21 @@ def test_a_python_law_inside_simulate():
         ha.simulate(loop, t_end=1.0, law=3.0)
     with pytest.raises(ValueError, match="real number"):
         ha.simulate(loop, t_end=1.0, law=lambda r: "x")
+
+
+def test_the_policies_example_runs(tmp_path):
+    """examples/python/env_policies.py (two iterations of its search): it writes its figure and
+    prints the returns of every policy, finite."""
+    import os
+    import re
+    import subprocess
+    import sys
+    pytest.importorskip("matplotlib")
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(here, "..", "..", "examples", "python", "env_policies.py")
+    out = subprocess.run([sys.executable, script, "--iterations", "2", "--out", str(tmp_path)], check=True,
+                         capture_output=True, text=True, env=dict(os.environ)).stdout
+    assert (tmp_path / "env_policies.png").stat().st_size > 10000
+    numbers = [float(x) for x in re.findall(r"-?\d+\.\d+", out)]
+    assert len(numbers) >= 12 and all(np.isfinite(numbers))
+    assert "milder segment" in out and "within +-20 %" in out
