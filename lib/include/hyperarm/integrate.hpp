@@ -115,14 +115,15 @@ class CrankNicolson final : public TimeStepper {
   /// UMFPACK_SCALE_NONE — while KLU and Eigen's SparseLU are accurate.)
   CrankNicolson(const SparseMatrix& M, double dt);
   [[nodiscard]] Stepper kind() const override { return Stepper::crank_nicolson; }  ///< crank_nicolson
-  /// x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))].
+  /// x <- (I - dt/2 M)^{-1} [(I + dt/2 M) x + dt/2 (f(t) + f(t + dt))], computed as
+  /// 2 (I - dt/2 M)^{-1} [x + dt/4 (f(t) + f(t + dt))] - x (one solve, no product with M).
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
   [[nodiscard]] std::unique_ptr<TimeStepper> clone() const override;  ///< shares the factorisation
 
  private:
   struct Impl;
   std::shared_ptr<const Impl> impl_;  // the matrices and the factors, shared by the clones
-  Eigen::VectorXd rhs_, work_;        // this stepper's own work space
+  Eigen::VectorXd rhs_, z_, work_;    // this stepper's own work space
 };
 
 /// Largest stable RK4 step for x' = M x: 2 sqrt(2) / rho, rho the spectral radius of M estimated

@@ -22,7 +22,7 @@ TimeStepper::TimeStepper(double dt) : dt_(dt) { Range::positive().check("dt", dt
 struct SparseLU {
   int n = 0;
   std::vector<int> Lp, Li, Up, Ui, Fp, Fi, P, Q, R;
-  std::vector<double> Lx, Ux, Fx, Rs, diag;
+  std::vector<double> Lx, Ux, Fx, Rs, diag;  // Rs and diag: their reciprocals once factored
 
   // Factors A; false when KLU fails (singular, out of memory).
   bool factor(SparseMatrix& A) {
@@ -53,7 +53,11 @@ struct SparseLU {
       for (int p = Lp[j]; p < Lp[j + 1]; ++p)
         if (Li[p] == j) Lx[p] = 0.0;
     }
-    return std::all_of(diag.begin(), diag.end(), [](double d) { return d != 0.0 && std::isfinite(d); });
+    if (!std::all_of(diag.begin(), diag.end(), [](double d) { return d != 0.0 && std::isfinite(d); }))
+      return false;
+    for (double& d : diag) d = 1.0 / d;  // the solve multiplies
+    for (double& r : Rs) r = 1.0 / r;    // (klu_extract gives Rs in the order of P)
+    return true;
   }
 
   // x = A^{-1} b with the work vector w[n] (none of them aliasing; the factors are only read, so
@@ -64,7 +68,7 @@ struct SparseLU {
                           *__restrict ui = Ui.data(), *__restrict p_ = P.data(), *__restrict q = Q.data();
     const double *__restrict lx = Lx.data(), *__restrict ux = Ux.data(), *__restrict d = diag.data(),
                              *__restrict rs = Rs.data();
-    for (int k = 0; k < n; ++k) w[k] = b[p_[k]] / rs[k];  // (klu_extract gives Rs in the order of P)
+    for (int k = 0; k < n; ++k) w[k] = b[p_[k]] * rs[k];  // 1 / Rs, in the order of P
     for (int blk = static_cast<int>(R.size()) - 2; blk >= 0; --blk) {
       const int k1 = R[blk], k2 = R[blk + 1];
       for (int j = k1; j < k2; ++j) {  // L (unit diagonal, stored first in its column)
@@ -73,7 +77,7 @@ struct SparseLU {
         w[j] = cj;
       }
       for (int j = k2 - 1; j >= k1; --j) {  // U (the diagonal kept apart)
-        const double cj = w[j] / d[j];
+        const double cj = w[j] * d[j];
         for (int p = up[j]; p < up[j + 1]; ++p) w[ui[p]] -= ux[p] * cj;
         w[j] = cj;
       }
@@ -85,7 +89,6 @@ struct SparseLU {
 };
 
 struct CrankNicolson::Impl {
-  SparseMatrix Aplus;   // I + dt/2 M
   SparseMatrix Aminus;  // I - dt/2 M
   SparseLU lu;
 };
@@ -94,11 +97,11 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
   auto impl = std::make_shared<Impl>();
   SparseMatrix I(M.rows(), M.cols());
   I.setIdentity();
-  impl->Aplus = I + (0.5 * dt) * M;
   impl->Aminus = I - (0.5 * dt) * M;
   impl->Aminus.makeCompressed();
   impl_ = impl;
   rhs_.resize(M.rows());
+  z_.resize(M.rows());
   work_.resize(M.rows());
   status_ = Status::singular;
   if (!impl->lu.factor(impl->Aminus)) {
@@ -121,11 +124,13 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
 
 std::unique_ptr<TimeStepper> CrankNicolson::clone() const { return std::make_unique<CrankNicolson>(*this); }
 
+// With A = I - dt/2 M, I + dt/2 M = 2I - A: x1 = A^{-1} ((2I - A) x0 + dt/2 (f0 + f1)) is
+// 2 A^{-1} (x0 + dt/4 (f0 + f1)) - x0, one solve and no product with the matrix.
 void CrankNicolson::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
-  rhs_.noalias() = impl_->Aplus * x;
-  rhs_.noalias() += (0.5 * dt_) * forcing(t);
-  rhs_.noalias() += (0.5 * dt_) * forcing(t + dt_);
-  impl_->lu.solve(rhs_.data(), x.data(), work_.data());
+  rhs_.noalias() = x + (0.25 * dt_) * forcing(t);
+  rhs_.noalias() += (0.25 * dt_) * forcing(t + dt_);
+  impl_->lu.solve(rhs_.data(), z_.data(), work_.data());
+  x = 2.0 * z_ - x;
 }
 
 double rk4_step_limit(const SparseMatrix& M) {
