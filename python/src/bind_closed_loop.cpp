@@ -98,14 +98,7 @@ void bind_loop(py::module_& m) {
           [](const ClosedLoop& c) {
             return PyLaw{c.builtin_law(), to_string(c.spec().controller.type)};
           },
-          "the built-in law as a law of one's own: law(reading) -> torque (not saturated), to wrap")
-      .def_property_readonly(
-          "law_x", [](const ClosedLoop& c) { return as_array(Eigen::VectorXd(c.law_x().transpose())); },
-          "K_x of the law tau = K_x x + K_y y + tau_0, on x = (q, q^, q_t, q^_t)")
-      .def_property_readonly(
-          "law_y", [](const ClosedLoop& c) { return as_array(Eigen::VectorXd(c.law_y().transpose())); },
-          "K_y, on (y0, yl)")
-      .def_property_readonly("law_offset", &ClosedLoop::law_offset, "tau_0");
+          "the built-in law as a law of one's own: law(reading) -> torque (not saturated), to wrap");
   def(m, "closed_loop_spectrum", [](const ClosedLoop& c, int modes, double tolerance) {
     py::gil_scoped_release release;
     return closed_loop_spectrum(c, {.modes = modes, .tolerance = tolerance});

@@ -221,6 +221,8 @@ class ClosedLoop {
   void assemble_closed(std::vector<Eigen::Triplet<double>> t, const Eigen::MatrixXd& By,
                        const Eigen::VectorXd& Btau, SparseMatrix& M) const;
   void fail(Status s, const std::string& message);
+  /// Throws unless the loop is built and `truth` is a valid plant of the model's length.
+  void check_truth(const PlantCoefficients& truth, const char* caller) const;
 
   SegmentSpec spec_;
   Status status_ = Status::not_computed;

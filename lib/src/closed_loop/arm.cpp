@@ -86,8 +86,7 @@ ArmSimulation::ArmSimulation(const ArmSimulation& other)
       built_(other.built_) {
   for (const auto& p : other.parts_) {
     auto part = std::make_shared<Segment>(p->loop);
-    if (p->stepper)
-      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop->open_matrix(), step_size());
+    if (p->stepper) part->stepper = p->stepper->clone();  // the factorisation shared
     part->x = p->x;
     part->rng = p->rng;
     part->gauss = p->gauss;

@@ -105,10 +105,14 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
   status_ = Status::success;
 }
 
-SparseMatrix ClosedLoop::matrix_for(const PlantCoefficients& truth) const {
-  if (!ok()) throw std::logic_error("ClosedLoop::matrix_for: the loop was not built: " + message_);
+void ClosedLoop::check_truth(const PlantCoefficients& truth, const char* caller) const {
+  if (!ok()) throw std::logic_error(std::string(caller) + ": the loop was not built: " + message_);
   truth.validate("truth");
   if (truth.l != spec_.plant.l) throw FieldError("truth.l", "must equal the model's l");
+}
+
+SparseMatrix ClosedLoop::matrix_for(const PlantCoefficients& truth) const {
+  check_truth(truth, "ClosedLoop::matrix_for");
   std::vector<Trip> t;
   SparseMatrix Mopen, M;
   Eigen::MatrixXd By;
@@ -119,9 +123,7 @@ SparseMatrix ClosedLoop::matrix_for(const PlantCoefficients& truth) const {
 }
 
 ClosedLoop ClosedLoop::with_truth(const PlantCoefficients& truth) const {
-  if (!ok()) throw std::logic_error("ClosedLoop::with_truth: the loop was not built: " + message_);
-  truth.validate("truth");
-  if (truth.l != spec_.plant.l) throw FieldError("truth.l", "must equal the model's l");
+  check_truth(truth, "ClosedLoop::with_truth");
   ClosedLoop out = *this;
   out.spec_.true_plant = truth;
   std::vector<Trip> t;

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "hyperarm/rules.hpp"
 
@@ -71,7 +71,7 @@ struct SparseLU {
     for (int k = 0; k < n; ++k) w[k] = b[p_[k]] * rs[k];  // 1 / Rs, in the order of P
     for (int blk = static_cast<int>(R.size()) - 2; blk >= 0; --blk) {
       const int k1 = R[blk], k2 = R[blk + 1];
-      for (int j = k1; j < k2; ++j) {  // L (unit diagonal, stored first in its column)
+      for (int j = k1; j < k2; ++j) {  // L (unit diagonal; its stored entries zeroed)
         const double cj = w[j];
         for (int p = lp[j]; p < lp[j + 1]; ++p) w[li[p]] -= lx[p] * cj;
         w[j] = cj;
