@@ -36,7 +36,7 @@ if(HYPERARM_BUILD_SOLVERS)
     target_compile_definitions(hyperarm_sweep_tests PRIVATE HYPERARM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
   add_dependencies(hyperarm_sweep_tests hyperarm_cli)
-  gtest_discover_tests(hyperarm_sweep_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(hyperarm_sweep_tests PROPERTIES LABELS cli COST 100 DISCOVERY_TIMEOUT 60)  # the long ones first
   # The loader fuzzed in-process (seeded, bounded in time): the hyperarm_config library alone.
   find_package(tomlplusplus 3 REQUIRED)
   add_executable(hyperarm_fuzz_config test_fuzz_config.cpp)
@@ -92,7 +92,9 @@ if(Python3_Interpreter_FOUND)
     # The hostile probe of every command (bounded: about 15 s here, a few minutes under sanitizers).
     add_test(NAME probe COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/probe.py
                                 $<TARGET_FILE:hyperarm_cli> ${PROJECT_SOURCE_DIR}/examples)
-    set_tests_properties(probe PROPERTIES LABELS cli TIMEOUT 900)
+    # Started first (a high COST): the longest test, minutes under the sanitizers, would otherwise
+    # start last and run alone.
+    set_tests_properties(probe PROPERTIES LABELS cli TIMEOUT 900 COST 10000)
   endif()
 endif()
 

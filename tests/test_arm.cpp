@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <span>
 
 #include "hyperarm/arm.hpp"
 
@@ -259,6 +261,42 @@ TEST(Arm, CopiesAndAnotherTruth) {
   PlantCoefficients other = truth;
   other.l = 2.0;
   EXPECT_THROW(a.set_truth(0, other), FieldError);
+}
+
+// Arms stepped together (copies sharing a factorisation, one on another plant, an arm of two
+// segments) step as each alone, bit for bit; a bad torque of one arm steps none.
+TEST(Arm, ArmsSteppedTogetherStepAsEachAlone) {
+  const SegmentSpec spec = sampled_segment(ControllerType::output_feedback, 0.01);
+  ArmSimulation first({spec}, {.sample_period = 0.01});
+  ArmSimulation two({spec, spec}, {.sample_period = 0.01});
+  std::vector<std::unique_ptr<ArmSimulation>> group, alone;
+  for (int k = 0; k < 40; ++k) group.push_back(std::make_unique<ArmSimulation>(k == 37 ? two : first));
+  PlantCoefficients truth = spec.plant;
+  truth.c *= 1.2;
+  group[5]->set_truth(0, truth);
+  for (int k = 0; k < 40; ++k) group[k]->reset(static_cast<unsigned long long>(k));
+  for (const auto& a : group) alone.push_back(std::make_unique<ArmSimulation>(*a));
+  std::vector<ArmSimulation*> arms;
+  for (const auto& a : group) arms.push_back(a.get());
+  for (int step = 0; step < 30; ++step) {
+    std::vector<std::vector<double>> taus;
+    for (const auto& a : group) taus.push_back(a->builtin_torques());
+    std::vector<std::span<const double>> spans(taus.begin(), taus.end());
+    ArmSimulation::step(arms, spans);
+    for (std::size_t k = 0; k < alone.size(); ++k) alone[k]->step(alone[k]->builtin_torques());
+  }
+  for (std::size_t k = 0; k < group.size(); ++k)
+    for (int i = 0; i < group[k]->segments(); ++i)
+      EXPECT_EQ(group[k]->full_state(i), alone[k]->full_state(i)) << k;
+  const Eigen::VectorXd before = group[0]->full_state(0);
+  std::vector<std::vector<double>> taus(group.size(), std::vector<double>{0.1});
+  taus[37] = {0.1, 0.2};
+  taus[20][0] = std::nan("");
+  std::vector<std::span<const double>> spans(taus.begin(), taus.end());
+  EXPECT_THROW(ArmSimulation::step(arms, spans), std::invalid_argument);
+  EXPECT_EQ(group[0]->full_state(0), before);
+  spans.pop_back();
+  EXPECT_THROW(ArmSimulation::step(arms, spans), std::invalid_argument);
 }
 
 }  // namespace

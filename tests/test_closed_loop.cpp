@@ -94,6 +94,27 @@ TEST(ClosedLoop, CrankNicolsonStepSolvesItsSystem) {
     auto copy = cn.clone();
     copy->step(0.0, x2, forcing);
     EXPECT_EQ(x1, x2);
+    EXPECT_TRUE(copy->same_system(cn));
+    EXPECT_FALSE(CrankNicolson(M, dt).same_system(cn));  // the same matrix factored again: another system
+    // Many states at once (more than one block of 32), each under its own held forcing: step() on
+    // each, bit for bit.
+    std::vector<Eigen::VectorXd> xs(45), fs(45);
+    std::vector<Eigen::VectorXd*> px;
+    std::vector<const Eigen::VectorXd*> pf;
+    for (int k = 0; k < 45; ++k) {
+      xs[k] = x0 * (1.0 + 0.1 * k);
+      fs[k] = f * std::cos(double(k));
+      px.push_back(&xs[k]);
+      pf.push_back(&fs[k]);
+    }
+    std::vector<Eigen::VectorXd> one = xs;
+    copy->step_held(px, pf);
+    for (int k = 0; k < 45; ++k) {
+      cn.step(0.0, one[k], [&](double) -> const Eigen::VectorXd& { return fs[k]; });
+      EXPECT_EQ(xs[k], one[k]) << k;
+    }
+    pf.pop_back();
+    EXPECT_THROW(cn.step_held(px, pf), std::invalid_argument);
   }
 }
 

@@ -96,6 +96,12 @@ class ArmSimulation {
   void step(std::span<const double> tau);
   /// The same, for a vector of torques (`arm.step({tau})`).
   void step(const std::vector<double>& tau) { step(std::span<const double>(tau)); }
+  /// Steps arms[k] by one period under taus[k], for every k: the same as arms[k]->step(taus[k]),
+  /// bit for bit, with the same errors (checked for every arm before any is stepped). The segments
+  /// of copies of one arm share a factorisation and are solved together, in one pass over the
+  /// factors for a block of arms (TimeStepper::step_held), which is several times faster than arm
+  /// by arm. Arms must be distinct; an arm is stepped by one thread at a time.
+  static void step(std::span<ArmSimulation* const> arms, std::span<const std::span<const double>> taus);
 
   /// The readings of every segment at the start of the current period.
   [[nodiscard]] const std::vector<SegmentReading>& sensors() const { return readings_; }
@@ -123,6 +129,9 @@ class ArmSimulation {
   struct Segment;
   void read_sensors();
   void require_ready() const;
+  void check_torques(std::span<const double> tau) const;  // ready, one finite torque per segment
+  void hold(std::span<const double> tau);                 // saturated, held over the period
+  void end_period();                                      // the divergence check, the next readings
 
   [[nodiscard]] double step_size() const { return options_.dt > 0.0 ? options_.dt : options_.sample_period; }
 

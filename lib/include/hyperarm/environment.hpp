@@ -39,6 +39,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <random>
 #include <string>
 #include <vector>
@@ -150,7 +151,10 @@ class ArmEnv {
   void observe(double* obs) const;
 
  private:
+  friend class VectorArmEnv;
   [[nodiscard]] double cost(const double* tau) const;
+  std::span<const double> clip(const double* action);  // the checked torques of step()
+  EnvStep finish(double* obs);                         // step() once the arm has stepped
 
   EnvOptions options_;
   std::vector<SegmentSpec> segments_;
@@ -178,6 +182,8 @@ class VectorArmEnv {
   /// Every environment one period: actions[B][action_size] in; obs, rewards[B], terminated[B],
   /// truncated[B] out. Environments whose episode ended are reset (obs then holds the new episode's
   /// first observation; final_observation(k) the last one).
+  /// The arms of each thread step together (ArmSimulation::step of many: one pass over the shared
+  /// factorisation for a block of arms; randomised plants, each with its own, arm by arm).
   void step(const double* actions, double* obs, double* rewards, bool* terminated, bool* truncated);
   /// The last observation of environment k's episode that ended in the last step().
   [[nodiscard]] const std::vector<double>& final_observation(int k) const {

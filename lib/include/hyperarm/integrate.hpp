@@ -25,7 +25,9 @@
 #include <Eigen/Sparse>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "hyperarm/names.hpp"
 #include "hyperarm/status.hpp"
@@ -97,6 +99,14 @@ class TimeStepper {
   /// A stepper of its own (its work space) sharing this one's matrices and factorisation, which
   /// are only read: copies step on different threads at once.
   [[nodiscard]] virtual std::unique_ptr<TimeStepper> clone() const = 0;
+  /// Whether `other` steps the same system with the same step (a clone of this stepper, of its
+  /// original or of another clone): then either may step the other's states.
+  [[nodiscard]] virtual bool same_system(const TimeStepper& other) const { return &other == this; }
+  /// Advances several states of this system by one step, each under its own forcing held over the
+  /// step (f(t) = f(t + dt) = *fs[k]): the same as step() on each state, bit for bit. Crank–Nicolson
+  /// solves a block of states in one pass over its factors. Uses this stepper's work space, as step()
+  /// does. Throws std::invalid_argument unless xs and fs have the same length.
+  virtual void step_held(std::span<Eigen::VectorXd* const> xs, std::span<const Eigen::VectorXd* const> fs);
 
  protected:
   explicit TimeStepper(double dt);  ///< throws std::invalid_argument unless dt > 0 and finite
@@ -119,11 +129,16 @@ class CrankNicolson final : public TimeStepper {
   /// 2 (I - dt/2 M)^{-1} [x + dt/4 (f(t) + f(t + dt))] - x (one solve, no product with M).
   void step(double t, Eigen::VectorXd& x, const Forcing& forcing) override;
   [[nodiscard]] std::unique_ptr<TimeStepper> clone() const override;  ///< shares the factorisation
+  /// True for the clones of one stepper (they share the factorisation).
+  [[nodiscard]] bool same_system(const TimeStepper& other) const override;
+  /// Solves the states in blocks of 32, each entry of the factors read once per block.
+  void step_held(std::span<Eigen::VectorXd* const> xs, std::span<const Eigen::VectorXd* const> fs) override;
 
  private:
   struct Impl;
   std::shared_ptr<const Impl> impl_;  // the matrices and the factors, shared by the clones
   Eigen::VectorXd rhs_, z_, work_;    // this stepper's own work space
+  std::vector<double> batch_;         // step_held's right-hand sides, interleaved
 };
 
 /// Largest stable RK4 step for x' = M x: 2 sqrt(2) / rho, rho the spectral radius of M estimated

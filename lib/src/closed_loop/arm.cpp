@@ -179,6 +179,55 @@ LawReading ArmSimulation::reading(int i) const {
 }
 
 void ArmSimulation::step(std::span<const double> tau) {
+  check_torques(tau);
+  hold(tau);
+  const double t0 = time();
+  const double dt = step_size();
+  for (auto& part : parts_) {
+    Segment& s = *part;
+    for (int k = 0; k < substeps_; ++k)
+      s.stepper->step(t0 + k * dt, s.x, [&s](double) -> const Eigen::VectorXd& { return s.f; });
+  }
+  end_period();
+}
+
+void ArmSimulation::step(std::span<ArmSimulation* const> arms,
+                         std::span<const std::span<const double>> taus) {
+  if (arms.size() != taus.size())
+    throw std::invalid_argument("ArmSimulation::step: " + std::to_string(taus.size()) +
+                                " torque vectors for " + std::to_string(arms.size()) + " arms");
+  for (std::size_t k = 0; k < arms.size(); ++k) arms[k]->check_torques(taus[k]);
+  for (std::size_t k = 0; k < arms.size(); ++k) arms[k]->hold(taus[k]);
+  // Segment i of consecutive arms that step the same system with the same substeps, together.
+  std::vector<Eigen::VectorXd*> xs;
+  std::vector<const Eigen::VectorXd*> fs;
+  std::size_t most = 0;
+  for (const ArmSimulation* a : arms) most = std::max(most, a->parts_.size());
+  for (std::size_t i = 0; i < most; ++i) {
+    for (std::size_t first = 0; first < arms.size();) {
+      const ArmSimulation& a = *arms[first];
+      if (i >= a.parts_.size()) {
+        ++first;
+        continue;
+      }
+      TimeStepper& stepper = *a.parts_[i]->stepper;
+      xs.clear(), fs.clear();
+      std::size_t last = first;
+      for (; last < arms.size(); ++last) {
+        const ArmSimulation& b = *arms[last];
+        if (i >= b.parts_.size() || b.substeps_ != a.substeps_ || !stepper.same_system(*b.parts_[i]->stepper))
+          break;
+        xs.push_back(&b.parts_[i]->x);
+        fs.push_back(&b.parts_[i]->f);
+      }
+      for (int s = 0; s < a.substeps_; ++s) stepper.step_held(xs, fs);
+      first = last;
+    }
+  }
+  for (ArmSimulation* a : arms) a->end_period();
+}
+
+void ArmSimulation::check_torques(std::span<const double> tau) const {
   require_ready();
   if (tau.size() != parts_.size())
     throw std::invalid_argument("ArmSimulation::step: tau has " + std::to_string(tau.size()) +
@@ -187,22 +236,25 @@ void ArmSimulation::step(std::span<const double> tau) {
     if (!std::isfinite(tau[i]))
       throw std::invalid_argument("ArmSimulation::step: tau[" + std::to_string(i) +
                                   "] = " + format_number(tau[i]) + " is not finite");
-  const double t0 = time();
-  const double dt = step_size();
+}
+
+void ArmSimulation::hold(std::span<const double> tau) {
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     Segment& s = *parts_[i];
     const ClosedLoop& loop = *s.loop;
     applied_[i] = std::clamp(tau[i], -loop.spec().tau_max, loop.spec().tau_max);
     s.f = loop.input_y().col(0) * readings_[i].y0 + loop.input_y().col(1) * readings_[i].yl +
           loop.input_tau() * applied_[i];
-    for (int k = 0; k < substeps_; ++k)
-      s.stepper->step(t0 + k * dt, s.x, [&s](double) -> const Eigen::VectorXd& { return s.f; });
-    if (!s.x.allFinite()) {
+  }
+}
+
+void ArmSimulation::end_period() {
+  for (std::size_t i = 0; i < parts_.size(); ++i)
+    if (status_ == Status::success && !parts_[i]->x.allFinite()) {
       status_ = Status::diverged;
       message_ = "segment " + std::to_string(i + 1) +
-                 " diverged (non-finite state) at t = " + format_number(t0 + options_.sample_period);
+                 " diverged (non-finite state) at t = " + format_number(time() + options_.sample_period);
     }
-  }
   ++periods_;
   if (status_ == Status::success) read_sensors();
 }

@@ -165,6 +165,11 @@ double ArmEnv::cost(const double* tau) const {
 }
 
 EnvStep ArmEnv::step(const double* action, double* obs) {
+  arm_->step(clip(action));
+  return finish(obs);
+}
+
+std::span<const double> ArmEnv::clip(const double* action) {
   if (done_) throw std::logic_error("ArmEnv::step: the episode ended; call reset()");
   const int n = action_size();
   std::vector<double>& tau = scratch_;
@@ -175,7 +180,11 @@ EnvStep ArmEnv::step(const double* action, double* obs) {
                                   " is not finite");
     tau[i] = std::clamp(action[i], -options_.torque_limit, options_.torque_limit);
   }
-  arm_->step(tau);
+  return tau;
+}
+
+EnvStep ArmEnv::finish(double* obs) {
+  const int n = action_size();
   EnvStep r;
   if (!arm_->ok()) {  // diverged
     r.terminated = true;
@@ -184,7 +193,7 @@ EnvStep ArmEnv::step(const double* action, double* obs) {
     done_ = true;
     return r;
   }
-  r.reward = -cost(tau.data());
+  r.reward = -cost(scratch_.data());
   if (options_.max_angle > 0.0)
     for (int i = 0; i < n && !r.terminated; ++i)
       r.terminated =
@@ -222,17 +231,29 @@ void VectorArmEnv::step(const double* actions, double* obs, double* rewards, boo
     if (!std::isfinite(actions[k]))
       throw std::invalid_argument("actions[" + std::to_string(k / a) + ", " + std::to_string(k % a) +
                                   "] = " + format_number(actions[k]) + " is not finite");
-  parallel_for(envs_.size(), threads_, [&](std::size_t k) {
-    ArmEnv& e = *envs_[k];
-    const EnvStep r = e.step(actions + k * a, obs + k * m);
-    rewards[k] = r.reward;
-    terminated[k] = r.terminated;
-    truncated[k] = r.truncated;
-    if (r.terminated || r.truncated) {
-      finals_[k].assign(obs + k * m, obs + (k + 1) * m);
-      e.reset(std::nullopt, obs + k * m);
-    } else {
-      finals_[k].clear();
+  // Each thread a contiguous range of arms, stepped together.
+  const std::size_t B = envs_.size(), T = static_cast<std::size_t>(threads_);
+  parallel_for(T, threads_, [&](std::size_t c) {
+    const std::size_t begin = c * B / T, end = (c + 1) * B / T;
+    std::vector<ArmSimulation*> arms;
+    std::vector<std::span<const double>> taus;
+    for (std::size_t k = begin; k < end; ++k) {
+      taus.push_back(envs_[k]->clip(actions + k * a));
+      arms.push_back(envs_[k]->arm_.get());
+    }
+    ArmSimulation::step(arms, taus);
+    for (std::size_t k = begin; k < end; ++k) {
+      ArmEnv& e = *envs_[k];
+      const EnvStep r = e.finish(obs + k * m);
+      rewards[k] = r.reward;
+      terminated[k] = r.terminated;
+      truncated[k] = r.truncated;
+      if (r.terminated || r.truncated) {
+        finals_[k].assign(obs + k * m, obs + (k + 1) * m);
+        e.reset(std::nullopt, obs + k * m);
+      } else {
+        finals_[k].clear();
+      }
     }
   });
 }

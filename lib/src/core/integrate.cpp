@@ -44,20 +44,35 @@ struct SparseLU {
     }
     klu_free_symbolic(&sym, &common);
     if (!ok) return false;
-    // The diagonals apart (L's is 1, U's divides), their entries zeroed so that the solve's loops
-    // subtract nothing for them.
+    // The diagonals taken out of the columns (L's is 1, U's divides), so that the solves' loops
+    // run over the entries off the diagonal only.
     diag.assign(n, 0.0);
-    for (int j = 0; j < n; ++j) {
-      for (int p = Up[j]; p < Up[j + 1]; ++p)
-        if (Ui[p] == j) std::swap(diag[j], Ux[p]);
-      for (int p = Lp[j]; p < Lp[j + 1]; ++p)
-        if (Li[p] == j) Lx[p] = 0.0;
-    }
+    drop_diagonal(Lp, Li, Lx, nullptr);
+    drop_diagonal(Up, Ui, Ux, &diag);
     if (!std::all_of(diag.begin(), diag.end(), [](double d) { return d != 0.0 && std::isfinite(d); }))
       return false;
     for (double& d : diag) d = 1.0 / d;  // the solve multiplies
     for (double& r : Rs) r = 1.0 / r;    // (klu_extract gives Rs in the order of P)
     return true;
+  }
+
+  // Removes the diagonal entries of the compressed columns (p, i, x), keeping them in *d if given.
+  void drop_diagonal(std::vector<int>& p, std::vector<int>& i, std::vector<double>& x,
+                     std::vector<double>* d) {
+    int out = 0;
+    for (int j = 0; j < n; ++j) {
+      const int begin = p[j];
+      p[j] = out;
+      for (int k = begin; k < p[j + 1]; ++k) {
+        if (i[k] == j) {
+          if (d) (*d)[j] = x[k];
+          continue;
+        }
+        i[out] = i[k];
+        x[out++] = x[k];
+      }
+    }
+    p[n] = out;
   }
 
   // x = A^{-1} b with the work vector w[n] (none of them aliasing; the factors are only read, so
@@ -71,20 +86,44 @@ struct SparseLU {
     for (int k = 0; k < n; ++k) w[k] = b[p_[k]] * rs[k];  // 1 / Rs, in the order of P
     for (int blk = static_cast<int>(R.size()) - 2; blk >= 0; --blk) {
       const int k1 = R[blk], k2 = R[blk + 1];
-      for (int j = k1; j < k2; ++j) {  // L (unit diagonal; its stored entries zeroed)
+      for (int j = k1; j < k2; ++j) {  // L (unit diagonal)
         const double cj = w[j];
         for (int p = lp[j]; p < lp[j + 1]; ++p) w[li[p]] -= lx[p] * cj;
-        w[j] = cj;
       }
       for (int j = k2 - 1; j >= k1; --j) {  // U (the diagonal kept apart)
         const double cj = w[j] * d[j];
-        for (int p = up[j]; p < up[j + 1]; ++p) w[ui[p]] -= ux[p] * cj;
         w[j] = cj;
+        for (int p = up[j]; p < up[j + 1]; ++p) w[ui[p]] -= ux[p] * cj;
       }
       for (int j = k1; j < k2; ++j)  // F: the earlier blocks' right-hand side
         for (int p = Fp[j]; p < Fp[j + 1]; ++p) w[Fi[p]] -= Fx[p] * w[j];
     }
     for (int k = 0; k < n; ++k) x[q[k]] = w[k];
+  }
+
+  // The same solve for m right-hand sides at once, in place and interleaved: w[k * m + j] is entry
+  // k of the j-th, already permuted by P and scaled by Rs (and left in the order of Q). Each entry of
+  // the factors is read once for all m, and the operations on each right-hand side are those of
+  // solve(), in the same order: the results are the same bit for bit.
+  void solve_interleaved(double* w, int m) const {
+    const auto row = [w, m](int k) { return w + static_cast<std::ptrdiff_t>(k) * m; };
+    for (int blk = static_cast<int>(R.size()) - 2; blk >= 0; --blk) {
+      const int k1 = R[blk], k2 = R[blk + 1];
+      for (int j = k1; j < k2; ++j)
+        for (int p = Lp[j]; p < Lp[j + 1]; ++p) subtract_multiple(row(Li[p]), row(j), Lx[p], m);
+      for (int j = k2 - 1; j >= k1; --j) {
+        double* cj = row(j);
+        for (int r = 0; r < m; ++r) cj[r] = cj[r] * diag[j];
+        for (int p = Up[j]; p < Up[j + 1]; ++p) subtract_multiple(row(Ui[p]), cj, Ux[p], m);
+      }
+      for (int j = k1; j < k2; ++j)
+        for (int p = Fp[j]; p < Fp[j + 1]; ++p) subtract_multiple(row(Fi[p]), row(j), Fx[p], m);
+    }
+  }
+
+  // y[r] -= a x[r] for r < m (y and x distinct rows).
+  static void subtract_multiple(double* __restrict y, const double* __restrict x, double a, int m) {
+    for (int r = 0; r < m; ++r) y[r] -= a * x[r];
   }
 };
 
@@ -122,6 +161,13 @@ CrankNicolson::CrankNicolson(const SparseMatrix& M, double dt) : TimeStepper(dt)
   status_ = Status::success;
 }
 
+void TimeStepper::step_held(std::span<Eigen::VectorXd* const> xs,
+                            std::span<const Eigen::VectorXd* const> fs) {
+  if (xs.size() != fs.size()) throw std::invalid_argument("step_held: as many forcings as states");
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    step(0.0, *xs[k], [f = fs[k]](double) -> const Eigen::VectorXd& { return *f; });
+}
+
 std::unique_ptr<TimeStepper> CrankNicolson::clone() const { return std::make_unique<CrankNicolson>(*this); }
 
 // With A = I - dt/2 M, I + dt/2 M = 2I - A: x1 = A^{-1} ((2I - A) x0 + dt/2 (f0 + f1)) is
@@ -131,6 +177,45 @@ void CrankNicolson::step(double t, Eigen::VectorXd& x, const Forcing& forcing) {
   rhs_.noalias() += (0.25 * dt_) * forcing(t + dt_);
   impl_->lu.solve(rhs_.data(), z_.data(), work_.data());
   x = 2.0 * z_ - x;
+}
+
+bool CrankNicolson::same_system(const TimeStepper& other) const {
+  const auto* o = dynamic_cast<const CrankNicolson*>(&other);
+  return o != nullptr && o->impl_ == impl_;
+}
+
+// step() on each state, with the right-hand sides interleaved (w[k * m + j], entry k of state j) so
+// that one pass over the factors solves a block of states.
+void CrankNicolson::step_held(std::span<Eigen::VectorXd* const> xs,
+                              std::span<const Eigen::VectorXd* const> fs) {
+  if (xs.size() != fs.size()) throw std::invalid_argument("step_held: as many forcings as states");
+  const SparseLU& lu = impl_->lu;
+  const int n = lu.n;
+  constexpr std::size_t block = 32;  // 32 states of the arm at N = 32 fill a 32 KiB first-level cache
+  batch_.resize(static_cast<std::size_t>(n) * block);
+  const double c = 0.25 * dt_;
+  for (std::size_t first = 0; first < xs.size(); first += block) {
+    const int m = static_cast<int>(std::min(block, xs.size() - first));
+    double* w = batch_.data();
+    for (int j = 0; j < m; ++j) {
+      const double* x = xs[first + j]->data();
+      const double* f = fs[first + j]->data();
+      for (int k = 0; k < n; ++k) {
+        const int i = lu.P[k];
+        double b = x[i] + c * f[i];  // as step(): rhs = x + dt/4 f(t), then += dt/4 f(t + dt)
+        b += c * f[i];
+        w[static_cast<std::ptrdiff_t>(k) * m + j] = b * lu.Rs[k];
+      }
+    }
+    lu.solve_interleaved(w, m);
+    for (int j = 0; j < m; ++j) {
+      double* x = xs[first + j]->data();
+      for (int k = 0; k < n; ++k) {
+        const int i = lu.Q[k];
+        x[i] = 2.0 * w[static_cast<std::ptrdiff_t>(k) * m + j] - x[i];
+      }
+    }
+  }
 }
 
 double rk4_step_limit(const SparseMatrix& M) {
