@@ -64,13 +64,13 @@ static void BM_ArmSimulationStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ArmSimulationStep)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
 
-// One step of 256 environments at N = 32 on one thread (zero torque, sensors observed, episodes
-// of 500 periods reset in place): arm-steps per second.
+// One step of 256 environments at N = 32 on 1 or 2 threads (zero torque, sensors observed,
+// episodes of 500 periods reset in place): arm-steps per second (wall time: the threads' work).
 static void BM_VectorArmEnvStep(benchmark::State& state) {
   const int B = 256;
   EnvOptions o;
   o.episode_steps = 500;
-  VectorArmEnv env({spec(32)}, B, o, 1);
+  VectorArmEnv env({spec(32)}, B, o, static_cast<int>(state.range(0)));
   const int m = env.env(0).observation_size();
   std::vector<double> actions(B, 0.0), obs(static_cast<std::size_t>(B * m)), rewards(B);
   std::unique_ptr<bool[]> terminated(new bool[B]), truncated(new bool[B]);
@@ -79,6 +79,6 @@ static void BM_VectorArmEnvStep(benchmark::State& state) {
     env.step(actions.data(), obs.data(), rewards.data(), terminated.get(), truncated.get());
   state.counters["arm_steps_per_s"] = benchmark::Counter(B, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_VectorArmEnvStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VectorArmEnvStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -36,6 +36,8 @@ add_library(hyperarm
   src/analysis/robustness.cpp
   src/analysis/optimize.cpp
   src/analysis/tuning.cpp
+  src/export/discrete.cpp
+  src/export/codegen.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 # The one version (project(VERSION)), compiled into version.cpp alone.

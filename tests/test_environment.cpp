@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <stdexcept>
 #include <cmath>
 
 #include "hyperarm/environment.hpp"
@@ -248,6 +250,26 @@ TEST(Environment, BadInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("action[0]"), std::string::npos) << e.what();
   }
+}
+
+// The team behind VectorArmEnv: every region runs each task once, and a task's
+// exception reaches run() after the others returned; the team goes on after it.
+TEST(ThreadTeam, RegionsRunEachTaskOnce) {
+  for (int size : {1, 2, 3}) {
+    ThreadTeam team(size);
+    std::vector<std::atomic<int>> runs(static_cast<std::size_t>(size));
+    for (int region = 0; region < 500; ++region)
+      team.run([&](int i) { runs[static_cast<std::size_t>(i)].fetch_add(1); });
+    for (const auto& r : runs) EXPECT_EQ(r.load(), 500);
+    EXPECT_THROW(team.run([&](int i) {
+      if (i == size - 1) throw std::runtime_error("task");
+    }),
+                 std::runtime_error);
+    std::atomic<int> after{0};
+    team.run([&](int) { after.fetch_add(1); });
+    EXPECT_EQ(after.load(), size);
+  }
+  EXPECT_THROW(ThreadTeam(0), std::invalid_argument);
 }
 
 }  // namespace

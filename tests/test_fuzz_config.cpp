@@ -206,5 +206,21 @@ TEST(FuzzConfig, WrittenConfigsReload) {
   }
 }
 
+// A text value that is not UTF-8 (which no TOML file can hold, so that it could not be written back
+// as it was) is refused, naming its key; UTF-8 beyond ASCII is kept.
+TEST(FuzzConfig, TextValuesAreUtf8) {
+  for (const std::string bad : {"l\xaa", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "ab\xe2\x82"}) {
+    try {
+      (void)load_scenario("", {"robustness.compare=" + bad});
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("robustness.compare must be UTF-8"), std::string::npos)
+          << e.what();
+    }
+  }
+  const Scenario sc = load_scenario("", {"robustness.compare=caf\xc3\xa9-\xe2\x82\xac"});
+  EXPECT_EQ(sc.robustness_compare, "caf\xc3\xa9-\xe2\x82\xac");
+}
+
 }  // namespace
 }  // namespace hyperarm::config

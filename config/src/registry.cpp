@@ -393,9 +393,20 @@ std::vector<Key> robustness_keys() {
   return k;
 }
 
+// The exported controller.
+std::vector<Key> export_keys() {
+  constexpr Scope scn = Scope::scenario;
+  std::vector<Key> k;
+  for (const char* n : {"sample_period", "order", "method", "delay_samples", "precision"})
+    k.push_back(
+        row(ExportOptions::fields(), scn, SCN(export_options), {n, std::string("export.") + n, "options"}));
+  return k;
+}
+
 std::vector<Key> build_registry() {
   std::vector<Key> k;
-  for (auto&& part : {plant_keys(), design_keys(), run_keys(), tuning_keys(), robustness_keys()})
+  for (auto&& part :
+       {plant_keys(), design_keys(), run_keys(), tuning_keys(), robustness_keys(), export_keys()})
     k.insert(k.end(), part.begin(), part.end());
   return k;
 }

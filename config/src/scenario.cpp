@@ -18,6 +18,26 @@ using Values = std::map<std::string, ConfigValue>;
 
 std::string describe_source(const std::string& src) { return src.empty() ? "" : " (" + src + ")"; }
 
+// Whether s is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF):
+// what a TOML file can hold, so that a value set on the command line is written back as it was.
+bool valid_utf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (len == 0 || i + len > s.size()) return false;
+    unsigned long cp = len == 1 ? c : c & (0x7F >> len);
+    for (int k = 1; k < len; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d >> 6) != 0x2) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    const unsigned long least[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < least[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+
 // The key's type, rule and choices; `name` is what the messages call it (with segment[i].).
 ConfigValue check_value(const Key& spec, const std::string& name, const ConfigValue& v,
                         const std::string& src) {
@@ -33,6 +53,7 @@ ConfigValue check_value(const Key& spec, const std::string& name, const ConfigVa
     if (!std::holds_alternative<std::string>(v))
       throw ConfigError(name + " must be a string (" + describe(spec) + ")" + where);
     const std::string& s = std::get<std::string>(v);
+    if (!valid_utf8(s)) throw ConfigError(name + " must be UTF-8 text (TOML's encoding)" + where);
     if (!spec.choices.empty()) {
       bool found = false;
       for (const auto& c : spec.choices) found = found || c == s;

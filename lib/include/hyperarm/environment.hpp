@@ -47,6 +47,7 @@
 #include "hyperarm/arm.hpp"
 #include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
+#include "hyperarm/parallel.hpp"
 
 namespace hyperarm {
 
@@ -194,6 +195,7 @@ class VectorArmEnv {
   std::vector<std::unique_ptr<ArmEnv>> envs_;
   std::vector<std::vector<double>> finals_;
   int threads_ = 1;
+  std::unique_ptr<ThreadTeam> team_;  // kept from step to step
 };
 
 }  // namespace hyperarm

@@ -31,6 +31,7 @@
 #include "hyperarm/modal.hpp"
 #include "hyperarm/arm.hpp"
 #include "hyperarm/environment.hpp"
+#include "hyperarm/export.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/version.hpp"

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,26 @@ int hardware_threads();
 /// tasks that ran.
 std::size_t parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& task,
                          const std::function<bool()>& stop = {});
+
+/// Threads kept for repeated short parallel regions (a VectorArmEnv's steps, microseconds each):
+/// run(task) calls task(0), ..., task(size() - 1) at once, task(0) on the calling thread and the
+/// others on the team's threads, which wait between regions (spinning briefly, then asleep) instead
+/// of being started and joined each time. The first exception a task throws is rethrown by run()
+/// once every task has returned. One run() at a time; the team is not copyable.
+class ThreadTeam {
+ public:
+  explicit ThreadTeam(int size);  ///< size >= 1 threads in all (the caller's and size - 1 more)
+  ~ThreadTeam();
+  ThreadTeam(const ThreadTeam&) = delete;
+  ThreadTeam& operator=(const ThreadTeam&) = delete;
+  [[nodiscard]] int size() const { return size_; }  ///< the tasks of a region
+  void run(const std::function<void(int)>& task);   ///< task(i) for every i < size(), in parallel
+
+ private:
+  struct State;
+  int size_;
+  std::unique_ptr<State> state_;
+};
 
 /// A group of cooperating processes (the ranks of an MPI job, set up by the command line: the
 /// library never calls MPI). Process `rank` owns the indices i with i % size == rank.

@@ -211,6 +211,7 @@ VectorArmEnv::VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_env
   if (num_envs < 1) throw FieldError("num_envs", "must be >= 1, got " + std::to_string(num_envs));
   if (threads < 0) throw FieldError("threads", "must be >= 0, got " + std::to_string(threads));
   threads_ = std::min(threads == 0 ? hardware_threads() : threads, num_envs);
+  team_ = std::make_unique<ThreadTeam>(threads_);
   envs_.push_back(std::make_unique<ArmEnv>(segments, options));
   for (int k = 1; k < num_envs; ++k) envs_.push_back(std::make_unique<ArmEnv>(*envs_.front()));
   finals_.resize(static_cast<std::size_t>(num_envs));
@@ -218,8 +219,10 @@ VectorArmEnv::VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_env
 
 void VectorArmEnv::reset(std::optional<std::uint64_t> seed, double* obs) {
   const std::size_t m = static_cast<std::size_t>(envs_.front()->observation_size());
-  parallel_for(envs_.size(), threads_, [&](std::size_t k) {
-    envs_[k]->reset(seed ? std::optional<std::uint64_t>(*seed + k) : std::nullopt, obs + k * m);
+  const std::size_t B = envs_.size(), T = static_cast<std::size_t>(threads_);
+  team_->run([&](int c) {
+    for (std::size_t k = c * B / T; k < (c + 1) * B / T; ++k)
+      envs_[k]->reset(seed ? std::optional<std::uint64_t>(*seed + k) : std::nullopt, obs + k * m);
   });
 }
 
@@ -233,7 +236,7 @@ void VectorArmEnv::step(const double* actions, double* obs, double* rewards, boo
                                   "] = " + format_number(actions[k]) + " is not finite");
   // Each thread a contiguous range of arms, stepped together.
   const std::size_t B = envs_.size(), T = static_cast<std::size_t>(threads_);
-  parallel_for(T, threads_, [&](std::size_t c) {
+  team_->run([&](int c) {
     const std::size_t begin = c * B / T, end = (c + 1) * B / T;
     std::vector<ArmSimulation*> arms;
     std::vector<std::span<const double>> taus;

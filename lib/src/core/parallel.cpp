@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <cstring>
 #include <exception>
 #include <mutex>
@@ -57,6 +58,79 @@ std::size_t parallel_for(std::size_t n, int threads, const std::function<void(st
   }
   if (error) std::rethrow_exception(error);
   return ran.load();
+}
+
+// The team's shared state: a region is published by raising `generation`; each worker runs its
+// task and counts itself done in `pending`.
+struct ThreadTeam::State {
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::atomic<unsigned long> generation{0};
+  std::atomic<int> pending{0};
+  std::atomic<bool> quit{false};
+  const std::function<void(int)>* task = nullptr;
+  std::exception_ptr error;
+  std::vector<std::thread> threads;
+
+  void fail() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!error) error = std::current_exception();
+  }
+  void work(int index) {
+    unsigned long seen = 0;
+    for (;;) {
+      // Spin for a while (the next region usually follows within microseconds), then sleep.
+      for (int spin = 0; spin < 2000 && generation.load(std::memory_order_acquire) == seen && !quit; ++spin)
+        std::this_thread::yield();
+      if (generation.load(std::memory_order_acquire) == seen && !quit) {
+        std::unique_lock<std::mutex> lock(mutex);
+        wake.wait(lock, [&] { return generation.load() != seen || quit.load(); });
+      }
+      if (quit) return;
+      seen = generation.load(std::memory_order_acquire);
+      try {
+        (*task)(index);
+      } catch (...) {
+        fail();
+      }
+      pending.fetch_sub(1, std::memory_order_acq_rel);
+    }
+  }
+};
+
+ThreadTeam::ThreadTeam(int size) : size_(size), state_(std::make_unique<State>()) {
+  if (size < 1) throw std::invalid_argument("ThreadTeam: size must be >= 1, got " + std::to_string(size));
+  for (int i = 1; i < size; ++i) state_->threads.emplace_back([this, i] { state_->work(i); });
+}
+
+ThreadTeam::~ThreadTeam() {
+  {
+    std::lock_guard<std::mutex> lock(state_->mutex);
+    state_->quit = true;
+  }
+  state_->wake.notify_all();
+  for (auto& t : state_->threads) t.join();
+}
+
+void ThreadTeam::run(const std::function<void(int)>& task) {
+  State& s = *state_;
+  s.error = nullptr;
+  if (size_ > 1) {
+    s.task = &task;
+    s.pending.store(size_ - 1, std::memory_order_release);
+    {
+      std::lock_guard<std::mutex> lock(s.mutex);
+      s.generation.fetch_add(1, std::memory_order_acq_rel);
+    }
+    s.wake.notify_all();
+  }
+  try {
+    task(0);
+  } catch (...) {
+    s.fail();
+  }
+  while (s.pending.load(std::memory_order_acquire) > 0) std::this_thread::yield();
+  if (s.error) std::rethrow_exception(s.error);
 }
 
 std::vector<std::string> distributed_map(std::size_t n, int threads, const ProcessGroup& group,

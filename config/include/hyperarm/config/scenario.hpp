@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/export.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
@@ -92,6 +93,7 @@ struct Scenario {
   int map_points = 31;                                   ///< robustness.map_points per axis
   int refine = 1;                                        ///< robustness.refine: radius again on 2N
   std::string robustness_compare;  ///< robustness.compare: a config with a robust design (for run)
+  ExportOptions export_options{};  ///< export.*: the design as a discrete-time controller (export)
   /// limits.*: work refused before it starts (limits.hpp).
   struct Limits {
     double memory_gb = 16;         ///< estimated peak memory of one solve (fits a 24 GB machine)

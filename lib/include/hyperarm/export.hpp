@@ -1,0 +1,128 @@
+/// @file
+/// hyperarm/export.hpp — a segment's observer and law as a discrete-time controller for the real
+/// arm: what a fixed-step program that reads the sensors every T seconds and writes one torque runs.
+///
+/// The continuous design's observer (the loop's space grid: finite differences or the spectral
+/// Galerkin loop) with the law's feedback, discretised at the sample period T for inputs held over
+/// a period (zero-order hold, exactly by the matrix exponential, or Tustin), optionally reduced to
+/// its slowest modes, in deviations from the reference:
+///
+///     x_{k+1} = A x_k + B [u_k - u_r; tau_k - tau_r],   tau_k = sat(C x_k + D (u_k - u_r) + tau_r)
+///
+/// u = (y0, yl) or (y0, yl, dyl/dt) where the observer injects the tip rate (observer.damping > 0);
+/// the last column of B is the torque the actuator applied (after saturation), so that the observer
+/// sees what the arm received. Without saturation and delay, x_{k+1} = (A + b_tau C) x_k + ...
+/// With a one-sample computation delay the torque computed at sample k is applied at k + 1.
+///
+/// Example (examples/headers/export.cpp, compiled and run by the tests):
+/// @code
+///   const hyperarm::ClosedLoop loop(hyperarm::default_scenario());
+///   const hyperarm::DiscreteController c = hyperarm::export_controller(loop, {.sample_period = 1e-3});
+///   if (!c.ok()) throw std::runtime_error(c.message);
+///   const double rho = hyperarm::sampled_radius(loop, c);          // < 1: the sampled loop is stable
+///   const hyperarm::GeneratedCode code = hyperarm::generate_c(c);  // hyperarm_controller.h and .c
+/// @endcode
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/fields.hpp"
+#include "hyperarm/names.hpp"
+#include "hyperarm/status.hpp"
+
+namespace hyperarm {
+
+/// How the observer is discretised for inputs held over a period.
+enum class Discretization {
+  zoh,     ///< exact for held inputs: A = e^{M T}, B = int_0^T e^{M s} ds B_c (matrix exponential)
+  tustin,  ///< the trapezoid (Crank–Nicolson with one step per period, as ArmSimulation steps)
+};
+/// The names of Discretization's values.
+template <>
+struct EnumNames<Discretization> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{Discretization::zoh, "zoh"},
+                                    std::pair{Discretization::tustin, "tustin"}};
+};
+
+/// The arithmetic of the generated code.
+enum class Precision { float64, float32 };
+/// The names of Precision's values.
+template <>
+struct EnumNames<Precision> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{Precision::float64, "double"},
+                                    std::pair{Precision::float32, "float"}};
+};
+
+/// What is exported: the sample period, the controller's order, the discretisation, the delay and
+/// the arithmetic of the generated code.
+struct ExportOptions {
+  double sample_period = 1e-3;  ///< T [s] (> 0)
+  int order = 16;               ///< states kept (the slowest modes, |s| smallest); 0 = all of the observer's
+  Discretization method = Discretization::zoh;  ///< zoh or tustin
+  int delay_samples = 0;                        ///< 0, or 1: the torque computed at sample k applied at k + 1
+  Precision precision = Precision::float64;     ///< the generated code's arithmetic: double or float
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
+  /// and the type's name.
+  static constexpr Range sample_period_rule = Range::positive(), order_rule = Range::count(0, 100000),
+                         delay_samples_rule = Range::count(0, 1);
+  static const FieldTable<ExportOptions>& fields();
+  static constexpr const char* type_name = "ExportOptions";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for a violated rule.
+  void validate(const std::string& prefix = "export") const;
+};
+
+/// A discrete-time controller (see the file's comment). Its status is not success, with a message,
+/// when the law reads the true state (state feedback: no controller on the arm has it), when the
+/// order exceeds the observer's states, or when the discretisation fails.
+struct DiscreteController {
+  Status status = Status::not_computed;                                ///< success, or why not
+  std::string message;                                                 ///< what failed
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+
+  ExportOptions options;  ///< what was asked
+  Eigen::MatrixXd A;      ///< order x order
+  Eigen::MatrixXd B;      ///< order x (inputs + 1): the sensors' deviations, then the applied torque's
+  Eigen::RowVectorXd C;   ///< 1 x order
+  Eigen::RowVectorXd D;   ///< 1 x inputs
+  Eigen::VectorXd u_ref;  ///< the sensors at the reference (y0, yl[, 0])
+  double tau_ref = 0.0;   ///< the torque at the controller's equilibrium (the reference's, discretised)
+  double tau_max = 0.0;   ///< the actuator's saturation (actuator.tau_max)
+  Eigen::VectorXd x0;     ///< the state at reset: the observer's initial guess, reduced
+  int full_order = 0;     ///< the observer's states before the reduction
+  double dropped = 0.0;   ///< the slowest mode left out: its |s| = |log z| / T [1/s] (0 when none)
+  [[nodiscard]] int inputs() const { return static_cast<int>(D.size()); }  ///< 2 or 3 sensors
+  [[nodiscard]] int order() const { return static_cast<int>(A.rows()); }   ///< the state's size
+};
+
+/// The design of `loop` as a discrete-time controller at options.sample_period. Throws
+/// std::invalid_argument (FieldError) for invalid options; a design that cannot be exported is the
+/// returned status.
+DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions& options);
+
+/// The spectral radius of the sampled closed loop: `plant`'s finite-difference (or spectral) plant
+/// discretised exactly at the controller's period (sampler and zero-order hold), in feedback with
+/// the controller (linear, no saturation; with its delay). Below 1: the sampled loop is stable.
+/// `plant` defaults to the design's own loop (its grid and true plant).
+double sampled_radius(const ClosedLoop& loop, const DiscreteController& controller,
+                      const ClosedLoop* plant = nullptr);
+
+/// The exported controller as C99 source: no allocation, no library (not even libm).
+struct GeneratedCode {
+  std::string header;  ///< <name>.h
+  std::string source;  ///< <name>.c (it includes "<name>.h")
+};
+/// The controller's code in its options' precision: the type `<name>` (the state), the functions
+/// `<name>_init`, `<name>_reset`, `<name>_step` and the macros `<NAME>_ORDER`, `_INPUTS`,
+/// `_SAMPLE_PERIOD`, `_DELAY_SAMPLES`; `provenance` goes into the files' comments. Throws
+/// std::invalid_argument for a controller that was not exported or a name that is not a C identifier.
+GeneratedCode generate_c(const DiscreteController& controller, const std::string& provenance = "",
+                         const std::string& name = "hyperarm_controller");
+
+}  // namespace hyperarm
