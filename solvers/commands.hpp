@@ -56,6 +56,12 @@ CommandResult run_robustness(const Scenario& sc, const std::string& out_dir);
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {
+// `hyperarm export --out DIR`: the design as a discrete-time controller in C99 (export.*);
+// hyperarm_controller.h/.c, controller.json, summary.json.
+CommandResult run_export(const Scenario& sc, const std::string& out_dir);
+}  // namespace hyperarm::cli
+
+namespace hyperarm::cli {
 // `hyperarm run [--out DIR]`: the main job (designs, closed loops beside the paper's, report, figures).
 CommandResult run_main(const Scenario& sc, const std::string& out_dir);
 }  // namespace hyperarm::cli

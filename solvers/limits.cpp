@@ -150,6 +150,17 @@ void check_campaign(const Scenario& sc, const std::string& what, double points, 
                       " (fewer points, more workers, or raise the limit)");
 }
 
+// `export`: the margins' searches, about 25 exports at other periods, each a matrix exponential
+// and the modes of the observer (order 2 (N + 1)) and a spectrum of the sampled loop.
+WorkEstimate export_estimate(const Scenario& sc) {
+  const int N = sc.segment.N;
+  WorkEstimate e = dense_eig("simulation.N = " + std::to_string(N) + ": the sampled loop's margins, about " +
+                                 "25 exports and spectra",
+                             2.0 * (N + 1) + sc.export_options.order + 1);
+  e.seconds *= 200.0 * sc.segments;
+  return e;
+}
+
 std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& c) {
   std::vector<WorkEstimate> w;
   const SegmentSpec& seg = sc.segment;
@@ -189,6 +200,7 @@ std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& 
                      " recorded rows per segment",
                  rows * sc.segments * (8 * 8 + 8.0 * (seg.N + 1)), 0});
   }
+  if (c.command == "export") w.push_back(export_estimate(sc));
   const int workers = std::max(1, c.workers);
   if (c.command == "tune") {
     const WorkEstimate e = evaluation_estimate(sc);

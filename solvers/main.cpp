@@ -8,6 +8,7 @@
 //   hyperarm tune [CONFIG] [--set ...] --out DIR [--json] [--quiet]
 //   hyperarm robustness [CONFIG] [--set ...] --out DIR [--json]
 //   hyperarm sweep [CONFIG] [--set ...] --over KEY=lo:hi:n ... --out DIR [--samples M] [--threads T] [--resume]
+//   hyperarm export [CONFIG] [--set ...] --out DIR [--json]     the design as C99 at export.sample_period
 //   hyperarm run [CONFIG] [--set ...] [--out DIR] [--json]      the main job
 //   hyperarm verify [--quick] [--out DIR]                       the verification report
 //   hyperarm keys [--toml]              list the configuration keys (or their defaults as TOML)
@@ -144,6 +145,13 @@ void loop_commands(CLI::App& app, Options& o, std::vector<ScenarioCommand>& cs) 
                   return run_sweep(sc, so);
                 },
                 true});
+
+  auto* exp = scenario_command(
+      app, "export", "The design as a discrete-time controller in C99 at export.sample_period (export.*)", o);
+  exp->add_option("--out", o.out_dir,
+                  "Output directory (hyperarm_controller.h, .c, controller.json, summary.json)")
+      ->required();
+  cs.push_back({exp, [&o](const Scenario& sc) { return run_export(sc, o.out_dir); }});
 
   auto* run = scenario_command(
       app, "run", "The main job: design, simulate beside the paper's design, write a report with figures", o);

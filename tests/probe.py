@@ -131,7 +131,8 @@ def main():
             probe("no null success", [command, "--set", key + "=" + value], json_out=True)
     # 4. Limits for single solves and whole campaigns.
     for command in (["kernel"], ["gains"], ["spectrum"], ["simulate"] + out, ["tune", tune_toml] + out,
-                    ["robustness"] + out, ["sweep", "--over", "plant.c=2:4:3"] + out, ["run"] + out):
+                    ["robustness"] + out, ["sweep", "--over", "plant.c=2:4:3"] + out, ["run"] + out,
+                    ["export"] + out):
         probe("limits", command + ["--set", "limits.seconds=1e-300"], codes=(2,), needle="limits.seconds")
     probe("limits", ["robustness", "--set", "robustness.map_points=1000"] + out, codes=(2,), needle="limits.seconds")
     probe("limits", ["sweep", "--threads", "1", "--over", "simulation.N=100:1600:2"] + out, codes=(2,),

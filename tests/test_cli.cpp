@@ -1028,3 +1028,48 @@ TEST(Cli, RunInterruptedDuringTheFigures) {
   }
   fs::remove_all(out);
 }
+
+// `hyperarm export`: the C99 controller, its matrices and margins; the generated code compiles
+// with every warning an error (gcc, and clang where installed); bad periods and orders refused.
+TEST(Cli, ExportWritesACompilableController) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_export");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("export --json --out " + dir.string() + " --set simulation.N=32 --set export.order=12");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"hyperarm_controller.h", "hyperarm_controller.c", "controller.json", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto c = nlohmann::json::parse(slurp((dir / "controller.json").string()));
+  const auto& s = c["segments"][0];
+  EXPECT_EQ(s["order"], 12);
+  EXPECT_EQ(s["A"].size(), 12u);
+  EXPECT_EQ(s["B"][0].size(), 3u);  // y0, yl and the applied torque
+  EXPECT_EQ(c["config"]["simulation.N"], 32);
+  const double rho = s["spectral_radius"].get<double>(), T = c["sample_period"].get<double>();
+  EXPECT_LT(rho, 1.0);
+  EXPECT_GT(s["largest_stable_period"].get<double>(), T);
+  for (const char* compiler : {"cc", "clang"}) {
+    if (std::system((std::string(compiler) + " --version > /dev/null 2>&1").c_str()) != 0) continue;
+    const std::string cmd = std::string(compiler) + " -std=c99 -Wall -Wextra -Werror -pedantic -c -o " +
+                            (dir / "c.o").string() + " " + (dir / "hyperarm_controller.c").string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  // Above the largest stable period: refused, naming it.
+  const double too_long = 2.0 * s["largest_stable_period"].get<double>();
+  CliRun bad = run("export --out " + dir.string() +
+                   " --set simulation.N=32 --set export.order=12 --set "
+                   "export.sample_period=" +
+                   std::to_string(too_long));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("the largest stable period is"), std::string::npos) << bad.err;
+  CliRun big = run("export --out " + dir.string() + " --set simulation.N=32 --set export.order=67");
+  EXPECT_EQ(big.code, 2);
+  EXPECT_NE(big.err.find("export.order must be at most the observer's 66 states"), std::string::npos)
+      << big.err;
+  CliRun state =
+      run("export --out " + dir.string() + " --set simulation.N=32 --set controller.type=state_feedback");
+  EXPECT_EQ(state.code, 3);
+  EXPECT_NE((state.out + state.err).find("true state"), std::string::npos) << state.out << state.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp((dir / "controller.json").string()))["segments"][0]["order"],
+            12);  // kept
+  std::filesystem::remove_all(dir);
+}

@@ -239,7 +239,7 @@ TEST(Export, BadInputIsRefused) {
     (void)export_controller(loop, {.sample_period = 1e-3, .order = 40});
     FAIL();
   } catch (const FieldError& e) {
-    EXPECT_NE(std::string(e.what()).find("export.order"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("options.order"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("34"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)export_controller(loop, {.sample_period = 0.0}), FieldError);

@@ -10,21 +10,40 @@ void init_config(py::module_& m) {
       .def_property_readonly("observer", &config::Scenario::observer)
       .def_readonly("arm", &config::Scenario::arm)
       .def_readonly("tuning", &config::Scenario::tuning)
-      .def_property_readonly("simulation", [](const config::Scenario& s) {
-        py::dict d;
-        d["t_end"] = s.simulation.t_end;
-        d["dt"] = s.simulation.dt;
-        d["scheme"] = to_string(s.simulation.scheme);
-        d["output_interval"] = s.simulation.output_interval;
-        d["shape_times"] = s.simulation.shape_times;
-        d["max_steps"] = s.simulation.max_steps;
-        return d;
-      }, "the simulation options as keyword arguments of simulate()")
-      .def_property_readonly("values", [](const config::Scenario& s) {
-        py::dict d;
-        for (const auto& [k, v] : s.resolved) std::visit([&](const auto& x) { d[py::str(k)] = x; }, v);
-        return d;
-      }, "every key with its final value");
+      .def_property_readonly(
+          "export_options",
+          [](const config::Scenario& s) {
+            const ExportOptions& o = s.export_options;
+            py::dict d;  // the keywords of export_controller
+            d["sample_period"] = o.sample_period;
+            d["order"] = o.order;
+            d["method"] = to_string(o.method);
+            d["delay_samples"] = o.delay_samples;
+            d["precision"] = to_string(o.precision);
+            return d;
+          },
+          "export.*: the keywords of export_controller(loop, **scenario.export_options)")
+      .def_property_readonly(
+          "simulation",
+          [](const config::Scenario& s) {
+            py::dict d;
+            d["t_end"] = s.simulation.t_end;
+            d["dt"] = s.simulation.dt;
+            d["scheme"] = to_string(s.simulation.scheme);
+            d["output_interval"] = s.simulation.output_interval;
+            d["shape_times"] = s.simulation.shape_times;
+            d["max_steps"] = s.simulation.max_steps;
+            return d;
+          },
+          "the simulation options as keyword arguments of simulate()")
+      .def_property_readonly(
+          "values",
+          [](const config::Scenario& s) {
+            py::dict d;
+            for (const auto& [k, v] : s.resolved) std::visit([&](const auto& x) { d[py::str(k)] = x; }, v);
+            return d;
+          },
+          "every key with its final value");
   def(m, "load_config", [](const py::object& path, const std::vector<std::string>& set) {
     return config::load_scenario(path.is_none() ? std::string() : std::string(py::str(path)), set);
   }, py::arg("path") = py::none(), py::arg("set") = std::vector<std::string>{},

@@ -569,5 +569,6 @@ void init_tuning(py::module_& m);
 void init_robustness(py::module_& m);
 void init_config(py::module_& m);
 void init_arm(py::module_& m);
+void init_export(py::module_& m);
 
 }  // namespace hyperarm::python

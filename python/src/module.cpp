@@ -87,6 +87,7 @@ PYBIND11_MODULE(_core, m) {
   init_robustness(m);
   init_config(m);
   init_arm(m);
+  init_export(m);
   document_properties(m);
   add_success(m);
 }

@@ -153,7 +153,7 @@ MatrixXd observer_inputs(const ClosedLoop& loop, const MatrixXd& Mopen, const st
 }  // namespace
 
 DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions& options) {
-  options.validate("export");
+  options.validate("options");
   DiscreteController c;
   c.options = options;
   if (!loop.ok()) {
@@ -166,9 +166,9 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
   const std::vector<int> o = block_indices(L, true), p = block_indices(L, false);
   const int states = static_cast<int>(o.size());
   if (options.order > states)
-    throw FieldError("export.order", "must be at most the observer's " + std::to_string(states) +
-                                         " states (2 (N + 1) on this grid), got " +
-                                         std::to_string(options.order));
+    throw FieldError("options.order", "must be at most the observer's " + std::to_string(states) +
+                                          " states (2 (N + 1) on this grid), got " +
+                                          std::to_string(options.order));
   const Eigen::RowVectorXd& Kx = loop.law_x();
   double on_plant = 0.0;
   for (int i : p) on_plant = std::max(on_plant, std::abs(Kx(i)));

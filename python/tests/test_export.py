@@ -1,0 +1,59 @@
+"""The exported controller from Python (hyperarm.export_controller, sampled_radius, generate_c):
+its recursion in numpy drives the stepped arm as the library's Tustin observer does, the keys of
+the scenario, the generated files, and bad input named by its keyword."""
+import numpy as np
+import pytest
+
+import hyperarm as ha
+
+
+def test_tustin_controller_in_numpy_is_the_stepped_observer():
+    """At full order the Tustin controller is the arm's observer stepped once per period: its
+    torques, evaluated here from A, B, C, D, equal the built-in law's along the same run."""
+    T = 0.01
+    sc = ha.load_config(None, ["simulation.N=16", "sensors.sample_period=%g" % T])
+    loop = ha.ClosedLoop(sc.segment)
+    c = ha.export_controller(loop, sample_period=T, order=0, method="tustin")
+    assert c.ok, c.message
+    assert c.A.shape == (34, 34) and c.B.shape == (34, 3) and c.C.shape == (1, 34) and c.D.shape == (1, 2)
+    arm = ha.ArmSimulation(sc.segment, sample_period=T)
+    arm.reset(1)
+    x, worst = c.x0.copy(), 0.0
+    for _ in range(200):
+        y = arm.sensors[0]
+        du = y[:2] - c.u_ref  # (y0, yl, dyl/dt) of the segment
+        tau = float(c.C @ x + c.D @ du) + c.tau_ref
+        x = c.A @ x + c.B @ np.append(du, tau - c.tau_ref)
+        worst = max(worst, abs(tau - arm.builtin_torques()[0]))
+        arm.step([tau])
+    assert worst <= 1e-10
+
+
+def test_scenario_keys_radius_and_code():
+    sc = ha.load_config(None, ["simulation.N=16", "export.order=8", "export.precision=float"])
+    assert sc.export_options == {"sample_period": 1e-3, "order": 8, "method": "zoh", "delay_samples": 0,
+                                 "precision": "float"}
+    loop = ha.ClosedLoop(sc.segment)
+    c = ha.export_controller(loop, **sc.export_options)
+    assert c.ok and c.order == 8 and c.precision == "float"
+    assert 0.99 < ha.sampled_radius(loop, c) < 1.0
+    header, source = ha.generate_c(c, name="arm_ctrl")
+    assert "void arm_ctrl_step(arm_ctrl* c, const arm_ctrl_real u[], arm_ctrl_real* tau);" in header
+    assert "typedef float arm_ctrl_real;" in header and "#include <" not in source
+
+
+def test_bad_input_names_the_keyword():
+    loop = ha.ClosedLoop(ha.load_config(None, ["simulation.N=16"]).segment)
+    with pytest.raises(ValueError, match="^order must be at most the observer's 34 states"):
+        ha.export_controller(loop, order=35)
+    with pytest.raises(ValueError, match="sample_period"):
+        ha.export_controller(loop, sample_period=0.0)
+    with pytest.raises(ValueError, match="method must be one of zoh, tustin"):
+        ha.export_controller(loop, method="euler")
+    with pytest.raises(TypeError, match="unknown option 'rate'"):
+        ha.export_controller(loop, rate=1)
+    state = ha.ClosedLoop(ha.load_config(None, ["simulation.N=16", "controller.type=state_feedback"]).segment)
+    c = ha.export_controller(state)
+    assert not c.ok and c.status == "not_applicable" and "true state" in c.message
+    with pytest.raises(ValueError, match="not exported"):
+        ha.generate_c(c)

@@ -1,0 +1,161 @@
+// `hyperarm export --out DIR`: every segment's observer and law as a discrete-time controller in C99
+// (DIR/hyperarm_controller.h and .c; for an arm, hyperarm_controller_<i> per segment), its
+// matrices in DIR/controller.json, the sampled loop's spectral radius and sample-period margins.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "commands.hpp"
+#include "hyperarm/export.hpp"
+#include "hyperarm/version.hpp"
+#include "output.hpp"
+
+namespace hyperarm::cli {
+
+namespace {
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The sampled loop's spectral radius with the design exported at period T.
+double radius_at(const ClosedLoop& loop, ExportOptions o, double T) {
+  o.sample_period = T;
+  const DiscreteController c = export_controller(loop, o);
+  return c.ok() ? sampled_radius(loop, c) : INFINITY;
+}
+
+// The largest period in (0, hi] (doubling from T up to `hi`, then bisection to 1 %) at which
+// `good` holds, given that it holds at `T` (else 0: the bisection goes down instead).
+template <class Good>
+double largest_period(double T, double hi, const Good& good) {
+  double lo = T, up = T;
+  if (good(T)) {
+    while (up < hi && good(std::min(2.0 * up, hi))) up = std::min(2.0 * up, hi);
+    if (up >= hi) return hi;
+    lo = up;
+    up = std::min(2.0 * up, hi);
+  } else {
+    lo = T;
+    for (int k = 0; k < 40 && !good(lo); ++k) lo *= 0.5;
+    if (!good(lo)) return 0.0;
+    up = 2.0 * lo;
+  }
+  while (up - lo > 0.01 * lo) {
+    const double mid = 0.5 * (lo + up);
+    (good(mid) ? lo : up) = mid;
+  }
+  return lo;
+}
+
+// Segment i exported: its files added to `files`, its summary returned (its failure thrown as the
+// command's result through `failure`).
+nlohmann::json export_segment(const Scenario& sc, int i,
+                              std::vector<std::pair<std::string, std::string>>& files,
+                              std::ostringstream& text, std::optional<CommandResult>& failure) {
+  const ExportOptions& o = sc.export_options;
+  const double decay = sc.robustness.required_decay;
+  const std::string seg = sc.segments > 1 ? "segment " + std::to_string(i + 1) + ": " : "";
+  const ClosedLoop loop(sc.arm[i]);
+  const DiscreteController c = export_controller(loop, o);
+  if (!c.ok()) {
+    failure = CommandResult{};
+    failure->exit_code = kExitNumericalFailure;
+    failure->json = {{"status", to_string(c.status)}, {"message", seg + c.message}};
+    failure->text = "hyperarm export: FAILED: " + seg + c.message + "\n";
+    return {};
+  }
+  const double rho = sampled_radius(loop, c);
+  const auto stable = [&](double T) { return radius_at(loop, o, T) < 1.0; };
+  if (!(rho < 1.0)) {
+    const double best = largest_period(o.sample_period, 1.0, stable);
+    throw ConfigError(seg + "export.sample_period = " + fmt_g(o.sample_period) +
+                      " s: the sampled loop is unstable (spectral radius " + fmt_g(rho, 8) + "); " +
+                      (best > 0.0 ? "the largest stable period is " + fmt_g(best, 3) + " s"
+                                  : "no stable period was found"));
+  }
+  const double stable_up_to = largest_period(o.sample_period, 1.0, stable);
+  const auto decays = [&](double T) { return std::log(radius_at(loop, o, T)) / T <= -decay; };
+  const double decaying_up_to = decay == 0.0              ? stable_up_to  // rho < 1: the same search
+                                : decays(o.sample_period) ? largest_period(o.sample_period, 1.0, decays)
+                                                          : 0.0;
+  const std::string name =
+      sc.segments > 1 ? "hyperarm_controller_" + std::to_string(i + 1) : "hyperarm_controller";
+  const GeneratedCode code = generate_c(c, "The configuration and the matrices: controller.json.", name);
+  files.emplace_back(name + ".h", code.header);
+  files.emplace_back(name + ".c", code.source);
+  const double bytes = c.options.precision == Precision::float32 ? 4.0 : 8.0;
+  text << "  " << seg << name << ".{h,c}: order " << c.order() << " of " << c.full_order << ", inputs "
+       << c.inputs() << ", spectral radius " << fmt_g(rho, 8)
+       << " (stable up to T = " << fmt_g(stable_up_to, 3) << " s; decay >= " << fmt_g(decay)
+       << " up to T = " << fmt_g(decaying_up_to, 3) << " s)\n";
+  return {{"name", name},
+          {"order", c.order()},
+          {"full_order", c.full_order},
+          {"inputs", c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"}
+                                     : std::vector<std::string>{"y0", "yl"}},
+          {"A", matrix_json(c.A)},
+          {"B", matrix_json(c.B)},
+          {"C", matrix_json(c.C)},
+          {"D", matrix_json(c.D)},
+          {"u_ref", matrix_json(c.u_ref.transpose())[0]},
+          {"tau_ref", c.tau_ref},
+          {"tau_max", std::isfinite(c.tau_max) ? nlohmann::json(c.tau_max) : nlohmann::json(nullptr)},
+          {"x0", matrix_json(c.x0.transpose())[0]},
+          {"slowest_mode_left_out", c.dropped},
+          {"spectral_radius", rho},
+          {"largest_stable_period", stable_up_to},
+          {"largest_period_meeting_decay", decaying_up_to},
+          {"state_bytes", bytes * (std::max(c.order(), 1) + 1)},
+          {"constant_bytes", bytes * static_cast<double>(c.A.size() + c.B.size() + c.C.size() + c.x0.size() +
+                                                         c.D.size() + c.u_ref.size() + 2)}};
+}
+
+}  // namespace
+
+CommandResult run_export(const Scenario& sc, const std::string& out_dir) {
+  const ExportOptions& o = sc.export_options;
+  std::vector<std::pair<std::string, std::string>> files;
+  nlohmann::json segments = nlohmann::json::array();
+  std::ostringstream text;
+  text << "hyperarm export: " << sc.segments << " segment(s) at T = " << fmt_g(o.sample_period) << " s ("
+       << to_string(o.method) << ", " << to_string(o.precision)
+       << (o.delay_samples ? ", one sample of delay" : "") << ")\n";
+  for (int i = 0; i < sc.segments; ++i) {
+    std::optional<CommandResult> failure;
+    segments.push_back(export_segment(sc, i, files, text, failure));
+    if (failure) return *failure;
+  }
+  const nlohmann::json controller = {{"sample_period", o.sample_period},
+                                     {"method", to_string(o.method)},
+                                     {"delay_samples", o.delay_samples},
+                                     {"precision", to_string(o.precision)},
+                                     {"form",
+                                      "x[k+1] = A x[k] + B [u[k] - u_ref; tau[k] - tau_ref], "
+                                      "tau[k] = sat(C x[k] + D (u[k] - u_ref) + tau_ref)"},
+                                     {"segments", segments},
+                                     {"version", version()},
+                                     {"config", to_json(sc.resolved)}};
+  files.emplace_back("controller.json", controller.dump(1) + "\n");
+  for (auto& s : segments)
+    for (const char* k : {"A", "B", "C", "D", "x0", "u_ref"}) s.erase(k);
+  nlohmann::json j = {{"status", "success"}, {"sample_period", o.sample_period}, {"per_segment", segments}};
+  write_set(output_directory(out_dir), files, j);
+  CommandResult r;
+  r.json = j;
+  text << "  wrote " << out_dir << "/{"
+       << (sc.segments > 1 ? "hyperarm_controller_<i>" : "hyperarm_controller")
+       << ".h,.c,controller.json,summary.json}\n";
+  r.text = text.str();
+  return r;
+}
+
+}  // namespace hyperarm::cli
