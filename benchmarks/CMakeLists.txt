@@ -13,3 +13,5 @@ if(TARGET hyperarm_cli)  # BM_TuneCommand times the command line's own evaluatio
 endif()
 add_executable(bench_robustness bench_robustness.cpp)
 target_link_libraries(bench_robustness PRIVATE hyperarm::hyperarm benchmark::benchmark)
+add_executable(bench_export bench_export.cpp)
+target_link_libraries(bench_export PRIVATE hyperarm::hyperarm benchmark::benchmark ${CMAKE_DL_LIBS})

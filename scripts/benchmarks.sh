@@ -9,7 +9,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${HYPERARM_BUILD_DIR:-$root/build}"
 reps="${REPS:-5}"
 programs=("$@")
-[ ${#programs[@]} -eq 0 ] && programs=(bench_kernels bench_observer bench_closed_loop bench_tuning bench_robustness)
+[ ${#programs[@]} -eq 0 ] && programs=(bench_kernels bench_observer bench_closed_loop bench_tuning bench_robustness bench_export)
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DHYPERARM_BUILD_BENCHMARKS=ON >/dev/null
 cmake --build "$build" --target "${programs[@]}" -j "$(nproc)" >/dev/null
 # The Python comparison (examples/python/reaction_diffusion.py) when the module is built.

@@ -115,8 +115,8 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& controll
 
 /// The exported controller as C99 source: no allocation, no library (not even libm).
 struct GeneratedCode {
-  std::string header;  ///< <name>.h
-  std::string source;  ///< <name>.c (it includes "<name>.h")
+  std::string header;  ///< `<name>.h`
+  std::string source;  ///< `<name>.c` (it includes `<name>.h`)
 };
 /// The controller's code in its options' precision: the type `<name>` (the state), the functions
 /// `<name>_init`, `<name>_reset`, `<name>_step` and the macros `<NAME>_ORDER`, `_INPUTS`,

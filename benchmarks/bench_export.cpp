@@ -1,0 +1,98 @@
+// The exported controller's step (export.hpp): the generated C compiled by the system's compiler
+// (cc -O2, as a controller's build would) and loaded, one step per iteration on the default
+// scenario's design at 1 kHz; beside it the same recursion through Eigen in this process.
+#include <benchmark/benchmark.h>
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+#include "hyperarm/export.hpp"
+
+using namespace hyperarm;
+
+namespace {
+
+struct Compiled {
+  void* handle = nullptr;
+  void (*init)(void*) = nullptr;
+  void (*step)(void*, const double*, double*) = nullptr;
+};
+
+// The default design at 1 kHz of the given order, generated, compiled and loaded.
+Compiled compile(const DiscreteController& c, const std::string& tag) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hyperarm_bench_export_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const GeneratedCode code = generate_c(c, "benchmark");
+  std::ofstream(dir / "hyperarm_controller.h") << code.header;
+  std::ofstream(dir / "hyperarm_controller.c") << code.source;
+  const std::string so = (dir / ("controller_" + tag + ".so")).string();
+  const std::string cmd =
+      "cc -std=c99 -O2 -shared -fPIC -o " + so + " " + (dir / "hyperarm_controller.c").string();
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("cannot compile: " + cmd);
+  Compiled out;
+  out.handle = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!out.handle) throw std::runtime_error(dlerror());
+  out.init = reinterpret_cast<void (*)(void*)>(dlsym(out.handle, "hyperarm_controller_init"));
+  out.step = reinterpret_cast<void (*)(void*, const double*, double*)>(
+      dlsym(out.handle, "hyperarm_controller_step"));
+  return out;
+}
+
+DiscreteController design(int order) {
+  const ClosedLoop loop(default_scenario());
+  DiscreteController c = export_controller(loop, {.sample_period = 1e-3, .order = order});
+  if (!c.ok()) throw std::runtime_error(c.message);
+  return c;
+}
+
+// Arg: the order (16 = export.order's default; 0 = the observer's every state).
+void BM_GeneratedStep(benchmark::State& state) {
+  if (std::system("cc --version > /dev/null 2>&1") != 0) {
+    state.SkipWithError("no C compiler (cc)");
+    return;
+  }
+  const DiscreteController c = design(static_cast<int>(state.range(0)));
+  const Compiled f = compile(c, std::to_string(state.range(0)));
+  std::vector<double> mem(static_cast<std::size_t>(c.order() + 2));  // the struct: x[order], pending
+  f.init(mem.data());
+  double u[3] = {c.u_ref(0) + 1e-3, c.u_ref(1) - 1e-3, 0.0}, tau = 0.0;
+  for (auto _ : state) {
+    f.step(mem.data(), u, &tau);
+    benchmark::DoNotOptimize(tau);
+    u[0] = tau * 1e-9 + c.u_ref(0);  // the next reading depends on this torque, as in a loop
+  }
+  state.counters["order"] = c.order();
+  state.counters["state_bytes"] = 8.0 * (std::max(c.order(), 1) + 1);
+  state.counters["constant_bytes"] = 8.0 * static_cast<double>(c.A.size() + c.B.size() + c.C.size() +
+                                                               c.x0.size() + c.D.size() + c.u_ref.size() + 2);
+  state.counters["steps_per_s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  dlclose(f.handle);
+}
+BENCHMARK(BM_GeneratedStep)->Arg(16)->Arg(0)->Unit(benchmark::kNanosecond);
+
+// The baseline: the same recursion by Eigen's dense products in this process.
+void BM_EigenStep(benchmark::State& state) {
+  const DiscreteController c = design(static_cast<int>(state.range(0)));
+  Eigen::VectorXd x = c.x0, in = Eigen::VectorXd::Zero(c.inputs() + 1), next(c.order());
+  in(0) = 1e-3;
+  for (auto _ : state) {
+    const double tau = (c.C * x)(0) + (c.D * in.head(c.inputs()))(0) + c.tau_ref;
+    in(c.inputs()) = tau - c.tau_ref;
+    next.noalias() = c.A * x;
+    next.noalias() += c.B * in;
+    x.swap(next);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["order"] = c.order();
+}
+BENCHMARK(BM_EigenStep)->Arg(16)->Arg(0)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
