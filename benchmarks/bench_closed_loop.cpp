@@ -65,7 +65,9 @@ static void BM_ArmSimulationStep(benchmark::State& state) {
 BENCHMARK(BM_ArmSimulationStep)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 // One step of 256 environments at N = 32 on 1 or 2 threads (zero torque, sensors observed,
-// episodes of 500 periods reset in place): arm-steps per second (wall time: the threads' work).
+// episodes of 500 periods reset in place): arm-steps per second, wall time. On one pinned core (as
+// scripts/benchmarks.sh runs these programs) the two-thread row measures the threads' overhead;
+// benchmarks/env_throughput.py measures both cores.
 static void BM_VectorArmEnvStep(benchmark::State& state) {
   const int B = 256;
   EnvOptions o;
