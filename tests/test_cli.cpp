@@ -973,6 +973,10 @@ TEST(Cli, EveryLongCommandStopsSoonAfterASignal) {
       {"sweep --set simulation.N=1600 --threads 1 --over plant.c=3:3:1 --out " + out.string() + big, true},
       {"run --set simulation.N=2000 --set simulation.t_end=200 --out " + out.string() + big, false},
   };
+  // The bound scales for slow builds, as the probe's do (CI's sanitizer run sets
+  // HYPERARM_TIME_FACTOR=10): a stop waits for the evaluation under way, ten times slower there.
+  const char* factor = std::getenv("HYPERARM_TIME_FACTOR");
+  const double slow = factor ? std::max(1.0, std::atof(factor)) : 1.0;
   std::mt19937 rng(20261218);
   int k = 0;
   for (const Case& c : cases) {
@@ -986,7 +990,7 @@ TEST(Cli, EveryLongCommandStopsSoonAfterASignal) {
     const int code = exit_code(pid);
     const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(code, 130) << c.args << " (signal " << sig << " after " << ms << " ms)";
-    EXPECT_LE(waited, 2.0) << c.args;
+    EXPECT_LE(waited, 2.0 * slow) << c.args;
     EXPECT_TRUE(leftovers(out).empty()) << c.args << ": " << leftovers(out).front();
     EXPECT_FALSE(fs::exists(out / ".hyperarm.lock")) << c.args;
     if (c.campaign) {
