@@ -82,14 +82,7 @@ void bind_loop(py::module_& m) {
       .def_property_readonly("reference_torque", &ClosedLoop::reference_torque)
       .def(
           "matrix",
-          [](const ClosedLoop& c) {
-            const Eigen::MatrixXd M(c.matrix());
-            py::array_t<double> out({M.rows(), M.cols()});
-            auto o = out.mutable_unchecked<2>();
-            for (Eigen::Index i = 0; i < M.rows(); ++i)
-              for (Eigen::Index j = 0; j < M.cols(); ++j) o(i, j) = M(i, j);
-            return out;
-          },
+          [](const ClosedLoop& c) { return as_matrix(Eigen::MatrixXd(c.matrix())); },
           "M as a dense array (size x size)")
       .def_property_readonly("forcing", [](const ClosedLoop& c) { return as_array(c.forcing()); })
       .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); })

@@ -4,17 +4,6 @@
 
 namespace hyperarm::python {
 
-namespace {
-// A dense matrix as a 2-D numpy array (row-major copy).
-py::array_t<double> as_matrix(const Eigen::MatrixXd& M) {
-  py::array_t<double> out({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
-  auto a = out.mutable_unchecked<2>();
-  for (Eigen::Index r = 0; r < M.rows(); ++r)
-    for (Eigen::Index c = 0; c < M.cols(); ++c) a(r, c) = M(r, c);
-  return out;
-}
-}  // namespace
-
 void init_export(py::module_& m) {
   py::class_<DiscreteController> dc(m, "DiscreteController", D("DiscreteController"));
   dc.def_property_readonly("status", [](const DiscreteController& c) { return to_string(c.status); })

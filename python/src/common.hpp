@@ -163,6 +163,14 @@ inline py::array_t<double> as_array(const std::vector<double>& v) {
 inline py::array_t<std::complex<double>> as_array(const std::vector<std::complex<double>>& v) {
   return py::array_t<std::complex<double>>(static_cast<py::ssize_t>(v.size()), v.data());
 }
+// A dense matrix as a 2-D numpy array (a copy).
+inline py::array_t<double> as_matrix(const Eigen::MatrixXd& M) {
+  py::array_t<double> out({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
+  auto a = out.mutable_unchecked<2>();
+  for (Eigen::Index r = 0; r < M.rows(); ++r)
+    for (Eigen::Index c = 0; c < M.cols(); ++c) a(r, c) = M(r, c);
+  return out;
+}
 inline py::array_t<double> as_array(const Eigen::VectorXd& v) {
   return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
 }
