@@ -38,6 +38,7 @@ add_library(hyperarm
   src/analysis/tuning.cpp
   src/export/discrete.cpp
   src/export/codegen.cpp
+  src/export/check.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 # The one version (project(VERSION)), compiled into version.cpp alone.

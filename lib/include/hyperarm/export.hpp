@@ -25,7 +25,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <optional>
+#include <vector>
 #include <string>
 
 #include "hyperarm/closed_loop.hpp"
@@ -39,13 +41,15 @@ namespace hyperarm {
 enum class Discretization {
   zoh,     ///< exact for held inputs: A = e^{M T}, B = int_0^T e^{M s} ds B_c (matrix exponential)
   tustin,  ///< the trapezoid (Crank–Nicolson with one step per period, as ArmSimulation steps)
+  foh,     ///< exact for sensors linear between samples (first-order hold) and the torque held
 };
 /// The names of Discretization's values.
 template <>
 struct EnumNames<Discretization> {
   /// (value, name) pairs.
   static constexpr std::array table{std::pair{Discretization::zoh, "zoh"},
-                                    std::pair{Discretization::tustin, "tustin"}};
+                                    std::pair{Discretization::tustin, "tustin"},
+                                    std::pair{Discretization::foh, "foh"}};
 };
 
 /// The arithmetic of the generated code.
@@ -62,15 +66,18 @@ struct EnumNames<Precision> {
 /// the arithmetic of the generated code.
 struct ExportOptions {
   double sample_period = 1e-3;  ///< T [s] (> 0)
-  int order = 16;               ///< states kept (the slowest modes, |s| smallest); 0 = all of the observer's
-  Discretization method = Discretization::zoh;  ///< zoh or tustin
+  /// The observer exported: the design's on the spectral Galerkin grid of this degree (>= 4), 2
+  /// (degree + 1) states; 0 = on the loop's own grid (simulation.space, simulation.N).
+  int degree = 8;
+  int order = 0;  ///< observer states kept (the slowest modes, |s| smallest); 0 = all of them
+  Discretization method = Discretization::foh;  ///< foh, zoh or tustin
   int delay_samples = 0;                        ///< 0, or 1: the torque computed at sample k applied at k + 1
   Precision precision = Precision::float64;     ///< the generated code's arithmetic: double or float
   ///@{
   /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
   /// and the type's name.
   static constexpr Range sample_period_rule = Range::positive(), order_rule = Range::count(0, 100000),
-                         delay_samples_rule = Range::count(0, 1);
+                         delay_samples_rule = Range::count(0, 1), degree_rule = Range::count(0, 400);
   static const FieldTable<ExportOptions>& fields();
   static constexpr const char* type_name = "ExportOptions";
   ///@}
@@ -97,6 +104,13 @@ struct DiscreteController {
   Eigen::VectorXd x0;     ///< the state at reset: the observer's initial guess, reduced
   int full_order = 0;     ///< the observer's states before the reduction
   double dropped = 0.0;   ///< the slowest mode left out: its |s| = |log z| / T [1/s] (0 when none)
+  /// The observer's states (q^, q^_t at the design's nodes) from the controller's:
+  /// observer_map x + observer_equilibrium (the identity at full order; the kept modes' vectors).
+  Eigen::MatrixXd observer_map;
+  Eigen::VectorXd observer_equilibrium;  ///< the observer's states at the controller's equilibrium
+  /// foh: the observer's states are observer_map x + observer_input (u - u_ref) + observer_equilibrium
+  /// (zero otherwise), and the state at the first sample is x0 - x0_input (u_0 - u_ref).
+  Eigen::MatrixXd observer_input, x0_input;
   [[nodiscard]] int inputs() const { return static_cast<int>(D.size()); }  ///< 2 or 3 sensors
   [[nodiscard]] int order() const { return static_cast<int>(A.rows()); }   ///< the state's size
 };
@@ -112,6 +126,50 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
 /// `plant` defaults to the design's own loop (its grid and true plant).
 double sampled_radius(const ClosedLoop& loop, const DiscreteController& controller,
                       const ClosedLoop* plant = nullptr);
+
+/// One sample of a controller on the arm: the readings u = (y0, yl[, dyl/dt]) in, the torque
+/// applied until the next sample out (the generated code's step, for instance).
+using ControllerStep = std::function<double(const double* u)>;
+
+/// The exported controller in closed loop with a plant, beside the continuous design on the same
+/// plant, at every sample t_k = k T (see run_controller).
+struct ControllerRun {
+  Status status = Status::not_computed;                                ///< success, or why not
+  std::string message;                                                 ///< what failed
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  std::vector<double> t;      ///< the samples k T
+  ///@{
+  /// The exported controller's loop: the tip angle q(t_k, l), the applied torque, ||q - q^|| (at the
+  /// design's nodes, the plant's q interpolated there).
+  std::vector<double> tip, tau, observer_error;
+  ///@}
+  ///@{
+  /// The continuous design's loop (its observer and law, sensing continuously) on the same plant.
+  std::vector<double> design_tip, design_tau, design_observer_error;
+  ///@}
+  double tip_error = 0.0;           ///< max_k |tip - design_tip|
+  double tip_scale = 0.0;           ///< max_k |design_tip - q^r(l)|: the design's largest tip error (the step)
+  double tau_error = 0.0;  ///< max_k |tau_k - (design_tau_k + design_tau_{k+1}) / 2|: held against the design's mean
+  double tau_scale = 0.0;           ///< max_k |design_tau - tau_r|
+  double observer_error_gap = 0.0;  ///< max_k of the difference of the two ||q - q^||
+  double code_error = 0.0;  ///< max_k |the step's torque - the exported matrices' recursion's| (0 without a step)
+  bool saturated = false;   ///< the exported controller's torque reached actuator.tau_max
+  /// tip_error / tip_scale: the tip angle's agreement relative to the step.
+  [[nodiscard]] double relative_tip_error() const { return tip_scale > 0.0 ? tip_error / tip_scale : tip_error; }
+};
+
+/// The exported controller `c` at its period in closed loop with `plant`'s plant (its grid,
+/// discretised exactly for the held torque: a sampler and a zero-order hold; its initial shape) over
+/// [0, t_end], beside `loop`'s continuous design (its observer on its grid and its law, sensing
+/// continuously, linear) on the same plant, discretised exactly too, so that the two differ only by
+/// the sampling, the delay, the reduction and the arithmetic. `step` is the controller that runs (the
+/// generated code); without it the exported matrices' recursion runs (always evaluated, with the
+/// torque the arm receives: code_error compares the two). Throws std::invalid_argument for a
+/// controller that was not exported, a failed plant, a different length or t_end <= 0; `stop`
+/// returning true ends the run (status failed).
+ControllerRun run_controller(const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop& plant,
+                             double t_end, const ControllerStep& step = {},
+                             const std::function<bool()>& stop = {});
 
 /// The exported controller as C99 source: no allocation, no library (not even libm).
 struct GeneratedCode {

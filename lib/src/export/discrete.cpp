@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hyperarm/export.hpp"
+#include "internal.hpp"
 
 namespace hyperarm {
 
@@ -18,9 +19,12 @@ const FieldTable<ExportOptions>& ExportOptions::fields() {
   using S = ExportOptions;
   static const FieldTable<S> table = {
       field("sample_period", &S::sample_period, sample_period_rule, "s", "T: the controller's sample period"),
-      field("order", &S::order, order_rule, "",
-            "controller states kept (its slowest modes); 0 = all of the observer's"),
-      field("method", &S::method, Range::finite(), "", "the discretisation for held inputs: zoh or tustin"),
+      field("degree", &S::degree, degree_rule, "",
+            "the observer exported: on the spectral Galerkin grid of this degree (>= 4); 0 = simulation.space and N"),
+      field("order", &S::order, order_rule, "", "observer states kept (its slowest modes); 0 = all of them"),
+      field("method", &S::method, Range::finite(), "",
+            "foh (the sensors linear between samples, the torque the design's over the period; second order in T), "
+            "zoh (held readings) or tustin"),
       field("delay_samples", &S::delay_samples, delay_samples_rule, "",
             "1: the torque computed at a sample is applied at the next"),
       field("precision", &S::precision, Range::finite(), "",
@@ -29,14 +33,18 @@ const FieldTable<ExportOptions>& ExportOptions::fields() {
   return table;
 }
 
-void ExportOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+void ExportOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (degree > 0 && degree < 4)
+    throw FieldError(prefix + ".degree",
+                     "must be 0 (the loop's own grid) or a spectral degree of at least 4, got " +
+                         std::to_string(degree));
+}
 
-namespace {
+namespace export_detail {
 
 using Eigen::MatrixXd;
-using Eigen::VectorXd;
 
-// Rows and columns of the observer's (q^, q^_t) and the plant's (q, q_t) in the loop's state.
 std::vector<int> block_indices(const StateLayout& L, bool observer) {
   std::vector<int> idx;
   for (int j = 0; j < L.n; ++j) idx.push_back((observer ? L.q_hat() : L.q()) + j);
@@ -51,11 +59,19 @@ MatrixXd submatrix(const MatrixXd& M, const std::vector<int>& rows, const std::v
   return S;
 }
 
-// x' = M x + G u with u held over T: x_{k+1} = Phi x_k + Gamma u_k.
+MatrixXd ramp_response(const MatrixXd& M, const MatrixXd& G, double T) {
+  const Eigen::Index n = M.rows(), m = G.cols();
+  MatrixXd Z = MatrixXd::Zero(n + 2 * m, n + 2 * m);  // w3 = e, w2 = (t / T) e, w1' = M w1 + G w2
+  Z.topLeftCorner(n, n) = M * T;
+  Z.block(0, n, n, m) = G * T;
+  Z.block(n, n + m, m, m) = MatrixXd::Identity(m, m);
+  return Z.exp().topRightCorner(n, m);
+}
+
 void discretise(const MatrixXd& M, const MatrixXd& G, double T, Discretization method, MatrixXd& Phi,
                 MatrixXd& Gamma) {
   const Eigen::Index n = M.rows(), m = G.cols();
-  if (method == Discretization::zoh) {  // exp([[M, G], [0, 0]] T) = [[Phi, Gamma], [0, I]]
+  if (method != Discretization::tustin) {  // exp([[M, G], [0, 0]] T) = [[Phi, Gamma], [0, I]]
     MatrixXd Z = MatrixXd::Zero(n + m, n + m);
     Z.topLeftCorner(n, n) = M * T;
     Z.topRightCorner(n, m) = G * T;
@@ -70,67 +86,7 @@ void discretise(const MatrixXd& M, const MatrixXd& G, double T, Discretization m
   }
 }
 
-// The modes of Phi kept (the slowest: |log z| / T, the continuous rate |s|, smallest; a complex
-// pair kept whole or not at all; the observer's modes share one decay, so |z| alone does not rank
-// them) as a
-// real realisation: A block diagonal, B = W^T Gamma, C = K V, x0 = W^T x0 (V the eigenvectors, W^T
-// the rows of V^{-1}).
-void reduce(DiscreteController& c, const MatrixXd& Phi, const MatrixXd& Gamma, const Eigen::RowVectorXd& K,
-            const VectorXd& x0, int order) {
-  const Eigen::EigenSolver<MatrixXd> es(Phi);
-  const Eigen::VectorXcd z = es.eigenvalues();
-  const Eigen::MatrixXcd V = es.eigenvectors();
-  const Eigen::MatrixXcd W = V.inverse();
-  std::vector<int> idx(static_cast<std::size_t>(z.size()));
-  std::iota(idx.begin(), idx.end(), 0);
-  const auto rate = [&](int i) { return std::abs(std::log(z(i))); };
-  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return rate(a) < rate(b); });
-  std::vector<int> kept;  // real eigenvalues, and the member with Im > 0 of each pair
-  int states = 0;
-  double dropped = 0.0;
-  for (int i : idx) {
-    if (z(i).imag() < 0.0) continue;  // its partner stands for the pair
-    const int size = z(i).imag() > 0.0 ? 2 : 1;
-    if (states + size <= order) {
-      kept.push_back(i);
-      states += size;
-    } else {
-      if (dropped == 0.0) dropped = rate(i) / c.options.sample_period;
-    }
-  }
-  c.A = MatrixXd::Zero(states, states);
-  c.B = MatrixXd::Zero(states, Gamma.cols());
-  c.C = Eigen::RowVectorXd::Zero(states);
-  c.x0 = VectorXd::Zero(states);
-  int r = 0;
-  for (int i : kept) {
-    const std::complex<double> lambda = z(i);
-    const Eigen::RowVectorXcd b = W.row(i) * Gamma;
-    const std::complex<double> k = (K * V.col(i))(0), w0 = (W.row(i) * x0)(0);
-    if (lambda.imag() == 0.0) {
-      c.A(r, r) = lambda.real();
-      c.B.row(r) = b.real();
-      c.C(r) = k.real();
-      c.x0(r) = w0.real();
-      r += 1;
-    } else {  // zeta = w^T x, xi = (Re zeta, Im zeta); the pair's share of tau is 2 Re(k zeta)
-      c.A(r, r) = c.A(r + 1, r + 1) = lambda.real();
-      c.A(r, r + 1) = -lambda.imag();
-      c.A(r + 1, r) = lambda.imag();
-      c.B.row(r) = b.real();
-      c.B.row(r + 1) = b.imag();
-      c.C(r) = 2.0 * k.real();
-      c.C(r + 1) = -2.0 * k.imag();
-      c.x0(r) = w0.real();
-      c.x0(r + 1) = w0.imag();
-      r += 2;
-    }
-  }
-  c.dropped = dropped;
-}
-
-// The observer's inputs (y0, yl[, dyl/dt], tau): B_y's and B_tau's observer rows, and the tip
-// rate's column of the open matrix where it is injected (the only way the observer reads the plant).
+// The only way the observer reads the plant is the tip rate's column, where it is injected.
 MatrixXd observer_inputs(const ClosedLoop& loop, const MatrixXd& Mopen, const std::vector<int>& o,
                          const std::vector<int>& p, bool rate) {
   const StateLayout L = loop.layout();
@@ -150,10 +106,120 @@ MatrixXd observer_inputs(const ClosedLoop& loop, const MatrixXd& Mopen, const st
   return Bc;
 }
 
-}  // namespace
+MatrixXd sensor_rows(const StateLayout& L, int inputs) {
+  MatrixXd Cp = MatrixXd::Zero(inputs, 2 * L.n);  // y0 = q(0), yl = q(l), dyl/dt = q_t(l)
+  Cp(0, 0) = 1.0;
+  Cp(1, L.n - 1) = 1.0;
+  if (inputs == 3) Cp(2, 2 * L.n - 1) = 1.0;
+  return Cp;
+}
 
-DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions& options) {
-  options.validate("options");
+}  // namespace export_detail
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using namespace export_detail;
+
+// The modes of Phi kept (the slowest: |log z| / T, the continuous rate |s|, smallest; a complex
+// pair kept whole or not at all; the observer's modes share one decay, so |z| alone does not rank
+// them) as a
+// real realisation: A block diagonal, B = W^T Gamma, C = K V, x0 = W^T x0 (V the eigenvectors, W^T
+// the rows of V^{-1}).
+bool reduce(DiscreteController& c, const MatrixXd& Phi, const MatrixXd& Gamma, const Eigen::RowVectorXd& K,
+            const VectorXd& x0, int order) {
+  const Eigen::EigenSolver<MatrixXd> es(Phi);
+  const Eigen::VectorXcd z = es.eigenvalues();
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  const Eigen::MatrixXcd W = V.inverse();
+  const double condition = V.cwiseAbs().colwise().sum().maxCoeff() * W.cwiseAbs().colwise().sum().maxCoeff();
+  if (order == Phi.rows() && !(condition < 1e8)) return false;
+  std::vector<int> idx(static_cast<std::size_t>(z.size()));
+  std::iota(idx.begin(), idx.end(), 0);
+  const auto rate = [&](int i) { return std::abs(std::log(z(i))); };
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return rate(a) < rate(b); });
+  std::vector<int> kept;  // real eigenvalues, and the member with Im > 0 of each pair
+  int states = 0;
+  double dropped = 0.0;
+  for (int i : idx) {
+    if (z(i).imag() < 0.0) continue;  // its partner stands for the pair
+    const int size = z(i).imag() > 0.0 ? 2 : 1;
+    if (states + size <= order) {
+      kept.push_back(i);
+      states += size;
+    } else {
+      if (dropped == 0.0) dropped = rate(i) / c.options.sample_period;
+    }
+  }
+  c.A = MatrixXd::Zero(states, states);
+  c.observer_map = MatrixXd::Zero(Phi.rows(), states);
+  c.B = MatrixXd::Zero(states, Gamma.cols());
+  c.C = Eigen::RowVectorXd::Zero(states);
+  c.x0 = VectorXd::Zero(states);
+  int r = 0;
+  for (int i : kept) {
+    const std::complex<double> lambda = z(i);
+    const Eigen::RowVectorXcd b = W.row(i) * Gamma;
+    const std::complex<double> k = (K * V.col(i))(0), w0 = (W.row(i) * x0)(0);
+    if (lambda.imag() == 0.0) {
+      c.A(r, r) = lambda.real();
+      c.B.row(r) = b.real();
+      c.C(r) = k.real();
+      c.x0(r) = w0.real();
+      c.observer_map.col(r) = V.col(i).real();
+      r += 1;
+    } else {  // zeta = w^T x, xi = (Re zeta, Im zeta); the pair's share of tau is 2 Re(k zeta)
+      c.A(r, r) = c.A(r + 1, r + 1) = lambda.real();
+      c.A(r, r + 1) = -lambda.imag();
+      c.A(r + 1, r) = lambda.imag();
+      c.B.row(r) = b.real();
+      c.B.row(r + 1) = b.imag();
+      c.C(r) = 2.0 * k.real();
+      c.C(r + 1) = -2.0 * k.imag();
+      c.x0(r) = w0.real();
+      c.x0(r + 1) = w0.imag();
+      c.observer_map.col(r) = 2.0 * V.col(i).real();  // x = 2 Re(v zeta)
+      c.observer_map.col(r + 1) = -2.0 * V.col(i).imag();
+      r += 2;
+    }
+  }
+  c.dropped = dropped;
+  return true;
+}
+
+// foh's torque: the design's at the middle of the period it is held over, tau(t_k + T/2), from the
+// observer's state predicted there (the model, the readings extrapolated from the last two, the
+// torque held) and the readings extrapolated there; second order in T where holding tau_k is first.
+// The previous readings join the state: (xi, du_{k-1}), du_{-1} = du_0.
+void predict_midpoint(DiscreteController& c, const MatrixXd& M, const MatrixXd& Bc, const Eigen::RowVectorXd& K,
+                      const Eigen::RowVectorXd& D) {
+  const int m = c.inputs(), n = c.order(), full = c.full_order;
+  const double h = 0.5 * c.options.sample_period;
+  MatrixXd Ph, Gh;
+  discretise(M, Bc, h, Discretization::zoh, Ph, Gh);
+  const MatrixXd Rh = ramp_response(M, Bc.leftCols(m), h);  // slope (du_k - du_{k-1}) / T over h: Rh / 2
+  const double solve = 1.0 - (K * Gh.col(m))(0);  // tau_k appears on both sides (held from t_k)
+  const Eigen::RowVectorXd a = K * Ph / solve;
+  const Eigen::RowVectorXd now = (K * Gh.leftCols(m) + 0.5 * K * Rh + 1.5 * D) / solve;
+  const Eigen::RowVectorXd before = -(0.5 * K * Rh + 0.5 * D) / solve;
+  // x_k = observer_map xi + observer_input du_k: tau_k = a x_k + now du_k + before du_{k-1}.
+  MatrixXd A = MatrixXd::Zero(n + m, n + m), B = MatrixXd::Zero(n + m, m + 1), R = MatrixXd::Zero(full, n + m);
+  A.topLeftCorner(n, n) = c.A;
+  B.topRows(n) = c.B;
+  B.bottomLeftCorner(m, m) = MatrixXd::Identity(m, m);
+  R.leftCols(n) = c.observer_map;
+  Eigen::RowVectorXd C(n + m);
+  C << a * c.observer_map, before;
+  VectorXd x0(n + m);
+  x0 << c.x0, VectorXd::Zero(m);
+  MatrixXd x0_input(n + m, m);
+  x0_input << c.x0_input, -MatrixXd::Identity(m, m);  // du_{-1} = du_0
+  c.D = a * c.observer_input + now;
+  c.A = A, c.B = B, c.C = C, c.x0 = x0, c.x0_input = x0_input, c.observer_map = R;
+}
+
+DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& options) {
   DiscreteController c;
   c.options = options;
   if (!loop.ok()) {
@@ -167,8 +233,9 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
   const int states = static_cast<int>(o.size());
   if (options.order > states)
     throw FieldError("options.order", "must be at most the observer's " + std::to_string(states) +
-                                          " states (2 (N + 1) on this grid), got " +
-                                          std::to_string(options.order));
+                                          " states (2 (N + 1), N = " +
+                                          (options.degree > 0 ? "options.degree" : "simulation.N") +
+                                          " = " + std::to_string(N) + "), got " + std::to_string(options.order));
   const Eigen::RowVectorXd& Kx = loop.law_x();
   double on_plant = 0.0;
   for (int i : p) on_plant = std::max(on_plant, std::abs(Kx(i)));
@@ -210,11 +277,26 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
   VectorXd x0(states);
   for (int i = 0; i < states; ++i) x0(i) = init(o[i]) - xbar(i);
   c.full_order = states;
-  if (options.order == 0 || options.order == states) {
-    c.A = Phi, c.B = Gamma, c.C = K, c.x0 = x0;
-  } else {
-    reduce(c, Phi, Gamma, K, x0, options.order);
+  c.observer_equilibrium = xbar;
+  c.observer_input = MatrixXd::Zero(states, m);
+  MatrixXd Gx = MatrixXd::Zero(states, m);  // the first state's share of du_0 (foh)
+  if (options.method == Discretization::foh) {  // x_k = xi_k + G2 du_k (sensors linear between samples)
+    const MatrixXd G2 = ramp_response(submatrix(Mopen, o, o), Bc.leftCols(m), options.sample_period);
+    Gamma.leftCols(m) += Phi * G2 - G2;
+    c.observer_input = G2;
+    Gx = G2;
   }
+  MatrixXd both(states, Gamma.cols() + m);
+  both << Gamma, Gx;
+  // The modes' real block-diagonal form (all of them at order 0), unless its eigenvectors are too
+  // ill-conditioned to carry the full controller: then the matrices as they are.
+  if (!reduce(c, Phi, both, K, x0, options.order == 0 ? states : options.order) && options.order == 0) {
+    c.A = Phi, c.B = both, c.C = K, c.x0 = x0;
+    c.observer_map = MatrixXd::Identity(states, states);
+  }
+  c.x0_input = c.B.rightCols(m);
+  c.B = MatrixXd(c.B.leftCols(Gamma.cols()));
+  if (options.method == Discretization::foh) predict_midpoint(c, submatrix(Mopen, o, o), Bc, K, D);
   if (!c.A.allFinite() || !c.B.allFinite() || !c.C.allFinite() || !std::isfinite(c.tau_ref)) {
     c.status = Status::not_finite;
     c.message = "the exported controller is not finite (the observer's modes could not be separated)";
@@ -224,12 +306,30 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
   return c;
 }
 
+}  // namespace
+
+const ClosedLoop& export_detail::exported_loop(const ClosedLoop& loop, const ExportOptions& o,
+                                               std::optional<ClosedLoop>& storage) {
+  const SegmentSpec& s = loop.spec();
+  if (o.degree == 0 || !loop.ok() || (s.space == SpaceScheme::spectral && s.N == o.degree)) return loop;
+  SegmentSpec spectral = s;
+  spectral.space = SpaceScheme::spectral;
+  spectral.N = o.degree;
+  storage.emplace(spectral);
+  return *storage;
+}
+
+DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions& options) {
+  options.validate("options");
+  std::optional<ClosedLoop> own;
+  return export_from(export_detail::exported_loop(loop, options, own), options);
+}
+
 double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop* plant) {
   if (!c.ok()) throw std::invalid_argument("sampled_radius: the controller was not exported: " + c.message);
   const ClosedLoop& P = plant ? *plant : loop;
   if (!P.ok()) throw std::invalid_argument("sampled_radius: the plant's loop failed: " + P.message());
   const StateLayout L = P.layout();
-  const int N = L.n - 1;
   const std::vector<int> p = block_indices(L, false);
   const int np = static_cast<int>(p.size()), nc = c.order(), m = c.inputs(), d = c.options.delay_samples;
   const MatrixXd Mopen = MatrixXd(P.open_matrix());
@@ -237,10 +337,7 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const
   for (int i = 0; i < np; ++i) bp(i, 0) = P.input_tau()(p[i]);
   MatrixXd Phi, Gamma;
   discretise(submatrix(Mopen, p, p), bp, c.options.sample_period, Discretization::zoh, Phi, Gamma);
-  MatrixXd Cp = MatrixXd::Zero(m, np);  // y0 = q(0), yl = q(l), dyl/dt = q_t(l)
-  Cp(0, 0) = 1.0;
-  Cp(1, N) = 1.0;
-  if (m == 3) Cp(2, L.n + N) = 1.0;
+  const MatrixXd Cp = sensor_rows(L, m);
   // (plant, controller[, torque computed at the last sample]); tau = C x_c + D y, applied now or next.
   const int size = np + nc + d;
   MatrixXd F = MatrixXd::Zero(size, size);

@@ -1,0 +1,163 @@
+// The exported controller in closed loop (export.hpp, run_controller): a plant discretised exactly
+// at the sample period, driven by the controller's step, beside the continuous design on that plant.
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "hyperarm/export.hpp"
+#include "internal.hpp"
+
+namespace hyperarm {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using namespace export_detail;
+
+// Linear interpolation of the plant's nodal values (its grid `from`) at the nodes `to`.
+MatrixXd interpolation(const std::vector<double>& from, const std::vector<double>& to) {
+  MatrixXd I = MatrixXd::Zero(static_cast<Eigen::Index>(to.size()), static_cast<Eigen::Index>(from.size()));
+  for (std::size_t i = 0; i < to.size(); ++i) {
+    const auto hi = std::upper_bound(from.begin(), from.end(), to[i]);
+    const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(hi - from.begin(), 1), from.size() - 1);
+    const double w = (to[i] - from[k - 1]) / (from[k] - from[k - 1]);
+    I(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k - 1)) = 1.0 - w;
+    I(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = w;
+  }
+  return I;
+}
+
+// The continuous design on the plant: z = (plant, observer), z' = Mc z + f, discretised exactly
+// at T (the augmented matrix's exponential): z_{k+1} = E z_k + g.
+struct DesignLoop {
+  MatrixXd E;
+  VectorXd g;
+  Eigen::RowVectorXd tau_row;  // tau = tau_row z + tau0
+  double tau0 = 0.0;
+};
+
+DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const MatrixXd& bp, const MatrixXd& Cp,
+                       double T, int inputs) {
+  const StateLayout L = loop.layout();
+  const std::vector<int> o = block_indices(L, true), p = block_indices(L, false);
+  const MatrixXd Mopen = MatrixXd(loop.open_matrix());
+  const MatrixXd Bc = observer_inputs(loop, Mopen, o, p, inputs == 3);
+  const int np = static_cast<int>(Mpp.rows()), no = static_cast<int>(o.size()), m = inputs;
+  Eigen::RowVectorXd K(no), D = Eigen::RowVectorXd::Zero(m);
+  for (int i = 0; i < no; ++i) K(i) = loop.law_x()(o[i]);
+  D(0) = loop.law_y()(0);
+  D(1) = loop.law_y()(1);
+  DesignLoop d;
+  d.tau0 = loop.law_offset();
+  d.tau_row.resize(np + no);
+  d.tau_row << D * Cp, K;
+  const MatrixXd Bu = Bc.leftCols(m), btau = Bc.col(m);
+  MatrixXd Mc = MatrixXd::Zero(np + no + 1, np + no + 1);  // the last column: the constant forcing
+  Mc.topLeftCorner(np, np) = Mpp;
+  Mc.block(np, 0, no, np) = Bu * Cp;
+  Mc.block(np, np, no, no) = submatrix(Mopen, o, o);
+  MatrixXd b(np + no, 1);
+  b << bp, btau;
+  Mc.topLeftCorner(np + no, np + no) += b * d.tau_row;
+  Mc.topRightCorner(np + no, 1) = b * d.tau0;
+  const MatrixXd X = (Mc * T).exp();
+  d.E = X.topLeftCorner(np + no, np + no);
+  d.g = X.topRightCorner(np + no, 1);
+  return d;
+}
+
+}  // namespace
+
+ControllerRun run_controller(const ClosedLoop& configured, const DiscreteController& c, const ClosedLoop& plant,
+                             double t_end, const ControllerStep& step, const std::function<bool()>& stop) {
+  std::optional<ClosedLoop> own;
+  const ClosedLoop& loop = exported_loop(configured, c.options, own);
+  if (!c.ok()) throw std::invalid_argument("run_controller: the controller was not exported: " + c.message);
+  if (!plant.ok()) throw std::invalid_argument("run_controller: the plant's loop failed: " + plant.message());
+  if (!(t_end > 0.0) || !std::isfinite(t_end))
+    throw std::invalid_argument("run_controller: t_end must be positive and finite, got " + format_number(t_end));
+  if (plant.spec().plant.l != loop.spec().plant.l)
+    throw std::invalid_argument("run_controller: the plant's length differs from the design's");
+  const double T = c.options.sample_period;
+  const int m = c.inputs();
+  const StateLayout Lp = plant.layout();
+  const std::vector<int> p = block_indices(Lp, false);
+  const int np = static_cast<int>(p.size()), no = c.full_order, n = loop.nodes();
+  const MatrixXd Mp = MatrixXd(plant.open_matrix());
+  MatrixXd bp(np, 1);
+  for (int i = 0; i < np; ++i) bp(i, 0) = plant.input_tau()(p[i]);
+  MatrixXd Phi, Gamma;
+  const MatrixXd Mpp = submatrix(Mp, p, p);
+  discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma);
+  const MatrixXd Cp = sensor_rows(Lp, m);
+  const DesignLoop design = design_loop(loop, Mpp, bp, Cp, T, m);
+  // q at the observer's nodes, from the plant's.
+  const MatrixXd Iq = interpolation(plant.grid(), loop.grid());
+  const auto error_norm = [&](const VectorXd& xp, const VectorXd& qhat) {
+    return loop.norm(Iq * xp.head(Lp.n) - qhat.head(n));
+  };
+
+  const VectorXd init = plant.initial_state(), design_init = loop.initial_state();
+  VectorXd xp(np), z(np + no), xc;
+  for (int i = 0; i < np; ++i) xp(i) = init(p[i]);
+  const std::vector<int> o = block_indices(loop.layout(), true);
+  z.head(np) = xp;
+  for (int i = 0; i < no; ++i) z(np + i) = design_init(o[i]);
+  double pending = c.tau_ref;  // the torque computed at the previous sample (with a delay)
+  ControllerRun r;
+  const long long samples = static_cast<long long>(std::floor(t_end / T + 1e-9)) + 1;
+  const double qr = loop.reference()(n - 1);
+  for (long long k = 0; k < samples; ++k) {
+    if (stop && k % 256 == 0 && stop()) {
+      r.status = Status::failed;
+      r.message = "stopped at t = " + format_number(k * T) + " of " + format_number(t_end);
+      return r;
+    }
+    const VectorXd u = Cp * xp, du = u - c.u_ref;
+    if (k == 0) xc = c.x0 - c.x0_input * du;
+    // The recursion (the exported matrices), fed the torque the arm receives.
+    const double raw = (c.C * xc)(0) + (c.D * du)(0) + c.tau_ref;
+    const double computed = std::clamp(raw, -c.tau_max, c.tau_max);
+    r.saturated = r.saturated || computed != raw;
+    double applied = c.options.delay_samples ? pending : computed;
+    pending = computed;
+    if (step) {
+      const double coded = step(u.data());
+      r.code_error = std::max(r.code_error, std::abs(coded - applied));
+      applied = coded;
+    }
+    const VectorXd qhat = c.observer_map * xc + c.observer_input * du + c.observer_equilibrium;
+    const double design_tau = (design.tau_row * z)(0) + design.tau0;
+    r.t.push_back(k * T);
+    r.tip.push_back(xp(Lp.n - 1));
+    r.tau.push_back(applied);
+    r.observer_error.push_back(error_norm(xp, qhat));
+    r.design_tip.push_back(z(Lp.n - 1));
+    r.design_tau.push_back(design_tau);
+    r.design_observer_error.push_back(error_norm(z.head(np), z.tail(no)));
+    if (!std::isfinite(applied) || !xp.allFinite() || !z.allFinite()) {
+      r.status = Status::diverged;
+      r.message = "the loop is not finite at t = " + format_number(k * T);
+      return r;
+    }
+    r.tip_error = std::max(r.tip_error, std::abs(r.tip.back() - r.design_tip.back()));
+    r.tip_scale = std::max(r.tip_scale, std::abs(r.design_tip.back() - qr));
+    if (k > 0)  // the torque held over the last period against the design's mean over it (trapezoid)
+      r.tau_error = std::max(r.tau_error, std::abs(r.tau[k - 1] - 0.5 * (r.design_tau[k - 1] + design_tau)));
+    r.tau_scale = std::max(r.tau_scale, std::abs(design_tau - loop.reference_torque()));
+    r.observer_error_gap =
+        std::max(r.observer_error_gap, std::abs(r.observer_error.back() - r.design_observer_error.back()));
+    VectorXd in(m + 1);
+    in << du, applied - c.tau_ref;
+    xc = c.A * xc + c.B * in;
+    xp = Phi * xp + Gamma * applied;
+    z = design.E * z + design.g;
+  }
+  r.status = Status::success;
+  return r;
+}
+
+}  // namespace hyperarm

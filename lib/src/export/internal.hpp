@@ -1,0 +1,32 @@
+// What the export's files share (discrete.cpp, check.cpp): the blocks of the loop's state and
+// matrices, the discretisation for held inputs, the observer's input matrix.
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <vector>
+
+#include "hyperarm/export.hpp"
+
+namespace hyperarm::export_detail {
+
+/// Rows and columns of the observer's (q^, q^_t) or the plant's (q, q_t) in the loop's state.
+std::vector<int> block_indices(const StateLayout& L, bool observer);
+/// M's rows `rows` and columns `cols`.
+Eigen::MatrixXd submatrix(const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols);
+/// x' = M x + G u with u held over T: x_{k+1} = Phi x_k + Gamma u_k (ZOH exactly, or Tustin).
+void discretise(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T, Discretization method,
+                Eigen::MatrixXd& Phi, Eigen::MatrixXd& Gamma);
+/// int_0^T e^{M (T - s)} G s / T ds: the response at T to inputs rising linearly from 0 to 1.
+Eigen::MatrixXd ramp_response(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T);
+/// The observer's inputs (y0, yl[, dyl/dt], tau) at the observer's rows `o` (the plant's `p`):
+/// B_y's and B_tau's rows, and the tip rate's column of the open matrix where it is injected.
+Eigen::MatrixXd observer_inputs(const ClosedLoop& loop, const Eigen::MatrixXd& Mopen, const std::vector<int>& o,
+                                const std::vector<int>& p, bool rate);
+/// The loop whose observer is exported: `loop`, or its design on the spectral Galerkin grid of
+/// degree o.degree (built into `storage`).
+const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o, std::optional<ClosedLoop>& storage);
+/// The sensors' readings of the plant's block (q, q_t at the nodes): y0, yl[, dyl/dt].
+Eigen::MatrixXd sensor_rows(const StateLayout& L, int inputs);
+
+}  // namespace hyperarm::export_detail
