@@ -18,6 +18,8 @@ using namespace hyperarm;
 
 namespace {
 
+constexpr Discretization zoh = Discretization::zoh;
+
 SegmentSpec segment(int N, double damping = 0.0) {
   SegmentSpec s = default_scenario();
   s.N = N;
@@ -30,8 +32,11 @@ SegmentSpec segment(int N, double damping = 0.0) {
 struct Recursion {
   const DiscreteController& c;
   Eigen::VectorXd x = c.x0;
+  bool started = false;
   double step(const Eigen::VectorXd& u) {
     const Eigen::VectorXd du = u - c.u_ref;
+    if (!started) x -= c.x0_input * du;  // foh: the first readings' share of the first state
+    started = true;
     const double tau = std::clamp((c.C * x)(0) + (c.D * du)(0) + c.tau_ref, -c.tau_max, c.tau_max);
     Eigen::VectorXd in(du.size() + 1);
     in << du, tau - c.tau_ref;
@@ -60,7 +65,7 @@ TEST(Export, TustinIsTheSteppedObserver) {
   const ClosedLoop loop(spec);
   ASSERT_TRUE(loop.ok()) << loop.message();
   const DiscreteController c =
-      export_controller(loop, {.sample_period = T, .order = 0, .method = Discretization::tustin});
+      export_controller(loop, {.sample_period = T, .degree = 0, .method = Discretization::tustin});
   ASSERT_TRUE(c.ok()) << c.message;
   EXPECT_EQ(c.order(), 2 * 33);
   ArmSimulation arm({spec}, {.sample_period = T});
@@ -84,7 +89,8 @@ TEST(Export, ZeroOrderHoldIsExactForHeldInputs) {
   for (double damping : {0.0, 0.5}) {
     SegmentSpec spec = segment(16, damping);
     const ClosedLoop loop(spec);
-    const DiscreteController c = export_controller(loop, {.sample_period = T, .order = 0});
+    const DiscreteController c =
+        export_controller(loop, {.sample_period = T, .degree = 0, .method = Discretization::zoh});
     ASSERT_TRUE(c.ok()) << c.message;
     EXPECT_EQ(c.inputs(), damping > 0.0 ? 3 : 2);
     std::vector<double> err;
@@ -121,7 +127,7 @@ TEST(Export, SampledRadiusTendsToTheContinuousAbscissa) {
   const double abscissa = closed_loop_spectrum(loop).spectral_abscissa;
   std::vector<double> gap;
   for (double T : {4e-3, 2e-3, 1e-3}) {
-    const DiscreteController c = export_controller(loop, {.sample_period = T, .order = 0});
+    const DiscreteController c = export_controller(loop, {.sample_period = T, .degree = 0, .method = zoh});
     const double rho = sampled_radius(loop, c);
     EXPECT_LT(rho, 1.0);
     gap.push_back(std::abs(std::log(rho) / T - abscissa));
@@ -132,11 +138,11 @@ TEST(Export, SampledRadiusTendsToTheContinuousAbscissa) {
     EXPECT_LT(gap[k] / gap[k + 1], 2.2) << k;
   }
   // A long period destabilises the sampled loop; a delay costs margin.
-  const DiscreteController slow = export_controller(loop, {.sample_period = 0.5, .order = 0});
+  const DiscreteController slow = export_controller(loop, {.sample_period = 0.5, .degree = 0, .method = zoh});
   EXPECT_GT(sampled_radius(loop, slow), 1.0);
-  const DiscreteController prompt = export_controller(loop, {.sample_period = 0.02, .order = 0});
+  const DiscreteController prompt = export_controller(loop, {.sample_period = 0.02, .degree = 0, .method = zoh});
   const DiscreteController late =
-      export_controller(loop, {.sample_period = 0.02, .order = 0, .delay_samples = 1});
+      export_controller(loop, {.sample_period = 0.02, .degree = 0, .method = zoh, .delay_samples = 1});
   EXPECT_GT(sampled_radius(loop, late), sampled_radius(loop, prompt));
 }
 
@@ -146,10 +152,11 @@ TEST(Export, ReductionConvergesToTheFullController) {
   const SegmentSpec spec = segment(32);
   const ClosedLoop loop(spec);
   const double T = 1e-3;
-  const DiscreteController full = export_controller(loop, {.sample_period = T, .order = 0});
+  const DiscreteController full = export_controller(loop, {.sample_period = T, .degree = 0, .method = zoh});
   std::vector<double> err;
   for (int order : {8, 16, 32}) {
-    const DiscreteController c = export_controller(loop, {.sample_period = T, .order = order});
+    const DiscreteController c =
+        export_controller(loop, {.sample_period = T, .degree = 0, .order = order, .method = zoh});
     ASSERT_TRUE(c.ok()) << c.message;
     EXPECT_LE(c.order(), order);
     EXPECT_GE(c.order(), order - 1);
@@ -184,7 +191,8 @@ TEST(Export, GeneratedCodeRunsTheRecursion) {
   std::filesystem::create_directories(dir);
   for (Precision p : {Precision::float64, Precision::float32}) {
     for (int delay : {0, 1}) {
-      ExportOptions o{.sample_period = 1e-3, .order = 10, .delay_samples = delay, .precision = p};
+      // foh (its first sample's correction), modes left out (order 10) or all of them (banded A).
+      ExportOptions o{.sample_period = 1e-3, .order = delay ? 0 : 10, .delay_samples = delay, .precision = p};
       DiscreteController c = export_controller(loop, o);
       ASSERT_TRUE(c.ok()) << c.message;
       c.tau_max = 0.5;  // the saturation exercised
@@ -216,6 +224,7 @@ TEST(Export, GeneratedCodeRunsTheRecursion) {
           want = r.step(u);
         } else {  // the torque computed at k applied at k + 1; the observer fed the applied one
           const Eigen::VectorXd du = u - c.u_ref;
+          if (k == 0) r.x -= c.x0_input * du;
           const double t = std::clamp((c.C * r.x)(0) + (c.D * du)(0) + c.tau_ref, -c.tau_max, c.tau_max);
           Eigen::VectorXd all(4);
           all << du, pending - c.tau_ref;
@@ -240,7 +249,13 @@ TEST(Export, BadInputIsRefused) {
     FAIL();
   } catch (const FieldError& e) {
     EXPECT_NE(std::string(e.what()).find("options.order"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("34"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("18 states"), std::string::npos) << e.what();  // degree 8
+  }
+  try {
+    (void)export_controller(loop, {.degree = 3});
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_NE(std::string(e.what()).find("options.degree"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)export_controller(loop, {.sample_period = 0.0}), FieldError);
   EXPECT_THROW((void)export_controller(loop, {.sample_period = -1e-3}), FieldError);
@@ -251,4 +266,33 @@ TEST(Export, BadInputIsRefused) {
   EXPECT_EQ(c.status, Status::not_applicable);
   EXPECT_NE(c.message.find("true state"), std::string::npos) << c.message;
   EXPECT_THROW((void)generate_c(c), std::invalid_argument);
+}
+
+// foh is second order in T, zoh first: the exported controller in closed loop with a finer plant
+// (discretised exactly at T) against the continuous design on that plant, the period halved.
+TEST(Export, FirstOrderHoldIsSecondOrderInThePeriod) {
+  const ClosedLoop loop(segment(32));
+  SegmentSpec fine = segment(64);
+  const ClosedLoop plant(fine);
+  for (Discretization method : {Discretization::foh, zoh}) {
+    std::vector<double> tip, tau, observer;
+    for (double T : {4e-3, 2e-3, 1e-3}) {
+      const DiscreteController c = export_controller(loop, {.sample_period = T, .method = method});
+      ASSERT_TRUE(c.ok()) << c.message;
+      const ControllerRun r = run_controller(loop, c, plant, 4.0);
+      ASSERT_TRUE(r.ok()) << r.message;
+      EXPECT_EQ(r.code_error, 0.0);
+      tip.push_back(r.relative_tip_error());
+      tau.push_back(r.tau_error / r.tau_scale);
+      observer.push_back(r.observer_error_gap);
+    }
+    const double order = method == zoh ? 1.0 : 2.0, ratio = std::pow(2.0, order);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(tip[k] / tip[k + 1], ratio, 0.15 * ratio) << to_string(method) << " " << k;
+      if (method == zoh) continue;
+      EXPECT_NEAR(observer[k] / observer[k + 1], ratio, 0.15 * ratio) << k;
+      EXPECT_NEAR(tau[k] / tau[k + 1], ratio, 0.15 * ratio) << k;
+    }
+    if (method == Discretization::foh) EXPECT_LE(tip[2], 1e-3);  // 1 kHz: the design's tip to 1e-3 of its step
+  }
 }
