@@ -58,7 +58,7 @@ CommandResult run_robustness(const Scenario& sc, const std::string& out_dir);
 namespace hyperarm::cli {
 // `hyperarm export --out DIR`: the design as a discrete-time controller in C99 (export.*);
 // hyperarm_controller.h/.c, controller.json, summary.json.
-CommandResult run_export(const Scenario& sc, const std::string& out_dir);
+CommandResult run_export(const Scenario& sc, const std::string& out_dir, bool check = false);
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "export_check.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/version.hpp"
 #include "output.hpp"
@@ -58,9 +59,9 @@ double largest_period(double T, double hi, const Good& good) {
 
 // Segment i exported: its files added to `files`, its summary returned (its failure thrown as the
 // command's result through `failure`).
-nlohmann::json export_segment(const Scenario& sc, int i,
-                              std::vector<std::pair<std::string, std::string>>& files,
-                              std::ostringstream& text, std::optional<CommandResult>& failure) {
+nlohmann::json export_segment(const Scenario& sc, int i, bool check,
+                              std::vector<std::pair<std::string, std::string>>& files, std::ostringstream& text,
+                              std::optional<CommandResult>& failure, std::string& missed) {
   const ExportOptions& o = sc.export_options;
   const double decay = sc.robustness.required_decay;
   const std::string seg = sc.segments > 1 ? "segment " + std::to_string(i + 1) + ": " : "";
@@ -93,11 +94,25 @@ nlohmann::json export_segment(const Scenario& sc, int i,
   files.emplace_back(name + ".h", code.header);
   files.emplace_back(name + ".c", code.source);
   const double bytes = c.options.precision == Precision::float32 ? 4.0 : 8.0;
-  text << "  " << seg << name << ".{h,c}: order " << c.order() << " of " << c.full_order << ", inputs "
+  const int kept = c.order() - (c.options.method == Discretization::foh ? c.inputs() : 0);
+  text << "  " << seg << name << ".{h,c}: order " << c.order() << " (the observer's " << kept << " of "
+       << c.full_order << " states" << (kept < c.order() ? ", the last readings" : "") << "), inputs "
        << c.inputs() << ", spectral radius " << fmt_g(rho, 8)
        << " (stable up to T = " << fmt_g(stable_up_to, 3) << " s; decay >= " << fmt_g(decay)
        << " up to T = " << fmt_g(decaying_up_to, 3) << " s)\n";
+  nlohmann::json checked;
+  if (check) {
+    std::string why;
+    checked = check_controller(loop, c, code, name, sc.simulation.t_end, why);
+    if (!why.empty()) missed += seg + why;
+    text << "  " << seg << "check (compiled; the plant by " << checked["plant"].get<std::string>() << ", "
+         << fmt_g(sc.simulation.t_end) << " s): tip angle " << fmt_g(checked["relative_tip_error"].get<double>(), 3)
+         << " of the step off the continuous design, torque " << fmt_g(checked["relative_torque_error"].get<double>(), 3)
+         << ", the code's torque " << fmt_g(checked["code_error"].get<double>(), 3) << " off the matrices' ("
+         << (why.empty() ? "passed" : "FAILED: " + why.substr(0, why.size() - 2)) << ")\n";
+  }
   return {{"name", name},
+          {"check", checked},
           {"order", c.order()},
           {"full_order", c.full_order},
           {"inputs", c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"}
@@ -121,18 +136,20 @@ nlohmann::json export_segment(const Scenario& sc, int i,
 
 }  // namespace
 
-CommandResult run_export(const Scenario& sc, const std::string& out_dir) {
+CommandResult run_export(const Scenario& sc, const std::string& out_dir, bool check) {
   const ExportOptions& o = sc.export_options;
   std::vector<std::pair<std::string, std::string>> files;
   nlohmann::json segments = nlohmann::json::array();
   std::ostringstream text;
+  std::string missed;  // what --check found off the design
   text << "hyperarm export: " << sc.segments << " segment(s) at T = " << fmt_g(o.sample_period) << " s ("
        << to_string(o.method) << ", " << to_string(o.precision)
        << (o.delay_samples ? ", one sample of delay" : "") << ")\n";
   for (int i = 0; i < sc.segments; ++i) {
     std::optional<CommandResult> failure;
-    segments.push_back(export_segment(sc, i, files, text, failure));
+    segments.push_back(export_segment(sc, i, check, files, text, failure, missed));
     if (failure) return *failure;
+    if (segments.back()["check"].is_null()) segments.back().erase("check");
   }
   const nlohmann::json controller = {{"sample_period", o.sample_period},
                                      {"method", to_string(o.method)},
@@ -147,10 +164,14 @@ CommandResult run_export(const Scenario& sc, const std::string& out_dir) {
   files.emplace_back("controller.json", controller.dump(1) + "\n");
   for (auto& s : segments)
     for (const char* k : {"A", "B", "C", "D", "x0", "u_ref"}) s.erase(k);
-  nlohmann::json j = {{"status", "success"}, {"sample_period", o.sample_period}, {"per_segment", segments}};
+  nlohmann::json j = {{"status", missed.empty() ? "success" : "failed"},
+                      {"sample_period", o.sample_period},
+                      {"per_segment", segments}};
+  if (!missed.empty()) j["message"] = "export --check: " + missed.substr(0, missed.size() - 2);
   write_set(output_directory(out_dir), files, j);
   CommandResult r;
   r.json = j;
+  if (!missed.empty()) r.exit_code = kExitNumericalFailure;
   text << "  wrote " << out_dir << "/{"
        << (sc.segments > 1 ? "hyperarm_controller_<i>" : "hyperarm_controller")
        << ".h,.c,controller.json,summary.json}\n";

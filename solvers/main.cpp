@@ -44,7 +44,7 @@ struct Options {
   std::vector<int> grids{16, 32, 64, 128};
   std::string grid, degree;  // --grid, --degree: set as their keys, through the keys' rules
   int samples = 11, modes = 10;
-  bool json = false, quiet = false, quick_verify = false, keys_toml = false;
+  bool json = false, quiet = false, quick_verify = false, keys_toml = false, check = false;
   SweepOptions sweep;
 };
 
@@ -151,7 +151,10 @@ void loop_commands(CLI::App& app, Options& o, std::vector<ScenarioCommand>& cs) 
   exp->add_option("--out", o.out_dir,
                   "Output directory (hyperarm_controller.h, .c, controller.json, summary.json)")
       ->required();
-  cs.push_back({exp, [&o](const Scenario& sc) { return run_export(sc, o.out_dir); }});
+  exp->add_flag("--check", o.check,
+                "Compile the generated C (cc, or $CC) and run it in closed loop with a fine plant beside the "
+                "continuous design (summary.json: check)");
+  cs.push_back({exp, [&o](const Scenario& sc) { return run_export(sc, o.out_dir, o.check); }});
 
   auto* run = scenario_command(
       app, "run", "The main job: design, simulate beside the paper's design, write a report with figures", o);

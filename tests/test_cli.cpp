@@ -1038,19 +1038,32 @@ TEST(Cli, RunInterruptedDuringTheFigures) {
 TEST(Cli, ExportWritesACompilableController) {
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_export");
   std::filesystem::remove_all(dir);
-  CliRun r = run("export --json --out " + dir.string() + " --set simulation.N=32 --set export.order=12");
-  ASSERT_EQ(r.code, 0) << r.err;
+  CliRun r = run("export --json --check --out " + dir.string() +
+                 " --set simulation.N=32 --set export.order=12 --set simulation.t_end=5");
+  ASSERT_EQ(r.code, 3) << r.err;  // the check fails (below); every file is written
   for (const char* f : {"hyperarm_controller.h", "hyperarm_controller.c", "controller.json", "summary.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   const auto c = nlohmann::json::parse(slurp((dir / "controller.json").string()));
   const auto& s = c["segments"][0];
-  EXPECT_EQ(s["order"], 12);
-  EXPECT_EQ(s["A"].size(), 12u);
+  EXPECT_EQ(s["order"], 12 + 2);  // foh: the observer's 12 states and the last two readings
+  EXPECT_EQ(s["A"].size(), 14u);
   EXPECT_EQ(s["B"][0].size(), 3u);  // y0, yl and the applied torque
   EXPECT_EQ(c["config"]["simulation.N"], 32);
   const double rho = s["spectral_radius"].get<double>(), T = c["sample_period"].get<double>();
   EXPECT_LT(rho, 1.0);
   EXPECT_GT(s["largest_stable_period"].get<double>(), T);
+  // --check: the compiled code ran the matrices' recursion; the reduced controller (12 of the
+  // observer's 18 states) is off the continuous design by more than the tolerance: said, exit 3.
+  const auto summary = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  const auto& check = summary["per_segment"][0]["check"];
+  EXPECT_LE(check["code_error"].get<double>(), 1e-9 * check["tip_step"].get<double>());
+  EXPECT_EQ(check["samples"], 5001);
+  EXPECT_FALSE(check["passed"].get<bool>());
+  EXPECT_GT(check["relative_tip_error"].get<double>(), 1e-3);
+  EXPECT_NE(summary["message"].get<std::string>().find("the tip angle is"), std::string::npos);
+  CliRun full = run("export --check --out " + dir.string() + " --set simulation.t_end=5");
+  EXPECT_EQ(full.code, 0) << full.err;
+  EXPECT_NE(full.out.find("(passed)"), std::string::npos) << full.out;
   for (const char* compiler : {"cc", "clang"}) {
     if (std::system((std::string(compiler) + " --version > /dev/null 2>&1").c_str()) != 0) continue;
     const std::string cmd = std::string(compiler) + " -std=c99 -Wall -Wextra -Werror -pedantic -c -o " +
@@ -1065,7 +1078,7 @@ TEST(Cli, ExportWritesACompilableController) {
                    std::to_string(too_long));
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("the largest stable period is"), std::string::npos) << bad.err;
-  CliRun big = run("export --out " + dir.string() + " --set simulation.N=32 --set export.order=67");
+  CliRun big = run("export --out " + dir.string() + " --set export.degree=0 --set simulation.N=32 --set export.order=67");
   EXPECT_EQ(big.code, 2);
   EXPECT_NE(big.err.find("export.order must be at most the observer's 66 states"), std::string::npos)
       << big.err;
@@ -1074,6 +1087,6 @@ TEST(Cli, ExportWritesACompilableController) {
   EXPECT_EQ(state.code, 3);
   EXPECT_NE((state.out + state.err).find("true state"), std::string::npos) << state.out << state.err;
   EXPECT_EQ(nlohmann::json::parse(slurp((dir / "controller.json").string()))["segments"][0]["order"],
-            12);  // kept
+            20);  // the last export's (the default, --check above) kept
   std::filesystem::remove_all(dir);
 }

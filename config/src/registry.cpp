@@ -397,7 +397,7 @@ std::vector<Key> robustness_keys() {
 std::vector<Key> export_keys() {
   constexpr Scope scn = Scope::scenario;
   std::vector<Key> k;
-  for (const char* n : {"sample_period", "order", "method", "delay_samples", "precision"})
+  for (const char* n : {"sample_period", "degree", "order", "method", "delay_samples", "precision"})
     k.push_back(
         row(ExportOptions::fields(), scn, SCN(export_options), {n, std::string("export.") + n, "options"}));
   return k;

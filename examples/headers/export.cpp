@@ -12,8 +12,9 @@ int main() {
   const double rho = hyperarm::sampled_radius(loop, c);          // < 1: the sampled loop is stable
   const hyperarm::GeneratedCode code = hyperarm::generate_c(c);  // hyperarm_controller.h and .c
   // example end
-  // The default order, a stable sampled loop, and the step function in the source.
-  return c.order() <= 16 && rho < 1.0 && code.source.find("hyperarm_controller_step") != std::string::npos
+  // The default: the observer's 2 (8 + 1) states on the spectral grid of degree 8 and, for foh,
+  // the last two readings; a stable sampled loop; the step function in the source.
+  return c.order() == 2 * (8 + 1) + 2 && rho < 1.0 && code.source.find("hyperarm_controller_step") != std::string::npos
              ? 0
              : 1;
 }

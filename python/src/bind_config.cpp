@@ -16,6 +16,7 @@ void init_config(py::module_& m) {
             const ExportOptions& o = s.export_options;
             py::dict d;  // the keywords of export_controller
             d["sample_period"] = o.sample_period;
+            d["degree"] = o.degree;
             d["order"] = o.order;
             d["method"] = to_string(o.method);
             d["delay_samples"] = o.delay_samples;

@@ -13,7 +13,7 @@ def test_tustin_controller_in_numpy_is_the_stepped_observer():
     T = 0.01
     sc = ha.load_config(None, ["simulation.N=16", "sensors.sample_period=%g" % T])
     loop = ha.ClosedLoop(sc.segment)
-    c = ha.export_controller(loop, sample_period=T, order=0, method="tustin")
+    c = ha.export_controller(loop, sample_period=T, degree=0, method="tustin")
     assert c.ok, c.message
     assert c.A.shape == (34, 34) and c.B.shape == (34, 3) and c.C.shape == (1, 34) and c.D.shape == (1, 2)
     arm = ha.ArmSimulation(sc.segment, sample_period=T)
@@ -31,11 +31,11 @@ def test_tustin_controller_in_numpy_is_the_stepped_observer():
 
 def test_scenario_keys_radius_and_code():
     sc = ha.load_config(None, ["simulation.N=16", "export.order=8", "export.precision=float"])
-    assert sc.export_options == {"sample_period": 1e-3, "order": 8, "method": "zoh", "delay_samples": 0,
-                                 "precision": "float"}
+    assert sc.export_options == {"sample_period": 1e-3, "degree": 8, "order": 8, "method": "foh",
+                                 "delay_samples": 0, "precision": "float"}
     loop = ha.ClosedLoop(sc.segment)
     c = ha.export_controller(loop, **sc.export_options)
-    assert c.ok and c.order == 8 and c.precision == "float"
+    assert c.ok and c.order == 8 + 2 and c.precision == "float"  # foh: the last readings join the state
     assert 0.99 < ha.sampled_radius(loop, c) < 1.0
     header, source = ha.generate_c(c, name="arm_ctrl")
     assert "void arm_ctrl_step(arm_ctrl* c, const arm_ctrl_real u[], arm_ctrl_real* tau);" in header
@@ -45,10 +45,12 @@ def test_scenario_keys_radius_and_code():
 def test_bad_input_names_the_keyword():
     loop = ha.ClosedLoop(ha.load_config(None, ["simulation.N=16"]).segment)
     with pytest.raises(ValueError, match="^order must be at most the observer's 34 states"):
-        ha.export_controller(loop, order=35)
+        ha.export_controller(loop, degree=0, order=35)
+    with pytest.raises(ValueError, match="^degree must be 0"):
+        ha.export_controller(loop, degree=2)
     with pytest.raises(ValueError, match="sample_period"):
         ha.export_controller(loop, sample_period=0.0)
-    with pytest.raises(ValueError, match="method must be one of zoh, tustin"):
+    with pytest.raises(ValueError, match="method must be one of zoh, tustin, foh"):
         ha.export_controller(loop, method="euler")
     with pytest.raises(TypeError, match="unknown option 'rate'"):
         ha.export_controller(loop, rate=1)

@@ -36,7 +36,7 @@ const FieldTable<ExportOptions>& ExportOptions::fields() {
 void ExportOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (degree > 0 && degree < 4)
-    throw FieldError(prefix + ".degree",
+    throw FieldError(prefix.empty() ? "degree" : prefix + ".degree",
                      "must be 0 (the loop's own grid) or a spectral degree of at least 4, got " +
                          std::to_string(degree));
 }
@@ -233,9 +233,8 @@ DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& opti
   const int states = static_cast<int>(o.size());
   if (options.order > states)
     throw FieldError("options.order", "must be at most the observer's " + std::to_string(states) +
-                                          " states (2 (N + 1), N = " +
-                                          (options.degree > 0 ? "options.degree" : "simulation.N") +
-                                          " = " + std::to_string(N) + "), got " + std::to_string(options.order));
+                                          " states (2 (N + 1) for N = " + std::to_string(N) + "), got " +
+                                          std::to_string(options.order));
   const Eigen::RowVectorXd& Kx = loop.law_x();
   double on_plant = 0.0;
   for (int i : p) on_plant = std::max(on_plant, std::abs(Kx(i)));

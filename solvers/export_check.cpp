@@ -1,0 +1,122 @@
+// `hyperarm export --check`: the generated C compiled by the system's compiler, loaded, and run in
+// closed loop (run_controller) with a finite-difference plant finer than the design's grid, beside
+// the continuous design on that plant.
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "export_check.hpp"
+#include "output.hpp"
+
+namespace hyperarm::cli {
+
+namespace {
+
+// The library compiled from `code`, loaded; removed with its directory when destroyed.
+class LoadedController {
+ public:
+  LoadedController(const GeneratedCode& code, const std::string& name) {
+    const char* cc = std::getenv("CC");
+    const std::string compiler = cc && *cc ? cc : "cc";
+    dir_ = std::filesystem::temp_directory_path() / ("hyperarm_check_" + std::to_string(::getpid()) + "_" + name);
+    std::filesystem::create_directories(dir_);
+    std::ofstream(dir_ / (name + ".h")) << code.header;
+    std::ofstream(dir_ / (name + ".c")) << code.source;
+    const std::string so = (dir_ / (name + ".so")).string(), log = (dir_ / "cc.log").string();
+    const std::string cmd = compiler + " -std=c99 -O2 -Wall -Wextra -Werror -pedantic -shared -fPIC -o '" + so +
+                            "' '" + (dir_ / (name + ".c")).string() + "' > '" + log + "' 2>&1";
+    if (std::system(cmd.c_str()) != 0) {
+      std::ifstream in(log);
+      std::stringstream text;
+      text << in.rdbuf();
+      throw std::runtime_error("export --check: " + compiler + " could not compile " + name + ".c" +
+                               (text.str().empty() ? std::string(" (is a C compiler installed? set CC)")
+                                                   : ":\n" + text.str()));
+    }
+    handle_ = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle_) throw std::runtime_error(std::string("export --check: ") + dlerror());
+    init_ = dlsym(handle_, (name + "_init").c_str());
+    step_ = dlsym(handle_, (name + "_step").c_str());
+    if (!init_ || !step_) throw std::runtime_error("export --check: " + name + "_init or _step not found");
+  }
+  ~LoadedController() {
+    if (handle_) dlclose(handle_);
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  LoadedController(const LoadedController&) = delete;
+  LoadedController& operator=(const LoadedController&) = delete;
+
+  // The controller's step on a fresh state of `order` values, in the code's arithmetic.
+  ControllerStep step(int order, int inputs, bool single) {
+    state_.assign(static_cast<std::size_t>(order + 4), 0.0);  // x[order], pending, started: in doubles
+    reinterpret_cast<void (*)(void*)>(init_)(state_.data());
+    if (!single)
+      return [this](const double* u) {
+        double tau = 0.0;
+        reinterpret_cast<void (*)(void*, const double*, double*)>(step_)(state_.data(), u, &tau);
+        return tau;
+      };
+    return [this, inputs](const double* u) {
+      float v[3] = {0.0f, 0.0f, 0.0f}, tau = 0.0f;
+      for (int i = 0; i < inputs; ++i) v[i] = static_cast<float>(u[i]);
+      reinterpret_cast<void (*)(void*, const float*, float*)>(step_)(state_.data(), v, &tau);
+      return static_cast<double>(tau);
+    };
+  }
+
+ private:
+  std::filesystem::path dir_;
+  void* handle_ = nullptr;
+  void* init_ = nullptr;
+  void* step_ = nullptr;
+  std::vector<double> state_;
+};
+
+}  // namespace
+
+nlohmann::json check_controller(const ClosedLoop& loop, const DiscreteController& c, const GeneratedCode& code,
+                                const std::string& name, double t_end, std::string& failure) {
+  SegmentSpec fine = loop.spec();
+  fine.N = std::max(256, loop.spec().space == SpaceScheme::finite_difference ? 2 * loop.spec().N : 256);
+  fine.space = SpaceScheme::finite_difference;
+  const ClosedLoop plant(fine);
+  if (!plant.ok()) throw std::runtime_error("export --check: the fine plant failed: " + plant.message());
+  LoadedController compiled(code, name);
+  const bool single = c.options.precision == Precision::float32;
+  const ControllerRun r = run_controller(loop, c, plant, t_end, compiled.step(c.order(), c.inputs(), single),
+                                         [] { return interrupt_requested(); });
+  if (!r.ok()) throw std::runtime_error("export --check: " + r.message);
+  const double tau_relative = r.tau_scale > 0.0 ? r.tau_error / r.tau_scale : r.tau_error;
+  const double code_relative = r.tau_scale > 0.0 ? r.code_error / r.tau_scale : r.code_error;
+  const double code_tolerance = single ? 1e-3 : 1e-9;
+  std::ostringstream why;
+  if (r.saturated) why << "the torque saturated (actuator.tau_max), the continuous design is linear; ";
+  if (!(r.relative_tip_error() <= check_tolerance))
+    why << "the tip angle is " << fmt_g(r.relative_tip_error(), 3) << " of the step off the design's; ";
+  if (!(tau_relative <= check_tolerance))
+    why << "the torque is " << fmt_g(tau_relative, 3) << " of its excursion off the design's; ";
+  if (!(code_relative <= code_tolerance))
+    why << "the compiled code's torque is " << fmt_g(code_relative, 3) << " off the exported matrices'; ";
+  failure = why.str();
+  return {{"passed", failure.empty()},
+          {"plant", "finite_difference N = " + std::to_string(fine.N)},
+          {"t_end", t_end},
+          {"samples", r.t.size()},
+          {"tolerance", check_tolerance},
+          {"tip_error", r.tip_error},
+          {"tip_step", r.tip_scale},
+          {"relative_tip_error", r.relative_tip_error()},
+          {"torque_error", r.tau_error},
+          {"relative_torque_error", tau_relative},
+          {"observer_error_gap", r.observer_error_gap},
+          {"code_error", r.code_error},
+          {"saturated", r.saturated}};
+}
+
+}  // namespace hyperarm::cli

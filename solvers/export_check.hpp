@@ -1,0 +1,22 @@
+// `hyperarm export --check` (export_check.cpp).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hyperarm/export.hpp"
+
+namespace hyperarm::cli {
+
+/// The check's tolerance on the tip angle (relative to the step) and the torque (to its excursion).
+inline constexpr double check_tolerance = 1e-3;
+
+/// The generated `code` (named `name`) compiled by $CC (default cc), loaded and run at its period
+/// in closed loop with a finite-difference plant of max(256, 2 N) intervals over [0, t_end],
+/// beside the continuous design on that plant: the summary's "check" object. `failure` says what
+/// missed the tolerance (empty when it passed). Throws std::runtime_error when the code does not
+/// compile or load, or the run is stopped.
+nlohmann::json check_controller(const ClosedLoop& loop, const DiscreteController& c, const GeneratedCode& code,
+                                const std::string& name, double t_end, std::string& failure);
+
+}  // namespace hyperarm::cli
