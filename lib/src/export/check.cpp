@@ -69,37 +69,39 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   return d;
 }
 
-}  // namespace
-
-ControllerRun run_controller(const ClosedLoop& configured, const DiscreteController& c, const ClosedLoop& plant,
-                             double t_end, const ControllerStep& step, const std::function<bool()>& stop) {
-  std::optional<ClosedLoop> own;
-  const ClosedLoop& loop = exported_loop(configured, c.options, own);
+void check_arguments(const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop& plant,
+                     double t_end) {
   if (!c.ok()) throw std::invalid_argument("run_controller: the controller was not exported: " + c.message);
   if (!plant.ok()) throw std::invalid_argument("run_controller: the plant's loop failed: " + plant.message());
   if (!(t_end > 0.0) || !std::isfinite(t_end))
     throw std::invalid_argument("run_controller: t_end must be positive and finite, got " + format_number(t_end));
   if (plant.spec().plant.l != loop.spec().plant.l)
     throw std::invalid_argument("run_controller: the plant's length differs from the design's");
+}
+
+}  // namespace
+
+ControllerRun run_controller(const ClosedLoop& configured, const DiscreteController& c,
+                             const ClosedLoop& plant, double t_end, const ControllerStep& step,
+                             const std::function<bool()>& stop) {
+  std::optional<ClosedLoop> own;
+  const ClosedLoop& loop = exported_loop(configured, c.options, own);
+  check_arguments(loop, c, plant, t_end);
   const double T = c.options.sample_period;
   const int m = c.inputs();
   const StateLayout Lp = plant.layout();
   const std::vector<int> p = block_indices(Lp, false);
   const int np = static_cast<int>(p.size()), no = c.full_order, n = loop.nodes();
-  const MatrixXd Mp = MatrixXd(plant.open_matrix());
-  MatrixXd bp(np, 1);
+  MatrixXd bp(np, 1), Phi, Gamma;
   for (int i = 0; i < np; ++i) bp(i, 0) = plant.input_tau()(p[i]);
-  MatrixXd Phi, Gamma;
-  const MatrixXd Mpp = submatrix(Mp, p, p);
+  const MatrixXd Mpp = submatrix(MatrixXd(plant.open_matrix()), p, p);
   discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma);
   const MatrixXd Cp = sensor_rows(Lp, m);
   const DesignLoop design = design_loop(loop, Mpp, bp, Cp, T, m);
-  // q at the observer's nodes, from the plant's.
-  const MatrixXd Iq = interpolation(plant.grid(), loop.grid());
+  const MatrixXd Iq = interpolation(plant.grid(), loop.grid());  // q at the observer's nodes
   const auto error_norm = [&](const VectorXd& xp, const VectorXd& qhat) {
     return loop.norm(Iq * xp.head(Lp.n) - qhat.head(n));
   };
-
   const VectorXd init = plant.initial_state(), design_init = loop.initial_state();
   VectorXd xp(np), z(np + no), xc;
   for (int i = 0; i < np; ++i) xp(i) = init(p[i]);

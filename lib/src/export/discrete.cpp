@@ -219,6 +219,33 @@ void predict_midpoint(DiscreteController& c, const MatrixXd& M, const MatrixXd& 
   c.A = A, c.B = B, c.C = C, c.x0 = x0, c.x0_input = x0_input, c.observer_map = R;
 }
 
+// The controller's matrices from the observer's discretisation (Phi, Gamma; M, Bc continuous):
+// foh's change of state and its midpoint torque, the modes' real form, the reduction.
+void realise(DiscreteController& c, const MatrixXd& Phi, MatrixXd Gamma, const Eigen::RowVectorXd& K,
+             const Eigen::RowVectorXd& D, const VectorXd& x0, const MatrixXd& M, const MatrixXd& Bc) {
+  const ExportOptions& options = c.options;
+  const int states = static_cast<int>(Phi.rows()), m = static_cast<int>(D.size());
+  c.observer_input = MatrixXd::Zero(states, m);
+  MatrixXd Gx = MatrixXd::Zero(states, m);      // the first state's share of du_0 (foh)
+  if (options.method == Discretization::foh) {  // x_k = xi_k + G2 du_k (sensors linear between samples)
+    const MatrixXd G2 = ramp_response(M, Bc.leftCols(m), options.sample_period);
+    Gamma.leftCols(m) += Phi * G2 - G2;
+    c.observer_input = G2;
+    Gx = G2;
+  }
+  MatrixXd both(states, Gamma.cols() + m);
+  both << Gamma, Gx;
+  // The modes' real block-diagonal form (all of them at order 0), unless its eigenvectors are too
+  // ill-conditioned to carry the full controller: then the matrices as they are.
+  if (!reduce(c, Phi, both, K, x0, options.order == 0 ? states : options.order) && options.order == 0) {
+    c.A = Phi, c.B = both, c.C = K, c.x0 = x0;
+    c.observer_map = MatrixXd::Identity(states, states);
+  }
+  c.x0_input = c.B.rightCols(m);
+  c.B = MatrixXd(c.B.leftCols(Gamma.cols()));
+  if (options.method == Discretization::foh) predict_midpoint(c, M, Bc, K, D);
+}
+
 DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& options) {
   DiscreteController c;
   c.options = options;
@@ -277,25 +304,7 @@ DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& opti
   for (int i = 0; i < states; ++i) x0(i) = init(o[i]) - xbar(i);
   c.full_order = states;
   c.observer_equilibrium = xbar;
-  c.observer_input = MatrixXd::Zero(states, m);
-  MatrixXd Gx = MatrixXd::Zero(states, m);  // the first state's share of du_0 (foh)
-  if (options.method == Discretization::foh) {  // x_k = xi_k + G2 du_k (sensors linear between samples)
-    const MatrixXd G2 = ramp_response(submatrix(Mopen, o, o), Bc.leftCols(m), options.sample_period);
-    Gamma.leftCols(m) += Phi * G2 - G2;
-    c.observer_input = G2;
-    Gx = G2;
-  }
-  MatrixXd both(states, Gamma.cols() + m);
-  both << Gamma, Gx;
-  // The modes' real block-diagonal form (all of them at order 0), unless its eigenvectors are too
-  // ill-conditioned to carry the full controller: then the matrices as they are.
-  if (!reduce(c, Phi, both, K, x0, options.order == 0 ? states : options.order) && options.order == 0) {
-    c.A = Phi, c.B = both, c.C = K, c.x0 = x0;
-    c.observer_map = MatrixXd::Identity(states, states);
-  }
-  c.x0_input = c.B.rightCols(m);
-  c.B = MatrixXd(c.B.leftCols(Gamma.cols()));
-  if (options.method == Discretization::foh) predict_midpoint(c, submatrix(Mopen, o, o), Bc, K, D);
+  realise(c, Phi, Gamma, K, D, x0, submatrix(Mopen, o, o), Bc);
   if (!c.A.allFinite() || !c.B.allFinite() || !c.C.allFinite() || !std::isfinite(c.tau_ref)) {
     c.status = Status::not_finite;
     c.message = "the exported controller is not finite (the observer's modes could not be separated)";
