@@ -92,15 +92,21 @@ nlohmann::json check_controller(const ClosedLoop& loop, const DiscreteController
   const ControllerRun r = run_controller(loop, c, plant, t_end, compiled.step(c.order(), c.inputs(), single),
                                          [] { return interrupt_requested(); });
   if (!r.ok()) throw std::runtime_error("export --check: " + r.message);
-  const double tau_relative = r.tau_scale > 0.0 ? r.tau_error / r.tau_scale : r.tau_error;
-  const double code_relative = r.tau_scale > 0.0 ? r.code_error / r.tau_scale : r.code_error;
+  const auto relative = [](double e, double scale) { return scale > 0.0 ? e / scale : e; };
+  const double tau_relative = relative(r.tau_rms_error, r.tau_scale);
+  const double observer_relative = relative(r.observer_error_rms_gap, r.observer_error_scale);
+  const double code_relative = relative(r.code_error, r.tau_scale);
   const double code_tolerance = single ? 1e-3 : 1e-9;
   std::ostringstream why;
   if (r.saturated) why << "the torque saturated (actuator.tau_max), the continuous design is linear; ";
   if (!(r.relative_tip_error() <= check_tolerance))
     why << "the tip angle is " << fmt_g(r.relative_tip_error(), 3) << " of the step off the design's; ";
   if (!(tau_relative <= check_tolerance))
-    why << "the torque is " << fmt_g(tau_relative, 3) << " of its excursion off the design's; ";
+    why << "the torque is " << fmt_g(tau_relative, 3)
+        << " of its excursion off the design's (root mean square); ";
+  if (!(observer_relative <= check_tolerance))
+    why << "the observer error is " << fmt_g(observer_relative, 3)
+        << " of its largest off the design's (root mean square); ";
   if (!(code_relative <= code_tolerance))
     why << "the compiled code's torque is " << fmt_g(code_relative, 3) << " off the exported matrices'; ";
   failure = why.str();
@@ -113,8 +119,12 @@ nlohmann::json check_controller(const ClosedLoop& loop, const DiscreteController
           {"tip_step", r.tip_scale},
           {"relative_tip_error", r.relative_tip_error()},
           {"torque_error", r.tau_error},
+          {"torque_rms_error", r.tau_rms_error},
+          {"torque_excursion", r.tau_scale},
           {"relative_torque_error", tau_relative},
           {"observer_error_gap", r.observer_error_gap},
+          {"observer_error_rms_gap", r.observer_error_rms_gap},
+          {"relative_observer_error_gap", observer_relative},
           {"code_error", r.code_error},
           {"saturated", r.saturated}};
 }

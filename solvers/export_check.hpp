@@ -8,7 +8,11 @@
 
 namespace hyperarm::cli {
 
-/// The check's tolerance on the tip angle (relative to the step) and the torque (to its excursion).
+/// The check's tolerance: on the tip angle's largest difference (relative to the step); on the
+/// torque's and the observer error's root-mean-square differences over the run (relative to the
+/// torque's excursion, to the observer error's largest value). Their largest differences, reported
+/// too, sit in the first periods, where from an initial guess the design's torque moves by tens of
+/// per cent within a few periods.
 inline constexpr double check_tolerance = 1e-3;
 
 /// The generated `code` (named `name`) compiled by $CC (default cc), loaded and run at its period

@@ -57,6 +57,54 @@ double largest_period(double T, double hi, const Good& good) {
   return lo;
 }
 
+// The controller's coefficients rounded to single precision (what the float code computes with).
+DiscreteController rounded_to_float(DiscreteController c) {
+  for (Eigen::MatrixXd* M : {&c.A, &c.B}) *M = M->cast<float>().cast<double>();
+  c.C = c.C.cast<float>().cast<double>();
+  c.D = c.D.cast<float>().cast<double>();
+  return c;
+}
+
+// The margins of the exported controller against the continuous design's: the robust radius of
+// the sampled loop (robustness.*), and the spectral radius, largest stable period and robust radius
+// with the other delay and in the other precision.
+nlohmann::json margins(const Scenario& sc, int i, const ClosedLoop& loop, const DiscreteController& c,
+                       std::ostringstream& text, const std::string& seg) {
+  const RobustRadius continuous = RobustnessAnalysis(sc.arm[i], sc.robustness).radius();
+  const auto robust = [&](const DiscreteController& d) {
+    return sampled_robustness(sc.arm[i], d, sc.robustness).radius();
+  };
+  const RobustRadius exported = robust(c);
+  ExportOptions other = c.options;
+  other.delay_samples = 1 - other.delay_samples;
+  const DiscreteController delayed = export_controller(loop, other);
+  const DiscreteController single = rounded_to_float(c);
+  const auto variant = [&](const DiscreteController& d, const ExportOptions& o) {
+    if (!d.ok()) return nlohmann::json{{"status", to_string(d.status)}, {"message", d.message}};
+    const double rho = sampled_radius(loop, d);
+    const auto stable = [&](double T) { return radius_at(loop, o, T) < 1.0; };
+    return nlohmann::json{
+        {"delay_samples", o.delay_samples},
+        {"spectral_radius", rho},
+        {"largest_stable_period", rho < 1.0 ? largest_period(o.sample_period, 1.0, stable) : 0.0},
+        {"robust_radius", rho < 1.0 ? robust(d).radius : 0.0}};
+  };
+  nlohmann::json with_delay = variant(delayed, other), in_float = variant(single, c.options);
+  in_float.erase("largest_stable_period");  // the period search exports again, in double
+  const double ratio = continuous.radius > 0.0 ? exported.radius / continuous.radius : 0.0;
+  text << "  " << seg << "robust radius " << fmt_g(exported.radius, 4) << " (the continuous design's "
+       << fmt_g(continuous.radius, 4) << ": " << fmt_g(100.0 * ratio, 3) << " %); "
+       << (other.delay_samples ? "with" : "without") << " one sample of delay "
+       << (with_delay.contains("robust_radius") ? fmt_g(with_delay["robust_radius"].get<double>(), 4) : "-")
+       << ", in float " << fmt_g(in_float["robust_radius"].get<double>(), 4) << "\n";
+  return {{"continuous_robust_radius", continuous.radius},
+          {"robust_radius", exported.radius},
+          {"robust_radius_ratio", ratio},
+          {"parameters", sc.robustness.parameters.size()},
+          {other.delay_samples ? "with_delay" : "without_delay", with_delay},
+          {c.options.precision == Precision::float32 ? "in_double" : "in_float", in_float}};
+}
+
 // Segment i exported: its files added to `files`, its summary returned (its failure thrown as the
 // command's result through `failure`).
 nlohmann::json export_segment(const Scenario& sc, int i, bool check,
@@ -106,13 +154,18 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
     checked = check_controller(loop, c, code, name, sc.simulation.t_end, why);
     if (!why.empty()) missed += seg + why;
     text << "  " << seg << "check (compiled; the plant by " << checked["plant"].get<std::string>() << ", "
-         << fmt_g(sc.simulation.t_end) << " s): tip angle " << fmt_g(checked["relative_tip_error"].get<double>(), 3)
-         << " of the step off the continuous design, torque " << fmt_g(checked["relative_torque_error"].get<double>(), 3)
+         << fmt_g(sc.simulation.t_end) << " s): tip angle "
+         << fmt_g(checked["relative_tip_error"].get<double>(), 3)
+         << " of the step off the continuous design, torque "
+         << fmt_g(checked["relative_torque_error"].get<double>(), 3) << " (rms), observer error "
+         << fmt_g(checked["relative_observer_error_gap"].get<double>(), 3) << " (rms)"
          << ", the code's torque " << fmt_g(checked["code_error"].get<double>(), 3) << " off the matrices' ("
          << (why.empty() ? "passed" : "FAILED: " + why.substr(0, why.size() - 2)) << ")\n";
   }
+  const nlohmann::json margin = margins(sc, i, loop, c, text, seg);
   return {{"name", name},
           {"check", checked},
+          {"margins", margin},
           {"order", c.order()},
           {"full_order", c.full_order},
           {"inputs", c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"}

@@ -1053,7 +1053,7 @@ TEST(Cli, ExportWritesACompilableController) {
   EXPECT_LT(rho, 1.0);
   EXPECT_GT(s["largest_stable_period"].get<double>(), T);
   // --check: the compiled code ran the matrices' recursion; the reduced controller (12 of the
-  // observer's 18 states) is off the continuous design by more than the tolerance: said, exit 3.
+  // observer's 26 states) is off the continuous design by more than the tolerance: said, exit 3.
   const auto summary = nlohmann::json::parse(slurp((dir / "summary.json").string()));
   const auto& check = summary["per_segment"][0]["check"];
   EXPECT_LE(check["code_error"].get<double>(), 1e-9 * check["tip_step"].get<double>());
@@ -1087,6 +1087,6 @@ TEST(Cli, ExportWritesACompilableController) {
   EXPECT_EQ(state.code, 3);
   EXPECT_NE((state.out + state.err).find("true state"), std::string::npos) << state.out << state.err;
   EXPECT_EQ(nlohmann::json::parse(slurp((dir / "controller.json").string()))["segments"][0]["order"],
-            20);  // the last export's (the default, --check above) kept
+            28);  // the last export's (the default, --check above) kept
   std::filesystem::remove_all(dir);
 }

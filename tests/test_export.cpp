@@ -249,7 +249,7 @@ TEST(Export, BadInputIsRefused) {
     FAIL();
   } catch (const FieldError& e) {
     EXPECT_NE(std::string(e.what()).find("options.order"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("18 states"), std::string::npos) << e.what();  // degree 8
+    EXPECT_NE(std::string(e.what()).find("26 states"), std::string::npos) << e.what();  // degree 12
   }
   try {
     (void)export_controller(loop, {.degree = 3});

@@ -12,9 +12,10 @@ int main() {
   const double rho = hyperarm::sampled_radius(loop, c);          // < 1: the sampled loop is stable
   const hyperarm::GeneratedCode code = hyperarm::generate_c(c);  // hyperarm_controller.h and .c
   // example end
-  // The default: the observer's 2 (8 + 1) states on the spectral grid of degree 8 and, for foh,
+  // The default: the observer's 2 (12 + 1) states on the spectral grid of degree 12 and, for foh,
   // the last two readings; a stable sampled loop; the step function in the source.
-  return c.order() == 2 * (8 + 1) + 2 && rho < 1.0 && code.source.find("hyperarm_controller_step") != std::string::npos
+  return c.order() == 2 * (12 + 1) + 2 && rho < 1.0 &&
+                 code.source.find("hyperarm_controller_step") != std::string::npos
              ? 0
              : 1;
 }

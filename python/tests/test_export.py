@@ -31,7 +31,7 @@ def test_tustin_controller_in_numpy_is_the_stepped_observer():
 
 def test_scenario_keys_radius_and_code():
     sc = ha.load_config(None, ["simulation.N=16", "export.order=8", "export.precision=float"])
-    assert sc.export_options == {"sample_period": 1e-3, "degree": 8, "order": 8, "method": "foh",
+    assert sc.export_options == {"sample_period": 1e-3, "degree": 12, "order": 8, "method": "foh",
                                  "delay_samples": 0, "precision": "float"}
     loop = ha.ClosedLoop(sc.segment)
     c = ha.export_controller(loop, **sc.export_options)
@@ -59,3 +59,36 @@ def test_bad_input_names_the_keyword():
     assert not c.ok and c.status == "not_applicable" and "true state" in c.message
     with pytest.raises(ValueError, match="not exported"):
         ha.generate_c(c)
+
+
+def test_run_controller_with_a_python_step_and_the_sampled_radius():
+    """A controller of one's own in closed loop: the exported matrices' recursion written here in
+    numpy (the first sample's correction for foh) as the step gives the library's own run; foh's
+    tip angle error falls four times when the period halves; the robust radius of the sampled loop."""
+    sc = ha.load_config(None, ["simulation.N=32"])
+    loop = ha.ClosedLoop(sc.segment)
+    plant = ha.ClosedLoop(ha.load_config(None, ["simulation.N=64"]).segment)
+    errors = []
+    for T in (2e-3, 1e-3):
+        c = ha.export_controller(loop, sample_period=T)
+        state = {"x": None}
+
+        def step(u, c=c, state=state):
+            du = u - c.u_ref
+            if state["x"] is None:
+                state["x"] = c.x0 - c.x0_input @ du
+            x = state["x"]
+            tau = float(c.C @ x + c.D @ du) + c.tau_ref
+            state["x"] = c.A @ x + c.B @ np.append(du, tau - c.tau_ref)
+            return tau
+
+        r = ha.run_controller(loop, c, plant, 2.0, step)
+        assert r.ok, r.message
+        assert r.code_error <= 1e-12 * r.tau_scale
+        assert len(r.t) == len(r.tip) == round(2.0 / T) + 1
+        errors.append(r.relative_tip_error)
+    assert 3.4 < errors[0] / errors[1] < 4.6, errors
+    c = ha.export_controller(loop)
+    assert ha.sampled_abscissa(c, loop) < 0.0
+    analysis = ha.sampled_robustness(sc.segment, c, N=12)
+    assert analysis.ok and analysis.radius().radius > 0.0

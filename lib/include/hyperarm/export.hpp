@@ -33,6 +33,7 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
+#include "hyperarm/robustness.hpp"
 #include "hyperarm/status.hpp"
 
 namespace hyperarm {
@@ -68,7 +69,7 @@ struct ExportOptions {
   double sample_period = 1e-3;  ///< T [s] (> 0)
   /// The observer exported: the design's on the spectral Galerkin grid of this degree (>= 4), 2
   /// (degree + 1) states; 0 = on the loop's own grid (simulation.space, simulation.N).
-  int degree = 8;
+  int degree = 12;
   int order = 0;  ///< observer states kept (the slowest modes, |s| smallest); 0 = all of them
   Discretization method = Discretization::foh;  ///< foh, zoh or tustin
   int delay_samples = 0;                        ///< 0, or 1: the torque computed at sample k applied at k + 1
@@ -127,6 +128,16 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
 double sampled_radius(const ClosedLoop& loop, const DiscreteController& controller,
                       const ClosedLoop* plant = nullptr);
 
+/// log(rho) / T of the sampled loop with `plant`'s plant (sampled_radius): the discrete
+/// counterpart of the closed loop's spectral abscissa (negative: the sampled loop decays at that rate).
+double sampled_abscissa(const DiscreteController& controller, const ClosedLoop& plant);
+
+/// The robustness of the exported controller: `design`'s analysis (robustness.hpp: the radius, the
+/// margins, the map) with each scaled plant's sampled loop under `controller` (sampled_abscissa)
+/// in place of the continuous closed loop's spectrum. The plants live on the options' grid.
+RobustnessAnalysis sampled_robustness(const SegmentSpec& design, const DiscreteController& controller,
+                                      const RobustnessOptions& options);
+
 /// One sample of a controller on the arm: the readings u = (y0, yl[, dyl/dt]) in, the torque
 /// applied until the next sample out (the generated code's step, for instance).
 using ControllerStep = std::function<double(const double* u)>;
@@ -150,8 +161,11 @@ struct ControllerRun {
   double tip_error = 0.0;           ///< max_k |tip - design_tip|
   double tip_scale = 0.0;           ///< max_k |design_tip - q^r(l)|: the design's largest tip error (the step)
   double tau_error = 0.0;  ///< max_k |tau_k - (design_tau_k + design_tau_{k+1}) / 2|: held against the design's mean
+  double tau_rms_error = 0.0;       ///< the same differences' root mean square over the run
   double tau_scale = 0.0;           ///< max_k |design_tau - tau_r|
   double observer_error_gap = 0.0;  ///< max_k of the difference of the two ||q - q^||
+  double observer_error_rms_gap = 0.0;  ///< the same differences' root mean square over the run
+  double observer_error_scale = 0.0;    ///< max_k of the design's ||q - q^||
   double code_error = 0.0;  ///< max_k |the step's torque - the exported matrices' recursion's| (0 without a step)
   bool saturated = false;   ///< the exported controller's torque reached actuator.tau_max
   /// tip_error / tip_scale: the tip angle's agreement relative to the step.

@@ -27,6 +27,8 @@
 /// @endcode
 #pragma once
 
+#include <functional>
+
 #include <array>
 #include <chrono>
 #include <string>
@@ -138,6 +140,11 @@ struct StabilityMap {
   double wall_time_s = 0;              ///< the map's wall-clock time [s]
 };
 
+/// A plant's stability measure in place of the closed loop's spectral abscissa (the sampled loop's
+/// log(rho) / T, export.hpp): of the design's loop with that plant (ClosedLoop::with_truth). Called
+/// from several threads at once.
+using PlantMeasure = std::function<double(const ClosedLoop& with_plant)>;
+
 /// The robustness of one design to errors in the model's coefficients: the closed-loop spectral
 /// abscissa on scaled plants, the robust radius, the margins and the stability map.
 class RobustnessAnalysis {
@@ -146,6 +153,9 @@ class RobustnessAnalysis {
   /// std::invalid_argument for invalid options or an invalid design; a design that cannot be
   /// built is !ok() with the loop's message.
   explicit RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options = {});
+  /// The same with `measure` in place of the closed loop's spectral abscissa (every search,
+  /// the radius, the margins and the map read it; a plant fails when it exceeds -required_decay).
+  RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options, PlantMeasure measure);
 
   ///@{
   /// Whether the design was built, and why not.
@@ -180,6 +190,7 @@ class RobustnessAnalysis {
 
   RobustnessOptions options_;
   ClosedLoop loop_;
+  PlantMeasure measure_;
   mutable long long evaluations_ = 0;
 };
 

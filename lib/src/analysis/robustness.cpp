@@ -96,6 +96,12 @@ void RobustnessOptions::validate(const std::string& prefix) const {
 RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options)
     : options_((options.validate(), options)), loop_(on_grid(design, options.N, options.space)) {}
 
+RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options,
+                                       PlantMeasure measure)
+    : RobustnessAnalysis(design, options) {
+  measure_ = std::move(measure);
+}
+
 double RobustnessAnalysis::abscissa(const PlantScale& scale) const {
   ++evaluations_;
   return uncounted_abscissa(scale);
@@ -112,6 +118,10 @@ std::vector<double> RobustnessAnalysis::abscissae(const std::vector<PlantScale>&
 }
 
 double RobustnessAnalysis::uncounted_abscissa(const PlantScale& scale) const {
+  if (measure_) {
+    const double a = measure_(loop_.with_truth(scaled_plant(loop_.spec().plant, scale)));
+    return std::isfinite(a) ? a : std::numeric_limits<double>::infinity();
+  }
   const Eigen::MatrixXd M(loop_.matrix_for(scaled_plant(loop_.spec().plant, scale)));
   const Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
   if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();

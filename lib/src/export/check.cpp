@@ -69,6 +69,28 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   return d;
 }
 
+// The differences of the two loops' series (ControllerRun's fields).
+void summarise(ControllerRun& r, double tip_ref, double tau_ref) {
+  const std::size_t n = r.t.size();
+  double tau_sq = 0.0, gap_sq = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    r.tip_error = std::max(r.tip_error, std::abs(r.tip[k] - r.design_tip[k]));
+    r.tip_scale = std::max(r.tip_scale, std::abs(r.design_tip[k] - tip_ref));
+    r.tau_scale = std::max(r.tau_scale, std::abs(r.design_tau[k] - tau_ref));
+    if (k + 1 < n) {  // the torque held over a period against the design's mean over it (trapezoid)
+      const double e = std::abs(r.tau[k] - 0.5 * (r.design_tau[k] + r.design_tau[k + 1]));
+      r.tau_error = std::max(r.tau_error, e);
+      tau_sq += e * e;
+    }
+    const double gap = std::abs(r.observer_error[k] - r.design_observer_error[k]);
+    r.observer_error_gap = std::max(r.observer_error_gap, gap);
+    r.observer_error_scale = std::max(r.observer_error_scale, r.design_observer_error[k]);
+    gap_sq += gap * gap;
+  }
+  r.tau_rms_error = std::sqrt(tau_sq / static_cast<double>(std::max<std::size_t>(n - 1, 1)));
+  r.observer_error_rms_gap = std::sqrt(gap_sq / static_cast<double>(n));
+}
+
 void check_arguments(const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop& plant,
                      double t_end) {
   if (!c.ok()) throw std::invalid_argument("run_controller: the controller was not exported: " + c.message);
@@ -145,19 +167,13 @@ ControllerRun run_controller(const ClosedLoop& configured, const DiscreteControl
       r.message = "the loop is not finite at t = " + format_number(k * T);
       return r;
     }
-    r.tip_error = std::max(r.tip_error, std::abs(r.tip.back() - r.design_tip.back()));
-    r.tip_scale = std::max(r.tip_scale, std::abs(r.design_tip.back() - qr));
-    if (k > 0)  // the torque held over the last period against the design's mean over it (trapezoid)
-      r.tau_error = std::max(r.tau_error, std::abs(r.tau[k - 1] - 0.5 * (r.design_tau[k - 1] + design_tau)));
-    r.tau_scale = std::max(r.tau_scale, std::abs(design_tau - loop.reference_torque()));
-    r.observer_error_gap =
-        std::max(r.observer_error_gap, std::abs(r.observer_error.back() - r.design_observer_error.back()));
     VectorXd in(m + 1);
     in << du, applied - c.tau_ref;
     xc = c.A * xc + c.B * in;
     xp = Phi * xp + Gamma * applied;
     z = design.E * z + design.g;
   }
+  summarise(r, qr, loop.reference_torque());
   r.status = Status::success;
   return r;
 }

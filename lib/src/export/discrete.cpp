@@ -370,3 +370,19 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const
 }
 
 }  // namespace hyperarm
+
+namespace hyperarm {
+
+double sampled_abscissa(const DiscreteController& c, const ClosedLoop& plant) {
+  return std::log(sampled_radius(plant, c, &plant)) / c.options.sample_period;
+}
+
+RobustnessAnalysis sampled_robustness(const SegmentSpec& design, const DiscreteController& c,
+                                      const RobustnessOptions& options) {
+  if (!c.ok())
+    throw std::invalid_argument("sampled_robustness: the controller was not exported: " + c.message);
+  return RobustnessAnalysis(design, options,
+                            [c](const ClosedLoop& plant) { return sampled_abscissa(c, plant); });
+}
+
+}  // namespace hyperarm
