@@ -23,7 +23,7 @@ struct Compiled {
   void (*step)(void*, const double*, double*) = nullptr;
 };
 
-// The default design at 1 kHz of the given order, generated, compiled and loaded.
+// The controller generated, compiled and loaded.
 Compiled compile(const DiscreteController& c, const std::string& tag) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("hyperarm_bench_export_" + std::to_string(::getpid()));
@@ -44,14 +44,16 @@ Compiled compile(const DiscreteController& c, const std::string& tag) {
   return out;
 }
 
-DiscreteController design(int order) {
+// The default design exported at 1 kHz with export.degree = `degree`.
+DiscreteController design(int degree) {
   const ClosedLoop loop(default_scenario());
-  DiscreteController c = export_controller(loop, {.sample_period = 1e-3, .order = order});
+  DiscreteController c = export_controller(loop, {.sample_period = 1e-3, .degree = degree});
   if (!c.ok()) throw std::runtime_error(c.message);
   return c;
 }
 
-// Arg: the order (16 = export.order's default; 0 = the observer's every state).
+// Arg: export.degree (12, the default: the observer's 26 states on its spectral grid and the last
+// two readings, A banded; 0: every state of the loop's own grid, finite differences N = 128).
 void BM_GeneratedStep(benchmark::State& state) {
   if (std::system("cc --version > /dev/null 2>&1") != 0) {
     state.SkipWithError("no C compiler (cc)");
@@ -59,7 +61,7 @@ void BM_GeneratedStep(benchmark::State& state) {
   }
   const DiscreteController c = design(static_cast<int>(state.range(0)));
   const Compiled f = compile(c, std::to_string(state.range(0)));
-  std::vector<double> mem(static_cast<std::size_t>(c.order() + 2));  // the struct: x[order], pending
+  std::vector<double> mem(static_cast<std::size_t>(c.order() + 3));  // the struct: x[order], pending, started
   f.init(mem.data());
   double u[3] = {c.u_ref(0) + 1e-3, c.u_ref(1) - 1e-3, 0.0}, tau = 0.0;
   for (auto _ : state) {
@@ -69,12 +71,12 @@ void BM_GeneratedStep(benchmark::State& state) {
   }
   state.counters["order"] = c.order();
   state.counters["state_bytes"] = 8.0 * (std::max(c.order(), 1) + 1);
-  state.counters["constant_bytes"] = 8.0 * static_cast<double>(c.A.size() + c.B.size() + c.C.size() +
-                                                               c.x0.size() + c.D.size() + c.u_ref.size() + 2);
+  state.counters["constant_bytes"] = 8.0 * static_cast<double>(c.constants());
+  state.counters["banded"] = c.banded() ? 1 : 0;
   state.counters["steps_per_s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   dlclose(f.handle);
 }
-BENCHMARK(BM_GeneratedStep)->Arg(16)->Arg(0)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_GeneratedStep)->Arg(12)->Arg(0)->Unit(benchmark::kNanosecond);
 
 // The baseline: the same recursion by Eigen's dense products in this process.
 void BM_EigenStep(benchmark::State& state) {
@@ -91,7 +93,7 @@ void BM_EigenStep(benchmark::State& state) {
   }
   state.counters["order"] = c.order();
 }
-BENCHMARK(BM_EigenStep)->Arg(16)->Arg(0)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_EigenStep)->Arg(12)->Arg(0)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 

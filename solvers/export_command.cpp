@@ -183,8 +183,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
           {"largest_stable_period", stable_up_to},
           {"largest_period_meeting_decay", decaying_up_to},
           {"state_bytes", bytes * (std::max(c.order(), 1) + 1)},
-          {"constant_bytes", bytes * static_cast<double>(c.A.size() + c.B.size() + c.C.size() + c.x0.size() +
-                                                         c.D.size() + c.u_ref.size() + 2)}};
+          {"constant_bytes", bytes * static_cast<double>(c.constants())}};
 }
 
 }  // namespace

@@ -114,6 +114,12 @@ struct DiscreteController {
   Eigen::MatrixXd observer_input, x0_input;
   [[nodiscard]] int inputs() const { return static_cast<int>(D.size()); }  ///< 2 or 3 sensors
   [[nodiscard]] int order() const { return static_cast<int>(A.rows()); }   ///< the state's size
+  /// A is block diagonal in 1 x 1 and 2 x 2 blocks (the modes' real form): the generated code
+  /// stores and multiplies its three diagonals only.
+  [[nodiscard]] bool banded() const;
+  /// The numbers the generated code stores as constants (A, or its diagonals; B, C, D, x0, the first
+  /// sample's x0_input where it is not zero, u_ref, tau_ref, tau_max).
+  [[nodiscard]] long long constants() const;
 };
 
 /// The design of `loop` as a discrete-time controller at options.sample_period. Throws
