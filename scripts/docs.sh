@@ -47,7 +47,7 @@ fig="$src/figures"
 rm -rf "$runs"
 mkdir -p "$runs" "$fig"
 "$cli" run --set "robustness.compare=$root/examples/robust_tip_rate.toml" --out "$runs/run" >&2
-for f in tip_angle observer_error torque gains eigenvalues kernels backbone robustness_maps perturbed; do
+for f in tip_angle observer_error torque gains eigenvalues kernels backbone robustness_maps perturbed exported; do
   cp "$runs/run/$f.png" "$fig/"
 done
 "$cli" verify --quick --out "$runs/verify" >&2

@@ -1,12 +1,35 @@
 // `hyperarm export --check` (export_check.cpp).
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "hyperarm/export.hpp"
 
 namespace hyperarm::cli {
+
+/// The generated code compiled by $CC (default cc) into a shared library and loaded; removed with
+/// its directory when destroyed. Throws std::runtime_error when it does not compile or load.
+class LoadedController {
+ public:
+  LoadedController(const GeneratedCode& code, const std::string& name);
+  ~LoadedController();
+  LoadedController(const LoadedController&) = delete;
+  LoadedController& operator=(const LoadedController&) = delete;
+  /// The step on a fresh state of `order` values (init called), in the code's arithmetic.
+  ControllerStep step(int order, int inputs, bool single);
+  /// The median over 5 timings of `steps` steps on fixed readings [ns per step].
+  double latency_ns(const DiscreteController& c, int steps = 200000);
+
+ private:
+  std::filesystem::path dir_;
+  void* handle_ = nullptr;
+  void* init_ = nullptr;
+  void* step_ = nullptr;
+  std::vector<double> state_;
+};
 
 /// The check's tolerance: on the tip angle's largest difference (relative to the step); on the
 /// torque's and the observer error's root-mean-square differences over the run (relative to the

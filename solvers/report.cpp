@@ -120,6 +120,7 @@ void write_report_data(const std::filesystem::path& dir, const ReportInput& in) 
   write_atomic(dir, "eigenvalues.csv", eigenvalues_csv(in));
   write_atomic(dir, "backbone.dat", backbone_dat(in));
   write_robustness_data(dir, in);
+  write_export_data(dir, in);
 }
 
 namespace {
@@ -198,8 +199,8 @@ std::string figures_script(const ReportInput& in) {
      << "  set title 'k0(s,z), z <= s'\n  splot 'kernel_k0.dat' using 2:1:3 with pm3d notitle\n"
      << "  set title 'k1(s,z), z >= s'\n  splot 'kernel_k1.dat' using 2:1:3 with pm3d notitle\n"
      << "  unset multiplot\n  set size noratio\n  unset view\n"
-     << robustness_figures(in) << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) ("
-     << in.laws[0].name() << ")'\n"
+     << export_figures(in) << robustness_figures(in)
+     << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << in.laws[0].name() << ")'\n"
      << "  set xlabel 'x'\n  set ylabel 'y'\n  set size ratio -1\n"
      << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = "
         "'.sprintf('%.3g', "
@@ -335,6 +336,7 @@ std::string report_markdown(const ReportInput& in, const std::string& figures_no
   laws_section(md, in);
   arm_section(md, in);
   robustness_section(md, in);
+  export_section(md, in);
   verification_section(md, in);
   if (!figures_note.empty()) md << "\n> " << figures_note << "\n";
   for (const auto& w : in.design.warnings) md << "\n> warning: " << w << "\n";

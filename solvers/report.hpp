@@ -9,6 +9,7 @@
 
 #include "config.hpp"
 #include "hyperarm/control.hpp"
+#include "hyperarm/export.hpp"
 
 namespace hyperarm::cli {
 
@@ -44,6 +45,18 @@ struct RobustnessSection {
   [[nodiscard]] bool has_robust() const { return !robust_source.empty(); }
 };
 
+// The exported controller (export.hpp) at export.sample_period beside the continuous design, on
+// the scenario's own plant grid (report_export.cpp).
+struct ExportSection {
+  DiscreteController controller;
+  ControllerRun run;           // the generated code (compiled) or the matrices' recursion
+  double spectral_radius = 0;  // the sampled loop's
+  double largest_stable_period = 0;
+  double latency_ns = 0;  // the compiled step's median over 5 timings (0 when no compiler)
+  std::string note;       // why there is no section, or no compiled code
+  [[nodiscard]] bool ok() const { return controller.ok() && run.ok(); }
+};
+
 struct ReportInput {
   const Scenario& sc;
   const ObserverDesign& design;        // corrected
@@ -54,6 +67,7 @@ struct ReportInput {
   const std::vector<LawRun>& laws;     // laws[0] is the realistic law (output feedback)
   const std::vector<SegmentRun>& arm;  // laws[0] on each segment of the arm, from the base
   const RobustnessSection& robustness;
+  const ExportSection& exported;
   double proof_error = 0.0;  // max relative error of the 5 slowest modes
   bool proof_is_target =
       true;  // false with observer.damping: the error's own spectrum (FD) is the proof, proof_error its abscissa
@@ -65,6 +79,12 @@ struct ReportInput {
 void write_robustness_data(const std::filesystem::path& dir, const ReportInput& in);
 std::string robustness_figures(const ReportInput& in);
 void robustness_section(std::ostringstream& md, const ReportInput& in);
+
+// The export section: exported.csv, its figure (inside the terminal loop), its markdown.
+ExportSection run_export_section(const Scenario& sc);
+void write_export_data(const std::filesystem::path& dir, const ReportInput& in);
+std::string export_figures(const ReportInput& in);
+void export_section(std::ostringstream& md, const ReportInput& in);
 
 // timeseries.csv, kernel_k0.dat, kernel_k1.dat, gains.csv, eigenvalues.csv, backbone.dat.
 void write_report_data(const std::filesystem::path& dir, const ReportInput& in);

@@ -140,6 +140,13 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
                     {"spectral_abscissa", L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa)
                                                           : nlohmann::json(nullptr)}};
   }
+  const ExportSection& E = in.exported;
+  if (E.ok())
+    t << "  exported: " << E.controller.order()
+      << " states at T = " << fmt_g(E.controller.options.sample_period) << " s, tip angle "
+      << fmt_g(E.run.relative_tip_error(), 3) << " of the step off the continuous design, "
+      << (E.latency_ns > 0 ? fmt_g(E.latency_ns, 3) + " ns per step" : "not compiled")
+      << ", stable up to T = " << fmt_g(E.largest_stable_period, 3) << " s\n";
   t << "  verification: spectral proof " << (in.proof_ok ? "pass" : "FAIL") << ", decay "
     << (in.decay_ok ? "pass" : "FAIL") << "\n"
     << "  wrote " << dir.string() << "/report.md " << (figures ? "with figures" : "(no figures)") << " in "
@@ -157,6 +164,15 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   for (const auto& [law, x] : in.robustness.radii) rob[to_string(law->type)] = x.radius;
   if (in.robustness.has_robust()) rob["robust_design"] = in.robustness.robust_radius.radius;
   r.json["robust_radius"] = rob;
+  r.json["exported"] = E.ok() ? nlohmann::json{{"order", E.controller.order()},
+                                               {"sample_period", E.controller.options.sample_period},
+                                               {"relative_tip_error", E.run.relative_tip_error()},
+                                               {"spectral_radius", E.spectral_radius},
+                                               {"largest_stable_period", E.largest_stable_period},
+                                               {"compiled", E.latency_ns > 0},
+                                               {"code_error", E.run.code_error},
+                                               {"latency_ns", E.latency_ns}}
+                              : nlohmann::json{{"message", E.note}};
   if (!in.proof_ok) r.exit_code = kExitNumericalFailure;
   return r;
 }
@@ -197,6 +213,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   const std::vector<SegmentRun> arm = run_arm(sc, laws[0]);
   progress_bar(true, step, steps, "robustness");
   const RobustnessSection robustness = run_robustness_section(sc);
+  progress_bar(true, step, steps, "the exported controller");
+  const ExportSection exported = run_export_section(sc);
   ReportInput in{.sc = sc,
                  .design = design,
                  .paper_design = paper_design,
@@ -205,7 +223,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
                  .paper_proof = paper_proof,
                  .laws = laws,
                  .arm = arm,
-                 .robustness = robustness};
+                 .robustness = robustness,
+                 .exported = exported};
   in.proof_is_target = !damped;
   in.proof_error =
       damped ? proof.spectral_abscissa : max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);

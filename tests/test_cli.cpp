@@ -460,14 +460,20 @@ TEST(Cli, RunWritesTheReport) {
   EXPECT_LT(j["laws"]["output_feedback"]["spectral_abscissa"].get<double>(), 0.0);
   EXPECT_GT(j["laws"]["paper"]["spectral_abscissa"].get<double>(), 0.0);
   const std::string md = slurp((dir / "report.md").string());
-  for (const char* h : {"## Scenario", "## Design", "## The laws compared", "## Verification status"})
+  for (const char* h : {"## Scenario", "## Design", "## The laws compared",
+                        "## The controller for the real arm", "## Verification status"})
     EXPECT_NE(md.find(h), std::string::npos) << h;
-  for (const char* f :
-       {"timeseries.csv", "gains.csv", "eigenvalues.csv", "kernel_k0.dat", "backbone.dat", "figures.gp"})
+  // The exported controller (1 kHz, foh) on the scenario's plant: the continuous design's tip angle
+  // to 1e-3 of the step; compiled where a C compiler is, running the matrices' recursion.
+  EXPECT_LE(j["exported"]["relative_tip_error"].get<double>(), 1e-3);
+  EXPECT_LT(j["exported"]["spectral_radius"].get<double>(), 1.0);
+  if (j["exported"]["compiled"].get<bool>()) EXPECT_LE(j["exported"]["code_error"].get<double>(), 1e-9);
+  for (const char* f : {"timeseries.csv", "gains.csv", "eigenvalues.csv", "kernel_k0.dat", "backbone.dat",
+                        "figures.gp", "exported.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   if (std::system("gnuplot --version >/dev/null 2>&1") == 0) {
     for (const char* f : {"tip_angle.png", "observer_error.png", "torque.png", "kernels.png", "gains.png",
-                          "eigenvalues.png", "backbone.png", "tip_angle.svg", "arm.gif"})
+                          "eigenvalues.png", "backbone.png", "tip_angle.svg", "arm.gif", "exported.png"})
       EXPECT_GT(std::filesystem::file_size(dir / f), 1000u) << f;
   }
   // Without gnuplot on the PATH: a clear message, and the data still appear.
