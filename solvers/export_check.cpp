@@ -94,6 +94,8 @@ nlohmann::json check_controller(const ClosedLoop& loop, const DiscreteController
   const bool single = c.options.precision == Precision::float32;
   const ControllerRun r = run_controller(loop, c, plant, t_end, compiled.step(c.order(), c.inputs(), single),
                                          [] { return interrupt_requested(); });
+  if (!r.ok() && interrupt_requested())
+    throw Interrupted("export --check: " + r.message + " (nothing written)");
   if (!r.ok()) throw std::runtime_error("export --check: " + r.message);
   const auto relative = [](double e, double scale) { return scale > 0.0 ? e / scale : e; };
   const double tau_relative = relative(r.tau_rms_error, r.tau_scale);

@@ -34,17 +34,21 @@ ExportSection run_export_section(const Scenario& sc) {
     E.largest_stable_period = lo;
   }
   const double t_end = std::min(sc.simulation.t_end, 10.0);
+  const auto stop = [] { return interrupt_requested(); };
   try {
     const GeneratedCode code = generate_c(E.controller, "hyperarm run", "hyperarm_controller");
     LoadedController compiled(code, "hyperarm_controller");
     E.latency_ns = compiled.latency_ns(E.controller);
     E.run = run_controller(loop, E.controller, loop, t_end,
                            compiled.step(E.controller.order(), E.controller.inputs(),
-                                         E.controller.options.precision == Precision::float32));
+                                         E.controller.options.precision == Precision::float32),
+                           stop);
   } catch (const std::runtime_error& e) {  // no compiler: the matrices' recursion in its place
     E.note = e.what();
-    E.run = run_controller(loop, E.controller, loop, t_end);
+    E.run = run_controller(loop, E.controller, loop, t_end, {}, stop);
   }
+  if (!E.run.ok() && interrupt_requested())
+    throw Interrupted("interrupted in the export section; nothing written");
   return E;
 }
 
