@@ -110,8 +110,10 @@ struct DiscreteController {
   Eigen::MatrixXd observer_map;
   Eigen::VectorXd observer_equilibrium;  ///< the observer's states at the controller's equilibrium
   /// foh: the observer's states are observer_map x + observer_input (u - u_ref) + observer_equilibrium
-  /// (zero otherwise), and the state at the first sample is x0 - x0_input (u_0 - u_ref).
-  Eigen::MatrixXd observer_input, x0_input;
+  /// (zero otherwise).
+  Eigen::MatrixXd observer_input;
+  /// foh: the state at the first sample is x0 - x0_input (u_0 - u_ref) (zero otherwise).
+  Eigen::MatrixXd x0_input;
   [[nodiscard]] int inputs() const { return static_cast<int>(D.size()); }  ///< 2 or 3 sensors
   [[nodiscard]] int order() const { return static_cast<int>(A.rows()); }   ///< the state's size
   /// A is block diagonal in 1 x 1 and 2 x 2 blocks (the modes' real form): the generated code
