@@ -15,29 +15,13 @@
 
 namespace hyperarm::cli {
 
-namespace {
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// The sampled loop's spectral radius with the design exported at period T.
 double radius_at(const ClosedLoop& loop, ExportOptions o, double T) {
   o.sample_period = T;
   const DiscreteController c = export_controller(loop, o);
   return c.ok() ? sampled_radius(loop, c) : INFINITY;
 }
 
-// The largest period in (0, hi] (doubling from T up to `hi`, then bisection to 1 %) at which
-// `good` holds, given that it holds at `T` (else 0: the bisection goes down instead).
-template <class Good>
-double largest_period(double T, double hi, const Good& good) {
+double largest_period(double T, double hi, const std::function<bool(double)>& good) {
   double lo = T, up = T;
   if (good(T)) {
     while (up < hi && good(std::min(2.0 * up, hi))) up = std::min(2.0 * up, hi);
@@ -55,6 +39,18 @@ double largest_period(double T, double hi, const Good& good) {
     (good(mid) ? lo : up) = mid;
   }
   return lo;
+}
+
+namespace {
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 // The controller's coefficients rounded to single precision (what the float code computes with).

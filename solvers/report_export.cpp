@@ -20,19 +20,10 @@ ExportSection run_export_section(const Scenario& sc) {
     return E;
   }
   E.spectral_radius = sampled_radius(loop, E.controller);
-  ExportOptions o = sc.export_options;
-  double lo = o.sample_period, hi = o.sample_period;  // the largest stable period, doubling then bisecting
-  const auto stable = [&](double T) {
-    o.sample_period = T;
-    const DiscreteController d = export_controller(loop, o);
-    return d.ok() && sampled_radius(loop, d) < 1.0;
-  };
-  if (E.spectral_radius < 1.0) {
-    while (hi < 1.0 && stable(2.0 * hi)) hi *= 2.0;
-    lo = hi, hi = 2.0 * hi;
-    while (hi - lo > 0.01 * lo) (stable(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
-    E.largest_stable_period = lo;
-  }
+  if (E.spectral_radius < 1.0)
+    E.largest_stable_period = largest_period(sc.export_options.sample_period, 1.0, [&](double T) {
+      return radius_at(loop, sc.export_options, T) < 1.0;
+    });
   const double t_end = std::min(sc.simulation.t_end, 10.0);
   const auto stop = [] { return interrupt_requested(); };
   try {
