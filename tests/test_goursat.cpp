@@ -498,3 +498,56 @@ TEST(Goursat, OddAndTinyLatticesHaveAnErrorEstimate) {
     EXPECT_NE(blind.summary().message.find("estimate_error"), std::string::npos) << blind.summary().message;
   }
 }
+
+// ---- the Robin edge K_y(x,0) = g(x) + beta K(x,0) (tapered segments' controller kernel) ----
+TEST(Goursat, RobinEdgeConvergesAtEachMethodsOrder) {
+  for (double beta : {-1.7, 0.9}) {
+    const auto m = manufactured_goursat(EdgeCondition::neumann, 1.3, 1.0, beta);
+    ConvergenceStudy march_study, sparse_study;
+    for (int M : {16, 32, 64}) {
+      auto a = solve_goursat(m.problem, {.method = GoursatMethod::marching, .grid = M});
+      auto b = solve_goursat(m.problem, {.method = GoursatMethod::sparse, .grid = M});
+      ASSERT_TRUE(a.ok() && b.ok()) << a.message() << b.message();
+      march_study.add(1.0 / M, M, max_error(a, m.exact, m.problem.L));
+      sparse_study.add(1.0 / M, M, max_error(b, m.exact, m.problem.L));
+    }
+    for (double o : march_study.observed_orders()) EXPECT_GE(o, 1.9) << march_study.table();
+    for (double o : sparse_study.observed_orders()) EXPECT_GE(o, 1.9) << sparse_study.table();
+    std::vector<double> errs;
+    for (int n : {6, 10, 14, 18}) {
+      auto s = solve_goursat(m.problem, {.method = GoursatMethod::high_order, .degree = n});
+      ASSERT_TRUE(s.ok()) << s.message();
+      errs.push_back(max_error(s, m.exact, m.problem.L));
+    }
+    for (std::size_t i = 1; i < errs.size(); ++i)
+      if (errs[i - 1] > 1e-12) EXPECT_LT(errs[i], errs[i - 1] / 20.0) << i;
+    EXPECT_LE(errs.back(), 1e-12);
+    // Without the Robin term in the solve, the same data misses the solution by O(beta).
+    GoursatProblem neumann = m.problem;
+    neumann.robin = 0.0;
+    EXPECT_GT(max_error(solve_goursat(neumann, {.degree = 18}), m.exact, m.problem.L), 1e-2);
+  }
+}
+
+TEST(Goursat, RobinEdgeIsRefusedWhereItCannotApply) {
+  GoursatProblem p = bessel_problem(-2.0, EdgeCondition::neumann, 0.0, 1.0);
+  p.robin = 0.5;
+  EXPECT_FALSE(has_closed_form(p));
+  try {
+    (void)solve_goursat(p, {.method = GoursatMethod::exact});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robin = 0"), std::string::npos) << e.what();
+  }
+  p.edge = EdgeCondition::dirichlet;
+  p.h = Field1::affine(0.0, 1.0);
+  try {
+    p.validate("kernel");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kernel.robin"), std::string::npos) << e.what();
+  }
+  p.edge = EdgeCondition::neumann;
+  p.robin = std::nan("");
+  EXPECT_THROW(p.validate("kernel"), std::invalid_argument);
+}

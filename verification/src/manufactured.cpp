@@ -24,7 +24,7 @@ struct Exact {
 };
 }  // namespace
 
-ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L, double lambda_scale) {
+ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L, double lambda_scale, double robin) {
   ManufacturedGoursat m;
   const Exact ex;
   m.exact = ex;
@@ -37,8 +37,9 @@ ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L, double la
   m.problem.f =
       Field2::function([lam, ex](double x, double y) { return Exact::wave(x, y) - lam(x, y) * ex(x, y).K; });
   m.problem.h = Field1::function([ex](double x) { return ex(x, x).K; });
+  m.problem.robin = edge == EdgeCondition::neumann ? robin : 0.0;
   if (edge == EdgeCondition::neumann)
-    m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).Ky; });
+    m.problem.g = Field1::function([ex, robin](double x) { return ex(x, 0.0).Ky - robin * ex(x, 0.0).K; });
   else
     m.problem.g = Field1::function([ex](double x) { return ex(x, 0.0).K; });
   return m;

@@ -3,7 +3,7 @@
 ///
 ///     K_xx - K_yy = lambda(x,y) K + f(x,y)   on  T = {0 <= y <= x <= L}
 ///     K(x,x) = h(x)                           (data on the characteristic diagonal)
-///     K_y(x,0) = g(x)  (Neumann)   or   K(x,0) = g(x)  (Dirichlet)
+///     K_y(x,0) = g(x) + beta K(x,0)  (Neumann, Robin when beta != 0)   or   K(x,0) = g(x)  (Dirichlet)
 ///
 /// Every backstepping kernel of hyperarm (observer k0, k1; controller kappa) is this problem
 /// under a change of variables (kernels.hpp, MATH.md §4). Four methods behind one interface:
@@ -187,14 +187,17 @@ struct GoursatProblem {
   Field2 f;       ///< forcing f(x, y)
   Field1 h;       ///< diagonal data K(x, x)
   Field1 g;       ///< edge data: K_y(x, 0) or K(x, 0)
+  /// Neumann edge only: beta in K_y(x, 0) = g(x) + beta K(x, 0), a Robin edge (the controller kernel
+  /// of a tapered segment, MATH.md §12). 0 = the Neumann edge. Finite; the exact method needs 0.
+  double robin = 0.0;
 
   /// Throws std::invalid_argument: L must be > 0 and finite; constants finite; for the
-  /// Dirichlet edge, h(0) = g(0) (corner compatibility).
+  /// Dirichlet edge, h(0) = g(0) (corner compatibility) and robin = 0.
   void validate(const std::string& prefix = "goursat") const;
 };
 
-/// True when the exact method applies: constant lambda, f = 0, g = 0, affine h, and for the
-/// Dirichlet edge h(0) = 0.
+/// True when the exact method applies: constant lambda, f = 0, g = 0, robin = 0, affine h, and for
+/// the Dirichlet edge h(0) = 0.
 bool has_closed_form(const GoursatProblem& p);
 
 /// How solve_goursat() solves: the method, its resolution, its accuracy check.
@@ -332,10 +335,11 @@ double closed_form_value(const GoursatProblem& p, double x, double y);
 /// Conditions that can be imposed together on the lattice discretisation; with more than a
 /// well-posed set, the system is over-determined and solved in least squares by SPQR.
 struct KernelConditions {
-  bool edge_neumann = true;       ///< K_y(x,0) = g_neumann(x)
+  bool edge_neumann = true;       ///< K_y(x,0) = g_neumann(x) + robin K(x,0)
   bool edge_dirichlet = false;    ///< K(x,0) = g_dirichlet(x)
   bool diagonal_values = true;    ///< K(x,x) = h(x); when false only d/dx K(x,x) = h'(x) is imposed
   Field1 g_neumann;               ///< Neumann edge data
+  double robin = 0.0;             ///< the Robin coefficient beta of the Neumann edge (0 = Neumann)
   Field1 g_dirichlet;             ///< Dirichlet edge data
   Field1 h;                       ///< diagonal data (values, or its derivative is used when !diagonal_values)
   Field1 h_derivative;            ///< d/dx h, used when !diagonal_values

@@ -121,6 +121,10 @@ void GoursatProblem::validate(const std::string& prefix) const {
     require_finite(prefix + ".g.alpha", g.alpha());
     require_finite(prefix + ".g.beta", g.beta());
   }
+  require_finite(prefix + ".robin", robin);
+  if (edge == EdgeCondition::dirichlet && robin != 0.0)
+    throw std::invalid_argument(prefix + ".robin: a Robin coefficient needs the Neumann edge, got " +
+                                format_number(robin) + " with the Dirichlet edge");
   if (edge == EdgeCondition::dirichlet) {
     const double h0 = h(0.0), g0 = g(0.0);
     if (!(std::abs(h0 - g0) <= 1e-12 * (1.0 + std::abs(h0)))) {
@@ -134,7 +138,8 @@ void GoursatProblem::validate(const std::string& prefix) const {
 }
 
 bool has_closed_form(const GoursatProblem& p) {
-  if (!p.lambda.is_constant() || !p.f.is_zero() || !p.g.is_zero() || !p.h.is_affine()) return false;
+  if (!p.lambda.is_constant() || !p.f.is_zero() || !p.g.is_zero() || !p.h.is_affine() || p.robin != 0.0)
+    return false;
   if (p.edge == EdgeCondition::dirichlet && p.h.alpha() != 0.0) return false;
   return true;
 }
@@ -214,7 +219,7 @@ KernelValue closed_form_D(double lambda, double x, double y) {
 KernelValue closed_form(const GoursatProblem& p, double x, double y) {
   if (!has_closed_form(p)) {
     throw std::invalid_argument(
-        "closed_form: the exact method needs constant lambda, f = 0, g = 0 and affine h "
+        "closed_form: the exact method needs constant lambda, f = 0, g = 0, robin = 0 and affine h "
         "(with h(0) = 0 for the Dirichlet edge)");
   }
   const double lam = p.lambda.constant_value();
@@ -311,7 +316,7 @@ GoursatSolution solve_once(const GoursatProblem& p, const GoursatOptions& o) {
     case GoursatMethod::exact: {
       if (!has_closed_form(p)) {
         throw std::invalid_argument(
-            "solve_goursat: method 'exact' needs constant lambda, f = 0, g = 0 and affine h "
+            "solve_goursat: method 'exact' needs constant lambda, f = 0, g = 0, robin = 0 and affine h "
             "(h(0) = 0 for the Dirichlet edge); use marching, high_order or sparse");
       }
       if (o.grid < 1)

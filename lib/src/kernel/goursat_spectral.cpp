@@ -7,7 +7,7 @@
 // Values at the nodes come from the characteristic form of the problem (xi = x + y,
 // eta = x - y, F = (lambda K + f) / 4, G_{xi eta} = F):
 //
-//   Neumann:   G(xi,eta) = h(xi/2) + h(eta/2) - h(0) - int_0^eta g
+//   Neumann:   G(xi,eta) = h(xi/2) + h(eta/2) - h(0) - int_0^eta (g + beta K(., 0))
 //                          + 2 int_0^eta int_0^tau F(tau,s) ds dtau + int_eta^xi int_0^eta F(tau,s) ds dtau
 //   Dirichlet: G(xi,eta) = g(eta) + h(xi/2) - h(eta/2) + int_eta^xi int_0^eta F(tau,s) ds dtau
 //
@@ -39,6 +39,9 @@ struct SpectralPlan {
   RowMat W_dirichlet, W_neumann;       // for L = 1: strip only; strip + triangle
   std::vector<double> Dx, Dt;          // differentiation matrices on [0,1]
   RowMat cheb;                         // values -> Chebyshev coefficients, (n+1) x (n+1)
+  // For L = 1: E(k, a) = int_0^{eta_k} l_a(x) dx, the integral along the edge up to node k's eta of
+  // the x-interpolant through the edge values U(x_a, 0) (a Robin edge's beta int_0^eta K(s, 0) ds).
+  RowMat E_edge;
 };
 
 void accumulate(const SpectralPlan& P, const std::vector<double>& sx, const std::vector<double>& st,
@@ -110,6 +113,17 @@ std::shared_ptr<const SpectralPlan> build_plan(int n, int m) {
       accumulate(*P, sx, st, sw, W_tri.row(k).data());
     }
   }
+  P->E_edge = RowMat::Zero(NN, N);
+  std::vector<double> basis(N);
+  for (int a = 1; a < N; ++a)
+    for (int b = 0; b < N; ++b) {
+      const double eta = P->xn[a] * (1.0 - P->tn[b]);
+      if (eta <= 0.0) continue;
+      for (int i = 0; i < m; ++i) {
+        barycentric_basis(P->xn, P->xw, eta * gl.nodes[i], basis.data());
+        for (int c = 0; c < N; ++c) P->E_edge(a * N + b, c) += eta * gl.weights[i] * basis[c];
+      }
+    }
   P->W_neumann = W_strip + W_tri;
   P->W_dirichlet = std::move(W_strip);
   P->Dx = differentiation_matrix(P->xn, P->xw);
@@ -256,13 +270,22 @@ NodalData nodal_data(const GoursatProblem& p, const SpectralPlan& plan, int m) {
   return d;
 }
 
-// Picard iteration G <- base + scale W (lambda G); returns the iterations taken, or -1 when it did not
-// converge (or stagnate at round-off) within the limit.
+// The Robin edge's term -beta L E G(x_a, 0) of the integral equation (zero without one).
+Eigen::VectorXd robin_term(const SpectralPlan& P, double beta_L, const Eigen::VectorXd& G) {
+  const int N = P.n + 1;
+  Eigen::VectorXd edge(N);
+  for (int a = 0; a < N; ++a) edge(a) = G(a * N);
+  return -beta_L * (P.E_edge * edge);
+}
+
+// Picard iteration G <- base + scale W (lambda G) [- beta L E G_edge]; returns the iterations taken,
+// or -1 when it did not converge (or stagnate at round-off) within the limit.
 int picard(Eigen::VectorXd& G, const Eigen::VectorXd& base, const RowMat& W, double scale,
-           const Eigen::VectorXd& lam, const GoursatOptions& o) {
+           const Eigen::VectorXd& lam, const SpectralPlan& P, double beta_L, const GoursatOptions& o) {
   double prev = std::numeric_limits<double>::infinity();
   for (int it = 0; it < o.picard_max_iterations; ++it) {
     Eigen::VectorXd Gn = base + scale * (W * lam.cwiseProduct(G));
+    if (beta_L != 0.0) Gn += robin_term(P, beta_L, G);
     const double diff = (Gn - G).lpNorm<Eigen::Infinity>();
     const double mag = std::max(Gn.lpNorm<Eigen::Infinity>(), 1e-300);
     G.swap(Gn);
@@ -312,12 +335,15 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
   Eigen::VectorXd base = d.G0;
   if (!p.f.is_zero()) base += scale * (W * d.f);
   Eigen::VectorXd G = base;
-  const int iterations = picard(G, base, W, scale, d.lam, o);
+  const double beta_L = p.edge == EdgeCondition::neumann ? p.robin * p.L : 0.0;
+  const int iterations = picard(G, base, W, scale, d.lam, *plan, beta_L, o);
   if (iterations >= 0) {
     s.iterations = iterations;
   } else {  // a direct solve of (I - scale W diag(lambda)) G = base
     RowMat A = RowMat::Identity(NN, NN);
     A.noalias() -= scale * W * d.lam.asDiagonal();
+    if (beta_L != 0.0)
+      for (int a = 0; a < N; ++a) A.col(a * N) += beta_L * plan->E_edge.col(a);
     Eigen::PartialPivLU<RowMat> lu(A);
     G = lu.solve(base);
     s.iterations = 0;

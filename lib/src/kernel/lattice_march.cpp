@@ -9,7 +9,8 @@
 // The edge y = 0 is the line p = q. Dirichlet: G(q,q) = g(qH). Neumann: a ghost value
 // G(q-1, q) at (x_m, -H/2), x_m = (q - 1/2) H, from the central difference
 // K_y(x_m, 0) = (G(q, q-1) - G(q-1, q)) / H = g(x_m), and the cell centred at (x_m, 0) with the
-// midpoint rule, K(x_m, 0) = (G(q,q) + G(q-1,q-1)) / 2. Every equation is symmetric about its
+// midpoint rule, K(x_m, 0) = (G(q,q) + G(q-1,q-1)) / 2 (which also carries a Robin edge's
+// beta K(x_m, 0) in the difference). Every equation is symmetric about its
 // centre: second order. With the Dirichlet edge the error expansion is in even powers of H; the
 // Neumann edge's ghost step adds odd powers from H^3 on (observed by extrapolation, below).
 #include <Eigen/Dense>
@@ -167,10 +168,10 @@ struct LineCoefficients {
 };
 
 // Every division of the march checked before it starts, so that its steps cannot fail: the edge
-// step's 1 - H^2 lambda / 8 (Neumann; `edge_lambda` at the edge midpoints) and the cell step's
+// step's 1 - H^2 lambda / 8 + H beta / 2 (Neumann, Robin beta; `edge_lambda` at the edge midpoints) and the cell step's
 // 1 - H^2 lambda / 16. False, with the summary saying which, when one is zero to 1e-10.
 bool divisions_hold(const Lattice& lat, const NodeData& nd, const LineCoefficients& lc,
-                    const std::vector<double>* edge_lambda, GoursatSummary& s) {
+                    const std::vector<double>* edge_lambda, double beta, GoursatSummary& s) {
   const int M = lat.M;
   const double H = lat.H, c = H * H / 16.0, tiny = 1e-10;
   const auto singular = [&s](const char* what) {
@@ -181,7 +182,8 @@ bool divisions_hold(const Lattice& lat, const NodeData& nd, const LineCoefficien
   };
   if (edge_lambda)
     for (int q = 1; q <= M; ++q)
-      if (std::abs(1.0 - H * H * (*edge_lambda)[q] / 8.0) < tiny) return singular("edge step");
+      if (std::abs(1.0 - H * H * (*edge_lambda)[q] / 8.0 + 0.5 * H * beta) < tiny)
+        return singular("edge step");
   switch (nd.lam_kind) {
     case NodeData::Lam::constant:
       if (std::abs(1.0 - c * nd.lam_c) < tiny) return singular("cell step");
@@ -223,7 +225,8 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
     prob.lambda.evaluate(te.data() + 1, zero.data() + 1, le.data() + 1, M);
     prob.f.evaluate(te.data() + 1, zero.data() + 1, fe.data() + 1, M);
   }
-  if (!divisions_hold(lat, nd, lc, neumann ? &le : nullptr, s)) return false;
+  const double beta = prob.robin;
+  if (!divisions_hold(lat, nd, lc, neumann ? &le : nullptr, beta, s)) return false;
   // The edge node (q, q) from (q, q-1) and (q-1, q-1).
   const auto edge = [&](int q) {
     const long long row = lat.offset(q), below = lat.offset(q - 1);
@@ -233,8 +236,11 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
     }
     const double lm = le[q], fm = fe[q], gm = ge[q];
     const double A = G[below + 1], B = G[below];
-    const double ghost = A - H * gm;
-    G[row] = (A + ghost - B + H * H * (lm * B / 8.0 + fm / 4.0)) / (1.0 - H * H * lm / 8.0);
+    // Ghost G(q-1, q) = A - H (g + beta K(x_m, 0)), K(x_m, 0) = (G(q,q) + B) / 2: the Robin term
+    // moves half of itself onto the new node.
+    const double ghost_known = A - H * gm - 0.5 * H * beta * B;
+    G[row] =
+        (A + ghost_known - B + H * H * (lm * B / 8.0 + fm / 4.0)) / (1.0 - H * H * lm / 8.0 + 0.5 * H * beta);
   };
   const double* f = nd.f_zero ? nullptr : nd.f.data();
   const auto forcing = [&](int p, int q) {

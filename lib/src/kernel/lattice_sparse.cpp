@@ -75,9 +75,14 @@ Assembly assemble(const GoursatProblem& prob, const Lattice& lat, const KernelCo
     for (int q = 1; q <= M; ++q) {
       const double xm = (q - 0.5) * H;
       const double lm = prob.lambda(xm, 0.0), fm = prob.f(xm, 0.0), gm = cond.g_neumann(xm);
-      // (G(q, q-1) - ghost) / H = g(x_m); w_ghost carries the 1/H of the difference.
+      // (G(q, q-1) - ghost) / H = g(x_m) + beta (G(q,q) + G(q-1,q-1)) / 2; w_ghost carries the 1/H
+      // of the difference.
       a.add(r, lat.index(q, q - 1), w_ghost);
       a.add(r, ghost(q), -w_ghost);
+      if (cond.robin != 0.0) {
+        a.add(r, lat.index(q, q), -w_ghost * H * 0.5 * cond.robin);
+        a.add(r, lat.index(q - 1, q - 1), -w_ghost * H * 0.5 * cond.robin);
+      }
       a.rhs.push_back(w_ghost * H * gm);
       ++r;
       // Edge cell, midpoint rule.
@@ -111,6 +116,7 @@ KernelConditions conditions_of(const GoursatProblem& p) {
   c.edge_dirichlet = p.edge == EdgeCondition::dirichlet;
   c.diagonal_values = true;
   c.h = p.h;
+  c.robin = p.robin;
   if (c.edge_neumann)
     c.g_neumann = p.g;
   else

@@ -28,7 +28,9 @@ struct ManufacturedGoursat {
 
 /// K*(x,y) = exp(0.3x - 0.2y) cos(0.7x + 0.4y + 0.3) + 0.5 x y^2,
 /// lambda(x,y) = 1 + 0.5 sin(x + 2y) - 2x (scaled by lambda_scale), f = K*_xx - K*_yy - lambda K*.
-ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, double lambda_scale = 1.0);
+/// `robin` (Neumann edge only): the Robin edge K_y(x,0) = g(x) + robin K(x,0), g from K*.
+ManufacturedGoursat manufactured_goursat(EdgeCondition edge, double L = 1.3, double lambda_scale = 1.0,
+                                         double robin = 0.0);
 
 /// Max |K - K*| (and of the first derivatives, when derivative_error != nullptr) over a
 /// (n + 1)(n + 2)/2-point lattice of T.
