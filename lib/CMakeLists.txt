@@ -14,6 +14,7 @@ add_library(hyperarm
   src/core/parallel.cpp
   src/core/version.cpp
   src/kernel/plant.cpp
+  src/kernel/taper.cpp
   src/kernel/goursat.cpp
   src/kernel/lattice_interpolation.cpp
   src/kernel/lattice_march.cpp
@@ -23,6 +24,7 @@ add_library(hyperarm
   src/kernel/kernels.cpp
   src/observer/fredholm.cpp
   src/observer/observer.cpp
+  src/observer/tapered.cpp
   src/observer/spectrum.cpp
   src/closed_loop/control/laws.cpp
   src/closed_loop/control/none.cpp

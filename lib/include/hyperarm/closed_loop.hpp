@@ -34,6 +34,7 @@
 #include <complex>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/spectrum.hpp"
+#include "hyperarm/tapered.hpp"
 
 namespace hyperarm {
 
@@ -73,7 +75,12 @@ struct SensorSpec {
 /// Everything that defines one segment's closed loop: the model, the design (observer target and
 /// options, the law), the reference, the sensors, the actuator, the initial state, the discretisation.
 struct SegmentSpec {
-  PlantCoefficients plant{};  ///< the model the design uses
+  PlantCoefficients plant{};  ///< the model the design uses (the reference values of a tapered segment)
+  /// The profiles along the segment (taper.hpp, MATH.md §12): uniform by default. A tapered segment
+  /// is designed in its travel-time coordinate (tapered.hpp) and discretised with the profiles
+  /// (conservative finite differences; the spectral loop with them inside the weak form); the true
+  /// plant, when given, has the same profiles with its own reference values.
+  Taper taper{};
   /// The plant actually simulated, when it differs from the model (robustness studies); same l.
   std::optional<PlantCoefficients> true_plant;
   ObserverTarget observer{};                 ///< the observer's target system (kernels.hpp)
@@ -158,7 +165,12 @@ class ClosedLoop {
   [[nodiscard]] const SegmentSpec& spec() const { return spec_; }  ///< the specification it was built from
   /// The law's description (its name and what it feeds back).
   [[nodiscard]] const ControlLaw& law() const { return control_law(spec_.controller.type); }
-  [[nodiscard]] const ObserverDesign& observer() const { return observer_; }  ///< the observer's design
+  /// The observer's design (a tapered segment's: in its travel-time coordinate, tapered()).
+  [[nodiscard]] const ObserverDesign& observer() const { return observer_; }
+  /// A tapered segment's design (map, designs in sigma, gains and law in s); null when uniform.
+  [[nodiscard]] const TaperedDesign* tapered() const { return tapered_.get(); }
+  /// The backstepping law in s (empty when the law uses no kernel).
+  [[nodiscard]] const BoundaryFunctional& functional() const { return functional_; }
   /// The controller's kernel kappa (empty when the law uses none).
   [[nodiscard]] const TriangleKernel& controller_kernel() const { return kappa_; }
   [[nodiscard]] int nodes() const { return spec_.N + 1; }      ///< nodes of the space grid, N + 1
@@ -213,6 +225,7 @@ class ClosedLoop {
 
  private:
   bool design();           ///< observer and (when the law uses it) controller kernel
+  bool design_tapered_segment(bool uses_kernel);  ///< the same for a tapered segment (tapered.hpp)
   bool build_reference();  ///< q^r, tau_r, projection error
   /// Plant (coefficients `truth`) + observer (the model), inputs y and tau.
   void assemble_open(std::vector<Eigen::Triplet<double>>& t, const PlantCoefficients& truth,
@@ -229,6 +242,10 @@ class ClosedLoop {
   std::string message_;
   ObserverDesign observer_;
   TriangleKernel kappa_;
+  std::shared_ptr<const TaperedDesign> tapered_;  // the tapered design (null for a uniform segment)
+  BoundaryFunctional functional_;
+  double k00_ = 0.0, k01_ = 0.0;             // the observer's boundary gains on the arm, in s
+  std::function<double(double)> k10_, k11_;  // its gain densities on the arm, in s
   SpaceGrid grid_;
   SparseMatrix M_, Mopen_;
   Eigen::VectorXd f_, Btau_, qr_;

@@ -79,6 +79,7 @@ struct LawContext {
   const ControllerSpec& controller;  ///< the law and its target
   const ObserverDesign& observer;    ///< the observer's design
   const TriangleKernel& kappa;       ///< solved when the law's uses_kernel, else empty
+  const BoundaryFunctional& functional;  ///< the backstepping law in s (when the law's uses_kernel)
   const std::vector<double>& s;      ///< nodes s_j = j l / N
   const std::vector<double>& w;      ///< trapezoid weights on them
   const Eigen::VectorXd& reference;  ///< q^r at the nodes (0 when regulating)

@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "hyperarm/names.hpp"
@@ -79,6 +80,7 @@ struct SpaceGrid {
   std::vector<double> s;    ///< the nodes s_j
   std::vector<double> w;    ///< the quadrature weights w_j
   Eigen::MatrixXd laplacian;  ///< spectral only (dense); finite differences build it from h
+  Eigen::MatrixXd derivative;  ///< spectral only: the Lobatto differentiation matrix D on [0, l]
   [[nodiscard]] int nodes() const { return N + 1; }  ///< N + 1
   /// v / w_j at a boundary node j (0 or N): with finite differences 2 v / h exactly.
   [[nodiscard]] double boundary(double v, int j) const {
@@ -98,5 +100,12 @@ SpaceGrid space_grid(SpaceScheme scheme, double l, int N);
 /// Adds scale * L of `grid` at (row0 + j, col0 + k).
 void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& triplets, const SpaceGrid& grid, double scale,
                            int row0 = 0, int col0 = 0);
+/// Adds scale * L_p, the Neumann operator (1/i) (e u_s)_s of a tapered segment (MATH.md §12): for
+/// finite differences the conservative form (1/i_j) (e_{j+1/2} (u_{j+1} - u_j) - e_{j-1/2} (u_j - u_{j-1})) / h^2
+/// (the boundary half cells as the ghost nodes), for the spectral grid the weak form
+/// -(W I)^{-1} D^T W E D with E, I the profiles at the nodes. `e(s)`, `i(s)`: the profiles (> 0).
+void add_profile_laplacian(std::vector<Eigen::Triplet<double>>& triplets, const SpaceGrid& grid,
+                           const std::function<double(double)>& e, const std::function<double(double)>& i,
+                           double scale, int row0 = 0, int col0 = 0);
 
 }  // namespace hyperarm

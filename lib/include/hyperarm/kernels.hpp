@@ -127,6 +127,21 @@ ObserverKernels solve_observer_kernels(const PlantCoefficients& plant, const Obs
 TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cbar_c,
                                        const GoursatOptions& options = {}, const ReactionProfile& c = {});
 
+/// A backstepping law as a functional of the state in the plant's variable s:
+///   tau = tip q(l) + int_0^l density(s) q(s) ds + rate_tip q_t(l) + int_0^l rate_density(s) q_t(s) ds
+/// (deviations from the reference). The uniform segment's (MATH.md §6): tip = kappa(l,l) / d,
+/// density = kappa_s(l, s) / d, rate_tip = -c_d / d, rate_density = c_d kappa(l, s) / d; a tapered
+/// segment's maps its transformed kernel back to s (taper.hpp, MATH.md §12).
+struct BoundaryFunctional {
+  double tip = 0.0;                            ///< the gain on q(l)
+  std::function<double(double)> density;       ///< the gain density on q(s)
+  double rate_tip = 0.0;                       ///< the gain on q_t(l)
+  std::function<double(double)> rate_density;  ///< the gain density on q_t(s) (empty = 0)
+};
+/// The uniform segment's functional from kappa, the plant's d and the target's damper c_d.
+BoundaryFunctional backstepping_functional(const TriangleKernel& kappa, const PlantCoefficients& plant,
+                                           double damping);
+
 /// The paper's printed kernel system for k1 ((4.15), (4.17), (4.19), (4.20)), generalised to a
 /// target cbar: PDE, d/ds k1(s,s) = theta mu / 2 (the paper: theta = 1/2, cbar = 0), and BOTH
 /// k1(0,z) = 0 and k1_s(0,z) = 0. Over-determined; solved in least squares by SPQR. The

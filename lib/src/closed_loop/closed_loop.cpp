@@ -64,6 +64,7 @@ void SegmentSpec::validate(const std::string& prefix) const {
                      "must be < 0 for a decaying controller target, got " + format_number(controller.cbar));
   if (!(tau_max > 0.0)) throw FieldError(name("tau_max"), "must be > 0, got " + format_number(tau_max));
   sensors.validate(name("sensors"));
+  taper.validate(name("taper"));
   check_fields(*this, fields(), prefix);
   if (space == SpaceScheme::spectral) spectral_N_rule.check(name("N"), N, "(the spectral degree)");
   if (reference.active) require_finite(name("reference.tip_angle"), reference.tip_angle);
@@ -94,6 +95,7 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
                          .controller = spec_.controller,
                          .observer = observer_,
                          .kappa = kappa_,
+                         .functional = functional_,
                          .s = grid_.s,
                          .w = grid_.w,
                          .reference = qr_,
@@ -135,12 +137,18 @@ ClosedLoop ClosedLoop::with_truth(const PlantCoefficients& truth) const {
 
 bool ClosedLoop::design() {
   const PlantCoefficients& p = spec_.plant;
+  const bool uses_kernel = control_law(spec_.controller.type).uses_kernel;
+  if (!spec_.taper.is_uniform()) return design_tapered_segment(uses_kernel);
   observer_ = design_observer(p, spec_.observer, spec_.observer_options);
   if (!observer_.ok()) {
     fail(observer_.status, "observer design failed: " + observer_.message);
     return false;
   }
-  if (control_law(spec_.controller.type).uses_kernel) {
+  k00_ = observer_.k00;
+  k01_ = observer_.k01;
+  k10_ = [o = observer_](double s) { return o.k10(s); };
+  k11_ = [o = observer_](double s) { return o.k11(s); };
+  if (uses_kernel) {
     GoursatOptions ko = spec_.observer_options.kernel;
     if (spec_.observer_options.closed_form_kernels) ko.method = GoursatMethod::exact;
     kappa_ = solve_controller_kernel(p, spec_.controller.cbar, ko);
@@ -148,7 +156,29 @@ bool ClosedLoop::design() {
       fail(Status::kernel_failed, "controller kernel failed: " + kappa_.solution().summary().message);
       return false;
     }
+    functional_ = backstepping_functional(kappa_, p, spec_.controller.damping);
   }
+  return true;
+}
+
+bool ClosedLoop::design_tapered_segment(bool uses_kernel) {
+  std::optional<TaperedControllerTarget> ct;
+  if (uses_kernel)
+    ct = TaperedControllerTarget{.cbar = spec_.controller.cbar, .damping = spec_.controller.damping};
+  auto d = std::make_shared<TaperedDesign>(
+      design_tapered(spec_.plant, spec_.taper, spec_.observer, spec_.observer_options, ct));
+  if (!d->ok()) {
+    fail(d->status, "tapered design failed: " + d->message);
+    return false;
+  }
+  observer_ = d->observer;
+  kappa_ = d->kappa;
+  functional_ = d->law;
+  k00_ = d->k00;
+  k01_ = d->k01;
+  k10_ = [d](double s) { return d->k10(s); };
+  k11_ = [d](double s) { return d->k11(s); };
+  tapered_ = std::move(d);
   return true;
 }
 
@@ -158,13 +188,17 @@ bool ClosedLoop::build_reference() {
   qr_ = Eigen::VectorXd::Zero(n);
   if (!spec_.reference.active) return true;
   const auto& curve = spec_.reference.curve;
-  const ReachableReference ref = reachable_reference(p, curve ? curve(p.l) : spec_.reference.tip_angle);
+  const double tip = curve ? curve(p.l) : spec_.reference.tip_angle;
+  const ReachableReference ref =
+      tapered_ ? reachable_reference(p, tapered_->map, spec_.taper, tip) : reachable_reference(p, tip);
   if (!ref.ok()) {
     fail(ref.status, "reference: " + ref.message);
     return false;
   }
   tau_r_ = ref.torque;
-  for (int j = 0; j < n; ++j) qr_(j) = ref.amplitude * steady_shape(p, grid_.s[j]);
+  for (int j = 0; j < n; ++j)
+    qr_(j) =
+        ref.amplitude * (tapered_ ? tapered_->map.steady_shape(grid_.s[j]) : steady_shape(p, grid_.s[j]));
   if (curve) {
     Eigen::VectorXd diff(n);
     for (int j = 0; j < n; ++j) diff(j) = curve(grid_.s[j]) - qr_(j);
@@ -178,32 +212,46 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
   const PlantCoefficients& p = spec_.plant;  // the model; tp: the plant simulated
   const StateLayout L = layout();
   const int n = L.n, N = n - 1, S = L.size();
-  const double h = grid_.h;
+  const double h = grid_.h, l = p.l;
+  const Taper& tap = spec_.taper;
+  const bool tapered = tapered_ != nullptr;
+  // The profiles at node j (1 for the uniform segment): e (on q_s at the ends), i, and r / i.
+  const auto e = [&](int j) { return tapered ? tap.e(grid_.s[j], l) : 1.0; };
+  const auto inertia = [&](int j) { return tapered ? tap.i(grid_.s[j], l) : 1.0; };
+  const auto reaction = [&](int j) { return tapered ? tap.r(grid_.s[j], l) / tap.i(grid_.s[j], l) : 1.0; };
   for (int j = 0; j < n; ++j) {
     t.emplace_back(L.q() + j, L.v() + j, 1.0);
     t.emplace_back(L.q_hat() + j, L.v_hat() + j, 1.0);
-    t.emplace_back(L.v() + j, L.q() + j, tp.c);
-    t.emplace_back(L.v_hat() + j, L.q_hat() + j, p.c);
+    t.emplace_back(L.v() + j, L.q() + j, tp.c * reaction(j));
+    t.emplace_back(L.v_hat() + j, L.q_hat() + j, p.c * reaction(j));
     t.emplace_back(L.v() + j, L.v() + j, tp.b);
     t.emplace_back(L.v_hat() + j, L.v_hat() + j, p.b);
   }
-  add_neumann_laplacian(t, grid_, tp.a, L.v(), L.q());
-  add_neumann_laplacian(t, grid_, p.a, L.v_hat(), L.q_hat());
+  if (tapered) {
+    const auto fe = [&tap, l](double s) { return tap.e(s, l); };
+    const auto fi = [&tap, l](double s) { return tap.i(s, l); };
+    add_profile_laplacian(t, grid_, fe, fi, tp.a, L.v(), L.q());
+    add_profile_laplacian(t, grid_, fe, fi, p.a, L.v_hat(), L.q_hat());
+  } else {
+    add_neumann_laplacian(t, grid_, tp.a, L.v(), L.q());
+    add_neumann_laplacian(t, grid_, p.a, L.v_hat(), L.q_hat());
+  }
   if (spec_.viscosity > 0.0) {  // eta sqrt(a) h^2 Delta_h q_t
     const double eta = spec_.viscosity * std::sqrt(p.a) * h * h;
     add_neumann_laplacian(t, grid_, eta, L.v(), L.v());
     add_neumann_laplacian(t, grid_, eta, L.v_hat(), L.v_hat());
   }
-  // Observer injection G (y - C q^), G = [g0, gN], with the Robin ghost terms of k00, k01.
+  // Observer injection G (y - C q^), G = [g0, gN], with the Robin terms of k00, k01 (the flux
+  // (a / i) e q_s at the ends).
   By = Eigen::MatrixXd::Zero(S, 2);
   for (int j = 0; j < n; ++j) {
-    By(L.v_hat() + j, 0) = observer_.k10(grid_.s[j]);
-    By(L.v_hat() + j, 1) = observer_.k11(grid_.s[j]);
+    By(L.v_hat() + j, 0) = k10_(grid_.s[j]);
+    By(L.v_hat() + j, 1) = k11_(grid_.s[j]);
   }
-  By(L.v_hat() + 0, 0) -= grid_.boundary(p.a * observer_.k00, 0);
-  By(L.v_hat() + N, 1) += grid_.boundary(p.a * observer_.k01, N);
+  By(L.v_hat() + 0, 0) -= grid_.boundary(p.a * e(0) / inertia(0) * k00_, 0);
+  By(L.v_hat() + N, 1) += grid_.boundary(p.a * e(N) / inertia(N) * k01_, N);
   if (spec_.observer.damping > 0.0) {  // c_o (v(l) - v^(l)) in the Robin condition at l
-    const double g = grid_.boundary(p.a * spec_.observer.damping, N);
+    const double g = grid_.boundary(p.a * e(N) / inertia(N) * spec_.observer.damping, N);
     t.emplace_back(L.v_hat() + N, L.v() + N, g);
     t.emplace_back(L.v_hat() + N, L.v_hat() + N, -g);
   }
@@ -211,9 +259,9 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
     t.emplace_back(L.v_hat() + j, L.q_hat() + 0, -By(L.v_hat() + j, 0));
     t.emplace_back(L.v_hat() + j, L.q_hat() + N, -By(L.v_hat() + j, 1));
   }
-  Btau = Eigen::VectorXd::Zero(S);
-  Btau(L.v() + N) = grid_.boundary(tp.a * tp.d, N);
-  Btau(L.v_hat() + N) = grid_.boundary(p.a * p.d, N);
+  Btau = Eigen::VectorXd::Zero(S);  // the flux e q_s(l) = d tau
+  Btau(L.v() + N) = grid_.boundary(tp.a * tp.d / inertia(N), N);
+  Btau(L.v_hat() + N) = grid_.boundary(p.a * p.d / inertia(N), N);
   Mopen.resize(S, S);
   Mopen.setFromTriplets(t.begin(), t.end());
   Mopen.makeCompressed();
@@ -330,8 +378,14 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
 
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes) {
   const auto& p = spec.plant;
-  auto v = target_spectrum(p.a, p.b, spec.observer.cbar, p.l, modes);
-  auto c = target_spectrum(p.a, p.b, spec.controller.cbar, p.l, modes);
+  double a = p.a, l = p.l;
+  if (!spec.taper.is_uniform()) {  // the targets live in the travel-time coordinate (MATH.md §12)
+    const LiouvilleMap map = liouville_map(p, spec.taper);
+    a = 1.0;
+    l = map.L;
+  }
+  auto v = target_spectrum(a, p.b, spec.observer.cbar, l, modes);
+  auto c = target_spectrum(a, p.b, spec.controller.cbar, l, modes);
   v.insert(v.end(), c.begin(), c.end());
   return slowest_modes(v, -1);
 }

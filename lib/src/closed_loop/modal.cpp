@@ -45,6 +45,7 @@ std::string modal_inapplicability(const SegmentSpec& sp) {
     if (t.a != sp.plant.a || t.b != sp.plant.b || t.c != sp.plant.c || t.d != sp.plant.d)
       return "the simulated plant (true_plant) is not the model";
   }
+  if (!sp.taper.is_uniform()) return "the segment is tapered: its modes have no closed form";
   const ControlLaw& law = control_law(sp.controller.type);
   if (!law.uses_kernel)
     return member_name<ControllerSpec>("type") + " = " + to_string(sp.controller.type) +

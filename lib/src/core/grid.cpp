@@ -111,6 +111,7 @@ SpaceGrid space_grid(SpaceScheme scheme, double l, int N) {
   D *= 2.0 / l;  // on [0, l]
   const Eigen::VectorXd W = Eigen::Map<const Eigen::VectorXd>(g.w.data(), N + 1);
   g.laplacian = -(W.cwiseInverse().asDiagonal() * (D.transpose() * W.asDiagonal() * D));
+  g.derivative = std::move(D);
   return g;
 }
 
@@ -125,6 +126,39 @@ void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& t, const SpaceGr
   }
   for (int i = 0; i <= g.N; ++i)
     for (int j = 0; j <= g.N; ++j) t.emplace_back(row0 + i, col0 + j, scale * g.laplacian(i, j));
+}
+
+}  // namespace hyperarm
+
+namespace hyperarm {
+
+void add_profile_laplacian(std::vector<Eigen::Triplet<double>>& t, const SpaceGrid& g,
+                           const std::function<double(double)>& e, const std::function<double(double)>& i,
+                           double scale, int row0, int col0) {
+  const int N = g.N;
+  if (g.scheme == SpaceScheme::finite_difference) {
+    const double r = scale / (g.h * g.h);
+    for (int j = 0; j <= N; ++j) {
+      const double ij = i(g.s[j]);
+      const double left = j > 0 ? e(g.s[j] - 0.5 * g.h) : 0.0, right = j < N ? e(g.s[j] + 0.5 * g.h) : 0.0;
+      const double half = (j == 0 || j == N) ? 2.0 : 1.0;  // the boundary half cells
+      t.emplace_back(row0 + j, col0 + j, -half * (left + right) * r / ij);
+      if (j > 0) t.emplace_back(row0 + j, col0 + j - 1, half * left * r / ij);
+      if (j < N) t.emplace_back(row0 + j, col0 + j + 1, half * right * r / ij);
+    }
+    return;
+  }
+  Eigen::VectorXd E(N + 1), WI(N + 1), W(N + 1);
+  for (int j = 0; j <= N; ++j) {
+    E(j) = e(g.s[j]);
+    W(j) = g.w[j];
+    WI(j) = g.w[j] * i(g.s[j]);
+  }
+  const Eigen::MatrixXd& D = g.derivative;
+  const Eigen::MatrixXd Lp =
+      -(WI.cwiseInverse().asDiagonal() * (D.transpose() * W.cwiseProduct(E).asDiagonal() * D));
+  for (int r = 0; r <= N; ++r)
+    for (int c = 0; c <= N; ++c) t.emplace_back(row0 + r, col0 + c, scale * Lp(r, c));
 }
 
 }  // namespace hyperarm

@@ -183,6 +183,19 @@ TriangleKernel solve_controller_kernel(const PlantCoefficients& plant, double cb
   return TriangleKernel(KernelKind::controller_kappa, plant.l, std::move(p), std::move(s));
 }
 
+BoundaryFunctional backstepping_functional(const TriangleKernel& kappa, const PlantCoefficients& plant,
+                                           double damping) {
+  BoundaryFunctional f;
+  const double l = plant.l, d = plant.d;
+  f.tip = kappa(l, l) / d;
+  f.density = [kappa, l, d](double s) { return kappa.at(l, s).ks / d; };
+  if (damping > 0.0) {
+    f.rate_tip = -damping / d;
+    f.rate_density = [kappa, l, d, damping](double s) { return damping * kappa(l, s) / d; };
+  }
+  return f;
+}
+
 namespace {
 LeastSquaresReport k1_system(const PlantCoefficients& plant, const ObserverTarget& t, int grid, bool paper) {
   GoursatProblem p = observer_k1_problem(plant, t);

@@ -1,0 +1,129 @@
+/// @file
+/// hyperarm/taper.hpp — a tapered segment: stiffness, inertia and foundation that vary along the arm,
+/// and the change of variables that brings it to the uniform machinery (MATH.md §12).
+///
+///   I_rho(s) q_tt + b1(s) q_t = (EI(s) q_s)_s - c1(s) q,   q_s(t,0) = 0,   EI(l) q_s(t,l) = tau
+///
+/// with EI = EI_ref e(s), I_rho = I_ref i(s), c1 = c1_ref r(s) and proportional damping
+/// b1 / I_rho = -b. In the plant's normalised form (plant.hpp, the reference values a, b, c, d):
+///
+///   q_tt = (a / i) (e q_s)_s + b q_t + c (r / i) q,   q_s(t,0) = 0,   q_s(t,l) = d tau / e(l)
+///
+/// The travel time sigma = int_0^s sqrt(i / (a e)) and the gauge u = m q, m = (e i)^(1/4) give
+///
+///   u_tt = u_sigma_sigma + b u_t + c~(sigma) u,   c~ = c r / i - m_sigma_sigma / m
+///   u_sigma(0) = alpha_0 u(0),   u_sigma(L) = alpha_L u(L) + (sqrt(a) d / m(l)) tau,   alpha = m_sigma / m
+///
+/// a uniform segment (a = 1, length L = sigma(l)) with a reaction profile and Robin ends.
+///
+/// Example (examples/headers/taper.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::Taper cone{.law = hyperarm::TaperLaw::cone, .radius_ratio = 0.5};
+///   hyperarm::LiouvilleMap map = hyperarm::liouville_map(hyperarm::PlantCoefficients{}, cone);
+///   if (!map.ok()) throw std::runtime_error(map.message);
+///   double travel = map.L;                       // sigma(l)
+///   double reaction = map.reaction(0.5 * travel);  // c~ at the middle
+/// @endcode
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hyperarm/fields.hpp"
+#include "hyperarm/plant.hpp"
+#include "hyperarm/quadrature.hpp"
+#include "hyperarm/status.hpp"
+
+namespace hyperarm {
+
+/// How a tapered segment's profiles are given.
+enum class TaperLaw {
+  uniform,     ///< e = i = r = 1: today's segment
+  cone,        ///< radius r(s) = 1 - (1 - radius_ratio) s / l: e, i ~ r^4 and r ~ r^2, each of mean 1
+  polynomial,  ///< e, i, r as polynomials in x = s / l (coefficients, constant first; empty = 1)
+};
+/// The names of TaperLaw's values.
+template <>
+struct EnumNames<TaperLaw> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{TaperLaw::uniform, "uniform"},
+                                    std::pair{TaperLaw::cone, "cone"},
+                                    std::pair{TaperLaw::polynomial, "polynomial"}};
+};
+
+/// The relative profiles e(s) = EI / EI_ref, i(s) = I_rho / I_ref, r(s) = c1 / c1_ref of a segment.
+struct Taper {
+  TaperLaw law = TaperLaw::uniform;  ///< how the profiles are given
+  double radius_ratio = 0.5;         ///< cone: tip radius / base radius, > 0
+  std::vector<double> stiffness;     ///< polynomial: e in powers of s / l, constant first (empty = 1)
+  std::vector<double> inertia;       ///< polynomial: i in powers of s / l (empty = 1)
+  std::vector<double> foundation;    ///< polynomial: r in powers of s / l (empty = 1)
+  ///@{
+  /// Library: the profiles as functions of s on [0, l], in place of `law` where set.
+  std::function<double(double)> stiffness_fn, inertia_fn, foundation_fn;
+  ///@}
+  ///@{
+  /// The field table (fields.hpp): each field's rule, the table, the type's name.
+  static constexpr Range radius_ratio_rule = Range::positive();
+  static const FieldTable<Taper>& fields();
+  static constexpr const char* type_name = "Taper";
+  ///@}
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  void validate(const std::string& prefix = "taper") const;
+  /// True when every profile is the constant 1 (the uniform segment, designed as before).
+  [[nodiscard]] bool is_uniform() const;
+  ///@{
+  /// The relative profiles at s in [0, l].
+  [[nodiscard]] double e(double s, double l) const;
+  [[nodiscard]] double i(double s, double l) const;
+  [[nodiscard]] double r(double s, double l) const;
+  ///@}
+};
+
+/// The change of variables of a tapered segment (the file's description), tabulated on Chebyshev
+/// points of [0, l] and read back by barycentric interpolation: spectrally accurate for smooth
+/// profiles. A profile that is not positive or not finite at a point is a FieldError naming it and
+/// the point; profiles too rough for a reaction accurate to `tolerance` at degree 1024 are
+/// status inaccurate.
+struct LiouvilleMap {
+  Status status = Status::not_computed;  ///< success, or inaccurate (profiles too rough)
+  std::string message;                   ///< why, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  double l = 1.0;                                                      ///< the segment's length
+  double L = 1.0;                                                      ///< its travel time sigma(l) [s]
+  double alpha0 = 0.0;     ///< m_sigma / m at s = 0 (the transformed plant's Robin coefficient there)
+  double alphaL = 0.0;     ///< m_sigma / m at s = l
+  int degree = 0;          ///< Chebyshev degree of the tabulation
+  double roughness = 0.0;  ///< the reaction's Chebyshev tail, relative (<= tolerance when ok())
+  /// The transformed plant: a = 1, the same b, c = 0 (the reaction is c~), d = sqrt(a) d / m(l),
+  /// l = L.
+  PlantCoefficients transformed;
+  [[nodiscard]] double sigma(double s) const;                  ///< sigma(s)
+  [[nodiscard]] double sigma_rate(double s) const;             ///< d sigma / ds = sqrt(i / (a e))
+  [[nodiscard]] double s_of(double sigma) const;               ///< the inverse map s(sigma)
+  [[nodiscard]] double gauge(double s) const;                  ///< m(s) = (e i)^(1/4)
+  [[nodiscard]] double reaction(double sigma) const;           ///< c~(sigma)
+  [[nodiscard]] double reaction_integral(double sigma) const;  ///< int_0^sigma c~
+  /// The steady shape phi(s): (a e phi')' + c r phi = 0, phi(0) = 1, phi'(0) = 0 (and phi'(s)).
+  [[nodiscard]] double steady_shape(double s) const;
+  [[nodiscard]] double steady_shape_derivative(double s) const;  ///< phi'(s)
+
+  ///@{
+  /// The tabulations: in s (sigma, its rate, the gauge, the reaction, the steady shape) and in sigma
+  /// (the reaction and its antiderivative).
+  BarycentricInterpolant sigma_, rate_, gauge_, reaction_s_, phi_, reaction_, reaction_integral_;
+  ///@}
+};
+
+/// The map of `plant` with `taper` (validated), degree 0 = chosen by the reaction's Chebyshev tail
+/// (32, 64, ... up to 1024, until <= tolerance relative to max |c~| + (pi / L)^2).
+LiouvilleMap liouville_map(const PlantCoefficients& plant, const Taper& taper, int degree = 0,
+                           double tolerance = 1e-10);
+
+/// The reachable reference of a tapered segment through `tip_angle` (MATH.md §6, §12): amplitude
+/// A = tip / phi(l), steady torque tau_r = A e(l) phi'(l) / d; no_solution when phi(l) vanishes.
+ReachableReference reachable_reference(const PlantCoefficients& p, const LiouvilleMap& map,
+                                       const Taper& taper, double tip_angle);
+
+}  // namespace hyperarm
