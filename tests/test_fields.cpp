@@ -88,11 +88,12 @@ TEST(Fields, EveryMemberOfAnOptionsStructIsInItsTable) {
   expect_table_covers<ObserverDesignOptions>("observer.hpp", "ObserverDesignOptions", {"kernel", "fredholm"});
   expect_table_covers<SensorSpec>("closed_loop.hpp", "SensorSpec", {});
   expect_table_covers<SegmentSpec>("closed_loop.hpp", "SegmentSpec",
-                                   {"plant", "true_plant", "observer", "observer_options", "controller", "reference",
-                                    "sensors", "initial_shape", "initial_guess"});
+                                   {"plant", "true_plant", "observer", "observer_options", "controller",
+                                    "reference", "sensors", "initial_shape", "initial_guess", "taper"});
   // (the callables, stop and a law of one's own, are hooks, not values a table could hold)
   expect_table_covers<SimulationOptions>("closed_loop.hpp", "SimulationOptions", {"stop", "law"});
   expect_table_covers<ArmOptions>("arm.hpp", "ArmOptions", {});
+  expect_table_covers<Taper>("taper.hpp", "Taper", {"stiffness_fn", "inertia_fn", "foundation_fn"});
   expect_table_covers<SpectrumCheck>("spectrum.hpp", "SpectrumCheck", {});
   expect_table_covers<SpectrumOptions>("spectrum.hpp", "SpectrumOptions", {"check"});
   expect_table_covers<ModalOptions>("modal.hpp", "ModalOptions", {});

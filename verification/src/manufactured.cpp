@@ -93,4 +93,28 @@ double ManufacturedPlant::torque(double t) const {
   return qs / plant.d;
 }
 
+ManufacturedTaperedPlant::ManufacturedTaperedPlant() {
+  taper.law = TaperLaw::polynomial;
+  taper.stiffness = {1.0, 0.5, 0.2};
+  taper.inertia = {1.0, -0.3};
+  taper.foundation = {1.0, 1.0};
+}
+double ManufacturedTaperedPlant::qs(double t, double s) const {
+  return std::exp(-0.3 * t) * std::cos(2 * t) * (-0.65 * std::sin(1.3 * s)) + std::sin(t) * s / base.plant.l;
+}
+double ManufacturedTaperedPlant::source(double t, double s) const {
+  const PlantCoefficients& p = base.plant;
+  const double l = p.l, x = s / l;
+  const double e = taper.e(s, l), de = (0.5 + 0.4 * x) / l, i = taper.i(s, l), r = taper.r(s, l);
+  const double ex = std::exp(-0.3 * t), C = 1 + 0.5 * std::cos(1.3 * s);
+  const double qtt =
+      ex * ((0.09 - 4) * std::cos(2 * t) + 1.2 * std::sin(2 * t)) * C - std::sin(t) * s * s / (2 * l);
+  const double qss = ex * std::cos(2 * t) * (-0.5 * 1.69 * std::cos(1.3 * s)) + std::sin(t) / l;
+  return qtt - p.a / i * (de * qs(t, s) + e * qss) - p.b * base.qt(t, s) - p.c * r / i * base.q(t, s);
+}
+double ManufacturedTaperedPlant::torque(double t) const {
+  const PlantCoefficients& p = base.plant;
+  return taper.e(p.l, p.l) * qs(t, p.l) / p.d;
+}
+
 }  // namespace hyperarm

@@ -351,10 +351,12 @@ struct SchemeChoice {
 /// The choice described above, for this loop.
 SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested);
 
-/// The plant alone on the same discretisation, under a prescribed torque tau(t) and a distributed
-/// source S(t, s) (q_tt = a q_ss + b q_t + c q + S): the path the manufactured-solution studies and
-/// the energy test take. Returns q and q_t at t_end at the nodes s_j = j l / N (and, when energy is
-/// not null, the discrete energy 1/2 v'Wv - 1/2 q'W(a L + c)q after every step, W trapezoid weights).
+/// The plant alone on the same discretisation (finite differences; a tapered segment's in conservative
+/// form), under a prescribed torque tau(t) and a distributed source S(t, s)
+/// (q_tt = (a/i)(e q_s)_s + b q_t + c (r/i) q + S, e = i = r = 1 for the uniform segment): the path the
+/// manufactured-solution studies and the energy tests take. Returns q and q_t at t_end at the nodes
+/// s_j = j l / N (and, when asked, the discrete energy 1/2 v'WIv - 1/2 q'W c R q +
+/// 1/2 a sum e_{j+1/2} (q_{j+1} - q_j)^2 / h after every step, W trapezoid weights).
 struct PlantRun {
   std::vector<double> q;       ///< q(t_end, s_j)
   std::vector<double> v;       ///< q_t(t_end, s_j)
@@ -367,7 +369,7 @@ PlantRun simulate_plant(const PlantCoefficients& plant, int N, double t_end, dou
                         const std::function<double(double)>& q0, const std::function<double(double)>& v0,
                         const std::function<double(double)>& torque,
                         const std::function<double(double, double)>& source, bool record_energy = false,
-                        Stepper kind = Stepper::crank_nicolson);
+                        Stepper kind = Stepper::crank_nicolson, const Taper& taper = {});
 
 /// Backbone of an arm of segments in series (MATH.md §1): theta_i(s) = sum_{j<i} q_j(l) + q_i(s),
 /// r(S) = int (cos theta, sin theta) dS (trapezoid). profiles[i] = q_i at nodes s_j = j l_i / N_i.

@@ -88,6 +88,18 @@ class BarycentricInterpolant {
 void barycentric_basis(const std::vector<double>& nodes, const std::vector<double>& weights, double x,
                        double* l, double* dl = nullptr);
 
+/// Chebyshev coefficients c_0..c_n of the interpolant through values f_k at the increasing Lobatto
+/// points x_k = -cos(k pi / n) (n >= 1): p(x) = sum c_j T_j(x) on [-1, 1] (O(n^2)).
+std::vector<double> chebyshev_coefficients(const std::vector<double>& f);
+/// The values at the same points of int_{-1}^{x_k} p, times half_length (the integral over [a, x]
+/// of a function sampled at chebyshev_lobatto_nodes(n, a, b), with half_length = (b - a) / 2):
+/// exact for the interpolant, spectrally accurate for smooth functions.
+std::vector<double> chebyshev_cumulative_integral(const std::vector<double>& f, double half_length);
+/// F(x) = int_a^x fn on [a, b] by the degree-n Chebyshev interpolant of fn (n + 1 evaluations),
+/// read back by barycentric interpolation.
+BarycentricInterpolant chebyshev_antiderivative(const std::function<double(double)>& fn, double a, double b,
+                                                int n = 64);
+
 /// Differentiation matrix D (row-major, n x n) with (D f)_i = p'(x_i) for the interpolant p.
 std::vector<double> differentiation_matrix(const std::vector<double>& nodes,
                                            const std::vector<double>& weights);

@@ -84,7 +84,7 @@ struct Taper {
 /// The change of variables of a tapered segment (the file's description), tabulated on Chebyshev
 /// points of [0, l] and read back by barycentric interpolation: spectrally accurate for smooth
 /// profiles. A profile that is not positive or not finite at a point is a FieldError naming it and
-/// the point; profiles too rough for a reaction accurate to `tolerance` at degree 1024 are
+/// the point; profiles too rough for a reaction accurate to `tolerance` at degree 256 are
 /// status inaccurate.
 struct LiouvilleMap {
   Status status = Status::not_computed;  ///< success, or inaccurate (profiles too rough)
@@ -117,7 +117,8 @@ struct LiouvilleMap {
 };
 
 /// The map of `plant` with `taper` (validated), degree 0 = chosen by the reaction's Chebyshev tail
-/// (32, 64, ... up to 1024, until <= tolerance relative to max |c~| + (pi / L)^2).
+/// (16, 32, ... up to 256, until <= tolerance relative to max |c~| + (pi / L)^2; the second
+/// derivative in c~ costs about degree^4 x 1e-16 of rounding, so the smallest degree that passes is kept).
 LiouvilleMap liouville_map(const PlantCoefficients& plant, const Taper& taper, int degree = 0,
                            double tolerance = 1e-10);
 

@@ -10,6 +10,7 @@
 #include "hyperarm/rules.hpp"
 #include "core/timer.hpp"
 #include "observer/spectrum_detail.hpp"
+#include "plant_rows.hpp"
 
 namespace hyperarm {
 
@@ -207,51 +208,65 @@ bool ClosedLoop::build_reference() {
   return true;
 }
 
+namespace detail {
+
+void add_plant_rows(std::vector<Eigen::Triplet<double>>& t, const SpaceGrid& g, const PlantCoefficients& p,
+                    const Taper& taper, int row_v, int col_q, int col_v) {
+  const int n = g.N + 1;
+  const double l = p.l;
+  const bool uniform = taper.is_uniform();
+  for (int j = 0; j < n; ++j) {
+    const double s = g.s[j];
+    t.emplace_back(row_v + j, col_q + j, uniform ? p.c : p.c * taper.r(s, l) / taper.i(s, l));
+    t.emplace_back(row_v + j, col_v + j, p.b);
+  }
+  if (uniform) {
+    add_neumann_laplacian(t, g, p.a, row_v, col_q);
+    return;
+  }
+  add_profile_laplacian(
+      t, g, [&taper, l](double s) { return taper.e(s, l); }, [&taper, l](double s) { return taper.i(s, l); },
+      p.a, row_v, col_q);
+}
+
+double boundary_flux(const SpaceGrid& g, const PlantCoefficients& p, const Taper& taper, int j) {
+  return g.boundary(taper.is_uniform() ? p.a : p.a / taper.i(g.s[j], p.l), j);
+}
+
+}  // namespace detail
+
 void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp, SparseMatrix& Mopen,
                                Eigen::MatrixXd& By, Eigen::VectorXd& Btau) const {
   const PlantCoefficients& p = spec_.plant;  // the model; tp: the plant simulated
   const StateLayout L = layout();
   const int n = L.n, N = n - 1, S = L.size();
-  const double h = grid_.h, l = p.l;
+  const double h = grid_.h;
   const Taper& tap = spec_.taper;
-  const bool tapered = tapered_ != nullptr;
-  // The profiles at node j (1 for the uniform segment): e (on q_s at the ends), i, and r / i.
-  const auto e = [&](int j) { return tapered ? tap.e(grid_.s[j], l) : 1.0; };
-  const auto inertia = [&](int j) { return tapered ? tap.i(grid_.s[j], l) : 1.0; };
-  const auto reaction = [&](int j) { return tapered ? tap.r(grid_.s[j], l) / tap.i(grid_.s[j], l) : 1.0; };
+  const double e0 = tap.e(0.0, p.l), eN = tap.e(p.l, p.l);  // the stiffness on q_s at the ends
   for (int j = 0; j < n; ++j) {
     t.emplace_back(L.q() + j, L.v() + j, 1.0);
     t.emplace_back(L.q_hat() + j, L.v_hat() + j, 1.0);
-    t.emplace_back(L.v() + j, L.q() + j, tp.c * reaction(j));
-    t.emplace_back(L.v_hat() + j, L.q_hat() + j, p.c * reaction(j));
-    t.emplace_back(L.v() + j, L.v() + j, tp.b);
-    t.emplace_back(L.v_hat() + j, L.v_hat() + j, p.b);
   }
-  if (tapered) {
-    const auto fe = [&tap, l](double s) { return tap.e(s, l); };
-    const auto fi = [&tap, l](double s) { return tap.i(s, l); };
-    add_profile_laplacian(t, grid_, fe, fi, tp.a, L.v(), L.q());
-    add_profile_laplacian(t, grid_, fe, fi, p.a, L.v_hat(), L.q_hat());
-  } else {
-    add_neumann_laplacian(t, grid_, tp.a, L.v(), L.q());
-    add_neumann_laplacian(t, grid_, p.a, L.v_hat(), L.q_hat());
-  }
+  detail::add_plant_rows(t, grid_, tp, tap, L.v(), L.q(), L.v());
+  detail::add_plant_rows(t, grid_, p, tap, L.v_hat(), L.q_hat(), L.v_hat());
   if (spec_.viscosity > 0.0) {  // eta sqrt(a) h^2 Delta_h q_t
     const double eta = spec_.viscosity * std::sqrt(p.a) * h * h;
     add_neumann_laplacian(t, grid_, eta, L.v(), L.v());
     add_neumann_laplacian(t, grid_, eta, L.v_hat(), L.v_hat());
   }
-  // Observer injection G (y - C q^), G = [g0, gN], with the Robin terms of k00, k01 (the flux
-  // (a / i) e q_s at the ends).
+  // Observer injection G (y - C q^), G = [g0, gN], with the Robin terms of k00, k01 (in the fluxes
+  // e q^_s at the ends).
   By = Eigen::MatrixXd::Zero(S, 2);
   for (int j = 0; j < n; ++j) {
     By(L.v_hat() + j, 0) = k10_(grid_.s[j]);
     By(L.v_hat() + j, 1) = k11_(grid_.s[j]);
   }
-  By(L.v_hat() + 0, 0) -= grid_.boundary(p.a * e(0) / inertia(0) * k00_, 0);
-  By(L.v_hat() + N, 1) += grid_.boundary(p.a * e(N) / inertia(N) * k01_, N);
+  const double flux0 = detail::boundary_flux(grid_, p, tap, 0),
+               fluxN = detail::boundary_flux(grid_, p, tap, N);
+  By(L.v_hat() + 0, 0) -= flux0 * e0 * k00_;
+  By(L.v_hat() + N, 1) += fluxN * eN * k01_;
   if (spec_.observer.damping > 0.0) {  // c_o (v(l) - v^(l)) in the Robin condition at l
-    const double g = grid_.boundary(p.a * e(N) / inertia(N) * spec_.observer.damping, N);
+    const double g = fluxN * eN * spec_.observer.damping;
     t.emplace_back(L.v_hat() + N, L.v() + N, g);
     t.emplace_back(L.v_hat() + N, L.v_hat() + N, -g);
   }
@@ -260,8 +275,8 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
     t.emplace_back(L.v_hat() + j, L.q_hat() + N, -By(L.v_hat() + j, 1));
   }
   Btau = Eigen::VectorXd::Zero(S);  // the flux e q_s(l) = d tau
-  Btau(L.v() + N) = grid_.boundary(tp.a * tp.d / inertia(N), N);
-  Btau(L.v_hat() + N) = grid_.boundary(p.a * p.d / inertia(N), N);
+  Btau(L.v() + N) = detail::boundary_flux(grid_, tp, tap, N) * tp.d;
+  Btau(L.v_hat() + N) = fluxN * p.d;
   Mopen.resize(S, S);
   Mopen.setFromTriplets(t.begin(), t.end());
   Mopen.makeCompressed();

@@ -13,6 +13,7 @@
 #include "hyperarm/metrics.hpp"
 #include "hyperarm/rules.hpp"
 #include "core/timer.hpp"
+#include "plant_rows.hpp"
 
 namespace hyperarm {
 namespace {
@@ -435,27 +436,30 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
 namespace {
 
 // The plant alone: x = [q, q_t], x' = M x + f(t).
-SparseMatrix plant_matrix(const PlantCoefficients& p, const UniformGrid& g) {
+SparseMatrix plant_matrix(const PlantCoefficients& p, const Taper& taper, const SpaceGrid& g) {
   const int n = g.N + 1;
   std::vector<Eigen::Triplet<double>> t;
-  for (int j = 0; j < n; ++j) {
-    t.emplace_back(j, n + j, 1.0);
-    t.emplace_back(n + j, j, p.c);
-    t.emplace_back(n + j, n + j, p.b);
-  }
-  add_neumann_laplacian(t, g, p.a, n, 0);
+  for (int j = 0; j < n; ++j) t.emplace_back(j, n + j, 1.0);
+  detail::add_plant_rows(t, g, p, taper, n, 0, n);
   SparseMatrix M(2 * n, 2 * n);
   M.setFromTriplets(t.begin(), t.end());
   M.makeCompressed();
   return M;
 }
 
-// Discrete energy 1/2 v'Wv - 1/2 q'W c q + 1/2 a sum (q_{j+1} - q_j)^2 / h.
-double plant_energy(const PlantCoefficients& p, const UniformGrid& g, const Eigen::VectorXd& x) {
+// Discrete energy 1/2 v'W I v - 1/2 q'W c R q + 1/2 a sum e_{j+1/2} (q_{j+1} - q_j)^2 / h (I, R: the
+// profiles i, r at the nodes; all 1 for the uniform segment), conserved by the conservative scheme.
+double plant_energy(const PlantCoefficients& p, const Taper& taper, const SpaceGrid& g,
+                    const Eigen::VectorXd& x) {
   const int n = g.N + 1;
+  const double l = p.l;
   double e = 0.0;
-  for (int j = 0; j < n; ++j) e += 0.5 * g.w[j] * (x(n + j) * x(n + j) - p.c * x(j) * x(j));
-  for (int j = 0; j < g.N; ++j) e += 0.5 * p.a * std::pow(x(j + 1) - x(j), 2) / g.h;
+  for (int j = 0; j < n; ++j) {
+    const double s = g.s[j];
+    e += 0.5 * g.w[j] * (taper.i(s, l) * x(n + j) * x(n + j) - p.c * taper.r(s, l) * x(j) * x(j));
+  }
+  for (int j = 0; j < g.N; ++j)
+    e += 0.5 * p.a * taper.e(g.s[j] + 0.5 * g.h, l) * std::pow(x(j + 1) - x(j), 2) / g.h;
   return e;
 }
 
@@ -464,18 +468,20 @@ double plant_energy(const PlantCoefficients& p, const UniformGrid& g, const Eige
 PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double dt,
                         const std::function<double(double)>& q0, const std::function<double(double)>& v0,
                         const std::function<double(double)>& torque,
-                        const std::function<double(double, double)>& source, bool record_energy,
-                        Stepper kind) {
+                        const std::function<double(double, double)>& source, bool record_energy, Stepper kind,
+                        const Taper& taper) {
   p.validate();
+  taper.validate();
   if (N < 4) throw std::invalid_argument("simulation.N must be >= 4, got " + std::to_string(N));
   SimulationOptions so;
   so.t_end = t_end;
   so.dt = dt;
   so.output_interval = dt;
   so.validate();
-  const UniformGrid g = uniform_grid(p.l, N);
+  const SpaceGrid g = space_grid(SpaceScheme::finite_difference, p.l, N);
   const int n = N + 1;
   const StepPlan plan = plan_steps(so);
+  const double torque_gain = detail::boundary_flux(g, p, taper, N) * p.d;  // the flux e q_s(l) = d tau
   // The forcing at the last two times asked for (Crank–Nicolson asks for t and t + dt; the next
   // step asks for t + dt again).
   struct Cached {
@@ -492,7 +498,7 @@ PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double 
     c.f = Eigen::VectorXd::Zero(2 * n);
     if (source)
       for (int j = 0; j < n; ++j) c.f(n + j) = source(time, g.s[j]);
-    if (torque) c.f(n + N) += 2 * p.a * p.d / g.h * torque(time);
+    if (torque) c.f(n + N) += torque_gain * torque(time);
     return c.f;
   };
   Eigen::VectorXd x(2 * n);
@@ -503,12 +509,12 @@ PlantRun simulate_plant(const PlantCoefficients& p, int N, double t_end, double 
   PlantRun run;
   run.dt = plan.dt;
   run.steps = plan.steps;
-  if (record_energy) run.energy.push_back(plant_energy(p, g, x));
-  const auto stepper = make_stepper(kind, plant_matrix(p, g), plan.dt);
+  if (record_energy) run.energy.push_back(plant_energy(p, taper, g, x));
+  const auto stepper = make_stepper(kind, plant_matrix(p, taper, g), plan.dt);
   if (!stepper->ok()) throw std::runtime_error(stepper->message());
   for (long long k = 0; k < plan.steps; ++k) {
     stepper->step(k * plan.dt, x, forcing);
-    if (record_energy) run.energy.push_back(plant_energy(p, g, x));
+    if (record_energy) run.energy.push_back(plant_energy(p, taper, g, x));
   }
   run.q.assign(x.data(), x.data() + n);
   run.v.assign(x.data() + n, x.data() + 2 * n);

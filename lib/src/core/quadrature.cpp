@@ -296,4 +296,57 @@ std::vector<double> differentiation_matrix(const std::vector<double>& x, const s
   return d;
 }
 
+std::vector<double> chebyshev_coefficients(const std::vector<double>& f) {
+  const int n = static_cast<int>(f.size()) - 1;
+  if (n < 1) throw std::invalid_argument("chebyshev_coefficients: needs at least two values");
+  std::vector<double> c(n + 1, 0.0), cs(2 * n);  // cos(pi m / n), m mod 2n
+  for (int m = 0; m < 2 * n; ++m) cs[m] = std::cos(M_PI * m / n);
+  for (int j = 0; j <= n; ++j) {
+    double acc = 0.0;
+    for (int k = 0; k <= n; ++k) {
+      double v = cs[(j * k) % (2 * n)] * f[k];
+      if (k == 0 || k == n) v *= 0.5;
+      acc += v;
+    }
+    c[j] = (2.0 / n) * acc * ((j % 2) ? -1.0 : 1.0);
+    if (j == 0 || j == n) c[j] *= 0.5;
+  }
+  return c;
+}
+
+std::vector<double> chebyshev_cumulative_integral(const std::vector<double>& f, double half_length) {
+  const int n = static_cast<int>(f.size()) - 1;
+  const std::vector<double> c = chebyshev_coefficients(f);
+  std::vector<double> C(
+      n + 2, 0.0);  // the antiderivative's coefficients: int T_j = T_{j+1}/(2(j+1)) - T_{j-1}/(2(j-1))
+  for (int j = 0; j <= n; ++j) {
+    if (j == 0) {
+      C[1] += c[0];
+    } else if (j == 1) {
+      C[2] += 0.25 * c[1];
+    } else {
+      C[j + 1] += c[j] / (2.0 * (j + 1));
+      C[j - 1] -= c[j] / (2.0 * (j - 1));
+    }
+  }
+  double at_minus_one = 0.0;
+  for (int j = 0; j <= n + 1; ++j) at_minus_one += C[j] * ((j % 2) ? -1.0 : 1.0);
+  std::vector<double> out(n + 1), cs(2 * n);  // cos(pi m / n), m mod 2n
+  for (int m = 0; m < 2 * n; ++m) cs[m] = std::cos(M_PI * m / n);
+  for (int k = 0; k <= n; ++k) {  // x_k = -cos(k pi / n) = cos((n - k) pi / n)
+    double v = 0.0;
+    for (int j = 0; j <= n + 1; ++j) v += C[j] * cs[(j * (n - k)) % (2 * n)];
+    out[k] = half_length * (v - at_minus_one);
+  }
+  return out;
+}
+
+BarycentricInterpolant chebyshev_antiderivative(const std::function<double(double)>& fn, double a, double b,
+                                                int n) {
+  std::vector<double> x = chebyshev_lobatto_nodes(n, a, b), f(n + 1);
+  for (int k = 0; k <= n; ++k) f[k] = fn(x[k]);
+  std::vector<double> F = chebyshev_cumulative_integral(f, 0.5 * (b - a));
+  return BarycentricInterpolant(std::move(x), std::move(F), chebyshev_lobatto_weights(n));
+}
+
 }  // namespace hyperarm

@@ -81,18 +81,10 @@ KernelDerivatives TriangleKernel::exact(double s, double z) const {
 
 namespace {
 
-// int_a^b fn by a 48-point Gauss–Legendre rule (the profiles are smooth).
-double integrate(const ReactionProfile& fn, double a, double b) {
-  if (b == a) return 0.0;
-  static const QuadratureRule rule = gauss_legendre(48, 0.0, 1.0);
-  double s = 0.0;
-  for (std::size_t i = 0; i < rule.size(); ++i) s += rule.weights[i] * fn(a + (b - a) * rule.nodes[i]);
-  return s * (b - a);
-}
-
 // k1 (mirrored = false) and k0 (mirrored = true) are the same problem in x, with mu read forward
 // or backward: lambda(x) = -mu(x^), h(x) = C + (w/2) int_0^x mu(u^) du, x^ = x or l - x, and
-// (C, w) = (C1, theta) or (C0, 1 - theta); int_0^x mu(l - u) du = int_{l-x}^l mu (kernels.hpp).
+// (C, w) = (C1, theta) or (C0, 1 - theta); int_0^x mu(l - u) du = int_{l-x}^l mu (kernels.hpp), each
+// antiderivative by its degree-64 Chebyshev interpolant.
 // (c - cbar) / a, refused naming the fields when it is not finite (a tiny a).
 double reaction_ratio(const PlantCoefficients& plant, double cbar, const std::string& cbar_name) {
   const double mu = (plant.c - cbar) / plant.a;
@@ -122,7 +114,8 @@ GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTa
     const double a = plant.a, cbar = t.cbar, l = plant.l;
     auto mu = [c, a, cbar, l, mirrored](double x) { return (c(mirrored ? l - x : x) - cbar) / a; };
     p.lambda = Field2::of_x([mu](double x) { return -mu(x); });
-    p.h = Field1::function([mu, C, w](double x) { return C + 0.5 * w * integrate(mu, 0.0, x); });
+    const BarycentricInterpolant F = chebyshev_antiderivative(mu, 0.0, l);  // int_0^x mu
+    p.h = Field1::function([F, C, w](double x) { return C + 0.5 * w * F(x); });
   }
   return p;
 }
@@ -154,7 +147,8 @@ GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double c
     const double a = plant.a;
     auto lc = [c, a, cbar_c](double s) { return (c(s) - cbar_c) / a; };
     p.lambda = Field2::of_y(lc);
-    p.h = Field1::function([lc](double x) { return -0.5 * integrate(lc, 0.0, x); });
+    const BarycentricInterpolant F = chebyshev_antiderivative(lc, 0.0, plant.l);  // int_0^x lambda_c
+    p.h = Field1::function([F](double x) { return -0.5 * F(x); });
   }
   return p;
 }

@@ -203,6 +203,25 @@ bool divisions_hold(const Lattice& lat, const NodeData& nd, const LineCoefficien
   return true;
 }
 
+// g at the Dirichlet edge nodes (from the node data); g, lambda, f at the Neumann edge midpoints.
+struct EdgeData {
+  std::vector<double> g, lambda, f;
+};
+EdgeData edge_data(const GoursatProblem& prob, const Lattice& lat, const NodeData& nd) {
+  const int M = lat.M;
+  EdgeData d{std::vector<double>(M + 1), std::vector<double>(M + 1), std::vector<double>(M + 1)};
+  if (prob.edge != EdgeCondition::neumann) {
+    std::copy(nd.g_edge.begin(), nd.g_edge.end(), d.g.begin());
+    return d;
+  }
+  std::vector<double> te(M + 1, 0.0), zero(M + 1, 0.0);
+  for (int q = 1; q <= M; ++q) te[q] = (q - 0.5) * lat.H;
+  prob.g.evaluate(te.data() + 1, d.g.data() + 1, M);
+  prob.lambda.evaluate(te.data() + 1, zero.data() + 1, d.lambda.data() + 1, M);
+  prob.f.evaluate(te.data() + 1, zero.data() + 1, d.f.data() + 1, M);
+  return d;
+}
+
 }  // namespace
 
 bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& nd, std::vector<double>& G,
@@ -217,14 +236,8 @@ bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& 
   // (sampled once, subsampled for the coarser lattices); lambda, f, g at the Neumann edge
   // midpoints, each in one (batch) evaluation.
   std::copy(nd.h_diag.begin(), nd.h_diag.end(), G.begin());
-  std::vector<double> te(M + 1, 0.0), zero(M + 1, 0.0), ge(M + 1), le(M + 1), fe(M + 1);
-  if (!neumann) std::copy(nd.g_edge.begin(), nd.g_edge.end(), ge.begin());
-  if (neumann) {
-    for (int q = 1; q <= M; ++q) te[q] = (q - 0.5) * H;
-    prob.g.evaluate(te.data() + 1, ge.data() + 1, M);
-    prob.lambda.evaluate(te.data() + 1, zero.data() + 1, le.data() + 1, M);
-    prob.f.evaluate(te.data() + 1, zero.data() + 1, fe.data() + 1, M);
-  }
+  const EdgeData ed = edge_data(prob, lat, nd);
+  const std::vector<double>&ge = ed.g, &le = ed.lambda, &fe = ed.f;
   const double beta = prob.robin;
   if (!divisions_hold(lat, nd, lc, neumann ? &le : nullptr, beta, s)) return false;
   // The edge node (q, q) from (q, q-1) and (q-1, q-1).

@@ -81,48 +81,9 @@ namespace {
 
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Chebyshev coefficients of the values at the increasing Lobatto points x_k = -cos(k pi / n).
-Eigen::VectorXd chebyshev_coefficients(const Eigen::VectorXd& f) {
-  const int n = static_cast<int>(f.size()) - 1;
-  Eigen::VectorXd c = Eigen::VectorXd::Zero(n + 1);
-  for (int j = 0; j <= n; ++j) {
-    double acc = 0.0;
-    for (int k = 0; k <= n; ++k) {
-      double v = std::cos(std::numbers::pi * j * k / n) * f(k);
-      if (k == 0 || k == n) v *= 0.5;
-      acc += v;
-    }
-    c(j) = (2.0 / n) * acc * ((j % 2) ? -1.0 : 1.0);
-    if (j == 0 || j == n) c(j) *= 0.5;
-  }
-  return c;
-}
-
-// Values at the Lobatto points of int_{-1}^x f, from f's Chebyshev coefficients, times half_length.
-Eigen::VectorXd cumulative_integral(const Eigen::VectorXd& f, double half_length) {
-  const int n = static_cast<int>(f.size()) - 1;
-  const Eigen::VectorXd c = chebyshev_coefficients(f);
-  Eigen::VectorXd C = Eigen::VectorXd::Zero(n + 2);  // coefficients of the antiderivative
-  for (int j = 0; j <= n; ++j) {
-    if (j == 0) {
-      C(1) += c(0);
-    } else if (j == 1) {
-      C(2) += 0.25 * c(1);
-    } else {
-      C(j + 1) += c(j) / (2.0 * (j + 1));
-      C(j - 1) -= c(j) / (2.0 * (j - 1));
-    }
-  }
-  Eigen::VectorXd out(n + 1);
-  for (int k = 0; k <= n; ++k) {
-    const double theta = std::numbers::pi * (n - k) / n;  // x_k = -cos(k pi / n) = cos((n - k) pi / n)
-    double v = 0.0;
-    for (int j = 0; j <= n + 1; ++j) v += C(j) * std::cos(j * theta);
-    out(k) = v;
-  }
-  double at_minus_one = 0.0;
-  for (int j = 0; j <= n + 1; ++j) at_minus_one += C(j) * ((j % 2) ? -1.0 : 1.0);
-  return half_length * (out.array() - at_minus_one).matrix();
+std::vector<double> from_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Eigen::VectorXd to_vector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
 // A profile's values at the nodes, each positive and finite, or a FieldError naming it and the point.
@@ -174,7 +135,7 @@ LiouvilleMap map_at_degree(const PlantCoefficients& p, const Taper& t, int n) {
   const Eigen::VectorXd g = (D * gauge).cwiseQuotient(rate);                  // m_sigma
   const Eigen::VectorXd Q = (D * g).cwiseQuotient(rate.cwiseProduct(gauge));  // m_sigma_sigma / m
   const Eigen::VectorXd reaction = (p.c * r.cwiseQuotient(i) - Q);
-  const Eigen::VectorXd sigma = cumulative_integral(rate, 0.5 * p.l);
+  const Eigen::VectorXd sigma = to_vector(chebyshev_cumulative_integral(from_vector(rate), 0.5 * p.l));
   m.L = sigma(n);
   m.alpha0 = g(0) / gauge(0);
   m.alphaL = g(n) / gauge(n);
@@ -183,15 +144,16 @@ LiouvilleMap map_at_degree(const PlantCoefficients& p, const Taper& t, int n) {
   m.gauge_ = interpolant(s, gauge, w);
   m.reaction_s_ = interpolant(s, reaction, w);
   m.phi_ = interpolant(s, steady_shape_values(D, e, r, p.a, p.c), w);
-  const Eigen::VectorXd coef = chebyshev_coefficients(reaction);
+  const std::vector<double> coef = chebyshev_coefficients(from_vector(reaction));
   const double scale = reaction.lpNorm<Eigen::Infinity>() + std::pow(std::numbers::pi / m.L, 2);
-  m.roughness = (std::abs(coef(n)) + std::abs(coef(n - 1))) / scale;
+  m.roughness = (std::abs(coef[n]) + std::abs(coef[n - 1])) / scale;
   // The reaction tabulated in sigma as well, with its antiderivative (the kernels' diagonal data).
   const std::vector<double> sg = chebyshev_lobatto_nodes(n, 0.0, m.L);
   Eigen::VectorXd rs(n + 1);
   for (int k = 0; k <= n; ++k) rs(k) = m.reaction_s_(m.s_of(sg[k]));
   m.reaction_ = interpolant(sg, rs, w);
-  m.reaction_integral_ = interpolant(sg, cumulative_integral(rs, 0.5 * m.L), w);
+  m.reaction_integral_ =
+      interpolant(sg, to_vector(chebyshev_cumulative_integral(from_vector(rs), 0.5 * m.L)), w);
   m.transformed =
       PlantCoefficients{.a = 1.0, .b = p.b, .c = 0.0, .d = std::sqrt(p.a) * p.d / gauge(n), .l = m.L};
   return m;
@@ -222,9 +184,9 @@ double LiouvilleMap::reaction_integral(double sig) const { return reaction_integ
 LiouvilleMap liouville_map(const PlantCoefficients& plant, const Taper& taper, int degree, double tolerance) {
   plant.validate("plant");
   taper.validate("taper");
-  if (degree != 0) Range::count(4, 1024).check("degree", degree);
+  if (degree != 0) Range::count(4, 256).check("degree", degree);
   LiouvilleMap m;
-  for (int n = degree != 0 ? degree : 32; n <= 1024; n *= 2) {
+  for (int n = degree != 0 ? degree : 16; n <= 256; n *= 2) {
     m = map_at_degree(plant, taper, n);
     if (m.roughness <= tolerance || degree != 0) break;
   }

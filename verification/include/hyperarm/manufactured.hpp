@@ -17,6 +17,7 @@
 
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/plant.hpp"
+#include "hyperarm/taper.hpp"
 
 namespace hyperarm {
 
@@ -55,6 +56,18 @@ struct ManufacturedPlant {
   PlantCoefficients plant{.a = 1.3, .b = -0.4, .c = 0.7, .d = 0.8, .l = 1.2};  ///< the plant
   [[nodiscard]] double q(double t, double s) const;       ///< q*(t, s)
   [[nodiscard]] double qt(double t, double s) const;      ///< q*_t(t, s)
+  [[nodiscard]] double source(double t, double s) const;  ///< S(t, s)
+  [[nodiscard]] double torque(double t) const;            ///< tau(t)
+};
+
+/// The same q* on a tapered segment (MATH.md §12): the polynomial profiles e = 1 + 0.5 x + 0.2 x^2,
+/// i = 1 - 0.3 x, r = 1 + x (x = s / l), the source S = q*_tt - (a/i)(e q*_s)_s - b q*_t - c (r/i) q*
+/// and the torque tau(t) = e(l) q*_s(t,l) / d.
+struct ManufacturedTaperedPlant {
+  ManufacturedTaperedPlant();                             ///< the profiles above on ManufacturedPlant's plant
+  ManufacturedPlant base;                                 ///< q*, q*_t and the plant
+  Taper taper;                                            ///< the profiles
+  [[nodiscard]] double qs(double t, double s) const;      ///< q*_s(t, s)
   [[nodiscard]] double source(double t, double s) const;  ///< S(t, s)
   [[nodiscard]] double torque(double t) const;            ///< tau(t)
 };

@@ -1,0 +1,23 @@
+// Internal: the plant's rows of a semi-discrete loop, written once for the closed loop and the plant
+// simulator (uniform or tapered, MATH.md §1, §12).
+#pragma once
+
+#include <Eigen/Sparse>
+#include <vector>
+
+#include "hyperarm/grid.hpp"
+#include "hyperarm/plant.hpp"
+#include "hyperarm/taper.hpp"
+
+namespace hyperarm::detail {
+
+// The rows of q_tt = (a/i)(e q_s)_s + b q_t + c (r/i) q at the grid's nodes (rows row_v + j; q at
+// col_q + j, q_t at col_v + j), the ends' fluxes left to the boundary terms. The uniform segment's
+// rows are the Neumann Laplacian's exactly.
+void add_plant_rows(std::vector<Eigen::Triplet<double>>& t, const SpaceGrid& g, const PlantCoefficients& p,
+                    const Taper& taper, int row_v, int col_q, int col_v);
+// The factor of a flux F at the end j (0 or N) in its node's row: (a / i_j) / w_j, so that
+// e q_s(l) = d tau enters as boundary_flux(...) * d * tau and q_s(0) = g0 as -boundary_flux(...) * e_0 * g0.
+double boundary_flux(const SpaceGrid& g, const PlantCoefficients& p, const Taper& taper, int j);
+
+}  // namespace hyperarm::detail
