@@ -66,15 +66,40 @@ nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
   return j;
 }
 
+// A tapered segment's kernels: those of the transformed problem, in the travel-time coordinate
+// (MATH.md §12), with the boundary gains on the arm.
+CommandResult run_tapered_kernel(const Scenario& sc, CommandResult& r) {
+  const TaperedDesign d = tapered_design(sc, true);
+  r.text = "hyperarm kernel: tapered segment; kernels k0, k1, kappa of the transformed problem (sigma in [0, " +
+           fmt_g(d.map.L) + "])\n";
+  r.json["tapered"] = tapered_json(d);
+  r.json["k0"] = kernel_json(d.observer.kernels.k0, r.text);
+  r.json["k1"] = kernel_json(d.observer.kernels.k1, r.text);
+  r.json["kappa"] = kernel_json(d.kappa, r.text);
+  r.json["k00"] = d.ok() ? nlohmann::json(d.k00) : nlohmann::json(nullptr);
+  r.json["k01"] = d.ok() ? nlohmann::json(d.k01) : nlohmann::json(nullptr);
+  if (!d.ok()) {
+    r.json["message"] = d.message;
+    r.text += "  FAILED (" + to_string(d.status) + "): " + d.message + "\n";
+    r.exit_code = kExitNumericalFailure;
+    return r;
+  }
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  on the arm: k00 = %.15g\n              k01 = %.15g\n", d.k00, d.k01);
+  r.text += buf;
+  return r;
+}
+
 }  // namespace
 
 CommandResult run_kernel(const Scenario& sc) {
   CommandResult r;
+  r.json["scenario"] = to_json(sc.resolved);
+  if (!sc.segment.taper.is_uniform()) return run_tapered_kernel(sc, r);
   const ObserverKernels obs = solve_observer_kernels(sc.plant(), sc.observer(), sc.observer_options().kernel);
   const TriangleKernel kappa =
       solve_controller_kernel(sc.plant(), sc.segment.controller.cbar, sc.observer_options().kernel);
   r.text = "hyperarm kernel: observer kernels k0, k1 and controller kernel kappa\n";
-  r.json["scenario"] = to_json(sc.resolved);
   r.json["k0"] = kernel_json(obs.k0, r.text);
   r.json["k1"] = kernel_json(obs.k1, r.text);
   r.json["kappa"] = kernel_json(kappa, r.text);

@@ -53,19 +53,33 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   if (samples < 2 || samples > 100000)
     throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
   CommandResult r;
-  const ObserverDesign d = design_observer(sc.plant(), sc.observer(), sc.observer_options());
+  const bool tapered = !sc.segment.taper.is_uniform();
+  const TaperedDesign td = tapered ? tapered_design(sc, false) : TaperedDesign{};
+  const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
+  if (tapered) r.json["tapered"] = tapered_json(td);
   r.json["variant"] = to_string(d.variant);
-  r.json["status"] = to_string(d.status);
+  r.json["status"] = to_string(tapered ? td.status : d.status);
   r.json["warnings"] = d.warnings;
   r.json["predicted_decay_rate"] = d.predicted_decay_rate;
-  r.json["wall_time_s"] = d.wall_time_s;
+  r.json["wall_time_s"] = tapered ? td.wall_time_s : d.wall_time_s;
   r.json["nodes"] = sc.observer_options().fredholm.nodes;
   r.json["rule"] = to_string(sc.observer_options().fredholm.rule);
   r.json["condition_number"] =
       d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
   r.text = "hyperarm gains: observer design, variant " + to_string(d.variant) + "\n";
+  if (tapered)
+    r.text += "  tapered segment: designed in the travel-time coordinate (sigma(l) = " + fmt_g(td.map.L) +
+              "), the gains below on the arm, in s\n";
   for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
+  if (tapered && !td.ok()) {
+    r.json["message"] = td.message;
+    for (const char* k : {"k00", "k01", "residual", "equation_residual"}) r.json[k] = nullptr;
+    r.json["s"] = r.json["k10"] = r.json["k11"] = nlohmann::json::array();
+    r.text += "  FAILED (" + to_string(td.status) + "): " + td.message + "\n";
+    r.exit_code = kExitNumericalFailure;
+    return r;
+  }
   if (!d.ok()) {
     r.json["message"] = d.message;
     for (const char* k : {"k00", "k01", "residual", "equation_residual"}) r.json[k] = nullptr;
@@ -74,16 +88,17 @@ CommandResult run_gains(const Scenario& sc, int samples) {
     r.exit_code = kExitNumericalFailure;
     return r;
   }
-  r.json["k00"] = d.k00;
-  r.json["k01"] = d.k01;
+  const double k00 = tapered ? td.k00 : d.k00, k01 = tapered ? td.k01 : d.k01;
+  r.json["k00"] = k00;
+  r.json["k01"] = k01;
   r.json["residual"] = d.residual;
   r.json["equation_residual"] = d.equation_residual;
   std::vector<double> s(samples), g10(samples), g11(samples);
   for (int i = 0; i < samples; ++i) {
     s[i] = sc.plant().l * i / (samples - 1);
     if (i == samples - 1) s[i] = sc.plant().l;
-    g10[i] = d.k10(s[i]);
-    g11[i] = d.k11(s[i]);
+    g10[i] = tapered ? td.k10(s[i]) : d.k10(s[i]);
+    g11[i] = tapered ? td.k11(s[i]) : d.k11(s[i]);
   }
   r.json["s"] = s;
   r.json["k10"] = g10;
@@ -92,8 +107,8 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   std::snprintf(
       buf, sizeof buf,
       "  k00 = %.15g   k01 = %.15g\n  cond(I - K) = %.3e   residual = %.2e   nodes = %d   time = %.1f us\n",
-      d.k00, d.k01, d.condition_number, d.residual, sc.observer_options().fredholm.nodes,
-      1e6 * d.wall_time_s);
+      k00, k01, d.condition_number, d.residual, sc.observer_options().fredholm.nodes,
+      1e6 * (tapered ? td.wall_time_s : d.wall_time_s));
   r.text += buf;
   r.text += "         s              k10(s)              k11(s)\n";
   for (int i = 0; i < samples; ++i) {
@@ -131,16 +146,23 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
                     "target (observer and controller targets)", to_string(sc.segment.space));
     return r;
   }
-  const ObserverDesign d = design_observer(sc.plant(), sc.observer(), sc.observer_options());
+  const bool tapered = !sc.segment.taper.is_uniform();
+  const TaperedDesign td = tapered ? tapered_design(sc, false) : TaperedDesign{};
+  const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
   r.json["system"] = system;
   r.json["variant"] = to_string(d.variant);
   r.json["warnings"] = d.warnings;
   r.text = "hyperarm spectrum --system error: variant " + to_string(d.variant) + "\n";
-  if (!d.ok()) {
-    r.json["status"] = to_string(d.status);
-    r.json["message"] = d.message;
-    r.text += "  FAILED: " + d.message + "\n";
+  if (tapered) {
+    r.json["tapered"] = tapered_json(td);
+    r.text += "  tapered segment: the error system of the transformed problem, in sigma in [0, " +
+              fmt_g(td.map.L) + "] (MATH.md §12)\n";
+  }
+  if (!d.ok() || (tapered && !td.ok())) {
+    r.json["status"] = to_string(tapered ? td.status : d.status);
+    r.json["message"] = tapered ? td.message : d.message;
+    r.text += "  FAILED: " + (tapered ? td.message : d.message) + "\n";
     r.exit_code = kExitNumericalFailure;
     return r;
   }

@@ -186,6 +186,25 @@ bool integer_key(const std::string& name) {
 }
 }  // namespace
 
+TaperedDesign tapered_design(const Scenario& sc, bool with_controller) {
+  std::optional<TaperedControllerTarget> ct;
+  if (with_controller)
+    ct = TaperedControllerTarget{.cbar = sc.segment.controller.cbar, .damping = sc.segment.controller.damping};
+  return design_tapered(sc.plant(), sc.segment.taper, sc.observer(), sc.observer_options(), ct);
+}
+
+nlohmann::json tapered_json(const TaperedDesign& d) {
+  nlohmann::json j;
+  j["status"] = to_string(d.map.status);
+  j["travel_time"] = d.map.L;
+  j["alpha0"] = d.map.alpha0;
+  j["alphaL"] = d.map.alphaL;
+  j["degree"] = d.map.degree;
+  j["roughness"] = d.map.roughness;
+  j["design_time_s"] = d.wall_time_s;
+  return j;
+}
+
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [k, v] : resolved) {

@@ -38,6 +38,12 @@ std::string fmt_exact(double v);
 // hyperarm writes have none).
 std::vector<std::string> split_fields(const std::string& line);
 
+// A tapered segment's design (MATH.md §12) for the scenario's top-level segment, with its
+// controller kernel when `with_controller`.
+TaperedDesign tapered_design(const Scenario& sc, bool with_controller);
+// What the change of variables is: travel time, the Robin coefficients, the tabulation's degree.
+nlohmann::json tapered_json(const TaperedDesign& d);
+
 // The resolved configuration as a JSON object (key -> value).
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);
 
