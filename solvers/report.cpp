@@ -66,9 +66,16 @@ std::string gains_csv(const ReportInput& in) {
   const bool paper = in.paper_design.ok();
   for (int i = 0; i <= 200; ++i) {
     const double s = l * i / 200;
-    os << fmt_g(s) << ',' << fmt_g(in.design.k10(s), 10) << ',' << fmt_g(in.design.k11(s), 10) << ','
-       << (paper ? fmt_g(in.paper_design.k10(s), 10) : kNaN) << ','
-       << (paper ? fmt_g(in.paper_design.k11(s), 10) : kNaN) << "\n";
+    const auto k10 = [&](bool printed) {
+      const TaperedDesign* t = printed ? in.paper_tapered : in.tapered;
+      return t ? t->k10(s) : (printed ? in.paper_design : in.design).k10(s);
+    };
+    const auto k11 = [&](bool printed) {
+      const TaperedDesign* t = printed ? in.paper_tapered : in.tapered;
+      return t ? t->k11(s) : (printed ? in.paper_design : in.design).k11(s);
+    };
+    os << fmt_g(s) << ',' << fmt_g(k10(false), 10) << ',' << fmt_g(k11(false), 10) << ','
+       << (paper ? fmt_g(k10(true), 10) : kNaN) << ',' << (paper ? fmt_g(k11(true), 10) : kNaN) << "\n";
   }
   return os.str();
 }
@@ -109,10 +116,27 @@ std::string title(std::string name) {
   return name;
 }
 
+// A tapered segment's profiles and its travel time along the arm.
+std::string profile_csv(const ReportInput& in) {
+  std::ostringstream os;
+  os << "s,stiffness,inertia,foundation,sigma,gauge\n";
+  const Taper& t = in.sc.segment.taper;
+  const double l = in.sc.plant().l;
+  for (int i = 0; i <= 200; ++i) {
+    const double s = l * i / 200;
+    os << fmt_g(s) << ',' << fmt_g(t.e(s, l), 10) << ',' << fmt_g(t.i(s, l), 10) << ','
+       << fmt_g(t.r(s, l), 10) << ',' << fmt_g(in.tapered->map.sigma(s), 10) << ','
+       << fmt_g(in.tapered->map.gauge(s), 10) << "\n";
+  }
+  return os.str();
+}
+
 }  // namespace
 
 void write_report_data(const std::filesystem::path& dir, const ReportInput& in) {
-  const double l = in.sc.plant().l;
+  // The kernels live on [0, l], a tapered segment's on [0, sigma(l)] (the travel-time coordinate).
+  const double l = in.tapered ? in.tapered->map.L : in.sc.plant().l;
+  if (in.tapered) write_atomic(dir, "profile.csv", profile_csv(in));
   write_atomic(dir, "timeseries.csv", timeseries_csv(in));
   write_atomic(dir, "kernel_k0.dat", kernel_dat(in.design.kernels.k0, l));
   write_atomic(dir, "kernel_k1.dat", kernel_dat(in.design.kernels.k1, l));
@@ -199,6 +223,14 @@ std::string figures_script(const ReportInput& in) {
      << "  set title 'k0(s,z), z <= s'\n  splot 'kernel_k0.dat' using 2:1:3 with pm3d notitle\n"
      << "  set title 'k1(s,z), z >= s'\n  splot 'kernel_k1.dat' using 2:1:3 with pm3d notitle\n"
      << "  unset multiplot\n  set size noratio\n  unset view\n"
+     << (in.tapered ? "  set datafile separator ','\n  set datafile columnheaders\n"
+                      "  set output 'profile.'.fmt\n  set title 'Tapered segment: profiles along the arm'\n"
+                      "  set xlabel 's'\n  set ylabel 'relative to the reference'\n"
+                      "  plot 'profile.csv' using \"s\":\"stiffness\" with lines lw 2 title 'EI / EI_{ref}', "
+                      "'' using \"s\":\"inertia\" with lines lw 2 dt 2 title 'I_{rho} / I_{ref}', '' using "
+                      "\"s\":\"foundation\" with lines lw 2 title 'c1 / c1_{ref}', '' using \"s\":\"sigma\" "
+                      "with lines lw 2 title 'travel time sigma(s)'\n"
+                    : "")
      << export_figures(in) << robustness_figures(in)
      << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << in.laws[0].name() << ")'\n"
      << "  set xlabel 'x'\n  set ylabel 'y'\n  set size ratio -1\n"
@@ -239,10 +271,33 @@ void scenario_section(std::ostringstream& md, const ReportInput& in) {
      << to_string(sc.simulation.scheme) << ".\n\n";
 }
 
+// A tapered segment: its profiles, the change of variables, where the design was made.
+void taper_section(std::ostringstream& md, const ReportInput& in) {
+  const Taper& tp = in.sc.segment.taper;
+  const LiouvilleMap& m = in.tapered->map;
+  const double l = in.sc.plant().l;
+  md << "## Tapered segment\n\nProfiles (`taper.law = " << to_string(tp.law)
+     << "`) relative to the reference values above; the observer and the controller are designed in the "
+        "travel-time coordinate sigma = int sqrt(I_rho / EI) ds with the gauge m = (EI I_rho)^(1/4) (MATH.md "
+        "§12) and run on the arm with the gains mapped back.\n\n"
+     << "| s | EI / EI_ref | I_rho / I_ref | c1 / c1_ref | sigma(s) |\n|---|---|---|---|---|\n";
+  for (int i = 0; i <= 4; ++i) {
+    const double s = l * i / 4;
+    md << "| " << fmt_g(s) << " | " << fmt_g(tp.e(s, l), 5) << " | " << fmt_g(tp.i(s, l), 5) << " | "
+       << fmt_g(tp.r(s, l), 5) << " | " << fmt_g(m.sigma(s), 6) << " |\n";
+  }
+  md << "\nTravel time sigma(l) = " << fmt_g(m.L, 8)
+     << ", Robin coefficients of the transformed plant alpha_0 = " << fmt_g(m.alpha0, 6)
+     << ", alpha_L = " << fmt_g(m.alphaL, 6) << " (tabulated at degree " << m.degree << "); design time "
+     << fmt_g(1e3 * in.tapered->wall_time_s, 4) << " ms.\n\n![profile](profile.png)\n\n";
+}
+
 void design_section(std::ostringstream& md, const ReportInput& in) {
   const auto& sc = in.sc;
   const auto& d = in.design;
-  const double l = sc.plant().l;
+  const TaperedDesign* t = in.tapered;
+  const double L = t ? t->map.L : sc.plant().l;
+  if (t) taper_section(md, in);
   md << "## Design\n\n| parameter | value |\n|---|---|\n"
      << "| observer target cbar" << with_unit("", "observer.cbar") << ", theta, C0, C1 | "
      << fmt_g(sc.observer().cbar) << ", " << fmt_g(sc.observer().theta) << ", " << fmt_g(sc.observer().C0)
@@ -250,8 +305,9 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
      << "| controller target cbar_c" << with_unit("", "controller.cbar") << ", damping c_d"
      << with_unit("", "controller.damping") << " | " << fmt_g(sc.segment.controller.cbar) << ", "
      << fmt_g(sc.segment.controller.damping) << " |\n"
-     << "| k00, k01 | " << fmt_g(d.k00, 10) << ", " << fmt_g(d.k01, 10) << " |\n"
-     << "| kappa(l,l) | " << fmt_g(in.kappa(l, l), 10) << " |\n"
+     << "| k00, k01" << (t ? " (on the arm)" : "") << " | " << fmt_g(t ? t->k00 : d.k00, 10) << ", "
+     << fmt_g(t ? t->k01 : d.k01, 10) << " |\n"
+     << (t ? "| kappa(L,L), L = sigma(l) | " : "| kappa(l,l) | ") << fmt_g(in.kappa(L, L), 10) << " |\n"
      << "| cond(I - K), gain residual | " << fmt_g(d.condition_number, 4) << ", " << fmt_g(d.residual, 3)
      << " |\n"
      << "| design time (kernels + gains) | " << fmt_g(1e6 * d.wall_time_s, 4) << " us |\n\n"

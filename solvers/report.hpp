@@ -68,6 +68,10 @@ struct ReportInput {
   const std::vector<SegmentRun>& arm;  // laws[0] on each segment of the arm, from the base
   const RobustnessSection& robustness;
   const ExportSection& exported;
+  // A tapered segment's designs (corrected, printed): then `design`, `paper_design` and `kappa` are
+  // theirs in the travel-time coordinate and the gains on the arm come from these. Null when uniform.
+  const TaperedDesign* tapered = nullptr;
+  const TaperedDesign* paper_tapered = nullptr;
   double proof_error = 0.0;  // max relative error of the 5 slowest modes
   bool proof_is_target =
       true;  // false with observer.damping: the error's own spectrum (FD) is the proof, proof_error its abscissa

@@ -123,10 +123,15 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   CommandResult r;
   std::ostringstream t;
   t << "hyperarm run: " << (p.c > 0 ? "unstable" : "stable") << " segment a = " << fmt_g(p.a)
-    << ", b = " << fmt_g(p.b) << ", c = " << fmt_g(p.c) << ", l = " << fmt_g(p.l) << "\n"
-    << "  observer: k00 = " << fmt_g(in.design.k00) << ", k01 = " << fmt_g(in.design.k01)
-    << ", decay predicted " << fmt_g(rate, 4) << ", measured " << fmt_g(in.laws[0].sim.observer_decay_rate, 4)
-    << "\n";
+    << ", b = " << fmt_g(p.b) << ", c = " << fmt_g(p.c) << ", l = " << fmt_g(p.l)
+    << (in.tapered ? ", tapered (" + to_string(in.sc.segment.taper.law) + ", travel time " +
+                         fmt_g(in.tapered->map.L) + ")"
+                   : std::string())
+    << "\n"
+    << "  observer" << (in.tapered ? " (on the arm)" : "")
+    << ": k00 = " << fmt_g(in.tapered ? in.tapered->k00 : in.design.k00)
+    << ", k01 = " << fmt_g(in.tapered ? in.tapered->k01 : in.design.k01) << ", decay predicted "
+    << fmt_g(rate, 4) << ", measured " << fmt_g(in.laws[0].sim.observer_decay_rate, 4) << "\n";
   nlohmann::json lj = nlohmann::json::object();
   for (const auto& L : in.laws) {
     const std::string abscissa = L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a";
@@ -188,9 +193,20 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   ObserverDesignOptions oc = sc.observer_options(), op = oc;
   oc.variant = ObserverVariant::corrected;
   op.variant = ObserverVariant::paper;
-  const ObserverDesign design = design_observer(sc.plant(), sc.observer(), oc);
+  // A tapered segment is designed in its travel-time coordinate (MATH.md §12).
+  const bool tapered = !sc.segment.taper.is_uniform();
+  const std::optional<TaperedControllerTarget> ct =
+      TaperedControllerTarget{.cbar = sc.segment.controller.cbar, .damping = sc.segment.controller.damping};
+  const TaperedDesign td =
+      tapered ? design_tapered(sc.plant(), sc.segment.taper, sc.observer(), oc, ct) : TaperedDesign{};
+  const TaperedDesign tp = tapered
+                               ? design_tapered(sc.plant(), sc.segment.taper, sc.observer(), op, std::nullopt)
+                               : TaperedDesign{};
+  if (tapered && !td.ok()) throw std::runtime_error("tapered design failed: " + td.message);
+  const ObserverDesign design = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), oc);
   if (!design.ok()) throw std::runtime_error("observer design failed: " + design.message);
-  const TriangleKernel kappa = solve_controller_kernel(sc.plant(), sc.segment.controller.cbar);
+  const TriangleKernel kappa =
+      tapered ? td.kappa : solve_controller_kernel(sc.plant(), sc.segment.controller.cbar);
   if (!kappa.ok())
     throw std::runtime_error("controller kernel failed: " + kappa.solution().summary().message);
   const SpectrumOptions colloc{.discretisation = Discretisation::collocation, .N = 32};
@@ -200,7 +216,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   const SpectrumOptions proof_options =
       damped ? SpectrumOptions{.discretisation = Discretisation::finite_difference, .N = 200} : colloc;
   const SpectrumResult proof = error_system_spectrum(design, proof_options);
-  const ObserverDesign paper_design = design_observer(sc.plant(), sc.observer(), op);
+  const ObserverDesign paper_design = tapered ? tp.observer : design_observer(sc.plant(), sc.observer(), op);
   const SpectrumResult paper_proof =
       paper_design.ok() ? error_system_spectrum(paper_design, proof_options) : SpectrumResult{};
   std::vector<LawRun> laws;
@@ -224,7 +240,9 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
                  .laws = laws,
                  .arm = arm,
                  .robustness = robustness,
-                 .exported = exported};
+                 .exported = exported,
+                 .tapered = tapered ? &td : nullptr,
+                 .paper_tapered = tapered && tp.ok() ? &tp : nullptr};
   in.proof_is_target = !damped;
   in.proof_error =
       damped ? proof.spectral_abscissa : max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
