@@ -1,5 +1,5 @@
-// Benchmarks of the observer design: the whole pipeline (kernels + k00, k01 + both gains), the
-// Fredholm factorisation by dense LU against UMFPACK, and the spectral proof.
+// Benchmarks of the observer design: the whole pipeline (kernels + k00, k01 + both gains), a tapered
+// segment's design, the Fredholm factorisation by dense LU against UMFPACK, and the spectral proof.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/spectrum.hpp"
+#include "hyperarm/tapered.hpp"
 
 using namespace hyperarm;
 
@@ -51,6 +52,22 @@ static void BM_ObserverDesignSpectralKernels(benchmark::State& state) {
   state.counters["gain_error"] = gain_error(design_observer(kPlant, kTarget, o), reference());
 }
 BENCHMARK(BM_ObserverDesignSpectralKernels)->Arg(12)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+// A tapered segment's whole design (MATH.md §12): the travel-time map, the observer's kernels and
+// gains in sigma with their residual check, the controller kernel with its Robin edge. Arg: the cone's
+// tip/base radius ratio in per cent (100 = a uniform segment given as a cone, 50 = the tapered default).
+static void BM_TaperedDesign(benchmark::State& state) {
+  const Taper cone{.law = TaperLaw::cone, .radius_ratio = state.range(0) / 100.0};
+  Taper taper = cone;
+  if (state.range(0) == 100) taper.stiffness_fn = [](double) { return 1.0; };  // the tapered path, uniform
+  const TaperedControllerTarget controller{};
+  (void)design_tapered(kPlant, taper, kTarget, {}, controller);
+  for (auto _ : state) benchmark::DoNotOptimize(design_tapered(kPlant, taper, kTarget, {}, controller));
+  const TaperedDesign d = design_tapered(kPlant, taper, kTarget, {}, controller);
+  state.counters["equation_residual"] = d.observer.equation_residual;
+  state.counters["map_degree"] = d.map.degree;
+}
+BENCHMARK(BM_TaperedDesign)->Arg(100)->Arg(50)->Unit(benchmark::kMicrosecond);
 
 // Fredholm operator: assembly + factorisation + condition estimate + one solve, by backend.
 static void BM_FredholmBackend(benchmark::State& state) {

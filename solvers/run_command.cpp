@@ -182,6 +182,20 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   return r;
 }
 
+// A tapered segment's designs in its travel-time coordinate (MATH.md §12), corrected (with the
+// controller kernel) and printed; two empty designs for a uniform segment.
+std::pair<TaperedDesign, TaperedDesign> tapered_designs(const Scenario& sc, const ObserverDesignOptions& oc,
+                                                        const ObserverDesignOptions& op) {
+  if (sc.segment.taper.is_uniform()) return {};
+  const TaperedControllerTarget ct{.cbar = sc.segment.controller.cbar,
+                                   .damping = sc.segment.controller.damping};
+  std::pair<TaperedDesign, TaperedDesign> d{
+      design_tapered(sc.plant(), sc.segment.taper, sc.observer(), oc, ct),
+      design_tapered(sc.plant(), sc.segment.taper, sc.observer(), op)};
+  if (!d.first.ok()) throw std::runtime_error("tapered design failed: " + d.first.message);
+  return d;
+}
+
 }  // namespace
 
 CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
@@ -193,16 +207,8 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   ObserverDesignOptions oc = sc.observer_options(), op = oc;
   oc.variant = ObserverVariant::corrected;
   op.variant = ObserverVariant::paper;
-  // A tapered segment is designed in its travel-time coordinate (MATH.md §12).
   const bool tapered = !sc.segment.taper.is_uniform();
-  const std::optional<TaperedControllerTarget> ct =
-      TaperedControllerTarget{.cbar = sc.segment.controller.cbar, .damping = sc.segment.controller.damping};
-  const TaperedDesign td =
-      tapered ? design_tapered(sc.plant(), sc.segment.taper, sc.observer(), oc, ct) : TaperedDesign{};
-  const TaperedDesign tp = tapered
-                               ? design_tapered(sc.plant(), sc.segment.taper, sc.observer(), op, std::nullopt)
-                               : TaperedDesign{};
-  if (tapered && !td.ok()) throw std::runtime_error("tapered design failed: " + td.message);
+  const auto [td, tp] = tapered_designs(sc, oc, op);
   const ObserverDesign design = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), oc);
   if (!design.ok()) throw std::runtime_error("observer design failed: " + design.message);
   const TriangleKernel kappa =

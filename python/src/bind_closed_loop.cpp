@@ -23,10 +23,10 @@ void bind_specs(py::module_& m) {
 
   py::class_<SegmentSpec> ss(m, "SegmentSpec", D("SegmentSpec", "One segment: model, observer target and options, law, sensors, grid"));
   ss.def(py::init([](const py::kwargs& kw) {
-           SegmentSpec s;
-           for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
-           return s;
-         }))
+      SegmentSpec s;
+      for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
+      return s;
+    }))
       .def_readwrite("plant", &SegmentSpec::plant)
       .def_readwrite("true_plant", &SegmentSpec::true_plant)
       .def_readwrite("observer", &SegmentSpec::observer)
@@ -34,26 +34,41 @@ void bind_specs(py::module_& m) {
       .def_readwrite("tau_max", &SegmentSpec::tau_max)
       .def_readwrite("N", &SegmentSpec::N)
       .def_readwrite("viscosity", &SegmentSpec::viscosity)
-      .def_property("tip_angle", [](const SegmentSpec& s) -> py::object {
-        return s.reference.active ? py::object(py::float_(s.reference.tip_angle)) : py::object(py::none());
-      }, [](SegmentSpec& s, const py::object& v) {
-        s.reference.active = !v.is_none();
-        s.reference.tip_angle = v.is_none() ? 0.0 : v.cast<double>();
-      }, "reference tip angle q^d(l) (None: regulate to 0)")
-      .def_property("noise", [](const SegmentSpec& s) { return s.sensors.noise; },
-                    [](SegmentSpec& s, double v) { s.sensors.noise = v; })
-      .def_property("sample_period", [](const SegmentSpec& s) { return s.sensors.sample_period; },
-                    [](SegmentSpec& s, double v) { s.sensors.sample_period = v; })
-      .def_property("seed", [](const SegmentSpec& s) { return s.sensors.seed; },
-                    [](SegmentSpec& s, unsigned v) { s.sensors.seed = v; })
-      .def_property("initial_shape", [](const SegmentSpec& s) { return s.initial_shape; },
-                    [](SegmentSpec& s, const py::object& f) { s.initial_shape = profile_from(f, "initial_shape"); })
-      .def_property("initial_guess", [](const SegmentSpec& s) { return s.initial_guess; },
-                    [](SegmentSpec& s, const py::object& f) { s.initial_guess = profile_from(f, "initial_guess"); })
-      .def_property("variant", [](const SegmentSpec& s) { return to_string(s.observer_options.variant); },
-                    [](SegmentSpec& s, const std::string& v) { s.observer_options.variant = parse_enum<ObserverVariant>(v, "variant"); })
-      .def_property("gains_nodes", [](const SegmentSpec& s) { return s.observer_options.fredholm.nodes; },
-                    [](SegmentSpec& s, int n) { s.observer_options.fredholm.nodes = n; })
+      .def_readwrite("taper", &SegmentSpec::taper)
+      .def_property(
+          "tip_angle",
+          [](const SegmentSpec& s) -> py::object {
+            return s.reference.active ? py::object(py::float_(s.reference.tip_angle))
+                                      : py::object(py::none());
+          },
+          [](SegmentSpec& s, const py::object& v) {
+            s.reference.active = !v.is_none();
+            s.reference.tip_angle = v.is_none() ? 0.0 : v.cast<double>();
+          },
+          "reference tip angle q^d(l) (None: regulate to 0)")
+      .def_property(
+          "noise", [](const SegmentSpec& s) { return s.sensors.noise; },
+          [](SegmentSpec& s, double v) { s.sensors.noise = v; })
+      .def_property(
+          "sample_period", [](const SegmentSpec& s) { return s.sensors.sample_period; },
+          [](SegmentSpec& s, double v) { s.sensors.sample_period = v; })
+      .def_property(
+          "seed", [](const SegmentSpec& s) { return s.sensors.seed; },
+          [](SegmentSpec& s, unsigned v) { s.sensors.seed = v; })
+      .def_property(
+          "initial_shape", [](const SegmentSpec& s) { return s.initial_shape; },
+          [](SegmentSpec& s, const py::object& f) { s.initial_shape = profile_from(f, "initial_shape"); })
+      .def_property(
+          "initial_guess", [](const SegmentSpec& s) { return s.initial_guess; },
+          [](SegmentSpec& s, const py::object& f) { s.initial_guess = profile_from(f, "initial_guess"); })
+      .def_property(
+          "variant", [](const SegmentSpec& s) { return to_string(s.observer_options.variant); },
+          [](SegmentSpec& s, const std::string& v) {
+            s.observer_options.variant = parse_enum<ObserverVariant>(v, "variant");
+          })
+      .def_property(
+          "gains_nodes", [](const SegmentSpec& s) { return s.observer_options.fredholm.nodes; },
+          [](SegmentSpec& s, int n) { s.observer_options.fredholm.nodes = n; })
       .def("validate", &SegmentSpec::validate, py::arg("prefix") = "");
   enum_field(ss, "space", &SegmentSpec::space, "space");
   add_repr(ss, "SegmentSpec", {"plant", "true_plant", "observer", "controller", "tip_angle", "N", "space"});
@@ -75,14 +90,17 @@ void bind_loop(py::module_& m) {
       .def_property_readonly("spec", &ClosedLoop::spec)
       .def_property_readonly("observer", &ClosedLoop::observer)
       .def_property_readonly("controller_kernel", &ClosedLoop::controller_kernel)
+      .def_property_readonly(
+          "tapered",
+          [](const ClosedLoop& c) -> py::object { return c.tapered() ? py::cast(*c.tapered()) : py::none(); },
+          "a tapered segment's design (TaperedDesign), None for a uniform one")
       .def_property_readonly("size", &ClosedLoop::size)
       .def_property_readonly("grid", [](const ClosedLoop& c) { return as_array(c.grid()); })
       .def_property_readonly("weights", [](const ClosedLoop& c) { return as_array(c.weights()); })
       .def_property_readonly("reference", [](const ClosedLoop& c) { return as_array(c.reference()); })
       .def_property_readonly("reference_torque", &ClosedLoop::reference_torque)
       .def(
-          "matrix",
-          [](const ClosedLoop& c) { return as_matrix(Eigen::MatrixXd(c.matrix())); },
+          "matrix", [](const ClosedLoop& c) { return as_matrix(Eigen::MatrixXd(c.matrix())); },
           "M as a dense array (size x size)")
       .def_property_readonly("forcing", [](const ClosedLoop& c) { return as_array(c.forcing()); })
       .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); })

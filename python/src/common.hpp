@@ -570,6 +570,7 @@ void init_goursat(py::module_& m);
 void init_kernels(py::module_& m);
 void init_fredholm(py::module_& m);
 void init_observer(py::module_& m);
+void init_taper(py::module_& m);  // Taper, LiouvilleMap, TaperedDesign, before SegmentSpec
 void init_laws(py::module_& m);  // LawReading and Law, before the loop that returns them
 void init_closed_loop(py::module_& m);
 void init_modal(py::module_& m);

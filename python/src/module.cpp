@@ -80,6 +80,7 @@ PYBIND11_MODULE(_core, m) {
   init_kernels(m);
   init_fredholm(m);
   init_observer(m);
+  init_taper(m);
   init_laws(m);
   init_closed_loop(m);
   init_modal(m);

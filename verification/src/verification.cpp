@@ -1,6 +1,8 @@
 #include "hyperarm/verification.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 #include "hyperarm/closed_loop.hpp"
@@ -10,6 +12,7 @@
 #include "hyperarm/modal.hpp"
 #include "hyperarm/observer.hpp"
 #include "hyperarm/spectrum.hpp"
+#include "hyperarm/tapered.hpp"
 #include "hyperarm/tuning.hpp"
 
 namespace hyperarm {
@@ -268,6 +271,73 @@ void objective_studies(bool quick, std::vector<VerificationStudy>& out) {
   out.push_back(algebraic("objective_finite_difference_to_modal", mf, 1.8));
 }
 
+// The largest distance of a target's slow modes (|lambda| <= 10) from the nearest computed eigenvalue.
+double slow_mode_error(const std::vector<std::complex<double>>& computed,
+                       const std::vector<std::complex<double>>& target) {
+  double worst = 0.0;
+  for (const auto& t : target) {
+    if (std::abs(t) > 10.0) continue;
+    double best = INFINITY;
+    for (const auto& c : computed) best = std::min(best, std::abs(c - t));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+// Tapered segments (MATH.md §12): the Robin-edge Goursat problem, the tapered plant on a manufactured
+// solution, and the proof of the cone's design (radius ratio 0.5) on both discretisations.
+void tapered_studies(bool quick, std::vector<VerificationStudy>& out) {
+  const ManufacturedGoursat mg = manufactured_goursat(EdgeCondition::neumann, 1.3, 1.0, -1.7);
+  ConvergenceStudy rm("Goursat, Robin edge (beta = -1.7), manufactured: marching");
+  for (int M : levels(quick, {16, 32, 64, 128}, 3))
+    rm.add(mg.problem.L / M, M,
+           max_error(solve_goursat(mg.problem, {.method = GoursatMethod::marching, .grid = M}), mg.exact,
+                     mg.problem.L));
+  out.push_back(algebraic("tapered_robin_marching", rm, 2));
+  ConvergenceStudy rh("Goursat, Robin edge (beta = -1.7), manufactured: high_order, h = 1/degree");
+  for (int n : {6, 10, 14, 18})
+    rh.add(1.0 / n, n,
+           std::max(max_error(solve_goursat(mg.problem, {.degree = n}), mg.exact, mg.problem.L), 1e-300));
+  out.push_back(spectral("tapered_robin_high_order", rh, 1e-12));
+  const ManufacturedTaperedPlant m;
+  const PlantCoefficients& p = m.base.plant;
+  auto err = [&](int N, double dt) {
+    const PlantRun run = simulate_plant(
+        p, N, 1.0, dt, [&](double s) { return m.base.q(0, s); }, [&](double s) { return m.base.qt(0, s); },
+        [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); }, false,
+        Stepper::crank_nicolson, m.taper);
+    double e = 0;
+    for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.base.q(1.0, j * p.l / N)));
+    return e;
+  };
+  ConvergenceStudy sp("tapered plant, manufactured, conservative finite differences: space (dt = 1e-4)");
+  for (int N : levels(quick, {8, 16, 32, 64, 128}, 3)) sp.add(p.l / N, N, err(N, quick ? 2e-4 : 1e-4));
+  out.push_back(algebraic("tapered_plant_space", sp, 2));
+  ConvergenceStudy tm("tapered plant, manufactured, Crank-Nicolson: time (N = 512), h = dt");
+  for (double dt : {0.04, 0.02, 0.01}) tm.add(dt, 0, err(512, dt));
+  out.push_back(algebraic("tapered_plant_time", tm, 2));
+  auto spec = [](SpaceScheme space, int N) {
+    SegmentSpec s = default_scenario();
+    s.taper = Taper{.law = TaperLaw::cone, .radius_ratio = 0.5};
+    s.space = space;
+    s.N = N;
+    return s;
+  };
+  const auto target = closed_loop_target(spec(SpaceScheme::spectral, 8), 8);
+  auto loop_error = [&](SpaceScheme space, int N) {
+    const ClosedLoop loop(spec(space, N));
+    return loop.ok() ? slow_mode_error(closed_loop_spectrum(loop, {.modes = 0}).eigenvalues, target)
+                     : INFINITY;
+  };
+  ConvergenceStudy fd("tapered cone (0.5): closed-loop slow modes vs the targets, finite differences");
+  for (int N : levels(quick, {32, 64, 128}, 3))
+    fd.add(1.0 / N, N, loop_error(SpaceScheme::finite_difference, N));
+  out.push_back(algebraic("tapered_spectrum_finite_difference", fd, 2));
+  ConvergenceStudy sg("tapered cone (0.5): closed-loop slow modes vs the targets, spectral loop: N = degree");
+  for (int N : {8, 12, 16, 24}) sg.add(1.0 / N, N, std::max(loop_error(SpaceScheme::spectral, N), 1e-300));
+  out.push_back(spectral("tapered_spectrum_spectral", sg, 1e-10));
+}
+
 }  // namespace
 
 std::vector<VerificationStudy> run_verification(bool quick) {
@@ -278,6 +348,7 @@ std::vector<VerificationStudy> run_verification(bool quick) {
   spectrum_studies(quick, out);
   plant_studies(quick, out);
   objective_studies(quick, out);
+  tapered_studies(quick, out);
   return out;
 }
 

@@ -21,7 +21,7 @@
 ///   hyperarm::Taper cone{.law = hyperarm::TaperLaw::cone, .radius_ratio = 0.5};
 ///   hyperarm::LiouvilleMap map = hyperarm::liouville_map(hyperarm::PlantCoefficients{}, cone);
 ///   if (!map.ok()) throw std::runtime_error(map.message);
-///   double travel = map.L;                       // sigma(l)
+///   double travel = map.L;                         // sigma(l)
 ///   double reaction = map.reaction(0.5 * travel);  // c~ at the middle
 /// @endcode
 #pragma once

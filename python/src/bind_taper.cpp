@@ -1,0 +1,163 @@
+// The Python bindings: tapered segments (profiles, the travel-time map, the design in sigma).
+#include "common.hpp"
+
+namespace hyperarm::python {
+
+namespace {
+// A profile keyword: a list of polynomial coefficients (in s/l) or a callable f(s).
+void set_profile(Taper& t, const std::string& name, const py::object& v) {
+  std::vector<double>& coef = name == "stiffness" ? t.stiffness
+                              : name == "inertia" ? t.inertia
+                                                  : t.foundation;
+  std::function<double(double)>& fn = name == "stiffness" ? t.stiffness_fn
+                                      : name == "inertia" ? t.inertia_fn
+                                                          : t.foundation_fn;
+  if (v.is_none()) {
+    coef.clear();
+    fn = {};
+  } else if (py::isinstance<py::function>(v)) {
+    fn = profile_from(v, "taper." + name);
+  } else {
+    coef = real_vector(v, "taper." + name);
+    fn = {};
+  }
+}
+
+void bind_taper_struct(py::module_& m) {
+  py::class_<Taper> t(m, "Taper",
+                      D("Taper", "Relative profiles EI/EI_ref, I_rho/I_ref, c1/c1_ref along a segment"));
+  t.def(py::init([](const std::string& law, double radius_ratio, const py::object& stiffness,
+                    const py::object& inertia, const py::object& foundation) {
+          Taper x;
+          x.law = parse_enum<TaperLaw>(law, "law");
+          x.radius_ratio = radius_ratio;
+          set_profile(x, "stiffness", stiffness);
+          set_profile(x, "inertia", inertia);
+          set_profile(x, "foundation", foundation);
+          x.validate("taper");
+          return x;
+        }),
+        py::arg("law") = to_string(Taper{}.law), py::arg("radius_ratio") = Taper{}.radius_ratio,
+        py::arg("stiffness") = py::none(), py::arg("inertia") = py::none(),
+        py::arg("foundation") = py::none())
+      .def_readwrite("radius_ratio", &Taper::radius_ratio)
+      .def_property_readonly("is_uniform", &Taper::is_uniform)
+      .def(
+          "e",
+          [](const Taper& x, const py::object& s, double l) {
+            return map1([&x, l](double v) { return x.e(v, l); }, s);
+          },
+          py::arg("s"), py::arg("l"), "EI / EI_ref at s (number or array)")
+      .def(
+          "i",
+          [](const Taper& x, const py::object& s, double l) {
+            return map1([&x, l](double v) { return x.i(v, l); }, s);
+          },
+          py::arg("s"), py::arg("l"), "I_rho / I_ref at s (number or array)")
+      .def(
+          "r",
+          [](const Taper& x, const py::object& s, double l) {
+            return map1([&x, l](double v) { return x.r(v, l); }, s);
+          },
+          py::arg("s"), py::arg("l"), "c1 / c1_ref at s (number or array)")
+      .def("validate", &Taper::validate, py::arg("prefix") = "taper");
+  for (const char* name : {"stiffness", "inertia", "foundation"}) {
+    const std::string n = name;
+    t.def_property(
+        name,
+        [n](const Taper& x) -> py::object {
+          const auto& fn = n == "stiffness" ? x.stiffness_fn
+                           : n == "inertia" ? x.inertia_fn
+                                            : x.foundation_fn;
+          if (fn) return py::cpp_function(fn);
+          return py::cast(n == "stiffness" ? x.stiffness : n == "inertia" ? x.inertia : x.foundation);
+        },
+        [n](Taper& x, const py::object& v) { set_profile(x, n, v); },
+        ("polynomial coefficients in s/l (constant first; [] = 1), or a callable f(s), of " + n).c_str());
+  }
+  enum_field(t, "law", &Taper::law, "law");
+  add_repr(t, "Taper", {"law", "radius_ratio", "stiffness", "inertia", "foundation"});
+}
+
+void bind_map(py::module_& m) {
+  py::class_<LiouvilleMap>(m, "LiouvilleMap",
+                           D("LiouvilleMap", "sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q"))
+      .def_property_readonly("ok", &LiouvilleMap::ok)
+      .def_property_readonly("status", [](const LiouvilleMap& x) { return to_string(x.status); })
+      .def_readonly("message", &LiouvilleMap::message)
+      .def_readonly("l", &LiouvilleMap::l)
+      .def_readonly("L", &LiouvilleMap::L)
+      .def_readonly("alpha0", &LiouvilleMap::alpha0)
+      .def_readonly("alphaL", &LiouvilleMap::alphaL)
+      .def_readonly("degree", &LiouvilleMap::degree)
+      .def_readonly("roughness", &LiouvilleMap::roughness)
+      .def_readonly("transformed", &LiouvilleMap::transformed)
+      .def("sigma", [](const LiouvilleMap& x,
+                       const py::object& s) { return map1([&x](double v) { return x.sigma(v); }, s); })
+      .def("sigma_rate",
+           [](const LiouvilleMap& x, const py::object& s) {
+             return map1([&x](double v) { return x.sigma_rate(v); }, s);
+           })
+      .def("s_of", [](const LiouvilleMap& x,
+                      const py::object& s) { return map1([&x](double v) { return x.s_of(v); }, s); })
+      .def("gauge", [](const LiouvilleMap& x,
+                       const py::object& s) { return map1([&x](double v) { return x.gauge(v); }, s); })
+      .def("reaction", [](const LiouvilleMap& x,
+                          const py::object& s) { return map1([&x](double v) { return x.reaction(v); }, s); })
+      .def("steady_shape", [](const LiouvilleMap& x, const py::object& s) {
+        return map1([&x](double v) { return x.steady_shape(v); }, s);
+      });
+  def(
+      m, "liouville_map",
+      [](const PlantCoefficients& p, const Taper& t, int degree, double tolerance) {
+        return liouville_map(p, t, degree, tolerance);
+      },
+      py::arg("plant") = PlantCoefficients{}, py::arg("taper") = Taper{}, py::arg("degree") = 0,
+      py::arg("tolerance") = 1e-10);
+}
+
+void bind_design(py::module_& m) {
+  py::class_<TaperedDesign>(
+      m, "TaperedDesign",
+      D("TaperedDesign", "A tapered segment's design: the map, the designs in sigma, the gains on the arm"))
+      .def_property_readonly("ok", &TaperedDesign::ok)
+      .def_property_readonly("status", [](const TaperedDesign& d) { return to_string(d.status); })
+      .def_readonly("message", &TaperedDesign::message)
+      .def_readonly("map", &TaperedDesign::map)
+      .def_readonly("observer", &TaperedDesign::observer)
+      .def_readonly("kappa", &TaperedDesign::kappa)
+      .def_readonly("k00", &TaperedDesign::k00)
+      .def_readonly("k01", &TaperedDesign::k01)
+      .def_readonly("wall_time_s", &TaperedDesign::wall_time_s)
+      .def("k10", [](const TaperedDesign& d,
+                     const py::object& s) { return map1([&d](double v) { return d.k10(v); }, s); })
+      .def("k11", [](const TaperedDesign& d, const py::object& s) {
+        return map1([&d](double v) { return d.k11(v); }, s);
+      });
+  def(
+      m, "design_tapered",
+      [](const PlantCoefficients& p, const Taper& t, const ObserverTarget& target,
+         const py::object& controller_cbar, double controller_damping, const py::kwargs& kw) {
+        const ObserverDesignOptions o = design_options_from(kw);
+        std::optional<TaperedControllerTarget> ct;
+        if (!controller_cbar.is_none())
+          ct = TaperedControllerTarget{.cbar = controller_cbar.cast<double>(), .damping = controller_damping};
+        py::gil_scoped_release release;
+        return design_tapered(p, t, target, o, ct);
+      },
+      py::arg("plant") = PlantCoefficients{}, py::arg("taper") = Taper{},
+      py::arg("target") = ObserverTarget{}, py::arg("controller_cbar") = py::none(),
+      py::arg("controller_damping") = 0.0,
+      "design_tapered(plant, taper, target, controller_cbar=None, controller_damping=0.0, **design options): "
+      "the observer (and, with controller_cbar, the controller) of a tapered segment; options as "
+      "design_observer's");
+}
+}  // namespace
+
+void init_taper(py::module_& m) {
+  bind_taper_struct(m);
+  bind_map(m);
+  bind_design(m);
+}
+
+}  // namespace hyperarm::python
