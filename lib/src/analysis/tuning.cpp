@@ -190,18 +190,21 @@ std::vector<std::optional<PlantCoefficients>> cost_plants(const TuningSpec& spec
 }
 
 // Noise amplification: the L2 norms of the observer's output-injection gains and of the controller's
-// kernel row, and |k(l, l)|.
+// kernel row, and |k(l, l)| (a tapered segment's: its gains on the arm and its law's row times d,
+// which are those for a uniform one).
 double gain_norms(const ClosedLoop& loop, double l) {
   double n10 = 0, n11 = 0, nk = 0;
   const bool kernel = loop.controller_kernel().ok();
+  const TaperedDesign* t = loop.tapered();
+  const double d = loop.spec().plant.d;
   for (int j = 0; j < loop.nodes(); ++j) {
     const double sj = loop.grid()[j], wj = loop.weights()[j];
-    n10 += wj * std::pow(loop.observer().k10(sj), 2);
-    n11 += wj * std::pow(loop.observer().k11(sj), 2);
-    if (kernel) nk += wj * std::pow(loop.controller_kernel().at(l, sj).ks, 2);
+    n10 += wj * std::pow(t ? t->k10(sj) : loop.observer().k10(sj), 2);
+    n11 += wj * std::pow(t ? t->k11(sj) : loop.observer().k11(sj), 2);
+    if (kernel) nk += wj * std::pow(t ? d * t->law.density(sj) : loop.controller_kernel().at(l, sj).ks, 2);
   }
   double gains = std::sqrt(n10) + std::sqrt(n11) + std::sqrt(nk);
-  if (kernel) gains += std::abs(loop.controller_kernel()(l, l));
+  if (kernel) gains += std::abs(t ? d * t->law.tip : loop.controller_kernel()(l, l));
   return gains;
 }
 
