@@ -43,7 +43,7 @@ nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
     return j;
   }
   const double err = max_error_vs_exact(k);
-  j["max_error_vs_exact"] = std::isnan(err) ? nlohmann::json(nullptr) : nlohmann::json(err);
+  if (!std::isnan(err)) j["max_error_vs_exact"] = err;  // absent without a closed form (a tapered segment's)
   const double l = k.l();
   std::vector<std::pair<double, double>> corners =
       k.kind() == KernelKind::observer_k1 ? std::vector<std::pair<double, double>>{{0, 0}, {0, l}, {l, l}}
