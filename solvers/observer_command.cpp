@@ -72,19 +72,13 @@ CommandResult run_gains(const Scenario& sc, int samples) {
     r.text += "  tapered segment: designed in the travel-time coordinate (sigma(l) = " + fmt_g(td.map.L) +
               "), the gains below on the arm, in s\n";
   for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
-  if (tapered && !td.ok()) {
-    r.json["message"] = td.message;
+  const Status status = tapered ? td.status : d.status;  // a tapered design's carries its observer's
+  if (status != Status::success) {
+    const std::string& message = tapered ? td.message : d.message;
+    r.json["message"] = message;
     for (const char* k : {"k00", "k01", "residual", "equation_residual"}) r.json[k] = nullptr;
     r.json["s"] = r.json["k10"] = r.json["k11"] = nlohmann::json::array();
-    r.text += "  FAILED (" + to_string(td.status) + "): " + td.message + "\n";
-    r.exit_code = kExitNumericalFailure;
-    return r;
-  }
-  if (!d.ok()) {
-    r.json["message"] = d.message;
-    for (const char* k : {"k00", "k01", "residual", "equation_residual"}) r.json[k] = nullptr;
-    r.json["s"] = r.json["k10"] = r.json["k11"] = nlohmann::json::array();
-    r.text += "  FAILED (" + to_string(d.status) + "): " + d.message + "\n";
+    r.text += "  FAILED (" + to_string(status) + "): " + message + "\n";
     r.exit_code = kExitNumericalFailure;
     return r;
   }

@@ -169,15 +169,7 @@ TEST(Taper, TaperedDesignsHaveTheTargetsSpectra) {
 TEST(Taper, TaperedPlantConvergesAtSecondOrder) {
   const ManufacturedTaperedPlant m;
   const PlantCoefficients& p = m.base.plant;
-  const auto error = [&](int N, double dt) {
-    const PlantRun run = simulate_plant(
-        p, N, 1.0, dt, [&](double s) { return m.base.q(0, s); }, [&](double s) { return m.base.qt(0, s); },
-        [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); }, false,
-        Stepper::crank_nicolson, m.taper);
-    double e = 0;
-    for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.base.q(1.0, j * p.l / N)));
-    return e;
-  };
+  const auto error = [&m](int N, double dt) { return m.error(N, dt); };
   ConvergenceStudy space("tapered plant: space (dt = 1e-4)"), time("tapered plant: time (N = 256)");
   for (int N : {16, 32, 64}) space.add(p.l / N, N, error(N, 1e-4));
   for (double o : space.observed_orders()) EXPECT_GE(o, 1.9) << space.table();

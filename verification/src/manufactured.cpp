@@ -1,5 +1,7 @@
 #include "hyperarm/manufactured.hpp"
 
+#include "hyperarm/closed_loop.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -115,6 +117,17 @@ double ManufacturedTaperedPlant::source(double t, double s) const {
 double ManufacturedTaperedPlant::torque(double t) const {
   const PlantCoefficients& p = base.plant;
   return taper.e(p.l, p.l) * qs(t, p.l) / p.d;
+}
+
+double ManufacturedTaperedPlant::error(int N, double dt) const {
+  const PlantCoefficients& p = base.plant;
+  const PlantRun run = simulate_plant(
+      p, N, 1.0, dt, [this](double s) { return base.q(0, s); }, [this](double s) { return base.qt(0, s); },
+      [this](double t) { return torque(t); }, [this](double t, double s) { return source(t, s); }, false,
+      Stepper::crank_nicolson, taper);
+  double e = 0;
+  for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - base.q(1.0, j * p.l / N)));
+  return e;
 }
 
 }  // namespace hyperarm

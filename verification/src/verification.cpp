@@ -301,15 +301,7 @@ void tapered_studies(bool quick, std::vector<VerificationStudy>& out) {
   out.push_back(spectral("tapered_robin_high_order", rh, 1e-12));
   const ManufacturedTaperedPlant m;
   const PlantCoefficients& p = m.base.plant;
-  auto err = [&](int N, double dt) {
-    const PlantRun run = simulate_plant(
-        p, N, 1.0, dt, [&](double s) { return m.base.q(0, s); }, [&](double s) { return m.base.qt(0, s); },
-        [&](double t) { return m.torque(t); }, [&](double t, double s) { return m.source(t, s); }, false,
-        Stepper::crank_nicolson, m.taper);
-    double e = 0;
-    for (int j = 0; j <= N; ++j) e = std::max(e, std::abs(run.q[j] - m.base.q(1.0, j * p.l / N)));
-    return e;
-  };
+  auto err = [&m](int N, double dt) { return m.error(N, dt); };
   ConvergenceStudy sp("tapered plant, manufactured, conservative finite differences: space (dt = 1e-4)");
   for (int N : levels(quick, {8, 16, 32, 64, 128}, 3)) sp.add(p.l / N, N, err(N, quick ? 2e-4 : 1e-4));
   out.push_back(algebraic("tapered_plant_space", sp, 2));

@@ -147,8 +147,8 @@ bool ClosedLoop::design() {
   }
   k00_ = observer_.k00;
   k01_ = observer_.k01;
-  k10_ = [o = observer_](double s) { return o.k10(s); };
-  k11_ = [o = observer_](double s) { return o.k11(s); };
+  k10_ = [g = observer_.k10](double s) { return g(s); };
+  k11_ = [g = observer_.k11](double s) { return g(s); };
   if (uses_kernel) {
     GoursatOptions ko = spec_.observer_options.kernel;
     if (spec_.observer_options.closed_form_kernels) ko.method = GoursatMethod::exact;

@@ -70,6 +70,8 @@ struct ManufacturedTaperedPlant {
   [[nodiscard]] double qs(double t, double s) const;      ///< q*_s(t, s)
   [[nodiscard]] double source(double t, double s) const;  ///< S(t, s)
   [[nodiscard]] double torque(double t) const;            ///< tau(t)
+  /// Max over the nodes of |q - q*| at t = 1 of simulate_plant (Crank-Nicolson) on N intervals, step dt.
+  [[nodiscard]] double error(int N, double dt) const;
 };
 
 }  // namespace hyperarm
