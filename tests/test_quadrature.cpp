@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -142,6 +143,36 @@ TEST(Barycentric, DifferentiationMatrixExactOnPolynomials) {
     for (int j = 0; j <= n; ++j) s += D[i * (n + 1) + j] * std::pow(x[j], 5);
     EXPECT_NEAR(s, 5.0 * std::pow(x[i], 4), 1e3 * eps);
   }
+}
+
+TEST(ChebyshevSeries, ClenshawMatchesTheDefinition) {
+  // T_j(u) = cos(j acos u) on [-1, 1], mapped to [a, b] = [0.5, 2].
+  const std::vector<double> c{0.3, -1.2, 0.75, 0.0, 2.5e-3, -0.4};
+  const ChebyshevSeries p(0.5, 2.0, c);
+  for (int i = 0; i <= 40; ++i) {
+    const double x = 0.5 + 1.5 * i / 40.0, u = (2.0 * x - 2.5) / 1.5;
+    double ref = 0.0;
+    for (std::size_t j = 0; j < c.size(); ++j)
+      ref += c[j] * std::cos(j * std::acos(std::clamp(u, -1.0, 1.0)));
+    EXPECT_NEAR(p(x), ref, 50 * eps) << x;
+  }
+  EXPECT_EQ(ChebyshevSeries()(0.3), 0.0);
+  EXPECT_THROW(ChebyshevSeries(1.0, 1.0, {1.0}), std::invalid_argument);
+}
+
+TEST(ChebyshevSeries, AntiderivativeOfClosedForms) {
+  // int_a^x exp = e^x - e^a (spectral), and a cubic's antiderivative: exact, chopped to degree 4.
+  const ChebyshevSeries E = chebyshev_antiderivative([](double x) { return std::exp(x); }, -0.5, 1.5);
+  const ChebyshevSeries P =
+      chebyshev_antiderivative([](double x) { return 1.0 - 3.0 * x * x * x; }, 0.0, 2.0);
+  for (int i = 0; i <= 50; ++i) {
+    const double x = -0.5 + 2.0 * i / 50.0, y = 2.0 * i / 50.0;
+    EXPECT_NEAR(E(x), std::exp(x) - std::exp(-0.5), 20 * eps * std::exp(1.5)) << x;
+    EXPECT_NEAR(P(y), y - 0.75 * std::pow(y, 4), 100 * eps * 12.0) << y;
+  }
+  EXPECT_NEAR(E(-0.5), 0.0, 10 * eps);
+  EXPECT_EQ(P.coefficients().size(), 5u);   // degree 4: the rest is rounding, chopped
+  EXPECT_LT(E.coefficients().size(), 30u);  // exp on an interval of length 2: about 20 terms
 }
 
 TEST(Quadrature, InvalidArgumentsNameTheRule) {

@@ -95,10 +95,27 @@ std::vector<double> chebyshev_coefficients(const std::vector<double>& f);
 /// of a function sampled at chebyshev_lobatto_nodes(n, a, b), with half_length = (b - a) / 2):
 /// exact for the interpolant, spectrally accurate for smooth functions.
 std::vector<double> chebyshev_cumulative_integral(const std::vector<double>& f, double half_length);
-/// F(x) = int_a^x fn on [a, b] by the degree-n Chebyshev interpolant of fn (n + 1 evaluations),
-/// read back by barycentric interpolation.
-BarycentricInterpolant chebyshev_antiderivative(const std::function<double(double)>& fn, double a, double b,
-                                                int n = 64);
+/// A Chebyshev series p(x) = sum_j c_j T_j(u), u = (2x - a - b) / (b - a), on [a, b], evaluated by
+/// Clenshaw's recurrence (one multiply-add a coefficient, no division).
+class ChebyshevSeries {
+ public:
+  ChebyshevSeries() = default;  ///< p = 0 on [-1, 1]
+  /// a < b; coefficients c_0, c_1, ... (empty = the zero series).
+  ChebyshevSeries(double a, double b, std::vector<double> coefficients);
+  [[nodiscard]] double operator()(double x) const;                              ///< p(x)
+  [[nodiscard]] const std::vector<double>& coefficients() const { return c_; }  ///< c_0, c_1, ...
+  [[nodiscard]] double a() const { return a_; }                                 ///< the interval's left end
+  [[nodiscard]] double b() const { return b_; }                                 ///< the interval's right end
+
+ private:
+  double a_ = -1.0, b_ = 1.0;
+  std::vector<double> c_{0.0};
+};
+
+/// F(x) = int_a^x fn on [a, b], integrating the degree-n Chebyshev interpolant of fn (n + 1
+/// evaluations) exactly; the series is chopped where its tail sums to below rounding.
+ChebyshevSeries chebyshev_antiderivative(const std::function<double(double)>& fn, double a, double b,
+                                         int n = 64);
 
 /// Differentiation matrix D (row-major, n x n) with (D f)_i = p'(x_i) for the interpolant p.
 std::vector<double> differentiation_matrix(const std::vector<double>& nodes,

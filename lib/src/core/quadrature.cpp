@@ -265,11 +265,29 @@ void BarycentricInterpolant::basis(double x, double* l, double* dl) const {
 }
 
 double BarycentricInterpolant::operator()(double x) const {
-  std::vector<double> l(x_.size());
-  basis(x, l.data());
-  double s = 0.0;
-  for (std::size_t k = 0; k < x_.size(); ++k) s += l[k] * f_[k];
-  return s;
+  // The values-only form of barycentric_basis folded into one sum (no basis stored): with i the
+  // nearest node and delta = x - x_i, p(x) = (w_i f_i + delta sum_k r_k f_k) / (w_i + delta sum_k r_k)
+  // = f_i + delta (sum_k r_k (f_k - f_i)) / (w_i + delta sum_k r_k), r_k = w_k / (x - x_k) over k != i:
+  // exact at the nodes.
+  const std::size_t n = x_.size();
+  std::size_t i = 0;
+  double best = std::abs(x - x_[0]);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double d = std::abs(x - x_[k]);
+    if (d < best) {
+      best = d;
+      i = k;
+    }
+  }
+  const double delta = x - x_[i];
+  double sr = 0.0, srf = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k == i) continue;
+    const double rk = w_[k] / (x - x_[k]);
+    sr += rk;
+    srf += rk * f_[k];
+  }
+  return f_[i] + delta * (srf - f_[i] * sr) / (w_[i] + delta * sr);
 }
 
 double BarycentricInterpolant::derivative(double x) const {
@@ -314,11 +332,12 @@ std::vector<double> chebyshev_coefficients(const std::vector<double>& f) {
   return c;
 }
 
-std::vector<double> chebyshev_cumulative_integral(const std::vector<double>& f, double half_length) {
-  const int n = static_cast<int>(f.size()) - 1;
-  const std::vector<double> c = chebyshev_coefficients(f);
-  std::vector<double> C(
-      n + 2, 0.0);  // the antiderivative's coefficients: int T_j = T_{j+1}/(2(j+1)) - T_{j-1}/(2(j-1))
+namespace {
+// The coefficients of int_{-1}^u p for p = sum c_j T_j (one degree more, zero at u = -1):
+// int T_0 = T_1, int T_1 = T_2 / 4, int T_j = T_{j+1} / (2 (j + 1)) - T_{j-1} / (2 (j - 1)).
+std::vector<double> antiderivative_coefficients(const std::vector<double>& c) {
+  const int n = static_cast<int>(c.size()) - 1;
+  std::vector<double> C(n + 2, 0.0);
   for (int j = 0; j <= n; ++j) {
     if (j == 0) {
       C[1] += c[0];
@@ -331,22 +350,60 @@ std::vector<double> chebyshev_cumulative_integral(const std::vector<double>& f, 
   }
   double at_minus_one = 0.0;
   for (int j = 0; j <= n + 1; ++j) at_minus_one += C[j] * ((j % 2) ? -1.0 : 1.0);
+  C[0] -= at_minus_one;
+  return C;
+}
+}  // namespace
+
+std::vector<double> chebyshev_cumulative_integral(const std::vector<double>& f, double half_length) {
+  const int n = static_cast<int>(f.size()) - 1;
+  const std::vector<double> C = antiderivative_coefficients(chebyshev_coefficients(f));
   std::vector<double> out(n + 1), cs(2 * n);  // cos(pi m / n), m mod 2n
   for (int m = 0; m < 2 * n; ++m) cs[m] = std::cos(M_PI * m / n);
   for (int k = 0; k <= n; ++k) {  // x_k = -cos(k pi / n) = cos((n - k) pi / n)
     double v = 0.0;
     for (int j = 0; j <= n + 1; ++j) v += C[j] * cs[(j * (n - k)) % (2 * n)];
-    out[k] = half_length * (v - at_minus_one);
+    out[k] = half_length * v;
   }
   return out;
 }
 
-BarycentricInterpolant chebyshev_antiderivative(const std::function<double(double)>& fn, double a, double b,
-                                                int n) {
-  std::vector<double> x = chebyshev_lobatto_nodes(n, a, b), f(n + 1);
+ChebyshevSeries::ChebyshevSeries(double a, double b, std::vector<double> coefficients)
+    : a_(a), b_(b), c_(std::move(coefficients)) {
+  if (!(b > a)) throw std::invalid_argument("ChebyshevSeries: needs a < b");
+  if (c_.empty()) c_.push_back(0.0);
+}
+
+double ChebyshevSeries::operator()(double x) const {
+  // Clenshaw's recurrence b_j = c_j + 2 u b_{j+1} - b_{j+2}; p = c_0 + u b_1 - b_2.
+  const double u = (2.0 * x - a_ - b_) / (b_ - a_);
+  double b1 = 0.0, b2 = 0.0;
+  for (std::size_t j = c_.size() - 1; j >= 1; --j) {
+    const double b0 = c_[j] + 2.0 * u * b1 - b2;
+    b2 = b1;
+    b1 = b0;
+  }
+  return c_[0] + u * b1 - b2;
+}
+
+ChebyshevSeries chebyshev_antiderivative(const std::function<double(double)>& fn, double a, double b, int n) {
+  const std::vector<double> x = chebyshev_lobatto_nodes(n, a, b);
+  std::vector<double> f(n + 1);
   for (int k = 0; k <= n; ++k) f[k] = fn(x[k]);
-  std::vector<double> F = chebyshev_cumulative_integral(f, 0.5 * (b - a));
-  return BarycentricInterpolant(std::move(x), std::move(F), chebyshev_lobatto_weights(n));
+  std::vector<double> C = antiderivative_coefficients(chebyshev_coefficients(f));
+  const double half_length = 0.5 * (b - a);
+  double largest = 0.0;
+  for (double& v : C) {
+    v *= half_length;
+    largest = std::max(largest, std::abs(v));
+  }
+  // Chop the tail whose sum (a bound on its contribution, |T_j| <= 1) is below rounding.
+  double tail = 0.0;
+  while (C.size() > 1 && tail + std::abs(C.back()) <= 1e-16 * largest) {
+    tail += std::abs(C.back());
+    C.pop_back();
+  }
+  return ChebyshevSeries(a, b, std::move(C));
 }
 
 }  // namespace hyperarm

@@ -180,10 +180,7 @@ class SpectralRepresentation final : public KernelRepresentation {
   [[nodiscard]] KernelValue evaluate(double x, double y) const override {
     const int N = P_->n + 1;
     double lx[64], lt[64];
-    const double xh = x / L_;
-    const double t = x > 0.0 ? std::clamp(y / x, 0.0, 1.0) : 0.0;
-    barycentric_basis(P_->xn, P_->xw, xh, lx);
-    barycentric_basis(P_->tn, P_->tw, t, lt);
+    const double t = bases(x, y, lx, lt);
     double K = 0.0, Kux = 0.0, Ky = 0.0;
     for (int a = 0; a < N; ++a) {
       double su = 0.0, sux = 0.0, sv = 0.0;
@@ -202,6 +199,21 @@ class SpectralRepresentation final : public KernelRepresentation {
     return {K, Kux - t * Ky, Ky};
   }
 
+  // K alone: one contraction instead of three (the Fredholm assembly and its check need no more).
+  [[nodiscard]] double value(double x, double y) const override {
+    const int N = P_->n + 1;
+    double lx[64], lt[64];
+    (void)bases(x, y, lx, lt);
+    double K = 0.0;
+    for (int a = 0; a < N; ++a) {
+      const double* u = &U_[a * N];
+      double su = 0.0;
+      for (int b = 0; b < N; ++b) su += lt[b] * u[b];
+      K += lx[a] * su;
+    }
+    return K;
+  }
+
   [[nodiscard]] std::vector<GridPoint> grid() const override {
     const int N = P_->n + 1;
     std::vector<GridPoint> pts;
@@ -215,6 +227,14 @@ class SpectralRepresentation final : public KernelRepresentation {
   }
 
  private:
+  // The Lagrange bases at (x / L, y / x) of the collapsed square; returns t = y / x.
+  double bases(double x, double y, double* lx, double* lt) const {
+    const double t = x > 0.0 ? std::clamp(y / x, 0.0, 1.0) : 0.0;
+    barycentric_basis(P_->xn, P_->xw, x / L_, lx);
+    barycentric_basis(P_->tn, P_->tw, t, lt);
+    return t;
+  }
+
   std::shared_ptr<const SpectralPlan> P_;
   double L_;
   std::vector<double> U_, Ux_, V_;

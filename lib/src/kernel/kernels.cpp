@@ -114,7 +114,7 @@ GoursatProblem observer_problem(const PlantCoefficients& plant, const ObserverTa
     const double a = plant.a, cbar = t.cbar, l = plant.l;
     auto mu = [c, a, cbar, l, mirrored](double x) { return (c(mirrored ? l - x : x) - cbar) / a; };
     p.lambda = Field2::of_x([mu](double x) { return -mu(x); });
-    const BarycentricInterpolant F = chebyshev_antiderivative(mu, 0.0, l);  // int_0^x mu
+    const ChebyshevSeries F = chebyshev_antiderivative(mu, 0.0, l);  // int_0^x mu
     p.h = Field1::function([F, C, w](double x) { return C + 0.5 * w * F(x); });
   }
   return p;
@@ -147,7 +147,7 @@ GoursatProblem controller_kappa_problem(const PlantCoefficients& plant, double c
     const double a = plant.a;
     auto lc = [c, a, cbar_c](double s) { return (c(s) - cbar_c) / a; };
     p.lambda = Field2::of_y(lc);
-    const BarycentricInterpolant F = chebyshev_antiderivative(lc, 0.0, plant.l);  // int_0^x lambda_c
+    const ChebyshevSeries F = chebyshev_antiderivative(lc, 0.0, plant.l);  // int_0^x lambda_c
     p.h = Field1::function([F](double x) { return -0.5 * F(x); });
   }
   return p;
