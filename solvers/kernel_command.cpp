@@ -72,7 +72,7 @@ CommandResult run_tapered_kernel(const Scenario& sc, CommandResult& r) {
   const TaperedDesign d = tapered_design(sc, true);
   r.text = "hyperarm kernel: tapered segment; kernels k0, k1, kappa of the transformed problem (sigma in [0, " +
            fmt_g(d.map.L) + "])\n";
-  r.json["tapered"] = tapered_json(d);
+  r.json["tapered"] = tapered_json(d, sc.segment.taper);
   r.json["k0"] = kernel_json(d.observer.kernels.k0, r.text);
   r.json["k1"] = kernel_json(d.observer.kernels.k1, r.text);
   r.json["kappa"] = kernel_json(d.kappa, r.text);

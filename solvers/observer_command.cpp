@@ -57,7 +57,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   const TaperedDesign td = tapered ? tapered_design(sc, false) : TaperedDesign{};
   const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
-  if (tapered) r.json["tapered"] = tapered_json(td);
+  if (tapered) r.json["tapered"] = tapered_json(td, sc.segment.taper);
   r.json["variant"] = to_string(d.variant);
   r.json["status"] = to_string(tapered ? td.status : d.status);
   r.json["warnings"] = d.warnings;
@@ -149,7 +149,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
   r.json["warnings"] = d.warnings;
   r.text = "hyperarm spectrum --system error: variant " + to_string(d.variant) + "\n";
   if (tapered) {
-    r.json["tapered"] = tapered_json(td);
+    r.json["tapered"] = tapered_json(td, sc.segment.taper);
     r.text += "  tapered segment: the error system of the transformed problem, in sigma in [0, " +
               fmt_g(td.map.L) + "] (MATH.md §12)\n";
   }

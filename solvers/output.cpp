@@ -193,8 +193,14 @@ TaperedDesign tapered_design(const Scenario& sc, bool with_controller) {
   return design_tapered(sc.plant(), sc.segment.taper, sc.observer(), sc.observer_options(), ct);
 }
 
-nlohmann::json tapered_json(const TaperedDesign& d) {
+nlohmann::json tapered_json(const TaperedDesign& d, const Taper& taper) {
   nlohmann::json j;
+  j["law"] = to_string(taper.law);
+  if (taper.law == TaperLaw::table) {
+    const Taper::Fit f = taper.table_fit();
+    j["fit_degree"] = f.degree;
+    j["fit_residual"] = f.residual;
+  }
   j["status"] = to_string(d.map.status);
   j["travel_time"] = d.map.L;
   j["alpha0"] = d.map.alpha0;

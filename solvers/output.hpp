@@ -41,8 +41,9 @@ std::vector<std::string> split_fields(const std::string& line);
 // A tapered segment's design (MATH.md §12) for the scenario's top-level segment, with its
 // controller kernel when `with_controller`.
 TaperedDesign tapered_design(const Scenario& sc, bool with_controller);
-// What the change of variables is: travel time, the Robin coefficients, the tabulation's degree.
-nlohmann::json tapered_json(const TaperedDesign& d);
+// What the change of variables is: the law (a table's fit: its degree and largest miss of a sample),
+// travel time, the Robin coefficients, the tabulation's degree.
+nlohmann::json tapered_json(const TaperedDesign& d, const Taper& taper);
 
 // The resolved configuration as a JSON object (key -> value).
 nlohmann::json to_json(const std::map<std::string, ConfigValue>& resolved);

@@ -289,7 +289,14 @@ void taper_section(std::ostringstream& md, const ReportInput& in) {
   md << "\nTravel time sigma(l) = " << fmt_g(m.L, 8)
      << ", Robin coefficients of the transformed plant alpha_0 = " << fmt_g(m.alpha0, 6)
      << ", alpha_L = " << fmt_g(m.alphaL, 6) << " (tabulated at degree " << m.degree << "); design time "
-     << fmt_g(1e3 * in.tapered->wall_time_s, 4) << " ms.\n\n![profile](profile.png)\n\n";
+     << fmt_g(1e3 * in.tapered->wall_time_s, 4) << " ms.\n\n";
+  if (tp.law == TaperLaw::table) {
+    const Taper::Fit f = tp.table_fit();
+    md << "The profiles are least-squares Chebyshev fits of degree " << f.degree << " to "
+       << tp.positions.size() << " samples; the largest miss of a sample is " << fmt_g(f.residual, 3)
+       << " of the largest sample (`taper.fit_tolerance = " << fmt_g(tp.fit_tolerance) << "`).\n\n";
+  }
+  md << "![profile](profile.png)\n\n";
 }
 
 void design_section(std::ostringstream& md, const ReportInput& in) {

@@ -201,6 +201,30 @@ def main():
         probe("unknown and malformed", ["kernel", bad], codes=(2,))
     probe("unknown and malformed", ["kernel", "/dev/zero"], codes=(2,))
     probe("unknown and malformed", ["kernel", os.path.join(WORK, "missing.toml")], codes=(2,))
+    # 11. Hostile profiles of a tapered segment: refused naming the profile, or a failure status; a
+    #     success never carries a null or non-finite value.
+    cone, poly, table = "taper.law=cone", "taper.law=polynomial", "taper.law=table"
+    five = "taper.positions=0,0.25,0.5,0.75,1"
+    for sets, needle in (([cone, "taper.radius_ratio=0"], "taper.radius_ratio"),
+                         ([cone, "taper.radius_ratio=1e-300"], "taper."),
+                         ([cone, "taper.radius_ratio=1e300"], "taper.radius_ratio"),
+                         ([poly, "taper.stiffness=1,-1.5"], "taper.stiffness"),
+                         ([poly, "taper.inertia=0"], "taper.inertia"),
+                         ([poly, "taper.inertia=1e-300"], None),
+                         ([poly, "taper.foundation=1e300"], None),
+                         ([poly, "taper.stiffness=1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1e3"], None),
+                         ([table], "taper.positions"),
+                         ([table, "taper.positions=0,0.5,0.5,1"], "taper.positions"),
+                         ([table, "taper.positions=-1,1"], "taper.positions"),
+                         ([table, five, "taper.stiffness=1,2"], "taper.stiffness"),
+                         ([table, five, "taper.stiffness=1,1,5,1,1", "taper.fit_degree=2"], "taper.stiffness"),
+                         ([table, five, "taper.inertia=1,1,-1,1,1"], "taper.inertia"),
+                         ([table, five, "taper.stiffness=1,1.1,1.3,1.2,1", "taper.fit_tolerance=1e-300"], "taper.fit_tolerance"),
+                         ([table, five, "taper.fit_degree=9"], "taper.fit_degree"),
+                         ([table, five, "taper.stiffness=1e300,1e300,1e300,1e300,1e300"], None)):
+        args = [a for kv in sets for a in ("--set", kv)]
+        for command in ("kernel", "gains", "spectrum"):
+            probe("hostile profiles", [command] + args, codes=(0, 2, 3), needle=needle, json_out=True)
 
     shutil.rmtree(WORK, ignore_errors=True)
     # The README states the count: it must be this run's.

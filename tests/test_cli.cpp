@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "hyperarm/rules.hpp"
 #include "hyperarm/version.hpp"
 
 TEST(Cli, KernelJsonContract) {
@@ -102,6 +103,9 @@ TEST(Cli, BadInputIsAClearErrorAndNonZeroExit) {
            {"kernel " + wrongtype, "plant.a must be a number"},
            {"kernel " + mixed, "either coefficients"},
            {"kernel /nonexistent/config.toml", "File does not exist"},
+           {"gains --set taper.law=table --set taper.positions=0,0.5,0.4,1", "taper.positions must increase"},
+           {"gains --set taper.law=table --set taper.positions=0,0.5,1 --set taper.stiffness=1,2",
+            "taper.stiffness has 2 samples; taper.positions has 3"},
            {"frobnicate", ""},
        }) {
     CliRun r = run(b.args);
@@ -110,6 +114,27 @@ TEST(Cli, BadInputIsAClearErrorAndNonZeroExit) {
     EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.args << "\nstderr: " << r.err;
     EXPECT_TRUE(r.out.empty()) << b.args << ": no partial output on stdout, got " << r.out;
   }
+}
+
+// A table of samples of polynomial profiles designs what the polynomials give directly: the fit is
+// exact (degree min(n - 1, 2 sqrt n) = 5 for 7 samples) and reported.
+TEST(Cli, ATableOfSamplesDesignsAsItsProfiles) {
+  const std::string poly = write_temp(
+      "poly.toml", "[taper]\nlaw = \"polynomial\"\nstiffness = [1.2, -0.6, 0.2]\ninertia = [0.8, 0.4]\n");
+  std::string table = "[taper]\nlaw = \"table\"\npositions = [0, 0.1, 0.3, 0.5, 0.6, 0.8, 1]\n", e, i;
+  for (double x : {0.0, 0.1, 0.3, 0.5, 0.6, 0.8, 1.0}) {
+    e += (e.empty() ? "" : ", ") + hyperarm::format_number(1.2 - 0.6 * x + 0.2 * x * x);
+    i += (i.empty() ? "" : ", ") + hyperarm::format_number(0.8 + 0.4 * x);
+  }
+  table += "stiffness = [" + e + "]\ninertia = [" + i + "]\n";
+  CliRun a = run("gains --json " + poly), b = run("gains --json " + write_temp("table.toml", table));
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["tapered"]["law"], "table");
+  EXPECT_EQ(jb["tapered"]["fit_degree"].get<int>(), 5);
+  EXPECT_LE(jb["tapered"]["fit_residual"].get<double>(), 1e-14);
+  for (const char* k : {"k00", "k01"}) EXPECT_NEAR(jb[k].get<double>(), ja[k].get<double>(), 1e-10) << k;
 }
 
 TEST(Cli, ConfigFileAndPhysicalParameters) {

@@ -217,3 +217,108 @@ TEST(Taper, BadProfilesAreRefusedNamingTheProfile) {
   EXPECT_FALSE(loop.ok());
   EXPECT_NE(loop.message().find("too rough"), std::string::npos) << loop.message();
 }
+
+namespace {
+// A table of `n` equispaced samples of the given profiles (s / l = x).
+Taper table_of(int n, const std::function<double(double)>& e, const std::function<double(double)>& i) {
+  Taper t;
+  t.law = TaperLaw::table;
+  for (int k = 0; k < n; ++k) {
+    const double x = static_cast<double>(k) / (n - 1);
+    t.positions.push_back(x);
+    t.stiffness.push_back(e(x));
+    t.inertia.push_back(i(x));
+  }
+  return t;
+}
+}  // namespace
+
+// Samples of polynomials of degree <= the fit's are fitted exactly: the table's map is the
+// polynomial law's (equispaced and uneven positions).
+TEST(Taper, TableOfSamplesOfPolynomialsIsThosePolynomials) {
+  const PlantCoefficients p{};
+  const Taper poly = three_profiles();
+  Taper table;
+  table.law = TaperLaw::table;
+  table.positions = {0.0, 0.1, 0.25, 0.5, 0.6, 0.85, 1.0};
+  for (double x : table.positions) {
+    table.stiffness.push_back(poly.e(x, 1.0));
+    table.inertia.push_back(poly.i(x, 1.0));
+    table.foundation.push_back(poly.r(x, 1.0));
+  }
+  EXPECT_EQ(table.table_fit().degree, 5);  // min(n - 1, 2 sqrt 7)
+  EXPECT_LE(table.table_fit().residual, 1e-14);
+  const LiouvilleMap a = liouville_map(p, poly), b = liouville_map(p, table);
+  ASSERT_TRUE(a.ok() && b.ok()) << a.message << b.message;
+  EXPECT_NEAR(b.L, a.L, 1e-13);
+  EXPECT_NEAR(b.alpha0, a.alpha0, 1e-12);
+  EXPECT_NEAR(b.alphaL, a.alphaL, 1e-12);
+  for (int k = 0; k <= 10; ++k) EXPECT_NEAR(b.reaction(a.L * k / 10), a.reaction(a.L * k / 10), 1e-10) << k;
+}
+
+// Samples of smooth, non-polynomial profiles: the fit, and with it the travel time, converges
+// spectrally in the number of samples; the design made from 17 samples has the targets' spectra.
+TEST(Taper, TableOfASmoothProfileConvergesSpectrally) {
+  const PlantCoefficients p{};
+  const auto e = [](double x) { return std::exp(0.7 * x); };
+  const auto i = [](double x) { return 1.0 / (1.0 + 0.3 * x); };
+  Taper exact;
+  exact.stiffness_fn = e;
+  exact.inertia_fn = i;
+  const double L = liouville_map(p, exact).L;
+  std::vector<double> errors;
+  for (int n : {5, 9, 17}) {
+    const Taper t = table_of(n, e, i);
+    const LiouvilleMap m = liouville_map(p, t);
+    ASSERT_TRUE(m.ok()) << m.message;
+    errors.push_back(std::abs(m.L - L));
+  }
+  EXPECT_LT(errors[1], 1e-3 * errors[0]);
+  EXPECT_LT(errors[2], 1e-10);
+  const SegmentSpec s = tapered_spec(table_of(17, e, i), SpaceScheme::spectral, 24);
+  const ClosedLoop loop(s);
+  ASSERT_TRUE(loop.ok()) << loop.message();
+  EXPECT_LE(
+      slow_mode_error(closed_loop_spectrum(loop, {.modes = 0}).eigenvalues, closed_loop_target(s, 8), 10.0),
+      1e-10);
+}
+
+TEST(Taper, BadTablesAreRefusedNamingTheField) {
+  const auto one = [](double) { return 1.0; };
+  auto field_of = [](const Taper& t) {
+    try {
+      t.validate("segment[1].taper");
+    } catch (const FieldError& e) {
+      return e.field + ": " + e.rest;
+    }
+    return std::string("accepted");
+  };
+  auto expect = [&](const Taper& t, const std::string& field, const std::string& words) {
+    const std::string got = field_of(t);
+    EXPECT_EQ(got.substr(0, got.find(':')), field) << got;
+    EXPECT_NE(got.find(words), std::string::npos) << got;
+  };
+  Taper t = table_of(
+      6, [](double x) { return 1.0 + x; }, one);
+  EXPECT_EQ(field_of(t), "accepted");
+  Taper short_inertia = t;
+  short_inertia.inertia.pop_back();
+  expect(short_inertia, "segment[1].taper.inertia", "has 5 samples");
+  Taper unordered = t;
+  std::swap(unordered.positions[2], unordered.positions[3]);
+  expect(unordered, "segment[1].taper.positions", "must increase");
+  Taper partial = t;
+  partial.positions.back() = 0.9;
+  expect(partial, "segment[1].taper.positions", "from 0 to 1");
+  Taper negative = t;
+  negative.stiffness[4] = -0.2;
+  expect(negative, "segment[1].taper.stiffness", "s/l = 0.8");
+  Taper high = t;
+  high.fit_degree = 6;
+  expect(high, "segment[1].taper.fit_degree", "at least 7 samples");
+  // A step in the stiffness: no smooth fit of degree 2 sqrt(n) follows it.
+  Taper step = table_of(
+      25, [](double x) { return x < 0.5 ? 1.0 : 2.0; }, one);
+  expect(step, "segment[1].taper.stiffness", "too rough");
+  EXPECT_THROW((void)liouville_map(PlantCoefficients{}, step), FieldError);
+}

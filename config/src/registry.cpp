@@ -223,8 +223,9 @@ std::vector<Key> plant_keys() {
   k.insert(k.end(), truth.begin(), truth.end());
   for (auto& t : k)
     if (t.key.rfind("truth.", 0) == 0) t.paths = {"true_plant." + t.key.substr(6)};
-  for (const char* n : {"law", "radius_ratio", "stiffness", "inertia", "foundation"})
-    k.push_back(row(Taper::fields(), seg, SEG(spec.taper), {n, std::string("taper.") + n, "taper"}));
+  for (const auto& f : Taper::fields())
+    if (!f.library_only)
+      k.push_back(row(Taper::fields(), seg, SEG(spec.taper), {f.name, "taper." + f.name, "taper"}));
   return k;
 }
 

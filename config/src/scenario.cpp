@@ -288,6 +288,7 @@ SegmentSpec resolve_segment(const Scenario& sc, SegmentInput& in) {
   sp.plant.validate("plant");
   sp.observer.validate("observer");
   sp.controller.validate("controller");
+  sp.taper.validate("taper");
   if (const GoursatOptions& k = sp.observer_options.kernel;
       k.extrapolation > 0 && (k.method == GoursatMethod::marching || k.method == GoursatMethod::sparse) &&
       (k.grid % (1 << k.extrapolation) != 0 || k.grid / (1 << k.extrapolation) < 4)) {

@@ -27,20 +27,36 @@ void bind_taper_struct(py::module_& m) {
   py::class_<Taper> t(m, "Taper",
                       D("Taper", "Relative profiles EI/EI_ref, I_rho/I_ref, c1/c1_ref along a segment"));
   t.def(py::init([](const std::string& law, double radius_ratio, const py::object& stiffness,
-                    const py::object& inertia, const py::object& foundation) {
+                    const py::object& inertia, const py::object& foundation, const py::object& positions,
+                    int fit_degree, double fit_tolerance) {
           Taper x;
           x.law = parse_enum<TaperLaw>(law, "law");
           x.radius_ratio = radius_ratio;
           set_profile(x, "stiffness", stiffness);
           set_profile(x, "inertia", inertia);
           set_profile(x, "foundation", foundation);
+          if (!positions.is_none()) x.positions = real_vector(positions, "taper.positions");
+          x.fit_degree = fit_degree;
+          x.fit_tolerance = fit_tolerance;
           x.validate("taper");
           return x;
         }),
         py::arg("law") = to_string(Taper{}.law), py::arg("radius_ratio") = Taper{}.radius_ratio,
         py::arg("stiffness") = py::none(), py::arg("inertia") = py::none(),
-        py::arg("foundation") = py::none())
+        py::arg("foundation") = py::none(), py::arg("positions") = py::none(),
+        py::arg("fit_degree") = Taper{}.fit_degree, py::arg("fit_tolerance") = Taper{}.fit_tolerance)
       .def_readwrite("radius_ratio", &Taper::radius_ratio)
+      .def_readwrite("positions", &Taper::positions, "table: the samples' s/l, increasing from 0 to 1")
+      .def_readwrite("fit_degree", &Taper::fit_degree, "table: the fits' degree (0 = min(n - 1, 2 sqrt n))")
+      .def_readwrite("fit_tolerance", &Taper::fit_tolerance, "table: the largest relative miss of a sample")
+      .def(
+          "table_fit",
+          [](const Taper& x) {
+            const Taper::Fit f = x.table_fit();
+            return py::make_tuple(f.degree, f.residual);
+          },
+          "table: (degree, residual), the fits' degree and largest miss of a sample relative to the "
+          "largest sample ((0, 0.0) for the other laws)")
       .def_property_readonly("is_uniform", &Taper::is_uniform)
       .def(
           "e",
@@ -73,10 +89,13 @@ void bind_taper_struct(py::module_& m) {
           return py::cast(n == "stiffness" ? x.stiffness : n == "inertia" ? x.inertia : x.foundation);
         },
         [n](Taper& x, const py::object& v) { set_profile(x, n, v); },
-        ("polynomial coefficients in s/l (constant first; [] = 1), or a callable f(s), of " + n).c_str());
+        ("polynomial coefficients in s/l (constant first; [] = 1), samples at positions (law table), "
+         "or a callable f(s), of " +
+         n)
+            .c_str());
   }
   enum_field(t, "law", &Taper::law, "law");
-  add_repr(t, "Taper", {"law", "radius_ratio", "stiffness", "inertia", "foundation"});
+  add_repr(t, "Taper", {"law", "radius_ratio", "stiffness", "inertia", "foundation", "positions"});
 }
 
 void bind_map(py::module_& m) {

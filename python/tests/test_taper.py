@@ -42,3 +42,20 @@ def test_bad_profiles_name_the_profile():
         h.liouville_map(h.PlantCoefficients(), h.Taper(law="polynomial", stiffness=[1.0, -1.5]))
     with pytest.raises(ValueError, match="radius_ratio"):
         h.Taper(law="cone", radius_ratio=-1.0)
+
+
+def test_table_of_samples_is_fitted_and_checked():
+    # Samples of EI = (1 + 0.8 s)^2 (degree 2) at 9 points: the degree-6 fit is exact, so the map is
+    # the closed form's; a step cannot be fitted and is refused naming the profile.
+    p = h.PlantCoefficients()
+    x = np.linspace(0, 1, 9)
+    taper = h.Taper(law="table", positions=list(x), stiffness=list((1 + 0.8 * x) ** 2))
+    degree, residual = taper.table_fit()
+    assert degree == 6 and residual <= 1e-14
+    m = h.liouville_map(p, taper)
+    assert m.ok, m.message
+    np.testing.assert_allclose(m.L, np.log1p(0.8) / 0.8, atol=1e-13)
+    with pytest.raises(ValueError, match="taper.stiffness is too rough"):
+        h.Taper(law="table", positions=list(x), stiffness=[1.0 if v < 0.5 else 2.0 for v in x])
+    with pytest.raises(ValueError, match="taper.positions must run from 0 to 1"):
+        h.Taper(law="table", positions=[0.0, 0.5], stiffness=[1.0, 1.1])

@@ -42,35 +42,51 @@ enum class TaperLaw {
   uniform,     ///< e = i = r = 1: today's segment
   cone,        ///< radius r(s) = 1 - (1 - radius_ratio) s / l: e, i ~ r^4 and r ~ r^2, each of mean 1
   polynomial,  ///< e, i, r as polynomials in x = s / l (coefficients, constant first; empty = 1)
+  table,       ///< e, i, r as least-squares Chebyshev fits to samples at `positions` (MATH.md §12)
 };
 /// The names of TaperLaw's values.
 template <>
 struct EnumNames<TaperLaw> {
   /// (value, name) pairs.
-  static constexpr std::array table{std::pair{TaperLaw::uniform, "uniform"},
-                                    std::pair{TaperLaw::cone, "cone"},
-                                    std::pair{TaperLaw::polynomial, "polynomial"}};
+  static constexpr std::array table{
+      std::pair{TaperLaw::uniform, "uniform"}, std::pair{TaperLaw::cone, "cone"},
+      std::pair{TaperLaw::polynomial, "polynomial"}, std::pair{TaperLaw::table, "table"}};
 };
 
 /// The relative profiles e(s) = EI / EI_ref, i(s) = I_rho / I_ref, r(s) = c1 / c1_ref of a segment.
 struct Taper {
   TaperLaw law = TaperLaw::uniform;  ///< how the profiles are given
-  double radius_ratio = 0.5;         ///< cone: tip radius / base radius, > 0
-  std::vector<double> stiffness;     ///< polynomial: e in powers of s / l, constant first (empty = 1)
-  std::vector<double> inertia;       ///< polynomial: i in powers of s / l (empty = 1)
-  std::vector<double> foundation;    ///< polynomial: r in powers of s / l (empty = 1)
+  double radius_ratio = 0.5;         ///< cone: tip radius / base radius, in (0, 1000)
+  /// polynomial: e in powers of s / l, constant first; table: e at `positions` (empty = 1).
+  std::vector<double> stiffness;
+  std::vector<double> inertia;     ///< polynomial: i in powers of s / l; table: i at `positions` (empty = 1)
+  std::vector<double> foundation;  ///< polynomial: r in powers of s / l; table: r at `positions` (empty = 1)
+  std::vector<double> positions;   ///< table: the samples' s / l, increasing from 0 to 1
+  int fit_degree = 0;              ///< table: the fits' degree (0 = min(n - 1, 2 sqrt n) for n samples)
+  double fit_tolerance = 1e-2;     ///< table: the largest miss of a sample allowed, relative to the samples
   ///@{
   /// Library: the profiles as functions of s on [0, l], in place of `law` where set.
   std::function<double(double)> stiffness_fn, inertia_fn, foundation_fn;
   ///@}
   ///@{
   /// The field table (fields.hpp): each field's rule, the table, the type's name.
-  static constexpr Range radius_ratio_rule = Range::positive();
+  /// (A radius ratio of 1000 makes EI vary by 1e12; a fit cannot miss by less than rounding.)
+  static constexpr Range radius_ratio_rule = Range::open(0.0, 1e3), fit_degree_rule = Range::count(0, 48),
+                         fit_tolerance_rule = Range::closed(1e-12, 1.0);
   static const FieldTable<Taper>& fields();
   static constexpr const char* type_name = "Taper";
   ///@}
-  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule; for a table, also for
+  /// positions that do not increase from 0 to 1, a profile whose number of samples differs from the
+  /// positions', and a fit that misses a sample by more than fit_tolerance (naming the sample).
   void validate(const std::string& prefix = "taper") const;
+  /// A table's least-squares fits: their degree and largest miss of a sample, relative to the
+  /// largest sample (the worst of the three profiles; degree 0 and miss 0 for the other laws).
+  struct Fit {
+    int degree = 0;         ///< the fits' Chebyshev degree in s / l
+    double residual = 0.0;  ///< max |fit - sample| / max |sample| over the three profiles
+  };
+  [[nodiscard]] Fit table_fit() const;
   /// True when every profile is the constant 1 (the uniform segment, designed as before).
   [[nodiscard]] bool is_uniform() const;
   ///@{

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <numbers>
 
 namespace hyperarm {
@@ -11,20 +12,149 @@ namespace hyperarm {
 const FieldTable<Taper>& Taper::fields() {
   using S = Taper;
   static const FieldTable<S> table = {
-      field("law", &S::law, Range::finite(), "", "how the profiles are given: uniform, cone or polynomial"),
+      field("law", &S::law, Range::finite(), "",
+            "how the profiles are given: uniform, cone, polynomial or table"),
       field("radius_ratio", &S::radius_ratio, radius_ratio_rule, "",
             "cone: tip radius / base radius (EI, I_rho ~ r^4, c1 ~ r^2, each of mean 1)"),
       field("stiffness", &S::stiffness, Range::finite(), "",
-            "polynomial: EI / EI_ref in powers of s/l, constant first (empty = 1)"),
+            "EI / EI_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
       field("inertia", &S::inertia, Range::finite(), "",
-            "polynomial: I_rho / I_ref in powers of s/l, constant first (empty = 1)"),
+            "I_rho / I_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
       field("foundation", &S::foundation, Range::finite(), "",
-            "polynomial: c1 / c1_ref in powers of s/l, constant first (empty = 1)"),
+            "c1 / c1_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
+      field("positions", &S::positions, Range::finite(), "",
+            "table: the samples' s/l, increasing from 0 to 1"),
+      field("fit_degree", &S::fit_degree, fit_degree_rule, "",
+            "table: the least-squares Chebyshev fits' degree (0 = min(n - 1, 2 sqrt(n)) for n samples)"),
+      field("fit_tolerance", &S::fit_tolerance, fit_tolerance_rule, "",
+            "table: the largest miss of a sample allowed, relative to the largest sample"),
   };
   return table;
 }
 
-void Taper::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+namespace {
+
+// A table's least-squares fit in x = s / l on [0, 1], and its largest miss of a sample.
+struct TableFit {
+  ChebyshevSeries series;
+  double residual = 0.0;  // max |fit - sample| / max |sample|
+  std::size_t worst = 0;  // the sample missed by most
+};
+
+int table_degree(const Taper& t) {
+  const int n = static_cast<int>(t.positions.size());
+  if (t.fit_degree != 0) return t.fit_degree;
+  return std::max(1, std::min({n - 1, 48, static_cast<int>(std::floor(2.0 * std::sqrt(n)))}));
+}
+
+const char* const kProfiles[] = {"stiffness", "inertia", "foundation"};
+
+// The table's structure (positions from 0 to 1, one sample a position, enough samples for the
+// degree): the fit below needs it, so it is checked before any fit.
+void check_table(const Taper& t, const std::string& prefix) {
+  const std::vector<double>& x = t.positions;
+  const std::string pos = field_name(prefix, "positions");
+  if (x.size() < 2)
+    throw FieldError(pos, "needs at least 2 samples for law = table; it has " + std::to_string(x.size()));
+  if (x.front() != 0.0 || x.back() != 1.0)
+    throw FieldError(pos, "must run from 0 to 1 (s/l); it runs from " + format_number(x.front()) + " to " +
+                              format_number(x.back()));
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (!(x[k] > x[k - 1]))
+      throw FieldError(pos, "must increase; entry " + std::to_string(k) + " (" + format_number(x[k]) +
+                                ") follows " + format_number(x[k - 1]));
+  const std::vector<double>* profiles[] = {&t.stiffness, &t.inertia, &t.foundation};
+  for (int k = 0; k < 3; ++k)
+    if (!profiles[k]->empty() && profiles[k]->size() != x.size())
+      throw FieldError(field_name(prefix, kProfiles[k]), "has " + std::to_string(profiles[k]->size()) +
+                                                             " samples; " + pos + " has " +
+                                                             std::to_string(x.size()));
+  if (t.fit_degree > static_cast<int>(x.size()) - 1)
+    throw FieldError(field_name(prefix, "fit_degree"), "= " + std::to_string(t.fit_degree) +
+                                                           " needs at least " +
+                                                           std::to_string(t.fit_degree + 1) + " samples; " +
+                                                           pos + " has " + std::to_string(x.size()));
+}
+
+// Least squares in the Chebyshev basis T_j(2x - 1) by Householder QR: well conditioned for degrees
+// up to about 2 sqrt(n) on equispaced samples.
+TableFit fit_samples(const std::vector<double>& x, const std::vector<double>& y, int degree) {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  Eigen::MatrixXd A(n, degree + 1);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double u = 2.0 * x[static_cast<std::size_t>(k)] - 1.0;
+    A(k, 0) = 1.0;
+    if (degree >= 1) A(k, 1) = u;
+    for (int j = 2; j <= degree; ++j) A(k, j) = 2.0 * u * A(k, j - 1) - A(k, j - 2);
+  }
+  const Eigen::Map<const Eigen::VectorXd> b(y.data(), n);
+  const Eigen::VectorXd c = A.householderQr().solve(b);
+  TableFit f;
+  f.series = ChebyshevSeries(0.0, 1.0, std::vector<double>(c.data(), c.data() + c.size()));
+  const Eigen::VectorXd miss = (A * c - b).cwiseAbs();
+  const double largest = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+  Eigen::Index worst = 0;
+  f.residual = miss.maxCoeff(&worst) / largest;
+  f.worst = static_cast<std::size_t>(worst);
+  return f;
+}
+
+// The fit of one profile, kept per thread for the last few tables (the profiles are read point by
+// point, by the map, the loops and the report): refitted only when the table changes.
+const TableFit& table_fit_of(const Taper& t, const std::vector<double>& samples) {
+  struct Entry {
+    std::vector<double> x, y;
+    int degree;
+    TableFit fit;
+  };
+  thread_local std::deque<Entry> cache;
+  const int degree = table_degree(t);
+  for (const Entry& e : cache)
+    if (e.degree == degree && e.y == samples && e.x == t.positions) return e.fit;
+  check_table(t, "taper");
+  if (cache.size() >= 8) cache.pop_back();
+  cache.push_front({t.positions, samples, degree, fit_samples(t.positions, samples, degree)});
+  return cache.front().fit;
+}
+
+double table_value(const Taper& t, const std::vector<double>& samples, double x) {
+  return samples.empty() ? 1.0 : table_fit_of(t, samples).series(x);
+}
+
+}  // namespace
+
+void Taper::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (law != TaperLaw::table) return;
+  check_table(*this, prefix);
+  const std::vector<double>* profiles[] = {&stiffness, &inertia, &foundation};
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double>& y = *profiles[k];
+    if (y.empty()) continue;
+    const std::string name = field_name(prefix, kProfiles[k]);
+    for (std::size_t j = 0; j < y.size(); ++j)
+      if (k < 2 && !(y[j] > 0.0))
+        throw FieldError(name, "must be > 0; the sample at s/l = " + format_number(positions[j]) + " is " +
+                                   format_number(y[j]));
+    const TableFit& f = table_fit_of(*this, y);
+    if (!(f.residual <= fit_tolerance))
+      throw FieldError(
+          name, "is too rough for a smooth profile: its degree-" + std::to_string(table_degree(*this)) +
+                    " least-squares fit misses the sample at s/l = " + format_number(positions[f.worst]) +
+                    " by " + format_number(f.residual) + " of the largest sample (" +
+                    field_name(prefix, "fit_tolerance") + " = " + format_number(fit_tolerance) +
+                    "); give more samples or a higher " + field_name(prefix, "fit_degree"));
+  }
+}
+
+Taper::Fit Taper::table_fit() const {
+  Fit f;
+  if (law != TaperLaw::table) return f;
+  f.degree = table_degree(*this);
+  for (const std::vector<double>* y : {&stiffness, &inertia, &foundation})
+    if (!y->empty()) f.residual = std::max(f.residual, table_fit_of(*this, *y).residual);
+  return f;
+}
 
 namespace {
 double horner(const std::vector<double>& c, double x) {
@@ -54,6 +184,12 @@ bool Taper::is_uniform() const {
     case TaperLaw::uniform: return true;
     case TaperLaw::cone: return radius_ratio == 1.0;
     case TaperLaw::polynomial: return is_one(stiffness) && is_one(inertia) && is_one(foundation);
+    case TaperLaw::table: {
+      auto ones = [](const std::vector<double>& y) {
+        return std::all_of(y.begin(), y.end(), [](double v) { return v == 1.0; });
+      };
+      return ones(stiffness) && ones(inertia) && ones(foundation);
+    }
   }
   return true;
 }
@@ -62,18 +198,21 @@ double Taper::e(double s, double l) const {
   if (stiffness_fn) return stiffness_fn(s);
   if (law == TaperLaw::cone) return cone(radius_ratio, 4, s, l);
   if (law == TaperLaw::polynomial) return horner(stiffness, s / l);
+  if (law == TaperLaw::table) return table_value(*this, stiffness, s / l);
   return 1.0;
 }
 double Taper::i(double s, double l) const {
   if (inertia_fn) return inertia_fn(s);
   if (law == TaperLaw::cone) return cone(radius_ratio, 4, s, l);
   if (law == TaperLaw::polynomial) return horner(inertia, s / l);
+  if (law == TaperLaw::table) return table_value(*this, inertia, s / l);
   return 1.0;
 }
 double Taper::r(double s, double l) const {
   if (foundation_fn) return foundation_fn(s);
   if (law == TaperLaw::cone) return cone(radius_ratio, 2, s, l);
   if (law == TaperLaw::polynomial) return horner(foundation, s / l);
+  if (law == TaperLaw::table) return table_value(*this, foundation, s / l);
   return 1.0;
 }
 
