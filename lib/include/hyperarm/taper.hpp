@@ -86,7 +86,7 @@ struct Taper {
     int degree = 0;         ///< the fits' Chebyshev degree in s / l
     double residual = 0.0;  ///< max |fit - sample| / max |sample| over the three profiles
   };
-  [[nodiscard]] Fit table_fit() const;
+  [[nodiscard]] Fit table_fit() const;  ///< the table's fits (a table's structure checked first)
   /// True when every profile is the constant 1 (the uniform segment, designed as before).
   [[nodiscard]] bool is_uniform() const;
   ///@{
