@@ -322,3 +322,41 @@ TEST(Taper, BadTablesAreRefusedNamingTheField) {
   expect(step, "segment[1].taper.stiffness", "too rough");
   EXPECT_THROW((void)liouville_map(PlantCoefficients{}, step), FieldError);
 }
+
+// The kernels of the transformed problem (the cone's k0, k1 with their reaction profile, kappa with
+// its Robin edge) meet their error estimates: the spectral solver's Chebyshev tail bounds its error
+// against a degree-32 solution, and the marching solver's estimate is its error to within a factor 2.
+TEST(Taper, TransformedKernelsMeetTheirErrorEstimates) {
+  const SegmentSpec spec = default_scenario();
+  const LiouvilleMap map = liouville_map(spec.plant, cone(0.5));
+  ASSERT_TRUE(map.ok()) << map.message;
+  const ReactionProfile reaction = [&map](double sigma) { return map.reaction(sigma); };
+  const GoursatProblem problems[] = {observer_k0_problem(map.transformed, spec.observer, reaction),
+                                     observer_k1_problem(map.transformed, spec.observer, reaction),
+                                     tapered_kappa_problem(map, spec.controller.cbar)};
+  for (const GoursatProblem& p : problems) {
+    const GoursatSolution ref = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = 32});
+    ASSERT_TRUE(ref.ok()) << ref.summary().message;
+    auto error = [&](const GoursatSolution& s) {
+      double e = 0.0;
+      for (int i = 0; i <= 20; ++i)
+        for (int j = 0; j <= i; ++j) {
+          const double x = p.L * i / 20, y = p.L * j / 20;
+          e = std::max(e, std::abs(s(x, y) - ref(x, y)));
+        }
+      return e;
+    };
+    for (int degree : {8, 10, 12}) {
+      const GoursatSolution s = solve_goursat(p, {.method = GoursatMethod::high_order, .degree = degree});
+      ASSERT_TRUE(s.ok()) << s.summary().message;
+      EXPECT_LE(error(s), s.summary().error_estimate) << "degree " << degree;
+    }
+    for (int M : {32, 64}) {
+      const GoursatSolution s = solve_goursat(p, {.method = GoursatMethod::marching, .grid = M});
+      ASSERT_TRUE(s.ok()) << s.summary().message;
+      const double ratio = s.summary().error_estimate / error(s);
+      EXPECT_GE(ratio, 0.5) << "M = " << M;
+      EXPECT_LE(ratio, 2.0) << "M = " << M;
+    }
+  }
+}
