@@ -328,6 +328,29 @@ void tapered_studies(bool quick, std::vector<VerificationStudy>& out) {
   ConvergenceStudy sg("tapered cone (0.5): closed-loop slow modes vs the targets, spectral loop: N = degree");
   for (int N : {8, 12, 16, 24}) sg.add(1.0 / N, N, std::max(loop_error(SpaceScheme::spectral, N), 1e-300));
   out.push_back(spectral("tapered_spectrum_spectral", sg, 1e-10));
+  // A table of samples of smooth profiles: the least-squares fits, and the travel time with them,
+  // converge spectrally in the number of samples.
+  const auto e = [](double x) { return std::exp(0.7 * x); };
+  const auto i = [](double x) { return 1.0 / (1.0 + 0.3 * x); };
+  Taper smooth;
+  smooth.stiffness_fn = [&](double s) { return e(s / p.l); };  // the functions take s, the table s / l
+  smooth.inertia_fn = [&](double s) { return i(s / p.l); };
+  const double L = liouville_map(p, smooth).L;
+  ConvergenceStudy tb(
+      "tapered table of n equispaced samples of exp(0.7 x), 1/(1 + 0.3 x): |sigma(l) - exact|, h = 1/n");
+  for (int n : {5, 9, 17, 33}) {
+    Taper t;
+    t.law = TaperLaw::table;
+    for (int k = 0; k < n; ++k) {
+      const double x = static_cast<double>(k) / (n - 1);
+      t.positions.push_back(x);
+      t.stiffness.push_back(e(x));
+      t.inertia.push_back(i(x));
+    }
+    const LiouvilleMap map = liouville_map(p, t);
+    tb.add(1.0 / n, n, map.ok() ? std::max(std::abs(map.L - L), 1e-300) : INFINITY);
+  }
+  out.push_back(spectral("tapered_table_samples", tb, 1e-12));
 }
 
 }  // namespace
