@@ -218,21 +218,6 @@ TEST(Taper, BadProfilesAreRefusedNamingTheProfile) {
   EXPECT_NE(loop.message().find("too rough"), std::string::npos) << loop.message();
 }
 
-namespace {
-// A table of `n` equispaced samples of the given profiles (s / l = x).
-Taper table_of(int n, const std::function<double(double)>& e, const std::function<double(double)>& i) {
-  Taper t;
-  t.law = TaperLaw::table;
-  for (int k = 0; k < n; ++k) {
-    const double x = static_cast<double>(k) / (n - 1);
-    t.positions.push_back(x);
-    t.stiffness.push_back(e(x));
-    t.inertia.push_back(i(x));
-  }
-  return t;
-}
-}  // namespace
-
 // Samples of polynomials of degree <= the fit's are fitted exactly: the table's map is the
 // polynomial law's (equispaced and uneven positions).
 TEST(Taper, TableOfSamplesOfPolynomialsIsThosePolynomials) {
@@ -268,14 +253,14 @@ TEST(Taper, TableOfASmoothProfileConvergesSpectrally) {
   const double L = liouville_map(p, exact).L;
   std::vector<double> errors;
   for (int n : {5, 9, 17}) {
-    const Taper t = table_of(n, e, i);
+    const Taper t = sampled_taper(n, e, i);
     const LiouvilleMap m = liouville_map(p, t);
     ASSERT_TRUE(m.ok()) << m.message;
     errors.push_back(std::abs(m.L - L));
   }
   EXPECT_LT(errors[1], 1e-3 * errors[0]);
   EXPECT_LT(errors[2], 1e-10);
-  const SegmentSpec s = tapered_spec(table_of(17, e, i), SpaceScheme::spectral, 24);
+  const SegmentSpec s = tapered_spec(sampled_taper(17, e, i), SpaceScheme::spectral, 24);
   const ClosedLoop loop(s);
   ASSERT_TRUE(loop.ok()) << loop.message();
   EXPECT_LE(
@@ -298,7 +283,7 @@ TEST(Taper, BadTablesAreRefusedNamingTheField) {
     EXPECT_EQ(got.substr(0, got.find(':')), field) << got;
     EXPECT_NE(got.find(words), std::string::npos) << got;
   };
-  Taper t = table_of(
+  Taper t = sampled_taper(
       6, [](double x) { return 1.0 + x; }, one);
   EXPECT_EQ(field_of(t), "accepted");
   Taper short_inertia = t;
@@ -317,7 +302,7 @@ TEST(Taper, BadTablesAreRefusedNamingTheField) {
   high.fit_degree = 6;
   expect(high, "segment[1].taper.fit_degree", "at least 7 samples");
   // A step in the stiffness: no smooth fit of degree 2 sqrt(n) follows it.
-  Taper step = table_of(
+  Taper step = sampled_taper(
       25, [](double x) { return x < 0.5 ? 1.0 : 2.0; }, one);
   expect(step, "segment[1].taper.stiffness", "too rough");
   EXPECT_THROW((void)liouville_map(PlantCoefficients{}, step), FieldError);

@@ -130,4 +130,16 @@ double ManufacturedTaperedPlant::error(int N, double dt) const {
   return e;
 }
 
+Taper sampled_taper(int n, const std::function<double(double)>& e, const std::function<double(double)>& i) {
+  Taper t;
+  t.law = TaperLaw::table;
+  for (int k = 0; k < n; ++k) {
+    const double x = static_cast<double>(k) / (n - 1);
+    t.positions.push_back(x);
+    t.stiffness.push_back(e(x));
+    t.inertia.push_back(i(x));
+  }
+  return t;
+}
+
 }  // namespace hyperarm

@@ -339,15 +339,7 @@ void tapered_studies(bool quick, std::vector<VerificationStudy>& out) {
   ConvergenceStudy tb(
       "tapered table of n equispaced samples of exp(0.7 x), 1/(1 + 0.3 x): |sigma(l) - exact|, h = 1/n");
   for (int n : {5, 9, 17, 33}) {
-    Taper t;
-    t.law = TaperLaw::table;
-    for (int k = 0; k < n; ++k) {
-      const double x = static_cast<double>(k) / (n - 1);
-      t.positions.push_back(x);
-      t.stiffness.push_back(e(x));
-      t.inertia.push_back(i(x));
-    }
-    const LiouvilleMap map = liouville_map(p, t);
+    const LiouvilleMap map = liouville_map(p, sampled_taper(n, e, i));
     tb.add(1.0 / n, n, map.ok() ? std::max(std::abs(map.L - L), 1e-300) : INFINITY);
   }
   out.push_back(spectral("tapered_table_samples", tb, 1e-12));

@@ -196,20 +196,28 @@ std::vector<double> chebyshev_lobatto_weights(int n) {
   return w;
 }
 
-void barycentric_basis(const std::vector<double>& x, const std::vector<double>& w, double t, double* l,
-                       double* dl) {
-  const std::size_t n = x.size();
-  // The nearest node is treated apart so that values and derivatives stay accurate as t
-  // approaches it (no cancellation; exact Kronecker values at the node itself).
+namespace {
+// The index of the node nearest to t (the barycentric formulas treat it apart).
+std::size_t nearest_node(const std::vector<double>& x, double t) {
   std::size_t i = 0;
   double best = std::abs(t - x[0]);
-  for (std::size_t k = 1; k < n; ++k) {
+  for (std::size_t k = 1; k < x.size(); ++k) {
     const double d = std::abs(t - x[k]);
     if (d < best) {
       best = d;
       i = k;
     }
   }
+  return i;
+}
+}  // namespace
+
+void barycentric_basis(const std::vector<double>& x, const std::vector<double>& w, double t, double* l,
+                       double* dl) {
+  const std::size_t n = x.size();
+  // The nearest node is treated apart so that values and derivatives stay accurate as t
+  // approaches it (no cancellation; exact Kronecker values at the node itself).
+  const std::size_t i = nearest_node(x, t);
   const double delta = t - x[i];
   double sr = 0.0, s2r = 0.0;
   if (dl) {
@@ -269,16 +277,7 @@ double BarycentricInterpolant::operator()(double x) const {
   // nearest node and delta = x - x_i, p(x) = (w_i f_i + delta sum_k r_k f_k) / (w_i + delta sum_k r_k)
   // = f_i + delta (sum_k r_k (f_k - f_i)) / (w_i + delta sum_k r_k), r_k = w_k / (x - x_k) over k != i:
   // exact at the nodes.
-  const std::size_t n = x_.size();
-  std::size_t i = 0;
-  double best = std::abs(x - x_[0]);
-  for (std::size_t k = 1; k < n; ++k) {
-    const double d = std::abs(x - x_[k]);
-    if (d < best) {
-      best = d;
-      i = k;
-    }
-  }
+  const std::size_t n = x_.size(), i = nearest_node(x_, x);
   const double delta = x - x_[i];
   double sr = 0.0, srf = 0.0;
   for (std::size_t k = 0; k < n; ++k) {

@@ -84,7 +84,7 @@ namespace {
 // k1 (mirrored = false) and k0 (mirrored = true) are the same problem in x, with mu read forward
 // or backward: lambda(x) = -mu(x^), h(x) = C + (w/2) int_0^x mu(u^) du, x^ = x or l - x, and
 // (C, w) = (C1, theta) or (C0, 1 - theta); int_0^x mu(l - u) du = int_{l-x}^l mu (kernels.hpp), each
-// antiderivative by its degree-64 Chebyshev interpolant.
+// antiderivative the exact integral of mu's degree-64 Chebyshev interpolant (chebyshev_antiderivative).
 // (c - cbar) / a, refused naming the fields when it is not finite (a tiny a).
 double reaction_ratio(const PlantCoefficients& plant, double cbar, const std::string& cbar_name) {
   const double mu = (plant.c - cbar) / plant.a;

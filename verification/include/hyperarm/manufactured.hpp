@@ -74,4 +74,8 @@ struct ManufacturedTaperedPlant {
   [[nodiscard]] double error(int N, double dt) const;
 };
 
+/// A table of samples (TaperLaw::table) of the stiffness e(x) and the inertia i(x) at n >= 2
+/// equispaced positions x = s / l.
+Taper sampled_taper(int n, const std::function<double(double)>& e, const std::function<double(double)>& i);
+
 }  // namespace hyperarm
