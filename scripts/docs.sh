@@ -21,11 +21,13 @@ cp -r "$root/docs/." "$src/"
 cp "$root/papers/README.md" "$src/errata.md"
 ln -sfn "$root/examples" "$site/examples"  # the pages include ../examples/... as in the source tree
 
-# The C++ API: Doxygen's XML, warnings as errors.
+# The C++ API: Doxygen's XML, warnings as errors; each field's brief is its table row's
+# (docs/field_docs.py, Doxygen's input filter).
 cat > "$site/Doxyfile" <<DOXY
 PROJECT_NAME      = hyperarm
 INPUT             = $root/lib/include/hyperarm $root/config/include/hyperarm/config $root/verification/include/hyperarm
 FILE_PATTERNS     = *.hpp
+INPUT_FILTER      = "$py $root/docs/field_docs.py"
 OUTPUT_DIRECTORY  = $site/doxygen
 GENERATE_HTML     = NO
 GENERATE_LATEX    = NO

@@ -87,6 +87,11 @@ find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME source_sizes COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/check_sizes.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(source_sizes PROPERTIES LABELS unit)
+  # Every member of a struct with a field table is a row, a part or documented on its own.
+  file(GLOB hyperarm_public_headers ${PROJECT_SOURCE_DIR}/lib/include/hyperarm/*.hpp)
+  add_test(NAME docs_fields
+           COMMAND "${Python3_EXECUTABLE}" ${PROJECT_SOURCE_DIR}/docs/field_docs.py --check ${hyperarm_public_headers})
+  set_tests_properties(docs_fields PROPERTIES LABELS unit)
   if(TARGET hyperarm_cli)  # the generated reference lists every key and command
     add_test(NAME docs_reference
              COMMAND "${Python3_EXECUTABLE}" ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.py $<TARGET_FILE:hyperarm_cli>)

@@ -1,15 +1,10 @@
-// The field tables (hyperarm/fields.hpp) against what they describe: every data member of a struct
-// is a row of its table (read from the struct's declaration in its header) or one of the members
-// named here that are not options (nested structs with tables of their own, callbacks, runtime
-// handles); every row the configuration offers is a key of the registry with the row's rule; and
-// check_fields names the field under the prefix it is given.
+// The field tables (hyperarm/fields.hpp) against their consumers: every row the configuration
+// offers is a key of the registry with the row's rule; check_fields names the field under the
+// prefix it is given; rows read and write their members. (That every member of a struct with a
+// table is a row, a part or documented on its own is docs/field_docs.py --check, CTest docs_fields.)
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <regex>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -22,89 +17,6 @@
 
 namespace hyperarm {
 namespace {
-
-namespace fs = std::filesystem;
-
-// The data members declared in `struct name { ... };` of the header (depth one, no functions, no
-// statics), multi-declarator lines included.
-std::set<std::string> declared_members(const std::string& header, const std::string& name) {
-  std::ifstream in(fs::path(HYPERARM_SOURCE) / "lib" / "include" / "hyperarm" / header);
-  std::string line;
-  while (std::getline(in, line) && line.rfind("struct " + name + " {", 0) != 0) {
-  }
-  EXPECT_FALSE(in.eof()) << "struct " << name << " not found in " << header;
-  std::set<std::string> members;
-  int depth = 1;
-  std::string code;  // one statement at depth one, over as many lines as it takes
-  while (depth > 0 && std::getline(in, line)) {
-    const std::string part = line.substr(0, line.find("//"));
-    const int before = depth;
-    for (char c : part) depth += c == '{' ? 1 : c == '}' ? -1 : 0;
-    if (before != 1 && code.empty()) continue;
-    code += part;
-    if (depth != 1 || part.find(';') == std::string::npos) continue;
-    if (code.find('(') != std::string::npos && code.find('{') != std::string::npos &&
-        code.find('(') < code.find('{') && code.find('=') == std::string::npos) {  // an inline function body
-      code.clear();
-      continue;
-    }
-    if (std::regex_search(code, std::regex(R"(^\s*(static|using|template|friend|struct|enum|\[\[))"))) {
-      code.clear();
-      continue;
-    }
-    for (std::regex angle(R"(<[^<>]*>)"); std::regex_search(code, angle);) code = std::regex_replace(code, angle, "");
-    for (std::regex braces(R"(\{[^{}]*\})"); std::regex_search(code, braces);) code = std::regex_replace(code, braces, "");
-    if (code.substr(0, code.find('=')).find('(') != std::string::npos) {  // a function
-      code.clear();
-      continue;
-    }
-    std::string declarators = code.substr(0, code.find(';'));
-    code.clear();
-    std::smatch m;
-    for (std::regex id(R"((\w+)\s*(=[^,]*)?(,|$))"); std::regex_search(declarators, m, id);) {
-      members.insert(m[1]);
-      declarators = m.suffix();
-    }
-  }
-  return members;
-}
-
-template <class S>
-void expect_table_covers(const std::string& header, const std::string& name, const std::set<std::string>& not_options) {
-  std::set<std::string> rows;
-  for (const auto& f : S::fields()) rows.insert(f.member);
-  for (const auto& m : declared_members(header, name))
-    EXPECT_TRUE(rows.count(m) || not_options.count(m)) << name << "::" << m << " is in no row of its field table";
-  for (const auto& r : rows) EXPECT_TRUE(declared_members(header, name).count(r)) << name << ": row " << r << " is no member";
-}
-
-TEST(Fields, EveryMemberOfAnOptionsStructIsInItsTable) {
-  expect_table_covers<PhysicalParameters>("plant.hpp", "PhysicalParameters", {});
-  expect_table_covers<PlantCoefficients>("plant.hpp", "PlantCoefficients", {});
-  expect_table_covers<ObserverTarget>("kernels.hpp", "ObserverTarget", {});
-  expect_table_covers<ControllerSpec>("control.hpp", "ControllerSpec", {});
-  expect_table_covers<GoursatOptions>("goursat.hpp", "GoursatOptions", {});
-  expect_table_covers<FredholmOptions>("fredholm.hpp", "FredholmOptions", {});
-  expect_table_covers<ObserverDesignOptions>("observer.hpp", "ObserverDesignOptions", {"kernel", "fredholm"});
-  expect_table_covers<SensorSpec>("closed_loop.hpp", "SensorSpec", {});
-  expect_table_covers<SegmentSpec>("closed_loop.hpp", "SegmentSpec",
-                                   {"plant", "true_plant", "observer", "observer_options", "controller",
-                                    "reference", "sensors", "initial_shape", "initial_guess", "taper"});
-  // (the callables, stop and a law of one's own, are hooks, not values a table could hold)
-  expect_table_covers<SimulationOptions>("closed_loop.hpp", "SimulationOptions", {"stop", "law"});
-  expect_table_covers<ArmOptions>("arm.hpp", "ArmOptions", {});
-  expect_table_covers<Taper>("taper.hpp", "Taper", {"stiffness_fn", "inertia_fn", "foundation_fn"});
-  expect_table_covers<SpectrumCheck>("spectrum.hpp", "SpectrumCheck", {});
-  expect_table_covers<SpectrumOptions>("spectrum.hpp", "SpectrumOptions", {"check"});
-  expect_table_covers<ModalOptions>("modal.hpp", "ModalOptions", {});
-  expect_table_covers<OptimizerOptions>("tuning.hpp", "OptimizerOptions", {"processes"});
-  expect_table_covers<TuningWeights>("tuning.hpp", "TuningWeights", {});
-  expect_table_covers<TuningConstraints>("tuning.hpp", "TuningConstraints", {});
-  expect_table_covers<TuningSpec>("tuning.hpp", "TuningSpec",
-                                  {"base", "simulation", "parameters", "weights", "constraints", "perturbations",
-                                   "modal", "processes", "robustness"});
-  expect_table_covers<RobustnessOptions>("robustness.hpp", "RobustnessOptions", {"processes"});
-}
 
 // The key whose library name is `path`, or nullptr.
 const config::Key* key_of(const std::string& path) {

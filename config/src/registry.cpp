@@ -147,7 +147,8 @@ Key row(const FieldTable<S>& table, Scope scope, At at, const Row& r) {
   const Field<S>& f = find_field(table, r.name);
   const Kind kind = f.type == FieldType::integer ? Kind::integer
                     : f.type == FieldType::list  ? Kind::list
-                    : f.type == FieldType::choice || f.type == FieldType::text ? Kind::text
+                    : f.type == FieldType::choice || f.type == FieldType::text || f.type == FieldType::choices
+                        ? Kind::text
                                                                                 : Kind::number;
   Key k = head(r.key, kind, scope, (r.help.empty() ? f.help : r.help) + r.note, f.rule, f.choices);
   k.paths = {field_name(r.path, f.name)};
@@ -193,8 +194,8 @@ Key physical(const std::string& name, std::string help) {
   return k;
 }
 
-const Range& rule_of(const std::string& name) { return find_field(PlantCoefficients::fields(), name).rule; }
-const Range& physical_rule(const std::string& name) { return find_field(PhysicalParameters::fields(), name).rule; }
+const Range& plant_rule(const std::string& name) { return rule_of<PlantCoefficients>(name); }
+const Range& physical_rule(const std::string& name) { return rule_of<PhysicalParameters>(name); }
 
 // The model and the plant simulated.
 std::vector<Key> plant_keys() {
@@ -207,10 +208,10 @@ std::vector<Key> plant_keys() {
   k.push_back(physical("b1", "distributed damping (physical form)"));
   k.push_back(physical("c1", "elastic foundation term (physical form)"));
   const std::vector<Key> truth = {
-      optional_number("truth.a", seg, "a of the plant simulated (absent = plant.a)", rule_of("a"), SEG(truth_a)),
-      optional_number("truth.b", seg, "b of the plant simulated (absent = plant.b)", rule_of("b"), SEG(truth_b)),
-      optional_number("truth.c", seg, "c of the plant simulated (absent = plant.c)", rule_of("c"), SEG(truth_c)),
-      optional_number("truth.d", seg, "d of the plant simulated (absent = plant.d)", rule_of("d"), SEG(truth_d)),
+      optional_number("truth.a", seg, "a of the plant simulated (absent = plant.a)", plant_rule("a"), SEG(truth_a)),
+      optional_number("truth.b", seg, "b of the plant simulated (absent = plant.b)", plant_rule("b"), SEG(truth_b)),
+      optional_number("truth.c", seg, "c of the plant simulated (absent = plant.c)", plant_rule("c"), SEG(truth_c)),
+      optional_number("truth.d", seg, "d of the plant simulated (absent = plant.d)", plant_rule("d"), SEG(truth_d)),
       optional_number("truth.EI", seg, "EI of the plant simulated (physical form; absent = the model's)",
                       physical_rule("EI"), SEG(truth_EI)),
       optional_number("truth.I_rho", seg, "I_rho of the plant simulated (physical form)", physical_rule("I_rho"),

@@ -70,15 +70,15 @@ def _options(scenario, observe, episode_steps, sample_period, dt, torque_limit, 
              max_angle, reward):
     """The core's options (EnvOptions) from the environment's arguments and the scenario's keys."""
     first = _segments(scenario)[0]
-    period = sample_period if sample_period is not None else first.sample_period
+    period = sample_period if sample_period is not None else first.sensors.sample_period
     if sample_period is None and not period > 0:
         period = 0.01
     limit = torque_limit if torque_limit is not None else first.tau_max
-    if torque_limit is None and not math.isfinite(limit):
+    if torque_limit is None and limit is None:
         limit = 20.0
     tuning = scenario.tuning
     if weights is None:
-        weights = (tuning.w_tracking, tuning.w_effort)
+        weights = (tuning.weights.tracking, tuning.weights.effort)
     if len(tuple(weights)) != 2:
         raise ValueError("weights must be (w_tracking, w_effort), got %r" % (weights,))
     o = dict(observe=observe, episode_steps=episode_steps, sample_period=period, dt=0.0 if dt is None else dt,

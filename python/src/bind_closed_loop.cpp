@@ -7,71 +7,30 @@ namespace {
 
 // The law and the segment specification.
 void bind_specs(py::module_& m) {
-  py::class_<ControllerSpec> cs(m, "ControllerSpec", D("ControllerSpec"));
-  cs.def(py::init([](const std::string& type, double cbar, double damping) {
-           ControllerSpec c{.type = parse_enum<ControllerType>(type, "type"), .cbar = cbar, .damping = damping};
-           c.validate("");  // named as the keyword ("cbar must be < 0")
-           return c;
-         }),
-         py::arg("type") = to_string(ControllerSpec{}.type), py::arg("cbar") = ControllerSpec{}.cbar,
-         py::arg("damping") = ControllerSpec{}.damping)
-      .def_readwrite("cbar", &ControllerSpec::cbar)
-      .def_readwrite("damping", &ControllerSpec::damping);
-  enum_field(cs, "type", &ControllerSpec::type, "type");
-  add_repr(cs, "ControllerSpec", {"type", "cbar", "damping"});
-  pickle_table(cs);
+  bind_struct<ControllerSpec>(m, "ControllerSpec", D("ControllerSpec"));
 
-  py::class_<SegmentSpec> ss(m, "SegmentSpec", D("SegmentSpec", "One segment: model, observer target and options, law, sensors, grid"));
-  ss.def(py::init([](const py::kwargs& kw) {
-      SegmentSpec s;
-      for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
-      return s;
-    }))
-      .def_readwrite("plant", &SegmentSpec::plant)
-      .def_readwrite("true_plant", &SegmentSpec::true_plant)
-      .def_readwrite("observer", &SegmentSpec::observer)
-      .def_readwrite("controller", &SegmentSpec::controller)
-      .def_readwrite("tau_max", &SegmentSpec::tau_max)
-      .def_readwrite("N", &SegmentSpec::N)
-      .def_readwrite("viscosity", &SegmentSpec::viscosity)
-      .def_readwrite("taper", &SegmentSpec::taper)
-      .def_property(
-          "tip_angle",
-          [](const SegmentSpec& s) -> py::object {
-            return s.reference.active ? py::object(py::float_(s.reference.tip_angle))
-                                      : py::object(py::none());
-          },
-          [](SegmentSpec& s, const py::object& v) {
-            s.reference.active = !v.is_none();
-            s.reference.tip_angle = v.is_none() ? 0.0 : v.cast<double>();
-          },
-          "reference tip angle q^d(l) (None: regulate to 0)")
-      .def_property(
-          "noise", [](const SegmentSpec& s) { return s.sensors.noise; },
-          [](SegmentSpec& s, double v) { s.sensors.noise = v; })
-      .def_property(
-          "sample_period", [](const SegmentSpec& s) { return s.sensors.sample_period; },
-          [](SegmentSpec& s, double v) { s.sensors.sample_period = v; })
-      .def_property(
-          "seed", [](const SegmentSpec& s) { return s.sensors.seed; },
-          [](SegmentSpec& s, unsigned v) { s.sensors.seed = v; })
+  // The reference and the initial shapes are no fields (callables, and the reference's switch):
+  // attributes of their own. Not pickled: a state without them would be incomplete.
+  auto ss = bind_struct<SegmentSpec>(
+      m, "SegmentSpec", D("SegmentSpec", "One segment: model, observer target and options, law, sensors, grid"), false);
+  ss.def_property(
+        "tip_angle",
+        [](const SegmentSpec& s) -> py::object {
+          return s.reference.active ? py::object(py::float_(s.reference.tip_angle)) : py::object(py::none());
+        },
+        [](SegmentSpec& s, const py::object& v) {
+          s.reference.active = !v.is_none();
+          s.reference.tip_angle = v.is_none() ? 0.0 : v.cast<double>();
+        },
+        "reference tip angle q^d(l) (None: regulate to 0)")
       .def_property(
           "initial_shape", [](const SegmentSpec& s) { return s.initial_shape; },
-          [](SegmentSpec& s, const py::object& f) { s.initial_shape = profile_from(f, "initial_shape"); })
+          [](SegmentSpec& s, const py::object& f) { s.initial_shape = profile_from(f, "initial_shape"); },
+          "q(0, s) (None = 0)")
       .def_property(
           "initial_guess", [](const SegmentSpec& s) { return s.initial_guess; },
-          [](SegmentSpec& s, const py::object& f) { s.initial_guess = profile_from(f, "initial_guess"); })
-      .def_property(
-          "variant", [](const SegmentSpec& s) { return to_string(s.observer_options.variant); },
-          [](SegmentSpec& s, const std::string& v) {
-            s.observer_options.variant = parse_enum<ObserverVariant>(v, "variant");
-          })
-      .def_property(
-          "gains_nodes", [](const SegmentSpec& s) { return s.observer_options.fredholm.nodes; },
-          [](SegmentSpec& s, int n) { s.observer_options.fredholm.nodes = n; })
-      .def("validate", &SegmentSpec::validate, py::arg("prefix") = "");
-  enum_field(ss, "space", &SegmentSpec::space, "space");
-  add_repr(ss, "SegmentSpec", {"plant", "true_plant", "observer", "controller", "tip_angle", "N", "space"});
+          [](SegmentSpec& s, const py::object& f) { s.initial_guess = profile_from(f, "initial_guess"); },
+          "the observer's q^(0, s) (None = 0)");
   def(m, "default_scenario", &default_scenario);
 }
 

@@ -4,43 +4,28 @@
 namespace hyperarm::python {
 
 void init_kernels(py::module_& m) {
-  py::class_<PlantCoefficients> pc(m, "PlantCoefficients", D("PlantCoefficients", "q_tt = a q_ss + b q_t + c q on (0, l), q_s(t, l) = d tau"));
-  pc.def(py::init([](double a, double b, double c, double d, double l) {
-           PlantCoefficients p{.a = a, .b = b, .c = c, .d = d, .l = l};
-           p.validate("");  // named as the keyword ("a must be > 0")
-           return p;
-         }),
-         py::arg("a") = PlantCoefficients{}.a, py::arg("b") = PlantCoefficients{}.b, py::arg("c") = PlantCoefficients{}.c,
-         py::arg("d") = PlantCoefficients{}.d, py::arg("l") = PlantCoefficients{}.l)
-      .def_readwrite("a", &PlantCoefficients::a)
-      .def_readwrite("b", &PlantCoefficients::b)
-      .def_readwrite("c", &PlantCoefficients::c)
-      .def_readwrite("d", &PlantCoefficients::d)
-      .def_readwrite("l", &PlantCoefficients::l)
-      .def("validate", &PlantCoefficients::validate, py::arg("prefix") = "plant")
-      .def_static("from_physical", [](double EI, double I_rho, double b1, double c1, double l) {
-        return PlantCoefficients::from_physical({.EI = EI, .I_rho = I_rho, .b1 = b1, .c1 = c1, .l = l});
-      }, py::arg("EI") = PhysicalParameters{}.EI, py::arg("I_rho") = PhysicalParameters{}.I_rho,
-         py::arg("b1") = PhysicalParameters{}.b1, py::arg("c1") = PhysicalParameters{}.c1, py::arg("l") = PhysicalParameters{}.l);
-  add_repr(pc, "PlantCoefficients", {"a", "b", "c", "d", "l"});
-  pickle_table(pc);
-
-  py::class_<ObserverTarget> ot(m, "ObserverTarget", D("ObserverTarget"));
-  ot.def(py::init([](double cbar, double theta, double C0, double C1, double damping) {
-           ObserverTarget t{.cbar = cbar, .theta = theta, .C0 = C0, .C1 = C1, .damping = damping};
-           t.validate("");
-           return t;
-         }),
-         py::arg("cbar") = ObserverTarget{}.cbar, py::arg("theta") = ObserverTarget{}.theta,
-         py::arg("C0") = ObserverTarget{}.C0, py::arg("C1") = ObserverTarget{}.C1,
-         py::arg("damping") = ObserverTarget{}.damping)
-      .def_readwrite("cbar", &ObserverTarget::cbar)
-      .def_readwrite("theta", &ObserverTarget::theta)
-      .def_readwrite("C0", &ObserverTarget::C0)
-      .def_readwrite("C1", &ObserverTarget::C1)
-      .def_readwrite("damping", &ObserverTarget::damping);
-  add_repr(ot, "ObserverTarget", {"cbar", "theta", "C0", "C1", "damping"});
-  pickle_table(ot);
+  auto pc = bind_struct<PlantCoefficients>(
+      m, "PlantCoefficients", D("PlantCoefficients", "q_tt = a q_ss + b q_t + c q on (0, l), q_s(t, l) = d tau"));
+  pc.def_static(
+      "from_physical",
+      [](const py::kwargs& kw) {
+        PhysicalParameters p;
+        py::object self = py::cast(&p, py::return_value_policy::reference);
+        for (const auto& [k, v] : kw) {
+          if (!py::hasattr(py::type::of(self), py::str(k).cast<std::string>().c_str()))
+            throw py::type_error("from_physical() got an unknown keyword '" + std::string(py::str(k)) +
+                                 "' (EI, I_rho, b1, c1, l)");
+          py::setattr(self, k, v);
+        }
+        return PlantCoefficients::from_physical(p);
+      },
+      ("from_physical(" + [] {
+        std::string s;
+        for (const auto& f : PhysicalParameters::fields())
+          s += (s.empty() ? "" : ", ") + f.name + "=" + show_field(f, PhysicalParameters{});
+        return s;
+      }() + ")\n\nThe coefficients of physical parameters (PhysicalParameters' fields by keyword)").c_str());
+  bind_struct<ObserverTarget>(m, "ObserverTarget", D("ObserverTarget"));
 
   py::class_<TriangleKernel>(m, "TriangleKernel", D("TriangleKernel", "A kernel on its triangle in the plant's (s, z): k(s, z), k.at(s, z)"))
       .def_property_readonly("ok", &TriangleKernel::ok)

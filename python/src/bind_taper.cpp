@@ -24,32 +24,10 @@ void set_profile(Taper& t, const std::string& name, const py::object& v) {
 }
 
 void bind_taper_struct(py::module_& m) {
-  py::class_<Taper> t(m, "Taper",
-                      D("Taper", "Relative profiles EI/EI_ref, I_rho/I_ref, c1/c1_ref along a segment"));
-  t.def(py::init([](const std::string& law, double radius_ratio, const py::object& stiffness,
-                    const py::object& inertia, const py::object& foundation, const py::object& positions,
-                    int fit_degree, double fit_tolerance) {
-          Taper x;
-          x.law = parse_enum<TaperLaw>(law, "law");
-          x.radius_ratio = radius_ratio;
-          set_profile(x, "stiffness", stiffness);
-          set_profile(x, "inertia", inertia);
-          set_profile(x, "foundation", foundation);
-          if (!positions.is_none()) x.positions = real_vector(positions, "taper.positions");
-          x.fit_degree = fit_degree;
-          x.fit_tolerance = fit_tolerance;
-          x.validate("taper");
-          return x;
-        }),
-        py::arg("law") = to_string(Taper{}.law), py::arg("radius_ratio") = Taper{}.radius_ratio,
-        py::arg("stiffness") = py::none(), py::arg("inertia") = py::none(),
-        py::arg("foundation") = py::none(), py::arg("positions") = py::none(),
-        py::arg("fit_degree") = Taper{}.fit_degree, py::arg("fit_tolerance") = Taper{}.fit_tolerance)
-      .def_readwrite("radius_ratio", &Taper::radius_ratio)
-      .def_readwrite("positions", &Taper::positions, "table: the samples' s/l, increasing from 0 to 1")
-      .def_readwrite("fit_degree", &Taper::fit_degree, "table: the fits' degree (0 = min(n - 1, 2 sqrt n))")
-      .def_readwrite("fit_tolerance", &Taper::fit_tolerance, "table: the largest relative miss of a sample")
-      .def(
+  // The profiles' rows are lists; their attributes also take callables f(s) (set_profile).
+  auto t = bind_struct<Taper>(m, "Taper",
+                              D("Taper", "Relative profiles EI/EI_ref, I_rho/I_ref, c1/c1_ref along a segment"), false);
+  t.def(
           "table_fit",
           [](const Taper& x) {
             const Taper::Fit f = x.table_fit();
@@ -75,8 +53,7 @@ void bind_taper_struct(py::module_& m) {
           [](const Taper& x, const py::object& s, double l) {
             return map1([&x, l](double v) { return x.r(v, l); }, s);
           },
-          py::arg("s"), py::arg("l"), "c1 / c1_ref at s (number or array)")
-      .def("validate", &Taper::validate, py::arg("prefix") = "taper");
+          py::arg("s"), py::arg("l"), "c1 / c1_ref at s (number or array)");
   for (const char* name : {"stiffness", "inertia", "foundation"}) {
     const std::string n = name;
     t.def_property(
@@ -89,13 +66,8 @@ void bind_taper_struct(py::module_& m) {
           return py::cast(n == "stiffness" ? x.stiffness : n == "inertia" ? x.inertia : x.foundation);
         },
         [n](Taper& x, const py::object& v) { set_profile(x, n, v); },
-        ("polynomial coefficients in s/l (constant first; [] = 1), samples at positions (law table), "
-         "or a callable f(s), of " +
-         n)
-            .c_str());
+        (row_doc(find_field(Taper::fields(), n)) + "; or a callable f(s)").c_str());
   }
-  enum_field(t, "law", &Taper::law, "law");
-  add_repr(t, "Taper", {"law", "radius_ratio", "stiffness", "inertia", "foundation", "positions"});
 }
 
 void bind_map(py::module_& m) {

@@ -38,38 +38,28 @@ void bind_problem(py::module_& m) {
   pickle_members(ev, "Evaluation", &Evaluation::x, &Evaluation::objective, &Evaluation::constraints,
                  &Evaluation::feasible, &Evaluation::reason, &Evaluation::terms, &Evaluation::time_s);
 
-  py::class_<TuningSpec> ts(m, "TuningSpec", D("TuningSpec", "What tune() minimises: base design, free parameters, weights, constraints"));
+  // The design parameters and the perturbations are no fields (a list of Parameter, of triples).
+  auto ts = bind_struct<TuningSpec>(
+      m, "TuningSpec", D("TuningSpec", "What tune() minimises: base design, free parameters, weights, constraints"),
+      false);
   ts.def(py::init([](const SegmentSpec& base, const std::vector<Parameter>& parameters, const py::kwargs& kw) {
            TuningSpec s;
            s.base = base;
            s.parameters = parameters;
            for (const auto& [k, v] : kw) py::setattr(py::cast(&s, py::return_value_policy::reference), k, v);
+           s.validate("");
            return s;
          }),
-         py::arg("base") = SegmentSpec{}, py::arg("parameters") = std::vector<Parameter>{})
-      .def_readwrite("base", &TuningSpec::base)
-      .def_readwrite("parameters", &TuningSpec::parameters)
-      .def_readwrite("N", &TuningSpec::N)
-      .def_readwrite("spectrum_N", &TuningSpec::spectrum_N)
-      .def_readwrite("threads", &TuningSpec::threads)
-      .def_readwrite("perturbations", &TuningSpec::perturbations)
-      .def_property("t_end", [](const TuningSpec& s) { return s.simulation.t_end; }, [](TuningSpec& s, double v) { s.simulation.t_end = v; })
-      .def_property("dt", [](const TuningSpec& s) { return s.simulation.dt; }, [](TuningSpec& s, double v) { s.simulation.dt = v; })
-      .def_property("modal_observer_modes", [](const TuningSpec& s) { return s.modal.observer_modes; }, [](TuningSpec& s, int v) { s.modal.observer_modes = v; })
-      .def_property("modal_controller_modes", [](const TuningSpec& s) { return s.modal.controller_modes; }, [](TuningSpec& s, int v) { s.modal.controller_modes = v; })
-      .def_property("scheme", [](const TuningSpec& s) { return to_string(s.simulation.scheme); },
-                    [](TuningSpec& s, const std::string& v) { s.simulation.scheme = parse_enum<TimeScheme>(v, "scheme"); })
-      .def_property("w_tracking", [](const TuningSpec& s) { return s.weights.tracking; }, [](TuningSpec& s, double v) { s.weights.tracking = v; })
-      .def_property("w_effort", [](const TuningSpec& s) { return s.weights.effort; }, [](TuningSpec& s, double v) { s.weights.effort = v; })
-      .def_property("w_observer", [](const TuningSpec& s) { return s.weights.observer; }, [](TuningSpec& s, double v) { s.weights.observer = v; })
-      .def_property("w_noise", [](const TuningSpec& s) { return s.weights.noise; }, [](TuningSpec& s, double v) { s.weights.noise = v; })
-      .def_property("tau_max", [](const TuningSpec& s) { return s.constraints.tau_max; }, [](TuningSpec& s, double v) { s.constraints.tau_max = v; })
-      .def_property("max_condition", [](const TuningSpec& s) { return s.constraints.max_condition; }, [](TuningSpec& s, double v) { s.constraints.max_condition = v; })
-      .def_property("sigma_min", [](const TuningSpec& s) { return s.constraints.sigma_min; }, [](TuningSpec& s, double v) { s.constraints.sigma_min = v; })
-      .def("validate", &TuningSpec::validate, py::arg("prefix") = "tuning");
-  enum_field(ts, "robust", &TuningSpec::robust, "robust");
-  enum_field(ts, "objective", &TuningSpec::objective, "objective");
-  add_repr(ts, "TuningSpec", {"parameters", "N", "t_end", "dt", "scheme", "robust", "objective"});
+         py::arg("base"), py::arg("parameters") = std::vector<Parameter>{},
+         "TuningSpec(base, parameters, **fields): the start design, its free parameters and any field by keyword")
+      .def_property(
+          "parameters", [](const TuningSpec& s) { return s.parameters; },
+          [](TuningSpec& s, const std::vector<Parameter>& v) { s.parameters = v; },
+          "the design parameters (tunable_parameters()) and their bounds")
+      .def_property(
+          "perturbations", [](const TuningSpec& s) { return s.perturbations; },
+          [](TuningSpec& s, const std::vector<std::array<double, 3>>& v) { s.perturbations = v; },
+          "scale factors (> 0) of (a, b, c) of the true plant, one triple per plant");
 }
 
 // tune, multistart and one evaluation.

@@ -17,7 +17,10 @@
 #include <string>
 #include <vector>
 #include "hyperarm/config/scenario.hpp"
+#include "hyperarm/arm.hpp"
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/environment.hpp"
+#include "hyperarm/export.hpp"
 #include "hyperarm/fredholm.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
@@ -28,6 +31,7 @@
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/version.hpp"
+#include "bind_struct.hpp"
 
 namespace hyperarm::python {
 
@@ -379,37 +383,6 @@ std::string defaults_of(const Options<O>& fields, const std::string& prefix = ""
   for (const auto& f : fields) s += (s.empty() ? "" : ", ") + prefix + f.name + "=" + f.show(o);
   return s;
 }
-// A Python value as the row's type (a TypeError-like ValueError naming the keyword otherwise).
-template <class O>
-FieldValue field_value(const Field<O>& f, const py::handle& v) {
-  try {
-    switch (f.type) {
-      case FieldType::integer:
-        if (!py::isinstance<py::int_>(v)) throw py::cast_error();
-        return static_cast<double>(v.cast<long long>());
-      case FieldType::number: return v.cast<double>();
-      case FieldType::flag: return v.cast<bool>();
-      case FieldType::choice:
-      case FieldType::text: return std::string(py::str(v));
-      case FieldType::list: return v.cast<std::vector<double>>();
-    }
-  } catch (const py::cast_error&) {
-  }
-  throw std::invalid_argument(f.name + " has the wrong type (" +
-                              std::string(py::str(py::type::of(v).attr("__name__"))) + ")");
-}
-// The value as Python writes it (16, 0.001, True, 'marching', [..], None).
-template <class O>
-std::string show_field(const Field<O>& f, const O& o) {
-  const auto v = f.get(o);
-  if (!v) return "None";
-  if (const auto* d = std::get_if<double>(&*v))
-    return f.type == FieldType::integer ? std::to_string(static_cast<long long>(*d))
-                                        : std::string(py::repr(py::float_(*d)));
-  if (const auto* b = std::get_if<bool>(&*v)) return *b ? "True" : "False";
-  if (const auto* t = std::get_if<std::string>(&*v)) return "'" + *t + "'";
-  return std::string(py::repr(py::cast(std::get<std::vector<double>>(*v))));
-}
 // The keyword options of a struct: every row of its field table (fields.hpp), but `skip`.
 template <class O>
 Options<O> table_options(const std::vector<std::string>& skip = {}) {
@@ -428,22 +401,7 @@ inline Options<SimulationOptions> simulation_option_fields() { return table_opti
 inline Options<ModalOptions> modal_option_fields() { return table_options<ModalOptions>(); }
 inline Options<OptimizerOptions> optimizer_option_fields() { return table_options<OptimizerOptions>(); }
 
-// parameters: a list of names in Python (the table's row is the configuration's text "a,b,c,d").
-inline Options<RobustnessOptions> robustness_option_fields() {
-  using O = RobustnessOptions;
-  auto fields = table_options<O>({"parameters"});
-  fields.push_back({"parameters",
-                    [](O& o, const py::handle& v) {
-                      o.parameters.clear();
-                      for (const auto& p : v) o.parameters.push_back(parse_enum<Uncertain>(py::str(p), "parameters"));
-                    },
-                    [](const O& o) {
-                      std::string s;
-                      for (Uncertain u : o.parameters) s += (s.empty() ? "'" : ", '") + to_string(u) + "'";
-                      return "[" + s + "]";
-                    }});
-  return fields;
-}
+inline Options<RobustnessOptions> robustness_option_fields() { return table_options<RobustnessOptions>(); }
 
 // ObserverDesignOptions: variant, closed_form_kernels, gains_tolerance, the kernel options
 // prefixed kernel_ (kernel_method, kernel_grid, ...) and the Fredholm ones (rule, nodes, ...).
@@ -472,61 +430,6 @@ inline ObserverDesignOptions design_options_from(const py::kwargs& kw, ObserverD
   return o;
 }
 
-// Pickling of a struct with a field table by its rows: the state is {name: value} (integers as
-// int, absent optional values as None), restored through the rows' own set.
-template <class S>
-void pickle_table(py::class_<S>& c) {
-  c.def(py::pickle(
-      [](const S& self) {
-        py::dict d;
-        for (const auto& f : S::fields()) {
-          const auto v = f.get(self);
-          if (!v)
-            d[py::str(f.name)] = py::none();
-          else if (f.type == FieldType::integer)
-            d[py::str(f.name)] = py::int_(static_cast<long long>(std::get<double>(*v)));
-          else
-            d[py::str(f.name)] = py::cast(*v);
-        }
-        return py::make_tuple(std::string(S::type_name), version(), d);
-      },
-      [](const py::tuple& t) {
-        if (t.size() != 3 || t[0].cast<std::string>() != S::type_name ||
-            t[1].cast<std::string>() != version())
-          throw std::runtime_error(std::string("cannot unpickle ") + S::type_name +
-                                   ": the state was written by another hyperarm version or is not a " +
-                                   S::type_name);
-        const auto d = t[2].cast<py::dict>();
-        S out{};
-        for (const auto& f : S::fields())
-          if (d.contains(f.name) && !d[py::str(f.name)].is_none())
-            f.set(out, field_value(f, d[py::str(f.name)]));
-        return out;
-      }));
-}
-
-// The rows of a field table as dicts (name, member, type, rule, unit, help, library_only, tunable,
-// default): what the keywords of the calls that take the struct accept.
-template <class S>
-py::list table_rows() {
-  py::list out;
-  const S defaults{};
-  for (const auto& f : S::fields()) {
-    py::dict d;
-    d["name"] = f.name;
-    d["member"] = f.member;
-    d["type"] = to_string(f.type);
-    d["rule"] = f.rule.describe();
-    d["choices"] = f.choices;
-    d["unit"] = f.unit;
-    d["help"] = f.help;
-    d["library_only"] = f.library_only;
-    d["tunable"] = f.tunable;
-    d["default"] = py::eval(show_field(f, defaults));
-    out.append(d);
-  }
-  return out;
-}
 inline py::dict field_tables() {
   py::dict t;
   t["GoursatOptions"] = table_rows<GoursatOptions>();
@@ -544,6 +447,10 @@ inline py::dict field_tables() {
   t["SegmentSpec"] = table_rows<SegmentSpec>();
   t["SpectrumOptions"] = table_rows<SpectrumOptions>();
   t["TuningSpec"] = table_rows<TuningSpec>();
+  t["TuningWeights"] = table_rows<TuningWeights>();
+  t["TuningConstraints"] = table_rows<TuningConstraints>();
+  t["SpectrumCheck"] = table_rows<SpectrumCheck>();
+  t["Taper"] = table_rows<Taper>();
   return t;
 }
 
@@ -566,6 +473,7 @@ UserLaw user_law_from(const py::object& law);
 
 // The binding of each area, called in this order by the module (types before the calls that name
 // them).
+void init_options(py::module_& m);  // the option structs with tables, before the calls that take them
 void init_goursat(py::module_& m);
 void init_kernels(py::module_& m);
 void init_fredholm(py::module_& m);

@@ -1,6 +1,6 @@
 // hyperarm._core — the Python bindings of the library, one to one with the C++ names.
 //
-// Conventions (python/README.md): enums are their to_string names ('dirichlet', 'marching');
+// Conventions (docs/python.md): enums are their to_string names ('dirichlet', 'marching');
 // options are keyword arguments of the call, their defaults the C++ ones (read from the option
 // structs, never repeated here); `lambda` is spelled `lam`; results are callable where the C++
 // ones are; status and message as in C++; std::invalid_argument (bad input, naming the field)
@@ -76,6 +76,7 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
+  init_options(m);
   init_goursat(m);
   init_kernels(m);
   init_fredholm(m);

@@ -296,7 +296,8 @@ def test_closed_loop_spectrum_and_simulation():
 def test_tune_and_evaluate_design_agree():
     base = ha.SegmentSpec()
     base.initial_shape = lambda s: 0.1 * s * s
-    spec = ha.TuningSpec(base, [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=16, t_end=4.0)
+    spec = ha.TuningSpec(base, [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=16)
+    spec.simulation.t_end = 4.0
     r = ha.tune(spec, max_evaluations=4)
     assert len(r.history) == 4
     assert r.objectives.shape == (4,)
@@ -327,11 +328,12 @@ def test_modal_costs_are_the_limit_of_the_simulated_ones():
     assert math.log2(errors[0] / errors[1]) > 2.5, errors
     assert r.max_abs_tau == pytest.approx(m.max_abs_tau, rel=1e-4)
     # The tuning costs take it (auto), and it refuses what it does not describe, saying why.
-    ts = ha.TuningSpec(spec, [ha.Parameter("observer.theta", 0.0, 1.0, 0.5)], t_end=6.0)
-    assert (ts.modal_observer_modes, ts.modal_controller_modes) == (32, 64)  # modal_costs' defaults
+    ts = ha.TuningSpec(spec, [ha.Parameter("observer.theta", 0.0, 1.0, 0.5)])
+    ts.simulation.t_end = 6.0
+    assert (ts.modal.observer_modes, ts.modal.controller_modes) == (32, 64)  # modal_costs' defaults
     e = ha.evaluate_design(ts, spec)
     assert e.objective == pytest.approx(m.ise + 0.01 * m.effort + 0.1 * m.observer_ise, rel=1e-12)
-    noisy = ha.SegmentSpec(N=16, tip_angle=0.2, noise=0.01)
+    noisy = ha.SegmentSpec(N=16, tip_angle=0.2, sensors=ha.SensorSpec(noise=0.01))
     assert "noisy" in ha.modal_inapplicability(noisy)
     refused = ha.modal_costs(ha.ClosedLoop(noisy), 6.0)
     assert refused.status == "not_applicable" and "noisy" in refused.message
@@ -515,7 +517,8 @@ def test_docstrings_carry_the_headers_and_the_defaults():
 def test_multistart_is_the_best_of_its_starts_whatever_the_threads():
     base = ha.SegmentSpec()
     base.initial_shape = lambda s: 0.1 * s * s
-    spec = ha.TuningSpec(base, [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=12, t_end=3.0)
+    spec = ha.TuningSpec(base, [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=12)
+    spec.simulation.t_end = 3.0
     results = []
     for threads in (1, 2):
         spec.threads = threads
@@ -625,7 +628,8 @@ def test_results_and_specs_survive_pickling():
     loop = ha.ClosedLoop(sc.segment)
     sim = ha.simulate(loop, t_end=1.0, shape_times=[0.0, 0.5])
     a = ha.RobustnessAnalysis(sc.segment, N=8, threads=1)
-    spec = ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=8, t_end=1.0)
+    spec = ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=8)
+    spec.simulation.t_end = 1.0
     objects = [sim, ha.closed_loop_spectrum(loop), ha.modal_costs(loop, 2.0), a.radius(), a.margins(),
                a.map("a", "c", 0.2, 3, 4), ha.evaluate_design(spec, ha.SegmentSpec()),
                ha.Parameter("observer.cbar", -6.0, -0.5, -2.0), ha.PlantCoefficients(a=2.0, c=-1.0, l=0.7),
@@ -662,7 +666,8 @@ def test_tables_to_pandas():
     m = a.margins().to_pandas()
     assert m.index.name == "parameter" and set(m.index) == {"a", "b", "c", "d"}
     assert {"rise", "fall", "rise_at_least", "fall_at_least"} <= set(m.columns)
-    spec = ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=8, t_end=1.0)
+    spec = ha.TuningSpec(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)], N=8)
+    spec.simulation.t_end = 1.0
     r = ha.tune(spec, max_evaluations=3)
     h = r.to_pandas(names=["controller.cbar"])
     assert len(h) == 3 and list(h["objective"]) == list(r.objectives)

@@ -55,7 +55,7 @@ def test_table_of_samples_is_fitted_and_checked():
     m = h.liouville_map(p, taper)
     assert m.ok, m.message
     np.testing.assert_allclose(m.L, np.log1p(0.8) / 0.8, atol=1e-13)
-    with pytest.raises(ValueError, match="taper.stiffness is too rough"):
+    with pytest.raises(ValueError, match="^stiffness is too rough"):  # the keyword as written
         h.Taper(law="table", positions=list(x), stiffness=[1.0 if v < 0.5 else 2.0 for v in x])
-    with pytest.raises(ValueError, match="taper.positions must run from 0 to 1"):
+    with pytest.raises(ValueError, match="^positions must run from 0 to 1"):
         h.Taper(law="table", positions=[0.0, 0.5], stiffness=[1.0, 1.1])

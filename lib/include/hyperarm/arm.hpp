@@ -42,15 +42,21 @@ namespace hyperarm {
 
 /// How an ArmSimulation advances: the sample period and the integration step.
 struct ArmOptions {
-  double sample_period = 0.01;  ///< T: each torque is held for T [s] (> 0)
-  double dt = 0.0;              ///< the integration step [s] (0 = T); T / dt must be a whole number
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range sample_period_rule = Range::positive(), dt_rule = Range::nonnegative();
-  static const FieldTable<ArmOptions>& fields();
-  static constexpr const char* type_name = "ArmOptions";
-  ///@}
+  double sample_period = 0.01;
+  double dt = 0.0;  ///< T / dt must be a whole number
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<ArmOptions>& fields() {
+    using S = ArmOptions;
+    static const FieldTable<S> table = {
+        field("sample_period", &S::sample_period, Range::positive(), "s",
+              "sample period T: each torque is held for T")
+            .library(),
+        field("dt", &S::dt, Range::nonnegative(), "s", "integration step inside a period (0 = T)").library(),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "ArmOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for a violated rule or a period that is not a
   /// whole number of steps.
   void validate(const std::string& prefix = "arm") const;

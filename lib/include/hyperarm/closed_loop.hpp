@@ -58,51 +58,71 @@ struct ReferenceSpec {
 
 /// The two curvature sensors y0 = q(t, 0), yl = q(t, l): their noise and sampling.
 struct SensorSpec {
-  double noise = 0.0;          ///< standard deviation of additive Gaussian noise on y0, yl (>= 0)
-  double sample_period = 0.0;  ///< 0 = continuous; else zero-order hold of y and tau (>= 0)
-  unsigned seed = 1;           ///< noise seed (reproducible)
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of name, unit, rule and help, the
-  /// type's name; validate() throws FieldError naming "<prefix>.<field>" for the first violated rule.
-  static constexpr Range noise_rule = Range::nonnegative(), sample_period_rule = Range::nonnegative(),
-                         seed_rule = Range::count(0, 4294967295.0);
-  static const FieldTable<SensorSpec>& fields();
-  static constexpr const char* type_name = "SensorSpec";
+  double noise = 0.0;  ///< Gaussian, on y0 and yl
+  double sample_period = 0.0;  ///< zero-order hold of y and tau
+  unsigned seed = 1;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<SensorSpec>& fields() {
+    using S = SensorSpec;
+    static const FieldTable<S> table = {
+        field("noise", &S::noise, Range::nonnegative(), "rad/m", "std of additive sensor noise"),
+        field("sample_period", &S::sample_period, Range::nonnegative(), "s", "sampling period (0 = continuous)"),
+        field("seed", &S::seed, Range::count(0, 4294967295.0), "", "noise seed"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "SensorSpec";  ///< as messages name the type
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "sensors") const;
-  ///@}
 };
 
 /// Everything that defines one segment's closed loop: the model, the design (observer target and
 /// options, the law), the reference, the sensors, the actuator, the initial state, the discretisation.
 struct SegmentSpec {
-  PlantCoefficients plant{};  ///< the model the design uses (the reference values of a tapered segment)
+  PlantCoefficients plant{};  ///< of a tapered segment, the reference values
   /// The profiles along the segment (taper.hpp, MATH.md §12): uniform by default. A tapered segment
   /// is designed in its travel-time coordinate (tapered.hpp) and discretised with the profiles
   /// (conservative finite differences; the spectral loop with them inside the weak form); the true
   /// plant, when given, has the same profiles with its own reference values.
   Taper taper{};
-  /// The plant actually simulated, when it differs from the model (robustness studies); same l.
-  std::optional<PlantCoefficients> true_plant;
-  ObserverTarget observer{};                 ///< the observer's target system (kernels.hpp)
-  ObserverDesignOptions observer_options{};  ///< how the observer is designed (observer.hpp)
-  ControllerSpec controller{};               ///< the control law and its target (control.hpp)
+  std::optional<PlantCoefficients> true_plant;  ///< for robustness studies; the same l
+  ObserverTarget observer{};                 ///< kernels.hpp
+  ObserverDesignOptions observer_options{};  ///< observer.hpp
+  ControllerSpec controller{};               ///< control.hpp
   ReferenceSpec reference{};                 ///< what the loop regulates to
-  SensorSpec sensors{};                      ///< the sensors' noise and sampling
-  double tau_max = std::numeric_limits<double>::infinity();  ///< actuator saturation |tau| <= tau_max (> 0)
+  SensorSpec sensors{};
+  double tau_max = std::numeric_limits<double>::infinity();  ///< the actuator's saturation
   std::function<double(double)> initial_shape;               ///< q(0, s); empty = 0
   std::function<double(double)> initial_guess;               ///< q^(0, s); empty = 0
-  int N = 128;  ///< intervals (finite differences, in [4, 100000]) or degree (spectral, in [4, 400])
-  SpaceScheme space = SpaceScheme::finite_difference;  ///< how space is discretised (grid.hpp)
-  double viscosity = 0.0;  ///< eta of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t (>= 0)
-  ///@{
-  /// The rules of SegmentSpec's own fields (N for finite differences, N for the spectral loop,
-  /// viscosity, tau_max), its table and its name (fields.hpp).
-  static constexpr Range N_rule = Range::count(4, 100000), spectral_N_rule = SpaceGrid::degree_rule,
-                         viscosity_rule = Range::nonnegative(), tau_max_rule = Range::positive();
-  /// Its own fields (N, space, viscosity, tau_max); the members with tables have their own.
-  static const FieldTable<SegmentSpec>& fields();
-  static constexpr const char* type_name = "SegmentSpec";
-  ///@}
+  int N = 128;  ///< the spectral degree in SpaceGrid::degree_range
+  SpaceScheme space = SpaceScheme::finite_difference;  ///< grid.hpp
+  double viscosity = 0.0;  ///< of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t
+
+  /// Its own fields (fields.hpp: N, space, viscosity, tau_max); the members with tables have their
+  /// own.
+  static const FieldTable<SegmentSpec>& fields() {
+    using S = SegmentSpec;
+    static const FieldTable<S> table = {
+        field("N", &S::N, Range::count(4, 100000), "", "spatial intervals (finite_difference) or degree (spectral)"),
+        field("space", &S::space, "", "space: finite_difference (second order) or spectral (Legendre-Gauss-Lobatto)"),
+        field("viscosity", &S::viscosity, Range::nonnegative(), "", "numerical viscosity eta"),
+        limit_field("tau_max", &S::tau_max, Range::positive(), "N m", "torque limit |tau| <= tau_max (absent = none)"),
+    };
+    return table;
+  }
+  /// The members with tables of their own (fields.hpp).
+  static constexpr auto parts() {
+    using S = SegmentSpec;
+    return std::tuple{part("plant", &S::plant, "the model the design uses"),
+                      part("taper", &S::taper, "the profiles along the segment"),
+                      part("true_plant", &S::true_plant, "the plant simulated, when it differs from the model"),
+                      part("observer", &S::observer, "the observer's target system"),
+                      part("observer_options", &S::observer_options, "how the observer is designed"),
+                      part("controller", &S::controller, "the control law and its target"),
+                      part("sensors", &S::sensors, "the sensors' noise and sampling")};
+  }
+  static constexpr const char* type_name = "SegmentSpec";  ///< as messages name the type
   /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
   /// SegmentSpec under `prefix` ("plant.a", "observer_options.kernel.grid", "N", "tau_max"): an
   /// unstable target (b >= 0, observer.cbar >= 0 or controller.cbar >= 0 with a feedback law),
@@ -264,13 +284,12 @@ std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, in
 
 /// How a closed loop is simulated in time: horizon, step, scheme, outputs, limits.
 struct SimulationOptions {
-  double t_end = 30.0;  ///< > 0
-  double dt = 0.01;     ///< > 0, <= t_end
-  TimeScheme scheme = TimeScheme::automatic;  ///< the time scheme (integrate.hpp)
-  double output_interval = 0.05;    ///< time series spacing (> 0; rounded to whole steps)
-  std::vector<double> shape_times;  ///< times in [0, t_end] at which the profile q(t, .) is stored
-  /// Refused before any work when t_end / dt exceeds it.
-  double max_steps = 1e8;
+  double t_end = 30.0;
+  double dt = 0.01;  ///< <= t_end
+  TimeScheme scheme = TimeScheme::automatic;  ///< integrate.hpp
+  double output_interval = 0.05;  ///< rounded to whole steps
+  std::vector<double> shape_times;  ///< in [0, t_end]
+  double max_steps = 1e8;  ///< refused before any work
   /// Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
   /// status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
@@ -279,15 +298,26 @@ struct SimulationOptions {
   /// torque held over the period (the loop is then stepped, never exact). An exception it throws
   /// leaves simulate() as it is. Empty: the built-in law.
   UserLaw law;
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table, the type's name; validate() throws
-  /// FieldError naming "<prefix>.<field>" for the first violated rule.
-  static constexpr Range t_end_rule = Range::positive(), dt_rule = Range::positive(),
-                         output_interval_rule = Range::positive(), max_steps_rule = Range::count(1, 1e15);
-  static const FieldTable<SimulationOptions>& fields();
-  static constexpr const char* type_name = "SimulationOptions";
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<SimulationOptions>& fields() {
+    using S = SimulationOptions;
+    static const FieldTable<S> table = {
+        field("t_end", &S::t_end, Range::positive(), "s", "simulated time"),
+        field("dt", &S::dt, Range::positive(), "s", "time step"),
+        field("scheme", &S::scheme, "",
+              "time integrator (auto: exact when the loop is linear and small; for tuning costs first modal, "
+              "the nominal loop's modal solution without step or grid)"),
+        field("output_interval", &S::output_interval, Range::positive(), "s", "time-series spacing"),
+        field("shape_times", &S::shape_times, "s",
+              "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)"),
+        field("max_steps", &S::max_steps, Range::count(1, 1e15), "", "limit on t_end / dt, checked before a run"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "SimulationOptions";  ///< as messages name the type
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "simulation") const;
-  ///@}
 };
 
 /// One row of a simulation's time series.

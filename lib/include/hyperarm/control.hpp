@@ -49,16 +49,24 @@ struct EnumNames<ControllerType> {
 
 /// The control law of a segment and its target (MATH.md §6).
 struct ControllerSpec {
-  ControllerType type = ControllerType::output_feedback;  ///< which law
-  double cbar = -4.0;    ///< controller target reaction cbar_c (finite; < 0 for the backstepping laws)
-  double damping = 0.0;  ///< boundary damper c_d >= 0 of the target w_s(l) = -c_d w_t(l) (MATH.md §6)
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range cbar_rule = Range::finite(), damping_rule = Range::nonnegative();
-  static const FieldTable<ControllerSpec>& fields();
-  static constexpr const char* type_name = "ControllerSpec";
-  ///@}
+  ControllerType type = ControllerType::output_feedback;
+  double cbar = -4.0;  ///< < 0 for the backstepping laws (validate)
+  /// The target's boundary condition is w_s(l) = -c_d w_t(l) (MATH.md §6).
+  double damping = 0.0;
+
+  /// The fields (fields.hpp); cbar and damping are design parameters `tune` may free.
+  static const FieldTable<ControllerSpec>& fields() {
+    using S = ControllerSpec;
+    static const FieldTable<S> table = {
+        field("type", &S::type, "", "the control law (control.hpp)"),
+        field("cbar", &S::cbar, Range::finite(), "1/s^2", "controller target reaction cbar_c (< 0 decays)")
+            .tunable_parameter(),
+        field("damping", &S::damping, Range::nonnegative(), "s/m", "boundary damper c_d of the controller target")
+            .tunable_parameter(),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "ControllerSpec";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "controller") const;
 };

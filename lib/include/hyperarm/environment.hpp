@@ -78,32 +78,53 @@ struct EnumNames<Reward> {
 /// An environment's choices: observation, episode, sampling, actuator, noise, reward and the
 /// domain randomisation.
 struct EnvOptions {
-  Observe observe = Observe::sensors;  ///< what is observed
-  int episode_steps = 500;             ///< periods per episode, then truncated (>= 1)
-  double sample_period = 0.01;         ///< T [s]: each action is held for T (> 0)
-  double dt = 0.0;                     ///< integration step inside a period [s] (0 = T)
-  double torque_limit = 20.0;          ///< |tau| <= torque_limit [N m] (> 0): the action space, and the actuator's saturation
-  double sensor_noise = -1.0;          ///< the sensors' noise [rad] (< 0: each segment's sensors.noise)
-  Reward reward = Reward::tuning;      ///< the tracking term of the reward
-  double w_tracking = 1.0;             ///< w_t of the reward (tuning.weights.tracking's default)
-  double w_effort = 0.01;              ///< w_e of the reward (tuning.weights.effort's default)
-  double max_angle = 0.0;              ///< terminated when max |q| exceeds it [rad] (>= 0; 0 = never)
-  double divergence_reward = -1e6;     ///< the reward of the period in which the state diverges (finite)
-  double randomize_a = 0.0;            ///< half-width r of the true a = a (1 + U(-r, r)) per episode, in [0, 1)
-  double randomize_b = 0.0;            ///< the same for b
-  double randomize_c = 0.0;            ///< the same for c
-  double randomize_d = 0.0;            ///< the same for d
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range episode_steps_rule = Range::count(1, 1e12), sample_period_rule = Range::positive(),
-                         dt_rule = Range::nonnegative(), torque_limit_rule = Range::positive(),
-                         sensor_noise_rule = Range::finite(), weight_rule = Range::nonnegative(),
-                         max_angle_rule = Range::nonnegative(), divergence_reward_rule = Range::finite(),
-                         randomize_rule = {0.0, 1.0, false, true};
-  static const FieldTable<EnvOptions>& fields();
-  static constexpr const char* type_name = "EnvOptions";
-  ///@}
+  Observe observe = Observe::sensors;
+  int episode_steps = 500;
+  double sample_period = 0.01;
+  double dt = 0.0;
+  double torque_limit = 20.0;  ///< the action space, and the actuator's saturation
+  double sensor_noise = -1.0;
+  Reward reward = Reward::tuning;
+  double w_tracking = 1.0;  ///< tuning.weights.tracking's default
+  double w_effort = 0.01;   ///< tuning.weights.effort's default
+  double max_angle = 0.0;
+  double divergence_reward = -1e6;
+  double randomize_a = 0.0;
+  double randomize_b = 0.0;
+  double randomize_c = 0.0;
+  double randomize_d = 0.0;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<EnvOptions>& fields() {
+    using S = EnvOptions;
+    constexpr Range weight = Range::nonnegative(), randomize{0.0, 1.0, false, true};
+    static const FieldTable<S> table = {
+        field("observe", &S::observe, "", "what is observed: sensors, estimate or state").library(),
+        field("episode_steps", &S::episode_steps, Range::count(1, 1e12), "", "periods per episode (then truncated)")
+            .library(),
+        field("sample_period", &S::sample_period, Range::positive(), "s", "T: each action is held for T").library(),
+        field("dt", &S::dt, Range::nonnegative(), "s", "integration step inside a period (0 = T)").library(),
+        field("torque_limit", &S::torque_limit, Range::positive(), "N m", "|tau| <= torque_limit").library(),
+        field("sensor_noise", &S::sensor_noise, Range::finite(), "rad",
+              "the sensors' noise (< 0: each segment's sensors.noise)")
+            .library(),
+        field("reward", &S::reward, "", "the reward's tracking term: tuning or tip").library(),
+        field("w_tracking", &S::w_tracking, weight, "", "reward weight of ||q - q^r||^2").library(),
+        field("w_effort", &S::w_effort, weight, "", "reward weight of tau^2").library(),
+        field("max_angle", &S::max_angle, Range::nonnegative(), "rad",
+              "terminated when max |q| exceeds it (0 = never)")
+            .library(),
+        field("divergence_reward", &S::divergence_reward, Range::finite(), "",
+              "the reward of the period in which the state diverges")
+            .library(),
+        field("randomize_a", &S::randomize_a, randomize, "", "true a = a (1 + U(-r, r)) per episode").library(),
+        field("randomize_b", &S::randomize_b, randomize, "", "true b = b (1 + U(-r, r)) per episode").library(),
+        field("randomize_c", &S::randomize_c, randomize, "", "true c = c (1 + U(-r, r)) per episode").library(),
+        field("randomize_d", &S::randomize_d, randomize, "", "true d = d (1 + U(-r, r)) per episode").library(),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "EnvOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for a violated rule.
   void validate(const std::string& prefix = "env") const;
   /// Whether any coefficient is randomised.

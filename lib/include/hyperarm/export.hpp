@@ -66,22 +66,35 @@ struct EnumNames<Precision> {
 /// What is exported: the sample period, the controller's order, the discretisation, the delay and
 /// the arithmetic of the generated code.
 struct ExportOptions {
-  double sample_period = 1e-3;  ///< T [s] (> 0)
-  /// The observer exported: the design's on the spectral Galerkin grid of this degree (>= 4), 2
-  /// (degree + 1) states; 0 = on the loop's own grid (simulation.space, simulation.N).
+  double sample_period = 1e-3;
+  /// The observer of degree d has 2 (d + 1) states; 0 puts it on the loop's own grid
+  /// (simulation.space, simulation.N).
   int degree = 12;
-  int order = 0;  ///< observer states kept (the slowest modes, |s| smallest); 0 = all of them
-  Discretization method = Discretization::foh;  ///< foh, zoh or tustin
-  int delay_samples = 0;                        ///< 0, or 1: the torque computed at sample k applied at k + 1
-  Precision precision = Precision::float64;     ///< the generated code's arithmetic: double or float
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range sample_period_rule = Range::positive(), order_rule = Range::count(0, 100000),
-                         delay_samples_rule = Range::count(0, 1), degree_rule = Range::count(0, 400);
-  static const FieldTable<ExportOptions>& fields();
-  static constexpr const char* type_name = "ExportOptions";
-  ///@}
+  int order = 0;  ///< the slowest modes, |s| smallest
+  Discretization method = Discretization::foh;
+  int delay_samples = 0;
+  Precision precision = Precision::float64;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<ExportOptions>& fields() {
+    using S = ExportOptions;
+    static const FieldTable<S> table = {
+        field("sample_period", &S::sample_period, Range::positive(), "s", "T: the controller's sample period"),
+        field("degree", &S::degree, Range::count(0, 400), "",
+              "the observer exported: on the spectral Galerkin grid of this degree (>= 4); 0 = simulation.space "
+              "and N"),
+        field("order", &S::order, Range::count(0, 100000), "",
+              "observer states kept (its slowest modes); 0 = all of them"),
+        field("method", &S::method, "",
+              "foh (the sensors linear between samples, the torque the design's over the period; second order in "
+              "T), zoh (held readings) or tustin"),
+        field("delay_samples", &S::delay_samples, Range::count(0, 1), "",
+              "1: the torque computed at a sample is applied at the next"),
+        field("precision", &S::precision, "", "the generated code's arithmetic: double or float"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "ExportOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for a violated rule.
   void validate(const std::string& prefix = "export") const;
 };

@@ -1,13 +1,14 @@
 /// @file
-/// hyperarm/fields.hpp — one table per options or spec struct: each field described once.
+/// hyperarm/fields.hpp — each field of an options or spec struct described once, beside its member.
 ///
-/// A struct S with a table declares `static const FieldTable<S>& fields();` and its own name,
-/// `static constexpr const char* type_name = "S";`. Each row names the
-/// field as users write it (the Python keyword, the last part of a configuration key), the C++
-/// member, its type, its Range (rules.hpp) or choices (names.hpp), its unit and one line of help.
-/// validate() walks the table (check_fields) and adds only the rules that tie fields together; the
-/// configuration registry, the Python keywords and properties, the stubs and the key reference all
-/// read the same rows, so a field is added in one place.
+/// A struct S with a table defines, right after its members, `static const FieldTable<S>& fields()`
+/// and its own name, `static constexpr const char* type_name = "S";`. Each row is the one
+/// description of a member: the name users write (the Python keyword, the last part of a
+/// configuration key), the member, its rule (a Range, rules.hpp) or choices (names.hpp), its unit,
+/// one line of help and flags (library only, tunable). Everything else reads the rows: validate()
+/// walks them (check_fields) and adds only the rules that tie fields together; the member's
+/// Doxygen brief (docs/field_docs.py), the configuration keys and default.toml, the Python
+/// keywords, properties, docstrings, repr, equality, pickling and stubs, and the key reference.
 ///
 ///   using S = hyperarm::GoursatOptions;
 ///   const auto& row = hyperarm::find_field(S::fields(), "grid");
@@ -18,12 +19,15 @@
 ///                                                         //   for a value outside its rule
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <variant>
 #include <vector>
@@ -34,8 +38,8 @@
 namespace hyperarm {
 
 /// A field's kind of value: a number, a whole number, a flag, one of named choices, a text, a list
-/// of numbers.
-enum class FieldType { number, integer, flag, choice, text, list };
+/// of numbers, a list of named choices (held as their names, comma-separated).
+enum class FieldType { number, integer, flag, choice, text, list, choices };
 /// The names of FieldType's values.
 template <>
 struct EnumNames<FieldType> {
@@ -45,7 +49,8 @@ struct EnumNames<FieldType> {
                                     std::pair{FieldType::flag, "flag"},
                                     std::pair{FieldType::choice, "choice"},
                                     std::pair{FieldType::text, "text"},
-                                    std::pair{FieldType::list, "list"}};
+                                    std::pair{FieldType::list, "list"},
+                                    std::pair{FieldType::choices, "choices"}};
 };
 
 /// A field's value: numbers (integers too) as double, flags as bool, choices and text as string.
@@ -67,6 +72,7 @@ struct Field {
   /// The value (nullopt when absent) and the assignment of a value of the row's type.
   std::function<std::optional<FieldValue>(const S&)> get;
   std::function<void(S&, const FieldValue&)> set;  ///< assigns a value of the row's type
+  std::function<void(S&)> clear;  ///< an optional row: makes it absent (empty for others)
 
   /// A row the configuration does not offer (fluent, for the table rows).
   Field&& library() && { library_only = true; return std::move(*this); }
@@ -84,16 +90,29 @@ template <class T>
 struct is_optional<std::optional<T>> : std::true_type {};
 template <class T>
 constexpr bool is_count = std::is_integral_v<T> && !std::is_same_v<T, bool>;
+template <class T>
+struct is_enum_vector : std::false_type {};
+template <NamedEnum E>
+struct is_enum_vector<std::vector<E>> : std::true_type {
+  using type = E;
+};
 }  // namespace detail
 
-/// A row for the member `m` of S, spelled `member` (the name users write, too). The type
-/// follows the member: double (number), int/unsigned (integer), bool (flag), a named enum (choice),
-/// std::string (text), std::vector<double> (list), std::optional of a number (optional).
+namespace detail {
+template <class T>
+constexpr bool is_number = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
+template <class T>
+constexpr bool is_number<std::optional<T>> = is_number<T>;
+}  // namespace detail
+
+/// The row of a number for the member `m` of S, called `name` (the name users write): a double
+/// (number), an int or unsigned (integer) or a std::optional of one (optional), obeying `rule`.
 template <class S, class T>
-Field<S> field(std::string member, T S::*m, Range rule, std::string unit, std::string help) {
+  requires detail::is_number<T>
+Field<S> field(std::string name, T S::*m, Range rule, std::string unit, std::string help) {
   Field<S> f;
-  f.name = member;
-  f.member = std::move(member);
+  f.name = name;
+  f.member = std::move(name);
   f.rule = rule;
   f.unit = std::move(unit);
   f.help = std::move(help);
@@ -106,14 +125,30 @@ Field<S> field(std::string member, T S::*m, Range rule, std::string unit, std::s
       return static_cast<double>(*(s.*m));
     };
     f.set = [m](S& s, const FieldValue& v) { s.*m = static_cast<V>(std::get<double>(v)); };
-  } else if constexpr (std::is_same_v<T, bool>) {
-    f.type = FieldType::flag;
-    f.get = [m](const S& s) -> std::optional<FieldValue> { return s.*m; };
-    f.set = [m](S& s, const FieldValue& v) { s.*m = std::get<bool>(v); };
-  } else if constexpr (std::is_arithmetic_v<T>) {
+    f.clear = [m](S& s) { (s.*m).reset(); };
+  } else {
     f.type = detail::is_count<T> ? FieldType::integer : FieldType::number;
     f.get = [m](const S& s) -> std::optional<FieldValue> { return static_cast<double>(s.*m); };
     f.set = [m](S& s, const FieldValue& v) { s.*m = static_cast<T>(std::get<double>(v)); };
+  }
+  return f;
+}
+
+/// The row of a value without a rule for the member `m` of S, called `name`: a bool (flag), a
+/// named enum (choice), a std::string (text), a std::vector<double> (list; every entry finite) or a
+/// std::vector of a named enum (choices: "a,b,c" as a value; an empty item is refused).
+template <class S, class T>
+  requires(!detail::is_number<T>)
+Field<S> field(std::string name, T S::*m, std::string unit, std::string help) {
+  Field<S> f;
+  f.name = name;
+  f.member = std::move(name);
+  f.unit = std::move(unit);
+  f.help = std::move(help);
+  if constexpr (std::is_same_v<T, bool>) {
+    f.type = FieldType::flag;
+    f.get = [m](const S& s) -> std::optional<FieldValue> { return s.*m; };
+    f.set = [m](S& s, const FieldValue& v) { s.*m = std::get<bool>(v); };
   } else if constexpr (NamedEnum<T>) {
     f.type = FieldType::choice;
     f.choices = enum_names<T>();
@@ -123,6 +158,25 @@ Field<S> field(std::string member, T S::*m, Range rule, std::string unit, std::s
     f.type = FieldType::text;
     f.get = [m](const S& s) -> std::optional<FieldValue> { return s.*m; };
     f.set = [m](S& s, const FieldValue& v) { s.*m = std::get<std::string>(v); };
+  } else if constexpr (detail::is_enum_vector<T>::value) {
+    using E = typename detail::is_enum_vector<T>::type;
+    f.type = FieldType::choices;
+    f.choices = enum_names<E>();
+    f.get = [m](const S& s) -> std::optional<FieldValue> {
+      std::string t;
+      for (E e : s.*m) t += (t.empty() ? "" : ",") + to_string(e);
+      return t;
+    };
+    f.set = [m, n = f.name](S& s, const FieldValue& v) {
+      T out;
+      std::string item;
+      for (std::istringstream in(std::get<std::string>(v)); std::getline(in, item, ',');) {
+        item.erase(0, item.find_first_not_of(' '));
+        item.erase(item.find_last_not_of(' ') + 1);
+        out.push_back(parse_enum<E>(item, n));  // an empty item is refused
+      }
+      s.*m = std::move(out);
+    };
   } else {
     static_assert(std::is_same_v<T, std::vector<double>>, "a field is a number, flag, enum, text or list");
     f.type = FieldType::list;
@@ -141,7 +195,29 @@ Field<S> limit_field(std::string member, double S::*m, Range rule, std::string u
     if (std::isinf(s.*m) && s.*m > 0) return std::nullopt;
     return s.*m;
   };
+  f.clear = [m](S& s) { s.*m = std::numeric_limits<double>::infinity(); };
   return f;
+}
+
+/// A member that is a struct with a table of its own, or an optional one (SegmentSpec::plant,
+/// SegmentSpec::true_plant): its name and one line of help. A struct lists such members, next to
+/// its table, as `static constexpr auto parts()`, a std::tuple of part(...); the front ends reach
+/// the nested fields through them (the Python attributes spec.observer_options.fredholm.nodes).
+template <class S, class T>
+struct Part {
+  const char* name;  ///< as users write it
+  T S::*member;      ///< the member
+  const char* help;  ///< one line
+};
+/// The part called `name` for the member `m`.
+template <class S, class T>
+constexpr Part<S, T> part(const char* name, T S::*m, const char* help) {
+  return {name, m, help};
+}
+/// Calls f(p) for each part p of S (S::parts()); nothing when S has none.
+template <class S, class F>
+void for_each_part(F&& f) {
+  if constexpr (requires { S::parts(); }) std::apply([&](const auto&... p) { (f(p), ...); }, S::parts());
 }
 
 /// The row called `name`; throws std::invalid_argument when the table has none.
@@ -150,6 +226,14 @@ const Field<S>& find_field(const FieldTable<S>& table, const std::string& name) 
   for (const auto& f : table)
     if (f.name == name) return f;
   throw std::invalid_argument("no field '" + name + "'");
+}
+
+/// The rule of S's member `member` (its row's); throws std::logic_error when S's table has none.
+template <class S>
+const Range& rule_of(const std::string& member) {
+  for (const auto& f : S::fields())
+    if (f.member == member) return f.rule;
+  throw std::logic_error(std::string(S::type_name) + " has no field '" + member + "'");
 }
 
 /// How messages other than a rule's violation (a result's status, an exception) refer to a field:

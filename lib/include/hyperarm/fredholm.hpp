@@ -62,25 +62,33 @@ struct EnumNames<LinearBackend> {
 
 /// The discretisation of a Fredholm operator: rule, nodes, backend, conditioning limit.
 struct FredholmOptions {
-  FredholmRule rule = FredholmRule::gauss_legendre;  ///< the quadrature
-  /// Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels. n >= 2.
+  FredholmRule rule = FredholmRule::gauss_legendre;
+  /// Gauss–Legendre / naive: n nodes; Clenshaw–Curtis: n + 1 points; trapezoid: n panels.
   /// Default 16: the observer gains' error in their equations far below the design's
   /// gains_tolerance (tests/test_observer.cpp, verification/).
   int nodes = 16;
-  /// Points of each piece's rule (Gauss–Legendre, Clenshaw–Curtis); 0 = nodes / 2 + 4.
-  int piece_points = 0;
-  /// automatic: dense LU (I - K is dense; bench_observer's BM_FredholmBackend compares the two).
+  int piece_points = 0;  ///< of Gauss–Legendre and Clenshaw–Curtis
+  /// automatic is dense LU (I - K is dense; bench_observer's BM_FredholmBackend compares the two).
   LinearBackend backend = LinearBackend::automatic;
-  /// Refuse (status ill_conditioned) when the 1-norm condition estimate of I - K exceeds this.
-  double max_condition = 1e10;
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range nodes_rule = Range::count(2, 2000), piece_points_rule = Range::count(0, 1000),
-                         max_condition_rule = Range::above(1.0);
-  static const FieldTable<FredholmOptions>& fields();
-  static constexpr const char* type_name = "FredholmOptions";
-  ///@}
+  double max_condition = 1e10;  ///< of the 1-norm condition estimate
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<FredholmOptions>& fields() {
+    using S = FredholmOptions;
+    static const FieldTable<S> table = {
+        field("rule", &S::rule, "", "Fredholm quadrature rule"),
+        field("nodes", &S::nodes, Range::count(2, 2000), "", "Fredholm nodes n"),
+        field("piece_points", &S::piece_points, Range::count(0, 1000), "",
+              "points of each piece's rule (0 = nodes / 2 + 4)")
+            .library(),
+        field("backend", &S::backend, "", "linear solver of I - K").library(),
+        field("max_condition", &S::max_condition, Range::above(1.0), "",
+              "refuse (ill_conditioned) above this condition estimate of I - K")
+            .library(),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "FredholmOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };

@@ -202,19 +202,18 @@ bool has_closed_form(const GoursatProblem& p);
 
 /// How solve_goursat() solves: the method, its resolution, its accuracy check.
 struct GoursatOptions {
-  GoursatMethod method = GoursatMethod::high_order;  ///< which solver
+  GoursatMethod method = GoursatMethod::high_order;
   /// marching / sparse: M intervals along the edge y = 0; the characteristic lattice has
-  /// (M + 1)^2 nodes with spacing H = L / M in xi and eta. M >= 2. exact: tabulation lattice.
+  /// (M + 1)^2 nodes with spacing H = L / M in xi and eta. exact: the tabulation lattice.
   int grid = 128;
-  /// high_order: Chebyshev degree n in x and in t = y/x ((n + 1)^2 nodes), n >= 4.
+  /// high_order: (n + 1)^2 nodes, degree n in x and in t = y/x.
   int degree = 16;
-  /// high_order: Gauss points per direction and per panel of the integral equation; 0 = n/2 + 6.
-  int quadrature_points = 0;
+  int quadrature_points = 0;  ///< per direction
   /// high_order: Picard iteration stops when the max-norm update <= picard_tolerance * max|K|;
   /// after picard_max_iterations without that, the dense system is solved by LU instead.
   double picard_tolerance = 1e-15;
-  int picard_max_iterations = 60;  ///< high_order: Picard iterations before the dense LU
-  /// marching: also solve on the lattice M/2 and report |K_M - K_{M/2}|/3 (Richardson) as the
+  int picard_max_iterations = 60;
+  /// marching: solve on the lattice M/2 too and report |K_M - K_{M/2}|/3 (Richardson) as the
   /// error estimate (cost +25 %). high_order always reports its Chebyshev tail.
   bool estimate_error = true;
   /// marching / sparse: Richardson extrapolation over this many halvings of the lattice (M/2, M/4,
@@ -232,15 +231,34 @@ struct GoursatOptions {
   /// is; a solve that still exceeds it has status inaccurate, with the estimate in the message.
   /// 0 = no check.
   double tolerance = 0.0;
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table, the type's name.
-  static constexpr Range grid_rule = Range::count(2, 32768), degree_rule = Range::count(4, 60),
-                         tolerance_rule = Range::nonnegative(), extrapolation_rule = Range::count(0, 4),
-                         quadrature_points_rule = Range::count(0, 200), picard_tolerance_rule = Range::positive(),
-                         picard_iterations_rule = Range::count(0, 100000);
-  static const FieldTable<GoursatOptions>& fields();
-  static constexpr const char* type_name = "GoursatOptions";
-  ///@}
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<GoursatOptions>& fields() {
+    using S = GoursatOptions;
+    static const FieldTable<S> table = {
+        field("method", &S::method, "", "kernel solver"),
+        field("grid", &S::grid, Range::count(2, 32768), "", "lattice intervals M (marching, sparse)"),
+        field("degree", &S::degree, Range::count(4, 60), "", "Chebyshev degree n (high_order)"),
+        field("quadrature_points", &S::quadrature_points, Range::count(0, 200), "",
+              "Gauss points per panel of the integral equation (high_order; 0 = n/2 + 6)")
+            .library(),
+        field("picard_tolerance", &S::picard_tolerance, Range::positive(), "",
+              "Picard iteration stops at this relative update (high_order)")
+            .library(),
+        field("picard_max_iterations", &S::picard_max_iterations, Range::count(0, 100000), "",
+              "Picard iterations before the dense solve (high_order)")
+            .library(),
+        field("estimate_error", &S::estimate_error, "", "marching: also solve on M/2 for the error estimate")
+            .library(),
+        field("extrapolation", &S::extrapolation, Range::count(0, 4), "",
+              "Richardson extrapolation over k halvings of the lattice: order 2 + 2k (Dirichlet edge), 2 + k "
+              "(Neumann) (marching, sparse)"),
+        field("tolerance", &S::tolerance, Range::nonnegative(), "",
+              "error estimate allowed, times max(1, max|K|) (high_order raises its degree; 0 = no check)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "GoursatOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };

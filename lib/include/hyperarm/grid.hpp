@@ -71,7 +71,7 @@ void legendre_lobatto(int N, std::vector<double>& x, std::vector<double>& w);
 struct SpaceGrid {
   ///@{
   /// N: intervals (finite differences) or the polynomial degree (spectral), the one rule of each.
-  static constexpr Range intervals_rule = Range::count(1, 1e9), degree_rule = Range::count(4, 400);
+  static constexpr Range intervals_range = Range::count(1, 1e9), degree_range = Range::count(4, 400);
   ///@}
   SpaceScheme scheme = SpaceScheme::finite_difference;  ///< the discretisation
   int N = 0;                ///< intervals or degree
@@ -95,7 +95,7 @@ struct SpaceGrid {
   }
 };
 
-/// Throws FieldError ("l", "N") unless l > 0 and N obeys intervals_rule (degree_rule, spectral).
+/// Throws FieldError ("l", "N") unless l > 0 and N is in intervals_range (degree_range, spectral).
 SpaceGrid space_grid(SpaceScheme scheme, double l, int N);
 /// Adds scale * L of `grid` at (row0 + j, col0 + k).
 void add_neumann_laplacian(std::vector<Eigen::Triplet<double>>& triplets, const SpaceGrid& grid, double scale,

@@ -30,21 +30,30 @@ namespace hyperarm {
 
 /// Free parameters of the observer target w_tt = a w_ss + b w_t + cbar w (MATH.md §3-4).
 struct ObserverTarget {
-  double cbar = -2.0;  ///< target reaction (< 0 for decay of the constant mode)
-  double theta = 0.5;  ///< split of the diagonal jump, in [0, 1]
-  double C0 = 0.0;     ///< k0(l, l)
-  double C1 = 0.0;     ///< k1(0, 0)
-  /// c_o: injection of the tip rate, q^_s(t,l) += c_o (dy_l/dt - q^_t(t,l)), a boundary damper on
-  /// the error (MATH.md §9); not part of the kernel problem. >= 0; 0 = the design of §2-5.
+  double cbar = -2.0;
+  double theta = 0.5;
+  double C0 = 0.0;
+  double C1 = 0.0;
+  /// The injection of the tip rate, q^_s(t,l) += c_o (dy_l/dt - q^_t(t,l)) (MATH.md §9), is not
+  /// part of the kernel problem; 0 is the design of §2-5.
   double damping = 0.0;
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range cbar_rule = Range::finite(), theta_rule = Range::closed(0, 1),
-                         C_rule = Range::finite(), damping_rule = Range::nonnegative();
-  static const FieldTable<ObserverTarget>& fields();
-  static constexpr const char* type_name = "ObserverTarget";
-  ///@}
+
+  /// The fields (fields.hpp); each is a design parameter `tune` may free.
+  static const FieldTable<ObserverTarget>& fields() {
+    using S = ObserverTarget;
+    static const FieldTable<S> table = {
+        field("cbar", &S::cbar, Range::finite(), "1/s^2", "observer target reaction cbar (< 0 decays)")
+            .tunable_parameter(),
+        field("theta", &S::theta, Range::closed(0, 1), "", "split of the diagonal jump").tunable_parameter(),
+        field("C0", &S::C0, Range::finite(), "1/m", "k0(l, l)").tunable_parameter(),
+        field("C1", &S::C1, Range::finite(), "1/m", "k1(0, 0)").tunable_parameter(),
+        field("damping", &S::damping, Range::nonnegative(), "s/m",
+              "c_o: tip-rate injection, a boundary damper on the observer error (needs dy_l/dt)")
+            .tunable_parameter(),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "ObserverTarget";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "observer") const;
 };

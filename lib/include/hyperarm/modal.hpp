@@ -59,29 +59,45 @@ namespace hyperarm {
 
 /// The modal tuning costs' truncations, projections and error estimate (MATH.md §10).
 struct ModalOptions {
-  int observer_modes = 32;    ///< N_o cosine modes of the observer target, >= 2
-  int controller_modes = 64;  ///< N_c free cosine modes of the controller target, >= 2
+  int observer_modes = 32;    ///< cosine modes of the observer target
+  int controller_modes = 64;  ///< free cosine modes of the controller target
   /// The Gram matrix of the mapped-back observer modes psi_m is I + E with E the matrix of a
   /// continuous kernel: its first gram_modes x gram_modes entries (from a Fredholm solve on
   /// max(16, gram_modes + 12) nodes) carry it to ~1e-10, the identity the rest.
   int gram_modes = 12;
-  /// Gauss–Legendre nodes of the observer's projections and of the controller's
-  /// (0 = N_o + 16 and N_c + 8: they resolve the highest mode to machine precision).
+  /// The defaults N_o + 16 and N_c + 8 resolve the highest mode to machine precision.
   int observer_nodes = 0;
-  int controller_nodes = 0;  ///< Gauss–Legendre nodes of the controller's projections (0 = N_c + 8)
+  int controller_nodes = 0;
   /// The costs also on N/2 and N/4 modes: extrapolated, with the change of the once-extrapolated
   /// value as the estimate. false: the plain truncated sums at (N_o, N_c), no estimate (errors -1).
   bool estimate_error = true;
-  double tau_interval = 0.05;  ///< spacing of the samples of tau(t) for max |tau| (> 0; the recorded rows of simulate())
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range modes_rule = Range::count(2, 4096), gram_rule = Range::count(1, 256),
-                         nodes_rule = Range::count(0, 8192),
-                         tau_interval_rule = Range::positive();
-  static const FieldTable<ModalOptions>& fields();
-  static constexpr const char* type_name = "ModalOptions";
-  ///@}
+  double tau_interval = 0.05;  ///< as the recorded rows of simulate()
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<ModalOptions>& fields() {
+    using S = ModalOptions;
+    static const FieldTable<S> table = {
+        field("observer_modes", &S::observer_modes, Range::count(2, 4096), "",
+              "modal costs: observer target modes N_o (with N_o/2, N_o/4 for the extrapolation)"),
+        field("controller_modes", &S::controller_modes, Range::count(2, 4096), "",
+              "modal costs: free controller target modes N_c"),
+        field("gram_modes", &S::gram_modes, Range::count(1, 256), "", "modes of the Gram matrix's continuous part E")
+            .library(),
+        field("observer_nodes", &S::observer_nodes, Range::count(0, 8192), "",
+              "Gauss-Legendre nodes of the observer's projections (0 = N_o + 16)")
+            .library(),
+        field("controller_nodes", &S::controller_nodes, Range::count(0, 8192), "",
+              "Gauss-Legendre nodes of the controller's projections (0 = N_c + 8)")
+            .library(),
+        field("estimate_error", &S::estimate_error, "", "extrapolate over N/2, N/4 and estimate the error")
+            .library(),
+        field("tau_interval", &S::tau_interval, Range::positive(), "s",
+              "spacing of the samples of tau for max |tau|")
+            .library(),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "ModalOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" ("modal.observer_modes must be ...").
   void validate(const std::string& prefix = "modal") const;
 };

@@ -40,24 +40,37 @@ struct EnumNames<ObserverVariant> {
 
 /// How an observer is designed: the variant, the kernels' and the gains' solvers and checks.
 struct ObserverDesignOptions {
-  ObserverVariant variant = ObserverVariant::corrected;  ///< which observer
-  /// Use the exact kernels whenever they exist (constant c); otherwise `kernel` decides.
-  bool closed_form_kernels = true;
+  ObserverVariant variant = ObserverVariant::corrected;
+  bool closed_form_kernels = true;  ///< otherwise `kernel` decides
   /// A design's kernels must meet their own error estimate to 1e-3 x max(1, max|K|) (solve_goursat
   /// alone checks nothing unless asked): a design on an unresolved kernel is kernel_failed.
   GoursatOptions kernel{.tolerance = 1e-3};
-  FredholmOptions fredholm{};  ///< the gains' Fredholm equations
-  /// The gains must solve their integral equations to this (equation_residual); above it the design
-  /// is refused as inaccurate (raise fredholm.nodes). 0 = no check: the residual is not computed.
+  FredholmOptions fredholm{};
+  /// The residual is equation_residual; above the tolerance the design is refused as inaccurate
+  /// (raise fredholm.nodes); with 0 the residual is not computed.
   double gains_tolerance = 1e-3;
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range gains_tolerance_rule = Range::nonnegative();
-  /// Its own fields; `kernel` and `fredholm` have their tables (GoursatOptions, FredholmOptions).
-  static const FieldTable<ObserverDesignOptions>& fields();
-  static constexpr const char* type_name = "ObserverDesignOptions";
-  ///@}
+
+  /// Its own fields (fields.hpp); `kernel` and `fredholm` have their tables (GoursatOptions,
+  /// FredholmOptions).
+  static const FieldTable<ObserverDesignOptions>& fields() {
+    using S = ObserverDesignOptions;
+    static const FieldTable<S> table = {
+        field("variant", &S::variant, "", "corrected (MATH.md) or paper (printed (4.23)-(4.24))"),
+        field("closed_form_kernels", &S::closed_form_kernels, "",
+              "use the exact kernels whenever they exist (constant c)")
+            .library(),
+        field("gains_tolerance", &S::gains_tolerance, Range::nonnegative(), "",
+              "error allowed of the gains in their integral equations (0 = no check)"),
+    };
+    return table;
+  }
+  /// The members with tables of their own (fields.hpp).
+  static constexpr auto parts() {
+    using S = ObserverDesignOptions;
+    return std::tuple{part("kernel", &S::kernel, "the kernels' solver"),
+                      part("fredholm", &S::fredholm, "the gains' Fredholm equations")};
+  }
+  static constexpr const char* type_name = "ObserverDesignOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" ("<prefix>.kernel.grid", ...).
   void validate(const std::string& prefix = "options") const;
 };

@@ -24,20 +24,25 @@ namespace hyperarm {
 
 /// Physical parameters of a segment (SI units or any consistent set).
 struct PhysicalParameters {
-  double EI = 1.0;     ///< bending stiffness, > 0
-  double I_rho = 1.0;  ///< rotational inertia density, > 0
-  double b1 = 0.0;     ///< distributed damping, >= 0
-  double c1 = 0.0;     ///< elastic foundation term (c1 < 0 destabilises), finite
-  double l = 1.0;      ///< segment length, > 0
+  double EI = 1.0;
+  double I_rho = 1.0;
+  double b1 = 0.0;
+  double c1 = 0.0;
+  double l = 1.0;
 
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range EI_rule = Range::positive(), I_rho_rule = Range::positive(),
-                         b1_rule = Range::nonnegative(), c1_rule = Range::finite();
-  static const FieldTable<PhysicalParameters>& fields();
-  static constexpr const char* type_name = "PhysicalParameters";
-  ///@}
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<PhysicalParameters>& fields() {
+    using S = PhysicalParameters;
+    static const FieldTable<S> table = {
+        field("EI", &S::EI, Range::positive(), "N m^2", "bending stiffness"),
+        field("I_rho", &S::I_rho, Range::positive(), "kg m", "rotational inertia density"),
+        field("b1", &S::b1, Range::nonnegative(), "N m s", "distributed damping"),
+        field("c1", &S::c1, Range::finite(), "N m", "elastic foundation term"),
+        field("l", &S::l, Range::positive(), "m", "segment length"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "PhysicalParameters";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "plant") const;
 };
@@ -46,20 +51,25 @@ struct PhysicalParameters {
 /// The defaults are the default segment's (an unstable, damped segment: MATH.md's running example),
 /// the same for the library, the command line and Python.
 struct PlantCoefficients {
-  double a = 1.0;   ///< wave speed squared, > 0
-  double b = -0.5;  ///< damping (b <= 0 is dissipative), finite
-  double c = 3.0;   ///< reaction term (c > 0 makes the open loop unstable), finite
-  double d = 1.0;  ///< input gain 1/EI, > 0
-  double l = 1.0;  ///< segment length, > 0
+  double a = 1.0;
+  double b = -0.5;
+  double c = 3.0;
+  double d = 1.0;
+  double l = 1.0;
 
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range a_rule = Range::positive(), b_rule = Range::finite(), c_rule = Range::finite(),
-                         d_rule = Range::positive(), l_rule = Range::positive();
-  static const FieldTable<PlantCoefficients>& fields();
-  static constexpr const char* type_name = "PlantCoefficients";
-  ///@}
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<PlantCoefficients>& fields() {
+    using S = PlantCoefficients;
+    static const FieldTable<S> table = {
+        field("a", &S::a, Range::positive(), "m^2/s^2", "wave speed squared EI/I_rho"),
+        field("b", &S::b, Range::finite(), "1/s", "damping -b1/I_rho (< 0 dissipative)"),
+        field("c", &S::c, Range::finite(), "1/s^2", "reaction -c1/I_rho (> 0 unstable)"),
+        field("d", &S::d, Range::positive(), "1/(N m^2)", "input gain 1/EI"),
+        field("l", &S::l, Range::positive(), "m", "segment length"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "PlantCoefficients";  ///< as messages name the type
   /// a = EI/I_rho, b = -b1/I_rho, c = -c1/I_rho, d = 1/EI, same l (validates p first).
   static PlantCoefficients from_physical(const PhysicalParameters& p);
   /// Throws std::invalid_argument naming "<prefix>.<field>" for the first violated rule.

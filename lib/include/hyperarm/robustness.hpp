@@ -61,28 +61,41 @@ PlantCoefficients scaled_plant(const PlantCoefficients& model, const PlantScale&
 /// The robustness searches' settings: what is varied, the spectra's grid, the failure criterion,
 /// the search's extent and effort.
 struct RobustnessOptions {
-  std::vector<Uncertain> parameters{Uncertain::a, Uncertain::b, Uncertain::c, Uncertain::d};  ///< varied
-  int N = 24;  ///< intervals (finite differences) or degree (spectral) of the closed-loop spectra
-  SpaceScheme space = SpaceScheme::finite_difference;  ///< the closed loop's discretisation (grid.hpp)
-  double required_decay = 0;   ///< a plant fails when its abscissa > -required_decay (>= 0)
-  double r_max = 0.9;          ///< largest radius searched, in (0, 1)
-  double tolerance = 1e-4;     ///< on r (absolute)
-  int local_evaluations = 40;  ///< per box: NLopt LN_BOBYQA from the worst corner (0 = corners only)
-  int global_evaluations = 0;  ///< per final box: NLopt GN_DIRECT_L before the local search (0 = off)
-  double margin_rise = 4.0;    ///< margins: how far up a factor is searched (s_p up to 1 + margin_rise)
-  int threads = 0;             ///< the corners of each box and the map's points in parallel (0 = all cores);
-                               /// the results do not depend on it
+  std::vector<Uncertain> parameters{Uncertain::a, Uncertain::b, Uncertain::c, Uncertain::d};
+  int N = 24;  ///< or the degree, with space = spectral
+  SpaceScheme space = SpaceScheme::finite_difference;
+  double required_decay = 0;
+  double r_max = 0.9;
+  double tolerance = 1e-4;  ///< absolute
+  int local_evaluations = 40;  ///< from the worst corner (0 = corners only)
+  int global_evaluations = 0;  ///< before the local search (0 = off)
+  double margin_rise = 4.0;    ///< s_p up to 1 + margin_rise
+  int threads = 0;             ///< the results do not depend on it
   ProcessGroup processes;      ///< and over these processes (parallel.hpp); the same results on each
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range N_rule = Range::count(4, 400), required_decay_rule = Range::nonnegative(),
-                         r_max_rule = Range::open(0, 1), tolerance_rule = Range{0.0, 0.1, true, false},
-                         evaluations_rule = Range::count(0, 100000), margin_rise_rule = Range::positive(),
-                         threads_rule = Range::count(0, 4096);
-  static const FieldTable<RobustnessOptions>& fields();
-  static constexpr const char* type_name = "RobustnessOptions";
-  ///@}
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<RobustnessOptions>& fields() {
+    using S = RobustnessOptions;
+    static const FieldTable<S> table = {
+        field("parameters", &S::parameters, "", "the coefficients that may be off, comma-separated (of a, b, c, d)"),
+        field("N", &S::N, Range::count(4, 400), "", "finite-difference intervals of the closed-loop spectra"),
+        field("space", &S::space, "", "closed-loop spectra: finite_difference or spectral"),
+        field("required_decay", &S::required_decay, Range::nonnegative(), "1/s",
+              "a plant fails when its abscissa > -required_decay"),
+        field("r_max", &S::r_max, Range::open(0, 1), "", "largest radius searched"),
+        field("tolerance", &S::tolerance, Range{0.0, 0.1, true, false}, "", "accuracy of the radius"),
+        field("local_evaluations", &S::local_evaluations, Range::count(0, 100000), "",
+              "local search (LN_BOBYQA) per box"),
+        field("global_evaluations", &S::global_evaluations, Range::count(0, 100000), "",
+              "global search (GN_DIRECT_L) per final box"),
+        field("margin_rise", &S::margin_rise, Range::positive(), "",
+              "margins: a factor is searched up to 1 + margin_rise"),
+        field("threads", &S::threads, Range::count(0, 4096), "",
+              "threads for the corners of a box and the map (0 = all cores)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "RobustnessOptions";  ///< as messages name the type
   /// Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "robustness") const;
 };

@@ -1,9 +1,9 @@
 /// @file
 /// hyperarm/rules.hpp — the rule a number must obey, written once and read by every check.
 ///
-/// Each option or parameter struct declares the range of each field as a constant (for example
-/// PlantCoefficients::a_rule); its validate() checks with that constant, and the command line's
-/// key registry prints and checks the same constant, so a range lives in one place.
+/// A field's Range is part of its row in its struct's field table (fields.hpp); validate() checks
+/// with it, and the configuration keys, the Python keywords and the reference print the same row,
+/// so a range lives in one place.
 ///
 ///   constexpr hyperarm::Range r = hyperarm::Range::closed(2, 2000);
 ///   r.check("nodes", 16);   // passes; r.check("nodes", 1) throws std::invalid_argument(
@@ -79,12 +79,10 @@ std::string format_number(double v);
 bool all_finite(const std::vector<double>& v);
 
 ///@{
-/// Shorthands used by every validator: Range::finite(), positive(), nonnegative() and closed(lo, hi)
-/// checked on v (FieldError naming `field`).
+/// Shorthands for a value that is no field of a table (an argument): Range::finite() and
+/// positive() checked on v (FieldError naming `field`).
 void require_finite(const std::string& field, double v);
 void require_positive(const std::string& field, double v);
-void require_nonnegative(const std::string& field, double v);
-void require_in_range(const std::string& field, double v, double lo, double hi);
 ///@}
 
 }  // namespace hyperarm

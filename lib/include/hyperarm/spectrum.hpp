@@ -50,31 +50,46 @@ struct EnumNames<Discretisation> {
 /// 2^2 - 1 (Richardson), for collocation taken as it is (it bounds the coarser spectrum's error, so
 /// it overestimates the finer one's). Needs N/2 >= 4.
 struct SpectrumCheck {
-  int modes = 0;           ///< how many slowest eigenvalues are checked; 0: no estimate
-  double tolerance = 0.0;  ///< > 0: an estimate above it makes the result inaccurate
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range modes_rule = Range::count(0, 10000), tolerance_rule = Range::nonnegative();
-  static const FieldTable<SpectrumCheck>& fields();
-  static constexpr const char* type_name = "SpectrumCheck";
-  ///@}
+  int modes = 0;
+  double tolerance = 0.0;  ///< an estimate above it makes the result inaccurate
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<SpectrumCheck>& fields() {
+    using S = SpectrumCheck;
+    static const FieldTable<S> table = {
+        field("modes", &S::modes, Range::count(0, 10000), "",
+              "slowest eigenvalues checked against N/2 (0 = no estimate)")
+            .library(),
+        field("tolerance", &S::tolerance, Range::nonnegative(), "",
+              "relative error allowed of the printed eigenvalues, estimated against N/2 (0 = no check)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "SpectrumCheck";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "check") const;
 };
 
 /// How the observer error system's spectrum is computed: discretisation, size, accuracy check.
 struct SpectrumOptions {
-  Discretisation discretisation = Discretisation::finite_difference;  ///< the discretisation
-  int N = 400;  ///< intervals (finite differences) or polynomial degree (collocation), in [4, 4000]
-  SpectrumCheck check{};  ///< the error estimate and its tolerance
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range N_rule = Range::count(4, 4000);
-  static const FieldTable<SpectrumOptions>& fields();
-  static constexpr const char* type_name = "SpectrumOptions";
-  ///@}
+  Discretisation discretisation = Discretisation::finite_difference;
+  int N = 400;
+  SpectrumCheck check{};
+
+  /// Its own fields (fields.hpp); `check` has its table (SpectrumCheck).
+  static const FieldTable<SpectrumOptions>& fields() {
+    using S = SpectrumOptions;
+    static const FieldTable<S> table = {
+        field("discretisation", &S::discretisation, "", "error-system discretisation"),
+        field("N", &S::N, Range::count(4, 4000), "", "intervals (finite_difference) or degree (collocation)"),
+    };
+    return table;
+  }
+  /// The members with tables of their own (fields.hpp).
+  static constexpr auto parts() {
+    return std::tuple{part("check", &SpectrumOptions::check, "the error estimate and its tolerance")};
+  }
+  static constexpr const char* type_name = "SpectrumOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "options") const;
 };

@@ -55,27 +55,41 @@ struct EnumNames<TaperLaw> {
 
 /// The relative profiles e(s) = EI / EI_ref, i(s) = I_rho / I_ref, r(s) = c1 / c1_ref of a segment.
 struct Taper {
-  TaperLaw law = TaperLaw::uniform;  ///< how the profiles are given
-  double radius_ratio = 0.5;         ///< cone: tip radius / base radius, in (0, 1000)
-  /// polynomial: e in powers of s / l, constant first; table: e at `positions` (empty = 1).
+  TaperLaw law = TaperLaw::uniform;
+  double radius_ratio = 0.5;  ///< a ratio of 1000 would make EI vary by 1e12
   std::vector<double> stiffness;
-  std::vector<double> inertia;     ///< polynomial: i in powers of s / l; table: i at `positions` (empty = 1)
-  std::vector<double> foundation;  ///< polynomial: r in powers of s / l; table: r at `positions` (empty = 1)
-  std::vector<double> positions;   ///< table: the samples' s / l, increasing from 0 to 1
-  int fit_degree = 0;              ///< table: the fits' degree (0 = min(n - 1, 2 sqrt n) for n samples)
-  double fit_tolerance = 1e-2;     ///< table: the largest miss of a sample allowed, relative to the samples
+  std::vector<double> inertia;
+  std::vector<double> foundation;
+  std::vector<double> positions;
+  int fit_degree = 0;
+  double fit_tolerance = 1e-2;  ///< a fit cannot miss by less than rounding
   ///@{
   /// Library: the profiles as functions of s on [0, l], in place of `law` where set.
   std::function<double(double)> stiffness_fn, inertia_fn, foundation_fn;
   ///@}
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table, the type's name.
-  /// (A radius ratio of 1000 makes EI vary by 1e12; a fit cannot miss by less than rounding.)
-  static constexpr Range radius_ratio_rule = Range::open(0.0, 1e3), fit_degree_rule = Range::count(0, 48),
-                         fit_tolerance_rule = Range::closed(1e-12, 1.0);
-  static const FieldTable<Taper>& fields();
-  static constexpr const char* type_name = "Taper";
-  ///@}
+
+  /// The fields (fields.hpp) and the type's name; the functions are the library's alone.
+  static const FieldTable<Taper>& fields() {
+    using S = Taper;
+    static const FieldTable<S> table = {
+        field("law", &S::law, "", "how the profiles are given: uniform, cone, polynomial or table"),
+        field("radius_ratio", &S::radius_ratio, Range::open(0.0, 1e3), "",
+              "cone: tip radius / base radius (EI, I_rho ~ r^4, c1 ~ r^2, each of mean 1)"),
+        field("stiffness", &S::stiffness, "",
+              "EI / EI_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
+        field("inertia", &S::inertia, "",
+              "I_rho / I_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
+        field("foundation", &S::foundation, "",
+              "c1 / c1_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
+        field("positions", &S::positions, "", "table: the samples' s/l, increasing from 0 to 1"),
+        field("fit_degree", &S::fit_degree, Range::count(0, 48), "",
+              "table: the least-squares Chebyshev fits' degree (0 = min(n - 1, 2 sqrt(n)) for n samples)"),
+        field("fit_tolerance", &S::fit_tolerance, Range::closed(1e-12, 1.0), "",
+              "table: the largest miss of a sample allowed, relative to the largest sample"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "Taper";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule; for a table, also for
   /// positions that do not increase from 0 to 1, a profile whose number of samples differs from the
   /// positions', and a fit that misses a sample by more than fit_tolerance (naming the sample).

@@ -50,36 +50,51 @@ struct Evaluation {
   double time_s = 0.0;  ///< wall-clock time of the evaluation [s]
 };
 
+/// The algorithms OptimizerOptions::algorithm accepts: LN_BOBYQA, LN_COBYLA, LN_SBPLX,
+/// LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS.
+std::vector<std::string> supported_algorithms();
+
 /// NLopt's settings: the algorithm, the stopping rules, the seed, the penalty.
 struct OptimizerOptions {
-  /// LN_BOBYQA, LN_COBYLA, LN_SBPLX, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS.
-  std::string algorithm = "LN_COBYLA";
-  std::string local_algorithm = "LN_BOBYQA";  ///< G_MLSL_LDS's local optimiser
-  int max_evaluations = 100;                  ///< >= 1
-  double ftol_rel = 1e-6;                     ///< NLopt's relative tolerance on the objective (0 = off)
-  double xtol_rel = 1e-6;                     ///< NLopt's relative tolerance on x (0 = off)
-  double max_time_s = 0.0;                    ///< 0 = no limit
+  std::string algorithm = "LN_COBYLA";  ///< one of supported_algorithms()
+  std::string local_algorithm = "LN_BOBYQA";
+  int max_evaluations = 100;
+  double ftol_rel = 1e-6;  ///< NLopt's, on the objective (0 = off)
+  double xtol_rel = 1e-6;  ///< NLopt's, on x (0 = off)
+  double max_time_s = 0.0;
   /// When the objective is collective over processes (tune() sets TuningSpec::processes here):
   /// the time limit is then process 0's clock, so that every process stops at the same evaluation.
   ProcessGroup processes;
-  unsigned seed = 42;                         ///< NLopt's random seed (stochastic algorithms)
+  unsigned seed = 42;  ///< for the stochastic algorithms
   /// Algorithms without native constraints (all but LN_COBYLA, GN_ISRES) minimise
   /// objective + penalty * sum(max(0, g_i)); a refused design scores penalty * 10.
   double penalty = 1e3;
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range max_evaluations_rule = Range::count(1, 1e9), tolerance_rule = Range::nonnegative(),
-                         max_time_rule = Range::nonnegative(), seed_rule = Range::count(0, 4294967295.0),
-                         penalty_rule = Range::positive();
-  static const FieldTable<OptimizerOptions>& fields();
-  static constexpr const char* type_name = "OptimizerOptions";
-  ///@}
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<OptimizerOptions>& fields() {
+    using S = OptimizerOptions;
+    static const FieldTable<S> table = [] {
+      FieldTable<S> t = {
+          field("algorithm", &S::algorithm, "", "NLopt algorithm"),
+          field("local_algorithm", &S::local_algorithm, "", "local optimiser of G_MLSL_LDS"),
+          field("max_evaluations", &S::max_evaluations, Range::count(1, 1e9), "", "evaluation budget"),
+          field("ftol_rel", &S::ftol_rel, Range::nonnegative(), "", "relative objective tolerance"),
+          field("xtol_rel", &S::xtol_rel, Range::nonnegative(), "", "relative parameter tolerance"),
+          field("max_time_s", &S::max_time_s, Range::nonnegative(), "s", "time limit in s (0 = none)"),
+          field("seed", &S::seed, Range::count(0, 4294967295.0), "", "NLopt seed and the seed of the sampled plants"),
+          field("penalty", &S::penalty, Range::positive(), "",
+                "weight of the constraint violations for algorithms without constraints")
+              .library(),
+      };
+      t[0].choices = t[1].choices = supported_algorithms();
+      return t;
+    }();
+    return table;
+  }
+  static constexpr const char* type_name = "OptimizerOptions";  ///< as messages name the type
   /// Throws std::invalid_argument (FieldError for a field's rule) naming "<prefix>.<field>".
   void validate(const std::string& prefix = "options") const;
 };
-/// The algorithms OptimizerOptions::algorithm accepts.
-std::vector<std::string> supported_algorithms();
 /// True for the algorithms with native inequality constraints (LN_COBYLA, GN_ISRES).
 bool supports_constraints(const std::string& algorithm);
 
@@ -144,31 +159,43 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
 /// ---- the closed-loop tuning problem ----
 /// The weights of the closed-loop cost's terms.
 struct TuningWeights {
-  double tracking = 1.0;  ///< int ||q - q^r||^2 dt
-  double effort = 0.01;   ///< r int tau^2 dt
-  double observer = 0.1;  ///< int ||q~||^2 dt
-  double noise = 0.0;     ///< ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
-  static constexpr Range rule = Range::nonnegative();  ///< every weight
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static const FieldTable<TuningWeights>& fields();
-  static constexpr const char* type_name = "TuningWeights";
-  ///@}
+  double tracking = 1.0;  ///< of int ||q - q^r||^2 dt
+  double effort = 0.01;   ///< of r int tau^2 dt
+  double observer = 0.1;  ///< of int ||q~||^2 dt
+  double noise = 0.0;     ///< of ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<TuningWeights>& fields() {
+    using S = TuningWeights;
+    constexpr Range weight = Range::nonnegative();
+    static const FieldTable<S> table = {
+        field("tracking", &S::tracking, weight, "1/(rad^2 m s)", "weight of int ||q - q^r||^2"),
+        field("effort", &S::effort, weight, "1/(N^2 m^2 s)", "weight r of int tau^2"),
+        field("observer", &S::observer, weight, "1/(rad^2 m s)", "weight of int ||q~||^2"),
+        field("noise", &S::noise, weight, "", "weight of the gain norms"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "TuningWeights";  ///< as messages name the type
 };
 /// The constraints of a tuning: g_i(x) <= 0 for the torque, the conditioning and the abscissa.
 struct TuningConstraints {
-  double tau_max = std::numeric_limits<double>::infinity();  ///< max |tau| over the run (inf = off), > 0
-  double max_condition = 1e6;                                ///< cond(I - K), > 1
-  double sigma_min = 0.05;                                   ///< spectral abscissa <= -sigma_min, finite
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range tau_max_rule = Range::positive(), max_condition_rule = Range::above(1.0),
-                         sigma_min_rule = Range::finite();
-  static const FieldTable<TuningConstraints>& fields();
-  static constexpr const char* type_name = "TuningConstraints";
-  ///@}
+  double tau_max = std::numeric_limits<double>::infinity();  ///< over the run (inf = off)
+  double max_condition = 1e6;
+  double sigma_min = 0.05;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<TuningConstraints>& fields() {
+    using S = TuningConstraints;
+    static const FieldTable<S> table = {
+        limit_field("tau_max", &S::tau_max, Range::positive(), "N m",
+                    "constraint max |tau| <= tau_max (absent = none)"),
+        field("max_condition", &S::max_condition, Range::above(1.0), "", "constraint cond(I - K) <= limit"),
+        field("sigma_min", &S::sigma_min, Range::finite(), "1/s", "constraint spectral abscissa <= -sigma_min"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "TuningConstraints";  ///< as messages name the type
 };
 /// The cost over the perturbed plants: the model's alone (nominal), their mean, or the worst.
 enum class RobustMode { nominal, mean, worst };
@@ -198,8 +225,7 @@ struct EnumNames<TuningObjective> {
 
 /// A tuning problem: the base design, its run, the parameters, the cost and its constraints.
 struct TuningSpec {
-  SegmentSpec base;  ///< start design; the parameters below override it
-  /// The run each evaluation simulates.
+  SegmentSpec base;  ///< the parameters below override it
   SimulationOptions simulation{.t_end = 10.0,
                                .dt = 0.02,
                                .scheme = TimeScheme::automatic,
@@ -209,35 +235,52 @@ struct TuningSpec {
                                .stop = {},
                                .law = {}};
   std::vector<Parameter> parameters;  ///< the design parameters (tunable_parameters()) and their bounds
-  TuningWeights weights;              ///< the cost's weights
-  TuningConstraints constraints;      ///< the constraints
-  RobustMode robust = RobustMode::nominal;  ///< the cost over the perturbations
-  std::vector<std::array<double, 3>> perturbations;  ///< scale factors of (a, b, c) of the true plant
-  int N = 32;                                        ///< grid of the tuning simulations (replaces base.N)
+  TuningWeights weights;
+  TuningConstraints constraints;
+  RobustMode robust = RobustMode::nominal;
+  std::vector<std::array<double, 3>> perturbations;  ///< scale factors (> 0) of (a, b, c) of the true plant
+  int N = 32;  ///< replaces base.N
   /// The modal evaluation (simulation.scheme = auto or modal, when it applies: modal.hpp); its
   /// tau_interval is simulation.output_interval.
   ModalOptions modal{};
-  int spectrum_N = 12;                               ///< grid of the spectral-abscissa constraint (FD)
-  /// Threads for the perturbed plants of a robust cost, or for the starts of tune_multistart
-  /// (0 = all cores); the results do not depend on it.
+  int spectrum_N = 12;  ///< finite differences
+  /// Also the threads of tune_multistart's starts; the results do not depend on it.
   int threads = 0;
   /// The perturbed plants of a robust cost also over these processes (parallel.hpp); every process
   /// gets the same evaluation. Not used by tune_multistart, whose starts are the parallel part.
   ProcessGroup processes;
-  TuningObjective objective = TuningObjective::cost;  ///< what is minimised
-  RobustnessOptions robustness{};  ///< radius and box_abscissa: the search and its grid
-  double box = 0.1;                ///< box_abscissa: half-width of the box, in (0, 1)
-  ///@{
-  /// The field table (fields.hpp): each field's rule, the table of names, units, rules and help,
-  /// and the type's name.
-  static constexpr Range N_rule = Range::count(4, 4096), spectrum_N_rule = Range::count(4, 400),
-                         scale_rule = Range::positive(), box_rule = Range::open(0, 1),
-                         threads_rule = Range::count(0, 4096);
-  /// Its own fields; the members with tables (simulation, weights, constraints, modal, robustness)
-  /// have their own.
-  static const FieldTable<TuningSpec>& fields();
-  static constexpr const char* type_name = "TuningSpec";
-  ///@}
+  TuningObjective objective = TuningObjective::cost;
+  RobustnessOptions robustness{};
+  double box = 0.1;
+
+  /// Its own fields (fields.hpp); the members with tables (simulation, weights, constraints,
+  /// modal, robustness) have their own.
+  static const FieldTable<TuningSpec>& fields() {
+    using S = TuningSpec;
+    static const FieldTable<S> table = {
+        field("robust", &S::robust, "", "robust objective over the perturbed plants"),
+        field("objective", &S::objective, "",
+              "cost (closed-loop cost), radius (maximise the robust radius), box_abscissa (worst abscissa over "
+              "the box)"),
+        field("box", &S::box, Range::open(0, 1), "", "box_abscissa: half-width of the box of plants"),
+        field("N", &S::N, Range::count(4, 4096), "", "grid of the tuning simulations"),
+        field("spectrum_N", &S::spectrum_N, Range::count(4, 400), "", "grid of the abscissa constraint"),
+        field("threads", &S::threads, Range::count(0, 4096), "",
+              "threads for the perturbed plants of a robust cost (0 = all cores)"),
+    };
+    return table;
+  }
+  /// The members with tables of their own (fields.hpp).
+  static constexpr auto parts() {
+    using S = TuningSpec;
+    return std::tuple{part("base", &S::base, "the start design"),
+                      part("simulation", &S::simulation, "the run each evaluation simulates"),
+                      part("weights", &S::weights, "the cost's weights"),
+                      part("constraints", &S::constraints, "the constraints"),
+                      part("modal", &S::modal, "the modal evaluation"),
+                      part("robustness", &S::robustness, "radius and box_abscissa: the search and its grid")};
+  }
+  static constexpr const char* type_name = "TuningSpec";  ///< as messages name the type
   /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path
   /// under `prefix` ("tuning.N", "tuning.simulation.t_end", "tuning.weights.effort").
   void validate(const std::string& prefix = "tuning") const;

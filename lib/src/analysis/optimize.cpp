@@ -70,27 +70,6 @@ std::vector<std::string> supported_algorithms() {
 
 bool supports_constraints(const std::string& a) { return a == "LN_COBYLA" || a == "GN_ISRES"; }
 
-const FieldTable<OptimizerOptions>& OptimizerOptions::fields() {
-  using S = OptimizerOptions;
-  static const FieldTable<S> table = [] {
-    FieldTable<S> t = {
-        field("algorithm", &S::algorithm, Range::finite(), "", "NLopt algorithm"),
-        field("local_algorithm", &S::local_algorithm, Range::finite(), "", "local optimiser of G_MLSL_LDS"),
-        field("max_evaluations", &S::max_evaluations, max_evaluations_rule, "", "evaluation budget"),
-        field("ftol_rel", &S::ftol_rel, tolerance_rule, "", "relative objective tolerance"),
-        field("xtol_rel", &S::xtol_rel, tolerance_rule, "", "relative parameter tolerance"),
-        field("max_time_s", &S::max_time_s, max_time_rule, "s", "time limit in s (0 = none)"),
-        field("seed", &S::seed, seed_rule, "", "NLopt seed and the seed of the sampled plants"),
-        field("penalty", &S::penalty, penalty_rule, "",
-              "weight of the constraint violations for algorithms without constraints")
-            .library(),
-    };
-    t[0].choices = t[1].choices = supported_algorithms();
-    return t;
-  }();
-  return table;
-}
-
 void OptimizerOptions::validate(const std::string& prefix) const {
   (void)algorithm_of(algorithm, field_name(prefix, "algorithm"));
   if (algorithm == "G_MLSL_LDS") {

@@ -34,54 +34,6 @@ PlantCoefficients scaled_plant(const PlantCoefficients& model, const PlantScale&
   return p;
 }
 
-namespace {
-// RobustnessOptions::parameters as the text "a,b,c,d".
-Field<RobustnessOptions> parameters_field() {
-  using S = RobustnessOptions;
-  Field<S> f;
-  f.name = f.member = "parameters";
-  f.type = FieldType::text;
-  f.help = "the coefficients that may be off, comma-separated (of a, b, c, d)";
-  f.get = [](const S& s) -> std::optional<FieldValue> {
-    std::string t;
-    for (Uncertain u : s.parameters) {
-      if (!t.empty()) t += ',';
-      t += to_string(u);
-    }
-    return t;
-  };
-  f.set = [](S& s, const FieldValue& v) {
-    s.parameters.clear();
-    std::string item;
-    for (std::istringstream in(std::get<std::string>(v)); std::getline(in, item, ',');) {
-      item.erase(0, item.find_first_not_of(' '));
-      item.erase(item.find_last_not_of(' ') + 1);
-      s.parameters.push_back(parse_enum<Uncertain>(item, "parameters"));  // an empty item is refused
-    }
-  };
-  return f;
-}
-}  // namespace
-
-const FieldTable<RobustnessOptions>& RobustnessOptions::fields() {
-  using S = RobustnessOptions;
-  static const FieldTable<S> table = {
-      parameters_field(),
-      field("N", &S::N, N_rule, "", "finite-difference intervals of the closed-loop spectra"),
-      field("space", &S::space, Range::finite(), "", "closed-loop spectra: finite_difference or spectral"),
-      field("required_decay", &S::required_decay, required_decay_rule, "1/s",
-            "a plant fails when its abscissa > -required_decay"),
-      field("r_max", &S::r_max, r_max_rule, "", "largest radius searched"),
-      field("tolerance", &S::tolerance, tolerance_rule, "", "accuracy of the radius"),
-      field("local_evaluations", &S::local_evaluations, evaluations_rule, "", "local search (LN_BOBYQA) per box"),
-      field("global_evaluations", &S::global_evaluations, evaluations_rule, "",
-            "global search (GN_DIRECT_L) per final box"),
-      field("margin_rise", &S::margin_rise, margin_rise_rule, "", "margins: a factor is searched up to 1 + margin_rise"),
-      field("threads", &S::threads, threads_rule, "", "threads for the corners of a box and the map (0 = all cores)"),
-  };
-  return table;
-}
-
 void RobustnessOptions::validate(const std::string& prefix) const {
   const std::string p = field_name(prefix, "parameters");
   if (parameters.empty()) throw FieldError(p, "must name at least one of a, b, c, d");
@@ -90,7 +42,7 @@ void RobustnessOptions::validate(const std::string& prefix) const {
       if (parameters[i] == parameters[j]) throw FieldError(p, "names " + to_string(parameters[i]) + " twice");
   check_fields(*this, fields(), prefix);
   if (space == SpaceScheme::spectral)
-    SegmentSpec::spectral_N_rule.check(field_name(prefix, "N"), N, "(the spectral degree)");
+    SpaceGrid::degree_range.check(field_name(prefix, "N"), N, "(the spectral degree)");
 }
 
 RobustnessAnalysis::RobustnessAnalysis(const SegmentSpec& design, const RobustnessOptions& options)

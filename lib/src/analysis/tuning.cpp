@@ -15,27 +15,6 @@
 
 namespace hyperarm {
 
-const FieldTable<TuningWeights>& TuningWeights::fields() {
-  using S = TuningWeights;
-  static const FieldTable<S> table = {
-      field("tracking", &S::tracking, rule, "1/(rad^2 m s)", "weight of int ||q - q^r||^2"),
-      field("effort", &S::effort, rule, "1/(N^2 m^2 s)", "weight r of int tau^2"),
-      field("observer", &S::observer, rule, "1/(rad^2 m s)", "weight of int ||q~||^2"),
-      field("noise", &S::noise, rule, "", "weight of the gain norms"),
-  };
-  return table;
-}
-
-const FieldTable<TuningConstraints>& TuningConstraints::fields() {
-  using S = TuningConstraints;
-  static const FieldTable<S> table = {
-      limit_field("tau_max", &S::tau_max, tau_max_rule, "N m", "constraint max |tau| <= tau_max (absent = none)"),
-      field("max_condition", &S::max_condition, max_condition_rule, "", "constraint cond(I - K) <= limit"),
-      field("sigma_min", &S::sigma_min, sigma_min_rule, "1/s", "constraint spectral abscissa <= -sigma_min"),
-  };
-  return table;
-}
-
 // ---------------------------------------------------------------- closed-loop tuning
 namespace {
 template <class S>
@@ -91,21 +70,6 @@ TuningSpec TuningSpec::on_this_process(int n_threads) const {
   return s;
 }
 
-const FieldTable<TuningSpec>& TuningSpec::fields() {
-  using S = TuningSpec;
-  static const FieldTable<S> table = {
-      field("robust", &S::robust, Range::finite(), "", "robust objective over the perturbed plants"),
-      field("objective", &S::objective, Range::finite(), "",
-            "cost (closed-loop cost), radius (maximise the robust radius), box_abscissa (worst abscissa over "
-            "the box)"),
-      field("box", &S::box, box_rule, "", "box_abscissa: half-width of the box of plants"),
-      field("N", &S::N, N_rule, "", "grid of the tuning simulations"),
-      field("spectrum_N", &S::spectrum_N, spectrum_N_rule, "", "grid of the abscissa constraint"),
-      field("threads", &S::threads, threads_rule, "", "threads for the perturbed plants of a robust cost (0 = all cores)"),
-  };
-  return table;
-}
-
 void TuningSpec::validate(const std::string& prefix) const {
   const auto name = [&prefix](const std::string& f) { return field_name(prefix, f); };
   if (parameters.empty()) throw FieldError(name("parameters"), "must hold at least one parameter");
@@ -119,7 +83,7 @@ void TuningSpec::validate(const std::string& prefix) const {
   if (robust != RobustMode::nominal && perturbations.empty())
     throw FieldError(name("robust"), "= " + to_string(robust) + " needs " + name("perturbations"));
   for (const auto& f : perturbations)
-    for (double v : f) scale_rule.check(name("perturbations") + " (scale factor)", v);
+    for (double v : f) Range::positive().check(name("perturbations") + " (scale factor)", v);
   robustness.validate(name("robustness"));
   modal.validate(name("modal"));
 }

@@ -8,17 +8,6 @@
 
 namespace hyperarm {
 
-const FieldTable<ArmOptions>& ArmOptions::fields() {
-  using S = ArmOptions;
-  static const FieldTable<S> table = {
-      field("sample_period", &S::sample_period, sample_period_rule, "s",
-            "sample period T: each torque is held for T")
-          .library(),
-      field("dt", &S::dt, dt_rule, "s", "integration step inside a period (0 = T)").library(),
-  };
-  return table;
-}
-
 void ArmOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (dt > 0.0) {

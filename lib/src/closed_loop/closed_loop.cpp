@@ -14,29 +14,7 @@
 
 namespace hyperarm {
 
-const FieldTable<SensorSpec>& SensorSpec::fields() {
-  using S = SensorSpec;
-  static const FieldTable<S> table = {
-      field("noise", &S::noise, noise_rule, "rad/m", "std of additive sensor noise"),
-      field("sample_period", &S::sample_period, sample_period_rule, "s", "sampling period (0 = continuous)"),
-      field("seed", &S::seed, seed_rule, "", "noise seed"),
-  };
-  return table;
-}
-
 void SensorSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
-
-const FieldTable<SegmentSpec>& SegmentSpec::fields() {
-  using S = SegmentSpec;
-  static const FieldTable<S> table = {
-      field("N", &S::N, N_rule, "", "spatial intervals (finite_difference) or degree (spectral)"),
-      field("space", &S::space, Range::finite(), "",
-            "space: finite_difference (second order) or spectral (Legendre-Gauss-Lobatto)"),
-      field("viscosity", &S::viscosity, viscosity_rule, "", "numerical viscosity eta"),
-      limit_field("tau_max", &S::tau_max, tau_max_rule, "N m", "torque limit |tau| <= tau_max (absent = none)"),
-  };
-  return table;
-}
 
 SegmentSpec default_scenario() {
   SegmentSpec s;
@@ -67,7 +45,7 @@ void SegmentSpec::validate(const std::string& prefix) const {
   sensors.validate(name("sensors"));
   taper.validate(name("taper"));
   check_fields(*this, fields(), prefix);
-  if (space == SpaceScheme::spectral) spectral_N_rule.check(name("N"), N, "(the spectral degree)");
+  if (space == SpaceScheme::spectral) SpaceGrid::degree_range.check(name("N"), N, "(the spectral degree)");
   if (reference.active) require_finite(name("reference.tip_angle"), reference.tip_angle);
   if (true_plant) {
     true_plant->validate(name("true_plant"));
@@ -366,15 +344,15 @@ SpectrumResult closed_loop_spectrum_at(const ClosedLoop& loop) {
 
 SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck& check) {
   if (!loop.ok()) throw std::invalid_argument("closed_loop_spectrum: " + loop.message());
-  SpectrumCheck::modes_rule.check("spectrum check modes", check.modes);
+  rule_of<SpectrumCheck>("modes").check("spectrum check modes", check.modes);
   check.validate("check");
   SpectrumResult r = closed_loop_spectrum_at(loop);
   if (!r.ok() || check.modes == 0) return r;
   SegmentSpec coarse = loop.spec();
   coarse.N = loop.spec().N / 2;
   const bool coarse_exists =
-      coarse.N >= SegmentSpec::N_rule.lo &&
-      (coarse.space != SpaceScheme::spectral || coarse.N >= SegmentSpec::spectral_N_rule.lo);
+      coarse.N >= rule_of<SegmentSpec>("N").lo &&
+      (coarse.space != SpaceScheme::spectral || coarse.N >= SpaceGrid::degree_range.lo);
   if (!coarse_exists) {
     mark_unverified(r, check, member_name<SegmentSpec>("N"), coarse.N);
     return r;
@@ -403,22 +381,6 @@ std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, in
   auto c = target_spectrum(a, p.b, spec.controller.cbar, l, modes);
   v.insert(v.end(), c.begin(), c.end());
   return slowest_modes(v, -1);
-}
-
-const FieldTable<SimulationOptions>& SimulationOptions::fields() {
-  using S = SimulationOptions;
-  static const FieldTable<S> table = {
-      field("t_end", &S::t_end, t_end_rule, "s", "simulated time"),
-      field("dt", &S::dt, dt_rule, "s", "time step"),
-      field("scheme", &S::scheme, Range::finite(), "",
-            "time integrator (auto: exact when the loop is linear and small; for tuning costs first modal, the "
-            "nominal loop's modal solution without step or grid)"),
-      field("output_interval", &S::output_interval, output_interval_rule, "s", "time-series spacing"),
-      field("shape_times", &S::shape_times, Range::finite(), "s",
-            "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)"),
-      field("max_steps", &S::max_steps, max_steps_rule, "", "limit on t_end / dt, checked before a run"),
-  };
-  return table;
 }
 
 void SimulationOptions::validate(const std::string& prefix) const {

@@ -10,42 +10,6 @@
 
 namespace hyperarm {
 
-const FieldTable<EnvOptions>& EnvOptions::fields() {
-  using S = EnvOptions;
-  static const FieldTable<S> table = {
-      field("observe", &S::observe, Range::finite(), "", "what is observed: sensors, estimate or state")
-          .library(),
-      field("episode_steps", &S::episode_steps, episode_steps_rule, "",
-            "periods per episode (then truncated)")
-          .library(),
-      field("sample_period", &S::sample_period, sample_period_rule, "s", "T: each action is held for T")
-          .library(),
-      field("dt", &S::dt, dt_rule, "s", "integration step inside a period (0 = T)").library(),
-      field("torque_limit", &S::torque_limit, torque_limit_rule, "N m", "|tau| <= torque_limit").library(),
-      field("sensor_noise", &S::sensor_noise, sensor_noise_rule, "rad",
-            "the sensors' noise (< 0: each segment's sensors.noise)")
-          .library(),
-      field("reward", &S::reward, Range::finite(), "", "the reward's tracking term: tuning or tip").library(),
-      field("w_tracking", &S::w_tracking, weight_rule, "", "reward weight of ||q - q^r||^2").library(),
-      field("w_effort", &S::w_effort, weight_rule, "", "reward weight of tau^2").library(),
-      field("max_angle", &S::max_angle, max_angle_rule, "rad",
-            "terminated when max |q| exceeds it (0 = never)")
-          .library(),
-      field("divergence_reward", &S::divergence_reward, divergence_reward_rule, "",
-            "the reward of the period in which the state diverges")
-          .library(),
-      field("randomize_a", &S::randomize_a, randomize_rule, "", "true a = a (1 + U(-r, r)) per episode")
-          .library(),
-      field("randomize_b", &S::randomize_b, randomize_rule, "", "true b = b (1 + U(-r, r)) per episode")
-          .library(),
-      field("randomize_c", &S::randomize_c, randomize_rule, "", "true c = c (1 + U(-r, r)) per episode")
-          .library(),
-      field("randomize_d", &S::randomize_d, randomize_rule, "", "true d = d (1 + U(-r, r)) per episode")
-          .library(),
-  };
-  return table;
-}
-
 void EnvOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   ArmOptions{.sample_period = sample_period, .dt = dt}.validate(prefix);

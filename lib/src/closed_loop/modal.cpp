@@ -14,28 +14,6 @@
 
 namespace hyperarm {
 
-const FieldTable<ModalOptions>& ModalOptions::fields() {
-  using S = ModalOptions;
-  static const FieldTable<S> table = {
-      field("observer_modes", &S::observer_modes, modes_rule, "",
-            "modal costs: observer target modes N_o (with N_o/2, N_o/4 for the extrapolation)"),
-      field("controller_modes", &S::controller_modes, modes_rule, "", "modal costs: free controller target modes N_c"),
-      field("gram_modes", &S::gram_modes, gram_rule, "", "modes of the Gram matrix's continuous part E").library(),
-      field("observer_nodes", &S::observer_nodes, nodes_rule, "",
-            "Gauss-Legendre nodes of the observer's projections (0 = N_o + 16)")
-          .library(),
-      field("controller_nodes", &S::controller_nodes, nodes_rule, "",
-            "Gauss-Legendre nodes of the controller's projections (0 = N_c + 8)")
-          .library(),
-      field("estimate_error", &S::estimate_error, Range::finite(), "",
-            "extrapolate over N/2, N/4 and estimate the error")
-          .library(),
-      field("tau_interval", &S::tau_interval, tau_interval_rule, "s", "spacing of the samples of tau for max |tau|")
-          .library(),
-  };
-  return table;
-}
-
 void ModalOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 std::string modal_inapplicability(const SegmentSpec& sp) {

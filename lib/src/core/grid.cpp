@@ -10,7 +10,7 @@ namespace hyperarm {
 
 UniformGrid uniform_grid(double l, int N) {
   Range::positive().check("l", l);
-  SpaceGrid::intervals_rule.check("N", N);
+  SpaceGrid::intervals_range.check("N", N);
   UniformGrid g;
   g.N = N;
   g.h = l / N;
@@ -84,7 +84,7 @@ SpaceGrid space_grid(SpaceScheme scheme, double l, int N) {
     return g;
   }
   Range::positive().check("l", l);
-  SpaceGrid::degree_rule.check("N", N);
+  SpaceGrid::degree_range.check("N", N);
   g.N = N;
   g.l = l;
   g.h = l / N;

@@ -71,9 +71,5 @@ bool all_finite(const std::vector<double>& v) {
 
 void require_finite(const std::string& field, double v) { Range::finite().check(field, v); }
 void require_positive(const std::string& field, double v) { Range::positive().check(field, v); }
-void require_nonnegative(const std::string& field, double v) { Range::nonnegative().check(field, v); }
-void require_in_range(const std::string& field, double v, double lo, double hi) {
-  Range::closed(lo, hi).check(field, v);
-}
 
 }  // namespace hyperarm

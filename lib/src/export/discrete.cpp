@@ -15,24 +15,6 @@
 
 namespace hyperarm {
 
-const FieldTable<ExportOptions>& ExportOptions::fields() {
-  using S = ExportOptions;
-  static const FieldTable<S> table = {
-      field("sample_period", &S::sample_period, sample_period_rule, "s", "T: the controller's sample period"),
-      field("degree", &S::degree, degree_rule, "",
-            "the observer exported: on the spectral Galerkin grid of this degree (>= 4); 0 = simulation.space and N"),
-      field("order", &S::order, order_rule, "", "observer states kept (its slowest modes); 0 = all of them"),
-      field("method", &S::method, Range::finite(), "",
-            "foh (the sensors linear between samples, the torque the design's over the period; second order in T), "
-            "zoh (held readings) or tustin"),
-      field("delay_samples", &S::delay_samples, delay_samples_rule, "",
-            "1: the torque computed at a sample is applied at the next"),
-      field("precision", &S::precision, Range::finite(), "",
-            "the generated code's arithmetic: double or float"),
-  };
-  return table;
-}
-
 void ExportOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (degree > 0 && degree < 4)

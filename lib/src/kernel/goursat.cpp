@@ -355,33 +355,6 @@ GoursatSolution GoursatSolution::with_status(Status status, std::string message)
   return s;
 }
 
-const FieldTable<GoursatOptions>& GoursatOptions::fields() {
-  using S = GoursatOptions;
-  static const FieldTable<S> table = {
-      field("method", &S::method, Range::finite(), "", "kernel solver"),
-      field("grid", &S::grid, grid_rule, "", "lattice intervals M (marching, sparse)"),
-      field("degree", &S::degree, degree_rule, "", "Chebyshev degree n (high_order)"),
-      field("quadrature_points", &S::quadrature_points, quadrature_points_rule, "",
-            "Gauss points per panel of the integral equation (high_order; 0 = n/2 + 6)")
-          .library(),
-      field("picard_tolerance", &S::picard_tolerance, picard_tolerance_rule, "",
-            "Picard iteration stops at this relative update (high_order)")
-          .library(),
-      field("picard_max_iterations", &S::picard_max_iterations, picard_iterations_rule, "",
-            "Picard iterations before the dense solve (high_order)")
-          .library(),
-      field("estimate_error", &S::estimate_error, Range::finite(), "",
-            "marching: also solve on M/2 for the error estimate")
-          .library(),
-      field("extrapolation", &S::extrapolation, extrapolation_rule, "",
-            "Richardson extrapolation over k halvings of the lattice: order 2 + 2k (Dirichlet edge), 2 + k "
-            "(Neumann) (marching, sparse)"),
-      field("tolerance", &S::tolerance, tolerance_rule, "",
-            "error estimate allowed, times max(1, max|K|) (high_order raises its degree; 0 = no check)"),
-  };
-  return table;
-}
-
 void GoursatOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (quadrature_points == 1)

@@ -7,21 +7,6 @@
 
 namespace hyperarm {
 
-const FieldTable<ObserverTarget>& ObserverTarget::fields() {
-  using S = ObserverTarget;
-  static const FieldTable<S> table = {
-      field("cbar", &S::cbar, cbar_rule, "1/s^2", "observer target reaction cbar (< 0 decays)")
-          .tunable_parameter(),
-      field("theta", &S::theta, theta_rule, "", "split of the diagonal jump").tunable_parameter(),
-      field("C0", &S::C0, C_rule, "1/m", "k0(l, l)").tunable_parameter(),
-      field("C1", &S::C1, C_rule, "1/m", "k1(0, 0)").tunable_parameter(),
-      field("damping", &S::damping, damping_rule, "s/m",
-            "c_o: tip-rate injection, a boundary damper on the observer error (needs dy_l/dt)")
-          .tunable_parameter(),
-  };
-  return table;
-}
-
 void ObserverTarget::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)

@@ -7,31 +7,7 @@
 
 namespace hyperarm {
 
-const FieldTable<PhysicalParameters>& PhysicalParameters::fields() {
-  using S = PhysicalParameters;
-  static const FieldTable<S> table = {
-      field("EI", &S::EI, EI_rule, "N m^2", "bending stiffness"),
-      field("I_rho", &S::I_rho, I_rho_rule, "kg m", "rotational inertia density"),
-      field("b1", &S::b1, b1_rule, "N m s", "distributed damping"),
-      field("c1", &S::c1, c1_rule, "N m", "elastic foundation term"),
-      field("l", &S::l, PlantCoefficients::l_rule, "m", "segment length"),
-  };
-  return table;
-}
-
 void PhysicalParameters::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
-
-const FieldTable<PlantCoefficients>& PlantCoefficients::fields() {
-  using S = PlantCoefficients;
-  static const FieldTable<S> table = {
-      field("a", &S::a, a_rule, "m^2/s^2", "wave speed squared EI/I_rho"),
-      field("b", &S::b, b_rule, "1/s", "damping -b1/I_rho (< 0 dissipative)"),
-      field("c", &S::c, c_rule, "1/s^2", "reaction -c1/I_rho (> 0 unstable)"),
-      field("d", &S::d, d_rule, "1/(N m^2)", "input gain 1/EI"),
-      field("l", &S::l, l_rule, "m", "segment length"),
-  };
-  return table;
-}
 
 PlantCoefficients PlantCoefficients::from_physical(const PhysicalParameters& p) {
   p.validate("plant");

@@ -9,29 +9,6 @@
 
 namespace hyperarm {
 
-const FieldTable<Taper>& Taper::fields() {
-  using S = Taper;
-  static const FieldTable<S> table = {
-      field("law", &S::law, Range::finite(), "",
-            "how the profiles are given: uniform, cone, polynomial or table"),
-      field("radius_ratio", &S::radius_ratio, radius_ratio_rule, "",
-            "cone: tip radius / base radius (EI, I_rho ~ r^4, c1 ~ r^2, each of mean 1)"),
-      field("stiffness", &S::stiffness, Range::finite(), "",
-            "EI / EI_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
-      field("inertia", &S::inertia, Range::finite(), "",
-            "I_rho / I_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
-      field("foundation", &S::foundation, Range::finite(), "",
-            "c1 / c1_ref: polynomial, in powers of s/l, constant first; table, at positions (empty = 1)"),
-      field("positions", &S::positions, Range::finite(), "",
-            "table: the samples' s/l, increasing from 0 to 1"),
-      field("fit_degree", &S::fit_degree, fit_degree_rule, "",
-            "table: the least-squares Chebyshev fits' degree (0 = min(n - 1, 2 sqrt(n)) for n samples)"),
-      field("fit_tolerance", &S::fit_tolerance, fit_tolerance_rule, "",
-            "table: the largest miss of a sample allowed, relative to the largest sample"),
-  };
-  return table;
-}
-
 namespace {
 
 // A table's least-squares fit in x = s / l on [0, 1], and its largest miss of a sample.

@@ -87,22 +87,6 @@ double FredholmOperator::Factor::factorise(const Eigen::MatrixXd& A) {
   return cond;
 }
 
-const FieldTable<FredholmOptions>& FredholmOptions::fields() {
-  using S = FredholmOptions;
-  static const FieldTable<S> table = {
-      field("rule", &S::rule, Range::finite(), "", "Fredholm quadrature rule"),
-      field("nodes", &S::nodes, nodes_rule, "", "Fredholm nodes n"),
-      field("piece_points", &S::piece_points, piece_points_rule, "",
-            "points of each piece's rule (0 = nodes / 2 + 4)")
-          .library(),
-      field("backend", &S::backend, Range::finite(), "", "linear solver of I - K").library(),
-      field("max_condition", &S::max_condition, max_condition_rule, "",
-            "refuse (ill_conditioned) above this condition estimate of I - K")
-          .library(),
-  };
-  return table;
-}
-
 void FredholmOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 namespace {

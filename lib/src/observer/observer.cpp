@@ -75,19 +75,6 @@ std::string parameters(const ObserverTarget& t) {
 }
 }  // namespace
 
-const FieldTable<ObserverDesignOptions>& ObserverDesignOptions::fields() {
-  using S = ObserverDesignOptions;
-  static const FieldTable<S> table = {
-      field("variant", &S::variant, Range::finite(), "", "corrected (MATH.md) or paper (printed (4.23)-(4.24))"),
-      field("closed_form_kernels", &S::closed_form_kernels, Range::finite(), "",
-            "use the exact kernels whenever they exist (constant c)")
-          .library(),
-      field("gains_tolerance", &S::gains_tolerance, gains_tolerance_rule, "",
-            "error allowed of the gains in their integral equations (0 = no check)"),
-  };
-  return table;
-}
-
 void ObserverDesignOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   kernel.validate(field_name(prefix, "kernel"));

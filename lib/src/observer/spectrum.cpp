@@ -127,27 +127,7 @@ void finish_spectrum(SpectrumResult& r, Clock::time_point t0) {
 
 }  // namespace detail
 
-const FieldTable<SpectrumCheck>& SpectrumCheck::fields() {
-  using S = SpectrumCheck;
-  static const FieldTable<S> table = {
-      field("modes", &S::modes, modes_rule, "", "slowest eigenvalues checked against N/2 (0 = no estimate)")
-          .library(),
-      field("tolerance", &S::tolerance, tolerance_rule, "",
-            "relative error allowed of the printed eigenvalues, estimated against N/2 (0 = no check)"),
-  };
-  return table;
-}
-
 void SpectrumCheck::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
-
-const FieldTable<SpectrumOptions>& SpectrumOptions::fields() {
-  using S = SpectrumOptions;
-  static const FieldTable<S> table = {
-      field("discretisation", &S::discretisation, Range::finite(), "", "error-system discretisation"),
-      field("N", &S::N, N_rule, "", "intervals (finite_difference) or degree (collocation)"),
-  };
-  return table;
-}
 
 void SpectrumOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
@@ -211,7 +191,7 @@ SpectrumResult error_system_spectrum(const ObserverDesign& d, const SpectrumOpti
   o.validate("options");
   SpectrumResult r = error_system_spectrum_at(d, o);
   if (!r.ok() || o.check.modes == 0) return r;
-  if (o.N / 2 < SpectrumOptions::N_rule.lo) {
+  if (o.N / 2 < rule_of<SpectrumOptions>("N").lo) {
     mark_unverified(r, o.check, member_name<SpectrumOptions>("N"), o.N / 2);
     return r;
   }

@@ -25,18 +25,6 @@ const ControlLaw& control_law(ControllerType type) {
                               to_string(type) + "'");
 }
 
-const FieldTable<ControllerSpec>& ControllerSpec::fields() {
-  using S = ControllerSpec;
-  static const FieldTable<S> table = {
-      field("type", &S::type, Range::finite(), "", "the control law (control.hpp)"),
-      field("cbar", &S::cbar, cbar_rule, "1/s^2", "controller target reaction cbar_c (< 0 decays)")
-          .tunable_parameter(),
-      field("damping", &S::damping, damping_rule, "s/m", "boundary damper c_d of the controller target")
-          .tunable_parameter(),
-  };
-  return table;
-}
-
 void ControllerSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 }  // namespace hyperarm

@@ -1,0 +1,153 @@
+"""The classes of the structs with field tables (bind_struct.hpp), each derived from its table, and
+the C++ documentation derived from the same rows (docs/field_docs.py, Doxygen's input filter)."""
+import copy
+import glob
+import importlib.util
+import os
+import pickle
+
+import pytest
+
+import hyperarm as ha
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.join(HERE, "..", "..")
+HEADERS = sorted(glob.glob(os.path.join(ROOT, "lib", "include", "hyperarm", "*.hpp")))
+
+# Every struct with a table that Python has as a class.
+TABLED = [name for name in dir(ha) if isinstance(getattr(ha, name), type) and hasattr(getattr(ha, name), "fields")
+          and callable(getattr(getattr(ha, name), "fields"))]
+
+
+def make(cls):
+    """A default instance (a tuning needs a parameter to be valid)."""
+    if cls is ha.TuningSpec:
+        return cls(ha.SegmentSpec(), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)])
+    return cls()
+
+
+def field_docs():
+    spec = importlib.util.spec_from_file_location("field_docs", os.path.join(ROOT, "docs", "field_docs.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_struct_with_a_table_is_a_class():
+    expected = {"PlantCoefficients", "PhysicalParameters", "ObserverTarget", "ControllerSpec", "GoursatOptions",
+                "FredholmOptions", "ObserverDesignOptions", "SensorSpec", "SegmentSpec", "SimulationOptions",
+                "SpectrumCheck", "SpectrumOptions", "ModalOptions", "OptimizerOptions", "TuningWeights",
+                "TuningConstraints", "TuningSpec", "RobustnessOptions", "Taper", "ExportOptions", "ArmOptions",
+                "EnvOptions"}
+    assert expected <= set(TABLED)
+
+
+@pytest.mark.parametrize("name", TABLED)
+def test_defaults_properties_and_repr_come_from_the_rows(name):
+    cls = getattr(ha, name)
+    obj = make(cls)
+    for row in cls.fields():
+        value = getattr(obj, row["name"])
+        assert value == row["default"], (name, row["name"])
+        doc = getattr(cls, row["name"]).__doc__
+        assert doc.startswith(row["help"]), (name, row["name"], doc)
+        if row["unit"]:
+            assert f"[{row['unit']}]" in doc
+        if row["type"] in ("number", "integer"):
+            assert row["rule"] in doc
+        assert f"{row['name']}=" in repr(obj)
+    assert obj == make(cls) and not (obj != make(cls))
+
+
+def test_a_keyword_sets_its_field_and_a_broken_rule_names_the_attribute():
+    g = ha.GoursatOptions(grid=64, method="marching")
+    assert (g.grid, g.method) == (64, "marching")
+    with pytest.raises(ValueError, match=r"^grid must be in \[2, 32768\], got 1$"):
+        ha.GoursatOptions(grid=1)
+    with pytest.raises(ValueError, match=r"^grid must be in \[2, 32768\], got 1$"):
+        g.grid = 1
+    assert g.grid == 64  # a refused value leaves the field as it was
+    with pytest.raises(ValueError, match="grid has the wrong type"):
+        g.grid = 2.5
+    with pytest.raises(TypeError, match="unknown keyword 'gird'"):
+        ha.GoursatOptions(gird=64)
+    with pytest.raises(ValueError, match="theta must be in \\[0, 1\\], got 2"):
+        ha.ObserverTarget(theta=2.0)
+
+
+def test_optional_rows_are_none_when_absent():
+    s = ha.SegmentSpec()
+    assert s.tau_max is None
+    s.tau_max = 5.0
+    assert s.tau_max == 5.0
+    s.tau_max = None
+    assert s.tau_max is None
+    c = ha.TuningConstraints(tau_max=3.0)
+    assert c.tau_max == 3.0
+
+
+def test_parts_are_the_nested_structs_by_reference():
+    s = ha.SegmentSpec()
+    s.observer_options.fredholm.nodes = 24
+    s.observer_options.kernel.method = "marching"
+    s.sensors.noise = 0.01
+    assert s.observer_options.fredholm.nodes == 24
+    assert s.observer_options.kernel.method == "marching"
+    assert s.sensors.noise == 0.01
+    assert s.true_plant is None
+    s.true_plant = ha.PlantCoefficients(c=2.0)
+    assert s.true_plant.c == 2.0
+    t = ha.TuningSpec(ha.SegmentSpec(N=16), [ha.Parameter("controller.cbar", -8.0, -1.0, -4.0)])
+    t.simulation.t_end = 2.5
+    t.weights.effort = 0.5
+    assert (t.simulation.t_end, t.weights.effort, t.base.N) == (2.5, 0.5, 16)
+    with pytest.raises(ValueError, match=r"^t_end must be > 0, got -1$"):
+        t.simulation.t_end = -1.0
+    assert t.simulation.t_end == 2.5
+
+
+def test_a_list_of_names_is_a_list():
+    r = ha.RobustnessOptions(parameters=["a", "c"])
+    assert r.parameters == ["a", "c"]
+    with pytest.raises(ValueError):
+        ha.RobustnessOptions(parameters=["a", "q"])
+    with pytest.raises(ValueError, match="at least one"):
+        ha.RobustnessOptions(parameters=[])
+
+
+@pytest.mark.parametrize("name", ["PlantCoefficients", "ObserverTarget", "ControllerSpec", "GoursatOptions",
+                                  "FredholmOptions", "ObserverDesignOptions", "SensorSpec", "ExportOptions",
+                                  "TuningWeights", "TuningConstraints", "ModalOptions", "PhysicalParameters"])
+def test_pickling_keeps_every_field(name):
+    cls = getattr(ha, name)
+    obj = cls()
+    for row in cls.fields():  # a value other than the default where the rule allows one
+        if row["type"] == "integer" and row["name"] != "seed":
+            v = getattr(obj, row["name"])
+            try:
+                setattr(obj, row["name"], v + 1)
+            except ValueError:
+                pass
+    back = pickle.loads(pickle.dumps(obj))
+    assert back == obj and copy.deepcopy(obj) == obj
+
+
+def test_the_doxygen_brief_of_a_row_is_its_help_unit_and_rule():
+    fd = field_docs()
+    seen = 0
+    for header in HEADERS:
+        text = open(header, encoding="utf-8").read()
+        for name in TABLED:
+            if f"struct {name} {{" not in text:
+                continue
+            briefs = fd.described(text, name)
+            for row in getattr(ha, name).fields():
+                brief = briefs[row["member"]]
+                expected = row["help"] + (f" [{row['unit']}]" if row["unit"] else "")
+                if row["type"] in ("number", "integer"):
+                    expected += "; " + row["rule"]
+                assert brief == expected, (name, row["name"])
+                seen += 1
+            filtered = fd.filtered(text)
+            assert filtered.count("\n") == text.count("\n")  # Doxygen's line numbers are the header's
+    assert seen > 100
