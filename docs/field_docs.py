@@ -20,6 +20,9 @@ STRUCT = re.compile(r"^\s*struct\s+(\w+)\s*\{")
 TABLE = re.compile(r"static const FieldTable<(\w+)>& fields\(\)\s*\{")
 MEMBER = re.compile(r"^(?P<decl>\s*[A-Za-z_][\w:<>,\s\*&]*?\b(?P<name>\w+)\s*(?:=[^;]*|\{[^;]*\})?;)"
                     r"(?P<rest>\s*///<\s*(?P<note>.*))?\s*$")
+# The first line of a member whose initialiser runs over several lines: "T name{.a = 1," (its brief
+# goes in front, as /** ... */, to keep the line count).
+OPENING = re.compile(r"^(?P<indent>\s*)(?P<decl>[A-Za-z_][\w:<>,\*&]*\s+(?P<name>\w+)\s*\{[^;]*)$")
 
 
 def call_args(text, start):
@@ -154,9 +157,10 @@ def undescribed(text):
         if s and "{" in code:
             stack.append((s.group(1), described(text, s.group(1)), depth + 1))
         elif stack and depth == stack[-1][2] and stack[-1][1]:
-            m = MEMBER.match(line)
+            m = MEMBER.match(line) or OPENING.match(line)
             if m and not re.match(r"\s*(static|using|return|friend)\b", line) and "(" not in m.group("decl"):
-                if m.group("name") not in stack[-1][1] and not m.group("note") and not comment:
+                note = m.groupdict().get("note")
+                if m.group("name") not in stack[-1][1] and not note and not comment:
                     out.append((stack[-1][0], m.group("name")))
         comment = line.strip().startswith("///")
         depth += code.count("{") - code.count("}")
@@ -177,10 +181,13 @@ def filtered(text):
             stack.append((s.group(1), described(text, s.group(1)), depth + 1))
         elif stack and depth == stack[-1][2]:
             m = MEMBER.match(line)
+            o = OPENING.match(line)
             rows = stack[-1][1]
             if m and m.group("name") in rows:
                 note = m.group("note")
                 line = m.group("decl") + "  ///< " + rows[m.group("name")] + (f"; {note}" if note else "")
+            elif o and o.group("name") in rows and "//" not in line:
+                line = o.group("indent") + "/** " + rows[o.group("name")].replace("*/", "* /") + " */ " + o.group("decl")
         out.append(line)
         depth += code.count("{") - code.count("}")
         while stack and depth < stack[-1][2]:
