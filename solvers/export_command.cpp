@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "command.hpp"
 #include "commands.hpp"
 #include "export_check.hpp"
 #include "hyperarm/export.hpp"
@@ -225,6 +226,27 @@ CommandResult run_export(const Scenario& sc, const std::string& out_dir, bool ch
        << ".h,.c,controller.json,summary.json}\n";
   r.text = text.str();
   return r;
+}
+
+Command export_command() {
+  struct Own {
+    std::string out_dir;
+    bool check = false;
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "export";
+  c.help = "The design as a discrete-time controller in C99 at export.sample_period (export.*)";
+  c.options = [own](CLI::App& app, CommonOptions&) {
+    app.add_option("--out", own->out_dir, "Output directory (hyperarm_controller.h, .c, controller.json, summary.json)")
+        ->required();
+    app.add_flag("--check", own->check,
+                 "Compile the generated C (cc, or $CC) and run it in closed loop with a fine plant beside the "
+                 "continuous design (summary.json: check)");
+  };
+  c.run = [own](const Scenario& sc, const CommonOptions&) { return run_export(sc, own->out_dir, own->check); };
+  c.work = [](const Scenario& sc, int) { return std::vector<WorkEstimate>{export_work(sc)}; };
+  return c;
 }
 
 }  // namespace hyperarm::cli

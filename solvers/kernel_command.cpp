@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -160,6 +161,47 @@ CommandResult run_kernel_system(const Scenario& sc, const std::string& variant,
   }
   r.json["levels"] = rows;
   return r;
+}
+
+Command kernel_command() {
+  struct Own {
+    std::string method, grid, degree;  // set as their keys, through the keys' rules
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "kernel";
+  c.help = "Solve the observer kernels k0, k1 and the controller kernel kappa";
+  c.options = [own](CLI::App& app, CommonOptions& common) {
+    app.add_option("--method", own->method, "Kernel method: exact | marching | high_order | sparse");
+    app.add_option("--grid", own->grid, "Lattice intervals M (marching, sparse); same as --set kernel.grid=M");
+    app.add_option("--degree", own->degree, "Chebyshev degree n (high_order); same as --set kernel.degree=n");
+    app.parse_complete_callback([own, &common] {  // after every --set
+      if (!own->method.empty()) common.sets.push_back("kernel.method=" + own->method);
+      if (!own->grid.empty()) common.sets.push_back("kernel.grid=" + own->grid);
+      if (!own->degree.empty()) common.sets.push_back("kernel.degree=" + own->degree);
+    });
+  };
+  c.run = [](const Scenario& sc, const CommonOptions&) { return run_kernel(sc); };
+  c.work = [](const Scenario& sc, int) { return std::vector<WorkEstimate>{kernel_work(sc)}; };
+  return c;
+}
+
+Command kernel_system_command() {
+  struct Own {
+    std::string variant = "paper";
+    std::vector<int> grids{16, 32, 64, 128};
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "kernel-system";
+  c.help = "Least-squares residual of the k1 kernel system under refinement (erratum E2)";
+  c.options = [own](CLI::App& app, CommonOptions&) {
+    app.add_option("--variant", own->variant, "paper (with (4.19)) or corrected");
+    app.add_option("--grids", own->grids, "Lattice sizes M to solve at")->delimiter(',');
+  };
+  c.run = [own](const Scenario& sc, const CommonOptions&) { return run_kernel_system(sc, own->variant, own->grids); };
+  c.work = [own](const Scenario&, int) { return kernel_system_work(own->grids); };
+  return c;
 }
 
 }  // namespace hyperarm::cli

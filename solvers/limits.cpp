@@ -12,12 +12,9 @@
 namespace hyperarm::cli {
 namespace {
 
-// Costs per node (or per flop) measured on the reference machine, with the commands' whole
-// overhead (three kernels, the error estimate, the comparison with the closed form): e.g.
-// `kernel --method marching --grid 4096` 6.1 s and 0.80 GB, `--method sparse --grid 1024` 6.4 s and
-// 0.35 GB, `kernel-system --grids 1024` 37 s and 3.0 GB, `gains --set gains.nodes=500` 0.7 s,
-// `spectrum --set spectrum.N=800` 1.0 s, `spectrum --system closed_loop --set simulation.N=400`
-// 9.7 s. Estimates are for planning, not promises: they are meant to be right within a few times.
+// Costs per node (or per flop) on the reference machine, fitted to the commands' whole work
+// (three kernels, the error estimate, the comparison with the closed form) at sizes that take
+// seconds. Estimates are for planning, not promises: they are meant to be right within a few times.
 constexpr double kMarchingBytes = 48, kMarchingSeconds = 3.7e-7;
 constexpr double kSparseBytes = 340, kSparseSeconds = 6.1e-6;
 constexpr double kSystemBytes = 2900, kSystemSeconds = 3.5e-5;
@@ -26,8 +23,8 @@ constexpr double kDenseEigSeconds = 2.4e-9;  // per n^3 (closed loop: nonsymmetr
 constexpr double kErrorEigSeconds = 2.5e-10; // per n^3 (error system, eigenvalues only)
 constexpr double kDenseBytes = 64;           // per n^2 (matrix, Schur form, eigenvectors, complex)
 constexpr double kStepSeconds = 2e-8;        // per state and Crank-Nicolson step (bench_closed_loop, N = 512)
-// Closed-loop spectra of one robust radius (185 measured for the default design at N = 24,
-// docs/ROBUSTNESS.md), of the margins of four parameters, and of one box's worst plant.
+// Closed-loop spectra of one robust radius (the default design's at N = 24, docs/ROBUSTNESS.md,
+// with room), of the margins of four parameters, and of one box's worst plant.
 constexpr double kRadiusSpectra = 200, kMarginSpectra = 500, kBoxSpectra = 60;
 
 double lattice(int M) { return std::pow(M + 1.0, 2); }
@@ -110,7 +107,7 @@ WorkEstimate evaluation_estimate(const Scenario& sc) {
   if (t.robust != RobustMode::nominal)
     plants += std::max<double>(t.perturbations.size(), sc.samples.value_or(0));
   if (modal) {
-    w.seconds = 2e-3;  // BM_DefaultObjective's modal evaluation (about 1 ms), with room
+    w.seconds = 2e-3;  // a modal evaluation (BM_DefaultObjective), with room
     w.bytes = 1e6;
   } else {
     const WorkEstimate s = simulation_estimate(design, t.simulation, "");
@@ -150,9 +147,52 @@ void check_campaign(const Scenario& sc, const std::string& what, double points, 
                       " (fewer points, more workers, or raise the limit)");
 }
 
+WorkEstimate kernel_work(const Scenario& sc) { return kernel_estimate(sc.segment.observer_options.kernel); }
+
+std::vector<WorkEstimate> kernel_system_work(const std::vector<int>& grids) {
+  std::vector<WorkEstimate> w;
+  for (int G : grids)
+    w.push_back({"--grids " + std::to_string(G) + ": global sparse system of " + format_number(lattice(G)) +
+                     " unknowns",
+                 kSystemBytes * lattice(G), kSystemSeconds * lattice(G)});
+  return w;
+}
+
+WorkEstimate gains_work(const Scenario& sc) {
+  const double n = sc.segment.observer_options.fredholm.nodes;
+  return {"gains.nodes = " + format_number(n) + ": dense Fredholm operator of order " + format_number(n),
+          4 * 8 * n * n, kFredholmSeconds * n * n * n};
+}
+
+WorkEstimate spectrum_work(const Scenario& sc, const std::string& system) {
+  WorkEstimate e =
+      system == "closed_loop"
+          ? dense_eig("simulation.N = " + std::to_string(sc.segment.N) + " (closed loop)", 4 * (sc.segment.N + 1))
+          : dense_eig("spectrum.N = " + std::to_string(sc.spectrum_options.N) + " (error system)",
+                      2.0 * (sc.spectrum_options.N + 1), kErrorEigSeconds);
+  e.seconds *= 1.125;  // and once more at N/2 for the error estimate (spectrum.hpp)
+  return e;
+}
+
+std::vector<WorkEstimate> simulation_work(const Scenario& sc, const std::string& command, int laws) {
+  const SegmentSpec& seg = sc.segment;
+  if (sc.simulation.scheme == TimeScheme::modal)
+    throw ConfigError("simulation.scheme = modal gives the tuning costs only (no time series): use auto or "
+                      "exact for `" + command + "`");
+  // The time stepping (or the exact scheme's decomposition) of every segment, for each law.
+  WorkEstimate s = simulation_estimate(
+      seg, sc.simulation, "simulation.N = " + std::to_string(seg.N) + ", simulation.t_end / simulation.dt");
+  s.seconds *= sc.segments * laws;
+  const double steps = std::max(1.0, std::round(sc.simulation.t_end / sc.simulation.dt));
+  const double rows = std::min(steps, std::ceil(sc.simulation.t_end / sc.simulation.output_interval)) + 1;
+  return {s,
+          {"simulation.t_end / simulation.output_interval: " + format_number(rows) + " recorded rows per segment",
+           rows * sc.segments * (8 * 8 + 8.0 * (seg.N + 1)), 0}};
+}
+
 // `export`: the margins' searches, about 25 exports at other periods, each a matrix exponential
 // and the modes of the observer (order 2 (N + 1)) and a spectrum of the sampled loop.
-WorkEstimate export_estimate(const Scenario& sc) {
+WorkEstimate export_work(const Scenario& sc) {
   const int N = sc.segment.N;
   WorkEstimate e = dense_eig("simulation.N = " + std::to_string(N) + ": the sampled loop's margins, about " +
                                  "25 exports and spectra",
@@ -161,83 +201,39 @@ WorkEstimate export_estimate(const Scenario& sc) {
   return e;
 }
 
-std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& c) {
-  std::vector<WorkEstimate> w;
-  const SegmentSpec& seg = sc.segment;
-  const int states = 4 * (seg.N + 1);
-  if (c.command == "kernel") w.push_back(kernel_estimate(seg.observer_options.kernel));
-  if (c.command == "kernel-system")
-    for (int G : c.grids)
-      w.push_back({"--grids " + std::to_string(G) + ": global sparse system of " + format_number(lattice(G)) +
-                       " unknowns",
-                   kSystemBytes * lattice(G), kSystemSeconds * lattice(G)});
-  if (c.command == "gains" || c.command == "run") {
-    const double n = seg.observer_options.fredholm.nodes;
-    w.push_back({"gains.nodes = " + format_number(n) + ": dense Fredholm operator of order " + format_number(n),
-                 4 * 8 * n * n, kFredholmSeconds * n * n * n});
-  }
-  if (c.command == "spectrum") {
-    if (c.system == "closed_loop")
-      w.push_back(dense_eig("simulation.N = " + std::to_string(seg.N) + " (closed loop)", states));
-    else
-      w.push_back(dense_eig("spectrum.N = " + std::to_string(sc.spectrum_options.N) + " (error system)",
-                            2.0 * (sc.spectrum_options.N + 1), kErrorEigSeconds));
-    w.back().seconds *= 1.125;  // and once more at N/2 for the error estimate (spectrum.hpp)
-  }
-  if (c.command == "simulate" || c.command == "run") {
-    if (sc.simulation.scheme == TimeScheme::modal)
-      throw ConfigError("simulation.scheme = modal gives the tuning costs only (no time series): use auto or "
-                        "exact for `" + c.command + "`");
-    // The time stepping (or the exact scheme's decomposition) of every segment; `run` simulates its
-    // four laws.
-    WorkEstimate s = simulation_estimate(
-        seg, sc.simulation, "simulation.N = " + std::to_string(seg.N) + ", simulation.t_end / simulation.dt");
-    s.seconds *= sc.segments * (c.command == "run" ? 4 : 1);
-    w.push_back(s);
-    const double steps = std::max(1.0, std::round(sc.simulation.t_end / sc.simulation.dt));
-    const double rows = std::min(steps, std::ceil(sc.simulation.t_end / sc.simulation.output_interval)) + 1;
-    w.push_back({"simulation.t_end / simulation.output_interval: " + format_number(rows) +
-                     " recorded rows per segment",
-                 rows * sc.segments * (8 * 8 + 8.0 * (seg.N + 1)), 0});
-  }
-  if (c.command == "export") w.push_back(export_estimate(sc));
-  const int workers = std::max(1, c.workers);
-  if (c.command == "tune") {
-    const WorkEstimate e = evaluation_estimate(sc);
-    const double runs = std::max(1, sc.starts), evaluations = sc.optimizer.max_evaluations + 2.0;
-    // One run is serial (its robust plants aside); the starts of a multistart share the workers.
-    const double share = runs > 1 ? std::min<double>(workers, runs) : 1.0;
-    w.push_back(
-        {"tuning.max_evaluations = " + std::to_string(sc.optimizer.max_evaluations) +
-             (runs > 1 ? " x tuning.starts = " + std::to_string(sc.starts) : "") + ": " +
-             format_number(runs * evaluations) + " evaluations of about " + about(e.seconds) + " s on " +
-             format_number(share) + " worker(s)",
-         e.bytes,
-         // a time limit bounds each run (tuning.max_time_s, checked between evaluations)
-         std::min(runs * evaluations * e.seconds,
-                  sc.optimizer.max_time_s > 0 ? runs * (sc.optimizer.max_time_s + e.seconds) : INFINITY) /
-             share,
-         true});
-  }
-  if (c.command == "robustness") {
-    const RobustnessOptions& o = sc.robustness;
-    const double P = sc.map_points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;
-    const double seconds =
-        at_N * spectrum_seconds(o.N) + (sc.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
-    w.push_back({"robustness.N = " + std::to_string(o.N) +
-                     ", robustness.map_points = " + std::to_string(sc.map_points) + ": about " +
-                     format_number(std::round(at_N + (sc.refine ? kRadiusSpectra : 0))) +
-                     " closed-loop spectra of order " + format_number(4.0 * (o.N + 1)) +
-                     (sc.refine ? " (and on 2N)" : "") + " on " + std::to_string(workers) + " worker(s)",
-                 spectrum_bytes(sc.refine ? 2 * o.N : o.N), seconds / workers, true});
-  }
-  return w;
+WorkEstimate tune_work(const Scenario& sc, int workers) {
+  workers = std::max(1, workers);
+  const WorkEstimate e = evaluation_estimate(sc);
+  const double runs = std::max(1, sc.starts), evaluations = sc.optimizer.max_evaluations + 2.0;
+  // One run is serial (its robust plants aside); the starts of a multistart share the workers.
+  const double share = runs > 1 ? std::min<double>(workers, runs) : 1.0;
+  return {"tuning.max_evaluations = " + std::to_string(sc.optimizer.max_evaluations) +
+              (runs > 1 ? " x tuning.starts = " + std::to_string(sc.starts) : "") + ": " +
+              format_number(runs * evaluations) + " evaluations of about " + about(e.seconds) + " s on " +
+              format_number(share) + " worker(s)",
+          e.bytes,
+          // a time limit bounds each run (tuning.max_time_s, checked between evaluations)
+          std::min(runs * evaluations * e.seconds,
+                   sc.optimizer.max_time_s > 0 ? runs * (sc.optimizer.max_time_s + e.seconds) : INFINITY) /
+              share,
+          true};
 }
 
-void check_work(const Scenario& sc, const CommandSizes& c) {
-  double bytes = 0;
-  for (const WorkEstimate& e : estimate_work(sc, c)) {
-    bytes = std::max(bytes, e.bytes);
+WorkEstimate robustness_work(const Scenario& sc, int workers) {
+  workers = std::max(1, workers);
+  const RobustnessOptions& o = sc.robustness;
+  const double P = sc.map_points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;
+  const double seconds =
+      at_N * spectrum_seconds(o.N) + (sc.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
+  return {"robustness.N = " + std::to_string(o.N) + ", robustness.map_points = " + std::to_string(sc.map_points) +
+              ": about " + format_number(std::round(at_N + (sc.refine ? kRadiusSpectra : 0))) +
+              " closed-loop spectra of order " + format_number(4.0 * (o.N + 1)) +
+              (sc.refine ? " (and on 2N)" : "") + " on " + std::to_string(workers) + " worker(s)",
+          spectrum_bytes(sc.refine ? 2 * o.N : o.N), seconds / workers, true};
+}
+
+void check_work(const Scenario& sc, const std::vector<WorkEstimate>& work) {
+  for (const WorkEstimate& e : work) {
     if (e.bytes > sc.limits.memory_gb * 1e9)
       throw ConfigError(e.what + " needs about " + format_number(std::round(e.bytes / 1e8) / 10) +
                         " GB, above limits.memory_gb = " + format_number(sc.limits.memory_gb) +

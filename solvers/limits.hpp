@@ -17,20 +17,21 @@ struct WorkEstimate {
   bool campaign = false;  // seconds is a campaign's total over its workers, not one solve's
 };
 
-// The command's own settings beside the scenario (kernel-system's grids, spectrum's system, the
-// workers of a campaign: threads per rank times ranks).
-struct CommandSizes {
-  std::string command;
-  std::vector<int> grids;
-  std::string system = "error";
-  int workers = 1;
-};
+// Each command's estimates (command.hpp's Command::work reads them). A campaign's (tune,
+// robustness) is the whole campaign: its solves times their cost, over the workers that share them.
+WorkEstimate kernel_work(const Scenario& sc);                                // the three kernels
+std::vector<WorkEstimate> kernel_system_work(const std::vector<int>& grids);  // kernel-system --grids
+WorkEstimate gains_work(const Scenario& sc);                                 // the Fredholm operator
+WorkEstimate spectrum_work(const Scenario& sc, const std::string& system);   // error or closed_loop
+// The simulation of every segment, `laws` times (run simulates four), and its recorded rows;
+// `command` names the command that refuses the modal scheme.
+std::vector<WorkEstimate> simulation_work(const Scenario& sc, const std::string& command, int laws);
+WorkEstimate export_work(const Scenario& sc);                // the sampled loop's margins
+WorkEstimate tune_work(const Scenario& sc, int workers);      // every evaluation of every start
+WorkEstimate robustness_work(const Scenario& sc, int workers);  // radius, margins, map
 
-// Every estimate of the command. A campaign's (tune, robustness) is the whole campaign: its
-// solves times their cost, over the workers that share them.
-std::vector<WorkEstimate> estimate_work(const Scenario& sc, const CommandSizes& c);
-// Throws ConfigError naming the estimate, the limit and the key that raises it.
-void check_work(const Scenario& sc, const CommandSizes& c);
+// Throws ConfigError naming the first estimate over a limit, the limit and the key that raises it.
+void check_work(const Scenario& sc, const std::vector<WorkEstimate>& work);
 
 // One point of a sweep on the scenario `sc` (its closed-loop and error-system spectra, the tuning
 // evaluation, the simulation, and with `radius` the robust radius).

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -166,6 +167,37 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
   r.json["predicted_decay_rate"] = d.predicted_decay_rate;
   r.json["wall_time_s"] = s.wall_time_s + d.wall_time_s;
   return r;
+}
+
+Command gains_command() {
+  auto samples = std::make_shared<int>(11);
+  Command c;
+  c.name = "gains";
+  c.help = "Design the observer: k00, k01 and the gains k10(s), k11(s)";
+  c.options = [samples](CLI::App& app, CommonOptions&) {
+    app.add_option("--samples", *samples, "Uniform sample points on [0, l], endpoints included (default 11)");
+  };
+  c.run = [samples](const Scenario& sc, const CommonOptions&) { return run_gains(sc, *samples); };
+  c.work = [](const Scenario& sc, int) { return std::vector<WorkEstimate>{gains_work(sc)}; };
+  return c;
+}
+
+Command spectrum_command() {
+  struct Own {
+    std::string system = "error";
+    int modes = 10;
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "spectrum";
+  c.help = "Eigenvalues of the semi-discrete observer error system vs the target";
+  c.options = [own](CLI::App& app, CommonOptions&) {
+    app.add_option("--system", own->system, "error (observer error system) | closed_loop (plant + observer + law)");
+    app.add_option("--modes", own->modes, "Number of slowest eigenvalues to print (default 10)");
+  };
+  c.run = [own](const Scenario& sc, const CommonOptions&) { return run_spectrum(sc, own->system, own->modes); };
+  c.work = [own](const Scenario& sc, int) { return std::vector<WorkEstimate>{spectrum_work(sc, own->system)}; };
+  return c;
 }
 
 }  // namespace hyperarm::cli

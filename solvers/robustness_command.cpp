@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cluster.hpp"
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -239,6 +240,21 @@ CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
   out.json = j;
   out.text = summary_text(sc, st, out_dir, note);
   return out;
+}
+
+Command robustness_command() {
+  auto out_dir = std::make_shared<std::string>();
+  Command c;
+  c.name = "robustness";
+  c.help = "Robust radius, margins and stability map of the design against plant uncertainty";
+  c.options = [out_dir](CLI::App& app, CommonOptions&) {
+    app.add_option("--out", *out_dir, "Output directory (summary.json, map.csv, map.png)")->required();
+  };
+  c.run = [out_dir](const Scenario& sc, const CommonOptions&) { return run_robustness(sc, *out_dir); };
+  c.work = [](const Scenario& sc, int workers) { return std::vector<WorkEstimate>{robustness_work(sc, workers)}; };
+  c.threads = [](const Scenario& sc) { return sc.robustness.threads; };
+  c.over_ranks = true;
+  return c;
 }
 
 }  // namespace hyperarm::cli

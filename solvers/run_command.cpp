@@ -5,6 +5,7 @@
 #include <chrono>
 #include <unistd.h>
 
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "report.hpp"
@@ -270,6 +271,23 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
     r.text += "  FAILED: " + note + "\n";
   }
   return r;
+}
+
+Command run_command() {
+  auto out_dir = std::make_shared<std::string>("hyperarm-out");
+  Command c;
+  c.name = "run";
+  c.help = "The main job: design, simulate beside the paper's design, write a report with figures";
+  c.options = [out_dir](CLI::App& app, CommonOptions&) {
+    app.add_option("--out", *out_dir, "Output directory (default ./hyperarm-out)");
+  };
+  c.run = [out_dir](const Scenario& sc, const CommonOptions&) { return run_main(sc, *out_dir); };
+  c.work = [](const Scenario& sc, int) {
+    std::vector<WorkEstimate> w{gains_work(sc)};
+    for (WorkEstimate& e : simulation_work(sc, "run", 4)) w.push_back(std::move(e));  // its four laws
+    return w;
+  };
+  return c;
 }
 
 }  // namespace hyperarm::cli

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -159,6 +160,19 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
                 out_dir.c_str());
   r.text = buf;
   return r;
+}
+
+Command simulate_command() {
+  auto out_dir = std::make_shared<std::string>();
+  Command c;
+  c.name = "simulate";
+  c.help = "Simulate the closed loop (plant + observer + law) in time";
+  c.options = [out_dir](CLI::App& app, CommonOptions&) {
+    app.add_option("--out", *out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")->required();
+  };
+  c.run = [out_dir](const Scenario& sc, const CommonOptions&) { return run_simulate(sc, *out_dir); };
+  c.work = [](const Scenario& sc, int) { return simulation_work(sc, "simulate", 1); };
+  return c;
 }
 
 }  // namespace hyperarm::cli

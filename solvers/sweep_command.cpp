@@ -11,6 +11,7 @@
 #include "campaign.hpp"
 #include "hyperarm/parallel.hpp"
 #include "cluster.hpp"
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "limits.hpp"
@@ -384,6 +385,39 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   r.json = j;
   r.text = sweep_text(j, o, c, first, note);
   return r;
+}
+
+Command sweep_command() {
+  struct Own {
+    SweepOptions sweep;
+    bool quiet = false;
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "sweep";
+  c.help = "Metrics of the design over a grid or a sample of config keys (threads, MPI, resumable)";
+  c.options = [own](CLI::App& app, CommonOptions&) {
+    SweepOptions& o = own->sweep;
+    app.add_option("--over", o.over, "KEY=lo:hi:n: sweep KEY on n points (repeatable: the grid's axes)")->required();
+    app.add_option("--samples", o.samples, "Sample M points instead (each --over KEY=lo:hi)");
+    app.add_option("--seed", o.seed, "Seed of the samples (default 1)");
+    app.add_option("--distribution", o.distribution, "uniform in [lo, hi], or normal: mean (lo+hi)/2, std (hi-lo)/4");
+    app.add_flag("--radius", o.radius, "Also the robust radius at every point (robustness.*)");
+    app.add_option("--metric", o.metric, "Metric of the heat map (two keys on a grid; default abscissa)");
+    app.add_option("--threads", o.threads, "Threads per rank (default 0: all cores)");
+    app.add_flag("--resume", o.resume, "Continue the interrupted sweep in --out");
+    app.add_flag("--quiet", own->quiet, "No progress on stderr");
+    app.add_option("--out", o.out_dir, "Output directory (points.csv, sweep.json, summary.json)")->required();
+  };
+  c.run = [own](const Scenario& sc, const CommonOptions& common) {
+    SweepOptions so = own->sweep;
+    so.config_path = common.config_path;
+    so.sets = common.sets;
+    so.progress = !own->quiet;
+    return run_sweep(sc, so);
+  };
+  c.over_ranks = true;  // its points' estimate is its own (check_campaign), made once the points are known
+  return c;
 }
 
 }  // namespace hyperarm::cli

@@ -9,6 +9,7 @@
 
 #include "campaign.hpp"
 #include "cluster.hpp"
+#include "command.hpp"
 #include "commands.hpp"
 #include "hyperarm/parallel.hpp"
 #include "output.hpp"
@@ -341,6 +342,29 @@ CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quie
     out.text += "  no feasible improvement: " + r.optimization.message + "\n";
   }
   return out;
+}
+
+Command tune_command() {
+  struct Own {
+    std::string out_dir;
+    bool quiet = false, resume = false;
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "tune";
+  c.help = "Tune the design parameters with NLopt against the closed-loop objective";
+  c.options = [own](CLI::App& app, CommonOptions&) {
+    app.add_option("--out", own->out_dir, "Output directory (history.csv, best.toml, summary.json)")->required();
+    app.add_flag("--quiet", own->quiet, "No progress on stderr");
+    app.add_flag("--resume", own->resume, "Continue the interrupted multistart run in --out (tuning.starts)");
+  };
+  c.run = [own](const Scenario& sc, const CommonOptions&) {
+    return run_tune(sc, own->out_dir, own->quiet, own->resume);
+  };
+  c.work = [](const Scenario& sc, int workers) { return std::vector<WorkEstimate>{tune_work(sc, workers)}; };
+  c.threads = [](const Scenario& sc) { return sc.tuning.threads; };
+  c.over_ranks = true;
+  return c;
 }
 
 }  // namespace hyperarm::cli

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "hyperarm/verification.hpp"
@@ -87,6 +88,24 @@ CommandResult run_verify(bool quick, const std::string& out_dir) {
   r.json["quick"] = quick;
   if (failed) r.exit_code = kExitNumericalFailure;
   return r;
+}
+
+Command verify_command() {
+  struct Own {
+    bool quick = false;
+    std::string out_dir = "hyperarm-verify";
+  };
+  auto own = std::make_shared<Own>();
+  Command c;
+  c.name = "verify";
+  c.help = "Run every convergence study and spectral proof; tables and plots";
+  c.options = [own](CLI::App& app, CommonOptions& common) {
+    app.add_flag("--quick", own->quick, "The subset CI runs");
+    app.add_option("--out", own->out_dir, "Output directory (default ./hyperarm-verify)");
+    app.add_flag("--json", common.json, "Print the summary as JSON");
+  };
+  c.standalone = [own](const CommonOptions& common) { return report(run_verify(own->quick, own->out_dir), common.json); };
+  return c;
 }
 
 }  // namespace hyperarm::cli
