@@ -173,6 +173,24 @@ Key row(const FieldTable<S>& table, Scope scope, At at, const Row& r) {
   return k;
 }
 
+// Every row of S that the configuration offers (not library-only), in its table's order, but
+// `skip`: the key `key_prefix` + name, the library's name `path`.name, a note appended where given.
+template <class S, class At>
+std::vector<Key> rows(Scope scope, At at, const std::string& key_prefix, const std::string& path,
+                      const std::map<std::string, std::string>& notes = {},
+                      const std::vector<std::string>& skip = {}) {
+  std::vector<Key> k;
+  for (const auto& f : S::fields()) {
+    if (f.library_only || std::find(skip.begin(), skip.end(), f.name) != skip.end()) continue;
+    const auto note = notes.find(f.name);
+    k.push_back(row(S::fields(), scope, at, {f.name, key_prefix + f.name, path, note == notes.end() ? "" : note->second}));
+  }
+  return k;
+}
+void append(std::vector<Key>& to, std::vector<Key> more) {
+  for (auto& k : more) to.push_back(std::move(k));
+}
+
 Key& find_key_in(std::vector<Key>& keys, const std::string& name) {
   for (auto& k : keys)
     if (k.key == name) return k;
@@ -200,9 +218,8 @@ const Range& physical_rule(const std::string& name) { return rule_of<PhysicalPar
 // The model and the plant simulated.
 std::vector<Key> plant_keys() {
   constexpr Scope seg = Scope::segment;
-  const auto& P = PlantCoefficients::fields();
   std::vector<Key> k;
-  for (const char* n : {"a", "b", "c", "d", "l"}) k.push_back(row(P, seg, SEG(spec.plant), {n, std::string("plant.") + n, "plant"}));
+  append(k, rows<PlantCoefficients>(seg, SEG(spec.plant), "plant.", "plant"));
   k.push_back(physical("EI", "bending stiffness (physical form; excludes a, b, c, d)"));
   k.push_back(physical("I_rho", "rotational inertia density (physical form)"));
   k.push_back(physical("b1", "distributed damping (physical form)"));
@@ -224,33 +241,22 @@ std::vector<Key> plant_keys() {
   k.insert(k.end(), truth.begin(), truth.end());
   for (auto& t : k)
     if (t.key.rfind("truth.", 0) == 0) t.paths = {"true_plant." + t.key.substr(6)};
-  for (const auto& f : Taper::fields())
-    if (!f.library_only)
-      k.push_back(row(Taper::fields(), seg, SEG(spec.taper), {f.name, "taper." + f.name, "taper"}));
+  append(k, rows<Taper>(seg, SEG(spec.taper), "taper.", "taper"));
   return k;
 }
 
 // The design: observer, controller, the kernel and gain solvers, the spectral proof.
 std::vector<Key> design_keys() {
   constexpr Scope seg = Scope::segment, scn = Scope::scenario;
-  const auto& T = ObserverTarget::fields();
-  const auto& C = ControllerSpec::fields();
-  const auto& G = GoursatOptions::fields();
-  const auto& F = FredholmOptions::fields();
   const auto& D = ObserverDesignOptions::fields();
   const std::string limits = " (also bounded by limits.memory_gb, limits.seconds)";
   std::vector<Key> k = {row(D, scn, SEG(spec.observer_options), {"variant", "observer.variant", "options"})};
-  for (const char* n : {"cbar", "theta", "C0", "C1", "damping"})
-    k.push_back(row(T, seg, SEG(spec.observer), {n, std::string("observer.") + n, "observer"}));
-  for (const char* n : {"type", "cbar", "damping"})
-    k.push_back(row(C, seg, SEG(spec.controller), {n, std::string("controller.") + n, "controller"}));
+  append(k, rows<ObserverTarget>(seg, SEG(spec.observer), "observer.", "observer"));
+  append(k, rows<ControllerSpec>(seg, SEG(spec.controller), "controller.", "controller"));
   find_key_in(k, "controller.cbar").paths.push_back("cbar_c");  // controller_kappa_problem(plant, cbar_c)
-  for (const char* n : {"method", "grid", "extrapolation", "tolerance", "degree"})
-    k.push_back(row(G, scn, SEG(spec.observer_options.kernel),
-                    {n, std::string("kernel.") + n, "options.kernel", std::string(n) == "grid" ? limits : ""}));
-  k.push_back(row(F, scn, SEG(spec.observer_options.fredholm), {"rule", "gains.rule", "options.fredholm"}));
-  k.push_back(row(F, scn, SEG(spec.observer_options.fredholm),
-                  {"nodes", "gains.nodes", "options.fredholm", " (also bounded by limits.seconds)"}));
+  append(k, rows<GoursatOptions>(scn, SEG(spec.observer_options.kernel), "kernel.", "options.kernel", {{"grid", limits}}));
+  append(k, rows<FredholmOptions>(scn, SEG(spec.observer_options.fredholm), "gains.", "options.fredholm",
+                                  {{"nodes", " (also bounded by limits.seconds)"}}));
   k.push_back(row(D, scn, SEG(spec.observer_options), {"gains_tolerance", "gains.tolerance", "options"}));
   const auto& S = SpectrumOptions::fields();
   k.push_back(row(S, scn, SCN(spectrum_options), {"discretisation", "spectrum.discretisation", "options"}));
@@ -277,8 +283,7 @@ std::vector<Key> run_keys() {
            "desired curve q^d(s) = sum_k c_k s^k, [c0, c1, ...] (projected; replaces the tip angle)",
            SCN(reference_curve)),
   };
-  for (const char* n : {"noise", "sample_period", "seed"})
-    k.push_back(row(SensorSpec::fields(), seg, SEG(spec.sensors), {n, std::string("sensors.") + n, "sensors"}));
+  append(k, rows<SensorSpec>(seg, SEG(spec.sensors), "sensors.", "sensors"));
   k.push_back(row(Seg, seg, SEG(spec), {"tau_max", "actuator.tau_max", ""}));
   const std::vector<Key> initial = {
       number("initial.offset", seg, "initial shape q(0,s) = offset + bend (s/l)^2", Range::finite(),
@@ -322,16 +327,11 @@ std::vector<Key> tuning_keys() {
   constexpr Scope scn = Scope::scenario;
   const auto& O = OptimizerOptions::fields();
   const auto& T = TuningSpec::fields();
-  std::vector<Key> k;
-  for (const char* n : {"algorithm", "local_algorithm", "max_evaluations", "ftol_rel", "xtol_rel", "max_time_s"})
-    k.push_back(row(O, scn, SCN(optimizer), {n, std::string("tuning.") + n, "options"}));
+  std::vector<Key> k = rows<OptimizerOptions>(scn, SCN(optimizer), "tuning.", "options", {}, {"seed"});
   k.push_back(row(O, scn, SCN(optimizer), {"seed", "tuning.seed", "options", {}, "NLopt seed and the seed of tuning.samples"}));
   for (const auto& p : tunable_parameter_table()) k.push_back(bounds_key(p.name));
-  for (const char* n : {"tracking", "effort", "observer", "noise"})
-    k.push_back(row(TuningWeights::fields(), scn, SCN(tuning.weights), {n, std::string("tuning.w_") + n, "tuning.weights"}));
-  for (const char* n : {"tau_max", "max_condition", "sigma_min"})
-    k.push_back(row(TuningConstraints::fields(), scn, SCN(tuning.constraints),
-                    {n, std::string("tuning.") + n, "tuning.constraints"}));
+  append(k, rows<TuningWeights>(scn, SCN(tuning.weights), "tuning.w_", "tuning.weights"));
+  append(k, rows<TuningConstraints>(scn, SCN(tuning.constraints), "tuning.", "tuning.constraints"));
   k.push_back(row(T, scn, SCN(tuning), {"robust", "tuning.robust", "tuning"}));
   k.push_back(row(T, scn, SCN(tuning), {"objective", "tuning.objective", "tuning", "; robust ones use robustness.*"}));
   k.push_back(row(T, scn, SCN(tuning), {"box", "tuning.box", "tuning"}));
@@ -350,8 +350,7 @@ std::vector<Key> tuning_keys() {
   k.push_back(row(Sim, scn, SCN(tuning.simulation), {"t_end", "tuning.t_end", "tuning.simulation", {}, "horizon of the tuning simulations"}));
   k.push_back(row(Sim, scn, SCN(tuning.simulation), {"dt", "tuning.dt", "tuning.simulation", {}, "time step of the tuning simulations"}));
   k.push_back(row(T, scn, SCN(tuning), {"spectrum_N", "tuning.spectrum_N", "tuning"}));
-  for (const char* n : {"observer_modes", "controller_modes"})
-    k.push_back(row(ModalOptions::fields(), scn, SCN(tuning.modal), {n, std::string("tuning.modal_") + n, "tuning.modal"}));
+  append(k, rows<ModalOptions>(scn, SCN(tuning.modal), "tuning.modal_", "tuning.modal"));
   k.push_back(integer("tuning.starts", scn,
                       "multistart: runs from the configured start and from starts-1 points drawn in the bounds",
                       Range::count(1, 100000), SCN(starts)));
@@ -367,9 +366,7 @@ std::vector<Key> robustness_keys() {
   std::vector<Key> k = {text("robustness.parameters", find_field(R, "parameters").help, {},
                              SCN(robustness_parameters))};
   k.back().paths = {"robustness.parameters", "tuning.robustness.parameters"};
-  for (const char* n : {"N", "space", "required_decay", "r_max", "tolerance", "local_evaluations",
-                        "global_evaluations", "margin_rise"})
-    k.push_back(row(R, scn, SCN(robustness), {n, std::string("robustness.") + n, "robustness"}));
+  append(k, rows<RobustnessOptions>(scn, SCN(robustness), "robustness.", "robustness", {}, {"parameters"}));
   const std::vector<Key> map = {
       choice<Uncertain>("robustness.map_x", scn, "stability map: the parameter along x", SCN(map_x)),
       choice<Uncertain>("robustness.map_y", scn, "stability map: the parameter along y", SCN(map_y)),
@@ -390,7 +387,6 @@ std::vector<Key> robustness_keys() {
       key.paths = {arg == "points" ? "nx" : arg};
       if (arg == "points") key.paths.push_back("ny");
     }
-  k.push_back(row(R, scn, SCN(robustness), {"threads", "robustness.threads", "robustness"}));
   // A robust tuning's search reads the same keys (TuningSpec::robustness).
   for (auto& key : k)
     if (!key.paths.empty() && key.paths.size() == 1) key.paths.push_back("tuning." + key.paths[0]);
@@ -400,11 +396,7 @@ std::vector<Key> robustness_keys() {
 // The exported controller.
 std::vector<Key> export_keys() {
   constexpr Scope scn = Scope::scenario;
-  std::vector<Key> k;
-  for (const char* n : {"sample_period", "degree", "order", "method", "delay_samples", "precision"})
-    k.push_back(
-        row(ExportOptions::fields(), scn, SCN(export_options), {n, std::string("export.") + n, "options"}));
-  return k;
+  return rows<ExportOptions>(scn, SCN(export_options), "export.", "options");
 }
 
 std::vector<Key> build_registry() {
