@@ -4,6 +4,8 @@
 #   observer    the Fredholm transform, the observer design, error-system spectra
 #   closed_loop the control laws, the closed loop, its simulation and modal costs
 #   analysis    robustness and tuning
+#   export      the observer and law as a discrete-time controller, its C code and its check
+#   studies     the analyses the command line reports, on the library's structs (studies.hpp)
 add_library(hyperarm
   src/core/rules.cpp
   src/core/quadrature.cpp
@@ -41,6 +43,7 @@ add_library(hyperarm
   src/export/discrete.cpp
   src/export/codegen.cpp
   src/export/check.cpp
+  src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)
 # The one version (project(VERSION)), compiled into version.cpp alone.

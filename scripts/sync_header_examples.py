@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Copy each example program examples/headers/<name>.cpp into the opening comment of
-the public header <name>.hpp (lib/, verification/ or config/include/hyperarm; the block after its "// Example (examples/headers/<name>.cpp"
-line). The program is the copy that is compiled and run; tests/test_header_examples.cpp fails
+the public header <name>.hpp (lib/, verification/ or config/include/hyperarm): the @code block
+after its "/// Example (examples/headers/<name>.cpp" line. The program is the copy that is compiled and run; tests/test_header_examples.cpp fails
 when the two differ, and this script makes them the same again."""
 import pathlib
 import sys
@@ -20,17 +20,13 @@ def sync(name):
     header = next(d / "include" / "hyperarm" / f"{name}.hpp" for d in (root / "lib", root / "verification", root / "config")
                   if (d / "include" / "hyperarm" / f"{name}.hpp").exists())
     lines = header.read_text().split("\n")
-    marker = f"// Example (examples/headers/{name}.cpp"
+    marker = f"/// Example (examples/headers/{name}.cpp"
     start = next((i for i, l in enumerate(lines) if l.startswith(marker)), None)
-    if start is None:
-        sys.exit(f"{header}: no line starting with '{marker}'")
-    end = start + 1
-    while end < len(lines) and (lines[end] == "//" or lines[end].startswith("//   ")):
-        end += 1
-    while end > start + 1 and lines[end - 1] == "//":  # keep the blank comment line that follows
-        end -= 1
-    code = ["//   " + c if c else "//" for c in program_block(root / "examples" / "headers" / f"{name}.cpp")]
-    lines[start + 1:end] = code
+    if start is None or lines[start + 1] != "/// @code":
+        sys.exit(f"{header}: no line starting with '{marker}' followed by '/// @code'")
+    end = next(i for i in range(start + 2, len(lines)) if lines[i] == "/// @endcode")
+    code = ["///   " + c if c else "///" for c in program_block(root / "examples" / "headers" / f"{name}.cpp")]
+    lines[start + 2:end] = code
     header.write_text("\n".join(lines))
 
 

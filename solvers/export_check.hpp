@@ -32,13 +32,6 @@ class LoadedController {
   std::vector<double> state_;
 };
 
-/// The sampled loop's spectral radius with `loop`'s design exported by `o` at period T (+inf when
-/// it cannot be exported).
-double radius_at(const ClosedLoop& loop, ExportOptions o, double T);
-/// The largest period in (0, hi] (doubling from T up to `hi`, then bisection to 1 %) at which
-/// `good` holds, given that it holds at T (else the bisection goes down; 0 when nothing holds).
-double largest_period(double T, double hi, const std::function<bool(double)>& good);
-
 /// The check's tolerance: on the tip angle's largest difference (relative to the step); on the
 /// torque's and the observer error's root-mean-square differences over the run (relative to the
 /// torque's excursion, to the observer error's largest value). Their largest differences, reported

@@ -11,36 +11,11 @@
 #include "commands.hpp"
 #include "export_check.hpp"
 #include "hyperarm/export.hpp"
+#include "hyperarm/studies.hpp"
 #include "hyperarm/version.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
-
-double radius_at(const ClosedLoop& loop, ExportOptions o, double T) {
-  o.sample_period = T;
-  const DiscreteController c = export_controller(loop, o);
-  return c.ok() ? sampled_radius(loop, c) : INFINITY;
-}
-
-double largest_period(double T, double hi, const std::function<bool(double)>& good) {
-  double lo = T, up = T;
-  if (good(T)) {
-    while (up < hi && good(std::min(2.0 * up, hi))) up = std::min(2.0 * up, hi);
-    if (up >= hi) return hi;
-    lo = up;
-    up = std::min(2.0 * up, hi);
-  } else {
-    lo = T;
-    for (int k = 0; k < 40 && !good(lo); ++k) lo *= 0.5;
-    if (!good(lo)) return 0.0;
-    up = 2.0 * lo;
-  }
-  while (up - lo > 0.01 * lo) {
-    const double mid = 0.5 * (lo + up);
-    (good(mid) ? lo : up) = mid;
-  }
-  return lo;
-}
 
 namespace {
 
@@ -54,51 +29,32 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
   return rows;
 }
 
-// The controller's coefficients rounded to single precision (what the float code computes with).
-DiscreteController rounded_to_float(DiscreteController c) {
-  for (Eigen::MatrixXd* M : {&c.A, &c.B}) *M = M->cast<float>().cast<double>();
-  c.C = c.C.cast<float>().cast<double>();
-  c.D = c.D.cast<float>().cast<double>();
-  return c;
-}
-
-// The margins of the exported controller against the continuous design's: the robust radius of
-// the sampled loop (robustness.*), and the spectral radius, largest stable period and robust radius
-// with the other delay and in the other precision.
+// The margins of the exported controller against the continuous design's (export_margins): the
+// robust radius of the sampled loop (robustness.*), and the spectral radius, largest stable
+// period and robust radius with the other delay and in the other precision.
 nlohmann::json margins(const Scenario& sc, int i, const ClosedLoop& loop, const DiscreteController& c,
                        std::ostringstream& text, const std::string& seg) {
-  const RobustRadius continuous = RobustnessAnalysis(sc.arm[i], sc.robustness).radius();
-  const auto robust = [&](const DiscreteController& d) {
-    return sampled_robustness(sc.arm[i], d, sc.robustness).radius();
+  const ExportMargins m = export_margins(sc.arm[i], loop, c, sc.robustness);
+  const auto variant = [](const ExportVariant& v, bool period) {
+    if (!v.ok()) return nlohmann::json{{"status", to_string(v.status)}, {"message", v.message}};
+    nlohmann::json j{{"delay_samples", v.delay_samples},
+                     {"spectral_radius", v.spectral_radius},
+                     {"robust_radius", v.robust_radius}};
+    if (period) j["largest_stable_period"] = v.largest_stable_period;
+    return j;
   };
-  const RobustRadius exported = robust(c);
-  ExportOptions other = c.options;
-  other.delay_samples = 1 - other.delay_samples;
-  const DiscreteController delayed = export_controller(loop, other);
-  const DiscreteController single = rounded_to_float(c);
-  const auto variant = [&](const DiscreteController& d, const ExportOptions& o) {
-    if (!d.ok()) return nlohmann::json{{"status", to_string(d.status)}, {"message", d.message}};
-    const double rho = sampled_radius(loop, d);
-    const auto stable = [&](double T) { return radius_at(loop, o, T) < 1.0; };
-    return nlohmann::json{
-        {"delay_samples", o.delay_samples},
-        {"spectral_radius", rho},
-        {"largest_stable_period", rho < 1.0 ? largest_period(o.sample_period, 1.0, stable) : 0.0},
-        {"robust_radius", rho < 1.0 ? robust(d).radius : 0.0}};
-  };
-  nlohmann::json with_delay = variant(delayed, other), in_float = variant(single, c.options);
-  in_float.erase("largest_stable_period");  // the period search exports again, in double
-  const double ratio = continuous.radius > 0.0 ? exported.radius / continuous.radius : 0.0;
-  text << "  " << seg << "robust radius " << fmt_g(exported.radius, 4) << " (the continuous design's "
-       << fmt_g(continuous.radius, 4) << ": " << fmt_g(100.0 * ratio, 3) << " %); "
-       << (other.delay_samples ? "with" : "without") << " one sample of delay "
+  const nlohmann::json with_delay = variant(m.other_delay, true), in_float = variant(m.other_precision, false);
+  const bool delayed = c.options.delay_samples == 0;  // the other variant has the delay
+  text << "  " << seg << "robust radius " << fmt_g(m.robust_radius, 4) << " (the continuous design's "
+       << fmt_g(m.continuous_robust_radius, 4) << ": " << fmt_g(100.0 * m.robust_radius_ratio, 3) << " %); "
+       << (delayed ? "with" : "without") << " one sample of delay "
        << (with_delay.contains("robust_radius") ? fmt_g(with_delay["robust_radius"].get<double>(), 4) : "-")
        << ", in float " << fmt_g(in_float["robust_radius"].get<double>(), 4) << "\n";
-  return {{"continuous_robust_radius", continuous.radius},
-          {"robust_radius", exported.radius},
-          {"robust_radius_ratio", ratio},
+  return {{"continuous_robust_radius", m.continuous_robust_radius},
+          {"robust_radius", m.robust_radius},
+          {"robust_radius_ratio", m.robust_radius_ratio},
           {"parameters", sc.robustness.parameters.size()},
-          {other.delay_samples ? "with_delay" : "without_delay", with_delay},
+          {delayed ? "with_delay" : "without_delay", with_delay},
           {c.options.precision == Precision::float32 ? "in_double" : "in_float", in_float}};
 }
 
@@ -120,19 +76,15 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
     return {};
   }
   const double rho = sampled_radius(loop, c);
-  const auto stable = [&](double T) { return radius_at(loop, o, T) < 1.0; };
   if (!(rho < 1.0)) {
-    const double best = largest_period(o.sample_period, 1.0, stable);
+    const double best = largest_sample_period(loop, o);
     throw ConfigError(seg + "export.sample_period = " + fmt_g(o.sample_period) +
                       " s: the sampled loop is unstable (spectral radius " + fmt_g(rho, 8) + "); " +
                       (best > 0.0 ? "the largest stable period is " + fmt_g(best, 3) + " s"
                                   : "no stable period was found"));
   }
-  const double stable_up_to = largest_period(o.sample_period, 1.0, stable);
-  const auto decays = [&](double T) { return std::log(radius_at(loop, o, T)) / T <= -decay; };
-  const double decaying_up_to = decay == 0.0              ? stable_up_to  // rho < 1: the same search
-                                : decays(o.sample_period) ? largest_period(o.sample_period, 1.0, decays)
-                                                          : 0.0;
+  const double stable_up_to = largest_sample_period(loop, o);
+  const double decaying_up_to = decay == 0.0 ? stable_up_to : largest_sample_period(loop, o, decay);
   const std::string name =
       sc.segments > 1 ? "hyperarm_controller_" + std::to_string(i + 1) : "hyperarm_controller";
   const GeneratedCode code = generate_c(c, "The configuration and the matrices: controller.json.", name);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "export_check.hpp"
+#include "hyperarm/studies.hpp"
 #include "output.hpp"
 #include "report.hpp"
 
@@ -21,9 +22,7 @@ ExportSection run_export_section(const Scenario& sc) {
   }
   E.spectral_radius = sampled_radius(loop, E.controller);
   if (E.spectral_radius < 1.0)
-    E.largest_stable_period = largest_period(sc.export_options.sample_period, 1.0, [&](double T) {
-      return radius_at(loop, sc.export_options, T) < 1.0;
-    });
+    E.largest_stable_period = largest_sample_period(loop, sc.export_options);
   const double t_end = std::min(sc.simulation.t_end, 10.0);
   const auto stop = [] { return interrupt_requested(); };
   try {

@@ -10,6 +10,7 @@
 
 #include "campaign.hpp"
 #include "hyperarm/parallel.hpp"
+#include "hyperarm/studies.hpp"
 #include "cluster.hpp"
 #include "command.hpp"
 #include "commands.hpp"
@@ -126,13 +127,6 @@ std::vector<std::vector<std::string>> make_points(const std::vector<Axis>& axes,
   return pts;
 }
 
-std::vector<std::string> metric_names(bool radius) {
-  std::vector<std::string> m = {"abscissa",     "observer_abscissa", "objective",   "tracking_ise", "effort",
-                                "observer_ise", "gain_norms",        "final_error", "max_abs_tau"};
-  if (radius) m.push_back("radius");
-  return m;
-}
-
 std::string clean(std::string s) {
   for (char& c : s)
     if (c == ',' || c == '\n' || c == '\r') c = ';';
@@ -147,7 +141,7 @@ std::string evaluate_point(const SweepOptions& o, const std::vector<Axis>& axes,
   std::ostringstream row;
   row << index;
   for (const auto& v : values) row << ',' << v;
-  const std::size_t nm = metric_names(o.radius).size();
+  const std::size_t nm = PointMetrics::names(o.radius).size();
   auto failed = [&](const std::string& status, const std::string& message) {
     row << ',' << status;
     for (std::size_t k = 0; k < nm; ++k) row << ",nan";
@@ -161,33 +155,12 @@ std::string evaluate_point(const SweepOptions& o, const std::vector<Axis>& axes,
     sc.tuning.threads = 1;  // the sweep is parallel over its points
     sc.robustness.threads = 1;
     sc.tuning.robustness.threads = 1;
-    const ClosedLoop loop(sc.segment);
-    if (!loop.ok()) return failed("failed", loop.message());
-    const SpectrumResult cl = closed_loop_spectrum(loop);
-    const SpectrumResult ob = error_system_spectrum(loop.observer(), sc.spectrum_options);
-    const Evaluation e = evaluate_design(sc.tuning, sc.segment);
-    const SimulationResult sim = simulate(loop, sc.simulation);
-    if (!sim.ok()) return failed("failed", "simulation: " + sim.message);
-    auto term = [&e](const char* name) {
-      for (const auto& [k, v] : e.terms)
-        if (k == name) return v;
-      return std::nan("");
-    };
-    std::vector<double> m = {cl.ok() ? cl.spectral_abscissa : NAN,
-                             ob.ok() ? ob.spectral_abscissa : NAN,
-                             e.objective,
-                             term("tracking_ise"),
-                             term("effort"),
-                             term("observer_ise"),
-                             term("gain_norms"),
-                             sim.final_error,
-                             sim.max_abs_tau};
-    std::string message = e.reason;
-    if (o.radius) {
-      const RobustRadius r = RobustnessAnalysis(sc.segment, sc.robustness).radius();
-      m.push_back(r.ok() ? r.radius : NAN);
-      if (!r.ok()) message = "radius: " + r.message;
-    }
+    PointOptions po{.spectrum = sc.spectrum_options, .tuning = sc.tuning, .simulation = sc.simulation, .radius = {}};
+    if (o.radius) po.radius = sc.robustness;
+    const PointMetrics pm = point_metrics(sc.segment, po);
+    if (!pm.ok()) return failed("failed", pm.message);
+    const std::vector<double> m = pm.values(o.radius);
+    const std::string& message = pm.message;
     row << ",success";
     for (double v : m) row << ',' << num(v);
     row << ',' << clean(message) << '\n';
@@ -205,7 +178,7 @@ std::string header(const std::vector<Axis>& axes, bool radius) {
   std::string h = "point";
   for (const Axis& a : axes) h += "," + a.key;
   h += ",status";
-  for (const auto& m : metric_names(radius)) h += "," + m;
+  for (const auto& m : PointMetrics::names(radius)) h += "," + m;
   return h + ",message\n";
 }
 
@@ -323,7 +296,7 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
         throw ConfigError("--over " + spec + ": " + axes[k].key + " is swept twice");
   }
   const auto points = make_points(axes, o);
-  const std::vector<std::string> metrics = metric_names(o.radius);
+  const std::vector<std::string> metrics = PointMetrics::names(o.radius);
   if (std::find(metrics.begin(), metrics.end(), o.metric) == metrics.end())
     throw ConfigError("--metric '" + o.metric + "' is not a metric of the sweep");
   {  // the whole campaign against the limits, each point's sizes at the top of every range

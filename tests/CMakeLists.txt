@@ -16,7 +16,8 @@ add_executable(hyperarm_tests
   test_arm.cpp
   test_environment.cpp
   test_export.cpp
-  test_taper.cpp)
+  test_taper.cpp
+  test_studies.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm hyperarm::verification GTest::gtest_main)
 gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

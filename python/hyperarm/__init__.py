@@ -107,17 +107,19 @@ Margins.to_pandas = _margins_to_pandas  # noqa: F405
 TuningResult.to_pandas = _tuning_to_pandas  # noqa: F405
 
 
-def sweep(over, config=None, set=(), N=None, threads=None):
-    """The closed loop over a grid of configuration keys (the command line's `sweep`, from Python).
+def sweep(over, config=None, set=(), N=None, threads=None, radius=False):
+    """The closed loop over a grid of configuration keys: the command line's `sweep`, from Python,
+    with its metrics (point_metrics, the same calls).
 
     over: {key: values} (any numeric key of `hyperarm keys`, e.g. {'plant.c': np.linspace(2, 4, 9)});
     the Cartesian product of the values is swept, the last key fastest. config, set: the scenario
-    (a TOML file and key=value overrides) every point starts from; N: the grid of the closed-loop
-    spectra (default: the scenario's simulation.N). Points run on `threads` threads (default: all
-    cores; the solves release the GIL). Returns a dict of numpy arrays, one entry per point: the
-    swept values under their keys, 'abscissa' (closed-loop spectral abscissa, NaN when the point
-    failed), 'observer_decay' (the design's predicted rate) and the list 'status' ('success', or
-    the message of the failure: a refused configuration or a failed design).
+    (a TOML file and key=value overrides) every point starts from; N: simulation.N (default: the
+    scenario's); radius: the robust radius too (robustness.*). Points run on `threads` threads
+    (default: all cores; the solves release the GIL). Returns a dict of numpy arrays, one entry per
+    point: the swept values under their keys, each metric of PointMetrics.names(radius) (abscissa,
+    observer_abscissa, objective, tracking_ise, effort, observer_ise, gain_norms, final_error,
+    max_abs_tau, radius; NaN where a point failed), the list 'status' ('success', 'failed' or
+    'refused', as in points.csv) and the list 'message' (why, or the evaluation's note).
     """
     import itertools
     import os
@@ -129,24 +131,33 @@ def sweep(over, config=None, set=(), N=None, threads=None):
     grids = [np.asarray(over[k], dtype=float).ravel() for k in keys]
     points = list(itertools.product(*grids))
     base = [str(s) for s in set] + ([f"simulation.N={int(N)}"] if N is not None else [])
+    names = PointMetrics.names(radius)
 
     def one(point):
         try:
             sc = load_config(config, base + [f"{k}={v!r}" for k, v in zip(keys, point)])
-            loop = ClosedLoop(sc.segment)
-            if not loop.ok:
-                return float("nan"), float("nan"), loop.message
-            spectrum = closed_loop_spectrum(loop)
-            if not spectrum.ok:
-                return float("nan"), loop.observer.predicted_decay_rate, spectrum.message
-            return spectrum.spectral_abscissa, loop.observer.predicted_decay_rate, "success"
         except ValueError as e:
-            return float("nan"), float("nan"), str(e)
+            return [float("nan")] * len(names), "refused", str(e)
+        # One thread per point: the point's own solves run serially, as the command line's do.
+        tuning = sc.tuning
+        tuning.threads = 1
+        robustness = sc.robustness
+        robustness.threads = 1
+        simulation = SimulationOptions(**sc.simulation)
+        try:
+            m = point_metrics(sc.segment, sc.spectrum_options, tuning, simulation, robustness if radius else None)
+        except ValueError as e:
+            return [float("nan")] * len(names), "refused", str(e)
+        if not m.ok:
+            return [float("nan")] * len(names), "failed", m.message
+        d = m.as_dict(radius)
+        return [d[n] for n in names], "success", m.message
 
     with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
         rows = list(pool.map(one, points))
     out = {k: np.array([p[i] for p in points]) for i, k in enumerate(keys)}
-    out["abscissa"] = np.array([r[0] for r in rows])
-    out["observer_decay"] = np.array([r[1] for r in rows])
-    out["status"] = [r[2] for r in rows]
+    for j, n in enumerate(names):
+        out[n] = np.array([r[0][j] for r in rows])
+    out["status"] = [r[1] for r in rows]
+    out["message"] = [r[2] for r in rows]
     return out

@@ -10,32 +10,13 @@ void init_config(py::module_& m) {
       .def_property_readonly("observer", &config::Scenario::observer)
       .def_readonly("arm", &config::Scenario::arm)
       .def_readonly("tuning", &config::Scenario::tuning)
+      .def_readonly("spectrum_options", &config::Scenario::spectrum_options)
+      .def_readonly("robustness", &config::Scenario::robustness)
       .def_property_readonly(
-          "export_options",
-          [](const config::Scenario& s) {
-            const ExportOptions& o = s.export_options;
-            py::dict d;  // the keywords of export_controller
-            d["sample_period"] = o.sample_period;
-            d["degree"] = o.degree;
-            d["order"] = o.order;
-            d["method"] = to_string(o.method);
-            d["delay_samples"] = o.delay_samples;
-            d["precision"] = to_string(o.precision);
-            return d;
-          },
+          "export_options", [](const config::Scenario& s) { return keywords_of(s.export_options); },
           "export.*: the keywords of export_controller(loop, **scenario.export_options)")
       .def_property_readonly(
-          "simulation",
-          [](const config::Scenario& s) {
-            py::dict d;
-            d["t_end"] = s.simulation.t_end;
-            d["dt"] = s.simulation.dt;
-            d["scheme"] = to_string(s.simulation.scheme);
-            d["output_interval"] = s.simulation.output_interval;
-            d["shape_times"] = s.simulation.shape_times;
-            d["max_steps"] = s.simulation.max_steps;
-            return d;
-          },
+          "simulation", [](const config::Scenario& s) { return keywords_of(s.simulation); },
           "the simulation options as keyword arguments of simulate()")
       .def_property_readonly(
           "values",

@@ -141,6 +141,14 @@ py::list table_rows() {
   return out;
 }
 
+// Every row of `s` as a keyword argument {name: value} (a call's options from a struct).
+template <class S>
+py::dict keywords_of(const S& s) {
+  py::dict d;
+  for (const auto& f : S::fields()) d[py::str(f.name)] = field_object(f, s);
+  return d;
+}
+
 // The names of S's rows and parts, in the table's order, parts last.
 template <class S>
 std::vector<std::string> described_names() {

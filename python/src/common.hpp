@@ -487,5 +487,6 @@ void init_robustness(py::module_& m);
 void init_config(py::module_& m);
 void init_arm(py::module_& m);
 void init_export(py::module_& m);
+void init_studies(py::module_& m);  // after the loop, the options and the exported controller
 
 }  // namespace hyperarm::python

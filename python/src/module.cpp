@@ -90,6 +90,7 @@ PYBIND11_MODULE(_core, m) {
   init_config(m);
   init_arm(m);
   init_export(m);
+  init_studies(m);
   document_properties(m);
   add_success(m);
 }

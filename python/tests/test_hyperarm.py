@@ -442,7 +442,7 @@ def test_sweep_points_are_the_single_runs():
         single = ha.closed_loop_spectrum(ha.ClosedLoop(sc.segment)).spectral_abscissa
         assert s["abscissa"][i] == single  # bit for bit, whatever the thread
     bad = ha.sweep({"plant.a": [-1.0, 1.0]}, N=16)
-    assert "plant.a" in bad["status"][0] and bad["status"][1] == "success"
+    assert bad["status"] == ["refused", "success"] and "plant.a" in bad["message"][0]
     assert math.isnan(bad["abscissa"][0])
 
 

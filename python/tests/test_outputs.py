@@ -58,3 +58,17 @@ def test_every_summary_says_its_version(outputs):
     assert len(summaries) >= 4, summaries
     for path in summaries:
         assert json.loads(path.read_text())["version"] == ha.__version__, path
+
+
+def test_the_package_sweep_gives_the_command_lines_metrics(tmp_path):
+    # The same points through both front ends: points.csv prints 12 significant digits.
+    out = run(tmp_path, "sweep", "sweep", "--quiet", "--over", "plant.c=2:4:3", "--over", "controller.cbar=-6:-4:2",
+              *FAST)
+    rows = list(csv.DictReader(open(out / "points.csv")))
+    s = ha.sweep({"plant.c": [2.0, 3.0, 4.0], "controller.cbar": [-6.0, -4.0]},
+                 set=["simulation.t_end=3", "simulation.N=16"], threads=2)
+    assert len(rows) == 6 and s["status"] == [r["status"] for r in rows]
+    for name in ha.PointMetrics.names(False):
+        for i, r in enumerate(rows):
+            assert float(r["plant.c"]) == s["plant.c"][i] and float(r["controller.cbar"]) == s["controller.cbar"][i]
+            assert s[name][i] == pytest.approx(float(r[name]), rel=1e-10, abs=1e-300), (name, i)

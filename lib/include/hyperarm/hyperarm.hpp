@@ -36,4 +36,5 @@
 #include "hyperarm/export.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
+#include "hyperarm/studies.hpp"
 #include "hyperarm/version.hpp"

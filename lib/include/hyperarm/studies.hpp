@@ -1,0 +1,117 @@
+/// @file
+/// hyperarm/studies.hpp — the analyses the command line reports, as library calls on the
+/// library's structs: the metrics of one design (one point of `hyperarm sweep`), the largest
+/// sample period at which the exported controller keeps the loop stable (or decaying), and the
+/// exported controller's margins beside the continuous design's (`hyperarm export`'s margins).
+///
+/// Example (examples/headers/studies.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::SegmentSpec spec;                          // the default segment
+///   spec.N = 24;
+///   hyperarm::PointOptions o;
+///   o.simulation.t_end = 5.0;
+///   const hyperarm::PointMetrics m = hyperarm::point_metrics(spec, o);
+///   // m.abscissa < 0: the closed loop is stable; m.objective: the tuning cost of the design
+///   const hyperarm::ClosedLoop loop(spec);
+///   const double T = hyperarm::largest_sample_period(loop, hyperarm::ExportOptions{});
+///   // the exported controller keeps the loop stable at every period up to about T
+/// @endcode
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/export.hpp"
+#include "hyperarm/robustness.hpp"
+#include "hyperarm/spectrum.hpp"
+#include "hyperarm/status.hpp"
+#include "hyperarm/tuning.hpp"
+
+namespace hyperarm {
+
+/// What point_metrics() computes besides the closed loop: the error-system spectrum, the tuning
+/// objective, the simulation, and (when set) the robust radius.
+struct PointOptions {
+  SpectrumOptions spectrum{};  ///< the observer error system's spectrum
+  TuningSpec tuning{};         ///< the objective evaluated (its base and parameters are not used)
+  SimulationOptions simulation{};  ///< the run whose final error and largest torque are reported
+  std::optional<RobustnessOptions> radius;  ///< the robust radius too, with these settings
+};
+
+/// The metrics of one design, in the order names() lists them; NaN where a part failed (its
+/// message says which). status is success when the loop was built and simulated.
+struct PointMetrics {
+  Status status = Status::not_computed;  ///< success, or failed (the loop or its simulation)
+  /// Why it failed; else the tuning evaluation's note (Evaluation::reason) or the radius's failure.
+  std::string message;
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();  ///< a metric not computed
+  double abscissa = nan;           ///< the closed loop's spectral abscissa (closed_loop_spectrum)
+  double observer_abscissa = nan;  ///< the observer error system's (error_system_spectrum)
+  double objective = nan;          ///< the tuning objective (evaluate_design)
+  double tracking_ise = nan;       ///< its terms: the tracking error's integral of squares,
+  double effort = nan;             ///< the effort,
+  double observer_ise = nan;       ///< the observer error's integral of squares,
+  double gain_norms = nan;         ///< the gains' norms
+  double final_error = nan;        ///< the simulation's final tracking error
+  double max_abs_tau = nan;        ///< and its largest torque
+  double radius = nan;             ///< the robust radius (PointOptions::radius), else NaN
+  /// The metrics' names: abscissa, observer_abscissa, objective, tracking_ise, effort,
+  /// observer_ise, gain_norms, final_error, max_abs_tau, and radius when `radius`.
+  static std::vector<std::string> names(bool radius);
+  /// The values in the order of names(radius).
+  [[nodiscard]] std::vector<double> values(bool radius) const;
+};
+
+/// The metrics of the design `spec` (see PointMetrics). Throws std::invalid_argument for an
+/// invalid spec or options; a numerical failure is the status.
+PointMetrics point_metrics(const SegmentSpec& spec, const PointOptions& options);
+
+/// The sampled loop's spectral radius with `loop`'s design exported by `options` at period T
+/// (+inf when it cannot be exported).
+double sampled_radius_at(const ClosedLoop& loop, ExportOptions options, double T);
+
+/// The largest sample period T in (0, hi] at which the controller exported by `options` keeps the
+/// sampled loop stable (decay = 0: spectral radius < 1) or decaying at least at `decay`
+/// (log(rho) / T <= -decay). The search doubles from options.sample_period up to `hi`, then
+/// bisects to 1 %; where the loop fails at options.sample_period it goes down for stability (0
+/// when no period of 2^-40 of it is stable) and gives 0 for a decay.
+double largest_sample_period(const ClosedLoop& loop, const ExportOptions& options, double decay = 0.0,
+                             double hi = 1.0);
+
+/// The exported controller of one variant (the other delay, the other precision) in the margins.
+struct ExportVariant {
+  Status status = Status::not_computed;  ///< its export's; the numbers are 0 unless success
+  std::string message;                   ///< why not, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  int delay_samples = 0;         ///< its delay
+  double spectral_radius = 0;    ///< of its sampled loop at the period
+  double largest_stable_period = 0;  ///< largest_sample_period() (the delay variant only; else 0)
+  double robust_radius = 0;      ///< its sampled loop's robust radius (0 when unstable)
+};
+
+/// The margins of an exported controller beside the continuous design's: the robust radius of the
+/// sampled loop and of the continuous loop, and the same controller with the other delay and in the
+/// other precision (float's coefficients rounded; the period search, exporting again, is in double).
+struct ExportMargins {
+  Status status = Status::not_computed;  ///< success, or the controller's own failure
+  std::string message;                   ///< why not, when !ok()
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  double continuous_robust_radius = 0;  ///< RobustnessAnalysis(spec).radius()
+  double robust_radius = 0;             ///< sampled_robustness(spec, controller).radius()
+  double robust_radius_ratio = 0;       ///< their ratio (0 when the continuous radius is)
+  ExportVariant other_delay;            ///< delay_samples = 1 - the controller's
+  ExportVariant other_precision;        ///< float where the controller is double, and back
+};
+
+/// The margins of `controller`, exported from `loop` (the closed loop of `spec`), with `robustness`.
+ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, const DiscreteController& controller,
+                             const RobustnessOptions& robustness);
+
+/// `c` with its coefficients rounded to single precision (what the float code computes with).
+DiscreteController rounded_to_float(DiscreteController c);
+
+}  // namespace hyperarm

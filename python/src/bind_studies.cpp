@@ -1,0 +1,97 @@
+// The Python bindings: the analyses the command line reports (hyperarm/studies.hpp).
+#include "common.hpp"
+#include "hyperarm/studies.hpp"
+
+namespace hyperarm::python {
+
+namespace {
+
+void bind_point(py::module_& m) {
+  py::class_<PointMetrics> pm(m, "PointMetrics", D("PointMetrics", "The metrics of one design (one point of `sweep`)"));
+  pm.def_property_readonly("status", [](const PointMetrics& r) { return to_string(r.status); })
+      .def_readonly("message", &PointMetrics::message)
+      .def_property_readonly("ok", &PointMetrics::ok)
+      .def_static("names", &PointMetrics::names, py::arg("radius") = false)
+      .def(
+          "as_dict",
+          [](const PointMetrics& r, bool radius) {
+            py::dict d;
+            const auto names = PointMetrics::names(radius);
+            const auto values = r.values(radius);
+            for (std::size_t i = 0; i < names.size(); ++i) d[py::str(names[i])] = values[i];
+            return d;
+          },
+          py::arg("radius") = false, "{name: value} of the metrics, in the order of names(radius)");
+  const auto names = PointMetrics::names(true);
+  for (std::size_t i = 0; i < names.size(); ++i)  // each metric a property, read through values()
+    pm.def_property_readonly(names[i].c_str(), [i](const PointMetrics& r) { return r.values(true)[i]; },
+                             D("PointMetrics." + names[i]));
+  add_repr(pm, "PointMetrics", {"status", "abscissa", "observer_abscissa", "objective", "final_error"});
+
+  def(m, "point_metrics",
+      [](const SegmentSpec& spec, const py::object& spectrum, const py::object& tuning, const py::object& simulation,
+         const py::object& radius) {
+        PointOptions o;
+        if (!spectrum.is_none()) o.spectrum = spectrum.cast<SpectrumOptions>();
+        if (!tuning.is_none()) o.tuning = tuning.cast<TuningSpec>();
+        if (!simulation.is_none()) o.simulation = simulation.cast<SimulationOptions>();
+        if (!radius.is_none()) o.radius = radius.cast<RobustnessOptions>();
+        py::gil_scoped_release release;
+        return point_metrics(spec, o);
+      },
+      py::arg("spec"), py::arg("spectrum") = py::none(), py::arg("tuning") = py::none(),
+      py::arg("simulation") = py::none(), py::arg("radius") = py::none(),
+      "point_metrics(spec, spectrum=None, tuning=None, simulation=None, radius=None): the options as "
+      "SpectrumOptions, TuningSpec, SimulationOptions (None: the defaults) and RobustnessOptions (None: no radius)");
+}
+
+void bind_export_studies(py::module_& m) {
+  def(m, "sampled_radius_at",
+      [](const ClosedLoop& loop, const ExportOptions& o, double T) {
+        py::gil_scoped_release release;
+        return sampled_radius_at(loop, o, T);
+      },
+      py::arg("loop"), py::arg("options"), py::arg("T"));
+  def(m, "largest_sample_period",
+      [](const ClosedLoop& loop, const ExportOptions& o, double decay, double hi) {
+        py::gil_scoped_release release;
+        return largest_sample_period(loop, o, decay, hi);
+      },
+      py::arg("loop"), py::arg("options") = ExportOptions{}, py::arg("decay") = 0.0, py::arg("hi") = 1.0);
+  py::class_<ExportVariant> ev(m, "ExportVariant", D("ExportVariant"));
+  ev.def_property_readonly("status", [](const ExportVariant& v) { return to_string(v.status); })
+      .def_readonly("message", &ExportVariant::message)
+      .def_property_readonly("ok", &ExportVariant::ok)
+      .def_readonly("delay_samples", &ExportVariant::delay_samples)
+      .def_readonly("spectral_radius", &ExportVariant::spectral_radius)
+      .def_readonly("largest_stable_period", &ExportVariant::largest_stable_period)
+      .def_readonly("robust_radius", &ExportVariant::robust_radius);
+  add_repr(ev, "ExportVariant", {"status", "delay_samples", "spectral_radius", "robust_radius"});
+  py::class_<ExportMargins> em(m, "ExportMargins", D("ExportMargins"));
+  em.def_property_readonly("status", [](const ExportMargins& v) { return to_string(v.status); })
+      .def_readonly("message", &ExportMargins::message)
+      .def_property_readonly("ok", &ExportMargins::ok)
+      .def_readonly("continuous_robust_radius", &ExportMargins::continuous_robust_radius)
+      .def_readonly("robust_radius", &ExportMargins::robust_radius)
+      .def_readonly("robust_radius_ratio", &ExportMargins::robust_radius_ratio)
+      .def_readonly("other_delay", &ExportMargins::other_delay)
+      .def_readonly("other_precision", &ExportMargins::other_precision);
+  add_repr(em, "ExportMargins", {"status", "robust_radius", "continuous_robust_radius", "robust_radius_ratio"});
+  def(m, "export_margins",
+      [](const SegmentSpec& spec, const ClosedLoop& loop, const DiscreteController& c, const py::kwargs& kw) {
+        const RobustnessOptions o = options_from(kw, robustness_option_fields(), RobustnessOptions{}, "export_margins");
+        py::gil_scoped_release release;
+        return export_margins(spec, loop, c, o);
+      },
+      py::arg("spec"), py::arg("loop"), py::arg("controller"),
+      ("export_margins(spec, loop, controller, " + defaults_of(robustness_option_fields()) + ")").c_str());
+}
+
+}  // namespace
+
+void init_studies(py::module_& m) {
+  bind_point(m);
+  bind_export_studies(m);
+}
+
+}  // namespace hyperarm::python
