@@ -109,7 +109,7 @@ class ClosedLoop:
     def weights(self) -> numpy.ndarray: ...
 
 class ControllerRun:
-    """The exported controller in closed loop with a plant, beside the continuous design on the same plant, at every sample t_k = k T (see run_controller). (C++: hyperarm::ControllerRun)"""
+    """The exported controller in closed loop with a plant, beside the continuous design on the same plant, at every sample t_k = k T (see run_controller). Its outcome (status.hpp): success, or why not. (C++: hyperarm::ControllerRun)"""
     def __repr__(self: object) -> str: ...
     @property
     def code_error(self) -> float: ...
@@ -177,7 +177,7 @@ class ControllerSpec:
     def validate(self: ControllerSpec, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
 class DiscreteController:
-    """A discrete-time controller (see the file's comment). Its status is not success, with a message, when the law reads the true state (state feedback: no controller on the arm has it), when the order exceeds the observer's states, or when the discretisation fails. (C++: hyperarm::DiscreteController)"""
+    """A discrete-time controller (see the file's comment). Its status is not success, with a message, when the law reads the true state (state feedback: no controller on the arm has it), when the order exceeds the observer's states, or when the discretisation fails. Its outcome (status.hpp): success, or why not (see above). (C++: hyperarm::DiscreteController)"""
     @property
     def A(self) -> numpy.ndarray: ...
     @property
@@ -309,7 +309,7 @@ class Evaluation:
     def x(self) -> numpy.ndarray: ...
 
 class ExportMargins:
-    """The margins of an exported controller beside the continuous design's: the robust radius of the sampled loop and of the continuous loop, and the same controller with the other delay and in the other precision (float's coefficients rounded; the period search, exporting again, is in double). (C++: hyperarm::ExportMargins)"""
+    """The margins of an exported controller beside the continuous design's: the robust radius of the sampled loop and of the continuous loop, and the same controller with the other delay and in the other precision (float's coefficients rounded; the period search, exporting again, is in double). Its outcome (status.hpp): success, or the controller's own failure. (C++: hyperarm::ExportMargins)"""
     def __repr__(self: object) -> str: ...
     @property
     def continuous_robust_radius(self) -> float: ...
@@ -363,7 +363,7 @@ class ExportOptions:
     def validate(self: ExportOptions, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
 class ExportVariant:
-    """The exported controller of one variant (the other delay, the other precision) in the margins. (C++: hyperarm::ExportVariant)"""
+    """The exported controller of one variant (the other delay, the other precision) in the margins. Its outcome (status.hpp): its export's; the numbers are 0 unless success. (C++: hyperarm::ExportVariant)"""
     def __repr__(self: object) -> str: ...
     @property
     def delay_samples(self) -> int: ...
@@ -569,7 +569,7 @@ class GoursatSolution:
     def summary(self) -> GoursatSummary: ...
 
 class GoursatSummary:
-    """How a solve went: status, method, grid, error estimate, times. (C++: hyperarm::GoursatSummary)"""
+    """How a solve went: status, method, grid, error estimate, times. Its outcome (status.hpp): success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0), not_finite (NaN/Inf in data or result) or inaccurate (above the tolerance), no outputs unless success; its time is the solve's, setup included. (C++: hyperarm::GoursatSummary)"""
     def __repr__(self: object) -> str: ...
     @property
     def error_estimate(self) -> float: ...
@@ -622,7 +622,7 @@ class LawReading:
     def yl_rate(self) -> float: ...
 
 class LiouvilleMap:
-    """sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q The change of variables of a tapered segment (the file's description), tabulated on Chebyshev points of [0, l] and read back by barycentric interpolation: spectrally accurate for smooth profiles. A profile that is not positive or not finite at a point is a FieldError naming it and the point; profiles too rough for a reaction accurate to `tolerance` at degree 256 are status inaccurate. (C++: hyperarm::LiouvilleMap)"""
+    """sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q The change of variables of a tapered segment (the file's description), tabulated on Chebyshev points of [0, l] and read back by barycentric interpolation: spectrally accurate for smooth profiles. A profile that is not positive or not finite at a point is a FieldError naming it and the point; profiles too rough for a reaction accurate to `tolerance` at degree 256 are status inaccurate. Its outcome (status.hpp): success, or inaccurate (profiles too rough). (C++: hyperarm::LiouvilleMap)"""
     @property
     def L(self) -> float: ...
     @property
@@ -653,7 +653,7 @@ class LiouvilleMap:
     def transformed(self) -> PlantCoefficients: ...
 
 class Margins:
-    """How far each parameter alone may rise and fall Every varied parameter's margin. (C++: hyperarm::Margins)"""
+    """How far each parameter alone may rise and fall Every varied parameter's margin. Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the searches'. (C++: hyperarm::Margins)"""
     def __repr__(self: object) -> str: ...
     @property
     def evaluations(self) -> int: ...
@@ -671,7 +671,7 @@ class Margins:
     def to_pandas(*args, **kwargs) -> Any: ...
 
 class ModalCosts:
-    """The tuning costs of a nominal loop from its targets' modes, with their error estimates. (C++: hyperarm::ModalCosts)"""
+    """The tuning costs of a nominal loop from its targets' modes, with their error estimates. Its outcome (status.hpp): success, not_applicable (the message says why) or failed; its time is the evaluation's. (C++: hyperarm::ModalCosts)"""
     def __repr__(self: object) -> str: ...
     @property
     def controller_modes(self) -> int: ...
@@ -751,7 +751,7 @@ class MultistartResult:
     def starts(self) -> List[TuningResult]: ...
 
 class ObserverDesign:
-    """Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s) Status of a design (status.hpp): success (gains computed; warnings may still say the target does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular, ill-conditioned or not finite; no gains, ever). (C++: hyperarm::ObserverDesign)"""
+    """Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s) Status of a design (status.hpp): success (gains computed; warnings may still say the target does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular, ill-conditioned or not finite; no gains, ever). Its outcome (status.hpp): as described above; its time is the whole design's. (C++: hyperarm::ObserverDesign)"""
     def __repr__(self: ObserverDesign) -> str: ...
     @property
     def condition_number(self) -> float: ...
@@ -972,7 +972,7 @@ class PlantCoefficients:
     def validate(self: PlantCoefficients, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
 class PointMetrics:
-    """The metrics of one design (one point of `sweep`) The metrics of one design, in the order names() lists them; NaN where a part failed (its message says which). status is success when the loop was built and simulated. (C++: hyperarm::PointMetrics)"""
+    """The metrics of one design (one point of `sweep`) The metrics of one design, in the order names() lists them; NaN where a part failed (its message says which). status is success when the loop was built and simulated. Its outcome (status.hpp): success, or failed (the loop or its simulation); on success the message holds the tuning evaluation's note (Evaluation::reason) or the radius's failure. (C++: hyperarm::PointMetrics)"""
     def __repr__(self: object) -> str: ...
     @property
     def abscissa(self) -> float: ...
@@ -1007,7 +1007,7 @@ class PointMetrics:
     def tracking_ise(self) -> float: ...
 
 class RobustRadius:
-    """The largest box of relative plant errors the design survives The robust radius: the largest box of relative model errors with no failing plant found. (C++: hyperarm::RobustRadius)"""
+    """The largest box of relative plant errors the design survives The robust radius: the largest box of relative model errors with no failing plant found. Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the search's. (C++: hyperarm::RobustRadius)"""
     def __repr__(self: object) -> str: ...
     @property
     def at_least(self) -> bool: ...
@@ -1236,7 +1236,7 @@ class SimulationOptions:
     def validate(self: SimulationOptions, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
 class SimulationResult:
-    """Time series as arrays, shapes, metrics What simulate() returns: the status, the series, the shapes and the metrics. (C++: hyperarm::SimulationResult)"""
+    """Time series as arrays, shapes, metrics What simulate() returns: the status, the series, the shapes and the metrics. Its outcome (status.hpp): success, diverged (a non-finite state) or singular (the stepper); its time is the run's. (C++: hyperarm::SimulationResult)"""
     def __repr__(self: object) -> str: ...
     @property
     def effort(self) -> float: ...
@@ -1332,7 +1332,7 @@ class SpectrumOptions:
     def validate(self: SpectrumOptions, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
 class SpectrumResult:
-    """A computed spectrum: the eigenvalues, the abscissa, the error estimate. (C++: hyperarm::SpectrumResult)"""
+    """A computed spectrum: the eigenvalues, the abscissa, the error estimate. Its outcome (status.hpp): success, failed (no convergence), not_finite (matrix), inaccurate (estimate above the tolerance) or unverified (no estimate could be made for a tolerance); its time is the computation's. (C++: hyperarm::SpectrumResult)"""
     @property
     def N(self) -> int: ...
     def __repr__(self: object) -> str: ...
@@ -1361,7 +1361,7 @@ class SpectrumResult:
     def wall_time_s(self) -> float: ...
 
 class StabilityMap:
-    """The closed-loop abscissa over a grid of two scale factors The closed-loop abscissa on a grid of scale factors of two parameters. (C++: hyperarm::StabilityMap)"""
+    """The closed-loop abscissa over a grid of two scale factors The closed-loop abscissa on a grid of scale factors of two parameters. Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the map's. (C++: hyperarm::StabilityMap)"""
     def __repr__(self: object) -> str: ...
     @property
     def abscissa(self) -> numpy.ndarray: ...
@@ -1433,7 +1433,7 @@ class Taper:
     def validate(self: Taper, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
 class TaperedDesign:
-    """A tapered segment's design: the map, the designs in sigma, the gains on the arm A tapered segment's design: the map, the designs in sigma, and what runs on the arm, in s. (C++: hyperarm::TaperedDesign)"""
+    """A tapered segment's design: the map, the designs in sigma, the gains on the arm A tapered segment's design: the map, the designs in sigma, and what runs on the arm, in s. Its outcome (status.hpp): success, or the map's, the observer's or the kernel's failure; its time is the map's, the kernels', the gains' and their check's. (C++: hyperarm::TaperedDesign)"""
     @property
     def k00(self) -> float: ...
     @property

@@ -251,8 +251,9 @@ void restore_member(const py::handle& h, T& v) {
 // Pickling of C by the listed members (every member that the result holds): the state is a tuple
 // of them, in this order, with the class's name and the package's version in front, so that a
 // state of another layout is refused with a message instead of misread.
-template <class C, class... M>
-void pickle_members(py::class_<C>& c, const char* name, M C::*... members) {
+template <class C, class... P>
+  requires(std::is_member_object_pointer_v<P> && ...)
+void pickle_members(py::class_<C>& c, const char* name, P... members) {
   c.def(py::pickle(
       [=](const C& self) {
         return py::make_tuple(std::string(name), version(), py::make_tuple(member_state(self.*members)...));
@@ -263,7 +264,7 @@ void pickle_members(py::class_<C>& c, const char* name, M C::*... members) {
                                    ": the state was written by another " + "hyperarm version or is not a " +
                                    name);
         const auto state = t[2].cast<py::tuple>();
-        if (state.size() != sizeof...(M)) throw std::runtime_error(std::string("cannot unpickle ") + name);
+        if (state.size() != sizeof...(P)) throw std::runtime_error(std::string("cannot unpickle ") + name);
         C out{};
         std::size_t i = 0;
         (restore_member(state[i++], out.*members), ...);

@@ -333,10 +333,8 @@ struct TimeSample {
 };
 
 /// What simulate() returns: the status, the series, the shapes and the metrics.
-struct SimulationResult {
-  Status status = Status::not_computed;  ///< diverged (non-finite state), singular (stepper), success
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, diverged (a non-finite state) or singular (the stepper); its time is the run's.
+struct SimulationResult : Outcome {
   TimeScheme scheme = TimeScheme::crank_nicolson;  ///< the scheme that ran (never automatic)
   std::string scheme_reason;                       ///< why, when simulation.scheme = auto chose it
   std::vector<TimeSample> series;  ///< every output_interval, from t = 0
@@ -353,7 +351,6 @@ struct SimulationResult {
   double observer_decay_rate = 0;   ///< -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
   double predicted_decay_rate = 0;  ///< of the observer target
   long long steps = 0;      ///< time steps taken
-  double wall_time_s = 0;   ///< wall-clock time of the run [s]
 };
 
 /// The closed loop in time from loop.initial_state() over [0, options.t_end]: the time series every

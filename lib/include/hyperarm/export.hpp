@@ -102,10 +102,8 @@ struct ExportOptions {
 /// A discrete-time controller (see the file's comment). Its status is not success, with a message,
 /// when the law reads the true state (state feedback: no controller on the arm has it), when the
 /// order exceeds the observer's states, or when the discretisation fails.
-struct DiscreteController {
-  Status status = Status::not_computed;                                ///< success, or why not
-  std::string message;                                                 ///< what failed
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or why not (see above).
+struct DiscreteController : Outcome {
 
   ExportOptions options;  ///< what was asked
   Eigen::MatrixXd A;      ///< order x order
@@ -165,10 +163,8 @@ using ControllerStep = std::function<double(const double* u)>;
 
 /// The exported controller in closed loop with a plant, beside the continuous design on the same
 /// plant, at every sample t_k = k T (see run_controller).
-struct ControllerRun {
-  Status status = Status::not_computed;                                ///< success, or why not
-  std::string message;                                                 ///< what failed
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or why not.
+struct ControllerRun : Outcome {
   std::vector<double> t;      ///< the samples k T
   ///@{
   /// The exported controller's loop: the tip angle q(t_k, l), the applied torque, ||q - q^|| (at the

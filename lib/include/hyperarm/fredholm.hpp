@@ -96,9 +96,8 @@ struct FredholmOptions {
 /// Status of the factorisation (status.hpp): success (I - K factored; solves are available),
 /// singular (to working precision), ill_conditioned (estimate above options.max_condition),
 /// not_finite (a kernel value was NaN/Inf); no solves unless success.
-struct FredholmSummary {
-  Status status = Status::not_computed;  ///< as described above
-  std::string message;                   ///< why, when status is not success
+/// Its outcome (status.hpp): success, or why not (FredholmOperator's status).
+struct FredholmSummary : Outcome {
   FredholmRule rule = FredholmRule::gauss_legendre;  ///< the rule used
   LinearBackend backend = LinearBackend::dense_lu;  ///< the one used
   int unknowns = 0;                                 ///< size of the discrete system

@@ -264,18 +264,14 @@ struct GoursatOptions {
 };
 
 /// How a solve went: status, method, grid, error estimate, times.
-struct GoursatSummary {
-  /// success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0),
-  /// not_finite (NaN/Inf in data or result), inaccurate (above the tolerance); no outputs unless success.
-  Status status = Status::not_computed;
-  std::string message;  ///< human-readable reason when status != success
+/// Its outcome (status.hpp): success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0), not_finite (NaN/Inf in data or result) or inaccurate (above the tolerance), no outputs unless success; its time is the solve's, setup included.
+struct GoursatSummary : Outcome {
   GoursatMethod method = GoursatMethod::high_order;  ///< the method that ran
   int grid = 0;                  ///< M (lattice methods) or n (high_order)
   long long nodes = 0;           ///< number of grid values computed
   double error_estimate = -1.0;  ///< max-norm estimate of |K - K_exact|; < 0 = not computed
   double residual = -1.0;        ///< sparse: ||A u - b|| / ||b||; < 0 = not computed
   int iterations = 0;            ///< high_order: Picard iterations (0 = dense LU used)
-  double wall_time_s = 0.0;      ///< total wall time of the solve, setup included
   double setup_time_s = 0.0;     ///< high_order: building (first use) or fetching the cached plan
 };
 

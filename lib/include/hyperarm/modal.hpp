@@ -103,10 +103,8 @@ struct ModalOptions {
 };
 
 /// The tuning costs of a nominal loop from its targets' modes, with their error estimates.
-struct ModalCosts {
-  Status status = Status::not_computed;  ///< not_applicable (message says why), failed, success
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, not_applicable (the message says why) or failed; its time is the evaluation's.
+struct ModalCosts : Outcome {
   double ise = 0;           ///< int_0^T ||q - q^r||^2 dt
   double effort = 0;        ///< int_0^T tau^2 dt
   double observer_ise = 0;  ///< int_0^T ||q~||^2 dt
@@ -125,7 +123,6 @@ struct ModalCosts {
   double spectral_abscissa = 0;  ///< of the loop: max Re over both targets' spectra (exact)
   int observer_modes = 0;        ///< N_o used
   int controller_modes = 0;      ///< N_c used
-  double wall_time_s = 0;        ///< the evaluation's wall-clock time [s]
 };
 
 /// Why the modal solution does not describe this loop ("" when it does): a simulated plant other

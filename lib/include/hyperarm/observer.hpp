@@ -78,9 +78,8 @@ struct ObserverDesignOptions {
 /// Status of a design (status.hpp): success (gains computed; warnings may still say the target
 /// does not decay), kernel_failed (message says why; no gains), transform_failed (I - K singular,
 /// ill-conditioned or not finite; no gains, ever).
-struct ObserverDesign {
-  Status status = Status::not_computed;  ///< as described above
-  std::string message;                   ///< why, when !ok()
+/// Its outcome (status.hpp): as described above; its time is the whole design's.
+struct ObserverDesign : Outcome {
   std::vector<std::string> warnings;  ///< e.g. target does not decay (b >= 0 or cbar >= 0)
   ObserverVariant variant = ObserverVariant::corrected;  ///< the variant designed
   PlantCoefficients plant;   ///< the model designed for
@@ -99,9 +98,7 @@ struct ObserverDesign {
   double predicted_decay_rate = 0.0;  ///< min over target modes of -Re lambda_n (<= |b|/2)
   double kernel_time_s = 0.0;         ///< the kernels' solve [s]
   double gains_time_s = 0.0;          ///< the gains' factorisation, solves and check [s]
-  double wall_time_s = 0.0;           ///< the whole design [s]
   std::shared_ptr<const FredholmOperator> transform;  ///< I - K, factored (inverse transform, resolvent)
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
 };
 
 /// The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is

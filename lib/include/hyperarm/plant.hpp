@@ -86,10 +86,8 @@ double steady_shape_derivative(const PlantCoefficients& p, double s);
 
 /// The reachable reference through a desired tip angle q^d(l) (MATH.md §6): amplitude, and the
 /// steady torque tau_r = q^r_s(l) / d that holds it.
-struct ReachableReference {
-  Status status = Status::not_computed;  ///< no_solution when phi(l) = 0 to working precision
-  std::string message;                   ///< why not, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or no_solution when phi(l) = 0 to working precision.
+struct ReachableReference : Outcome {
   double amplitude = 0.0;  ///< A in q^r = A phi
   double tip_angle = 0.0;  ///< q^r(l) = q^d(l)
   double torque = 0.0;     ///< tau_r

@@ -107,17 +107,14 @@ struct WorstPlant {
 };
 
 /// The robust radius: the largest box of relative model errors with no failing plant found.
-struct RobustRadius {
-  Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the search's.
+struct RobustRadius : Outcome {
   double radius = 0;              ///< r*: no failing plant was found in the box of half-width r*
   bool at_least = false;          ///< no failing plant up to r_max: r* >= r_max
   double nominal_abscissa = 0;    ///< the model itself (radius 0 when it fails)
   WorstPlant worst;               ///< a failing plant at half-width <= r* + tolerance (when !at_least)
   PlantCoefficients worst_plant;  ///< worst.scale applied to the model
   long long evaluations = 0;      ///< closed-loop spectra computed
-  double wall_time_s = 0;         ///< the search's wall-clock time [s]
 };
 
 /// One parameter alone (the others at the model's value): the largest rise and fall of its scale
@@ -130,27 +127,21 @@ struct Margin {
   bool fall_at_least = false;   ///< no failure down to 0.01: fall is a lower bound
 };
 /// Every varied parameter's margin.
-struct Margins {
-  Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the searches'.
+struct Margins : Outcome {
   std::vector<Margin> margins;  ///< in the order of options.parameters
   long long evaluations = 0;    ///< closed-loop spectra computed
-  double wall_time_s = 0;       ///< the search's wall-clock time [s]
 };
 
 /// The closed-loop abscissa on a grid of scale factors of two parameters.
-struct StabilityMap {
-  Status status = Status::not_computed;  ///< success, or failed (design refused, eigen-solver failure)
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the map's.
+struct StabilityMap : Outcome {
   Uncertain x = Uncertain::a;          ///< the parameter along the first axis
   Uncertain y = Uncertain::c;          ///< the parameter along the second axis
   std::vector<double> x_scales;        ///< x's scale factors
   std::vector<double> y_scales;        ///< y's scale factors
   std::vector<double> abscissa;        ///< abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])
   long long evaluations = 0;           ///< closed-loop spectra computed
-  double wall_time_s = 0;              ///< the map's wall-clock time [s]
 };
 
 /// A plant's stability measure in place of the closed loop's spectral abscissa (the sampled loop's

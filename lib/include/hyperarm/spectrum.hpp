@@ -95,19 +95,14 @@ struct SpectrumOptions {
 };
 
 /// A computed spectrum: the eigenvalues, the abscissa, the error estimate.
-struct SpectrumResult {
-  /// success, failed (no convergence), not_finite (matrix), inaccurate (estimate above the tolerance),
-  /// unverified (no estimate could be made for a tolerance)
-  Status status = Status::not_computed;
-  std::string message;  ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, failed (no convergence), not_finite (matrix), inaccurate (estimate above the tolerance) or unverified (no estimate could be made for a tolerance); its time is the computation's.
+struct SpectrumResult : Outcome {
   Discretisation discretisation = Discretisation::finite_difference;  ///< the discretisation used
   int N = 0;                                                          ///< its size
   std::vector<std::complex<double>> spatial;      ///< eigenvalues mu of A, largest real part first
   std::vector<std::complex<double>> eigenvalues;  ///< lambda pairs, slowest first (see slowest_modes)
   double spectral_abscissa = 0.0;                 ///< max Re lambda
   double error_estimate = -1.0;                   ///< SpectrumCheck's estimate; < 0: not estimated
-  double wall_time_s = 0.0;                       ///< the computation's wall-clock time [s]
 };
 
 /// The observer error system of a successful design.

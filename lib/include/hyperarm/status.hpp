@@ -1,14 +1,17 @@
 /// @file
 /// hyperarm/status.hpp — the one status vocabulary of every result in hyperarm.
 ///
-/// Every result type (Goursat solutions, Fredholm operators, observer designs, spectra, closed
-/// loops, time steppers, simulations, references) carries a `Status status` and a
-/// `std::string message`, and `ok()` is `status == Status::success`. Misuse (invalid input) is not
-/// a status: it throws std::invalid_argument naming the field and the rule.
+/// Every result struct (a simulation, a spectrum, a design, a radius, ...) is an Outcome: a
+/// `Status status`, a `std::string message`, the call's wall-clock time, and `ok()` as
+/// `status == Status::success`; the result classes (Goursat solutions, Fredholm operators, closed
+/// loops, time steppers) have the accessors status(), message(), ok(). Misuse (invalid input) is
+/// not a status: it throws std::invalid_argument naming the field and the rule.
 ///
 ///   auto sim = hyperarm::simulate(loop, options);
 ///   if (!sim.ok()) std::cerr << hyperarm::to_string(sim.status) << ": " << sim.message << "\n";
 #pragma once
+
+#include <string>
 
 #include "hyperarm/names.hpp"
 
@@ -50,6 +53,14 @@ struct EnumNames<Status> {
       std::pair{Status::failed, "failed"},
       std::pair{Status::unverified, "unverified"},
   };
+};
+
+/// The shared part of every result struct: how the computation went, why not, how long it took.
+struct Outcome {
+  Status status = Status::not_computed;  ///< success, or what went wrong (the result's comment says which)
+  std::string message;                   ///< why, when !ok(); may hold a warning on success
+  double wall_time_s = 0.0;              ///< the call's wall-clock time [s]
+  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
 };
 
 }  // namespace hyperarm

@@ -43,11 +43,8 @@ struct PointOptions {
 
 /// The metrics of one design, in the order names() lists them; NaN where a part failed (its
 /// message says which). status is success when the loop was built and simulated.
-struct PointMetrics {
-  Status status = Status::not_computed;  ///< success, or failed (the loop or its simulation)
-  /// Why it failed; else the tuning evaluation's note (Evaluation::reason) or the radius's failure.
-  std::string message;
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or failed (the loop or its simulation); on success the message holds the tuning evaluation's note (Evaluation::reason) or the radius's failure.
+struct PointMetrics : Outcome {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();  ///< a metric not computed
   double abscissa = nan;           ///< the closed loop's spectral abscissa (closed_loop_spectrum)
   double observer_abscissa = nan;  ///< the observer error system's (error_system_spectrum)
@@ -83,10 +80,8 @@ double largest_sample_period(const ClosedLoop& loop, const ExportOptions& option
                              double hi = 1.0);
 
 /// The exported controller of one variant (the other delay, the other precision) in the margins.
-struct ExportVariant {
-  Status status = Status::not_computed;  ///< its export's; the numbers are 0 unless success
-  std::string message;                   ///< why not, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): its export's; the numbers are 0 unless success.
+struct ExportVariant : Outcome {
   int delay_samples = 0;         ///< its delay
   double spectral_radius = 0;    ///< of its sampled loop at the period
   double largest_stable_period = 0;  ///< largest_sample_period() (the delay variant only; else 0)
@@ -96,10 +91,8 @@ struct ExportVariant {
 /// The margins of an exported controller beside the continuous design's: the robust radius of the
 /// sampled loop and of the continuous loop, and the same controller with the other delay and in the
 /// other precision (float's coefficients rounded; the period search, exporting again, is in double).
-struct ExportMargins {
-  Status status = Status::not_computed;  ///< success, or the controller's own failure
-  std::string message;                   ///< why not, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or the controller's own failure.
+struct ExportMargins : Outcome {
   double continuous_robust_radius = 0;  ///< RobustnessAnalysis(spec).radius()
   double robust_radius = 0;             ///< sampled_robustness(spec, controller).radius()
   double robust_radius_ratio = 0;       ///< their ratio (0 when the continuous radius is)

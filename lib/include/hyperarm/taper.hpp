@@ -116,10 +116,8 @@ struct Taper {
 /// profiles. A profile that is not positive or not finite at a point is a FieldError naming it and
 /// the point; profiles too rough for a reaction accurate to `tolerance` at degree 256 are
 /// status inaccurate.
-struct LiouvilleMap {
-  Status status = Status::not_computed;  ///< success, or inaccurate (profiles too rough)
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or inaccurate (profiles too rough).
+struct LiouvilleMap : Outcome {
   double l = 1.0;                                                      ///< the segment's length
   double L = 1.0;                                                      ///< its travel time sigma(l) [s]
   double alpha0 = 0.0;     ///< m_sigma / m at s = 0 (the transformed plant's Robin coefficient there)

@@ -41,10 +41,8 @@ struct TaperedControllerTarget {
 };
 
 /// A tapered segment's design: the map, the designs in sigma, and what runs on the arm, in s.
-struct TaperedDesign {
-  Status status = Status::not_computed;  ///< success, or the map's, the observer's or the kernel's failure
-  std::string message;                   ///< why, when !ok()
-  [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+/// Its outcome (status.hpp): success, or the map's, the observer's or the kernel's failure; its time is the map's, the kernels', the gains' and their check's.
+struct TaperedDesign : Outcome {
   LiouvilleMap map;                                                    ///< the change of variables
   ObserverDesign observer;  ///< the observer designed in sigma (plant = map.transformed)
   TriangleKernel kappa;     ///< the controller kernel in sigma (empty without a controller target)
@@ -53,7 +51,6 @@ struct TaperedDesign {
   [[nodiscard]] double k10(double s) const;  ///< the gain density on y0 - q^(0), at s
   [[nodiscard]] double k11(double s) const;  ///< the gain density on yl - q^(l), at s
   BoundaryFunctional law;    ///< the backstepping law in s (empty without a controller target)
-  double wall_time_s = 0.0;  ///< the map, the kernels, the gains and their check [s]
 };
 
 /// Designs the observer for `target` (and, when given, the controller for `controller`) of the

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "hyperarm/export.hpp"
+#include "core/timer.hpp"
 #include "internal.hpp"
 
 namespace hyperarm {
@@ -103,9 +104,10 @@ void check_arguments(const ClosedLoop& loop, const DiscreteController& c, const 
 
 }  // namespace
 
-ControllerRun run_controller(const ClosedLoop& configured, const DiscreteController& c,
-                             const ClosedLoop& plant, double t_end, const ControllerStep& step,
-                             const std::function<bool()>& stop) {
+namespace {
+
+ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController& c, const ClosedLoop& plant,
+                          double t_end, const ControllerStep& step, const std::function<bool()>& stop) {
   std::optional<ClosedLoop> own;
   const ClosedLoop& loop = exported_loop(configured, c.options, own);
   check_arguments(loop, c, plant, t_end);
@@ -176,6 +178,14 @@ ControllerRun run_controller(const ClosedLoop& configured, const DiscreteControl
   summarise(r, qr, loop.reference_torque());
   r.status = Status::success;
   return r;
+}
+
+}  // namespace
+
+ControllerRun run_controller(const ClosedLoop& configured, const DiscreteController& c,
+                             const ClosedLoop& plant, double t_end, const ControllerStep& step,
+                             const std::function<bool()>& stop) {
+  return detail::timed([&] { return run_untimed(configured, c, plant, t_end, step, stop); });
 }
 
 }  // namespace hyperarm

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hyperarm/export.hpp"
+#include "core/timer.hpp"
 #include "internal.hpp"
 
 namespace hyperarm {
@@ -311,8 +312,10 @@ const ClosedLoop& export_detail::exported_loop(const ClosedLoop& loop, const Exp
 
 DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions& options) {
   options.validate("options");
-  std::optional<ClosedLoop> own;
-  return export_from(export_detail::exported_loop(loop, options, own), options);
+  return detail::timed([&] {
+    std::optional<ClosedLoop> own;
+    return export_from(export_detail::exported_loop(loop, options, own), options);
+  });
 }
 
 double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop* plant) {

@@ -1,4 +1,5 @@
 #include "hyperarm/plant.hpp"
+#include "core/timer.hpp"
 
 #include <cmath>
 #include <limits>
@@ -41,9 +42,9 @@ double steady_shape_derivative(const PlantCoefficients& p, double s) {
   return 0.0;
 }
 
-ReachableReference reachable_reference(const PlantCoefficients& p, double tip_angle) {
-  p.validate();
-  require_finite("reference.tip_angle", tip_angle);
+namespace {
+
+ReachableReference reference_through(const PlantCoefficients& p, double tip_angle) {
   ReachableReference r;
   const double phil = steady_shape(p, p.l);
   if (std::abs(phil) <= 64.0 * std::numeric_limits<double>::epsilon()) {
@@ -57,6 +58,14 @@ ReachableReference reachable_reference(const PlantCoefficients& p, double tip_an
   r.tip_angle = tip_angle;
   r.torque = r.amplitude * steady_shape_derivative(p, p.l) / p.d;
   return r;
+}
+
+}  // namespace
+
+ReachableReference reachable_reference(const PlantCoefficients& p, double tip_angle) {
+  p.validate();
+  require_finite("reference.tip_angle", tip_angle);
+  return detail::timed([&] { return reference_through(p, tip_angle); });
 }
 
 }  // namespace hyperarm

@@ -1,5 +1,6 @@
 // A tapered segment's profiles and its change of variables (MATH.md §12).
 #include "hyperarm/taper.hpp"
+#include "core/timer.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -297,10 +298,9 @@ double LiouvilleMap::s_of(double target) const {
 double LiouvilleMap::reaction(double sig) const { return reaction_(sig); }
 double LiouvilleMap::reaction_integral(double sig) const { return reaction_integral_(sig); }
 
-LiouvilleMap liouville_map(const PlantCoefficients& plant, const Taper& taper, int degree, double tolerance) {
-  plant.validate("plant");
-  taper.validate("taper");
-  if (degree != 0) Range::count(4, 256).check("degree", degree);
+namespace {
+
+LiouvilleMap map_within(const PlantCoefficients& plant, const Taper& taper, int degree, double tolerance) {
   LiouvilleMap m;
   for (int n = degree != 0 ? degree : 16; n <= 256; n *= 2) {
     m = map_at_degree(plant, taper, n);
@@ -319,9 +319,8 @@ LiouvilleMap liouville_map(const PlantCoefficients& plant, const Taper& taper, i
   return m;
 }
 
-ReachableReference reachable_reference(const PlantCoefficients& p, const LiouvilleMap& map,
-                                       const Taper& taper, double tip_angle) {
-  require_finite("reference.tip_angle", tip_angle);
+ReachableReference reference_through(const PlantCoefficients& p, const LiouvilleMap& map, const Taper& taper,
+                                     double tip_angle) {
   ReachableReference r;
   const double phil = map.steady_shape(p.l);
   if (std::abs(phil) <= 1e-12) {
@@ -335,6 +334,21 @@ ReachableReference reachable_reference(const PlantCoefficients& p, const Liouvil
   r.tip_angle = tip_angle;
   r.torque = r.amplitude * taper.e(p.l, p.l) * map.steady_shape_derivative(p.l) / p.d;
   return r;
+}
+
+}  // namespace
+
+LiouvilleMap liouville_map(const PlantCoefficients& plant, const Taper& taper, int degree, double tolerance) {
+  plant.validate("plant");
+  taper.validate("taper");
+  if (degree != 0) Range::count(4, 256).check("degree", degree);
+  return detail::timed([&] { return map_within(plant, taper, degree, tolerance); });
+}
+
+ReachableReference reachable_reference(const PlantCoefficients& p, const LiouvilleMap& map,
+                                       const Taper& taper, double tip_angle) {
+  require_finite("reference.tip_angle", tip_angle);
+  return detail::timed([&] { return reference_through(p, map, taper, tip_angle); });
 }
 
 }  // namespace hyperarm

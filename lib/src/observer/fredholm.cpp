@@ -207,6 +207,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   matrix_.assign(A.data(), A.data() + static_cast<std::size_t>(N) * N);
   const auto t1 = detail::Clock::now();
   summary_.assemble_time_s = std::chrono::duration<double>(t1 - t0).count();
+  summary_.wall_time_s = summary_.assemble_time_s;
   if (!finite) {
     summary_.status = Status::not_finite;
     summary_.message = "Fredholm operator: a kernel value is NaN or infinite";
@@ -218,6 +219,7 @@ FredholmOperator::FredholmOperator(Kernel lower, Kernel upper, double l, const F
   const double cond = f->factorise(Eigen::MatrixXd(A));  // column-major copy for the factorisations
   summary_.condition_number = cond;
   summary_.factor_time_s = detail::seconds_since(t1);
+  summary_.wall_time_s = detail::seconds_since(t0);
   if (!std::isfinite(cond) || cond * std::numeric_limits<double>::epsilon() >= 1.0) {
     summary_.status = Status::singular;
     summary_.message = "Fredholm operator: I - K is singular to working precision";

@@ -1,6 +1,8 @@
 // The analyses the command line reports, as library calls (studies.hpp).
 #include "hyperarm/studies.hpp"
 
+#include "core/timer.hpp"
+
 #include <cmath>
 
 namespace hyperarm {
@@ -19,7 +21,9 @@ std::vector<double> PointMetrics::values(bool with_radius) const {
   return v;
 }
 
-PointMetrics point_metrics(const SegmentSpec& spec, const PointOptions& o) {
+namespace {
+
+PointMetrics metrics_of(const SegmentSpec& spec, const PointOptions& o) {
   PointMetrics m;
   const ClosedLoop loop(spec);
   if (!loop.ok()) {
@@ -58,6 +62,12 @@ PointMetrics point_metrics(const SegmentSpec& spec, const PointOptions& o) {
   }
   m.status = Status::success;
   return m;
+}
+
+}  // namespace
+
+PointMetrics point_metrics(const SegmentSpec& spec, const PointOptions& o) {
+  return detail::timed([&] { return metrics_of(spec, o); });
 }
 
 double sampled_radius_at(const ClosedLoop& loop, ExportOptions o, double T) {
@@ -111,6 +121,7 @@ DiscreteController rounded_to_float(DiscreteController c) {
 
 ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, const DiscreteController& c,
                              const RobustnessOptions& robustness) {
+  const auto t0 = detail::Clock::now();
   ExportMargins out;
   if (!c.ok()) {
     out.status = c.status;
@@ -125,6 +136,7 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
   ExportOptions other = c.options;
   other.delay_samples = 1 - other.delay_samples;
   const auto variant = [&](const DiscreteController& d, const ExportOptions& o, bool search) {
+    const auto t1 = detail::Clock::now();
     ExportVariant v;
     v.status = d.status;
     v.message = d.message;
@@ -135,11 +147,13 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
       if (search) v.largest_stable_period = largest_sample_period(loop, o);
       v.robust_radius = robust(d).radius;
     }
+    v.wall_time_s = detail::seconds_since(t1);
     return v;
   };
   out.other_delay = variant(export_controller(loop, other), other, true);
   out.other_precision = variant(rounded_to_float(c), c.options, false);
   out.status = Status::success;
+  out.wall_time_s = detail::seconds_since(t0);
   return out;
 }
 
