@@ -70,7 +70,7 @@ nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
 // A tapered segment's kernels: those of the transformed problem, in the travel-time coordinate
 // (MATH.md §12), with the boundary gains on the arm.
 CommandResult run_tapered_kernel(const Scenario& sc, CommandResult& r) {
-  const TaperedDesign d = tapered_design(sc, true);
+  const TaperedDesign d = design_tapered(sc.segment, true);
   r.text = "hyperarm kernel: tapered segment; kernels k0, k1, kappa of the transformed problem (sigma in [0, " +
            fmt_g(d.map.L) + "])\n";
   r.json["tapered"] = tapered_json(d, sc.segment.taper);

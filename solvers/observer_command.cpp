@@ -55,7 +55,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
     throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
   CommandResult r;
   const bool tapered = !sc.segment.taper.is_uniform();
-  const TaperedDesign td = tapered ? tapered_design(sc, false) : TaperedDesign{};
+  const TaperedDesign td = tapered ? design_tapered(sc.segment, false) : TaperedDesign{};
   const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
   if (tapered) r.json["tapered"] = tapered_json(td, sc.segment.taper);
@@ -142,7 +142,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
     return r;
   }
   const bool tapered = !sc.segment.taper.is_uniform();
-  const TaperedDesign td = tapered ? tapered_design(sc, false) : TaperedDesign{};
+  const TaperedDesign td = tapered ? design_tapered(sc.segment, false) : TaperedDesign{};
   const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
   r.json["system"] = system;

@@ -186,13 +186,6 @@ bool integer_key(const std::string& name) {
 }
 }  // namespace
 
-TaperedDesign tapered_design(const Scenario& sc, bool with_controller) {
-  std::optional<TaperedControllerTarget> ct;
-  if (with_controller)
-    ct = TaperedControllerTarget{.cbar = sc.segment.controller.cbar, .damping = sc.segment.controller.damping};
-  return design_tapered(sc.plant(), sc.segment.taper, sc.observer(), sc.observer_options(), ct);
-}
-
 nlohmann::json tapered_json(const TaperedDesign& d, const Taper& taper) {
   nlohmann::json j;
   j["law"] = to_string(taper.law);

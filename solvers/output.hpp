@@ -38,9 +38,6 @@ std::string fmt_exact(double v);
 // hyperarm writes have none).
 std::vector<std::string> split_fields(const std::string& line);
 
-// A tapered segment's design (MATH.md §12) for the scenario's top-level segment, with its
-// controller kernel when `with_controller`.
-TaperedDesign tapered_design(const Scenario& sc, bool with_controller);
 // What the change of variables is: the law (a table's fit: its degree and largest miss of a sample),
 // travel time, the Robin coefficients, the tabulation's degree.
 nlohmann::json tapered_json(const TaperedDesign& d, const Taper& taper);

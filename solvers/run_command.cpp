@@ -188,11 +188,10 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
 std::pair<TaperedDesign, TaperedDesign> tapered_designs(const Scenario& sc, const ObserverDesignOptions& oc,
                                                         const ObserverDesignOptions& op) {
   if (sc.segment.taper.is_uniform()) return {};
-  const TaperedControllerTarget ct{.cbar = sc.segment.controller.cbar,
-                                   .damping = sc.segment.controller.damping};
-  std::pair<TaperedDesign, TaperedDesign> d{
-      design_tapered(sc.plant(), sc.segment.taper, sc.observer(), oc, ct),
-      design_tapered(sc.plant(), sc.segment.taper, sc.observer(), op)};
+  SegmentSpec corrected = sc.segment, printed = sc.segment;
+  corrected.observer_options = oc;
+  printed.observer_options = op;
+  std::pair<TaperedDesign, TaperedDesign> d{design_tapered(corrected, true), design_tapered(printed, false)};
   if (!d.first.ok()) throw std::runtime_error("tapered design failed: " + d.first.message);
   return d;
 }

@@ -168,6 +168,11 @@ struct LawReading {
 /// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
 using UserLaw = std::function<double(const LawReading&)>;
 
+/// The design of a tapered segment (tapered.hpp, MATH.md §12) from its spec: spec.observer with
+/// spec.observer_options in the travel-time coordinate, and with `with_controller` the kernel of
+/// spec.controller's target (cbar, damping). What ClosedLoop builds for a tapered segment.
+TaperedDesign design_tapered(const SegmentSpec& spec, bool with_controller = true);
+
 /// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state
 /// x = (q, q^, q_t, q^_t) at the grid's nodes (StateLayout). Builds the design (observer, the law's
 /// kernel) and the matrices; a failure is status() and message().

@@ -140,12 +140,14 @@ bool ClosedLoop::design() {
   return true;
 }
 
-bool ClosedLoop::design_tapered_segment(bool uses_kernel) {
+TaperedDesign design_tapered(const SegmentSpec& spec, bool with_controller) {
   std::optional<TaperedControllerTarget> ct;
-  if (uses_kernel)
-    ct = TaperedControllerTarget{.cbar = spec_.controller.cbar, .damping = spec_.controller.damping};
-  auto d = std::make_shared<TaperedDesign>(
-      design_tapered(spec_.plant, spec_.taper, spec_.observer, spec_.observer_options, ct));
+  if (with_controller) ct = TaperedControllerTarget{.cbar = spec.controller.cbar, .damping = spec.controller.damping};
+  return design_tapered(spec.plant, spec.taper, spec.observer, spec.observer_options, ct);
+}
+
+bool ClosedLoop::design_tapered_segment(bool uses_kernel) {
+  auto d = std::make_shared<TaperedDesign>(design_tapered(spec_, uses_kernel));
   if (!d->ok()) {
     fail(d->status, "tapered design failed: " + d->message);
     return false;
