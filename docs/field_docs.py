@@ -108,9 +108,9 @@ def rows_of(body):
     rows = {}
     for m in re.finditer(r"\b(?:limit_)?field\(", body):
         args, _ = call_args(body, m.end() - 1)
-        if len(args) not in (4, 5) or not args[1].startswith("&S::"):
+        if len(args) not in (4, 5) or not re.fullmatch(r"&\w+::\w+", args[1]):
             continue
-        member = args[1][4:]
+        member = args[1].split("::")[1]
         rule = describe(args[2], names) if len(args) == 5 else ""
         unit, help_text = literal(args[-2]), literal(args[-1])
         brief = help_text + (f" [{unit}]" if unit else "") + (f"; {rule}" if rule else "")
@@ -121,7 +121,7 @@ def rows_of(body):
 def parts_of(body):
     """{member: help} of the parts in a parts() body."""
     return {m.group(2): m.group(3).replace('\\"', '"')
-            for m in re.finditer(r'\bpart\(\s*"(\w+)",\s*&S(?:\w*)::(\w+),\s*"((?:[^"\\]|\\.)*)"\)', body)}
+            for m in re.finditer(r'\bpart\(\s*"(\w+)",\s*&\w+::(\w+),\s*"((?:[^"\\]|\\.)*)"\)', body)}
 
 
 def function_body(text, pattern):

@@ -151,3 +151,41 @@ def test_the_doxygen_brief_of_a_row_is_its_help_unit_and_rule():
             filtered = fd.filtered(text)
             assert filtered.count("\n") == text.count("\n")  # Doxygen's line numbers are the header's
     assert seen > 100
+
+
+def test_a_field_added_to_a_struct_is_documented_and_an_undescribed_member_is_refused(tmp_path):
+    # A struct as a header declares it: one member described by a row, one part, one member with a
+    # comment of its own, and one member nothing describes.
+    header = tmp_path / "probe.hpp"
+    header.write_text('''struct Probe {
+  int grid = 8;
+  double gain = 0.5;  ///< a note of the member's own
+  Inner inner{};
+  /// a hook, documented here
+  std::function<void()> hook;
+  int forgotten = 0;
+
+  static const FieldTable<Probe>& fields() {
+    using S = Probe;
+    static const FieldTable<S> table = {
+        field("grid", &S::grid, Range::count(2, 64), "", "lattice intervals"),
+        field("gain", &S::gain, Range{0.0, 1.0, true, false}, "1/s", "the \\"gain\\""),
+    };
+    return table;
+  }
+  static constexpr auto parts() { return std::tuple{part("inner", &Probe::inner, "the inner options")}; }
+};
+''')
+    fd = field_docs()
+    text = header.read_text()
+    out = fd.filtered(text).split("\n")
+    assert out[1] == "  int grid = 8;  ///< lattice intervals; in [2, 64]"
+    assert out[2] == '  double gain = 0.5;  ///< the "gain" [1/s]; in (0, 1]; a note of the member\'s own'
+    assert out[3] == "  Inner inner{};  ///< the inner options"
+    assert out[6] == "  int forgotten = 0;"  # Doxygen then warns, and the site's build fails
+    assert fd.undescribed(text) == [("Probe", "forgotten")]
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "docs", "field_docs.py"), "--check", str(header)],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "Probe::forgotten" in r.stdout
