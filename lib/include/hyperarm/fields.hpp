@@ -20,7 +20,9 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -56,6 +58,19 @@ struct EnumNames<FieldType> {
 /// A field's value: numbers (integers too) as double, flags as bool, choices and text as string.
 using FieldValue = std::variant<double, bool, std::string, std::vector<double>>;
 
+template <class S>
+struct Field;
+namespace detail {
+/// How a row reads and writes its member: one set of plain functions per kind of member and type
+/// (not per row), handed the row, which holds the member pointer.
+template <class S>
+struct FieldOps {
+  std::optional<FieldValue> (*get)(const S&, const Field<S>&);
+  void (*set)(S&, const FieldValue&, const Field<S>&);
+  void (*clear)(S&, const Field<S>&);  ///< nullptr for a row that is never absent
+};
+}  // namespace detail
+
 /// One row of S's field table: a member's name, type, rule, unit, help, and access to it.
 template <class S>
 struct Field {
@@ -69,11 +84,17 @@ struct Field {
   bool optional = false;             ///< may be absent (std::optional, or a limit whose +inf is "none")
   bool library_only = false;         ///< an option of the library that the configuration does not offer
   bool tunable = false;              ///< a design parameter `tune` may free (tuning.hpp)
-  /// The value (nullopt when absent) and the assignment of a value of the row's type.
-  std::function<std::optional<FieldValue>(const S&)> get;
-  std::function<void(S&, const FieldValue&)> set;  ///< assigns a value of the row's type
-  std::function<void(S&)> clear;  ///< an optional row: makes it absent (empty for others)
+  const detail::FieldOps<S>* ops = nullptr;  ///< how the member is read and written (field())
+  std::array<unsigned char, sizeof(int S::*)> pointer{};  ///< the member pointer's bytes (field())
 
+  /// The value (nullopt when absent).
+  [[nodiscard]] std::optional<FieldValue> get(const S& s) const { return ops->get(s, *this); }
+  /// Assigns a value of the row's type.
+  void set(S& s, const FieldValue& v) const { ops->set(s, v, *this); }
+  /// An optional row: makes it absent (nothing for the others).
+  void clear(S& s) const {
+    if (ops->clear) ops->clear(s, *this);
+  }
   /// A row the configuration does not offer (fluent, for the table rows).
   Field&& library() && { library_only = true; return std::move(*this); }
   /// A number that `tune` may free, as "<the segment's member>.<name>" ("observer.cbar").
@@ -103,6 +124,84 @@ template <class T>
 constexpr bool is_number = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
 template <class T>
 constexpr bool is_number<std::optional<T>> = is_number<T>;
+
+// The row's member pointer, stored as bytes (every data member pointer of S has one size).
+template <class S, class T>
+T S::*member_of(const Field<S>& f) {
+  static_assert(sizeof(T S::*) == sizeof(int S::*), "data member pointers of one size");
+  T S::*m;
+  std::memcpy(&m, f.pointer.data(), sizeof m);
+  return m;
+}
+template <class S, class T>
+Field<S> row_of(std::string name, T S::*m, std::string unit, std::string help, const FieldOps<S>* ops) {
+  Field<S> f;
+  f.name = name;
+  f.member = std::move(name);
+  f.unit = std::move(unit);
+  f.help = std::move(help);
+  f.ops = ops;
+  std::memcpy(f.pointer.data(), &m, sizeof m);
+  return f;
+}
+// The operations of each kind of member.
+template <class S, class T>
+constexpr FieldOps<S> number_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> {
+      return static_cast<double>(s.*member_of<S, T>(f));
+    },
+    [](S& s, const FieldValue& v, const Field<S>& f) { s.*member_of<S, T>(f) = static_cast<T>(std::get<double>(v)); },
+    nullptr};
+template <class S, class T>
+constexpr FieldOps<S> optional_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> {
+      const T& x = s.*member_of<S, T>(f);
+      if (!x) return std::nullopt;
+      return static_cast<double>(*x);
+    },
+    [](S& s, const FieldValue& v, const Field<S>& f) {
+      s.*member_of<S, T>(f) = static_cast<typename T::value_type>(std::get<double>(v));
+    },
+    [](S& s, const Field<S>& f) { (s.*member_of<S, T>(f)).reset(); }};
+template <class S>
+constexpr FieldOps<S> limit_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> {
+      const double x = s.*member_of<S, double>(f);
+      if (std::isinf(x) && x > 0) return std::nullopt;
+      return x;
+    },
+    [](S& s, const FieldValue& v, const Field<S>& f) { s.*member_of<S, double>(f) = std::get<double>(v); },
+    [](S& s, const Field<S>& f) { s.*member_of<S, double>(f) = std::numeric_limits<double>::infinity(); }};
+// A value held as itself in FieldValue (a flag, a text, a list).
+template <class S, class T>
+constexpr FieldOps<S> plain_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> { return s.*member_of<S, T>(f); },
+    [](S& s, const FieldValue& v, const Field<S>& f) { s.*member_of<S, T>(f) = std::get<T>(v); }, nullptr};
+template <class S, class E>
+constexpr FieldOps<S> enum_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> { return to_string(s.*member_of<S, E>(f)); },
+    [](S& s, const FieldValue& v, const Field<S>& f) {
+      s.*member_of<S, E>(f) = parse_enum<E>(std::get<std::string>(v), f.name);
+    },
+    nullptr};
+template <class S, class E>
+constexpr FieldOps<S> enums_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> {
+      std::string t;
+      for (E e : s.*member_of<S, std::vector<E>>(f)) t += (t.empty() ? "" : ",") + to_string(e);
+      return t;
+    },
+    [](S& s, const FieldValue& v, const Field<S>& f) {
+      std::vector<E> out;
+      std::string item;
+      for (std::istringstream in(std::get<std::string>(v)); std::getline(in, item, ',');) {
+        item.erase(0, item.find_first_not_of(' '));
+        item.erase(item.find_last_not_of(' ') + 1);
+        out.push_back(parse_enum<E>(item, f.name));  // an empty item is refused
+      }
+      s.*member_of<S, std::vector<E>>(f) = std::move(out);
+    },
+    nullptr};
 }  // namespace detail
 
 /// The row of a number for the member `m` of S, called `name` (the name users write): a double
@@ -110,28 +209,18 @@ constexpr bool is_number<std::optional<T>> = is_number<T>;
 template <class S, class T>
   requires detail::is_number<T>
 Field<S> field(std::string name, T S::*m, Range rule, std::string unit, std::string help) {
-  Field<S> f;
-  f.name = name;
-  f.member = std::move(name);
-  f.rule = rule;
-  f.unit = std::move(unit);
-  f.help = std::move(help);
   if constexpr (detail::is_optional<T>::value) {
-    using V = typename T::value_type;
-    f.type = detail::is_count<V> ? FieldType::integer : FieldType::number;
+    Field<S> f = detail::row_of(std::move(name), m, std::move(unit), std::move(help), &detail::optional_ops<S, T>);
+    f.type = detail::is_count<typename T::value_type> ? FieldType::integer : FieldType::number;
     f.optional = true;
-    f.get = [m](const S& s) -> std::optional<FieldValue> {
-      if (!(s.*m)) return std::nullopt;
-      return static_cast<double>(*(s.*m));
-    };
-    f.set = [m](S& s, const FieldValue& v) { s.*m = static_cast<V>(std::get<double>(v)); };
-    f.clear = [m](S& s) { (s.*m).reset(); };
+    f.rule = rule;
+    return f;
   } else {
+    Field<S> f = detail::row_of(std::move(name), m, std::move(unit), std::move(help), &detail::number_ops<S, T>);
     f.type = detail::is_count<T> ? FieldType::integer : FieldType::number;
-    f.get = [m](const S& s) -> std::optional<FieldValue> { return static_cast<double>(s.*m); };
-    f.set = [m](S& s, const FieldValue& v) { s.*m = static_cast<T>(std::get<double>(v)); };
+    f.rule = rule;
+    return f;
   }
-  return f;
 }
 
 /// The row of a value without a rule for the member `m` of S, called `name`: a bool (flag), a
@@ -140,62 +229,37 @@ Field<S> field(std::string name, T S::*m, Range rule, std::string unit, std::str
 template <class S, class T>
   requires(!detail::is_number<T>)
 Field<S> field(std::string name, T S::*m, std::string unit, std::string help) {
-  Field<S> f;
-  f.name = name;
-  f.member = std::move(name);
-  f.unit = std::move(unit);
-  f.help = std::move(help);
+  const auto row = [&](const detail::FieldOps<S>* ops, FieldType type) {
+    Field<S> f = detail::row_of(std::move(name), m, std::move(unit), std::move(help), ops);
+    f.type = type;
+    return f;
+  };
   if constexpr (std::is_same_v<T, bool>) {
-    f.type = FieldType::flag;
-    f.get = [m](const S& s) -> std::optional<FieldValue> { return s.*m; };
-    f.set = [m](S& s, const FieldValue& v) { s.*m = std::get<bool>(v); };
+    return row(&detail::plain_ops<S, bool>, FieldType::flag);
   } else if constexpr (NamedEnum<T>) {
-    f.type = FieldType::choice;
+    Field<S> f = row(&detail::enum_ops<S, T>, FieldType::choice);
     f.choices = enum_names<T>();
-    f.get = [m](const S& s) -> std::optional<FieldValue> { return to_string(s.*m); };
-    f.set = [m, n = f.name](S& s, const FieldValue& v) { s.*m = parse_enum<T>(std::get<std::string>(v), n); };
+    return f;
   } else if constexpr (std::is_same_v<T, std::string>) {
-    f.type = FieldType::text;
-    f.get = [m](const S& s) -> std::optional<FieldValue> { return s.*m; };
-    f.set = [m](S& s, const FieldValue& v) { s.*m = std::get<std::string>(v); };
+    return row(&detail::plain_ops<S, std::string>, FieldType::text);
   } else if constexpr (detail::is_enum_vector<T>::value) {
     using E = typename detail::is_enum_vector<T>::type;
-    f.type = FieldType::choices;
+    Field<S> f = row(&detail::enums_ops<S, E>, FieldType::choices);
     f.choices = enum_names<E>();
-    f.get = [m](const S& s) -> std::optional<FieldValue> {
-      std::string t;
-      for (E e : s.*m) t += (t.empty() ? "" : ",") + to_string(e);
-      return t;
-    };
-    f.set = [m, n = f.name](S& s, const FieldValue& v) {
-      T out;
-      std::string item;
-      for (std::istringstream in(std::get<std::string>(v)); std::getline(in, item, ',');) {
-        item.erase(0, item.find_first_not_of(' '));
-        item.erase(item.find_last_not_of(' ') + 1);
-        out.push_back(parse_enum<E>(item, n));  // an empty item is refused
-      }
-      s.*m = std::move(out);
-    };
+    return f;
   } else {
     static_assert(std::is_same_v<T, std::vector<double>>, "a field is a number, flag, enum, text or list");
-    f.type = FieldType::list;
-    f.get = [m](const S& s) -> std::optional<FieldValue> { return s.*m; };
-    f.set = [m](S& s, const FieldValue& v) { s.*m = std::get<std::vector<double>>(v); };
+    return row(&detail::plain_ops<S, std::vector<double>>, FieldType::list);
   }
-  return f;
 }
 
 /// A limit held as a double whose +infinity means "none": optional, absent when +inf.
 template <class S>
-Field<S> limit_field(std::string member, double S::*m, Range rule, std::string unit, std::string help) {
-  Field<S> f = field(std::move(member), m, rule, std::move(unit), std::move(help));
+Field<S> limit_field(std::string name, double S::*m, Range rule, std::string unit, std::string help) {
+  Field<S> f = detail::row_of(std::move(name), m, std::move(unit), std::move(help), &detail::limit_ops<S>);
+  f.type = FieldType::number;
   f.optional = true;
-  f.get = [m](const S& s) -> std::optional<FieldValue> {
-    if (std::isinf(s.*m) && s.*m > 0) return std::nullopt;
-    return s.*m;
-  };
-  f.clear = [m](S& s) { s.*m = std::numeric_limits<double>::infinity(); };
+  f.rule = rule;
   return f;
 }
 
