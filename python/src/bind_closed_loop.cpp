@@ -79,10 +79,8 @@ void bind_loop(py::module_& m) {
 
 // The simulation and its result.
 void bind_simulation(py::module_& m) {
-  py::class_<SimulationResult> sim(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics"));
-  sim.def_property_readonly("ok", &SimulationResult::ok)
-      .def_property_readonly("status", [](const SimulationResult& r) { return to_string(r.status); })
-      .def_readonly("message", &SimulationResult::message)
+  auto sim = outcome(py::class_<SimulationResult>(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics")));
+  sim
       .def_property_readonly("scheme", [](const SimulationResult& r) { return to_string(r.scheme); })
       .def_readonly("scheme_reason", &SimulationResult::scheme_reason)
       .def_property_readonly("t", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::t); })
@@ -115,8 +113,7 @@ void bind_simulation(py::module_& m) {
       .def_readonly("max_abs_tau", &SimulationResult::max_abs_tau)
       .def_readonly("observer_decay_rate", &SimulationResult::observer_decay_rate)
       .def_readonly("predicted_decay_rate", &SimulationResult::predicted_decay_rate)
-      .def_readonly("steps", &SimulationResult::steps)
-      .def_readonly("wall_time_s", &SimulationResult::wall_time_s);
+      .def_readonly("steps", &SimulationResult::steps);
   add_repr(sim, "SimulationResult", {"status", "scheme", "final_error", "ise", "max_abs_tau", "observer_decay_rate"});
   pickle_members(sim, "SimulationResult", &SimulationResult::status, &SimulationResult::message,
                  &SimulationResult::scheme, &SimulationResult::scheme_reason, &SimulationResult::series,

@@ -7,10 +7,7 @@ namespace hyperarm::python {
 
 // The closed-loop check and the sampled loop's robustness.
 void bind_check(py::module_& m) {
-  py::class_<ControllerRun> run(m, "ControllerRun", D("ControllerRun"));
-  run.def_property_readonly("status", [](const ControllerRun& r) { return to_string(r.status); })
-      .def_readonly("message", &ControllerRun::message)
-      .def_property_readonly("ok", &ControllerRun::ok);
+  auto run = outcome(py::class_<ControllerRun>(m, "ControllerRun", D("ControllerRun")));
   for (auto [name, member] :
        {std::pair{"t", &ControllerRun::t}, std::pair{"tip", &ControllerRun::tip},
         std::pair{"tau", &ControllerRun::tau}, std::pair{"observer_error", &ControllerRun::observer_error},
@@ -74,10 +71,8 @@ void bind_check(py::module_& m) {
 }
 
 void init_export(py::module_& m) {
-  py::class_<DiscreteController> dc(m, "DiscreteController", D("DiscreteController"));
-  dc.def_property_readonly("status", [](const DiscreteController& c) { return to_string(c.status); })
-      .def_readonly("message", &DiscreteController::message)
-      .def_property_readonly("ok", &DiscreteController::ok)
+  auto dc = outcome(py::class_<DiscreteController>(m, "DiscreteController", D("DiscreteController")));
+  dc
       .def_property_readonly("A", [](const DiscreteController& c) { return as_matrix(c.A); })
       .def_property_readonly("B", [](const DiscreteController& c) { return as_matrix(c.B); })
       .def_property_readonly("C", [](const DiscreteController& c) { return as_matrix(c.C); })

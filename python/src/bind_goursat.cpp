@@ -113,16 +113,14 @@ void bind_problem(py::module_& m) {
   add_repr(gp, "GoursatProblem", {"L", "edge", "lam", "f", "h", "g"});
   def(m, "has_closed_form", &has_closed_form, py::arg("problem"));
 
-  py::class_<GoursatSummary> gs(m, "GoursatSummary", D("GoursatSummary"));
-  gs.def_property_readonly("status", [](const GoursatSummary& s) { return to_string(s.status); })
-      .def_readonly("message", &GoursatSummary::message)
+  auto gs = outcome(py::class_<GoursatSummary>(m, "GoursatSummary", D("GoursatSummary")));
+  gs
       .def_property_readonly("method", [](const GoursatSummary& s) { return to_string(s.method); })
       .def_readonly("grid", &GoursatSummary::grid)
       .def_readonly("nodes", &GoursatSummary::nodes)
       .def_readonly("error_estimate", &GoursatSummary::error_estimate)
       .def_readonly("residual", &GoursatSummary::residual)
       .def_readonly("iterations", &GoursatSummary::iterations)
-      .def_readonly("wall_time_s", &GoursatSummary::wall_time_s)
       .def_readonly("setup_time_s", &GoursatSummary::setup_time_s);
   add_repr(gs, "GoursatSummary", {"status", "method", "grid", "nodes", "error_estimate", "wall_time_s"});
   pickle_members(gs, "GoursatSummary", &GoursatSummary::status, &GoursatSummary::message,

@@ -4,10 +4,8 @@
 namespace hyperarm::python {
 
 void init_modal(py::module_& m) {
-  py::class_<ModalCosts> mc(m, "ModalCosts", D("ModalCosts"));
-  mc.def_property_readonly("status", [](const ModalCosts& r) { return to_string(r.status); })
-      .def_readonly("message", &ModalCosts::message)
-      .def_property_readonly("ok", &ModalCosts::ok)
+  auto mc = outcome(py::class_<ModalCosts>(m, "ModalCosts", D("ModalCosts")));
+  mc
       .def_readonly("ise", &ModalCosts::ise)
       .def_readonly("effort", &ModalCosts::effort)
       .def_readonly("observer_ise", &ModalCosts::observer_ise)
@@ -18,8 +16,7 @@ void init_modal(py::module_& m) {
       .def_readonly("observer_error", &ModalCosts::observer_error)
       .def_readonly("spectral_abscissa", &ModalCosts::spectral_abscissa)
       .def_readonly("observer_modes", &ModalCosts::observer_modes)
-      .def_readonly("controller_modes", &ModalCosts::controller_modes)
-      .def_readonly("wall_time_s", &ModalCosts::wall_time_s);
+      .def_readonly("controller_modes", &ModalCosts::controller_modes);
   add_repr(mc, "ModalCosts", {"status", "ise", "effort", "observer_ise", "ise_error", "effort_error", "observer_error"});
   pickle_members(mc, "ModalCosts", &ModalCosts::status, &ModalCosts::message, &ModalCosts::ise,
                  &ModalCosts::effort, &ModalCosts::observer_ise, &ModalCosts::final_error,

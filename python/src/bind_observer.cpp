@@ -6,10 +6,8 @@ namespace hyperarm::python {
 namespace {
 // SpectrumResult: eigenvalues, abscissa, estimate.
 void bind_spectrum_result(py::module_& m) {
-  py::class_<SpectrumResult> sr(m, "SpectrumResult", D("SpectrumResult"));
-  sr.def_property_readonly("ok", &SpectrumResult::ok)
-      .def_property_readonly("status", [](const SpectrumResult& s) { return to_string(s.status); })
-      .def_readonly("message", &SpectrumResult::message)
+  auto sr = outcome(py::class_<SpectrumResult>(m, "SpectrumResult", D("SpectrumResult")));
+  sr
       .def_property_readonly("discretisation",
                              [](const SpectrumResult& s) { return to_string(s.discretisation); })
       .def_readonly("N", &SpectrumResult::N)
@@ -17,7 +15,6 @@ void bind_spectrum_result(py::module_& m) {
       .def_property_readonly("eigenvalues", [](const SpectrumResult& s) { return as_array(s.eigenvalues); })
       .def_readonly("spectral_abscissa", &SpectrumResult::spectral_abscissa)
       .def_readonly("error_estimate", &SpectrumResult::error_estimate)
-      .def_readonly("wall_time_s", &SpectrumResult::wall_time_s)
       .def(
           "slowest", [](const SpectrumResult& s, int m) { return as_array(slowest_modes(s.eigenvalues, m)); },
           py::arg("m"), "the m slowest eigenvalues (|Im| ascending, then Re descending)");
@@ -30,10 +27,7 @@ void bind_spectrum_result(py::module_& m) {
 }  // namespace
 
 void init_observer(py::module_& m) {
-  py::class_<ObserverDesign>(m, "ObserverDesign", D("ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)"))
-      .def_property_readonly("ok", &ObserverDesign::ok)
-      .def_property_readonly("status", [](const ObserverDesign& d) { return to_string(d.status); })
-      .def_readonly("message", &ObserverDesign::message)
+  outcome(py::class_<ObserverDesign>(m, "ObserverDesign", D("ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)")))
       .def_readonly("warnings", &ObserverDesign::warnings)
       .def_property_readonly("variant", [](const ObserverDesign& d) { return to_string(d.variant); })
       .def_readonly("plant", &ObserverDesign::plant)
@@ -48,7 +42,6 @@ void init_observer(py::module_& m) {
       .def_readonly("residual", &ObserverDesign::residual)
       .def_readonly("equation_residual", &ObserverDesign::equation_residual)
       .def_readonly("predicted_decay_rate", &ObserverDesign::predicted_decay_rate)
-      .def_readonly("wall_time_s", &ObserverDesign::wall_time_s)
       .def("__repr__", [](const ObserverDesign& d) {
         std::ostringstream s;
         s.precision(10);

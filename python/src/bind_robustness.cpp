@@ -15,26 +15,21 @@ py::array_t<double> scale_to(const PlantScale& s) { return as_array(std::vector<
 
 // The results: radius, margins, map.
 void bind_results(py::module_& m) {
-  py::class_<RobustRadius> rr(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives"));
-  rr.def_property_readonly("ok", &RobustRadius::ok)
-      .def_property_readonly("status", [](const RobustRadius& r) { return to_string(r.status); })
-      .def_readonly("message", &RobustRadius::message)
+  auto rr = outcome(py::class_<RobustRadius>(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives")));
+  rr
       .def_readonly("radius", &RobustRadius::radius)
       .def_readonly("at_least", &RobustRadius::at_least)
       .def_readonly("nominal_abscissa", &RobustRadius::nominal_abscissa)
       .def_property_readonly("worst_scale", [](const RobustRadius& r) { return scale_to(r.worst.scale); })
       .def_property_readonly("worst_abscissa", [](const RobustRadius& r) { return r.worst.abscissa; })
       .def_readonly("worst_plant", &RobustRadius::worst_plant)
-      .def_readonly("evaluations", &RobustRadius::evaluations)
-      .def_readonly("wall_time_s", &RobustRadius::wall_time_s);
+      .def_readonly("evaluations", &RobustRadius::evaluations);
   add_repr(rr, "RobustRadius", {"status", "radius", "at_least", "nominal_abscissa", "worst_plant"});
   pickle_members(rr, "RobustRadius", &RobustRadius::status, &RobustRadius::message, &RobustRadius::radius,
                  &RobustRadius::at_least, &RobustRadius::nominal_abscissa, &RobustRadius::worst,
                  &RobustRadius::worst_plant, &RobustRadius::evaluations, &RobustRadius::wall_time_s);
-  py::class_<Margins> mg(m, "Margins", D("Margins", "How far each parameter alone may rise and fall"));
-  mg.def_property_readonly("ok", &Margins::ok)
-      .def_property_readonly("status", [](const Margins& r) { return to_string(r.status); })
-      .def_readonly("message", &Margins::message)
+  auto mg = outcome(py::class_<Margins>(m, "Margins", D("Margins", "How far each parameter alone may rise and fall")));
+  mg
       .def_property_readonly("margins", [](const Margins& r) {
         py::dict d;
         for (const Margin& x : r.margins) {
@@ -51,10 +46,8 @@ void bind_results(py::module_& m) {
   add_repr(mg, "Margins", {"status", "margins"});
   pickle_members(mg, "Margins", &Margins::status, &Margins::message, &Margins::margins, &Margins::evaluations,
                  &Margins::wall_time_s);
-  py::class_<StabilityMap> smap(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors"));
-  smap.def_property_readonly("ok", &StabilityMap::ok)
-      .def_property_readonly("status", [](const StabilityMap& r) { return to_string(r.status); })
-      .def_readonly("message", &StabilityMap::message)
+  auto smap = outcome(py::class_<StabilityMap>(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors")));
+  smap
       .def_property_readonly("x", [](const StabilityMap& r) { return to_string(r.x); })
       .def_property_readonly("y", [](const StabilityMap& r) { return to_string(r.y); })
       .def_property_readonly("x_scales", [](const StabilityMap& r) { return as_array(r.x_scales); })

@@ -7,10 +7,8 @@ namespace hyperarm::python {
 namespace {
 
 void bind_point(py::module_& m) {
-  py::class_<PointMetrics> pm(m, "PointMetrics", D("PointMetrics", "The metrics of one design (one point of `sweep`)"));
-  pm.def_property_readonly("status", [](const PointMetrics& r) { return to_string(r.status); })
-      .def_readonly("message", &PointMetrics::message)
-      .def_property_readonly("ok", &PointMetrics::ok)
+  auto pm = outcome(py::class_<PointMetrics>(m, "PointMetrics", D("PointMetrics", "The metrics of one design (one point of `sweep`)")));
+  pm
       .def_static("names", &PointMetrics::names, py::arg("radius") = false)
       .def(
           "as_dict",
@@ -58,19 +56,15 @@ void bind_export_studies(py::module_& m) {
         return largest_sample_period(loop, o, decay, hi);
       },
       py::arg("loop"), py::arg("options") = ExportOptions{}, py::arg("decay") = 0.0, py::arg("hi") = 1.0);
-  py::class_<ExportVariant> ev(m, "ExportVariant", D("ExportVariant"));
-  ev.def_property_readonly("status", [](const ExportVariant& v) { return to_string(v.status); })
-      .def_readonly("message", &ExportVariant::message)
-      .def_property_readonly("ok", &ExportVariant::ok)
+  auto ev = outcome(py::class_<ExportVariant>(m, "ExportVariant", D("ExportVariant")));
+  ev
       .def_readonly("delay_samples", &ExportVariant::delay_samples)
       .def_readonly("spectral_radius", &ExportVariant::spectral_radius)
       .def_readonly("largest_stable_period", &ExportVariant::largest_stable_period)
       .def_readonly("robust_radius", &ExportVariant::robust_radius);
   add_repr(ev, "ExportVariant", {"status", "delay_samples", "spectral_radius", "robust_radius"});
-  py::class_<ExportMargins> em(m, "ExportMargins", D("ExportMargins"));
-  em.def_property_readonly("status", [](const ExportMargins& v) { return to_string(v.status); })
-      .def_readonly("message", &ExportMargins::message)
-      .def_property_readonly("ok", &ExportMargins::ok)
+  auto em = outcome(py::class_<ExportMargins>(m, "ExportMargins", D("ExportMargins")));
+  em
       .def_readonly("continuous_robust_radius", &ExportMargins::continuous_robust_radius)
       .def_readonly("robust_radius", &ExportMargins::robust_radius)
       .def_readonly("robust_radius_ratio", &ExportMargins::robust_radius_ratio)

@@ -71,11 +71,8 @@ void bind_taper_struct(py::module_& m) {
 }
 
 void bind_map(py::module_& m) {
-  py::class_<LiouvilleMap>(m, "LiouvilleMap",
-                           D("LiouvilleMap", "sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q"))
-      .def_property_readonly("ok", &LiouvilleMap::ok)
-      .def_property_readonly("status", [](const LiouvilleMap& x) { return to_string(x.status); })
-      .def_readonly("message", &LiouvilleMap::message)
+  outcome(py::class_<LiouvilleMap>(m, "LiouvilleMap",
+                                   D("LiouvilleMap", "sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q")))
       .def_readonly("l", &LiouvilleMap::l)
       .def_readonly("L", &LiouvilleMap::L)
       .def_readonly("alpha0", &LiouvilleMap::alpha0)
@@ -108,18 +105,14 @@ void bind_map(py::module_& m) {
 }
 
 void bind_design(py::module_& m) {
-  py::class_<TaperedDesign>(
+  outcome(py::class_<TaperedDesign>(
       m, "TaperedDesign",
-      D("TaperedDesign", "A tapered segment's design: the map, the designs in sigma, the gains on the arm"))
-      .def_property_readonly("ok", &TaperedDesign::ok)
-      .def_property_readonly("status", [](const TaperedDesign& d) { return to_string(d.status); })
-      .def_readonly("message", &TaperedDesign::message)
+      D("TaperedDesign", "A tapered segment's design: the map, the designs in sigma, the gains on the arm")))
       .def_readonly("map", &TaperedDesign::map)
       .def_readonly("observer", &TaperedDesign::observer)
       .def_readonly("kappa", &TaperedDesign::kappa)
       .def_readonly("k00", &TaperedDesign::k00)
       .def_readonly("k01", &TaperedDesign::k01)
-      .def_readonly("wall_time_s", &TaperedDesign::wall_time_s)
       .def("k10", [](const TaperedDesign& d,
                      const py::object& s) { return map1([&d](double v) { return d.k10(v); }, s); })
       .def("k11", [](const TaperedDesign& d, const py::object& s) {

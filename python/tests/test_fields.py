@@ -189,3 +189,18 @@ def test_a_field_added_to_a_struct_is_documented_and_an_undescribed_member_is_re
     r = subprocess.run([sys.executable, os.path.join(ROOT, "docs", "field_docs.py"), "--check", str(header)],
                        capture_output=True, text=True)
     assert r.returncode == 1 and "Probe::forgotten" in r.stdout
+
+
+def test_every_result_has_its_outcome():
+    results = ["SimulationResult", "ControllerRun", "DiscreteController", "GoursatSummary", "ModalCosts",
+               "SpectrumResult", "ObserverDesign", "RobustRadius", "Margins", "StabilityMap", "PointMetrics",
+               "ExportVariant", "ExportMargins", "LiouvilleMap", "TaperedDesign"]
+    for name in results:
+        cls = getattr(ha, name)
+        for attr in ("status", "message", "ok", "success", "wall_time_s"):
+            assert isinstance(getattr(cls, attr), property), (name, attr)
+    d = ha.design_observer(ha.PlantCoefficients(), ha.ObserverTarget())
+    assert d.ok and d.status == "success" and d.message == "" and d.wall_time_s > 0
+    loop = ha.ClosedLoop(ha.SegmentSpec(N=16))
+    c = ha.export_controller(loop)
+    assert c.ok and c.wall_time_s > 0  # a call that now times itself
