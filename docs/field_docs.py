@@ -12,7 +12,8 @@ row's text). Lines are only ever extended, never added or removed, so Doxygen's 
 those of the header. A part (a member with a table of its own, listed by `parts()`) gets its help
 the same way. A member of a struct with a table that is neither a row nor a part must carry a
 comment of its own (a callback, a process group): --check, run by CTest (docs_fields), fails on one
-that has none, and so does Doxygen's build of the site."""
+that has none, and on a member of a field's type (a number, a flag, a text, a list of numbers)
+that is no row; Doxygen's build of the site fails on an undocumented one too."""
 import re
 import sys
 
@@ -139,7 +140,6 @@ def described(text, struct):
     """{member: brief} of a struct's rows and parts."""
     rows = rows_of(function_body(text, r"static const FieldTable<%s>& fields\(\)\s*\{" % struct))
     if rows:
-        parts = function_body(text, r"static constexpr auto parts\(\)\s*\{")
         # parts() of this struct: the first one after its table
         start = text.find("static const FieldTable<%s>& fields()" % struct)
         after = text[start:]
@@ -148,8 +148,15 @@ def described(text, struct):
     return rows
 
 
+# The types a field row holds: a member of one of these in a struct with a table is a field, and
+# must be a row even when it has a comment of its own.
+VALUE = re.compile(r"^\s*(?:double|int|unsigned|bool|std::string|std::vector<double>|"
+                   r"std::optional<(?:double|int|unsigned)>)\s+\w+\b")
+
+
 def undescribed(text):
-    """(struct, member) of the members of structs with tables that nothing describes."""
+    """(struct, member) of the members of structs with tables that nothing describes, or that hold
+    a field's type without being a row."""
     out, stack, depth, comment = [], [], 0, False
     for line in text.split("\n"):
         code = line.split("//")[0]
@@ -160,7 +167,7 @@ def undescribed(text):
             m = MEMBER.match(line) or OPENING.match(line)
             if m and not re.match(r"\s*(static|using|return|friend)\b", line) and "(" not in m.group("decl"):
                 note = m.groupdict().get("note")
-                if m.group("name") not in stack[-1][1] and not note and not comment:
+                if m.group("name") not in stack[-1][1] and (VALUE.match(line) or (not note and not comment)):
                     out.append((stack[-1][0], m.group("name")))
         comment = line.strip().startswith("///")
         depth += code.count("{") - code.count("}")

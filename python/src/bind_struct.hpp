@@ -82,27 +82,8 @@ void set_field(const Field<O>& f, O& o, const py::handle& v, const std::string& 
   }
   O trial = o;
   f.set(trial, field_value(f, v));
-  if (f.type == FieldType::number || f.type == FieldType::integer) {
-    if (const auto x = f.get(trial)) f.rule.check(name, std::get<double>(*x));
-  } else if (f.type == FieldType::list) {
-    for (double x : std::get<std::vector<double>>(*f.get(trial))) Range::finite().check(name, x);
-  }
+  check_field(trial, f, name);
   o = std::move(trial);
-}
-
-// The Python type name of a row, for the constructor's first docstring line and the stubs.
-template <class O>
-const char* python_type(const Field<O>& f) {
-  switch (f.type) {
-    case FieldType::number: return f.optional ? "Optional[float]" : "float";
-    case FieldType::integer: return f.optional ? "Optional[int]" : "int";
-    case FieldType::flag: return "bool";
-    case FieldType::choice:
-    case FieldType::text: return "str";
-    case FieldType::list: return "List[float]";
-    case FieldType::choices: return "List[str]";
-  }
-  return "Any";
 }
 
 // A row's docstring: its help, unit and rule (or choices).

@@ -164,6 +164,7 @@ def test_a_field_added_to_a_struct_is_documented_and_an_undescribed_member_is_re
   /// a hook, documented here
   std::function<void()> hook;
   int forgotten = 0;
+  double commented = 1.0;  ///< a comment of its own is no row for a number
 
   static const FieldTable<Probe>& fields() {
     using S = Probe;
@@ -183,7 +184,7 @@ def test_a_field_added_to_a_struct_is_documented_and_an_undescribed_member_is_re
     assert out[2] == '  double gain = 0.5;  ///< the "gain" [1/s]; in (0, 1]; a note of the member\'s own'
     assert out[3] == "  Inner inner{};  ///< the inner options"
     assert out[6] == "  int forgotten = 0;"  # Doxygen then warns, and the site's build fails
-    assert fd.undescribed(text) == [("Probe", "forgotten")]
+    assert fd.undescribed(text) == [("Probe", "forgotten"), ("Probe", "commented")]
     import subprocess
     import sys
     r = subprocess.run([sys.executable, os.path.join(ROOT, "docs", "field_docs.py"), "--check", str(header)],

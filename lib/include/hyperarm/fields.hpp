@@ -311,20 +311,25 @@ std::string member_name(const std::string& member) {
   throw std::logic_error(std::string(S::type_name) + " has no field '" + member + "'");
 }
 
-/// Checks every number and integer of `s` against its row's rule (absent optionals skipped, list
-/// entries finite); throws FieldError naming "prefix.name" for the first violation.
+/// Checks the row `f` of `s` against its rule (a number or integer; an absent optional passes;
+/// a list's entries finite); throws FieldError naming `name`.
+template <class S>
+void check_field(const S& s, const Field<S>& f, const std::string& name) {
+  if (f.type != FieldType::number && f.type != FieldType::integer && f.type != FieldType::list) return;
+  const auto v = f.get(s);
+  if (!v) return;
+  if (f.type == FieldType::list) {
+    for (double x : std::get<std::vector<double>>(*v)) Range::finite().check(name, x);
+    return;
+  }
+  f.rule.check(name, std::get<double>(*v));
+}
+
+/// Checks every row of `s` (check_field); throws FieldError naming "prefix.name" for the first
+/// violation.
 template <class S>
 void check_fields(const S& s, const FieldTable<S>& table, const std::string& prefix) {
-  for (const auto& f : table) {
-    if (f.type != FieldType::number && f.type != FieldType::integer && f.type != FieldType::list) continue;
-    const auto v = f.get(s);
-    if (!v) continue;
-    if (f.type == FieldType::list) {
-      for (double x : std::get<std::vector<double>>(*v)) Range::finite().check(field_name(prefix, f.name), x);
-      continue;
-    }
-    f.rule.check(field_name(prefix, f.name), std::get<double>(*v));
-  }
+  for (const auto& f : table) check_field(s, f, field_name(prefix, f.name));
 }
 
 }  // namespace hyperarm
