@@ -1,6 +1,6 @@
 """Doxygen's input filter for the public headers: each member described by a row of its struct's
-field table (hyperarm/fields.hpp) gets that row as its brief, so that the one help text of a field
-is also its C++ documentation.
+field table (hyperarm/fields.hpp), or by a result's members() (hyperarm/members.hpp), gets that
+description as its brief, so that the one help text of a field is also its C++ documentation.
 
     python3 docs/field_docs.py HEADER               (prints the header with the briefs added)
     python3 docs/field_docs.py --check HEADER...    (fails on a member that nothing describes)
@@ -17,7 +17,7 @@ that is no row; Doxygen's build of the site fails on an undocumented one too."""
 import re
 import sys
 
-STRUCT = re.compile(r"^\s*struct\s+(\w+)\s*\{")
+STRUCT = re.compile(r"^\s*struct\s+(\w+)\s*(?::[^{;]*)?\{")
 TABLE = re.compile(r"static const FieldTable<(\w+)>& fields\(\)\s*\{")
 MEMBER = re.compile(r"^(?P<decl>\s*[A-Za-z_][\w:<>,\s\*&]*?\b(?P<name>\w+)\s*(?:=[^;]*|\{[^;]*\})?;)"
                     r"(?P<rest>\s*///<\s*(?P<note>.*))?\s*$")
@@ -136,8 +136,28 @@ def function_body(text, pattern):
     return text[m.end():i]
 
 
+def members_of(body):
+    """{member: brief} of the described members in a members() body."""
+    out = {}
+    for m in re.finditer(r"\bmember\(", body):
+        args, _ = call_args(body, m.end() - 1)
+        if len(args) != 4 or not re.fullmatch(r"&\w+::\w+", args[1]):
+            continue
+        unit, help_text = literal(args[2]), literal(args[3])
+        out[args[1].split("::")[1]] = help_text + (f" [{unit}]" if unit else "")
+    return out
+
+
+def struct_body(text, struct):
+    """The text of the definition of `struct` (from its name to its closing brace), or ""."""
+    return function_body(text, r"\bstruct\s+%s\b[^;{]*\{" % struct)
+
+
 def described(text, struct):
-    """{member: brief} of a struct's rows and parts."""
+    """{member: brief} of a struct's rows, parts and described members."""
+    members = members_of(function_body(struct_body(text, struct), r"static constexpr auto members\(\)\s*\{"))
+    if members:
+        return members
     rows = rows_of(function_body(text, r"static const FieldTable<%s>& fields\(\)\s*\{" % struct))
     if rows:
         # parts() of this struct: the first one after its table
@@ -207,7 +227,7 @@ if __name__ == "__main__":
         missing = []
         for path in sys.argv[2:]:
             with open(path, encoding="utf-8") as f:
-                missing += [f"{path}: {s}::{m} is neither a row nor a part of {s}'s table, nor documented"
+                missing += [f"{path}: {s}::{m} is neither a row, a part nor a described member of {s}, nor documented"
                             for s, m in undescribed(f.read())]
         print("\n".join(missing) or f"field_docs: every member of {len(sys.argv) - 2} headers described")
         sys.exit(1 if missing else 0)

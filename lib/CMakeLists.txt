@@ -7,6 +7,7 @@
 #   export      the observer and law as a discrete-time controller, its C code and its check
 #   studies     the analyses the command line reports, on the library's structs (studies.hpp)
 add_library(hyperarm
+  src/core/fields.cpp
   src/core/rules.cpp
   src/core/quadrature.cpp
   src/core/grid.cpp

@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "commands.hpp"
+#include "json.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
@@ -27,13 +28,7 @@ double max_error_vs_exact(const TriangleKernel& k) {
 
 nlohmann::json kernel_json(const TriangleKernel& k, std::string& text) {
   const auto& sum = k.solution().summary();
-  nlohmann::json j;
-  j["method"] = to_string(sum.method);
-  j["status"] = to_string(sum.status);
-  j["grid"] = sum.grid;
-  j["nodes"] = sum.nodes;
-  j["wall_time_s"] = sum.wall_time_s;
-  j["setup_time_s"] = sum.setup_time_s;
+  nlohmann::json j = members_json(sum, {"method", "status", "grid", "nodes", "wall_time_s", "setup_time_s"});
   j["error_estimate"] =
       sum.error_estimate >= 0 ? nlohmann::json(sum.error_estimate) : nlohmann::json(nullptr);
   if (!k.ok()) {

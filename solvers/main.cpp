@@ -31,9 +31,9 @@ int hyperarm::cli::report(const CommandResult& r, bool json) {
   if (Cluster::rank() != 0) return r.exit_code;  // rank 0 speaks for every rank
   if (r.exit_code == kExitInterrupted) std::cerr << "hyperarm: interrupted (the rows finished are kept)\n";
   if (json)
-    std::cout << keyed_text(summary_json_text(r.json)) << std::flush;
+    std::cout << summary_json_text(r.json) << std::flush;
   else
-    std::cout << keyed_text(r.text) << std::flush;
+    std::cout << r.text << std::flush;
   if (r.exit_code == kExitNumericalFailure) std::cerr << "hyperarm: numerical failure (see status/message)\n";
   return r.exit_code;
 }
@@ -54,13 +54,13 @@ int guarded(const std::function<int()>& f) {
     std::cerr << "hyperarm: error: " << keyed_message(e) << "\n";
     return kExitInvalidInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "hyperarm: error: " << keyed_text(e.what()) << "\n";
+    std::cerr << "hyperarm: error: " << e.what() << "\n";
     return kExitInvalidInput;
   } catch (const toml::parse_error& e) {
     std::cerr << "hyperarm: error: malformed TOML: " << e.description() << "\n";
     return kExitInvalidInput;
   } catch (const std::runtime_error& e) {
-    std::cerr << "hyperarm: error: " << keyed_text(e.what()) << "\n";
+    std::cerr << "hyperarm: error: " << e.what() << "\n";
     return kExitNumericalFailure;
   } catch (const std::bad_alloc&) {
     std::cerr << "hyperarm: error: out of memory: the sizes asked for (simulation.N, spectrum.N, kernel.grid, "
@@ -68,7 +68,7 @@ int guarded(const std::function<int()>& f) {
                  "limits.memory_gb so that such requests are refused before they start\n";
     return kExitNumericalFailure;
   } catch (const std::exception& e) {
-    std::cerr << "hyperarm: internal error: " << keyed_text(e.what()) << "\n";
+    std::cerr << "hyperarm: internal error: " << e.what() << "\n";
     return 1;
   }
 }
@@ -181,6 +181,7 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 #endif
   Cluster::init(argc, argv);
+  hyperarm::set_field_speller(&hyperarm::config::key_of_member);  // the library's messages name keys
   install_cleanup_handlers();
   const int code = run_command_line(argc, argv);
   if (work_abandoned()) {  // threads still in a point that ignored the signal: do not join them

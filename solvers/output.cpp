@@ -127,7 +127,7 @@ void write_atomic(const std::filesystem::path& dir, const std::string& name, con
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw ConfigError("cannot write '" + tmp.string() + "'");
-    out << config::keyed_text(text);  // the library's field names as the keys the user writes
+    out << text;
     out.flush();
     if (!out) throw ConfigError("writing '" + tmp.string() + "' failed");
   }

@@ -8,24 +8,22 @@
 #include "cluster.hpp"
 #include "command.hpp"
 #include "commands.hpp"
+#include "json.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
 namespace {
 
-nlohmann::json plant_json(const PlantCoefficients& p) {
-  return {{"a", p.a}, {"b", p.b}, {"c", p.c}, {"d", p.d}};
-}
+nlohmann::json plant_json(const PlantCoefficients& p) { return fields_json(p, {"a", "b", "c", "d"}); }
 
+// The radius without its status and message (the summary's own), the worst plant's coefficients
+// and its scale factors and abscissa beside them.
 nlohmann::json radius_json(const RobustRadius& r) {
-  return {{"radius", r.radius},
-          {"at_least", r.at_least},
-          {"nominal_abscissa", r.nominal_abscissa},
-          {"worst_plant", plant_json(r.worst_plant)},
-          {"worst_scale", r.worst.scale},
-          {"worst_abscissa", r.worst.abscissa},
-          {"evaluations", r.evaluations},
-          {"wall_time_s", r.wall_time_s}};
+  nlohmann::json j = members_json(r, {"radius", "at_least", "nominal_abscissa", "evaluations", "wall_time_s"});
+  j["worst_plant"] = plant_json(r.worst_plant);
+  j["worst_scale"] = json_of(r.worst.scale);
+  j["worst_abscissa"] = r.worst.abscissa;
+  return j;
 }
 
 // A heat map of the abscissa, the stability boundary (abscissa = 0) as a contour, the model at
@@ -152,10 +150,7 @@ nlohmann::json summary_json(const Scenario& sc, const Study& st) {
                        {"reported", st.method}};
   nlohmann::json mj = nlohmann::json::object();
   for (const Margin& g : st.margins.margins)
-    mj[to_string(g.parameter)] = {{"rise", g.rise},
-                                  {"fall", g.fall},
-                                  {"rise_at_least", g.rise_at_least},
-                                  {"fall_at_least", g.fall_at_least}};
+    mj[to_string(g.parameter)] = members_json(g, {"rise", "fall", "rise_at_least", "fall_at_least"});
   j["margins"] = mj;
   j["compare"]["state_feedback"] = radius_json(st.state);
   j["compare"]["damper"] = radius_json(st.damper);

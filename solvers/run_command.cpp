@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "commands.hpp"
+#include "json.hpp"
 #include "output.hpp"
 #include "report.hpp"
 
@@ -107,13 +108,11 @@ nlohmann::json per_segment_json(const std::vector<SegmentRun>& arm) {
   nlohmann::json seg = nlohmann::json::array();
   for (std::size_t i = 0; i < arm.size(); ++i) {
     const SimulationResult& s = arm[i].sim;
-    seg.push_back({{"segment", i + 1},
-                   {"l", arm[i].spec.plant.l},
-                   {"final_error", s.final_error},
-                   {"max_abs_tau", s.max_abs_tau},
-                   {"settling_time", s.settling_time},
-                   {"observer_decay_rate", s.observer_decay_rate},
-                   {"predicted_decay_rate", s.predicted_decay_rate}});
+    nlohmann::json one = members_json(
+        s, {"final_error", "max_abs_tau", "settling_time", "observer_decay_rate", "predicted_decay_rate"});
+    one["segment"] = i + 1;
+    one["l"] = arm[i].spec.plant.l;
+    seg.push_back(one);
   }
   return seg;
 }

@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "commands.hpp"
+#include "json.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
@@ -82,18 +83,11 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   double settle = 0, over = 0, fin = 0, ise = 0, mtau = 0, odr = INFINITY, pdr = INFINITY;
   for (std::size_t i = 0; i < sims.size(); ++i) {
     const auto& s = sims[i];
-    seg.push_back({{"segment", i + 1},
-                   {"settling_time", s.settling_time},
-                   {"overshoot", s.overshoot},
-                   {"final_error", s.final_error},
-                   {"ise", s.ise},
-                   {"max_abs_tau", s.max_abs_tau},
-                   {"observer_decay_rate", s.observer_decay_rate},
-                   {"predicted_decay_rate", s.predicted_decay_rate},
-                   {"steps", s.steps},
-                   {"scheme", to_string(s.scheme)},
-                   {"scheme_reason", s.scheme_reason},
-                   {"wall_time_s", s.wall_time_s}});
+    nlohmann::json one = members_json(s, {"settling_time", "overshoot", "final_error", "ise", "max_abs_tau",
+                                           "observer_decay_rate", "predicted_decay_rate", "steps", "scheme",
+                                           "scheme_reason", "wall_time_s"});
+    one["segment"] = i + 1;
+    seg.push_back(one);
     settle = std::max(settle, s.settling_time);
     over = std::max(over, s.overshoot);
     fin = std::max(fin, s.final_error);

@@ -104,21 +104,31 @@ TEST(Fields, MemberNamesBecomeKeys) {
   EXPECT_EQ(member_name<FredholmOptions>("nodes"), "FredholmOptions::nodes");
   EXPECT_EQ(member_name<ObserverDesignOptions>("gains_tolerance"), "ObserverDesignOptions::gains_tolerance");
   EXPECT_THROW((void)member_name<GoursatOptions>("nodes"), std::logic_error);
-  EXPECT_EQ(config::keyed_text("raise FredholmOptions::nodes; GoursatOptions::grid=8, (SegmentSpec::N)"),
-            "raise gains.nodes; kernel.grid=8, (simulation.N)");
-  EXPECT_EQ(config::keyed_text(
-                "ObserverDesignOptions::gains_tolerance SimulationOptions::dt PhysicalParameters::EI"),
-            "gains.tolerance simulation.dt plant.EI");
-  EXPECT_EQ(config::keyed_text("std::vector Foo::bar :: a::"), "std::vector Foo::bar :: a::");
+  // The command line's speller: every member of a key is spelled by its key, a dt of two keys by the
+  // scenario's own, anything else as the library spells it.
+  EXPECT_EQ(config::key_of_member("FredholmOptions", "nodes"), "gains.nodes");
+  EXPECT_EQ(config::key_of_member("ObserverDesignOptions", "gains_tolerance"), "gains.tolerance");
+  EXPECT_EQ(config::key_of_member("SimulationOptions", "dt"), "simulation.dt");
+  EXPECT_EQ(config::key_of_member("PhysicalParameters", "EI"), "plant.EI");
+  EXPECT_EQ(config::key_of_member("Foo", "bar"), "Foo::bar");
+  // Installed, it spells the library's messages; removed, the library's own names come back.
+  set_field_speller(&config::key_of_member);
+  EXPECT_EQ(member_name<FredholmOptions>("nodes"), "gains.nodes");
+  EXPECT_EQ(member_name<SegmentSpec>("N"), "simulation.N");
+  set_field_speller(nullptr);
+  EXPECT_EQ(member_name<FredholmOptions>("nodes"), "FredholmOptions::nodes");
   EXPECT_EQ(config::keyed_message(
-                FieldError("SimulationOptions::dt", "gives 1e9 steps, above SimulationOptions::max_steps")),
-            "simulation.dt gives 1e9 steps, above simulation.max_steps");
-  // Every member a key reads is named by its key; one read by two keys, by the first
-  // (SimulationOptions::dt: simulation.dt, not tuning.dt).
+                FieldError("options.fredholm.nodes", "must be in [2, 4096], got 1")),
+            "gains.nodes must be in [2, 4096], got 1");
+  // Every key that sets a library field is what the speller names that field by (the first key of a
+  // field that two keys set).
   std::map<std::string, std::string> first;
   for (const auto& k : config::registry())
     if (!k.member.empty()) first.emplace(k.member, k.key);
-  for (const auto& [member, key] : first) EXPECT_EQ(config::keyed_text(member), key) << member;
+  for (const auto& [member, key] : first) {
+    const auto at = member.find("::");
+    EXPECT_EQ(config::key_of_member(member.substr(0, at), member.substr(at + 2)), key) << member;
+  }
   EXPECT_EQ(first.at("SimulationOptions::dt"), "simulation.dt");
 }
 

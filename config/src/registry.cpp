@@ -465,32 +465,21 @@ std::string key_for_field(const std::string& field) {
   return "";
 }
 
-std::string keyed_text(const std::string& text) {
-  static const std::map<std::string, std::string> keys = [] {
-    std::map<std::string, std::string> m;
+std::string key_of_member(std::string_view type, std::string_view member) {
+  static const std::map<std::string, std::string, std::less<>> keys = [] {
+    std::map<std::string, std::string, std::less<>> m;
     for (const auto& k : registry())
       if (!k.member.empty()) m.emplace(k.member, k.key);  // emplace keeps the first
     return m;
   }();
-  const auto word = [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; };
-  std::string out;
-  std::size_t done = 0;
-  for (std::size_t at = text.find("::"); at != std::string::npos; at = text.find("::", at + 2)) {
-    std::size_t b = at, e = at + 2;
-    while (b > done && word(text[b - 1])) --b;
-    while (e < text.size() && word(text[e])) ++e;
-    const auto hit = keys.find(text.substr(b, e - b));
-    if (hit == keys.end()) continue;
-    out.append(text, done, b - done).append(hit->second);
-    done = e;
-    at = e - 2;
-  }
-  return out.append(text, done, std::string::npos);
+  const std::string name = std::string(type) + "::" + std::string(member);
+  const auto hit = keys.find(name);
+  return hit == keys.end() ? name : hit->second;
 }
 
 std::string keyed_message(const FieldError& e) {
   const std::string key = key_for_field(e.field);
-  return (key.empty() ? e.field : key) + " " + keyed_text(e.rest);
+  return (key.empty() ? e.field : key) + " " + e.rest;
 }
 
 std::string describe(const Key& k) {

@@ -75,7 +75,9 @@ def _margins_to_pandas(self):
     fall_at_least. Needs pandas."""
     import pandas as pd
 
-    frame = pd.DataFrame.from_dict(self.margins, orient="index")
+    columns = ("rise", "fall", "rise_at_least", "fall_at_least")
+    frame = pd.DataFrame.from_dict(
+        {m.parameter: {c: getattr(m, c) for c in columns} for m in self.margins}, orient="index")
     frame.index.name = "parameter"
     return frame
 

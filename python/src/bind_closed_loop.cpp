@@ -79,23 +79,14 @@ void bind_loop(py::module_& m) {
 
 // The simulation and its result.
 void bind_simulation(py::module_& m) {
-  auto sim = outcome(py::class_<SimulationResult>(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics")));
-  sim
-      .def_property_readonly("scheme", [](const SimulationResult& r) { return to_string(r.scheme); })
-      .def_readonly("scheme_reason", &SimulationResult::scheme_reason)
-      .def_property_readonly("t", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::t); })
-      .def_property_readonly("q0", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::q0); })
-      .def_property_readonly("ql", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::ql); })
-      .def_property_readonly("qh0", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::qh0); })
-      .def_property_readonly("qhl", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::qhl); })
-      .def_property_readonly("tau", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::tau); })
-      .def_property_readonly("observer_error", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::observer_error); })
-      .def_property_readonly("tracking_error", [](const SimulationResult& r) { return as_array(r.series, &TimeSample::tracking_error); })
-      .def_property_readonly("shape_times", [](const SimulationResult& r) {
+  bind_result<TimeSample>(m, "TimeSample", D("TimeSample"));
+  auto sim = bind_result<SimulationResult>(m, "SimulationResult", D("SimulationResult", "Time series as arrays, shapes, metrics"));
+  add_columns(sim, &SimulationResult::series);
+  sim.def_property_readonly("shape_times", [](const SimulationResult& r) {
         std::vector<double> t;
         for (const auto& s : r.shapes) t.push_back(s.first);
         return as_array(t);
-      })
+      }, "the times of the shapes")
       .def_property_readonly("shapes", [](const SimulationResult& r) {
         const py::ssize_t n = r.shapes.empty() ? 0 : static_cast<py::ssize_t>(r.shapes[0].second.size());
         py::array_t<double> out({static_cast<py::ssize_t>(r.shapes.size()), n});
@@ -103,25 +94,7 @@ void bind_simulation(py::module_& m) {
         for (std::size_t i = 0; i < r.shapes.size(); ++i)
           for (py::ssize_t j = 0; j < n; ++j) o(i, j) = r.shapes[i].second[j];
         return out;
-      }, "q(t_k, s_j): one row per shape time, one column per grid node")
-      .def_readonly("settling_time", &SimulationResult::settling_time)
-      .def_readonly("overshoot", &SimulationResult::overshoot)
-      .def_readonly("final_error", &SimulationResult::final_error)
-      .def_readonly("ise", &SimulationResult::ise)
-      .def_readonly("effort", &SimulationResult::effort)
-      .def_readonly("observer_ise", &SimulationResult::observer_ise)
-      .def_readonly("max_abs_tau", &SimulationResult::max_abs_tau)
-      .def_readonly("observer_decay_rate", &SimulationResult::observer_decay_rate)
-      .def_readonly("predicted_decay_rate", &SimulationResult::predicted_decay_rate)
-      .def_readonly("steps", &SimulationResult::steps);
-  add_repr(sim, "SimulationResult", {"status", "scheme", "final_error", "ise", "max_abs_tau", "observer_decay_rate"});
-  pickle_members(sim, "SimulationResult", &SimulationResult::status, &SimulationResult::message,
-                 &SimulationResult::scheme, &SimulationResult::scheme_reason, &SimulationResult::series,
-                 &SimulationResult::shapes, &SimulationResult::settling_time, &SimulationResult::overshoot,
-                 &SimulationResult::final_error, &SimulationResult::ise, &SimulationResult::effort,
-                 &SimulationResult::observer_ise, &SimulationResult::max_abs_tau,
-                 &SimulationResult::observer_decay_rate, &SimulationResult::predicted_decay_rate,
-                 &SimulationResult::steps, &SimulationResult::wall_time_s);
+      }, "(t, q(t, s_j)) as a matrix q(t_k, s_j): one row per shape time (shape_times), one column per grid node");
   def(
       m, "simulate",
       [](const ClosedLoop& loop, const py::kwargs& kw) {

@@ -7,27 +7,8 @@ namespace hyperarm::python {
 
 // The closed-loop check and the sampled loop's robustness.
 void bind_check(py::module_& m) {
-  auto run = outcome(py::class_<ControllerRun>(m, "ControllerRun", D("ControllerRun")));
-  for (auto [name, member] :
-       {std::pair{"t", &ControllerRun::t}, std::pair{"tip", &ControllerRun::tip},
-        std::pair{"tau", &ControllerRun::tau}, std::pair{"observer_error", &ControllerRun::observer_error},
-        std::pair{"design_tip", &ControllerRun::design_tip},
-        std::pair{"design_tau", &ControllerRun::design_tau},
-        std::pair{"design_observer_error", &ControllerRun::design_observer_error}})
-    run.def_property_readonly(name, [member](const ControllerRun& r) { return as_array(r.*member); });
-  for (auto [name, member] :
-       {std::pair{"tip_error", &ControllerRun::tip_error}, std::pair{"tip_scale", &ControllerRun::tip_scale},
-        std::pair{"tau_error", &ControllerRun::tau_error},
-        std::pair{"tau_rms_error", &ControllerRun::tau_rms_error},
-        std::pair{"tau_scale", &ControllerRun::tau_scale},
-        std::pair{"observer_error_gap", &ControllerRun::observer_error_gap},
-        std::pair{"observer_error_rms_gap", &ControllerRun::observer_error_rms_gap},
-        std::pair{"observer_error_scale", &ControllerRun::observer_error_scale},
-        std::pair{"code_error", &ControllerRun::code_error}})
-    run.def_readonly(name, member);
-  run.def_readonly("saturated", &ControllerRun::saturated)
-      .def_property_readonly("relative_tip_error", &ControllerRun::relative_tip_error);
-  add_repr(run, "ControllerRun", {"status", "relative_tip_error", "tau_rms_error", "code_error"});
+  bind_result<ControllerRun>(m, "ControllerRun", D("ControllerRun"))
+      .def_property_readonly("relative_tip_error", &ControllerRun::relative_tip_error, "tip_error / tip_scale");
   def(
       m, "run_controller",
       [](const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop& plant, double t_end,
@@ -71,30 +52,17 @@ void bind_check(py::module_& m) {
 }
 
 void init_export(py::module_& m) {
-  auto dc = outcome(py::class_<DiscreteController>(m, "DiscreteController", D("DiscreteController")));
-  dc
-      .def_property_readonly("A", [](const DiscreteController& c) { return as_matrix(c.A); })
-      .def_property_readonly("B", [](const DiscreteController& c) { return as_matrix(c.B); })
-      .def_property_readonly("C", [](const DiscreteController& c) { return as_matrix(c.C); })
-      .def_property_readonly("D", [](const DiscreteController& c) { return as_matrix(c.D); })
-      .def_property_readonly("u_ref", [](const DiscreteController& c) { return as_array(c.u_ref); })
-      .def_property_readonly("x0", [](const DiscreteController& c) { return as_array(c.x0); })
-      .def_property_readonly("x0_input", [](const DiscreteController& c) { return as_matrix(c.x0_input); })
-      .def_readonly("tau_ref", &DiscreteController::tau_ref)
-      .def_readonly("tau_max", &DiscreteController::tau_max)
-      .def_readonly("full_order", &DiscreteController::full_order)
-      .def_readonly("dropped", &DiscreteController::dropped)
-      .def_property_readonly("order", &DiscreteController::order)
-      .def_property_readonly("inputs", &DiscreteController::inputs)
-      .def_property_readonly("sample_period",
-                             [](const DiscreteController& c) { return c.options.sample_period; })
-      .def_property_readonly("method",
-                             [](const DiscreteController& c) { return to_string(c.options.method); })
-      .def_property_readonly("delay_samples",
-                             [](const DiscreteController& c) { return c.options.delay_samples; })
-      .def_property_readonly("precision",
-                             [](const DiscreteController& c) { return to_string(c.options.precision); });
-  add_repr(dc, "DiscreteController", {"status", "order", "inputs", "sample_period", "tau_ref"});
+  bind_result<DiscreteController>(m, "DiscreteController", D("DiscreteController"), false)
+      .def_property_readonly("order", &DiscreteController::order, "the state's size")
+      .def_property_readonly("inputs", &DiscreteController::inputs, "2 or 3 sensors")
+      .def_property_readonly("sample_period", [](const DiscreteController& c) { return c.options.sample_period; },
+                             "options.sample_period")
+      .def_property_readonly("method", [](const DiscreteController& c) { return to_string(c.options.method); },
+                             "options.method")
+      .def_property_readonly("delay_samples", [](const DiscreteController& c) { return c.options.delay_samples; },
+                             "options.delay_samples")
+      .def_property_readonly("precision", [](const DiscreteController& c) { return to_string(c.options.precision); },
+                             "options.precision");
   def(
       m, "export_controller",
       [](const ClosedLoop& loop, const py::kwargs& kw) {

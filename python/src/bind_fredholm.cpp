@@ -4,10 +4,8 @@
 namespace hyperarm::python {
 
 void init_fredholm(py::module_& m) {
-  py::class_<FredholmSolution>(m, "FredholmSolution", D("FredholmSolution", "A gain g(s): callable, with its nodes and values"))
-      .def_property_readonly("nodes", [](const FredholmSolution& g) { return as_array(g.nodes); })
-      .def_property_readonly("values", [](const FredholmSolution& g) { return as_array(g.values); })
-      .def_readonly("residual", &FredholmSolution::residual)
+  bind_result<FredholmSummary>(m, "FredholmSummary", D("FredholmSummary"));
+  bind_result<FredholmSolution>(m, "FredholmSolution", D("FredholmSolution", "A gain g(s): callable, with its nodes and values"), false)
       .def("__call__", [](const FredholmSolution& g, const py::object& s) {
         return map1([&g](double x) { return g(x); }, s);
       }, py::arg("s"))
@@ -27,6 +25,7 @@ void init_fredholm(py::module_& m) {
       .def_property_readonly("status", [](const FredholmOperator& f) { return to_string(f.summary().status); })
       .def_property_readonly("message", [](const FredholmOperator& f) { return f.summary().message; })
       .def_property_readonly("condition_number", [](const FredholmOperator& f) { return f.summary().condition_number; })
+      .def_property_readonly("summary", &FredholmOperator::summary, "the factorisation's outcome and sizes")
       .def_property_readonly("nodes", [](const FredholmOperator& f) { return as_array(f.nodes()); })
       .def("solve", [](const FredholmOperator& op, const py::object& f) {
         if (py::isinstance<py::function>(f)) {

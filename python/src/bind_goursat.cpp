@@ -113,20 +113,7 @@ void bind_problem(py::module_& m) {
   add_repr(gp, "GoursatProblem", {"L", "edge", "lam", "f", "h", "g"});
   def(m, "has_closed_form", &has_closed_form, py::arg("problem"));
 
-  auto gs = outcome(py::class_<GoursatSummary>(m, "GoursatSummary", D("GoursatSummary")));
-  gs
-      .def_property_readonly("method", [](const GoursatSummary& s) { return to_string(s.method); })
-      .def_readonly("grid", &GoursatSummary::grid)
-      .def_readonly("nodes", &GoursatSummary::nodes)
-      .def_readonly("error_estimate", &GoursatSummary::error_estimate)
-      .def_readonly("residual", &GoursatSummary::residual)
-      .def_readonly("iterations", &GoursatSummary::iterations)
-      .def_readonly("setup_time_s", &GoursatSummary::setup_time_s);
-  add_repr(gs, "GoursatSummary", {"status", "method", "grid", "nodes", "error_estimate", "wall_time_s"});
-  pickle_members(gs, "GoursatSummary", &GoursatSummary::status, &GoursatSummary::message,
-                 &GoursatSummary::method, &GoursatSummary::grid, &GoursatSummary::nodes,
-                 &GoursatSummary::error_estimate, &GoursatSummary::residual, &GoursatSummary::iterations,
-                 &GoursatSummary::wall_time_s, &GoursatSummary::setup_time_s);
+  bind_result<GoursatSummary>(m, "GoursatSummary", D("GoursatSummary"));
 }
 
 // The solution, the solver and the closed forms.

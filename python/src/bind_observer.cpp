@@ -6,49 +6,17 @@ namespace hyperarm::python {
 namespace {
 // SpectrumResult: eigenvalues, abscissa, estimate.
 void bind_spectrum_result(py::module_& m) {
-  auto sr = outcome(py::class_<SpectrumResult>(m, "SpectrumResult", D("SpectrumResult")));
-  sr
-      .def_property_readonly("discretisation",
-                             [](const SpectrumResult& s) { return to_string(s.discretisation); })
-      .def_readonly("N", &SpectrumResult::N)
-      .def_property_readonly("spatial", [](const SpectrumResult& s) { return as_array(s.spatial); })
-      .def_property_readonly("eigenvalues", [](const SpectrumResult& s) { return as_array(s.eigenvalues); })
-      .def_readonly("spectral_abscissa", &SpectrumResult::spectral_abscissa)
-      .def_readonly("error_estimate", &SpectrumResult::error_estimate)
+  bind_result<SpectrumResult>(m, "SpectrumResult", D("SpectrumResult"))
       .def(
           "slowest", [](const SpectrumResult& s, int m) { return as_array(slowest_modes(s.eigenvalues, m)); },
           py::arg("m"), "the m slowest eigenvalues (|Im| ascending, then Re descending)");
-  add_repr(sr, "SpectrumResult", {"status", "discretisation", "N", "spectral_abscissa", "error_estimate"});
-  pickle_members(sr, "SpectrumResult", &SpectrumResult::status, &SpectrumResult::message,
-                 &SpectrumResult::discretisation, &SpectrumResult::N, &SpectrumResult::spatial,
-                 &SpectrumResult::eigenvalues, &SpectrumResult::spectral_abscissa,
-                 &SpectrumResult::error_estimate, &SpectrumResult::wall_time_s);
 }
 }  // namespace
 
 void init_observer(py::module_& m) {
-  outcome(py::class_<ObserverDesign>(m, "ObserverDesign", D("ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)")))
-      .def_readonly("warnings", &ObserverDesign::warnings)
-      .def_property_readonly("variant", [](const ObserverDesign& d) { return to_string(d.variant); })
-      .def_readonly("plant", &ObserverDesign::plant)
-      .def_readonly("target", &ObserverDesign::target)
-      .def_property_readonly("k0", [](const ObserverDesign& d) { return d.kernels.k0; })
-      .def_property_readonly("k1", [](const ObserverDesign& d) { return d.kernels.k1; })
-      .def_readonly("k00", &ObserverDesign::k00)
-      .def_readonly("k01", &ObserverDesign::k01)
-      .def_readonly("k10", &ObserverDesign::k10)
-      .def_readonly("k11", &ObserverDesign::k11)
-      .def_readonly("condition_number", &ObserverDesign::condition_number)
-      .def_readonly("residual", &ObserverDesign::residual)
-      .def_readonly("equation_residual", &ObserverDesign::equation_residual)
-      .def_readonly("predicted_decay_rate", &ObserverDesign::predicted_decay_rate)
-      .def("__repr__", [](const ObserverDesign& d) {
-        std::ostringstream s;
-        s.precision(10);
-        s << "ObserverDesign(status='" << to_string(d.status) << "', variant='" << to_string(d.variant)
-          << "', k00=" << d.k00 << ", k01=" << d.k01 << ", predicted_decay_rate=" << d.predicted_decay_rate << ")";
-        return s.str();
-      });
+  bind_result<ObserverDesign>(m, "ObserverDesign", D("ObserverDesign", "Kernels k0, k1, boundary gains k00, k01 and gains k10(s), k11(s)"), false)
+      .def_property_readonly("k0", [](const ObserverDesign& d) { return d.kernels.k0; }, "kernels.k0")
+      .def_property_readonly("k1", [](const ObserverDesign& d) { return d.kernels.k1; }, "kernels.k1");
   m.def(
       "field_tables", &field_tables,
       "The field table of each options and spec struct: {struct: [{name, member, type, rule, choices, unit, "

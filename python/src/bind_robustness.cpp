@@ -13,55 +13,25 @@ PlantScale scale_from(const py::object& o) {
 }
 py::array_t<double> scale_to(const PlantScale& s) { return as_array(std::vector<double>(s.begin(), s.end())); }
 
-// The results: radius, margins, map.
+// The results: radius, margins, map (their members from the headers), with views of them.
 void bind_results(py::module_& m) {
-  auto rr = outcome(py::class_<RobustRadius>(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives")));
-  rr
-      .def_readonly("radius", &RobustRadius::radius)
-      .def_readonly("at_least", &RobustRadius::at_least)
-      .def_readonly("nominal_abscissa", &RobustRadius::nominal_abscissa)
-      .def_property_readonly("worst_scale", [](const RobustRadius& r) { return scale_to(r.worst.scale); })
-      .def_property_readonly("worst_abscissa", [](const RobustRadius& r) { return r.worst.abscissa; })
-      .def_readonly("worst_plant", &RobustRadius::worst_plant)
-      .def_readonly("evaluations", &RobustRadius::evaluations);
-  add_repr(rr, "RobustRadius", {"status", "radius", "at_least", "nominal_abscissa", "worst_plant"});
-  pickle_members(rr, "RobustRadius", &RobustRadius::status, &RobustRadius::message, &RobustRadius::radius,
-                 &RobustRadius::at_least, &RobustRadius::nominal_abscissa, &RobustRadius::worst,
-                 &RobustRadius::worst_plant, &RobustRadius::evaluations, &RobustRadius::wall_time_s);
-  auto mg = outcome(py::class_<Margins>(m, "Margins", D("Margins", "How far each parameter alone may rise and fall")));
-  mg
-      .def_property_readonly("margins", [](const Margins& r) {
+  bind_result<WorstPlant>(m, "WorstPlant", D("WorstPlant"));
+  bind_result<RobustRadius>(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives"))
+      .def_property_readonly("worst_scale", [](const RobustRadius& r) { return scale_to(r.worst.scale); }, "worst.scale")
+      .def_property_readonly("worst_abscissa", [](const RobustRadius& r) { return r.worst.abscissa; }, "worst.abscissa");
+  bind_result<Margin>(m, "Margin", D("Margin"));
+  bind_result<Margins>(m, "Margins", D("Margins", "How far each parameter alone may rise and fall"))
+      .def_property_readonly("by_parameter", [](const Margins& r) {
         py::dict d;
-        for (const Margin& x : r.margins) {
-          py::dict one;
-          one["rise"] = x.rise;
-          one["fall"] = x.fall;
-          one["rise_at_least"] = x.rise_at_least;
-          one["fall_at_least"] = x.fall_at_least;
-          d[py::str(to_string(x.parameter))] = one;
-        }
+        for (const Margin& x : r.margins) d[py::str(to_string(x.parameter))] = x;
         return d;
-      }, "{parameter: {rise, fall, rise_at_least, fall_at_least}}")
-      .def_readonly("evaluations", &Margins::evaluations);
-  add_repr(mg, "Margins", {"status", "margins"});
-  pickle_members(mg, "Margins", &Margins::status, &Margins::message, &Margins::margins, &Margins::evaluations,
-                 &Margins::wall_time_s);
-  auto smap = outcome(py::class_<StabilityMap>(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors")));
-  smap
-      .def_property_readonly("x", [](const StabilityMap& r) { return to_string(r.x); })
-      .def_property_readonly("y", [](const StabilityMap& r) { return to_string(r.y); })
-      .def_property_readonly("x_scales", [](const StabilityMap& r) { return as_array(r.x_scales); })
-      .def_property_readonly("y_scales", [](const StabilityMap& r) { return as_array(r.y_scales); })
-      .def_property_readonly("abscissa", [](const StabilityMap& r) {
+      }, "{parameter: its Margin}");
+  bind_result<StabilityMap>(m, "StabilityMap", D("StabilityMap", "The closed-loop abscissa over a grid of two scale factors"))
+      .def_property_readonly("grid", [](const StabilityMap& r) {
         py::array_t<double> out({static_cast<py::ssize_t>(r.x_scales.size()), static_cast<py::ssize_t>(r.y_scales.size())});
         std::copy(r.abscissa.begin(), r.abscissa.end(), out.mutable_data());
         return out;
-      }, "abscissa[i, j] at (x_scales[i], y_scales[j])")
-      .def_readonly("evaluations", &StabilityMap::evaluations);
-  add_repr(smap, "StabilityMap", {"status", "x", "y"});
-  pickle_members(smap, "StabilityMap", &StabilityMap::status, &StabilityMap::message, &StabilityMap::x,
-                 &StabilityMap::y, &StabilityMap::x_scales, &StabilityMap::y_scales, &StabilityMap::abscissa,
-                 &StabilityMap::evaluations, &StabilityMap::wall_time_s);
+      }, "the abscissa as a matrix: grid[i, j] at (x_scales[i], y_scales[j])");
 }
 
 // The analysis of one design.

@@ -131,21 +131,6 @@ py::dict keywords_of(const S& s) {
   return d;
 }
 
-// A result's class with its outcome's read-only attributes (status.hpp's Outcome): status (its
-// name), message, ok and wall_time_s.
-template <class R>
-py::class_<R> outcome(py::class_<R> c) {
-  static_assert(std::is_base_of_v<Outcome, R>, "a result with an outcome");
-  c.def_property_readonly(
-       "status", [](const R& r) { return to_string(r.status); }, "success, or what went wrong (status.hpp)")
-      .def_property_readonly(
-          "message", [](const R& r) { return r.message; }, "why, when not ok; may hold a warning on success")
-      .def_property_readonly("ok", &R::ok, "status == 'success'")
-      .def_property_readonly(
-          "wall_time_s", [](const R& r) { return r.wall_time_s; }, "the call's wall-clock time [s]");
-  return c;
-}
-
 // The names of S's rows and parts, in the table's order, parts last.
 template <class S>
 std::vector<std::string> described_names() {

@@ -7,8 +7,7 @@ namespace hyperarm::python {
 namespace {
 
 void bind_point(py::module_& m) {
-  auto pm = outcome(py::class_<PointMetrics>(m, "PointMetrics", D("PointMetrics", "The metrics of one design (one point of `sweep`)")));
-  pm
+  bind_result<PointMetrics>(m, "PointMetrics", D("PointMetrics", "The metrics of one design (one point of `sweep`)"))
       .def_static("names", &PointMetrics::names, py::arg("radius") = false)
       .def(
           "as_dict",
@@ -20,11 +19,6 @@ void bind_point(py::module_& m) {
             return d;
           },
           py::arg("radius") = false, "{name: value} of the metrics, in the order of names(radius)");
-  const auto names = PointMetrics::names(true);
-  for (std::size_t i = 0; i < names.size(); ++i)  // each metric a property, read through values()
-    pm.def_property_readonly(names[i].c_str(), [i](const PointMetrics& r) { return r.values(true)[i]; },
-                             D("PointMetrics." + names[i]));
-  add_repr(pm, "PointMetrics", {"status", "abscissa", "observer_abscissa", "objective", "final_error"});
 
   def(m, "point_metrics",
       [](const SegmentSpec& spec, const py::object& spectrum, const py::object& tuning, const py::object& simulation,
@@ -56,21 +50,8 @@ void bind_export_studies(py::module_& m) {
         return largest_sample_period(loop, o, decay, hi);
       },
       py::arg("loop"), py::arg("options") = ExportOptions{}, py::arg("decay") = 0.0, py::arg("hi") = 1.0);
-  auto ev = outcome(py::class_<ExportVariant>(m, "ExportVariant", D("ExportVariant")));
-  ev
-      .def_readonly("delay_samples", &ExportVariant::delay_samples)
-      .def_readonly("spectral_radius", &ExportVariant::spectral_radius)
-      .def_readonly("largest_stable_period", &ExportVariant::largest_stable_period)
-      .def_readonly("robust_radius", &ExportVariant::robust_radius);
-  add_repr(ev, "ExportVariant", {"status", "delay_samples", "spectral_radius", "robust_radius"});
-  auto em = outcome(py::class_<ExportMargins>(m, "ExportMargins", D("ExportMargins")));
-  em
-      .def_readonly("continuous_robust_radius", &ExportMargins::continuous_robust_radius)
-      .def_readonly("robust_radius", &ExportMargins::robust_radius)
-      .def_readonly("robust_radius_ratio", &ExportMargins::robust_radius_ratio)
-      .def_readonly("other_delay", &ExportMargins::other_delay)
-      .def_readonly("other_precision", &ExportMargins::other_precision);
-  add_repr(em, "ExportMargins", {"status", "robust_radius", "continuous_robust_radius", "robust_radius_ratio"});
+  bind_result<ExportVariant>(m, "ExportVariant", D("ExportVariant"));
+  bind_result<ExportMargins>(m, "ExportMargins", D("ExportMargins"));
   def(m, "export_margins",
       [](const SegmentSpec& spec, const ClosedLoop& loop, const DiscreteController& c, const py::kwargs& kw) {
         const RobustnessOptions o = options_from(kw, robustness_option_fields(), RobustnessOptions{}, "export_margins");

@@ -71,15 +71,7 @@ void bind_taper_struct(py::module_& m) {
 }
 
 void bind_map(py::module_& m) {
-  outcome(py::class_<LiouvilleMap>(m, "LiouvilleMap",
-                                   D("LiouvilleMap", "sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q")))
-      .def_readonly("l", &LiouvilleMap::l)
-      .def_readonly("L", &LiouvilleMap::L)
-      .def_readonly("alpha0", &LiouvilleMap::alpha0)
-      .def_readonly("alphaL", &LiouvilleMap::alphaL)
-      .def_readonly("degree", &LiouvilleMap::degree)
-      .def_readonly("roughness", &LiouvilleMap::roughness)
-      .def_readonly("transformed", &LiouvilleMap::transformed)
+  bind_result<LiouvilleMap>(m, "LiouvilleMap", D("LiouvilleMap", "sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q"), false)
       .def("sigma", [](const LiouvilleMap& x,
                        const py::object& s) { return map1([&x](double v) { return x.sigma(v); }, s); })
       .def("sigma_rate",
@@ -105,14 +97,7 @@ void bind_map(py::module_& m) {
 }
 
 void bind_design(py::module_& m) {
-  outcome(py::class_<TaperedDesign>(
-      m, "TaperedDesign",
-      D("TaperedDesign", "A tapered segment's design: the map, the designs in sigma, the gains on the arm")))
-      .def_readonly("map", &TaperedDesign::map)
-      .def_readonly("observer", &TaperedDesign::observer)
-      .def_readonly("kappa", &TaperedDesign::kappa)
-      .def_readonly("k00", &TaperedDesign::k00)
-      .def_readonly("k01", &TaperedDesign::k01)
+  bind_result<TaperedDesign>(m, "TaperedDesign", D("TaperedDesign", "A tapered segment's design: the map, the designs in sigma, the gains on the arm"), false)
       .def("k10", [](const TaperedDesign& d,
                      const py::object& s) { return map1([&d](double v) { return d.k10(v); }, s); })
       .def("k11", [](const TaperedDesign& d, const py::object& s) {

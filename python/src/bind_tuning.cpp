@@ -22,21 +22,12 @@ void bind_problem(py::module_& m) {
                  &Parameter::free);
   def(m, "tunable_parameters", &tunable_parameters);
 
-  py::class_<Evaluation> ev(m, "Evaluation", D("Evaluation"));
-  ev.def_property_readonly("x", [](const Evaluation& e) { return as_array(e.x); })
-      .def_readonly("objective", &Evaluation::objective)
-      .def_property_readonly("constraints", [](const Evaluation& e) { return as_array(e.constraints); })
-      .def_readonly("feasible", &Evaluation::feasible)
-      .def_readonly("reason", &Evaluation::reason)
+  bind_result<Evaluation>(m, "Evaluation", D("Evaluation"))
       .def_property_readonly("terms", [](const Evaluation& e) {
         py::dict d;
         for (const auto& [k, v] : e.terms) d[py::str(k)] = v;
         return d;
-      })
-      .def_readonly("time_s", &Evaluation::time_s);
-  add_repr(ev, "Evaluation", {"objective", "feasible", "reason"});
-  pickle_members(ev, "Evaluation", &Evaluation::x, &Evaluation::objective, &Evaluation::constraints,
-                 &Evaluation::feasible, &Evaluation::reason, &Evaluation::terms, &Evaluation::time_s);
+      }, "objective components, for the record: {term: value}");
 
   // The design parameters and the perturbations are no fields (a list of Parameter, of triples).
   auto ts = bind_struct<TuningSpec>(
@@ -64,21 +55,20 @@ void bind_problem(py::module_& m) {
 
 // tune, multistart and one evaluation.
 void bind_results(py::module_& m) {
-  py::class_<TuningResult> tr(m, "TuningResult", D("TuningResult"));
-  tr.def_property_readonly("status", [](const TuningResult& r) { return to_string(r.optimization.status); })
-      .def_property_readonly("message", [](const TuningResult& r) { return r.optimization.message; })
-      .def_property_readonly("ok", [](const TuningResult& r) { return is_success(r.optimization.status); })
-      .def_property_readonly("history", [](const TuningResult& r) { return r.optimization.history; })
+  bind_result<TuningResult>(m, "TuningResult", D("TuningResult"), false)
+      .def_property_readonly("status", [](const TuningResult& r) { return to_string(r.optimization.status); },
+                             "optimization.status")
+      .def_property_readonly("message", [](const TuningResult& r) { return r.optimization.message; },
+                             "optimization.message")
+      .def_property_readonly("ok", [](const TuningResult& r) { return is_success(r.optimization.status); },
+                             "optimization.ok()")
+      .def_property_readonly("history", [](const TuningResult& r) { return r.optimization.history; },
+                             "optimization.history: every evaluation in order")
       .def_property_readonly("objectives", [](const TuningResult& r) {
         std::vector<double> v;
         for (const auto& e : r.optimization.history) v.push_back(e.objective);
         return as_array(v);
-      })
-      .def_readonly("start", &TuningResult::start)
-      .def_readonly("best", &TuningResult::best)
-      .def_readonly("best_spec", &TuningResult::best_spec)
-      .def_property_readonly("best_x", [](const TuningResult& r) { return as_array(r.best_x); });
-  add_repr(tr, "TuningResult", {"status", "start", "best"});
+      }, "the history's objectives");
   def(m, "tune", [](const TuningSpec& spec, const py::kwargs& kw) {
     const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune");
     spec.validate();
@@ -86,9 +76,7 @@ void bind_results(py::module_& m) {
     py::gil_scoped_release release;
     return tune(spec, o);
   }, py::arg("spec"), ("tune(spec, " + defaults_of(optimizer_option_fields()) + ")\nOptions: OptimizerOptions (tuning.hpp).").c_str());
-  py::class_<MultistartResult> msr(m, "MultistartResult", D("MultistartResult"));
-  msr.def_readonly("starts", &MultistartResult::starts).def_readonly("best", &MultistartResult::best);
-  add_repr(msr, "MultistartResult", {"best"});
+  bind_result<MultistartResult>(m, "MultistartResult", D("MultistartResult"), false);
   def(m, "tune_multistart", [](const TuningSpec& spec, int starts, const py::kwargs& kw) {
     const OptimizerOptions o = options_from(kw, optimizer_option_fields(), OptimizerOptions{}, "tune_multistart");
     spec.validate();

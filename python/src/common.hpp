@@ -31,6 +31,7 @@
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/version.hpp"
+#include "bind_result.hpp"
 #include "bind_struct.hpp"
 
 namespace hyperarm::python {
@@ -199,55 +200,6 @@ void add_repr(py::class_<C>& c, const std::string& name, std::vector<std::string
 }
 
 // ---- pickling (copy, deepcopy, multiprocessing) of plain results and specs ----
-// A member's state: enums as their integer, the time series and the margins as tuples, anything
-// else as pybind11 casts it (numbers, text, vectors, pairs, arrays, bound picklable classes).
-template <class T>
-py::object member_state(const T& v) {
-  if constexpr (std::is_enum_v<T>) {
-    return py::int_(static_cast<int>(v));
-  } else if constexpr (std::is_same_v<T, std::vector<TimeSample>>) {
-    py::list out;
-    for (const auto& x : v)
-      out.append(py::make_tuple(x.t, x.q0, x.ql, x.qh0, x.qhl, x.tau, x.observer_error, x.tracking_error));
-    return out;
-  } else if constexpr (std::is_same_v<T, std::vector<Margin>>) {
-    py::list out;
-    for (const auto& x : v)
-      out.append(
-          py::make_tuple(static_cast<int>(x.parameter), x.rise, x.fall, x.rise_at_least, x.fall_at_least));
-    return out;
-  } else if constexpr (std::is_same_v<T, WorstPlant>) {
-    return py::make_tuple(py::cast(v.scale), v.abscissa);
-  } else {
-    return py::cast(v);
-  }
-}
-template <class T>
-void restore_member(const py::handle& h, T& v) {
-  if constexpr (std::is_enum_v<T>) {
-    v = static_cast<T>(h.cast<int>());
-  } else if constexpr (std::is_same_v<T, std::vector<TimeSample>>) {
-    v.clear();
-    for (const auto& r : h) {
-      const auto t = r.cast<py::tuple>();
-      v.push_back({t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>(), t[3].cast<double>(),
-                   t[4].cast<double>(), t[5].cast<double>(), t[6].cast<double>(), t[7].cast<double>()});
-    }
-  } else if constexpr (std::is_same_v<T, std::vector<Margin>>) {
-    v.clear();
-    for (const auto& r : h) {
-      const auto t = r.cast<py::tuple>();
-      v.push_back({static_cast<Uncertain>(t[0].cast<int>()), t[1].cast<double>(), t[2].cast<double>(),
-                   t[3].cast<bool>(), t[4].cast<bool>()});
-    }
-  } else if constexpr (std::is_same_v<T, WorstPlant>) {
-    const auto t = h.cast<py::tuple>();
-    v.scale = t[0].cast<PlantScale>();
-    v.abscissa = t[1].cast<double>();
-  } else {
-    v = h.cast<T>();
-  }
-}
 // Pickling of C by the listed members (every member that the result holds): the state is a tuple
 // of them, in this order, with the class's name and the package's version in front, so that a
 // state of another layout is refused with a message instead of misread.

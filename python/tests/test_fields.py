@@ -205,3 +205,75 @@ def test_every_result_has_its_outcome():
     loop = ha.ClosedLoop(ha.SegmentSpec(N=16))
     c = ha.export_controller(loop)
     assert c.ok and c.wall_time_s > 0  # a call that now times itself
+
+
+# Every result and record Python has as a class described by its members (bind_result.hpp).
+DESCRIBED = [name for name in dir(ha) if isinstance(getattr(ha, name), type) and callable(getattr(getattr(ha, name), "members", None))]
+
+
+def test_every_result_is_described_by_its_members():
+    expected = {"SimulationResult", "TimeSample", "ControllerRun", "DiscreteController", "GoursatSummary",
+                "FredholmSummary", "FredholmSolution", "ModalCosts", "SpectrumResult", "ObserverDesign",
+                "RobustRadius", "WorstPlant", "Margin", "Margins", "StabilityMap", "PointMetrics", "ExportVariant",
+                "ExportMargins", "LiouvilleMap", "TaperedDesign", "Evaluation", "TuningResult", "MultistartResult"}
+    assert expected <= set(DESCRIBED)
+
+
+@pytest.mark.parametrize("name", DESCRIBED)
+def test_a_results_attributes_and_briefs_come_from_its_members(name):
+    cls = getattr(ha, name)
+    fd = field_docs()
+    briefs = {}
+    for header in HEADERS:
+        text = open(header, encoding="utf-8").read()
+        if f"struct {name} " in text:
+            briefs = fd.described(text, name)
+    rows = cls.members()
+    assert rows, name
+    for row in rows:
+        doc = getattr(cls, row["name"]).__doc__
+        expected = row["help"] + (f" [{row['unit']}]" if row["unit"] else "")
+        assert doc.startswith(expected), (name, row["name"], doc)
+        if row["name"] not in ("status", "message", "wall_time_s"):  # Outcome's, in status.hpp
+            assert briefs[row["name"]] == expected, (name, row["name"])
+    empty = cls()
+    shown = repr(empty)
+    assert shown.startswith(name + "(")
+    if "status" in [r["name"] for r in rows]:
+        assert [r["name"] for r in rows][:3] == ["status", "message", "wall_time_s"]
+        assert empty.status == "not_computed" and not empty.ok
+
+
+def test_a_result_pickles_and_compares_by_its_members():
+    loop = ha.ClosedLoop(ha.SegmentSpec(N=16))
+    sim = ha.simulate(loop, t_end=0.2, dt=0.01)
+    again = pickle.loads(pickle.dumps(sim))
+    assert again == sim and again.series == sim.series and again.final_error == sim.final_error
+    assert list(again.t) == [s.t for s in sim.series]  # a column of the series, from TimeSample's members
+    assert not (again != sim)
+    a = ha.RobustnessAnalysis(ha.SegmentSpec(N=16), N=16)
+    m = a.margins()
+    assert pickle.loads(pickle.dumps(m)) == m and m.by_parameter["a"] == m.margins[0]
+    assert ha.Margins() != m
+
+
+def test_a_member_added_to_a_result_is_documented_and_an_undescribed_one_is_refused(tmp_path):
+    header = tmp_path / "probe.hpp"
+    header.write_text('''struct ProbeResult : Outcome {
+  double radius = 0;
+  std::vector<double> scales;
+  Inner kept;  ///< not a member of the description, documented here
+  long long forgotten = 0;
+  static constexpr auto members() {
+    using R = ProbeResult;
+    return std::tuple{member("radius", &R::radius, "1/s", "the \\"radius\\""),
+                      member("scales", &R::scales, "", "the scale factors")};
+  }
+};
+''')
+    fd = field_docs()
+    text = header.read_text()
+    out = fd.filtered(text).split("\n")
+    assert out[1] == '  double radius = 0;  ///< the "radius" [1/s]'
+    assert out[2] == "  std::vector<double> scales;  ///< the scale factors"
+    assert fd.undescribed(text) == [("ProbeResult", "forgotten")]

@@ -420,12 +420,13 @@ def test_robustness_matches_the_command_line(tmp_path):
     assert r.worst_abscissa > -1e-3
     assert a.abscissa([1, 1, 1, 1]) == pytest.approx(r.nominal_abscissa, abs=1e-12)
     margins = a.margins()
-    assert margins.ok and set(margins.margins) == {"a", "b", "c", "d"}
-    for p, m in margins.margins.items():
-        assert m["rise"] == pytest.approx(j["margins"][p]["rise"], abs=1e-12)
+    assert margins.ok and [m.parameter for m in margins.margins] == ["a", "b", "c", "d"]
+    for p, m in margins.by_parameter.items():
+        assert m.rise == pytest.approx(j["margins"][p]["rise"], abs=1e-12)
     grid = a.map("a", "c", 0.3, 5, 5)
-    assert grid.abscissa.shape == (5, 5)
-    assert grid.abscissa[2, 2] == pytest.approx(r.nominal_abscissa, abs=1e-12)  # the centre is the model
+    assert grid.abscissa.shape == (25,) and grid.grid.shape == (5, 5)
+    assert grid.grid[2, 2] == pytest.approx(r.nominal_abscissa, abs=1e-12)  # the centre is the model
+    assert grid.grid[1, 3] == grid.abscissa[1 * 5 + 3]
     with pytest.raises(ValueError, match="scale must have 4 entries"):
         a.abscissa([1, 1])
     with pytest.raises(TypeError, match="unknown option 'n'"):
@@ -662,7 +663,7 @@ def test_tables_to_pandas():
     g = grid.to_pandas()
     assert list(g.columns) == ["a", "c", "abscissa"] and len(g) == 12
     row = g.iloc[5]  # i = 1, j = 1 in the (3, 4) grid
-    assert row["a"] == grid.x_scales[1] and row["c"] == grid.y_scales[1] and row["abscissa"] == grid.abscissa[1, 1]
+    assert row["a"] == grid.x_scales[1] and row["c"] == grid.y_scales[1] and row["abscissa"] == grid.grid[1, 1]
     m = a.margins().to_pandas()
     assert m.index.name == "parameter" and set(m.index) == {"a", "b", "c", "d"}
     assert {"rise", "fall", "rise_at_least", "fall_at_least"} <= set(m.columns)

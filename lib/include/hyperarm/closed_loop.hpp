@@ -327,35 +327,67 @@ struct SimulationOptions {
 
 /// One row of a simulation's time series.
 struct TimeSample {
-  double t = 0;               ///< time
-  double q0 = 0;              ///< q(t, 0), the base sensor's noise-free value
-  double ql = 0;              ///< q(t, l), the tip angle
-  double qh0 = 0;             ///< q^(t, 0), the observer's estimate at the base
-  double qhl = 0;             ///< q^(t, l)
-  double tau = 0;             ///< the applied torque (after saturation)
-  double observer_error = 0;  ///< ||q - q^|| (quadrature L2 norm)
-  double tracking_error = 0;  ///< ||q - q^r||
+  double t = 0;
+  double q0 = 0;
+  double ql = 0;
+  double qh0 = 0;
+  double qhl = 0;
+  double tau = 0;
+  double observer_error = 0;
+  double tracking_error = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = TimeSample;
+    return std::tuple{
+      member("t", &R::t, "s", "time"),
+      member("q0", &R::q0, "", "q(t, 0), the base sensor's noise-free value"),
+      member("ql", &R::ql, "", "q(t, l), the tip angle"),
+      member("qh0", &R::qh0, "", "q^(t, 0), the observer's estimate at the base"),
+      member("qhl", &R::qhl, "", "q^(t, l)"),
+      member("tau", &R::tau, "", "the applied torque (after saturation)"),
+      member("observer_error", &R::observer_error, "", "||q - q^|| (quadrature L2 norm)"),
+      member("tracking_error", &R::tracking_error, "", "||q - q^r||")};
+  }
 };
 
 /// What simulate() returns: the status, the series, the shapes and the metrics.
 /// Its outcome (status.hpp): success, diverged (a non-finite state) or singular (the stepper); its time is the run's.
 struct SimulationResult : Outcome {
-  TimeScheme scheme = TimeScheme::crank_nicolson;  ///< the scheme that ran (never automatic)
-  std::string scheme_reason;                       ///< why, when simulation.scheme = auto chose it
-  std::vector<TimeSample> series;  ///< every output_interval, from t = 0
-  std::vector<std::pair<double, std::vector<double>>> shapes;  ///< (t, q(t, s_j))
+  TimeScheme scheme = TimeScheme::crank_nicolson;
+  std::string scheme_reason;
+  std::vector<TimeSample> series;
+  std::vector<std::pair<double, std::vector<double>>> shapes;
   /// From the recorded series (metrics.hpp):
-  double settling_time = 0;  ///< last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value
-  double overshoot = 0;      ///< max excursion beyond the reference, relative to the initial tip error
-  double final_error = 0;    ///< ||q - q^r|| at t_end
+  double settling_time = 0;
+  double overshoot = 0;
+  double final_error = 0;
   /// Integrated over every step (trapezoid in time):
-  double ise = 0;           ///< int ||q - q^r||^2 dt
-  double effort = 0;        ///< int tau^2 dt
-  double observer_ise = 0;  ///< int ||q~||^2 dt
-  double max_abs_tau = 0;  ///< max |tau| over every step
-  double observer_decay_rate = 0;   ///< -slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]
-  double predicted_decay_rate = 0;  ///< of the observer target
-  long long steps = 0;      ///< time steps taken
+  double ise = 0;
+  double effort = 0;
+  double observer_ise = 0;
+  double max_abs_tau = 0;
+  double observer_decay_rate = 0;
+  double predicted_decay_rate = 0;
+  long long steps = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = SimulationResult;
+    return std::tuple{
+      member("scheme", &R::scheme, "", "the scheme that ran (never automatic)"),
+      member("scheme_reason", &R::scheme_reason, "", "why, when simulation.scheme = auto chose it"),
+      member("series", &R::series, "", "every output_interval, from t = 0"),
+      member("shapes", &R::shapes, "", "(t, q(t, s_j))"),
+      member("settling_time", &R::settling_time, "s", "last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value"),
+      member("overshoot", &R::overshoot, "", "max excursion beyond the reference, relative to the initial tip error"),
+      member("final_error", &R::final_error, "", "||q - q^r|| at t_end"),
+      member("ise", &R::ise, "", "int ||q - q^r||^2 dt"),
+      member("effort", &R::effort, "", "int tau^2 dt"),
+      member("observer_ise", &R::observer_ise, "", "int ||q~||^2 dt"),
+      member("max_abs_tau", &R::max_abs_tau, "", "max |tau| over every step"),
+      member("observer_decay_rate", &R::observer_decay_rate, "1/s", "-slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]"),
+      member("predicted_decay_rate", &R::predicted_decay_rate, "1/s", "of the observer target"),
+      member("steps", &R::steps, "", "time steps taken")};
+  }
 };
 
 /// The closed loop in time from loop.initial_state() over [0, options.t_end]: the time series every

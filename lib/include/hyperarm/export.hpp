@@ -104,26 +104,20 @@ struct ExportOptions {
 /// order exceeds the observer's states, or when the discretisation fails.
 /// Its outcome (status.hpp): success, or why not (see above).
 struct DiscreteController : Outcome {
-
-  ExportOptions options;  ///< what was asked
-  Eigen::MatrixXd A;      ///< order x order
-  Eigen::MatrixXd B;      ///< order x (inputs + 1): the sensors' deviations, then the applied torque's
-  Eigen::RowVectorXd C;   ///< 1 x order
-  Eigen::RowVectorXd D;   ///< 1 x inputs
-  Eigen::VectorXd u_ref;  ///< the sensors at the reference (y0, yl[, 0])
-  double tau_ref = 0.0;   ///< the torque at the controller's equilibrium (the reference's, discretised)
-  double tau_max = 0.0;   ///< the actuator's saturation (actuator.tau_max)
-  Eigen::VectorXd x0;     ///< the state at reset: the observer's initial guess, reduced
-  int full_order = 0;     ///< the observer's states before the reduction
-  double dropped = 0.0;   ///< the slowest mode left out: its |s| = |log z| / T [1/s] (0 when none)
-  /// The observer's states (q^, q^_t at the design's nodes) from the controller's:
-  /// observer_map x + observer_equilibrium (the identity at full order; the kept modes' vectors).
+  ExportOptions options;
+  Eigen::MatrixXd A;
+  Eigen::MatrixXd B;
+  Eigen::RowVectorXd C;
+  Eigen::RowVectorXd D;
+  Eigen::VectorXd u_ref;
+  double tau_ref = 0.0;
+  double tau_max = 0.0;
+  Eigen::VectorXd x0;
+  int full_order = 0;
+  double dropped = 0.0;
   Eigen::MatrixXd observer_map;
-  Eigen::VectorXd observer_equilibrium;  ///< the observer's states at the controller's equilibrium
-  /// foh: the observer's states are observer_map x + observer_input (u - u_ref) + observer_equilibrium
-  /// (zero otherwise).
+  Eigen::VectorXd observer_equilibrium;
   Eigen::MatrixXd observer_input;
-  /// foh: the state at the first sample is x0 - x0_input (u_0 - u_ref) (zero otherwise).
   Eigen::MatrixXd x0_input;
   [[nodiscard]] int inputs() const { return static_cast<int>(D.size()); }  ///< 2 or 3 sensors
   [[nodiscard]] int order() const { return static_cast<int>(A.rows()); }   ///< the state's size
@@ -133,6 +127,26 @@ struct DiscreteController : Outcome {
   /// The numbers the generated code stores as constants (A, or its diagonals; B, C, D, x0, the first
   /// sample's x0_input where it is not zero, u_ref, tau_ref, tau_max).
   [[nodiscard]] long long constants() const;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = DiscreteController;
+    return std::tuple{
+      member("options", &R::options, "", "what was asked"),
+      member("A", &R::A, "", "order x order"),
+      member("B", &R::B, "", "order x (inputs + 1): the sensors' deviations, then the applied torque's"),
+      member("C", &R::C, "", "1 x order"),
+      member("D", &R::D, "", "1 x inputs"),
+      member("u_ref", &R::u_ref, "", "the sensors at the reference (y0, yl[, 0])"),
+      member("tau_ref", &R::tau_ref, "", "the torque at the controller's equilibrium (the reference's, discretised)"),
+      member("tau_max", &R::tau_max, "", "the actuator's saturation (actuator.tau_max)"),
+      member("x0", &R::x0, "", "the state at reset: the observer's initial guess, reduced"),
+      member("full_order", &R::full_order, "", "the observer's states before the reduction"),
+      member("dropped", &R::dropped, "1/s", "the slowest mode left out: its |s| = |log z| / T (0 when none)"),
+      member("observer_map", &R::observer_map, "", "the observer's states (q^, q^_t at the design's nodes) from the controller's: observer_map x + observer_equilibrium (the identity at full order; the kept modes' vectors)"),
+      member("observer_equilibrium", &R::observer_equilibrium, "", "the observer's states at the controller's equilibrium"),
+      member("observer_input", &R::observer_input, "", "foh: the observer's states are observer_map x + observer_input (u - u_ref) + observer_equilibrium (zero otherwise)"),
+      member("x0_input", &R::x0_input, "", "foh: the state at the first sample is x0 - x0_input (u_0 - u_ref) (zero otherwise)")};
+  }
 };
 
 /// The design of `loop` as a discrete-time controller at options.sample_period. Throws
@@ -165,28 +179,49 @@ using ControllerStep = std::function<double(const double* u)>;
 /// plant, at every sample t_k = k T (see run_controller).
 /// Its outcome (status.hpp): success, or why not.
 struct ControllerRun : Outcome {
-  std::vector<double> t;      ///< the samples k T
-  ///@{
-  /// The exported controller's loop: the tip angle q(t_k, l), the applied torque, ||q - q^|| (at the
-  /// design's nodes, the plant's q interpolated there).
-  std::vector<double> tip, tau, observer_error;
-  ///@}
-  ///@{
-  /// The continuous design's loop (its observer and law, sensing continuously) on the same plant.
-  std::vector<double> design_tip, design_tau, design_observer_error;
-  ///@}
-  double tip_error = 0.0;           ///< max_k |tip - design_tip|
-  double tip_scale = 0.0;           ///< max_k |design_tip - q^r(l)|: the design's largest tip error (the step)
-  double tau_error = 0.0;  ///< max_k |tau_k - (design_tau_k + design_tau_{k+1}) / 2|: held against the design's mean
-  double tau_rms_error = 0.0;       ///< the same differences' root mean square over the run
-  double tau_scale = 0.0;           ///< max_k |design_tau - tau_r|
-  double observer_error_gap = 0.0;  ///< max_k of the difference of the two ||q - q^||
-  double observer_error_rms_gap = 0.0;  ///< the same differences' root mean square over the run
-  double observer_error_scale = 0.0;    ///< max_k of the design's ||q - q^||
-  double code_error = 0.0;  ///< max_k |the step's torque - the exported matrices' recursion's| (0 without a step)
-  bool saturated = false;   ///< the exported controller's torque reached actuator.tau_max
+  std::vector<double> t;
+  /// The exported controller's loop: ||q - q^|| at the design's nodes, the plant's q interpolated there.
+  std::vector<double> tip;
+  std::vector<double> tau;
+  std::vector<double> observer_error;
+  /// The continuous design's loop: its observer and law, sensing continuously, on the same plant.
+  std::vector<double> design_tip;
+  std::vector<double> design_tau;
+  std::vector<double> design_observer_error;
+  double tip_error = 0.0;
+  double tip_scale = 0.0;
+  double tau_error = 0.0;
+  double tau_rms_error = 0.0;
+  double tau_scale = 0.0;
+  double observer_error_gap = 0.0;
+  double observer_error_rms_gap = 0.0;
+  double observer_error_scale = 0.0;
+  double code_error = 0.0;
+  bool saturated = false;
   /// tip_error / tip_scale: the tip angle's agreement relative to the step.
   [[nodiscard]] double relative_tip_error() const { return tip_scale > 0.0 ? tip_error / tip_scale : tip_error; }
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ControllerRun;
+    return std::tuple{
+      member("t", &R::t, "s", "the samples k T"),
+      member("tip", &R::tip, "", "the exported controller's loop: the tip angle q(t_k, l)"),
+      member("tau", &R::tau, "", "the exported controller's loop: the applied torque"),
+      member("observer_error", &R::observer_error, "", "the exported controller's loop: ||q - q^||"),
+      member("design_tip", &R::design_tip, "", "the continuous design's loop: the tip angle"),
+      member("design_tau", &R::design_tau, "", "the continuous design's loop: the torque"),
+      member("design_observer_error", &R::design_observer_error, "", "the continuous design's loop: ||q - q^||"),
+      member("tip_error", &R::tip_error, "", "max_k |tip - design_tip|"),
+      member("tip_scale", &R::tip_scale, "", "max_k |design_tip - q^r(l)|: the design's largest tip error (the step)"),
+      member("tau_error", &R::tau_error, "", "max_k |tau_k - (design_tau_k + design_tau_{k+1}) / 2|: held against the design's mean"),
+      member("tau_rms_error", &R::tau_rms_error, "", "the same differences' root mean square over the run"),
+      member("tau_scale", &R::tau_scale, "", "max_k |design_tau - tau_r|"),
+      member("observer_error_gap", &R::observer_error_gap, "", "max_k of the difference of the two ||q - q^||"),
+      member("observer_error_rms_gap", &R::observer_error_rms_gap, "", "the same differences' root mean square over the run"),
+      member("observer_error_scale", &R::observer_error_scale, "", "max_k of the design's ||q - q^||"),
+      member("code_error", &R::code_error, "", "max_k |the step's torque - the exported matrices' recursion's| (0 without a step)"),
+      member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
+  }
 };
 
 /// The exported controller `c` at its period in closed loop with `plant`'s plant (its grid,

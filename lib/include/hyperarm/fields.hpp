@@ -29,6 +29,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <variant>
@@ -300,14 +301,22 @@ const Range& rule_of(const std::string& member) {
   throw std::logic_error(std::string(S::type_name) + " has no field '" + member + "'");
 }
 
+/// How a front end spells a field in the library's messages: from the struct's type name and the
+/// member ("GoursatOptions", "grid"), its own words ("kernel.grid" on the command line).
+using FieldSpeller = std::string (*)(std::string_view type, std::string_view member);
+/// Installs `speller` for every message built after it (nullptr: the default, "GoursatOptions::grid").
+/// A front end calls it once at start-up, before any other thread runs.
+void set_field_speller(FieldSpeller speller);
+/// The field `type`::`member` as the installed speller spells it.
+std::string spell_field(std::string_view type, std::string_view member);
+
 /// How messages other than a rule's violation (a result's status, an exception) refer to a field:
-/// "GoursatOptions::grid" for member_name<GoursatOptions>("grid"). A front end translates these
-/// names into its own (the command line into keys, config::keyed_text). Throws std::logic_error
-/// when S's table has no row for the member.
+/// spell_field(S::type_name, member), "GoursatOptions::grid" unless a front end spells it in its
+/// own words. Throws std::logic_error when S's table has no row for the member.
 template <class S>
 std::string member_name(const std::string& member) {
   for (const auto& f : S::fields())
-    if (f.member == member) return std::string(S::type_name) + "::" + member;
+    if (f.member == member) return spell_field(S::type_name, member);
   throw std::logic_error(std::string(S::type_name) + " has no field '" + member + "'");
 }
 

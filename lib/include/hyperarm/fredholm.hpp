@@ -98,24 +98,43 @@ struct FredholmOptions {
 /// not_finite (a kernel value was NaN/Inf); no solves unless success.
 /// Its outcome (status.hpp): success, or why not (FredholmOperator's status).
 struct FredholmSummary : Outcome {
-  FredholmRule rule = FredholmRule::gauss_legendre;  ///< the rule used
-  LinearBackend backend = LinearBackend::dense_lu;  ///< the one used
-  int unknowns = 0;                                 ///< size of the discrete system
-  double condition_number = -1.0;  ///< 1-norm estimate of cond(I - K); < 0 = not computed
-  double assemble_time_s = 0.0;    ///< assembling I - K [s]
-  double factor_time_s = 0.0;      ///< factoring it [s]
+  FredholmRule rule = FredholmRule::gauss_legendre;
+  LinearBackend backend = LinearBackend::dense_lu;
+  int unknowns = 0;
+  double condition_number = -1.0;
+  double assemble_time_s = 0.0;
+  double factor_time_s = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = FredholmSummary;
+    return std::tuple{
+      member("rule", &R::rule, "", "the rule used"),
+      member("backend", &R::backend, "", "the one used"),
+      member("unknowns", &R::unknowns, "", "size of the discrete system"),
+      member("condition_number", &R::condition_number, "", "1-norm estimate of cond(I - K); < 0 = not computed"),
+      member("assemble_time_s", &R::assemble_time_s, "s", "assembling I - K"),
+      member("factor_time_s", &R::factor_time_s, "s", "factoring it")};
+  }
 };
 
 /// The solution of one solve: node values, interpolant, and the relative residual
 /// ||(I - K) g - f||_inf / ||f||_inf of the discrete system.
 struct FredholmSolution {
-  std::vector<double> nodes;   ///< the operator's nodes
-  std::vector<double> values;  ///< g at the nodes
-  double residual = -1.0;      ///< the discrete system's relative residual (< 0 = not computed)
+  std::vector<double> nodes;
+  std::vector<double> values;
+  double residual = -1.0;
   [[nodiscard]] double operator()(double s) const;   ///< g(s) by the interpolant, s in [0, l]
   [[nodiscard]] double derivative(double s) const;   ///< g'(s) by the interpolant
-  bool piecewise_linear = false;  ///< trapezoid rule: linear between uniform nodes
+  bool piecewise_linear = false;
   BarycentricInterpolant interpolant;  ///< through the nodes (the spectral rules)
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = FredholmSolution;
+    return std::tuple{member("nodes", &R::nodes, "", "the operator's nodes"),
+                      member("values", &R::values, "", "g at the nodes"),
+                      member("residual", &R::residual, "", "the discrete system's relative residual (< 0 = not computed)"),
+                      member("piecewise_linear", &R::piecewise_linear, "", "trapezoid rule: linear between uniform nodes")};
+  }
 };
 
 /// The operator I - K of a Fredholm equation of the second kind on [0, l],

@@ -266,13 +266,25 @@ struct GoursatOptions {
 /// How a solve went: status, method, grid, error estimate, times.
 /// Its outcome (status.hpp): success, singular (the discrete system could not be solved, e.g. 1 - H^2 lambda / 16 = 0), not_finite (NaN/Inf in data or result) or inaccurate (above the tolerance), no outputs unless success; its time is the solve's, setup included.
 struct GoursatSummary : Outcome {
-  GoursatMethod method = GoursatMethod::high_order;  ///< the method that ran
-  int grid = 0;                  ///< M (lattice methods) or n (high_order)
-  long long nodes = 0;           ///< number of grid values computed
-  double error_estimate = -1.0;  ///< max-norm estimate of |K - K_exact|; < 0 = not computed
-  double residual = -1.0;        ///< sparse: ||A u - b|| / ||b||; < 0 = not computed
-  int iterations = 0;            ///< high_order: Picard iterations (0 = dense LU used)
-  double setup_time_s = 0.0;     ///< high_order: building (first use) or fetching the cached plan
+  GoursatMethod method = GoursatMethod::high_order;
+  int grid = 0;
+  long long nodes = 0;
+  double error_estimate = -1.0;
+  double residual = -1.0;
+  int iterations = 0;
+  double setup_time_s = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = GoursatSummary;
+    return std::tuple{
+      member("method", &R::method, "", "the method that ran"),
+      member("grid", &R::grid, "", "M (lattice methods) or n (high_order)"),
+      member("nodes", &R::nodes, "", "number of grid values computed"),
+      member("error_estimate", &R::error_estimate, "", "max-norm estimate of |K - K_exact|; < 0 = not computed"),
+      member("residual", &R::residual, "", "sparse: ||A u - b|| / ||b||; < 0 = not computed"),
+      member("iterations", &R::iterations, "", "high_order: Picard iterations (0 = dense LU used)"),
+      member("setup_time_s", &R::setup_time_s, "s", "high_order: building (first use) or fetching the cached plan")};
+  }
 };
 
 /// A kernel's value and first derivatives at a point.

@@ -105,24 +105,37 @@ struct ModalOptions {
 /// The tuning costs of a nominal loop from its targets' modes, with their error estimates.
 /// Its outcome (status.hpp): success, not_applicable (the message says why) or failed; its time is the evaluation's.
 struct ModalCosts : Outcome {
-  double ise = 0;           ///< int_0^T ||q - q^r||^2 dt
-  double effort = 0;        ///< int_0^T tau^2 dt
-  double observer_ise = 0;  ///< int_0^T ||q~||^2 dt
-  double final_error = 0;   ///< ||q - q^r|| at T
-  /// max |tau|: tau(0) from the initial state, then the modal sum sampled every tau_interval. A sum
-  /// at one time converges like 1/N only (a kink reaches the tip), so where the largest |tau| is not
-  /// at t = 0 this is the one result not to the costs' accuracy.
+  double ise = 0;
+  double effort = 0;
+  double observer_ise = 0;
+  double final_error = 0;
+  /// A sum at one time converges like 1/N only (a kink reaches the tip), so where the largest |tau|
+  /// is not at t = 0 this is the one result not to the costs' accuracy.
   double max_abs_tau = 0;
-  /// Each cost's error estimate: |R1(N) - R1(N/2)|, R1 the once-extrapolated value (estimate_error
-  /// and N_o, N_c >= 8; else -1: the costs are then the plain sums). Where the
-  /// three truncations are not yet in the asymptotic range (their differences' ratio outside
-  /// [5, 12]), the cost is the plain sum at (N_o, N_c) and this its change from (N_o/2, N_c/2).
+  /// Where the three truncations are not yet in the asymptotic range (their differences' ratio
+  /// outside [5, 12]), the cost is the plain sum at (N_o, N_c) and this its change from (N_o/2, N_c/2).
   double ise_error = -1;
-  double effort_error = -1;    ///< effort's error estimate (as ise_error)
-  double observer_error = -1;  ///< observer_ise's error estimate (as ise_error)
-  double spectral_abscissa = 0;  ///< of the loop: max Re over both targets' spectra (exact)
-  int observer_modes = 0;        ///< N_o used
-  int controller_modes = 0;      ///< N_c used
+  double effort_error = -1;
+  double observer_error = -1;
+  double spectral_abscissa = 0;
+  int observer_modes = 0;
+  int controller_modes = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ModalCosts;
+    return std::tuple{
+      member("ise", &R::ise, "", "int_0^T ||q - q^r||^2 dt"),
+      member("effort", &R::effort, "", "int_0^T tau^2 dt"),
+      member("observer_ise", &R::observer_ise, "", "int_0^T ||q~||^2 dt"),
+      member("final_error", &R::final_error, "", "||q - q^r|| at T"),
+      member("max_abs_tau", &R::max_abs_tau, "", "max |tau|: tau(0) from the initial state, then the modal sum sampled every tau_interval"),
+      member("ise_error", &R::ise_error, "", "ise's error estimate: |R1(N) - R1(N/2)|, R1 the once-extrapolated value (estimate_error and N_o, N_c >= 8; else -1: the costs are then the plain sums)"),
+      member("effort_error", &R::effort_error, "", "effort's error estimate (as ise_error)"),
+      member("observer_error", &R::observer_error, "", "observer_ise's error estimate (as ise_error)"),
+      member("spectral_abscissa", &R::spectral_abscissa, "1/s", "of the loop: max Re over both targets' spectra (exact)"),
+      member("observer_modes", &R::observer_modes, "", "N_o used"),
+      member("controller_modes", &R::controller_modes, "", "N_c used")};
+  }
 };
 
 /// Why the modal solution does not describe this loop ("" when it does): a simulated plant other

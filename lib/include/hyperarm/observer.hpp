@@ -80,25 +80,42 @@ struct ObserverDesignOptions {
 /// ill-conditioned or not finite; no gains, ever).
 /// Its outcome (status.hpp): as described above; its time is the whole design's.
 struct ObserverDesign : Outcome {
-  std::vector<std::string> warnings;  ///< e.g. target does not decay (b >= 0 or cbar >= 0)
-  ObserverVariant variant = ObserverVariant::corrected;  ///< the variant designed
-  PlantCoefficients plant;   ///< the model designed for
-  ObserverTarget target;     ///< the target designed for
+  std::vector<std::string> warnings;
+  ObserverVariant variant = ObserverVariant::corrected;
+  PlantCoefficients plant;
+  ObserverTarget target;
   ReactionProfile reaction;  ///< c(s) when the design used a profile; empty = plant.c
   ObserverKernels kernels;   ///< k0, k1 and their boundary gains
-  double k00 = 0.0;          ///< the boundary gain at s = 0 (kernels.k00)
-  double k01 = 0.0;          ///< the boundary gain at s = l (kernels.k01)
-  FredholmSolution k10;               ///< the gain k10(s) (callable, with its nodes and values)
-  FredholmSolution k11;               ///< the gain k11(s)
-  double condition_number = -1.0;     ///< of I - K (1-norm estimate)
-  double residual = -1.0;             ///< max relative residual of the two gain solves (discrete)
-  double equation_residual = -1.0;    ///< max error of the two gains in the integral equations
-                                      /// themselves (FredholmOperator::equation_residual); -1 when
-                                      /// not computed (options.gains_tolerance = 0)
-  double predicted_decay_rate = 0.0;  ///< min over target modes of -Re lambda_n (<= |b|/2)
-  double kernel_time_s = 0.0;         ///< the kernels' solve [s]
-  double gains_time_s = 0.0;          ///< the gains' factorisation, solves and check [s]
+  double k00 = 0.0;
+  double k01 = 0.0;
+  FredholmSolution k10;
+  FredholmSolution k11;
+  double condition_number = -1.0;
+  double residual = -1.0;
+  double equation_residual = -1.0;
+  double predicted_decay_rate = 0.0;
+  double kernel_time_s = 0.0;
+  double gains_time_s = 0.0;
   std::shared_ptr<const FredholmOperator> transform;  ///< I - K, factored (inverse transform, resolvent)
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ObserverDesign;
+    return std::tuple{
+      member("warnings", &R::warnings, "", "e.g. target does not decay (b >= 0 or cbar >= 0)"),
+      member("variant", &R::variant, "", "the variant designed"),
+      member("plant", &R::plant, "", "the model designed for"),
+      member("target", &R::target, "", "the target designed for"),
+      member("k00", &R::k00, "", "the boundary gain at s = 0 (kernels.k00)"),
+      member("k01", &R::k01, "", "the boundary gain at s = l (kernels.k01)"),
+      member("k10", &R::k10, "", "the gain k10(s) (callable, with its nodes and values)"),
+      member("k11", &R::k11, "", "the gain k11(s)"),
+      member("condition_number", &R::condition_number, "", "of I - K (1-norm estimate)"),
+      member("residual", &R::residual, "", "max relative residual of the two gain solves (discrete)"),
+      member("equation_residual", &R::equation_residual, "", "max error of the two gains in the integral equations themselves (FredholmOperator::equation_residual); -1 when not computed (options.gains_tolerance = 0)"),
+      member("predicted_decay_rate", &R::predicted_decay_rate, "1/s", "min over target modes of -Re lambda_n (<= |b|/2)"),
+      member("kernel_time_s", &R::kernel_time_s, "s", "the kernels' solve"),
+      member("gains_time_s", &R::gains_time_s, "s", "the gains' factorisation, solves and check")};
+  }
 };
 
 /// The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is

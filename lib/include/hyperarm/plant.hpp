@@ -88,9 +88,17 @@ double steady_shape_derivative(const PlantCoefficients& p, double s);
 /// steady torque tau_r = q^r_s(l) / d that holds it.
 /// Its outcome (status.hpp): success, or no_solution when phi(l) = 0 to working precision.
 struct ReachableReference : Outcome {
-  double amplitude = 0.0;  ///< A in q^r = A phi
-  double tip_angle = 0.0;  ///< q^r(l) = q^d(l)
-  double torque = 0.0;     ///< tau_r
+  double amplitude = 0.0;
+  double tip_angle = 0.0;
+  double torque = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ReachableReference;
+    return std::tuple{
+      member("amplitude", &R::amplitude, "", "A in q^r = A phi"),
+      member("tip_angle", &R::tip_angle, "", "q^r(l) = q^d(l)"),
+      member("torque", &R::torque, "", "tau_r")};
+  }
 };
 /// The reachable reference through `tip_angle`, or no_solution.
 ReachableReference reachable_reference(const PlantCoefficients& p, double tip_angle);

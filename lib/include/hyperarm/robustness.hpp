@@ -102,46 +102,87 @@ struct RobustnessOptions {
 
 /// The worst plant found in one box.
 struct WorstPlant {
-  PlantScale scale{1, 1, 1, 1};  ///< its scale factors of the model's a, b, c, d
-  double abscissa = 0;  ///< of the closed loop on that plant
+  PlantScale scale{1, 1, 1, 1};
+  double abscissa = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    return std::tuple{member("scale", &WorstPlant::scale, "", "its scale factors of the model's a, b, c, d"),
+                      member("abscissa", &WorstPlant::abscissa, "1/s", "of the closed loop on that plant")};
+  }
 };
 
 /// The robust radius: the largest box of relative model errors with no failing plant found.
 /// Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the search's.
 struct RobustRadius : Outcome {
-  double radius = 0;              ///< r*: no failing plant was found in the box of half-width r*
-  bool at_least = false;          ///< no failing plant up to r_max: r* >= r_max
-  double nominal_abscissa = 0;    ///< the model itself (radius 0 when it fails)
-  WorstPlant worst;               ///< a failing plant at half-width <= r* + tolerance (when !at_least)
-  PlantCoefficients worst_plant;  ///< worst.scale applied to the model
-  long long evaluations = 0;      ///< closed-loop spectra computed
+  double radius = 0;
+  bool at_least = false;
+  double nominal_abscissa = 0;
+  WorstPlant worst;
+  PlantCoefficients worst_plant;
+  long long evaluations = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = RobustRadius;
+    return std::tuple{
+        member("radius", &R::radius, "", "r*: no failing plant was found in the box of half-width r*"),
+        member("at_least", &R::at_least, "", "no failing plant up to r_max: r* >= r_max"),
+        member("nominal_abscissa", &R::nominal_abscissa, "1/s", "the model itself (radius 0 when it fails)"),
+        member("worst", &R::worst, "", "a failing plant at half-width <= r* + tolerance (when !at_least)"),
+        member("worst_plant", &R::worst_plant, "", "worst.scale applied to the model"),
+        member("evaluations", &R::evaluations, "", "closed-loop spectra computed")};
+  }
 };
 
 /// One parameter alone (the others at the model's value): the largest rise and fall of its scale
 /// factor with no failing plant on the way (searched on a grid of 40 steps, then bisected).
 struct Margin {
-  Uncertain parameter = Uncertain::a;  ///< the parameter varied
-  double rise = 0;              ///< s_p may go up to 1 + rise
-  double fall = 0;              ///< s_p may go down to 1 - fall
-  bool rise_at_least = false;   ///< no failure up to 1 + margin_rise: rise is a lower bound
-  bool fall_at_least = false;   ///< no failure down to 0.01: fall is a lower bound
+  Uncertain parameter = Uncertain::a;
+  double rise = 0;
+  double fall = 0;
+  bool rise_at_least = false;
+  bool fall_at_least = false;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    return std::tuple{member("parameter", &Margin::parameter, "", "the parameter varied"),
+                      member("rise", &Margin::rise, "", "s_p may go up to 1 + rise"),
+                      member("fall", &Margin::fall, "", "s_p may go down to 1 - fall"),
+                      member("rise_at_least", &Margin::rise_at_least, "",
+                             "no failure up to 1 + margin_rise: rise is a lower bound"),
+                      member("fall_at_least", &Margin::fall_at_least, "", "no failure down to 0.01: fall is a lower bound")};
+  }
 };
 /// Every varied parameter's margin.
 /// Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the searches'.
 struct Margins : Outcome {
-  std::vector<Margin> margins;  ///< in the order of options.parameters
-  long long evaluations = 0;    ///< closed-loop spectra computed
+  std::vector<Margin> margins;
+  long long evaluations = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    return std::tuple{member("margins", &Margins::margins, "", "in the order of options.parameters"),
+                      member("evaluations", &Margins::evaluations, "", "closed-loop spectra computed")};
+  }
 };
 
 /// The closed-loop abscissa on a grid of scale factors of two parameters.
 /// Its outcome (status.hpp): success, or failed (design refused, eigen-solver failure); its time is the map's.
 struct StabilityMap : Outcome {
-  Uncertain x = Uncertain::a;          ///< the parameter along the first axis
-  Uncertain y = Uncertain::c;          ///< the parameter along the second axis
-  std::vector<double> x_scales;        ///< x's scale factors
-  std::vector<double> y_scales;        ///< y's scale factors
-  std::vector<double> abscissa;        ///< abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])
-  long long evaluations = 0;           ///< closed-loop spectra computed
+  Uncertain x = Uncertain::a;
+  Uncertain y = Uncertain::c;
+  std::vector<double> x_scales;
+  std::vector<double> y_scales;
+  std::vector<double> abscissa;
+  long long evaluations = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = StabilityMap;
+    return std::tuple{member("x", &R::x, "", "the parameter along the first axis"),
+                      member("y", &R::y, "", "the parameter along the second axis"),
+                      member("x_scales", &R::x_scales, "", "x's scale factors"),
+                      member("y_scales", &R::y_scales, "", "y's scale factors"),
+                      member("abscissa", &R::abscissa, "1/s",
+                             "abscissa[i * y_scales.size() + j] at (x_scales[i], y_scales[j])"),
+                      member("evaluations", &R::evaluations, "", "closed-loop spectra computed")};
+  }
 };
 
 /// A plant's stability measure in place of the closed loop's spectral abscissa (the sampled loop's

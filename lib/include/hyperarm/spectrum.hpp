@@ -97,12 +97,23 @@ struct SpectrumOptions {
 /// A computed spectrum: the eigenvalues, the abscissa, the error estimate.
 /// Its outcome (status.hpp): success, failed (no convergence), not_finite (matrix), inaccurate (estimate above the tolerance) or unverified (no estimate could be made for a tolerance); its time is the computation's.
 struct SpectrumResult : Outcome {
-  Discretisation discretisation = Discretisation::finite_difference;  ///< the discretisation used
-  int N = 0;                                                          ///< its size
-  std::vector<std::complex<double>> spatial;      ///< eigenvalues mu of A, largest real part first
-  std::vector<std::complex<double>> eigenvalues;  ///< lambda pairs, slowest first (see slowest_modes)
-  double spectral_abscissa = 0.0;                 ///< max Re lambda
-  double error_estimate = -1.0;                   ///< SpectrumCheck's estimate; < 0: not estimated
+  Discretisation discretisation = Discretisation::finite_difference;
+  int N = 0;
+  std::vector<std::complex<double>> spatial;
+  std::vector<std::complex<double>> eigenvalues;
+  double spectral_abscissa = 0.0;
+  double error_estimate = -1.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = SpectrumResult;
+    return std::tuple{
+      member("discretisation", &R::discretisation, "", "the discretisation used"),
+      member("N", &R::N, "", "its size"),
+      member("spatial", &R::spatial, "", "eigenvalues mu of A, largest real part first"),
+      member("eigenvalues", &R::eigenvalues, "", "lambda pairs, slowest first (see slowest_modes)"),
+      member("spectral_abscissa", &R::spectral_abscissa, "1/s", "max Re lambda"),
+      member("error_estimate", &R::error_estimate, "", "SpectrumCheck's estimate; < 0: not estimated")};
+  }
 };
 
 /// The observer error system of a successful design.

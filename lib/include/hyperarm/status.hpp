@@ -12,7 +12,10 @@
 #pragma once
 
 #include <string>
+#include <tuple>
+#include <type_traits>
 
+#include "hyperarm/members.hpp"
 #include "hyperarm/names.hpp"
 
 namespace hyperarm {
@@ -57,10 +60,29 @@ struct EnumNames<Status> {
 
 /// The shared part of every result struct: how the computation went, why not, how long it took.
 struct Outcome {
-  Status status = Status::not_computed;  ///< success, or what went wrong (the result's comment says which)
-  std::string message;                   ///< why, when !ok(); may hold a warning on success
-  double wall_time_s = 0.0;              ///< the call's wall-clock time [s]
+  Status status = Status::not_computed;
+  std::string message;
+  double wall_time_s = 0.0;
   [[nodiscard]] bool ok() const { return status == Status::success; }  ///< status == success
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    return std::tuple{member("status", &Outcome::status, "", "success, or what went wrong (the result's comment says which)"),
+                      member("message", &Outcome::message, "", "why, when not ok; may hold a warning on success"),
+                      member("wall_time_s", &Outcome::wall_time_s, "s", "the call's wall-clock time")};
+  }
 };
+
+/// Calls f(m) for each described member m of R: an Outcome's status, message and wall time first,
+/// then R's own (R::members()); nothing for a type that describes none.
+template <class R, class F>
+void for_each_member(F&& f) {
+  const auto each = [&](const auto& tuple) { std::apply([&](const auto&... m) { (f(m), ...); }, tuple); };
+  if constexpr (std::is_base_of_v<Outcome, R> && !std::is_same_v<R, Outcome>) {
+    each(Outcome::members());
+    if constexpr (!std::is_same_v<decltype(R::members()), decltype(Outcome::members())>) each(R::members());
+  } else if constexpr (DescribedResult<R>) {
+    each(R::members());
+  }
+}
 
 }  // namespace hyperarm

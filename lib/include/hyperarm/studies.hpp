@@ -46,21 +46,36 @@ struct PointOptions {
 /// Its outcome (status.hpp): success, or failed (the loop or its simulation); on success the message holds the tuning evaluation's note (Evaluation::reason) or the radius's failure.
 struct PointMetrics : Outcome {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();  ///< a metric not computed
-  double abscissa = nan;           ///< the closed loop's spectral abscissa (closed_loop_spectrum)
-  double observer_abscissa = nan;  ///< the observer error system's (error_system_spectrum)
-  double objective = nan;          ///< the tuning objective (evaluate_design)
-  double tracking_ise = nan;       ///< its terms: the tracking error's integral of squares,
-  double effort = nan;             ///< the effort,
-  double observer_ise = nan;       ///< the observer error's integral of squares,
-  double gain_norms = nan;         ///< the gains' norms
-  double final_error = nan;        ///< the simulation's final tracking error
-  double max_abs_tau = nan;        ///< and its largest torque
-  double radius = nan;             ///< the robust radius (PointOptions::radius), else NaN
+  double abscissa = nan;
+  double observer_abscissa = nan;
+  double objective = nan;
+  double tracking_ise = nan;
+  double effort = nan;
+  double observer_ise = nan;
+  double gain_norms = nan;
+  double final_error = nan;
+  double max_abs_tau = nan;
+  double radius = nan;
   /// The metrics' names: abscissa, observer_abscissa, objective, tracking_ise, effort,
   /// observer_ise, gain_norms, final_error, max_abs_tau, and radius when `radius`.
   static std::vector<std::string> names(bool radius);
   /// The values in the order of names(radius).
   [[nodiscard]] std::vector<double> values(bool radius) const;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = PointMetrics;
+    return std::tuple{
+      member("abscissa", &R::abscissa, "1/s", "the closed loop's spectral abscissa (closed_loop_spectrum)"),
+      member("observer_abscissa", &R::observer_abscissa, "1/s", "the observer error system's (error_system_spectrum)"),
+      member("objective", &R::objective, "", "the tuning objective (evaluate_design)"),
+      member("tracking_ise", &R::tracking_ise, "", "the objective's tracking term: the tracking error's integral of squares"),
+      member("effort", &R::effort, "", "the objective's effort term"),
+      member("observer_ise", &R::observer_ise, "", "the objective's observer term: the observer error's integral of squares"),
+      member("gain_norms", &R::gain_norms, "", "the objective's gain term: the gains' norms"),
+      member("final_error", &R::final_error, "", "the simulation's final tracking error"),
+      member("max_abs_tau", &R::max_abs_tau, "", "the simulation's largest torque"),
+      member("radius", &R::radius, "", "the robust radius (PointOptions::radius), else NaN")};
+  }
 };
 
 /// The metrics of the design `spec` (see PointMetrics). Throws std::invalid_argument for an
@@ -82,10 +97,19 @@ double largest_sample_period(const ClosedLoop& loop, const ExportOptions& option
 /// The exported controller of one variant (the other delay, the other precision) in the margins.
 /// Its outcome (status.hpp): its export's; the numbers are 0 unless success.
 struct ExportVariant : Outcome {
-  int delay_samples = 0;         ///< its delay
-  double spectral_radius = 0;    ///< of its sampled loop at the period
-  double largest_stable_period = 0;  ///< largest_sample_period() (the delay variant only; else 0)
-  double robust_radius = 0;      ///< its sampled loop's robust radius (0 when unstable)
+  int delay_samples = 0;
+  double spectral_radius = 0;
+  double largest_stable_period = 0;
+  double robust_radius = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ExportVariant;
+    return std::tuple{
+      member("delay_samples", &R::delay_samples, "", "its delay"),
+      member("spectral_radius", &R::spectral_radius, "", "of its sampled loop at the period"),
+      member("largest_stable_period", &R::largest_stable_period, "s", "largest_sample_period() (the delay variant only; else 0)"),
+      member("robust_radius", &R::robust_radius, "", "its sampled loop's robust radius (0 when unstable)")};
+  }
 };
 
 /// The margins of an exported controller beside the continuous design's: the robust radius of the
@@ -93,11 +117,21 @@ struct ExportVariant : Outcome {
 /// other precision (float's coefficients rounded; the period search, exporting again, is in double).
 /// Its outcome (status.hpp): success, or the controller's own failure.
 struct ExportMargins : Outcome {
-  double continuous_robust_radius = 0;  ///< RobustnessAnalysis(spec).radius()
-  double robust_radius = 0;             ///< sampled_robustness(spec, controller).radius()
-  double robust_radius_ratio = 0;       ///< their ratio (0 when the continuous radius is)
-  ExportVariant other_delay;            ///< delay_samples = 1 - the controller's
-  ExportVariant other_precision;        ///< float where the controller is double, and back
+  double continuous_robust_radius = 0;
+  double robust_radius = 0;
+  double robust_radius_ratio = 0;
+  ExportVariant other_delay;
+  ExportVariant other_precision;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ExportMargins;
+    return std::tuple{
+      member("continuous_robust_radius", &R::continuous_robust_radius, "", "RobustnessAnalysis(spec).radius()"),
+      member("robust_radius", &R::robust_radius, "", "sampled_robustness(spec, controller).radius()"),
+      member("robust_radius_ratio", &R::robust_radius_ratio, "", "their ratio (0 when the continuous radius is)"),
+      member("other_delay", &R::other_delay, "", "delay_samples = 1 - the controller's"),
+      member("other_precision", &R::other_precision, "", "float where the controller is double, and back")};
+  }
 };
 
 /// The margins of `controller`, exported from `loop` (the closed loop of `spec`), with `robustness`.

@@ -118,14 +118,12 @@ struct Taper {
 /// status inaccurate.
 /// Its outcome (status.hpp): success, or inaccurate (profiles too rough).
 struct LiouvilleMap : Outcome {
-  double l = 1.0;                                                      ///< the segment's length
-  double L = 1.0;                                                      ///< its travel time sigma(l) [s]
-  double alpha0 = 0.0;     ///< m_sigma / m at s = 0 (the transformed plant's Robin coefficient there)
-  double alphaL = 0.0;     ///< m_sigma / m at s = l
-  int degree = 0;          ///< Chebyshev degree of the tabulation
-  double roughness = 0.0;  ///< the reaction's Chebyshev tail, relative (<= tolerance when ok())
-  /// The transformed plant: a = 1, the same b, c = 0 (the reaction is c~), d = sqrt(a) d / m(l),
-  /// l = L.
+  double l = 1.0;
+  double L = 1.0;
+  double alpha0 = 0.0;
+  double alphaL = 0.0;
+  int degree = 0;
+  double roughness = 0.0;
   PlantCoefficients transformed;
   [[nodiscard]] double sigma(double s) const;                  ///< sigma(s)
   [[nodiscard]] double sigma_rate(double s) const;             ///< d sigma / ds = sqrt(i / (a e))
@@ -142,6 +140,18 @@ struct LiouvilleMap : Outcome {
   /// (the reaction and its antiderivative).
   BarycentricInterpolant sigma_, rate_, gauge_, reaction_s_, phi_, reaction_, reaction_integral_;
   ///@}
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = LiouvilleMap;
+    return std::tuple{
+      member("l", &R::l, "", "the segment's length"),
+      member("L", &R::L, "s", "its travel time sigma(l)"),
+      member("alpha0", &R::alpha0, "", "m_sigma / m at s = 0 (the transformed plant's Robin coefficient there)"),
+      member("alphaL", &R::alphaL, "", "m_sigma / m at s = l"),
+      member("degree", &R::degree, "", "Chebyshev degree of the tabulation"),
+      member("roughness", &R::roughness, "", "the reaction's Chebyshev tail, relative (<= tolerance when ok())"),
+      member("transformed", &R::transformed, "", "the transformed plant: a = 1, the same b, c = 0 (the reaction is c~), d = sqrt(a) d / m(l), l = L")};
+  }
 };
 
 /// The map of `plant` with `taper` (validated), degree 0 = chosen by the reaction's Chebyshev tail

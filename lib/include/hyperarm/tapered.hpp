@@ -43,14 +43,24 @@ struct TaperedControllerTarget {
 /// A tapered segment's design: the map, the designs in sigma, and what runs on the arm, in s.
 /// Its outcome (status.hpp): success, or the map's, the observer's or the kernel's failure; its time is the map's, the kernels', the gains' and their check's.
 struct TaperedDesign : Outcome {
-  LiouvilleMap map;                                                    ///< the change of variables
-  ObserverDesign observer;  ///< the observer designed in sigma (plant = map.transformed)
-  TriangleKernel kappa;     ///< the controller kernel in sigma (empty without a controller target)
-  double k00 = 0.0;         ///< the boundary gain at s = 0, on the arm
-  double k01 = 0.0;         ///< the boundary gain at s = l, on the arm
+  LiouvilleMap map;
+  ObserverDesign observer;
+  TriangleKernel kappa;
+  double k00 = 0.0;
+  double k01 = 0.0;
   [[nodiscard]] double k10(double s) const;  ///< the gain density on y0 - q^(0), at s
   [[nodiscard]] double k11(double s) const;  ///< the gain density on yl - q^(l), at s
-  BoundaryFunctional law;    ///< the backstepping law in s (empty without a controller target)
+  BoundaryFunctional law;  ///< the backstepping law in s (empty without a controller target)
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = TaperedDesign;
+    return std::tuple{
+      member("map", &R::map, "", "the change of variables"),
+      member("observer", &R::observer, "", "the observer designed in sigma (plant = map.transformed)"),
+      member("kappa", &R::kappa, "", "the controller kernel in sigma (empty without a controller target)"),
+      member("k00", &R::k00, "", "the boundary gain at s = 0, on the arm"),
+      member("k01", &R::k01, "", "the boundary gain at s = l, on the arm")};
+  }
 };
 
 /// Designs the observer for `target` (and, when given, the controller for `controller`) of the

@@ -41,13 +41,25 @@ struct Parameter {
 
 /// One evaluation: objective, constraint values (feasible when all <= 0), and why not.
 struct Evaluation {
-  std::vector<double> x;            ///< all parameters, free and fixed
-  double objective = 0.0;           ///< NaN when the design was refused
-  std::vector<double> constraints;  ///< g_i(x) <= 0
-  bool feasible = false;            ///< every constraint <= 0 and the design accepted
-  std::string reason;                                 ///< why infeasible (refused design, violated constraint)
-  std::vector<std::pair<std::string, double>> terms;  ///< objective components, for the record
-  double time_s = 0.0;  ///< wall-clock time of the evaluation [s]
+  std::vector<double> x;
+  double objective = 0.0;
+  std::vector<double> constraints;
+  bool feasible = false;
+  std::string reason;
+  std::vector<std::pair<std::string, double>> terms;
+  double time_s = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = Evaluation;
+    return std::tuple{
+      member("x", &R::x, "", "all parameters, free and fixed"),
+      member("objective", &R::objective, "", "NaN when the design was refused"),
+      member("constraints", &R::constraints, "", "g_i(x) <= 0"),
+      member("feasible", &R::feasible, "", "every constraint <= 0 and the design accepted"),
+      member("reason", &R::reason, "", "why infeasible (refused design, violated constraint)"),
+      member("terms", &R::terms, "", "objective components, for the record"),
+      member("time_s", &R::time_s, "s", "wall-clock time of the evaluation")};
+  }
 };
 
 /// The algorithms OptimizerOptions::algorithm accepts: LN_BOBYQA, LN_COBYLA, LN_SBPLX,
@@ -316,10 +328,19 @@ Evaluation evaluate_design(const TuningSpec& spec, const SegmentSpec& design);
 struct TuningResult {
   OptimizationResult optimization;  ///< its status and message are the outcome
   [[nodiscard]] bool ok() const { return optimization.ok(); }  ///< optimization.ok()
-  Evaluation start;             ///< re-simulated at the start point
-  Evaluation best;              ///< re-simulated at the best point
-  SegmentSpec best_spec;        ///< the base design with the best parameters
-  std::vector<double> best_x;   ///< the best parameters, in spec.parameters' order
+  Evaluation start;
+  Evaluation best;
+  SegmentSpec best_spec;
+  std::vector<double> best_x;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = TuningResult;
+    return std::tuple{
+      member("start", &R::start, "", "re-simulated at the start point"),
+      member("best", &R::best, "", "re-simulated at the best point"),
+      member("best_spec", &R::best_spec, "", "the base design with the best parameters"),
+      member("best_x", &R::best_x, "", "the best parameters, in spec.parameters' order")};
+  }
 };
 /// Minimises spec's objective over its free parameters with NLopt (options.algorithm), subject to
 /// the constraints; the start and the best point re-simulated. The outcome is
@@ -334,9 +355,16 @@ std::vector<double> multistart_point(const std::vector<Parameter>& params, unsig
 TuningResult tune_from(const TuningSpec& spec, const OptimizerOptions& options, int k);
 /// What tune_multistart() returns: every start's result and the best start.
 struct MultistartResult {
-  std::vector<TuningResult> starts;  ///< start k's result at index k
-  int best = -1;  ///< the feasible start with the lowest objective (-1: none); ties: the first
+  std::vector<TuningResult> starts;
+  int best = -1;
   [[nodiscard]] bool ok() const { return best >= 0; }  ///< a feasible start exists
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = MultistartResult;
+    return std::tuple{
+      member("starts", &R::starts, "", "start k's result at index k"),
+      member("best", &R::best, "", "the feasible start with the lowest objective (-1: none); ties: the first")};
+  }
 };
 /// Index of the best of several results, as MultistartResult::best.
 int best_start(const std::vector<double>& objectives, const std::vector<bool>& feasible);

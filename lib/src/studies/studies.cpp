@@ -7,17 +7,18 @@
 
 namespace hyperarm {
 
+// The metrics are PointMetrics' own described members (radius last), in their order.
 std::vector<std::string> PointMetrics::names(bool radius) {
-  std::vector<std::string> m = {"abscissa",     "observer_abscissa", "objective",   "tracking_ise", "effort",
-                                "observer_ise", "gain_norms",        "final_error", "max_abs_tau"};
-  if (radius) m.emplace_back("radius");
+  std::vector<std::string> m;
+  std::apply([&](const auto&... d) { (m.emplace_back(d.name), ...); }, members());
+  if (!radius) m.pop_back();
   return m;
 }
 
 std::vector<double> PointMetrics::values(bool with_radius) const {
-  std::vector<double> v = {abscissa,     observer_abscissa, objective,   tracking_ise, effort,
-                           observer_ise, gain_norms,        final_error, max_abs_tau};
-  if (with_radius) v.push_back(radius);
+  std::vector<double> v;
+  std::apply([&](const auto&... d) { (v.push_back(this->*(d.member)), ...); }, members());
+  if (!with_radius) v.pop_back();
   return v;
 }
 

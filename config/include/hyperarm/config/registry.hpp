@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hyperarm/config/scenario.hpp"
@@ -33,8 +34,9 @@ struct Key {
   /// The names the library gives this field in its messages (FieldError::field) when the command
   /// line calls it: "N" for simulation.N (SegmentSpec::N), "options.fredholm.nodes" for gains.nodes.
   std::vector<std::string> paths;
-  /// The name of the field in the library's other messages (statuses, exceptions; fields.hpp's
-  /// member_name): "FredholmOptions::nodes" for gains.nodes; "" for keys of the command line's own.
+  /// The field as the library names it in its other messages before a front end spells it
+  /// (fields.hpp's member_name): "FredholmOptions::nodes" for gains.nodes; "" for keys of the
+  /// command line's own.
   std::string member;
 };
 
@@ -47,10 +49,12 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
 std::string closest_key(const std::string& key);
 /// The key whose library name (Key::paths or Key::member) is `field`, or "" when none is.
 std::string key_for_field(const std::string& field);
-/// `text` with every library member name in it ("raise FredholmOptions::nodes") replaced by its
-/// key ("raise gains.nodes"); a member of two keys (SimulationOptions::dt: simulation.dt and
-/// tuning.dt) is named by the first, the scenario's own.
-std::string keyed_text(const std::string& text);
+/// The key that sets the library's field `type`::`member` ("gains.nodes" for FredholmOptions,
+/// nodes), or "type::member" when no key does; a member of two keys (SimulationOptions::dt:
+/// simulation.dt and tuning.dt) is named by the first, the scenario's own. The command line
+/// installs it as the library's FieldSpeller (fields.hpp), so that the library's messages name
+/// fields by their keys.
+std::string key_of_member(std::string_view type, std::string_view member);
 /// The message of a library's FieldError with the field named by its key (unchanged when the
 /// field has none), e.g. "options.fredholm.nodes must be ..." -> "gains.nodes must be ...".
 std::string keyed_message(const FieldError& e);
