@@ -65,7 +65,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
                               std::optional<CommandResult>& failure, std::string& missed) {
   const ExportOptions& o = sc.export_options;
   const double decay = sc.robustness.required_decay;
-  const std::string seg = sc.segments > 1 ? "segment " + std::to_string(i + 1) + ": " : "";
+  const std::string seg = sc.run.segments > 1 ? "segment " + std::to_string(i + 1) + ": " : "";
   const ClosedLoop loop(sc.arm[i]);
   const DiscreteController c = export_controller(loop, o);
   if (!c.ok()) {
@@ -86,7 +86,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
   const double stable_up_to = largest_sample_period(loop, o);
   const double decaying_up_to = decay == 0.0 ? stable_up_to : largest_sample_period(loop, o, decay);
   const std::string name =
-      sc.segments > 1 ? "hyperarm_controller_" + std::to_string(i + 1) : "hyperarm_controller";
+      sc.run.segments > 1 ? "hyperarm_controller_" + std::to_string(i + 1) : "hyperarm_controller";
   const GeneratedCode code = generate_c(c, "The configuration and the matrices: controller.json.", name);
   files.emplace_back(name + ".h", code.header);
   files.emplace_back(name + ".c", code.source);
@@ -143,10 +143,10 @@ CommandResult run_export(const Scenario& sc, const std::string& out_dir, bool ch
   nlohmann::json segments = nlohmann::json::array();
   std::ostringstream text;
   std::string missed;  // what --check found off the design
-  text << "hyperarm export: " << sc.segments << " segment(s) at T = " << fmt_g(o.sample_period) << " s ("
+  text << "hyperarm export: " << sc.run.segments << " segment(s) at T = " << fmt_g(o.sample_period) << " s ("
        << to_string(o.method) << ", " << to_string(o.precision)
        << (o.delay_samples ? ", one sample of delay" : "") << ")\n";
-  for (int i = 0; i < sc.segments; ++i) {
+  for (int i = 0; i < sc.run.segments; ++i) {
     std::optional<CommandResult> failure;
     segments.push_back(export_segment(sc, i, check, files, text, failure, missed));
     if (failure) return *failure;
@@ -174,7 +174,7 @@ CommandResult run_export(const Scenario& sc, const std::string& out_dir, bool ch
   r.json = j;
   if (!missed.empty()) r.exit_code = kExitNumericalFailure;
   text << "  wrote " << out_dir << "/{"
-       << (sc.segments > 1 ? "hyperarm_controller_<i>" : "hyperarm_controller")
+       << (sc.run.segments > 1 ? "hyperarm_controller_<i>" : "hyperarm_controller")
        << ".h,.c,controller.json,summary.json}\n";
   r.text = text.str();
   return r;

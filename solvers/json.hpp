@@ -53,7 +53,12 @@ nlohmann::json fields_json(const S& s, std::initializer_list<const char*> names 
     for (const char* n : names) wanted = wanted || f.name == n;
     if (!wanted) continue;
     const auto v = f.get(s);
-    j[f.name] = !v ? nlohmann::json(nullptr) : std::visit([](const auto& x) { return nlohmann::json(x); }, *v);
+    if (!v)
+      j[f.name] = nullptr;
+    else if (f.type == FieldType::integer)  // a count as an integer (31, not 31.0)
+      j[f.name] = static_cast<long long>(std::get<double>(*v));
+    else
+      j[f.name] = std::visit([](const auto& x) { return nlohmann::json(x); }, *v);
   }
   for (const char* n : names)
     if (!j.contains(n)) throw std::logic_error(std::string("fields_json: no field '") + n + "'");

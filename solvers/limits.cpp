@@ -105,7 +105,7 @@ WorkEstimate evaluation_estimate(const Scenario& sc) {
       t.robust == RobustMode::nominal && modal_inapplicability(design).empty();
   double plants = 1;
   if (t.robust != RobustMode::nominal)
-    plants += std::max<double>(t.perturbations.size(), sc.samples.value_or(0));
+    plants += std::max<double>(t.perturbations.size(), sc.tuning_input.samples.value_or(0));
   if (modal) {
     w.seconds = 2e-3;  // a modal evaluation (BM_DefaultObjective), with room
     w.bytes = 1e6;
@@ -182,12 +182,12 @@ std::vector<WorkEstimate> simulation_work(const Scenario& sc, const std::string&
   // The time stepping (or the exact scheme's decomposition) of every segment, for each law.
   WorkEstimate s = simulation_estimate(
       seg, sc.simulation, "simulation.N = " + std::to_string(seg.N) + ", simulation.t_end / simulation.dt");
-  s.seconds *= sc.segments * laws;
+  s.seconds *= sc.run.segments * laws;
   const double steps = std::max(1.0, std::round(sc.simulation.t_end / sc.simulation.dt));
   const double rows = std::min(steps, std::ceil(sc.simulation.t_end / sc.simulation.output_interval)) + 1;
   return {s,
           {"simulation.t_end / simulation.output_interval: " + format_number(rows) + " recorded rows per segment",
-           rows * sc.segments * (8 * 8 + 8.0 * (seg.N + 1)), 0}};
+           rows * sc.run.segments * (8 * 8 + 8.0 * (seg.N + 1)), 0}};
 }
 
 // `export`: the margins' searches, about 25 exports at other periods, each a matrix exponential
@@ -197,18 +197,18 @@ WorkEstimate export_work(const Scenario& sc) {
   WorkEstimate e = dense_eig("simulation.N = " + std::to_string(N) + ": the sampled loop's margins, about " +
                                  "25 exports and spectra",
                              2.0 * (N + 1) + sc.export_options.order + 1);
-  e.seconds *= 200.0 * sc.segments;
+  e.seconds *= 200.0 * sc.run.segments;
   return e;
 }
 
 WorkEstimate tune_work(const Scenario& sc, int workers) {
   workers = std::max(1, workers);
   const WorkEstimate e = evaluation_estimate(sc);
-  const double runs = std::max(1, sc.starts), evaluations = sc.optimizer.max_evaluations + 2.0;
+  const double runs = std::max(1, sc.tuning_input.starts), evaluations = sc.optimizer.max_evaluations + 2.0;
   // One run is serial (its robust plants aside); the starts of a multistart share the workers.
   const double share = runs > 1 ? std::min<double>(workers, runs) : 1.0;
   return {"tuning.max_evaluations = " + std::to_string(sc.optimizer.max_evaluations) +
-              (runs > 1 ? " x tuning.starts = " + std::to_string(sc.starts) : "") + ": " +
+              (runs > 1 ? " x tuning.starts = " + std::to_string(sc.tuning_input.starts) : "") + ": " +
               format_number(runs * evaluations) + " evaluations of about " + about(e.seconds) + " s on " +
               format_number(share) + " worker(s)",
           e.bytes,
@@ -222,14 +222,14 @@ WorkEstimate tune_work(const Scenario& sc, int workers) {
 WorkEstimate robustness_work(const Scenario& sc, int workers) {
   workers = std::max(1, workers);
   const RobustnessOptions& o = sc.robustness;
-  const double P = sc.map_points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;
+  const double P = sc.robustness_input.map.points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;
   const double seconds =
-      at_N * spectrum_seconds(o.N) + (sc.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
-  return {"robustness.N = " + std::to_string(o.N) + ", robustness.map_points = " + std::to_string(sc.map_points) +
-              ": about " + format_number(std::round(at_N + (sc.refine ? kRadiusSpectra : 0))) +
+      at_N * spectrum_seconds(o.N) + (sc.robustness_input.refine ? kRadiusSpectra * spectrum_seconds(2 * o.N) : 0);
+  return {"robustness.N = " + std::to_string(o.N) + ", robustness.map_points = " + std::to_string(sc.robustness_input.map.points) +
+              ": about " + format_number(std::round(at_N + (sc.robustness_input.refine ? kRadiusSpectra : 0))) +
               " closed-loop spectra of order " + format_number(4.0 * (o.N + 1)) +
-              (sc.refine ? " (and on 2N)" : "") + " on " + std::to_string(workers) + " worker(s)",
-          spectrum_bytes(sc.refine ? 2 * o.N : o.N), seconds / workers, true};
+              (sc.robustness_input.refine ? " (and on 2N)" : "") + " on " + std::to_string(workers) + " worker(s)",
+          spectrum_bytes(sc.robustness_input.refine ? 2 * o.N : o.N), seconds / workers, true};
 }
 
 void check_work(const Scenario& sc, const std::vector<WorkEstimate>& work) {

@@ -78,7 +78,7 @@ void robustness_section(std::ostringstream& md, const ReportInput& in) {
   const RobustnessSection& R = in.robustness;
   const auto& o = in.sc.robustness;
   md << "## Robustness: a plant that is not the model\n\n"
-     << "The robust radius r*: the largest r such that no plant with each of " << in.sc.robustness_parameters
+     << "The robust radius r*: the largest r such that no plant with each of " << in.sc.robustness_input.parameters
      << " within [1 - r, 1 + r] x its model value was found unstable (corners, a local search, bisection; "
      << "`hyperarm robustness` for the margins and the check on 2N). A found radius is an upper bound: a "
      << "search, not a proof.\n\n"

@@ -78,17 +78,18 @@ RobustnessSection run_robustness_section(const Scenario& sc) {
     s.observer_options.variant = law.compared_with;
     R.radii.emplace_back(&law, RobustnessAnalysis(s, o).radius());
   }
-  const int points = std::min(sc.map_points, 21);
-  R.map = RobustnessAnalysis(sc.segment, o).map(sc.map_x, sc.map_y, sc.map_span, points, points);
+  MapOptions map = sc.robustness_input.map;
+  map.points = std::min(map.points, 21);
+  R.map = RobustnessAnalysis(sc.segment, o).map(map);
   auto perturbed_run = [&](SegmentSpec s) {
     s.true_plant = scaled_plant(s.plant, {R.perturbation, 1, 1, 1});
     const ClosedLoop loop(s);
     return loop.ok() ? simulate(loop, sc.simulation) : SimulationResult{};
   };
   R.perturbed = perturbed_run(sc.segment);
-  if (!sc.robustness_compare.empty()) {
-    const Scenario other = load_scenario(sc.robustness_compare, {});
-    R.robust_source = std::filesystem::path(sc.robustness_compare).filename().string();
+  if (!sc.robustness_input.compare.empty()) {
+    const Scenario other = load_scenario(sc.robustness_input.compare, {});
+    R.robust_source = std::filesystem::path(sc.robustness_input.compare).filename().string();
     R.robust = other.segment;
     // The robust design is judged as its file states its radius (robustness.space, robustness.N):
     // a design with the tip-rate damper is resolved by the spectral loop long before finite
@@ -98,7 +99,7 @@ RobustnessSection run_robustness_section(const Scenario& sc) {
     R.robust_options.processes = o.processes;
     const RobustnessAnalysis A(R.robust, R.robust_options);
     R.robust_radius = A.radius();
-    R.robust_map = A.map(sc.map_x, sc.map_y, sc.map_span, points, points);
+    R.robust_map = A.map(map);
     R.robust_perturbed = perturbed_run(R.robust);
   }
   return R;

@@ -62,7 +62,7 @@ std::string shapes_csv(const Scenario& sc, const std::vector<SimulationResult>& 
     std::size_t idx = 0;
     sh << t << ",1,0,0,0\n";
     double base_S = 0.0;
-    for (int i = 0; i < sc.segments; ++i) {
+    for (int i = 0; i < sc.run.segments; ++i) {
       const int N = static_cast<int>(profiles[i].size()) - 1;
       for (int j = 1; j <= N; ++j) {
         ++idx;
@@ -99,7 +99,7 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   nlohmann::json j;
   j["status"] = "success";
   j["controller"] = to_string(sc.segment.controller.type);
-  j["segments"] = sc.segments;
+  j["segments"] = sc.run.segments;
   j["scheme"] = to_string(sims[0].scheme);  // the first segment's; each segment's in per_segment
   j["settling_time"] = settle;
   j["overshoot"] = over;
@@ -124,7 +124,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ClosedLoop> loops;
   std::vector<SimulationResult> sims;
-  for (int i = 0; i < sc.segments; ++i) {
+  for (int i = 0; i < sc.run.segments; ++i) {
     loops.emplace_back(sc.arm[i]);
     if (!loops.back().ok()) return failed(i, loops.back().message());
     sims.push_back(simulate(loops.back(), sc.simulation));
@@ -147,7 +147,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
                 "  settling time %.4g s, overshoot %.3g, final error %.3e, ISE %.3e, max |tau| %.4g\n"
                 "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote "
                 "%s/{timeseries.csv,shapes.csv,summary.json}\n",
-                sc.segments, to_string(sc.segment.controller.type).c_str(), how.c_str(),
+                sc.run.segments, to_string(sc.segment.controller.type).c_str(), how.c_str(),
                 j["settling_time"].get<double>(), j["overshoot"].get<double>(),
                 j["final_error"].get<double>(), j["ise"].get<double>(), j["max_abs_tau"].get<double>(),
                 j["observer_decay_rate"].get<double>(), j["predicted_decay_rate"].get<double>(), wall,

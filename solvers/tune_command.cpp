@@ -226,13 +226,13 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   const auto& ps = sc.tuning.parameters;
   const std::filesystem::path dir = output_directory(out_dir);
   std::filesystem::create_directories(dir / "starts");
-  nlohmann::json man = {{"starts", sc.starts}, {"config", to_json(sc.resolved)}};
+  nlohmann::json man = {{"starts", sc.tuning_input.starts}, {"config", to_json(sc.resolved)}};
   const std::string head = starts_header(ps);
   const std::size_t first = start_campaign(
       dir, {"tune.json", man, "starts.csv", head, 2 * ps.size() + 6, resume, {"summary.json", "best.toml"}});
   install_interrupt_handlers();
   const CampaignOutcome c =
-      run_campaign(static_cast<std::size_t>(sc.starts), first,
+      run_campaign(static_cast<std::size_t>(sc.tuning_input.starts), first,
                    [sc, dir](std::size_t k) { return start_row(sc, dir, k); },  // copies: see run_campaign
                    dir / "starts.csv", {.threads = sc.tuning.threads, .progress = !quiet, .what = "starts"});
   CommandResult out;
@@ -244,7 +244,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   nlohmann::json j;
   j["algorithm"] = sc.optimizer.algorithm;
   j["objective"] = to_string(sc.tuning.objective);
-  j["starts"] = sc.starts;
+  j["starts"] = sc.tuning_input.starts;
   j["done"] = rows.size();
   j["resumed_from"] = first;
   j["status"] = c.interrupted ? "interrupted" : best >= 0 ? "success" : "no_feasible_point";
@@ -258,7 +258,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
   e0.x = rows.empty() ? multistart_point(ps, sc.optimizer.seed, 0) : rows[0].start;
   j["start"] = eval_json(ps, e0);
   std::ostringstream t;
-  t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << rows.size() << " of " << sc.starts
+  t << "hyperarm tune: " << sc.optimizer.algorithm << ", " << rows.size() << " of " << sc.tuning_input.starts
     << " starts, " << evaluations << " evaluations, " << num(c.wall_time_s) << " s on "
     << j["threads"].get<int>() << " thread(s) x " << Cluster::size() << " rank(s)\n";
   if (best >= 0) {
@@ -272,7 +272,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
     for (std::size_t i = 0; i < ps.size(); ++i) values[ps[i].name] = rows[best].best[i];
     write_atomic(dir, "best.toml",
                  "# hyperarm: tuned design (" + sc.optimizer.algorithm + ", start " + std::to_string(best) +
-                     " of " + std::to_string(sc.starts) + ")\n" + to_toml(values));
+                     " of " + std::to_string(sc.tuning_input.starts) + ")\n" + to_toml(values));
     std::ifstream hist(dir / "starts" / ("history_" + std::to_string(best) + ".csv"));
     write_atomic(dir, "history.csv", std::string(std::istreambuf_iterator<char>(hist), {}));
     t << "  start objective " << num(e0.objective) << "  ->  best " << num(eb.objective) << " (start " << best
@@ -284,7 +284,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
     t << "  no start reached a feasible design\n";
   }
   if (c.interrupted)
-    t << "  interrupted: " << sc.starts - rows.size()
+    t << "  interrupted: " << sc.tuning_input.starts - rows.size()
       << " starts left; continue with the same command and --resume\n";
   j["files"] = best >= 0
                    ? nlohmann::json{"starts.csv", "tune.json", "best.toml", "history.csv"}
@@ -301,7 +301,7 @@ CommandResult run_multistart(const Scenario& sc, const std::string& out_dir, boo
 CommandResult run_tune(const Scenario& sc, const std::string& out_dir, bool quiet, bool resume) {
   if (out_dir.empty()) throw ConfigError("--out DIR is required");
   check_tunable(sc);
-  if (sc.starts > 1 || resume) return run_multistart(sc, out_dir, quiet, resume);
+  if (sc.tuning_input.starts > 1 || resume) return run_multistart(sc, out_dir, quiet, resume);
   Progress progress;
   if (!quiet)
     progress = [&](int k, double best, double elapsed) {

@@ -109,7 +109,7 @@ TEST(Fields, MemberNamesBecomeKeys) {
   EXPECT_EQ(config::key_of_member("FredholmOptions", "nodes"), "gains.nodes");
   EXPECT_EQ(config::key_of_member("ObserverDesignOptions", "gains_tolerance"), "gains.tolerance");
   EXPECT_EQ(config::key_of_member("SimulationOptions", "dt"), "simulation.dt");
-  EXPECT_EQ(config::key_of_member("PhysicalParameters", "EI"), "plant.EI");
+  EXPECT_EQ(config::key_of_member("PhysicalInput", "EI"), "plant.EI");  // the model's, before truth.EI
   EXPECT_EQ(config::key_of_member("Foo", "bar"), "Foo::bar");
   // Installed, it spells the library's messages; removed, the library's own names come back.
   set_field_speller(&config::key_of_member);

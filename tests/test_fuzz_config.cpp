@@ -219,7 +219,7 @@ TEST(FuzzConfig, TextValuesAreUtf8) {
     }
   }
   const Scenario sc = load_scenario("", {"robustness.compare=caf\xc3\xa9-\xe2\x82\xac"});
-  EXPECT_EQ(sc.robustness_compare, "caf\xc3\xa9-\xe2\x82\xac");
+  EXPECT_EQ(sc.robustness_input.compare, "caf\xc3\xa9-\xe2\x82\xac");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/goursat.hpp"
 #include "hyperarm/robustness.hpp"
 #include "json.hpp"
 
@@ -56,9 +57,11 @@ TEST(Json, AStructIsItsFieldRows) {
   EXPECT_EQ(j, (nlohmann::json{{"a", p.a}, {"c", p.c}}));
   EXPECT_EQ(cli::fields_json(p).size(), PlantCoefficients::fields().size());
   EXPECT_THROW((void)cli::fields_json(p, {"q"}), std::logic_error);
-  const SimulationOptions o;  // an absent optional is null, a choice its name
+  const SimulationOptions o;  // a choice is its name, a count an integer
   const nlohmann::json s = cli::fields_json(o);
   EXPECT_EQ(s["scheme"], to_string(o.scheme));
+  EXPECT_TRUE(cli::fields_json(GoursatOptions{})["grid"].is_number_integer());
+  EXPECT_EQ(cli::fields_json(MapOptions{}).dump(), R"({"points":31,"span":0.3,"x":"a","y":"c"})");
 }
 
 }  // namespace

@@ -95,5 +95,42 @@ TEST(Studies, ExportMarginsAreTheRobustnessOfEachVariant) {
   EXPECT_EQ(m.other_precision.largest_stable_period, 0.0);  // not searched (it would export again in double)
 }
 
+// The robustness study is its single analyses: the radius on N and on 2N, the comparisons, the
+// margins and the map, and the reported radius the smaller of the two grids' or their Richardson
+// extrapolation, never above either.
+TEST(Studies, TheRobustnessStudyIsItsAnalysesAndReportsTheSaferRadius) {
+  const SegmentSpec spec = small_design();
+  const RobustnessOptions r{.N = 12};
+  const MapOptions map{.span = 0.2, .points = 3};
+  const RobustnessStudy st = robustness_study(spec, r, map);
+  ASSERT_TRUE(st.ok()) << st.message;
+  EXPECT_EQ(st.radius.radius, RobustnessAnalysis(spec, r).radius().radius);
+  RobustnessOptions fine = r;
+  fine.N = 24;
+  EXPECT_EQ(st.fine_N, 24);
+  EXPECT_EQ(st.fine.radius, RobustnessAnalysis(spec, fine).radius().radius);
+  SegmentSpec state = spec;
+  state.controller.type = ControllerType::state_feedback;
+  EXPECT_EQ(st.state.radius, RobustnessAnalysis(state, r).radius().radius);
+  EXPECT_EQ(st.damping, std::max(spec.controller.damping, 2.0));
+  EXPECT_EQ(st.map.x_scales.size(), 3u);
+  EXPECT_EQ(st.map.abscissa, RobustnessAnalysis(spec, r).map(map).abscissa);
+  EXPECT_EQ(st.margins.margins.size(), r.parameters.size());
+  EXPECT_LE(st.reported.radius, std::min(st.radius.radius, st.fine.radius));
+  const double richardson = st.fine.radius + (st.fine.radius - st.radius.radius) / 3.0;
+  EXPECT_EQ(st.reported.radius, st.method == "Richardson extrapolation of N and 2N"
+                                    ? std::max(richardson, 0.0)
+                                    : std::min(st.radius.radius, st.fine.radius));
+  EXPECT_DOUBLE_EQ(st.error_estimate, std::abs(st.fine.radius - st.radius.radius) / 3.0);  // second order
+  EXPECT_EQ(st.resolved, st.error_estimate <= r.tolerance);
+  EXPECT_EQ(st.evaluations, st.radius.evaluations + st.margins.evaluations + st.map.evaluations +
+                                st.state.evaluations + st.damper.evaluations + st.fine.evaluations);
+  const RobustnessStudy coarse = robustness_study(spec, r, map, false);
+  EXPECT_FALSE(coarse.refined);
+  EXPECT_TRUE(coarse.resolved);
+  EXPECT_EQ(coarse.reported.radius, st.radius.radius);
+  EXPECT_THROW((void)robustness_study(spec, r, MapOptions{.x = Uncertain::c, .y = Uncertain::c}), FieldError);
+}
+
 }  // namespace
 }  // namespace hyperarm

@@ -279,11 +279,12 @@ void apply(Scenario& sc, SegmentInput& seg, const Values& values, const std::str
 // The segment's plant from its form, its simulated plant, and its initial shapes.
 SegmentSpec resolve_segment(const Scenario& sc, SegmentInput& in) {
   SegmentSpec sp = in.spec;
-  if (in.physical_form) {
-    in.physical.l = sp.plant.l;
-    sp.plant = PlantCoefficients::from_physical(in.physical);
+  if (in.physical.given()) {
+    PhysicalParameters given = in.physical.over(PhysicalParameters{});
+    given.l = sp.plant.l;
+    sp.plant = PlantCoefficients::from_physical(given);
     in.spec.plant = sp.plant;
-    in.physical_form = false;  // from here on the coefficients carry it
+    in.physical = {};  // from here on the coefficients carry it
   }
   sp.plant.validate("plant");
   sp.observer.validate("observer");
@@ -297,38 +298,34 @@ SegmentSpec resolve_segment(const Scenario& sc, SegmentInput& in) {
                       std::to_string(k.extrapolation) + " times: kernel.grid must be a multiple of " +
                       std::to_string(f) + " and >= " + std::to_string(4 * f) + ", got " + std::to_string(k.grid));
   }
-  if (in.truth_a || in.truth_b || in.truth_c || in.truth_d) {
-    PlantCoefficients t = sp.plant;
-    t.a = in.truth_a.value_or(t.a);
-    t.b = in.truth_b.value_or(t.b);
-    t.c = in.truth_c.value_or(t.c);
-    t.d = in.truth_d.value_or(t.d);
-    sp.true_plant = t;
+  if (const TruthInput& t = in.truth; t.a || t.b || t.c || t.d) {
+    PlantCoefficients p = sp.plant;
+    p.a = t.a.value_or(p.a);
+    p.b = t.b.value_or(p.b);
+    p.c = t.c.value_or(p.c);
+    p.d = t.d.value_or(p.d);
+    sp.true_plant = p;
   }
-  if (in.truth_EI || in.truth_I_rho || in.truth_b1 || in.truth_c1) {
+  if (in.truth.physical.given()) {
     // The model's physical parameters (EI = 1/d, I_rho = EI/a, b1 = -b I_rho, c1 = -c I_rho) with
     // the given ones in their place.
     const PlantCoefficients& m = sp.plant;
     PhysicalParameters t{.EI = 1.0 / m.d, .I_rho = 1.0 / (m.d * m.a), .b1 = 0, .c1 = 0, .l = m.l};
     t.b1 = -m.b * t.I_rho;
     t.c1 = -m.c * t.I_rho;
-    t.EI = in.truth_EI.value_or(t.EI);
-    t.I_rho = in.truth_I_rho.value_or(t.I_rho);
-    t.b1 = in.truth_b1.value_or(t.b1);
-    t.c1 = in.truth_c1.value_or(t.c1);
-    sp.true_plant = PlantCoefficients::from_physical(t);
+    sp.true_plant = PlantCoefficients::from_physical(in.truth.physical.over(t));
   }
   const InitialShape init = in.initial;
   const double l = sp.plant.l;
   sp.initial_shape = [init, l](double s) { return init.offset + init.bend * (s / l) * (s / l); };
   sp.initial_guess = [g = init.guess](double) { return g; };
   sp.reference = {};
-  if (sc.tip_angle && sc.reference_curve.empty()) {
+  if (sc.reference.tip_angle && sc.reference.curve.empty()) {
     sp.reference.active = true;
-    sp.reference.tip_angle = *sc.tip_angle;
+    sp.reference.tip_angle = *sc.reference.tip_angle;
   }
-  if (!sc.reference_curve.empty()) {
-    const auto c = sc.reference_curve;
+  if (!sc.reference.curve.empty()) {
+    const auto c = sc.reference.curve;
     sp.reference.active = true;
     sp.reference.curve = [c](double s) {
       double v = 0.0;
@@ -358,33 +355,33 @@ void resolve_tuning(Scenario& sc) {
                         name + " must lie within the bounds");
     tu.parameters.push_back({name, b[0], b[1], start, true});
   }
-  const std::size_t m = std::max({sc.scale_a.size(), sc.scale_b.size(), sc.scale_c.size()});
-  for (const auto* v : {&sc.scale_a, &sc.scale_b, &sc.scale_c})
+  const std::size_t m = std::max({sc.tuning_input.scale_a.size(), sc.tuning_input.scale_b.size(), sc.tuning_input.scale_c.size()});
+  for (const auto* v : {&sc.tuning_input.scale_a, &sc.tuning_input.scale_b, &sc.tuning_input.scale_c})
     if (!v->empty() && v->size() != m)
       throw ConfigError(
           "tuning.scale_a, tuning.scale_b and tuning.scale_c must have the same length (or be absent)");
   auto at = [](const std::vector<double>& v, std::size_t i) { return v.empty() ? 1.0 : v[i]; };
   for (std::size_t i = 0; i < m; ++i)
-    tu.perturbations.push_back({at(sc.scale_a, i), at(sc.scale_b, i), at(sc.scale_c, i)});
-  if (sc.samples) {
+    tu.perturbations.push_back({at(sc.tuning_input.scale_a, i), at(sc.tuning_input.scale_b, i), at(sc.tuning_input.scale_c, i)});
+  if (sc.tuning_input.samples) {
     if (m > 0) throw ConfigError("tuning: give tuning.scale_* or tuning.samples, not both");
     std::mt19937_64 rng(sc.optimizer.seed);
-    std::uniform_real_distribution<double> u(1.0 - sc.spread, 1.0 + sc.spread);
-    for (int i = 0; i < *sc.samples; ++i) tu.perturbations.push_back({u(rng), u(rng), u(rng)});
+    std::uniform_real_distribution<double> u(1.0 - sc.tuning_input.spread, 1.0 + sc.tuning_input.spread);
+    for (int i = 0; i < *sc.tuning_input.samples; ++i) tu.perturbations.push_back({u(rng), u(rng), u(rng)});
   }
 }
 
 void resolve_robustness(Scenario& sc) {
   // The text through the row of RobustnessOptions' table, which parses it.
   try {
-    find_field(RobustnessOptions::fields(), "parameters").set(sc.robustness, sc.robustness_parameters);
+    find_field(RobustnessOptions::fields(), "parameters").set(sc.robustness, sc.robustness_input.parameters);
   } catch (const std::invalid_argument& e) {
     throw ConfigError("robustness." + std::string(e.what()));
   }
   sc.robustness.validate();
   sc.tuning.robustness = sc.robustness;
-  if (sc.map_x == sc.map_y)
-    throw ConfigError("robustness.map_x and robustness.map_y must differ, both are " + to_string(sc.map_x));
+  if (sc.robustness_input.map.x == sc.robustness_input.map.y)
+    throw ConfigError("robustness.map_x and robustness.map_y must differ, both are " + to_string(sc.robustness_input.map.x));
 }
 
 // Every key with its final value (per-segment overrides as segment[i].key).
@@ -399,10 +396,10 @@ Values record(const Scenario& sc, const Given& given) {
 
 void resolve_arm(Scenario& sc, const Given& given) {
   const int files = given.file_tables, tables = static_cast<int>(given.segments.size());
-  if (files > 0 && given.top.count("simulation.segments") && sc.segments != files)
-    throw ConfigError("simulation.segments = " + std::to_string(sc.segments) + " but the config describes " +
+  if (files > 0 && given.top.count("simulation.segments") && sc.run.segments != files)
+    throw ConfigError("simulation.segments = " + std::to_string(sc.run.segments) + " but the config describes " +
                       std::to_string(files) + " segments ([[segment]] tables); give one or the other");
-  const int count = std::max(sc.segments, files);
+  const int count = std::max(sc.run.segments, files);
   if (const Key* k = find_key("simulation.segments"); k && !k->rule.contains(count))
     throw ConfigError("the config describes " + std::to_string(count) +
                       " segments ([[segment]] tables); simulation.segments must be " + k->rule.describe() +
@@ -410,7 +407,7 @@ void resolve_arm(Scenario& sc, const Given& given) {
   if (tables > count)
     throw ConfigError("segment[" + std::to_string(tables) + "]: the arm has " + std::to_string(count) +
                       " segment(s) (simulation.segments or [[segment]] tables)");
-  sc.segments = count;
+  sc.run.segments = count;
   sc.arm.clear();
   for (int i = 0; i < count; ++i) {
     SegmentInput si = sc.input;
@@ -426,16 +423,24 @@ void resolve_arm(Scenario& sc, const Given& given) {
 
 }  // namespace
 
+PhysicalParameters PhysicalInput::over(PhysicalParameters base) const {
+  base.EI = EI.value_or(base.EI);
+  base.I_rho = I_rho.value_or(base.I_rho);
+  base.b1 = b1.value_or(base.b1);
+  base.c1 = c1.value_or(base.c1);
+  return base;
+}
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& sets) {
   const Given given = read_sources(path, sets);
   Scenario sc;
   try {
     apply(sc, sc.input, given.top, "");
-    if (!sc.reference_curve.empty()) sc.tip_angle.reset();
+    if (!sc.reference.curve.empty()) sc.reference.tip_angle.reset();
     sc.segment = resolve_segment(sc, sc.input);
     resolve_arm(sc, given);
     sc.simulation.shape_times =
-        sc.shape_times ? *sc.shape_times
+        sc.run.shape_times ? *sc.run.shape_times
                        : std::vector<double>{0.0, 0.5 * sc.simulation.t_end, sc.simulation.t_end};
     resolve_tuning(sc);
     resolve_robustness(sc);

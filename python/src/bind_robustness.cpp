@@ -15,6 +15,7 @@ py::array_t<double> scale_to(const PlantScale& s) { return as_array(std::vector<
 
 // The results: radius, margins, map (their members from the headers), with views of them.
 void bind_results(py::module_& m) {
+  bind_struct<MapOptions>(m, "MapOptions", D("MapOptions"));
   bind_result<WorstPlant>(m, "WorstPlant", D("WorstPlant"));
   bind_result<RobustRadius>(m, "RobustRadius", D("RobustRadius", "The largest box of relative plant errors the design survives"))
       .def_property_readonly("worst_scale", [](const RobustRadius& r) { return scale_to(r.worst.scale); }, "worst.scale")
@@ -63,13 +64,17 @@ void bind_analysis(py::module_& m) {
         py::gil_scoped_release release;
         return a.margins();
       })
+      .def("map", [](const RobustnessAnalysis& a, const MapOptions& o) {
+        py::gil_scoped_release release;
+        return a.map(o);
+      }, py::arg("options"), "the square map of options (a MapOptions)")
       .def("map", [](const RobustnessAnalysis& a, const std::string& x, const std::string& y, double span, int nx, int ny) {
         const Uncertain ux = parse_enum<Uncertain>(x, "x"), uy = parse_enum<Uncertain>(y, "y");
         py::gil_scoped_release release;
         return a.map(ux, uy, span, nx, ny);
-      }, py::arg("x") = to_string(config::Scenario{}.map_x), py::arg("y") = to_string(config::Scenario{}.map_y),
-         py::arg("span") = config::Scenario{}.map_span, py::arg("nx") = config::Scenario{}.map_points,
-         py::arg("ny") = config::Scenario{}.map_points);
+      }, py::arg("x") = to_string(MapOptions{}.x), py::arg("y") = to_string(MapOptions{}.y),
+         py::arg("span") = MapOptions{}.span, py::arg("nx") = MapOptions{}.points,
+         py::arg("ny") = MapOptions{}.points);
 }
 
 }  // namespace

@@ -37,6 +37,21 @@ void bind_point(py::module_& m) {
       "SpectrumOptions, TuningSpec, SimulationOptions (None: the defaults) and RobustnessOptions (None: no radius)");
 }
 
+void bind_robustness_study(py::module_& m) {
+  bind_result<RobustnessStudy>(m, "RobustnessStudy", D("RobustnessStudy"));
+  def(m, "robustness_study",
+      [](const SegmentSpec& design, const py::object& map, bool refine, const py::kwargs& kw) {
+        RobustnessOptions o = options_from(kw, robustness_option_fields(), RobustnessOptions{}, "robustness_study");
+        o.validate();
+        const MapOptions mo = map.is_none() ? MapOptions{} : map.cast<MapOptions>();
+        py::gil_scoped_release release;
+        return robustness_study(design, o, mo, refine);
+      },
+      py::arg("design"), py::arg("map") = py::none(), py::arg("refine") = true,
+      "robustness_study(design, map=None, refine=True, **RobustnessOptions): `hyperarm robustness`'s study "
+      "(map: a MapOptions, None for the defaults)");
+}
+
 void bind_export_studies(py::module_& m) {
   def(m, "sampled_radius_at",
       [](const ClosedLoop& loop, const ExportOptions& o, double T) {
@@ -67,6 +82,7 @@ void bind_export_studies(py::module_& m) {
 void init_studies(py::module_& m) {
   bind_point(m);
   bind_export_studies(m);
+  bind_robustness_study(m);
 }
 
 }  // namespace hyperarm::python

@@ -277,3 +277,13 @@ def test_a_member_added_to_a_result_is_documented_and_an_undescribed_one_is_refu
     assert out[1] == '  double radius = 0;  ///< the "radius" [1/s]'
     assert out[2] == "  std::vector<double> scales;  ///< the scale factors"
     assert fd.undescribed(text) == [("ProbeResult", "forgotten")]
+
+
+def test_the_robustness_study_is_the_command_lines():
+    spec = ha.SegmentSpec(N=12)
+    st = ha.robustness_study(spec, ha.MapOptions(points=3, span=0.2), N=12)
+    assert st.ok and st.refined and st.fine_N == 24
+    assert st.reported.radius <= min(st.radius.radius, st.fine.radius)
+    assert st.map.grid.shape == (3, 3) and [m.parameter for m in st.margins.margins] == ["a", "b", "c", "d"]
+    with pytest.raises(ValueError, match="y must differ from x"):
+        ha.MapOptions(x="c", y="c")

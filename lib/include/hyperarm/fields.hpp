@@ -178,6 +178,17 @@ template <class S, class T>
 constexpr FieldOps<S> plain_ops{
     [](const S& s, const Field<S>& f) -> std::optional<FieldValue> { return s.*member_of<S, T>(f); },
     [](S& s, const FieldValue& v, const Field<S>& f) { s.*member_of<S, T>(f) = std::get<T>(v); }, nullptr};
+template <class S>
+constexpr FieldOps<S> optional_list_ops{
+    [](const S& s, const Field<S>& f) -> std::optional<FieldValue> {
+      const auto& x = s.*member_of<S, std::optional<std::vector<double>>>(f);
+      if (!x) return std::nullopt;
+      return *x;
+    },
+    [](S& s, const FieldValue& v, const Field<S>& f) {
+      s.*member_of<S, std::optional<std::vector<double>>>(f) = std::get<std::vector<double>>(v);
+    },
+    [](S& s, const Field<S>& f) { (s.*member_of<S, std::optional<std::vector<double>>>(f)).reset(); }};
 template <class S, class E>
 constexpr FieldOps<S> enum_ops{
     [](const S& s, const Field<S>& f) -> std::optional<FieldValue> { return to_string(s.*member_of<S, E>(f)); },
@@ -225,8 +236,8 @@ Field<S> field(std::string name, T S::*m, Range rule, std::string unit, std::str
 }
 
 /// The row of a value without a rule for the member `m` of S, called `name`: a bool (flag), a
-/// named enum (choice), a std::string (text), a std::vector<double> (list; every entry finite) or a
-/// std::vector of a named enum (choices: "a,b,c" as a value; an empty item is refused).
+/// named enum (choice), a std::string (text), a std::vector<double> (list; every entry finite; an
+/// optional one may be absent) or a std::vector of a named enum (choices: "a,b,c" as a value; an empty item is refused).
 template <class S, class T>
   requires(!detail::is_number<T>)
 Field<S> field(std::string name, T S::*m, std::string unit, std::string help) {
@@ -247,6 +258,10 @@ Field<S> field(std::string name, T S::*m, std::string unit, std::string help) {
     using E = typename detail::is_enum_vector<T>::type;
     Field<S> f = row(&detail::enums_ops<S, E>, FieldType::choices);
     f.choices = enum_names<E>();
+    return f;
+  } else if constexpr (std::is_same_v<T, std::optional<std::vector<double>>>) {
+    Field<S> f = row(&detail::optional_list_ops<S>, FieldType::list);
+    f.optional = true;
     return f;
   } else {
     static_assert(std::is_same_v<T, std::vector<double>>, "a field is a number, flag, enum, text or list");

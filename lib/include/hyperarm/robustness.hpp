@@ -190,6 +190,28 @@ struct StabilityMap : Outcome {
 /// from several threads at once.
 using PlantMeasure = std::function<double(const ClosedLoop& with_plant)>;
 
+/// A square stability map: the two parameters along its axes, its span and its points per axis.
+struct MapOptions {
+  Uncertain x = Uncertain::a;
+  Uncertain y = Uncertain::c;
+  double span = 0.3;
+  int points = 31;
+  /// The rows of the map's options.
+  static const FieldTable<MapOptions>& fields() {
+    using S = MapOptions;
+    static const FieldTable<S> table = {
+        field("x", &S::x, "", "stability map: the parameter along x"),
+        field("y", &S::y, "", "stability map: the parameter along y"),
+        field("span", &S::span, Range::open(0, 1), "", "stability map: scale factors in [1 - span, 1 + span]"),
+        field("points", &S::points, Range::count(2, 1000), "", "stability map: points per axis"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "MapOptions";  ///< as messages name the type
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule, or y equal to x.
+  void validate(const std::string& prefix = "map") const;
+};
+
 /// The robustness of one design to errors in the model's coefficients: the closed-loop spectral
 /// abscissa on scaled plants, the robust radius, the margins and the stability map.
 class RobustnessAnalysis {
@@ -222,6 +244,11 @@ class RobustnessAnalysis {
   [[nodiscard]] Margins margins() const;
   /// nx x ny scale factors in [1 - span, 1 + span] for each of x and y (span in (0, 1), n >= 2).
   [[nodiscard]] StabilityMap map(Uncertain x, Uncertain y, double span, int nx, int ny) const;
+  /// The square map of `o` (o.points along each axis).
+  [[nodiscard]] StabilityMap map(const MapOptions& o) const {
+    o.validate("options");
+    return map(o.x, o.y, o.span, o.points, o.points);
+  }
 
   /// Closed-loop spectra computed so far by this analysis.
   [[nodiscard]] long long evaluations() const { return evaluations_; }

@@ -1,8 +1,9 @@
 /// @file
 /// hyperarm/studies.hpp — the analyses the command line reports, as library calls on the
 /// library's structs: the metrics of one design (one point of `hyperarm sweep`), the largest
-/// sample period at which the exported controller keeps the loop stable (or decaying), and the
-/// exported controller's margins beside the continuous design's (`hyperarm export`'s margins).
+/// sample period at which the exported controller keeps the loop stable (or decaying), the
+/// exported controller's margins beside the continuous design's (`hyperarm export`'s margins), and
+/// the robustness study of one design (`hyperarm robustness`).
 ///
 /// Example (examples/headers/studies.cpp, compiled and run by the tests):
 /// @code
@@ -140,5 +141,53 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
 
 /// `c` with its coefficients rounded to single precision (what the float code computes with).
 DiscreteController rounded_to_float(DiscreteController c);
+
+/// The robustness study of one design (`hyperarm robustness`): its radius, margins and map; the
+/// radius of the same design with state feedback (no observer) and with a boundary damper, so that
+/// the part limiting the radius shows; and, when refined, the radius on twice the grid, from which
+/// the reported radius and its error estimate come. An over-estimated radius is the unsafe
+/// direction: the reported radius is the smaller of the two grids', or for finite differences
+/// (second order in N) their Richardson extrapolation r_2N + (r_2N - r_N) / 3 when that is smaller;
+/// its worst plant is the one found on 2N.
+/// Its outcome (status.hpp): success, or failed (the design could not be built, or its radius failed: the message says why); its time is the study's.
+struct RobustnessStudy : Outcome {
+  RobustRadius radius;
+  RobustRadius state;
+  RobustRadius damper;
+  double damping = 0;
+  RobustRadius fine;
+  int fine_N = 0;
+  bool refined = false;
+  RobustRadius reported;
+  std::string method = "N";
+  double error_estimate = 0;
+  bool resolved = true;
+  Margins margins;
+  StabilityMap map;
+  long long evaluations = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = RobustnessStudy;
+    return std::tuple{
+        member("radius", &R::radius, "", "the design's radius on the grid of options.N"),
+        member("state", &R::state, "", "the same design with state feedback (no observer)"),
+        member("damper", &R::damper, "", "the same design with a boundary damper of gain damping"),
+        member("damping", &R::damping, "", "the damper's c_d: max(the design's, 2)"),
+        member("fine", &R::fine, "", "the radius on 2N (when refined)"),
+        member("fine_N", &R::fine_N, "", "2 options.N"),
+        member("refined", &R::refined, "", "whether the radius was computed on 2N too"),
+        member("reported", &R::reported, "", "the radius reported (see method)"),
+        member("method", &R::method, "", "N, the smaller of N and 2N, or Richardson extrapolation of N and 2N"),
+        member("error_estimate", &R::error_estimate, "",
+               "|r_2N - r_N| / 3 for finite differences (Richardson), |r_2N - r_N| for the spectral loop"),
+        member("resolved", &R::resolved, "", "not refined, or error_estimate <= options.tolerance"),
+        member("margins", &R::margins, "", "the design's margins"),
+        member("map", &R::map, "", "the design's stability map"),
+        member("evaluations", &R::evaluations, "", "closed-loop spectra computed in all")};
+  }
+};
+/// The study described above of `design` with `options` (the radius on 2N when `refine`).
+RobustnessStudy robustness_study(const SegmentSpec& design, const RobustnessOptions& options, const MapOptions& map,
+                                 bool refine = true);
 
 }  // namespace hyperarm

@@ -273,6 +273,11 @@ Margins RobustnessAnalysis::margins() const {
   return M;
 }
 
+void MapOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (x == y) throw FieldError(field_name(prefix, "y"), "must differ from x, both are " + to_string(x));
+}
+
 StabilityMap RobustnessAnalysis::map(Uncertain x, Uncertain y, double span, int nx, int ny) const {
   if (x == y) throw FieldError("y", "must differ from x, both are " + to_string(x));
   Range::open(0, 1).check("span", span);

@@ -158,4 +158,57 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
   return out;
 }
 
+RobustnessStudy robustness_study(const SegmentSpec& design, const RobustnessOptions& o, const MapOptions& map,
+                                 bool refine) {
+  o.validate("options");
+  map.validate("map");
+  const auto t0 = detail::Clock::now();
+  RobustnessStudy st;
+  const RobustnessAnalysis analysis(design, o);
+  if (!analysis.ok()) {
+    st.status = Status::failed;
+    st.message = analysis.message();
+    st.wall_time_s = detail::seconds_since(t0);
+    return st;
+  }
+  st.radius = analysis.radius();
+  st.margins = analysis.margins();
+  st.map = analysis.map(map);
+  SegmentSpec state = design, damper = design;
+  state.controller.type = ControllerType::state_feedback;
+  damper.controller.damping = std::max(design.controller.damping, 2.0);
+  st.damping = damper.controller.damping;
+  st.state = RobustnessAnalysis(state, o).radius();
+  st.damper = RobustnessAnalysis(damper, o).radius();
+  RobustnessOptions fine = o;
+  fine.N = 2 * o.N;
+  st.fine_N = fine.N;
+  st.refined = refine;
+  st.reported = st.radius;
+  const bool second_order = o.space == SpaceScheme::finite_difference;
+  if (st.refined) {
+    st.fine = RobustnessAnalysis(design, fine).radius();
+    double r = std::min(st.radius.radius, st.fine.radius);
+    st.method = "the smaller of N and 2N";
+    if (second_order && !st.fine.at_least) {
+      const double extrapolated = st.fine.radius + (st.fine.radius - st.radius.radius) / 3.0;
+      if (extrapolated < r) {
+        r = std::max(extrapolated, 0.0);
+        st.method = "Richardson extrapolation of N and 2N";
+      }
+    }
+    st.reported = st.fine;
+    st.reported.radius = r;
+    st.reported.at_least = st.radius.at_least && st.fine.at_least;
+  }
+  st.error_estimate = std::abs(st.fine.radius - st.radius.radius) / (second_order ? 3.0 : 1.0);
+  st.resolved = !st.refined || st.error_estimate <= o.tolerance;
+  st.evaluations = st.radius.evaluations + st.margins.evaluations + st.map.evaluations + st.state.evaluations +
+                   st.damper.evaluations + st.fine.evaluations;
+  st.status = st.radius.status;
+  st.message = st.radius.message;
+  st.wall_time_s = detail::seconds_since(t0);
+  return st;
+}
+
 }  // namespace hyperarm

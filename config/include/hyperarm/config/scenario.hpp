@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/fields.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
@@ -43,25 +44,186 @@ using ConfigValue = std::variant<double, std::string, std::vector<double>>;
 
 /// The initial shapes the command line offers: q(0,s) = offset + bend (s/l)^2, q^(0,s) = guess.
 struct InitialShape {
-  double offset = DefaultScenario::offset;  ///< initial.offset
-  double bend = DefaultScenario::bend;      ///< initial.bend
-  double guess = DefaultScenario::guess;    ///< initial.guess
+  double offset = DefaultScenario::offset;
+  double bend = DefaultScenario::bend;
+  double guess = DefaultScenario::guess;
+  /// The keys initial.*.
+  static const FieldTable<InitialShape>& fields() {
+    using S = InitialShape;
+    static const FieldTable<S> table = {
+        field("offset", &S::offset, Range::finite(), "", "initial shape q(0,s) = offset + bend (s/l)^2"),
+        field("bend", &S::bend, Range::finite(), "", "initial shape q(0,s) = offset + bend (s/l)^2"),
+        field("guess", &S::guess, Range::finite(), "", "initial observer state q^(0,s) = guess"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "InitialShape";  ///< as messages name the type
+};
+
+/// A plant in the physical form, each parameter given or absent (plant.EI, ..., truth.EI, ...):
+/// the rules and units are PhysicalParameters'.
+struct PhysicalInput {
+  std::optional<double> EI;
+  std::optional<double> I_rho;
+  std::optional<double> b1;
+  std::optional<double> c1;
+  /// The keys plant.EI, ... (help `what`: "" for the model, "of the plant simulated" for the truth).
+  static const FieldTable<PhysicalInput>& fields() {
+    using S = PhysicalInput;
+    using P = PhysicalParameters;
+    static const FieldTable<S> table = {
+        field("EI", &S::EI, rule_of<P>("EI"), "N m^2", "bending stiffness (physical form; excludes a, b, c, d)"),
+        field("I_rho", &S::I_rho, rule_of<P>("I_rho"), "kg m", "rotational inertia density (physical form)"),
+        field("b1", &S::b1, rule_of<P>("b1"), "N m s", "distributed damping (physical form)"),
+        field("c1", &S::c1, rule_of<P>("c1"), "N m", "elastic foundation term (physical form)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "PhysicalInput";  ///< as messages name the type
+  /// Whether any parameter is given.
+  [[nodiscard]] bool given() const { return EI || I_rho || b1 || c1; }
+  /// `base` with the given parameters in place of its own.
+  [[nodiscard]] PhysicalParameters over(PhysicalParameters base) const;
+};
+
+/// The plant simulated where it differs from the model (truth.*): coefficients, or the physical
+/// form, each absent = the model's.
+struct TruthInput {
+  std::optional<double> a;
+  std::optional<double> b;
+  std::optional<double> c;
+  std::optional<double> d;
+  PhysicalInput physical;
+  /// The keys truth.a, ..., d; truth.EI, ... are physical's.
+  static const FieldTable<TruthInput>& fields() {
+    using S = TruthInput;
+    using P = PlantCoefficients;
+    static const FieldTable<S> table = {
+        field("a", &S::a, rule_of<P>("a"), "m^2/s^2", "a of the plant simulated (absent = plant.a)"),
+        field("b", &S::b, rule_of<P>("b"), "1/s", "b of the plant simulated (absent = plant.b)"),
+        field("c", &S::c, rule_of<P>("c"), "1/s^2", "c of the plant simulated (absent = plant.c)"),
+        field("d", &S::d, rule_of<P>("d"), "1/(N m^2)", "d of the plant simulated (absent = plant.d)"),
+    };
+    return table;
+  }
+  /// The nested struct (fields.hpp's parts).
+  static constexpr auto parts() {
+    return std::tuple{part("physical", &TruthInput::physical, "the plant simulated in the physical form")};
+  }
+  static constexpr const char* type_name = "TruthInput";  ///< as messages name the type
 };
 
 /// One segment as the configuration describes it, before its functions are built.
 struct SegmentInput {
   SegmentSpec spec;             ///< model plant, design, sensors, grid (library defaults)
-  PhysicalParameters physical;  ///< used when physical_form
-  bool physical_form = false;   ///< the plant was given as plant.EI, I_rho, b1, c1 (PhysicalParameters)
-  ///@{
-  /// The simulated plant's truth.* coefficients (absent = the model's).
-  std::optional<double> truth_a, truth_b, truth_c, truth_d;
-  ///@}
-  ///@{
-  /// The same in the physical form (truth.EI, truth.I_rho, truth.b1, truth.c1).
-  std::optional<double> truth_EI, truth_I_rho, truth_b1, truth_c1;
-  ///@}
-  InitialShape initial;         ///< the initial shapes
+  PhysicalInput physical;       ///< the model's plant in the physical form (plant.EI, ...), when given
+  TruthInput truth;             ///< the plant simulated (truth.*), where it differs from the model
+  InitialShape initial;         ///< the initial shapes (initial.*)
+};
+
+/// The reference (reference.*): a tip angle, or a curve that replaces it.
+struct ReferenceInput {
+  std::optional<double> tip_angle = DefaultScenario::tip_angle;
+  std::vector<double> curve;
+  /// The keys reference.*.
+  static const FieldTable<ReferenceInput>& fields() {
+    using S = ReferenceInput;
+    static const FieldTable<S> table = {
+        field("tip_angle", &S::tip_angle, Range::finite(), "",
+              "desired tip angle q^d(l) (tracks the reachable steady state)"),
+        field("curve", &S::curve, "",
+              "desired curve q^d(s) = sum_k c_k s^k, [c0, c1, ...] (projected; replaces the tip angle)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "ReferenceInput";  ///< as messages name the type
+};
+
+/// The run's keys of the configuration's own under simulation.*.
+struct RunInput {
+  int segments = 1;
+  std::optional<std::vector<double>> shape_times;
+  /// The keys simulation.segments and simulation.shape_times.
+  static const FieldTable<RunInput>& fields() {
+    using S = RunInput;
+    static const FieldTable<S> table = {
+        field("shape_times", &S::shape_times, "s",
+              find_field(SimulationOptions::fields(), "shape_times").help),
+        field("segments", &S::segments, Range::count(1, 100), "",
+              "identical segments in the arm (or give [[segment]] tables)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "RunInput";  ///< as messages name the type
+};
+
+/// The tuning's keys of the configuration's own (tuning.*): the plants of a robust tuning and
+/// the multistart; they resolve into TuningSpec::perturbations and tune_multistart's starts.
+struct TuningInput {
+  std::vector<double> scale_a;
+  std::vector<double> scale_b;
+  std::vector<double> scale_c;
+  std::optional<int> samples;
+  double spread = 0.1;
+  int starts = 1;
+  /// The keys tuning.scale_a, ..., tuning.starts.
+  static const FieldTable<TuningInput>& fields() {
+    using S = TuningInput;
+    static const FieldTable<S> table = {
+        field("scale_a", &S::scale_a, "", "robust: scale factors of a, one per plant"),
+        field("scale_b", &S::scale_b, "", "robust: scale factors of b"),
+        field("scale_c", &S::scale_c, "", "robust: scale factors of c"),
+        field("samples", &S::samples, Range::count(1, 1000), "",
+              "robust: sampled plants (a, b, c scaled uniformly in 1 +- spread)"),
+        field("spread", &S::spread, Range::closed(0, 0.9), "", "robust: relative spread of the sampled scale factors"),
+        field("starts", &S::starts, Range::count(1, 100000), "",
+              "multistart: runs from the configured start and from starts-1 points drawn in the bounds"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "TuningInput";  ///< as messages name the type
+};
+
+/// The robustness analysis' keys of the configuration's own (robustness.*): the parameters as
+/// written, the stability map, the radius again on 2N, the design to compare.
+struct RobustnessInput {
+  std::string parameters = "a,b,c,d";
+  MapOptions map;
+  std::string compare;
+  int refine = 1;
+  /// The keys robustness.parameters, robustness.compare, robustness.refine.
+  static const FieldTable<RobustnessInput>& fields() {
+    using S = RobustnessInput;
+    static const FieldTable<S> table = {
+        field("parameters", &S::parameters, "", find_field(RobustnessOptions::fields(), "parameters").help),
+        field("compare", &S::compare, "",
+              "run: a config whose design the robustness section sets beside (e.g. examples/robust.toml)"),
+        field("refine", &S::refine, Range::count(0, 1), "", "1: the radius again on 2N, to show it is resolved"),
+    };
+    return table;
+  }
+  /// The nested struct (fields.hpp's parts).
+  static constexpr auto parts() {
+    return std::tuple{part("map", &RobustnessInput::map, "the stability map (robustness.map_*)")};
+  }
+  static constexpr const char* type_name = "RobustnessInput";  ///< as messages name the type
+};
+
+/// Work refused before it starts (limits.*, limits.hpp).
+struct Limits {
+  double memory_gb = 16;
+  double seconds = 600;
+  /// The keys limits.*.
+  static const FieldTable<Limits>& fields() {
+    using S = Limits;
+    static const FieldTable<S> table = {
+        field("memory_gb", &S::memory_gb, Range::positive(), "",
+              "refuse a solve whose estimated peak memory exceeds it (GB)"),
+        field("seconds", &S::seconds, Range::positive(), "", "refuse a solve whose estimated time on one core exceeds it"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "Limits";  ///< as messages name the type
 };
 
 /// A loaded configuration: every key's value, resolved into the library's structs.
@@ -71,34 +233,16 @@ struct Scenario {
   std::vector<SegmentSpec> arm;  ///< the arm's segments in order from the base, resolved
   SpectrumOptions spectrum_options{.check = {.tolerance = 1e-3}};  ///< spectrum.*
   SimulationOptions simulation{};                                   ///< simulation.*
-  int segments = 1;                       ///< simulation.segments (identical copies) or the [[segment]] count
-  std::optional<double> tip_angle = DefaultScenario::tip_angle;  ///< reference.tip_angle
-  std::vector<double> reference_curve;    ///< reference.curve coefficients (replaces the tip angle)
-  std::optional<std::vector<double>> shape_times;  ///< absent: 0, t_end/2, t_end
+  RunInput run;                           ///< simulation.segments (or the [[segment]] count), shape_times
+  ReferenceInput reference;               ///< reference.*
   TuningSpec tuning{};                    ///< tuning.* (its base is `segment`)
   OptimizerOptions optimizer{};           ///< tuning.algorithm, max_evaluations, ...
   std::map<std::string, std::vector<double>> bounds;     ///< `tuning.bounds.<parameter>`
-  ///@{
-  /// tuning.scale_a, scale_b, scale_c: the perturbations' scale factors.
-  std::vector<double> scale_a, scale_b, scale_c;
-  ///@}
-  std::optional<int> samples;                            ///< tuning.samples
-  int starts = 1;                                        ///< tuning.starts (multistart)
-  double spread = 0.1;                                   ///< tuning.spread
-  RobustnessOptions robustness{};                        ///< robustness.* (parameters from the text below)
-  std::string robustness_parameters = "a,b,c,d";         ///< robustness.parameters, as written
-  Uncertain map_x = Uncertain::a;                        ///< robustness.map_x
-  Uncertain map_y = Uncertain::c;                        ///< robustness.map_y
-  double map_span = 0.3;                                 ///< robustness.map_span: scale factors 1 +- span
-  int map_points = 31;                                   ///< robustness.map_points per axis
-  int refine = 1;                                        ///< robustness.refine: radius again on 2N
-  std::string robustness_compare;  ///< robustness.compare: a config with a robust design (for run)
+  TuningInput tuning_input;               ///< tuning.scale_*, samples, spread, starts
+  RobustnessOptions robustness{};         ///< robustness.* (parameters from robustness_input's text)
+  RobustnessInput robustness_input;       ///< robustness.parameters as written, the map, refine, compare
   ExportOptions export_options{};  ///< export.*: the design as a discrete-time controller (export)
-  /// limits.*: work refused before it starts (limits.hpp).
-  struct Limits {
-    double memory_gb = 16;         ///< estimated peak memory of one solve (fits a 24 GB machine)
-    double seconds = 600;          ///< estimated time of one solve on one core
-  } limits;                        ///< limits.*
+  Limits limits;                   ///< limits.*
   /// Every key with its final value, for the record in outputs (per-segment overrides as
   /// "segment[i].key").
   std::map<std::string, ConfigValue> resolved;
