@@ -31,8 +31,9 @@ struct Key {
   std::function<std::optional<ConfigValue>(const Scenario&, const SegmentInput&)> get;
   /// Sets the field; the value has been checked against kind, rule and choices.
   std::function<void(Scenario&, SegmentInput&, const ConfigValue&)> set;
-  /// The names the library gives this field in its messages (FieldError::field) when the command
-  /// line calls it: "N" for simulation.N (SegmentSpec::N), "options.fredholm.nodes" for gains.nodes.
+  /// The names the library gives this field in a rule's violation (FieldError::field): its path
+  /// under each struct it is validated in, "N" for simulation.N (SegmentSpec::N),
+  /// "options.fredholm.nodes" and "observer_options.fredholm.nodes" for gains.nodes.
   std::vector<std::string> paths;
   /// The field as the library names it in its other messages before a front end spells it
   /// (fields.hpp's member_name): "FredholmOptions::nodes" for gains.nodes; "" for keys of the
