@@ -13,21 +13,12 @@
 #include "hyperarm/export.hpp"
 #include "hyperarm/studies.hpp"
 #include "hyperarm/version.hpp"
+#include "json.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
 
 namespace {
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 // The margins of the exported controller against the continuous design's (export_margins): the
 // robust radius of the sampled loop (robustness.*), and the spectral radius, largest stable
@@ -36,10 +27,8 @@ nlohmann::json margins(const Scenario& sc, int i, const ClosedLoop& loop, const 
                        std::ostringstream& text, const std::string& seg) {
   const ExportMargins m = export_margins(sc.arm[i], loop, c, sc.robustness);
   const auto variant = [](const ExportVariant& v, bool period) {
-    if (!v.ok()) return nlohmann::json{{"status", to_string(v.status)}, {"message", v.message}};
-    nlohmann::json j{{"delay_samples", v.delay_samples},
-                     {"spectral_radius", v.spectral_radius},
-                     {"robust_radius", v.robust_radius}};
+    if (!v.ok()) return members_json(v, {"status", "message"});
+    nlohmann::json j = members_json(v, {"delay_samples", "spectral_radius", "robust_radius"});
     if (period) j["largest_stable_period"] = v.largest_stable_period;
     return j;
   };
@@ -50,12 +39,11 @@ nlohmann::json margins(const Scenario& sc, int i, const ClosedLoop& loop, const 
        << (delayed ? "with" : "without") << " one sample of delay "
        << (with_delay.contains("robust_radius") ? fmt_g(with_delay["robust_radius"].get<double>(), 4) : "-")
        << ", in float " << fmt_g(in_float["robust_radius"].get<double>(), 4) << "\n";
-  return {{"continuous_robust_radius", m.continuous_robust_radius},
-          {"robust_radius", m.robust_radius},
-          {"robust_radius_ratio", m.robust_radius_ratio},
-          {"parameters", sc.robustness.parameters.size()},
-          {delayed ? "with_delay" : "without_delay", with_delay},
-          {c.options.precision == Precision::float32 ? "in_double" : "in_float", in_float}};
+  nlohmann::json j = members_json(m, {"continuous_robust_radius", "robust_radius", "robust_radius_ratio"});
+  j["parameters"] = sc.robustness.parameters.size();
+  j[delayed ? "with_delay" : "without_delay"] = with_delay;
+  j[c.options.precision == Precision::float32 ? "in_double" : "in_float"] = in_float;
+  return j;
 }
 
 // Segment i exported: its files added to `files`, its summary returned (its failure thrown as the
@@ -112,27 +100,19 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
          << (why.empty() ? "passed" : "FAILED: " + why.substr(0, why.size() - 2)) << ")\n";
   }
   const nlohmann::json margin = margins(sc, i, loop, c, text, seg);
-  return {{"name", name},
-          {"check", checked},
-          {"margins", margin},
-          {"order", c.order()},
-          {"full_order", c.full_order},
-          {"inputs", c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"}
-                                     : std::vector<std::string>{"y0", "yl"}},
-          {"A", matrix_json(c.A)},
-          {"B", matrix_json(c.B)},
-          {"C", matrix_json(c.C)},
-          {"D", matrix_json(c.D)},
-          {"u_ref", matrix_json(c.u_ref.transpose())[0]},
-          {"tau_ref", c.tau_ref},
-          {"tau_max", std::isfinite(c.tau_max) ? nlohmann::json(c.tau_max) : nlohmann::json(nullptr)},
-          {"x0", matrix_json(c.x0.transpose())[0]},
-          {"slowest_mode_left_out", c.dropped},
-          {"spectral_radius", rho},
-          {"largest_stable_period", stable_up_to},
-          {"largest_period_meeting_decay", decaying_up_to},
-          {"state_bytes", bytes * (std::max(c.order(), 1) + 1)},
-          {"constant_bytes", bytes * static_cast<double>(c.constants())}};
+  nlohmann::json j = members_json(c, {"full_order", "A", "B", "C", "D", "u_ref", "tau_ref", "tau_max", "x0"});
+  j["name"] = name;
+  j["check"] = checked;
+  j["margins"] = margin;
+  j["order"] = c.order();
+  j["inputs"] = c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"} : std::vector<std::string>{"y0", "yl"};
+  j["slowest_mode_left_out"] = c.dropped;
+  j["spectral_radius"] = rho;
+  j["largest_stable_period"] = stable_up_to;
+  j["largest_period_meeting_decay"] = decaying_up_to;
+  j["state_bytes"] = bytes * (std::max(c.order(), 1) + 1);
+  j["constant_bytes"] = bytes * static_cast<double>(c.constants());
+  return j;
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 // The command line's JSON of the library's values, derived from their descriptions: a result's
 // members (hyperarm/members.hpp) and a struct's field rows (hyperarm/fields.hpp) by their names,
-// an enum by its name, numbers, flags, text and vectors as themselves. No member is listed here:
+// an enum by its name, numbers, flags, text and vectors as themselves, a matrix as its rows (a
+// non-finite number is null, as nlohmann writes it). No member is listed here:
 // a summary picks members by name, and a name that the struct does not describe is a logic_error.
 #pragma once
 
 #include <Eigen/Dense>
 #include <array>
+#include <complex>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -76,12 +78,24 @@ nlohmann::json json_of(const T& v) {
     return fields_json(v);
   } else if constexpr (std::is_same_v<T, Eigen::VectorXd>) {
     return std::vector<double>(v.data(), v.data() + v.size());
+  } else if constexpr (std::is_same_v<T, Eigen::MatrixXd> || std::is_same_v<T, Eigen::RowVectorXd>) {
+    nlohmann::json rows = nlohmann::json::array();  // a matrix (a row vector too) as its rows
+    for (Eigen::Index r = 0; r < v.rows(); ++r) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index c = 0; c < v.cols(); ++c) row.push_back(v(r, c));
+      rows.push_back(row);
+    }
+    return rows;
   } else if constexpr (detail::is_sequence<T>::value) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& x : v) a.push_back(json_of(x));
     return a;
-  } else {
+  } else if constexpr (std::is_same_v<T, std::complex<double>>) {
+    return nlohmann::json::array({v.real(), v.imag()});  // [re, im]
+  } else if constexpr (std::is_constructible_v<nlohmann::json, const T&>) {
     return v;
+  } else {  // an operator, a kernel, a callable: no value to write
+    throw std::logic_error("json_of: a member of no JSON form");
   }
 }
 

@@ -3,23 +3,18 @@
 
 #include "command.hpp"
 #include "commands.hpp"
+#include "json.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
 namespace {
-nlohmann::json complex_list(const std::vector<std::complex<double>>& v) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const auto& z : v) j.push_back({z.real(), z.imag()});
-  return j;
-}
 
 // The status, the m slowest eigenvalues beside their target, the abscissa; false on failure.
 bool spectrum_output(CommandResult& r, const SpectrumResult& s,
                      const std::vector<std::complex<double>>& all_target, int modes,
                      const std::string& target_label, const std::string& scheme) {
-  r.json["N"] = s.N;
+  r.json.update(members_json(s, {"N", "status"}));
   r.json["discretisation"] = scheme;
-  r.json["status"] = to_string(s.status);
   r.json["error_estimate"] = s.error_estimate >= 0 ? nlohmann::json(s.error_estimate) : nlohmann::json(nullptr);
   if (!s.ok()) {
     r.json["message"] = s.message;
@@ -29,10 +24,9 @@ bool spectrum_output(CommandResult& r, const SpectrumResult& s,
   }
   const auto ev = slowest_modes(s.eigenvalues, modes);
   const auto target = slowest_modes(all_target, modes);
-  r.json["eigenvalues"] = complex_list(ev);
-  r.json["target"] = complex_list(target);
-  r.json["spectral_abscissa"] = s.spectral_abscissa;
-  r.json["wall_time_s"] = s.wall_time_s;
+  r.json["eigenvalues"] = json_of(ev);
+  r.json["target"] = json_of(target);
+  r.json.update(members_json(s, {"spectral_abscissa", "wall_time_s"}));
   char buf[200];
   std::snprintf(buf, sizeof buf, "  %s, N = %d, spectral abscissa %.6g, estimated error %.2g (against N = %d)\n",
                 scheme.c_str(), s.N, s.spectral_abscissa, s.error_estimate, s.N / 2);

@@ -1,3 +1,4 @@
+#include "json.hpp"
 #include "output.hpp"
 
 #include "cluster.hpp"
@@ -187,19 +188,14 @@ bool integer_key(const std::string& name) {
 }  // namespace
 
 nlohmann::json tapered_json(const TaperedDesign& d, const Taper& taper) {
-  nlohmann::json j;
+  nlohmann::json j = members_json(d.map, {"status", "alpha0", "alphaL", "degree", "roughness"});
   j["law"] = to_string(taper.law);
   if (taper.law == TaperLaw::table) {
     const Taper::Fit f = taper.table_fit();
     j["fit_degree"] = f.degree;
     j["fit_residual"] = f.residual;
   }
-  j["status"] = to_string(d.map.status);
   j["travel_time"] = d.map.L;
-  j["alpha0"] = d.map.alpha0;
-  j["alphaL"] = d.map.alphaL;
-  j["degree"] = d.map.degree;
-  j["roughness"] = d.map.roughness;
   j["design_time_s"] = d.wall_time_s;
   return j;
 }

@@ -12,6 +12,7 @@
 #include "command.hpp"
 #include "commands.hpp"
 #include "hyperarm/parallel.hpp"
+#include "json.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
@@ -24,12 +25,10 @@ nlohmann::json params_json(const std::vector<Parameter>& ps, const std::vector<d
   return j;
 }
 nlohmann::json eval_json(const std::vector<Parameter>& ps, const Evaluation& e) {
-  nlohmann::json j;
+  nlohmann::json j = members_json(e, {"feasible", "reason"});
   j["objective"] = std::isfinite(e.objective) ? nlohmann::json(e.objective) : nlohmann::json(nullptr);
   j["params"] = params_json(ps, e.x);
-  j["feasible"] = e.feasible;
-  j["reason"] = e.reason;
-  nlohmann::json t = nlohmann::json::object();
+  nlohmann::json t = nlohmann::json::object();  // {term: value}
   for (const auto& [k, v] : e.terms) t[k] = v;
   j["terms"] = t;
   return j;
