@@ -11,6 +11,8 @@
 #include "hyperarm/arm.hpp"
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/config/registry.hpp"
+#include "hyperarm/config/scenario.hpp"
+#include "hyperarm/export.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
@@ -26,9 +28,16 @@ const config::Key* key_of(const std::string& path) {
   return nullptr;
 }
 
-// Every row the configuration offers is a key, with the row's rule and choices.
+// Every row the configuration offers is a key, with the row's rule, choices, unit and help; its
+// default is in the defaults' TOML (examples/default.toml, checked against it by Cli tests) and
+// in the record of a loaded scenario, which every JSON summary writes ("config"). So a row added
+// to a table reaches `hyperarm keys`, default.toml, the key reference (generated from
+// `hyperarm keys --json`), the loader and the summaries; Python's keywords, properties and stubs
+// are the same rows (python/tests/test_fields.py, test_stubs.py).
 template <class S>
 void expect_keys(const std::string& prefix) {
+  static const std::string toml = config::defaults_toml();
+  static const config::Scenario loaded = config::load_scenario("", {});
   for (const auto& f : S::fields()) {
     if (f.library_only) continue;
     const config::Key* k = key_of(field_name(prefix, f.name));
@@ -38,6 +47,13 @@ void expect_keys(const std::string& prefix) {
       EXPECT_EQ(k->rule.integer, f.rule.integer) << k->key;
     }
     if (f.type == FieldType::choice) EXPECT_EQ(k->choices, f.choices) << k->key;
+    EXPECT_EQ(k->unit, f.unit) << k->key;
+    EXPECT_EQ(k->help.substr(0, f.help.size()), f.help) << k->key;
+    EXPECT_NE(config::describe(*k).find(f.help), std::string::npos) << k->key;
+    if (k->get(config::Scenario{}, config::Scenario{}.input)) {  // a key with a default
+      EXPECT_NE(toml.find(k->key.substr(k->key.rfind('.') + 1) + " = "), std::string::npos) << k->key;
+      EXPECT_EQ(loaded.resolved.count(k->key), 1u) << k->key << " is missing from the summaries' record";
+    }
   }
 }
 
@@ -60,6 +76,17 @@ TEST(Fields, EveryOfferedRowIsAKeyWithItsRule) {
   expect_keys<TuningConstraints>("tuning.constraints");
   expect_keys<TuningSpec>("tuning");
   expect_keys<RobustnessOptions>("robustness");
+  expect_keys<MapOptions>("robustness.map");
+  expect_keys<ExportOptions>("options");
+  expect_keys<Taper>("taper");
+  expect_keys<config::InitialShape>("initial");
+  expect_keys<config::PhysicalInput>("plant");
+  expect_keys<config::TruthInput>("true_plant");
+  expect_keys<config::ReferenceInput>("reference");
+  expect_keys<config::RunInput>("simulation");
+  expect_keys<config::TuningInput>("tuning");
+  expect_keys<config::RobustnessInput>("robustness");
+  expect_keys<config::Limits>("limits");
 }
 
 TEST(Fields, ValidationNamesTheFieldUnderItsPrefixAndTheCommandLineNamesTheKey) {
