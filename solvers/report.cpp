@@ -24,18 +24,18 @@ std::string timeseries_csv(const ReportInput& in) {
   const LawRun& main = in.laws[0];
   std::ostringstream ts;
   ts << "t";
-  for (const auto& L : in.laws) ts << ",tip_" << L.name() << ",obs_err_" << L.name() << ",tau_" << L.name();
+  for (const auto& L : in.laws) ts << ",tip_" << to_string(L.law) << ",obs_err_" << to_string(L.law) << ",tau_" << to_string(L.law);
   ts << ",reference\n";
   const ClosedLoop ref_loop(in.sc.segment);
   const double qref = ref_loop.reference()(in.sc.segment.N);
-  for (std::size_t k = 0; k < main.sim.series.size(); ++k) {
-    ts << fmt_g(main.sim.series[k].t, 8);
+  for (std::size_t k = 0; k < main.simulation.series.size(); ++k) {
+    ts << fmt_g(main.simulation.series[k].t, 8);
     for (const auto& L : in.laws) {
-      if (!L.ok || k >= L.sim.series.size()) {
+      if (!L.ok() || k >= L.simulation.series.size()) {
         ts << ",nan,nan,nan";
         continue;
       }
-      const auto& x = L.sim.series[k];
+      const auto& x = L.simulation.series[k];
       const bool finite = std::abs(x.ql) < 1e6;
       ts << ',' << (finite ? fmt_g(x.ql, 8) : kNaN) << ',' << fmt_g(x.observer_error, 8) << ','
          << (finite ? fmt_g(x.tau, 8) : kNaN);
@@ -84,9 +84,9 @@ std::string eigenvalues_csv(const ReportInput& in) {
   std::ostringstream os;
   os << "re,im,set\n";
   for (const auto& L : in.laws)
-    if (L.ok && L.spectrum.ok() && L.law->type != ControllerType::none)
+    if (L.ok() && L.spectrum.ok() && L.law != ControllerType::none)
       for (const auto& z : slowest_modes(L.spectrum.eigenvalues, 40))
-        os << fmt_g(z.real()) << ',' << fmt_g(z.imag()) << ',' << L.name() << "\n";
+        os << fmt_g(z.real()) << ',' << fmt_g(z.imag()) << ',' << to_string(L.law) << "\n";
   for (const auto& z : slowest_modes(closed_loop_target(in.sc.segment, 20), 40))
     os << fmt_g(z.real()) << ',' << fmt_g(z.imag()) << ",target\n";
   return os.str();
@@ -157,9 +157,9 @@ std::string eigenvalue_plot(const ReportInput& in) {
   std::ostringstream gp;
   int drawn = 0;
   for (const auto& L : in.laws)
-    if (L.law->type != ControllerType::none && L.ok && L.spectrum.ok()) {
-      gp << "'< grep ," << L.name() << "$ eigenvalues.csv' using 1:2 with points pt " << marker[drawn % 4]
-         << " ps " << size[drawn % 4] << " lw 1.5 title '" << title(L.name()) << "', ";
+    if (L.law != ControllerType::none && L.ok() && L.spectrum.ok()) {
+      gp << "'< grep ," << to_string(L.law) << "$ eigenvalues.csv' using 1:2 with points pt " << marker[drawn % 4]
+         << " ps " << size[drawn % 4] << " lw 1.5 title '" << title(to_string(L.law)) << "', ";
       ++drawn;
     }
   gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 7 ps 0.6 lc rgb 'black' title 'target "
@@ -170,7 +170,7 @@ std::string eigenvalue_plot(const ReportInput& in) {
 
 std::string figures_script(const ReportInput& in) {
   const auto& sc = in.sc;
-  const double rate = in.design.predicted_decay_rate, e0 = in.laws[0].sim.series.front().observer_error;
+  const double rate = in.design.predicted_decay_rate, e0 = in.laws[0].simulation.series.front().observer_error;
   const std::string t_end = fmt_g(sc.simulation.t_end);
   // Plots of one column per law, by the law's name.
   auto per_law = [&](const std::string& prefix, auto&& keep) {
@@ -178,13 +178,13 @@ std::string figures_script(const ReportInput& in) {
     for (const auto& L : in.laws) {
       if (!keep(L)) continue;
       p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" +
-           col(prefix + L.name()) + " with lines" + (p.empty() ? " lw 2" : "") + " title '" +
-           title(L.name()) + "'";
+           col(prefix + to_string(L.law)) + " with lines" + (p.empty() ? " lw 2" : "") + " title '" +
+           title(to_string(L.law)) + "'";
     }
     return p;
   };
-  auto controlled = [](const LawRun& L) { return L.law->type != ControllerType::none; };
-  auto backstepping = [](const LawRun& L) { return L.law->uses_kernel; };
+  auto controlled = [](const LawRun& L) { return L.law != ControllerType::none; };
+  auto backstepping = [](const LawRun& L) { return control_law(L.law).uses_kernel; };
   std::ostringstream gp;
   gp << "set datafile separator ','\nset datafile columnheaders\nset key outside below\nset grid\n"
      << "do for [fmt in 'png svg'] {\n"
@@ -232,7 +232,7 @@ std::string figures_script(const ReportInput& in) {
                       "with lines lw 2 title 'travel time sigma(s)'\n"
                     : "")
      << export_figures(in) << robustness_figures(in)
-     << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << in.laws[0].name() << ")'\n"
+     << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << to_string(in.laws[0].law) << ")'\n"
      << "  set xlabel 'x'\n  set ylabel 'y'\n  set size ratio -1\n"
      << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = "
         "'.sprintf('%.3g', "
@@ -319,7 +319,7 @@ void design_section(std::ostringstream& md, const ReportInput& in) {
      << " |\n"
      << "| design time (kernels + gains) | " << fmt_g(1e6 * d.wall_time_s, 4) << " us |\n\n"
      << "Observer decay: predicted min_n -Re lambda_n = **" << fmt_g(d.predicted_decay_rate, 5)
-     << "**, measured (fit of log ‖q − q̂‖) **" << fmt_g(in.laws[0].sim.observer_decay_rate, 5) << "**.\n\n"
+     << "**, measured (fit of log ‖q − q̂‖) **" << fmt_g(in.laws[0].simulation.observer_decay_rate, 5) << "**.\n\n"
      << "![gains](gains.png)\n\n![kernels](kernels.png)\n\n";
 }
 
@@ -330,14 +330,14 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
      << kTorqueUnit << " | closed-loop abscissa" << kRateUnit << " | stable |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& L : in.laws) {
-    if (!L.ok) {
-      md << "| " << L.law->label << " | failed: " << L.message << " | | | | | |\n";
+    if (!L.ok()) {
+      md << "| " << control_law(L.law).label << " | failed: " << L.message << " | | | | | |\n";
       continue;
     }
     const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
-    md << "| " << L.law->label << " | " << fmt_g(L.sim.settling_time, 4) << " | "
-       << fmt_g(100 * L.sim.overshoot, 3) << " | " << fmt_g(L.sim.final_error, 3) << " | "
-       << fmt_g(L.sim.max_abs_tau, 4) << " | "
+    md << "| " << control_law(L.law).label << " | " << fmt_g(L.simulation.settling_time, 4) << " | "
+       << fmt_g(100 * L.simulation.overshoot, 3) << " | " << fmt_g(L.simulation.final_error, 3) << " | "
+       << fmt_g(L.simulation.max_abs_tau, 4) << " | "
        << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | "
        << (stable ? "yes" : "**no**") << " |\n";
   }
@@ -349,7 +349,7 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
 void arm_section(std::ostringstream& md, const ReportInput& in) {
   if (in.arm.size() < 2) return;
   md << "## The arm, segment by segment\n\n"
-     << "The realistic law (" << in.laws[0].law->label << ") on each segment, from the base; the "
+     << "The realistic law (" << control_law(in.laws[0].law).label << ") on each segment, from the base; the "
      << "backbone figure joins them.\n\n"
      << "| segment | " << with_unit("l", "plant.l") << " | " << with_unit("a", "plant.a") << " | "
      << with_unit("b", "plant.b") << " | " << with_unit("c", "plant.c") << " | "
@@ -370,7 +370,7 @@ void arm_section(std::ostringstream& md, const ReportInput& in) {
 
 void verification_section(std::ostringstream& md, const ReportInput& in) {
   const auto& d = in.design;
-  const double rate = d.predicted_decay_rate, measured = in.laws[0].sim.observer_decay_rate;
+  const double rate = d.predicted_decay_rate, measured = in.laws[0].simulation.observer_decay_rate;
   const bool paper_unstable = in.paper_proof.ok() && in.paper_proof.spectral_abscissa > 0;
   md << "## Verification status\n\n| check | result | status |\n|---|---|---|\n"
      << (in.proof_is_target

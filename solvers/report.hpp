@@ -10,19 +10,9 @@
 #include "config.hpp"
 #include "hyperarm/control.hpp"
 #include "hyperarm/export.hpp"
+#include "hyperarm/studies.hpp"
 
 namespace hyperarm::cli {
-
-// One law of control_laws(), simulated on the scenario with the observer it is compared with.
-struct LawRun {
-  const ControlLaw* law = nullptr;
-  SegmentSpec spec;
-  SimulationResult sim;
-  SpectrumResult spectrum;  // closed loop on a coarse grid (N <= 64)
-  bool ok = false;
-  std::string message;
-  [[nodiscard]] std::string name() const { return to_string(law->type); }
-};
 
 // The realistic law on one segment of the arm (each segment its own run, as `simulate` does).
 struct SegmentRun {

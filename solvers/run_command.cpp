@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "hyperarm/studies.hpp"
 #include "commands.hpp"
 #include "json.hpp"
 #include "output.hpp"
@@ -21,29 +22,6 @@ SimulationOptions with_shape_times(SimulationOptions so) {
   return so;
 }
 
-// One law on the scenario's segment.
-LawRun run_law(const Scenario& sc, const ControlLaw& law) {
-  LawRun L;
-  L.law = &law;
-  L.spec = sc.segment;
-  L.spec.controller.type = law.type;
-  L.spec.observer_options.variant = law.compared_with;
-  try {
-    const ClosedLoop loop(L.spec);
-    if (!loop.ok()) throw std::runtime_error(loop.message());
-    L.sim = simulate(loop, with_shape_times(sc.simulation));
-    SegmentSpec coarse = L.spec;
-    coarse.N = std::min(L.spec.N, 64);
-    L.spectrum = closed_loop_spectrum(ClosedLoop(coarse));
-    L.ok = L.sim.ok();
-    L.message = L.sim.message;
-  } catch (const std::exception& e) {
-    L.ok = false;
-    L.message = e.what();
-  }
-  return L;
-}
-
 // The realistic law on every segment of the arm. Identical segments (simulation.segments, no
 // [[segment]] tables) share the run of the top-level segment.
 std::vector<SegmentRun> run_arm(const Scenario& sc, const LawRun& main) {
@@ -52,10 +30,10 @@ std::vector<SegmentRun> run_arm(const Scenario& sc, const LawRun& main) {
   std::vector<SegmentRun> arm;
   for (std::size_t i = 0; i < sc.arm.size(); ++i) {
     SegmentRun r{.spec = sc.arm[i], .sim = {}};
-    r.spec.controller.type = main.spec.controller.type;
-    r.spec.observer_options.variant = main.spec.observer_options.variant;
+    r.spec.controller.type = main.law;
+    r.spec.observer_options.variant = main.observer;
     if (identical) {
-      r.sim = main.sim;
+      r.sim = main.simulation;
     } else {
       const ClosedLoop loop(r.spec);
       if (!loop.ok()) throw std::runtime_error("segment " + std::to_string(i + 1) + ": " + loop.message());
@@ -132,17 +110,17 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
     << "  observer" << (in.tapered ? " (on the arm)" : "")
     << ": k00 = " << fmt_g(in.tapered ? in.tapered->k00 : in.design.k00)
     << ", k01 = " << fmt_g(in.tapered ? in.tapered->k01 : in.design.k01) << ", decay predicted "
-    << fmt_g(rate, 4) << ", measured " << fmt_g(in.laws[0].sim.observer_decay_rate, 4) << "\n";
+    << fmt_g(rate, 4) << ", measured " << fmt_g(in.laws[0].simulation.observer_decay_rate, 4) << "\n";
   nlohmann::json lj = nlohmann::json::object();
   for (const auto& L : in.laws) {
     const std::string abscissa = L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a";
-    t << "  " << L.name() << ": "
-      << (L.ok ? "final error " + fmt_g(L.sim.final_error, 3) + ", max |tau| " + fmt_g(L.sim.max_abs_tau, 4) +
+    t << "  " << to_string(L.law) << ": "
+      << (L.ok() ? "final error " + fmt_g(L.simulation.final_error, 3) + ", max |tau| " + fmt_g(L.simulation.max_abs_tau, 4) +
                      ", abscissa " + abscissa
                : "failed: " + L.message)
       << "\n";
-    lj[L.name()] = {{"ok", L.ok},
-                    {"final_error", L.ok ? nlohmann::json(L.sim.final_error) : nlohmann::json(nullptr)},
+    lj[to_string(L.law)] = {{"ok", L.ok()},
+                    {"final_error", L.ok() ? nlohmann::json(L.simulation.final_error) : nlohmann::json(nullptr)},
                     {"spectral_abscissa", L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa)
                                                           : nlohmann::json(nullptr)}};
   }
@@ -161,7 +139,7 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   r.json["report"] = (dir / "report.md").string();
   r.json["figures"] = figures;
   r.json["proof_max_relative_error"] = in.proof_error;
-  r.json["observer_decay_rate"] = in.laws[0].sim.observer_decay_rate;
+  r.json["observer_decay_rate"] = in.laws[0].simulation.observer_decay_rate;
   r.json["predicted_decay_rate"] = rate;
   r.json["wall_time_s"] = wall;
   r.json["laws"] = lj;
@@ -228,9 +206,9 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   std::vector<LawRun> laws;
   for (const ControlLaw& law : control_laws()) {
     progress_bar(true, ++step, steps, "closed loop: " + to_string(law.type));
-    laws.push_back(run_law(sc, law));
+    laws.push_back(run_law(sc.segment, law.type, with_shape_times(sc.simulation)));  // studies.hpp
   }
-  if (!laws[0].ok) throw std::runtime_error(laws[0].name() + " simulation failed: " + laws[0].message);
+  if (!laws[0].ok()) throw std::runtime_error(to_string(laws[0].law) + " simulation failed: " + laws[0].message);
   if (sc.arm.size() > 1) progress_bar(true, step, steps, "the arm, segment by segment");
   const std::vector<SegmentRun> arm = run_arm(sc, laws[0]);
   progress_bar(true, step, steps, "robustness");
@@ -253,7 +231,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   in.proof_error =
       damped ? proof.spectral_abscissa : max_mode_error(proof.eigenvalues, observer_target(design, 5), 5);
   in.proof_ok = damped ? proof.ok() && proof.spectral_abscissa < 0 : in.proof_error <= 1e-8;
-  in.decay_ok = std::abs(laws[0].sim.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;
+  in.decay_ok = std::abs(laws[0].simulation.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;
   progress_bar(true, ++step, steps, "data and figures");
   write_report_data(dir, in);
   write_atomic(dir, "figures.gp", figures_script(in));

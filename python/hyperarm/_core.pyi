@@ -696,6 +696,31 @@ class LawReading:
     @property
     def yl_rate(self) -> float: ...
 
+class LawRun:
+    """One control law of control_laws() on a design, with the observer it is compared with: its simulation and its closed-loop spectrum. Its outcome (status.hpp): the simulation's, or failed (the loop could not be built, or refused the design: the message says why); its time is the law's. (C++: hyperarm::LawRun)"""
+    def __init__(self: LawRun) -> None: """An empty result (status not_computed); results come from the library's calls"""
+    def __repr__(self: LawRun) -> str: ...
+    @property
+    def law(self) -> object: ...
+    @staticmethod
+    def members() -> list: """The description of the members: one dict each (name, unit, help)"""
+    @property
+    def message(self) -> object: ...
+    @property
+    def observer(self) -> object: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def simulation(self) -> object: ...
+    @property
+    def spectrum(self) -> object: ...
+    @property
+    def status(self) -> object: ...
+    @property
+    def success(self) -> bool: ...
+    @property
+    def wall_time_s(self) -> object: ...
+
 class LiouvilleMap:
     """sigma = int sqrt(I_rho/EI) ds, u = (EI I_rho)^(1/4) q The change of variables of a tapered segment (the file's description), tabulated on Chebyshev points of [0, l] and read back by barycentric interpolation: spectrally accurate for smooth profiles. A profile that is not positive or not finite at a point is a FieldError naming it and the point; profiles too rough for a reaction accurate to `tolerance` at degree 256 are status inaccurate. Its outcome (status.hpp): success, or inaccurate (profiles too rough). (C++: hyperarm::LiouvilleMap)"""
     @property
@@ -1896,6 +1921,7 @@ def bessel_series(m: int, w: float) -> float: """---- Closed forms (MATH.md §4)
 def closed_form(problem: GoursatProblem, x: float, y: float) -> tuple: """(K, K_x, K_y) of a problem with a closed form @} The exact solution of a problem with has_closed_form(p): alpha P + beta Q (Neumann) or beta D (Dirichlet). Throws std::invalid_argument when !has_closed_form(p). (C++: hyperarm::closed_form)"""
 def closed_loop_spectrum(loop: ClosedLoop, modes: int = 0, tolerance: float = 0.0) -> SpectrumResult: """Eigenvalues of the linear closed loop M (dense, Eigen), slowest first. With check.modes > 0 the same loop at N/2 gives the error estimate (spectrum.hpp; "raise simulation.N"). (C++: hyperarm::closed_loop_spectrum)"""
 def closed_loop_target(spec: SegmentSpec, modes: int) -> numpy.ndarray: """Target of the closed loop: observer target (b, observer.cbar) united with the controller target (b, controller.cbar) for the backstepping laws without damper, 2*modes values each. (C++: hyperarm::closed_loop_target)"""
+def compare_laws(design: SegmentSpec, spectrum_N: int = 64, **kwargs) -> List[LawRun]: """compare_laws(design, spectrum_N=64, **SimulationOptions): every law, as `hyperarm run` compares them run_law for every law of control_laws(), in their order (the realistic law first): one law failing leaves the others. (C++: hyperarm::compare_laws)"""
 def controller_kappa_problem(plant: PlantCoefficients, cbar_c: float, c: object = None) -> GoursatProblem: ...
 def default_scenario() -> SegmentSpec: """The default segment's specification: DefaultScenario's reference and initial shape on the default plant, observer and law. (C++: hyperarm::default_scenario)"""
 def design_observer(plant: PlantCoefficients = ..., target: ObserverTarget = ..., c: object = None, *, variant: str = 'corrected', closed_form_kernels: bool = True, gains_tolerance: float = 0.001, rule: str = 'gauss_legendre', nodes: int = 16, piece_points: int = 0, backend: str = 'automatic', max_condition: float = 10000000000.0, kernel_method: str = 'high_order', kernel_grid: int = 128, kernel_degree: int = 16, kernel_quadrature_points: int = 0, kernel_picard_tolerance: float = 1e-15, kernel_picard_max_iterations: int = 60, kernel_estimate_error: bool = True, kernel_extrapolation: int = 0, kernel_tolerance: float = 0.001) -> ObserverDesign: """design_observer(plant, target, c=None, variant='corrected', closed_form_kernels=True, gains_tolerance=0.001, rule='gauss_legendre', nodes=16, piece_points=0, backend='automatic', max_condition=10000000000.0, kernel_method='high_order', kernel_grid=128, kernel_degree=16, kernel_quadrature_points=0, kernel_picard_tolerance=1e-15, kernel_picard_max_iterations=60, kernel_estimate_error=True, kernel_extrapolation=0, kernel_tolerance=0.001) Options: ObserverDesignOptions (observer.hpp); the Fredholm ones by name, the kernel ones prefixed kernel_. The observer of MATH.md §2-5 for `plant` and `target`: kernels k0, k1 (closed forms when c is constant and options.closed_form_kernels, else options.kernel), k00, k01, and the gains k10, k11 from their Fredholm equations (options.fredholm), factored once. `c`: a reaction profile c(s) instead of plant.c. Failures (a kernel, the transform, the gains above gains_tolerance) are the status, with a message. (C++: hyperarm::design_observer)"""
@@ -1919,6 +1945,7 @@ def observer_target(design: ObserverDesign, modes: int) -> numpy.ndarray: """The
 def point_metrics(spec: SegmentSpec, spectrum: object = None, tuning: object = None, simulation: object = None, radius: object = None) -> PointMetrics: """point_metrics(spec, spectrum=None, tuning=None, simulation=None, radius=None): the options as SpectrumOptions, TuningSpec, SimulationOptions (None: the defaults) and RobustnessOptions (None: no radius) The metrics of the design `spec` (see PointMetrics). Throws std::invalid_argument for an invalid spec or options; a numerical failure is the status. (C++: hyperarm::point_metrics)"""
 def robustness_study(design: SegmentSpec, map: object = None, refine: bool = True, **kwargs) -> RobustnessStudy: """robustness_study(design, map=None, refine=True, **RobustnessOptions): `hyperarm robustness`'s study (map: a MapOptions, None for the defaults) The study described above of `design` with `options` (the radius on 2N when `refine`). (C++: hyperarm::robustness_study)"""
 def run_controller(loop: ClosedLoop, controller: DiscreteController, plant: ClosedLoop, t_end: float, step: object = None) -> ControllerRun: """The exported controller in closed loop with plant's plant (exactly sampled) beside the continuous design on it; step(u) -> torque replaces the controller's recursion The exported controller `c` at its period in closed loop with `plant`'s plant (its grid, discretised exactly for the held torque: a sampler and a zero-order hold; its initial shape) over [0, t_end], beside `loop`'s continuous design (its observer on its grid and its law, sensing continuously, linear) on the same plant, discretised exactly too, so that the two differ only by the sampling, the delay, the reduction and the arithmetic. `step` is the controller that runs (the generated code); without it the exported matrices' recursion runs (always evaluated, with the torque the arm receives: code_error compares the two). Throws std::invalid_argument for a controller that was not exported, a failed plant, a different length or t_end <= 0; `stop` returning true ends the run (status failed). (C++: hyperarm::run_controller)"""
+def run_law(design: SegmentSpec, law: str, spectrum_N: int = 64, **kwargs) -> LawRun: """run_law(design, law, spectrum_N=64, **SimulationOptions): one law with the observer it is compared with The law `law` on `design`, with the observer it is compared with, simulated with `options`, its spectrum on a grid of min(design.N, spectrum_N); a design the law refuses is status failed. (C++: hyperarm::run_law)"""
 def sampled_abscissa(controller: DiscreteController, plant: ClosedLoop) -> float: """log(rho) / T of the sampled loop with plant's plant log(rho) / T of the sampled loop with `plant`'s plant (sampled_radius): the discrete counterpart of the closed loop's spectral abscissa (negative: the sampled loop decays at that rate). (C++: hyperarm::sampled_abscissa)"""
 def sampled_radius(loop: ClosedLoop, controller: DiscreteController, plant: ClosedLoop = None) -> float: """The spectral radius of the sampled closed loop (below 1: stable); plant: another loop's plant The spectral radius of the sampled closed loop: `plant`'s finite-difference (or spectral) plant discretised exactly at the controller's period (sampler and zero-order hold), in feedback with the controller (linear, no saturation; with its delay). Below 1: the sampled loop is stable. `plant` defaults to the design's own loop (its grid and true plant). (C++: hyperarm::sampled_radius)"""
 def sampled_radius_at(loop: ClosedLoop, options: ExportOptions, T: float) -> float: """The sampled loop's spectral radius with `loop`'s design exported by `options` at period T (+inf when it cannot be exported). (C++: hyperarm::sampled_radius_at)"""

@@ -37,6 +37,27 @@ void bind_point(py::module_& m) {
       "SpectrumOptions, TuningSpec, SimulationOptions (None: the defaults) and RobustnessOptions (None: no radius)");
 }
 
+void bind_laws(py::module_& m) {
+  bind_result<LawRun>(m, "LawRun", D("LawRun"));
+  def(m, "run_law",
+      [](const SegmentSpec& design, const std::string& law, int spectrum_N, const py::kwargs& kw) {
+        const auto type = parse_enum<ControllerType>(law, "law");
+        const SimulationOptions o = options_from(kw, simulation_option_fields(), SimulationOptions{}, "run_law");
+        py::gil_scoped_release release;
+        return run_law(design, type, o, spectrum_N);
+      },
+      py::arg("design"), py::arg("law"), py::arg("spectrum_N") = 64,
+      "run_law(design, law, spectrum_N=64, **SimulationOptions): one law with the observer it is compared with");
+  def(m, "compare_laws",
+      [](const SegmentSpec& design, int spectrum_N, const py::kwargs& kw) {
+        const SimulationOptions o = options_from(kw, simulation_option_fields(), SimulationOptions{}, "compare_laws");
+        py::gil_scoped_release release;
+        return compare_laws(design, o, spectrum_N);
+      },
+      py::arg("design"), py::arg("spectrum_N") = 64,
+      "compare_laws(design, spectrum_N=64, **SimulationOptions): every law, as `hyperarm run` compares them");
+}
+
 void bind_robustness_study(py::module_& m) {
   bind_result<RobustnessStudy>(m, "RobustnessStudy", D("RobustnessStudy"));
   def(m, "robustness_study",
@@ -83,6 +104,7 @@ void init_studies(py::module_& m) {
   bind_point(m);
   bind_export_studies(m);
   bind_robustness_study(m);
+  bind_laws(m);
 }
 
 }  // namespace hyperarm::python

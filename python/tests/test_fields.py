@@ -287,3 +287,13 @@ def test_the_robustness_study_is_the_command_lines():
     assert st.map.grid.shape == (3, 3) and [m.parameter for m in st.margins.margins] == ["a", "b", "c", "d"]
     with pytest.raises(ValueError, match="y must differ from x"):
         ha.MapOptions(x="c", y="c")
+
+
+def test_the_law_comparison_is_the_command_lines():
+    spec = ha.SegmentSpec(N=16)
+    laws = ha.compare_laws(spec, t_end=1.0, dt=0.01)
+    assert [L.law for L in laws][0] == "output_feedback" and len(laws) >= 4
+    one = ha.run_law(spec, "state_feedback", t_end=1.0, dt=0.01)
+    same = [L for L in laws if L.law == "state_feedback"][0]
+    assert one.simulation.final_error == same.simulation.final_error
+    assert one.spectrum.spectral_abscissa == same.spectrum.spectral_abscissa

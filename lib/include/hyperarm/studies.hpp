@@ -2,8 +2,9 @@
 /// hyperarm/studies.hpp — the analyses the command line reports, as library calls on the
 /// library's structs: the metrics of one design (one point of `hyperarm sweep`), the largest
 /// sample period at which the exported controller keeps the loop stable (or decaying), the
-/// exported controller's margins beside the continuous design's (`hyperarm export`'s margins), and
-/// the robustness study of one design (`hyperarm robustness`).
+/// exported controller's margins beside the continuous design's (`hyperarm export`'s margins),
+/// the robustness study of one design (`hyperarm robustness`) and every control law on one design
+/// (`hyperarm run`'s comparison).
 ///
 /// Example (examples/headers/studies.cpp, compiled and run by the tests):
 /// @code
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/control.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/spectrum.hpp"
@@ -141,6 +143,30 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
 
 /// `c` with its coefficients rounded to single precision (what the float code computes with).
 DiscreteController rounded_to_float(DiscreteController c);
+
+/// One control law of control_laws() on a design, with the observer it is compared with: its
+/// simulation and its closed-loop spectrum.
+/// Its outcome (status.hpp): the simulation's, or failed (the loop could not be built, or refused the design: the message says why); its time is the law's.
+struct LawRun : Outcome {
+  ControllerType law = ControllerType::output_feedback;
+  ObserverVariant observer = ObserverVariant::corrected;
+  SimulationResult simulation;
+  SpectrumResult spectrum;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = LawRun;
+    return std::tuple{member("law", &R::law, "", "the law (control.hpp)"),
+                      member("observer", &R::observer, "", "the observer it is shown with (ControlLaw::compared_with)"),
+                      member("simulation", &R::simulation, "", "the closed loop in time"),
+                      member("spectrum", &R::spectrum, "", "the closed loop's spectrum on min(N, spectrum_N)")};
+  }
+};
+/// The law `law` on `design`, with the observer it is compared with, simulated with `options`, its
+/// spectrum on a grid of min(design.N, spectrum_N); a design the law refuses is status failed.
+LawRun run_law(const SegmentSpec& design, ControllerType law, const SimulationOptions& options, int spectrum_N = 64);
+/// run_law for every law of control_laws(), in their order (the realistic law first): one law
+/// failing leaves the others.
+std::vector<LawRun> compare_laws(const SegmentSpec& design, const SimulationOptions& options, int spectrum_N = 64);
 
 /// The robustness study of one design (`hyperarm robustness`): its radius, margins and map; the
 /// radius of the same design with state feedback (no observer) and with a boundary damper, so that

@@ -3,7 +3,9 @@
 
 #include "core/timer.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace hyperarm {
 
@@ -155,6 +157,38 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
   out.other_precision = variant(rounded_to_float(c), c.options, false);
   out.status = Status::success;
   out.wall_time_s = detail::seconds_since(t0);
+  return out;
+}
+
+LawRun run_law(const SegmentSpec& design, ControllerType type, const SimulationOptions& options, int spectrum_N) {
+  const ControlLaw& law = control_law(type);
+  const auto t0 = detail::Clock::now();
+  LawRun L;
+  L.law = law.type;
+  L.observer = law.compared_with;
+  SegmentSpec spec = design;
+  spec.controller.type = law.type;
+  spec.observer_options.variant = law.compared_with;
+  try {
+    const ClosedLoop loop(spec);
+    if (!loop.ok()) throw std::runtime_error(loop.message());
+    L.simulation = simulate(loop, options);
+    SegmentSpec coarse = spec;
+    coarse.N = std::min(spec.N, spectrum_N);
+    L.spectrum = closed_loop_spectrum(ClosedLoop(coarse));
+    L.status = L.simulation.status;
+    L.message = L.simulation.message;
+  } catch (const std::exception& e) {  // this law refuses the design; a comparison goes on
+    L.status = Status::failed;
+    L.message = e.what();
+  }
+  L.wall_time_s = detail::seconds_since(t0);
+  return L;
+}
+
+std::vector<LawRun> compare_laws(const SegmentSpec& design, const SimulationOptions& options, int spectrum_N) {
+  std::vector<LawRun> out;
+  for (const ControlLaw& law : control_laws()) out.push_back(run_law(design, law.type, options, spectrum_N));
   return out;
 }
 
