@@ -172,27 +172,24 @@ bool Taper::is_uniform() const {
   return true;
 }
 
-double Taper::e(double s, double l) const {
-  if (stiffness_fn) return stiffness_fn(s);
-  if (law == TaperLaw::cone) return cone(radius_ratio, 4, s, l);
-  if (law == TaperLaw::polynomial) return horner(stiffness, s / l);
-  if (law == TaperLaw::table) return table_value(*this, stiffness, s / l);
-  return 1.0;
+namespace {
+// One profile at s: its function when set, else the law's form of it (a cone's radius ratio to
+// `power`, a polynomial's coefficients or a table's samples in s/l; 1 when uniform).
+double profile(const Taper& t, const std::function<double(double)>& fn, const std::vector<double>& data, int power,
+               double s, double l) {
+  if (fn) return fn(s);
+  switch (t.law) {
+    case TaperLaw::cone: return cone(t.radius_ratio, power, s, l);
+    case TaperLaw::polynomial: return horner(data, s / l);
+    case TaperLaw::table: return table_value(t, data, s / l);
+    default: return 1.0;
+  }
 }
-double Taper::i(double s, double l) const {
-  if (inertia_fn) return inertia_fn(s);
-  if (law == TaperLaw::cone) return cone(radius_ratio, 4, s, l);
-  if (law == TaperLaw::polynomial) return horner(inertia, s / l);
-  if (law == TaperLaw::table) return table_value(*this, inertia, s / l);
-  return 1.0;
-}
-double Taper::r(double s, double l) const {
-  if (foundation_fn) return foundation_fn(s);
-  if (law == TaperLaw::cone) return cone(radius_ratio, 2, s, l);
-  if (law == TaperLaw::polynomial) return horner(foundation, s / l);
-  if (law == TaperLaw::table) return table_value(*this, foundation, s / l);
-  return 1.0;
-}
+}  // namespace
+
+double Taper::e(double s, double l) const { return profile(*this, stiffness_fn, stiffness, 4, s, l); }
+double Taper::i(double s, double l) const { return profile(*this, inertia_fn, inertia, 4, s, l); }
+double Taper::r(double s, double l) const { return profile(*this, foundation_fn, foundation, 2, s, l); }
 
 namespace {
 
