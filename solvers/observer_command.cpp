@@ -53,13 +53,10 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
   if (tapered) r.json["tapered"] = tapered_json(td, sc.segment.taper);
-  r.json["variant"] = to_string(d.variant);
-  r.json["status"] = to_string(tapered ? td.status : d.status);
-  r.json["warnings"] = d.warnings;
-  r.json["predicted_decay_rate"] = d.predicted_decay_rate;
-  r.json["wall_time_s"] = tapered ? td.wall_time_s : d.wall_time_s;
-  r.json["nodes"] = sc.observer_options().fredholm.nodes;
-  r.json["rule"] = to_string(sc.observer_options().fredholm.rule);
+  r.json.update(members_json(d, {"variant", "warnings", "predicted_decay_rate"}));
+  // a tapered design's outcome carries its observer's, and its time the map's too
+  r.json.update(tapered ? members_json(td, {"status", "wall_time_s"}) : members_json(d, {"status", "wall_time_s"}));
+  r.json.update(fields_json(sc.observer_options().fredholm, {"nodes", "rule"}));
   r.json["condition_number"] =
       d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
   r.text = "hyperarm gains: observer design, variant " + to_string(d.variant) + "\n";
@@ -80,8 +77,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   const double k00 = tapered ? td.k00 : d.k00, k01 = tapered ? td.k01 : d.k01;
   r.json["k00"] = k00;
   r.json["k01"] = k01;
-  r.json["residual"] = d.residual;
-  r.json["equation_residual"] = d.equation_residual;
+  r.json.update(members_json(d, {"residual", "equation_residual"}));
   std::vector<double> s(samples), g10(samples), g11(samples);
   for (int i = 0; i < samples; ++i) {
     s[i] = sc.plant().l * i / (samples - 1);
