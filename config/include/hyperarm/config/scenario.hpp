@@ -67,15 +67,17 @@ struct PhysicalInput {
   std::optional<double> I_rho;
   std::optional<double> b1;
   std::optional<double> c1;
-  /// The keys plant.EI, ... (help `what`: "" for the model, "of the plant simulated" for the truth).
+  /// The keys plant.EI, ... and truth.EI, ...: each PhysicalParameters' row's rule and unit.
   static const FieldTable<PhysicalInput>& fields() {
     using S = PhysicalInput;
-    using P = PhysicalParameters;
+    const auto as = [](const char* name) -> const Field<PhysicalParameters>& {
+      return find_field(PhysicalParameters::fields(), name);
+    };
     static const FieldTable<S> table = {
-        field("EI", &S::EI, rule_of<P>("EI"), "N m^2", "bending stiffness (physical form; excludes a, b, c, d)"),
-        field("I_rho", &S::I_rho, rule_of<P>("I_rho"), "kg m", "rotational inertia density (physical form)"),
-        field("b1", &S::b1, rule_of<P>("b1"), "N m s", "distributed damping (physical form)"),
-        field("c1", &S::c1, rule_of<P>("c1"), "N m", "elastic foundation term (physical form)"),
+        field("EI", &S::EI, as("EI").rule, as("EI").unit, "bending stiffness (physical form; excludes a, b, c, d)"),
+        field("I_rho", &S::I_rho, as("I_rho").rule, as("I_rho").unit, "rotational inertia density (physical form)"),
+        field("b1", &S::b1, as("b1").rule, as("b1").unit, "distributed damping (physical form)"),
+        field("c1", &S::c1, as("c1").rule, as("c1").unit, "elastic foundation term (physical form)"),
     };
     return table;
   }
@@ -94,15 +96,18 @@ struct TruthInput {
   std::optional<double> c;
   std::optional<double> d;
   PhysicalInput physical;
-  /// The keys truth.a, ..., d; truth.EI, ... are physical's.
+  /// The keys truth.a, ..., d (each PlantCoefficients' row's rule and unit); truth.EI, ... are
+  /// physical's.
   static const FieldTable<TruthInput>& fields() {
     using S = TruthInput;
-    using P = PlantCoefficients;
+    const auto as = [](const char* name) -> const Field<PlantCoefficients>& {
+      return find_field(PlantCoefficients::fields(), name);
+    };
     static const FieldTable<S> table = {
-        field("a", &S::a, rule_of<P>("a"), "m^2/s^2", "a of the plant simulated (absent = plant.a)"),
-        field("b", &S::b, rule_of<P>("b"), "1/s", "b of the plant simulated (absent = plant.b)"),
-        field("c", &S::c, rule_of<P>("c"), "1/s^2", "c of the plant simulated (absent = plant.c)"),
-        field("d", &S::d, rule_of<P>("d"), "1/(N m^2)", "d of the plant simulated (absent = plant.d)"),
+        field("a", &S::a, as("a").rule, as("a").unit, "a of the plant simulated (absent = plant.a)"),
+        field("b", &S::b, as("b").rule, as("b").unit, "b of the plant simulated (absent = plant.b)"),
+        field("c", &S::c, as("c").rule, as("c").unit, "c of the plant simulated (absent = plant.c)"),
+        field("d", &S::d, as("d").rule, as("d").unit, "d of the plant simulated (absent = plant.d)"),
     };
     return table;
   }
