@@ -60,7 +60,7 @@ static void BM_TaperedDesign(benchmark::State& state) {
   const Taper cone{.law = TaperLaw::cone, .radius_ratio = state.range(0) / 100.0};
   Taper taper = cone;
   if (state.range(0) == 100) taper.stiffness_fn = [](double) { return 1.0; };  // the tapered path, uniform
-  const TaperedControllerTarget controller{};
+  const ControllerSpec controller{};
   (void)design_tapered(kPlant, taper, kTarget, {}, controller);
   for (auto _ : state) benchmark::DoNotOptimize(design_tapered(kPlant, taper, kTarget, {}, controller));
   const TaperedDesign d = design_tapered(kPlant, taper, kTarget, {}, controller);

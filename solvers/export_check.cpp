@@ -83,55 +83,20 @@ double LoadedController::latency_ns(const DiscreteController& c, int steps) {
   return times[2];
 }
 
-nlohmann::json check_controller(const ClosedLoop& loop, const DiscreteController& c, const GeneratedCode& code,
-                                const std::string& name, double t_end, std::string& failure) {
-  SegmentSpec fine = loop.spec();
-  fine.N = std::max(256, loop.spec().space == SpaceScheme::finite_difference ? 2 * loop.spec().N : 256);
-  fine.space = SpaceScheme::finite_difference;
-  const ClosedLoop plant(fine);
-  if (!plant.ok()) throw std::runtime_error("export --check: the fine plant failed: " + plant.message());
+ControllerCheck check_compiled(const ClosedLoop& loop, const DiscreteController& c, const GeneratedCode& code,
+                               const std::string& name, double t_end) {
   LoadedController compiled(code, name);
   const bool single = c.options.precision == Precision::float32;
-  const ControllerRun r = run_controller(loop, c, plant, t_end, compiled.step(c.order(), c.inputs(), single),
-                                         [] { return interrupt_requested(); });
-  if (!r.ok() && interrupt_requested())
-    throw Interrupted("export --check: " + r.message + " (nothing written)");
-  if (!r.ok()) throw std::runtime_error("export --check: " + r.message);
-  const auto relative = [](double e, double scale) { return scale > 0.0 ? e / scale : e; };
-  const double tau_relative = relative(r.tau_rms_error, r.tau_scale);
-  const double observer_relative = relative(r.observer_error_rms_gap, r.observer_error_scale);
-  const double code_relative = relative(r.code_error, r.tau_scale);
-  const double code_tolerance = single ? 1e-3 : 1e-9;
-  std::ostringstream why;
-  if (r.saturated) why << "the torque saturated (actuator.tau_max), the continuous design is linear; ";
-  if (!(r.relative_tip_error() <= check_tolerance))
-    why << "the tip angle is " << fmt_g(r.relative_tip_error(), 3) << " of the step off the design's; ";
-  if (!(tau_relative <= check_tolerance))
-    why << "the torque is " << fmt_g(tau_relative, 3)
-        << " of its excursion off the design's (root mean square); ";
-  if (!(observer_relative <= check_tolerance))
-    why << "the observer error is " << fmt_g(observer_relative, 3)
-        << " of its largest off the design's (root mean square); ";
-  if (!(code_relative <= code_tolerance))
-    why << "the compiled code's torque is " << fmt_g(code_relative, 3) << " off the exported matrices'; ";
-  failure = why.str();
-  return {{"passed", failure.empty()},
-          {"plant", "finite_difference N = " + std::to_string(fine.N)},
-          {"t_end", t_end},
-          {"samples", r.t.size()},
-          {"tolerance", check_tolerance},
-          {"tip_error", r.tip_error},
-          {"tip_step", r.tip_scale},
-          {"relative_tip_error", r.relative_tip_error()},
-          {"torque_error", r.tau_error},
-          {"torque_rms_error", r.tau_rms_error},
-          {"torque_excursion", r.tau_scale},
-          {"relative_torque_error", tau_relative},
-          {"observer_error_gap", r.observer_error_gap},
-          {"observer_error_rms_gap", r.observer_error_rms_gap},
-          {"relative_observer_error_gap", observer_relative},
-          {"code_error", r.code_error},
-          {"saturated", r.saturated}};
+  ControllerCheck k;
+  try {
+    k = check_controller(loop, c, t_end, compiled.step(c.order(), c.inputs(), single),
+                         [] { return interrupt_requested(); });
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("export --check: ") + e.what());
+  }
+  if (!k.ok() && interrupt_requested()) throw Interrupted("export --check: " + k.message + " (nothing written)");
+  if (!k.ok()) throw std::runtime_error("export --check: " + k.message);
+  return k;
 }
 
 }  // namespace hyperarm::cli

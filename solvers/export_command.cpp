@@ -87,17 +87,17 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
        << " up to T = " << fmt_g(decaying_up_to, 3) << " s)\n";
   nlohmann::json checked;
   if (check) {
-    std::string why;
-    checked = check_controller(loop, c, code, name, sc.simulation.t_end, why);
-    if (!why.empty()) missed += seg + why;
-    text << "  " << seg << "check (compiled; the plant by " << checked["plant"].get<std::string>() << ", "
-         << fmt_g(sc.simulation.t_end) << " s): tip angle "
-         << fmt_g(checked["relative_tip_error"].get<double>(), 3)
-         << " of the step off the continuous design, torque "
-         << fmt_g(checked["relative_torque_error"].get<double>(), 3) << " (rms), observer error "
-         << fmt_g(checked["relative_observer_error_gap"].get<double>(), 3) << " (rms)"
-         << ", the code's torque " << fmt_g(checked["code_error"].get<double>(), 3) << " off the matrices' ("
-         << (why.empty() ? "passed" : "FAILED: " + why.substr(0, why.size() - 2)) << ")\n";
+    const ControllerCheck k = check_compiled(loop, c, code, name, sc.simulation.t_end);
+    if (!k.passed) missed += seg + k.shortfall + "; ";
+    checked = members_json(k, {"passed", "plant", "t_end", "samples", "tolerance", "tip_error", "tip_step",
+                               "relative_tip_error", "torque_error", "torque_rms_error", "torque_excursion",
+                               "relative_torque_error", "observer_error_gap", "observer_error_rms_gap",
+                               "relative_observer_error_gap", "code_error", "saturated"});
+    text << "  " << seg << "check (compiled; the plant by " << k.plant << ", " << fmt_g(sc.simulation.t_end)
+         << " s): tip angle " << fmt_g(k.relative_tip_error, 3) << " of the step off the continuous design, torque "
+         << fmt_g(k.relative_torque_error, 3) << " (rms), observer error " << fmt_g(k.relative_observer_error_gap, 3)
+         << " (rms), the code's torque " << fmt_g(k.code_error, 3) << " off the matrices' ("
+         << (k.passed ? "passed" : "FAILED: " + k.shortfall) << ")\n";
   }
   const nlohmann::json margin = margins(sc, i, loop, c, text, seg);
   nlohmann::json j = members_json(c, {"full_order", "A", "B", "C", "D", "u_ref", "tau_ref", "tau_max", "x0"});

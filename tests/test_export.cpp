@@ -3,6 +3,7 @@
 // the reduction, the generated C compiled and run, and the refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -295,4 +296,34 @@ TEST(Export, FirstOrderHoldIsSecondOrderInThePeriod) {
     }
     if (method == Discretization::foh) EXPECT_LE(tip[2], 1e-3);  // 1 kHz: the design's tip to 1e-3 of its step
   }
+}
+
+// The check is the run on a plant of max(256, 2N) finite-difference intervals, measured against
+// its tolerance: the same agreements as run_controller on that plant, and a verdict that flips
+// where the tolerance crosses them; a step whose torque is off the matrices' is named.
+TEST(Export, TheCheckIsTheRunMeasuredAgainstItsTolerance) {
+  const ClosedLoop loop(segment(32));
+  const DiscreteController c = export_controller(loop, {.sample_period = 1e-3});
+  ASSERT_TRUE(c.ok()) << c.message;
+  SegmentSpec fine = loop.spec();
+  fine.N = 256;
+  fine.space = SpaceScheme::finite_difference;
+  const ControllerRun r = run_controller(loop, c, ClosedLoop(fine), 2.0);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const ControllerCheck k = check_controller(loop, c, 2.0);
+  ASSERT_TRUE(k.ok()) << k.message;
+  EXPECT_EQ(k.plant, "finite_difference N = 256");
+  EXPECT_EQ(k.samples, static_cast<int>(r.t.size()));
+  EXPECT_EQ(k.relative_tip_error, r.relative_tip_error());
+  EXPECT_EQ(k.relative_torque_error, r.tau_rms_error / r.tau_scale);
+  EXPECT_EQ(k.relative_observer_error_gap, r.observer_error_rms_gap / r.observer_error_scale);
+  const double worst = std::max({k.relative_tip_error, k.relative_torque_error, k.relative_observer_error_gap});
+  EXPECT_TRUE(check_controller(loop, c, 2.0, {}, {}, 1.01 * worst).passed);
+  const ControllerCheck strict = check_controller(loop, c, 2.0, {}, {}, 0.99 * k.relative_tip_error);
+  EXPECT_FALSE(strict.passed);
+  EXPECT_NE(strict.shortfall.find("the tip angle is"), std::string::npos) << strict.shortfall;
+  const ControllerCheck off =
+      check_controller(loop, c, 2.0, [](const double*) { return 1.0; }, {}, 1.0);
+  EXPECT_FALSE(off.passed);
+  EXPECT_NE(off.shortfall.find("the compiled code's torque"), std::string::npos) << off.shortfall;
 }

@@ -6,24 +6,42 @@
 namespace hyperarm::python {
 
 // The closed-loop check and the sampled loop's robustness.
+namespace {
+// A Python step(u) -> torque as a ControllerStep (empty for None), holding the GIL while it runs.
+ControllerStep python_step(const py::object& step, int inputs) {
+  if (step.is_none()) return {};
+  std::shared_ptr<py::function> held = hold(step.cast<py::function>());
+  return [held, inputs](const double* u) {
+    py::gil_scoped_acquire acquire;
+    py::array_t<double> a(inputs);
+    std::copy(u, u + inputs, a.mutable_data());
+    return (*held)(a).cast<double>();
+  };
+}
+}  // namespace
+
 void bind_check(py::module_& m) {
   bind_result<ControllerRun>(m, "ControllerRun", D("ControllerRun"))
       .def_property_readonly("relative_tip_error", &ControllerRun::relative_tip_error, "tip_error / tip_scale");
+  bind_result<ControllerCheck>(m, "ControllerCheck", D("ControllerCheck"));
+  m.attr("check_tolerance") = check_tolerance;
+  def(
+      m, "check_controller",
+      [](const ClosedLoop& loop, const DiscreteController& c, double t_end, const py::object& step,
+         double tolerance) {
+        const ControllerStep fn = python_step(step, c.inputs());
+        py::gil_scoped_release release;
+        return check_controller(loop, c, t_end, fn, {}, tolerance);
+      },
+      py::arg("loop"), py::arg("controller"), py::arg("t_end"), py::arg("step") = py::none(),
+      py::arg("tolerance") = check_tolerance,
+      "The exported controller beside the continuous design on a finer finite-difference plant, "
+      "with the verdict (export --check without the compiler); step(u) -> torque replaces the recursion");
   def(
       m, "run_controller",
       [](const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop& plant, double t_end,
          const py::object& step) {
-        ControllerStep fn;
-        std::shared_ptr<py::function> held;
-        if (!step.is_none()) {
-          held = hold(step.cast<py::function>());
-          fn = [held, m = c.inputs()](const double* u) {
-            py::gil_scoped_acquire acquire;
-            py::array_t<double> a(m);
-            std::copy(u, u + m, a.mutable_data());
-            return (*held)(a).cast<double>();
-          };
-        }
+        const ControllerStep fn = python_step(step, c.inputs());
         py::gil_scoped_release release;
         return run_controller(loop, c, plant, t_end, fn);
       },

@@ -108,9 +108,9 @@ void bind_design(py::module_& m) {
       [](const PlantCoefficients& p, const Taper& t, const ObserverTarget& target,
          const py::object& controller_cbar, double controller_damping, const py::kwargs& kw) {
         const ObserverDesignOptions o = design_options_from(kw);
-        std::optional<TaperedControllerTarget> ct;
+        std::optional<ControllerSpec> ct;
         if (!controller_cbar.is_none())
-          ct = TaperedControllerTarget{.cbar = controller_cbar.cast<double>(), .damping = controller_damping};
+          ct = ControllerSpec{.cbar = controller_cbar.cast<double>(), .damping = controller_damping};
         py::gil_scoped_release release;
         return design_tapered(p, t, target, o, ct);
       },

@@ -92,3 +92,21 @@ def test_run_controller_with_a_python_step_and_the_sampled_radius():
     assert ha.sampled_abscissa(c, loop) < 0.0
     analysis = ha.sampled_robustness(sc.segment, c, N=12)
     assert analysis.ok and analysis.radius().radius > 0.0
+
+
+def test_check_controller_is_the_run_on_a_finer_plant_with_a_verdict():
+    """export --check's verdict from Python: its agreements are run_controller's on the
+    finite-difference plant of 256 intervals, and it passes or not where the tolerance crosses them."""
+    loop = ha.ClosedLoop(ha.load_config(None, ["simulation.N=32"]).segment)
+    c = ha.export_controller(loop, sample_period=1e-3)
+    k = ha.check_controller(loop, c, 2.0)
+    assert k.ok, k.message
+    assert k.plant == "finite_difference N = 256" and k.tolerance == ha.check_tolerance
+    fine = ha.ClosedLoop(ha.load_config(None, ["simulation.N=256", "simulation.space=finite_difference"]).segment)
+    r = ha.run_controller(loop, c, fine, 2.0)
+    assert k.relative_tip_error == r.relative_tip_error and k.samples == len(r.t)
+    assert k.passed == (max(k.relative_tip_error, k.relative_torque_error, k.relative_observer_error_gap)
+                        <= k.tolerance and not k.saturated)
+    strict = ha.check_controller(loop, c, 2.0, tolerance=0.5 * k.relative_tip_error)
+    assert not strict.passed and "the tip angle is" in strict.shortfall
+    assert "shortfall" in [row["name"] for row in ha.ControllerCheck.members()]

@@ -30,47 +30,6 @@
 
 namespace hyperarm {
 
-/// The built-in control laws.
-enum class ControllerType {
-  none,             ///< tau = 0
-  paper,            ///< (4.14): tau = -(1/d) k01 (y_l - q^d(l))  (static feedback of the measured tip)
-  state_feedback,   ///< backstepping with kernel kappa on the true state (the ideal reference)
-  output_feedback,  ///< the same law on the observer state (the realistic one)
-};
-/// The names of ControllerType's values.
-template <>
-struct EnumNames<ControllerType> {
-  /// (value, name) pairs.
-  static constexpr std::array table{std::pair{ControllerType::none, "none"},
-                                    std::pair{ControllerType::paper, "paper"},
-                                    std::pair{ControllerType::state_feedback, "state_feedback"},
-                                    std::pair{ControllerType::output_feedback, "output_feedback"}};
-};
-
-/// The control law of a segment and its target (MATH.md §6).
-struct ControllerSpec {
-  ControllerType type = ControllerType::output_feedback;
-  double cbar = -4.0;  ///< < 0 for the backstepping laws (validate)
-  /// The target's boundary condition is w_s(l) = -c_d w_t(l) (MATH.md §6).
-  double damping = 0.0;
-
-  /// The fields (fields.hpp); cbar and damping are design parameters `tune` may free.
-  static const FieldTable<ControllerSpec>& fields() {
-    using S = ControllerSpec;
-    static const FieldTable<S> table = {
-        field("type", &S::type, "", "the control law (control.hpp)"),
-        field("cbar", &S::cbar, Range::finite(), "1/s^2", "controller target reaction cbar_c (< 0 decays)")
-            .tunable_parameter(),
-        field("damping", &S::damping, Range::nonnegative(), "s/m", "boundary damper c_d of the controller target")
-            .tunable_parameter(),
-    };
-    return table;
-  }
-  static constexpr const char* type_name = "ControllerSpec";  ///< as messages name the type
-  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
-  void validate(const std::string& prefix = "controller") const;
-};
-
 /// Offsets of the four blocks of the closed-loop state, each of n = N + 1 nodal values.
 struct StateLayout {
   int n = 0;                                        ///< nodes per block

@@ -46,6 +46,7 @@
 
 #include "hyperarm/arm.hpp"
 #include "hyperarm/fields.hpp"
+#include "hyperarm/modal.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/parallel.hpp"
 
@@ -80,13 +81,13 @@ struct EnumNames<Reward> {
 struct EnvOptions {
   Observe observe = Observe::sensors;
   int episode_steps = 500;
-  double sample_period = 0.01;
-  double dt = 0.0;
+  double sample_period = ArmOptions{}.sample_period;
+  double dt = ArmOptions{}.dt;
   double torque_limit = 20.0;  ///< the action space, and the actuator's saturation
   double sensor_noise = -1.0;
   Reward reward = Reward::tuning;
-  double w_tracking = 1.0;  ///< tuning.weights.tracking's default
-  double w_effort = 0.01;   ///< tuning.weights.effort's default
+  double w_tracking = TuningWeights{}.tracking;
+  double w_effort = TuningWeights{}.effort;
   double max_angle = 0.0;
   double divergence_reward = -1e6;
   double randomize_a = 0.0;

@@ -237,6 +237,73 @@ ControllerRun run_controller(const ClosedLoop& loop, const DiscreteController& c
                              double t_end, const ControllerStep& step = {},
                              const std::function<bool()>& stop = {});
 
+/// The verdict of check_controller(): the exported controller beside the continuous design on a
+/// plant finer than the design's grid. Its outcome (status.hpp): success when the run completed
+/// (then `passed` says whether every agreement is within the tolerance, `shortfall` why not), or
+/// the run's failure; its time is the run's.
+struct ControllerCheck : Outcome {
+  bool passed = false;
+  std::string shortfall;
+  std::string plant;
+  double t_end = 0.0;
+  int samples = 0;
+  double tolerance = 0.0;
+  double tip_error = 0.0;
+  double tip_step = 0.0;
+  double relative_tip_error = 0.0;
+  double torque_error = 0.0;
+  double torque_rms_error = 0.0;
+  double torque_excursion = 0.0;
+  double relative_torque_error = 0.0;
+  double observer_error_gap = 0.0;
+  double observer_error_rms_gap = 0.0;
+  double relative_observer_error_gap = 0.0;
+  double code_error = 0.0;
+  bool saturated = false;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ControllerCheck;
+    return std::tuple{
+      member("passed", &R::passed, "", "every agreement within its tolerance, and no saturation"),
+      member("shortfall", &R::shortfall, "", "what missed, one clause each, '; '-separated (empty when passed)"),
+      member("plant", &R::plant, "", "the plant the check ran on"),
+      member("t_end", &R::t_end, "s", "the run's length"),
+      member("samples", &R::samples, "", "the controller's samples in the run"),
+      member("tolerance", &R::tolerance, "", "on the relative tip, torque and observer-error agreements"),
+      member("tip_error", &R::tip_error, "rad", "ControllerRun::tip_error"),
+      member("tip_step", &R::tip_step, "rad", "ControllerRun::tip_scale"),
+      member("relative_tip_error", &R::relative_tip_error, "", "tip_error / tip_step"),
+      member("torque_error", &R::torque_error, "N m", "ControllerRun::tau_error"),
+      member("torque_rms_error", &R::torque_rms_error, "N m", "ControllerRun::tau_rms_error"),
+      member("torque_excursion", &R::torque_excursion, "N m", "ControllerRun::tau_scale"),
+      member("relative_torque_error", &R::relative_torque_error, "", "torque_rms_error / torque_excursion"),
+      member("observer_error_gap", &R::observer_error_gap, "", "ControllerRun::observer_error_gap"),
+      member("observer_error_rms_gap", &R::observer_error_rms_gap, "", "ControllerRun::observer_error_rms_gap"),
+      member("relative_observer_error_gap", &R::relative_observer_error_gap, "",
+             "observer_error_rms_gap / the design's largest observer error"),
+      member("code_error", &R::code_error, "N m", "ControllerRun::code_error"),
+      member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
+  }
+};
+
+/// The check's default tolerance: on the tip angle's largest difference (relative to the step); on
+/// the torque's and the observer error's root-mean-square differences over the run (relative to
+/// the torque's excursion, to the observer error's largest value). Their largest differences,
+/// reported too, sit in the first periods, where from an initial guess the design's torque moves
+/// by tens of per cent within a few periods.
+inline constexpr double check_tolerance = 1e-3;
+
+/// The exported controller `c` (run by `step`, the generated code, when given) at its period in
+/// closed loop with a finite-difference plant of max(256, 2 N) intervals (256 for a spectral
+/// design) over [0, t_end], beside `loop`'s continuous design on that plant (run_controller). It
+/// passes when the tip, torque and observer-error agreements are within `tolerance` (relative),
+/// the step's torque within 1e-9 of the exported matrices' (1e-3 in float32), and the torque never
+/// saturated. Throws std::invalid_argument as run_controller, std::runtime_error when the fine
+/// plant's loop fails; a stopped or failed run is the status.
+ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteController& c, double t_end,
+                                 const ControllerStep& step = {}, const std::function<bool()>& stop = {},
+                                 double tolerance = check_tolerance);
+
 /// The exported controller as C99 source: no allocation, no library (not even libm).
 struct GeneratedCode {
   std::string header;  ///< `<name>.h`

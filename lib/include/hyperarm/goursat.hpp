@@ -340,7 +340,7 @@ class GoursatSolution {
 /// (singular step, non-finite values, an estimate above options.tolerance) is the summary's status.
 GoursatSolution solve_goursat(const GoursatProblem& problem, const GoursatOptions& options = {});
 
-/// ---- Closed forms (MATH.md §4), with w = lambda (x^2 - y^2) / 4 ----
+// ---- Closed forms (MATH.md §4), with w = lambda (x^2 - y^2) / 4 ----
 /// S_m(w) = sum_k w^k / (k! (k+m)!), entire in w: I_m(rho) (2/rho)^m for w > 0, J_m(rho) (2/rho)^m
 /// for w < 0 (rho = 2 sqrt|w|), 1/m! at w = 0. No loss of digits as rho -> 0.
 double bessel_series(int m, double w);
@@ -357,7 +357,7 @@ KernelValue closed_form(const GoursatProblem& p, double x, double y);
 /// K alone (one or two series instead of up to four): the fast path of the exact method.
 double closed_form_value(const GoursatProblem& p, double x, double y);
 
-/// ---- Least-squares kernel systems (the sparse method, over-determined) ----
+// ---- Least-squares kernel systems (the sparse method, over-determined) ----
 /// Conditions that can be imposed together on the lattice discretisation; with more than a
 /// well-posed set, the system is over-determined and solved in least squares by SPQR.
 struct KernelConditions {

@@ -34,12 +34,6 @@
 
 namespace hyperarm {
 
-/// The controller's target for design_tapered(): w_tt = a w_ss + b w_t + cbar w, damper c_d at l.
-struct TaperedControllerTarget {
-  double cbar = -4.0;    ///< the controller target's reaction (< 0)
-  double damping = 0.0;  ///< c_d >= 0, in s's units (w_s(l) = -c_d w_t(l) for the uniform segment)
-};
-
 /// A tapered segment's design: the map, the designs in sigma, and what runs on the arm, in s.
 /// Its outcome (status.hpp): success, or the map's, the observer's or the kernel's failure; its time is the map's, the kernels', the gains' and their check's.
 struct TaperedDesign : Outcome {
@@ -63,12 +57,13 @@ struct TaperedDesign : Outcome {
   }
 };
 
-/// Designs the observer for `target` (and, when given, the controller for `controller`) of the
-/// segment `plant` with `taper`. The observer's kernels use options.kernel (closed forms never
+/// Designs the observer for `target` (and, when given, the controller kernel for the target
+/// `controller`'s cbar and damping; its law type is the closed loop's) of the segment `plant`
+/// with `taper`. The observer's kernels use options.kernel (closed forms never
 /// apply); a failure is the status, with the message.
 TaperedDesign design_tapered(const PlantCoefficients& plant, const Taper& taper, const ObserverTarget& target,
                              const ObserverDesignOptions& options = {},
-                             const std::optional<TaperedControllerTarget>& controller = std::nullopt);
+                             const std::optional<ControllerSpec>& controller = std::nullopt);
 
 /// The controller kernel of a tapered segment in sigma: kappa_ss - kappa_zz = (c~(z) - cbar) kappa,
 /// kappa(s, s) = alpha_0 - (1/2) int_0^s (c~ - cbar), kappa_z(s, 0) = alpha_0 kappa(s, 0).

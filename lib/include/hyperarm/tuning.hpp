@@ -168,28 +168,7 @@ OptimizationResult optimize(const std::vector<Parameter>& params, const Objectiv
                             int n_constraints, const OptimizerOptions& options,
                             const Progress& progress = {});
 
-/// ---- the closed-loop tuning problem ----
-/// The weights of the closed-loop cost's terms.
-struct TuningWeights {
-  double tracking = 1.0;  ///< of int ||q - q^r||^2 dt
-  double effort = 0.01;   ///< of r int tau^2 dt
-  double observer = 0.1;  ///< of int ||q~||^2 dt
-  double noise = 0.0;     ///< of ||k10||_2 + ||k11||_2 + |kappa(l,l)| + ||kappa_s(l,.)||_2
-
-  /// The fields (fields.hpp) and the type's name.
-  static const FieldTable<TuningWeights>& fields() {
-    using S = TuningWeights;
-    constexpr Range weight = Range::nonnegative();
-    static const FieldTable<S> table = {
-        field("tracking", &S::tracking, weight, "1/(rad^2 m s)", "weight of int ||q - q^r||^2"),
-        field("effort", &S::effort, weight, "1/(N^2 m^2 s)", "weight r of int tau^2"),
-        field("observer", &S::observer, weight, "1/(rad^2 m s)", "weight of int ||q~||^2"),
-        field("noise", &S::noise, weight, "", "weight of the gain norms"),
-    };
-    return table;
-  }
-  static constexpr const char* type_name = "TuningWeights";  ///< as messages name the type
-};
+// ---- the closed-loop tuning problem ----
 /// The constraints of a tuning: g_i(x) <= 0 for the torque, the conditioning and the abscissa.
 struct TuningConstraints {
   double tau_max = std::numeric_limits<double>::infinity();  ///< over the run (inf = off)

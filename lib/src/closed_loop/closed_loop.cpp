@@ -141,9 +141,8 @@ bool ClosedLoop::design() {
 }
 
 TaperedDesign design_tapered(const SegmentSpec& spec, bool with_controller) {
-  std::optional<TaperedControllerTarget> ct;
-  if (with_controller) ct = TaperedControllerTarget{.cbar = spec.controller.cbar, .damping = spec.controller.damping};
-  return design_tapered(spec.plant, spec.taper, spec.observer, spec.observer_options, ct);
+  return design_tapered(spec.plant, spec.taper, spec.observer, spec.observer_options,
+                        with_controller ? std::optional(spec.controller) : std::nullopt);
 }
 
 bool ClosedLoop::design_tapered_segment(bool uses_kernel) {

@@ -3,6 +3,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 
@@ -186,6 +187,68 @@ ControllerRun run_controller(const ClosedLoop& configured, const DiscreteControl
                              const ClosedLoop& plant, double t_end, const ControllerStep& step,
                              const std::function<bool()>& stop) {
   return detail::timed([&] { return run_untimed(configured, c, plant, t_end, step, stop); });
+}
+
+namespace {
+// v with three significant digits, as the shortfall's clauses print them.
+std::string three_digits(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+}  // namespace
+
+ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteController& c, double t_end,
+                                 const ControllerStep& step, const std::function<bool()>& stop, double tolerance) {
+  SegmentSpec fine = loop.spec();
+  fine.N = std::max(256, loop.spec().space == SpaceScheme::finite_difference ? 2 * loop.spec().N : 256);
+  fine.space = SpaceScheme::finite_difference;
+  const ClosedLoop plant(fine);
+  if (!plant.ok()) throw std::runtime_error("the fine plant failed: " + plant.message());
+  const ControllerRun r = run_controller(loop, c, plant, t_end, step, stop);
+  ControllerCheck k;
+  k.wall_time_s = r.wall_time_s;
+  if (!r.ok()) {
+    k.status = r.status;
+    k.message = r.message;
+    return k;
+  }
+  const auto relative = [](double e, double scale) { return scale > 0.0 ? e / scale : e; };
+  k.status = Status::success;
+  k.plant = "finite_difference N = " + std::to_string(fine.N);
+  k.t_end = t_end;
+  k.samples = static_cast<int>(r.t.size());
+  k.tolerance = tolerance;
+  k.tip_error = r.tip_error;
+  k.tip_step = r.tip_scale;
+  k.relative_tip_error = r.relative_tip_error();
+  k.torque_error = r.tau_error;
+  k.torque_rms_error = r.tau_rms_error;
+  k.torque_excursion = r.tau_scale;
+  k.relative_torque_error = relative(r.tau_rms_error, r.tau_scale);
+  k.observer_error_gap = r.observer_error_gap;
+  k.observer_error_rms_gap = r.observer_error_rms_gap;
+  k.relative_observer_error_gap = relative(r.observer_error_rms_gap, r.observer_error_scale);
+  k.code_error = r.code_error;
+  k.saturated = r.saturated;
+  const double code_relative = relative(r.code_error, r.tau_scale);
+  const double code_tolerance = c.options.precision == Precision::float32 ? 1e-3 : 1e-9;
+  std::string why;
+  if (r.saturated) why += "the torque saturated (actuator.tau_max), the continuous design is linear; ";
+  if (!(k.relative_tip_error <= tolerance))
+    why += "the tip angle is " + three_digits(k.relative_tip_error) + " of the step off the design's; ";
+  if (!(k.relative_torque_error <= tolerance))
+    why += "the torque is " + three_digits(k.relative_torque_error) +
+           " of its excursion off the design's (root mean square); ";
+  if (!(k.relative_observer_error_gap <= tolerance))
+    why += "the observer error is " + three_digits(k.relative_observer_error_gap) +
+           " of its largest off the design's (root mean square); ";
+  if (!(code_relative <= code_tolerance))
+    why += "the compiled code's torque is " + three_digits(code_relative) + " off the exported matrices'; ";
+  k.passed = why.empty();
+  if (!why.empty()) why.resize(why.size() - 2);
+  k.shortfall = why;
+  return k;
 }
 
 }  // namespace hyperarm

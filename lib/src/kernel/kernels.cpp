@@ -8,6 +8,7 @@
 namespace hyperarm {
 
 void ObserverTarget::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+void ControllerSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)
     : kind_(kind), l_(l), problem_(std::move(problem)), solution_(std::move(solution)) {}

@@ -57,7 +57,7 @@ TaperedDesign failed(TaperedDesign& d, Status s, std::string message, detail::Cl
 
 TaperedDesign design_tapered(const PlantCoefficients& plant, const Taper& taper, const ObserverTarget& target,
                              const ObserverDesignOptions& options,
-                             const std::optional<TaperedControllerTarget>& controller) {
+                             const std::optional<ControllerSpec>& controller) {
   const auto t0 = detail::Clock::now();
   TaperedDesign d;
   d.map = liouville_map(plant, taper);

@@ -25,6 +25,4 @@ const ControlLaw& control_law(ControllerType type) {
                               to_string(type) + "'");
 }
 
-void ControllerSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
-
 }  // namespace hyperarm
