@@ -40,28 +40,12 @@ add_subdirectory(lib)
 add_subdirectory(config)
 add_subdirectory(verification)
 
-# Python (optional): on when the interpreter with numpy, its development files and pybind11 are
-# found; Debian's /usr/bin/python3 is the reference interpreter (pass -DPython3_EXECUTABLE=... for
-# another). Uses the configuration library (config/).
+# Python (optional): on when an interpreter with numpy, its development files and pybind11 are
+# found (cmake/HyperarmPython.cmake says which, or why not). Uses the configuration library.
 set(HYPERARM_WITH_PYTHON OFF)
 if(HYPERARM_BUILD_PYTHON AND NOT HYPERARM_SANITIZE)
-  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python3_EXECUTABLE /usr/bin/python3)
-  endif()
-  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
-  find_package(pybind11 CONFIG QUIET)
-  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
-    set(HYPERARM_WITH_PYTHON ON)
-    # Debian's interpreter reads /usr/local/lib/python3.X/dist-packages; others site-packages.
-    execute_process(COMMAND "${Python3_EXECUTABLE}" -c
-                    "import sys; print('dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages')"
-                    OUTPUT_VARIABLE hyperarm_py_packages OUTPUT_STRIP_TRAILING_WHITESPACE)
-    set(HYPERARM_PYTHON_INSTALL_DIR
-        "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${hyperarm_py_packages}"
-        CACHE STRING "Where the Python package goes, relative to the install prefix")
-  endif()
+  include(HyperarmPython)
 endif()
-message(STATUS "hyperarm: Python ${HYPERARM_WITH_PYTHON} ${Python3_EXECUTABLE}")
 
 if(HYPERARM_BUILD_SOLVERS)
   add_subdirectory(solvers)

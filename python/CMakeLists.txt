@@ -11,7 +11,9 @@ add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp"
 # One binding file per area of the library (src/bind_<area>.cpp, init_<area>), src/common.hpp the
 # helpers they share, src/module.cpp the module.
 file(GLOB hyperarm_binding_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/bind_*.cpp")
-pybind11_add_module(hyperarm_python MODULE src/module.cpp ${hyperarm_binding_sources}
+# NO_EXTRAS: without pybind11's link-time optimisation, whose serial link of the bindings took
+# minutes of every build; the numerical work is in the library, which is not link-time optimised.
+pybind11_add_module(hyperarm_python MODULE NO_EXTRAS src/module.cpp ${hyperarm_binding_sources}
                     "${CMAKE_CURRENT_BINARY_DIR}/hyperarm_docs.hpp")
 target_include_directories(hyperarm_python PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 set_target_properties(hyperarm_python PROPERTIES OUTPUT_NAME _core
