@@ -5,7 +5,8 @@
 OUT_DIR/command-line.md: every command with its options (the command line's own --help) and
 every configuration key (`hyperarm keys --json`: the key registry) with its kind, rule, default,
 unit and help. OUT_DIR/python-api.md: every public name of the `hyperarm` package with its
-signature and docstring (the package must be importable)."""
+signature and docstring (the package must be importable). OUT_DIR/cpp/<header>.md: one page per
+public header, with the include line a user writes."""
 import inspect
 import json
 import re
@@ -47,6 +48,22 @@ def command_line_page(exe):
     return "\n".join(page) + "\n"
 
 
+def block(text):
+    return ["```text", text.rstrip() or "(no docstring)", "```", ""]
+
+
+def members(name, cls):
+    """Every public attribute of a class, each with its whole docstring (properties, methods)."""
+    out = []
+    for member, value in sorted(vars(cls).items()):
+        if member.startswith("_") or member in ("fields", "members"):
+            continue
+        kind = "property" if isinstance(value, property) else "method" if callable(value) else "attribute"
+        doc = inspect.getdoc(value) or ""
+        out += [f"#### {name}.{member}", "", f"*{kind}*", ""] + block(doc)
+    return out
+
+
 def python_page():
     import hyperarm
 
@@ -63,16 +80,36 @@ def python_page():
         doc = inspect.getdoc(obj) or ""
         if kind == "value":
             doc = repr(obj)
-        page += ["```text", doc.rstrip() or "(no docstring)", "```", ""]
+        page += block(doc)
         if inspect.isclass(obj):
-            for member, value in sorted(vars(obj).items()):
-                if member.startswith("_"):
-                    continue
-                mdoc = inspect.getdoc(value) or ""
-                if mdoc:
-                    page += [f"- `{name}.{member}`: {cell(mdoc.splitlines()[0])}"]
-            page.append("")
+            init = inspect.getdoc(obj.__init__) if "__init__" in vars(obj) else ""
+            if init:
+                page += [f"### {name}(...)", ""] + block(init)
+            page += members(name, obj)
+    page += ["## hyperarm.lti", ""] + block(inspect.getdoc(hyperarm.lti) or "")
+    for name, fn in sorted(vars(hyperarm.lti).items()):
+        if inspect.isfunction(fn) and not name.startswith("_") and fn.__module__ == "hyperarm.lti":
+            page += [f"### lti.{name}{inspect.signature(fn)}", ""] + block(inspect.getdoc(fn) or "")
     return "\n".join(page) + "\n"
+
+
+HEADERS = [("lib/include", "hyperarm"), ("config/include", "hyperarm/config"), ("verification/include", "hyperarm")]
+
+
+def cpp_pages(out):
+    """One page per public header: its @file line as the title, the include a user writes, its
+    Doxygen entities (breathe's doxygenfile)."""
+    root = Path(__file__).resolve().parent.parent
+    (out / "cpp").mkdir(parents=True, exist_ok=True)
+    for base, sub in HEADERS:
+        for header in sorted((root / base / sub).glob("*.hpp")):
+            include = f"{sub}/{header.name}"
+            first = header.read_text(encoding="utf-8").split("\n", 3)[:3]
+            brief = next((l[3:].strip() for l in first if l.startswith("/// ") and "@file" not in l), include)
+            title = brief.split(" — ", 1)[1] if " — " in brief else brief
+            page = [f"# {include}", "", title, "", "```cpp", f"#include <{include}>", "```", "",
+                    "```{eval-rst}", f".. doxygenfile:: {include}", "   :project: hyperarm", "```", ""]
+            (out / "cpp" / (include.replace("/", "_") + ".md")).write_text("\n".join(page))
 
 
 def main(exe, out):
@@ -80,6 +117,7 @@ def main(exe, out):
     out.mkdir(parents=True, exist_ok=True)
     (out / "command-line.md").write_text(command_line_page(exe))
     (out / "python-api.md").write_text(python_page())
+    cpp_pages(out)
 
 
 if __name__ == "__main__":

@@ -22,16 +22,23 @@ target_link_libraries(hyperarm_python PRIVATE hyperarm::hyperarm hyperarm::confi
 target_compile_options(hyperarm_python PRIVATE -Wall -Wextra)
 
 # The pure-Python part and the type stubs, copied beside the extension.
-set(hyperarm_python_files __init__.py env.py _core.pyi py.typed)
+set(hyperarm_python_files __init__.py env.py lti.py _core.pyi py.typed)
+# Copied again whenever a source file changes (a target of their own: the module's build does not
+# depend on them).
+set(hyperarm_python_copies "")
 foreach(f IN LISTS hyperarm_python_files)
-  add_custom_command(TARGET hyperarm_python POST_BUILD
+  add_custom_command(OUTPUT "${CMAKE_BINARY_DIR}/python/hyperarm/${f}"
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different
-                             "${CMAKE_CURRENT_SOURCE_DIR}/hyperarm/${f}" "${CMAKE_BINARY_DIR}/python/hyperarm/${f}")
+                             "${CMAKE_CURRENT_SOURCE_DIR}/hyperarm/${f}" "${CMAKE_BINARY_DIR}/python/hyperarm/${f}"
+                     DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/hyperarm/${f}")
+  list(APPEND hyperarm_python_copies "${CMAKE_BINARY_DIR}/python/hyperarm/${f}")
 endforeach()
+add_custom_target(hyperarm_python_files ALL DEPENDS ${hyperarm_python_copies})
+add_dependencies(hyperarm_python hyperarm_python_files)
 
 install(TARGETS hyperarm_python LIBRARY DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
-install(FILES hyperarm/__init__.py hyperarm/env.py hyperarm/_core.pyi hyperarm/py.typed
-        DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
+list(TRANSFORM hyperarm_python_files PREPEND "hyperarm/" OUTPUT_VARIABLE hyperarm_python_paths)
+install(FILES ${hyperarm_python_paths} DESTINATION "${HYPERARM_PYTHON_INSTALL_DIR}/hyperarm")
 
 if(HYPERARM_BUILD_TESTS)
   set(hyperarm_cli_env "")

@@ -27,6 +27,8 @@ def parse(path, docs):
         stripped = line.strip()
         if stripped.startswith("//"):
             text = stripped.lstrip("/").lstrip("<").strip()  # // or Doxygen's /// and ///<
+            if text in ("@{", "@}"):  # Doxygen's member groups: markup, not prose
+                continue
             if not text.startswith(("hyperarm/", "Example", "@file", "@code", "@endcode")):
                 comment.append(text)
             continue

@@ -39,6 +39,9 @@ WARN_IF_UNDOCUMENTED = YES
 DISTRIBUTE_GROUP_DOC = YES
 WARN_AS_ERROR     = FAIL_ON_WARNINGS
 QUIET             = YES
+FULL_PATH_NAMES   = YES
+STRIP_FROM_PATH   = $root/lib/include $root/config/include $root/verification/include
+STRIP_FROM_INC_PATH = $root/lib/include $root/config/include $root/verification/include
 DOXY
 doxygen "$site/Doxyfile"
 

@@ -11,7 +11,7 @@ packages=(
   gnuplot-nox
   libopenmpi-dev openmpi-bin
   python3 python3-dev python3-numpy python3-pytest python3-matplotlib pybind11-dev
-  python3-pip python3-venv python3-setuptools python3-build python3-pandas
+  python3-pip python3-venv python3-setuptools python3-build python3-pandas python3-scipy
   doxygen python3-sphinx python3-breathe python3-myst-parser
 )
 

@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -109,6 +110,16 @@ std::string backbone_dat(const ReportInput& in) {
 }
 
 std::string col(const std::string& name) { return "\"" + name + "\""; }
+// Each law's colour in every figure, far apart (the printed law red, state feedback blue).
+std::string colour(ControllerType law) {
+  switch (law) {
+    case ControllerType::none: return "#7f7f7f";
+    case ControllerType::paper: return "#d62728";
+    case ControllerType::state_feedback: return "#1f77b4";
+    case ControllerType::output_feedback: return "#2ca02c";
+  }
+  return "#000000";
+}
 // A law's name as a figure title (gnuplot reads '_' as a subscript).
 std::string title(std::string name) {
   for (char& c : name)
@@ -156,15 +167,56 @@ std::string eigenvalue_plot(const ReportInput& in) {
   const double size[] = {2.2, 1.7, 1.2, 0.9};
   std::ostringstream gp;
   int drawn = 0;
+  // Each set by its column (strcol(3)): every row of eigenvalues.csv under its header is drawn.
+  const auto set = [](const std::string& name) {
+    return "'eigenvalues.csv' using 1:(strcol(3) eq '" + name + "' ? $2 : NaN)";
+  };
   for (const auto& L : in.laws)
     if (L.law != ControllerType::none && L.ok() && L.spectrum.ok()) {
-      gp << "'< grep ," << to_string(L.law) << "$ eigenvalues.csv' using 1:2 with points pt " << marker[drawn % 4]
-         << " ps " << size[drawn % 4] << " lw 1.5 title '" << title(to_string(L.law)) << "', ";
+      gp << set(to_string(L.law)) << " with points pt " << marker[drawn % 4] << " ps " << size[drawn % 4]
+         << " lw 1.5 lc rgb '" << colour(L.law) << "' title '" << title(to_string(L.law)) << "', ";
       ++drawn;
     }
-  gp << "'< grep ,target$ eigenvalues.csv' using 1:2 with points pt 7 ps 0.6 lc rgb 'black' title 'target "
-        "(observer + controller)'\n";
+  gp << set("target") << " with points pt 7 ps 0.6 lc rgb 'black' title 'target (observer + controller)'\n";
   return gp.str();
+}
+
+// The tip figure's range: every law that settles, and the reference, whole (5 % margin);
+// a law that leaves it (a diverging one) is named so in its title.
+struct TipRange {
+  double lo = 0.0, hi = 0.0;
+};
+TipRange tip_range(const ReportInput& in) {
+  double lo = in.sc.segment.reference.active ? in.sc.segment.reference.tip_angle : 0.0, hi = lo;
+  for (const auto& L : in.laws)
+    if (L.law != ControllerType::none && L.ok() && L.simulation.ok() && L.simulation.settled)
+      for (const auto& x : L.simulation.series)
+        if (std::isfinite(x.ql)) {
+          lo = std::min(lo, x.ql);
+          hi = std::max(hi, x.ql);
+        }
+  const double pad = 0.05 * std::max(hi - lo, 1e-3);
+  return {lo - pad, hi + pad};
+}
+// Whether a law's tip leaves the range.
+bool leaves(const LawRun& L, const TipRange& r) {
+  for (const auto& x : L.simulation.series)
+    if (!(x.ql >= r.lo && x.ql <= r.hi)) return true;
+  return false;
+}
+// The curves of timeseries.csv's columns prefix + <law> of the laws `keep` takes, each law in its
+// colour; against a tip range, a law that leaves it says so in its title.
+template <class Keep>
+std::string law_curves(const ReportInput& in, const std::string& prefix, Keep keep, const TipRange* range) {
+  std::string p;
+  for (const auto& L : in.laws) {
+    if (!keep(L)) continue;
+    const bool off = range != nullptr && leaves(L, *range);
+    p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" +
+         col(prefix + to_string(L.law)) + " with lines" + (p.empty() ? " lw 2" : "") + " lc rgb '" + colour(L.law) +
+         "' title '" + title(to_string(L.law)) + (off ? " (leaves the plot: diverges)" : "") + "'";
+  }
+  return p;
 }
 }  // namespace
 
@@ -172,16 +224,9 @@ std::string figures_script(const ReportInput& in) {
   const auto& sc = in.sc;
   const double rate = in.design.predicted_decay_rate, e0 = in.laws[0].simulation.series.front().observer_error;
   const std::string t_end = fmt_g(sc.simulation.t_end);
-  // Plots of one column per law, by the law's name.
-  auto per_law = [&](const std::string& prefix, auto&& keep) {
-    std::string p;
-    for (const auto& L : in.laws) {
-      if (!keep(L)) continue;
-      p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" +
-           col(prefix + to_string(L.law)) + " with lines" + (p.empty() ? " lw 2" : "") + " title '" +
-           title(to_string(L.law)) + "'";
-    }
-    return p;
+  const TipRange range = tip_range(in);
+  const auto per_law = [&](const std::string& prefix, auto&& keep) {
+    return law_curves(in, prefix, keep, prefix == "tip_" ? &range : nullptr);
   };
   auto controlled = [](const LawRun& L) { return L.law != ControllerType::none; };
   auto backstepping = [](const LawRun& L) { return control_law(L.law).uses_kernel; };
@@ -191,49 +236,49 @@ std::string figures_script(const ReportInput& in) {
      << "  if (fmt eq 'png') { set terminal pngcairo size 900,520 font ',10' } else { set terminal svg size "
         "900,520 "
         "font ',10' }\n"
-     << "  set output 'tip_angle.'.fmt\n  set title 'Tip angle q(t,l) and reference'\n  set xlabel 't'\n"
-     << "  set ylabel 'q(t,l)'\n  set yrange [-1:1.5]\n"
+     << "  set output 'tip_angle.'.fmt\n  set title 'Tip angle q(t,l) and reference'\n  set xlabel 't [s]'\n"
+     << "  set ylabel 'q(t,l) [rad]'\n  set yrange [" << fmt_g(range.lo, 6) << ":" << fmt_g(range.hi, 6) << "]\n"
      << "  plot " << per_law("tip_", controlled) << ", '' using " << col("t") << ":" << col("reference")
      << " with lines dt 2 lw 2 title 'reference'\n  set yrange [*:*]\n"
      << "  set output 'observer_error.'.fmt\n  set title 'Observer error norm and the predicted rate'\n"
-     << "  set logscale y\n  set format y '10^{%L}'\n  set ylabel '||q - q^||'\n"
+     << "  set logscale y\n  set format y '10^{%L}'\n  set ylabel '||q - q\u0302||" << kNormUnit << "' noenhanced\n"
      << "  plot " << per_law("obs_err_", controlled) << ", " << fmt_g(e0, 8) << "*exp(-" << fmt_g(rate, 8)
      << "*x) with lines dt 2 lw 2 title 'predicted exp(-" << fmt_g(rate, 4) << " t)'\n"
      << "  unset logscale y\n  set format y '%g'\n"
-     << "  set output 'torque.'.fmt\n  set title 'Boundary torque tau(t)'\n  set ylabel 'tau'\n";
+     << "  set output 'torque.'.fmt\n  set title 'Boundary torque tau(t)'\n  set ylabel 'tau" << kTorqueUnit << "'\n";
   if (std::isfinite(sc.segment.tau_max)) {
     const std::string lim = fmt_g(sc.segment.tau_max);
     gp << "  set arrow 1 from graph 0, first " << lim << " to graph 1, first " << lim << " nohead dt 2\n"
        << "  set arrow 2 from graph 0, first -" << lim << " to graph 1, first -" << lim << " nohead dt 2\n";
   }
   gp << "  plot " << per_law("tau_", backstepping) << "\n  unset arrow\n"
-     << "  set output 'gains.'.fmt\n  set title 'Observer gains'\n  set xlabel 's'\n  set ylabel 'gain'\n"
+     << "  set output 'gains.'.fmt\n  set title 'Observer gains'\n  set xlabel 's [m]'\n  set ylabel 'gain [1/m]'\n"
      << "  plot 'gains.csv' using \"s\":\"k10\" with lines lw 2 title 'k10 (corrected)', '' using "
         "\"s\":\"k11\" "
         "with lines lw 2 title 'k11 (corrected)', '' using \"s\":\"k10_paper\" with lines dt 2 title 'k10 "
         "(printed)', "
         "'' using \"s\":\"k11_paper\" with lines dt 2 title 'k11 (printed)'\n"
      << "  set output 'eigenvalues.'.fmt\n  set title 'Closed-loop eigenvalues and the target'\n  set xlabel "
-        "'Re'\n"
-     << "  set ylabel 'Im'\n  plot " << eigenvalue_plot(in)
+        "'Re [1/s]'\n"
+     << "  set ylabel 'Im [1/s]'\n  plot " << eigenvalue_plot(in)
      << "  set datafile separator whitespace\n  set datafile nocolumnheaders\n"
      << "  set output 'kernels.'.fmt\n  set multiplot layout 1,2 title 'Observer kernels on their "
         "triangles'\n"
-     << "  set view map\n  set xlabel 'z'\n  set ylabel 's'\n  set size ratio -1\n"
+     << "  set view map\n  set xlabel 'z [m]'\n  set ylabel 's [m]'\n  set size ratio -1\n"
      << "  set title 'k0(s,z), z <= s'\n  splot 'kernel_k0.dat' using 2:1:3 with pm3d notitle\n"
      << "  set title 'k1(s,z), z >= s'\n  splot 'kernel_k1.dat' using 2:1:3 with pm3d notitle\n"
      << "  unset multiplot\n  set size noratio\n  unset view\n"
      << (in.tapered ? "  set datafile separator ','\n  set datafile columnheaders\n"
                       "  set output 'profile.'.fmt\n  set title 'Tapered segment: profiles along the arm'\n"
-                      "  set xlabel 's'\n  set ylabel 'relative to the reference'\n"
+                      "  set xlabel 's [m]'\n  set ylabel 'relative to the reference'\n"
                       "  plot 'profile.csv' using \"s\":\"stiffness\" with lines lw 2 title 'EI / EI_{ref}', "
                       "'' using \"s\":\"inertia\" with lines lw 2 dt 2 title 'I_{rho} / I_{ref}', '' using "
                       "\"s\":\"foundation\" with lines lw 2 title 'c1 / c1_{ref}', '' using \"s\":\"sigma\" "
                       "with lines lw 2 title 'travel time sigma(s)'\n"
                     : "")
      << export_figures(in) << robustness_figures(in)
-     << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << to_string(in.laws[0].law) << ")'\n"
-     << "  set xlabel 'x'\n  set ylabel 'y'\n  set size ratio -1\n"
+     << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << title(to_string(in.laws[0].law)) << ")'\n"
+     << "  set xlabel 'x [m]'\n  set ylabel 'y [m]'\n  set size ratio -1\n"
      << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = "
         "'.sprintf('%.3g', "
      << t_end
@@ -335,8 +380,9 @@ void laws_section(std::ostringstream& md, const ReportInput& in) {
       continue;
     }
     const bool stable = L.spectrum.ok() && L.spectrum.spectral_abscissa < 0;
-    md << "| " << control_law(L.law).label << " | " << fmt_g(L.simulation.settling_time, 4) << " | "
-       << fmt_g(100 * L.simulation.overshoot, 3) << " | " << fmt_g(L.simulation.final_error, 3) << " | "
+    md << "| " << control_law(L.law).label << " | "
+       << (L.simulation.settled ? fmt_g(L.simulation.settling_time, 4) : std::string("not settled")) << " | "
+       << fmt_g(L.simulation.overshoot, 3) << " | " << fmt_g(L.simulation.final_error, 3) << " | "
        << fmt_g(L.simulation.max_abs_tau, 4) << " | "
        << (L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a") << " | "
        << (stable ? "yes" : "**no**") << " |\n";

@@ -59,10 +59,10 @@ std::string export_figures(const ReportInput& in) {
   gp << "  set datafile separator ','\n  set datafile columnheaders\n  set output 'exported.'.fmt\n  set "
         "multiplot layout 1,2 title 'The exported controller at T = "
      << fmt_g(in.exported.controller.options.sample_period) << " s beside the continuous design'\n"
-     << "  set xlabel 't'\n  set ylabel 'q(t,l)'\n  set title 'Tip angle'\n"
+     << "  set xlabel 't [s]'\n  set ylabel 'q(t,l) [rad]'\n  set title 'Tip angle'\n"
      << "  plot 'exported.csv' using 't':'tip_design' with lines lw 3 title 'continuous design', '' using "
         "'t':'tip_exported' with lines lw 1 title 'exported (sampled)'\n"
-     << "  set ylabel 'tau'\n  set title 'Torque'\n"
+     << "  set ylabel 'tau [N m]'\n  set title 'Torque'\n"
      << "  plot 'exported.csv' using 't':'tau_design' with lines lw 3 title 'continuous design', '' using "
         "'t':'tau_exported' with steps lw 1 title 'exported (held)'\n"
      << "  unset multiplot\n  set datafile separator whitespace\n  set datafile nocolumnheaders\n";

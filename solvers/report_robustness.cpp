@@ -67,7 +67,7 @@ std::string robustness_figures(const ReportInput& in) {
   gp << "  unset view\n  unset label 10\n  set xrange [*:*]\n  set datafile separator ','\n  set datafile "
         "columnheaders\n"
      << "  set output 'perturbed.'.fmt\n  set title 'Tip angle on the plant a'' = " << fmt_g(R.perturbation)
-     << " a (the designs use a)'\n  set xlabel 't'\n  set ylabel 'q(t,l)'\n  set yrange [-1:1.5]\n"
+     << " a (the designs use a)'\n  set xlabel 't [s]'\n  set ylabel 'q(t,l) [rad]'\n  set yrange [-1:1.5]\n"
      << "  plot 'perturbed.csv' using \"t\":\"tip_design\" with lines lw 2 title 'scenario design'";
   if (R.has_robust()) gp << ", '' using \"t\":\"tip_robust\" with lines lw 2 title 'robust design'";
   gp << "\n  set yrange [*:*]\n  set datafile separator whitespace\n  set datafile nocolumnheaders\n";

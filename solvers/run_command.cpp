@@ -88,7 +88,8 @@ nlohmann::json per_segment_json(const std::vector<SegmentRun>& arm) {
   for (std::size_t i = 0; i < arm.size(); ++i) {
     const SimulationResult& s = arm[i].sim;
     nlohmann::json one = members_json(
-        s, {"final_error", "max_abs_tau", "settling_time", "observer_decay_rate", "predicted_decay_rate"});
+        s, {"final_error", "max_abs_tau", "settling_time", "settled", "observer_decay_rate", "predicted_decay_rate"});
+    if (!s.settled) one.erase("settling_time");  // none: the record ends before the tip settles
     one["segment"] = i + 1;
     one["l"] = arm[i].spec.plant.l;
     seg.push_back(one);

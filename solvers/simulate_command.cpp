@@ -80,15 +80,18 @@ std::string shapes_csv(const Scenario& sc, const std::vector<SimulationResult>& 
 nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& loops,
                             const std::vector<SimulationResult>& sims, double wall) {
   nlohmann::json seg = nlohmann::json::array();
+  bool settled = true;
   double settle = 0, over = 0, fin = 0, ise = 0, mtau = 0, odr = INFINITY, pdr = INFINITY;
   for (std::size_t i = 0; i < sims.size(); ++i) {
     const auto& s = sims[i];
-    nlohmann::json one = members_json(s, {"settling_time", "overshoot", "final_error", "ise", "max_abs_tau",
-                                           "observer_decay_rate", "predicted_decay_rate", "steps", "scheme",
-                                           "scheme_reason", "wall_time_s"});
+    nlohmann::json one = members_json(s, {"settling_time", "settled", "overshoot", "final_error", "ise",
+                                           "max_abs_tau", "observer_decay_rate", "predicted_decay_rate", "steps",
+                                           "scheme", "scheme_reason", "wall_time_s"});
+    if (!s.settled) one.erase("settling_time");  // none: the record ends before the tip settles
     one["segment"] = i + 1;
     seg.push_back(one);
-    settle = std::max(settle, s.settling_time);
+    settled = settled && s.settled;
+    if (s.settled) settle = std::max(settle, s.settling_time);
     over = std::max(over, s.overshoot);
     fin = std::max(fin, s.final_error);
     ise += s.ise;
@@ -101,7 +104,8 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   j["controller"] = to_string(sc.segment.controller.type);
   j["segments"] = sc.run.segments;
   j["scheme"] = to_string(sims[0].scheme);  // the first segment's; each segment's in per_segment
-  j["settling_time"] = settle;
+  j["settled"] = settled;
+  if (settled) j["settling_time"] = settle;
   j["overshoot"] = over;
   j["final_error"] = fin;
   j["ise"] = ise;
@@ -111,8 +115,7 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   j["wall_time_s"] = wall;
   j["per_segment"] = seg;
   j["reference_torque"] = loops[0].reference_torque();
-  j["projection_error"] =
-      sc.segment.reference.curve ? nlohmann::json(loops[0].projection_error()) : nlohmann::json(nullptr);
+  if (sc.segment.reference.curve) j["projection_error"] = loops[0].projection_error();  // only for a curve
   j["warnings"] = loops[0].observer().warnings;
   j["config"] = to_json(sc.resolved);
   return j;
@@ -141,14 +144,17 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
       (s0.scheme == TimeScheme::exact ? std::string("exact in time") : std::to_string(s0.steps) + " steps (" +
                                                                            to_string(s0.scheme) + ")") +
       (s0.scheme_reason.empty() ? "" : "; " + s0.scheme_reason);
-  char buf[600];
+  const std::string settling = j["settled"].get<bool>()
+                                   ? "settling time " + fmt_g(j["settling_time"].get<double>(), 4) + " s"
+                                   : std::string("not settled by t_end (the tip is outside 2 % of its largest error)");
+  char buf[700];
   std::snprintf(buf, sizeof buf,
                 "hyperarm simulate: %d segment(s), controller %s, %s\n"
-                "  settling time %.4g s, overshoot %.3g, final error %.3e, ISE %.3e, max |tau| %.4g\n"
+                "  %s, overshoot %.3g %% of the step, final error %.3e, ISE %.3e, max |tau| %.4g\n"
                 "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote "
                 "%s/{timeseries.csv,shapes.csv,summary.json}\n",
                 sc.run.segments, to_string(sc.segment.controller.type).c_str(), how.c_str(),
-                j["settling_time"].get<double>(), j["overshoot"].get<double>(),
+                settling.c_str(), j["overshoot"].get<double>(),
                 j["final_error"].get<double>(), j["ise"].get<double>(), j["max_abs_tau"].get<double>(),
                 j["observer_decay_rate"].get<double>(), j["predicted_decay_rate"].get<double>(), wall,
                 out_dir.c_str());

@@ -32,7 +32,7 @@ OUT = os.path.join(WORK, "out")
 DESIGN = {"kernel", "gains", "spectrum", "kernel-system", "simulate"}
 # The time bounds scale for slow builds (CI's sanitizer run sets HYPERARM_TIME_FACTOR=10).
 TIME_FACTOR = float(os.environ.get("HYPERARM_TIME_FACTOR", "1"))
-NULL_ALLOWED = {"projection_error"}  # simulate: null when no reference curve was asked for
+NULL_ALLOWED = set()  # no success carries a null
 
 count = 0
 groups = []

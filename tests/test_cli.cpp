@@ -864,6 +864,7 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"kernel /nonexistent.toml", 2, "does not exist"},
            {"simulat --out x", 2, "unknown command 'simulat'; did you mean 'simulate'?"},
            {"gains --sampels 5", 2, "unknown option '--sampels' for gains; did you mean '--samples'?"},
+           {"gains --set plant.lenght=2", 2, "unknown config key 'plant.lenght' (--set plant.lenght=2); did you mean 'plant.l'?"},
            {"kernel --method marching --grid 32768", 2, "GB, above limits.memory_gb = 16"},
            {"kernel-system --grids 4096", 2, "16785409 unknowns needs about"},
            {"spectrum --system closed_loop --set simulation.N=100000", 2, "order 400004 needs about"},

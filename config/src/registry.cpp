@@ -193,7 +193,32 @@ const Key* find_key(const std::string& key) {
 std::string closest_key(const std::string& key) {
   std::vector<std::string> names;
   for (const auto& k : registry()) names.push_back(k.key);
-  return closest_name(key, names, 3);  // suggest only close spellings
+  if (std::string near = closest_name(key, names, 3); !near.empty()) return near;  // only close spellings
+  // Else a key of the same table whose help names what was written: plant.lenght -> plant.l
+  // ("segment length"), the short keys' meaning spelled out.
+  const std::size_t dot = key.rfind('.');
+  if (dot == std::string::npos || key.size() - dot - 1 < 4) return "";
+  const std::string table = key.substr(0, dot + 1), leaf = key.substr(dot + 1);
+  std::vector<std::string> words;
+  std::vector<const Key*> owners;
+  for (const auto& k : registry()) {
+    if (k.key.rfind(table, 0) != 0) continue;
+    std::string w;
+    for (const char ch : k.help + " ") {
+      if (std::isalpha(static_cast<unsigned char>(ch))) {
+        w += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      } else if (!w.empty()) {
+        if (w.size() >= 4) {
+          words.push_back(w);
+          owners.push_back(&k);
+        }
+        w.clear();
+      }
+    }
+  }
+  const std::string word = closest_name(leaf, words, 2);
+  if (word.empty()) return "";
+  return owners[std::find(words.begin(), words.end(), word) - words.begin()]->key;
 }
 
 std::string key_for_field(const std::string& field) {

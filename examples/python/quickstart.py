@@ -1,7 +1,7 @@
 """The README's Python example: design, prove and simulate one unstable segment (run by CTest)."""
+# readme begin
 import hyperarm as ha
 
-# readme begin
 plant = ha.PlantCoefficients(a=1.0, b=-0.5, c=3.0, d=1.0, l=1.0)  # c > 0: unstable open loop
 design = ha.design_observer(plant, ha.ObserverTarget(cbar=-2.0, theta=0.5))
 proof = ha.error_system_spectrum(design, discretisation="collocation", N=32)

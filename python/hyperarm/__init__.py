@@ -18,6 +18,7 @@ try:
     from ._core import __doc__ as _core_doc  # noqa: F401
     from ._core import __version__  # CMake's project() version, compiled into the extension
     from .env import ArmEnv, Box, VectorArmEnv  # noqa: F401
+    from . import lti  # noqa: F401
 except ImportError as _error:  # an unbuilt, partly built or foreign-interpreter package
     import os as _os
 
@@ -25,7 +26,7 @@ except ImportError as _error:  # an unbuilt, partly built or foreign-interpreter
         "hyperarm: the compiled part (hyperarm/_core*.so) is missing or does not load ("
         + str(_error)
         + "). Install the package with `pip install --no-build-isolation .` from the source "
-        "tree (in a `python3 -m venv --system-site-packages` environment), or build it in place "
+        "tree (in a `/usr/bin/python3 -m venv --system-site-packages` environment, Debian's interpreter with numpy), or build it in place "
         "with `cmake --build build --target hyperarm_python` and use PYTHONPATH=build/python. "
         "This package was imported from " + _os.path.dirname(__file__) + "."
     ) from _error

@@ -7,9 +7,17 @@ policies of one's own: ArmEnv (one arm) and VectorArmEnv (B independent arms).
     >>> policy = env.backstepping_policy()
     >>> obs, reward, terminated, truncated, info = env.step(policy(obs))
 
-gymnasium is not needed; when it is importable, ArmEnv is a gymnasium.Env and the id
-"hyperarm/Arm-v0" is registered. The spaces are Box objects with low, high, shape, dtype, sample()
-and contains().
+gymnasium is not needed. When it is importable, ArmEnv is a gymnasium.Env: its spaces are
+gymnasium.spaces.Box, reset(seed=...) seeds np_random through gymnasium.Env.reset, and the id
+"hyperarm/Arm-v0" is registered (gym.make("hyperarm/Arm-v0", episode_steps=200, ...) takes
+ArmEnv's arguments). Without it the same contract holds with the package's own Box (low, high,
+shape, dtype, seed(), sample(), contains()) and an np_random of numpy's.
+
+The contract: render_mode None by default ('rgb_array' draws the backbone); reset options other
+than 'q0' are refused; an episode terminates when the state is non-finite or max |q| passes
+max_angle, by default DIVERGENCE_ANGLE (1000 rad, far past any bending angle, so that a
+diverging loop ends its episode in tens of periods rather than when the state overflows), and is
+truncated after episode_steps.
 """
 import math
 
@@ -26,6 +34,8 @@ except ImportError:  # pragma: no cover - depends on the environment
     _EnvBase = object
 
 OBSERVATIONS = ("sensors", "estimate", "state")
+DIVERGENCE_ANGLE = 1000.0  # rad: ArmEnv's default max_angle
+RESET_OPTIONS = ("q0",)
 
 
 class Box:
@@ -59,6 +69,13 @@ class Box:
         return "Box(%s, %s, %s, %s)" % (self.low.min(), self.high.max(), self.shape, self.dtype)
 
 
+def _box(low, high, shape):
+    """gymnasium.spaces.Box when gymnasium is importable, else the package's Box."""
+    if _gym is not None:
+        return _gym.spaces.Box(low=low, high=high, shape=tuple(shape), dtype=np.float64)
+    return Box(low, high, shape)
+
+
 _RANDOMIZED = ("a", "b", "c", "d")
 
 
@@ -83,7 +100,7 @@ def _options(scenario, observe, episode_steps, sample_period, dt, torque_limit, 
         raise ValueError("weights must be (w_tracking, w_effort), got %r" % (weights,))
     o = dict(observe=observe, episode_steps=episode_steps, sample_period=period, dt=0.0 if dt is None else dt,
              torque_limit=limit, sensor_noise=-1.0 if sensor_noise is None else sensor_noise,
-             reward=reward, w_tracking=tuple(weights)[0], w_effort=tuple(weights)[1], max_angle=0.0 if max_angle is None else max_angle)
+             reward=reward, w_tracking=tuple(weights)[0], w_effort=tuple(weights)[1], max_angle=0.0 if max_angle is None or math.isinf(max_angle) else max_angle)
     for name, r in dict(randomize or {}).items():
         if name not in _RANDOMIZED:
             raise ValueError("randomize takes the coefficients a, b, c, d, got %r" % (name,))
@@ -135,14 +152,16 @@ class ArmEnv(_EnvBase):
         scenario's tuning.weights tracking and effort).
     reward: 'tuning' (the tracking term ||q - q^r||^2 over each segment, the tuning objective's) or
         'tip' (the tip's error (q(l) - q^r(l))^2 in its place).
-    max_angle: terminated when max |q| exceeds it (None = never); a diverged state terminates too.
+    max_angle: terminated when max |q| exceeds it [rad] (default DIVERGENCE_ANGLE; math.inf =
+        only a non-finite state terminates).
+    render_mode: None (the default) or 'rgb_array'.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, scenario=None, observe="sensors", episode_steps=500, sample_period=None, dt=None,
-                 torque_limit=None, sensor_noise=None, randomize=None, weights=None, max_angle=None,
-                 reward="tuning", render_mode="rgb_array", render_size=(240, 240)):
+                 torque_limit=None, sensor_noise=None, randomize=None, weights=None, max_angle=DIVERGENCE_ANGLE,
+                 reward="tuning", render_mode=None, render_size=(240, 240)):
         if observe not in OBSERVATIONS:
             raise ValueError("observe must be one of %s, got %r" % (", ".join(OBSERVATIONS), observe))
         if render_mode not in (None, "rgb_array"):
@@ -159,11 +178,22 @@ class ArmEnv(_EnvBase):
         self.randomize = dict(randomize or {})
         self._env = _core.ArmEnvCore(_segments(self.scenario), **self.options)
         n = self._env.action_size
-        self.action_space = Box(-self.torque_limit, self.torque_limit, (n,))
-        self.observation_space = Box(-np.inf, np.inf, (self._env.observation_size,))
+        self.action_space = _box(-self.torque_limit, self.torque_limit, (n,))
+        self.observation_space = _box(-np.inf, np.inf, (self._env.observation_size,))
         self._lengths = [s.plant.l for s in _segments(self.scenario)]
         self._steps = 0
         self._rng_seeded = False
+        if _gym is None:
+            self._np_random = None
+
+    if _gym is None:
+        @property
+        def np_random(self):
+            """The environment's numpy Generator (gymnasium.Env's, without gymnasium): seeded by
+            reset(seed=...), else from fresh entropy on first use."""
+            if self._np_random is None:
+                self._np_random = np.random.default_rng()
+            return self._np_random
 
     @property
     def arm(self):
@@ -179,11 +209,20 @@ class ArmEnv(_EnvBase):
         """A new episode: the arm at its initial state (the scenario's shape, at rest; options
         {'q0': [profile per segment]} for another) and, when randomising, a true plant drawn for it.
         With a seed the environment's generator restarts from it; without, the next episode.
-        Returns (observation, info)."""
+        Returns (observation, info). Options other than 'q0' are refused (ValueError)."""
+        unknown = sorted(set(options or {}) - set(RESET_OPTIONS))
+        if unknown:
+            raise ValueError("ArmEnv.reset: unknown option(s) %s (it takes %s)" % (", ".join(map(repr, unknown)),
+                                                                                 ", ".join(RESET_OPTIONS)))
+        given = seed
         if seed is None and not self._rng_seeded:
-            seed = int(np.random.SeedSequence().entropy % (2**63))
+            seed = int(self.np_random.integers(0, 2**63 - 1))
         q0 = (options or {}).get("q0")
-        obs = self._env.reset(seed, q0)
+        obs = self._env.reset(seed, q0)  # checks the seed and the profiles first
+        if _gym is not None:
+            super().reset(seed=given)  # np_random, as gymnasium seeds it
+        elif given is not None:
+            self._np_random = np.random.default_rng(given)
         if seed is not None:
             self.action_space.seed(seed)
             self._rng_seeded = True
@@ -218,7 +257,9 @@ class ArmEnv(_EnvBase):
 
     def render(self):
         """The arm's backbone (every segment joined, from its base at the left) as an RGB array of
-        render_size, uint8."""
+        render_size, uint8, with render_mode 'rgb_array'; None with render_mode None."""
+        if self.render_mode is None:
+            return None
         h, w = self.render_size
         img = np.full((h, w, 3), 255, dtype=np.uint8)
         arm = self._env.arm
@@ -248,7 +289,7 @@ class VectorArmEnv:
 
     def __init__(self, scenario=None, num_envs=8, threads=0, observe="sensors", episode_steps=500,
                  sample_period=None, dt=None, torque_limit=None, sensor_noise=None, randomize=None, weights=None,
-                 max_angle=None, reward="tuning"):
+                 max_angle=DIVERGENCE_ANGLE, reward="tuning"):
         if observe not in OBSERVATIONS:
             raise ValueError("observe must be one of %s, got %r" % (", ".join(OBSERVATIONS), observe))
         self.scenario = scenario if scenario is not None else _core.load_config(None, [])

@@ -62,6 +62,20 @@ void bind_loop(py::module_& m) {
           "matrix", [](const ClosedLoop& c) { return as_matrix(Eigen::MatrixXd(c.matrix())); },
           "M as a dense array (size x size)")
       .def_property_readonly("forcing", [](const ClosedLoop& c) { return as_array(c.forcing()); })
+      .def(
+          "open_matrix", [](const ClosedLoop& c) { return as_matrix(Eigen::MatrixXd(c.open_matrix())); },
+          "plant + observer with the sensors and the torque as inputs, dense (size x size)")
+      .def_property_readonly("input_y", [](const ClosedLoop& c) { return as_matrix(c.input_y()); },
+                             "B_y (size x 2): the sensors' entry into the observer")
+      .def_property_readonly("input_tau", [](const ClosedLoop& c) { return as_array(c.input_tau()); },
+                             "B_tau (size): the tip torque's entry into plant and observer")
+      .def(
+          "law",
+          [](const ClosedLoop& c) {
+            return py::make_tuple(as_array(Eigen::VectorXd(c.law_x().transpose())),
+                                  as_array(Eigen::VectorXd(c.law_y().transpose())), c.law_offset());
+          },
+          "(K_x, K_y, tau_0): the law tau = K_x x + K_y y + tau_0, y = (q(0), q(l))")
       .def("initial_state", [](const ClosedLoop& c) { return as_array(c.initial_state()); })
       .def(
           "builtin_law",

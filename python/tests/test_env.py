@@ -81,9 +81,12 @@ def test_gymnasium_contract():
         assert truncated and k == 19  # the episode length
         with pytest.raises(RuntimeError, match="reset"):
             env.step(np.zeros(1))
-        img = env.render()
-        assert img.shape == (240, 240, 3) and img.dtype == np.uint8 and (img < 255).any()
+        assert env.render_mode is None and env.render() is None  # gymnasium's default
         env.close()
+        drawn = ha.ArmEnv(scenario(), observe=observe, episode_steps=20, render_mode="rgb_array")
+        drawn.reset(seed=1)
+        img = drawn.render()
+        assert img.shape == (240, 240, 3) and img.dtype == np.uint8 and (img < 255).any()
         # Determinism under a seed, as the env checker asks: the same seed, the same sampled
         # actions and observations.
         runs = []
@@ -265,3 +268,38 @@ def test_the_policies_example_runs(tmp_path):
     numbers = [float(x) for x in re.findall(r"-?\d+\.\d+", out)]
     assert len(numbers) >= 12 and all(np.isfinite(numbers))
     assert "milder segment" in out and "within +-20 %" in out
+
+
+def test_the_contract_without_or_with_gymnasium():
+    """What gymnasium asks of an env, stated here so that it holds without gymnasium too: a seeded
+    np_random (the same seed, the same draws), unknown reset options refused, a diverging loop
+    terminated at the documented threshold within tens of periods, not at overflow; and where
+    gymnasium is importable, its spaces, its env checker and gym.make with ArmEnv's arguments."""
+    from hyperarm import env as env_module
+    env = ha.ArmEnv(scenario("controller.type=none"), observe="state", episode_steps=100000)
+    env.reset(seed=5)
+    first = env.np_random.random(3)
+    env.reset(seed=5)
+    assert np.array_equal(first, env.np_random.random(3))
+    with pytest.raises(ValueError, match="unknown option.*'q_0'.*q0"):
+        env.reset(options={"q_0": [0.1]})
+    env.reset(seed=0)
+    periods, terminated = 0, False
+    while not terminated:
+        obs, reward, terminated, truncated, info = env.step(np.zeros(1))
+        periods += 1
+        assert not truncated and periods < 10000
+    n = len(obs) // 2
+    assert np.max(np.abs(obs[:n])) > env_module.DIVERGENCE_ANGLE and np.all(np.isfinite(obs))
+    assert periods < 2000, periods  # the threshold, not the overflow (47,091 periods)
+    try:
+        import gymnasium as gym
+        from gymnasium.utils.env_checker import check_env
+    except ImportError:
+        assert isinstance(env.action_space, env_module.Box)
+        return
+    assert isinstance(env, gym.Env) and isinstance(env.action_space, gym.spaces.Box)
+    check_env(ha.ArmEnv(scenario(), episode_steps=20), skip_render_check=True)
+    made = gym.make("hyperarm/Arm-v0", episode_steps=7)
+    made.reset(seed=0)
+    assert made.unwrapped.episode_steps == 7

@@ -310,7 +310,9 @@ void tapered_studies(bool quick, std::vector<VerificationStudy>& out) {
   out.push_back(algebraic("tapered_plant_time", tm, 2));
   auto spec = [](SpaceScheme space, int N) {
     SegmentSpec s = default_scenario();
-    s.taper = Taper{.law = TaperLaw::cone, .radius_ratio = 0.5};
+    s.taper = Taper{};
+    s.taper.law = TaperLaw::cone;
+    s.taper.radius_ratio = 0.5;
     s.space = space;
     s.N = N;
     return s;

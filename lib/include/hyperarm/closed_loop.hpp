@@ -294,7 +294,7 @@ struct SimulationOptions {
   TimeScheme scheme = TimeScheme::automatic;  ///< integrate.hpp
   double output_interval = 0.05;  ///< rounded to whole steps
   std::vector<double> shape_times;  ///< in [0, t_end]
-  double max_steps = 1e8;  ///< refused before any work
+  long long max_steps = 100000000;  ///< refused before any work
   /// Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
   /// status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
@@ -358,7 +358,8 @@ struct SimulationResult : Outcome {
   std::vector<TimeSample> series;
   std::vector<std::pair<double, std::vector<double>>> shapes;
   /// From the recorded series (metrics.hpp):
-  double settling_time = 0;
+  double settling_time = 0;  ///< NaN when not settled
+  bool settled = false;
   double overshoot = 0;
   double final_error = 0;
   /// Integrated over every step (trapezoid in time):
@@ -377,8 +378,9 @@ struct SimulationResult : Outcome {
       member("scheme_reason", &R::scheme_reason, "", "why, when simulation.scheme = auto chose it"),
       member("series", &R::series, "", "every output_interval, from t = 0"),
       member("shapes", &R::shapes, "", "(t, q(t, s_j))"),
-      member("settling_time", &R::settling_time, "s", "last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value"),
-      member("overshoot", &R::overshoot, "", "max excursion beyond the reference, relative to the initial tip error"),
+      member("settling_time", &R::settling_time, "s", "last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value (NaN when not settled)"),
+      member("settled", &R::settled, "", "|q(l) - q^r(l)| is within that 2 % at t_end"),
+      member("overshoot", &R::overshoot, "%", "max excursion beyond the reference, in per cent of the initial tip error (python-control's step_info)"),
       member("final_error", &R::final_error, "", "||q - q^r|| at t_end"),
       member("ise", &R::ise, "", "int ||q - q^r||^2 dt"),
       member("effort", &R::effort, "", "int tau^2 dt"),

@@ -200,7 +200,10 @@ template <class S, class E>
 constexpr FieldOps<S> enums_ops{
     [](const S& s, const Field<S>& f) -> std::optional<FieldValue> {
       std::string t;
-      for (E e : s.*member_of<S, std::vector<E>>(f)) t += (t.empty() ? "" : ",") + to_string(e);
+      for (E e : s.*member_of<S, std::vector<E>>(f)) {
+        if (!t.empty()) t += ',';
+        t += to_string(e);
+      }
       return t;
     },
     [](S& s, const FieldValue& v, const Field<S>& f) {

@@ -10,8 +10,8 @@
 ///     tip_error.push_back(std::exp(-t.back()) * std::cos(3 * t.back()));
 ///     observer_error.push_back(std::exp(-0.5 * t.back()));
 ///   }
-///   double ts = hyperarm::settling_time(t, tip_error);  // 2 % band
-///   double os = hyperarm::overshoot(tip_error);         // relative to tip_error[0]
+///   double ts = hyperarm::settling_time(t, tip_error);  // 2 % band (NaN: not settled)
+///   double os = hyperarm::overshoot(tip_error);         // per cent of the step |tip_error[0]|
 ///   double rate = hyperarm::decay_rate(t, observer_error, 0.25 * t.back());
 /// @endcode
 #pragma once
@@ -20,10 +20,13 @@
 
 namespace hyperarm {
 
-/// The last recorded time at which |e| exceeds `fraction` of max |e| (0 when it never does).
+/// The last recorded time at which |e| exceeds `fraction` of max |e| (0 when it never does); NaN
+/// when the last sample itself exceeds it: the record ends before e settles (a diverging run's
+/// largest |e| is its last), so there is no settling time to report.
 double settling_time(const std::vector<double>& t, const std::vector<double>& e, double fraction = 0.02);
 
-/// The largest excursion of e beyond zero on the side opposite to e[0], relative to |e[0]|
+/// The largest excursion of e beyond zero on the side opposite to e[0], in per cent of |e[0]|:
+/// for the error e = y - y_final of a step from y(0), python-control's step_info overshoot
 /// (0 when |e[0]| <= kAtReference: a tip that starts at its reference has nothing to overshoot,
 /// and dividing by round-off would report 1e16).
 inline constexpr double kAtReference = 1e-9;

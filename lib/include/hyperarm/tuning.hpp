@@ -222,7 +222,7 @@ struct TuningSpec {
                                .scheme = TimeScheme::automatic,
                                .output_interval = 0.05,
                                .shape_times = {},
-                               .max_steps = 1e8,
+                               .max_steps = SimulationOptions{}.max_steps,
                                .stop = {},
                                .law = {}};
   std::vector<Parameter> parameters;  ///< the design parameters (tunable_parameters()) and their bounds

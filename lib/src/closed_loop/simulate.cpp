@@ -26,9 +26,10 @@ struct StepPlan {
   double dt = 0.0;
   long long every = 1;  // record every this many steps
 };
-// Every number a simulation reports is finite (else it is a numerical failure, not a success).
+// Every number a simulation reports is finite, else it is a numerical failure, not a success (the
+// settling time is NaN by design when the run did not settle: settled says so).
 bool all_finite(const SimulationResult& r) {
-  for (double v : {r.ise, r.effort, r.observer_ise, r.max_abs_tau, r.settling_time, r.overshoot, r.final_error,
+  for (double v : {r.ise, r.effort, r.observer_ise, r.max_abs_tau, r.overshoot, r.final_error,
                    r.observer_decay_rate})
     if (!std::isfinite(v)) return false;
   return true;
@@ -193,6 +194,7 @@ void series_metrics(const ClosedLoop& loop, double t_end, SimulationResult& res)
     obs.push_back(s.observer_error);
   }
   res.settling_time = settling_time(t, tip);
+  res.settled = !std::isnan(res.settling_time);
   res.overshoot = overshoot(tip);
   res.final_error = res.series.back().tracking_error;
   res.observer_decay_rate = decay_rate(t, obs, 0.25 * t_end);

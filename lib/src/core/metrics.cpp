@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace hyperarm {
@@ -14,6 +15,7 @@ double settling_time(const std::vector<double>& t, const std::vector<double>& e,
   double ts = 0.0;
   for (std::size_t k = 0; k < t.size(); ++k)
     if (std::abs(e[k]) > band) ts = t[k];
+  if (!e.empty() && std::abs(e.back()) > band) return std::numeric_limits<double>::quiet_NaN();
   return ts;
 }
 
@@ -22,7 +24,7 @@ double overshoot(const std::vector<double>& e) {
   const double side = e.front() > 0 ? 1.0 : -1.0;
   double over = 0.0;
   for (double v : e) over = std::max(over, -v * side);
-  return over / std::abs(e.front());
+  return 100.0 * over / std::abs(e.front());
 }
 
 double decay_rate(const std::vector<double>& t, const std::vector<double>& v, double t_from, double floor) {

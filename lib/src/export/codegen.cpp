@@ -29,7 +29,7 @@ std::string array(const std::string& name, const Eigen::MatrixXd& M, Precision p
   std::ostringstream os;
   os << "static const @REAL@ " << name;
   for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    os << (r == 0 ? "[" + std::to_string(M.rows()) + "][" + std::to_string(M.cols()) + "] = {\n" : "");
+    if (r == 0) os << '[' << M.rows() << "][" << M.cols() << "] = {\n";
     os << "  {";
     for (Eigen::Index k = 0; k < M.cols(); ++k) os << (k ? ", " : "") << literal(M(r, k), p);
     os << "}" << (r + 1 < M.rows() ? ",\n" : "\n};\n");

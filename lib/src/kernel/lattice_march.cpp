@@ -226,7 +226,6 @@ EdgeData edge_data(const GoursatProblem& prob, const Lattice& lat, const NodeDat
 
 bool march_with(const GoursatProblem& prob, const Lattice& lat, const NodeData& nd, std::vector<double>& G,
                 GoursatSummary& s) {
-  const int M = lat.M;
   const double H = lat.H, c = H * H / 16.0;
   const bool by_line = nd.lam_kind == NodeData::Lam::line_x || nd.lam_kind == NodeData::Lam::line_y;
   const LineCoefficients lc = by_line ? LineCoefficients(nd, c) : LineCoefficients(NodeData{}, c);
