@@ -5,8 +5,7 @@
 OUT_DIR/command-line.md: every command with its options (the command line's own --help) and
 every configuration key (`hyperarm keys --json`: the key registry) with its kind, rule, default,
 unit and help. OUT_DIR/python-api.md: every public name of the `hyperarm` package with its
-signature and docstring (the package must be importable). OUT_DIR/cpp/<header>.md: one page per
-public header, with the include line a user writes."""
+signature and docstring (the package must be importable)."""
 import inspect
 import json
 import re
@@ -93,31 +92,11 @@ def python_page():
     return "\n".join(page) + "\n"
 
 
-HEADERS = [("lib/include", "hyperarm"), ("config/include", "hyperarm/config"), ("verification/include", "hyperarm")]
-
-
-def cpp_pages(out):
-    """One page per public header: its @file line as the title, the include a user writes, its
-    Doxygen entities (breathe's doxygenfile)."""
-    root = Path(__file__).resolve().parent.parent
-    (out / "cpp").mkdir(parents=True, exist_ok=True)
-    for base, sub in HEADERS:
-        for header in sorted((root / base / sub).glob("*.hpp")):
-            include = f"{sub}/{header.name}"
-            first = header.read_text(encoding="utf-8").split("\n", 3)[:3]
-            brief = next((l[3:].strip() for l in first if l.startswith("/// ") and "@file" not in l), include)
-            title = brief.split(" — ", 1)[1] if " — " in brief else brief
-            page = [f"# {include}", "", title, "", "```cpp", f"#include <{include}>", "```", "",
-                    "```{eval-rst}", f".. doxygenfile:: {include}", "   :project: hyperarm", "```", ""]
-            (out / "cpp" / (include.replace("/", "_") + ".md")).write_text("\n".join(page))
-
-
 def main(exe, out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "command-line.md").write_text(command_line_page(exe))
     (out / "python-api.md").write_text(python_page())
-    cpp_pages(out)
 
 
 if __name__ == "__main__":
