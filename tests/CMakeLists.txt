@@ -113,3 +113,11 @@ add_test(NAME install_and_consume
                  -DWORK=${PROJECT_BINARY_DIR}/install-test "-DPYTHON=$<IF:$<BOOL:${HYPERARM_WITH_PYTHON}>,${Python3_EXECUTABLE},>"
                  "-DPYDIR=${HYPERARM_PYTHON_INSTALL_DIR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES LABELS package TIMEOUT 600)
+
+# The interpreter the Python module is built for: one without numpy switches Python off with a
+# message, never stopping the configuration (cmake/HyperarmPython.cmake).
+add_test(NAME python_finder
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/python-finder-test
+                 "-DSYSTEM_PYTHON=$<$<STREQUAL:${Python3_EXECUTABLE},/usr/bin/python3>:/usr/bin/python3>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/python_finder_test.cmake)
+set_tests_properties(python_finder PROPERTIES LABELS package TIMEOUT 300)
