@@ -22,7 +22,7 @@ target_link_libraries(hyperarm_python PRIVATE hyperarm::hyperarm hyperarm::confi
 target_compile_options(hyperarm_python PRIVATE -Wall -Wextra)
 
 # The pure-Python part and the type stubs, copied beside the extension.
-set(hyperarm_python_files __init__.py env.py lti.py _core.pyi py.typed)
+set(hyperarm_python_files __init__.py _arguments.py env.py lti.py _core.pyi py.typed)
 # Copied again whenever a source file changes (a target of their own: the module's build does not
 # depend on them).
 set(hyperarm_python_copies "")

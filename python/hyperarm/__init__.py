@@ -19,6 +19,8 @@ try:
     from ._core import __version__  # CMake's project() version, compiled into the extension
     from .env import ArmEnv, Box, VectorArmEnv  # noqa: F401
     from . import lti  # noqa: F401
+    from . import _core as _core_module
+    from ._arguments import readable as _readable
 except ImportError as _error:  # an unbuilt, partly built or foreign-interpreter package
     import os as _os
 
@@ -164,3 +166,11 @@ def sweep(over, config=None, set=(), N=None, threads=None, radius=False):
     out["status"] = [r[1] for r in rows]
     out["message"] = [r[2] for r in rows]
     return out
+
+
+# The library's functions with readable errors for arguments of the wrong type (_arguments.py).
+for _name in [n for n in dir(_core_module) if not n.startswith("_")]:
+    _fn = getattr(_core_module, _name)
+    if type(_fn).__name__ == "builtin_function_or_method" and globals().get(_name) is _fn:
+        globals()[_name] = _readable(_fn, _core_module)
+del _name, _fn
