@@ -280,12 +280,25 @@ class ArmEnv(_EnvBase):
         pass
 
 
-class VectorArmEnv:
+_VectorBase = _gym.vector.VectorEnv if _gym is not None and hasattr(_gym, "vector") else object
+
+
+class VectorArmEnv(_VectorBase):
     """num_envs independent arms stepped together on threads (the library's VectorArmEnv): actions
     of shape (num_envs, segments) in, arrays with a leading num_envs axis out. reset(seed) starts
     environment k from seed + k, so that environment k is ArmEnv(...).reset(seed=seed + k) on any
-    thread count. A finished episode is reset in the same step (the next episode of that
-    environment); its last observation is info['final_observation'][k] (None for the others)."""
+    thread count.
+
+    Autoreset in the same step (gymnasium's "same-step" mode): a finished episode is reset within
+    the step that ends it, whose observation is then the next episode's first. Its last
+    observation is info['final_observation'][k], with the mask info['_final_observation'] (True
+    where an episode ended) and info['final_info'] / info['_final_info'] the same way, as
+    gymnasium's vector envs give them. Where gymnasium is importable this is a
+    gymnasium.vector.VectorEnv with gymnasium's Box spaces: single_observation_space,
+    single_action_space, and their batches observation_space and action_space."""
+
+    metadata = {"autoreset_mode": "same-step", "render_modes": []}
+    render_mode = None
 
     def __init__(self, scenario=None, num_envs=8, threads=0, observe="sensors", episode_steps=500,
                  sample_period=None, dt=None, torque_limit=None, sensor_noise=None, randomize=None, weights=None,
@@ -302,10 +315,10 @@ class VectorArmEnv:
         self.torque_limit = float(self.options["torque_limit"])
         self._env = _core.VectorArmEnvCore(_segments(self.scenario), num_envs, threads, **self.options)
         first = self._env.env(0)
-        self.single_observation_space = Box(-np.inf, np.inf, (first.observation_size,))
-        self.single_action_space = Box(-self.torque_limit, self.torque_limit, (first.action_size,))
-        self.observation_space = Box(-np.inf, np.inf, (num_envs, first.observation_size))
-        self.action_space = Box(-self.torque_limit, self.torque_limit, (num_envs, first.action_size))
+        self.single_observation_space = _box(-np.inf, np.inf, (first.observation_size,))
+        self.single_action_space = _box(-self.torque_limit, self.torque_limit, (first.action_size,))
+        self.observation_space = _box(-np.inf, np.inf, (num_envs, first.observation_size))
+        self.action_space = _box(-self.torque_limit, self.torque_limit, (num_envs, first.action_size))
 
     @property
     def threads(self):
@@ -325,12 +338,15 @@ class VectorArmEnv:
         """Every arm one period. Returns (observations, rewards, terminated, truncated, info)."""
         obs, rewards, terminated, truncated = self._env.step(actions)
         info = {}
-        ended = np.flatnonzero(terminated | truncated)
-        if ended.size:
-            finals = [None] * self.num_envs
-            for k in ended:
+        mask = np.asarray(terminated | truncated, dtype=bool)
+        if mask.any():
+            finals = np.empty(self.num_envs, dtype=object)
+            final_info = np.empty(self.num_envs, dtype=object)
+            for k in np.flatnonzero(mask):
                 finals[k] = self._env.final_observation(int(k))
-            info["final_observation"] = finals
+                final_info[k] = {}
+            info["final_observation"], info["_final_observation"] = finals, mask
+            info["final_info"], info["_final_info"] = final_info, mask.copy()
         return obs, rewards, terminated, truncated, info
 
     def backstepping_policy(self):

@@ -127,6 +127,8 @@ def test_vector_env_is_single_envs():
     singles = [ha.ArmEnv(scenario(), observe="estimate", episode_steps=10) for _ in range(3)]
     obs, _ = vec.reset(seed=10)
     assert obs.shape == (3, 68)
+    assert vec.single_observation_space.shape == (68,) and vec.observation_space.shape == (3, 68)
+    assert vec.single_action_space.shape == (1,) and vec.action_space.shape == (3, 1)
     for k, e in enumerate(singles):
         o, _ = e.reset(seed=10 + k)
         assert np.array_equal(o, obs[k])
@@ -137,8 +139,11 @@ def test_vector_env_is_single_envs():
         for k, e in enumerate(singles):
             o, r, te, tr, _ = e.step(actions[k])
             assert r == rew[k] and te == term[k] and tr == trunc[k]
-            if te or tr:
+            ended = bool(te or tr)
+            assert ended == bool(info.get("_final_observation", np.zeros(3, bool))[k])  # gymnasium's mask
+            if ended:
                 assert np.array_equal(info["final_observation"][k], o)
+                assert info["_final_info"][k] and info["final_info"][k] == {}
                 o, _ = e.reset()
             assert np.array_equal(o, obs[k])
 
