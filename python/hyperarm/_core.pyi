@@ -1382,6 +1382,7 @@ class RobustnessStudy:
 
 class Scenario:
     """A TOML configuration, resolved (the command line's keys)"""
+    def __repr__(self: Scenario) -> str: ...
     @property
     def arm(self) -> List[SegmentSpec]: ...
     @property

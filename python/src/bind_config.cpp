@@ -5,13 +5,28 @@ namespace hyperarm::python {
 
 void init_config(py::module_& m) {
   py::class_<config::Scenario> sc(m, "Scenario", D("Scenario", "A TOML configuration, resolved (the command line's keys)"));
-  sc.def_readonly("segment", &config::Scenario::segment)
+  sc.def_readonly("segment", &config::Scenario::segment,
+                  "the (first) segment's SegmentSpec: what ClosedLoop(scenario.segment) designs")
       .def_property_readonly("plant", &config::Scenario::plant)
       .def_property_readonly("observer", &config::Scenario::observer)
-      .def_readonly("arm", &config::Scenario::arm)
-      .def_readonly("tuning", &config::Scenario::tuning)
-      .def_readonly("spectrum_options", &config::Scenario::spectrum_options)
-      .def_readonly("robustness", &config::Scenario::robustness)
+      .def_readonly("arm", &config::Scenario::arm, "every segment's SegmentSpec, base first (empty: one segment)")
+      .def_readonly("tuning", &config::Scenario::tuning, "tuning.*: the TuningSpec of tune(scenario.segment, ...)")
+      .def_readonly("spectrum_options", &config::Scenario::spectrum_options, "spectrum.*: the SpectrumOptions")
+      .def_readonly("robustness", &config::Scenario::robustness, "robustness.*: the RobustnessOptions")
+      .def("__repr__",
+           [](const config::Scenario& s) {
+             // The keys that differ from the defaults, as --set would write them.
+             static const config::Scenario defaults = config::load_scenario("", {});
+             std::string changed;
+             for (const auto& [k, v] : s.resolved) {
+               const auto d = defaults.resolved.find(k);
+               if (d != defaults.resolved.end() && d->second == v) continue;
+               std::string text;
+               std::visit([&](const auto& x) { text = py::str(py::cast(x)); }, v);
+               changed += (changed.empty() ? "" : ", ") + k + "=" + text;
+             }
+             return "Scenario(" + (changed.empty() ? std::string("the defaults") : changed) + ")";
+           })
       .def_property_readonly(
           "export_options", [](const config::Scenario& s) { return keywords_of(s.export_options); },
           "export.*: the keywords of export_controller(loop, **scenario.export_options)")

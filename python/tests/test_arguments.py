@@ -27,3 +27,10 @@ def test_a_correct_call_is_untouched_and_value_types_compare_by_value():
     assert ha.PlantCoefficients(a=2.0) == ha.PlantCoefficients(a=2.0)
     assert ha.PlantCoefficients(a=2.0) != ha.PlantCoefficients(a=2.5)
     assert ha.design_observer.__doc__  # the docstring survives the wrapper
+
+
+def test_a_scenario_shows_what_differs_from_the_defaults():
+    assert repr(ha.load_config(None, [])) == "Scenario(the defaults)"
+    assert repr(ha.load_config(None, ["plant.c=2", "controller.type=paper"])) == \
+        "Scenario(controller.type=paper, plant.c=2.0)"
+    assert "SegmentSpec" in type(ha.Scenario).__dict__.get("segment", ha.Scenario.segment).__doc__
