@@ -144,6 +144,42 @@ std::string profile_csv(const ReportInput& in) {
 
 }  // namespace
 
+namespace {
+// Whether the tip error is smaller over the last quarter of the run than before it.
+bool stays(const SimulationResult& run, double reference) {
+  if (!run.ok() || run.series.size() < 4) return false;
+  const std::size_t quarter = run.series.size() * 3 / 4;
+  double before = 0.0, after = 0.0;
+  for (std::size_t k = 0; k < run.series.size(); ++k)
+    (k < quarter ? before : after) = std::max(k < quarter ? before : after, std::abs(run.series[k].ql - reference));
+  return std::isfinite(after) && after < before;
+}
+}  // namespace
+
+std::string tip_range(const std::vector<const SimulationResult*>& runs, double reference) {
+  double lo = reference, hi = reference;
+  bool any = false;
+  for (const SimulationResult* r : runs)
+    if (stays(*r, reference)) {
+      any = true;
+      for (const auto& x : r->series) {
+        lo = std::min(lo, x.ql);
+        hi = std::max(hi, x.ql);
+      }
+    }
+  if (!any) return "*:*";
+  const double pad = 0.05 * std::max(hi - lo, 1e-3);
+  return fmt_g(lo - pad, 6) + ":" + fmt_g(hi + pad, 6);
+}
+
+bool leaves_range(const SimulationResult& run, const std::string& range) {
+  if (range == "*:*") return false;
+  const double lo = std::stod(range.substr(0, range.find(':'))), hi = std::stod(range.substr(range.find(':') + 1));
+  for (const auto& x : run.series)
+    if (!(x.ql >= lo && x.ql <= hi)) return true;
+  return false;
+}
+
 void write_report_data(const std::filesystem::path& dir, const ReportInput& in) {
   // The kernels live on [0, l], a tapered segment's on [0, sigma(l)] (the travel-time coordinate).
   const double l = in.tapered ? in.tapered->map.L : in.sc.plant().l;
@@ -181,37 +217,14 @@ std::string eigenvalue_plot(const ReportInput& in) {
   return gp.str();
 }
 
-// The tip figure's range: every law that settles, and the reference, whole (5 % margin);
-// a law that leaves it (a diverging one) is named so in its title.
-struct TipRange {
-  double lo = 0.0, hi = 0.0;
-};
-TipRange tip_range(const ReportInput& in) {
-  double lo = in.sc.segment.reference.active ? in.sc.segment.reference.tip_angle : 0.0, hi = lo;
-  for (const auto& L : in.laws)
-    if (L.law != ControllerType::none && L.ok() && L.simulation.ok() && L.simulation.settled)
-      for (const auto& x : L.simulation.series)
-        if (std::isfinite(x.ql)) {
-          lo = std::min(lo, x.ql);
-          hi = std::max(hi, x.ql);
-        }
-  const double pad = 0.05 * std::max(hi - lo, 1e-3);
-  return {lo - pad, hi + pad};
-}
-// Whether a law's tip leaves the range.
-bool leaves(const LawRun& L, const TipRange& r) {
-  for (const auto& x : L.simulation.series)
-    if (!(x.ql >= r.lo && x.ql <= r.hi)) return true;
-  return false;
-}
 // The curves of timeseries.csv's columns prefix + <law> of the laws `keep` takes, each law in its
 // colour; against a tip range, a law that leaves it says so in its title.
 template <class Keep>
-std::string law_curves(const ReportInput& in, const std::string& prefix, Keep keep, const TipRange* range) {
+std::string law_curves(const ReportInput& in, const std::string& prefix, Keep keep, const std::string* range) {
   std::string p;
   for (const auto& L : in.laws) {
     if (!keep(L)) continue;
-    const bool off = range != nullptr && leaves(L, *range);
+    const bool off = range != nullptr && leaves_range(L.simulation, *range);
     p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" +
          col(prefix + to_string(L.law)) + " with lines" + (p.empty() ? " lw 2" : "") + " lc rgb '" + colour(L.law) +
          "' title '" + title(to_string(L.law)) + (off ? " (leaves the plot: diverges)" : "") + "'";
@@ -224,7 +237,11 @@ std::string figures_script(const ReportInput& in) {
   const auto& sc = in.sc;
   const double rate = in.design.predicted_decay_rate, e0 = in.laws[0].simulation.series.front().observer_error;
   const std::string t_end = fmt_g(sc.simulation.t_end);
-  const TipRange range = tip_range(in);
+  std::vector<const SimulationResult*> runs;
+  for (const auto& L : in.laws)
+    if (L.law != ControllerType::none && L.ok()) runs.push_back(&L.simulation);
+  const std::string range =
+      tip_range(runs, sc.segment.reference.active ? sc.segment.reference.tip_angle : 0.0);
   const auto per_law = [&](const std::string& prefix, auto&& keep) {
     return law_curves(in, prefix, keep, prefix == "tip_" ? &range : nullptr);
   };
@@ -237,7 +254,7 @@ std::string figures_script(const ReportInput& in) {
         "900,520 "
         "font ',10' }\n"
      << "  set output 'tip_angle.'.fmt\n  set title 'Tip angle q(t,l) and reference'\n  set xlabel 't [s]'\n"
-     << "  set ylabel 'q(t,l) [rad]'\n  set yrange [" << fmt_g(range.lo, 6) << ":" << fmt_g(range.hi, 6) << "]\n"
+     << "  set ylabel 'q(t,l) [rad]'\n  set yrange [" << range << "]\n"
      << "  plot " << per_law("tip_", controlled) << ", '' using " << col("t") << ":" << col("reference")
      << " with lines dt 2 lw 2 title 'reference'\n  set yrange [*:*]\n"
      << "  set output 'observer_error.'.fmt\n  set title 'Observer error norm and the predicted rate'\n"

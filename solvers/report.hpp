@@ -68,6 +68,13 @@ struct ReportInput {
   bool proof_ok = false, decay_ok = false;
 };
 
+// A figure's y range over the tip angles of the runs that stay on it: those whose tip error is
+// smaller over the last quarter of the run than before (a diverging run's is larger), with the
+// reference and a 5 % margin, as gnuplot's "lo:hi" ("*:*" when no run stays); whether a run leaves
+// that range (its title says so).
+std::string tip_range(const std::vector<const SimulationResult*>& runs, double reference);
+bool leaves_range(const SimulationResult& run, const std::string& range);
+
 // The robustness section's data (map_design.dat, map_robust.dat, perturbed.csv), figures
 // (gnuplot commands inside the script's terminal loop) and markdown (report_robustness.cpp).
 void write_robustness_data(const std::filesystem::path& dir, const ReportInput& in);

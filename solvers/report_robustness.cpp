@@ -1,4 +1,5 @@
 // The robustness section of `hyperarm run`'s report (report.hpp): data files, figures, markdown.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -51,6 +52,10 @@ void write_robustness_data(const std::filesystem::path& dir, const ReportInput& 
 
 std::string robustness_figures(const ReportInput& in) {
   const RobustnessSection& R = in.robustness;
+  std::vector<const SimulationResult*> runs{&R.perturbed};
+  if (R.has_robust()) runs.push_back(&R.robust_perturbed);
+  const auto& reference = in.sc.segment.reference;
+  const std::string range = tip_range(runs, reference.active ? reference.tip_angle : 0.0);
   std::ostringstream gp;
   gp << "  set output 'robustness_maps.'.fmt\n  set view map\n  set palette defined (-1 'blue', 0 'white', 1 "
         "'red')\n  set cbrange [-0.5:0.5]\n  set cblabel 'closed-loop abscissa'\n"
@@ -67,9 +72,13 @@ std::string robustness_figures(const ReportInput& in) {
   gp << "  unset view\n  unset label 10\n  set xrange [*:*]\n  set datafile separator ','\n  set datafile "
         "columnheaders\n"
      << "  set output 'perturbed.'.fmt\n  set title 'Tip angle on the plant a'' = " << fmt_g(R.perturbation)
-     << " a (the designs use a)'\n  set xlabel 't [s]'\n  set ylabel 'q(t,l) [rad]'\n  set yrange [-1:1.5]\n"
-     << "  plot 'perturbed.csv' using \"t\":\"tip_design\" with lines lw 2 title 'scenario design'";
-  if (R.has_robust()) gp << ", '' using \"t\":\"tip_robust\" with lines lw 2 title 'robust design'";
+     << " a (the designs use a)'\n  set xlabel 't [s]'\n  set ylabel 'q(t,l) [rad]'\n"
+     << "  set yrange [" << range << "]\n"
+     << "  plot 'perturbed.csv' using \"t\":\"tip_design\" with lines lw 2 title 'scenario design"
+     << (leaves_range(R.perturbed, range) ? " (leaves the plot: diverges)" : "") << "'";
+  if (R.has_robust())
+    gp << ", '' using \"t\":\"tip_robust\" with lines lw 2 title 'robust design"
+       << (leaves_range(R.robust_perturbed, range) ? " (leaves the plot: diverges)" : "") << "'";
   gp << "\n  set yrange [*:*]\n  set datafile separator whitespace\n  set datafile nocolumnheaders\n";
   return gp.str();
 }
