@@ -5,7 +5,8 @@
 OUT_DIR/command-line.md: every command with its options (the command line's own --help) and
 every configuration key (`hyperarm keys --json`: the key registry) with its kind, rule, default,
 unit and help. OUT_DIR/python-api.md: every public name of the `hyperarm` package with its
-signature and docstring (the package must be importable)."""
+signature and docstring (the package must be importable). OUT_DIR/cpp/<header>.md: one page per
+public header, with the include line a user writes."""
 import inspect
 import json
 import re
@@ -92,11 +93,90 @@ def python_page():
     return "\n".join(page) + "\n"
 
 
+HEADERS = [("lib/include", "hyperarm"), ("config/include", "hyperarm/config"), ("verification/include", "hyperarm")]
+
+
+def doxygen_entities(xml_dir):
+    """{header path as included: [breathe directive lines]} from Doxygen's XML: the header's
+    classes and structs, and the namespace members (functions, enums, typedefs, variables)
+    declared in it."""
+    import xml.etree.ElementTree as ET
+    xml_dir = Path(xml_dir)
+    out = {}
+
+    def key(location):
+        if location.startswith("hyperarm/"):
+            return location  # Doxygen strips the include directories (STRIP_FROM_PATH)
+        for base, _ in HEADERS:
+            marker = "/" + base + "/"
+            if marker in location:
+                return location.split(marker, 1)[1]
+        return None
+
+    for f in sorted(xml_dir.glob("*.xml")):
+        root = ET.parse(f).getroot()
+        for compound in root.iter("compounddef"):
+            kind = compound.get("kind")
+            if kind in ("struct", "class"):
+                name = compound.findtext("compoundname")
+                if name.count("::") != len(name.split("::")) - 1 or compound.get("prot") not in (None, "public"):
+                    continue
+                loc = compound.find("location")
+                header = key(loc.get("file")) if loc is not None else None
+                outer = name.rsplit("::", 1)[0]
+                if header is None or (outer not in ("hyperarm", "hyperarm::config")):
+                    continue  # nested types appear with their owner
+                out.setdefault(header, []).append(f".. doxygen{kind}:: {name}\n   :members:")
+            elif kind == "namespace":
+                ns = compound.findtext("compoundname")
+                names = [m.findtext("name") for m in compound.iter("memberdef")]
+                for m in compound.iter("memberdef"):
+                    mk, loc = m.get("kind"), m.find("location")
+                    header = key(loc.get("file")) if loc is not None else None
+                    if header is None:
+                        continue
+                    name = f"{ns}::{m.findtext('name')}"
+                    if m.find("templateparamlist") is not None:
+                        if mk == "function" and names.count(m.findtext("name")) == 1:
+                            out.setdefault(header, []).append(f".. doxygenfunction:: {name}")
+                        continue  # an overloaded template: in its header's text
+                    if mk == "function":
+                        params = ", ".join("".join(p.find("type").itertext()).strip() for p in m.findall("param")
+                                           if p.find("type") is not None)
+                        out.setdefault(header, []).append(f".. doxygenfunction:: {name}({params})")
+                    elif mk in ("enum", "typedef", "variable"):
+                        out.setdefault(header, []).append(f".. doxygen{mk}:: {name}")
+    return out
+
+
+def cpp_pages(out, xml_dir):
+    """One page per public header: its @file line as the title, the include a user writes, the
+    header's comment, then its entities."""
+    root = Path(__file__).resolve().parent.parent
+    entities = doxygen_entities(xml_dir)
+    (out / "cpp").mkdir(parents=True, exist_ok=True)
+    for base, sub in HEADERS:
+        for header in sorted((root / base / sub).glob("*.hpp")):
+            include = f"{sub}/{header.name}"
+            first = header.read_text(encoding="utf-8").split("\n", 3)[:3]
+            brief = next((l[3:].strip() for l in first if l.startswith("/// ") and "@file" not in l), include)
+            title = brief.split(" — ", 1)[1] if " — " in brief else brief
+            page = [f"# {include}", "", title, "", "```cpp", f"#include <{include}>", "```", "",
+                    "```{eval-rst}", f".. doxygenfile:: {include}", "   :project: hyperarm",
+                    "   :sections: briefdescription detaileddescription", ""]
+            for directive in entities.get(include, []):
+                page += [directive, "   :project: hyperarm", ""]
+            page += ["```", ""]
+            (out / "cpp" / (include.replace("/", "_") + ".md")).write_text("\n".join(page))
+
+
 def main(exe, out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "command-line.md").write_text(command_line_page(exe))
     (out / "python-api.md").write_text(python_page())
+    if len(sys.argv) > 3:
+        cpp_pages(out, sys.argv[3])
 
 
 if __name__ == "__main__":

@@ -34,7 +34,7 @@ GENERATE_LATEX    = NO
 GENERATE_XML      = YES
 EXTRACT_ALL       = NO
 MAX_INITIALIZER_LINES = 0
-EXCLUDE_SYMBOLS   = detail hyperarm::detail
+EXCLUDE_SYMBOLS   = detail hyperarm::detail hyperarm::EnumNames
 WARN_IF_UNDOCUMENTED = YES
 DISTRIBUTE_GROUP_DOC = YES
 WARN_AS_ERROR     = FAIL_ON_WARNINGS
@@ -69,7 +69,7 @@ PYTHONPATH="$build/python" "$py" "$root/examples/python/env_policies.py" --out "
 cp "$runs/python/env_policies.png" "$fig/"
 
 # The references generated from the command line and the package.
-PYTHONPATH="$build/python" "$py" "$root/docs/gen_reference.py" "$build/solvers/hyperarm" "$src/reference"
+PYTHONPATH="$build/python" "$py" "$root/docs/gen_reference.py" "$build/solvers/hyperarm" "$src/reference" "$site/doxygen/xml"
 
 HYPERARM_SOURCE="$root" HYPERARM_DOXYGEN_XML="$site/doxygen/xml" \
   "$py" -m sphinx -W --keep-going -q -b html -c "$src" "$src" "$site/html"
