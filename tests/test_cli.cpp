@@ -1122,3 +1122,23 @@ TEST(Cli, ExportWritesACompilableController) {
             28);  // the last export's (the default, --check above) kept
   std::filesystem::remove_all(dir);
 }
+
+// A table path thousands of levels deep (a 40 KB file, and a 400 KB one) is refused naming its
+// line, before the parser's or the flattening's recursion could exhaust the stack; the deepest
+// real key still loads.
+TEST(Cli, ADeeplyNestedTableIsRefusedNotACrash) {
+  const fs::path dir = fs::temp_directory_path() / ("hyperarm_deep_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (int levels : {17, 20000, 200000}) {
+    std::string header = "[a";
+    for (int k = 1; k < levels; ++k) header += ".a";
+    std::ofstream(dir / "deep.toml") << "# deep\n" << header << "]\nx = 1\n";
+    const CliRun r = run("gains " + (dir / "deep.toml").string());
+    EXPECT_EQ(r.code, 2) << levels << ": " << r.err;
+    EXPECT_NE(r.err.find("line 2: a key or table nested deeper than 16 levels"), std::string::npos) << r.err;
+  }
+  std::ofstream(dir / "ok.toml") << "[plant]\nc = 2.5\n[[segment]]\n[segment.plant]\nc = 2\n";
+  const CliRun ok = run("gains " + (dir / "ok.toml").string());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  fs::remove_all(dir);
+}

@@ -109,20 +109,28 @@ ConfigValue toml_value(const toml::node& node, const Key& spec, const std::strin
   throw ConfigError(name + " has an unsupported type (" + spec.help + ")" + describe_source(src));
 }
 
+// Tables nest at most this deep: every key is a few levels (segment[i].observer_options...), and a
+// file of thousands of levels is refused before any recursion over them could exhaust the stack.
+constexpr int kMaxTableDepth = 16;
+
 // Flattens a table into key -> value; [[segment]] arrays go to `segments`, one map per table.
 void flatten(const toml::table& t, const std::string& prefix, Values& out, std::vector<Values>* segments,
-             const std::string& src, const std::string& shown = "") {
+             const std::string& src, const std::string& shown = "", int depth = 0) {
+  if (depth > kMaxTableDepth)
+    throw ConfigError("tables nested deeper than " + std::to_string(kMaxTableDepth) + " levels (at '" +
+                      prefix.substr(0, 80) + (prefix.size() > 80 ? "...'" : "'") + "): no key is that deep" +
+                      describe_source(src));
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
-      flatten(*sub, key, out, segments, src, shown);
+      flatten(*sub, key, out, segments, src, shown, depth + 1);
       continue;
     }
     if (key == "segment" && segments && node.is_array_of_tables()) {
       for (const auto& el : *node.as_array()) {
         segments->emplace_back();
         const std::string seg = "segment[" + std::to_string(segments->size()) + "].";
-        flatten(*el.as_table(), "", segments->back(), nullptr, src, seg);
+        flatten(*el.as_table(), "", segments->back(), nullptr, src, seg, depth + 1);
       }
       continue;
     }
@@ -159,6 +167,36 @@ void merge(Values& merged, const Values& source, const std::string& src) {
 // A scenario is a few kilobytes of TOML; anything past this is not one (and /dev/zero never ends).
 constexpr std::uintmax_t kMaxConfigBytes = 4u << 20;
 
+// The line of `text` whose key or table header is more than kMaxTableDepth levels deep (dots outside quotes)
+// (0 when none): TOML's parser builds such a path by recursion, so it is refused before parsing.
+int too_deep_line(const std::string& text) {
+  int line = 1, dots = 0;
+  char quote = 0;
+  bool comment = false, value = false;
+  for (const char ch : text) {
+    if (ch == '\n') {
+      if (dots >= kMaxTableDepth) return line;
+      ++line;
+      dots = 0;
+      quote = 0;
+      comment = value = false;
+    } else if (comment || value) {
+      continue;
+    } else if (quote) {
+      if (ch == quote) quote = 0;
+    } else if (ch == '"' || ch == '\'') {
+      quote = ch;
+    } else if (ch == '#') {
+      comment = true;
+    } else if (ch == '=') {
+      value = true;  // the value's dots are numbers', not a path's
+    } else if (ch == '.') {
+      ++dots;
+    }
+  }
+  return dots >= kMaxTableDepth ? line : 0;
+}
+
 toml::table parse_file(const std::string& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -171,6 +209,9 @@ toml::table parse_file(const std::string& path) {
   if (!in) throw ConfigError("cannot read config file '" + path + "'");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (const int line = too_deep_line(ss.str()))
+    throw ConfigError("config file '" + path + "' line " + std::to_string(line) + ": a key or table nested deeper than " +
+                      std::to_string(kMaxTableDepth) + " levels: no key is that deep");
   try {
     return toml::parse(ss.str(), path);
   } catch (const toml::parse_error& e) {
