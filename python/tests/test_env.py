@@ -308,3 +308,11 @@ def test_the_contract_without_or_with_gymnasium():
     made = gym.make("hyperarm/Arm-v0", episode_steps=7)
     made.reset(seed=0)
     assert made.unwrapped.episode_steps == 7
+
+
+def test_too_many_environments_are_refused_before_they_are_made():
+    """num_envs copies that would need more than half of the machine's memory are refused naming
+    num_envs, from the first copy's size, instead of exhausting the memory."""
+    with pytest.raises(ValueError, match=r"num_envs = 1000000000: the environments need about .* GB \(.* kB each\)"):
+        ha.VectorArmEnv(scenario(), num_envs=10**9)
+    assert ha.VectorArmEnv(scenario(), num_envs=2).num_envs == 2

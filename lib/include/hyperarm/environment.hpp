@@ -195,6 +195,8 @@ class ArmEnv {
 class VectorArmEnv {
  public:
   /// num_envs copies of ArmEnv(segments, options), stepped on `threads` threads (0 = all cores).
+  /// Throws FieldError naming num_envs when the copies would need more than half of the machine's
+  /// memory (measured on the first copy, before the others are made).
   VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_envs, const EnvOptions& options = {},
                int threads = 0);
   [[nodiscard]] int num_envs() const { return static_cast<int>(envs_.size()); }  ///< B

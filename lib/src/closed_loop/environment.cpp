@@ -4,9 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "hyperarm/parallel.hpp"
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#include <unistd.h>
 
 namespace hyperarm {
 
@@ -170,6 +176,34 @@ EnvStep ArmEnv::finish(double* obs) {
 
 // ---- VectorArmEnv
 
+namespace {
+// The bytes the allocator has handed out (0 where it cannot say).
+double heap_bytes() {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd);
+#else
+  return 0.0;
+#endif
+}
+
+// Refuses num_envs copies of `each` bytes beyond half of the machine's memory, before they are made.
+void refuse_beyond_memory(int num_envs, double each) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  if (!(each > 0.0) || pages <= 0 || page <= 0) return;
+  const double budget = 0.5 * static_cast<double>(pages) * static_cast<double>(page);
+  if (each * num_envs <= budget) return;
+  const auto g3 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  throw FieldError("num_envs", "= " + std::to_string(num_envs) + ": the environments need about " +
+                                   g3(each * num_envs / 1e9) + " GB (" + g3(each / 1e3) +
+                                   " kB each), above half of this machine's memory (" + g3(budget / 1e9) + " GB)");
+}
+}  // namespace
+
 VectorArmEnv::VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_envs, const EnvOptions& options,
                            int threads) {
   if (num_envs < 1) throw FieldError("num_envs", "must be >= 1, got " + std::to_string(num_envs));
@@ -177,7 +211,12 @@ VectorArmEnv::VectorArmEnv(const std::vector<SegmentSpec>& segments, int num_env
   threads_ = std::min(threads == 0 ? hardware_threads() : threads, num_envs);
   team_ = std::make_unique<ThreadTeam>(threads_);
   envs_.push_back(std::make_unique<ArmEnv>(segments, options));
-  for (int k = 1; k < num_envs; ++k) envs_.push_back(std::make_unique<ArmEnv>(*envs_.front()));
+  if (num_envs > 1) {
+    const double before = heap_bytes();
+    envs_.push_back(std::make_unique<ArmEnv>(*envs_.front()));
+    refuse_beyond_memory(num_envs, heap_bytes() - before);
+  }
+  for (int k = 2; k < num_envs; ++k) envs_.push_back(std::make_unique<ArmEnv>(*envs_.front()));
   finals_.resize(static_cast<std::size_t>(num_envs));
 }
 
