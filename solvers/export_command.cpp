@@ -100,7 +100,9 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
          << (k.passed ? "passed" : "FAILED: " + k.shortfall) << ")\n";
   }
   const nlohmann::json margin = margins(sc, i, loop, c, text, seg);
-  nlohmann::json j = members_json(c, {"full_order", "A", "B", "C", "D", "u_ref", "tau_ref", "tau_max", "x0"});
+  nlohmann::json j =
+      members_json(c, {"full_order", "A", "B", "C", "D", "u_ref", "tau_ref", "tau_max", "x0", "x0_input"});
+  if (!std::isfinite(c.tau_max)) j.erase("tau_max");  // absent: no saturation (actuator.tau_max unset)
   j["name"] = name;
   j["check"] = checked;
   j["margins"] = margin;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <functional>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -1140,5 +1141,28 @@ TEST(Cli, ADeeplyNestedTableIsRefusedNotACrash) {
   std::ofstream(dir / "ok.toml") << "[plant]\nc = 2.5\n[[segment]]\n[segment.plant]\nc = 2\n";
   const CliRun ok = run("gains " + (dir / "ok.toml").string());
   EXPECT_EQ(ok.code, 0) << ok.err;
+  fs::remove_all(dir);
+}
+
+// The default export (no torque limit) is a success with no null anywhere: tau_max is absent
+// unless set, and controller.json carries foh's first-sample correction x0_input.
+TEST(Cli, TheDefaultExportCarriesNoNull) {
+  const fs::path dir = fs::temp_directory_path() / ("hyperarm_export_null_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const CliRun r = run("export --json --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::function<bool(const nlohmann::json&)> has_null = [&](const nlohmann::json& j) {
+    if (j.is_null()) return true;
+    if (j.is_structured())
+      for (const auto& v : j) if (has_null(v)) return true;
+    return false;
+  };
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  const nlohmann::json controller = nlohmann::json::parse(slurp((dir / "controller.json").string()));
+  EXPECT_FALSE(has_null(out));
+  EXPECT_FALSE(has_null(controller));
+  EXPECT_FALSE(has_null(nlohmann::json::parse(slurp((dir / "summary.json").string()))));
+  EXPECT_FALSE(controller["segments"][0].contains("tau_max"));
+  EXPECT_TRUE(controller["segments"][0].contains("x0_input"));
   fs::remove_all(dir);
 }
