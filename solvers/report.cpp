@@ -150,31 +150,34 @@ bool stays(const SimulationResult& run, double reference) {
   if (!run.ok() || run.series.size() < 4) return false;
   const std::size_t quarter = run.series.size() * 3 / 4;
   double before = 0.0, after = 0.0;
-  for (std::size_t k = 0; k < run.series.size(); ++k)
-    (k < quarter ? before : after) = std::max(k < quarter ? before : after, std::abs(run.series[k].ql - reference));
+  for (std::size_t k = 0; k < run.series.size(); ++k) {
+    double& side = k < quarter ? before : after;
+    side = std::max(side, std::abs(run.series[k].ql - reference));
+  }
   return std::isfinite(after) && after < before;
 }
 }  // namespace
 
-std::string tip_range(const std::vector<const SimulationResult*>& runs, double reference) {
-  double lo = reference, hi = reference;
-  bool any = false;
-  for (const SimulationResult* r : runs)
-    if (stays(*r, reference)) {
-      any = true;
-      for (const auto& x : r->series) {
-        lo = std::min(lo, x.ql);
-        hi = std::max(hi, x.ql);
+TipRange tip_range(const std::vector<const SimulationResult*>& runs, double reference) {
+  TipRange r{false, reference, reference};
+  for (const SimulationResult* run : runs)
+    if (stays(*run, reference)) {
+      r.bounded = true;
+      for (const auto& x : run->series) {
+        r.lo = std::min(r.lo, x.ql);
+        r.hi = std::max(r.hi, x.ql);
       }
     }
-  if (!any) return "*:*";
-  const double pad = 0.05 * std::max(hi - lo, 1e-3);
-  return fmt_g(lo - pad, 6) + ":" + fmt_g(hi + pad, 6);
+  const double pad = 0.05 * std::max(r.hi - r.lo, 1e-3);
+  r.lo -= pad;
+  r.hi += pad;
+  return r;
 }
 
-bool leaves_range(const SimulationResult& run, const std::string& range) {
-  if (range == "*:*") return false;
-  const double lo = std::stod(range.substr(0, range.find(':'))), hi = std::stod(range.substr(range.find(':') + 1));
+std::string TipRange::gnuplot() const { return bounded ? fmt_g(lo, 6) + ":" + fmt_g(hi, 6) : "*:*"; }
+
+bool TipRange::left_by(const SimulationResult& run) const {
+  if (!bounded) return false;
   for (const auto& x : run.series)
     if (!(x.ql >= lo && x.ql <= hi)) return true;
   return false;
@@ -220,11 +223,11 @@ std::string eigenvalue_plot(const ReportInput& in) {
 // The curves of timeseries.csv's columns prefix + <law> of the laws `keep` takes, each law in its
 // colour; against a tip range, a law that leaves it says so in its title.
 template <class Keep>
-std::string law_curves(const ReportInput& in, const std::string& prefix, Keep keep, const std::string* range) {
+std::string law_curves(const ReportInput& in, const std::string& prefix, Keep keep, const TipRange* range) {
   std::string p;
   for (const auto& L : in.laws) {
     if (!keep(L)) continue;
-    const bool off = range != nullptr && leaves_range(L.simulation, *range);
+    const bool off = range != nullptr && range->left_by(L.simulation);
     p += std::string(p.empty() ? "'timeseries.csv'" : ", ''") + " using " + col("t") + ":" +
          col(prefix + to_string(L.law)) + " with lines" + (p.empty() ? " lw 2" : "") + " lc rgb '" + colour(L.law) +
          "' title '" + title(to_string(L.law)) + (off ? " (leaves the plot: diverges)" : "") + "'";
@@ -240,7 +243,7 @@ std::string figures_script(const ReportInput& in) {
   std::vector<const SimulationResult*> runs;
   for (const auto& L : in.laws)
     if (L.law != ControllerType::none && L.ok()) runs.push_back(&L.simulation);
-  const std::string range =
+  const TipRange range =
       tip_range(runs, sc.segment.reference.active ? sc.segment.reference.tip_angle : 0.0);
   const auto per_law = [&](const std::string& prefix, auto&& keep) {
     return law_curves(in, prefix, keep, prefix == "tip_" ? &range : nullptr);
@@ -254,7 +257,7 @@ std::string figures_script(const ReportInput& in) {
         "900,520 "
         "font ',10' }\n"
      << "  set output 'tip_angle.'.fmt\n  set title 'Tip angle q(t,l) and reference'\n  set xlabel 't [s]'\n"
-     << "  set ylabel 'q(t,l) [rad]'\n  set yrange [" << range << "]\n"
+     << "  set ylabel 'q(t,l) [rad]'\n  set yrange [" << range.gnuplot() << "]\n"
      << "  plot " << per_law("tip_", controlled) << ", '' using " << col("t") << ":" << col("reference")
      << " with lines dt 2 lw 2 title 'reference'\n  set yrange [*:*]\n"
      << "  set output 'observer_error.'.fmt\n  set title 'Observer error norm and the predicted rate'\n"

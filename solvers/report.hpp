@@ -70,10 +70,14 @@ struct ReportInput {
 
 // A figure's y range over the tip angles of the runs that stay on it: those whose tip error is
 // smaller over the last quarter of the run than before (a diverging run's is larger), with the
-// reference and a 5 % margin, as gnuplot's "lo:hi" ("*:*" when no run stays); whether a run leaves
-// that range (its title says so).
-std::string tip_range(const std::vector<const SimulationResult*>& runs, double reference);
-bool leaves_range(const SimulationResult& run, const std::string& range);
+// reference and a 5 % margin; gnuplot's own ("*:*") when no run stays.
+struct TipRange {
+  bool bounded = false;
+  double lo = 0.0, hi = 0.0;
+  [[nodiscard]] std::string gnuplot() const;                 // "lo:hi", or "*:*"
+  [[nodiscard]] bool left_by(const SimulationResult& run) const;  // some tip angle outside it
+};
+TipRange tip_range(const std::vector<const SimulationResult*>& runs, double reference);
 
 // The robustness section's data (map_design.dat, map_robust.dat, perturbed.csv), figures
 // (gnuplot commands inside the script's terminal loop) and markdown (report_robustness.cpp).

@@ -55,7 +55,7 @@ std::string robustness_figures(const ReportInput& in) {
   std::vector<const SimulationResult*> runs{&R.perturbed};
   if (R.has_robust()) runs.push_back(&R.robust_perturbed);
   const auto& reference = in.sc.segment.reference;
-  const std::string range = tip_range(runs, reference.active ? reference.tip_angle : 0.0);
+  const TipRange range = tip_range(runs, reference.active ? reference.tip_angle : 0.0);
   std::ostringstream gp;
   gp << "  set output 'robustness_maps.'.fmt\n  set view map\n  set palette defined (-1 'blue', 0 'white', 1 "
         "'red')\n  set cbrange [-0.5:0.5]\n  set cblabel 'closed-loop abscissa'\n"
@@ -73,12 +73,12 @@ std::string robustness_figures(const ReportInput& in) {
         "columnheaders\n"
      << "  set output 'perturbed.'.fmt\n  set title 'Tip angle on the plant a'' = " << fmt_g(R.perturbation)
      << " a (the designs use a)'\n  set xlabel 't [s]'\n  set ylabel 'q(t,l) [rad]'\n"
-     << "  set yrange [" << range << "]\n"
+     << "  set yrange [" << range.gnuplot() << "]\n"
      << "  plot 'perturbed.csv' using \"t\":\"tip_design\" with lines lw 2 title 'scenario design"
-     << (leaves_range(R.perturbed, range) ? " (leaves the plot: diverges)" : "") << "'";
+     << (range.left_by(R.perturbed) ? " (leaves the plot: diverges)" : "") << "'";
   if (R.has_robust())
     gp << ", '' using \"t\":\"tip_robust\" with lines lw 2 title 'robust design"
-       << (leaves_range(R.robust_perturbed, range) ? " (leaves the plot: diverges)" : "") << "'";
+       << (range.left_by(R.robust_perturbed) ? " (leaves the plot: diverges)" : "") << "'";
   gp << "\n  set yrange [*:*]\n  set datafile separator whitespace\n  set datafile nocolumnheaders\n";
   return gp.str();
 }

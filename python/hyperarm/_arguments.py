@@ -2,6 +2,7 @@
 signature; this names the argument, the type it takes and the one it got, or the unknown keyword
 and the accepted ones."""
 import functools
+import numbers
 import re
 
 
@@ -43,14 +44,12 @@ def _parameters(message):
 def _matches(value, type_name, core):
     """False when value surely is not of type_name; True when it is, or when the type is not one
     this can check."""
-    simple = {"float": (int, float), "int": (int,), "str": (str,), "bool": (bool,)}
-    if type_name in simple:
-        import numbers
-        if type_name == "float":
-            return isinstance(value, numbers.Real) and not isinstance(value, bool)
-        if type_name == "int":
-            return isinstance(value, numbers.Integral) and not isinstance(value, bool)
-        return isinstance(value, simple[type_name])
+    if type_name == "float":
+        return isinstance(value, numbers.Real) and not isinstance(value, bool)
+    if type_name == "int":
+        return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+    if type_name in ("str", "bool"):
+        return isinstance(value, {"str": str, "bool": bool}[type_name])
     m = re.fullmatch(r"hyperarm\._core\.(\w+)", type_name)
     if m and hasattr(core, m.group(1)):
         return isinstance(value, getattr(core, m.group(1)))
