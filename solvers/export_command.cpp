@@ -64,15 +64,20 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
     return {};
   }
   const double rho = sampled_radius(loop, c);
+  const PeriodScan periods = scan_sample_periods(loop, o, decay);
+  if (!periods.ok()) throw std::runtime_error(seg + "the period scan failed: " + periods.message);
+  const double stable_up_to = periods.largest_stable_period, decaying_up_to = periods.largest_decaying_period;
   if (!(rho < 1.0)) {
-    const double best = largest_sample_period(loop, o);
-    throw ConfigError(seg + "export.sample_period = " + fmt_g(o.sample_period) +
-                      " s: the sampled loop is unstable (spectral radius " + fmt_g(rho, 8) + "); " +
-                      (best > 0.0 ? "the largest stable period is " + fmt_g(best, 3) + " s"
+    const double best = stable_up_to;
+    throw ConfigError(seg + "export.sample_period = " + fmt_g(o.sample_period) + " s: the sampled loop " +
+                      (std::isnan(rho) ? std::string("has no spectral radius (its matrices are not finite: the "
+                                                     "plant grows past double's range over one period)")
+                                       : "is unstable (spectral radius " + fmt_g(rho, 8) + ")") +
+                      "; " +
+                      (best > 0.0 ? "the first stable interval of periods ends at " + fmt_g(best, 3) + " s (on the plant " +
+                                        periods.plant + ")"
                                   : "no stable period was found"));
   }
-  const double stable_up_to = largest_sample_period(loop, o);
-  const double decaying_up_to = decay == 0.0 ? stable_up_to : largest_sample_period(loop, o, decay);
   const std::string name =
       sc.run.segments > 1 ? "hyperarm_controller_" + std::to_string(i + 1) : "hyperarm_controller";
   const GeneratedCode code = generate_c(c, "The configuration and the matrices: controller.json.", name);
@@ -84,7 +89,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
        << c.full_order << " states" << (kept < c.order() ? ", the last readings" : "") << "), inputs "
        << c.inputs() << ", spectral radius " << fmt_g(rho, 8)
        << " (stable up to T = " << fmt_g(stable_up_to, 3) << " s; decay >= " << fmt_g(decay)
-       << " up to T = " << fmt_g(decaying_up_to, 3) << " s)\n";
+       << " up to T = " << fmt_g(decaying_up_to, 3) << " s; on the plant " << periods.plant << ")\n";
   nlohmann::json checked;
   if (check) {
     const ControllerCheck k = check_compiled(loop, c, code, name, sc.simulation.t_end);
@@ -112,6 +117,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
   j["spectral_radius"] = rho;
   j["largest_stable_period"] = stable_up_to;
   j["largest_period_meeting_decay"] = decaying_up_to;
+  j["stability_plant"] = periods.plant;
   j["state_bytes"] = bytes * (std::max(c.order(), 1) + 1);
   j["constant_bytes"] = bytes * static_cast<double>(c.constants());
   return j;

@@ -41,7 +41,7 @@ struct ExportSection {
   DiscreteController controller;
   ControllerRun run;           // the generated code (compiled) or the matrices' recursion
   double spectral_radius = 0;  // the sampled loop's
-  double largest_stable_period = 0;
+  PeriodScan periods;           // the first stable interval of sample periods (scan_sample_periods)
   double latency_ns = 0;  // the compiled step's median over 5 timings (0 when no compiler)
   std::string note;       // why there is no section, or no compiled code
   [[nodiscard]] bool ok() const { return controller.ok() && run.ok(); }

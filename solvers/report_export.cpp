@@ -21,8 +21,7 @@ ExportSection run_export_section(const Scenario& sc) {
     return E;
   }
   E.spectral_radius = sampled_radius(loop, E.controller);
-  if (E.spectral_radius < 1.0)
-    E.largest_stable_period = largest_sample_period(loop, sc.export_options);
+  if (E.spectral_radius < 1.0) E.periods = scan_sample_periods(loop, sc.export_options);
   const double t_end = std::min(sc.simulation.t_end, 10.0);
   const auto stop = [] { return interrupt_requested(); };
   try {
@@ -89,7 +88,8 @@ void export_section(std::ostringstream& md, const ReportInput& in) {
      << "| torque: rms difference / excursion | "
      << fmt_g(r.tau_scale > 0 ? r.tau_rms_error / r.tau_scale : 0.0, 3) << " |\n"
      << "| sampled loop's spectral radius | " << fmt_g(E.spectral_radius, 8) << " |\n"
-     << "| largest stable sample period | " << fmt_g(E.largest_stable_period, 3) << " s |\n"
+     << "| largest stable sample period (the first stable interval; on the plant " << E.periods.plant << ") | "
+     << fmt_g(E.periods.largest_stable_period, 3) << " s |\n"
      << "| step latency (this machine, median of 5) | "
      << (E.latency_ns > 0 ? fmt_g(E.latency_ns, 3) + " ns" : "n/a (no C compiler)") << " |\n\n";
   if (E.ok()) md << "![exported](exported.png)\n\n";

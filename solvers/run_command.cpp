@@ -131,7 +131,7 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
       << " states at T = " << fmt_g(E.controller.options.sample_period) << " s, tip angle "
       << fmt_g(E.run.relative_tip_error(), 3) << " of the step off the continuous design, "
       << (E.latency_ns > 0 ? fmt_g(E.latency_ns, 3) + " ns per step" : "not compiled")
-      << ", stable up to T = " << fmt_g(E.largest_stable_period, 3) << " s\n";
+      << ", stable up to T = " << fmt_g(E.periods.largest_stable_period, 3) << " s (on " << E.periods.plant << ")\n";
   t << "  verification: spectral proof " << (in.proof_ok ? "pass" : "FAIL") << ", decay "
     << (in.decay_ok ? "pass" : "FAIL") << "\n"
     << "  wrote " << dir.string() << "/report.md " << (figures ? "with figures" : "(no figures)") << " in "
@@ -153,7 +153,8 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
                                                {"sample_period", E.controller.options.sample_period},
                                                {"relative_tip_error", E.run.relative_tip_error()},
                                                {"spectral_radius", E.spectral_radius},
-                                               {"largest_stable_period", E.largest_stable_period},
+                                               {"largest_stable_period", E.periods.largest_stable_period},
+                                               {"stability_plant", E.periods.plant},
                                                {"compiled", E.latency_ns > 0},
                                                {"code_error", E.run.code_error},
                                                {"latency_ns", E.latency_ns}}

@@ -12,11 +12,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_run.hpp"
 #include "hyperarm/rules.hpp"
+#include "hyperarm/studies.hpp"
 #include "hyperarm/version.hpp"
 
 TEST(Cli, KernelJsonContract) {
@@ -1103,14 +1105,22 @@ TEST(Cli, ExportWritesACompilableController) {
                             (dir / "c.o").string() + " " + (dir / "hyperarm_controller.c").string();
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
-  // Above the largest stable period: refused, naming it.
-  const double too_long = 2.0 * s["largest_stable_period"].get<double>();
+  // Just above the first stable interval (the first unstable period of a fine scan from its end,
+  // on the same design built here): refused, naming the interval's end.
+  hyperarm::SegmentSpec spec;
+  spec.N = 32;
+  hyperarm::ExportOptions o;
+  o.order = 12;
+  const hyperarm::ClosedLoop loop(spec);
+  double too_long = s["largest_stable_period"].get<double>();
+  while (hyperarm::sampled_radius_at(loop, o, too_long) < 1.0) too_long *= 1.001;
+  std::ostringstream period;
+  period << std::setprecision(17) << too_long;
   CliRun bad = run("export --out " + dir.string() +
-                   " --set simulation.N=32 --set export.order=12 --set "
-                   "export.sample_period=" +
-                   std::to_string(too_long));
+                   " --set simulation.N=32 --set export.order=12 --set export.sample_period=" + period.str());
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("the largest stable period is"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("is unstable"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("the first stable interval of periods ends at"), std::string::npos) << bad.err;
   CliRun big = run("export --out " + dir.string() + " --set export.degree=0 --set simulation.N=32 --set export.order=67");
   EXPECT_EQ(big.code, 2);
   EXPECT_NE(big.err.find("export.order must be at most the observer's 66 states"), std::string::npos)

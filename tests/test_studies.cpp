@@ -56,23 +56,57 @@ TEST(Studies, AFailedLoopIsAStatusWithNoMetrics) {
   for (double v : m.values(true)) EXPECT_TRUE(std::isnan(v));
 }
 
-TEST(Studies, TheLargestSamplePeriodBracketsTheBoundary) {
+// The first period of an independent geometric scan (ratio 1.004, from below the library's
+// start) where `fails` holds; +inf when none up to `up`.
+template <class Fails>
+double first_failure(double from, double up, const Fails& fails) {
+  for (double T = from; T <= up; T *= 1.004)
+    if (fails(T)) return T;
+  return INFINITY;
+}
+
+TEST(Studies, TheLargestSamplePeriodIsTheEndOfTheFirstStableIntervalOfAnIndependentScan) {
   const ClosedLoop loop(small_design());
   ExportOptions o;
   o.sample_period = 1e-3;
-  const double T = largest_sample_period(loop, o);
-  ASSERT_GT(T, o.sample_period);
+  const PeriodScan s = scan_sample_periods(loop, o);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(s.plant, "finite_difference N = 24");
+  const double T = s.largest_stable_period;
+  ASSERT_GT(T, s.start);
   ASSERT_LT(T, 1.0);
-  EXPECT_LT(sampled_radius_at(loop, o, T), 1.0);
-  EXPECT_GE(sampled_radius_at(loop, o, 1.02 * T), 1.0);  // bisected to 1 %
-  // A required decay: the period found meets it, 2 % more does not.
+  EXPECT_EQ(largest_sample_period(loop, o), T);
+  const double lost =
+      first_failure(0.5 * s.start, 1.1 * T, [&](double t) { return !(sampled_radius_at(loop, o, t) < 1.0); });
+  EXPECT_GT(lost, T);          // stable all the way up to T
+  EXPECT_LT(lost, 1.015 * T);  // and lost within the bisection's 1 % (and a step of this scan) above it
+  // The answer does not depend on the period the options start from.
+  o.sample_period = 0.5 * T;
+  EXPECT_EQ(scan_sample_periods(loop, o).largest_stable_period, T);
+  // A required decay: the end of its first interval, at or before the stable one's.
   const double decay = 0.1;
   const double Td = largest_sample_period(loop, o, decay);
   ASSERT_GT(Td, 0.0);
-  EXPECT_LE(std::log(sampled_radius_at(loop, o, Td)) / Td, -decay);
-  EXPECT_GT(std::log(sampled_radius_at(loop, o, 1.02 * Td)) / (1.02 * Td), -decay);
-  EXPECT_LE(Td, T * 1.02);
+  EXPECT_LE(Td, T);
+  const double slow = first_failure(0.5 * s.start, 1.1 * Td, [&](double t) {
+    return !(std::log(sampled_radius_at(loop, o, t)) / t <= -decay);
+  });
+  EXPECT_GT(slow, Td);
+  EXPECT_LT(slow, 1.015 * Td);
   EXPECT_THROW((void)largest_sample_period(loop, o, -1.0), std::invalid_argument);
+}
+
+// A period at which the plant grows past double's range over one sample has no radius (NaN, not
+// a tiny number read off overflowed matrices), and the command refuses it.
+TEST(Studies, APeriodWhoseExponentialOverflowsHasNoRadius) {
+  const ClosedLoop loop(small_design());
+  for (double T : {1e3, 1e6, 1e300}) {
+    ExportOptions o;
+    o.sample_period = T;
+    const DiscreteController c = export_controller(loop, o);
+    if (c.ok()) EXPECT_TRUE(std::isnan(sampled_radius(loop, c))) << T;
+    EXPECT_FALSE(sampled_radius_at(loop, o, T) < 1.0) << T;
+  }
 }
 
 TEST(Studies, ExportMarginsAreTheRobustnessOfEachVariant) {

@@ -15,9 +15,12 @@ int main() {
   // the exported controller keeps the loop stable at every period up to about T
   // example end
   // The metrics are the single calls': the closed loop's abscissa is closed_loop_spectrum's, and
-  // the sampled loop is stable just below T and not at twice it (or T is the search's cap, 1 s).
+  // the sampled loop is stable at half T and just below it, and lost within 1 % above it (or T is
+  // the search's cap, 1 s).
   const bool same = m.ok() && m.abscissa == hyperarm::closed_loop_spectrum(loop).spectral_abscissa && m.abscissa < 0;
-  const bool below = hyperarm::sampled_radius_at(loop, hyperarm::ExportOptions{}, 0.99 * T) < 1.0;
-  const bool beyond = T == 1.0 || !(hyperarm::sampled_radius_at(loop, hyperarm::ExportOptions{}, 2.0 * T) < 1.0);
+  const auto stable = [&](double t) { return hyperarm::sampled_radius_at(loop, hyperarm::ExportOptions{}, t) < 1.0; };
+  const bool below = stable(0.5 * T) && stable(0.99 * T);
+  bool beyond = T == 1.0;
+  for (int k = 1; k <= 20 && !beyond; ++k) beyond = !stable(T * (1.0 + 0.0005 * k));
   return same && below && beyond && std::isfinite(m.objective) ? 0 : 1;
 }

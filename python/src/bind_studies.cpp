@@ -80,6 +80,13 @@ void bind_export_studies(py::module_& m) {
         return sampled_radius_at(loop, o, T);
       },
       py::arg("loop"), py::arg("options"), py::arg("T"));
+  bind_result<PeriodScan>(m, "PeriodScan", D("PeriodScan"));
+  def(m, "scan_sample_periods",
+      [](const ClosedLoop& loop, const ExportOptions& o, double decay, double hi) {
+        py::gil_scoped_release release;
+        return scan_sample_periods(loop, o, decay, hi);
+      },
+      py::arg("loop"), py::arg("options") = ExportOptions{}, py::arg("decay") = 0.0, py::arg("hi") = 1.0);
   def(m, "largest_sample_period",
       [](const ClosedLoop& loop, const ExportOptions& o, double decay, double hi) {
         py::gil_scoped_release release;

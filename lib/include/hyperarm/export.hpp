@@ -157,7 +157,9 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
 /// The spectral radius of the sampled closed loop: `plant`'s finite-difference (or spectral) plant
 /// discretised exactly at the controller's period (sampler and zero-order hold), in feedback with
 /// the controller (linear, no saturation; with its delay). Below 1: the sampled loop is stable.
-/// `plant` defaults to the design's own loop (its grid and true plant).
+/// `plant` defaults to the design's own loop (its grid and true plant). NaN when the sampled
+/// loop's matrices are not finite (the plant grows past double's range over one period) or their
+/// eigenvalues fail: no radius, and no comparison with 1 holds.
 double sampled_radius(const ClosedLoop& loop, const DiscreteController& controller,
                       const ClosedLoop* plant = nullptr);
 

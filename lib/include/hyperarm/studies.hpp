@@ -89,11 +89,47 @@ PointMetrics point_metrics(const SegmentSpec& spec, const PointOptions& options)
 /// (+inf when it cannot be exported).
 double sampled_radius_at(const ClosedLoop& loop, ExportOptions options, double T);
 
-/// The largest sample period T in (0, hi] at which the controller exported by `options` keeps the
-/// sampled loop stable (decay = 0: spectral radius < 1) or decaying at least at `decay`
-/// (log(rho) / T <= -decay). The search doubles from options.sample_period up to `hi`, then
-/// bisects to 1 %; where the loop fails at options.sample_period it goes down for stability (0
-/// when no period of 2^-40 of it is stable) and gives 0 for a decay.
+/// Where the sampled loop keeps stable as the sample period grows from 0: a scan up from `start`
+/// by `ratio` until the loop is first lost, bisected to 1 % against the last period that held.
+/// The loop closes on `plant` (the loop's own plant, its grid), which must resolve the
+/// controller's band: a finer plant has faster modes that the sampling can alias into it, and may
+/// lose the loop at a shorter period. Unstable windows narrower than one step of the scan can
+/// go unseen. Its outcome (status.hpp): success, or the design's failure.
+struct PeriodScan : Outcome {
+  static constexpr double start_fraction = 0.05;  ///< start = start_fraction / the observer's fastest |lambda|
+  static constexpr double ratio = 1.0218971486541166;  ///< 2^(1/32): the scan's step
+  static constexpr int refinements = 8;  ///< golden-section steps into a peak of the radius between two steps
+  static constexpr int halvings = 20;  ///< at most this many halvings below start for a first stable period
+  std::string plant;
+  double start = 0;
+  double largest_stable_period = 0;
+  double largest_decaying_period = 0;
+  int evaluations = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = PeriodScan;
+    return std::tuple{
+      member("plant", &R::plant, "", "the plant the sampled loops close on: the loop's space and N"),
+      member("start", &R::start, "s", "the scan's first period (start_fraction / the exported observer's fastest |lambda|, "
+                                      "lower where the loop fails there)"),
+      member("largest_stable_period", &R::largest_stable_period, "s",
+             "the end of the first interval from start where the spectral radius is < 1 (hi when it holds up to hi; "
+             "0 when no period is stable)"),
+      member("largest_decaying_period", &R::largest_decaying_period, "s",
+             "the end of the first interval where log(rho) / T <= -decay (0 when none)"),
+      member("evaluations", &R::evaluations, "", "the exports and sampled radii computed")};
+  }
+};
+
+/// The scan of sample periods (PeriodScan) for `loop`'s design exported by `options` (its
+/// sample_period is not read), up to `hi`, with the decay `decay` >= 0 (1/s). Throws
+/// std::invalid_argument for invalid options, decay or hi.
+PeriodScan scan_sample_periods(const ClosedLoop& loop, const ExportOptions& options, double decay = 0.0,
+                               double hi = 1.0);
+
+/// The end of the first stable interval of sample periods (decay = 0: spectral radius < 1), or of
+/// the first meeting `decay` (log(rho) / T <= -decay): scan_sample_periods' answer. Throws
+/// std::invalid_argument for invalid arguments or a failed design.
 double largest_sample_period(const ClosedLoop& loop, const ExportOptions& options, double decay = 0.0,
                              double hi = 1.0);
 

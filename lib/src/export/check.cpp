@@ -65,7 +65,7 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   b << bp, btau;
   Mc.topLeftCorner(np + no, np + no) += b * d.tau_row;
   Mc.topRightCorner(np + no, 1) = b * d.tau0;
-  const MatrixXd X = (Mc * T).exp();
+  const MatrixXd X = (Mc * T).exp();  // the caller checks that it is finite
   d.E = X.topLeftCorner(np + no, np + no);
   d.g = X.topRightCorner(np + no, 1);
   return d;
@@ -120,9 +120,16 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   MatrixXd bp(np, 1), Phi, Gamma;
   for (int i = 0; i < np; ++i) bp(i, 0) = plant.input_tau()(p[i]);
   const MatrixXd Mpp = submatrix(MatrixXd(plant.open_matrix()), p, p);
-  discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma);
+  const bool finite = discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma);
   const MatrixXd Cp = sensor_rows(Lp, m);
   const DesignLoop design = design_loop(loop, Mpp, bp, Cp, T, m);
+  ControllerRun r;
+  if (!finite || !design.E.allFinite() || !design.g.allFinite()) {
+    r.status = Status::not_finite;
+    r.message = "the plant's discretisation over T = " + format_number(T) +
+                " s is not finite (it grows past double's range over one period)";
+    return r;
+  }
   const MatrixXd Iq = interpolation(plant.grid(), loop.grid());  // q at the observer's nodes
   const auto error_norm = [&](const VectorXd& xp, const VectorXd& qhat) {
     return loop.norm(Iq * xp.head(Lp.n) - qhat.head(n));
@@ -133,8 +140,7 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   const std::vector<int> o = block_indices(loop.layout(), true);
   z.head(np) = xp;
   for (int i = 0; i < no; ++i) z(np + i) = design_init(o[i]);
-  double pending = c.tau_ref;  // the torque computed at the previous sample (with a delay)
-  ControllerRun r;
+  double pending = std::clamp(c.tau_ref, -c.tau_max, c.tau_max);  // computed at the previous sample (a delay)
   const long long samples = static_cast<long long>(std::floor(t_end / T + 1e-9)) + 1;
   const double qr = loop.reference()(n - 1);
   for (long long k = 0; k < samples; ++k) {

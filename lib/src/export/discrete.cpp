@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -51,7 +52,7 @@ MatrixXd ramp_response(const MatrixXd& M, const MatrixXd& G, double T) {
   return Z.exp().topRightCorner(n, m);
 }
 
-void discretise(const MatrixXd& M, const MatrixXd& G, double T, Discretization method, MatrixXd& Phi,
+bool discretise(const MatrixXd& M, const MatrixXd& G, double T, Discretization method, MatrixXd& Phi,
                 MatrixXd& Gamma) {
   const Eigen::Index n = M.rows(), m = G.cols();
   if (method != Discretization::tustin) {  // exp([[M, G], [0, 0]] T) = [[Phi, Gamma], [0, I]]
@@ -67,6 +68,7 @@ void discretise(const MatrixXd& M, const MatrixXd& G, double T, Discretization m
     Phi = lu.solve(I + 0.5 * T * M);
     Gamma = lu.solve(T * G);
   }
+  return Phi.allFinite() && Gamma.allFinite();
 }
 
 // The only way the observer reads the plant is the tip rate's column, where it is injected.
@@ -180,7 +182,7 @@ void predict_midpoint(DiscreteController& c, const MatrixXd& M, const MatrixXd& 
   const int m = c.inputs(), n = c.order(), full = c.full_order;
   const double h = 0.5 * c.options.sample_period;
   MatrixXd Ph, Gh;
-  discretise(M, Bc, h, Discretization::zoh, Ph, Gh);
+  (void)discretise(M, Bc, h, Discretization::zoh, Ph, Gh);  // finite when the full period's is: checked after
   const MatrixXd Rh = ramp_response(M, Bc.leftCols(m), h);  // slope (du_k - du_{k-1}) / T over h: Rh / 2
   const double solve = 1.0 - (K * Gh.col(m))(0);  // tau_k appears on both sides (held from t_k)
   const Eigen::RowVectorXd a = K * Ph / solve;
@@ -260,8 +262,7 @@ DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& opti
   const int m = rate ? 3 : 2;
   const MatrixXd Bc = observer_inputs(loop, Mopen, o, p, rate);
   MatrixXd Phi, Gamma;
-  discretise(submatrix(Mopen, o, o), Bc, options.sample_period, options.method, Phi, Gamma);
-  if (!Phi.allFinite() || !Gamma.allFinite()) {
+  if (!discretise(submatrix(Mopen, o, o), Bc, options.sample_period, options.method, Phi, Gamma)) {
     c.status = Status::not_finite;
     c.message =
         "the discretisation of the observer is not finite at T = " + format_number(options.sample_period);
@@ -288,7 +289,8 @@ DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& opti
   c.full_order = states;
   c.observer_equilibrium = xbar;
   realise(c, Phi, Gamma, K, D, x0, submatrix(Mopen, o, o), Bc);
-  if (!c.A.allFinite() || !c.B.allFinite() || !c.C.allFinite() || !std::isfinite(c.tau_ref)) {
+  if (!c.A.allFinite() || !c.B.allFinite() || !c.C.allFinite() || !c.D.allFinite() || !c.x0.allFinite() ||
+      !c.x0_input.allFinite() || !std::isfinite(c.tau_ref)) {
     c.status = Status::not_finite;
     c.message = "the exported controller is not finite (the observer's modes could not be separated)";
     return c;
@@ -329,7 +331,8 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const
   MatrixXd bp(np, 1);
   for (int i = 0; i < np; ++i) bp(i, 0) = P.input_tau()(p[i]);
   MatrixXd Phi, Gamma;
-  discretise(submatrix(Mopen, p, p), bp, c.options.sample_period, Discretization::zoh, Phi, Gamma);
+  if (!discretise(submatrix(Mopen, p, p), bp, c.options.sample_period, Discretization::zoh, Phi, Gamma))
+    return std::numeric_limits<double>::quiet_NaN();  // the plant overflows over one period: no radius
   const MatrixXd Cp = sensor_rows(L, m);
   // (plant, controller[, torque computed at the last sample]); tau = C x_c + D y, applied now or next.
   const int size = np + nc + d;
@@ -350,8 +353,10 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const
     F.block(np + nc, 0, 1, np) = DCp;
     F.block(np + nc, np, 1, nc) = c.C;
   }
-  const Eigen::VectorXcd z = F.eigenvalues();
-  return z.cwiseAbs().maxCoeff();
+  if (!F.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::EigenSolver<MatrixXd> es(F, false);
+  if (es.info() != Eigen::Success || !es.eigenvalues().allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 }  // namespace hyperarm

@@ -15,7 +15,9 @@ std::vector<int> block_indices(const StateLayout& L, bool observer);
 /// M's rows `rows` and columns `cols`.
 Eigen::MatrixXd submatrix(const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols);
 /// x' = M x + G u with u held over T: x_{k+1} = Phi x_k + Gamma u_k (ZOH exactly, or Tustin).
-void discretise(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T, Discretization method,
+/// False when Phi or Gamma is not finite (e^{M T} overflows: the plant grows past double's range
+/// over one period), and then they are not to be read.
+[[nodiscard]] bool discretise(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T, Discretization method,
                 Eigen::MatrixXd& Phi, Eigen::MatrixXd& Gamma);
 /// int_0^T e^{M (T - s)} G s / T ds: the response at T to inputs rising linearly from 0 to 1.
 Eigen::MatrixXd ramp_response(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T);

@@ -5,7 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
 #include <stdexcept>
+
+#include "../export/internal.hpp"
+#include "hyperarm/parallel.hpp"
 
 namespace hyperarm {
 
@@ -81,38 +87,170 @@ double sampled_radius_at(const ClosedLoop& loop, ExportOptions o, double T) {
 
 namespace {
 
-// The largest period in (0, hi] (doubling from T up to hi, then bisection to 1 %) at which `good`
-// holds, given that it holds at T (else the search goes down; 0 when nothing holds).
-template <class Good>
-double largest_period(double T, double hi, const Good& good) {
-  double lo = T, up = T;
-  if (good(T)) {
-    while (up < hi && good(std::min(2.0 * up, hi))) up = std::min(2.0 * up, hi);
-    if (up >= hi) return hi;
-    lo = up;
-    up = std::min(2.0 * up, hi);
-  } else {
-    lo = T;
-    for (int k = 0; k < 40 && !good(lo); ++k) lo *= 0.5;
-    if (!good(lo)) return 0.0;
-    up = 2.0 * lo;
+// The scan's evaluations: the design exported from its observer's loop (built once) at T, closed
+// on `plant`'s plant; kept by period, so that the stability and the decay scans share them.
+class PeriodProbe {
+ public:
+  PeriodProbe(const ClosedLoop& plant, const ClosedLoop& design, const ExportOptions& o)
+      : plant_(plant), design_(design), options_(o) {}
+  [[nodiscard]] double radius(double T) {
+    evaluate({T});
+    return at_[T];
   }
+  // The radii at every period of `Ts` not yet known, on the machine's threads.
+  void evaluate(const std::vector<double>& Ts) {
+    std::vector<double> todo;
+    for (double T : Ts)
+      if (!at_.contains(T)) todo.push_back(T);
+    std::vector<double> rho(todo.size());
+    parallel_for(todo.size(), 0, [&](std::size_t i) {
+      ExportOptions o = options_;
+      o.sample_period = todo[i];
+      const DiscreteController c = export_controller(design_, o);
+      rho[i] = c.ok() ? sampled_radius(design_, c, &plant_) : INFINITY;
+    });
+    for (std::size_t i = 0; i < todo.size(); ++i) at_[todo[i]] = rho[i];
+  }
+  [[nodiscard]] int evaluations() const { return static_cast<int>(at_.size()); }
+
+ private:
+  const ClosedLoop& plant_;
+  const ClosedLoop& design_;
+  ExportOptions options_;
+  std::map<double, double> at_;
+};
+
+// How far period T misses a criterion: > 0 (or NaN) where it fails.
+using Excess = std::function<double(double T, double rho)>;
+
+// The largest period of [lo, up] (lo good, up not) where excess <= 0, to 1 % of lo.
+double bisect(PeriodProbe& p, const Excess& excess, double lo, double up) {
   while (up - lo > 0.01 * lo) {
     const double mid = 0.5 * (lo + up);
-    (good(mid) ? lo : up) = mid;
+    (excess(mid, p.radius(mid)) <= 0.0 ? lo : up) = mid;
   }
   return lo;
 }
 
+// The largest excess on [a, b] by golden-section search (PeriodScan::refinements steps): its period.
+double peak(PeriodProbe& p, const Excess& excess, double a, double b) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), d = a + g * (b - a);
+  for (int k = 0; k < PeriodScan::refinements; ++k) {
+    const double ec = excess(c, p.radius(c)), ed = excess(d, p.radius(d));
+    if (!(ec <= 0.0)) return c;
+    if (!(ed <= 0.0)) return d;
+    if (ec > ed) {
+      b = d, d = c, c = b - g * (b - a);
+    } else {
+      a = c, c = d, d = a + g * (b - a);
+    }
+  }
+  return excess(c, p.radius(c)) > excess(d, p.radius(d)) ? c : d;
+}
+
+// From T0 (where excess <= 0) up by PeriodScan::ratio to hi, in batches of the machine's threads:
+// the end of the first interval where the criterion holds. A sampled excess that peaks between its
+// neighbours is searched for a failure between them (a window narrower than the scan's step).
+double first_interval(PeriodProbe& p, const Excess& excess, double T0, double hi) {
+  const int batch = std::max(1, hardware_threads());
+  double before = NAN, T = T0, e_before = NAN, e = excess(T0, p.radius(T0));
+  while (T < hi) {
+    std::vector<double> next;
+    for (double t = T; static_cast<int>(next.size()) < batch && t < hi;)
+      next.push_back(t = std::min(hi, t * PeriodScan::ratio));
+    p.evaluate(next);
+    for (double t : next) {
+      const double en = excess(t, p.radius(t));
+      if (!(en <= 0.0)) return bisect(p, excess, T, t);
+      if (!std::isnan(before) && e > e_before && e >= en) {  // a peak at T
+        const double q = peak(p, excess, before, t);
+        if (!(excess(q, p.radius(q)) <= 0.0)) return bisect(p, excess, q < T ? before : T, q);
+      }
+      before = T, e_before = e, T = t, e = en;
+    }
+  }
+  return hi;
+}
+
+// The lowest period halving from `start` (at most PeriodScan::halvings times) where excess <= 0;
+// NaN when there is none.
+double lowest_good(PeriodProbe& p, const Excess& excess, double start) {
+  double T = start;
+  for (int k = 0; k <= PeriodScan::halvings; ++k, T *= 0.5)
+    if (excess(T, p.radius(T)) <= 0.0) return T;
+  return NAN;
+}
+
+// The fastest continuous rate of the exported observer (|lambda| of its block of the open matrix).
+double observer_band(const ClosedLoop& design) {
+  const StateLayout L = design.layout();
+  const Eigen::MatrixXd M(design.open_matrix());
+  Eigen::MatrixXd O(2 * L.n, 2 * L.n);
+  const int at[2] = {L.q_hat(), L.v_hat()};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) O.block(a * L.n, b * L.n, L.n, L.n) = M.block(at[a], at[b], L.n, L.n);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(O, false);
+  return es.info() == Eigen::Success ? es.eigenvalues().cwiseAbs().maxCoeff() : 0.0;
+}
+
+// The scan from s.start: the first stable interval, then the first meeting the decay.
+void scan_from(PeriodScan& s, PeriodProbe& probe, double decay, double hi) {
+  const Excess unstable = [](double, double rho) { return rho - 1.0; };
+  const Excess slow = [decay](double T, double rho) { return std::log(rho) / T + decay; };
+  s.status = Status::success;
+  const double T0 = lowest_good(probe, unstable, s.start);
+  if (std::isnan(T0)) {
+    s.message = "no period from " + format_number(std::ldexp(s.start, -PeriodScan::halvings)) + " s to " +
+                format_number(s.start) + " s is stable";
+    return;
+  }
+  s.largest_stable_period = first_interval(probe, unstable, T0, hi);
+  const double Td = lowest_good(probe, slow, T0);
+  s.start = std::min(s.start, T0);
+  if (std::isnan(Td)) {
+    s.message = "no period down to " + format_number(std::ldexp(T0, -PeriodScan::halvings)) + " s meets the decay";
+    return;
+  }
+  s.largest_decaying_period = decay == 0.0 ? s.largest_stable_period : first_interval(probe, slow, Td, hi);
+  s.start = std::min(s.start, Td);
+}
+
 }  // namespace
 
-double largest_sample_period(const ClosedLoop& loop, const ExportOptions& o, double decay, double hi) {
+PeriodScan scan_sample_periods(const ClosedLoop& loop, const ExportOptions& o, double decay, double hi) {
+  o.validate("options");
   Range::nonnegative().check("decay", decay);
   Range::positive().check("hi", hi);
-  if (decay == 0.0)
-    return largest_period(o.sample_period, hi, [&](double T) { return sampled_radius_at(loop, o, T) < 1.0; });
-  const auto decays = [&](double T) { return std::log(sampled_radius_at(loop, o, T)) / T <= -decay; };
-  return decays(o.sample_period) ? largest_period(o.sample_period, hi, decays) : 0.0;
+  return detail::timed([&] {
+    PeriodScan s;
+    if (!loop.ok()) {
+      s.status = loop.status();
+      s.message = "the design failed: " + loop.message();
+      return s;
+    }
+    std::optional<ClosedLoop> own;
+    const ClosedLoop& design = export_detail::exported_loop(loop, o, own);
+    if (!design.ok()) {
+      s.status = design.status();
+      s.message = "the exported observer's design failed: " + design.message();
+      return s;
+    }
+    const SegmentSpec& p = loop.spec();
+    s.plant = to_string(p.space) + " N = " + std::to_string(p.N);
+    const double band = observer_band(design);
+    s.start = std::min(hi, band > 0.0 ? PeriodScan::start_fraction / band : o.sample_period);
+    PeriodProbe probe(loop, design, o);
+    scan_from(s, probe, decay, hi);
+    s.evaluations = probe.evaluations();
+    return s;
+  });
+}
+
+double largest_sample_period(const ClosedLoop& loop, const ExportOptions& o, double decay, double hi) {
+  const PeriodScan s = scan_sample_periods(loop, o, decay, hi);
+  if (!s.ok()) throw std::invalid_argument("largest_sample_period: " + s.message);
+  return decay == 0.0 ? s.largest_stable_period : s.largest_decaying_period;
 }
 
 DiscreteController rounded_to_float(DiscreteController c) {
@@ -146,6 +284,12 @@ ExportMargins export_margins(const SegmentSpec& spec, const ClosedLoop& loop, co
     if (!d.ok()) return v;
     v.delay_samples = o.delay_samples;
     v.spectral_radius = sampled_radius(loop, d);
+    if (std::isnan(v.spectral_radius)) {
+      v.status = Status::not_finite;
+      v.message = "the sampled loop's matrices are not finite at T = " + format_number(o.sample_period);
+      v.spectral_radius = 0.0;
+      return v;
+    }
     if (v.spectral_radius < 1.0) {
       if (search) v.largest_stable_period = largest_sample_period(loop, o);
       v.robust_radius = robust(d).radius;
