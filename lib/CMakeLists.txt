@@ -44,6 +44,7 @@ add_library(hyperarm
   src/export/discrete.cpp
   src/export/codegen.cpp
   src/export/check.cpp
+  src/export/state.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

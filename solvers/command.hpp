@@ -45,6 +45,9 @@ struct Command {
   // Shares its work over MPI ranks (sweep; tune's starts or plants; robustness's plants); the
   // other commands run on rank 0 alone.
   bool over_ranks = false;
+  // Reads the arm (simulation.segments, [[segment]] tables, segment[i] keys); the others design the
+  // top-level segment alone and refuse a scenario that describes more.
+  bool arm = false;
 };
 
 // The commands, in the order --help lists them.

@@ -1,7 +1,22 @@
 // The table of the command line's commands (command.hpp), in the order --help lists them.
+#include <algorithm>
+
 #include "command.hpp"
 
 namespace hyperarm::cli {
+
+ClosedLoop segment_loop(const Scenario& sc, int i, const SegmentSpec& spec) {
+  const bool arm = sc.run.segments > 1 || std::any_of(sc.resolved.begin(), sc.resolved.end(), [](const auto& kv) {
+                     return kv.first.rfind("segment[", 0) == 0;
+                   });
+  try {
+    return ClosedLoop(spec);
+  } catch (const FieldError& e) {
+    if (!arm) throw;
+    throw FieldError("segment[" + std::to_string(i + 1) + "]." + e.field, e.rest);
+  }
+}
+
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {

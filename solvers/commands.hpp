@@ -15,6 +15,10 @@ constexpr int kExitInvalidInput = 2;
 constexpr int kExitNumericalFailure = 3;
 constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM: what was finished is kept
 
+// The closed loop of the arm's segment i (0-based) designed as `spec`: on an arm, a rule the
+// segment breaks names it as the user wrote it ("segment[2].taper.stiffness must be ...").
+ClosedLoop segment_loop(const Scenario& sc, int i, const SegmentSpec& spec);
+
 struct CommandResult {
   nlohmann::json json;  // the machine-readable result
   std::string text;     // the human-readable summary

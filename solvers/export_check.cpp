@@ -2,7 +2,13 @@
 // closed loop (run_controller) with a finite-difference plant finer than the design's grid, beside
 // the continuous design on that plant.
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <chrono>
@@ -11,11 +17,39 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "export_check.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
+
+namespace {
+
+// Runs `args` (the program looked up on PATH, no shell between: any path is one argument) with its
+// output into `log`; its exit status, or -1 with `error` when it could not be started.
+int spawn(const std::vector<std::string>& args, const std::string& log, std::string& error) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int started = posix_spawnp(&pid, argv[0], &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (started != 0) {
+    error = std::strerror(started);
+    return -1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
 
 LoadedController::LoadedController(const GeneratedCode& code, const std::string& name) {
   const char* cc = std::getenv("CC");
@@ -26,14 +60,21 @@ LoadedController::LoadedController(const GeneratedCode& code, const std::string&
   std::ofstream(dir_ / (name + ".h")) << code.header;
   std::ofstream(dir_ / (name + ".c")) << code.source;
   const std::string so = (dir_ / (name + ".so")).string(), log = (dir_ / "cc.log").string();
-  const std::string cmd = compiler + " -std=c99 -O2 -Wall -Wextra -Werror -pedantic -shared -fPIC -o '" + so +
-                          "' '" + (dir_ / (name + ".c")).string() + "' > '" + log + "' 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
+  std::vector<std::string> args;  // $CC split at blanks, as make does ("ccache gcc" is two words)
+  std::istringstream words(compiler);
+  for (std::string w; words >> w;) args.push_back(w);
+  if (args.empty()) args.push_back("cc");
+  for (const char* flag : {"-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "-shared", "-fPIC", "-o"})
+    args.emplace_back(flag);
+  args.push_back(so);
+  args.push_back((dir_ / (name + ".c")).string());
+  std::string error;
+  if (const int status = spawn(args, log, error); status != 0) {
     std::ifstream in(log);
     std::stringstream text;
     text << in.rdbuf();
     throw std::runtime_error(
-        "export --check: " + compiler + " could not compile " + name + ".c" +
+        "export --check: " + compiler + (status < 0 ? " could not be run (" + error + ")" : " could not compile " + name + ".c") +
         (text.str().empty() ? std::string(" (is a C compiler installed? set CC)") : ":\n" + text.str()));
   }
   handle_ = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -50,18 +91,18 @@ LoadedController::~LoadedController() {
 }
 
 ControllerStep LoadedController::step(int order, int inputs, bool single) {
-  state_.assign(static_cast<std::size_t>(order + 4), 0.0);  // x[order], pending, started: in doubles
+  state_.assign(static_cast<std::size_t>(order + 6), 0.0);  // x[order], pending, last, rejected, started
   reinterpret_cast<void (*)(void*)>(init_)(state_.data());
   if (!single)
     return [this](const double* u) {
       double tau = 0.0;
-      reinterpret_cast<void (*)(void*, const double*, double*)>(step_)(state_.data(), u, &tau);
+      reinterpret_cast<int (*)(void*, const double*, double*)>(step_)(state_.data(), u, &tau);
       return tau;
     };
   return [this, inputs](const double* u) {
     float v[3] = {0.0f, 0.0f, 0.0f}, tau = 0.0f;
     for (int i = 0; i < inputs; ++i) v[i] = static_cast<float>(u[i]);
-    reinterpret_cast<void (*)(void*, const float*, float*)>(step_)(state_.data(), v, &tau);
+    reinterpret_cast<int (*)(void*, const float*, float*)>(step_)(state_.data(), v, &tau);
     return static_cast<double>(tau);
   };
 }

@@ -54,7 +54,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
   const ExportOptions& o = sc.export_options;
   const double decay = sc.robustness.required_decay;
   const std::string seg = sc.run.segments > 1 ? "segment " + std::to_string(i + 1) + ": " : "";
-  const ClosedLoop loop(sc.arm[i]);
+  const ClosedLoop loop = segment_loop(sc, i, sc.arm[i]);
   const DiscreteController c = export_controller(loop, o);
   if (!c.ok()) {
     failure = CommandResult{};
@@ -176,6 +176,7 @@ Command export_command() {
   auto own = std::make_shared<Own>();
   Command c;
   c.name = "export";
+  c.arm = true;
   c.help = "The design as a discrete-time controller in C99 at export.sample_period (export.*)";
   c.options = [own](CLI::App& app, CommonOptions&) {
     app.add_option("--out", own->out_dir, "Output directory (hyperarm_controller.h, .c, controller.json, summary.json)")
@@ -185,7 +186,7 @@ Command export_command() {
                  "continuous design (summary.json: check)");
   };
   c.run = [own](const Scenario& sc, const CommonOptions&) { return run_export(sc, own->out_dir, own->check); };
-  c.work = [](const Scenario& sc, int) { return std::vector<WorkEstimate>{export_work(sc)}; };
+  c.work = [own](const Scenario& sc, int) { return export_work(sc, own->check); };
   return c;
 }
 

@@ -23,6 +23,9 @@ constexpr double kDenseEigSeconds = 2.4e-9;  // per n^3 (closed loop: nonsymmetr
 constexpr double kErrorEigSeconds = 2.5e-10; // per n^3 (error system, eigenvalues only)
 constexpr double kDenseBytes = 64;           // per n^2 (matrix, Schur form, eigenvectors, complex)
 constexpr double kStepSeconds = 2e-8;        // per state and Crank-Nicolson step (bench_closed_loop, N = 512)
+constexpr double kMatVecSeconds = 1e-9;      // per multiply-add of a dense matrix-vector product
+constexpr double kSeriesBytes = 8 * 7;       // per sample of an exported controller's run (its seven series)
+constexpr double kScanEvaluations = 250;     // exports per period scan (the default design's takes about 200)
 // Closed-loop spectra of one robust radius (the default design's at N = 24, docs/ROBUSTNESS.md,
 // with room), of the margins of four parameters, and of one box's worst plant.
 constexpr double kRadiusSpectra = 200, kMarginSpectra = 500, kBoxSpectra = 60;
@@ -192,13 +195,46 @@ std::vector<WorkEstimate> simulation_work(const Scenario& sc, const std::string&
 
 // `export`: the margins' searches, about 25 exports at other periods, each a matrix exponential
 // and the modes of the observer (order 2 (N + 1)) and a spectrum of the sampled loop.
-WorkEstimate export_work(const Scenario& sc) {
-  const int N = sc.segment.N;
-  WorkEstimate e = dense_eig("simulation.N = " + std::to_string(N) + ": the sampled loop's margins, about " +
-                                 "25 exports and spectra",
-                             2.0 * (N + 1) + sc.export_options.order + 1);
-  e.seconds *= 200.0 * sc.run.segments;
-  return e;
+// One export and its sampled loop's spectrum (the period scans' and the margins' evaluations):
+// the observer's exponentials and modes, the plant's exponential and the loop's eigenvalues.
+double export_evaluation_seconds(int plant_N, int observer_states, int order) {
+  const double np = 2.0 * (plant_N + 1), no = observer_states;
+  return kDenseEigSeconds * (3.0 * std::pow(no + 4.0, 3) + std::pow(no, 3) + std::pow(np + 1.0, 3) +
+                             std::pow(np + order + 1.0, 3));
+}
+
+std::vector<WorkEstimate> export_work(const Scenario& sc, bool check, double run_t_end) {
+  const ExportOptions& o = sc.export_options;
+  std::vector<WorkEstimate> w;
+  for (int i = 0; i < sc.run.segments; ++i) {
+    const SegmentSpec& s = sc.arm[i];
+    // An order above the observer's states is refused by the export itself, naming them.
+    const int D = o.degree == 0 ? s.N : o.degree, no = 2 * (D + 1), order = o.order == 0 ? no + 3 : std::min(o.order, no + 3);
+    const std::string seg = sc.run.segments > 1 ? "segment[" + std::to_string(i + 1) + "]: " : "";
+    // The design at the export's degree, the two period scans and the margins' robust radii.
+    const double evaluations = 2.0 * kScanEvaluations + 3.0 * kRadiusSpectra;
+    const double evaluation_seconds = 2.0 * kScanEvaluations * export_evaluation_seconds(s.N, no, order) +
+                                      3.0 * kRadiusSpectra * export_evaluation_seconds(sc.robustness.N, no, order);
+    WorkEstimate e{seg + "export.degree = " + std::to_string(D) + ", simulation.N = " + std::to_string(s.N) +
+                       ": the observer's design, about " + format_number(evaluations) +
+                       " exports and sampled spectra (order " + format_number(2.0 * (s.N + 1) + order) + " and below)",
+                   kDenseBytes * std::pow(2.0 * (s.N + 1) + order + no, 2),
+                   kFredholmSeconds * std::pow(D + 1.0, 3) + kDenseEigSeconds * std::pow(4.0 * (D + 1), 3) +
+                       evaluation_seconds};
+    w.push_back(e);
+    const double t_end = check ? sc.simulation.t_end : run_t_end;
+    if (t_end > 0.0) {  // the controller in closed loop, sample by sample, beside the continuous design
+      const int fine = check ? std::max(256, s.space == SpaceScheme::finite_difference ? 2 * s.N : 256) : s.N;
+      const double np = 2.0 * (fine + 1), samples = std::floor(t_end / o.sample_period) + 1;
+      const double per_sample = kMatVecSeconds * (np * np + (np + no) * (np + no) + double(order) * order);
+      w.push_back({seg + (check ? "export --check, simulation.t_end = " : "the exported controller's run over ") +
+                       format_number(t_end) + " s at export.sample_period = " + format_number(o.sample_period) +
+                       ": " + format_number(samples) + " samples of a plant of " + format_number(np) + " states",
+                   kSeriesBytes * samples + kDenseBytes * std::pow(np + no + 1.0, 2),
+                   samples * per_sample + kDenseEigSeconds * std::pow(np + no + 1.0, 3)});
+    }
+  }
+  return w;
 }
 
 WorkEstimate tune_work(const Scenario& sc, int workers) {

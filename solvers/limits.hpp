@@ -26,7 +26,9 @@ WorkEstimate spectrum_work(const Scenario& sc, const std::string& system);   // 
 // The simulation of every segment, `laws` times (run simulates four), and its recorded rows;
 // `command` names the command that refuses the modal scheme.
 std::vector<WorkEstimate> simulation_work(const Scenario& sc, const std::string& command, int laws);
-WorkEstimate export_work(const Scenario& sc);                // the sampled loop's margins
+// Each segment's export (its design at export.degree, the period scans, the margins), and the
+// controller's run over t_end: export --check's (check) or run's (run_t_end > 0).
+std::vector<WorkEstimate> export_work(const Scenario& sc, bool check, double run_t_end = 0.0);
 WorkEstimate tune_work(const Scenario& sc, int workers);      // every evaluation of every start
 WorkEstimate robustness_work(const Scenario& sc, int workers);  // radius, margins, map
 

@@ -127,10 +127,30 @@ std::vector<CLI::App*> add_commands(CLI::App& app, CommonOptions& common) {
   return apps;
 }
 
+// A command that designs the top-level segment alone, given an arm: refused, naming what it would
+// leave unread.
+void refuse_segments(const Command& c, const Scenario& sc) {
+  std::string key;
+  for (const auto& [k, v] : sc.resolved)
+    if (k.rfind("segment[", 0) == 0) {
+      key = k;
+      break;
+    }
+  if (sc.run.segments == 1 && key.empty()) return;
+  std::string readers;
+  for (const Command& other : commands())
+    if (other.arm) readers += (readers.empty() ? "" : ", ") + other.name;
+  throw ConfigError(c.name + " designs the top-level segment alone, and the scenario describes " +
+                    (sc.run.segments > 1 ? std::to_string(sc.run.segments) + " segments" : "segment keys") +
+                    (key.empty() ? "" : " (" + key + ")") + ", which it would not read; " + readers +
+                    " take an arm: give them the arm, or this command the segment at the top level");
+}
+
 // The chosen command on the scenario: its work checked against the limits first, over the
 // workers it has (threads per rank, times the ranks when it shares them).
 int run_scenario_command(const Command& c, const CommonOptions& common) {
   Scenario sc = load_scenario(common.config_path, common.sets);
+  if (!c.arm) refuse_segments(c, sc);
   if (!c.over_ranks && Cluster::rank() != 0) return kExitOk;
   const int threads = c.threads(sc);
   const int workers = (threads == 0 ? hyperarm::hardware_threads() : threads) * (c.over_ranks ? Cluster::size() : 1);

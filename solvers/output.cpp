@@ -149,12 +149,23 @@ std::string summary_json_text(nlohmann::json j) {
 void write_set(const std::filesystem::path& dir, const std::vector<std::pair<std::string, std::string>>& files,
                nlohmann::json manifest, const std::string& manifest_name) {
   std::error_code ec;
+  std::vector<std::string> before;  // the previous set's files, by its manifest
+  {
+    std::ifstream in(dir / manifest_name);
+    const nlohmann::json old = nlohmann::json::parse(in, nullptr, false);
+    if (old.is_object() && old.contains("files") && old["files"].is_array())
+      for (const auto& f : old["files"])
+        if (f.is_string() && f.get<std::string>().find('/') == std::string::npos) before.push_back(f);
+  }
   std::filesystem::remove(dir / manifest_name, ec);
   nlohmann::json names = nlohmann::json::array();
   for (const auto& [name, text] : files) {
     write_atomic(dir, name, text);
     names.push_back(name);
   }
+  for (const std::string& f : before)  // a file of the previous set that this one does not have
+    if (std::find(names.begin(), names.end(), f) == names.end() && f != manifest_name)
+      std::filesystem::remove(dir / f, ec);
   manifest["files"] = names;
   write_atomic(dir, manifest_name, summary_json_text(std::move(manifest)));
 }

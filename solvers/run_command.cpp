@@ -35,7 +35,7 @@ std::vector<SegmentRun> run_arm(const Scenario& sc, const LawRun& main) {
     if (identical) {
       r.sim = main.simulation;
     } else {
-      const ClosedLoop loop(r.spec);
+      const ClosedLoop loop = segment_loop(sc, static_cast<int>(i), r.spec);
       if (!loop.ok()) throw std::runtime_error("segment " + std::to_string(i + 1) + ": " + loop.message());
       r.sim = simulate(loop, with_shape_times(sc.simulation));
       if (!r.sim.ok()) throw std::runtime_error("segment " + std::to_string(i + 1) + ": " + r.sim.message);
@@ -256,6 +256,7 @@ Command run_command() {
   auto out_dir = std::make_shared<std::string>("hyperarm-out");
   Command c;
   c.name = "run";
+  c.arm = true;
   c.help = "The main job: design, simulate beside the paper's design, write a report with figures";
   c.options = [out_dir](CLI::App& app, CommonOptions&) {
     app.add_option("--out", *out_dir, "Output directory (default ./hyperarm-out)");
@@ -264,6 +265,9 @@ Command run_command() {
   c.work = [](const Scenario& sc, int) {
     std::vector<WorkEstimate> w{gains_work(sc)};
     for (WorkEstimate& e : simulation_work(sc, "run", 4)) w.push_back(std::move(e));  // its four laws
+    Scenario first = sc;  // the export section: the first segment's controller over at most 10 s
+    first.run.segments = 1;
+    for (WorkEstimate& e : export_work(first, false, std::min(sc.simulation.t_end, 10.0))) w.push_back(std::move(e));
     return w;
   };
   return c;

@@ -128,7 +128,7 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   std::vector<ClosedLoop> loops;
   std::vector<SimulationResult> sims;
   for (int i = 0; i < sc.run.segments; ++i) {
-    loops.emplace_back(sc.arm[i]);
+    loops.push_back(segment_loop(sc, i, sc.arm[i]));
     if (!loops.back().ok()) return failed(i, loops.back().message());
     sims.push_back(simulate(loops.back(), sc.simulation));
     if (!sims.back().ok()) return failed(i, sims.back().message);
@@ -166,6 +166,7 @@ Command simulate_command() {
   auto out_dir = std::make_shared<std::string>();
   Command c;
   c.name = "simulate";
+  c.arm = true;
   c.help = "Simulate the closed loop (plant + observer + law) in time";
   c.options = [out_dir](CLI::App& app, CommonOptions&) {
     app.add_option("--out", *out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")->required();

@@ -39,6 +39,24 @@ double parse_number(const std::string& text, const std::string& spec, const char
 }
 
 // KEY=lo:hi:n on a grid; KEY=lo:hi (or with :n, ignored) when sampled.
+// Why the sweep's points (point_metrics of the top-level segment) do not read `key` ("" when they do).
+std::string unread_by_sweep(const std::string& key, bool radius) {
+  const auto starts = [&](const char* p) { return key.rfind(p, 0) == 0; };
+  if (starts("segment[")) return "a point designs the top-level segment";
+  if (starts("export.")) return "export's";
+  if (starts("limits.")) return "the command's limits";
+  for (const char* k : {"simulation.segments", "simulation.shape_times", "simulation.output_interval"})
+    if (key == k) return "the arm's and the outputs'";
+  for (const char* p : {"tuning.algorithm", "tuning.local_algorithm", "tuning.max_evaluations", "tuning.ftol_rel",
+                        "tuning.xtol_rel", "tuning.max_time_s", "tuning.seed", "tuning.bounds.", "tuning.threads",
+                        "tuning.scale_", "tuning.samples", "tuning.spread", "tuning.starts"})
+    if (starts(p)) return "tune's search";
+  if (starts("robustness.") && !radius) return "the robust radius, with --radius only";
+  for (const char* p : {"robustness.map_", "robustness.compare", "robustness.refine", "robustness.threads"})
+    if (starts(p)) return "the robustness command's";
+  return "";
+}
+
 Axis parse_axis(const std::string& spec, bool sampled) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos) throw ConfigError("--over " + spec + ": expected KEY=lo:hi:n");
@@ -281,6 +299,21 @@ std::string sweep_text(const nlohmann::json& j, const SweepOptions& o, const Cam
 
 }  // namespace
 
+// The --over axes: each parsed, read by the sweep's metrics, and swept once.
+std::vector<Axis> parse_axes(const SweepOptions& o) {
+  std::vector<Axis> axes;
+  for (const auto& spec : o.over) {
+    axes.push_back(parse_axis(spec, o.samples > 0));
+    if (const std::string why = unread_by_sweep(axes.back().key, o.radius); !why.empty())
+      throw ConfigError("--over " + spec + ": " + axes.back().key + " is not read by the sweep's metrics (" + why +
+                        "): every point would be the same");
+    for (std::size_t k = 0; k + 1 < axes.size(); ++k)
+      if (axes[k].key == axes.back().key)
+        throw ConfigError("--over " + spec + ": " + axes[k].key + " is swept twice");
+  }
+  return axes;
+}
+
 CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   if (o.over.empty()) throw ConfigError("--over KEY=lo:hi:n is required (at least one)");
   if (o.samples < 0 || o.samples > kMaxPoints)
@@ -288,13 +321,7 @@ CommandResult run_sweep(const Scenario& sc, const SweepOptions& o) {
   if (o.distribution != "uniform" && o.distribution != "normal")
     throw ConfigError("--distribution must be uniform or normal, got '" + o.distribution + "'");
   if (o.threads < 0) throw ConfigError("--threads must be >= 0 (0 = all cores)");
-  std::vector<Axis> axes;
-  for (const auto& spec : o.over) {
-    axes.push_back(parse_axis(spec, o.samples > 0));
-    for (std::size_t k = 0; k + 1 < axes.size(); ++k)
-      if (axes[k].key == axes.back().key)
-        throw ConfigError("--over " + spec + ": " + axes[k].key + " is swept twice");
-  }
+  const std::vector<Axis> axes = parse_axes(o);
   const auto points = make_points(axes, o);
   const std::vector<std::string> metrics = PointMetrics::names(o.radius);
   if (std::find(metrics.begin(), metrics.end(), o.metric) == metrics.end())

@@ -351,6 +351,7 @@ Command tune_command() {
   auto own = std::make_shared<Own>();
   Command c;
   c.name = "tune";
+  c.arm = true;  // it tunes the top-level segment and carries the arm's keys into best.toml
   c.help = "Tune the design parameters with NLopt against the closed-loop objective";
   c.options = [own](CLI::App& app, CommonOptions&) {
     app.add_option("--out", own->out_dir, "Output directory (history.csv, best.toml, summary.json)")->required();

@@ -52,7 +52,7 @@ def bad_values(node, path=""):
     return []
 
 
-def probe(group, args, codes=(0, 2, 3), needle=None, timeout=60, json_out=False):
+def probe(group, args, codes=(0, 2, 3), needle=None, timeout=60, json_out=False, env=None):
     """Runs one invocation and checks the contract; returns (exit code, stdout, stderr)."""
     global count
     count += 1
@@ -64,7 +64,8 @@ def probe(group, args, codes=(0, 2, 3), needle=None, timeout=60, json_out=False)
     t0 = time.monotonic()
     bound = timeout * TIME_FACTOR
     try:  # (subprocess.run kills the command when the bound is passed)
-        p = subprocess.run(argv, capture_output=True, text=True, timeout=bound, cwd=WORK)
+        p = subprocess.run(argv, capture_output=True, text=True, timeout=bound, cwd=WORK,
+                           env=None if env is None else dict(os.environ, **env))
     except subprocess.TimeoutExpired:
         breaches.append("%s: %s did not end within %g s" % (group, shown, bound))
         return None, "", ""
@@ -225,6 +226,51 @@ def main():
         args = [a for kv in sets for a in ("--set", kv)]
         for command in ("kernel", "gains", "spectrum"):
             probe("hostile profiles", [command] + args, codes=(0, 2, 3), needle=needle, json_out=True)
+
+    # 12. The export, the taper laws and the arm under hostile input: overflow is no stability,
+    #     work is bounded, input a command would not read is refused, a segment's rule names it,
+    #     the compile takes any path, and an export leaves no file of the previous one.
+    small = ["--set", "simulation.N=16"]
+    for sets, needle in ((["export.sample_period=5e2"], "export.sample_period"),
+                         (["export.sample_period=1e300"], "export.sample_period"),
+                         (["export.degree=400", "limits.seconds=20"], "export.degree = 400"),
+                         (["export.order=99999"], "export.order must be at most the observer's")):
+        probe("export, taper and arm", ["export"] + small + [a for kv in sets for a in ("--set", kv)] +
+              ["--out", OUT], codes=(2,), needle=needle)
+    probe("export, taper and arm", ["export", "--check"] + small + ["--set", "simulation.t_end=1e6", "--set",
+                                              "limits.seconds=100", "--out", OUT], codes=(2,), needle="simulation.t_end")
+    probe("export, taper and arm", ["export", "--check", "--set", "export.sample_period=1e-8", "--out", OUT],
+          codes=(2,), needle="samples")
+    quoted = os.path.join(WORK, "it's a dir")
+    os.makedirs(quoted, exist_ok=True)
+    probe("export, taper and arm", ["export", "--check"] + small + ["--set", "simulation.t_end=0.5", "--out", OUT],
+          codes=(0, 3), env={"TMPDIR": quoted}, timeout=120)
+    for law, key in (("cone", "taper.stiffness=-1,2"), ("polynomial", "taper.positions=0,1"),
+                     ("table", "taper.radius_ratio=-3"), ("uniform", "taper.fit_degree=3")):
+        probe("export, taper and arm", ["kernel", "--set", "taper.law=" + law, "--set", key], codes=(2,),
+              needle=key.split("=")[0])
+    for command in ("kernel", "gains", "spectrum"):
+        probe("export, taper and arm", [command, "--set", "segment[1].plant.c=5"], codes=(2,), needle="segment[1].plant.c")
+        probe("export, taper and arm", [command, "--set", "simulation.segments=2"], codes=(2,), needle="2 segments")
+    probe("export, taper and arm", ["robustness", "--set", "simulation.segments=3", "--out", OUT], codes=(2,),
+          needle="3 segments")
+    for key in ("export.degree=4:8:2", "limits.seconds=10:20:2", "tuning.max_evaluations=5:9:2"):
+        probe("export, taper and arm", ["sweep", "--over", key, "--out", OUT], codes=(2,), needle=key.split("=")[0])
+    two = ["--set", "simulation.segments=2", "--set", "simulation.t_end=0.1"]
+    for sets, needle in ((["segment[2].plant.b=0.5"], "segment[2].plant.b"),
+                         (["segment[2].observer.cbar=0.5"], "segment[2].observer.cbar"),
+                         (["segment[1].controller.cbar=1"], "segment[1].controller.cbar"),
+                         (["segment[2].taper.law=polynomial", "segment[2].taper.stiffness=1,-1.5"], "segment[2].taper.stiffness"),
+                         (["segment[1].plant.a=2", "segment[1].plant.EI=3"], "segment[1].plant: give either")):
+        probe("export, taper and arm", ["simulate"] + two + [a for kv in sets for a in ("--set", kv)] + ["--out", OUT],
+              codes=(2,), needle=needle)
+    stale = os.path.join(WORK, "stale")
+    probe("export, taper and arm", ["export"] + small + ["--set", "simulation.segments=2", "--out", stale], codes=(0,),
+          timeout=120)
+    probe("export, taper and arm", ["export"] + small + ["--out", stale], codes=(0,), timeout=120)
+    left = sorted(f for f in os.listdir(stale) if f.startswith("hyperarm_controller_"))
+    if left:
+        breaches.append("export, taper and arm: a one-segment export left the previous arm's %s" % left)
 
     shutil.rmtree(WORK, ignore_errors=True)
     # The README states the count: it must be this run's.

@@ -580,13 +580,18 @@ TEST(Cli, AnArmOfDifferentSegments) {
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("segment[2].plant.a must be > 0"), std::string::npos) << s.err;
   // An arm has at most 100 segments however they are given: 101 tables are refused like
-  // simulation.segments = 101, and 100 are accepted.
+  // simulation.segments = 101, and 100 are accepted, and refused by kernel, which designs the
+  // top-level segment alone, for what it would not read.
   for (int n : {100, 101, 1000}) {
     std::string many;
     for (int i = 0; i < n; ++i) many += "[[segment]]\n";
     const std::string file = write_temp("many.toml", "[simulation]\nN = 4\n" + many);
     CliRun k = run("kernel " + file);
-    EXPECT_EQ(k.code, n <= 100 ? 0 : 2) << n << ": " << k.err;
+    EXPECT_EQ(k.code, 2) << n << ": " << k.err;
+    if (n <= 100)
+      EXPECT_NE(k.err.find("kernel designs the top-level segment alone, and the scenario describes 100 segments"),
+                std::string::npos)
+          << k.err;
     if (n > 100)
       EXPECT_NE(k.err.find("simulation.segments must be in [1, 100], got " + std::to_string(n)),
                 std::string::npos)
@@ -888,6 +893,13 @@ TEST(Cli, NoSuccessThatIsNotOne) {
            {"robustness --set robustness.map_points=1000 --out " + out.string(), 2, "closed-loop spectra"},
            {"robustness --set robustness.space=spectral --set robustness.N=400 --out " + out.string(), 2,
             "above limits.seconds = 600"},
+           // The export's design at its degree, its period scans and margins, and --check's run.
+           {"export --set export.degree=400 --set limits.seconds=20 --out " + out.string(), 2,
+            "export.degree = 400, simulation.N = 128: the observer's design"},
+           {"export --check --set simulation.t_end=1e5 --set limits.seconds=100 --out " + out.string(), 2,
+            "export --check, simulation.t_end = 100000 s at export.sample_period = 0.001"},
+           {"export --check --set export.sample_period=1e-8 --out " + out.string(), 2,
+            "samples of a plant of 514 states needs about"},
        }) {
     fs::remove_all(out);
     CliRun r = run(c.args);
@@ -1149,7 +1161,8 @@ TEST(Cli, ADeeplyNestedTableIsRefusedNotACrash) {
     EXPECT_NE(r.err.find("line 2: a key or table nested deeper than 16 levels"), std::string::npos) << r.err;
   }
   std::ofstream(dir / "ok.toml") << "[plant]\nc = 2.5\n[[segment]]\n[segment.plant]\nc = 2\n";
-  const CliRun ok = run("gains " + (dir / "ok.toml").string());
+  const CliRun ok = run("simulate " + (dir / "ok.toml").string() + " --set simulation.t_end=0.01 --out " +
+                        (dir / "out").string());
   EXPECT_EQ(ok.code, 0) << ok.err;
   fs::remove_all(dir);
 }

@@ -185,11 +185,13 @@ TEST(Environment, VectorEnvIsSingleEnvsOnAnyThreadCount) {
   std::vector<double> obs(env.observation_size());
   env.reset(1, obs.data());
   EnvStep r;
-  const double zero = 0.0;  // the unstable mode (growth ~1.7/s) overflows after ~420 s
-  for (int k = 0; k < 400 && !r.terminated; ++k) r = env.step(&zero, obs.data());
+  const double zero = 0.0;  // the unstable mode (growth ~1.7/s) overflows the cost (its square) first
+  for (int k = 0; k < 400 && !r.terminated; ++k) {
+    r = env.step(&zero, obs.data());
+    ASSERT_TRUE(std::isfinite(r.reward)) << k;  // never an infinite reward: the divergence's instead
+  }
   EXPECT_TRUE(r.terminated);
   EXPECT_EQ(r.reward, wild.divergence_reward);
-  EXPECT_EQ(env.arm().status(), Status::diverged);
 }
 
 // max_angle terminates an episode when the arm bends past it.

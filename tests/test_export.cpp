@@ -216,7 +216,7 @@ TEST(Export, GeneratedCodeRunsTheRecursion) {
       ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
       std::ifstream in(dir / "out.txt");
       Recursion r{c};
-      double pending = c.tau_ref, worst = 0.0;
+      double pending = std::clamp(c.tau_ref, -c.tau_max, c.tau_max), worst = 0.0;  // reset's, saturated
       for (int k = 0; k < 200; ++k) {
         Eigen::VectorXd u(3);
         u << 0.3 * (k % 7), 0.2 - 0.01 * k, (k % 3) - 1.0;

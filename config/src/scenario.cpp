@@ -149,10 +149,11 @@ bool has_any(const Values& v, const std::vector<std::string>& keys) {
   return false;
 }
 
-// One source may not give both sides of an exclusive group.
-void check_exclusive(const Values& source, const std::string& src) {
+// One source may not give both sides of an exclusive group (`prefix`: the segment's, "segment[i].").
+void check_exclusive(const Values& source, const std::string& src, const std::string& prefix = "") {
   for (const auto& g : exclusive_groups())
-    if (has_any(source, g.first) && has_any(source, g.second)) throw ConfigError(g.message + describe_source(src));
+    if (has_any(source, g.first) && has_any(source, g.second))
+      throw ConfigError(prefix + g.message + describe_source(src));
 }
 
 void merge(Values& merged, const Values& source, const std::string& src) {
@@ -276,10 +277,12 @@ Given read_sources(const std::string& path, const std::vector<std::string>& sets
     g.file_tables = static_cast<int>(segs.size());
     for (std::size_t i = 0; i < segs.size(); ++i) {
       g.segments.emplace_back();
+      check_exclusive(segs[i], path, "segment[" + std::to_string(i + 1) + "].");
       merge(g.segments.back(), segs[i], path + ", segment[" + std::to_string(i + 1) + "]");
     }
   }
   Values command_line;  // every top-level --set, for the exclusive groups: one source
+  std::map<int, Values> segment_lines;  // and every --set of each segment[i]
   for (const auto& s : sets) {
     const auto eq = s.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError("--set expects key=value, got '" + s + "'");
@@ -303,6 +306,8 @@ Given read_sources(const std::string& path, const std::vector<std::string>& sets
                         describe_source(src));
     if (static_cast<int>(g.segments.size()) < index) g.segments.resize(index);
     merge(g.segments[index - 1], one, src);
+    segment_lines[index][key] = one[key];
+    check_exclusive(segment_lines[index], "the --set options", "segment[" + std::to_string(index) + "].");
   }
   return g;
 }
@@ -456,6 +461,9 @@ void resolve_arm(Scenario& sc, const Given& given) {
     try {
       if (i < tables) apply(sc, si, given.segments[i], prefix);
       sc.arm.push_back(resolve_segment(sc, si));
+      // An arm's segment is checked whole here, so that every rule names it (the top-level
+      // segment alone is checked where it is used: gains still runs a target at cbar = 0).
+      if (count > 1 || tables > 0) sc.arm.back().validate("");
     } catch (const std::invalid_argument& e) {
       throw ConfigError(prefix + e.what());
     }

@@ -240,6 +240,18 @@ class ControllerSpec:
     def type(self, value: object) -> None: ...
     def validate(self: ControllerSpec, prefix: str = '') -> None: """Throws ValueError naming the first field (under prefix) that breaks its rule"""
 
+class ControllerState:
+    """The exported controller's recursion, sample by sample, as the generated C's step runs it: du = u - u_ref; at the first sample x -= x0_input du (foh); tau = sat(C x + D du + tau_ref); the torque applied is tau, or with one sample of delay the previous sample's; x = A x + B (du, applied - tau_ref). A reading that is not finite (NaN or +-inf) is not taken: the torque of the previous sample is held (sat(tau_ref) before the first), the state is kept, and rejected() counts it, as the generated code's step does (returning 1, counting in its `rejected`). (C++: hyperarm::ControllerState)"""
+    def __init__(self: ControllerState, controller: DiscreteController) -> None: ...
+    @property
+    def computed(self) -> float: ...
+    @property
+    def rejected(self) -> int: ...
+    def reset(self: ControllerState) -> None: """back to the initial state"""
+    @property
+    def state(self) -> numpy.ndarray: ...
+    def step(self: ControllerState, u: handle) -> float: """one sample: the readings in, the torque to apply until the next sample out"""
+
 class DiscreteController:
     """A discrete-time controller (see the file's comment). Its status is not success, with a message, when the law reads the true state (state feedback: no controller on the arm has it), when the order exceeds the observer's states, or when the discretisation fails. Its outcome (status.hpp): success, or why not (see above). (C++: hyperarm::DiscreteController)"""
     @property

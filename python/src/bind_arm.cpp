@@ -72,16 +72,23 @@ EnvOptions env_options(const py::kwargs& kw, const std::string& call) {
 }
 std::optional<std::uint64_t> seed_from(const py::object& seed) {
   if (seed.is_none()) return std::nullopt;
-  if (!py::isinstance<py::int_>(seed)) throw py::type_error("seed must be an int or None");
-  const long long v = seed.cast<long long>();
-  if (v < 0) throw FieldError("seed", "must be >= 0, got " + std::to_string(v));
-  return static_cast<std::uint64_t>(v);
+  if (!py::isinstance<py::int_>(seed) || py::isinstance<py::bool_>(seed))
+    throw py::type_error("seed must be an int or None");
+  const py::int_ v = seed.cast<py::int_>();
+  if (v < py::int_(0) || v >= py::int_(py::module_::import("builtins").attr("pow")(2, 64)))
+    throw FieldError("seed", "must be in [0, 2**64), got " + py::str(static_cast<const py::handle&>(v)).cast<std::string>());
+  return v.cast<std::uint64_t>();
 }
 // A C-contiguous float64 array of exactly `shape`, or a ValueError naming `name`.
 py::array_t<double, py::array::c_style | py::array::forcecast> exact_array(const py::handle& v,
                                                                            std::vector<py::ssize_t> shape,
                                                                            const char* name) {
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+  const py::array raw = py::array::ensure(v);
+  const char kind = raw ? raw.dtype().kind() : 0;
+  if (kind != 'f' && kind != 'i' && kind != 'u')  // no complex part dropped, no text parsed
+    throw std::invalid_argument(std::string(name) + " must be an array of real numbers" +
+                                (raw ? ", got dtype " + std::string(py::str(raw.dtype())) : std::string()));
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
   if (!a) throw std::invalid_argument(std::string(name) + " must be an array of numbers");
   bool same = a.ndim() == static_cast<py::ssize_t>(shape.size());
   for (std::size_t i = 0; same && i < shape.size(); ++i) same = a.shape(i) == shape[i];

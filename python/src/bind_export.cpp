@@ -18,7 +18,42 @@ ControllerStep python_step(const py::object& step, int inputs) {
     return (*held)(a).cast<double>();
   };
 }
+// A stop for a long call with the GIL released: true once Python has a pending signal (Ctrl-C),
+// whose exception raise_if_interrupted() then raises.
+struct Interruption {
+  std::shared_ptr<bool> seen = std::make_shared<bool>(false);
+  [[nodiscard]] std::function<bool()> stop() const {
+    return [seen = seen] {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) *seen = true;
+      return *seen;
+    };
+  }
+  void raise_if_interrupted() const {
+    if (*seen) throw py::error_already_set();
+  }
+};
 }  // namespace
+
+void bind_state(py::module_& m) {
+  py::class_<ControllerState>(m, "ControllerState", D("ControllerState"))
+      .def(py::init<const DiscreteController&>(), py::arg("controller"))
+      .def("reset", &ControllerState::reset, "back to the initial state")
+      .def(
+          "step",
+          [](ControllerState& s, const py::handle& u) {
+            const std::vector<double> v = real_vector(u, "u");
+            const int m = s.controller().inputs();
+            if (static_cast<int>(v.size()) != m)
+              throw FieldError("u", "must hold the controller's " + std::to_string(m) + " readings, got " +
+                                        std::to_string(v.size()));
+            return s.step(v.data());
+          },
+          py::arg("u"), "one sample: the readings in, the torque to apply until the next sample out")
+      .def_property_readonly("state", [](const ControllerState& s) { return as_array(s.state()); }, "x")
+      .def_property_readonly("computed", &ControllerState::computed, "the last step's law torque (before the delay)")
+      .def_property_readonly("rejected", &ControllerState::rejected, "samples whose readings were not finite");
+}
 
 void bind_check(py::module_& m) {
   bind_result<ControllerRun>(m, "ControllerRun", D("ControllerRun"))
@@ -30,8 +65,14 @@ void bind_check(py::module_& m) {
       [](const ClosedLoop& loop, const DiscreteController& c, double t_end, const py::object& step,
          double tolerance) {
         const ControllerStep fn = python_step(step, c.inputs());
-        py::gil_scoped_release release;
-        return check_controller(loop, c, t_end, fn, {}, tolerance);
+        const Interruption interruption;
+        ControllerCheck k;
+        {
+          py::gil_scoped_release release;
+          k = check_controller(loop, c, t_end, fn, interruption.stop(), tolerance);
+        }
+        interruption.raise_if_interrupted();
+        return k;
       },
       py::arg("loop"), py::arg("controller"), py::arg("t_end"), py::arg("step") = py::none(),
       py::arg("tolerance") = check_tolerance,
@@ -42,8 +83,14 @@ void bind_check(py::module_& m) {
       [](const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop& plant, double t_end,
          const py::object& step) {
         const ControllerStep fn = python_step(step, c.inputs());
-        py::gil_scoped_release release;
-        return run_controller(loop, c, plant, t_end, fn);
+        const Interruption interruption;
+        ControllerRun r;
+        {
+          py::gil_scoped_release release;
+          r = run_controller(loop, c, plant, t_end, fn, interruption.stop());
+        }
+        interruption.raise_if_interrupted();
+        return r;
       },
       py::arg("loop"), py::arg("controller"), py::arg("plant"), py::arg("t_end"),
       py::arg("step") = py::none(),
@@ -107,6 +154,7 @@ void init_export(py::module_& m) {
       py::arg("loop"), py::arg("controller"), py::arg("plant") = nullptr,
       "The spectral radius of the sampled closed loop (below 1: stable); plant: another loop's plant");
   bind_check(m);
+  bind_state(m);
   def(
       m, "generate_c",
       [](const DiscreteController& c, const std::string& provenance, const std::string& name) {

@@ -186,7 +186,7 @@ def test_bad_input():
         env.step(np.zeros(2))
     with pytest.raises(ValueError, match=r"action\[0\] = nan is not finite"):
         env.step(np.array([np.nan]))
-    with pytest.raises(ValueError, match="seed must be >= 0"):
+    with pytest.raises(ValueError, match=r"seed must be in \[0, 2\*\*64\), got -1"):
         env.reset(seed=-1)
     vec = ha.VectorArmEnv(scenario(), num_envs=2)
     vec.reset(seed=0)

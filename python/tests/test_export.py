@@ -38,7 +38,7 @@ def test_scenario_keys_radius_and_code():
     assert c.ok and c.order == 8 + 2 and c.precision == "float"  # foh: the last readings join the state
     assert 0.99 < ha.sampled_radius(loop, c) < 1.0
     header, source = ha.generate_c(c, name="arm_ctrl")
-    assert "void arm_ctrl_step(arm_ctrl* c, const arm_ctrl_real u[], arm_ctrl_real* tau);" in header
+    assert "int arm_ctrl_step(arm_ctrl* c, const arm_ctrl_real u[], arm_ctrl_real* tau);" in header
     assert "typedef float arm_ctrl_real;" in header and "#include <" not in source
 
 
@@ -110,3 +110,24 @@ def test_check_controller_is_the_run_on_a_finer_plant_with_a_verdict():
     strict = ha.check_controller(loop, c, 2.0, tolerance=0.5 * k.relative_tip_error)
     assert not strict.passed and "the tip angle is" in strict.shortfall
     assert "shortfall" in [row["name"] for row in ha.ControllerCheck.members()]
+
+
+def test_a_run_too_long_for_memory_is_refused_and_a_long_one_interrupted():
+    """run_controller's series for t_end = 1e12 s would not fit in memory: refused naming t_end,
+    before anything runs. A long run (1e4 s, 1e7 samples) ends at Ctrl-C with KeyboardInterrupt."""
+    import os
+    import signal
+    import threading
+    import time
+    sc = ha.load_config(None, ["simulation.N=16"])
+    loop = ha.ClosedLoop(sc.segment)
+    c = ha.export_controller(loop)
+    with pytest.raises(ValueError, match=r"^t_end = 1000000000000 s is .* samples at T = 0.001 s"):
+        ha.run_controller(loop, c, loop, 1e12)
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        ha.run_controller(loop, c, loop, 1e4)
+    timer.join()
+    assert time.monotonic() - start < 30.0

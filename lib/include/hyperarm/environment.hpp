@@ -80,7 +80,7 @@ struct EnumNames<Reward> {
 /// domain randomisation.
 struct EnvOptions {
   Observe observe = Observe::sensors;
-  int episode_steps = 500;
+  long long episode_steps = 500;
   double sample_period = ArmOptions{}.sample_period;
   double dt = ArmOptions{}.dt;
   double torque_limit = 20.0;  ///< the action space, and the actuator's saturation

@@ -149,6 +149,35 @@ struct DiscreteController : Outcome {
   }
 };
 
+/// The exported controller's recursion, sample by sample, as the generated C's step runs it:
+/// du = u - u_ref; at the first sample x -= x0_input du (foh); tau = sat(C x + D du + tau_ref);
+/// the torque applied is tau, or with one sample of delay the previous sample's; x = A x + B (du,
+/// applied - tau_ref). A reading that is not finite (NaN or +-inf) is not taken: the torque of the
+/// previous sample is held (sat(tau_ref) before the first), the state is kept, and rejected()
+/// counts it, as the generated code's step does (returning 1, counting in its `rejected`).
+class ControllerState {
+ public:
+  /// Throws std::invalid_argument for a controller that was not exported. At its reset state.
+  explicit ControllerState(const DiscreteController& controller);
+  /// Back to the initial state x0 (the pending and the held torque sat(tau_ref)).
+  void reset();
+  /// One sample: the readings u[inputs()] in, the torque to apply until the next sample out.
+  double step(const double* u);
+  [[nodiscard]] const Eigen::VectorXd& state() const { return x_; }  ///< x, after the last step
+  /// The torque the law computed at the last step taken (saturated; before the delay).
+  [[nodiscard]] double computed() const { return computed_; }
+  [[nodiscard]] long long rejected() const { return rejected_; }  ///< samples whose readings were not finite
+  [[nodiscard]] const DiscreteController& controller() const { return c_; }  ///< the controller stepped
+
+ private:
+  [[nodiscard]] double saturate(double tau) const;
+  DiscreteController c_;
+  Eigen::VectorXd x_;
+  double pending_ = 0.0, last_ = 0.0, computed_ = 0.0;
+  bool started_ = false;
+  long long rejected_ = 0;
+};
+
 /// The design of `loop` as a discrete-time controller at options.sample_period. Throws
 /// std::invalid_argument (FieldError) for invalid options; a design that cannot be exported is the
 /// returned status.

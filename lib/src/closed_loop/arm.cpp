@@ -35,6 +35,14 @@ struct ArmSimulation::Segment {
   }
 };
 
+const std::shared_ptr<ArmSimulation::Segment>& ArmSimulation::part(int i) const {
+  if (i < 0 || i >= static_cast<int>(parts_.size()))
+    throw std::out_of_range("segment index " + std::to_string(i) + " is outside the arm's " +
+                            std::to_string(parts_.size()) + " segment(s) (0 to " +
+                            std::to_string(parts_.size() - 1) + ")");
+  return parts_[static_cast<std::size_t>(i)];
+}
+
 ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions& options)
     : options_(options) {
   options_.validate("options");
@@ -85,7 +93,7 @@ ArmSimulation::ArmSimulation(const ArmSimulation& other)
 
 void ArmSimulation::set_truth(int i, const PlantCoefficients& truth) {
   if (!built_) throw std::logic_error("ArmSimulation::set_truth: the arm was not built: " + message_);
-  Segment& s = *parts_.at(static_cast<std::size_t>(i));
+  Segment& s = *part(i);
   auto loop = std::make_shared<const ClosedLoop>(s.loop->with_truth(truth));
   auto stepper = make_stepper(Stepper::crank_nicolson, loop->open_matrix(), step_size());
   if (!stepper->ok())
@@ -98,7 +106,7 @@ void ArmSimulation::set_truth(int i, const PlantCoefficients& truth) {
 
 double ArmSimulation::time() const { return static_cast<double>(periods_) * substeps_ * step_size(); }
 
-const ClosedLoop& ArmSimulation::loop(int i) const { return *parts_.at(static_cast<std::size_t>(i))->loop; }
+const ClosedLoop& ArmSimulation::loop(int i) const { return *part(i)->loop; }
 
 void ArmSimulation::reset(unsigned long long seed) { reset(seed, {}); }
 
@@ -163,7 +171,7 @@ std::vector<double> ArmSimulation::builtin_torques() const {
 
 LawReading ArmSimulation::reading(int i) const {
   require_ready();
-  const Segment& s = *parts_.at(static_cast<std::size_t>(i));
+  const Segment& s = *part(i);
   return LawReading::of(time(), readings_[static_cast<std::size_t>(i)], s.x, s.loop->nodes());
 }
 
@@ -256,22 +264,22 @@ std::vector<double> block(const Eigen::VectorXd& x, int offset, int n) {
 
 const Eigen::VectorXd& ArmSimulation::full_state(int i) const {
   require_ready();
-  return parts_.at(static_cast<std::size_t>(i))->x;
+  return part(i)->x;
 }
 std::vector<double> ArmSimulation::state(int i) const {
-  const auto& s = *parts_.at(static_cast<std::size_t>(i));
+  const auto& s = *part(i);
   return block(full_state(i), s.loop->layout().q(), s.loop->nodes());
 }
 std::vector<double> ArmSimulation::velocity(int i) const {
-  const auto& s = *parts_.at(static_cast<std::size_t>(i));
+  const auto& s = *part(i);
   return block(full_state(i), s.loop->layout().v(), s.loop->nodes());
 }
 std::vector<double> ArmSimulation::estimate(int i) const {
-  const auto& s = *parts_.at(static_cast<std::size_t>(i));
+  const auto& s = *part(i);
   return block(full_state(i), s.loop->layout().q_hat(), s.loop->nodes());
 }
 std::vector<double> ArmSimulation::reference(int i) const {
-  const auto& r = parts_.at(static_cast<std::size_t>(i))->loop->reference();
+  const auto& r = part(i)->loop->reference();
   return {r.data(), r.data() + r.size()};
 }
 

@@ -12,7 +12,7 @@
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
-#include <unistd.h>
+#include "core/memory.hpp"
 
 namespace hyperarm {
 
@@ -88,6 +88,13 @@ void ArmEnv::reset(std::optional<std::uint64_t> seed, double* obs,
       arm_->set_truth(static_cast<int>(i), p);
     }
   }
+  if (options_.max_angle > 0.0)
+    for (std::size_t i = 0; i < q0.size(); ++i)
+      for (std::size_t j = 0; j < q0[i].size(); ++j)
+        if (std::abs(q0[i][j]) > options_.max_angle)
+          throw std::invalid_argument("q0[" + std::to_string(i) + "][" + std::to_string(j) + "] = " +
+                                      format_number(q0[i][j]) + " is beyond max_angle = " +
+                                      format_number(options_.max_angle) + " rad: the episode would end at once");
   arm_->reset(rng_(), q0);
   done_ = false;
   observe(obs);
@@ -164,6 +171,13 @@ EnvStep ArmEnv::finish(double* obs) {
     return r;
   }
   r.reward = -cost(scratch_.data());
+  if (!std::isfinite(r.reward)) {  // the state is finite but its cost overflows: diverged as well
+    r.terminated = true;
+    r.reward = options_.divergence_reward;
+    observe(obs);
+    done_ = true;
+    return r;
+  }
   if (options_.max_angle > 0.0)
     for (int i = 0; i < n && !r.terminated; ++i)
       r.terminated =
@@ -189,10 +203,8 @@ double heap_bytes() {
 
 // Refuses num_envs copies of `each` bytes beyond half of the machine's memory, before they are made.
 void refuse_beyond_memory(int num_envs, double each) {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
-  if (!(each > 0.0) || pages <= 0 || page <= 0) return;
-  const double budget = 0.5 * static_cast<double>(pages) * static_cast<double>(page);
-  if (each * num_envs <= budget) return;
+  const double budget = detail::memory_budget_bytes();
+  if (!(each > 0.0) || budget <= 0.0 || each * num_envs <= budget) return;
   const auto g3 = [](double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", v);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "hyperarm/export.hpp"
+#include "core/memory.hpp"
 #include "core/timer.hpp"
 #include "internal.hpp"
 
@@ -101,6 +102,14 @@ void check_arguments(const ClosedLoop& loop, const DiscreteController& c, const 
     throw std::invalid_argument("run_controller: t_end must be positive and finite, got " + format_number(t_end));
   if (plant.spec().plant.l != loop.spec().plant.l)
     throw std::invalid_argument("run_controller: the plant's length differs from the design's");
+  // The seven recorded series, before they are grown into more than half of the machine's memory.
+  const double samples = std::floor(t_end / c.options.sample_period) + 1.0, budget = detail::memory_budget_bytes();
+  if (budget > 0.0 && 7.0 * 8.0 * samples > budget)
+    throw FieldError("t_end", "= " + format_number(t_end) + " s is " + format_number(samples) + " samples at T = " +
+                                  format_number(c.options.sample_period) + " s, whose series need about " +
+                                  format_number(std::round(56.0 * samples / 1e8) / 10.0) +
+                                  " GB: above half of this machine's memory (" +
+                                  format_number(std::round(budget / 1e8) / 10.0) + " GB)");
 }
 
 }  // namespace

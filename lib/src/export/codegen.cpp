@@ -46,6 +46,19 @@ std::string vector(const std::string& name, const Eigen::VectorXd& v, Precision 
 }
 
 // <name>.h: the macros, the state's struct and the three functions' declarations.
+// `text` as the body of a C comment: no "*/" to close it early nor "/*" to nest one, no control
+// character (one line).
+std::string comment_text(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) ch = ' ';
+    if (!out.empty() && ((ch == '/' && out.back() == '*') || (ch == '*' && out.back() == '/'))) out += ' ';
+    out += ch;
+  }
+  return out;
+}
+
 std::string header_text(const DiscreteController& c, const std::string& provenance, const std::string& name,
                         const std::string& upper) {
   const Precision p = c.options.precision;
@@ -53,7 +66,7 @@ std::string header_text(const DiscreteController& c, const std::string& provenan
   const bool delay = c.options.delay_samples > 0;
   std::ostringstream h;
   h << "/* " << name << ".h: a discrete-time controller exported by hyperarm " << version() << ".\n"
-    << (provenance.empty() ? "" : " * " + provenance + "\n")
+    << (provenance.empty() ? "" : " * " + comment_text(provenance) + "\n")
     << " * x[k+1] = A x[k] + B [u[k] - u_ref; tau[k] - tau_ref], tau[k] = sat(C x[k] + D (u[k] - u_ref) + "
        "tau_ref)\n"
     << " * u = (y0, yl" << (m == 3 ? ", dyl/dt" : "") << "): the curvature sensors at s = 0 and s = l"
@@ -69,6 +82,8 @@ std::string header_text(const DiscreteController& c, const std::string& provenan
     << "/* The controller's state. */\n"
     << "typedef struct {\n  @REAL@ x[" << std::max(n, 1) << "];\n"
     << "  @REAL@ pending; /* the torque to apply at the next sample (with a delay) */\n"
+    << "  @REAL@ last;    /* the torque applied at the last sample, held when a reading is not finite */\n"
+    << "  long rejected;  /* samples whose readings were not finite (not taken) */\n"
     << "  int started;      /* 0 until the first sample */\n"
     << "} " << name << ";\n\n"
     << "/* Sets the state to the design's initial one (the observer's initial guess). */\n"
@@ -76,8 +91,10 @@ std::string header_text(const DiscreteController& c, const std::string& provenan
     << "/* The same: back to the initial state. */\n"
     << "void " << name << "_reset(" << name << "* c);\n"
     << "/* One sample: the readings u[" << upper << "_INPUTS] in, the torque to apply until the\n"
-    << " * next sample out (saturated" << (delay ? "; computed at the previous sample" : "") << "). */\n"
-    << "void " << name << "_step(" << name << "* c, const @REAL@ u[], @REAL@* tau);\n\n"
+    << " * next sample out (saturated" << (delay ? "; computed at the previous sample" : "") << "). Returns 0;\n"
+    << " * 1 when a reading is NaN or infinite: it is not taken, the state is kept and the last\n"
+    << " * torque held (c->rejected counts these samples). */\n"
+    << "int " << name << "_step(" << name << "* c, const @REAL@ u[], @REAL@* tau);\n\n"
     << "#endif\n";
   return h.str();
 }
@@ -106,6 +123,15 @@ GeneratedCode generate_c(const DiscreteController& c, const std::string& provena
                             return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
                           });
   if (!identifier) throw std::invalid_argument("generate_c: name '" + name + "' is not a C identifier");
+  static const char* const keywords[] = {
+      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
+      "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
+      "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
+      "volatile", "while", "_Bool", "_Complex", "_Imaginary", "bool", "true", "false", "main"};
+  for (const char* k : keywords)
+    if (name == k) throw std::invalid_argument("generate_c: name '" + name + "' is a C keyword or main");
+  if (name[0] == '_' && (name.size() == 1 || name[1] == '_' || std::isupper(static_cast<unsigned char>(name[1]))))
+    throw std::invalid_argument("generate_c: name '" + name + "' is reserved in C (a leading _ and a capital or _)");
   std::string upper = name;
   for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   const Precision p = c.options.precision;
@@ -132,11 +158,16 @@ GeneratedCode generate_c(const DiscreteController& c, const std::string& provena
   s << "\nvoid " << name << "_reset(" << name << "* c) {\n  int i;\n"
     << "  for (i = 0; i < " << std::max(n, 1) << "; ++i) c->x[i] = " << (n > 0 ? "X0[i]" : literal(0.0, p))
     << ";\n"
-    << "  c->pending = TAU_REF;\n  c->started = 0;\n}\n\n"
+    << "  c->pending = " << (saturated ? "TAU_REF > TAU_MAX ? TAU_MAX : TAU_REF < -TAU_MAX ? -TAU_MAX : TAU_REF"
+                                      : "TAU_REF")
+    << ";\n  c->last = c->pending;\n  c->rejected = 0;\n  c->started = 0;\n}\n\n"
     << "void " << name << "_init(" << name << "* c) { " << name << "_reset(c); }\n\n"
-    << "void " << name << "_step(" << name << "* c, const @REAL@ u[], @REAL@* tau) {\n"
+    << "int " << name << "_step(" << name << "* c, const @REAL@ u[], @REAL@* tau) {\n"
     << "  @REAL@ du[" << m + 1 << "];\n  @REAL@ t = TAU_REF;\n  @REAL@ applied;\n  int i;\n";
   if (n > 0) s << "  int j;\n  @REAL@ next[" << n << "];\n";
+  // Not finite: NaN != NaN, and inf - inf is NaN (no <math.h>: the code needs no library).
+  s << "  for (i = 0; i < " << m << "; ++i)\n    if (u[i] != u[i] || u[i] - u[i] != 0) {\n      c->rejected += 1;\n"
+    << "      *tau = c->last;\n      return 1;\n    }\n";
   s << "  for (i = 0; i < " << m << "; ++i) {\n    du[i] = u[i] - U_REF[i];\n    t += D[i] * du[i];\n  }\n";
   if (first)  // foh: the state at the first sample takes the first readings' share
     s << "  if (!c->started) {\n    for (i = 0; i < " << n << "; ++i)\n      for (j = 0; j < " << m
@@ -158,7 +189,7 @@ GeneratedCode generate_c(const DiscreteController& c, const std::string& provena
       << "  for (i = 0; i < " << n << "; ++i) c->x[i] = next[i];\n";
   else
     s << "  (void)c;\n";
-  s << "  *tau = applied;\n}\n";
+  s << "  c->last = applied;\n  *tau = applied;\n  return 0;\n}\n";
   GeneratedCode out{header, s.str()};
   for (std::string* text : {&out.header, &out.source})  // the arithmetic's type, named after the controller
     for (std::size_t at = text->find("@REAL@"); at != std::string::npos; at = text->find("@REAL@", at))

@@ -99,10 +99,34 @@ double table_value(const Taper& t, const std::vector<double>& samples, double x)
   return samples.empty() ? 1.0 : table_fit_of(t, samples).series(x);
 }
 
+// A field the law does not read, given other than its default: refused, naming the law and what
+// it reads (a cone's stiffness list, a polynomial's positions, a table's radius_ratio).
+void refuse_unread(const Taper& t, const std::string& prefix) {
+  const Taper d;
+  const bool cone = t.law == TaperLaw::cone, poly = t.law == TaperLaw::polynomial, table = t.law == TaperLaw::table;
+  const std::pair<const char*, bool> given[] = {
+      {"radius_ratio", !cone && t.radius_ratio != d.radius_ratio},
+      {"stiffness", !poly && !table && !t.stiffness.empty()},
+      {"inertia", !poly && !table && !t.inertia.empty()},
+      {"foundation", !poly && !table && !t.foundation.empty()},
+      {"positions", !table && !t.positions.empty()},
+      {"fit_degree", !table && t.fit_degree != d.fit_degree},
+      {"fit_tolerance", !table && t.fit_tolerance != d.fit_tolerance}};
+  const char* reads = cone ? "radius_ratio" : poly ? "stiffness, inertia and foundation"
+                                                   : table ? "stiffness, inertia, foundation, positions and fit_*"
+                                                           : "no other taper key";
+  for (const auto& [name, unread] : given)
+    if (unread)
+      throw FieldError(field_name(prefix, name), "is not read by " + field_name(prefix, "law") + " = " +
+                                                     to_string(t.law) + " (it reads " + reads +
+                                                     "): remove it, or choose the law that reads it");
+}
+
 }  // namespace
 
 void Taper::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
+  refuse_unread(*this, prefix);
   if (law != TaperLaw::table) return;
   check_table(*this, prefix);
   const std::vector<double>* profiles[] = {&stiffness, &inertia, &foundation};
