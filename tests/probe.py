@@ -244,7 +244,7 @@ def main():
     quoted = os.path.join(WORK, "it's a dir")
     os.makedirs(quoted, exist_ok=True)
     probe("export, taper and arm", ["export", "--check"] + small + ["--set", "simulation.t_end=0.5", "--out", OUT],
-          codes=(0, 3), env={"TMPDIR": quoted}, timeout=120)
+          codes=(0,), env={"TMPDIR": quoted}, timeout=120)
     for law, key in (("cone", "taper.stiffness=-1,2"), ("polynomial", "taper.positions=0,1"),
                      ("table", "taper.radius_ratio=-3"), ("uniform", "taper.fit_degree=3")):
         probe("export, taper and arm", ["kernel", "--set", "taper.law=" + law, "--set", key], codes=(2,),

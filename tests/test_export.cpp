@@ -327,3 +327,28 @@ TEST(Export, TheCheckIsTheRunMeasuredAgainstItsTolerance) {
   EXPECT_FALSE(off.passed);
   EXPECT_NE(off.shortfall.find("the compiled code's torque"), std::string::npos) << off.shortfall;
 }
+
+// ControllerState is the recursion run_controller runs: fed the plant's readings of a run, it
+// gives the run's torques (with and without the delay), and a reading that is not finite leaves
+// its state and the held torque alone.
+TEST(Export, TheControllerStateIsTheRunsRecursion) {
+  const ClosedLoop loop(segment(16, 0.5));
+  for (int delay : {0, 1}) {
+    const DiscreteController c = export_controller(loop, ExportOptions{.sample_period = 1e-3, .delay_samples = delay});
+    ASSERT_TRUE(c.ok()) << c.message;
+    ControllerState state(c);
+    double worst = 0.0;
+    const ControllerRun r = run_controller(loop, c, loop, 0.2, [&](const double* u) {
+      const double tau = state.step(u);
+      const Eigen::VectorXd x = state.state();
+      const double nan[2] = {NAN, u[1]};
+      EXPECT_EQ(state.step(nan), tau);
+      EXPECT_EQ((state.state() - x).norm(), 0.0);
+      return tau;
+    });
+    ASSERT_TRUE(r.ok()) << r.message;
+    worst = r.code_error;
+    EXPECT_LE(worst, 1e-12 * std::max(1.0, r.tau_scale)) << delay;
+    EXPECT_EQ(state.rejected(), static_cast<long long>(r.t.size()));
+  }
+}

@@ -99,6 +99,24 @@ std::string header_text(const DiscreteController& c, const std::string& provenan
   return h.str();
 }
 
+// The generated code's name: a C identifier, not a keyword, main or a reserved one.
+void check_name(const std::string& name) {
+  const bool identifier = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
+                          std::all_of(name.begin(), name.end(), [](char ch) {
+                            return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+                          });
+  if (!identifier) throw std::invalid_argument("generate_c: name '" + name + "' is not a C identifier");
+  static const char* const keywords[] = {
+      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
+      "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
+      "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
+      "volatile", "while", "_Bool", "_Complex", "_Imaginary", "bool", "true", "false", "main"};
+  for (const char* k : keywords)
+    if (name == k) throw std::invalid_argument("generate_c: name '" + name + "' is a C keyword or main");
+  if (name[0] == '_' && (name.size() == 1 || name[1] == '_' || std::isupper(static_cast<unsigned char>(name[1]))))
+    throw std::invalid_argument("generate_c: name '" + name + "' is reserved in C (a leading _ and a capital or _)");
+}
+
 }  // namespace
 
 bool DiscreteController::banded() const {
@@ -118,20 +136,7 @@ long long DiscreteController::constants() const {
 GeneratedCode generate_c(const DiscreteController& c, const std::string& provenance,
                          const std::string& name) {
   if (!c.ok()) throw std::invalid_argument("generate_c: the controller was not exported: " + c.message);
-  const bool identifier = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) &&
-                          std::all_of(name.begin(), name.end(), [](char ch) {
-                            return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-                          });
-  if (!identifier) throw std::invalid_argument("generate_c: name '" + name + "' is not a C identifier");
-  static const char* const keywords[] = {
-      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
-      "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
-      "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
-      "volatile", "while", "_Bool", "_Complex", "_Imaginary", "bool", "true", "false", "main"};
-  for (const char* k : keywords)
-    if (name == k) throw std::invalid_argument("generate_c: name '" + name + "' is a C keyword or main");
-  if (name[0] == '_' && (name.size() == 1 || name[1] == '_' || std::isupper(static_cast<unsigned char>(name[1]))))
-    throw std::invalid_argument("generate_c: name '" + name + "' is reserved in C (a leading _ and a capital or _)");
+  check_name(name);
   std::string upper = name;
   for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   const Precision p = c.options.precision;
