@@ -1,6 +1,7 @@
 // The exported controller's step (export.hpp): the generated C compiled by the system's compiler
 // (cc -O2, as a controller's build would) and loaded, one step per iteration on the default
-// scenario's design at 1 kHz; beside it the same recursion through Eigen in this process.
+// scenario's design at 1 kHz; beside it the same recursion through Eigen and through
+// ControllerState in this process; and the period scan with one of its evaluations.
 #include <benchmark/benchmark.h>
 #include <dlfcn.h>
 
@@ -12,6 +13,7 @@
 #include <unistd.h>
 
 #include "hyperarm/export.hpp"
+#include "hyperarm/studies.hpp"
 
 using namespace hyperarm;
 
@@ -20,7 +22,7 @@ namespace {
 struct Compiled {
   void* handle = nullptr;
   void (*init)(void*) = nullptr;
-  void (*step)(void*, const double*, double*) = nullptr;
+  int (*step)(void*, const double*, double*) = nullptr;
 };
 
 // The controller generated, compiled and loaded.
@@ -39,7 +41,7 @@ Compiled compile(const DiscreteController& c, const std::string& tag) {
   out.handle = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!out.handle) throw std::runtime_error(dlerror());
   out.init = reinterpret_cast<void (*)(void*)>(dlsym(out.handle, "hyperarm_controller_init"));
-  out.step = reinterpret_cast<void (*)(void*, const double*, double*)>(
+  out.step = reinterpret_cast<int (*)(void*, const double*, double*)>(
       dlsym(out.handle, "hyperarm_controller_step"));
   return out;
 }
@@ -61,7 +63,7 @@ void BM_GeneratedStep(benchmark::State& state) {
   }
   const DiscreteController c = design(static_cast<int>(state.range(0)));
   const Compiled f = compile(c, std::to_string(state.range(0)));
-  std::vector<double> mem(static_cast<std::size_t>(c.order() + 3));  // the struct: x[order], pending, started
+  std::vector<double> mem(static_cast<std::size_t>(c.order() + 6));  // x[order], pending, last, rejected, started
   f.init(mem.data());
   double u[3] = {c.u_ref(0) + 1e-3, c.u_ref(1) - 1e-3, 0.0}, tau = 0.0;
   for (auto _ : state) {
@@ -94,6 +96,40 @@ void BM_EigenStep(benchmark::State& state) {
   state.counters["order"] = c.order();
 }
 BENCHMARK(BM_EigenStep)->Arg(12)->Arg(0)->Unit(benchmark::kNanosecond);
+
+// The same recursion through the library's ControllerState (the readings checked, the torque
+// held on a bad one): its cost beside the bare Eigen products above.
+void BM_ControllerState(benchmark::State& state) {
+  const DiscreteController c = design(static_cast<int>(state.range(0)));
+  ControllerState s(c);
+  double u[3] = {c.u_ref(0) + 1e-3, c.u_ref(1) - 1e-3, 0.0};
+  for (auto _ : state) {
+    const double tau = s.step(u);
+    benchmark::DoNotOptimize(tau);
+    u[0] = tau * 1e-9 + c.u_ref(0);
+  }
+  state.counters["order"] = c.order();
+}
+BENCHMARK(BM_ControllerState)->Arg(12)->Unit(benchmark::kNanosecond);
+
+// One evaluation of the period scan: the default design exported at T = 1 ms and its sampled
+// loop's spectral radius on the 128-interval plant (the baseline of the scan below).
+void BM_SampledRadiusAt(benchmark::State& state) {
+  const ClosedLoop loop(default_scenario());
+  for (auto _ : state) benchmark::DoNotOptimize(sampled_radius_at(loop, ExportOptions{}, 1e-3));
+}
+BENCHMARK(BM_SampledRadiusAt)->Unit(benchmark::kMillisecond);
+
+// The first stable interval of sample periods of the default design (scan_sample_periods, what
+// `hyperarm export` reports twice per segment), on the threads the process may use.
+void BM_PeriodScan(benchmark::State& state) {
+  const ClosedLoop loop(default_scenario());
+  PeriodScan s;
+  for (auto _ : state) s = scan_sample_periods(loop, ExportOptions{});
+  state.counters["evaluations"] = s.evaluations;
+  state.counters["largest_stable_period"] = s.largest_stable_period;
+}
+BENCHMARK(BM_PeriodScan)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

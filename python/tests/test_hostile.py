@@ -31,8 +31,10 @@ def test_environment_results_stay_finite_and_arguments_are_checked():
             env.step(bad)
     long = ha.ArmEnv(small(), episode_steps=3 * 10**9)  # inside the documented range
     assert long.episode_steps == 3 * 10**9
-    with pytest.raises(IndexError, match="segment index -1 is outside the arm's 1 segment"):
+    with pytest.raises(IndexError, match=r"segment index -1 is outside \[0, 1\)"):
         env.arm.state(-1)
+    with pytest.raises(IndexError, match=r"environment index -1 is outside \[0, 2\)"):
+        ha.VectorArmEnv(small(), num_envs=2).env(-1)
 
 
 def test_the_controller_state_holds_the_last_torque_on_a_reading_that_is_not_finite():

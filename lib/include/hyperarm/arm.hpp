@@ -140,7 +140,7 @@ class ArmSimulation {
   void end_period();                                      // the divergence check, the next readings
 
   [[nodiscard]] double step_size() const { return options_.dt > 0.0 ? options_.dt : options_.sample_period; }
-  // Segment i; std::out_of_range naming i and the arm's count outside [0, segments()).
+  // Segment i; std::out_of_range naming i outside [0, segments()) (rules.hpp, index_in).
   [[nodiscard]] const std::shared_ptr<Segment>& part(int i) const;
 
   ArmOptions options_;

@@ -201,7 +201,7 @@ class VectorArmEnv {
                int threads = 0);
   [[nodiscard]] int num_envs() const { return static_cast<int>(envs_.size()); }  ///< B
   [[nodiscard]] int threads() const { return threads_; }                        ///< the threads of step()
-  [[nodiscard]] const ArmEnv& env(int k) const { return *envs_.at(static_cast<std::size_t>(k)); }  ///< environment k
+  [[nodiscard]] const ArmEnv& env(int k) const { return *envs_[index_in(k, envs_.size(), "environment")]; }  ///< environment k
   /// Environment k reset with seed + k (or each going on without a seed); obs[B][observation_size].
   void reset(std::optional<std::uint64_t> seed, double* obs);
   /// Every environment one period: actions[B][action_size] in; obs, rewards[B], terminated[B],
@@ -212,7 +212,7 @@ class VectorArmEnv {
   void step(const double* actions, double* obs, double* rewards, bool* terminated, bool* truncated);
   /// The last observation of environment k's episode that ended in the last step().
   [[nodiscard]] const std::vector<double>& final_observation(int k) const {
-    return finals_.at(static_cast<std::size_t>(k));
+    return finals_[index_in(k, finals_.size(), "environment")];
   }
 
  private:

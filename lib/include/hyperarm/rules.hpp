@@ -29,6 +29,14 @@ struct FieldError : std::invalid_argument {
   std::string rest;   ///< the message after the field's name
 };
 
+/// i as an index of a sequence of n `what`s ("segment", "environment"); std::out_of_range naming
+/// i and n when it is outside [0, n) (a negative i is not wrapped round to a huge one).
+inline std::size_t index_in(long long i, std::size_t n, const std::string& what) {
+  if (i < 0 || static_cast<unsigned long long>(i) >= n)
+    throw std::out_of_range(what + " index " + std::to_string(i) + " is outside [0, " + std::to_string(n) + ")");
+  return static_cast<std::size_t>(i);
+}
+
 /// "prefix.name", or "name" alone for an empty prefix.
 inline std::string field_name(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;

@@ -36,11 +36,7 @@ struct ArmSimulation::Segment {
 };
 
 const std::shared_ptr<ArmSimulation::Segment>& ArmSimulation::part(int i) const {
-  if (i < 0 || i >= static_cast<int>(parts_.size()))
-    throw std::out_of_range("segment index " + std::to_string(i) + " is outside the arm's " +
-                            std::to_string(parts_.size()) + " segment(s) (0 to " +
-                            std::to_string(parts_.size() - 1) + ")");
-  return parts_[static_cast<std::size_t>(i)];
+  return parts_[index_in(i, parts_.size(), "segment")];
 }
 
 ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions& options)

@@ -67,7 +67,7 @@ std::array<int, 3> ArmEnv::observation_layout(int segment) const {
   return out;
 }
 
-const PlantCoefficients& ArmEnv::truth(int i) const { return truths_.at(static_cast<std::size_t>(i)); }
+const PlantCoefficients& ArmEnv::truth(int i) const { return truths_[index_in(i, truths_.size(), "segment")]; }
 
 void ArmEnv::reset(std::optional<std::uint64_t> seed, double* obs,
                    const std::vector<std::vector<double>>& q0) {
