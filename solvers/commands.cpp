@@ -5,10 +5,14 @@
 
 namespace hyperarm::cli {
 
+std::string first_segment_key(const Scenario& sc) {
+  const auto it = std::find_if(sc.resolved.begin(), sc.resolved.end(),
+                               [](const auto& kv) { return kv.first.rfind("segment[", 0) == 0; });
+  return it == sc.resolved.end() ? "" : it->first;
+}
+
 ClosedLoop segment_loop(const Scenario& sc, int i, const SegmentSpec& spec) {
-  const bool arm = sc.run.segments > 1 || std::any_of(sc.resolved.begin(), sc.resolved.end(), [](const auto& kv) {
-                     return kv.first.rfind("segment[", 0) == 0;
-                   });
+  const bool arm = sc.run.segments > 1 || !first_segment_key(sc).empty();
   try {
     return ClosedLoop(spec);
   } catch (const FieldError& e) {

@@ -15,6 +15,9 @@ constexpr int kExitInvalidInput = 2;
 constexpr int kExitNumericalFailure = 3;
 constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM: what was finished is kept
 
+// The first per-segment key the scenario resolved ("segment[2].plant.c"), "" when it has none.
+std::string first_segment_key(const Scenario& sc);
+
 // The closed loop of the arm's segment i (0-based) designed as `spec`: on an arm, a rule the
 // segment breaks names it as the user wrote it ("segment[2].taper.stiffness must be ...").
 ClosedLoop segment_loop(const Scenario& sc, int i, const SegmentSpec& spec);

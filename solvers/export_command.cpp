@@ -68,13 +68,12 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
   if (!periods.ok()) throw std::runtime_error(seg + "the period scan failed: " + periods.message);
   const double stable_up_to = periods.largest_stable_period, decaying_up_to = periods.largest_decaying_period;
   if (!(rho < 1.0)) {
-    const double best = stable_up_to;
     throw ConfigError(seg + "export.sample_period = " + fmt_g(o.sample_period) + " s: the sampled loop " +
                       (std::isnan(rho) ? std::string("has no spectral radius (its matrices are not finite: the "
                                                      "plant grows past double's range over one period)")
                                        : "is unstable (spectral radius " + fmt_g(rho, 8) + ")") +
                       "; " +
-                      (best > 0.0 ? "the first stable interval of periods ends at " + fmt_g(best, 3) + " s (on the plant " +
+                      (stable_up_to > 0.0 ? "the first stable interval of periods ends at " + fmt_g(stable_up_to, 3) + " s (on the plant " +
                                         periods.plant + ")"
                                   : "no stable period was found"));
   }

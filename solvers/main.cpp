@@ -130,12 +130,7 @@ std::vector<CLI::App*> add_commands(CLI::App& app, CommonOptions& common) {
 // A command that designs the top-level segment alone, given an arm: refused, naming what it would
 // leave unread.
 void refuse_segments(const Command& c, const Scenario& sc) {
-  std::string key;
-  for (const auto& [k, v] : sc.resolved)
-    if (k.rfind("segment[", 0) == 0) {
-      key = k;
-      break;
-    }
+  const std::string key = first_segment_key(sc);
   if (sc.run.segments == 1 && key.empty()) return;
   std::string readers;
   for (const Command& other : commands())

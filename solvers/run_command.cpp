@@ -25,8 +25,7 @@ SimulationOptions with_shape_times(SimulationOptions so) {
 // The realistic law on every segment of the arm. Identical segments (simulation.segments, no
 // [[segment]] tables) share the run of the top-level segment.
 std::vector<SegmentRun> run_arm(const Scenario& sc, const LawRun& main) {
-  const bool identical = std::none_of(sc.resolved.begin(), sc.resolved.end(),
-                                      [](const auto& kv) { return kv.first.rfind("segment[", 0) == 0; });
+  const bool identical = first_segment_key(sc).empty();
   std::vector<SegmentRun> arm;
   for (std::size_t i = 0; i < sc.arm.size(); ++i) {
     SegmentRun r{.spec = sc.arm[i], .sim = {}};

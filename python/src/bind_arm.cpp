@@ -83,12 +83,7 @@ std::optional<std::uint64_t> seed_from(const py::object& seed) {
 py::array_t<double, py::array::c_style | py::array::forcecast> exact_array(const py::handle& v,
                                                                            std::vector<py::ssize_t> shape,
                                                                            const char* name) {
-  const py::array raw = py::array::ensure(v);
-  const char kind = raw ? raw.dtype().kind() : 0;
-  if (kind != 'f' && kind != 'i' && kind != 'u')  // no complex part dropped, no text parsed
-    throw std::invalid_argument(std::string(name) + " must be an array of real numbers" +
-                                (raw ? ", got dtype " + std::string(py::str(raw.dtype())) : std::string()));
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(real_array(v, name));
   if (!a) throw std::invalid_argument(std::string(name) + " must be an array of numbers");
   bool same = a.ndim() == static_cast<py::ssize_t>(shape.size());
   for (std::size_t i = 0; same && i < shape.size(); ++i) same = a.shape(i) == shape[i];

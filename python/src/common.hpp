@@ -123,15 +123,21 @@ inline std::string shape_of(const py::array& a) {
   return s.str();
 }
 
+// `obj` as an array of real numbers (float or integer dtype: no complex part dropped, no text
+// parsed); anything else is a ValueError naming `what` and the dtype (`shape`: "a 1-D array").
+inline py::array real_array(const py::handle& obj, const std::string& what, const std::string& shape = "an array") {
+  py::array a = py::array::ensure(obj);
+  const char kind = a ? a.dtype().kind() : 0;
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw std::invalid_argument(what + " must be " + shape + " of real numbers" +
+                                (a ? ", got dtype " + std::string(py::str(a.dtype())) : std::string()));
+  return a;
+}
+
 // A 1-D array of real numbers (float or integer dtype), as doubles; anything else is a ValueError
 // naming `what`, the shape and the dtype.
 inline std::vector<double> real_vector(const py::handle& obj, const std::string& what) {
-  py::array a = py::array::ensure(obj);
-  if (!a) throw std::invalid_argument(what + " must be a 1-D array of real numbers");
-  const char kind = a.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u')
-    throw std::invalid_argument(what + " must be a 1-D array of real numbers, got dtype " +
-                                std::string(py::str(a.dtype())));
+  const py::array a = real_array(obj, what, "a 1-D array");
   if (a.ndim() != 1)
     throw std::invalid_argument(what + " must be a 1-D array, got shape " + shape_of(a));
   auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);

@@ -184,13 +184,9 @@ double lowest_good(PeriodProbe& p, const Excess& excess, double start) {
 
 // The fastest continuous rate of the exported observer (|lambda| of its block of the open matrix).
 double observer_band(const ClosedLoop& design) {
-  const StateLayout L = design.layout();
-  const Eigen::MatrixXd M(design.open_matrix());
-  Eigen::MatrixXd O(2 * L.n, 2 * L.n);
-  const int at[2] = {L.q_hat(), L.v_hat()};
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) O.block(a * L.n, b * L.n, L.n, L.n) = M.block(at[a], at[b], L.n, L.n);
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(O, false);
+  const std::vector<int> o = export_detail::block_indices(design.layout(), true);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(export_detail::submatrix(Eigen::MatrixXd(design.open_matrix()), o, o),
+                                               false);
   return es.info() == Eigen::Success ? es.eigenvalues().cwiseAbs().maxCoeff() : 0.0;
 }
 
