@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/scratch.hpp"
 #include "goursat_detail.hpp"
 
 namespace hyperarm::detail {
@@ -14,7 +15,7 @@ struct NodeData {
   enum class Lam { constant, node, line_x, line_y } lam_kind = Lam::constant;
   bool f_zero = true;
   double lam_c = 0.0;
-  std::vector<double> lam, f;  // lam: per node or per line
+  PooledVector lam, f;  // lam: per node or per line (storage pooled: core/scratch.hpp)
   // h on the diagonal nodes, h(p H / 2), p = 0..2M; g on the Dirichlet edge nodes, g(q H), q = 0..M
   // (empty: Neumann, whose edge data are at the midpoints).
   std::vector<double> h_diag, g_edge;

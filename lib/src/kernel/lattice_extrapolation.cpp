@@ -85,9 +85,10 @@ inline double mid6(const double* const* r, long long k) {
 // along a longer one through fine nodes already computed (see below). Where the six nodes centred
 // on the node exist (all but a few nodes near the sides) the weights are kMid and the sums run
 // along the rows, for the cache.
-std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, const Lattice& fine, double* err) {
+void refine(const Lattice& coarse, const std::vector<double>& C, const Lattice& fine, double* err,
+            std::vector<double>& F) {
   const int M = fine.M, Mc = coarse.M;
-  std::vector<double> F(fine.size());
+  F.resize(fine.size());
   const auto c = [&](int pc, int qc) { return C[coarse.index(pc, qc)]; };
   std::vector<int> short_rows;
   for (int q = 0; q <= M; ++q) {
@@ -160,7 +161,6 @@ std::vector<double> refine(const Lattice& coarse, const std::vector<double>& C, 
       F[fine.index(p, q)] =
           along_line((top - 1) / 2, 0.5 * q - 0.5, [&](int i) { return F[fine.index(p, 2 * i + 1)]; }, err);
     }
-  return F;
 }
 
 // The Romberg table of T[first..first+j] along row q of lattice m (first + j <= m): out[k] =
@@ -195,14 +195,15 @@ void table_row(const std::vector<Lattice>& lat, const std::vector<std::vector<do
 // Working up from the coarsest lattice: D_L is the full table; D_j is the table of T[0..j] plus the
 // correction D_{j+1} - (table of T[0..j]) carried from lattice j + 1 (a smooth function of the size
 // of the error of order 2 + step j, so that its interpolation error is of higher order still).
-// Returns D_0; *change gets the last column's change on lattice L, max |A(0, L) - A(0, L - 1)|, and
+// Writes D_0 - T[0], the correction to the finest march, to *correction (T stays as it is, for the
+// estimate); *change gets the last column's change on lattice L, max |A(0, L) - A(0, L - 1)|, and
 // *err the corrections' interpolation error: the largest indicator on short lines (along_line)
 // plus the 6-point rule's error from sixth differences, summed over the levels.
-std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T,
-                                int levels, int step, double* change, double* err) {
+void extrapolate(const std::vector<Lattice>& lat, const std::vector<std::vector<double>>& T, int levels, int step,
+                 double* change, double* err, std::vector<double>& correction) {
   const int L = levels;
-  std::vector<double> work, row, lower;
-  std::vector<double> D(lat[L].size());
+  PooledVector work, row, lower, D, corr, next;
+  D.resize(lat[L].size());
   *change = 0.0;
   for (int q = 0; q <= lat[L].M; ++q) {
     const int n = 2 * lat[L].M - 2 * q + 1;
@@ -213,7 +214,7 @@ std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vect
   }
   for (int j = L - 1; j >= 0; --j) {
     const Lattice& c = lat[j + 1];
-    std::vector<double> corr(c.size());
+    corr.resize(c.size());
     for (int q = 0; q <= c.M; ++q) {
       const int n = 2 * c.M - 2 * q + 1;
       row.resize(n);
@@ -232,21 +233,20 @@ std::vector<double> extrapolate(const std::vector<Lattice>& lat, const std::vect
                                    6 * r[i + 5] + r[i + 6]));
     }
     if (err) *err += d6 * (2.5 * 1.5 * 0.5) * (2.5 * 1.5 * 0.5) / 720.0;
-    std::vector<double> next = refine(c, corr, lat[j], err);
     if (j == 0) {
-      for (std::size_t k = 0; k < next.size(); ++k) next[k] += T[0][k];
-    } else {
-      for (int q = 0; q <= lat[j].M; ++q) {
-        const int n = 2 * lat[j].M - 2 * q + 1;
-        row.resize(n);
-        table_row(lat, T, 0, j, j, q, step, row.data(), nullptr, work);
-        double* r = &next[lat[j].offset(q)];
-        for (int k = 0; k < n; ++k) r[k] += row[k];
-      }
+      refine(c, corr, lat[0], err, correction);
+      return;
+    }
+    refine(c, corr, lat[j], err, next);
+    for (int q = 0; q <= lat[j].M; ++q) {
+      const int n = 2 * lat[j].M - 2 * q + 1;
+      row.resize(n);
+      table_row(lat, T, 0, j, j, q, step, row.data(), nullptr, work);
+      double* r = &next[lat[j].offset(q)];
+      for (int k = 0; k < n; ++k) r[k] += row[k];
     }
     D.swap(next);
   }
-  return D;
 }
 
 }  // namespace
@@ -274,13 +274,13 @@ bool extrapolate_solution(const GoursatProblem& p, const GoursatOptions& o, cons
   std::vector<Lattice> lats{lat};
   std::vector<std::vector<double>> T;
   T.push_back(std::move(G));
-  NodeData d = data;
+  NodeData coarse;  // the data of the coarsest lattice marched so far (the finest's are `data`)
   for (int k = 1; k <= o.extrapolation; ++k) {
     const int Mk = lat.M >> k;
     lats.push_back(Lattice{Mk, p.L, p.L / Mk});
-    d = subsample(d, lats[k - 1], lats[k]);
+    coarse = subsample(k == 1 ? data : coarse, lats[k - 1], lats[k]);
     std::vector<double> Gk;
-    if (!march_with(p, lats[k], d, Gk, s)) {
+    if (!march_with(p, lats[k], coarse, Gk, s)) {
       s.message += " (at extrapolation level " + std::to_string(k) + ", M = " + std::to_string(Mk) + ")";
       s.wall_time_s = seconds_since(t0);
       return false;
@@ -292,7 +292,8 @@ bool extrapolate_solution(const GoursatProblem& p, const GoursatOptions& o, cons
   // adds the odd ones from H^3 on (observed: its table over even powers stalls at order 3).
   const int step = p.edge == EdgeCondition::dirichlet ? 2 : 1;
   double change = 0.0, interpolation = 0.0;
-  G = extrapolate(lats, T, o.extrapolation, step, &change, o.estimate_error ? &interpolation : nullptr);
+  PooledVector correction;
+  extrapolate(lats, T, o.extrapolation, step, &change, o.estimate_error ? &interpolation : nullptr, correction);
   // The estimate, where the coarsest lattice halves once more: Richardson's for the result. The
   // same table one lattice coarser (T[1..k+1]) differs from it by (2^order - 1) times its error,
   // asymptotically. Otherwise (or without estimate_error) the last column's change, the error
@@ -304,7 +305,7 @@ bool extrapolate_solution(const GoursatProblem& p, const GoursatOptions& o, cons
     lats.push_back(Lattice{Mc, p.L, p.L / Mc});
     std::vector<double> Gc;
     GoursatSummary sc;
-    if (march_with(p, lats.back(), subsample(d, lats[k], lats.back()), Gc, sc)) {
+    if (march_with(p, lats.back(), subsample(k == 0 ? data : coarse, lats[k], lats.back()), Gc, sc)) {
       T.push_back(std::move(Gc));
       std::vector<double> work, a, b;
       double diff = 0.0;
@@ -319,17 +320,19 @@ bool extrapolate_solution(const GoursatProblem& p, const GoursatOptions& o, cons
       s.error_estimate = diff / (std::pow(2.0, 2.0 + step * k) - 1.0) + interpolation;
     }
   }
+  // The result in place of the finest march (no second lattice-sized block). The boundary data are
+  // exact on every lattice: they keep the march's values (the row q = 0, the Dirichlet edge).
+  G = std::move(T[0]);
+  const bool dirichlet = p.edge == EdgeCondition::dirichlet;
+  for (int q = 1; q <= lat.M; ++q) {
+    double* g = &G[lat.offset(q)];
+    const double* c = &correction[lat.offset(q)];
+    for (int i = dirichlet ? 1 : 0, n = 2 * lat.M - 2 * q + 1; i < n; ++i) g[i] += c[i];
+  }
   // Round-off: a march accumulates about M roundings of max |K|.
   double gmax = 0.0;
   for (double v : G) gmax = std::max(gmax, std::abs(v));
   s.error_estimate = std::max(s.error_estimate, std::numeric_limits<double>::epsilon() * lat.M * gmax);
-  // The boundary data are exact on every lattice: keep them exactly.
-  for (int q = 0; q <= lat.M; ++q) {
-    if (q == 0)
-      for (int pp = 0; pp <= 2 * lat.M; ++pp) G[lat.index(pp, 0)] = T[0][lat.index(pp, 0)];
-    else if (p.edge == EdgeCondition::dirichlet)
-      G[lat.index(q, q)] = T[0][lat.index(q, q)];
-  }
   if (!all_finite(G)) {
     s.status = Status::not_finite;
     s.message = "marching: the extrapolated solution is not finite";

@@ -59,7 +59,7 @@ NodeData sample(const GoursatProblem& p, const Lattice& lat) {
   const bool per_node = d.lam_kind == NodeData::Lam::node;
   if (!per_node && d.f_zero) return d;
   // The nodes' coordinates in index order, then one (batch) evaluation per field.
-  std::vector<double> x(lat.size()), y(lat.size());
+  PooledVector x(lat.size()), y(lat.size());
   for (int q = 0; q <= lat.M; ++q)
     for (int pp = q; pp <= 2 * lat.M - q; ++pp) {
       const long long k = lat.index(pp, q);
@@ -79,7 +79,10 @@ NodeData sample(const GoursatProblem& p, const Lattice& lat) {
 
 // The data of the half lattice (every other line of `fine`): no new evaluation.
 NodeData subsample(const NodeData& fine, const Lattice& fl, const Lattice& half) {
-  NodeData d = fine;
+  NodeData d;
+  d.lam_kind = fine.lam_kind;
+  d.f_zero = fine.f_zero;
+  d.lam_c = fine.lam_c;
   d.h_diag.resize(2 * half.M + 1);
   for (int m = 0; m <= 2 * half.M; ++m) d.h_diag[m] = fine.h_diag[2 * m];
   if (!fine.g_edge.empty()) {
