@@ -31,6 +31,9 @@ void init_config(py::module_& m) {
           "export_options", [](const config::Scenario& s) { return keywords_of(s.export_options); },
           "export.*: the keywords of export_controller(loop, **scenario.export_options)")
       .def_property_readonly(
+          "optimizer", [](const config::Scenario& s) { return keywords_of(s.optimizer); },
+          "tuning.algorithm, max_evaluations, ...: the keywords of tune(scenario.tuning, **scenario.optimizer)")
+      .def_property_readonly(
           "simulation", [](const config::Scenario& s) { return keywords_of(s.simulation); },
           "the simulation options as keyword arguments of simulate()")
       .def_property_readonly(

@@ -12,18 +12,20 @@
 //   Dirichlet: G(xi,eta) = g(eta) + h(xi/2) - h(eta/2) + int_eta^xi int_0^eta F(tau,s) ds dtau
 //
 // (integrate G_{xi eta} = F from the diagonal eta = 0, and along the edge xi = eta use
-// d/dtau G(tau,tau) = 2 G_xi - g for Neumann). The double integrals are Gauss–Legendre rules
-// applied to the interpolant of F, so the discrete problem is G = G0 + (L^2/4) W (lambda G + f)
-// with a matrix W that depends only on n and the rule (cached per (n, m), scaled by L^2).
+// d/dtau G(tau,tau) = 2 G_xi - g for Neumann). The double integrals are those of the interpolant
+// of F, in the collapsed coordinates: exact in x, Gauss–Legendre in t (plan_rows), so that the
+// discrete problem is G = G0 + (L^2/4) W (lambda G + f)
+// with a matrix W that depends only on n, the rule and the edge (built on first use per (n, m,
+// edge), scaled by L^2).
 // The integral operator is of Volterra type, so Picard iteration converges; a dense LU of
-// I - (L^2/4) W diag(lambda) is the fallback. The strip int_eta^xi is split into panels
-// [eta 2^k, eta 2^{k+1}] so that the rule resolves the scale eta near the edge y = 0.
+// I - (L^2/4) W diag(lambda) is the fallback.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <tuple>
 
 #include "goursat_detail.hpp"
 #include "hyperarm/quadrature.hpp"
@@ -36,7 +38,8 @@ using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowM
 struct SpectralPlan {
   int n = 0, m = 0;
   std::vector<double> xn, xw, tn, tw;  // nodes and barycentric weights on [0,1]
-  RowMat W_dirichlet, W_neumann;       // for L = 1: strip only; strip + triangle
+  EdgeCondition edge = EdgeCondition::neumann;
+  RowMat W;                            // for L = 1: Dirichlet, the strip only; Neumann, strip + triangle
   std::vector<double> Dx, Dt;          // differentiation matrices on [0,1]
   RowMat cheb;                         // values -> Chebyshev coefficients, (n+1) x (n+1)
   // For L = 1: E(k, a) = int_0^{eta_k} l_a(x) dx, the integral along the edge up to node k's eta of
@@ -44,78 +47,121 @@ struct SpectralPlan {
   RowMat E_edge;
 };
 
-void accumulate(const SpectralPlan& P, const std::vector<double>& sx, const std::vector<double>& st,
-                const std::vector<double>& sw, double* row) {
-  // row(a, b) += sum_s sw[s] l_a(sx[s]) l_b(st[s]), done as one product Lx^T diag(w) Lt.
+// P_c(X) = int_0^X 2 x l_c(x) dx = X^2 Q_c(X), Q_c(X) = int_0^1 2 s l_c(X s) ds, for each x basis
+// function l_c on [0, 1]: row c of the result holds the Chebyshev coefficients on [0, 1] of Q_c, a
+// polynomial of degree n (the factor X^2 kept apart keeps P_c's relative accuracy near X = 0, where
+// the rows of the vertex's nodes are small and K_y divides by x). Its values at the n + 1 Lobatto
+// points come from Gauss–Legendre rules of n / 2 + 2 points (exact: the integrand has degree n + 1).
+RowMat antiderivative_series(const SpectralPlan& P) {
   const int N = P.n + 1;
-  const Eigen::Index S = static_cast<Eigen::Index>(sx.size());
-  if (S == 0) return;
-  RowMat Lx(S, N), Lt(S, N);
-  for (Eigen::Index s = 0; s < S; ++s) {
-    barycentric_basis(P.xn, P.xw, sx[s], Lx.row(s).data());
-    barycentric_basis(P.tn, P.tw, st[s], Lt.row(s).data());
-    Lx.row(s) *= sw[s];
+  const QuadratureRule g = gauss_legendre(P.n / 2 + 2, 0.0, 1.0);
+  RowMat values = RowMat::Zero(N, N);  // values(i, c) = Q_c(X_i), X_i = P.xn[i]
+  std::vector<double> l(N);
+  for (int i = 0; i < N; ++i)
+    for (std::size_t j = 0; j < g.nodes.size(); ++j) {
+      barycentric_basis(P.xn, P.xw, P.xn[i] * g.nodes[j], l.data());
+      const double w = g.weights[j] * 2.0 * g.nodes[j];
+      for (int c = 0; c < N; ++c) values(i, c) += w * l[c];
+    }
+  RowMat A(N, N);
+  std::vector<double> column(N);
+  for (int c = 0; c < N; ++c) {
+    for (int i = 0; i < N; ++i) column[i] = values(i, c);
+    const std::vector<double> coefficients = chebyshev_coefficients(column);
+    for (int j = 0; j < N; ++j) A(c, j) = coefficients[j];
   }
-  Eigen::Map<RowMat> R(row, N, N);
-  R.noalias() += Lx.transpose() * Lt;
+  return A;
 }
 
-std::shared_ptr<const SpectralPlan> build_plan(int n, int m) {
+// The rows of W at the nodes (x_a, t_b), a = 1..n, for one b with t_b < 1. In the collapsed
+// coordinates (tau = x (1 + t), s = x (1 - t), dtau ds = 2 x dx dt) the strip
+// {eta <= tau <= xi, 0 <= s <= eta} of node (xi, eta) = x_a (1 + t_b, 1 - t_b) is
+// {eta / (1 + t) <= x <= min(eta / (1 - t), xi / (1 + t))}, the minimum switching at t = t_b, and
+// the triangle {0 <= s <= tau <= eta} is {x <= eta / (1 + t)}. The x integral of l_c is P_c at the
+// bounds (exact), so that with X = x_a r(t)
+//   I1 = int_0^{t_b} l_d(t) P_c(eta / (1 - t)) dt,  I2 = int_{t_b}^1 l_d(t) P_c(xi / (1 + t)) dt,
+//   I3 = int_0^1 l_d(t) P_c(eta / (1 + t)) dt,
+// W_strip = I1 + I2 - I3 (the Dirichlet edge's W) and W_triangle = 2 I3 (the equation's 2 int int
+// over it), so that the Neumann edge's W = I1 + I2 + I3. I2 and I3 are smooth (Gauss–Legendre, m points); I1's integrand has a
+// pole at t = 1, at a distance 1 - t_b: m points on each of the panels [u0 2^k, u0 2^(k+1)] of
+// u = 1 - t from u0 = 1 - t_b, where the pole is as far as the panel is long.
+// `work` is kept across the calls (its largest block, Q x N^2, would otherwise be mapped anew per b).
+struct PlanWork {
+  std::vector<double> t, r, w;
+  RowMat B, Tm, S;
+};
+void plan_rows(SpectralPlan& P, const RowMat& A, int b, const QuadratureRule& gl, PlanWork& work) {
+  const int N = P.n + 1, m = P.m;
+  const double tb = P.tn[b], u0 = 1.0 - tb;
+  auto &t = work.t, &r = work.r, &w = work.w;
+  t.clear();
+  r.clear();
+  w.clear();
+  const double i3_sign = P.edge == EdgeCondition::neumann ? 1.0 : -1.0;
+  const auto add = [&](double tq, double rq, double wq) {
+    t.push_back(tq);
+    r.push_back(rq);
+    w.push_back(wq);
+  };
+  for (int i = 0; i < m; ++i) add(gl.nodes[i], u0 / (1.0 + gl.nodes[i]), i3_sign * gl.weights[i]);  // I3
+  for (int i = 0; i < m; ++i) {  // I2 on [t_b, 1]
+    const double tq = tb + u0 * gl.nodes[i];
+    add(tq, (1.0 + tb) / (1.0 + tq), u0 * gl.weights[i]);
+  }
+  for (double lo = u0; lo < 1.0 && tb > 0.0; lo *= 2.0) {  // I1 on u in [u0, 1]
+    const double hi = std::min(2.0 * lo, 1.0);
+    for (int i = 0; i < m; ++i) {
+      const double u = lo + (hi - lo) * gl.nodes[i];
+      add(1.0 - u, u0 / u, (hi - lo) * gl.weights[i]);
+    }
+  }
+  const Eigen::Index Q = static_cast<Eigen::Index>(t.size());
+  // The work blocks are allocated once for the largest Q (the b nearest the diagonal) and used in part.
+  if (work.B.rows() < Q) {
+    work.B.resize(Q, N);
+    work.Tm.resize(Q, N);
+  }
+  auto B = work.B.topRows(Q);
+  auto Tm = work.Tm.topRows(Q);
+  for (Eigen::Index q = 0; q < Q; ++q) {  // the t basis at the points, weighted
+    barycentric_basis(P.tn, P.tw, t[q], B.row(q).data());
+    B.row(q) *= w[q];
+  }
+  // With P_c(x_a r_q) = sum_j A(c, j) Tm_a(q, j), Tm_a(q, j) = X^2 T_j(2 X - 1) at X = x_a r_q, the
+  // block of row (a, b) is W(c, d) = sum_j A(c, j) S_a(j, d), S_a = Tm_a^T B.
+  for (int a = 1; a < N; ++a) {
+    for (Eigen::Index q = 0; q < Q; ++q) {
+      double* T = &Tm(q, 0);
+      const double X = P.xn[a] * r[q], u = 2.0 * X - 1.0;
+      T[0] = X * X;
+      T[1] = X * X * u;
+      for (int j = 2; j < N; ++j) T[j] = 2.0 * u * T[j - 1] - T[j - 2];
+    }
+    work.S.noalias() = Tm.transpose() * B;
+    Eigen::Map<RowMat> row(P.W.row(a * N + b).data(), N, N);
+    row.noalias() = A * work.S;
+  }
+}
+
+std::shared_ptr<const SpectralPlan> build_plan(int n, int m, EdgeCondition edge) {
   auto P = std::make_shared<SpectralPlan>();
   P->n = n;
   P->m = m;
+  P->edge = edge;
   P->xn = chebyshev_lobatto_nodes(n, 0.0, 1.0);
   P->tn = P->xn;
   P->xw = chebyshev_lobatto_weights(n);
   P->tw = P->xw;
   const int N = n + 1, NN = N * N;
-  RowMat W_strip = RowMat::Zero(NN, NN), W_tri = RowMat::Zero(NN, NN);
+  P->W = RowMat::Zero(NN, NN);
   const QuadratureRule gl = gauss_legendre(m, 0.0, 1.0);
-  std::vector<double> sx, st, sw;
-  for (int a = 1; a < N; ++a) {  // a = 0 is the collapsed vertex: no area, no integral
-    for (int b = 0; b < N; ++b) {
-      const double x = P->xn[a], t = P->tn[b];
-      const double xi = x * (1.0 + t), eta = x * (1.0 - t);
-      const int k = a * N + b;
-      if (eta <= 0.0) continue;  // on the diagonal: G = h, nothing to integrate
-      // Strip [eta, xi] x [0, eta], in panels [lo, min(2 lo, xi)].
-      sx.clear();
-      st.clear();
-      sw.clear();
-      for (double lo = eta; lo < xi; lo *= 2.0) {
-        const double hi = std::min(2.0 * lo, xi);
-        if (hi - lo <= 1e-15 * xi) break;
-        for (int i = 0; i < m; ++i) {
-          const double tau = lo + (hi - lo) * gl.nodes[i], wt = (hi - lo) * gl.weights[i];
-          for (int j = 0; j < m; ++j) {
-            const double s = eta * gl.nodes[j], ws = eta * gl.weights[j];
-            const double px = 0.5 * (tau + s), py = 0.5 * (tau - s);
-            sx.push_back(px);
-            st.push_back(py / px);
-            sw.push_back(wt * ws);
-          }
-        }
-      }
-      accumulate(*P, sx, st, sw, W_strip.row(k).data());
-      // Triangle {0 <= s <= tau <= eta}: s = tau v, weight 2 tau.
-      sx.clear();
-      st.clear();
-      sw.clear();
-      for (int i = 0; i < m; ++i) {
-        const double tau = eta * gl.nodes[i], wt = eta * gl.weights[i];
-        for (int j = 0; j < m; ++j) {
-          const double v = gl.nodes[j], wv = gl.weights[j];
-          sx.push_back(0.5 * tau * (1.0 + v));
-          st.push_back((1.0 - v) / (1.0 + v));
-          sw.push_back(2.0 * tau * wt * wv);
-        }
-      }
-      accumulate(*P, sx, st, sw, W_tri.row(k).data());
-    }
-  }
-  P->E_edge = RowMat::Zero(NN, N);
+  const RowMat A = antiderivative_series(*P);
+  PlanWork work;
+  for (int b = n; b >= 0; --b)  // from the most points down
+    if (P->tn[b] < 1.0) plan_rows(*P, A, b, gl, work);  // t = 1 is the diagonal: G = h, nothing to integrate
+  P->E_edge = RowMat::Zero(edge == EdgeCondition::neumann ? NN : 0, N);
   std::vector<double> basis(N);
-  for (int a = 1; a < N; ++a)
+  for (int a = 1; a < N && edge == EdgeCondition::neumann; ++a)
     for (int b = 0; b < N; ++b) {
       const double eta = P->xn[a] * (1.0 - P->tn[b]);
       if (eta <= 0.0) continue;
@@ -124,8 +170,6 @@ std::shared_ptr<const SpectralPlan> build_plan(int n, int m) {
         for (int c = 0; c < N; ++c) P->E_edge(a * N + b, c) += eta * gl.weights[i] * basis[c];
       }
     }
-  P->W_neumann = W_strip + W_tri;
-  P->W_dirichlet = std::move(W_strip);
   P->Dx = differentiation_matrix(P->xn, P->xw);
   P->Dt = P->Dx;
   // Chebyshev coefficients from values at x_k = -cos(k pi / n): c_j = (2/n) sum'' (-1)^j cos(jk pi/n) f_k.
@@ -140,12 +184,13 @@ std::shared_ptr<const SpectralPlan> build_plan(int n, int m) {
   return P;
 }
 
-std::shared_ptr<const SpectralPlan> plan_for(int n, int m) {
+// Built on first use, per degree, rule and edge (a design's kernels all have the Neumann edge).
+std::shared_ptr<const SpectralPlan> plan_for(int n, int m, EdgeCondition edge) {
   static std::mutex mu;
-  static std::map<std::pair<int, int>, std::shared_ptr<const SpectralPlan>> cache;
+  static std::map<std::tuple<int, int, EdgeCondition>, std::shared_ptr<const SpectralPlan>> cache;
   std::lock_guard<std::mutex> lock(mu);
-  auto& slot = cache[{n, m}];
-  if (!slot) slot = build_plan(n, m);
+  auto& slot = cache[{n, m, edge}];
+  if (!slot) slot = build_plan(n, m, edge);
   return slot;
 }
 
@@ -337,7 +382,7 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
   o.validate();
   const int m = o.quadrature_points == 0 ? o.degree / 2 + 6 : o.quadrature_points;
   const auto t0 = std::chrono::steady_clock::now();
-  auto plan = plan_for(o.degree, m);
+  auto plan = plan_for(o.degree, m, p.edge);
   const int n = plan->n, N = n + 1, NN = N * N;
   GoursatSummary s;
   s.method = GoursatMethod::high_order;
@@ -351,7 +396,7 @@ GoursatSolution solve_high_order(const GoursatProblem& p, const GoursatOptions& 
     return {nullptr, s};
   }
   const double scale = 0.25 * p.L * p.L;
-  const RowMat& W = p.edge == EdgeCondition::neumann ? plan->W_neumann : plan->W_dirichlet;
+  const RowMat& W = plan->W;
   Eigen::VectorXd base = d.G0;
   if (!p.f.is_zero()) base += scale * (W * d.f);
   Eigen::VectorXd G = base;
