@@ -3,6 +3,8 @@
 // vector environment.
 #include <benchmark/benchmark.h>
 
+#include "baseline.hpp"
+
 #include <cmath>
 
 #include "hyperarm/closed_loop.hpp"

@@ -3,6 +3,8 @@
 // scenario's design at 1 kHz; beside it the same recursion through Eigen and through
 // ControllerState in this process; and the period scan with one of its evaluations.
 #include <benchmark/benchmark.h>
+
+#include "baseline.hpp"
 #include <dlfcn.h>
 
 #include <cstdlib>

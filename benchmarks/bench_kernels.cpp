@@ -6,6 +6,8 @@
 // second), max_error (vs the closed form, measured once outside the timed loop).
 #include <benchmark/benchmark.h>
 
+#include "baseline.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>

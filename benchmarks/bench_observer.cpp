@@ -2,6 +2,8 @@
 // segment's design, the Fredholm factorisation by dense LU against UMFPACK, and the spectral proof.
 #include <benchmark/benchmark.h>
 
+#include "baseline.hpp"
+
 #include <cmath>
 
 #include "hyperarm/fredholm.hpp"

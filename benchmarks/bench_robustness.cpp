@@ -3,6 +3,8 @@
 // what a robust tuning run pays per evaluation.
 #include <benchmark/benchmark.h>
 
+#include "baseline.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include "hyperarm/robustness.hpp"

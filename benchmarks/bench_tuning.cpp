@@ -2,6 +2,8 @@
 // 10 s at dt = 0.02, abscissa on N = 12): observer design, controller kernel, simulation, spectrum;
 // the costs stepped by Crank–Nicolson (arg 0), exact in time (arg 1) or modal (arg 2, what auto takes).
 #include <benchmark/benchmark.h>
+
+#include "baseline.hpp"
 #include <unistd.h>
 
 #include <algorithm>

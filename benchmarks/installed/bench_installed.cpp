@@ -1,0 +1,129 @@
+// The library where a user meets it: a program built against the installed package, the kernels
+// of PDEControlGym's reaction-diffusion problem as a research code solves them, a tapered design
+// as the first call of a fresh process, and `hyperarm gains` of each shipped example as a user
+// runs it (start-up included).
+#include <benchmark/benchmark.h>
+
+#include "baseline.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "hyperarm/hyperarm.hpp"
+
+using namespace hyperarm;
+
+namespace {
+double chebyshev_T(int n, double y) { return std::cos(n * std::acos(std::clamp(y, -1.0, 1.0))); }
+// K_xx - K_yy = beta(y) K, K(x, 0) = 0, K(x, x) = -1/2 int_0^x beta, beta = 50 T_8(y), on [0, 1].
+GoursatProblem gym_problem() {
+  GoursatProblem p;
+  p.edge = EdgeCondition::dirichlet;
+  p.lambda = Field2::of_y([](double y) { return 50.0 * chebyshev_T(8, y); });
+  p.h = Field1::function([](double x) { return -25.0 * (chebyshev_T(9, x) / 9.0 - chebyshev_T(7, x) / 7.0); });
+  return p;
+}
+// max |K - K_ref| / max |K_ref| on a 101-point lattice of T, against high order at degree 40.
+double gym_error(const GoursatSolution& s) {
+  static const GoursatSolution ref = solve_goursat(gym_problem(), {.method = GoursatMethod::high_order, .degree = 40});
+  double e = 0.0, scale = 0.0;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= i; ++j) {
+      e = std::max(e, std::abs(s(i / 100.0, j / 100.0) - ref(i / 100.0, j / 100.0)));
+      scale = std::max(scale, std::abs(ref(i / 100.0, j / 100.0)));
+    }
+  return e / scale;
+}
+const char* const kExamples[] = {"default.toml", "robust.toml", "robust_tapered.toml", "robust_tip_rate.toml",
+                                 "tapered.toml", "tune.toml"};
+std::string self_path;
+}  // namespace
+
+// PDEControlGym's kernel on its 201 x 201 grid (M = 200) by the second-order march, lambda as
+// Field2::of_y, no error estimate: arg 0. Arg 1: Richardson extrapolation over 2 levels (order 6).
+static void BM_InstalledGymKernel(benchmark::State& state) {
+  const GoursatProblem p = gym_problem();
+  GoursatOptions o{.method = GoursatMethod::marching, .grid = 200, .estimate_error = false};
+  o.extrapolation = state.range(0) == 0 ? 0 : 2;
+  for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
+  state.counters["max_rel_error"] = gym_error(solve_goursat(p, o));
+}
+BENCHMARK(BM_InstalledGymKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The first design of a fresh process: each iteration starts this program again to design the
+// tapered cone of examples/tapered.toml once (radius ratio 0.5, cbar = -2, the default options);
+// the iteration's time is the whole process, the counter first_design_ms the design alone, as the
+// child timed it (median over the iterations).
+static void BM_FirstTaperedDesignInAFreshProcess(benchmark::State& state) {
+  std::vector<double> design_ms;
+  for (auto _ : state) {
+    int fd[2];
+    if (pipe(fd) != 0) {
+      state.SkipWithError("pipe failed");
+      break;
+    }
+    const pid_t pid = fork();
+    if (pid == 0) {
+      dup2(fd[1], STDOUT_FILENO);
+      close(fd[0]);
+      execl(self_path.c_str(), self_path.c_str(), "--first-tapered-design", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fd[1]);
+    char buffer[64] = {};
+    const ssize_t got = read(fd[0], buffer, sizeof buffer - 1);
+    close(fd[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (got <= 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      state.SkipWithError("the design's process failed");
+      break;
+    }
+    design_ms.push_back(std::atof(buffer));
+  }
+  if (design_ms.empty()) return;
+  std::sort(design_ms.begin(), design_ms.end());
+  state.counters["first_design_ms"] = design_ms[design_ms.size() / 2];
+}
+BENCHMARK(BM_FirstTaperedDesignInAFreshProcess)->Iterations(20)->Unit(benchmark::kMillisecond);
+
+// `hyperarm gains <example>` of the installed command line, start-up included (arg: the example,
+// in the order default, robust, robust_tapered, robust_tip_rate, tapered, tune).
+static void BM_InstalledGainsCommand(benchmark::State& state) {
+  const std::string cmd = std::string("\"") + HYPERARM_INSTALLED_CLI + "\" gains \"" + HYPERARM_EXAMPLES + "/" +
+                          kExamples[state.range(0)] + "\" >/dev/null 2>&1";
+  for (auto _ : state)
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError("hyperarm gains failed");
+      break;
+    }
+  state.SetLabel(kExamples[state.range(0)]);
+}
+BENCHMARK(BM_InstalledGainsCommand)->DenseRange(0, 5)->Iterations(10)->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv) {
+  self_path = argv[0];
+  if (argc > 1 && std::strcmp(argv[1], "--first-tapered-design") == 0) {
+    const Taper cone{.law = TaperLaw::cone, .radius_ratio = 0.5};
+    const auto t0 = std::chrono::steady_clock::now();
+    const TaperedDesign d = design_tapered(PlantCoefficients{}, cone, {.cbar = -2.0});
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!d.ok()) return 1;
+    std::printf("%.6f\n", ms);
+    return 0;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
