@@ -43,6 +43,16 @@ static void BM_ObserverDesign(benchmark::State& state) {
 }
 BENCHMARK(BM_ObserverDesign)->Arg(12)->Arg(16)->Arg(24)->Unit(benchmark::kMicrosecond);
 
+// The design's own check of its gains in the integral equations (equation_residual): arg 0 the
+// design without it (gains_tolerance = 0), 1 with it (the default), 16 nodes.
+static void BM_ObserverDesignCheck(benchmark::State& state) {
+  ObserverDesignOptions o;
+  if (state.range(0) == 0) o.gains_tolerance = 0.0;
+  for (auto _ : state) benchmark::DoNotOptimize(design_observer(kPlant, kTarget, o));
+  state.counters["equation_residual"] = design_observer(kPlant, kTarget, o).equation_residual;
+}
+BENCHMARK(BM_ObserverDesignCheck)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // The same with the kernels from the spectral Goursat solver (the path for variable c(s)).
 static void BM_ObserverDesignSpectralKernels(benchmark::State& state) {
   ObserverDesignOptions o;

@@ -1,5 +1,6 @@
 // The exported controller in closed loop (export.hpp, run_controller): a plant discretised exactly
 // at the sample period, driven by the controller's step, beside the continuous design on that plant.
+#include <Eigen/Sparse>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
@@ -20,16 +21,21 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using namespace export_detail;
 
-// Linear interpolation of the plant's nodal values (its grid `from`) at the nodes `to`.
-MatrixXd interpolation(const std::vector<double>& from, const std::vector<double>& to) {
-  MatrixXd I = MatrixXd::Zero(static_cast<Eigen::Index>(to.size()), static_cast<Eigen::Index>(from.size()));
+// Linear interpolation of the plant's nodal values (its grid `from`) at the nodes `to`: two entries
+// a row (sparse: applied at every sample of a run).
+Eigen::SparseMatrix<double, Eigen::RowMajor> interpolation(const std::vector<double>& from,
+                                                           const std::vector<double>& to) {
+  std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t i = 0; i < to.size(); ++i) {
     const auto hi = std::upper_bound(from.begin(), from.end(), to[i]);
     const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(hi - from.begin(), 1), from.size() - 1);
     const double w = (to[i] - from[k - 1]) / (from[k] - from[k - 1]);
-    I(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k - 1)) = 1.0 - w;
-    I(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = w;
+    entries.emplace_back(static_cast<int>(i), static_cast<int>(k - 1), 1.0 - w);
+    entries.emplace_back(static_cast<int>(i), static_cast<int>(k), w);
   }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> I(static_cast<Eigen::Index>(to.size()),
+                                                 static_cast<Eigen::Index>(from.size()));
+  I.setFromTriplets(entries.begin(), entries.end());
   return I;
 }
 
@@ -139,7 +145,7 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
                 " s is not finite (it grows past double's range over one period)";
     return r;
   }
-  const MatrixXd Iq = interpolation(plant.grid(), loop.grid());  // q at the observer's nodes
+  const auto Iq = interpolation(plant.grid(), loop.grid());  // q at the observer's nodes
   const auto error_norm = [&](const VectorXd& xp, const VectorXd& qhat) {
     return loop.norm(Iq * xp.head(Lp.n) - qhat.head(n));
   };

@@ -245,6 +245,11 @@ KernelValue closed_form(const GoursatProblem& p, double x, double y) {
 
 double closed_form_value(const GoursatProblem& p, double x, double y) {
   if (!has_closed_form(p)) return closed_form(p, x, y).K;  // throws with the reason
+  return detail::closed_form_value_unchecked(p, x, y);
+}
+
+// K alone, for a problem known to have the closed form (an exact solution checked it once).
+double detail::closed_form_value_unchecked(const GoursatProblem& p, double x, double y) {
   const double lam = p.lambda.constant_value();
   const double w = 0.25 * lam * (x * x - y * y);
   // Same association of products as closed_form(), so both give identical bits.

@@ -51,12 +51,15 @@ class LatticeRepresentation final : public KernelRepresentation {
   int window_ = 0;
 };
 
+// closed_form_value without has_closed_form's check, for a problem that passed it.
+double closed_form_value_unchecked(const GoursatProblem& p, double x, double y);
+
 class ExactRepresentation final : public KernelRepresentation {
  public:
   ExactRepresentation(GoursatProblem p, int grid) : p_(std::move(p)), grid_(grid) {}
   [[nodiscard]] double L() const override { return p_.L; }
   [[nodiscard]] KernelValue evaluate(double x, double y) const override { return closed_form(p_, x, y); }
-  [[nodiscard]] double value(double x, double y) const override { return closed_form_value(p_, x, y); }
+  [[nodiscard]] double value(double x, double y) const override { return closed_form_value_unchecked(p_, x, y); }
   [[nodiscard]] std::vector<GridPoint> grid() const override;
 
  private:
