@@ -2,12 +2,13 @@
 Python comparisons' output when DIR/reaction_diffusion.txt, DIR/env_throughput.txt and
 DIR/python_calls.txt exist:
 
-    python3 benchmarks/results_page.py DIR [--previous PAGE] bench_kernels bench_observer ...
+    python3 benchmarks/results_page.py DIR [--previous PAGE] [--ran P1,P2] bench_kernels bench_observer ...
 
 One table per program: each benchmark's median real time over the repetitions, the coefficient of
 variation, its counters (rates, errors) at the median, and its change against PAGE (the page
 before this run): the median divided by the same run's BM_Baseline (baseline.hpp), against the
-same ratio on PAGE, marked a regression beyond 1.5x. A program not run keeps PAGE's section. The
+same ratio on PAGE, marked a regression beyond 1.5x. A program not run (not in --ran, when given,
+or without its JSON) keeps PAGE's section. The
 machine and the date from the JSON's context. Nothing in the page is written by hand."""
 import json
 import os
@@ -121,7 +122,7 @@ def program_table(path, previous=None, regressions=None, compared=None):
     return data["context"], lines
 
 
-def main(out_dir, programs, previous_page=""):
+def main(out_dir, programs, previous_page="", ran=None):
     previous = previous_sections(previous_page)
     regressions, compared = [], [0]
     page = ["# Benchmark results", "",
@@ -131,10 +132,12 @@ def main(out_dir, programs, previous_page=""):
             "The last column compares each median, as a multiple of its program's `BM_Baseline` (fixed",
             f"work, `benchmarks/baseline.hpp`) in the same run, with the same multiple on the previous page;",
             f"beyond {REGRESSION}x it is marked a regression. A program not run keeps its previous section.", "",
-            "@REGRESSIONS@", ""]
+            "@REGRESSIONS@", "", "@MACHINE@", ""]
     first = True
+    # The machine of this run (of the previous page when no program ran), in the page's opening.
+    machine = next((line for line in (previous_page or "").splitlines() if line.startswith("Machine: ")), "")
     for p in programs:
-        if not (Path(out_dir) / f"{p}.json").exists():
+        if not (Path(out_dir) / f"{p}.json").exists() or (ran is not None and p not in ran):
             if p in previous:
                 page += previous[p][0] + [""]
             continue
@@ -142,10 +145,10 @@ def main(out_dir, programs, previous_page=""):
         if first:
             first = False
             cpu = os.environ.get("HYPERARM_CPU", "")
-            page += [f"Machine: {cpu + ', ' if cpu else ''}{context.get('num_cpus', '?')} CPUs at "
-                     f"{context.get('mhz_per_cpu', '?')} MHz, one pinned core used; hyperarm built "
-                     f"{os.environ.get('HYPERARM_BUILD_TYPE', 'Release')} with {os.environ.get('HYPERARM_CXX', 'the system compiler')}; "
-                     f"{os.environ.get('HYPERARM_REPS', '?')} repetitions of each benchmark.", ""]
+            machine = (f"Machine: {cpu + ', ' if cpu else ''}{context.get('num_cpus', '?')} CPUs at "
+                       f"{context.get('mhz_per_cpu', '?')} MHz, one pinned core used; hyperarm built "
+                       f"{os.environ.get('HYPERARM_BUILD_TYPE', 'Release')} with {os.environ.get('HYPERARM_CXX', 'the system compiler')}; "
+                       f"{os.environ.get('HYPERARM_REPS', '?')} repetitions of each benchmark.")
         page += [f"## {p}", "", f"`benchmarks/{p}.cpp`, run at {context.get('date', '?')}. What each family",
                  "measures (its comment in the source; the arguments after `/`):", ""]
         source = Path(__file__).resolve().parent / f"{p}.cpp"
@@ -179,16 +182,19 @@ def main(out_dir, programs, previous_page=""):
         summary = f"No regression against the previous page ({compared[0]} medians compared)."
     else:
         summary = "No median could be compared with the previous page (it has no BM_Baseline of the same program)."
-    sys.stdout.write("\n".join(page).replace("@REGRESSIONS@", summary))
+    sys.stdout.write("\n".join(page).replace("@REGRESSIONS@", summary).replace("@MACHINE@", machine))
     for r in regressions:
         print(f"benchmarks: regression {r}", file=sys.stderr)
 
 
 if __name__ == "__main__":
     args = sys.argv[2:]
-    page_text = ""
-    if len(args) >= 2 and args[0] == "--previous":
-        prev = Path(args[1])
-        page_text = prev.read_text() if prev.exists() else ""
+    page_text, ran_set = "", None
+    while len(args) >= 2 and args[0] in ("--previous", "--ran"):
+        if args[0] == "--previous":
+            prev = Path(args[1])
+            page_text = prev.read_text() if prev.exists() else ""
+        else:
+            ran_set = set(filter(None, args[1].split(",")))
         args = args[2:]
-    main(sys.argv[1], args, page_text)
+    main(sys.argv[1], args, page_text, ran_set)

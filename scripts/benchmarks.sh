@@ -43,8 +43,8 @@ for p in "${programs[@]}"; do
   "${pin[@]}" "$exe" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/$p.json" --benchmark_out_format=json >/dev/null
 done
-# Programs not run this time keep their previous section: the page lists every program.
-for p in "${all[@]}"; do [[ " ${programs[*]} " == *" $p "* ]] || programs+=("$p"); done
+# Programs not run this time keep their previous section: the page lists every program, in one order.
+ran="$(IFS=,; echo "${programs[*]}")"
 rm -f "$out/reaction_diffusion.txt"
 if [ -d "$build/python/hyperarm" ] && PYTHONPATH="$build/python" "$py" -c "import hyperarm" 2>/dev/null; then
   echo "benchmarks: examples/python/reaction_diffusion.py ($reps repetitions)" >&2
@@ -68,7 +68,7 @@ if [ -d "$build/python/hyperarm" ] && [ -x "$build/solvers/hyperarm" ] &&
 fi
 HYPERARM_CPU="$(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)" HYPERARM_REPS="$reps" \
 HYPERARM_CXX="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt") $("$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")" -dumpfullversion)" \
-  python3 "$root/benchmarks/results_page.py" "$out" --previous "$out/previous.md" "${programs[@]}" \
+  python3 "$root/benchmarks/results_page.py" "$out" --previous "$out/previous.md" --ran "$ran" "${all[@]}" \
   > "$out/benchmarks.md"
 mv "$out/benchmarks.md" "$root/docs/benchmarks.md"
 echo "benchmarks: wrote docs/benchmarks.md" >&2
