@@ -2,7 +2,7 @@
 # own, installed with the package, used by the command line, the Python package and C++ research
 # code (find_package(hyperarm) then hyperarm::config).
 find_package(tomlplusplus 3 REQUIRED)
-add_library(hyperarm_config src/scenario.cpp src/registry.cpp src/closest.cpp)
+add_library(hyperarm_config src/scenario.cpp src/registry.cpp src/closest.cpp src/process.cpp)
 add_library(hyperarm::config ALIAS hyperarm_config)
 set_target_properties(hyperarm_config PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME config)
 target_include_directories(hyperarm_config PUBLIC

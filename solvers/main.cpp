@@ -10,15 +10,13 @@
 #include <functional>
 #include <iostream>
 #include <unistd.h>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 #include "cluster.hpp"
 #include "command.hpp"
 #include "output.hpp"
 #include "config.hpp"
 #include "limits.hpp"
+#include "hyperarm/config/process.hpp"
 #include "hyperarm/version.hpp"
 
 namespace {
@@ -186,15 +184,7 @@ int run_command_line(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef __GLIBC__
-  // glibc serves blocks above its mmap threshold (128 KiB until a larger one is freed) by mmap and
-  // returns them at free: the design's tabulated kernels (129^2 values) and the dense matrices of
-  // an evaluation are such blocks, so every tuning evaluation paid page faults for them
-  // (bench_tuning's BM_TuneCommand times this program). Keep blocks up to 64 MiB in the heap and
-  // trim it only above 256 MiB.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-#endif
+  hyperarm::config::use_allocator_thresholds();  // as the Python module does at import
   Cluster::init(argc, argv);
   hyperarm::set_field_speller(&hyperarm::config::key_of_member);  // the library's messages name keys
   install_cleanup_handlers();

@@ -6,6 +6,7 @@
 // ones are; status and message as in C++; std::invalid_argument (bad input, naming the field)
 // is ValueError. Long solves release the GIL; a Python callable re-acquires it for each call.
 #include "common.hpp"
+#include "hyperarm/config/process.hpp"
 #include "hyperarm/version.hpp"
 #include "hyperarm_docs.hpp"  // generated from the headers (python/header_docs.py)
 
@@ -68,6 +69,7 @@ PYBIND11_MODULE(_core, m) {
   using namespace hyperarm::python;
   m.doc() = "hyperarm: boundary observers and boundary control of continuum arm segments by backstepping";
   m.attr("__version__") = hyperarm::version();  // CMake's project() version
+  hyperarm::config::use_allocator_thresholds();  // the command line's settings (config/process.hpp)
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
