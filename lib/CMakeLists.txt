@@ -45,6 +45,7 @@ add_library(hyperarm
   src/export/codegen.cpp
   src/export/check.cpp
   src/export/state.cpp
+  src/export/modal_plant.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

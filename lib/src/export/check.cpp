@@ -78,6 +78,49 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   return d;
 }
 
+// The continuous design's series (tip, torque, observer error) from z_{k+1} = E z_k + g, which no
+// input drives: every kB-th state is stepped by E^kB, and the outputs between them are read off
+// the last one through O E^j (O: the tip, tau_row and the observer's error at its nodes), so that a
+// sample costs one product with O E^j (2 + n rows) instead of one with E (np + no rows).
+class DesignSeries {
+ public:
+  static constexpr int kB = 16;
+  DesignSeries(const DesignLoop& d, const Eigen::SparseMatrix<double, Eigen::RowMajor>& Iq, int tip, int np, int n,
+               const VectorXd& z0)
+      : z_(z0) {
+    const Eigen::Index size = d.E.rows();
+    MatrixXd O = MatrixXd::Zero(2 + n, size);
+    O(0, tip) = 1.0;
+    O.row(1) = d.tau_row;
+    O.block(2, 0, n, Iq.cols()) = MatrixXd(Iq);
+    O.block(2, np, n, n) -= MatrixXd::Identity(n, n);
+    P_.resize(kB);
+    c_.resize(kB);
+    VectorXd h = VectorXd::Zero(size);
+    MatrixXd Ej = MatrixXd::Identity(size, size);
+    for (int j = 0; j < kB; ++j) {
+      P_[j] = O * Ej;
+      c_[j] = O * h;
+      Ej = d.E * Ej;
+      h = d.E * h + d.g;
+    }
+    EB_ = std::move(Ej);
+    hB_ = std::move(h);
+  }
+  // The outputs (tip, tau - tau0, observer error at the nodes) at sample k (k = 0, 1, 2, ... in order).
+  VectorXd at(long long k) {
+    const int j = static_cast<int>(k % kB);
+    if (j == 0 && k > 0) z_ = EB_ * z_ + hB_;
+    return P_[j] * z_ + c_[j];
+  }
+
+ private:
+  VectorXd z_, hB_;
+  MatrixXd EB_;
+  std::vector<MatrixXd> P_;
+  std::vector<VectorXd> c_;
+};
+
 // The differences of the two loops' series (ControllerRun's fields).
 void summarise(ControllerRun& r, double tip_ref, double tau_ref) {
   const std::size_t n = r.t.size();
@@ -155,6 +198,7 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   const std::vector<int> o = block_indices(loop.layout(), true);
   z.head(np) = xp;
   for (int i = 0; i < no; ++i) z(np + i) = design_init(o[i]);
+  DesignSeries series(design, Iq, Lp.n - 1, np, n, z);
   double pending = std::clamp(c.tau_ref, -c.tau_max, c.tau_max);  // computed at the previous sample (a delay)
   const long long samples = static_cast<long long>(std::floor(t_end / T + 1e-9)) + 1;
   const double qr = loop.reference()(n - 1);
@@ -178,15 +222,15 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
       applied = coded;
     }
     const VectorXd qhat = c.observer_map * xc + c.observer_input * du + c.observer_equilibrium;
-    const double design_tau = (design.tau_row * z)(0) + design.tau0;
+    const VectorXd d = series.at(k);
     r.t.push_back(k * T);
     r.tip.push_back(xp(Lp.n - 1));
     r.tau.push_back(applied);
     r.observer_error.push_back(error_norm(xp, qhat));
-    r.design_tip.push_back(z(Lp.n - 1));
-    r.design_tau.push_back(design_tau);
-    r.design_observer_error.push_back(error_norm(z.head(np), z.tail(no)));
-    if (!std::isfinite(applied) || !xp.allFinite() || !z.allFinite()) {
+    r.design_tip.push_back(d(0));
+    r.design_tau.push_back(d(1) + design.tau0);
+    r.design_observer_error.push_back(loop.norm(d.tail(n)));
+    if (!std::isfinite(applied) || !xp.allFinite() || !d.allFinite()) {
       r.status = Status::diverged;
       r.message = "the loop is not finite at t = " + format_number(k * T);
       return r;
@@ -195,7 +239,6 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
     in << du, applied - c.tau_ref;
     xc = c.A * xc + c.B * in;
     xp = Phi * xp + Gamma * applied;
-    z = design.E * z + design.g;
   }
   summarise(r, qr, loop.reference_torque());
   r.status = Status::success;

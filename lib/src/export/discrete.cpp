@@ -326,14 +326,19 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const
   if (!P.ok()) throw std::invalid_argument("sampled_radius: the plant's loop failed: " + P.message());
   const StateLayout L = P.layout();
   const std::vector<int> p = block_indices(L, false);
-  const int np = static_cast<int>(p.size()), nc = c.order(), m = c.inputs(), d = c.options.delay_samples;
+  const int np = static_cast<int>(p.size());
   const MatrixXd Mopen = MatrixXd(P.open_matrix());
   MatrixXd bp(np, 1);
   for (int i = 0; i < np; ++i) bp(i, 0) = P.input_tau()(p[i]);
   MatrixXd Phi, Gamma;
   if (!discretise(submatrix(Mopen, p, p), bp, c.options.sample_period, Discretization::zoh, Phi, Gamma))
     return std::numeric_limits<double>::quiet_NaN();  // the plant overflows over one period: no radius
-  const MatrixXd Cp = sensor_rows(L, m);
+  return export_detail::radius_of(Phi, Gamma, sensor_rows(L, c.inputs()), c);
+}
+
+double export_detail::radius_of(const MatrixXd& Phi, const MatrixXd& Gamma, const MatrixXd& Cp,
+                                const DiscreteController& c) {
+  const int np = static_cast<int>(Phi.rows()), nc = c.order(), m = c.inputs(), d = c.options.delay_samples;
   // (plant, controller[, torque computed at the last sample]); tau = C x_c + D y, applied now or next.
   const int size = np + nc + d;
   MatrixXd F = MatrixXd::Zero(size, size);

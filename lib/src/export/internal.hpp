@@ -30,5 +30,24 @@ Eigen::MatrixXd observer_inputs(const ClosedLoop& loop, const Eigen::MatrixXd& M
 const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o, std::optional<ClosedLoop>& storage);
 /// The sensors' readings of the plant's block (q, q_t at the nodes): y0, yl[, dyl/dt].
 Eigen::MatrixXd sensor_rows(const StateLayout& L, int inputs);
+/// The spectral radius of the sampled loop: the plant's x_{k+1} = Phi x_k + Gamma tau_k read by
+/// the sensors Cp (c.inputs() rows), closed by c (with its delay); NaN when it is not finite.
+double radius_of(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Gamma, const Eigen::MatrixXd& Cp,
+                 const DiscreteController& c);
+
+/// A loop's plant block in real modal form, M = V D V^{-1}, D with 1 x 1 blocks and 2 x 2 blocks
+/// [[s, w], [-w, s]] (lambda = s + i w; Eigen's pseudo-eigendecomposition), for sampling the loop at
+/// many periods: e^{D T} and int_0^T e^{D t} dt blockwise in closed form instead of an exponential
+/// of M at each period. The radius in these coordinates is the same (a similarity).
+struct ModalPlant {
+  Eigen::MatrixXd D;       ///< the block-diagonal pseudo-eigenvalue matrix
+  Eigen::MatrixXd Vinv_b;  ///< V^{-1} b (the torque's column)
+  Eigen::MatrixXd Cp_V;    ///< the sensors' rows y0, yl, dyl/dt times V
+};
+/// The plant block of `plant` in modal form; empty when V is not well conditioned (reciprocal
+/// condition below 1e-9, or M V - V D above 1e-10 of |M| |V|): the exponential is used then.
+std::optional<ModalPlant> modal_plant(const ClosedLoop& plant);
+/// sampled_radius(plant, c, &plant) for c.options.sample_period, on the modal form.
+double sampled_radius(const ModalPlant& plant, const DiscreteController& c);
 
 }  // namespace hyperarm::export_detail

@@ -88,11 +88,12 @@ double sampled_radius_at(const ClosedLoop& loop, ExportOptions o, double T) {
 namespace {
 
 // The scan's evaluations: the design exported from its observer's loop (built once) at T, closed
-// on `plant`'s plant; kept by period, so that the stability and the decay scans share them.
+// on `plant`'s plant; kept by period, so that the stability and the decay scans share them. The
+// plant is discretised from its modal form (decomposed once) where that is well conditioned.
 class PeriodProbe {
  public:
   PeriodProbe(const ClosedLoop& plant, const ClosedLoop& design, const ExportOptions& o)
-      : plant_(plant), design_(design), options_(o) {}
+      : plant_(plant), design_(design), options_(o), modal_(export_detail::modal_plant(plant)) {}
   [[nodiscard]] double radius(double T) {
     evaluate({T});
     return at_[T];
@@ -107,7 +108,10 @@ class PeriodProbe {
       ExportOptions o = options_;
       o.sample_period = todo[i];
       const DiscreteController c = export_controller(design_, o);
-      rho[i] = c.ok() ? sampled_radius(design_, c, &plant_) : INFINITY;
+      if (!c.ok())
+        rho[i] = INFINITY;
+      else
+        rho[i] = modal_ ? export_detail::sampled_radius(*modal_, c) : sampled_radius(design_, c, &plant_);
     });
     for (std::size_t i = 0; i < todo.size(); ++i) at_[todo[i]] = rho[i];
   }
@@ -117,6 +121,7 @@ class PeriodProbe {
   const ClosedLoop& plant_;
   const ClosedLoop& design_;
   ExportOptions options_;
+  std::optional<export_detail::ModalPlant> modal_;
   std::map<double, double> at_;
 };
 
