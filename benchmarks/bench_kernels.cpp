@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "baseline.hpp"
+#include "gym.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -175,55 +176,25 @@ static void BM_PaperSystemLeastSquares(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperSystemLeastSquares)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
 
-// PDEControlGym's reaction-diffusion kernel (K_xx - K_yy = beta(y) K, K(x, 0) = 0,
-// K(x, x) = -1/2 int_0^x beta, beta = 50 T_8(y)) on its 201 x 201 grid (M = 200). Arg 0: lambda as
-// a function of (x, y); 1: Field2::of_y; 2: of_y from 201 samples of beta. max_rel_error against
-// a degree-40 high-order solution, relative to max |K|.
-namespace {
-double chebyshev_T(int n, double y) { return std::cos(n * std::acos(std::clamp(y, -1.0, 1.0))); }
-GoursatProblem gym_problem(int kind) {
-  GoursatProblem p;
-  p.edge = EdgeCondition::dirichlet;
-  const auto beta = [](double y) { return 50.0 * chebyshev_T(8, y); };
-  if (kind == 0) p.lambda = Field2::function([beta](double, double y) { return beta(y); });
-  if (kind == 1) p.lambda = Field2::of_y(beta);
-  if (kind == 2) {
-    std::vector<double> v;
-    for (int i = 0; i <= 200; ++i) v.push_back(beta(i / 200.0));
-    p.lambda = Field2::of_y(UniformSamples(v, 0.0, 1.0));
-  }
-  p.h = Field1::function([](double x) { return -25.0 * (chebyshev_T(9, x) / 9.0 - chebyshev_T(7, x) / 7.0); });
-  return p;
-}
-double gym_error(const GoursatSolution& s) {
-  static const GoursatSolution ref =
-      solve_goursat(gym_problem(1), {.method = GoursatMethod::high_order, .degree = 40});
-  double e = 0.0, scale = 0.0;
-  for (int i = 0; i <= 100; ++i)
-    for (int j = 0; j <= i; ++j) {
-      e = std::max(e, std::abs(s(i / 100.0, j / 100.0) - ref(i / 100.0, j / 100.0)));
-      scale = std::max(scale, std::abs(ref(i / 100.0, j / 100.0)));
-    }
-  return e / scale;
-}
-}  // namespace
-
+// PDEControlGym's reaction-diffusion kernel on its 201 x 201 grid (gym.hpp), M = 200: first arg
+// lambda as a function of (x, y) (0), Field2::of_y (1), of_y from 201 samples of beta (2); second
+// arg the error estimate off or on. max_rel_error against a degree-40 high-order solution.
 static void BM_GymMarching201(benchmark::State& state) {
-  const auto p = gym_problem(static_cast<int>(state.range(0)));
+  const auto p = gym::problem(static_cast<int>(state.range(0)));
   const GoursatOptions o{.method = GoursatMethod::marching, .grid = 200, .estimate_error = state.range(1) != 0};
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
-  state.counters["max_rel_error"] = gym_error(solve_goursat(p, o));
+  state.counters["max_rel_error"] = gym::error(solve_goursat(p, o));
 }
 BENCHMARK(BM_GymMarching201)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The marching with Richardson extrapolation (order 2 + 2 x levels): args grid M, levels.
 static void BM_GymExtrapolated(benchmark::State& state) {
-  const auto p = gym_problem(1);
+  const auto p = gym::problem(1);
   GoursatOptions o{.method = GoursatMethod::marching, .grid = static_cast<int>(state.range(0))};
   o.extrapolation = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
   const GoursatSolution s = solve_goursat(p, o);
-  state.counters["max_rel_error"] = gym_error(s);
+  state.counters["max_rel_error"] = gym::error(s);
   state.counters["error_estimate"] = s.summary().error_estimate;
 }
 BENCHMARK(BM_GymExtrapolated)->Args({200, 1})->Args({200, 2})->Args({400, 1})->Args({400, 2})->Unit(benchmark::kMicrosecond);
@@ -231,7 +202,7 @@ BENCHMARK(BM_GymExtrapolated)->Args({200, 1})->Args({200, 2})->Args({400, 1})->A
 // Evaluating a lattice solution between its nodes (values and derivatives) at 1000 points of T:
 // arg = extrapolation levels (window 4, 6, 8).
 static void BM_LatticeEvaluate(benchmark::State& state) {
-  const auto p = gym_problem(1);
+  const auto p = gym::problem(1);
   GoursatOptions o{.method = GoursatMethod::marching, .grid = 200};
   o.extrapolation = static_cast<int>(state.range(0));
   const GoursatSolution s = solve_goursat(p, o);
@@ -247,10 +218,10 @@ static void BM_LatticeEvaluate(benchmark::State& state) {
 BENCHMARK(BM_LatticeEvaluate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 static void BM_GymHighOrder(benchmark::State& state) {
-  const auto p = gym_problem(1);
+  const auto p = gym::problem(1);
   const GoursatOptions o{.method = GoursatMethod::high_order, .degree = static_cast<int>(state.range(0))};
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
-  state.counters["max_rel_error"] = gym_error(solve_goursat(p, o));
+  state.counters["max_rel_error"] = gym::error(solve_goursat(p, o));
 }
 BENCHMARK(BM_GymHighOrder)->DenseRange(16, 32, 4)->Unit(benchmark::kMicrosecond);
 

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "baseline.hpp"
+#include "gym.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,26 +24,6 @@
 using namespace hyperarm;
 
 namespace {
-double chebyshev_T(int n, double y) { return std::cos(n * std::acos(std::clamp(y, -1.0, 1.0))); }
-// K_xx - K_yy = beta(y) K, K(x, 0) = 0, K(x, x) = -1/2 int_0^x beta, beta = 50 T_8(y), on [0, 1].
-GoursatProblem gym_problem() {
-  GoursatProblem p;
-  p.edge = EdgeCondition::dirichlet;
-  p.lambda = Field2::of_y([](double y) { return 50.0 * chebyshev_T(8, y); });
-  p.h = Field1::function([](double x) { return -25.0 * (chebyshev_T(9, x) / 9.0 - chebyshev_T(7, x) / 7.0); });
-  return p;
-}
-// max |K - K_ref| / max |K_ref| on a 101-point lattice of T, against high order at degree 40.
-double gym_error(const GoursatSolution& s) {
-  static const GoursatSolution ref = solve_goursat(gym_problem(), {.method = GoursatMethod::high_order, .degree = 40});
-  double e = 0.0, scale = 0.0;
-  for (int i = 0; i <= 100; ++i)
-    for (int j = 0; j <= i; ++j) {
-      e = std::max(e, std::abs(s(i / 100.0, j / 100.0) - ref(i / 100.0, j / 100.0)));
-      scale = std::max(scale, std::abs(ref(i / 100.0, j / 100.0)));
-    }
-  return e / scale;
-}
 const char* const kExamples[] = {"default.toml", "robust.toml", "robust_tapered.toml", "robust_tip_rate.toml",
                                  "tapered.toml", "tune.toml"};
 std::string self_path;
@@ -51,11 +32,11 @@ std::string self_path;
 // PDEControlGym's kernel on its 201 x 201 grid (M = 200) by the second-order march, lambda as
 // Field2::of_y, no error estimate: arg 0. Arg 1: Richardson extrapolation over 2 levels (order 6).
 static void BM_InstalledGymKernel(benchmark::State& state) {
-  const GoursatProblem p = gym_problem();
+  const GoursatProblem p = gym::problem();
   GoursatOptions o{.method = GoursatMethod::marching, .grid = 200, .estimate_error = false};
   o.extrapolation = state.range(0) == 0 ? 0 : 2;
   for (auto _ : state) benchmark::DoNotOptimize(solve_goursat(p, o));
-  state.counters["max_rel_error"] = gym_error(solve_goursat(p, o));
+  state.counters["max_rel_error"] = gym::error(solve_goursat(p, o));
 }
 BENCHMARK(BM_InstalledGymKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 

@@ -175,9 +175,8 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   const StateLayout Lp = plant.layout();
   const std::vector<int> p = block_indices(Lp, false);
   const int np = static_cast<int>(p.size()), no = c.full_order, n = loop.nodes();
-  MatrixXd bp(np, 1), Phi, Gamma;
-  for (int i = 0; i < np; ++i) bp(i, 0) = plant.input_tau()(p[i]);
-  const MatrixXd Mpp = submatrix(MatrixXd(plant.open_matrix()), p, p);
+  const auto [Mpp, bp] = plant_block(plant);
+  MatrixXd Phi, Gamma;
   const bool finite = discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma);
   const MatrixXd Cp = sensor_rows(Lp, m);
   const DesignLoop design = design_loop(loop, Mpp, bp, Cp, T, m);

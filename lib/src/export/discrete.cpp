@@ -91,6 +91,13 @@ MatrixXd observer_inputs(const ClosedLoop& loop, const MatrixXd& Mopen, const st
   return Bc;
 }
 
+PlantBlock plant_block(const ClosedLoop& plant) {
+  const std::vector<int> p = block_indices(plant.layout(), false);
+  PlantBlock out{submatrix(MatrixXd(plant.open_matrix()), p, p), MatrixXd(static_cast<Eigen::Index>(p.size()), 1)};
+  for (std::size_t i = 0; i < p.size(); ++i) out.b(static_cast<Eigen::Index>(i), 0) = plant.input_tau()(p[i]);
+  return out;
+}
+
 MatrixXd sensor_rows(const StateLayout& L, int inputs) {
   MatrixXd Cp = MatrixXd::Zero(inputs, 2 * L.n);  // y0 = q(0), yl = q(l), dyl/dt = q_t(l)
   Cp(0, 0) = 1.0;
@@ -324,16 +331,11 @@ double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const
   if (!c.ok()) throw std::invalid_argument("sampled_radius: the controller was not exported: " + c.message);
   const ClosedLoop& P = plant ? *plant : loop;
   if (!P.ok()) throw std::invalid_argument("sampled_radius: the plant's loop failed: " + P.message());
-  const StateLayout L = P.layout();
-  const std::vector<int> p = block_indices(L, false);
-  const int np = static_cast<int>(p.size());
-  const MatrixXd Mopen = MatrixXd(P.open_matrix());
-  MatrixXd bp(np, 1);
-  for (int i = 0; i < np; ++i) bp(i, 0) = P.input_tau()(p[i]);
+  const PlantBlock block = plant_block(P);
   MatrixXd Phi, Gamma;
-  if (!discretise(submatrix(Mopen, p, p), bp, c.options.sample_period, Discretization::zoh, Phi, Gamma))
+  if (!discretise(block.M, block.b, c.options.sample_period, Discretization::zoh, Phi, Gamma))
     return std::numeric_limits<double>::quiet_NaN();  // the plant overflows over one period: no radius
-  return export_detail::radius_of(Phi, Gamma, sensor_rows(L, c.inputs()), c);
+  return export_detail::radius_of(Phi, Gamma, sensor_rows(P.layout(), c.inputs()), c);
 }
 
 double export_detail::radius_of(const MatrixXd& Phi, const MatrixXd& Gamma, const MatrixXd& Cp,

@@ -28,6 +28,12 @@ Eigen::MatrixXd observer_inputs(const ClosedLoop& loop, const Eigen::MatrixXd& M
 /// The loop whose observer is exported: `loop`, or its design on the spectral Galerkin grid of
 /// degree o.degree (built into `storage`).
 const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o, std::optional<ClosedLoop>& storage);
+/// The plant's block of a loop's open matrix, M (the rows and columns block_indices(L, false)),
+/// and the torque's column b at those rows.
+struct PlantBlock {
+  Eigen::MatrixXd M, b;
+};
+PlantBlock plant_block(const ClosedLoop& plant);
 /// The sensors' readings of the plant's block (q, q_t at the nodes): y0, yl[, dyl/dt].
 Eigen::MatrixXd sensor_rows(const StateLayout& L, int inputs);
 /// The spectral radius of the sampled loop: the plant's x_{k+1} = Phi x_k + Gamma tau_k read by

@@ -12,12 +12,7 @@ using Eigen::MatrixXd;
 
 std::optional<ModalPlant> modal_plant(const ClosedLoop& plant) {
   if (!plant.ok()) return std::nullopt;
-  const StateLayout L = plant.layout();
-  const std::vector<int> p = block_indices(L, false);
-  const int np = static_cast<int>(p.size());
-  const MatrixXd M = submatrix(MatrixXd(plant.open_matrix()), p, p);
-  MatrixXd b(np, 1);
-  for (int i = 0; i < np; ++i) b(i, 0) = plant.input_tau()(p[i]);
+  const auto [M, b] = plant_block(plant);
   const Eigen::EigenSolver<MatrixXd> es(M, true);
   if (es.info() != Eigen::Success) return std::nullopt;
   const MatrixXd V = es.pseudoEigenvectors();
@@ -27,7 +22,7 @@ std::optional<ModalPlant> modal_plant(const ClosedLoop& plant) {
   const double scale = M.cwiseAbs().maxCoeff() * V.cwiseAbs().maxCoeff();
   if (!(lu.rcond() > 1e-9) || !((M * V - V * m.D).cwiseAbs().maxCoeff() <= 1e-10 * scale)) return std::nullopt;
   m.Vinv_b = lu.solve(b);
-  m.Cp_V = sensor_rows(L, 3) * V;
+  m.Cp_V = sensor_rows(plant.layout(), 3) * V;
   if (!m.D.allFinite() || !m.Vinv_b.allFinite() || !m.Cp_V.allFinite()) return std::nullopt;
   return m;
 }

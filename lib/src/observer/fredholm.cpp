@@ -329,42 +329,31 @@ std::vector<double> FredholmOperator::equation_residuals(const std::vector<const
   for (std::size_t k = 0; k < G; ++k)
     for (double v : gs[k]->values) scale[k] = std::max(scale[k], std::abs(v));
   // A solution of this operator's own interpolation (not piecewise linear) is a polynomial of degree
-  // n - 1: written once as its Chebyshev series on [0, l] (its values at the n Lobatto points, then
-  // their coefficients), it is evaluated at each check point by the recurrence of T_j, shared by
-  // all the solutions (no division a point); any other solution through its own interpolant.
+  // n - 1: written once as its Chebyshev coefficients on [0, l] (its interpolant at the n Lobatto
+  // points), it is evaluated at each check point from T_0(u) .. T_{n-1}(u), computed once for all
+  // the solutions (ChebyshevSeries' Clenshaw recurrence would repeat them per solution), with no
+  // division; any other solution through its own interpolant.
   auto own = [&](const FredholmSolution& g) { return !g.piecewise_linear && g.values.size() == nodes_.size(); };
   std::vector<std::vector<double>> series(G);
-  {
-    const std::vector<double> lobatto = chebyshev_lobatto_nodes(std::max(n - 1, 1), 0.0, l_);
-    std::vector<double> basis(nodes_.size()), at(lobatto.size());
-    std::vector<std::vector<double>> rows;
-    for (std::size_t k = 0; k < G; ++k) {
-      if (!own(*gs[k])) continue;
-      if (rows.empty())
-        for (double x : lobatto) {
-          barycentric_basis(nodes_, bary_, x, basis.data());
-          rows.push_back(basis);
-        }
-      for (std::size_t i = 0; i < lobatto.size(); ++i) {
-        at[i] = 0.0;
-        for (std::size_t j = 0; j < nodes_.size(); ++j) at[i] += rows[i][j] * gs[k]->values[j];
-      }
-      series[k] = chebyshev_coefficients(at);
-    }
+  const std::vector<double> lobatto = chebyshev_lobatto_nodes(std::max(n - 1, 1), 0.0, l_);
+  for (std::size_t k = 0; k < G; ++k) {
+    if (!own(*gs[k])) continue;
+    std::vector<double> at(lobatto.size());
+    for (std::size_t i = 0; i < lobatto.size(); ++i) at[i] = (*gs[k])(lobatto[i]);
+    series[k] = chebyshev_coefficients(at);
   }
-  std::vector<double> T(series.empty() ? 0 : static_cast<std::size_t>(std::max(n, 2)));
+  std::vector<double> T(std::max<std::size_t>(lobatto.size(), 2));
   auto add = [&](double s, double z, double w, const Kernel& kernel) {
-    const double kw = w * kernel(s, z);
-    const double u = 2.0 * z / l_ - 1.0;
+    const double kw = w * kernel(s, z), u = 2.0 * z / l_ - 1.0;
     T[0] = 1.0;
     T[1] = u;
     for (std::size_t j = 2; j < T.size(); ++j) T[j] = 2.0 * u * T[j - 1] - T[j - 2];
     for (std::size_t k = 0; k < G; ++k) {
       double v = 0.0;
-      if (!series[k].empty()) {
-        for (std::size_t j = 0; j < series[k].size(); ++j) v += series[k][j] * T[j];
-      } else {
+      if (series[k].empty()) {
         v = (*gs[k])(z);
+      } else {
+        for (std::size_t j = 0; j < series[k].size(); ++j) v += series[k][j] * T[j];
       }
       integral[k] += kw * v;
     }
