@@ -1,7 +1,7 @@
 // The exported controller's step (export.hpp): the generated C compiled by the system's compiler
 // (cc -O2, as a controller's build would) and loaded, one step per iteration on the default
 // scenario's design at 1 kHz; beside it the same recursion through Eigen and through
-// ControllerState in this process; and the period scan with one of its evaluations.
+// ControllerState in this process; the period scan with one of its evaluations; and the check.
 #include <benchmark/benchmark.h>
 
 #include "baseline.hpp"
@@ -43,8 +43,8 @@ Compiled compile(const DiscreteController& c, const std::string& tag) {
   out.handle = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!out.handle) throw std::runtime_error(dlerror());
   out.init = reinterpret_cast<void (*)(void*)>(dlsym(out.handle, "hyperarm_controller_init"));
-  out.step = reinterpret_cast<int (*)(void*, const double*, double*)>(
-      dlsym(out.handle, "hyperarm_controller_step"));
+  out.step =
+      reinterpret_cast<int (*)(void*, const double*, double*)>(dlsym(out.handle, "hyperarm_controller_step"));
   return out;
 }
 
@@ -65,7 +65,8 @@ void BM_GeneratedStep(benchmark::State& state) {
   }
   const DiscreteController c = design(static_cast<int>(state.range(0)));
   const Compiled f = compile(c, std::to_string(state.range(0)));
-  std::vector<double> mem(static_cast<std::size_t>(c.order() + 6));  // x[order], pending, last, rejected, started
+  std::vector<double> mem(
+      static_cast<std::size_t>(c.order() + 6));  // x[order], pending, last, rejected, started
   f.init(mem.data());
   double u[3] = {c.u_ref(0) + 1e-3, c.u_ref(1) - 1e-3, 0.0}, tau = 0.0;
   for (auto _ : state) {
@@ -132,6 +133,18 @@ void BM_PeriodScan(benchmark::State& state) {
   state.counters["largest_stable_period"] = s.largest_stable_period;
 }
 BENCHMARK(BM_PeriodScan)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The export's check (check_controller, what `hyperarm export --check` runs): the default design
+// at 1 kHz for 30 s on the 256-interval plant beside the continuous design, without the compiled
+// code (the exported matrices' recursion).
+void BM_ControllerCheck(benchmark::State& state) {
+  const ClosedLoop loop(default_scenario());
+  const DiscreteController c = design(12);
+  ControllerCheck k;
+  for (auto _ : state) k = check_controller(loop, c, 30.0);
+  state.counters["relative_tip_error"] = k.relative_tip_error;
+}
+BENCHMARK(BM_ControllerCheck)->Unit(benchmark::kSecond)->Iterations(3);
 
 }  // namespace
 

@@ -46,6 +46,7 @@ add_library(hyperarm
   src/export/check.cpp
   src/export/state.cpp
   src/export/modal_plant.cpp
+  src/export/loop_roots.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

@@ -16,9 +16,12 @@ add_executable(hyperarm_tests
   test_arm.cpp
   test_environment.cpp
   test_export.cpp
+  test_loop_roots.cpp
   test_taper.cpp
   test_studies.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm hyperarm::verification GTest::gtest_main)
+# test_loop_roots.cpp reads the export's internal structure (lib/src/export/internal.hpp).
+target_include_directories(hyperarm_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/lib/include)
 gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(HYPERARM_BUILD_SOLVERS)

@@ -1,7 +1,7 @@
 // The library where a user meets it: a program built against the installed package, the kernels
 // of PDEControlGym's reaction-diffusion problem as a research code solves them, a tapered design
-// as the first call of a fresh process, and `hyperarm gains` of each shipped example as a user
-// runs it (start-up included).
+// as the first call of a fresh process, `hyperarm gains` of each shipped example and
+// `hyperarm export --check` as a user runs them (start-up included).
 #include <benchmark/benchmark.h>
 
 #include "baseline.hpp"
@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,8 @@
 using namespace hyperarm;
 
 namespace {
-const char* const kExamples[] = {"default.toml", "robust.toml", "robust_tapered.toml", "robust_tip_rate.toml",
-                                 "tapered.toml", "tune.toml"};
+const char* const kExamples[] = {"default.toml",         "robust.toml",  "robust_tapered.toml",
+                                 "robust_tip_rate.toml", "tapered.toml", "tune.toml"};
 std::string self_path;
 }  // namespace
 
@@ -80,8 +81,8 @@ BENCHMARK(BM_FirstTaperedDesignInAFreshProcess)->Iterations(20)->Unit(benchmark:
 // `hyperarm gains <example>` of the installed command line, start-up included (arg: the example,
 // in the order default, robust, robust_tapered, robust_tip_rate, tapered, tune).
 static void BM_InstalledGainsCommand(benchmark::State& state) {
-  const std::string cmd = std::string("\"") + HYPERARM_INSTALLED_CLI + "\" gains \"" + HYPERARM_EXAMPLES + "/" +
-                          kExamples[state.range(0)] + "\" >/dev/null 2>&1";
+  const std::string cmd = std::string("\"") + HYPERARM_INSTALLED_CLI + "\" gains \"" + HYPERARM_EXAMPLES +
+                          "/" + kExamples[state.range(0)] + "\" >/dev/null 2>&1";
   for (auto _ : state)
     if (std::system(cmd.c_str()) != 0) {
       state.SkipWithError("hyperarm gains failed");
@@ -91,13 +92,32 @@ static void BM_InstalledGainsCommand(benchmark::State& state) {
 }
 BENCHMARK(BM_InstalledGainsCommand)->DenseRange(0, 5)->Iterations(10)->Unit(benchmark::kMillisecond);
 
+// `hyperarm export --check --out DIR` of the installed command line on the default scenario:
+// the export, its two period scans and margins, the generated C compiled (cc) and run for 30 s at
+// 1 kHz beside the continuous design on the 256-interval plant; start-up included.
+static void BM_InstalledExportCheck(benchmark::State& state) {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("hyperarm_bench_export_" + std::to_string(getpid())))
+          .string();
+  const std::string cmd =
+      std::string("\"") + HYPERARM_INSTALLED_CLI + "\" export --check --out \"" + dir + "\" >/dev/null 2>&1";
+  for (auto _ : state)
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError("hyperarm export --check failed");
+      break;
+    }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_InstalledExportCheck)->Iterations(3)->Unit(benchmark::kSecond);
+
 int main(int argc, char** argv) {
   self_path = argv[0];
   if (argc > 1 && std::strcmp(argv[1], "--first-tapered-design") == 0) {
     const Taper cone{.law = TaperLaw::cone, .radius_ratio = 0.5};
     const auto t0 = std::chrono::steady_clock::now();
     const TaperedDesign d = design_tapered(PlantCoefficients{}, cone, {.cbar = -2.0});
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!d.ok()) return 1;
     std::printf("%.6f\n", ms);
     return 0;

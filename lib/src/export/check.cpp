@@ -4,6 +4,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
+#include <atomic>
+#include <future>
 #include <cstdio>
 #include <cmath>
 #include <stdexcept>
@@ -28,7 +30,8 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> interpolation(const std::vector<dou
   std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t i = 0; i < to.size(); ++i) {
     const auto hi = std::upper_bound(from.begin(), from.end(), to[i]);
-    const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(hi - from.begin(), 1), from.size() - 1);
+    const std::size_t k =
+        std::min<std::size_t>(std::max<std::ptrdiff_t>(hi - from.begin(), 1), from.size() - 1);
     const double w = (to[i] - from[k - 1]) / (from[k] - from[k - 1]);
     entries.emplace_back(static_cast<int>(i), static_cast<int>(k - 1), 1.0 - w);
     entries.emplace_back(static_cast<int>(i), static_cast<int>(k), w);
@@ -78,48 +81,83 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   return d;
 }
 
-// The continuous design's series (tip, torque, observer error) from z_{k+1} = E z_k + g, which no
-// input drives: every kB-th state is stepped by E^kB, and the outputs between them are read off
-// the last one through O E^j (O: the tip, tau_row and the observer's error at its nodes), so that a
-// sample costs one product with O E^j (2 + n rows) instead of one with E (np + no rows).
-class DesignSeries {
+// x_{k+1} = Phi x_k + Gamma u_k read through O, kB samples at a time: the outputs at sample
+// k0 + j are O Phi^j x_{k0} + sum_{i<j} O Phi^{j-1-i} Gamma u_{k0+i}, and the state is stepped by
+// Phi^kB once a block, so that a sample costs one product with O Phi^j (O's rows) instead of one
+// with Phi (all of the state's). Gamma may have no column (no input).
+class BlockedSeries {
  public:
-  static constexpr int kB = 16;
-  DesignSeries(const DesignLoop& d, const Eigen::SparseMatrix<double, Eigen::RowMajor>& Iq, int tip, int np, int n,
-               const VectorXd& z0)
-      : z_(z0) {
-    const Eigen::Index size = d.E.rows();
-    MatrixXd O = MatrixXd::Zero(2 + n, size);
-    O(0, tip) = 1.0;
-    O.row(1) = d.tau_row;
-    O.block(2, 0, n, Iq.cols()) = MatrixXd(Iq);
-    O.block(2, np, n, n) -= MatrixXd::Identity(n, n);
-    P_.resize(kB);
-    c_.resize(kB);
-    VectorXd h = VectorXd::Zero(size);
-    MatrixXd Ej = MatrixXd::Identity(size, size);
-    for (int j = 0; j < kB; ++j) {
-      P_[j] = O * Ej;
-      c_[j] = O * h;
-      Ej = d.E * Ej;
-      h = d.E * h + d.g;
+  static constexpr int kB = 16;  // a power of two: Phi^kB by squaring
+  BlockedSeries(const MatrixXd& Phi, const MatrixXd& Gamma, const MatrixXd& O, VectorXd x0)
+      : x_(std::move(x0)), P_(kB), H_(kB), G_(kB), u_(kB, 0.0) {
+    P_[0] = O;
+    for (int j = 1; j < kB; ++j) P_[j] = P_[j - 1] * Phi;
+    if (Gamma.cols() > 0) {
+      G_[0] = Gamma.col(0);
+      for (int l = 1; l < kB; ++l) G_[l] = Phi * G_[l - 1];
+      for (int l = 0; l < kB; ++l) H_[l] = O * G_[l];
     }
-    EB_ = std::move(Ej);
-    hB_ = std::move(h);
+    PB_ = Phi;
+    for (int p = 1; p < kB; p *= 2) PB_ = PB_ * PB_;
   }
-  // The outputs (tip, tau - tau0, observer error at the nodes) at sample k (k = 0, 1, 2, ... in order).
-  VectorXd at(long long k) {
-    const int j = static_cast<int>(k % kB);
-    if (j == 0 && k > 0) z_ = EB_ * z_ + hB_;
-    return P_[j] * z_ + c_[j];
+  // The outputs at the current sample.
+  const VectorXd& outputs() {
+    y_.noalias() = P_[j_] * x_;
+    if (!H_[0].size()) return y_;
+    for (int i = 0; i < j_; ++i) y_ += H_[j_ - 1 - i] * u_[i];
+    return y_;
+  }
+  // The input held from the current sample to the next; then the next sample is current.
+  void advance(double u) {
+    u_[j_] = u;
+    if (++j_ < kB) return;
+    VectorXd x = PB_ * x_;
+    if (G_[0].size())
+      for (int i = 0; i < kB; ++i) x += G_[kB - 1 - i] * u_[i];
+    x_ = std::move(x);
+    j_ = 0;
   }
 
  private:
-  VectorXd z_, hB_;
-  MatrixXd EB_;
+  VectorXd x_, y_;
+  MatrixXd PB_;
   std::vector<MatrixXd> P_;
-  std::vector<VectorXd> c_;
+  std::vector<VectorXd> H_, G_;
+  std::vector<double> u_;
+  int j_ = 0;
 };
+
+// The continuous design's series (tip, torque, observer error at every sample) from
+// z_{k+1} = E z_k + g, which no input drives (g is carried by a last state held at 1).
+struct DesignRun {
+  std::vector<double> tip, tau, observer_error;
+  double tau_ref = 0.0;
+};
+DesignRun design_series(const DesignLoop& d, const ClosedLoop& loop,
+                        const Eigen::SparseMatrix<double, Eigen::RowMajor>& Iq, int tip, int np, int n,
+                        const VectorXd& z0, long long samples, const std::atomic<bool>& cancel) {
+  const Eigen::Index size = d.E.rows();
+  MatrixXd E = MatrixXd::Zero(size + 1, size + 1), O = MatrixXd::Zero(2 + n, size + 1);
+  E.topLeftCorner(size, size) = d.E;
+  E.topRightCorner(size, 1) = d.g;
+  E(size, size) = 1.0;
+  O(0, tip) = 1.0;
+  O.block(1, 0, 1, size) = d.tau_row;
+  O.block(2, 0, n, Iq.cols()) = MatrixXd(Iq);
+  O.block(2, np, n, n) -= MatrixXd::Identity(n, n);
+  VectorXd x0(size + 1);
+  x0 << z0, 1.0;
+  BlockedSeries series(E, MatrixXd(size + 1, 0), O, std::move(x0));
+  DesignRun r;
+  for (long long k = 0; k < samples && !cancel; ++k) {
+    const VectorXd& y = series.outputs();
+    r.tip.push_back(y(0));
+    r.tau.push_back(y(1) + d.tau0);
+    r.observer_error.push_back(loop.norm(y.tail(n)));
+    series.advance(0.0);
+  }
+  return r;
+}
 
 // The differences of the two loops' series (ControllerRun's fields).
 void summarise(ControllerRun& r, double tip_ref, double tau_ref) {
@@ -148,14 +186,17 @@ void check_arguments(const ClosedLoop& loop, const DiscreteController& c, const 
   if (!c.ok()) throw std::invalid_argument("run_controller: the controller was not exported: " + c.message);
   if (!plant.ok()) throw std::invalid_argument("run_controller: the plant's loop failed: " + plant.message());
   if (!(t_end > 0.0) || !std::isfinite(t_end))
-    throw std::invalid_argument("run_controller: t_end must be positive and finite, got " + format_number(t_end));
+    throw std::invalid_argument("run_controller: t_end must be positive and finite, got " +
+                                format_number(t_end));
   if (plant.spec().plant.l != loop.spec().plant.l)
     throw std::invalid_argument("run_controller: the plant's length differs from the design's");
   // The seven recorded series, before they are grown into more than half of the machine's memory.
-  const double samples = std::floor(t_end / c.options.sample_period) + 1.0, budget = detail::memory_budget_bytes();
+  const double samples = std::floor(t_end / c.options.sample_period) + 1.0,
+               budget = detail::memory_budget_bytes();
   if (budget > 0.0 && 7.0 * 8.0 * samples > budget)
-    throw FieldError("t_end", "= " + format_number(t_end) + " s is " + format_number(samples) + " samples at T = " +
-                                  format_number(c.options.sample_period) + " s, whose series need about " +
+    throw FieldError("t_end", "= " + format_number(t_end) + " s is " + format_number(samples) +
+                                  " samples at T = " + format_number(c.options.sample_period) +
+                                  " s, whose series need about " +
                                   format_number(std::round(56.0 * samples / 1e8) / 10.0) +
                                   " GB: above half of this machine's memory (" +
                                   format_number(std::round(budget / 1e8) / 10.0) + " GB)");
@@ -165,6 +206,39 @@ void check_arguments(const ClosedLoop& loop, const DiscreteController& c, const 
 
 namespace {
 
+ControllerRun not_finite(double T) {
+  ControllerRun r;
+  r.status = Status::not_finite;
+  r.message = "the plant's discretisation over T = " + format_number(T) +
+              " s is not finite (it grows past double's range over one period)";
+  return r;
+}
+
+// The plant's readings (Cp's rows) and q at the observer's nodes (Iq), as BlockedSeries' outputs.
+MatrixXd plant_outputs(const MatrixXd& Cp, const Eigen::SparseMatrix<double, Eigen::RowMajor>& Iq) {
+  MatrixXd O = MatrixXd::Zero(Cp.rows() + Iq.rows(), Cp.cols());
+  O.topRows(Cp.rows()) = Cp;
+  O.block(Cp.rows(), 0, Iq.rows(), Iq.cols()) = MatrixXd(Iq);
+  return O;
+}
+
+// The run with the continuous design's series beside it, summarised.
+ControllerRun with_design(ControllerRun r, DesignRun d, double tip_ref, double T) {
+  for (std::size_t k = 0; k < d.tip.size(); ++k)
+    if (!std::isfinite(d.tip[k]) || !std::isfinite(d.tau[k]) || !std::isfinite(d.observer_error[k])) {
+      r.status = Status::diverged;
+      r.message =
+          "the continuous design's loop is not finite at t = " + format_number(static_cast<double>(k) * T);
+      return r;
+    }
+  r.design_tip = std::move(d.tip);
+  r.design_tau = std::move(d.tau);
+  r.design_observer_error = std::move(d.observer_error);
+  summarise(r, tip_ref, d.tau_ref);
+  r.status = Status::success;
+  return r;
+}
+
 ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController& c, const ClosedLoop& plant,
                           double t_end, const ControllerStep& step, const std::function<bool()>& stop) {
   std::optional<ClosedLoop> own;
@@ -173,41 +247,46 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   const double T = c.options.sample_period;
   const int m = c.inputs();
   const StateLayout Lp = plant.layout();
-  const std::vector<int> p = block_indices(Lp, false);
+  const std::vector<int> p = block_indices(Lp, false), o = block_indices(loop.layout(), true);
   const int np = static_cast<int>(p.size()), no = c.full_order, n = loop.nodes();
   const auto [Mpp, bp] = plant_block(plant);
-  MatrixXd Phi, Gamma;
-  const bool finite = discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma);
   const MatrixXd Cp = sensor_rows(Lp, m);
-  const DesignLoop design = design_loop(loop, Mpp, bp, Cp, T, m);
-  ControllerRun r;
-  if (!finite || !design.E.allFinite() || !design.g.allFinite()) {
-    r.status = Status::not_finite;
-    r.message = "the plant's discretisation over T = " + format_number(T) +
-                " s is not finite (it grows past double's range over one period)";
-    return r;
-  }
   const auto Iq = interpolation(plant.grid(), loop.grid());  // q at the observer's nodes
-  const auto error_norm = [&](const VectorXd& xp, const VectorXd& qhat) {
-    return loop.norm(Iq * xp.head(Lp.n) - qhat.head(n));
-  };
   const VectorXd init = plant.initial_state(), design_init = loop.initial_state();
-  VectorXd xp(np), z(np + no), xc;
+  VectorXd xp(np), z(np + no);
   for (int i = 0; i < np; ++i) xp(i) = init(p[i]);
-  const std::vector<int> o = block_indices(loop.layout(), true);
   z.head(np) = xp;
   for (int i = 0; i < no; ++i) z(np + i) = design_init(o[i]);
-  DesignSeries series(design, Iq, Lp.n - 1, np, n, z);
-  double pending = std::clamp(c.tau_ref, -c.tau_max, c.tau_max);  // computed at the previous sample (a delay)
   const long long samples = static_cast<long long>(std::floor(t_end / T + 1e-9)) + 1;
-  const double qr = loop.reference()(n - 1);
+  // The continuous design's series on a thread of its own (no input drives it), beside the plant's
+  // loop with the controller on this one (where `step` and `stop` are called).
+  std::atomic<bool> cancel = false;
+  auto design = std::async(std::launch::async, [&]() -> std::optional<DesignRun> {
+    const DesignLoop d = design_loop(loop, Mpp, bp, Cp, T, m);
+    if (!d.E.allFinite() || !d.g.allFinite()) return std::nullopt;
+    DesignRun run = design_series(d, loop, Iq, Lp.n - 1, np, n, z, samples, cancel);
+    run.tau_ref = loop.reference_torque();
+    return run;
+  });
+  const auto stop_design = [&](ControllerRun r) {
+    cancel = true;
+    design.wait();
+    return r;
+  };
+  MatrixXd Phi, Gamma;
+  if (!discretise(Mpp, bp, T, Discretization::zoh, Phi, Gamma)) return stop_design(not_finite(T));
+  BlockedSeries series(Phi, Gamma, plant_outputs(Cp, Iq), xp);
+  ControllerRun r;
+  double pending = std::clamp(c.tau_ref, -c.tau_max, c.tau_max);  // computed at the previous sample (a delay)
+  VectorXd xc, in(m + 1);
   for (long long k = 0; k < samples; ++k) {
     if (stop && k % 256 == 0 && stop()) {
       r.status = Status::failed;
       r.message = "stopped at t = " + format_number(k * T) + " of " + format_number(t_end);
-      return r;
+      return stop_design(r);
     }
-    const VectorXd u = Cp * xp, du = u - c.u_ref;
+    const VectorXd& y = series.outputs();
+    const VectorXd u = y.head(m), du = u - c.u_ref;
     if (k == 0) xc = c.x0 - c.x0_input * du;
     // The recursion (the exported matrices), fed the torque the arm receives.
     const double raw = (c.C * xc)(0) + (c.D * du)(0) + c.tau_ref;
@@ -221,27 +300,22 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
       applied = coded;
     }
     const VectorXd qhat = c.observer_map * xc + c.observer_input * du + c.observer_equilibrium;
-    const VectorXd d = series.at(k);
     r.t.push_back(k * T);
-    r.tip.push_back(xp(Lp.n - 1));
+    r.tip.push_back(y(1));  // yl = q(l)
     r.tau.push_back(applied);
-    r.observer_error.push_back(error_norm(xp, qhat));
-    r.design_tip.push_back(d(0));
-    r.design_tau.push_back(d(1) + design.tau0);
-    r.design_observer_error.push_back(loop.norm(d.tail(n)));
-    if (!std::isfinite(applied) || !xp.allFinite() || !d.allFinite()) {
+    r.observer_error.push_back(loop.norm(y.tail(n) - qhat.head(n)));
+    if (!std::isfinite(applied) || !y.allFinite()) {
       r.status = Status::diverged;
       r.message = "the loop is not finite at t = " + format_number(k * T);
-      return r;
+      return stop_design(r);
     }
-    VectorXd in(m + 1);
     in << du, applied - c.tau_ref;
     xc = c.A * xc + c.B * in;
-    xp = Phi * xp + Gamma * applied;
+    series.advance(applied);
   }
-  summarise(r, qr, loop.reference_torque());
-  r.status = Status::success;
-  return r;
+  std::optional<DesignRun> d = design.get();
+  if (!d) return not_finite(T);
+  return with_design(std::move(r), std::move(*d), loop.reference()(n - 1), T);
 }
 
 }  // namespace
@@ -262,7 +336,8 @@ std::string three_digits(double v) {
 }  // namespace
 
 ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteController& c, double t_end,
-                                 const ControllerStep& step, const std::function<bool()>& stop, double tolerance) {
+                                 const ControllerStep& step, const std::function<bool()>& stop,
+                                 double tolerance) {
   SegmentSpec fine = loop.spec();
   fine.N = std::max(256, loop.spec().space == SpaceScheme::finite_difference ? 2 * loop.spec().N : 256);
   fine.space = SpaceScheme::finite_difference;

@@ -13,21 +13,23 @@ namespace hyperarm::export_detail {
 /// Rows and columns of the observer's (q^, q^_t) or the plant's (q, q_t) in the loop's state.
 std::vector<int> block_indices(const StateLayout& L, bool observer);
 /// M's rows `rows` and columns `cols`.
-Eigen::MatrixXd submatrix(const Eigen::MatrixXd& M, const std::vector<int>& rows, const std::vector<int>& cols);
+Eigen::MatrixXd submatrix(const Eigen::MatrixXd& M, const std::vector<int>& rows,
+                          const std::vector<int>& cols);
 /// x' = M x + G u with u held over T: x_{k+1} = Phi x_k + Gamma u_k (ZOH exactly, or Tustin).
 /// False when Phi or Gamma is not finite (e^{M T} overflows: the plant grows past double's range
 /// over one period), and then they are not to be read.
-[[nodiscard]] bool discretise(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T, Discretization method,
-                Eigen::MatrixXd& Phi, Eigen::MatrixXd& Gamma);
+[[nodiscard]] bool discretise(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T,
+                              Discretization method, Eigen::MatrixXd& Phi, Eigen::MatrixXd& Gamma);
 /// int_0^T e^{M (T - s)} G s / T ds: the response at T to inputs rising linearly from 0 to 1.
 Eigen::MatrixXd ramp_response(const Eigen::MatrixXd& M, const Eigen::MatrixXd& G, double T);
 /// The observer's inputs (y0, yl[, dyl/dt], tau) at the observer's rows `o` (the plant's `p`):
 /// B_y's and B_tau's rows, and the tip rate's column of the open matrix where it is injected.
-Eigen::MatrixXd observer_inputs(const ClosedLoop& loop, const Eigen::MatrixXd& Mopen, const std::vector<int>& o,
-                                const std::vector<int>& p, bool rate);
+Eigen::MatrixXd observer_inputs(const ClosedLoop& loop, const Eigen::MatrixXd& Mopen,
+                                const std::vector<int>& o, const std::vector<int>& p, bool rate);
 /// The loop whose observer is exported: `loop`, or its design on the spectral Galerkin grid of
 /// degree o.degree (built into `storage`).
-const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o, std::optional<ClosedLoop>& storage);
+const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o,
+                                std::optional<ClosedLoop>& storage);
 /// The plant's block of a loop's open matrix, M (the rows and columns block_indices(L, false)),
 /// and the torque's column b at those rows.
 struct PlantBlock {
@@ -49,11 +51,22 @@ struct ModalPlant {
   Eigen::MatrixXd D;       ///< the block-diagonal pseudo-eigenvalue matrix
   Eigen::MatrixXd Vinv_b;  ///< V^{-1} b (the torque's column)
   Eigen::MatrixXd Cp_V;    ///< the sensors' rows y0, yl, dyl/dt times V
+  /// The same in complex modal coordinates (M = U diag(lambda) U^{-1}): lambda, U^{-1} b, Cp U.
+  Eigen::VectorXcd lambda, b;
+  Eigen::MatrixXcd C;
 };
 /// The plant block of `plant` in modal form; empty when V is not well conditioned (reciprocal
 /// condition below 1e-9, or M V - V D above 1e-10 of |M| |V|): the exponential is used then.
 std::optional<ModalPlant> modal_plant(const ClosedLoop& plant);
-/// sampled_radius(plant, c, &plant) for c.options.sample_period, on the modal form.
+/// sampled_radius(plant, c, &plant) for c.options.sample_period, on the modal form: the loop's
+/// eigenvalues by loop_eigenvalues, or where that declines, a dense solve.
 double sampled_radius(const ModalPlant& plant, const DiscreteController& c);
+/// The eigenvalues of the sampled loop (the matrix radius_of builds) as the roots of its
+/// characteristic function, which the plant's modal form and the rank of the coupling (one torque,
+/// c.inputs() sensors) make O(np + nz) to evaluate: Ehrlich-Aberth iteration from the open loop's
+/// poles, then trace(F) and trace(F^2) checked against the sums of the roots and their squares
+/// (to 1e-10). Empty when it does not converge, a check fails, or the controller's block is near
+/// defective (then the dense solve is used).
+std::optional<Eigen::VectorXcd> loop_eigenvalues(const ModalPlant& plant, const DiscreteController& c);
 
 }  // namespace hyperarm::export_detail
