@@ -342,29 +342,42 @@ std::vector<double> FredholmOperator::equation_residuals(const std::vector<const
     for (std::size_t i = 0; i < lobatto.size(); ++i) at[i] = (*gs[k])(lobatto[i]);
     series[k] = chebyshev_coefficients(at);
   }
-  std::vector<double> T(std::max<std::size_t>(lobatto.size(), 2));
-  auto add = [&](double s, double z, double w, const Kernel& kernel) {
-    const double kw = w * kernel(s, z), u = 2.0 * z / l_ - 1.0;
-    T[0] = 1.0;
-    T[1] = u;
-    for (std::size_t j = 2; j < T.size(); ++j) T[j] = 2.0 * u * T[j - 1] - T[j - 2];
+  // On each side of a check point s, the rule's weighted kernel values wk_q = w_q K(s, z_q) give
+  // the moments mu_j = sum_q wk_q T_j(u_q), and a series' integral is sum_j c_j mu_j: the
+  // recurrence runs across the rule's points at once (independent, not a chain per point).
+  const std::size_t J = std::max<std::size_t>(lobatto.size(), 2), Q = unit.size();
+  std::vector<double> wk(Q), u(Q), t0(Q), t1(Q), mu(J);
+  const auto side = [&](double s, double a, double b, const Kernel& kernel) {
+    for (std::size_t q = 0; q < Q; ++q) {
+      const double z = a + (b - a) * unit.nodes[q];
+      wk[q] = (b - a) * unit.weights[q] * kernel(s, z);
+      u[q] = 2.0 * z / l_ - 1.0;
+      t0[q] = 1.0, t1[q] = u[q];
+    }
+    for (std::size_t j = 0; j < J; ++j) {
+      double m = 0.0;
+      for (std::size_t q = 0; q < Q; ++q) m += wk[q] * t0[q];
+      mu[j] = m;
+      for (std::size_t q = 0; q < Q; ++q) {
+        const double next = 2.0 * u[q] * t1[q] - t0[q];
+        t0[q] = t1[q], t1[q] = next;
+      }
+    }
     for (std::size_t k = 0; k < G; ++k) {
       double v = 0.0;
       if (series[k].empty()) {
-        v = (*gs[k])(z);
+        for (std::size_t q = 0; q < Q; ++q) v += wk[q] * (*gs[k])(a + (b - a) * unit.nodes[q]);
       } else {
-        for (std::size_t j = 0; j < series[k].size(); ++j) v += series[k][j] * T[j];
+        for (std::size_t j = 0; j < series[k].size(); ++j) v += series[k][j] * mu[j];
       }
-      integral[k] += kw * v;
+      integral[k] += v;
     }
   };
   for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
     const double s = 0.5 * (nodes_[i] + nodes_[i + 1]);
     std::fill(integral.begin(), integral.end(), 0.0);
-    for (std::size_t q = 0; q < unit.size(); ++q) {
-      if (s > 0.0) add(s, s * unit.nodes[q], s * unit.weights[q], lower_);
-      if (s < l_) add(s, s + (l_ - s) * unit.nodes[q], (l_ - s) * unit.weights[q], upper_);
-    }
+    if (s > 0.0) side(s, 0.0, s, lower_);
+    if (s < l_) side(s, s, l_, upper_);
     for (std::size_t k = 0; k < G; ++k) worst[k] = std::max(worst[k], std::abs((*gs[k])(s) - integral[k] - fs[k](s)));
   }
   for (std::size_t k = 0; k < G; ++k)
