@@ -12,7 +12,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${HYPERARM_BUILD_DIR:-$root/build}"
 reps="${REPS:-5}"
 programs=("$@")
-all=(bench_kernels bench_observer bench_closed_loop bench_tuning bench_robustness bench_export bench_installed)
+all=(bench_kernels bench_observer bench_closed_loop bench_tuning bench_robustness bench_export bench_rod bench_installed)
 [ ${#programs[@]} -eq 0 ] && programs=("${all[@]}")
 targets=()
 for p in "${programs[@]}"; do [ "$p" != bench_installed ] && targets+=("$p"); done

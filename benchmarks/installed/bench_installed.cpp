@@ -94,21 +94,27 @@ BENCHMARK(BM_InstalledGainsCommand)->DenseRange(0, 5)->Iterations(10)->Unit(benc
 
 // `hyperarm export --check --out DIR` of the installed command line on the default scenario:
 // the export, its two period scans and margins, the generated C compiled (cc) and run for 30 s at
-// 1 kHz beside the continuous design on the 256-interval plant; start-up included.
+// 1 kHz beside the continuous design on the 256-interval plant; start-up included. Arg 0: on the
+// one core the benchmarks are pinned to; 1: on every core of the machine, as a user's shell runs
+// it (the scans' periods and the check's two loops run in parallel).
 static void BM_InstalledExportCheck(benchmark::State& state) {
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("hyperarm_bench_export_" + std::to_string(getpid())))
           .string();
-  const std::string cmd =
-      std::string("\"") + HYPERARM_INSTALLED_CLI + "\" export --check --out \"" + dir + "\" >/dev/null 2>&1";
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  const std::string every = "taskset -c 0-" + std::to_string(std::max(0L, cores - 1)) + " ";
+  const bool unpinned = state.range(0) == 1 && std::system("command -v taskset >/dev/null 2>&1") == 0;
+  const std::string cmd = (unpinned ? every : std::string()) + "\"" + HYPERARM_INSTALLED_CLI +
+                          "\" export --check --out \"" + dir + "\" >/dev/null 2>&1";
   for (auto _ : state)
     if (std::system(cmd.c_str()) != 0) {
       state.SkipWithError("hyperarm export --check failed");
       break;
     }
+  state.counters["cores"] = static_cast<double>(unpinned ? cores : 1);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_InstalledExportCheck)->Iterations(3)->Unit(benchmark::kSecond);
+BENCHMARK(BM_InstalledExportCheck)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kSecond);
 
 int main(int argc, char** argv) {
   self_path = argv[0];

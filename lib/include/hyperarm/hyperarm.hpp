@@ -37,4 +37,5 @@
 #include "hyperarm/robustness.hpp"
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/studies.hpp"
+#include "hyperarm/rod.hpp"
 #include "hyperarm/version.hpp"

@@ -1,0 +1,223 @@
+/// @file
+/// hyperarm/rod.hpp — a segment as a planar geometrically exact rod (Cosserat/Reissner), stepped by
+/// an energy-conserving implicit scheme (MATH.md §13).
+///
+///   rho_A r_tt = n_s + rho_A g - c_t r_t,      I_rho theta_tt = m_s + (r_s x n) - b1 theta_t,
+///   n = R(theta) (EA (nu_1 - 1), GA nu_2),    m = EI theta_s,     (nu_1, nu_2) = R(theta)^T r_s
+///
+/// r(s) is the backbone, theta(s) the cross-section's angle (the design model's q), n and m the
+/// force and the moment that the part beyond s exerts on the part before it. Large GA and EA give
+/// the inextensible, unshearable (Kirchhoff) rod the design model describes.
+///
+/// Example (examples/headers/rod.cpp, compiled and run by the tests):
+/// @code
+///   hyperarm::RodParameters p;  // l = EI = I_rho = rho_A = 1, 40 elements, pinned base
+///   p.base = hyperarm::RodBase::clamped;
+///   const hyperarm::Rod rod(p);
+///   hyperarm::RodState x = rod.straight();
+///   const auto statics = rod.equilibrium(x, /*tip couple*/ 1.0);          // a circular arc: theta = s
+///   for (int k = 0; k < 100; ++k) rod.step(x, 1e-2, /*tip couple*/ 0.0);  // released: it swings
+/// @endcode
+///
+/// Invalid parameters throw FieldError naming the field ("rod.EI must be > 0, got -1").
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "hyperarm/fields.hpp"
+#include "hyperarm/rules.hpp"
+#include "hyperarm/status.hpp"
+
+namespace hyperarm {
+
+namespace detail {
+class BandedLU;
+}
+
+/// How the rod's base (s = 0) is held.
+enum class RodBase {
+  pinned,   ///< position fixed, free to turn (no moment): the design model's q_s(t, 0) = 0
+  clamped,  ///< position and angle fixed (base_angle)
+};
+/// The names of RodBase's values.
+template <>
+struct EnumNames<RodBase> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{RodBase::pinned, "pinned"},
+                                    std::pair{RodBase::clamped, "clamped"}};
+};
+
+/// A planar rod's parameters (SI units or any consistent set), uniform along it. The rod lies
+/// along the x axis when straight at angle 0; gravity points at `gravity_angle` from that axis.
+struct RodParameters {
+  double l = 1.0;
+  double rho_A = 1.0;
+  double I_rho = 1.0;
+  double EI = 1.0;
+  double GA = 1e4;
+  double EA = 1e4;
+  double c_t = 0.0;
+  double b1 = 0.0;
+  double gravity = 0.0;
+  double gravity_angle = -0.5 * std::numbers::pi;
+  double tip_force_x = 0.0;
+  double tip_force_y = 0.0;
+  RodBase base = RodBase::pinned;
+  double base_angle = 0.0;
+  int elements = 40;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<RodParameters>& fields() {
+    using S = RodParameters;
+    static const FieldTable<S> table = {
+        field("l", &S::l, Range::positive(), "m", "the rod's length"),
+        field("rho_A", &S::rho_A, Range::positive(), "kg/m", "mass per length"),
+        field("I_rho", &S::I_rho, Range::positive(), "kg m", "rotary inertia per length (the spacer disks')"),
+        field("EI", &S::EI, Range::positive(), "N m^2", "bending stiffness"),
+        field("GA", &S::GA, Range::positive(), "N", "shear stiffness"),
+        field("EA", &S::EA, Range::positive(), "N", "axial stiffness"),
+        field("c_t", &S::c_t, Range::nonnegative(), "N s/m^2", "translational damping per length"),
+        field("b1", &S::b1, Range::nonnegative(), "N m s", "rotational damping per length"),
+        field("gravity", &S::gravity, Range::nonnegative(), "m/s^2", "gravity's magnitude"),
+        field("gravity_angle", &S::gravity_angle, Range::finite(), "rad",
+              "gravity's direction from the straight rod's axis (-pi/2: down, the rod horizontal)"),
+        field("tip_force_x", &S::tip_force_x, Range::finite(), "N", "a dead load at the tip, x component"),
+        field("tip_force_y", &S::tip_force_y, Range::finite(), "N", "a dead load at the tip, y component"),
+        field("base", &S::base, "", "pinned (free to turn, no moment) or clamped (at base_angle)"),
+        field("base_angle", &S::base_angle, Range::finite(), "rad", "the clamped base's angle"),
+        field("elements", &S::elements, Range::count(2, 100000), "", "elements along the rod"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "RodParameters";  ///< as messages name the type
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  void validate(const std::string& prefix = "rod") const;
+};
+
+/// The rod's discrete state: nodes r_0 .. r_N (N = elements) at s_i = i h and element angles
+/// theta_0 .. theta_{N-1} at the elements' middles (i + 1/2) h, interleaved in one vector
+/// u = (x_0, y_0, theta_0, x_1, y_1, theta_1, ..., theta_{N-1}, x_N, y_N) of size 3 N + 2, and
+/// their velocities v in the same order.
+struct RodState {
+  double t = 0.0;     ///< the time (s)
+  Eigen::VectorXd u;  ///< the configuration: positions (m) and angles (rad), interleaved
+  Eigen::VectorXd v;  ///< their rates (m/s, rad/s)
+};
+
+/// Newton's iteration of an implicit step or a static solve.
+struct RodNewtonOptions {
+  /// Converged when a correction is below tolerance (1 + |u|) (largest entries): the error left is
+  /// of the order of its square.
+  double tolerance = 1e-10;
+  int max_iterations = 30;  ///< Newton iterations before the step is a failure
+};
+
+/// One step's outcome (status.hpp): success, or failed with the step's time and residual.
+struct RodStepResult : Outcome {
+  int iterations = 0;     ///< Newton iterations taken
+  double residual = 0.0;  ///< the last residual's largest entry over the step's force scale
+};
+
+/// The discrete rod. Its step is the discrete-gradient (energy-momentum) midpoint scheme of
+/// MATH.md §13: without damping and with constant loads it conserves energy() to the Newton
+/// tolerance; with them the energy changes by exactly the work done (the dissipation at the
+/// midpoint velocities, the couple's work on the tip element's angle).
+class Rod {
+ public:
+  /// Validates `p` (FieldError naming "rod.<field>").
+  explicit Rod(const RodParameters& p);
+  /// The parameters it was built with.
+  [[nodiscard]] const RodParameters& parameters() const { return p_; }
+  /// N, the number of elements.
+  [[nodiscard]] int elements() const { return p_.elements; }
+  /// The element length l / N.
+  [[nodiscard]] double h() const { return p_.l / p_.elements; }
+  /// The size of u and v, 3 N + 2.
+  [[nodiscard]] Eigen::Index size() const { return 3 * static_cast<Eigen::Index>(p_.elements) + 2; }
+  /// Indices into u: node i's x (y = x + 1).
+  [[nodiscard]] static Eigen::Index x_index(int node) { return 3 * static_cast<Eigen::Index>(node); }
+  /// Indices into u: element e's angle.
+  [[nodiscard]] static Eigen::Index angle_index(int element) {
+    return 3 * static_cast<Eigen::Index>(element) + 2;
+  }
+
+  /// The straight, unstrained rod at `angle` from the base (at the origin), at rest.
+  [[nodiscard]] RodState straight(double angle = 0.0) const;
+  /// The rod at rest with the angles theta(s) (at the elements' middles) and an unstrained
+  /// backbone built from them (r' = (cos theta, sin theta)) from the origin.
+  [[nodiscard]] RodState from_angles(const std::function<double(double)>& theta) const;
+
+  /// One step of dt with the tip couple `tip_couple` (N m) held over it: u, v, t advanced, or left
+  /// as they were when Newton's iteration fails (the status says at which time, with the residual).
+  RodStepResult step(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o = {}) const;
+  /// The static equilibrium under the tip couple, from `x` (its u the first guess; v is zeroed),
+  /// by Newton with the loads raised in `load_steps` equal increments.
+  RodStepResult equilibrium(RodState& x, double tip_couple, int load_steps = 1,
+                            const RodNewtonOptions& o = {}) const;
+
+  /// Kinetic energy plus the strain energy and the potentials of gravity and the dead tip load.
+  [[nodiscard]] double energy(const RodState& x) const;
+  /// The angle at the base and at the tip, extrapolated from the end elements with the end
+  /// moments the boundary conditions fix (0 at a pinned base, the couple at the tip):
+  /// theta(0) = theta_0 - (h/2) kappa(0), theta(l) = theta_{N-1} + (h/2) tip_couple / EI.
+  [[nodiscard]] double base_angle(const RodState& x) const;
+  /// The angle at the tip (see base_angle), with the couple applied there.
+  [[nodiscard]] double tip_angle(const RodState& x, double tip_couple) const;
+  /// The lumped mass of each entry of u: rho_A h at a node (h / 2 at the ends), I_rho h at an angle.
+  [[nodiscard]] const Eigen::VectorXd& masses() const { return mass_; }
+  /// Node i's position.
+  [[nodiscard]] Eigen::Vector2d node(const RodState& x, int i) const { return x.u.segment<2>(x_index(i)); }
+
+  /// The residual of the step from (u0, v0) to u1 (generalised forces, N and N m), and of the
+  /// statics (u0 = u1, no inertia): exposed for the tests of the scheme's identities.
+  [[nodiscard]] Eigen::VectorXd step_residual(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
+                                              const Eigen::VectorXd& u1, double dt, double tip_couple) const;
+
+ private:
+  friend class RodStepper;
+  // The Jacobian a sequence of Newton solves may share (RodStepper).
+  struct Jacobian {
+    std::unique_ptr<detail::BandedLU> lu;
+    bool valid = false;
+    int refreshed = 0;
+    Jacobian();
+    ~Jacobian();
+  };
+  // The residual's rows over their stiffness (EI / h at an angle, max(EA, GA) / h at a position).
+  [[nodiscard]] double scaled_residual(const Eigen::VectorXd& R) const;
+  using Residual = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
+  using ComplexResidual = std::function<Eigen::VectorXcd(const Eigen::VectorXcd&)>;
+  RodStepResult newton(const Residual& residual, const ComplexResidual& complex_residual, Eigen::VectorXd& u,
+                       double scale, const RodNewtonOptions& o, Jacobian& J) const;
+  RodStepResult step_with(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o,
+                          Jacobian& J) const;
+
+  RodParameters p_;
+  Eigen::VectorXd mass_;  // the lumped mass of each entry of u (rho_A at nodes, I_rho at angles)
+};
+
+/// Steps of one rod that keep Newton's Jacobian between them: factorised once and reused (the
+/// chord method) while each correction is at most half the one before, refreshed at the current
+/// iterate when it is not and when dt changes. The same scheme and tolerance as Rod::step, which
+/// builds a Jacobian at every call. Holds a reference to the rod (which must outlive it); one
+/// stepper per thread.
+class RodStepper {
+ public:
+  /// Steps `rod`, which must outlive the stepper.
+  explicit RodStepper(const Rod& rod) : rod_(rod) {}
+  /// As Rod::step.
+  RodStepResult step(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o = {});
+  /// The Jacobians built so far.
+  [[nodiscard]] int jacobians() const { return J_.refreshed; }
+
+ private:
+  const Rod& rod_;
+  Rod::Jacobian J_;
+  double dt_ = 0.0;
+};
+
+}  // namespace hyperarm

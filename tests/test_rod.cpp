@@ -1,0 +1,285 @@
+// The planar Cosserat rod (rod.hpp) against closed forms: the circular arc of a pure couple, the
+// elastica of a tip load (its quadrature here and Bisshopp and Drucker's table), the clamped-free
+// column's buckling load and post-buckled tip angle, the design model's modes in the limit of no
+// translational inertia; the scheme's energy identities; the refusals.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+
+#include "hyperarm/quadrature.hpp"
+#include "hyperarm/rod.hpp"
+
+using namespace hyperarm;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// Nearly inextensible and unshearable: the Kirchhoff rod the closed forms describe.
+RodParameters kirchhoff(int elements, RodBase base = RodBase::clamped) {
+  RodParameters p;
+  p.elements = elements;
+  p.base = base;
+  p.EA = p.GA = 1e9;
+  return p;
+}
+
+// The cantilever's elastica under a dead tip load P normal to its axis (EI theta'' = P cos theta,
+// theta(0) = 0, theta'(l) = 0), l = EI = 1: with A = sin(phi_l) and u = sqrt(A - sin phi), the arc
+// length and the deflection are integrals of smooth functions of u (Gauss-Legendre), and A solves
+// l sqrt(2 P) = int_0^sqrt(A) 2 du / sqrt(1 - (A - u^2)^2) (bisection). Returns (tip angle, x, y).
+Eigen::Vector3d elastica(double P) {
+  const QuadratureRule g = gauss_legendre(60, 0.0, 1.0);
+  const auto integral = [&](double A, bool deflection) {
+    const double r = std::sqrt(A);
+    double s = 0.0;
+    for (std::size_t q = 0; q < g.size(); ++q) {
+      const double u = r * g.nodes[q], w = A - u * u;
+      s += r * g.weights[q] * 2.0 * (deflection ? w : 1.0) / std::sqrt(1.0 - w * w);
+    }
+    return s;
+  };
+  double lo = 0.0, hi = 1.0 - 1e-15;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (integral(mid, false) < std::sqrt(2.0 * P) ? lo : hi) = mid;
+  }
+  return {-std::asin(lo), std::sqrt(2.0 * lo / P), -integral(lo, true) / std::sqrt(2.0 * P)};
+}
+
+// The statics' tangent stiffness (the residual's Jacobian by central differences) without the
+// base node's fixed position: symmetric, its lowest eigenvalue changes sign where the rod buckles.
+double lowest_stiffness(const Rod& rod, const RodState& x) {
+  const Eigen::Index n = rod.size(), m = n - 2;
+  Eigen::MatrixXd K(m, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    Eigen::VectorXd up = x.u, dn = x.u;
+    up(j + 2) += 1e-6, dn(j + 2) -= 1e-6;
+    K.col(j) =
+        (rod.step_residual(up, x.v, up, 0.0, 0.0) - rod.step_residual(dn, x.v, dn, 0.0, 0.0)).tail(m) / 2e-6;
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (K + K.transpose()), Eigen::EigenvaluesOnly)
+      .eigenvalues()(0);
+}
+
+}  // namespace
+
+TEST(Rod, PureCoupleBendsACircularArc) {
+  const double tau = 2.0;  // theta(l) = tau l / EI = 2 rad
+  std::vector<double> tip_error;
+  for (int N : {10, 20, 40}) {
+    const Rod rod(kirchhoff(N));
+    RodState x = rod.straight();
+    const RodStepResult r = rod.equilibrium(x, tau, 4);
+    ASSERT_TRUE(r.ok()) << r.message;
+    for (int e = 0; e < N; ++e) EXPECT_NEAR(x.u(Rod::angle_index(e)), tau * (e + 0.5) * rod.h(), 1e-12);
+    EXPECT_NEAR(rod.tip_angle(x, tau), tau, 1e-12);
+    const Eigen::Vector2d arc(std::sin(tau) / tau, (1.0 - std::cos(tau)) / tau);  // EI = l = 1
+    tip_error.push_back((rod.node(x, N) - arc).norm());
+  }
+  for (int k = 0; k + 1 < 3; ++k) EXPECT_NEAR(std::log2(tip_error[k] / tip_error[k + 1]), 2.0, 0.05);
+}
+
+TEST(Rod, TipLoadMatchesTheElastica) {
+  // Bisshopp and Drucker (1945): P l^2 / EI = 1, 2, 5 deflect the tip by 0.3017, 0.4935, 0.7138 l
+  // and draw it in by 0.0564, 0.1606, 0.3876 l.
+  const double table[3][3] = {{1.0, 0.3017, 0.0564}, {2.0, 0.4935, 0.1606}, {5.0, 0.7138, 0.3876}};
+  for (const auto& row : table) {
+    const Eigen::Vector3d exact = elastica(row[0]);
+    EXPECT_NEAR(-exact(2), row[1], 1e-4);
+    EXPECT_NEAR(1.0 - exact(1), row[2], 1e-4);
+    std::vector<double> error;
+    for (int N : {20, 40, 80}) {
+      RodParameters p = kirchhoff(N);
+      p.tip_force_y = -row[0];
+      const Rod rod(p);
+      RodState x = rod.straight();
+      const RodStepResult r = rod.equilibrium(x, 0.0, 5);
+      ASSERT_TRUE(r.ok()) << r.message;
+      error.push_back((rod.node(x, N) - exact.tail<2>()).norm());
+    }
+    EXPECT_LT(error[2], 1e-4) << row[0];
+    EXPECT_NEAR(std::log2(error[1] / error[2]), 2.0, 0.1) << row[0];
+  }
+}
+
+TEST(Rod, ShearableCantileverMatchesTimoshenko) {
+  // PyElastica's Timoshenko-beam case: 100 elements, l = 3 m, r = 0.25 m, rho = 5000 kg/m^3,
+  // E = 1 MPa, G = 10 kPa (shear stiffness G A here), 15 N at the tip, normal to the axis. The
+  // linear Timoshenko tip deflection F l^3 / (3 EI) + F l / (G A) (bending 0.044 m, shear 0.023 m)
+  // holds to the rotation's second order (the deflection is 2 % of l).
+  const double r = 0.25, A = pi * r * r, I = 0.25 * pi * std::pow(r, 4), F = 15.0, l = 3.0;
+  RodParameters p;
+  p.l = l;
+  p.elements = 100;
+  p.base = RodBase::clamped;
+  p.rho_A = 5000.0 * A;
+  p.I_rho = 5000.0 * I;
+  p.EI = 1e6 * I;
+  p.EA = 1e6 * A;
+  p.GA = 1e4 * A;
+  p.tip_force_y = -F;
+  const Rod rod(p);
+  RodState x = rod.straight();
+  ASSERT_TRUE(rod.equilibrium(x, 0.0).ok());
+  const double timoshenko = F * l * l * l / (3.0 * p.EI) + F * l / p.GA;
+  EXPECT_NEAR(-rod.node(x, p.elements).y() / timoshenko, 1.0, 1e-2);
+  // without shear the deflection would be a third smaller: the test sees the shear
+  EXPECT_GT(-rod.node(x, p.elements).y(), 1.2 * F * l * l * l / (3.0 * p.EI));
+}
+
+TEST(Rod, ClampedFreeColumnBucklesAtEulersLoad) {
+  // Below pi^2 EI / (4 l^2) the straight column is stable, above it is not; the discrete load
+  // where the stiffness turns indefinite converges to it at second order. EA = GA = 1e6 keep the
+  // differences' error in the stiffness (of order EA times their step squared) below the
+  // discretisation's, and shear and shortening (P / GA, P / EA: 2.5e-6) below both.
+  std::vector<double> error;
+  for (int N : {10, 20, 40}) {
+    const auto lowest = [&](double P) {
+      RodParameters p = kirchhoff(N);
+      p.EA = p.GA = 1e6;
+      p.tip_force_x = -P;
+      const Rod rod(p);
+      RodState x = rod.straight();
+      EXPECT_TRUE(rod.equilibrium(x, 0.0).ok());
+      return lowest_stiffness(rod, x);
+    };
+    double lo = 2.0, hi = 3.0;  // pi^2 / 4 = 2.467
+    ASSERT_GT(lowest(lo), 0.0);
+    ASSERT_LT(lowest(hi), 0.0);
+    for (int k = 0; k < 30; ++k) (lowest(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+    error.push_back(std::abs(0.5 * (lo + hi) - pi * pi / 4.0));
+  }
+  EXPECT_LT(error[2], 2e-3);
+  EXPECT_NEAR(std::log2(error[1] / error[2]), 2.0, 0.1) << error[0] << " " << error[1] << " " << error[2];
+}
+
+TEST(Rod, PostBuckledColumnMatchesTheEllipticIntegral) {
+  // l sqrt(P / EI) = K(k), k = sin(alpha / 2): the tip's rotation alpha of the buckled column.
+  const double alpha = 1.0, k = std::sin(0.5 * alpha), P = std::pow(std::comp_ellint_1(k), 2);
+  RodParameters p = kirchhoff(80);
+  p.tip_force_x = -P;
+  const Rod rod(p);
+  // From the first buckling mode's shape, off the straight branch (unstable at this load).
+  RodState x = rod.from_angles([&](double s) { return alpha * std::sin(0.5 * pi * s); });
+  const RodStepResult r = rod.equilibrium(x, 0.0);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(rod.tip_angle(x, 0.0), alpha, 2e-3);
+}
+
+TEST(Rod, ModesApproachTheDesignModelsWithoutTranslationalInertia) {
+  // With rho_A -> 0 the force is constant along the rod, and with a dead compressive tip load P
+  // the angle obeys I_rho q_tt = EI q_ss + P q (pinned base, free tip): the design model's
+  // q_tt = a q_ss + c q, a = EI / I_rho, c = P / I_rho, whose modes are cos(j pi s / l) with
+  // omega_j^2 = a (j pi / l)^2 - c. The rod's first bending mode tends to it in the mass ratio
+  // mu = rho_A l^2 / I_rho at first order.
+  const double P = 0.5, a = 1.0, c = P;
+  const double omega1 = std::sqrt(a * pi * pi - c);
+  std::vector<double> error;
+  for (double mu : {4e-2, 2e-2, 1e-2}) {
+    RodParameters p = kirchhoff(80, RodBase::pinned);
+    p.EA = p.GA = 1e6;
+    p.rho_A = mu;
+    p.tip_force_x = -P;
+    const Rod rod(p);
+    RodState x = rod.straight();
+    ASSERT_TRUE(rod.equilibrium(x, 0.0).ok());
+    const Eigen::Index n = rod.size(), m = n - 2;
+    Eigen::MatrixXd K(m, m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      Eigen::VectorXd up = x.u, dn = x.u;
+      up(j + 2) += 1e-6, dn(j + 2) -= 1e-6;
+      K.col(j) =
+          (rod.step_residual(up, x.v, up, 0.0, 0.0) - rod.step_residual(dn, x.v, dn, 0.0, 0.0)).tail(m) /
+          2e-6;
+    }
+    const Eigen::VectorXd mass = rod.masses().tail(m);
+    const Eigen::VectorXd w = mass.cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd S = w.asDiagonal() * (0.5 * (K + K.transpose())) * w.asDiagonal();
+    const Eigen::VectorXd omega2 =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
+    EXPECT_NEAR(omega2(0), -c, 0.05 * c);  // the rigid rotation about the pin, unstable under the load
+    error.push_back(std::abs(std::sqrt(omega2(1)) - omega1) / omega1);
+  }
+  EXPECT_LT(error[2], 0.02);
+  EXPECT_NEAR(std::log2(error[0] / error[1]), 1.0, 0.15);
+  EXPECT_NEAR(std::log2(error[1] / error[2]), 1.0, 0.15);
+}
+
+TEST(Rod, EnergyIsConservedWithoutDampingOrInput) {
+  RodParameters p;  // shear and extension soft enough to take part
+  p.EA = p.GA = 200.0;
+  p.I_rho = 0.1;
+  p.gravity = 9.81;
+  p.tip_force_x = -0.3;
+  const Rod rod(p);
+  RodState x = rod.from_angles([](double s) { return 0.8 * s * s; });
+  const double E0 = rod.energy(x);
+  double drift = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const RodStepResult r = rod.step(x, 5e-3, 0.0);
+    ASSERT_TRUE(r.ok()) << r.message;
+    drift = std::max(drift, std::abs(rod.energy(x) - E0));
+  }
+  EXPECT_LT(drift, 1e-9 * std::abs(E0) + 1e-12);
+  EXPECT_GT(
+      (rod.node(x, p.elements) - rod.node(rod.from_angles([](double s) { return 0.8 * s * s; }), p.elements))
+          .norm(),
+      0.1);  // it moved
+}
+
+TEST(Rod, EnergyBalanceClosesWithDampingAndTheCouple) {
+  RodParameters p;
+  p.EA = p.GA = 500.0;
+  p.c_t = 0.4;
+  p.b1 = 0.3;
+  p.gravity = 2.0;
+  const Rod rod(p);
+  RodState x = rod.straight(0.2);
+  const double dt = 1e-2, h = rod.h();
+  for (int k = 0; k < 200; ++k) {
+    const double tau = std::sin(0.05 * k), E0 = rod.energy(x);
+    const Eigen::VectorXd u0 = x.u;
+    ASSERT_TRUE(rod.step(x, dt, tau).ok());
+    const Eigen::VectorXd vmid = (x.u - u0) / dt;
+    double dissipated = 0.0;
+    for (int i = 0; i <= p.elements; ++i)
+      dissipated += p.c_t * ((i == 0 || i == p.elements) ? 0.5 * h : h) *
+                    vmid.segment<2>(Rod::x_index(i)).squaredNorm();
+    for (int e = 0; e < p.elements; ++e) dissipated += p.b1 * h * std::pow(vmid(Rod::angle_index(e)), 2);
+    const int tip = Rod::angle_index(p.elements - 1);
+    const double work = tau * (x.u(tip) - u0(tip));
+    EXPECT_NEAR(rod.energy(x) - E0, work - dt * dissipated, 1e-10) << k;
+  }
+}
+
+TEST(Rod, BadParametersNameTheField) {
+  RodParameters p;
+  p.EI = -1.0;
+  try {
+    const Rod rod(p);
+    FAIL() << "accepted EI = -1";
+  } catch (const FieldError& e) {
+    EXPECT_NE(std::string(e.what()).find("rod.EI"), std::string::npos) << e.what();
+  }
+  p = RodParameters{};
+  p.elements = 1;
+  EXPECT_THROW(Rod{p}, FieldError);
+  const Rod rod(RodParameters{});
+  RodState x = rod.straight();
+  EXPECT_THROW((void)rod.step(x, 0.0, 0.0), std::invalid_argument);
+}
+
+TEST(Rod, NewtonFailureIsAStatusAndLeavesTheState) {
+  const Rod rod(RodParameters{});
+  RodState x = rod.straight();
+  const RodState before = x;
+  const RodStepResult r = rod.step(x, 10.0, 1e4, {.tolerance = 1e-14, .max_iterations = 1});
+  EXPECT_EQ(r.status, Status::failed);
+  EXPECT_NE(r.message.find("t = 0"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("residual"), std::string::npos) << r.message;
+  EXPECT_EQ(x.u, before.u);
+  EXPECT_EQ(x.t, before.t);
+}
