@@ -1,7 +1,7 @@
 // The planar Cosserat rod (rod.hpp) on PyElastica's reinforcement-learning arm: l = 1 m,
 // r = 5 cm, E = 10 MPa, rho = 1000 kg/m^3, 40 elements, whose explicit step is bounded by
 // dl sqrt(rho / E) = 2.5e-4 s; here clamped, under gravity, driven by a tip couple, at ten times
-// that step. Each figure is one step; real_time is the simulated time per second of wall time, and
+// that step. Each figure is one step; real_time_factor is the simulated time per second of wall time, and
 // tip_error the tip's distance after 1 s from a run at a hundredth of the step.
 #include <benchmark/benchmark.h>
 
@@ -63,7 +63,7 @@ void BM_RodStep(benchmark::State& state) {
     }
     ++steps;
   }
-  state.counters["real_time"] = benchmark::Counter(dt * steps, benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] = benchmark::Counter(dt * steps, benchmark::Counter::kIsRate);
   if (state.range(0))
     state.counters["jacobians_per_step"] = static_cast<double>(stepper.jacobians()) / std::max(steps, 1);
   state.counters["tip_error"] =
