@@ -1,7 +1,8 @@
 // The planar Cosserat rod (rod.hpp) against closed forms: the circular arc of a pure couple, the
 // elastica of a tip load (its quadrature here and Bisshopp and Drucker's table), the clamped-free
 // column's buckling load and post-buckled tip angle, the design model's modes in the limit of no
-// translational inertia; the scheme's energy identities; the refusals.
+// translational inertia, the cables' shortened arc; the scheme's energy identities (with the
+// couple's and the cables' work); the cables' allocation; the refusals.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -282,4 +283,98 @@ TEST(Rod, NewtonFailureIsAStatusAndLeavesTheState) {
   EXPECT_NE(r.message.find("residual"), std::string::npos) << r.message;
   EXPECT_EQ(x.u, before.u);
   EXPECT_EQ(x.t, before.t);
+}
+
+TEST(Rod, CablesBendAClampedRodIntoAShortenedArc) {
+  // Cut the rod with its cables at s: the part beyond carries no load but theirs, so the backbone
+  // is compressed by a + b along its own director and bent by the constant moment r_c (a - b).
+  // With nu_1 = 1 - (a + b) / EA and no shear, theta_e = r_c (a - b) (e + 1/2) h / EI exactly and the
+  // backbone is the shortened chord polygon, second order to the arc of length l (1 - (a + b) / EA).
+  const double a = 30.0, b = 10.0;
+  std::vector<double> error;
+  for (int N : {10, 20, 40}) {
+    RodParameters p = kirchhoff(N);
+    p.EA = 1e3;  // a visible shortening: 4 %
+    p.cable_offset = 0.02;
+    const Rod rod(p);
+    RodState x = rod.straight();
+    ASSERT_TRUE(rod.equilibrium(x, RodInput(0.0, a, b), 4).ok());
+    const double kappa = p.cable_offset * (a - b) / p.EI, stretch = 1.0 - (a + b) / p.EA;
+    Eigen::Vector2d polygon = Eigen::Vector2d::Zero();
+    for (int e = 0; e < N; ++e) {
+      const double theta = kappa * (e + 0.5) * rod.h();
+      EXPECT_NEAR(x.u(Rod::angle_index(e)), theta, 1e-12);
+      polygon += rod.h() * stretch * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+    }
+    EXPECT_LT((rod.node(x, N) - polygon).norm(), 1e-12);
+    EXPECT_NEAR(rod.tip_angle(x, RodInput(0.0, a, b)), kappa, 1e-12);
+    const Eigen::Vector2d arc = stretch * Eigen::Vector2d(std::sin(kappa), 1.0 - std::cos(kappa)) / kappa;
+    error.push_back((rod.node(x, N) - arc).norm());
+    const Eigen::Vector2d L = rod.cable_lengths(x);  // a shortened by r_c kappa l, b lengthened
+    EXPECT_NEAR(L(0), stretch - p.cable_offset * x.u(Rod::angle_index(N - 1)), 1e-12);
+    EXPECT_NEAR(L(1) - L(0), 2.0 * p.cable_offset * x.u(Rod::angle_index(N - 1)), 1e-12);
+  }
+  EXPECT_NEAR(std::log2(error[1] / error[2]), 2.0, 0.05);
+}
+
+TEST(Rod, EnergyBalanceClosesWithTheCablesWork) {
+  RodParameters p;
+  p.EA = p.GA = 500.0;
+  p.c_t = 0.2;
+  p.b1 = 0.1;
+  p.base = RodBase::clamped;
+  p.cable_offset = 0.05;
+  const Rod rod(p);
+  RodStepper stepper(rod);
+  RodState x = rod.straight();
+  const double dt = 1e-2, h = rod.h();
+  for (int k = 0; k < 150; ++k) {
+    const RodInput in(0.0, 20.0 + 10.0 * std::sin(0.1 * k), 5.0);
+    const double E0 = rod.energy(x);
+    const Eigen::VectorXd u0 = x.u;
+    const Eigen::Vector2d L0 = rod.cable_lengths(x);
+    ASSERT_TRUE(stepper.step(x, dt, in).ok());
+    const Eigen::VectorXd vmid = (x.u - u0) / dt;
+    double dissipated = 0.0;
+    for (int i = 0; i <= p.elements; ++i)
+      dissipated += p.c_t * ((i == 0 || i == p.elements) ? 0.5 * h : h) *
+                    vmid.segment<2>(Rod::x_index(i)).squaredNorm();
+    for (int e = 0; e < p.elements; ++e) dissipated += p.b1 * h * std::pow(vmid(Rod::angle_index(e)), 2);
+    const Eigen::Vector2d dL = rod.cable_lengths(x) - L0;
+    EXPECT_NEAR(rod.energy(x) - E0, -in.cable_a * dL(0) - in.cable_b * dL(1) - dt * dissipated, 1e-10) << k;
+  }
+  EXPECT_GT(rod.tip_angle(x, RodInput(0.0, 20.0, 5.0)), 0.1);  // cable a pulled it over
+}
+
+TEST(Rod, CableAllocationSaysWhenACableIsSlackOrSaturated) {
+  RodParameters p;
+  p.cable_offset = 0.01;
+  p.cable_pretension = 5.0;
+  p.cable_max_tension = 20.0;
+  const CableTensions small = allocate_cables(p, 0.05);  // 5 +- 2.5
+  EXPECT_DOUBLE_EQ(small.a, 7.5);
+  EXPECT_DOUBLE_EQ(small.b, 2.5);
+  EXPECT_DOUBLE_EQ(small.couple, 0.05);
+  EXPECT_FALSE(small.slack || small.saturated);
+  const CableTensions slack = allocate_cables(p, -0.2);  // b = 15, a = -5 -> 0
+  EXPECT_DOUBLE_EQ(slack.a, 0.0);
+  EXPECT_DOUBLE_EQ(slack.b, 15.0);
+  EXPECT_DOUBLE_EQ(slack.couple, -0.15);
+  EXPECT_TRUE(slack.slack);
+  EXPECT_FALSE(slack.saturated);
+  const CableTensions both = allocate_cables(p, 0.4);  // a = 25 -> 20, b = -15 -> 0
+  EXPECT_DOUBLE_EQ(both.a, 20.0);
+  EXPECT_DOUBLE_EQ(both.b, 0.0);
+  EXPECT_DOUBLE_EQ(both.couple, 0.2);
+  EXPECT_TRUE(both.slack && both.saturated);
+  p.cable_max_tension = 4.0;
+  try {
+    (void)allocate_cables(p, 0.0);
+    FAIL() << "accepted a maximum below the pretension";
+  } catch (const FieldError& e) {
+    EXPECT_NE(std::string(e.what()).find("rod.cable_max_tension"), std::string::npos) << e.what();
+  }
+  const Rod rod(RodParameters{});
+  RodState x = rod.straight();
+  EXPECT_THROW((void)rod.step(x, 1e-2, RodInput(0.0, -1.0, 0.0)), std::invalid_argument);  // cables only pull
 }

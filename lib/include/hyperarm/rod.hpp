@@ -69,6 +69,9 @@ struct RodParameters {
   RodBase base = RodBase::pinned;
   double base_angle = 0.0;
   int elements = 40;
+  double cable_offset = 0.01;
+  double cable_pretension = 0.0;
+  double cable_max_tension = 100.0;
 
   /// The fields (fields.hpp) and the type's name.
   static const FieldTable<RodParameters>& fields() {
@@ -90,6 +93,12 @@ struct RodParameters {
         field("base", &S::base, "", "pinned (free to turn, no moment) or clamped (at base_angle)"),
         field("base_angle", &S::base_angle, Range::finite(), "rad", "the clamped base's angle"),
         field("elements", &S::elements, Range::count(2, 100000), "", "elements along the rod"),
+        field("cable_offset", &S::cable_offset, Range::positive(), "m",
+              "r_c: the two cables' distance from the backbone"),
+        field("cable_pretension", &S::cable_pretension, Range::nonnegative(), "N",
+              "each cable's tension at zero couple (allocate_cables)"),
+        field("cable_max_tension", &S::cable_max_tension, Range::positive(), "N",
+              "F_max: a cable's largest tension (>= cable_pretension)"),
     };
     return table;
   }
@@ -97,6 +106,33 @@ struct RodParameters {
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "rod") const;
 };
+
+/// What drives the rod over a step: a couple at the tip and the tensions of two antagonistic
+/// cables at +- cable_offset from the backbone, anchored at the last element (MATH.md §13). Cable a
+/// runs on the side of the director d_2 = (-sin theta, cos theta): pulling it bends the rod toward
+/// larger theta. A number converts to a couple alone.
+struct RodInput {
+  double tip_couple = 0.0;  ///< N m
+  double cable_a = 0.0;     ///< N, >= 0
+  double cable_b = 0.0;     ///< N, >= 0
+  RodInput() = default;
+  RodInput(double couple) : tip_couple(couple) {}  // NOLINT: a couple is an input
+  RodInput(double couple, double a, double b) : tip_couple(couple), cable_a(a), cable_b(b) {}
+};
+
+/// A couple as two cables' tensions (allocate_cables).
+struct CableTensions {
+  double a = 0.0;          ///< N
+  double b = 0.0;          ///< N
+  double couple = 0.0;     ///< r_c (a - b): what the tensions give
+  bool slack = false;      ///< a cable would have needed a negative tension and is at 0
+  bool saturated = false;  ///< a cable would have needed more than cable_max_tension and is held there
+};
+/// The allocation of a commanded couple: a = p + tau / (2 r_c), b = p - tau / (2 r_c) with
+/// p = cable_pretension, each clamped to [0, cable_max_tension] (the couple then falls short, and
+/// the flags say why). Throws FieldError ("rod.cable_max_tension ...") when the maximum is below
+/// the pretension.
+CableTensions allocate_cables(const RodParameters& p, double couple);
 
 /// The rod's discrete state: nodes r_0 .. r_N (N = elements) at s_i = i h and element angles
 /// theta_0 .. theta_{N-1} at the elements' middles (i + 1/2) h, interleaved in one vector
@@ -151,31 +187,38 @@ class Rod {
   /// backbone built from them (r' = (cos theta, sin theta)) from the origin.
   [[nodiscard]] RodState from_angles(const std::function<double(double)>& theta) const;
 
-  /// One step of dt with the tip couple `tip_couple` (N m) held over it: u, v, t advanced, or left
-  /// as they were when Newton's iteration fails (the status says at which time, with the residual).
-  RodStepResult step(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o = {}) const;
-  /// The static equilibrium under the tip couple, from `x` (its u the first guess; v is zeroed),
+  /// One step of dt with `input` held over it: u, v, t advanced, or left as they were when
+  /// Newton's iteration fails (the status says at which time, with the residual). Throws
+  /// std::invalid_argument for dt <= 0 or a negative cable tension.
+  RodStepResult step(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o = {}) const;
+  /// The static equilibrium under `input`, from `x` (its u the first guess; v is zeroed),
   /// by Newton with the loads raised in `load_steps` equal increments.
-  RodStepResult equilibrium(RodState& x, double tip_couple, int load_steps = 1,
+  RodStepResult equilibrium(RodState& x, const RodInput& input, int load_steps = 1,
                             const RodNewtonOptions& o = {}) const;
 
-  /// Kinetic energy plus the strain energy and the potentials of gravity and the dead tip load.
+  /// Kinetic energy plus the strain energy and the potentials of gravity and the dead tip load
+  /// (the couple and the cables are inputs: their work is -F_a dL_a - F_b dL_b + tau dtheta).
   [[nodiscard]] double energy(const RodState& x) const;
   /// The angle at the base and at the tip, extrapolated from the end elements with the end
-  /// moments the boundary conditions fix (0 at a pinned base, the couple at the tip):
-  /// theta(0) = theta_0 - (h/2) kappa(0), theta(l) = theta_{N-1} + (h/2) tip_couple / EI.
+  /// moments the boundary conditions fix (0 at a pinned base; at the tip the couple and the
+  /// cables' r_c (a - b)): theta(0) = theta_0 - (h/2) kappa(0), theta(l) = theta_{N-1} + (h/2) m(l) / EI.
   [[nodiscard]] double base_angle(const RodState& x) const;
-  /// The angle at the tip (see base_angle), with the couple applied there.
-  [[nodiscard]] double tip_angle(const RodState& x, double tip_couple) const;
+  /// The angle at the tip (see base_angle), with the input acting there.
+  [[nodiscard]] double tip_angle(const RodState& x, const RodInput& input) const;
   /// The lumped mass of each entry of u: rho_A h at a node (h / 2 at the ends), I_rho h at an angle.
   [[nodiscard]] const Eigen::VectorXd& masses() const { return mass_; }
   /// Node i's position.
   [[nodiscard]] Eigen::Vector2d node(const RodState& x, int i) const { return x.u.segment<2>(x_index(i)); }
 
+  /// Cable a's and b's lengths from the base to their anchor on the last element, to first order
+  /// in the offset: L = sum_e h nu_{e,1} -+ r_c (theta_{N-1} - theta_b), theta_b = theta_0 pinned,
+  /// base_angle clamped.
+  [[nodiscard]] Eigen::Vector2d cable_lengths(const RodState& x) const;
   /// The residual of the step from (u0, v0) to u1 (generalised forces, N and N m), and of the
   /// statics (u0 = u1, no inertia): exposed for the tests of the scheme's identities.
   [[nodiscard]] Eigen::VectorXd step_residual(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
-                                              const Eigen::VectorXd& u1, double dt, double tip_couple) const;
+                                              const Eigen::VectorXd& u1, double dt,
+                                              const RodInput& input) const;
 
  private:
   friend class RodStepper;
@@ -183,6 +226,7 @@ class Rod {
   struct Jacobian {
     std::unique_ptr<detail::BandedLU> lu;
     bool valid = false;
+    bool keep = true;  // reused from iteration to iteration (false: Newton's method proper)
     int refreshed = 0;
     Jacobian();
     ~Jacobian();
@@ -193,7 +237,7 @@ class Rod {
   using ComplexResidual = std::function<Eigen::VectorXcd(const Eigen::VectorXcd&)>;
   RodStepResult newton(const Residual& residual, const ComplexResidual& complex_residual, Eigen::VectorXd& u,
                        double scale, const RodNewtonOptions& o, Jacobian& J) const;
-  RodStepResult step_with(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o,
+  RodStepResult step_with(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o,
                           Jacobian& J) const;
 
   RodParameters p_;
@@ -210,7 +254,7 @@ class RodStepper {
   /// Steps `rod`, which must outlive the stepper.
   explicit RodStepper(const Rod& rod) : rod_(rod) {}
   /// As Rod::step.
-  RodStepResult step(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o = {});
+  RodStepResult step(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o = {});
   /// The Jacobians built so far.
   [[nodiscard]] int jacobians() const { return J_.refreshed; }
 

@@ -30,8 +30,6 @@ T sinc(T x) {
 
 }  // namespace
 
-void RodParameters::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
-
 Rod::Rod(const RodParameters& p) : p_(p) {
   p_.validate("rod");
   mass_ = VectorXd::Zero(size());
@@ -83,7 +81,7 @@ Eigen::ArrayXXd half_angles(const VectorXd& u, int elements) {
 // of theta0 / 2 and theta1 / 2, cos theta1 = cb^2 - sb^2, cos theta_m = ca cb - sa sb, and so on.
 template <class T>
 void potential_gradient(const RodParameters& p, const VectorXd& mass, const Vec<T>& u0, const Vec<T>& u1,
-                        double tip_couple, const Eigen::ArrayXXd* half0, Vec<T>& g) {
+                        const RodInput& in, const Eigen::ArrayXXd* half0, Vec<T>& g) {
   using std::cos, std::sin;
   const int N = p.elements;
   const double h = p.l / N;
@@ -104,7 +102,7 @@ void potential_gradient(const RodParameters& p, const VectorXd& mass, const Vec<
     const T dxb = 0.5 * (dx0 + dx1), dyb = 0.5 * (dy0 + dy1);
     const T nu1 = 0.5 * ((c0 * dx0 + s0 * dy0) + (c1 * dx1 + s1 * dy1)) - 1.0;
     const T nu2 = 0.5 * ((-s0 * dx0 + c0 * dy0) + (-s1 * dx1 + c1 * dy1));
-    const T f1 = h * p.EA * nu1, f2 = h * p.GA * nu2;
+    const T f1 = h * (p.EA * nu1 + (in.cable_a + in.cable_b)), f2 = h * p.GA * nu2;  // the cables compress
     const T fx = (f1 * cb - f2 * sb) / h, fy = (f1 * sb + f2 * cb) / h;
     g(j) += fx, g(j + 1) += fy;
     g(i) -= fx, g(i + 1) -= fy;
@@ -125,15 +123,19 @@ void potential_gradient(const RodParameters& p, const VectorXd& mass, const Vec<
   }
   g(Rod::x_index(N)) -= p.tip_force_x;
   g(Rod::x_index(N) + 1) -= p.tip_force_y;
-  g(Rod::angle_index(N - 1)) -= tip_couple;
+  // The couple, and the cables' r_c (a - b) at their anchor on the last element; with a pinned base
+  // the cables' reaction turns the first element back (they run on to actuators below it).
+  const double cables = p.cable_offset * (in.cable_a - in.cable_b);
+  g(Rod::angle_index(N - 1)) -= in.tip_couple + cables;
+  if (p.base == RodBase::pinned) g(Rod::angle_index(0)) += cables;
 }
 
 // The step's residual (rod.hpp's step_residual), dt = 0 for the statics.
 template <class T>
 Vec<T> residual(const RodParameters& p, const VectorXd& mass, const Vec<T>& u0, const VectorXd& v0,
-                const Vec<T>& u1, double dt, double tip_couple, const Eigen::ArrayXXd* half0 = nullptr) {
+                const Vec<T>& u1, double dt, const RodInput& in, const Eigen::ArrayXXd* half0 = nullptr) {
   Vec<T> R;
-  potential_gradient<T>(p, mass, u0, u1, tip_couple, half0, R);
+  potential_gradient<T>(p, mass, u0, u1, in, half0, R);
   if (dt > 0.0) {
     const Vec<T> vmid = (u1 - u0) / dt, v1 = 2.0 * vmid - v0.cast<T>();
     R += (mass.cast<T>().array() * (v1 - v0.cast<T>()).array() / dt).matrix();
@@ -148,11 +150,64 @@ Vec<T> residual(const RodParameters& p, const VectorXd& mass, const Vec<T>& u0, 
   return R;
 }
 
+// The size of the step's forces, the residual's scale in its report.
+double force_scale(const RodParameters& p, const RodInput& in) {
+  const double h = p.l / p.elements;
+  const double couple = std::abs(in.tip_couple) + p.cable_offset * (in.cable_a + in.cable_b);
+  return std::max({p.EA, p.GA, p.EI / h, couple / h, in.cable_a + in.cable_b,
+                   std::hypot(p.tip_force_x, p.tip_force_y), p.rho_A * p.l * p.gravity});
+}
+
+void check_input(const RodInput& in) {
+  if (!std::isfinite(in.tip_couple)) throw std::invalid_argument("the rod's tip couple is not finite");
+  if (!(in.cable_a >= 0.0) || !(in.cable_b >= 0.0) || !std::isfinite(in.cable_a + in.cable_b))
+    throw std::invalid_argument("a cable's tension must be >= 0 and finite (cables only pull), got " +
+                                format_number(in.cable_a) + " and " + format_number(in.cable_b));
+}
+
 }  // namespace
 
 VectorXd Rod::step_residual(const VectorXd& u0, const VectorXd& v0, const VectorXd& u1, double dt,
-                            double tip_couple) const {
-  return residual<double>(p_, mass_, u0, v0, u1, dt, tip_couple);
+                            const RodInput& input) const {
+  return residual<double>(p_, mass_, u0, v0, u1, dt, input);
+}
+
+void RodParameters::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (!(cable_max_tension >= cable_pretension))
+    throw FieldError(field_name(prefix, "cable_max_tension"),
+                     "must be >= " + field_name(prefix, "cable_pretension") + " = " +
+                         format_number(cable_pretension) + ", got " + format_number(cable_max_tension));
+}
+
+CableTensions allocate_cables(const RodParameters& p, double couple) {
+  p.validate("rod");
+  if (!std::isfinite(couple)) throw std::invalid_argument("allocate_cables: the couple is not finite");
+  CableTensions t;
+  const double half = 0.5 * couple / p.cable_offset;
+  const auto held = [&](double want, double& got) {
+    got = std::clamp(want, 0.0, p.cable_max_tension);
+    t.slack = t.slack || want < 0.0;
+    t.saturated = t.saturated || want > p.cable_max_tension;
+  };
+  held(p.cable_pretension + half, t.a);
+  held(p.cable_pretension - half, t.b);
+  t.couple = p.cable_offset * (t.a - t.b);
+  return t;
+}
+
+Eigen::Vector2d Rod::cable_lengths(const RodState& x) const {
+  const int N = p_.elements;
+  const double h = this->h();
+  double stretched = 0.0;
+  for (int e = 0; e < N; ++e) {
+    const double t = x.u(angle_index(e));
+    const Eigen::Vector2d d = (node(x, e + 1) - node(x, e)) / h;
+    stretched += h * (std::cos(t) * d.x() + std::sin(t) * d.y());
+  }
+  const double start = p_.base == RodBase::pinned ? x.u(angle_index(0)) : p_.base_angle;
+  const double turn = p_.cable_offset * (x.u(angle_index(N - 1)) - start);
+  return {stretched - turn, stretched + turn};
 }
 
 Rod::Jacobian::Jacobian() = default;
@@ -206,6 +261,7 @@ RodStepResult Rod::newton(const Residual& residual, const ComplexResidual& compl
     }
     u -= du;
     R = residual(u);
+    if (!J.keep) J.valid = false;
     // Converged when the correction is below the tolerance: after a fresh Jacobian the error left
     // is of the order of its square. A stale Jacobian (built at an earlier iterate, where the
     // strains differed) can be wrong in the soft directions, bending beside stiff shear and
@@ -227,31 +283,31 @@ RodStepResult Rod::newton(const Residual& residual, const ComplexResidual& compl
   return r;
 }
 
-RodStepResult Rod::step(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o) const {
+RodStepResult Rod::step(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o) const {
   Jacobian J;
-  return step_with(x, dt, tip_couple, o, J);
+  return step_with(x, dt, input, o, J);
 }
 
-RodStepResult RodStepper::step(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o) {
+RodStepResult RodStepper::step(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o) {
   if (dt != dt_) J_.valid = false;  // the inertia's share of the Jacobian is mass 2 / dt^2
   dt_ = dt;
-  return rod_.step_with(x, dt, tip_couple, o, J_);
+  return rod_.step_with(x, dt, input, o, J_);
 }
 
-RodStepResult Rod::step_with(RodState& x, double dt, double tip_couple, const RodNewtonOptions& o,
+RodStepResult Rod::step_with(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o,
                              Jacobian& J) const {
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("Rod::step: dt must be positive, got " + format_number(dt));
-  const double scale = std::max({p_.EA, p_.GA, p_.EI / h(), std::abs(tip_couple) / h(),
-                                 std::hypot(p_.tip_force_x, p_.tip_force_y), p_.rho_A * p_.l * p_.gravity});
+  check_input(input);
+  const double scale = force_scale(p_, input);
   VectorXd u1 = x.u + dt * x.v;  // the first guess: the state moved by its velocity
   const Eigen::ArrayXXd half0 = half_angles(x.u, p_.elements);
   const auto real = [&](const VectorXd& u) {
-    return residual<double>(p_, mass_, x.u, x.v, u, dt, tip_couple, &half0);
+    return residual<double>(p_, mass_, x.u, x.v, u, dt, input, &half0);
   };
   const auto complex = [&](const Eigen::VectorXcd& u) {
     const Eigen::VectorXcd u0 = x.u.cast<std::complex<double>>();
-    return residual<std::complex<double>>(p_, mass_, u0, x.v, u, dt, tip_couple, &half0);
+    return residual<std::complex<double>>(p_, mass_, u0, x.v, u, dt, input, &half0);
   };
   RodStepResult r = newton(real, complex, u1, scale, o, J);
   if (!r.ok()) {
@@ -267,9 +323,10 @@ RodStepResult Rod::step_with(RodState& x, double dt, double tip_couple, const Ro
   return r;
 }
 
-RodStepResult Rod::equilibrium(RodState& x, double tip_couple, int load_steps,
+RodStepResult Rod::equilibrium(RodState& x, const RodInput& input, int load_steps,
                                const RodNewtonOptions& o) const {
   if (load_steps < 1) throw std::invalid_argument("Rod::equilibrium: load_steps must be >= 1");
+  check_input(input);
   RodStepResult r;
   VectorXd u = x.u;
   for (int k = 1; k <= load_steps; ++k) {
@@ -279,7 +336,7 @@ RodStepResult Rod::equilibrium(RodState& x, double tip_couple, int load_steps,
     scaled.tip_force_x *= lambda;
     scaled.tip_force_y *= lambda;
     const Rod at(scaled);
-    const double tau = lambda * tip_couple;
+    const RodInput tau(lambda * input.tip_couple, lambda * input.cable_a, lambda * input.cable_b);
     const VectorXd base = x.u;
     const auto real = [&](const VectorXd& w) {
       VectorXd R = at.step_residual(w, w, w, 0.0, tau);
@@ -291,10 +348,9 @@ RodStepResult Rod::equilibrium(RodState& x, double tip_couple, int load_steps,
       R.head(2) = w.head(2) - base.head(2).cast<std::complex<double>>();
       return R;
     };
-    const double scale =
-        std::max({p_.EA, p_.GA, p_.EI / h(), std::abs(tau) / h(),
-                  std::hypot(scaled.tip_force_x, scaled.tip_force_y), p_.rho_A * p_.l * scaled.gravity});
+    const double scale = force_scale(scaled, tau);
     Jacobian J;
+    J.keep = false;  // far from the solution (a load step): Newton's method proper
     r = newton(real, complex, u, scale, o, J);
     if (!r.ok()) {
       r.message = "the rod's statics did not converge at " + std::to_string(k) + " of " +
@@ -337,8 +393,9 @@ double Rod::base_angle(const RodState& x) const {
   return p_.base == RodBase::clamped ? p_.base_angle : x.u(angle_index(0));
 }
 
-double Rod::tip_angle(const RodState& x, double tip_couple) const {
-  return x.u(angle_index(p_.elements - 1)) + 0.5 * h() * tip_couple / p_.EI;
+double Rod::tip_angle(const RodState& x, const RodInput& input) const {
+  const double moment = input.tip_couple + p_.cable_offset * (input.cable_a - input.cable_b);
+  return x.u(angle_index(p_.elements - 1)) + 0.5 * h() * moment / p_.EI;
 }
 
 }  // namespace hyperarm
