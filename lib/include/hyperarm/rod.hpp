@@ -115,8 +115,11 @@ struct RodInput {
   double tip_couple = 0.0;  ///< N m
   double cable_a = 0.0;     ///< N, >= 0
   double cable_b = 0.0;     ///< N, >= 0
+  /// Nothing: no couple, slack cables.
   RodInput() = default;
-  RodInput(double couple) : tip_couple(couple) {}  // NOLINT: a couple is an input
+  /// A couple alone (implicit: a number where an input is expected is a couple).
+  RodInput(double couple) : tip_couple(couple) {}  // NOLINT(google-explicit-constructor)
+  /// A couple and the two cables' tensions.
   RodInput(double couple, double a, double b) : tip_couple(couple), cable_a(a), cable_b(b) {}
 };
 
