@@ -48,6 +48,7 @@ add_library(hyperarm
   src/export/modal_plant.cpp
   src/export/loop_roots.cpp
   src/rod/rod.cpp
+  src/rod/reduction.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

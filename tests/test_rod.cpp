@@ -176,7 +176,11 @@ TEST(Rod, ModesApproachTheDesignModelsWithoutTranslationalInertia) {
   // q_tt = a q_ss + c q, a = EI / I_rho, c = P / I_rho, whose modes are cos(j pi s / l) with
   // omega_j^2 = a (j pi / l)^2 - c. The rod's first bending mode tends to it in the mass ratio
   // mu = rho_A l^2 / I_rho at first order.
-  const double P = 0.5, a = 1.0, c = P;
+  const double P = 0.5;
+  RodParameters derived;
+  derived.tip_force_x = -P;
+  const PlantCoefficients model = design_coefficients(derived);  // a = EI / I_rho, c = P / I_rho
+  const double a = model.a, c = model.c;
   const double omega1 = std::sqrt(a * pi * pi - c);
   std::vector<double> error;
   for (double mu : {4e-2, 2e-2, 1e-2}) {
@@ -377,4 +381,45 @@ TEST(Rod, CableAllocationSaysWhenACableIsSlackOrSaturated) {
   const Rod rod(RodParameters{});
   RodState x = rod.straight();
   EXPECT_THROW((void)rod.step(x, 1e-2, RodInput(0.0, -1.0, 0.0)), std::invalid_argument);  // cables only pull
+}
+
+TEST(Rod, IdentifiedCoefficientsApproachTheDerivedOnes) {
+  // The default segment's design model (a = 1, b = -0.5, c = 3, d = 1) as a rod: EI = I_rho = 1,
+  // b1 = 0.5, a dead compressive tip load of 3, pinned. Fitted to its small motion, a, b, c tend to
+  // design_coefficients' as the mass ratio goes to 0, at first order; d (the tip's slope over the
+  // couple) at second order in h.
+  RodParameters p;
+  p.b1 = 0.5;
+  p.tip_force_x = -3.0;
+  p.EA = p.GA = 1e6;
+  const PlantCoefficients model = design_coefficients(p);
+  EXPECT_DOUBLE_EQ(model.a, 1.0);
+  EXPECT_DOUBLE_EQ(model.b, -0.5);
+  EXPECT_DOUBLE_EQ(model.c, 3.0);
+  EXPECT_DOUBLE_EQ(model.d, 1.0);
+  std::vector<double> a_error, c_error, d_error;
+  for (double mu : {0.1, 0.03, 0.01}) {
+    p.rho_A = mu;
+    const IdentifiedCoefficients id = identify_coefficients(p);
+    ASSERT_TRUE(id.ok()) << id.message;
+    a_error.push_back(std::abs(id.plant.a - model.a));
+    c_error.push_back(std::abs(id.plant.c - model.c) / model.c);
+    EXPECT_NEAR(id.plant.b, model.b, 0.01);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double order = std::log(0.1 / 0.03) * (k == 0) + std::log(3.0) * (k == 1);
+    EXPECT_NEAR(std::log(a_error[k] / a_error[k + 1]) / order, 1.0, 0.15) << k;
+    EXPECT_NEAR(std::log(c_error[k] / c_error[k + 1]) / order, 1.0, 0.15) << k;
+  }
+  p.rho_A = 1e-6;
+  for (int N : {20, 40, 80}) {
+    p.elements = N;
+    const IdentifiedCoefficients id = identify_coefficients(p);
+    ASSERT_TRUE(id.ok()) << id.message;
+    EXPECT_NEAR(id.plant.a, model.a, 1e-4);
+    EXPECT_NEAR(id.plant.c, model.c, 1e-4 * model.c);
+    d_error.push_back(std::abs(id.plant.d - model.d));
+  }
+  EXPECT_NEAR(std::log2(d_error[0] / d_error[1]), 2.0, 0.2);
+  EXPECT_NEAR(std::log2(d_error[1] / d_error[2]), 2.0, 0.2);
 }

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "hyperarm/fields.hpp"
+#include "hyperarm/plant.hpp"
 #include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
 
@@ -266,5 +267,29 @@ class RodStepper {
   Rod::Jacobian J_;
   double dt_ = 0.0;
 };
+
+/// The design model's coefficients the rod reduces to (MATH.md §13) without translational inertia,
+/// at small angles, about the straight rod: a = EI / I_rho, b = -b1 / I_rho, c = P / I_rho with P
+/// the dead tip load's compression along the straight rod (-tip_force_x), d = 1 / EI, and l. What
+/// it leaves out, the rod keeps: the mass ratio rho_A l^2 / I_rho, shear and extension, gravity
+/// (a load that grows along the rod: no constant c), the transverse tip load, the cables'
+/// compression (no c q term: it follows the director), and the angles' size (sin q against q).
+/// The design model's base condition q_s(0) = 0 is the pinned base's.
+PlantCoefficients design_coefficients(const RodParameters& p);
+
+/// The design model's coefficients fitted to the rod's own motion (identify_coefficients).
+struct IdentifiedCoefficients : Outcome {
+  PlantCoefficients plant;  ///< a, b, c by least squares on q_tt = a q_ss + b q_t + c q; d on q_s(l) = d tau
+  double residual = 0.0;    ///< the fit's rms misfit over the rms of q_tt
+  int samples = 0;          ///< (time, element) samples in the fit
+};
+/// The rod moved at small amplitude (an unstable rod grows: keep amplitude e^{rate duration}
+/// small), freely from a bent state (theta = amplitude cos(pi s / l)) and
+/// forced by a tip couple (amplitude EI / l sin(omega t), omega the design model's first bending
+/// frequency) for `duration` each with steps of dt; the angles at the elements' middles are
+/// differenced (second order in dt and h, at the interior elements) and fitted by least squares.
+/// Gravity and loads as in p. Its outcome: success, or failed when a step fails.
+IdentifiedCoefficients identify_coefficients(const RodParameters& p, double amplitude = 1e-4,
+                                             double duration = 2.0, double dt = 1e-3);
 
 }  // namespace hyperarm
