@@ -47,6 +47,7 @@ add_library(hyperarm
   src/export/state.cpp
   src/export/modal_plant.cpp
   src/export/loop_roots.cpp
+  src/export/rod_run.cpp
   src/rod/rod.cpp
   src/rod/reduction.cpp
   src/studies/studies.cpp

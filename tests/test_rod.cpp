@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hyperarm/export.hpp"
 #include "hyperarm/quadrature.hpp"
 #include "hyperarm/rod.hpp"
 
@@ -422,4 +423,73 @@ TEST(Rod, IdentifiedCoefficientsApproachTheDerivedOnes) {
   }
   EXPECT_NEAR(std::log2(d_error[0] / d_error[1]), 2.0, 0.2);
   EXPECT_NEAR(std::log2(d_error[1] / d_error[2]), 2.0, 0.2);
+}
+
+namespace {
+
+// The default design scaled down to small angles (set point and initial shape times `scale`).
+SegmentSpec small_default(double scale) {
+  SegmentSpec spec = default_scenario();
+  spec.reference.tip_angle *= scale;
+  const auto shape = spec.initial_shape;
+  spec.initial_shape = [shape, scale](double s) { return scale * shape(s); };
+  return spec;
+}
+
+// The default segment's design model as a rod (design_coefficients: a = 1, b = -0.5, c = 3, d = 1).
+RodParameters default_rod(int elements) {
+  RodParameters p;
+  p.b1 = 0.5;
+  p.tip_force_x = -3.0;
+  p.rho_A = 1e-6;
+  p.EA = p.GA = 1e6;
+  p.elements = elements;
+  return p;
+}
+
+}  // namespace
+
+TEST(Rod, ExportedControllerOnTheRodFollowsTheLinearPlantAtSmallAngles) {
+  // At 1/100 of the default set point the rod is the design model but for its discretisation: the
+  // exported controller's tip on it against run_controller's on the finite-difference plant.
+  const SegmentSpec spec = small_default(0.01);
+  const ClosedLoop loop(spec);
+  const DiscreteController c = export_controller(loop, {});
+  ASSERT_TRUE(c.ok()) << c.message;
+  SegmentSpec fine = spec;
+  fine.N = 256;
+  const ControllerRun linear = run_controller(loop, c, ClosedLoop(fine), 30.0);
+  ASSERT_TRUE(linear.ok()) << linear.message;
+  double peak = 0.0;
+  for (double v : linear.tip) peak = std::max(peak, std::abs(v));
+  std::vector<double> gap;
+  for (int N : {20, 80}) {
+    const Rod rod(default_rod(N));
+    const RodControllerRun r = run_controller_on_rod(c, rod, rod.from_angles(spec.initial_shape), 30.0);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_EQ(r.tip.size(), linear.tip.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < r.tip.size(); ++k)
+      worst = std::max(worst, std::abs(r.tip[k] - linear.tip[k]));
+    gap.push_back(worst / peak);
+    EXPECT_NEAR(r.tip.back(), c.u_ref(1), 0.02 * std::abs(c.u_ref(1)));  // 1.1 % at 20, 0.5 % at 80
+  }
+  // The largest difference over the transient, relative to its peak, falls with the elements (0.12
+  // at 20, 0.055 at 80 measured; roughly first order in h, not yet explained: the time step is not
+  // it, four substeps change nothing), and the set point is held to 2 %.
+  EXPECT_LT(gap[1], 0.1);
+  EXPECT_LT(gap[1], 0.6 * gap[0]);
+}
+
+TEST(Rod, ARunThatLosesTheRodSaysWhen) {
+  const SegmentSpec spec = small_default(1.0);
+  const ClosedLoop loop(spec);
+  const DiscreteController c = export_controller(loop, {});
+  const Rod rod(default_rod(20));
+  const RodControllerRun r = run_controller_on_rod(c, rod, rod.from_angles(spec.initial_shape), 5.0, 1, 0.5);
+  EXPECT_EQ(r.status, Status::diverged);
+  EXPECT_NE(r.message.find("passed 0.5 rad at t = "), std::string::npos) << r.message;
+  EXPECT_GT(r.largest_angle, 0.5);
+  EXPECT_EQ(r.t.size(), r.tip.size());
+  EXPECT_THROW((void)run_controller_on_rod(c, rod, RodState{}, 1.0), std::invalid_argument);
 }

@@ -34,6 +34,7 @@
 #include "hyperarm/fields.hpp"
 #include "hyperarm/names.hpp"
 #include "hyperarm/robustness.hpp"
+#include "hyperarm/rod.hpp"
 #include "hyperarm/status.hpp"
 
 namespace hyperarm {
@@ -79,14 +80,17 @@ struct ExportOptions {
   static const FieldTable<ExportOptions>& fields() {
     using S = ExportOptions;
     static const FieldTable<S> table = {
-        field("sample_period", &S::sample_period, Range::positive(), "s", "T: the controller's sample period"),
+        field("sample_period", &S::sample_period, Range::positive(), "s",
+              "T: the controller's sample period"),
         field("degree", &S::degree, Range::count(0, 400), "",
-              "the observer exported: on the spectral Galerkin grid of this degree (>= 4); 0 = simulation.space "
+              "the observer exported: on the spectral Galerkin grid of this degree (>= 4); 0 = "
+              "simulation.space "
               "and N"),
         field("order", &S::order, Range::count(0, 100000), "",
               "observer states kept (its slowest modes); 0 = all of them"),
         field("method", &S::method, "",
-              "foh (the sensors linear between samples, the torque the design's over the period; second order in "
+              "foh (the sensors linear between samples, the torque the design's over the period; second "
+              "order in "
               "T), zoh (held readings) or tustin"),
         field("delay_samples", &S::delay_samples, Range::count(0, 1), "",
               "1: the torque computed at a sample is applied at the next"),
@@ -131,21 +135,29 @@ struct DiscreteController : Outcome {
   static constexpr auto members() {
     using R = DiscreteController;
     return std::tuple{
-      member("options", &R::options, "", "what was asked"),
-      member("A", &R::A, "", "order x order"),
-      member("B", &R::B, "", "order x (inputs + 1): the sensors' deviations, then the applied torque's"),
-      member("C", &R::C, "", "1 x order"),
-      member("D", &R::D, "", "1 x inputs"),
-      member("u_ref", &R::u_ref, "", "the sensors at the reference (y0, yl[, 0])"),
-      member("tau_ref", &R::tau_ref, "", "the torque at the controller's equilibrium (the reference's, discretised)"),
-      member("tau_max", &R::tau_max, "", "the actuator's saturation (actuator.tau_max)"),
-      member("x0", &R::x0, "", "the state at reset: the observer's initial guess, reduced"),
-      member("full_order", &R::full_order, "", "the observer's states before the reduction"),
-      member("dropped", &R::dropped, "1/s", "the slowest mode left out: its |s| = |log z| / T (0 when none)"),
-      member("observer_map", &R::observer_map, "", "the observer's states (q^, q^_t at the design's nodes) from the controller's: observer_map x + observer_equilibrium (the identity at full order; the kept modes' vectors)"),
-      member("observer_equilibrium", &R::observer_equilibrium, "", "the observer's states at the controller's equilibrium"),
-      member("observer_input", &R::observer_input, "", "foh: the observer's states are observer_map x + observer_input (u - u_ref) + observer_equilibrium (zero otherwise)"),
-      member("x0_input", &R::x0_input, "", "foh: the state at the first sample is x0 - x0_input (u_0 - u_ref) (zero otherwise)")};
+        member("options", &R::options, "", "what was asked"),
+        member("A", &R::A, "", "order x order"),
+        member("B", &R::B, "", "order x (inputs + 1): the sensors' deviations, then the applied torque's"),
+        member("C", &R::C, "", "1 x order"),
+        member("D", &R::D, "", "1 x inputs"),
+        member("u_ref", &R::u_ref, "", "the sensors at the reference (y0, yl[, 0])"),
+        member("tau_ref", &R::tau_ref, "",
+               "the torque at the controller's equilibrium (the reference's, discretised)"),
+        member("tau_max", &R::tau_max, "", "the actuator's saturation (actuator.tau_max)"),
+        member("x0", &R::x0, "", "the state at reset: the observer's initial guess, reduced"),
+        member("full_order", &R::full_order, "", "the observer's states before the reduction"),
+        member("dropped", &R::dropped, "1/s",
+               "the slowest mode left out: its |s| = |log z| / T (0 when none)"),
+        member("observer_map", &R::observer_map, "",
+               "the observer's states (q^, q^_t at the design's nodes) from the controller's: observer_map x "
+               "+ observer_equilibrium (the identity at full order; the kept modes' vectors)"),
+        member("observer_equilibrium", &R::observer_equilibrium, "",
+               "the observer's states at the controller's equilibrium"),
+        member("observer_input", &R::observer_input, "",
+               "foh: the observer's states are observer_map x + observer_input (u - u_ref) + "
+               "observer_equilibrium (zero otherwise)"),
+        member("x0_input", &R::x0_input, "",
+               "foh: the state at the first sample is x0 - x0_input (u_0 - u_ref) (zero otherwise)")};
   }
 };
 
@@ -230,28 +242,36 @@ struct ControllerRun : Outcome {
   double code_error = 0.0;
   bool saturated = false;
   /// tip_error / tip_scale: the tip angle's agreement relative to the step.
-  [[nodiscard]] double relative_tip_error() const { return tip_scale > 0.0 ? tip_error / tip_scale : tip_error; }
+  [[nodiscard]] double relative_tip_error() const {
+    return tip_scale > 0.0 ? tip_error / tip_scale : tip_error;
+  }
   /// The members above, described (members.hpp).
   static constexpr auto members() {
     using R = ControllerRun;
     return std::tuple{
-      member("t", &R::t, "s", "the samples k T"),
-      member("tip", &R::tip, "", "the exported controller's loop: the tip angle q(t_k, l)"),
-      member("tau", &R::tau, "", "the exported controller's loop: the applied torque"),
-      member("observer_error", &R::observer_error, "", "the exported controller's loop: ||q - q^||"),
-      member("design_tip", &R::design_tip, "", "the continuous design's loop: the tip angle"),
-      member("design_tau", &R::design_tau, "", "the continuous design's loop: the torque"),
-      member("design_observer_error", &R::design_observer_error, "", "the continuous design's loop: ||q - q^||"),
-      member("tip_error", &R::tip_error, "", "max_k |tip - design_tip|"),
-      member("tip_scale", &R::tip_scale, "", "max_k |design_tip - q^r(l)|: the design's largest tip error (the step)"),
-      member("tau_error", &R::tau_error, "", "max_k |tau_k - (design_tau_k + design_tau_{k+1}) / 2|: held against the design's mean"),
-      member("tau_rms_error", &R::tau_rms_error, "", "the same differences' root mean square over the run"),
-      member("tau_scale", &R::tau_scale, "", "max_k |design_tau - tau_r|"),
-      member("observer_error_gap", &R::observer_error_gap, "", "max_k of the difference of the two ||q - q^||"),
-      member("observer_error_rms_gap", &R::observer_error_rms_gap, "", "the same differences' root mean square over the run"),
-      member("observer_error_scale", &R::observer_error_scale, "", "max_k of the design's ||q - q^||"),
-      member("code_error", &R::code_error, "", "max_k |the step's torque - the exported matrices' recursion's| (0 without a step)"),
-      member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
+        member("t", &R::t, "s", "the samples k T"),
+        member("tip", &R::tip, "", "the exported controller's loop: the tip angle q(t_k, l)"),
+        member("tau", &R::tau, "", "the exported controller's loop: the applied torque"),
+        member("observer_error", &R::observer_error, "", "the exported controller's loop: ||q - q^||"),
+        member("design_tip", &R::design_tip, "", "the continuous design's loop: the tip angle"),
+        member("design_tau", &R::design_tau, "", "the continuous design's loop: the torque"),
+        member("design_observer_error", &R::design_observer_error, "",
+               "the continuous design's loop: ||q - q^||"),
+        member("tip_error", &R::tip_error, "", "max_k |tip - design_tip|"),
+        member("tip_scale", &R::tip_scale, "",
+               "max_k |design_tip - q^r(l)|: the design's largest tip error (the step)"),
+        member("tau_error", &R::tau_error, "",
+               "max_k |tau_k - (design_tau_k + design_tau_{k+1}) / 2|: held against the design's mean"),
+        member("tau_rms_error", &R::tau_rms_error, "", "the same differences' root mean square over the run"),
+        member("tau_scale", &R::tau_scale, "", "max_k |design_tau - tau_r|"),
+        member("observer_error_gap", &R::observer_error_gap, "",
+               "max_k of the difference of the two ||q - q^||"),
+        member("observer_error_rms_gap", &R::observer_error_rms_gap, "",
+               "the same differences' root mean square over the run"),
+        member("observer_error_scale", &R::observer_error_scale, "", "max_k of the design's ||q - q^||"),
+        member("code_error", &R::code_error, "",
+               "max_k |the step's torque - the exported matrices' recursion's| (0 without a step)"),
+        member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
   }
 };
 
@@ -295,25 +315,27 @@ struct ControllerCheck : Outcome {
   static constexpr auto members() {
     using R = ControllerCheck;
     return std::tuple{
-      member("passed", &R::passed, "", "every agreement within its tolerance, and no saturation"),
-      member("shortfall", &R::shortfall, "", "what missed, one clause each, '; '-separated (empty when passed)"),
-      member("plant", &R::plant, "", "the plant the check ran on"),
-      member("t_end", &R::t_end, "s", "the run's length"),
-      member("samples", &R::samples, "", "the controller's samples in the run"),
-      member("tolerance", &R::tolerance, "", "on the relative tip, torque and observer-error agreements"),
-      member("tip_error", &R::tip_error, "rad", "ControllerRun::tip_error"),
-      member("tip_step", &R::tip_step, "rad", "ControllerRun::tip_scale"),
-      member("relative_tip_error", &R::relative_tip_error, "", "tip_error / tip_step"),
-      member("torque_error", &R::torque_error, "N m", "ControllerRun::tau_error"),
-      member("torque_rms_error", &R::torque_rms_error, "N m", "ControllerRun::tau_rms_error"),
-      member("torque_excursion", &R::torque_excursion, "N m", "ControllerRun::tau_scale"),
-      member("relative_torque_error", &R::relative_torque_error, "", "torque_rms_error / torque_excursion"),
-      member("observer_error_gap", &R::observer_error_gap, "", "ControllerRun::observer_error_gap"),
-      member("observer_error_rms_gap", &R::observer_error_rms_gap, "", "ControllerRun::observer_error_rms_gap"),
-      member("relative_observer_error_gap", &R::relative_observer_error_gap, "",
-             "observer_error_rms_gap / the design's largest observer error"),
-      member("code_error", &R::code_error, "N m", "ControllerRun::code_error"),
-      member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
+        member("passed", &R::passed, "", "every agreement within its tolerance, and no saturation"),
+        member("shortfall", &R::shortfall, "",
+               "what missed, one clause each, '; '-separated (empty when passed)"),
+        member("plant", &R::plant, "", "the plant the check ran on"),
+        member("t_end", &R::t_end, "s", "the run's length"),
+        member("samples", &R::samples, "", "the controller's samples in the run"),
+        member("tolerance", &R::tolerance, "", "on the relative tip, torque and observer-error agreements"),
+        member("tip_error", &R::tip_error, "rad", "ControllerRun::tip_error"),
+        member("tip_step", &R::tip_step, "rad", "ControllerRun::tip_scale"),
+        member("relative_tip_error", &R::relative_tip_error, "", "tip_error / tip_step"),
+        member("torque_error", &R::torque_error, "N m", "ControllerRun::tau_error"),
+        member("torque_rms_error", &R::torque_rms_error, "N m", "ControllerRun::tau_rms_error"),
+        member("torque_excursion", &R::torque_excursion, "N m", "ControllerRun::tau_scale"),
+        member("relative_torque_error", &R::relative_torque_error, "", "torque_rms_error / torque_excursion"),
+        member("observer_error_gap", &R::observer_error_gap, "", "ControllerRun::observer_error_gap"),
+        member("observer_error_rms_gap", &R::observer_error_rms_gap, "",
+               "ControllerRun::observer_error_rms_gap"),
+        member("relative_observer_error_gap", &R::relative_observer_error_gap, "",
+               "observer_error_rms_gap / the design's largest observer error"),
+        member("code_error", &R::code_error, "N m", "ControllerRun::code_error"),
+        member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
   }
 };
 
@@ -334,6 +356,27 @@ inline constexpr double check_tolerance = 1e-3;
 ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteController& c, double t_end,
                                  const ControllerStep& step = {}, const std::function<bool()>& stop = {},
                                  double tolerance = check_tolerance);
+
+/// The exported controller on the planar rod (rod.hpp): run_controller_on_rod's series and verdict.
+struct RodControllerRun : Outcome {
+  std::vector<double> t;         ///< s, the samples
+  std::vector<double> tip;       ///< the rod's tip angle (rad)
+  std::vector<double> base;      ///< the rod's base angle (rad)
+  std::vector<double> tau;       ///< the couple applied from the sample on (N m)
+  double tip_reference = 0.0;    ///< the controller's set point for the tip, u_ref(1)
+  double final_tip_error = 0.0;  ///< |tip - tip_reference| at the last sample
+  double largest_angle = 0.0;    ///< the largest |angle| at either end over the run
+  double wall_time_s = 0.0;      ///< the run's time
+};
+/// The exported controller at its sample period on the rod: at every sample the rod's end angles
+/// (Rod::base_angle, Rod::tip_angle with the couple held; with three inputs the tip's rate, its
+/// difference over the last period) are the readings, and the couple the recursion returns
+/// (ControllerState: saturated, delayed as exported) drives the rod's tip until the next sample,
+/// the period stepped in `substeps` steps (RodStepper). `x` is the rod's start. Its outcome:
+/// success; diverged when an end angle passes `angle_limit` (rad) or the rod's step fails (the
+/// message says when, and why); the series up to there are kept.
+RodControllerRun run_controller_on_rod(const DiscreteController& c, const Rod& rod, RodState x, double t_end,
+                                       int substeps = 1, double angle_limit = 6.283185307179586);
 
 /// The exported controller as C99 source: no allocation, no library (not even libm).
 struct GeneratedCode {
