@@ -42,7 +42,7 @@ def split_top(text, sep=","):
 
 def clean_type(t):
     t = t.replace("hyperarm._core.", "")
-    t = re.sub(r"numpy\.ndarray\[[^\]]*\]", "numpy.ndarray", t)
+    t = re.sub(r"numpy\.ndarray\[(?:[^\[\]]|\[[^\]]*\])*\]", "numpy.ndarray", t)  # one nesting: [float64[m, 1]]
     return t.replace("std::optional<PlantCoefficients>", "Optional[PlantCoefficients]")
 
 

@@ -93,6 +93,7 @@ PYBIND11_MODULE(_core, m) {
   init_arm(m);
   init_export(m);
   init_studies(m);
+  init_rod(m);
   document_properties(m);
   add_success(m);
 }

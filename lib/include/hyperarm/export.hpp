@@ -359,14 +359,25 @@ ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteControlle
 
 /// The exported controller on the planar rod (rod.hpp): run_controller_on_rod's series and verdict.
 struct RodControllerRun : Outcome {
-  std::vector<double> t;         ///< s, the samples
-  std::vector<double> tip;       ///< the rod's tip angle (rad)
-  std::vector<double> base;      ///< the rod's base angle (rad)
-  std::vector<double> tau;       ///< the couple applied from the sample on (N m)
-  double tip_reference = 0.0;    ///< the controller's set point for the tip, u_ref(1)
-  double final_tip_error = 0.0;  ///< |tip - tip_reference| at the last sample
-  double largest_angle = 0.0;    ///< the largest |angle| at either end over the run
-  double wall_time_s = 0.0;      ///< the run's time
+  std::vector<double> t;
+  std::vector<double> tip;
+  std::vector<double> base;
+  std::vector<double> tau;
+  double tip_reference = 0.0;
+  double final_tip_error = 0.0;
+  double largest_angle = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = RodControllerRun;
+    return std::tuple{
+        member("t", &R::t, "s", "the samples"),
+        member("tip", &R::tip, "rad", "the rod's tip angle"),
+        member("base", &R::base, "rad", "the rod's base angle"),
+        member("tau", &R::tau, "N m", "the couple applied from the sample on"),
+        member("tip_reference", &R::tip_reference, "rad", "the controller's set point for the tip, u_ref(1)"),
+        member("final_tip_error", &R::final_tip_error, "rad", "|tip - tip_reference| at the last sample"),
+        member("largest_angle", &R::largest_angle, "rad", "the largest |angle| at either end over the run")};
+  }
 };
 /// The exported controller at its sample period on the rod: at every sample the rod's end angles
 /// (Rod::base_angle, Rod::tip_angle with the couple held; with three inputs the tip's rate, its

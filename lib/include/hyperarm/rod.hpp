@@ -29,6 +29,7 @@
 #include <string>
 
 #include "hyperarm/fields.hpp"
+#include "hyperarm/members.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
@@ -126,11 +127,20 @@ struct RodInput {
 
 /// A couple as two cables' tensions (allocate_cables).
 struct CableTensions {
-  double a = 0.0;          ///< N
-  double b = 0.0;          ///< N
-  double couple = 0.0;     ///< r_c (a - b): what the tensions give
-  bool slack = false;      ///< a cable would have needed a negative tension and is at 0
-  bool saturated = false;  ///< a cable would have needed more than cable_max_tension and is held there
+  double a = 0.0;
+  double b = 0.0;
+  double couple = 0.0;
+  bool slack = false;
+  bool saturated = false;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = CableTensions;
+    return std::tuple{
+        member("a", &R::a, "N", "cable a's tension"), member("b", &R::b, "N", "cable b's tension"),
+        member("couple", &R::couple, "N m", "r_c (a - b): the couple the tensions give"),
+        member("slack", &R::slack, "", "a cable would have needed a negative tension and is at 0"),
+        member("saturated", &R::saturated, "", "a cable would have needed more than cable_max_tension")};
+  }
 };
 /// The allocation of a commanded couple: a = p + tau / (2 r_c), b = p - tau / (2 r_c) with
 /// p = cable_pretension, each clamped to [0, cable_max_tension] (the couple then falls short, and
@@ -158,8 +168,15 @@ struct RodNewtonOptions {
 
 /// One step's outcome (status.hpp): success, or failed with the step's time and residual.
 struct RodStepResult : Outcome {
-  int iterations = 0;     ///< Newton iterations taken
-  double residual = 0.0;  ///< the last residual's largest entry over the step's force scale
+  int iterations = 0;
+  double residual = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = RodStepResult;
+    return std::tuple{member("iterations", &R::iterations, "", "Newton iterations taken"),
+                      member("residual", &R::residual, "",
+                             "the last residual's largest entry over the step's force scale")};
+  }
 };
 
 /// The discrete rod. Its step is the discrete-gradient (energy-momentum) midpoint scheme of
@@ -279,9 +296,17 @@ PlantCoefficients design_coefficients(const RodParameters& p);
 
 /// The design model's coefficients fitted to the rod's own motion (identify_coefficients).
 struct IdentifiedCoefficients : Outcome {
-  PlantCoefficients plant;  ///< a, b, c by least squares on q_tt = a q_ss + b q_t + c q; d on q_s(l) = d tau
-  double residual = 0.0;    ///< the fit's rms misfit over the rms of q_tt
-  int samples = 0;          ///< (time, element) samples in the fit
+  PlantCoefficients plant;
+  double residual = 0.0;
+  int samples = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = IdentifiedCoefficients;
+    return std::tuple{member("plant", &R::plant, "",
+                             "a, b, c by least squares on q_tt = a q_ss + b q_t + c q; d on q_s(l) = d tau"),
+                      member("residual", &R::residual, "", "the fit's rms misfit over the rms of q_tt"),
+                      member("samples", &R::samples, "", "(time, element) samples in the fit")};
+  }
 };
 /// The rod moved at small amplitude (an unstable rod grows: keep amplitude e^{rate duration}
 /// small), freely from a bent state (theta = amplitude cos(pi s / l)) and

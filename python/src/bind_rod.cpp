@@ -1,0 +1,129 @@
+// The Python bindings: the planar rod (rod.hpp), its cables, its bridge to the design model, and the
+// exported controller on it (export.hpp).
+#include <pybind11/eigen.h>
+
+#include "common.hpp"
+#include "hyperarm/rod.hpp"
+
+namespace hyperarm::python {
+
+namespace {
+
+void bind_rod_data(py::module_& m) {
+  bind_struct<RodParameters>(m, "RodParameters", D("RodParameters"));
+  py::class_<RodInput>(m, "RodInput", D("RodInput"))
+      .def(py::init<double, double, double>(), py::arg("tip_couple") = 0.0, py::arg("cable_a") = 0.0,
+           py::arg("cable_b") = 0.0)
+      .def(py::init<double>(), py::arg("tip_couple"))
+      .def_readwrite("tip_couple", &RodInput::tip_couple, "N m")
+      .def_readwrite("cable_a", &RodInput::cable_a, "N, >= 0")
+      .def_readwrite("cable_b", &RodInput::cable_b, "N, >= 0")
+      .def("__repr__", [](const RodInput& in) {
+        return "RodInput(tip_couple=" + format_number(in.tip_couple) +
+               ", cable_a=" + format_number(in.cable_a) + ", cable_b=" + format_number(in.cable_b) + ")";
+      });
+  py::implicitly_convertible<double, RodInput>();
+  py::implicitly_convertible<int, RodInput>();
+  py::class_<RodState>(m, "RodState", D("RodState"))
+      .def(py::init<>())
+      .def_readwrite("t", &RodState::t, "the time (s)")
+      .def_readwrite("u", &RodState::u,
+                     "positions (m) and angles (rad), interleaved: x0, y0, theta0, x1, ...")
+      .def_readwrite("v", &RodState::v, "their rates");
+  bind_result<RodStepResult>(m, "RodStepResult", D("RodStepResult"));
+  bind_result<CableTensions>(m, "CableTensions", D("CableTensions"));
+  bind_result<IdentifiedCoefficients>(m, "IdentifiedCoefficients", D("IdentifiedCoefficients"));
+  bind_result<RodControllerRun>(m, "RodControllerRun", D("RodControllerRun"));
+}
+
+void bind_rod_class(py::module_& m) {
+  py::class_<Rod>(m, "Rod", D("Rod"))
+      .def(py::init<const RodParameters&>(), py::arg("parameters") = RodParameters{})
+      .def_property_readonly("parameters", &Rod::parameters, "the parameters it was built with")
+      .def_property_readonly("elements", &Rod::elements, "N, the number of elements")
+      .def_property_readonly("h", &Rod::h, "the element length l / N")
+      .def_property_readonly("size", &Rod::size, "the size of u and v, 3 N + 2")
+      .def_property_readonly("masses", &Rod::masses, "the lumped mass of each entry of u")
+      .def_static("x_index", &Rod::x_index, py::arg("node"), "node i's x in u (y = x + 1)")
+      .def_static("angle_index", &Rod::angle_index, py::arg("element"), "element e's angle in u")
+      .def("straight", &Rod::straight, py::arg("angle") = 0.0, "the straight, unstrained rod at rest")
+      .def(
+          "from_angles",
+          [](const Rod& r, const py::function& theta) {
+            return r.from_angles([&theta](double s) { return theta(s).cast<double>(); });
+          },
+          py::arg("theta"), "the rod at rest with the angles theta(s) and an unstrained backbone")
+      .def(
+          "step",
+          [](const Rod& r, RodState& x, double dt, const RodInput& in) {
+            py::gil_scoped_release release;
+            return r.step(x, dt, in);
+          },
+          py::arg("state"), py::arg("dt"), py::arg("input") = RodInput{},
+          "one implicit step of dt with input held over it (state advanced in place, or left as it was)")
+      .def(
+          "equilibrium",
+          [](const Rod& r, RodState& x, const RodInput& in, int load_steps) {
+            py::gil_scoped_release release;
+            return r.equilibrium(x, in, load_steps);
+          },
+          py::arg("state"), py::arg("input") = RodInput{}, py::arg("load_steps") = 1,
+          "the static equilibrium under input from state (its u the first guess)")
+      .def("energy", &Rod::energy, py::arg("state"), "kinetic, strain and the loads' potential energy")
+      .def("base_angle", &Rod::base_angle, py::arg("state"), "the angle at s = 0")
+      .def("tip_angle", &Rod::tip_angle, py::arg("state"), py::arg("input") = RodInput{},
+           "the angle at s = l")
+      .def(
+          "node", [](const Rod& r, const RodState& x, int i) { return Eigen::VectorXd(r.node(x, i)); },
+          py::arg("state"), py::arg("i"), "node i's position (x, y)")
+      .def(
+          "cable_lengths",
+          [](const Rod& r, const RodState& x) { return Eigen::VectorXd(r.cable_lengths(x)); },
+          py::arg("state"), "cable a's and b's lengths");
+  py::class_<RodStepper>(m, "RodStepper", D("RodStepper"))
+      .def(py::init<const Rod&>(), py::arg("rod"), py::keep_alive<1, 2>())
+      .def(
+          "step",
+          [](RodStepper& s, RodState& x, double dt, const RodInput& in) {
+            py::gil_scoped_release release;
+            return s.step(x, dt, in);
+          },
+          py::arg("state"), py::arg("dt"), py::arg("input") = RodInput{}, "as Rod.step, the Jacobian kept")
+      .def_property_readonly("jacobians", &RodStepper::jacobians, "the Jacobians built so far");
+}
+
+void bind_rod_functions(py::module_& m) {
+  def(m, "allocate_cables", &allocate_cables, py::arg("parameters"), py::arg("couple"),
+      "a commanded couple as the two cables' tensions (pretension plus the difference, held in [0, F_max])");
+  def(m, "design_coefficients", &design_coefficients, py::arg("parameters"),
+      "the design model's a, b, c, d that the rod reduces to (no translational inertia, small angles)");
+  def(
+      m, "identify_coefficients",
+      [](const RodParameters& p, double amplitude, double duration, double dt) {
+        py::gil_scoped_release release;
+        return identify_coefficients(p, amplitude, duration, dt);
+      },
+      py::arg("parameters"), py::arg("amplitude") = 1e-4, py::arg("duration") = 2.0, py::arg("dt") = 1e-3,
+      "the design model's coefficients fitted to the rod's own small free and forced motion");
+  def(
+      m, "run_controller_on_rod",
+      [](const DiscreteController& c, const Rod& rod, const RodState& x, double t_end, int substeps,
+         double angle_limit) {
+        py::gil_scoped_release release;
+        return run_controller_on_rod(c, rod, x, t_end, substeps, angle_limit);
+      },
+      py::arg("controller"), py::arg("rod"), py::arg("state"), py::arg("t_end"), py::arg("substeps") = 1,
+      py::arg("angle_limit") = 2.0 * 3.141592653589793,
+      "the exported controller at its sample period on the rod: its end angles the readings, its torque the "
+      "tip couple");
+}
+
+}  // namespace
+
+void init_rod(py::module_& m) {
+  bind_rod_data(m);
+  bind_rod_class(m);
+  bind_rod_functions(m);
+}
+
+}  // namespace hyperarm::python

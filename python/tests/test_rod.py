@@ -1,0 +1,75 @@
+"""The planar rod from Python (hyperarm.Rod, RodStepper, allocate_cables, design_coefficients,
+identify_coefficients, run_controller_on_rod): the closed forms and identities the C++ tests check,
+through the bindings, and bad input named by its keyword."""
+import math
+
+import numpy as np
+import pytest
+
+import hyperarm as ha
+
+
+def test_pure_couple_bends_a_circular_arc():
+    """A couple tau on a clamped Kirchhoff rod: theta = tau s / EI exactly at the elements' middles."""
+    rod = ha.Rod(ha.RodParameters(base="clamped", EA=1e9, GA=1e9, elements=20))
+    x = rod.straight()
+    r = rod.equilibrium(x, 1.5, 4)
+    assert r.ok, r.message
+    h = rod.h
+    angles = np.array([x.u[ha.Rod.angle_index(e)] for e in range(rod.elements)])
+    assert np.allclose(angles, 1.5 * (np.arange(rod.elements) + 0.5) * h, atol=1e-12)
+    assert rod.tip_angle(x, 1.5) == pytest.approx(1.5, abs=1e-12)
+
+
+def test_stepper_conserves_energy_and_the_cables_work_closes_the_balance():
+    """Undamped, unforced: energy to the Newton tolerance; driven by the cables: dE = -F_a dL_a - F_b dL_b."""
+    rod = ha.Rod(ha.RodParameters(EA=300.0, GA=300.0, gravity=9.81, base="clamped", cable_offset=0.05))
+    stepper = ha.RodStepper(rod)
+    x = rod.from_angles(lambda s: 0.6 * s * s)
+    e0 = rod.energy(x)
+    for _ in range(100):
+        assert stepper.step(x, 5e-3).ok
+    assert abs(rod.energy(x) - e0) < 1e-8 * abs(e0)  # Newton stops at corrections of 1e-10, 100 steps
+    u = ha.RodInput(0.0, 25.0, 5.0)
+    for _ in range(20):
+        e, lengths = rod.energy(x), rod.cable_lengths(x)
+        assert stepper.step(x, 5e-3, u).ok
+        work = -u.cable_a * (rod.cable_lengths(x)[0] - lengths[0]) - u.cable_b * (rod.cable_lengths(x)[1] - lengths[1])
+        assert rod.energy(x) - e == pytest.approx(work, abs=1e-10)
+    assert stepper.jacobians >= 1
+
+
+def test_cables_allocation_and_the_design_model():
+    p = ha.RodParameters(cable_offset=0.01, cable_pretension=5.0, cable_max_tension=20.0, b1=0.5, tip_force_x=-3.0)
+    t = ha.allocate_cables(p, 0.05)
+    assert (t.a, t.b, t.couple, t.slack, t.saturated) == (7.5, 2.5, pytest.approx(0.05), False, False)
+    assert ha.allocate_cables(p, -0.2).slack
+    d = ha.design_coefficients(p)
+    assert (d.a, d.b, d.c, d.d) == (1.0, -0.5, 3.0, 1.0)
+    fit = ha.identify_coefficients(ha.RodParameters(b1=0.5, tip_force_x=-3.0, rho_A=1e-6, EA=1e6, GA=1e6))
+    assert fit.ok and fit.plant.a == pytest.approx(1.0, rel=1e-3) and fit.plant.c == pytest.approx(3.0, rel=1e-3)
+
+
+def test_the_exported_controller_on_the_rod():
+    """The default design at a hundredth of its set point holds it on the rod; at the set point
+    itself a small angle limit stops the run and says when."""
+    sc = ha.load_config(None, ["reference.tip_angle=0.002", "initial.offset=0.001", "initial.bend=0.002"])
+    c = ha.export_controller(ha.ClosedLoop(sc.segment))
+    rod = ha.Rod(ha.RodParameters(b1=0.5, tip_force_x=-3.0, rho_A=1e-6, EA=1e6, GA=1e6, elements=20))
+    x = rod.from_angles(lambda s: 0.001 + 0.002 * s * s)
+    r = ha.run_controller_on_rod(c, rod, x, 30.0)
+    assert r.ok, r.message
+    assert len(r.t) == len(r.tip) == 30001
+    assert r.tip[-1] == pytest.approx(0.002, rel=0.05)
+    lost = ha.run_controller_on_rod(c, rod, x, 10.0, angle_limit=1e-3)
+    assert lost.status == "diverged" and "at t = " in lost.message
+
+
+def test_bad_input_names_the_field():
+    with pytest.raises(ValueError, match="EI"):
+        ha.Rod(ha.RodParameters(EI=-1.0))
+    with pytest.raises(ValueError, match="cable_max_tension"):
+        ha.allocate_cables(ha.RodParameters(cable_pretension=5.0, cable_max_tension=1.0), 0.0)
+    rod = ha.Rod()
+    with pytest.raises(ValueError, match="cables only pull"):
+        rod.step(rod.straight(), 1e-2, ha.RodInput(0.0, -1.0, 0.0))
