@@ -51,9 +51,9 @@ Eigen::Vector3d elastica(double P) {
   return {-std::asin(lo), std::sqrt(2.0 * lo / P), -integral(lo, true) / std::sqrt(2.0 * P)};
 }
 
-// The statics' tangent stiffness (the residual's Jacobian by central differences) without the
-// base node's fixed position: symmetric, its lowest eigenvalue changes sign where the rod buckles.
-double lowest_stiffness(const Rod& rod, const RodState& x) {
+// The statics' tangent stiffness: the residual's Jacobian by central differences, without the
+// base node's fixed position (symmetric: the Hessian of the potential).
+Eigen::MatrixXd tangent_stiffness(const Rod& rod, const RodState& x) {
   const Eigen::Index n = rod.size(), m = n - 2;
   Eigen::MatrixXd K(m, m);
   for (Eigen::Index j = 0; j < m; ++j) {
@@ -62,8 +62,24 @@ double lowest_stiffness(const Rod& rod, const RodState& x) {
     K.col(j) =
         (rod.step_residual(up, x.v, up, 0.0, 0.0) - rod.step_residual(dn, x.v, dn, 0.0, 0.0)).tail(m) / 2e-6;
   }
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (K + K.transpose()), Eigen::EigenvaluesOnly)
+  return 0.5 * (K + K.transpose());
+}
+
+// Its lowest eigenvalue, which changes sign where the rod buckles.
+double lowest_stiffness(const Rod& rod, const RodState& x) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(tangent_stiffness(rod, x), Eigen::EigenvaluesOnly)
       .eigenvalues()(0);
+}
+
+// The energy the damping takes over a step at the midpoint velocity vmid, from its definition:
+// dt (sum_i c_t h_i |v_i|^2 + sum_e b1 h omega_e^2), h_i = h (h / 2 at the ends).
+double dissipated(const RodParameters& p, const Rod& rod, const Eigen::VectorXd& vmid, double dt) {
+  const double h = rod.h();
+  double d = 0.0;
+  for (int i = 0; i <= p.elements; ++i)
+    d += p.c_t * ((i == 0 || i == p.elements) ? 0.5 * h : h) * vmid.segment<2>(Rod::x_index(i)).squaredNorm();
+  for (int e = 0; e < p.elements; ++e) d += p.b1 * h * std::pow(vmid(Rod::angle_index(e)), 2);
+  return dt * d;
 }
 
 }  // namespace
@@ -192,18 +208,10 @@ TEST(Rod, ModesApproachTheDesignModelsWithoutTranslationalInertia) {
     const Rod rod(p);
     RodState x = rod.straight();
     ASSERT_TRUE(rod.equilibrium(x, 0.0).ok());
-    const Eigen::Index n = rod.size(), m = n - 2;
-    Eigen::MatrixXd K(m, m);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      Eigen::VectorXd up = x.u, dn = x.u;
-      up(j + 2) += 1e-6, dn(j + 2) -= 1e-6;
-      K.col(j) =
-          (rod.step_residual(up, x.v, up, 0.0, 0.0) - rod.step_residual(dn, x.v, dn, 0.0, 0.0)).tail(m) /
-          2e-6;
-    }
+    const Eigen::Index m = rod.size() - 2;
     const Eigen::VectorXd mass = rod.masses().tail(m);
     const Eigen::VectorXd w = mass.cwiseSqrt().cwiseInverse();
-    const Eigen::MatrixXd S = w.asDiagonal() * (0.5 * (K + K.transpose())) * w.asDiagonal();
+    const Eigen::MatrixXd S = w.asDiagonal() * tangent_stiffness(rod, x) * w.asDiagonal();
     const Eigen::VectorXd omega2 =
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
     EXPECT_NEAR(omega2(0), -c, 0.05 * c);  // the rigid rotation about the pin, unstable under the load
@@ -244,20 +252,15 @@ TEST(Rod, EnergyBalanceClosesWithDampingAndTheCouple) {
   p.gravity = 2.0;
   const Rod rod(p);
   RodState x = rod.straight(0.2);
-  const double dt = 1e-2, h = rod.h();
+  const double dt = 1e-2;
   for (int k = 0; k < 200; ++k) {
     const double tau = std::sin(0.05 * k), E0 = rod.energy(x);
     const Eigen::VectorXd u0 = x.u;
     ASSERT_TRUE(rod.step(x, dt, tau).ok());
-    const Eigen::VectorXd vmid = (x.u - u0) / dt;
-    double dissipated = 0.0;
-    for (int i = 0; i <= p.elements; ++i)
-      dissipated += p.c_t * ((i == 0 || i == p.elements) ? 0.5 * h : h) *
-                    vmid.segment<2>(Rod::x_index(i)).squaredNorm();
-    for (int e = 0; e < p.elements; ++e) dissipated += p.b1 * h * std::pow(vmid(Rod::angle_index(e)), 2);
+    const double lost = dissipated(p, rod, (x.u - u0) / dt, dt);
     const int tip = Rod::angle_index(p.elements - 1);
     const double work = tau * (x.u(tip) - u0(tip));
-    EXPECT_NEAR(rod.energy(x) - E0, work - dt * dissipated, 1e-10) << k;
+    EXPECT_NEAR(rod.energy(x) - E0, work - lost, 1e-10) << k;
   }
 }
 
@@ -332,21 +335,16 @@ TEST(Rod, EnergyBalanceClosesWithTheCablesWork) {
   const Rod rod(p);
   RodStepper stepper(rod);
   RodState x = rod.straight();
-  const double dt = 1e-2, h = rod.h();
+  const double dt = 1e-2;
   for (int k = 0; k < 150; ++k) {
     const RodInput in(0.0, 20.0 + 10.0 * std::sin(0.1 * k), 5.0);
     const double E0 = rod.energy(x);
     const Eigen::VectorXd u0 = x.u;
     const Eigen::Vector2d L0 = rod.cable_lengths(x);
     ASSERT_TRUE(stepper.step(x, dt, in).ok());
-    const Eigen::VectorXd vmid = (x.u - u0) / dt;
-    double dissipated = 0.0;
-    for (int i = 0; i <= p.elements; ++i)
-      dissipated += p.c_t * ((i == 0 || i == p.elements) ? 0.5 * h : h) *
-                    vmid.segment<2>(Rod::x_index(i)).squaredNorm();
-    for (int e = 0; e < p.elements; ++e) dissipated += p.b1 * h * std::pow(vmid(Rod::angle_index(e)), 2);
+    const double lost = dissipated(p, rod, (x.u - u0) / dt, dt);
     const Eigen::Vector2d dL = rod.cable_lengths(x) - L0;
-    EXPECT_NEAR(rod.energy(x) - E0, -in.cable_a * dL(0) - in.cable_b * dL(1) - dt * dissipated, 1e-10) << k;
+    EXPECT_NEAR(rod.energy(x) - E0, -in.cable_a * dL(0) - in.cable_b * dL(1) - lost, 1e-10) << k;
   }
   EXPECT_GT(rod.tip_angle(x, RodInput(0.0, 20.0, 5.0)), 0.1);  // cable a pulled it over
 }

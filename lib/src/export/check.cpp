@@ -43,10 +43,10 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> interpolation(const std::vector<dou
 }
 
 // The continuous design on the plant: z = (plant, observer), z' = Mc z + f, discretised exactly
-// at T (the augmented matrix's exponential): z_{k+1} = E z_k + g.
+// at T with the constant forcing as a last state held at 1: (z, 1)_{k+1} = X (z, 1)_k, X the
+// augmented matrix's exponential (its last row e_last, since Mc's is zero).
 struct DesignLoop {
-  MatrixXd E;
-  VectorXd g;
+  MatrixXd X;
   Eigen::RowVectorXd tau_row;  // tau = tau_row z + tau0
   double tau0 = 0.0;
 };
@@ -75,9 +75,7 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   b << bp, btau;
   Mc.topLeftCorner(np + no, np + no) += b * d.tau_row;
   Mc.topRightCorner(np + no, 1) = b * d.tau0;
-  const MatrixXd X = (Mc * T).exp();  // the caller checks that it is finite
-  d.E = X.topLeftCorner(np + no, np + no);
-  d.g = X.topRightCorner(np + no, 1);
+  d.X = (Mc * T).exp();  // the caller checks that it is finite
   return d;
 }
 
@@ -128,7 +126,7 @@ class BlockedSeries {
 };
 
 // The continuous design's series (tip, torque, observer error at every sample) from
-// z_{k+1} = E z_k + g, which no input drives (g is carried by a last state held at 1).
+// (z, 1)_{k+1} = X (z, 1)_k, which no input drives.
 struct DesignRun {
   std::vector<double> tip, tau, observer_error;
   double tau_ref = 0.0;
@@ -136,18 +134,15 @@ struct DesignRun {
 DesignRun design_series(const DesignLoop& d, const ClosedLoop& loop,
                         const Eigen::SparseMatrix<double, Eigen::RowMajor>& Iq, int tip, int np, int n,
                         const VectorXd& z0, long long samples, const std::atomic<bool>& cancel) {
-  const Eigen::Index size = d.E.rows();
-  MatrixXd E = MatrixXd::Zero(size + 1, size + 1), O = MatrixXd::Zero(2 + n, size + 1);
-  E.topLeftCorner(size, size) = d.E;
-  E.topRightCorner(size, 1) = d.g;
-  E(size, size) = 1.0;
+  const Eigen::Index size = d.X.rows() - 1;
+  MatrixXd O = MatrixXd::Zero(2 + n, size + 1);
   O(0, tip) = 1.0;
   O.block(1, 0, 1, size) = d.tau_row;
   O.block(2, 0, n, Iq.cols()) = MatrixXd(Iq);
   O.block(2, np, n, n) -= MatrixXd::Identity(n, n);
   VectorXd x0(size + 1);
   x0 << z0, 1.0;
-  BlockedSeries series(E, MatrixXd(size + 1, 0), O, std::move(x0));
+  BlockedSeries series(d.X, MatrixXd(size + 1, 0), O, std::move(x0));
   DesignRun r;
   for (long long k = 0; k < samples && !cancel; ++k) {
     const VectorXd& y = series.outputs();
@@ -263,7 +258,7 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   std::atomic<bool> cancel = false;
   auto design = std::async(std::launch::async, [&]() -> std::optional<DesignRun> {
     const DesignLoop d = design_loop(loop, Mpp, bp, Cp, T, m);
-    if (!d.E.allFinite() || !d.g.allFinite()) return std::nullopt;
+    if (!d.X.allFinite()) return std::nullopt;
     DesignRun run = design_series(d, loop, Iq, Lp.n - 1, np, n, z, samples, cancel);
     run.tau_ref = loop.reference_torque();
     return run;

@@ -91,7 +91,8 @@ std::string header_text(const DiscreteController& c, const std::string& provenan
     << "/* The same: back to the initial state. */\n"
     << "void " << name << "_reset(" << name << "* c);\n"
     << "/* One sample: the readings u[" << upper << "_INPUTS] in, the torque to apply until the\n"
-    << " * next sample out (saturated" << (delay ? "; computed at the previous sample" : "") << "). Returns 0;\n"
+    << " * next sample out (saturated" << (delay ? "; computed at the previous sample" : "")
+    << "). Returns 0;\n"
     << " * 1 when a reading is NaN or infinite: it is not taken, the state is kept and the last\n"
     << " * torque held (c->rejected counts these samples). */\n"
     << "int " << name << "_step(" << name << "* c, const @REAL@ u[], @REAL@* tau);\n\n"
@@ -107,14 +108,17 @@ void check_name(const std::string& name) {
                           });
   if (!identifier) throw std::invalid_argument("generate_c: name '" + name + "' is not a C identifier");
   static const char* const keywords[] = {
-      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
-      "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
-      "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
-      "volatile", "while", "_Bool", "_Complex", "_Imaginary", "bool", "true", "false", "main"};
+      "auto",       "break",    "case",     "char",     "const", "continue", "default", "do",     "double",
+      "else",       "enum",     "extern",   "float",    "for",   "goto",     "if",      "inline", "int",
+      "long",       "register", "restrict", "return",   "short", "signed",   "sizeof",  "static", "struct",
+      "switch",     "typedef",  "union",    "unsigned", "void",  "volatile", "while",   "_Bool",  "_Complex",
+      "_Imaginary", "bool",     "true",     "false",    "main"};
   for (const char* k : keywords)
     if (name == k) throw std::invalid_argument("generate_c: name '" + name + "' is a C keyword or main");
-  if (name[0] == '_' && (name.size() == 1 || name[1] == '_' || std::isupper(static_cast<unsigned char>(name[1]))))
-    throw std::invalid_argument("generate_c: name '" + name + "' is reserved in C (a leading _ and a capital or _)");
+  if (name[0] == '_' &&
+      (name.size() == 1 || name[1] == '_' || std::isupper(static_cast<unsigned char>(name[1]))))
+    throw std::invalid_argument("generate_c: name '" + name +
+                                "' is reserved in C (a leading _ and a capital or _)");
 }
 
 }  // namespace
@@ -163,15 +167,16 @@ GeneratedCode generate_c(const DiscreteController& c, const std::string& provena
   s << "\nvoid " << name << "_reset(" << name << "* c) {\n  int i;\n"
     << "  for (i = 0; i < " << std::max(n, 1) << "; ++i) c->x[i] = " << (n > 0 ? "X0[i]" : literal(0.0, p))
     << ";\n"
-    << "  c->pending = " << (saturated ? "TAU_REF > TAU_MAX ? TAU_MAX : TAU_REF < -TAU_MAX ? -TAU_MAX : TAU_REF"
-                                      : "TAU_REF")
+    << "  c->pending = "
+    << (saturated ? "TAU_REF > TAU_MAX ? TAU_MAX : TAU_REF < -TAU_MAX ? -TAU_MAX : TAU_REF" : "TAU_REF")
     << ";\n  c->last = c->pending;\n  c->rejected = 0;\n  c->started = 0;\n}\n\n"
     << "void " << name << "_init(" << name << "* c) { " << name << "_reset(c); }\n\n"
     << "int " << name << "_step(" << name << "* c, const @REAL@ u[], @REAL@* tau) {\n"
     << "  @REAL@ du[" << m + 1 << "];\n  @REAL@ t = TAU_REF;\n  @REAL@ applied;\n  int i;\n";
   if (n > 0) s << "  int j;\n  @REAL@ next[" << n << "];\n";
   // Not finite: NaN != NaN, and inf - inf is NaN (no <math.h>: the code needs no library).
-  s << "  for (i = 0; i < " << m << "; ++i)\n    if (u[i] != u[i] || u[i] - u[i] != 0) {\n      c->rejected += 1;\n"
+  s << "  for (i = 0; i < " << m
+    << "; ++i)\n    if (u[i] != u[i] || u[i] - u[i] != 0) {\n      c->rejected += 1;\n"
     << "      *tau = c->last;\n      return 1;\n    }\n";
   s << "  for (i = 0; i < " << m << "; ++i) {\n    du[i] = u[i] - U_REF[i];\n    t += D[i] * du[i];\n  }\n";
   if (first)  // foh: the state at the first sample takes the first readings' share
@@ -188,8 +193,10 @@ GeneratedCode generate_c(const DiscreteController& c, const std::string& provena
   if (n > 0)
     s << "  for (i = 0; i < " << n << "; ++i) {\n"
       << (banded ? "    @REAL@ a = A_DIAGONAL[i] * c->x[i];\n    if (i > 0) a += A_LOWER[i] * c->x[i - 1];\n"
-                   "    if (i + 1 < " + std::to_string(n) + ") a += A_UPPER[i] * c->x[i + 1];\n"
-                 : "    @REAL@ a = 0;\n    for (j = 0; j < " + std::to_string(n) + "; ++j) a += A[i][j] * c->x[j];\n")
+                   "    if (i + 1 < " +
+                       std::to_string(n) + ") a += A_UPPER[i] * c->x[i + 1];\n"
+                 : "    @REAL@ a = 0;\n    for (j = 0; j < " + std::to_string(n) +
+                       "; ++j) a += A[i][j] * c->x[j];\n")
       << "    for (j = 0; j < " << m + 1 << "; ++j) a += B[i][j] * du[j];\n    next[i] = a;\n  }\n"
       << "  for (i = 0; i < " << n << "; ++i) c->x[i] = next[i];\n";
   else

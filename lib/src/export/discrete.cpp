@@ -20,9 +20,9 @@ namespace hyperarm {
 void ExportOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (degree > 0 && degree < 4)
-    throw FieldError(prefix.empty() ? "degree" : prefix + ".degree",
-                     "must be 0 (the loop's own grid) or a spectral degree of at least 4, got " +
-                         std::to_string(degree));
+    throw FieldError(
+        prefix.empty() ? "degree" : prefix + ".degree",
+        "must be 0 (the loop's own grid) or a spectral degree of at least 4, got " + std::to_string(degree));
 }
 
 namespace export_detail {
@@ -93,7 +93,8 @@ MatrixXd observer_inputs(const ClosedLoop& loop, const MatrixXd& Mopen, const st
 
 PlantBlock plant_block(const ClosedLoop& plant) {
   const std::vector<int> p = block_indices(plant.layout(), false);
-  PlantBlock out{submatrix(MatrixXd(plant.open_matrix()), p, p), MatrixXd(static_cast<Eigen::Index>(p.size()), 1)};
+  PlantBlock out{submatrix(MatrixXd(plant.open_matrix()), p, p),
+                 MatrixXd(static_cast<Eigen::Index>(p.size()), 1)};
   for (std::size_t i = 0; i < p.size(); ++i) out.b(static_cast<Eigen::Index>(i), 0) = plant.input_tau()(p[i]);
   return out;
 }
@@ -184,19 +185,20 @@ bool reduce(DiscreteController& c, const MatrixXd& Phi, const MatrixXd& Gamma, c
 // observer's state predicted there (the model, the readings extrapolated from the last two, the
 // torque held) and the readings extrapolated there; second order in T where holding tau_k is first.
 // The previous readings join the state: (xi, du_{k-1}), du_{-1} = du_0.
-void predict_midpoint(DiscreteController& c, const MatrixXd& M, const MatrixXd& Bc, const Eigen::RowVectorXd& K,
-                      const Eigen::RowVectorXd& D) {
+void predict_midpoint(DiscreteController& c, const MatrixXd& M, const MatrixXd& Bc,
+                      const Eigen::RowVectorXd& K, const Eigen::RowVectorXd& D) {
   const int m = c.inputs(), n = c.order(), full = c.full_order;
   const double h = 0.5 * c.options.sample_period;
   MatrixXd Ph, Gh;
   (void)discretise(M, Bc, h, Discretization::zoh, Ph, Gh);  // finite when the full period's is: checked after
   const MatrixXd Rh = ramp_response(M, Bc.leftCols(m), h);  // slope (du_k - du_{k-1}) / T over h: Rh / 2
-  const double solve = 1.0 - (K * Gh.col(m))(0);  // tau_k appears on both sides (held from t_k)
+  const double solve = 1.0 - (K * Gh.col(m))(0);            // tau_k appears on both sides (held from t_k)
   const Eigen::RowVectorXd a = K * Ph / solve;
   const Eigen::RowVectorXd now = (K * Gh.leftCols(m) + 0.5 * K * Rh + 1.5 * D) / solve;
   const Eigen::RowVectorXd before = -(0.5 * K * Rh + 0.5 * D) / solve;
   // x_k = observer_map xi + observer_input du_k: tau_k = a x_k + now du_k + before du_{k-1}.
-  MatrixXd A = MatrixXd::Zero(n + m, n + m), B = MatrixXd::Zero(n + m, m + 1), R = MatrixXd::Zero(full, n + m);
+  MatrixXd A = MatrixXd::Zero(n + m, n + m), B = MatrixXd::Zero(n + m, m + 1),
+           R = MatrixXd::Zero(full, n + m);
   A.topLeftCorner(n, n) = c.A;
   B.topRows(n) = c.B;
   B.bottomLeftCorner(m, m) = MatrixXd::Identity(m, m);
@@ -362,7 +364,8 @@ double export_detail::radius_of(const MatrixXd& Phi, const MatrixXd& Gamma, cons
   }
   if (!F.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   const Eigen::EigenSolver<MatrixXd> es(F, false);
-  if (es.info() != Eigen::Success || !es.eigenvalues().allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  if (es.info() != Eigen::Success || !es.eigenvalues().allFinite())
+    return std::numeric_limits<double>::quiet_NaN();
   return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <complex>
 #include <optional>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct ModalPlant {
 /// The plant block of `plant` in modal form; empty when V is not well conditioned (reciprocal
 /// condition below 1e-9, or M V - V D above 1e-10 of |M| |V|): the exponential is used then.
 std::optional<ModalPlant> modal_plant(const ClosedLoop& plant);
+/// (e^z - 1) / z, by its series where z is small (no cancellation): a mode's share of the held
+/// input's response over a period, Gamma_i = T phi1(lambda_i T) (V^{-1} b)_i.
+std::complex<double> phi1(std::complex<double> z);
 /// sampled_radius(plant, c, &plant) for c.options.sample_period, on the modal form: the loop's
 /// eigenvalues by loop_eigenvalues, or where that declines, a dense solve.
 double sampled_radius(const ModalPlant& plant, const DiscreteController& c);

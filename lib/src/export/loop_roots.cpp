@@ -20,14 +20,6 @@ using Eigen::MatrixXcd;
 using Eigen::MatrixXd;
 using Eigen::VectorXcd;
 
-// (e^z - 1) / z, by its series where z is small (no cancellation).
-cd phi1(cd z) {
-  if (std::abs(z) > 0.1) return (std::exp(z) - 1.0) / z;
-  cd term = 1.0, sum = 1.0;
-  for (int k = 2; k <= 12; ++k) sum += (term *= z / static_cast<double>(k));
-  return sum;
-}
-
 // psi(z) = 1 - (Dd + k(z)) h(z), with h(z) = sum_i w_i / (z - mu_i) (the plant read by the
 // sensors, w_i = C_i g_i) and k(z) = sum_j r_j / (z - nu_j) (the controller, its poles nu); the
 // characteristic function is prod (z - mu_i) prod (z - nu_j) psi(z). Poles and weights are kept

@@ -59,15 +59,12 @@ std::optional<ModalPlant> modal_plant(const ClosedLoop& plant) {
   return m;
 }
 
-namespace {
-// (e^z - 1) / z, by its series where z is small (no cancellation).
 std::complex<double> phi1(std::complex<double> z) {
   if (std::abs(z) > 0.1) return (std::exp(z) - 1.0) / z;
   std::complex<double> term = 1.0, sum = 1.0;
   for (int k = 2; k <= 12; ++k) sum += (term *= z / static_cast<double>(k));
   return sum;
 }
-}  // namespace
 
 double sampled_radius(const ModalPlant& plant, const DiscreteController& c) {
   if (const auto z = loop_eigenvalues(plant, c)) return z->cwiseAbs().maxCoeff();

@@ -11,13 +11,9 @@ namespace hyperarm {
 
 PlantCoefficients design_coefficients(const RodParameters& p) {
   p.validate("rod");
-  PlantCoefficients c;
-  c.a = p.EI / p.I_rho;
-  c.b = -p.b1 / p.I_rho;
-  c.c = -p.tip_force_x / p.I_rho;
-  c.d = 1.0 / p.EI;
-  c.l = p.l;
-  return c;
+  // The seed's (3.1) with c1 = -P: the dead load's compression P = -tip_force_x.
+  return PlantCoefficients::from_physical(
+      {.EI = p.EI, .I_rho = p.I_rho, .b1 = p.b1, .c1 = p.tip_force_x, .l = p.l});
 }
 
 namespace {
