@@ -50,6 +50,7 @@ add_library(hyperarm
   src/export/rod_run.cpp
   src/rod/rod.cpp
   src/rod/reduction.cpp
+  src/rod/rod_loop.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

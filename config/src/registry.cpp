@@ -18,8 +18,8 @@ Key row(const Field<S>& f, Scope scope, At at, std::string key, const std::vecto
         const std::string& note) {
   Key k;
   k.key = std::move(key);
-  k.kind = f.type == FieldType::integer ? Kind::integer
-           : f.type == FieldType::list  ? Kind::list
+  k.kind = f.type == FieldType::integer  ? Kind::integer
+           : f.type == FieldType::list   ? Kind::list
            : f.type == FieldType::number ? Kind::number
                                          : Kind::text;
   k.scope = scope;
@@ -70,8 +70,9 @@ void rows(std::vector<Key>& to, Scope scope, At at, const Rows& r) {
     if (f.library_only || listed(r.skip) || (!r.only.empty() && !listed(r.only))) continue;
     const auto renamed = r.renamed.find(f.name);
     const auto note = r.notes.find(f.name), all = r.notes.find("*");
-    to.push_back(row(f, scope, at, renamed == r.renamed.end() ? r.prefix + f.name : renamed->second, r.paths,
-                     (note == r.notes.end() ? "" : note->second) + (all == r.notes.end() ? "" : all->second)));
+    to.push_back(
+        row(f, scope, at, renamed == r.renamed.end() ? r.prefix + f.name : renamed->second, r.paths,
+            (note == r.notes.end() ? "" : note->second) + (all == r.notes.end() ? "" : all->second)));
   }
 }
 
@@ -84,9 +85,11 @@ void rows(std::vector<Key>& to, Scope scope, At at, const Rows& r) {
 void plant_keys(std::vector<Key>& k) {
   constexpr Scope seg = Scope::segment;
   rows<PlantCoefficients>(k, seg, SEG(spec.plant), {"plant.", {"plant"}});
+  rows<RodModel>(k, seg, SEG(spec.rod), {"rod.", {"rod"}, {}, {}, {}, {{"model", "plant.model"}}});
   rows<PhysicalInput>(k, seg, SEG(physical), {"plant.", {"plant"}});
   rows<TruthInput>(k, seg, SEG(truth), {"truth.", {"true_plant"}});
-  rows<PhysicalInput>(k, seg, SEG(truth.physical), {"truth.", {"true_plant"}, {{"*", "; of the plant simulated"}}});
+  rows<PhysicalInput>(k, seg, SEG(truth.physical),
+                      {"truth.", {"true_plant"}, {{"*", "; of the plant simulated"}}});
   rows<Taper>(k, seg, SEG(spec.taper), {"taper.", {"taper"}});
 }
 
@@ -94,19 +97,24 @@ void plant_keys(std::vector<Key>& k) {
 void design_keys(std::vector<Key>& k) {
   constexpr Scope seg = Scope::segment, scn = Scope::scenario;
   const std::string limits = " (also bounded by limits.memory_gb, limits.seconds)";
-  const std::vector<std::string> options = {"options", "observer_options"};  // design_observer's, SegmentSpec's
+  const std::vector<std::string> options = {"options",
+                                            "observer_options"};  // design_observer's, SegmentSpec's
   rows<ObserverDesignOptions>(k, scn, SEG(spec.observer_options), {"observer.", options, {}, {"variant"}});
   rows<ObserverTarget>(k, seg, SEG(spec.observer), {"observer.", {"observer"}});
   rows<ControllerSpec>(k, seg, SEG(spec.controller), {"controller.", {"controller"}});
   rows<GoursatOptions>(k, scn, SEG(spec.observer_options.kernel),
                        {"kernel.", {"options.kernel", "observer_options.kernel"}, {{"grid", limits}}});
   rows<FredholmOptions>(k, scn, SEG(spec.observer_options.fredholm),
-                        {"gains.", {"options.fredholm", "observer_options.fredholm"},
+                        {"gains.",
+                         {"options.fredholm", "observer_options.fredholm"},
                          {{"nodes", " (also bounded by limits.seconds)"}}});
-  rows<ObserverDesignOptions>(k, scn, SEG(spec.observer_options),
-                              {"", options, {}, {"gains_tolerance"}, {}, {{"gains_tolerance", "gains.tolerance"}}});
-  rows<SpectrumOptions>(k, scn, SCN(spectrum_options), {"spectrum.", {"options"}, {{"N", " (also bounded by limits.*)"}}});
-  rows<SpectrumCheck>(k, scn, SCN(spectrum_options.check), {"spectrum.", {"options.check"}, {}, {"tolerance"}});
+  rows<ObserverDesignOptions>(
+      k, scn, SEG(spec.observer_options),
+      {"", options, {}, {"gains_tolerance"}, {}, {{"gains_tolerance", "gains.tolerance"}}});
+  rows<SpectrumOptions>(k, scn, SCN(spectrum_options),
+                        {"spectrum.", {"options"}, {{"N", " (also bounded by limits.*)"}}});
+  rows<SpectrumCheck>(k, scn, SCN(spectrum_options.check),
+                      {"spectrum.", {"options.check"}, {}, {"tolerance"}});
   rows<Limits>(k, scn, SCN(limits), {"limits.", {"limits"}});
 }
 
@@ -117,9 +125,11 @@ void run_keys(std::vector<Key>& k) {
   rows<SensorSpec>(k, seg, SEG(spec.sensors), {"sensors.", {"sensors"}});
   rows<SegmentSpec>(k, seg, SEG(spec), {"actuator.", {""}, {}, {"tau_max"}});
   rows<InitialShape>(k, seg, SEG(initial), {"initial.", {"initial"}});
-  rows<SimulationOptions>(k, scn, SCN(simulation),
-                          {"simulation.", {"simulation"}, {{"max_steps", " (also for tuning runs)"}}, {}, {"shape_times"}});
-  rows<SegmentSpec>(k, scn, SEG(spec), {"simulation.", {""}, {{"N", " (also bounded by limits.*)"}}, {}, {"tau_max"}});
+  rows<SimulationOptions>(
+      k, scn, SCN(simulation),
+      {"simulation.", {"simulation"}, {{"max_steps", " (also for tuning runs)"}}, {}, {"shape_times"}});
+  rows<SegmentSpec>(k, scn, SEG(spec),
+                    {"simulation.", {""}, {{"N", " (also bounded by limits.*)"}}, {}, {"tau_max"}});
   rows<RunInput>(k, scn, SCN(run), {"simulation.", {"simulation"}});
 }
 
@@ -134,7 +144,9 @@ Key bounds_key(const std::string& name) {
     if (it == s.bounds.end()) return std::nullopt;
     return it->second;
   };
-  k.set = [name](Scenario& s, SegmentInput&, const ConfigValue& v) { s.bounds[name] = std::get<std::vector<double>>(v); };
+  k.set = [name](Scenario& s, SegmentInput&, const ConfigValue& v) {
+    s.bounds[name] = std::get<std::vector<double>>(v);
+  };
   return k;
 }
 
@@ -145,10 +157,12 @@ void tuning_keys(std::vector<Key>& k) {
   for (const auto& p : tunable_parameter_table()) k.push_back(bounds_key(p.name));
   rows<TuningWeights>(k, scn, SCN(tuning.weights), {"tuning.w_", {"tuning.weights"}});
   rows<TuningConstraints>(k, scn, SCN(tuning.constraints), {"tuning.", {"tuning.constraints"}});
-  rows<TuningSpec>(k, scn, SCN(tuning), {"tuning.", {"tuning"}, {{"objective", "; robust ones use robustness.*"}}});
+  rows<TuningSpec>(k, scn, SCN(tuning),
+                   {"tuning.", {"tuning"}, {{"objective", "; robust ones use robustness.*"}}});
   rows<TuningInput>(k, scn, SCN(tuning_input), {"tuning.", {"tuning"}});
-  rows<SimulationOptions>(k, scn, SCN(tuning.simulation),
-                          {"tuning.", {"tuning.simulation"}, {{"*", " of the tuning simulations"}}, {"t_end", "dt"}});
+  rows<SimulationOptions>(
+      k, scn, SCN(tuning.simulation),
+      {"tuning.", {"tuning.simulation"}, {{"*", " of the tuning simulations"}}, {"t_end", "dt"}});
   rows<ModalOptions>(k, scn, SCN(tuning.modal), {"tuning.modal_", {"tuning.modal"}});
 }
 

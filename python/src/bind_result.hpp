@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cmath>
 #include <complex>
 #include <string>
 #include <type_traits>
@@ -118,6 +119,23 @@ void restore_member(const py::handle& h, T& v) {
   }
 }
 
+// Two members' states alike, with NaN equal to NaN (a result's "none" is NaN: never slack,
+// not settled), element by element through tuples and lists.
+inline bool states_equal(const py::handle& a, const py::handle& b) {
+  if (py::isinstance<py::float_>(a) && py::isinstance<py::float_>(b)) {
+    const double x = a.cast<double>(), y = b.cast<double>();
+    return x == y || (std::isnan(x) && std::isnan(y));
+  }
+  const bool sequences = (py::isinstance<py::tuple>(a) || py::isinstance<py::list>(a)) &&
+                         (py::isinstance<py::tuple>(b) || py::isinstance<py::list>(b));
+  if (!sequences) return a.equal(b);
+  const auto x = py::reinterpret_borrow<py::sequence>(a), y = py::reinterpret_borrow<py::sequence>(b);
+  if (x.size() != y.size()) return false;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!states_equal(x[i], y[i])) return false;
+  return true;
+}
+
 // A described member's docstring: its help and unit.
 template <class M>
 std::string member_doc(const M& m) {
@@ -163,7 +181,7 @@ py::class_<R, Extra...> bind_result(py::module_& m, const char* name, const char
   });
   c.def("__eq__", [](const R& a, const py::object& b) -> py::object {
     if (!py::isinstance<R>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
-    return py::bool_(members_state(a).equal(members_state(b.cast<const R&>())));
+    return py::bool_(states_equal(members_state(a), members_state(b.cast<const R&>())));
   });
   c.attr("__hash__") = py::none();
   c.def_static("members", &member_rows<R>, "The description of the members: one dict each (name, unit, help)");

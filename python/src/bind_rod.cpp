@@ -11,6 +11,8 @@ namespace {
 
 void bind_rod_data(py::module_& m) {
   bind_struct<RodParameters>(m, "RodParameters", D("RodParameters"));
+  bind_struct<RodModel>(m, "RodModel", D("RodModel"));
+  bind_result<RodRecord>(m, "RodRecord", D("RodRecord"));
   py::class_<RodInput>(m, "RodInput", D("RodInput"))
       .def(py::init<double, double, double>(), py::arg("tip_couple") = 0.0, py::arg("cable_a") = 0.0,
            py::arg("cable_b") = 0.0)
@@ -73,6 +75,8 @@ void bind_rod_class(py::module_& m) {
       .def("base_angle", &Rod::base_angle, py::arg("state"), "the angle at s = 0")
       .def("tip_angle", &Rod::tip_angle, py::arg("state"), py::arg("input") = RodInput{},
            "the angle at s = l")
+      .def("self_intersects", &Rod::self_intersects, py::arg("state"),
+           "whether two elements that do not share a node cross")
       .def(
           "node", [](const Rod& r, const RodState& x, int i) { return Eigen::VectorXd(r.node(x, i)); },
           py::arg("state"), py::arg("i"), "node i's position (x, y)")
@@ -97,6 +101,9 @@ void bind_rod_functions(py::module_& m) {
       "a commanded couple as the two cables' tensions (pretension plus the difference, held in [0, F_max])");
   def(m, "design_coefficients", &design_coefficients, py::arg("parameters"),
       "the design model's a, b, c, d that the rod reduces to (no translational inertia, small angles)");
+  def(m, "rod_parameters", &rod_parameters, py::arg("plant"), py::arg("model") = RodModel{},
+      py::arg("prefix") = "rod",
+      "the rod whose design model is plant, with what the model leaves out from model");
   def(
       m, "identify_coefficients",
       [](const RodParameters& p, double amplitude, double duration, double dt) {
@@ -120,8 +127,9 @@ void bind_rod_functions(py::module_& m) {
 
 }  // namespace
 
+void init_rod_data(py::module_& m) { bind_rod_data(m); }
+
 void init_rod(py::module_& m) {
-  bind_rod_data(m);
   bind_rod_class(m);
   bind_rod_functions(m);
 }

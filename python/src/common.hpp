@@ -447,6 +447,7 @@ void init_config(py::module_& m);
 void init_arm(py::module_& m);
 void init_export(py::module_& m);
 void init_studies(py::module_& m);  // after the loop, the options and the exported controller
+void init_rod_data(py::module_& m);  // before the closed loop, whose SegmentSpec holds a RodModel
 void init_rod(py::module_& m);      // after the exported controller (run_controller_on_rod)
 
 }  // namespace hyperarm::python

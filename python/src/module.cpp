@@ -85,6 +85,7 @@ PYBIND11_MODULE(_core, m) {
   init_observer(m);
   init_taper(m);
   init_laws(m);
+  init_rod_data(m);
   init_closed_loop(m);
   init_modal(m);
   init_tuning(m);

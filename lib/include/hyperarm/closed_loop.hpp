@@ -44,6 +44,7 @@
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/observer.hpp"
+#include "hyperarm/rod.hpp"
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tapered.hpp"
 
@@ -58,7 +59,7 @@ struct ReferenceSpec {
 
 /// The two curvature sensors y0 = q(t, 0), yl = q(t, l): their noise and sampling.
 struct SensorSpec {
-  double noise = 0.0;  ///< Gaussian, on y0 and yl
+  double noise = 0.0;          ///< Gaussian, on y0 and yl
   double sample_period = 0.0;  ///< zero-order hold of y and tau
   unsigned seed = 1;
 
@@ -67,7 +68,8 @@ struct SensorSpec {
     using S = SensorSpec;
     static const FieldTable<S> table = {
         field("noise", &S::noise, Range::nonnegative(), "rad/m", "std of additive sensor noise"),
-        field("sample_period", &S::sample_period, Range::nonnegative(), "s", "sampling period (0 = continuous)"),
+        field("sample_period", &S::sample_period, Range::nonnegative(), "s",
+              "sampling period (0 = continuous)"),
         field("seed", &S::seed, Range::count(0, 4294967295.0), "", "noise seed"),
     };
     return table;
@@ -87,40 +89,48 @@ struct SegmentSpec {
   /// plant, when given, has the same profiles with its own reference values.
   Taper taper{};
   std::optional<PlantCoefficients> true_plant;  ///< for robustness studies; the same l
-  ObserverTarget observer{};                 ///< kernels.hpp
-  ObserverDesignOptions observer_options{};  ///< observer.hpp
-  ControllerSpec controller{};               ///< control.hpp
-  ReferenceSpec reference{};                 ///< what the loop regulates to
+  ObserverTarget observer{};                    ///< kernels.hpp
+  ObserverDesignOptions observer_options{};     ///< observer.hpp
+  ControllerSpec controller{};                  ///< control.hpp
+  ReferenceSpec reference{};                    ///< what the loop regulates to
   SensorSpec sensors{};
   double tau_max = std::numeric_limits<double>::infinity();  ///< the actuator's saturation
   std::function<double(double)> initial_shape;               ///< q(0, s); empty = 0
   std::function<double(double)> initial_guess;               ///< q^(0, s); empty = 0
-  int N = 128;  ///< the spectral degree in SpaceGrid::degree_range
+  int N = 128;                                         ///< the spectral degree in SpaceGrid::degree_range
   SpaceScheme space = SpaceScheme::finite_difference;  ///< grid.hpp
   double viscosity = 0.0;  ///< of the vanishing viscosity eta sqrt(a) h^2 Delta_h q_t
+  /// The plant simulated as a planar rod (rod.hpp; model = rod), the design unchanged: simulate()
+  /// then steps the rod whose design model is the simulated plant (rod_parameters).
+  RodModel rod{};
 
   /// Its own fields (fields.hpp: N, space, viscosity, tau_max); the members with tables have their
   /// own.
   static const FieldTable<SegmentSpec>& fields() {
     using S = SegmentSpec;
     static const FieldTable<S> table = {
-        field("N", &S::N, Range::count(4, 100000), "", "spatial intervals (finite_difference) or degree (spectral)"),
-        field("space", &S::space, "", "space: finite_difference (second order) or spectral (Legendre-Gauss-Lobatto)"),
+        field("N", &S::N, Range::count(4, 100000), "",
+              "spatial intervals (finite_difference) or degree (spectral)"),
+        field("space", &S::space, "",
+              "space: finite_difference (second order) or spectral (Legendre-Gauss-Lobatto)"),
         field("viscosity", &S::viscosity, Range::nonnegative(), "", "numerical viscosity eta"),
-        limit_field("tau_max", &S::tau_max, Range::positive(), "N m", "torque limit |tau| <= tau_max (absent = none)"),
+        limit_field("tau_max", &S::tau_max, Range::positive(), "N m",
+                    "torque limit |tau| <= tau_max (absent = none)"),
     };
     return table;
   }
   /// The members with tables of their own (fields.hpp).
   static constexpr auto parts() {
     using S = SegmentSpec;
-    return std::tuple{part("plant", &S::plant, "the model the design uses"),
-                      part("taper", &S::taper, "the profiles along the segment"),
-                      part("true_plant", &S::true_plant, "the plant simulated, when it differs from the model"),
-                      part("observer", &S::observer, "the observer's target system"),
-                      part("observer_options", &S::observer_options, "how the observer is designed"),
-                      part("controller", &S::controller, "the control law and its target"),
-                      part("sensors", &S::sensors, "the sensors' noise and sampling")};
+    return std::tuple{
+        part("plant", &S::plant, "the model the design uses"),
+        part("taper", &S::taper, "the profiles along the segment"),
+        part("true_plant", &S::true_plant, "the plant simulated, when it differs from the model"),
+        part("observer", &S::observer, "the observer's target system"),
+        part("observer_options", &S::observer_options, "how the observer is designed"),
+        part("controller", &S::controller, "the control law and its target"),
+        part("sensors", &S::sensors, "the sensors' noise and sampling"),
+        part("rod", &S::rod, "the plant simulated as a rod (model = rod)")};
   }
   static constexpr const char* type_name = "SegmentSpec";  ///< as messages name the type
   /// Throws std::invalid_argument (FieldError for a field's rule) naming the field by its path in
@@ -198,11 +208,11 @@ class ClosedLoop {
   [[nodiscard]] const BoundaryFunctional& functional() const { return functional_; }
   /// The controller's kernel kappa (empty when the law uses none).
   [[nodiscard]] const TriangleKernel& controller_kernel() const { return kappa_; }
-  [[nodiscard]] int nodes() const { return spec_.N + 1; }      ///< nodes of the space grid, N + 1
+  [[nodiscard]] int nodes() const { return spec_.N + 1; }       ///< nodes of the space grid, N + 1
   [[nodiscard]] int size() const { return 4 * (spec_.N + 1); }  ///< state variables, 4 (N + 1)
-  [[nodiscard]] const std::vector<double>& grid() const { return grid_.s; }  ///< the nodes s_j
+  [[nodiscard]] const std::vector<double>& grid() const { return grid_.s; }     ///< the nodes s_j
   [[nodiscard]] const std::vector<double>& weights() const { return grid_.w; }  ///< the quadrature weights
-  [[nodiscard]] const SpaceGrid& space_grid() const { return grid_; }  ///< nodes, weights, scheme
+  [[nodiscard]] const SpaceGrid& space_grid() const { return grid_; }           ///< nodes, weights, scheme
   [[nodiscard]] StateLayout layout() const { return {nodes()}; }  ///< where q, q^, q_t, q^_t sit in x
 
   /// Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
@@ -249,9 +259,9 @@ class ClosedLoop {
   [[nodiscard]] double norm(const Eigen::Ref<const Eigen::VectorXd>& v) const;
 
  private:
-  bool design();           ///< observer and (when the law uses it) controller kernel
+  bool design();                                  ///< observer and (when the law uses it) controller kernel
   bool design_tapered_segment(bool uses_kernel);  ///< the same for a tapered segment (tapered.hpp)
-  bool build_reference();  ///< q^r, tau_r, projection error
+  bool build_reference();                         ///< q^r, tau_r, projection error
   /// Plant (coefficients `truth`) + observer (the model), inputs y and tau.
   void assemble_open(std::vector<Eigen::Triplet<double>>& t, const PlantCoefficients& truth,
                      SparseMatrix& Mopen, Eigen::MatrixXd& By, Eigen::VectorXd& Btau) const;
@@ -286,15 +296,14 @@ SpectrumResult closed_loop_spectrum(const ClosedLoop& loop, const SpectrumCheck&
 /// (b, controller.cbar) for the backstepping laws without damper, 2*modes values each.
 std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, int modes);
 
-
 /// How a closed loop is simulated in time: horizon, step, scheme, outputs, limits.
 struct SimulationOptions {
   double t_end = 30.0;
-  double dt = 0.01;  ///< <= t_end
+  double dt = 0.01;                           ///< <= t_end
   TimeScheme scheme = TimeScheme::automatic;  ///< integrate.hpp
-  double output_interval = 0.05;  ///< rounded to whole steps
-  std::vector<double> shape_times;  ///< in [0, t_end]
-  long long max_steps = 100000000;  ///< refused before any work
+  double output_interval = 0.05;              ///< rounded to whole steps
+  std::vector<double> shape_times;            ///< in [0, t_end]
+  long long max_steps = 100000000;            ///< refused before any work
   /// Polled every 64 steps (and before the exact scheme's decomposition): true stops the run,
   /// status failed with "stopped" in the message (a time limit, e.g. OptimizerOptions::max_time_s).
   std::function<bool()> stop;
@@ -316,7 +325,8 @@ struct SimulationOptions {
         field("output_interval", &S::output_interval, Range::positive(), "s", "time-series spacing"),
         field("shape_times", &S::shape_times, "s",
               "times at which shapes.csv records the backbone (absent: 0, t_end/2, t_end)"),
-        field("max_steps", &S::max_steps, Range::count(1, 1e15), "", "limit on t_end / dt, checked before a run"),
+        field("max_steps", &S::max_steps, Range::count(1, 1e15), "",
+              "limit on t_end / dt, checked before a run"),
     };
     return table;
   }
@@ -338,15 +348,14 @@ struct TimeSample {
   /// The members above, described (members.hpp).
   static constexpr auto members() {
     using R = TimeSample;
-    return std::tuple{
-      member("t", &R::t, "s", "time"),
-      member("q0", &R::q0, "", "q(t, 0), the base sensor's noise-free value"),
-      member("ql", &R::ql, "", "q(t, l), the tip angle"),
-      member("qh0", &R::qh0, "", "q^(t, 0), the observer's estimate at the base"),
-      member("qhl", &R::qhl, "", "q^(t, l)"),
-      member("tau", &R::tau, "", "the applied torque (after saturation)"),
-      member("observer_error", &R::observer_error, "", "||q - q^|| (quadrature L2 norm)"),
-      member("tracking_error", &R::tracking_error, "", "||q - q^r||")};
+    return std::tuple{member("t", &R::t, "s", "time"),
+                      member("q0", &R::q0, "", "q(t, 0), the base sensor's noise-free value"),
+                      member("ql", &R::ql, "", "q(t, l), the tip angle"),
+                      member("qh0", &R::qh0, "", "q^(t, 0), the observer's estimate at the base"),
+                      member("qhl", &R::qhl, "", "q^(t, l)"),
+                      member("tau", &R::tau, "", "the applied torque (after saturation)"),
+                      member("observer_error", &R::observer_error, "", "||q - q^|| (quadrature L2 norm)"),
+                      member("tracking_error", &R::tracking_error, "", "||q - q^r||")};
   }
 };
 
@@ -370,25 +379,31 @@ struct SimulationResult : Outcome {
   double observer_decay_rate = 0;
   double predicted_decay_rate = 0;
   long long steps = 0;
+  RodRecord rod;  ///< with SegmentSpec::rod.model = rod; empty otherwise
   /// The members above, described (members.hpp).
   static constexpr auto members() {
     using R = SimulationResult;
     return std::tuple{
-      member("scheme", &R::scheme, "", "the scheme that ran (never automatic)"),
-      member("scheme_reason", &R::scheme_reason, "", "why, when simulation.scheme = auto chose it"),
-      member("series", &R::series, "", "every output_interval, from t = 0"),
-      member("shapes", &R::shapes, "", "(t, q(t, s_j))"),
-      member("settling_time", &R::settling_time, "s", "last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value (NaN when not settled)"),
-      member("settled", &R::settled, "", "|q(l) - q^r(l)| is within that 2 % at t_end"),
-      member("overshoot", &R::overshoot, "%", "max excursion beyond the reference, in per cent of the initial tip error (python-control's step_info)"),
-      member("final_error", &R::final_error, "", "||q - q^r|| at t_end"),
-      member("ise", &R::ise, "", "int ||q - q^r||^2 dt"),
-      member("effort", &R::effort, "", "int tau^2 dt"),
-      member("observer_ise", &R::observer_ise, "", "int ||q~||^2 dt"),
-      member("max_abs_tau", &R::max_abs_tau, "", "max |tau| over every step"),
-      member("observer_decay_rate", &R::observer_decay_rate, "1/s", "-slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]"),
-      member("predicted_decay_rate", &R::predicted_decay_rate, "1/s", "of the observer target"),
-      member("steps", &R::steps, "", "time steps taken")};
+        member("scheme", &R::scheme, "", "the scheme that ran (never automatic)"),
+        member("scheme_reason", &R::scheme_reason, "", "why, when simulation.scheme = auto chose it"),
+        member("series", &R::series, "", "every output_interval, from t = 0"),
+        member("shapes", &R::shapes, "", "(t, q(t, s_j))"),
+        member("settling_time", &R::settling_time, "s",
+               "last recorded time |q(l) - q^r(l)| exceeds 2 % of its largest value (NaN when not settled)"),
+        member("settled", &R::settled, "", "|q(l) - q^r(l)| is within that 2 % at t_end"),
+        member("overshoot", &R::overshoot, "%",
+               "max excursion beyond the reference, in per cent of the initial tip error (python-control's "
+               "step_info)"),
+        member("final_error", &R::final_error, "", "||q - q^r|| at t_end"),
+        member("ise", &R::ise, "", "int ||q - q^r||^2 dt"),
+        member("effort", &R::effort, "", "int tau^2 dt"),
+        member("observer_ise", &R::observer_ise, "", "int ||q~||^2 dt"),
+        member("max_abs_tau", &R::max_abs_tau, "", "max |tau| over every step"),
+        member("observer_decay_rate", &R::observer_decay_rate, "1/s",
+               "-slope of a least-squares fit of log ||q~|| over [t_end/4, t_end]"),
+        member("predicted_decay_rate", &R::predicted_decay_rate, "1/s", "of the observer target"),
+        member("steps", &R::steps, "", "time steps taken"),
+        member("rod", &R::rod, "", "the rod's record (SegmentSpec::rod.model = rod; empty otherwise)")};
   }
 };
 

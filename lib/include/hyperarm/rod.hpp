@@ -24,9 +24,12 @@
 
 #include <Eigen/Dense>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hyperarm/fields.hpp"
 #include "hyperarm/members.hpp"
@@ -93,7 +96,7 @@ struct RodParameters {
         field("tip_force_x", &S::tip_force_x, Range::finite(), "N", "a dead load at the tip, x component"),
         field("tip_force_y", &S::tip_force_y, Range::finite(), "N", "a dead load at the tip, y component"),
         field("base", &S::base, "", "pinned (free to turn, no moment) or clamped (at base_angle)"),
-        field("base_angle", &S::base_angle, Range::finite(), "rad", "the clamped base's angle"),
+        field("base_angle", &S::base_angle, Range::finite(), "rad", "the clamped base's angle, and the angle of the cables' eyelets at the base"),
         field("elements", &S::elements, Range::count(2, 100000), "", "elements along the rod"),
         field("cable_offset", &S::cable_offset, Range::positive(), "m",
               "r_c: the two cables' distance from the backbone"),
@@ -228,12 +231,15 @@ class Rod {
   [[nodiscard]] double tip_angle(const RodState& x, const RodInput& input) const;
   /// The lumped mass of each entry of u: rho_A h at a node (h / 2 at the ends), I_rho h at an angle.
   [[nodiscard]] const Eigen::VectorXd& masses() const { return mass_; }
+  /// Whether two elements that do not share a node cross (the backbone's polyline meets itself).
+  [[nodiscard]] bool self_intersects(const RodState& x) const;
   /// Node i's position.
   [[nodiscard]] Eigen::Vector2d node(const RodState& x, int i) const { return x.u.segment<2>(x_index(i)); }
 
   /// Cable a's and b's lengths from the base to their anchor on the last element, to first order
-  /// in the offset: L = sum_e h nu_{e,1} -+ r_c (theta_{N-1} - theta_b), theta_b = theta_0 pinned,
-  /// base_angle clamped.
+  /// in the offset: L = sum_e h nu_{e,1} -+ r_c (theta_{N-1} - base_angle), from their eyelets at
+  /// the base, which are fixed in the world at base_angle (pinned or clamped: the cables' reaction
+  /// is on the world, the rod sees the couple at the tip and their compression).
   [[nodiscard]] Eigen::Vector2d cable_lengths(const RodState& x) const;
   /// The residual of the step from (u0, v0) to u1 (generalised forces, N and N m), and of the
   /// statics (u0 = u1, no inertia): exposed for the tests of the scheme's identities.
@@ -293,6 +299,114 @@ class RodStepper {
 /// compression (no c q term: it follows the director), and the angles' size (sin q against q).
 /// The design model's base condition q_s(0) = 0 is the pinned base's.
 PlantCoefficients design_coefficients(const RodParameters& p);
+
+/// The plant a loop is simulated on: the design model's linear equation (the grid's finite
+/// differences or spectral elements) or the planar rod (RodModel).
+enum class PlantModel { linear, rod };
+/// The names of PlantModel's values.
+template <>
+struct EnumNames<PlantModel> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{PlantModel::linear, "linear"},
+                                    std::pair{PlantModel::rod, "rod"}};
+};
+/// How a law's torque reaches the rod: as a couple at the tip, or as two cables' tensions
+/// (allocate_cables: a pretension plus the difference, saturated).
+enum class RodActuator { couple, cables };
+/// The names of RodActuator's values.
+template <>
+struct EnumNames<RodActuator> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{RodActuator::couple, "couple"},
+                                    std::pair{RodActuator::cables, "cables"}};
+};
+
+/// A segment's plant as a rod (MATH.md §13): the rod whose design model is the segment's simulated
+/// plant (rod_parameters), with what that model leaves out given here, the mass ratio, the shear
+/// and extension stiffness, gravity and the cables.
+struct RodModel {
+  PlantModel model = PlantModel::linear;
+  double mass_ratio = 1e-3;
+  double stiffness = 1e4;
+  int elements = 40;
+  int substeps = 1;
+  double gravity = 0.0;
+  double gravity_angle = -0.5 * std::numbers::pi;
+  RodActuator actuator = RodActuator::couple;
+  double cable_offset = 0.01;
+  double cable_pretension = 0.0;
+  double cable_max_tension = 100.0;
+  double angle_limit = 3.0;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<RodModel>& fields() {
+    using S = RodModel;
+    static const FieldTable<S> table = {
+        field("model", &S::model, "", "the plant simulated: linear (the design model's equation) or rod"),
+        field("mass_ratio", &S::mass_ratio, Range::positive(), "",
+              "rho_A l^2 / I_rho: translational against rotary inertia (0 in the design model)"),
+        field("stiffness", &S::stiffness, Range::positive(), "",
+              "GA l^2 / EI = EA l^2 / EI: shear and extension against bending (infinite in the design model)"),
+        field("elements", &S::elements, Range::count(2, 100000), "", "the rod's elements"),
+        field("substeps", &S::substeps, Range::count(1, 10000), "", "rod steps per time step"),
+        field("gravity", &S::gravity, Range::nonnegative(), "m/s^2", "gravity's magnitude"),
+        field("gravity_angle", &S::gravity_angle, Range::finite(), "rad",
+              "gravity's direction from the straight rod's axis (-pi/2: down, the rod horizontal)"),
+        field("actuator", &S::actuator, "", "the torque as a tip couple, or as two cables' tensions"),
+        field("cable_offset", &S::cable_offset, Range::positive(), "m",
+              "r_c: the two cables' distance from the backbone"),
+        field("cable_pretension", &S::cable_pretension, Range::nonnegative(), "N",
+              "each cable's tension at zero couple"),
+        field("cable_max_tension", &S::cable_max_tension, Range::positive(), "N",
+              "F_max: a cable's largest tension (>= cable_pretension)"),
+        field("angle_limit", &S::angle_limit, Range::positive(), "rad",
+              "the run is lost (status diverged) when an angle of the rod passes it"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "RodModel";  ///< as messages name the type
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  void validate(const std::string& prefix = "rod") const;
+};
+
+/// The rod whose design model (design_coefficients) is `plant`: EI = 1 / d, I_rho = EI / a,
+/// b1 = -b I_rho, a dead compression P = c I_rho at the tip (tip_force_x = -P), rho_A = mass_ratio
+/// I_rho / l^2, GA = EA = stiffness EI / l^2, translational damping at the rotational rate
+/// (c_t = -b rho_A), a pinned base, and the model's gravity and cables. Throws FieldError naming
+/// "<prefix>.<field>" for an invalid model, and for a plant the rod cannot be (a <= 0 or d <= 0).
+RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& model,
+                             const std::string& prefix = "rod");
+
+/// What a loop simulated on the rod records beside the design model's series (SimulationResult::rod):
+/// at every recorded time the rod's energy and the cables' tensions, and when the cables went slack
+/// or saturated.
+struct RodRecord {
+  std::vector<double> energy;
+  std::vector<double> tension_a;
+  std::vector<double> tension_b;
+  long long slack_samples = 0;
+  long long saturated_samples = 0;
+  double first_slack = std::numeric_limits<double>::quiet_NaN();
+  double first_saturated = std::numeric_limits<double>::quiet_NaN();
+  double largest_angle = 0.0;
+  std::vector<std::pair<double, std::vector<double>>> backbones;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = RodRecord;
+    return std::tuple{
+        member("energy", &R::energy, "J", "Rod::energy at each recorded time"),
+        member("tension_a", &R::tension_a, "N", "cable a's tension at each recorded time (0 with a couple)"),
+        member("tension_b", &R::tension_b, "N", "cable b's tension"),
+        member("slack_samples", &R::slack_samples, "",
+               "samples at which a cable went slack (allocate_cables)"),
+        member("saturated_samples", &R::saturated_samples, "", "samples at which a cable saturated"),
+        member("first_slack", &R::first_slack, "s", "the first such sample's time (NaN: never)"),
+        member("first_saturated", &R::first_saturated, "s", "the first saturated sample's time (NaN: never)"),
+        member("largest_angle", &R::largest_angle, "rad", "the largest |angle| of the rod over the run"),
+        member("backbones", &R::backbones, "m",
+               "(t, x_0, y_0, x_1, y_1, ...): the nodes at the shape times")};
+  }
+};
 
 /// The design model's coefficients fitted to the rod's own motion (identify_coefficients).
 struct IdentifiedCoefficients : Outcome {

@@ -51,6 +51,13 @@ void SegmentSpec::validate(const std::string& prefix) const {
     true_plant->validate(name("true_plant"));
     if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal the model's l");
   }
+  rod.validate(name("rod"));
+  if (rod.model == PlantModel::rod) {
+    if (!taper.is_uniform())
+      throw FieldError(name("rod.model"), "= rod simulates a uniform segment; a tapered one (taper.*) is not "
+                                          "available on the rod");
+    (void)rod_parameters(true_plant ? *true_plant : plant, rod, name("rod"));
+  }
 }
 
 namespace {

@@ -14,44 +14,18 @@
 #include "hyperarm/rules.hpp"
 #include "core/timer.hpp"
 #include "plant_rows.hpp"
+#include "record.hpp"
 
 namespace hyperarm {
 namespace {
 
+using detail::all_finite;
+using detail::plan_steps;
+using detail::Recorder;
+using detail::series_metrics;
+using detail::StepPlan;
+
 std::string exact_scheme() { return member_name<SimulationOptions>("scheme") + " = exact"; }
-
-// The steps of a run: dt rounded so that a whole number of steps spans t_end.
-struct StepPlan {
-  long long steps = 0;
-  double dt = 0.0;
-  long long every = 1;  // record every this many steps
-};
-// Every number a simulation reports is finite, else it is a numerical failure, not a success (the
-// settling time is NaN by design when the run did not settle: settled says so).
-bool all_finite(const SimulationResult& r) {
-  for (double v : {r.ise, r.effort, r.observer_ise, r.max_abs_tau, r.overshoot, r.final_error,
-                   r.observer_decay_rate})
-    if (!std::isfinite(v)) return false;
-  return true;
-}
-
-// The whole steps of dt in t_end (at least 1) and the recording stride, computed in floating point
-// first so that no ratio overflows an integer; refused above `max_steps` before any work.
-StepPlan plan_steps(const SimulationOptions& o) {
-  const double steps = std::max(1.0, std::round(o.t_end / o.dt));
-  if (!(steps <= o.max_steps))
-    throw FieldError(member_name<SimulationOptions>("dt"),
-                     "gives t_end / dt = " + format_number(o.t_end) + " / " + format_number(o.dt) + " = " +
-                         format_number(o.t_end / o.dt) + " steps, above " +
-                         member_name<SimulationOptions>("max_steps") + " = " + format_number(o.max_steps) +
-                         " (take a larger dt, or raise max_steps)");
-  StepPlan p;
-  p.steps = static_cast<long long>(steps);
-  p.dt = o.t_end / static_cast<double>(p.steps);
-  const double every = std::clamp(std::round(o.output_interval / p.dt), 1.0, steps);
-  p.every = static_cast<long long>(every);
-  return p;
-}
 
 // The sensors and the actuator: noise on y, zero-order hold of y and tau over a sampling period,
 // saturation. With continuous noise-free sensing and no saturation the loop is linear and its
@@ -137,69 +111,6 @@ class InputPath {
   UserLaw law_;
   double n0_ = 0.0, nl_ = 0.0, y0_ = 0.0, yl_ = 0.0, tau_held_ = 0.0, next_sample_ = 0.0, t_ = 0.0;
 };
-
-// The record of a run: samples of the sensors, torque and error norms, and profiles at the
-// requested times.
-class Recorder {
- public:
-  Recorder(const ClosedLoop& loop, const SimulationOptions& o, double dt, SimulationResult& res)
-      : loop_(loop), dt_(dt), res_(res), shape_times_(o.shape_times) {
-    std::sort(shape_times_.begin(), shape_times_.end());
-  }
-  double tracking_error(const Eigen::VectorXd& x) const {
-    const Eigen::VectorXd& qr = loop_.reference();
-    const auto& w = loop_.weights();
-    double acc = 0.0;
-    for (int j = 0; j < loop_.nodes(); ++j) acc += w[j] * (x(j) - qr(j)) * (x(j) - qr(j));
-    return std::sqrt(acc);
-  }
-  double observer_error(const Eigen::VectorXd& x) const {
-    const int n = loop_.nodes();
-    const auto& w = loop_.weights();
-    double acc = 0.0;
-    for (int j = 0; j < n; ++j) acc += w[j] * (x(j) - x(n + j)) * (x(j) - x(n + j));
-    return std::sqrt(acc);
-  }
-  void record(double t, const Eigen::VectorXd& x, double tau) {
-    const int n = loop_.nodes(), N = n - 1;
-    res_.series.push_back({.t = t,
-                           .q0 = x(0),
-                           .ql = x(N),
-                           .qh0 = x(n),
-                           .qhl = x(n + N),
-                           .tau = tau,
-                           .observer_error = observer_error(x),
-                           .tracking_error = tracking_error(x)});
-    while (next_shape_ < shape_times_.size() && shape_times_[next_shape_] <= t + 0.5 * dt_) {
-      res_.shapes.emplace_back(t, std::vector<double>(x.data(), x.data() + n));
-      ++next_shape_;
-    }
-  }
-
- private:
-  const ClosedLoop& loop_;
-  double dt_;
-  SimulationResult& res_;
-  std::vector<double> shape_times_;
-  std::size_t next_shape_ = 0;
-};
-
-// Settling time, overshoot and the observer decay fit, from the recorded series.
-void series_metrics(const ClosedLoop& loop, double t_end, SimulationResult& res) {
-  const double qr_tip = loop.reference()(loop.nodes() - 1);
-  std::vector<double> t, tip, obs;
-  for (const auto& s : res.series) {
-    t.push_back(s.t);
-    tip.push_back(s.ql - qr_tip);
-    obs.push_back(s.observer_error);
-  }
-  res.settling_time = settling_time(t, tip);
-  res.settled = !std::isnan(res.settling_time);
-  res.overshoot = overshoot(tip);
-  res.final_error = res.series.back().tracking_error;
-  res.observer_decay_rate = decay_rate(t, obs, 0.25 * t_end);
-  res.predicted_decay_rate = loop.observer().predicted_decay_rate;
-}
 
 // ---- the exact path: x(t) = x* + V e^{Lambda t} c for the linear loop x' = M x + f, with
 // x* = -M^{-1} f and c = V^{-1} (x(0) - x*); every cost an exact integral of a quadratic form.
@@ -355,6 +266,17 @@ SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested) {
   return {TimeScheme::exact, "auto: the loop is linear"};
 }
 
+namespace {
+// The loop on the rod (rod_loop.cpp), which is stepped.
+SimulationResult on_rod(const ClosedLoop& loop, const SimulationOptions& o) {
+  if (o.scheme != TimeScheme::automatic && o.scheme != TimeScheme::crank_nicolson)
+    throw FieldError(
+        member_name<SimulationOptions>("scheme"),
+        "= " + to_string(o.scheme) + " needs the linear plant; on the rod the loop is stepped: use auto");
+  return detail::simulate_on_rod(loop, o);
+}
+}  // namespace
+
 SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   o.validate();
   if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
@@ -368,6 +290,7 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
   if (o.law && o.scheme == TimeScheme::exact)
     throw FieldError(member_name<SimulationOptions>("scheme"),
                      "= exact needs a linear loop; a law of one's own (SimulationOptions::law) is stepped");
+  if (loop.spec().rod.model == PlantModel::rod) return on_rod(loop, o);
   if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
   auto [scheme, reason] = choose_scheme(loop, o.scheme);
   if (o.law && scheme == TimeScheme::exact) {

@@ -16,6 +16,41 @@ PlantCoefficients design_coefficients(const RodParameters& p) {
       {.EI = p.EI, .I_rho = p.I_rho, .b1 = p.b1, .c1 = p.tip_force_x, .l = p.l});
 }
 
+void RodModel::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (!(cable_max_tension >= cable_pretension))
+    throw FieldError(field_name(prefix, "cable_max_tension"),
+                     "must be >= " + field_name(prefix, "cable_pretension") + " = " +
+                         format_number(cable_pretension) + ", got " + format_number(cable_max_tension));
+}
+
+RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& m, const std::string& prefix) {
+  m.validate(prefix);
+  if (!(plant.a > 0.0) || !(plant.d > 0.0))
+    throw FieldError(field_name(prefix, "model"),
+                     "= rod needs a plant with a > 0 and d > 0 (EI = 1 / d, I_rho = "
+                     "EI / a), got a = " +
+                         format_number(plant.a) + ", d = " + format_number(plant.d));
+  RodParameters p;
+  p.l = plant.l;
+  p.EI = 1.0 / plant.d;
+  p.I_rho = p.EI / plant.a;
+  p.b1 = -plant.b * p.I_rho;
+  p.tip_force_x = -plant.c * p.I_rho;
+  p.rho_A = m.mass_ratio * p.I_rho / (p.l * p.l);
+  p.c_t = -plant.b * p.rho_A;
+  p.GA = p.EA = m.stiffness * p.EI / (p.l * p.l);
+  p.gravity = m.gravity;
+  p.gravity_angle = m.gravity_angle;
+  p.base = RodBase::pinned;
+  p.elements = m.elements;
+  p.cable_offset = m.cable_offset;
+  p.cable_pretension = m.cable_pretension;
+  p.cable_max_tension = m.cable_max_tension;
+  p.validate(prefix);
+  return p;
+}
+
 namespace {
 
 // The element angles of a run, one row per step (the start included).

@@ -123,11 +123,10 @@ void potential_gradient(const RodParameters& p, const VectorXd& mass, const Vec<
   }
   g(Rod::x_index(N)) -= p.tip_force_x;
   g(Rod::x_index(N) + 1) -= p.tip_force_y;
-  // The couple, and the cables' r_c (a - b) at their anchor on the last element; with a pinned base
-  // the cables' reaction turns the first element back (they run on to actuators below it).
+  // The couple, and the cables' r_c (a - b) at their anchor on the last element; their reaction
+  // is on the eyelets at the base, fixed in the world (at base_angle), not on the rod.
   const double cables = p.cable_offset * (in.cable_a - in.cable_b);
   g(Rod::angle_index(N - 1)) -= in.tip_couple + cables;
-  if (p.base == RodBase::pinned) g(Rod::angle_index(0)) += cables;
 }
 
 // The step's residual (rod.hpp's step_residual), dt = 0 for the statics.
@@ -205,8 +204,7 @@ Eigen::Vector2d Rod::cable_lengths(const RodState& x) const {
     const Eigen::Vector2d d = (node(x, e + 1) - node(x, e)) / h;
     stretched += h * (std::cos(t) * d.x() + std::sin(t) * d.y());
   }
-  const double start = p_.base == RodBase::pinned ? x.u(angle_index(0)) : p_.base_angle;
-  const double turn = p_.cable_offset * (x.u(angle_index(N - 1)) - start);
+  const double turn = p_.cable_offset * (x.u(angle_index(N - 1)) - p_.base_angle);
   return {stretched - turn, stretched + turn};
 }
 
@@ -396,6 +394,32 @@ double Rod::base_angle(const RodState& x) const {
 double Rod::tip_angle(const RodState& x, const RodInput& input) const {
   const double moment = input.tip_couple + p_.cable_offset * (input.cable_a - input.cable_b);
   return x.u(angle_index(p_.elements - 1)) + 0.5 * h() * moment / p_.EI;
+}
+
+namespace {
+// The signed area of (a, b, c), twice.
+double orientation(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+// Whether the closed segments pq and rs meet (proper crossings and touching alike).
+bool segments_meet(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
+                   const Eigen::Vector2d& s) {
+  const double d1 = orientation(r, s, p), d2 = orientation(r, s, q), d3 = orientation(p, q, r),
+               d4 = orientation(p, q, s);
+  return ((d1 > 0) != (d2 > 0) || d1 == 0 || d2 == 0) && ((d3 > 0) != (d4 > 0) || d3 == 0 || d4 == 0) &&
+         std::max(std::min(p.x(), q.x()), std::min(r.x(), s.x())) <=
+             std::min(std::max(p.x(), q.x()), std::max(r.x(), s.x())) &&
+         std::max(std::min(p.y(), q.y()), std::min(r.y(), s.y())) <=
+             std::min(std::max(p.y(), q.y()), std::max(r.y(), s.y()));
+}
+}  // namespace
+
+bool Rod::self_intersects(const RodState& x) const {
+  const int N = p_.elements;
+  for (int e = 0; e < N; ++e)
+    for (int f = e + 2; f < N; ++f)
+      if (segments_meet(node(x, e), node(x, e + 1), node(x, f), node(x, f + 1))) return true;
+  return false;
 }
 
 }  // namespace hyperarm

@@ -1,0 +1,185 @@
+// The closed loop with the rod as its plant (SegmentSpec::rod, simulate()): the bridge's inverse,
+// the loop against the rod stepped by hand and against the linear loop at small angles, the cables'
+// record, the losses and the bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/rod.hpp"
+
+namespace hyperarm {
+namespace {
+
+// The default segment at `scale` times its set point and initial shape, on the rod.
+SegmentSpec on_rod(double scale, int elements = 40) {
+  SegmentSpec spec = default_scenario();
+  spec.reference.tip_angle *= scale;
+  const auto shape = spec.initial_shape;
+  spec.initial_shape = [shape, scale](double s) { return scale * shape(s); };
+  spec.N = 48;
+  spec.rod.model = PlantModel::rod;
+  spec.rod.mass_ratio = 1e-4;
+  spec.rod.elements = elements;
+  return spec;
+}
+
+SimulationOptions run(double t_end, double dt = 0.01) {
+  SimulationOptions o;
+  o.t_end = t_end;
+  o.dt = dt;
+  return o;
+}
+
+TEST(RodLoop, RodParametersInvertTheDesignCoefficients) {
+  const PlantCoefficients plant{.a = 2.5, .b = -0.3, .c = 1.7, .d = 0.4, .l = 0.8};
+  RodModel m;
+  m.mass_ratio = 0.02;
+  m.stiffness = 500.0;
+  const RodParameters p = rod_parameters(plant, m);
+  const PlantCoefficients back = design_coefficients(p);
+  EXPECT_NEAR(back.a, plant.a, 1e-14);
+  EXPECT_NEAR(back.b, plant.b, 1e-14);
+  EXPECT_NEAR(back.c, plant.c, 1e-14);
+  EXPECT_NEAR(back.d, plant.d, 1e-14);
+  EXPECT_EQ(back.l, plant.l);
+  EXPECT_NEAR(p.rho_A * p.l * p.l / p.I_rho, m.mass_ratio, 1e-15);
+  EXPECT_NEAR(p.GA * p.l * p.l / p.EI, m.stiffness, 1e-10);
+  EXPECT_NEAR(p.c_t / p.rho_A, p.b1 / p.I_rho, 1e-14);  // both at the rate -b
+  EXPECT_EQ(p.base, RodBase::pinned);
+}
+
+TEST(RodLoop, WithoutALawTheLoopIsTheRodSteppedAlone) {
+  // A law of one's own that returns a fixed couple: the loop's tip is the rod's, stepped by hand.
+  SegmentSpec spec = on_rod(0.01, 20);
+  SimulationOptions o = run(2.0);
+  o.law = [](const LawReading&) { return 1e-3; };
+  const SimulationResult r = simulate(ClosedLoop(spec), o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Rod rod(rod_parameters(spec.plant, spec.rod));
+  RodState x = rod.from_angles(spec.initial_shape);
+  RodStepper stepper(rod);
+  double worst = 0.0;
+  std::size_t k = 0;
+  for (int step = 1; step <= 200; ++step) {
+    ASSERT_TRUE(stepper.step(x, 0.01, 1e-3).ok());
+    if (step % 5 == 0) {
+      ++k;
+      ASSERT_NEAR(r.series[k].t, x.t, 1e-12);
+      worst = std::max(worst, std::abs(r.series[k].ql - rod.tip_angle(x, 1e-3)));
+      worst = std::max(worst, std::abs(r.series[k].q0 - rod.base_angle(x)));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_NEAR(r.rod.energy.back(), rod.energy(x), 1e-12);
+}
+
+TEST(RodLoop, AtSmallAnglesTheRodLoopApproachesTheLinearLoop) {
+  // At 1/100 of the default set point, mass ratio 1e-4: the built-in law on the rod against the
+  // same law on the finite-difference plant. The transient's largest difference falls as the rod's
+  // elements grow (6.4 % of the peak at 40, measured); the set point and the observer's decay rate
+  // (b/2 = 0.25 predicted) are kept at 40.
+  SegmentSpec spec = on_rod(0.01);
+  SegmentSpec linear = spec;
+  linear.rod.model = PlantModel::linear;
+  const SimulationResult a = simulate(ClosedLoop(linear), run(20.0));
+  ASSERT_TRUE(a.ok()) << a.message;
+  double peak = 0.0;
+  for (const auto& s : a.series) peak = std::max(peak, std::abs(s.ql));
+  std::vector<double> gap, decay;
+  for (int elements : {10, 40}) {
+    spec.rod.elements = elements;
+    const SimulationResult b = simulate(ClosedLoop(spec), run(20.0));
+    ASSERT_TRUE(b.ok()) << b.message;
+    ASSERT_EQ(a.series.size(), b.series.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < a.series.size(); ++k)
+      worst = std::max(worst, std::abs(a.series[k].ql - b.series[k].ql));
+    gap.push_back(worst / peak);
+    decay.push_back(b.observer_decay_rate);
+    EXPECT_NEAR(b.series.back().ql, a.series.back().ql, 0.05 * std::abs(a.series.back().ql));
+  }
+  // The observer's decay on the rod: 0.192 at 10 elements, 0.240 at 40 (measured).
+  EXPECT_NEAR(decay[1], a.observer_decay_rate, 0.05 * a.observer_decay_rate);
+  EXPECT_LT(std::abs(decay[1] - a.observer_decay_rate), std::abs(decay[0] - a.observer_decay_rate));
+  EXPECT_LT(gap[1], 0.1);
+  EXPECT_LT(gap[1], gap[0]);
+}
+
+TEST(RodLoop, CablesCarryTheCoupleAndTheRecordSaysWhenOneWentSlackOrSaturated) {
+  SegmentSpec spec = on_rod(0.01, 20);
+  spec.rod.actuator = RodActuator::cables;
+  spec.rod.cable_offset = 0.02;
+  spec.rod.cable_pretension = 50.0;
+  const SimulationResult r = simulate(ClosedLoop(spec), run(5.0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (std::size_t k = 0; k < r.series.size(); ++k) {
+    EXPECT_NEAR(spec.rod.cable_offset * (r.rod.tension_a[k] - r.rod.tension_b[k]), r.series[k].tau, 1e-12);
+    EXPECT_NEAR(r.rod.tension_a[k] + r.rod.tension_b[k], 2.0 * spec.rod.cable_pretension, 1e-9);
+  }
+  EXPECT_EQ(r.rod.slack_samples, 0);
+  EXPECT_TRUE(std::isnan(r.rod.first_slack));
+  // No pretension: one cable is slack whenever the couple is not zero; a low maximum saturates.
+  spec.rod.cable_pretension = 0.0;
+  spec.rod.cable_max_tension = 0.01;
+  const SimulationResult s = simulate(ClosedLoop(spec), run(5.0));
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(s.rod.slack_samples, s.steps);  // a sample at the start of every step
+  EXPECT_EQ(s.rod.first_slack, 0.0);
+  EXPECT_GT(s.rod.saturated_samples, 0);
+  EXPECT_GE(s.rod.first_saturated, 0.0);
+  for (std::size_t k = 0; k < s.series.size(); ++k)
+    EXPECT_LE(std::max(s.rod.tension_a[k], s.rod.tension_b[k]), 0.01);
+}
+
+TEST(RodLoop, ALostRodIsAStatusNamingTheLimitAndTheTime) {
+  // The default set point is beyond what the default design holds on the rod (MATH.md §13).
+  SegmentSpec spec = on_rod(1.0, 20);
+  spec.rod.angle_limit = 1.5;
+  const SimulationResult r = simulate(ClosedLoop(spec), run(30.0));
+  EXPECT_EQ(r.status, Status::diverged);
+  EXPECT_NE(r.message.find("rod.angle_limit = 1.5 rad at t = "), std::string::npos) << r.message;
+  EXPECT_GT(r.rod.largest_angle, 1.5);
+  EXPECT_FALSE(r.series.empty());
+}
+
+TEST(RodLoop, SelfIntersectionIsTheBackbonesOwnGeometry) {
+  RodParameters p;
+  p.elements = 64;
+  const Rod rod(p);
+  // theta = k s: an arc of angle k; it closes on itself at k = 2 pi and overlaps beyond.
+  EXPECT_FALSE(rod.self_intersects(rod.from_angles([](double s) { return std::numbers::pi * s; })));
+  EXPECT_FALSE(rod.self_intersects(rod.from_angles([](double s) { return 1.9 * std::numbers::pi * s; })));
+  EXPECT_TRUE(rod.self_intersects(rod.from_angles([](double s) { return 2.2 * std::numbers::pi * s; })));
+  EXPECT_FALSE(rod.self_intersects(rod.straight(0.3)));
+}
+
+TEST(RodLoop, BadInputNamesTheKey) {
+  SegmentSpec spec = on_rod(0.01);
+  spec.rod.mass_ratio = -1.0;
+  try {
+    spec.validate();
+    FAIL() << "accepted a negative mass ratio";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "rod.mass_ratio");
+  }
+  spec = on_rod(0.01);
+  spec.rod.cable_pretension = 5.0;
+  spec.rod.cable_max_tension = 1.0;
+  EXPECT_THROW(spec.validate(), FieldError);
+  spec = on_rod(0.01);
+  spec.taper.law = TaperLaw::cone;
+  try {
+    spec.validate();
+    FAIL() << "accepted a tapered segment on the rod";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "rod.model");
+  }
+  SimulationOptions o = run(1.0);
+  o.scheme = TimeScheme::exact;
+  EXPECT_THROW((void)simulate(ClosedLoop(on_rod(0.01)), o), FieldError);
+}
+
+}  // namespace
+}  // namespace hyperarm
