@@ -51,6 +51,7 @@ add_library(hyperarm
   src/rod/rod.cpp
   src/rod/reduction.cpp
   src/rod/rod_loop.cpp
+  src/rod/rod_plant.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

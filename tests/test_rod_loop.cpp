@@ -6,7 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "hyperarm/arm.hpp"
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/environment.hpp"
 #include "hyperarm/rod.hpp"
 
 namespace hyperarm {
@@ -179,6 +181,76 @@ TEST(RodLoop, BadInputNamesTheKey) {
   SimulationOptions o = run(1.0);
   o.scheme = TimeScheme::exact;
   EXPECT_THROW((void)simulate(ClosedLoop(on_rod(0.01)), o), FieldError);
+}
+
+TEST(RodLoop, TheArmSteppedFromOutsideIsSimulateOnTheRod) {
+  // The built-in law stepped through ArmSimulation at T = dt gives simulate()'s run with the
+  // sensors sampled at T, to rounding; copies step alike, alone or together.
+  SegmentSpec spec = on_rod(0.1, 20);
+  spec.sensors.sample_period = 0.01;
+  const SimulationResult sim = simulate(ClosedLoop(spec), run(3.0));
+  ASSERT_TRUE(sim.ok()) << sim.message;
+  ArmSimulation arm({spec}, {.sample_period = 0.01});
+  ASSERT_TRUE(arm.ok()) << arm.message();
+  arm.reset();
+  ArmSimulation a(arm), b(arm);
+  double worst = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    arm.step(arm.builtin_torques());
+    if ((k + 1) % 5 == 0) {
+      const TimeSample& s = sim.series[static_cast<std::size_t>((k + 1) / 5)];
+      ASSERT_NEAR(arm.time(), s.t, 1e-12);
+      worst = std::max({worst, std::abs(arm.state(0).back() - s.ql), std::abs(arm.estimate(0).back() - s.qhl),
+                        std::abs(arm.applied_torques()[0] - s.tau)});
+    }
+    const std::vector<double> ta = a.builtin_torques(), tb = b.builtin_torques();
+    std::vector<ArmSimulation*> arms{&a, &b};
+    std::vector<std::span<const double>> taus{ta, tb};
+    ArmSimulation::step(arms, taus);
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_EQ(a.state(0), arm.state(0));
+  EXPECT_EQ(b.estimate(0), arm.estimate(0));
+  // The readings are the rod's end angles at the sample.
+  EXPECT_NEAR(arm.sensors()[0].y0, arm.state(0).front(), 1e-15);
+  EXPECT_NEAR(arm.sensors()[0].yl, arm.state(0).back(), 1e-15);
+}
+
+TEST(RodLoop, AnArmLostOnTheRodSaysWhichSegmentAndWhen) {
+  SegmentSpec spec = on_rod(1.0, 20);
+  spec.rod.angle_limit = 1.5;
+  ArmSimulation arm({spec}, {.sample_period = 0.01});
+  arm.reset();
+  for (int k = 0; k < 3000 && arm.ok(); ++k) arm.step(arm.builtin_torques());
+  EXPECT_EQ(arm.status(), Status::diverged);
+  EXPECT_NE(arm.message().find("segment 1: the rod's angle passed rod.angle_limit = 1.5 rad at t = "),
+            std::string::npos)
+      << arm.message();
+  EXPECT_THROW(arm.step(arm.applied_torques()), std::logic_error);
+  arm.reset();  // and it starts again
+  EXPECT_TRUE(arm.ok());
+}
+
+TEST(RodLoop, TheEnvironmentOnTheRodEpisodesAndRandomises) {
+  EnvOptions o;
+  o.episode_steps = 200;
+  o.randomize_a = 0.2;
+  ArmEnv env({on_rod(0.1, 20)}, o);
+  std::vector<double> obs(static_cast<std::size_t>(env.observation_size()));
+  env.reset(3, obs.data());
+  const double tip0 = env.arm().state(0).back();
+  EXPECT_NEAR(obs[1], tip0, 1e-15);  // the tip sensor, noise-free
+  double total = 0.0;
+  int steps = 0;
+  for (bool done = false; !done; ++steps) {
+    const double tau = env.arm().builtin_torques()[0];
+    const EnvStep r = env.step(&tau, obs.data());
+    total += r.reward;
+    done = r.terminated || r.truncated;
+  }
+  EXPECT_EQ(steps, 200);
+  EXPECT_TRUE(std::isfinite(total));
+  EXPECT_NE(env.truth(0).a, on_rod(0.1).plant.a);  // a drawn for the episode: the rod built from it
 }
 
 }  // namespace

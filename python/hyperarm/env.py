@@ -79,8 +79,19 @@ def _box(low, high, shape):
 _RANDOMIZED = ("a", "b", "c", "d")
 
 
-def _segments(scenario):
-    return list(scenario.arm) or [scenario.segment]
+PLANTS = ("linear", "rod")
+
+
+def _segments(scenario, plant=None):
+    """The scenario's segments, each simulated on `plant` ('linear' or 'rod'; None = its plant.model)."""
+    segments = list(scenario.arm) or [scenario.segment]
+    if plant is None:
+        return segments
+    if plant not in PLANTS:
+        raise ValueError("plant must be one of %s, got %r" % (", ".join(PLANTS), plant))
+    for s in segments:
+        s.rod.model = plant
+    return segments
 
 
 def _options(scenario, observe, episode_steps, sample_period, dt, torque_limit, sensor_noise, randomize, weights,
@@ -155,13 +166,16 @@ class ArmEnv(_EnvBase):
     max_angle: terminated when max |q| exceeds it [rad] (default DIVERGENCE_ANGLE; math.inf =
         only a non-finite state terminates).
     render_mode: None (the default) or 'rgb_array'.
+    plant: the plant each segment is simulated on, 'linear' (the design model's equation) or 'rod'
+        (the planar rod, with the scenario's rod.* keys: MATH.md section 13); None = the scenario's
+        plant.model. The design, the observation and the reward are the same on either.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, scenario=None, observe="sensors", episode_steps=500, sample_period=None, dt=None,
                  torque_limit=None, sensor_noise=None, randomize=None, weights=None, max_angle=DIVERGENCE_ANGLE,
-                 reward="tuning", render_mode=None, render_size=(240, 240)):
+                 reward="tuning", render_mode=None, render_size=(240, 240), plant=None):
         if observe not in OBSERVATIONS:
             raise ValueError("observe must be one of %s, got %r" % (", ".join(OBSERVATIONS), observe))
         if render_mode not in (None, "rgb_array"):
@@ -176,7 +190,8 @@ class ArmEnv(_EnvBase):
         self.sample_period = float(self.options["sample_period"])
         self.torque_limit = float(self.options["torque_limit"])
         self.randomize = dict(randomize or {})
-        self._env = _core.ArmEnvCore(_segments(self.scenario), **self.options)
+        self.plant = plant
+        self._env = _core.ArmEnvCore(_segments(self.scenario, plant), **self.options)
         n = self._env.action_size
         self.action_space = _box(-self.torque_limit, self.torque_limit, (n,))
         self.observation_space = _box(-np.inf, np.inf, (self._env.observation_size,))
@@ -295,14 +310,15 @@ class VectorArmEnv(_VectorBase):
     where an episode ended) and info['final_info'] / info['_final_info'] the same way, as
     gymnasium's vector envs give them. Where gymnasium is importable this is a
     gymnasium.vector.VectorEnv with gymnasium's Box spaces: single_observation_space,
-    single_action_space, and their batches observation_space and action_space."""
+    single_action_space, and their batches observation_space and action_space. plant: as ArmEnv's
+    ('linear', 'rod' or None for the scenario's plant.model)."""
 
     metadata = {"autoreset_mode": "same-step", "render_modes": []}
     render_mode = None
 
     def __init__(self, scenario=None, num_envs=8, threads=0, observe="sensors", episode_steps=500,
                  sample_period=None, dt=None, torque_limit=None, sensor_noise=None, randomize=None, weights=None,
-                 max_angle=DIVERGENCE_ANGLE, reward="tuning"):
+                 max_angle=DIVERGENCE_ANGLE, reward="tuning", plant=None):
         if observe not in OBSERVATIONS:
             raise ValueError("observe must be one of %s, got %r" % (", ".join(OBSERVATIONS), observe))
         self.scenario = scenario if scenario is not None else _core.load_config(None, [])
@@ -313,7 +329,7 @@ class VectorArmEnv(_VectorBase):
             raise ValueError("num_envs must be a whole number >= 1, got %r" % (num_envs,))
         self.num_envs = num_envs
         self.torque_limit = float(self.options["torque_limit"])
-        self._env = _core.VectorArmEnvCore(_segments(self.scenario), num_envs, threads, **self.options)
+        self._env = _core.VectorArmEnvCore(_segments(self.scenario, plant), num_envs, threads, **self.options)
         first = self._env.env(0)
         self.single_observation_space = _box(-np.inf, np.inf, (first.observation_size,))
         self.single_action_space = _box(-self.torque_limit, self.torque_limit, (first.action_size,))

@@ -73,3 +73,52 @@ def test_bad_input_names_the_field():
     rod = ha.Rod()
     with pytest.raises(ValueError, match="cables only pull"):
         rod.step(rod.straight(), 1e-2, ha.RodInput(0.0, -1.0, 0.0))
+
+
+def small(*keys):
+    """The default scenario at a tenth of its set point and initial shape, with `keys`."""
+    return ha.load_config(None, ["reference.tip_angle=0.02", "initial.offset=0.01", "initial.bend=0.02",
+                                 "simulation.N=48", "rod.elements=20", "rod.mass_ratio=1e-4", *keys])
+
+
+def test_the_loop_on_the_rod_from_the_keys():
+    """plant.model = rod: simulate() steps the rod under the same design; at a tenth of the set
+    point it holds it as the linear loop does, and the rod's record comes with the run."""
+    rod, lin = small("plant.model=rod"), small()
+    r = ha.simulate(ha.ClosedLoop(rod.segment), t_end=20.0, dt=0.01)
+    a = ha.simulate(ha.ClosedLoop(lin.segment), t_end=20.0, dt=0.01)
+    assert r.ok and a.ok, r.message
+    assert r.series[-1].ql == pytest.approx(a.series[-1].ql, rel=0.02)
+    assert len(r.rod.energy) == len(r.series) and len(a.rod.energy) == 0
+    assert r.rod.slack_samples == 0 and math.isnan(r.rod.first_slack)
+    cables = small("plant.model=rod", "rod.actuator=cables", "rod.cable_pretension=50", "rod.cable_offset=0.02")
+    c = ha.simulate(ha.ClosedLoop(cables.segment), t_end=2.0, dt=0.01)
+    assert c.ok, c.message
+    tau = np.array([s.tau for s in c.series])
+    assert np.allclose(0.02 * (np.array(c.rod.tension_a) - np.array(c.rod.tension_b)), tau, atol=1e-12)
+    with pytest.raises(ValueError, match="rod.mass_ratio"):
+        small("plant.model=rod", "rod.mass_ratio=-1")
+
+
+def test_the_environment_on_the_rod():
+    """ArmEnv(plant='rod'): the same spaces and API; the vector env's k-th is ArmEnv reset with seed + k."""
+    sc = small()
+    env = ha.ArmEnv(sc, plant="rod", episode_steps=50)
+    lin = ha.ArmEnv(sc, episode_steps=50)
+    assert env.observation_space.shape == lin.observation_space.shape
+    o, _ = env.reset(seed=2)
+    ol, _ = lin.reset(seed=2)
+    assert o[1] == pytest.approx(ol[1], rel=0.05)  # the tip: the rod's element middles against the nodes
+    vec = ha.VectorArmEnv(sc, num_envs=2, plant="rod", episode_steps=50, randomize={"a": 0.2})
+    single = [ha.ArmEnv(sc, plant="rod", episode_steps=50, randomize={"a": 0.2}) for _ in range(2)]
+    obs, _ = vec.reset(seed=5)
+    for k, e in enumerate(single):
+        assert np.array_equal(e.reset(seed=5 + k)[0], obs[k])
+    for _ in range(20):
+        u = np.full((2, 1), 0.3)
+        obs, rew, *_ = vec.step(u)
+        for k, e in enumerate(single):
+            ok, rk, *_ = e.step(u[k])
+            assert np.array_equal(ok, obs[k]) and rk == rew[k]
+    with pytest.raises(ValueError, match="plant must be one of"):
+        ha.ArmEnv(sc, plant="cosserat")

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rod/rod_plant.hpp"
+
 namespace hyperarm {
 
 void ArmOptions::validate(const std::string& prefix) const {
@@ -26,12 +28,32 @@ struct ArmSimulation::Segment {
   explicit Segment(std::shared_ptr<const ClosedLoop> l) : loop(std::move(l)) {}
   std::shared_ptr<const ClosedLoop> loop;
   std::unique_ptr<TimeStepper> stepper;
+  std::unique_ptr<detail::RodPlant> rod;  // the plant as the rod (spec.rod.model = rod), else null
+  std::string lost;                       // why the rod's period failed ("" when it did not)
   Eigen::VectorXd x, f;
   std::mt19937_64 rng;
   std::normal_distribution<double> gauss{0.0, 1.0};
   [[nodiscard]] double noise() {
     const double s = loop->spec().sensors.noise;
     return s > 0.0 ? s * gauss(rng) : 0.0;
+  }
+  // The stepper, and the rod when the plant is one (the observer's rows stepped, the rod beside).
+  void build_plant(const PlantCoefficients& truth, double dt) {
+    rod.reset();
+    if (loop->spec().rod.model == PlantModel::rod) rod = std::make_unique<detail::RodPlant>(*loop, truth);
+    stepper = make_stepper(Stepper::crank_nicolson, rod ? rod->observer_matrix() : loop->open_matrix(), dt);
+  }
+  // One period on the rod from t0: the observer's steps and the rod's, then the rod's sample in x.
+  void advance_rod(int substeps, double dt, double t0) {
+    for (int k = 0; k < substeps && lost.empty(); ++k) {
+      stepper->step(t0 + k * dt, x, [this](double) -> const Eigen::VectorXd& { return f; });
+      lost = rod->advance(dt, loop->spec().rod.substeps);
+    }
+    rod->sample(x);
+    const double limit = loop->spec().rod.angle_limit;
+    if (lost.empty() && !(rod->largest_angle() <= limit))
+      lost = "the rod's angle passed rod.angle_limit = " + format_number(limit) +
+             " rad at t = " + format_number(rod->state().t);
   }
 };
 
@@ -51,7 +73,7 @@ ArmSimulation::ArmSimulation(std::vector<SegmentSpec> segments, const ArmOptions
     segments[i].validate(prefix);
     auto part = std::make_shared<Segment>(segments[i]);
     if (part->loop->ok()) {
-      part->stepper = make_stepper(Stepper::crank_nicolson, part->loop->open_matrix(), dt);
+      part->build_plant(part->loop->spec().true_plant.value_or(part->loop->spec().plant), dt);
       if (!part->stepper->ok() && status_ == Status::success) {
         status_ = part->stepper->status();
         message_ = (prefix.empty() ? "" : prefix + ": ") + part->stepper->message();
@@ -80,6 +102,7 @@ ArmSimulation::ArmSimulation(const ArmSimulation& other)
   for (const auto& p : other.parts_) {
     auto part = std::make_shared<Segment>(p->loop);
     if (p->stepper) part->stepper = p->stepper->clone();  // the factorisation shared
+    if (p->rod) part->rod = std::make_unique<detail::RodPlant>(*p->rod);
     part->x = p->x;
     part->rng = p->rng;
     part->gauss = p->gauss;
@@ -90,13 +113,14 @@ ArmSimulation::ArmSimulation(const ArmSimulation& other)
 void ArmSimulation::set_truth(int i, const PlantCoefficients& truth) {
   if (!built_) throw std::logic_error("ArmSimulation::set_truth: the arm was not built: " + message_);
   Segment& s = *part(i);
-  auto loop = std::make_shared<const ClosedLoop>(s.loop->with_truth(truth));
-  auto stepper = make_stepper(Stepper::crank_nicolson, loop->open_matrix(), step_size());
-  if (!stepper->ok())
+  Segment next(std::make_shared<const ClosedLoop>(s.loop->with_truth(truth)));
+  next.build_plant(truth, step_size());
+  if (!next.stepper->ok())
     throw std::runtime_error("ArmSimulation::set_truth: segment " + std::to_string(i + 1) + ": " +
-                             stepper->message());
-  s.loop = std::move(loop);
-  s.stepper = std::move(stepper);
+                             next.stepper->message());
+  s.loop = std::move(next.loop);
+  s.stepper = std::move(next.stepper);
+  s.rod = std::move(next.rod);
   started_ = false;
 }
 
@@ -127,6 +151,14 @@ void ArmSimulation::reset(unsigned long long seed, const std::vector<std::vector
         s.x(s.loop->layout().v() + j) = 0.0;
       }
     }
+    if (s.rod) {
+      if (q0.empty())
+        s.rod->reset(s.loop->spec().initial_shape);
+      else
+        s.rod->reset(q0[i]);
+      s.rod->sample(s.x);
+      s.lost.clear();
+    }
     std::seed_seq seq{static_cast<unsigned>(seed & 0xffffffffu), static_cast<unsigned>(seed >> 32),
                       static_cast<unsigned>(i)};
     s.rng.seed(seq);
@@ -147,7 +179,12 @@ void ArmSimulation::read_sensors() {
     const int N = s.loop->nodes() - 1;
     const double n0 = s.noise();
     const double nl = s.noise();
-    readings_[i] = {s.x(L.q()) + n0, s.x(L.q() + N) + nl, s.x(L.v() + N)};
+    if (s.rod) {
+      const SegmentReading r = s.rod->reading();
+      readings_[i] = {r.y0 + n0, r.yl + nl, r.yl_rate};
+    } else {
+      readings_[i] = {s.x(L.q()) + n0, s.x(L.q() + N) + nl, s.x(L.v() + N)};
+    }
   }
 }
 
@@ -178,6 +215,10 @@ void ArmSimulation::step(std::span<const double> tau) {
   const double dt = step_size();
   for (auto& part : parts_) {
     Segment& s = *part;
+    if (s.rod) {
+      s.advance_rod(substeps_, dt, t0);
+      continue;
+    }
     for (int k = 0; k < substeps_; ++k)
       s.stepper->step(t0 + k * dt, s.x, [&s](double) -> const Eigen::VectorXd& { return s.f; });
   }
@@ -199,7 +240,8 @@ void ArmSimulation::step(std::span<ArmSimulation* const> arms,
   for (std::size_t i = 0; i < most; ++i) {
     for (std::size_t first = 0; first < arms.size();) {
       const ArmSimulation& a = *arms[first];
-      if (i >= a.parts_.size()) {
+      if (i >= a.parts_.size() || a.parts_[i]->rod) {  // a rod is stepped alone
+        if (i < a.parts_.size()) a.parts_[i]->advance_rod(a.substeps_, a.step_size(), a.time());
         ++first;
         continue;
       }
@@ -208,7 +250,8 @@ void ArmSimulation::step(std::span<ArmSimulation* const> arms,
       std::size_t last = first;
       for (; last < arms.size(); ++last) {
         const ArmSimulation& b = *arms[last];
-        if (i >= b.parts_.size() || b.substeps_ != a.substeps_ || !stepper.same_system(*b.parts_[i]->stepper))
+        if (i >= b.parts_.size() || b.parts_[i]->rod || b.substeps_ != a.substeps_ ||
+            !stepper.same_system(*b.parts_[i]->stepper))
           break;
         xs.push_back(&b.parts_[i]->x);
         fs.push_back(&b.parts_[i]->f);
@@ -236,6 +279,11 @@ void ArmSimulation::hold(std::span<const double> tau) {
     Segment& s = *parts_[i];
     const ClosedLoop& loop = *s.loop;
     applied_[i] = std::clamp(tau[i], -loop.spec().tau_max, loop.spec().tau_max);
+    if (s.rod) {
+      s.rod->set_torque(applied_[i]);
+      s.f = s.rod->observer_forcing(readings_[i].y0, readings_[i].yl, applied_[i]);
+      continue;
+    }
     s.f = loop.input_y().col(0) * readings_[i].y0 + loop.input_y().col(1) * readings_[i].yl +
           loop.input_tau() * applied_[i];
   }
@@ -243,7 +291,10 @@ void ArmSimulation::hold(std::span<const double> tau) {
 
 void ArmSimulation::end_period() {
   for (std::size_t i = 0; i < parts_.size(); ++i)
-    if (status_ == Status::success && !parts_[i]->x.allFinite()) {
+    if (status_ == Status::success && !parts_[i]->lost.empty()) {
+      status_ = Status::diverged;
+      message_ = "segment " + std::to_string(i + 1) + ": " + parts_[i]->lost;
+    } else if (status_ == Status::success && !parts_[i]->x.allFinite()) {
       status_ = Status::diverged;
       message_ = "segment " + std::to_string(i + 1) +
                  " diverged (non-finite state) at t = " + format_number(time() + options_.sample_period);

@@ -14,115 +14,39 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/rod.hpp"
+#include "rod_plant.hpp"
 
 namespace hyperarm::detail {
 namespace {
-
-// The rod's angle and its rate at the grid's nodes: linear through theta(0), the elements' middles
-// and theta(l) (second order, as the rod's own end angles).
-class RodSampler {
- public:
-  RodSampler(const Rod& rod, const std::vector<double>& s) : rod_(rod) {
-    const int N = rod.elements();
-    const double h = rod.h(), l = rod.parameters().l;
-    for (double sj : s) {
-      // Points 0, h/2, 3h/2, ..., l - h/2, l: point k + 1 is element k's middle.
-      const double k = std::clamp(sj / h + 0.5, 0.0, static_cast<double>(N + 1));
-      int lo = std::min(static_cast<int>(std::floor(k)), N);
-      const double left = lo == 0 ? 0.0 : (lo - 0.5) * h, right = lo == N ? l : (lo + 0.5) * h;
-      lower_.push_back(lo);
-      weight_.push_back(std::clamp((sj - left) / (right - left), 0.0, 1.0));
-    }
-  }
-  // Writes the angles to q[j] and the rates to v[j].
-  void operator()(const RodState& x, const RodInput& input, double* q, double* v) const {
-    const int N = rod_.elements();
-    const auto angle = [&](int k) {
-      if (k == 0) return rod_.base_angle(x);
-      if (k == N + 1) return rod_.tip_angle(x, input);
-      return x.u(Rod::angle_index(k - 1));
-    };
-    const bool clamped = rod_.parameters().base == RodBase::clamped;
-    const auto rate = [&](int k) {
-      if (k == 0) return clamped ? 0.0 : x.v(Rod::angle_index(0));
-      return x.v(Rod::angle_index(std::min(k, N) - 1));
-    };
-    for (std::size_t j = 0; j < lower_.size(); ++j) {
-      const int k = lower_[j];
-      const double w = weight_[j];
-      q[j] = (1.0 - w) * angle(k) + w * angle(k + 1);
-      v[j] = (1.0 - w) * rate(k) + w * rate(k + 1);
-    }
-  }
-
- private:
-  const Rod& rod_;
-  std::vector<int> lower_;
-  std::vector<double> weight_;
-};
-
-// The open loop's observer rows alone (the plant's rows emptied: the plant's block then stays as
-// the rod's sample put it over a step, which the observer's rows read as held).
-SparseMatrix observer_rows(const ClosedLoop& loop) {
-  const SparseMatrix& M = loop.open_matrix();
-  const StateLayout L = loop.layout();
-  const auto plant = [&L](Eigen::Index r) { return r < L.q_hat() || (r >= L.v() && r < L.v_hat()); };
-  std::vector<Eigen::Triplet<double>> t;
-  for (int k = 0; k < M.outerSize(); ++k)
-    for (SparseMatrix::InnerIterator it(M, k); it; ++it)
-      if (!plant(it.row()))
-        t.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
-  SparseMatrix A(M.rows(), M.cols());
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
-
-// The largest |angle| of the rod's elements.
-double largest_angle(const Rod& rod, const RodState& x) {
-  double m = 0.0;
-  for (int e = 0; e < rod.elements(); ++e) m = std::max(m, std::abs(x.u(Rod::angle_index(e))));
-  return m;
-}
 
 // The sensors, the law and the actuator of the rod's loop: a sample reads the rod's ends (with the
 // sensors' noise), evaluates the law and turns its torque into the rod's input.
 class RodInputs {
  public:
-  RodInputs(const ClosedLoop& loop, const Rod& rod, const SimulationOptions& o)
-      : loop_(loop), rod_(rod), law_(o.law), rng_(loop.spec().sensors.seed) {
-    const StateLayout L = loop.layout();
-    By_ = loop.input_y();
-    Btau_ = loop.input_tau();
-    for (Eigen::Index r = 0; r < By_.rows(); ++r)
-      if (r < L.q_hat() || (r >= L.v() && r < L.v_hat())) By_.row(r).setZero(), Btau_(r) = 0.0;
-  }
-  // The sample at t: readings of the rod `rx` (x holds its sampled plant block), the law's torque,
-  // the input; the record's cable counts.
-  void sample(double t, const RodState& rx, const Eigen::VectorXd& x, RodRecord& rec) {
+  RodInputs(const ClosedLoop& loop, const SimulationOptions& o)
+      : loop_(loop), law_(o.law), rng_(loop.spec().sensors.seed) {}
+  // The sample at t: the readings of the plant (x holds its sampled block), the law's torque, the
+  // plant's input; the record's cable counts.
+  void sample(double t, RodPlant& plant, const Eigen::VectorXd& x, RodRecord& rec) {
     const SegmentSpec& sp = loop_.spec();
-    const double y0 = rod_.base_angle(rx) + noise(), yl = rod_.tip_angle(rx, input_) + noise();
-    const double rate = rx.v(Rod::angle_index(rod_.elements() - 1));
+    SegmentReading y = plant.reading();
+    y.y0 += noise();
+    y.yl += noise();
     if (law_) {
-      const double tau = law_(LawReading::of(t, {y0, yl, rate}, x, loop_.nodes()));
+      const double tau = law_(LawReading::of(t, y, x, loop_.nodes()));
       if (!std::isfinite(tau))
         throw std::invalid_argument("the law of one's own returned " + format_number(tau) +
                                     " at t = " + format_number(t) + " (a torque must be finite)");
       tau_ = std::clamp(tau, -sp.tau_max, sp.tau_max);
     } else {
-      tau_ = loop_.law_torque(x, y0, yl);
+      tau_ = loop_.law_torque(x, y.y0, y.yl);
     }
-    if (sp.rod.actuator == RodActuator::cables) {
-      const CableTensions c = allocate_cables(rod_.parameters(), tau_);
-      input_ = RodInput(0.0, c.a, c.b);
-      if (c.slack && rec.slack_samples++ == 0) rec.first_slack = t;
-      if (c.saturated && rec.saturated_samples++ == 0) rec.first_saturated = t;
-    } else {
-      input_ = RodInput(tau_);
-    }
-    f_ = By_.col(0) * y0 + By_.col(1) * yl + Btau_ * tau_;
+    const CableTensions c = plant.set_torque(tau_);
+    if (c.slack && rec.slack_samples++ == 0) rec.first_slack = t;
+    if (c.saturated && rec.saturated_samples++ == 0) rec.first_saturated = t;
+    f_ = plant.observer_forcing(y.y0, y.yl, tau_);
   }
   [[nodiscard]] double torque() const { return tau_; }
-  [[nodiscard]] const RodInput& input() const { return input_; }
   [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }
 
  private:
@@ -131,13 +55,10 @@ class RodInputs {
     return s > 0.0 ? s * gauss_(rng_) : 0.0;
   }
   const ClosedLoop& loop_;
-  const Rod& rod_;
   UserLaw law_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
-  Eigen::MatrixXd By_;
-  Eigen::VectorXd Btau_, f_;
-  RodInput input_;
+  Eigen::VectorXd f_;
   double tau_ = 0.0;
 };
 
@@ -149,12 +70,9 @@ class RodRun {
         sp_(loop.spec()),
         plan_(plan),
         res_(res),
-        rod_(rod_parameters(sp_.true_plant ? *sp_.true_plant : sp_.plant, sp_.rod)),
-        stepper_(rod_),
-        rx_(rod_.from_angles(sp_.initial_shape ? sp_.initial_shape : [](double) { return 0.0; })),
-        observer_(make_stepper(Stepper::crank_nicolson, observer_rows(loop), plan.dt)),
-        sample_plant_(rod_, loop.grid()),
-        inputs_(loop, rod_, o),
+        plant_(loop, sp_.true_plant ? *sp_.true_plant : sp_.plant),
+        observer_(make_stepper(Stepper::crank_nicolson, plant_.observer_matrix(), plan.dt)),
+        inputs_(loop, o),
         x_(loop.initial_state()),
         rec_(loop, o, plan.dt, res) {}
   [[nodiscard]] const TimeStepper& observer() const { return *observer_; }
@@ -162,8 +80,9 @@ class RodRun {
   // The first sample and record.
   void start() {
     next_sample_ = sp_.sensors.sample_period;
-    sample_plant_(rx_, RodInput{}, x_.data() + L().q(), x_.data() + L().v());
-    inputs_.sample(0.0, rx_, x_, res_.rod);
+    plant_.reset(sp_.initial_shape);
+    plant_.sample(x_);
+    inputs_.sample(0.0, plant_, x_, res_.rod);
     record(0.0);
     res_.max_abs_tau = std::abs(inputs_.torque());
     ise_ = RunningIntegral(plan_.dt, std::pow(rec_.tracking_error(x_), 2));
@@ -175,18 +94,15 @@ class RodRun {
   std::string advance(long long k) {
     const double t = k * plan_.dt, period = sp_.sensors.sample_period, eps = 1e-12 * plan_.dt;
     if (k > 0 && (period == 0.0 || t + eps >= next_sample_)) {
-      inputs_.sample(t, rx_, x_, res_.rod);
+      inputs_.sample(t, plant_, x_, res_.rod);
       if (period > 0.0)
         while (next_sample_ <= t + eps) next_sample_ += period;
     }
-    for (int i = 0; i < sp_.rod.substeps; ++i) {
-      const RodStepResult s = stepper_.step(rx_, plan_.dt / sp_.rod.substeps, inputs_.input());
-      if (!s.ok()) return lost("the rod's step failed at t = " + format_number(rx_.t) + ": " + s.message);
-    }
+    if (std::string failed = plant_.advance(plan_.dt, sp_.rod.substeps); !failed.empty()) return lost(failed);
     const Eigen::VectorXd& f = inputs_.forcing();
     observer_->step(t, x_, [&f](double) -> const Eigen::VectorXd& { return f; });
-    sample_plant_(rx_, inputs_.input(), x_.data() + L().q(), x_.data() + L().v());
-    const double tn = (k + 1) * plan_.dt, angle = largest_angle(rod_, rx_);
+    plant_.sample(x_);
+    const double tn = (k + 1) * plan_.dt, angle = plant_.largest_angle();
     res_.rod.largest_angle = std::max(res_.rod.largest_angle, angle);
     if (!x_.allFinite()) return lost("simulation diverged (non-finite state) at t = " + format_number(tn));
     if (!(angle <= sp_.rod.angle_limit))
@@ -198,7 +114,7 @@ class RodRun {
     effort_.add(std::pow(inputs_.torque(), 2));
     if ((k + 1) % plan_.every == 0 || k + 1 == plan_.steps) {
       record(tn);
-      if (rod_.self_intersects(rx_))
+      if (plant_.rod().self_intersects(plant_.state()))
         return lost("the rod meets itself at t = " + format_number(tn) +
                         " (a backbone that crosses itself is outside the model; rod.angle_limit stops a run "
                         "before it)",
@@ -215,7 +131,6 @@ class RodRun {
   }
 
  private:
-  [[nodiscard]] StateLayout L() const { return loop_.layout(); }
   std::string lost(const std::string& why, Status status = Status::diverged) {
     res_.status = status;
     res_.message = why;
@@ -225,13 +140,13 @@ class RodRun {
     RodRecord& rr = res_.rod;
     const std::size_t shapes = res_.shapes.size();
     rec_.record(t, x_, inputs_.torque());
-    rr.energy.push_back(rod_.energy(rx_));
-    rr.tension_a.push_back(inputs_.input().cable_a);
-    rr.tension_b.push_back(inputs_.input().cable_b);
+    rr.energy.push_back(plant_.rod().energy(plant_.state()));
+    rr.tension_a.push_back(plant_.input().cable_a);
+    rr.tension_b.push_back(plant_.input().cable_b);
     if (res_.shapes.size() == shapes) return;
     std::vector<double> nodes;
-    for (int i = 0; i <= rod_.elements(); ++i)
-      for (int c = 0; c < 2; ++c) nodes.push_back(rx_.u(Rod::x_index(i) + c));
+    for (int i = 0; i <= plant_.rod().elements(); ++i)
+      for (int c = 0; c < 2; ++c) nodes.push_back(plant_.state().u(Rod::x_index(i) + c));
     rr.backbones.emplace_back(t, std::move(nodes));
   }
 
@@ -239,11 +154,8 @@ class RodRun {
   const SegmentSpec& sp_;
   const StepPlan& plan_;
   SimulationResult& res_;
-  Rod rod_;
-  RodStepper stepper_;
-  RodState rx_;
+  RodPlant plant_;
   std::unique_ptr<TimeStepper> observer_;
-  RodSampler sample_plant_;
   RodInputs inputs_;
   Eigen::VectorXd x_;
   Recorder rec_;
