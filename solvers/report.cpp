@@ -296,7 +296,7 @@ std::string figures_script(const ReportInput& in) {
                       "\"s\":\"foundation\" with lines lw 2 title 'c1 / c1_{ref}', '' using \"s\":\"sigma\" "
                       "with lines lw 2 title 'travel time sigma(s)'\n"
                     : "")
-     << export_figures(in) << robustness_figures(in)
+     << export_figures(in) << robustness_figures(in) << rod_figures(in)
      << "  set output 'backbone.'.fmt\n  set title 'Arm backbone r(S) (" << title(to_string(in.laws[0].law)) << ")'\n"
      << "  set xlabel 'x [m]'\n  set ylabel 'y [m]'\n  set size ratio -1\n"
      << "  plot for [k in '0 10 20 30 60'] 'backbone.dat' index (k+0) with lines lw 2 title 't = "
@@ -466,6 +466,7 @@ std::string report_markdown(const ReportInput& in, const std::string& figures_no
   arm_section(md, in);
   robustness_section(md, in);
   export_section(md, in);
+  rod_section(md, in);
   verification_section(md, in);
   if (!figures_note.empty()) md << "\n> " << figures_note << "\n";
   for (const auto& w : in.design.warnings) md << "\n> warning: " << w << "\n";

@@ -30,7 +30,7 @@ struct RobustnessSection {
   std::string robust_source;  // robustness.compare ("" = none)
   SegmentSpec robust;
   RobustnessOptions robust_options;  // the robust design's own robustness.* (its file's space and N)
-  double perturbation = 1.1;  // a' = perturbation * a in the runs below
+  double perturbation = 1.1;         // a' = perturbation * a in the runs below
   SimulationResult perturbed, robust_perturbed;
   [[nodiscard]] bool has_robust() const { return !robust_source.empty(); }
 };
@@ -41,10 +41,16 @@ struct ExportSection {
   DiscreteController controller;
   ControllerRun run;           // the generated code (compiled) or the matrices' recursion
   double spectral_radius = 0;  // the sampled loop's
-  PeriodScan periods;           // the first stable interval of sample periods (scan_sample_periods)
-  double latency_ns = 0;  // the compiled step's median over 5 timings (0 when no compiler)
-  std::string note;       // why there is no section, or no compiled code
+  PeriodScan periods;          // the first stable interval of sample periods (scan_sample_periods)
+  double latency_ns = 0;       // the compiled step's median over 5 timings (0 when no compiler)
+  std::string note;            // why there is no section, or no compiled code
   [[nodiscard]] bool ok() const { return controller.ok() && run.ok(); }
+};
+
+// The rod section (report_rod.cpp): the realistic law on the planar rod (rod.*, MATH.md §13).
+struct RodSection {
+  SegmentSpec spec;      // the scenario's segment with rod.model = rod
+  SimulationResult run;  // its run (a lost rod: diverged, its record up to the loss)
 };
 
 struct ReportInput {
@@ -58,6 +64,7 @@ struct ReportInput {
   const std::vector<SegmentRun>& arm;  // laws[0] on each segment of the arm, from the base
   const RobustnessSection& robustness;
   const ExportSection& exported;
+  const RodSection& rod;
   // A tapered segment's designs (corrected, printed): then `design`, `paper_design` and `kappa` are
   // theirs in the travel-time coordinate and the gains on the arm come from these. Null when uniform.
   const TaperedDesign* tapered = nullptr;
@@ -74,7 +81,7 @@ struct ReportInput {
 struct TipRange {
   bool bounded = false;
   double lo = 0.0, hi = 0.0;
-  [[nodiscard]] std::string gnuplot() const;                 // "lo:hi", or "*:*"
+  [[nodiscard]] std::string gnuplot() const;                      // "lo:hi", or "*:*"
   [[nodiscard]] bool left_by(const SimulationResult& run) const;  // some tip angle outside it
 };
 TipRange tip_range(const std::vector<const SimulationResult*>& runs, double reference);
@@ -90,6 +97,13 @@ ExportSection run_export_section(const Scenario& sc);
 void write_export_data(const std::filesystem::path& dir, const ReportInput& in);
 std::string export_figures(const ReportInput& in);
 void export_section(std::ostringstream& md, const ReportInput& in);
+
+// The rod section: its run, rod.csv and rod_backbone.dat, its figures (inside the terminal loop),
+// its markdown.
+RodSection run_rod_section(const Scenario& sc, const LawRun& main, const SimulationOptions& so);
+void write_rod_data(const std::filesystem::path& dir, const ReportInput& in);
+std::string rod_figures(const ReportInput& in);
+void rod_section(std::ostringstream& md, const ReportInput& in);
 
 // timeseries.csv, kernel_k0.dat, kernel_k1.dat, gains.csv, eigenvalues.csv, backbone.dat.
 void write_report_data(const std::filesystem::path& dir, const ReportInput& in);

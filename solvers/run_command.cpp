@@ -86,8 +86,8 @@ nlohmann::json per_segment_json(const std::vector<SegmentRun>& arm) {
   nlohmann::json seg = nlohmann::json::array();
   for (std::size_t i = 0; i < arm.size(); ++i) {
     const SimulationResult& s = arm[i].sim;
-    nlohmann::json one = members_json(
-        s, {"final_error", "max_abs_tau", "settling_time", "settled", "observer_decay_rate", "predicted_decay_rate"});
+    nlohmann::json one = members_json(s, {"final_error", "max_abs_tau", "settling_time", "settled",
+                                          "observer_decay_rate", "predicted_decay_rate"});
     if (!s.settled) one.erase("settling_time");  // none: the record ends before the tip settles
     one["segment"] = i + 1;
     one["l"] = arm[i].spec.plant.l;
@@ -115,14 +115,15 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
   for (const auto& L : in.laws) {
     const std::string abscissa = L.spectrum.ok() ? fmt_g(L.spectrum.spectral_abscissa, 4) : "n/a";
     t << "  " << to_string(L.law) << ": "
-      << (L.ok() ? "final error " + fmt_g(L.simulation.final_error, 3) + ", max |tau| " + fmt_g(L.simulation.max_abs_tau, 4) +
-                     ", abscissa " + abscissa
-               : "failed: " + L.message)
+      << (L.ok() ? "final error " + fmt_g(L.simulation.final_error, 3) + ", max |tau| " +
+                       fmt_g(L.simulation.max_abs_tau, 4) + ", abscissa " + abscissa
+                 : "failed: " + L.message)
       << "\n";
-    lj[to_string(L.law)] = {{"ok", L.ok()},
-                    {"final_error", L.ok() ? nlohmann::json(L.simulation.final_error) : nlohmann::json(nullptr)},
-                    {"spectral_abscissa", L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa)
-                                                          : nlohmann::json(nullptr)}};
+    lj[to_string(L.law)] = {
+        {"ok", L.ok()},
+        {"final_error", L.ok() ? nlohmann::json(L.simulation.final_error) : nlohmann::json(nullptr)},
+        {"spectral_abscissa",
+         L.spectrum.ok() ? nlohmann::json(L.spectrum.spectral_abscissa) : nlohmann::json(nullptr)}};
   }
   const ExportSection& E = in.exported;
   if (E.ok())
@@ -130,7 +131,18 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
       << " states at T = " << fmt_g(E.controller.options.sample_period) << " s, tip angle "
       << fmt_g(E.run.relative_tip_error(), 3) << " of the step off the continuous design, "
       << (E.latency_ns > 0 ? fmt_g(E.latency_ns, 3) + " ns per step" : "not compiled")
-      << ", stable up to T = " << fmt_g(E.periods.largest_stable_period, 3) << " s (on " << E.periods.plant << ")\n";
+      << ", stable up to T = " << fmt_g(E.periods.largest_stable_period, 3) << " s (on " << E.periods.plant
+      << ")\n";
+  const SimulationResult& rod = in.rod.run;
+  t << "  on the rod (rod.*): "
+    << (rod.ok()              ? "held, tip angle " + fmt_g(rod.series.back().ql, 4) + " at t_end"
+        : rod.message.empty() ? "not run"
+                              : "lost: " + rod.message)
+    << "\n";
+  r.json["rod"] = members_json(rod, {"status", "message", "final_error", "max_abs_tau"});
+  r.json["rod"]["largest_angle"] = rod.rod.largest_angle;
+  r.json["rod"]["slack_samples"] = rod.rod.slack_samples;
+  r.json["rod"]["saturated_samples"] = rod.rod.saturated_samples;
   t << "  verification: spectral proof " << (in.proof_ok ? "pass" : "FAIL") << ", decay "
     << (in.decay_ok ? "pass" : "FAIL") << "\n"
     << "  wrote " << dir.string() << "/report.md " << (figures ? "with figures" : "(no figures)") << " in "
@@ -209,13 +221,16 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
     progress_bar(true, ++step, steps, "closed loop: " + to_string(law.type));
     laws.push_back(run_law(sc.segment, law.type, with_shape_times(sc.simulation)));  // studies.hpp
   }
-  if (!laws[0].ok()) throw std::runtime_error(to_string(laws[0].law) + " simulation failed: " + laws[0].message);
+  if (!laws[0].ok())
+    throw std::runtime_error(to_string(laws[0].law) + " simulation failed: " + laws[0].message);
   if (sc.arm.size() > 1) progress_bar(true, step, steps, "the arm, segment by segment");
   const std::vector<SegmentRun> arm = run_arm(sc, laws[0]);
   progress_bar(true, step, steps, "robustness");
   const RobustnessSection robustness = run_robustness_section(sc);
   progress_bar(true, step, steps, "the exported controller");
   const ExportSection exported = run_export_section(sc);
+  progress_bar(true, step, steps, "the segment as a rod");
+  const RodSection rod = run_rod_section(sc, laws[0], with_shape_times(sc.simulation));
   ReportInput in{.sc = sc,
                  .design = design,
                  .paper_design = paper_design,
@@ -226,6 +241,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
                  .arm = arm,
                  .robustness = robustness,
                  .exported = exported,
+                 .rod = rod,
                  .tapered = tapered ? &td : nullptr,
                  .paper_tapered = tapered && tp.ok() ? &tp : nullptr};
   in.proof_is_target = !damped;
@@ -235,6 +251,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   in.decay_ok = std::abs(laws[0].simulation.observer_decay_rate / design.predicted_decay_rate - 1) <= 0.05;
   progress_bar(true, ++step, steps, "data and figures");
   write_report_data(dir, in);
+  write_rod_data(dir, in);
   write_atomic(dir, "figures.gp", figures_script(in));
   const std::string note = draw_figures(dir);
   if (!note.empty() && note.rfind("gnuplot was not found", 0) == 0)
@@ -263,10 +280,11 @@ Command run_command() {
   c.run = [out_dir](const Scenario& sc, const CommonOptions&) { return run_main(sc, *out_dir); };
   c.work = [](const Scenario& sc, int) {
     std::vector<WorkEstimate> w{gains_work(sc)};
-    for (WorkEstimate& e : simulation_work(sc, "run", 4)) w.push_back(std::move(e));  // its four laws
+    for (WorkEstimate& e : simulation_work(sc, "run", 5)) w.push_back(std::move(e));  // four laws, the rod
     Scenario first = sc;  // the export section: the first segment's controller over at most 10 s
     first.run.segments = 1;
-    for (WorkEstimate& e : export_work(first, false, std::min(sc.simulation.t_end, 10.0))) w.push_back(std::move(e));
+    for (WorkEstimate& e : export_work(first, false, std::min(sc.simulation.t_end, 10.0)))
+      w.push_back(std::move(e));
     return w;
   };
   return c;

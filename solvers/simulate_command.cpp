@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,31 @@ std::string timeseries_csv(const std::vector<SimulationResult>& sims) {
   return ts.str();
 }
 
+// Whether a segment ran on the rod (plant.model = rod).
+bool on_rod(const std::vector<SimulationResult>& sims) {
+  return std::any_of(sims.begin(), sims.end(),
+                     [](const SimulationResult& s) { return !s.rod.energy.empty(); });
+}
+
+// rod.csv (on the rod): each segment's energy and cable tensions at the recorded times.
+std::string rod_csv(const std::vector<SimulationResult>& sims) {
+  std::ostringstream os;
+  os << "t";
+  for (std::size_t i = 1; i <= sims.size(); ++i)
+    os << ",energy_" << i << ",tension_a_" << i << ",tension_b_" << i;
+  os << "\n";
+  for (std::size_t k = 0; k < sims[0].series.size(); ++k) {
+    os << fmt(sims[0].series[k].t);
+    for (const auto& s : sims)
+      if (s.rod.energy.empty())  // a segment on the linear model
+        os << ",nan,nan,nan";
+      else
+        os << ',' << fmt(s.rod.energy[k]) << ',' << fmt(s.rod.tension_a[k]) << ',' << fmt(s.rod.tension_b[k]);
+    os << "\n";
+  }
+  return os.str();
+}
+
 // shapes.csv: the backbone of the whole arm at the recorded times, S summed over the segments.
 std::string shapes_csv(const Scenario& sc, const std::vector<SimulationResult>& sims) {
   std::ostringstream sh;
@@ -85,8 +111,8 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   for (std::size_t i = 0; i < sims.size(); ++i) {
     const auto& s = sims[i];
     nlohmann::json one = members_json(s, {"settling_time", "settled", "overshoot", "final_error", "ise",
-                                           "max_abs_tau", "observer_decay_rate", "predicted_decay_rate", "steps",
-                                           "scheme", "scheme_reason", "wall_time_s"});
+                                          "max_abs_tau", "observer_decay_rate", "predicted_decay_rate",
+                                          "steps", "scheme", "scheme_reason", "wall_time_s"});
     if (!s.settled) one.erase("settling_time");  // none: the record ends before the tip settles
     one["segment"] = i + 1;
     seg.push_back(one);
@@ -117,6 +143,13 @@ nlohmann::json summary_json(const Scenario& sc, const std::vector<ClosedLoop>& l
   j["reference_torque"] = loops[0].reference_torque();
   if (sc.segment.reference.curve) j["projection_error"] = loops[0].projection_error();  // only for a curve
   j["warnings"] = loops[0].observer().warnings;
+  if (on_rod(sims)) {  // the rod's record, each segment's
+    nlohmann::json rods = nlohmann::json::array();
+    for (const auto& s : sims)
+      rods.push_back(members_json(
+          s.rod, {"slack_samples", "saturated_samples", "first_slack", "first_saturated", "largest_angle"}));
+    j["rod"] = rods;
+  }
   j["config"] = to_json(sc.resolved);
   return j;
 }
@@ -136,28 +169,31 @@ CommandResult run_simulate(const Scenario& sc, const std::string& out_dir) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json j = summary_json(sc, loops, sims, wall);
   const std::filesystem::path dir = output_directory(out_dir);
-  write_set(dir, {{"timeseries.csv", timeseries_csv(sims)}, {"shapes.csv", shapes_csv(sc, sims)}}, j);
+  std::vector<std::pair<std::string, std::string>> files = {{"timeseries.csv", timeseries_csv(sims)},
+                                                            {"shapes.csv", shapes_csv(sc, sims)}};
+  if (on_rod(sims)) files.emplace_back("rod.csv", rod_csv(sims));
+  write_set(dir, files, j);
   CommandResult r;
   r.json = j;
   const SimulationResult& s0 = sims[0];
   const std::string how =
-      (s0.scheme == TimeScheme::exact ? std::string("exact in time") : std::to_string(s0.steps) + " steps (" +
-                                                                           to_string(s0.scheme) + ")") +
+      (s0.scheme == TimeScheme::exact ? std::string("exact in time")
+                                      : std::to_string(s0.steps) + " steps (" + to_string(s0.scheme) + ")") +
       (s0.scheme_reason.empty() ? "" : "; " + s0.scheme_reason);
-  const std::string settling = j["settled"].get<bool>()
-                                   ? "settling time " + fmt_g(j["settling_time"].get<double>(), 4) + " s"
-                                   : std::string("not settled by t_end (the tip is outside 2 % of its largest error)");
+  const std::string settling =
+      j["settled"].get<bool>()
+          ? "settling time " + fmt_g(j["settling_time"].get<double>(), 4) + " s"
+          : std::string("not settled by t_end (the tip is outside 2 % of its largest error)");
   char buf[700];
   std::snprintf(buf, sizeof buf,
                 "hyperarm simulate: %d segment(s), controller %s, %s\n"
                 "  %s, overshoot %.3g %% of the step, final error %.3e, ISE %.3e, max |tau| %.4g\n"
                 "  observer decay rate %.4f (predicted %.4f), wall time %.3f s\n  wrote "
-                "%s/{timeseries.csv,shapes.csv,summary.json}\n",
-                sc.run.segments, to_string(sc.segment.controller.type).c_str(), how.c_str(),
-                settling.c_str(), j["overshoot"].get<double>(),
-                j["final_error"].get<double>(), j["ise"].get<double>(), j["max_abs_tau"].get<double>(),
-                j["observer_decay_rate"].get<double>(), j["predicted_decay_rate"].get<double>(), wall,
-                out_dir.c_str());
+                "%s/{timeseries.csv,shapes.csv,%ssummary.json}\n",
+                sc.run.segments, to_string(sc.segment.controller.type).c_str(), how.c_str(), settling.c_str(),
+                j["overshoot"].get<double>(), j["final_error"].get<double>(), j["ise"].get<double>(),
+                j["max_abs_tau"].get<double>(), j["observer_decay_rate"].get<double>(),
+                j["predicted_decay_rate"].get<double>(), wall, out_dir.c_str(), on_rod(sims) ? "rod.csv," : "");
   r.text = buf;
   return r;
 }
@@ -169,7 +205,8 @@ Command simulate_command() {
   c.arm = true;
   c.help = "Simulate the closed loop (plant + observer + law) in time";
   c.options = [out_dir](CLI::App& app, CommonOptions&) {
-    app.add_option("--out", *out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")->required();
+    app.add_option("--out", *out_dir, "Output directory (timeseries.csv, shapes.csv, summary.json)")
+        ->required();
   };
   c.run = [out_dir](const Scenario& sc, const CommonOptions&) { return run_simulate(sc, *out_dir); };
   c.work = [](const Scenario& sc, int) { return simulation_work(sc, "simulate", 1); };

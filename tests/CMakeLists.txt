@@ -28,7 +28,7 @@ gtest_discover_tests(hyperarm_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(HYPERARM_BUILD_SOLVERS)
   find_package(nlohmann_json 3 REQUIRED)
-  add_executable(hyperarm_cli_tests test_cli.cpp test_json.cpp)
+  add_executable(hyperarm_cli_tests test_cli.cpp test_cli_rod.cpp test_json.cpp)
   target_link_libraries(hyperarm_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hyperarm::hyperarm)
   target_include_directories(hyperarm_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/solvers)
   target_compile_definitions(hyperarm_cli_tests PRIVATE

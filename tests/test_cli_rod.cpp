@@ -1,0 +1,63 @@
+// The command line on the rod: `simulate --set plant.model=rod` writes the rod's record, a lost
+// rod is a numerical failure naming the key and the time, bad rod keys are refused by name.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "cli_run.hpp"
+
+namespace {
+
+const std::string kSmall =
+    " --set plant.model=rod --set reference.tip_angle=0.02 --set initial.offset=0.01 --set initial.bend=0.02"
+    " --set simulation.t_end=20 --set rod.elements=20";
+
+TEST(CliRod, SimulateOnTheRodWritesItsRecord) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_rodsim");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("simulate --json --out " + dir.string() + kSmall +
+                 " --set rod.actuator=cables --set rod.cable_pretension=50 --set rod.cable_offset=0.02");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  ASSERT_TRUE(j.contains("rod")) << j.dump();
+  EXPECT_EQ(j["rod"][0]["slack_samples"], 0);
+  const double largest = j["rod"][0]["largest_angle"].get<double>();  // 0.33 rad in the transient
+  EXPECT_GT(largest, 0.02);
+  EXPECT_LT(largest, 1.0);
+  // ||q - q^r|| at 20 s: 2.0e-3 through the cables (whose 100 N compress the backbone), 8.4e-4 with
+  // the couple, 7.3e-4 on the linear model (measured).
+  EXPECT_LT(j["final_error"].get<double>(), 0.2 * 0.02);
+  EXPECT_EQ(j["config"]["plant.model"], "rod");
+  const std::string csv = slurp((dir / "rod.csv").string());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,energy_1,tension_a_1,tension_b_1");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 20 / 0.05 + 1);  // every output_interval
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliRod, ALostRodIsANumericalFailureAndBadKeysAreRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_rodlost");
+  CliRun lost = run("simulate --out " + dir.string() + " --set plant.model=rod --set rod.angle_limit=1");
+  EXPECT_EQ(lost.code, 3) << lost.err;
+  EXPECT_NE((lost.out + lost.err).find("rod.angle_limit = 1 rad at t = "), std::string::npos) << lost.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  struct Bad {
+    std::string set, needle;
+  };
+  for (const Bad& b : std::vector<Bad>{{"--set plant.model=cosserat", "plant.model must be one of"},
+                                       {"--set rod.mass_ratio=0", "rod.mass_ratio must be > 0"},
+                                       {"--set rod.elements=1", "rod.elements must be"},
+                                       {"--set rod.cable_pretension=5 --set rod.cable_max_tension=1",
+                                        "rod.cable_max_tension must be >= rod.cable_pretension"},
+                                       {"--set plant.model=rod --set simulation.scheme=exact",
+                                        "simulation.scheme = exact needs the linear plant"},
+                                       {"--set plant.model=rod --set taper.law=cone", "plant.model = rod simulates"}}) {
+    CliRun r = run("simulate --out " + dir.string() + " " + b.set);
+    EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
+    EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.set << "\nstderr: " << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
