@@ -52,6 +52,7 @@ add_library(hyperarm
   src/rod/reduction.cpp
   src/rod/rod_loop.cpp
   src/rod/rod_plant.cpp
+  src/rod/validity.cpp
   src/studies/studies.cpp
 )
 add_library(hyperarm::hyperarm ALIAS hyperarm)

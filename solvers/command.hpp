@@ -64,6 +64,7 @@ Command robustness_command();
 Command sweep_command();
 Command export_command();
 Command run_command();
+Command rod_validity_command();
 Command verify_command();
 Command keys_command();
 

@@ -21,12 +21,12 @@ ClosedLoop segment_loop(const Scenario& sc, int i, const SegmentSpec& spec) {
   }
 }
 
-
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
-      kernel_command(),  kernel_system_command(), gains_command(),  spectrum_command(),
-      simulate_command(), tune_command(),         robustness_command(), sweep_command(),
-      export_command(),  run_command(),           verify_command(), keys_command(),
+      kernel_command(),   kernel_system_command(), gains_command(),        spectrum_command(),
+      simulate_command(), tune_command(),          robustness_command(),   sweep_command(),
+      export_command(),   run_command(),           rod_validity_command(), verify_command(),
+      keys_command(),
   };
   return table;
 }

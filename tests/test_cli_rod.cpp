@@ -61,3 +61,33 @@ TEST(CliRod, ALostRodIsANumericalFailureAndBadKeysAreRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliRod, RodValidityWritesItsSweepsAndSummary) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_rodval");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("rod-validity --json --out " + dir.string() +
+                 " --set validity.amplitudes=[0.01,0.2] --set validity.mass_ratios=[0.001] --set "
+                 "validity.gravities=[0,0.3] --set validity.dt=0.004 --set validity.elements=40 --compare " +
+                 std::string(HYPERARM_EXAMPLES) + "/robust_tip_rate.toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["designs"].contains("default scenario")) << r.out;
+  ASSERT_TRUE(j["designs"].contains("robust_tip_rate.toml")) << r.out;
+  const auto& d = j["designs"]["default scenario"];
+  EXPECT_EQ(d["amplitude_kept"], 0.01);
+  EXPECT_EQ(d["amplitude_lost"], 0.2);
+  EXPECT_EQ(d["amplitude"].size(), 2u);
+  const std::string csv = slurp((dir / "validity_amplitude.csv").string());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "value,keeps_1,tip_error_1,largest_angle_1,held_1,keeps_2,tip_error_2,largest_angle_2,held_2");
+  for (const char* f : {"validity_mass_ratio.csv", "validity_gravity.csv", "validity.gp", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  CliRun bad = run("rod-validity --out " + dir.string() + " --set validity.amplitudes=[]");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("validity.amplitudes must list at least one value"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -185,6 +185,7 @@ std::vector<Key> build_registry() {
   tuning_keys(k);
   robustness_keys(k);
   rows<ExportOptions>(k, Scope::scenario, SCN(export_options), {"export.", {"options"}});
+  rows<RodValidityOptions>(k, Scope::scenario, SCN(rod_validity), {"validity.", {"validity"}});
   return k;
 }
 

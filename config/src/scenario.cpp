@@ -493,6 +493,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
                        : std::vector<double>{0.0, 0.5 * sc.simulation.t_end, sc.simulation.t_end};
     resolve_tuning(sc);
     resolve_robustness(sc);
+    sc.rod_validity.validate();  // validity.*: the lists' rules beside their fields'
     // The closed loop and the run are validated where they are used (ClosedLoop, simulate):
     // cbar = 0 is refused there but must still run for `gains` (with a warning).
   } catch (const std::invalid_argument& e) {

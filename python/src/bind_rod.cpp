@@ -4,6 +4,7 @@
 
 #include "common.hpp"
 #include "hyperarm/rod.hpp"
+#include "hyperarm/rod_validity.hpp"
 
 namespace hyperarm::python {
 
@@ -36,6 +37,9 @@ void bind_rod_data(py::module_& m) {
   bind_result<CableTensions>(m, "CableTensions", D("CableTensions"));
   bind_result<IdentifiedCoefficients>(m, "IdentifiedCoefficients", D("IdentifiedCoefficients"));
   bind_result<RodControllerRun>(m, "RodControllerRun", D("RodControllerRun"));
+  bind_struct<RodValidityOptions>(m, "RodValidityOptions", D("RodValidityOptions"));
+  bind_result<RodValidityPoint>(m, "RodValidityPoint", D("RodValidityPoint"));
+  bind_result<RodValidity>(m, "RodValidity", D("RodValidity"));
 }
 
 void bind_rod_class(py::module_& m) {
@@ -104,6 +108,16 @@ void bind_rod_functions(py::module_& m) {
   def(m, "rod_parameters", &rod_parameters, py::arg("plant"), py::arg("model") = RodModel{},
       py::arg("prefix") = "rod",
       "the rod whose design model is plant, with what the model leaves out from model");
+  def(
+      m, "rod_validity",
+      [](const SegmentSpec& design, const RodValidityOptions& o) {
+        py::gil_scoped_release release;
+        return rod_validity(design, o);
+      },
+      py::arg("design"), py::arg("options") = RodValidityOptions{},
+      "where the design keeps its promise on the rod: its decay rate and set point against amplitude, mass "
+      "ratio "
+      "and gravity");
   def(
       m, "identify_coefficients",
       [](const RodParameters& p, double amplitude, double duration, double dt) {

@@ -122,3 +122,17 @@ def test_the_environment_on_the_rod():
             assert np.array_equal(ok, obs[k]) and rk == rew[k]
     with pytest.raises(ValueError, match="plant must be one of"):
         ha.ArmEnv(sc, plant="cosserat")
+
+
+def test_the_validity_study_from_python():
+    """rod_validity: the design's decay on the linear loop near b/2 = 0.25; at 0.01 rad the rod keeps
+    it, at the default set point the default design loses the rod (MATH.md section 13)."""
+    o = ha.RodValidityOptions(amplitudes=[0.01, 0.2], mass_ratios=[1e-3], gravities=[0.0], dt=0.004, elements=40)
+    v = ha.rod_validity(ha.default_scenario(), o)
+    assert v.ok, v.message
+    assert v.linear_decay_rate == pytest.approx(0.25, abs=0.02)
+    assert v.amplitude[0].ok and v.amplitude[0].keeps == pytest.approx(1.0, abs=0.1)
+    assert v.amplitude[1].status == "diverged" and math.isnan(v.amplitude[1].tip_error)
+    assert v.amplitude_kept == 0.01 and v.amplitude_lost == 0.2
+    with pytest.raises(ValueError, match="amplitudes must list at least one value"):
+        ha.rod_validity(ha.default_scenario(), ha.RodValidityOptions(amplitudes=[]))

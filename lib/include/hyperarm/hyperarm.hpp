@@ -38,4 +38,5 @@
 #include "hyperarm/tuning.hpp"
 #include "hyperarm/studies.hpp"
 #include "hyperarm/rod.hpp"
+#include "hyperarm/rod_validity.hpp"
 #include "hyperarm/version.hpp"

@@ -29,6 +29,7 @@
 #include "hyperarm/observer.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/robustness.hpp"
+#include "hyperarm/rod_validity.hpp"
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/tuning.hpp"
 
@@ -247,6 +248,7 @@ struct Scenario {
   RobustnessOptions robustness{};         ///< robustness.* (parameters from robustness_input's text)
   RobustnessInput robustness_input;       ///< robustness.parameters as written, the map, refine, compare
   ExportOptions export_options{};  ///< export.*: the design as a discrete-time controller (export)
+  RodValidityOptions rod_validity{};  ///< validity.*: where the design holds on the rod (rod-validity)
   Limits limits;                   ///< limits.*
   /// Every key with its final value, for the record in outputs (per-segment overrides as
   /// "segment[i].key").
