@@ -8,6 +8,7 @@ Rows (medians of --repeat runs, wall time, this process):
 - ArmEnv.step at N = 64, observe='sensors', zero torque, episodes of 500 periods (T = 0.01 s) with
   the resets counted: steps per second on one core;
 - the numpy peer at N = 64 on the same episodes, and the ratio;
+- ArmEnv(plant='rod').step: the same environment on the planar rod (rod.* defaults, 40 elements);
 - VectorArmEnv of 256 arms at N = 32 on one and on two threads: arm-steps per second;
 - the accuracy of the step: the tip angle over 2 s under the same held torques (a sine about the
   steady torque), against the same arm on a grid 8 times finer integrated with 64 steps per
@@ -155,6 +156,10 @@ def main():
     print("  numpy explicit FD peer      %10.0f steps/s  (plant only, %d explicit step(s) per period)"
           % (r_peer, peer.m))
     print("  ratio hyperarm / numpy      %10.2f" % (r_env / r_peer))
+    rod = ha.ArmEnv(sc64, observe="sensors", episode_steps=EPISODE, sample_period=T, plant="rod")
+    print("  hyperarm.ArmEnv(plant='rod') %9.0f steps/s  (the planar rod, %d elements, and the observer; zero "
+          "torque: the unstable rod falls and the episode restarts)"
+          % (median_rate(env_rate(rod), args.repeat), sc64.segment.rod.elements))
     sc32 = ha.load_config(None, ["simulation.N=32"])
     print("VectorArmEnv, 256 arms, N = 32 (arm-steps per second):")
     for threads in (1, 2):
