@@ -21,6 +21,9 @@ void bind_rod_data(py::module_& m) {
       .def_readwrite("tip_couple", &RodInput::tip_couple, "N m")
       .def_readwrite("cable_a", &RodInput::cable_a, "N, >= 0")
       .def_readwrite("cable_b", &RodInput::cable_b, "N, >= 0")
+      .def_readwrite("load", &RodInput::load,
+                     "generalised forces on the entries of u held over the step (N at nodes, N m at angles); "
+                     "empty = none")
       .def("__repr__", [](const RodInput& in) {
         return "RodInput(tip_couple=" + format_number(in.tip_couple) +
                ", cable_a=" + format_number(in.cable_a) + ", cable_b=" + format_number(in.cable_b) + ")";

@@ -120,6 +120,11 @@ struct RodInput {
   double tip_couple = 0.0;  ///< N m
   double cable_a = 0.0;     ///< N, >= 0
   double cable_b = 0.0;     ///< N, >= 0
+  /// Generalised forces on the entries of u, held over the step (forces at the nodes' x and y in N,
+  /// moments at the elements' angles in N m): distributed loads lumped by the caller (h f at a
+  /// node, h / 2 at the ends, h g at an element) and point loads; empty = none. Their work over a
+  /// step is load . (u1 - u0), exactly, in the energy balance.
+  Eigen::VectorXd load;
   /// Nothing: no couple, slack cables.
   RodInput() = default;
   /// A couple alone (implicit: a number where an input is expected is a couple).

@@ -127,6 +127,7 @@ void potential_gradient(const RodParameters& p, const VectorXd& mass, const Vec<
   // is on the eyelets at the base, fixed in the world (at base_angle), not on the rod.
   const double cables = p.cable_offset * (in.cable_a - in.cable_b);
   g(Rod::angle_index(N - 1)) -= in.tip_couple + cables;
+  if (in.load.size() > 0) g -= in.load.cast<T>();
 }
 
 // The step's residual (rod.hpp's step_residual), dt = 0 for the statics.
@@ -153,11 +154,16 @@ Vec<T> residual(const RodParameters& p, const VectorXd& mass, const Vec<T>& u0, 
 double force_scale(const RodParameters& p, const RodInput& in) {
   const double h = p.l / p.elements;
   const double couple = std::abs(in.tip_couple) + p.cable_offset * (in.cable_a + in.cable_b);
+  const double load = in.load.size() > 0 ? in.load.cwiseAbs().maxCoeff() / h : 0.0;
   return std::max({p.EA, p.GA, p.EI / h, couple / h, in.cable_a + in.cable_b,
-                   std::hypot(p.tip_force_x, p.tip_force_y), p.rho_A * p.l * p.gravity});
+                   std::hypot(p.tip_force_x, p.tip_force_y), p.rho_A * p.l * p.gravity, load});
 }
 
-void check_input(const RodInput& in) {
+void check_input(const RodInput& in, Eigen::Index size) {
+  if (in.load.size() != 0 && (in.load.size() != size || !in.load.allFinite()))
+    throw std::invalid_argument("the rod's load must hold " + std::to_string(size) +
+                                " finite generalised forces (one per entry of u), got " +
+                                std::to_string(in.load.size()) + (in.load.allFinite() ? "" : " not all finite"));
   if (!std::isfinite(in.tip_couple)) throw std::invalid_argument("the rod's tip couple is not finite");
   if (!(in.cable_a >= 0.0) || !(in.cable_b >= 0.0) || !std::isfinite(in.cable_a + in.cable_b))
     throw std::invalid_argument("a cable's tension must be >= 0 and finite (cables only pull), got " +
@@ -296,7 +302,7 @@ RodStepResult Rod::step_with(RodState& x, double dt, const RodInput& input, cons
                              Jacobian& J) const {
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument("Rod::step: dt must be positive, got " + format_number(dt));
-  check_input(input);
+  check_input(input, size());
   const double scale = force_scale(p_, input);
   VectorXd u1 = x.u + dt * x.v;  // the first guess: the state moved by its velocity
   const Eigen::ArrayXXd half0 = half_angles(x.u, p_.elements);
@@ -324,7 +330,7 @@ RodStepResult Rod::step_with(RodState& x, double dt, const RodInput& input, cons
 RodStepResult Rod::equilibrium(RodState& x, const RodInput& input, int load_steps,
                                const RodNewtonOptions& o) const {
   if (load_steps < 1) throw std::invalid_argument("Rod::equilibrium: load_steps must be >= 1");
-  check_input(input);
+  check_input(input, size());
   RodStepResult r;
   VectorXd u = x.u;
   for (int k = 1; k <= load_steps; ++k) {
@@ -334,7 +340,8 @@ RodStepResult Rod::equilibrium(RodState& x, const RodInput& input, int load_step
     scaled.tip_force_x *= lambda;
     scaled.tip_force_y *= lambda;
     const Rod at(scaled);
-    const RodInput tau(lambda * input.tip_couple, lambda * input.cable_a, lambda * input.cable_b);
+    RodInput tau(lambda * input.tip_couple, lambda * input.cable_a, lambda * input.cable_b);
+    if (input.load.size() > 0) tau.load = lambda * input.load;
     const VectorXd base = x.u;
     const auto real = [&](const VectorXd& w) {
       VectorXd R = at.step_residual(w, w, w, 0.0, tau);
