@@ -253,5 +253,34 @@ TEST(RodLoop, TheEnvironmentOnTheRodEpisodesAndRandomises) {
   EXPECT_NE(env.truth(0).a, on_rod(0.1).plant.a);  // a drawn for the episode: the rod built from it
 }
 
+TEST(RodLoop, EveryBuiltInLawOnTheRod) {
+  // At 1/20 of the default set point: output and state feedback (the latter through the rod's own
+  // angles at the grid's nodes), with and without the controller's damper, hold the set point on
+  // the rod as on the linear model (0.00998 - 0.01002 measured against 0.01).
+  for (ControllerType type : {ControllerType::output_feedback, ControllerType::state_feedback})
+    for (double damping : {0.0, 0.5}) {
+      SegmentSpec spec = on_rod(0.05);
+      spec.controller.type = type;
+      spec.controller.damping = damping;
+      const SimulationResult r = simulate(ClosedLoop(spec), run(30.0));
+      ASSERT_TRUE(r.ok()) << to_string(type) << ": " << r.message;
+      EXPECT_NEAR(r.series.back().ql, 0.01, 0.01 * 0.01) << to_string(type) << " damping " << damping;
+    }
+  // The paper's static law, whose loop diverges on the linear model (c = 2: `hyperarm run` compares the laws), leaves the
+  // rod bent far from the set point: bounded by sin q where the linear model grows without bound.
+  SegmentSpec paper = on_rod(0.05);
+  paper.controller.type = ControllerType::paper;
+  paper.plant.c = 2.0;
+  paper.observer.cbar = -4.0;
+  SegmentSpec linear = paper;
+  linear.rod.model = PlantModel::linear;
+  const SimulationResult a = simulate(ClosedLoop(linear), run(30.0)),
+                         b = simulate(ClosedLoop(paper), run(30.0));
+  ASSERT_TRUE(b.ok()) << b.message;
+  EXPECT_GT(std::abs(a.series.back().ql), 1e3);
+  EXPECT_GT(std::abs(b.series.back().ql), 0.5);
+  EXPECT_LT(b.rod.largest_angle, paper.rod.angle_limit);
+}
+
 }  // namespace
 }  // namespace hyperarm
