@@ -123,6 +123,25 @@ TEST(Rod, TipLoadMatchesTheElastica) {
   }
 }
 
+TEST(Rod, StiffShearAndExtensionApproachTheKirchhoffRod) {
+  // The elastica of P l^2 / EI = 2 on 80 elements with GA = EA = S: the tip's distance from the
+  // Kirchhoff rod's (S = 1e9) falls as 1 / S, the first order of the strains P / S.
+  const auto tip = [](double S) {
+    RodParameters p = kirchhoff(80);
+    p.EA = p.GA = S;
+    p.tip_force_y = -2.0;
+    const Rod rod(p);
+    RodState x = rod.straight();
+    EXPECT_TRUE(rod.equilibrium(x, 0.0, 5).ok());
+    return Eigen::Vector2d(rod.node(x, 80));
+  };
+  const Eigen::Vector2d limit = tip(1e9);
+  std::vector<double> gap;
+  for (double S : {1e2, 1e3, 1e4}) gap.push_back((tip(S) - limit).norm());
+  EXPECT_NEAR(std::log10(gap[0] / gap[1]), 1.0, 0.05);
+  EXPECT_NEAR(std::log10(gap[1] / gap[2]), 1.0, 0.05);
+}
+
 TEST(Rod, ShearableCantileverMatchesTimoshenko) {
   // PyElastica's Timoshenko-beam case: 100 elements, l = 3 m, r = 0.25 m, rho = 5000 kg/m^3,
   // E = 1 MPa, G = 10 kPa (shear stiffness G A here), 15 N at the tip, normal to the axis. The
