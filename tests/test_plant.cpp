@@ -15,6 +15,13 @@ TEST(Plant, PhysicalToCoefficients) {
   EXPECT_DOUBLE_EQ(p.c, 3.0);
   EXPECT_DOUBLE_EQ(p.d, 0.5);
   EXPECT_DOUBLE_EQ(p.l, 0.8);
+  // And back: the physical form of a = 4, b = -0.4, c = 3, d = 0.5 is the one it came from.
+  const PhysicalParameters q = p.physical();
+  EXPECT_DOUBLE_EQ(q.EI, 2.0);
+  EXPECT_DOUBLE_EQ(q.I_rho, 0.5);
+  EXPECT_DOUBLE_EQ(q.b1, 0.2);
+  EXPECT_DOUBLE_EQ(q.c1, -1.5);
+  EXPECT_DOUBLE_EQ(q.l, 0.8);
 }
 
 TEST(Plant, ValidationNamesFieldAndRule) {

@@ -492,8 +492,9 @@ TEST(Rod, ExportedControllerOnTheRodFollowsTheLinearPlantAtSmallAngles) {
     EXPECT_NEAR(r.tip.back(), c.u_ref(1), 0.02 * std::abs(c.u_ref(1)));  // 1.1 % at 20, 0.5 % at 80
   }
   // The largest difference over the transient, relative to its peak, falls with the elements (0.12
-  // at 20, 0.055 at 80 measured; roughly first order in h, not yet explained: the time step is not
-  // it, four substeps change nothing), and the set point is held to 2 %.
+  // at 20, 0.055 at 80 measured): the transient is not smooth and both discretisations converge to
+  // it slowly (the finite-difference plant itself moves by 2.2 % of the peak from N = 256 to 512;
+  // MATH.md §13), and the set point is held to 2 %.
   EXPECT_LT(gap[1], 0.1);
   EXPECT_LT(gap[1], 0.6 * gap[0]);
 }

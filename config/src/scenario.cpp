@@ -353,13 +353,8 @@ SegmentSpec resolve_segment(const Scenario& sc, SegmentInput& in) {
     sp.true_plant = p;
   }
   if (in.truth.physical.given()) {
-    // The model's physical parameters (EI = 1/d, I_rho = EI/a, b1 = -b I_rho, c1 = -c I_rho) with
-    // the given ones in their place.
-    const PlantCoefficients& m = sp.plant;
-    PhysicalParameters t{.EI = 1.0 / m.d, .I_rho = 1.0 / (m.d * m.a), .b1 = 0, .c1 = 0, .l = m.l};
-    t.b1 = -m.b * t.I_rho;
-    t.c1 = -m.c * t.I_rho;
-    sp.true_plant = PlantCoefficients::from_physical(in.truth.physical.over(t));
+    // The model's physical parameters with the given ones in their place.
+    sp.true_plant = PlantCoefficients::from_physical(in.truth.physical.over(sp.plant.physical()));
   }
   const InitialShape init = in.initial;
   const double l = sp.plant.l;

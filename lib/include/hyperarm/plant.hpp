@@ -72,6 +72,8 @@ struct PlantCoefficients {
   static constexpr const char* type_name = "PlantCoefficients";  ///< as messages name the type
   /// a = EI/I_rho, b = -b1/I_rho, c = -c1/I_rho, d = 1/EI, same l (validates p first).
   static PlantCoefficients from_physical(const PhysicalParameters& p);
+  /// The inverse of from_physical: EI = 1/d, I_rho = EI/a, b1 = -b I_rho, c1 = -c I_rho, same l.
+  [[nodiscard]] PhysicalParameters physical() const;
   /// Throws std::invalid_argument naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "plant") const;
 };

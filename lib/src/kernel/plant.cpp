@@ -22,6 +22,13 @@ PlantCoefficients PlantCoefficients::from_physical(const PhysicalParameters& p) 
   return c;
 }
 
+PhysicalParameters PlantCoefficients::physical() const {
+  PhysicalParameters p{.EI = 1.0 / d, .I_rho = 1.0 / (d * a), .b1 = 0.0, .c1 = 0.0, .l = l};
+  p.b1 = -b * p.I_rho;
+  p.c1 = -c * p.I_rho;
+  return p;
+}
+
 void PlantCoefficients::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
 
 double steady_shape(const PlantCoefficients& p, double s) {

@@ -31,12 +31,13 @@ RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& m, 
                      "= rod needs a plant with a > 0 and d > 0 (EI = 1 / d, I_rho = "
                      "EI / a), got a = " +
                          format_number(plant.a) + ", d = " + format_number(plant.d));
+  const PhysicalParameters physical = plant.physical();  // c1 = -P: the dead load's compression
   RodParameters p;
-  p.l = plant.l;
-  p.EI = 1.0 / plant.d;
-  p.I_rho = p.EI / plant.a;
-  p.b1 = -plant.b * p.I_rho;
-  p.tip_force_x = -plant.c * p.I_rho;
+  p.l = physical.l;
+  p.EI = physical.EI;
+  p.I_rho = physical.I_rho;
+  p.b1 = physical.b1;
+  p.tip_force_x = physical.c1;
   p.rho_A = m.mass_ratio * p.I_rho / (p.l * p.l);
   p.c_t = -plant.b * p.rho_A;
   p.GA = p.EA = m.stiffness * p.EI / (p.l * p.l);
