@@ -36,6 +36,22 @@ TEST(CliRod, SimulateOnTheRodWritesItsRecord) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CliRod, ATaperedSegmentRunsOnItsTaperedRod) {
+  // examples/tapered.toml at a tenth of its set point on the rod: its profiles reach the rod (the
+  // run settles at the set point the tapered design holds).
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_rodtaper");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("simulate " + std::string(HYPERARM_EXAMPLES) + "/tapered.toml --json --out " + dir.string() +
+                 " --set plant.model=rod --set reference.tip_angle=0.02 --set initial.offset=0.01"
+                 " --set initial.bend=0.02 --set simulation.t_end=30");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  EXPECT_EQ(j["config"]["taper.law"], "cone");
+  ASSERT_TRUE(j.contains("rod")) << j.dump();
+  EXPECT_LT(j["final_error"].get<double>(), 0.05 * 0.02);  // 1.5e-4 at 30 s (measured)
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliRod, ALostRodIsANumericalFailureAndBadKeysAreRefused) {
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_rodlost");
   CliRun lost = run("simulate --out " + dir.string() + " --set plant.model=rod --set rod.angle_limit=1");
@@ -52,7 +68,7 @@ TEST(CliRod, ALostRodIsANumericalFailureAndBadKeysAreRefused) {
                                         "rod.cable_max_tension must be >= rod.cable_pretension"},
                                        {"--set plant.model=rod --set simulation.scheme=exact",
                                         "simulation.scheme = exact needs the linear plant"},
-                                       {"--set plant.model=rod --set taper.law=cone", "plant.model = rod simulates"}}) {
+                                       {"--set plant.model=rod --set rod.substeps=0", "rod.substeps must be"}}) {
     CliRun r = run("simulate --out " + dir.string() + " " + b.set);
     EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
     EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.set << "\nstderr: " << r.err;

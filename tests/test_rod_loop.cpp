@@ -109,6 +109,43 @@ TEST(RodLoop, AtSmallAnglesTheRodLoopApproachesTheLinearLoop) {
   EXPECT_LT(gap[1], gap[0]);
 }
 
+TEST(RodLoop, ATaperedSegmentOnTheRodApproachesItsLinearLoop) {
+  // The tapered segment's design (a cone, radius ratio 1/2) on the tapered rod (its EI, I_rho and
+  // the foundation's compression along it, rod_parameters) at 1/100 of the set point, against the
+  // same design on its finite-difference plant with the law sampled at the same dt (on the rod the
+  // law is sampled at every step; the continuous law's transient differs from the sampled one by
+  // 10 % of its peak for this design): the transient's gap falls as the rod's elements grow and the
+  // set point is kept.
+  SegmentSpec spec = on_rod(0.01);
+  spec.taper.law = TaperLaw::cone;
+  spec.taper.radius_ratio = 0.5;
+  SegmentSpec linear = spec;
+  linear.rod.model = PlantModel::linear;
+  linear.sensors.sample_period = 0.01;
+  const SimulationResult a = simulate(ClosedLoop(linear), run(30.0));
+  ASSERT_TRUE(a.ok()) << a.message;
+  double peak = 0.0;
+  for (const auto& s : a.series) peak = std::max(peak, std::abs(s.ql));
+  std::vector<double> gap;
+  for (int elements : {10, 40}) {
+    spec.rod.elements = elements;
+    const SimulationResult b = simulate(ClosedLoop(spec), run(30.0));
+    ASSERT_TRUE(b.ok()) << b.message;
+    ASSERT_EQ(a.series.size(), b.series.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < a.series.size(); ++k)
+      worst = std::max(worst, std::abs(a.series[k].ql - b.series[k].ql));
+    gap.push_back(worst / peak);
+    double held = 0.0;  // the tip's mean over the last 5 s (the transient's decaying ripple averaged out)
+    int n = 0;
+    for (const auto& x : b.series)
+      if (x.t >= 25.0) held += x.ql, ++n;
+    if (elements == 40) EXPECT_NEAR(held / n, spec.reference.tip_angle, 0.02 * spec.reference.tip_angle);
+  }
+  EXPECT_LT(gap[1], 0.03) << gap[0] << " " << gap[1];
+  EXPECT_LT(gap[1], gap[0]);
+}
+
 TEST(RodLoop, CablesCarryTheCoupleAndTheRecordSaysWhenOneWentSlackOrSaturated) {
   SegmentSpec spec = on_rod(0.01, 20);
   spec.rod.actuator = RodActuator::cables;
@@ -170,14 +207,6 @@ TEST(RodLoop, BadInputNamesTheKey) {
   spec.rod.cable_pretension = 5.0;
   spec.rod.cable_max_tension = 1.0;
   EXPECT_THROW(spec.validate(), FieldError);
-  spec = on_rod(0.01);
-  spec.taper.law = TaperLaw::cone;
-  try {
-    spec.validate();
-    FAIL() << "accepted a tapered segment on the rod";
-  } catch (const FieldError& e) {
-    EXPECT_EQ(e.field, "rod.model");
-  }
   SimulationOptions o = run(1.0);
   o.scheme = TimeScheme::exact;
   EXPECT_THROW((void)simulate(ClosedLoop(on_rod(0.01)), o), FieldError);

@@ -10,10 +10,65 @@ namespace hyperarm::python {
 
 namespace {
 
+// A profile property of RodParameters: a callable f(s) or None (the C++ function evaluated back).
+void profile_property(py::class_<RodParameters>& c, const char* name,
+                      std::function<double(double)> RodParameters::*member, const char* doc) {
+  c.def_property(
+      name,
+      [member](const RodParameters& p) -> py::object {
+        if (!(p.*member)) return py::none();
+        return py::cpp_function(p.*member);
+      },
+      [member, name](RodParameters& p, const py::object& f) { p.*member = profile_from(f, std::string("rod.") + name); },
+      doc);
+}
+
+void bind_rod_parameters(py::module_& m) {
+  auto c = bind_struct<RodParameters>(m, "RodParameters", D("RodParameters"));
+  profile_property(c, "stiffness_profile", &RodParameters::stiffness_profile,
+                   "f(s) > 0 multiplying EI, GA and EA along the rod, or None (1)");
+  profile_property(c, "inertia_profile", &RodParameters::inertia_profile,
+                   "f(s) > 0 multiplying I_rho and b1, or None (1)");
+  profile_property(c, "mass_profile", &RodParameters::mass_profile,
+                   "f(s) > 0 multiplying rho_A and c_t, or None (1)");
+  c.def_property(
+      "distributed_load",
+      [](const RodParameters& p) -> py::object {
+        if (!p.distributed_load) return py::none();
+        return py::cpp_function([f = p.distributed_load](double s) { return Eigen::VectorXd(f(s)); });
+      },
+      [](RodParameters& p, const py::object& f) {
+        if (f.is_none()) {
+          p.distributed_load = nullptr;
+          return;
+        }
+        if (!py::isinstance<py::function>(f))
+          throw std::invalid_argument("rod.distributed_load must be a callable f(s) -> (f_x, f_y) or None");
+        auto h = hold(f.cast<py::function>());
+        p.distributed_load = [h](double s) {
+          py::gil_scoped_acquire gil;
+          const auto v = (*h)(s).cast<std::vector<double>>();
+          if (v.size() != 2) throw std::invalid_argument("rod.distributed_load must return (f_x, f_y)");
+          return Eigen::Vector2d(v[0], v[1]);
+        };
+      },
+      "a dead load per length f(s) -> (f_x, f_y) in N/m beside gravity, or None");
+}
+
 void bind_rod_data(py::module_& m) {
-  bind_struct<RodParameters>(m, "RodParameters", D("RodParameters"));
+  bind_rod_parameters(m);
   bind_struct<RodModel>(m, "RodModel", D("RodModel"));
   bind_result<RodRecord>(m, "RodRecord", D("RodRecord"));
+  py::class_<JointDrive>(m, "JointDrive", D("JointDrive"))
+      .def(py::init([](double couple, double a, double b) { return JointDrive{couple, a, b}; }),
+           py::arg("couple") = 0.0, py::arg("cable_a") = 0.0, py::arg("cable_b") = 0.0)
+      .def_readwrite("couple", &JointDrive::couple, "N m")
+      .def_readwrite("cable_a", &JointDrive::cable_a, "N, >= 0")
+      .def_readwrite("cable_b", &JointDrive::cable_b, "N, >= 0")
+      .def("__repr__", [](const JointDrive& d) {
+        return "JointDrive(couple=" + format_number(d.couple) + ", cable_a=" + format_number(d.cable_a) +
+               ", cable_b=" + format_number(d.cable_b) + ")";
+      });
   py::class_<RodInput>(m, "RodInput", D("RodInput"))
       .def(py::init<double, double, double>(), py::arg("tip_couple") = 0.0, py::arg("cable_a") = 0.0,
            py::arg("cable_b") = 0.0)
@@ -24,6 +79,9 @@ void bind_rod_data(py::module_& m) {
       .def_readwrite("load", &RodInput::load,
                      "generalised forces on the entries of u held over the step (N at nodes, N m at angles); "
                      "empty = none")
+      .def_readwrite("joints", &RodInput::joints,
+                     "the drives of the segments below the tip, one per joint from the base (a list of "
+                     "JointDrive; empty = none)")
       .def("__repr__", [](const RodInput& in) {
         return "RodInput(tip_couple=" + format_number(in.tip_couple) +
                ", cable_a=" + format_number(in.cable_a) + ", cable_b=" + format_number(in.cable_b) + ")";
@@ -82,6 +140,12 @@ void bind_rod_class(py::module_& m) {
       .def("base_angle", &Rod::base_angle, py::arg("state"), "the angle at s = 0")
       .def("tip_angle", &Rod::tip_angle, py::arg("state"), py::arg("input") = RodInput{},
            "the angle at s = l")
+      .def_property_readonly("segments", &Rod::segments, "the number of segments in series")
+      .def("joint_node", &Rod::joint_node, py::arg("k"), "the node at joint k")
+      .def("joint_angle", &Rod::joint_angle, py::arg("state"), py::arg("k"), py::arg("input") = RodInput{},
+           "the angle at joint k, with the jump of the moment its drive makes there")
+      .def("segment_angles", &Rod::segment_angles, py::arg("state"), py::arg("k"),
+           py::arg("input") = RodInput{}, "the angles at segment k's two ends")
       .def("self_intersects", &Rod::self_intersects, py::arg("state"),
            "whether two elements that do not share a node cross")
       .def(
@@ -89,8 +153,8 @@ void bind_rod_class(py::module_& m) {
           py::arg("state"), py::arg("i"), "node i's position (x, y)")
       .def(
           "cable_lengths",
-          [](const Rod& r, const RodState& x) { return Eigen::VectorXd(r.cable_lengths(x)); },
-          py::arg("state"), "cable a's and b's lengths");
+          [](const Rod& r, const RodState& x, int segment) { return Eigen::VectorXd(r.cable_lengths(x, segment)); },
+          py::arg("state"), py::arg("segment") = -1, "segment's cables' lengths (a, b); -1: the last segment's");
   py::class_<RodStepper>(m, "RodStepper", D("RodStepper"))
       .def(py::init<const Rod&>(), py::arg("rod"), py::keep_alive<1, 2>())
       .def(
@@ -108,9 +172,16 @@ void bind_rod_functions(py::module_& m) {
       "a commanded couple as the two cables' tensions (pretension plus the difference, held in [0, F_max])");
   def(m, "design_coefficients", &design_coefficients, py::arg("parameters"),
       "the design model's a, b, c, d that the rod reduces to (no translational inertia, small angles)");
-  def(m, "rod_parameters", &rod_parameters, py::arg("plant"), py::arg("model") = RodModel{},
-      py::arg("prefix") = "rod",
+  def(m, "rod_parameters",
+      py::overload_cast<const PlantCoefficients&, const RodModel&, const std::string&>(&rod_parameters),
+      py::arg("plant"), py::arg("model") = RodModel{}, py::arg("prefix") = "rod",
       "the rod whose design model is plant, with what the model leaves out from model");
+  def(m, "rod_parameters",
+      py::overload_cast<const PlantCoefficients&, const RodModel&, const Taper&, const std::string&>(
+          &rod_parameters),
+      py::arg("plant"), py::arg("model"), py::arg("taper"), py::arg("prefix") = "rod",
+      "the rod of a tapered segment: its profiles on EI, GA, EA, I_rho and rho_A, the foundation as the "
+      "compression it linearises");
   def(
       m, "rod_validity",
       [](const SegmentSpec& design, const RodValidityOptions& o) {

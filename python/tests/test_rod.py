@@ -1,6 +1,6 @@
 """The planar rod from Python (hyperarm.Rod, RodStepper, allocate_cables, design_coefficients,
-identify_coefficients, run_controller_on_rod): the closed forms and identities the C++ tests check,
-through the bindings, and bad input named by its keyword."""
+identify_coefficients, run_controller_on_rod, profiles and segments in series): the closed forms and
+identities the C++ tests check, through the bindings, and bad input named by its keyword."""
 import math
 
 import numpy as np
@@ -19,6 +19,39 @@ def test_pure_couple_bends_a_circular_arc():
     angles = np.array([x.u[ha.Rod.angle_index(e)] for e in range(rod.elements)])
     assert np.allclose(angles, 1.5 * (np.arange(rod.elements) + 0.5) * h, atol=1e-12)
     assert rod.tip_angle(x, 1.5) == pytest.approx(1.5, abs=1e-12)
+
+
+def test_a_profile_and_a_joint_bend_the_integral_of_the_moment():
+    """Clamped, EI(s) = 1 + s, a joint at l/2 driven by its cables (M0 = r_c (a - b)) and a tip couple
+    M1: theta(s) = int_0^s m / EI with m = M0 + M1 below the joint, M1 beyond; the angle at the joint
+    and at the tip converge at second order in h."""
+    m0, m1 = 0.02 * 20.0, 0.3
+
+    def exact(s):
+        below = (m0 + m1) * math.log1p(min(s, 0.5))
+        return below + (m1 * (math.log1p(s) - math.log1p(0.5)) if s > 0.5 else 0.0)
+
+    errors = []
+    for n in (20, 40, 80):
+        p = ha.RodParameters(base="clamped", EA=1e9, GA=1e9, elements=n, cable_offset=0.02, joints=[0.5])
+        p.stiffness_profile = lambda s: 1.0 + s
+        assert p.stiffness_profile(1.0) == 2.0
+        rod = ha.Rod(p)
+        x = rod.straight()
+        u = ha.RodInput(m1)
+        u.joints = [ha.JointDrive(cable_a=30.0, cable_b=10.0)]
+        assert rod.equilibrium(x, u, 2).ok
+        base, tip = rod.segment_angles(x, 1, u)
+        assert base == rod.joint_angle(x, 0, u)
+        errors.append(max(abs(base - exact(0.5)), abs(tip - exact(1.0))))
+    assert errors[-1] < 1e-4
+    assert math.log2(errors[1] / errors[2]) == pytest.approx(2.0, abs=0.2)
+    with pytest.raises(ValueError, match=r"joints\[0\]"):
+        ha.Rod(ha.RodParameters(joints=[0.26]))
+    p = ha.RodParameters()
+    p.mass_profile = lambda s: 1.0 - 2.0 * s
+    with pytest.raises(ValueError, match="rod.mass_profile"):
+        ha.Rod(p)
 
 
 def test_stepper_conserves_energy_and_the_cables_work_closes_the_balance():

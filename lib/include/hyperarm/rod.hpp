@@ -36,11 +36,13 @@
 #include "hyperarm/plant.hpp"
 #include "hyperarm/rules.hpp"
 #include "hyperarm/status.hpp"
+#include "hyperarm/taper.hpp"
 
 namespace hyperarm {
 
 namespace detail {
 class BandedLU;
+struct RodSections;
 }
 
 /// How the rod's base (s = 0) is held.
@@ -56,8 +58,11 @@ struct EnumNames<RodBase> {
                                     std::pair{RodBase::clamped, "clamped"}};
 };
 
-/// A planar rod's parameters (SI units or any consistent set), uniform along it. The rod lies
-/// along the x axis when straight at angle 0; gravity points at `gravity_angle` from that axis.
+/// A planar rod's parameters (SI units or any consistent set): uniform along it, or the reference
+/// values of the profiles below. The rod lies along the x axis when straight at angle 0; gravity
+/// points at `gravity_angle` from that axis. With `joints`, the rod is several segments in series
+/// sharing one backbone (position, angle, force and, but for a joint's own couple, moment
+/// continuous at a joint), each driven by its own couple and cables at its tip (RodInput::joints).
 struct RodParameters {
   double l = 1.0;
   double rho_A = 1.0;
@@ -77,8 +82,18 @@ struct RodParameters {
   double cable_offset = 0.01;
   double cable_pretension = 0.0;
   double cable_max_tension = 100.0;
+  std::vector<double> joints;
+  ///@{
+  /// Library: profiles along the rod, s in [0, l] to a positive factor (empty: 1), evaluated once
+  /// at construction (MATH.md §13). `stiffness_profile` multiplies EI, GA and EA; `inertia_profile`
+  /// I_rho and the rotational damping b1; `mass_profile` rho_A and the translational damping c_t
+  /// (damping proportional to inertia, as a tapered segment's, taper.hpp).
+  std::function<double(double)> stiffness_profile, inertia_profile, mass_profile;
+  ///@}
+  /// Library: a dead load per length (N/m) at s, beside gravity; empty: none.
+  std::function<Eigen::Vector2d(double)> distributed_load;
 
-  /// The fields (fields.hpp) and the type's name.
+  /// The fields (fields.hpp) and the type's name; the functions are the library's alone.
   static const FieldTable<RodParameters>& fields() {
     using S = RodParameters;
     static const FieldTable<S> table = {
@@ -104,12 +119,27 @@ struct RodParameters {
               "each cable's tension at zero couple (allocate_cables)"),
         field("cable_max_tension", &S::cable_max_tension, Range::positive(), "N",
               "F_max: a cable's largest tension (>= cable_pretension)"),
+        field("joints", &S::joints, "m",
+              "segments in series: the joints' s, increasing in (0, l), each at a node (a multiple of l / elements)"),
     };
     return table;
   }
   static constexpr const char* type_name = "RodParameters";  ///< as messages name the type
-  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule (joints off the nodes
+  /// or out of order included).
   void validate(const std::string& prefix = "rod") const;
+  /// The number of segments in series, joints.size() + 1.
+  [[nodiscard]] int segments() const { return static_cast<int>(joints.size()) + 1; }
+};
+
+/// What drives one segment of a rod in series at its tip (a joint): a couple and its two cables,
+/// which run from the eyelets at the rod's base through the segments below to the joint. Their
+/// moment acts on the angle at the joint (half on each element beside it: the moment then jumps
+/// there by the couple, exactly).
+struct JointDrive {
+  double couple = 0.0;   ///< N m
+  double cable_a = 0.0;  ///< N, >= 0
+  double cable_b = 0.0;  ///< N, >= 0
 };
 
 /// What drives the rod over a step: a couple at the tip and the tensions of two antagonistic
@@ -125,6 +155,9 @@ struct RodInput {
   /// node, h / 2 at the ends, h g at an element) and point loads; empty = none. Their work over a
   /// step is load . (u1 - u0), exactly, in the energy balance.
   Eigen::VectorXd load;
+  /// The drives of the segments below the tip, one per joint (RodParameters::joints) in order
+  /// from the base; empty: none. The couple and cables above drive the last segment.
+  std::vector<JointDrive> joints;
   /// Nothing: no couple, slack cables.
   RodInput() = default;
   /// A couple alone (implicit: a number where an input is expected is a couple).
@@ -234,6 +267,16 @@ class Rod {
   [[nodiscard]] double base_angle(const RodState& x) const;
   /// The angle at the tip (see base_angle), with the input acting there.
   [[nodiscard]] double tip_angle(const RodState& x, const RodInput& input) const;
+  /// The angle at joint k (RodParameters::joints) from the elements on either side and the jump of
+  /// the moment there (the joint's couple and cables, input.joints[k]): theta = theta_- + (h/2)
+  /// theta_s(s_k^-) with theta_s(s_k^-) = (theta_+ - theta_-) / h + m_k / (2 EI).
+  [[nodiscard]] double joint_angle(const RodState& x, int k, const RodInput& input) const;
+  /// The angles at segment k's two ends (base_angle, joint_angle, tip_angle).
+  [[nodiscard]] std::pair<double, double> segment_angles(const RodState& x, int k, const RodInput& input) const;
+  /// The node at joint k (its s / h).
+  [[nodiscard]] int joint_node(int k) const;
+  /// The number of segments in series.
+  [[nodiscard]] int segments() const { return p_.segments(); }
   /// The lumped mass of each entry of u: rho_A h at a node (h / 2 at the ends), I_rho h at an angle.
   [[nodiscard]] const Eigen::VectorXd& masses() const { return mass_; }
   /// Whether two elements that do not share a node cross (the backbone's polyline meets itself).
@@ -241,11 +284,13 @@ class Rod {
   /// Node i's position.
   [[nodiscard]] Eigen::Vector2d node(const RodState& x, int i) const { return x.u.segment<2>(x_index(i)); }
 
-  /// Cable a's and b's lengths from the base to their anchor on the last element, to first order
-  /// in the offset: L = sum_e h nu_{e,1} -+ r_c (theta_{N-1} - base_angle), from their eyelets at
-  /// the base, which are fixed in the world at base_angle (pinned or clamped: the cables' reaction
-  /// is on the world, the rod sees the couple at the tip and their compression).
-  [[nodiscard]] Eigen::Vector2d cable_lengths(const RodState& x) const;
+  /// Cable a's and b's lengths from the base to their anchor at the tip of `segment` (the last by
+  /// default), to first order in the offset: L = sum_{e below the anchor} h nu_{e,1} -+ r_c (theta_a -
+  /// base_angle), theta_a the last element's angle at the rod's tip and the mean of the two elements
+  /// beside a joint, from their eyelets at the base, fixed in the world at base_angle (pinned or
+  /// clamped: the cables' reaction is on the world; the rod sees the couple r_c (a - b) at the anchor,
+  /// shared by the two elements beside a joint, and their compression below it).
+  [[nodiscard]] Eigen::Vector2d cable_lengths(const RodState& x, int segment = -1) const;
   /// The residual of the step from (u0, v0) to u1 (generalised forces, N and N m), and of the
   /// statics (u0 = u1, no inertia): exposed for the tests of the scheme's identities.
   [[nodiscard]] Eigen::VectorXd step_residual(const Eigen::VectorXd& u0, const Eigen::VectorXd& v0,
@@ -263,17 +308,22 @@ class Rod {
     Jacobian();
     ~Jacobian();
   };
-  // The residual's rows over their stiffness (EI / h at an angle, max(EA, GA) / h at a position).
+  // The residual's rows over the rod's softest stiffness (EI / h at an angle, EA or GA / h at a position).
   [[nodiscard]] double scaled_residual(const Eigen::VectorXd& R) const;
   using Residual = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
   using ComplexResidual = std::function<Eigen::VectorXcd(const Eigen::VectorXcd&)>;
+  // geometric: each correction applied to the angles and the strains, the nodes rebuilt from them
+  // (the statics' iteration: the same fixed point, robust when shear and extension are stiff).
   RodStepResult newton(const Residual& residual, const ComplexResidual& complex_residual, Eigen::VectorXd& u,
-                       double scale, const RodNewtonOptions& o, Jacobian& J) const;
+                       double scale, const RodNewtonOptions& o, Jacobian& J, bool geometric = false) const;
+  // u - du with the nodes rebuilt from the corrected angles and the linearised strains.
+  [[nodiscard]] Eigen::VectorXd geometric_update(const Eigen::VectorXd& u, const Eigen::VectorXd& du) const;
   RodStepResult step_with(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o,
                           Jacobian& J) const;
 
   RodParameters p_;
   Eigen::VectorXd mass_;  // the lumped mass of each entry of u (rho_A at nodes, I_rho at angles)
+  std::shared_ptr<const detail::RodSections> sections_;  // the profiles' values, the dead loads
 };
 
 /// Steps of one rod that keep Newton's Jacobian between them: factorised once and reused (the
@@ -380,6 +430,13 @@ struct RodModel {
 /// (c_t = -b rho_A), a pinned base, and the model's gravity and cables. Throws FieldError naming
 /// "<prefix>.<field>" for an invalid model, and for a plant the rod cannot be (a <= 0 or d <= 0).
 RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& model,
+                             const std::string& prefix = "rod");
+/// The rod of a tapered segment (taper.hpp, MATH.md §13): as above at the reference values, with
+/// the profiles e(s) on EI, GA and EA, i(s) on I_rho and on rho_A (the mass ratio the same all
+/// along), and the foundation c r(s) as the compression it linearises: P(s) = c I_ref r(s), carried
+/// by the tip load P(l) and a dead load P'(s) per length along the straight rod's axis (the load
+/// of a weight that grows toward the base). A uniform taper gives the rod above.
+RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& model, const Taper& taper,
                              const std::string& prefix = "rod");
 
 /// What a loop simulated on the rod records beside the design model's series (SimulationResult::rod):

@@ -52,12 +52,7 @@ void SegmentSpec::validate(const std::string& prefix) const {
     if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal the model's l");
   }
   rod.validate(name("rod"));
-  if (rod.model == PlantModel::rod) {
-    if (!taper.is_uniform())
-      throw FieldError(name("rod.model"), "= rod simulates a uniform segment; a tapered one (taper.*) is not "
-                                          "available on the rod");
-    (void)rod_parameters(true_plant ? *true_plant : plant, rod, name("rod"));
-  }
+  if (rod.model == PlantModel::rod) (void)Rod(rod_parameters(true_plant ? *true_plant : plant, rod, taper, name("rod")));
 }
 
 namespace {

@@ -1,6 +1,7 @@
 // The rod and the design model (rod.hpp, MATH.md §13): the coefficients the rod reduces to, and
 // the same fitted to the rod's own small motion.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -49,6 +50,27 @@ RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& m, 
   p.cable_pretension = m.cable_pretension;
   p.cable_max_tension = m.cable_max_tension;
   p.validate(prefix);
+  return p;
+}
+
+RodParameters rod_parameters(const PlantCoefficients& plant, const RodModel& m, const Taper& taper,
+                             const std::string& prefix) {
+  RodParameters p = rod_parameters(plant, m, prefix);
+  if (taper.is_uniform()) return p;
+  taper.validate("taper");
+  const double l = p.l, P = -p.tip_force_x;  // the reference compression c I_ref
+  const Taper t = taper;
+  p.stiffness_profile = [t, l](double s) { return t.e(s, l); };
+  p.inertia_profile = [t, l](double s) { return t.i(s, l); };
+  p.mass_profile = p.inertia_profile;
+  if (P != 0.0) {
+    p.tip_force_x = -P * t.r(l, l);
+    // P'(s) by central differences (one-sided at the ends), 1e-10 relative for smooth profiles.
+    p.distributed_load = [t, l, P](double s) {
+      const double d = 1e-5 * l, lo = std::max(0.0, s - d), hi = std::min(l, s + d);
+      return Eigen::Vector2d(P * (t.r(hi, l) - t.r(lo, l)) / (hi - lo), 0.0);
+    };
+  }
   return p;
 }
 

@@ -30,7 +30,7 @@ SparseMatrix observer_rows(const ClosedLoop& loop) {
 RodPlant::RodPlant(const ClosedLoop& loop, const PlantCoefficients& truth)
     : shared_([&] {
         const SegmentSpec& sp = loop.spec();
-        auto s = std::make_shared<Shared>(Rod(rod_parameters(truth, sp.rod)));
+        auto s = std::make_shared<Shared>(Rod(rod_parameters(truth, sp.rod, sp.taper)));
         s->observer = observer_rows(loop);
         s->layout = loop.layout();
         s->By = loop.input_y();
