@@ -37,6 +37,7 @@ struct RodSections {
   Eigen::VectorXd EI;       // at the nodes: 0 the clamped base's half element (at h/4), N the tip's (l - h/4)
   Eigen::VectorXd damping;  // of each entry of u
   Eigen::VectorXd dead;     // the dead loads' generalised forces (gravity, the distributed load, the tip load)
+  bool loaded = false;       // any dead load at all
   std::vector<int> anchors;  // each segment's last element, from the base
   double stiffest = 0.0, softest_axial = 0.0, softest_bending = 0.0;
 };
@@ -89,6 +90,7 @@ Rod::Rod(const RodParameters& p) : p_(p) {
   }
   for (std::size_t k = 0; k < p_.joints.size(); ++k) sec->anchors.push_back(joint_node(static_cast<int>(k)) - 1);
   sec->anchors.push_back(N - 1);
+  sec->loaded = sec->dead.cwiseAbs().maxCoeff() > 0.0;
   sec->stiffest = std::max({sec->EA.maxCoeff(), sec->GA.maxCoeff(), sec->EI.maxCoeff() / h});
   sec->softest_axial = std::min(sec->EA.minCoeff(), sec->GA.minCoeff());
   sec->softest_bending = sec->EI.minCoeff();
@@ -187,7 +189,11 @@ void potential_gradient(const RodParameters& p, const detail::RodSections& sec, 
   }
   if (p.base == RodBase::clamped)
     g(Rod::angle_index(0)) += sec.EI(0) * (mid(Rod::angle_index(0)) - p.base_angle) / (0.5 * h);
-  g -= (dead_scale * sec.dead).cast<T>();
+  if (sec.loaded)
+    for (int i = 0; i <= N; ++i) {
+      g(Rod::x_index(i)) -= dead_scale * sec.dead(Rod::x_index(i));
+      g(Rod::x_index(i) + 1) -= dead_scale * sec.dead(Rod::x_index(i) + 1);
+    }
   // Each segment's couple and cables' r_c (a - b) at its tip: at a joint on the angle there, the mean
   // of the two elements beside it (half the couple on each: a moment that jumps at the joint, exact);
   // at the rod's tip on the last element. The cables' reaction is on the eyelets at the base, fixed
@@ -209,10 +215,10 @@ Vec<T> residual(const RodParameters& p, const detail::RodSections& sec, const Ve
   Vec<T> R;
   potential_gradient<T>(p, sec, u0, u1, in, half0, dead_scale, R);
   if (dt > 0.0) {
-    const Vec<T> vmid = (u1 - u0) / dt, v1 = 2.0 * vmid - v0.cast<T>();
-    R += (mass.cast<T>().array() * (v1 - v0.cast<T>()).array() / dt +
-          sec.damping.cast<T>().array() * vmid.array())
-             .matrix();
+    for (Eigen::Index k = 0; k < R.size(); ++k) {  // M (v1 - v0) / dt + C vmid, v1 = 2 vmid - v0
+      const T vmid = (u1(k) - u0(k)) / dt;
+      R(k) += mass(k) * (2.0 * (vmid - v0(k))) / dt + sec.damping(k) * vmid;
+    }
   }
   for (Eigen::Index k = 0; k < 2; ++k) R(k) = u1(k) - u0(k);  // the base node stays where it is
   return R;
