@@ -18,6 +18,7 @@ add_library(hyperarm
   src/core/version.cpp
   src/kernel/plant.cpp
   src/kernel/taper.cpp
+  src/kernel/equilibrium.cpp
   src/kernel/goursat.cpp
   src/kernel/lattice_interpolation.cpp
   src/kernel/lattice_march.cpp

@@ -1,5 +1,6 @@
 // The Python bindings: tapered segments (profiles, the travel-time map, the design in sigma).
 #include "common.hpp"
+#include "hyperarm/equilibrium.hpp"
 
 namespace hyperarm::python {
 
@@ -121,12 +122,35 @@ void bind_design(py::module_& m) {
       "the observer (and, with controller_cbar, the controller) of a tapered segment; options as "
       "design_observer's");
 }
+
+void bind_equilibrium(py::module_& m) {
+  bind_struct<EquilibriumOptions>(m, "EquilibriumOptions", D("EquilibriumOptions"));
+  bind_result<EquilibriumBranch>(m, "EquilibriumBranch", D("EquilibriumBranch"));
+  bind_result<NonlinearEquilibrium>(m, "NonlinearEquilibrium", D("NonlinearEquilibrium"))
+      .def(
+          "shape",
+          [](const NonlinearEquilibrium& e, const py::object& s) {
+            return map1([&e](double v) { return e.shape(v); }, s);
+          },
+          py::arg("s"), "q_r(s) (number or array), by cubic Hermite interpolation of the tabulation");
+  def(
+      m, "nonlinear_equilibrium",
+      [](const PlantCoefficients& p, double tip_angle, const Taper& t, const EquilibriumOptions& o) {
+        py::gil_scoped_release release;
+        return nonlinear_equilibrium(p, tip_angle, t, o);
+      },
+      py::arg("plant"), py::arg("tip_angle"), py::arg("taper") = Taper{},
+      py::arg("options") = EquilibriumOptions{},
+      "the segment at rest with its tip at tip_angle under its load c sin q: the base angle, the holding "
+      "torque, the shape and every branch");
+}
 }  // namespace
 
 void init_taper(py::module_& m) {
   bind_taper_struct(m);
   bind_map(m);
   bind_design(m);
+  bind_equilibrium(m);
 }
 
 }  // namespace hyperarm::python

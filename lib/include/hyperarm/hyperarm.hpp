@@ -22,6 +22,7 @@
 #include "hyperarm/parallel.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/taper.hpp"
+#include "hyperarm/equilibrium.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/fredholm.hpp"

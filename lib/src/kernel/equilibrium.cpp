@@ -1,0 +1,203 @@
+// The nonlinear equilibrium of a set point (equilibrium.hpp, MATH.md §14): shooting on the base
+// angle, the initial-value problem by fourth-order Runge–Kutta with a Richardson estimate, the
+// branches and the principal branch's folds from a scan of the base angle.
+#include "hyperarm/equilibrium.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hyperarm {
+
+void EquilibriumOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+
+namespace {
+
+struct Shot {
+  double tip = 0.0;  // q(l)
+  double w = 0.0;    // e(l) q'(l)
+};
+
+// q' = w / e, w' = -(c / a) r sin q from q(0) = q0, w(0) = 0.
+class Pendulum {
+ public:
+  Pendulum(const PlantCoefficients& p, const Taper& t) : p_(p), t_(t), uniform_(t.is_uniform()), k_(p.c / p.a) {}
+
+  // The shot over n steps; with `out`, (s, q, q') at every `every`-th step.
+  Shot shoot(double q0, int n, NonlinearEquilibrium* out = nullptr, int every = 1) const {
+    const double l = p_.l, h = l / n;
+    double q = q0, w = 0.0;
+    const auto f = [&](double s, double qq, double ww, double& dq, double& dw) {
+      dq = ww / e(s);
+      dw = -k_ * r(s) * std::sin(qq);
+    };
+    if (out) out->s = {0.0}, out->q = {q}, out->q_s = {0.0};
+    for (int i = 0; i < n; ++i) {
+      const double s = i * h;
+      double k1q, k1w, k2q, k2w, k3q, k3w, k4q, k4w;
+      f(s, q, w, k1q, k1w);
+      f(s + 0.5 * h, q + 0.5 * h * k1q, w + 0.5 * h * k1w, k2q, k2w);
+      f(s + 0.5 * h, q + 0.5 * h * k2q, w + 0.5 * h * k2w, k3q, k3w);
+      f(s + h, q + h * k3q, w + h * k3w, k4q, k4w);
+      q += h / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+      w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w);
+      if (out && (i + 1) % every == 0) {
+        out->s.push_back((i + 1) * h);
+        out->q.push_back(q);
+        out->q_s.push_back(w / e((i + 1) * h));
+      }
+    }
+    return {q, w};
+  }
+  // The tip's Richardson estimate at n steps (the n and 2n shots differ by 15 times the error of
+  // the finer at fourth order).
+  double estimate(double q0, int n) const { return std::abs(shoot(q0, n).tip - shoot(q0, 2 * n).tip) / 15.0; }
+
+ private:
+  double e(double s) const { return uniform_ ? 1.0 : t_.e(s, p_.l); }
+  double r(double s) const { return uniform_ ? 1.0 : t_.r(s, p_.l); }
+  const PlantCoefficients& p_;
+  const Taper& t_;
+  bool uniform_;
+  double k_;
+};
+
+// The root of g in [lo, hi] (g(lo) g(hi) <= 0) by the Illinois variant of regula falsi.
+template <class G>
+double root(const G& g, double lo, double hi, double glo, double ghi) {
+  int side = 0;
+  for (int it = 0; it < 200 && hi - lo > 4e-16 * std::max(1.0, std::abs(lo)); ++it) {
+    if (glo == 0.0) return lo;
+    if (ghi == 0.0) return hi;
+    const double x = std::clamp((lo * ghi - hi * glo) / (ghi - glo), lo, hi), gx = g(x);
+    if ((gx > 0.0) == (ghi > 0.0)) {
+      hi = x, ghi = gx;
+      if (side == -1) glo *= 0.5;
+      side = -1;
+    } else {
+      lo = x, glo = gx;
+      if (side == 1) ghi *= 0.5;
+      side = 1;
+    }
+    if (gx == 0.0) return x;
+  }
+  return std::abs(glo) < std::abs(ghi) ? lo : hi;
+}
+
+// The extreme of the tip over [lo, hi] (a fold inside), by golden sections; `sign` +1 for a maximum.
+template <class T>
+double extreme(const T& tip, double lo, double hi, double sign) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = sign * tip(a), fb = sign * tip(b);
+  for (int it = 0; it < 40; ++it) {  // the cell shrunk to 1e-8 of itself: the extreme, flat there, to rounding
+    if (fa > fb) {
+      hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = sign * tip(a);
+    } else {
+      lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = sign * tip(b);
+    }
+  }
+  return sign * std::max(fa, fb);
+}
+
+// Steps: doubled until the tip's estimate at the range's ends and middle is below the tolerance.
+int steps_for(const Pendulum& pendulum, double B, double tolerance) {
+  int n = 16;
+  const auto worst = [&](int m) {
+    return std::max({pendulum.estimate(B, m), pendulum.estimate(0.5 * B, m), pendulum.estimate(-B, m)});
+  };
+  while (worst(n) > tolerance && n < (1 << 16)) n *= 2;
+  return n;
+}
+
+}  // namespace
+
+double NonlinearEquilibrium::shape(double at) const {
+  if (s.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  const auto hi = std::upper_bound(s.begin(), s.end(), at);
+  const std::size_t j = std::clamp<std::size_t>(static_cast<std::size_t>(hi - s.begin()), 1, s.size() - 1);
+  const double h = s[j] - s[j - 1], t = (at - s[j - 1]) / h, t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * q[j - 1] + (t3 - 2 * t2 + t) * h * q_s[j - 1] + (-2 * t3 + 3 * t2) * q[j] +
+         (t3 - t2) * h * q_s[j];
+}
+
+NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, double tip_angle, const Taper& taper,
+                                           const EquilibriumOptions& o) {
+  plant.validate("plant");
+  taper.validate("taper");
+  o.validate("equilibrium");
+  require_finite("reference.tip_angle", tip_angle);
+  NonlinearEquilibrium out;
+  out.tip_angle = tip_angle;
+  const Pendulum pendulum(plant, taper);
+  const double B = o.max_base_angle;
+  const int n = out.steps = steps_for(pendulum, B, o.tolerance);
+  const auto tip = [&](double q0) { return pendulum.shoot(q0, n).tip; };
+  // The scan: q0_j = -B + 2 B j / scan (q0 = 0 among them for an even scan), at a quarter of the
+  // steps (an error 256 times the tolerance: enough to see where the tip crosses the set point and
+  // turns; the roots and the folds are then refined at the full steps).
+  const int m = o.scan + (o.scan % 2), coarse = std::max(8, n / 4);
+  std::vector<double> base(m + 1), tips(m + 1);
+  for (int j = 0; j <= m; ++j) base[j] = -B + 2.0 * B * j / m, tips[j] = pendulum.shoot(base[j], coarse).tip;
+  base[m / 2] = 0.0, tips[m / 2] = pendulum.shoot(0.0, coarse).tip;
+  // The principal branch: from q0 = 0 while the tip keeps moving the way it does there.
+  const double slope0 = tips[m / 2 + 1] - tips[m / 2 - 1];
+  int left = m / 2, right = m / 2;
+  while (left > 0 && (tips[left] - tips[left - 1]) * slope0 > 0.0) --left;
+  while (right < m && (tips[right + 1] - tips[right]) * slope0 > 0.0) ++right;
+  const double up = slope0 > 0.0 ? 1.0 : -1.0;  // a fold at the right end is a maximum when the tip rises
+  const double at_left = left > 0 ? extreme(tip, base[left - 1], base[std::min(left + 1, m)], -up) : tips[0];
+  const double at_right = right < m ? extreme(tip, base[std::max(right - 1, 0)], base[right + 1], up) : tips[m];
+  out.reachable_low = std::min(at_left, at_right);
+  out.reachable_high = std::max(at_left, at_right);
+  // Every branch: a sign change of tip - target between scanned angles, refined.
+  const auto g = [&](double q0) { return tip(q0) - tip_angle; };
+  for (int j = 0; j < m; ++j) {
+    if (!((tips[j] - tip_angle) * (tips[j + 1] - tip_angle) <= 0.0) || (tips[j + 1] == tip_angle && j + 1 < m))
+      continue;
+    const double ga = g(base[j]), gb = g(base[j + 1]);
+    if (!(ga * gb <= 0.0)) continue;  // a crossing the coarse scan saw and the full steps do not
+    EquilibriumBranch b;
+    b.base_angle = root(g, base[j], base[j + 1], ga, gb);
+    b.torque = pendulum.shoot(b.base_angle, n).w / plant.d;
+    const double d = 1e-6;
+    b.tip_slope = (tip(b.base_angle + d) - tip(b.base_angle - d)) / (2.0 * d);
+    b.principal = j >= left && j < right;
+    out.branches.push_back(b);
+  }
+  if (out.branches.empty()) {
+    out.status = Status::no_solution;
+    out.message = "reference.tip_angle = " + format_number(tip_angle) + " has no equilibrium with a base angle in [-" +
+                  format_number(B) + ", " + format_number(B) + "]; the principal branch reaches [" +
+                  format_number(out.reachable_low) + ", " + format_number(out.reachable_high) + "]";
+    return out;
+  }
+  const auto principal = std::find_if(out.branches.begin(), out.branches.end(),
+                                      [](const EquilibriumBranch& b) { return b.principal; });
+  const EquilibriumBranch used =
+      principal != out.branches.end()
+          ? *principal
+          : *std::min_element(out.branches.begin(), out.branches.end(), [](const auto& a, const auto& b) {
+              return std::abs(a.torque) < std::abs(b.torque);
+            });
+  out.base_angle = used.base_angle;
+  out.torque = used.torque;
+  out.principal = used.principal;
+  out.error = pendulum.estimate(used.base_angle, n);
+  // The shape at `samples` points: the steps raised to a multiple of the intervals.
+  const int intervals = o.samples - 1, every = std::max(1, (n + intervals - 1) / intervals);
+  pendulum.shoot(used.base_angle, every * intervals, &out, every);
+  if (!(out.error <= o.tolerance)) {
+    out.status = Status::inaccurate;
+    out.message = "the equilibrium's tip error estimate " + format_number(out.error) + " is above equilibrium.tolerance = " +
+                  format_number(o.tolerance) + " at " + std::to_string(n) + " steps";
+    return out;
+  }
+  out.status = Status::success;
+  if (!out.principal)
+    out.message = "reference.tip_angle = " + format_number(tip_angle) + " is beyond the principal branch's folds [" +
+                  format_number(out.reachable_low) + ", " + format_number(out.reachable_high) +
+                  "]: the least-torque branch is used";
+  return out;
+}
+
+}  // namespace hyperarm
