@@ -65,6 +65,7 @@ Command sweep_command();
 Command export_command();
 Command run_command();
 Command rod_validity_command();
+Command equilibrium_command();
 Command verify_command();
 Command keys_command();
 

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "cli_run.hpp"
@@ -103,6 +104,48 @@ TEST(CliRod, RodValidityWritesItsSweepsAndSummary) {
   CliRun bad = run("rod-validity --out " + dir.string() + " --set validity.amplitudes=[]");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("validity.amplitudes must list at least one value"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliEquilibrium, TheSetPointsEquilibriumBesideTheLinearReference) {
+  // The default segment at 0.05 rad: three branches, the principal one's base angle and torque
+  // against the pendulum's first integral (q'^2 / 2 - (c / a) cos q constant along the shape; at the
+  // tip q' = d tau), the shape written; the default 0.2 rad beyond the principal branch's folds.
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_equilibrium");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("equilibrium --json --set reference.tip_angle=0.05 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& e = j["equilibrium"];
+  EXPECT_TRUE(e["principal"].get<bool>());
+  EXPECT_EQ(e["branches"].size(), 3U);
+  const double base = e["base_angle"].get<double>(), tau = e["torque"].get<double>();
+  EXPECT_NEAR(0.5 * tau * tau - 3.0 * std::cos(0.05), -3.0 * std::cos(base), 1e-9);
+  EXPECT_LT(e["reachable_high"].get<double>(), 0.2);
+  EXPECT_TRUE(j.contains("linear_reference"));
+  const std::string csv = slurp((dir / "equilibrium.csv").string());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "s,q,q_s,q_linear");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 129);
+  CliRun beyond = run("equilibrium");
+  ASSERT_EQ(beyond.code, 0) << beyond.err;
+  EXPECT_NE(beyond.out.find("beyond the principal one's folds"), std::string::npos) << beyond.out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliEquilibrium, AnUnreachableSetPointAndBadKeysAreRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_equilibrium_bad");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("equilibrium --set plant.c=0 --set reference.tip_angle=4 --out " + dir.string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE((r.out + r.err).find("reference.tip_angle = 4 has no equilibrium"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  CliRun bad = run("equilibrium --set equilibrium.scan=2");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("equilibrium.scan must be"), std::string::npos) << bad.err;
   std::filesystem::remove_all(dir);
 }
 

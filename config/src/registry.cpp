@@ -186,6 +186,7 @@ std::vector<Key> build_registry() {
   robustness_keys(k);
   rows<ExportOptions>(k, Scope::scenario, SCN(export_options), {"export.", {"options"}});
   rows<RodValidityOptions>(k, Scope::scenario, SCN(rod_validity), {"validity.", {"validity"}});
+  rows<EquilibriumOptions>(k, Scope::scenario, SCN(equilibrium), {"equilibrium.", {"equilibrium"}});
   return k;
 }
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/equilibrium.hpp"
 #include "hyperarm/fields.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/goursat.hpp"
@@ -249,6 +250,7 @@ struct Scenario {
   RobustnessInput robustness_input;       ///< robustness.parameters as written, the map, refine, compare
   ExportOptions export_options{};  ///< export.*: the design as a discrete-time controller (export)
   RodValidityOptions rod_validity{};  ///< validity.*: where the design holds on the rod (rod-validity)
+  EquilibriumOptions equilibrium{};   ///< equilibrium.*: the set point's nonlinear equilibrium (equilibrium)
   Limits limits;                   ///< limits.*
   /// Every key with its final value, for the record in outputs (per-segment overrides as
   /// "segment[i].key").
