@@ -34,6 +34,16 @@ SimulationOptions run(double t_end, double dt = 0.01) {
   return o;
 }
 
+// The largest difference of two runs' tip angles over the first's largest |tip angle|.
+double tip_gap(const SimulationResult& a, const SimulationResult& b) {
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t k = 0; k < a.series.size(); ++k) {
+    worst = std::max(worst, std::abs(a.series[k].ql - b.series[k].ql));
+    peak = std::max(peak, std::abs(a.series[k].ql));
+  }
+  return worst / peak;
+}
+
 TEST(RodLoop, RodParametersInvertTheDesignCoefficients) {
   const PlantCoefficients plant{.a = 2.5, .b = -0.3, .c = 1.7, .d = 0.4, .l = 0.8};
   RodModel m;
@@ -87,18 +97,13 @@ TEST(RodLoop, AtSmallAnglesTheRodLoopApproachesTheLinearLoop) {
   linear.rod.model = PlantModel::linear;
   const SimulationResult a = simulate(ClosedLoop(linear), run(20.0));
   ASSERT_TRUE(a.ok()) << a.message;
-  double peak = 0.0;
-  for (const auto& s : a.series) peak = std::max(peak, std::abs(s.ql));
   std::vector<double> gap, decay;
   for (int elements : {10, 40}) {
     spec.rod.elements = elements;
     const SimulationResult b = simulate(ClosedLoop(spec), run(20.0));
     ASSERT_TRUE(b.ok()) << b.message;
     ASSERT_EQ(a.series.size(), b.series.size());
-    double worst = 0.0;
-    for (std::size_t k = 0; k < a.series.size(); ++k)
-      worst = std::max(worst, std::abs(a.series[k].ql - b.series[k].ql));
-    gap.push_back(worst / peak);
+    gap.push_back(tip_gap(a, b));
     decay.push_back(b.observer_decay_rate);
     EXPECT_NEAR(b.series.back().ql, a.series.back().ql, 0.05 * std::abs(a.series.back().ql));
   }
@@ -124,18 +129,13 @@ TEST(RodLoop, ATaperedSegmentOnTheRodApproachesItsLinearLoop) {
   linear.sensors.sample_period = 0.01;
   const SimulationResult a = simulate(ClosedLoop(linear), run(30.0));
   ASSERT_TRUE(a.ok()) << a.message;
-  double peak = 0.0;
-  for (const auto& s : a.series) peak = std::max(peak, std::abs(s.ql));
   std::vector<double> gap;
   for (int elements : {10, 40}) {
     spec.rod.elements = elements;
     const SimulationResult b = simulate(ClosedLoop(spec), run(30.0));
     ASSERT_TRUE(b.ok()) << b.message;
     ASSERT_EQ(a.series.size(), b.series.size());
-    double worst = 0.0;
-    for (std::size_t k = 0; k < a.series.size(); ++k)
-      worst = std::max(worst, std::abs(a.series[k].ql - b.series[k].ql));
-    gap.push_back(worst / peak);
+    gap.push_back(tip_gap(a, b));
     double held = 0.0;  // the tip's mean over the last 5 s (the transient's decaying ripple averaged out)
     int n = 0;
     for (const auto& x : b.series)
