@@ -129,6 +129,17 @@ def test_the_loop_on_the_rod_from_the_keys():
     assert c.ok, c.message
     tau = np.array([s.tau for s in c.series])
     assert np.allclose(0.02 * (np.array(c.rod.tension_a) - np.array(c.rod.tension_b)), tau, atol=1e-12)
+    # A law of one's own from Python on the rod: its torque is the rod's tip couple, and the rod
+    # stepped by hand under the same couple has the same tip.
+    own = ha.simulate(ha.ClosedLoop(rod.segment), t_end=1.0, dt=0.01, law=lambda reading: 1e-3)
+    assert own.ok, own.message
+    assert all(s.tau == 1e-3 for s in own.series[1:])
+    bare = ha.Rod(ha.rod_parameters(rod.segment.plant, rod.segment.rod))
+    x = bare.from_angles(rod.segment.initial_shape)
+    stepper = ha.RodStepper(bare)
+    for _ in range(100):
+        assert stepper.step(x, 0.01, 1e-3).ok
+    assert own.series[-1].ql == pytest.approx(bare.tip_angle(x, 1e-3), abs=1e-12)
     with pytest.raises(ValueError, match="rod.mass_ratio"):
         small("plant.model=rod", "rod.mass_ratio=-1")
 
