@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "hyperarm/equilibrium.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
 #include "hyperarm/manufactured.hpp"
@@ -224,5 +225,18 @@ static void BM_GymHighOrder(benchmark::State& state) {
   state.counters["max_rel_error"] = gym::error(solve_goursat(p, o));
 }
 BENCHMARK(BM_GymHighOrder)->DenseRange(16, 32, 4)->Unit(benchmark::kMicrosecond);
+
+// The nonlinear equilibrium of the default segment's set point (a q'' + c sin q = 0, MATH.md §14)
+// at 0.05 rad on the principal branch: the steps chosen, the scan of 256 base angles, every branch
+// refined, the folds and the shape; error is the tip's Richardson estimate.
+static void BM_NonlinearEquilibrium(benchmark::State& state) {
+  const PlantCoefficients p{};
+  for (auto _ : state) benchmark::DoNotOptimize(nonlinear_equilibrium(p, 0.05));
+  const NonlinearEquilibrium e = nonlinear_equilibrium(p, 0.05);
+  if (!e.ok()) state.SkipWithError(e.message.c_str());
+  state.counters["branches"] = static_cast<double>(e.branches.size());
+  state.counters["error"] = e.error;
+}
+BENCHMARK(BM_NonlinearEquilibrium)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -130,7 +130,7 @@ TEST(RodProfiles, TaperedRodFollowsTheTaperedDesignModelAtSmallAmplitude) {
       (load ? error.emplace_back() : without_load) = worst / std::abs(peak);
     }
   }
-  EXPECT_LT(error.back(), 2e-3) << error[0] << " " << error[1] << " " << error[2];
+  EXPECT_LT(error.back(), 2e-4) << error[0] << " " << error[1] << " " << error[2];  // 8.1e-5 measured
   EXPECT_GT(order(error), 1.7) << error[0] << " " << error[1] << " " << error[2];
   EXPECT_GT(without_load, 10.0 * error.back());
 }
