@@ -2,6 +2,8 @@
 // nonlinear load c sin q (equilibrium.hpp, MATH.md §14): the base angle and holding torque of the
 // branch used beside the linear model's reference, every branch, and the range of set points the
 // principal branch reaches; with --out, the shape (equilibrium.csv) and summary.json.
+#include <functional>
+#include <memory>
 #include <sstream>
 
 #include "command.hpp"
@@ -13,20 +15,26 @@
 namespace hyperarm::cli {
 namespace {
 
-// The linear model's reference through the same set point (MATH.md §6, §12).
-ReachableReference linear_reference(const SegmentSpec& s, double tip) {
-  if (s.taper.is_uniform()) return reachable_reference(s.plant, tip);
-  return reachable_reference(s.plant, liouville_map(s.plant, s.taper), s.taper, tip);
+// The linear model's reference through the same set point (MATH.md §6, §12) and its steady shape
+// phi (a tapered segment's from its map), built once.
+struct LinearReference {
+  ReachableReference reference;
+  std::function<double(double)> phi;
+};
+
+LinearReference linear_reference(const SegmentSpec& s, double tip) {
+  if (s.taper.is_uniform())
+    return {reachable_reference(s.plant, tip), [p = s.plant](double at) { return steady_shape(p, at); }};
+  auto map = std::make_shared<const LiouvilleMap>(liouville_map(s.plant, s.taper));
+  return {reachable_reference(s.plant, *map, s.taper, tip), [map](double at) { return map->steady_shape(at); }};
 }
 
-std::string shape_csv(const NonlinearEquilibrium& e, const SegmentSpec& s, const ReachableReference& linear) {
+std::string shape_csv(const NonlinearEquilibrium& e, const LinearReference& linear) {
   std::ostringstream os;
   os << "s,q,q_s,q_linear\n";
-  for (std::size_t j = 0; j < e.s.size(); ++j) {
-    const double phi = s.taper.is_uniform() ? steady_shape(s.plant, e.s[j]) : std::nan("");
+  for (std::size_t j = 0; j < e.s.size(); ++j)
     os << fmt_exact(e.s[j]) << ',' << fmt_exact(e.q[j]) << ',' << fmt_exact(e.q_s[j]) << ','
-       << (linear.ok() && s.taper.is_uniform() ? fmt_exact(linear.amplitude * phi) : "nan") << "\n";
-  }
+       << (linear.reference.ok() ? fmt_exact(linear.reference.amplitude * linear.phi(e.s[j])) : "nan") << "\n";
   return os.str();
 }
 
@@ -58,7 +66,8 @@ CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   const SegmentSpec& s = sc.segment;
   const double tip = s.reference.active ? s.reference.tip_angle : 0.0;
   const NonlinearEquilibrium e = nonlinear_equilibrium(s.plant, tip, s.taper, sc.equilibrium);
-  const ReachableReference linear = linear_reference(s, tip);
+  const LinearReference model = linear_reference(s, tip);
+  const ReachableReference& linear = model.reference;
   nlohmann::json j;
   j["status"] = to_string(e.status);
   if (!e.message.empty()) j["message"] = e.message;
@@ -69,7 +78,7 @@ CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   CommandResult r;
   r.exit_code = e.ok() ? kExitOk : kExitNumericalFailure;
   if (e.ok() && !out_dir.empty())
-    write_set(output_directory(out_dir), {{"equilibrium.csv", shape_csv(e, s, linear)}}, j);
+    write_set(output_directory(out_dir), {{"equilibrium.csv", shape_csv(e, model)}}, j);
   r.json = j;
   r.text = text(e, linear, e.ok() ? out_dir : "");
   return r;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "cli_run.hpp"
 
@@ -130,6 +131,22 @@ TEST(CliEquilibrium, TheSetPointsEquilibriumBesideTheLinearReference) {
   const std::string csv = slurp((dir / "equilibrium.csv").string());
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "s,q,q_s,q_linear");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 129);
+  // A tapered segment: the linear reference's shape (from the taper's map) ends at the set point,
+  // as the nonlinear shape does.
+  CliRun tapered = run("equilibrium " + std::string(HYPERARM_EXAMPLES) + "/tapered.toml --set reference.tip_angle=0.05 --out " +
+                       dir.string());
+  ASSERT_EQ(tapered.code, 0) << tapered.err;
+  const std::string rows = slurp((dir / "equilibrium.csv").string());
+  const std::string last = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
+  const std::vector<double> cells = [&] {
+    std::vector<double> v;
+    std::stringstream ss(last);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    return v;
+  }();
+  ASSERT_EQ(cells.size(), 4U) << last;
+  EXPECT_NEAR(cells[1], 0.05, 1e-10);
+  EXPECT_NEAR(cells[3], 0.05, 1e-10);
   CliRun beyond = run("equilibrium");
   ASSERT_EQ(beyond.code, 0) << beyond.err;
   EXPECT_NE(beyond.out.find("beyond the principal one's folds"), std::string::npos) << beyond.out;

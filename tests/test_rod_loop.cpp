@@ -119,8 +119,8 @@ TEST(RodLoop, ATaperedSegmentOnTheRodApproachesItsLinearLoop) {
   // the foundation's compression along it, rod_parameters) at 1/100 of the set point, against the
   // same design on its finite-difference plant with the law sampled at the same dt (on the rod the
   // law is sampled at every step; the continuous law's transient differs from the sampled one by
-  // 10 % of its peak for this design): the transient's gap falls as the rod's elements grow and the
-  // set point is kept.
+  // 14 % of its peak for this design): the transient's gap falls as the rod's elements grow (10 % at
+  // 10, 1.1 % at 40, measured) and the set point is kept (0.6 % at 40).
   SegmentSpec spec = on_rod(0.01);
   spec.taper.law = TaperLaw::cone;
   spec.taper.radius_ratio = 0.5;
@@ -140,9 +140,9 @@ TEST(RodLoop, ATaperedSegmentOnTheRodApproachesItsLinearLoop) {
     int n = 0;
     for (const auto& x : b.series)
       if (x.t >= 25.0) held += x.ql, ++n;
-    if (elements == 40) EXPECT_NEAR(held / n, spec.reference.tip_angle, 0.02 * spec.reference.tip_angle);
+    if (elements == 40) EXPECT_NEAR(held / n, spec.reference.tip_angle, 0.01 * spec.reference.tip_angle);
   }
-  EXPECT_LT(gap[1], 0.03) << gap[0] << " " << gap[1];
+  EXPECT_LT(gap[1], 0.02) << gap[0] << " " << gap[1];
   EXPECT_LT(gap[1], gap[0]);
 }
 

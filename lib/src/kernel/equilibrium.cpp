@@ -137,8 +137,8 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
   // turns; the roots and the folds are then refined at the full steps).
   const int m = o.scan + (o.scan % 2), coarse = std::max(8, n / 4);
   std::vector<double> base(m + 1), tips(m + 1);
-  for (int j = 0; j <= m; ++j) base[j] = -B + 2.0 * B * j / m, tips[j] = pendulum.shoot(base[j], coarse).tip;
-  base[m / 2] = 0.0, tips[m / 2] = pendulum.shoot(0.0, coarse).tip;
+  for (int j = 0; j <= m; ++j)
+    base[j] = j == m / 2 ? 0.0 : -B + 2.0 * B * j / m, tips[j] = pendulum.shoot(base[j], coarse).tip;
   // The principal branch: from q0 = 0 while the tip keeps moving the way it does there.
   const double slope0 = tips[m / 2 + 1] - tips[m / 2 - 1];
   int left = m / 2, right = m / 2;

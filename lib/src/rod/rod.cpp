@@ -231,8 +231,8 @@ double force_scale(const RodParameters& p, const detail::RodSections& sec, const
   for (const JointDrive& d : in.joints)
     couples = std::max(couples, std::abs(d.couple) + p.cable_offset * (d.cable_a + d.cable_b));
   const double load = in.load.size() > 0 ? in.load.cwiseAbs().maxCoeff() / h : 0.0;
-  return std::max({sec.stiffest, couples / h, cable_tension(sec, in, 0), sec.dead.cwiseAbs().maxCoeff() / h,
-                   std::hypot(p.tip_force_x, p.tip_force_y), load});
+  // (the dead loads include the tip load, at the last node)
+  return std::max({sec.stiffest, couples / h, cable_tension(sec, in, 0), sec.dead.cwiseAbs().maxCoeff() / h, load});
 }
 
 void check_tensions(double a, double b, const std::string& whose) {
@@ -397,8 +397,9 @@ RodStepResult Rod::newton(const Residual& residual, const ComplexResidual& compl
     // is of the order of its square. A stale Jacobian (built at an earlier iterate, where the
     // strains differed) can be wrong in the soft directions, bending beside stiff shear and
     // extension, and its correction small while the angles are not converged; its step counts only
-    // with the residual small too, each row over its own stiffness (EI / h for an angle, the
-    // stiffer of EA, GA over h for a position): an estimate of the error left.
+    // with the residual small too, each row over the rod's softest stiffness of its kind (EI / h
+    // for an angle, the softer of EA, GA over h for a position): an estimate of the error left,
+    // on the safe side where the profiles vary.
     const double limit = o.tolerance * (1.0 + u.cwiseAbs().maxCoeff());
     if (size_du <= limit && R.allFinite() && (fresh || scaled_residual(R) <= limit)) {
       r.residual = R.cwiseAbs().maxCoeff() / scale;
