@@ -23,6 +23,7 @@ add_executable(hyperarm_tests
   test_rod_manufactured.cpp
   test_rod_sections.cpp
   test_equilibrium.cpp
+  test_set_point.cpp
   test_taper.cpp
   test_studies.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm hyperarm::verification GTest::gtest_main)

@@ -53,6 +53,19 @@ void bind_loop(py::module_& m) {
           "tapered",
           [](const ClosedLoop& c) -> py::object { return c.tapered() ? py::cast(*c.tapered()) : py::none(); },
           "a tapered segment's design (TaperedDesign), None for a uniform one")
+      .def_property_readonly(
+          "equilibrium",
+          [](const ClosedLoop& c) -> py::object {
+            return c.equilibrium() ? py::cast(*c.equilibrium()) : py::none();
+          },
+          "a linearised design's equilibrium (NonlinearEquilibrium; controller.linearise = equilibrium), else None")
+      .def_property_readonly("bias", [](const ClosedLoop& c) { return as_array(c.bias()); },
+                             "the forcing no input carries: a linearised design's observer load (else 0)")
+      .def_property_readonly("nonlinear", &ClosedLoop::nonlinear,
+                             "the plant simulated is the sine-Gordon plant (plant.model = sine_gordon)")
+      .def(
+          "load", [](const ClosedLoop& c, const Eigen::VectorXd& x) { return as_array(c.load(x)); }, py::arg("x"),
+          "the sine-Gordon plant's load beyond matrix(): x' = M x + f + load(x)")
       .def_property_readonly("size", &ClosedLoop::size)
       .def_property_readonly("grid", [](const ClosedLoop& c) { return as_array(c.grid()); })
       .def_property_readonly("weights", [](const ClosedLoop& c) { return as_array(c.weights()); })
@@ -89,6 +102,23 @@ void bind_loop(py::module_& m) {
   }, py::arg("loop"), py::arg("modes") = SpectrumCheck{}.modes, py::arg("tolerance") = SpectrumCheck{}.tolerance);
   def(m, "closed_loop_target", [](const SegmentSpec& s, int modes) { return as_array(closed_loop_target(s, modes)); },
         py::arg("spec"), py::arg("modes"));
+}
+
+// The loop's steady state and the set-point study (set_point.hpp).
+void bind_set_point(py::module_& m) {
+  bind_result<LoopEquilibrium>(m, "LoopEquilibrium", D("LoopEquilibrium"));
+  bind_result<SetPointRow>(m, "SetPointRow", D("SetPointRow"));
+  bind_result<SetPointStudy>(m, "SetPointStudy", D("SetPointStudy"));
+  def(m, "loop_equilibrium", [](const ClosedLoop& c) {
+    py::gil_scoped_release release;
+    return loop_equilibrium(c);
+  }, py::arg("loop"), "the loop's steady state on its plant (Newton) and its decay linearised there");
+  def(m, "set_point_study", [](const SegmentSpec& s, const std::vector<double>& tips) {
+    py::gil_scoped_release release;
+    return set_point_study(s, tips);
+  }, py::arg("spec"), py::arg("tips"),
+      "for each tip angle, the fixed design (controller.linearise = none) and the linearised one: steady "
+      "tip error and decay kept on the spec's plant");
 }
 
 // The simulation and its result.
@@ -139,6 +169,7 @@ void bind_simulation(py::module_& m) {
 void init_closed_loop(py::module_& m) {
   bind_specs(m);
   bind_loop(m);
+  bind_set_point(m);
   bind_simulation(m);
 }
 

@@ -19,6 +19,7 @@
 #include "hyperarm/config/scenario.hpp"
 #include "hyperarm/arm.hpp"
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/set_point.hpp"
 #include "hyperarm/environment.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/fredholm.hpp"

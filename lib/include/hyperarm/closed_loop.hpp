@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "hyperarm/control.hpp"
+#include "hyperarm/equilibrium.hpp"
 #include "hyperarm/grid.hpp"
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/kernels.hpp"
@@ -204,6 +205,12 @@ class ClosedLoop {
   [[nodiscard]] const ObserverDesign& observer() const { return observer_; }
   /// A tapered segment's design (map, designs in sigma, gains and law in s); null when uniform.
   [[nodiscard]] const TaperedDesign* tapered() const { return tapered_.get(); }
+  /// A linearised design's equilibrium (controller.linearise = equilibrium, MATH.md §15): q_r, tau_r
+  /// and its branch; null otherwise.
+  [[nodiscard]] const NonlinearEquilibrium* equilibrium() const { return equilibrium_.get(); }
+  /// The profiles the design and the observer use: spec().taper, with a linearised design's
+  /// foundation r(s) cos q_r(s).
+  [[nodiscard]] const Taper& design_taper() const { return design_taper_; }
   /// The backstepping law in s (empty when the law uses no kernel).
   [[nodiscard]] const BoundaryFunctional& functional() const { return functional_; }
   /// The controller's kernel kappa (empty when the law uses none).
@@ -218,6 +225,18 @@ class ClosedLoop {
   /// Linear closed loop M (continuous sensing, no saturation) and its constant forcing.
   [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
   [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }  ///< f in x' = M x + f
+  /// The part of the forcing no input carries: a linearised design's observer load
+  /// c r (sin q_r - q_r cos q_r) / i on its rate rows (MATH.md §15); zero otherwise. forcing() holds it.
+  [[nodiscard]] const Eigen::VectorXd& bias() const { return bias_; }
+  /// True when the plant simulated is the sine-Gordon plant (plant.model = sine_gordon): its load
+  /// c_t r sin q / i, of which matrix() carries the linearisation about the reference q^r and load()
+  /// the rest, so that x' = M x + f + load(x) (MATH.md §15).
+  [[nodiscard]] bool nonlinear() const { return load_weight_.size() > 0; }
+  /// The sine-Gordon plant's load beyond matrix(): c_t r (sin q - q cos q^r) / i on the plant's rate
+  /// rows (size(); zero elsewhere, and everywhere for a linear plant).
+  [[nodiscard]] Eigen::VectorXd load(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// d load / d q at the nodes: c_t r (cos q - cos q^r) / i (nodes(); empty for a linear plant).
+  [[nodiscard]] Eigen::VectorXd load_slope(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// M when another plant is simulated (same design, law and grid; same l): what the robustness
   /// analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
   /// !ok(), std::invalid_argument naming "truth.<field>" for an invalid plant.
@@ -261,7 +280,9 @@ class ClosedLoop {
  private:
   bool design();                                  ///< observer and (when the law uses it) controller kernel
   bool design_tapered_segment(bool uses_kernel);  ///< the same for a tapered segment (tapered.hpp)
+  bool linearise();                               ///< a linearised design's equilibrium and profiles
   bool build_reference();                         ///< q^r, tau_r, projection error
+  void build_load(const PlantCoefficients& truth);  ///< the sine-Gordon plant's truth profiles and load
   /// Plant (coefficients `truth`) + observer (the model), inputs y and tau.
   void assemble_open(std::vector<Eigen::Triplet<double>>& t, const PlantCoefficients& truth,
                      SparseMatrix& Mopen, Eigen::MatrixXd& By, Eigen::VectorXd& Btau) const;
@@ -278,6 +299,10 @@ class ClosedLoop {
   ObserverDesign observer_;
   TriangleKernel kappa_;
   std::shared_ptr<const TaperedDesign> tapered_;  // the tapered design (null for a uniform segment)
+  std::shared_ptr<const NonlinearEquilibrium> equilibrium_;  // a linearised design's (else null)
+  Taper design_taper_, truth_taper_;        // the design's and the simulated plant's profiles
+  std::function<double(double)> shape_;     // q^r(s) (empty when regulating to 0)
+  Eigen::VectorXd bias_, load_weight_, load_cos_;  // load_: c_t r / i and cos q^r at the nodes
   BoundaryFunctional functional_;
   double k00_ = 0.0, k01_ = 0.0;             // the observer's boundary gains on the arm, in s
   std::function<double(double)> k10_, k11_;  // its gain densities on the arm, in s

@@ -31,6 +31,7 @@
 #include "hyperarm/spectrum.hpp"
 #include "hyperarm/control.hpp"
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/set_point.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/arm.hpp"
 #include "hyperarm/environment.hpp"

@@ -75,6 +75,19 @@ struct EnumNames<ControllerType> {
                                     std::pair{ControllerType::output_feedback, "output_feedback"}};
 };
 
+/// What a segment's design linearises about (MATH.md §15).
+enum class Linearisation {
+  none,         ///< the design model as it is (its c q the load linearised about the straight segment)
+  equilibrium,  ///< the model linearised about the set point's nonlinear equilibrium (equilibrium.hpp)
+};
+/// The names of Linearisation's values.
+template <>
+struct EnumNames<Linearisation> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{Linearisation::none, "none"},
+                                    std::pair{Linearisation::equilibrium, "equilibrium"}};
+};
+
 /// The control law of a segment and its target (MATH.md §6): the law (control.hpp) and the
 /// controller kernel's target, which the uniform (solve_controller_kernel) and tapered
 /// (design_tapered) designs read.
@@ -83,6 +96,10 @@ struct ControllerSpec {
   double cbar = -4.0;  ///< < 0 for the backstepping laws (validate)
   /// The target's boundary condition is w_s(l) = -c_d w_t(l) (MATH.md §6).
   double damping = 0.0;
+  /// equilibrium: the observer and the law are designed for the plant linearised about the set
+  /// point's nonlinear equilibrium q_r (reaction c r(s) cos q_r(s)), the law acting on deviations from
+  /// (q_r, tau_r) (MATH.md §15).
+  Linearisation linearise = Linearisation::none;
 
   /// The fields (fields.hpp); cbar and damping are design parameters `tune` may free.
   static const FieldTable<ControllerSpec>& fields() {
@@ -93,6 +110,9 @@ struct ControllerSpec {
             .tunable_parameter(),
         field("damping", &S::damping, Range::nonnegative(), "s/m", "boundary damper c_d of the controller target")
             .tunable_parameter(),
+        field("linearise", &S::linearise, "",
+              "what the design linearises about: none (the model as it is) or equilibrium (the set point's "
+              "nonlinear equilibrium, c sin q)"),
     };
     return table;
   }

@@ -356,13 +356,15 @@ class RodStepper {
 PlantCoefficients design_coefficients(const RodParameters& p);
 
 /// The plant a loop is simulated on: the design model's linear equation (the grid's finite
-/// differences or spectral elements) or the planar rod (RodModel).
-enum class PlantModel { linear, rod };
+/// differences or spectral elements), the same with the load's nonlinearity (c sin q in place of
+/// c q: the sine-Gordon plant, MATH.md §15) or the planar rod (RodModel).
+enum class PlantModel { linear, sine_gordon, rod };
 /// The names of PlantModel's values.
 template <>
 struct EnumNames<PlantModel> {
   /// (value, name) pairs.
   static constexpr std::array table{std::pair{PlantModel::linear, "linear"},
+                                    std::pair{PlantModel::sine_gordon, "sine_gordon"},
                                     std::pair{PlantModel::rod, "rod"}};
 };
 /// How a law's torque reaches the rod: as a couple at the tip, or as two cables' tensions
@@ -397,7 +399,8 @@ struct RodModel {
   static const FieldTable<RodModel>& fields() {
     using S = RodModel;
     static const FieldTable<S> table = {
-        field("model", &S::model, "", "the plant simulated: linear (the design model's equation) or rod"),
+        field("model", &S::model, "",
+              "the plant simulated: linear (the design model's equation), sine_gordon (its load c sin q) or rod"),
         field("mass_ratio", &S::mass_ratio, Range::positive(), "",
               "rho_A l^2 / I_rho: translational against rotary inertia (0 in the design model)"),
         field("stiffness", &S::stiffness, Range::positive(), "",

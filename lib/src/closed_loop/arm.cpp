@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "closed_loop/plant_rows.hpp"
 #include "rod/rod_plant.hpp"
 
 namespace hyperarm {
@@ -42,6 +43,14 @@ struct ArmSimulation::Segment {
     rod.reset();
     if (loop->spec().rod.model == PlantModel::rod) rod = std::make_unique<detail::RodPlant>(*loop, truth);
     stepper = make_stepper(Stepper::crank_nicolson, rod ? rod->observer_matrix() : loop->open_matrix(), dt);
+  }
+  // One step of the design model's plant from t (the sine-Gordon plant's load iterated).
+  void advance(double t) {
+    if (!loop->nonlinear()) {
+      stepper->step(t, x, [this](double) -> const Eigen::VectorXd& { return f; });
+    } else if (!detail::load_step(*stepper, *loop, t, f, x) && lost.empty()) {
+      lost = "the sine-Gordon load's iteration did not converge at t = " + format_number(t);
+    }
   }
   // One period on the rod from t0: the observer's steps and the rod's, then the rod's sample in x.
   void advance_rod(int substeps, double dt, double t0) {
@@ -219,8 +228,7 @@ void ArmSimulation::step(std::span<const double> tau) {
       s.advance_rod(substeps_, dt, t0);
       continue;
     }
-    for (int k = 0; k < substeps_; ++k)
-      s.stepper->step(t0 + k * dt, s.x, [&s](double) -> const Eigen::VectorXd& { return s.f; });
+    for (int k = 0; k < substeps_; ++k) s.advance(t0 + k * dt);
   }
   end_period();
 }
@@ -240,8 +248,11 @@ void ArmSimulation::step(std::span<ArmSimulation* const> arms,
   for (std::size_t i = 0; i < most; ++i) {
     for (std::size_t first = 0; first < arms.size();) {
       const ArmSimulation& a = *arms[first];
-      if (i >= a.parts_.size() || a.parts_[i]->rod) {  // a rod is stepped alone
-        if (i < a.parts_.size()) a.parts_[i]->advance_rod(a.substeps_, a.step_size(), a.time());
+      if (i >= a.parts_.size() || a.parts_[i]->rod || a.parts_[i]->loop->nonlinear()) {  // stepped alone
+        if (i < a.parts_.size() && a.parts_[i]->rod)
+          a.parts_[i]->advance_rod(a.substeps_, a.step_size(), a.time());
+        else if (i < a.parts_.size())
+          for (int s = 0; s < a.substeps_; ++s) a.parts_[i]->advance(a.time() + s * a.step_size());
         ++first;
         continue;
       }
@@ -250,7 +261,8 @@ void ArmSimulation::step(std::span<ArmSimulation* const> arms,
       std::size_t last = first;
       for (; last < arms.size(); ++last) {
         const ArmSimulation& b = *arms[last];
-        if (i >= b.parts_.size() || b.parts_[i]->rod || b.substeps_ != a.substeps_ ||
+        if (i >= b.parts_.size() || b.parts_[i]->rod || b.parts_[i]->loop->nonlinear() ||
+            b.substeps_ != a.substeps_ ||
             !stepper.same_system(*b.parts_[i]->stepper))
           break;
         xs.push_back(&b.parts_[i]->x);
@@ -285,7 +297,7 @@ void ArmSimulation::hold(std::span<const double> tau) {
       continue;
     }
     s.f = loop.input_y().col(0) * readings_[i].y0 + loop.input_y().col(1) * readings_[i].yl +
-          loop.input_tau() * applied_[i];
+          loop.input_tau() * applied_[i] + loop.bias();
   }
 }
 

@@ -47,6 +47,10 @@ void SegmentSpec::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (space == SpaceScheme::spectral) SpaceGrid::degree_range.check(name("N"), N, "(the spectral degree)");
   if (reference.active) require_finite(name("reference.tip_angle"), reference.tip_angle);
+  if (reference.active && reference.curve && controller.linearise == Linearisation::equilibrium)
+    throw FieldError(name("reference.curve"),
+                     "cannot be followed by a design linearised about an equilibrium (controller.linearise = "
+                     "equilibrium holds the equilibrium through reference.tip_angle)");
   if (true_plant) {
     true_plant->validate(name("true_plant"));
     if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal the model's l");
@@ -67,8 +71,10 @@ void ClosedLoop::fail(Status s, const std::string& message) {
 ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
   spec_.validate();
   grid_ = hyperarm::space_grid(spec_.space, spec_.plant.l, spec_.N);
-  if (!design() || !build_reference()) return;
+  design_taper_ = truth_taper_ = spec_.taper;
+  if (!linearise() || !design() || !build_reference()) return;
   const PlantCoefficients truth = spec_.true_plant ? *spec_.true_plant : spec_.plant;
+  build_load(truth);
   std::vector<Trip> t;
   assemble_open(t, truth, Mopen_, By_, Btau_);
   const ControlLaw& law = control_law(spec_.controller.type);
@@ -84,7 +90,16 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
                          .tracking = spec_.reference.active,
                          .layout = layout()});
   assemble_closed(std::move(t), By_, Btau_, M_);
-  f_ = Btau_ * feedback_.tau0;
+  bias_ = Eigen::VectorXd::Zero(size());
+  if (equilibrium_) {  // the observer's load c r sin q^ linearised about q^r: its constant part
+    const StateLayout L = layout();
+    for (int j = 0; j < nodes(); ++j) {
+      const double s = grid_.s[j], q = qr_(j), l = spec_.plant.l;
+      bias_(L.v_hat() + j) =
+          spec_.plant.c * spec_.taper.r(s, l) / spec_.taper.i(s, l) * (std::sin(q) - q * std::cos(q));
+    }
+  }
+  f_ = Btau_ * feedback_.tau0 + bias_;
   status_ = Status::success;
 }
 
@@ -109,17 +124,18 @@ ClosedLoop ClosedLoop::with_truth(const PlantCoefficients& truth) const {
   check_truth(truth, "ClosedLoop::with_truth");
   ClosedLoop out = *this;
   out.spec_.true_plant = truth;
+  out.build_load(truth);
   std::vector<Trip> t;
   out.assemble_open(t, truth, out.Mopen_, out.By_, out.Btau_);
   out.assemble_closed(std::move(t), out.By_, out.Btau_, out.M_);
-  out.f_ = out.Btau_ * feedback_.tau0;
+  out.f_ = out.Btau_ * feedback_.tau0 + bias_;
   return out;
 }
 
 bool ClosedLoop::design() {
   const PlantCoefficients& p = spec_.plant;
   const bool uses_kernel = control_law(spec_.controller.type).uses_kernel;
-  if (!spec_.taper.is_uniform()) return design_tapered_segment(uses_kernel);
+  if (!design_taper_.is_uniform()) return design_tapered_segment(uses_kernel);
   observer_ = design_observer(p, spec_.observer, spec_.observer_options);
   if (!observer_.ok()) {
     fail(observer_.status, "observer design failed: " + observer_.message);
@@ -148,7 +164,9 @@ TaperedDesign design_tapered(const SegmentSpec& spec, bool with_controller) {
 }
 
 bool ClosedLoop::design_tapered_segment(bool uses_kernel) {
-  auto d = std::make_shared<TaperedDesign>(design_tapered(spec_, uses_kernel));
+  auto d = std::make_shared<TaperedDesign>(
+      design_tapered(spec_.plant, design_taper_, spec_.observer, spec_.observer_options,
+                     uses_kernel ? std::optional(spec_.controller) : std::nullopt));
   if (!d->ok()) {
     fail(d->status, "tapered design failed: " + d->message);
     return false;
@@ -164,29 +182,86 @@ bool ClosedLoop::design_tapered_segment(bool uses_kernel) {
   return true;
 }
 
+bool ClosedLoop::linearise() {
+  if (spec_.controller.linearise != Linearisation::equilibrium || !spec_.reference.active) return true;
+  auto eq = std::make_shared<NonlinearEquilibrium>(
+      nonlinear_equilibrium(spec_.plant, spec_.reference.tip_angle, spec_.taper));
+  if (!eq->ok()) {
+    fail(eq->status, member_name<ControllerSpec>("linearise") + " = equilibrium: " + eq->message);
+    return false;
+  }
+  const double l = spec_.plant.l;
+  design_taper_.foundation_fn = [base = spec_.taper, eq, l](double s) {
+    return base.r(s, l) * std::cos(eq->shape(s));
+  };
+  equilibrium_ = std::move(eq);
+  return true;
+}
+
 bool ClosedLoop::build_reference() {
   const PlantCoefficients& p = spec_.plant;
   const int n = nodes();
   qr_ = Eigen::VectorXd::Zero(n);
   if (!spec_.reference.active) return true;
-  const auto& curve = spec_.reference.curve;
-  const double tip = curve ? curve(p.l) : spec_.reference.tip_angle;
-  const ReachableReference ref =
-      tapered_ ? reachable_reference(p, tapered_->map, spec_.taper, tip) : reachable_reference(p, tip);
-  if (!ref.ok()) {
-    fail(ref.status, "reference: " + ref.message);
-    return false;
+  if (equilibrium_) {
+    tau_r_ = equilibrium_->torque;
+    shape_ = [eq = equilibrium_](double s) { return eq->shape(s); };
+  } else {
+    const auto& curve = spec_.reference.curve;
+    const double tip = curve ? curve(p.l) : spec_.reference.tip_angle;
+    const ReachableReference ref =
+        tapered_ ? reachable_reference(p, tapered_->map, spec_.taper, tip) : reachable_reference(p, tip);
+    if (!ref.ok()) {
+      fail(ref.status, "reference: " + ref.message);
+      return false;
+    }
+    tau_r_ = ref.torque;
+    if (tapered_)
+      shape_ = [d = tapered_, A = ref.amplitude](double s) { return A * d->map.steady_shape(s); };
+    else
+      shape_ = [p, A = ref.amplitude](double s) { return A * steady_shape(p, s); };
   }
-  tau_r_ = ref.torque;
-  for (int j = 0; j < n; ++j)
-    qr_(j) =
-        ref.amplitude * (tapered_ ? tapered_->map.steady_shape(grid_.s[j]) : steady_shape(p, grid_.s[j]));
-  if (curve) {
+  for (int j = 0; j < n; ++j) qr_(j) = shape_(grid_.s[j]);
+  if (const auto& curve = spec_.reference.curve) {
     Eigen::VectorXd diff(n);
     for (int j = 0; j < n; ++j) diff(j) = curve(grid_.s[j]) - qr_(j);
     projection_error_ = grid_.norm(diff);
   }
   return true;
+}
+
+void ClosedLoop::build_load(const PlantCoefficients& truth) {
+  truth_taper_ = spec_.taper;
+  load_weight_.resize(0);
+  load_cos_.resize(0);
+  if (spec_.rod.model != PlantModel::sine_gordon) return;
+  const int n = nodes();
+  const double l = spec_.plant.l;
+  if (shape_)
+    truth_taper_.foundation_fn = [base = spec_.taper, q = shape_, l](double s) {
+      return base.r(s, l) * std::cos(q(s));
+    };
+  load_weight_.resize(n);
+  load_cos_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const double s = grid_.s[j];
+    load_weight_(j) = truth.c * spec_.taper.r(s, l) / spec_.taper.i(s, l);
+    load_cos_(j) = std::cos(qr_(j));
+  }
+}
+
+Eigen::VectorXd ClosedLoop::load(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(size());
+  const StateLayout L = layout();
+  for (Eigen::Index j = 0; j < load_weight_.size(); ++j)
+    out(L.v() + j) = load_weight_(j) * (std::sin(x(L.q() + j)) - load_cos_(j) * x(L.q() + j));
+  return out;
+}
+
+Eigen::VectorXd ClosedLoop::load_slope(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::VectorXd out(load_weight_.size());
+  for (Eigen::Index j = 0; j < out.size(); ++j) out(j) = load_weight_(j) * (std::cos(x(j)) - load_cos_(j));
+  return out;
 }
 
 namespace detail {
@@ -228,8 +303,8 @@ void ClosedLoop::assemble_open(std::vector<Trip>& t, const PlantCoefficients& tp
     t.emplace_back(L.q() + j, L.v() + j, 1.0);
     t.emplace_back(L.q_hat() + j, L.v_hat() + j, 1.0);
   }
-  detail::add_plant_rows(t, grid_, tp, tap, L.v(), L.q(), L.v());
-  detail::add_plant_rows(t, grid_, p, tap, L.v_hat(), L.q_hat(), L.v_hat());
+  detail::add_plant_rows(t, grid_, tp, truth_taper_, L.v(), L.q(), L.v());
+  detail::add_plant_rows(t, grid_, p, design_taper_, L.v_hat(), L.q_hat(), L.v_hat());
   if (spec_.viscosity > 0.0) {  // eta sqrt(a) h^2 Delta_h q_t
     const double eta = spec_.viscosity * std::sqrt(p.a) * h * h;
     add_neumann_laplacian(t, grid_, eta, L.v(), L.v());

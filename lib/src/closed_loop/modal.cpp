@@ -24,6 +24,9 @@ std::string modal_inapplicability(const SegmentSpec& sp) {
       return "the simulated plant (true_plant) is not the model";
   }
   if (!sp.taper.is_uniform()) return "the segment is tapered: its modes have no closed form";
+  if (sp.controller.linearise == Linearisation::equilibrium && sp.reference.active)
+    return "the design is linearised about an equilibrium (" + member_name<ControllerSpec>("linearise") +
+           "): its reaction varies along the segment";
   const ControlLaw& law = control_law(sp.controller.type);
   if (!law.uses_kernel)
     return member_name<ControllerSpec>("type") + " = " + to_string(sp.controller.type) +

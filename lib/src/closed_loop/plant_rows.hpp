@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hyperarm/grid.hpp"
+#include "hyperarm/integrate.hpp"
 #include "hyperarm/plant.hpp"
 #include "hyperarm/taper.hpp"
 
@@ -19,5 +20,19 @@ void add_plant_rows(std::vector<Eigen::Triplet<double>>& t, const SpaceGrid& g, 
 // The factor of a flux F at the end j (0 or N) in its node's row: (a / i_j) / w_j, so that
 // e q_s(l) = d tau enters as boundary_flux(...) * d * tau and q_s(0) = g0 as -boundary_flux(...) * e_0 * g0.
 double boundary_flux(const SpaceGrid& g, const PlantCoefficients& p, const Taper& taper, int j);
+
+}  // namespace hyperarm::detail
+
+namespace hyperarm {
+class ClosedLoop;
+}
+
+namespace hyperarm::detail {
+
+// One Crank–Nicolson step of x' = M x + f + loop.load(x) (the sine-Gordon plant, MATH.md §15) with the
+// stepper of M (the loop's matrix, or its open matrix with the inputs in f); false when the load's
+// iteration does not converge.
+bool load_step(TimeStepper& stepper, const ClosedLoop& loop, double t, const Eigen::VectorXd& f,
+               Eigen::VectorXd& x);
 
 }  // namespace hyperarm::detail

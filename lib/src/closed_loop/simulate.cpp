@@ -67,7 +67,8 @@ class InputPath {
         if (period > 0.0)
           while (next_sample_ <= t + eps) next_sample_ += period;
       }
-      f_ = loop_.input_y().col(0) * y0_ + loop_.input_y().col(1) * yl_ + loop_.input_tau() * tau_held_;
+      f_ = loop_.input_y().col(0) * y0_ + loop_.input_y().col(1) * yl_ + loop_.input_tau() * tau_held_ +
+           loop_.bias();
     } else if (sp_.sensors.noise > 0.0) {
       n0_ = noise();
       nl_ = noise();
@@ -239,7 +240,28 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
 
 }  // namespace
 
+// One Crank–Nicolson step of x' = M x + f + load(x) (the sine-Gordon plant, MATH.md §15): the load
+// by the trapezoid rule, its value at the step's end found by fixed-point iteration, each sweep one
+// solve with the factored matrix. A sweep contracts by about (dt/2)^2 max|load'|, so a handful reach
+// rounding; false when 50 do not.
+bool detail::load_step(TimeStepper& stepper, const ClosedLoop& loop, double t, const Eigen::VectorXd& f,
+               Eigen::VectorXd& x) {
+  const Eigen::VectorXd x0 = x, start = f + loop.load(x0);
+  Eigen::VectorXd end = start;
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    x = x0;
+    stepper.step(t, x, [&](double at) -> const Eigen::VectorXd& { return at == t ? start : end; });
+    Eigen::VectorXd next = f + loop.load(x);
+    const double change = (next - end).lpNorm<Eigen::Infinity>();
+    end = std::move(next);
+    if (!(change > 1e-13 * std::max(1.0, end.lpNorm<Eigen::Infinity>()))) return std::isfinite(change);
+  }
+  return false;
+}
+
 std::string nonlinearity(const SegmentSpec& sp) {
+  if (sp.rod.model == PlantModel::sine_gordon)
+    return "the plant is nonlinear (the sine-Gordon plant: its load c sin q)";
   if (sp.sensors.noise > 0) return "the sensors are noisy (" + member_name<SensorSpec>("noise") + " > 0)";
   if (sp.sensors.sample_period > 0)
     return "the sensors are sampled (" + member_name<SensorSpec>("sample_period") + " > 0)";
@@ -267,6 +289,7 @@ SchemeChoice choose_scheme(const ClosedLoop& loop, TimeScheme requested) {
 }
 
 namespace {
+
 // The loop on the rod (rod_loop.cpp), which is stepped.
 SimulationResult on_rod(const ClosedLoop& loop, const SimulationOptions& o) {
   if (o.scheme != TimeScheme::automatic && o.scheme != TimeScheme::crank_nicolson)
@@ -275,44 +298,17 @@ SimulationResult on_rod(const ClosedLoop& loop, const SimulationOptions& o) {
         "= " + to_string(o.scheme) + " needs the linear plant; on the rod the loop is stepped: use auto");
   return detail::simulate_on_rod(loop, o);
 }
-}  // namespace
 
-SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
-  o.validate();
-  if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
-  if (o.scheme == TimeScheme::modal)
-    throw std::invalid_argument(
-        member_name<SimulationOptions>("scheme") +
-        " = modal gives the tuning costs only (no time series): use auto or exact for a run");
-  const auto t0 = detail::Clock::now();
-  SimulationResult res;
-  const StepPlan plan = plan_steps(o);
-  if (o.law && o.scheme == TimeScheme::exact)
-    throw FieldError(member_name<SimulationOptions>("scheme"),
-                     "= exact needs a linear loop; a law of one's own (SimulationOptions::law) is stepped");
-  if (loop.spec().rod.model == PlantModel::rod) return on_rod(loop, o);
-  if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
-  auto [scheme, reason] = choose_scheme(loop, o.scheme);
-  if (o.law && scheme == TimeScheme::exact) {
-    scheme = TimeScheme::crank_nicolson;
-    reason = "auto: a law of one's own is held over each sample period (not a linear loop): Crank-Nicolson";
-  }
-  if (scheme == TimeScheme::exact) {
-    SimulationResult e = simulate_exact(loop, o, plan);
-    e.scheme_reason = reason;
-    if (e.ok() || e.status == Status::diverged) return e;
-    scheme = TimeScheme::crank_nicolson;
-    reason = "auto: the exact scheme failed (" + e.message + ")";
-  }
-  res.scheme = scheme;
-  res.scheme_reason = reason;
+// The stepped run with res.scheme: the series, the integrals and the metrics into res (its status
+// set on a failure, left not_computed on success).
+void stepped(const ClosedLoop& loop, const SimulationOptions& o, const StepPlan& plan, SimulationResult& res) {
   InputPath inputs(loop, plan.dt, o.law);
   const auto stepper =
-      make_stepper(stepper_of(scheme), inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
+      make_stepper(stepper_of(res.scheme), inputs.held() ? loop.open_matrix() : loop.matrix(), plan.dt);
   if (!stepper->ok()) {
     res.status = stepper->status();
     res.message = stepper->message();
-    return res;
+    return;
   }
   Recorder rec(loop, o, plan.dt, res);
   Eigen::VectorXd x = loop.initial_state();
@@ -326,14 +322,21 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     if (o.stop && k % 64 == 0 && o.stop()) {
       res.status = Status::failed;
       res.message = "stopped at t = " + format_number(t) + " of " + format_number(o.t_end) + " (time limit)";
-      return res;
+      return;
     }
     const Eigen::VectorXd& f = inputs.forcing_for_step(k, t, x);
-    stepper->step(t, x, [&f](double) -> const Eigen::VectorXd& { return f; });
+    if (!loop.nonlinear()) {
+      stepper->step(t, x, [&f](double) -> const Eigen::VectorXd& { return f; });
+    } else if (!detail::load_step(*stepper, loop, t, f, x) && x.allFinite()) {
+      res.status = Status::failed;
+      res.message = "the sine-Gordon load's iteration did not converge at t = " + format_number(t) +
+                    " (reduce simulation.dt)";
+      return;
+    }
     if (!x.allFinite()) {
       res.status = Status::diverged;
       res.message = "simulation diverged (non-finite state) at t = " + format_number(t + plan.dt);
-      return res;
+      return;
     }
     tau = inputs.torque_after_step(x);
     res.max_abs_tau = std::max(res.max_abs_tau, std::abs(tau));
@@ -351,9 +354,46 @@ SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
     res.status = Status::diverged;
     res.message = "simulation diverged: its costs or metrics are not finite (the state reached " +
                   format_number(x.cwiseAbs().maxCoeff()) + ")";
-    return res;
+    return;
   }
-  res.status = Status::success;
+}
+
+}  // namespace
+
+SimulationResult simulate(const ClosedLoop& loop, const SimulationOptions& o) {
+  o.validate();
+  if (!loop.ok()) throw std::invalid_argument("simulate: " + loop.message());
+  if (o.scheme == TimeScheme::modal)
+    throw std::invalid_argument(
+        member_name<SimulationOptions>("scheme") +
+        " = modal gives the tuning costs only (no time series): use auto or exact for a run");
+  const auto t0 = detail::Clock::now();
+  SimulationResult res;
+  const StepPlan plan = plan_steps(o);
+  if (o.law && o.scheme == TimeScheme::exact)
+    throw FieldError(member_name<SimulationOptions>("scheme"),
+                     "= exact needs a linear loop; a law of one's own (SimulationOptions::law) is stepped");
+  if (loop.spec().rod.model == PlantModel::rod) return on_rod(loop, o);
+  if (loop.nonlinear() && o.scheme == TimeScheme::rk4)
+    throw FieldError(member_name<SimulationOptions>("scheme"),
+                     "= rk4 steps a linear loop; the sine-Gordon plant is stepped by crank_nicolson (auto)");
+  if (o.scheme == TimeScheme::exact) return simulate_exact(loop, o, plan);
+  auto [scheme, reason] = choose_scheme(loop, o.scheme);
+  if (o.law && scheme == TimeScheme::exact) {
+    scheme = TimeScheme::crank_nicolson;
+    reason = "auto: a law of one's own is held over each sample period (not a linear loop): Crank-Nicolson";
+  }
+  if (scheme == TimeScheme::exact) {
+    SimulationResult e = simulate_exact(loop, o, plan);
+    e.scheme_reason = reason;
+    if (e.ok() || e.status == Status::diverged) return e;
+    scheme = TimeScheme::crank_nicolson;
+    reason = "auto: the exact scheme failed (" + e.message + ")";
+  }
+  res.scheme = scheme;
+  res.scheme_reason = reason;
+  stepped(loop, o, plan, res);
+  if (res.status == Status::not_computed) res.status = Status::success;
   res.wall_time_s = detail::seconds_since(t0);
   return res;
 }

@@ -75,6 +75,7 @@ DesignLoop design_loop(const ClosedLoop& loop, const MatrixXd& Mpp, const Matrix
   b << bp, btau;
   Mc.topLeftCorner(np + no, np + no) += b * d.tau_row;
   Mc.topRightCorner(np + no, 1) = b * d.tau0;
+  for (int i = 0; i < no; ++i) Mc(np + i, np + no) += loop.bias()(o[i]);  // a linearised design's load
   d.X = (Mc * T).exp();  // the caller checks that it is finite
   return d;
 }

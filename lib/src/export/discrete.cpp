@@ -288,7 +288,17 @@ DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& opti
   const VectorXd g_tau = Gamma.col(m);
   const double tau_u = (D * c.u_ref)(0) + loop.law_offset();
   const MatrixXd S = MatrixXd::Identity(states, states) - Phi - g_tau * K;
-  const VectorXd xbar = S.partialPivLu().solve(Gamma.leftCols(m) * c.u_ref + g_tau * tau_u);
+  // A linearised design's observer load (ClosedLoop::bias), constant: held exactly over a period.
+  MatrixXd bias(states, 1), Phi_b, Gamma_b = MatrixXd::Zero(states, 1);
+  for (int i = 0; i < states; ++i) bias(i, 0) = loop.bias()(o[i]);
+  if (!bias.isZero(0.0) &&
+      !discretise(submatrix(Mopen, o, o), bias, options.sample_period, Discretization::zoh, Phi_b, Gamma_b)) {
+    c.status = Status::not_finite;
+    c.message = "the discretisation of the observer's load is not finite at T = " +
+                format_number(options.sample_period);
+    return c;
+  }
+  const VectorXd xbar = S.partialPivLu().solve(Gamma.leftCols(m) * c.u_ref + g_tau * tau_u + Gamma_b.col(0));
   c.tau_ref = (K * xbar)(0) + tau_u;
   c.tau_max = loop.spec().tau_max;
   c.D = D;

@@ -109,6 +109,18 @@ int steps_for(const Pendulum& pendulum, double B, double tolerance) {
   return n;
 }
 
+// The steps were chosen at three base angles; where the branch used needs more, they are doubled
+// and its base angle polished by Newton's rule on the tip (its slope there is not 0: no fold).
+void polish(const Pendulum& pendulum, const PlantCoefficients& plant, double tolerance, double slope,
+            NonlinearEquilibrium& out) {
+  while (!(out.error <= tolerance) && out.steps < (1 << 16) && slope != 0.0) {
+    const int n = out.steps *= 2;
+    for (int k = 0; k < 3; ++k) out.base_angle -= (pendulum.shoot(out.base_angle, n).tip - out.tip_angle) / slope;
+    out.torque = pendulum.shoot(out.base_angle, n).w / plant.d;
+    out.error = pendulum.estimate(out.base_angle, n);
+  }
+}
+
 }  // namespace
 
 double NonlinearEquilibrium::shape(double at) const {
@@ -183,13 +195,14 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
   out.torque = used.torque;
   out.principal = used.principal;
   out.error = pendulum.estimate(used.base_angle, n);
+  polish(pendulum, plant, o.tolerance, used.tip_slope, out);
   // The shape at `samples` points: the steps raised to a multiple of the intervals.
-  const int intervals = o.samples - 1, every = std::max(1, (n + intervals - 1) / intervals);
-  pendulum.shoot(used.base_angle, every * intervals, &out, every);
+  const int intervals = o.samples - 1, every = std::max(1, (out.steps + intervals - 1) / intervals);
+  pendulum.shoot(out.base_angle, every * intervals, &out, every);
   if (!(out.error <= o.tolerance)) {
     out.status = Status::inaccurate;
     out.message = "the equilibrium's tip error estimate " + format_number(out.error) + " is above equilibrium.tolerance = " +
-                  format_number(o.tolerance) + " at " + std::to_string(n) + " steps";
+                  format_number(o.tolerance) + " at " + std::to_string(out.steps) + " steps";
     return out;
   }
   out.status = Status::success;

@@ -35,8 +35,9 @@ RodPlant::RodPlant(const ClosedLoop& loop, const PlantCoefficients& truth)
         s->layout = loop.layout();
         s->By = loop.input_y();
         s->Btau = loop.input_tau();
+        s->bias = loop.bias();
         for (Eigen::Index r = 0; r < s->By.rows(); ++r)
-          if (plant_row(s->layout, r)) s->By.row(r).setZero(), s->Btau(r) = 0.0;
+          if (plant_row(s->layout, r)) s->By.row(r).setZero(), s->Btau(r) = 0.0, s->bias(r) = 0.0;
         s->actuator = sp.rod.actuator;
         s->grid = loop.grid();
         // Points 0, h/2, 3h/2, ..., l - h/2, l: point k + 1 is element k's middle.

@@ -28,9 +28,9 @@ class RodPlant {
   [[nodiscard]] const RodInput& input() const { return input_; }
   /// The open loop's observer rows, and B_y, B_tau without the plant's rows.
   [[nodiscard]] const SparseMatrix& observer_matrix() const { return shared_->observer; }
-  /// B_y y + B_tau tau on the observer's rows.
+  /// B_y y + B_tau tau on the observer's rows, with the observer's constant forcing (ClosedLoop::bias).
   [[nodiscard]] Eigen::VectorXd observer_forcing(double y0, double yl, double tau) const {
-    return shared_->By.col(0) * y0 + shared_->By.col(1) * yl + shared_->Btau * tau;
+    return shared_->By.col(0) * y0 + shared_->By.col(1) * yl + shared_->Btau * tau + shared_->bias;
   }
 
   /// At rest with the angles theta(s) (empty: straight), no input.
@@ -54,7 +54,7 @@ class RodPlant {
     Rod rod;
     SparseMatrix observer;
     Eigen::MatrixXd By;
-    Eigen::VectorXd Btau;
+    Eigen::VectorXd Btau, bias;
     StateLayout layout;
     RodActuator actuator = RodActuator::couple;
     std::vector<double> grid;

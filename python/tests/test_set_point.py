@@ -1,0 +1,53 @@
+"""Set points off the model from Python: the design linearised about the nonlinear equilibrium on
+the sine-Gordon plant (controller.linearise = equilibrium, plant.model = sine_gordon), its steady
+state against the fixed design's, and the refusal of a set point no equilibrium holds."""
+import math
+
+import numpy as np
+import pytest
+
+import hyperarm as ha
+
+
+def segment(*settings):
+    return ha.load_config(None, ["simulation.space=spectral", "simulation.N=24",
+                                 "plant.model=sine_gordon", *settings]).segment
+
+
+def test_the_linearised_design_holds_its_equilibrium():
+    """Linearised about its own equilibrium, the loop's steady state is that equilibrium (tip to
+    1e-9, its shape to 1e-9) with the design's decay b / 2; the observer's load is
+    c (sin q_r - q_r cos q_r)."""
+    spec = segment("controller.linearise=equilibrium", "reference.tip_angle=0.06")
+    loop = ha.ClosedLoop(spec)
+    assert loop.ok and loop.nonlinear
+    e = loop.equilibrium
+    assert e.principal and e.shape(spec.plant.l) == pytest.approx(0.06, abs=1e-11)
+    steady = ha.loop_equilibrium(loop)
+    assert steady.ok, steady.message
+    assert abs(steady.tip_error) < 1e-9
+    assert steady.decay_rate == pytest.approx(-spec.plant.b / 2, abs=1e-8)
+    n = len(loop.grid)
+    q = loop.reference
+    assert np.allclose(loop.bias[3 * n:], spec.plant.c * (np.sin(q) - q * np.cos(q)), atol=1e-14)
+    assert np.abs(np.array(steady.q) - q).max() < 1e-9  # the plant rests on q_r
+
+
+def test_the_study_sets_the_fixed_design_beside_the_linearised_one():
+    """At 0.05 rad the fixed design misses the tip by millirad, the linearised one does not; at
+    0.2 rad the fixed design's steady state is unstable, the linearised one keeps its decay."""
+    study = ha.set_point_study(segment(), [0.05, 0.2])
+    assert study.ok and study.target_decay == pytest.approx(0.25)
+    rows = {(r.tip_angle, r.design): r for r in study.rows}
+    assert abs(rows[0.05, "none"].tip_error) > 1e-3
+    assert abs(rows[0.05, "equilibrium"].tip_error) < 1e-9
+    assert rows[0.2, "none"].decay_rate < 0
+    assert rows[0.2, "equilibrium"].decay_kept == pytest.approx(1.0, abs=1e-6)
+
+
+def test_no_equilibrium_is_refused_by_name():
+    loop = ha.ClosedLoop(segment("controller.linearise=equilibrium", "reference.tip_angle=5"))
+    assert not loop.ok and loop.status == "no_solution"
+    assert "reference.tip_angle" in loop.message
+    with pytest.raises(ValueError, match="tips"):
+        ha.set_point_study(segment(), [math.nan])

@@ -1,0 +1,173 @@
+// Set points off the model (MATH.md §15): the sine-Gordon plant against its breather, the design
+// linearised about the nonlinear equilibrium proven by its spectra and reduced to today's design at
+// small set points, the closed loop's steady state on the nonlinear plant, and the refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/convergence.hpp"
+#include "hyperarm/set_point.hpp"
+#include "spectrum_testing.hpp"
+
+using namespace hyperarm;
+using hyperarm::testing::error_spectrum;
+using hyperarm::testing::slow_mode_error;
+
+namespace {
+
+// q_tt = q_ss - sin q on a segment long enough that the breather's tails do not reach its ends:
+// q(t, s) = 4 atan(k / w sin(w t) / cosh(k (s - l/2))), k = sqrt(1 - w^2), started at t = pi/(2w),
+// where it is at rest (its largest amplitude).
+struct Breather {
+  double w = 0.5, l = 40.0;
+  [[nodiscard]] double k() const { return std::sqrt(1.0 - w * w); }
+  [[nodiscard]] double at(double t, double s) const {
+    return 4.0 * std::atan(k() / w * std::sin(w * t) / std::cosh(k() * (s - 0.5 * l)));
+  }
+  [[nodiscard]] double start() const { return 0.5 * std::numbers::pi / w; }
+  // The plant alone (no law) on the sine-Gordon model: a = 1, c = -1, b nearly 0 (the observer's
+  // target needs b < 0; over the run b q_t changes q by below 1e-10).
+  [[nodiscard]] SegmentSpec spec(int N) const {
+    SegmentSpec s;
+    s.plant = {.a = 1.0, .b = -1e-12, .c = -1.0, .d = 1.0, .l = l};
+    s.observer.cbar = -1.0;
+    s.controller.type = ControllerType::none;
+    s.rod.model = PlantModel::sine_gordon;
+    s.N = N;
+    s.initial_shape = [this](double x) { return at(start(), x); };
+    return s;
+  }
+};
+
+SegmentSpec linearised(double tip, SpaceScheme space, int N, PlantCoefficients plant = {}) {
+  SegmentSpec s = default_scenario();
+  s.plant = plant;
+  s.reference.tip_angle = tip;
+  s.controller.linearise = Linearisation::equilibrium;
+  s.rod.model = PlantModel::sine_gordon;
+  s.space = space;
+  s.N = N;
+  return s;
+}
+
+}  // namespace
+
+// The breather, a closed-form solution of the sine-Gordon equation, followed over half its period
+// at second order in h (dt = h / 2).
+TEST(SinGordonPlant, FollowsTheBreatherAtSecondOrder) {
+  const Breather b;
+  const double T = std::numbers::pi / b.w;
+  ConvergenceStudy study("sine-Gordon breather, max error at t = pi / w");
+  for (int N : {100, 200, 400, 800}) {
+    const ClosedLoop loop(b.spec(N));
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    ASSERT_TRUE(loop.nonlinear());
+    const double h = b.l / N;
+    const SimulationResult r =
+        simulate(loop, {.t_end = T, .dt = 0.5 * h, .output_interval = T, .shape_times = {T}});
+    ASSERT_TRUE(r.ok()) << r.message;
+    const std::vector<double>& q = r.shapes.back().second;
+    double err = 0.0;
+    for (int j = 0; j <= N; ++j) err = std::max(err, std::abs(q[j] - b.at(b.start() + T, j * h)));
+    study.add(h, N, err);
+  }
+  for (double o : study.observed_orders()) EXPECT_NEAR(o, 2.0, 0.1) << study.table();
+}
+
+// The proof of the linearised design: on the spectral loop (the plant linearised about the same
+// equilibrium) the error system's slow modes are the observer target's and the closed loop's the
+// union of both targets, to 1e-10, at three set points of the default segment's principal branch
+// and at two of a softer segment (c = 1), which reaches 1 rad.
+TEST(LinearisedDesign, HasTheTargetsSpectraAtSetPoints) {
+  const PlantCoefficients soft{.c = 1.0};
+  const std::pair<double, PlantCoefficients> cases[] = {
+      {0.03, {}}, {0.06, {}}, {0.075, {}}, {0.5, soft}, {1.0, soft}};
+  for (const auto& [tip, plant] : cases) {
+    const SegmentSpec s = linearised(tip, SpaceScheme::spectral, 24, plant);
+    const ClosedLoop loop(s);
+    ASSERT_TRUE(loop.ok()) << tip << ": " << loop.message();
+    ASSERT_NE(loop.equilibrium(), nullptr);
+    EXPECT_TRUE(loop.equilibrium()->principal) << tip;
+    const auto observer_target = target_spectrum(plant.a, plant.b, s.observer.cbar, plant.l, 8);
+    EXPECT_LE(slow_mode_error(error_spectrum(loop), observer_target, 10.0), 1e-10) << tip;
+    EXPECT_LE(slow_mode_error(closed_loop_spectrum(loop).eigenvalues, closed_loop_target(s, 8), 10.0), 1e-10)
+        << tip;
+  }
+}
+
+// At a small set point cos q_r = 1 - O(A^2): the linearised design is today's design (its gains and
+// its loop's matrix) to rounding, and its equilibrium the linear reference to the equilibrium's own
+// tolerance (1e-11 rad).
+TEST(LinearisedDesign, ReproducesTodaysDesignAtSmallSetPoints) {
+  for (SpaceScheme space : {SpaceScheme::spectral, SpaceScheme::finite_difference}) {
+    SegmentSpec s = linearised(1e-7, space, space == SpaceScheme::spectral ? 16 : 48);
+    s.rod.model = PlantModel::linear;
+    const ClosedLoop lin(s);
+    s.controller.linearise = Linearisation::none;
+    const ClosedLoop today(s);
+    ASSERT_TRUE(lin.ok() && today.ok()) << lin.message();
+    const double scale = today.law_x().cwiseAbs().maxCoeff();
+    EXPECT_LE((lin.law_x() - today.law_x()).cwiseAbs().maxCoeff(), 1e-10 * scale);
+    EXPECT_LE((lin.reference() - today.reference()).cwiseAbs().maxCoeff(), 1e-11);
+    EXPECT_NEAR(lin.reference_torque(), today.reference_torque(), 1e-11);
+    const double Mscale = Eigen::MatrixXd(today.matrix()).cwiseAbs().maxCoeff();
+    EXPECT_LE((Eigen::MatrixXd(lin.matrix()) - Eigen::MatrixXd(today.matrix())).cwiseAbs().maxCoeff(),
+              1e-10 * Mscale);
+  }
+}
+
+// A linear loop's steady state is M^-1 f, found in one Newton step; its decay is the loop's abscissa.
+TEST(LoopEquilibrium, OfALinearLoopIsItsSteadyState) {
+  SegmentSpec s = default_scenario();
+  s.space = SpaceScheme::spectral;
+  s.N = 24;
+  const ClosedLoop loop(s);
+  ASSERT_TRUE(loop.ok());
+  const LoopEquilibrium e = loop_equilibrium(loop);
+  ASSERT_TRUE(e.ok()) << e.message;
+  EXPECT_LE(e.iterations, 1);
+  const Eigen::VectorXd x = Eigen::MatrixXd(loop.matrix()).partialPivLu().solve(-loop.forcing());
+  EXPECT_NEAR(e.tip_angle, x(loop.nodes() - 1), 1e-12);
+  EXPECT_NEAR(e.decay_rate, -closed_loop_spectrum(loop).spectral_abscissa, 1e-10);
+}
+
+// On the sine-Gordon plant, the linearised design's steady tip misses its set point by the
+// discretisation's error only (second order in h on finite differences) and keeps the target decay.
+TEST(LoopEquilibrium, LinearisedDesignHoldsItsSetPointOnTheSineGordonPlant) {
+  ConvergenceStudy study("linearised design at 0.07 rad: steady tip error");
+  for (int N : {32, 64, 128}) {
+    const ClosedLoop loop(linearised(0.07, SpaceScheme::finite_difference, N));
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    const LoopEquilibrium e = loop_equilibrium(loop);
+    ASSERT_TRUE(e.ok()) << e.message;
+    EXPECT_NEAR(e.decay_rate, 0.25, 0.01 * 0.25) << N;
+    study.add(1.0 / N, N, std::abs(e.tip_error));
+  }
+  for (double o : study.observed_orders()) EXPECT_NEAR(o, 2.0, 0.2) << study.table();
+  const ClosedLoop spectral(linearised(0.07, SpaceScheme::spectral, 24));
+  const LoopEquilibrium e = loop_equilibrium(spectral);
+  ASSERT_TRUE(e.ok()) << e.message;
+  EXPECT_LE(std::abs(e.tip_error), 1e-9);
+  EXPECT_NEAR(e.decay_rate, 0.25, 1e-9);
+}
+
+TEST(LinearisedDesign, RefusesWhatItCannotHold) {
+  SegmentSpec s = linearised(0.2, SpaceScheme::spectral, 16);
+  s.reference.curve = [](double x) { return 0.2 * x; };
+  try {
+    s.validate();
+    FAIL() << "a curve with a linearised design was accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "reference.curve");
+  }
+  SegmentSpec far = linearised(5.0, SpaceScheme::spectral, 16);  // no equilibrium with |q(0)| <= pi
+  const ClosedLoop loop(far);
+  EXPECT_EQ(loop.status(), Status::no_solution);
+  EXPECT_NE(loop.message().find(member_name<ControllerSpec>("linearise")), std::string::npos) << loop.message();
+  EXPECT_NE(loop.message().find("reference.tip_angle"), std::string::npos) << loop.message();
+  const ClosedLoop sg(linearised(0.05, SpaceScheme::spectral, 16));
+  EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::rk4}), FieldError);
+  EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::exact}), FieldError);
+}
