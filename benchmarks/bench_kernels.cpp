@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "hyperarm/closed_loop.hpp"
 #include "hyperarm/equilibrium.hpp"
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/kernels.hpp"
@@ -238,5 +239,20 @@ static void BM_NonlinearEquilibrium(benchmark::State& state) {
   state.counters["error"] = e.error;
 }
 BENCHMARK(BM_NonlinearEquilibrium)->Unit(benchmark::kMillisecond);
+
+// A design at a new set point (MATH.md §15): the default segment's loop with controller.linearise =
+// equilibrium at 0.05 rad on the sine-Gordon plant (128 intervals), from the spec: the equilibrium,
+// the observer and controller kernels with the reaction c cos q_r(s), the gains, the law and the
+// loop's matrices; baseline the same loop designed on the model (linearise = none).
+static void BM_LinearisedDesign(benchmark::State& state) {
+  SegmentSpec s = default_scenario();
+  s.rod.model = PlantModel::sine_gordon;
+  s.reference.tip_angle = 0.05;
+  s.controller.linearise = state.range(0) ? Linearisation::equilibrium : Linearisation::none;
+  for (auto _ : state) benchmark::DoNotOptimize(ClosedLoop(s));
+  const ClosedLoop loop(s);
+  if (!loop.ok()) state.SkipWithError(loop.message().c_str());
+}
+BENCHMARK(BM_LinearisedDesign)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -66,6 +66,7 @@ Command export_command();
 Command run_command();
 Command rod_validity_command();
 Command equilibrium_command();
+Command set_points_command();
 Command verify_command();
 Command keys_command();
 

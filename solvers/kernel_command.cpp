@@ -91,7 +91,7 @@ CommandResult run_tapered_kernel(const Scenario& sc, CommandResult& r) {
 CommandResult run_kernel(const Scenario& sc) {
   CommandResult r;
   r.json["scenario"] = to_json(sc.resolved);
-  if (!sc.segment.taper.is_uniform()) return run_tapered_kernel(sc, r);
+  if (designed_with_profiles(sc.segment)) return run_tapered_kernel(sc, r);
   const ObserverKernels obs = solve_observer_kernels(sc.plant(), sc.observer(), sc.observer_options().kernel);
   const TriangleKernel kappa =
       solve_controller_kernel(sc.plant(), sc.segment.controller.cbar, sc.observer_options().kernel);

@@ -48,7 +48,7 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   if (samples < 2 || samples > 100000)
     throw ConfigError("--samples must be in [2, 100000], got " + std::to_string(samples));
   CommandResult r;
-  const bool tapered = !sc.segment.taper.is_uniform();
+  const bool tapered = designed_with_profiles(sc.segment);
   const TaperedDesign td = tapered ? design_tapered(sc.segment, false) : TaperedDesign{};
   const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);
@@ -61,7 +61,10 @@ CommandResult run_gains(const Scenario& sc, int samples) {
       d.condition_number >= 0 ? nlohmann::json(d.condition_number) : nlohmann::json(nullptr);
   r.text = "hyperarm gains: observer design, variant " + to_string(d.variant) + "\n";
   if (tapered)
-    r.text += "  tapered segment: designed in the travel-time coordinate (sigma(l) = " + fmt_g(td.map.L) +
+    r.text += std::string("  ") +
+              (sc.segment.taper.is_uniform() ? "linearised about the set point's equilibrium (reaction c cos q_r(s))"
+                                             : "tapered segment") +
+              ": designed in the travel-time coordinate (sigma(l) = " + fmt_g(td.map.L) +
               "), the gains below on the arm, in s\n";
   for (const auto& w : d.warnings) r.text += "  warning: " + w + "\n";
   const Status status = tapered ? td.status : d.status;  // a tapered design's carries its observer's
@@ -131,7 +134,7 @@ CommandResult run_spectrum(const Scenario& sc, const std::string& system, int mo
                     "target (observer and controller targets)", to_string(sc.segment.space));
     return r;
   }
-  const bool tapered = !sc.segment.taper.is_uniform();
+  const bool tapered = designed_with_profiles(sc.segment);
   const TaperedDesign td = tapered ? design_tapered(sc.segment, false) : TaperedDesign{};
   const ObserverDesign d = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), sc.observer_options());
   r.json["scenario"] = to_json(sc.resolved);

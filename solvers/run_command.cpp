@@ -178,7 +178,7 @@ CommandResult summary(const ReportInput& in, const std::filesystem::path& dir, b
 // controller kernel) and printed; two empty designs for a uniform segment.
 std::pair<TaperedDesign, TaperedDesign> tapered_designs(const Scenario& sc, const ObserverDesignOptions& oc,
                                                         const ObserverDesignOptions& op) {
-  if (sc.segment.taper.is_uniform()) return {};
+  if (!designed_with_profiles(sc.segment)) return {};
   SegmentSpec corrected = sc.segment, printed = sc.segment;
   corrected.observer_options = oc;
   printed.observer_options = op;
@@ -198,7 +198,7 @@ CommandResult run_main(const Scenario& sc, const std::string& out_dir) {
   ObserverDesignOptions oc = sc.observer_options(), op = oc;
   oc.variant = ObserverVariant::corrected;
   op.variant = ObserverVariant::paper;
-  const bool tapered = !sc.segment.taper.is_uniform();
+  const bool tapered = designed_with_profiles(sc.segment);
   const auto [td, tp] = tapered_designs(sc, oc, op);
   const ObserverDesign design = tapered ? td.observer : design_observer(sc.plant(), sc.observer(), oc);
   if (!design.ok()) throw std::runtime_error("observer design failed: " + design.message);

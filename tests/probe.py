@@ -272,6 +272,21 @@ def main():
     if left:
         breaches.append("export, taper and arm: a one-segment export left the previous arm's %s" % left)
 
+    # 13. The nonlinear plant and the designs about an equilibrium: a set point no equilibrium holds is
+    #     a failure naming it, never a success; the stepped plant refuses the schemes it cannot take.
+    sg, lin = ["--set", "plant.model=sine_gordon"], ["--set", "controller.linearise=equilibrium"]
+    for tip in ("5", "1e300", "-1e300"):
+        for command in (["gains"], ["kernel"], ["simulate", "--out", OUT], ["export", "--out", OUT]):
+            probe("set points", command + sg + lin + ["--set", "reference.tip_angle=" + tip], codes=(2, 3),
+                  needle="reference.tip_angle")
+    for scheme in ("rk4", "exact"):
+        probe("set points", ["simulate"] + sg + ["--set", "simulation.scheme=" + scheme, "--out", OUT], codes=(2,),
+              needle="simulation.scheme")
+    for tips, needle in (("[]", "set_points.tips"), ("[nan]", "set_points.tips"), ("[0.1,inf]", "set_points.tips")):
+        probe("set points", ["set-points", "--set", "set_points.tips=" + tips], codes=(2,), needle=needle)
+    probe("set points", ["set-points", "--set", "simulation.N=8", "--set", "set_points.tips=[1e300,-4]", "--set",
+                         "set_points.check=steady_state"], codes=(0, 3), json_out=True)
+
     shutil.rmtree(WORK, ignore_errors=True)
     # The README states the count: it must be this run's.
     readme = os.path.join(EXAMPLES, "..", "README.md")

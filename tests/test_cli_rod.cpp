@@ -166,4 +166,54 @@ TEST(CliEquilibrium, AnUnreachableSetPointAndBadKeysAreRefused) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(CliSetPoints, TheFixedDesignBesideTheLinearisedOne) {
+  // On the sine-Gordon plant (spectral, degree 24): at 0.05 rad the fixed design's steady tip misses
+  // by millirad and the linearised one's does not; at 0.2 rad the fixed design's steady state is
+  // unstable while the linearised one keeps the target decay b / 2. Both rows per set point, the CSV.
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_set_points");
+  std::filesystem::remove_all(dir);
+  CliRun r = run("set-points --json --set simulation.space=spectral --set simulation.N=24"
+                 " --set set_points.tips=[0.05,0.2] --set set_points.check=steady_state --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["target_decay"].get<double>(), 0.25, 1e-12);
+  const auto& rows = j["rows"];
+  ASSERT_EQ(rows.size(), 4U);
+  EXPECT_EQ(rows[0]["design"], "none");
+  EXPECT_EQ(rows[1]["design"], "equilibrium");
+  EXPECT_GT(std::abs(rows[0]["tip_error"].get<double>()), 1e-3);
+  EXPECT_LT(std::abs(rows[1]["tip_error"].get<double>()), 1e-9);
+  EXPECT_LT(rows[2]["decay_rate"].get<double>(), 0.0);
+  EXPECT_NEAR(rows[3]["decay_kept"].get<double>(), 1.0, 1e-6);
+  EXPECT_EQ(j["reach"]["none"].get<double>(), -1.0);
+  EXPECT_EQ(j["reach"]["equilibrium"].get<double>(), 0.2);
+  const std::string csv = slurp((dir / "set_points.csv").string());
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4);
+  // The same design from simulate: the sine-Gordon plant stepped to the set point, held by the
+  // equilibrium's torque.
+  CliRun sim = run("simulate --json --set plant.model=sine_gordon --set controller.linearise=equilibrium"
+                   " --set reference.tip_angle=0.05 --set simulation.t_end=60 --out " + dir.string());
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const auto s = nlohmann::json::parse(sim.out);
+  EXPECT_LT(s["final_error"].get<double>(), 1e-5);
+  CliRun eq = run("equilibrium --json --set reference.tip_angle=0.05");
+  ASSERT_EQ(eq.code, 0) << eq.err;
+  EXPECT_NEAR(s["reference_torque"].get<double>(),
+              nlohmann::json::parse(eq.out)["equilibrium"]["torque"].get<double>(), 1e-14);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliSetPoints, BadSetPointsAreRefusedByName) {
+  CliRun empty = run("set-points --set set_points.tips=[]");
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_NE(empty.err.find("set_points.tips"), std::string::npos) << empty.err;
+  CliRun rod = run("set-points --set plant.model=rod");
+  EXPECT_EQ(rod.code, 2);
+  EXPECT_NE(rod.err.find("plant.model"), std::string::npos) << rod.err;
+  CliRun far = run("simulate --set plant.model=sine_gordon --set controller.linearise=equilibrium"
+                   " --set reference.tip_angle=5 --out " + (std::filesystem::temp_directory_path() / "hyperarm_far").string());
+  EXPECT_EQ(far.code, 3);
+  EXPECT_NE((far.out + far.err).find("reference.tip_angle = 5 has no equilibrium"), std::string::npos) << far.err;
+}
+
 }  // namespace

@@ -187,6 +187,7 @@ std::vector<Key> build_registry() {
   rows<ExportOptions>(k, Scope::scenario, SCN(export_options), {"export.", {"options"}});
   rows<RodValidityOptions>(k, Scope::scenario, SCN(rod_validity), {"validity.", {"validity"}});
   rows<EquilibriumOptions>(k, Scope::scenario, SCN(equilibrium), {"equilibrium.", {"equilibrium"}});
+  rows<SetPointOptions>(k, Scope::scenario, SCN(set_points), {"set_points.", {"set_points"}});
   return k;
 }
 

@@ -113,12 +113,15 @@ void bind_set_point(py::module_& m) {
     py::gil_scoped_release release;
     return loop_equilibrium(c);
   }, py::arg("loop"), "the loop's steady state on its plant (Newton) and its decay linearised there");
-  def(m, "set_point_study", [](const SegmentSpec& s, const std::vector<double>& tips) {
-    py::gil_scoped_release release;
-    return set_point_study(s, tips);
-  }, py::arg("spec"), py::arg("tips"),
+  def(m, "set_point_study",
+      [](const SegmentSpec& s, const std::vector<double>& tips, const std::optional<SimulationOptions>& run) {
+        py::gil_scoped_release release;
+        return set_point_study(s, tips, run);
+      },
+      py::arg("spec"), py::arg("tips"), py::arg("run") = py::none(),
       "for each tip angle, the fixed design (controller.linearise = none) and the linearised one: steady "
-      "tip error and decay kept on the spec's plant");
+      "tip error and decay kept on the spec's plant; with run (SimulationOptions), each loop simulated from "
+      "the spec's initial state");
 }
 
 // The simulation and its result.

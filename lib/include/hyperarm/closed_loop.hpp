@@ -179,9 +179,24 @@ struct LawReading {
 /// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
 using UserLaw = std::function<double(const LawReading&)>;
 
+/// The profiles a segment's design uses (MATH.md §12, §15): spec.taper, and for a design linearised
+/// about the set point's equilibrium (controller.linearise = equilibrium with a reference) the
+/// foundation r(s) cos q_r(s), with that equilibrium. Its outcome (status.hpp): success, or the
+/// equilibrium's failure (no_solution, inaccurate), the message naming controller.linearise.
+struct DesignProfiles : Outcome {
+  Taper taper;                                              ///< the profiles designed for
+  std::shared_ptr<const NonlinearEquilibrium> equilibrium;  ///< a linearised design's (else null)
+};
+/// The profiles of spec's design, as DesignProfiles says.
+DesignProfiles design_profiles(const SegmentSpec& spec);
+/// True when spec's design takes the tapered path (travel-time coordinate, tapered.hpp): a tapered
+/// segment, or a design linearised about an equilibrium.
+bool designed_with_profiles(const SegmentSpec& spec);
+
 /// The design of a tapered segment (tapered.hpp, MATH.md §12) from its spec: spec.observer with
 /// spec.observer_options in the travel-time coordinate, and with `with_controller` the kernel of
-/// spec.controller's target (cbar, damping). What ClosedLoop builds for a tapered segment.
+/// spec.controller's target (cbar, damping), for design_profiles(spec) (a failure of those is the
+/// design's status). What ClosedLoop builds for a tapered or linearised segment.
 TaperedDesign design_tapered(const SegmentSpec& spec, bool with_controller = true);
 
 /// Plant + observer + control law of one segment, semi-discrete in s: x' = M x + f with the state

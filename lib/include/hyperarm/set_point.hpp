@@ -21,9 +21,11 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/fields.hpp"
 #include "hyperarm/members.hpp"
 #include "hyperarm/status.hpp"
 
@@ -73,6 +75,7 @@ struct SetPointRow : Outcome {
   double decay_kept = nan;
   double tip_error = nan;
   double torque = nan;
+  double run_tip_error = nan;
   /// The members above, described (members.hpp).
   static constexpr auto members() {
     using R = SetPointRow;
@@ -82,8 +85,47 @@ struct SetPointRow : Outcome {
                       member("decay_rate", &R::decay_rate, "1/s", "the loop's decay linearised at its steady state"),
                       member("decay_kept", &R::decay_kept, "", "decay_rate / the design's target decay"),
                       member("tip_error", &R::tip_error, "rad", "the steady tip's miss q*(l) - q^d"),
-                      member("torque", &R::torque, "N m", "the steady torque")};
+                      member("torque", &R::torque, "N m", "the steady torque"),
+                      member("run_tip_error", &R::run_tip_error, "rad",
+                             "with a run: q(t_end, l) - q^d from the spec's initial state (NaN: no run, or it "
+                             "failed)")};
   }
+};
+
+/// What the set-point study computes at each set point: the loop's steady state, or also a run.
+enum class SetPointCheck {
+  steady_state,  ///< the steady state and the loop linearised there (loop_equilibrium)
+  run,           ///< and each loop simulated from the initial state (simulation.*)
+};
+/// The names of SetPointCheck's values.
+template <>
+struct EnumNames<SetPointCheck> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{SetPointCheck::steady_state, "steady_state"},
+                                    std::pair{SetPointCheck::run, "run"}};
+};
+
+/// Which set points the study visits, and whether it runs each loop (set_point_study; the command
+/// line's `hyperarm set-points`).
+struct SetPointOptions {
+  std::vector<double> tips{0.0, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.2, 0.5, 1.0};
+  SetPointCheck check = SetPointCheck::run;
+
+  /// The fields (fields.hpp) and the type's name.
+  static const FieldTable<SetPointOptions>& fields() {
+    using S = SetPointOptions;
+    static const FieldTable<S> table = {
+        field("tips", &S::tips, "rad", "the set points reference.tip_angle visited"),
+        field("check", &S::check, "",
+              "steady_state (each loop's steady state) or run (also simulated from the initial state, "
+              "simulation.*)"),
+    };
+    return table;
+  }
+  static constexpr const char* type_name = "SetPointOptions";  ///< as messages name the type
+  /// Throws FieldError naming "<prefix>.<field>" for the first violated rule (an empty list, a tip
+  /// that is not finite).
+  void validate(const std::string& prefix = "set_points") const;
 };
 
 /// The fixed design against the linearised one over set points, on the spec's plant (set
@@ -103,8 +145,10 @@ struct SetPointStudy : Outcome {
 };
 
 /// For each tip angle, the spec with reference.tip_angle there, designed with controller.linearise =
-/// none and = equilibrium, each loop's steady state (loop_equilibrium). Throws FieldError for an
-/// invalid spec (naming the field) and "tips" when a tip is not finite.
-SetPointStudy set_point_study(const SegmentSpec& spec, const std::vector<double>& tips);
+/// none and = equilibrium, each loop's steady state (loop_equilibrium); with `run`, each loop also
+/// simulated from the spec's initial state (whether the steady state is reached from there). Throws
+/// FieldError for an invalid spec or run (naming the field) and "tips" when a tip is not finite.
+SetPointStudy set_point_study(const SegmentSpec& spec, const std::vector<double>& tips,
+                              const std::optional<SimulationOptions>& run = std::nullopt);
 
 }  // namespace hyperarm

@@ -158,8 +158,39 @@ bool ClosedLoop::design() {
   return true;
 }
 
+DesignProfiles design_profiles(const SegmentSpec& spec) {
+  DesignProfiles d;
+  d.taper = spec.taper;
+  d.status = Status::success;
+  if (spec.controller.linearise != Linearisation::equilibrium || !spec.reference.active) return d;
+  auto eq = std::make_shared<NonlinearEquilibrium>(
+      nonlinear_equilibrium(spec.plant, spec.reference.tip_angle, spec.taper));
+  d.wall_time_s = eq->wall_time_s;
+  if (!eq->ok()) {
+    d.status = eq->status;
+    d.message = member_name<ControllerSpec>("linearise") + " = equilibrium: " + eq->message;
+    return d;
+  }
+  const double l = spec.plant.l;
+  d.taper.foundation_fn = [base = spec.taper, eq, l](double s) { return base.r(s, l) * std::cos(eq->shape(s)); };
+  d.equilibrium = std::move(eq);
+  return d;
+}
+
+bool designed_with_profiles(const SegmentSpec& spec) {
+  return !spec.taper.is_uniform() ||
+         (spec.controller.linearise == Linearisation::equilibrium && spec.reference.active);
+}
+
 TaperedDesign design_tapered(const SegmentSpec& spec, bool with_controller) {
-  return design_tapered(spec.plant, spec.taper, spec.observer, spec.observer_options,
+  const DesignProfiles d = design_profiles(spec);
+  if (!d.ok()) {
+    TaperedDesign out;
+    out.status = d.status;
+    out.message = d.message;
+    return out;
+  }
+  return design_tapered(spec.plant, d.taper, spec.observer, spec.observer_options,
                         with_controller ? std::optional(spec.controller) : std::nullopt);
 }
 
@@ -183,18 +214,13 @@ bool ClosedLoop::design_tapered_segment(bool uses_kernel) {
 }
 
 bool ClosedLoop::linearise() {
-  if (spec_.controller.linearise != Linearisation::equilibrium || !spec_.reference.active) return true;
-  auto eq = std::make_shared<NonlinearEquilibrium>(
-      nonlinear_equilibrium(spec_.plant, spec_.reference.tip_angle, spec_.taper));
-  if (!eq->ok()) {
-    fail(eq->status, member_name<ControllerSpec>("linearise") + " = equilibrium: " + eq->message);
+  DesignProfiles d = design_profiles(spec_);
+  if (!d.ok()) {
+    fail(d.status, d.message);
     return false;
   }
-  const double l = spec_.plant.l;
-  design_taper_.foundation_fn = [base = spec_.taper, eq, l](double s) {
-    return base.r(s, l) * std::cos(eq->shape(s));
-  };
-  equilibrium_ = std::move(eq);
+  design_taper_ = std::move(d.taper);
+  equilibrium_ = std::move(d.equilibrium);
   return true;
 }
 

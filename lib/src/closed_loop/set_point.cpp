@@ -46,6 +46,11 @@ bool newton(const ClosedLoop& loop, Eigen::VectorXd& x, LoopEquilibrium& e) {
 
 }  // namespace
 
+void SetPointOptions::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (tips.empty()) throw FieldError(field_name(prefix, "tips"), "must hold at least one set point");
+}
+
 LoopEquilibrium loop_equilibrium(const ClosedLoop& loop) {
   if (!loop.ok()) throw std::invalid_argument("loop_equilibrium: " + loop.message());
   const auto t0 = detail::Clock::now();
@@ -80,9 +85,11 @@ LoopEquilibrium loop_equilibrium(const ClosedLoop& loop) {
   return e;
 }
 
-SetPointStudy set_point_study(const SegmentSpec& spec, const std::vector<double>& tips) {
+SetPointStudy set_point_study(const SegmentSpec& spec, const std::vector<double>& tips,
+                              const std::optional<SimulationOptions>& run) {
   const auto t0 = detail::Clock::now();
   spec.validate();
+  if (run) run->validate("simulation");
   for (double tip : tips) require_finite("tips", tip);
   SetPointStudy study;
   double slowest = -std::numeric_limits<double>::infinity();
@@ -114,6 +121,10 @@ SetPointStudy set_point_study(const SegmentSpec& spec, const std::vector<double>
         row.decay_kept = e.decay_rate / study.target_decay;
         row.tip_error = e.tip_error;
         row.torque = e.torque;
+      }
+      if (run) {
+        const SimulationResult r = simulate(loop, *run);
+        if (r.ok() && !r.series.empty()) row.run_tip_error = r.series.back().ql - tip;
       }
       study.rows.push_back(row);
     }
