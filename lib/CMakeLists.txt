@@ -37,6 +37,7 @@ add_library(hyperarm
   src/closed_loop/closed_loop.cpp
   src/closed_loop/simulate.cpp
   src/closed_loop/set_point.cpp
+  src/closed_loop/schedule.cpp
   src/closed_loop/modal.cpp
   src/closed_loop/arm.cpp
   src/closed_loop/environment.cpp

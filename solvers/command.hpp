@@ -67,6 +67,7 @@ Command run_command();
 Command rod_validity_command();
 Command equilibrium_command();
 Command set_points_command();
+Command schedule_command();
 Command verify_command();
 Command keys_command();
 

@@ -25,7 +25,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       kernel_command(),   kernel_system_command(), gains_command(),        spectrum_command(),
       simulate_command(), tune_command(),          robustness_command(),   sweep_command(),
-      export_command(),   run_command(),           rod_validity_command(), equilibrium_command(), set_points_command(),
+      export_command(),   run_command(),           rod_validity_command(), equilibrium_command(), set_points_command(), schedule_command(),
       verify_command(),   keys_command(),
   };
   return table;

@@ -216,4 +216,40 @@ TEST(CliSetPoints, BadSetPointsAreRefusedByName) {
   EXPECT_NE((far.out + far.err).find("reference.tip_angle = 5 has no equilibrium"), std::string::npos) << far.err;
 }
 
+
+TEST(CliSchedule, ARampAlongThePathAndOneTooFast) {
+  // A segment with c = 1 from 0 to 0.5 rad by three designs: at the rule's rate the tip ends at the
+  // last set point within the lag allowed; 16 times faster the run is written, unverified (exit 3),
+  // naming schedule.rate.
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_schedule");
+  std::filesystem::remove_all(dir);
+  const std::string base = "schedule --json --set plant.model=sine_gordon --set plant.c=1 --set simulation.space=spectral"
+                           " --set simulation.N=16 --set simulation.dt=0.05 --set schedule.tips=[0,0.25,0.5]"
+                           " --set schedule.lag=0.05 --set initial.offset=0 --set initial.bend=0";
+  CliRun probe = run(base + " --set simulation.t_end=0.1 --set schedule.rate=1 --out " + dir.string());
+  ASSERT_EQ(probe.code, 3) << probe.err;
+  const double rule = nlohmann::json::parse(probe.out)["schedule"]["rule_rate"].get<double>();
+  ASSERT_GT(rule, 0.0);
+  const double T = 0.5 / rule + 40.0;
+  CliRun slow = run(base + " --set simulation.t_end=" + std::to_string(T) + " --set schedule.rate=" +
+                    std::to_string(rule * 0.999) + " --out " + dir.string());
+  ASSERT_EQ(slow.code, 0) << slow.err << slow.out.substr(0, 300);
+  const auto j = nlohmann::json::parse(slow.out)["schedule"];
+  EXPECT_LE(j["max_lag"].get<double>(), 0.05);
+  EXPECT_LE(std::abs(j["final_tip_error"].get<double>()), 1e-3);
+  const std::string csv = slurp((dir / "schedule.csv").string());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,set_point,tip,tau");
+  CliRun fast = run(base + " --set simulation.t_end=60 --set schedule.rate=" + std::to_string(16 * rule) +
+                    " --out " + dir.string());
+  EXPECT_EQ(fast.code, 3);
+  EXPECT_NE(fast.out.find("schedule.rate"), std::string::npos) << fast.out.substr(0, 300);
+  CliRun past = run("schedule --set plant.model=sine_gordon --set schedule.tips=[0,0.1] --out " + dir.string());
+  EXPECT_EQ(past.code, 3);
+  EXPECT_NE((past.out + past.err).find("schedule.tips[1] = 0.1"), std::string::npos) << past.out;
+  CliRun back = run("schedule --set schedule.tips=[0,0.05,0.02] --out " + dir.string());
+  EXPECT_EQ(back.code, 2);
+  EXPECT_NE(back.err.find("schedule.tips"), std::string::npos) << back.err;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

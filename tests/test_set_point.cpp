@@ -8,6 +8,7 @@
 
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/convergence.hpp"
+#include "hyperarm/schedule.hpp"
 #include "hyperarm/set_point.hpp"
 #include "spectrum_testing.hpp"
 
@@ -170,4 +171,70 @@ TEST(LinearisedDesign, RefusesWhatItCannotHold) {
   const ClosedLoop sg(linearised(0.05, SpaceScheme::spectral, 16));
   EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::rk4}), FieldError);
   EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::exact}), FieldError);
+}
+
+namespace {
+// A segment whose principal branch reaches 1 rad (c = 1), straight at rest, on the sine-Gordon plant.
+SegmentSpec soft_segment(int N) {
+  SegmentSpec s = default_scenario();
+  s.plant.c = 1.0;
+  s.space = SpaceScheme::spectral;
+  s.N = N;
+  s.rod.model = PlantModel::sine_gordon;
+  s.initial_shape = {};
+  return s;
+}
+ScheduleSpec ramp(int designs, double rate, double lag) {
+  ScheduleSpec p{.rate = rate, .lag = lag};
+  p.tips.clear();
+  for (int i = 0; i <= designs; ++i) p.tips.push_back(static_cast<double>(i) / designs);
+  return p;
+}
+}  // namespace
+
+// The law's gains interpolated between designs miss the design at each interval's middle by O(h^2).
+TEST(Schedule, InterpolatedGainsAreSecondOrderInTheSpacing) {
+  ConvergenceStudy study("the law's gains interpolated along 0 .. 1 rad");
+  for (int n : {4, 8, 16}) {
+    const ScheduledRun r = run_schedule(soft_segment(16), ramp(n, 0.1, 1.0), {.t_end = 0.1, .dt = 0.05});
+    ASSERT_TRUE(r.ok()) << r.message;
+    study.add(1.0 / n, n, r.interpolation_error);
+  }
+  for (double o : study.observed_orders()) EXPECT_NEAR(o, 2.0, 0.15) << study.table();
+}
+
+// At the slow-variation rule's rate the scheduled design takes the tip from 0 to 1 rad within the lag
+// allowed and holds it there; faster, the run is unverified and the lag grows with the rate.
+TEST(Schedule, FollowsARampAtTheRulesRateAndLagsInProportionFaster) {
+  const SegmentSpec s = soft_segment(16);
+  const ScheduledRun probe = run_schedule(s, ramp(8, 1.0, 0.05), {.t_end = 0.1, .dt = 0.05});
+  const double rule = probe.rule_rate;
+  ASSERT_GT(rule, 0.0);
+  const auto at = [&](double rate) {
+    const ScheduleSpec p = ramp(8, rate, 0.05);
+    return run_schedule(s, p, {.t_end = 1.0 / rate + 40.0, .dt = 0.05, .output_interval = 1.0});
+  };
+  const ScheduledRun slow = at(rule);
+  ASSERT_TRUE(slow.ok()) << slow.message;
+  EXPECT_LE(slow.max_lag, 0.05);
+  EXPECT_LE(std::abs(slow.final_tip_error), 1e-3);
+  const ScheduledRun fast = at(16.0 * rule), faster = at(64.0 * rule);
+  EXPECT_EQ(fast.status, Status::unverified);
+  EXPECT_NE(fast.message.find("schedule.rate"), std::string::npos) << fast.message;
+  EXPECT_NEAR(faster.max_lag / fast.max_lag, 4.0, 0.6);
+  EXPECT_GT(fast.max_lag, slow.max_lag);
+}
+
+TEST(Schedule, RefusesAPathItCannotFollow) {
+  SegmentSpec s = soft_segment(12);
+  s.plant.c = 3.0;  // the default segment: its principal branch folds at 0.0765 rad
+  const ScheduledRun past = run_schedule(s, ScheduleSpec{.tips = {0.0, 0.05, 0.1}}, {.t_end = 1.0});
+  EXPECT_EQ(past.status, Status::no_solution);
+  EXPECT_NE(past.message.find("schedule.tips[2] = 0.1"), std::string::npos) << past.message;
+  try {
+    (void)run_schedule(s, ScheduleSpec{.tips = {0.0, 0.05, 0.02}}, {.t_end = 1.0});
+    FAIL() << "a path that turns back was accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "schedule.tips");
+  }
 }

@@ -188,6 +188,7 @@ std::vector<Key> build_registry() {
   rows<RodValidityOptions>(k, Scope::scenario, SCN(rod_validity), {"validity.", {"validity"}});
   rows<EquilibriumOptions>(k, Scope::scenario, SCN(equilibrium), {"equilibrium.", {"equilibrium"}});
   rows<SetPointOptions>(k, Scope::scenario, SCN(set_points), {"set_points.", {"set_points"}});
+  rows<ScheduleSpec>(k, Scope::scenario, SCN(schedule), {"schedule.", {"schedule"}});
   return k;
 }
 

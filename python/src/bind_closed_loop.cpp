@@ -122,6 +122,15 @@ void bind_set_point(py::module_& m) {
       "for each tip angle, the fixed design (controller.linearise = none) and the linearised one: steady "
       "tip error and decay kept on the spec's plant; with run (SimulationOptions), each loop simulated from "
       "the spec's initial state");
+  bind_struct<ScheduleSpec>(m, "ScheduleSpec", D("ScheduleSpec"));
+  bind_result<ScheduledRun>(m, "ScheduledRun", D("ScheduledRun"));
+  def(m, "run_schedule",
+      [](const SegmentSpec& s, const ScheduleSpec& path, const SimulationOptions& o) {
+        py::gil_scoped_release release;
+        return run_schedule(s, path, o);
+      },
+      py::arg("spec"), py::arg("path"), py::arg("options"),
+      "the segment ramped along a path of set points by designs at its points, interpolated between them");
 }
 
 // The simulation and its result.

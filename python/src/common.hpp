@@ -20,6 +20,7 @@
 #include "hyperarm/arm.hpp"
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/set_point.hpp"
+#include "hyperarm/schedule.hpp"
 #include "hyperarm/environment.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/fredholm.hpp"

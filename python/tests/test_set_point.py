@@ -51,3 +51,21 @@ def test_no_equilibrium_is_refused_by_name():
     assert "reference.tip_angle" in loop.message
     with pytest.raises(ValueError, match="tips"):
         ha.set_point_study(segment(), [math.nan])
+
+
+def test_a_scheduled_ramp_from_python():
+    """A segment with c = 1 ramped from 0 to 0.5 rad by three designs at the rule's rate: the tip
+    ends at the last set point; four times faster it is unverified and lags about four times more."""
+    spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=16", "plant.model=sine_gordon",
+                                 "plant.c=1", "initial.offset=0", "initial.bend=0"]).segment
+    path = ha.ScheduleSpec(tips=[0.0, 0.25, 0.5], rate=1.0, lag=0.05)
+    rule = ha.run_schedule(spec, path, ha.SimulationOptions(t_end=0.1, dt=0.05)).rule_rate
+    runs = []
+    for rate in (rule, 4 * rule, 16 * rule):
+        path.rate = rate
+        runs.append(ha.run_schedule(spec, path, ha.SimulationOptions(t_end=0.5 / rate + 40, dt=0.05)))
+    slow, fast, faster = runs
+    assert slow.ok and slow.max_lag <= 0.05 and abs(slow.final_tip_error) < 1e-3
+    assert fast.status == "unverified" and "schedule.rate" in fast.message
+    assert faster.max_lag / fast.max_lag == pytest.approx(4.0, rel=0.2)
+    assert len(slow.t) == len(slow.tip) == len(slow.set_point)

@@ -32,6 +32,7 @@
 #include "hyperarm/control.hpp"
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/set_point.hpp"
+#include "hyperarm/schedule.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/arm.hpp"
 #include "hyperarm/environment.hpp"

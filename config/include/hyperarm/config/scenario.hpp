@@ -23,6 +23,7 @@
 
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/equilibrium.hpp"
+#include "hyperarm/schedule.hpp"
 #include "hyperarm/set_point.hpp"
 #include "hyperarm/fields.hpp"
 #include "hyperarm/export.hpp"
@@ -253,6 +254,7 @@ struct Scenario {
   RodValidityOptions rod_validity{};  ///< validity.*: where the design holds on the rod (rod-validity)
   EquilibriumOptions equilibrium{};   ///< equilibrium.*: the set point's nonlinear equilibrium (equilibrium)
   SetPointOptions set_points{};       ///< set_points.*: the set points the study visits (set-points)
+  ScheduleSpec schedule{};            ///< schedule.*: the path of set points and its rate (schedule)
   Limits limits;                   ///< limits.*
   /// Every key with its final value, for the record in outputs (per-segment overrides as
   /// "segment[i].key").
