@@ -53,6 +53,33 @@ TEST(Arm, BuiltinLawsThroughStepReproduceSimulate) {
   }
 }
 
+// The sine-Gordon plant under the design linearised about its equilibrium, stepped from outside (the
+// load iterated in each step, the observer's constant load in the forcing): simulate()'s run sample
+// by sample, to 1e-12 (over 800 samples: the sample clock counts samples, it does not add periods),
+// and the tip near the set point.
+TEST(Arm, TheSineGordonPlantThroughStepReproducesSimulate) {
+  const double T = 0.05, dt = 0.01;
+  SegmentSpec spec = sampled_segment(ControllerType::output_feedback, T);
+  spec.rod.model = PlantModel::sine_gordon;
+  spec.controller.linearise = Linearisation::equilibrium;
+  spec.reference.tip_angle = 0.05;
+  const ClosedLoop loop(spec);
+  ASSERT_TRUE(loop.ok() && loop.nonlinear()) << loop.message();
+  const SimulationResult sim = simulate(loop, {.t_end = 40.0, .dt = dt, .output_interval = T});
+  ASSERT_TRUE(sim.ok()) << sim.message;
+  ArmSimulation arm({spec}, {.sample_period = T, .dt = dt});
+  ASSERT_TRUE(arm.ok()) << arm.message();
+  arm.reset();
+  double worst = 0;
+  for (std::size_t k = 0; k + 1 < sim.series.size() && arm.ok(); ++k) {
+    arm.step({arm.builtin_torques()[0]});
+    worst = std::max(worst, std::abs(arm.state(0).back() - sim.series[k + 1].ql));
+  }
+  ASSERT_TRUE(arm.ok()) << arm.message();
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_NEAR(arm.state(0).back(), 0.05, 1e-3);  // sampled at 20 Hz, still settling at 40 s
+}
+
 // A law of one's own: a saturated backstepping law (the steady torque is 2.1) keeps |tau| within
 // its limit and still regulates.
 TEST(Arm, ALawOfOnesOwn) {

@@ -53,19 +53,20 @@ class InputPath {
     t_ = 0.0;
     sample(x, n0_, nl_);
     next_sample_ = sp_.sensors.sample_period;
+    samples_ = 1;
     return tau_held_;
   }
 
   // The forcing over the step k from t (inputs held or noise drawn at its start).
   const Eigen::VectorXd& forcing_for_step(long long k, double t, const Eigen::VectorXd& x) {
-    const double eps = 1e-12 * dt_;
+    const double eps = 1e-9 * dt_;  // the sample times k T, each rounded once, against k dt
     if (held_) {
       const double period = sp_.sensors.sample_period;
       if (k > 0 && (period == 0.0 || t + eps >= next_sample_)) {
         t_ = t;
         sample(x, noise(), noise());
         if (period > 0.0)
-          while (next_sample_ <= t + eps) next_sample_ += period;
+          while (next_sample_ <= t + eps) next_sample_ = static_cast<double>(++samples_) * period;
       }
       f_ = loop_.input_y().col(0) * y0_ + loop_.input_y().col(1) * yl_ + loop_.input_tau() * tau_held_ +
            loop_.bias();
@@ -111,6 +112,7 @@ class InputPath {
   Eigen::VectorXd f_, noise_map_0_, noise_map_l_;
   UserLaw law_;
   double n0_ = 0.0, nl_ = 0.0, y0_ = 0.0, yl_ = 0.0, tau_held_ = 0.0, next_sample_ = 0.0, t_ = 0.0;
+  long long samples_ = 0;  // the samples taken since t = 0 (the next is due at samples_ T)
 };
 
 // ---- the exact path: x(t) = x* + V e^{Lambda t} c for the linear loop x' = M x + f, with

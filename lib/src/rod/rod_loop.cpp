@@ -80,6 +80,7 @@ class RodRun {
   // The first sample and record.
   void start() {
     next_sample_ = sp_.sensors.sample_period;
+    samples_ = 1;
     plant_.reset(sp_.initial_shape);
     plant_.sample(x_);
     inputs_.sample(0.0, plant_, x_, res_.rod);
@@ -92,11 +93,11 @@ class RodRun {
   // Step k (from t = k dt): a sample when one is due, the rod's steps, the observer's; the failure's
   // message (res's status set) or "".
   std::string advance(long long k) {
-    const double t = k * plan_.dt, period = sp_.sensors.sample_period, eps = 1e-12 * plan_.dt;
+    const double t = k * plan_.dt, period = sp_.sensors.sample_period, eps = 1e-9 * plan_.dt;
     if (k > 0 && (period == 0.0 || t + eps >= next_sample_)) {
       inputs_.sample(t, plant_, x_, res_.rod);
       if (period > 0.0)
-        while (next_sample_ <= t + eps) next_sample_ += period;
+        while (next_sample_ <= t + eps) next_sample_ = static_cast<double>(++samples_) * period;
     }
     if (std::string failed = plant_.advance(plan_.dt, sp_.rod.substeps); !failed.empty()) return lost(failed);
     const Eigen::VectorXd& f = inputs_.forcing();
@@ -161,6 +162,7 @@ class RodRun {
   Recorder rec_;
   RunningIntegral ise_{1.0, 0.0}, oise_{1.0, 0.0}, effort_{1.0, 0.0};
   double next_sample_ = 0.0;
+  long long samples_ = 0;  // the samples taken since t = 0 (the next is due at samples_ T)
 };
 
 }  // namespace
