@@ -487,6 +487,12 @@ std::vector<std::complex<double>> closed_loop_target(const SegmentSpec& spec, in
   return slowest_modes(v, -1);
 }
 
+double detail::target_decay(const SegmentSpec& spec) {
+  double slowest = -std::numeric_limits<double>::infinity();
+  for (const auto& z : closed_loop_target(spec, 4)) slowest = std::max(slowest, z.real());
+  return -slowest;
+}
+
 void SimulationOptions::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
   if (dt > t_end)

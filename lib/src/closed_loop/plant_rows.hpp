@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <functional>
 #include <vector>
 
 #include "hyperarm/grid.hpp"
@@ -25,9 +26,19 @@ double boundary_flux(const SpaceGrid& g, const PlantCoefficients& p, const Taper
 
 namespace hyperarm {
 class ClosedLoop;
+struct SegmentSpec;
 }
 
 namespace hyperarm::detail {
+
+// One Crank–Nicolson step with a state-dependent forcing: `start` at t, end_forcing(x) at t + dt found
+// by fixed-point iteration from end_forcing(x(t)), each sweep one solve with the stepper's factored
+// matrix; false when 50 sweeps do not reach rounding.
+bool trapezoid_step(TimeStepper& stepper, double t, const Eigen::VectorXd& start,
+                    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& end_forcing, Eigen::VectorXd& x);
+
+// The design's decay rate: -max Re of its closed-loop targets (closed_loop_target).
+double target_decay(const SegmentSpec& spec);
 
 // One Crank–Nicolson step of x' = M x + f + loop.load(x) (the sine-Gordon plant, MATH.md §15) with the
 // stepper of M (the loop's matrix, or its open matrix with the inputs in f); false when the load's

@@ -9,6 +9,7 @@
 #include "core/timer.hpp"
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/rules.hpp"
+#include "plant_rows.hpp"
 
 namespace hyperarm {
 
@@ -97,22 +98,6 @@ double interpolation_error(const SegmentSpec& spec, const ScheduleSpec& path, co
   return worst;
 }
 
-// One Crank–Nicolson step from t with the matrix at the step's middle and the load by the trapezoid
-// rule (fixed point, as the loop's own step); false when the iteration does not converge.
-bool scheduled_step(const Path& p, TimeStepper& stepper, double t, double sa, double sb, Eigen::VectorXd& x) {
-  const Eigen::VectorXd x0 = x, start = p.forcing(sa, x0);
-  Eigen::VectorXd end = p.forcing(sb, x0);
-  for (int sweep = 0; sweep < 50; ++sweep) {
-    x = x0;
-    stepper.step(t, x, [&](double at) -> const Eigen::VectorXd& { return at == t ? start : end; });
-    Eigen::VectorXd next = p.forcing(sb, x);
-    const double change = (next - end).lpNorm<Eigen::Infinity>();
-    end = std::move(next);
-    if (!(change > 1e-13 * std::max(1.0, end.lpNorm<Eigen::Infinity>()))) return std::isfinite(change);
-  }
-  return false;
-}
-
 void check_inputs(const SegmentSpec& spec) {
   if (spec.rod.model == PlantModel::rod)
     throw FieldError(member_name<RodModel>("model"), "= rod: a scheduled run steps the design model's plant");
@@ -137,13 +122,11 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
     r.message = p.message();
     return r;
   }
-  double slowest = -std::numeric_limits<double>::infinity();
-  for (const auto& z : closed_loop_target(spec, 4)) slowest = std::max(slowest, z.real());
   r.sensitivity = 1.0;  // at the tip, d q_r(l) / d set point = 1
   for (std::size_t k = 0; k + 1 < path.tips.size(); ++k)
     r.sensitivity = std::max(r.sensitivity, (p.loop(k + 1).reference() - p.loop(k).reference()).cwiseAbs().maxCoeff() /
                                                 std::abs(path.tips[k + 1] - path.tips[k]));
-  r.rule_rate = -slowest * path.lag / r.sensitivity;
+  r.rule_rate = detail::target_decay(spec) * path.lag / r.sensitivity;
   r.interpolation_error = interpolation_error(spec, path, p);
   const double from = path.tips.front(), to = path.tips.back(), dir = to > from ? 1.0 : -1.0;
   r.ramp_time = std::abs(to - from) / path.rate;
@@ -162,7 +145,9 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
   for (long long k = 0; k < steps; ++k) {
     const double t = k * o.dt, mid = set_point(t + 0.5 * o.dt);
     if (mid != factored_at) stepper = make_stepper(Stepper::crank_nicolson, p.matrix(mid), o.dt), factored_at = mid;
-    if (!scheduled_step(p, *stepper, t, set_point(t), set_point(t + o.dt), x) || !x.allFinite()) {
+    const double sb = set_point(t + o.dt);
+    const auto end_forcing = [&p, sb](const Eigen::VectorXd& y) { return p.forcing(sb, y); };
+    if (!detail::trapezoid_step(*stepper, t, p.forcing(set_point(t), x), end_forcing, x) || !x.allFinite()) {
       r.status = Status::diverged;
       r.message = "the scheduled loop was lost at t = " + format_number(t + o.dt);
       return r;

@@ -9,6 +9,7 @@
 #include "core/timer.hpp"
 #include "hyperarm/rules.hpp"
 #include "observer/spectrum_detail.hpp"
+#include "plant_rows.hpp"
 
 namespace hyperarm {
 namespace {
@@ -92,9 +93,7 @@ SetPointStudy set_point_study(const SegmentSpec& spec, const std::vector<double>
   if (run) run->validate("simulation");
   for (double tip : tips) require_finite("tips", tip);
   SetPointStudy study;
-  double slowest = -std::numeric_limits<double>::infinity();
-  for (const auto& z : closed_loop_target(spec, 4)) slowest = std::max(slowest, z.real());
-  study.target_decay = -slowest;
+  study.target_decay = detail::target_decay(spec);
   for (double tip : tips)
     for (Linearisation design : {Linearisation::none, Linearisation::equilibrium}) {
       SegmentSpec s = spec;

@@ -246,19 +246,25 @@ SimulationResult simulate_exact(const ClosedLoop& loop, const SimulationOptions&
 // by the trapezoid rule, its value at the step's end found by fixed-point iteration, each sweep one
 // solve with the factored matrix. A sweep contracts by about (dt/2)^2 max|load'|, so a handful reach
 // rounding; false when 50 do not.
-bool detail::load_step(TimeStepper& stepper, const ClosedLoop& loop, double t, const Eigen::VectorXd& f,
-               Eigen::VectorXd& x) {
-  const Eigen::VectorXd x0 = x, start = f + loop.load(x0);
-  Eigen::VectorXd end = start;
+bool detail::trapezoid_step(TimeStepper& stepper, double t, const Eigen::VectorXd& start,
+                            const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& end_forcing,
+                            Eigen::VectorXd& x) {
+  const Eigen::VectorXd x0 = x;
+  Eigen::VectorXd end = end_forcing(x0);
   for (int sweep = 0; sweep < 50; ++sweep) {
     x = x0;
     stepper.step(t, x, [&](double at) -> const Eigen::VectorXd& { return at == t ? start : end; });
-    Eigen::VectorXd next = f + loop.load(x);
+    Eigen::VectorXd next = end_forcing(x);
     const double change = (next - end).lpNorm<Eigen::Infinity>();
     end = std::move(next);
     if (!(change > 1e-13 * std::max(1.0, end.lpNorm<Eigen::Infinity>()))) return std::isfinite(change);
   }
   return false;
+}
+
+bool detail::load_step(TimeStepper& stepper, const ClosedLoop& loop, double t, const Eigen::VectorXd& f,
+                       Eigen::VectorXd& x) {
+  return trapezoid_step(stepper, t, f + loop.load(x), [&](const Eigen::VectorXd& y) { return f + loop.load(y); }, x);
 }
 
 std::string nonlinearity(const SegmentSpec& sp) {
