@@ -264,7 +264,9 @@ bool detail::trapezoid_step(TimeStepper& stepper, double t, const Eigen::VectorX
 
 bool detail::load_step(TimeStepper& stepper, const ClosedLoop& loop, double t, const Eigen::VectorXd& f,
                        Eigen::VectorXd& x) {
-  return trapezoid_step(stepper, t, f + loop.load(x), [&](const Eigen::VectorXd& y) { return f + loop.load(y); }, x);
+  // The forcing is returned as a vector, not as an expression over the temporary load(y).
+  const auto end_forcing = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return f + loop.load(y); };
+  return trapezoid_step(stepper, t, f + loop.load(x), end_forcing, x);
 }
 
 std::string nonlinearity(const SegmentSpec& sp) {
