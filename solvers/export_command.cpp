@@ -97,11 +97,21 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
                                "relative_tip_error", "torque_error", "torque_rms_error", "torque_excursion",
                                "relative_torque_error", "observer_error_gap", "observer_error_rms_gap",
                                "relative_observer_error_gap", "code_error", "saturated"});
+    if (!k.nonlinear_plant.empty())
+      checked.update(members_json(k, {"nonlinear_plant", "nonlinear_final_tip", "linear_final_tip",
+                                      "nonlinear_tip_error", "relative_nonlinear_end_gap", "nonlinear_departure", "nonlinear_largest_angle"}));
     text << "  " << seg << "check (compiled; the plant by " << k.plant << ", " << fmt_g(sc.simulation.t_end)
          << " s): tip angle " << fmt_g(k.relative_tip_error, 3) << " of the step off the continuous design, torque "
          << fmt_g(k.relative_torque_error, 3) << " (rms), observer error " << fmt_g(k.relative_observer_error_gap, 3)
          << " (rms), the code's torque " << fmt_g(k.code_error, 3) << " off the matrices' ("
          << (k.passed ? "passed" : "FAILED: " + k.shortfall) << ")\n";
+    if (!k.nonlinear_plant.empty())
+      text << "  " << seg << "on the nonlinear plant (" << k.nonlinear_plant << "): the tip ends at "
+           << fmt_g(k.nonlinear_final_tip, 6) << " rad, " << fmt_g(k.nonlinear_tip_error, 3) << " off the set point ("
+           << fmt_g(k.relative_nonlinear_end_gap, 3)
+           << " of the step off the linearised plant's " << fmt_g(k.linear_final_tip, 6)
+           << "), the largest departure " << fmt_g(k.nonlinear_departure, 3) << " of the step, angles to "
+           << fmt_g(k.nonlinear_largest_angle, 3) << " rad\n";
   }
   const nlohmann::json margin = margins(sc, i, loop, c, text, seg);
   nlohmann::json j =

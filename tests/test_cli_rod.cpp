@@ -203,6 +203,31 @@ TEST(CliSetPoints, TheFixedDesignBesideTheLinearisedOne) {
   std::filesystem::remove_all(dir);
 }
 
+// `export --check` on the sine-Gordon plant: the linearised design's controller also runs on the
+// nonlinear plant and ends at its set point (passed); the fixed design's ends millirad off it
+// (exit 3, the clause naming the set point).
+TEST(CliSetPoints, TheExportCheckRunsOnTheNonlinearPlant) {
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_export_sg");
+  const std::string base = "export --json --check --set plant.model=sine_gordon --set reference.tip_angle=0.05"
+                           " --set simulation.N=32 --out " + dir.string();
+  for (const std::string how : {"equilibrium", "none"}) {
+    std::filesystem::remove_all(dir);
+    CliRun r = run(base + " --set controller.linearise=" + how);
+    ASSERT_EQ(r.code, how == "none" ? 3 : 0) << r.err;
+    const auto summary = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+    const auto& check = summary["per_segment"][0]["check"];
+    EXPECT_EQ(check["nonlinear_plant"], "sine_gordon finite_difference N = 256");
+    const double miss = std::abs(check["nonlinear_tip_error"].get<double>());
+    if (how == "none") {
+      EXPECT_GT(miss, 4e-3);
+      EXPECT_NE(summary["message"].get<std::string>().find("off the set point 0.05"), std::string::npos);
+    } else {
+      EXPECT_LT(miss, 1e-3 * check["tip_step"].get<double>());
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliSetPoints, BadSetPointsAreRefusedByName) {
   CliRun empty = run("set-points --set set_points.tips=[]");
   EXPECT_EQ(empty.code, 2);

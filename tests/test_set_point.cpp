@@ -8,6 +8,7 @@
 
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/convergence.hpp"
+#include "hyperarm/export.hpp"
 #include "hyperarm/schedule.hpp"
 #include "hyperarm/set_point.hpp"
 #include "spectrum_testing.hpp"
@@ -152,6 +153,38 @@ TEST(LoopEquilibrium, LinearisedDesignHoldsItsSetPointOnTheSineGordonPlant) {
   ASSERT_TRUE(e.ok()) << e.message;
   EXPECT_LE(std::abs(e.tip_error), 1e-9);
   EXPECT_NEAR(e.decay_rate, 0.25, 1e-9);
+}
+
+// The exported controller's check on the sine-Gordon plant: on the plant linearised about the
+// reference (affine: its constant load(x_r)) the loop ends at that linearisation's steady state, the
+// set point for the linearised design; on the nonlinear plant each design ends at the loop's steady
+// state found by Newton's method (loop_equilibrium, the same plant's grid), which the fixed design
+// misses by millirad: its check fails naming the set point.
+TEST(ExportCheck, OnTheSineGordonPlantEndsAtTheLoopsSteadyState) {
+  for (const Linearisation how : {Linearisation::equilibrium, Linearisation::none}) {
+    SegmentSpec spec = linearised(0.05, SpaceScheme::finite_difference, 32);
+    spec.controller.linearise = how;
+    const ClosedLoop loop(spec);
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    const DiscreteController c = export_controller(loop, {.sample_period = 1e-3});
+    ASSERT_TRUE(c.ok()) << c.message;
+    const ControllerCheck k = check_controller(loop, c, 60.0);
+    ASSERT_TRUE(k.ok()) << k.message;
+    EXPECT_EQ(k.nonlinear_plant, "sine_gordon finite_difference N = 256");
+    spec.N = 256;
+    const LoopEquilibrium steady = loop_equilibrium(ClosedLoop(spec));
+    ASSERT_TRUE(steady.ok()) << steady.message;
+    EXPECT_NEAR(k.nonlinear_tip_error, steady.tip_error, 2e-5);
+    EXPECT_LT(k.nonlinear_departure, 0.2);  // a transient through 0.8 rad stays near the linearisation's
+    if (how == Linearisation::equilibrium) {
+      EXPECT_NEAR(k.linear_final_tip, 0.05, 1e-5);
+      EXPECT_TRUE(k.passed) << k.shortfall;
+    } else {
+      EXPECT_GT(std::abs(steady.tip_error), 4e-3);
+      EXPECT_FALSE(k.passed);
+      EXPECT_NE(k.shortfall.find("off the set point 0.05"), std::string::npos) << k.shortfall;
+    }
+  }
 }
 
 TEST(LinearisedDesign, RefusesWhatItCannotHold) {

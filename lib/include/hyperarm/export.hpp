@@ -311,6 +311,13 @@ struct ControllerCheck : Outcome {
   double relative_observer_error_gap = 0.0;
   double code_error = 0.0;
   bool saturated = false;
+  std::string nonlinear_plant;
+  double nonlinear_final_tip = 0.0;
+  double linear_final_tip = 0.0;
+  double nonlinear_tip_error = 0.0;
+  double relative_nonlinear_end_gap = 0.0;
+  double nonlinear_departure = 0.0;
+  double nonlinear_largest_angle = 0.0;
   /// The members above, described (members.hpp).
   static constexpr auto members() {
     using R = ControllerCheck;
@@ -335,7 +342,20 @@ struct ControllerCheck : Outcome {
         member("relative_observer_error_gap", &R::relative_observer_error_gap, "",
                "observer_error_rms_gap / the design's largest observer error"),
         member("code_error", &R::code_error, "N m", "ControllerRun::code_error"),
-        member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max")};
+        member("saturated", &R::saturated, "", "the exported controller's torque reached actuator.tau_max"),
+        member("nonlinear_plant", &R::nonlinear_plant, "",
+               "the nonlinear plant the controller also ran on (empty for a linear plant)"),
+        member("nonlinear_final_tip", &R::nonlinear_final_tip, "rad", "q(t_end, l) on the nonlinear plant"),
+        member("linear_final_tip", &R::linear_final_tip, "rad",
+               "q(t_end, l) on the plant linearised about the reference (the check's plant)"),
+        member("nonlinear_tip_error", &R::nonlinear_tip_error, "rad",
+               "nonlinear_final_tip - q^r(l), the set point"),
+        member("relative_nonlinear_end_gap", &R::relative_nonlinear_end_gap, "",
+               "|nonlinear_final_tip - linear_final_tip| / tip_step"),
+        member("nonlinear_departure", &R::nonlinear_departure, "",
+               "the largest |q(t_k, l)| difference of the two plants' runs / tip_step"),
+        member("nonlinear_largest_angle", &R::nonlinear_largest_angle, "rad",
+               "the largest |q(t_k, 0)|, |q(t_k, l)| on the nonlinear plant")};
   }
 };
 
@@ -351,8 +371,12 @@ inline constexpr double check_tolerance = 1e-3;
 /// design) over [0, t_end], beside `loop`'s continuous design on that plant (run_controller). It
 /// passes when the tip, torque and observer-error agreements are within `tolerance` (relative),
 /// the step's torque within 1e-9 of the exported matrices' (1e-3 in float32), and the torque never
-/// saturated. Throws std::invalid_argument as run_controller, std::runtime_error when the fine
-/// plant's loop fails; a stopped or failed run is the status.
+/// saturated. On a nonlinear plant (PlantModel::sine_gordon) the plant of that comparison is the
+/// one linearised about the reference, and the controller runs on the nonlinear plant too (on the
+/// same grid, Crank–Nicolson in steps of at most 10 ms with the torque held over each period,
+/// ArmSimulation): the check then also requires it to end within `tolerance` of the step where it
+/// ends on the linearised plant and of the set point. Throws std::invalid_argument as run_controller,
+/// std::runtime_error when the fine plant's loop fails; a stopped or failed run is the status.
 ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteController& c, double t_end,
                                  const ControllerStep& step = {}, const std::function<bool()>& stop = {},
                                  double tolerance = check_tolerance);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyperarm/arm.hpp"
 #include "hyperarm/export.hpp"
 #include "core/memory.hpp"
 #include "core/timer.hpp"
@@ -235,6 +236,34 @@ ControllerRun with_design(ControllerRun r, DesignRun d, double tip_ref, double T
   return r;
 }
 
+// The plant's block (plant_block), its sensors and its initial state. A nonlinear plant's
+// linearisation about its reference x_r is affine, x' = M x + b tau + load(x_r) (MATH.md §15: M
+// carries the load's slope there), its constant carried by a last state held at 1.
+struct CheckedPlant {
+  MatrixXd M, b, C;
+  VectorXd x0;
+};
+CheckedPlant checked_plant(const ClosedLoop& plant, const std::vector<int>& p, int inputs) {
+  auto [M, b] = plant_block(plant);
+  MatrixXd C = sensor_rows(plant.layout(), inputs);
+  const VectorXd init = plant.initial_state();
+  const Eigen::Index np = static_cast<Eigen::Index>(p.size());
+  VectorXd x0(np);
+  for (Eigen::Index i = 0; i < np; ++i) x0(i) = init(p[i]);
+  if (!plant.nonlinear()) return {std::move(M), std::move(b), std::move(C), std::move(x0)};
+  VectorXd xr = VectorXd::Zero(plant.size());
+  xr.segment(plant.layout().q(), plant.nodes()) = plant.reference();
+  const VectorXd load = plant.load(xr);
+  CheckedPlant a{MatrixXd::Zero(np + 1, np + 1), MatrixXd::Zero(np + 1, 1), MatrixXd::Zero(C.rows(), np + 1),
+                 VectorXd(np + 1)};
+  a.M.topLeftCorner(np, np) = M;
+  for (Eigen::Index i = 0; i < np; ++i) a.M(i, np) = load(p[i]);
+  a.b.topRows(np) = b;
+  a.C.leftCols(np) = C;
+  a.x0 << x0, 1.0;
+  return a;
+}
+
 ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController& c, const ClosedLoop& plant,
                           double t_end, const ControllerStep& step, const std::function<bool()>& stop) {
   std::optional<ClosedLoop> own;
@@ -244,13 +273,13 @@ ControllerRun run_untimed(const ClosedLoop& configured, const DiscreteController
   const int m = c.inputs();
   const StateLayout Lp = plant.layout();
   const std::vector<int> p = block_indices(Lp, false), o = block_indices(loop.layout(), true);
-  const int np = static_cast<int>(p.size()), no = c.full_order, n = loop.nodes();
-  const auto [Mpp, bp] = plant_block(plant);
-  const MatrixXd Cp = sensor_rows(Lp, m);
+  const CheckedPlant P = checked_plant(plant, p, m);
+  const MatrixXd &Mpp = P.M, &bp = P.b, &Cp = P.C;
+  const VectorXd& xp = P.x0;
+  const int np = static_cast<int>(xp.size()), no = c.full_order, n = loop.nodes();
   const auto Iq = interpolation(plant.grid(), loop.grid());  // q at the observer's nodes
-  const VectorXd init = plant.initial_state(), design_init = loop.initial_state();
-  VectorXd xp(np), z(np + no);
-  for (int i = 0; i < np; ++i) xp(i) = init(p[i]);
+  const VectorXd design_init = loop.initial_state();
+  VectorXd z(np + no);
   z.head(np) = xp;
   for (int i = 0; i < no; ++i) z(np + i) = design_init(o[i]);
   const long long samples = static_cast<long long>(std::floor(t_end / T + 1e-9)) + 1;
@@ -323,11 +352,83 @@ ControllerRun run_controller(const ClosedLoop& configured, const DiscreteControl
 }
 
 namespace {
+
+// The exported controller (its matrices) on the nonlinear plant of `fine`, from the same initial
+// state as the check's linear run: the tip at every sample, or the time at which it diverged.
+struct NonlinearRun {
+  std::vector<double> tip;
+  double largest = 0.0;
+  std::string failure;  // empty when the run reached t_end
+};
+NonlinearRun on_nonlinear_plant(SegmentSpec fine, const DiscreteController& c, long long samples,
+                                const std::function<bool()>& stop) {
+  fine.sensors.noise = 0.0;  // the linear run reads the sensors without noise
+  fine.sensors.sample_period = 0.0;
+  const double T = c.options.sample_period;
+  const double steps = std::max(1.0, std::ceil(T / 0.01 - 1e-9));
+  ArmSimulation arm({fine}, {.sample_period = T, .dt = T / steps});
+  if (!arm.ok()) throw std::runtime_error("the nonlinear plant failed: " + arm.message());
+  arm.reset(1);
+  ControllerState law(c);
+  NonlinearRun run;
+  for (long long k = 0; k < samples; ++k) {
+    if (stop && k % 256 == 0 && stop()) {
+      run.failure = "stopped at t = " + format_number(static_cast<double>(k) * T);
+      return run;
+    }
+    const SegmentReading& y = arm.sensors()[0];
+    run.tip.push_back(y.yl);
+    run.largest = std::max({run.largest, std::abs(y.y0), std::abs(y.yl)});
+    if (k + 1 == samples) break;
+    const double u[3] = {y.y0, y.yl, y.yl_rate};
+    arm.step({law.step(u)});
+    if (!arm.ok()) {
+      run.failure = "diverged at t = " + format_number(static_cast<double>(k + 1) * T) + ": " + arm.message();
+      return run;
+    }
+  }
+  return run;
+}
+
 // v with three significant digits, as the shortfall's clauses print them.
 std::string three_digits(double v) {
   char b[48];
   std::snprintf(b, sizeof b, "%.3g", v);
   return b;
+}
+}  // namespace
+
+namespace {
+// The nonlinear run beside the linear one (ControllerCheck's nonlinear_* members), and its clause.
+void nonlinear_check(ControllerCheck& k, const ControllerRun& linear, const NonlinearRun& run, double set_point,
+                     std::string& why) {
+  const std::string name = "the sine-Gordon plant";
+  k.nonlinear_plant = "sine_gordon " + k.plant;
+  k.nonlinear_largest_angle = run.largest;
+  if (run.failure.rfind("stopped", 0) == 0) {
+    k.status = Status::failed;
+    k.message = "on " + name + ": " + run.failure;
+    return;
+  }
+  if (!run.failure.empty()) {
+    why += "on " + name + " the loop " + run.failure + "; ";
+    k.relative_nonlinear_end_gap = k.nonlinear_departure = k.nonlinear_tip_error = NAN;
+    return;
+  }
+  const double step = k.tip_step > 0.0 ? k.tip_step : 1.0;
+  for (std::size_t i = 0; i < run.tip.size(); ++i)
+    k.nonlinear_departure = std::max(k.nonlinear_departure, std::abs(run.tip[i] - linear.tip[i]) / step);
+  k.nonlinear_final_tip = run.tip.back();
+  k.linear_final_tip = linear.tip.back();
+  k.nonlinear_tip_error = k.nonlinear_final_tip - set_point;
+  k.relative_nonlinear_end_gap = std::abs(k.nonlinear_final_tip - k.linear_final_tip) / step;
+  if (!(k.relative_nonlinear_end_gap <= k.tolerance))
+    why += "on " + name + " the tip ends at " + three_digits(k.nonlinear_final_tip) + " rad, " +
+           three_digits(k.relative_nonlinear_end_gap) + " of the step off the linearised plant's " +
+           three_digits(k.linear_final_tip) + "; ";
+  if (!(std::abs(k.nonlinear_tip_error) <= k.tolerance * step))
+    why += "on " + name + " the tip ends " + three_digits(k.nonlinear_tip_error) + " rad off the set point " +
+           three_digits(set_point) + " (more than " + three_digits(k.tolerance) + " of the step); ";
 }
 }  // namespace
 
@@ -379,6 +480,10 @@ ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteControlle
            " of its largest off the design's (root mean square); ";
   if (!(code_relative <= code_tolerance))
     why += "the compiled code's torque is " + three_digits(code_relative) + " off the exported matrices'; ";
+  if (plant.nonlinear())
+    nonlinear_check(k, r, on_nonlinear_plant(fine, c, static_cast<long long>(r.t.size()), stop),
+                    loop.reference()(loop.nodes() - 1), why);
+  if (!k.ok()) return k;
   k.passed = why.empty();
   if (!why.empty()) why.resize(why.size() - 2);
   k.shortfall = why;
