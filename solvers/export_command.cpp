@@ -32,7 +32,8 @@ nlohmann::json margins(const Scenario& sc, int i, const ClosedLoop& loop, const 
     if (period) j["largest_stable_period"] = v.largest_stable_period;
     return j;
   };
-  const nlohmann::json with_delay = variant(m.other_delay, true), in_float = variant(m.other_precision, false);
+  const nlohmann::json with_delay = variant(m.other_delay, true),
+                       in_float = variant(m.other_precision, false);
   const bool delayed = c.options.delay_samples == 0;  // the other variant has the delay
   text << "  " << seg << "robust radius " << fmt_g(m.robust_radius, 4) << " (the continuous design's "
        << fmt_g(m.continuous_robust_radius, 4) << ": " << fmt_g(100.0 * m.robust_radius_ratio, 3) << " %); "
@@ -46,11 +47,44 @@ nlohmann::json margins(const Scenario& sc, int i, const ClosedLoop& loop, const 
   return j;
 }
 
+// The compiled controller's check (check_controller), its summary returned and its line written;
+// a shortfall is added to `missed`.
+nlohmann::json check_segment(const Scenario& sc, const ClosedLoop& loop, const DiscreteController& c,
+                             const GeneratedCode& code, const std::string& name, const std::string& seg,
+                             std::ostringstream& text, std::string& missed) {
+  const ControllerCheck k = check_compiled(loop, c, code, name, sc.simulation.t_end);
+  if (!k.passed) missed += seg + k.shortfall + "; ";
+  nlohmann::json checked =
+      members_json(k, {"passed", "plant", "t_end", "samples", "tolerance", "tip_error", "tip_step",
+                       "relative_tip_error", "torque_error", "torque_rms_error", "torque_excursion",
+                       "relative_torque_error", "observer_error_gap", "observer_error_rms_gap",
+                       "relative_observer_error_gap", "code_error", "saturated"});
+  if (!k.nonlinear_plant.empty())
+    checked.update(
+        members_json(k, {"nonlinear_plant", "nonlinear_final_tip", "linear_final_tip", "nonlinear_tip_error",
+                         "relative_nonlinear_end_gap", "nonlinear_departure", "nonlinear_largest_angle"}));
+  text << "  " << seg << "check (compiled; the plant by " << k.plant << ", " << fmt_g(sc.simulation.t_end)
+       << " s): tip angle " << fmt_g(k.relative_tip_error, 3)
+       << " of the step off the continuous design, torque " << fmt_g(k.relative_torque_error, 3)
+       << " (rms), observer error " << fmt_g(k.relative_observer_error_gap, 3) << " (rms), the code's torque "
+       << fmt_g(k.code_error, 3) << " off the matrices' (" << (k.passed ? "passed" : "FAILED: " + k.shortfall)
+       << ")\n";
+  if (!k.nonlinear_plant.empty())
+    text << "  " << seg << "on the nonlinear plant (" << k.nonlinear_plant << "): the tip ends at "
+         << fmt_g(k.nonlinear_final_tip, 6) << " rad, " << fmt_g(k.nonlinear_tip_error, 3)
+         << " off the set point (" << fmt_g(k.relative_nonlinear_end_gap, 3)
+         << " of the step off the linearised plant's " << fmt_g(k.linear_final_tip, 6)
+         << "), the largest departure " << fmt_g(k.nonlinear_departure, 3) << " of the step, angles to "
+         << fmt_g(k.nonlinear_largest_angle, 3) << " rad\n";
+  return checked;
+}
+
 // Segment i exported: its files added to `files`, its summary returned (its failure thrown as the
 // command's result through `failure`).
 nlohmann::json export_segment(const Scenario& sc, int i, bool check,
-                              std::vector<std::pair<std::string, std::string>>& files, std::ostringstream& text,
-                              std::optional<CommandResult>& failure, std::string& missed) {
+                              std::vector<std::pair<std::string, std::string>>& files,
+                              std::ostringstream& text, std::optional<CommandResult>& failure,
+                              std::string& missed) {
   const ExportOptions& o = sc.export_options;
   const double decay = sc.robustness.required_decay;
   const std::string seg = sc.run.segments > 1 ? "segment " + std::to_string(i + 1) + ": " : "";
@@ -68,14 +102,15 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
   if (!periods.ok()) throw std::runtime_error(seg + "the period scan failed: " + periods.message);
   const double stable_up_to = periods.largest_stable_period, decaying_up_to = periods.largest_decaying_period;
   if (!(rho < 1.0)) {
-    throw ConfigError(seg + "export.sample_period = " + fmt_g(o.sample_period) + " s: the sampled loop " +
-                      (std::isnan(rho) ? std::string("has no spectral radius (its matrices are not finite: the "
-                                                     "plant grows past double's range over one period)")
-                                       : "is unstable (spectral radius " + fmt_g(rho, 8) + ")") +
-                      "; " +
-                      (stable_up_to > 0.0 ? "the first stable interval of periods ends at " + fmt_g(stable_up_to, 3) + " s (on the plant " +
-                                        periods.plant + ")"
-                                  : "no stable period was found"));
+    throw ConfigError(
+        seg + "export.sample_period = " + fmt_g(o.sample_period) + " s: the sampled loop " +
+        (std::isnan(rho) ? std::string("has no spectral radius (its matrices are not finite: the "
+                                       "plant grows past double's range over one period)")
+                         : "is unstable (spectral radius " + fmt_g(rho, 8) + ")") +
+        "; " +
+        (stable_up_to > 0.0 ? "the first stable interval of periods ends at " + fmt_g(stable_up_to, 3) +
+                                  " s (on the plant " + periods.plant + ")"
+                            : "no stable period was found"));
   }
   const std::string name =
       sc.run.segments > 1 ? "hyperarm_controller_" + std::to_string(i + 1) : "hyperarm_controller";
@@ -90,29 +125,7 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
        << " (stable up to T = " << fmt_g(stable_up_to, 3) << " s; decay >= " << fmt_g(decay)
        << " up to T = " << fmt_g(decaying_up_to, 3) << " s; on the plant " << periods.plant << ")\n";
   nlohmann::json checked;
-  if (check) {
-    const ControllerCheck k = check_compiled(loop, c, code, name, sc.simulation.t_end);
-    if (!k.passed) missed += seg + k.shortfall + "; ";
-    checked = members_json(k, {"passed", "plant", "t_end", "samples", "tolerance", "tip_error", "tip_step",
-                               "relative_tip_error", "torque_error", "torque_rms_error", "torque_excursion",
-                               "relative_torque_error", "observer_error_gap", "observer_error_rms_gap",
-                               "relative_observer_error_gap", "code_error", "saturated"});
-    if (!k.nonlinear_plant.empty())
-      checked.update(members_json(k, {"nonlinear_plant", "nonlinear_final_tip", "linear_final_tip",
-                                      "nonlinear_tip_error", "relative_nonlinear_end_gap", "nonlinear_departure", "nonlinear_largest_angle"}));
-    text << "  " << seg << "check (compiled; the plant by " << k.plant << ", " << fmt_g(sc.simulation.t_end)
-         << " s): tip angle " << fmt_g(k.relative_tip_error, 3) << " of the step off the continuous design, torque "
-         << fmt_g(k.relative_torque_error, 3) << " (rms), observer error " << fmt_g(k.relative_observer_error_gap, 3)
-         << " (rms), the code's torque " << fmt_g(k.code_error, 3) << " off the matrices' ("
-         << (k.passed ? "passed" : "FAILED: " + k.shortfall) << ")\n";
-    if (!k.nonlinear_plant.empty())
-      text << "  " << seg << "on the nonlinear plant (" << k.nonlinear_plant << "): the tip ends at "
-           << fmt_g(k.nonlinear_final_tip, 6) << " rad, " << fmt_g(k.nonlinear_tip_error, 3) << " off the set point ("
-           << fmt_g(k.relative_nonlinear_end_gap, 3)
-           << " of the step off the linearised plant's " << fmt_g(k.linear_final_tip, 6)
-           << "), the largest departure " << fmt_g(k.nonlinear_departure, 3) << " of the step, angles to "
-           << fmt_g(k.nonlinear_largest_angle, 3) << " rad\n";
-  }
+  if (check) checked = check_segment(sc, loop, c, code, name, seg, text, missed);
   const nlohmann::json margin = margins(sc, i, loop, c, text, seg);
   nlohmann::json j =
       members_json(c, {"full_order", "A", "B", "C", "D", "u_ref", "tau_ref", "tau_max", "x0", "x0_input"});
@@ -121,7 +134,8 @@ nlohmann::json export_segment(const Scenario& sc, int i, bool check,
   j["check"] = checked;
   j["margins"] = margin;
   j["order"] = c.order();
-  j["inputs"] = c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"} : std::vector<std::string>{"y0", "yl"};
+  j["inputs"] = c.inputs() == 3 ? std::vector<std::string>{"y0", "yl", "yl_rate"}
+                                : std::vector<std::string>{"y0", "yl"};
   j["slowest_mode_left_out"] = c.dropped;
   j["spectral_radius"] = rho;
   j["largest_stable_period"] = stable_up_to;
@@ -188,13 +202,17 @@ Command export_command() {
   c.arm = true;
   c.help = "The design as a discrete-time controller in C99 at export.sample_period (export.*)";
   c.options = [own](CLI::App& app, CommonOptions&) {
-    app.add_option("--out", own->out_dir, "Output directory (hyperarm_controller.h, .c, controller.json, summary.json)")
+    app.add_option("--out", own->out_dir,
+                   "Output directory (hyperarm_controller.h, .c, controller.json, summary.json)")
         ->required();
-    app.add_flag("--check", own->check,
-                 "Compile the generated C (cc, or $CC) and run it in closed loop with a fine plant beside the "
-                 "continuous design (summary.json: check)");
+    app.add_flag(
+        "--check", own->check,
+        "Compile the generated C (cc, or $CC) and run it in closed loop with a fine plant beside the "
+        "continuous design (summary.json: check)");
   };
-  c.run = [own](const Scenario& sc, const CommonOptions&) { return run_export(sc, own->out_dir, own->check); };
+  c.run = [own](const Scenario& sc, const CommonOptions&) {
+    return run_export(sc, own->out_dir, own->check);
+  };
   c.work = [own](const Scenario& sc, int) { return export_work(sc, own->check); };
   return c;
 }

@@ -63,14 +63,15 @@ TEST(CliRod, ALostRodIsANumericalFailureAndBadKeysAreRefused) {
   struct Bad {
     std::string set, needle;
   };
-  for (const Bad& b : std::vector<Bad>{{"--set plant.model=cosserat", "plant.model must be one of"},
-                                       {"--set rod.mass_ratio=0", "rod.mass_ratio must be > 0"},
-                                       {"--set rod.elements=1", "rod.elements must be"},
-                                       {"--set rod.cable_pretension=5 --set rod.cable_max_tension=1",
-                                        "rod.cable_max_tension must be >= rod.cable_pretension"},
-                                       {"--set plant.model=rod --set simulation.scheme=exact",
-                                        "simulation.scheme = exact needs the linear plant"},
-                                       {"--set plant.model=rod --set rod.substeps=0", "rod.substeps must be"}}) {
+  for (const Bad& b :
+       std::vector<Bad>{{"--set plant.model=cosserat", "plant.model must be one of"},
+                        {"--set rod.mass_ratio=0", "rod.mass_ratio must be > 0"},
+                        {"--set rod.elements=1", "rod.elements must be"},
+                        {"--set rod.cable_pretension=5 --set rod.cable_max_tension=1",
+                         "rod.cable_max_tension must be >= rod.cable_pretension"},
+                        {"--set plant.model=rod --set simulation.scheme=exact",
+                         "simulation.scheme = exact needs the linear plant"},
+                        {"--set plant.model=rod --set rod.substeps=0", "rod.substeps must be"}}) {
     CliRun r = run("simulate --out " + dir.string() + " " + b.set);
     EXPECT_EQ(r.code, 2) << b.set << "\n" << r.err;
     EXPECT_NE(r.err.find(b.needle), std::string::npos) << b.set << "\nstderr: " << r.err;
@@ -133,8 +134,8 @@ TEST(CliEquilibrium, TheSetPointsEquilibriumBesideTheLinearReference) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 129);
   // A tapered segment: the linear reference's shape (from the taper's map) ends at the set point,
   // as the nonlinear shape does.
-  CliRun tapered = run("equilibrium " + std::string(HYPERARM_EXAMPLES) + "/tapered.toml --set reference.tip_angle=0.05 --out " +
-                       dir.string());
+  CliRun tapered = run("equilibrium " + std::string(HYPERARM_EXAMPLES) +
+                       "/tapered.toml --set reference.tip_angle=0.05 --out " + dir.string());
   ASSERT_EQ(tapered.code, 0) << tapered.err;
   const std::string rows = slurp((dir / "equilibrium.csv").string());
   const std::string last = rows.substr(rows.rfind('\n', rows.size() - 2) + 1);
@@ -172,8 +173,10 @@ TEST(CliSetPoints, TheFixedDesignBesideTheLinearisedOne) {
   // unstable while the linearised one keeps the target decay b / 2. Both rows per set point, the CSV.
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_set_points");
   std::filesystem::remove_all(dir);
-  CliRun r = run("set-points --json --set simulation.space=spectral --set simulation.N=24"
-                 " --set set_points.tips=[0.05,0.2] --set set_points.check=steady_state --out " + dir.string());
+  CliRun r =
+      run("set-points --json --set simulation.space=spectral --set simulation.N=24"
+          " --set set_points.tips=[0.05,0.2] --set set_points.check=steady_state --out " +
+          dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["target_decay"].get<double>(), 0.25, 1e-12);
@@ -191,8 +194,10 @@ TEST(CliSetPoints, TheFixedDesignBesideTheLinearisedOne) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4);
   // The same design from simulate: the sine-Gordon plant stepped to the set point, held by the
   // equilibrium's torque.
-  CliRun sim = run("simulate --json --set plant.model=sine_gordon --set controller.linearise=equilibrium"
-                   " --set reference.tip_angle=0.05 --set simulation.t_end=60 --out " + dir.string());
+  CliRun sim =
+      run("simulate --json --set plant.model=sine_gordon --set controller.linearise=equilibrium"
+          " --set reference.tip_angle=0.05 --set simulation.t_end=60 --out " +
+          dir.string());
   ASSERT_EQ(sim.code, 0) << sim.err;
   const auto s = nlohmann::json::parse(sim.out);
   EXPECT_LT(s["final_error"].get<double>(), 1e-5);
@@ -208,8 +213,10 @@ TEST(CliSetPoints, TheFixedDesignBesideTheLinearisedOne) {
 // (exit 3, the clause naming the set point).
 TEST(CliSetPoints, TheExportCheckRunsOnTheNonlinearPlant) {
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_export_sg");
-  const std::string base = "export --json --check --set plant.model=sine_gordon --set reference.tip_angle=0.05"
-                           " --set simulation.N=32 --out " + dir.string();
+  const std::string base =
+      "export --json --check --set plant.model=sine_gordon --set reference.tip_angle=0.05"
+      " --set simulation.N=32 --out " +
+      dir.string();
   for (const std::string how : {"equilibrium", "none"}) {
     std::filesystem::remove_all(dir);
     CliRun r = run(base + " --set controller.linearise=" + how);
@@ -235,12 +242,14 @@ TEST(CliSetPoints, BadSetPointsAreRefusedByName) {
   CliRun rod = run("set-points --set plant.model=rod");
   EXPECT_EQ(rod.code, 2);
   EXPECT_NE(rod.err.find("plant.model"), std::string::npos) << rod.err;
-  CliRun far = run("simulate --set plant.model=sine_gordon --set controller.linearise=equilibrium"
-                   " --set reference.tip_angle=5 --out " + (std::filesystem::temp_directory_path() / "hyperarm_far").string());
+  CliRun far =
+      run("simulate --set plant.model=sine_gordon --set controller.linearise=equilibrium"
+          " --set reference.tip_angle=5 --out " +
+          (std::filesystem::temp_directory_path() / "hyperarm_far").string());
   EXPECT_EQ(far.code, 3);
-  EXPECT_NE((far.out + far.err).find("reference.tip_angle = 5 has no equilibrium"), std::string::npos) << far.err;
+  EXPECT_NE((far.out + far.err).find("reference.tip_angle = 5 has no equilibrium"), std::string::npos)
+      << far.err;
 }
-
 
 TEST(CliSchedule, ARampAlongThePathAndOneTooFast) {
   // A segment with c = 1 from 0 to 0.5 rad by three designs: at the rule's rate the tip ends at the
@@ -248,16 +257,17 @@ TEST(CliSchedule, ARampAlongThePathAndOneTooFast) {
   // naming schedule.rate.
   const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_schedule");
   std::filesystem::remove_all(dir);
-  const std::string base = "schedule --json --set plant.model=sine_gordon --set plant.c=1 --set simulation.space=spectral"
-                           " --set simulation.N=16 --set simulation.dt=0.05 --set schedule.tips=[0,0.25,0.5]"
-                           " --set schedule.lag=0.05 --set initial.offset=0 --set initial.bend=0";
+  const std::string base =
+      "schedule --json --set plant.model=sine_gordon --set plant.c=1 --set simulation.space=spectral"
+      " --set simulation.N=16 --set simulation.dt=0.05 --set schedule.tips=[0,0.25,0.5]"
+      " --set schedule.lag=0.05 --set initial.offset=0 --set initial.bend=0";
   CliRun probe = run(base + " --set simulation.t_end=0.1 --set schedule.rate=1 --out " + dir.string());
   ASSERT_EQ(probe.code, 3) << probe.err;
   const double rule = nlohmann::json::parse(probe.out)["schedule"]["rule_rate"].get<double>();
   ASSERT_GT(rule, 0.0);
   const double T = 0.5 / rule + 40.0;
-  CliRun slow = run(base + " --set simulation.t_end=" + std::to_string(T) + " --set schedule.rate=" +
-                    std::to_string(rule * 0.999) + " --out " + dir.string());
+  CliRun slow = run(base + " --set simulation.t_end=" + std::to_string(T) +
+                    " --set schedule.rate=" + std::to_string(rule * 0.999) + " --out " + dir.string());
   ASSERT_EQ(slow.code, 0) << slow.err << slow.out.substr(0, 300);
   const auto j = nlohmann::json::parse(slow.out)["schedule"];
   EXPECT_LE(j["max_lag"].get<double>(), 0.05);
@@ -268,7 +278,8 @@ TEST(CliSchedule, ARampAlongThePathAndOneTooFast) {
                     " --out " + dir.string());
   EXPECT_EQ(fast.code, 3);
   EXPECT_NE(fast.out.find("schedule.rate"), std::string::npos) << fast.out.substr(0, 300);
-  CliRun past = run("schedule --set plant.model=sine_gordon --set schedule.tips=[0,0.1] --out " + dir.string());
+  CliRun past =
+      run("schedule --set plant.model=sine_gordon --set schedule.tips=[0,0.1] --out " + dir.string());
   EXPECT_EQ(past.code, 3);
   EXPECT_NE((past.out + past.err).find("schedule.tips[1] = 0.1"), std::string::npos) << past.out;
   CliRun back = run("schedule --set schedule.tips=[0,0.05,0.02] --out " + dir.string());

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hyperarm/rod_validity.hpp"
+#include "hyperarm/set_point.hpp"
 
 namespace hyperarm {
 namespace {
@@ -47,6 +48,38 @@ TEST(RodValidity, MeasuresWhatTheDesignKeepsOnTheRod) {
   // Gravity the design does not know of: the rod sags off its set point.
   ASSERT_TRUE(v.gravity[1].ok()) << v.gravity[1].message;
   EXPECT_GT(v.gravity[1].tip_error, 100.0 * v.gravity[0].tip_error);
+}
+
+// The design linearised about each set point's equilibrium on the rod (MATH.md §15): on the
+// principal branch (to 0.075 of its 0.0765 rad) it keeps the decay and holds the tip within 1e-3
+// rad, where the fixed design misses by its steady error on the sine-Gordon plant (Newton's steady
+// state of that loop: the rod's dead load is the model's c sin q).
+TEST(RodValidity, TheLinearisedDesignHoldsThePrincipalBranchsSetPoints) {
+  RodValidityOptions o = small_study();
+  o.amplitudes = {0.05, 0.075};
+  o.mass_ratios = {1e-3};
+  o.gravities = {0.0};
+  SegmentSpec design = default_scenario();
+  design.controller.linearise = Linearisation::equilibrium;
+  const RodValidity lin = rod_validity(design, o);
+  ASSERT_TRUE(lin.ok()) << lin.message;
+  for (const RodValidityPoint& p : lin.amplitude) {
+    ASSERT_TRUE(p.ok()) << p.message;
+    EXPECT_GE(p.keeps, 0.9) << p.value;
+    EXPECT_LE(p.tip_error, 1e-3) << p.value;
+  }
+  design.controller.linearise = Linearisation::none;
+  const RodValidity fixed = rod_validity(design, o);
+  ASSERT_TRUE(fixed.ok()) << fixed.message;
+  EXPECT_EQ(fixed.linear_decay_rate, lin.linear_decay_rate);  // the same targets, one baseline
+  SegmentSpec sg = default_scenario();
+  sg.rod.model = PlantModel::sine_gordon;
+  sg.reference.tip_angle = 0.05;
+  const LoopEquilibrium steady = loop_equilibrium(ClosedLoop(sg));
+  ASSERT_TRUE(steady.ok()) << steady.message;
+  ASSERT_TRUE(fixed.amplitude[0].ok()) << fixed.amplitude[0].message;
+  EXPECT_NEAR(fixed.amplitude[0].tip_error, std::abs(steady.tip_error), 0.05 * std::abs(steady.tip_error));
+  EXPECT_GT(fixed.amplitude[0].tip_error, 10.0 * lin.amplitude[0].tip_error);
 }
 
 TEST(RodValidity, BadOptionsNameTheField) {

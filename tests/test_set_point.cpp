@@ -199,7 +199,8 @@ TEST(LinearisedDesign, RefusesWhatItCannotHold) {
   SegmentSpec far = linearised(5.0, SpaceScheme::spectral, 16);  // no equilibrium with |q(0)| <= pi
   const ClosedLoop loop(far);
   EXPECT_EQ(loop.status(), Status::no_solution);
-  EXPECT_NE(loop.message().find(member_name<ControllerSpec>("linearise")), std::string::npos) << loop.message();
+  EXPECT_NE(loop.message().find(member_name<ControllerSpec>("linearise")), std::string::npos)
+      << loop.message();
   EXPECT_NE(loop.message().find("reference.tip_angle"), std::string::npos) << loop.message();
   const ClosedLoop sg(linearised(0.05, SpaceScheme::spectral, 16));
   EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::rk4}), FieldError);

@@ -69,3 +69,19 @@ def test_a_scheduled_ramp_from_python():
     assert fast.status == "unverified" and "schedule.rate" in fast.message
     assert faster.max_lag / fast.max_lag == pytest.approx(4.0, rel=0.2)
     assert len(slow.t) == len(slow.tip) == len(slow.set_point)
+
+
+def test_the_export_check_runs_the_controller_on_the_nonlinear_plant():
+    """check_controller on the sine-Gordon plant: the linearised design's controller ends at its
+    set point there (passed), the fixed design's ends millirad off (the clause names it)."""
+    for how, passes in (("equilibrium", True), ("none", False)):
+        spec = ha.load_config(None, ["simulation.N=32", "plant.model=sine_gordon", "reference.tip_angle=0.05",
+                                     "controller.linearise=" + how]).segment
+        loop = ha.ClosedLoop(spec)
+        check = ha.check_controller(loop, ha.export_controller(loop, sample_period=1e-3), 30.0)
+        assert check.ok, check.message
+        assert check.nonlinear_plant == "sine_gordon finite_difference N = 256"
+        assert check.passed == passes, check.shortfall
+        assert (abs(check.nonlinear_tip_error) > 4e-3) == (not passes)
+        if not passes:
+            assert "off the set point 0.05" in check.shortfall

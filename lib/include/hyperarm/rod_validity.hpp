@@ -123,10 +123,12 @@ struct RodValidity : Outcome {
   }
 };
 
-/// The study of the file's comment for `design` (its rod.* keys give the rod's stiffness, actuator,
-/// cables, gravity's angle and, outside its own sweep, the mass ratio; rod.elements is
-/// options.elements; rod.gravity is replaced: 0 outside the gravity sweep). Throws std::invalid_argument (FieldError naming "validity.<field>" or the
-/// design's field) for invalid options or an invalid design.
+/// The study of the file's comment for `design` (with controller.linearise = equilibrium, each
+/// amplitude's design is linearised about the equilibrium at that set point; its rod.* keys give
+/// the rod's stiffness, actuator, cables, gravity's angle and, outside its own sweep, the mass
+/// ratio; rod.elements is options.elements; rod.gravity is replaced: 0 outside the gravity sweep).
+/// Throws std::invalid_argument (FieldError naming "validity.<field>" or the design's field) for
+/// invalid options or an invalid design.
 RodValidity rod_validity(const SegmentSpec& design, const RodValidityOptions& options = {});
 
 }  // namespace hyperarm

@@ -400,8 +400,8 @@ std::string three_digits(double v) {
 
 namespace {
 // The nonlinear run beside the linear one (ControllerCheck's nonlinear_* members), and its clause.
-void nonlinear_check(ControllerCheck& k, const ControllerRun& linear, const NonlinearRun& run, double set_point,
-                     std::string& why) {
+void nonlinear_check(ControllerCheck& k, const ControllerRun& linear, const NonlinearRun& run,
+                     double set_point, std::string& why) {
   const std::string name = "the sine-Gordon plant";
   k.nonlinear_plant = "sine_gordon " + k.plant;
   k.nonlinear_largest_angle = run.largest;

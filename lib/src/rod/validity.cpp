@@ -71,7 +71,13 @@ RodValidityPoint run_point(const SegmentSpec& design, const RodValidityOptions& 
   const RodParameters p = rod_parameters(s.true_plant.value_or(s.plant), s.rod);
   s.rod.gravity = gravity_number * p.EI / (p.rho_A * p.l * p.l * p.l);
   RodValidityPoint pt;
-  const SimulationResult r = simulate(ClosedLoop(s), run_options(o));
+  const ClosedLoop loop(s);
+  if (!loop.ok()) {
+    pt.status = loop.status();
+    pt.message = loop.message();
+    return pt;
+  }
+  const SimulationResult r = simulate(loop, run_options(o));
   pt.status = r.status;
   pt.message = r.message;
   pt.wall_time_s = r.wall_time_s;
@@ -107,6 +113,9 @@ RodValidity rod_validity(const SegmentSpec& design, const RodValidityOptions& o)
     RodValidity v;
     SegmentSpec linear = scaled(design, o.sweep_amplitude);
     linear.rod.model = PlantModel::linear;
+    // A linearised design's targets are the fixed design's: its own decay is the fixed design's on
+    // the linear plant (at the linear plant's set points the two coincide to O(A^2)).
+    linear.controller.linearise = Linearisation::none;
     linear.sensors.sample_period = o.dt;  // held over dt, as the rod's loop holds them
     const ClosedLoop loop(linear);
     if (!loop.ok()) {
