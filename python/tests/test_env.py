@@ -35,6 +35,36 @@ def test_builtin_law_through_the_env_is_simulate():
         assert np.max(np.abs(np.array(torques) - sim.tau[1:101])) <= 1e-12 * max(1.0, np.max(np.abs(sim.tau)))
 
 
+def test_the_env_on_the_sine_gordon_plant():
+    """On the sine-Gordon plant with the design linearised about the 0.05 rad set point, the
+    baseline policy through the env reproduces simulate() of that loop, and a vector env of such
+    arms steps as the single envs do."""
+    T = 0.02
+    sets = ("sensors.sample_period=%g" % T, "plant.model=sine_gordon", "controller.linearise=equilibrium",
+            "reference.tip_angle=0.05")
+    sc = scenario(*sets)
+    sim = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=T, scheme="crank_nicolson", output_interval=T)
+    assert sim.success, sim.message
+    env = ha.ArmEnv(sc, observe="estimate", episode_steps=100, sample_period=T, torque_limit=1e9)
+    obs, _ = env.reset(seed=3)
+    policy = env.backstepping_policy()
+    tips = []
+    for _ in range(100):
+        obs, *_ = env.step(policy(obs))
+        tips.append(env.arm.state(0)[-1])
+    assert np.max(np.abs(np.array(tips) - sim.ql[1:101])) <= 1e-12 * max(1.0, np.max(np.abs(sim.ql)))
+    vec = ha.VectorArmEnv(scenario(*sets), num_envs=2, observe="estimate", episode_steps=10, sample_period=T)
+    singles = [ha.ArmEnv(scenario(*sets), observe="estimate", episode_steps=10, sample_period=T) for _ in range(2)]
+    obs, _ = vec.reset(seed=5)
+    for k, e in enumerate(singles):
+        assert np.array_equal(e.reset(seed=5 + k)[0], obs[k])
+    actions = np.full((2, 1), 0.3)
+    for _ in range(5):
+        obs, *_ = vec.step(actions)
+        for k, e in enumerate(singles):
+            assert np.array_equal(e.step(actions[k])[0], obs[k])
+
+
 def test_builtin_laws_as_callables_to_wrap():
     """loop.builtin_law() is the built-in law as a law of one's own: inside simulate it gives the
     built-in run, wrapped in a saturation the run on a saturating actuator; on the arm's reading
