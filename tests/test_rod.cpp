@@ -262,6 +262,23 @@ TEST(Rod, BadParametersNameTheField) {
   EXPECT_THROW((void)rod.step(x, 0.0, 0.0), std::invalid_argument);
 }
 
+// A pinned rod under a dead compression P and a small couple tau: the moment about the pin,
+// tau + P y(l) = 0, fixes the tip's height; the statics from the straight rod find it, with the
+// angles near the straight rod's (not whole turns away: the residual is the same under a turn).
+TEST(Rod, PinnedRodsStaticsBalanceTheMomentAboutThePin) {
+  RodParameters p;  // the design model's default segment as a rod: pinned, P = 3
+  p.elements = 40;
+  p.tip_force_x = -3.0;
+  const Rod rod(p);
+  for (const double tau : {0.01, -0.02}) {
+    RodState x = rod.straight();
+    const RodStepResult r = rod.equilibrium(x, tau);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_NEAR(rod.node(x, p.elements).y(), -tau / 3.0, 1e-5 * std::abs(tau / 3.0)) << tau;  // Newton's 1e-10
+    for (int e = 0; e < p.elements; ++e) EXPECT_LT(std::abs(x.u(Rod::angle_index(e))), 0.05) << tau;
+  }
+}
+
 TEST(Rod, NewtonFailureIsAStatusAndLeavesTheState) {
   const Rod rod(RodParameters{});
   RodState x = rod.straight();

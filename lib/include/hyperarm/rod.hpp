@@ -254,7 +254,9 @@ class Rod {
   /// std::invalid_argument for dt <= 0 or a negative cable tension.
   RodStepResult step(RodState& x, double dt, const RodInput& input, const RodNewtonOptions& o = {}) const;
   /// The static equilibrium under `input`, from `x` (its u the first guess; v is zeroed),
-  /// by Newton with the loads raised in `load_steps` equal increments.
+  /// by Newton with the loads raised in `load_steps` equal increments. A pinned rod's equilibrium
+  /// is the same under a whole turn of every angle: it is reported with the first element's angle
+  /// within half a turn of the guess's.
   RodStepResult equilibrium(RodState& x, const RodInput& input, int load_steps = 1,
                             const RodNewtonOptions& o = {}) const;
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <complex>
 #include <limits>
 #include <string>
@@ -489,6 +490,15 @@ RodStepResult Rod::equilibrium(RodState& x, const RodInput& input, int load_step
                   " (raise the load steps)";
       return r;
     }
+  }
+  // A pinned rod's statics are the same under a turn of every angle (the residual holds the angles'
+  // differences and their sines and cosines; the cables' and the couple's moments do not depend on
+  // them), and Newton's first corrections from a guess far from the load can take whole turns:
+  // the equilibrium is reported with its base element's angle nearest the guess's.
+  if (p_.base == RodBase::pinned) {
+    const double turn = 2.0 * std::numbers::pi;
+    const double turns = std::round((u(angle_index(0)) - x.u(angle_index(0))) / turn);
+    for (int e = 0; e < p_.elements; ++e) u(angle_index(e)) -= turns * turn;
   }
   x.u = std::move(u);
   x.v = VectorXd::Zero(size());
