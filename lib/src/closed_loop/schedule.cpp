@@ -146,7 +146,7 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
     const double t = k * o.dt, mid = set_point(t + 0.5 * o.dt);
     if (mid != factored_at) stepper = make_stepper(Stepper::crank_nicolson, p.matrix(mid), o.dt), factored_at = mid;
     const double sb = set_point(t + o.dt);
-    const auto end_forcing = [&p, sb](const Eigen::VectorXd& y) { return p.forcing(sb, y); };
+    const auto end_forcing = [&p, sb](const Eigen::VectorXd& y) -> Eigen::VectorXd { return p.forcing(sb, y); };
     if (!detail::trapezoid_step(*stepper, t, p.forcing(set_point(t), x), end_forcing, x) || !x.allFinite()) {
       r.status = Status::diverged;
       r.message = "the scheduled loop was lost at t = " + format_number(t + o.dt);

@@ -359,6 +359,7 @@ struct NonlinearRun {
   std::vector<double> tip;
   double largest = 0.0;
   std::string failure;  // empty when the run reached t_end
+  bool stopped = false;  // by the caller's stop()
 };
 NonlinearRun on_nonlinear_plant(SegmentSpec fine, const DiscreteController& c, long long samples,
                                 const std::function<bool()>& stop) {
@@ -374,6 +375,7 @@ NonlinearRun on_nonlinear_plant(SegmentSpec fine, const DiscreteController& c, l
   for (long long k = 0; k < samples; ++k) {
     if (stop && k % 256 == 0 && stop()) {
       run.failure = "stopped at t = " + format_number(static_cast<double>(k) * T);
+      run.stopped = true;
       return run;
     }
     const SegmentReading& y = arm.sensors()[0];
@@ -396,16 +398,14 @@ std::string three_digits(double v) {
   std::snprintf(b, sizeof b, "%.3g", v);
   return b;
 }
-}  // namespace
 
-namespace {
 // The nonlinear run beside the linear one (ControllerCheck's nonlinear_* members), and its clause.
 void nonlinear_check(ControllerCheck& k, const ControllerRun& linear, const NonlinearRun& run,
                      double set_point, std::string& why) {
   const std::string name = "the sine-Gordon plant";
   k.nonlinear_plant = "sine_gordon " + k.plant;
   k.nonlinear_largest_angle = run.largest;
-  if (run.failure.rfind("stopped", 0) == 0) {
+  if (run.stopped) {
     k.status = Status::failed;
     k.message = "on " + name + ": " + run.failure;
     return;

@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <complex>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "banded.hpp"
