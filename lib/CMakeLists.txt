@@ -52,6 +52,7 @@ add_library(hyperarm
   src/export/loop_roots.cpp
   src/export/rod_run.cpp
   src/rod/rod.cpp
+  src/rod/rod_prestress.cpp
   src/rod/reduction.cpp
   src/rod/rod_loop.cpp
   src/rod/rod_plant.cpp

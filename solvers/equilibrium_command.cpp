@@ -38,9 +38,11 @@ std::string shape_csv(const NonlinearEquilibrium& e, const LinearReference& line
   return os.str();
 }
 
-std::string text(const NonlinearEquilibrium& e, const ReachableReference& linear, const std::string& out) {
+std::string text(const NonlinearEquilibrium& e, const ReachableReference& linear, bool weighted,
+                 const std::string& out) {
   std::ostringstream t;
-  t << "hyperarm equilibrium: the tip at " << fmt_g(e.tip_angle) << " rad under the load c sin q\n";
+  t << "hyperarm equilibrium: the tip at " << fmt_g(e.tip_angle) << " rad under the load c sin q"
+    << (weighted ? " and gravity's moment" : "") << "\n";
   if (e.ok())
     t << "  " << (e.principal ? "principal branch" : "least-torque branch (beyond the principal one's folds)")
       << ": base angle " << fmt_g(e.base_angle, 8) << " rad, torque " << fmt_g(e.torque, 8) << " (error "
@@ -65,7 +67,8 @@ std::string text(const NonlinearEquilibrium& e, const ReachableReference& linear
 CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   const SegmentSpec& s = sc.segment;
   const double tip = s.reference.active ? s.reference.tip_angle : 0.0;
-  const NonlinearEquilibrium e = nonlinear_equilibrium(s.plant, tip, s.taper, sc.equilibrium);
+  const SegmentWeight weight = segment_weight(s);
+  const NonlinearEquilibrium e = nonlinear_equilibrium(s.plant, tip, s.taper, sc.equilibrium, weight);
   const LinearReference model = linear_reference(s, tip);
   const ReachableReference& linear = model.reference;
   nlohmann::json j;
@@ -80,7 +83,7 @@ CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   if (e.ok() && !out_dir.empty())
     write_set(output_directory(out_dir), {{"equilibrium.csv", shape_csv(e, model)}}, j);
   r.json = j;
-  r.text = text(e, linear, e.ok() ? out_dir : "");
+  r.text = text(e, linear, weight.active(), e.ok() ? out_dir : "");
   return r;
 }
 
@@ -90,7 +93,7 @@ Command equilibrium_command() {
   auto out_dir = std::make_shared<std::string>();
   Command c;
   c.name = "equilibrium";
-  c.help = "The segment at rest at its set point under the load c sin q: base angle, torque, every branch";
+  c.help = "The segment at rest at its set point under the load c sin q (and gravity's): base angle, torque, every branch";
   c.options = [out_dir](CLI::App& app, CommonOptions&) {
     app.add_option("--out", *out_dir, "Output directory (summary.json, equilibrium.csv: the shape)");
   };

@@ -133,16 +133,27 @@ void bind_equilibrium(py::module_& m) {
             return map1([&e](double v) { return e.shape(v); }, s);
           },
           py::arg("s"), "q_r(s) (number or array), by cubic Hermite interpolation of the tabulation");
+  py::class_<SegmentWeight>(m, "SegmentWeight", D("SegmentWeight"))
+      .def(py::init([](double per_inertia, double angle) { return SegmentWeight{per_inertia, angle}; }),
+           py::arg("per_inertia") = 0.0, py::arg("angle") = SegmentWeight{}.angle)
+      .def_readwrite("per_inertia", &SegmentWeight::per_inertia, "rho_A g / I_rho (1/(m s^2); 0: no gravity)")
+      .def_readwrite("angle", &SegmentWeight::angle, "gravity's direction from the straight segment's axis (rad)")
+      .def("beyond", &SegmentWeight::beyond, py::arg("s"), py::arg("l"), py::arg("taper") = Taper{},
+           "G(s) = per_inertia * integral_s^l i: the weight beyond s over the reference rotary inertia")
+      .def("__repr__", [](const SegmentWeight& w) {
+        return "SegmentWeight(per_inertia=" + format_number(w.per_inertia) + ", angle=" + format_number(w.angle) + ")";
+      });
   def(
       m, "nonlinear_equilibrium",
-      [](const PlantCoefficients& p, double tip_angle, const Taper& t, const EquilibriumOptions& o) {
+      [](const PlantCoefficients& p, double tip_angle, const Taper& t, const EquilibriumOptions& o,
+         const SegmentWeight& w) {
         py::gil_scoped_release release;
-        return nonlinear_equilibrium(p, tip_angle, t, o);
+        return nonlinear_equilibrium(p, tip_angle, t, o, w);
       },
       py::arg("plant"), py::arg("tip_angle"), py::arg("taper") = Taper{},
-      py::arg("options") = EquilibriumOptions{},
-      "the segment at rest with its tip at tip_angle under its load c sin q: the base angle, the holding "
-      "torque, the shape and every branch");
+      py::arg("options") = EquilibriumOptions{}, py::arg("weight") = SegmentWeight{},
+      "the segment at rest with its tip at tip_angle under its load c sin q and gravity's moment: the base "
+      "angle, the holding torque, the shape and every branch");
 }
 }  // namespace
 

@@ -179,9 +179,14 @@ struct LawReading {
 /// A law of one's own: the torque from a reading (saturated at SegmentSpec::tau_max afterwards).
 using UserLaw = std::function<double(const LawReading&)>;
 
+/// The gravity spec's nonlinear plants carry (MATH.md §14): rod.gravity at rod.gravity_angle when
+/// rod.model is sine_gordon or rod (rho_A / I_rho = rod.mass_ratio / l^2, rod_parameters), none for
+/// the linear plant. A linearised design's equilibrium is held against it.
+SegmentWeight segment_weight(const SegmentSpec& spec);
 /// The profiles a segment's design uses (MATH.md §12, §15): spec.taper, and for a design linearised
 /// about the set point's equilibrium (controller.linearise = equilibrium with a reference) the
-/// foundation r(s) cos q_r(s), with that equilibrium. Its outcome (status.hpp): success, or the
+/// foundation r(s) cos q_r(s) - G(s) cos(phi - q_r(s)) / c (gravity's, segment_weight), with that
+/// equilibrium. Its outcome (status.hpp): success, or the
 /// equilibrium's failure (no_solution, inaccurate), the message naming controller.linearise.
 struct DesignProfiles : Outcome {
   Taper taper;                                              ///< the profiles designed for
@@ -241,16 +246,20 @@ class ClosedLoop {
   [[nodiscard]] const SparseMatrix& matrix() const { return M_; }
   [[nodiscard]] const Eigen::VectorXd& forcing() const { return f_; }  ///< f in x' = M x + f
   /// The part of the forcing no input carries: a linearised design's observer load
-  /// c r (sin q_r - q_r cos q_r) / i on its rate rows (MATH.md §15); zero otherwise. forcing() holds it.
+  /// [c r (sin q_r - q_r cos q_r) + G (sin(phi - q_r) + q_r cos(phi - q_r))] / i on its rate rows
+  /// (MATH.md §15, G gravity's, segment_weight); zero otherwise. forcing() holds it.
   [[nodiscard]] const Eigen::VectorXd& bias() const { return bias_; }
   /// True when the plant simulated is the sine-Gordon plant (plant.model = sine_gordon): its load
-  /// c_t r sin q / i, of which matrix() carries the linearisation about the reference q^r and load()
-  /// the rest, so that x' = M x + f + load(x) (MATH.md §15).
+  /// [c_t r sin q + G sin(phi - q)] / i (G gravity's, segment_weight), of which matrix() carries the
+  /// linearisation about the reference q^r and load() the rest, so that x' = M x + f + load(x)
+  /// (MATH.md §15).
   [[nodiscard]] bool nonlinear() const { return load_weight_.size() > 0; }
-  /// The sine-Gordon plant's load beyond matrix(): c_t r (sin q - q cos q^r) / i on the plant's rate
-  /// rows (size(); zero elsewhere, and everywhere for a linear plant).
+  /// The sine-Gordon plant's load beyond matrix(): [c_t r (sin q - q cos q^r) + G (sin(phi - q) +
+  /// q cos(phi - q^r))] / i on the plant's rate rows (size(); zero elsewhere, and everywhere for a
+  /// linear plant).
   [[nodiscard]] Eigen::VectorXd load(const Eigen::Ref<const Eigen::VectorXd>& x) const;
-  /// d load / d q at the nodes: c_t r (cos q - cos q^r) / i (nodes(); empty for a linear plant).
+  /// d load / d q at the nodes: [c_t r (cos q - cos q^r) - G (cos(phi - q) - cos(phi - q^r))] / i
+  /// (nodes(); empty for a linear plant).
   [[nodiscard]] Eigen::VectorXd load_slope(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// M when another plant is simulated (same design, law and grid; same l): what the robustness
   /// analysis (robustness.hpp) evaluates without designing again. Throws std::logic_error when
@@ -318,6 +327,8 @@ class ClosedLoop {
   Taper design_taper_, truth_taper_;        // the design's and the simulated plant's profiles
   std::function<double(double)> shape_;     // q^r(s) (empty when regulating to 0)
   Eigen::VectorXd bias_, load_weight_, load_cos_;  // load_: c_t r / i and cos q^r at the nodes
+  Eigen::VectorXd weight_, weight_cos_;            // gravity's G / i and cos(phi - q^r) there
+  double weight_angle_ = 0.0;                      // phi
   BoundaryFunctional functional_;
   double k00_ = 0.0, k01_ = 0.0;             // the observer's boundary gains on the arm, in s
   std::function<double(double)> k10_, k11_;  // its gain densities on the arm, in s

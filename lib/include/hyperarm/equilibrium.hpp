@@ -4,9 +4,11 @@
 /// The design model's c q is the linearisation of a load moment c sin q. At rest with the tip at a
 /// set point the segment solves
 ///
-///   a (e q')' + c r sin q = 0 on [0, l],   q'(0) = 0,   q(l) = tip_angle,   tau_r = e(l) q'(l) / d
+///   a (e q')' + c r sin q + G(s) sin(phi - q) = 0 on [0, l],   q'(0) = 0,   q(l) = tip_angle,
+///   tau_r = e(l) q'(l) / d
 ///
-/// (e, r the taper's stiffness and foundation profiles, 1 for a uniform segment): a pendulum in s.
+/// (e, r the taper's stiffness and foundation profiles, 1 for a uniform segment; G(s) sin(phi - q)
+/// gravity's moment, SegmentWeight, zero without it): a pendulum in s.
 /// It is solved by shooting on the base angle q(0): the initial-value problem by the classical
 /// fourth-order Runge–Kutta rule, its steps doubled until the tip's Richardson estimate is below the
 /// tolerance; every base angle in [-max_base_angle, max_base_angle] whose tip is the set point is a
@@ -24,6 +26,7 @@
 /// @endcode
 #pragma once
 
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -58,6 +61,21 @@ struct EquilibriumOptions {
   static constexpr const char* type_name = "EquilibriumOptions";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule.
   void validate(const std::string& prefix = "equilibrium") const;
+};
+
+/// Gravity on the segment as the rod carries it (MATH.md §14): its weight per length over its rotary
+/// inertia per length, rho_A g / I_rho at the reference section (1/(m s^2); the taper's i(s) scales
+/// both, as a tapered rod's mass does), pointing at `angle` from the straight segment's axis. At
+/// rest the weight beyond s, with the dead loads' force transmitted unchanged whatever the shape,
+/// puts the moment G(s) sin(angle - q) on the section at s, G(s) = per_inertia * integral_s^l i.
+struct SegmentWeight {
+  double per_inertia = 0.0;                ///< rho_A g / I_rho (0: no gravity)
+  double angle = -0.5 * std::numbers::pi;  ///< gravity's direction (-pi/2: down, the segment horizontal)
+  /// G(s) over the reference rotary inertia (1/s^2), by 32-point Gauss–Legendre (exact for the
+  /// taper laws' polynomial profiles of degree <= 63).
+  [[nodiscard]] double beyond(double s, double l, const Taper& taper) const;
+  /// Whether there is any.
+  [[nodiscard]] bool active() const { return per_inertia != 0.0; }
 };
 
 /// One equilibrium through the set point: its base angle and holding torque.
@@ -118,10 +136,12 @@ struct NonlinearEquilibrium : Outcome {
   [[nodiscard]] double shape(double s) const;
 };
 
-/// The equilibrium of `plant` (with `taper`'s profiles) holding its tip at `tip_angle`, as the
-/// file describes. Throws FieldError for invalid plant, taper or options (naming the field) and a
-/// non-finite tip angle ("reference.tip_angle").
+/// The equilibrium of `plant` (with `taper`'s profiles and `weight`'s gravity) holding its tip at
+/// `tip_angle`, as the file describes. Throws FieldError for invalid plant, taper or options (naming
+/// the field), a non-finite tip angle ("reference.tip_angle") and a negative or non-finite weight
+/// ("rod.gravity").
 NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, double tip_angle,
-                                           const Taper& taper = {}, const EquilibriumOptions& options = {});
+                                           const Taper& taper = {}, const EquilibriumOptions& options = {},
+                                           const SegmentWeight& weight = {});
 
 }  // namespace hyperarm

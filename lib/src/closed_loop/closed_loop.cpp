@@ -56,6 +56,17 @@ void SegmentSpec::validate(const std::string& prefix) const {
     if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal the model's l");
   }
   rod.validate(name("rod"));
+  if (segment_weight(*this).active()) {
+    const bool sine_gordon = rod.model == PlantModel::sine_gordon,
+               linearised = controller.linearise == Linearisation::equilibrium && reference.active;
+    // Gravity's linearised moment is carried as a foundation of the load c r sin q.
+    if ((sine_gordon || linearised) && plant.c == 0.0)
+      throw FieldError(name("plant.c"), "must be != 0 for rod.gravity on the " +
+                                            std::string(sine_gordon ? "sine-Gordon plant" : "linearised design") +
+                                            " (gravity's linearised moment is a foundation of c sin q), got 0");
+    if (sine_gordon && true_plant && true_plant->c == 0.0)
+      throw FieldError(name("true_plant.c"), "must be != 0 for rod.gravity on the sine-Gordon plant, got 0");
+  }
   if (rod.model == PlantModel::rod) (void)Rod(rod_parameters(true_plant ? *true_plant : plant, rod, taper, name("rod")));
 }
 
@@ -91,12 +102,14 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
                          .layout = layout()});
   assemble_closed(std::move(t), By_, Btau_, M_);
   bias_ = Eigen::VectorXd::Zero(size());
-  if (equilibrium_) {  // the observer's load c r sin q^ linearised about q^r: its constant part
+  if (equilibrium_) {  // the observer's load c r sin q^ + G sin(phi - q^) linearised about q^r: its constant part
     const StateLayout L = layout();
+    const SegmentWeight g = segment_weight(spec_);
     for (int j = 0; j < nodes(); ++j) {
       const double s = grid_.s[j], q = qr_(j), l = spec_.plant.l;
-      bias_(L.v_hat() + j) =
-          spec_.plant.c * spec_.taper.r(s, l) / spec_.taper.i(s, l) * (std::sin(q) - q * std::cos(q));
+      bias_(L.v_hat() + j) = (spec_.plant.c * spec_.taper.r(s, l) * (std::sin(q) - q * std::cos(q)) +
+                              g.beyond(s, l, spec_.taper) * (std::sin(g.angle - q) + q * std::cos(g.angle - q))) /
+                             spec_.taper.i(s, l);
     }
   }
   f_ = Btau_ * feedback_.tau0 + bias_;
@@ -158,21 +171,44 @@ bool ClosedLoop::design() {
   return true;
 }
 
+SegmentWeight segment_weight(const SegmentSpec& spec) {
+  SegmentWeight g;
+  g.angle = spec.rod.gravity_angle;
+  if (spec.rod.model == PlantModel::linear || spec.rod.gravity == 0.0) return g;
+  const RodParameters p = rod_parameters(spec.plant, spec.rod);
+  g.per_inertia = p.rho_A * p.gravity / p.I_rho;
+  return g;
+}
+
+namespace {
+
+// The foundation that carries a linearised load: r cos q_r - G cos(phi - q_r) / c (c != 0 when G is
+// there: SegmentSpec::validate).
+std::function<double(double)> linearised_foundation(const SegmentSpec& spec, std::function<double(double)> q) {
+  const double l = spec.plant.l, c = spec.plant.c;
+  const SegmentWeight g = segment_weight(spec);
+  if (!g.active()) return [base = spec.taper, q, l](double s) { return base.r(s, l) * std::cos(q(s)); };
+  return [base = spec.taper, q, l, c, g](double s) {
+    return base.r(s, l) * std::cos(q(s)) - g.beyond(s, l, base) * std::cos(g.angle - q(s)) / c;
+  };
+}
+
+}  // namespace
+
 DesignProfiles design_profiles(const SegmentSpec& spec) {
   DesignProfiles d;
   d.taper = spec.taper;
   d.status = Status::success;
   if (spec.controller.linearise != Linearisation::equilibrium || !spec.reference.active) return d;
   auto eq = std::make_shared<NonlinearEquilibrium>(
-      nonlinear_equilibrium(spec.plant, spec.reference.tip_angle, spec.taper));
+      nonlinear_equilibrium(spec.plant, spec.reference.tip_angle, spec.taper, {}, segment_weight(spec)));
   d.wall_time_s = eq->wall_time_s;
   if (!eq->ok()) {
     d.status = eq->status;
     d.message = member_name<ControllerSpec>("linearise") + " = equilibrium: " + eq->message;
     return d;
   }
-  const double l = spec.plant.l;
-  d.taper.foundation_fn = [base = spec.taper, eq, l](double s) { return base.r(s, l) * std::cos(eq->shape(s)); };
+  d.taper.foundation_fn = linearised_foundation(spec, [eq](double s) { return eq->shape(s); });
   d.equilibrium = std::move(eq);
   return d;
 }
@@ -263,30 +299,43 @@ void ClosedLoop::build_load(const PlantCoefficients& truth) {
   if (spec_.rod.model != PlantModel::sine_gordon) return;
   const int n = nodes();
   const double l = spec_.plant.l;
-  if (shape_)
-    truth_taper_.foundation_fn = [base = spec_.taper, q = shape_, l](double s) {
-      return base.r(s, l) * std::cos(q(s));
-    };
+  const SegmentWeight g = segment_weight(spec_);
+  if (shape_ || g.active()) {
+    SegmentSpec truth_spec = spec_;
+    truth_spec.plant.c = truth.c;
+    truth_taper_.foundation_fn =
+        linearised_foundation(truth_spec, shape_ ? shape_ : std::function<double(double)>([](double) { return 0.0; }));
+  }
   load_weight_.resize(n);
   load_cos_.resize(n);
+  weight_.resize(n);
+  weight_cos_.resize(n);
+  weight_angle_ = g.angle;
   for (int j = 0; j < n; ++j) {
     const double s = grid_.s[j];
     load_weight_(j) = truth.c * spec_.taper.r(s, l) / spec_.taper.i(s, l);
     load_cos_(j) = std::cos(qr_(j));
+    weight_(j) = g.beyond(s, l, spec_.taper) / spec_.taper.i(s, l);
+    weight_cos_(j) = std::cos(g.angle - qr_(j));
   }
 }
 
 Eigen::VectorXd ClosedLoop::load(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(size());
   const StateLayout L = layout();
-  for (Eigen::Index j = 0; j < load_weight_.size(); ++j)
-    out(L.v() + j) = load_weight_(j) * (std::sin(x(L.q() + j)) - load_cos_(j) * x(L.q() + j));
+  for (Eigen::Index j = 0; j < load_weight_.size(); ++j) {
+    const double q = x(L.q() + j);
+    out(L.v() + j) = load_weight_(j) * (std::sin(q) - load_cos_(j) * q) +
+                     weight_(j) * (std::sin(weight_angle_ - q) + weight_cos_(j) * q);
+  }
   return out;
 }
 
 Eigen::VectorXd ClosedLoop::load_slope(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   Eigen::VectorXd out(load_weight_.size());
-  for (Eigen::Index j = 0; j < out.size(); ++j) out(j) = load_weight_(j) * (std::cos(x(j)) - load_cos_(j));
+  for (Eigen::Index j = 0; j < out.size(); ++j)
+    out(j) = load_weight_(j) * (std::cos(x(j)) - load_cos_(j)) -
+             weight_(j) * (std::cos(weight_angle_ - x(j)) - weight_cos_(j));
   return out;
 }
 

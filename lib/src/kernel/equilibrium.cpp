@@ -7,9 +7,20 @@
 #include <cmath>
 #include <limits>
 
+#include "hyperarm/quadrature.hpp"
+
 namespace hyperarm {
 
 void EquilibriumOptions::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+
+double SegmentWeight::beyond(double s, double l, const Taper& taper) const {
+  if (per_inertia == 0.0 || s >= l) return 0.0;
+  if (taper.is_uniform()) return per_inertia * (l - s);
+  static const QuadratureRule rule = gauss_legendre(32, 0.0, 1.0);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < rule.nodes.size(); ++k) sum += rule.weights[k] * taper.i(s + (l - s) * rule.nodes[k], l);
+  return per_inertia * (l - s) * sum;
+}
 
 namespace {
 
@@ -18,10 +29,11 @@ struct Shot {
   double w = 0.0;    // e(l) q'(l)
 };
 
-// q' = w / e, w' = -(c / a) r sin q from q(0) = q0, w(0) = 0.
+// q' = w / e, w' = -(c r sin q + G(s) sin(phi - q)) / a from q(0) = q0, w(0) = 0.
 class Pendulum {
  public:
-  Pendulum(const PlantCoefficients& p, const Taper& t) : p_(p), t_(t), uniform_(t.is_uniform()), k_(p.c / p.a) {}
+  Pendulum(const PlantCoefficients& p, const Taper& t, const SegmentWeight& g)
+      : p_(p), t_(t), g_(g), uniform_(t.is_uniform()), k_(p.c / p.a) {}
 
   // The shot over n steps; with `out`, (s, q, q') at every `every`-th step.
   Shot shoot(double q0, int n, NonlinearEquilibrium* out = nullptr, int every = 1) const {
@@ -30,6 +42,7 @@ class Pendulum {
     const auto f = [&](double s, double qq, double ww, double& dq, double& dw) {
       dq = ww / e(s);
       dw = -k_ * r(s) * std::sin(qq);
+      if (g_.active()) dw -= g_.beyond(s, p_.l, t_) / p_.a * std::sin(g_.angle - qq);
     };
     if (out) out->s = {0.0}, out->q = {q}, out->q_s = {0.0};
     for (int i = 0; i < n; ++i) {
@@ -58,6 +71,7 @@ class Pendulum {
   double r(double s) const { return uniform_ ? 1.0 : t_.r(s, p_.l); }
   const PlantCoefficients& p_;
   const Taper& t_;
+  const SegmentWeight& g_;
   bool uniform_;
   double k_;
 };
@@ -133,14 +147,18 @@ double NonlinearEquilibrium::shape(double at) const {
 }
 
 NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, double tip_angle, const Taper& taper,
-                                           const EquilibriumOptions& o) {
+                                           const EquilibriumOptions& o, const SegmentWeight& weight) {
   plant.validate("plant");
   taper.validate("taper");
   o.validate("equilibrium");
   require_finite("reference.tip_angle", tip_angle);
+  if (!(weight.per_inertia >= 0.0) || !std::isfinite(weight.per_inertia))
+    throw FieldError("rod.gravity", "must give a finite weight >= 0, got rho_A g / I_rho = " +
+                                        format_number(weight.per_inertia));
+  require_finite("rod.gravity_angle", weight.angle);
   NonlinearEquilibrium out;
   out.tip_angle = tip_angle;
-  const Pendulum pendulum(plant, taper);
+  const Pendulum pendulum(plant, taper, weight);
   const double B = o.max_base_angle;
   const int n = out.steps = steps_for(pendulum, B, o.tolerance);
   const auto tip = [&](double q0) { return pendulum.shoot(q0, n).tip; };

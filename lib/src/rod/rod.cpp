@@ -12,6 +12,7 @@
 #include <string>
 
 #include "banded.hpp"
+#include "rod_sections.hpp"
 
 namespace hyperarm {
 
@@ -31,18 +32,6 @@ T sinc(T x) {
 
 }  // namespace
 
-namespace detail {
-// The profiles' values where the scheme uses them, and the dead loads (rod.hpp, MATH.md §13).
-struct RodSections {
-  Eigen::VectorXd EA, GA;   // at the elements' middles
-  Eigen::VectorXd EI;       // at the nodes: 0 the clamped base's half element (at h/4), N the tip's (l - h/4)
-  Eigen::VectorXd damping;  // of each entry of u
-  Eigen::VectorXd dead;     // the dead loads' generalised forces (gravity, the distributed load, the tip load)
-  bool loaded = false;       // any dead load at all
-  std::vector<int> anchors;  // each segment's last element, from the base
-  double stiffest = 0.0, softest_axial = 0.0, softest_bending = 0.0;
-};
-}  // namespace detail
 
 namespace {
 // A profile's value at s: 1 when empty; a FieldError naming it where it is not positive and finite.
@@ -469,6 +458,7 @@ RodStepResult Rod::equilibrium(RodState& x, const RodInput& input, int load_step
     for (const JointDrive& d : input.joints)
       tau.joints.push_back({lambda * d.couple, lambda * d.cable_a, lambda * d.cable_b});
     const VectorXd base = x.u;
+    u = detail::prestressed(p_, *sections_, u, tau, lambda);
     const auto real = [&](const VectorXd& w) {
       VectorXd R = residual<double>(p_, *sections_, mass_, w, w, w, 0.0, tau, nullptr, lambda);
       R.head(2) = w.head(2) - base.head(2);
