@@ -93,7 +93,9 @@ Command equilibrium_command() {
   auto out_dir = std::make_shared<std::string>();
   Command c;
   c.name = "equilibrium";
-  c.help = "The segment at rest at its set point under the load c sin q (and gravity's): base angle, torque, every branch";
+  c.help =
+      "The segment at rest at its set point under the load c sin q (and gravity's): base angle, torque, "
+      "every branch";
   c.options = [out_dir](CLI::App& app, CommonOptions&) {
     app.add_option("--out", *out_dir, "Output directory (summary.json, equilibrium.csv: the shape)");
   };

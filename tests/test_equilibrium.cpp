@@ -2,14 +2,17 @@
 // statics a q'' + c sin q = 0 is the pendulum in s, q(s) = 2 asin(k sn(K(k) - w s, k)) with
 // k = sin(q(0) / 2), w = sqrt(c / a) (elliptic integrals, std::ellint_1); at small set points the
 // linear model's reference; a tapered segment's shape satisfies its own equation; the branches and
-// the principal branch's folds; the refusals.
+// the principal branch's folds; gravity's moment against its small-weight closed form and against
+// the rod's own statics; the refusals.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
+#include "hyperarm/convergence.hpp"
 #include "hyperarm/equilibrium.hpp"
 #include "hyperarm/plant.hpp"
+#include "hyperarm/rod.hpp"
 
 using namespace hyperarm;
 
@@ -123,6 +126,60 @@ TEST(Equilibrium, BranchesAndThePrincipalBranchsFolds) {
   }
 }
 
+// Without the foundation (c = 0) the weight alone bends the segment: a q'' = -G(s) sin(phi - q), G =
+// w (l - s). To first order in w about the constant q0, q(l) = q0 - (w l^3 / 3a) sin(phi - q0) and
+// tau = -(w l^2 / 2 a d) sin(phi - q0) (the weight w l at the arm l / 2 about the pin): the shooting's
+// base angle and torque miss them by O(w^2), order 2 as w halves, for three directions of gravity.
+TEST(Equilibrium, GravitysMomentAtSmallWeightIsTheClosedForm) {
+  PlantCoefficients p{};
+  p.c = 0.0;
+  p.a = 2.0;
+  for (double phi : {-0.5 * std::numbers::pi, 1.2, 2.5}) {  // none along the segment (q = 0.3 exactly)
+    ConvergenceStudy tip("tip, gravity at " + std::to_string(phi)), torque("torque");
+    for (double w : {0.2, 0.1, 0.05, 0.025}) {
+      const NonlinearEquilibrium e = nonlinear_equilibrium(p, 0.3, {}, {}, SegmentWeight{w, phi});
+      ASSERT_TRUE(e.ok()) << e.message;
+      EXPECT_TRUE(e.principal);
+      const double q0 = e.base_angle, sine = std::sin(phi - q0);
+      tip.add(w, 0, std::abs(q0 - w * std::pow(p.l, 3) / (3.0 * p.a) * sine - 0.3));
+      torque.add(w, 0, std::abs(e.torque + w * p.l * p.l / (2.0 * p.a * p.d) * sine));
+    }
+    for (const ConvergenceStudy* st : {&tip, &torque})
+      for (double o : st->observed_orders()) EXPECT_NEAR(o, 2.0, 0.15) << st->table();
+  }
+}
+
+// The rod's own statics (rod.hpp: a geometrically exact rod, its weight a dead load per length, its
+// compression the tip's dead load P = c I_rho) under the equilibrium's holding torque, from the
+// equilibrium's shape: the rod's tip is the set point to O(h^2) (order 2 in the elements), on the
+// same branch, for the default segment hanging across gravity at two weights and two set points.
+TEST(Equilibrium, WithGravityIsTheRodsStaticsAtSecondOrder) {
+  const PlantCoefficients p{};
+  for (double G : {0.1, 0.3}) {  // rho_A g l^3 / EI
+    for (double target : {0.02, 0.05}) {
+      ConvergenceStudy study("rod's tip against the equilibrium's, G = " + std::to_string(G));
+      for (int N : {40, 80, 160}) {
+        RodModel m;
+        m.elements = N;
+        m.stiffness = 1e6;  // shear and extension at 1e-6 of the bending's compliance: below the h^2 studied
+        const RodParameters unweighted = rod_parameters(p, m);
+        m.gravity = G * unweighted.EI / (unweighted.rho_A * std::pow(p.l, 3));
+        const RodParameters rp = rod_parameters(p, m);
+        const SegmentWeight weight{rp.rho_A * rp.gravity / rp.I_rho, m.gravity_angle};
+        const NonlinearEquilibrium e = nonlinear_equilibrium(p, target, {}, {}, weight);
+        ASSERT_TRUE(e.ok() && e.principal) << e.message;
+        const Rod rod(rp);
+        RodState x = rod.from_angles([&e](double s) { return e.shape(s); });
+        const RodStepResult r = rod.equilibrium(x, e.torque);
+        ASSERT_TRUE(r.ok()) << r.message;
+        EXPECT_NEAR(rod.base_angle(x), e.base_angle, 1e-3) << N;
+        study.add(1.0 / N, N, std::abs(rod.tip_angle(x, e.torque) - target));
+      }
+      for (double o : study.observed_orders()) EXPECT_NEAR(o, 2.0, 0.1) << study.table();
+    }
+  }
+}
+
 TEST(Equilibrium, BadInputNamesTheField) {
   const PlantCoefficients p{};
   try {
@@ -134,6 +191,12 @@ TEST(Equilibrium, BadInputNamesTheField) {
   EquilibriumOptions o;
   o.scan = 2;
   EXPECT_THROW((void)nonlinear_equilibrium(p, 0.1, {}, o), FieldError);
+  try {
+    (void)nonlinear_equilibrium(p, 0.1, {}, {}, SegmentWeight{-1.0, 0.0});
+    FAIL() << "a negative weight accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "rod.gravity");
+  }
   // No foundation: q_r is the constant tip angle, and none is beyond the searched base angles.
   PlantCoefficients free = p;
   free.c = 0.0;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hyperarm/equilibrium.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/quadrature.hpp"
 #include "hyperarm/rod.hpp"
@@ -276,6 +277,30 @@ TEST(Rod, PinnedRodsStaticsBalanceTheMomentAboutThePin) {
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_NEAR(rod.node(x, p.elements).y(), -tau / 3.0, 1e-5 * std::abs(tau / 3.0)) << tau;  // Newton's 1e-10
     for (int e = 0; e < p.elements; ++e) EXPECT_LT(std::abs(x.u(Rod::angle_index(e))), 0.05) << tau;
+  }
+}
+
+// The pinned, compressed rod (P = 3, past its buckling: the straight rod is unstable) under the
+// holding torque of a set point on the principal branch (shooting, equilibrium.hpp), its statics
+// solved from the straight rod: the rod reaches that set point to O(h^2), not the flipped rod
+// (tip near -pi) an unstrained first guess led Newton's iteration to.
+TEST(Rod, StaticsFromTheStraightRodReachThePrincipalBranch) {
+  const PlantCoefficients design{};
+  for (const double target : {0.01, 0.05, -0.07}) {
+    const NonlinearEquilibrium e = nonlinear_equilibrium(design, target);
+    ASSERT_TRUE(e.ok() && e.principal) << e.message;
+    for (int N : {40, 80}) {
+      RodModel m;
+      m.elements = N;
+      m.stiffness = 1e6;
+      const Rod rod(rod_parameters(design, m));
+      RodState x = rod.straight();
+      const RodStepResult r = rod.equilibrium(x, e.torque);
+      ASSERT_TRUE(r.ok()) << r.message;
+      EXPECT_NEAR(rod.tip_angle(x, e.torque), target, 4e-3 * std::abs(target) * (40.0 / N) * (40.0 / N))
+          << target << ", " << N;
+      EXPECT_NEAR(rod.base_angle(x), e.base_angle, 0.01 * std::abs(e.base_angle)) << target << ", " << N;
+    }
   }
 }
 

@@ -82,6 +82,41 @@ TEST(RodValidity, TheLinearisedDesignHoldsThePrincipalBranchsSetPoints) {
   EXPECT_GT(fixed.amplitude[0].tip_error, 10.0 * lin.amplitude[0].tip_error);
 }
 
+// Hanging across gravity (rod.gravity_angle = -pi/2): the design linearised about the weighted
+// equilibrium (MATH.md §14, the weight's moment in the statics) keeps the decay and holds the
+// 0.05 rad set point within 1e-3 rad on the rod up to rho_A g l^3 / EI = 1; the fixed design misses by
+// its steady error on the sine-Gordon plant with the same weight (Newton's steady state of that loop,
+// within 5 %: the rod's weight is the model's G(s) sin(phi - q)).
+TEST(RodValidity, TheLinearisedDesignHoldsItsSetPointInGravity) {
+  RodValidityOptions o = small_study();
+  o.amplitudes = {0.05};
+  o.mass_ratios = {1e-3};
+  o.gravities = {0.1, 0.3, 1.0};
+  o.sweep_amplitude = 0.05;
+  SegmentSpec design = default_scenario();
+  design.controller.linearise = Linearisation::equilibrium;
+  const RodValidity lin = rod_validity(design, o);
+  ASSERT_TRUE(lin.ok()) << lin.message;
+  for (const RodValidityPoint& p : lin.gravity) {
+    ASSERT_TRUE(p.ok()) << p.message;
+    EXPECT_GE(p.keeps, 0.9) << p.value;
+    EXPECT_LE(p.tip_error, 1e-3) << p.value;
+  }
+  design.controller.linearise = Linearisation::none;
+  o.gravities = {0.1};
+  const RodValidity fixed = rod_validity(design, o);
+  ASSERT_TRUE(fixed.ok() && fixed.gravity[0].ok()) << fixed.message;
+  SegmentSpec sg = default_scenario();
+  sg.rod.model = PlantModel::sine_gordon;
+  sg.reference.tip_angle = 0.05;
+  const RodParameters rp = rod_parameters(sg.plant, sg.rod);
+  sg.rod.gravity = 0.1 * rp.EI / (rp.rho_A * std::pow(rp.l, 3));
+  const LoopEquilibrium steady = loop_equilibrium(ClosedLoop(sg));
+  ASSERT_TRUE(steady.ok()) << steady.message;
+  EXPECT_NEAR(fixed.gravity[0].tip_error, std::abs(steady.tip_error), 0.05 * std::abs(steady.tip_error));
+  EXPECT_GT(fixed.gravity[0].tip_error, 100.0 * lin.gravity[0].tip_error);
+}
+
 TEST(RodValidity, BadOptionsNameTheField) {
   RodValidityOptions o = small_study();
   o.amplitudes.clear();

@@ -54,6 +54,14 @@ SegmentSpec linearised(double tip, SpaceScheme space, int N, PlantCoefficients p
   return s;
 }
 
+// The default segment hanging across gravity with rho_A g l^3 / EI = G (rod.gravity from the rod's
+// rho_A and EI, rod_parameters).
+SegmentSpec weighted(SegmentSpec s, double G) {
+  const RodParameters p = rod_parameters(s.plant, s.rod);
+  s.rod.gravity = G * p.EI / (p.rho_A * std::pow(p.l, 3));
+  return s;
+}
+
 }  // namespace
 
 // The breather, a closed-form solution of the sine-Gordon equation, followed over half its period
@@ -153,6 +161,45 @@ TEST(LoopEquilibrium, LinearisedDesignHoldsItsSetPointOnTheSineGordonPlant) {
   ASSERT_TRUE(e.ok()) << e.message;
   EXPECT_LE(std::abs(e.tip_error), 1e-9);
   EXPECT_NEAR(e.decay_rate, 0.25, 1e-9);
+}
+
+// Against gravity (the sine-Gordon plant carries the weight's moment G(s) sin(phi - q), §14): the
+// design linearised about the weighted equilibrium is proven by its spectra as without it, and its
+// loop's steady state on the nonlinear plant is the set point (spectral loop: the grid's error below
+// 1e-9) with the target decay kept; the fixed design, which knows nothing of the weight, misses it by
+// more than 1e-2 rad.
+TEST(LinearisedDesign, HoldsItsSetPointAgainstGravity) {
+  for (double G : {0.3, 1.0}) {
+    for (double tip : {0.03, 0.05}) {
+      SegmentSpec s = weighted(linearised(tip, SpaceScheme::spectral, 24), G);
+      s.observer_options.kernel.degree = 24;  // the weight's foundation varies more: at 16, 3.5e-10 for G = 1
+      ASSERT_TRUE(segment_weight(s).active());
+      const ClosedLoop loop(s);
+      ASSERT_TRUE(loop.ok()) << loop.message();
+      const auto observer_target = target_spectrum(s.plant.a, s.plant.b, s.observer.cbar, s.plant.l, 8);
+      EXPECT_LE(slow_mode_error(error_spectrum(loop), observer_target, 10.0), 1e-10) << G << ", " << tip;
+      EXPECT_LE(slow_mode_error(closed_loop_spectrum(loop).eigenvalues, closed_loop_target(s, 8), 10.0),
+                1e-10)
+          << G << ", " << tip;
+      const LoopEquilibrium e = loop_equilibrium(loop);
+      ASSERT_TRUE(e.ok()) << e.message;
+      EXPECT_LE(std::abs(e.tip_error), 1e-9) << G << ", " << tip;
+      EXPECT_NEAR(e.decay_rate, 0.25, 1e-9) << G << ", " << tip;
+      SegmentSpec fixed = s;
+      fixed.controller.linearise = Linearisation::none;
+      const LoopEquilibrium f = loop_equilibrium(ClosedLoop(fixed));
+      EXPECT_TRUE(!f.ok() || std::abs(f.tip_error) > 1e-2) << G << ", " << tip << ": " << f.tip_error;
+    }
+  }
+  // Gravity's linearised moment is carried as a foundation of c sin q: a segment without one is refused.
+  SegmentSpec none = weighted(linearised(0.05, SpaceScheme::spectral, 24), 0.3);
+  none.plant.c = 0.0;
+  try {
+    (void)ClosedLoop(none);
+    FAIL() << "accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "plant.c");
+  }
 }
 
 // The exported controller's check on the sine-Gordon plant: on the plant linearised about the

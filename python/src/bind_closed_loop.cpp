@@ -109,7 +109,8 @@ void bind_set_point(py::module_& m) {
   bind_result<LoopEquilibrium>(m, "LoopEquilibrium", D("LoopEquilibrium"));
   bind_result<SetPointRow>(m, "SetPointRow", D("SetPointRow"));
   bind_result<SetPointStudy>(m, "SetPointStudy", D("SetPointStudy"));
-  def(m, "segment_weight", [](const SegmentSpec& s) { return segment_weight(s); }, py::arg("spec"),
+  def(
+      m, "segment_weight", [](const SegmentSpec& s) { return segment_weight(s); }, py::arg("spec"),
       "the gravity spec's nonlinear plants carry (rod.gravity on the sine_gordon and rod models; none on the "
       "linear one), as nonlinear_equilibrium takes it");
   def(m, "loop_equilibrium", [](const ClosedLoop& c) {

@@ -134,14 +134,18 @@ void bind_equilibrium(py::module_& m) {
           },
           py::arg("s"), "q_r(s) (number or array), by cubic Hermite interpolation of the tabulation");
   py::class_<SegmentWeight>(m, "SegmentWeight", D("SegmentWeight"))
-      .def(py::init([](double per_inertia, double angle) { return SegmentWeight{per_inertia, angle}; }),
+      .def(py::init([](double per_inertia, double angle) {
+             return SegmentWeight{per_inertia, angle};
+           }),
            py::arg("per_inertia") = 0.0, py::arg("angle") = SegmentWeight{}.angle)
       .def_readwrite("per_inertia", &SegmentWeight::per_inertia, "rho_A g / I_rho (1/(m s^2); 0: no gravity)")
-      .def_readwrite("angle", &SegmentWeight::angle, "gravity's direction from the straight segment's axis (rad)")
+      .def_readwrite("angle", &SegmentWeight::angle,
+                     "gravity's direction from the straight segment's axis (rad)")
       .def("beyond", &SegmentWeight::beyond, py::arg("s"), py::arg("l"), py::arg("taper") = Taper{},
            "G(s) = per_inertia * integral_s^l i: the weight beyond s over the reference rotary inertia")
       .def("__repr__", [](const SegmentWeight& w) {
-        return "SegmentWeight(per_inertia=" + format_number(w.per_inertia) + ", angle=" + format_number(w.angle) + ")";
+        return "SegmentWeight(per_inertia=" + format_number(w.per_inertia) +
+               ", angle=" + format_number(w.angle) + ")";
       });
   def(
       m, "nonlinear_equilibrium",

@@ -34,3 +34,25 @@ def test_beyond_the_folds_and_out_of_reach():
         ha.nonlinear_equilibrium(p, float("nan"))
     with pytest.raises(ValueError, match="scan"):
         ha.nonlinear_equilibrium(p, 0.1, options=ha.EquilibriumOptions(scan=2))
+
+
+def test_gravitys_moment_balances_about_the_pin():
+    """With the weight: a q'(l) = -c y(l) - w int (l - s) sin(phi - q) ds (the moments about the pin of
+    the tip's compression and of the weight), by Simpson's rule on the tabulated shape; the weight
+    a spec's sine-Gordon plant carries is the rod's rho_A g / I_rho."""
+    spec = ha.load_config(None, ["plant.model=sine_gordon", "rod.gravity=300", "rod.gravity_angle=-1.2"]).segment
+    w = ha.segment_weight(spec)
+    rod = ha.rod_parameters(spec.plant, spec.rod)
+    assert w.per_inertia == pytest.approx(rod.rho_A * rod.gravity / rod.I_rho, rel=1e-15)
+    assert w.angle == -1.2 and w.beyond(0.25, 1.0) == pytest.approx(0.75 * w.per_inertia, rel=1e-15)
+    p = spec.plant
+    e = ha.nonlinear_equilibrium(p, 0.04, weight=w)
+    assert e.ok and e.principal
+    s, q = np.array(e.s), np.array(e.q)
+    h = s[1] - s[0]
+    simpson = lambda f: h / 3 * (f[0] + f[-1] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum())
+    weight = simpson((p.l - s) * np.sin(w.angle - q))
+    assert p.a * e.q_s[-1] == pytest.approx(-p.c * simpson(np.sin(q)) - w.per_inertia * weight, abs=1e-8)
+    assert ha.nonlinear_equilibrium(p, 0.04).base_angle != pytest.approx(e.base_angle, abs=1e-3)
+    with pytest.raises(ValueError, match="rod.gravity"):
+        ha.nonlinear_equilibrium(p, 0.04, weight=ha.SegmentWeight(-1.0))

@@ -409,7 +409,9 @@ struct RodModel {
               "GA l^2 / EI = EA l^2 / EI: shear and extension against bending (infinite in the design model)"),
         field("elements", &S::elements, Range::count(2, 100000), "", "the rod's elements"),
         field("substeps", &S::substeps, Range::count(1, 10000), "", "rod steps per time step"),
-        field("gravity", &S::gravity, Range::nonnegative(), "m/s^2", "gravity's magnitude (on the rod, and on the sine-Gordon plant and a linearised design as its weight's moment)"),
+        field("gravity", &S::gravity, Range::nonnegative(), "m/s^2",
+              "gravity's magnitude (on the rod, and on the sine-Gordon plant and a linearised design as its "
+              "weight's moment)"),
         field("gravity_angle", &S::gravity_angle, Range::finite(), "rad",
               "gravity's direction from the straight rod's axis (-pi/2: down, the rod horizontal)"),
         field("actuator", &S::actuator, "", "the torque as a tip couple, or as two cables' tensions"),

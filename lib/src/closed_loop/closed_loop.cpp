@@ -61,9 +61,10 @@ void SegmentSpec::validate(const std::string& prefix) const {
                linearised = controller.linearise == Linearisation::equilibrium && reference.active;
     // Gravity's linearised moment is carried as a foundation of the load c r sin q.
     if ((sine_gordon || linearised) && plant.c == 0.0)
-      throw FieldError(name("plant.c"), "must be != 0 for rod.gravity on the " +
-                                            std::string(sine_gordon ? "sine-Gordon plant" : "linearised design") +
-                                            " (gravity's linearised moment is a foundation of c sin q), got 0");
+      throw FieldError(name("plant.c"),
+                       "must be != 0 for rod.gravity on the " +
+                           std::string(sine_gordon ? "sine-Gordon plant" : "linearised design") +
+                           " (gravity's linearised moment is a foundation of c sin q), got 0");
     if (sine_gordon && true_plant && true_plant->c == 0.0)
       throw FieldError(name("true_plant.c"), "must be != 0 for rod.gravity on the sine-Gordon plant, got 0");
   }
@@ -107,9 +108,10 @@ ClosedLoop::ClosedLoop(const SegmentSpec& spec) : spec_(spec) {
     const SegmentWeight g = segment_weight(spec_);
     for (int j = 0; j < nodes(); ++j) {
       const double s = grid_.s[j], q = qr_(j), l = spec_.plant.l;
-      bias_(L.v_hat() + j) = (spec_.plant.c * spec_.taper.r(s, l) * (std::sin(q) - q * std::cos(q)) +
-                              g.beyond(s, l, spec_.taper) * (std::sin(g.angle - q) + q * std::cos(g.angle - q))) /
-                             spec_.taper.i(s, l);
+      bias_(L.v_hat() + j) =
+          (spec_.plant.c * spec_.taper.r(s, l) * (std::sin(q) - q * std::cos(q)) +
+           g.beyond(s, l, spec_.taper) * (std::sin(g.angle - q) + q * std::cos(g.angle - q))) /
+          spec_.taper.i(s, l);
     }
   }
   f_ = Btau_ * feedback_.tau0 + bias_;
@@ -184,7 +186,8 @@ namespace {
 
 // The foundation that carries a linearised load: r cos q_r - G cos(phi - q_r) / c (c != 0 when G is
 // there: SegmentSpec::validate).
-std::function<double(double)> linearised_foundation(const SegmentSpec& spec, std::function<double(double)> q) {
+std::function<double(double)> linearised_foundation(const SegmentSpec& spec,
+                                                    std::function<double(double)> q) {
   const double l = spec.plant.l, c = spec.plant.c;
   const SegmentWeight g = segment_weight(spec);
   if (!g.active()) return [base = spec.taper, q, l](double s) { return base.r(s, l) * std::cos(q(s)); };
@@ -303,8 +306,8 @@ void ClosedLoop::build_load(const PlantCoefficients& truth) {
   if (shape_ || g.active()) {
     SegmentSpec truth_spec = spec_;
     truth_spec.plant.c = truth.c;
-    truth_taper_.foundation_fn =
-        linearised_foundation(truth_spec, shape_ ? shape_ : std::function<double(double)>([](double) { return 0.0; }));
+    truth_taper_.foundation_fn = linearised_foundation(
+        truth_spec, shape_ ? shape_ : std::function<double(double)>([](double) { return 0.0; }));
   }
   load_weight_.resize(n);
   load_cos_.resize(n);

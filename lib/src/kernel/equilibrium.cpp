@@ -18,7 +18,8 @@ double SegmentWeight::beyond(double s, double l, const Taper& taper) const {
   if (taper.is_uniform()) return per_inertia * (l - s);
   static const QuadratureRule rule = gauss_legendre(32, 0.0, 1.0);
   double sum = 0.0;
-  for (std::size_t k = 0; k < rule.nodes.size(); ++k) sum += rule.weights[k] * taper.i(s + (l - s) * rule.nodes[k], l);
+  for (std::size_t k = 0; k < rule.nodes.size(); ++k)
+    sum += rule.weights[k] * taper.i(s + (l - s) * rule.nodes[k], l);
   return per_inertia * (l - s) * sum;
 }
 
@@ -135,6 +136,29 @@ void polish(const Pendulum& pendulum, const PlantCoefficients& plant, double tol
   }
 }
 
+void validate_weight(const SegmentWeight& w) {
+  if (!(w.per_inertia >= 0.0) || !std::isfinite(w.per_inertia))
+    throw FieldError("rod.gravity",
+                     "must give a finite weight >= 0, got rho_A g / I_rho = " + format_number(w.per_inertia));
+  require_finite("rod.gravity_angle", w.angle);
+}
+
+// The outcome: inaccurate above the tolerance, else success (saying when beyond the principal branch).
+void conclude(NonlinearEquilibrium& out, double tolerance) {
+  if (!(out.error <= tolerance)) {
+    out.status = Status::inaccurate;
+    out.message = "the equilibrium's tip error estimate " + format_number(out.error) +
+                  " is above equilibrium.tolerance = " + format_number(tolerance) + " at " +
+                  std::to_string(out.steps) + " steps";
+    return;
+  }
+  out.status = Status::success;
+  if (!out.principal)
+    out.message = "reference.tip_angle = " + format_number(out.tip_angle) +
+                  " is beyond the principal branch's folds [" + format_number(out.reachable_low) + ", " +
+                  format_number(out.reachable_high) + "]: the least-torque branch is used";
+}
+
 }  // namespace
 
 double NonlinearEquilibrium::shape(double at) const {
@@ -146,16 +170,14 @@ double NonlinearEquilibrium::shape(double at) const {
          (t3 - t2) * h * q_s[j];
 }
 
-NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, double tip_angle, const Taper& taper,
-                                           const EquilibriumOptions& o, const SegmentWeight& weight) {
+NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, double tip_angle,
+                                           const Taper& taper, const EquilibriumOptions& o,
+                                           const SegmentWeight& weight) {
   plant.validate("plant");
   taper.validate("taper");
   o.validate("equilibrium");
   require_finite("reference.tip_angle", tip_angle);
-  if (!(weight.per_inertia >= 0.0) || !std::isfinite(weight.per_inertia))
-    throw FieldError("rod.gravity", "must give a finite weight >= 0, got rho_A g / I_rho = " +
-                                        format_number(weight.per_inertia));
-  require_finite("rod.gravity_angle", weight.angle);
+  validate_weight(weight);
   NonlinearEquilibrium out;
   out.tip_angle = tip_angle;
   const Pendulum pendulum(plant, taper, weight);
@@ -217,17 +239,7 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
   // The shape at `samples` points: the steps raised to a multiple of the intervals.
   const int intervals = o.samples - 1, every = std::max(1, (out.steps + intervals - 1) / intervals);
   pendulum.shoot(out.base_angle, every * intervals, &out, every);
-  if (!(out.error <= o.tolerance)) {
-    out.status = Status::inaccurate;
-    out.message = "the equilibrium's tip error estimate " + format_number(out.error) + " is above equilibrium.tolerance = " +
-                  format_number(o.tolerance) + " at " + std::to_string(out.steps) + " steps";
-    return out;
-  }
-  out.status = Status::success;
-  if (!out.principal)
-    out.message = "reference.tip_angle = " + format_number(tip_angle) + " is beyond the principal branch's folds [" +
-                  format_number(out.reachable_low) + ", " + format_number(out.reachable_high) +
-                  "]: the least-torque branch is used";
+  conclude(out, o.tolerance);
   return out;
 }
 

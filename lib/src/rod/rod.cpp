@@ -32,7 +32,6 @@ T sinc(T x) {
 
 }  // namespace
 
-
 namespace {
 // A profile's value at s: 1 when empty; a FieldError naming it where it is not positive and finite.
 double profile(const std::function<double(double)>& f, const char* name, double s) {

@@ -27,9 +27,11 @@ Eigen::VectorXd prestressed(const RodParameters& p, const RodSections& sec, cons
   }
   for (int e = 0; e < N; ++e) {
     const double t = u(Rod::angle_index(e)), c = std::cos(t), s = std::sin(t);
-    const Eigen::Vector2d tangent(c, s), normal(-s, c), ne = force.row(e).transpose() - compression(e) * tangent;
+    const Eigen::Vector2d tangent(c, s), normal(-s, c),
+        ne = force.row(e).transpose() - compression(e) * tangent;
     const double nu1 = 1.0 + tangent.dot(ne) / sec.EA(e), nu2 = normal.dot(ne) / sec.GA(e);
-    out.segment<2>(Rod::x_index(e + 1)) = out.segment<2>(Rod::x_index(e)) + h * (nu1 * tangent + nu2 * normal);
+    out.segment<2>(Rod::x_index(e + 1)) =
+        out.segment<2>(Rod::x_index(e)) + h * (nu1 * tangent + nu2 * normal);
   }
   return out;
 }

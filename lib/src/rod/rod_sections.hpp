@@ -13,8 +13,8 @@ struct RodSections {
   Eigen::VectorXd EA, GA;   // at the elements' middles
   Eigen::VectorXd EI;       // at the nodes: 0 the clamped base's half element (at h/4), N the tip's (l - h/4)
   Eigen::VectorXd damping;  // of each entry of u
-  Eigen::VectorXd dead;     // the dead loads' generalised forces (gravity, the distributed load, the tip load)
-  bool loaded = false;       // any dead load at all
+  Eigen::VectorXd dead;  // the dead loads' generalised forces (gravity, the distributed load, the tip load)
+  bool loaded = false;   // any dead load at all
   std::vector<int> anchors;  // each segment's last element, from the base
   double stiffest = 0.0, softest_axial = 0.0, softest_bending = 0.0;
 };
