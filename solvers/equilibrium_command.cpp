@@ -77,6 +77,7 @@ CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   j["equilibrium"] = members_json(e, {"tip_angle", "base_angle", "torque", "error", "principal", "reachable_low",
                                       "reachable_high", "steps", "branches"});
   if (linear.ok()) j["linear_reference"] = members_json(linear);
+  if (weight.active()) j["weight"] = members_json(weight);
   j["config"] = to_json(sc.resolved);
   CommandResult r;
   r.exit_code = e.ok() ? kExitOk : kExitNumericalFailure;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -151,6 +152,46 @@ TEST(CliEquilibrium, TheSetPointsEquilibriumBesideTheLinearReference) {
   CliRun beyond = run("equilibrium");
   ASSERT_EQ(beyond.code, 0) << beyond.err;
   EXPECT_NE(beyond.out.find("beyond the principal one's folds"), std::string::npos) << beyond.out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliEquilibrium, TheWeightOfTheSineGordonPlantBendsTheEquilibrium) {
+  // rod.gravity on the sine-Gordon plant (rho_A g / I_rho = mass_ratio g / l^2 = 0.3 across the
+  // segment): the written shape balances the moments about the pin, a q'(l) = -c int sin q -
+  // w int (l - s) sin(phi - q) ds (Simpson's rule on the 129 rows), and the weightless one does not.
+  const auto dir =
+      std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_equilibrium_weight");
+  std::filesystem::remove_all(dir);
+  CliRun r =
+      run("equilibrium --json --set plant.model=sine_gordon --set rod.gravity=300 "
+          "--set reference.tip_angle=0.05 --out " +
+          dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double w = j["weight"]["per_inertia"].get<double>(), phi = j["weight"]["angle"].get<double>();
+  EXPECT_NEAR(w, 0.3, 1e-15);
+  std::stringstream csv(slurp((dir / "equilibrium.csv").string()));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<double> s, q, qs;
+  for (double a, b, c, d;
+       std::getline(csv, line) && std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &a, &b, &c, &d) == 4;)
+    s.push_back(a), q.push_back(b), qs.push_back(c);
+  ASSERT_EQ(s.size(), 129U);
+  const auto simpson = [&](const auto& f) {
+    double sum = f(0) + f(128);
+    for (int k = 1; k < 128; ++k) sum += (k % 2 ? 4.0 : 2.0) * f(k);
+    return sum * (s[1] - s[0]) / 3.0;
+  };
+  const auto balance = [&](double weight) {
+    return qs.back() + 3.0 * simpson([&](int k) { return std::sin(q[k]); }) +
+           weight * simpson([&](int k) { return (1.0 - s[k]) * std::sin(phi - q[k]); });
+  };
+  EXPECT_NEAR(balance(w), 0.0, 1e-8);
+  EXPECT_GT(std::abs(balance(0.0)), 1e-3);
+  CliRun text =
+      run("equilibrium --set plant.model=sine_gordon --set rod.gravity=300 --set reference.tip_angle=0.05");
+  EXPECT_NE(text.out.find("and gravity's moment"), std::string::npos) << text.out;
   std::filesystem::remove_all(dir);
 }
 

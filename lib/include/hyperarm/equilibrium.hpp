@@ -76,6 +76,13 @@ struct SegmentWeight {
   [[nodiscard]] double beyond(double s, double l, const Taper& taper) const;
   /// Whether there is any.
   [[nodiscard]] bool active() const { return per_inertia != 0.0; }
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = SegmentWeight;
+    return std::tuple{
+        member("per_inertia", &R::per_inertia, "1/(m s^2)", "rho_A g / I_rho (0: no gravity)"),
+        member("angle", &R::angle, "rad", "gravity's direction from the straight segment's axis")};
+  }
 };
 
 /// One equilibrium through the set point: its base angle and holding torque.
