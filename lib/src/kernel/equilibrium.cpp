@@ -38,12 +38,21 @@ class Pendulum {
 
   // The shot over n steps; with `out`, (s, q, q') at every `every`-th step.
   Shot shoot(double q0, int n, NonlinearEquilibrium* out = nullptr, int every = 1) const {
-    const double l = p_.l, h = l / n;
+    return g_.active() ? shoot_with<true>(q0, n, out, every) : shoot_with<false>(q0, n, out, every);
+  }
+  // The tip's Richardson estimate at n steps (the n and 2n shots differ by 15 times the error of
+  // the finer at fourth order).
+  double estimate(double q0, int n) const { return std::abs(shoot(q0, n).tip - shoot(q0, 2 * n).tip) / 15.0; }
+
+ private:
+  template <bool Weighted>
+  Shot shoot_with(double q0, int n, NonlinearEquilibrium* out, int every) const {
+    const double l = p_.l, h = l / n, k = k_, a = p_.a, phi = g_.angle;
     double q = q0, w = 0.0;
     const auto f = [&](double s, double qq, double ww, double& dq, double& dw) {
       dq = ww / e(s);
-      dw = -k_ * r(s) * std::sin(qq);
-      if (g_.active()) dw -= g_.beyond(s, p_.l, t_) / p_.a * std::sin(g_.angle - qq);
+      dw = -k * r(s) * std::sin(qq);
+      if constexpr (Weighted) dw -= g_.beyond(s, l, t_) / a * std::sin(phi - qq);
     };
     if (out) out->s = {0.0}, out->q = {q}, out->q_s = {0.0};
     for (int i = 0; i < n; ++i) {
@@ -63,11 +72,6 @@ class Pendulum {
     }
     return {q, w};
   }
-  // The tip's Richardson estimate at n steps (the n and 2n shots differ by 15 times the error of
-  // the finer at fourth order).
-  double estimate(double q0, int n) const { return std::abs(shoot(q0, n).tip - shoot(q0, 2 * n).tip) / 15.0; }
-
- private:
   double e(double s) const { return uniform_ ? 1.0 : t_.e(s, p_.l); }
   double r(double s) const { return uniform_ ? 1.0 : t_.r(s, p_.l); }
   const PlantCoefficients& p_;
