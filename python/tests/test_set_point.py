@@ -85,3 +85,23 @@ def test_the_export_check_runs_the_controller_on_the_nonlinear_plant():
         assert (abs(check.nonlinear_tip_error) > 4e-3) == (not passes)
         if not passes:
             assert "off the set point 0.05" in check.shortfall
+
+
+def test_the_exported_controller_holds_its_set_point_against_gravity():
+    """The weighted sine-Gordon plant (rod.gravity across the segment, rho_A g l^3 / EI = 0.3): the
+    controller exported from the design linearised about the weighted equilibrium ends at its set
+    point on that plant (the check passes, 60 s: the default initial shape is far from the weighted
+    equilibrium and swings the tip through 1 rad, and at 30 s the transient is still 8e-4 rad); the
+    fixed design's ends far off (its steady error, 0.086 rad by Newton on the loop)."""
+    for how, passes in (("equilibrium", True), ("none", False)):
+        spec = ha.load_config(None, ["simulation.N=32", "plant.model=sine_gordon", "reference.tip_angle=0.05",
+                                     "rod.gravity=300", "controller.linearise=" + how]).segment
+        assert ha.segment_weight(spec).per_inertia == pytest.approx(0.3, rel=1e-14)
+        loop = ha.ClosedLoop(spec)
+        check = ha.check_controller(loop, ha.export_controller(loop, sample_period=1e-3), 60.0)
+        assert check.ok, check.message
+        assert check.passed == passes, check.shortfall
+        if passes:
+            assert abs(check.nonlinear_tip_error) < 1e-4
+        else:
+            assert abs(check.nonlinear_tip_error) > 1e-2
