@@ -35,13 +35,14 @@ def test_builtin_law_through_the_env_is_simulate():
         assert np.max(np.abs(np.array(torques) - sim.tau[1:101])) <= 1e-12 * max(1.0, np.max(np.abs(sim.tau)))
 
 
-def test_the_env_on_the_sine_gordon_plant():
-    """On the sine-Gordon plant with the design linearised about the 0.05 rad set point, the
-    baseline policy through the env reproduces simulate() of that loop, and a vector env of such
-    arms steps as the single envs do."""
+@pytest.mark.parametrize("gravity", ["0", "300"])
+def test_the_env_on_the_sine_gordon_plant(gravity):
+    """On the sine-Gordon plant (weightless, and hanging across gravity) with the design linearised
+    about the 0.05 rad set point, the baseline policy through the env reproduces simulate() of that
+    loop, and a vector env of such arms steps as the single envs do."""
     T = 0.02
     sets = ("sensors.sample_period=%g" % T, "plant.model=sine_gordon", "controller.linearise=equilibrium",
-            "reference.tip_angle=0.05")
+            "reference.tip_angle=0.05", "rod.gravity=" + gravity)
     sc = scenario(*sets)
     sim = ha.simulate(ha.ClosedLoop(sc.segment), t_end=2.0, dt=T, scheme="crank_nicolson", output_interval=T)
     assert sim.success, sim.message
