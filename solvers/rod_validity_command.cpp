@@ -80,6 +80,9 @@ std::string text(const std::vector<Design>& designs, const RodValidityOptions& o
                  const std::string& note) {
   std::ostringstream t;
   const auto value = [](double v) { return std::isnan(v) ? std::string("none") : fmt_g(v, 3); };
+  const auto lost = [](double v) {
+    return std::isnan(v) ? std::string("never lost") : "lost from " + fmt_g(v, 3) + " rad";
+  };
   t << "hyperarm rod-validity: " << o.elements << " elements, dt = " << fmt_g(o.dt)
     << " s, t_end = " << fmt_g(o.t_end)
     << " s; a design keeps its promise where its decay rate is >= " << fmt_g(o.keep)
@@ -87,9 +90,9 @@ std::string text(const std::vector<Design>& designs, const RodValidityOptions& o
   for (const Design& d : designs) {
     const RodValidity& v = d.study;
     t << "  " << d.name << ": linear decay " << fmt_g(v.linear_decay_rate, 4) << "/s; kept up to amplitude "
-      << value(v.amplitude_kept) << " rad, lost from " << value(v.amplitude_lost)
-      << " rad; kept up to mass ratio " << value(v.mass_ratio_kept) << ", gravity rho_A g l^3/EI "
-      << value(v.gravity_kept) << " (" << fmt_g(v.wall_time_s, 3) << " s)\n";
+      << value(v.amplitude_kept) << " rad, " << lost(v.amplitude_lost) << "; kept up to mass ratio "
+      << value(v.mass_ratio_kept) << ", gravity rho_A g l^3/EI " << value(v.gravity_kept) << " ("
+      << fmt_g(v.wall_time_s, 3) << " s)\n";
   }
   t << "  wrote " << out
     << "/{summary.json,validity_amplitude.csv,validity_mass_ratio.csv,validity_gravity.csv,"
