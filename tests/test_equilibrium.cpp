@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "hyperarm/convergence.hpp"
 #include "hyperarm/equilibrium.hpp"
@@ -152,11 +153,16 @@ TEST(Equilibrium, GravitysMomentAtSmallWeightIsTheClosedForm) {
 // The rod's own statics (rod.hpp: a geometrically exact rod, its weight a dead load per length, its
 // compression the tip's dead load P = c I_rho) under the equilibrium's holding torque, from the
 // equilibrium's shape: the rod's tip is the set point to O(h^2) (order 2 in the elements), on the
-// same branch, for the default segment hanging across gravity at two weights and two set points.
+// same branch, for the default segment hanging across gravity at two weights and two set points, and
+// for a cone (radius ratio 1/2: EI, I_rho and the mass per length varying 16-fold, the compression
+// 4-fold; the weight beyond s is then w * integral_s^l i).
 TEST(Equilibrium, WithGravityIsTheRodsStaticsAtSecondOrder) {
   const PlantCoefficients p{};
-  for (double G : {0.1, 0.3}) {  // rho_A g l^3 / EI
-    for (double target : {0.02, 0.05}) {
+  const Taper cone{.law = TaperLaw::cone, .radius_ratio = 0.5};
+  for (const auto& [G, target, taper] : {std::tuple{0.1, 0.02, Taper{}}, std::tuple{0.1, 0.05, Taper{}},
+                                         std::tuple{0.3, 0.02, Taper{}}, std::tuple{0.3, 0.05, Taper{}},
+                                         std::tuple{0.3, 0.05, cone}}) {  // G = rho_A g l^3 / EI
+    {
       ConvergenceStudy study("rod's tip against the equilibrium's, G = " + std::to_string(G));
       for (int N : {40, 80, 160}) {
         RodModel m;
@@ -164,9 +170,9 @@ TEST(Equilibrium, WithGravityIsTheRodsStaticsAtSecondOrder) {
         m.stiffness = 1e6;  // shear and extension at 1e-6 of the bending's compliance: below the h^2 studied
         const RodParameters unweighted = rod_parameters(p, m);
         m.gravity = G * unweighted.EI / (unweighted.rho_A * std::pow(p.l, 3));
-        const RodParameters rp = rod_parameters(p, m);
+        const RodParameters rp = rod_parameters(p, m, taper);
         const SegmentWeight weight{rp.rho_A * rp.gravity / rp.I_rho, m.gravity_angle};
-        const NonlinearEquilibrium e = nonlinear_equilibrium(p, target, {}, {}, weight);
+        const NonlinearEquilibrium e = nonlinear_equilibrium(p, target, taper, {}, weight);
         ASSERT_TRUE(e.ok() && e.principal) << e.message;
         const Rod rod(rp);
         RodState x = rod.from_angles([&e](double s) { return e.shape(s); });

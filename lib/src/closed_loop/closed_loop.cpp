@@ -311,14 +311,17 @@ void ClosedLoop::build_load(const PlantCoefficients& truth) {
   }
   load_weight_.resize(n);
   load_cos_.resize(n);
-  weight_.resize(n);
-  weight_cos_.resize(n);
+  const int weighted = g.active() ? n : 0;  // the weight's terms only where there is one
+  weight_.resize(weighted);
+  weight_cos_.resize(weighted);
   weight_angle_ = g.angle;
   for (int j = 0; j < n; ++j) {
     const double s = grid_.s[j];
     load_weight_(j) = truth.c * spec_.taper.r(s, l) / spec_.taper.i(s, l);
     load_cos_(j) = std::cos(qr_(j));
-    weight_(j) = g.beyond(s, l, spec_.taper) / spec_.taper.i(s, l);
+  }
+  for (int j = 0; j < weighted; ++j) {
+    weight_(j) = g.beyond(grid_.s[j], l, spec_.taper) / spec_.taper.i(grid_.s[j], l);
     weight_cos_(j) = std::cos(g.angle - qr_(j));
   }
 }
@@ -328,17 +331,20 @@ Eigen::VectorXd ClosedLoop::load(const Eigen::Ref<const Eigen::VectorXd>& x) con
   const StateLayout L = layout();
   for (Eigen::Index j = 0; j < load_weight_.size(); ++j) {
     const double q = x(L.q() + j);
-    out(L.v() + j) = load_weight_(j) * (std::sin(q) - load_cos_(j) * q) +
-                     weight_(j) * (std::sin(weight_angle_ - q) + weight_cos_(j) * q);
+    out(L.v() + j) = load_weight_(j) * (std::sin(q) - load_cos_(j) * q);
+  }
+  for (Eigen::Index j = 0; j < weight_.size(); ++j) {
+    const double q = x(L.q() + j);
+    out(L.v() + j) += weight_(j) * (std::sin(weight_angle_ - q) + weight_cos_(j) * q);
   }
   return out;
 }
 
 Eigen::VectorXd ClosedLoop::load_slope(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   Eigen::VectorXd out(load_weight_.size());
-  for (Eigen::Index j = 0; j < out.size(); ++j)
-    out(j) = load_weight_(j) * (std::cos(x(j)) - load_cos_(j)) -
-             weight_(j) * (std::cos(weight_angle_ - x(j)) - weight_cos_(j));
+  for (Eigen::Index j = 0; j < out.size(); ++j) out(j) = load_weight_(j) * (std::cos(x(j)) - load_cos_(j));
+  for (Eigen::Index j = 0; j < weight_.size(); ++j)
+    out(j) -= weight_(j) * (std::cos(weight_angle_ - x(j)) - weight_cos_(j));
   return out;
 }
 
