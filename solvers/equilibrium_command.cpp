@@ -38,13 +38,16 @@ std::string shape_csv(const NonlinearEquilibrium& e, const LinearReference& line
   return os.str();
 }
 
-std::string text(const NonlinearEquilibrium& e, const ReachableReference& linear, bool weighted,
+std::string text(const NonlinearEquilibrium& e, const ReachableReference& linear, bool weighted, bool chosen,
                  const std::string& out) {
   std::ostringstream t;
   t << "hyperarm equilibrium: the tip at " << fmt_g(e.tip_angle) << " rad under the load c sin q"
     << (weighted ? " and gravity's moment" : "") << "\n";
   if (e.ok())
-    t << "  " << (e.principal ? "principal branch" : "least-torque branch (beyond the principal one's folds)")
+    t << "  "
+      << (e.principal ? "principal branch"
+          : chosen    ? "the branch nearest controller.branch (beyond the principal one's folds)"
+                      : "least-torque branch (beyond the principal one's folds)")
       << ": base angle " << fmt_g(e.base_angle, 8) << " rad, torque " << fmt_g(e.torque, 8) << " (error "
       << fmt_g(e.error, 2) << " rad, " << e.steps << " steps)\n";
   else
@@ -68,7 +71,9 @@ CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   const SegmentSpec& s = sc.segment;
   const double tip = s.reference.active ? s.reference.tip_angle : 0.0;
   const SegmentWeight weight = segment_weight(s);
-  const NonlinearEquilibrium e = nonlinear_equilibrium(s.plant, tip, s.taper, sc.equilibrium, weight);
+  EquilibriumOptions options = sc.equilibrium;
+  options.near_base = s.controller.branch;  // the branch a design about it would use
+  const NonlinearEquilibrium e = nonlinear_equilibrium(s.plant, tip, s.taper, options, weight);
   const LinearReference model = linear_reference(s, tip);
   const ReachableReference& linear = model.reference;
   nlohmann::json j;
@@ -84,7 +89,7 @@ CommandResult run_equilibrium(const Scenario& sc, const std::string& out_dir) {
   if (e.ok() && !out_dir.empty())
     write_set(output_directory(out_dir), {{"equilibrium.csv", shape_csv(e, model)}}, j);
   r.json = j;
-  r.text = text(e, linear, weight.active(), e.ok() ? out_dir : "");
+  r.text = text(e, linear, weight.active(), options.near_base.has_value(), e.ok() ? out_dir : "");
   return r;
 }
 

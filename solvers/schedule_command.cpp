@@ -1,7 +1,7 @@
 // `hyperarm schedule --out DIR`: the segment ramped along a path of set points (schedule.*) by
 // designs about the equilibria at its points, interpolated between them (schedule.hpp, MATH.md §15):
 // the largest tip lag, the slow-variation rule's rate, the gains' interpolation error; schedule.csv
-// (t, set point, tip, torque) and summary.json. A ramp faster than the rule runs and is written, its
+// (t, set point, tip, torque; by the base angle, that too) and summary.json. A ramp faster than the rule runs and is written, its
 // status unverified (exit 3).
 #include <memory>
 #include <sstream>
@@ -15,12 +15,15 @@
 namespace hyperarm::cli {
 namespace {
 
-std::string run_csv(const ScheduledRun& r) {
+// By the base angle the path's parameter is a column of its own.
+std::string run_csv(const ScheduledRun& r, bool by_base) {
   std::ostringstream os;
-  os << "t,set_point,tip,tau\n";
-  for (std::size_t k = 0; k < r.t.size(); ++k)
-    os << fmt_exact(r.t[k]) << ',' << fmt_exact(r.set_point[k]) << ',' << fmt_exact(r.tip[k]) << ','
-       << fmt_exact(r.tau[k]) << "\n";
+  os << (by_base ? "t,base_angle,set_point,tip,tau\n" : "t,set_point,tip,tau\n");
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    os << fmt_exact(r.t[k]) << ',';
+    if (by_base) os << fmt_exact(r.parameter[k]) << ',';
+    os << fmt_exact(r.set_point[k]) << ',' << fmt_exact(r.tip[k]) << ',' << fmt_exact(r.tau[k]) << "\n";
+  }
   return os.str();
 }
 
@@ -34,9 +37,14 @@ CommandResult run_schedule_command(const Scenario& sc, const std::string& out_di
   j["config"] = to_json(sc.resolved);
   const bool ran = r.ok() || r.status == Status::unverified;
   std::ostringstream t;
-  t << "hyperarm schedule: " << sc.schedule.tips.size() << " designs from " << fmt_g(sc.schedule.tips.front())
-    << " to " << fmt_g(sc.schedule.tips.back()) << " rad at " << fmt_g(sc.schedule.rate) << " rad/s (plant "
-    << to_string(sc.segment.rod.model) << ")\n";
+  const std::vector<double>& points = sc.schedule.points();
+  const bool by_base = sc.schedule.by_base_angle();
+  t << "hyperarm schedule: " << points.size() << " designs from " << (by_base ? "the base angle " : "")
+    << fmt_g(points.front()) << " to " << fmt_g(points.back()) << " rad at " << fmt_g(sc.schedule.rate)
+    << " rad/s (plant " << to_string(sc.segment.rod.model) << ")\n";
+  if (by_base && !r.set_point.empty())
+    t << "  the tip's set point from " << fmt_g(r.set_point.front(), 4) << " to "
+      << fmt_g(r.set_point.back(), 4) << " rad\n";
   if (ran)
     t << "  largest tip lag " << fmt_g(r.max_lag, 3) << " rad (allowed " << fmt_g(sc.schedule.lag) << "), final tip error "
       << fmt_g(r.final_tip_error, 2) << " rad; the rule's rate " << fmt_g(r.rule_rate, 3) << " rad/s (sensitivity "
@@ -46,7 +54,7 @@ CommandResult run_schedule_command(const Scenario& sc, const std::string& out_di
       << fmt_g(sc.simulation.t_end) << " s, before the last set point\n";
   if (!r.ok()) t << "  " << to_string(r.status) << ": " << r.message << "\n";
   if (ran) {
-    write_set(output_directory(out_dir), {{"schedule.csv", run_csv(r)}}, j);
+    write_set(output_directory(out_dir), {{"schedule.csv", run_csv(r, by_base)}}, j);
     t << "  wrote " << out_dir << "/{summary.json,schedule.csv}\n";
   }
   CommandResult c;

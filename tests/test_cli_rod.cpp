@@ -202,6 +202,20 @@ TEST(CliEquilibrium, AnUnreachableSetPointAndBadKeysAreRefused) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE((r.out + r.err).find("reference.tip_angle = 4 has no equilibrium"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  // controller.branch picks the branch a design would use (the elliptic closed form's tip from it
+  // is checked in tests/test_equilibrium.cpp); without linearise = equilibrium it is refused.
+  CliRun branch =
+      run("equilibrium --json --set controller.linearise=equilibrium --set reference.tip_angle=0.05"
+          " --set controller.branch=1.3");
+  ASSERT_EQ(branch.code, 0) << branch.err;
+  const auto chosen = nlohmann::json::parse(branch.out)["equilibrium"];
+  EXPECT_FALSE(chosen["principal"].get<bool>());
+  for (const auto& b : chosen["branches"])  // the nearest of the branches through 0.05 rad
+    EXPECT_LE(std::abs(chosen["base_angle"].get<double>() - 1.3),
+              std::abs(b["base_angle"].get<double>() - 1.3));
+  CliRun alone = run("equilibrium --set controller.branch=1.3");
+  EXPECT_EQ(alone.code, 2);
+  EXPECT_NE(alone.err.find("controller.branch"), std::string::npos) << alone.err;
   CliRun bad = run("equilibrium --set equilibrium.scan=2");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("equilibrium.scan must be"), std::string::npos) << bad.err;
@@ -323,6 +337,21 @@ TEST(CliSchedule, ARampAlongThePathAndOneTooFast) {
       run("schedule --set plant.model=sine_gordon --set schedule.tips=[0,0.1] --out " + dir.string());
   EXPECT_EQ(past.code, 3);
   EXPECT_NE((past.out + past.err).find("schedule.tips[1] = 0.1"), std::string::npos) << past.out;
+  // By the base angle the default segment's path passes the fold the tips cannot: its CSV carries
+  // the base angle, its text the tip's set points.
+  CliRun by_base =
+      run("schedule --json --set plant.model=sine_gordon --set simulation.space=spectral"
+          " --set simulation.N=16 --set simulation.dt=0.05 --set simulation.t_end=1"
+          " --set schedule.base_angles=[0,-0.5,-1] --out " +
+          dir.string());
+  ASSERT_EQ(by_base.code, 0) << by_base.err << by_base.out.substr(0, 300);
+  const std::string base_csv = slurp((dir / "schedule.csv").string());
+  EXPECT_EQ(base_csv.substr(0, base_csv.find('\n')), "t,base_angle,set_point,tip,tau");
+  CliRun base_text =
+      run("schedule --set plant.model=sine_gordon --set simulation.space=spectral --set simulation.N=16"
+          " --set simulation.t_end=0.1 --set schedule.base_angles=[0,-0.5,-1] --out " +
+          dir.string());
+  EXPECT_NE(base_text.out.find("from the base angle 0 to -1 rad"), std::string::npos) << base_text.out;
   CliRun back = run("schedule --set schedule.tips=[0,0.05,0.02] --out " + dir.string());
   EXPECT_EQ(back.code, 2);
   EXPECT_NE(back.err.find("schedule.tips"), std::string::npos) << back.err;

@@ -127,6 +127,46 @@ TEST(Equilibrium, BranchesAndThePrincipalBranchsFolds) {
   }
 }
 
+// The base angle parametrises the family of equilibria through the principal branch's folds, where
+// the tip turns back: equilibrium_at_base keeps the base angle it is given, its tip and torque are the
+// pendulum's closed form from it, its shape satisfies the first integral
+// (a / 2) q'(l)^2 = c (cos q(l) - cos q(0)), and it is principal exactly between the folds' base
+// angles. options.near_base picks each branch through a set point.
+TEST(Equilibrium, AtABaseAngleFollowsTheFamilyThroughTheFold) {
+  const PlantCoefficients p{};  // the default segment: c = 3, its folds at base angles -+0.6 or so
+  const double w = std::sqrt(p.c / p.a);
+  double lo = -1.0, hi = -0.4;  // the fold's base angle: the tip's largest value on q(0) < 0
+  for (int i = 0; i < 100; ++i) {
+    const double a = lo + (hi - lo) / 3.0, b = hi - (hi - lo) / 3.0;
+    (pendulum(a, w, p.l).first < pendulum(b, w, p.l).first ? lo : hi) =
+        (pendulum(a, w, p.l).first < pendulum(b, w, p.l).first ? a : b);
+  }
+  const double fold = 0.5 * (lo + hi);
+  for (double base : {-0.3, fold + 0.02, fold - 0.02, -1.5, 1.0, 2.27}) {
+    const NonlinearEquilibrium e = equilibrium_at_base(p, base);
+    ASSERT_TRUE(e.ok()) << base << ": " << e.message;
+    EXPECT_NEAR(e.base_angle, base, 1e-9);
+    const auto [tip, slope] = pendulum(base, w, p.l);
+    EXPECT_NEAR(e.tip_angle, tip, 1e-9) << base;
+    EXPECT_NEAR(e.torque, slope / p.d, 1e-9) << base;
+    EXPECT_NEAR(0.5 * p.a * std::pow(e.q_s.back(), 2), p.c * (std::cos(e.q.back()) - std::cos(e.q.front())),
+                1e-9)
+        << base;
+    EXPECT_EQ(e.principal, std::abs(base) < std::abs(fold)) << base;
+  }
+  const NonlinearEquilibrium all = nonlinear_equilibrium(p, 0.05);
+  ASSERT_TRUE(all.ok()) << all.message;
+  for (const EquilibriumBranch& b : all.branches) {
+    const NonlinearEquilibrium e = nonlinear_equilibrium(p, 0.05, {}, {.near_base = b.base_angle + 0.01});
+    ASSERT_TRUE(e.ok()) << e.message;
+    EXPECT_NEAR(e.base_angle, b.base_angle, 1e-9);
+    EXPECT_EQ(e.principal, b.principal);
+    if (!e.principal)
+      EXPECT_NE(e.message.find("the branch nearest the base angle"), std::string::npos) << e.message;
+  }
+  EXPECT_THROW((void)equilibrium_at_base(p, std::nan("")), FieldError);
+}
+
 // Without the foundation (c = 0) the weight alone bends the segment: a q'' = -G(s) sin(phi - q), G =
 // w (l - s). To first order in w about the constant q0, q(l) = q0 - (w l^3 / 3a) sin(phi - q0) and
 // tau = -(w l^2 / 2 a d) sin(phi - q0) (the weight w l at the arm l / 2 about the pin): the shooting's

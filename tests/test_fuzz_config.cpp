@@ -131,7 +131,7 @@ void expect_round_trip(const Scenario& sc, const std::string& input) {
       else
         EXPECT_TRUE(it->second == v) << k << " changed in\n" << text << "from\n" << input;
     }
-    EXPECT_EQ(back.resolved.size(), sc.resolved.size()) << text;
+    EXPECT_EQ(back.resolved.size(), sc.resolved.size()) << text << "from\n" << input;
   } catch (const std::exception& e) {
     ADD_FAILURE() << "the written config is refused: " << e.what() << "\n" << text << "from\n" << input;
   }

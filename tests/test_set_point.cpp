@@ -3,6 +3,7 @@
 // small set points, the closed loop's steady state on the nonlinear plant, and the refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -191,14 +192,68 @@ TEST(LinearisedDesign, HoldsItsSetPointAgainstGravity) {
       EXPECT_TRUE(!f.ok() || std::abs(f.tip_error) > 1e-2) << G << ", " << tip << ": " << f.tip_error;
     }
   }
-  // Gravity's linearised moment is carried as a foundation of c sin q: a segment without one is refused.
-  SegmentSpec none = weighted(linearised(0.05, SpaceScheme::spectral, 24), 0.3);
-  none.plant.c = 0.0;
+}
+
+// A segment with its weight alone (c = 0, no axial load): gravity's linearised moment is the design's
+// whole reaction (Taper::reaction_fn), so the design about the weighted equilibrium is proven and
+// holds its set point on the weighted sine-Gordon plant, where the fixed design misses it.
+TEST(LinearisedDesign, HoldsTheWeightOfASegmentWithoutAxialLoad) {
+  for (double G : {0.3, 1.0}) {
+    SegmentSpec s = weighted(linearised(0.05, SpaceScheme::spectral, 24), G);
+    s.plant.c = 0.0;
+    s.observer_options.kernel.degree = 24;
+    const ClosedLoop loop(s);
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    ASSERT_NE(loop.equilibrium(), nullptr);
+    const double s0 = 0.0, l = s.plant.l;
+    EXPECT_NEAR(loop.design_taper().reaction(0.0, s0, l),
+                -segment_weight(s).beyond(s0, l, s.taper) *
+                    std::cos(segment_weight(s).angle - loop.equilibrium()->shape(s0)),
+                1e-14);
+    const auto observer_target = target_spectrum(s.plant.a, s.plant.b, s.observer.cbar, s.plant.l, 8);
+    EXPECT_LE(slow_mode_error(error_spectrum(loop), observer_target, 10.0), 1e-10) << G;
+    EXPECT_LE(slow_mode_error(closed_loop_spectrum(loop).eigenvalues, closed_loop_target(s, 8), 10.0), 1e-10)
+        << G;
+    const LoopEquilibrium e = loop_equilibrium(loop);
+    ASSERT_TRUE(e.ok()) << e.message;
+    EXPECT_LE(std::abs(e.tip_error), 1e-9) << G;
+    EXPECT_NEAR(e.decay_rate, 0.25, 1e-9) << G;
+    SegmentSpec fixed = s;
+    fixed.controller.linearise = Linearisation::none;
+    const LoopEquilibrium f = loop_equilibrium(ClosedLoop(fixed));
+    EXPECT_TRUE(!f.ok() || std::abs(f.tip_error) > 1e-2) << G << ": " << f.tip_error;
+  }
+}
+
+// controller.branch designs about the branch it names: each equilibrium through the default
+// segment's 0.05 rad set point, the principal one and those beyond its folds, proven as every design
+// is and held on the sine-Gordon plant. Without linearise = equilibrium the key is refused.
+TEST(LinearisedDesign, OnTheBranchItNames) {
+  SegmentSpec s = linearised(0.05, SpaceScheme::spectral, 24);
+  const NonlinearEquilibrium all = nonlinear_equilibrium(s.plant, 0.05);
+  ASSERT_TRUE(all.ok()) << all.message;
+  ASSERT_GE(all.branches.size(), 2U);
+  for (const EquilibriumBranch& b : all.branches) {
+    s.controller.branch = b.base_angle;
+    const ClosedLoop loop(s);
+    ASSERT_TRUE(loop.ok()) << loop.message();
+    ASSERT_NE(loop.equilibrium(), nullptr);
+    EXPECT_NEAR(loop.equilibrium()->base_angle, b.base_angle, 1e-9);
+    const auto observer_target = target_spectrum(s.plant.a, s.plant.b, s.observer.cbar, s.plant.l, 8);
+    EXPECT_LE(slow_mode_error(error_spectrum(loop), observer_target, 10.0), 1e-10) << b.base_angle;
+    EXPECT_LE(slow_mode_error(closed_loop_spectrum(loop).eigenvalues, closed_loop_target(s, 8), 10.0), 1e-10)
+        << b.base_angle;
+    const LoopEquilibrium e = loop_equilibrium(loop);
+    ASSERT_TRUE(e.ok()) << e.message;
+    EXPECT_LE(std::abs(e.tip_error), 1e-9) << b.base_angle;
+  }
+  SegmentSpec fixed = s;
+  fixed.controller.linearise = Linearisation::none;
   try {
-    (void)ClosedLoop(none);
+    fixed.validate();
     FAIL() << "accepted";
   } catch (const FieldError& e) {
-    EXPECT_EQ(e.field, "plant.c");
+    EXPECT_EQ(e.field, "controller.branch");
   }
 }
 
@@ -304,6 +359,30 @@ TEST(Schedule, FollowsARampAtTheRulesRateAndLagsInProportionFaster) {
   EXPECT_NE(fast.message.find("schedule.rate"), std::string::npos) << fast.message;
   EXPECT_NEAR(faster.max_lag / fast.max_lag, 4.0, 0.6);
   EXPECT_GT(fast.max_lag, slow.max_lag);
+}
+
+// By the base angle the path passes the principal branch's fold: the default segment (c = 3), whose
+// set points by the tip end at 0.0765 rad, goes from the straight segment to the 1 rad set point
+// along the family of equilibria (the base angle from 0 to that equilibrium's; the tip dips to the
+// fold's -0.0765 rad and rises through the folds beyond), at the rule's rate within the lag allowed.
+TEST(Schedule, ByTheBaseAngleCrossesTheFoldsToOneRadian) {
+  SegmentSpec s = soft_segment(16);
+  s.plant.c = 3.0;
+  const NonlinearEquilibrium target = nonlinear_equilibrium(s.plant, 1.0);
+  ASSERT_TRUE(target.ok()) << target.message;
+  ASSERT_FALSE(target.principal);
+  ScheduleSpec path{.lag = 0.05};
+  const int designs = 24;
+  for (int i = 0; i <= designs; ++i) path.base_angles.push_back(target.base_angle * i / designs);
+  path.rate = run_schedule(s, path, {.t_end = 0.1, .dt = 0.05}).rule_rate;
+  ASSERT_GT(path.rate, 0.0);
+  const ScheduledRun r = run_schedule(s, path, {.t_end = target.base_angle / path.rate + 60.0, .dt = 0.05});
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LE(r.max_lag, path.lag);
+  EXPECT_LE(std::abs(r.final_tip_error), 1e-3);
+  EXPECT_NEAR(r.set_point.back(), 1.0, 1e-9);
+  EXPECT_LT(*std::min_element(r.set_point.begin(), r.set_point.end()), -0.07);  // through the fold
+  EXPECT_NEAR(r.parameter.back(), target.base_angle, 1e-12);
 }
 
 TEST(Schedule, RefusesAPathItCannotFollow) {

@@ -116,6 +116,49 @@ TEST(Taper, ConstantProfilesReproduceTheUniformSegment) {
   }
 }
 
+// An additive reaction w (Taper::reaction_fn) is the reaction c r it adds to: with c = 0 and w
+// constant, the plant, the design and the reference are those of the plant with c = w (the split
+// c / 2 + w / 2 as well), and the steady shape is the closed form cos(sqrt(w / a) s).
+TEST(Taper, AnAdditiveReactionIsTheReactionItAdds) {
+  const double w = 1.7;
+  SegmentSpec u = tapered_spec(Taper{}, SpaceScheme::spectral, 16);
+  Taper ones;
+  ones.stiffness_fn = ones.inertia_fn = ones.foundation_fn = [](double) { return 1.0; };
+  u.taper = ones;
+  u.plant.c = w;
+  const ClosedLoop reference(u);
+  ASSERT_TRUE(reference.ok()) << reference.message();
+  const double scale = Eigen::MatrixXd(reference.matrix()).cwiseAbs().maxCoeff();
+  for (double share : {0.0, 0.5}) {
+    SegmentSpec v = u;
+    v.plant.c = share * w;
+    v.taper.reaction_fn = [w, share](double) { return (1.0 - share) * w; };
+    ASSERT_FALSE(v.taper.is_uniform());
+    EXPECT_DOUBLE_EQ(v.taper.reaction(v.plant.c, 0.3, v.plant.l), w);
+    const ClosedLoop b(v);
+    ASSERT_TRUE(b.ok()) << b.message();
+    EXPECT_LE((Eigen::MatrixXd(reference.matrix()) - Eigen::MatrixXd(b.matrix())).cwiseAbs().maxCoeff(),
+              1e-11 * scale)
+        << share;
+    EXPECT_NEAR(reference.reference_torque(), b.reference_torque(), 1e-12 * std::abs(b.reference_torque()));
+    const LiouvilleMap map = liouville_map(v.plant, v.taper);
+    ASSERT_TRUE(map.ok()) << map.message;
+    const double k = std::sqrt(w / v.plant.a);
+    for (double s : {0.0, 0.25 * v.plant.l, 0.7 * v.plant.l, v.plant.l}) {
+      EXPECT_NEAR(map.steady_shape(s), std::cos(k * s), 1e-12) << s;
+      EXPECT_NEAR(map.reaction(map.sigma(s)), w, 1e-9) << s;
+    }
+  }
+  Taper bad = ones;
+  bad.reaction_fn = [](double s) { return s > 0.5 ? std::nan("") : 0.0; };
+  try {
+    (void)liouville_map(u.plant, bad);
+    FAIL() << "accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "taper.reaction_fn");
+  }
+}
+
 // The proof of a tapered design: on the spectral loop with the profiles in the weak form, the
 // error system's spectrum is the observer target's and the closed loop's the union of both targets
 // (in the travel-time coordinate: a = 1, length sigma(l)), to 1e-10 on the slow modes; finite

@@ -235,8 +235,10 @@ ConfigValue parse_set_value(const Key& spec, const std::string& text, const std:
   if (spec.kind != Kind::list) return parse_number(text);
   std::vector<double> xs;
   std::string t = text;
-  if (!t.empty() && t.front() == '[') t.erase(0, 1);
-  if (!t.empty() && t.back() == ']') t.pop_back();
+  const bool opens = !t.empty() && t.front() == '[', closes = !t.empty() && t.back() == ']';
+  if (opens != closes || (opens && t.size() < 2))
+    throw ConfigError(spec.key + " must be a list of numbers, [a, b, ...] or a, b, ... (--set " + s + ")");
+  if (opens) t = t.substr(1, t.size() - 2);
   std::stringstream ss(t);
   std::string item;
   while (std::getline(ss, item, ',')) {
@@ -428,8 +430,12 @@ void resolve_robustness(Scenario& sc) {
 // Every key with its final value (per-segment overrides as segment[i].key).
 Values record(const Scenario& sc, const Given& given) {
   Values r;
+  static const Scenario defaults;
   for (const Key& k : registry())
-    if (auto v = k.get(sc, sc.input)) r[k.key] = *v;
+    if (auto v = k.get(sc, sc.input))
+      r[k.key] = *v;
+    else if (k.kind == Kind::list && k.get(defaults, defaults.input))  // emptied: kept, so that it is written
+      r[k.key] = std::vector<double>{};
   for (std::size_t i = 0; i < given.segments.size(); ++i)
     for (const auto& [k, v] : given.segments[i]) r["segment[" + std::to_string(i + 1) + "]." + k] = v;
   return r;

@@ -158,6 +158,18 @@ void bind_equilibrium(py::module_& m) {
       py::arg("options") = EquilibriumOptions{}, py::arg("weight") = SegmentWeight{},
       "the segment at rest with its tip at tip_angle under its load c sin q and gravity's moment: the base "
       "angle, the holding torque, the shape and every branch");
+  def(
+      m, "equilibrium_at_base",
+      [](const PlantCoefficients& p, double base_angle, const Taper& t, const EquilibriumOptions& o,
+         const SegmentWeight& w) {
+        py::gil_scoped_release release;
+        return equilibrium_at_base(p, base_angle, t, o, w);
+      },
+      py::arg("plant"), py::arg("base_angle"), py::arg("taper") = Taper{},
+      py::arg("options") = EquilibriumOptions{}, py::arg("weight") = SegmentWeight{},
+      "the equilibrium whose base angle q_r(0) is base_angle (the family through the folds): its tip is "
+      "where "
+      "the shot from it ends");
 }
 }  // namespace
 

@@ -56,3 +56,18 @@ def test_gravitys_moment_balances_about_the_pin():
     assert ha.nonlinear_equilibrium(p, 0.04).base_angle != pytest.approx(e.base_angle, abs=1e-3)
     with pytest.raises(ValueError, match="rod.gravity"):
         ha.nonlinear_equilibrium(p, 0.04, weight=ha.SegmentWeight(-1.0))
+
+
+def test_the_equilibrium_at_a_base_angle_is_on_the_family_through_the_fold():
+    """Past the default segment's fold (q0 = -0.71) the base angle still names one equilibrium: kept
+    to 1e-9, satisfying the pendulum's first integral (a / 2) q'(l)^2 = c (cos q(l) - cos q0), and
+    near_base reaches it again from its tip."""
+    plant = ha.PlantCoefficients()
+    for base in (-0.3, -1.0, 2.0):
+        e = ha.equilibrium_at_base(plant, base)
+        assert e.ok, e.message
+        assert e.base_angle == pytest.approx(base, abs=1e-9)
+        assert e.principal == (abs(base) < 0.71)
+        assert 0.5 * plant.a * e.q_s[-1] ** 2 == pytest.approx(plant.c * (math.cos(e.q[-1]) - math.cos(base)), abs=1e-9)
+        again = ha.nonlinear_equilibrium(plant, e.tip_angle, options=ha.EquilibriumOptions(near_base=base + 0.05))
+        assert again.base_angle == pytest.approx(base, abs=1e-9)

@@ -71,6 +71,29 @@ def test_a_scheduled_ramp_from_python():
     assert len(slow.t) == len(slow.tip) == len(slow.set_point)
 
 
+def test_a_path_by_the_base_angle_passes_the_fold():
+    """The default segment (c = 3) by the base angle from 0 to -1 rad: the tip's set point rises to
+    the principal branch's fold (0.0765 rad) and turns back; the designs there are on the branches
+    beyond it (controller.branch), and the tip follows at the rule's rate."""
+    spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=16", "plant.model=sine_gordon",
+                                 "initial.offset=0", "initial.bend=0"]).segment
+    path = ha.ScheduleSpec(base_angles=[-0.1 * k for k in range(11)], rate=1.0, lag=0.02)
+    path.rate = ha.run_schedule(spec, path, ha.SimulationOptions(t_end=0.1, dt=0.05)).rule_rate
+    run = ha.run_schedule(spec, path, ha.SimulationOptions(t_end=1.0 / path.rate + 40, dt=0.05))
+    assert run.ok, run.message
+    assert run.max_lag <= 0.02 and abs(run.final_tip_error) < 1e-3
+    set_point = np.asarray(run.set_point)
+    fold = ha.nonlinear_equilibrium(spec.plant, 0.05).reachable_high
+    assert set_point.max() == pytest.approx(fold, abs=2e-3) and set_point[-1] < fold - 0.01
+    assert run.parameter[-1] == pytest.approx(-1.0)
+    spec.controller.linearise = "equilibrium"
+    spec.controller.branch = -1.0
+    spec.tip_angle = set_point[-1]
+    loop = ha.ClosedLoop(spec)
+    assert loop.ok and loop.equilibrium.base_angle == pytest.approx(-1.0, abs=1e-6)
+    assert not loop.equilibrium.principal
+
+
 def test_the_export_check_runs_the_controller_on_the_nonlinear_plant():
     """check_controller on the sine-Gordon plant: the linearised design's controller ends at its
     set point there (passed), the fixed design's ends millirad off (the clause names it)."""

@@ -185,8 +185,8 @@ using UserLaw = std::function<double(const LawReading&)>;
 SegmentWeight segment_weight(const SegmentSpec& spec);
 /// The profiles a segment's design uses (MATH.md §12, §15): spec.taper, and for a design linearised
 /// about the set point's equilibrium (controller.linearise = equilibrium with a reference) the
-/// foundation r(s) cos q_r(s) - G(s) cos(phi - q_r(s)) / c (gravity's, segment_weight), with that
-/// equilibrium. Its outcome (status.hpp): success, or the
+/// foundation r(s) cos q_r(s) and, with gravity (segment_weight), the additive reaction
+/// -G(s) cos(phi - q_r(s)) (Taper::reaction_fn; c may be 0), with that equilibrium. Its outcome (status.hpp): success, or the
 /// equilibrium's failure (no_solution, inaccurate), the message naming controller.linearise.
 struct DesignProfiles : Outcome {
   Taper taper;                                              ///< the profiles designed for
@@ -229,7 +229,7 @@ class ClosedLoop {
   /// and its branch; null otherwise.
   [[nodiscard]] const NonlinearEquilibrium* equilibrium() const { return equilibrium_.get(); }
   /// The profiles the design and the observer use: spec().taper, with a linearised design's
-  /// foundation r(s) cos q_r(s).
+  /// foundation r(s) cos q_r(s) and gravity's reaction -G(s) cos(phi - q_r(s)).
   [[nodiscard]] const Taper& design_taper() const { return design_taper_; }
   /// The backstepping law in s (empty when the law uses no kernel).
   [[nodiscard]] const BoundaryFunctional& functional() const { return functional_; }

@@ -14,7 +14,9 @@
 /// tolerance; every base angle in [-max_base_angle, max_base_angle] whose tip is the set point is a
 /// branch. The branch used is the principal one — reached from the straight segment by moving the
 /// set point continuously (between the folds of q(l) as a function of q(0) nearest q(0) = 0) —
-/// and, when the set point is beyond its folds, the branch of least holding torque, said so.
+/// and, when the set point is beyond its folds, the branch of least holding torque, said so; with
+/// options.near_base, the branch whose base angle is nearest that one (Newton's rule from it adds
+/// the branch the scan may not resolve, as near a fold, where two branches lie within one cell).
 ///
 /// Example (examples/headers/equilibrium.cpp, compiled and run by the tests):
 /// @code
@@ -27,6 +29,7 @@
 #pragma once
 
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +47,7 @@ struct EquilibriumOptions {
   int scan = 256;
   double tolerance = 1e-11;
   int samples = 129;
+  std::optional<double> near_base;
 
   /// The fields (fields.hpp) and the type's name.
   static const FieldTable<EquilibriumOptions>& fields() {
@@ -54,7 +58,12 @@ struct EquilibriumOptions {
         field("scan", &S::scan, Range::count(8, 100000), "", "base angles scanned for branches and folds"),
         field("tolerance", &S::tolerance, Range::closed(1e-14, 1e-3), "rad",
               "the tip's error estimate the integration must reach"),
-        field("samples", &S::samples, Range::count(3, 100000), "", "points of the tabulated shape, s = 0 .. l"),
+        field("samples", &S::samples, Range::count(3, 100000), "",
+              "points of the tabulated shape, s = 0 .. l"),
+        field("near_base", &S::near_base, Range::finite(), "rad",
+              "the branch used is the one whose base angle is nearest this (absent = the principal branch; "
+              "the configuration's controller.branch)")
+            .library(),
     };
     return table;
   }
@@ -129,7 +138,8 @@ struct NonlinearEquilibrium : Outcome {
         member("torque", &R::torque, "N m", "the holding torque tau_r"),
         member("error", &R::error, "rad", "the tip's Richardson error estimate (<= tolerance when ok())"),
         member("principal", &R::principal, "",
-               "the branch used is the principal one (else: the least-torque branch beyond its folds)"),
+               "the branch used is the principal one (else: the least-torque branch beyond its folds, or "
+               "the one nearest near_base)"),
         member("reachable_low", &R::reachable_low, "rad",
                "the lowest tip angle on the principal branch (its fold, or the searched range's end)"),
         member("reachable_high", &R::reachable_high, "rad", "the highest tip angle on the principal branch"),
@@ -150,5 +160,14 @@ struct NonlinearEquilibrium : Outcome {
 NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, double tip_angle,
                                            const Taper& taper = {}, const EquilibriumOptions& options = {},
                                            const SegmentWeight& weight = {});
+
+/// The equilibrium whose base angle is `base_angle`: the shooting's own parameter, which moves
+/// along the family of equilibria through its folds, where the tip turns back. Its set point is
+/// where the shot from it ends (to the tolerance), and it is that set point's equilibrium on the
+/// branch nearest `base_angle` (options.near_base is set to it). Throws as nonlinear_equilibrium,
+/// and FieldError "equilibrium.base_angle" for a base angle that is not finite.
+NonlinearEquilibrium equilibrium_at_base(const PlantCoefficients& plant, double base_angle,
+                                         const Taper& taper = {}, EquilibriumOptions options = {},
+                                         const SegmentWeight& weight = {});
 
 }  // namespace hyperarm

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 
 #include "hyperarm/goursat.hpp"
 #include "hyperarm/plant.hpp"
@@ -100,6 +101,9 @@ struct ControllerSpec {
   /// point's nonlinear equilibrium q_r (reaction c r(s) cos q_r(s)), the law acting on deviations from
   /// (q_r, tau_r) (MATH.md §15).
   Linearisation linearise = Linearisation::none;
+  /// With linearise = equilibrium: the equilibrium branch through the set point whose base angle
+  /// q_r(0) is nearest this one (absent: the principal branch, else the least-torque one, MATH.md §14).
+  std::optional<double> branch;
 
   /// The fields (fields.hpp); cbar and damping are design parameters `tune` may free.
   static const FieldTable<ControllerSpec>& fields() {
@@ -108,11 +112,15 @@ struct ControllerSpec {
         field("type", &S::type, "", "the control law (control.hpp)"),
         field("cbar", &S::cbar, Range::finite(), "1/s^2", "controller target reaction cbar_c (< 0 decays)")
             .tunable_parameter(),
-        field("damping", &S::damping, Range::nonnegative(), "s/m", "boundary damper c_d of the controller target")
+        field("damping", &S::damping, Range::nonnegative(), "s/m",
+              "boundary damper c_d of the controller target")
             .tunable_parameter(),
         field("linearise", &S::linearise, "",
               "what the design linearises about: none (the model as it is) or equilibrium (the set point's "
               "nonlinear equilibrium, c sin q)"),
+        field("branch", &S::branch, Range::finite(), "rad",
+              "linearise = equilibrium: the branch whose base angle q_r(0) is nearest this (absent = the "
+              "principal branch)"),
     };
     return table;
   }

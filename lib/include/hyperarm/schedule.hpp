@@ -31,6 +31,7 @@ namespace hyperarm {
 /// A path of set points and how fast the set point moves along it.
 struct ScheduleSpec {
   std::vector<double> tips{0.0, 0.025, 0.05, 0.075};
+  std::vector<double> base_angles;
   double rate = 2e-4;
   double lag = 0.01;
 
@@ -40,7 +41,13 @@ struct ScheduleSpec {
     static const FieldTable<S> table = {
         field("tips", &S::tips, "rad",
               "the path's set points, monotone, each on the principal branch: a design at each"),
-        field("rate", &S::rate, Range::positive(), "rad/s", "how fast the set point moves from the first to the last"),
+        field("base_angles", &S::base_angles, "rad",
+              "in place of tips when given: the path's base angles q_r(0), monotone, a design at the "
+              "equilibrium "
+              "of each; the path follows the equilibria through the folds, where the tip turns back"),
+        field("rate", &S::rate, Range::positive(), "rad/s",
+              "how fast the path's parameter (the set point, or the base angle) moves from the first to the "
+              "last"),
         field("lag", &S::lag, Range::positive(), "rad",
               "the tip lag the slow-variation rule allows: rate <= decay rate x lag / sensitivity"),
     };
@@ -48,14 +55,19 @@ struct ScheduleSpec {
   }
   static constexpr const char* type_name = "ScheduleSpec";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule (fewer than two set
-  /// points, a path that is not monotone, a tip that is not finite).
+  /// points, a path that is not monotone, a tip that is not finite), of base_angles when given.
   void validate(const std::string& prefix = "schedule") const;
+  /// The path's parameter at the designs: base_angles when given, else tips.
+  [[nodiscard]] const std::vector<double>& points() const { return base_angles.empty() ? tips : base_angles; }
+  /// True when the path is by the base angle.
+  [[nodiscard]] bool by_base_angle() const { return !base_angles.empty(); }
 };
 
 /// A scheduled run (run_schedule). Its outcome (status.hpp): success; unverified when the rate
 /// exceeds the slow-variation rule (the run is kept, not vouched for; the message names
 /// schedule.rate and the rule's rate); no_solution when a set point of the path has no equilibrium
-/// on the principal branch (the message names it); diverged when the state is lost.
+/// on the principal branch (the message names it; a path by the base angle has one at each point);
+/// diverged when the state is lost.
 struct ScheduledRun : Outcome {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();  ///< not computed
   double rule_rate = nan;
@@ -65,6 +77,7 @@ struct ScheduledRun : Outcome {
   double final_tip_error = nan;
   double ramp_time = nan;
   std::vector<double> t;
+  std::vector<double> parameter;
   std::vector<double> set_point;
   std::vector<double> tip;
   std::vector<double> tau;
@@ -74,27 +87,33 @@ struct ScheduledRun : Outcome {
     return std::tuple{
         member("rule_rate", &R::rule_rate, "rad/s",
                "the slow-variation rule's largest rate: decay rate x lag / sensitivity"),
-        member("sensitivity", &R::sensitivity, "",
-               "max over the path and s of |d q_r(s) / d set point| (differences between neighbouring designs)"),
+        member(
+            "sensitivity", &R::sensitivity, "",
+            "max over the path and s of |d q_r(s) / d parameter| (differences between neighbouring designs; "
+            "the parameter is the set point or the base angle)"),
         member("interpolation_error", &R::interpolation_error, "",
                "max over the path's intervals of |K_mid - (K_left + K_right) / 2| / |K_mid|: the law's gains "
                "interpolated at each interval's middle against the design there"),
         member("max_lag", &R::max_lag, "rad", "max |q(t, l) - set point(t)| from the first set point on"),
         member("final_tip_error", &R::final_tip_error, "rad", "q(t_end, l) - the last set point"),
-        member("ramp_time", &R::ramp_time, "s", "the time the set point takes along the path"),
+        member("ramp_time", &R::ramp_time, "s", "the time the parameter takes along the path"),
         member("t", &R::t, "s", "the recorded times (every output_interval)"),
-        member("set_point", &R::set_point, "rad", "the set point at t"),
+        member("parameter", &R::parameter, "rad",
+               "the path's parameter at t (the set point, or the base angle)"),
+        member("set_point", &R::set_point, "rad",
+               "the tip's set point at t (by the base angle: the designs' tips interpolated linearly)"),
         member("tip", &R::tip, "rad", "q(t, l)"),
         member("tau", &R::tau, "N m", "the torque at t")};
   }
 };
 
 /// The spec's segment run along `path`: a design linearised about the equilibrium at each of
-/// path.tips (spec.controller.linearise is set to equilibrium), the loop's matrix, forcing and load
-/// interpolated linearly in the set point between neighbouring designs (the plant's own rows and
-/// load then add up to its exact c sin q), the set point ramped from path.tips.front() at path.rate
-/// to path.tips.back() and held there, stepped by Crank–Nicolson with the matrix at each step's
-/// middle. Throws FieldError for an invalid spec, path or options (naming the field).
+/// path.points() (spec.controller.linearise is set to equilibrium; by the base angle, the
+/// equilibrium_at_base of each, designed on its branch through controller.branch), the loop's matrix,
+/// forcing and load interpolated linearly in the path's parameter between neighbouring designs (the
+/// plant's own rows and load then add up to its exact c sin q), the parameter ramped from the first
+/// point at path.rate to the last and held there, stepped by Crank–Nicolson with the matrix at each
+/// step's middle. Throws FieldError for an invalid spec, path or options (naming the field).
 ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, const SimulationOptions& options);
 
 }  // namespace hyperarm

@@ -9,9 +9,11 @@
 ///
 ///   q_tt = (a / i) (e q_s)_s + b q_t + c (r / i) q,   q_s(t,0) = 0,   q_s(t,l) = d tau / e(l)
 ///
+/// (with an additive reaction w, Taper::reaction_fn, c r is c r + w throughout).
+///
 /// The travel time sigma = int_0^s sqrt(i / (a e)) and the gauge u = m q, m = (e i)^(1/4) give
 ///
-///   u_tt = u_sigma_sigma + b u_t + c~(sigma) u,   c~ = c r / i - m_sigma_sigma / m
+///   u_tt = u_sigma_sigma + b u_t + c~(sigma) u,   c~ = (c r + w) / i - m_sigma_sigma / m
 ///   u_sigma(0) = alpha_0 u(0),   u_sigma(L) = alpha_L u(L) + (sqrt(a) d / m(l)) tau,   alpha = m_sigma / m
 ///
 /// a uniform segment (a = 1, length L = sigma(l)) with a reaction profile and Robin ends.
@@ -67,6 +69,10 @@ struct Taper {
   /// Library: the profiles as functions of s on [0, l], in place of `law` where set.
   std::function<double(double)> stiffness_fn, inertia_fn, foundation_fn;
   ///@}
+  /// Library: an additive reaction w(s) in the normalised plant's units (those of c), so that the
+  /// reaction is c r(s) + w(s) (reaction()): a load that is not a multiple of c, such as a weight's
+  /// linearised moment (MATH.md §14, §15). Empty = 0.
+  std::function<double(double)> reaction_fn;
 
   /// The fields (fields.hpp) and the type's name; the functions are the library's alone.
   static const FieldTable<Taper>& fields() {
@@ -101,7 +107,8 @@ struct Taper {
     double residual = 0.0;  ///< max |fit - sample| / max |sample| over the three profiles
   };
   [[nodiscard]] Fit table_fit() const;  ///< the table's fits (a table's structure checked first)
-  /// True when every profile is the constant 1 (the uniform segment, designed as before).
+  /// True when every profile is the constant 1 and there is no additive reaction (the uniform
+  /// segment, designed as before).
   [[nodiscard]] bool is_uniform() const;
   ///@{
   /// The relative profiles at s in [0, l].
@@ -109,6 +116,8 @@ struct Taper {
   [[nodiscard]] double i(double s, double l) const;
   [[nodiscard]] double r(double s, double l) const;
   ///@}
+  /// The normalised plant's reaction c1 / I_ref at s for the reference value c: c r(s) + w(s).
+  [[nodiscard]] double reaction(double c, double s, double l) const;
 };
 
 /// The change of variables of a tapered segment (the file's description), tabulated on Chebyshev
@@ -131,7 +140,7 @@ struct LiouvilleMap : Outcome {
   [[nodiscard]] double gauge(double s) const;                  ///< m(s) = (e i)^(1/4)
   [[nodiscard]] double reaction(double sigma) const;           ///< c~(sigma)
   [[nodiscard]] double reaction_integral(double sigma) const;  ///< int_0^sigma c~
-  /// The steady shape phi(s): (a e phi')' + c r phi = 0, phi(0) = 1, phi'(0) = 0 (and phi'(s)).
+  /// The steady shape phi(s): (a e phi')' + (c r + w) phi = 0, phi(0) = 1, phi'(0) = 0 (and phi'(s)).
   [[nodiscard]] double steady_shape(double s) const;
   [[nodiscard]] double steady_shape_derivative(double s) const;  ///< phi'(s)
 

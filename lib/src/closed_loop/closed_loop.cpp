@@ -56,18 +56,6 @@ void SegmentSpec::validate(const std::string& prefix) const {
     if (true_plant->l != plant.l) throw FieldError(name("true_plant.l"), "must equal the model's l");
   }
   rod.validate(name("rod"));
-  if (segment_weight(*this).active()) {
-    const bool sine_gordon = rod.model == PlantModel::sine_gordon,
-               linearised = controller.linearise == Linearisation::equilibrium && reference.active;
-    // Gravity's linearised moment is carried as a foundation of the load c r sin q.
-    if ((sine_gordon || linearised) && plant.c == 0.0)
-      throw FieldError(name("plant.c"),
-                       "must be != 0 for rod.gravity on the " +
-                           std::string(sine_gordon ? "sine-Gordon plant" : "linearised design") +
-                           " (gravity's linearised moment is a foundation of c sin q), got 0");
-    if (sine_gordon && true_plant && true_plant->c == 0.0)
-      throw FieldError(name("true_plant.c"), "must be != 0 for rod.gravity on the sine-Gordon plant, got 0");
-  }
   if (rod.model == PlantModel::rod) (void)Rod(rod_parameters(true_plant ? *true_plant : plant, rod, taper, name("rod")));
 }
 
@@ -184,16 +172,17 @@ SegmentWeight segment_weight(const SegmentSpec& spec) {
 
 namespace {
 
-// The foundation that carries a linearised load: r cos q_r - G cos(phi - q_r) / c (c != 0 when G is
-// there: SegmentSpec::validate).
-std::function<double(double)> linearised_foundation(const SegmentSpec& spec,
-                                                    std::function<double(double)> q) {
-  const double l = spec.plant.l, c = spec.plant.c;
+// The profiles that carry the load linearised about q(s) (MATH.md §14, §15): the foundation
+// r cos q and, with a weight, the additive reaction -G cos(phi - q).
+void linearise_profiles(Taper& t, const SegmentSpec& spec, const std::function<double(double)>& q) {
+  const double l = spec.plant.l;
   const SegmentWeight g = segment_weight(spec);
-  if (!g.active()) return [base = spec.taper, q, l](double s) { return base.r(s, l) * std::cos(q(s)); };
-  return [base = spec.taper, q, l, c, g](double s) {
-    return base.r(s, l) * std::cos(q(s)) - g.beyond(s, l, base) * std::cos(g.angle - q(s)) / c;
-  };
+  t.foundation_fn = [base = spec.taper, q, l](double s) { return base.r(s, l) * std::cos(q(s)); };
+  t.reaction_fn = nullptr;
+  if (g.active())
+    t.reaction_fn = [base = spec.taper, q, l, g](double s) {
+      return -g.beyond(s, l, base) * std::cos(g.angle - q(s));
+    };
 }
 
 }  // namespace
@@ -204,14 +193,15 @@ DesignProfiles design_profiles(const SegmentSpec& spec) {
   d.status = Status::success;
   if (spec.controller.linearise != Linearisation::equilibrium || !spec.reference.active) return d;
   auto eq = std::make_shared<NonlinearEquilibrium>(
-      nonlinear_equilibrium(spec.plant, spec.reference.tip_angle, spec.taper, {}, segment_weight(spec)));
+      nonlinear_equilibrium(spec.plant, spec.reference.tip_angle, spec.taper,
+                            EquilibriumOptions{.near_base = spec.controller.branch}, segment_weight(spec)));
   d.wall_time_s = eq->wall_time_s;
   if (!eq->ok()) {
     d.status = eq->status;
     d.message = member_name<ControllerSpec>("linearise") + " = equilibrium: " + eq->message;
     return d;
   }
-  d.taper.foundation_fn = linearised_foundation(spec, [eq](double s) { return eq->shape(s); });
+  linearise_profiles(d.taper, spec, [eq](double s) { return eq->shape(s); });
   d.equilibrium = std::move(eq);
   return d;
 }
@@ -303,12 +293,9 @@ void ClosedLoop::build_load(const PlantCoefficients& truth) {
   const int n = nodes();
   const double l = spec_.plant.l;
   const SegmentWeight g = segment_weight(spec_);
-  if (shape_ || g.active()) {
-    SegmentSpec truth_spec = spec_;
-    truth_spec.plant.c = truth.c;
-    truth_taper_.foundation_fn = linearised_foundation(
-        truth_spec, shape_ ? shape_ : std::function<double(double)>([](double) { return 0.0; }));
-  }
+  if (shape_ || g.active())
+    linearise_profiles(truth_taper_, spec_,
+                       shape_ ? shape_ : std::function<double(double)>([](double) { return 0.0; }));
   load_weight_.resize(n);
   load_cos_.resize(n);
   const int weighted = g.active() ? n : 0;  // the weight's terms only where there is one
@@ -357,7 +344,7 @@ void add_plant_rows(std::vector<Eigen::Triplet<double>>& t, const SpaceGrid& g, 
   const bool uniform = taper.is_uniform();
   for (int j = 0; j < n; ++j) {
     const double s = g.s[j];
-    t.emplace_back(row_v + j, col_q + j, uniform ? p.c : p.c * taper.r(s, l) / taper.i(s, l));
+    t.emplace_back(row_v + j, col_q + j, uniform ? p.c : taper.reaction(p.c, s, l) / taper.i(s, l));
     t.emplace_back(row_v + j, col_v + j, p.b);
   }
   if (uniform) {

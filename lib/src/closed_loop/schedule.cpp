@@ -15,50 +15,84 @@ namespace hyperarm {
 
 void ScheduleSpec::validate(const std::string& prefix) const {
   check_fields(*this, fields(), prefix);
-  const std::string name = field_name(prefix, "tips");
-  if (tips.size() < 2) throw FieldError(name, "must hold at least two set points (the path's ends)");
-  const double direction = tips.back() - tips.front();
+  const std::string name = field_name(prefix, by_base_angle() ? "base_angles" : "tips");
+  const std::vector<double>& p = points();
+  if (p.size() < 2) throw FieldError(name, "must hold at least two points (the path's ends)");
+  const double direction = p.back() - p.front();
   if (direction == 0.0) throw FieldError(name, "must not end where it begins");
-  for (std::size_t i = 1; i < tips.size(); ++i)
-    if (!((tips[i] - tips[i - 1]) * direction > 0.0))
-      throw FieldError(name, "must be strictly monotone; [" + std::to_string(i) + "] = " + format_number(tips[i]) +
-                                 " does not move on from " + format_number(tips[i - 1]));
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (!((p[i] - p[i - 1]) * direction > 0.0))
+      throw FieldError(name, "must be strictly monotone; [" + std::to_string(i) + "] = " +
+                                 format_number(p[i]) + " does not move on from " + format_number(p[i - 1]));
 }
 
 namespace {
 
-// The designs along the path and the loop between two of them, interpolated in the set point.
+// The design's spec at the path's parameter p: the set point p, or (by the base angle) the tip of
+// the equilibrium at the base angle p, designed on its branch (controller.branch). An equilibrium
+// that fails is `failed`'s status and message.
+SegmentSpec design_at(SegmentSpec s, bool by_base, double p, Outcome* failed = nullptr) {
+  s.reference.active = true;
+  s.reference.tip_angle = p;
+  s.controller.linearise = Linearisation::equilibrium;
+  s.controller.branch.reset();
+  if (!by_base) return s;
+  const NonlinearEquilibrium e = equilibrium_at_base(s.plant, p, s.taper, {}, segment_weight(s));
+  if (!e.ok() && failed) failed->status = e.status, failed->message = e.message;
+  s.reference.tip_angle = e.tip_angle;
+  s.controller.branch = p;
+  return s;
+}
+
+// The designs along the path and the loop between two of them, interpolated in the path's parameter.
 class Path {
  public:
-  Path(const SegmentSpec& spec, const ScheduleSpec& path) : tips_(path.tips) {
-    for (std::size_t i = 0; i < tips_.size(); ++i) {
-      loops_.push_back(std::make_unique<ClosedLoop>(at(spec, tips_[i])));
+  Path(const SegmentSpec& spec, const ScheduleSpec& path)
+      : by_base_(path.by_base_angle()), points_(path.points()) {
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const std::string name = std::string("schedule.") + (by_base_ ? "base_angles[" : "tips[") +
+                               std::to_string(i) + "] = " + format_number(points_[i]);
+      Outcome e;
+      e.status = Status::success;
+      const SegmentSpec at = design_at(spec, by_base_, points_[i], &e);
+      if (!e.ok()) {
+        fail(e.status, name + ": " + e.message);
+        return;
+      }
+      tips_.push_back(at.reference.tip_angle);
+      loops_.push_back(std::make_unique<ClosedLoop>(at));
       const ClosedLoop& l = *loops_.back();
-      const std::string name = "schedule.tips[" + std::to_string(i) + "] = " + format_number(tips_[i]);
-      if (!l.ok()) fail(l.status(), name + ": " + l.message());
-      else if (l.equilibrium() && !l.equilibrium()->principal)
-        fail(Status::no_solution, name + " is beyond the principal branch's folds [" +
-                                      format_number(l.equilibrium()->reachable_low) + ", " +
-                                      format_number(l.equilibrium()->reachable_high) +
-                                      "]: a path of set points by the tip angle cannot pass a fold");
-      if (!message_.empty()) return;
+      if (!l.ok()) {
+        fail(l.status(), name + ": " + l.message());
+        return;
+      }
+      if (!by_base_ && l.equilibrium() && !l.equilibrium()->principal) {
+        fail(Status::no_solution,
+             name + " is beyond the principal branch's folds [" +
+                 format_number(l.equilibrium()->reachable_low) + ", " +
+                 format_number(l.equilibrium()->reachable_high) +
+                 "]: a path of set points by the tip angle cannot pass a fold (schedule.base_angles can)");
+        return;
+      }
     }
   }
   [[nodiscard]] const std::string& message() const { return message_; }
   [[nodiscard]] Status status() const { return status_; }
   [[nodiscard]] const ClosedLoop& loop(std::size_t i) const { return *loops_[i]; }
-  static SegmentSpec at(SegmentSpec s, double tip) {
-    s.reference.active = true;
-    s.reference.tip_angle = tip;
-    s.controller.linearise = Linearisation::equilibrium;
-    return s;
-  }
-  // The interval of the set point and its weight on the interval's right end.
+  [[nodiscard]] bool by_base() const { return by_base_; }
+  [[nodiscard]] double tip(std::size_t i) const { return tips_[i]; }
+  // The interval of the parameter and its weight on the interval's right end.
   [[nodiscard]] std::pair<std::size_t, double> locate(double sp) const {
-    const double dir = tips_.back() > tips_.front() ? 1.0 : -1.0;
+    const double dir = points_.back() > points_.front() ? 1.0 : -1.0;
     std::size_t k = 0;
-    while (k + 2 < tips_.size() && (sp - tips_[k + 1]) * dir > 0.0) ++k;
-    return {k, std::clamp((sp - tips_[k]) / (tips_[k + 1] - tips_[k]), 0.0, 1.0)};
+    while (k + 2 < points_.size() && (sp - points_[k + 1]) * dir > 0.0) ++k;
+    return {k, std::clamp((sp - points_[k]) / (points_[k + 1] - points_[k]), 0.0, 1.0)};
+  }
+  // The tip's set point at the parameter (by the base angle, the designs' tips interpolated).
+  [[nodiscard]] double set_point(double sp) const {
+    if (!by_base_) return sp;
+    const auto [k, w] = locate(sp);
+    return (1.0 - w) * tips_[k] + w * tips_[k + 1];
   }
   [[nodiscard]] SparseMatrix matrix(double sp) const {
     const auto [k, w] = locate(sp);
@@ -80,7 +114,8 @@ class Path {
 
  private:
   void fail(Status s, std::string m) { status_ = s, message_ = std::move(m); }
-  std::vector<double> tips_;
+  bool by_base_;
+  std::vector<double> points_, tips_;
   std::vector<std::unique_ptr<ClosedLoop>> loops_;
   Status status_ = Status::success;
   std::string message_;
@@ -89,8 +124,13 @@ class Path {
 // max over the intervals of |K_mid - (K_k + K_{k+1}) / 2| / |K_mid| (the law's gains).
 double interpolation_error(const SegmentSpec& spec, const ScheduleSpec& path, const Path& designs) {
   double worst = 0.0;
-  for (std::size_t k = 0; k + 1 < path.tips.size(); ++k) {
-    const ClosedLoop mid(Path::at(spec, 0.5 * (path.tips[k] + path.tips[k + 1])));
+  const std::vector<double>& p = path.points();
+  for (std::size_t k = 0; k + 1 < p.size(); ++k) {
+    Outcome failed;
+    failed.status = Status::success;
+    const SegmentSpec at = design_at(spec, designs.by_base(), 0.5 * (p[k] + p[k + 1]), &failed);
+    if (!failed.ok()) return std::numeric_limits<double>::quiet_NaN();
+    const ClosedLoop mid(at);
     if (!mid.ok()) return std::numeric_limits<double>::quiet_NaN();
     const Eigen::RowVectorXd K = 0.5 * (designs.loop(k).law_x() + designs.loop(k + 1).law_x());
     worst = std::max(worst, (K - mid.law_x()).cwiseAbs().maxCoeff() / mid.law_x().cwiseAbs().maxCoeff());
@@ -122,15 +162,18 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
     r.message = p.message();
     return r;
   }
-  r.sensitivity = 1.0;  // at the tip, d q_r(l) / d set point = 1
-  for (std::size_t k = 0; k + 1 < path.tips.size(); ++k)
-    r.sensitivity = std::max(r.sensitivity, (p.loop(k + 1).reference() - p.loop(k).reference()).cwiseAbs().maxCoeff() /
-                                                std::abs(path.tips[k + 1] - path.tips[k]));
+  const std::vector<double>& points = path.points();
+  r.sensitivity = 1.0;  // d q_r / d parameter is 1 at the tip (by tips) or the base (by base angles)
+  for (std::size_t k = 0; k + 1 < points.size(); ++k)
+    r.sensitivity =
+        std::max(r.sensitivity, (p.loop(k + 1).reference() - p.loop(k).reference()).cwiseAbs().maxCoeff() /
+                                    std::abs(points[k + 1] - points[k]));
   r.rule_rate = detail::target_decay(spec) * path.lag / r.sensitivity;
   r.interpolation_error = interpolation_error(spec, path, p);
-  const double from = path.tips.front(), to = path.tips.back(), dir = to > from ? 1.0 : -1.0;
+  const double from = points.front(), to = points.back(), dir = to > from ? 1.0 : -1.0;
   r.ramp_time = std::abs(to - from) / path.rate;
   const auto set_point = [&](double t) { return t >= r.ramp_time ? to : from + dir * path.rate * t; };
+  const double last_tip = p.tip(points.size() - 1);
   const long long steps = std::llround(o.t_end / o.dt), every = std::max(1LL, std::llround(o.output_interval / o.dt));
   const int N = p.loop(0).nodes() - 1;
   Eigen::VectorXd x = p.loop(0).initial_state();
@@ -138,7 +181,8 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
   double factored_at = std::numeric_limits<double>::quiet_NaN();
   r.max_lag = 0.0;
   const auto record = [&](double t) {
-    r.t.push_back(t), r.set_point.push_back(set_point(t)), r.tip.push_back(x(N));
+    r.t.push_back(t), r.parameter.push_back(set_point(t)), r.set_point.push_back(p.set_point(set_point(t)));
+    r.tip.push_back(x(N));
     r.tau.push_back(p.torque(set_point(t), x));
   };
   record(0.0);
@@ -152,10 +196,10 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
       r.message = "the scheduled loop was lost at t = " + format_number(t + o.dt);
       return r;
     }
-    r.max_lag = std::max(r.max_lag, std::abs(x(N) - set_point(t + o.dt)));
+    r.max_lag = std::max(r.max_lag, std::abs(x(N) - p.set_point(set_point(t + o.dt))));
     if ((k + 1) % every == 0 || k + 1 == steps) record((k + 1) * o.dt);
   }
-  r.final_tip_error = x(N) - to;
+  r.final_tip_error = x(N) - last_tip;
   r.status = Status::success;
   if (path.rate > r.rule_rate) {
     r.status = Status::unverified;

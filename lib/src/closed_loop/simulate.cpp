@@ -431,7 +431,7 @@ double plant_energy(const PlantCoefficients& p, const Taper& taper, const SpaceG
   double e = 0.0;
   for (int j = 0; j < n; ++j) {
     const double s = g.s[j];
-    e += 0.5 * g.w[j] * (taper.i(s, l) * x(n + j) * x(n + j) - p.c * taper.r(s, l) * x(j) * x(j));
+    e += 0.5 * g.w[j] * (taper.i(s, l) * x(n + j) * x(n + j) - taper.reaction(p.c, s, l) * x(j) * x(j));
   }
   for (int j = 0; j < g.N; ++j)
     e += 0.5 * p.a * taper.e(g.s[j] + 0.5 * g.h, l) * std::pow(x(j + 1) - x(j), 2) / g.h;

@@ -140,6 +140,21 @@ void polish(const Pendulum& pendulum, const PlantCoefficients& plant, double tol
   }
 }
 
+// Newton's rule on g (the tip's miss) from `from`, its slope by central differences: the base angle
+// where |g| <= tolerance, or NaN when it does not get there.
+template <class G>
+double newton_root(const G& g, double from, double tolerance) {
+  double x = from;
+  for (int it = 0; it < 50 && std::isfinite(x); ++it) {
+    const double gx = g(x);
+    if (std::abs(gx) <= tolerance) return x;
+    const double d = 1e-6, slope = (g(x + d) - g(x - d)) / (2.0 * d);
+    if (!(std::abs(slope) > 0.0)) break;
+    x -= gx / slope;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 void validate_weight(const SegmentWeight& w) {
   if (!(w.per_inertia >= 0.0) || !std::isfinite(w.per_inertia))
     throw FieldError("rod.gravity",
@@ -148,7 +163,7 @@ void validate_weight(const SegmentWeight& w) {
 }
 
 // The outcome: inaccurate above the tolerance, else success (saying when beyond the principal branch).
-void conclude(NonlinearEquilibrium& out, double tolerance) {
+void conclude(NonlinearEquilibrium& out, double tolerance, const std::optional<double>& near) {
   if (!(out.error <= tolerance)) {
     out.status = Status::inaccurate;
     out.message = "the equilibrium's tip error estimate " + format_number(out.error) +
@@ -160,7 +175,36 @@ void conclude(NonlinearEquilibrium& out, double tolerance) {
   if (!out.principal)
     out.message = "reference.tip_angle = " + format_number(out.tip_angle) +
                   " is beyond the principal branch's folds [" + format_number(out.reachable_low) + ", " +
-                  format_number(out.reachable_high) + "]: the least-torque branch is used";
+                  format_number(out.reachable_high) + "]: " +
+                  (near ? "the branch nearest the base angle " + format_number(*near) + " is used"
+                        : std::string("the least-torque branch is used"));
+}
+
+// The branch through the base angle x: its holding torque and the tip's slope there (n steps).
+EquilibriumBranch branch_at(const Pendulum& pendulum, const PlantCoefficients& plant, int n, double x,
+                            bool principal) {
+  EquilibriumBranch b;
+  b.base_angle = x;
+  b.torque = pendulum.shoot(x, n).w / plant.d;
+  const double d = 1e-6;
+  b.tip_slope = (pendulum.shoot(x + d, n).tip - pendulum.shoot(x - d, n).tip) / (2.0 * d);
+  b.principal = principal;
+  return b;
+}
+
+// The branch used: the one nearest `near` when given, else the principal one, else the least-torque one.
+EquilibriumBranch chosen_branch(const std::vector<EquilibriumBranch>& branches,
+                                const std::optional<double>& near) {
+  if (near)
+    return *std::min_element(branches.begin(), branches.end(), [&near](const auto& a, const auto& b) {
+      return std::abs(a.base_angle - *near) < std::abs(b.base_angle - *near);
+    });
+  const auto principal =
+      std::find_if(branches.begin(), branches.end(), [](const EquilibriumBranch& b) { return b.principal; });
+  if (principal != branches.end()) return *principal;
+  return *std::min_element(branches.begin(), branches.end(), [](const auto& a, const auto& b) {
+    return std::abs(a.torque) < std::abs(b.torque);
+  });
 }
 
 }  // namespace
@@ -212,13 +256,19 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
       continue;
     const double ga = g(base[j]), gb = g(base[j + 1]);
     if (!(ga * gb <= 0.0)) continue;  // a crossing the coarse scan saw and the full steps do not
-    EquilibriumBranch b;
-    b.base_angle = root(g, base[j], base[j + 1], ga, gb);
-    b.torque = pendulum.shoot(b.base_angle, n).w / plant.d;
-    const double d = 1e-6;
-    b.tip_slope = (tip(b.base_angle + d) - tip(b.base_angle - d)) / (2.0 * d);
-    b.principal = j >= left && j < right;
-    out.branches.push_back(b);
+    out.branches.push_back(
+        branch_at(pendulum, plant, n, root(g, base[j], base[j + 1], ga, gb), j >= left && j < right));
+  }
+  if (o.near_base) {  // the branch at the given base angle, which the scan may not resolve (near a fold)
+    const double x = newton_root(g, *o.near_base, 0.1 * o.tolerance);
+    const bool known = std::any_of(out.branches.begin(), out.branches.end(), [x](const EquilibriumBranch& b) {
+      return std::abs(b.base_angle - x) < 1e-9;
+    });
+    if (std::isfinite(x) && !known) {
+      out.branches.push_back(branch_at(pendulum, plant, n, x, x >= base[left] && x <= base[right]));
+      std::sort(out.branches.begin(), out.branches.end(),
+                [](const auto& a, const auto& c) { return a.base_angle < c.base_angle; });
+    }
   }
   if (out.branches.empty()) {
     out.status = Status::no_solution;
@@ -227,14 +277,7 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
                   format_number(out.reachable_low) + ", " + format_number(out.reachable_high) + "]";
     return out;
   }
-  const auto principal = std::find_if(out.branches.begin(), out.branches.end(),
-                                      [](const EquilibriumBranch& b) { return b.principal; });
-  const EquilibriumBranch used =
-      principal != out.branches.end()
-          ? *principal
-          : *std::min_element(out.branches.begin(), out.branches.end(), [](const auto& a, const auto& b) {
-              return std::abs(a.torque) < std::abs(b.torque);
-            });
+  const EquilibriumBranch used = chosen_branch(out.branches, o.near_base);
   out.base_angle = used.base_angle;
   out.torque = used.torque;
   out.principal = used.principal;
@@ -243,8 +286,24 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
   // The shape at `samples` points: the steps raised to a multiple of the intervals.
   const int intervals = o.samples - 1, every = std::max(1, (out.steps + intervals - 1) / intervals);
   pendulum.shoot(out.base_angle, every * intervals, &out, every);
-  conclude(out, o.tolerance);
+  conclude(out, o.tolerance, o.near_base);
   return out;
+}
+
+NonlinearEquilibrium equilibrium_at_base(const PlantCoefficients& plant, double base_angle,
+                                         const Taper& taper, EquilibriumOptions options,
+                                         const SegmentWeight& weight) {
+  plant.validate("plant");
+  taper.validate("taper");
+  options.validate("equilibrium");
+  require_finite("equilibrium.base_angle", base_angle);
+  validate_weight(weight);
+  // The tip shot at the steps nonlinear_equilibrium takes, so that its Newton's rule starts at a root.
+  const Pendulum pendulum(plant, taper, weight);
+  options.max_base_angle = std::max(options.max_base_angle, std::abs(base_angle));
+  const int n = steps_for(pendulum, options.max_base_angle, options.tolerance);
+  options.near_base = base_angle;
+  return nonlinear_equilibrium(plant, pendulum.shoot(base_angle, n).tip, taper, options, weight);
 }
 
 }  // namespace hyperarm

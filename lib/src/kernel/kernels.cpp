@@ -4,11 +4,17 @@
 #include <stdexcept>
 
 #include "hyperarm/quadrature.hpp"
+#include "hyperarm/rules.hpp"
 
 namespace hyperarm {
 
 void ObserverTarget::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
-void ControllerSpec::validate(const std::string& prefix) const { check_fields(*this, fields(), prefix); }
+void ControllerSpec::validate(const std::string& prefix) const {
+  check_fields(*this, fields(), prefix);
+  if (branch && linearise != Linearisation::equilibrium)
+    throw FieldError(field_name(prefix, "branch"), "chooses an equilibrium's branch: it needs " +
+                                                       field_name(prefix, "linearise") + " = equilibrium");
+}
 
 TriangleKernel::TriangleKernel(KernelKind kind, double l, GoursatProblem problem, GoursatSolution solution)
     : kind_(kind), l_(l), problem_(std::move(problem)), solution_(std::move(solution)) {}

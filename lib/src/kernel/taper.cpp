@@ -181,7 +181,7 @@ double cone(double rho, int k, double s, double l) {
 }  // namespace
 
 bool Taper::is_uniform() const {
-  if (stiffness_fn || inertia_fn || foundation_fn) return false;
+  if (stiffness_fn || inertia_fn || foundation_fn || reaction_fn) return false;
   switch (law) {
     case TaperLaw::uniform: return true;
     case TaperLaw::cone: return radius_ratio == 1.0;
@@ -214,6 +214,9 @@ double profile(const Taper& t, const std::function<double(double)>& fn, const st
 double Taper::e(double s, double l) const { return profile(*this, stiffness_fn, stiffness, 4, s, l); }
 double Taper::i(double s, double l) const { return profile(*this, inertia_fn, inertia, 4, s, l); }
 double Taper::r(double s, double l) const { return profile(*this, foundation_fn, foundation, 2, s, l); }
+double Taper::reaction(double c, double s, double l) const {
+  return c * r(s, l) + (reaction_fn ? reaction_fn(s) : 0.0);
+}
 
 namespace {
 
@@ -246,12 +249,12 @@ BarycentricInterpolant interpolant(const std::vector<double>& nodes, const Eigen
   return BarycentricInterpolant(nodes, std::vector<double>(v.data(), v.data() + v.size()), w);
 }
 
-// The steady shape by collocation: a D diag(e) D phi + c r phi = 0 inside, phi(0) = 1, phi'(0) = 0.
-Eigen::VectorXd steady_shape_values(const Mat& D, const Eigen::VectorXd& e, const Eigen::VectorXd& r,
-                                    double a, double c) {
+// The steady shape by collocation: a D diag(e) D phi + (c r + w) phi = 0 inside, phi(0) = 1, phi'(0) = 0.
+Eigen::VectorXd steady_shape_values(const Mat& D, const Eigen::VectorXd& e, const Eigen::VectorXd& cr,
+                                    double a) {
   const Eigen::Index n = e.size() - 1;
   Mat A = a * D * e.asDiagonal() * D;
-  A.diagonal() += c * r;
+  A.diagonal() += cr;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
   A.row(0).setZero();
   A(0, 0) = 1.0;
@@ -265,14 +268,23 @@ LiouvilleMap map_at_degree(const PlantCoefficients& p, const Taper& t, int n) {
   m.l = p.l;
   m.degree = n;
   const std::vector<double> s = chebyshev_lobatto_nodes(n, 0.0, p.l), w = chebyshev_lobatto_weights(n);
-  const Eigen::VectorXd e = sample(t, 'e', s, p.l), i = sample(t, 'i', s, p.l), r = sample(t, 'r', s, p.l);
+  const Eigen::VectorXd e = sample(t, 'e', s, p.l), i = sample(t, 'i', s, p.l);
+  Eigen::VectorXd cr = p.c * sample(t, 'r', s, p.l);  // the reaction c r + w
+  if (t.reaction_fn)
+    for (int j = 0; j <= n; ++j) {
+      const double w_j = t.reaction_fn(s[j]);
+      if (!std::isfinite(w_j))
+        throw FieldError("taper.reaction_fn", "must be finite on [0, l]; at s = " + format_number(s[j]) +
+                                                  " it is " + format_number(w_j));
+      cr(j) += w_j;
+    }
   const std::vector<double> d = differentiation_matrix(s, w);
   const Mat D = Eigen::Map<const Mat>(d.data(), n + 1, n + 1);
   const Eigen::VectorXd rate = (i.array() / (p.a * e.array())).sqrt().matrix();
   const Eigen::VectorXd gauge = (e.array() * i.array()).pow(0.25).matrix();
   const Eigen::VectorXd g = (D * gauge).cwiseQuotient(rate);                  // m_sigma
   const Eigen::VectorXd Q = (D * g).cwiseQuotient(rate.cwiseProduct(gauge));  // m_sigma_sigma / m
-  const Eigen::VectorXd reaction = (p.c * r.cwiseQuotient(i) - Q);
+  const Eigen::VectorXd reaction = cr.cwiseQuotient(i) - Q;
   const Eigen::VectorXd sigma = to_vector(chebyshev_cumulative_integral(from_vector(rate), 0.5 * p.l));
   m.L = sigma(n);
   m.alpha0 = g(0) / gauge(0);
@@ -281,7 +293,7 @@ LiouvilleMap map_at_degree(const PlantCoefficients& p, const Taper& t, int n) {
   m.rate_ = interpolant(s, rate, w);
   m.gauge_ = interpolant(s, gauge, w);
   m.reaction_s_ = interpolant(s, reaction, w);
-  m.phi_ = interpolant(s, steady_shape_values(D, e, r, p.a, p.c), w);
+  m.phi_ = interpolant(s, steady_shape_values(D, e, cr, p.a), w);
   const std::vector<double> coef = chebyshev_coefficients(from_vector(reaction));
   const double scale = reaction.lpNorm<Eigen::Infinity>() + std::pow(std::numbers::pi / m.L, 2);
   m.roughness = (std::abs(coef[n]) + std::abs(coef[n - 1])) / scale;
