@@ -397,4 +397,12 @@ TEST(Schedule, RefusesAPathItCannotFollow) {
   } catch (const FieldError& e) {
     EXPECT_EQ(e.field, "schedule.tips");
   }
+  ScheduleSpec far;
+  far.base_angles = {0.0, 20.0};
+  try {
+    (void)run_schedule(s, far, {.t_end = 1.0});
+    FAIL() << "a base angle past the search range was accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field, "schedule.base_angles[1]");
+  }
 }

@@ -60,7 +60,7 @@ struct EquilibriumOptions {
               "the tip's error estimate the integration must reach"),
         field("samples", &S::samples, Range::count(3, 100000), "",
               "points of the tabulated shape, s = 0 .. l"),
-        field("near_base", &S::near_base, Range::finite(), "rad",
+        field("near_base", &S::near_base, Range::open(-10.0, 10.0), "rad",
               "the branch used is the one whose base angle is nearest this (absent = the principal branch; "
               "the configuration's controller.branch)")
             .library(),
@@ -165,7 +165,8 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
 /// along the family of equilibria through its folds, where the tip turns back. Its set point is
 /// where the shot from it ends (to the tolerance), and it is that set point's equilibrium on the
 /// branch nearest `base_angle` (options.near_base is set to it). Throws as nonlinear_equilibrium,
-/// and FieldError "equilibrium.base_angle" for a base angle that is not finite.
+/// and FieldError "equilibrium.base_angle" for a base angle that is not finite or not in (-10, 10)
+/// (the search's range, EquilibriumOptions::max_base_angle).
 NonlinearEquilibrium equilibrium_at_base(const PlantCoefficients& plant, double base_angle,
                                          const Taper& taper = {}, EquilibriumOptions options = {},
                                          const SegmentWeight& weight = {});

@@ -118,7 +118,7 @@ struct ControllerSpec {
         field("linearise", &S::linearise, "",
               "what the design linearises about: none (the model as it is) or equilibrium (the set point's "
               "nonlinear equilibrium, c sin q)"),
-        field("branch", &S::branch, Range::finite(), "rad",
+        field("branch", &S::branch, Range::open(-10.0, 10.0), "rad",
               "linearise = equilibrium: the branch whose base angle q_r(0) is nearest this (absent = the "
               "principal branch)"),
     };

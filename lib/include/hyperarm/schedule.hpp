@@ -55,7 +55,8 @@ struct ScheduleSpec {
   }
   static constexpr const char* type_name = "ScheduleSpec";  ///< as messages name the type
   /// Throws FieldError naming "<prefix>.<field>" for the first violated rule (fewer than two set
-  /// points, a path that is not monotone, a tip that is not finite), of base_angles when given.
+  /// points, a path that is not monotone, a tip that is not finite), of base_angles when given
+  /// (and a base angle outside (-10, 10) rad, named with its index).
   void validate(const std::string& prefix = "schedule") const;
   /// The path's parameter at the designs: base_angles when given, else tips.
   [[nodiscard]] const std::vector<double>& points() const { return base_angles.empty() ? tips : base_angles; }

@@ -20,6 +20,11 @@ void ScheduleSpec::validate(const std::string& prefix) const {
   if (p.size() < 2) throw FieldError(name, "must hold at least two points (the path's ends)");
   const double direction = p.back() - p.front();
   if (direction == 0.0) throw FieldError(name, "must not end where it begins");
+  if (by_base_angle())
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!(std::abs(p[i]) < 10.0))
+        throw FieldError(name + "[" + std::to_string(i) + "]",
+                         "must be in (-10, 10) rad (the branches' search range), got " + format_number(p[i]));
   for (std::size_t i = 1; i < p.size(); ++i)
     if (!((p[i] - p[i - 1]) * direction > 0.0))
       throw FieldError(name, "must be strictly monotone; [" + std::to_string(i) + "] = " +

@@ -296,7 +296,9 @@ NonlinearEquilibrium equilibrium_at_base(const PlantCoefficients& plant, double 
   plant.validate("plant");
   taper.validate("taper");
   options.validate("equilibrium");
-  require_finite("equilibrium.base_angle", base_angle);
+  if (!(std::abs(base_angle) < 10.0))
+    throw FieldError("equilibrium.base_angle", "must be in (-10, 10) rad (the branches' search range), got " +
+                                                   format_number(base_angle));
   validate_weight(weight);
   // The tip shot at the steps nonlinear_equilibrium takes, so that its Newton's rule starts at a root.
   const Pendulum pendulum(plant, taper, weight);
