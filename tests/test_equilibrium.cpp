@@ -131,7 +131,7 @@ TEST(Equilibrium, BranchesAndThePrincipalBranchsFolds) {
 // the tip turns back: equilibrium_at_base keeps the base angle it is given, its tip and torque are the
 // pendulum's closed form from it, its shape satisfies the first integral
 // (a / 2) q'(l)^2 = c (cos q(l) - cos q(0)), and it is principal exactly between the folds' base
-// angles. options.near_base picks each branch through a set point.
+// angles (within a scan cell of a fold too). options.near_base picks each branch through a set point.
 TEST(Equilibrium, AtABaseAngleFollowsTheFamilyThroughTheFold) {
   const PlantCoefficients p{};  // the default segment: c = 3, its folds at base angles -+0.6 or so
   const double w = std::sqrt(p.c / p.a);
@@ -142,7 +142,7 @@ TEST(Equilibrium, AtABaseAngleFollowsTheFamilyThroughTheFold) {
         (pendulum(a, w, p.l).first < pendulum(b, w, p.l).first ? a : b);
   }
   const double fold = 0.5 * (lo + hi);
-  for (double base : {-0.3, fold + 0.02, fold - 0.02, -1.5, 1.0, 2.27}) {
+  for (double base : {-0.3, fold + 0.02, fold + 0.004, fold - 0.004, fold - 0.02, -1.5, 1.0, 2.27}) {
     const NonlinearEquilibrium e = equilibrium_at_base(p, base);
     ASSERT_TRUE(e.ok()) << base << ": " << e.message;
     EXPECT_NEAR(e.base_angle, base, 1e-9);

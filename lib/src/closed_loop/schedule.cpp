@@ -177,7 +177,7 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
   r.interpolation_error = interpolation_error(spec, path, p);
   const double from = points.front(), to = points.back(), dir = to > from ? 1.0 : -1.0;
   r.ramp_time = std::abs(to - from) / path.rate;
-  const auto set_point = [&](double t) { return t >= r.ramp_time ? to : from + dir * path.rate * t; };
+  const auto parameter = [&](double t) { return t >= r.ramp_time ? to : from + dir * path.rate * t; };
   const double last_tip = p.tip(points.size() - 1);
   const long long steps = std::llround(o.t_end / o.dt), every = std::max(1LL, std::llround(o.output_interval / o.dt));
   const int N = p.loop(0).nodes() - 1;
@@ -186,22 +186,22 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
   double factored_at = std::numeric_limits<double>::quiet_NaN();
   r.max_lag = 0.0;
   const auto record = [&](double t) {
-    r.t.push_back(t), r.parameter.push_back(set_point(t)), r.set_point.push_back(p.set_point(set_point(t)));
+    r.t.push_back(t), r.parameter.push_back(parameter(t)), r.set_point.push_back(p.set_point(parameter(t)));
     r.tip.push_back(x(N));
-    r.tau.push_back(p.torque(set_point(t), x));
+    r.tau.push_back(p.torque(parameter(t), x));
   };
   record(0.0);
   for (long long k = 0; k < steps; ++k) {
-    const double t = k * o.dt, mid = set_point(t + 0.5 * o.dt);
+    const double t = k * o.dt, mid = parameter(t + 0.5 * o.dt);
     if (mid != factored_at) stepper = make_stepper(Stepper::crank_nicolson, p.matrix(mid), o.dt), factored_at = mid;
-    const double sb = set_point(t + o.dt);
+    const double sb = parameter(t + o.dt);
     const auto end_forcing = [&p, sb](const Eigen::VectorXd& y) -> Eigen::VectorXd { return p.forcing(sb, y); };
-    if (!detail::trapezoid_step(*stepper, t, p.forcing(set_point(t), x), end_forcing, x) || !x.allFinite()) {
+    if (!detail::trapezoid_step(*stepper, t, p.forcing(parameter(t), x), end_forcing, x) || !x.allFinite()) {
       r.status = Status::diverged;
       r.message = "the scheduled loop was lost at t = " + format_number(t + o.dt);
       return r;
     }
-    r.max_lag = std::max(r.max_lag, std::abs(x(N) - p.set_point(set_point(t + o.dt))));
+    r.max_lag = std::max(r.max_lag, std::abs(x(N) - p.set_point(parameter(t + o.dt))));
     if ((k + 1) % every == 0 || k + 1 == steps) record((k + 1) * o.dt);
   }
   r.final_tip_error = x(N) - last_tip;

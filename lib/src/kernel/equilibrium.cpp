@@ -103,9 +103,10 @@ double root(const G& g, double lo, double hi, double glo, double ghi) {
   return std::abs(glo) < std::abs(ghi) ? lo : hi;
 }
 
-// The extreme of the tip over [lo, hi] (a fold inside), by golden sections; `sign` +1 for a maximum.
+// The extreme of the tip over [lo, hi] (a fold inside), by golden sections; `sign` +1 for a maximum:
+// (its base angle, the tip there).
 template <class T>
-double extreme(const T& tip, double lo, double hi, double sign) {
+std::pair<double, double> extreme(const T& tip, double lo, double hi, double sign) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = sign * tip(a), fb = sign * tip(b);
   for (int it = 0; it < 40; ++it) {  // the cell shrunk to 1e-8 of itself: the extreme, flat there, to rounding
@@ -115,7 +116,7 @@ double extreme(const T& tip, double lo, double hi, double sign) {
       lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = sign * tip(b);
     }
   }
-  return sign * std::max(fa, fb);
+  return fa > fb ? std::pair{a, sign * fa} : std::pair{b, sign * fb};
 }
 
 // Steps: doubled until the tip's estimate at the range's ends and middle is below the tolerance.
@@ -245,10 +246,15 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
   while (left > 0 && (tips[left] - tips[left - 1]) * slope0 > 0.0) --left;
   while (right < m && (tips[right + 1] - tips[right]) * slope0 > 0.0) ++right;
   const double up = slope0 > 0.0 ? 1.0 : -1.0;  // a fold at the right end is a maximum when the tip rises
-  const double at_left = left > 0 ? extreme(tip, base[left - 1], base[std::min(left + 1, m)], -up) : tips[0];
-  const double at_right = right < m ? extreme(tip, base[std::max(right - 1, 0)], base[right + 1], up) : tips[m];
-  out.reachable_low = std::min(at_left, at_right);
-  out.reachable_high = std::max(at_left, at_right);
+  // The folds: (base angle, tip) at the principal stretch's ends.
+  const auto fold_left =
+      left > 0 ? extreme(tip, base[left - 1], base[std::min(left + 1, m)], -up) : std::pair{base[0], tips[0]};
+  const auto fold_right = right < m ? extreme(tip, base[std::max(right - 1, 0)], base[right + 1], up)
+                                    : std::pair{base[m], tips[m]};
+  out.reachable_low = std::min(fold_left.second, fold_right.second);
+  out.reachable_high = std::max(fold_left.second, fold_right.second);
+  // A branch is principal when its base angle lies between the folds'.
+  const auto principal = [&](double x) { return x >= fold_left.first && x <= fold_right.first; };
   // Every branch: a sign change of tip - target between scanned angles, refined.
   const auto g = [&](double q0) { return tip(q0) - tip_angle; };
   for (int j = 0; j < m; ++j) {
@@ -256,8 +262,8 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
       continue;
     const double ga = g(base[j]), gb = g(base[j + 1]);
     if (!(ga * gb <= 0.0)) continue;  // a crossing the coarse scan saw and the full steps do not
-    out.branches.push_back(
-        branch_at(pendulum, plant, n, root(g, base[j], base[j + 1], ga, gb), j >= left && j < right));
+    const double x = root(g, base[j], base[j + 1], ga, gb);
+    out.branches.push_back(branch_at(pendulum, plant, n, x, principal(x)));
   }
   if (o.near_base) {  // the branch at the given base angle, which the scan may not resolve (near a fold)
     const double x = newton_root(g, *o.near_base, 0.1 * o.tolerance);
@@ -265,7 +271,7 @@ NonlinearEquilibrium nonlinear_equilibrium(const PlantCoefficients& plant, doubl
       return std::abs(b.base_angle - x) < 1e-9;
     });
     if (std::isfinite(x) && !known) {
-      out.branches.push_back(branch_at(pendulum, plant, n, x, x >= base[left] && x <= base[right]));
+      out.branches.push_back(branch_at(pendulum, plant, n, x, principal(x)));
       std::sort(out.branches.begin(), out.branches.end(),
                 [](const auto& a, const auto& c) { return a.base_angle < c.base_angle; });
     }
