@@ -227,17 +227,22 @@ Eigen::VectorXd to_vector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-// A profile's values at the nodes, each positive and finite, or a FieldError naming it and the point.
+// A profile's values at the nodes ('e', 'i' positive and finite; 'r' and the additive reaction 'w'
+// finite; 'w' is 0 without one), or a FieldError naming it and the point.
 Eigen::VectorXd sample(const Taper& t, char which, const std::vector<double>& s, double l) {
-  static const char* names[] = {"stiffness", "inertia", "foundation"};
-  const int k = which == 'e' ? 0 : which == 'i' ? 1 : 2;
+  static const char* names[] = {"stiffness", "inertia", "foundation", "reaction_fn"};
+  const int k = which == 'e' ? 0 : which == 'i' ? 1 : which == 'r' ? 2 : 3;
+  const bool signed_profile = which == 'r' || which == 'w';
   Eigen::VectorXd v(static_cast<Eigen::Index>(s.size()));
   for (std::size_t j = 0; j < s.size(); ++j) {
-    const double x = which == 'e' ? t.e(s[j], l) : which == 'i' ? t.i(s[j], l) : t.r(s[j], l);
-    const bool bad = which == 'r' ? !std::isfinite(x) : !(x > 0.0 && std::isfinite(x));
+    const double x = which == 'e'   ? t.e(s[j], l)
+                     : which == 'i' ? t.i(s[j], l)
+                     : which == 'r' ? t.r(s[j], l)
+                                    : (t.reaction_fn ? t.reaction_fn(s[j]) : 0.0);
+    const bool bad = signed_profile ? !std::isfinite(x) : !(x > 0.0 && std::isfinite(x));
     if (bad)
       throw FieldError(std::string("taper.") + names[k],
-                       std::string(which == 'r' ? "must be finite" : "must be > 0 and finite") +
+                       std::string(signed_profile ? "must be finite" : "must be > 0 and finite") +
                            " on [0, l]; at s = " + format_number(s[j]) + " it is " + format_number(x));
     v(static_cast<Eigen::Index>(j)) = x;
   }
@@ -269,15 +274,7 @@ LiouvilleMap map_at_degree(const PlantCoefficients& p, const Taper& t, int n) {
   m.degree = n;
   const std::vector<double> s = chebyshev_lobatto_nodes(n, 0.0, p.l), w = chebyshev_lobatto_weights(n);
   const Eigen::VectorXd e = sample(t, 'e', s, p.l), i = sample(t, 'i', s, p.l);
-  Eigen::VectorXd cr = p.c * sample(t, 'r', s, p.l);  // the reaction c r + w
-  if (t.reaction_fn)
-    for (int j = 0; j <= n; ++j) {
-      const double w_j = t.reaction_fn(s[j]);
-      if (!std::isfinite(w_j))
-        throw FieldError("taper.reaction_fn", "must be finite on [0, l]; at s = " + format_number(s[j]) +
-                                                  " it is " + format_number(w_j));
-      cr(j) += w_j;
-    }
+  const Eigen::VectorXd cr = p.c * sample(t, 'r', s, p.l) + sample(t, 'w', s, p.l);  // the reaction c r + w
   const std::vector<double> d = differentiation_matrix(s, w);
   const Mat D = Eigen::Map<const Mat>(d.data(), n + 1, n + 1);
   const Eigen::VectorXd rate = (i.array() / (p.a * e.array())).sqrt().matrix();
