@@ -51,6 +51,7 @@ add_library(hyperarm
   src/export/modal_plant.cpp
   src/export/loop_roots.cpp
   src/export/rod_run.cpp
+  src/export/scheduled.cpp
   src/rod/rod.cpp
   src/rod/rod_prestress.cpp
   src/rod/reduction.cpp

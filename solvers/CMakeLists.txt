@@ -2,7 +2,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-add_executable(hyperarm_cli main.cpp commands.cpp keys_command.cpp output.cpp report.cpp report_robustness.cpp report_export.cpp report_rod.cpp rod_validity_command.cpp equilibrium_command.cpp set_points_command.cpp schedule_command.cpp kernel_command.cpp observer_command.cpp simulate_command.cpp export_command.cpp export_check.cpp tune_command.cpp
+add_executable(hyperarm_cli main.cpp commands.cpp keys_command.cpp output.cpp report.cpp report_robustness.cpp report_export.cpp report_rod.cpp rod_validity_command.cpp equilibrium_command.cpp set_points_command.cpp schedule_command.cpp kernel_command.cpp observer_command.cpp simulate_command.cpp export_command.cpp export_schedule.cpp export_check.cpp tune_command.cpp
   robustness_command.cpp run_command.cpp verify_command.cpp sweep_command.cpp campaign.cpp cluster.cpp limits.cpp)
 set_target_properties(hyperarm_cli PROPERTIES OUTPUT_NAME hyperarm)
 target_include_directories(hyperarm_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")

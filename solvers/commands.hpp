@@ -66,6 +66,8 @@ namespace hyperarm::cli {
 // `hyperarm export --out DIR`: the design as a discrete-time controller in C99 (export.*);
 // hyperarm_controller.h/.c, controller.json, summary.json.
 CommandResult run_export(const Scenario& sc, const std::string& out_dir, bool check = false);
+/// `export --schedule`: the design scheduled along schedule.* as one controller (export_schedule.cpp).
+CommandResult run_export_schedule(const Scenario& sc, const std::string& out_dir, bool check);
 }  // namespace hyperarm::cli
 
 namespace hyperarm::cli {

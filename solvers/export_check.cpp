@@ -107,6 +107,25 @@ ControllerStep LoadedController::step(int order, int inputs, bool single) {
   };
 }
 
+ScheduledStep LoadedController::scheduled_step(int order, int inputs, bool single) {
+  state_.assign(static_cast<std::size_t>(order + 6),
+                0.0);  // as step()'s: x[order], pending, last, rejected, started
+  reinterpret_cast<void (*)(void*)>(init_)(state_.data());
+  if (!single)
+    return [this](const double* u, double p) {
+      double tau = 0.0;
+      reinterpret_cast<int (*)(void*, const double*, double, double*)>(step_)(state_.data(), u, p, &tau);
+      return tau;
+    };
+  return [this, inputs](const double* u, double p) {
+    float v[3] = {0.0f, 0.0f, 0.0f}, tau = 0.0f;
+    for (int i = 0; i < inputs; ++i) v[i] = static_cast<float>(u[i]);
+    reinterpret_cast<int (*)(void*, const float*, float, float*)>(step_)(state_.data(), v,
+                                                                         static_cast<float>(p), &tau);
+    return static_cast<double>(tau);
+  };
+}
+
 double LoadedController::latency_ns(const DiscreteController& c, int steps) {
   const ControllerStep f = step(c.order(), c.inputs(), c.options.precision == Precision::float32);
   std::vector<double> times;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hyperarm/export.hpp"
+#include "hyperarm/schedule.hpp"
 
 namespace hyperarm::cli {
 
@@ -21,6 +22,8 @@ class LoadedController {
   LoadedController& operator=(const LoadedController&) = delete;
   /// The step on a fresh state of `order` values (init called), in the code's arithmetic.
   ControllerStep step(int order, int inputs, bool single);
+  /// The same for a scheduled controller's step (the readings and the path's parameter).
+  ScheduledStep scheduled_step(int order, int inputs, bool single);
   /// The median over 5 timings of `steps` steps on fixed readings [ns per step].
   double latency_ns(const DiscreteController& c, int steps = 200000);
 

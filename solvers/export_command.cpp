@@ -195,6 +195,7 @@ Command export_command() {
   struct Own {
     std::string out_dir;
     bool check = false;
+    bool schedule = false;
   };
   auto own = std::make_shared<Own>();
   Command c;
@@ -209,9 +210,14 @@ Command export_command() {
         "--check", own->check,
         "Compile the generated C (cc, or $CC) and run it in closed loop with a fine plant beside the "
         "continuous design (summary.json: check)");
+    app.add_flag("--schedule", own->schedule,
+                 "Export the design scheduled along schedule.* as one controller whose step takes the path's "
+                 "parameter (hyperarm_scheduled.h, .c); --check runs it along the schedule's ramp beside the "
+                 "continuous scheduled loop");
   };
   c.run = [own](const Scenario& sc, const CommonOptions&) {
-    return run_export(sc, own->out_dir, own->check);
+    return own->schedule ? run_export_schedule(sc, own->out_dir, own->check)
+                         : run_export(sc, own->out_dir, own->check);
   };
   c.work = [own](const Scenario& sc, int) { return export_work(sc, own->check); };
   return c;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -356,6 +357,46 @@ TEST(CliSchedule, ARampAlongThePathAndOneTooFast) {
   EXPECT_EQ(back.code, 2);
   EXPECT_NE(back.err.find("schedule.tips"), std::string::npos) << back.err;
   std::filesystem::remove_all(dir);
+}
+
+TEST(CliSchedule, ExportsTheScheduleAsOneControllerAndChecksItCompiled) {
+  // The c = 1 segment's path from 0 to 1 rad by five designs at 0.006 rad/s (below the rule's rate):
+  // the compiled controller, its step taking the set point, follows the continuous scheduled loop
+  // on the sine-Gordon plant and ends at the last set point; what it cannot export is refused,
+  // nothing written.
+  if (std::system("cc --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no C compiler (cc)";
+  const auto dir = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_export_schedule");
+  std::filesystem::remove_all(dir);
+  const std::string base =
+      "export --schedule --json --set plant.model=sine_gordon --set plant.c=1 --set simulation.space=spectral"
+      " --set simulation.N=16 --set schedule.tips=[0,0.25,0.5,0.75,1] --set schedule.lag=0.05"
+      " --set schedule.rate=0.006 --set initial.offset=0 --set initial.bend=0";
+  CliRun checked = run(base + " --check --set simulation.t_end=220 --out " + dir.string());
+  ASSERT_EQ(checked.code, 0) << checked.err << checked.out.substr(0, 400);
+  const auto j = nlohmann::json::parse(checked.out);
+  EXPECT_TRUE(j["check"]["passed"].get<bool>());
+  EXPECT_LE(j["check"]["relative_tip_error"].get<double>(), 1e-3);
+  EXPECT_LE(std::abs(j["check"]["final_tip_error"].get<double>()), 1e-3);
+  EXPECT_LE(j["check"]["code_error"].get<double>(), 1e-9);
+  EXPECT_EQ(j["points"].size(), 5U);
+  const std::string header = slurp((dir / "hyperarm_scheduled.h").string());
+  EXPECT_NE(header.find("hyperarm_scheduled_step(hyperarm_scheduled* c, const hyperarm_scheduled_real u[], "
+                        "hyperarm_scheduled_real p, hyperarm_scheduled_real* tau)"),
+            std::string::npos)
+      << header;
+  const auto controller = nlohmann::json::parse(slurp((dir / "controller.json").string()));
+  EXPECT_EQ(controller["designs"].size(), 5U);
+  std::filesystem::remove_all(dir);
+  CliRun reduced = run(base + " --set export.order=6 --out " + dir.string());
+  EXPECT_EQ(reduced.code, 2);
+  EXPECT_NE(reduced.err.find("export.order"), std::string::npos) << reduced.err;
+  CliRun arm = run(base + " --set simulation.segments=2 --out " + dir.string());
+  EXPECT_EQ(arm.code, 2);
+  EXPECT_NE(arm.err.find("simulation.segments"), std::string::npos) << arm.err;
+  CliRun past = run("export --schedule --set schedule.tips=[0,0.05,0.1] --out " + dir.string());
+  EXPECT_EQ(past.code, 3);
+  EXPECT_NE((past.out + past.err).find("schedule.tips[2] = 0.1"), std::string::npos) << past.out;
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "common.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/robustness.hpp"
+#include "hyperarm/schedule.hpp"
 
 namespace hyperarm::python {
 
@@ -116,6 +117,78 @@ void bind_check(py::module_& m) {
       "The robustness analysis (radius, margins, map) of the exported controller's sampled loops");
 }
 
+// The scheduled design as one controller (schedule.hpp).
+void bind_scheduled(py::module_& m) {
+  bind_result<ScheduledController>(m, "ScheduledController", D("ScheduledController"), false)
+      .def_property_readonly("order", &ScheduledController::order, "the shared state's size")
+      .def_property_readonly("inputs", &ScheduledController::inputs, "2 or 3 sensors");
+  def(
+      m, "export_schedule",
+      [](const SegmentSpec& spec, const ScheduleSpec& path, const py::kwargs& kw) {
+        const ExportOptions o =
+            options_from(kw, table_options<ExportOptions>(), ExportOptions{}, "export_schedule");
+        try {
+          py::gil_scoped_release release;
+          return export_schedule(spec, path, o);
+        } catch (const FieldError& e) {  // "export.order" is the keyword order
+          throw FieldError(e.field.rfind("export.", 0) == 0 ? e.field.substr(7) : e.field, e.rest);
+        }
+      },
+      py::arg("spec"), py::arg("path"),
+      ("export_schedule(spec, path, " + defaults_of(table_options<ExportOptions>()) +
+       ")\nThe design scheduled along path as one discrete-time controller whose step takes the path's "
+       "parameter (order must be 0)")
+          .c_str());
+  py::class_<ScheduledControllerState>(m, "ScheduledControllerState", D("ScheduledControllerState"))
+      .def(py::init<const ScheduledController&>(), py::arg("controller"))
+      .def("reset", &ScheduledControllerState::reset, "back to the initial state")
+      .def(
+          "step",
+          [](ScheduledControllerState& s, const py::handle& u, double p) {
+            const std::vector<double> v = real_vector(u, "u");
+            if (static_cast<int>(v.size()) != s.controller().inputs())
+              throw FieldError("u", "must hold the controller's " + std::to_string(s.controller().inputs()) +
+                                        " readings, got " + std::to_string(v.size()));
+            return s.step(v.data(), p);
+          },
+          py::arg("u"), py::arg("p"),
+          "one sample: the readings and the path's parameter in, the torque to apply until the next sample "
+          "out")
+      .def_property_readonly(
+          "state", [](const ScheduledControllerState& s) { return as_array(s.state()); }, "w")
+      .def_property_readonly("rejected", &ScheduledControllerState::rejected, "samples not taken");
+  bind_result<ScheduleCheck>(m, "ScheduleCheck", D("ScheduleCheck"));
+  def(
+      m, "check_schedule",
+      [](const SegmentSpec& spec, const ScheduleSpec& path, const ScheduledController& c,
+         const SimulationOptions& o, const py::object& step, double tolerance) {
+        ScheduledStep fn;
+        if (!step.is_none()) {
+          std::shared_ptr<py::function> held = hold(step.cast<py::function>());
+          fn = [held, m = c.inputs()](const double* u, double p) {
+            py::gil_scoped_acquire acquire;
+            py::array_t<double> a(m);
+            std::copy(u, u + m, a.mutable_data());
+            return (*held)(a, p).cast<double>();
+          };
+        }
+        py::gil_scoped_release release;
+        return check_schedule(spec, path, c, o, fn, tolerance);
+      },
+      py::arg("spec"), py::arg("path"), py::arg("controller"), py::arg("options"),
+      py::arg("step") = py::none(), py::arg("tolerance") = check_tolerance,
+      "The scheduled controller at its period on the spec's plant along run_schedule's ramp, beside "
+      "run_schedule; step(u, p) -> torque runs beside the recursion");
+  def(
+      m, "generate_c",
+      [](const ScheduledController& c, const std::string& provenance, const std::string& name) {
+        const GeneratedCode code = generate_c(c, provenance, name);
+        return py::make_tuple(code.header, code.source);
+      },
+      py::arg("controller"), py::arg("provenance") = "", py::arg("name") = "hyperarm_scheduled",
+      "(header, source): the scheduled controller as C99, <name>.h and <name>.c");
+}
+
 void init_export(py::module_& m) {
   bind_result<DiscreteController>(m, "DiscreteController", D("DiscreteController"), false)
       .def_property_readonly("order", &DiscreteController::order, "the state's size")
@@ -163,6 +236,7 @@ void init_export(py::module_& m) {
       },
       py::arg("controller"), py::arg("provenance") = "", py::arg("name") = "hyperarm_controller",
       "(header, source): the controller as C99, <name>.h and <name>.c");
+  bind_scheduled(m);
 }
 
 }  // namespace hyperarm::python

@@ -110,8 +110,11 @@ void bind_design(py::module_& m) {
          const py::object& controller_cbar, double controller_damping, const py::kwargs& kw) {
         const ObserverDesignOptions o = design_options_from(kw);
         std::optional<ControllerSpec> ct;
-        if (!controller_cbar.is_none())
-          ct = ControllerSpec{.cbar = controller_cbar.cast<double>(), .damping = controller_damping};
+        if (!controller_cbar.is_none()) {
+          ct = ControllerSpec{};
+          ct->cbar = controller_cbar.cast<double>();
+          ct->damping = controller_damping;
+        }
         py::gil_scoped_release release;
         return design_tapered(p, t, target, o, ct);
       },

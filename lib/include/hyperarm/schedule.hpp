@@ -18,10 +18,14 @@
 /// @endcode
 #pragma once
 
+#include <functional>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/export.hpp"
 #include "hyperarm/fields.hpp"
 #include "hyperarm/members.hpp"
 #include "hyperarm/status.hpp"
@@ -116,5 +120,140 @@ struct ScheduledRun : Outcome {
 /// point at path.rate to the last and held there, stepped by Crank–Nicolson with the matrix at each
 /// step's middle. Throws FieldError for an invalid spec, path or options (naming the field).
 ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, const SimulationOptions& options);
+
+/// The scheduled design as one discrete-time controller for the arm (MATH.md §15): each design of
+/// the path exported at full order in the observer's own states (q^, q^_t at the export grid's
+/// nodes; with foh, then the last readings), which every design shares, so that the controller
+/// between two designs is their recursions blended linearly in the path's parameter p, which the
+/// caller passes at every sample with the readings. Design i's recursion in the shared states
+/// w = x + e_i (x its deviation state, e_i its equilibrium's states):
+///
+///     tau_i = C_i (w - e_i) + D_i (u - u_ref_i) + tau_ref_i
+///     w'_i  = A_i (w - e_i) + B_i [u - u_ref_i; applied - tau_ref_i] + e_i
+///
+/// and the controller's torque and next state are (1 - lambda) of design k's and lambda of k + 1's,
+/// p = (1 - lambda) p_k + lambda p_{k+1}, p clamped to the path. Its outcome (status.hpp): success,
+/// or the first design's failure (its message names the path's point).
+struct ScheduledController : Outcome {
+  ExportOptions options;
+  std::vector<double> points;
+  std::vector<double> tips;
+  std::vector<DiscreteController> designs;
+  std::vector<Eigen::VectorXd> equilibria;
+  double tau_max = 0.0;
+  [[nodiscard]] int inputs() const { return designs.empty() ? 0 : designs.front().inputs(); }  ///< 2 or 3
+  [[nodiscard]] int order() const { return designs.empty() ? 0 : designs.front().order(); }    ///< w's size
+  /// The numbers the generated code stores as constants (every design's A, B, C, D, u_ref, tau_ref,
+  /// x0, x0_input and equilibrium; the path's points).
+  [[nodiscard]] long long constants() const;
+  /// The design interval of p (clamped to the path) and the weight lambda of its right end.
+  [[nodiscard]] std::pair<std::size_t, double> locate(double p) const;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ScheduledController;
+    return std::tuple{
+        member("options", &R::options, "", "what was asked (export.*; order 0: every state)"),
+        member("points", &R::points, "rad",
+               "the path's parameter at the designs (the set points, or the base angles)"),
+        member("tips", &R::tips, "rad", "the designs' tip set points"),
+        member("designs", &R::designs, "",
+               "each point's design exported in the observer's own states (DiscreteController, deviations "
+               "from its equilibrium)"),
+        member("equilibria", &R::equilibria, "",
+               "e_i: design i's equilibrium in the shared states (its observer_equilibrium; with foh, then "
+               "u_ref)"),
+        member("tau_max", &R::tau_max, "N m", "the actuator's saturation (actuator.tau_max)")};
+  }
+};
+
+/// The spec's design scheduled along `path` (the designs of run_schedule) exported with `options`
+/// (a scheduled controller keeps every state: options.order must be 0). Throws FieldError for an
+/// invalid spec, path or options (naming the field); a design that fails or cannot be exported is
+/// the returned status.
+ScheduledController export_schedule(const SegmentSpec& spec, const ScheduleSpec& path,
+                                    const ExportOptions& options);
+
+/// The scheduled controller's recursion, sample by sample, as the generated C's step runs it (see
+/// ScheduledController; the readings and p not finite: not taken, the torque held, as ControllerState).
+class ScheduledControllerState {
+ public:
+  /// Throws std::invalid_argument for a controller that was not exported.
+  explicit ScheduledControllerState(const ScheduledController& controller);
+  /// Back to the initial state (the observer's initial guess, taken at the first sample's p).
+  void reset();
+  /// One sample: the readings u[inputs()] and the path's parameter p in, the torque out.
+  double step(const double* u, double p);
+  [[nodiscard]] const Eigen::VectorXd& state() const { return w_; }           ///< w after the last step
+  [[nodiscard]] long long rejected() const { return rejected_; }              ///< samples not taken
+  [[nodiscard]] const ScheduledController& controller() const { return c_; }  ///< the controller stepped
+
+ private:
+  ScheduledController c_;
+  Eigen::VectorXd w_;
+  double pending_ = 0.0, last_ = 0.0;
+  bool started_ = false;
+  long long rejected_ = 0;
+};
+
+/// The scheduled controller as C99 (as generate_c): `<name>_step(c, u, p, &tau)` takes the path's
+/// parameter p with the readings; the macros add `<NAME>_POINTS`. Throws std::invalid_argument as
+/// generate_c.
+GeneratedCode generate_c(const ScheduledController& controller, const std::string& provenance = "",
+                         const std::string& name = "hyperarm_scheduled");
+
+/// One sample of a scheduled controller on the arm (the generated code's step, for instance).
+using ScheduledStep = std::function<double(const double* u, double p)>;
+
+/// The verdict of check_schedule(): the scheduled controller at its period on the spec's plant,
+/// the path's parameter ramped as run_schedule ramps it, beside run_schedule's continuous loop.
+struct ScheduleCheck : Outcome {
+  bool passed = false;
+  std::string shortfall;
+  double tolerance = 0.0;
+  int samples = 0;
+  double tip_travel = 0.0;
+  double tip_error = 0.0;
+  double relative_tip_error = 0.0;
+  double max_lag = 0.0;
+  double continuous_max_lag = 0.0;
+  double final_tip_error = 0.0;
+  double code_error = 0.0;
+  std::vector<double> t;
+  std::vector<double> tip;
+  std::vector<double> continuous_tip;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = ScheduleCheck;
+    return std::tuple{
+        member("passed", &R::passed, "", "every agreement within its tolerance"),
+        member("shortfall", &R::shortfall, "", "what missed, '; '-separated (empty when passed)"),
+        member("tolerance", &R::tolerance, "", "on relative_tip_error, and on final_tip_error / tip_travel"),
+        member("samples", &R::samples, "", "the controller's samples in the run"),
+        member("tip_travel", &R::tip_travel, "rad", "|the last design's tip - the first's|: the path's span"),
+        member("tip_error", &R::tip_error, "rad", "max over the run of |tip - continuous_tip|"),
+        member("relative_tip_error", &R::relative_tip_error, "", "tip_error / tip_travel"),
+        member("max_lag", &R::max_lag, "rad", "the sampled loop's largest |tip - set point|"),
+        member("continuous_max_lag", &R::continuous_max_lag, "rad", "run_schedule's max_lag"),
+        member("final_tip_error", &R::final_tip_error, "rad",
+               "the sampled loop's tip at the end - the last tip"),
+        member("code_error", &R::code_error, "N m",
+               "max |the step's torque - ScheduledControllerState's| (0 without a step)"),
+        member("t", &R::t, "s", "run_schedule's recorded times"),
+        member("tip", &R::tip, "rad", "the sampled loop's tip at t"),
+        member("continuous_tip", &R::continuous_tip, "rad", "run_schedule's tip at t")};
+  }
+};
+
+/// The scheduled controller `c` (run by `step` when given, the generated code, beside
+/// ScheduledControllerState) at its period on the spec's plant (its grid and model: the sine-Gordon
+/// plant is stepped as ArmSimulation steps it, the torque held over each period), from the spec's
+/// initial state, the path's parameter at each sample where run_schedule's ramp has it, beside
+/// run_schedule(spec, path, options). Passes when the tip stays within tolerance x tip_travel of
+/// the continuous loop's, ends within that of the last set point, and the step's torque is within
+/// 1e-9 (1e-3 in float32) of the recursion's, relative to the torque's excursion. Throws FieldError
+/// as run_schedule; a failed or diverged run is the status.
+ScheduleCheck check_schedule(const SegmentSpec& spec, const ScheduleSpec& path, const ScheduledController& c,
+                             const SimulationOptions& options, const ScheduledStep& step = {},
+                             double tolerance = check_tolerance);
 
 }  // namespace hyperarm

@@ -10,6 +10,7 @@
 #include "hyperarm/integrate.hpp"
 #include "hyperarm/rules.hpp"
 #include "plant_rows.hpp"
+#include "schedule_path.hpp"
 
 namespace hyperarm {
 
@@ -31,12 +32,9 @@ void ScheduleSpec::validate(const std::string& prefix) const {
                                  format_number(p[i]) + " does not move on from " + format_number(p[i - 1]));
 }
 
-namespace {
+namespace schedule_detail {
 
-// The design's spec at the path's parameter p: the set point p, or (by the base angle) the tip of
-// the equilibrium at the base angle p, designed on its branch (controller.branch). An equilibrium
-// that fails is `failed`'s status and message.
-SegmentSpec design_at(SegmentSpec s, bool by_base, double p, Outcome* failed = nullptr) {
+SegmentSpec design_at(SegmentSpec s, bool by_base, double p, Outcome* failed) {
   s.reference.active = true;
   s.reference.tip_angle = p;
   s.controller.linearise = Linearisation::equilibrium;
@@ -49,82 +47,42 @@ SegmentSpec design_at(SegmentSpec s, bool by_base, double p, Outcome* failed = n
   return s;
 }
 
-// The designs along the path and the loop between two of them, interpolated in the path's parameter.
-class Path {
- public:
-  Path(const SegmentSpec& spec, const ScheduleSpec& path)
-      : by_base_(path.by_base_angle()), points_(path.points()) {
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      const std::string name = std::string("schedule.") + (by_base_ ? "base_angles[" : "tips[") +
-                               std::to_string(i) + "] = " + format_number(points_[i]);
-      Outcome e;
-      e.status = Status::success;
-      const SegmentSpec at = design_at(spec, by_base_, points_[i], &e);
-      if (!e.ok()) {
-        fail(e.status, name + ": " + e.message);
-        return;
-      }
-      tips_.push_back(at.reference.tip_angle);
-      loops_.push_back(std::make_unique<ClosedLoop>(at));
-      const ClosedLoop& l = *loops_.back();
-      if (!l.ok()) {
-        fail(l.status(), name + ": " + l.message());
-        return;
-      }
-      if (!by_base_ && l.equilibrium() && !l.equilibrium()->principal) {
-        fail(Status::no_solution,
-             name + " is beyond the principal branch's folds [" +
-                 format_number(l.equilibrium()->reachable_low) + ", " +
-                 format_number(l.equilibrium()->reachable_high) +
-                 "]: a path of set points by the tip angle cannot pass a fold (schedule.base_angles can)");
-        return;
-      }
+Path::Path(const SegmentSpec& spec, const ScheduleSpec& path)
+    : by_base_(path.by_base_angle()), points_(path.points()) {
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const std::string name = std::string("schedule.") + (by_base_ ? "base_angles[" : "tips[") +
+                             std::to_string(i) + "] = " + format_number(points_[i]);
+    Outcome e;
+    e.status = Status::success;
+    const SegmentSpec at = design_at(spec, by_base_, points_[i], &e);
+    if (!e.ok()) {
+      fail(e.status, name + ": " + e.message);
+      return;
+    }
+    tips_.push_back(at.reference.tip_angle);
+    loops_.push_back(std::make_unique<ClosedLoop>(at));
+    const ClosedLoop& l = *loops_.back();
+    if (!l.ok()) {
+      fail(l.status(), name + ": " + l.message());
+      return;
+    }
+    if (!by_base_ && l.equilibrium() && !l.equilibrium()->principal) {
+      fail(Status::no_solution,
+           name + " is beyond the principal branch's folds [" +
+               format_number(l.equilibrium()->reachable_low) + ", " +
+               format_number(l.equilibrium()->reachable_high) +
+               "]: a path of set points by the tip angle cannot pass a fold (schedule.base_angles can)");
+      return;
     }
   }
-  [[nodiscard]] const std::string& message() const { return message_; }
-  [[nodiscard]] Status status() const { return status_; }
-  [[nodiscard]] const ClosedLoop& loop(std::size_t i) const { return *loops_[i]; }
-  [[nodiscard]] bool by_base() const { return by_base_; }
-  [[nodiscard]] double tip(std::size_t i) const { return tips_[i]; }
-  // The interval of the parameter and its weight on the interval's right end.
-  [[nodiscard]] std::pair<std::size_t, double> locate(double sp) const {
-    const double dir = points_.back() > points_.front() ? 1.0 : -1.0;
-    std::size_t k = 0;
-    while (k + 2 < points_.size() && (sp - points_[k + 1]) * dir > 0.0) ++k;
-    return {k, std::clamp((sp - points_[k]) / (points_[k + 1] - points_[k]), 0.0, 1.0)};
-  }
-  // The tip's set point at the parameter (by the base angle, the designs' tips interpolated).
-  [[nodiscard]] double set_point(double sp) const {
-    if (!by_base_) return sp;
-    const auto [k, w] = locate(sp);
-    return (1.0 - w) * tips_[k] + w * tips_[k + 1];
-  }
-  [[nodiscard]] SparseMatrix matrix(double sp) const {
-    const auto [k, w] = locate(sp);
-    SparseMatrix M = (1.0 - w) * loops_[k]->matrix() + w * loops_[k + 1]->matrix();
-    M.makeCompressed();
-    return M;
-  }
-  // f + load(x) at the set point.
-  [[nodiscard]] Eigen::VectorXd forcing(double sp, const Eigen::VectorXd& x) const {
-    const auto [k, w] = locate(sp);
-    const ClosedLoop &a = *loops_[k], &b = *loops_[k + 1];
-    return (1.0 - w) * (a.forcing() + a.load(x)) + w * (b.forcing() + b.load(x));
-  }
-  [[nodiscard]] double torque(double sp, const Eigen::VectorXd& x) const {
-    const auto [k, w] = locate(sp);
-    const int N = loops_[k]->nodes() - 1;
-    return (1.0 - w) * loops_[k]->law_torque(x, x(0), x(N)) + w * loops_[k + 1]->law_torque(x, x(0), x(N));
-  }
+}
 
- private:
-  void fail(Status s, std::string m) { status_ = s, message_ = std::move(m); }
-  bool by_base_;
-  std::vector<double> points_, tips_;
-  std::vector<std::unique_ptr<ClosedLoop>> loops_;
-  Status status_ = Status::success;
-  std::string message_;
-};
+}  // namespace schedule_detail
+
+namespace {
+
+using schedule_detail::design_at;
+using schedule_detail::Path;
 
 // max over the intervals of |K_mid - (K_k + K_{k+1}) / 2| / |K_mid| (the law's gains).
 double interpolation_error(const SegmentSpec& spec, const ScheduleSpec& path, const Path& designs) {
@@ -175,9 +133,9 @@ ScheduledRun run_schedule(const SegmentSpec& spec, const ScheduleSpec& path, con
                                     std::abs(points[k + 1] - points[k]));
   r.rule_rate = detail::target_decay(spec) * path.lag / r.sensitivity;
   r.interpolation_error = interpolation_error(spec, path, p);
-  const double from = points.front(), to = points.back(), dir = to > from ? 1.0 : -1.0;
+  const double from = points.front(), to = points.back();
   r.ramp_time = std::abs(to - from) / path.rate;
-  const auto parameter = [&](double t) { return t >= r.ramp_time ? to : from + dir * path.rate * t; };
+  const auto parameter = [&path](double t) { return schedule_detail::ramp_parameter(path, t); };
   const double last_tip = p.tip(points.size() - 1);
   const long long steps = std::llround(o.t_end / o.dt), every = std::max(1LL, std::llround(o.output_interval / o.dt));
   const int N = p.loop(0).nodes() - 1;

@@ -216,7 +216,8 @@ void predict_midpoint(DiscreteController& c, const MatrixXd& M, const MatrixXd& 
 // The controller's matrices from the observer's discretisation (Phi, Gamma; M, Bc continuous):
 // foh's change of state and its midpoint torque, the modes' real form, the reduction.
 void realise(DiscreteController& c, const MatrixXd& Phi, MatrixXd Gamma, const Eigen::RowVectorXd& K,
-             const Eigen::RowVectorXd& D, const VectorXd& x0, const MatrixXd& M, const MatrixXd& Bc) {
+             const Eigen::RowVectorXd& D, const VectorXd& x0, const MatrixXd& M, const MatrixXd& Bc,
+             bool nodal) {
   const ExportOptions& options = c.options;
   const int states = static_cast<int>(Phi.rows()), m = static_cast<int>(D.size());
   c.observer_input = MatrixXd::Zero(states, m);
@@ -230,8 +231,9 @@ void realise(DiscreteController& c, const MatrixXd& Phi, MatrixXd Gamma, const E
   MatrixXd both(states, Gamma.cols() + m);
   both << Gamma, Gx;
   // The modes' real block-diagonal form (all of them at order 0), unless its eigenvectors are too
-  // ill-conditioned to carry the full controller: then the matrices as they are.
-  if (!reduce(c, Phi, both, K, x0, options.order == 0 ? states : options.order) && options.order == 0) {
+  // ill-conditioned to carry the full controller (or asked for the nodal states): the matrices as they are.
+  if (nodal ||
+      (!reduce(c, Phi, both, K, x0, options.order == 0 ? states : options.order) && options.order == 0)) {
     c.A = Phi, c.B = both, c.C = K, c.x0 = x0;
     c.observer_map = MatrixXd::Identity(states, states);
   }
@@ -240,7 +242,7 @@ void realise(DiscreteController& c, const MatrixXd& Phi, MatrixXd Gamma, const E
   if (options.method == Discretization::foh) predict_midpoint(c, M, Bc, K, D);
 }
 
-DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& options) {
+DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& options, bool nodal) {
   DiscreteController c;
   c.options = options;
   if (!loop.ok()) {
@@ -307,7 +309,7 @@ DiscreteController export_from(const ClosedLoop& loop, const ExportOptions& opti
   for (int i = 0; i < states; ++i) x0(i) = init(o[i]) - xbar(i);
   c.full_order = states;
   c.observer_equilibrium = xbar;
-  realise(c, Phi, Gamma, K, D, x0, submatrix(Mopen, o, o), Bc);
+  realise(c, Phi, Gamma, K, D, x0, submatrix(Mopen, o, o), Bc, nodal);
   if (!c.A.allFinite() || !c.B.allFinite() || !c.C.allFinite() || !c.D.allFinite() || !c.x0.allFinite() ||
       !c.x0_input.allFinite() || !std::isfinite(c.tau_ref)) {
     c.status = Status::not_finite;
@@ -335,8 +337,13 @@ DiscreteController export_controller(const ClosedLoop& loop, const ExportOptions
   options.validate("options");
   return detail::timed([&] {
     std::optional<ClosedLoop> own;
-    return export_from(export_detail::exported_loop(loop, options, own), options);
+    return export_from(export_detail::exported_loop(loop, options, own), options, false);
   });
+}
+
+DiscreteController export_detail::export_nodal(const ClosedLoop& loop, const ExportOptions& options) {
+  std::optional<ClosedLoop> own;
+  return export_from(exported_loop(loop, options, own), options, true);
 }
 
 double sampled_radius(const ClosedLoop& loop, const DiscreteController& c, const ClosedLoop* plant) {

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <complex>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "hyperarm/export.hpp"
@@ -31,6 +32,14 @@ Eigen::MatrixXd observer_inputs(const ClosedLoop& loop, const Eigen::MatrixXd& M
 /// degree o.degree (built into `storage`).
 const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o,
                                 std::optional<ClosedLoop>& storage);
+/// export_controller's design at full order in the observer's own states (q^, q^_t at the nodes, less
+/// their equilibrium; with foh, then the last readings), not its modes: designs on one grid then share
+/// their states' meaning, so that their matrices can be interpolated (a scheduled controller).
+DiscreteController export_nodal(const ClosedLoop& loop, const ExportOptions& options);
+/// generate_c's check of a name: a C identifier, not a keyword, main or a reserved one.
+void check_name(const std::string& name);
+/// A literal of the precision's type, exact to its digits.
+std::string literal(double v, Precision p);
 /// The plant's block of a loop's open matrix, M (the rows and columns block_indices(L, false)),
 /// and the torque's column b at those rows.
 struct PlantBlock {
