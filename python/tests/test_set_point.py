@@ -128,3 +128,29 @@ def test_the_exported_controller_holds_its_set_point_against_gravity():
             assert abs(check.nonlinear_tip_error) < 1e-4
         else:
             assert abs(check.nonlinear_tip_error) > 1e-2
+
+
+def test_the_scheduled_controller_from_python():
+    """The path of test_a_scheduled_ramp_from_python exported as one controller: its state steps
+    with the set point, its generated C declares the step with p, and along the ramp (at the rule's
+    rate) the sampled loop follows the continuous one within 1e-3 of the travel, a Python step beside
+    it agreeing to rounding; a reduced order is refused naming the keyword."""
+    spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=16", "plant.model=sine_gordon",
+                                 "plant.c=1", "initial.offset=0", "initial.bend=0"]).segment
+    path = ha.ScheduleSpec(tips=[0.0, 0.25, 0.5], rate=1.0, lag=0.05)
+    path.rate = ha.run_schedule(spec, path, ha.SimulationOptions(t_end=0.1, dt=0.05)).rule_rate
+    c = ha.export_schedule(spec, path, sample_period=1e-3)
+    assert c.ok and len(c.designs) == 3 and c.order == c.designs[0].order
+    assert c.tips == pytest.approx([0.0, 0.25, 0.5], abs=1e-12)
+    header, source = ha.generate_c(c)
+    assert "hyperarm_scheduled_real p" in header and "#include <" not in source
+    mirror = ha.ScheduledControllerState(c)
+    check = ha.check_schedule(spec, path, c, ha.SimulationOptions(t_end=0.5 / path.rate + 40, dt=0.01),
+                              step=lambda u, p: mirror.step(u, p))
+    assert check.ok, check.message
+    assert check.passed, check.shortfall
+    assert check.relative_tip_error <= 1e-3 and check.code_error <= 1e-12
+    with pytest.raises(ValueError, match="^order"):
+        ha.export_schedule(spec, path, order=4)
+    with pytest.raises(ValueError, match="u"):
+        ha.ScheduledControllerState(c).step([0.0], 0.1)
