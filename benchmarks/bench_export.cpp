@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "hyperarm/export.hpp"
+#include "hyperarm/schedule.hpp"
 #include "hyperarm/studies.hpp"
 
 using namespace hyperarm;
@@ -145,6 +146,73 @@ void BM_ControllerCheck(benchmark::State& state) {
   state.counters["relative_tip_error"] = k.relative_tip_error;
 }
 BENCHMARK(BM_ControllerCheck)->Unit(benchmark::kSecond)->Iterations(3);
+
+// A segment (c = 1) on the sine-Gordon plant, and a path from 0 to 1 rad by designs + 1 set points.
+SegmentSpec soft_segment() {
+  SegmentSpec s = default_scenario();
+  s.plant.c = 1.0;
+  s.space = SpaceScheme::spectral;
+  s.N = 16;
+  s.rod.model = PlantModel::sine_gordon;
+  s.initial_shape = {};
+  return s;
+}
+ScheduleSpec path_of(int designs) {
+  ScheduleSpec p{.rate = 0.006, .lag = 0.05};
+  p.tips.clear();
+  for (int i = 0; i <= designs; ++i) p.tips.push_back(static_cast<double>(i) / designs);
+  return p;
+}
+
+// The scheduled design exported (export_schedule, what `hyperarm export --schedule` builds): Arg
+// + 1 designs, each a design about its equilibrium and its export at full order (export.degree 12).
+void BM_ExportSchedule(benchmark::State& state) {
+  const SegmentSpec s = soft_segment();
+  const ScheduleSpec p = path_of(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(export_schedule(s, p, {.sample_period = 1e-3}).order());
+}
+BENCHMARK(BM_ExportSchedule)->Arg(4)->Arg(24)->Unit(benchmark::kMillisecond);
+
+// The scheduled controller's generated step (cc -O2) with the path's parameter moving across the
+// designs, one step per iteration (two designs' dense products: BM_GeneratedStep/12 is one banded design's).
+void BM_GeneratedScheduledStep(benchmark::State& state) {
+  if (std::system("cc --version > /dev/null 2>&1") != 0) {
+    state.SkipWithError("no C compiler (cc)");
+    return;
+  }
+  const ScheduledController c = export_schedule(soft_segment(), path_of(4), {.sample_period = 1e-3});
+  if (!c.ok()) throw std::runtime_error(c.message);
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hyperarm_bench_sched_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const GeneratedCode code = generate_c(c, "benchmark");
+  std::ofstream(dir / "hyperarm_scheduled.h") << code.header;
+  std::ofstream(dir / "hyperarm_scheduled.c") << code.source;
+  const std::string so = (dir / "scheduled.so").string();
+  const std::string cmd =
+      "cc -std=c99 -O2 -shared -fPIC -o " + so + " " + (dir / "hyperarm_scheduled.c").string();
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("cannot compile: " + cmd);
+  void* handle = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) throw std::runtime_error(dlerror());
+  const auto init = reinterpret_cast<void (*)(void*)>(dlsym(handle, "hyperarm_scheduled_init"));
+  const auto step = reinterpret_cast<int (*)(void*, const double*, double, double*)>(
+      dlsym(handle, "hyperarm_scheduled_step"));
+  std::vector<double> mem(static_cast<std::size_t>(c.order() + 6));
+  init(mem.data());
+  double u[2] = {1e-3, -1e-3}, tau = 0.0, p = 0.0;
+  for (auto _ : state) {
+    step(mem.data(), u, p, &tau);
+    benchmark::DoNotOptimize(tau);
+    u[0] = tau * 1e-9;
+    p = p < 1.0 ? p + 1e-6 : 0.0;
+  }
+  state.counters["order"] = c.order();
+  state.counters["designs"] = static_cast<double>(c.designs.size());
+  state.counters["constant_bytes"] = 8.0 * static_cast<double>(c.constants());
+  dlclose(handle);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_GeneratedScheduledStep)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 
