@@ -52,6 +52,8 @@ add_library(hyperarm
   src/export/loop_roots.cpp
   src/export/rod_run.cpp
   src/export/scheduled.cpp
+  src/closed_loop/coupled.cpp
+  src/export/coupled_loop.cpp
   src/rod/rod.cpp
   src/rod/rod_prestress.cpp
   src/rod/reduction.cpp

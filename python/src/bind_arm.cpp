@@ -1,6 +1,7 @@
 // The Python bindings: the closed loop stepped from outside (hyperarm/arm.hpp), for laws and
 // policies of one's own and the environments of hyperarm.env.
 #include "common.hpp"
+#include "hyperarm/coupled.hpp"
 #include "hyperarm/arm.hpp"
 #include "hyperarm/environment.hpp"
 
@@ -300,7 +301,57 @@ void bind_readouts(py::class_<ArmSimulation, std::shared_ptr<ArmSimulation>>& a)
 
 }  // namespace
 
+// Segments in series as one backbone (coupled.hpp).
+void bind_coupled(py::module_& m) {
+  py::class_<CoupledPlant>(m, "CoupledPlant", D("CoupledPlant"))
+      .def_property_readonly("scheme", [](const CoupledPlant& p) { return to_string(p.scheme); })
+      .def_property_readonly("base", [](const CoupledPlant& p) { return to_string(p.base); })
+      .def_property_readonly(
+          "S", [](const CoupledPlant& p) { return as_array(p.S); }, "the nodes' arc length")
+      .def_readonly("first", &CoupledPlant::first, "node index of segment i's base; the last, the arm's tip")
+      .def_readonly("unknowns", &CoupledPlant::unknowns, "the nodes carrying theta")
+      .def_property_readonly("segments", &CoupledPlant::segments)
+      .def_property_readonly(
+          "A", [](const CoupledPlant& p) { return as_matrix(Eigen::MatrixXd(p.A)); }, "x' = A x + B tau")
+      .def_property_readonly(
+          "B", [](const CoupledPlant& p) { return as_matrix(p.B); }, "the couples' columns")
+      .def_property_readonly(
+          "C", [](const CoupledPlant& p) { return as_matrix(p.C); }, "y0, yl of each segment")
+      .def_property_readonly(
+          "mass", [](const CoupledPlant& p) { return as_array(p.mass); }, "the lumped masses");
+  def(
+      m, "coupled_plant",
+      [](const std::vector<PlantCoefficients>& segments, const std::string& scheme, int N,
+         const std::string& base) {
+        return coupled_plant(segments, parse_enum<SpaceScheme>(scheme, "scheme"), N,
+                             parse_enum<ArmBase>(base, "base"));
+      },
+      py::arg("segments"), py::arg("scheme") = "finite_difference", py::arg("N") = 32,
+      py::arg("base") = "free",
+      "segments in series as one backbone (each PlantCoefficients from the arm's base): x' = A x + B tau");
+  def(
+      m, "coupled_spectrum", [](const CoupledPlant& p) { return coupled_spectrum(p); }, py::arg("plant"),
+      "the eigenvalues of the coupled plant's A, by real part, largest first");
+  def(
+      m, "coupled_steady_shape",
+      [](const CoupledPlant& p, const Eigen::VectorXd& tau) {
+        return as_array(coupled_steady_shape(p, tau));
+      },
+      py::arg("plant"), py::arg("tau"), "theta at every node under constant couples (one per segment)");
+  bind_result<CoupledLoopSpectrum>(m, "CoupledLoopSpectrum", D("CoupledLoopSpectrum"));
+  def(
+      m, "independent_designs_on_coupled_plant",
+      [](const py::object& segments, const std::string& base) {
+        const std::vector<SegmentSpec> segs = segments_from(segments);
+        py::gil_scoped_release release;
+        return independent_designs_on_coupled_plant(segs, parse_enum<ArmBase>(base, "base"));
+      },
+      py::arg("segments"), py::arg("base") = "free",
+      "every segment's own design (observer and law, designed alone) closed around the coupled plant");
+}
+
 void init_arm(py::module_& m) {
+  bind_coupled(m);
   py::class_<ArmSimulation, std::shared_ptr<ArmSimulation>> a(
       m, "ArmSimulation",
       D("ArmSimulation",

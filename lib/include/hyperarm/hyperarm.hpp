@@ -35,6 +35,7 @@
 #include "hyperarm/schedule.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/arm.hpp"
+#include "hyperarm/coupled.hpp"
 #include "hyperarm/environment.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/robustness.hpp"

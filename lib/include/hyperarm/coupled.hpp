@@ -1,0 +1,109 @@
+/// @file
+/// hyperarm/coupled.hpp — segments in series as one backbone (MATH.md §16): the coupled linear
+/// plant of an arm whose segment i + 1 starts at segment i's tip, the angle continuous and the
+/// moment transmitted across every joint, each segment's couple at its own tip.
+///
+/// With θ(t, S) the backbone's angle at the arm's arc length S (segment i spans [S_i, S_i + l_i],
+/// its own s = S - S_i) and, per segment, I_ρ = 1/(a d), EI = 1/d:
+///
+///     I_ρ,i θ_tt = (EI_i θ_S)_S + b_i I_ρ,i θ_t + c_i I_ρ,i θ          in each segment
+///     θ_S(t, 0) = 0 (ArmBase::free, the seed's base) or θ(t, 0) = 0 (ArmBase::clamped)
+///     θ(S_i + l_i^-) = θ(S_{i+1}^+),  EI_i θ_S(S_i + l_i^-) - EI_{i+1} θ_S(S_{i+1}^+) = τ_i
+///     EI_N θ_S(t, L) = τ_N
+///
+/// One segment is the seed's plant (MATH.md §1). Each segment is discretised on its own grid
+/// (finite differences of N intervals, or the spectral Galerkin grid of degree N), a joint's node
+/// shared by the two segments it joins (its mass the sum of their shares, so the joint conditions
+/// hold exactly in the weak form).
+///
+/// Example:
+/// @code
+///   std::vector<hyperarm::PlantCoefficients> arm(3);  // three default segments
+///   const hyperarm::CoupledPlant p = hyperarm::coupled_plant(arm, hyperarm::SpaceScheme::spectral, 16);
+///   const Eigen::VectorXcd s = hyperarm::coupled_spectrum(p);  // those of one rod of length 3 l
+/// @endcode
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "hyperarm/closed_loop.hpp"
+#include "hyperarm/grid.hpp"
+#include "hyperarm/names.hpp"
+#include "hyperarm/plant.hpp"
+
+namespace hyperarm {
+
+/// The arm's base: as the seed has it (no moment, θ_S = 0) or clamped (θ = 0).
+enum class ArmBase { free, clamped };
+
+/// The names of ArmBase's values.
+template <>
+struct EnumNames<ArmBase> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{ArmBase::free, "free"}, std::pair{ArmBase::clamped, "clamped"}};
+};
+
+/// The coupled plant's semi-discretisation, x = (θ, θ_t) at its unknown nodes: x' = A x + B τ, the
+/// sensors y = C x (y0 and yl of every segment, in that order).
+struct CoupledPlant {
+  SpaceScheme scheme = SpaceScheme::finite_difference;  ///< the segments' discretisation
+  ArmBase base = ArmBase::free;                         ///< the arm's base condition
+  std::vector<double> S;                                ///< the nodes' arc length along the arm
+  std::vector<int>
+      first;         ///< node index of segment i's base (first[i + 1] its tip), first.back() the arm's tip
+  int unknowns = 0;  ///< the nodes carrying θ: all, or all but the clamped base's
+  Eigen::SparseMatrix<double> A;  ///< 2 unknowns x 2 unknowns
+  Eigen::MatrixXd B;              ///< 2 unknowns x segments: the couple at each segment's tip
+  Eigen::MatrixXd C;              ///< 2 segments x 2 unknowns: y0_i = θ(S_i), yl_i = θ(S_i + l_i)
+  Eigen::VectorXd mass;           ///< the lumped mass I_ρ w of every node (the energy's weights)
+  [[nodiscard]] int segments() const { return static_cast<int>(first.size()) - 1; }  ///< N
+  /// The unknown's index of node j (-1 for the clamped base's node).
+  [[nodiscard]] int unknown(int node) const { return base == ArmBase::clamped ? node - 1 : node; }
+};
+
+/// The coupled plant of `segments` (from the arm's base), each on `scheme` with N intervals (or
+/// degree N). Throws FieldError naming "segment[i].plant.<field>" (i from 1) for a segment's
+/// invalid coefficient, "N" for an N outside the scheme's range, and "segments" for none.
+CoupledPlant coupled_plant(const std::vector<PlantCoefficients>& segments, SpaceScheme scheme, int N,
+                           ArmBase base = ArmBase::free);
+
+/// The eigenvalues of A, by real part, largest first (dense).
+Eigen::VectorXcd coupled_spectrum(const CoupledPlant& plant);
+
+/// The steady state under constant couples tau (one per segment): A x = -B tau, θ at every node
+/// (the clamped base's 0 included). Throws std::invalid_argument for a tau of another size.
+Eigen::VectorXd coupled_steady_shape(const CoupledPlant& plant, const Eigen::VectorXd& tau);
+
+/// Today's designs on the coupled plant (MATH.md §16): every segment's own observer and law, as
+/// it is designed alone (ClosedLoop of its spec), reading its own sensors and driving its own
+/// couple on the coupled plant. Its outcome (status.hpp): success; not_applicable when a law reads
+/// the true state (state feedback); the first failed design's status, its message naming the segment.
+struct CoupledLoopSpectrum : Outcome {
+  double abscissa = 0.0;
+  std::vector<double> design_abscissa;
+  double design_decay = 0.0;
+  Eigen::VectorXcd eigenvalues;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = CoupledLoopSpectrum;
+    return std::tuple{
+        member("abscissa", &R::abscissa, "1/s", "max Re of the coupled closed loop's eigenvalues"),
+        member("design_abscissa", &R::design_abscissa, "1/s",
+               "each segment's own closed loop's (designed and run alone, on the same grid)"),
+        member("design_decay", &R::design_decay, "1/s", "min over the segments of -design_abscissa"),
+        member("eigenvalues", &R::eigenvalues, "1/s",
+               "the coupled closed loop's, by real part, largest first")};
+  }
+};
+
+/// The segments' independent designs in closed loop with their coupled plant (on segments[0]'s
+/// space and N, every segment's design on its own). Throws FieldError as coupled_plant and for an
+/// invalid spec (naming "segment[i]. ...").
+CoupledLoopSpectrum independent_designs_on_coupled_plant(const std::vector<SegmentSpec>& segments,
+                                                         ArmBase base = ArmBase::free);
+
+}  // namespace hyperarm

@@ -1,0 +1,34 @@
+"""Segments in series from Python (hyperarm/coupled.hpp, MATH.md §16): the coupled plant of identical
+segments has the spectrum of one rod of their whole length, and the segments' independent designs
+close around it with their own sensors and couples."""
+import cmath
+import math
+
+import numpy as np
+import pytest
+
+import hyperarm as ha
+
+
+def test_identical_segments_are_one_rod():
+    p = ha.PlantCoefficients()
+    arm = ha.coupled_plant([p, p, p], scheme="spectral", N=16)
+    assert arm.segments == 3 and arm.A.shape == (2 * arm.unknowns, 2 * arm.unknowns)
+    assert arm.S[arm.first[-1]] == pytest.approx(3 * p.l)
+    s = ha.coupled_spectrum(arm)
+    for n in range(6):
+        mu = p.c - p.a * (n * math.pi / (3 * p.l)) ** 2
+        for z in (0.5 * p.b + cmath.sqrt(0.25 * p.b ** 2 + mu), 0.5 * p.b - cmath.sqrt(0.25 * p.b ** 2 + mu)):
+            assert np.min(np.abs(s - z)) < 1e-10 * max(1.0, abs(z))
+    with pytest.raises(ValueError, match="^N"):
+        ha.coupled_plant([p, p], scheme="spectral", N=2)
+    with pytest.raises(ValueError, match="base"):
+        ha.coupled_plant([p], base="hinged")
+
+
+def test_the_independent_designs_on_the_coupled_plant():
+    spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=16", "simulation.viscosity=0"]).segment
+    one = ha.independent_designs_on_coupled_plant([spec])
+    assert one.ok and one.abscissa == pytest.approx(one.design_abscissa[0], abs=1e-9)
+    two = ha.independent_designs_on_coupled_plant([spec, spec], base="free")
+    assert two.ok and len(two.design_abscissa) == 2 and len(two.eigenvalues) > len(one.eigenvalues)
