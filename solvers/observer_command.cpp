@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command.hpp"
+#include "hyperarm/coupled.hpp"
 #include "commands.hpp"
 #include "json.hpp"
 #include "output.hpp"
@@ -106,12 +107,52 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   return r;
 }
 
+// `--system arm`: every segment's own design closed around the coupled plant (MATH.md §16).
+CommandResult run_arm_spectrum(const Scenario& sc, int modes) {
+  const CoupledLoopSpectrum s = independent_designs_on_coupled_plant(sc.arm);
+  CommandResult r;
+  r.json["scenario"] = to_json(sc.resolved);
+  r.json["system"] = "arm";
+  r.json["status"] = to_string(s.status);
+  r.text = "hyperarm spectrum --system arm: " + std::to_string(sc.run.segments) +
+           " segment(s) in series (the seed's base), each with its own design, on " +
+           to_string(sc.arm[0].space) + " N = " + std::to_string(sc.arm[0].N) + "\n";
+  if (!s.ok()) {
+    r.json["message"] = s.message;
+    r.text += "  FAILED: " + s.message + "\n";
+    r.exit_code = kExitNumericalFailure;
+    return r;
+  }
+  r.json.update(members_json(s, {"abscissa", "design_abscissa", "design_decay", "wall_time_s"}));
+  nlohmann::json slowest = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < std::min<Eigen::Index>(modes, s.eigenvalues.size()); ++k)
+    slowest.push_back({s.eigenvalues(k).real(), s.eigenvalues(k).imag()});
+  r.json["slowest"] = slowest;
+  std::string designs;
+  for (double a : s.design_abscissa) designs += (designs.empty() ? "" : ", ") + fmt_g(a, 4);
+  r.text += "  each design alone: abscissa " + designs + "\n  coupled: abscissa " + fmt_g(s.abscissa, 4) +
+            (s.abscissa < 0.0
+                 ? " (stable, " + fmt_g(100.0 * -s.abscissa / s.design_decay, 3) + " % of the designs' decay)"
+                 : " (UNSTABLE: the joints' coupling the designs leave out)") +
+            "\n  slowest eigenvalues:\n";
+  for (const auto& z : slowest)
+    r.text += "    " + fmt_g(z[0].get<double>(), 6) + (z[1].get<double>() < 0 ? " - " : " + ") +
+              fmt_g(std::abs(z[1].get<double>()), 6) + "i\n";
+  return r;
+}
+
 CommandResult run_spectrum(const Scenario& sc, const std::string& system, int modes) {
-  if (system != "error" && system != "closed_loop")
-    throw ConfigError("--system must be 'error' (observer error system) or 'closed_loop', got '" + system +
-                      "'");
+  if (system != "error" && system != "closed_loop" && system != "arm")
+    throw ConfigError("--system must be 'error' (observer error system), 'closed_loop' or 'arm', got '" +
+                      system + "'");
   if (modes < 1 || modes > 10000)
     throw ConfigError("--modes must be in [1, 10000], got " + std::to_string(modes));
+  if (system == "arm") return run_arm_spectrum(sc, modes);
+  if (const std::string key = first_segment_key(sc); sc.run.segments > 1 || !key.empty())
+    throw ConfigError(
+        "spectrum --system " + system + " designs the top-level segment alone, and the scenario describes " +
+        (sc.run.segments > 1 ? std::to_string(sc.run.segments) + " segments" : "segment keys (" + key + ")") +
+        ": --system arm takes the arm");
   CommandResult r;
   SpectrumOptions options = sc.spectrum_options;
   options.check.modes = modes;
@@ -183,9 +224,13 @@ Command spectrum_command() {
   auto own = std::make_shared<Own>();
   Command c;
   c.name = "spectrum";
+  c.arm = true;  // --system arm reads it; error and closed_loop refuse an arm themselves
   c.help = "Eigenvalues of the semi-discrete observer error system vs the target";
   c.options = [own](CLI::App& app, CommonOptions&) {
-    app.add_option("--system", own->system, "error (observer error system) | closed_loop (plant + observer + law)");
+    app.add_option(
+        "--system", own->system,
+        "error (observer error system) | closed_loop (plant + observer + law) | arm (the segments in "
+        "series, each with its own design)");
     app.add_option("--modes", own->modes, "Number of slowest eigenvalues to print (default 10)");
   };
   c.run = [own](const Scenario& sc, const CommonOptions&) { return run_spectrum(sc, own->system, own->modes); };

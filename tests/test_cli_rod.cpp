@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "hyperarm/coupled.hpp"
 
 namespace {
 
@@ -397,6 +398,33 @@ TEST(CliSchedule, ExportsTheScheduleAsOneControllerAndChecksItCompiled) {
   EXPECT_EQ(past.code, 3);
   EXPECT_NE((past.out + past.err).find("schedule.tips[2] = 0.1"), std::string::npos) << past.out;
   EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+TEST(CliSpectrum, TheArmsSegmentsInSeriesWithTheirOwnDesigns) {
+  // Two default segments, each with its own design: the coupled loop's slowest pair is the one
+  // the library computes (MATH.md §16), growing; one segment is its own loop; the other systems
+  // refuse an arm, naming --system arm.
+  const std::string base =
+      "spectrum --system arm --json --set simulation.space=spectral --set simulation.N=16"
+      " --set simulation.viscosity=0";
+  CliRun two = run(base + " --set simulation.segments=2");
+  ASSERT_EQ(two.code, 0) << two.err;
+  const auto j = nlohmann::json::parse(two.out);
+  hyperarm::SegmentSpec s = hyperarm::default_scenario();
+  s.space = hyperarm::SpaceScheme::spectral;
+  s.N = 16;
+  s.viscosity = 0.0;
+  const hyperarm::CoupledLoopSpectrum lib = hyperarm::independent_designs_on_coupled_plant({s, s});
+  ASSERT_TRUE(lib.ok()) << lib.message;
+  EXPECT_NEAR(j["abscissa"].get<double>(), lib.abscissa, 1e-12);
+  EXPECT_EQ(j["design_abscissa"].size(), 2U);
+  CliRun one = run(base);
+  ASSERT_EQ(one.code, 0) << one.err;
+  const auto k = nlohmann::json::parse(one.out);
+  EXPECT_NEAR(k["abscissa"].get<double>(), k["design_abscissa"][0].get<double>(), 1e-9);
+  CliRun refused = run("spectrum --system error --set simulation.segments=2");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--system arm"), std::string::npos) << refused.err;
 }
 
 }  // namespace
