@@ -2,6 +2,7 @@
 // controller in C99 (DIR/hyperarm_scheduled.h and .c: the step takes the path's parameter with the
 // readings), its designs' matrices in DIR/controller.json; with --check the compiled code on the
 // segment's plant along the schedule's ramp beside the continuous scheduled loop (check_schedule).
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -72,9 +73,21 @@ CommandResult run_export_schedule(const Scenario& sc, const std::string& out_dir
     r.text = text.str() + "  FAILED: " + c.message + "\n";
     return r;
   }
+  for (std::size_t i = 0; i < c.points.size(); ++i)
+    if (!(c.spectral_radii[i] < 1.0))
+      throw ConfigError("export.sample_period = " + fmt_g(o.sample_period) +
+                        " s: the sampled loop of the design at " +
+                        std::string(path.by_base_angle() ? "schedule.base_angles[" : "schedule.tips[") +
+                        std::to_string(i) + "] = " + fmt_g(c.points[i]) + " is " +
+                        (std::isnan(c.spectral_radii[i])
+                             ? std::string("without a spectral radius (not finite)")
+                             : "unstable (spectral radius " + fmt_g(c.spectral_radii[i], 8) + ")") +
+                        "; `hyperarm export` at that set point gives the stable periods");
   const GeneratedCode code = generate_c(c, "The configuration and the matrices: controller.json.", kName);
   const double bytes = o.precision == Precision::float32 ? 4.0 : 8.0;
   const auto constants = static_cast<double>(c.constants());
+  text << "  the sampled loops frozen at the designs: spectral radius up to "
+       << fmt_g(*std::max_element(c.spectral_radii.begin(), c.spectral_radii.end()), 8) << "\n";
   text << "  " << kName << ".{h,c}: order " << c.order() << ", inputs " << c.inputs()
        << ", its step takes the path's " << (path.by_base_angle() ? "base angle" : "set point")
        << " p with the readings; " << fmt_g(bytes * constants / 1024.0, 4) << " KiB of constants\n";
@@ -101,6 +114,7 @@ CommandResult run_export_schedule(const Scenario& sc, const std::string& out_dir
                       {"inputs", c.inputs()},
                       {"points", c.points},
                       {"tips", c.tips},
+                      {"spectral_radii", c.spectral_radii},
                       {"constant_bytes", bytes * constants}};
   if (std::isfinite(c.tau_max)) j["tau_max"] = c.tau_max;
   if (check) j["check"] = checked;

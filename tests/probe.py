@@ -287,6 +287,24 @@ def main():
     probe("set points", ["set-points", "--set", "simulation.N=8", "--set", "set_points.tips=[1e300,-4]", "--set",
                          "set_points.check=steady_state"], codes=(0, 3), json_out=True)
 
+    # 14. The scheduled export and the arm's segments in series: a path or an arm they cannot take is a
+    #     refusal naming the key, a failure naming the point, never a success nor a half-written output.
+    for sets, codes, needle in (([], (2,), "export.order"), (["--set", "simulation.segments=2"], (2,),
+                                "simulation.segments"), (["--set", "schedule.tips=[0,0.1]"], (3,), "schedule.tips[1]"),
+                                (["--set", "schedule.tips=[0,nan]"], (2,), "schedule.tips"),
+                                (["--set", "schedule.base_angles=[0,20]"], (2,), "schedule.base_angles[1]"),
+                                (["--set", "export.sample_period=1e300"], (2, 3), None)):
+        extra = ["--set", "export.order=4"] if needle == "export.order" else []
+        probe("schedule export and arm", ["export", "--schedule"] + sets + extra + ["--out", OUT], codes=codes,
+              needle=needle)
+    for segments in ("1", "3"):
+        probe("schedule export and arm", ["spectrum", "--system", "arm", "--set", "simulation.segments=" + segments,
+                                          "--set", "simulation.N=8"], codes=(0,), json_out=True)
+    probe("schedule export and arm", ["spectrum", "--system", "arm", "--set", "segment[2].plant.a=-1", "--set",
+                                      "simulation.segments=2"], codes=(2,), needle="segment[2].plant.a")
+    probe("schedule export and arm", ["spectrum", "--system", "error", "--set", "simulation.segments=2"], codes=(2,),
+          needle="--system arm")
+
     shutil.rmtree(WORK, ignore_errors=True)
     # The README states the count: it must be this run's.
     readme = os.path.join(EXAMPLES, "..", "README.md")

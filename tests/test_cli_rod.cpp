@@ -391,6 +391,9 @@ TEST(CliSchedule, ExportsTheScheduleAsOneControllerAndChecksItCompiled) {
   CliRun reduced = run(base + " --set export.order=6 --out " + dir.string());
   EXPECT_EQ(reduced.code, 2);
   EXPECT_NE(reduced.err.find("export.order"), std::string::npos) << reduced.err;
+  CliRun slow = run(base + " --set export.sample_period=2 --out " + dir.string());
+  EXPECT_EQ(slow.code, 2);
+  EXPECT_NE(slow.err.find("export.sample_period"), std::string::npos) << slow.err;
   CliRun arm = run(base + " --set simulation.segments=2 --out " + dir.string());
   EXPECT_EQ(arm.code, 2);
   EXPECT_NE(arm.err.find("simulation.segments"), std::string::npos) << arm.err;

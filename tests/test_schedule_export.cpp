@@ -86,6 +86,17 @@ TEST(ScheduledExport, BlendsTheNeighbouringDesignsAndClampsThePath) {
   const ScheduleSpec path = ramp(2, 0.01, 0.05);
   const ScheduledController c = export_schedule(soft_segment(12), path, {.sample_period = 1e-3});
   ASSERT_TRUE(c.ok()) << c.message;
+  ASSERT_EQ(c.spectral_radii.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {  // each design's own sampled loop, frozen at its point
+    SegmentSpec at = soft_segment(12);
+    at.reference.active = true;
+    at.reference.tip_angle = path.tips[i];
+    at.controller.linearise = Linearisation::equilibrium;
+    const ClosedLoop loop(at);
+    EXPECT_NEAR(c.spectral_radii[i], sampled_radius(loop, export_controller(loop, {.sample_period = 1e-3})),
+                1e-9);
+    EXPECT_LT(c.spectral_radii[i], 1.0);
+  }
   const Eigen::VectorXd u = readings(c.designs[0].u_ref, 5), v = readings(c.designs[0].u_ref, 90);
   const auto second = [&](double p) {  // the first sample at p = 0: the same state for every p
     ScheduledControllerState state(c);

@@ -140,6 +140,7 @@ struct ScheduledController : Outcome {
   std::vector<double> tips;
   std::vector<DiscreteController> designs;
   std::vector<Eigen::VectorXd> equilibria;
+  std::vector<double> spectral_radii;
   double tau_max = 0.0;
   [[nodiscard]] int inputs() const { return designs.empty() ? 0 : designs.front().inputs(); }  ///< 2 or 3
   [[nodiscard]] int order() const { return designs.empty() ? 0 : designs.front().order(); }    ///< w's size
@@ -162,6 +163,9 @@ struct ScheduledController : Outcome {
         member("equilibria", &R::equilibria, "",
                "e_i: design i's equilibrium in the shared states (its observer_equilibrium; with foh, then "
                "u_ref)"),
+        member("spectral_radii", &R::spectral_radii, "",
+               "each design's sampled loop with its own plant, frozen at its point (sampled_radius; < 1: "
+               "stable)"),
         member("tau_max", &R::tau_max, "N m", "the actuator's saturation (actuator.tau_max)")};
   }
 };

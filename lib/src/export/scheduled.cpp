@@ -60,6 +60,7 @@ ScheduledController export_schedule(const SegmentSpec& spec, const ScheduleSpec&
     Eigen::VectorXd e = Eigen::VectorXd::Zero(d.order());  // the observer's states, then the readings (foh)
     e.head(d.observer_equilibrium.size()) = d.observer_equilibrium;
     if (o.method == Discretization::foh) e.tail(d.inputs()) = d.u_ref;
+    c.spectral_radii.push_back(sampled_radius(designs.loop(i), d));
     c.tips.push_back(designs.tip(i));
     c.equilibria.push_back(std::move(e));
     c.designs.push_back(std::move(d));
