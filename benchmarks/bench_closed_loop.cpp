@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/coupled.hpp"
 #include "hyperarm/environment.hpp"
 
 using namespace hyperarm;
@@ -84,5 +85,20 @@ static void BM_VectorArmEnvStep(benchmark::State& state) {
   state.counters["arm_steps_per_s"] = benchmark::Counter(B, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_VectorArmEnvStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The arm's default segments in series, each with its own design (spectrum --system arm): Arg
+// segments on the spectral grid of degree 16, every design and the coupled loop's dense spectrum;
+// the counter the coupled loop's abscissa.
+static void BM_CoupledLoopSpectrum(benchmark::State& state) {
+  SegmentSpec s = default_scenario();
+  s.space = SpaceScheme::spectral;
+  s.N = 16;
+  s.viscosity = 0.0;
+  const std::vector<SegmentSpec> arm(static_cast<std::size_t>(state.range(0)), s);
+  CoupledLoopSpectrum r;
+  for (auto _ : state) r = independent_designs_on_coupled_plant(arm);
+  state.counters["abscissa"] = r.abscissa;
+}
+BENCHMARK(BM_CoupledLoopSpectrum)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
