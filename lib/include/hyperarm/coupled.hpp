@@ -16,7 +16,7 @@
 /// shared by the two segments it joins (its mass the sum of their shares, so the joint conditions
 /// hold exactly in the weak form).
 ///
-/// Example:
+/// Example (examples/headers/coupled.cpp, compiled and run by the tests):
 /// @code
 ///   std::vector<hyperarm::PlantCoefficients> arm(3);  // three default segments
 ///   const hyperarm::CoupledPlant p = hyperarm::coupled_plant(arm, hyperarm::SpaceScheme::spectral, 16);
