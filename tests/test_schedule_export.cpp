@@ -14,28 +14,13 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/schedule.hpp"
+#include "schedule_testing.hpp"
 
 using namespace hyperarm;
+using hyperarm::testing::ramp;
+using hyperarm::testing::soft_segment;
 
 namespace {
-
-// A segment whose principal branch reaches 1 rad (c = 1), straight at rest, on the sine-Gordon plant.
-SegmentSpec soft_segment(int N) {
-  SegmentSpec s = default_scenario();
-  s.plant.c = 1.0;
-  s.space = SpaceScheme::spectral;
-  s.N = N;
-  s.rod.model = PlantModel::sine_gordon;
-  s.initial_shape = {};
-  return s;
-}
-
-ScheduleSpec ramp(int designs, double rate, double lag) {
-  ScheduleSpec p{.rate = rate, .lag = lag};
-  p.tips.clear();
-  for (int i = 0; i <= designs; ++i) p.tips.push_back(static_cast<double>(i) / designs);
-  return p;
-}
 
 // Readings that move about u_ref: the sensors of a loop in motion, not at rest.
 Eigen::VectorXd readings(const Eigen::VectorXd& u_ref, int k) {

@@ -11,12 +11,15 @@
 #include "hyperarm/convergence.hpp"
 #include "hyperarm/export.hpp"
 #include "hyperarm/schedule.hpp"
+#include "schedule_testing.hpp"
 #include "hyperarm/set_point.hpp"
 #include "spectrum_testing.hpp"
 
 using namespace hyperarm;
 using hyperarm::testing::error_spectrum;
+using hyperarm::testing::ramp;
 using hyperarm::testing::slow_mode_error;
+using hyperarm::testing::soft_segment;
 
 namespace {
 
@@ -308,25 +311,6 @@ TEST(LinearisedDesign, RefusesWhatItCannotHold) {
   EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::rk4}), FieldError);
   EXPECT_THROW((void)simulate(sg, {.t_end = 1.0, .scheme = TimeScheme::exact}), FieldError);
 }
-
-namespace {
-// A segment whose principal branch reaches 1 rad (c = 1), straight at rest, on the sine-Gordon plant.
-SegmentSpec soft_segment(int N) {
-  SegmentSpec s = default_scenario();
-  s.plant.c = 1.0;
-  s.space = SpaceScheme::spectral;
-  s.N = N;
-  s.rod.model = PlantModel::sine_gordon;
-  s.initial_shape = {};
-  return s;
-}
-ScheduleSpec ramp(int designs, double rate, double lag) {
-  ScheduleSpec p{.rate = rate, .lag = lag};
-  p.tips.clear();
-  for (int i = 0; i <= designs; ++i) p.tips.push_back(static_cast<double>(i) / designs);
-  return p;
-}
-}  // namespace
 
 // The law's gains interpolated between designs miss the design at each interval's middle by O(h^2).
 TEST(Schedule, InterpolatedGainsAreSecondOrderInTheSpacing) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "export/internal.hpp"
 #include "hyperarm/fields.hpp"
 
 namespace hyperarm {

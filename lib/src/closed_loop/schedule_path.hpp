@@ -18,6 +18,15 @@ namespace hyperarm::schedule_detail {
 // that fails is `failed`'s status and message.
 SegmentSpec design_at(SegmentSpec s, bool by_base, double p, Outcome* failed = nullptr);
 
+// The interval [points[k], points[k + 1]] of p along a monotone path (clamped to its ends) and
+// p's weight on the interval's right end.
+inline std::pair<std::size_t, double> locate_on(const std::vector<double>& points, double p) {
+  const double dir = points.back() > points.front() ? 1.0 : -1.0;
+  std::size_t k = 0;
+  while (k + 2 < points.size() && (p - points[k + 1]) * dir > 0.0) ++k;
+  return {k, std::clamp((p - points[k]) / (points[k + 1] - points[k]), 0.0, 1.0)};
+}
+
 // The path's parameter at t: from the first point at path.rate to the last, then held there.
 inline double ramp_parameter(const ScheduleSpec& path, double t) {
   const std::vector<double>& p = path.points();
@@ -35,12 +44,7 @@ class Path {
   [[nodiscard]] bool by_base() const { return by_base_; }
   [[nodiscard]] double tip(std::size_t i) const { return tips_[i]; }
   // The interval of the parameter and its weight on the interval's right end.
-  [[nodiscard]] std::pair<std::size_t, double> locate(double sp) const {
-    const double dir = points_.back() > points_.front() ? 1.0 : -1.0;
-    std::size_t k = 0;
-    while (k + 2 < points_.size() && (sp - points_[k + 1]) * dir > 0.0) ++k;
-    return {k, std::clamp((sp - points_[k]) / (points_[k + 1] - points_[k]), 0.0, 1.0)};
-  }
+  [[nodiscard]] std::pair<std::size_t, double> locate(double sp) const { return locate_on(points_, sp); }
   // The tip's set point at the parameter (by the base angle, the designs' tips interpolated).
   [[nodiscard]] double set_point(double sp) const {
     if (!by_base_) return sp;

@@ -392,12 +392,7 @@ NonlinearRun on_nonlinear_plant(SegmentSpec fine, const DiscreteController& c, l
   return run;
 }
 
-// v with three significant digits, as the shortfall's clauses print them.
-std::string three_digits(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+using export_detail::three_digits;
 
 // The nonlinear run beside the linear one (ControllerCheck's nonlinear_* members), and its clause.
 void nonlinear_check(ControllerCheck& k, const ControllerRun& linear, const NonlinearRun& run,
@@ -488,6 +483,12 @@ ControllerCheck check_controller(const ClosedLoop& loop, const DiscreteControlle
   if (!why.empty()) why.resize(why.size() - 2);
   k.shortfall = why;
   return k;
+}
+
+std::string export_detail::three_digits(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
 }
 
 }  // namespace hyperarm

@@ -37,24 +37,17 @@ SegmentLaw law_of(const ClosedLoop& loop) {
   return s;
 }
 
-double max_real(const Eigen::VectorXcd& z) {
-  double m = -INFINITY;
-  for (Eigen::Index i = 0; i < z.size(); ++i) m = std::max(m, z(i).real());
-  return m;
-}
+}  // namespace
 
-Eigen::VectorXcd sorted_eigenvalues(const MatrixXd& F) {
-  const Eigen::EigenSolver<MatrixXd> es(F, false);
-  if (es.info() != Eigen::Success)
-    throw std::runtime_error("the coupled loop's eigenvalues did not converge");
+Eigen::VectorXcd export_detail::eigenvalues_by_real_part(const MatrixXd& M, const std::string& what) {
+  const Eigen::EigenSolver<MatrixXd> es(M, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error(what + ": the eigenvalues did not converge");
   Eigen::VectorXcd z = es.eigenvalues();
   std::sort(z.data(), z.data() + z.size(), [](const std::complex<double>& a, const std::complex<double>& b) {
     return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
   });
   return z;
 }
-
-}  // namespace
 
 CoupledLoopSpectrum independent_designs_on_coupled_plant(const std::vector<SegmentSpec>& segments,
                                                          ArmBase base) {
@@ -85,7 +78,8 @@ CoupledLoopSpectrum independent_designs_on_coupled_plant(const std::vector<Segme
             seg + "the law reads the true state (state feedback), which the arm's sensors do not give";
         return r;
       }
-    r.design_abscissa.push_back(max_real(sorted_eigenvalues(MatrixXd(loop.matrix()))));
+    r.design_abscissa.push_back(
+        eigenvalues_by_real_part(MatrixXd(loop.matrix()), seg + "its loop")(0).real());
     size += static_cast<int>(laws.back().M.rows());
   }
   // (x, x^_1, ..., x^_m): y_i = C_i x, tau_i = K_i x^_i + D_i y_i.
@@ -107,7 +101,7 @@ CoupledLoopSpectrum independent_designs_on_coupled_plant(const std::vector<Segme
     F.block(at, at, no, no) = s.M + g * s.K;
     at += no;
   }
-  r.eigenvalues = sorted_eigenvalues(F);
+  r.eigenvalues = eigenvalues_by_real_part(F, "independent_designs_on_coupled_plant");
   r.abscissa = r.eigenvalues(0).real();
   r.design_decay = -*std::max_element(r.design_abscissa.begin(), r.design_abscissa.end());
   r.status = Status::success;

@@ -38,6 +38,11 @@ const ClosedLoop& exported_loop(const ClosedLoop& loop, const ExportOptions& o,
 DiscreteController export_nodal(const ClosedLoop& loop, const ExportOptions& options);
 /// generate_c's check of a name: a C identifier, not a keyword, main or a reserved one.
 void check_name(const std::string& name);
+/// v with three significant digits, as the checks' shortfall clauses print them.
+std::string three_digits(double v);
+/// The eigenvalues of M by real part, largest first (then by imaginary part); throws
+/// std::runtime_error naming `what` when they do not converge.
+Eigen::VectorXcd eigenvalues_by_real_part(const Eigen::MatrixXd& M, const std::string& what);
 /// A literal of the precision's type, exact to its digits.
 std::string literal(double v, Precision p);
 /// The plant's block of a loop's open matrix, M (the rows and columns block_indices(L, false)),

@@ -13,10 +13,7 @@
 namespace hyperarm {
 
 std::pair<std::size_t, double> ScheduledController::locate(double p) const {
-  const double dir = points.back() > points.front() ? 1.0 : -1.0;
-  std::size_t k = 0;
-  while (k + 2 < points.size() && (p - points[k + 1]) * dir > 0.0) ++k;
-  return {k, std::clamp((p - points[k]) / (points[k + 1] - points[k]), 0.0, 1.0)};
+  return schedule_detail::locate_on(points, p);
 }
 
 long long ScheduledController::constants() const {
@@ -138,11 +135,7 @@ double at_time(const std::vector<double>& tip, double T, double t) {
   return tip[k] + (x - static_cast<double>(k)) * (tip[k + 1] - tip[k]);
 }
 
-std::string three_digits(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+using export_detail::three_digits;
 
 // The verdict's clauses.
 void judge(ScheduleCheck& k, const ScheduledController& c, double tau_scale) {
