@@ -90,14 +90,7 @@ CoupledPlant coupled_plant(const std::vector<PlantCoefficients>& segments, Space
 }
 
 Eigen::VectorXcd coupled_spectrum(const CoupledPlant& p) {
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(p.A), false);
-  if (es.info() != Eigen::Success)
-    throw std::runtime_error("coupled_spectrum: the eigenvalues did not converge");
-  Eigen::VectorXcd z = es.eigenvalues();
-  std::sort(z.data(), z.data() + z.size(), [](const std::complex<double>& x, const std::complex<double>& y) {
-    return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
-  });
-  return z;
+  return export_detail::eigenvalues_by_real_part(Eigen::MatrixXd(p.A), "coupled_spectrum");
 }
 
 Eigen::VectorXd coupled_steady_shape(const CoupledPlant& p, const Eigen::VectorXd& tau) {
