@@ -96,7 +96,7 @@ static void BM_CoupledLoopSpectrum(benchmark::State& state) {
   s.viscosity = 0.0;
   const std::vector<SegmentSpec> arm(static_cast<std::size_t>(state.range(0)), s);
   CoupledLoopSpectrum r;
-  for (auto _ : state) r = independent_designs_on_coupled_plant(arm);
+  for (auto _ : state) r = coupled_loop_spectrum(arm, ArmBase::free, ArmDesign::independent);
   state.counters["abscissa"] = r.abscissa;
 }
 BENCHMARK(BM_CoupledLoopSpectrum)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);

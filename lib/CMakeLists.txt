@@ -54,6 +54,7 @@ add_library(hyperarm
   src/export/scheduled.cpp
   src/closed_loop/coupled.cpp
   src/export/coupled_loop.cpp
+  src/export/coupled_design.cpp
   src/rod/rod.cpp
   src/rod/rod_prestress.cpp
   src/rod/reduction.cpp

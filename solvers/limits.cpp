@@ -168,7 +168,8 @@ WorkEstimate gains_work(const Scenario& sc) {
 }
 
 WorkEstimate spectrum_work(const Scenario& sc, const std::string& system) {
-  if (system == "arm") {  // the coupled plant and every segment's observer, one dense eigenproblem
+  if (system == "arm") {  // the coupled plant and every segment's observer, one dense eigenproblem (the
+                          // independent designs; the coupled design's cascade has small blocks)
     const double N = sc.arm[0].N, size = 2.0 * (sc.run.segments * N + 1) + 2.0 * sc.run.segments * (N + 1);
     return dense_eig("simulation.segments = " + std::to_string(sc.run.segments) +
                          ", simulation.N = " + std::to_string(sc.arm[0].N) + " (the coupled loop)",

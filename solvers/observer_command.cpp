@@ -107,37 +107,55 @@ CommandResult run_gains(const Scenario& sc, int samples) {
   return r;
 }
 
-// `--system arm`: every segment's own design closed around the coupled plant (MATH.md §16).
-CommandResult run_arm_spectrum(const Scenario& sc, int modes) {
-  const CoupledLoopSpectrum s = independent_designs_on_coupled_plant(sc.arm);
-  CommandResult r;
-  r.json["scenario"] = to_json(sc.resolved);
-  r.json["system"] = "arm";
-  r.json["status"] = to_string(s.status);
-  r.text = "hyperarm spectrum --system arm: " + std::to_string(sc.run.segments) +
-           " segment(s) in series (the seed's base), each with its own design, on " +
-           to_string(sc.arm[0].space) + " N = " + std::to_string(sc.arm[0].N) + "\n";
-  if (!s.ok()) {
-    r.json["message"] = s.message;
-    r.text += "  FAILED: " + s.message + "\n";
-    r.exit_code = kExitNumericalFailure;
-    return r;
-  }
-  r.json.update(members_json(s, {"abscissa", "design_abscissa", "design_decay", "wall_time_s"}));
+// One design's lines and JSON in `spectrum --system arm`.
+nlohmann::json arm_design_json(const CoupledLoopSpectrum& s, int modes, std::string& text) {
+  nlohmann::json j =
+      members_json(s, {"design", "abscissa", "design_abscissa", "design_decay", "wall_time_s"});
+  if (s.design == ArmDesign::coupled) j["cascade_residual"] = s.cascade_residual;
+  j["status"] = to_string(s.status);
   nlohmann::json slowest = nlohmann::json::array();
   for (Eigen::Index k = 0; k < std::min<Eigen::Index>(modes, s.eigenvalues.size()); ++k)
     slowest.push_back({s.eigenvalues(k).real(), s.eigenvalues(k).imag()});
-  r.json["slowest"] = slowest;
+  j["slowest"] = slowest;
+  text += "  " + std::string(to_string(s.design)) + " design";
+  if (!s.message.empty()) j["message"] = s.message;
+  if (s.eigenvalues.size() == 0) return text += ": FAILED: " + s.message + "\n", j;
   std::string designs;
   for (double a : s.design_abscissa) designs += (designs.empty() ? "" : ", ") + fmt_g(a, 4);
-  r.text += "  each design alone: abscissa " + designs + "\n  coupled: abscissa " + fmt_g(s.abscissa, 4) +
-            (s.abscissa < 0.0
-                 ? " (stable, " + fmt_g(100.0 * -s.abscissa / s.design_decay, 3) + " % of the designs' decay)"
-                 : " (UNSTABLE: the joints' coupling the designs leave out)") +
-            "\n  slowest eigenvalues:\n";
+  text += (s.design == ArmDesign::coupled ? " (the joints' moments cancelled, MATH.md §16)"
+                                          : " (each segment's own, the joints left out)");
+  text += "\n    each design alone: abscissa " + designs + "\n    on the arm: abscissa " +
+          fmt_g(s.abscissa, 4) +
+          (s.abscissa < 0.0
+               ? " (stable, " + fmt_g(100.0 * -s.abscissa / s.design_decay, 3) + " % of the designs' decay)"
+               : " (UNSTABLE)") +
+          (s.ok() ? "" : "\n    FAILED: " + s.message) + "\n    slowest eigenvalues:\n";
   for (const auto& z : slowest)
-    r.text += "    " + fmt_g(z[0].get<double>(), 6) + (z[1].get<double>() < 0 ? " - " : " + ") +
-              fmt_g(std::abs(z[1].get<double>()), 6) + "i\n";
+    text += "      " + fmt_g(z[0].get<double>(), 6) + (z[1].get<double>() < 0 ? " - " : " + ") +
+            fmt_g(std::abs(z[1].get<double>()), 6) + "i\n";
+  return j;
+}
+
+// `--system arm`: the segments' independent designs and the coupled design closed around the
+// coupled plant (MATH.md §16), side by side.
+CommandResult run_arm_spectrum(const Scenario& sc, int modes) {
+  CommandResult r;
+  r.json["scenario"] = to_json(sc.resolved);
+  r.json["system"] = "arm";
+  r.json["base"] = to_string(sc.run.base);
+  r.text = "hyperarm spectrum --system arm: " + std::to_string(sc.run.segments) + " segment(s) in series (" +
+           to_string(sc.run.base) + " base), on " + to_string(sc.arm[0].space) +
+           " N = " + std::to_string(sc.arm[0].N) + "\n";
+  bool ok = true;
+  for (ArmDesign d : {ArmDesign::independent, ArmDesign::coupled}) {
+    const CoupledLoopSpectrum s = coupled_loop_spectrum(sc.arm, sc.run.base, d);
+    r.json[to_string(d)] = arm_design_json(s, modes, r.text);
+    // The independent designs' instability on the arm is their measurement; the coupled design's
+    // miss is a failure.
+    if (!s.ok() && (d == ArmDesign::coupled || s.eigenvalues.size() == 0)) ok = false;
+  }
+  r.json["status"] = ok ? "success" : "failed";
+  if (!ok) r.exit_code = kExitNumericalFailure;
   return r;
 }
 

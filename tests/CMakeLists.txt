@@ -26,6 +26,7 @@ add_executable(hyperarm_tests
   test_set_point.cpp
   test_schedule_export.cpp
   test_coupled.cpp
+  test_coupled_design.cpp
   test_taper.cpp
   test_studies.cpp)
 target_link_libraries(hyperarm_tests PRIVATE hyperarm::hyperarm hyperarm::verification GTest::gtest_main)

@@ -417,14 +417,28 @@ TEST(CliSpectrum, TheArmsSegmentsInSeriesWithTheirOwnDesigns) {
   s.space = hyperarm::SpaceScheme::spectral;
   s.N = 16;
   s.viscosity = 0.0;
-  const hyperarm::CoupledLoopSpectrum lib = hyperarm::independent_designs_on_coupled_plant({s, s});
+  const hyperarm::CoupledLoopSpectrum lib =
+      hyperarm::coupled_loop_spectrum({s, s}, hyperarm::ArmBase::free, hyperarm::ArmDesign::independent);
   ASSERT_TRUE(lib.ok()) << lib.message;
-  EXPECT_NEAR(j["abscissa"].get<double>(), lib.abscissa, 1e-12);
-  EXPECT_EQ(j["design_abscissa"].size(), 2U);
+  EXPECT_NEAR(j["independent"]["abscissa"].get<double>(), lib.abscissa, 1e-12);
+  EXPECT_EQ(j["independent"]["design_abscissa"].size(), 2U);
+  // The coupled design beside it: the designs' decay kept (b/2), clamped base as a key.
+  EXPECT_NEAR(j["coupled"]["abscissa"].get<double>(), 0.5 * s.plant.b, 1e-9);
+  EXPECT_EQ(j["coupled"]["status"], "success");
+  CliRun clamped = run(base + " --set simulation.segments=2 --set simulation.base=clamped");
+  ASSERT_EQ(clamped.code, 0) << clamped.err;
+  const auto c = nlohmann::json::parse(clamped.out);
+  EXPECT_EQ(c["base"], "clamped");
+  EXPECT_NEAR(c["coupled"]["abscissa"].get<double>(), 0.5 * s.plant.b, 1e-9);
+  EXPECT_NE(c["independent"]["abscissa"].get<double>(), j["independent"]["abscissa"].get<double>());
+  CliRun bad = run(base + " --set simulation.base=hinged");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("simulation.base"), std::string::npos) << bad.err;
   CliRun one = run(base);
   ASSERT_EQ(one.code, 0) << one.err;
   const auto k = nlohmann::json::parse(one.out);
-  EXPECT_NEAR(k["abscissa"].get<double>(), k["design_abscissa"][0].get<double>(), 1e-9);
+  EXPECT_NEAR(k["independent"]["abscissa"].get<double>(),
+              k["independent"]["design_abscissa"][0].get<double>(), 1e-9);
   CliRun refused = run("spectrum --system error --set simulation.segments=2");
   EXPECT_EQ(refused.code, 2);
   EXPECT_NE(refused.err.find("--system arm"), std::string::npos) << refused.err;

@@ -176,7 +176,7 @@ TEST(CoupledLoop, OneSegmentsDesignIsItsOwnLoop) {
     s.space = scheme;
     s.N = scheme == SpaceScheme::spectral ? 16 : 32;
     s.viscosity = 0.0;
-    const CoupledLoopSpectrum r = independent_designs_on_coupled_plant({s});
+    const CoupledLoopSpectrum r = coupled_loop_spectrum({s}, ArmBase::free, ArmDesign::independent);
     ASSERT_TRUE(r.ok()) << r.message;
     const Eigen::EigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(ClosedLoop(s).matrix()), false);
     double worst = 0.0;
@@ -200,7 +200,8 @@ TEST(CoupledLoop, ItsSlowestModesConvergeAcrossGrids) {
       s.space = scheme;
       s.N = N;
       s.viscosity = 0.0;
-      const CoupledLoopSpectrum r = independent_designs_on_coupled_plant(std::vector<SegmentSpec>(m, s));
+      const CoupledLoopSpectrum r =
+          coupled_loop_spectrum(std::vector<SegmentSpec>(m, s), ArmBase::free, ArmDesign::independent);
       ASSERT_TRUE(r.ok()) << r.message;
       slowest.push_back(r.eigenvalues(0));
     }

@@ -340,14 +340,18 @@ void bind_coupled(py::module_& m) {
       py::arg("plant"), py::arg("tau"), "theta at every node under constant couples (one per segment)");
   bind_result<CoupledLoopSpectrum>(m, "CoupledLoopSpectrum", D("CoupledLoopSpectrum"));
   def(
-      m, "independent_designs_on_coupled_plant",
-      [](const py::object& segments, const std::string& base) {
+      m, "coupled_loop_spectrum",
+      [](const py::object& segments, const std::string& base, const std::string& design, double tolerance) {
         const std::vector<SegmentSpec> segs = segments_from(segments);
+        const ArmBase b = parse_enum<ArmBase>(base, "base");
+        const ArmDesign d = parse_enum<ArmDesign>(design, "design");
         py::gil_scoped_release release;
-        return independent_designs_on_coupled_plant(segs, parse_enum<ArmBase>(base, "base"));
+        return coupled_loop_spectrum(segs, b, d, tolerance);
       },
-      py::arg("segments"), py::arg("base") = "free",
-      "every segment's own design (observer and law, designed alone) closed around the coupled plant");
+      py::arg("segments"), py::arg("base") = "free", py::arg("design") = "coupled",
+      py::arg("tolerance") = 1e-3,
+      "the arm's loop: design 'coupled' (the cascade that cancels the joints' moments) or 'independent' "
+      "(every segment's own design) closed around the coupled plant");
 }
 
 void init_arm(py::module_& m) {

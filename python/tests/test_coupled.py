@@ -28,7 +28,21 @@ def test_identical_segments_are_one_rod():
 
 def test_the_independent_designs_on_the_coupled_plant():
     spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=16", "simulation.viscosity=0"]).segment
-    one = ha.independent_designs_on_coupled_plant([spec])
+    one = ha.coupled_loop_spectrum([spec], design="independent")
     assert one.ok and one.abscissa == pytest.approx(one.design_abscissa[0], abs=1e-9)
-    two = ha.independent_designs_on_coupled_plant([spec, spec], base="free")
+    two = ha.coupled_loop_spectrum([spec, spec], base="free", design="independent")
     assert two.ok and len(two.design_abscissa) == 2 and len(two.eigenvalues) > len(one.eigenvalues)
+
+
+def test_the_coupled_design_keeps_the_decay():
+    """Two default segments: the independent designs are unstable on the arm, the coupled design's
+    loop has the designs' decay b/2 (its cascade's residual at rounding)."""
+    spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=16", "simulation.viscosity=0"]).segment
+    independent = ha.coupled_loop_spectrum([spec, spec], design="independent")
+    coupled = ha.coupled_loop_spectrum([spec, spec], design="coupled")
+    assert independent.ok and independent.abscissa > 0.0
+    assert coupled.ok and coupled.design == "coupled"
+    assert coupled.abscissa == pytest.approx(0.5 * spec.plant.b, abs=1e-9)
+    assert coupled.cascade_residual < 1e-12
+    with pytest.raises(ValueError, match="design"):
+        ha.coupled_loop_spectrum([spec], design="joint")

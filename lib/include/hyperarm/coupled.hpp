@@ -78,32 +78,64 @@ Eigen::VectorXcd coupled_spectrum(const CoupledPlant& plant);
 /// (the clamped base's 0 included). Throws std::invalid_argument for a tau of another size.
 Eigen::VectorXd coupled_steady_shape(const CoupledPlant& plant, const Eigen::VectorXd& tau);
 
-/// Today's designs on the coupled plant (MATH.md §16): every segment's own observer and law, as
-/// it is designed alone (ClosedLoop of its spec), reading its own sensors and driving its own
-/// couple on the coupled plant. Its outcome (status.hpp): success; not_applicable when a law reads
-/// the true state (state feedback); the first failed design's status, its message naming the segment.
+/// Which design closes the arm's loop (MATH.md §16).
+enum class ArmDesign {
+  /// Every segment's own observer and law, as it is designed alone (the seed's; ClosedLoop of its
+  /// spec), reading its own sensors and driving its own couple: the joints' moments left out.
+  independent,
+  /// The cascade: the first segment keeps its own design (the seed's free base), every segment
+  /// above a joint (and a clamped arm's first) the design of a segment whose base angle is given
+  /// (its observer reads y0 as its base's value); each couple cancels the moment the segment above
+  /// carries at the joint, as that segment's observer estimates it. The loop's spectrum is the
+  /// union of the segments' own.
+  coupled,
+};
+/// The names of ArmDesign's values.
+template <>
+struct EnumNames<ArmDesign> {
+  /// (value, name) pairs.
+  static constexpr std::array table{std::pair{ArmDesign::independent, "independent"},
+                                    std::pair{ArmDesign::coupled, "coupled"}};
+};
+
+/// A design closed around the coupled plant (coupled_loop_spectrum). Its outcome (status.hpp):
+/// success; not_applicable when a law reads the true state (state feedback) or the coupled design
+/// does not take a segment's spec (the message names the field); the first failed design's status,
+/// its message naming the segment; for the coupled design, failed when the loop's abscissa misses
+/// the designs' (the message gives both).
 struct CoupledLoopSpectrum : Outcome {
+  ArmDesign design = ArmDesign::independent;
   double abscissa = 0.0;
   std::vector<double> design_abscissa;
   double design_decay = 0.0;
   Eigen::VectorXcd eigenvalues;
+  double cascade_residual = 0.0;
   /// The members above, described (members.hpp).
   static constexpr auto members() {
     using R = CoupledLoopSpectrum;
     return std::tuple{
+        member("design", &R::design, "", "the design closed around the arm (independent or coupled)"),
         member("abscissa", &R::abscissa, "1/s", "max Re of the coupled closed loop's eigenvalues"),
         member("design_abscissa", &R::design_abscissa, "1/s",
-               "each segment's own closed loop's (designed and run alone, on the same grid)"),
+               "each segment's design run alone on the same grid (a joint's segment with its base held)"),
         member("design_decay", &R::design_decay, "1/s", "min over the segments of -design_abscissa"),
         member("eigenvalues", &R::eigenvalues, "1/s",
-               "the coupled closed loop's, by real part, largest first")};
+               "the coupled closed loop's, by real part, largest first (coupled: its cascade's diagonal "
+               "blocks')"),
+        member("cascade_residual", &R::cascade_residual, "",
+               "coupled: the largest coupling against the cascade, relative to the loop's largest entry")};
   }
 };
 
-/// The segments' independent designs in closed loop with their coupled plant (on segments[0]'s
-/// space and N, every segment's design on its own). Throws FieldError as coupled_plant and for an
-/// invalid spec (naming "segment[i]. ...").
-CoupledLoopSpectrum independent_designs_on_coupled_plant(const std::vector<SegmentSpec>& segments,
-                                                         ArmBase base = ArmBase::free);
+/// `design` closed around the segments' coupled plant (on segments[0]'s space and N, every
+/// segment's design on its own). The coupled design meets its target when the loop's abscissa is
+/// within `tolerance` (relative) of the designs' largest. Throws FieldError as coupled_plant, for an
+/// invalid spec (naming "segment[i]. ..."), and for a segment the coupled design does not take: a
+/// tapered one (segment[i].taper), a law other than output feedback (segment[i].controller.type),
+/// a linearised one (segment[i].controller.linearise), a joint's segment with a tip-rate injection
+/// (segment[i].observer.damping).
+CoupledLoopSpectrum coupled_loop_spectrum(const std::vector<SegmentSpec>& segments,
+                                          ArmBase base = ArmBase::free, ArmDesign design = ArmDesign::coupled,
+                                          double tolerance = 1e-3);
 
 }  // namespace hyperarm

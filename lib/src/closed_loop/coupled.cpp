@@ -6,16 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "closed_loop/coupled_detail.hpp"
 #include "export/internal.hpp"
 #include "hyperarm/fields.hpp"
 
 namespace hyperarm {
 
-namespace {
-
-// The segment's stiffness K (∫ φ_j' φ_k' on its grid, the nodal weak Laplacian: -W^{-1} K is the
-// grid's Neumann Laplacian) and its weights w.
-std::pair<Eigen::MatrixXd, std::vector<double>> stiffness(const SpaceGrid& g) {
+std::pair<Eigen::MatrixXd, std::vector<double>> coupled_detail::stiffness(const SpaceGrid& g) {
   const int n = g.nodes();
   if (g.scheme == SpaceScheme::spectral) {
     const Eigen::Map<const Eigen::VectorXd> w(g.w.data(), n);
@@ -30,8 +27,6 @@ std::pair<Eigen::MatrixXd, std::vector<double>> stiffness(const SpaceGrid& g) {
   w.front() = w.back() = 0.5 * g.h;
   return {K, w};
 }
-
-}  // namespace
 
 CoupledPlant coupled_plant(const std::vector<PlantCoefficients>& segments, SpaceScheme scheme, int N,
                            ArmBase base) {
@@ -52,7 +47,7 @@ CoupledPlant coupled_plant(const std::vector<PlantCoefficients>& segments, Space
   for (int i = 0; i < m; ++i) {
     const PlantCoefficients& c = segments[i];
     const SpaceGrid g = space_grid(scheme, c.l, N);
-    const auto [Ki, w] = stiffness(g);
+    const auto [Ki, w] = coupled_detail::stiffness(g);
     const double EI = 1.0 / c.d, I_rho = 1.0 / (c.a * c.d);
     for (int j = 0; j <= N; ++j) {
       const int J = p.first[i] + j;

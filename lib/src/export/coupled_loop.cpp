@@ -1,43 +1,18 @@
-// Today's designs on the coupled plant (coupled.hpp, MATH.md §16): each segment's observer block
-// and law, as its own loop has them, closed around the coupled plant with its own sensors and couple.
+// The arm's loop (coupled.hpp, MATH.md §16): each segment's observer and law closed around the
+// coupled plant with its own sensors and couple, the joints' moments cancelled by the coupled design.
 #include <algorithm>
 #include <memory>
 
+#include "closed_loop/coupled_detail.hpp"
 #include "core/timer.hpp"
 #include "hyperarm/coupled.hpp"
 #include "internal.hpp"
 
 namespace hyperarm {
 
-namespace {
-
 using Eigen::MatrixXd;
 using namespace export_detail;
-
-// Segment i's observer and law: x^' = M x^ + G [y; tau], tau = K x^ + D y (y0, yl[, dyl/dt]).
-struct SegmentLaw {
-  MatrixXd M, G;
-  Eigen::RowVectorXd K, D;
-  int inputs = 2;
-};
-
-SegmentLaw law_of(const ClosedLoop& loop) {
-  const StateLayout L = loop.layout();
-  const std::vector<int> o = block_indices(L, true), p = block_indices(L, false);
-  const MatrixXd Mopen(loop.open_matrix());
-  SegmentLaw s;
-  const bool rate = loop.spec().observer.damping > 0.0;
-  s.inputs = rate ? 3 : 2;
-  s.M = submatrix(Mopen, o, o);
-  s.G = observer_inputs(loop, Mopen, o, p, rate);
-  s.K.resize(static_cast<Eigen::Index>(o.size()));
-  for (std::size_t i = 0; i < o.size(); ++i) s.K(static_cast<Eigen::Index>(i)) = loop.law_x()(o[i]);
-  s.D = Eigen::RowVectorXd::Zero(s.inputs);
-  s.D(0) = loop.law_y()(0), s.D(1) = loop.law_y()(1);
-  return s;
-}
-
-}  // namespace
+using coupled_detail::SegmentLaw;
 
 Eigen::VectorXcd export_detail::eigenvalues_by_real_part(const MatrixXd& M, const std::string& what) {
   const Eigen::EigenSolver<MatrixXd> es(M, false);
@@ -49,62 +24,214 @@ Eigen::VectorXcd export_detail::eigenvalues_by_real_part(const MatrixXd& M, cons
   return z;
 }
 
-CoupledLoopSpectrum independent_designs_on_coupled_plant(const std::vector<SegmentSpec>& segments,
-                                                         ArmBase base) {
+SegmentLaw coupled_detail::seed_law(const ClosedLoop& loop) {
+  const StateLayout L = loop.layout();
+  const std::vector<int> o = block_indices(L, true), p = block_indices(L, false);
+  for (int j : p)
+    if (loop.law_x()(j) != 0.0)
+      throw std::invalid_argument(
+          "the law reads the true state (state feedback), which the arm's sensors do not give");
+  const MatrixXd Mopen(loop.open_matrix());
+  SegmentLaw s;
+  const bool rate = loop.spec().observer.damping > 0.0;
+  s.inputs = rate ? 3 : 2;
+  s.M = submatrix(Mopen, o, o);
+  const MatrixXd G = observer_inputs(loop, Mopen, o, p, rate);
+  s.G = G.leftCols(s.inputs);
+  s.g = G.col(s.inputs);
+  const auto n = static_cast<Eigen::Index>(o.size());
+  s.K.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) s.K(i) = loop.law_x()(o[static_cast<std::size_t>(i)]);
+  s.D = Eigen::RowVectorXd::Zero(s.inputs);
+  s.D(0) = loop.law_y()(0), s.D(1) = loop.law_y()(1);
+  s.Kb = Eigen::RowVectorXd::Zero(n), s.Db = Eigen::RowVectorXd::Zero(s.inputs);
+  return s;
+}
+
+MatrixXd coupled_detail::arm_loop_matrix(const CoupledPlant& plant, const std::vector<SegmentLaw>& laws,
+                                         bool cancel) {
+  // (x, x^_1, ..., x^_m): y_i = C_i x, U_i = K_i x^_i + D_i y_i, tau_i = U_i - m^_{i+1}.
+  const int n = plant.unknowns, np = 2 * n, m = static_cast<int>(laws.size());
+  std::vector<int> at(m + 1, np);
+  std::vector<MatrixXd> C(m);
+  for (int i = 0; i < m; ++i) {
+    at[i + 1] = at[i] + static_cast<int>(laws[i].M.rows());
+    C[i] = MatrixXd::Zero(laws[i].inputs, np);
+    C[i].topRows(2) = plant.C.middleRows(2 * i, 2);
+    if (laws[i].inputs == 3) C[i](2, n + plant.unknown(plant.first[i + 1])) = 1.0;  // the tip's rate
+  }
+  MatrixXd F = MatrixXd::Zero(at[m], at[m]);
+  F.topLeftCorner(np, np) = MatrixXd(plant.A);
+  for (int i = 0; i < m; ++i) {
+    const SegmentLaw& s = laws[i];
+    const int no = static_cast<int>(s.M.rows());
+    const Eigen::VectorXd b = plant.B.col(i);
+    const Eigen::RowVectorXd U_x = s.D * C[i];  // U_i's row on x, and on x^_i: K_i
+    F.topLeftCorner(np, np) += b * U_x;
+    F.block(0, at[i], np, no) += b * s.K;
+    if (cancel && i + 1 < m) {
+      const SegmentLaw& up = laws[i + 1];
+      F.topLeftCorner(np, np) -= b * (up.Db * C[i + 1]);
+      F.block(0, at[i + 1], np, at[i + 2] - at[i + 1]) -= b * up.Kb;
+      // The joint's rate and acceleration: tau_i holds base_mass theta_J'', which the joint's row
+      // (mass_J theta_J'' = ... + tau_i) moves to its left-hand side.
+      const int J = plant.unknown(plant.first[i + 1]);
+      F.col(n + J).head(np) -= b * up.base_rate;
+      F.row(n + J) *= plant.mass(plant.first[i + 1]) / (plant.mass(plant.first[i + 1]) - up.base_mass);
+    }
+    F.block(at[i], 0, no, np) = s.G * C[i] + s.g * U_x;
+    F.block(at[i], at[i], no, no) = s.M + s.g * s.K;
+  }
+  return F;
+}
+
+namespace {
+
+// Refuses, naming the field, what the coupled plant or the coupled design does not take.
+void check_arm_spec(const SegmentSpec& s, const std::string& seg, ArmDesign design) {
+  if (!s.taper.is_uniform())
+    throw FieldError(seg + ".taper.law",
+                     "the coupled plant is of uniform segments (a tapered one is designed alone)");
+  if (design != ArmDesign::coupled) return;
+  if (s.controller.type != ControllerType::output_feedback)
+    throw FieldError(seg + ".controller.type", "the coupled design closes the arm by output feedback, got '" +
+                                                   std::string(to_string(s.controller.type)) + "'");
+  if (s.controller.linearise != Linearisation::none)
+    throw FieldError(seg + ".controller.linearise", "the coupled design is about the straight arm (none)");
+}
+
+// The laws of the segments under `design`, with each one's abscissa alone; a failed design or a
+// law that reads the true state is r's status.
+std::vector<SegmentLaw> laws_of(const std::vector<SegmentSpec>& segments, ArmBase base, ArmDesign design,
+                                CoupledLoopSpectrum& r) {
+  std::vector<SegmentLaw> laws;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string seg = "segment " + std::to_string(i + 1) + ": ";
+    const bool joint = design == ArmDesign::coupled && (i > 0 || base == ArmBase::clamped);
+    if (joint) {
+      const SegmentSpec& s = segments[i];
+      laws.push_back(coupled_detail::joint_law(s, segments[0].space, segments[0].N,
+                                               "segment[" + std::to_string(i + 1) + "]"));
+      // Alone: the segment with its base held (a clamped arm of one), closed by its own law.
+      const CoupledPlant one = coupled_plant({s.plant}, segments[0].space, segments[0].N, ArmBase::clamped);
+      r.design_abscissa.push_back(
+          eigenvalues_by_real_part(coupled_detail::arm_loop_matrix(one, {laws.back()}, false),
+                                   seg + "its loop")(0)
+              .real());
+      continue;
+    }
+    const ClosedLoop loop(segments[i]);
+    if (!loop.ok()) {
+      r.status = loop.status(), r.message = seg + loop.message();
+      return {};
+    }
+    try {
+      laws.push_back(coupled_detail::seed_law(loop));
+    } catch (const std::invalid_argument& e) {
+      r.status = Status::not_applicable, r.message = seg + e.what();
+      return {};
+    }
+    r.design_abscissa.push_back(
+        eigenvalues_by_real_part(MatrixXd(loop.matrix()), seg + "its loop")(0).real());
+  }
+  return laws;
+}
+
+}  // namespace
+
+// The coupled design's loop in the cascade's coordinates (MATH.md §16): z = (e_m, ..., e_1, p_1, ...,
+// p_m), p_i the plant's states on segment i's nodes (its base's node the first segment's alone),
+// e_i = p_i - x^_i. There the loop is block lower triangular: its eigenvalues are its diagonal
+// blocks', each computed alone (the whole matrix's eigenproblem is too ill conditioned for the
+// cascade's couplings); `residual` is the largest block above the diagonal relative to |F|.
+Eigen::VectorXcd cascade_spectrum(const MatrixXd& F, const CoupledPlant& plant, int segments, int off,
+                                  double& residual) {
+  const int n = plant.unknowns, np = 2 * n, S = static_cast<int>(F.rows());
+  std::vector<std::vector<int>> nodes(segments);
+  for (int i = 0; i < segments; ++i)
+    for (int J = (i == 0 ? off : plant.first[i] + 1); J <= plant.first[i + 1]; ++J)
+      nodes[i].push_back(J - off);
+  std::vector<Eigen::Triplet<double>> t, ti;
+  std::vector<int> start;  // the blocks' first rows in z
+  int at = np, row = 0;
+  std::vector<int> obs(segments);
+  for (int i = 0; i < segments; ++i) obs[i] = at, at += 2 * static_cast<int>(nodes[i].size());
+  auto place = [&](int i, bool error) {
+    start.push_back(row);
+    const int k = static_cast<int>(nodes[i].size());
+    for (int q = 0; q < 2 * k; ++q, ++row) {
+      const int x = q < k ? nodes[i][q] : n + nodes[i][q - k], xo = obs[i] + q;
+      t.emplace_back(row, x, 1.0);
+      if (error)
+        t.emplace_back(row, xo, -1.0), ti.emplace_back(xo, row, -1.0);
+      else
+        ti.emplace_back(x, row, 1.0), ti.emplace_back(xo, row, 1.0);
+    }
+  };
+  for (int i = segments - 1; i >= 0; --i) place(i, true);
+  for (int i = 0; i < segments; ++i) place(i, false);
+  start.push_back(S);
+  Eigen::SparseMatrix<double> T(S, S), Tinv(S, S);
+  T.setFromTriplets(t.begin(), t.end());
+  Tinv.setFromTriplets(ti.begin(), ti.end());
+  const MatrixXd TF = T * F, G = TF * Tinv;
+  residual = 0.0;
+  std::vector<std::complex<double>> z;
+  for (std::size_t b = 0; b + 1 < start.size(); ++b) {
+    const int r0 = start[b], size = start[b + 1] - r0;
+    if (start[b + 1] < S)
+      residual = std::max(residual, G.block(r0, start[b + 1], size, S - start[b + 1]).cwiseAbs().maxCoeff());
+    const Eigen::VectorXcd e = eigenvalues_by_real_part(G.block(r0, r0, size, size), "coupled_loop_spectrum");
+    z.insert(z.end(), e.data(), e.data() + e.size());
+  }
+  residual /= G.cwiseAbs().maxCoeff();
+  Eigen::VectorXcd out = Eigen::Map<Eigen::VectorXcd>(z.data(), static_cast<Eigen::Index>(z.size()));
+  std::sort(out.data(), out.data() + out.size(),
+            [](const std::complex<double>& a, const std::complex<double>& b) {
+              return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+            });
+  return out;
+}
+
+CoupledLoopSpectrum coupled_loop_spectrum(const std::vector<SegmentSpec>& segments, ArmBase base,
+                                          ArmDesign design, double tolerance) {
   const auto t0 = detail::Clock::now();
   if (segments.empty()) throw FieldError("segments", "must hold at least one segment");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) throw FieldError("tolerance", "must be in (0, 1)");
   std::vector<PlantCoefficients> coefficients;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     segments[i].validate("segment[" + std::to_string(i + 1) + "]");
-    coefficients.push_back(segments[i].plant);
+    check_arm_spec(segments[i], "segment[" + std::to_string(i + 1) + "]", design);
+    coefficients.push_back(segments[i].true_plant.value_or(segments[i].plant));
   }
   const CoupledPlant plant = coupled_plant(coefficients, segments[0].space, segments[0].N, base);
   CoupledLoopSpectrum r;
-  std::vector<SegmentLaw> laws;
-  int size = 2 * plant.unknowns;
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    const ClosedLoop loop(segments[i]);
-    const std::string seg = "segment " + std::to_string(i + 1) + ": ";
-    if (!loop.ok()) {
-      r.status = loop.status(), r.message = seg + loop.message();
+  r.design = design;
+  const std::vector<SegmentLaw> laws = laws_of(segments, base, design, r);
+  if (laws.empty()) return r;
+  const MatrixXd F = coupled_detail::arm_loop_matrix(plant, laws, design == ArmDesign::coupled);
+  if (design == ArmDesign::coupled) {
+    r.eigenvalues = cascade_spectrum(F, plant, static_cast<int>(segments.size()),
+                                     base == ArmBase::clamped ? 1 : 0, r.cascade_residual);
+    if (!(r.cascade_residual <= 1e-10)) {
+      r.status = Status::failed;
+      r.message = "the coupled loop is not the cascade its design makes: a coupling of " +
+                  three_digits(r.cascade_residual) + " of the loop's largest entry against the cascade";
       return r;
     }
-    laws.push_back(law_of(loop));
-    const std::vector<int> p = block_indices(loop.layout(), false);
-    for (int j : p)
-      if (loop.law_x()(j) != 0.0) {
-        r.status = Status::not_applicable;
-        r.message =
-            seg + "the law reads the true state (state feedback), which the arm's sensors do not give";
-        return r;
-      }
-    r.design_abscissa.push_back(
-        eigenvalues_by_real_part(MatrixXd(loop.matrix()), seg + "its loop")(0).real());
-    size += static_cast<int>(laws.back().M.rows());
+  } else {
+    r.eigenvalues = eigenvalues_by_real_part(F, "coupled_loop_spectrum");
   }
-  // (x, x^_1, ..., x^_m): y_i = C_i x, tau_i = K_i x^_i + D_i y_i.
-  const int n = plant.unknowns, np = 2 * n;
-  MatrixXd F = MatrixXd::Zero(size, size);
-  F.topLeftCorner(np, np) = MatrixXd(plant.A);
-  int at = np;
-  for (std::size_t i = 0; i < laws.size(); ++i) {
-    const SegmentLaw& s = laws[i];
-    const int no = static_cast<int>(s.M.rows()), m = s.inputs;
-    MatrixXd Ci = MatrixXd::Zero(m, np);
-    Ci.topRows(2) = plant.C.middleRows(2 * static_cast<Eigen::Index>(i), 2);
-    if (m == 3) Ci(2, n + plant.unknown(plant.first[i + 1])) = 1.0;  // the tip's rate
-    const Eigen::RowVectorXd tau_x = s.D * Ci;                       // tau_i's row on x, and on x^_i: K_i
-    const Eigen::VectorXd b = plant.B.col(static_cast<Eigen::Index>(i)), g = s.G.col(m);
-    F.topLeftCorner(np, np) += b * tau_x;
-    F.block(0, at, np, no) += b * s.K;
-    F.block(at, 0, no, np) = s.G.leftCols(m) * Ci + g * tau_x;
-    F.block(at, at, no, no) = s.M + g * s.K;
-    at += no;
-  }
-  r.eigenvalues = eigenvalues_by_real_part(F, "independent_designs_on_coupled_plant");
   r.abscissa = r.eigenvalues(0).real();
   r.design_decay = -*std::max_element(r.design_abscissa.begin(), r.design_abscissa.end());
   r.status = Status::success;
+  if (design == ArmDesign::coupled &&
+      (r.abscissa >= 0.0 || r.abscissa > -r.design_decay * (1.0 - tolerance))) {
+    r.status = Status::failed;
+    r.message = "the coupled loop's abscissa " + three_digits(r.abscissa) +
+                (r.abscissa >= 0.0 ? " (unstable)" : "") + " misses the target decay: the designs' own " +
+                three_digits(-r.design_decay) + " (relative tolerance " + three_digits(tolerance) + ")";
+  }
   r.wall_time_s = detail::seconds_since(t0);
   return r;
 }

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hyperarm/closed_loop.hpp"
+#include "hyperarm/coupled.hpp"
 #include "hyperarm/equilibrium.hpp"
 #include "hyperarm/schedule.hpp"
 #include "hyperarm/set_point.hpp"
@@ -152,7 +153,8 @@ struct ReferenceInput {
 struct RunInput {
   int segments = 1;
   std::optional<std::vector<double>> shape_times;
-  /// The keys simulation.segments and simulation.shape_times.
+  ArmBase base = ArmBase::free;
+  /// The keys simulation.segments, simulation.shape_times and simulation.base.
   static const FieldTable<RunInput>& fields() {
     using S = RunInput;
     static const FieldTable<S> table = {
@@ -160,6 +162,9 @@ struct RunInput {
               find_field(SimulationOptions::fields(), "shape_times").help),
         field("segments", &S::segments, Range::count(1, 100), "",
               "identical segments in the arm (or give [[segment]] tables)"),
+        field("base", &S::base, "",
+              "the arm's base in its coupled loop (spectrum --system arm): free (the seed's, no moment) or "
+              "clamped (angle held)"),
     };
     return table;
   }
