@@ -101,4 +101,19 @@ static void BM_CoupledLoopSpectrum(benchmark::State& state) {
 }
 BENCHMARK(BM_CoupledLoopSpectrum)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
+// The coupled design of the same arms (spectrum --system arm's second half): Arg segments, every
+// segment's design (the first the seed's, the joints' in closed form), each run alone, and the
+// loop's spectrum from its cascade's blocks; the counter the loop's abscissa.
+static void BM_CoupledDesignSpectrum(benchmark::State& state) {
+  SegmentSpec s = default_scenario();
+  s.space = SpaceScheme::spectral;
+  s.N = 16;
+  s.viscosity = 0.0;
+  const std::vector<SegmentSpec> arm(static_cast<std::size_t>(state.range(0)), s);
+  CoupledLoopSpectrum r;
+  for (auto _ : state) r = coupled_loop_spectrum(arm, ArmBase::free, ArmDesign::coupled);
+  state.counters["abscissa"] = r.abscissa;
+}
+BENCHMARK(BM_CoupledDesignSpectrum)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();

@@ -55,6 +55,7 @@ add_library(hyperarm
   src/closed_loop/coupled.cpp
   src/export/coupled_loop.cpp
   src/export/coupled_design.cpp
+  src/export/coupled_response.cpp
   src/rod/rod.cpp
   src/rod/rod_prestress.cpp
   src/rod/reduction.cpp

@@ -7,6 +7,7 @@
 #include "hyperarm/closed_loop.hpp"
 #include "hyperarm/modal.hpp"
 #include "hyperarm/rules.hpp"
+#include "commands.hpp"
 #include "output.hpp"
 
 namespace hyperarm::cli {
@@ -263,6 +264,15 @@ WorkEstimate tune_work(const Scenario& sc, int workers) {
 }
 
 WorkEstimate robustness_work(const Scenario& sc, int workers) {
+  if (sc.run.segments > 1 || !first_segment_key(sc).empty()) {  // coupled_loop_radius: two designs' corners
+    const double N = sc.arm[0].N, m = sc.run.segments, size = 2.0 * (m * N + 1) + 2.0 * m * (N + 1);
+    WorkEstimate e =
+        dense_eig("simulation.segments = " + std::to_string(sc.run.segments) +
+                      ", simulation.N = " + std::to_string(sc.arm[0].N) + ": about 320 coupled loops",
+                  size);
+    e.seconds *= 320;
+    return e;
+  }
   workers = std::max(1, workers);
   const RobustnessOptions& o = sc.robustness;
   const double P = sc.robustness_input.map.points, at_N = 3 * kRadiusSpectra + kMarginSpectra + P * P;

@@ -140,8 +140,36 @@ CommandResult failed(const std::string& message) {
 
 }  // namespace
 
+// An arm (simulation.segments > 1 or [[segment]] tables): the radius of a model error its segments
+// share, for the independent designs and the coupled design side by side (coupled.hpp, MATH.md §16).
+CommandResult run_arm_robustness(const Scenario& sc, const std::string& out_dir) {
+  nlohmann::json j;
+  j["scenario"] = to_json(sc.resolved);
+  j["system"] = "arm";
+  j["base"] = to_string(sc.run.base);
+  std::string text = "hyperarm robustness: " + std::to_string(sc.run.segments) + " segment(s) in series (" +
+                     to_string(sc.run.base) + " base), every segment's (a, b, c, d) scaled alike, on " +
+                     to_string(sc.arm[0].space) + " N = " + std::to_string(sc.arm[0].N) + "\n";
+  for (ArmDesign d : {ArmDesign::independent, ArmDesign::coupled}) {
+    const CoupledLoopRadius r = coupled_loop_radius(sc.arm, sc.run.base, d);
+    if (!r.ok()) return failed(std::string(to_string(d)) + " design: " + r.message);
+    j[to_string(d)] =
+        members_json(r, {"design", "radius", "worst_scale", "nominal_abscissa", "plants", "wall_time_s"});
+    if (!r.message.empty()) j[to_string(d)]["message"] = r.message;
+    text += "  " + std::string(to_string(d)) + " design: nominal abscissa " + fmt_g(r.nominal_abscissa, 4) +
+            ", radius " + fmt_g(r.radius, 3) + (r.message.empty() ? "" : " (" + r.message + ")") + ", " +
+            std::to_string(r.plants) + " plants\n";
+  }
+  if (Cluster::rank() == 0) write_set(output_directory(out_dir), {}, j);
+  CommandResult out;
+  out.json = j;
+  out.text = text + "  written: " + out_dir + "/summary.json\n";
+  return out;
+}
+
 CommandResult run_robustness(const Scenario& sc, const std::string& out_dir) {
   if (out_dir.empty()) throw ConfigError("--out DIR is required");
+  if (sc.run.segments > 1 || !first_segment_key(sc).empty()) return run_arm_robustness(sc, out_dir);
   const Study st = robustness_study(sc.segment, sc.robustness, sc.robustness_input.map, sc.robustness_input.refine != 0);
   if (!st.ok()) return failed(st.message);
   for (const RobustRadius* x : {&st.state, &st.damper})
@@ -176,6 +204,7 @@ Command robustness_command() {
   c.work = [](const Scenario& sc, int workers) { return std::vector<WorkEstimate>{robustness_work(sc, workers)}; };
   c.threads = [](const Scenario& sc) { return sc.robustness.threads; };
   c.over_ranks = true;
+  c.arm = true;
   return c;
 }
 

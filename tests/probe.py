@@ -253,7 +253,7 @@ def main():
         probe("export, taper and arm", [command, "--set", "segment[1].plant.c=5"], codes=(2,), needle="segment[1].plant.c")
         probe("export, taper and arm", [command, "--set", "simulation.segments=2"], codes=(2,), needle="2 segments")
     probe("export, taper and arm", ["robustness", "--set", "simulation.segments=3", "--out", OUT], codes=(2,),
-          needle="3 segments")
+          needle="simulation.segments = 3")
     for key in ("export.degree=4:8:2", "limits.seconds=10:20:2", "tuning.max_evaluations=5:9:2"):
         probe("export, taper and arm", ["sweep", "--over", key, "--out", OUT], codes=(2,), needle=key.split("=")[0])
     two = ["--set", "simulation.segments=2", "--set", "simulation.t_end=0.1"]

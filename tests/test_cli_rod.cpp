@@ -439,6 +439,21 @@ TEST(CliSpectrum, TheArmsSegmentsInSeriesWithTheirOwnDesigns) {
   const auto k = nlohmann::json::parse(one.out);
   EXPECT_NEAR(k["independent"]["abscissa"].get<double>(),
               k["independent"]["design_abscissa"][0].get<double>(), 1e-9);
+  // The arm's radius for a shared model error, both designs (robustness with an arm).
+  const std::string dir = (std::filesystem::temp_directory_path() / "hyperarm_arm_robustness").string();
+  CliRun rob = run("robustness --json --out " + dir +
+                   " --set simulation.space=spectral --set simulation.N=12 --set simulation.viscosity=0"
+                   " --set simulation.segments=2 --set plant.c=-1");
+  ASSERT_EQ(rob.code, 0) << rob.err;
+  const auto rj = nlohmann::json::parse(rob.out);
+  hyperarm::SegmentSpec t = s;
+  t.N = 12;
+  t.plant.c = -1.0;
+  const hyperarm::CoupledLoopRadius lib_r =
+      hyperarm::coupled_loop_radius({t, t}, hyperarm::ArmBase::free, hyperarm::ArmDesign::coupled);
+  EXPECT_NEAR(rj["coupled"]["radius"].get<double>(), lib_r.radius, 1e-12);
+  EXPECT_GT(rj["independent"]["radius"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / "summary.json"));
   CliRun refused = run("spectrum --system error --set simulation.segments=2");
   EXPECT_EQ(refused.code, 2);
   EXPECT_NE(refused.err.find("--system arm"), std::string::npos) << refused.err;

@@ -156,3 +156,70 @@ TEST(CoupledDesign, RefusesWhatItDoesNotTake) {
 }
 
 }  // namespace
+
+namespace {
+
+// The coupled design simulated: the loop's norm decays at the proof's rate |b|/2 on 2 and 4
+// default segments (from a smooth shape, the observers from zero), where the independent designs'
+// grows at the rate of their unstable modes. Identical segments repeat their targets' eigenvalues
+// along the cascade (chains of up to m), so the norm is ~ t^(m-1) e^(-t/4): over [T/2, T] the fitted
+// rate is 1/4 less at most (m - 1) / (T/2).
+TEST(CoupledDesign, ItsResponseDecaysAtTheProofsRate) {
+  for (int m : {2, 4}) {
+    const std::vector<SegmentSpec> arm(m, segment(-2.0, -4.0, 16));
+    const CoupledLoopResponse c = coupled_loop_response(arm, ArmBase::free, ArmDesign::coupled, 160.0, 1600);
+    const CoupledLoopResponse i =
+        coupled_loop_response(arm, ArmBase::free, ArmDesign::independent, 60.0, 600);
+    const CoupledLoopSpectrum si = coupled_loop_spectrum(arm, ArmBase::free, ArmDesign::independent);
+    ASSERT_TRUE(c.ok() && i.ok()) << c.message << i.message;
+    const double T = c.t.back();
+    EXPECT_LE(c.decay_rate, 0.25 + 0.01) << m;
+    EXPECT_GE(c.decay_rate, 0.25 - (m - 1) / (0.5 * T)) << m;
+    EXPECT_NEAR(i.decay_rate, -si.abscissa, 2e-3) << m;
+    EXPECT_LT(i.decay_rate, 0.0) << m;
+  }
+}
+
+}  // namespace
+
+#include "hyperarm/robustness.hpp"
+
+namespace {
+
+// The arm's radius for a shared model error is what it says: every corner of the box at the
+// radius keeps the loop stable, and the corner it reports at the radius plus the tolerance does not
+// (each plant's loop solved again by coupled_loop_spectrum with the segments' true plants). Segments
+// with c = -1 (stable alone), where both designs hold the arm.
+TEST(CoupledDesign, ItsRadiusIsTheEdgeOfStability) {
+  std::vector<SegmentSpec> arm(2, segment(-2.0, -4.0, 12));
+  for (auto& s : arm) s.plant.c = -1.0;
+  for (ArmDesign d : {ArmDesign::independent, ArmDesign::coupled}) {
+    const CoupledLoopRadius r = coupled_loop_radius(arm, ArmBase::free, d, 0.5, 1e-3);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_GT(r.radius, 0.0);
+    auto abscissa = [&](const PlantScale& scale) {
+      std::vector<SegmentSpec> truth = arm;
+      for (auto& s : truth) s.true_plant = scaled_plant(s.plant, scale);
+      const CoupledLoopSpectrum q = coupled_loop_spectrum(truth, ArmBase::free, d);
+      EXPECT_TRUE(q.ok()) << q.message;
+      return q.abscissa;
+    };
+    for (int corner = 0; corner < 16; ++corner) {
+      PlantScale scale;
+      for (int p = 0; p < 4; ++p) scale[p] = (corner >> p & 1) ? 1.0 + r.radius : 1.0 - r.radius;
+      EXPECT_LT(abscissa(scale), 0.0) << to_string(d) << " corner " << corner;
+    }
+    PlantScale beyond;
+    for (int p = 0; p < 4; ++p) beyond[p] = 1.0 + (r.worst_scale[p] > 1.0 ? 1.0 : -1.0) * (r.radius + 1e-3);
+    EXPECT_GE(abscissa(beyond), 0.0) << to_string(d);
+  }
+  // The independent designs' unstable arm has no radius, said so.
+  const CoupledLoopRadius none = coupled_loop_radius(std::vector<SegmentSpec>(2, segment(-2.0, -4.0, 12)),
+                                                     ArmBase::free, ArmDesign::independent);
+  EXPECT_TRUE(none.ok());
+  EXPECT_EQ(none.radius, 0.0);
+  EXPECT_GT(none.nominal_abscissa, 0.0);
+  EXPECT_NE(none.message.find("unstable"), std::string::npos);
+}
+
+}  // namespace

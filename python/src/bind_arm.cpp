@@ -354,7 +354,39 @@ void bind_coupled(py::module_& m) {
       "(every segment's own design) closed around the coupled plant");
 }
 
+void bind_coupled_time(py::module_& m) {
+  bind_result<CoupledLoopResponse>(m, "CoupledLoopResponse", D("CoupledLoopResponse"));
+  def(
+      m, "coupled_loop_response",
+      [](const py::object& segments, const std::string& base, const std::string& design, double T,
+         int samples) {
+        const std::vector<SegmentSpec> segs = segments_from(segments);
+        const ArmBase b = parse_enum<ArmBase>(base, "base");
+        const ArmDesign d = parse_enum<ArmDesign>(design, "design");
+        py::gil_scoped_release release;
+        return coupled_loop_response(segs, b, d, T, samples);
+      },
+      py::arg("segments"), py::arg("base") = "free", py::arg("design") = "coupled", py::arg("T") = 20.0,
+      py::arg("samples") = 400,
+      "the arm's loop in time from a smooth shape at rest, the observers from zero (stepped exactly)");
+  bind_result<CoupledLoopRadius>(m, "CoupledLoopRadius", D("CoupledLoopRadius"));
+  def(
+      m, "coupled_loop_radius",
+      [](const py::object& segments, const std::string& base, const std::string& design, double r_max,
+         double tolerance) {
+        const std::vector<SegmentSpec> segs = segments_from(segments);
+        const ArmBase b = parse_enum<ArmBase>(base, "base");
+        const ArmDesign d = parse_enum<ArmDesign>(design, "design");
+        py::gil_scoped_release release;
+        return coupled_loop_radius(segs, b, d, r_max, tolerance);
+      },
+      py::arg("segments"), py::arg("base") = "free", py::arg("design") = "coupled", py::arg("r_max") = 0.5,
+      py::arg("tolerance") = 1e-3,
+      "the arm's radius for a model error its segments share (the box's corners)");
+}
+
 void init_arm(py::module_& m) {
+  bind_coupled_time(m);
   bind_coupled(m);
   py::class_<ArmSimulation, std::shared_ptr<ArmSimulation>> a(
       m, "ArmSimulation",

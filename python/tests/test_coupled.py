@@ -46,3 +46,20 @@ def test_the_coupled_design_keeps_the_decay():
     assert coupled.cascade_residual < 1e-12
     with pytest.raises(ValueError, match="design"):
         ha.coupled_loop_spectrum([spec], design="joint")
+
+
+def test_the_coupled_loop_in_time_and_under_model_error():
+    """The coupled design's response decays at b/2 where the independent designs' grows; the arm's
+    radius for a shared model error, both designs, on segments stable alone (c = -1)."""
+    spec = ha.load_config(None, ["simulation.space=spectral", "simulation.N=12", "simulation.viscosity=0"]).segment
+    c = ha.coupled_loop_response([spec, spec], design="coupled", T=160.0, samples=800)
+    i = ha.coupled_loop_response([spec, spec], design="independent", T=60.0, samples=300)
+    assert c.ok and i.ok
+    assert len(c.tip) == 2 and len(c.tip[0]) == len(c.t) == 801
+    assert 0.25 - 1.0 / 80.0 <= c.decay_rate <= 0.26 and i.decay_rate < 0.0
+    stable = ha.load_config(None, ["simulation.space=spectral", "simulation.N=12", "simulation.viscosity=0",
+                                   "plant.c=-1"]).segment
+    r = ha.coupled_loop_radius([stable, stable], design="independent")
+    assert r.ok and 0.0 < r.radius < 0.5 and r.plants > 16
+    with pytest.raises(ValueError, match="T"):
+        ha.coupled_loop_response([spec], T=-1.0)

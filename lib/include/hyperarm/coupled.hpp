@@ -27,6 +27,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <array>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -137,5 +138,71 @@ struct CoupledLoopSpectrum : Outcome {
 CoupledLoopSpectrum coupled_loop_spectrum(const std::vector<SegmentSpec>& segments,
                                           ArmBase base = ArmBase::free, ArmDesign design = ArmDesign::coupled,
                                           double tolerance = 1e-3);
+
+/// The arm's loop in time (coupled_loop_response): the plant from a shape at rest, every observer
+/// from zero, stepped exactly (the loop is linear: x_{k+1} = e^{F dt} x_k). Its outcome: success;
+/// diverged when the state stops being finite; not_applicable for a zero response; a design's
+/// failure as coupled_loop_spectrum's.
+struct CoupledLoopResponse : Outcome {
+  ArmDesign design = ArmDesign::independent;
+  std::vector<double> t;
+  std::vector<std::vector<double>> tip;
+  std::vector<double> norm;
+  double decay_rate = 0.0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = CoupledLoopResponse;
+    return std::tuple{
+        member("design", &R::design, "", "the design closed around the arm"),
+        member("t", &R::t, "s", "the sample times"),
+        member("tip", &R::tip, "rad", "each segment's tip angle theta(S_i + l_i) at the sample times"),
+        member("norm", &R::norm, "",
+               "the loop's state norm: the plant's sqrt(sum I_rho w (theta^2 + theta_t^2)) "
+               "and the observers' errors alike"),
+        member("decay_rate", &R::decay_rate, "1/s",
+               "-d ln(norm)/dt fitted over the response's second half (the spectrum's -abscissa when it "
+               "decays)")};
+  }
+};
+
+/// `design` closed around the segments' coupled plant (as coupled_loop_spectrum), the plant starting
+/// at rest from theta(0, S) = initial(S) (S along the arm; empty: 0.1 cos(pi S / (2 L)), or sin
+/// for a clamped base), the
+/// observers from zero, over [0, T] at `samples` + 1 times. Throws FieldError as coupled_loop_spectrum,
+/// and naming "T" (> 0, finite) or "samples" (1 to 100000).
+CoupledLoopResponse coupled_loop_response(const std::vector<SegmentSpec>& segments, ArmBase base,
+                                          ArmDesign design, double T, int samples = 400,
+                                          const std::function<double(double)>& initial = {});
+
+/// The arm's robust radius for a model error its segments share (coupled_loop_radius).
+struct CoupledLoopRadius : Outcome {
+  ArmDesign design = ArmDesign::independent;
+  double radius = 0.0;
+  std::array<double, 4> worst_scale{1.0, 1.0, 1.0, 1.0};
+  double nominal_abscissa = 0.0;
+  int plants = 0;
+  /// The members above, described (members.hpp).
+  static constexpr auto members() {
+    using R = CoupledLoopRadius;
+    return std::tuple{
+        member("design", &R::design, "", "the design closed around the arm"),
+        member(
+            "radius", &R::radius, "",
+            "the largest r with every corner of s_p in [1 - r, 1 + r] (p = a, b, c, d, every segment alike) "
+            "stable; 0 when the nominal loop is not"),
+        member("worst_scale", &R::worst_scale, "",
+               "(s_a, s_b, s_c, s_d) of the corner that fails at the radius"),
+        member("nominal_abscissa", &R::nominal_abscissa, "1/s", "the loop's abscissa on the model"),
+        member("plants", &R::plants, "", "the plants whose loop was solved")};
+  }
+};
+
+/// How far the arm's plant may be from its segments' models, every segment's (a, b, c, d) scaled
+/// by the same factors, before `design`'s loop (as coupled_loop_spectrum's, dense) loses stability:
+/// the 16 corners of the box, r bisected in [0, r_max] to `tolerance`. A search of the corners,
+/// not a proof (as RobustnessAnalysis::radius). Throws FieldError as coupled_loop_spectrum and
+/// naming "r_max" (in (0, 1)) or "tolerance" (in (0, r_max)).
+CoupledLoopRadius coupled_loop_radius(const std::vector<SegmentSpec>& segments, ArmBase base,
+                                      ArmDesign design, double r_max = 0.5, double tolerance = 1e-3);
 
 }  // namespace hyperarm

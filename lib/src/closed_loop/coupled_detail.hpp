@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,5 +42,17 @@ SegmentLaw joint_law(const SegmentSpec& spec, SpaceScheme scheme, int N, const s
 /// The arm's loop matrix: the coupled plant closed by the segments' laws, with the joints' moments
 /// cancelled by the estimates of the segment above when `cancel`.
 Eigen::MatrixXd arm_loop_matrix(const CoupledPlant& plant, const std::vector<SegmentLaw>& laws, bool cancel);
+
+/// The arm's loop under `design`: the coupled plant (the true plants where given), the segments'
+/// laws and the loop matrix; nullopt with r's status set when a segment's design fails. With
+/// `alone`, r.design_abscissa holds each segment's design run alone. Throws FieldError naming the
+/// segment's field it does not take.
+struct ArmLoop {
+  CoupledPlant plant;
+  std::vector<SegmentLaw> laws;
+  Eigen::MatrixXd F;
+};
+std::optional<ArmLoop> arm_loop(const std::vector<SegmentSpec>& segments, ArmBase base, ArmDesign design,
+                                CoupledLoopSpectrum& r, bool alone = true);
 
 }  // namespace hyperarm::coupled_detail

@@ -2,6 +2,7 @@
 // coupled plant with its own sensors and couple, the joints' moments cancelled by the coupled design.
 #include <algorithm>
 #include <memory>
+#include <optional>
 
 #include "closed_loop/coupled_detail.hpp"
 #include "core/timer.hpp"
@@ -103,7 +104,7 @@ void check_arm_spec(const SegmentSpec& s, const std::string& seg, ArmDesign desi
 // The laws of the segments under `design`, with each one's abscissa alone; a failed design or a
 // law that reads the true state is r's status.
 std::vector<SegmentLaw> laws_of(const std::vector<SegmentSpec>& segments, ArmBase base, ArmDesign design,
-                                CoupledLoopSpectrum& r) {
+                                CoupledLoopSpectrum& r, bool alone) {
   std::vector<SegmentLaw> laws;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const std::string seg = "segment " + std::to_string(i + 1) + ": ";
@@ -112,6 +113,7 @@ std::vector<SegmentLaw> laws_of(const std::vector<SegmentSpec>& segments, ArmBas
       const SegmentSpec& s = segments[i];
       laws.push_back(coupled_detail::joint_law(s, segments[0].space, segments[0].N,
                                                "segment[" + std::to_string(i + 1) + "]"));
+      if (!alone) continue;
       // Alone: the segment with its base held (a clamped arm of one), closed by its own law.
       const CoupledPlant one = coupled_plant({s.plant}, segments[0].space, segments[0].N, ArmBase::clamped);
       r.design_abscissa.push_back(
@@ -131,8 +133,9 @@ std::vector<SegmentLaw> laws_of(const std::vector<SegmentSpec>& segments, ArmBas
       r.status = Status::not_applicable, r.message = seg + e.what();
       return {};
     }
-    r.design_abscissa.push_back(
-        eigenvalues_by_real_part(MatrixXd(loop.matrix()), seg + "its loop")(0).real());
+    if (alone)
+      r.design_abscissa.push_back(
+          eigenvalues_by_real_part(MatrixXd(loop.matrix()), seg + "its loop")(0).real());
   }
   return laws;
 }
@@ -193,24 +196,40 @@ Eigen::VectorXcd cascade_spectrum(const MatrixXd& F, const CoupledPlant& plant, 
   return out;
 }
 
-CoupledLoopSpectrum coupled_loop_spectrum(const std::vector<SegmentSpec>& segments, ArmBase base,
-                                          ArmDesign design, double tolerance) {
-  const auto t0 = detail::Clock::now();
+std::optional<coupled_detail::ArmLoop> coupled_detail::arm_loop(const std::vector<SegmentSpec>& segments,
+                                                                ArmBase base, ArmDesign design,
+                                                                CoupledLoopSpectrum& r, bool alone) {
   if (segments.empty()) throw FieldError("segments", "must hold at least one segment");
-  if (!(tolerance > 0.0 && tolerance < 1.0)) throw FieldError("tolerance", "must be in (0, 1)");
   std::vector<PlantCoefficients> coefficients;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     segments[i].validate("segment[" + std::to_string(i + 1) + "]");
     check_arm_spec(segments[i], "segment[" + std::to_string(i + 1) + "]", design);
     coefficients.push_back(segments[i].true_plant.value_or(segments[i].plant));
   }
-  const CoupledPlant plant = coupled_plant(coefficients, segments[0].space, segments[0].N, base);
-  CoupledLoopSpectrum r;
+  ArmLoop loop{coupled_plant(coefficients, segments[0].space, segments[0].N, base), {}, {}};
   r.design = design;
-  const std::vector<SegmentLaw> laws = laws_of(segments, base, design, r);
-  if (laws.empty()) return r;
-  const MatrixXd F = coupled_detail::arm_loop_matrix(plant, laws, design == ArmDesign::coupled);
-  if (design == ArmDesign::coupled) {
+  loop.laws = laws_of(segments, base, design, r, alone);
+  if (loop.laws.empty()) return std::nullopt;
+  loop.F = arm_loop_matrix(loop.plant, loop.laws, design == ArmDesign::coupled);
+  return loop;
+}
+
+CoupledLoopSpectrum coupled_loop_spectrum(const std::vector<SegmentSpec>& segments, ArmBase base,
+                                          ArmDesign design, double tolerance) {
+  const auto t0 = detail::Clock::now();
+  if (!(tolerance > 0.0 && tolerance < 1.0)) throw FieldError("tolerance", "must be in (0, 1)");
+  CoupledLoopSpectrum r;
+  const std::optional<coupled_detail::ArmLoop> loop = coupled_detail::arm_loop(segments, base, design, r);
+  if (!loop) return r;
+  const MatrixXd& F = loop->F;
+  const CoupledPlant& plant = loop->plant;
+  // On the model the coupled loop is the cascade; on another plant (true_plant) it is not, and its
+  // eigenvalues are the dense solve's, a measurement (as the independent designs').
+  const bool model = std::all_of(segments.begin(), segments.end(), [](const SegmentSpec& s) {
+    const PlantCoefficients& t = s.true_plant.value_or(s.plant);
+    return t.a == s.plant.a && t.b == s.plant.b && t.c == s.plant.c && t.d == s.plant.d && t.l == s.plant.l;
+  });
+  if (design == ArmDesign::coupled && model) {
     r.eigenvalues = cascade_spectrum(F, plant, static_cast<int>(segments.size()),
                                      base == ArmBase::clamped ? 1 : 0, r.cascade_residual);
     if (!(r.cascade_residual <= 1e-10)) {
@@ -225,7 +244,7 @@ CoupledLoopSpectrum coupled_loop_spectrum(const std::vector<SegmentSpec>& segmen
   r.abscissa = r.eigenvalues(0).real();
   r.design_decay = -*std::max_element(r.design_abscissa.begin(), r.design_abscissa.end());
   r.status = Status::success;
-  if (design == ArmDesign::coupled &&
+  if (design == ArmDesign::coupled && model &&
       (r.abscissa >= 0.0 || r.abscissa > -r.design_decay * (1.0 - tolerance))) {
     r.status = Status::failed;
     r.message = "the coupled loop's abscissa " + three_digits(r.abscissa) +
