@@ -16,6 +16,10 @@
 /// shared by the two segments it joins (its mass the sum of their shares, so the joint conditions
 /// hold exactly in the weak form).
 ///
+/// Two designs close the arm (coupled_loop_spectrum, coupled_loop_response, coupled_loop_radius):
+/// every segment's own (independent, the seed's) and the cascade that cancels the joints' moments
+/// (coupled), whose loop's spectrum is the union of its segments' targets.
+///
 /// Example (examples/headers/coupled.cpp, compiled and run by the tests):
 /// @code
 ///   std::vector<hyperarm::PlantCoefficients> arm(3);  // three default segments
