@@ -66,19 +66,20 @@ MatrixXd coupled_detail::arm_loop_matrix(const CoupledPlant& plant, const std::v
   for (int i = 0; i < m; ++i) {
     const SegmentLaw& s = laws[i];
     const int no = static_cast<int>(s.M.rows());
-    const Eigen::VectorXd b = plant.B.col(i);
+    // The couple enters at the tip's velocity row alone: B's one entry, 1 / mass_J.
+    const int J = plant.unknown(plant.first[i + 1]), row = n + J;
+    const double bJ = plant.B(row, i);
     const Eigen::RowVectorXd U_x = s.D * C[i];  // U_i's row on x, and on x^_i: K_i
-    F.topLeftCorner(np, np) += b * U_x;
-    F.block(0, at[i], np, no) += b * s.K;
+    F.row(row).head(np) += bJ * U_x;
+    F.row(row).segment(at[i], no) += bJ * s.K;
     if (cancel && i + 1 < m) {
       const SegmentLaw& up = laws[i + 1];
-      F.topLeftCorner(np, np) -= b * (up.Db * C[i + 1]);
-      F.block(0, at[i + 1], np, at[i + 2] - at[i + 1]) -= b * up.Kb;
+      F.row(row).head(np) -= bJ * (up.Db * C[i + 1]);
+      F.row(row).segment(at[i + 1], at[i + 2] - at[i + 1]) -= bJ * up.Kb;
       // The joint's rate and acceleration: tau_i holds base_mass theta_J'', which the joint's row
       // (mass_J theta_J'' = ... + tau_i) moves to its left-hand side.
-      const int J = plant.unknown(plant.first[i + 1]);
-      F.col(n + J).head(np) -= b * up.base_rate;
-      F.row(n + J) *= plant.mass(plant.first[i + 1]) / (plant.mass(plant.first[i + 1]) - up.base_mass);
+      F(row, n + J) -= bJ * up.base_rate;
+      F.row(row) *= plant.mass(plant.first[i + 1]) / (plant.mass(plant.first[i + 1]) - up.base_mass);
     }
     F.block(at[i], 0, no, np) = s.G * C[i] + s.g * U_x;
     F.block(at[i], at[i], no, no) = s.M + s.g * s.K;
@@ -154,7 +155,9 @@ Eigen::VectorXcd cascade_spectrum(const MatrixXd& F, const CoupledPlant& plant, 
   for (int i = 0; i < segments; ++i)
     for (int J = (i == 0 ? off : plant.first[i] + 1); J <= plant.first[i + 1]; ++J)
       nodes[i].push_back(J - off);
-  std::vector<Eigen::Triplet<double>> t, ti;
+  // z_r = x_{px[r]} - err[r] x_{ox[r]}: x = T^{-1} z has x_p = z_p (plant rows), x^ = z_p - z_e.
+  std::vector<int> px(S), ox(S);
+  std::vector<double> err(S);
   std::vector<int> start;  // the blocks' first rows in z
   int at = np, row = 0;
   std::vector<int> obs(segments);
@@ -164,30 +167,37 @@ Eigen::VectorXcd cascade_spectrum(const MatrixXd& F, const CoupledPlant& plant, 
     const int k = static_cast<int>(nodes[i].size());
     for (int q = 0; q < 2 * k; ++q, ++row) {
       const int x = q < k ? nodes[i][q] : n + nodes[i][q - k], xo = obs[i] + q;
-      t.emplace_back(row, x, 1.0);
-      if (error)
-        t.emplace_back(row, xo, -1.0), ti.emplace_back(xo, row, -1.0);
-      else
-        ti.emplace_back(x, row, 1.0), ti.emplace_back(xo, row, 1.0);
+      px[row] = x, ox[row] = xo, err[row] = error ? 1.0 : 0.0;
     }
   };
   for (int i = segments - 1; i >= 0; --i) place(i, true);
   for (int i = 0; i < segments; ++i) place(i, false);
   start.push_back(S);
-  Eigen::SparseMatrix<double> T(S, S), Tinv(S, S);
-  T.setFromTriplets(t.begin(), t.end());
-  Tinv.setFromTriplets(ti.begin(), ti.end());
-  const MatrixXd TF = T * F, G = TF * Tinv;
+  // G = T F T^{-1} entry by entry (no S x S temporaries): column c of T^{-1} is e_{px} + e_{ox} for a
+  // plant's state, -e_{ox} for an error.
+  auto G = [&](int r, int c) {
+    auto Tf = [&](int col) { return F(px[r], col) - err[r] * F(ox[r], col); };
+    return err[c] != 0.0 ? -Tf(ox[c]) : Tf(px[c]) + Tf(ox[c]);
+  };
   residual = 0.0;
+  double largest = 0.0;
   std::vector<std::complex<double>> z;
   for (std::size_t b = 0; b + 1 < start.size(); ++b) {
     const int r0 = start[b], size = start[b + 1] - r0;
-    if (start[b + 1] < S)
-      residual = std::max(residual, G.block(r0, start[b + 1], size, S - start[b + 1]).cwiseAbs().maxCoeff());
-    const Eigen::VectorXcd e = eigenvalues_by_real_part(G.block(r0, r0, size, size), "coupled_loop_spectrum");
+    MatrixXd D(size, size);
+    for (int c = 0; c < S; ++c)
+      for (int r = r0; r < r0 + size; ++r) {
+        const double g = G(r, c);
+        largest = std::max(largest, std::abs(g));
+        if (c >= r0 + size)
+          residual = std::max(residual, std::abs(g));
+        else if (c >= r0)
+          D(r - r0, c - r0) = g;
+      }
+    const Eigen::VectorXcd e = eigenvalues_by_real_part(D, "coupled_loop_spectrum");
     z.insert(z.end(), e.data(), e.data() + e.size());
   }
-  residual /= G.cwiseAbs().maxCoeff();
+  residual /= largest;
   Eigen::VectorXcd out = Eigen::Map<Eigen::VectorXcd>(z.data(), static_cast<Eigen::Index>(z.size()));
   std::sort(out.data(), out.data() + out.size(),
             [](const std::complex<double>& a, const std::complex<double>& b) {
