@@ -161,8 +161,8 @@ struct CoupledLoopResponse : Outcome {
         member("t", &R::t, "s", "the sample times"),
         member("tip", &R::tip, "rad", "each segment's tip angle theta(S_i + l_i) at the sample times"),
         member("norm", &R::norm, "",
-               "the loop's state norm: the plant's sqrt(sum I_rho w (theta^2 + theta_t^2)) "
-               "and the observers' errors alike"),
+               "the loop's state norm: sqrt of the plant's sum I_rho w (theta^2 + theta_t^2) plus "
+               "the observers' states' squares over the node count"),
         member("decay_rate", &R::decay_rate, "1/s",
                "-d ln(norm)/dt fitted over the response's second half (the spectrum's -abscissa when it "
                "decays)")};

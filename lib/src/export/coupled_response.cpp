@@ -36,8 +36,8 @@ CoupledLoopResponse coupled_loop_response(const std::vector<SegmentSpec>& segmen
                             : 0.1 * std::sin(0.5 * std::numbers::pi * p.S[J] / L);
   const double dt = T / samples;
   const Eigen::MatrixXd Phi = (loop->F * dt).exp();
-  // The norm: the plant's mass-weighted (theta, theta_t), the observers' states by the same weights
-  // as the plant's nodes they estimate would need their layouts; the Euclidean norm of theirs is used.
+  // The norm: the plant's mass-weighted (theta, theta_t), and the observers' states' squares over
+  // the node count (their layouts differ between the designs).
   auto norm = [&](const Eigen::VectorXd& z) {
     double acc = 0.0;
     for (int k = 0; k < n; ++k) acc += p.mass(k + off) * (z(k) * z(k) + z(n + k) * z(n + k));
